@@ -1,0 +1,352 @@
+/* chaoslab.h - the one public header: every type and prototype main.c and the tests use.
+ *
+ * chaoslab turns a scene (an INI file: system, parameters, effects, initial state, integrator,
+ * outputs) into an HDF5 file. The pieces, one file each in src/:
+ *   status.c     status codes and error messages          expr.c    constant expressions ("3*pi/4")
+ *   scene.c      the scene key table, parsing, --set       registry.c systems, methods, engines by name
+ *   model.c      a system plus its enabled effects         methods.c  Runge-Kutta tables (data)
+ *   system_*.c   one file per dynamical system             integrator_*.c one file per engine
+ *   run.c        the run loop (outputs, energy, counters)  output_hdf5.c the HDF5 file (write, read)
+ * Conventions: functions return enum cl_status and fill a caller-owned struct cl_error; only main()
+ * prints and exits. Units are SI unless a field says otherwise. */
+#ifndef CHAOSLAB_H
+#define CHAOSLAB_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+/* ===== Status and errors ===== */
+
+/* X(code, exit status, description): one list, expanded into the enum and cl_status_name(). */
+#define CL_STATUS_LIST(X)                                                                          \
+    X(CL_OK, 0, "success")                                                                         \
+    X(CL_ERR_USAGE, 2, "bad usage")                                                                \
+    X(CL_ERR_SCENE, 2, "bad scene")                                                                \
+    X(CL_ERR_SOLVER, 1, "integrator failed")                                                       \
+    X(CL_ERR_IO, 1, "I/O failed")                                                                  \
+    X(CL_ERR_NOMEM, 1, "out of memory")                                                            \
+    X(CL_ERR_INTERRUPTED, 1, "interrupted")
+
+enum cl_status {
+#define CL_X_ENUM(code, exit_status, text) code,
+    CL_STATUS_LIST(CL_X_ENUM)
+#undef CL_X_ENUM
+};
+
+struct cl_error {
+    enum cl_status code; /* CL_OK until something fails */
+    char msg[1024];      /* one line with context, without the program name */
+};
+
+const char *cl_status_name(enum cl_status s);
+int cl_status_exit_code(enum cl_status s); /* 0 ok, 1 run failed, 2 bad usage or scene */
+/* Fill e with code and a formatted message; returns code. */
+enum cl_status cl_error_set(struct cl_error *e, enum cl_status code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* ===== Constant expressions (expr.c) ===== */
+
+/* Evaluate a constant expression: numbers, pi, e, + - * / ^, parentheses, and the functions
+ * sqrt sin cos tan exp log abs. Returns 0 and sets *out, or -1 with a reason in why[why_len]. */
+int cl_expr_eval(const char *text, double *out, char *why, size_t why_len);
+
+/* ===== Systems and effects ===== */
+
+#define CL_MAX_DIM 8            /* largest state dimension of any system */
+#define CL_MAX_PARAMS 16        /* largest parameter count of any system */
+#define CL_MAX_EFFECTS 4        /* largest effect count of any system */
+#define CL_MAX_EFFECT_PARAMS 4  /* largest parameter count of any effect */
+
+enum cl_bound {
+    CL_ANY = 0,      /* any finite value */
+    CL_POSITIVE,     /* > 0 */
+    CL_NONNEGATIVE   /* >= 0 */
+};
+
+struct cl_param {
+    const char *name;    /* scene key below parameters. (or effects.) */
+    double def;          /* default value */
+    const char *unit;    /* SI unit, "1" if dimensionless */
+    enum cl_bound bound; /* admissible range */
+    const char *doc;     /* one line */
+};
+
+/* An optional physical term of a system. It enters the right-hand side only when the scene
+ * switches it on (effects.<name> = on); its parameters are the keys effects.<param name>. */
+struct cl_effect {
+    const char *name;              /* switch key: effects.<name> */
+    const char *doc;               /* one line */
+    const struct cl_param *params; /* NULL-name-terminated */
+    /* Add the effect's contribution to dydt (system dimension). p: system parameters,
+     * q: the effect's own parameters. */
+    void (*rhs)(double t, const double *y, double *dydt, const double *p, const double *q);
+    /* Potential energy of a conservative effect (added to the energy), or NULL. */
+    double (*energy)(const double *y, const double *p, const double *q);
+    /* Power of a non-conservative effect (dW/dt), or NULL for a conservative one. */
+    double (*power)(double t, const double *y, const double *p, const double *q);
+    /* Add the effect's contribution to the Jacobian (row-major dim x dim), or NULL if none. */
+    void (*jac)(double t, const double *y, double *J, const double *p, const double *q);
+};
+
+struct cl_system {
+    const char *name;                    /* scene key system = <name> */
+    const char *doc;                     /* one line, with the thesis reference */
+    int dim;                             /* state dimension, <= CL_MAX_DIM */
+    const char *const *state_names;      /* dim names: scene keys initial.<name>, column names */
+    const char *const *state_units;      /* dim units */
+    const double *initial;               /* dim default initial values */
+    const struct cl_param *params;       /* NULL-name-terminated */
+    const struct cl_effect *effects;     /* NULL-name-terminated, or NULL */
+    const char *time_name;               /* name of the independent variable ("t", "x") */
+    /* Conservative right-hand side dydt = f(t, y; p). Returns 0, or nonzero if f is undefined. */
+    int (*rhs)(double t, const double *y, double *dydt, const double *p);
+    /* Energy E(y) of the conservative system, or NULL when there is none. */
+    double (*energy)(const double *y, const double *p);
+    /* Analytic Jacobian df/dy (row-major dim x dim), or NULL. */
+    void (*jac)(double t, const double *y, double *J, const double *p);
+    /* Exact solution y(t) for tests, or NULL. */
+    void (*exact)(double t, double *y, const double *p);
+};
+
+int cl_system_nparams(const struct cl_system *sys);
+int cl_system_neffects(const struct cl_system *sys);
+int cl_effect_nparams(const struct cl_effect *eff);
+
+/* ===== Model: a system with parameter values and the enabled effects (model.c) ===== */
+
+struct cl_model {
+    const struct cl_system *sys;                      /* not owned */
+    double p[CL_MAX_PARAMS];                          /* system parameter values */
+    int n_active;                                     /* number of enabled effects */
+    const struct cl_effect *active[CL_MAX_EFFECTS];   /* the enabled effects, not owned */
+    double q[CL_MAX_EFFECTS][CL_MAX_EFFECT_PARAMS];   /* their parameter values */
+    int with_work;  /* 1: y[dim] is W, the work done by non-conservative effects (default 0) */
+    int neq;        /* equations integrated: dim + with_work */
+    long nrhs;      /* right-hand side evaluations counted by cl_model_rhs */
+};
+
+/* f of the integrated system: conservative part, enabled effects, and dW/dt when with_work. */
+int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m);
+/* Jacobian of the integrated system (row-major neq x neq); -1 when the system has none. */
+int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m);
+/* Energy including conservative effects; NAN if the system has none. */
+double cl_model_energy(const struct cl_model *m, const double *y);
+int cl_model_has_energy(const struct cl_model *m);
+int cl_model_has_power(const struct cl_model *m); /* some enabled effect is non-conservative */
+
+/* ===== Methods and engines (methods.c, registry.c, integrator_*.c) ===== */
+
+enum cl_engine_id { CL_ENGINE_ARKODE_ERK, CL_ENGINE_CVODE };
+
+/* An explicit Runge-Kutta table: s stages, order q, embedding order p (0: none). */
+struct cl_tableau {
+    int s, q, p;
+    const double *c; /* s nodes */
+    const double *A; /* s x s, row-major, strictly lower triangular */
+    const double *b; /* s weights */
+    const double *d; /* s embedding weights, or NULL */
+};
+
+struct cl_method {
+    const char *name;             /* scene value integrator.method */
+    const char *alias;            /* short alias, or NULL */
+    enum cl_engine_id engine;
+    int arkode_table;             /* ARKODE_ERKTableID for built-in tables, -1 otherwise */
+    const struct cl_tableau *tab; /* custom table, or NULL */
+    int cvode_lmm;                /* CV_ADAMS or CV_BDF for the CVODE engine */
+    int q, p, stages;             /* order, embedding order (0: fixed-step only), stages */
+    const char *doc;              /* one line, with the reference */
+};
+
+extern const struct cl_method cl_methods[]; /* NULL-name-terminated */
+
+struct cl_integrator_opts {
+    double rtol, atol;  /* relative, absolute tolerance (adaptive mode) */
+    double dt;          /* fixed step [time unit]; 0 selects adaptive steps */
+    long max_steps;     /* limit on steps over the whole run */
+    int exact_outputs;  /* 1: stop exactly at every output time; 0: interpolate */
+};
+
+struct cl_stats {
+    long steps;       /* accepted steps */
+    long attempts;    /* step attempts */
+    long failed;      /* error-test failures (rejected steps) */
+    long conv_failed; /* nonlinear solver convergence failures (CVODE) */
+    long rhs_evals;   /* right-hand side evaluations */
+    long jac_evals;   /* Jacobian evaluations (CVODE BDF) */
+    double last_step; /* size of the last step */
+};
+
+/* An integration engine: one small vtable per file integrator_<engine>.c. */
+struct cl_engine {
+    const char *name;
+    const char *doc;
+    /* Set up integration of m from (t0, y0). Returns NULL with e filled on failure. */
+    void *(*create)(struct cl_model *m, const struct cl_method *meth,
+                    const struct cl_integrator_opts *o, double t0, const double *y0,
+                    struct cl_error *e);
+    /* Advance to tout; on success *t == tout and y holds the state there. */
+    enum cl_status (*advance)(void *s, double tout, double *t, double *y, struct cl_error *e);
+    void (*stats)(void *s, struct cl_stats *st);
+    void (*free)(void *s);
+    /* Interpolation and exactness this engine gives at outputs for meth (for the summary). */
+    const char *(*output_note)(void *s);
+};
+
+extern const struct cl_engine cl_engine_arkode_erk;
+extern const struct cl_engine cl_engine_cvode;
+
+/* Work around the SUNDIALS 6.4.1 false-FSAL bug: return the table to hand ARKODE (possibly with
+ * one genuine FSAL stage appended), in *out (caller frees out->c/A/b/d via cl_tableau_free).
+ * *fixed is set to 1 when the table was changed. */
+int cl_tableau_fsal_fix(const struct cl_tableau *in, struct cl_tableau *out, int *fixed);
+void cl_tableau_free(struct cl_tableau *t);
+int cl_sundials_has_false_fsal_bug(void);
+
+/* Registries (registry.c): NULL when not found. */
+extern const struct cl_system *const cl_systems[];
+const struct cl_system *cl_registry_system(const char *name);
+const struct cl_method *cl_registry_method(const char *name);
+const struct cl_engine *cl_registry_engine(enum cl_engine_id id);
+const char *cl_registry_engine_name(enum cl_engine_id id);
+/* Comma-separated list of known method names and aliases (static buffer). */
+const char *cl_registry_method_list(void);
+
+/* ===== Scenes (scene.c) ===== */
+
+enum cl_type { CL_T_DOUBLE, CL_T_LONG, CL_T_STRING, CL_T_BOOL, CL_T_CHOICE };
+
+/* One entry of the scene key table. The same table drives parsing, defaults, --help, `list`
+ * and the HDF5 provenance. System keys (parameters.*, initial.*, effects.*) come from the
+ * system's own tables. */
+struct cl_key {
+    const char *group, *name; /* scene key group.name */
+    enum cl_type type;
+    size_t offset;            /* into struct cl_scene */
+    const char *def;          /* default as scene text; NULL: required */
+    const char *unit;         /* unit or "" */
+    const char *choices;      /* CL_T_CHOICE: "a|b|c" */
+    double min;               /* numbers: smallest admissible value */
+    int min_open;             /* 1: value must be > min; 0: >= min */
+    const char *doc;          /* one line */
+};
+extern const struct cl_key cl_scene_keys[]; /* NULL-group-terminated */
+
+#define CL_PATH_MAX 4096
+#define CL_NAME_MAX 64
+
+struct cl_scene {
+    char path[CL_PATH_MAX];          /* scene file as given ("-" for none) */
+    char *text;                      /* scene file text, owned */
+    char system[CL_NAME_MAX];        /* system name (default spring_pendulum) */
+    const struct cl_system *sys;     /* resolved system */
+    double param[CL_MAX_PARAMS];     /* parameters.* */
+    double initial[CL_MAX_DIM];      /* initial.* */
+    int effect_on[CL_MAX_EFFECTS];   /* effects.<effect> */
+    double effect_param[CL_MAX_EFFECTS][CL_MAX_EFFECT_PARAMS]; /* effects.<param> */
+    char method[CL_NAME_MAX];        /* integrator.method (default dop853) */
+    double rtol, atol;               /* integrator.rtol, .atol (default 1e-10, 1e-10) */
+    double dt;                       /* integrator.dt, 0 = adaptive (default 0) */
+    long max_steps;                  /* integrator.max_steps (default 100000000) */
+    char outputs[16];                /* integrator.outputs: auto|exact|interpolate */
+    double t_start, t_end;           /* time.start (default 0), time.end (required) [s] */
+    long samples;                    /* time.samples: output times incl. both ends (default 1001) */
+    char out_file[CL_PATH_MAX];      /* output.file (default: scene name with .h5) */
+    int out_trajectory;              /* output.trajectory (default on) */
+    int out_work;                    /* output.work: integrate the work W (default off) */
+    const struct cl_method *meth;    /* resolved integrator.method */
+    char config[16384];              /* resolved configuration, "key = value" lines */
+};
+
+/* Read and check a scene file plus --set overrides ("group.key=value"). On error e->msg is
+ * "SCENE:LINE: KEY: what is wrong (expected ...)". sc->text is owned; free with cl_scene_free. */
+enum cl_status cl_scene_load(struct cl_scene *sc, const char *path, const char *const *sets,
+                             int nsets, struct cl_error *e);
+void cl_scene_free(struct cl_scene *sc);
+/* Build the model the scene describes. */
+void cl_scene_model(const struct cl_scene *sc, struct cl_model *m);
+/* Print the key table (for --help / list). */
+void cl_scene_print_keys(FILE *f);
+
+/* ===== HDF5 output (output_hdf5.c) ===== */
+
+struct cl_h5;                      /* an open output file */
+struct cl_h5_table;                /* an extendible 2-D dataset written in blocks */
+
+/* Create a new file at path (truncating). */
+struct cl_h5 *cl_h5_create(const char *path, struct cl_error *e);
+enum cl_status cl_h5_close(struct cl_h5 *h, struct cl_error *e);
+enum cl_status cl_h5_attr_string(struct cl_h5 *h, const char *obj, const char *name,
+                                 const char *value, struct cl_error *e);
+enum cl_status cl_h5_attr_double(struct cl_h5 *h, const char *obj, const char *name,
+                                 double value, struct cl_error *e);
+enum cl_status cl_h5_attr_long(struct cl_h5 *h, const char *obj, const char *name, long value,
+                               struct cl_error *e);
+/* Create dataset name with ncol columns (names and units are stored as attributes). Rows are
+ * buffered and written in blocks of block_rows. */
+struct cl_h5_table *cl_h5_table_create(struct cl_h5 *h, const char *name, int ncol,
+                                       const char *const *cols, const char *const *units,
+                                       const char *doc, size_t block_rows, struct cl_error *e);
+enum cl_status cl_h5_table_append(struct cl_h5_table *t, const double *row, struct cl_error *e);
+enum cl_status cl_h5_table_flush(struct cl_h5_table *t, struct cl_error *e);
+enum cl_status cl_h5_table_close(struct cl_h5_table *t, struct cl_error *e); /* flushes */
+long cl_h5_table_rows(const struct cl_h5_table *t);
+
+/* Readers for dump and info. */
+enum cl_status cl_h5_dump(const char *path, const char *dataset, int binary, FILE *out,
+                          struct cl_error *e);
+enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e);
+/* Print one root attribute's value. */
+enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out,
+                                struct cl_error *e);
+/* Names of the datasets at the root, one per line, into buf. */
+enum cl_status cl_h5_list(const char *path, char *buf, size_t len, struct cl_error *e);
+
+/* ===== Runs (run.c) ===== */
+
+struct cl_run_result {
+    struct cl_stats stats;   /* integrator counters */
+    double wall;             /* wall time of the integration [s] (median over repeats) */
+    double wall_min, wall_max; /* over repeats */
+    int repeats;             /* runs timed */
+    double e0;               /* initial energy (NAN without energy) */
+    double max_rel_energy_error; /* max |E - E0| / |E0| over the outputs (absolute if E0 = 0) */
+    double max_balance_error;    /* max |E - E0 - W| over the outputs (work only) */
+    double t_reached;        /* last time reached */
+    long rows;               /* trajectory rows written */
+    char output_note[256];   /* how outputs were produced (interpolated or exact) */
+    int exact_outputs;       /* 1 when stopping at every output */
+};
+
+/* Progress callback: fraction done in [0, 1]; return nonzero to interrupt. */
+typedef int (*cl_progress_fn)(double fraction, void *user);
+/* Sample hook (tests): called with each output row (t, state..., energy, error). */
+typedef void (*cl_sample_fn)(const double *row, int ncol, void *user);
+
+struct cl_run_opts {
+    const char *out_path;    /* output file; NULL: the scene's output.file */
+    int repeats;             /* time the integration this many times (default 1) */
+    cl_progress_fn progress; /* may be NULL */
+    void *progress_user;
+    cl_sample_fn sample;     /* may be NULL */
+    void *sample_user;
+};
+
+/* Run a scene: integrate, write the HDF5 file to a temporary name beside the target and rename
+ * it into place only on success. */
+enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts *o,
+                            struct cl_run_result *r, struct cl_error *e);
+
+/* Integrate m from (t0, y0) to t1 with meth and opts, no output (tests, benchmarks).
+ * y0 has m->neq entries; y1 receives the final state. */
+enum cl_status cl_run_integrate(struct cl_model *m, const struct cl_method *meth,
+                                const struct cl_integrator_opts *o, double t0,
+                                const double *y0, double t1, double *y1,
+                                struct cl_stats *st, struct cl_error *e);
+
+/* Version strings. */
+const char *cl_version(void);          /* "0.1.0 (git abc123)" */
+const char *cl_versions_libs(void);    /* "SUNDIALS 6.4.1, GSL 2.7.1, HDF5 1.10.8" */
+const char *cl_scripts_dir(void);
+
+#endif /* CHAOSLAB_H */

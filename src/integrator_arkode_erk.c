@@ -1,0 +1,263 @@
+/* integrator_arkode_erk.c - the ARKODE ERKStep engine: explicit Runge-Kutta tables, adaptive
+ * (embedded error estimate, WRMS norm, rtol/atol) or fixed step (integrator.dt).
+ * Every table goes through cl_tableau_fsal_fix (the SUNDIALS 6.4.1 false-FSAL bug, methods.c).
+ * Outputs: either ERKStep's Hermite interpolant at the maximum degree min(q-1, 5), or, with
+ * exact outputs, a stop time at every output and Hermite degree 3 (degrees 4-5 cost extra RHS
+ * evaluations that the stop time makes useless; NOTES-SUNDIALS §2). */
+#include "chaoslab.h"
+
+#include <arkode/arkode_butcher_erk.h>
+#include <arkode/arkode_erkstep.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sundials/sundials_context.h>
+
+struct erk {
+    SUNContext ctx;           /* owned */
+    void *mem;                /* ERKStep memory, owned */
+    N_Vector y;               /* working state, owned */
+    struct cl_model *m;       /* not owned */
+    const struct cl_method *meth;
+    struct cl_integrator_opts o;
+    char solver_msg[512];     /* last message ARKODE reported */
+    int rhs_failed;           /* 1 when the RHS reported an undefined state */
+    double rhs_fail_t;        /* where */
+    double rhs_fail_y[CL_MAX_DIM + 1];
+    int fsal_fixed;           /* 1 when the false-FSAL workaround changed the table */
+    char note[256];
+};
+
+static int erk_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
+{
+    struct erk *s = ud;
+    if (cl_model_rhs(t, NV_DATA_S(y), NV_DATA_S(ydot), s->m) != 0) {
+        if (!s->rhs_failed) {
+            s->rhs_failed = 1;
+            s->rhs_fail_t = t;
+            memcpy(s->rhs_fail_y, NV_DATA_S(y), (size_t)s->m->neq * sizeof(double));
+        }
+        return -1; /* unrecoverable: f is undefined there */
+    }
+    return 0;
+}
+
+static void erk_errhandler(int code, const char *module, const char *function, char *msg,
+                           void *ud)
+{
+    struct erk *s = ud;
+    (void)code;
+    (void)module;
+    snprintf(s->solver_msg, sizeof s->solver_msg, "%s: %s", function, msg);
+}
+
+static void erk_free(void *p)
+{
+    struct erk *s = p;
+    if (!s) {
+        return;
+    }
+    if (s->mem) {
+        ERKStepFree(&s->mem);
+    }
+    if (s->y) {
+        N_VDestroy(s->y);
+    }
+    if (s->ctx) {
+        SUNContext_Free(&s->ctx);
+    }
+    free(s);
+}
+
+/* The method's table as a cl_tableau copy (built-in tables are loaded from ARKODE). */
+static int load_table(const struct cl_method *meth, struct cl_tableau *t, int *fixed)
+{
+    if (meth->tab) {
+        return cl_tableau_fsal_fix(meth->tab, t, fixed);
+    }
+    ARKodeButcherTable B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)meth->arkode_table);
+    if (!B) {
+        return -1;
+    }
+    int s = B->stages;
+    double *A = malloc((size_t)(s * s) * sizeof *A);
+    if (!A) {
+        ARKodeButcherTable_Free(B);
+        return -1;
+    }
+    for (int i = 0; i < s; i++) {
+        for (int j = 0; j < s; j++) {
+            A[i * s + j] = B->A[i][j];
+        }
+    }
+    struct cl_tableau in = {s, B->q, B->p, B->c, A, B->b, B->p > 0 ? B->d : NULL};
+    int rc = cl_tableau_fsal_fix(&in, t, fixed);
+    free(A);
+    ARKodeButcherTable_Free(B);
+    return rc;
+}
+
+static void *erk_create(struct cl_model *m, const struct cl_method *meth,
+                        const struct cl_integrator_opts *o, double t0, const double *y0,
+                        struct cl_error *e)
+{
+    struct erk *s = calloc(1, sizeof *s);
+    struct cl_tableau tab = {0};
+    ARKodeButcherTable B = NULL;
+    int flag = 0;
+    if (!s) {
+        cl_error_set(e, CL_ERR_NOMEM, "out of memory creating the ARKODE integrator");
+        return NULL;
+    }
+    s->m = m;
+    s->meth = meth;
+    s->o = *o;
+    if (SUNContext_Create(NULL, &s->ctx) != 0 || !(s->y = N_VNew_Serial(m->neq, s->ctx))) {
+        cl_error_set(e, CL_ERR_NOMEM, "cannot create the SUNDIALS context or vector");
+        goto fail;
+    }
+    memcpy(NV_DATA_S(s->y), y0, (size_t)m->neq * sizeof(double));
+    N_VEnableFusedOps_Serial(s->y, SUNTRUE);
+    if (!(s->mem = ERKStepCreate(erk_rhs, t0, s->y, s->ctx))) {
+        cl_error_set(e, CL_ERR_SOLVER, "ERKStepCreate failed");
+        goto fail;
+    }
+    ERKStepSetErrHandlerFn(s->mem, erk_errhandler, s);
+    ERKStepSetUserData(s->mem, s);
+    if (load_table(meth, &tab, &s->fsal_fixed) != 0 ||
+        !(B = ARKodeButcherTable_Create(tab.s, tab.q, tab.p, (double *)tab.c, (double *)tab.A,
+                                        (double *)tab.b, (double *)tab.d))) {
+        cl_error_set(e, CL_ERR_SOLVER, "cannot build the Butcher table of %s", meth->name);
+        goto fail;
+    }
+    if ((flag = ERKStepSetTable(s->mem, B)) != 0) {
+        cl_error_set(e, CL_ERR_SOLVER, "ERKStepSetTable(%s) failed: %s", meth->name, s->solver_msg);
+        goto fail;
+    }
+    if (o->dt > 0.0) {
+        flag = ERKStepSetFixedStep(s->mem, o->dt);
+    } else if (tab.p <= 0) {
+        cl_error_set(e, CL_ERR_SCENE,
+                     "method %s has no embedded error estimate, so it cannot adapt its step: "
+                     "set integrator.dt for fixed steps",
+                     meth->name);
+        goto fail;
+    } else {
+        flag = ERKStepSStolerances(s->mem, o->rtol, o->atol);
+    }
+    if (flag != 0) {
+        cl_error_set(e, CL_ERR_SOLVER, "setting the step mode failed: %s", s->solver_msg);
+        goto fail;
+    }
+    int degree = meth->q - 1 < 5 ? meth->q - 1 : 5;
+    if (o->exact_outputs && degree > 3) {
+        degree = 3;
+    }
+    if (degree < 1) {
+        degree = 1;
+    }
+    ERKStepSetInterpolantDegree(s->mem, degree);
+    ERKStepSetMaxNumSteps(s->mem, o->max_steps);
+    snprintf(s->note, sizeof s->note, "%s%s, Hermite degree %d",
+             o->exact_outputs ? "exact (stop time at every output)" : "interpolated",
+             s->fsal_fixed ? "; false-FSAL workaround: one FSAL stage appended" : "", degree);
+    ARKodeButcherTable_Free(B);
+    cl_tableau_free(&tab);
+    return s;
+fail:
+    if (B) {
+        ARKodeButcherTable_Free(B);
+    }
+    if (tab.c) {
+        cl_tableau_free(&tab);
+    }
+    erk_free(s);
+    return NULL;
+}
+
+static void format_state(char *buf, size_t len, const struct cl_model *m, const double *y)
+{
+    size_t n = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < m->sys->dim && n < len; i++) {
+        n += (size_t)snprintf(buf + n, len - n, "%s%s = %.17g", i ? ", " : "",
+                              m->sys->state_names[i], y[i]);
+    }
+}
+
+static enum cl_status erk_advance(void *p, double tout, double *t, double *y, struct cl_error *e)
+{
+    struct erk *s = p;
+    long nst = 0;
+    ERKStepGetNumSteps(s->mem, &nst);
+    long left = s->o.max_steps - nst;
+    if (left <= 0) {
+        left = 1; /* let ERKStep report ARK_TOO_MUCH_WORK with its context */
+    }
+    ERKStepSetMaxNumSteps(s->mem, left);
+    if (s->o.exact_outputs) {
+        ERKStepSetStopTime(s->mem, tout);
+    }
+    sunrealtype tret = 0;
+    int flag = ERKStepEvolve(s->mem, tout, s->y, &tret, ARK_NORMAL);
+    *t = tret;
+    if (flag < 0) {
+        char st[512], *name = ERKStepGetReturnFlagName(flag);
+        double tcur = tret, h = 0;
+        ERKStepGetCurrentTime(s->mem, &tcur);
+        ERKStepGetCurrentStep(s->mem, &h);
+        if (s->rhs_failed) {
+            format_state(st, sizeof st, s->m, s->rhs_fail_y);
+            cl_error_set(e, CL_ERR_SOLVER,
+                         "the right-hand side is undefined at t = %.17g (%s); ERKStep stopped "
+                         "with %s",
+                         s->rhs_fail_t, st, name ? name : "?");
+        } else {
+            ERKStepGetDky(s->mem, tcur, 0, s->y);
+            format_state(st, sizeof st, s->m, NV_DATA_S(s->y));
+            cl_error_set(e, CL_ERR_SOLVER,
+                         "ERKStep failed with %s at t = %.17g, step %.3g (%s)%s%s%s", name ? name : "?",
+                         tcur, h, st, flag == ARK_TOO_MUCH_WORK ? "; integrator.max_steps reached" : "",
+                         s->solver_msg[0] ? ": " : "", s->solver_msg);
+        }
+        free(name);
+        return CL_ERR_SOLVER;
+    }
+    memcpy(y, NV_DATA_S(s->y), (size_t)s->m->neq * sizeof(double));
+    return CL_OK;
+}
+
+static void erk_stats(void *p, struct cl_stats *st)
+{
+    struct erk *s = p;
+    long v = 0;
+    memset(st, 0, sizeof *st);
+    ERKStepGetNumSteps(s->mem, &v);
+    st->steps = v;
+    ERKStepGetNumStepAttempts(s->mem, &v);
+    st->attempts = v;
+    ERKStepGetNumErrTestFails(s->mem, &v);
+    st->failed = v;
+    ERKStepGetNumRhsEvals(s->mem, &v);
+    st->rhs_evals = v;
+    sunrealtype h = 0;
+    ERKStepGetLastStep(s->mem, &h);
+    st->last_step = h;
+}
+
+static const char *erk_note(void *p)
+{
+    return ((struct erk *)p)->note;
+}
+
+const struct cl_engine cl_engine_arkode_erk = {
+    .name = "arkode_erk",
+    .doc = "SUNDIALS ARKODE ERKStep, explicit Runge-Kutta",
+    .create = erk_create,
+    .advance = erk_advance,
+    .stats = erk_stats,
+    .free = erk_free,
+    .output_note = erk_note,
+};

@@ -1,0 +1,244 @@
+/* integrator_cvode.c - the CVODE engine: variable-order Adams-Moulton (orders 1-12, fixed-point
+ * iteration) for non-stiff problems, BDF (orders 1-5, Newton iteration with the dense direct
+ * linear solver and the system's analytic Jacobian) for stiff ones. Always adaptive. Outputs
+ * come from CVODE's own interpolant, of the current method order; with exact outputs a stop
+ * time is set at every output instead. */
+#include "chaoslab.h"
+
+#include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
+#include <nvector/nvector_serial.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+struct cv {
+    SUNContext ctx;            /* owned */
+    void *mem;                 /* CVODE memory, owned */
+    N_Vector y;                /* owned */
+    SUNMatrix A;               /* BDF only, owned */
+    SUNLinearSolver LS;        /* BDF only, owned */
+    SUNNonlinearSolver NLS;    /* Adams only, owned */
+    struct cl_model *m;        /* not owned */
+    struct cl_integrator_opts o;
+    char solver_msg[512];
+    int rhs_failed;
+    double rhs_fail_t;
+    char note[160];
+};
+
+static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
+{
+    struct cv *s = ud;
+    if (cl_model_rhs(t, NV_DATA_S(y), NV_DATA_S(ydot), s->m) != 0) {
+        if (!s->rhs_failed) {
+            s->rhs_failed = 1;
+            s->rhs_fail_t = t;
+        }
+        return -1;
+    }
+    return 0;
+}
+
+static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_Vector t1,
+                  N_Vector t2, N_Vector t3)
+{
+    struct cv *s = ud;
+    int n = s->m->neq;
+    double Jr[(CL_MAX_DIM + 1) * (CL_MAX_DIM + 1)];
+    (void)fy;
+    (void)t1;
+    (void)t2;
+    (void)t3;
+    if (cl_model_jac(t, NV_DATA_S(y), Jr, s->m) != 0) {
+        return -1;
+    }
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++) {
+            SM_ELEMENT_D(J, i, j) = Jr[i * n + j];
+        }
+    }
+    return 0;
+}
+
+static void cv_errhandler(int code, const char *module, const char *function, char *msg, void *ud)
+{
+    struct cv *s = ud;
+    (void)code;
+    (void)module;
+    snprintf(s->solver_msg, sizeof s->solver_msg, "%s: %s", function, msg);
+}
+
+static void cv_free(void *p)
+{
+    struct cv *s = p;
+    if (!s) {
+        return;
+    }
+    if (s->mem) {
+        CVodeFree(&s->mem);
+    }
+    if (s->LS) {
+        SUNLinSolFree(s->LS);
+    }
+    if (s->A) {
+        SUNMatDestroy(s->A);
+    }
+    if (s->NLS) {
+        SUNNonlinSolFree(s->NLS);
+    }
+    if (s->y) {
+        N_VDestroy(s->y);
+    }
+    if (s->ctx) {
+        SUNContext_Free(&s->ctx);
+    }
+    free(s);
+}
+
+static void *cv_create(struct cl_model *m, const struct cl_method *meth,
+                       const struct cl_integrator_opts *o, double t0, const double *y0,
+                       struct cl_error *e)
+{
+    struct cv *s = calloc(1, sizeof *s);
+    if (!s) {
+        cl_error_set(e, CL_ERR_NOMEM, "out of memory creating the CVODE integrator");
+        return NULL;
+    }
+    s->m = m;
+    s->o = *o;
+    if (o->dt > 0.0) {
+        cl_error_set(e, CL_ERR_SCENE,
+                     "%s is adaptive only: remove integrator.dt and give rtol/atol", meth->name);
+        goto fail;
+    }
+    if (SUNContext_Create(NULL, &s->ctx) != 0 || !(s->y = N_VNew_Serial(m->neq, s->ctx))) {
+        cl_error_set(e, CL_ERR_NOMEM, "cannot create the SUNDIALS context or vector");
+        goto fail;
+    }
+    memcpy(NV_DATA_S(s->y), y0, (size_t)m->neq * sizeof(double));
+    if (!(s->mem = CVodeCreate(meth->cvode_lmm, s->ctx))) {
+        cl_error_set(e, CL_ERR_SOLVER, "CVodeCreate failed");
+        goto fail;
+    }
+    CVodeSetErrHandlerFn(s->mem, cv_errhandler, s);
+    if (CVodeInit(s->mem, cv_rhs, t0, s->y) != 0 || CVodeSetUserData(s->mem, s) != 0 ||
+        CVodeSStolerances(s->mem, o->rtol, o->atol) != 0) {
+        cl_error_set(e, CL_ERR_SOLVER, "CVODE set-up failed: %s", s->solver_msg);
+        goto fail;
+    }
+    CVodeSetMaxNumSteps(s->mem, o->max_steps);
+    if (meth->cvode_lmm == CV_BDF) {
+        if (!(s->A = SUNDenseMatrix(m->neq, m->neq, s->ctx)) ||
+            !(s->LS = SUNLinSol_Dense(s->y, s->A, s->ctx)) ||
+            CVodeSetLinearSolver(s->mem, s->LS, s->A) != 0) {
+            cl_error_set(e, CL_ERR_SOLVER, "CVODE dense linear solver set-up failed: %s",
+                         s->solver_msg);
+            goto fail;
+        }
+        if (m->sys->jac) {
+            CVodeSetJacFn(s->mem, cv_jac);
+        }
+    } else {
+        if (!(s->NLS = SUNNonlinSol_FixedPoint(s->y, 0, s->ctx)) ||
+            CVodeSetNonlinearSolver(s->mem, s->NLS) != 0) {
+            cl_error_set(e, CL_ERR_SOLVER, "CVODE fixed-point solver set-up failed: %s",
+                         s->solver_msg);
+            goto fail;
+        }
+    }
+    snprintf(s->note, sizeof s->note, "%s",
+             o->exact_outputs ? "exact (stop time at every output)"
+                              : "interpolated (CVODE interpolant of the current order)");
+    if (meth->cvode_lmm == CV_BDF) {
+        strncat(s->note, m->sys->jac ? "; analytic Jacobian" : "; difference-quotient Jacobian",
+                sizeof s->note - strlen(s->note) - 1);
+    }
+    return s;
+fail:
+    cv_free(s);
+    return NULL;
+}
+
+static enum cl_status cv_advance(void *p, double tout, double *t, double *y, struct cl_error *e)
+{
+    struct cv *s = p;
+    long nst = 0;
+    CVodeGetNumSteps(s->mem, &nst);
+    long left = s->o.max_steps - nst;
+    CVodeSetMaxNumSteps(s->mem, left > 0 ? left : 1);
+    if (s->o.exact_outputs) {
+        CVodeSetStopTime(s->mem, tout);
+    }
+    sunrealtype tret = 0;
+    int flag = CVode(s->mem, tout, s->y, &tret, CV_NORMAL);
+    *t = tret;
+    if (flag < 0) {
+        char *name = CVodeGetReturnFlagName(flag);
+        double tcur = tret, h = 0;
+        CVodeGetCurrentTime(s->mem, &tcur);
+        CVodeGetCurrentStep(s->mem, &h);
+        char st[512];
+        size_t n = 0;
+        st[0] = '\0';
+        N_Vector yc = NULL;
+        if (CVodeGetCurrentState(s->mem, &yc) == 0 && yc) {
+            for (int i = 0; i < s->m->sys->dim && n < sizeof st; i++) {
+                n += (size_t)snprintf(st + n, sizeof st - n, "%s%s = %.17g", i ? ", " : "",
+                                      s->m->sys->state_names[i], NV_DATA_S(yc)[i]);
+            }
+        }
+        cl_error_set(e, CL_ERR_SOLVER, "CVODE failed with %s at t = %.17g, step %.3g (%s)%s%s%s",
+                     name ? name : "?", s->rhs_failed ? s->rhs_fail_t : tcur, h, st,
+                     flag == CV_TOO_MUCH_WORK ? "; integrator.max_steps reached" : "",
+                     s->solver_msg[0] ? ": " : "", s->solver_msg);
+        free(name);
+        return CL_ERR_SOLVER;
+    }
+    memcpy(y, NV_DATA_S(s->y), (size_t)s->m->neq * sizeof(double));
+    return CL_OK;
+}
+
+static void cv_stats(void *p, struct cl_stats *st)
+{
+    struct cv *s = p;
+    long v = 0;
+    memset(st, 0, sizeof *st);
+    CVodeGetNumSteps(s->mem, &v);
+    st->steps = v;
+    CVodeGetNumErrTestFails(s->mem, &v);
+    st->failed = v;
+    CVodeGetNumNonlinSolvConvFails(s->mem, &v);
+    st->conv_failed = v;
+    st->attempts = st->steps + st->failed + st->conv_failed;
+    CVodeGetNumRhsEvals(s->mem, &v);
+    st->rhs_evals = v;
+    if (s->LS) {
+        CVodeGetNumJacEvals(s->mem, &v);
+        st->jac_evals = v;
+        CVodeGetNumLinRhsEvals(s->mem, &v);
+        st->rhs_evals += v;
+    }
+    sunrealtype h = 0;
+    CVodeGetLastStep(s->mem, &h);
+    st->last_step = h;
+}
+
+static const char *cv_note(void *p)
+{
+    return ((struct cv *)p)->note;
+}
+
+const struct cl_engine cl_engine_cvode = {
+    .name = "cvode",
+    .doc = "SUNDIALS CVODE, variable-order Adams or BDF",
+    .create = cv_create,
+    .advance = cv_advance,
+    .stats = cv_stats,
+    .free = cv_free,
+    .output_note = cv_note,
+};

@@ -1,0 +1,549 @@
+/* main.c - the command line: run, dump, info, plot, list. The only place that prints
+ * messages and chooses exit codes (0 success, 1 the run failed, 2 bad usage or bad scene). */
+#include "chaoslab.h"
+
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+static const char *prog = "chaoslab";
+
+static int fail(const struct cl_error *e)
+{
+    fprintf(stderr, "%s: %s\n", prog, e->msg);
+    return cl_status_exit_code(e->code);
+}
+
+static int usage_error(const char *cmd, const char *msg)
+{
+    fprintf(stderr, "%s%s%s: %s (see `%s %s--help`)\n", prog, cmd ? " " : "", cmd ? cmd : "", msg,
+            prog, cmd ? cmd : "");
+    return 2;
+}
+
+/* ---- help texts ---- */
+
+static void help_main(void)
+{
+    printf("chaoslab - simulate chaotic mechanical systems from scene files (HDF5 out, gnuplot figures)\n\n"
+           "usage: chaoslab COMMAND [ARGS]\n\n"
+           "commands:\n"
+           "  run SCENE [-o OUT.h5] [--set GROUP.KEY=VALUE]... [--repeat N]   run a scene\n"
+           "  dump OUT.h5 DATASET [--binary]      print a dataset as columns (gnuplot reads it)\n"
+           "  info OUT.h5 [--attr NAME]           datasets, columns, units, provenance\n"
+           "  plot OUT.h5 [-o DIR]                render the figures that fit the file (PNG)\n"
+           "  list                                systems, effects, methods, outputs\n\n"
+           "options: --help (also after a command), --version\n"
+           "exit codes: 0 success, 1 the run failed (solver, I/O), 2 bad usage or bad scene\n"
+           "Scenes are INI files; see `chaoslab run --help` for every key and data/scenes/ for examples.\n");
+}
+
+static void help_run(void)
+{
+    printf("usage: chaoslab run SCENE [-o OUT.h5] [--set GROUP.KEY=VALUE]... [--repeat N] [--quiet]\n\n"
+           "Integrates the scene and writes an HDF5 file (default: output.file, else SCENE's name\n"
+           "with .h5). The file is written under a temporary name and renamed into place on\n"
+           "success only: a failed run leaves an existing file untouched. --set values are read\n"
+           "exactly like values in the file (expressions such as 3*pi/4 work). --repeat N times the\n"
+           "integration N times and records the median, min and max wall time. Progress goes to\n"
+           "stderr when it is a terminal.\n\n");
+    cl_scene_print_keys(stdout);
+}
+
+static void help_dump(void)
+{
+    printf("usage: chaoslab dump OUT.h5 DATASET [--binary]\n\n"
+           "Prints DATASET (e.g. /trajectory) as whitespace-separated columns, first line\n"
+           "'# name name ...', every value with 17 significant digits (exact round trip).\n"
+           "--binary writes raw little-endian doubles, row by row, without a header; gnuplot reads\n"
+           "them with binary format='%%Ndouble' (N = number of columns, see `chaoslab info`).\n");
+}
+
+static void help_info(void)
+{
+    printf("usage: chaoslab info OUT.h5 [--attr NAME]\n\n"
+           "Shows the datasets (shape, columns, units) and the root attributes: the scene text,\n"
+           "the resolved configuration, method, tolerances, counters, wall time, versions.\n"
+           "--attr NAME prints only that root attribute's value (for scripts).\n");
+}
+
+static void help_plot(void)
+{
+    printf("usage: chaoslab plot OUT.h5 [-o DIR]\n\n"
+           "Renders every figure that fits the datasets in the file with the gnuplot scripts in\n"
+           "%s (pngcairo) into DIR (default: the file's directory) and prints their paths.\n"
+           "/trajectory gives: time series, phase portrait, energy error (log and linear).\n",
+           cl_scripts_dir());
+}
+
+static void help_list(void)
+{
+    printf("usage: chaoslab list\n\nShows systems (parameters with defaults and units), effects, "
+           "methods (name, engine, order,\nembedded order, stages, fixed/adaptive), analyses and outputs.\n");
+}
+
+/* ---- list ---- */
+
+static int cmd_list(void)
+{
+    printf("systems:\n");
+    for (int s = 0; cl_systems[s]; s++) {
+        const struct cl_system *sys = cl_systems[s];
+        printf("  %s: %s\n    state: ", sys->name, sys->doc);
+        for (int i = 0; i < sys->dim; i++) {
+            printf("%s%s [%s]", i ? ", " : "", sys->state_names[i], sys->state_units[i]);
+        }
+        printf("\n    parameters:\n");
+        for (int i = 0; sys->params[i].name; i++) {
+            printf("      %-6s = %-8g %-8s %s\n", sys->params[i].name, sys->params[i].def,
+                   sys->params[i].unit, sys->params[i].doc);
+        }
+        if (sys->effects) {
+            printf("    effects (effects.NAME = on; off by default, and then not computed):\n");
+            for (int i = 0; sys->effects[i].name; i++) {
+                printf("      %-8s %s\n", sys->effects[i].name, sys->effects[i].doc);
+                for (int j = 0; sys->effects[i].params[j].name; j++) {
+                    const struct cl_param *p = &sys->effects[i].params[j];
+                    printf("        effects.%-16s = %-6g %-10s %s\n", p->name, p->def, p->unit, p->doc);
+                }
+            }
+        }
+    }
+    printf("\nmethods (integrator.method = NAME or ALIAS):\n");
+    printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %s\n", "name", "alias", "engine", "order", "embed",
+           "stages", "steps", "description");
+    for (int i = 0; cl_methods[i].name; i++) {
+        const struct cl_method *m = &cl_methods[i];
+        char q[8], p[8], st[8];
+        snprintf(q, sizeof q, m->engine == CL_ENGINE_CVODE ? "1-%d" : "%d", m->q);
+        snprintf(p, sizeof p, "%d", m->p);
+        snprintf(st, sizeof st, "%d", m->stages);
+        printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %s\n", m->name, m->alias ? m->alias : "-",
+               cl_registry_engine_name(m->engine), q, m->engine == CL_ENGINE_CVODE ? "-" : p,
+               m->engine == CL_ENGINE_CVODE ? "-" : st,
+               m->engine == CL_ENGINE_CVODE ? "adaptive" : m->p > 0 ? "both" : "fixed",
+               m->doc);
+    }
+    printf("  (\"both\": adaptive with rtol/atol, or fixed with integrator.dt. Tables affected by the\n"
+           "   SUNDIALS %s false-FSAL bug get a genuine FSAL stage appended%s.)\n",
+           cl_versions_libs(), cl_sundials_has_false_fsal_bug() ? " (active in this build)" : " (not needed in this build)");
+    printf("\nanalyses:\n  (none yet: trajectories only)\n");
+    printf("\noutputs:\n"
+           "  /trajectory   output.trajectory = on: t, state, [work], energy, energy_rel_error,\n"
+           "                [energy_balance_error] at time.samples equally spaced times\n");
+    return 0;
+}
+
+/* ---- run ---- */
+
+static volatile sig_atomic_t interrupted = 0;
+
+static void on_signal(int sig)
+{
+    if (interrupted) {
+        signal(sig, SIG_DFL);
+        raise(sig);
+    }
+    interrupted = 1;
+}
+
+struct progress {
+    int tty;
+    double last;
+    double t0;
+};
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int on_progress(double frac, void *user)
+{
+    struct progress *p = user;
+    if (interrupted) {
+        return 1;
+    }
+    if (p->tty) {
+        double t = wall_now();
+        if (t - p->last > 0.25 && t - p->t0 > 1.0) {
+            double eta = frac > 0 ? (t - p->t0) * (1 - frac) / frac : 0;
+            fprintf(stderr, "\r%s: %5.1f%%  elapsed %.1f s  remaining ~%.0f s   ", prog, 100 * frac,
+                    t - p->t0, eta);
+            p->last = t;
+        }
+    }
+    return 0;
+}
+
+static void human_time(double s, char *buf, size_t len)
+{
+    if (s < 1e-3) {
+        snprintf(buf, len, "%.1f us", s * 1e6);
+    } else if (s < 1) {
+        snprintf(buf, len, "%.2f ms", s * 1e3);
+    } else {
+        snprintf(buf, len, "%.2f s", s);
+    }
+}
+
+static int cmd_run(int argc, char **argv)
+{
+    const char *scene = NULL, *out = NULL;
+    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+    int nsets = 0, repeats = 1, quiet = 0;
+    struct cl_error e = {CL_OK, ""};
+    if (!sets) {
+        return 1;
+    }
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            help_run();
+            free(sets);
+            return 0;
+        } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
+            if (++i >= argc) {
+                free(sets);
+                return usage_error("run", "-o needs a file name");
+            }
+            out = argv[i];
+        } else if (strcmp(a, "--set") == 0) {
+            if (++i >= argc) {
+                free(sets);
+                return usage_error("run", "--set needs GROUP.KEY=VALUE");
+            }
+            sets[nsets++] = argv[i];
+        } else if (strncmp(a, "--set=", 6) == 0) {
+            sets[nsets++] = a + 6;
+        } else if (strcmp(a, "--repeat") == 0) {
+            char *end;
+            if (++i >= argc || (repeats = (int)strtol(argv[i], &end, 10)) < 1 || *end || repeats > 1000) {
+                free(sets);
+                return usage_error("run", "--repeat needs a count from 1 to 1000");
+            }
+        } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
+            quiet = 1;
+        } else if (a[0] == '-' && a[1]) {
+            char msg[256];
+            snprintf(msg, sizeof msg, "unknown option '%s'", a);
+            free(sets);
+            return usage_error("run", msg);
+        } else if (!scene) {
+            scene = a;
+        } else {
+            free(sets);
+            return usage_error("run", "more than one scene given");
+        }
+    }
+    if (!scene) {
+        free(sets);
+        return usage_error("run", "no scene given");
+    }
+    struct cl_scene *sc = calloc(1, sizeof *sc);
+    if (!sc) {
+        free(sets);
+        return 1;
+    }
+    if (cl_scene_load(sc, scene, sets, nsets, &e) != CL_OK) {
+        free(sets);
+        free(sc);
+        return fail(&e);
+    }
+    free(sets);
+    struct progress pr = {isatty(2), 0, wall_now()};
+    struct cl_run_opts o = {out, repeats, on_progress, &pr, NULL, NULL};
+    struct cl_run_result r;
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    enum cl_status st = cl_run_scene(sc, &o, &r, &e);
+    if (pr.tty && pr.last > 0) {
+        fprintf(stderr, "\r%60s\r", "");
+    }
+    if (st != CL_OK) {
+        cl_scene_free(sc);
+        free(sc);
+        return fail(&e);
+    }
+    if (!quiet) {
+        const struct cl_method *m = sc->meth;
+        char w[32], wmin[32], wmax[32];
+        human_time(r.wall, w, sizeof w);
+        human_time(r.wall_min, wmin, sizeof wmin);
+        human_time(r.wall_max, wmax, sizeof wmax);
+        printf("%s: %s\n", prog, scene);
+        printf("  system    %s, t = %g .. %g s, %ld output times\n", sc->sys->name, sc->t_start,
+               sc->t_end, sc->samples);
+        printf("  method    %s (%s, order %d", m->name, cl_registry_engine_name(m->engine), m->q);
+        if (m->p > 0) {
+            printf("(%d)", m->p);
+        }
+        if (m->stages > 0) {
+            printf(", %d stages", m->stages);
+        }
+        if (sc->dt > 0) {
+            printf("), fixed step dt = %g s (rtol and atol are ignored)\n", sc->dt);
+        } else {
+            printf("), adaptive, rtol = %g, atol = %g\n", sc->rtol, sc->atol);
+        }
+        printf("  outputs   %s\n", r.output_note);
+        printf("  counters  %ld steps, %ld attempts, %ld rejected, %ld RHS evaluations", r.stats.steps,
+               r.stats.attempts, r.stats.failed, r.stats.rhs_evals);
+        if (r.stats.jac_evals) {
+            printf(", %ld Jacobians", r.stats.jac_evals);
+        }
+        printf("\n");
+        if (!isnan(r.e0)) {
+            printf("  energy    E0 = %.15g J, max |E - E0|%s = %.3e over the outputs\n", r.e0,
+                   r.e0 != 0 ? "/|E0|" : " (E0 = 0: absolute)", r.max_rel_energy_error);
+        }
+        if (sc->out_work) {
+            printf("  balance   max |E - E0 - W| = %.3e J (work of damping and drive integrated)\n",
+                   r.max_balance_error);
+        }
+        if (repeats > 1) {
+            printf("  wall time %s (median of %d runs; min %s, max %s)\n", w, repeats, wmin, wmax);
+        } else {
+            printf("  wall time %s (one run; --repeat N for a median)\n", w);
+        }
+        printf("  wrote     %s (/trajectory %ld rows)\n", out ? out : sc->out_file, r.rows);
+    }
+    cl_scene_free(sc);
+    free(sc);
+    return 0;
+}
+
+/* ---- dump, info ---- */
+
+static int cmd_dump(int argc, char **argv)
+{
+    const char *file = NULL, *ds = NULL;
+    int binary = 0;
+    struct cl_error e = {CL_OK, ""};
+    for (int i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            help_dump();
+            return 0;
+        } else if (strcmp(argv[i], "--binary") == 0 || strcmp(argv[i], "-b") == 0) {
+            binary = 1;
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return usage_error("dump", "unknown option");
+        } else if (!file) {
+            file = argv[i];
+        } else if (!ds) {
+            ds = argv[i];
+        } else {
+            return usage_error("dump", "too many arguments");
+        }
+    }
+    if (!file || !ds) {
+        return usage_error("dump", "expected OUT.h5 DATASET");
+    }
+    if (cl_h5_dump(file, ds, binary, stdout, &e) != CL_OK) {
+        return fail(&e);
+    }
+    return 0;
+}
+
+static int cmd_info(int argc, char **argv)
+{
+    const char *file = NULL, *attr = NULL;
+    struct cl_error e = {CL_OK, ""};
+    for (int i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            help_info();
+            return 0;
+        } else if (strcmp(argv[i], "--attr") == 0 || strcmp(argv[i], "-a") == 0) {
+            if (++i >= argc) {
+                return usage_error("info", "--attr needs a name");
+            }
+            attr = argv[i];
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return usage_error("info", "unknown option");
+        } else if (!file) {
+            file = argv[i];
+        } else {
+            return usage_error("info", "too many arguments");
+        }
+    }
+    if (!file) {
+        return usage_error("info", "expected OUT.h5");
+    }
+    enum cl_status st = attr ? cl_h5_print_attr(file, attr, stdout, &e) : cl_h5_info(file, stdout, &e);
+    return st == CL_OK ? 0 : fail(&e);
+}
+
+/* ---- plot ---- */
+
+static int self_path(char *buf, size_t len)
+{
+    ssize_t n = readlink("/proc/self/exe", buf, len - 1);
+    if (n <= 0) {
+        return -1;
+    }
+    buf[n] = '\0';
+    return 0;
+}
+
+/* Run gnuplot on one script with the given variables; returns its exit status. */
+static int run_gnuplot(const char *script, const char *vars)
+{
+    pid_t pid = fork();
+    if (pid < 0) {
+        return -1;
+    }
+    if (pid == 0) {
+        FILE *nul = freopen("/dev/null", "r", stdin);
+        (void)nul;
+        execlp("gnuplot", "gnuplot", "-e", vars, script, (char *)NULL);
+        _exit(127);
+    }
+    int status = 0;
+    if (waitpid(pid, &status, 0) < 0) {
+        return -1;
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static int cmd_plot(int argc, char **argv)
+{
+    const char *file = NULL, *dir = NULL;
+    struct cl_error e = {CL_OK, ""};
+    for (int i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            help_plot();
+            return 0;
+        } else if (strcmp(argv[i], "-o") == 0) {
+            if (++i >= argc) {
+                return usage_error("plot", "-o needs a directory");
+            }
+            dir = argv[i];
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return usage_error("plot", "unknown option");
+        } else if (!file) {
+            file = argv[i];
+        } else {
+            return usage_error("plot", "too many arguments");
+        }
+    }
+    if (!file) {
+        return usage_error("plot", "expected OUT.h5");
+    }
+    char list[4096], self[CL_PATH_MAX], outdir[CL_PATH_MAX], stem[CL_PATH_MAX];
+    if (cl_h5_list(file, list, sizeof list, &e) != CL_OK) {
+        return fail(&e);
+    }
+    if (strchr(file, '\'') || (dir && strchr(dir, '\''))) {
+        return usage_error("plot", "paths with a single quote are not supported");
+    }
+    if (self_path(self, sizeof self) != 0) {
+        snprintf(self, sizeof self, "chaoslab");
+    }
+    const char *base = strrchr(file, '/');
+    base = base ? base + 1 : file;
+    snprintf(stem, sizeof stem, "%s", base);
+    char *dot = strrchr(stem, '.');
+    if (dot && dot != stem) {
+        *dot = '\0';
+    }
+    if (dir) {
+        snprintf(outdir, sizeof outdir, "%s", dir);
+        struct stat st;
+        if (stat(dir, &st) != 0 && mkdir(dir, 0777) != 0) {
+            fprintf(stderr, "%s plot: %s: cannot create the directory: %s\n", prog, dir, strerror(errno));
+            return 1;
+        }
+    } else {
+        snprintf(outdir, sizeof outdir, "%.*s", base == file ? 1 : (int)(base - file - 1),
+                 base == file ? "." : file);
+    }
+    static const struct {
+        const char *dataset, *script, *suffix;
+    } figs[] = {
+        {"/trajectory", "timeseries.gp", "timeseries"},
+        {"/trajectory", "phase.gp", "phase"},
+        {"/trajectory", "energy.gp", "energy"},
+    };
+    int made = 0, failed = 0;
+    for (size_t i = 0; i < sizeof figs / sizeof figs[0]; i++) {
+        char needle[160];
+        snprintf(needle, sizeof needle, "%s", figs[i].dataset);
+        int found = 0;
+        for (char *l = list; l && *l;) {
+            char *nl = strchr(l, '\n');
+            size_t n = nl ? (size_t)(nl - l) : strlen(l);
+            if (n == strlen(needle) && strncmp(l, needle, n) == 0) {
+                found = 1;
+            }
+            l = nl ? nl + 1 : NULL;
+        }
+        if (!found) {
+            continue;
+        }
+        char script[CL_PATH_MAX + 64], png[3 * CL_PATH_MAX], vars[6 * CL_PATH_MAX];
+        snprintf(script, sizeof script, "%s/%s", cl_scripts_dir(), figs[i].script);
+        snprintf(png, sizeof png, "%s/%s_%s.png", outdir, stem, figs[i].suffix);
+        snprintf(vars, sizeof vars, "cl='%s'; file='%s'; out='%s'", self, file, png);
+        int rc = run_gnuplot(script, vars);
+        if (rc == 0) {
+            printf("%s\n", png);
+            made++;
+        } else {
+            fprintf(stderr, "%s plot: gnuplot failed on %s (status %d)\n", prog, script, rc);
+            failed++;
+        }
+    }
+    if (!made && !failed) {
+        fprintf(stderr, "%s plot: %s has no dataset a figure is made from\n", prog, file);
+        return 1;
+    }
+    return failed ? 1 : 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        help_main();
+        return 2;
+    }
+    const char *cmd = argv[1];
+    if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
+        help_main();
+        return 0;
+    }
+    if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0) {
+        printf("chaoslab %s\n%s\n", cl_version(), cl_versions_libs());
+        return 0;
+    }
+    if (strcmp(cmd, "run") == 0) {
+        return cmd_run(argc - 2, argv + 2);
+    }
+    if (strcmp(cmd, "dump") == 0) {
+        return cmd_dump(argc - 2, argv + 2);
+    }
+    if (strcmp(cmd, "info") == 0) {
+        return cmd_info(argc - 2, argv + 2);
+    }
+    if (strcmp(cmd, "plot") == 0) {
+        return cmd_plot(argc - 2, argv + 2);
+    }
+    if (strcmp(cmd, "list") == 0) {
+        if (argc > 2 && (strcmp(argv[2], "--help") == 0 || strcmp(argv[2], "-h") == 0)) {
+            help_list();
+            return 0;
+        }
+        return cmd_list();
+    }
+    char msg[256];
+    snprintf(msg, sizeof msg, "unknown command '%s' (expected run, dump, info, plot or list)", cmd);
+    return usage_error(NULL, msg);
+}

@@ -1,0 +1,220 @@
+/* methods.c - the integration methods chaoslab knows, as data: ARKODE's built-in explicit
+ * tables by their SUNDIALS names, custom Butcher tables (forward Euler, Heun, classical RK4,
+ * DOP853), and CVODE's Adams and BDF. Also the SUNDIALS 6.4.1 false-FSAL workaround.
+ *
+ * False FSAL (NOTES-SUNDIALS §0.1): ERKStep before 6.7.0 treats every table with c[s-1] = 1 as
+ * first-same-as-last and reuses the last stage's f as f(y_{n+1}), which is wrong unless
+ * A[s-1][:] = b; the order drops (DOP853 8 -> 5, RK4 4 -> 3). The fix appends one genuine
+ * FSAL stage (A[s][:] = b, c[s] = 1, b[s] = d[s] = 0): exact also for time-dependent f and at
+ * the same RHS count as a correct non-FSAL method. */
+#include "chaoslab.h"
+
+#include <arkode/arkode_butcher_erk.h>
+#include <cvode/cvode.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sundials/sundials_config.h>
+
+/* Forward Euler. */
+static const double euler_c[] = {0.0};
+static const double euler_A[] = {0.0};
+static const double euler_b[] = {1.0};
+static const struct cl_tableau euler = {1, 1, 0, euler_c, euler_A, euler_b, NULL};
+
+/* Heun's method, the thesis's RK2 (trapezoidal weights). */
+static const double heun_c[] = {0.0, 1.0};
+static const double heun_A[] = {0.0, 0.0, 1.0, 0.0};
+static const double heun_b[] = {0.5, 0.5};
+static const struct cl_tableau heun = {2, 2, 0, heun_c, heun_A, heun_b, NULL};
+
+/* Classical Runge-Kutta, order 4 (Kutta 1901). */
+static const double rk4_c[] = {0.0, 0.5, 0.5, 1.0};
+static const double rk4_A[] = {0, 0, 0, 0, 0.5, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 1.0, 0};
+static const double rk4_b[] = {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6};
+static const struct cl_tableau rk4 = {4, 4, 0, rk4_c, rk4_A, rk4_b, NULL};
+
+/* DOP853: Dormand-Prince order 8 with Hairer's coefficients (Hairer, Norsett, Wanner, Solving
+ * ODEs I, 2nd ed., §II.10; dop853.f). 12 stages; embedding d = b - E5 of order 5. Hairer's code
+ * combines the 5th- and 3rd-order estimates as err5^2 / sqrt(err5^2 + 0.01 err3^2); ARKODE takes
+ * one embedding and treats it as order p = 5, so its controller sees a pessimistic estimate and
+ * takes more, smaller steps than dop853.f at the same tolerance (NOTES-SUNDIALS §2: ~3.6x an
+ * 8(7) pair), and the solution is more accurate than the tolerance asks. */
+#define DOP853_S 12
+static const double dop853_c[DOP853_S] = {
+    0.0,
+    0.526001519587677318785587544488e-01,
+    0.789002279381515978178381316732e-01,
+    0.118350341907227396726757197510,
+    0.281649658092772603273242802490,
+    0.333333333333333333333333333333,
+    0.25,
+    0.307692307692307692307692307692,
+    0.651282051282051282051282051282,
+    0.6,
+    0.857142857142857142857142857142,
+    1.0,
+};
+static const double dop853_A[DOP853_S * DOP853_S] = {
+    [1 * 12 + 0] = 5.26001519587677318785587544488e-2,
+    [2 * 12 + 0] = 1.97250569845378994544595329183e-2,
+    [2 * 12 + 1] = 5.91751709536136983633785987549e-2,
+    [3 * 12 + 0] = 2.95875854768068491816892993775e-2,
+    [3 * 12 + 2] = 8.87627564304205475450678981324e-2,
+    [4 * 12 + 0] = 2.41365134159266685502369798665e-1,
+    [4 * 12 + 2] = -8.84549479328286085344864962717e-1,
+    [4 * 12 + 3] = 9.24834003261792003115737966543e-1,
+    [5 * 12 + 0] = 3.7037037037037037037037037037e-2,
+    [5 * 12 + 3] = 1.70828608729473871279604482173e-1,
+    [5 * 12 + 4] = 1.25467687566822425016691814123e-1,
+    [6 * 12 + 0] = 3.7109375e-2,
+    [6 * 12 + 3] = 1.70252211019544039314978060272e-1,
+    [6 * 12 + 4] = 6.02165389804559606850219397283e-2,
+    [6 * 12 + 5] = -1.7578125e-2,
+    [7 * 12 + 0] = 3.70920001185047927108779319836e-2,
+    [7 * 12 + 3] = 1.70383925712239993810214054705e-1,
+    [7 * 12 + 4] = 1.07262030446373284651809199168e-1,
+    [7 * 12 + 5] = -1.53194377486244017527936158236e-2,
+    [7 * 12 + 6] = 8.27378916381402288758473766002e-3,
+    [8 * 12 + 0] = 6.24110958716075717114429577812e-1,
+    [8 * 12 + 3] = -3.36089262944694129406857109825,
+    [8 * 12 + 4] = -8.68219346841726006818189891453e-1,
+    [8 * 12 + 5] = 2.75920996994467083049415600797e1,
+    [8 * 12 + 6] = 2.01540675504778934086186788979e1,
+    [8 * 12 + 7] = -4.34898841810699588477366255144e1,
+    [9 * 12 + 0] = 4.77662536438264365890433908527e-1,
+    [9 * 12 + 3] = -2.48811461997166764192642586468,
+    [9 * 12 + 4] = -5.90290826836842996371446475743e-1,
+    [9 * 12 + 5] = 2.12300514481811942347288949897e1,
+    [9 * 12 + 6] = 1.52792336328824235832596922938e1,
+    [9 * 12 + 7] = -3.32882109689848629194453265587e1,
+    [9 * 12 + 8] = -2.03312017085086261358222928593e-2,
+    [10 * 12 + 0] = -9.3714243008598732571704021658e-1,
+    [10 * 12 + 3] = 5.18637242884406370830023853209,
+    [10 * 12 + 4] = 1.09143734899672957818500254654,
+    [10 * 12 + 5] = -8.14978701074692612513997267357,
+    [10 * 12 + 6] = -1.85200656599969598641566180701e1,
+    [10 * 12 + 7] = 2.27394870993505042818970056734e1,
+    [10 * 12 + 8] = 2.49360555267965238987089396762,
+    [10 * 12 + 9] = -3.0467644718982195003823669022,
+    [11 * 12 + 0] = 2.27331014751653820792359768449,
+    [11 * 12 + 3] = -1.05344954667372501984066689879e1,
+    [11 * 12 + 4] = -2.00087205822486249909675718444,
+    [11 * 12 + 5] = -1.79589318631187989172765950534e1,
+    [11 * 12 + 6] = 2.79488845294199600508499808837e1,
+    [11 * 12 + 7] = -2.85899827713502369474065508674,
+    [11 * 12 + 8] = -8.87285693353062954433549289258,
+    [11 * 12 + 9] = 1.23605671757943030647266201528e1,
+    [11 * 12 + 10] = 6.43392746015763530355970484046e-1,
+};
+static const double dop853_b[DOP853_S] = {
+    5.42937341165687622380535766363e-2, 0, 0, 0, 0,
+    4.45031289275240888144113950566, 1.89151789931450038304281599044,
+    -5.8012039600105847814672114227, 3.1116436695781989440891606237e-1,
+    -1.52160949662516078556178806805e-1, 2.01365400804030348374776537501e-1,
+    4.47106157277725905176885569043e-2,
+};
+/* d = b - E5 (Hairer's E5 = b - b_hat5). */
+static const double dop853_d[DOP853_S] = {
+    5.42937341165687622380535766363e-2 - 0.1312004499419488073250102996e-1, 0, 0, 0, 0,
+    4.45031289275240888144113950566 + 0.1225156446376204440720569753e1,
+    1.89151789931450038304281599044 + 0.4957589496572501915214079952,
+    -5.8012039600105847814672114227 - 0.1664377182454986536961530415e1,
+    3.1116436695781989440891606237e-1 + 0.3503288487499736816886487290,
+    -1.52160949662516078556178806805e-1 - 0.3341791187130174790297318841,
+    2.01365400804030348374776537501e-1 - 0.8192320648511571246570742613e-1,
+    4.47106157277725905176885569043e-2 + 0.2235530786388629525884427845e-1,
+};
+static const struct cl_tableau dop853 = {DOP853_S, 8, 5, dop853_c, dop853_A, dop853_b, dop853_d};
+
+#define ERK(id, alias, s, q, p, doc)                                                               \
+    {#id, alias, CL_ENGINE_ARKODE_ERK, id, NULL, 0, q, p, s, doc}
+#define CUSTOM(name, tab, doc)                                                                     \
+    {name, NULL, CL_ENGINE_ARKODE_ERK, -1, &tab, 0, 0, 0, 0, doc}
+
+/* name, alias, engine, ARKODE table id, custom table, CVODE lmm, q, p, stages, doc */
+const struct cl_method cl_methods[] = {
+    {"euler", NULL, CL_ENGINE_ARKODE_ERK, -1, &euler, 0, 1, 0, 1, "forward Euler (fixed step)"},
+    {"heun", NULL, CL_ENGINE_ARKODE_ERK, -1, &heun, 0, 2, 0, 2,
+     "Heun's method, the thesis's RK2 (fixed step)"},
+    {"rk4", NULL, CL_ENGINE_ARKODE_ERK, -1, &rk4, 0, 4, 0, 4, "classical Runge-Kutta (fixed step)"},
+    {"dop853", NULL, CL_ENGINE_ARKODE_ERK, -1, &dop853, 0, 8, 5, 12,
+     "Dormand-Prince 8(5), Hairer's DOP853 coefficients, scipy's DOP853"},
+    ERK(ARKODE_HEUN_EULER_2_1_2, "heun_euler", 2, 2, 1, "Heun-Euler 2(1)"),
+    ERK(ARKODE_BOGACKI_SHAMPINE_4_2_3, "bs32", 4, 3, 2, "Bogacki-Shampine 3(2), scipy's RK23"),
+    ERK(ARKODE_ARK324L2SA_ERK_4_2_3, "ark324", 4, 3, 2, "Kennedy-Carpenter ARK3(2)4L[2]SA, explicit part"),
+    ERK(ARKODE_ZONNEVELD_5_3_4, "zonneveld43", 5, 4, 3, "Zonneveld 4(3)"),
+    ERK(ARKODE_ARK436L2SA_ERK_6_3_4, "ark436", 6, 4, 3, "Kennedy-Carpenter ARK4(3)6L[2]SA, explicit part"),
+    ERK(ARKODE_SAYFY_ABURUB_6_3_4, "sayfy_aburub43", 6, 4, 3, "Sayfy-Aburub 4(3)"),
+    ERK(ARKODE_CASH_KARP_6_4_5, "cash_karp54", 6, 5, 4, "Cash-Karp 5(4)"),
+    ERK(ARKODE_FEHLBERG_6_4_5, "fehlberg45", 6, 5, 4, "Fehlberg 5(4)"),
+    ERK(ARKODE_DORMAND_PRINCE_7_4_5, "rk45", 7, 5, 4, "Dormand-Prince 5(4), scipy's RK45"),
+    ERK(ARKODE_ARK548L2SA_ERK_8_4_5, "ark548", 8, 5, 4, "Kennedy-Carpenter ARK5(4)8L[2]SA, explicit part"),
+    ERK(ARKODE_VERNER_8_5_6, "verner65", 8, 6, 5, "Verner 6(5)"),
+    ERK(ARKODE_FEHLBERG_13_7_8, "fehlberg78", 13, 8, 7, "Fehlberg 8(7)"),
+    ERK(ARKODE_KNOTH_WOLKE_3_3, "knoth_wolke3", 3, 3, 0, "Knoth-Wolke 3 (fixed step)"),
+    ERK(ARKODE_ARK437L2SA_ERK_7_3_4, "ark437", 7, 4, 3, "Kennedy-Carpenter ARK4(3)7L[2]SA, explicit part"),
+    ERK(ARKODE_ARK548L2SAb_ERK_8_4_5, "ark548b", 8, 5, 4, "Kennedy-Carpenter ARK5(4)8L[2]SAb, explicit part"),
+    {"cvode_adams", "adams", CL_ENGINE_CVODE, -1, NULL, CV_ADAMS, 12, 0, 0,
+     "CVODE Adams-Moulton, orders 1-12, fixed-point iteration (non-stiff)"},
+    {"cvode_bdf", "bdf", CL_ENGINE_CVODE, -1, NULL, CV_BDF, 5, 0, 0,
+     "CVODE BDF, orders 1-5, Newton with dense direct solver and analytic Jacobian (stiff)"},
+    {NULL, NULL, 0, -1, NULL, 0, 0, 0, 0, NULL},
+};
+
+int cl_sundials_has_false_fsal_bug(void)
+{
+    /* Fixed in 6.7.0 (SUNDIALS CHANGELOG). */
+    return SUNDIALS_VERSION_MAJOR < 6 || (SUNDIALS_VERSION_MAJOR == 6 && SUNDIALS_VERSION_MINOR < 7);
+}
+
+void cl_tableau_free(struct cl_tableau *t)
+{
+    free((void *)t->c);
+    free((void *)t->A);
+    free((void *)t->b);
+    free((void *)t->d);
+    memset(t, 0, sizeof *t);
+}
+
+int cl_tableau_fsal_fix(const struct cl_tableau *in, struct cl_tableau *out, int *fixed)
+{
+    int s = in->s;
+    int affected = 0;
+    if (cl_sundials_has_false_fsal_bug() && fabs(in->c[s - 1] - 1.0) < 1e-10) {
+        for (int j = 0; j < s; j++) {
+            if (in->A[(s - 1) * s + j] != in->b[j]) {
+                affected = 1;
+            }
+        }
+    }
+    int S = affected ? s + 1 : s;
+    double *c = calloc((size_t)S, sizeof *c), *A = calloc((size_t)(S * S), sizeof *A);
+    double *b = calloc((size_t)S, sizeof *b), *d = in->d ? calloc((size_t)S, sizeof *d) : NULL;
+    if (!c || !A || !b || (in->d && !d)) {
+        free(c);
+        free(A);
+        free(b);
+        free(d);
+        return -1;
+    }
+    for (int i = 0; i < s; i++) {
+        c[i] = in->c[i];
+        b[i] = in->b[i];
+        if (d) {
+            d[i] = in->d[i];
+        }
+        for (int j = 0; j < s; j++) {
+            A[i * S + j] = in->A[i * s + j];
+        }
+    }
+    if (affected) {
+        c[s] = 1.0;
+        for (int j = 0; j < s; j++) {
+            A[s * S + j] = in->b[j];
+        }
+    }
+    *out = (struct cl_tableau){S, in->q, in->p, c, A, b, d};
+    *fixed = affected;
+    return 0;
+}

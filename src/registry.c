@@ -1,0 +1,102 @@
+/* registry.c - the static tables that name every system, method and engine chaoslab has.
+ * Adding a system: one file system_<name>.c defining cl_system_<name>, plus one line below. */
+#include "chaoslab.h"
+
+#include <stdio.h>
+#include <string.h>
+
+extern const struct cl_system cl_system_spring_pendulum;
+extern const struct cl_system cl_system_thesis_ivp;
+
+const struct cl_system *const cl_systems[] = {
+    &cl_system_spring_pendulum,
+    &cl_system_thesis_ivp,
+    NULL,
+};
+
+const struct cl_system *cl_registry_system(const char *name)
+{
+    for (int i = 0; cl_systems[i]; i++) {
+        if (strcmp(cl_systems[i]->name, name) == 0) {
+            return cl_systems[i];
+        }
+    }
+    return NULL;
+}
+
+const struct cl_method *cl_registry_method(const char *name)
+{
+    for (int i = 0; cl_methods[i].name; i++) {
+        if (strcmp(cl_methods[i].name, name) == 0 ||
+            (cl_methods[i].alias && strcmp(cl_methods[i].alias, name) == 0)) {
+            return &cl_methods[i];
+        }
+    }
+    return NULL;
+}
+
+const char *cl_registry_method_list(void)
+{
+    static char buf[2048];
+    size_t n = 0;
+    buf[0] = '\0';
+    for (int i = 0; cl_methods[i].name; i++) {
+        const char *nm = cl_methods[i].alias ? cl_methods[i].alias : cl_methods[i].name;
+        n += (size_t)snprintf(buf + n, sizeof buf - n, "%s%s", i ? ", " : "", nm);
+        if (n >= sizeof buf) {
+            break;
+        }
+    }
+    return buf;
+}
+
+static const struct {
+    enum cl_engine_id id;
+    const struct cl_engine *engine;
+} engines[] = {
+    {CL_ENGINE_ARKODE_ERK, &cl_engine_arkode_erk},
+    {CL_ENGINE_CVODE, &cl_engine_cvode},
+};
+
+const struct cl_engine *cl_registry_engine(enum cl_engine_id id)
+{
+    for (size_t i = 0; i < sizeof engines / sizeof engines[0]; i++) {
+        if (engines[i].id == id) {
+            return engines[i].engine;
+        }
+    }
+    return NULL;
+}
+
+const char *cl_registry_engine_name(enum cl_engine_id id)
+{
+    const struct cl_engine *e = cl_registry_engine(id);
+    return e ? e->name : "?";
+}
+
+int cl_system_nparams(const struct cl_system *sys)
+{
+    int n = 0;
+    while (sys->params[n].name) {
+        n++;
+    }
+    return n;
+}
+
+int cl_system_neffects(const struct cl_system *sys)
+{
+    int n = 0;
+    while (sys->effects && sys->effects[n].name) {
+        n++;
+    }
+    return n;
+}
+
+int cl_effect_nparams(const struct cl_effect *eff)
+{
+    int n = 0;
+    while (eff->params[n].name) {
+        n++;
+    }
+    return n;
+}

@@ -1,0 +1,818 @@
+/* scene.c - scenes: the key table, reading an INI file with inih, --set overrides, checking.
+ *
+ * A scene is an INI file. Keys are GROUP.KEY: "[time]" then "end = 40" is time.end; a key
+ * before any [group] may be written in full ("time.end = 40") or be the top-level "system".
+ * Every value is text and is read by one function whatever its source, so a --set value is read
+ * exactly like a value in the file. Numbers are constant expressions (expr.c: "pi", "3*pi/4").
+ * Comments start with '#' or ';' at the start of a line or after whitespace.
+ *
+ * Reading happens in two passes: collect every (key, value, line) with duplicate and syntax
+ * checks, then resolve them against the key table (which needs the system, since the system
+ * decides the keys parameters.*, initial.* and effects.*). The first error stops the run with
+ * "SCENE:LINE: KEY: what is wrong (expected ...)"; nothing is written before the scene is
+ * fully checked. */
+#include "chaoslab.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <float.h>
+#include <ini.h>
+#include <math.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#define OFF(f) offsetof(struct cl_scene, f)
+
+/* The smallest relative tolerance chaoslab accepts: below ~5 ulps the error test is decided
+ * by the rounding of the stage sums, not by the truncation error it is meant to control. */
+#define CL_RTOL_MIN 1e-15
+
+const struct cl_key cl_scene_keys[] = {
+    {"", "system", CL_T_STRING, OFF(system), "spring_pendulum", "", NULL, 0, 0,
+     "the dynamical system (see `chaoslab list`)"},
+    {"integrator", "method", CL_T_STRING, OFF(method), "dop853", "", NULL, 0, 0,
+     "integration method, SUNDIALS name or alias (see `chaoslab list`)"},
+    {"integrator", "rtol", CL_T_DOUBLE, OFF(rtol), "1e-10", "1", NULL, CL_RTOL_MIN, 0,
+     "relative tolerance (adaptive methods), >= 1e-15"},
+    {"integrator", "atol", CL_T_DOUBLE, OFF(atol), "1e-10", "state units", NULL, 0, 1,
+     "absolute tolerance (adaptive methods), > 0"},
+    {"integrator", "dt", CL_T_DOUBLE, OFF(dt), "0", "s", NULL, 0, 0,
+     "fixed step size; 0 = adaptive steps; when set, rtol and atol are ignored"},
+    {"integrator", "max_steps", CL_T_LONG, OFF(max_steps), "100000000", "1", NULL, 1, 0,
+     "limit on the number of steps over the whole run"},
+    {"integrator", "outputs", CL_T_CHOICE, OFF(outputs), "auto", "", "auto|exact|interpolate", 0, 0,
+     "exact: stop at every output time; interpolate: use the integrator's interpolant; auto: "
+     "exact where the interpolant's order is below the method's (order >= 7) or steps are fixed"},
+    {"time", "start", CL_T_DOUBLE, OFF(t_start), "0", "s", NULL, -INFINITY, 0,
+     "initial time"},
+    {"time", "end", CL_T_DOUBLE, OFF(t_end), NULL, "s", NULL, -INFINITY, 0,
+     "final time, > time.start (required)"},
+    {"time", "samples", CL_T_LONG, OFF(samples), "1001", "1", NULL, 2, 0,
+     "number of equally spaced output times, both ends included, >= 2"},
+    {"output", "file", CL_T_STRING, OFF(out_file), "", "", NULL, 0, 0,
+     "HDF5 output file; default: the scene's name with .h5, in the current directory"},
+    {"output", "trajectory", CL_T_BOOL, OFF(out_trajectory), "on", "", NULL, 0, 0,
+     "write /trajectory (state, energy and its error at every output time)"},
+    {"output", "work", CL_T_BOOL, OFF(out_work), "off", "", NULL, 0, 0,
+     "integrate the work W of the non-conservative effects (one extra state) and write it"},
+    {NULL, NULL, 0, 0, NULL, NULL, NULL, 0, 0, NULL},
+};
+
+/* ---- pass 1: collect entries ---- */
+
+#define MAX_ENTRIES 256
+#define MAX_VALUE 256
+
+struct entry {
+    char key[128];        /* group.key */
+    char value[MAX_VALUE];
+    int line;             /* 0 for --set */
+    int used;
+};
+
+struct reader {
+    struct cl_scene *sc;
+    struct entry *ent;
+    int n;
+    const char *pos;      /* reader position in sc->text */
+    int line;             /* line number of the line last handed to inih */
+    char msg[1024];       /* first error */
+    int err_line;
+};
+
+static const char *where(const struct cl_scene *sc, int line, char *buf, size_t len)
+{
+    if (line > 0) {
+        snprintf(buf, len, "%.600s:%d", sc->path, line);
+    } else if (line == 0) {
+        snprintf(buf, len, "--set");
+    } else {
+        snprintf(buf, len, "%.600s", sc->path);
+    }
+    return buf;
+}
+
+static char *stream_reader(char *str, int num, void *stream)
+{
+    struct reader *r = stream;
+    if (!*r->pos) {
+        return NULL;
+    }
+    const char *nl = strchr(r->pos, '\n');
+    size_t len = nl ? (size_t)(nl - r->pos) + 1 : strlen(r->pos);
+    if (len >= (size_t)num) {
+        len = (size_t)num - 1; /* cannot happen: lines were length-checked before */
+    }
+    memcpy(str, r->pos, len);
+    str[len] = '\0';
+    r->pos += len;
+    r->line++;
+    return str;
+}
+
+static void trim(char *s)
+{
+    size_t n = strlen(s);
+    while (n && isspace((unsigned char)s[n - 1])) {
+        s[--n] = '\0';
+    }
+    size_t b = 0;
+    while (isspace((unsigned char)s[b])) {
+        b++;
+    }
+    memmove(s, s + b, n - b + 1);
+}
+
+static int add_entry(struct reader *r, const char *key, const char *value, int line)
+{
+    char wb[640];
+    if (strlen(key) >= sizeof r->ent[0].key || strlen(value) >= MAX_VALUE) {
+        snprintf(r->msg, sizeof r->msg, "%s: %.60s: key or value too long (expected at most %d characters)",
+                 where(r->sc, line, wb, sizeof wb), key, MAX_VALUE - 1);
+        return 0;
+    }
+    for (int i = 0; i < r->n; i++) {
+        if (strcmp(r->ent[i].key, key) == 0) {
+            if (line == 0) { /* --set replaces the file's value */
+                snprintf(r->ent[i].value, MAX_VALUE, "%s", value);
+                r->ent[i].line = 0;
+                return 1;
+            }
+            snprintf(r->msg, sizeof r->msg, "%s: %s: duplicate key (first given on line %d)",
+                     where(r->sc, line, wb, sizeof wb), key, r->ent[i].line);
+            return 0;
+        }
+    }
+    if (r->n >= MAX_ENTRIES) {
+        snprintf(r->msg, sizeof r->msg, "%s: %s: too many keys (expected at most %d)",
+                 where(r->sc, line, wb, sizeof wb), key, MAX_ENTRIES);
+        return 0;
+    }
+    struct entry *en = &r->ent[r->n++];
+    snprintf(en->key, sizeof en->key, "%s", key);
+    snprintf(en->value, sizeof en->value, "%s", value);
+    trim(en->value);
+    en->line = line;
+    en->used = 0;
+    return 1;
+}
+
+static int collect_handler(void *user, const char *section, const char *name, const char *value)
+{
+    struct reader *r = user;
+    char key[160];
+    if (r->msg[0]) {
+        return 0; /* keep only the first error */
+    }
+    if (section[0]) {
+        snprintf(key, sizeof key, "%s.%s", section, name);
+    } else {
+        snprintf(key, sizeof key, "%s", name);
+    }
+    if (!add_entry(r, key, value, r->line)) {
+        r->err_line = r->line;
+        return 0;
+    }
+    return 1;
+}
+
+/* ---- pass 2: resolve against the key table ---- */
+
+enum key_kind { K_TABLE, K_PARAM, K_INITIAL, K_EFFECT, K_EFFECT_PARAM };
+
+struct keyref {
+    enum key_kind kind;
+    const struct cl_key *k;   /* K_TABLE */
+    const struct cl_param *p; /* K_PARAM, K_EFFECT_PARAM */
+    int i, j;                 /* parameter / state / effect index; effect parameter index */
+};
+
+static void full_name(const struct cl_key *k, char *buf, size_t len)
+{
+    if (k->group[0]) {
+        snprintf(buf, len, "%s.%s", k->group, k->name);
+    } else {
+        snprintf(buf, len, "%s", k->name);
+    }
+}
+
+/* Every key the scene's system admits, in table order, as "group.name". */
+static int all_keys(const struct cl_system *sys, char keys[][96], struct keyref *refs, int max)
+{
+    int n = 0;
+    for (const struct cl_key *k = cl_scene_keys; k->group && n < max; k++, n++) {
+        full_name(k, keys[n], 96);
+        refs[n] = (struct keyref){K_TABLE, k, NULL, 0, 0};
+    }
+    if (!sys) {
+        return n;
+    }
+    for (int i = 0; sys->params[i].name && n < max; i++, n++) {
+        snprintf(keys[n], 96, "parameters.%s", sys->params[i].name);
+        refs[n] = (struct keyref){K_PARAM, NULL, &sys->params[i], i, 0};
+    }
+    for (int i = 0; i < sys->dim && n < max; i++, n++) {
+        snprintf(keys[n], 96, "initial.%s", sys->state_names[i]);
+        refs[n] = (struct keyref){K_INITIAL, NULL, NULL, i, 0};
+    }
+    for (int i = 0; sys->effects && sys->effects[i].name && n < max; i++) {
+        snprintf(keys[n], 96, "effects.%s", sys->effects[i].name);
+        refs[n++] = (struct keyref){K_EFFECT, NULL, NULL, i, 0};
+        for (int j = 0; sys->effects[i].params[j].name && n < max; j++, n++) {
+            snprintf(keys[n], 96, "effects.%s", sys->effects[i].params[j].name);
+            refs[n] = (struct keyref){K_EFFECT_PARAM, NULL, &sys->effects[i].params[j], i, j};
+        }
+    }
+    return n;
+}
+
+static int levenshtein(const char *a, const char *b)
+{
+    int la = (int)strlen(a), lb = (int)strlen(b);
+    int row[128];
+    if (la > 120 || lb > 120) {
+        return 1000;
+    }
+    for (int j = 0; j <= lb; j++) {
+        row[j] = j;
+    }
+    for (int i = 1; i <= la; i++) {
+        int prev = row[0];
+        row[0] = i;
+        for (int j = 1; j <= lb; j++) {
+            int cur = row[j];
+            int sub = prev + (tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]));
+            int best = row[j] + 1 < row[j - 1] + 1 ? row[j] + 1 : row[j - 1] + 1;
+            row[j] = sub < best ? sub : best;
+            prev = cur;
+        }
+    }
+    return row[lb];
+}
+
+static const char *suggest(const char *key, char keys[][96], int n)
+{
+    int best = 1000, bi = -1;
+    const char *dot = strrchr(key, '.');
+    for (int i = 0; i < n; i++) {
+        int d = levenshtein(key, keys[i]);
+        /* also compare the part after the last dot (right name, wrong group) */
+        const char *kd = strrchr(keys[i], '.');
+        if (dot && kd && strcmp(dot, kd) == 0) {
+            d = d < 2 ? d : 2;
+        }
+        if (d < best) {
+            best = d;
+            bi = i;
+        }
+    }
+    int limit = (int)strlen(key) / 3 + 1;
+    return (bi >= 0 && best <= (limit > 3 ? 3 : limit)) ? keys[bi] : NULL;
+}
+
+static int parse_bool(const char *v, int *out)
+{
+    static const char *yes[] = {"on", "true", "yes", "1"}, *no[] = {"off", "false", "no", "0"};
+    for (int i = 0; i < 4; i++) {
+        if (strcmp(v, yes[i]) == 0) {
+            *out = 1;
+            return 0;
+        }
+        if (strcmp(v, no[i]) == 0) {
+            *out = 0;
+            return 0;
+        }
+    }
+    return -1;
+}
+
+/* Strip optional double quotes from a string value. */
+static int parse_string(const char *v, char *out, size_t len)
+{
+    size_t n = strlen(v);
+    if (n >= 2 && v[0] == '"' && v[n - 1] == '"') {
+        v++;
+        n -= 2;
+    } else if (memchr(v, '"', n)) {
+        return -1;
+    }
+    if (n >= len) {
+        return -1;
+    }
+    memcpy(out, v, n);
+    out[n] = '\0';
+    return 0;
+}
+
+static int check_bound(double v, enum cl_bound b)
+{
+    return b == CL_ANY || (b == CL_POSITIVE && v > 0) || (b == CL_NONNEGATIVE && v >= 0);
+}
+
+static const char *bound_text(enum cl_bound b)
+{
+    return b == CL_POSITIVE ? "a number > 0" : b == CL_NONNEGATIVE ? "a number >= 0" : "a finite number";
+}
+
+/* Read value v for key ref into sc. Returns 0, or -1 with what[] saying what is wrong. */
+static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *v, char *what,
+                     size_t wl)
+{
+    char why[256];
+    double x;
+    if (ref->kind == K_TABLE) {
+        const struct cl_key *k = ref->k;
+        char *field = (char *)sc + k->offset;
+        switch (k->type) {
+        case CL_T_DOUBLE:
+            if (cl_expr_eval(v, &x, why, sizeof why) != 0) {
+                snprintf(what, wl, "'%s': %s (expected a number or constant expression)", v, why);
+                return -1;
+            }
+            if ((k->min_open && !(x > k->min)) || (!k->min_open && !(x >= k->min))) {
+                snprintf(what, wl, "%.17g is out of range (expected %s %g)", x,
+                         k->min_open ? ">" : ">=", k->min);
+                return -1;
+            }
+            *(double *)field = x;
+            return 0;
+        case CL_T_LONG:
+            if (cl_expr_eval(v, &x, why, sizeof why) != 0) {
+                snprintf(what, wl, "'%s': %s (expected an integer)", v, why);
+                return -1;
+            }
+            if (x != floor(x) || fabs(x) > 9e15) {
+                snprintf(what, wl, "%.17g is not an integer (expected an integer)", x);
+                return -1;
+            }
+            if (x < k->min) {
+                snprintf(what, wl, "%.17g is out of range (expected an integer >= %g)", x, k->min);
+                return -1;
+            }
+            *(long *)field = (long)x;
+            return 0;
+        case CL_T_BOOL:
+            if (parse_bool(v, (int *)field) != 0) {
+                snprintf(what, wl, "'%s' is not a switch (expected on or off)", v);
+                return -1;
+            }
+            return 0;
+        case CL_T_STRING: {
+            size_t cap = k->offset == OFF(out_file) ? CL_PATH_MAX : CL_NAME_MAX;
+            if (parse_string(v, field, cap) != 0) {
+                snprintf(what, wl, "'%s' is not a valid string (expected text, optionally in "
+                                   "double quotes, shorter than %zu characters)", v, cap);
+                return -1;
+            }
+            return 0;
+        }
+        case CL_T_CHOICE: {
+            char tmp[64];
+            if (parse_string(v, tmp, sizeof tmp) == 0) {
+                const char *c = k->choices;
+                size_t n = strlen(tmp);
+                while (c && *c) {
+                    const char *bar = strchr(c, '|');
+                    size_t cl = bar ? (size_t)(bar - c) : strlen(c);
+                    if (cl == n && n && strncmp(c, tmp, n) == 0) {
+                        snprintf(field, 16, "%.15s", tmp);
+                        return 0;
+                    }
+                    c = bar ? bar + 1 : NULL;
+                }
+            }
+            snprintf(what, wl, "'%s' is not a known choice (expected one of %s)", v, k->choices);
+            return -1;
+        }
+        }
+        return -1;
+    }
+    if (ref->kind == K_EFFECT) {
+        if (parse_bool(v, &sc->effect_on[ref->i]) != 0) {
+            snprintf(what, wl, "'%s' is not a switch (expected on or off)", v);
+            return -1;
+        }
+        return 0;
+    }
+    if (cl_expr_eval(v, &x, why, sizeof why) != 0) {
+        snprintf(what, wl, "'%s': %s (expected a number or constant expression)", v, why);
+        return -1;
+    }
+    if (ref->kind == K_INITIAL) {
+        sc->initial[ref->i] = x;
+        return 0;
+    }
+    if (!check_bound(x, ref->p->bound)) {
+        snprintf(what, wl, "%.17g is out of range (expected %s [%s])", x, bound_text(ref->p->bound),
+                 ref->p->unit);
+        return -1;
+    }
+    if (ref->kind == K_PARAM) {
+        sc->param[ref->i] = x;
+    } else {
+        sc->effect_param[ref->i][ref->j] = x;
+    }
+    return 0;
+}
+
+static int find_entry(struct entry *ent, int n, const char *key)
+{
+    for (int i = 0; i < n; i++) {
+        if (strcmp(ent[i].key, key) == 0) {
+            return i;
+        }
+    }
+    return -1;
+}
+
+/* Read the file into sc->text with the checks inih cannot do: a directory, binary data,
+ * overlong lines (inih r55 would cut them silently). */
+static enum cl_status read_text(struct cl_scene *sc, const char *path, struct cl_error *e)
+{
+    struct stat stt;
+    if (stat(path, &stt) != 0) {
+        return cl_error_set(e, CL_ERR_SCENE, "%s: cannot read the scene: %s", path, strerror(errno));
+    }
+    if (S_ISDIR(stt.st_mode)) {
+        return cl_error_set(e, CL_ERR_SCENE, "%s: is a directory (expected a scene file)", path);
+    }
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        return cl_error_set(e, CL_ERR_SCENE, "%s: cannot read the scene: %s", path, strerror(errno));
+    }
+    size_t cap = 1 << 20, n = 0;
+    char *buf = malloc(cap + 1);
+    if (!buf) {
+        fclose(f);
+        return cl_error_set(e, CL_ERR_NOMEM, "%s: out of memory", path);
+    }
+    n = fread(buf, 1, cap + 1, f);
+    int rerr = ferror(f);
+    fclose(f);
+    if (rerr) {
+        free(buf);
+        return cl_error_set(e, CL_ERR_SCENE, "%s: cannot read the scene: read error", path);
+    }
+    if (n > cap) {
+        free(buf);
+        return cl_error_set(e, CL_ERR_SCENE, "%s: scene larger than 1 MiB (expected a small text file)", path);
+    }
+    buf[n] = '\0';
+    int line = 1;
+    size_t col = 0;
+    for (size_t i = 0; i < n; i++) {
+        unsigned char c = (unsigned char)buf[i];
+        if (c == '\n') {
+            line++;
+            col = 0;
+            continue;
+        }
+        if (c == 0 || (c < 32 && c != '\t' && c != '\r')) {
+            free(buf);
+            return cl_error_set(e, CL_ERR_SCENE,
+                                "%s:%d: binary data (control character 0x%02x) (expected a text scene file)",
+                                path, line, c);
+        }
+        if (++col > 196) {
+            free(buf);
+            return cl_error_set(e, CL_ERR_SCENE,
+                                "%s:%d: line longer than 196 characters (expected shorter lines)", path, line);
+        }
+    }
+    sc->text = buf;
+    return CL_OK;
+}
+
+static void default_out_file(struct cl_scene *sc)
+{
+    const char *base = strrchr(sc->path, '/');
+    base = base ? base + 1 : sc->path;
+    char name[CL_PATH_MAX];
+    snprintf(name, sizeof name, "%s", base);
+    char *dot = strrchr(name, '.');
+    if (dot && dot != name) {
+        *dot = '\0';
+    }
+    snprintf(sc->out_file, sizeof sc->out_file, "%.4000s.h5", name);
+}
+
+static void append_config(struct cl_scene *sc, size_t *n, const char *key, const char *val,
+                          const char *unit)
+{
+    if (*n < sizeof sc->config) {
+        *n += (size_t)snprintf(sc->config + *n, sizeof sc->config - *n, "%s = %s%s%s%s\n", key, val,
+                               unit && unit[0] ? "  # " : "", unit ? unit : "", "");
+    }
+}
+
+static void build_config(struct cl_scene *sc)
+{
+    size_t n = 0;
+    char key[128], val[CL_PATH_MAX + 8];
+    const struct cl_system *sys = sc->sys;
+    for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
+        const char *field = (const char *)sc + k->offset;
+        full_name(k, key, sizeof key);
+        switch (k->type) {
+        case CL_T_DOUBLE:
+            snprintf(val, sizeof val, "%.17g", *(const double *)field);
+            break;
+        case CL_T_LONG:
+            snprintf(val, sizeof val, "%ld", *(const long *)field);
+            break;
+        case CL_T_BOOL:
+            snprintf(val, sizeof val, "%s", *(const int *)field ? "on" : "off");
+            break;
+        default:
+            snprintf(val, sizeof val, "%s", field);
+        }
+        append_config(sc, &n, key, val, k->unit);
+    }
+    for (int i = 0; sys->params[i].name; i++) {
+        snprintf(key, sizeof key, "parameters.%s", sys->params[i].name);
+        snprintf(val, sizeof val, "%.17g", sc->param[i]);
+        append_config(sc, &n, key, val, sys->params[i].unit);
+    }
+    for (int i = 0; i < sys->dim; i++) {
+        snprintf(key, sizeof key, "initial.%s", sys->state_names[i]);
+        snprintf(val, sizeof val, "%.17g", sc->initial[i]);
+        append_config(sc, &n, key, val, sys->state_units[i]);
+    }
+    for (int i = 0; sys->effects && sys->effects[i].name; i++) {
+        snprintf(key, sizeof key, "effects.%s", sys->effects[i].name);
+        append_config(sc, &n, key, sc->effect_on[i] ? "on" : "off", "");
+        if (!sc->effect_on[i]) {
+            continue;
+        }
+        for (int j = 0; sys->effects[i].params[j].name; j++) {
+            snprintf(key, sizeof key, "effects.%s", sys->effects[i].params[j].name);
+            snprintf(val, sizeof val, "%.17g", sc->effect_param[i][j]);
+            append_config(sc, &n, key, val, sys->effects[i].params[j].unit);
+        }
+    }
+}
+
+enum cl_status cl_scene_load(struct cl_scene *sc, const char *path, const char *const *sets,
+                             int nsets, struct cl_error *e)
+{
+    char wb[CL_PATH_MAX + 32], what[768];
+    static char keys[512][96];
+    static struct keyref refs[512];
+    struct reader r;
+    enum cl_status st;
+
+    memset(sc, 0, sizeof *sc);
+    snprintf(sc->path, sizeof sc->path, "%s", path);
+    memset(&r, 0, sizeof r);
+    r.sc = sc;
+    r.ent = calloc(MAX_ENTRIES, sizeof *r.ent);
+    if (!r.ent) {
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    if ((st = read_text(sc, path, e)) != CL_OK) {
+        goto fail;
+    }
+    /* Pass 1: the file, then the --set overrides. */
+    ini_inline_comment_prefixes = ";#";
+    ini_allow_multiline = false;
+    r.pos = sc->text;
+    int rc = ini_parse_stream(stream_reader, &r, collect_handler, &r);
+    if (r.msg[0]) {
+        st = cl_error_set(e, CL_ERR_SCENE, "%s", r.msg);
+        goto fail;
+    }
+    if (rc > 0) {
+        st = cl_error_set(e, CL_ERR_SCENE,
+                          "%s:%d: syntax error (expected 'key = value', '[group]' or a comment)", path, rc);
+        goto fail;
+    }
+    if (rc < 0) {
+        st = cl_error_set(e, CL_ERR_SCENE, "%s: cannot parse the scene (inih error %d)", path, rc);
+        goto fail;
+    }
+    for (int i = 0; i < nsets; i++) {
+        const char *eq = strchr(sets[i], '=');
+        char key[160];
+        if (!eq || eq == sets[i] || (size_t)(eq - sets[i]) >= sizeof key) {
+            st = cl_error_set(e, CL_ERR_USAGE, "--set %s: expected GROUP.KEY=VALUE", sets[i]);
+            goto fail;
+        }
+        memcpy(key, sets[i], (size_t)(eq - sets[i]));
+        key[eq - sets[i]] = '\0';
+        trim(key);
+        if (!add_entry(&r, key, eq + 1, 0)) {
+            st = cl_error_set(e, CL_ERR_USAGE, "%s", r.msg);
+            goto fail;
+        }
+    }
+
+    /* Defaults, then the system. */
+    for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
+        if (!k->def) {
+            continue;
+        }
+        struct keyref ref = {K_TABLE, k, NULL, 0, 0};
+        if (set_value(sc, &ref, k->def, what, sizeof what) != 0) {
+            st = cl_error_set(e, CL_ERR_SCENE, "internal: bad default for %s: %s", k->name, what);
+            goto fail;
+        }
+    }
+    int si = find_entry(r.ent, r.n, "system");
+    if (si >= 0) {
+        struct keyref ref = {K_TABLE, &cl_scene_keys[0], NULL, 0, 0};
+        if (set_value(sc, &ref, r.ent[si].value, what, sizeof what) != 0) {
+            st = cl_error_set(e, CL_ERR_SCENE, "%s: system: %s", where(sc, r.ent[si].line, wb, sizeof wb), what);
+            goto fail;
+        }
+    }
+    if (!(sc->sys = cl_registry_system(sc->system))) {
+        char list[512];
+        size_t n = 0;
+        for (int i = 0; cl_systems[i]; i++) {
+            n += (size_t)snprintf(list + n, sizeof list - n, "%s%s", i ? ", " : "", cl_systems[i]->name);
+        }
+        st = cl_error_set(e, CL_ERR_SCENE, "%s: system: unknown system '%s' (expected one of %s)",
+                          where(sc, si >= 0 ? r.ent[si].line : -1, wb, sizeof wb), sc->system, list);
+        goto fail;
+    }
+    const struct cl_system *sys = sc->sys;
+    for (int i = 0; sys->params[i].name; i++) {
+        sc->param[i] = sys->params[i].def;
+    }
+    for (int i = 0; i < sys->dim; i++) {
+        sc->initial[i] = sys->initial[i];
+    }
+    for (int i = 0; sys->effects && sys->effects[i].name; i++) {
+        for (int j = 0; sys->effects[i].params[j].name; j++) {
+            sc->effect_param[i][j] = sys->effects[i].params[j].def;
+        }
+    }
+
+    /* Pass 2: every entry against the keys of this system. */
+    int nk = all_keys(sys, keys, refs, 512);
+    for (int i = 0; i < r.n; i++) {
+        struct entry *en = &r.ent[i];
+        int ki = -1;
+        for (int j = 0; j < nk; j++) {
+            if (strcmp(keys[j], en->key) == 0) {
+                ki = j;
+                break;
+            }
+        }
+        if (ki < 0) {
+            const char *s = suggest(en->key, keys, nk);
+            char hint[160] = "";
+            if (s) {
+                snprintf(hint, sizeof hint, "; did you mean '%s'?", s);
+            }
+            st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: unknown key for system %s%s (see `chaoslab run --help`)",
+                              where(sc, en->line, wb, sizeof wb), en->key, sys->name, hint);
+            goto fail;
+        }
+        if (set_value(sc, &refs[ki], en->value, what, sizeof what) != 0) {
+            st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: %s", where(sc, en->line, wb, sizeof wb), en->key, what);
+            goto fail;
+        }
+        en->used = ki + 1;
+    }
+
+    /* Required keys and relations between keys. */
+    for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
+        char key[128];
+        full_name(k, key, sizeof key);
+        if (!k->def && find_entry(r.ent, r.n, key) < 0) {
+            st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: missing required key (expected %s [%s])",
+                              path, key, k->doc, k->unit);
+            goto fail;
+        }
+    }
+    int ie = find_entry(r.ent, r.n, "time.end");
+    if (!(sc->t_end > sc->t_start)) {
+        st = cl_error_set(e, CL_ERR_SCENE, "%s: time.end: %.17g is not after time.start = %.17g (expected time.end > time.start)",
+                          where(sc, r.ent[ie].line, wb, sizeof wb), sc->t_end, sc->t_start);
+        goto fail;
+    }
+    for (int i = 0; i < r.n; i++) {
+        if (r.ent[i].used && refs[r.ent[i].used - 1].kind == K_EFFECT_PARAM &&
+            !sc->effect_on[refs[r.ent[i].used - 1].i]) {
+            const char *eff = sys->effects[refs[r.ent[i].used - 1].i].name;
+            st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: parameter of an effect that is off (expected effects.%s = on)",
+                              where(sc, r.ent[i].line, wb, sizeof wb), r.ent[i].key, eff);
+            goto fail;
+        }
+    }
+    int im = find_entry(r.ent, r.n, "integrator.method");
+    if (!(sc->meth = cl_registry_method(sc->method))) {
+        st = cl_error_set(e, CL_ERR_SCENE, "%s: integrator.method: unknown method '%s' (expected one of %s)",
+                          where(sc, im >= 0 ? r.ent[im].line : -1, wb, sizeof wb), sc->method,
+                          cl_registry_method_list());
+        goto fail;
+    }
+    if (sc->dt > 0.0 && !(sc->dt <= sc->t_end - sc->t_start)) {
+        int id = find_entry(r.ent, r.n, "integrator.dt");
+        st = cl_error_set(e, CL_ERR_SCENE, "%s: integrator.dt: %.17g is longer than the run (expected 0 < dt <= time.end - time.start)",
+                          where(sc, r.ent[id].line, wb, sizeof wb), sc->dt);
+        goto fail;
+    }
+    if (sc->meth->engine == CL_ENGINE_ARKODE_ERK && sc->meth->p == 0 && sc->dt == 0.0) {
+        st = cl_error_set(e, CL_ERR_SCENE, "%s: integrator.dt: method %s is fixed-step only (no embedded error estimate) (expected integrator.dt > 0)",
+                          where(sc, im >= 0 ? r.ent[im].line : -1, wb, sizeof wb), sc->meth->name);
+        goto fail;
+    }
+    if (sc->meth->engine == CL_ENGINE_CVODE && sc->dt > 0.0) {
+        int id = find_entry(r.ent, r.n, "integrator.dt");
+        st = cl_error_set(e, CL_ERR_SCENE, "%s: integrator.dt: %s is adaptive only (expected no integrator.dt)",
+                          where(sc, r.ent[id].line, wb, sizeof wb), sc->meth->name);
+        goto fail;
+    }
+    if (sc->out_work) {
+        int any = 0;
+        for (int i = 0; sys->effects && sys->effects[i].name; i++) {
+            any |= sc->effect_on[i] && sys->effects[i].power;
+        }
+        if (!any) {
+            int iw = find_entry(r.ent, r.n, "output.work");
+            st = cl_error_set(e, CL_ERR_SCENE, "%s: output.work: no non-conservative effect is on, so W = 0 (expected effects.damping or effects.drive = on)",
+                              where(sc, r.ent[iw].line, wb, sizeof wb));
+            goto fail;
+        }
+    }
+    if (!sc->out_trajectory) {
+        int io = find_entry(r.ent, r.n, "output.trajectory");
+        st = cl_error_set(e, CL_ERR_SCENE, "%s: output.trajectory: the scene asks for nothing (expected output.trajectory = on)",
+                          where(sc, io >= 0 ? r.ent[io].line : -1, wb, sizeof wb));
+        goto fail;
+    }
+    if (!sc->out_file[0]) {
+        default_out_file(sc);
+    }
+    build_config(sc);
+    free(r.ent);
+    return CL_OK;
+fail:
+    free(r.ent);
+    free(sc->text);
+    sc->text = NULL;
+    return st;
+}
+
+void cl_scene_free(struct cl_scene *sc)
+{
+    free(sc->text);
+    sc->text = NULL;
+}
+
+void cl_scene_model(const struct cl_scene *sc, struct cl_model *m)
+{
+    const struct cl_system *sys = sc->sys;
+    memset(m, 0, sizeof *m);
+    m->sys = sys;
+    memcpy(m->p, sc->param, sizeof m->p);
+    for (int i = 0; sys->effects && sys->effects[i].name; i++) {
+        if (sc->effect_on[i]) {
+            m->active[m->n_active] = &sys->effects[i];
+            memcpy(m->q[m->n_active], sc->effect_param[i], sizeof m->q[0]);
+            m->n_active++;
+        }
+    }
+    m->with_work = sc->out_work;
+    m->neq = sys->dim + m->with_work;
+}
+
+void cl_scene_print_keys(FILE *f)
+{
+    char key[128];
+    fprintf(f, "Scene keys (INI: [group] then key = value; --set group.key=value):\n");
+    for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
+        full_name(k, key, sizeof key);
+        fprintf(f, "  %-22s %-10s default %-16s %s%s%s\n", key, k->unit[0] ? k->unit : "-",
+                k->def ? (k->def[0] ? k->def : "(see text)") : "(required)", k->doc,
+                k->choices ? "; one of " : "", k->choices ? k->choices : "");
+    }
+    for (int s = 0; cl_systems[s]; s++) {
+        const struct cl_system *sys = cl_systems[s];
+        fprintf(f, "  system = %s:\n", sys->name);
+        for (int i = 0; sys->params[i].name; i++) {
+            snprintf(key, sizeof key, "parameters.%s", sys->params[i].name);
+            fprintf(f, "    %-24s %-10s default %-14.6g %s\n", key, sys->params[i].unit, sys->params[i].def,
+                    sys->params[i].doc);
+        }
+        for (int i = 0; i < sys->dim; i++) {
+            snprintf(key, sizeof key, "initial.%s", sys->state_names[i]);
+            fprintf(f, "    %-24s %-10s default %-14.6g initial value\n", key, sys->state_units[i],
+                    sys->initial[i]);
+        }
+        for (int i = 0; sys->effects && sys->effects[i].name; i++) {
+            snprintf(key, sizeof key, "effects.%s", sys->effects[i].name);
+            fprintf(f, "    %-24s %-10s default %-14s %s\n", key, "-", "off", sys->effects[i].doc);
+            for (int j = 0; sys->effects[i].params[j].name; j++) {
+                snprintf(key, sizeof key, "effects.%s", sys->effects[i].params[j].name);
+                fprintf(f, "      %-22s %-10s default %-14.6g %s\n", key, sys->effects[i].params[j].unit,
+                        sys->effects[i].params[j].def, sys->effects[i].params[j].doc);
+            }
+        }
+    }
+}
