@@ -23,8 +23,8 @@ static int fail(const struct cl_error *e)
 
 static int usage_error(const char *cmd, const char *msg)
 {
-    fprintf(stderr, "%s%s%s: %s (see `%s %s--help`)\n", prog, cmd ? " " : "", cmd ? cmd : "", msg,
-            prog, cmd ? cmd : "");
+    fprintf(stderr, "%s%s%s: %s (see `%s%s%s --help`)\n", prog, cmd ? " " : "", cmd ? cmd : "", msg,
+            prog, cmd ? " " : "", cmd ? cmd : "");
     return 2;
 }
 

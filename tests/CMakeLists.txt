@@ -1,1 +1,8 @@
-# tests
+# One test executable per area; each prints PASS/FAIL lines and exits with its failure count.
+foreach(t test_integrators test_system test_energy test_hdf5)
+  add_executable(${t} ${t}.c)
+  target_link_libraries(${t} PRIVATE chaoslab_core)
+  add_test(NAME ${t} COMMAND ${t})
+endforeach()
+
+add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:chaoslab> ${CMAKE_CURRENT_SOURCE_DIR})

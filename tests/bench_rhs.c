@@ -1,0 +1,193 @@
+/* bench_rhs.c - cost of one right-hand side evaluation of the spring pendulum (not a test).
+ *
+ * Times, in a tight loop, the function every engine integrates (cl_model_rhs on a model with the
+ * thesis default parameters and no effects), the bare system function (sys->rhs) and the same
+ * model call behind a SUNDIALS-style callback taking N_Vectors through a function pointer (what
+ * ARKODE calls). The state changes slightly on every call (nothing can be hoisted) and a checksum
+ * of the results is printed (nothing can be dropped). Each variant runs REPS times; the median
+ * and the minimum per call are printed as machine-readable lines "key value" for scripts/bench:
+ *   rhs_ns, rhs_ns_min          cl_model_rhs, independent calls (throughput)
+ *   sys_rhs_ns, sys_rhs_ns_min  sys->rhs, independent calls
+ *   sundials_rhs_ns, ..._min    N_Vector callback -> cl_model_rhs, independent calls
+ *   rhs_chain_ns, ..._min       cl_model_rhs where each state depends on the previous result
+ *                               (latency: Runge-Kutta stages depend on each other like this)
+ * The repetitions go round robin over the variants. Usage: bench_rhs [CALLS [REPS]]
+ * (defaults 2000000 and 9). */
+#include "chaoslab.h"
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* The Fig 2.6 initial state [1.82, 0, pi, 0]; call i perturbs it by at most ~1e-2. */
+static void state(long i, double *y)
+{
+    double d = 1e-9 * (double)(i & 0xfffff);
+    y[0] = 1.82 + d;
+    y[1] = 0.3 - d;
+    y[2] = M_PI - 0.5 * d;
+    y[3] = -0.2 + d;
+}
+
+/* Keeps the compiler from treating the callee as known (everything goes through these). */
+static int (*volatile sys_rhs_ptr)(double, const double *, double *, const double *);
+static int (*volatile model_rhs_ptr)(double, const double *, double *, struct cl_model *) = cl_model_rhs;
+
+static int sundials_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
+{
+    return model_rhs_ptr(t, NV_DATA_S(y), NV_DATA_S(ydot), (struct cl_model *)ud);
+}
+static int (*volatile sundials_rhs_ptr)(sunrealtype, N_Vector, N_Vector, void *) = sundials_rhs;
+
+enum variant { V_MODEL, V_SYS, V_SUNDIALS, V_CHAIN, NV };
+static const char *const vname[NV] = {"rhs_ns", "sys_rhs_ns", "sundials_rhs_ns", "rhs_chain_ns"};
+
+/* One timed repetition of `calls` evaluations; returns seconds, adds to *sum. */
+static double run(enum variant v, long calls, struct cl_model *m, N_Vector ny, N_Vector ndy,
+                  double *sum, int *fails)
+{
+    double y[CL_MAX_DIM], dy[CL_MAX_DIM], acc = 0.0;
+    int bad = 0;
+    double t0 = now();
+    switch (v) {
+    case V_MODEL:
+        for (long i = 0; i < calls; i++) {
+            state(i, y);
+            bad += model_rhs_ptr(0.0, y, dy, m);
+            acc += dy[1] + dy[3];
+        }
+        break;
+    case V_SYS: {
+        int (*f)(double, const double *, double *, const double *) = sys_rhs_ptr;
+        for (long i = 0; i < calls; i++) {
+            state(i, y);
+            bad += f(0.0, y, dy, m->p);
+            acc += dy[1] + dy[3];
+        }
+        break;
+    }
+    case V_SUNDIALS: {
+        double *py = NV_DATA_S(ny), *pdy = NV_DATA_S(ndy);
+        for (long i = 0; i < calls; i++) {
+            state(i, py);
+            bad += sundials_rhs_ptr(0.0, ny, ndy, m);
+            acc += pdy[1] + pdy[3];
+        }
+        break;
+    }
+    case V_CHAIN:
+        /* Each state depends on the previous derivative, as the stages of one step do. */
+        state(0, y);
+        for (long i = 0; i < calls; i++) {
+            bad += model_rhs_ptr(0.0, y, dy, m);
+            for (int j = 0; j < 4; j++) {
+                y[j] += 1e-9 * dy[j];
+            }
+            acc += dy[1];
+            if ((i & 0xfffff) == 0xfffff) {
+                state(i, y); /* stay near the Fig 2.6 state */
+            }
+        }
+        break;
+    default:
+        break;
+    }
+    double dt = now() - t0;
+    *sum += acc;
+    *fails += bad;
+    return dt;
+}
+
+int main(int argc, char **argv)
+{
+    long calls = argc > 1 ? strtol(argv[1], NULL, 10) : 2000000L;
+    int reps = argc > 2 ? (int)strtol(argv[2], NULL, 10) : 9;
+    if (calls < 1 || reps < 1 || reps > 1000) {
+        fprintf(stderr, "usage: bench_rhs [CALLS [REPS]]  (CALLS >= 1, 1 <= REPS <= 1000)\n");
+        return 2;
+    }
+    const struct cl_system *sys = cl_registry_system("spring_pendulum");
+    if (!sys) {
+        fprintf(stderr, "bench_rhs: system spring_pendulum not registered\n");
+        return 1;
+    }
+    struct cl_model m;
+    memset(&m, 0, sizeof m);
+    m.sys = sys;
+    for (int i = 0; i < cl_system_nparams(sys); i++) {
+        m.p[i] = sys->params[i].def; /* thesis §3.2 defaults */
+    }
+    m.n_active = 0;
+    m.with_work = 0;
+    m.neq = sys->dim;
+    sys_rhs_ptr = sys->rhs;
+
+    SUNContext ctx = NULL;
+    if (SUNContext_Create(NULL, &ctx) != 0) {
+        fprintf(stderr, "bench_rhs: SUNContext_Create failed\n");
+        return 1;
+    }
+    N_Vector ny = N_VNew_Serial(sys->dim, ctx), ndy = N_VNew_Serial(sys->dim, ctx);
+    if (!ny || !ndy) {
+        fprintf(stderr, "bench_rhs: out of memory\n");
+        return 1;
+    }
+
+    double *t = malloc((size_t)NV * (size_t)reps * sizeof *t);
+    if (!t) {
+        fprintf(stderr, "bench_rhs: out of memory\n");
+        return 1;
+    }
+    double sum = 0.0;
+    int fails = 0;
+    /* Warm-up (caches, frequency) and a check that the counter counts every call. */
+    m.nrhs = 0;
+    run(V_MODEL, calls / 10 + 1, &m, ny, ndy, &sum, &fails);
+    if (m.nrhs != calls / 10 + 1) {
+        fprintf(stderr, "bench_rhs: cl_model_rhs counted %ld calls of %ld\n", m.nrhs, calls / 10 + 1);
+    }
+    printf("calls %ld\nreps %d\n", calls, reps);
+    /* Round robin over the variants, so that a slow phase of the machine hits all alike. */
+    for (int r = 0; r < reps; r++) {
+        for (int v = 0; v < NV; v++) {
+            t[v * reps + r] = run((enum variant)v, calls, &m, ny, ndy, &sum, &fails) / (double)calls * 1e9;
+        }
+    }
+    for (int v = 0; v < NV; v++) {
+        double med = median(t + v * reps, reps);
+        printf("%s %.2f\n%s_min %.2f\n", vname[v], med, vname[v], t[v * reps]);
+    }
+    printf("checksum %.17g\n", sum);
+    if (fails) {
+        fprintf(stderr, "bench_rhs: %d evaluations reported failure\n", fails);
+    }
+    free(t);
+    N_VDestroy(ny);
+    N_VDestroy(ndy);
+    SUNContext_Free(&ctx);
+    return fails ? 1 : 0;
+}

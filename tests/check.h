@@ -1,0 +1,75 @@
+/* check.h - minimal test helpers in the style of GSL's gsl_test: each check prints a PASS or
+ * FAIL line with its context; main returns the number of failures (ctest: 0 = pass). */
+#ifndef CL_CHECK_H
+#define CL_CHECK_H
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+
+static int check_failures = 0;
+
+static void check_report(int ok, const char *fmt, va_list ap)
+{
+    printf("%s: ", ok ? "PASS" : "FAIL");
+    vprintf(fmt, ap);
+    printf("\n");
+    if (!ok) {
+        check_failures++;
+    }
+}
+
+/* |got - want| <= tol * |want| */
+__attribute__((format(printf, 4, 5), unused)) static int check_rel(double got, double want, double tol,
+                                                           const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int ok = fabs(got - want) <= tol * fabs(want) && isfinite(got);
+    printf("[got %.10g, want %.10g, rel tol %.2g] ", got, want, tol);
+    check_report(ok, fmt, ap);
+    va_end(ap);
+    return ok;
+}
+
+/* |got - want| <= tol */
+__attribute__((format(printf, 4, 5), unused)) static int check_abs(double got, double want, double tol,
+                                                           const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int ok = fabs(got - want) <= tol && isfinite(got);
+    printf("[got %.10g, want %.10g, abs tol %.2g] ", got, want, tol);
+    check_report(ok, fmt, ap);
+    va_end(ap);
+    return ok;
+}
+
+/* got <= bound */
+__attribute__((format(printf, 3, 4), unused)) static int check_le(double got, double bound, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int ok = got <= bound && !isnan(got);
+    printf("[got %.4g, bound %.4g] ", got, bound);
+    check_report(ok, fmt, ap);
+    va_end(ap);
+    return ok;
+}
+
+__attribute__((format(printf, 2, 3), unused)) static int check_true(int cond, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    check_report(cond, fmt, ap);
+    va_end(ap);
+    return cond;
+}
+
+static int check_summary(void)
+{
+    printf("%d failure(s)\n", check_failures);
+    return check_failures ? 1 : 0;
+}
+
+#endif

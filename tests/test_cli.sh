@@ -1,0 +1,112 @@
+#!/bin/sh
+# test_cli.sh CHAOSLAB TESTS_DIR - the command line: every bad scene under tests/bad/ (its first
+# line says "# expect: MESSAGE") gives that one-line message, exit code 2, and leaves a
+# pre-existing output file byte-identical; bad usage gives exit 2; unwritable outputs give
+# exit 1 and lose nothing; --help, --version, list, dump, info and plot work.
+set -u
+CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+SRC=$2
+W=$(mktemp -d)
+trap 'rm -rf "$W"' EXIT
+fails=0
+pass() { echo "PASS: $*"; }
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+# A pre-existing output file that no failed run may touch.
+printf 'precious bytes\n' > "$W/out.h5"
+cp "$W/out.h5" "$W/out.ref"
+
+expect_fail() { # expect_fail CODE MESSAGE ARGS...: run, compare exit code and message
+    code=$1; msg=$2; shift 2
+    "$CL" "$@" >"$W/stdout" 2>"$W/stderr"
+    rc=$?
+    if [ "$rc" -ne "$code" ]; then
+        fail "$* -> exit $rc (want $code): $(cat "$W/stderr")"
+    elif ! grep -qF -- "$msg" "$W/stderr"; then
+        fail "$* -> message '$(cat "$W/stderr")' lacks '$msg'"
+    elif [ "$(wc -l < "$W/stderr")" -ne 1 ]; then
+        fail "$* -> message is not one line: $(cat "$W/stderr")"
+    elif ! cmp -s "$W/out.h5" "$W/out.ref"; then
+        fail "$* -> the existing output file was modified"
+    elif ls "$W" | grep -q '\.tmp\.'; then
+        fail "$* -> a temporary file was left behind"
+    else
+        pass "$* -> exit $code: $(cat "$W/stderr")"
+    fi
+}
+
+SRC=$(cd "$SRC" && pwd)
+cd "$W" || exit 1
+for f in "$SRC"/bad/*.ini; do
+    base=$(basename "$f")
+    want=$(sed -n '1s/^# expect: //p' "$f")
+    [ -z "$want" ] && want="$base: time.end: missing required key" # the empty file
+    cp "$f" "$W/$base"
+    expect_fail 2 "$want" run "$base" -o out.h5
+done
+cd - >/dev/null || exit 1
+
+# Scenes that are not files.
+mkdir "$W/adir.ini"
+expect_fail 2 "adir.ini: is a directory (expected a scene file)" run "$W/adir.ini" -o "$W/out.h5"
+expect_fail 2 "nosuch.ini: cannot read the scene: No such file or directory" run "$W/nosuch.ini" -o "$W/out.h5"
+if [ "$(id -u)" -ne 0 ]; then
+    printf '[time]\nend = 1\n' > "$W/unreadable.ini"; chmod 000 "$W/unreadable.ini"
+    expect_fail 2 "cannot read the scene: Permission denied" run "$W/unreadable.ini" -o "$W/out.h5"
+fi
+
+# A good scene for the remaining checks.
+printf '[initial]\ngamma = 1.82\ntheta = pi\n[integrator]\nmethod = rk45\n[time]\nend = 2\nsamples = 21\n' > "$W/good.ini"
+
+# --set goes through the same reader.
+expect_fail 2 "--set: time.end: 'abc': unknown name" run "$W/good.ini" -o "$W/out.h5" --set time.end=abc
+expect_fail 2 "--set: initial.gama: unknown key for system spring_pendulum; did you mean 'initial.gamma'?" run "$W/good.ini" -o "$W/out.h5" --set initial.gama=1
+expect_fail 2 "--set noequals: expected GROUP.KEY=VALUE" run "$W/good.ini" -o "$W/out.h5" --set noequals
+expect_fail 2 "--set: parameters.M: -3 is out of range" run "$W/good.ini" -o "$W/out.h5" --set parameters.M=-3
+expect_fail 2 "unknown option '--bogus'" run "$W/good.ini" --bogus
+expect_fail 2 "no scene given" run
+expect_fail 2 "unknown command 'frobnicate'" frobnicate
+
+# Output paths that cannot be written: exit 1, nothing lost.
+mkdir "$W/outdir.h5"
+expect_fail 1 "output path is a directory" run "$W/good.ini" -o "$W/outdir.h5"
+expect_fail 1 "does not exist" run "$W/good.ini" -o "$W/no/such/dir/out.h5"
+
+# A successful run over the existing file replaces it; the summary names what was done.
+if "$CL" run "$W/good.ini" -o "$W/out.h5" --set time.end=3*pi/4 > "$W/stdout" 2>&1; then
+    if grep -q "ARKODE_DORMAND_PRINCE_7_4_5" "$W/stdout" && grep -q "RHS evaluations" "$W/stdout" && grep -q "wall time" "$W/stdout"; then
+        pass "run prints a summary (method, counters, wall time)"
+    else
+        fail "run summary incomplete: $(cat "$W/stdout")"
+    fi
+else
+    fail "good scene failed: $(cat "$W/stdout")"
+fi
+cp "$W/out.h5" "$W/out.ref"
+if "$CL" info "$W/out.h5" --attr config | grep -q "time.end = 2.3561944901923448"; then
+    pass "--set time.end=3*pi/4 was evaluated and recorded in the provenance"
+else
+    fail "--set value not in the provenance"
+fi
+n=$("$CL" dump "$W/out.h5" /trajectory | wc -l)
+[ "$n" -eq 22 ] && pass "dump prints a header and 21 rows" || fail "dump printed $n lines (want 22)"
+expect_fail 2 "no dataset /nothing" dump "$W/out.h5" /nothing
+expect_fail 1 "not an HDF5 file" info "$W/good.ini"
+"$CL" info "$W/out.h5" | grep -q "columns: t gamma gamma_dot theta theta_dot energy energy_rel_error" &&
+    pass "info shows columns" || fail "info lacks the columns"
+
+# Fixed step with rtol given: the summary says rtol/atol are ignored.
+"$CL" run "$W/good.ini" -o "$W/fixed.h5" --set integrator.method=rk4 --set integrator.dt=0.01 --set integrator.rtol=1e-6 > "$W/stdout" 2>&1
+grep -q "rtol and atol are ignored" "$W/stdout" && pass "fixed step: rtol/atol ignored, and said so" || fail "fixed-step note missing: $(cat "$W/stdout")"
+
+# Help, version, list.
+for c in "--help" "run --help" "dump --help" "info --help" "plot --help" "list --help" "--version" "list"; do
+    # shellcheck disable=SC2086
+    if "$CL" $c > "$W/stdout" 2>&1 && [ -s "$W/stdout" ]; then pass "chaoslab $c"; else fail "chaoslab $c"; fi
+done
+"$CL" run --help | grep -q "parameters.k" && pass "run --help lists the scene keys" || fail "run --help lacks keys"
+"$CL" list | grep -q "ARKODE_VERNER_8_5_6" && pass "list shows the ARKODE tables" || fail "list lacks tables"
+"$CL" --version | grep -q "SUNDIALS 6" && pass "--version names the libraries" || fail "--version lacks libraries"
+
+echo "$fails failure(s)"
+[ "$fails" -eq 0 ]

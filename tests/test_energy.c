@@ -1,0 +1,142 @@
+/* test_energy.c - conservation laws and convergence on the spring pendulum (thesis §2.3):
+ * DOP853 keeps the energy, Heun's energy error scales like dt^2, the energy balance
+ * E - E0 - W holds with damping and drive, two independent high-order methods agree, and
+ * gravity (conservative) keeps the total energy. */
+#include "chaoslab.h"
+#include "check.h"
+
+#include <string.h>
+
+static void default_model(struct cl_model *m)
+{
+    memset(m, 0, sizeof *m);
+    m->sys = cl_registry_system("spring_pendulum");
+    for (int i = 0; m->sys->params[i].name; i++) {
+        m->p[i] = m->sys->params[i].def;
+    }
+    m->neq = 4;
+}
+
+static void enable(struct cl_model *m, const char *name, double q0, double q1)
+{
+    for (int i = 0; m->sys->effects[i].name; i++) {
+        if (strcmp(m->sys->effects[i].name, name) == 0) {
+            m->active[m->n_active] = &m->sys->effects[i];
+            m->q[m->n_active][0] = q0;
+            m->q[m->n_active][1] = q1;
+            m->n_active++;
+        }
+    }
+}
+
+/* Max over nout outputs in (0, T] of |E - E0| / |E0| and of |E - E0 - W| / |E0|. */
+static int energy_errors(struct cl_model *m, const char *method, double rtol, double dt, double T,
+                         int nout, const double *y0, double *rel, double *balance, double *yT)
+{
+    const struct cl_method *meth = cl_registry_method(method);
+    const struct cl_engine *eng = cl_registry_engine(meth->engine);
+    struct cl_integrator_opts o = {rtol, rtol, dt, 100000000, 1};
+    struct cl_error e = {CL_OK, ""};
+    double y[5] = {0}, t;
+    memcpy(y, y0, 4 * sizeof *y);
+    double E0 = cl_model_energy(m, y);
+    void *s = eng->create(m, meth, &o, 0.0, y, &e);
+    if (!s) {
+        printf("create failed: %s\n", e.msg);
+        return -1;
+    }
+    *rel = 0;
+    *balance = 0;
+    for (int k = 1; k <= nout; k++) {
+        if (eng->advance(s, T * k / nout, &t, y, &e) != CL_OK) {
+            printf("advance failed: %s\n", e.msg);
+            eng->free(s);
+            return -1;
+        }
+        double E = cl_model_energy(m, y);
+        *rel = fmax(*rel, fabs(E - E0) / fabs(E0));
+        if (m->with_work) {
+            *balance = fmax(*balance, fabs(E - E0 - y[4]) / fabs(E0));
+        }
+    }
+    if (yT) {
+        memcpy(yT, y, 4 * sizeof *y);
+    }
+    eng->free(s);
+    return 0;
+}
+
+static const double ic26[4] = {1.82, 0, M_PI, 0}; /* thesis Figs 2.4-2.9 */
+
+int main(void)
+{
+    struct cl_model m;
+    double rel, bal, r[3];
+
+    /* DOP853 at 1e-10: the thesis's Fig 2.7 shows ~1e-10; bound 1e-9 over 40 s. */
+    default_model(&m);
+    energy_errors(&m, "dop853", 1e-10, 0, 40, 1000, ic26, &rel, &bal, NULL);
+    check_le(rel, 1e-9, "dop853 rtol=atol=1e-10, 40 s: max |dE/E0|");
+
+    /* Heun at fixed dt: a second-order method's energy error scales like dt^2 once dt is in the
+     * asymptotic range. (For dt >= 0.01 the error scales like dt^3 here: the leading energy
+     * error of RK2 on the near-linear oscillation is of order (h w)^4 per step, as for the
+     * harmonic oscillator, |R(ihw)|^2 = 1 + (hw)^4/4; the dt^2 term takes over below ~0.002.) */
+    for (int i = 0; i < 3; i++) {
+        energy_errors(&m, "heun", 0, 0.001 / (1 << i), 10, 250, ic26, &r[i], &bal, NULL);
+    }
+    printf("heun max |dE/E0| over 10 s: dt 0.001 %.3e, 0.0005 %.3e, 0.00025 %.3e\n", r[0], r[1], r[2]);
+    check_rel(r[0] / r[1], 4.0, 0.2, "heun: halving dt 0.001 -> 0.0005 divides the energy error by 4");
+    check_rel(r[1] / r[2], 4.0, 0.2, "heun: halving dt 0.0005 -> 0.00025 divides the energy error by 4");
+
+    /* Damping and drive: the energy changes, but E - E0 - W stays at the tolerance, and
+     * shrinks with it (W integrated as one extra state). */
+    double b[2];
+    for (int i = 0; i < 2; i++) {
+        default_model(&m);
+        enable(&m, "damping", 0.3, 0.2);
+        enable(&m, "drive", 1.5, 2.385);
+        m.with_work = 1;
+        m.neq = 5;
+        energy_errors(&m, "dop853", i ? 1e-11 : 1e-8, 0, 40, 400, ic26, &rel, &b[i], NULL);
+        printf("damping + drive, rtol %g: max |E - E0|/|E0| = %.3e (not conserved), max |E - E0 - W|/|E0| = %.3e\n",
+               i ? 1e-11 : 1e-8, rel, b[i]);
+        if (i == 0) {
+            check_true(rel > 1e-2, "damping + drive change the energy (|dE/E0| = %.2e)", rel);
+        }
+    }
+    check_le(b[0], 100 * 1e-8, "energy balance E - E0 - W at rtol 1e-8, within 100 x rtol");
+    check_le(b[1], 100 * 1e-11, "energy balance E - E0 - W at rtol 1e-11, within 100 x rtol");
+
+    /* Gravity is conservative: the total energy (with the gravitational potential) is kept. */
+    default_model(&m);
+    enable(&m, "gravity", 9.81, 0.3);
+    energy_errors(&m, "dop853", 1e-10, 0, 40, 400, ic26, &rel, &bal, NULL);
+    check_le(rel, 1e-9, "gravity on: dop853 1e-10 keeps E = T + V + V_g to 1e-9 over 40 s");
+
+    /* Two different high-order methods at 1e-12 agree at t = 10. */
+    double ya[4], yb[4], yc[4];
+    default_model(&m);
+    energy_errors(&m, "dop853", 1e-12, 0, 10, 1, ic26, &rel, &bal, ya);
+    energy_errors(&m, "fehlberg78", 1e-12, 0, 10, 1, ic26, &rel, &bal, yb);
+    energy_errors(&m, "verner65", 1e-12, 0, 10, 1, ic26, &rel, &bal, yc);
+    double dab = 0, dac = 0;
+    for (int i = 0; i < 4; i++) {
+        dab = fmax(dab, fabs(ya[i] - yb[i]));
+        dac = fmax(dac, fabs(ya[i] - yc[i]));
+    }
+    check_le(dab, 1e-8, "dop853 and fehlberg78 at 1e-12 agree at t = 10 (max abs state difference)");
+    check_le(dac, 1e-8, "dop853 and verner65 at 1e-12 agree at t = 10 (max abs state difference)");
+
+    /* CVODE: Adams and BDF reach the same state and keep the energy at their tolerance. */
+    energy_errors(&m, "cvode_adams", 1e-11, 0, 10, 100, ic26, &rel, &bal, yb);
+    check_le(rel, 1e-8, "cvode_adams rtol 1e-11: max |dE/E0| over 10 s");
+    dab = 0;
+    for (int i = 0; i < 4; i++) {
+        dab = fmax(dab, fabs(ya[i] - yb[i]));
+    }
+    check_le(dab, 1e-7, "cvode_adams 1e-11 agrees with dop853 1e-12 at t = 10");
+    energy_errors(&m, "cvode_bdf", 1e-10, 0, 10, 100, ic26, &rel, &bal, yb);
+    check_le(rel, 1e-6, "cvode_bdf rtol 1e-10 (analytic Jacobian): max |dE/E0| over 10 s");
+    return check_summary();
+}

@@ -1,0 +1,119 @@
+/* test_hdf5.c - the HDF5 round trip: what `dump` prints (text, 17 digits) and writes (binary)
+ * equals the samples the run computed, bit for bit; the file carries its provenance. */
+#include "chaoslab.h"
+#include "check.h"
+
+#include <hdf5.h>
+#include <hdf5_hl.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+struct capture {
+    double *rows;
+    int ncol;
+    long n, cap;
+};
+
+static void on_sample(const double *row, int ncol, void *user)
+{
+    struct capture *c = user;
+    if (c->n == c->cap) {
+        c->cap = c->cap ? 2 * c->cap : 1024;
+        c->rows = realloc(c->rows, (size_t)(c->cap * ncol) * sizeof *c->rows);
+    }
+    memcpy(c->rows + c->n * ncol, row, (size_t)ncol * sizeof *row);
+    c->ncol = ncol;
+    c->n++;
+}
+
+int main(void)
+{
+    char dir[] = "/tmp/cl_test_hdf5_XXXXXX", scene[256], out[256];
+    if (!mkdtemp(dir)) {
+        return 1;
+    }
+    snprintf(scene, sizeof scene, "%s/roundtrip.ini", dir);
+    snprintf(out, sizeof out, "%s/roundtrip.h5", dir);
+    const char *text = "# round trip\n[initial]\ngamma = 2.385\ntheta = 3*pi/4\n"
+                       "[integrator]\nmethod = rk45\nrtol = 1e-9\natol = 1e-9\n"
+                       "[time]\nend = 7.5\nsamples = 2500\n[effects]\ndamping = on\nc1 = 0.05\n"
+                       "[output]\nwork = on\n";
+    FILE *f = fopen(scene, "w");
+    fputs(text, f);
+    fclose(f);
+
+    struct cl_scene sc;
+    struct cl_error e = {CL_OK, ""};
+    struct capture cap = {0};
+    check_true(cl_scene_load(&sc, scene, NULL, 0, &e) == CL_OK, "scene loads (%s)", e.msg);
+    struct cl_run_opts o = {out, 1, NULL, NULL, on_sample, &cap};
+    struct cl_run_result r;
+    check_true(cl_run_scene(&sc, &o, &r, &e) == CL_OK, "run succeeds (%s)", e.msg);
+    check_true(cap.n == 2500 && cap.ncol == 9, "captured %ld rows of %d columns (want 2500 x 9)", cap.n, cap.ncol);
+
+    /* text dump */
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *mem = open_memstream(&buf, &len);
+    check_true(cl_h5_dump(out, "/trajectory", 0, mem, &e) == CL_OK, "text dump (%s)", e.msg);
+    fclose(mem);
+    char *line = strtok(buf, "\n");
+    check_true(line && strcmp(line, "# t gamma gamma_dot theta theta_dot work energy energy_rel_error "
+                                    "energy_balance_error") == 0,
+               "dump header names the columns: %s", line ? line : "(none)");
+    long row = 0, mismatches = 0;
+    for (line = strtok(NULL, "\n"); line; line = strtok(NULL, "\n"), row++) {
+        char *p = line;
+        for (int j = 0; j < cap.ncol; j++) {
+            double v = strtod(p, &p);
+            if (row >= cap.n || memcmp(&v, &cap.rows[row * cap.ncol + j], sizeof v) != 0) {
+                mismatches++;
+            }
+        }
+    }
+    check_true(row == cap.n && mismatches == 0, "text dump equals the computed samples bit for bit (%ld rows, %ld mismatches)",
+               row, mismatches);
+    free(buf);
+
+    /* binary dump */
+    buf = NULL;
+    mem = open_memstream(&buf, &len);
+    check_true(cl_h5_dump(out, "trajectory", 1, mem, &e) == CL_OK, "binary dump (%s)", e.msg);
+    fclose(mem);
+    check_true(len == (size_t)(cap.n * cap.ncol) * sizeof(double) && memcmp(buf, cap.rows, len) == 0,
+               "binary dump equals the computed samples bit for bit (%zu bytes)", len);
+    free(buf);
+
+    /* provenance */
+    hid_t fh = H5Fopen(out, H5F_ACC_RDONLY, H5P_DEFAULT);
+    char s[4096];
+    long nfe = 0, complete = 0;
+    double rtol = 0;
+    H5LTget_attribute_string(fh, "/", "scene_text", s);
+    check_true(strcmp(s, text) == 0, "root attribute scene_text is the scene file's text");
+    H5LTget_attribute_string(fh, "/", "method", s);
+    check_true(strcmp(s, "ARKODE_DORMAND_PRINCE_7_4_5") == 0, "method attribute names the SUNDIALS table (%s)", s);
+    H5LTget_attribute_long(fh, "/", "rhs_evals", &nfe);
+    check_true(nfe == r.stats.rhs_evals && nfe > 0, "rhs_evals attribute = the run's counter (%ld)", nfe);
+    H5LTget_attribute_double(fh, "/", "rtol", &rtol);
+    check_true(rtol == 1e-9, "rtol attribute = 1e-9");
+    H5LTget_attribute_long(fh, "/", "complete", &complete);
+    check_true(complete == 1, "file marked complete");
+    static char cfg[16384];
+    H5LTget_attribute_string(fh, "/", "config", cfg);
+    check_true(strstr(cfg, "initial.theta = 2.3561944901923448") != NULL && strstr(cfg, "effects.c1 = 0.050000000000000003"),
+               "config attribute holds every resolved key (theta = 3*pi/4 evaluated)");
+    H5Fclose(fh);
+
+    /* the temporary file is gone */
+    char tmp[300];
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", out, (long)getpid());
+    check_true(access(tmp, F_OK) != 0, "no temporary file left behind");
+    unlink(out);
+    unlink(scene);
+    rmdir(dir);
+    free(cap.rows);
+    cl_scene_free(&sc);
+    return check_summary();
+}

@@ -1,0 +1,213 @@
+/* test_integrators.c - every explicit method reaches its nominal order, and so does its
+ * embedded method, on the thesis's Fig 2.1 problem y' = y x^2 - y, y(1) = 1 (exact solution
+ * exp((x^3 - 3x + 2)/3), non-autonomous so wrong stage times show). This is the test that
+ * catches the SUNDIALS 6.4.1 false-FSAL bug: without the workaround RK4 shows order 3 and
+ * DOP853 order 5. Observed order from fixed steps h, h/2: log2(e(h)/e(h/2)).
+ * Also: exact outputs against interpolated outputs for DOP853 on the spring pendulum. */
+#include "chaoslab.h"
+#include "check.h"
+
+#include <arkode/arkode_butcher_erk.h>
+#include <float.h>
+#include <stdlib.h>
+#include <string.h>
+
+static double global_error(const struct cl_method *meth, int nsteps)
+{
+    struct cl_model m = {0};
+    m.sys = cl_registry_system("thesis_ivp");
+    m.neq = 1;
+    double x0 = 1.0, x1 = 3.0, y0 = 1.0, y1 = 0, exact;
+    struct cl_integrator_opts o = {0, 0, (x1 - x0) / nsteps, 100000000, 1};
+    struct cl_error e = {CL_OK, ""};
+    if (cl_run_integrate(&m, meth, &o, x0, &y0, x1, &y1, NULL, &e) != CL_OK) {
+        printf("  %s N=%d: %s\n", meth->name, nsteps, e.msg);
+        return NAN;
+    }
+    m.sys->exact(x1, &exact, m.p);
+    return fabs(y1 - exact) / fabs(exact);
+}
+
+/* Observed order on x in [1, 3]: halve the step from N = 2 steps until the relative error falls
+ * below the round-off floor 20 N eps, and report the order of the last pair with both errors in
+ * [20 N eps, 1e-2], i.e. the most asymptotic pair still clear of round-off. */
+static double observed_order(const struct cl_method *meth, double *err_lo, int *n_lo)
+{
+    double prev = NAN, order = NAN;
+    for (int n = 2; n <= 1 << 16; n *= 2) {
+        double err = global_error(meth, n);
+        if (!isfinite(err)) {
+            return NAN;
+        }
+        double floor_ = 20.0 * n * DBL_EPSILON; /* accumulated round-off */
+        if (isfinite(prev) && prev <= 1e-2 && err >= floor_) {
+            order = log2(prev / err);
+            *err_lo = err;
+            *n_lo = n;
+        }
+        if (err < floor_) {
+            break;
+        }
+        prev = err;
+    }
+    return order;
+}
+
+/* The embedded method of a table as a method of its own: b := d, order p. */
+static int embedded_method(const struct cl_method *meth, struct cl_method *em, struct cl_tableau *tab,
+                           double **store)
+{
+    int s;
+    const double *c, *d;
+    double *A;
+    ARKodeButcherTable B = NULL;
+    if (meth->tab) {
+        s = meth->tab->s;
+        c = meth->tab->c;
+        d = meth->tab->d;
+        A = malloc((size_t)(s * s) * sizeof *A);
+        memcpy(A, meth->tab->A, (size_t)(s * s) * sizeof *A);
+    } else {
+        B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)meth->arkode_table);
+        s = B->stages;
+        c = B->c;
+        d = B->d;
+        A = malloc((size_t)(s * s) * sizeof *A);
+        for (int i = 0; i < s; i++) {
+            for (int j = 0; j < s; j++) {
+                A[i * s + j] = B->A[i][j];
+            }
+        }
+    }
+    double *cc = malloc((size_t)s * sizeof *cc), *bb = malloc((size_t)s * sizeof *bb);
+    memcpy(cc, c, (size_t)s * sizeof *cc);
+    memcpy(bb, d, (size_t)s * sizeof *bb);
+    if (B) {
+        ARKodeButcherTable_Free(B);
+    }
+    *tab = (struct cl_tableau){s, meth->p, 0, cc, A, bb, NULL};
+    *em = *meth;
+    em->arkode_table = -1;
+    em->tab = tab;
+    em->q = meth->p;
+    em->p = 0;
+    store[0] = cc;
+    store[1] = A;
+    store[2] = bb;
+    return 0;
+}
+
+static void test_orders(void)
+{
+    for (int i = 0; cl_methods[i].name; i++) {
+        const struct cl_method *m = &cl_methods[i];
+        if (m->engine != CL_ENGINE_ARKODE_ERK) {
+            continue;
+        }
+        double err = 0;
+        int n = 0;
+        double q = observed_order(m, &err, &n);
+        check_abs(q, m->q, 0.2, "%s: observed order (error %.2e at %d steps)", m->name, err, n);
+        if (m->p > 0) {
+            struct cl_method em;
+            struct cl_tableau tab;
+            double *store[3];
+            embedded_method(m, &em, &tab, store);
+            double qe = observed_order(&em, &err, &n);
+            check_abs(qe, m->p, 0.2, "%s: observed order of the embedded method (error %.2e at %d steps)",
+                      m->name, err, n);
+            for (int k = 0; k < 3; k++) {
+                free(store[k]);
+            }
+        }
+    }
+}
+
+/* The false-FSAL workaround applies exactly where the 6.4.1 bug would strike. */
+static void test_fsal_detection(void)
+{
+    static const char *affected[] = {"rk4", "heun", "dop853", "ARKODE_VERNER_8_5_6",
+                                     "ARKODE_FEHLBERG_13_7_8", "ARKODE_HEUN_EULER_2_1_2", NULL};
+    static const char *clean[] = {"euler", "ARKODE_DORMAND_PRINCE_7_4_5",
+                                  "ARKODE_BOGACKI_SHAMPINE_4_2_3", "ARKODE_CASH_KARP_6_4_5", NULL};
+    for (int pass = 0; pass < 2; pass++) {
+        for (const char **n = pass ? clean : affected; *n; n++) {
+            const struct cl_method *m = cl_registry_method(*n);
+            struct cl_tableau in, out;
+            int fixed = -1;
+            ARKodeButcherTable B = NULL;
+            double *A = NULL;
+            if (m->tab) {
+                in = *m->tab;
+            } else {
+                B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)m->arkode_table);
+                A = malloc((size_t)(B->stages * B->stages) * sizeof *A);
+                for (int i = 0; i < B->stages; i++) {
+                    for (int j = 0; j < B->stages; j++) {
+                        A[i * B->stages + j] = B->A[i][j];
+                    }
+                }
+                in = (struct cl_tableau){B->stages, B->q, B->p, B->c, A, B->b, B->d};
+            }
+            cl_tableau_fsal_fix(&in, &out, &fixed);
+            int want = pass == 0 && cl_sundials_has_false_fsal_bug();
+            check_true(fixed == want && out.s == in.s + want,
+                       "%s: false-FSAL workaround %s (stages %d -> %d)", *n, want ? "applied" : "not applied",
+                       in.s, out.s);
+            cl_tableau_free(&out);
+            free(A);
+            if (B) {
+                ARKodeButcherTable_Free(B);
+            }
+        }
+    }
+}
+
+/* Interpolated outputs cap DOP853's accuracy (Hermite degree <= 5); exact outputs do not.
+ * Reference: DOP853 at rtol = atol = 1e-13 with exact outputs. */
+static void test_output_modes(void)
+{
+    const struct cl_method *dop = cl_registry_method("dop853");
+    struct cl_model m = {0};
+    m.sys = cl_registry_system("spring_pendulum");
+    for (int i = 0; m.sys->params[i].name; i++) {
+        m.p[i] = m.sys->params[i].def;
+    }
+    m.neq = 4;
+    double y0[4] = {1.82, 0, M_PI, 0};
+    const int nout = 101;
+    double ref[101][4], maxerr[2] = {0, 0};
+    struct cl_error e = {CL_OK, ""};
+    for (int pass = -1; pass < 2; pass++) {
+        struct cl_integrator_opts o = {pass < 0 ? 1e-13 : 1e-10, pass < 0 ? 1e-13 : 1e-10, 0, 100000000,
+                                       pass != 0};
+        const struct cl_engine *eng = cl_registry_engine(dop->engine);
+        void *s = eng->create(&m, dop, &o, 0.0, y0, &e);
+        double y[4], t;
+        for (int k = 1; k < nout; k++) {
+            eng->advance(s, 40.0 * k / (nout - 1), &t, y, &e);
+            for (int j = 0; j < 4; j++) {
+                if (pass < 0) {
+                    ref[k][j] = y[j];
+                } else if (fabs(y[j] - ref[k][j]) > maxerr[pass]) {
+                    maxerr[pass] = fabs(y[j] - ref[k][j]);
+                }
+            }
+        }
+        eng->free(s);
+    }
+    printf("dop853 rtol 1e-10, 100 outputs over 40 s: max error interpolated %.2e, exact %.2e\n",
+           maxerr[0], maxerr[1]);
+    check_le(maxerr[1], 1e-9, "dop853 exact outputs at rtol 1e-10 are accurate to 1e-9");
+    check_true(maxerr[0] > 10 * maxerr[1],
+               "dop853 interpolated outputs are limited by the interpolant (%.1e vs %.1e exact)",
+               maxerr[0], maxerr[1]);
+}
+
+int main(void)
+{
+    test_fsal_detection();
+    test_orders();
+    test_output_modes();
+    return check_summary();
+}

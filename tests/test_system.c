@@ -1,0 +1,168 @@
+/* test_system.c - the spring_pendulum right-hand side equals the Euler-Lagrange equations
+ * computed independently (Cartesian positions -> V by hand, dV/dq by central differences) at
+ * random states and parameter sets, with every combination of effects on and off; and the
+ * analytic Jacobian equals central differences of the right-hand side. */
+#include "chaoslab.h"
+#include "check.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+enum { K, M1, M2, R1, R2, L0, MM };
+
+static double urand(double a, double b)
+{
+    return a + (b - a) * ((double)rand() / RAND_MAX);
+}
+
+/* V from Cartesian positions (thesis §1.4), including gravity along (sin a, -cos a). */
+static double potential(const double *y, const double *p, int grav, double g, double a)
+{
+    double x1 = -p[R1] * sin(y[0]), y1 = p[R1] * cos(y[0]);
+    double x2 = -p[R2] * sin(y[2]), y2 = p[MM] + p[R2] * cos(y[2]);
+    double l = hypot(x2 - x1, y2 - y1);
+    double V = 0.5 * p[K] * (l - p[L0]) * (l - p[L0]);
+    if (grav) {
+        double ax = g * sin(a), ay = -g * cos(a);
+        V -= p[M1] * (ax * x1 + ay * y1) + p[M2] * (ax * x2 + ay * y2);
+    }
+    return V;
+}
+
+static void test_rhs(void)
+{
+    const struct cl_system *sys = cl_registry_system("spring_pendulum");
+    double worst[8] = {0};
+    for (int combo = 0; combo < 8; combo++) {
+        for (int trial = 0; trial < 200; trial++) {
+            struct cl_model m = {0};
+            m.sys = sys;
+            m.neq = 4;
+            m.p[K] = urand(1, 50);
+            m.p[M1] = urand(0.3, 5);
+            m.p[M2] = urand(0.3, 5);
+            m.p[R1] = urand(0.3, 2);
+            m.p[R2] = urand(0.3, 2);
+            m.p[L0] = urand(0, 3);
+            m.p[MM] = m.p[R1] + m.p[R2] + urand(0.5, 3); /* masses cannot meet */
+            double g = urand(1, 12), a = urand(-M_PI, M_PI), c1 = urand(0, 1), c2 = urand(0, 1);
+            double A = urand(-3, 3), w = urand(0.1, 5), t = urand(0, 100);
+            for (int e = 0; e < 3; e++) {
+                if (combo & (1 << e)) {
+                    m.active[m.n_active] = &sys->effects[e];
+                    double *q = m.q[m.n_active++];
+                    if (e == 0) {
+                        q[0] = g, q[1] = a;
+                    } else if (e == 1) {
+                        q[0] = c1, q[1] = c2;
+                    } else {
+                        q[0] = A, q[1] = w;
+                    }
+                }
+            }
+            double y[4] = {urand(-M_PI, M_PI), urand(-3, 3), urand(-M_PI, M_PI), urand(-3, 3)};
+            double f[4];
+            cl_model_rhs(t, y, f, &m);
+            /* Euler-Lagrange: m_i r_i^2 q_i'' = -dV/dq_i + Q_i (T is diagonal and constant). */
+            double want[4], h = 1e-5;
+            for (int i = 0; i < 2; i++) {
+                int qi = 2 * i;
+                double yp[4], ym[4];
+                memcpy(yp, y, sizeof yp);
+                memcpy(ym, y, sizeof ym);
+                yp[qi] += h;
+                ym[qi] -= h;
+                double dV = (potential(yp, m.p, combo & 1, g, a) - potential(ym, m.p, combo & 1, g, a)) / (2 * h);
+                double Q = 0;
+                if (combo & 2) {
+                    Q -= (i == 0 ? c1 : c2) * y[qi + 1];
+                }
+                if ((combo & 4) && i == 0) {
+                    Q += A * cos(w * t);
+                }
+                double inertia = i == 0 ? m.p[M1] * m.p[R1] * m.p[R1] : m.p[M2] * m.p[R2] * m.p[R2];
+                want[qi] = y[qi + 1];
+                want[qi + 1] = (-dV + Q) / inertia;
+            }
+            double scale = fabs(want[1]) + fabs(want[3]) + 1e-3;
+            for (int i = 0; i < 4; i++) {
+                double d = fabs(f[i] - want[i]) / scale;
+                if (d > worst[combo]) {
+                    worst[combo] = d;
+                }
+            }
+        }
+        check_le(worst[combo], 1e-6, "rhs = Euler-Lagrange, 200 random states (gravity %s, damping %s, drive %s)",
+                 combo & 1 ? "on" : "off", combo & 2 ? "on" : "off", combo & 4 ? "on" : "off");
+    }
+}
+
+static void test_jacobian(void)
+{
+    const struct cl_system *sys = cl_registry_system("spring_pendulum");
+    for (int combo = 0; combo < 8; combo++) {
+        double worst = 0;
+        for (int trial = 0; trial < 200; trial++) {
+            struct cl_model m = {0};
+            m.sys = sys;
+            m.neq = 4;
+            double p[7] = {urand(1, 50), urand(0.3, 5), urand(0.3, 5), urand(0.3, 2), urand(0.3, 2), urand(0, 3), 0};
+            p[MM] = p[R1] + p[R2] + urand(0.5, 3);
+            memcpy(m.p, p, sizeof p);
+            for (int e = 0; e < 3; e++) {
+                if (combo & (1 << e)) {
+                    m.active[m.n_active] = &sys->effects[e];
+                    m.q[m.n_active][0] = urand(0.1, 5);
+                    m.q[m.n_active][1] = urand(-2, 2);
+                    m.n_active++;
+                }
+            }
+            double y[4] = {urand(-M_PI, M_PI), urand(-3, 3), urand(-M_PI, M_PI), urand(-3, 3)};
+            double J[16], t = urand(0, 10), jmax = 0;
+            cl_model_jac(t, y, J, &m);
+            for (int i = 0; i < 16; i++) {
+                jmax = fmax(jmax, fabs(J[i]));
+            }
+            for (int j = 0; j < 4; j++) {
+                double yp[4], ym[4], fp[4], fm[4], h = 1e-6 * (1 + fabs(y[j]));
+                memcpy(yp, y, sizeof yp);
+                memcpy(ym, y, sizeof ym);
+                yp[j] += h;
+                ym[j] -= h;
+                cl_model_rhs(t, yp, fp, &m);
+                cl_model_rhs(t, ym, fm, &m);
+                for (int i = 0; i < 4; i++) {
+                    double fd = (fp[i] - fm[i]) / (2 * h);
+                    worst = fmax(worst, fabs(J[i * 4 + j] - fd) / jmax);
+                }
+            }
+        }
+        check_le(worst, 1e-7, "analytic Jacobian = central differences, 200 random states (effects mask %d)", combo);
+    }
+}
+
+/* Effects that are off cost nothing: the model's effect list is empty and f equals the bare
+ * system's f bit for bit. */
+static void test_effects_off(void)
+{
+    const struct cl_system *sys = cl_registry_system("spring_pendulum");
+    struct cl_model m = {0};
+    m.sys = sys;
+    m.neq = 4;
+    for (int i = 0; sys->params[i].name; i++) {
+        m.p[i] = sys->params[i].def;
+    }
+    double y[4] = {2.385, -0.7, 3.0, 0.4}, f[4], g[4];
+    cl_model_rhs(1.25, y, f, &m);
+    sys->rhs(1.25, y, g, m.p);
+    check_true(m.n_active == 0 && memcmp(f, g, sizeof f) == 0, "no effect enabled: model rhs == system rhs bit for bit");
+}
+
+int main(void)
+{
+    srand(2385);
+    test_rhs();
+    test_jacobian();
+    test_effects_off();
+    return check_summary();
+}
