@@ -218,7 +218,7 @@ static enum cl_status integrate_once(const struct cl_scene *sc, const struct cl_
         if (traj && (st = cl_h5_table_append(traj, row, e)) != CL_OK) {
             break;
         }
-        if (o && o->progress && (k & 63) == 0 &&
+        if (o && o->progress &&
             o->progress((double)k / (double)(sc->samples - 1), o->progress_user)) {
             st = cl_error_set(e, CL_ERR_INTERRUPTED, "interrupted at t = %.17g", t);
             break;
