@@ -18,6 +18,7 @@ find_package(GSL 2.6 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+find_package(OpenMP REQUIRED COMPONENTS C)
 
 add_compile_definitions(_DEFAULT_SOURCE)
 add_compile_options(-Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
@@ -38,13 +39,13 @@ add_library(chaoslab_core STATIC
   src/status.c src/expr.c src/scene.c src/registry.c src/model.c
   src/system_spring_pendulum.c src/system_thesis_ivp.c
   src/methods.c src/integrator_arkode_erk.c src/integrator_cvode.c
-  src/run.c src/output_hdf5.c)
+  src/section.c src/run.c src/output_hdf5.c)
 target_include_directories(chaoslab_core PUBLIC include)
 target_compile_definitions(chaoslab_core PRIVATE
   CL_VERSION="${PROJECT_VERSION}" CL_GIT_REVISION="${CL_GIT_REVISION}"
   CL_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts" CL_GSL_VERSION="${GSL_VERSION}")
 target_link_libraries(chaoslab_core PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::nvecserial
-  GSL::gsl hdf5::hdf5 hdf5::hdf5_hl PkgConfig::INIH m)
+  GSL::gsl hdf5::hdf5 hdf5::hdf5_hl PkgConfig::INIH OpenMP::OpenMP_C m)
 
 add_executable(chaoslab src/main.c)
 target_link_libraries(chaoslab PRIVATE chaoslab_core)

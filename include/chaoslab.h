@@ -160,11 +160,48 @@ struct cl_method {
 
 extern const struct cl_method cl_methods[]; /* NULL-name-terminated */
 
+/* ===== Surfaces of section (section.c) ===== */
+
+#define CL_MAX_SURFACES 2
+
+/* A linear surface a . x = c over the state, crossed in a direction. */
+struct cl_surface {
+    double a[CL_MAX_DIM]; /* coefficients over the state names */
+    double c;             /* right-hand side */
+    int direction;        /* +1 up (a.x increasing), -1 down, 0 both */
+    char text[128];       /* as written in the scene, e.g. "gamma - theta = 0" */
+};
+
+/* One crossing found by an engine: on the true trajectory and on the surface. */
+struct cl_crossing {
+    int surface;                /* index into the surfaces the engine was given */
+    int direction;              /* +1 up, -1 down */
+    double t;                   /* crossing time */
+    double y[CL_MAX_DIM + 1];   /* state there (neq entries) */
+    double residual;            /* |a . y - c| after refinement */
+};
+
+/* Parse "gamma - theta = 0", "2*gamma = pi", "theta_dot = 0" over sys's state names.
+ * Returns 0, or -1 with a reason in why. */
+int cl_surface_parse(const struct cl_system *sys, const char *text, struct cl_surface *S, char *why,
+                     size_t why_len);
+/* Root functions for the engines: g[2k] = a_k . x - c_k (the surface), g[2k+1] = a_k . f (its
+ * time derivative, whose roots split steps so that two crossings inside one step are not
+ * missed). */
+int cl_surface_roots(struct cl_model *m, const struct cl_surface *S, int n, double t,
+                     const double *x, double *g);
+/* Move (t, x), a point on the true trajectory near surface S, exactly onto it with one RK4
+ * step of Henon's system (M. Henon, Physica D 5 (1982) 412): with s = a.x - c as independent
+ * variable, dx/ds = f/s', dt/ds = 1/s', one step of size -s(x). Returns 0, or -1 when s' = 0. */
+int cl_surface_henon(struct cl_model *m, const struct cl_surface *S, double *t, double *x);
+
 struct cl_integrator_opts {
     double rtol, atol;  /* relative, absolute tolerance (adaptive mode) */
     double dt;          /* fixed step [time unit]; 0 selects adaptive steps */
     long max_steps;     /* limit on steps over the whole run */
     int exact_outputs;  /* 1: stop exactly at every output time; 0: interpolate */
+    int nsurf;          /* number of surfaces to find crossings of (0: none) */
+    const struct cl_surface *surf; /* nsurf surfaces, not owned */
 };
 
 struct cl_stats {
@@ -174,6 +211,8 @@ struct cl_stats {
     long conv_failed; /* nonlinear solver convergence failures (CVODE) */
     long rhs_evals;   /* right-hand side evaluations */
     long jac_evals;   /* Jacobian evaluations (CVODE BDF) */
+    long root_evals;  /* root-function evaluations (each costs one RHS, counted in rhs_evals) */
+    long crossings;   /* surface crossings returned (both directions) */
     double last_step; /* size of the last step */
 };
 
@@ -185,8 +224,12 @@ struct cl_engine {
     void *(*create)(struct cl_model *m, const struct cl_method *meth,
                     const struct cl_integrator_opts *o, double t0, const double *y0,
                     struct cl_error *e);
-    /* Advance to tout; on success *t == tout and y holds the state there. */
+    /* Advance to tout; on success *t == tout and y holds the state there, or, when surfaces
+     * were given, the advance may stop earlier at a crossing (then crossing() returns 1 and
+     * the next advance continues towards tout). */
     enum cl_status (*advance)(void *s, double tout, double *t, double *y, struct cl_error *e);
+    /* 1 and *c filled if the last advance stopped at a crossing, else 0. */
+    int (*crossing)(void *s, struct cl_crossing *c);
     void (*stats)(void *s, struct cl_stats *st);
     void (*free)(void *s);
     /* Interpolation and exactness this engine gives at outputs for meth (for the summary). */
@@ -223,6 +266,7 @@ struct cl_key {
     const char *group, *name; /* scene key group.name */
     enum cl_type type;
     size_t offset;            /* into struct cl_scene */
+    size_t size;              /* size of that field (strings: capacity) */
     const char *def;          /* default as scene text; NULL: required */
     const char *unit;         /* unit or "" */
     const char *choices;      /* CL_T_CHOICE: "a|b|c" */
@@ -251,12 +295,36 @@ struct cl_scene {
     char outputs[16];                /* integrator.outputs: auto|exact|interpolate */
     double t_start, t_end;           /* time.start (default 0), time.end (required) [s] */
     long samples;                    /* time.samples: output times incl. both ends (default 1001) */
+    char transient_text[32];         /* time.transient: seconds or "N%" of the run (default 0) */
+    double transient;                /* resolved: outputs and crossings before t_start + transient are dropped [s] */
     char out_file[CL_PATH_MAX];      /* output.file (default: scene name with .h5) */
-    int out_trajectory;              /* output.trajectory (default on) */
+    char traj_mode[8];               /* output.trajectory: auto|on|off (auto: on unless a crossing analysis) */
+    int out_trajectory;              /* resolved output.trajectory */
     int out_work;                    /* output.work: integrate the work W (default off) */
+    char sect_text[128];             /* section.surface ("" = no section analysis) */
+    char sect_dir[8];                /* section.direction: up|down|both (default up) */
+    struct cl_surface section;       /* resolved section surface */
+    int has_section;
+    char bif_text[128];              /* bifurcation.surface ("" = none) */
+    char bif_dir[8];                 /* bifurcation.direction (default both) */
+    char bif_record_text[128];       /* bifurcation.record: state names (default: all) */
+    struct cl_surface bif;           /* resolved bifurcation surface */
+    int has_bif;
+    int bif_record[CL_MAX_DIM];      /* state indices recorded at bifurcation crossings */
+    int bif_nrecord;
+    double sens_threshold;           /* sensitivity.threshold: separation to report (0 = off) */
+    char sweep_key[96];              /* the swept key ("" = no sweep) */
+    char sweep_text[256];            /* its value as written, e.g. "range(0, pi, 0.1)" */
+    int sweep_n;                     /* members (0 = no sweep) */
+    double *sweep_values;            /* sweep_n values, owned */
     const struct cl_method *meth;    /* resolved integrator.method */
     char config[16384];              /* resolved configuration, "key = value" lines */
 };
+
+/* A copy of sc with the sweep's member i applied (shares sc's text and sweep values: do not
+ * free the copy). */
+enum cl_status cl_scene_member(const struct cl_scene *sc, int i, struct cl_scene *out,
+                               struct cl_error *e);
 
 /* Read and check a scene file plus --set overrides ("group.key=value"). On error e->msg is
  * "SCENE:LINE: KEY: what is wrong (expected ...)". sc->text is owned; free with cl_scene_free. */
@@ -316,6 +384,15 @@ struct cl_run_result {
     long rows;               /* trajectory rows written */
     char output_note[256];   /* how outputs were produced (interpolated or exact) */
     int exact_outputs;       /* 1 when stopping at every output */
+    int members;             /* sweep members run (1 without a sweep) */
+    int threads;             /* threads used */
+    long section_rows;       /* crossings written to /section */
+    long bif_rows;           /* points written to /bifurcation */
+    double max_residual;     /* max |surface(x*)| over the recorded crossings */
+    long duplicates;         /* crossings dropped as duplicates (same direction, same time) */
+    long direction_breaks;   /* two crossings in the same direction in a row (one missed) */
+    int sens_n;              /* members compared with member 0 (sensitivity) */
+    double sens_first_t;     /* earliest time a separation passed the threshold (NAN: never) */
 };
 
 /* Progress callback: fraction done in [0, 1]; return nonzero to interrupt. */
@@ -326,6 +403,7 @@ typedef void (*cl_sample_fn)(const double *row, int ncol, void *user);
 struct cl_run_opts {
     const char *out_path;    /* output file; NULL: the scene's output.file */
     int repeats;             /* time the integration this many times (default 1) */
+    int threads;             /* sweep members run in parallel on this many threads (0: all cores) */
     cl_progress_fn progress; /* may be NULL */
     void *progress_user;
     cl_sample_fn sample;     /* may be NULL */

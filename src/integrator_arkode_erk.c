@@ -28,6 +28,16 @@ struct erk {
     double rhs_fail_y[CL_MAX_DIM + 1];
     int fsal_fixed;           /* 1 when the false-FSAL workaround changed the table */
     char note[256];
+    struct cl_surface surf[CL_MAX_SURFACES]; /* surfaces of section (copies) */
+    int nsurf;
+    void *helper;             /* second ERKStep that re-integrates to each crossing, owned */
+    N_Vector yh;              /* its vector, owned */
+    ARKodeButcherTable table; /* the table both use, owned */
+    long root_evals;          /* root-function evaluations (one RHS each) */
+    long helper_nfe_done;     /* RHS evaluations of the helper */
+    int have_crossing;        /* the last advance stopped at a crossing */
+    long ncross;              /* crossings returned */
+    struct cl_crossing crossing;
 };
 
 static int erk_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
@@ -42,6 +52,13 @@ static int erk_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
         return -1; /* unrecoverable: f is undefined there */
     }
     return 0;
+}
+
+static int erk_g(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
+{
+    struct erk *s = ud;
+    s->root_evals++;
+    return cl_surface_roots(s->m, s->surf, s->nsurf, t, NV_DATA_S(y), g) ? -1 : 0;
 }
 
 static void erk_errhandler(int code, const char *module, const char *function, char *msg,
@@ -61,6 +78,15 @@ static void erk_free(void *p)
     }
     if (s->mem) {
         ERKStepFree(&s->mem);
+    }
+    if (s->helper) {
+        ERKStepFree(&s->helper);
+    }
+    if (s->table) {
+        ARKodeButcherTable_Free(s->table);
+    }
+    if (s->yh) {
+        N_VDestroy(s->yh);
     }
     if (s->y) {
         N_VDestroy(s->y);
@@ -163,7 +189,18 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
     snprintf(s->note, sizeof s->note, "%s%s, Hermite degree %d",
              o->exact_outputs ? "exact (stop time at every output)" : "interpolated",
              s->fsal_fixed ? "; false-FSAL workaround: one FSAL stage appended" : "", degree);
-    ARKodeButcherTable_Free(B);
+    if (o->nsurf > 0) {
+        int dirs[2 * CL_MAX_SURFACES] = {0};
+        s->nsurf = o->nsurf < CL_MAX_SURFACES ? o->nsurf : CL_MAX_SURFACES;
+        memcpy(s->surf, o->surf, (size_t)s->nsurf * sizeof *s->surf);
+        if (ERKStepRootInit(s->mem, 2 * s->nsurf, erk_g) != 0 ||
+            ERKStepSetRootDirection(s->mem, dirs) != 0) {
+            cl_error_set(e, CL_ERR_SOLVER, "ERKStepRootInit failed: %s", s->solver_msg);
+            goto fail;
+        }
+        ERKStepSetNoInactiveRootWarn(s->mem);
+    }
+    s->table = B;
     cl_tableau_free(&tab);
     return s;
 fail:
@@ -187,6 +224,70 @@ static void format_state(char *buf, size_t len, const struct cl_model *m, const 
     }
 }
 
+/* Put a root ERKStep reported onto the true trajectory: re-integrate from the exact start of
+ * the step that holds it (y_n from the interpolant at tau = -1, exact) to t_root with a second
+ * ERKStep and a stop time, then one Henon step onto the surface (NOTES-SUNDIALS §3, recipe B:
+ * crossings to 1e-15..1e-12 instead of the interpolant's 1e-10..4e-8). */
+static enum cl_status refine(struct erk *s, int k, double troot, struct cl_error *e)
+{
+    double tcur = 0, h = 0, tr = 0;
+    int neq = s->m->neq;
+    ERKStepGetCurrentTime(s->mem, &tcur);
+    ERKStepGetLastStep(s->mem, &h);
+    if (!s->helper) {
+        if (!(s->yh = N_VClone(s->y)) || !(s->helper = ERKStepCreate(erk_rhs, tcur - h, s->y, s->ctx))) {
+            return cl_error_set(e, CL_ERR_NOMEM, "cannot create the section helper integrator");
+        }
+        ERKStepSetErrHandlerFn(s->helper, erk_errhandler, s);
+        ERKStepSetUserData(s->helper, s);
+        ERKStepSetTable(s->helper, s->table);
+        if (s->o.dt > 0.0) {
+            ERKStepSetFixedStep(s->helper, s->o.dt);
+        } else {
+            ERKStepSStolerances(s->helper, s->o.rtol, s->o.atol);
+        }
+        ERKStepSetInterpolantDegree(s->helper, 3);
+        ERKStepSetMaxNumSteps(s->helper, -1);
+    }
+    ERKStepGetDky(s->mem, tcur - h, 0, s->yh);
+    long before = 0, after = 0;
+    ERKStepGetNumRhsEvals(s->helper, &before);
+    ERKStepReset(s->helper, tcur - h, s->yh);
+    if (s->o.dt > 0.0) {
+        ERKStepSetFixedStep(s->helper, s->o.dt);
+    }
+    double *yc = s->crossing.y;
+    if (troot > tcur - h) {
+        ERKStepSetStopTime(s->helper, troot);
+        int flag = ERKStepEvolve(s->helper, troot, s->yh, &tr, ARK_NORMAL);
+        if (flag < 0) {
+            return cl_error_set(e, CL_ERR_SOLVER, "re-integrating to the crossing at t = %.17g failed: %s",
+                                troot, s->solver_msg);
+        }
+    }
+    ERKStepGetNumRhsEvals(s->helper, &after);
+    s->helper_nfe_done += after - before;
+    memcpy(yc, NV_DATA_S(s->yh), (size_t)neq * sizeof *yc);
+    s->crossing.t = troot;
+    cl_surface_henon(s->m, &s->surf[k], &s->crossing.t, yc);
+    double r = -s->surf[k].c;
+    for (int i = 0; i < s->m->sys->dim; i++) {
+        r += s->surf[k].a[i] * yc[i];
+    }
+    s->crossing.residual = fabs(r);
+    s->crossing.surface = k;
+    return CL_OK;
+}
+
+static int erk_crossing(void *p, struct cl_crossing *c)
+{
+    struct erk *s = p;
+    if (s->have_crossing) {
+        *c = s->crossing;
+    }
+    return s->have_crossing;
+}
+
 static enum cl_status erk_advance(void *p, double tout, double *t, double *y, struct cl_error *e)
 {
     struct erk *s = p;
@@ -197,11 +298,39 @@ static enum cl_status erk_advance(void *p, double tout, double *t, double *y, st
         left = 1; /* let ERKStep report ARK_TOO_MUCH_WORK with its context */
     }
     ERKStepSetMaxNumSteps(s->mem, left);
-    if (s->o.exact_outputs) {
-        ERKStepSetStopTime(s->mem, tout);
-    }
     sunrealtype tret = 0;
-    int flag = ERKStepEvolve(s->mem, tout, s->y, &tret, ARK_NORMAL);
+    int flag;
+    s->have_crossing = 0;
+    for (;;) {
+        if (s->o.exact_outputs) {
+            ERKStepSetStopTime(s->mem, tout); /* one-shot in 6.4.1: set before every call */
+        }
+        flag = ERKStepEvolve(s->mem, tout, s->y, &tret, ARK_NORMAL);
+        if (flag != ARK_ROOT_RETURN) {
+            break;
+        }
+        int rf[2 * CL_MAX_SURFACES] = {0}, k = -1;
+        ERKStepGetRootInfo(s->mem, rf);
+        for (int i = 0; i < s->nsurf; i++) {
+            if (rf[2 * i] != 0) {
+                k = i;
+                break;
+            }
+        }
+        if (k < 0) {
+            continue; /* an extremum of a surface function: it only splits the step */
+        }
+        enum cl_status st = refine(s, k, tret, e);
+        if (st != CL_OK) {
+            return st;
+        }
+        s->crossing.direction = rf[2 * k] > 0 ? 1 : -1;
+        s->have_crossing = 1;
+        s->ncross++;
+        *t = s->crossing.t;
+        memcpy(y, s->crossing.y, (size_t)s->m->neq * sizeof(double));
+        return CL_OK;
+    }
     *t = tret;
     if (flag < 0) {
         char st[512], *name = ERKStepGetReturnFlagName(flag);
@@ -241,7 +370,9 @@ static void erk_stats(void *p, struct cl_stats *st)
     ERKStepGetNumErrTestFails(s->mem, &v);
     st->failed = v;
     ERKStepGetNumRhsEvals(s->mem, &v);
-    st->rhs_evals = v;
+    st->rhs_evals = v + s->root_evals + s->helper_nfe_done;
+    st->root_evals = s->root_evals;
+    st->crossings = s->ncross;
     sunrealtype h = 0;
     ERKStepGetLastStep(s->mem, &h);
     st->last_step = h;
@@ -257,6 +388,7 @@ const struct cl_engine cl_engine_arkode_erk = {
     .doc = "SUNDIALS ARKODE ERKStep, explicit Runge-Kutta",
     .create = erk_create,
     .advance = erk_advance,
+    .crossing = erk_crossing,
     .stats = erk_stats,
     .free = erk_free,
     .output_note = erk_note,

@@ -7,6 +7,7 @@
 
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
+#include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,7 +30,28 @@ struct cv {
     int rhs_failed;
     double rhs_fail_t;
     char note[160];
+    struct cl_surface surf[CL_MAX_SURFACES];
+    int nsurf;
+    long root_evals, ncross;
+    int have_crossing;
+    struct cl_crossing crossing;
 };
+
+static int cv_g(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
+{
+    struct cv *s = ud;
+    s->root_evals++;
+    return cl_surface_roots(s->m, s->surf, s->nsurf, t, NV_DATA_S(y), g) ? -1 : 0;
+}
+
+static int cv_crossing(void *p, struct cl_crossing *c)
+{
+    struct cv *s = p;
+    if (s->have_crossing) {
+        *c = s->crossing;
+    }
+    return s->have_crossing;
+}
 
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 {
@@ -151,6 +173,16 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
             goto fail;
         }
     }
+    if (o->nsurf > 0) {
+        int dirs[2 * CL_MAX_SURFACES] = {0};
+        s->nsurf = o->nsurf < CL_MAX_SURFACES ? o->nsurf : CL_MAX_SURFACES;
+        memcpy(s->surf, o->surf, (size_t)s->nsurf * sizeof *s->surf);
+        if (CVodeRootInit(s->mem, 2 * s->nsurf, cv_g) != 0 || CVodeSetRootDirection(s->mem, dirs) != 0) {
+            cl_error_set(e, CL_ERR_SOLVER, "CVodeRootInit failed: %s", s->solver_msg);
+            goto fail;
+        }
+        CVodeSetNoInactiveRootWarn(s->mem);
+    }
     snprintf(s->note, sizeof s->note, "%s",
              o->exact_outputs ? "exact (stop time at every output)"
                               : "interpolated (CVODE interpolant of the current order)");
@@ -171,11 +203,47 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
     CVodeGetNumSteps(s->mem, &nst);
     long left = s->o.max_steps - nst;
     CVodeSetMaxNumSteps(s->mem, left > 0 ? left : 1);
-    if (s->o.exact_outputs) {
-        CVodeSetStopTime(s->mem, tout);
-    }
     sunrealtype tret = 0;
-    int flag = CVode(s->mem, tout, s->y, &tret, CV_NORMAL);
+    int flag;
+    s->have_crossing = 0;
+    for (;;) {
+        if (s->o.exact_outputs) {
+            CVodeSetStopTime(s->mem, tout);
+        }
+        flag = CVode(s->mem, tout, s->y, &tret, CV_NORMAL);
+        if (flag != CV_ROOT_RETURN) {
+            break;
+        }
+        int rf[2 * CL_MAX_SURFACES] = {0}, k = -1;
+        CVodeGetRootInfo(s->mem, rf);
+        for (int i = 0; i < s->nsurf; i++) {
+            if (rf[2 * i] != 0) {
+                k = i;
+                break;
+            }
+        }
+        if (k < 0) {
+            continue;
+        }
+        /* CVODE's root state comes from its interpolant of the current order (accurate to about
+         * the tolerance); one Henon step puts it on the surface. */
+        struct cl_crossing *c = &s->crossing;
+        c->t = tret;
+        memcpy(c->y, NV_DATA_S(s->y), (size_t)s->m->neq * sizeof(double));
+        cl_surface_henon(s->m, &s->surf[k], &c->t, c->y);
+        double r = -s->surf[k].c;
+        for (int i = 0; i < s->m->sys->dim; i++) {
+            r += s->surf[k].a[i] * c->y[i];
+        }
+        c->residual = fabs(r);
+        c->surface = k;
+        c->direction = rf[2 * k] > 0 ? 1 : -1;
+        s->have_crossing = 1;
+        s->ncross++;
+        *t = c->t;
+        memcpy(y, c->y, (size_t)s->m->neq * sizeof(double));
+        return CL_OK;
+    }
     *t = tret;
     if (flag < 0) {
         char *name = CVodeGetReturnFlagName(flag);
@@ -216,7 +284,9 @@ static void cv_stats(void *p, struct cl_stats *st)
     st->conv_failed = v;
     st->attempts = st->steps + st->failed + st->conv_failed;
     CVodeGetNumRhsEvals(s->mem, &v);
-    st->rhs_evals = v;
+    st->rhs_evals = v + s->root_evals;
+    st->root_evals = s->root_evals;
+    st->crossings = s->ncross;
     if (s->LS) {
         CVodeGetNumJacEvals(s->mem, &v);
         st->jac_evals = v;
@@ -238,6 +308,7 @@ const struct cl_engine cl_engine_cvode = {
     .doc = "SUNDIALS CVODE, variable-order Adams or BDF",
     .create = cv_create,
     .advance = cv_advance,
+    .crossing = cv_crossing,
     .stats = cv_stats,
     .free = cv_free,
     .output_note = cv_note,

@@ -35,7 +35,7 @@ static void help_main(void)
     printf("chaoslab - simulate chaotic mechanical systems from scene files (HDF5 out, gnuplot figures)\n\n"
            "usage: chaoslab COMMAND [ARGS]\n\n"
            "commands:\n"
-           "  run SCENE [-o OUT.h5] [--set GROUP.KEY=VALUE]... [--repeat N]   run a scene\n"
+           "  run SCENE [-o OUT.h5] [--set GROUP.KEY=VALUE]... [--threads N]   run a scene\n"
            "  dump OUT.h5 DATASET [--binary]      print a dataset as columns (gnuplot reads it)\n"
            "  info OUT.h5 [--attr NAME]           datasets, columns, units, provenance\n"
            "  plot OUT.h5 [-o DIR]                render the figures that fit the file (PNG)\n"
@@ -47,13 +47,18 @@ static void help_main(void)
 
 static void help_run(void)
 {
-    printf("usage: chaoslab run SCENE [-o OUT.h5] [--set GROUP.KEY=VALUE]... [--repeat N] [--quiet]\n\n"
+    printf("usage: chaoslab run SCENE [-o OUT.h5] [--set GROUP.KEY=VALUE]... [--threads N] [--repeat N] [--quiet]\n\n"
            "Integrates the scene and writes an HDF5 file (default: output.file, else SCENE's name\n"
            "with .h5). The file is written under a temporary name and renamed into place on\n"
            "success only: a failed run leaves an existing file untouched. --set values are read\n"
            "exactly like values in the file (expressions such as 3*pi/4 work). --repeat N times the\n"
            "integration N times and records the median, min and max wall time. Progress goes to\n"
-           "stderr when it is a terminal.\n\n");
+           "stderr when it is a terminal.\n"
+           "A sweep gives one numeric key a list or a range instead of a value:\n"
+           "  initial.gamma = range(0, pi, 0.01)      or      initial.gamma = [1, 1.0001]\n"
+           "Members run in parallel on --threads N threads (default: all cores); the datasets do not\n"
+           "depend on the thread count. Every dataset of a sweep starts with a column named after the\n"
+           "swept key.\n\n");
     cl_scene_print_keys(stdout);
 }
 
@@ -134,10 +139,19 @@ static int cmd_list(void)
     printf("  (\"both\": adaptive with rtol/atol, or fixed with integrator.dt. Tables affected by the\n"
            "   SUNDIALS %s false-FSAL bug get a genuine FSAL stage appended%s.)\n",
            cl_versions_libs(), cl_sundials_has_false_fsal_bug() ? " (active in this build)" : " (not needed in this build)");
-    printf("\nanalyses:\n  (none yet: trajectories only)\n");
+    printf("\nanalyses:\n"
+           "  section      section.surface = \"gamma = 0\", section.direction = up|down|both: Poincare\n"
+           "               crossings by ARKODE/CVODE root finding, refined onto the true trajectory\n"
+           "  bifurcation  bifurcation.surface, .direction, .record: coordinates at every crossing after\n"
+           "               time.transient, one row per crossing, the swept value first\n"
+           "  sensitivity  sensitivity.threshold with a sweep of initial states: separation from member 0\n"
+           "  sweeps       any numeric key = range(start, stop, step) or [v1, v2, ...]\n");
     printf("\noutputs:\n"
-           "  /trajectory   output.trajectory = on: t, state, [work], energy, energy_rel_error,\n"
-           "                [energy_balance_error] at time.samples equally spaced times\n");
+           "  /trajectory   t, state, [work], energy, energy_rel_error, [energy_balance_error] at time.samples times\n"
+           "  /section      t, state, direction (+1/-1) at each recorded crossing\n"
+           "  /bifurcation  recorded coordinates at each crossing of the bifurcation surface\n"
+           "  /separation   t, |x_i(t) - x_0(t)| per sweep member; /sensitivity: when it passed the threshold\n"
+           "  (with a sweep every dataset starts with the swept key's value)\n");
     return 0;
 }
 
@@ -200,7 +214,7 @@ static int cmd_run(int argc, char **argv)
 {
     const char *scene = NULL, *out = NULL;
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    int nsets = 0, repeats = 1, quiet = 0;
+    int nsets = 0, repeats = 1, quiet = 0, threads = 0;
     struct cl_error e = {CL_OK, ""};
     if (!sets) {
         return 1;
@@ -230,6 +244,12 @@ static int cmd_run(int argc, char **argv)
             if (++i >= argc || (repeats = (int)strtol(argv[i], &end, 10)) < 1 || *end || repeats > 1000) {
                 free(sets);
                 return usage_error("run", "--repeat needs a count from 1 to 1000");
+            }
+        } else if (strcmp(a, "--threads") == 0 || strcmp(a, "-j") == 0) {
+            char *end;
+            if (++i >= argc || (threads = (int)strtol(argv[i], &end, 10)) < 1 || *end || threads > 1024) {
+                free(sets);
+                return usage_error("run", "--threads needs a count from 1 to 1024");
             }
         } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
             quiet = 1;
@@ -261,7 +281,7 @@ static int cmd_run(int argc, char **argv)
     }
     free(sets);
     struct progress pr = {isatty(2), 0, wall_now()};
-    struct cl_run_opts o = {out, repeats, on_progress, &pr, NULL, NULL};
+    struct cl_run_opts o = {out, repeats, threads, on_progress, &pr, NULL, NULL};
     struct cl_run_result r;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
@@ -281,8 +301,18 @@ static int cmd_run(int argc, char **argv)
         human_time(r.wall_min, wmin, sizeof wmin);
         human_time(r.wall_max, wmax, sizeof wmax);
         printf("%s: %s\n", prog, scene);
-        printf("  system    %s, t = %g .. %g s, %ld output times\n", sc->sys->name, sc->t_start,
-               sc->t_end, sc->samples);
+        printf("  system    %s, t = %g .. %g s", sc->sys->name, sc->t_start, sc->t_end);
+        if (sc->out_trajectory || sc->sens_threshold > 0) {
+            printf(", %ld output times", sc->samples);
+        }
+        if (sc->transient > 0) {
+            printf(", first %g s dropped", sc->transient);
+        }
+        printf("\n");
+        if (sc->sweep_n) {
+            printf("  sweep     %s = %s: %d members on %d thread%s\n", sc->sweep_key, sc->sweep_text,
+                   r.members, r.threads, r.threads == 1 ? "" : "s");
+        }
         printf("  method    %s (%s, order %d", m->name, cl_registry_engine_name(m->engine), m->q);
         if (m->p > 0) {
             printf("(%d)", m->p);
@@ -296,6 +326,25 @@ static int cmd_run(int argc, char **argv)
             printf("), adaptive, rtol = %g, atol = %g\n", sc->rtol, sc->atol);
         }
         printf("  outputs   %s\n", r.output_note);
+        if (sc->has_section || sc->has_bif) {
+            printf("  crossings %ld found", r.stats.crossings);
+            if (sc->has_section) {
+                printf("; /section %ld (%s, %s)", r.section_rows, sc->section.text, sc->sect_dir);
+            }
+            if (sc->has_bif) {
+                printf("; /bifurcation %ld (%s, %s)", r.bif_rows, sc->bif.text, sc->bif_dir);
+            }
+            printf("\n            max |surface(x)| = %.1e after refinement; %ld duplicates dropped, %ld direction breaks\n",
+                   r.max_residual, r.duplicates, r.direction_breaks);
+        }
+        if (sc->sens_threshold > 0) {
+            if (isnan(r.sens_first_t)) {
+                printf("  separation never reached %g for %d member(s) (see /sensitivity)\n", sc->sens_threshold, r.sens_n);
+            } else {
+                printf("  separation passed %g first at t = %.6g s (%d member(s) compared; /separation, /sensitivity)\n",
+                       sc->sens_threshold, r.sens_first_t, r.sens_n);
+            }
+        }
         printf("  counters  %ld steps, %ld attempts, %ld rejected, %ld RHS evaluations", r.stats.steps,
                r.stats.attempts, r.stats.failed, r.stats.rhs_evals);
         if (r.stats.jac_evals) {
@@ -315,7 +364,11 @@ static int cmd_run(int argc, char **argv)
         } else {
             printf("  wall time %s (one run; --repeat N for a median)\n", w);
         }
-        printf("  wrote     %s (/trajectory %ld rows)\n", out ? out : sc->out_file, r.rows);
+        printf("  wrote     %s", out ? out : sc->out_file);
+        if (sc->out_trajectory) {
+            printf(" (/trajectory %ld rows)", r.rows);
+        }
+        printf("\n");
     }
     cl_scene_free(sc);
     free(sc);

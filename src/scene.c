@@ -24,7 +24,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#define OFF(f) offsetof(struct cl_scene, f)
+#define OFF(f) offsetof(struct cl_scene, f), sizeof(((struct cl_scene *)0)->f)
+#define OFFSET(f) offsetof(struct cl_scene, f)
 
 /* The smallest relative tolerance chaoslab accepts: below ~5 ulps the error test is decided
  * by the rounding of the stage sums, not by the truncation error it is meant to control. */
@@ -52,13 +53,27 @@ const struct cl_key cl_scene_keys[] = {
      "final time, > time.start (required)"},
     {"time", "samples", CL_T_LONG, OFF(samples), "1001", "1", NULL, 2, 0,
      "number of equally spaced output times, both ends included, >= 2"},
+    {"time", "transient", CL_T_STRING, OFF(transient_text), "0", "s or %", NULL, 0, 0,
+     "drop outputs and crossings before time.start + transient; seconds, or \"20%\" of the run"},
+    {"section", "surface", CL_T_STRING, OFF(sect_text), "", "", NULL, 0, 0,
+     "Poincare section: a linear surface over the state, e.g. \"gamma = 0\" or \"gamma - theta = 0\"; writes /section"},
+    {"section", "direction", CL_T_CHOICE, OFF(sect_dir), "up", "", "up|down|both", 0, 0,
+     "crossing direction recorded: up (surface function increasing), down, both"},
+    {"bifurcation", "surface", CL_T_STRING, OFF(bif_text), "", "", NULL, 0, 0,
+     "bifurcation diagram: surface whose crossings record points (thesis: \"theta_dot = 0\"); writes /bifurcation"},
+    {"bifurcation", "direction", CL_T_CHOICE, OFF(bif_dir), "both", "", "up|down|both", 0, 0,
+     "crossing direction recorded"},
+    {"bifurcation", "record", CL_T_STRING, OFF(bif_record_text), "", "", NULL, 0, 0,
+     "state names recorded at each crossing, comma-separated (default: all)"},
+    {"sensitivity", "threshold", CL_T_DOUBLE, OFF(sens_threshold), "0", "state units", NULL, 0, 0,
+     "with a sweep: write /separation |x_i(t) - x_0(t)| against member 0 and report when it passes this (0 = off)"},
     {"output", "file", CL_T_STRING, OFF(out_file), "", "", NULL, 0, 0,
      "HDF5 output file; default: the scene's name with .h5, in the current directory"},
-    {"output", "trajectory", CL_T_BOOL, OFF(out_trajectory), "on", "", NULL, 0, 0,
-     "write /trajectory (state, energy and its error at every output time)"},
+    {"output", "trajectory", CL_T_CHOICE, OFF(traj_mode), "auto", "", "auto|on|off",  0, 0,
+     "write /trajectory (state, energy and its error at every output time); auto: on unless the scene has a section or bifurcation analysis"},
     {"output", "work", CL_T_BOOL, OFF(out_work), "off", "", NULL, 0, 0,
      "integrate the work W of the non-conservative effects (one extra state) and write it"},
-    {NULL, NULL, 0, 0, NULL, NULL, NULL, 0, 0, NULL},
+    {NULL, NULL, 0, 0, 0, NULL, NULL, NULL, 0, 0, NULL},
 };
 
 /* ---- pass 1: collect entries ---- */
@@ -361,7 +376,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
             }
             return 0;
         case CL_T_STRING: {
-            size_t cap = k->offset == OFF(out_file) ? CL_PATH_MAX : CL_NAME_MAX;
+            size_t cap = k->size;
             if (parse_string(v, field, cap) != 0) {
                 snprintf(what, wl, "'%s' is not a valid string (expected text, optionally in "
                                    "double quotes, shorter than %zu characters)", v, cap);
@@ -378,7 +393,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
                     const char *bar = strchr(c, '|');
                     size_t cl = bar ? (size_t)(bar - c) : strlen(c);
                     if (cl == n && n && strncmp(c, tmp, n) == 0) {
-                        snprintf(field, 16, "%.15s", tmp);
+                        snprintf(field, k->size, "%s", tmp);
                         return 0;
                     }
                     c = bar ? bar + 1 : NULL;
@@ -511,6 +526,10 @@ static void append_config(struct cl_scene *sc, size_t *n, const char *key, const
 static void build_config(struct cl_scene *sc)
 {
     size_t n = 0;
+    if (sc->sweep_n) {
+        n += (size_t)snprintf(sc->config, sizeof sc->config, "# sweep: %s = %s (%d members; the value below is member 0)\n",
+                              sc->sweep_key, sc->sweep_text, sc->sweep_n);
+    }
     char key[128], val[CL_PATH_MAX + 8];
     const struct cl_system *sys = sc->sys;
     for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
@@ -553,6 +572,204 @@ static void build_config(struct cl_scene *sc)
             append_config(sc, &n, key, val, sys->effects[i].params[j].unit);
         }
     }
+}
+
+#define CL_SWEEP_MAX 1000000
+
+static int is_sweep(const char *v)
+{
+    return strncmp(v, "range(", 6) == 0 || v[0] == '[';
+}
+
+static int numeric_ref(const struct keyref *ref)
+{
+    return ref->kind == K_PARAM || ref->kind == K_INITIAL || ref->kind == K_EFFECT_PARAM ||
+           (ref->kind == K_TABLE && (ref->k->type == CL_T_DOUBLE || ref->k->type == CL_T_LONG));
+}
+
+/* Split "a, b, c" at top-level commas into at most max parts of at most 128 characters. */
+static int split_commas(const char *v, char parts[][128], int max)
+{
+    int n = 0, depth = 0;
+    const char *b = v;
+    for (const char *p = v;; p++) {
+        if (*p == '(' || *p == '[') {
+            depth++;
+        } else if (*p == ')' || *p == ']') {
+            depth--;
+        }
+        if ((*p == ',' && depth == 0) || *p == '\0') {
+            if (n == max || p - b >= 128) {
+                return -1;
+            }
+            snprintf(parts[n], 128, "%.*s", (int)(p - b), b);
+            n++;
+            if (!*p) {
+                break;
+            }
+            b = p + 1;
+        }
+    }
+    return n;
+}
+
+/* "range(start, stop, step)" (stop included when it lies on the grid, to 1e-9 step) or
+ * "[v1, v2, ...]": the member values. Returns the count, or -1 with what[] filled. */
+static int parse_sweep(const char *v, double **out, char *what, size_t wl)
+{
+    char body[256], parts[4][128], why[160];
+    size_t n = strlen(v);
+    int isrange = strncmp(v, "range(", 6) == 0;
+    if ((isrange && v[n - 1] != ')') || (!isrange && v[n - 1] != ']') || n >= sizeof body) {
+        snprintf(what, wl, "'%s' is not a sweep (expected range(start, stop, step) or [v1, v2, ...])", v);
+        return -1;
+    }
+    snprintf(body, sizeof body, "%.*s", (int)(n - (isrange ? 7 : 2)), v + (isrange ? 6 : 1));
+    if (isrange) {
+        double a[3];
+        if (split_commas(body, parts, 4) != 3) {
+            snprintf(what, wl, "'%s': expected range(start, stop, step)", v);
+            return -1;
+        }
+        for (int i = 0; i < 3; i++) {
+            if (cl_expr_eval(parts[i], &a[i], why, sizeof why) != 0) {
+                snprintf(what, wl, "'%s': %s", parts[i], why);
+                return -1;
+            }
+        }
+        if (a[2] == 0.0 || (a[1] - a[0]) / a[2] < -1e-9) {
+            snprintf(what, wl, "'%s': the step must be nonzero and lead from start to stop", v);
+            return -1;
+        }
+        double cnt = floor((a[1] - a[0]) / a[2] + 1e-9) + 1;
+        if (cnt > CL_SWEEP_MAX) {
+            snprintf(what, wl, "'%s' has %.0f members (expected at most %d)", v, cnt, CL_SWEEP_MAX);
+            return -1;
+        }
+        *out = malloc((size_t)cnt * sizeof **out);
+        if (!*out) {
+            snprintf(what, wl, "out of memory");
+            return -1;
+        }
+        for (int i = 0; i < (int)cnt; i++) {
+            (*out)[i] = a[0] + i * a[2]; /* from the index, no accumulated rounding */
+        }
+        return (int)cnt;
+    }
+    int cap = 4096;
+    char(*items)[128] = malloc((size_t)cap * sizeof *items);
+    int m = items ? split_commas(body, items, cap) : -1;
+    if (m <= 0) {
+        free(items);
+        snprintf(what, wl, "'%s': expected [v1, v2, ...] with at most %d values", v, cap);
+        return -1;
+    }
+    *out = malloc((size_t)m * sizeof **out);
+    for (int i = 0; i < m; i++) {
+        if (cl_expr_eval(items[i], &(*out)[i], why, sizeof why) != 0) {
+            snprintf(what, wl, "'%s': %s", items[i], why);
+            free(items);
+            free(*out);
+            *out = NULL;
+            return -1;
+        }
+    }
+    free(items);
+    return m;
+}
+
+/* Resolve time.transient, the analyses and the trajectory switch (after all keys are read). */
+static int resolve_analyses(struct cl_scene *sc, char *key, size_t kl, char *what, size_t wl)
+{
+    const struct cl_system *sys = sc->sys;
+    char why[256];
+    size_t n = strlen(sc->transient_text);
+    double x;
+    snprintf(key, kl, "time.transient");
+    if (n && sc->transient_text[n - 1] == '%') {
+        char num[32];
+        snprintf(num, sizeof num, "%.*s", (int)(n - 1), sc->transient_text);
+        if (cl_expr_eval(num, &x, why, sizeof why) != 0 || x < 0 || x >= 100) {
+            snprintf(what, wl, "'%s' (expected seconds, or a percentage in [0, 100) such as 20%%)", sc->transient_text);
+            return -1;
+        }
+        sc->transient = (sc->t_end - sc->t_start) * x / 100.0;
+    } else {
+        if (cl_expr_eval(sc->transient_text, &x, why, sizeof why) != 0 || x < 0 || x >= sc->t_end - sc->t_start) {
+            snprintf(what, wl, "'%s' (expected seconds in [0, time.end - time.start), or a percentage such as 20%%)",
+                     sc->transient_text);
+            return -1;
+        }
+        sc->transient = x;
+    }
+    static const char *dirs[] = {"down", "both", "up"};
+    for (int pass = 0; pass < 2; pass++) {
+        const char *text = pass ? sc->bif_text : sc->sect_text;
+        const char *dir = pass ? sc->bif_dir : sc->sect_dir;
+        struct cl_surface *S = pass ? &sc->bif : &sc->section;
+        if (!text[0]) {
+            continue;
+        }
+        snprintf(key, kl, "%s.surface", pass ? "bifurcation" : "section");
+        S->direction = 0;
+        for (int d = 0; d < 3; d++) {
+            if (strcmp(dir, dirs[d]) == 0) {
+                S->direction = d - 1;
+            }
+        }
+        if (cl_surface_parse(sys, text, S, what, wl) != 0) {
+            return -1;
+        }
+        *(pass ? &sc->has_bif : &sc->has_section) = 1;
+    }
+    sc->bif_nrecord = 0;
+    if (sc->has_bif) {
+        char parts[CL_MAX_DIM + 1][128];
+        snprintf(key, kl, "bifurcation.record");
+        int m = sc->bif_record_text[0] ? split_commas(sc->bif_record_text, parts, CL_MAX_DIM + 1) : 0;
+        if (m < 0) {
+            snprintf(what, wl, "'%s' (expected state names separated by commas)", sc->bif_record_text);
+            return -1;
+        }
+        for (int i = 0; i < m; i++) {
+            char *b = parts[i];
+            trim(b);
+            int found = -1;
+            for (int j = 0; j < sys->dim; j++) {
+                if (strcmp(b, sys->state_names[j]) == 0) {
+                    found = j;
+                }
+            }
+            if (found < 0) {
+                snprintf(what, wl, "'%.100s' is not a state of %s (expected some of %s, ...)", b, sys->name,
+                         sys->state_names[0]);
+                return -1;
+            }
+            sc->bif_record[sc->bif_nrecord++] = found;
+        }
+        if (m == 0) {
+            for (int j = 0; j < sys->dim; j++) {
+                sc->bif_record[sc->bif_nrecord++] = j;
+            }
+        }
+    } else if (sc->bif_record_text[0]) {
+        snprintf(key, kl, "bifurcation.record");
+        snprintf(what, wl, "given without bifurcation.surface (expected a bifurcation surface too)");
+        return -1;
+    }
+    snprintf(key, kl, "sensitivity.threshold");
+    if (sc->sens_threshold > 0 && sc->sweep_n < 2) {
+        snprintf(what, wl, "needs a sweep of at least two initial states to compare (expected e.g. initial.gamma = [1, 1.0001])");
+        return -1;
+    }
+    snprintf(key, kl, "output.trajectory");
+    sc->out_trajectory = strcmp(sc->traj_mode, "on") == 0 ||
+                         (strcmp(sc->traj_mode, "auto") == 0 && !sc->has_section && !sc->has_bif);
+    if (!sc->out_trajectory && !sc->has_section && !sc->has_bif && sc->sens_threshold <= 0) {
+        snprintf(what, wl, "the scene asks for nothing (expected output.trajectory = on or an analysis)");
+        return -1;
+    }
+    return 0;
 }
 
 enum cl_status cl_scene_load(struct cl_scene *sc, const char *path, const char *const *sets,
@@ -672,7 +889,31 @@ enum cl_status cl_scene_load(struct cl_scene *sc, const char *path, const char *
                               where(sc, en->line, wb, sizeof wb), en->key, sys->name, hint);
             goto fail;
         }
-        if (set_value(sc, &refs[ki], en->value, what, sizeof what) != 0) {
+        if (is_sweep(en->value) && numeric_ref(&refs[ki])) {
+            if (sc->sweep_n) {
+                st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: a second sweep (expected one swept key; %s is swept already)",
+                                  where(sc, en->line, wb, sizeof wb), en->key, sc->sweep_key);
+                goto fail;
+            }
+            int m = parse_sweep(en->value, &sc->sweep_values, what, sizeof what);
+            for (int j = 0; m > 0 && j < m; j++) {
+                char num[40];
+                snprintf(num, sizeof num, "%.17g", sc->sweep_values[j]);
+                if (set_value(sc, &refs[ki], num, what, sizeof what) != 0) {
+                    m = -1;
+                }
+            }
+            if (m <= 0) {
+                st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: %s", where(sc, en->line, wb, sizeof wb), en->key, what);
+                goto fail;
+            }
+            char num[40];
+            snprintf(num, sizeof num, "%.17g", sc->sweep_values[0]);
+            set_value(sc, &refs[ki], num, what, sizeof what);
+            sc->sweep_n = m;
+            snprintf(sc->sweep_key, sizeof sc->sweep_key, "%s", en->key);
+            snprintf(sc->sweep_text, sizeof sc->sweep_text, "%s", en->value);
+        } else if (set_value(sc, &refs[ki], en->value, what, sizeof what) != 0) {
             st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: %s", where(sc, en->line, wb, sizeof wb), en->key, what);
             goto fail;
         }
@@ -740,11 +981,14 @@ enum cl_status cl_scene_load(struct cl_scene *sc, const char *path, const char *
             goto fail;
         }
     }
-    if (!sc->out_trajectory) {
-        int io = find_entry(r.ent, r.n, "output.trajectory");
-        st = cl_error_set(e, CL_ERR_SCENE, "%s: output.trajectory: the scene asks for nothing (expected output.trajectory = on)",
-                          where(sc, io >= 0 ? r.ent[io].line : -1, wb, sizeof wb));
-        goto fail;
+    {
+        char key[64];
+        if (resolve_analyses(sc, key, sizeof key, what, sizeof what) != 0) {
+            int ik = find_entry(r.ent, r.n, key);
+            st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: %s", where(sc, ik >= 0 ? r.ent[ik].line : -1, wb, sizeof wb),
+                              key, what);
+            goto fail;
+        }
     }
     if (!sc->out_file[0]) {
         default_out_file(sc);
@@ -756,6 +1000,8 @@ fail:
     free(r.ent);
     free(sc->text);
     sc->text = NULL;
+    free(sc->sweep_values);
+    sc->sweep_values = NULL;
     return st;
 }
 
@@ -763,6 +1009,31 @@ void cl_scene_free(struct cl_scene *sc)
 {
     free(sc->text);
     sc->text = NULL;
+    free(sc->sweep_values);
+    sc->sweep_values = NULL;
+}
+
+enum cl_status cl_scene_member(const struct cl_scene *sc, int i, struct cl_scene *out,
+                               struct cl_error *e)
+{
+    char keys[512][96]; /* local: members are made on several threads at once */
+    struct keyref refs[512];
+    char what[512], num[40];
+    memcpy(out, sc, sizeof *out);
+    if (!sc->sweep_n) {
+        return CL_OK;
+    }
+    int nk = all_keys(sc->sys, keys, refs, 512);
+    for (int j = 0; j < nk; j++) {
+        if (strcmp(keys[j], sc->sweep_key) == 0) {
+            snprintf(num, sizeof num, "%.17g", sc->sweep_values[i]);
+            if (set_value(out, &refs[j], num, what, sizeof what) != 0) {
+                return cl_error_set(e, CL_ERR_SCENE, "%s: %s member %d: %s", sc->path, sc->sweep_key, i, what);
+            }
+            return CL_OK;
+        }
+    }
+    return cl_error_set(e, CL_ERR_SCENE, "%s: swept key %s not found", sc->path, sc->sweep_key);
 }
 
 void cl_scene_model(const struct cl_scene *sc, struct cl_model *m)
