@@ -3,6 +3,7 @@
 #include "chaoslab.h"
 
 #include <errno.h>
+#include <sundials/sundials_config.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -132,8 +133,9 @@ static int cmd_list(void)
                m->doc);
     }
     printf("  (\"both\": adaptive with rtol/atol, or fixed with integrator.dt. Tables affected by the\n"
-           "   SUNDIALS %s false-FSAL bug get a genuine FSAL stage appended%s.)\n",
-           cl_versions_libs(), cl_sundials_has_false_fsal_bug() ? " (active in this build)" : " (not needed in this build)");
+           "   SUNDIALS < 6.7 false-FSAL bug get a genuine FSAL stage appended: %s.)\n",
+           cl_sundials_has_false_fsal_bug() ? "active, this build links SUNDIALS " SUNDIALS_VERSION
+                                            : "not needed with SUNDIALS " SUNDIALS_VERSION);
     printf("\nanalyses:\n  (none yet: trajectories only)\n");
     printf("\noutputs:\n"
            "  /trajectory   output.trajectory = on: t, state, [work], energy, energy_rel_error,\n"

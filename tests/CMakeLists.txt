@@ -6,3 +6,7 @@ foreach(t test_integrators test_system test_energy test_hdf5)
 endforeach()
 
 add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:chaoslab> ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Benchmark program for scripts/bench (not a test: no add_test).
+add_executable(bench_rhs bench_rhs.c)
+target_link_libraries(bench_rhs PRIVATE chaoslab_core)

@@ -11,8 +11,10 @@
  *   sundials_rhs_ns, ..._min    N_Vector callback -> cl_model_rhs, independent calls
  *   rhs_chain_ns, ..._min       cl_model_rhs where each state depends on the previous result
  *                               (latency: Runge-Kutta stages depend on each other like this)
- * The repetitions go round robin over the variants. Usage: bench_rhs [CALLS [REPS]]
- * (defaults 2000000 and 9). */
+ * The repetitions go round robin over the variants.
+ * Usage: bench_rhs [CALLS [REPS [STATES.txt]]]   (defaults 2000000, 9, and one state near the
+ * Fig 2.6 initial state). STATES.txt: `chaoslab dump OUT.h5 /trajectory` text; its states are
+ * evaluated in turn, which gives the cost along that orbit. */
 #include "chaoslab.h"
 
 #include <nvector/nvector_serial.h>
@@ -43,14 +45,55 @@ static double median(double *v, int n)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-/* The Fig 2.6 initial state [1.82, 0, pi, 0]; call i perturbs it by at most ~1e-2. */
+/* The states evaluated: the rows of a trajectory file, or else one state near the Fig 2.6
+ * initial state [1.82, 0, pi, 0]. The cost of sin/cos depends on the angles (glibc reduces
+ * larger arguments differently), so states from the actual orbit give the representative cost. */
+#define MAX_STATES 100000
+static double states[MAX_STATES][4];
+static long nstates = 0;
+
+/* Read rows "t gamma gamma_dot theta theta_dot ..." (chaoslab dump text; '#' lines skipped). */
+static int load_states(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        perror(path);
+        return -1;
+    }
+    char line[4096];
+    while (nstates < MAX_STATES && fgets(line, sizeof line, f)) {
+        double t, *y = states[nstates];
+        if (line[0] == '#') {
+            continue;
+        }
+        if (sscanf(line, "%lf %lf %lf %lf %lf", &t, &y[0], &y[1], &y[2], &y[3]) == 5) {
+            nstates++;
+        }
+    }
+    fclose(f);
+    if (nstates == 0) {
+        fprintf(stderr, "bench_rhs: %s: no state rows (expected t gamma gamma_dot theta theta_dot)\n", path);
+        return -1;
+    }
+    return 0;
+}
+
+/* State of call i: a stored state (cycling) with a perturbation of at most ~1e-6. */
 static void state(long i, double *y)
 {
-    double d = 1e-9 * (double)(i & 0xfffff);
-    y[0] = 1.82 + d;
-    y[1] = 0.3 - d;
-    y[2] = M_PI - 0.5 * d;
-    y[3] = -0.2 + d;
+    double d = 1e-9 * (double)(i & 0x3ff);
+    if (nstates > 0) {
+        const double *s = states[i % nstates];
+        y[0] = s[0] + d;
+        y[1] = s[1] - d;
+        y[2] = s[2] - 0.5 * d;
+        y[3] = s[3] + d;
+    } else {
+        y[0] = 1.82 + d;
+        y[1] = 0.3 - d;
+        y[2] = M_PI - 0.5 * d;
+        y[3] = -0.2 + d;
+    }
 }
 
 /* Keeps the compiler from treating the callee as known (everything goes through these). */
@@ -108,8 +151,8 @@ static double run(enum variant v, long calls, struct cl_model *m, N_Vector ny, N
                 y[j] += 1e-9 * dy[j];
             }
             acc += dy[1];
-            if ((i & 0xfffff) == 0xfffff) {
-                state(i, y); /* stay near the Fig 2.6 state */
+            if ((i & 0x3ff) == 0x3ff) {
+                state(i, y); /* stay near the stored states */
             }
         }
         break;
@@ -126,9 +169,12 @@ int main(int argc, char **argv)
 {
     long calls = argc > 1 ? strtol(argv[1], NULL, 10) : 2000000L;
     int reps = argc > 2 ? (int)strtol(argv[2], NULL, 10) : 9;
-    if (calls < 1 || reps < 1 || reps > 1000) {
-        fprintf(stderr, "usage: bench_rhs [CALLS [REPS]]  (CALLS >= 1, 1 <= REPS <= 1000)\n");
+    if (calls < 1 || reps < 1 || reps > 1000 || argc > 4) {
+        fprintf(stderr, "usage: bench_rhs [CALLS [REPS [STATES.txt]]]  (CALLS >= 1, 1 <= REPS <= 1000)\n");
         return 2;
+    }
+    if (argc > 3 && load_states(argv[3]) != 0) {
+        return 1;
     }
     const struct cl_system *sys = cl_registry_system("spring_pendulum");
     if (!sys) {
@@ -171,6 +217,11 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_rhs: cl_model_rhs counted %ld calls of %ld\n", m.nrhs, calls / 10 + 1);
     }
     printf("calls %ld\nreps %d\n", calls, reps);
+    if (nstates > 0) {
+        printf("states %ld (from %s)\n", nstates, argv[3]);
+    } else {
+        printf("states 1 (near the Fig 2.6 initial state)\n");
+    }
     /* Round robin over the variants, so that a slow phase of the machine hits all alike. */
     for (int r = 0; r < reps; r++) {
         for (int v = 0; v < NV; v++) {
