@@ -299,6 +299,9 @@ enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e);
 /* Print one root attribute's value. */
 enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out,
                                 struct cl_error *e);
+/* Print a dataset's "columns" attribute (space-separated names) and a newline. */
+enum cl_status cl_h5_print_columns(const char *path, const char *dataset, FILE *out,
+                                   struct cl_error *e);
 /* Names of the datasets at the root, one per line, into buf. */
 enum cl_status cl_h5_list(const char *path, char *buf, size_t len, struct cl_error *e);
 

@@ -283,8 +283,9 @@ static int cmd_run(int argc, char **argv)
         human_time(r.wall_min, wmin, sizeof wmin);
         human_time(r.wall_max, wmax, sizeof wmax);
         printf("%s: %s\n", prog, scene);
-        printf("  system    %s, t = %g .. %g s, %ld output times\n", sc->sys->name, sc->t_start,
-               sc->t_end, sc->samples);
+        int seconds = strcmp(sc->sys->time_name, "t") == 0;
+        printf("  system    %s, %s = %g .. %g%s, %ld output times\n", sc->sys->name, sc->sys->time_name,
+               sc->t_start, sc->t_end, seconds ? " s" : "", sc->samples);
         printf("  method    %s (%s, order %d", m->name, cl_registry_engine_name(m->engine), m->q);
         if (m->p > 0) {
             printf("(%d)", m->p);
@@ -476,6 +477,18 @@ static int cmd_plot(int argc, char **argv)
         {"/trajectory", "energy.gp", "energy"},
     };
     int made = 0, failed = 0;
+    /* The energy figure needs an energy column (systems without an energy have none). */
+    FILE *cols = NULL;
+    char *colbuf = NULL;
+    size_t collen = 0;
+    int has_energy = 0;
+    if ((cols = open_memstream(&colbuf, &collen)) != NULL) {
+        struct cl_error e2 = {CL_OK, ""};
+        cl_h5_print_columns(file, "/trajectory", cols, &e2);
+        fclose(cols);
+        has_energy = colbuf && strstr(colbuf, " energy") != NULL;
+        free(colbuf);
+    }
     for (size_t i = 0; i < sizeof figs / sizeof figs[0]; i++) {
         char needle[160];
         snprintf(needle, sizeof needle, "%s", figs[i].dataset);
@@ -488,7 +501,7 @@ static int cmd_plot(int argc, char **argv)
             }
             l = nl ? nl + 1 : NULL;
         }
-        if (!found) {
+        if (!found || (strcmp(figs[i].suffix, "energy") == 0 && !has_energy)) {
             continue;
         }
         char script[CL_PATH_MAX + 64], png[3 * CL_PATH_MAX], vars[6 * CL_PATH_MAX];

@@ -476,3 +476,22 @@ enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out, s
     H5Fclose(file);
     return st;
 }
+
+enum cl_status cl_h5_print_columns(const char *path, const char *dataset, FILE *out,
+                                   struct cl_error *e)
+{
+    hid_t file = open_read(path, e);
+    char *cols = NULL;
+    if (file < 0) {
+        return CL_ERR_IO;
+    }
+    enum cl_status st = CL_OK;
+    if (read_attr_string(file, dataset, "columns", &cols) == 0) {
+        fprintf(out, "%s\n", cols);
+    } else {
+        st = cl_error_set(e, CL_ERR_USAGE, "%s: %s has no columns attribute", path, dataset);
+    }
+    free(cols);
+    H5Fclose(file);
+    return st;
+}

@@ -290,6 +290,7 @@ static enum cl_status write_provenance(struct cl_h5 *h, const struct cl_scene *s
         {"wall_time_max", r->wall_max},
         {"energy_initial", r->e0},
         {"max_energy_error", r->max_rel_energy_error},
+        {"max_energy_balance_error", sc->out_work ? r->max_balance_error : NAN},
     };
     for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++) {
         if (cl_h5_attr_double(h, "/", dbl[i].name, dbl[i].v, e) != CL_OK) {
@@ -359,7 +360,8 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
         }
         if (sc->out_trajectory &&
             !(traj = cl_h5_table_create(h, "/trajectory", L.ncol, L.cols, L.units,
-                                        "state at the output times, energy and its error", 1024, e))) {
+                                        L.has_energy ? "state at the output times, energy and its error"
+                                                     : "state at the output times", 1024, e))) {
             st = e->code;
             goto fail;
         }

@@ -1,0 +1,118 @@
+# compute_time.gp - compute time of several chaoslab runs as a bar chart (thesis Fig 2.8).
+#
+# One bar per file: the wall time of the run (integration and writing the outputs; the median
+# when the run was made with --repeat N, with the min..max range as an error bar). Under each
+# bar the method and its tolerance (or dt); above it the accuracy bought with that time,
+# max |dE/E0| over the outputs, and the number of right-hand-side evaluations.
+#
+#   gnuplot -e "cl='build/chaoslab'; files='a.h5 b.h5 c.h5'; out='compute_time.png'" scripts/compute_time.gp
+#
+# Variables: cl (chaoslab executable, default "chaoslab"), files (space-separated HDF5 files; a
+# single file may be given as file), out (PNG, default compute_time.png), title (optional),
+# logscale (optional, 1: logarithmic time axis for times that differ by orders of magnitude).
+
+if (!exists("cl")) cl = "chaoslab"
+# file: one name (may contain spaces); files: a list split at whitespace
+if (!exists("files") && !exists("file")) {
+    print "compute_time.gp: set file='run.h5' or files='a.h5 b.h5' (and cl, out) with gnuplot -e"
+    exit status 2
+}
+n = exists("files") ? words(files) : 1
+if (n < 1) {
+    print "compute_time.gp: files is empty"
+    exit status 2
+}
+array fname[n]
+if (exists("files")) { do for [i = 1:n] { fname[i] = word(files, i) } } else { fname[1] = file }
+if (!exists("out")) out = "compute_time.png"
+
+# ---- helpers (the same in every chaoslab script) ----
+q(s) = "'" . s . "'"
+attr(f, a) = system(q(cl) . " info " . q(f) . " --attr " . a . " 2>/dev/null")
+header(f) = system(q(cl) . " dump " . q(f) . " /trajectory 2>/dev/null | head -n 1")
+units(f) = system(q(cl) . " info " . q(f) . ' 2>/dev/null | awk ''$1 == "/trajectory" { f = 1 } f && $1 == "units:" { print; exit }''')
+src(f) = "< " . q(cl) . " dump " . q(f) . " /trajectory"
+esc(s) = (_p = strstrt(s, "_")) ? s[1:_p - 1] . "\\_" . esc(s[_p + 1:]) : s
+isnan(x) = (x != x)
+# gnuplot 5.4 reads "1e-10" (no decimal point) as 1 plus trailing garbage: insert ".0" first
+num(s) = (_k = strstrt(s, "e"), _k > 1 && !strstrt(s, ".") && s ne "none" ? real(s[1:_k - 1] . ".0" . s[_k:]) : real(s))
+_e(x) = floor(log10(abs(x)) + 1e-12)
+_m(x) = abs(x) / 10.0**_e(x)
+sci(x) = isnan(x) ? "n/a" : (x == 0 ? "0" : (sprintf("%.1f", _m(x)) eq "10.0" ? \
+         sprintf("1.0×10^{%d}", _e(x) + 1) : sprintf("%.1f×10^{%d}", _m(x), _e(x))))
+nice(x) = isnan(x) ? "n/a" : (x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("1e%d", _e(x)) : sprintf("%g", x))
+mname(f) = (_a = attr(f, "method_alias"), _a ne "" ? _a : attr(f, "method"))
+tunit(f) = (_u = word(units(f), 2), _u eq "1" || _u eq "" ? "" : " " . _u)
+tol(f) = attr(f, "step_mode") eq "fixed" ? sprintf("dt = %g%s", num(attr(f, "dt")), tunit(f)) : \
+         sprintf("rtol = %s, atol = %s", nice(num(attr(f, "rtol"))), nice(num(attr(f, "atol"))))
+# how the outputs were made (adaptive steps): "interpolated" between steps, or "exact" (a step ends on each)
+outmode(f) = (_o = attr(f, "outputs"), strstrt(_o, "interpolated") == 1 ? "interpolated" : strstrt(_o, "exact") == 1 ? "exact" : "")
+colof(h, name) = (_c = 0, sum [_j = 2:words(h)] (word(h, _j) eq name ? (_c = _j - 1, 0) : 0), _c)
+# accuracy of the run for titles: max |dE/E0| (or |dE| when E0 = 0), "" for a system without energy
+accuracy(f, h) = colof(h, "energy_rel_error") ? sprintf("max |ΔE/E_0| = %s", sci(num(attr(f, "max_energy_error")))) : \
+                 colof(h, "energy_abs_error") ? sprintf("max |ΔE| = %s J", sci(num(attr(f, "max_energy_error")))) : ""
+notstate(w) = (w eq "work" || w eq "energy" || w eq "energy_rel_error" || w eq "energy_abs_error" || \
+               w eq "energy_balance_error")
+
+array wt[n]; array wlo[n]; array whi[n]; array rep[n]; array top[n]; array lab[n]; array note[n]
+ymax = 0; reps = 0; mixed = 0
+do for [i = 1:n] {
+    f = fname[i]
+    h = header(f)
+    if (h eq "") {
+        print sprintf("compute_time.gp: cannot read %s", f)
+        exit status 1
+    }
+    wt[i] = 1e3 * num(attr(f, "wall_time"))
+    rep[i] = int(num(attr(f, "repeats")))
+    wlo[i] = rep[i] > 1 ? 1e3 * num(attr(f, "wall_time_min")) : wt[i]
+    whi[i] = rep[i] > 1 ? 1e3 * num(attr(f, "wall_time_max")) : wt[i]
+    top[i] = whi[i]
+    ymax = top[i] > ymax ? top[i] : ymax
+    if (i == 1) { reps = rep[i] } else { if (rep[i] != reps) { mixed = 1 } }
+    tl = tol(f)
+    _k = strstrt(tl, ", ")
+    om = attr(f, "step_mode") eq "fixed" ? "" : outmode(f)
+    lab[i] = esc(mname(f)) . "\n" . (_k ? tl[1:_k - 1] . "\n" . tl[_k + 2:] : tl) . (om ne "" ? "\n" . om . " outputs" : "")
+    acc = accuracy(f, h)
+    # with damping or drive, E changes for real: the accuracy is the energy balance error |E - E0 - W|
+    _cb = colof(h, "energy_balance_error")
+    if (_cb > 0) {
+        eval sprintf("stats src(f) using (abs(column(%d))) nooutput", _cb)
+        acc = sprintf("max |E-E_0-W| = %s J", sci(STATS_max))
+    }
+    note[i] = sprintf("{/:Bold %.3g ms}\n", wt[i]) . (acc ne "" ? acc . "\n" : "") . sprintf("%s RHS evaluations", attr(f, "rhs_evals"))
+}
+if (!exists("title")) {
+    title = "Compute time" . (mixed ? " (median of --repeat runs where given; bars: min..max)" : \
+            reps > 1 ? sprintf(" (median of %d runs; bars: min..max)", reps) : " (one run each)")
+}
+
+set terminal pngcairo enhanced size (n > 4 ? 900 + 150 * (n - 4) : 900), 600 font "sans,11"
+set encoding utf8
+set output out
+set linetype 1 lc rgb "#1f77b4"; set linetype 2 lc rgb "#ff7f0e"; set linetype 3 lc rgb "#2ca02c"
+set linetype 4 lc rgb "#d62728"; set linetype 5 lc rgb "#9467bd"; set linetype 6 lc rgb "#8c564b"
+set linetype 7 lc rgb "#e377c2"; set linetype 8 lc rgb "#7f7f7f"; set linetype cycle 8
+set title title font "sans,13"
+set bmargin 7
+set xrange [0.4:n + 0.6]
+set xtics () scale 0 offset 0, -0.3
+do for [i = 1:n] { set xtics add (lab[i] i) }
+set ylabel "wall time (ms)"
+set grid ytics
+unset key
+set style fill solid 0.75 border -1
+set boxwidth 0.6
+if (exists("logscale") && logscale) {
+    set logscale y
+    ymin = wlo[1]; do for [i = 2:n] { ymin = wlo[i] < ymin ? wlo[i] : ymin }
+    set yrange [ymin / 3 : ymax * 8]
+} else {
+    set yrange [0 : ymax * 1.35]
+}
+plot wt using 1:2:(int($1)) with boxes lc variable, \
+     wt using 1:(rep[int($1)] > 1 ? wlo[int($1)] : NaN):(0):(whi[int($1)] - wlo[int($1)]) \
+        with vectors heads size screen 0.008, 90 lc rgb "black" lw 1.2, \
+     wt using 1:(top[int($1)]):(note[int($1)]) with labels offset 0, 2.4 font "sans,10"
+set output

@@ -1,0 +1,107 @@
+# phase.gp - phase portraits of one chaoslab run: gamma vs gamma_dot and theta vs theta_dot.
+#
+# Two panels side by side (multiplot). A system with other state names pairs each column NAME
+# with NAME_dot; a one-dimensional system, which has no phase plane, shows its state against the
+# independent variable instead. The title names the method, its tolerance (or dt) and the
+# accuracy of the run, max |dE/E0| over the outputs.
+#
+#   gnuplot -e "cl='build/chaoslab'; file='run.h5'; out='run_phase.png'" scripts/phase.gp
+#
+# Variables: cl (chaoslab executable, default "chaoslab"), file, out (default: file's name with
+# _phase.png), tmin (optional: drop the transient before tmin, as the thesis drops the first 10 %),
+# title (optional).
+
+if (!exists("cl")) cl = "chaoslab"
+if (!exists("file")) {
+    print "phase.gp: set file='run.h5' (and cl, out) with gnuplot -e"
+    exit status 2
+}
+if (!exists("out")) out = (strstrt(file, ".h5") ? file[1:strstrt(file, ".h5") - 1] : file) . "_phase.png"
+
+# ---- helpers (the same in every chaoslab script) ----
+q(s) = "'" . s . "'"
+attr(f, a) = system(q(cl) . " info " . q(f) . " --attr " . a . " 2>/dev/null")
+header(f) = system(q(cl) . " dump " . q(f) . " /trajectory 2>/dev/null | head -n 1")
+units(f) = system(q(cl) . " info " . q(f) . ' 2>/dev/null | awk ''$1 == "/trajectory" { f = 1 } f && $1 == "units:" { print; exit }''')
+src(f) = "< " . q(cl) . " dump " . q(f) . " /trajectory"
+esc(s) = (_p = strstrt(s, "_")) ? s[1:_p - 1] . "\\_" . esc(s[_p + 1:]) : s
+isnan(x) = (x != x)
+# gnuplot 5.4 reads "1e-10" (no decimal point) as 1 plus trailing garbage: insert ".0" first
+num(s) = (_k = strstrt(s, "e"), _k > 1 && !strstrt(s, ".") && s ne "none" ? real(s[1:_k - 1] . ".0" . s[_k:]) : real(s))
+_e(x) = floor(log10(abs(x)) + 1e-12)
+_m(x) = abs(x) / 10.0**_e(x)
+sci(x) = isnan(x) ? "n/a" : (x == 0 ? "0" : (sprintf("%.1f", _m(x)) eq "10.0" ? \
+         sprintf("1.0×10^{%d}", _e(x) + 1) : sprintf("%.1f×10^{%d}", _m(x), _e(x))))
+nice(x) = isnan(x) ? "n/a" : (x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("1e%d", _e(x)) : sprintf("%g", x))
+mname(f) = (_a = attr(f, "method_alias"), _a ne "" ? _a : attr(f, "method"))
+tunit(f) = (_u = word(units(f), 2), _u eq "1" || _u eq "" ? "" : " " . _u)
+tol(f) = attr(f, "step_mode") eq "fixed" ? sprintf("dt = %g%s", num(attr(f, "dt")), tunit(f)) : \
+         sprintf("rtol = %s, atol = %s", nice(num(attr(f, "rtol"))), nice(num(attr(f, "atol"))))
+# how the outputs were made (adaptive steps): "interpolated" between steps, or "exact" (a step ends on each)
+outmode(f) = (_o = attr(f, "outputs"), strstrt(_o, "interpolated") == 1 ? "interpolated" : strstrt(_o, "exact") == 1 ? "exact" : "")
+colof(h, name) = (_c = 0, sum [_j = 2:words(h)] (word(h, _j) eq name ? (_c = _j - 1, 0) : 0), _c)
+# accuracy of the run for titles: max |dE/E0| (or |dE| when E0 = 0), "" for a system without energy
+accuracy(f, h) = colof(h, "energy_rel_error") ? sprintf("max |ΔE/E_0| = %s", sci(num(attr(f, "max_energy_error")))) : \
+                 colof(h, "energy_abs_error") ? sprintf("max |ΔE| = %s J", sci(num(attr(f, "max_energy_error")))) : ""
+notstate(w) = (w eq "work" || w eq "energy" || w eq "energy_rel_error" || w eq "energy_abs_error" || \
+               w eq "energy_balance_error")
+
+h = header(file)
+if (h eq "") {
+    print sprintf("phase.gp: cannot read /trajectory of %s", file)
+    exit status 1
+}
+u = units(file)
+# pairs (q, q_dot) of state columns
+px = ""; py = ""
+do for [j = 3:words(h)] {
+    w = word(h, j)
+    if (!notstate(w) && strlen(w) > 4 && w[strlen(w) - 3:] ne "_dot") {
+        d = colof(h, w . "_dot")
+        if (d > 0) { px = px . sprintf(" %d", j - 1); py = py . sprintf(" %d", d) }
+    }
+}
+np = words(px)
+oned = 0
+if (np == 0) {          # no q_dot columns: consecutive state columns, or the state against time
+    ns = 0; sc = ""
+    do for [j = 3:words(h)] { if (!notstate(word(h, j))) { ns = ns + 1; sc = sc . sprintf(" %d", j - 1) } }
+    if (ns >= 2) {
+        do for [k = 1:ns / 2] { px = px . " " . word(sc, 2 * k - 1); py = py . " " . word(sc, 2 * k) }
+    } else {
+        px = " 1"; py = sc; oned = 1
+    }
+    np = words(px)
+}
+if (np > 3) { np = 3 }
+acc = accuracy(file, h)
+# with damping or drive, E changes for real: the accuracy is the energy balance error |E - E0 - W|
+_cb = colof(h, "energy_balance_error")
+if (_cb > 0) {
+    eval sprintf("stats src(file) using (abs(column(%d))) nooutput", _cb)
+    acc = sprintf("max |E-E_0-W| = %s J", sci(STATS_max))
+}
+if (!exists("title")) {
+    title = sprintf("%s: %s, %s%s", oned ? "State (one-dimensional: no phase plane)" : np > 1 ? "Phase portraits" : "Phase portrait", esc(mname(file)), tol(file), acc ne "" ? ", " . acc : "")
+}
+lname(c) = (_n = word(h, c + 1), _n eq "gamma" ? "γ" : _n eq "theta" ? "θ" : _n eq "gamma_dot" ? "dγ/dt" : \
+            _n eq "theta_dot" ? "dθ/dt" : esc(_n))
+alabel(c) = sprintf("%s (%s)", lname(c), word(u, c + 1))
+t0 = exists("tmin") ? tmin : -1e300
+
+set terminal pngcairo enhanced size 900, 600 font "sans,11"
+set encoding utf8
+set output out
+set linetype 1 lc rgb "#1f77b4"; set linetype 2 lc rgb "#ff7f0e"; set linetype 3 lc rgb "#2ca02c"
+set grid
+unset key
+set multiplot layout 1, np title title . (exists("tmin") ? sprintf(" (t ≥ %g)", tmin) : "") font "sans,13" \
+    margins 0.08, 0.98, 0.11, 0.88 spacing 0.08, 0
+do for [k = 1:np] {
+    cx = int(word(px, k)); cy = int(word(py, k))
+    set xlabel alabel(cx)
+    set ylabel alabel(cy) offset 1, 0
+    plot src(file) using ($1 >= t0 ? column(cx) : NaN):(column(cy)) with lines lw 0.8 lt k
+}
+unset multiplot
+set output
