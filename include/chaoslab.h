@@ -133,6 +133,8 @@ int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m)
 double cl_model_energy(const struct cl_model *m, const double *y);
 int cl_model_has_energy(const struct cl_model *m);
 int cl_model_has_power(const struct cl_model *m); /* some enabled effect is non-conservative */
+/* "gamma = 1.5, gamma_dot = ..." for error messages. */
+void cl_model_format_state(const struct cl_model *m, const double *y, char *buf, size_t len);
 
 /* ===== Methods and engines (methods.c, registry.c, integrator_*.c) ===== */
 

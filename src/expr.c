@@ -48,19 +48,25 @@ static const struct {
     {"exp", exp},   {"log", log}, {"abs", fabs}, {NULL, NULL},
 };
 
+/* Parse "expr )" after an opening parenthesis. */
+static double parse_group(struct parser *p)
+{
+    double v = parse_expr(p);
+    skip_ws(p);
+    if (*p->s != ')') {
+        fail(p, "missing ')'");
+        return 0;
+    }
+    p->s++;
+    return v;
+}
+
 static double parse_atom(struct parser *p)
 {
     skip_ws(p);
     if (*p->s == '(') {
         p->s++;
-        double v = parse_expr(p);
-        skip_ws(p);
-        if (*p->s != ')') {
-            fail(p, "missing ')'");
-            return 0;
-        }
-        p->s++;
-        return v;
+        return parse_group(p);
     }
     if (isdigit((unsigned char)*p->s) || *p->s == '.') {
         char *end;
@@ -92,14 +98,7 @@ static double parse_atom(struct parser *p)
                     return 0;
                 }
                 p->s++;
-                double v = parse_expr(p);
-                skip_ws(p);
-                if (*p->s != ')') {
-                    fail(p, "missing ')'");
-                    return 0;
-                }
-                p->s++;
-                return functions[i].fn(v);
+                return functions[i].fn(parse_group(p));
             }
         }
         p->s = b;

@@ -177,16 +177,6 @@ fail:
     return NULL;
 }
 
-static void format_state(char *buf, size_t len, const struct cl_model *m, const double *y)
-{
-    size_t n = 0;
-    buf[0] = '\0';
-    for (int i = 0; i < m->sys->dim && n < len; i++) {
-        n += (size_t)snprintf(buf + n, len - n, "%s%s = %.17g", i ? ", " : "",
-                              m->sys->state_names[i], y[i]);
-    }
-}
-
 static enum cl_status erk_advance(void *p, double tout, double *t, double *y, struct cl_error *e)
 {
     struct erk *s = p;
@@ -209,14 +199,14 @@ static enum cl_status erk_advance(void *p, double tout, double *t, double *y, st
         ERKStepGetCurrentTime(s->mem, &tcur);
         ERKStepGetCurrentStep(s->mem, &h);
         if (s->rhs_failed) {
-            format_state(st, sizeof st, s->m, s->rhs_fail_y);
+            cl_model_format_state(s->m, s->rhs_fail_y, st, sizeof st);
             cl_error_set(e, CL_ERR_SOLVER,
                          "the right-hand side is undefined at t = %.17g (%s); ERKStep stopped "
                          "with %s",
                          s->rhs_fail_t, st, name ? name : "?");
         } else {
             ERKStepGetDky(s->mem, tcur, 0, s->y);
-            format_state(st, sizeof st, s->m, NV_DATA_S(s->y));
+            cl_model_format_state(s->m, NV_DATA_S(s->y), st, sizeof st);
             cl_error_set(e, CL_ERR_SOLVER,
                          "ERKStep failed with %s at t = %.17g, step %.3g (%s)%s%s%s", name ? name : "?",
                          tcur, h, st, flag == ARK_TOO_MUCH_WORK ? "; integrator.max_steps reached" : "",

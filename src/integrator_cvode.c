@@ -182,15 +182,10 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
         double tcur = tret, h = 0;
         CVodeGetCurrentTime(s->mem, &tcur);
         CVodeGetCurrentStep(s->mem, &h);
-        char st[512];
-        size_t n = 0;
-        st[0] = '\0';
+        char st[512] = "";
         N_Vector yc = NULL;
         if (CVodeGetCurrentState(s->mem, &yc) == 0 && yc) {
-            for (int i = 0; i < s->m->sys->dim && n < sizeof st; i++) {
-                n += (size_t)snprintf(st + n, sizeof st - n, "%s%s = %.17g", i ? ", " : "",
-                                      s->m->sys->state_names[i], NV_DATA_S(yc)[i]);
-            }
+            cl_model_format_state(s->m, NV_DATA_S(yc), st, sizeof st);
         }
         cl_error_set(e, CL_ERR_SOLVER, "CVODE failed with %s at t = %.17g, step %.3g (%s)%s%s%s",
                      name ? name : "?", s->rhs_failed ? s->rhs_fail_t : tcur, h, st,

@@ -4,6 +4,7 @@
 #include "chaoslab.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m)
@@ -100,4 +101,13 @@ double cl_model_energy(const struct cl_model *m, const double *y)
         }
     }
     return E;
+}
+
+void cl_model_format_state(const struct cl_model *m, const double *y, char *buf, size_t len)
+{
+    size_t n = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < m->sys->dim && n < len; i++) {
+        n += (size_t)snprintf(buf + n, len - n, "%s%s = %.17g", i ? ", " : "", m->sys->state_names[i], y[i]);
+    }
 }

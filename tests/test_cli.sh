@@ -99,6 +99,17 @@ expect_fail 1 "not an HDF5 file" info "$W/good.ini"
 "$CL" run "$W/good.ini" -o "$W/fixed.h5" --set integrator.method=rk4 --set integrator.dt=0.01 --set integrator.rtol=1e-6 > "$W/stdout" 2>&1
 grep -q "rtol and atol are ignored" "$W/stdout" && pass "fixed step: rtol/atol ignored, and said so" || fail "fixed-step note missing: $(cat "$W/stdout")"
 
+# Every shipped scene runs, and every key in it carries a comment.
+for f in "$SRC"/../data/scenes/*.ini; do
+    if "$CL" run "$f" -o "$W/scene.h5" --quiet > "$W/stdout" 2>&1; then
+        pass "data/scenes/$(basename "$f") runs"
+    else
+        fail "data/scenes/$(basename "$f"): $(cat "$W/stdout")"
+    fi
+    bare=$(grep -E '^[[:space:]]*[A-Za-z_]+[[:space:]]*=' "$f" | grep -v '#' | head -1)
+    [ -z "$bare" ] && pass "data/scenes/$(basename "$f"): every key commented" || fail "$(basename "$f"): uncommented key: $bare"
+done
+
 # Help, version, list.
 for c in "--help" "run --help" "dump --help" "info --help" "plot --help" "list --help" "--version" "list"; do
     # shellcheck disable=SC2086
