@@ -133,6 +133,8 @@ int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m)
 double cl_model_energy(const struct cl_model *m, const double *y);
 int cl_model_has_energy(const struct cl_model *m);
 int cl_model_has_power(const struct cl_model *m); /* some enabled effect is non-conservative */
+/* "gamma = 1.5, gamma_dot = ..." for error messages. */
+void cl_model_format_state(const struct cl_model *m, const double *y, char *buf, size_t len);
 
 /* ===== Methods and engines (methods.c, registry.c, integrator_*.c) ===== */
 
@@ -367,6 +369,9 @@ enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e);
 /* Print one root attribute's value. */
 enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out,
                                 struct cl_error *e);
+/* Print a dataset's "columns" attribute (space-separated names) and a newline. */
+enum cl_status cl_h5_print_columns(const char *path, const char *dataset, FILE *out,
+                                   struct cl_error *e);
 /* Names of the datasets at the root, one per line, into buf. */
 enum cl_status cl_h5_list(const char *path, char *buf, size_t len, struct cl_error *e);
 

@@ -3,6 +3,7 @@
 #include "chaoslab.h"
 
 #include <errno.h>
+#include <sundials/sundials_config.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -137,8 +138,9 @@ static int cmd_list(void)
                m->doc);
     }
     printf("  (\"both\": adaptive with rtol/atol, or fixed with integrator.dt. Tables affected by the\n"
-           "   SUNDIALS %s false-FSAL bug get a genuine FSAL stage appended%s.)\n",
-           cl_versions_libs(), cl_sundials_has_false_fsal_bug() ? " (active in this build)" : " (not needed in this build)");
+           "   SUNDIALS < 6.7 false-FSAL bug get a genuine FSAL stage appended: %s.)\n",
+           cl_sundials_has_false_fsal_bug() ? "active, this build links SUNDIALS " SUNDIALS_VERSION
+                                            : "not needed with SUNDIALS " SUNDIALS_VERSION);
     printf("\nanalyses:\n"
            "  section      section.surface = \"gamma = 0\", section.direction = up|down|both: Poincare\n"
            "               crossings by ARKODE/CVODE root finding, refined onto the true trajectory\n"
@@ -301,7 +303,9 @@ static int cmd_run(int argc, char **argv)
         human_time(r.wall_min, wmin, sizeof wmin);
         human_time(r.wall_max, wmax, sizeof wmax);
         printf("%s: %s\n", prog, scene);
-        printf("  system    %s, t = %g .. %g s", sc->sys->name, sc->t_start, sc->t_end);
+        int seconds = strcmp(sc->sys->time_name, "t") == 0;
+        printf("  system    %s, %s = %g .. %g%s", sc->sys->name, sc->sys->time_name,
+               sc->t_start, sc->t_end, seconds ? " s" : "");
         if (sc->out_trajectory || sc->sens_threshold > 0) {
             printf(", %ld output times", sc->samples);
         }
@@ -527,6 +531,18 @@ static int cmd_plot(int argc, char **argv)
         {"/trajectory", "energy.gp", "energy"},
     };
     int made = 0, failed = 0;
+    /* The energy figure needs an energy column (systems without an energy have none). */
+    FILE *cols = NULL;
+    char *colbuf = NULL;
+    size_t collen = 0;
+    int has_energy = 0;
+    if ((cols = open_memstream(&colbuf, &collen)) != NULL) {
+        struct cl_error e2 = {CL_OK, ""};
+        cl_h5_print_columns(file, "/trajectory", cols, &e2);
+        fclose(cols);
+        has_energy = colbuf && strstr(colbuf, " energy") != NULL;
+        free(colbuf);
+    }
     for (size_t i = 0; i < sizeof figs / sizeof figs[0]; i++) {
         char needle[160];
         snprintf(needle, sizeof needle, "%s", figs[i].dataset);
@@ -539,7 +555,7 @@ static int cmd_plot(int argc, char **argv)
             }
             l = nl ? nl + 1 : NULL;
         }
-        if (!found) {
+        if (!found || (strcmp(figs[i].suffix, "energy") == 0 && !has_energy)) {
             continue;
         }
         char script[CL_PATH_MAX + 64], png[3 * CL_PATH_MAX], vars[6 * CL_PATH_MAX];
