@@ -356,8 +356,15 @@ static int cmd_run(int argc, char **argv)
         }
         printf("\n");
         if (!isnan(r.e0)) {
-            printf("  energy    E0 = %.15g J, max |E - E0|%s = %.3e over the outputs\n", r.e0,
-                   r.e0 != 0 ? "/|E0|" : " (E0 = 0: absolute)", r.max_rel_energy_error);
+            const char *over = sc->has_section || sc->has_bif ? (sc->out_trajectory ? "outputs and crossings" : "crossings")
+                                                              : "outputs";
+            if (sc->sweep_n) {
+                printf("  energy    max |E - E0|/|E0| = %.3e over the %s of all members (absolute where E0 = 0)\n",
+                       r.max_rel_energy_error, over);
+            } else {
+                printf("  energy    E0 = %.15g J, max |E - E0|%s = %.3e over the %s\n", r.e0,
+                       r.e0 != 0 ? "/|E0|" : " (E0 = 0: absolute)", r.max_rel_energy_error, over);
+            }
         }
         if (sc->out_work) {
             printf("  balance   max |E - E0 - W| = %.3e J (work of damping and drive integrated)\n",

@@ -321,6 +321,12 @@ static enum cl_status run_member(const struct cl_scene *sc, double value, const 
                 continue;
             }
             mb->max_res = fmax(mb->max_res, c.residual);
+            if (L->has_energy) { /* crossings lie on the true trajectory: check the energy there too */
+                double E = cl_model_energy(&m, c.y);
+                double b = L->with_work ? E - e0 - c.y[m.sys->dim] : 0.0;
+                mb->max_rel = fmax(mb->max_rel, fabs(e0 != 0.0 ? (E - e0) / fabs(e0) : E - e0));
+                mb->max_bal = fmax(mb->max_bal, fabs(b));
+            }
             if (q == isect) {
                 row[off] = c.t;
                 memcpy(row + off + 1, c.y, (size_t)sc->sys->dim * sizeof *row);
