@@ -202,6 +202,7 @@ struct cl_integrator_opts {
     double dt;          /* fixed step [time unit]; 0 selects adaptive steps */
     long max_steps;     /* limit on steps over the whole run */
     int exact_outputs;  /* 1: stop exactly at every output time; 0: interpolate */
+    double h0;          /* initial step; 0: the integrator estimates it (default 0) */
     int nsurf;          /* number of surfaces to find crossings of (0: none) */
     const struct cl_surface *surf; /* nsurf surfaces, not owned */
 };
@@ -215,6 +216,7 @@ struct cl_stats {
     long jac_evals;   /* Jacobian evaluations (CVODE BDF) */
     long root_evals;  /* root-function evaluations (each costs one RHS, counted in rhs_evals) */
     long crossings;   /* surface crossings returned (both directions) */
+    long grazing;     /* roots rejected as tangencies (s' = 0, the Henon step would leave the step) */
     double last_step; /* size of the last step */
 };
 
@@ -294,6 +296,7 @@ struct cl_scene {
     double rtol, atol;               /* integrator.rtol, .atol (default 1e-10, 1e-10) */
     double dt;                       /* integrator.dt, 0 = adaptive (default 0) */
     long max_steps;                  /* integrator.max_steps (default 100000000) */
+    double h0;                       /* integrator.h0: initial step, 0 = estimated (default 0) */
     char outputs[16];                /* integrator.outputs: auto|exact|interpolate */
     double t_start, t_end;           /* time.start (default 0), time.end (required) [s] */
     long samples;                    /* time.samples: output times incl. both ends (default 1001) */

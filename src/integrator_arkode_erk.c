@@ -37,6 +37,7 @@ struct erk {
     long helper_nfe_done;     /* RHS evaluations of the helper */
     int have_crossing;        /* the last advance stopped at a crossing */
     long ncross;              /* crossings returned */
+    long grazing;             /* roots rejected as tangencies */
     struct cl_crossing crossing;
 };
 
@@ -186,6 +187,9 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
     }
     ERKStepSetInterpolantDegree(s->mem, degree);
     ERKStepSetMaxNumSteps(s->mem, o->max_steps);
+    if (o->h0 > 0.0 && o->dt <= 0.0) {
+        ERKStepSetInitStep(s->mem, o->h0);
+    }
     snprintf(s->note, sizeof s->note, "%s%s, Hermite degree %d",
              o->exact_outputs ? "exact (stop time at every output)" : "interpolated",
              s->fsal_fixed ? "; false-FSAL workaround: one FSAL stage appended" : "", degree);
@@ -218,8 +222,9 @@ fail:
  * the step that holds it (y_n from the interpolant at tau = -1, exact) to t_root with a second
  * ERKStep and a stop time, then one Henon step onto the surface (NOTES-SUNDIALS §3, recipe B:
  * crossings to 1e-15..1e-12 instead of the interpolant's 1e-10..4e-8). */
-static enum cl_status refine(struct erk *s, int k, double troot, struct cl_error *e)
+static enum cl_status refine(struct erk *s, int k, double troot, int *tangency, struct cl_error *e)
 {
+    *tangency = 0;
     double tcur = 0, h = 0, tr = 0;
     int neq = s->m->neq;
     ERKStepGetCurrentTime(s->mem, &tcur);
@@ -259,7 +264,12 @@ static enum cl_status refine(struct erk *s, int k, double troot, struct cl_error
     s->helper_nfe_done += after - before;
     memcpy(yc, NV_DATA_S(s->yh), (size_t)neq * sizeof *yc);
     s->crossing.t = troot;
-    cl_surface_henon(s->m, &s->surf[k], &s->crossing.t, yc);
+    if (cl_surface_henon(s->m, &s->surf[k], &s->crossing.t, yc) != 0 || fabs(s->crossing.t - troot) > fabs(h)) {
+        /* s' = 0 at the root (a tangency the interpolant took for a crossing): not a crossing */
+        s->grazing++;
+        *tangency = 1;
+        return CL_OK;
+    }
     double r = -s->surf[k].c;
     for (int i = 0; i < s->m->sys->dim; i++) {
         r += s->surf[k].a[i] * yc[i];
@@ -310,9 +320,13 @@ static enum cl_status erk_advance(void *p, double tout, double *t, double *y, st
         if (k < 0) {
             continue; /* an extremum of a surface function: it only splits the step */
         }
-        enum cl_status st = refine(s, k, tret, e);
+        int tangency;
+        enum cl_status st = refine(s, k, tret, &tangency, e);
         if (st != CL_OK) {
             return st;
+        }
+        if (tangency) {
+            continue;
         }
         s->crossing.direction = rf[2 * k] > 0 ? 1 : -1;
         s->have_crossing = 1;
@@ -363,6 +377,7 @@ static void erk_stats(void *p, struct cl_stats *st)
     st->rhs_evals = v + s->root_evals + s->helper_nfe_done;
     st->root_evals = s->root_evals;
     st->crossings = s->ncross;
+    st->grazing = s->grazing;
     sunrealtype h = 0;
     ERKStepGetLastStep(s->mem, &h);
     st->last_step = h;

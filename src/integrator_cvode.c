@@ -32,7 +32,7 @@ struct cv {
     char note[160];
     struct cl_surface surf[CL_MAX_SURFACES];
     int nsurf;
-    long root_evals, ncross;
+    long root_evals, ncross, grazing;
     int have_crossing;
     struct cl_crossing crossing;
 };
@@ -154,6 +154,9 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
         goto fail;
     }
     CVodeSetMaxNumSteps(s->mem, o->max_steps);
+    if (o->h0 > 0.0) {
+        CVodeSetInitStep(s->mem, o->h0);
+    }
     if (meth->cvode_lmm == CV_BDF) {
         if (!(s->A = SUNDenseMatrix(m->neq, m->neq, s->ctx)) ||
             !(s->LS = SUNLinSol_Dense(s->y, s->A, s->ctx)) ||
@@ -230,7 +233,12 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
         struct cl_crossing *c = &s->crossing;
         c->t = tret;
         memcpy(c->y, NV_DATA_S(s->y), (size_t)s->m->neq * sizeof(double));
-        cl_surface_henon(s->m, &s->surf[k], &c->t, c->y);
+        double hl = 0;
+        CVodeGetLastStep(s->mem, &hl);
+        if (cl_surface_henon(s->m, &s->surf[k], &c->t, c->y) != 0 || fabs(c->t - tret) > fabs(hl)) {
+            s->grazing++; /* s' = 0 at the root: a tangency, not a crossing */
+            continue;
+        }
         double r = -s->surf[k].c;
         for (int i = 0; i < s->m->sys->dim; i++) {
             r += s->surf[k].a[i] * c->y[i];
@@ -282,6 +290,7 @@ static void cv_stats(void *p, struct cl_stats *st)
     st->rhs_evals = v + s->root_evals;
     st->root_evals = s->root_evals;
     st->crossings = s->ncross;
+    st->grazing = s->grazing;
     if (s->LS) {
         CVodeGetNumJacEvals(s->mem, &v);
         st->jac_evals = v;

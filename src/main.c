@@ -338,8 +338,8 @@ static int cmd_run(int argc, char **argv)
             if (sc->has_bif) {
                 printf("; /bifurcation %ld (%s, %s)", r.bif_rows, sc->bif.text, sc->bif_dir);
             }
-            printf("\n            max |surface(x)| = %.1e after refinement; %ld duplicates dropped, %ld direction breaks\n",
-                   r.max_residual, r.duplicates, r.direction_breaks);
+            printf("\n            max |surface(x)| = %.1e after refinement; %ld duplicates dropped, %ld direction breaks, "
+                   "%ld tangencies rejected\n", r.max_residual, r.duplicates, r.direction_breaks, r.stats.grazing);
         }
         if (sc->sens_threshold > 0) {
             if (isnan(r.sens_first_t)) {

@@ -272,7 +272,7 @@ static enum cl_status run_member(const struct cl_scene *sc, double value, const 
         surf[nsurf++] = sc->bif;
     }
     const struct cl_engine *eng = cl_registry_engine(sc->meth->engine);
-    struct cl_integrator_opts io = {sc->rtol, sc->atol, sc->dt, sc->max_steps, want_exact(sc), nsurf, surf};
+    struct cl_integrator_opts io = {sc->rtol, sc->atol, sc->dt, sc->max_steps, want_exact(sc), sc->h0, nsurf, surf};
     int sens = sc->sens_threshold > 0;
     int need_samples = sc->out_trajectory || sens;
     long nout = need_samples ? sc->samples : 2;
@@ -398,6 +398,7 @@ static void add_stats(struct cl_stats *a, const struct cl_stats *b)
     a->jac_evals += b->jac_evals;
     a->root_evals += b->root_evals;
     a->crossings += b->crossings;
+    a->grazing += b->grazing;
     a->last_step = b->last_step;
 }
 
@@ -701,6 +702,7 @@ static enum cl_status write_analysis_attrs(struct cl_h5 *h, const struct cl_scen
         if (cl_h5_attr_double(h, obj, "max_residual", r->max_residual, e) != CL_OK ||
             cl_h5_attr_long(h, obj, "duplicates_dropped", r->duplicates, e) != CL_OK ||
             cl_h5_attr_long(h, obj, "direction_breaks", r->direction_breaks, e) != CL_OK ||
+            cl_h5_attr_long(h, obj, "tangencies_rejected", r->stats.grazing, e) != CL_OK ||
             cl_h5_attr_string(h, obj, "accuracy",
                               "each crossing re-integrated from the exact start of its step to the root "
                               "time, then one Henon step onto the surface; max_residual = max |surface(x)|",

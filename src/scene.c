@@ -44,6 +44,8 @@ const struct cl_key cl_scene_keys[] = {
      "fixed step size; 0 = adaptive steps; when set, rtol and atol are ignored"},
     {"integrator", "max_steps", CL_T_LONG, OFF(max_steps), "100000000", "1", NULL, 1, 0,
      "limit on the number of steps over the whole run"},
+    {"integrator", "h0", CL_T_DOUBLE, OFF(h0), "0", "s", NULL, 0, 0,
+     "initial step of adaptive methods; 0 = estimated by the integrator (which depends on the first output time)"},
     {"integrator", "outputs", CL_T_CHOICE, OFF(outputs), "auto", "", "auto|exact|interpolate", 0, 0,
      "exact: stop at every output time; interpolate: use the integrator's interpolant; auto: "
      "exact where the interpolant's order is below the method's (order >= 7) or steps are fixed"},

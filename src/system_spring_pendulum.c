@@ -34,7 +34,7 @@ static const struct cl_param params[] = {
     {"r1", 1.0, "m", CL_POSITIVE, "length of pendulum 1"},
     {"r2", 1.0, "m", CL_POSITIVE, "length of pendulum 2"},
     {"l0", 1.0, "m", CL_NONNEGATIVE, "rest length of the spring"},
-    {"M", 3.0, "m", CL_POSITIVE, "distance between the pivots"},
+    {"M", 3.0, "m", CL_NONNEGATIVE, "distance between the pivots"},
     {NULL, 0, NULL, CL_ANY, NULL},
 };
 
@@ -64,10 +64,10 @@ static int sp_rhs(double t, const double *y, double *dydt, const double *p)
     (void)t;
     struct geom g;
     geometry(y, p, &g);
-    if (!(g.l > 0.0)) {
-        return 1; /* the masses meet: the spring direction is undefined */
+    if (p[L0] != 0.0 && !(g.l > 0.0)) {
+        return 1; /* the masses meet: the spring force direction is undefined */
     }
-    double F = p[K] * (1.0 - p[L0] / g.l);
+    double F = p[L0] != 0.0 ? p[K] * (1.0 - p[L0] / g.l) : p[K]; /* l0 = 0: F = k l / l, regular */
     dydt[G] = y[GD];
     dydt[GD] = -F * g.P / (p[M1] * p[R1]);
     dydt[TH] = y[THD];
@@ -95,8 +95,8 @@ static void sp_jac(double t, const double *y, double *J, const double *p)
     for (int i = 0; i < 16; i++) {
         J[i] = 0.0;
     }
-    double F = p[K] * (1.0 - p[L0] / g.l);
-    double Fl = p[K] * p[L0] / (g.l * g.l * g.l);
+    double F = p[L0] != 0.0 ? p[K] * (1.0 - p[L0] / g.l) : p[K];
+    double Fl = p[L0] != 0.0 ? p[K] * p[L0] / (g.l * g.l * g.l) : 0.0;
     double a1 = 1.0 / (p[M1] * p[R1]), a2 = 1.0 / (p[M2] * p[R2]);
     J[0 * 4 + 1] = 1.0;
     J[2 * 4 + 3] = 1.0;

@@ -1,0 +1,345 @@
+/* test_section.c - Poincare sections by root finding, bifurcation records and sweeps:
+ * points on the surface to 1e-12 in the requested direction; an exact period (the relative
+ * angle of a symmetric spring pendulum with M = 0, l0 = 0 is an exact simple pendulum); no
+ * missed or doubled crossings against a fine scan of the same trajectory; sweeps identical
+ * for 1 and 2 threads; section points agree with an independent integration to 100 x rtol. */
+#include "chaoslab.h"
+#include "check.h"
+
+#include <gsl/gsl_sf_ellint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+static char dir[] = "/tmp/cl_test_section_XXXXXX";
+
+/* Write a scene, load it, run it into path.h5; returns the loaded scene (caller frees). */
+static int run_text(const char *name, const char *text, struct cl_scene *sc, struct cl_run_result *r,
+                    int threads, char *h5, size_t h5len)
+{
+    char path[512];
+    struct cl_error e = {CL_OK, ""};
+    snprintf(path, sizeof path, "%s/%s.ini", dir, name);
+    snprintf(h5, h5len, "%s/%s_%d.h5", dir, name, threads);
+    FILE *f = fopen(path, "w");
+    fputs(text, f);
+    fclose(f);
+    if (cl_scene_load(sc, path, NULL, 0, &e) != CL_OK) {
+        printf("scene %s: %s\n", name, e.msg);
+        return -1;
+    }
+    struct cl_run_opts o = {h5, 1, threads, NULL, NULL, NULL, NULL};
+    if (cl_run_scene(sc, &o, r, &e) != CL_OK) {
+        printf("run %s: %s\n", name, e.msg);
+        return -1;
+    }
+    return 0;
+}
+
+/* A dataset as text (the dump), malloc'ed. */
+static char *dump(const char *h5, const char *ds, size_t *len)
+{
+    char *buf = NULL;
+    struct cl_error e = {CL_OK, ""};
+    FILE *m = open_memstream(&buf, len);
+    if (cl_h5_dump(h5, ds, 1, m, &e) != CL_OK) {
+        printf("dump %s %s: %s\n", h5, ds, e.msg);
+    }
+    fclose(m);
+    return buf;
+}
+
+static double *rows_of(const char *h5, const char *ds, int ncol, long *n)
+{
+    size_t len = 0;
+    double *d = (double *)dump(h5, ds, &len);
+    *n = (long)(len / sizeof(double) / (size_t)ncol);
+    return d;
+}
+
+static void test_on_surface(void)
+{
+    struct cl_scene sc;
+    struct cl_run_result r;
+    char h5[600];
+    const char *text = "[initial]\ngamma = 3.1\ntheta = pi\n[time]\nend = 300\n"
+                       "[section]\nsurface = gamma - theta/2 = -pi/2\ndirection = down\n";
+    if (run_text("surface", text, &sc, &r, 1, h5, sizeof h5) != 0) {
+        check_true(0, "section run");
+        return;
+    }
+    long n;
+    double *d = rows_of(h5, "/section", 6, &n);
+    double worst = 0;
+    int wrong_dir = 0;
+    struct cl_model m;
+    cl_scene_model(&sc, &m);
+    for (long i = 0; i < n; i++) {
+        const double *x = d + i * 6 + 1, f[4] = {0};
+        double s = x[0] - x[2] / 2 + M_PI / 2;
+        worst = fmax(worst, fabs(s));
+        cl_model_rhs(d[i * 6], x, (double *)f, &m);
+        double sdot = f[0] - f[2] / 2;
+        wrong_dir += !(sdot < 0) || d[i * 6 + 5] != -1;
+    }
+    check_true(n > 50, "chaotic run gamma(0) = 3.1, 300 s: %ld downward crossings of gamma - theta/2 = -pi/2", n);
+    check_le(worst, 1e-12, "every section point satisfies the surface");
+    check_true(wrong_dir == 0, "every section point crosses downwards (%d wrong)", wrong_dir);
+    free(d);
+    cl_scene_free(&sc);
+}
+
+/* With M = 0 and l0 = 0 the potential is V = k/2 (r1^2 + r2^2 - 2 r1 r2 cos(gamma - theta)), so
+ * I gamma'' = -k r1 r2 sin(phi) and I theta'' = +k r1 r2 sin(phi) with I = m1 r1^2 = m2 r2^2 and
+ * phi = gamma - theta: phi'' = -(2 k r1 r2 / I) sin(phi), an exact simple pendulum with
+ * w0^2 = 2 k r1 r2 / I. Started at rest in phi (gamma_dot = theta_dot) with amplitude phi0, its
+ * period is T = 4 K(sin(phi0/2)) / w0 (complete elliptic integral of the first kind). */
+static void test_exact_period(void)
+{
+    const double k = 20, r1 = 1, r2 = 2, m1 = 2, m2 = 0.5, phi0 = 2.385; /* I = 2 */
+    char text[1024];
+    snprintf(text, sizeof text,
+             "[parameters]\nk = %g\nm1 = %g\nm2 = %g\nr1 = %g\nr2 = %g\nM = 0\nl0 = 0\n"
+             "[initial]\ngamma = %.17g\ngamma_dot = 0.7\ntheta = 0\ntheta_dot = 0.7\n"
+             "[integrator]\nrtol = 1e-12\natol = 1e-12\n[time]\nend = 30\n"
+             "[section]\nsurface = gamma - theta = 0\ndirection = up\n",
+             k, m1, m2, r1, r2, phi0);
+    struct cl_scene sc;
+    struct cl_run_result r;
+    char h5[600];
+    if (run_text("period", text, &sc, &r, 1, h5, sizeof h5) != 0) {
+        check_true(0, "period run");
+        return;
+    }
+    double I = m1 * r1 * r1, w0 = sqrt(2 * k * r1 * r2 / I);
+    double T = 4 * gsl_sf_ellint_Kcomp(sin(phi0 / 2), GSL_PREC_DOUBLE) / w0;
+    long n;
+    double *d = rows_of(h5, "/section", 6, &n), worst = 0;
+    for (long i = 1; i < n; i++) {
+        worst = fmax(worst, fabs((d[i * 6] - d[(i - 1) * 6]) - T) / T);
+    }
+    check_true(n >= 10, "M = 0, l0 = 0, m1 r1^2 = m2 r2^2: %ld upward crossings of gamma - theta = 0 (period %.12g s)", n, T);
+    check_le(worst, 1e-9, "successive crossings are one exact period 4K(sin(phi0/2))/w0 apart (max relative error)");
+    free(d);
+    cl_scene_free(&sc);
+}
+
+/* The root finder against a scan of the same trajectory: same method, same tolerance,
+ * interpolated outputs (so the steps are the same) at 1/100 of the mean step; sign changes of
+ * gamma counted upwards. */
+static void test_no_missed_crossings(void)
+{
+    const char *text = "[initial]\ngamma = 3.1\ntheta = pi\n[integrator]\noutputs = interpolate\nh0 = 1e-3\n"
+                       "[time]\nend = 1000\n[section]\nsurface = gamma = 0\ndirection = up\n";
+    struct cl_scene sc;
+    struct cl_run_result r;
+    char h5[600];
+    if (run_text("count", text, &sc, &r, 1, h5, sizeof h5) != 0) {
+        check_true(0, "count run");
+        return;
+    }
+    long n;
+    double *d = rows_of(h5, "/section", 6, &n);
+    int dups = 0;
+    for (long i = 1; i < n; i++) {
+        dups += d[i * 6] - d[(i - 1) * 6] <= 1e-9 * (1 + d[i * 6]);
+    }
+    /* the scan */
+    struct cl_model m;
+    cl_scene_model(&sc, &m);
+    struct cl_integrator_opts o = {sc.rtol, sc.atol, 0, sc.max_steps, 0, 1e-3, 0, NULL};
+    const struct cl_engine *eng = cl_registry_engine(sc.meth->engine);
+    struct cl_error e = {CL_OK, ""};
+    double y[4], t = 0, prev = sc.initial[0];
+    memcpy(y, sc.initial, sizeof y);
+    void *s = eng->create(&m, sc.meth, &o, 0.0, y, &e);
+    long N = 100L * r.stats.steps, scan = 0;
+    for (long i = 1; i <= N; i++) {
+        eng->advance(s, 1000.0 * (double)i / (double)N, &t, y, &e);
+        scan += prev < 0 && y[0] >= 0;
+        prev = y[0];
+    }
+    struct cl_stats st;
+    eng->stats(s, &st);
+    eng->free(s);
+    printf("root finding: %ld upward crossings, %ld steps; scan of %ld points (%ld steps): %ld\n", n,
+           r.stats.steps, N, st.steps, scan);
+    check_true(st.steps == r.stats.steps, "the scan follows the same steps (%ld == %ld)", st.steps, r.stats.steps);
+    check_true(n == scan, "chaotic 1000 s run: root finding finds every crossing the 100x finer scan finds (%ld vs %ld)",
+               n, scan);
+    check_true(dups == 0 && r.duplicates == 0 && r.direction_breaks == 0,
+               "no crossing reported twice (%d close pairs, %ld dropped, %ld direction breaks)", dups, r.duplicates,
+               r.direction_breaks);
+    free(d);
+    cl_scene_free(&sc);
+}
+
+static void test_threads(void)
+{
+    const char *text = "[initial]\ngamma = range(0.3, 3.1, 0.4)\ntheta = pi\n[time]\nend = 60\nsamples = 301\n"
+                       "transient = 10%\n[section]\nsurface = gamma = 0\n[bifurcation]\nsurface = theta_dot = 0\n"
+                       "record = gamma_dot, gamma\n[output]\ntrajectory = on\n";
+    struct cl_scene s1, s2;
+    struct cl_run_result r1, r2;
+    char h1[600], h2[600];
+    if (run_text("threads", text, &s1, &r1, 1, h1, sizeof h1) != 0 ||
+        run_text("threads", text, &s2, &r2, 2, h2, sizeof h2) != 0) {
+        check_true(0, "sweep runs");
+        return;
+    }
+    static const char *ds[] = {"/trajectory", "/section", "/bifurcation"};
+    for (int i = 0; i < 3; i++) {
+        size_t l1, l2;
+        char *a = dump(h1, ds[i], &l1), *b = dump(h2, ds[i], &l2);
+        check_true(l1 > 0 && l1 == l2 && memcmp(a, b, l1) == 0, "sweep of %d members: %s bit-identical for 1 and 2 threads (%zu bytes)",
+                   r1.members, ds[i], l1);
+        free(a);
+        free(b);
+    }
+    check_true(r2.threads == 2 && r1.threads == 1, "thread counts used: %d and %d", r1.threads, r2.threads);
+    long n;
+    double *d = rows_of(h1, "/bifurcation", 3, &n);
+    int first_ok = 1;
+    for (long i = 0; i < n; i++) {
+        int found = 0;
+        for (int j = 0; j < s1.sweep_n; j++) {
+            found |= d[i * 3] == s1.sweep_values[j];
+        }
+        first_ok &= found;
+    }
+    check_true(n > 0 && first_ok, "/bifurcation rows start with the member's initial.gamma (%ld rows)", n);
+    free(d);
+    cl_scene_free(&s1);
+    cl_scene_free(&s2);
+}
+
+/* Section points against an independent integration: another method (Fehlberg 8(7)) at
+ * 1e-13, stopped exactly at each crossing time. */
+static void test_independent(void)
+{
+    const char *text = "[initial]\ngamma = 1.4\ntheta = pi\n[integrator]\nrtol = 1e-10\natol = 1e-10\n"
+                       "[time]\nend = 100\n[section]\nsurface = gamma = 0\n";
+    struct cl_scene sc;
+    struct cl_run_result r;
+    char h5[600];
+    if (run_text("indep", text, &sc, &r, 1, h5, sizeof h5) != 0) {
+        check_true(0, "independent run");
+        return;
+    }
+    long n;
+    double *d = rows_of(h5, "/section", 6, &n), worst = 0;
+    struct cl_model m;
+    cl_scene_model(&sc, &m);
+    const struct cl_method *ref = cl_registry_method("fehlberg78");
+    const struct cl_engine *eng = cl_registry_engine(ref->engine);
+    struct cl_integrator_opts o = {1e-13, 1e-13, 0, 100000000, 1, 0, 0, NULL};
+    struct cl_error e = {CL_OK, ""};
+    double y[4], t;
+    memcpy(y, sc.initial, sizeof y);
+    void *s = eng->create(&m, ref, &o, 0.0, y, &e);
+    for (long i = 0; i < n; i++) {
+        eng->advance(s, d[i * 6], &t, y, &e);
+        for (int j = 0; j < 4; j++) {
+            worst = fmax(worst, fabs(y[j] - d[i * 6 + 1 + j]));
+        }
+    }
+    eng->free(s);
+    check_le(worst, 100 * 1e-10, "section points (dop853 1e-10) vs fehlberg78 1e-13 stopped at each crossing: max |dx|");
+    check_true(n > 40, "%ld crossings compared", n);
+    free(d);
+    cl_scene_free(&sc);
+}
+
+/* CVODE finds the same crossings on a regular orbit. */
+static void test_cvode(void)
+{
+    const char *t1 = "[initial]\ngamma = 1.4\ntheta = pi\n[time]\nend = 100\n[section]\nsurface = gamma = 0\n";
+    const char *t2 = "[initial]\ngamma = 1.4\ntheta = pi\n[integrator]\nmethod = cvode_adams\nrtol = 1e-11\natol = 1e-11\n"
+                     "[time]\nend = 100\n[section]\nsurface = gamma = 0\n";
+    struct cl_scene a, b;
+    struct cl_run_result ra, rb;
+    char ha[600], hb[600];
+    if (run_text("cv1", t1, &a, &ra, 1, ha, sizeof ha) != 0 || run_text("cv2", t2, &b, &rb, 1, hb, sizeof hb) != 0) {
+        check_true(0, "cvode runs");
+        return;
+    }
+    long na, nb;
+    double *da = rows_of(ha, "/section", 6, &na), *db = rows_of(hb, "/section", 6, &nb), worst = 0;
+    for (long i = 0; i < na && i < nb; i++) {
+        for (int j = 0; j < 5; j++) {
+            worst = fmax(worst, fabs(da[i * 6 + j] - db[i * 6 + j]));
+        }
+    }
+    check_true(na == nb && na > 40, "cvode_adams finds the same crossings as dop853 (%ld vs %ld)", nb, na);
+    /* CVODE Adams' global error at rtol 1e-11 grows to ~1e-7 over 100 s on this orbit (it is
+     * 3e-9 at t = 10 in test_energy): the bound is that error, not the section refinement. */
+    check_le(worst, 1e-6, "cvode_adams 1e-11 section points agree with dop853 1e-10 (max |dt|, |dx|)");
+    check_le(rb.max_residual, 1e-12, "cvode_adams crossings lie on the surface after the Henon step");
+    free(da);
+    free(db);
+    cl_scene_free(&a);
+    cl_scene_free(&b);
+}
+
+/* Peak RSS [KiB] of a child process that runs a section scene over `end` seconds. */
+static long child_peak_rss(double end, long *rows)
+{
+    char text[512], h5[600];
+    snprintf(text, sizeof text, "[initial]\ngamma = 3.1\ntheta = pi\n[integrator]\nrtol = 1e-8\natol = 1e-8\n"
+                                "[time]\nend = %g\n[section]\nsurface = gamma = 0\ndirection = both\n", end);
+    int fd[2];
+    if (pipe(fd) != 0) {
+        return -1;
+    }
+    pid_t pid = fork();
+    if (pid == 0) {
+        struct cl_scene sc;
+        struct cl_run_result r;
+        long n = run_text("rss", text, &sc, &r, 1, h5, sizeof h5) == 0 ? r.section_rows : -1;
+        if (write(fd[1], &n, sizeof n) != (ssize_t)sizeof n) {
+            _exit(2);
+        }
+        _exit(0);
+    }
+    int status;
+    struct rusage ru;
+    wait4(pid, &status, 0, &ru);
+    if (read(fd[0], rows, sizeof *rows) != (ssize_t)sizeof *rows) {
+        *rows = -1;
+    }
+    close(fd[0]);
+    close(fd[1]);
+    return ru.ru_maxrss;
+}
+
+/* Crossings stream into the file: memory does not grow with the length of the run. */
+static void test_memory_flat(void)
+{
+    long r1, r2;
+    long a = child_peak_rss(2000, &r1), b = child_peak_rss(20000, &r2);
+    printf("peak RSS: %ld KiB for 2000 s (%ld crossings), %ld KiB for 20000 s (%ld crossings)\n", a, r1, b, r2);
+    check_true(r2 > 5 * r1 && r1 > 0, "the long run records %ld crossings (short: %ld)", r2, r1);
+    check_le((double)b / (double)a, 1.10, "peak RSS of a 10x longer section run grows by at most 10 %%");
+}
+
+int main(void)
+{
+    if (!mkdtemp(dir)) {
+        return 1;
+    }
+    test_on_surface();
+    test_exact_period();
+    test_no_missed_crossings();
+    test_threads();
+    test_independent();
+    test_cvode();
+    test_memory_flat();
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    if (system(cmd) != 0) {
+        printf("could not remove %s\n", dir);
+    }
+    return check_summary();
+}
