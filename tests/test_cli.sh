@@ -99,9 +99,11 @@ expect_fail 1 "not an HDF5 file" info "$W/good.ini"
 "$CL" run "$W/good.ini" -o "$W/fixed.h5" --set integrator.method=rk4 --set integrator.dt=0.01 --set integrator.rtol=1e-6 > "$W/stdout" 2>&1
 grep -q "rtol and atol are ignored" "$W/stdout" && pass "fixed step: rtol/atol ignored, and said so" || fail "fixed-step note missing: $(cat "$W/stdout")"
 
-# Every shipped scene runs, and every key in it carries a comment.
+# Every shipped scene runs (the 10^4 s section runs cut to 200 s), and every key carries a comment.
 for f in "$SRC"/../data/scenes/*.ini; do
-    if "$CL" run "$f" -o "$W/scene.h5" --quiet > "$W/stdout" 2>&1; then
+    short=""
+    grep -qE '^end *= *[0-9]{4,}' "$f" && short="time.end=200"
+    if "$CL" run "$f" -o "$W/scene.h5" --quiet ${short:+--set "$short"} > "$W/stdout" 2>&1; then
         pass "data/scenes/$(basename "$f") runs"
     else
         fail "data/scenes/$(basename "$f"): $(cat "$W/stdout")"

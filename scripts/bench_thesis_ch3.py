@@ -1,0 +1,381 @@
+#!/usr/bin/env python3
+"""The thesis's way of computing Figs 3.7-3.8 and 3.10 (Appendix A.2), timed: the python part of scripts/bench.
+
+Poincare section (Appendix A.2, "Abbildungen 3.8, 3.7, 3.9"): solve_ivp DOP853, rtol = atol = 1e-13,
+IC [gamma, gamma_dot, theta, theta_dot] = [1.4, 0, pi, 0] (the issue's gamma(0); the thesis's
+Fig 3.8), t_eval = np.linspace(0, 10000, 1000000); a point (theta[i], theta_dot[i]) is recorded
+for every sample i with gamma[i] * gamma[i+1] < 0 and gamma_dot[i] > 0 (the sample *before* the
+sign change). With --fig37-span S < 10000 only the samples of that same grid with t <= S are
+computed (solve_ivp's steps do not depend on t_eval or on t_bound before the last step, so this
+is exactly the first part of the thesis's run) and the wall time is scaled by 10000 / S.
+
+Bifurcation diagram ("Abbildung 3.10"): gamma(0) in np.arange(0, np.pi, 0.01) (315 members),
+solve_ivp DOP853, rtol = atol = 1e-10, t_eval = np.linspace(0, 40, 11000), the first
+int(0.2 * 11000) samples dropped, a point (gamma(0), gamma_dot[i]) for every i with
+theta_dot[i-1] * theta_dot[i] < 0 (the sample *after* the sign change). With --fig310-members
+N < 315 the members with indices (j * 314) // (N - 1), j = 0..N-1 are computed (scripts/bench
+passes the same list to chaoslab) and the wall time is scaled by 315 / N.
+
+Right-hand sides: "thesis" is Appendix A.2's code verbatim (sympy derives the Euler-Lagrange
+equations, lambdify turns them into numpy expressions called on Python floats); it needs sympy.
+"math" is written by hand from SPEC.md with the math module (scripts/bench_thesis.py's dSdt),
+about 20 times cheaper per call: a faster Python than the thesis's. Timed: solve_ivp plus the
+thesis's crossing detection (its list comprehension / loop), time.perf_counter, one run each.
+
+Accuracy (untimed): each recorded sign change is refined with solve_ivp(events=...) from the
+sample at its start over that one sample interval (math RHS, rtol = atol = --refine-tol), which
+gives the crossing of the same scipy trajectory; the thesis's recorded point is compared with it,
+and so is chaoslab's crossing (from --fig37-section / --fig310-bifurcation, text from chaoslab
+dump). scipy's steps are counted by stepping scipy.integrate.DOP853 by hand (math RHS, no dense
+output): solve_ivp does not report them.
+
+Prints machine-readable lines "key value" (scripts/bench parses them); see the keys below.
+Usage: bench_thesis_ch3.py [--rhs thesis,math] [--fig37-span S] [--fig37-section FILE]
+                           [--fig310-members N] [--fig310-bifurcation FILE] [--only fig37|fig310]
+"""
+import argparse
+import math
+import platform
+import statistics
+import sys
+import time
+
+import numpy as np
+import scipy
+from scipy.integrate import DOP853, solve_ivp
+
+from bench_thesis import ARGS, dSdt as dSdt_math, energy
+
+# ---- the thesis's workloads (Appendix A.2) ------------------------------------------------------
+F37_GAMMA0, F37_T_STOP, F37_SAMPLES, F37_TOL = 1.4, 10000.0, 1000000, 1e-13
+F310_T_END, F310_SAMPLES, F310_TOL, F310_CUT = 40.0, 11000, 1e-10, 0.2
+F310_GAMMAS = np.arange(0, np.pi, 0.01)  # 315 values 0, 0.01, ..., 3.14
+
+
+def thesis_rhs():
+    """Appendix A.2's base code, verbatim apart from layout: returns its dSdt (7 parameters,
+    the signature the Fig 3.10 code calls it with) and the time sympy took."""
+    import sympy as smp
+    t0 = time.perf_counter()
+    t, r1, r2, m1, m2, k, M0, l0 = smp.symbols('t r_1 r_2 m_1 m_2 k M_0 l_0')
+    the1, the2 = smp.symbols(r'\theta_1 \theta_2', cls=smp.Function)
+    the1 = the1(t)
+    the2 = the2(t)
+    the1_d = smp.diff(the1, t)
+    the2_d = smp.diff(the2, t)
+    x1 = -smp.sin(the1) * r1
+    y1 = smp.cos(the1) * r1
+    x2 = -smp.sin(the2) * r2
+    y2 = smp.cos(the2) * r2 + M0
+    T = smp.Rational(1, 2) * m1 * (smp.diff(x1, t) ** 2 + smp.diff(y1, t) ** 2) \
+        + smp.Rational(1, 2) * m2 * (smp.diff(x2, t) ** 2 + smp.diff(y2, t) ** 2)
+    V = smp.Rational(1, 2) * k * (smp.sqrt((smp.sin(the1) * r1 - smp.sin(the2) * r2) ** 2
+                                           + (smp.cos(the2) * r2 + M0 - smp.cos(the1) * r1) ** 2) - l0) ** 2
+    L = T - V
+    LE1 = smp.diff(L, the1) - smp.diff(smp.diff(L, the1_d), t).simplify()
+    LE2 = smp.diff(L, the2) - smp.diff(smp.diff(L, the2_d), t).simplify()
+    sols = smp.solve([LE1, LE2], (smp.diff(the1_d, t), smp.diff(the2_d, t)),
+                     simplify=False, rational=False)
+    dz1dt_f = smp.lambdify((t, k, l0, m1, m2, r1, r2, M0, the1, the2, the1_d, the2_d),
+                           sols[smp.Derivative(the1, (t, 2))])
+    dz2dt_f = smp.lambdify((t, k, l0, m1, m2, r1, r2, M0, the1, the2, the1_d, the2_d),
+                           sols[smp.Derivative(the2, (t, 2))])
+    dthe1dt_f = smp.lambdify(the1_d, the1_d)
+    dthe2dt_f = smp.lambdify(the2_d, the2_d)
+
+    def dSdt(t, S, k, l0, m1, m2, r1, r2, M0):
+        the1, z1, the2, z2 = S
+        dthe1_dt = dthe1dt_f(z1)
+        dz1_dt = dz1dt_f(t, k, l0, m1, m2, r1, r2, M0, the1, the2, z1, z2)
+        dthe2_dt = dthe2dt_f(z2)
+        dz2_dt = dz2dt_f(t, k, l0, m1, m2, r1, r2, M0, the1, the2, z1, z2)
+        return [dthe1_dt, dz1_dt, dthe2_dt, dz2_dt]
+
+    return dSdt, time.perf_counter() - t0
+
+
+def out(key, value):
+    print(f"{key} {value}", flush=True)
+
+
+def g(x):
+    return f"{x:.3e}"
+
+
+def rhs_ns(f):
+    y = [1.4, 0.3, 2.0, -0.2]
+    n = 20000
+    best = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            f(0.0, y, *ARGS)
+        best.append((time.perf_counter() - t0) / n * 1e9)
+    return statistics.median(best)
+
+
+def count_steps(y0, t_end, tol):
+    """scipy's DOP853 stepped by hand (math RHS): steps, rejected steps are not counted by scipy."""
+    s = DOP853(lambda t, y: dSdt_math(t, y, *ARGS), 0.0, np.array(y0, float), t_end, rtol=tol, atol=tol)
+    steps = 0
+    while s.status == "running":
+        s.step()
+        steps += 1
+    if s.status != "finished":
+        sys.exit(f"bench_thesis_ch3.py: DOP853 stepping failed at t = {s.t}")
+    return steps, s.nfev
+
+
+def refine(y_start, t0, t1, index, direction, tol):
+    """Crossing of state component `index` through 0 between samples t0 and t1 (scipy events)."""
+    ev = lambda t, y, *a: y[index]  # noqa: E731
+    ev.direction = direction
+    r = solve_ivp(dSdt_math, (t0, t1), y_start, method="DOP853", args=ARGS, rtol=tol, atol=tol,
+                  events=ev)
+    if not r.success or len(r.t_events[0]) == 0:
+        return None
+    return r.t_events[0][0], r.y_events[0][0]
+
+
+def stats(prefix, a):
+    a = np.abs(np.asarray(a, float))
+    if a.size == 0:
+        out(prefix + ".max", "nan")
+        out(prefix + ".median", "nan")
+        return
+    out(prefix + ".max", g(a.max()))
+    out(prefix + ".median", g(np.median(a)))
+
+
+def load(path, cols):
+    d = np.loadtxt(path, comments="#", ndmin=2)
+    if d.size == 0:
+        return np.zeros((0, cols))
+    return d
+
+
+# ---- Fig 3.7 -------------------------------------------------------------------------------------
+def fig37(a, rhss):
+    t_full = np.linspace(0, F37_T_STOP, F37_SAMPLES)
+    t = t_full[t_full <= a.fig37_span] if a.fig37_span < F37_T_STOP else t_full
+    t_stop = float(t[-1])
+    scale = F37_T_STOP / t_stop
+    y0 = [F37_GAMMA0, 0, np.pi, 0]
+    out("fig37.span", f"{t_stop:.6f}")
+    out("fig37.samples", len(t))
+    out("fig37.scale", f"{scale:.6f}")
+    sol = None
+    for name, f in rhss.items():
+        t0 = time.perf_counter()
+        s = solve_ivp(f, (0, t_stop), y0=y0, t_eval=t, method='DOP853', args=ARGS,
+                      rtol=F37_TOL, atol=F37_TOL)
+        t1 = time.perf_counter()
+        the1, z1, the2, z2 = s.y
+        poincare_points = np.array([[the2[i], z2[i]] for i in range(len(t) - 1)
+                                    if the1[i] * the1[i + 1] < 0 and z1[i] > 0])
+        t2 = time.perf_counter()
+        if not s.success:
+            sys.exit(f"bench_thesis_ch3.py: fig37 solve_ivp ({name}) failed: {s.message}")
+        out(f"fig37.{name}.solve_s", f"{t1 - t0:.3f}")
+        out(f"fig37.{name}.detect_s", f"{t2 - t1:.3f}")
+        out(f"fig37.{name}.wall_s", f"{t2 - t0:.3f}")
+        out(f"fig37.{name}.wall_s_full", f"{(t2 - t0) * scale:.1f}")
+        out(f"fig37.{name}.nfev", s.nfev)
+        out(f"fig37.{name}.crossings", len(poincare_points))
+        if sol is None:
+            sol, which = s, name
+    out("fig37.accuracy_rhs", which)
+    steps, nfev = count_steps(y0, t_stop, F37_TOL)
+    out("fig37.steps", steps)
+    out("fig37.steps_nfev", nfev)
+    out("fig37.steps_full", round(steps * scale))
+    E = energy(sol.y)
+    out("fig37.max_energy_error", g(np.max(np.abs(E - E[0]) / abs(E[0]))))
+
+    the1, z1, the2, z2 = sol.y
+    idx = np.nonzero((the1[:-1] * the1[1:] < 0) & (z1[:-1] > 0))[0]
+    out("fig37.gamma_at_point.max", g(np.max(np.abs(the1[idx]))))
+    out("fig37.gamma_at_point.median", g(np.median(np.abs(the1[idx]))))
+    ref = []
+    for i in idx:
+        r = refine(sol.y[:, i], t[i], t[i + 1], 0, 1, a.refine_tol)
+        ref.append((np.nan,) * 5 if r is None else (r[0], *r[1]))
+    ref = np.array(ref)
+    out("fig37.refine_failed", int(np.isnan(ref[:, 0]).sum()))
+    out("fig37.refined_residual.max", g(np.nanmax(np.abs(ref[:, 1]))))
+    stats("fig37.thesis_vs_refined.theta", the2[idx] - ref[:, 3])
+    stats("fig37.thesis_vs_refined.theta_dot", z2[idx] - ref[:, 4])
+    if a.fig37_section:
+        c = load(a.fig37_section, 6)
+        c = c[c[:, 0] <= t_stop]
+        out("fig37.cl.crossings", len(c))
+        # chaoslab's crossing belonging to a thesis point: the one in (t[i], t[i+1]].
+        k = np.searchsorted(c[:, 0], t[idx], side="right")
+        ok = (k < len(c))
+        ok[ok] = c[k[ok], 0] <= t[idx + 1][ok]
+        out("fig37.matched", int(ok.sum()))
+        out("fig37.unmatched_thesis", int((~ok).sum()))
+        out("fig37.unmatched_cl", int(len(c) - len(np.unique(k[ok]))))
+        m, km = idx[ok], k[ok]
+        stats("fig37.thesis_vs_cl.theta", the2[m] - c[km, 3])
+        stats("fig37.thesis_vs_cl.theta_dot", z2[m] - c[km, 4])
+        r = ref[ok]
+        stats("fig37.cl_vs_refined.t", c[km, 0] - r[:, 0])
+        stats("fig37.cl_vs_refined.theta", c[km, 3] - r[:, 3])
+        stats("fig37.cl_vs_refined.theta_dot", c[km, 4] - r[:, 4])
+        stats("fig37.cl_vs_refined.gamma_dot", c[km, 2] - r[:, 2])
+
+
+# ---- Fig 3.10 ------------------------------------------------------------------------------------
+def subset(n):
+    n = max(1, min(n, len(F310_GAMMAS)))
+    if n == len(F310_GAMMAS):
+        return list(range(n))
+    if n == 1:
+        return [0]
+    return [(j * (len(F310_GAMMAS) - 1)) // (n - 1) for j in range(n)]
+
+
+def fig310(a, rhss):
+    members = subset(a.fig310_members)
+    scale = len(F310_GAMMAS) / len(members)
+    out("fig310.members", len(members))
+    out("fig310.scale", f"{scale:.6f}")
+    t = np.linspace(0, F310_T_END, F310_SAMPLES, dtype=np.float64)
+    kept = {}
+    for name, f in rhss.items():
+        walls, nfev, nbif = [], 0, 0
+        for j in members:
+            the10 = F310_GAMMAS[j]
+            bifurkation = []
+            t0 = time.perf_counter()
+            initial_conditions = [the10, 0, np.pi, 0]
+            ans = solve_ivp(f, (0, t.max()), y0=initial_conditions, t_eval=t, method='DOP853',
+                            args=ARGS, rtol=F310_TOL, atol=F310_TOL)
+            the1 = ans.y[0]
+            the1_d = ans.y[1]
+            the2 = ans.y[2]
+            the2_d = ans.y[3]
+            cutoff = int(F310_CUT * len(the2_d))
+            the1 = the1[cutoff:]
+            the1_d = the1_d[cutoff:]
+            the2 = the2[cutoff:]
+            the2_d = the2_d[cutoff:]
+            for i in range(1, len(the2_d)):
+                if the2_d[i - 1] * the2_d[i] < 0:
+                    bifurkation.append((the10, the1_d[i]))
+            walls.append(time.perf_counter() - t0)
+            if not ans.success:
+                sys.exit(f"bench_thesis_ch3.py: fig310 solve_ivp ({name}) failed: {ans.message}")
+            nfev += ans.nfev
+            nbif += len(bifurkation)
+            if name == next(iter(rhss)):
+                kept[j] = ans.y
+        out(f"fig310.{name}.wall_s", f"{sum(walls):.3f}")
+        out(f"fig310.{name}.wall_s_member_max", f"{max(walls):.3f}")
+        out(f"fig310.{name}.wall_s_full", f"{sum(walls) * scale:.1f}")
+        out(f"fig310.{name}.nfev", nfev)
+        out(f"fig310.{name}.nfev_full", round(nfev * scale))
+        out(f"fig310.{name}.crossings", nbif)
+    out("fig310.accuracy_rhs", next(iter(rhss)))
+    steps = 0
+    for j in members:
+        steps += count_steps([F310_GAMMAS[j], 0, np.pi, 0], F310_T_END, F310_TOL)[0]
+    out("fig310.steps", steps)
+    out("fig310.steps_full", round(steps * scale))
+
+    cl = None
+    if a.fig310_bifurcation:
+        cl = load(a.fig310_bifurcation, 5)
+    resid, err_th, err_cl, differ, equal, n_cl, bad = [], [], [], 0, 0, 0, 0
+    cut = int(F310_CUT * F310_SAMPLES)
+    for j in members:
+        y = kept[j]
+        thd = y[3]
+        i = np.arange(cut + 1, F310_SAMPLES)
+        i = i[thd[i - 1] * thd[i] < 0]
+        resid.extend(np.abs(thd[i]))
+        ref = []
+        for ii in i:
+            r = refine(y[:, ii - 1], t[ii - 1], t[ii], 3, 0, a.refine_tol)
+            if r is None:
+                bad += 1
+                ref.append((np.nan,) * 5)
+            else:
+                ref.append((r[0], *r[1]))
+        ref = np.array(ref).reshape(-1, 5)
+        err_th.extend(np.abs(y[1, i] - ref[:, 2]))
+        if cl is not None:
+            rows = cl[np.abs(cl[:, 0] - F310_GAMMAS[j]) < 1e-9]
+            n_cl += len(rows)
+            if len(rows) == len(i):
+                equal += 1
+                if len(i):
+                    err_cl.append(np.nanmax(np.abs(rows[:, 2] - ref[:, 2])))
+            else:
+                differ += 1
+    out("fig310.refine_failed", bad)
+    stats("fig310.theta_dot_at_point", resid)
+    stats("fig310.thesis_vs_refined.gamma_dot", err_th)
+    if cl is not None:
+        out("fig310.cl.crossings", n_cl)
+        out("fig310.cl.members_equal_count", equal)
+        out("fig310.cl.members_other_count", differ)
+        # per member (equal counts): max |gamma_dot chaoslab - refined scipy|, in order
+        stats("fig310.cl_vs_refined.gamma_dot_member_max", err_cl)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rhs", default="thesis,math",
+                    help="comma-separated right-hand sides to time: thesis (needs sympy), math")
+    ap.add_argument("--only", choices=("fig37", "fig310"))
+    ap.add_argument("--fig37-span", type=float, default=F37_T_STOP,
+                    help="integrate the Fig 3.7 workload over [0, S] of the thesis's grid")
+    ap.add_argument("--fig37-section", metavar="FILE", help="chaoslab dump of /section (gamma(0) = 1.4)")
+    ap.add_argument("--fig310-members", type=int, default=len(F310_GAMMAS),
+                    help="members of the 315 computed (evenly spread)")
+    ap.add_argument("--fig310-bifurcation", metavar="FILE",
+                    help="chaoslab dump of /bifurcation with record = all, for the same members")
+    ap.add_argument("--refine-tol", type=float, default=1e-13)
+    ap.add_argument("--print-subset", type=int, metavar="N",
+                    help="print the member indices of --fig310-members N and exit")
+    a = ap.parse_args()
+    if a.print_subset is not None:
+        print(" ".join(str(j) for j in subset(a.print_subset)))
+        return
+
+    out("python", platform.python_version())
+    out("numpy_version", np.__version__)
+    out("scipy_version", scipy.__version__)
+    rhss = {}
+    for name in a.rhs.split(","):
+        if name == "thesis":
+            try:
+                import sympy
+            except ImportError:
+                out("sympy_version", "none")
+                continue
+            out("sympy_version", sympy.__version__)
+            f, setup = thesis_rhs()
+            out("sympy_setup_s", f"{setup:.2f}")
+            d = np.array(f(0.0, [1.4, 0.3, 2.0, -0.2], *ARGS), float) - dSdt_math(0.0, [1.4, 0.3, 2.0, -0.2], *ARGS)
+            out("rhs.thesis_vs_math", g(np.max(np.abs(d))))
+            rhss["thesis"] = f
+        elif name == "math":
+            rhss["math"] = dSdt_math
+        else:
+            sys.exit(f"bench_thesis_ch3.py: unknown --rhs {name}")
+    if not rhss:
+        sys.exit("bench_thesis_ch3.py: no right-hand side to time")
+    out("rhs_list", ",".join(rhss))
+    for name, f in rhss.items():
+        out(f"rhs.{name}.ns", f"{rhs_ns(f):.0f}")
+    if a.only != "fig310":
+        fig37(a, rhss)
+    if a.only != "fig37":
+        fig310(a, rhss)
+
+
+if __name__ == "__main__":
+    main()

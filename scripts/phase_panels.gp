@@ -1,0 +1,136 @@
+# phase_panels.gp - phase portraits gamma vs gamma_dot, one panel per sweep member (thesis Fig 3.4: a
+# 3 x 3 grid for gamma(0) = 0.1 ... 3.1), or one panel for a single run, optionally zoomed (Fig 3.5).
+#
+# The members are the distinct values of /trajectory's first column when that column is the swept key
+# (e.g. initial.gamma), in the order of the file. The transient the scene dropped (time.transient) is
+# not in /trajectory; tmin drops more. Each panel is titled with its member's value and its own largest
+# energy error |ΔE/E0| over the plotted outputs; the figure title names method and tolerance.
+#
+#   gnuplot -e "cl='build/chaoslab'; file='out/fig3_4_phase_portraits.h5'; out='out/fig3_4.png'" scripts/phase_panels.gp
+#   gnuplot -e "cl='build/chaoslab'; file='out/fig3_5_phase_zoom.h5'; out='out/fig3_5.png'; xmin=0.1; xmax=0.3; ymin=-0.1; ymax=0.3" scripts/phase_panels.gp
+#
+# Variables: cl (chaoslab executable, default "chaoslab"), file, out (default: file's name with
+# _panels.png), fig (optional: prefix of the title, e.g. "Fig 3.4"), x, y (optional: the columns
+# plotted, default gamma and gamma_dot), xmin, xmax, ymin, ymax (optional: the window shown, a zoom;
+# each one alone is allowed), tmin (optional: drop outputs before tmin [s]), cols (optional: panels per
+# row, default 3), lw (optional: line width, default 0.6), title (optional: replaces the first title
+# line), size (optional: "W,H" in pixels; default 1200 wide, 360 px per row, 900 x 700 for one panel).
+# The data are read once (chaoslab dump), split into one block per member by awk and kept in memory.
+
+if (!exists("cl")) cl = "chaoslab"
+if (!exists("file")) {
+    print "phase_panels.gp: set file='run.h5' (and cl, out) with gnuplot -e"
+    exit status 2
+}
+if (!exists("out")) out = (strstrt(file, ".h5") ? file[1:strstrt(file, ".h5") - 1] : file) . "_panels.png"
+if (!exists("x")) x = "gamma"
+if (!exists("y")) y = "gamma_dot"
+if (!exists("lw")) lw = 0.6
+
+# ---- helpers (the same in every chaoslab script) ----
+q(s) = "'" . s . "'"
+attr(f, a) = system(q(cl) . " info " . q(f) . " --attr " . a . " 2>/dev/null")
+esc(s) = (_p = strstrt(s, "_")) ? s[1:_p - 1] . "\\_" . esc(s[_p + 1:]) : s
+isnan(x) = (x != x)
+# gnuplot 5.4 reads "1e-10" (no decimal point) as 1 plus trailing garbage: insert ".0" first
+num(s) = (_k = strstrt(s, "e"), _k > 1 && !strstrt(s, ".") && s ne "none" ? real(s[1:_k - 1] . ".0" . s[_k:]) : real(s))
+_e(x) = floor(log10(abs(x)) + 1e-12)
+_m(x) = abs(x) / 10.0**_e(x)
+sci(x) = isnan(x) ? "n/a" : (x == 0 ? "0" : (sprintf("%.1f", _m(x)) eq "10.0" ? \
+         sprintf("1.0×10^{%d}", _e(x) + 1) : sprintf("%.1f×10^{%d}", _m(x), _e(x))))
+nice(x) = isnan(x) ? "n/a" : (x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("1e%d", _e(x)) : sprintf("%g", x))
+mname(f) = (_a = attr(f, "method_alias"), _a ne "" ? _a : attr(f, "method"))
+tol(f) = attr(f, "step_mode") eq "fixed" ? sprintf("dt = %g s", num(attr(f, "dt"))) : \
+         sprintf("rtol = %s, atol = %s", nice(num(attr(f, "rtol"))), nice(num(attr(f, "atol"))))
+colof(h, name) = (_c = 0, sum [_j = 2:words(h)] (word(h, _j) eq name ? (_c = _j - 1, 0) : 0), _c)
+# a key of the resolved configuration (root attribute "config"), without its unit comment
+cfg(f, k) = system(q(cl) . " info " . q(f) . " --attr config 2>/dev/null | awk -v k=" . q(k) . \
+            " 'index($0, k \" = \") == 1 { v = substr($0, length(k) + 4); sub(/ *#.*/, \"\", v); print v; exit }'")
+dheader(f, d) = system(q(cl) . " dump " . q(f) . " " . d . " 2>/dev/null | head -n 1")
+greek(n) = n eq "gamma" ? "γ" : n eq "theta" ? "θ" : n eq "gamma_dot" ? "dγ/dt" : n eq "theta_dot" ? "dθ/dt" : esc(n)
+keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)
+unitof(f, d, n) = (_h = dheader(f, d), _u = system(q(cl) . " info " . q(f) . " 2>/dev/null | awk -v d=" . q(d) . \
+                  " '$1 == d { f = 1 } f && $1 == \"units:\" { print; exit }'"), word(_u, colof(_h, n) + 1))
+
+h = dheader(file, "/trajectory")
+if (h eq "") {
+    print sprintf("phase_panels.gp: cannot read /trajectory of %s (output.trajectory = off?)", file)
+    exit status 1
+}
+cx = colof(h, x); cy = colof(h, y); ct = colof(h, "t"); ce = colof(h, "energy_rel_error")
+if (cx == 0 || cy == 0) {
+    print sprintf("phase_panels.gp: /trajectory of %s has no column %s or %s (columns:%s)", file, x, y, h[2:])
+    exit status 1
+}
+swept = word(h, 2) ne "t"
+key = swept ? word(h, 2) : "initial." . x
+tcut = exists("tmin") ? sprintf("%.17g", tmin) : "-1e300"
+# one pass over the data: a datablock $D with one block (two blank lines) per member, and per member
+# "value rows max|energy_rel_error| min(x) max(x)" in $M (the energy error column 0 = none)
+load sprintf("< %s dump %s /trajectory | awk -v sw=%d -v ct=%d -v ce=%d -v cx=%d -v tmin=%s '%s'", q(cl), q(file), swept, ct, ce, cx + 0, tcut, \
+     'BEGIN { print "$D << EOD" } /^#/ { next } $ct < tmin { next } ' . \
+     '{ v = sw ? $1 : "-"; if (n == 0 || v != last) { if (n) print "\n"; n++; val[n] = v; last = v } print; rows[n]++; ' . \
+     '  if (ce) { e = $ce < 0 ? -$ce : $ce; if (e > emax[n]) emax[n] = e } ' . \
+     '  if (rows[n] == 1 || $cx < lo[n]) lo[n] = $cx; if (rows[n] == 1 || $cx > hi[n]) hi[n] = $cx } ' . \
+     'END { print "EOD"; print "$M << EOD"; for (i = 1; i <= n; i++) printf "%s %d %.3e %.17g %.17g\n", val[i], rows[i], emax[i] + 0, lo[i], hi[i]; print "EOD" }')
+np = |$M|
+if (np < 1) {
+    print sprintf("phase_panels.gp: no outputs to plot in %s", file)
+    exit status 1
+}
+array mval[np]; array mrows[np]; array merr[np]; array mlo[np]; array mhi[np]
+do for [i = 1:np] { mval[i] = word($M[i], 1); mrows[i] = int(word($M[i], 2)); merr[i] = real(word($M[i], 3))
+                    mlo[i] = real(word($M[i], 4)); mhi[i] = real(word($M[i], 5)) }
+gmax = 0
+do for [i = 1:np] { gmax = merr[i] > gmax ? merr[i] : gmax }
+if (!swept) { mval[1] = cfg(file, key) }
+kunit = swept ? unitof(file, "/trajectory", key) : unitof(file, "/trajectory", x)
+
+if (!exists("cols")) cols = np >= 3 ? 3 : np
+rows = (np + cols - 1) / cols
+if (!exists("size")) size = np == 1 ? "900,700" : sprintf("1200,%d", 110 + 360 * rows)
+t0 = num(cfg(file, "time.start")); t1 = num(cfg(file, "time.end"))
+transient = cfg(file, "time.transient")
+tfrom = exists("tmin") ? sprintf("t = %g … %g s", tmin, t1) : \
+        (transient ne "" && transient ne "0") ? sprintf("t = %g … %g s, first %s dropped", t0, t1, transient) : sprintf("t = %g … %g s", t0, t1)
+zoom = exists("xmin") || exists("xmax") || exists("ymin") || exists("ymax")
+lab(n) = sprintf("%s (%s)", greek(n), unitof(file, "/trajectory", n))
+vstr(v) = sprintf("%g", real(v))
+if (!exists("title")) {
+    title = sprintf("%sPhase portrait%s %s – %s%s%s", exists("fig") ? fig . ": " : "", np > 1 ? "s" : "", greek(x), greek(y), \
+                    np == 1 && mval[1] ne "" ? sprintf(", %s = %s %s", keyname(key), vstr(mval[1]), kunit) : "", zoom ? ", zoom " . win : "")
+}
+sub1 = sprintf("%s; %s, %s; %d outputs%s; max |ΔE/E_0| = %s%s", tfrom, esc(mname(file)), tol(file), mrows[1], \
+               np > 1 ? " per member" : "", sci(gmax), np > 1 ? " over all members" : "")
+rng(a, b) = sprintf("[%s, %s]", a, b)
+win = (exists("xmin") || exists("xmax") ? sprintf("%s ∈ %s", greek(x), rng(exists("xmin") ? sprintf("%g", xmin) : "…", exists("xmax") ? sprintf("%g", xmax) : "…")) : "") . \
+      ((exists("xmin") || exists("xmax")) && (exists("ymin") || exists("ymax")) ? ", " : "") . \
+      (exists("ymin") || exists("ymax") ? sprintf("%s ∈ %s", greek(y), rng(exists("ymin") ? sprintf("%g", ymin) : "…", exists("ymax") ? sprintf("%g", ymax) : "…")) : "")
+
+set terminal pngcairo enhanced size @size font "sans,11"
+set encoding utf8
+set output out
+set grid
+unset key
+if (exists("xmin")) { set xrange [xmin:] }
+if (exists("xmax")) { set xrange [:xmax] }
+if (exists("ymin")) { set yrange [ymin:] }
+if (exists("ymax")) { set yrange [:ymax] }
+# x tic step: at most about 6 tics over the panel's range (narrow panels crowd the labels otherwise)
+_s1(r) = 10.0**floor(log10(r / 6.0))
+xstep(r) = r <= 0 ? 1 : (r / _s1(r) <= 6 ? _s1(r) : r / (2 * _s1(r)) <= 6 ? 2 * _s1(r) : 5 * _s1(r))
+top = np == 1 ? 0.87 : 1 - 75.0 / (110 + 360 * rows)
+set multiplot layout rows, cols title sprintf("{/:Bold %s}\n{/*0.9 %s}", title, sub1) font "sans,13" \
+    margins 0.07, 0.98, (np == 1 ? 0.1 : 0.06), top spacing 0.07, (np == 1 ? 0 : 0.09)
+set xlabel lab(x) offset 0, 0.5
+set ylabel lab(y) offset 1.5, 0
+do for [i = 1:np] {
+    if (np > 1) {
+        set title sprintf("%s = %s %s   {/*0.85 (max |ΔE/E_0| = %s)}", keyname(key), vstr(mval[i]), kunit, sci(merr[i])) offset 0, -0.6
+    }
+    _lo = exists("xmin") ? xmin : mlo[i]; _hi = exists("xmax") ? xmax : mhi[i]
+    set xtics xstep(1.1 * (_hi - _lo))
+    plot $D index (i - 1) using cx:cy with lines lw lw lc rgb "#1f77b4"
+}
+unset multiplot
+set output
