@@ -56,6 +56,8 @@ int cl_expr_eval(const char *text, double *out, char *why, size_t why_len);
 #define CL_MAX_PARAMS 16        /* largest parameter count of any system */
 #define CL_MAX_EFFECTS 4        /* largest effect count of any system */
 #define CL_MAX_EFFECT_PARAMS 4  /* largest parameter count of any effect */
+/* Largest integrated state: the state plus dim tangent vectors, or plus the work W. */
+#define CL_MAX_NEQ (CL_MAX_DIM * (CL_MAX_DIM + 1) + 1)
 
 enum cl_bound {
     CL_ANY = 0,      /* any finite value */
@@ -121,9 +123,18 @@ struct cl_model {
     const struct cl_effect *active[CL_MAX_EFFECTS];   /* the enabled effects, not owned */
     double q[CL_MAX_EFFECTS][CL_MAX_EFFECT_PARAMS];   /* their parameter values */
     int with_work;  /* 1: y[dim] is W, the work done by non-conservative effects (default 0) */
-    int neq;        /* equations integrated: dim + with_work */
+    int ntan;       /* tangent vectors integrated with the state, V' = J(x) V, stored column after
+                       column in y[dim + j*dim ...] (default 0: none) */
+    int twin;       /* 1: y[dim .. 2 dim) is a second trajectory (two-trajectory Lyapunov method) */
+    int neq;        /* equations integrated: dim + with_work + ntan*dim + twin*dim */
+    int jac_nnz;    /* structural nonzeros of J (tangent mode), found by cl_model_tangent_init */
+    unsigned char jac_i[CL_MAX_DIM * CL_MAX_DIM], jac_j[CL_MAX_DIM * CL_MAX_DIM];
     long nrhs;      /* right-hand side evaluations counted by cl_model_rhs */
 };
+
+/* Prepare tangent integration with k vectors: the sparsity pattern of J, neq. Returns -1 if the
+ * system has no Jacobian. */
+int cl_model_tangent_init(struct cl_model *m, int k);
 
 /* f of the integrated system: conservative part, enabled effects, and dW/dt when with_work. */
 int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m);
@@ -179,7 +190,7 @@ struct cl_crossing {
     int surface;                /* index into the surfaces the engine was given */
     int direction;              /* +1 up, -1 down */
     double t;                   /* crossing time */
-    double y[CL_MAX_DIM + 1];   /* state there (neq entries) */
+    double y[CL_MAX_NEQ];       /* state there (neq entries) */
     double residual;            /* |a . y - c| after refinement */
 };
 
@@ -234,6 +245,8 @@ struct cl_engine {
     enum cl_status (*advance)(void *s, double tout, double *t, double *y, struct cl_error *e);
     /* 1 and *c filled if the last advance stopped at a crossing, else 0. */
     int (*crossing)(void *s, struct cl_crossing *c);
+    /* Continue from a modified state (t, y) (after re-orthonormalising tangent vectors). */
+    enum cl_status (*reset)(void *s, double t, const double *y, struct cl_error *e);
     void (*stats)(void *s, struct cl_stats *st);
     void (*free)(void *s);
     /* Interpolation and exactness this engine gives at outputs for meth (for the summary). */
@@ -318,6 +331,14 @@ struct cl_scene {
     int bif_record[CL_MAX_DIM];      /* state indices recorded at bifurcation crossings */
     int bif_nrecord;
     double sens_threshold;           /* sensitivity.threshold: separation to report (0 = off) */
+    long lyap_k;                     /* lyapunov.exponents: how many (0 = no Lyapunov analysis) */
+    char lyap_method[16];            /* lyapunov.method: tangent|two_trajectory (default tangent) */
+    double lyap_tau;                 /* lyapunov.tau: re-orthonormalisation interval [s] (default 1) */
+    char lyap_basis[16];             /* lyapunov.basis: identity|random (default identity) */
+    long lyap_seed;                  /* lyapunov.seed: seed of the random basis (default 1) */
+    double lyap_delta0;              /* lyapunov.delta0: two-trajectory separation (default 1e-8) */
+    double lyap_target;              /* lyapunov.target_error: stop when error_1 <= it (0 = off) */
+    long lyap_blocks;                /* lyapunov.blocks: blocks for the error estimate (default 10) */
     char sweep_key[96];              /* the swept key ("" = no sweep) */
     char sweep_text[256];            /* its value as written, e.g. "range(0, pi, 0.1)" */
     int sweep_n;                     /* members (0 = no sweep) */
@@ -378,6 +399,25 @@ enum cl_status cl_h5_print_columns(const char *path, const char *dataset, FILE *
 /* Names of the datasets at the root, one per line, into buf. */
 enum cl_status cl_h5_list(const char *path, char *buf, size_t len, struct cl_error *e);
 
+/* ===== Lyapunov exponents (lyapunov.c) ===== */
+
+struct cl_lyap; /* accumulators and QR workspace */
+
+/* k exponents of a dim-dimensional system; twin = 1: the two-trajectory method (k = 1) with
+ * separation delta0. blocks: B for the error estimate. */
+struct cl_lyap *cl_lyap_create(int dim, int k, int twin, double delta0, int blocks, struct cl_error *e);
+void cl_lyap_free(struct cl_lyap *l);
+/* Set the tangent part of y (identity basis, or a random orthonormal one from seed). */
+int cl_lyap_init(struct cl_lyap *l, double *y, int random_basis, unsigned long seed);
+/* Re-orthonormalise the tangent part of y at t (the previous one was at t_prev); counting = 0
+ * during the transient. Returns 0, -1 if the tangent vectors degenerated, -2 out of memory. */
+int cl_lyap_renormalize(struct cl_lyap *l, double t_prev, double t, double *y, int counting);
+/* Estimates lambda_i and their errors (see lyapunov.c for the error estimate). */
+void cl_lyap_estimate(const struct cl_lyap *l, double *lambda, double *err);
+double cl_lyap_counted_time(const struct cl_lyap *l);
+long cl_lyap_count(const struct cl_lyap *l);
+double cl_lyap_history(const struct cl_lyap *l, long j, double *lambda);
+
 /* ===== Runs (run.c) ===== */
 
 struct cl_run_result {
@@ -400,6 +440,9 @@ struct cl_run_result {
     long duplicates;         /* crossings dropped as duplicates (same direction, same time) */
     long direction_breaks;   /* two crossings in the same direction in a row (one missed) */
     int sens_n;              /* members compared with member 0 (sensitivity) */
+    double lambda[CL_MAX_DIM], lambda_err[CL_MAX_DIM]; /* Lyapunov exponents of member 0 and errors */
+    double lyap_time;        /* counted time of member 0 [s] */
+    double t_stopped;        /* member 0 stopped early at this time (target_error), else NAN */
     double sens_first_t;     /* earliest time a separation passed the threshold (NAN: never) */
 };
 

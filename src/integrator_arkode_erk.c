@@ -25,7 +25,7 @@ struct erk {
     char solver_msg[512];     /* last message ARKODE reported */
     int rhs_failed;           /* 1 when the RHS reported an undefined state */
     double rhs_fail_t;        /* where */
-    double rhs_fail_y[CL_MAX_DIM + 1];
+    double rhs_fail_y[CL_MAX_NEQ];
     int fsal_fixed;           /* 1 when the false-FSAL workaround changed the table */
     char note[256];
     struct cl_surface surf[CL_MAX_SURFACES]; /* surfaces of section (copies) */
@@ -288,6 +288,18 @@ static int erk_crossing(void *p, struct cl_crossing *c)
     return s->have_crossing;
 }
 
+static enum cl_status erk_reset(void *p, double t, const double *y, struct cl_error *e)
+{
+    struct erk *s = p;
+    memcpy(NV_DATA_S(s->y), y, (size_t)s->m->neq * sizeof(double));
+    double h = 0;
+    ERKStepGetCurrentStep(s->mem, &h); /* keep the step size: a reset would estimate it anew */
+    if (ERKStepReset(s->mem, t, s->y) != 0 || (s->o.dt <= 0.0 && h > 0.0 && ERKStepSetInitStep(s->mem, h) != 0)) {
+        return cl_error_set(e, CL_ERR_SOLVER, "ERKStepReset at t = %.17g failed: %s", t, s->solver_msg);
+    }
+    return CL_OK;
+}
+
 static enum cl_status erk_advance(void *p, double tout, double *t, double *y, struct cl_error *e)
 {
     struct erk *s = p;
@@ -394,6 +406,7 @@ const struct cl_engine cl_engine_arkode_erk = {
     .create = erk_create,
     .advance = erk_advance,
     .crossing = erk_crossing,
+    .reset = erk_reset,
     .stats = erk_stats,
     .free = erk_free,
     .output_note = erk_note,

@@ -44,6 +44,16 @@ static int cv_g(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
     return cl_surface_roots(s->m, s->surf, s->nsurf, t, NV_DATA_S(y), g) ? -1 : 0;
 }
 
+static enum cl_status cv_reset(void *p, double t, const double *y, struct cl_error *e)
+{
+    struct cv *s = p;
+    memcpy(NV_DATA_S(s->y), y, (size_t)s->m->neq * sizeof(double));
+    if (CVodeReInit(s->mem, t, s->y) != 0) {
+        return cl_error_set(e, CL_ERR_SOLVER, "CVodeReInit at t = %.17g failed: %s", t, s->solver_msg);
+    }
+    return CL_OK;
+}
+
 static int cv_crossing(void *p, struct cl_crossing *c)
 {
     struct cv *s = p;
@@ -165,7 +175,7 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
                          s->solver_msg);
             goto fail;
         }
-        if (m->sys->jac) {
+        if (m->sys->jac && !m->ntan && !m->twin) {
             CVodeSetJacFn(s->mem, cv_jac);
         }
     } else {
@@ -313,6 +323,7 @@ const struct cl_engine cl_engine_cvode = {
     .create = cv_create,
     .advance = cv_advance,
     .crossing = cv_crossing,
+    .reset = cv_reset,
     .stats = cv_stats,
     .free = cv_free,
     .output_note = cv_note,

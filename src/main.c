@@ -341,6 +341,20 @@ static int cmd_run(int argc, char **argv)
             printf("\n            max |surface(x)| = %.1e after refinement; %ld duplicates dropped, %ld direction breaks, "
                    "%ld tangencies rejected\n", r.max_residual, r.duplicates, r.direction_breaks, r.stats.grazing);
         }
+        if (sc->lyap_k > 0) {
+            printf("  lyapunov  %s, tau = %g s, %s basis%s, counted %.6g s%s:\n            ", sc->lyap_method,
+                   sc->lyap_tau, sc->lyap_basis, sc->sweep_n ? " (member 0)" : "", r.lyap_time,
+                   isnan(r.t_stopped) ? "" : " (stopped early: target error reached)");
+            double sum = 0;
+            for (int i = 0; i < sc->lyap_k; i++) {
+                printf("%slambda_%d = %+.6f +- %.1e", i ? ", " : "", i + 1, r.lambda[i], r.lambda_err[i]);
+                sum += r.lambda[i];
+            }
+            printf(" 1/s\n");
+            if (sc->lyap_k == sc->sys->dim) {
+                printf("            sum = %+.3e 1/s (the mean trace of J)\n", sum);
+            }
+        }
         if (sc->sens_threshold > 0) {
             if (isnan(r.sens_first_t)) {
                 printf("  separation never reached %g for %d member(s) (see /sensitivity)\n", sc->sens_threshold, r.sens_n);
@@ -356,8 +370,12 @@ static int cmd_run(int argc, char **argv)
         }
         printf("\n");
         if (!isnan(r.e0)) {
-            const char *over = sc->has_section || sc->has_bif ? (sc->out_trajectory ? "outputs and crossings" : "crossings")
-                                                              : "outputs";
+            char over[96];
+            snprintf(over, sizeof over, "%s%s%s%s%s", sc->out_trajectory ? "outputs" : "",
+                     sc->out_trajectory && (sc->has_section || sc->has_bif) ? ", " : "",
+                     sc->has_section || sc->has_bif ? "crossings" : "",
+                     sc->lyap_k > 0 && (sc->out_trajectory || sc->has_section || sc->has_bif) ? ", " : "",
+                     sc->lyap_k > 0 ? "re-orthonormalisations" : "");
             if (sc->sweep_n) {
                 printf("  energy    max |E - E0|/|E0| = %.3e over the %s of all members (absolute where E0 = 0)\n",
                        r.max_rel_energy_error, over);

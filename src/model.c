@@ -7,6 +7,56 @@
 #include <stdio.h>
 #include <string.h>
 
+/* The effects on the second trajectory of the two-trajectory method. */
+static int twin_effects(double t, const double *y, double *dydt, const struct cl_model *m)
+{
+    for (int i = 0; i < m->n_active; i++) {
+        m->active[i]->rhs(t, y + m->sys->dim, dydt + m->sys->dim, m->p, m->q[i]);
+    }
+    return 0;
+}
+
+int cl_model_tangent_init(struct cl_model *m, int k)
+{
+    const struct cl_system *s = m->sys;
+    int n = s->dim;
+    if (!s->jac) {
+        return -1;
+    }
+    /* Structural nonzeros: the union over three unremarkable states (an exact zero at all three
+     * by accident is not credible). */
+    static const double probe[3][3] = {{0.731, -1.234, 2.385}, {-2.017, 0.577, 1.618}, {1.414, 2.718, -0.369}};
+    unsigned char nz[CL_MAX_DIM * CL_MAX_DIM] = {0};
+    for (int p = 0; p < 3; p++) {
+        double y[CL_MAX_DIM], J[CL_MAX_DIM * CL_MAX_DIM];
+        for (int i = 0; i < n; i++) {
+            y[i] = s->initial[i] + probe[p][i % 3] * (1.0 + 0.1 * i);
+        }
+        s->jac(1.25 + p, y, J, m->p);
+        for (int i = 0; i < m->n_active; i++) {
+            if (m->active[i]->jac) {
+                m->active[i]->jac(1.25 + p, y, J, m->p, m->q[i]);
+            }
+        }
+        for (int i = 0; i < n * n; i++) {
+            nz[i] |= J[i] != 0.0;
+        }
+    }
+    m->jac_nnz = 0;
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++) {
+            if (nz[i * n + j]) {
+                m->jac_i[m->jac_nnz] = (unsigned char)i;
+                m->jac_j[m->jac_nnz++] = (unsigned char)j;
+            }
+        }
+    }
+    m->ntan = k;
+    m->with_work = 0;
+    m->neq = n + k * n;
+    return 0;
+}
+
 int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m)
 {
     const struct cl_system *s = m->sys;
@@ -16,6 +66,32 @@ int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m)
     }
     for (int i = 0; i < m->n_active; i++) {
         m->active[i]->rhs(t, y, dydt, m->p, m->q[i]);
+    }
+    if (m->ntan) {
+        /* V' = J(x) V over the structural nonzeros of J (4 of 16 for the spring pendulum, plus
+         * the unit entries of dq/dt = q_dot). */
+        double J[CL_MAX_DIM * CL_MAX_DIM];
+        int n = s->dim;
+        s->jac(t, y, J, m->p);
+        for (int i = 0; i < m->n_active; i++) {
+            if (m->active[i]->jac) {
+                m->active[i]->jac(t, y, J, m->p, m->q[i]);
+            }
+        }
+        for (int c = 0; c < m->ntan; c++) {
+            const double *v = y + n + c * n;
+            double *dv = dydt + n + c * n;
+            for (int i = 0; i < n; i++) {
+                dv[i] = 0.0;
+            }
+            for (int z = 0; z < m->jac_nnz; z++) {
+                dv[m->jac_i[z]] += J[m->jac_i[z] * n + m->jac_j[z]] * v[m->jac_j[z]];
+            }
+        }
+        return 0;
+    }
+    if (m->twin) {
+        return s->rhs(t, y + s->dim, dydt + s->dim, m->p) != 0 ? 1 : (m->n_active ? twin_effects(t, y, dydt, m) : 0);
     }
     if (m->with_work) {
         double w = 0.0;
@@ -33,8 +109,8 @@ int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m)
 {
     const struct cl_system *s = m->sys;
     int n = s->dim, N = m->neq;
-    if (!s->jac) {
-        return -1;
+    if (!s->jac || m->ntan || m->twin) {
+        return -1; /* the extended systems' Jacobians need second derivatives: none here */
     }
     double Js[CL_MAX_DIM * CL_MAX_DIM];
     s->jac(t, y, Js, m->p);

@@ -142,7 +142,7 @@ struct layout {
 };
 
 struct layouts {
-    struct layout traj, sect, bif, sep, sens;
+    struct layout traj, sect, bif, sep, sens, lyap, hist;
     int has_energy, with_work, swept;
 };
 
@@ -183,7 +183,7 @@ static void make_layouts(const struct cl_scene *sc, const struct cl_model *m, in
     L->swept = sc->sweep_n > 0;
     L->has_energy = cl_model_has_energy(m);
     L->with_work = m->with_work;
-    struct layout *all[] = {&L->traj, &L->sect, &L->bif, &L->sep, &L->sens};
+    struct layout *all[] = {&L->traj, &L->sect, &L->bif, &L->sep, &L->sens, &L->lyap, &L->hist};
     for (size_t i = 0; L->swept && i < sizeof all / sizeof all[0]; i++) {
         push_col(all[i], sc->sweep_key, sweep_unit(sc));
     }
@@ -212,6 +212,16 @@ static void make_layouts(const struct cl_scene *sc, const struct cl_model *m, in
     push_col(&L->sens, "initial_separation", "state units");
     push_col(&L->sens, "threshold_time", tu);
     push_col(&L->sens, "reached", "1");
+    static const char *lam[] = {"lambda_1", "lambda_2", "lambda_3", "lambda_4", "lambda_5", "lambda_6", "lambda_7", "lambda_8"};
+    static const char *err[] = {"error_1", "error_2", "error_3", "error_4", "error_5", "error_6", "error_7", "error_8"};
+    push_col(&L->hist, s->time_name, tu);
+    for (int i = 0; i < sc->lyap_k; i++) {
+        push_col(&L->lyap, lam[i], "1/s");
+        push_col(&L->hist, lam[i], "1/s");
+    }
+    for (int i = 0; i < sc->lyap_k; i++) {
+        push_col(&L->lyap, err[i], "1/s");
+    }
 }
 
 /* Target checks that need no integration: a directory, or a directory we cannot write into. */
@@ -238,9 +248,11 @@ static enum cl_status check_target(const char *path, struct cl_error *e)
 
 struct member {
     struct rowbuf traj, sect, bif, states; /* states: t and the state at every sample (sensitivity) */
+    struct rowbuf lyap, hist;              /* /lyapunov row, /lyapunov_history rows */
     struct cl_stats stats;
     double e0, max_rel, max_bal, max_res;
     long dup, breaks;
+    double lambda[CL_MAX_DIM], lambda_err[CL_MAX_DIM], lyap_time, t_stopped;
     char note[256];
     int exact;
     enum cl_status st;
@@ -253,139 +265,274 @@ static void member_free(struct member *mb)
     free(mb->sect.d);
     free(mb->bif.d);
     free(mb->states.d);
+    free(mb->lyap.d);
+    free(mb->hist.d);
+}
+
+/* What one member's integration loop works with. */
+struct runctx {
+    const struct cl_scene *sc;
+    const struct layouts *L;
+    struct member *mb;
+    const struct cl_engine *eng;
+    void *s;                                 /* engine state */
+    struct cl_model m;
+    struct cl_surface surf[CL_MAX_SURFACES];
+    int nsurf, isect, ibif;
+    int last_dir[CL_MAX_SURFACES];
+    double last_t[CL_MAX_SURFACES];
+    double y[CL_MAX_NEQ], row[CL_MAX_DIM + 10], t, e0, t_tr;
+    int off;                                 /* 1 with a sweep: column 0 is the swept value */
+};
+
+/* Record one crossing (or drop it: duplicate, wrong direction, in the transient). */
+static enum cl_status on_crossing(struct runctx *c, const struct cl_crossing *x)
+{
+    struct member *mb = c->mb;
+    int q = x->surface, dim = c->sc->sys->dim;
+    /* Directions must alternate on a continuous trajectory: the same direction twice at the same
+     * time is one crossing reported twice; at different times, one was missed. */
+    if (c->last_dir[q] == x->direction) {
+        if (fabs(x->t - c->last_t[q]) <= 1e-9 * (1.0 + fabs(x->t))) {
+            mb->dup++;
+            return CL_OK;
+        }
+        mb->breaks++;
+    }
+    c->last_dir[q] = x->direction;
+    c->last_t[q] = x->t;
+    if ((c->surf[q].direction != 0 && x->direction != c->surf[q].direction) || x->t < c->t_tr) {
+        return CL_OK;
+    }
+    mb->max_res = fmax(mb->max_res, x->residual);
+    if (c->L->has_energy) { /* crossings lie on the true trajectory: check the energy there too */
+        double E = cl_model_energy(&c->m, x->y), e0 = c->e0;
+        double b = c->L->with_work ? E - e0 - x->y[dim] : 0.0;
+        mb->max_rel = fmax(mb->max_rel, fabs(e0 != 0.0 ? (E - e0) / fabs(e0) : E - e0));
+        mb->max_bal = fmax(mb->max_bal, fabs(b));
+    }
+    double *row = c->row;
+    if (q == c->isect) {
+        row[c->off] = x->t;
+        memcpy(row + c->off + 1, x->y, (size_t)dim * sizeof *row);
+        row[c->off + 1 + dim] = x->direction;
+        return rb_push(&mb->sect, row, &mb->err);
+    }
+    for (int i = 0; i < c->sc->bif_nrecord; i++) {
+        row[c->off + i] = x->y[c->sc->bif_record[i]];
+    }
+    return rb_push(&mb->bif, row, &mb->err);
+}
+
+/* Advance to target, handling every crossing on the way. */
+static enum cl_status advance_to(struct runctx *c, double target)
+{
+    enum cl_status st;
+    while ((st = c->eng->advance(c->s, target, &c->t, c->y, &c->mb->err)) == CL_OK) {
+        struct cl_crossing x;
+        if (!c->eng->crossing(c->s, &x)) {
+            break;
+        }
+        if ((st = on_crossing(c, &x)) != CL_OK) {
+            break;
+        }
+    }
+    return st;
+}
+
+/* One output sample at the current time. */
+static enum cl_status sample(struct runctx *c, const struct cl_run_opts *o, int is_single, double frac)
+{
+    struct member *mb = c->mb;
+    const struct layouts *L = c->L;
+    double *row = c->row, *y = c->y;
+    int n = c->off, dim = c->sc->sys->dim;
+    enum cl_status st = CL_OK;
+    row[n++] = c->t;
+    for (int i = 0; i < dim; i++) {
+        row[n++] = y[i];
+    }
+    if (L->with_work) {
+        row[n++] = y[dim];
+    }
+    if (L->has_energy) {
+        double E = cl_model_energy(&c->m, y), e0 = c->e0;
+        double err = e0 != 0.0 ? (E - e0) / fabs(e0) : E - e0;
+        row[n++] = E;
+        row[n++] = err;
+        mb->max_rel = fmax(mb->max_rel, fabs(err));
+        if (L->with_work) {
+            double b = E - e0 - y[dim];
+            row[n++] = b;
+            mb->max_bal = fmax(mb->max_bal, fabs(b));
+        }
+    }
+    if (is_single && o && o->sample) {
+        o->sample(row + c->off, n - c->off, o->sample_user);
+    }
+    if (c->sc->out_trajectory) {
+        st = rb_push(&mb->traj, row, &mb->err);
+    }
+    if (st == CL_OK && c->sc->sens_threshold > 0) {
+        st = rb_push(&mb->states, row + c->off, &mb->err);
+    }
+    if (st == CL_OK && is_single && o && o->progress && o->progress(frac, o->progress_user)) {
+        st = cl_error_set(&mb->err, CL_ERR_INTERRUPTED, "interrupted at t = %.17g", c->t);
+    }
+    return st;
+}
+
+/* Lyapunov rows of a finished member: /lyapunov and the history (every counted
+ * re-orthonormalisation, or about 2000 log-spaced ones when there are more than 20000). */
+static enum cl_status lyap_rows(struct runctx *c, struct cl_lyap *ly, double value)
+{
+    struct member *mb = c->mb;
+    int k = (int)c->sc->lyap_k, off = c->off;
+    double row[2 * CL_MAX_DIM + 2], lam[CL_MAX_DIM];
+    enum cl_status st = CL_OK;
+    cl_lyap_estimate(ly, mb->lambda, mb->lambda_err);
+    mb->lyap_time = cl_lyap_counted_time(ly);
+    row[0] = value;
+    for (int i = 0; i < k; i++) {
+        row[off + i] = mb->lambda[i];
+        row[off + k + i] = mb->lambda_err[i];
+    }
+    if ((st = rb_push(&mb->lyap, row, &mb->err)) != CL_OK) {
+        return st;
+    }
+    long n = cl_lyap_count(ly);
+    double next = -INFINITY, t0 = n ? cl_lyap_history(ly, 0, lam) : 0, t1 = n ? cl_lyap_history(ly, n - 1, lam) : 0;
+    double factor = n > 20000 && t0 > 0 ? pow(t1 / t0, 1.0 / 2000.0) : 0.0;
+    for (long j = 0; j < n && st == CL_OK; j++) {
+        double t = cl_lyap_history(ly, j, lam);
+        if (factor > 0.0 && t < next && j != n - 1) {
+            continue;
+        }
+        next = t * factor;
+        row[off] = t;
+        memcpy(row + off + 1, lam, (size_t)k * sizeof *lam);
+        st = rb_push(&mb->hist, row, &mb->err);
+    }
+    return st;
 }
 
 static enum cl_status run_member(const struct cl_scene *sc, double value, const struct layouts *L,
                                  const struct cl_run_opts *o, int is_single, struct member *mb)
 {
+    struct runctx c;
     struct cl_error *e = &mb->err;
-    struct cl_model m;
-    struct cl_surface surf[CL_MAX_SURFACES];
-    int nsurf = 0, isect = -1, ibif = -1;
-    cl_scene_model(sc, &m);
+    struct cl_lyap *ly = NULL;
+    memset(&c, 0, sizeof c);
+    c.sc = sc;
+    c.L = L;
+    c.mb = mb;
+    c.isect = c.ibif = -1;
+    cl_scene_model(sc, &c.m);
     if (sc->has_section) {
-        isect = nsurf;
-        surf[nsurf++] = sc->section;
+        c.isect = c.nsurf;
+        c.surf[c.nsurf++] = sc->section;
     }
     if (sc->has_bif) {
-        ibif = nsurf;
-        surf[nsurf++] = sc->bif;
+        c.ibif = c.nsurf;
+        c.surf[c.nsurf++] = sc->bif;
     }
-    const struct cl_engine *eng = cl_registry_engine(sc->meth->engine);
-    struct cl_integrator_opts io = {sc->rtol, sc->atol, sc->dt, sc->max_steps, want_exact(sc), sc->h0, nsurf, surf};
-    int sens = sc->sens_threshold > 0;
-    int need_samples = sc->out_trajectory || sens;
+    c.eng = cl_registry_engine(sc->meth->engine);
+    /* Re-orthonormalisation needs the exact state at its times: stop there, like at outputs. */
+    struct cl_integrator_opts io = {sc->rtol, sc->atol, sc->dt, sc->max_steps, want_exact(sc) || sc->lyap_k > 0,
+                                    sc->h0, c.nsurf, c.surf};
+    int need_samples = sc->out_trajectory || sc->sens_threshold > 0;
     long nout = need_samples ? sc->samples : 2;
-    double y[CL_MAX_DIM + 1] = {0}, row[CL_MAX_DIM + 10];
-    int off = L->swept;
-    row[0] = value;
-    memcpy(y, sc->initial, (size_t)sc->sys->dim * sizeof *y);
-    double e0 = cl_model_energy(&m, y), t_tr = sc->t_start + sc->transient;
-    mb->e0 = e0;
+    c.off = L->swept;
+    c.row[0] = value;
+    memcpy(c.y, sc->initial, (size_t)sc->sys->dim * sizeof *c.y);
+    c.e0 = cl_model_energy(&c.m, c.y);
+    c.t_tr = sc->t_start + sc->transient;
+    mb->e0 = c.e0;
     mb->exact = io.exact_outputs;
+    mb->t_stopped = NAN;
     mb->traj.ncol = L->traj.ncol;
     mb->sect.ncol = L->sect.ncol;
     mb->bif.ncol = L->bif.ncol;
+    mb->lyap.ncol = L->lyap.ncol;
+    mb->hist.ncol = L->hist.ncol;
     mb->states.ncol = sc->sys->dim + 1;
-
-    void *s = eng->create(&m, sc->meth, &io, sc->t_start, y, e);
-    if (!s) {
+    if (sc->lyap_k > 0) {
+        if (!(ly = cl_lyap_create(sc->sys->dim, (int)sc->lyap_k, c.m.twin, sc->lyap_delta0, (int)sc->lyap_blocks, e))) {
+            return mb->st = e->code;
+        }
+        if (cl_lyap_init(ly, c.y, strcmp(sc->lyap_basis, "random") == 0, (unsigned long)sc->lyap_seed) != 0) {
+            cl_lyap_free(ly);
+            return mb->st = cl_error_set(e, CL_ERR_SOLVER, "cannot build the initial tangent basis");
+        }
+    }
+    if (!(c.s = c.eng->create(&c.m, sc->meth, &io, sc->t_start, c.y, e))) {
+        cl_lyap_free(ly);
         return mb->st = e->code;
     }
-    snprintf(mb->note, sizeof mb->note, "%s", eng->output_note(s));
+    snprintf(mb->note, sizeof mb->note, "%s", c.eng->output_note(c.s));
     enum cl_status st = CL_OK;
-    double t = sc->t_start, span = sc->t_end - sc->t_start;
-    int last_dir[CL_MAX_SURFACES] = {0};
-    double last_t[CL_MAX_SURFACES] = {0};
-    for (long k = 0; k < nout && st == CL_OK; k++) {
+    double span = sc->t_end - sc->t_start, tau = sc->lyap_tau;
+    long jren = 1, nren = ly ? (long)floor(span / tau * (1 + 1e-12)) : 0, check_every = nren / 100 + 1;
+    int stop = 0;
+    c.t = sc->t_start;
+    for (long k = 0; k < nout && st == CL_OK && !stop; k++) {
         /* Output times from the index, not by accumulation, so the last one is exactly t_end. */
         double tout = k == nout - 1 ? sc->t_end : sc->t_start + span * (double)k / (double)(nout - 1);
-        while (k > 0 && (st = eng->advance(s, tout, &t, y, e)) == CL_OK) {
-            struct cl_crossing c;
-            if (!eng->crossing(s, &c)) {
+        /* Re-orthonormalisations up to tout (times from the index too). */
+        while (k > 0 && st == CL_OK && jren <= nren) {
+            double tr = sc->t_start + tau * (double)jren;
+            if (tr > tout * (1 + 1e-15) + 1e-300) {
                 break;
             }
-            int q = c.surface;
-            /* Directions must alternate on a continuous trajectory: the same direction twice at
-             * the same time is one crossing reported twice; at different times, one was missed. */
-            if (last_dir[q] == c.direction) {
-                if (fabs(c.t - last_t[q]) <= 1e-9 * (1.0 + fabs(c.t))) {
-                    mb->dup++;
-                    continue;
-                }
-                mb->breaks++;
-            }
-            last_dir[q] = c.direction;
-            last_t[q] = c.t;
-            if ((surf[q].direction != 0 && c.direction != surf[q].direction) || c.t < t_tr) {
-                continue;
-            }
-            mb->max_res = fmax(mb->max_res, c.residual);
-            if (L->has_energy) { /* crossings lie on the true trajectory: check the energy there too */
-                double E = cl_model_energy(&m, c.y);
-                double b = L->with_work ? E - e0 - c.y[m.sys->dim] : 0.0;
-                mb->max_rel = fmax(mb->max_rel, fabs(e0 != 0.0 ? (E - e0) / fabs(e0) : E - e0));
-                mb->max_bal = fmax(mb->max_bal, fabs(b));
-            }
-            if (q == isect) {
-                row[off] = c.t;
-                memcpy(row + off + 1, c.y, (size_t)sc->sys->dim * sizeof *row);
-                row[off + 1 + sc->sys->dim] = c.direction;
-                st = rb_push(&mb->sect, row, e);
-            } else if (q == ibif) {
-                for (int i = 0; i < sc->bif_nrecord; i++) {
-                    row[off + i] = c.y[sc->bif_record[i]];
-                }
-                st = rb_push(&mb->bif, row, e);
-            }
-            if (st != CL_OK) {
+            if ((st = advance_to(&c, tr)) != CL_OK) {
                 break;
             }
-        }
-        if (st != CL_OK || !need_samples || t < t_tr) {
-            continue;
-        }
-        int n = off;
-        row[n++] = t;
-        for (int i = 0; i < m.sys->dim; i++) {
-            row[n++] = y[i];
-        }
-        if (L->with_work) {
-            row[n++] = y[m.sys->dim];
-        }
-        if (L->has_energy) {
-            double E = cl_model_energy(&m, y);
-            double err = e0 != 0.0 ? (E - e0) / fabs(e0) : E - e0;
-            row[n++] = E;
-            row[n++] = err;
-            mb->max_rel = fmax(mb->max_rel, fabs(err));
-            if (L->with_work) {
-                double b = E - e0 - y[m.sys->dim];
-                row[n++] = b;
-                mb->max_bal = fmax(mb->max_bal, fabs(b));
+            if (L->has_energy) { /* an exact stop on the true trajectory: check the energy */
+                double E = cl_model_energy(&c.m, c.y);
+                mb->max_rel = fmax(mb->max_rel, fabs(c.e0 != 0.0 ? (E - c.e0) / fabs(c.e0) : E - c.e0));
+            }
+            double tprev = sc->t_start + tau * (double)(jren - 1);
+            int counting = tprev >= c.t_tr - 1e-12 * (1 + fabs(c.t_tr));
+            int rc = cl_lyap_renormalize(ly, tprev, c.t, c.y, counting);
+            if (rc != 0) {
+                st = cl_error_set(e, rc == -2 ? CL_ERR_NOMEM : CL_ERR_SOLVER,
+                                  "re-orthonormalisation at t = %.17g failed: the tangent vectors degenerated", c.t);
+                break;
+            }
+            st = c.eng->reset(c.s, c.t, c.y, e);
+            jren++;
+            if (st == CL_OK && counting && sc->lyap_target > 0 && jren % check_every == 0 &&
+                cl_lyap_count(ly) >= 2 * sc->lyap_blocks) {
+                double lam[CL_MAX_DIM], err[CL_MAX_DIM];
+                cl_lyap_estimate(ly, lam, err);
+                if (err[0] <= sc->lyap_target) {
+                    stop = 1;
+                    mb->t_stopped = c.t;
+                    break;
+                }
             }
         }
-        if (is_single && o && o->sample) {
-            o->sample(row + off, n - off, o->sample_user);
+        if (st != CL_OK || stop) {
+            break;
         }
-        if (sc->out_trajectory) {
-            st = rb_push(&mb->traj, row, e);
+        if (k > 0 && c.t < tout && (st = advance_to(&c, tout)) != CL_OK) {
+            break;
         }
-        if (st == CL_OK && sens) {
-            st = rb_push(&mb->states, row + off, e);
-        }
-        if (st == CL_OK && is_single && o && o->progress &&
-            o->progress((double)k / (double)(nout - 1), o->progress_user)) {
-            st = cl_error_set(e, CL_ERR_INTERRUPTED, "interrupted at t = %.17g", t);
+        if (need_samples && c.t >= c.t_tr) {
+            st = sample(&c, o, is_single, (double)k / (double)(nout - 1));
         }
     }
-    eng->stats(s, &mb->stats);
-    eng->free(s);
+    if (st == CL_OK && ly) {
+        st = lyap_rows(&c, ly, value);
+    }
+    c.eng->stats(c.s, &mb->stats);
+    c.eng->free(c.s);
+    cl_lyap_free(ly);
     return mb->st = st;
 }
 
 struct tables {
-    struct cl_h5_table *traj, *sect, *bif, *sep, *sens;
+    struct cl_h5_table *traj, *sect, *bif, *sep, *sens, *lyap, *hist;
 };
 
 static void add_stats(struct cl_stats *a, const struct cl_stats *b)
@@ -432,8 +579,15 @@ static enum cl_status collect(const struct cl_scene *sc, int i, struct member *m
     r->section_rows += mb->sect.n;
     r->bif_rows += mb->bif.n;
     if ((st = rb_drain(&mb->traj, T->traj, e)) != CL_OK || (st = rb_drain(&mb->sect, T->sect, e)) != CL_OK ||
-        (st = rb_drain(&mb->bif, T->bif, e)) != CL_OK) {
+        (st = rb_drain(&mb->bif, T->bif, e)) != CL_OK || (st = rb_drain(&mb->lyap, T->lyap, e)) != CL_OK ||
+        (st = rb_drain(&mb->hist, T->hist, e)) != CL_OK) {
         return st;
+    }
+    if (i == 0) {
+        memcpy(r->lambda, mb->lambda, sizeof r->lambda);
+        memcpy(r->lambda_err, mb->lambda_err, sizeof r->lambda_err);
+        r->lyap_time = mb->lyap_time;
+        r->t_stopped = mb->t_stopped;
     }
     if (sc->sens_threshold > 0) {
         if (i == 0) {
@@ -504,6 +658,15 @@ static enum cl_status create_tables(struct cl_h5 *h, const struct cl_scene *sc, 
                                       1024, e))) {
         return e->code;
     }
+    if (sc->lyap_k > 0 &&
+        (!(T->lyap = cl_h5_table_create(h, "/lyapunov", L->lyap.ncol, L->lyap.cols, L->lyap.units,
+                                        "Lyapunov exponents lambda_1 >= ... and their error estimates, one row per run or sweep member",
+                                        256, e)) ||
+         !(T->hist = cl_h5_table_create(h, "/lyapunov_history", L->hist.ncol, L->hist.cols, L->hist.units,
+                                        "running estimates lambda_i(t) = (1/(t - t0)) sum log R_ii at the re-orthonormalisations",
+                                        1024, e)))) {
+        return e->code;
+    }
     if (sc->sens_threshold > 0 &&
         (!(T->sep = cl_h5_table_create(h, "/separation", L->sep.ncol, L->sep.cols, L->sep.units,
                                        "Euclidean distance in state space to member 0 at every output time", 1024, e)) ||
@@ -517,7 +680,7 @@ static enum cl_status create_tables(struct cl_h5 *h, const struct cl_scene *sc, 
 
 static enum cl_status close_tables(struct tables *T, enum cl_status st, struct cl_error *e)
 {
-    struct cl_h5_table *all[] = {T->traj, T->sect, T->bif, T->sep, T->sens};
+    struct cl_h5_table *all[] = {T->traj, T->sect, T->bif, T->sep, T->sens, T->lyap, T->hist};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
         enum cl_status cst = cl_h5_table_close(all[i], st == CL_OK ? e : NULL);
         if (st == CL_OK) {
@@ -550,6 +713,7 @@ static enum cl_status integrate_all(const struct cl_scene *sc, const struct cl_r
         mb.traj.sink = T->traj;
         mb.sect.sink = T->sect;
         mb.bif.sink = T->bif;
+        mb.hist.sink = T->hist;
         run_member(sc, 0.0, L, o, 1, &mb);
         st = collect(sc, 0, &mb, T, &ref, r, e);
         member_free(&mb);
@@ -712,6 +876,20 @@ static enum cl_status write_analysis_attrs(struct cl_h5 *h, const struct cl_scen
     }
     if (sc->sens_threshold > 0 &&
         cl_h5_attr_double(h, "/sensitivity", "threshold", sc->sens_threshold, e) != CL_OK) {
+        return e->code;
+    }
+    if (sc->lyap_k > 0 &&
+        (cl_h5_attr_string(h, "/lyapunov", "method", sc->lyap_method, e) != CL_OK ||
+         cl_h5_attr_double(h, "/lyapunov", "tau", sc->lyap_tau, e) != CL_OK ||
+         cl_h5_attr_string(h, "/lyapunov", "basis", sc->lyap_basis, e) != CL_OK ||
+         cl_h5_attr_long(h, "/lyapunov", "seed", sc->lyap_seed, e) != CL_OK ||
+         cl_h5_attr_double(h, "/lyapunov", "delta0", strcmp(sc->lyap_method, "two_trajectory") == 0 ? sc->lyap_delta0 : NAN, e) != CL_OK ||
+         cl_h5_attr_double(h, "/lyapunov", "transient", sc->transient, e) != CL_OK ||
+         cl_h5_attr_double(h, "/lyapunov", "counted_time_member0", r->lyap_time, e) != CL_OK ||
+         cl_h5_attr_string(h, "/lyapunov", "error_estimate",
+                           "max of (a) the standard error of the mean of lyapunov.blocks equal-time block exponents "
+                           "(lambda(T) is their mean) and (b) |lambda(T) - lambda(T/2)|, which shows the slow "
+                           "ln T / T convergence that block fluctuations miss", e) != CL_OK)) {
         return e->code;
     }
     if (sc->sweep_n &&

@@ -69,6 +69,22 @@ const struct cl_key cl_scene_keys[] = {
      "state names recorded at each crossing, comma-separated (default: all)"},
     {"sensitivity", "threshold", CL_T_DOUBLE, OFF(sens_threshold), "0", "state units", NULL, 0, 0,
      "with a sweep: write /separation |x_i(t) - x_0(t)| against member 0 and report when it passes this (0 = off)"},
+    {"lyapunov", "exponents", CL_T_LONG, OFF(lyap_k), "0", "1", NULL, 0, 0,
+     "number of Lyapunov exponents (1 = the maximal one, up to the state dimension; 0 = no analysis); writes /lyapunov"},
+    {"lyapunov", "method", CL_T_CHOICE, OFF(lyap_method), "tangent", "", "tangent|two_trajectory", 0, 0,
+     "tangent: variational equations V' = J V with the exact Jacobian; two_trajectory: the thesis's method (1 exponent)"},
+    {"lyapunov", "tau", CL_T_DOUBLE, OFF(lyap_tau), "1", "s", NULL, 0, 1,
+     "re-orthonormalisation interval (thesis: 0.1)"},
+    {"lyapunov", "basis", CL_T_CHOICE, OFF(lyap_basis), "identity", "", "identity|random", 0, 0,
+     "initial tangent vectors: the identity, or a random orthonormal basis from lyapunov.seed"},
+    {"lyapunov", "seed", CL_T_LONG, OFF(lyap_seed), "1", "1", NULL, 0, 0,
+     "seed of the random basis (recorded in the file)"},
+    {"lyapunov", "delta0", CL_T_DOUBLE, OFF(lyap_delta0), "1e-8", "state units", NULL, 0, 1,
+     "two_trajectory: initial and renormalised separation (thesis: 1e-8)"},
+    {"lyapunov", "target_error", CL_T_DOUBLE, OFF(lyap_target), "0", "1/s", NULL, 0, 0,
+     "stop a run early when the error of lambda_1 falls to this (0 = run to time.end)"},
+    {"lyapunov", "blocks", CL_T_LONG, OFF(lyap_blocks), "10", "1", NULL, 2, 0,
+     "blocks of the counted time for the error estimate (standard error of block means)"},
     {"output", "file", CL_T_STRING, OFF(out_file), "", "", NULL, 0, 0,
      "HDF5 output file; default: the scene's name with .h5, in the current directory"},
     {"output", "trajectory", CL_T_CHOICE, OFF(traj_mode), "auto", "", "auto|on|off",  0, 0,
@@ -764,10 +780,37 @@ static int resolve_analyses(struct cl_scene *sc, char *key, size_t kl, char *wha
         snprintf(what, wl, "needs a sweep of at least two initial states to compare (expected e.g. initial.gamma = [1, 1.0001])");
         return -1;
     }
+    snprintf(key, kl, "lyapunov.exponents");
+    if (sc->lyap_k > 0) {
+        int twin = strcmp(sc->lyap_method, "two_trajectory") == 0;
+        if (sc->lyap_k > sys->dim) {
+            snprintf(what, wl, "%ld exceeds the state dimension (expected 1 .. %d)", sc->lyap_k, sys->dim);
+            return -1;
+        }
+        if (twin && sc->lyap_k != 1) {
+            snprintf(what, wl, "two_trajectory gives only the maximal exponent (expected lyapunov.exponents = 1)");
+            return -1;
+        }
+        if (!twin && !sys->jac) {
+            snprintf(what, wl, "system %s has no Jacobian for the tangent method (expected lyapunov.method = two_trajectory)",
+                     sys->name);
+            return -1;
+        }
+        if (sc->out_work) {
+            snprintf(what, wl, "the work W cannot be integrated together with a Lyapunov analysis (expected output.work = off)");
+            return -1;
+        }
+        snprintf(key, kl, "lyapunov.tau");
+        if (sc->lyap_tau > sc->t_end - sc->t_start - sc->transient) {
+            snprintf(what, wl, "%g is longer than the counted time %g (expected tau <= time.end - time.start - time.transient)",
+                     sc->lyap_tau, sc->t_end - sc->t_start - sc->transient);
+            return -1;
+        }
+    }
     snprintf(key, kl, "output.trajectory");
     sc->out_trajectory = strcmp(sc->traj_mode, "on") == 0 ||
-                         (strcmp(sc->traj_mode, "auto") == 0 && !sc->has_section && !sc->has_bif);
-    if (!sc->out_trajectory && !sc->has_section && !sc->has_bif && sc->sens_threshold <= 0) {
+                         (strcmp(sc->traj_mode, "auto") == 0 && !sc->has_section && !sc->has_bif && sc->lyap_k == 0);
+    if (!sc->out_trajectory && !sc->has_section && !sc->has_bif && sc->sens_threshold <= 0 && sc->lyap_k == 0) {
         snprintf(what, wl, "the scene asks for nothing (expected output.trajectory = on or an analysis)");
         return -1;
     }
@@ -1053,6 +1096,12 @@ void cl_scene_model(const struct cl_scene *sc, struct cl_model *m)
     }
     m->with_work = sc->out_work;
     m->neq = sys->dim + m->with_work;
+    if (sc->lyap_k > 0 && strcmp(sc->lyap_method, "two_trajectory") == 0) {
+        m->twin = 1;
+        m->neq = 2 * sys->dim;
+    } else if (sc->lyap_k > 0) {
+        cl_model_tangent_init(m, (int)sc->lyap_k);
+    }
 }
 
 void cl_scene_print_keys(FILE *f)

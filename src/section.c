@@ -167,7 +167,7 @@ static double dot(const double *a, const double *x, int n)
 int cl_surface_roots(struct cl_model *m, const struct cl_surface *S, int n, double t,
                      const double *x, double *g)
 {
-    double f[CL_MAX_DIM + 1];
+    double f[CL_MAX_NEQ];
     if (cl_model_rhs(t, x, f, m) != 0) {
         return 1;
     }
@@ -181,7 +181,7 @@ int cl_surface_roots(struct cl_model *m, const struct cl_surface *S, int n, doub
 /* Henon's system z = (t, x) with independent variable s: dz/ds = (1, f) / (a . f). */
 static int henon_f(struct cl_model *m, const struct cl_surface *S, const double *z, double *dz)
 {
-    double f[CL_MAX_DIM + 1];
+    double f[CL_MAX_NEQ];
     if (cl_model_rhs(z[0], z + 1, f, m) != 0) {
         return -1;
     }
@@ -199,8 +199,8 @@ static int henon_f(struct cl_model *m, const struct cl_surface *S, const double 
 int cl_surface_henon(struct cl_model *m, const struct cl_surface *S, double *t, double *x)
 {
     int n = m->neq + 1;
-    double z[CL_MAX_DIM + 2], k1[CL_MAX_DIM + 2], k2[CL_MAX_DIM + 2], k3[CL_MAX_DIM + 2],
-        k4[CL_MAX_DIM + 2], w[CL_MAX_DIM + 2];
+    double z[CL_MAX_NEQ + 1], k1[CL_MAX_NEQ + 1], k2[CL_MAX_NEQ + 1], k3[CL_MAX_NEQ + 1],
+        k4[CL_MAX_NEQ + 1], w[CL_MAX_NEQ + 1];
     z[0] = *t;
     memcpy(z + 1, x, (size_t)m->neq * sizeof *x);
     double h = -(dot(S->a, x, m->sys->dim) - S->c);

@@ -1,5 +1,5 @@
 # One test executable per area; each prints PASS/FAIL lines and exits with its failure count.
-foreach(t test_integrators test_system test_energy test_hdf5 test_section)
+foreach(t test_integrators test_system test_energy test_hdf5 test_section test_lyapunov)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE chaoslab_core)
   add_test(NAME ${t} COMMAND ${t})
@@ -10,3 +10,11 @@ add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARG
 # Benchmark program for scripts/bench (not a test: no add_test).
 add_executable(bench_rhs bench_rhs.c)
 target_link_libraries(bench_rhs PRIVATE chaoslab_core)
+
+# Long cases: ctest label "long", run by scripts/test-long (not by scripts/test).
+foreach(t test_lyapunov_long)
+  add_executable(${t} ${t}.c)
+  target_link_libraries(${t} PRIVATE chaoslab_core)
+  add_test(NAME ${t} COMMAND ${t})
+  set_tests_properties(${t} PROPERTIES LABELS long TIMEOUT 1800)
+endforeach()

@@ -1,0 +1,212 @@
+/* test_lyapunov.c - Lyapunov exponents from the tangent-linear system: Hamiltonian pairing,
+ * the damped trace sum rule, ln T / T convergence on a regular orbit, agreement with the
+ * thesis's two-trajectory method, bit-identical sweeps for 1 and 2 threads, random bases,
+ * the stopping rule. */
+#include "chaoslab.h"
+#include "check.h"
+
+#include <hdf5.h>
+#include <hdf5_hl.h>
+#include <stdlib.h>
+#include <string.h>
+
+static char dir[] = "/tmp/cl_test_lyapunov_XXXXXX";
+
+static int run_text(const char *name, const char *text, const char *const *sets, int nsets, struct cl_scene *sc,
+                    struct cl_run_result *r, int threads, char *h5, size_t h5len)
+{
+    char path[512];
+    struct cl_error e = {CL_OK, ""};
+    snprintf(path, sizeof path, "%s/%s.ini", dir, name);
+    snprintf(h5, h5len, "%s/%s_%d.h5", dir, name, threads);
+    FILE *f = fopen(path, "w");
+    fputs(text, f);
+    fclose(f);
+    if (cl_scene_load(sc, path, sets, nsets, &e) != CL_OK) {
+        printf("scene %s: %s\n", name, e.msg);
+        return -1;
+    }
+    struct cl_run_opts o = {h5, 1, threads, NULL, NULL, NULL, NULL};
+    if (cl_run_scene(sc, &o, r, &e) != CL_OK) {
+        printf("run %s: %s\n", name, e.msg);
+        cl_scene_free(sc);
+        return -1;
+    }
+    return 0;
+}
+
+static const char *chaotic = "[initial]\ngamma = 3.1\ntheta = pi\n[time]\nend = 1000\n[lyapunov]\nexponents = 4\n";
+
+static void test_hamiltonian(void)
+{
+    struct cl_scene sc;
+    struct cl_run_result r;
+    char h5[600];
+    if (run_text("ham", chaotic, NULL, 0, &sc, &r, 1, h5, sizeof h5) != 0) {
+        check_true(0, "hamiltonian run");
+        return;
+    }
+    const double *l = r.lambda, *e = r.lambda_err;
+    printf("gamma(0) = 3.1, T = 1000: lambda = %.5f %.5f %.5f %.5f, errors %.1e %.1e %.1e %.1e\n", l[0], l[1], l[2],
+           l[3], e[0], e[1], e[2], e[3]);
+    check_true(l[0] > 0.3 && l[0] > 5 * e[0], "chaotic orbit: lambda_1 = %.4f clearly positive (error %.1e)", l[0], e[0]);
+    check_le(fabs(l[0] + l[3]), e[0] + e[3], "Hamiltonian pairing |lambda_1 + lambda_4| within the reported errors");
+    check_le(fabs(l[1] + l[2]), e[1] + e[2], "Hamiltonian pairing |lambda_2 + lambda_3| within the reported errors");
+    check_le(fmin(fabs(l[1]), fabs(l[2])), fmax(e[1], e[2]), "one exponent is zero (the flow direction) within its error");
+    check_le(fabs(l[0] + l[1] + l[2] + l[3]), 1e-12, "sum of exponents = 0 to round-off (trace J = 0)");
+    cl_scene_free(&sc);
+}
+
+static void test_damped_sum(void)
+{
+    const double c1 = 0.1, c2 = 0.05, m1 = 2, m2 = 2.385, r1 = 1, r2 = 0.8;
+    char text[512];
+    snprintf(text, sizeof text,
+             "[parameters]\nm2 = %g\nr2 = %g\n[initial]\ngamma = 3.1\ntheta = pi\n[effects]\ndamping = on\nc1 = %g\nc2 = %g\n"
+             "[time]\nend = 1000\n[lyapunov]\nexponents = 4\n", m2, r2, c1, c2);
+    struct cl_scene sc;
+    struct cl_run_result r;
+    char h5[600];
+    if (run_text("damp", text, NULL, 0, &sc, &r, 1, h5, sizeof h5) != 0) {
+        check_true(0, "damped run");
+        return;
+    }
+    double sum = r.lambda[0] + r.lambda[1] + r.lambda[2] + r.lambda[3];
+    double want = -(c1 / (m1 * r1 * r1) + c2 / (m2 * r2 * r2));
+    check_rel(sum, want, 1e-6, "damping: sum of exponents = trace J = -(c1/(m1 r1^2) + c2/(m2 r2^2)), T = 1000");
+    cl_scene_free(&sc);
+}
+
+/* On a regular (quasi-periodic) orbit tangent vectors grow linearly, so lambda_1(T) = (ln T + c)/T. */
+static void test_regular(void)
+{
+    double T[3] = {100, 1000, 10000}, lam[3], a[3];
+    for (int i = 0; i < 3; i++) {
+        char set[64];
+        snprintf(set, sizeof set, "time.end=%g", T[i]);
+        const char *sets[] = {set, "lyapunov.exponents=1", "initial.gamma=1.4"};
+        struct cl_scene sc;
+        struct cl_run_result r;
+        char h5[600];
+        if (run_text("regular", chaotic, sets, 3, &sc, &r, 1, h5, sizeof h5) != 0) {
+            check_true(0, "regular run");
+            return;
+        }
+        lam[i] = r.lambda[0];
+        a[i] = lam[i] * T[i] / log(T[i]);
+        cl_scene_free(&sc);
+    }
+    /* least-squares slope of log lambda against log(ln T / T) */
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (int i = 0; i < 3; i++) {
+        double x = log(log(T[i]) / T[i]), y = log(lam[i]);
+        sx += x, sy += y, sxx += x * x, sxy += x * y;
+    }
+    double slope = (3 * sxy - sx * sy) / (3 * sxx - sx * sx);
+    printf("gamma(0) = 1.4: lambda_1(T) = %.3e, %.3e, %.3e for T = 1e2, 1e3, 1e4; lambda T / ln T = %.3f, %.3f, %.3f\n",
+           lam[0], lam[1], lam[2], a[0], a[1], a[2]);
+    check_abs(slope, 1.0, 0.1, "regular orbit: lambda_1 falls like ln T / T (log-log slope over T = 1e2..1e4)");
+    check_true(lam[0] > lam[1] && lam[1] > lam[2] && lam[2] > 0, "and decreases towards 0");
+}
+
+static void test_two_methods(void)
+{
+    const char *s1[] = {"time.end=3000", "lyapunov.exponents=1", "lyapunov.tau=0.5"};
+    const char *s2[] = {"time.end=3000", "lyapunov.exponents=1", "lyapunov.tau=0.5", "lyapunov.method=two_trajectory"};
+    struct cl_scene a, b;
+    struct cl_run_result ra, rb;
+    char h1[600], h2[600];
+    if (run_text("tan", chaotic, s1, 3, &a, &ra, 1, h1, sizeof h1) != 0 ||
+        run_text("twin", chaotic, s2, 4, &b, &rb, 1, h2, sizeof h2) != 0) {
+        check_true(0, "two-method runs");
+        return;
+    }
+    printf("T = 3000, tau = 0.5: tangent %.4f +- %.1e, two-trajectory %.4f +- %.1e\n", ra.lambda[0], ra.lambda_err[0],
+           rb.lambda[0], rb.lambda_err[0]);
+    check_le(fabs(ra.lambda[0] - rb.lambda[0]), ra.lambda_err[0] + rb.lambda_err[0],
+             "tangent-linear and two-trajectory MLE agree within their combined errors");
+    cl_scene_free(&a);
+    cl_scene_free(&b);
+}
+
+static void test_threads_and_basis(void)
+{
+    const char *text = "[initial]\ngamma = range(0.5, 3.0, 0.5)\ntheta = pi\n[time]\nend = 200\n"
+                       "[lyapunov]\nexponents = 2\nbasis = random\nseed = 2385\n";
+    struct cl_scene a, b;
+    struct cl_run_result ra, rb;
+    char h1[600], h2[600];
+    if (run_text("sweep", text, NULL, 0, &a, &ra, 1, h1, sizeof h1) != 0 ||
+        run_text("sweep", text, NULL, 0, &b, &rb, 2, h2, sizeof h2) != 0) {
+        check_true(0, "sweep runs");
+        return;
+    }
+    static const char *ds[] = {"/lyapunov", "/lyapunov_history"};
+    for (int i = 0; i < 2; i++) {
+        char *x = NULL, *y = NULL;
+        size_t lx = 0, ly = 0;
+        struct cl_error e = {CL_OK, ""};
+        FILE *m = open_memstream(&x, &lx);
+        cl_h5_dump(h1, ds[i], 1, m, &e);
+        fclose(m);
+        m = open_memstream(&y, &ly);
+        cl_h5_dump(h2, ds[i], 1, m, &e);
+        fclose(m);
+        check_true(lx > 0 && lx == ly && memcmp(x, y, lx) == 0, "sweep of %d members: %s bit-identical for 1 and 2 threads",
+                   ra.members, ds[i]);
+        free(x);
+        free(y);
+    }
+    hid_t f = H5Fopen(h1, H5F_ACC_RDONLY, H5P_DEFAULT);
+    long seed = 0;
+    H5LTget_attribute_long(f, "/lyapunov", "seed", &seed);
+    H5Fclose(f);
+    check_true(seed == 2385, "the seed of the random basis is in the file (%ld)", seed);
+    cl_scene_free(&a);
+    cl_scene_free(&b);
+    /* random and identity bases give the same exponents within the errors */
+    const char *si[] = {"time.end=1000", "lyapunov.exponents=2", "lyapunov.basis=identity"};
+    const char *sr[] = {"time.end=1000", "lyapunov.exponents=2", "lyapunov.basis=random", "lyapunov.seed=7"};
+    if (run_text("basis_i", chaotic, si, 3, &a, &ra, 1, h1, sizeof h1) == 0 &&
+        run_text("basis_r", chaotic, sr, 4, &b, &rb, 1, h2, sizeof h2) == 0) {
+        check_le(fabs(ra.lambda[0] - rb.lambda[0]), ra.lambda_err[0] + rb.lambda_err[0],
+                 "identity and random initial basis: lambda_1 agree within the errors");
+        cl_scene_free(&a);
+        cl_scene_free(&b);
+    }
+}
+
+static void test_stop_rule(void)
+{
+    const char *sets[] = {"time.end=20000", "lyapunov.exponents=1", "lyapunov.target_error=0.05"};
+    struct cl_scene sc;
+    struct cl_run_result r;
+    char h5[600];
+    if (run_text("stop", chaotic, sets, 3, &sc, &r, 1, h5, sizeof h5) != 0) {
+        check_true(0, "stop run");
+        return;
+    }
+    check_true(!isnan(r.t_stopped) && r.t_stopped < 20000, "target error 0.05 reached: stopped at t = %g of 20000",
+               r.t_stopped);
+    check_le(r.lambda_err[0], 0.05, "the reported error at the stop is within the target");
+    cl_scene_free(&sc);
+}
+
+int main(void)
+{
+    if (!mkdtemp(dir)) {
+        return 1;
+    }
+    test_hamiltonian();
+    test_damped_sum();
+    test_regular();
+    test_two_methods();
+    test_threads_and_basis();
+    test_stop_rule();
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    if (system(cmd) != 0) {
+        printf("could not remove %s\n", dir);
+    }
+    return check_summary();
+}
