@@ -12,9 +12,9 @@ is exactly the first part of the thesis's run) and the wall time is scaled by 10
 Bifurcation diagram ("Abbildung 3.10"): gamma(0) in np.arange(0, np.pi, 0.01) (315 members),
 solve_ivp DOP853, rtol = atol = 1e-10, t_eval = np.linspace(0, 40, 11000), the first
 int(0.2 * 11000) samples dropped, a point (gamma(0), gamma_dot[i]) for every i with
-theta_dot[i-1] * theta_dot[i] < 0 (the sample *after* the sign change). With --fig310-members
-N < 315 the members with indices (j * 314) // (N - 1), j = 0..N-1 are computed (scripts/bench
-passes the same list to chaoslab) and the wall time is scaled by 315 / N.
+theta_dot[i-1] * theta_dot[i] < 0 (the sample *after* the sign change). With --fig310-step 0.1
+only the N members gamma(0) = 0, 0.1, ..., 3.1 are computed (scripts/bench gives chaoslab the same
+range(0, 3.14, 0.1)) and the wall time is scaled by 315 / N.
 
 Right-hand sides: "thesis" is Appendix A.2's code verbatim (sympy derives the Euler-Lagrange
 equations, lambdify turns them into numpy expressions called on Python floats); it needs sympy.
@@ -31,7 +31,7 @@ output): solve_ivp does not report them.
 
 Prints machine-readable lines "key value" (scripts/bench parses them); see the keys below.
 Usage: bench_thesis_ch3.py [--rhs thesis,math] [--fig37-span S] [--fig37-section FILE]
-                           [--fig310-members N] [--fig310-bifurcation FILE] [--only fig37|fig310]
+                           [--fig310-step STEP] [--fig310-bifurcation FILE] [--only fig37|fig310]
 """
 import argparse
 import math
@@ -138,13 +138,11 @@ def refine(y_start, t0, t1, index, direction, tol):
 
 
 def stats(prefix, a):
+    """max and median of |a|, ignoring NaN (crossings that could not be refined or matched)."""
     a = np.abs(np.asarray(a, float))
-    if a.size == 0:
-        out(prefix + ".max", "nan")
-        out(prefix + ".median", "nan")
-        return
-    out(prefix + ".max", g(a.max()))
-    out(prefix + ".median", g(np.median(a)))
+    a = a[~np.isnan(a)]
+    out(prefix + ".max", g(a.max()) if a.size else "nan")
+    out(prefix + ".median", g(np.median(a)) if a.size else "nan")
 
 
 def load(path, cols):
@@ -161,7 +159,7 @@ def fig37(a, rhss):
     t_stop = float(t[-1])
     scale = F37_T_STOP / t_stop
     y0 = [F37_GAMMA0, 0, np.pi, 0]
-    out("fig37.span", f"{t_stop:.6f}")
+    out("fig37.span", f"{t_stop:.2f}")
     out("fig37.samples", len(t))
     out("fig37.scale", f"{scale:.6f}")
     sol = None
@@ -181,7 +179,9 @@ def fig37(a, rhss):
         out(f"fig37.{name}.wall_s", f"{t2 - t0:.3f}")
         out(f"fig37.{name}.wall_s_full", f"{(t2 - t0) * scale:.1f}")
         out(f"fig37.{name}.nfev", s.nfev)
+        out(f"fig37.{name}.nfev_full", round(s.nfev * scale))
         out(f"fig37.{name}.crossings", len(poincare_points))
+        out(f"fig37.{name}.crossings_full", round(len(poincare_points) * scale))
         if sol is None:
             sol, which = s, name
     out("fig37.accuracy_rhs", which)
@@ -196,13 +196,16 @@ def fig37(a, rhss):
     idx = np.nonzero((the1[:-1] * the1[1:] < 0) & (z1[:-1] > 0))[0]
     out("fig37.gamma_at_point.max", g(np.max(np.abs(the1[idx]))))
     out("fig37.gamma_at_point.median", g(np.median(np.abs(the1[idx]))))
+    # gamma[i] > 0 > gamma[i+1] with gamma_dot[i] > 0: the orbit turned within the interval, a
+    # downward crossing recorded as an upward one (a grazing pass of gamma = 0).
+    out("fig37.thesis_down", int(np.sum(the1[idx] > 0)))
     ref = []
     for i in idx:
-        r = refine(sol.y[:, i], t[i], t[i + 1], 0, 1, a.refine_tol)
+        r = refine(sol.y[:, i], t[i], t[i + 1], 0, 0, a.refine_tol)
         ref.append((np.nan,) * 5 if r is None else (r[0], *r[1]))
     ref = np.array(ref)
     out("fig37.refine_failed", int(np.isnan(ref[:, 0]).sum()))
-    out("fig37.refined_residual.max", g(np.nanmax(np.abs(ref[:, 1]))))
+    out("fig37.refined_residual.max", g(np.nanmax(np.abs(ref[:, 1]))) if len(ref) else "nan")
     stats("fig37.thesis_vs_refined.theta", the2[idx] - ref[:, 3])
     stats("fig37.thesis_vs_refined.theta_dot", z2[idx] - ref[:, 4])
     if a.fig37_section:
@@ -216,6 +219,13 @@ def fig37(a, rhss):
         out("fig37.matched", int(ok.sum()))
         out("fig37.unmatched_thesis", int((~ok).sum()))
         out("fig37.unmatched_cl", int(len(c) - len(np.unique(k[ok]))))
+        # Why the thesis's rule has no point for them: the sign change is there but gamma_dot at the
+        # sample before is < 0 (the orbit turned), or there is none (down and up within one interval).
+        miss = np.setdiff1d(np.arange(len(c)), k[ok])
+        kk = np.searchsorted(t, c[miss, 0], side="left")  # t[kk-1] < t_c <= t[kk]
+        sc = the1[kk - 1] * the1[kk] < 0
+        out("fig37.missed_gamma_dot_test", int(sc.sum()))
+        out("fig37.missed_no_sign_change", int((~sc).sum()))
         m, km = idx[ok], k[ok]
         stats("fig37.thesis_vs_cl.theta", the2[m] - c[km, 3])
         stats("fig37.thesis_vs_cl.theta_dot", z2[m] - c[km, 4])
@@ -227,26 +237,27 @@ def fig37(a, rhss):
 
 
 # ---- Fig 3.10 ------------------------------------------------------------------------------------
-def subset(n):
-    n = max(1, min(n, len(F310_GAMMAS)))
-    if n == len(F310_GAMMAS):
-        return list(range(n))
-    if n == 1:
-        return [0]
-    return [(j * (len(F310_GAMMAS) - 1)) // (n - 1) for j in range(n)]
+def subset(step):
+    """gamma(0) = i * step for i = 0, 1, ... up to 3.14, as chaoslab's range(0, 3.14, step) makes
+    them (start + i * step; the stop is included when on the grid to 1e-9 step). step = 0.01 gives
+    the thesis's np.arange(0, np.pi, 0.01) exactly."""
+    n = int(math.floor(3.14 / step + 1e-9)) + 1
+    return [i * step for i in range(n)]
 
 
 def fig310(a, rhss):
-    members = subset(a.fig310_members)
+    members = subset(a.fig310_step)
+    if a.fig310_step == 0.01 and members != list(F310_GAMMAS):
+        sys.exit("bench_thesis_ch3.py: range(0, 3.14, 0.01) differs from np.arange(0, np.pi, 0.01)")
     scale = len(F310_GAMMAS) / len(members)
     out("fig310.members", len(members))
+    out("fig310.step", a.fig310_step)
     out("fig310.scale", f"{scale:.6f}")
     t = np.linspace(0, F310_T_END, F310_SAMPLES, dtype=np.float64)
     kept = {}
     for name, f in rhss.items():
         walls, nfev, nbif = [], 0, 0
-        for j in members:
-            the10 = F310_GAMMAS[j]
+        for j, the10 in enumerate(members):
             bifurkation = []
             t0 = time.perf_counter()
             initial_conditions = [the10, 0, np.pi, 0]
@@ -277,19 +288,20 @@ def fig310(a, rhss):
         out(f"fig310.{name}.nfev", nfev)
         out(f"fig310.{name}.nfev_full", round(nfev * scale))
         out(f"fig310.{name}.crossings", nbif)
+        out(f"fig310.{name}.crossings_full", round(nbif * scale))
     out("fig310.accuracy_rhs", next(iter(rhss)))
     steps = 0
-    for j in members:
-        steps += count_steps([F310_GAMMAS[j], 0, np.pi, 0], F310_T_END, F310_TOL)[0]
+    for the10 in members:
+        steps += count_steps([the10, 0, np.pi, 0], F310_T_END, F310_TOL)[0]
     out("fig310.steps", steps)
     out("fig310.steps_full", round(steps * scale))
 
     cl = None
     if a.fig310_bifurcation:
         cl = load(a.fig310_bifurcation, 5)
-    resid, err_th, err_cl, differ, equal, n_cl, bad = [], [], [], 0, 0, 0, 0
+    resid, err_th, err_cl, differ, equal, n_cl, bad, agree = [], [], [], 0, 0, 0, 0, 0
     cut = int(F310_CUT * F310_SAMPLES)
-    for j in members:
+    for j, the10 in enumerate(members):
         y = kept[j]
         thd = y[3]
         i = np.arange(cut + 1, F310_SAMPLES)
@@ -306,12 +318,13 @@ def fig310(a, rhss):
         ref = np.array(ref).reshape(-1, 5)
         err_th.extend(np.abs(y[1, i] - ref[:, 2]))
         if cl is not None:
-            rows = cl[np.abs(cl[:, 0] - F310_GAMMAS[j]) < 1e-9]
+            rows = cl[np.abs(cl[:, 0] - the10) < 1e-9]
             n_cl += len(rows)
             if len(rows) == len(i):
                 equal += 1
                 if len(i):
                     err_cl.append(np.nanmax(np.abs(rows[:, 2] - ref[:, 2])))
+                    agree += int(err_cl[-1] < 1e-6)
             else:
                 differ += 1
     out("fig310.refine_failed", bad)
@@ -321,6 +334,7 @@ def fig310(a, rhss):
         out("fig310.cl.crossings", n_cl)
         out("fig310.cl.members_equal_count", equal)
         out("fig310.cl.members_other_count", differ)
+        out("fig310.cl.members_agree_1e-6", agree)
         # per member (equal counts): max |gamma_dot chaoslab - refined scipy|, in order
         stats("fig310.cl_vs_refined.gamma_dot_member_max", err_cl)
 
@@ -333,17 +347,12 @@ def main():
     ap.add_argument("--fig37-span", type=float, default=F37_T_STOP,
                     help="integrate the Fig 3.7 workload over [0, S] of the thesis's grid")
     ap.add_argument("--fig37-section", metavar="FILE", help="chaoslab dump of /section (gamma(0) = 1.4)")
-    ap.add_argument("--fig310-members", type=int, default=len(F310_GAMMAS),
-                    help="members of the 315 computed (evenly spread)")
+    ap.add_argument("--fig310-step", type=float, default=0.01,
+                    help="compute the members gamma(0) = range(0, 3.14, STEP) (0.01: all 315)")
     ap.add_argument("--fig310-bifurcation", metavar="FILE",
                     help="chaoslab dump of /bifurcation with record = all, for the same members")
     ap.add_argument("--refine-tol", type=float, default=1e-13)
-    ap.add_argument("--print-subset", type=int, metavar="N",
-                    help="print the member indices of --fig310-members N and exit")
     a = ap.parse_args()
-    if a.print_subset is not None:
-        print(" ".join(str(j) for j in subset(a.print_subset)))
-        return
 
     out("python", platform.python_version())
     out("numpy_version", np.__version__)

@@ -96,34 +96,37 @@ tfrom = exists("tmin") ? sprintf("t = %g … %g s", tmin, t1) : \
 zoom = exists("xmin") || exists("xmax") || exists("ymin") || exists("ymax")
 lab(n) = sprintf("%s (%s)", greek(n), unitof(file, "/trajectory", n))
 vstr(v) = sprintf("%g", real(v))
-if (!exists("title")) {
-    title = sprintf("%sPhase portrait%s %s – %s%s%s", exists("fig") ? fig . ": " : "", np > 1 ? "s" : "", greek(x), greek(y), \
-                    np == 1 && mval[1] ne "" ? sprintf(", %s = %s %s", keyname(key), vstr(mval[1]), kunit) : "", zoom ? ", zoom " . win : "")
-}
-sub1 = sprintf("%s; %s, %s; %d outputs%s; max |ΔE/E_0| = %s%s", tfrom, esc(mname(file)), tol(file), mrows[1], \
-               np > 1 ? " per member" : "", sci(gmax), np > 1 ? " over all members" : "")
+# the zoom window, for the title: "γ ∈ [a, b], dγ/dt ∈ [c, d]"
 rng(a, b) = sprintf("[%s, %s]", a, b)
 win = (exists("xmin") || exists("xmax") ? sprintf("%s ∈ %s", greek(x), rng(exists("xmin") ? sprintf("%g", xmin) : "…", exists("xmax") ? sprintf("%g", xmax) : "…")) : "") . \
       ((exists("xmin") || exists("xmax")) && (exists("ymin") || exists("ymax")) ? ", " : "") . \
       (exists("ymin") || exists("ymax") ? sprintf("%s ∈ %s", greek(y), rng(exists("ymin") ? sprintf("%g", ymin) : "…", exists("ymax") ? sprintf("%g", ymax) : "…")) : "")
+if (!exists("title")) {
+    title = sprintf("%sPhase portrait%s %s – %s%s%s", exists("fig") ? fig . ": " : "", np > 1 ? "s" : "", greek(x), greek(y), \
+                    np == 1 && mval[1] ne "" ? sprintf(", %s = %s %s", keyname(key), vstr(mval[1]), kunit) : "", zoom ? " (zoom)" : "")
+}
+sub1 = sprintf("%s, %d outputs%s; %s, %s", tfrom, mrows[1], np > 1 ? " per member" : "", esc(mname(file)), tol(file))
+sub2 = sprintf("%smax |ΔE/E_0| = %s over %s", zoom ? "window " . win . "; " : "", sci(gmax), np > 1 ? "all members" : "all outputs")
 
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8
 set output out
 set grid
 unset key
+set autoscale xfix
+set offsets graph 0.04, graph 0.04, 0, 0
 if (exists("xmin")) { set xrange [xmin:] }
 if (exists("xmax")) { set xrange [:xmax] }
 if (exists("ymin")) { set yrange [ymin:] }
 if (exists("ymax")) { set yrange [:ymax] }
 # x tic step: at most about 6 tics over the panel's range (narrow panels crowd the labels otherwise)
 _s1(r) = 10.0**floor(log10(r / 6.0))
-xstep(r) = r <= 0 ? 1 : (r / _s1(r) <= 6 ? _s1(r) : r / (2 * _s1(r)) <= 6 ? 2 * _s1(r) : 5 * _s1(r))
-top = np == 1 ? 0.87 : 1 - 75.0 / (110 + 360 * rows)
-set multiplot layout rows, cols title sprintf("{/:Bold %s}\n{/*0.9 %s}", title, sub1) font "sans,13" \
+xstep(r) = r <= 0 ? 1 : (r / _s1(r) <= 12 ? 2 * _s1(r) : r / _s1(r) <= 30 ? 5 * _s1(r) : 10 * _s1(r))
+top = np == 1 ? 0.85 : 1 - 115.0 / (110 + 360 * rows)
+set multiplot layout rows, cols title sprintf("{/:Bold %s}\n{/*0.85 %s}\n{/*0.85 %s}", title, sub1, sub2) font "sans,13" \
     margins 0.07, 0.98, (np == 1 ? 0.1 : 0.06), top spacing 0.07, (np == 1 ? 0 : 0.09)
 set xlabel lab(x) offset 0, 0.5
-set ylabel lab(y) offset 1.5, 0
+set ylabel lab(y) offset 0.8, 0
 do for [i = 1:np] {
     if (np > 1) {
         set title sprintf("%s = %s %s   {/*0.85 (max |ΔE/E_0| = %s)}", keyname(key), vstr(mval[i]), kunit, sci(merr[i])) offset 0, -0.6

@@ -72,14 +72,17 @@ res = res eq "" ? NaN : num(res)
 transient = cfg(file, "time.transient")
 t0 = num(cfg(file, "time.start")); t1 = num(cfg(file, "time.end"))
 g0 = num(cfg(file, "initial.gamma"))
+keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)
+# the initial state named in the title: gamma(0), or the sweep's key and values
+ic = swept ? sprintf("%s = %s", keyname(word(h, 2)), attr(file, "sweep_values")) : sprintf("γ(0) = %g rad", g0)
 eerr = num(attr(file, "max_energy_error"))
 # the direction in words, for the thesis's surface gamma = 0: up = "dγ/dt > 0"
 sname = word(surface, 1)
 dword = dir eq "up" ? (words(surface) == 3 ? sprintf(", d%s/dt > 0", greek(sname)) : ", crossed upward") : \
         dir eq "down" ? (words(surface) == 3 ? sprintf(", d%s/dt < 0", greek(sname)) : ", crossed downward") : ", both directions"
 if (!exists("title")) {
-    title = sprintf("%sPoincaré section %s%s, %s(0) = %g rad", exists("fig") ? fig . ": " : "", \
-                    words(surface) == 3 ? greek(sname) . " = " . word(surface, 3) : surface, dword, "γ", g0)
+    title = sprintf("%sPoincaré section %s%s, %s", exists("fig") ? fig . ": " : "", \
+                    words(surface) == 3 ? greek(sname) . " = " . word(surface, 3) : surface, dword, ic)
 }
 sub1 = sprintf("%d crossings in t = %g … %g s%s; %s, %s", npts, t0, t1, \
                (transient ne "" && transient ne "0") ? " (after a transient of " . transient . ")" : "", esc(mname(file)), tol(file))
@@ -99,7 +102,7 @@ set ylabel sprintf("%s (%s)", greek(y), unitof(file, "/section", y))
 set offsets graph 0.03, graph 0.03, graph 0.03, graph 0.03
 if (swept) {
     set palette rgbformulae 33, 13, 10
-    set cblabel esc(word(h, 2))
+    set cblabel keyname(word(h, 2))
     plot dsrc(file, "/section") using cx:cy:1 with points pt 7 ps ps lc palette
 } else {
     plot dsrc(file, "/section") using cx:cy with points pt 7 ps ps lc rgb "#1f77b4"

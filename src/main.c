@@ -77,7 +77,8 @@ static void help_info(void)
     printf("usage: chaoslab info OUT.h5 [--attr NAME]\n\n"
            "Shows the datasets (shape, columns, units) and the root attributes: the scene text,\n"
            "the resolved configuration, method, tolerances, counters, wall time, versions.\n"
-           "--attr NAME prints only that root attribute's value (for scripts).\n");
+           "--attr NAME prints only that root attribute's value (for scripts); --attr /DATASET/NAME\n"
+           "one of a dataset's attributes (e.g. /section/max_residual).\n");
 }
 
 static void help_plot(void)
@@ -329,7 +330,12 @@ static int cmd_run(int argc, char **argv)
         } else {
             printf("), adaptive, rtol = %g, atol = %g\n", sc->rtol, sc->atol);
         }
-        printf("  outputs   %s\n", r.output_note);
+        if (sc->out_trajectory || sc->sens_threshold > 0) {
+            printf("  outputs   %s\n", r.output_note);
+        } else {
+            const char *comma = strchr(r.output_note, ';');
+            printf("  stepping  no trajectory written%s\n", comma ? comma : "");
+        }
         if (sc->has_section || sc->has_bif) {
             printf("  crossings %ld found", r.stats.crossings);
             if (sc->has_section) {

@@ -376,6 +376,15 @@ static herr_t print_attr_cb(hid_t loc, const char *name, const H5A_info_t *info,
     return 0;
 }
 
+/* Dataset attributes other than the three every dataset has. */
+static herr_t print_dsattr_cb(hid_t loc, const char *name, const H5A_info_t *info, void *ud)
+{
+    if (strcmp(name, "columns") == 0 || strcmp(name, "units") == 0 || strcmp(name, "description") == 0) {
+        return 0;
+    }
+    return print_attr_cb(loc, name, info, ud);
+}
+
 static herr_t list_cb(hid_t g, const char *name, const H5L_info_t *info, void *ud)
 {
     struct walk *w = ud;
@@ -428,6 +437,7 @@ enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e)
         fprintf(out, "  %s  %llu x %llu  %s\n", name, (unsigned long long)dims[0],
                 (unsigned long long)(rank > 1 ? dims[1] : 1), doc ? doc : "");
         fprintf(out, "    columns: %s\n    units:   %s\n", cols ? cols : "?", units ? units : "?");
+        H5Aiterate_by_name(file, name, H5_INDEX_NAME, H5_ITER_INC, NULL, print_dsattr_cb, &w, H5P_DEFAULT);
         free(cols);
         free(units);
         free(doc);
@@ -446,11 +456,22 @@ enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out, s
     if (file < 0) {
         return CL_ERR_IO;
     }
+    /* "name" is a root attribute, "/dataset/name" one of a dataset. */
+    char obj[256] = "/";
+    const char *name = attr, *slash = strrchr(attr, '/');
+    if (slash && slash != attr) {
+        snprintf(obj, sizeof obj, "%.*s", (int)(slash - attr), attr);
+        name = slash + 1;
+    } else if (slash == attr) {
+        name = attr + 1;
+    }
     enum cl_status st = CL_OK;
-    if (H5Aexists_by_name(file, "/", attr, H5P_DEFAULT) <= 0) {
-        st = cl_error_set(e, CL_ERR_USAGE, "%s: no root attribute '%s' (see `chaoslab info %s`)", path, attr, path);
+    if (H5Lexists(file, obj, H5P_DEFAULT) <= 0 && strcmp(obj, "/") != 0) {
+        st = cl_error_set(e, CL_ERR_USAGE, "%s: no dataset %s (see `chaoslab info %s`)", path, obj, path);
+    } else if (H5Aexists_by_name(file, obj, name, H5P_DEFAULT) <= 0) {
+        st = cl_error_set(e, CL_ERR_USAGE, "%s: no attribute '%s' on %s (see `chaoslab info %s`)", path, name, obj, path);
     } else {
-        hid_t a = H5Aopen_by_name(file, "/", attr, H5P_DEFAULT, H5P_DEFAULT);
+        hid_t a = H5Aopen_by_name(file, obj, name, H5P_DEFAULT, H5P_DEFAULT);
         hid_t t = H5Aget_type(a);
         H5T_class_t cls = H5Tget_class(t);
         if (cls == H5T_STRING) {

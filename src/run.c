@@ -442,7 +442,7 @@ static enum cl_status collect(const struct cl_scene *sc, int i, struct member *m
             return CL_OK;
         }
         int dim = sc->sys->dim, nc = dim + 1;
-        double row[4], tcross = sc->t_end, d0 = 0;
+        double row[4], tcross = sc->t_end, d0 = 0, prev_d = 0, prev_t = 0;
         int reached = 0;
         for (long j = 0; j < mb->states.n && j < ref->n; j++) {
             const double *a = mb->states.d + j * nc, *b = ref->d + j * nc;
@@ -457,7 +457,14 @@ static enum cl_status collect(const struct cl_scene *sc, int i, struct member *m
             if (!reached && d >= sc->sens_threshold) {
                 reached = 1;
                 tcross = a[0];
+                if (j > 0 && prev_d > 0 && d > prev_d) {
+                    /* separations grow exponentially: interpolate log d linearly between samples */
+                    double w = (log(sc->sens_threshold) - log(prev_d)) / (log(d) - log(prev_d));
+                    tcross = prev_t + w * (a[0] - prev_t);
+                }
             }
+            prev_d = d;
+            prev_t = a[0];
             row[0] = sc->sweep_values[i];
             row[1] = a[0];
             row[2] = d;
@@ -508,7 +515,7 @@ static enum cl_status create_tables(struct cl_h5 *h, const struct cl_scene *sc, 
         (!(T->sep = cl_h5_table_create(h, "/separation", L->sep.ncol, L->sep.cols, L->sep.units,
                                        "Euclidean distance in state space to member 0 at every output time", 1024, e)) ||
          !(T->sens = cl_h5_table_create(h, "/sensitivity", L->sens.ncol, L->sens.cols, L->sens.units,
-                                        "per member: initial separation, first time it reached sensitivity.threshold (time.end if never), reached (1/0)",
+                                        "per member: initial separation, first time it reached sensitivity.threshold (log-linear between output samples; time.end if never), reached (1/0)",
                                         256, e)))) {
         return e->code;
     }

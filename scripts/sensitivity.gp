@@ -1,0 +1,140 @@
+# sensitivity.gp - sensitivity to the initial state (thesis Fig 3.2): a sweep of nearby initial states.
+#
+# Top panel: one state variable (default gamma) against t for every member of the sweep; bottom
+# panel: the Euclidean state distance |x_i(t) - x_0(t)| to member 0 (/separation) on a log axis, with the
+# threshold (sensitivity.threshold) as a dashed line and the first time each member passed it
+# (/sensitivity) as a dotted vertical line. The title says how accurate the runs are: method,
+# tolerance and the largest energy error |ΔE/E0| over the outputs of all members.
+#
+#   gnuplot -e "cl='build/chaoslab'; file='out/fig3_2_sensitivity.h5'; out='out/fig3_2.png'" scripts/sensitivity.gp
+#
+# Variables: cl (chaoslab executable, default "chaoslab"), file, out (default: file's name with
+# _sensitivity.png), fig (optional: prefix of the title, e.g. "Fig 3.2"), y (optional: the state
+# column of the top panel, default gamma), title (optional: replaces the first title line),
+# size (optional: "W,H" in pixels, default "1000,750").
+
+if (!exists("cl")) cl = "chaoslab"
+if (!exists("file")) {
+    print "sensitivity.gp: set file='run.h5' (and cl, out) with gnuplot -e"
+    exit status 2
+}
+if (!exists("out")) out = (strstrt(file, ".h5") ? file[1:strstrt(file, ".h5") - 1] : file) . "_sensitivity.png"
+if (!exists("y")) y = "gamma"
+if (!exists("size")) size = "1000,750"
+
+# ---- helpers (the same in every chaoslab script) ----
+q(s) = "'" . s . "'"
+attr(f, a) = system(q(cl) . " info " . q(f) . " --attr " . a . " 2>/dev/null")
+esc(s) = (_p = strstrt(s, "_")) ? s[1:_p - 1] . "\\_" . esc(s[_p + 1:]) : s
+isnan(x) = (x != x)
+# gnuplot 5.4 reads "1e-10" (no decimal point) as 1 plus trailing garbage: insert ".0" first
+num(s) = (_k = strstrt(s, "e"), _k > 1 && !strstrt(s, ".") && s ne "none" ? real(s[1:_k - 1] . ".0" . s[_k:]) : real(s))
+_e(x) = floor(log10(abs(x)) + 1e-12)
+_m(x) = abs(x) / 10.0**_e(x)
+sci(x) = isnan(x) ? "n/a" : (x == 0 ? "0" : (sprintf("%.1f", _m(x)) eq "10.0" ? \
+         sprintf("1.0×10^{%d}", _e(x) + 1) : sprintf("%.1f×10^{%d}", _m(x), _e(x))))
+nice(x) = isnan(x) ? "n/a" : (x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("1e%d", _e(x)) : sprintf("%g", x))
+mname(f) = (_a = attr(f, "method_alias"), _a ne "" ? _a : attr(f, "method"))
+tol(f) = attr(f, "step_mode") eq "fixed" ? sprintf("dt = %g s", num(attr(f, "dt"))) : \
+         sprintf("rtol = %s, atol = %s", nice(num(attr(f, "rtol"))), nice(num(attr(f, "atol"))))
+colof(h, name) = (_c = 0, sum [_j = 2:words(h)] (word(h, _j) eq name ? (_c = _j - 1, 0) : 0), _c)
+# a key of the resolved configuration (root attribute "config"), without its unit comment
+cfg(f, k) = system(q(cl) . " info " . q(f) . " --attr config 2>/dev/null | awk -v k=" . q(k) . \
+            " 'index($0, k \" = \") == 1 { v = substr($0, length(k) + 4); sub(/ *#.*/, \"\", v); print v; exit }'")
+dheader(f, d) = system(q(cl) . " dump " . q(f) . " " . d . " 2>/dev/null | head -n 1")
+dsrc(f, d) = "< " . q(cl) . " dump " . q(f) . " " . d
+greek(n) = n eq "gamma" ? "γ" : n eq "theta" ? "θ" : n eq "gamma_dot" ? "dγ/dt" : n eq "theta_dot" ? "dθ/dt" : esc(n)
+keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)
+unitof(f, d, n) = (_h = dheader(f, d), _u = system(q(cl) . " info " . q(f) . " 2>/dev/null | awk -v d=" . q(d) . \
+                  " '$1 == d { f = 1 } f && $1 == \"units:\" { print; exit }'"), word(_u, colof(_h, n) + 1))
+
+h = dheader(file, "/trajectory")
+hs = dheader(file, "/separation")
+if (h eq "" || hs eq "") {
+    print sprintf("sensitivity.gp: %s needs /trajectory and /separation (a sweep with sensitivity.threshold > 0 and output.trajectory on)", file)
+    exit status 1
+}
+key = word(h, 2)
+cy = colof(h, y); ct = colof(h, "t")
+if (cy == 0) {
+    print sprintf("sensitivity.gp: /trajectory of %s has no column %s (columns:%s)", file, y, h[2:])
+    exit status 1
+}
+# one pass over each dataset: datablocks with one block (two blank lines) per member, and the member values
+split(ds, blk, lst) = sprintf("< %s dump %s %s | awk '%s'", q(cl), q(file), ds, \
+     'BEGIN { print "' . blk . ' << EOD" } /^#/ { next } ' . \
+     '{ if (n == 0 || $1 != last) { if (n) print "\n"; n++; val[n] = $1; last = $1 } print } ' . \
+     'END { print "EOD"; print "' . lst . ' << EOD"; for (i = 1; i <= n; i++) print val[i]; print "EOD" }')
+load split("/trajectory", "$T", "$TM")
+load split("/separation", "$S", "$SM")
+load split("/sensitivity", "$R", "$RM")
+nt = |$TM|; ns = |$SM|
+kunit = unitof(file, "/trajectory", key)
+thr = num(cfg(file, "sensitivity.threshold"))
+thru = unitof(file, "/separation", "separation")
+eerr = num(attr(file, "max_energy_error"))
+t0 = num(cfg(file, "time.start")); t1 = num(cfg(file, "time.end"))
+# the threshold time is the first output time at or above the threshold: resolved to the output spacing
+dtout = (t1 - t0) / (num(cfg(file, "time.samples")) - 1)
+hr = dheader(file, "/sensitivity")
+c_tt = colof(hr, "threshold_time"); c_re = colof(hr, "reached"); c_is = colof(hr, "initial_separation")
+# per compared member: threshold time (NaN when never reached) and initial separation
+array tt[ns]; array isep[ns]
+do for [i = 1:ns] {
+    tt[i] = int(real(word($R[i], c_re))) ? real(word($R[i], c_tt)) : NaN
+    isep[i] = real(word($R[i], c_is))
+}
+vstr(v) = sprintf("%.10g", real(v))
+if (!exists("title")) {
+    title = sprintf("%sSensitivity to the initial state: %s(t) for %s", exists("fig") ? fig . ": " : "", greek(y), \
+                    nt == 2 ? sprintf("%s = %s and %s %s", keyname(key), vstr($TM[1]), vstr($TM[2]), kunit) : \
+                    sprintf("%d values of %s", nt, keyname(key)))
+}
+sub1 = sprintf("t = %g … %g s, %s, %s; max |ΔE/E_0| = %s over the outputs of all members", t0, t1, esc(mname(file)), tol(file), sci(eerr))
+
+set terminal pngcairo enhanced size @size font "sans,11"
+set encoding utf8
+set output out
+set linetype 1 lc rgb "#1f77b4"; set linetype 2 lc rgb "#2ca02c"; set linetype 3 lc rgb "#ff7f0e"
+set linetype 4 lc rgb "#d62728"; set linetype 5 lc rgb "#9467bd"; set linetype 6 lc rgb "#8c564b"
+set linetype cycle 6
+set multiplot title sprintf("{/:Bold %s}\n{/*0.85 %s}", title, sub1) font "sans,13"
+set lmargin at screen 0.09
+set rmargin at screen 0.97
+set grid
+set xrange [t0:t1]
+# top panel: the state variable of every member
+set tmargin at screen 0.88
+set bmargin at screen 0.52
+set format x ""
+set ylabel sprintf("%s (%s)", greek(y), unitof(file, "/trajectory", y))
+set key top left horizontal box opaque samplen 2
+plot for [i = 1:nt] $T index (i - 1) using ct:cy with lines lw 1.3 lt i \
+     title sprintf("%s = %s %s", keyname(key), vstr($TM[i]), kunit)
+# bottom panel: separation from member 0, threshold, threshold time
+set tmargin at screen 0.47
+set bmargin at screen 0.10
+set format x "%g"
+set xlabel "t (s)" offset 0, 0.3
+# the separation mixes the state's units ("state units"): name them
+sunits = system(q(cl) . " info " . q(file) . " 2>/dev/null | awk '$1 == \"/trajectory\" { f = 1 } f && $1 == \"units:\" { print; exit }'")
+su = ""
+do for [j = ct + 1:words(h) - 1] { _w = word(h, j + 1); if (_w ne "energy" && _w ne "energy_rel_error" && _w ne "energy_abs_error" && _w ne "work" && _w ne "energy_balance_error" && !strstrt(su, word(sunits, j + 1) . ",")) { su = su . word(sunits, j + 1) . ", " } }
+su = strlen(su) > 2 ? su[1:strlen(su) - 2] : "state units"
+set ylabel sprintf("|x_i(t) - x_0(t)| (%s)", thru eq "state" ? su : thru)
+set logscale y
+set format y "10^{%L}"
+set key bottom right vertical box opaque samplen 2
+unset arrow
+do for [i = 1:ns] {
+    if (!isnan(tt[i])) {
+        set arrow from tt[i], graph 0 to tt[i], graph 1 nohead dt 3 lw 1.2 lc rgb "#d62728" front
+        set label sprintf("t = %g s", tt[i]) at tt[i], graph 0.93 offset 0.6, 0 left front textcolor rgb "#d62728"
+    }
+}
+plot for [i = 1:ns] $S index (i - 1) using 2:3 with lines lw 1.3 lt (i + 1) \
+       title sprintf("%s = %s %s vs %s %s, |x_i(0) - x_0(0)| = %s", keyname(key), vstr($SM[i]), kunit, vstr($TM[1]), kunit, sci(isep[i])), \
+     (thr > 0 ? thr : NaN) with lines dt 2 lw 1.2 lc rgb "#d62728" \
+       title sprintf("threshold %g (%s): passed at %s", thr, thru eq "state" ? su : thru, ns == 1 ? (isnan(tt[1]) ? "never (before t_{end})" : sprintf("t = %g s (output spacing %g s)", tt[1], dtout)) : "the dotted lines")
+unset multiplot
+set output
