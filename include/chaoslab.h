@@ -315,7 +315,7 @@ struct cl_scene {
     char bif_record_text[128];       /* bifurcation.record: state names (default: all) */
     struct cl_surface bif;           /* resolved bifurcation surface */
     int has_bif;
-    int bif_record[CL_MAX_DIM];      /* state indices recorded at bifurcation crossings */
+    int bif_record[CL_MAX_DIM + 1];  /* state indices recorded at bifurcation crossings (dim: the time) */
     int bif_nrecord;
     double sens_threshold;           /* sensitivity.threshold: separation to report (0 = off) */
     char sweep_key[96];              /* the swept key ("" = no sweep) */

@@ -29,7 +29,9 @@ and so is chaoslab's crossing (from --fig37-section / --fig310-bifurcation, text
 dump). scipy's steps are counted by stepping scipy.integrate.DOP853 by hand (math RHS, no dense
 output): solve_ivp does not report them.
 
-Prints machine-readable lines "key value" (scripts/bench parses them); see the keys below.
+Prints machine-readable lines "key value" (scripts/bench parses them): rhs.<rhs>.ns, and per workload
+fig37.* / fig310.*: <rhs>.wall_s (measured), <rhs>.wall_s_full (scaled to the whole workload),
+<rhs>.nfev, <rhs>.crossings, steps, and the accuracy figures (<what>.max / <what>.median).
 Usage: bench_thesis_ch3.py [--rhs thesis,math] [--fig37-span S] [--fig37-section FILE]
                            [--fig310-step STEP] [--fig310-bifurcation FILE] [--only fig37|fig310]
 """
@@ -44,7 +46,8 @@ import numpy as np
 import scipy
 from scipy.integrate import DOP853, solve_ivp
 
-from bench_thesis import ARGS, dSdt as dSdt_math, energy
+sys.dont_write_bytecode = True  # no scripts/__pycache__ from the import below
+from bench_thesis import ARGS, dSdt as dSdt_math, energy  # noqa: E402
 
 # ---- the thesis's workloads (Appendix A.2) ------------------------------------------------------
 F37_GAMMA0, F37_T_STOP, F37_SAMPLES, F37_TOL = 1.4, 10000.0, 1000000, 1e-13
@@ -115,15 +118,20 @@ def rhs_ns(f):
 
 
 def count_steps(y0, t_end, tol):
-    """scipy's DOP853 stepped by hand (math RHS): steps, rejected steps are not counted by scipy."""
+    """scipy's DOP853 stepped by hand (math RHS, no dense output): steps (solve_ivp does not report
+    them), nfev, and max |E - E0| / |E0| over the step ends (free of interpolation error)."""
     s = DOP853(lambda t, y: dSdt_math(t, y, *ARGS), 0.0, np.array(y0, float), t_end, rtol=tol, atol=tol)
     steps = 0
+    ys = [s.y.copy()]
     while s.status == "running":
         s.step()
         steps += 1
+        ys.append(s.y.copy())
     if s.status != "finished":
         sys.exit(f"bench_thesis_ch3.py: DOP853 stepping failed at t = {s.t}")
-    return steps, s.nfev
+    E = energy(np.array(ys).T)
+    dE = float(np.max(np.abs(E - E[0])) / abs(E[0])) if E[0] != 0 else float(np.max(np.abs(E - E[0])))
+    return steps, s.nfev, dE
 
 
 def refine(y_start, t0, t1, index, direction, tol):
@@ -185,8 +193,9 @@ def fig37(a, rhss):
         if sol is None:
             sol, which = s, name
     out("fig37.accuracy_rhs", which)
-    steps, nfev = count_steps(y0, t_stop, F37_TOL)
+    steps, nfev, dE = count_steps(y0, t_stop, F37_TOL)
     out("fig37.steps", steps)
+    out("fig37.step_energy_error", g(dE))
     out("fig37.steps_nfev", nfev)
     out("fig37.steps_full", round(steps * scale))
     E = energy(sol.y)

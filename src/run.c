@@ -205,7 +205,8 @@ static void make_layouts(const struct cl_scene *sc, const struct cl_model *m, in
     }
     push_col(&L->sect, "direction", "1");
     for (int i = 0; i < sc->bif_nrecord; i++) {
-        push_col(&L->bif, s->state_names[sc->bif_record[i]], s->state_units[sc->bif_record[i]]);
+        int j = sc->bif_record[i];
+        push_col(&L->bif, j < s->dim ? s->state_names[j] : s->time_name, j < s->dim ? s->state_units[j] : tu);
     }
     push_col(&L->sep, s->time_name, tu);
     push_col(&L->sep, "separation", "state units");
@@ -334,7 +335,7 @@ static enum cl_status run_member(const struct cl_scene *sc, double value, const 
                 st = rb_push(&mb->sect, row, e);
             } else if (q == ibif) {
                 for (int i = 0; i < sc->bif_nrecord; i++) {
-                    row[off + i] = c.y[sc->bif_record[i]];
+                    row[off + i] = sc->bif_record[i] < sc->sys->dim ? c.y[sc->bif_record[i]] : c.t;
                 }
                 st = rb_push(&mb->bif, row, e);
             }

@@ -66,7 +66,7 @@ const struct cl_key cl_scene_keys[] = {
     {"bifurcation", "direction", CL_T_CHOICE, OFF(bif_dir), "both", "", "up|down|both", 0, 0,
      "crossing direction recorded"},
     {"bifurcation", "record", CL_T_STRING, OFF(bif_record_text), "", "", NULL, 0, 0,
-     "state names recorded at each crossing, comma-separated (default: all)"},
+     "state names (or t) recorded at each crossing, comma-separated (default: all states)"},
     {"sensitivity", "threshold", CL_T_DOUBLE, OFF(sens_threshold), "0", "state units", NULL, 0, 0,
      "with a sweep: write /separation |x_i(t) - x_0(t)| against member 0 and report when it passes this (0 = off)"},
     {"output", "file", CL_T_STRING, OFF(out_file), "", "", NULL, 0, 0,
@@ -726,7 +726,7 @@ static int resolve_analyses(struct cl_scene *sc, char *key, size_t kl, char *wha
     }
     sc->bif_nrecord = 0;
     if (sc->has_bif) {
-        char parts[CL_MAX_DIM + 1][128];
+        char parts[CL_MAX_DIM + 2][128];
         snprintf(key, kl, "bifurcation.record");
         int m = sc->bif_record_text[0] ? split_commas(sc->bif_record_text, parts, CL_MAX_DIM + 1) : 0;
         if (m < 0) {
@@ -736,7 +736,7 @@ static int resolve_analyses(struct cl_scene *sc, char *key, size_t kl, char *wha
         for (int i = 0; i < m; i++) {
             char *b = parts[i];
             trim(b);
-            int found = -1;
+            int found = strcmp(b, sys->time_name) == 0 ? sys->dim : -1; /* the time: index dim */
             for (int j = 0; j < sys->dim; j++) {
                 if (strcmp(b, sys->state_names[j]) == 0) {
                     found = j;
