@@ -205,7 +205,8 @@ static void make_layouts(const struct cl_scene *sc, const struct cl_model *m, in
     }
     push_col(&L->sect, "direction", "1");
     for (int i = 0; i < sc->bif_nrecord; i++) {
-        push_col(&L->bif, s->state_names[sc->bif_record[i]], s->state_units[sc->bif_record[i]]);
+        int j = sc->bif_record[i];
+        push_col(&L->bif, j < s->dim ? s->state_names[j] : s->time_name, j < s->dim ? s->state_units[j] : tu);
     }
     push_col(&L->sep, s->time_name, tu);
     push_col(&L->sep, "separation", "state units");
@@ -319,7 +320,7 @@ static enum cl_status on_crossing(struct runctx *c, const struct cl_crossing *x)
         return rb_push(&mb->sect, row, &mb->err);
     }
     for (int i = 0; i < c->sc->bif_nrecord; i++) {
-        row[c->off + i] = x->y[c->sc->bif_record[i]];
+        row[c->off + i] = c->sc->bif_record[i] < dim ? x->y[c->sc->bif_record[i]] : x->t;
     }
     return rb_push(&mb->bif, row, &mb->err);
 }
