@@ -203,6 +203,9 @@ int cl_surface_parse(const struct cl_system *sys, const char *text, struct cl_su
  * missed). */
 int cl_surface_roots(struct cl_model *m, const struct cl_surface *S, int n, double t,
                      const double *x, double *g);
+/* The surface whose crossing SUNDIALS reported in rootinfo (2 root functions per surface), or
+ * -1 when only extrema of surface functions were found. */
+int cl_surface_which(const int *rootinfo, int nsurf);
 /* Move (t, x), a point on the true trajectory near surface S, exactly onto it with one RK4
  * step of Henon's system (M. Henon, Physica D 5 (1982) 412): with s = a.x - c as independent
  * variable, dx/ds = f/s', dt/ds = 1/s', one step of size -s(x). Returns 0, or -1 when s' = 0. */
@@ -334,7 +337,7 @@ struct cl_scene {
     long lyap_k;                     /* lyapunov.exponents: how many (0 = no Lyapunov analysis) */
     char lyap_method[16];            /* lyapunov.method: tangent|two_trajectory (default tangent) */
     double lyap_tau;                 /* lyapunov.tau: re-orthonormalisation interval [s] (default 1) */
-    char lyap_basis[16];             /* lyapunov.basis: identity|random (default identity) */
+    char lyap_basis[16];             /* lyapunov.basis: identity|random (default random) */
     long lyap_seed;                  /* lyapunov.seed: seed of the random basis (default 1) */
     double lyap_delta0;              /* lyapunov.delta0: two-trajectory separation (default 1e-8) */
     double lyap_target;              /* lyapunov.target_error: stop when error_1 <= it (0 = off) */
@@ -442,6 +445,8 @@ struct cl_run_result {
     int sens_n;              /* members compared with member 0 (sensitivity) */
     double lambda[CL_MAX_DIM], lambda_err[CL_MAX_DIM]; /* Lyapunov exponents of member 0 and errors */
     double lyap_time;        /* counted time of member 0 [s] */
+    double lyap1_min, lyap1_max; /* lambda_1 over all members */
+    int lyap1_argmax;        /* member with the largest lambda_1 */
     double t_stopped;        /* member 0 stopped early at this time (target_error), else NAN */
     double sens_first_t;     /* earliest time a separation passed the threshold (NAN: never) */
 };

@@ -321,14 +321,9 @@ static enum cl_status erk_advance(void *p, double tout, double *t, double *y, st
         if (flag != ARK_ROOT_RETURN) {
             break;
         }
-        int rf[2 * CL_MAX_SURFACES] = {0}, k = -1;
+        int rf[2 * CL_MAX_SURFACES] = {0};
         ERKStepGetRootInfo(s->mem, rf);
-        for (int i = 0; i < s->nsurf; i++) {
-            if (rf[2 * i] != 0) {
-                k = i;
-                break;
-            }
-        }
+        int k = cl_surface_which(rf, s->nsurf);
         if (k < 0) {
             continue; /* an extremum of a surface function: it only splits the step */
         }

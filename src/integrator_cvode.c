@@ -227,14 +227,9 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
         if (flag != CV_ROOT_RETURN) {
             break;
         }
-        int rf[2 * CL_MAX_SURFACES] = {0}, k = -1;
+        int rf[2 * CL_MAX_SURFACES] = {0};
         CVodeGetRootInfo(s->mem, rf);
-        for (int i = 0; i < s->nsurf; i++) {
-            if (rf[2 * i] != 0) {
-                k = i;
-                break;
-            }
-        }
+        int k = cl_surface_which(rf, s->nsurf);
         if (k < 0) {
             continue;
         }

@@ -360,6 +360,10 @@ static int cmd_run(int argc, char **argv)
             if (sc->lyap_k == sc->sys->dim) {
                 printf("            sum = %+.3e 1/s (the mean trace of J)\n", sum);
             }
+            if (sc->sweep_n) {
+                printf("            lambda_1 over the %d members: %+.6f .. %+.6f 1/s (largest at %s = %.6g); see /lyapunov\n",
+                       r.members, r.lyap1_min, r.lyap1_max, sc->sweep_key, sc->sweep_values[r.lyap1_argmax]);
+            }
         }
         if (sc->sens_threshold > 0) {
             if (isnan(r.sens_first_t)) {

@@ -584,6 +584,13 @@ static enum cl_status collect(const struct cl_scene *sc, int i, struct member *m
         (st = rb_drain(&mb->hist, T->hist, e)) != CL_OK) {
         return st;
     }
+    if (sc->lyap_k > 0 && (i == 0 || mb->lambda[0] > r->lyap1_max)) {
+        r->lyap1_max = mb->lambda[0];
+        r->lyap1_argmax = i;
+    }
+    if (sc->lyap_k > 0 && (i == 0 || mb->lambda[0] < r->lyap1_min)) {
+        r->lyap1_min = mb->lambda[0];
+    }
     if (i == 0) {
         memcpy(r->lambda, mb->lambda, sizeof r->lambda);
         memcpy(r->lambda_err, mb->lambda_err, sizeof r->lambda_err);
@@ -668,7 +675,7 @@ static enum cl_status create_tables(struct cl_h5 *h, const struct cl_scene *sc, 
     }
     if (sc->lyap_k > 0 &&
         (!(T->lyap = cl_h5_table_create(h, "/lyapunov", L->lyap.ncol, L->lyap.cols, L->lyap.units,
-                                        "Lyapunov exponents lambda_1 >= ... and their error estimates, one row per run or sweep member",
+                                        "Lyapunov exponents lambda_1..k in QR order (largest first in the limit; finite-time estimates of nearly equal exponents may swap) and their error estimates, one row per run or sweep member",
                                         256, e)) ||
          !(T->hist = cl_h5_table_create(h, "/lyapunov_history", L->hist.ncol, L->hist.cols, L->hist.units,
                                         "running estimates lambda_i(t) = (1/(t - t0)) sum log R_ii at the re-orthonormalisations",

@@ -75,8 +75,9 @@ const struct cl_key cl_scene_keys[] = {
      "tangent: variational equations V' = J V with the exact Jacobian; two_trajectory: the thesis's method (1 exponent)"},
     {"lyapunov", "tau", CL_T_DOUBLE, OFF(lyap_tau), "1", "s", NULL, 0, 1,
      "re-orthonormalisation interval (thesis: 0.1)"},
-    {"lyapunov", "basis", CL_T_CHOICE, OFF(lyap_basis), "identity", "", "identity|random", 0, 0,
-     "initial tangent vectors: the identity, or a random orthonormal basis from lyapunov.seed"},
+    {"lyapunov", "basis", CL_T_CHOICE, OFF(lyap_basis), "random", "", "identity|random", 0, 0,
+     "initial tangent vectors: a random orthonormal basis from lyapunov.seed, or the identity (which can be special: "
+     "at an equilibrium with a shear the first unit vector never grows)"},
     {"lyapunov", "seed", CL_T_LONG, OFF(lyap_seed), "1", "1", NULL, 0, 0,
      "seed of the random basis (recorded in the file)"},
     {"lyapunov", "delta0", CL_T_DOUBLE, OFF(lyap_delta0), "1e-8", "state units", NULL, 0, 1,

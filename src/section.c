@@ -235,3 +235,13 @@ int cl_surface_henon(struct cl_model *m, const struct cl_surface *S, double *t, 
     memcpy(x, z + 1, (size_t)m->neq * sizeof *x);
     return 0;
 }
+
+int cl_surface_which(const int *rootinfo, int nsurf)
+{
+    for (int k = 0; k < nsurf; k++) {
+        if (rootinfo[2 * k] != 0) {
+            return k;
+        }
+    }
+    return -1;
+}

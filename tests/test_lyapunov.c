@@ -4,6 +4,7 @@
  * the stopping rule. */
 #include "chaoslab.h"
 #include "check.h"
+#include "runscene.h"
 
 #include <hdf5.h>
 #include <hdf5_hl.h>
@@ -15,24 +16,7 @@ static char dir[] = "/tmp/cl_test_lyapunov_XXXXXX";
 static int run_text(const char *name, const char *text, const char *const *sets, int nsets, struct cl_scene *sc,
                     struct cl_run_result *r, int threads, char *h5, size_t h5len)
 {
-    char path[512];
-    struct cl_error e = {CL_OK, ""};
-    snprintf(path, sizeof path, "%s/%s.ini", dir, name);
-    snprintf(h5, h5len, "%s/%s_%d.h5", dir, name, threads);
-    FILE *f = fopen(path, "w");
-    fputs(text, f);
-    fclose(f);
-    if (cl_scene_load(sc, path, sets, nsets, &e) != CL_OK) {
-        printf("scene %s: %s\n", name, e.msg);
-        return -1;
-    }
-    struct cl_run_opts o = {h5, 1, threads, NULL, NULL, NULL, NULL};
-    if (cl_run_scene(sc, &o, r, &e) != CL_OK) {
-        printf("run %s: %s\n", name, e.msg);
-        cl_scene_free(sc);
-        return -1;
-    }
-    return 0;
+    return scene_run(dir, name, text, sets, nsets, sc, r, threads, h5, h5len);
 }
 
 static const char *chaotic = "[initial]\ngamma = 3.1\ntheta = pi\n[time]\nend = 1000\n[lyapunov]\nexponents = 4\n";
@@ -143,15 +127,8 @@ static void test_threads_and_basis(void)
     }
     static const char *ds[] = {"/lyapunov", "/lyapunov_history"};
     for (int i = 0; i < 2; i++) {
-        char *x = NULL, *y = NULL;
         size_t lx = 0, ly = 0;
-        struct cl_error e = {CL_OK, ""};
-        FILE *m = open_memstream(&x, &lx);
-        cl_h5_dump(h1, ds[i], 1, m, &e);
-        fclose(m);
-        m = open_memstream(&y, &ly);
-        cl_h5_dump(h2, ds[i], 1, m, &e);
-        fclose(m);
+        char *x = dataset_bytes(h1, ds[i], &lx), *y = dataset_bytes(h2, ds[i], &ly);
         check_true(lx > 0 && lx == ly && memcmp(x, y, lx) == 0, "sweep of %d members: %s bit-identical for 1 and 2 threads",
                    ra.members, ds[i]);
         free(x);

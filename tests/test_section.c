@@ -5,6 +5,7 @@
  * for 1 and 2 threads; section points agree with an independent integration to 100 x rtol. */
 #include "chaoslab.h"
 #include "check.h"
+#include "runscene.h"
 
 #include <gsl/gsl_sf_ellint.h>
 #include <stdlib.h>
@@ -15,40 +16,15 @@
 
 static char dir[] = "/tmp/cl_test_section_XXXXXX";
 
-/* Write a scene, load it, run it into path.h5; returns the loaded scene (caller frees). */
 static int run_text(const char *name, const char *text, struct cl_scene *sc, struct cl_run_result *r,
                     int threads, char *h5, size_t h5len)
 {
-    char path[512];
-    struct cl_error e = {CL_OK, ""};
-    snprintf(path, sizeof path, "%s/%s.ini", dir, name);
-    snprintf(h5, h5len, "%s/%s_%d.h5", dir, name, threads);
-    FILE *f = fopen(path, "w");
-    fputs(text, f);
-    fclose(f);
-    if (cl_scene_load(sc, path, NULL, 0, &e) != CL_OK) {
-        printf("scene %s: %s\n", name, e.msg);
-        return -1;
-    }
-    struct cl_run_opts o = {h5, 1, threads, NULL, NULL, NULL, NULL};
-    if (cl_run_scene(sc, &o, r, &e) != CL_OK) {
-        printf("run %s: %s\n", name, e.msg);
-        return -1;
-    }
-    return 0;
+    return scene_run(dir, name, text, NULL, 0, sc, r, threads, h5, h5len);
 }
 
-/* A dataset as text (the dump), malloc'ed. */
 static char *dump(const char *h5, const char *ds, size_t *len)
 {
-    char *buf = NULL;
-    struct cl_error e = {CL_OK, ""};
-    FILE *m = open_memstream(&buf, len);
-    if (cl_h5_dump(h5, ds, 1, m, &e) != CL_OK) {
-        printf("dump %s %s: %s\n", h5, ds, e.msg);
-    }
-    fclose(m);
-    return buf;
+    return dataset_bytes(h5, ds, len);
 }
 
 static double *rows_of(const char *h5, const char *ds, int ncol, long *n)

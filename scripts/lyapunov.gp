@@ -1,0 +1,157 @@
+# lyapunov.gp - maximal Lyapunov exponent lambda_1 of a chaoslab sweep against the swept key, with error
+# bars (thesis Fig 3.6: lambda_1 against gamma(0) = 0, 0.1, ..., 3.1), from /lyapunov of up to three files
+# on one figure (e.g. the tangent-linear and the thesis's two-trajectory method, or two run lengths).
+#
+# One point per member and file, lambda_1 ± error_1. The legend names each file's method, counted time T,
+# re-orthonormalisation interval tau (and delta0 of the two-trajectory method); the subtitle says how
+# accurate the points are: integrator and tolerance, the largest energy error of all members, the error of
+# lambda_1 at the right end, and (at the bottom) what the error bar is: the error_estimate attribute of
+# /lyapunov, verbatim.
+#
+#   gnuplot -e "cl='build/chaoslab'; file='out/fig3_6_mle_sweep.h5'; file2='out/fig3_6_two_trajectory.h5'; out='out/fig3_6.png'" scripts/lyapunov.gp
+#
+# Variables: cl (chaoslab executable, default "chaoslab"), file, out (default: file's name with
+# _lyapunov.png), file2, file3 (optional: more /lyapunov sweeps of the same key, drawn in the same axes),
+# fig (optional: prefix of the title, e.g. "Fig 3.6"), title (optional: replaces the first title line),
+# size (optional: "W,H" in pixels, default "1100,750"), dodge (optional: shift of file2/file3's points
+# along x in axis units so that overlapping error bars stay visible, default 0).
+
+if (!exists("cl")) cl = "chaoslab"
+if (!exists("file")) {
+    print "lyapunov.gp: set file='run.h5' (and cl, out, file2, file3) with gnuplot -e"
+    exit status 2
+}
+if (!exists("out")) out = (strstrt(file, ".h5") ? file[1:strstrt(file, ".h5") - 1] : file) . "_lyapunov.png"
+if (!exists("size")) size = "1100,750"
+if (!exists("dodge")) dodge = 0
+
+# ---- helpers (the same in every chaoslab script) ----
+q(s) = "'" . s . "'"
+attr(f, a) = system(q(cl) . " info " . q(f) . " --attr " . a . " 2>/dev/null")
+esc(s) = (_p = strstrt(s, "_")) ? s[1:_p - 1] . "\\_" . esc(s[_p + 1:]) : s
+isnan(x) = (x != x)
+# gnuplot 5.4 reads "1e-10" (no decimal point) as 1 plus trailing garbage: insert ".0" first
+num(s) = (_k = strstrt(s, "e"), _k > 1 && !strstrt(s, ".") && s ne "none" ? real(s[1:_k - 1] . ".0" . s[_k:]) : real(s))
+_e(x) = floor(log10(abs(x)) + 1e-12)
+_m(x) = abs(x) / 10.0**_e(x)
+sci(x) = isnan(x) ? "n/a" : (x == 0 ? "0" : (sprintf("%.1f", _m(x)) eq "10.0" ? \
+         sprintf("1.0×10^{%d}", _e(x) + 1) : sprintf("%.1f×10^{%d}", _m(x), _e(x))))
+nice(x) = isnan(x) ? "n/a" : (x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("1e%d", _e(x)) : sprintf("%g", x))
+mname(f) = (_a = attr(f, "method_alias"), _a ne "" ? _a : attr(f, "method"))
+tol(f) = attr(f, "step_mode") eq "fixed" ? sprintf("dt = %g s", num(attr(f, "dt"))) : \
+         sprintf("rtol = %s, atol = %s", nice(num(attr(f, "rtol"))), nice(num(attr(f, "atol"))))
+colof(h, name) = (_c = 0, sum [_j = 2:words(h)] (word(h, _j) eq name ? (_c = _j - 1, 0) : 0), _c)
+# a key of the resolved configuration (root attribute "config"), without its unit comment
+cfg(f, k) = system(q(cl) . " info " . q(f) . " --attr config 2>/dev/null | awk -v k=" . q(k) . \
+            " 'index($0, k \" = \") == 1 { v = substr($0, length(k) + 4); sub(/ *#.*/, \"\", v); print v; exit }'")
+dheader(f, d) = system(q(cl) . " dump " . q(f) . " " . d . " 2>/dev/null | head -n 1")
+dsrc(f, d) = "< " . q(cl) . " dump " . q(f) . " " . d
+greek(n) = n eq "gamma" ? "γ" : n eq "theta" ? "θ" : n eq "gamma_dot" ? "dγ/dt" : n eq "theta_dot" ? "dθ/dt" : esc(n)
+# initial.gamma -> γ(0)
+keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)
+unitof(f, d, n) = (_h = dheader(f, d), _u = system(q(cl) . " info " . q(f) . " 2>/dev/null | awk -v d=" . q(d) . \
+                  " '$1 == d { f = 1 } f && $1 == \"units:\" { print; exit }'"), word(_u, colof(_h, n) + 1))
+
+# ---- the files ----
+nf = 1
+array F[3]
+F[1] = file
+if (exists("file2") && file2 ne "") { nf = nf + 1; F[nf] = file2 }
+if (exists("file3") && file3 ne "") { nf = nf + 1; F[nf] = file3 }
+array KEY[3]; array CL1[3]; array CE1[3]; array LEG[3]; array TOLS[3]; array EERR[3]; array NM[3]
+array LAST[3]; array LASTE[3]; array LASTX[3]
+do for [i = 1:nf] {
+    f = F[i]
+    h = dheader(f, "/lyapunov")
+    if (h eq "") {
+        print sprintf("lyapunov.gp: %s has no /lyapunov (does the scene have [lyapunov] exponents >= 1?)", f)
+        exit status 1
+    }
+    KEY[i] = word(h, 2)
+    CL1[i] = colof(h, "lambda_1"); CE1[i] = colof(h, "error_1")
+    if (KEY[i] eq "lambda_1" || CL1[i] == 0 || CE1[i] == 0) {
+        print sprintf("lyapunov.gp: /lyapunov of %s is not a sweep with lambda_1 and error_1 (columns:%s)", f, h[2:])
+        exit status 1
+    }
+    if (KEY[i] ne KEY[1]) {
+        print sprintf("lyapunov.gp: %s sweeps %s, %s sweeps %s: not the same axis", F[1], KEY[1], f, KEY[i])
+        exit status 1
+    }
+    meth = attr(f, "/lyapunov/method")
+    T = num(attr(f, "/lyapunov/counted_time_member0"))
+    tau = num(attr(f, "/lyapunov/tau"))
+    d0 = num(attr(f, "/lyapunov/delta0"))
+    LEG[i] = sprintf("%s, T = %g s, τ = %g s%s", \
+                     meth eq "two_trajectory" ? "two trajectories (the thesis's method)" : \
+                     meth eq "tangent" ? "tangent-linear system" : esc(meth), T, tau, \
+                     meth eq "two_trajectory" ? sprintf(", δ_0 = %s", nice(d0)) : "")
+    TOLS[i] = esc(mname(f)) . ", " . tol(f)
+    EERR[i] = num(attr(f, "max_energy_error"))
+    NM[i] = int(num(attr(f, "members")))
+    # the member at the right end (largest swept value): lambda_1 ± error_1 for the subtitle
+    stats dsrc(f, "/lyapunov") using 1 nooutput
+    xmax_i = STATS_max
+    stats dsrc(f, "/lyapunov") using (abs($1 - xmax_i) < 1e-12 * (1 + abs(xmax_i)) ? column(CL1[i]) : NaN) nooutput
+    LAST[i] = STATS_max
+    stats dsrc(f, "/lyapunov") using (abs($1 - xmax_i) < 1e-12 * (1 + abs(xmax_i)) ? column(CE1[i]) : NaN) nooutput
+    LASTE[i] = STATS_max
+    LASTX[i] = xmax_i
+}
+key = KEY[1]
+same_tol = 1
+do for [i = 2:nf] { if (TOLS[i] ne TOLS[1]) { same_tol = 0 } }
+eerr = EERR[1]
+do for [i = 2:nf] { if (EERR[i] > eerr) { eerr = EERR[i] } }
+
+if (!exists("title")) {
+    title = sprintf("%sMaximal Lyapunov exponent λ_1 against %s", exists("fig") ? fig . ": " : "", keyname(key))
+}
+# the other initial values (the config's initial.* keys but the swept one): "dγ/dt(0) = 0, θ(0) = π, ..."
+ics = system(q(cl) . " info " . q(F[1]) . " --attr config 2>/dev/null | awk -v k=" . q(key) . \
+             " '/^initial\\./ && $1 != k { v = $3; sub(/^initial\\./, \"\", $1); printf \"%s %s \", $1, v }'")
+icname(v) = abs(v - pi) < 1e-15 ? "π" : sprintf("%g", v)
+ictext = ""
+do for [j = 1:words(ics) / 2] {
+    ictext = ictext . sprintf(", %s = %s", keyname("initial." . word(ics, 2 * j - 1)), icname(num(word(ics, 2 * j))))
+}
+sub1 = sprintf("%s = %s: %d members%s", keyname(key), attr(F[1], "sweep_values"), NM[1], ictext)
+sub2 = sprintf("%s; max |ΔE/E_0| = %s (all members%s)", \
+               same_tol ? TOLS[1] : TOLS[1] . " | " . TOLS[2] . (nf > 2 ? " | " . TOLS[3] : ""), sci(eerr), \
+               nf > 1 ? " and files" : "")
+sub3 = "λ_1 ± error at " . keyname(key) . sprintf(" = %g: ", LASTX[1])
+do for [i = 1:nf] {
+    sub3 = sub3 . sprintf("%s%.3f ± %.3f (%s)", i > 1 ? ", " : "", LAST[i], LASTE[i], \
+                          attr(F[i], "/lyapunov/method") eq "two_trajectory" ? "two trajectories" : \
+                          sprintf("tangent, T = %g s", num(attr(F[i], "/lyapunov/counted_time_member0"))))
+}
+sub3 = sub3 . " 1/s"
+# the error bar, in the words of the file (error_estimate of /lyapunov), folded to the figure's width
+ebar = system(q(cl) . " info " . q(F[1]) . " --attr /lyapunov/error_estimate 2>/dev/null | fold -s -w 150") . \
+       sprintf(" (lyapunov.blocks = %s)", cfg(F[1], "lyapunov.blocks"))
+
+set terminal pngcairo enhanced size @size font "sans,11"
+set encoding utf8
+set output out
+set grid
+set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}\n{/*0.9 %s}", title, sub1, sub2, sub3) offset 0, -0.3
+set xlabel sprintf("%s (%s)", keyname(key), unitof(F[1], "/lyapunov", key))
+set ylabel sprintf("λ_1 (%s)", unitof(F[1], "/lyapunov", "lambda_1"))
+set key top left box opaque spacing 1.2 title "λ_1 ± error ({/:Italic error bar: see below})"
+set bmargin 7
+set label 1 "error bar = " . ebar at screen 0.01, screen 0.045 left font "sans,9" noenhanced
+set autoscale xfix
+set offsets graph 0.02, graph 0.02, graph 0.05, graph 0.03
+set xzeroaxis lt -1 lw 1
+array COL[3] = ["#1f77b4", "#d62728", "#7f7f7f"]
+# file 1 wide and filled, file 2 thin and open on top of it (where they agree, both show), file 3 thin and dashed
+# behind them: drawn in the order 3, 1, 2, the key (keyentry) in file order
+array PT[3] = [7, 6, 4]
+array PS[3] = [1.5, 1.0, 1.0]
+array LW[3] = [3, 1.2, 1]
+array DT[3] = [1, 1, 2]
+array ORD[3] = [3, 1, 2]
+plot for [j = (nf == 3 ? 1 : 2):(nf == 1 ? 2 : 3)] dsrc(F[ORD[j]], "/lyapunov") \
+         using ($1 + (ORD[j] - 1) * dodge):(column(CL1[ORD[j]])):(column(CE1[ORD[j]])) \
+         with yerrorlines lc rgb COL[ORD[j]] pt PT[ORD[j]] ps PS[ORD[j]] lw LW[ORD[j]] dt DT[ORD[j]] notitle, \
+     for [i = 1:nf] keyentry with yerrorlines lc rgb COL[i] pt PT[i] ps PS[i] lw LW[i] dt DT[i] title (LEG[i])
+set output

@@ -1,0 +1,175 @@
+# lyapunov_convergence.gp - convergence of the Lyapunov exponents of one chaoslab run: the running estimates
+# lambda_i(t) of /lyapunov_history against t on a log time axis (left), and |lambda_i(t)| on log-log axes
+# (right), where the slow ln t / t decay of the exponents that are 0 in the limit (lambda_2, lambda_3 of the
+# thesis's system: the flow direction and the energy) is a straight line.
+#
+# Left: lambda_i(t), the final value lambda_i(T) ± error_i of /lyapunov as a band, and the time
+# thesis_T (default 100 s: the thesis's Fig 3.6 span) marked. Right: |lambda_i(t)| and the reference ln t / t.
+# The subtitle says how accurate the estimates are: method, tau, integrator and tolerance, the largest
+# energy error, the final values; the footer what the error is (the error_estimate attribute, verbatim).
+#
+#   gnuplot -e "cl='build/chaoslab'; file='out/fig3_6_convergence.h5'; out='out/fig3_6_convergence.png'" scripts/lyapunov_convergence.gp
+#
+# Variables: cl (chaoslab executable, default "chaoslab"), file, out (default: file's name with
+# _convergence.png), member (with a sweep: the swept value of the member drawn, default the last member),
+# thesis_T (s, time marked, default 100; 0 = none), fig (optional: prefix of the title, e.g. "Fig 3.6"),
+# title (optional: replaces the first title line), size (optional: "W,H" in pixels, default "1400,700").
+
+if (!exists("cl")) cl = "chaoslab"
+if (!exists("file")) {
+    print "lyapunov_convergence.gp: set file='run.h5' (and cl, out) with gnuplot -e"
+    exit status 2
+}
+if (!exists("out")) out = (strstrt(file, ".h5") ? file[1:strstrt(file, ".h5") - 1] : file) . "_convergence.png"
+if (!exists("size")) size = "1400,700"
+if (!exists("thesis_T")) thesis_T = 100
+
+# ---- helpers (the same in every chaoslab script) ----
+q(s) = "'" . s . "'"
+attr(f, a) = system(q(cl) . " info " . q(f) . " --attr " . a . " 2>/dev/null")
+esc(s) = (_p = strstrt(s, "_")) ? s[1:_p - 1] . "\\_" . esc(s[_p + 1:]) : s
+isnan(x) = (x != x)
+# gnuplot 5.4 reads "1e-10" (no decimal point) as 1 plus trailing garbage: insert ".0" first
+num(s) = (_k = strstrt(s, "e"), _k > 1 && !strstrt(s, ".") && s ne "none" ? real(s[1:_k - 1] . ".0" . s[_k:]) : real(s))
+_e(x) = floor(log10(abs(x)) + 1e-12)
+_m(x) = abs(x) / 10.0**_e(x)
+sci(x) = isnan(x) ? "n/a" : (x == 0 ? "0" : (sprintf("%.1f", _m(x)) eq "10.0" ? \
+         sprintf("1.0×10^{%d}", _e(x) + 1) : sprintf("%.1f×10^{%d}", _m(x), _e(x))))
+nice(x) = isnan(x) ? "n/a" : (x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("1e%d", _e(x)) : sprintf("%g", x))
+mname(f) = (_a = attr(f, "method_alias"), _a ne "" ? _a : attr(f, "method"))
+tol(f) = attr(f, "step_mode") eq "fixed" ? sprintf("dt = %g s", num(attr(f, "dt"))) : \
+         sprintf("rtol = %s, atol = %s", nice(num(attr(f, "rtol"))), nice(num(attr(f, "atol"))))
+colof(h, name) = (_c = 0, sum [_j = 2:words(h)] (word(h, _j) eq name ? (_c = _j - 1, 0) : 0), _c)
+# a key of the resolved configuration (root attribute "config"), without its unit comment
+cfg(f, k) = system(q(cl) . " info " . q(f) . " --attr config 2>/dev/null | awk -v k=" . q(k) . \
+            " 'index($0, k \" = \") == 1 { v = substr($0, length(k) + 4); sub(/ *#.*/, \"\", v); print v; exit }'")
+dheader(f, d) = system(q(cl) . " dump " . q(f) . " " . d . " 2>/dev/null | head -n 1")
+dsrc(f, d) = "< " . q(cl) . " dump " . q(f) . " " . d
+greek(n) = n eq "gamma" ? "γ" : n eq "theta" ? "θ" : n eq "gamma_dot" ? "dγ/dt" : n eq "theta_dot" ? "dθ/dt" : esc(n)
+# initial.gamma -> γ(0)
+keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)
+unitof(f, d, n) = (_h = dheader(f, d), _u = system(q(cl) . " info " . q(f) . " 2>/dev/null | awk -v d=" . q(d) . \
+                  " '$1 == d { f = 1 } f && $1 == \"units:\" { print; exit }'"), word(_u, colof(_h, n) + 1))
+
+h = dheader(file, "/lyapunov_history")
+hl = dheader(file, "/lyapunov")
+if (h eq "" || hl eq "") {
+    print sprintf("lyapunov_convergence.gp: %s has no /lyapunov_history (does the scene have [lyapunov] exponents >= 1?)", file)
+    exit status 1
+}
+swept = word(h, 2) ne "t"
+key = swept ? word(h, 2) : ""
+ct = colof(h, "t"); c1 = colof(h, "lambda_1")
+cl1 = colof(hl, "lambda_1"); ce1 = colof(hl, "error_1")
+nexp = 0
+do for [j = 2:words(h)] { if (strstrt(word(h, j), "lambda_") == 1) { nexp = nexp + 1 } }
+# the member: rows of both datasets whose first column is its value (awk, relative tolerance 1e-12)
+if (swept && !exists("member")) {
+    stats dsrc(file, "/lyapunov") using 1 nooutput
+    member = STATS_max
+}
+sel(d) = swept ? dsrc(file, d) . sprintf(" | awk -v v=%.17g '/^#/ || ($1 - v) ^ 2 <= 1e-24 * (1 + v * v)'", member) : dsrc(file, d)
+stats sel("/lyapunov_history") using ct nooutput
+if (STATS_records == 0) {
+    print sprintf("lyapunov_convergence.gp: %s has no member %s = %g", file, key, member)
+    exit status 1
+}
+nrows = STATS_records
+tmin = STATS_min; tmax = STATS_max
+array LAM[nexp]; array ERR[nexp]
+do for [i = 1:nexp] {
+    stats sel("/lyapunov") using (column(cl1 + i - 1)) nooutput
+    LAM[i] = STATS_max
+    stats sel("/lyapunov") using (column(ce1 + i - 1)) nooutput
+    ERR[i] = STATS_max
+}
+meth = attr(file, "/lyapunov/method")
+tau = num(attr(file, "/lyapunov/tau"))
+eerr = num(attr(file, "max_energy_error"))
+g0 = num(cfg(file, "initial.gamma"))
+# lambda_1 at the thesis's T (the history row nearest to it)
+if (thesis_T > tmin && thesis_T <= tmax) {
+    stats sel("/lyapunov_history") using (abs(column(ct) - thesis_T) <= 0.5 * tau * (1 + 1e-9) ? column(c1) : NaN) nooutput
+    lam_thesis = STATS_records > 0 ? STATS_mean : NaN
+} else {
+    lam_thesis = NaN
+}
+ic = swept ? sprintf("%s = %g (a member of %s = %s)", keyname(key), member, keyname(key), attr(file, "sweep_values")) : \
+             sprintf("γ(0) = %g rad", g0)
+if (!exists("title")) {
+    title = sprintf("%sConvergence of the Lyapunov exponents: running estimates λ_i(t), %s", exists("fig") ? fig . ": " : "", ic)
+}
+sub1 = sprintf("%s, %d exponent%s, re-orthonormalised every τ = %g s (%d history rows, t = %g … %g s); %s, %s; max |ΔE/E_0| = %s", \
+               meth eq "tangent" ? "tangent-linear system (exact Jacobian, QR)" : \
+               meth eq "two_trajectory" ? "two trajectories" : esc(meth), nexp, nexp > 1 ? "s" : "", tau, nrows, tmin, tmax, \
+               esc(mname(file)), tol(file), sci(eerr))
+sub2 = sprintf("λ_i(T = %g s) ± error:", tmax)
+do for [i = 1:nexp] { sub2 = sub2 . sprintf("%s λ_%d = %+.4f ± %.4f", i > 1 ? "," : "", i, LAM[i], ERR[i]) }
+sub2 = sub2 . " 1/s" . (isnan(lam_thesis) ? "" : sprintf("; at the thesis's T = %g s: λ_1 = %.3f 1/s", thesis_T, lam_thesis))
+ebar = system(q(cl) . " info " . q(file) . " --attr /lyapunov/error_estimate 2>/dev/null | fold -s -w 190") . \
+       sprintf(" (lyapunov.blocks = %s)", cfg(file, "lyapunov.blocks"))
+tunit = unitof(file, "/lyapunov_history", "t")
+lunit = unitof(file, "/lyapunov_history", "lambda_1")
+
+set terminal pngcairo enhanced size @size font "sans,11"
+set encoding utf8
+set output out
+array COL[8] = ["#d62728", "#2ca02c", "#ff7f0e", "#1f77b4", "#9467bd", "#8c564b", "#e377c2", "#17becf"]
+# right panel: the last exponent dashed (with four, |lambda_4| = |lambda_1| nearly and lies on top of it)
+array DTS[8] = [1, 1, 1, 1, 1, 1, 1, 1]
+if (nexp > 1) { DTS[nexp] = 2 }
+set multiplot title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}", title, sub1, sub2)
+# ---- left: lambda_i(t), log time axis ----
+set origin 0, 0.06
+set size 0.5, 0.82
+set lmargin 10; set rmargin 3; set tmargin 1; set bmargin 3.5
+set grid
+set logscale x
+set format x "10^{%T}"
+set xrange [tmin:tmax]
+set xlabel sprintf("t (%s)", tunit)
+set ylabel sprintf("λ_i(t) (%s)", lunit)
+set key bottom right box opaque title "running estimate; band: λ_i(T) ± error" font "sans,10"
+set yrange [-2:2]
+set ytics 0.5
+set xzeroaxis lt -1 lw 1
+# the marker only inside the axis (at T = t_max the subtitle says it)
+mark = !isnan(lam_thesis) && thesis_T < tmax * (1 - 1e-9)
+if (mark) {
+    set arrow 1 from thesis_T, graph 0 to thesis_T, graph 1 nohead lc rgb "#555555" dt 3 lw 1.5 front
+    set label 1 sprintf("thesis: T = %g s", thesis_T) at thesis_T, graph 0.96 offset 0.5, 0 left font "sans,9" front
+}
+plot for [i = 1:nexp] '+' using 1:(LAM[i] - ERR[i]):(LAM[i] + ERR[i]) with filledcurves \
+         lc rgb COL[i] fs transparent solid 0.25 noborder notitle, \
+     for [i = 1:nexp] sel("/lyapunov_history") using ct:(column(c1 + i - 1)) with lines lc rgb COL[i] lw 1.5 \
+         title sprintf("λ_%d(t)", i)
+# ---- right: |lambda_i(t)|, log-log ----
+set origin 0.5, 0.06
+set size 0.5, 0.82
+unset arrow 1; unset label 1
+set logscale xy
+set format y "10^{%T}"
+# the lowest |lambda_i(T)| two decades down, and three decades of room above the largest for the key
+ylo = 1e300; yhi = 0
+do for [i = 1:nexp] {
+    ylo = abs(LAM[i]) > 0 && abs(LAM[i]) < ylo ? abs(LAM[i]) : ylo
+    yhi = abs(LAM[i]) > yhi ? abs(LAM[i]) : yhi
+}
+ylo = ylo > 1e299 ? 1e-6 : ylo
+yhi = yhi > 0 ? yhi : 1
+set yrange [10**floor(log10(ylo) - 2):10**ceil(log10(yhi) + 2.5)]
+set ytics 10
+set mytics 10
+unset xzeroaxis
+set ylabel sprintf("|λ_i(t)| (%s)", lunit)
+set key top right horizontal maxrows 3 box opaque title "" font "sans,10"
+if (mark) {
+    set arrow 1 from thesis_T, graph 0 to thesis_T, graph 1 nohead lc rgb "#555555" dt 3 lw 1.5 front
+}
+set label 2 "error = " . ebar at screen 0.01, screen 0.03 left font "sans,9" noenhanced
+pos(x) = abs(x) > 0 ? abs(x) : NaN
+plot for [i = 1:nexp] sel("/lyapunov_history") using ct:(pos(column(c1 + i - 1))) with lines lc rgb COL[i] lw 1.5 \
+         dt DTS[i] title sprintf("|λ_%d(t)|%s", i, i == nexp && nexp == 4 ? " (≈ |λ_1(t)|: dashed)" : ""), \
+     '+' using 1:($1 > 1 ? log($1) / $1 : NaN) with lines lc rgb "black" lw 1.5 dt 4 title "ln t / t: how a zero exponent decays"
+unset multiplot
+set output

@@ -1,0 +1,54 @@
+/* runscene.h - test helpers: write a scene text into a directory, load and run it, and read a
+ * dataset back through the same dump code the command line uses. */
+#ifndef CL_RUNSCENE_H
+#define CL_RUNSCENE_H
+
+#include "chaoslab.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+
+/* Write text to DIR/NAME.ini, load it with the --set overrides, run it into DIR/NAME_THREADS.h5
+ * (path in h5). Returns 0, or -1 with the message printed (the scene is freed then). */
+__attribute__((unused)) static int scene_run(const char *dir, const char *name, const char *text,
+                                             const char *const *sets, int nsets, struct cl_scene *sc,
+                                             struct cl_run_result *r, int threads, char *h5, size_t h5len)
+{
+    char path[512];
+    struct cl_error e = {CL_OK, ""};
+    snprintf(path, sizeof path, "%s/%s.ini", dir, name);
+    snprintf(h5, h5len, "%s/%s_%d.h5", dir, name, threads);
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        printf("cannot write %s\n", path);
+        return -1;
+    }
+    fputs(text, f);
+    fclose(f);
+    if (cl_scene_load(sc, path, sets, nsets, &e) != CL_OK) {
+        printf("scene %s: %s\n", name, e.msg);
+        return -1;
+    }
+    struct cl_run_opts o = {h5, 1, threads, NULL, NULL, NULL, NULL};
+    if (cl_run_scene(sc, &o, r, &e) != CL_OK) {
+        printf("run %s: %s\n", name, e.msg);
+        cl_scene_free(sc);
+        return -1;
+    }
+    return 0;
+}
+
+/* A dataset as raw doubles (the binary dump), malloc'ed; *len in bytes. */
+__attribute__((unused)) static char *dataset_bytes(const char *h5, const char *ds, size_t *len)
+{
+    char *buf = NULL;
+    struct cl_error e = {CL_OK, ""};
+    FILE *m = open_memstream(&buf, len);
+    if (cl_h5_dump(h5, ds, 1, m, &e) != CL_OK) {
+        printf("dump %s %s: %s\n", h5, ds, e.msg);
+    }
+    fclose(m);
+    return buf;
+}
+
+#endif
