@@ -359,6 +359,9 @@ enum cl_status cl_scene_member(const struct cl_scene *sc, int i, struct cl_scene
  * "SCENE:LINE: KEY: what is wrong (expected ...)". sc->text is owned; free with cl_scene_free. */
 enum cl_status cl_scene_load(struct cl_scene *sc, const char *path, const char *const *sets,
                              int nsets, struct cl_error *e);
+/* The same from text in memory (name stands for the file in messages); text need not end in NUL. */
+enum cl_status cl_scene_load_text(struct cl_scene *sc, const char *name, const char *text, size_t len,
+                                  const char *const *sets, int nsets, struct cl_error *e);
 void cl_scene_free(struct cl_scene *sc);
 /* Build the model the scene describes. */
 void cl_scene_model(const struct cl_scene *sc, struct cl_model *m);

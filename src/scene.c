@@ -462,6 +462,8 @@ static int find_entry(struct entry *ent, int n, const char *key)
     return -1;
 }
 
+static enum cl_status check_text(const char *path, const char *buf, size_t n, struct cl_error *e);
+
 /* Read the file into sc->text with the checks inih cannot do: a directory, binary data,
  * overlong lines (inih r55 would cut them silently). */
 static enum cl_status read_text(struct cl_scene *sc, const char *path, struct cl_error *e)
@@ -495,6 +497,18 @@ static enum cl_status read_text(struct cl_scene *sc, const char *path, struct cl
         return cl_error_set(e, CL_ERR_SCENE, "%s: scene larger than 1 MiB (expected a small text file)", path);
     }
     buf[n] = '\0';
+    enum cl_status st = check_text(path, buf, n, e);
+    if (st != CL_OK) {
+        free(buf);
+        return st;
+    }
+    sc->text = buf;
+    return CL_OK;
+}
+
+/* What inih cannot check itself: binary data, overlong lines (inih r55 cuts them silently). */
+static enum cl_status check_text(const char *path, const char *buf, size_t n, struct cl_error *e)
+{
     int line = 1;
     size_t col = 0;
     for (size_t i = 0; i < n; i++) {
@@ -505,18 +519,15 @@ static enum cl_status read_text(struct cl_scene *sc, const char *path, struct cl
             continue;
         }
         if (c == 0 || (c < 32 && c != '\t' && c != '\r')) {
-            free(buf);
             return cl_error_set(e, CL_ERR_SCENE,
                                 "%s:%d: binary data (control character 0x%02x) (expected a text scene file)",
                                 path, line, c);
         }
         if (++col > 196) {
-            free(buf);
             return cl_error_set(e, CL_ERR_SCENE,
                                 "%s:%d: line longer than 196 characters (expected shorter lines)", path, line);
         }
     }
-    sc->text = buf;
     return CL_OK;
 }
 
@@ -818,8 +829,39 @@ static int resolve_analyses(struct cl_scene *sc, char *key, size_t kl, char *wha
     return 0;
 }
 
+static enum cl_status scene_parse(struct cl_scene *sc, const char *path, const char *const *sets, int nsets,
+                                  struct cl_error *e);
+
 enum cl_status cl_scene_load(struct cl_scene *sc, const char *path, const char *const *sets,
                              int nsets, struct cl_error *e)
+{
+    memset(sc, 0, sizeof *sc);
+    enum cl_status st = read_text(sc, path, e);
+    return st != CL_OK ? st : scene_parse(sc, path, sets, nsets, e);
+}
+
+enum cl_status cl_scene_load_text(struct cl_scene *sc, const char *name, const char *text, size_t len,
+                                  const char *const *sets, int nsets, struct cl_error *e)
+{
+    memset(sc, 0, sizeof *sc);
+    if (len > (1u << 20)) {
+        return cl_error_set(e, CL_ERR_SCENE, "%s: scene larger than 1 MiB (expected a small text file)", name);
+    }
+    enum cl_status st = check_text(name, text, len, e);
+    if (st != CL_OK) {
+        return st;
+    }
+    if (!(sc->text = malloc(len + 1))) {
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    memcpy(sc->text, text, len);
+    sc->text[len] = '\0';
+    return scene_parse(sc, name, sets, nsets, e);
+}
+
+/* Parse sc->text (owned by sc; freed on failure). */
+static enum cl_status scene_parse(struct cl_scene *sc, const char *path, const char *const *sets, int nsets,
+                                  struct cl_error *e)
 {
     char wb[CL_PATH_MAX + 32], what[768];
     static char keys[512][96];
@@ -827,16 +869,14 @@ enum cl_status cl_scene_load(struct cl_scene *sc, const char *path, const char *
     struct reader r;
     enum cl_status st;
 
-    memset(sc, 0, sizeof *sc);
     snprintf(sc->path, sizeof sc->path, "%s", path);
     memset(&r, 0, sizeof r);
     r.sc = sc;
     r.ent = calloc(MAX_ENTRIES, sizeof *r.ent);
     if (!r.ent) {
+        free(sc->text);
+        sc->text = NULL;
         return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
-    }
-    if ((st = read_text(sc, path, e)) != CL_OK) {
-        goto fail;
     }
     /* Pass 1: the file, then the --set overrides. */
     ini_inline_comment_prefixes = ";#";
