@@ -108,6 +108,8 @@ struct cl_system {
     void (*jac)(double t, const double *y, double *J, const double *p);
     /* Exact solution y(t) for tests, or NULL. */
     void (*exact)(double t, double *y, const double *p);
+    /* Where rhs returns nonzero, in words (NULL: never). */
+    const char *singular;
 };
 
 int cl_system_nparams(const struct cl_system *sys);
@@ -136,8 +138,14 @@ struct cl_model {
  * system has no Jacobian. */
 int cl_model_tangent_init(struct cl_model *m, int k);
 
-/* f of the integrated system: conservative part, enabled effects, and dW/dt when with_work. */
+/* f of the integrated system: conservative part, enabled effects, and dW/dt when with_work.
+ * Returns 0, 1 where the system is singular, 2 when an interrupt was requested. */
 int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m);
+/* Set by the signal handler in main(); checked at every right-hand side evaluation. */
+extern volatile int cl_interrupt_requested;
+/* The error for an RHS failure (code from cl_model_rhs) at (t, y). */
+enum cl_status cl_model_rhs_error(const struct cl_model *m, int code, double t, const double *y,
+                                  struct cl_error *e);
 /* Jacobian of the integrated system (row-major neq x neq); -1 when the system has none. */
 int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m);
 /* Energy including conservative effects; NAN if the system has none. */
@@ -217,6 +225,7 @@ struct cl_integrator_opts {
     long max_steps;     /* limit on steps over the whole run */
     int exact_outputs;  /* 1: stop exactly at every output time; 0: interpolate */
     double h0;          /* initial step; 0: the integrator estimates it (default 0) */
+    int max_order;      /* CVODE: highest order (0: the method's own maximum) */
     int nsurf;          /* number of surfaces to find crossings of (0: none) */
     const struct cl_surface *surf; /* nsurf surfaces, not owned */
 };
@@ -313,6 +322,7 @@ struct cl_scene {
     double dt;                       /* integrator.dt, 0 = adaptive (default 0) */
     long max_steps;                  /* integrator.max_steps (default 100000000) */
     double h0;                       /* integrator.h0: initial step, 0 = estimated (default 0) */
+    long max_order;                  /* integrator.max_order: CVODE's highest order, 0 = 12 (Adams) or 5 (BDF) */
     char outputs[16];                /* integrator.outputs: auto|exact|interpolate */
     double t_start, t_end;           /* time.start (default 0), time.end (required) [s] */
     long samples;                    /* time.samples: output times incl. both ends (default 1001) */
@@ -480,6 +490,9 @@ enum cl_status cl_run_integrate(struct cl_model *m, const struct cl_method *meth
                                 const struct cl_integrator_opts *o, double t0,
                                 const double *y0, double t1, double *y1,
                                 struct cl_stats *st, struct cl_error *e);
+
+/* The temporary file of the run in progress ("" if none), for a signal handler to remove. */
+extern char cl_run_tmp[CL_PATH_MAX + 32];
 
 /* Version strings. */
 const char *cl_version(void);          /* "0.1.0 (git abc123)" */

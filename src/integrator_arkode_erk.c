@@ -23,7 +23,7 @@ struct erk {
     const struct cl_method *meth;
     struct cl_integrator_opts o;
     char solver_msg[512];     /* last message ARKODE reported */
-    int rhs_failed;           /* 1 when the RHS reported an undefined state */
+    int rhs_failed;           /* the RHS's failure code (cl_model_rhs), 0 if none */
     double rhs_fail_t;        /* where */
     double rhs_fail_y[CL_MAX_NEQ];
     int fsal_fixed;           /* 1 when the false-FSAL workaround changed the table */
@@ -44,9 +44,10 @@ struct erk {
 static int erk_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 {
     struct erk *s = ud;
-    if (cl_model_rhs(t, NV_DATA_S(y), NV_DATA_S(ydot), s->m) != 0) {
+    int rc = cl_model_rhs(t, NV_DATA_S(y), NV_DATA_S(ydot), s->m);
+    if (rc != 0) {
         if (!s->rhs_failed) {
-            s->rhs_failed = 1;
+            s->rhs_failed = rc;
             s->rhs_fail_t = t;
             memcpy(s->rhs_fail_y, NV_DATA_S(y), (size_t)s->m->neq * sizeof(double));
         }
@@ -59,7 +60,13 @@ static int erk_g(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
 {
     struct erk *s = ud;
     s->root_evals++;
-    return cl_surface_roots(s->m, s->surf, s->nsurf, t, NV_DATA_S(y), g) ? -1 : 0;
+    int rc = cl_surface_roots(s->m, s->surf, s->nsurf, t, NV_DATA_S(y), g);
+    if (rc != 0 && !s->rhs_failed) {
+        s->rhs_failed = rc;
+        s->rhs_fail_t = t;
+        memcpy(s->rhs_fail_y, NV_DATA_S(y), (size_t)s->m->neq * sizeof(double));
+    }
+    return rc ? -1 : 0;
 }
 
 static void erk_errhandler(int code, const char *module, const char *function, char *msg,
@@ -348,22 +355,25 @@ static enum cl_status erk_advance(void *p, double tout, double *t, double *y, st
         double tcur = tret, h = 0;
         ERKStepGetCurrentTime(s->mem, &tcur);
         ERKStepGetCurrentStep(s->mem, &h);
+        enum cl_status rc = CL_ERR_SOLVER;
         if (s->rhs_failed) {
-            cl_model_format_state(s->m, s->rhs_fail_y, st, sizeof st);
-            cl_error_set(e, CL_ERR_SOLVER,
-                         "the right-hand side is undefined at t = %.17g (%s); ERKStep stopped "
-                         "with %s",
-                         s->rhs_fail_t, st, name ? name : "?");
-        } else {
+            rc = cl_model_rhs_error(s->m, s->rhs_failed, s->rhs_fail_t, s->rhs_fail_y, e);
+        } else if (flag == ARK_TOO_MUCH_WORK) {
             ERKStepGetDky(s->mem, tcur, 0, s->y);
             cl_model_format_state(s->m, NV_DATA_S(s->y), st, sizeof st);
             cl_error_set(e, CL_ERR_SOLVER,
-                         "ERKStep failed with %s at t = %.17g, step %.3g (%s)%s%s%s", name ? name : "?",
-                         tcur, h, st, flag == ARK_TOO_MUCH_WORK ? "; integrator.max_steps reached" : "",
-                         s->solver_msg[0] ? ": " : "", s->solver_msg);
+                         "step budget exhausted: integrator.max_steps = %ld steps taken, the run got to t = %.17g "
+                         "with step size %.3g (%s); if that step is tiny for this problem it is stiff for an "
+                         "explicit method: try integrator.method = cvode_bdf (or raise integrator.max_steps)",
+                         s->o.max_steps, tcur, h, st);
+        } else {
+            ERKStepGetDky(s->mem, tcur, 0, s->y);
+            cl_model_format_state(s->m, NV_DATA_S(s->y), st, sizeof st);
+            cl_error_set(e, CL_ERR_SOLVER, "ERKStep failed with %s at t = %.17g, step %.3g (%s)%s%s",
+                         name ? name : "?", tcur, h, st, s->solver_msg[0] ? ": " : "", s->solver_msg);
         }
         free(name);
-        return CL_ERR_SOLVER;
+        return rc;
     }
     memcpy(y, NV_DATA_S(s->y), (size_t)s->m->neq * sizeof(double));
     return CL_OK;

@@ -27,8 +27,9 @@ struct cv {
     struct cl_model *m;        /* not owned */
     struct cl_integrator_opts o;
     char solver_msg[512];
-    int rhs_failed;
+    int rhs_failed;            /* the RHS's failure code, 0 if none */
     double rhs_fail_t;
+    double rhs_fail_y[CL_MAX_NEQ];
     char note[160];
     struct cl_surface surf[CL_MAX_SURFACES];
     int nsurf;
@@ -41,7 +42,13 @@ static int cv_g(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
 {
     struct cv *s = ud;
     s->root_evals++;
-    return cl_surface_roots(s->m, s->surf, s->nsurf, t, NV_DATA_S(y), g) ? -1 : 0;
+    int rc = cl_surface_roots(s->m, s->surf, s->nsurf, t, NV_DATA_S(y), g);
+    if (rc != 0 && !s->rhs_failed) {
+        s->rhs_failed = rc;
+        s->rhs_fail_t = t;
+        memcpy(s->rhs_fail_y, NV_DATA_S(y), (size_t)s->m->neq * sizeof(double));
+    }
+    return rc ? -1 : 0;
 }
 
 static enum cl_status cv_reset(void *p, double t, const double *y, struct cl_error *e)
@@ -66,10 +73,12 @@ static int cv_crossing(void *p, struct cl_crossing *c)
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 {
     struct cv *s = ud;
-    if (cl_model_rhs(t, NV_DATA_S(y), NV_DATA_S(ydot), s->m) != 0) {
+    int rc = cl_model_rhs(t, NV_DATA_S(y), NV_DATA_S(ydot), s->m);
+    if (rc != 0) {
         if (!s->rhs_failed) {
-            s->rhs_failed = 1;
+            s->rhs_failed = rc;
             s->rhs_fail_t = t;
+            memcpy(s->rhs_fail_y, NV_DATA_S(y), (size_t)s->m->neq * sizeof(double));
         }
         return -1;
     }
@@ -166,6 +175,11 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
     CVodeSetMaxNumSteps(s->mem, o->max_steps);
     if (o->h0 > 0.0) {
         CVodeSetInitStep(s->mem, o->h0);
+    }
+    if (o->max_order > 0 && CVodeSetMaxOrd(s->mem, o->max_order) != 0) {
+        cl_error_set(e, CL_ERR_SCENE, "integrator.max_order = %d is not allowed for %s: %s", o->max_order, meth->name,
+                     s->solver_msg);
+        goto fail;
     }
     if (meth->cvode_lmm == CV_BDF) {
         if (!(s->A = SUNDenseMatrix(m->neq, m->neq, s->ctx)) ||
@@ -268,12 +282,20 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
         if (CVodeGetCurrentState(s->mem, &yc) == 0 && yc) {
             cl_model_format_state(s->m, NV_DATA_S(yc), st, sizeof st);
         }
-        cl_error_set(e, CL_ERR_SOLVER, "CVODE failed with %s at t = %.17g, step %.3g (%s)%s%s%s",
-                     name ? name : "?", s->rhs_failed ? s->rhs_fail_t : tcur, h, st,
-                     flag == CV_TOO_MUCH_WORK ? "; integrator.max_steps reached" : "",
-                     s->solver_msg[0] ? ": " : "", s->solver_msg);
+        enum cl_status rc = CL_ERR_SOLVER;
+        if (s->rhs_failed) {
+            rc = cl_model_rhs_error(s->m, s->rhs_failed, s->rhs_fail_t, s->rhs_fail_y, e);
+        } else if (flag == CV_TOO_MUCH_WORK) {
+            cl_error_set(e, CL_ERR_SOLVER,
+                         "step budget exhausted: integrator.max_steps = %ld steps taken, the run got to t = %.17g "
+                         "with step size %.3g (%s)%s", s->o.max_steps, tcur, h, st,
+                         s->A ? "; raise integrator.max_steps" : "; if that step is tiny the problem is stiff: try integrator.method = cvode_bdf");
+        } else {
+            cl_error_set(e, CL_ERR_SOLVER, "CVODE failed with %s at t = %.17g, step %.3g (%s)%s%s",
+                         name ? name : "?", tcur, h, st, s->solver_msg[0] ? ": " : "", s->solver_msg);
+        }
         free(name);
-        return CL_ERR_SOLVER;
+        return rc;
     }
     memcpy(y, NV_DATA_S(s->y), (size_t)s->m->neq * sizeof(double));
     return CL_OK;

@@ -162,13 +162,18 @@ static int cmd_list(void)
 
 static volatile sig_atomic_t interrupted = 0;
 
+/* First SIGINT/SIGTERM: stop at the next right-hand side evaluation and keep what was computed
+ * (marked incomplete). Second: remove the temporary file and exit at once. */
 static void on_signal(int sig)
 {
     if (interrupted) {
-        signal(sig, SIG_DFL);
-        raise(sig);
+        if (cl_run_tmp[0]) {
+            unlink(cl_run_tmp);
+        }
+        _exit(128 + sig);
     }
     interrupted = 1;
+    cl_interrupt_requested = 1;
 }
 
 struct progress {

@@ -57,10 +57,15 @@ int cl_model_tangent_init(struct cl_model *m, int k)
     return 0;
 }
 
+volatile int cl_interrupt_requested = 0;
+
 int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m)
 {
     const struct cl_system *s = m->sys;
     m->nrhs++;
+    if (cl_interrupt_requested) {
+        return 2;
+    }
     if (s->rhs(t, y, dydt, m->p) != 0) {
         return 1;
     }
@@ -186,4 +191,16 @@ void cl_model_format_state(const struct cl_model *m, const double *y, char *buf,
     for (int i = 0; i < m->sys->dim && n < len; i++) {
         n += (size_t)snprintf(buf + n, len - n, "%s%s = %.17g", i ? ", " : "", m->sys->state_names[i], y[i]);
     }
+}
+
+enum cl_status cl_model_rhs_error(const struct cl_model *m, int code, double t, const double *y,
+                                  struct cl_error *e)
+{
+    char st[512];
+    cl_model_format_state(m, y, st, sizeof st);
+    if (code == 2) {
+        return cl_error_set(e, CL_ERR_INTERRUPTED, "interrupted at t = %.17g (%s)", t, st);
+    }
+    return cl_error_set(e, CL_ERR_SOLVER, "%s is singular at t = %.17g (%s): %s", m->sys->name, t, st,
+                        m->sys->singular ? m->sys->singular : "the right-hand side is undefined there");
 }

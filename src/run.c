@@ -29,6 +29,8 @@
 #define CL_SCRIPTS_DIR "scripts"
 #endif
 
+char cl_run_tmp[CL_PATH_MAX + 32];
+
 const char *cl_version(void)
 {
     return CL_VERSION " (git " CL_GIT_REVISION ")";
@@ -104,6 +106,12 @@ struct rowbuf {
 
 static enum cl_status rb_push(struct rowbuf *b, const double *row, struct cl_error *e)
 {
+    for (int i = 0; i < b->ncol; i++) {
+        if (!isfinite(row[i])) { /* never into a dataset */
+            return cl_error_set(e, CL_ERR_SOLVER, "a non-finite value (%g) would be written (column %d of a row "
+                                "starting %.17g): stopping", row[i], i, row[0]);
+        }
+    }
     if (b->sink) {
         return cl_h5_table_append(b->sink, row, e);
     }
@@ -254,6 +262,7 @@ struct member {
     double e0, max_rel, max_bal, max_res;
     long dup, breaks;
     double lambda[CL_MAX_DIM], lambda_err[CL_MAX_DIM], lyap_time, t_stopped;
+    double t_reached;          /* last time the integration reached */
     char note[256];
     int exact;
     enum cl_status st;
@@ -440,7 +449,7 @@ static enum cl_status run_member(const struct cl_scene *sc, double value, const 
     c.eng = cl_registry_engine(sc->meth->engine);
     /* Re-orthonormalisation needs the exact state at its times: stop there, like at outputs. */
     struct cl_integrator_opts io = {sc->rtol, sc->atol, sc->dt, sc->max_steps, want_exact(sc) || sc->lyap_k > 0,
-                                    sc->h0, c.nsurf, c.surf};
+                                    sc->h0, (int)sc->max_order, c.nsurf, c.surf};
     int need_samples = sc->out_trajectory || sc->sens_threshold > 0;
     long nout = need_samples ? sc->samples : 2;
     c.off = L->swept;
@@ -529,6 +538,7 @@ static enum cl_status run_member(const struct cl_scene *sc, double value, const 
     c.eng->stats(c.s, &mb->stats);
     c.eng->free(c.s);
     cl_lyap_free(ly);
+    mb->t_reached = c.t;
     return mb->st = st;
 }
 
@@ -555,16 +565,7 @@ static enum cl_status collect(const struct cl_scene *sc, int i, struct member *m
                               struct rowbuf *ref, struct cl_run_result *r, struct cl_error *e)
 {
     enum cl_status st;
-    if (mb->st != CL_OK) {
-        *e = mb->err;
-        if (sc->sweep_n) {
-            char msg[sizeof e->msg];
-            snprintf(msg, sizeof msg, "sweep member %d (%.90s = %.17g): %.800s", i, sc->sweep_key,
-                     sc->sweep_values[i], mb->err.msg);
-            snprintf(e->msg, sizeof e->msg, "%s", msg);
-        }
-        return mb->st;
-    }
+    r->t_reached = fmax(r->t_reached, mb->t_reached);
     add_stats(&r->stats, &mb->stats);
     if (i == 0) {
         r->e0 = mb->e0;
@@ -576,6 +577,22 @@ static enum cl_status collect(const struct cl_scene *sc, int i, struct member *m
     r->max_residual = fmax(r->max_residual, mb->max_res);
     r->duplicates += mb->dup;
     r->direction_breaks += mb->breaks;
+    if (mb->st != CL_OK) {
+        *e = mb->err;
+        if (sc->sweep_n) {
+            char msg[sizeof e->msg];
+            snprintf(msg, sizeof msg, "sweep member %d (%.90s = %.17g): %.800s", i, sc->sweep_key,
+                     sc->sweep_values[i], mb->err.msg);
+            snprintf(e->msg, sizeof e->msg, "%s", msg);
+        }
+        /* keep the failed member's rows up to its failure too */
+        struct cl_error e2 = {CL_OK, ""};
+        rb_drain(&mb->traj, T->traj, &e2);
+        rb_drain(&mb->sect, T->sect, &e2);
+        rb_drain(&mb->bif, T->bif, &e2);
+        rb_drain(&mb->hist, T->hist, &e2);
+        return mb->st;
+    }
     r->rows += mb->traj.n;
     r->section_rows += mb->sect.n;
     r->bif_rows += mb->bif.n;
@@ -777,7 +794,7 @@ static int cmp_double(const void *a, const void *b)
 }
 
 static enum cl_status write_provenance(struct cl_h5 *h, const struct cl_scene *sc,
-                                       const struct cl_run_result *r, struct cl_error *e)
+                                       const struct cl_run_result *r, int complete, struct cl_error *e)
 {
     const struct cl_method *mt = sc->meth;
     char buf[256];
@@ -830,6 +847,9 @@ static enum cl_status write_provenance(struct cl_h5 *h, const struct cl_scene *s
         {"max_energy_balance_error", sc->out_work ? r->max_balance_error : NAN},
     };
     for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++) {
+        if (isnan(dbl[i].v)) {
+            continue; /* not applicable (no tolerances with fixed steps, no energy, no work) */
+        }
         if (cl_h5_attr_double(h, "/", dbl[i].name, dbl[i].v, e) != CL_OK) {
             return e->code;
         }
@@ -850,7 +870,7 @@ static enum cl_status write_provenance(struct cl_h5 *h, const struct cl_scene *s
         {"members", r->members},
         {"jac_evals", r->stats.jac_evals},
         {"repeats", r->repeats},
-        {"complete", 1},
+        {"complete", complete},
     };
     for (size_t i = 0; i < sizeof lng / sizeof lng[0]; i++) {
         if (cl_h5_attr_long(h, "/", lng[i].name, lng[i].v, e) != CL_OK) {
@@ -923,7 +943,7 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
     int repeats = o && o->repeats > 0 ? o->repeats : 1;
     char tmp[CL_PATH_MAX + 32];
     enum cl_status st;
-    double walls[1024];
+    double walls[1024] = {0};
     struct tables T = {0};
 
     memset(r, 0, sizeof *r);
@@ -934,6 +954,7 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
         return st;
     }
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld", out, (long)getpid());
+    snprintf(cl_run_tmp, sizeof cl_run_tmp, "%s", tmp);
     /* The energy error column is relative unless some member starts with E0 = 0. */
     struct cl_model m;
     int e0_zero = 0;
@@ -987,7 +1008,7 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
     r->wall_min = walls[0];
     r->wall_max = walls[repeats - 1];
     r->wall = repeats % 2 ? walls[repeats / 2] : 0.5 * (walls[repeats / 2 - 1] + walls[repeats / 2]);
-    if ((st = write_provenance(h, sc, r, e)) != CL_OK || (st = write_analysis_attrs(h, sc, r, e)) != CL_OK) {
+    if ((st = write_provenance(h, sc, r, 1, e)) != CL_OK || (st = write_analysis_attrs(h, sc, r, e)) != CL_OK) {
         goto fail;
     }
     if (e0_zero && sc->out_trajectory &&
@@ -1005,12 +1026,35 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
                           strerror(errno));
         goto fail;
     }
+    cl_run_tmp[0] = '\0';
     return CL_OK;
 fail:
-    close_tables(&T, st, NULL);
+    close_tables(&T, st, NULL); /* flushes what was computed */
+    if (h && (st == CL_ERR_SOLVER || st == CL_ERR_INTERRUPTED)) {
+        /* The run stopped part-way: keep what it computed, beside the target and marked
+         * incomplete; an existing file at the target stays as it was. */
+        char inc[CL_PATH_MAX + 32];
+        struct cl_error e2 = {CL_OK, ""};
+        size_t n = strlen(out);
+        snprintf(inc, sizeof inc, "%.*s.incomplete.h5", (int)(n > 3 && strcmp(out + n - 3, ".h5") == 0 ? n - 3 : n), out);
+        r->repeats = 1;
+        r->wall = r->wall_min = r->wall_max = walls[0];
+        if (write_provenance(h, sc, r, 0, &e2) == CL_OK && write_analysis_attrs(h, sc, r, &e2) == CL_OK &&
+            cl_h5_attr_string(h, "/", "error", e->msg, &e2) == CL_OK &&
+            cl_h5_attr_double(h, "/", "t_reached", r->t_reached, &e2) == CL_OK && cl_h5_close(h, &e2) == CL_OK &&
+            rename(tmp, inc) == 0) {
+            size_t len = strlen(e->msg);
+            snprintf(e->msg + len, sizeof e->msg - len, "; what was computed up to t = %.10g is in %s (marked incomplete)",
+                     r->t_reached, inc);
+            cl_run_tmp[0] = '\0';
+            return st;
+        }
+        h = NULL;
+    }
     if (h) {
         cl_h5_close(h, NULL);
     }
     unlink(tmp);
+    cl_run_tmp[0] = '\0';
     return st;
 }

@@ -30,6 +30,9 @@
 /* The smallest relative tolerance chaoslab accepts: below ~5 ulps the error test is decided
  * by the rounding of the stage sums, not by the truncation error it is meant to control. */
 #define CL_RTOL_MIN 1e-15
+/* The smallest absolute tolerance: the states are angles and angular velocities of order 1, whose
+ * doubles are spaced ~2e-16 apart; an absolute error test below that cannot pass. */
+#define CL_ATOL_MIN 1e-15
 
 const struct cl_key cl_scene_keys[] = {
     {"", "system", CL_T_STRING, OFF(system), "spring_pendulum", "", NULL, 0, 0,
@@ -38,14 +41,17 @@ const struct cl_key cl_scene_keys[] = {
      "integration method, SUNDIALS name or alias (see `chaoslab list`)"},
     {"integrator", "rtol", CL_T_DOUBLE, OFF(rtol), "1e-10", "1", NULL, CL_RTOL_MIN, 0,
      "relative tolerance (adaptive methods), >= 1e-15"},
-    {"integrator", "atol", CL_T_DOUBLE, OFF(atol), "1e-10", "state units", NULL, 0, 1,
-     "absolute tolerance (adaptive methods), > 0"},
+    {"integrator", "atol", CL_T_DOUBLE, OFF(atol), "1e-10", "state units", NULL, CL_ATOL_MIN, 0,
+     "absolute tolerance (adaptive methods), >= 1e-15"},
     {"integrator", "dt", CL_T_DOUBLE, OFF(dt), "0", "s", NULL, 0, 0,
      "fixed step size; 0 = adaptive steps; when set, rtol and atol are ignored"},
     {"integrator", "max_steps", CL_T_LONG, OFF(max_steps), "100000000", "1", NULL, 1, 0,
      "limit on the number of steps over the whole run"},
     {"integrator", "h0", CL_T_DOUBLE, OFF(h0), "0", "s", NULL, 0, 0,
      "initial step of adaptive methods; 0 = estimated by the integrator (which depends on the first output time)"},
+    {"integrator", "max_order", CL_T_LONG, OFF(max_order), "0", "1", NULL, 0, 0,
+     "CVODE only: highest order (0 = the method's maximum, 12 Adams / 5 BDF); BDF above order 2 is not stable "
+     "on the imaginary axis, so undamped stiff oscillations want max_order = 2"},
     {"integrator", "outputs", CL_T_CHOICE, OFF(outputs), "auto", "", "auto|exact|interpolate", 0, 0,
      "exact: stop at every output time; interpolate: use the integrator's interpolant; auto: "
      "exact where the interpolant's order is below the method's (order >= 7) or steps are fixed"},

@@ -168,8 +168,9 @@ int cl_surface_roots(struct cl_model *m, const struct cl_surface *S, int n, doub
                      const double *x, double *g)
 {
     double f[CL_MAX_NEQ];
-    if (cl_model_rhs(t, x, f, m) != 0) {
-        return 1;
+    int rc = cl_model_rhs(t, x, f, m);
+    if (rc != 0) {
+        return rc;
     }
     for (int k = 0; k < n; k++) {
         g[2 * k] = dot(S[k].a, x, m->sys->dim) - S[k].c;

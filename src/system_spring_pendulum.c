@@ -21,6 +21,11 @@
 #include <math.h>
 
 enum { K, M1, M2, R1, R2, L0, MM };               /* parameter indices */
+
+/* The masses meet where l -> 0: there l = |x2 - x1| has no derivative and the force direction
+ * flips. A run stops when l falls below this fraction of the rest length (l0 = 0 is regular:
+ * F = k, the force k (x2 - x1) is smooth). Relative, so rescaled units behave the same. */
+#define SP_L_MIN 1e-3
 enum { G, GD, TH, THD };                          /* state indices */
 
 static const char *const names[] = {"gamma", "gamma_dot", "theta", "theta_dot"};
@@ -64,7 +69,7 @@ static int sp_rhs(double t, const double *y, double *dydt, const double *p)
     (void)t;
     struct geom g;
     geometry(y, p, &g);
-    if (p[L0] != 0.0 && !(g.l > 0.0)) {
+    if (p[L0] != 0.0 && !(g.l > SP_L_MIN * p[L0])) {
         return 1; /* the masses meet: the spring force direction is undefined */
     }
     double F = p[L0] != 0.0 ? p[K] * (1.0 - p[L0] / g.l) : p[K]; /* l0 = 0: F = k l / l, regular */
@@ -200,4 +205,5 @@ const struct cl_system cl_system_spring_pendulum = {
     .energy = sp_energy,
     .jac = sp_jac,
     .exact = NULL,
+    .singular = "the masses meet (spring length l < 1e-3 l0, where the force direction is undefined)",
 };

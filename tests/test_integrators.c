@@ -18,7 +18,7 @@ static double global_error(const struct cl_method *meth, int nsteps)
     m.sys = cl_registry_system("thesis_ivp");
     m.neq = 1;
     double x0 = 1.0, x1 = 3.0, y0 = 1.0, y1 = 0, exact;
-    struct cl_integrator_opts o = {0, 0, (x1 - x0) / nsteps, 100000000, 1, 0, 0, NULL};
+    struct cl_integrator_opts o = {0, 0, (x1 - x0) / nsteps, 100000000, 1, 0, 0, 0, NULL};
     struct cl_error e = {CL_OK, ""};
     if (cl_run_integrate(&m, meth, &o, x0, &y0, x1, &y1, NULL, &e) != CL_OK) {
         printf("  %s N=%d: %s\n", meth->name, nsteps, e.msg);
@@ -180,7 +180,7 @@ static void test_output_modes(void)
     struct cl_error e = {CL_OK, ""};
     for (int pass = -1; pass < 2; pass++) {
         struct cl_integrator_opts o = {pass < 0 ? 1e-13 : 1e-10, pass < 0 ? 1e-13 : 1e-10, 0, 100000000,
-                                       pass != 0, 0, 0, NULL};
+                                       pass != 0, 0, 0, 0, NULL};
         const struct cl_engine *eng = cl_registry_engine(dop->engine);
         void *s = eng->create(&m, dop, &o, 0.0, y0, &e);
         double y[4], t;

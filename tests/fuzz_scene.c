@@ -1,0 +1,169 @@
+/* fuzz_scene.c - libFuzzer target for the scene reader (built and run by scripts/fuzz).
+ *
+ * Each input is used four ways:
+ *   1. the whole input as a scene file (cl_scene_load_text), and when it loads, the model and
+ *      the last sweep member built from it (cl_scene_model, cl_scene_member);
+ *   2. split at the first NUL or newline: the part before is one --set string (any bytes, as
+ *      argv may hold), the part after is the scene;
+ *   3. a NUL-terminated copy of the input as a constant expression (cl_expr_eval);
+ *   4. the same copy as a surface of section of the first system (cl_surface_parse).
+ * A crash, a sanitizer report, a leak or a hang in any of them is a bug. */
+#include "chaoslab.h"
+
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+int LLVMFuzzerInitialize(int *argc, char ***argv);
+
+static struct cl_scene sc, member; /* large (tens of kB): not on the stack */
+
+/* One dictionary token in libFuzzer's format ("..." with \xNN escapes). */
+static void token(const char *pre, const char *s, size_t n, const char *post)
+{
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s%.*s%s", pre, (int)n, s, post);
+    putchar('"');
+    for (const unsigned char *c = (const unsigned char *)buf; *c; c++) {
+        if (*c < 32 || *c > 126 || *c == '"' || *c == '\\') {
+            printf("\\x%02X", *c);
+        } else {
+            putchar(*c);
+        }
+    }
+    printf("\"\n");
+}
+
+static void word(const char *s)
+{
+    token("", s, strlen(s), "");
+}
+
+/* With CL_FUZZ_DICT set: print a dictionary of every scene key, group, choice, system, method
+ * and expression token, from the program's own tables, and exit (scripts/fuzz). */
+static void print_dictionary(void)
+{
+    static const char *extra[] = {
+        "=", " = ", "[", "]", "\n", "#", ";", "\"", ",", "%", "(", ")", "+", "-", "*", "/", "^",
+        "pi", "e", "sqrt(", "sin(", "cos(", "tan(", "exp(", "log(", "abs(", "range(", "1e-10",
+        "1e308", "0x1p-1074", "on", "off", "true", "false", "yes", "no", "t", "x", NULL};
+    for (int i = 0; extra[i]; i++) {
+        word(extra[i]);
+    }
+    for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
+        word(k->name);
+        token("", k->name, strlen(k->name), " = ");
+        if (k->group[0]) {
+            token("[", k->group, strlen(k->group), "]");
+            char full[160];
+            snprintf(full, sizeof full, "%s.%s", k->group, k->name);
+            word(full);
+            token("", full, strlen(full), "=");
+        }
+        for (const char *c = k->choices; c && *c;) {
+            const char *bar = strchr(c, '|');
+            size_t n = bar ? (size_t)(bar - c) : strlen(c);
+            token("", c, n, "");
+            c = bar ? bar + 1 : NULL;
+        }
+    }
+    word("[parameters]");
+    word("[initial]");
+    word("[effects]");
+    for (int s = 0; cl_systems[s]; s++) {
+        const struct cl_system *sys = cl_systems[s];
+        word(sys->name);
+        word(sys->time_name);
+        for (int i = 0; sys->params[i].name; i++) {
+            word(sys->params[i].name);
+            token("parameters.", sys->params[i].name, strlen(sys->params[i].name), "");
+        }
+        for (int i = 0; i < sys->dim; i++) {
+            word(sys->state_names[i]);
+            token("initial.", sys->state_names[i], strlen(sys->state_names[i]), "");
+        }
+        for (int i = 0; sys->effects && sys->effects[i].name; i++) {
+            word(sys->effects[i].name);
+            token("effects.", sys->effects[i].name, strlen(sys->effects[i].name), "");
+            for (int j = 0; sys->effects[i].params[j].name; j++) {
+                word(sys->effects[i].params[j].name);
+                token("effects.", sys->effects[i].params[j].name, strlen(sys->effects[i].params[j].name), "");
+            }
+        }
+    }
+    for (int i = 0; cl_methods[i].name; i++) {
+        word(cl_methods[i].name);
+        if (cl_methods[i].alias) {
+            word(cl_methods[i].alias);
+        }
+    }
+}
+
+int LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+    (void)argc;
+    (void)argv;
+    if (getenv("CL_FUZZ_DICT")) {
+        print_dictionary();
+        exit(0);
+    }
+    return 0;
+}
+
+static void load(const char *text, size_t len, const char *const *sets, int nsets)
+{
+    struct cl_error e = {0};
+    if (cl_scene_load_text(&sc, "fuzz.ini", text, len, sets, nsets, &e) == CL_OK) {
+        struct cl_model m;
+        cl_scene_model(&sc, &m);
+        if (sc.sweep_n > 0) {
+            cl_scene_member(&sc, sc.sweep_n - 1, &member, &e);
+        }
+    } else if (!e.msg[0] || !memchr(e.msg, '\0', sizeof e.msg)) {
+        abort(); /* a failure must say why, in one terminated message */
+    }
+    cl_scene_free(&sc);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    const char *text = (const char *)data;
+
+    /* 1. The whole input as a scene. */
+    load(text, size, NULL, 0);
+
+    /* 2. "--set string" NUL-or-newline "scene". */
+    size_t k = 0;
+    while (k < size && data[k] != '\0' && data[k] != '\n') {
+        k++;
+    }
+    if (k < size) {
+        char *set = malloc(k + 1);
+        if (!set) {
+            return 0;
+        }
+        memcpy(set, data, k);
+        set[k] = '\0';
+        const char *sets[1] = {set};
+        load(text + k + 1, size - k - 1, sets, 1);
+        free(set);
+    }
+
+    /* 3. and 4. A NUL-terminated copy (cut at an embedded NUL) as an expression and a surface. */
+    char *copy = malloc(size + 1);
+    if (!copy) {
+        return 0;
+    }
+    memcpy(copy, data, size);
+    copy[size] = '\0';
+    double x;
+    char why[256];
+    cl_expr_eval(copy, &x, why, sizeof why);
+    struct cl_surface S;
+    memset(&S, 0, sizeof S);
+    cl_surface_parse(cl_systems[0], copy, &S, why, sizeof why);
+    free(copy);
+    return 0;
+}
