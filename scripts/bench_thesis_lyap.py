@@ -29,6 +29,8 @@ Prints machine-readable lines "key value" (scripts/bench parses them):
   rhs.<rhs>.ns                               one RHS call in a tight loop [ns]
   lyap.<rhs>.<METHOD>.<i>.wall_s/.mle/.err/.nfev/.calls  member i (index into the 32) measured
   lyap.<rhs>.<METHOD>.wall_s / .per_member_s / .full_s   sum over the members, mean, 32 x mean
+  lyap.<rhs>.<METHOD>.<i>.first_log          log(|d| / delta0) after the first 0.1 s
+  init_log                                   log(|delta0 randn(4)| / delta0) of the thesis's first perturbation
   cl.<NAME>.<i>.mle / .err                    chaoslab's values of member i
 Usage: bench_thesis_lyap.py [--members 0.5,1.8,3.1] [--t-end 100] [--runs thesis:RK45,math:RK45,math:DOP853]
                             [--seed 1] [--chaoslab NAME=FILE]...
@@ -131,6 +133,8 @@ def main():
         out(f"gamma0.{i}", repr(i * STEP))
     out("t_end", a.t_end)
     out("seed", a.seed)
+    # log(|perturbation(0)| / delta0): np.random.seed(seed); np.random.randn(4) draws these numbers.
+    out("init_log", f"{math.log(np.linalg.norm(np.random.RandomState(a.seed).randn(4))):.4f}")
 
     runs = [r.split(":") for r in a.runs.split(",")]
     rhss = {}

@@ -300,7 +300,15 @@ static int cmd_run(int argc, char **argv)
     if (st != CL_OK) {
         cl_scene_free(sc);
         free(sc);
-        return fail(&e);
+        int code = fail(&e);
+        if (e.code == CL_ERR_IO) {
+            /* After a failed H5Fclose (disk full) HDF5 1.10's atexit clean-up dereferences the
+             * half-closed file and crashes; nothing is left to flush, so leave without it. */
+            fflush(stdout);
+            fflush(stderr);
+            _exit(code);
+        }
+        return code;
     }
     if (!quiet) {
         const struct cl_method *m = sc->meth;

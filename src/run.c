@@ -1056,5 +1056,11 @@ fail:
     }
     unlink(tmp);
     cl_run_tmp[0] = '\0';
+    char *at = strstr(e->msg, tmp);
+    if (at) { /* name the target, not the temporary file that no longer exists */
+        char msg[sizeof e->msg];
+        snprintf(msg, sizeof msg, "%.*s%s%s", (int)(at - e->msg), e->msg, out, at + strlen(tmp));
+        snprintf(e->msg, sizeof e->msg, "%s", msg);
+    }
     return st;
 }

@@ -51,4 +51,48 @@ __attribute__((unused)) static char *dataset_bytes(const char *h5, const char *d
     return buf;
 }
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+/* Run a scene text in a child process; its peak RSS [KiB], and the section rows, steps and
+ * energy error it reported through a pipe. */
+struct child_result {
+    long section_rows, steps;
+    double max_energy_error;
+    int ok;
+};
+
+__attribute__((unused)) static long child_peak_rss(const char *dir, const char *name, const char *text,
+                                                    struct child_result *out)
+{
+    int fd[2];
+    if (pipe(fd) != 0) {
+        return -1;
+    }
+    pid_t pid = fork();
+    if (pid == 0) {
+        struct cl_scene sc;
+        struct cl_run_result r;
+        char h5[600];
+        struct child_result c = {0, 0, 0, 0};
+        if (scene_run(dir, name, text, NULL, 0, &sc, &r, 1, h5, sizeof h5) == 0) {
+            c = (struct child_result){r.section_rows, r.stats.steps, r.max_rel_energy_error, 1};
+        }
+        if (write(fd[1], &c, sizeof c) != (ssize_t)sizeof c) {
+            _exit(2);
+        }
+        _exit(0);
+    }
+    int status;
+    struct rusage ru;
+    wait4(pid, &status, 0, &ru);
+    if (read(fd[0], out, sizeof *out) != (ssize_t)sizeof *out) {
+        out->ok = 0;
+    }
+    close(fd[0]);
+    close(fd[1]);
+    return ru.ru_maxrss;
+}
+
 #endif

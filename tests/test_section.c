@@ -10,8 +10,6 @@
 #include <gsl/gsl_sf_ellint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 static char dir[] = "/tmp/cl_test_section_XXXXXX";
@@ -260,41 +258,22 @@ static void test_cvode(void)
 }
 
 /* Peak RSS [KiB] of a child process that runs a section scene over `end` seconds. */
-static long child_peak_rss(double end, long *rows)
+static long section_rss(double end, long *rows)
 {
-    char text[512], h5[600];
+    char text[512];
+    struct child_result c;
     snprintf(text, sizeof text, "[initial]\ngamma = 3.1\ntheta = pi\n[integrator]\nrtol = 1e-8\natol = 1e-8\n"
                                 "[time]\nend = %g\n[section]\nsurface = gamma = 0\ndirection = both\n", end);
-    int fd[2];
-    if (pipe(fd) != 0) {
-        return -1;
-    }
-    pid_t pid = fork();
-    if (pid == 0) {
-        struct cl_scene sc;
-        struct cl_run_result r;
-        long n = run_text("rss", text, &sc, &r, 1, h5, sizeof h5) == 0 ? r.section_rows : -1;
-        if (write(fd[1], &n, sizeof n) != (ssize_t)sizeof n) {
-            _exit(2);
-        }
-        _exit(0);
-    }
-    int status;
-    struct rusage ru;
-    wait4(pid, &status, 0, &ru);
-    if (read(fd[0], rows, sizeof *rows) != (ssize_t)sizeof *rows) {
-        *rows = -1;
-    }
-    close(fd[0]);
-    close(fd[1]);
-    return ru.ru_maxrss;
+    long rss = child_peak_rss(dir, "rss", text, &c);
+    *rows = c.ok ? c.section_rows : -1;
+    return rss;
 }
 
 /* Crossings stream into the file: memory does not grow with the length of the run. */
 static void test_memory_flat(void)
 {
     long r1, r2;
-    long a = child_peak_rss(2000, &r1), b = child_peak_rss(20000, &r2);
+    long a = section_rss(2000, &r1), b = section_rss(20000, &r2);
     printf("peak RSS: %ld KiB for 2000 s (%ld crossings), %ld KiB for 20000 s (%ld crossings)\n", a, r1, b, r2);
     check_true(r2 > 5 * r1 && r1 > 0, "the long run records %ld crossings (short: %ld)", r2, r1);
     check_le((double)b / (double)a, 1.10, "peak RSS of a 10x longer section run grows by at most 10 %%");

@@ -1,0 +1,40 @@
+/* test_hard_long.c (ctest labels "hard" and "long") - a 1e5 s chaotic section run: peak memory
+ * the same as for 1e4 s within 10 % (crossings stream to the file), no NaN, and the energy drift
+ * within the bound the tolerance gives: each accepted step's local error is below rtol in the
+ * WRMS norm, the energy is smooth with |grad E| |x| / |E| of order 1 here, so after N steps
+ * |dE/E0| <= N rtol (errors of one sign: the worst case). */
+#include "chaoslab.h"
+#include "../check.h"
+#include "../runscene.h"
+
+int main(void)
+{
+    char dir[] = "/tmp/cl_test_hard_long_XXXXXX";
+    if (!mkdtemp(dir)) {
+        return 1;
+    }
+    const double rtol = 1e-10;
+    struct child_result a, b;
+    char text[512];
+    snprintf(text, sizeof text, "[initial]\ngamma = 3.1\ntheta = pi\n[integrator]\nrtol = %g\natol = %g\n"
+                                "[time]\nend = 1e4\n[section]\nsurface = gamma = 0\n", rtol, rtol);
+    long ra = child_peak_rss(dir, "long4", text, &a);
+    snprintf(text, sizeof text, "[initial]\ngamma = 3.1\ntheta = pi\n[integrator]\nrtol = %g\natol = %g\n"
+                                "[time]\nend = 1e5\n[section]\nsurface = gamma = 0\n", rtol, rtol);
+    long rb = child_peak_rss(dir, "long5", text, &b);
+    printf("1e4 s: %ld crossings, %ld steps, peak RSS %ld KiB, max |dE/E0| %.3e\n", a.section_rows, a.steps, ra,
+           a.max_energy_error);
+    printf("1e5 s: %ld crossings, %ld steps, peak RSS %ld KiB, max |dE/E0| %.3e (bound N rtol = %.2e)\n",
+           b.section_rows, b.steps, rb, b.max_energy_error, b.steps * rtol);
+    check_true(a.ok && b.ok && b.section_rows > 5 * a.section_rows, "both runs complete; the long one records %ld crossings",
+               b.section_rows);
+    check_le((double)rb / (double)ra, 1.10, "peak RSS at 1e5 s within 10 %% of 1e4 s");
+    check_le(b.max_energy_error, b.steps * rtol, "energy drift over 1e5 s within N rtol");
+    check_true(isfinite(b.max_energy_error), "no NaN (datasets are checked on write)");
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    if (system(cmd) != 0) {
+        printf("could not remove %s\n", dir);
+    }
+    return check_summary();
+}
