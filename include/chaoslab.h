@@ -157,7 +157,7 @@ void cl_model_format_state(const struct cl_model *m, const double *y, char *buf,
 
 /* ===== Methods and engines (methods.c, registry.c, integrator_*.c) ===== */
 
-enum cl_engine_id { CL_ENGINE_ARKODE_ERK, CL_ENGINE_CVODE };
+enum cl_engine_id { CL_ENGINE_ARKODE_ERK, CL_ENGINE_CVODE, CL_ENGINE_GSL };
 
 /* An explicit Runge-Kutta table: s stages, order q, embedding order p (0: none). */
 struct cl_tableau {
@@ -174,7 +174,8 @@ struct cl_method {
     enum cl_engine_id engine;
     int arkode_table;             /* ARKODE_ERKTableID for built-in tables, -1 otherwise */
     const struct cl_tableau *tab; /* custom table, or NULL */
-    int cvode_lmm;                /* CV_ADAMS or CV_BDF for the CVODE engine */
+    int cvode_lmm;                /* CV_ADAMS or CV_BDF for the CVODE engine; GSL: index of the
+                                     gsl_odeiv2 step type in integrator_gsl.c */
     int q, p, stages;             /* order, embedding order (0: fixed-step only), stages */
     const char *doc;              /* one line, with the reference */
 };
@@ -240,6 +241,7 @@ struct cl_stats {
     long root_evals;  /* root-function evaluations (each costs one RHS, counted in rhs_evals) */
     long crossings;   /* surface crossings returned (both directions) */
     long grazing;     /* roots rejected as tangencies (s' = 0, the Henon step would leave the step) */
+    long suspect;     /* GSL: steps where s' changed sign but s did not (a pair of crossings may hide there) */
     double last_step; /* size of the last step */
 };
 
@@ -267,6 +269,7 @@ struct cl_engine {
 
 extern const struct cl_engine cl_engine_arkode_erk;
 extern const struct cl_engine cl_engine_cvode;
+extern const struct cl_engine cl_engine_gsl;
 
 /* Work around the SUNDIALS 6.4.1 false-FSAL bug: return the table to hand ARKODE (possibly with
  * one genuine FSAL stage appended), in *out (caller frees out->c/A/b/d via cl_tableau_free).

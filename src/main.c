@@ -359,6 +359,11 @@ static int cmd_run(int argc, char **argv)
             }
             printf("\n            max |surface(x)| = %.1e after refinement; %ld duplicates dropped, %ld direction breaks, "
                    "%ld tangencies rejected\n", r.max_residual, r.duplicates, r.direction_breaks, r.stats.grazing);
+            if (sc->meth->engine == CL_ENGINE_GSL) {
+                printf("            GSL: crossings by step-end sign changes; %ld steps had an extremum of the surface function\n"
+                       "            without a sign change and may hide a pair of crossings (ARKODE methods split such steps)\n",
+                       r.stats.suspect);
+            }
         }
         if (sc->lyap_k > 0) {
             printf("  lyapunov  %s, tau = %g s, %s basis%s, counted %.6g s%s:\n            ", sc->lyap_method,

@@ -159,6 +159,14 @@ const struct cl_method cl_methods[] = {
      "CVODE Adams-Moulton, orders 1-12, fixed-point iteration (non-stiff)"},
     {"cvode_bdf", "bdf", CL_ENGINE_CVODE, -1, NULL, CV_BDF, 5, 0, 0,
      "CVODE BDF, orders 1-5, Newton with dense direct solver and analytic Jacobian (stiff)"},
+    {"gsl_rk8pd", "rk8pd", CL_ENGINE_GSL, -1, NULL, 0, 8, 7, 13,
+     "GSL odeiv2 Prince-Dormand 8(7) (GSL's own stepping; outputs exact, no dense output)"},
+    {"gsl_rkck", "rkck", CL_ENGINE_GSL, -1, NULL, 1, 5, 4, 6, "GSL odeiv2 Cash-Karp 5(4)"},
+    {"gsl_rkf45", "rkf45", CL_ENGINE_GSL, -1, NULL, 2, 5, 4, 6, "GSL odeiv2 Runge-Kutta-Fehlberg 4(5)"},
+    {"gsl_rk4", NULL, CL_ENGINE_GSL, -1, NULL, 3, 4, 0, 4,
+     "GSL odeiv2 classical RK4 (fixed step; adaptive via GSL's step doubling)"},
+    {"gsl_msadams", "msadams", CL_ENGINE_GSL, -1, NULL, 4, 12, 0, 0,
+     "GSL odeiv2 variable-order Adams (orders 1-12, functional iteration)"},
     {NULL, NULL, 0, -1, NULL, 0, 0, 0, 0, NULL},
 };
 

@@ -56,6 +56,7 @@ static const struct {
 } engines[] = {
     {CL_ENGINE_ARKODE_ERK, &cl_engine_arkode_erk},
     {CL_ENGINE_CVODE, &cl_engine_cvode},
+    {CL_ENGINE_GSL, &cl_engine_gsl},
 };
 
 const struct cl_engine *cl_registry_engine(enum cl_engine_id id)

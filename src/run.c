@@ -557,6 +557,7 @@ static void add_stats(struct cl_stats *a, const struct cl_stats *b)
     a->root_evals += b->root_evals;
     a->crossings += b->crossings;
     a->grazing += b->grazing;
+    a->suspect += b->suspect;
     a->last_step = b->last_step;
 }
 
@@ -902,6 +903,8 @@ static enum cl_status write_analysis_attrs(struct cl_h5 *h, const struct cl_scen
             cl_h5_attr_long(h, obj, "duplicates_dropped", r->duplicates, e) != CL_OK ||
             cl_h5_attr_long(h, obj, "direction_breaks", r->direction_breaks, e) != CL_OK ||
             cl_h5_attr_long(h, obj, "tangencies_rejected", r->stats.grazing, e) != CL_OK ||
+            (sc->meth->engine == CL_ENGINE_GSL &&
+             cl_h5_attr_long(h, obj, "steps_that_may_hide_a_pair", r->stats.suspect, e) != CL_OK) ||
             cl_h5_attr_string(h, obj, "accuracy",
                               "each crossing re-integrated from the exact start of its step to the root "
                               "time, then one Henon step onto the surface; max_residual = max |surface(x)|",

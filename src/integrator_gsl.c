@@ -1,0 +1,349 @@
+/* integrator_gsl.c - the GSL odeiv2 engine: rk8pd, rkck, rkf45, rk4, msadams with GSL's own
+ * step control (gsl_odeiv2_evolve_apply; the error test is a max norm, |err_i| <= atol + rtol
+ * |y_i|, where SUNDIALS uses a WRMS norm, up to sqrt(n) looser) or fixed steps.
+ * GSL has no dense output: every advance ends exactly at its target time (the last step is
+ * shortened), so outputs are exact and output times change the step sequence.
+ * GSL has no root finding either. A crossing is a sign change of the surface function between
+ * step ends; its time is found by Brent's method (gsl_root_fsolver_brent) on s(x(t)), where x(t)
+ * is one step of the same GSL stepper from the exact step start (no interpolant, so to the
+ * method's accuracy), and a final step of Henon's system (s as the independent variable) puts it
+ * on the surface. A pair of crossings inside one step shows no sign change and is missed; a sign
+ * change of s' = a.f between step ends without one of s flags such a step, and is counted. */
+#include "chaoslab.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+#include <gsl/gsl_roots.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct gslint {
+    struct cl_model *m;                 /* not owned */
+    const struct cl_method *meth;
+    struct cl_integrator_opts o;
+    gsl_odeiv2_system sys, hsys;        /* the ODE, and Henon's system for crossings */
+    gsl_odeiv2_step *step, *hstep;      /* owned */
+    gsl_odeiv2_control *con;            /* owned (adaptive only) */
+    gsl_odeiv2_evolve *ev;              /* owned */
+    double t, h;                        /* current time, next step */
+    double y[CL_MAX_NEQ];
+    double t_prev, y_prev[CL_MAX_NEQ];  /* the start of the last step */
+    gsl_odeiv2_step *bstep;             /* stepper for the Brent search, owned */
+    gsl_root_fsolver *brent;            /* owned */
+    struct cl_surface surf[CL_MAX_SURFACES];
+    int nsurf, hk;                      /* hk: the surface Henon's system uses now */
+    double g[2 * CL_MAX_SURFACES];      /* s and s' at the current step end */
+    int rhs_failed;
+    double rhs_fail_t, rhs_fail_y[CL_MAX_NEQ];
+    long steps, failed, ncross, suspect;
+    int have_crossing;
+    struct cl_crossing crossing;
+    char note[200];
+};
+
+static const gsl_odeiv2_step_type *step_type(int i)
+{
+    const gsl_odeiv2_step_type *types[] = {gsl_odeiv2_step_rk8pd, gsl_odeiv2_step_rkck, gsl_odeiv2_step_rkf45,
+                                           gsl_odeiv2_step_rk4, gsl_odeiv2_step_msadams};
+    return i >= 0 && i < 5 ? types[i] : NULL;
+}
+
+static int gsl_f(double t, const double y[], double f[], void *ud)
+{
+    struct gslint *s = ud;
+    int rc = cl_model_rhs(t, y, f, s->m);
+    if (rc != 0) {
+        if (!s->rhs_failed) {
+            s->rhs_failed = rc;
+            s->rhs_fail_t = t;
+            memcpy(s->rhs_fail_y, y, (size_t)s->m->neq * sizeof *y);
+        }
+        return GSL_EBADFUNC;
+    }
+    return GSL_SUCCESS;
+}
+
+/* Henon's system z = (t, x): dz/ds = (1, f) / (a . f). */
+static int gsl_henon(double sv, const double z[], double dz[], void *ud)
+{
+    struct gslint *s = ud;
+    double f[CL_MAX_NEQ];
+    (void)sv;
+    if (gsl_f(z[0], z + 1, f, ud) != GSL_SUCCESS) {
+        return GSL_EBADFUNC;
+    }
+    const struct cl_surface *S = &s->surf[s->hk];
+    double sd = 0;
+    for (int i = 0; i < s->m->sys->dim; i++) {
+        sd += S->a[i] * f[i];
+    }
+    if (sd == 0.0) {
+        return GSL_EBADFUNC;
+    }
+    dz[0] = 1.0 / sd;
+    for (int i = 0; i < s->m->neq; i++) {
+        dz[i + 1] = f[i] / sd;
+    }
+    return GSL_SUCCESS;
+}
+
+static void gsl_free_(void *p)
+{
+    struct gslint *s = p;
+    if (!s) {
+        return;
+    }
+    if (s->ev) {
+        gsl_odeiv2_evolve_free(s->ev);
+    }
+    if (s->con) {
+        gsl_odeiv2_control_free(s->con);
+    }
+    if (s->step) {
+        gsl_odeiv2_step_free(s->step);
+    }
+    if (s->hstep) {
+        gsl_odeiv2_step_free(s->hstep);
+    }
+    if (s->bstep) {
+        gsl_odeiv2_step_free(s->bstep);
+    }
+    if (s->brent) {
+        gsl_root_fsolver_free(s->brent);
+    }
+    free(s);
+}
+
+static void *gsl_create(struct cl_model *m, const struct cl_method *meth, const struct cl_integrator_opts *o,
+                        double t0, const double *y0, struct cl_error *e)
+{
+    gsl_set_error_handler_off();
+    struct gslint *s = calloc(1, sizeof *s);
+    const gsl_odeiv2_step_type *T = step_type(meth->cvode_lmm);
+    if (!s || !T) {
+        free(s);
+        cl_error_set(e, CL_ERR_NOMEM, "cannot create the GSL integrator");
+        return NULL;
+    }
+    s->m = m;
+    s->meth = meth;
+    s->o = *o;
+    s->sys = (gsl_odeiv2_system){gsl_f, NULL, (size_t)m->neq, s};
+    s->hsys = (gsl_odeiv2_system){gsl_henon, NULL, (size_t)m->neq + 1, s};
+    if (!(s->step = gsl_odeiv2_step_alloc(T, (size_t)m->neq)) || !(s->ev = gsl_odeiv2_evolve_alloc((size_t)m->neq)) ||
+        (o->dt <= 0.0 && !(s->con = gsl_odeiv2_control_y_new(o->atol, o->rtol)))) {
+        cl_error_set(e, CL_ERR_NOMEM, "cannot allocate the GSL %s stepper", gsl_odeiv2_step_name(s->step));
+        gsl_free_(s);
+        return NULL;
+    }
+    s->t = t0;
+    s->h = o->dt > 0.0 ? o->dt : (o->h0 > 0.0 ? o->h0 : 1e-3);
+    memcpy(s->y, y0, (size_t)m->neq * sizeof *y0);
+    if (o->nsurf > 0) {
+        s->nsurf = o->nsurf < CL_MAX_SURFACES ? o->nsurf : CL_MAX_SURFACES;
+        memcpy(s->surf, o->surf, (size_t)s->nsurf * sizeof *s->surf);
+        const gsl_odeiv2_step_type *one = meth->cvode_lmm == 4 ? gsl_odeiv2_step_rk8pd : T; /* one-step method */
+        if (!(s->hstep = gsl_odeiv2_step_alloc(one, (size_t)m->neq + 1)) ||
+            !(s->bstep = gsl_odeiv2_step_alloc(one, (size_t)m->neq)) ||
+            !(s->brent = gsl_root_fsolver_alloc(gsl_root_fsolver_brent)) ||
+            cl_surface_roots(m, s->surf, s->nsurf, s->t, s->y, s->g) != 0) {
+            cl_error_set(e, CL_ERR_SOLVER, "cannot set up crossings for the GSL engine");
+            gsl_free_(s);
+            return NULL;
+        }
+    }
+    snprintf(s->note, sizeof s->note, "exact (GSL has no dense output: the last step before each output is shortened)%s",
+             s->nsurf ? "; crossings: step-end sign change + Henon step (pairs inside one step are missed)" : "");
+    return s;
+}
+
+/* One step of the stepper from the step start to time tau: the state there, in x. */
+static int from_start(struct gslint *s, double tau, double *x)
+{
+    double err[CL_MAX_NEQ];
+    memcpy(x, s->y_prev, (size_t)s->m->neq * sizeof *x);
+    if (tau == s->t_prev) {
+        return 0;
+    }
+    gsl_odeiv2_step_reset(s->bstep);
+    return gsl_odeiv2_step_apply(s->bstep, s->t_prev, tau - s->t_prev, x, err, NULL, NULL, &s->sys) == GSL_SUCCESS ? 0 : -1;
+}
+
+static double s_at(double tau, void *ud)
+{
+    struct gslint *s = ud;
+    double x[CL_MAX_NEQ], r = -s->surf[s->hk].c;
+    if (from_start(s, tau, x) != 0) {
+        return NAN;
+    }
+    for (int i = 0; i < s->m->sys->dim; i++) {
+        r += s->surf[s->hk].a[i] * x[i];
+    }
+    return r;
+}
+
+/* A crossing of surface k in the last step [t_prev, t]: its time by Brent's method, then one
+ * Henon step for the last residual. */
+static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
+{
+    int n = s->m->neq;
+    double z[CL_MAX_NEQ + 1], err[CL_MAX_NEQ + 1];
+    s->hk = k;
+    gsl_function F = {s_at, s};
+    double lo = s->t_prev, hi = s->t, tr = hi;
+    if (gsl_root_fsolver_set(s->brent, &F, lo, hi) == GSL_SUCCESS) {
+        for (int it = 0; it < 100; it++) {
+            if (gsl_root_fsolver_iterate(s->brent) != GSL_SUCCESS) {
+                break;
+            }
+            tr = gsl_root_fsolver_root(s->brent);
+            lo = gsl_root_fsolver_x_lower(s->brent);
+            hi = gsl_root_fsolver_x_upper(s->brent);
+            if (gsl_root_test_interval(lo, hi, 0.0, 4 * 2.2e-16) == GSL_SUCCESS) {
+                break;
+            }
+        }
+    }
+    z[0] = tr;
+    if (from_start(s, tr, z + 1) != 0) {
+        return cl_error_set(e, CL_ERR_SOLVER, "GSL: locating the crossing near t = %.17g failed", s->t);
+    }
+    double sv = -s->surf[k].c;
+    for (int i = 0; i < s->m->sys->dim; i++) {
+        sv += s->surf[k].a[i] * z[1 + i];
+    }
+    double ds = -sv;
+    gsl_odeiv2_step_reset(s->hstep);
+    if (ds != 0.0 && gsl_odeiv2_step_apply(s->hstep, sv, ds, z, err, NULL, NULL, &s->hsys) != GSL_SUCCESS) {
+        return cl_error_set(e, CL_ERR_SOLVER, "GSL: the Henon step onto the surface failed at t = %.17g", s->t);
+    }
+    struct cl_crossing *c = &s->crossing;
+    c->t = z[0];
+    memcpy(c->y, z + 1, (size_t)n * sizeof *z);
+    c->surface = k;
+    c->direction = s->g[2 * k] > 0 ? 1 : -1; /* s went from <= 0 to > 0: up */
+    double r = -s->surf[k].c;
+    for (int i = 0; i < s->m->sys->dim; i++) {
+        r += s->surf[k].a[i] * c->y[i];
+    }
+    c->residual = fabs(r);
+    return CL_OK;
+}
+
+static enum cl_status gsl_advance(void *p, double tout, double *t, double *y, struct cl_error *e)
+{
+    struct gslint *s = p;
+    int status;
+    s->have_crossing = 0;
+    while (s->t < tout) {
+        if (s->steps >= s->o.max_steps) {
+            char st[512];
+            cl_model_format_state(s->m, s->y, st, sizeof st);
+            return cl_error_set(e, CL_ERR_SOLVER,
+                                "step budget exhausted: integrator.max_steps = %ld steps taken, the run got to t = %.17g "
+                                "with step size %.3g (%s); if that step is tiny the problem is stiff: try integrator.method = cvode_bdf",
+                                s->o.max_steps, s->t, s->h, st);
+        }
+        double gprev[2 * CL_MAX_SURFACES];
+        memcpy(gprev, s->g, sizeof gprev);
+        s->t_prev = s->t;
+        memcpy(s->y_prev, s->y, (size_t)s->m->neq * sizeof *s->y);
+        if (s->o.dt > 0.0) {
+            double h = fmin(s->o.dt, tout - s->t);
+            status = gsl_odeiv2_evolve_apply_fixed_step(s->ev, NULL, s->step, &s->sys, &s->t, h, s->y);
+        } else {
+            status = gsl_odeiv2_evolve_apply(s->ev, s->con, s->step, &s->sys, &s->t, tout, &s->h, s->y);
+        }
+        if (status != GSL_SUCCESS) {
+            if (s->rhs_failed) {
+                return cl_model_rhs_error(s->m, s->rhs_failed, s->rhs_fail_t, s->rhs_fail_y, e);
+            }
+            char st[512];
+            cl_model_format_state(s->m, s->y, st, sizeof st);
+            return cl_error_set(e, CL_ERR_SOLVER, "GSL %s failed (%s) at t = %.17g, step %.3g (%s)",
+                                gsl_odeiv2_step_name(s->step), gsl_strerror(status), s->t, s->h, st);
+        }
+        s->steps++;
+        if (s->nsurf) {
+            int rc = cl_surface_roots(s->m, s->surf, s->nsurf, s->t, s->y, s->g);
+            if (rc != 0) {
+                return cl_model_rhs_error(s->m, rc, s->t, s->y, e);
+            }
+            for (int k = 0; k < s->nsurf; k++) {
+                int crossed = (gprev[2 * k] <= 0.0) != (s->g[2 * k] <= 0.0);
+                if (!crossed && (gprev[2 * k + 1] > 0.0) != (s->g[2 * k + 1] > 0.0)) {
+                    s->suspect++; /* s has an extremum in this step: it may have dipped through 0 and back */
+                }
+                if (crossed) {
+                    enum cl_status st = henon_back(s, k, e);
+                    if (st != CL_OK) {
+                        return st;
+                    }
+                    s->have_crossing = 1;
+                    s->ncross++;
+                    *t = s->crossing.t;
+                    memcpy(y, s->crossing.y, (size_t)s->m->neq * sizeof *y);
+                    return CL_OK; /* the integrator already stands at the step end */
+                }
+            }
+        }
+    }
+    *t = s->t;
+    memcpy(y, s->y, (size_t)s->m->neq * sizeof *y);
+    return CL_OK;
+}
+
+static int gsl_crossing(void *p, struct cl_crossing *c)
+{
+    struct gslint *s = p;
+    if (s->have_crossing) {
+        *c = s->crossing;
+    }
+    return s->have_crossing;
+}
+
+static enum cl_status gsl_reset(void *p, double t, const double *y, struct cl_error *e)
+{
+    struct gslint *s = p;
+    (void)e;
+    s->t = t;
+    memcpy(s->y, y, (size_t)s->m->neq * sizeof *y);
+    gsl_odeiv2_evolve_reset(s->ev);
+    gsl_odeiv2_step_reset(s->step);
+    if (s->nsurf) {
+        cl_surface_roots(s->m, s->surf, s->nsurf, s->t, s->y, s->g);
+    }
+    return CL_OK;
+}
+
+static void gsl_stats(void *p, struct cl_stats *st)
+{
+    struct gslint *s = p;
+    memset(st, 0, sizeof *st);
+    st->steps = (long)s->ev->count - (long)s->ev->failed_steps;
+    st->attempts = (long)s->ev->count;
+    st->failed = (long)s->ev->failed_steps;
+    st->rhs_evals = s->m->nrhs;
+    st->crossings = s->ncross;
+    st->suspect = s->suspect;
+    st->last_step = s->h;
+}
+
+static const char *gsl_note(void *p)
+{
+    return ((struct gslint *)p)->note;
+}
+
+const struct cl_engine cl_engine_gsl = {
+    .name = "gsl",
+    .doc = "GSL odeiv2 (evolve/control/step), max-norm error test, no dense output, no root finding",
+    .create = gsl_create,
+    .advance = gsl_advance,
+    .crossing = gsl_crossing,
+    .reset = gsl_reset,
+    .stats = gsl_stats,
+    .free = gsl_free_,
+    .output_note = gsl_note,
+};
