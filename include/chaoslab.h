@@ -494,6 +494,52 @@ enum cl_status cl_run_integrate(struct cl_model *m, const struct cl_method *meth
                                 const double *y0, double t1, double *y1,
                                 struct cl_stats *st, struct cl_error *e);
 
+/* ===== Work-precision studies (precision.c) ===== */
+
+#define CL_PRECISION_MAX 256
+
+struct cl_precision_opts {
+    int nruns;                                 /* configurations */
+    const struct cl_method *methods[CL_PRECISION_MAX];
+    double values[CL_PRECISION_MAX];           /* tolerance (rtol = atol), or dt when fixed */
+    int fixed[CL_PRECISION_MAX];               /* 1: values[] is a fixed step */
+    int repeats;                               /* timed repeats, interleaved (default 5) */
+    double ref_tol;                            /* reference tolerance (default 1e-13) */
+    double ref_agree;                          /* horizon: references agree to this (default 1e-9) */
+    cl_progress_fn progress;
+    void *progress_user;
+};
+
+struct cl_precision_run {
+    const struct cl_method *method;
+    double tol;                 /* rtol = atol, or dt */
+    int fixed;
+    int failed;                 /* 1: the run failed (why) */
+    char why[256];
+    double wall, wall_min, wall_max; /* median, min, max over the repeats [s] */
+    struct cl_stats stats;
+    double err_end, err_max;    /* max-norm state error at the horizon, and max over the outputs up to it */
+    double max_de;              /* max |E - E0| / |E0| over the outputs */
+    double floor;               /* rhs_evals x measured RHS cost [s] */
+    int resolved;               /* err_max above the reference's own error */
+};
+
+struct cl_precision {
+    int nruns, repeats;
+    struct cl_precision_run runs[CL_PRECISION_MAX];
+    double ref_error;           /* max |DOP853 - Fehlberg 8(7)| at ref_tol up to the horizon */
+    double horizon;             /* errors are measured up to this time */
+    double rhs_ns;              /* one RHS evaluation [ns], tight loop */
+};
+
+/* Run the study on the scene's trajectory (its output times). */
+enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_precision_opts *po,
+                                  struct cl_precision *out, struct cl_error *e);
+
+/* Write /precision (temporary file, renamed into place). */
+enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, const struct cl_precision *p,
+                                  struct cl_error *e);
+
 /* The temporary file of the run in progress ("" if none), for a signal handler to remove. */
 extern char cl_run_tmp[CL_PATH_MAX + 32];
 

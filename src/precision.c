@@ -1,0 +1,275 @@
+/* precision.c - work-precision studies: what accuracy costs in time, for any scene.
+ *
+ * Each method runs at each tolerance (or fixed step) on the scene's trajectory; repeats are
+ * interleaved (round r runs every configuration once before round r + 1), so a noisy machine
+ * spreads its noise over all methods instead of one. The error of every run is measured against
+ * a reference computed at the tightest tolerance by two different high-order methods
+ * (DOP853 and Fehlberg 8(7), both with exact outputs): their difference is the reference's own
+ * error, and any error below it is marked "not resolved". On chaotic orbits errors grow like
+ * e^(lambda t), so errors are measured only up to the horizon where the two references still
+ * agree to `ref_agree` (1e-9): beyond it no reference is meaningful.
+ *
+ * Norm: the error of a run is max over the output times t_j <= horizon and over the state
+ * components of |y_i(t_j) - y_ref,i(t_j)| (a max norm, in the state's units), and separately the
+ * same at the last output before the horizon ("end"). The floor of a run is its RHS evaluations
+ * times the cost of one RHS evaluation measured in a tight loop in the same process. */
+#include "chaoslab.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Integrate the scene's model with meth at tolerance tol (or fixed step dt) through the output
+ * times; the states into Y (samples x dim). */
+static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_method *meth, double tol, double dt,
+                                 int exact, double *Y, struct cl_stats *st, double *wall, double *max_de,
+                                 struct cl_error *e)
+{
+    struct cl_model m;
+    cl_scene_model(sc, &m);
+    m.with_work = 0;
+    m.ntan = m.twin = 0;
+    m.neq = sc->sys->dim;
+    const struct cl_engine *eng = cl_registry_engine(meth->engine);
+    struct cl_integrator_opts o = {tol, tol, dt, sc->max_steps, exact, sc->h0, (int)sc->max_order, 0, NULL};
+    int n = sc->sys->dim;
+    double y[CL_MAX_NEQ] = {0}, t = sc->t_start, span = sc->t_end - sc->t_start;
+    memcpy(y, sc->initial, (size_t)n * sizeof *y);
+    double e0 = cl_model_energy(&m, y);
+    double t0 = now();
+    void *s = eng->create(&m, meth, &o, sc->t_start, y, e);
+    if (!s) {
+        return e->code;
+    }
+    enum cl_status rc = CL_OK;
+    *max_de = 0;
+    memcpy(Y, y, (size_t)n * sizeof *y);
+    for (long k = 1; k < sc->samples && rc == CL_OK; k++) {
+        double tout = k == sc->samples - 1 ? sc->t_end : sc->t_start + span * (double)k / (double)(sc->samples - 1);
+        rc = eng->advance(s, tout, &t, y, e);
+        memcpy(Y + k * n, y, (size_t)n * sizeof *y);
+        if (!isnan(e0)) {
+            double E = cl_model_energy(&m, y);
+            *max_de = fmax(*max_de, fabs(e0 != 0.0 ? (E - e0) / fabs(e0) : E - e0));
+        }
+    }
+    *wall = now() - t0;
+    eng->stats(s, st);
+    eng->free(s);
+    return rc;
+}
+
+/* ns per right-hand side evaluation of the scene's model, tight loop along the reference. */
+static double rhs_cost(const struct cl_scene *sc, const double *Y)
+{
+    struct cl_model m;
+    cl_scene_model(sc, &m);
+    m.with_work = m.ntan = m.twin = 0;
+    m.neq = sc->sys->dim;
+    int n = sc->sys->dim;
+    double f[CL_MAX_NEQ], acc = 0, best = INFINITY;
+    long calls = 200000;
+    for (int rep = 0; rep < 5; rep++) {
+        double t0 = now();
+        for (long i = 0; i < calls; i++) {
+            const double *y = Y + (i % sc->samples) * n;
+            cl_model_rhs(sc->t_start, y, f, &m);
+            acc += f[1];
+        }
+        best = fmin(best, (now() - t0) / (double)calls);
+    }
+    if (acc == 12345.678) { /* keep the loop */
+        best *= 1.0000001;
+    }
+    return best * 1e9;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_precision_opts *po,
+                                  struct cl_precision *out, struct cl_error *e)
+{
+    int n = sc->sys->dim;
+    long S = sc->samples;
+    memset(out, 0, sizeof *out);
+    double *R1 = malloc((size_t)(S * n) * sizeof *R1), *R2 = malloc((size_t)(S * n) * sizeof *R2);
+    double *Y = malloc((size_t)(S * n) * sizeof *Y);
+    if (!R1 || !R2 || !Y) {
+        free(R1);
+        free(R2);
+        free(Y);
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory for %ld output times", S);
+    }
+    struct cl_stats st;
+    double wall, de;
+    enum cl_status rc;
+    const struct cl_method *ra = cl_registry_method("dop853"), *rb = cl_registry_method("fehlberg78");
+    if ((rc = trajectory(sc, ra, po->ref_tol, 0, 1, R1, &st, &wall, &de, e)) != CL_OK ||
+        (rc = trajectory(sc, rb, po->ref_tol, 0, 1, R2, &st, &wall, &de, e)) != CL_OK) {
+        goto done;
+    }
+    /* the horizon: the last output before the two references first disagree by ref_agree */
+    long horizon = S - 1;
+    double ref_err = 0;
+    for (long k = 0; k < S; k++) {
+        double d = 0;
+        for (int i = 0; i < n; i++) {
+            d = fmax(d, fabs(R1[k * n + i] - R2[k * n + i]));
+        }
+        if (d > po->ref_agree) {
+            horizon = k > 0 ? k - 1 : 0;
+            break;
+        }
+        ref_err = fmax(ref_err, d);
+    }
+    out->ref_error = ref_err;
+    out->horizon = sc->t_start + (sc->t_end - sc->t_start) * (double)horizon / (double)(S - 1);
+    out->rhs_ns = rhs_cost(sc, R1);
+    int nr = po->nruns;
+    if (nr > CL_PRECISION_MAX) {
+        rc = cl_error_set(e, CL_ERR_USAGE, "at most %d method x tolerance pairs", CL_PRECISION_MAX);
+        goto done;
+    }
+    out->nruns = nr;
+    double walls[CL_PRECISION_MAX][64];
+    int reps = po->repeats < 1 ? 1 : (po->repeats > 64 ? 64 : po->repeats);
+    for (int round = 0; round < reps; round++) {
+        for (int j = 0; j < nr; j++) { /* interleaved: every configuration once per round */
+            struct cl_precision_run *p = &out->runs[j];
+            const struct cl_method *me = po->methods[j];
+            double tol = po->values[j];
+            int fixed = po->fixed[j];
+            p->method = me;
+            p->tol = tol;
+            p->fixed = fixed;
+            struct cl_error e2 = {CL_OK, ""};
+            /* exact outputs for every method, so the interpolant is not what is measured */
+            rc = trajectory(sc, me, fixed ? 0 : tol, fixed ? tol : 0, 1, Y, &st, &wall, &de, &e2);
+            if (rc != CL_OK) {
+                p->failed = 1;
+                snprintf(p->why, sizeof p->why, "%s", e2.msg);
+                rc = CL_OK;
+                continue;
+            }
+            walls[j][round] = wall;
+            if (round == 0) {
+                double emax = 0, eend = 0;
+                for (long k = 0; k <= horizon; k++) {
+                    double d = 0;
+                    for (int i = 0; i < n; i++) {
+                        d = fmax(d, fabs(Y[k * n + i] - R1[k * n + i]));
+                    }
+                    emax = fmax(emax, d);
+                    eend = d;
+                }
+                p->err_max = emax;
+                p->err_end = eend;
+                p->max_de = de;
+                p->stats = st;
+                p->resolved = emax > ref_err;
+            }
+        }
+        if (po->progress && po->progress((double)(round + 1) / reps, po->progress_user)) {
+            rc = cl_error_set(e, CL_ERR_INTERRUPTED, "interrupted after %d of %d rounds", round + 1, reps);
+            goto done;
+        }
+    }
+    for (int j = 0; j < nr; j++) {
+        struct cl_precision_run *p = &out->runs[j];
+        if (p->failed) {
+            continue;
+        }
+        qsort(walls[j], (size_t)reps, sizeof walls[j][0], cmp_double);
+        p->wall_min = walls[j][0];
+        p->wall_max = walls[j][reps - 1];
+        p->wall = reps % 2 ? walls[j][reps / 2] : 0.5 * (walls[j][reps / 2 - 1] + walls[j][reps / 2]);
+        p->floor = (double)p->stats.rhs_evals * out->rhs_ns * 1e-9;
+    }
+    out->repeats = reps;
+done:
+    free(R1);
+    free(R2);
+    free(Y);
+    return rc;
+}
+
+enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, const struct cl_precision *p,
+                                  struct cl_error *e)
+{
+    static const char *cols[] = {"method_index", "tol_or_dt", "fixed", "wall", "wall_min", "wall_max",
+                                 "rhs_evals", "steps", "rejected", "err_end", "err_max", "max_energy_error",
+                                 "floor", "resolved"};
+    static const char *units[] = {"1", "1 or s", "1", "s", "s", "s", "1", "1", "1", "state units", "state units",
+                                  "1", "s", "1"};
+    char tmp[CL_PATH_MAX + 32], names[4096] = "";
+    size_t nn = 0;
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    struct cl_h5 *h = cl_h5_create(tmp, e);
+    if (!h) {
+        return e->code;
+    }
+    struct cl_h5_table *t = cl_h5_table_create(h, "/precision", 14, cols, units,
+                                               "one row per method and tolerance (or fixed step): cost and measured error",
+                                               256, e);
+    enum cl_status st = t ? CL_OK : e->code;
+    for (int j = 0; st == CL_OK && j < p->nruns; j++) {
+        const struct cl_precision_run *r = &p->runs[j];
+        int idx = -1;
+        for (int i = 0; cl_methods[i].name; i++) {
+            if (&cl_methods[i] == r->method) {
+                idx = i;
+            }
+        }
+        if (r->failed) {
+            continue;
+        }
+        double row[14] = {idx, r->tol, r->fixed, r->wall, r->wall_min, r->wall_max, (double)r->stats.rhs_evals,
+                          (double)r->stats.steps, (double)r->stats.failed, r->err_end, r->err_max,
+                          isnan(r->max_de) ? 0.0 : r->max_de, r->floor, r->resolved};
+        st = cl_h5_table_append(t, row, e);
+    }
+    if (t) {
+        enum cl_status c = cl_h5_table_close(t, st == CL_OK ? e : NULL);
+        st = st == CL_OK ? c : st;
+    }
+    for (int i = 0; cl_methods[i].name && nn < sizeof names; i++) {
+        nn += (size_t)snprintf(names + nn, sizeof names - nn, "%s%s", i ? " " : "", cl_methods[i].name);
+    }
+    if (st == CL_OK) {
+        if (cl_h5_attr_string(h, "/precision", "method_names", names, e) != CL_OK ||
+            cl_h5_attr_double(h, "/precision", "reference_error", p->ref_error, e) != CL_OK ||
+            cl_h5_attr_double(h, "/precision", "horizon", p->horizon, e) != CL_OK ||
+            cl_h5_attr_double(h, "/precision", "rhs_ns", p->rhs_ns, e) != CL_OK ||
+            cl_h5_attr_long(h, "/precision", "repeats", p->repeats, e) != CL_OK ||
+            cl_h5_attr_string(h, "/precision", "norm",
+                              "max over output times up to the horizon and over state components of |y - y_ref|; "
+                              "reference: dop853 at the reference tolerance (fehlberg78 beside it gives reference_error)",
+                              e) != CL_OK ||
+            cl_h5_attr_string(h, "/", "scene_text", sc->text ? sc->text : "", e) != CL_OK ||
+            cl_h5_attr_string(h, "/", "config", sc->config, e) != CL_OK ||
+            cl_h5_attr_string(h, "/", "chaoslab_version", cl_version(), e) != CL_OK ||
+            cl_h5_attr_string(h, "/", "libraries", cl_versions_libs(), e) != CL_OK) {
+            st = e->code;
+        }
+    }
+    enum cl_status c = cl_h5_close(h, st == CL_OK ? e : NULL);
+    st = st == CL_OK ? c : st;
+    if (st != CL_OK || rename(tmp, path) != 0) {
+        remove(tmp);
+        return st != CL_OK ? st : cl_error_set(e, CL_ERR_IO, "%s: cannot move the finished file into place", path);
+    }
+    return CL_OK;
+}
