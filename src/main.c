@@ -441,7 +441,7 @@ static void help_precision(void)
            "                            [--set GROUP.KEY=VALUE]... [-o OUT.h5]\n\n"
            "A work-precision study on the scene's trajectory: every adaptive method at every tolerance\n"
            "(rtol = atol), every fixed-step method at every step, N timed repeats interleaved across all\n"
-           "configurations. Errors against a reference at 1e-13 (dop853; fehlberg78 beside it gives the\n"
+           "configurations. Errors against a reference at 1e-13 (dop853; gsl_rk8pd beside it gives the\n"
            "reference's own error: smaller errors are marked not resolved), measured up to the horizon\n"
            "where the two references agree to 1e-9 (chaotic orbits). Prints the table and the cheapest\n"
            "method per error target (the Pareto front); writes /precision (default SCENE_precision.h5).\n"
@@ -578,7 +578,7 @@ static int cmd_precision(int argc, char **argv)
     }
     printf("%s precision: %s, t = %g .. %g s, %ld output times, %d repeats (interleaved)\n", prog, scene, sc->t_start,
            sc->t_end, sc->samples, res->repeats);
-    printf("  reference: dop853 at 1e-13, its own error %.2e (|dop853 - fehlberg78|); errors measured up to t = %g%s\n",
+    printf("  reference: dop853 at 1e-13, its own error %.2e (|dop853 - gsl_rk8pd|); errors measured up to t = %g%s\n",
            res->ref_error, res->horizon, res->horizon < sc->t_end ? " (beyond it the references disagree: chaos)" : "");
     printf("  one RHS evaluation: %.1f ns (tight loop); floor = RHS evaluations x that\n\n", res->rhs_ns);
     printf("  %-30s %-9s %10s %10s %9s %8s %9s %9s %10s %9s\n", "method", "tol / dt", "wall ms", "floor ms", "RHS", "steps",

@@ -4,7 +4,7 @@
  * interleaved (round r runs every configuration once before round r + 1), so a noisy machine
  * spreads its noise over all methods instead of one. The error of every run is measured against
  * a reference computed at the tightest tolerance by two different high-order methods
- * (DOP853 and Fehlberg 8(7), both with exact outputs): their difference is the reference's own
+ * (ARKODE DOP853 and GSL rk8pd: two methods and two engines, both with exact outputs): their difference is the reference's own
  * error, and any error below it is marked "not resolved". On chaotic orbits errors grow like
  * e^(lambda t), so errors are measured only up to the horizon where the two references still
  * agree to `ref_agree` (1e-9): beyond it no reference is meaningful.
@@ -116,7 +116,7 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
     struct cl_stats st;
     double wall, de;
     enum cl_status rc;
-    const struct cl_method *ra = cl_registry_method("dop853"), *rb = cl_registry_method("fehlberg78");
+    const struct cl_method *ra = cl_registry_method("dop853"), *rb = cl_registry_method("gsl_rk8pd");
     if ((rc = trajectory(sc, ra, po->ref_tol, 0, 1, R1, &st, &wall, &de, e)) != CL_OK ||
         (rc = trajectory(sc, rb, po->ref_tol, 0, 1, R2, &st, &wall, &de, e)) != CL_OK) {
         goto done;
@@ -256,7 +256,7 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
             cl_h5_attr_long(h, "/precision", "repeats", p->repeats, e) != CL_OK ||
             cl_h5_attr_string(h, "/precision", "norm",
                               "max over output times up to the horizon and over state components of |y - y_ref|; "
-                              "reference: dop853 at the reference tolerance (fehlberg78 beside it gives reference_error)",
+                              "reference: dop853 at the reference tolerance (gsl_rk8pd beside it gives reference_error)",
                               e) != CL_OK ||
             cl_h5_attr_string(h, "/", "scene_text", sc->text ? sc->text : "", e) != CL_OK ||
             cl_h5_attr_string(h, "/", "config", sc->config, e) != CL_OK ||
