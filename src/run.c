@@ -36,13 +36,18 @@ const char *cl_version(void)
     return CL_VERSION " (git " CL_GIT_REVISION ")";
 }
 
+/* CL_SUNDIALS_BUILD (from CMakeLists.txt) says which SUNDIALS build was linked: the optimised
+ * one scripts/build-sundials makes from Debian's source package, or the binary package. */
+#ifndef CL_SUNDIALS_BUILD
+#define CL_SUNDIALS_BUILD "unknown build"
+#endif
 const char *cl_versions_libs(void)
 {
-    static char buf[160];
+    static char buf[320];
     unsigned maj = 0, min = 0, rel = 0;
     H5get_libversion(&maj, &min, &rel);
-    snprintf(buf, sizeof buf, "SUNDIALS %s (Debian binary package), GSL %s, HDF5 %u.%u.%u",
-             SUNDIALS_VERSION, GSL_VERSION, maj, min, rel);
+    snprintf(buf, sizeof buf, "SUNDIALS %s (%s), GSL %s, HDF5 %u.%u.%u", SUNDIALS_VERSION,
+             CL_SUNDIALS_BUILD, GSL_VERSION, maj, min, rel);
     return buf;
 }
 
@@ -813,6 +818,7 @@ static enum cl_status write_provenance(struct cl_h5 *h, const struct cl_scene *s
         {"git_revision", CL_GIT_REVISION},
         {"libraries", cl_versions_libs()},
         {"sundials_version", SUNDIALS_VERSION},
+        {"sundials_build", CL_SUNDIALS_BUILD},
         {"gsl_version", GSL_VERSION},
         {"created_utc", buf},
         {"system", sc->sys->name},
