@@ -1,0 +1,115 @@
+/* test_precision.c - work-precision study and the GSL engine: every adaptive method's measured
+ * error falls with the tolerance at the rate its order predicts, the reference checks itself,
+ * GSL rk8pd and ARKODE DOP853 agree. */
+#include "chaoslab.h"
+#include "check.h"
+
+#include <string.h>
+
+static const char *fig26 = "[initial]\ngamma = 1.82\ntheta = pi\n[time]\nend = 10\nsamples = 2\n";
+
+/* With error-per-step control and an embedding of order p, the controller picks h ~ tol^(1/(p+1))
+ * and the order-q solution's global error goes like h^q ~ tol^(q/(p+1)) (1 for p = q - 1; 8/6 for
+ * DOP853, whose single 5th-order embedding ARKODE treats as order 5). GSL scales its steps with
+ * the method's order (slope 1), CVODE's variable order gives no single rate (checked loosely). */
+static void test_rates(void)
+{
+    struct cl_scene sc;
+    struct cl_error e = {CL_OK, ""};
+    if (cl_scene_load_text(&sc, "fig26.ini", fig26, strlen(fig26), NULL, 0, &e) != CL_OK) {
+        check_true(0, "scene: %s", e.msg);
+        return;
+    }
+    static const char *names[] = {"dop853", "rk45", "verner65", "fehlberg78", "bs32", "cash_karp54",
+                                  "rk8pd", "rkck", "rkf45", "cvode_adams", NULL};
+    static struct cl_precision_opts po;
+    static struct cl_precision res;
+    const double tols[5] = {1e-5, 1e-6, 1e-7, 1e-8, 1e-9};
+    memset(&po, 0, sizeof po);
+    for (int i = 0; names[i]; i++) {
+        for (int j = 0; j < 5; j++) {
+            po.methods[po.nruns] = cl_registry_method(names[i]);
+            po.values[po.nruns++] = tols[j];
+        }
+    }
+    po.repeats = 1;
+    po.ref_tol = 1e-13;
+    po.ref_agree = 1e-9;
+    if (cl_precision_study(&sc, &po, &res, &e) != CL_OK) {
+        check_true(0, "study: %s", e.msg);
+        return;
+    }
+    check_le(res.ref_error, 1e-10, "reference self-check: |dop853 - gsl_rk8pd| at 1e-13 over 10 s");
+    check_true(res.horizon == 10.0, "regular orbit: the references agree over the whole run (horizon %g)", res.horizon);
+    for (int i = 0; names[i]; i++) {
+        const struct cl_method *m = cl_registry_method(names[i]);
+        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        for (int j = 0; j < 5; j++) {
+            double x = log10(tols[j]), y = log10(res.runs[i * 5 + j].err_end);
+            sx += x, sy += y, sxx += x * x, sxy += x * y;
+        }
+        double slope = (5 * sxy - sx * sy) / (5 * sxx - sx * sx);
+        double want = m->engine == CL_ENGINE_ARKODE_ERK ? (double)m->q / (m->p + 1) : 1.0;
+        double tol = m->engine == CL_ENGINE_CVODE ? 0.3 : 0.2;
+        check_abs(slope, want, tol, "%s: error falls like tol^%.2f (log-log slope over 1e-5..1e-9)", m->name, want);
+    }
+    cl_scene_free(&sc);
+}
+
+static void test_chaotic_horizon(void)
+{
+    const char *text = "[initial]\ngamma = 3.1\ntheta = pi\n[time]\nend = 200\nsamples = 201\n";
+    struct cl_scene sc;
+    struct cl_error e = {CL_OK, ""};
+    static struct cl_precision_opts po;
+    static struct cl_precision res;
+    if (cl_scene_load_text(&sc, "chaos.ini", text, strlen(text), NULL, 0, &e) != CL_OK) {
+        check_true(0, "scene: %s", e.msg);
+        return;
+    }
+    memset(&po, 0, sizeof po);
+    po.methods[0] = cl_registry_method("dop853");
+    po.values[0] = 1e-8;
+    po.nruns = 1;
+    po.repeats = 1;
+    po.ref_tol = 1e-13;
+    po.ref_agree = 1e-9;
+    if (cl_precision_study(&sc, &po, &res, &e) != CL_OK) {
+        check_true(0, "study: %s", e.msg);
+        return;
+    }
+    printf("chaotic gamma(0) = 3.1: references agree to 1e-9 up to t = %g of 200\n", res.horizon);
+    check_true(res.horizon > 5 && res.horizon < 200, "chaotic orbit: the reference horizon is finite (%g s)", res.horizon);
+    check_true(res.runs[0].resolved && res.runs[0].err_max > 0, "errors are measured only up to it (%.2e)", res.runs[0].err_max);
+    cl_scene_free(&sc);
+}
+
+/* GSL rk8pd and ARKODE DOP853 at 1e-12 from the Fig 2.6 state agree at t = 10 to 1e-9. */
+static void test_gsl_agrees(void)
+{
+    struct cl_model m = {0};
+    m.sys = cl_registry_system("spring_pendulum");
+    for (int i = 0; m.sys->params[i].name; i++) {
+        m.p[i] = m.sys->params[i].def;
+    }
+    m.neq = 4;
+    double y0[4] = {1.82, 0, M_PI, 0}, a[4], b[4];
+    struct cl_integrator_opts o = {1e-12, 1e-12, 0, 100000000, 1, 0, 0, 0, NULL};
+    struct cl_error e = {CL_OK, ""};
+    struct cl_stats st;
+    cl_run_integrate(&m, cl_registry_method("dop853"), &o, 0, y0, 10, a, &st, &e);
+    cl_run_integrate(&m, cl_registry_method("gsl_rk8pd"), &o, 0, y0, 10, b, &st, &e);
+    double d = 0;
+    for (int i = 0; i < 4; i++) {
+        d = fmax(d, fabs(a[i] - b[i]));
+    }
+    check_le(d, 1e-9, "gsl_rk8pd and dop853 at 1e-12 agree at t = 10 (max |dy|)");
+}
+
+int main(void)
+{
+    test_rates();
+    test_chaotic_horizon();
+    test_gsl_agrees();
+    return check_summary();
+}
