@@ -27,6 +27,7 @@ struct gslint {
     gsl_odeiv2_step *step, *hstep;      /* owned */
     gsl_odeiv2_control *con;            /* owned (adaptive only) */
     gsl_odeiv2_evolve *ev;              /* owned */
+    gsl_odeiv2_driver *drv;             /* msadams only: multistep steppers need GSL's driver, owned */
     double t, h;                        /* current time, next step */
     double y[CL_MAX_NEQ];
     double t_prev, y_prev[CL_MAX_NEQ];  /* the start of the last step */
@@ -95,6 +96,9 @@ static void gsl_free_(void *p)
     if (!s) {
         return;
     }
+    if (s->drv) {
+        gsl_odeiv2_driver_free(s->drv); /* frees its own step, control and evolve */
+    }
     if (s->ev) {
         gsl_odeiv2_evolve_free(s->ev);
     }
@@ -132,6 +136,24 @@ static void *gsl_create(struct cl_model *m, const struct cl_method *meth, const 
     s->o = *o;
     s->sys = (gsl_odeiv2_system){gsl_f, NULL, (size_t)m->neq, s};
     s->hsys = (gsl_odeiv2_system){gsl_henon, NULL, (size_t)m->neq + 1, s};
+    if (meth->cvode_lmm == 4) { /* msadams: through the driver, adaptive only, no crossings */
+        if (o->dt > 0.0 || o->nsurf > 0) {
+            cl_error_set(e, CL_ERR_SCENE, "gsl_msadams runs through GSL's driver: adaptive steps only, and no "
+                                          "crossings (expected no integrator.dt and no section/bifurcation)");
+            free(s);
+            return NULL;
+        }
+        if (!(s->drv = gsl_odeiv2_driver_alloc_y_new(&s->sys, T, o->h0 > 0.0 ? o->h0 : 1e-3, o->atol, o->rtol))) {
+            cl_error_set(e, CL_ERR_NOMEM, "cannot allocate the GSL driver");
+            free(s);
+            return NULL;
+        }
+        gsl_odeiv2_driver_set_nmax(s->drv, (unsigned long)o->max_steps);
+        s->t = t0;
+        memcpy(s->y, y0, (size_t)m->neq * sizeof *y0);
+        snprintf(s->note, sizeof s->note, "exact (GSL driver: stops at every output)");
+        return s;
+    }
     if (!(s->step = gsl_odeiv2_step_alloc(T, (size_t)m->neq)) || !(s->ev = gsl_odeiv2_evolve_alloc((size_t)m->neq)) ||
         (o->dt <= 0.0 && !(s->con = gsl_odeiv2_control_y_new(o->atol, o->rtol)))) {
         cl_error_set(e, CL_ERR_NOMEM, "cannot allocate the GSL %s stepper", gsl_odeiv2_step_name(s->step));
@@ -237,6 +259,21 @@ static enum cl_status gsl_advance(void *p, double tout, double *t, double *y, st
     struct gslint *s = p;
     int status;
     s->have_crossing = 0;
+    if (s->drv) {
+        status = gsl_odeiv2_driver_apply(s->drv, &s->t, tout, s->y);
+        if (status != GSL_SUCCESS) {
+            char st[512];
+            if (s->rhs_failed) {
+                return cl_model_rhs_error(s->m, s->rhs_failed, s->rhs_fail_t, s->rhs_fail_y, e);
+            }
+            cl_model_format_state(s->m, s->y, st, sizeof st);
+            return cl_error_set(e, CL_ERR_SOLVER, "GSL msadams failed (%s) at t = %.17g (%s)%s", gsl_strerror(status),
+                                s->t, st, status == GSL_EMAXITER ? "; integrator.max_steps reached" : "");
+        }
+        *t = s->t;
+        memcpy(y, s->y, (size_t)s->m->neq * sizeof *y);
+        return CL_OK;
+    }
     while (s->t < tout) {
         if (s->steps >= s->o.max_steps) {
             char st[512];
@@ -310,6 +347,10 @@ static enum cl_status gsl_reset(void *p, double t, const double *y, struct cl_er
     (void)e;
     s->t = t;
     memcpy(s->y, y, (size_t)s->m->neq * sizeof *y);
+    if (s->drv) {
+        gsl_odeiv2_driver_reset(s->drv);
+        return CL_OK;
+    }
     gsl_odeiv2_evolve_reset(s->ev);
     gsl_odeiv2_step_reset(s->step);
     if (s->nsurf) {
@@ -322,9 +363,10 @@ static void gsl_stats(void *p, struct cl_stats *st)
 {
     struct gslint *s = p;
     memset(st, 0, sizeof *st);
-    st->steps = (long)s->ev->count - (long)s->ev->failed_steps;
-    st->attempts = (long)s->ev->count;
-    st->failed = (long)s->ev->failed_steps;
+    const gsl_odeiv2_evolve *ev = s->drv ? s->drv->e : s->ev;
+    st->steps = (long)ev->count - (long)ev->failed_steps;
+    st->attempts = (long)ev->count;
+    st->failed = (long)ev->failed_steps;
     st->rhs_evals = s->m->nrhs;
     st->crossings = s->ncross;
     st->suspect = s->suspect;

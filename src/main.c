@@ -136,7 +136,8 @@ static int cmd_list(void)
         printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %s\n", m->name, m->alias ? m->alias : "-",
                cl_registry_engine_name(m->engine), q, m->engine == CL_ENGINE_CVODE ? "-" : p,
                m->engine == CL_ENGINE_CVODE ? "-" : st,
-               m->engine == CL_ENGINE_CVODE ? "adaptive" : m->p > 0 ? "both" : "fixed",
+               m->engine == CL_ENGINE_CVODE || (m->engine == CL_ENGINE_GSL && m->cvode_lmm == 4) ? "adaptive"
+               : m->p > 0 || m->engine == CL_ENGINE_GSL ? "both" : "fixed",
                m->doc);
     }
     printf("  (\"both\": adaptive with rtol/atol, or fixed with integrator.dt. Tables affected by the\n"
@@ -539,7 +540,7 @@ static int cmd_precision(int argc, char **argv)
             free(res);
             return 2;
         }
-        int fixed = me->p == 0 && me->engine == CL_ENGINE_ARKODE_ERK;
+        int fixed = me->p == 0 && me->engine != CL_ENGINE_CVODE && !(me->engine == CL_ENGINE_GSL && me->cvode_lmm == 4);
         for (int j = 0; j < (fixed ? nd : nt) && po->nruns < CL_PRECISION_MAX; j++) {
             char why[128];
             double v;
