@@ -617,10 +617,11 @@ static int is_sweep(const char *v)
     return strncmp(v, "range(", 6) == 0 || v[0] == '[';
 }
 
+/* Keys that can be swept: those whose admissible values do not depend on other keys. */
 static int numeric_ref(const struct keyref *ref)
 {
     return ref->kind == K_PARAM || ref->kind == K_INITIAL || ref->kind == K_EFFECT_PARAM ||
-           (ref->kind == K_TABLE && (ref->k->type == CL_T_DOUBLE || ref->k->type == CL_T_LONG));
+           (ref->kind == K_TABLE && (ref->k->offset == OFFSET(rtol) || ref->k->offset == OFFSET(atol)));
 }
 
 /* Split "a, b, c" at top-level commas into at most max parts of at most 128 characters. */
@@ -798,8 +799,29 @@ static int resolve_analyses(struct cl_scene *sc, char *key, size_t kl, char *wha
         snprintf(what, wl, "needs a sweep of at least two initial states to compare (expected e.g. initial.gamma = [1, 1.0001])");
         return -1;
     }
+    snprintf(key, kl, "integrator.max_order");
+    if (sc->max_order > 12) {
+        snprintf(what, wl, "%ld is too large (expected 0 .. 12; BDF allows 1 .. 5)", sc->max_order);
+        return -1;
+    }
+    snprintf(key, kl, "lyapunov.blocks");
+    if (sc->lyap_blocks > 1000) {
+        snprintf(what, wl, "%ld is too large (expected 2 .. 1000)", sc->lyap_blocks);
+        return -1;
+    }
+    snprintf(key, kl, "time.samples");
+    if (sc->samples > 1000000000L) {
+        snprintf(what, wl, "%ld is too large (expected at most 1e9 output times)", sc->samples);
+        return -1;
+    }
     snprintf(key, kl, "lyapunov.exponents");
     if (sc->lyap_k > 0) {
+        double nren = (sc->t_end - sc->t_start) / sc->lyap_tau;
+        if (nren > 1e9) {
+            snprintf(key, kl, "lyapunov.tau");
+            snprintf(what, wl, "%g gives %.3g re-orthonormalisations (expected at most 1e9: a larger tau)", sc->lyap_tau, nren);
+            return -1;
+        }
         int twin = strcmp(sc->lyap_method, "two_trajectory") == 0;
         if (sc->lyap_k > sys->dim) {
             snprintf(what, wl, "%ld exceeds the state dimension (expected 1 .. %d)", sc->lyap_k, sys->dim);
@@ -981,7 +1003,14 @@ static enum cl_status scene_parse(struct cl_scene *sc, const char *path, const c
                               where(sc, en->line, wb, sizeof wb), en->key, sys->name, hint);
             goto fail;
         }
-        if (is_sweep(en->value) && numeric_ref(&refs[ki])) {
+        if (is_sweep(en->value) && !numeric_ref(&refs[ki])) {
+            st = cl_error_set(e, CL_ERR_SCENE,
+                              "%s: %s: cannot be swept (expected a single value; sweeps take initial.*, parameters.*, "
+                              "effect parameters, integrator.rtol or integrator.atol)",
+                              where(sc, en->line, wb, sizeof wb), en->key);
+            goto fail;
+        }
+        if (is_sweep(en->value)) {
             if (sc->sweep_n) {
                 st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: a second sweep (expected one swept key; %s is swept already)",
                                   where(sc, en->line, wb, sizeof wb), en->key, sc->sweep_key);
@@ -1023,6 +1052,11 @@ static enum cl_status scene_parse(struct cl_scene *sc, const char *path, const c
         }
     }
     int ie = find_entry(r.ent, r.n, "time.end");
+    if (!isfinite(sc->t_end - sc->t_start)) {
+        st = cl_error_set(e, CL_ERR_SCENE, "%s: time.end: time.end - time.start = %g - %g is not finite (expected a finite span)",
+                          where(sc, r.ent[ie].line, wb, sizeof wb), sc->t_end, sc->t_start);
+        goto fail;
+    }
     if (!(sc->t_end > sc->t_start)) {
         st = cl_error_set(e, CL_ERR_SCENE, "%s: time.end: %.17g is not after time.start = %.17g (expected time.end > time.start)",
                           where(sc, r.ent[ie].line, wb, sizeof wb), sc->t_end, sc->t_start);

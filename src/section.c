@@ -145,7 +145,15 @@ int cl_surface_parse(const struct cl_system *sys, const char *text, struct cl_su
     }
     int any = 0;
     for (int i = 0; i < sys->dim; i++) {
+        if (!isfinite(S->a[i])) {
+            snprintf(why, why_len, "'%s': the coefficient of %s is not finite", text, sys->state_names[i]);
+            return -1;
+        }
         any |= S->a[i] != 0.0;
+    }
+    if (!isfinite(S->c)) {
+        snprintf(why, why_len, "'%s': the constant is not finite", text);
+        return -1;
     }
     if (!any) {
         snprintf(why, why_len, "'%s' involves no state variable (expected a linear equation in %s, ...)", text,
