@@ -1,15 +1,19 @@
 /* fuzz_scene.c - libFuzzer target for the scene reader (built and run by scripts/fuzz).
  *
  * Each input is used four ways:
- *   1. the whole input as a scene file (cl_scene_load_text), and when it loads, the model and
- *      the last sweep member built from it (cl_scene_model, cl_scene_member);
+ *   1. the whole input as a scene file (cl_scene_load_text); when it loads, the model built
+ *      from it must be within bounds, and for a sweep, a few members (cl_scene_member), each also
+ *      reloaded on its own (its value as one more --set), must be accepted too: the relations
+ *      between keys are checked on member 0 only, and the run trusts them for every member;
  *   2. split at the first NUL or newline: the part before is one --set string (any bytes, as
  *      argv may hold), the part after is the scene;
  *   3. a NUL-terminated copy of the input as a constant expression (cl_expr_eval);
  *   4. the same copy as a surface of section of the first system (cl_surface_parse).
- * A crash, a sanitizer report, a leak or a hang in any of them is a bug. */
+ * A crash, a sanitizer report, a leak, a hang or a broken invariant (abort) is a bug. */
 #include "chaoslab.h"
 
+#include <limits.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -112,19 +116,100 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     return 0;
 }
 
+/* Invariants of a scene that loaded: what run.c relies on without checking again. */
+static void check_loaded(const struct cl_scene *S)
+{
+    const char *bad = NULL;
+    struct cl_model m;
+    double span = S->t_end - S->t_start;
+    if (!S->sys || !S->meth) {
+        bad = "no system or method";
+    } else if (!(span > 0) || !isfinite(span)) {
+        bad = "time.end - time.start is not a positive finite number";
+    } else if (S->lyap_k < 0 || S->lyap_k > S->sys->dim) {
+        bad = "lyapunov.exponents is outside 0 .. dim";
+    } else if (S->lyap_k > 0 && !(span / S->lyap_tau < 9e18)) {
+        bad = "(time.end - time.start) / lyapunov.tau does not fit a long (run.c: nren)";
+    } else if (S->max_order > INT_MAX || S->lyap_blocks > INT_MAX || S->lyap_k > INT_MAX) {
+        bad = "integrator.max_order, lyapunov.blocks or .exponents does not fit an int (run.c casts)";
+    } else if (S->samples < 2) {
+        bad = "time.samples < 2";
+    }
+    for (int pass = 0; !bad && pass < 2; pass++) {
+        const struct cl_surface *F = pass ? &S->bif : &S->section;
+        if (pass ? S->has_bif : S->has_section) {
+            for (int i = 0; i < S->sys->dim; i++) {
+                bad = isfinite(F->a[i]) ? bad : "a surface coefficient is not finite";
+            }
+            bad = isfinite(F->c) ? bad : "a surface constant is not finite";
+        }
+    }
+    if (!bad) {
+        cl_scene_model(S, &m);
+        if (m.neq < 1 || m.neq > CL_MAX_NEQ) {
+            bad = "the model's neq is outside 1 .. CL_MAX_NEQ";
+        }
+    }
+    if (bad) {
+        fprintf(stderr, "fuzz_scene: a loaded scene breaks an invariant: %s\n", bad);
+        abort();
+    }
+}
+
 static void load(const char *text, size_t len, const char *const *sets, int nsets)
 {
     struct cl_error e = {0};
-    if (cl_scene_load_text(&sc, "fuzz.ini", text, len, sets, nsets, &e) == CL_OK) {
-        struct cl_model m;
-        cl_scene_model(&sc, &m);
-        if (sc.sweep_n > 0) {
-            cl_scene_member(&sc, sc.sweep_n - 1, &member, &e);
+    if (cl_scene_load_text(&sc, "fuzz.ini", text, len, sets, nsets, &e) != CL_OK) {
+        if (!e.msg[0]) {
+            abort(); /* a failure must say why */
         }
-    } else if (!e.msg[0] || !memchr(e.msg, '\0', sizeof e.msg)) {
-        abort(); /* a failure must say why, in one terminated message */
+        return; /* sc is released on failure */
+    }
+    check_loaded(&sc);
+    /* A sweep is checked against the scene with member 0; every member must be a scene the
+     * reader accepts on its own too (the relations between keys: time.end > time.start,
+     * lyapunov.exponents <= dim, ...). Reload a few members with the member's value as one more
+     * --set (the relation "a sensitivity needs a sweep" is switched off for that). */
+    int n = sc.sweep_n;
+    char key[sizeof sc.sweep_key];
+    double val[4] = {0};
+    int idx[4] = {1, 2, n / 2, n - 1}, sens = sc.sens_threshold > 0;
+    snprintf(key, sizeof key, "%s", sc.sweep_key);
+    for (int i = 0; i < 4; i++) {
+        if (idx[i] > 0 && idx[i] < n) {
+            val[i] = sc.sweep_values[idx[i]];
+            if (cl_scene_member(&sc, idx[i], &member, &e) != CL_OK) {
+                fprintf(stderr, "fuzz_scene: cl_scene_member %d: %s\n", idx[i], e.msg);
+                abort();
+            }
+            check_loaded(&member); /* a copy sharing sc's text: not freed */
+        }
     }
     cl_scene_free(&sc);
+    for (int i = 0; i < 4; i++) {
+        if (!(idx[i] > 0 && idx[i] < n) || (i > 0 && idx[i] == idx[i - 1])) {
+            continue;
+        }
+        char one[160];
+        const char *msets[8];
+        int k = 0;
+        for (int j = 0; j < nsets && k < 5; j++) {
+            msets[k++] = sets[j];
+        }
+        snprintf(one, sizeof one, "%s=%.17g", key, val[i]);
+        msets[k++] = one;
+        if (sens) {
+            msets[k++] = "sensitivity.threshold=0";
+            msets[k++] = "output.trajectory=on";
+        }
+        if (cl_scene_load_text(&member, "fuzz.ini", text, len, msets, k, &e) != CL_OK) {
+            fprintf(stderr, "fuzz_scene: sweep member %d (%s) of an accepted scene is rejected alone: %s\n",
+                    idx[i], one, e.msg);
+            abort();
+        }
+        check_loaded(&member);
+        cl_scene_free(&member);
+    }
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

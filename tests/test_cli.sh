@@ -1,5 +1,6 @@
 #!/bin/sh
-# test_cli.sh CHAOSLAB TESTS_DIR - the command line: every bad scene under tests/bad/ (its first
+# test_cli.sh CHAOSLAB TESTS_DIR - the command line: every bad scene under tests/bad/ and every
+# input the fuzzer found under tests/fuzz-regressions/ (its first
 # line says "# expect: MESSAGE") gives that one-line message, exit code 2, and leaves a
 # pre-existing output file byte-identical; bad usage gives exit 2; unwritable outputs give
 # exit 1 and lose nothing; --help, --version, list, dump, info and plot work.
@@ -37,7 +38,7 @@ expect_fail() { # expect_fail CODE MESSAGE ARGS...: run, compare exit code and m
 
 SRC=$(cd "$SRC" && pwd)
 cd "$W" || exit 1
-for f in "$SRC"/bad/*.ini; do
+for f in "$SRC"/bad/*.ini "$SRC"/fuzz-regressions/*.ini; do
     base=$(basename "$f")
     want=$(sed -n '1s/^# expect: //p' "$f")
     [ -z "$want" ] && want="$base: time.end: missing required key" # the empty file
