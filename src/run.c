@@ -1053,8 +1053,13 @@ fail:
             cl_h5_attr_double(h, "/", "t_reached", r->t_reached, &e2) == CL_OK && cl_h5_close(h, &e2) == CL_OK &&
             rename(tmp, inc) == 0) {
             size_t len = strlen(e->msg);
-            snprintf(e->msg + len, sizeof e->msg - len, "; what was computed up to t = %.10g is in %s (marked incomplete)",
-                     r->t_reached, inc);
+            if (sc->sweep_n) {
+                snprintf(e->msg + len, sizeof e->msg - len,
+                         "; the members before it, and this one up to its failure, are in %s (marked incomplete)", inc);
+            } else {
+                snprintf(e->msg + len, sizeof e->msg - len, "; what was computed up to t = %.10g is in %s (marked incomplete)",
+                         r->t_reached, inc);
+            }
             cl_run_tmp[0] = '\0';
             return st;
         }
