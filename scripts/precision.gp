@@ -8,6 +8,11 @@
 #            each point labelled with its tolerance (rtol = atol) or, for a fixed-step method, its dt.
 # Bottom:    a Fig 2.8-style bar chart: for each error target (default 1e-6 and 1e-9) the wall time of
 #            each method's cheapest run that meets it (solid part: the floor; bars: min..max).
+# Extra lines (optional, variable extra): runs of other tools on the same workload, e.g. scipy's
+# solve_ivp (scripts/bench_thesis_precision.py writes such a table), drawn in both diagrams as dashed
+# black/cyan/olive/grey lines with their own markers (triangle, diamond, inverted triangle, pentagon;
+# × where below the reference error), and the cheapest of them per error target named under the bar
+# chart (not drawn as bars: their wall times may be orders of magnitude apart from chaoslab's).
 # Both diagrams draw the reference's own error (|dop853 - gsl_rk8pd| at 1e-13) as a dashed line: a run
 # below it is not resolved (drawn as ×), its true error is only known to be of that order.
 #
@@ -16,7 +21,14 @@
 # Variables: cl (chaoslab executable, default "chaoslab"), file (HDF5 file written by chaoslab
 # precision), out (PNG, default: file's name with .png), title (optional: replaces the first title
 # line), scene (optional: the name shown in the title, default the scene's output.file without .h5),
-# targets (optional: space-separated error targets of the bar chart, default "1e-6 1e-9").
+# targets (optional: space-separated error targets of the bar chart, default "1e-6 1e-9"),
+# extra (optional: a whitespace table of further runs, '#' lines are comments, one row per run with
+# the columns  name tol wall_ms err_max rhs_evals  and optionally  wall_ms_min wall_ms_max  (drawn as
+# bars); one line per name, rows of a name in any order; their errors must be measured like chaoslab
+# precision's, against the same reference), extra_prefix (optional: put before each name in the
+# legend, default "scipy "), extra_note (optional: a line under the title describing the extra runs).
+#
+#   gnuplot -e "cl='build/chaoslab'; file='study.h5'; extra='scipy.txt'; out='study.png'" scripts/precision.gp
 # Data are read through `chaoslab dump FILE /precision`, the attributes of /precision (method_names,
 # reference_error, horizon, rhs_ns, repeats) through `chaoslab info FILE --attr /precision/NAME`.
 
@@ -27,6 +39,9 @@ if (!exists("file")) {
 }
 if (!exists("out")) out = (strstrt(file, ".h5") ? file[1:strstrt(file, ".h5") - 1] : file) . ".png"
 if (!exists("targets")) targets = "1e-6 1e-9"
+if (!exists("extra")) extra = ""
+if (!exists("extra_prefix")) extra_prefix = "scipy "
+if (!exists("extra_note")) extra_note = ""
 
 # ---- helpers (the same in every chaoslab script) ----
 q(s) = "'" . s . "'"
@@ -155,6 +170,68 @@ do for [g = 1:G] {
 }
 unset print
 
+# ---- extra runs (variable extra): one block per name, rows sorted by tolerance (loosest first) ----
+NX = 0; NXG = 0
+if (extra ne "") {
+    if (system("test -r " . q(extra) . " && echo ok") ne "ok") {
+        print sprintf("precision.gp: cannot read extra='%s'", extra)
+        exit status 1
+    }
+    stats extra using 2 nooutput
+    NX = STATS_records
+}
+array XN[NX > 0 ? NX : 1]; array XT[NX > 0 ? NX : 1]; array XW[NX > 0 ? NX : 1]; array XE[NX > 0 ? NX : 1]
+array XR[NX > 0 ? NX : 1]; array XLO[NX > 0 ? NX : 1]; array XHI[NX > 0 ? NX : 1]; array XGR[NX > 0 ? NX : 1]
+array XGN[NX > 0 ? NX : 1]; array xlab[NX > 0 ? NX : 1]
+array XLC[4] = ["#000000", "#17becf", "#bcbd22", "#7f7f7f"]
+array XPT[4] = [9, 13, 11, 15]         # filled triangle, diamond, inverted triangle, pentagon
+if (NX > 0) {
+    stats extra using (_i = int($0) + 1, XN[_i] = strcol(1), XT[_i] = $2, XW[_i] = $3, XE[_i] = $4, XR[_i] = $5, \
+                       XLO[_i] = valid(6) ? $6 : $3, XHI[_i] = valid(7) ? $7 : $3, 0) nooutput
+    do for [i = 1:NX] {
+        g = 0
+        do for [k = 1:NXG] { if (XGN[k] eq XN[i]) { g = k } }
+        if (g == 0) { NXG = NXG + 1; XGN[NXG] = XN[i]; g = NXG }
+        XGR[i] = g
+    }
+}
+set print $X                           # one block per name: wall, err, rhs, resolved, min, max, tol, label
+print "# extra runs"
+do for [g = 1:NXG] {
+    tmin = 1e300; tmax = 0; last = 1e301
+    do for [k = 1:NX] {                # loosest first: repeatedly the largest tolerance below the last one
+        best = 0
+        do for [i = 1:NX] { if (XGR[i] == g && XT[i] < last && (best == 0 || XT[i] > XT[best])) { best = i } }
+        if (best > 0) {
+            i = best; last = XT[i]
+            print sprintf("%.17g %.17g %.17g %d %.17g %.17g %.17g \"%s\"", XW[i], XE[i] > 0 ? XE[i] : NaN, XR[i], \
+                          XE[i] > ref_err, XLO[i], XHI[i], XT[i], pow10(XT[i]))
+            tmin = XT[i] < tmin ? XT[i] : tmin
+            tmax = XT[i] > tmax ? XT[i] : tmax
+            nunres = nunres + (XE[i] > ref_err ? 0 : 1)
+            nzero = nzero + (XE[i] > 0 ? 0 : 1)
+        }
+    }
+    print ""; print ""
+    xlab[g] = esc(extra_prefix . XGN[g]) . ", " . (tmin == tmax ? pow10(tmin) : sprintf("tol %s … %s", pow10(tmax), pow10(tmin)))
+}
+unset print
+XC(g) = XLC[(g - 1) % 4 + 1]
+XP(g) = XPT[(g - 1) % 4 + 1]
+# their plot clauses, spliced into the two plot commands as macros (empty without extra runs: a
+# "for [g = 1:0]" clause over a data block would still be read, with warnings)
+xwall = NXG == 0 ? "" : \
+    "for [g = 1:NXG] $X index (g - 1) using 1:2 with lines lc rgb XC(g) dt 2 lw 1.5 notitle, " . \
+    "for [g = 1:NXG] $X index (g - 1) using 1:2:5:6 with xerrorbars lc rgb XC(g) lw 1 ps 0 notitle, " . \
+    "for [g = 1:NXG] $X index (g - 1) using 1:($4 > 0.5 ? $2 : NaN) with points lc rgb XC(g) pt XP(g) ps 1.4 notitle, " . \
+    "for [g = 1:NXG] $X index (g - 1) using 1:($4 > 0.5 ? NaN : $2) with points lc rgb XC(g) pt 2 ps 1.6 lw 2 notitle, " . \
+    "for [g = 1:NXG] keyentry with linespoints lc rgb XC(g) dt 2 pt XP(g) ps 1.4 lw 1.5 title xlab[g], "
+xrhs = NXG == 0 ? "" : \
+    ", for [g = 1:NXG] $X index (g - 1) using 3:2 with lines lc rgb XC(g) dt 2 lw 1.5 notitle" . \
+    ", for [g = 1:NXG] $X index (g - 1) using 3:($4 > 0.5 ? $2 : NaN) with points lc rgb XC(g) pt XP(g) ps 1.4 notitle" . \
+    ", for [g = 1:NXG] $X index (g - 1) using 3:($4 > 0.5 ? NaN : $2) with points lc rgb XC(g) pt 2 ps 1.6 lw 2 notitle" . \
+    ", for [g = 1:NXG] $X index (g - 1) using 3:2:8 with labels offset char -0.5, char -0.6 right font \"sans,7\" tc rgb XC(g) notitle"
+
 # ---- bar chart: per target, each method's cheapest run that meets it ----
 NT = words(targets)
 array TG[NT]
@@ -184,6 +261,15 @@ do for [j = 1:NT] {
     do for [i = 1:N] { if (EMX[i] <= TG[j] && (best == 0 || W[i] < W[best])) { best = i } }
     cheap[j] = best == 0 || TG[j] <= ref_err ? "none" : short[GR[best]]
 }
+array xcheap[NT]                       # the cheapest extra run per target, with its ratio to chaoslab's cheapest
+do for [j = 1:NT] {
+    best = 0; cb = 0
+    do for [i = 1:NX] { if (XE[i] <= TG[j] && (best == 0 || XW[i] < XW[best])) { best = i } }
+    do for [i = 1:N] { if (EMX[i] <= TG[j] && (cb == 0 || W[i] < W[cb])) { cb = i } }
+    xcheap[j] = NX == 0 ? "" : (best == 0 || TG[j] <= ref_err ? esc(extra_prefix) . "none" : \
+                sprintf("%s at %s: %s%s", esc(extra_prefix . XN[best]), pow10(XT[best]), fmtms(XW[best]), \
+                        cb > 0 ? sprintf(" (%.0f× chaoslab's)", XW[best] / W[cb]) : ""))
+}
 
 # ---- axis ranges with room for the markers and labels at the edges ----
 xlo = 1e300; xhi = 0; ylo = ref_err > 0 ? ref_err : 1e300; yhi = 0; rlo = 1e300; rhi = 0
@@ -195,6 +281,14 @@ do for [i = 1:N] {
     yhi = EMX[i] > yhi ? EMX[i] : yhi
     rlo = RHS[i] > 0 && RHS[i] < rlo ? RHS[i] : rlo
     rhi = RHS[i] > rhi ? RHS[i] : rhi
+}
+do for [i = 1:NX] {
+    xlo = XLO[i] > 0 && XLO[i] < xlo ? XLO[i] : xlo
+    xhi = XHI[i] > xhi ? XHI[i] : xhi
+    ylo = XE[i] > 0 && XE[i] < ylo ? XE[i] : ylo
+    yhi = XE[i] > yhi ? XE[i] : yhi
+    rlo = XR[i] > 0 && XR[i] < rlo ? XR[i] : rlo
+    rhi = XR[i] > rhi ? XR[i] : rhi
 }
 if (yhi <= 0) { ylo = 1e-16; yhi = 1 }
 ylo = ylo / 4; yhi = yhi * 4
@@ -213,18 +307,20 @@ sub3 = npinned > 0 ? sprintf("%d of %d adaptive runs take ≤ 1.05 steps per out
                              npinned, nadapt, (t1 - t0) / (samples - 1)) : ""
 if (nunres > 0) { sub3 = sub3 . (sub3 ne "" ? "; " : "") . sprintf("%d run%s below the reference error (×)", nunres, nunres > 1 ? "s" : "") }
 if (nzero > 0) { sub3 = sub3 . (sub3 ne "" ? "; " : "") . sprintf("%d run%s with error 0 not shown (log axis)", nzero, nzero > 1 ? "s" : "") }
+sub4 = NXG == 0 ? "" : (extra_note ne "" ? extra_note : sprintf("dashed: %d further runs from %s, errors against the same reference", NX, esc(extra)))
 
 # ---- layout in pixels: title, two diagrams side by side, legend, bar chart ----
-keyrows = int((G + 4 + (nfixed > 0) + 2) / 3)     # methods and the marker meanings, three columns
+keyrows = int((G + NXG + 4 + (nfixed > 0) + 2) / 3)     # methods and the marker meanings, three columns
 Wd = 1400
-H = 1010 + 18 * keyrows
+TH = sub4 ne "" ? 16 : 0                          # a fourth line under the title
+H = 1010 + 18 * keyrows + TH
 set terminal pngcairo enhanced size Wd, H font "sans,11"
 set encoding utf8
 set output out
 set linetype 1 lc rgb "#1f77b4"; set linetype 2 lc rgb "#ff7f0e"; set linetype 3 lc rgb "#2ca02c"
 set linetype 4 lc rgb "#d62728"; set linetype 5 lc rgb "#9467bd"; set linetype 6 lc rgb "#8c564b"
 set linetype 7 lc rgb "#e377c2"; set linetype 8 lc rgb "#7f7f7f"; set linetype cycle 8
-ytop = 1 - 114.0 / H                              # below the title and its three lines
+ytop = 1 - (114.0 + TH) / H                       # below the title and its three (four) lines
 ybot = ytop - 430.0 / H
 keytop = ybot - 58.0 / H
 bartop = keytop - (18.0 * keyrows + 40) / H
@@ -233,6 +329,7 @@ set label 100 title at screen 0.5, screen 1 - 18.0 / H center font "sans,13" fro
 set label 101 sub1 at screen 0.5, screen 1 - 40.0 / H center font "sans,10" front
 set label 102 sub2 at screen 0.5, screen 1 - 56.0 / H center font "sans,10" front
 set label 103 sub3 at screen 0.5, screen 1 - 72.0 / H center font "sans,10" front
+set label 104 sub4 at screen 0.5, screen 1 - 88.0 / H center font "sans,10" front
 
 # ---- (1) error against wall time ----
 set tmargin at screen ytop
@@ -258,13 +355,13 @@ plot for [g = 1:G] $D index (g - 1) using 3:2:($1 - $3):(0) with vectors nohead 
      for [g = 1:G] $D index (g - 1) using 1:($5 > 0.5 ? $2 : NaN) with points lt g pt PT[g] ps 1.1 notitle, \
      for [g = 1:G] $D index (g - 1) using 1:($5 > 0.5 ? NaN : $2) with points lt g pt 2 ps 1.6 lw 2 notitle, \
      for [g = 1:G] $D index (g - 1) using 3:2 with points lt g pt PH[g] ps 1.1 lw 1.2 notitle, \
-     for [g = 1:G] keyentry with linespoints lt g pt PT[g] ps 1.1 lw 1.5 title lab[g], \
+     for [g = 1:G] keyentry with linespoints lt g pt PT[g] ps 1.1 lw 1.5 title lab[g], @xwall \
      keyentry with points lc rgb "black" pt 7 ps 1.1 title (reps > 1 ? sprintf("median wall time (bars: min..max of %d)", reps) : "wall time (one run)"), \
      keyentry with points lc rgb "black" pt 6 ps 1.1 lw 1.2 title "floor: RHS evaluations × one RHS evaluation", \
      keyentry with points lc rgb "black" pt 2 ps 1.6 lw 2 title "not resolved (below the reference error)", \
      keyentry with lines lc rgb "black" dt 3 lw 0.8 title "overhead: wall time - floor", \
      for [z = 1:(nfixed > 0)] keyentry with points lc rgb "black" pt 5 ps 1.1 title "fixed step (label: dt)"
-unset label 100; unset label 101; unset label 102; unset label 103
+unset label 100; unset label 101; unset label 102; unset label 103; unset label 104
 
 # ---- (2) error against RHS evaluations ----
 set lmargin at screen 0.565
@@ -277,7 +374,7 @@ unset key
 plot for [g = 1:G] $D index (g - 1) using 4:2 with lines lt g lw 1.5 notitle, \
      for [g = 1:G] $D index (g - 1) using 4:($5 > 0.5 ? $2 : NaN) with points lt g pt PT[g] ps 1.1 notitle, \
      for [g = 1:G] $D index (g - 1) using 4:($5 > 0.5 ? NaN : $2) with points lt g pt 2 ps 1.6 lw 2 notitle, \
-     for [g = 1:G] $D index (g - 1) using 4:2:10 with labels offset char 0.5, char 0.55 left font "sans,7" tc lt g notitle
+     for [g = 1:G] $D index (g - 1) using 4:2:10 with labels offset char 0.5, char 0.55 left font "sans,7" tc lt g notitle @xrhs
 unset object 1
 unset label 1
 unset arrow 1
@@ -295,7 +392,7 @@ set format y "%g"
 set xtics () scale 0 font "sans,9" offset 0, 0.3
 do for [j = 1:NT] {
     do for [g = 1:G] { set xtics add (short[g] ((j - 1) * (G + 1) + g)) }
-    set label 10 + j sprintf("{/:Bold error ≤ %s}: cheapest %s", pow10(TG[j]), cheap[j]) \
+    set label 10 + j sprintf("{/:Bold error ≤ %s}: cheapest %s", pow10(TG[j]), cheap[j]) . (xcheap[j] ne "" ? "; " . xcheap[j] : "") \
         at first (j - 1) * (G + 1) + (G + 1) / 2.0, screen 22.0 / H center font "sans,11"
 }
 set grid noxtics nomxtics ytics nomytics
