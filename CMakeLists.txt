@@ -77,7 +77,7 @@ endif()
 add_library(chaoslab_core STATIC
   src/status.c src/expr.c src/scene.c src/registry.c src/model.c
   src/system_spring_pendulum.c src/system_thesis_ivp.c
-  src/methods.c src/integrator_arkode_erk.c src/integrator_cvode.c src/integrator_gsl.c
+  src/methods.c src/nvector_small.c src/integrator_arkode_erk.c src/integrator_cvode.c src/integrator_gsl.c
   src/section.c src/lyapunov.c src/precision.c src/run.c src/output_hdf5.c)
 target_include_directories(chaoslab_core PUBLIC include)
 target_compile_definitions(chaoslab_core PRIVATE

@@ -271,6 +271,13 @@ extern const struct cl_engine cl_engine_arkode_erk;
 extern const struct cl_engine cl_engine_cvode;
 extern const struct cl_engine cl_engine_gsl;
 
+struct _generic_N_Vector; /* SUNDIALS' N_Vector and SUNContext, without its headers */
+struct _SUNContext;
+/* A SUNDIALS N_Vector of n doubles for small systems (nvector_small.c), NULL on failure. */
+struct _generic_N_Vector *cl_nvector_new(int n, struct _SUNContext *ctx);
+/* The data array of a cl_nvector_new vector or of any of its clones. */
+double *cl_nvector_data(struct _generic_N_Vector *v);
+
 /* Work around the SUNDIALS 6.4.1 false-FSAL bug: return the table to hand ARKODE (possibly with
  * one genuine FSAL stage appended), in *out (caller frees out->c/A/b/d via cl_tableau_free).
  * *fixed is set to 1 when the table was changed. */

@@ -9,7 +9,7 @@
 #include <arkode/arkode_butcher_erk.h>
 #include <arkode/arkode_erkstep.h>
 #include <math.h>
-#include <nvector/nvector_serial.h>
+#include <sundials/sundials_nvector.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,12 +44,12 @@ struct erk {
 static int erk_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 {
     struct erk *s = ud;
-    int rc = cl_model_rhs(t, NV_DATA_S(y), NV_DATA_S(ydot), s->m);
+    int rc = cl_model_rhs(t, cl_nvector_data(y), cl_nvector_data(ydot), s->m);
     if (rc != 0) {
         if (!s->rhs_failed) {
             s->rhs_failed = rc;
             s->rhs_fail_t = t;
-            memcpy(s->rhs_fail_y, NV_DATA_S(y), (size_t)s->m->neq * sizeof(double));
+            memcpy(s->rhs_fail_y, cl_nvector_data(y), (size_t)s->m->neq * sizeof(double));
         }
         return -1; /* unrecoverable: f is undefined there */
     }
@@ -60,11 +60,11 @@ static int erk_g(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
 {
     struct erk *s = ud;
     s->root_evals++;
-    int rc = cl_surface_roots(s->m, s->surf, s->nsurf, t, NV_DATA_S(y), g);
+    int rc = cl_surface_roots(s->m, s->surf, s->nsurf, t, cl_nvector_data(y), g);
     if (rc != 0 && !s->rhs_failed) {
         s->rhs_failed = rc;
         s->rhs_fail_t = t;
-        memcpy(s->rhs_fail_y, NV_DATA_S(y), (size_t)s->m->neq * sizeof(double));
+        memcpy(s->rhs_fail_y, cl_nvector_data(y), (size_t)s->m->neq * sizeof(double));
     }
     return rc ? -1 : 0;
 }
@@ -148,12 +148,11 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
     s->m = m;
     s->meth = meth;
     s->o = *o;
-    if (SUNContext_Create(NULL, &s->ctx) != 0 || !(s->y = N_VNew_Serial(m->neq, s->ctx))) {
+    if (SUNContext_Create(NULL, &s->ctx) != 0 || !(s->y = cl_nvector_new(m->neq, s->ctx))) {
         cl_error_set(e, CL_ERR_NOMEM, "cannot create the SUNDIALS context or vector");
         goto fail;
     }
-    memcpy(NV_DATA_S(s->y), y0, (size_t)m->neq * sizeof(double));
-    N_VEnableFusedOps_Serial(s->y, SUNTRUE);
+    memcpy(cl_nvector_data(s->y), y0, (size_t)m->neq * sizeof(double));
     if (!(s->mem = ERKStepCreate(erk_rhs, t0, s->y, s->ctx))) {
         cl_error_set(e, CL_ERR_SOLVER, "ERKStepCreate failed");
         goto fail;
@@ -269,7 +268,7 @@ static enum cl_status refine(struct erk *s, int k, double troot, int *tangency, 
     }
     ERKStepGetNumRhsEvals(s->helper, &after);
     s->helper_nfe_done += after - before;
-    memcpy(yc, NV_DATA_S(s->yh), (size_t)neq * sizeof *yc);
+    memcpy(yc, cl_nvector_data(s->yh), (size_t)neq * sizeof *yc);
     s->crossing.t = troot;
     if (cl_surface_henon(s->m, &s->surf[k], &s->crossing.t, yc) != 0 || fabs(s->crossing.t - troot) > fabs(h)) {
         /* s' = 0 at the root (a tangency the interpolant took for a crossing): not a crossing */
@@ -298,7 +297,7 @@ static int erk_crossing(void *p, struct cl_crossing *c)
 static enum cl_status erk_reset(void *p, double t, const double *y, struct cl_error *e)
 {
     struct erk *s = p;
-    memcpy(NV_DATA_S(s->y), y, (size_t)s->m->neq * sizeof(double));
+    memcpy(cl_nvector_data(s->y), y, (size_t)s->m->neq * sizeof(double));
     double h = 0;
     ERKStepGetCurrentStep(s->mem, &h); /* keep the step size: a reset would estimate it anew */
     if (ERKStepReset(s->mem, t, s->y) != 0 || (s->o.dt <= 0.0 && h > 0.0 && ERKStepSetInitStep(s->mem, h) != 0)) {
@@ -360,7 +359,7 @@ static enum cl_status erk_advance(void *p, double tout, double *t, double *y, st
             rc = cl_model_rhs_error(s->m, s->rhs_failed, s->rhs_fail_t, s->rhs_fail_y, e);
         } else if (flag == ARK_TOO_MUCH_WORK) {
             ERKStepGetDky(s->mem, tcur, 0, s->y);
-            cl_model_format_state(s->m, NV_DATA_S(s->y), st, sizeof st);
+            cl_model_format_state(s->m, cl_nvector_data(s->y), st, sizeof st);
             cl_error_set(e, CL_ERR_SOLVER,
                          "step budget exhausted: integrator.max_steps = %ld steps taken, the run got to t = %.17g "
                          "with step size %.3g (%s); if that step is tiny for this problem it is stiff for an "
@@ -368,14 +367,14 @@ static enum cl_status erk_advance(void *p, double tout, double *t, double *y, st
                          s->o.max_steps, tcur, h, st);
         } else {
             ERKStepGetDky(s->mem, tcur, 0, s->y);
-            cl_model_format_state(s->m, NV_DATA_S(s->y), st, sizeof st);
+            cl_model_format_state(s->m, cl_nvector_data(s->y), st, sizeof st);
             cl_error_set(e, CL_ERR_SOLVER, "ERKStep failed with %s at t = %.17g, step %.3g (%s)%s%s",
                          name ? name : "?", tcur, h, st, s->solver_msg[0] ? ": " : "", s->solver_msg);
         }
         free(name);
         return rc;
     }
-    memcpy(y, NV_DATA_S(s->y), (size_t)s->m->neq * sizeof(double));
+    memcpy(y, cl_nvector_data(s->y), (size_t)s->m->neq * sizeof(double));
     return CL_OK;
 }
 
