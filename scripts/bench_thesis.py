@@ -72,6 +72,18 @@ def solve(method, tol, t_eval):
     return sol
 
 
+def rhs_ns(f, y=(1.4, 0.3, 2.0, -0.2), n=20000, reps=3):
+    """Median ns per call of the right-hand side f(t, y, *ARGS) in a tight loop (shared by the bench scripts)."""
+    y = list(y)
+    best = []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            f(0.0, y, *ARGS)
+        best.append((time.perf_counter() - t0) / n * 1e9)
+    return statistics.median(best)
+
+
 def out(key, value):
     print(f"{key} {value}")
 
@@ -91,15 +103,7 @@ def main():
     out("runs", a.runs)
 
     # The Python RHS alone (what one of solve_ivp's nfev costs before the step overhead).
-    n = 200000
-    y = list(Y0)
-    best = []
-    for _ in range(5):
-        t0 = time.perf_counter()
-        for i in range(n):
-            dSdt(0.0, y, *ARGS)
-        best.append((time.perf_counter() - t0) / n * 1e9)
-    out("py_rhs_ns", f"{statistics.median(best):.1f}")
+    out("py_rhs_ns", f"{rhs_ns(dSdt, Y0, 200000, 5):.1f}")
 
     ref = solve("DOP853", a.ref_tol, t_eval)
     out("ref.method", "DOP853")

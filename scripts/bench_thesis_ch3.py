@@ -47,7 +47,7 @@ import scipy
 from scipy.integrate import DOP853, solve_ivp
 
 sys.dont_write_bytecode = True  # no scripts/__pycache__ from the import below
-from bench_thesis import ARGS, dSdt as dSdt_math, energy  # noqa: E402
+from bench_thesis import ARGS, dSdt as dSdt_math, energy, out, rhs_ns  # noqa: E402
 
 # ---- the thesis's workloads (Appendix A.2) ------------------------------------------------------
 F37_GAMMA0, F37_T_STOP, F37_SAMPLES, F37_TOL = 1.4, 10000.0, 1000000, 1e-13
@@ -97,24 +97,10 @@ def thesis_rhs():
     return dSdt, time.perf_counter() - t0
 
 
-def out(key, value):
-    print(f"{key} {value}", flush=True)
-
 
 def g(x):
     return f"{x:.3e}"
 
-
-def rhs_ns(f):
-    y = [1.4, 0.3, 2.0, -0.2]
-    n = 20000
-    best = []
-    for _ in range(3):
-        t0 = time.perf_counter()
-        for _ in range(n):
-            f(0.0, y, *ARGS)
-        best.append((time.perf_counter() - t0) / n * 1e9)
-    return statistics.median(best)
 
 
 def count_steps(y0, t_end, tol):

@@ -47,7 +47,7 @@ import scipy
 from scipy.integrate import solve_ivp
 
 sys.dont_write_bytecode = True  # no scripts/__pycache__ from the imports below
-from bench_thesis import ARGS, dSdt as dSdt_math  # noqa: E402
+from bench_thesis import ARGS, dSdt as dSdt_math, out, rhs_ns  # noqa: E402
 
 STEP, N_MEMBERS = 0.1, 32  # np.arange(0, np.pi, 0.1): 0, 0.1, ..., 3.1
 DT, DELTA0, TOL, BLOCKS = 0.1, 1e-8, 1e-10, 10
@@ -88,20 +88,6 @@ def error_estimate(logs, dt):
     return max(se, drift)
 
 
-def out(key, value):
-    print(f"{key} {value}", flush=True)
-
-
-def rhs_ns(f):
-    y = [1.4, 0.3, 2.0, -0.2]
-    n = 20000
-    best = []
-    for _ in range(3):
-        t0 = time.perf_counter()
-        for _ in range(n):
-            f(0.0, y, *ARGS)
-        best.append((time.perf_counter() - t0) / n * 1e9)
-    return statistics.median(best)
 
 
 def main():
