@@ -150,12 +150,17 @@ static int cmd_list(void)
            "  bifurcation  bifurcation.surface, .direction, .record: coordinates at every crossing after\n"
            "               time.transient, one row per crossing, the swept value first\n"
            "  sensitivity  sensitivity.threshold with a sweep of initial states: separation from member 0\n"
-           "  sweeps       any numeric key = range(start, stop, step) or [v1, v2, ...]\n");
+           "  lyapunov     lyapunov.exponents = k (tangent-linear system, QR every lyapunov.tau) or\n"
+           "               lyapunov.method = two_trajectory (the thesis's method): exponents with errors\n"
+           "  sweeps       initial.*, parameters.*, effect parameters, rtol, atol = range(a, b, step) or [v1, ...]\n"
+           "  precision    `chaoslab precision SCENE`: work-precision study of methods x tolerances\n");
     printf("\noutputs:\n"
            "  /trajectory   t, state, [work], energy, energy_rel_error, [energy_balance_error] at time.samples times\n"
            "  /section      t, state, direction (+1/-1) at each recorded crossing\n"
            "  /bifurcation  recorded coordinates at each crossing of the bifurcation surface\n"
            "  /separation   t, |x_i(t) - x_0(t)| per sweep member; /sensitivity: when it passed the threshold\n"
+           "  /lyapunov     lambda_1..k and error_1..k per member; /lyapunov_history: running estimates\n"
+           "  /precision    (chaoslab precision) wall time, RHS evaluations, errors per method and tolerance\n"
            "  (with a sweep every dataset starts with the swept key's value)\n");
     return 0;
 }
