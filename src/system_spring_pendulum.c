@@ -16,6 +16,7 @@
  *     V_g = g (m1 r1 cos(gamma - a) + m2 (r2 cos(theta - a) + M cos a)) to the energy.
  *   damping: viscous torques -c1 gamma_dot and -c2 theta_dot at the pivots.
  *   drive:   a torque A cos(omega t) on pendulum 1. */
+#define _GNU_SOURCE /* sincos */
 #include "chaoslab.h"
 
 #include <math.h>
@@ -51,10 +52,8 @@ struct geom {
 
 static void geometry(const double *y, const double *p, struct geom *g)
 {
-    g->sg = sin(y[G]);
-    g->cg = cos(y[G]);
-    g->st = sin(y[TH]);
-    g->ct = cos(y[TH]);
+    sincos(y[G], &g->sg, &g->cg); /* one argument reduction for both (glibc) */
+    sincos(y[TH], &g->st, &g->ct);
     g->sd = g->sg * g->ct - g->cg * g->st; /* sin(gamma - theta) */
     g->cd = g->cg * g->ct + g->sg * g->st; /* cos(gamma - theta) */
     double l2 = p[MM] * p[MM] + 2.0 * p[MM] * (p[R2] * g->ct - p[R1] * g->cg) + p[R1] * p[R1] +
