@@ -529,12 +529,15 @@ struct cl_precision_run {
     double max_de;              /* max |E - E0| / |E0| over the outputs */
     double floor;               /* rhs_evals x measured RHS cost [s] */
     int resolved;               /* err_max above the reference's own error */
+    double sect_err;            /* section scenes: max |dt|, |dx| of the crossings up to the horizon (-1: one missing) */
+    long sect_count;            /* crossings compared */
 };
 
 struct cl_precision {
     int nruns, repeats;
     struct cl_precision_run runs[CL_PRECISION_MAX];
-    double ref_error;           /* max |DOP853 - Fehlberg 8(7)| at ref_tol up to the horizon */
+    double ref_error;           /* max |DOP853 - GSL rk8pd| at ref_tol up to the horizon */
+    double ref_sect_error;      /* the same for the section points */
     double horizon;             /* errors are measured up to this time */
     double rhs_ns;              /* one RHS evaluation [ns], tight loop */
 };

@@ -586,7 +586,12 @@ static int cmd_precision(int argc, char **argv)
            sc->t_end, sc->samples, res->repeats);
     printf("  reference: dop853 at 1e-13, its own error %.2e (|dop853 - gsl_rk8pd|); errors measured up to t = %g%s\n",
            res->ref_error, res->horizon, res->horizon < sc->t_end ? " (beyond it the references disagree: chaos)" : "");
-    printf("  one RHS evaluation: %.1f ns (tight loop); floor = RHS evaluations x that\n\n", res->rhs_ns);
+    printf("  one RHS evaluation: %.1f ns (tight loop); floor = RHS evaluations x that\n", res->rhs_ns);
+    if (sc->has_section) {
+        printf("  section points: the k-th crossing against the reference's k-th, max |dt|, |dx| (reference's own: %.2e)\n",
+               res->ref_sect_error);
+    }
+    printf("\n");
     printf("  %-30s %-9s %10s %10s %9s %8s %9s %9s %10s %9s\n", "method", "tol / dt", "wall ms", "floor ms", "RHS", "steps",
            "rejected", "err_max", "err_end", "|dE/E0|");
     for (int j = 0; j < res->nruns; j++) {
@@ -595,9 +600,17 @@ static int cmd_precision(int argc, char **argv)
             printf("  %-30s %-9.1e failed: %.80s\n", r->method->name, r->tol, r->why);
             continue;
         }
-        printf("  %-30s %-9.1e %10.3f %10.3f %9ld %8ld %9ld %9.2e%s %10.2e %9.2e\n", r->method->name, r->tol,
+        printf("  %-30s %-9.1e %10.3f %10.3f %9ld %8ld %9ld %9.2e%s %10.2e %9.2e", r->method->name, r->tol,
                r->wall * 1e3, r->floor * 1e3, r->stats.rhs_evals, r->stats.steps, r->stats.failed, r->err_max,
                r->resolved ? " " : "*", r->err_end, r->max_de);
+        if (sc->has_section) {
+            if (r->sect_err < 0) {
+                printf("   section: a crossing missing");
+            } else {
+                printf("   section %.2e (%ld points)", r->sect_err, r->sect_count);
+            }
+        }
+        printf("\n");
     }
     printf("  (* not resolved: below the reference's own error)\n\n  cheapest per error target (Pareto front, median wall time):\n");
     for (int d = 3; d <= 12; d++) {

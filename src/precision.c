@@ -30,9 +30,32 @@ static double now(void)
 
 /* Integrate the scene's model with meth at tolerance tol (or fixed step dt) through the output
  * times; the states into Y (samples x dim). */
+/* Section crossings of one run (the scene's section surface and direction): t and the state. */
+struct xings {
+    double *d; /* n x (1 + dim) */
+    long n, cap;
+};
+
+static int xings_push(struct xings *x, double t, const double *y, int dim)
+{
+    if (x->n == x->cap) {
+        long cap = x->cap ? 2 * x->cap : 256;
+        double *d = realloc(x->d, (size_t)(cap * (dim + 1)) * sizeof *d);
+        if (!d) {
+            return -1;
+        }
+        x->d = d;
+        x->cap = cap;
+    }
+    x->d[x->n * (dim + 1)] = t;
+    memcpy(x->d + x->n * (dim + 1) + 1, y, (size_t)dim * sizeof *y);
+    x->n++;
+    return 0;
+}
+
 static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_method *meth, double tol, double dt,
                                  int exact, double *Y, struct cl_stats *st, double *wall, double *max_de,
-                                 struct cl_error *e)
+                                 struct xings *X, struct cl_error *e)
 {
     struct cl_model m;
     cl_scene_model(sc, &m);
@@ -40,7 +63,8 @@ static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_meth
     m.ntan = m.twin = 0;
     m.neq = sc->sys->dim;
     const struct cl_engine *eng = cl_registry_engine(meth->engine);
-    struct cl_integrator_opts o = {tol, tol, dt, sc->max_steps, exact, sc->h0, (int)sc->max_order, 0, NULL};
+    struct cl_integrator_opts o = {tol, tol, dt, sc->max_steps, exact, sc->h0, (int)sc->max_order,
+                                   sc->has_section ? 1 : 0, sc->has_section ? &sc->section : NULL};
     int n = sc->sys->dim;
     double y[CL_MAX_NEQ] = {0}, t = sc->t_start, span = sc->t_end - sc->t_start;
     memcpy(y, sc->initial, (size_t)n * sizeof *y);
@@ -55,7 +79,13 @@ static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_meth
     memcpy(Y, y, (size_t)n * sizeof *y);
     for (long k = 1; k < sc->samples && rc == CL_OK; k++) {
         double tout = k == sc->samples - 1 ? sc->t_end : sc->t_start + span * (double)k / (double)(sc->samples - 1);
-        rc = eng->advance(s, tout, &t, y, e);
+        struct cl_crossing c;
+        while ((rc = eng->advance(s, tout, &t, y, e)) == CL_OK && eng->crossing(s, &c)) {
+            if ((sc->section.direction == 0 || c.direction == sc->section.direction) &&
+                c.t >= sc->t_start + sc->transient && X && xings_push(X, c.t, c.y, n) != 0) {
+                rc = cl_error_set(e, CL_ERR_NOMEM, "out of memory for crossings");
+            }
+        }
         memcpy(Y + k * n, y, (size_t)n * sizeof *y);
         if (!isnan(e0)) {
             double E = cl_model_energy(&m, y);
@@ -117,8 +147,9 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
     double wall, de;
     enum cl_status rc;
     const struct cl_method *ra = cl_registry_method("dop853"), *rb = cl_registry_method("gsl_rk8pd");
-    if ((rc = trajectory(sc, ra, po->ref_tol, 0, 1, R1, &st, &wall, &de, e)) != CL_OK ||
-        (rc = trajectory(sc, rb, po->ref_tol, 0, 1, R2, &st, &wall, &de, e)) != CL_OK) {
+    struct xings XR = {0}, XR2 = {0}, XY = {0};
+    if ((rc = trajectory(sc, ra, po->ref_tol, 0, 1, R1, &st, &wall, &de, &XR, e)) != CL_OK ||
+        (rc = trajectory(sc, rb, po->ref_tol, 0, 1, R2, &st, &wall, &de, &XR2, e)) != CL_OK) {
         goto done;
     }
     /* the horizon: the last output before the two references first disagree by ref_agree */
@@ -137,6 +168,12 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
     }
     out->ref_error = ref_err;
     out->horizon = sc->t_start + (sc->t_end - sc->t_start) * (double)horizon / (double)(S - 1);
+    out->ref_sect_error = 0;
+    for (long k = 0; sc->has_section && k < XR.n && k < XR2.n && XR.d[k * (n + 1)] <= out->horizon; k++) {
+        for (int i = 0; i <= n; i++) {
+            out->ref_sect_error = fmax(out->ref_sect_error, fabs(XR.d[k * (n + 1) + i] - XR2.d[k * (n + 1) + i]));
+        }
+    }
     out->rhs_ns = rhs_cost(sc, R1);
     int nr = po->nruns;
     if (nr > CL_PRECISION_MAX) {
@@ -157,7 +194,8 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
             p->fixed = fixed;
             struct cl_error e2 = {CL_OK, ""};
             /* exact outputs for every method, so the interpolant is not what is measured */
-            rc = trajectory(sc, me, fixed ? 0 : tol, fixed ? tol : 0, 1, Y, &st, &wall, &de, &e2);
+            XY.n = 0;
+            rc = trajectory(sc, me, fixed ? 0 : tol, fixed ? tol : 0, 1, Y, &st, &wall, &de, &XY, &e2);
             if (rc != CL_OK) {
                 p->failed = 1;
                 snprintf(p->why, sizeof p->why, "%s", e2.msg);
@@ -177,6 +215,19 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
                 }
                 p->err_max = emax;
                 p->err_end = eend;
+                /* Section points up to the horizon: the k-th crossing against the reference's k-th. */
+                p->sect_count = 0;
+                p->sect_err = 0;
+                for (long k = 0; sc->has_section && k < XR.n && XR.d[k * (n + 1)] <= out->horizon; k++) {
+                    if (k >= XY.n) {
+                        p->sect_err = -1.0; /* a crossing missing */
+                        break;
+                    }
+                    for (int i = 0; i <= n; i++) {
+                        p->sect_err = fmax(p->sect_err, fabs(XY.d[k * (n + 1) + i] - XR.d[k * (n + 1) + i]));
+                    }
+                    p->sect_count++;
+                }
                 p->max_de = de;
                 p->stats = st;
                 p->resolved = emax > ref_err;
@@ -200,6 +251,9 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
     }
     out->repeats = reps;
 done:
+    free(XR.d);
+    free(XR2.d);
+    free(XY.d);
     free(R1);
     free(R2);
     free(Y);
@@ -211,9 +265,9 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
 {
     static const char *cols[] = {"method_index", "tol_or_dt", "fixed", "wall", "wall_min", "wall_max",
                                  "rhs_evals", "steps", "rejected", "err_end", "err_max", "max_energy_error",
-                                 "floor", "resolved"};
+                                 "floor", "resolved", "section_err", "section_points"};
     static const char *units[] = {"1", "1 or s", "1", "s", "s", "s", "1", "1", "1", "state units", "state units",
-                                  "1", "s", "1"};
+                                  "1", "s", "1", "s and state units", "1"};
     char tmp[CL_PATH_MAX + 32], names[4096] = "";
     size_t nn = 0;
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -221,7 +275,7 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
     if (!h) {
         return e->code;
     }
-    struct cl_h5_table *t = cl_h5_table_create(h, "/precision", 14, cols, units,
+    struct cl_h5_table *t = cl_h5_table_create(h, "/precision", 16, cols, units,
                                                "one row per method and tolerance (or fixed step): cost and measured error",
                                                256, e);
     enum cl_status st = t ? CL_OK : e->code;
@@ -236,9 +290,9 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
         if (r->failed) {
             continue;
         }
-        double row[14] = {idx, r->tol, r->fixed, r->wall, r->wall_min, r->wall_max, (double)r->stats.rhs_evals,
+        double row[16] = {idx, r->tol, r->fixed, r->wall, r->wall_min, r->wall_max, (double)r->stats.rhs_evals,
                           (double)r->stats.steps, (double)r->stats.failed, r->err_end, r->err_max,
-                          isnan(r->max_de) ? 0.0 : r->max_de, r->floor, r->resolved};
+                          isnan(r->max_de) ? 0.0 : r->max_de, r->floor, r->resolved, r->sect_err, (double)r->sect_count};
         st = cl_h5_table_append(t, row, e);
     }
     if (t) {
@@ -251,6 +305,10 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
     if (st == CL_OK) {
         if (cl_h5_attr_string(h, "/precision", "method_names", names, e) != CL_OK ||
             cl_h5_attr_double(h, "/precision", "reference_error", p->ref_error, e) != CL_OK ||
+            cl_h5_attr_double(h, "/precision", "reference_section_error", p->ref_sect_error, e) != CL_OK ||
+            cl_h5_attr_string(h, "/precision", "section_err",
+                              "max over the crossings up to the horizon of |t - t_ref| and |x - x_ref| (the k-th against "
+                              "the reference's k-th); -1: a crossing of the reference is missing", e) != CL_OK ||
             cl_h5_attr_double(h, "/precision", "horizon", p->horizon, e) != CL_OK ||
             cl_h5_attr_double(h, "/precision", "rhs_ns", p->rhs_ns, e) != CL_OK ||
             cl_h5_attr_long(h, "/precision", "repeats", p->repeats, e) != CL_OK ||
