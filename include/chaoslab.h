@@ -362,6 +362,10 @@ struct cl_scene {
     double lyap_delta0;              /* lyapunov.delta0: two-trajectory separation (default 1e-8) */
     double lyap_target;              /* lyapunov.target_error: stop when error_1 <= it (0 = off) */
     long lyap_blocks;                /* lyapunov.blocks: blocks for the error estimate (default 10) */
+    char prec_methods[256];          /* precision.methods: methods of `chaoslab precision` */
+    char prec_tols[128];             /* precision.tols: its tolerances */
+    char prec_dts[128];              /* precision.dts: its steps for fixed-step methods */
+    long prec_repeats;               /* precision.repeats: timed repeats, interleaved (default 5) */
     char sweep_key[96];              /* the swept key ("" = no sweep) */
     char sweep_text[256];            /* its value as written, e.g. "range(0, pi, 0.1)" */
     int sweep_n;                     /* members (0 = no sweep) */

@@ -451,8 +451,8 @@ static void help_precision(void)
            "reference's own error: smaller errors are marked not resolved), measured up to the horizon\n"
            "where the two references agree to 1e-9 (chaotic orbits). Prints the table and the cheapest\n"
            "method per error target (the Pareto front); writes /precision (default SCENE_precision.h5).\n"
-           "Defaults: --methods dop853,rk45,verner65,fehlberg78,rk8pd,cvode_adams\n"
-           "          --tols 1e-4,1e-6,1e-8,1e-10,1e-12  --dts 0.02,0.01,0.005  --repeat 5\n");
+           "The lists and the repeats come from the scene's [precision] keys (precision.methods, .tols, .dts,\n"
+           ".repeats; see `chaoslab run --help` for their defaults); the options override them.\n");
 }
 
 static int split_list(const char *arg, char parts[][64], int max)
@@ -475,10 +475,9 @@ static int split_list(const char *arg, char parts[][64], int max)
 
 static int cmd_precision(int argc, char **argv)
 {
-    const char *scene = NULL, *out = NULL, *mlist = "dop853,rk45,verner65,fehlberg78,rk8pd,cvode_adams";
-    const char *tlist = "1e-4,1e-6,1e-8,1e-10,1e-12", *dlist = "0.02,0.01,0.005";
+    const char *scene = NULL, *out = NULL, *mlist = NULL, *tlist = NULL, *dlist = NULL; /* NULL: the scene's */
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    int nsets = 0, repeats = 5;
+    int nsets = 0, repeats = 0;
     struct cl_error e = {CL_OK, ""};
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
@@ -532,6 +531,10 @@ static int cmd_precision(int argc, char **argv)
         return rc;
     }
     free(sets);
+    mlist = mlist ? mlist : sc->prec_methods;
+    tlist = tlist ? tlist : sc->prec_tols;
+    dlist = dlist ? dlist : sc->prec_dts;
+    repeats = repeats ? repeats : (int)sc->prec_repeats;
     char ms[32][64], ts[32][64], ds[32][64];
     int nm = split_list(mlist, ms, 32), nt = split_list(tlist, ts, 32), nd = split_list(dlist, ds, 32);
     for (int i = 0; i < nm; i++) {

@@ -92,6 +92,14 @@ const struct cl_key cl_scene_keys[] = {
      "stop a run early when the error of lambda_1 falls to this (0 = run to time.end)"},
     {"lyapunov", "blocks", CL_T_LONG, OFF(lyap_blocks), "10", "1", NULL, 2, 0,
      "blocks of the counted time for the error estimate (standard error of block means)"},
+    {"precision", "methods", CL_T_STRING, OFF(prec_methods), "dop853,rk45,verner65,fehlberg78,rk8pd,cvode_adams", "",
+     NULL, 0, 0, "`chaoslab precision`: the methods compared (comma-separated)"},
+    {"precision", "tols", CL_T_STRING, OFF(prec_tols), "1e-4,1e-6,1e-8,1e-10,1e-12", "1", NULL, 0, 0,
+     "`chaoslab precision`: tolerances (rtol = atol) of the adaptive methods"},
+    {"precision", "dts", CL_T_STRING, OFF(prec_dts), "0.02,0.01,0.005", "s", NULL, 0, 0,
+     "`chaoslab precision`: steps of the fixed-step methods"},
+    {"precision", "repeats", CL_T_LONG, OFF(prec_repeats), "5", "1", NULL, 1, 0,
+     "`chaoslab precision`: timed repeats of every run, interleaved across runs (at most 64)"},
     {"output", "file", CL_T_STRING, OFF(out_file), "", "", NULL, 0, 0,
      "HDF5 output file; default: the scene's name with .h5, in the current directory"},
     {"output", "trajectory", CL_T_CHOICE, OFF(traj_mode), "auto", "", "auto|on|off",  0, 0,
@@ -802,6 +810,11 @@ static int resolve_analyses(struct cl_scene *sc, char *key, size_t kl, char *wha
     snprintf(key, kl, "integrator.max_order");
     if (sc->max_order > 12) {
         snprintf(what, wl, "%ld is too large (expected 0 .. 12; BDF allows 1 .. 5)", sc->max_order);
+        return -1;
+    }
+    snprintf(key, kl, "precision.repeats");
+    if (sc->prec_repeats > 64) {
+        snprintf(what, wl, "%ld is too large (expected 1 .. 64)", sc->prec_repeats);
         return -1;
     }
     snprintf(key, kl, "lyapunov.blocks");
