@@ -113,8 +113,6 @@ struct cl_system {
 };
 
 int cl_system_nparams(const struct cl_system *sys);
-int cl_system_neffects(const struct cl_system *sys);
-int cl_effect_nparams(const struct cl_effect *eff);
 
 /* ===== Model: a system with parameter values and the enabled effects (model.c) ===== */
 
@@ -151,7 +149,6 @@ int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m)
 /* Energy including conservative effects; NAN if the system has none. */
 double cl_model_energy(const struct cl_model *m, const double *y);
 int cl_model_has_energy(const struct cl_model *m);
-int cl_model_has_power(const struct cl_model *m); /* some enabled effect is non-conservative */
 /* "gamma = 1.5, gamma_dot = ..." for error messages. */
 void cl_model_format_state(const struct cl_model *m, const double *y, char *buf, size_t len);
 

@@ -103,6 +103,19 @@ def g(x):
 
 
 
+def load_thesis_rhs():
+    """The thesis's sympy-lambdified RHS (Appendix A.2), or None without sympy; prints the versions."""
+    try:
+        import sympy
+    except ImportError:
+        out("sympy_version", "none")
+        return None
+    out("sympy_version", sympy.__version__)
+    f, setup = thesis_rhs()
+    out("sympy_setup_s", f"{setup:.2f}")
+    return f
+
+
 def count_steps(y0, t_end, tol):
     """scipy's DOP853 stepped by hand (math RHS, no dense output): steps (solve_ivp does not report
     them), nfev, and max |E - E0| / |E0| over the step ends (free of interpolation error)."""
@@ -355,14 +368,9 @@ def main():
     rhss = {}
     for name in a.rhs.split(","):
         if name == "thesis":
-            try:
-                import sympy
-            except ImportError:
-                out("sympy_version", "none")
+            f = load_thesis_rhs()
+            if f is None:
                 continue
-            out("sympy_version", sympy.__version__)
-            f, setup = thesis_rhs()
-            out("sympy_setup_s", f"{setup:.2f}")
             d = np.array(f(0.0, [1.4, 0.3, 2.0, -0.2], *ARGS), float) - dSdt_math(0.0, [1.4, 0.3, 2.0, -0.2], *ARGS)
             out("rhs.thesis_vs_math", g(np.max(np.abs(d))))
             rhss["thesis"] = f

@@ -128,15 +128,10 @@ def main():
         if name in rhss:
             continue
         if name == "thesis":
-            try:
-                import sympy
-            except ImportError:
-                out("sympy_version", "none")
+            from bench_thesis_ch3 import load_thesis_rhs
+            f = load_thesis_rhs()
+            if f is None:
                 continue
-            from bench_thesis_ch3 import thesis_rhs
-            out("sympy_version", sympy.__version__)
-            f, setup = thesis_rhs()
-            out("sympy_setup_s", f"{setup:.2f}")
             rhss["thesis"] = f
         elif name == "math":
             rhss["math"] = dSdt_math

@@ -160,15 +160,6 @@ int cl_model_has_energy(const struct cl_model *m)
     return m->sys->energy != NULL;
 }
 
-int cl_model_has_power(const struct cl_model *m)
-{
-    for (int i = 0; i < m->n_active; i++) {
-        if (m->active[i]->power) {
-            return 1;
-        }
-    }
-    return 0;
-}
 
 double cl_model_energy(const struct cl_model *m, const double *y)
 {

@@ -84,20 +84,4 @@ int cl_system_nparams(const struct cl_system *sys)
     return n;
 }
 
-int cl_system_neffects(const struct cl_system *sys)
-{
-    int n = 0;
-    while (sys->effects && sys->effects[n].name) {
-        n++;
-    }
-    return n;
-}
 
-int cl_effect_nparams(const struct cl_effect *eff)
-{
-    int n = 0;
-    while (eff->params[n].name) {
-        n++;
-    }
-    return n;
-}

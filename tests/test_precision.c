@@ -6,6 +6,13 @@
 
 #include <string.h>
 
+static void study_defaults(struct cl_precision_opts *po)
+{
+    po->repeats = 1;
+    po->ref_tol = 1e-13;
+    po->ref_agree = 1e-9;
+}
+
 static const char *fig26 = "[initial]\ngamma = 1.82\ntheta = pi\n[time]\nend = 10\nsamples = 2\n";
 
 /* With error-per-step control and an embedding of order p, the controller picks h ~ tol^(1/(p+1))
@@ -32,9 +39,7 @@ static void test_rates(void)
             po.values[po.nruns++] = tols[j];
         }
     }
-    po.repeats = 1;
-    po.ref_tol = 1e-13;
-    po.ref_agree = 1e-9;
+    study_defaults(&po);
     if (cl_precision_study(&sc, &po, &res, &e) != CL_OK) {
         check_true(0, "study: %s", e.msg);
         return;
@@ -71,9 +76,7 @@ static void test_chaotic_horizon(void)
     po.methods[0] = cl_registry_method("dop853");
     po.values[0] = 1e-8;
     po.nruns = 1;
-    po.repeats = 1;
-    po.ref_tol = 1e-13;
-    po.ref_agree = 1e-9;
+    study_defaults(&po);
     if (cl_precision_study(&sc, &po, &res, &e) != CL_OK) {
         check_true(0, "study: %s", e.msg);
         return;
