@@ -56,6 +56,23 @@ static int erk_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
     return 0;
 }
 
+/* Error weights 1 / (rtol |y_i| + atol): ARKODE's own (arkEwtSetSS) in one pass instead of four
+ * vector operations (abs, scale, add constant, invert), the same floating-point result. */
+static int erk_ewt(N_Vector y, N_Vector w, void *ud)
+{
+    struct erk *s = ud;
+    const double *yd = cl_nvector_data(y);
+    double *wd = cl_nvector_data(w);
+    for (int i = 0; i < s->m->neq; i++) {
+        double d = s->o.rtol * fabs(yd[i]) + s->o.atol;
+        if (!(d > 0.0)) {
+            return -1;
+        }
+        wd[i] = 1.0 / d;
+    }
+    return 0;
+}
+
 static int erk_g(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
 {
     struct erk *s = ud;
@@ -178,7 +195,7 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
                      meth->name);
         goto fail;
     } else {
-        flag = ERKStepSStolerances(s->mem, o->rtol, o->atol);
+        flag = ERKStepWFtolerances(s->mem, erk_ewt);
     }
     if (flag != 0) {
         cl_error_set(e, CL_ERR_SOLVER, "setting the step mode failed: %s", s->solver_msg);

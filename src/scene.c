@@ -37,7 +37,7 @@
 const struct cl_key cl_scene_keys[] = {
     {"", "system", CL_T_STRING, OFF(system), "spring_pendulum", "", NULL, 0, 0,
      "the dynamical system (see `chaoslab list`)"},
-    {"integrator", "method", CL_T_STRING, OFF(method), "dop853", "", NULL, 0, 0,
+    {"integrator", "method", CL_T_STRING, OFF(method), "vern98", "", NULL, 0, 0,
      "integration method, SUNDIALS name or alias (see `chaoslab list`)"},
     {"integrator", "rtol", CL_T_DOUBLE, OFF(rtol), "1e-10", "1", NULL, CL_RTOL_MIN, 0,
      "relative tolerance (adaptive methods), >= 1e-15"},

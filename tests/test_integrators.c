@@ -97,6 +97,137 @@ static int embedded_method(const struct cl_method *meth, struct cl_method *em, s
     return 0;
 }
 
+/* ---- Order conditions (Butcher): a table has order q iff b . Phi(t) = 1 / gamma(t) for every
+ * rooted tree t with at most q nodes, Phi the elementary-weight vector over the stages. The
+ * trees come from Beyer and Hedetniemi's level-sequence generator (SIAM J. Comput. 9 (1980)
+ * 706-712), each once; their counts 1, 1, 2, 4, 9, 20, 48, 115, 286 are checked too. ---- */
+#define OC_MAXN 10
+#define OC_MAXS 24
+
+/* Residual max over the trees with n nodes of |b . Phi(t) gamma(t) - 1| (relative). */
+static double oc_residual(int s, const double *A, const double *b, int n, int *ntrees)
+{
+    int L[OC_MAXN]; /* level sequence, root at level 1: the path 1, 2, ..., n first */
+    for (int i = 0; i < n; i++) {
+        L[i] = i + 1;
+    }
+    double worst = 0;
+    *ntrees = 0;
+    for (;;) {
+        /* the tree: parent of i = the last j < i one level up; post-order via reverse index */
+        double v[OC_MAXN][OC_MAXS];
+        int size[OC_MAXN];
+        for (int i = 0; i < n; i++) {
+            size[i] = 1;
+            for (int k = 0; k < s; k++) {
+                v[i][k] = 1.0;
+            }
+        }
+        double gamma = 1.0;
+        for (int i = n - 1; i >= 0; i--) {
+            gamma *= size[i];
+            if (i == 0) {
+                break;
+            }
+            int par = i - 1;
+            while (L[par] != L[i] - 1) {
+                par--;
+            }
+            size[par] += size[i];
+            for (int k = 0; k < s; k++) { /* v[par] *= A v[i] */
+                double a = 0;
+                for (int j = 0; j < s; j++) {
+                    a += A[k * s + j] * v[i][j];
+                }
+                v[par][k] *= a;
+            }
+        }
+        double phi = 0;
+        for (int k = 0; k < s; k++) {
+            phi += b[k] * v[0][k];
+        }
+        worst = fmax(worst, fabs(phi * gamma - 1.0));
+        ++*ntrees;
+        /* successor: p = last index with level > 2, q = last index before p one level up */
+        int pp = n - 1;
+        while (pp > 0 && L[pp] <= 2) {
+            pp--;
+        }
+        if (pp <= 0) {
+            break;
+        }
+        int q = pp - 1;
+        while (L[q] != L[pp] - 1) {
+            q--;
+        }
+        for (int i = pp; i < n; i++) {
+            L[i] = L[i - (pp - q)];
+        }
+    }
+    return worst;
+}
+
+/* Every Runge-Kutta table (chaoslab's and ARKODE's) satisfies the conditions of its stated
+ * order q to round-off and fails some of order q + 1 (so q is not understated), and the same for
+ * its embedding and p. Round-off: the sums run over up to 16 stages with |a_ij| <= 36. */
+static void test_order_conditions(void)
+{
+    static const int counts[OC_MAXN] = {1, 1, 2, 4, 9, 20, 48, 115, 286, 719};
+    for (int n = 1; n <= OC_MAXN; n++) {
+        double A1 = 0, b1 = 1;
+        int nt = 0;
+        oc_residual(1, &A1, &b1, n, &nt);
+        check_true(nt == counts[n - 1], "order conditions: %d rooted trees with %d nodes (want %d)", nt, n,
+              counts[n - 1]);
+    }
+    for (int i = 0; cl_methods[i].name; i++) {
+        const struct cl_method *m = &cl_methods[i];
+        if (m->engine != CL_ENGINE_ARKODE_ERK) {
+            continue;
+        }
+        struct cl_tableau tab = {0};
+        double *store[4] = {NULL, NULL, NULL, NULL};
+        const double *b = NULL;
+        if (m->tab) {
+            tab = *m->tab;
+        } else { /* an ARKODE table: a copy */
+            ARKodeButcherTable B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)m->arkode_table);
+            int ns = B->stages;
+            double *A = store[0] = calloc((size_t)(ns * ns), sizeof *A);
+            double *bd = store[1] = calloc((size_t)(2 * ns), sizeof *bd);
+            for (int r = 0; r < ns; r++) {
+                for (int c = 0; c < ns; c++) {
+                    A[r * ns + c] = B->A[r][c];
+                }
+                bd[r] = B->b[r];
+                bd[ns + r] = B->p > 0 ? B->d[r] : 0.0;
+            }
+            tab = (struct cl_tableau){ns, B->q, B->p, NULL, A, bd, bd + ns};
+            ARKodeButcherTable_Free(B);
+        }
+        b = tab.b;
+        for (int pass = 0; pass < 2 && tab.s <= OC_MAXS; pass++) {
+            int order = pass ? m->p : m->q, nt;
+            const double *w = pass ? tab.d : b;
+            if (pass && m->p <= 0) {
+                break;
+            }
+            double in = 0;
+            for (int n = 1; n <= order; n++) {
+                in = fmax(in, oc_residual(tab.s, tab.A, w, n, &nt));
+            }
+            double out = order < OC_MAXN ? oc_residual(tab.s, tab.A, w, order + 1, &nt) : 1;
+            check_true(in < 1e-12, "%s%s: order conditions up to order %d hold (max relative residual %.1e)",
+                  m->name, pass ? " (embedding)" : "", order, in);
+            check_true(out > 1e-6, "%s%s: some order-%d condition fails (max relative residual %.1e)", m->name,
+                  pass ? " (embedding)" : "", order + 1, out);
+        }
+        for (int k = 0; k < 4; k++) {
+            free(store[k]);
+        }
+    }
+}
+
 static void test_orders(void)
 {
     for (int i = 0; cl_methods[i].name; i++) {
@@ -113,9 +244,13 @@ static void test_orders(void)
             struct cl_tableau tab;
             double *store[3];
             embedded_method(m, &em, &tab, store);
+            /* Embeddings are built to estimate the main method's error, so their order-(p+1) terms
+             * are large and the observed order approaches p from above (vern98: 8.3 at the
+             * round-off floor); test_order_conditions pins the order exactly. */
             double qe = observed_order(&em, &err, &n);
-            check_abs(qe, m->p, 0.2, "%s: observed order of the embedded method (error %.2e at %d steps)",
-                      m->name, err, n);
+            check_true(qe > m->p - 0.2 && qe < m->p + 0.5,
+                  "%s: observed order of the embedded method %.2f in [p - 0.2, p + 0.5], p = %d "
+                  "(error %.2e at %d steps)", m->name, qe, m->p, err, n);
             for (int k = 0; k < 3; k++) {
                 free(store[k]);
             }
@@ -207,6 +342,7 @@ static void test_output_modes(void)
 int main(void)
 {
     test_fsal_detection();
+    test_order_conditions();
     test_orders();
     test_output_modes();
     return check_summary();

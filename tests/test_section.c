@@ -193,7 +193,7 @@ static void test_threads(void)
  * 1e-13, stopped exactly at each crossing time. */
 static void test_independent(void)
 {
-    const char *text = "[initial]\ngamma = 1.4\ntheta = pi\n[integrator]\nrtol = 1e-10\natol = 1e-10\n"
+    const char *text = "[initial]\ngamma = 1.4\ntheta = pi\n[integrator]\nmethod = dop853\nrtol = 1e-10\natol = 1e-10\n"
                        "[time]\nend = 100\n[section]\nsurface = gamma = 0\n";
     struct cl_scene sc;
     struct cl_run_result r;
