@@ -530,8 +530,9 @@ struct cl_precision_run {
     double max_de;              /* max |E - E0| / |E0| over the outputs */
     double floor;               /* rhs_evals x measured RHS cost [s] */
     int resolved;               /* err_max above the reference's own error */
-    double sect_err;            /* section scenes: max |dt|, |dx| of the crossings up to the horizon (-1: one missing) */
+    double sect_err;            /* section scenes: max |dt|, |dx| of the crossings up to the horizon, matched in time */
     long sect_count;            /* crossings compared */
+    long sect_missed;           /* crossings without a partner (either run) */
 };
 
 struct cl_precision {
@@ -539,6 +540,7 @@ struct cl_precision {
     struct cl_precision_run runs[CL_PRECISION_MAX];
     double ref_error;           /* max |DOP853 - GSL rk8pd| at ref_tol up to the horizon */
     double ref_sect_error;      /* the same for the section points */
+    long ref_sect_missed;       /* crossings the two references do not share */
     double horizon;             /* errors are measured up to this time */
     double rhs_ns;              /* one RHS evaluation [ns], tight loop */
 };

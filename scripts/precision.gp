@@ -71,7 +71,7 @@ if (hdr eq "") {
     exit status 1
 }
 want = "# method_index tol_or_dt fixed wall wall_min wall_max rhs_evals steps rejected err_end err_max max_energy_error floor resolved"
-# the first 14 columns are what this script draws (section_err, section_points may follow)
+# the first 14 columns are what this script draws (section_err, section_points, section_missed may follow)
 if (hdr[1:strlen(want)] ne want) {
     print sprintf("precision.gp: unexpected columns in /precision of %s:\n  %s\n  expected\n  %s", file, hdr, want)
     exit status 1

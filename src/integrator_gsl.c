@@ -29,6 +29,7 @@ struct gslint {
     gsl_odeiv2_evolve *ev;              /* owned */
     gsl_odeiv2_driver *drv;             /* msadams only: multistep steppers need GSL's driver, owned */
     double t, h;                        /* current time, next step */
+    long count_done, failed_done;       /* step attempts and failures before the last reset */
     double y[CL_MAX_NEQ];
     double t_prev, y_prev[CL_MAX_NEQ];  /* the start of the last step */
     gsl_odeiv2_step *bstep;             /* stepper for the Brent search, owned */
@@ -345,6 +346,9 @@ static enum cl_status gsl_reset(void *p, double t, const double *y, struct cl_er
 {
     struct gslint *s = p;
     (void)e;
+    const gsl_odeiv2_evolve *ev = s->drv ? s->drv->e : s->ev;
+    s->count_done += (long)ev->count; /* GSL's reset zeroes its counters */
+    s->failed_done += (long)ev->failed_steps;
     s->t = t;
     memcpy(s->y, y, (size_t)s->m->neq * sizeof *y);
     if (s->drv) {
@@ -364,9 +368,9 @@ static void gsl_stats(void *p, struct cl_stats *st)
     struct gslint *s = p;
     memset(st, 0, sizeof *st);
     const gsl_odeiv2_evolve *ev = s->drv ? s->drv->e : s->ev;
-    st->steps = (long)ev->count - (long)ev->failed_steps;
-    st->attempts = (long)ev->count;
-    st->failed = (long)ev->failed_steps;
+    st->attempts = s->count_done + (long)ev->count;
+    st->failed = s->failed_done + (long)ev->failed_steps;
+    st->steps = st->attempts - st->failed;
     st->rhs_evals = s->m->nrhs;
     st->crossings = s->ncross;
     st->suspect = s->suspect;

@@ -591,8 +591,9 @@ static int cmd_precision(int argc, char **argv)
            res->ref_error, res->horizon, res->horizon < sc->t_end ? " (beyond it the references disagree: chaos)" : "");
     printf("  one RHS evaluation: %.1f ns (tight loop); floor = RHS evaluations x that\n", res->rhs_ns);
     if (sc->has_section) {
-        printf("  section points: the k-th crossing against the reference's k-th, max |dt|, |dx| (reference's own: %.2e)\n",
-               res->ref_sect_error);
+        printf("  section points: each of the reference's crossings against the nearest in time, max |dt|, |dx| "
+               "(reference's own: %.2e, %ld unmatched)\n",
+               res->ref_sect_error, res->ref_sect_missed);
     }
     printf("\n");
     printf("  %-30s %-9s %10s %10s %9s %8s %9s %9s %10s %9s\n", "method", "tol / dt", "wall ms", "floor ms", "RHS", "steps",
@@ -607,11 +608,8 @@ static int cmd_precision(int argc, char **argv)
                r->wall * 1e3, r->floor * 1e3, r->stats.rhs_evals, r->stats.steps, r->stats.failed, r->err_max,
                r->resolved ? " " : "*", r->err_end, r->max_de);
         if (sc->has_section) {
-            if (r->sect_err < 0) {
-                printf("   section: a crossing missing");
-            } else {
-                printf("   section %.2e (%ld points)", r->sect_err, r->sect_count);
-            }
+            printf("   section %.2e (%ld points", r->sect_err, r->sect_count);
+            printf(r->sect_missed ? ", %ld unmatched)" : ")", r->sect_missed);
         }
         printf("\n");
     }

@@ -53,6 +53,45 @@ static int xings_push(struct xings *x, double t, const double *y, int dim)
     return 0;
 }
 
+/* Section points up to time tmax: each of the reference's crossings R against the crossing of X
+ * nearest in time. A pair of crossings inside one step that one method resolves and another
+ * misses (GSL's step-end sign test) would shift every later index, so crossings are matched by
+ * time: within a quarter of the gap to the reference's neighbours. Returns the max |dt|, |dx| over
+ * the matched ones; *count = matched, *missed = reference crossings without a match plus crossings
+ * of X without one (before tmax). */
+static double section_error(const struct xings *R, const struct xings *X, int dim, double tmax, long *count,
+                            long *missed)
+{
+    double worst = 0;
+    long j = 0;
+    *count = *missed = 0;
+    for (long k = 0; k < R->n && R->d[k * (dim + 1)] <= tmax; k++) {
+        double tk = R->d[k * (dim + 1)], w = INFINITY;
+        if (k > 0) {
+            w = fmin(w, 0.25 * (tk - R->d[(k - 1) * (dim + 1)]));
+        }
+        if (k + 1 < R->n) {
+            w = fmin(w, 0.25 * (R->d[(k + 1) * (dim + 1)] - tk));
+        }
+        while (j < X->n && X->d[j * (dim + 1)] < tk - w) {
+            j++, ++*missed; /* a crossing the reference does not have */
+        }
+        if (j < X->n && fabs(X->d[j * (dim + 1)] - tk) <= w) {
+            for (int i = 0; i <= dim; i++) {
+                worst = fmax(worst, fabs(X->d[j * (dim + 1) + i] - R->d[k * (dim + 1) + i]));
+            }
+            ++*count;
+            j++;
+        } else {
+            ++*missed;
+        }
+    }
+    while (j < X->n && X->d[j * (dim + 1)] <= tmax) {
+        j++, ++*missed;
+    }
+    return worst;
+}
+
 static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_method *meth, double tol, double dt,
                                  int exact, double *Y, struct cl_stats *st, double *wall, double *max_de,
                                  struct xings *X, struct cl_error *e)
@@ -168,12 +207,9 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
     }
     out->ref_error = ref_err;
     out->horizon = sc->t_start + (sc->t_end - sc->t_start) * (double)horizon / (double)(S - 1);
-    out->ref_sect_error = 0;
-    for (long k = 0; sc->has_section && k < XR.n && k < XR2.n && XR.d[k * (n + 1)] <= out->horizon; k++) {
-        for (int i = 0; i <= n; i++) {
-            out->ref_sect_error = fmax(out->ref_sect_error, fabs(XR.d[k * (n + 1) + i] - XR2.d[k * (n + 1) + i]));
-        }
-    }
+    long ref_count = 0, ref_missed = 0;
+    out->ref_sect_error = sc->has_section ? section_error(&XR, &XR2, n, out->horizon, &ref_count, &ref_missed) : 0;
+    out->ref_sect_missed = ref_missed;
     out->rhs_ns = rhs_cost(sc, R1);
     int nr = po->nruns;
     if (nr > CL_PRECISION_MAX) {
@@ -215,19 +251,10 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
                 }
                 p->err_max = emax;
                 p->err_end = eend;
-                /* Section points up to the horizon: the k-th crossing against the reference's k-th. */
-                p->sect_count = 0;
-                p->sect_err = 0;
-                for (long k = 0; sc->has_section && k < XR.n && XR.d[k * (n + 1)] <= out->horizon; k++) {
-                    if (k >= XY.n) {
-                        p->sect_err = -1.0; /* a crossing missing */
-                        break;
-                    }
-                    for (int i = 0; i <= n; i++) {
-                        p->sect_err = fmax(p->sect_err, fabs(XY.d[k * (n + 1) + i] - XR.d[k * (n + 1) + i]));
-                    }
-                    p->sect_count++;
-                }
+                p->sect_count = p->sect_missed = 0;
+                p->sect_err = sc->has_section
+                                  ? section_error(&XR, &XY, n, out->horizon, &p->sect_count, &p->sect_missed)
+                                  : 0;
                 p->max_de = de;
                 p->stats = st;
                 p->resolved = emax > ref_err;
@@ -265,9 +292,9 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
 {
     static const char *cols[] = {"method_index", "tol_or_dt", "fixed", "wall", "wall_min", "wall_max",
                                  "rhs_evals", "steps", "rejected", "err_end", "err_max", "max_energy_error",
-                                 "floor", "resolved", "section_err", "section_points"};
+                                 "floor", "resolved", "section_err", "section_points", "section_missed"};
     static const char *units[] = {"1", "1 or s", "1", "s", "s", "s", "1", "1", "1", "state units", "state units",
-                                  "1", "s", "1", "s and state units", "1"};
+                                  "1", "s", "1", "s and state units", "1", "1"};
     char tmp[CL_PATH_MAX + 32], names[4096] = "";
     size_t nn = 0;
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -275,7 +302,7 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
     if (!h) {
         return e->code;
     }
-    struct cl_h5_table *t = cl_h5_table_create(h, "/precision", 16, cols, units,
+    struct cl_h5_table *t = cl_h5_table_create(h, "/precision", 17, cols, units,
                                                "one row per method and tolerance (or fixed step): cost and measured error",
                                                256, e);
     enum cl_status st = t ? CL_OK : e->code;
@@ -290,9 +317,10 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
         if (r->failed) {
             continue;
         }
-        double row[16] = {idx, r->tol, r->fixed, r->wall, r->wall_min, r->wall_max, (double)r->stats.rhs_evals,
+        double row[17] = {idx, r->tol, r->fixed, r->wall, r->wall_min, r->wall_max, (double)r->stats.rhs_evals,
                           (double)r->stats.steps, (double)r->stats.failed, r->err_end, r->err_max,
-                          isnan(r->max_de) ? 0.0 : r->max_de, r->floor, r->resolved, r->sect_err, (double)r->sect_count};
+                          isnan(r->max_de) ? 0.0 : r->max_de, r->floor, r->resolved, r->sect_err, (double)r->sect_count,
+                          (double)r->sect_missed};
         st = cl_h5_table_append(t, row, e);
     }
     if (t) {
@@ -307,8 +335,9 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
             cl_h5_attr_double(h, "/precision", "reference_error", p->ref_error, e) != CL_OK ||
             cl_h5_attr_double(h, "/precision", "reference_section_error", p->ref_sect_error, e) != CL_OK ||
             cl_h5_attr_string(h, "/precision", "section_err",
-                              "max over the crossings up to the horizon of |t - t_ref| and |x - x_ref| (the k-th against "
-                              "the reference's k-th); -1: a crossing of the reference is missing", e) != CL_OK ||
+                              "max over the crossings up to the horizon of |t - t_ref| and |x - x_ref|, each reference "
+                              "crossing against the run's nearest in time (within a quarter of the gap to its neighbours); "
+                              "section_missed: crossings without such a partner, in either run", e) != CL_OK ||
             cl_h5_attr_double(h, "/precision", "horizon", p->horizon, e) != CL_OK ||
             cl_h5_attr_double(h, "/precision", "rhs_ns", p->rhs_ns, e) != CL_OK ||
             cl_h5_attr_long(h, "/precision", "repeats", p->repeats, e) != CL_OK ||
