@@ -110,6 +110,10 @@ struct cl_system {
     void (*exact)(double t, double *y, const double *p);
     /* Where rhs returns nonzero, in words (NULL: never). */
     const char *singular;
+    /* Kinematic rows: rate_of[i] = j when dy_i/dt = y_j exactly (dq/dt = q_dot), whatever the
+     * parameters and effects (effects act on the other rows); -1 otherwise. NULL: none. Lets a
+     * section on positions evaluate s' = a . f without the right-hand side. */
+    const int *rate_of;
 };
 
 int cl_system_nparams(const struct cl_system *sys);

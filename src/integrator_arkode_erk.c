@@ -33,8 +33,8 @@ struct erk {
     void *helper;             /* second ERKStep that re-integrates to each crossing, owned */
     N_Vector yh;              /* its vector, owned */
     ARKodeButcherTable table; /* the table both use, owned */
-    long root_evals;          /* root-function evaluations (one RHS each) */
-    long helper_nfe_done;     /* RHS evaluations of the helper */
+    long root_evals;          /* root-function evaluations */
+    long nrhs0;               /* m->nrhs at creation */
     int have_crossing;        /* the last advance stopped at a crossing */
     long ncross;              /* crossings returned */
     long grazing;             /* roots rejected as tangencies */
@@ -163,6 +163,7 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
         return NULL;
     }
     s->m = m;
+    s->nrhs0 = m->nrhs;
     s->meth = meth;
     s->o = *o;
     if (SUNContext_Create(NULL, &s->ctx) != 0 || !(s->y = cl_nvector_new(m->neq, s->ctx))) {
@@ -268,8 +269,6 @@ static enum cl_status refine(struct erk *s, int k, double troot, int *tangency, 
         ERKStepSetMaxNumSteps(s->helper, -1);
     }
     ERKStepGetDky(s->mem, tcur - h, 0, s->yh);
-    long before = 0, after = 0;
-    ERKStepGetNumRhsEvals(s->helper, &before);
     ERKStepReset(s->helper, tcur - h, s->yh);
     if (s->o.dt > 0.0) {
         ERKStepSetFixedStep(s->helper, s->o.dt);
@@ -279,12 +278,13 @@ static enum cl_status refine(struct erk *s, int k, double troot, int *tangency, 
         ERKStepSetStopTime(s->helper, troot);
         int flag = ERKStepEvolve(s->helper, troot, s->yh, &tr, ARK_NORMAL);
         if (flag < 0) {
+            if (s->rhs_failed) { /* an interrupt, or f undefined: say which, as erk_advance does */
+                return cl_model_rhs_error(s->m, s->rhs_failed, s->rhs_fail_t, s->rhs_fail_y, e);
+            }
             return cl_error_set(e, CL_ERR_SOLVER, "re-integrating to the crossing at t = %.17g failed: %s",
                                 troot, s->solver_msg);
         }
     }
-    ERKStepGetNumRhsEvals(s->helper, &after);
-    s->helper_nfe_done += after - before;
     memcpy(yc, cl_nvector_data(s->yh), (size_t)neq * sizeof *yc);
     s->crossing.t = troot;
     if (cl_surface_henon(s->m, &s->surf[k], &s->crossing.t, yc) != 0 || fabs(s->crossing.t - troot) > fabs(h)) {
@@ -407,7 +407,7 @@ static void erk_stats(void *p, struct cl_stats *st)
     ERKStepGetNumErrTestFails(s->mem, &v);
     st->failed = v;
     ERKStepGetNumRhsEvals(s->mem, &v);
-    st->rhs_evals = v + s->root_evals + s->helper_nfe_done;
+    st->rhs_evals = s->m->nrhs - s->nrhs0; /* every evaluation: steps, roots, helper */
     st->root_evals = s->root_evals;
     st->crossings = s->ncross;
     st->grazing = s->grazing;

@@ -34,6 +34,7 @@ struct cv {
     struct cl_surface surf[CL_MAX_SURFACES];
     int nsurf;
     long root_evals, ncross, grazing;
+    long nrhs0; /* m->nrhs at creation */
     int have_crossing;
     struct cl_crossing crossing;
 };
@@ -151,6 +152,7 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
         return NULL;
     }
     s->m = m;
+    s->nrhs0 = m->nrhs;
     s->o = *o;
     if (o->dt > 0.0) {
         cl_error_set(e, CL_ERR_SCENE,
@@ -314,7 +316,7 @@ static void cv_stats(void *p, struct cl_stats *st)
     st->conv_failed = v;
     st->attempts = st->steps + st->failed + st->conv_failed;
     CVodeGetNumRhsEvals(s->mem, &v);
-    st->rhs_evals = v + s->root_evals;
+    st->rhs_evals = s->m->nrhs - s->nrhs0; /* every evaluation: steps, roots, helper */
     st->root_evals = s->root_evals;
     st->crossings = s->ncross;
     st->grazing = s->grazing;

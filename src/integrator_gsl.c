@@ -231,6 +231,10 @@ static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
     }
     z[0] = tr;
     if (from_start(s, tr, z + 1) != 0) {
+        if (s->rhs_failed || cl_interrupt_requested) { /* an interrupt, or f undefined: say which */
+            return cl_model_rhs_error(s->m, s->rhs_failed ? s->rhs_failed : 2, s->rhs_failed ? s->rhs_fail_t : s->t,
+                                      s->rhs_failed ? s->rhs_fail_y : s->y, e);
+        }
         return cl_error_set(e, CL_ERR_SOLVER, "GSL: locating the crossing near t = %.17g failed", s->t);
     }
     double sv = -s->surf[k].c;
@@ -240,6 +244,10 @@ static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
     double ds = -sv;
     gsl_odeiv2_step_reset(s->hstep);
     if (ds != 0.0 && gsl_odeiv2_step_apply(s->hstep, sv, ds, z, err, NULL, NULL, &s->hsys) != GSL_SUCCESS) {
+        if (s->rhs_failed || cl_interrupt_requested) {
+            return cl_model_rhs_error(s->m, s->rhs_failed ? s->rhs_failed : 2, s->rhs_failed ? s->rhs_fail_t : s->t,
+                                      s->rhs_failed ? s->rhs_fail_y : s->y, e);
+        }
         return cl_error_set(e, CL_ERR_SOLVER, "GSL: the Henon step onto the surface failed at t = %.17g", s->t);
     }
     struct cl_crossing *c = &s->crossing;

@@ -92,7 +92,7 @@ const struct cl_key cl_scene_keys[] = {
      "stop a run early when the error of lambda_1 falls to this (0 = run to time.end)"},
     {"lyapunov", "blocks", CL_T_LONG, OFF(lyap_blocks), "10", "1", NULL, 2, 0,
      "blocks of the counted time for the error estimate (standard error of block means)"},
-    {"precision", "methods", CL_T_STRING, OFF(prec_methods), "dop853,rk45,verner65,fehlberg78,rk8pd,cvode_adams", "",
+    {"precision", "methods", CL_T_STRING, OFF(prec_methods), "vern98,pd87,dop853,rk45,verner65,fehlberg78,rk8pd,cvode_adams", "",
      NULL, 0, 0, "`chaoslab precision`: the methods compared (comma-separated)"},
     {"precision", "tols", CL_T_STRING, OFF(prec_tols), "1e-4,1e-6,1e-8,1e-10,1e-12", "1", NULL, 0, 0,
      "`chaoslab precision`: tolerances (rtol = atol) of the adaptive methods"},

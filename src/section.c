@@ -175,14 +175,30 @@ static double dot(const double *a, const double *x, int n)
 int cl_surface_roots(struct cl_model *m, const struct cl_surface *S, int n, double t,
                      const double *x, double *g)
 {
+    const struct cl_system *sys = m->sys;
+    int kinematic = sys->rate_of != NULL; /* every surface on rows with dy_i/dt = y_j: s' without f */
+    for (int k = 0; k < n && kinematic; k++) {
+        for (int i = 0; i < sys->dim; i++) {
+            kinematic = kinematic && (S[k].a[i] == 0.0 || sys->rate_of[i] >= 0);
+        }
+    }
     double f[CL_MAX_NEQ];
-    int rc = cl_model_rhs(t, x, f, m);
-    if (rc != 0) {
-        return rc;
+    if (kinematic) {
+        if (cl_interrupt_requested) {
+            return 2;
+        }
+        for (int i = 0; i < sys->dim; i++) {
+            f[i] = sys->rate_of[i] >= 0 ? x[sys->rate_of[i]] : 0.0;
+        }
+    } else {
+        int rc = cl_model_rhs(t, x, f, m);
+        if (rc != 0) {
+            return rc;
+        }
     }
     for (int k = 0; k < n; k++) {
-        g[2 * k] = dot(S[k].a, x, m->sys->dim) - S[k].c;
-        g[2 * k + 1] = dot(S[k].a, f, m->sys->dim);
+        g[2 * k] = dot(S[k].a, x, sys->dim) - S[k].c;
+        g[2 * k + 1] = dot(S[k].a, f, sys->dim);
     }
     return 0;
 }

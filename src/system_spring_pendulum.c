@@ -190,6 +190,8 @@ static const struct cl_effect effects[] = {
     {NULL, NULL, NULL, NULL, NULL, NULL, NULL},
 };
 
+static const int rate_of[4] = {1, -1, 3, -1}; /* d gamma/dt = gamma_dot, d theta/dt = theta_dot */
+
 const struct cl_system cl_system_spring_pendulum = {
     .name = "spring_pendulum",
     .doc = "planar coupled spring pendulum (thesis §1.4, eqs. 1.6-1.7)",
@@ -205,4 +207,5 @@ const struct cl_system cl_system_spring_pendulum = {
     .jac = sp_jac,
     .exact = NULL,
     .singular = "the masses meet (spring length l < 1e-3 l0, where the force direction is undefined)",
+    .rate_of = rate_of,
 };
