@@ -158,11 +158,62 @@ static void test_effects_off(void)
     check_true(m.n_active == 0 && memcmp(f, g, sizeof f) == 0, "no effect enabled: model rhs == system rhs bit for bit");
 }
 
+/* The kinematic rows a system declares (rate_of: dy_i/dt = y_j) hold exactly, for every system,
+ * with every effect combination, at random states: section roots rely on them instead of f. */
+static void test_rate_of(void)
+{
+    for (int k = 0; cl_systems[k]; k++) {
+        const struct cl_system *sys = cl_systems[k];
+        if (!sys->rate_of) {
+            continue;
+        }
+        int ne = 0, bad = 0, rows = 0;
+        while (sys->effects && sys->effects[ne].name) {
+            ne++;
+        }
+        for (int combo = 0; combo < (1 << ne); combo++) {
+            for (int trial = 0; trial < 100; trial++) {
+                struct cl_model m = {0};
+                m.sys = sys;
+                m.neq = sys->dim;
+                for (int i = 0; sys->params[i].name; i++) {
+                    m.p[i] = sys->params[i].def * urand(0.8, 1.2);
+                }
+                for (int e = 0; e < ne; e++) {
+                    if (combo & (1 << e)) {
+                        m.active[m.n_active] = &sys->effects[e];
+                        for (int q = 0; q < CL_MAX_EFFECT_PARAMS; q++) {
+                            m.q[m.n_active][q] = urand(0.1, 2);
+                        }
+                        m.n_active++;
+                    }
+                }
+                double y[CL_MAX_DIM], f[CL_MAX_NEQ];
+                for (int i = 0; i < sys->dim; i++) {
+                    y[i] = sys->initial[i] + urand(-1, 1);
+                }
+                if (cl_model_rhs(urand(0, 10), y, f, &m) != 0) {
+                    continue;
+                }
+                for (int i = 0; i < sys->dim; i++) {
+                    if (sys->rate_of[i] >= 0) {
+                        rows++;
+                        bad += f[i] != y[sys->rate_of[i]];
+                    }
+                }
+            }
+        }
+        check_true(bad == 0 && rows > 0, "%s: kinematic rows dy_i/dt = y_j exact, %d rows checked over %d effect "
+                   "combinations (%d differ)", sys->name, rows, 1 << ne, bad);
+    }
+}
+
 int main(void)
 {
     srand(2385);
     test_rhs();
     test_jacobian();
     test_effects_off();
+    test_rate_of();
     return check_summary();
 }
