@@ -406,7 +406,6 @@ static void erk_stats(void *p, struct cl_stats *st)
     st->attempts = v;
     ERKStepGetNumErrTestFails(s->mem, &v);
     st->failed = v;
-    ERKStepGetNumRhsEvals(s->mem, &v);
     st->rhs_evals = s->m->nrhs - s->nrhs0; /* every evaluation: steps, roots, helper */
     st->root_evals = s->root_evals;
     st->crossings = s->ncross;

@@ -315,8 +315,7 @@ static void cv_stats(void *p, struct cl_stats *st)
     CVodeGetNumNonlinSolvConvFails(s->mem, &v);
     st->conv_failed = v;
     st->attempts = st->steps + st->failed + st->conv_failed;
-    CVodeGetNumRhsEvals(s->mem, &v);
-    st->rhs_evals = s->m->nrhs - s->nrhs0; /* every evaluation: steps, roots, helper */
+    st->rhs_evals = s->m->nrhs - s->nrhs0; /* every evaluation: steps, Newton, roots */
     st->root_evals = s->root_evals;
     st->crossings = s->ncross;
     st->grazing = s->grazing;

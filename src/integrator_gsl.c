@@ -207,6 +207,16 @@ static double s_at(double tau, void *ud)
     return r;
 }
 
+/* A crossing's refinement stopped because f failed or an interrupt arrived: say which (the RHS's
+ * own message, as the main loop does), not that the refinement failed. */
+static enum cl_status rhs_failure(const struct gslint *s, struct cl_error *e)
+{
+    if (s->rhs_failed) {
+        return cl_model_rhs_error(s->m, s->rhs_failed, s->rhs_fail_t, s->rhs_fail_y, e);
+    }
+    return cl_model_rhs_error(s->m, 2, s->t, s->y, e); /* 2: interrupted (cl_model_rhs) */
+}
+
 /* A crossing of surface k in the last step [t_prev, t]: its time by Brent's method, then one
  * Henon step for the last residual. */
 static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
@@ -231,9 +241,8 @@ static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
     }
     z[0] = tr;
     if (from_start(s, tr, z + 1) != 0) {
-        if (s->rhs_failed || cl_interrupt_requested) { /* an interrupt, or f undefined: say which */
-            return cl_model_rhs_error(s->m, s->rhs_failed ? s->rhs_failed : 2, s->rhs_failed ? s->rhs_fail_t : s->t,
-                                      s->rhs_failed ? s->rhs_fail_y : s->y, e);
+        if (s->rhs_failed || cl_interrupt_requested) {
+            return rhs_failure(s, e);
         }
         return cl_error_set(e, CL_ERR_SOLVER, "GSL: locating the crossing near t = %.17g failed", s->t);
     }
@@ -245,8 +254,7 @@ static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
     gsl_odeiv2_step_reset(s->hstep);
     if (ds != 0.0 && gsl_odeiv2_step_apply(s->hstep, sv, ds, z, err, NULL, NULL, &s->hsys) != GSL_SUCCESS) {
         if (s->rhs_failed || cl_interrupt_requested) {
-            return cl_model_rhs_error(s->m, s->rhs_failed ? s->rhs_failed : 2, s->rhs_failed ? s->rhs_fail_t : s->t,
-                                      s->rhs_failed ? s->rhs_fail_y : s->y, e);
+            return rhs_failure(s, e);
         }
         return cl_error_set(e, CL_ERR_SOLVER, "GSL: the Henon step onto the surface failed at t = %.17g", s->t);
     }

@@ -114,10 +114,47 @@ static void test_gsl_agrees(void)
     check_le(d, 1e-9, "gsl_rk8pd and dop853 at 1e-12 agree at t = 10 (max |dy|)");
 }
 
+/* Section points are compared by time, not by index: GSL's step-end sign test misses a grazing
+ * pair now and then (Fig 3.8's orbit over 1000 s), which shifted every later index (errors of
+ * order 1 before); matched by time its points are as accurate as the trajectory. */
+static void test_section_matching(void)
+{
+    const char *text = "[initial]\ngamma = 1.4\ntheta = pi\n[time]\nend = 1000\nsamples = 101\n"
+                       "[section]\nsurface = gamma = 0\n";
+    struct cl_scene sc;
+    struct cl_error e = {CL_OK, ""};
+    static struct cl_precision_opts po;
+    static struct cl_precision res;
+    if (cl_scene_load_text(&sc, "sect.ini", text, strlen(text), NULL, 0, &e) != CL_OK) {
+        check_true(0, "scene: %s", e.msg);
+        return;
+    }
+    memset(&po, 0, sizeof po);
+    const char *names[] = {"gsl_rk8pd", "vern98"};
+    for (int i = 0; i < 2; i++) {
+        po.methods[po.nruns] = cl_registry_method(names[i]);
+        po.values[po.nruns++] = 1e-12;
+    }
+    study_defaults(&po);
+    if (cl_precision_study(&sc, &po, &res, &e) != CL_OK) {
+        check_true(0, "study: %s", e.msg);
+        cl_scene_free(&sc);
+        return;
+    }
+    for (int i = 0; i < 2; i++) {
+        const struct cl_precision_run *r = &res.runs[i];
+        check_true(r->sect_count > 50 && r->sect_err <= 1e-6,
+                   "%s 1e-12: %ld section points within %.2e of the reference's (%ld unmatched), bound 1e-6",
+                   names[i], r->sect_count, r->sect_err, r->sect_missed);
+    }
+    cl_scene_free(&sc);
+}
+
 int main(void)
 {
     test_rates();
     test_chaotic_horizon();
     test_gsl_agrees();
+    test_section_matching();
     return check_summary();
 }
