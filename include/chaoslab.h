@@ -211,6 +211,8 @@ int cl_surface_parse(const struct cl_system *sys, const char *text, struct cl_su
 /* Root functions for the engines: g[2k] = a_k . x - c_k (the surface), g[2k+1] = a_k . f (its
  * time derivative, whose roots split steps so that two crossings inside one step are not
  * missed). */
+/* The surface function s(x) = a . x - c over the system's dim state components. */
+double cl_surface_value(const struct cl_surface *S, int dim, const double *x);
 int cl_surface_roots(struct cl_model *m, const struct cl_surface *S, int n, double t,
                      const double *x, double *g);
 /* The surface whose crossing SUNDIALS reported in rootinfo (2 root functions per surface), or

@@ -293,11 +293,7 @@ static enum cl_status refine(struct erk *s, int k, double troot, int *tangency, 
         *tangency = 1;
         return CL_OK;
     }
-    double r = -s->surf[k].c;
-    for (int i = 0; i < s->m->sys->dim; i++) {
-        r += s->surf[k].a[i] * yc[i];
-    }
-    s->crossing.residual = fabs(r);
+    s->crossing.residual = fabs(cl_surface_value(&s->surf[k], s->m->sys->dim, yc));
     s->crossing.surface = k;
     return CL_OK;
 }

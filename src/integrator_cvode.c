@@ -260,11 +260,7 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
             s->grazing++; /* s' = 0 at the root: a tangency, not a crossing */
             continue;
         }
-        double r = -s->surf[k].c;
-        for (int i = 0; i < s->m->sys->dim; i++) {
-            r += s->surf[k].a[i] * c->y[i];
-        }
-        c->residual = fabs(r);
+        c->residual = fabs(cl_surface_value(&s->surf[k], s->m->sys->dim, c->y));
         c->surface = k;
         c->direction = rf[2 * k] > 0 ? 1 : -1;
         s->have_crossing = 1;

@@ -197,14 +197,11 @@ static int from_start(struct gslint *s, double tau, double *x)
 static double s_at(double tau, void *ud)
 {
     struct gslint *s = ud;
-    double x[CL_MAX_NEQ], r = -s->surf[s->hk].c;
+    double x[CL_MAX_NEQ];
     if (from_start(s, tau, x) != 0) {
         return NAN;
     }
-    for (int i = 0; i < s->m->sys->dim; i++) {
-        r += s->surf[s->hk].a[i] * x[i];
-    }
-    return r;
+    return cl_surface_value(&s->surf[s->hk], s->m->sys->dim, x);
 }
 
 /* A crossing's refinement stopped because f failed or an interrupt arrived: say which (the RHS's
@@ -246,10 +243,7 @@ static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
         }
         return cl_error_set(e, CL_ERR_SOLVER, "GSL: locating the crossing near t = %.17g failed", s->t);
     }
-    double sv = -s->surf[k].c;
-    for (int i = 0; i < s->m->sys->dim; i++) {
-        sv += s->surf[k].a[i] * z[1 + i];
-    }
+    double sv = cl_surface_value(&s->surf[k], s->m->sys->dim, z + 1);
     double ds = -sv;
     gsl_odeiv2_step_reset(s->hstep);
     if (ds != 0.0 && gsl_odeiv2_step_apply(s->hstep, sv, ds, z, err, NULL, NULL, &s->hsys) != GSL_SUCCESS) {
@@ -263,11 +257,7 @@ static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
     memcpy(c->y, z + 1, (size_t)n * sizeof *z);
     c->surface = k;
     c->direction = s->g[2 * k] > 0 ? 1 : -1; /* s went from <= 0 to > 0: up */
-    double r = -s->surf[k].c;
-    for (int i = 0; i < s->m->sys->dim; i++) {
-        r += s->surf[k].a[i] * c->y[i];
-    }
-    c->residual = fabs(r);
+    c->residual = fabs(cl_surface_value(&s->surf[k], s->m->sys->dim, c->y));
     return CL_OK;
 }
 

@@ -172,6 +172,11 @@ static double dot(const double *a, const double *x, int n)
     return s;
 }
 
+double cl_surface_value(const struct cl_surface *S, int dim, const double *x)
+{
+    return dot(S->a, x, dim) - S->c;
+}
+
 int cl_surface_roots(struct cl_model *m, const struct cl_surface *S, int n, double t,
                      const double *x, double *g)
 {
@@ -197,7 +202,7 @@ int cl_surface_roots(struct cl_model *m, const struct cl_surface *S, int n, doub
         }
     }
     for (int k = 0; k < n; k++) {
-        g[2 * k] = dot(S[k].a, x, sys->dim) - S[k].c;
+        g[2 * k] = cl_surface_value(&S[k], sys->dim, x);
         g[2 * k + 1] = dot(S[k].a, f, sys->dim);
     }
     return 0;
@@ -228,7 +233,7 @@ int cl_surface_henon(struct cl_model *m, const struct cl_surface *S, double *t, 
         k4[CL_MAX_NEQ + 1], w[CL_MAX_NEQ + 1];
     z[0] = *t;
     memcpy(z + 1, x, (size_t)m->neq * sizeof *x);
-    double h = -(dot(S->a, x, m->sys->dim) - S->c);
+    double h = -cl_surface_value(S, m->sys->dim, x);
     if (h == 0.0) {
         return 0;
     }

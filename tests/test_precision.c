@@ -6,11 +6,33 @@
 
 #include <string.h>
 
-static void study_defaults(struct cl_precision_opts *po)
+/* A study of the scene text: every method in names (NULL-terminated) at every tolerance, one
+ * repeat, reference at 1e-13, horizon at 1e-9 agreement. Returns 0, or -1 after a failed check. */
+static int study(const char *file, const char *text, const char *const *names, const double *tols, int ntols,
+                 struct cl_scene *sc, struct cl_precision *res)
 {
-    po->repeats = 1;
-    po->ref_tol = 1e-13;
-    po->ref_agree = 1e-9;
+    static struct cl_precision_opts po;
+    struct cl_error e = {CL_OK, ""};
+    if (cl_scene_load_text(sc, file, text, strlen(text), NULL, 0, &e) != CL_OK) {
+        check_true(0, "scene %s: %s", file, e.msg);
+        return -1;
+    }
+    memset(&po, 0, sizeof po);
+    for (int i = 0; names[i]; i++) {
+        for (int j = 0; j < ntols; j++) {
+            po.methods[po.nruns] = cl_registry_method(names[i]);
+            po.values[po.nruns++] = tols[j];
+        }
+    }
+    po.repeats = 1;
+    po.ref_tol = 1e-13;
+    po.ref_agree = 1e-9;
+    if (cl_precision_study(sc, &po, res, &e) != CL_OK) {
+        check_true(0, "study %s: %s", file, e.msg);
+        cl_scene_free(sc);
+        return -1;
+    }
+    return 0;
 }
 
 static const char *fig26 = "[initial]\ngamma = 1.82\ntheta = pi\n[time]\nend = 10\nsamples = 2\n";
@@ -21,27 +43,12 @@ static const char *fig26 = "[initial]\ngamma = 1.82\ntheta = pi\n[time]\nend = 1
  * the method's order (slope 1), CVODE's variable order gives no single rate (checked loosely). */
 static void test_rates(void)
 {
-    struct cl_scene sc;
-    struct cl_error e = {CL_OK, ""};
-    if (cl_scene_load_text(&sc, "fig26.ini", fig26, strlen(fig26), NULL, 0, &e) != CL_OK) {
-        check_true(0, "scene: %s", e.msg);
-        return;
-    }
     static const char *names[] = {"dop853", "pd87", "vern98", "rk45", "verner65", "fehlberg78", "bs32", "cash_karp54",
                                   "rk8pd", "rkck", "rkf45", "cvode_adams", NULL};
-    static struct cl_precision_opts po;
-    static struct cl_precision res;
     const double tols[5] = {1e-5, 1e-6, 1e-7, 1e-8, 1e-9};
-    memset(&po, 0, sizeof po);
-    for (int i = 0; names[i]; i++) {
-        for (int j = 0; j < 5; j++) {
-            po.methods[po.nruns] = cl_registry_method(names[i]);
-            po.values[po.nruns++] = tols[j];
-        }
-    }
-    study_defaults(&po);
-    if (cl_precision_study(&sc, &po, &res, &e) != CL_OK) {
-        check_true(0, "study: %s", e.msg);
+    struct cl_scene sc;
+    static struct cl_precision res;
+    if (study("fig26.ini", fig26, names, tols, 5, &sc, &res) != 0) {
         return;
     }
     check_le(res.ref_error, 1e-10, "reference self-check: |dop853 - gsl_rk8pd| at 1e-13 over 10 s");
@@ -69,21 +76,11 @@ static void test_rates(void)
 static void test_chaotic_horizon(void)
 {
     const char *text = "[initial]\ngamma = 3.1\ntheta = pi\n[time]\nend = 200\nsamples = 201\n";
+    static const char *names[] = {"dop853", NULL};
+    const double tol = 1e-8;
     struct cl_scene sc;
-    struct cl_error e = {CL_OK, ""};
-    static struct cl_precision_opts po;
     static struct cl_precision res;
-    if (cl_scene_load_text(&sc, "chaos.ini", text, strlen(text), NULL, 0, &e) != CL_OK) {
-        check_true(0, "scene: %s", e.msg);
-        return;
-    }
-    memset(&po, 0, sizeof po);
-    po.methods[0] = cl_registry_method("dop853");
-    po.values[0] = 1e-8;
-    po.nruns = 1;
-    study_defaults(&po);
-    if (cl_precision_study(&sc, &po, &res, &e) != CL_OK) {
-        check_true(0, "study: %s", e.msg);
+    if (study("chaos.ini", text, names, &tol, 1, &sc, &res) != 0) {
         return;
     }
     printf("chaotic gamma(0) = 3.1: references agree to 1e-9 up to t = %g of 200\n", res.horizon);
@@ -121,24 +118,11 @@ static void test_section_matching(void)
 {
     const char *text = "[initial]\ngamma = 1.4\ntheta = pi\n[time]\nend = 1000\nsamples = 101\n"
                        "[section]\nsurface = gamma = 0\n";
+    static const char *names[] = {"gsl_rk8pd", "vern98", NULL};
+    const double tol = 1e-12;
     struct cl_scene sc;
-    struct cl_error e = {CL_OK, ""};
-    static struct cl_precision_opts po;
     static struct cl_precision res;
-    if (cl_scene_load_text(&sc, "sect.ini", text, strlen(text), NULL, 0, &e) != CL_OK) {
-        check_true(0, "scene: %s", e.msg);
-        return;
-    }
-    memset(&po, 0, sizeof po);
-    const char *names[] = {"gsl_rk8pd", "vern98"};
-    for (int i = 0; i < 2; i++) {
-        po.methods[po.nruns] = cl_registry_method(names[i]);
-        po.values[po.nruns++] = 1e-12;
-    }
-    study_defaults(&po);
-    if (cl_precision_study(&sc, &po, &res, &e) != CL_OK) {
-        check_true(0, "study: %s", e.msg);
-        cl_scene_free(&sc);
+    if (study("sect.ini", text, names, &tol, 1, &sc, &res) != 0) {
         return;
     }
     for (int i = 0; i < 2; i++) {
