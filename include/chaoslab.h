@@ -145,6 +145,14 @@ int cl_model_tangent_init(struct cl_model *m, int k);
 int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m);
 /* Set by the signal handler in main(); checked at every right-hand side evaluation. */
 extern volatile int cl_interrupt_requested;
+/* The first failure of f in a run, which each engine keeps for its error message. */
+struct cl_rhs_failure {
+    int code;              /* cl_model_rhs's return value; 0: none (default) */
+    double t;              /* s, where */
+    double y[CL_MAX_NEQ];  /* state units, the state there */
+};
+/* Keep (t, y) if code != 0 and no failure is kept yet. */
+void cl_rhs_failure_note(struct cl_rhs_failure *f, int code, double t, const double *y, int neq);
 /* The error for an RHS failure (code from cl_model_rhs) at (t, y). */
 enum cl_status cl_model_rhs_error(const struct cl_model *m, int code, double t, const double *y,
                                   struct cl_error *e);

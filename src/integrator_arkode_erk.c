@@ -23,9 +23,7 @@ struct erk {
     const struct cl_method *meth;
     struct cl_integrator_opts o;
     char solver_msg[512];     /* last message ARKODE reported */
-    int rhs_failed;           /* the RHS's failure code (cl_model_rhs), 0 if none */
-    double rhs_fail_t;        /* where */
-    double rhs_fail_y[CL_MAX_NEQ];
+    struct cl_rhs_failure fail; /* the first failure of f */
     int fsal_fixed;           /* 1 when the false-FSAL workaround changed the table */
     char note[256];
     struct cl_surface surf[CL_MAX_SURFACES]; /* surfaces of section (copies) */
@@ -46,11 +44,7 @@ static int erk_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
     struct erk *s = ud;
     int rc = cl_model_rhs(t, cl_nvector_data(y), cl_nvector_data(ydot), s->m);
     if (rc != 0) {
-        if (!s->rhs_failed) {
-            s->rhs_failed = rc;
-            s->rhs_fail_t = t;
-            memcpy(s->rhs_fail_y, cl_nvector_data(y), (size_t)s->m->neq * sizeof(double));
-        }
+        cl_rhs_failure_note(&s->fail, rc, t, cl_nvector_data(y), s->m->neq);
         return -1; /* unrecoverable: f is undefined there */
     }
     return 0;
@@ -78,11 +72,7 @@ static int erk_g(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
     struct erk *s = ud;
     s->root_evals++;
     int rc = cl_surface_roots(s->m, s->surf, s->nsurf, t, cl_nvector_data(y), g);
-    if (rc != 0 && !s->rhs_failed) {
-        s->rhs_failed = rc;
-        s->rhs_fail_t = t;
-        memcpy(s->rhs_fail_y, cl_nvector_data(y), (size_t)s->m->neq * sizeof(double));
-    }
+    cl_rhs_failure_note(&s->fail, rc, t, cl_nvector_data(y), s->m->neq);
     return rc ? -1 : 0;
 }
 
@@ -278,8 +268,8 @@ static enum cl_status refine(struct erk *s, int k, double troot, int *tangency, 
         ERKStepSetStopTime(s->helper, troot);
         int flag = ERKStepEvolve(s->helper, troot, s->yh, &tr, ARK_NORMAL);
         if (flag < 0) {
-            if (s->rhs_failed) { /* an interrupt, or f undefined: say which, as erk_advance does */
-                return cl_model_rhs_error(s->m, s->rhs_failed, s->rhs_fail_t, s->rhs_fail_y, e);
+            if (s->fail.code) { /* an interrupt, or f undefined: say which, as erk_advance does */
+                return cl_model_rhs_error(s->m, s->fail.code, s->fail.t, s->fail.y, e);
             }
             return cl_error_set(e, CL_ERR_SOLVER, "re-integrating to the crossing at t = %.17g failed: %s",
                                 troot, s->solver_msg);
@@ -368,8 +358,8 @@ static enum cl_status erk_advance(void *p, double tout, double *t, double *y, st
         ERKStepGetCurrentTime(s->mem, &tcur);
         ERKStepGetCurrentStep(s->mem, &h);
         enum cl_status rc = CL_ERR_SOLVER;
-        if (s->rhs_failed) {
-            rc = cl_model_rhs_error(s->m, s->rhs_failed, s->rhs_fail_t, s->rhs_fail_y, e);
+        if (s->fail.code) {
+            rc = cl_model_rhs_error(s->m, s->fail.code, s->fail.t, s->fail.y, e);
         } else if (flag == ARK_TOO_MUCH_WORK) {
             ERKStepGetDky(s->mem, tcur, 0, s->y);
             cl_model_format_state(s->m, cl_nvector_data(s->y), st, sizeof st);

@@ -27,9 +27,7 @@ struct cv {
     struct cl_model *m;        /* not owned */
     struct cl_integrator_opts o;
     char solver_msg[512];
-    int rhs_failed;            /* the RHS's failure code, 0 if none */
-    double rhs_fail_t;
-    double rhs_fail_y[CL_MAX_NEQ];
+    struct cl_rhs_failure fail; /* the first failure of f */
     char note[160];
     struct cl_surface surf[CL_MAX_SURFACES];
     int nsurf;
@@ -44,11 +42,7 @@ static int cv_g(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
     struct cv *s = ud;
     s->root_evals++;
     int rc = cl_surface_roots(s->m, s->surf, s->nsurf, t, NV_DATA_S(y), g);
-    if (rc != 0 && !s->rhs_failed) {
-        s->rhs_failed = rc;
-        s->rhs_fail_t = t;
-        memcpy(s->rhs_fail_y, NV_DATA_S(y), (size_t)s->m->neq * sizeof(double));
-    }
+    cl_rhs_failure_note(&s->fail, rc, t, NV_DATA_S(y), s->m->neq);
     return rc ? -1 : 0;
 }
 
@@ -76,11 +70,7 @@ static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
     struct cv *s = ud;
     int rc = cl_model_rhs(t, NV_DATA_S(y), NV_DATA_S(ydot), s->m);
     if (rc != 0) {
-        if (!s->rhs_failed) {
-            s->rhs_failed = rc;
-            s->rhs_fail_t = t;
-            memcpy(s->rhs_fail_y, NV_DATA_S(y), (size_t)s->m->neq * sizeof(double));
-        }
+        cl_rhs_failure_note(&s->fail, rc, t, NV_DATA_S(y), s->m->neq);
         return -1;
     }
     return 0;
@@ -281,8 +271,8 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
             cl_model_format_state(s->m, NV_DATA_S(yc), st, sizeof st);
         }
         enum cl_status rc = CL_ERR_SOLVER;
-        if (s->rhs_failed) {
-            rc = cl_model_rhs_error(s->m, s->rhs_failed, s->rhs_fail_t, s->rhs_fail_y, e);
+        if (s->fail.code) {
+            rc = cl_model_rhs_error(s->m, s->fail.code, s->fail.t, s->fail.y, e);
         } else if (flag == CV_TOO_MUCH_WORK) {
             cl_error_set(e, CL_ERR_SOLVER,
                          "step budget exhausted: integrator.max_steps = %ld steps taken, the run got to t = %.17g "

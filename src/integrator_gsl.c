@@ -37,8 +37,7 @@ struct gslint {
     struct cl_surface surf[CL_MAX_SURFACES];
     int nsurf, hk;                      /* hk: the surface Henon's system uses now */
     double g[2 * CL_MAX_SURFACES];      /* s and s' at the current step end */
-    int rhs_failed;
-    double rhs_fail_t, rhs_fail_y[CL_MAX_NEQ];
+    struct cl_rhs_failure fail;         /* the first failure of f */
     long steps, failed, ncross, suspect;
     int have_crossing;
     struct cl_crossing crossing;
@@ -57,11 +56,7 @@ static int gsl_f(double t, const double y[], double f[], void *ud)
     struct gslint *s = ud;
     int rc = cl_model_rhs(t, y, f, s->m);
     if (rc != 0) {
-        if (!s->rhs_failed) {
-            s->rhs_failed = rc;
-            s->rhs_fail_t = t;
-            memcpy(s->rhs_fail_y, y, (size_t)s->m->neq * sizeof *y);
-        }
+        cl_rhs_failure_note(&s->fail, rc, t, y, s->m->neq);
         return GSL_EBADFUNC;
     }
     return GSL_SUCCESS;
@@ -208,8 +203,8 @@ static double s_at(double tau, void *ud)
  * own message, as the main loop does), not that the refinement failed. */
 static enum cl_status rhs_failure(const struct gslint *s, struct cl_error *e)
 {
-    if (s->rhs_failed) {
-        return cl_model_rhs_error(s->m, s->rhs_failed, s->rhs_fail_t, s->rhs_fail_y, e);
+    if (s->fail.code) {
+        return cl_model_rhs_error(s->m, s->fail.code, s->fail.t, s->fail.y, e);
     }
     return cl_model_rhs_error(s->m, 2, s->t, s->y, e); /* 2: interrupted (cl_model_rhs) */
 }
@@ -238,7 +233,7 @@ static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
     }
     z[0] = tr;
     if (from_start(s, tr, z + 1) != 0) {
-        if (s->rhs_failed || cl_interrupt_requested) {
+        if (s->fail.code || cl_interrupt_requested) {
             return rhs_failure(s, e);
         }
         return cl_error_set(e, CL_ERR_SOLVER, "GSL: locating the crossing near t = %.17g failed", s->t);
@@ -247,7 +242,7 @@ static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
     double ds = -sv;
     gsl_odeiv2_step_reset(s->hstep);
     if (ds != 0.0 && gsl_odeiv2_step_apply(s->hstep, sv, ds, z, err, NULL, NULL, &s->hsys) != GSL_SUCCESS) {
-        if (s->rhs_failed || cl_interrupt_requested) {
+        if (s->fail.code || cl_interrupt_requested) {
             return rhs_failure(s, e);
         }
         return cl_error_set(e, CL_ERR_SOLVER, "GSL: the Henon step onto the surface failed at t = %.17g", s->t);
@@ -270,8 +265,8 @@ static enum cl_status gsl_advance(void *p, double tout, double *t, double *y, st
         status = gsl_odeiv2_driver_apply(s->drv, &s->t, tout, s->y);
         if (status != GSL_SUCCESS) {
             char st[512];
-            if (s->rhs_failed) {
-                return cl_model_rhs_error(s->m, s->rhs_failed, s->rhs_fail_t, s->rhs_fail_y, e);
+            if (s->fail.code) {
+                return cl_model_rhs_error(s->m, s->fail.code, s->fail.t, s->fail.y, e);
             }
             cl_model_format_state(s->m, s->y, st, sizeof st);
             return cl_error_set(e, CL_ERR_SOLVER, "GSL msadams failed (%s) at t = %.17g (%s)%s", gsl_strerror(status),
@@ -301,8 +296,8 @@ static enum cl_status gsl_advance(void *p, double tout, double *t, double *y, st
             status = gsl_odeiv2_evolve_apply(s->ev, s->con, s->step, &s->sys, &s->t, tout, &s->h, s->y);
         }
         if (status != GSL_SUCCESS) {
-            if (s->rhs_failed) {
-                return cl_model_rhs_error(s->m, s->rhs_failed, s->rhs_fail_t, s->rhs_fail_y, e);
+            if (s->fail.code) {
+                return cl_model_rhs_error(s->m, s->fail.code, s->fail.t, s->fail.y, e);
             }
             char st[512];
             cl_model_format_state(s->m, s->y, st, sizeof st);

@@ -184,6 +184,15 @@ void cl_model_format_state(const struct cl_model *m, const double *y, char *buf,
     }
 }
 
+void cl_rhs_failure_note(struct cl_rhs_failure *f, int code, double t, const double *y, int neq)
+{
+    if (code != 0 && f->code == 0) {
+        f->code = code;
+        f->t = t;
+        memcpy(f->y, y, (size_t)neq * sizeof *y);
+    }
+}
+
 enum cl_status cl_model_rhs_error(const struct cl_model *m, int code, double t, const double *y,
                                   struct cl_error *e)
 {
