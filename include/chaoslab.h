@@ -201,6 +201,8 @@ struct cl_surface {
     double c;             /* right-hand side */
     int direction;        /* +1 up (a.x increasing), -1 down, 0 both */
     char text[128];       /* as written in the scene, e.g. "gamma - theta = 0" */
+    int kinematic;        /* 1: a touches only the system's kinematic rows (rate_of), so s' = a . f
+                             needs no right-hand side; set by cl_surface_parse (default 0) */
 };
 
 /* One crossing found by an engine: on the true trajectory and on the surface. */

@@ -160,6 +160,10 @@ int cl_surface_parse(const struct cl_system *sys, const char *text, struct cl_su
                  sys->state_names[0]);
         return -1;
     }
+    S->kinematic = sys->rate_of != NULL;
+    for (int i = 0; i < sys->dim; i++) {
+        S->kinematic = S->kinematic && (S->a[i] == 0.0 || sys->rate_of[i] >= 0);
+    }
     return 0;
 }
 
@@ -181,11 +185,9 @@ int cl_surface_roots(struct cl_model *m, const struct cl_surface *S, int n, doub
                      const double *x, double *g)
 {
     const struct cl_system *sys = m->sys;
-    int kinematic = sys->rate_of != NULL; /* every surface on rows with dy_i/dt = y_j: s' without f */
-    for (int k = 0; k < n && kinematic; k++) {
-        for (int i = 0; i < sys->dim; i++) {
-            kinematic = kinematic && (S[k].a[i] == 0.0 || sys->rate_of[i] >= 0);
-        }
+    int kinematic = 1; /* every surface on rows with dy_i/dt = y_j: s' without f */
+    for (int k = 0; k < n; k++) {
+        kinematic = kinematic && S[k].kinematic;
     }
     double f[CL_MAX_NEQ];
     if (kinematic) {
