@@ -29,6 +29,13 @@ static int usage_error(const char *cmd, const char *msg)
     return 2;
 }
 
+static int unknown_option(const char *cmd, const char *opt)
+{
+    char msg[256];
+    snprintf(msg, sizeof msg, "unknown option '%s'", opt);
+    return usage_error(cmd, msg);
+}
+
 /* ---- help texts ---- */
 
 static void help_main(void)
@@ -269,10 +276,8 @@ static int cmd_run(int argc, char **argv)
         } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
             quiet = 1;
         } else if (a[0] == '-' && a[1]) {
-            char msg[256];
-            snprintf(msg, sizeof msg, "unknown option '%s'", a);
             free(sets);
-            return usage_error("run", msg);
+            return unknown_option("run", a);
         } else if (!scene) {
             scene = a;
         } else {
@@ -507,7 +512,7 @@ static int cmd_precision(int argc, char **argv)
             }
         } else if (a[0] == '-' && a[1]) {
             free(sets);
-            return usage_error("precision", "unknown option");
+            return unknown_option("precision", a);
         } else if (!scene) {
             scene = a;
         } else {
@@ -652,7 +657,7 @@ static int cmd_dump(int argc, char **argv)
         } else if (strcmp(argv[i], "--binary") == 0 || strcmp(argv[i], "-b") == 0) {
             binary = 1;
         } else if (argv[i][0] == '-' && argv[i][1]) {
-            return usage_error("dump", "unknown option");
+            return unknown_option("dump", argv[i]);
         } else if (!file) {
             file = argv[i];
         } else if (!ds) {
@@ -684,7 +689,7 @@ static int cmd_info(int argc, char **argv)
             }
             attr = argv[i];
         } else if (argv[i][0] == '-' && argv[i][1]) {
-            return usage_error("info", "unknown option");
+            return unknown_option("info", argv[i]);
         } else if (!file) {
             file = argv[i];
         } else {
@@ -744,7 +749,7 @@ static int cmd_plot(int argc, char **argv)
             }
             dir = argv[i];
         } else if (argv[i][0] == '-' && argv[i][1]) {
-            return usage_error("plot", "unknown option");
+            return unknown_option("plot", argv[i]);
         } else if (!file) {
             file = argv[i];
         } else {
