@@ -12,6 +12,7 @@
 #ifndef CHAOSLAB_H
 #define CHAOSLAB_H
 
+#include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -134,6 +135,8 @@ struct cl_model {
     int jac_nnz;    /* structural nonzeros of J (tangent mode), found by cl_model_tangent_init */
     unsigned char jac_i[CL_MAX_DIM * CL_MAX_DIM], jac_j[CL_MAX_DIM * CL_MAX_DIM];
     long nrhs;      /* right-hand side evaluations counted by cl_model_rhs */
+    const volatile sig_atomic_t *interrupt; /* nonzero *interrupt stops the integration at the next
+                                               RHS evaluation (set by the caller; NULL: never) */
 };
 
 /* Prepare tangent integration with k vectors: the sparsity pattern of J, neq. Returns -1 if the
@@ -143,8 +146,8 @@ int cl_model_tangent_init(struct cl_model *m, int k);
 /* f of the integrated system: conservative part, enabled effects, and dW/dt when with_work.
  * Returns 0, 1 where the system is singular, 2 when an interrupt was requested. */
 int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m);
-/* Set by the signal handler in main(); checked at every right-hand side evaluation. */
-extern volatile int cl_interrupt_requested;
+/* 1 when the caller asked the integration of m to stop (m->interrupt). */
+int cl_model_interrupted(const struct cl_model *m);
 /* The first failure of f in a run, which each engine keeps for its error message. */
 struct cl_rhs_failure {
     int code;              /* cl_model_rhs's return value; 0: none (default) */
@@ -504,6 +507,7 @@ struct cl_run_opts {
     void *progress_user;
     cl_sample_fn sample;     /* may be NULL */
     void *sample_user;
+    const volatile sig_atomic_t *interrupt; /* nonzero: stop at the next RHS evaluation (NULL: never) */
 };
 
 /* Run a scene: integrate, write the HDF5 file to a temporary name beside the target and rename
@@ -532,6 +536,7 @@ struct cl_precision_opts {
     double ref_agree;                          /* horizon: references agree to this (default 1e-9) */
     cl_progress_fn progress;
     void *progress_user;
+    const volatile sig_atomic_t *interrupt;    /* nonzero: stop at the next RHS evaluation (NULL: never) */
 };
 
 struct cl_precision_run {

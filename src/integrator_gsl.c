@@ -233,7 +233,7 @@ static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
     }
     z[0] = tr;
     if (from_start(s, tr, z + 1) != 0) {
-        if (s->fail.code || cl_interrupt_requested) {
+        if (s->fail.code || cl_model_interrupted(s->m)) {
             return rhs_failure(s, e);
         }
         return cl_error_set(e, CL_ERR_SOLVER, "GSL: locating the crossing near t = %.17g failed", s->t);
@@ -242,7 +242,7 @@ static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
     double ds = -sv;
     gsl_odeiv2_step_reset(s->hstep);
     if (ds != 0.0 && gsl_odeiv2_step_apply(s->hstep, sv, ds, z, err, NULL, NULL, &s->hsys) != GSL_SUCCESS) {
-        if (s->fail.code || cl_interrupt_requested) {
+        if (s->fail.code || cl_model_interrupted(s->m)) {
             return rhs_failure(s, e);
         }
         return cl_error_set(e, CL_ERR_SOLVER, "GSL: the Henon step onto the surface failed at t = %.17g", s->t);

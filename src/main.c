@@ -187,7 +187,6 @@ static void on_signal(int sig)
         _exit(128 + sig);
     }
     interrupted = 1;
-    cl_interrupt_requested = 1;
 }
 
 struct progress {
@@ -301,7 +300,7 @@ static int cmd_run(int argc, char **argv)
     }
     free(sets);
     struct progress pr = {isatty(2), 0, wall_now()};
-    struct cl_run_opts o = {out, repeats, threads, on_progress, &pr, NULL, NULL};
+    struct cl_run_opts o = {out, repeats, threads, on_progress, &pr, NULL, NULL, &interrupted};
     struct cl_run_result r;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
@@ -576,6 +575,7 @@ static int cmd_precision(int argc, char **argv)
     struct progress pr = {isatty(2), 0, wall_now()};
     po->progress = on_progress;
     po->progress_user = &pr;
+    po->interrupt = &interrupted;
     signal(SIGINT, on_signal);
     char path[CL_PATH_MAX + 32];
     if (out) {

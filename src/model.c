@@ -57,13 +57,16 @@ int cl_model_tangent_init(struct cl_model *m, int k)
     return 0;
 }
 
-volatile int cl_interrupt_requested = 0;
+int cl_model_interrupted(const struct cl_model *m)
+{
+    return m->interrupt && *m->interrupt;
+}
 
 int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m)
 {
     const struct cl_system *s = m->sys;
     m->nrhs++;
-    if (cl_interrupt_requested) {
+    if (m->interrupt && *m->interrupt) {
         return 2;
     }
     if (s->rhs(t, y, dydt, m->p) != 0) {

@@ -92,12 +92,13 @@ static double section_error(const struct xings *R, const struct xings *X, int di
     return worst;
 }
 
-static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_method *meth, double tol, double dt,
-                                 int exact, double *Y, struct cl_stats *st, double *wall, double *max_de,
+static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_precision_opts *po,
+                                 const struct cl_method *meth, double tol, double dt, int exact, double *Y, struct cl_stats *st, double *wall, double *max_de,
                                  struct xings *X, struct cl_error *e)
 {
     struct cl_model m;
     cl_scene_model(sc, &m);
+    m.interrupt = po->interrupt;
     m.with_work = 0;
     m.ntan = m.twin = 0;
     m.neq = sc->sys->dim;
@@ -187,8 +188,8 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
     enum cl_status rc;
     const struct cl_method *ra = cl_registry_method("dop853"), *rb = cl_registry_method("gsl_rk8pd");
     struct xings XR = {0}, XR2 = {0}, XY = {0};
-    if ((rc = trajectory(sc, ra, po->ref_tol, 0, 1, R1, &st, &wall, &de, &XR, e)) != CL_OK ||
-        (rc = trajectory(sc, rb, po->ref_tol, 0, 1, R2, &st, &wall, &de, &XR2, e)) != CL_OK) {
+    if ((rc = trajectory(sc, po, ra, po->ref_tol, 0, 1, R1, &st, &wall, &de, &XR, e)) != CL_OK ||
+        (rc = trajectory(sc, po, rb, po->ref_tol, 0, 1, R2, &st, &wall, &de, &XR2, e)) != CL_OK) {
         goto done;
     }
     /* the horizon: the last output before the two references first disagree by ref_agree */
@@ -231,7 +232,7 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
             struct cl_error e2 = {CL_OK, ""};
             /* exact outputs for every method, so the interpolant is not what is measured */
             XY.n = 0;
-            rc = trajectory(sc, me, fixed ? 0 : tol, fixed ? tol : 0, 1, Y, &st, &wall, &de, &XY, &e2);
+            rc = trajectory(sc, po, me, fixed ? 0 : tol, fixed ? tol : 0, 1, Y, &st, &wall, &de, &XY, &e2);
             if (rc != CL_OK) {
                 p->failed = 1;
                 snprintf(p->why, sizeof p->why, "%s", e2.msg);

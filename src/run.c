@@ -443,6 +443,7 @@ static enum cl_status run_member(const struct cl_scene *sc, double value, const 
     c.mb = mb;
     c.isect = c.ibif = -1;
     cl_scene_model(sc, &c.m);
+    c.m.interrupt = o ? o->interrupt : NULL;
     if (sc->has_section) {
         c.isect = c.nsurf;
         c.surf[c.nsurf++] = sc->section;
@@ -774,7 +775,7 @@ static enum cl_status integrate_all(const struct cl_scene *sc, const struct cl_r
                 continue;
             }
             if ((mb->st = cl_scene_member(sc, i, msc, &mb->err)) == CL_OK) {
-                run_member(msc, sc->sweep_values[i], L, NULL, 0, mb);
+                run_member(msc, sc->sweep_values[i], L, o, 0, mb);
             }
             free(msc);
         }

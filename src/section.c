@@ -191,7 +191,7 @@ int cl_surface_roots(struct cl_model *m, const struct cl_surface *S, int n, doub
     }
     double f[CL_MAX_NEQ];
     if (kinematic) {
-        if (cl_interrupt_requested) {
+        if (cl_model_interrupted(m)) {
             return 2;
         }
         for (int i = 0; i < sys->dim; i++) {

@@ -29,7 +29,7 @@ __attribute__((unused)) static int scene_run(const char *dir, const char *name, 
         printf("scene %s: %s\n", name, e.msg);
         return -1;
     }
-    struct cl_run_opts o = {h5, 1, threads, NULL, NULL, NULL, NULL};
+    struct cl_run_opts o = {.out_path = h5, .repeats = 1, .threads = threads};
     if (cl_run_scene(sc, &o, r, &e) != CL_OK) {
         printf("run %s: %s\n", name, e.msg);
         cl_scene_free(sc);

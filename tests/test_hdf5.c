@@ -47,7 +47,7 @@ int main(void)
     struct cl_error e = {CL_OK, ""};
     struct capture cap = {0};
     check_true(cl_scene_load(&sc, scene, NULL, 0, &e) == CL_OK, "scene loads (%s)", e.msg);
-    struct cl_run_opts o = {out, 1, 1, NULL, NULL, on_sample, &cap};
+    struct cl_run_opts o = {.out_path = out, .repeats = 1, .threads = 1, .sample = on_sample, .sample_user = &cap};
     struct cl_run_result r;
     check_true(cl_run_scene(&sc, &o, &r, &e) == CL_OK, "run succeeds (%s)", e.msg);
     check_true(cap.n == 2500 && cap.ncol == 9, "captured %ld rows of %d columns (want 2500 x 9)", cap.n, cap.ncol);

@@ -22,7 +22,7 @@ int main(void)
     struct cl_scene sc;
     struct cl_run_result r;
     struct cl_error e = {CL_OK, ""};
-    struct cl_run_opts o = {h5, 1, 1, NULL, NULL, NULL, NULL};
+    struct cl_run_opts o = {.out_path = h5, .repeats = 1, .threads = 1};
     if (cl_scene_load(&sc, path, NULL, 0, &e) != CL_OK || cl_run_scene(&sc, &o, &r, &e) != CL_OK) {
         printf("FAIL: %s\n", e.msg);
         return 1;
