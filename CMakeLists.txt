@@ -74,11 +74,11 @@ if(NOT CL_GIT_REVISION)
   set(CL_GIT_REVISION "unknown")
 endif()
 
-add_library(chaoslab_core STATIC
-  src/status.c src/expr.c src/scene.c src/registry.c src/model.c
-  src/system_spring_pendulum.c src/system_thesis_ivp.c
-  src/methods.c src/nvector_small.c src/integrator_arkode_erk.c src/integrator_cvode.c src/integrator_gsl.c
-  src/section.c src/lyapunov.c src/precision.c src/run.c src/output_hdf5.c)
+# Every src/*.c but main.c is the library: adding a system, engine, analysis or sweep executor is
+# a new file plus its table row, no edit here.
+file(GLOB CL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
+list(REMOVE_ITEM CL_CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.c)
+add_library(chaoslab_core STATIC ${CL_CORE_SOURCES})
 target_include_directories(chaoslab_core PUBLIC include)
 target_compile_definitions(chaoslab_core PRIVATE
   CL_VERSION="${PROJECT_VERSION}" CL_GIT_REVISION="${CL_GIT_REVISION}"
