@@ -508,6 +508,9 @@ struct cl_run_opts {
     cl_sample_fn sample;     /* may be NULL */
     void *sample_user;
     const volatile sig_atomic_t *interrupt; /* nonzero: stop at the next RHS evaluation (NULL: never) */
+    char *tmp_name;          /* if not NULL: holds the temporary file while it exists, else "" (for a
+                                signal handler that must remove it) */
+    size_t tmp_name_len;     /* its capacity (CL_PATH_MAX + 32 is enough) */
 };
 
 /* Run a scene: integrate, write the HDF5 file to a temporary name beside the target and rename
@@ -574,8 +577,6 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
 enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, const struct cl_precision *p,
                                   struct cl_error *e);
 
-/* The temporary file of the run in progress ("" if none), for a signal handler to remove. */
-extern char cl_run_tmp[CL_PATH_MAX + 32];
 
 /* Version strings. */
 const char *cl_version(void);          /* "0.1.0 (git abc123)" */

@@ -175,14 +175,15 @@ static int cmd_list(void)
 /* ---- run ---- */
 
 static volatile sig_atomic_t interrupted = 0;
+static char tmp_file[CL_PATH_MAX + 32]; /* the run's temporary file while it exists */
 
 /* First SIGINT/SIGTERM: stop at the next right-hand side evaluation and keep what was computed
  * (marked incomplete). Second: remove the temporary file and exit at once. */
 static void on_signal(int sig)
 {
     if (interrupted) {
-        if (cl_run_tmp[0]) {
-            unlink(cl_run_tmp);
+        if (tmp_file[0]) {
+            unlink(tmp_file);
         }
         _exit(128 + sig);
     }
@@ -300,7 +301,9 @@ static int cmd_run(int argc, char **argv)
     }
     free(sets);
     struct progress pr = {isatty(2), 0, wall_now()};
-    struct cl_run_opts o = {out, repeats, threads, on_progress, &pr, NULL, NULL, &interrupted};
+    struct cl_run_opts o = {.out_path = out, .repeats = repeats, .threads = threads, .progress = on_progress,
+                            .progress_user = &pr, .interrupt = &interrupted, .tmp_name = tmp_file,
+                            .tmp_name_len = sizeof tmp_file};
     struct cl_run_result r;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);

@@ -13,7 +13,7 @@
  * components of |y_i(t_j) - y_ref,i(t_j)| (a max norm, in the state's units), and separately the
  * same at the last output before the horizon ("end"). The floor of a run is its RHS evaluations
  * times the cost of one RHS evaluation measured in a tight loop in the same process. */
-#include "chaoslab.h"
+#include "run.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -296,13 +296,13 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
                                  "floor", "resolved", "section_err", "section_points", "section_missed"};
     static const char *units[] = {"1", "1 or s", "1", "s", "s", "s", "1", "1", "1", "state units", "state units",
                                   "1", "s", "1", "s and state units", "1", "1"};
-    char tmp[CL_PATH_MAX + 32], names[4096] = "";
+    char names[4096] = "";
     size_t nn = 0;
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    struct cl_h5 *h = cl_h5_create(tmp, e);
-    if (!h) {
+    struct cl_output out;
+    if (cl_output_open(&out, path, NULL, 0, e) != CL_OK) {
         return e->code;
     }
+    struct cl_h5 *h = out.h;
     struct cl_h5_table *t = cl_h5_table_create(h, "/precision", 17, cols, units,
                                                "one row per method and tolerance (or fixed step): cost and measured error",
                                                256, e);
@@ -346,18 +346,13 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
                               "max over output times up to the horizon and over state components of |y - y_ref|; "
                               "reference: dop853 at the reference tolerance (gsl_rk8pd beside it gives reference_error)",
                               e) != CL_OK ||
-            cl_h5_attr_string(h, "/", "scene_text", sc->text ? sc->text : "", e) != CL_OK ||
-            cl_h5_attr_string(h, "/", "config", sc->config, e) != CL_OK ||
-            cl_h5_attr_string(h, "/", "chaoslab_version", cl_version(), e) != CL_OK ||
-            cl_h5_attr_string(h, "/", "libraries", cl_versions_libs(), e) != CL_OK) {
+            cl_output_provenance(&out, sc, e) != CL_OK) {
             st = e->code;
         }
     }
-    enum cl_status c = cl_h5_close(h, st == CL_OK ? e : NULL);
-    st = st == CL_OK ? c : st;
-    if (st != CL_OK || rename(tmp, path) != 0) {
-        remove(tmp);
-        return st != CL_OK ? st : cl_error_set(e, CL_ERR_IO, "%s: cannot move the finished file into place", path);
+    if (st == CL_OK && (st = cl_output_commit(&out, e)) == CL_OK) {
+        return CL_OK;
     }
-    return CL_OK;
+    cl_output_discard(&out, e);
+    return st;
 }

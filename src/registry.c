@@ -1,6 +1,6 @@
 /* registry.c - the static tables that name every system, method and engine chaoslab has.
  * Adding a system: one file system_<name>.c defining cl_system_<name>, plus one line below. */
-#include "chaoslab.h"
+#include "run.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -85,3 +85,14 @@ int cl_system_nparams(const struct cl_system *sys)
 }
 
 
+
+/* The analyses a scene can ask for, in the order their datasets are made and their hooks run.
+ * Adding an analysis: one file analysis_<name>.c defining its struct cl_analysis, one line here. */
+const struct cl_analysis *const cl_analyses[] = {
+    &cl_analysis_trajectory,
+    &cl_analysis_section,
+    &cl_analysis_bifurcation,
+    &cl_analysis_lyapunov,
+    &cl_analysis_sensitivity,
+    NULL,
+};

@@ -1,0 +1,158 @@
+/* analysis_section.c - crossings of surfaces of section: /section (Poincare section: time, the
+ * state on the surface, direction) and /bifurcation (chosen coordinates at each crossing after
+ * the transient; with a sweep, a bifurcation diagram). The engines put every crossing on the
+ * true trajectory and on the surface (engine.c); the run loop drops repeated ones and those in
+ * the wrong direction or in the transient (run.c); these record what is left. */
+#include "run.h"
+
+#include <string.h>
+
+static const char *const dirs[] = {"down", "both", "up"};
+
+static void lead_cols(struct cl_plan *P, struct cl_table_spec *t)
+{
+    if (P->swept) {
+        cl_table_col(t, P->sc->sweep_key, cl_plan_sweep_unit(P->sc));
+    }
+}
+
+static enum cl_status add_surface(struct cl_plan *P, int a, const struct cl_surface *S, struct cl_error *e)
+{
+    if (P->nsurf >= CL_MAX_SURFACES) {
+        return cl_error_set(e, CL_ERR_SCENE, "%s: more than %d surfaces of section", P->sc->path, CL_MAX_SURFACES);
+    }
+    P->surf_owner[P->nsurf] = a;
+    P->surf[P->nsurf++] = *S;
+    return CL_OK;
+}
+
+/* The accuracy attributes of the crossings, on the first crossing dataset of the scene. */
+static enum cl_status crossing_attrs(struct cl_h5 *h, const char *obj, const struct cl_scene *sc,
+                                     const struct cl_run_result *r, struct cl_error *e)
+{
+    if (cl_h5_attr_double(h, obj, "max_residual", r->max_residual, e) != CL_OK ||
+        cl_h5_attr_long(h, obj, "duplicates_dropped", r->duplicates, e) != CL_OK ||
+        cl_h5_attr_long(h, obj, "direction_breaks", r->direction_breaks, e) != CL_OK ||
+        cl_h5_attr_long(h, obj, "tangencies_rejected", r->stats.grazing, e) != CL_OK ||
+        (sc->meth->engine == CL_ENGINE_GSL &&
+         cl_h5_attr_long(h, obj, "steps_that_may_hide_a_pair", r->stats.suspect, e) != CL_OK) ||
+        cl_h5_attr_string(h, obj, "accuracy",
+                          "each crossing re-integrated from the exact start of its step to the root "
+                          "time, then one Henon step onto the surface; max_residual = max |surface(x)|",
+                          e) != CL_OK) {
+        return e->code;
+    }
+    return CL_OK;
+}
+
+/* ---- /section ---- */
+
+static int section_wanted(const struct cl_scene *sc)
+{
+    return sc->has_section;
+}
+
+static enum cl_status section_plan(struct cl_plan *P, int a, struct cl_error *e)
+{
+    const struct cl_system *s = P->sc->sys;
+    struct cl_table_spec *t = &P->tab[a][P->ntab[a]++];
+    t->dataset = "/section";
+    t->doc = "crossings of the section surface: time, state on the surface, direction (+1 up, -1 down)";
+    t->block = 1024;
+    t->member_rows = 1;
+    lead_cols(P, t);
+    cl_table_col(t, s->time_name, P->time_unit);
+    for (int i = 0; i < s->dim; i++) {
+        cl_table_col(t, s->state_names[i], s->state_units[i]);
+    }
+    cl_table_col(t, "direction", "1");
+    return add_surface(P, a, &P->sc->section, e);
+}
+
+static enum cl_status section_crossing(struct cl_member_run *c, int a, const struct cl_crossing *x,
+                                       struct cl_error *e)
+{
+    double row[CL_COLS_MAX];
+    int dim = c->sc->sys->dim;
+    row[0] = c->mb->value;
+    row[c->off] = x->t;
+    memcpy(row + c->off + 1, x->y, (size_t)dim * sizeof *row);
+    row[c->off + 1 + dim] = x->direction;
+    return cl_rows_push(&c->mb->rows[a][0], row, e);
+}
+
+static enum cl_status section_finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
+{
+    const struct cl_scene *sc = C->P->sc;
+    C->r->section_rows = C->nrows[a][0];
+    if (cl_h5_attr_string(h, "/section", "surface", sc->section.text, e) != CL_OK ||
+        cl_h5_attr_string(h, "/section", "direction", dirs[sc->section.direction + 1], e) != CL_OK) {
+        return e->code;
+    }
+    return crossing_attrs(h, "/section", sc, C->r, e);
+}
+
+const struct cl_analysis cl_analysis_section = {
+    .name = "section",
+    .doc = "/section: Poincare section, every crossing of section.surface on the true trajectory",
+    .wanted = section_wanted,
+    .plan = section_plan,
+    .at_crossing = section_crossing,
+    .finish = section_finish,
+};
+
+/* ---- /bifurcation ---- */
+
+static int bif_wanted(const struct cl_scene *sc)
+{
+    return sc->has_bif;
+}
+
+static enum cl_status bif_plan(struct cl_plan *P, int a, struct cl_error *e)
+{
+    const struct cl_scene *sc = P->sc;
+    const struct cl_system *s = sc->sys;
+    struct cl_table_spec *t = &P->tab[a][P->ntab[a]++];
+    t->dataset = "/bifurcation";
+    t->doc = "recorded coordinates at each crossing of the bifurcation surface after the transient";
+    t->block = 1024;
+    t->member_rows = 1;
+    lead_cols(P, t);
+    for (int i = 0; i < sc->bif_nrecord; i++) {
+        int j = sc->bif_record[i]; /* j = dim: the time */
+        cl_table_col(t, j < s->dim ? s->state_names[j] : s->time_name, j < s->dim ? s->state_units[j] : P->time_unit);
+    }
+    return add_surface(P, a, &sc->bif, e);
+}
+
+static enum cl_status bif_crossing(struct cl_member_run *c, int a, const struct cl_crossing *x, struct cl_error *e)
+{
+    const struct cl_scene *sc = c->sc;
+    double row[CL_COLS_MAX];
+    row[0] = c->mb->value;
+    for (int i = 0; i < sc->bif_nrecord; i++) {
+        row[c->off + i] = sc->bif_record[i] < sc->sys->dim ? x->y[sc->bif_record[i]] : x->t;
+    }
+    return cl_rows_push(&c->mb->rows[a][0], row, e);
+}
+
+static enum cl_status bif_finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
+{
+    const struct cl_scene *sc = C->P->sc;
+    C->r->bif_rows = C->nrows[a][0];
+    if (cl_h5_attr_string(h, "/bifurcation", "surface", sc->bif.text, e) != CL_OK ||
+        cl_h5_attr_string(h, "/bifurcation", "direction", dirs[sc->bif.direction + 1], e) != CL_OK ||
+        cl_h5_attr_double(h, "/bifurcation", "transient", sc->transient, e) != CL_OK) {
+        return e->code;
+    }
+    return sc->has_section ? CL_OK : crossing_attrs(h, "/bifurcation", sc, C->r, e);
+}
+
+const struct cl_analysis cl_analysis_bifurcation = {
+    .name = "bifurcation",
+    .doc = "/bifurcation: chosen coordinates at every crossing of bifurcation.surface after the transient",
+    .wanted = bif_wanted,
+    .plan = bif_plan,
+    .at_crossing = bif_crossing,
+    .finish = bif_finish,
+};

@@ -1,0 +1,64 @@
+/* analysis_trajectory.c - /trajectory: the state at every output time, with the energy and its
+ * error (and the work W and the balance E - E0 - W when output.work is on). Only when the scene
+ * asks for it (output.trajectory; auto: on unless the scene has a crossing analysis). */
+#include "run.h"
+
+static int wanted(const struct cl_scene *sc)
+{
+    return sc->out_trajectory;
+}
+
+static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
+{
+    (void)e;
+    const struct cl_system *s = P->sc->sys;
+    struct cl_table_spec *t = &P->tab[a][P->ntab[a]++];
+    t->dataset = "/trajectory";
+    t->doc = P->has_energy ? "state at the output times, energy and its error" : "state at the output times";
+    t->block = 1024;
+    t->member_rows = 1;
+    if (P->swept) {
+        cl_table_col(t, P->sc->sweep_key, cl_plan_sweep_unit(P->sc));
+    }
+    cl_table_col(t, s->time_name, P->time_unit);
+    for (int i = 0; i < s->dim; i++) {
+        cl_table_col(t, s->state_names[i], s->state_units[i]);
+    }
+    if (P->with_work) {
+        cl_table_col(t, "work", "J");
+    }
+    if (P->has_energy) {
+        cl_table_col(t, "energy", "J");
+        cl_table_col(t, P->e0_zero ? "energy_abs_error" : "energy_rel_error", P->e0_zero ? "J" : "1");
+        if (P->with_work) {
+            cl_table_col(t, "energy_balance_error", "J");
+        }
+    }
+    P->need_samples = 1;
+    return CL_OK;
+}
+
+static enum cl_status at_sample(struct cl_member_run *c, int a, const double *full, struct cl_error *e)
+{
+    return cl_rows_push(&c->mb->rows[a][0], full, e);
+}
+
+static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
+{
+    C->r->rows = C->nrows[a][0];
+    if (C->P->e0_zero &&
+        cl_h5_attr_string(h, "/trajectory", "energy_error",
+                          "absolute E - E0: the relative error is undefined because E0 = 0", e) != CL_OK) {
+        return e->code;
+    }
+    return CL_OK;
+}
+
+const struct cl_analysis cl_analysis_trajectory = {
+    .name = "trajectory",
+    .doc = "/trajectory: state, energy and its error at every output time",
+    .wanted = wanted,
+    .plan = plan,
+    .at_sample = at_sample,
+    .finish = finish,
+};

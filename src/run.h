@@ -1,0 +1,226 @@
+/* run.h - the seams of a run, internal to the library: row buffers, the plan of a scene's
+ * datasets, one member's results, the analysis plug-ins and the sweep executors.
+ *
+ * Data flows one way: the scene becomes a plan (which analyses, which datasets with which
+ * columns, which surfaces), each member is integrated by run.c into a struct cl_member (flat:
+ * row buffers and numbers, so any executor can move it between threads or processes), and the
+ * members are collected in member order into the output file. Adding an analysis is a file
+ * analysis_<name>.c defining a struct cl_analysis plus one row in cl_analyses (registry.c);
+ * adding an executor is a file sweep_<name>.c defining a struct cl_executor. */
+#ifndef CL_RUN_H
+#define CL_RUN_H
+
+#include "chaoslab.h"
+
+/* ===== Row buffers: streamed into a dataset (one member) or kept until collected (sweeps) ===== */
+
+struct cl_rows {
+    double *d;                /* n x ncol rows, owned */
+    long n, cap;              /* rows held, rows allocated */
+    int ncol;                 /* values per row */
+    struct cl_h5_table *sink; /* when set, rows go straight to this dataset (not owned) */
+};
+
+/* Append a row; a non-finite value is refused (never into a dataset). */
+enum cl_status cl_rows_push(struct cl_rows *b, const double *row, struct cl_error *e);
+/* Append every held row to t (if not NULL), then empty b. */
+enum cl_status cl_rows_drain(struct cl_rows *b, struct cl_h5_table *t, struct cl_error *e);
+void cl_rows_free(struct cl_rows *b);
+
+/* ===== The plan: what a scene computes and writes ===== */
+
+#define CL_ANALYSES_MAX 8 /* analyses a scene can run at once */
+#define CL_TABLES_MAX 3   /* row tables per analysis */
+#define CL_COLS_MAX (2 * CL_MAX_DIM + 8)
+
+/* One table of rows an analysis produces: a dataset, or an internal buffer (dataset NULL). */
+struct cl_table_spec {
+    const char *dataset;  /* "/trajectory", or NULL: rows kept for collect() only */
+    const char *doc;      /* the dataset's one-line description */
+    size_t block;         /* rows per HDF5 write */
+    int member_rows;      /* 1: members push rows into it; 0: written by collect() only */
+    int ncol;
+    const char *cols[CL_COLS_MAX];
+    const char *units[CL_COLS_MAX];
+};
+
+void cl_table_col(struct cl_table_spec *t, const char *name, const char *unit);
+
+struct cl_analysis;
+
+struct cl_plan {
+    const struct cl_scene *sc;
+    int n_an;                                          /* active analyses */
+    const struct cl_analysis *an[CL_ANALYSES_MAX];     /* in registry order */
+    int ntab[CL_ANALYSES_MAX];
+    struct cl_table_spec tab[CL_ANALYSES_MAX][CL_TABLES_MAX];
+    int nsurf;                                         /* surfaces of section in the integration */
+    struct cl_surface surf[CL_MAX_SURFACES];
+    int surf_owner[CL_MAX_SURFACES];                   /* analysis index that records its crossings */
+    int need_samples;   /* 1: the state is sampled at every output time (else at start and end only) */
+    int exact_stops;    /* 1: an analysis modifies the state at its stops (the engine stops exactly) */
+    int swept;          /* 1: every dataset starts with the swept key's column */
+    int has_energy, with_work;
+    int e0_zero;        /* 1: some member starts with E0 = 0 (energy error is absolute) */
+    const char *time_unit; /* "s" for t, "1" for other independent variables */
+    int sample_ncol;    /* values in a sample row: t, state, [work], [energy, error, [balance]] */
+};
+
+/* Build the plan for a scene (the analyses it asks for, their datasets, the surfaces). */
+enum cl_status cl_plan_make(const struct cl_scene *sc, struct cl_plan *P, struct cl_error *e);
+/* The unit of the swept key. */
+const char *cl_plan_sweep_unit(const struct cl_scene *sc);
+
+/* ===== One member's results ===== */
+
+#define CL_MEMBER_SCALARS (2 * CL_MAX_DIM + 4)
+
+struct cl_member {
+    enum cl_status st;          /* the member's status (CL_OK: finished) */
+    struct cl_error err;        /* its error, without the member prefix */
+    double value;               /* the swept key's value (0 without a sweep) */
+    struct cl_stats stats;      /* integrator counters */
+    double e0;                  /* initial energy [J] (NAN without energy) */
+    double max_rel, max_bal;    /* max |E - E0|/|E0| (or |E - E0|), max |E - E0 - W| at exact points */
+    double max_res;             /* max |surface(x*)| over the recorded crossings */
+    long dup, breaks;           /* crossings dropped as duplicates; direction breaks */
+    double t_reached;           /* last time the integration reached */
+    char note[256];             /* how the engine produced the outputs */
+    int exact;                  /* 1: exact stops at the outputs */
+    struct cl_rows rows[CL_ANALYSES_MAX][CL_TABLES_MAX];   /* each analysis's rows */
+    double scalars[CL_ANALYSES_MAX][CL_MEMBER_SCALARS];    /* each analysis's summary numbers */
+};
+
+void cl_member_free(struct cl_member *mb);
+
+/* ===== The integration of one member, as the analyses see it ===== */
+
+struct cl_member_run {
+    const struct cl_plan *P;
+    const struct cl_scene *sc;  /* the member's scene (sweep value applied) */
+    struct cl_member *mb;
+    struct cl_model m;
+    double t, y[CL_MAX_NEQ];    /* where the integration stands */
+    double e0;                  /* initial energy */
+    double t_tr;                /* end of the transient: earlier outputs and crossings are dropped */
+    int off;                    /* 1 with a sweep: column 0 of every row is the swept value */
+    void *state[CL_ANALYSES_MAX]; /* each analysis's working state for this member (owned by it) */
+};
+
+/* Fold the energy at an exact point (t, y) of the true trajectory into the member's maxima. */
+void cl_member_note_energy(struct cl_member_run *c, const double *y);
+
+/* Integrate one member of plan P (its scene sc, swept value value) into mb; the status is in
+ * mb->st. is_single: the only member (the sample hook and progress of o apply). Rows go to the
+ * sinks already set in mb->rows, else into the buffers. */
+void cl_run_member(const struct cl_plan *P, const struct cl_scene *sc, double value,
+                   const struct cl_run_opts *o, int is_single, struct cl_member *mb);
+
+/* ===== Collecting members in member order ===== */
+
+struct cl_collect {
+    const struct cl_plan *P;
+    struct cl_h5_table *T[CL_ANALYSES_MAX][CL_TABLES_MAX]; /* open datasets (NULL: internal) */
+    long nrows[CL_ANALYSES_MAX][CL_TABLES_MAX];           /* rows written, read before closing */
+    struct cl_run_result *r;
+    struct cl_rows ref[CL_ANALYSES_MAX];  /* member 0's rows, for analyses that compare with it */
+};
+
+/* ===== Analyses ===== */
+
+/* An analysis: hooks the run loop calls; NULL hooks are skipped. Index a is the analysis's
+ * position in the plan (its rows are mb->rows[a], its state c->state[a]). */
+struct cl_analysis {
+    const char *name;
+    const char *doc;
+    /* 1 when the scene asks for it. */
+    int (*wanted)(const struct cl_scene *sc);
+    /* Add its tables to P->tab[a] (after the swept key's column when P->swept), its surfaces, and
+     * what it needs from the integration (P->need_samples, P->exact_stops). */
+    enum cl_status (*plan)(struct cl_plan *P, int a, struct cl_error *e);
+    /* Per member, before the integration starts (the initial state is in c->y and may be
+     * extended, e.g. by tangent vectors). */
+    enum cl_status (*begin)(struct cl_member_run *c, int a, struct cl_error *e);
+    /* The next time it needs the integration to stop exactly (INFINITY: none). */
+    double (*next_stop)(const struct cl_member_run *c, int a);
+    /* At that stop: may change c->y (*reset = 1 then) or end the member early (*halt = 1). */
+    enum cl_status (*at_stop)(struct cl_member_run *c, int a, int *reset, int *halt, struct cl_error *e);
+    /* An output sample after the transient: row (after the swept column) = t, state, work,
+     * energy, error, balance as P->sample_ncol says; full is the row with the swept column. */
+    enum cl_status (*at_sample)(struct cl_member_run *c, int a, const double *full, struct cl_error *e);
+    /* A crossing of one of its surfaces after the transient, in the surface's direction. */
+    enum cl_status (*at_crossing)(struct cl_member_run *c, int a, const struct cl_crossing *x,
+                                  struct cl_error *e);
+    /* After the integration (st: how it ended); frees c->state[a]. */
+    enum cl_status (*end)(struct cl_member_run *c, int a, enum cl_status st, struct cl_error *e);
+    /* Fold member i into the result and write what its rows do not (in member order). The
+     * member's rows are drained into their datasets by the caller afterwards. */
+    enum cl_status (*collect)(struct cl_collect *C, int a, int i, struct cl_member *mb, struct cl_error *e);
+    /* After all members: attributes of its datasets and its summary numbers in the result. */
+    enum cl_status (*finish)(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e);
+};
+
+extern const struct cl_analysis cl_analysis_trajectory; /* analysis_trajectory.c */
+extern const struct cl_analysis cl_analysis_section;    /* analysis_section.c */
+extern const struct cl_analysis cl_analysis_bifurcation; /* analysis_section.c */
+extern const struct cl_analysis cl_analysis_sensitivity; /* analysis_sensitivity.c */
+extern const struct cl_analysis cl_analysis_lyapunov;   /* analysis_lyapunov.c */
+extern const struct cl_analysis *const cl_analyses[];    /* registry.c, NULL-terminated */
+
+/* ===== Sweep executors ===== */
+
+/* What an executor runs: n members, each into its own struct cl_member, handed back in member
+ * order. */
+struct cl_sweep_job {
+    int n;                       /* members */
+    int threads;                 /* threads the executor may use (0: all cores) */
+    int threads_used;            /* set by the executor */
+    /* Integrate member i into mb (zeroed by the executor); the status is kept in mb->st. */
+    void (*run)(void *user, int i, struct cl_member *mb);
+    /* Member i's finished buffer, in member order (0, 1, ...); returns the first failure. */
+    enum cl_status (*collect)(void *user, int i, struct cl_member *mb, struct cl_error *e);
+    void *user;
+    cl_progress_fn progress;     /* fraction of members collected; may be NULL */
+    void *progress_user;
+};
+
+struct cl_executor {
+    const char *name;
+    const char *doc;
+    /* Run every member of the job; stops at the first member whose collect fails. Frees every
+     * member buffer it made. */
+    enum cl_status (*run)(struct cl_sweep_job *job, struct cl_error *e);
+};
+
+extern const struct cl_executor cl_executor_openmp; /* sweep_openmp.c */
+
+/* ===== The output file (output_file.c) ===== */
+
+/* One output file being written: under a temporary name beside the target, renamed into place
+ * on success; a run that stopped part-way is kept as TARGET.incomplete.h5 (complete = 0). */
+struct cl_output {
+    char target[CL_PATH_MAX];      /* the file asked for */
+    char tmp[CL_PATH_MAX + 32];    /* the temporary file while writing */
+    struct cl_h5 *h;               /* open while writing, else NULL */
+    char *tmp_name;                /* caller's buffer told the temporary name ("" after), or NULL */
+    size_t tmp_name_len;
+};
+
+/* Check the target (not a directory, its directory writable) and create the temporary file. */
+enum cl_status cl_output_open(struct cl_output *o, const char *target, char *tmp_name, size_t tmp_name_len,
+                              struct cl_error *e);
+/* Close and create the temporary file anew (repeated timing runs). */
+enum cl_status cl_output_restart(struct cl_output *o, struct cl_error *e);
+/* The provenance every chaoslab file carries (scene, configuration, versions, time, system). */
+enum cl_status cl_output_provenance(struct cl_output *o, const struct cl_scene *sc, struct cl_error *e);
+/* Mark the file complete (attribute complete = 1), close it and move it into place. */
+enum cl_status cl_output_commit(struct cl_output *o, struct cl_error *e);
+/* Keep a run that stopped part-way (message in e): attributes complete = 0, error = e->msg and
+ * t_reached, then TARGET.incomplete.h5; e->msg gains "; WHAT in FILE (marked incomplete)", what
+ * ending in its verb ("what was computed up to t = 3 is").
+ * Returns CL_OK when kept (the caller then returns its failure), else discards nothing itself. */
+enum cl_status cl_output_keep(struct cl_output *o, double t_reached, const char *what, struct cl_error *e);
+/* Close and remove the temporary file; e->msg names the target instead of the temporary file. */
+void cl_output_discard(struct cl_output *o, struct cl_error *e);
+
+#endif /* CL_RUN_H */

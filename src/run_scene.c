@@ -1,0 +1,422 @@
+/* run_scene.c - a scene from start to file: the plan (which analyses, which datasets), the
+ * members (one streams straight into the file; a sweep goes through an executor and is collected
+ * in member order), the provenance (what produced every number: scene text, resolved
+ * configuration, method, tolerances, counters, versions) and the output-file policy
+ * (output_file.c: temporary file, rename on success, OUT.incomplete.h5 when stopped part-way). */
+#include "run.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void cl_table_col(struct cl_table_spec *t, const char *name, const char *unit)
+{
+    if (t->ncol < CL_COLS_MAX) {
+        t->cols[t->ncol] = name;
+        t->units[t->ncol++] = unit;
+    }
+}
+
+const char *cl_plan_sweep_unit(const struct cl_scene *sc)
+{
+    const struct cl_system *s = sc->sys;
+    const char *dot = strchr(sc->sweep_key, '.');
+    const char *name = dot ? dot + 1 : sc->sweep_key;
+    for (int i = 0; strncmp(sc->sweep_key, "initial.", 8) == 0 && i < s->dim; i++) {
+        if (strcmp(s->state_names[i], name) == 0) {
+            return s->state_units[i];
+        }
+    }
+    for (int i = 0; strncmp(sc->sweep_key, "parameters.", 11) == 0 && s->params[i].name; i++) {
+        if (strcmp(s->params[i].name, name) == 0) {
+            return s->params[i].unit;
+        }
+    }
+    for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
+        if (strcmp(k->name, name) == 0 && strncmp(sc->sweep_key, k->group, strlen(k->group)) == 0) {
+            return k->unit[0] ? k->unit : "1";
+        }
+    }
+    return "1";
+}
+
+enum cl_status cl_plan_make(const struct cl_scene *sc, struct cl_plan *P, struct cl_error *e)
+{
+    struct cl_model m;
+    memset(P, 0, sizeof *P);
+    P->sc = sc;
+    P->swept = sc->sweep_n > 0;
+    /* The energy error column is relative unless some member starts with E0 = 0. */
+    for (int i = 0; i < (sc->sweep_n ? sc->sweep_n : 1); i++) {
+        struct cl_scene *msc = malloc(sizeof *msc);
+        if (!msc || cl_scene_member(sc, i, msc, e) != CL_OK) {
+            free(msc);
+            return msc ? e->code : cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+        }
+        cl_scene_model(msc, &m);
+        double y0[CL_MAX_DIM] = {0};
+        memcpy(y0, msc->initial, sizeof y0);
+        P->e0_zero |= cl_model_energy(&m, y0) == 0.0;
+        free(msc);
+    }
+    cl_scene_model(sc, &m);
+    P->has_energy = cl_model_has_energy(&m);
+    P->with_work = m.with_work;
+    P->time_unit = strcmp(sc->sys->time_name, "t") == 0 ? "s" : "1";
+    P->sample_ncol = 1 + sc->sys->dim + P->with_work + (P->has_energy ? 2 + P->with_work : 0);
+    for (int i = 0; cl_analyses[i]; i++) {
+        if (!cl_analyses[i]->wanted(sc)) {
+            continue;
+        }
+        if (P->n_an == CL_ANALYSES_MAX) {
+            return cl_error_set(e, CL_ERR_SCENE, "%s: more than %d analyses", sc->path, CL_ANALYSES_MAX);
+        }
+        int a = P->n_an++;
+        P->an[a] = cl_analyses[i];
+        enum cl_status st = P->an[a]->plan ? P->an[a]->plan(P, a, e) : CL_OK;
+        if (st != CL_OK) {
+            return st;
+        }
+    }
+    return CL_OK;
+}
+
+/* ---- datasets ---- */
+
+static enum cl_status open_tables(struct cl_h5 *h, struct cl_collect *C, struct cl_error *e)
+{
+    const struct cl_plan *P = C->P;
+    memset(C->T, 0, sizeof C->T);
+    for (int a = 0; a < P->n_an; a++) {
+        for (int j = 0; j < P->ntab[a]; j++) {
+            const struct cl_table_spec *t = &P->tab[a][j];
+            if (t->dataset && !(C->T[a][j] = cl_h5_table_create(h, t->dataset, t->ncol, t->cols, t->units, t->doc,
+                                                                 t->block, e))) {
+                return e->code;
+            }
+        }
+    }
+    return CL_OK;
+}
+
+/* Close every open dataset (flushing what was written); the first error when st was CL_OK. */
+static enum cl_status close_tables(struct cl_collect *C, enum cl_status st, struct cl_error *e)
+{
+    for (int a = 0; a < C->P->n_an; a++) {
+        for (int j = 0; j < C->P->ntab[a]; j++) {
+            if (C->T[a][j]) {
+                C->nrows[a][j] = cl_h5_table_rows(C->T[a][j]);
+            }
+            enum cl_status cst = cl_h5_table_close(C->T[a][j], st == CL_OK ? e : NULL);
+            if (st == CL_OK) {
+                st = cst;
+            }
+            C->T[a][j] = NULL;
+        }
+    }
+    return st;
+}
+
+/* ---- members ---- */
+
+static void add_stats(struct cl_stats *a, const struct cl_stats *b)
+{
+    a->steps += b->steps;
+    a->attempts += b->attempts;
+    a->failed += b->failed;
+    a->conv_failed += b->conv_failed;
+    a->rhs_evals += b->rhs_evals;
+    a->jac_evals += b->jac_evals;
+    a->root_evals += b->root_evals;
+    a->crossings += b->crossings;
+    a->grazing += b->grazing;
+    a->suspect += b->suspect;
+    a->last_step = b->last_step;
+}
+
+/* Fold a finished member into the result and write its rows, in member order. */
+static enum cl_status collect(struct cl_collect *C, int i, struct cl_member *mb, struct cl_error *e)
+{
+    const struct cl_plan *P = C->P;
+    const struct cl_scene *sc = P->sc;
+    struct cl_run_result *r = C->r;
+    enum cl_status st = CL_OK;
+    r->t_reached = fmax(r->t_reached, mb->t_reached);
+    add_stats(&r->stats, &mb->stats);
+    if (i == 0) {
+        r->e0 = mb->e0;
+        snprintf(r->output_note, sizeof r->output_note, "%s", mb->note);
+        r->exact_outputs = mb->exact;
+    }
+    r->max_rel_energy_error = fmax(r->max_rel_energy_error, mb->max_rel);
+    r->max_balance_error = fmax(r->max_balance_error, mb->max_bal);
+    r->max_residual = fmax(r->max_residual, mb->max_res);
+    r->duplicates += mb->dup;
+    r->direction_breaks += mb->breaks;
+    if (mb->st != CL_OK) {
+        *e = mb->err;
+        if (sc->sweep_n) {
+            char msg[sizeof e->msg];
+            snprintf(msg, sizeof msg, "sweep member %d (%.90s = %.17g): %.800s", i, sc->sweep_key,
+                     sc->sweep_values[i], mb->err.msg);
+            snprintf(e->msg, sizeof e->msg, "%s", msg);
+        }
+        /* keep the failed member's rows up to its failure too */
+        struct cl_error e2 = {CL_OK, ""};
+        for (int a = 0; a < P->n_an; a++) {
+            for (int j = 0; j < P->ntab[a]; j++) {
+                cl_rows_drain(&mb->rows[a][j], C->T[a][j], &e2);
+            }
+        }
+        return mb->st;
+    }
+    for (int a = 0; a < P->n_an && st == CL_OK; a++) {
+        if (P->an[a]->collect) {
+            st = P->an[a]->collect(C, a, i, mb, e);
+        }
+        for (int j = 0; j < P->ntab[a] && st == CL_OK; j++) {
+            st = cl_rows_drain(&mb->rows[a][j], C->T[a][j], e);
+        }
+    }
+    return st;
+}
+
+struct sweep_user {
+    struct cl_collect *C;
+    const struct cl_run_opts *o;
+};
+
+static void sweep_run(void *user, int i, struct cl_member *mb)
+{
+    struct sweep_user *u = user;
+    const struct cl_scene *sc = u->C->P->sc;
+    struct cl_scene *msc = malloc(sizeof *msc);
+    if (!msc) {
+        mb->st = cl_error_set(&mb->err, CL_ERR_NOMEM, "out of memory");
+        return;
+    }
+    if ((mb->st = cl_scene_member(sc, i, msc, &mb->err)) == CL_OK) {
+        cl_run_member(u->C->P, msc, sc->sweep_values[i], u->o, 0, mb);
+    }
+    free(msc);
+}
+
+static enum cl_status sweep_collect(void *user, int i, struct cl_member *mb, struct cl_error *e)
+{
+    struct sweep_user *u = user;
+    return collect(u->C, i, mb, e);
+}
+
+/* All members of the scene: one streams into the file; a sweep runs through the executor. */
+static enum cl_status integrate_all(struct cl_collect *C, const struct cl_run_opts *o, struct cl_error *e)
+{
+    const struct cl_plan *P = C->P;
+    const struct cl_scene *sc = P->sc;
+    struct cl_run_result *r = C->r;
+    enum cl_status st;
+    r->sens_first_t = NAN;
+    r->members = sc->sweep_n ? sc->sweep_n : 1;
+    if (!sc->sweep_n) {
+        struct cl_member *mb = calloc(1, sizeof *mb);
+        if (!mb) {
+            return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+        }
+        for (int a = 0; a < P->n_an; a++) {
+            for (int j = 0; j < P->ntab[a]; j++) {
+                mb->rows[a][j].sink = P->tab[a][j].member_rows ? C->T[a][j] : NULL;
+            }
+        }
+        r->threads = 1;
+        cl_run_member(P, sc, 0.0, o, 1, mb);
+        st = collect(C, 0, mb, e);
+        cl_member_free(mb);
+        free(mb);
+    } else {
+        struct sweep_user u = {C, o};
+        struct cl_sweep_job job = {sc->sweep_n, o ? o->threads : 0, 0, sweep_run, sweep_collect, &u,
+                                   o ? o->progress : NULL, o ? o->progress_user : NULL};
+        st = cl_executor_openmp.run(&job, e);
+        r->threads = job.threads_used;
+    }
+    for (int a = 0; a < P->n_an; a++) {
+        cl_rows_free(&C->ref[a]);
+    }
+    return st;
+}
+
+/* ---- provenance ---- */
+
+static enum cl_status write_provenance(struct cl_output *out, const struct cl_scene *sc,
+                                       const struct cl_run_result *r, struct cl_error *e)
+{
+    const struct cl_method *mt = sc->meth;
+    struct cl_h5 *h = out->h;
+    if (cl_output_provenance(out, sc, e) != CL_OK) {
+        return e->code;
+    }
+    const struct {
+        const char *name, *value;
+    } strs[] = {
+        {"method", mt->name},
+        {"method_alias", mt->alias ? mt->alias : ""},
+        {"engine", cl_registry_engine_name(mt->engine)},
+        {"step_mode", sc->dt > 0.0 ? "fixed" : "adaptive"},
+        {"outputs", r->output_note},
+    };
+    for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++) {
+        if (cl_h5_attr_string(h, "/", strs[i].name, strs[i].value, e) != CL_OK) {
+            return e->code;
+        }
+    }
+    const struct {
+        const char *name;
+        double v;
+    } dbl[] = {
+        {"rtol", sc->dt > 0.0 ? NAN : sc->rtol},
+        {"atol", sc->dt > 0.0 ? NAN : sc->atol},
+        {"dt", sc->dt},
+        {"wall_time", r->wall},
+        {"wall_time_min", r->wall_min},
+        {"wall_time_max", r->wall_max},
+        {"energy_initial", r->e0},
+        {"max_energy_error", r->max_rel_energy_error},
+        {"max_energy_balance_error", sc->out_work ? r->max_balance_error : NAN},
+    };
+    for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++) {
+        if (isnan(dbl[i].v)) {
+            continue; /* not applicable (no tolerances with fixed steps, no energy, no work) */
+        }
+        if (cl_h5_attr_double(h, "/", dbl[i].name, dbl[i].v, e) != CL_OK) {
+            return e->code;
+        }
+    }
+    const struct {
+        const char *name;
+        long v;
+    } lng[] = {
+        {"order", mt->q},
+        {"embedded_order", mt->p},
+        {"stages", mt->stages},
+        {"steps", r->stats.steps},
+        {"step_attempts", r->stats.attempts},
+        {"failed_steps", r->stats.failed},
+        {"rhs_evals", r->stats.rhs_evals},
+        {"root_evals", r->stats.root_evals},
+        {"crossings_found", r->stats.crossings},
+        {"members", r->members},
+        {"jac_evals", r->stats.jac_evals},
+        {"repeats", r->repeats},
+        {"threads", r->threads},
+    };
+    for (size_t i = 0; i < sizeof lng / sizeof lng[0]; i++) {
+        if (cl_h5_attr_long(h, "/", lng[i].name, lng[i].v, e) != CL_OK) {
+            return e->code;
+        }
+    }
+    if (sc->sweep_n &&
+        (cl_h5_attr_string(h, "/", "sweep_key", sc->sweep_key, e) != CL_OK ||
+         cl_h5_attr_string(h, "/", "sweep_values", sc->sweep_text, e) != CL_OK ||
+         cl_h5_attr_long(h, "/", "sweep_members", sc->sweep_n, e) != CL_OK)) {
+        return e->code;
+    }
+    return CL_OK;
+}
+
+/* Provenance, then each analysis's attributes. */
+static enum cl_status write_attrs(struct cl_output *out, struct cl_collect *C, struct cl_error *e)
+{
+    enum cl_status st = write_provenance(out, C->P->sc, C->r, e);
+    for (int a = 0; a < C->P->n_an && st == CL_OK; a++) {
+        if (C->P->an[a]->finish) {
+            st = C->P->an[a]->finish(out->h, C, a, e);
+        }
+    }
+    return st;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts *o,
+                            struct cl_run_result *r, struct cl_error *e)
+{
+    const char *target = o && o->out_path ? o->out_path : sc->out_file;
+    int repeats = o && o->repeats > 0 ? o->repeats : 1;
+    enum cl_status st;
+    double walls[1024] = {0};
+    struct cl_output out;
+    struct cl_plan *P = malloc(sizeof *P);
+    struct cl_collect *C = calloc(1, sizeof *C);
+
+    memset(r, 0, sizeof *r);
+    if (!P || !C) {
+        free(P);
+        free(C);
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    if (repeats > 1024) {
+        repeats = 1024;
+    }
+    if ((st = cl_output_open(&out, target, o ? o->tmp_name : NULL, o ? o->tmp_name_len : 0, e)) != CL_OK ||
+        (st = cl_plan_make(sc, P, e)) != CL_OK) {
+        cl_output_discard(&out, e);
+        goto done;
+    }
+    C->P = P;
+    C->r = r;
+    for (int rep = 0; rep < repeats; rep++) {
+        memset(r, 0, sizeof *r);
+        if ((rep > 0 && (st = cl_output_restart(&out, e)) != CL_OK) || (st = open_tables(out.h, C, e)) != CL_OK) {
+            goto fail;
+        }
+        double t0 = now();
+        st = integrate_all(C, o, e);
+        walls[rep] = now() - t0;
+        if ((st = close_tables(C, st, e)) != CL_OK) {
+            goto fail;
+        }
+    }
+    r->repeats = repeats;
+    qsort(walls, (size_t)repeats, sizeof walls[0], cmp_double);
+    r->wall_min = walls[0];
+    r->wall_max = walls[repeats - 1];
+    r->wall = repeats % 2 ? walls[repeats / 2] : 0.5 * (walls[repeats / 2 - 1] + walls[repeats / 2]);
+    if ((st = write_attrs(&out, C, e)) != CL_OK || (st = cl_output_commit(&out, e)) != CL_OK) {
+        goto fail;
+    }
+    goto done;
+fail:
+    close_tables(C, st, NULL); /* flushes what was computed */
+    if (out.h && (st == CL_ERR_SOLVER || st == CL_ERR_INTERRUPTED)) {
+        /* The run stopped part-way: keep what it computed, beside the target and marked
+         * incomplete; an existing file at the target stays as it was. */
+        char what[128];
+        struct cl_error e2 = *e;
+        r->repeats = 1;
+        r->wall = r->wall_min = r->wall_max = walls[0];
+        if (sc->sweep_n) {
+            snprintf(what, sizeof what, "the members before it, and this one up to its failure, are");
+        } else {
+            snprintf(what, sizeof what, "what was computed up to t = %.10g is", r->t_reached);
+        }
+        if (write_attrs(&out, C, &e2) == CL_OK && cl_output_keep(&out, r->t_reached, what, e) == CL_OK) {
+            goto done;
+        }
+    }
+    cl_output_discard(&out, e);
+done:
+    free(P);
+    free(C);
+    return st;
+}
