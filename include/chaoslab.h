@@ -503,6 +503,7 @@ struct cl_run_opts {
     const char *out_path;    /* output file; NULL: the scene's output.file */
     int repeats;             /* time the integration this many times (default 1) */
     int threads;             /* sweep members run in parallel on this many threads (0: all cores) */
+    const char *executor;    /* sweep executor by name (registry.c: "openmp", "serial"); NULL: the default */
     cl_progress_fn progress; /* may be NULL */
     void *progress_user;
     cl_sample_fn sample;     /* may be NULL */

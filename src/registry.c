@@ -96,3 +96,20 @@ const struct cl_analysis *const cl_analyses[] = {
     &cl_analysis_sensitivity,
     NULL,
 };
+
+/* Sweep executors; the first is the default. Adding one: a file sweep_<name>.c, one line here. */
+const struct cl_executor *const cl_executors[] = {
+    &cl_executor_openmp,
+    &cl_executor_serial,
+    NULL,
+};
+
+const struct cl_executor *cl_registry_executor(const char *name)
+{
+    for (int i = 0; cl_executors[i]; i++) {
+        if (strcmp(cl_executors[i]->name, name) == 0) {
+            return cl_executors[i];
+        }
+    }
+    return NULL;
+}

@@ -6,7 +6,6 @@
 #include "run.h"
 
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
 /* Exact outputs where the interpolant cannot keep up: ERKStep caps Hermite at degree 5, so for
@@ -44,59 +43,6 @@ enum cl_status cl_run_integrate(struct cl_model *m, const struct cl_method *meth
     }
     eng->free(s);
     return rc;
-}
-
-/* ---- row buffers ---- */
-
-enum cl_status cl_rows_push(struct cl_rows *b, const double *row, struct cl_error *e)
-{
-    for (int i = 0; i < b->ncol; i++) {
-        if (!isfinite(row[i])) { /* never into a dataset */
-            return cl_error_set(e, CL_ERR_SOLVER, "a non-finite value (%g) would be written (column %d of a row "
-                                "starting %.17g): stopping", row[i], i, row[0]);
-        }
-    }
-    if (b->sink) {
-        return cl_h5_table_append(b->sink, row, e);
-    }
-    if (b->n == b->cap) {
-        long cap = b->cap ? 2 * b->cap : 256;
-        double *d = realloc(b->d, (size_t)(cap * b->ncol) * sizeof *d);
-        if (!d) {
-            return cl_error_set(e, CL_ERR_NOMEM, "out of memory buffering %ld rows", b->n);
-        }
-        b->d = d;
-        b->cap = cap;
-    }
-    memcpy(b->d + b->n * b->ncol, row, (size_t)b->ncol * sizeof *row);
-    b->n++;
-    return CL_OK;
-}
-
-enum cl_status cl_rows_drain(struct cl_rows *b, struct cl_h5_table *t, struct cl_error *e)
-{
-    enum cl_status st = CL_OK;
-    for (long i = 0; t && st == CL_OK && i < b->n; i++) {
-        st = cl_h5_table_append(t, b->d + i * b->ncol, e);
-    }
-    cl_rows_free(b);
-    return st;
-}
-
-void cl_rows_free(struct cl_rows *b)
-{
-    free(b->d);
-    b->d = NULL;
-    b->n = b->cap = 0;
-}
-
-void cl_member_free(struct cl_member *mb)
-{
-    for (int a = 0; a < CL_ANALYSES_MAX; a++) {
-        for (int j = 0; j < CL_TABLES_MAX; j++) {
-            cl_rows_free(&mb->rows[a][j]);
-        }
-    }
 }
 
 /* ---- the loop ---- */

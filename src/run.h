@@ -92,6 +92,12 @@ struct cl_member {
 };
 
 void cl_member_free(struct cl_member *mb);
+/* A member as one flat byte buffer (no pointers), e.g. to send it to another process:
+ * cl_member_packed_size bytes, written by cl_member_pack; cl_member_unpack makes a member with
+ * its own row buffers from it (free with cl_member_free). */
+size_t cl_member_packed_size(const struct cl_member *mb);
+void cl_member_pack(const struct cl_member *mb, unsigned char *buf);
+enum cl_status cl_member_unpack(const unsigned char *buf, size_t len, struct cl_member *mb, struct cl_error *e);
 
 /* ===== The integration of one member, as the analyses see it ===== */
 
@@ -193,6 +199,9 @@ struct cl_executor {
 };
 
 extern const struct cl_executor cl_executor_openmp; /* sweep_openmp.c */
+extern const struct cl_executor cl_executor_serial; /* sweep_serial.c */
+extern const struct cl_executor *const cl_executors[]; /* registry.c, NULL-terminated; [0] the default */
+const struct cl_executor *cl_registry_executor(const char *name); /* NULL: unknown */
 
 /* ===== The output file (output_file.c) ===== */
 

@@ -243,7 +243,11 @@ static enum cl_status integrate_all(struct cl_collect *C, const struct cl_run_op
         struct sweep_user u = {C, o};
         struct cl_sweep_job job = {sc->sweep_n, o ? o->threads : 0, 0, sweep_run, sweep_collect, &u,
                                    o ? o->progress : NULL, o ? o->progress_user : NULL};
-        st = cl_executor_openmp.run(&job, e);
+        const struct cl_executor *ex = o && o->executor ? cl_registry_executor(o->executor) : cl_executors[0];
+        if (!ex) {
+            return cl_error_set(e, CL_ERR_USAGE, "unknown sweep executor '%s'", o->executor);
+        }
+        st = ex->run(&job, e);
         r->threads = job.threads_used;
     }
     for (int a = 0; a < P->n_an; a++) {

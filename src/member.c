@@ -1,0 +1,131 @@
+/* member.c - what one member of a run produces, as plain data: row buffers (streamed into a
+ * dataset, or kept until collected) and struct cl_member, which packs into one flat byte buffer
+ * and back, so an executor can move members between threads or processes (member order and
+ * bytes preserved). */
+#include "run.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum cl_status cl_rows_push(struct cl_rows *b, const double *row, struct cl_error *e)
+{
+    for (int i = 0; i < b->ncol; i++) {
+        if (!isfinite(row[i])) { /* never into a dataset */
+            return cl_error_set(e, CL_ERR_SOLVER, "a non-finite value (%g) would be written (column %d of a row "
+                                "starting %.17g): stopping", row[i], i, row[0]);
+        }
+    }
+    if (b->sink) {
+        return cl_h5_table_append(b->sink, row, e);
+    }
+    if (b->n == b->cap) {
+        long cap = b->cap ? 2 * b->cap : 256;
+        double *d = realloc(b->d, (size_t)(cap * b->ncol) * sizeof *d);
+        if (!d) {
+            return cl_error_set(e, CL_ERR_NOMEM, "out of memory buffering %ld rows", b->n);
+        }
+        b->d = d;
+        b->cap = cap;
+    }
+    memcpy(b->d + b->n * b->ncol, row, (size_t)b->ncol * sizeof *row);
+    b->n++;
+    return CL_OK;
+}
+
+enum cl_status cl_rows_drain(struct cl_rows *b, struct cl_h5_table *t, struct cl_error *e)
+{
+    enum cl_status st = CL_OK;
+    for (long i = 0; t && st == CL_OK && i < b->n; i++) {
+        st = cl_h5_table_append(t, b->d + i * b->ncol, e);
+    }
+    cl_rows_free(b);
+    return st;
+}
+
+void cl_rows_free(struct cl_rows *b)
+{
+    free(b->d);
+    b->d = NULL;
+    b->n = b->cap = 0;
+}
+
+void cl_member_free(struct cl_member *mb)
+{
+    for (int a = 0; a < CL_ANALYSES_MAX; a++) {
+        for (int j = 0; j < CL_TABLES_MAX; j++) {
+            cl_rows_free(&mb->rows[a][j]);
+        }
+    }
+}
+
+size_t cl_member_packed_size(const struct cl_member *mb)
+{
+    size_t n = sizeof *mb;
+    for (int a = 0; a < CL_ANALYSES_MAX; a++) {
+        for (int j = 0; j < CL_TABLES_MAX; j++) {
+            n += (size_t)(mb->rows[a][j].n * mb->rows[a][j].ncol) * sizeof(double);
+        }
+    }
+    return n;
+}
+
+void cl_member_pack(const struct cl_member *mb, unsigned char *buf)
+{
+    struct cl_member head = *mb;
+    unsigned char *p = buf + sizeof head;
+    for (int a = 0; a < CL_ANALYSES_MAX; a++) {
+        for (int j = 0; j < CL_TABLES_MAX; j++) {
+            const struct cl_rows *r = &mb->rows[a][j];
+            size_t len = (size_t)(r->n * r->ncol) * sizeof(double);
+            if (len) {
+                memcpy(p, r->d, len);
+            }
+            p += len;
+            head.rows[a][j].d = NULL; /* no pointers in the packed form */
+            head.rows[a][j].sink = NULL;
+            head.rows[a][j].cap = r->n;
+        }
+    }
+    memcpy(buf, &head, sizeof head);
+}
+
+enum cl_status cl_member_unpack(const unsigned char *buf, size_t len, struct cl_member *mb, struct cl_error *e)
+{
+    if (len < sizeof *mb) {
+        return cl_error_set(e, CL_ERR_IO, "a packed member of %zu bytes is shorter than its header (%zu)", len,
+                            sizeof *mb);
+    }
+    memcpy(mb, buf, sizeof *mb);
+    size_t need = 0;
+    for (int a = 0; a < CL_ANALYSES_MAX; a++) {
+        for (int j = 0; j < CL_TABLES_MAX; j++) {
+            struct cl_rows *r = &mb->rows[a][j];
+            r->d = NULL;
+            r->sink = NULL;
+            r->cap = r->n;
+            need += (size_t)(r->n * r->ncol) * sizeof(double);
+        }
+    }
+    if (need != len - sizeof *mb) {
+        memset(mb->rows, 0, sizeof mb->rows);
+        return cl_error_set(e, CL_ERR_IO, "a packed member holds %zu bytes of rows where its header says %zu",
+                            len - sizeof *mb, need);
+    }
+    const unsigned char *p = buf + sizeof *mb;
+    for (int a = 0; a < CL_ANALYSES_MAX; a++) {
+        for (int j = 0; j < CL_TABLES_MAX; j++) {
+            struct cl_rows *r = &mb->rows[a][j];
+            size_t n = (size_t)(r->n * r->ncol) * sizeof(double);
+            if (n && !(r->d = malloc(n))) {
+                cl_member_free(mb);
+                return cl_error_set(e, CL_ERR_NOMEM, "out of memory unpacking a member");
+            }
+            if (n) {
+                memcpy(r->d, p, n);
+            }
+            p += n;
+        }
+    }
+    return CL_OK;
+}
