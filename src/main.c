@@ -1,4 +1,4 @@
-/* main.c - the command line: run, dump, info, plot, list. The only place that prints
+/* main.c - the command line: run, precision, dump, info, plot, list. The only place that prints
  * messages and chooses exit codes (0 success, 1 the run failed, 2 bad usage or bad scene). */
 #include "chaoslab.h"
 
@@ -883,6 +883,6 @@ int main(int argc, char **argv)
         return cmd_list();
     }
     char msg[256];
-    snprintf(msg, sizeof msg, "unknown command '%s' (expected run, dump, info, plot or list)", cmd);
+    snprintf(msg, sizeof msg, "unknown command '%s' (expected run, precision, dump, info, plot or list)", cmd);
     return usage_error(NULL, msg);
 }
