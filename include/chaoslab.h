@@ -75,22 +75,29 @@ struct cl_param {
 };
 
 /* An optional physical term of a system. It enters the right-hand side only when the scene
- * switches it on (effects.<name> = on); its parameters are the keys effects.<param name>. */
+ * switches it on (effects.<name> = on); its parameters are the keys effects.<param name>.
+ * Every callback gets the system's ctx as its last argument (read-only: shared by threads). */
 struct cl_effect {
     const char *name;              /* switch key: effects.<name> */
     const char *doc;               /* one line */
     const struct cl_param *params; /* NULL-name-terminated */
     /* Add the effect's contribution to dydt (system dimension). p: system parameters,
      * q: the effect's own parameters. */
-    void (*rhs)(double t, const double *y, double *dydt, const double *p, const double *q);
+    void (*rhs)(double t, const double *y, double *dydt, const double *p, const double *q,
+                const void *ctx);
     /* Potential energy of a conservative effect (added to the energy), or NULL. */
-    double (*energy)(const double *y, const double *p, const double *q);
+    double (*energy)(const double *y, const double *p, const double *q, const void *ctx);
     /* Power of a non-conservative effect (dW/dt), or NULL for a conservative one. */
-    double (*power)(double t, const double *y, const double *p, const double *q);
+    double (*power)(double t, const double *y, const double *p, const double *q, const void *ctx);
     /* Add the effect's contribution to the Jacobian (row-major dim x dim), or NULL if none. */
-    void (*jac)(double t, const double *y, double *J, const double *p, const double *q);
+    void (*jac)(double t, const double *y, double *J, const double *p, const double *q,
+                const void *ctx);
 };
 
+/* A system INSTANCE: made by its factory (struct cl_system_factory) from a scene, read-only
+ * after creation and shared by every thread of a run. Every callback receives ctx, the
+ * instance's own data (for a system built from scene text: its compiled equations; built-ins:
+ * NULL), as its last argument and must not modify it. */
 struct cl_system {
     const char *name;                    /* scene key system = <name> */
     const char *doc;                     /* one line, with the thesis reference */
@@ -102,22 +109,71 @@ struct cl_system {
     const struct cl_effect *effects;     /* NULL-name-terminated, or NULL */
     const char *time_name;               /* name of the independent variable ("t", "x") */
     /* Conservative right-hand side dydt = f(t, y; p). Returns 0, or nonzero if f is undefined. */
-    int (*rhs)(double t, const double *y, double *dydt, const double *p);
+    int (*rhs)(double t, const double *y, double *dydt, const double *p, const void *ctx);
     /* Energy E(y) of the conservative system, or NULL when there is none. */
-    double (*energy)(const double *y, const double *p);
+    double (*energy)(const double *y, const double *p, const void *ctx);
     /* Analytic Jacobian df/dy (row-major dim x dim), or NULL. */
-    void (*jac)(double t, const double *y, double *J, const double *p);
+    void (*jac)(double t, const double *y, double *J, const double *p, const void *ctx);
     /* Exact solution y(t) for tests, or NULL. */
-    void (*exact)(double t, double *y, const double *p);
+    void (*exact)(double t, double *y, const double *p, const void *ctx);
     /* Where rhs returns nonzero, in words (NULL: never). */
     const char *singular;
     /* Kinematic rows: rate_of[i] = j when dy_i/dt = y_j exactly (dq/dt = q_dot), whatever the
      * parameters and effects (effects act on the other rows); -1 otherwise. NULL: none. Lets a
      * section on positions evaluate s' = a . f without the right-hand side. */
     const int *rate_of;
+    const void *ctx;                     /* the instance's data, handed to every callback; owned
+                                            by the instance, freed by its factory's destroy
+                                            (default NULL) */
 };
 
 int cl_system_nparams(const struct cl_system *sys);
+
+/* One "key = value" of a scene, as read (before the key table is applied). */
+struct cl_scene_entry {
+    char key[128];        /* group.key */
+    char value[256];      /* trimmed value text */
+    int line;             /* line in the scene file; 0 for --set */
+    int used;             /* nonzero once a key (or a factory) has taken the entry */
+};
+
+/* Makes system instances by name. A factory reads what it needs from the scene's entries
+ * (marking them used) after parsing, so a system can be defined by scene text. */
+struct cl_system_factory {
+    const char *name;                /* scene value system = <name> */
+    const char *doc;                 /* one line */
+    /* The instance of a system whose keys do not depend on the scene (built-ins), for `list`,
+     * --help and tests; NULL when the system exists only from scene text. Not owned. */
+    const struct cl_system *builtin;
+    /* Make an instance from the scene's n entries (path names the scene in messages, which
+     * read "PATH:LINE: KEY: what is wrong"). Returns NULL with e filled on failure. */
+    struct cl_system *(*create)(const struct cl_system_factory *f, struct cl_scene_entry *ent, int n,
+                                const char *path, struct cl_error *e);
+    void (*destroy)(struct cl_system *sys); /* frees an instance create made; accepts NULL */
+};
+
+/* The built-in factories' create and destroy: an instance is a heap copy of f->builtin. */
+struct cl_system *cl_system_builtin_create(const struct cl_system_factory *f, struct cl_scene_entry *ent,
+                                           int n, const char *path, struct cl_error *e);
+void cl_system_builtin_destroy(struct cl_system *sys);
+
+/* The keys a system instance adds to a scene, in the order of --help and the config dump:
+ * parameters.*, initial.*, then every effects.<name> followed by its effects.<param>. */
+enum cl_syskey_kind { CL_SK_PARAM, CL_SK_INITIAL, CL_SK_EFFECT, CL_SK_EFFECT_PARAM };
+struct cl_syskey {
+    char name[96];                 /* full scene key, e.g. "parameters.k" */
+    enum cl_syskey_kind kind;
+    const char *unit;              /* SI unit ("" for an effect switch) */
+    double def;                    /* default value (effect switch: 0 = off) */
+    const char *doc;               /* one line */
+    const struct cl_param *param;  /* CL_SK_PARAM, CL_SK_EFFECT_PARAM: its bound etc.; else NULL */
+    int i, j;                      /* where the value lives in struct cl_scene: param[i], initial[i],
+                                      effect_on[i], effect_param[i][j] */
+};
+/* Call fn for every key of sys, in order; stops at and returns fn's first nonzero result (0
+ * when every call returned 0). */
+int cl_system_keys(const struct cl_system *sys, int (*fn)(const struct cl_syskey *k, void *user),
+                   void *user);
 
 /* ===== Model: a system with parameter values and the enabled effects (model.c) ===== */
 
@@ -302,7 +358,9 @@ void cl_tableau_free(struct cl_tableau *t);
 int cl_sundials_has_false_fsal_bug(void);
 
 /* Registries (registry.c): NULL when not found. */
-extern const struct cl_system *const cl_systems[];
+extern const struct cl_system_factory *const cl_system_factories[]; /* NULL-terminated */
+const struct cl_system_factory *cl_registry_factory(const char *name);
+/* The built-in instance of system name (f->builtin), for tests and listings. */
 const struct cl_system *cl_registry_system(const char *name);
 const struct cl_method *cl_registry_method(const char *name);
 const struct cl_engine *cl_registry_engine(enum cl_engine_id id);
@@ -338,12 +396,14 @@ struct cl_scene {
     char path[CL_PATH_MAX];          /* scene file as given ("-" for none) */
     char *text;                      /* scene file text, owned */
     char system[CL_NAME_MAX];        /* system name (default spring_pendulum) */
-    const struct cl_system *sys;     /* resolved system */
+    const struct cl_system *sys;     /* the system instance, made by sys_factory; owned by the
+                                        scene (cl_scene_free), shared by cl_scene_member copies */
+    const struct cl_system_factory *sys_factory; /* the factory that made sys */
     double param[CL_MAX_PARAMS];     /* parameters.* */
     double initial[CL_MAX_DIM];      /* initial.* */
     int effect_on[CL_MAX_EFFECTS];   /* effects.<effect> */
     double effect_param[CL_MAX_EFFECTS][CL_MAX_EFFECT_PARAMS]; /* effects.<param> */
-    char method[CL_NAME_MAX];        /* integrator.method (default dop853) */
+    char method[CL_NAME_MAX];        /* integrator.method (default vern98) */
     double rtol, atol;               /* integrator.rtol, .atol (default 1e-10, 1e-10) */
     double dt;                       /* integrator.dt, 0 = adaptive (default 0) */
     long max_steps;                  /* integrator.max_steps (default 100000000) */

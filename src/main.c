@@ -106,29 +106,49 @@ static void help_list(void)
 
 /* ---- list ---- */
 
+/* cmd_list prints a system's keys in three passes over cl_system_keys: the state line, the
+ * parameters, the effects with their parameters. */
+struct list_pass {
+    enum cl_syskey_kind kind; /* CL_SK_INITIAL, CL_SK_PARAM, or CL_SK_EFFECT (with its parameters) */
+    int n;                    /* keys printed so far */
+};
+
+static int list_key(const struct cl_syskey *k, void *user)
+{
+    struct list_pass *lp = user;
+    const char *base = strchr(k->name, '.') + 1; /* the name without its group */
+    if (k->kind == CL_SK_INITIAL && lp->kind == CL_SK_INITIAL) {
+        printf("%s%s [%s]", lp->n++ ? ", " : "", base, k->unit);
+    } else if (k->kind == CL_SK_PARAM && lp->kind == CL_SK_PARAM) {
+        printf("      %-6s = %-8g %-8s %s\n", base, k->def, k->unit, k->doc);
+    } else if (k->kind == CL_SK_EFFECT && lp->kind == CL_SK_EFFECT) {
+        printf("      %-8s %s\n", base, k->doc);
+    } else if (k->kind == CL_SK_EFFECT_PARAM && lp->kind == CL_SK_EFFECT) {
+        printf("        effects.%-16s = %-6g %-10s %s\n", base, k->def, k->unit, k->doc);
+    }
+    return 0;
+}
+
 static int cmd_list(void)
 {
     printf("systems:\n");
-    for (int s = 0; cl_systems[s]; s++) {
-        const struct cl_system *sys = cl_systems[s];
+    for (int s = 0; cl_system_factories[s]; s++) {
+        const struct cl_system_factory *fac = cl_system_factories[s];
+        const struct cl_system *sys = fac->builtin;
+        if (!sys) {
+            printf("  %s: %s\n    (state, parameters and effects come from the scene)\n", fac->name, fac->doc);
+            continue;
+        }
+        struct list_pass lp = {CL_SK_INITIAL, 0};
         printf("  %s: %s\n    state: ", sys->name, sys->doc);
-        for (int i = 0; i < sys->dim; i++) {
-            printf("%s%s [%s]", i ? ", " : "", sys->state_names[i], sys->state_units[i]);
-        }
+        cl_system_keys(sys, list_key, &lp);
         printf("\n    parameters:\n");
-        for (int i = 0; sys->params[i].name; i++) {
-            printf("      %-6s = %-8g %-8s %s\n", sys->params[i].name, sys->params[i].def,
-                   sys->params[i].unit, sys->params[i].doc);
-        }
+        lp.kind = CL_SK_PARAM;
+        cl_system_keys(sys, list_key, &lp);
         if (sys->effects) {
             printf("    effects (effects.NAME = on; off by default, and then not computed):\n");
-            for (int i = 0; sys->effects[i].name; i++) {
-                printf("      %-8s %s\n", sys->effects[i].name, sys->effects[i].doc);
-                for (int j = 0; sys->effects[i].params[j].name; j++) {
-                    const struct cl_param *p = &sys->effects[i].params[j];
-                    printf("        effects.%-16s = %-6g %-10s %s\n", p->name, p->def, p->unit, p->doc);
-                }
-            }
+            lp.kind = CL_SK_EFFECT;
+            cl_system_keys(sys, list_key, &lp);
         }
     }
     printf("\nmethods (integrator.method = NAME or ALIAS):\n");

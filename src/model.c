@@ -11,7 +11,7 @@
 static int twin_effects(double t, const double *y, double *dydt, const struct cl_model *m)
 {
     for (int i = 0; i < m->n_active; i++) {
-        m->active[i]->rhs(t, y + m->sys->dim, dydt + m->sys->dim, m->p, m->q[i]);
+        m->active[i]->rhs(t, y + m->sys->dim, dydt + m->sys->dim, m->p, m->q[i], m->sys->ctx);
     }
     return 0;
 }
@@ -32,10 +32,10 @@ int cl_model_tangent_init(struct cl_model *m, int k)
         for (int i = 0; i < n; i++) {
             y[i] = s->initial[i] + probe[p][i % 3] * (1.0 + 0.1 * i);
         }
-        s->jac(1.25 + p, y, J, m->p);
+        s->jac(1.25 + p, y, J, m->p, s->ctx);
         for (int i = 0; i < m->n_active; i++) {
             if (m->active[i]->jac) {
-                m->active[i]->jac(1.25 + p, y, J, m->p, m->q[i]);
+                m->active[i]->jac(1.25 + p, y, J, m->p, m->q[i], s->ctx);
             }
         }
         for (int i = 0; i < n * n; i++) {
@@ -69,21 +69,21 @@ int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m)
     if (m->interrupt && *m->interrupt) {
         return 2;
     }
-    if (s->rhs(t, y, dydt, m->p) != 0) {
+    if (s->rhs(t, y, dydt, m->p, s->ctx) != 0) {
         return 1;
     }
     for (int i = 0; i < m->n_active; i++) {
-        m->active[i]->rhs(t, y, dydt, m->p, m->q[i]);
+        m->active[i]->rhs(t, y, dydt, m->p, m->q[i], s->ctx);
     }
     if (m->ntan) {
         /* V' = J(x) V over the structural nonzeros of J (4 of 16 for the spring pendulum, plus
          * the unit entries of dq/dt = q_dot). */
         double J[CL_MAX_DIM * CL_MAX_DIM];
         int n = s->dim;
-        s->jac(t, y, J, m->p);
+        s->jac(t, y, J, m->p, s->ctx);
         for (int i = 0; i < m->n_active; i++) {
             if (m->active[i]->jac) {
-                m->active[i]->jac(t, y, J, m->p, m->q[i]);
+                m->active[i]->jac(t, y, J, m->p, m->q[i], s->ctx);
             }
         }
         for (int c = 0; c < m->ntan; c++) {
@@ -99,13 +99,13 @@ int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m)
         return 0;
     }
     if (m->twin) {
-        return s->rhs(t, y + s->dim, dydt + s->dim, m->p) != 0 ? 1 : (m->n_active ? twin_effects(t, y, dydt, m) : 0);
+        return s->rhs(t, y + s->dim, dydt + s->dim, m->p, s->ctx) != 0 ? 1 : (m->n_active ? twin_effects(t, y, dydt, m) : 0);
     }
     if (m->with_work) {
         double w = 0.0;
         for (int i = 0; i < m->n_active; i++) {
             if (m->active[i]->power) {
-                w += m->active[i]->power(t, y, m->p, m->q[i]);
+                w += m->active[i]->power(t, y, m->p, m->q[i], s->ctx);
             }
         }
         dydt[s->dim] = w;
@@ -121,10 +121,10 @@ int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m)
         return -1; /* the extended systems' Jacobians need second derivatives: none here */
     }
     double Js[CL_MAX_DIM * CL_MAX_DIM];
-    s->jac(t, y, Js, m->p);
+    s->jac(t, y, Js, m->p, s->ctx);
     for (int i = 0; i < m->n_active; i++) {
         if (m->active[i]->jac) {
-            m->active[i]->jac(t, y, Js, m->p, m->q[i]);
+            m->active[i]->jac(t, y, Js, m->p, m->q[i], s->ctx);
         }
     }
     memset(J, 0, (size_t)(N * N) * sizeof *J);
@@ -143,13 +143,13 @@ int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m)
             yp[j] = y[j] + h;
             for (int i = 0; i < m->n_active; i++) {
                 if (m->active[i]->power) {
-                    wp += m->active[i]->power(t, yp, m->p, m->q[i]);
+                    wp += m->active[i]->power(t, yp, m->p, m->q[i], s->ctx);
                 }
             }
             yp[j] = y[j] - h;
             for (int i = 0; i < m->n_active; i++) {
                 if (m->active[i]->power) {
-                    wm += m->active[i]->power(t, yp, m->p, m->q[i]);
+                    wm += m->active[i]->power(t, yp, m->p, m->q[i], s->ctx);
                 }
             }
             J[n * N + j] = (wp - wm) / (2.0 * h);
@@ -169,10 +169,10 @@ double cl_model_energy(const struct cl_model *m, const double *y)
     if (!m->sys->energy) {
         return NAN;
     }
-    double E = m->sys->energy(y, m->p);
+    double E = m->sys->energy(y, m->p, m->sys->ctx);
     for (int i = 0; i < m->n_active; i++) {
         if (m->active[i]->energy) {
-            E += m->active[i]->energy(y, m->p, m->q[i]);
+            E += m->active[i]->energy(y, m->p, m->q[i], m->sys->ctx);
         }
     }
     return E;

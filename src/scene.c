@@ -112,18 +112,11 @@ const struct cl_key cl_scene_keys[] = {
 /* ---- pass 1: collect entries ---- */
 
 #define MAX_ENTRIES 256
-#define MAX_VALUE 256
-
-struct entry {
-    char key[128];        /* group.key */
-    char value[MAX_VALUE];
-    int line;             /* 0 for --set */
-    int used;
-};
+#define MAX_VALUE ((int)sizeof(((struct cl_scene_entry *)0)->value))
 
 struct reader {
     struct cl_scene *sc;
-    struct entry *ent;
+    struct cl_scene_entry *ent;
     int n;
     const char *pos;      /* reader position in sc->text */
     int line;             /* line number of the line last handed to inih */
@@ -199,7 +192,7 @@ static int add_entry(struct reader *r, const char *key, const char *value, int l
                  where(r->sc, line, wb, sizeof wb), key, MAX_ENTRIES);
         return 0;
     }
-    struct entry *en = &r->ent[r->n++];
+    struct cl_scene_entry *en = &r->ent[r->n++];
     snprintf(en->key, sizeof en->key, "%s", key);
     snprintf(en->value, sizeof en->value, "%s", value);
     trim(en->value);
@@ -229,13 +222,10 @@ static int collect_handler(void *user, const char *section, const char *name, co
 
 /* ---- pass 2: resolve against the key table ---- */
 
-enum key_kind { K_TABLE, K_PARAM, K_INITIAL, K_EFFECT, K_EFFECT_PARAM };
-
+/* A key of the scene: a row of cl_scene_keys, or (k == NULL) a key of the system. */
 struct keyref {
-    enum key_kind kind;
-    const struct cl_key *k;   /* K_TABLE */
-    const struct cl_param *p; /* K_PARAM, K_EFFECT_PARAM */
-    int i, j;                 /* parameter / state / effect index; effect parameter index */
+    const struct cl_key *k;
+    struct cl_syskey s;
 };
 
 static void full_name(const struct cl_key *k, char *buf, size_t len)
@@ -247,34 +237,56 @@ static void full_name(const struct cl_key *k, char *buf, size_t len)
     }
 }
 
-/* Every key the scene's system admits, in table order, as "group.name". */
-static int all_keys(const struct cl_system *sys, char keys[][96], struct keyref *refs, int max)
+/* The one walk over every key a scene with system sys admits, in table order, then the
+ * system's keys (cl_system_keys): fn(ref, "group.name", user); stops at fn's first nonzero. */
+struct walk {
+    int (*fn)(const struct keyref *ref, const char *name, void *user);
+    void *user;
+};
+
+static int walk_syskey(const struct cl_syskey *k, void *user)
 {
-    int n = 0;
-    for (const struct cl_key *k = cl_scene_keys; k->group && n < max; k++, n++) {
-        full_name(k, keys[n], 96);
-        refs[n] = (struct keyref){K_TABLE, k, NULL, 0, 0};
-    }
-    if (!sys) {
-        return n;
-    }
-    for (int i = 0; sys->params[i].name && n < max; i++, n++) {
-        snprintf(keys[n], 96, "parameters.%s", sys->params[i].name);
-        refs[n] = (struct keyref){K_PARAM, NULL, &sys->params[i], i, 0};
-    }
-    for (int i = 0; i < sys->dim && n < max; i++, n++) {
-        snprintf(keys[n], 96, "initial.%s", sys->state_names[i]);
-        refs[n] = (struct keyref){K_INITIAL, NULL, NULL, i, 0};
-    }
-    for (int i = 0; sys->effects && sys->effects[i].name && n < max; i++) {
-        snprintf(keys[n], 96, "effects.%s", sys->effects[i].name);
-        refs[n++] = (struct keyref){K_EFFECT, NULL, NULL, i, 0};
-        for (int j = 0; sys->effects[i].params[j].name && n < max; j++, n++) {
-            snprintf(keys[n], 96, "effects.%s", sys->effects[i].params[j].name);
-            refs[n] = (struct keyref){K_EFFECT_PARAM, NULL, &sys->effects[i].params[j], i, j};
+    const struct walk *w = user;
+    struct keyref ref = {NULL, *k};
+    return w->fn(&ref, k->name, w->user);
+}
+
+static int walk_keys(const struct cl_system *sys, int (*fn)(const struct keyref *ref, const char *name, void *user),
+                     void *user)
+{
+    char name[128];
+    for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
+        struct keyref ref = {.k = k};
+        full_name(k, name, sizeof name);
+        int rc = fn(&ref, name, user);
+        if (rc) {
+            return rc;
         }
     }
-    return n;
+    struct walk w = {fn, user};
+    return sys ? cl_system_keys(sys, walk_syskey, &w) : 0;
+}
+
+struct lookup {
+    const char *key;
+    struct keyref *out;
+};
+
+static int lookup_fn(const struct keyref *ref, const char *name, void *user)
+{
+    struct lookup *l = user;
+    if (strcmp(name, l->key) != 0) {
+        return 0;
+    }
+    *l->out = *ref;
+    return 1;
+}
+
+/* Find key among the keys of a scene with system sys. Returns 1 and fills *ref, or 0. */
+static int find_key(const struct cl_system *sys, const char *key, struct keyref *ref)
+{
+    struct lookup l = {key, ref};
+    return walk_keys(sys, lookup_fn, &l);
 }
 
 static int levenshtein(const char *a, const char *b)
@@ -301,24 +313,40 @@ static int levenshtein(const char *a, const char *b)
     return row[lb];
 }
 
-static const char *suggest(const char *key, char keys[][96], int n)
+struct nearest {
+    const char *key, *dot;
+    int best;
+    char name[128];
+};
+
+static int nearest_fn(const struct keyref *ref, const char *name, void *user)
 {
-    int best = 1000, bi = -1;
-    const char *dot = strrchr(key, '.');
-    for (int i = 0; i < n; i++) {
-        int d = levenshtein(key, keys[i]);
-        /* also compare the part after the last dot (right name, wrong group) */
-        const char *kd = strrchr(keys[i], '.');
-        if (dot && kd && strcmp(dot, kd) == 0) {
-            d = d < 2 ? d : 2;
-        }
-        if (d < best) {
-            best = d;
-            bi = i;
-        }
+    (void)ref;
+    struct nearest *s = user;
+    int d = levenshtein(s->key, name);
+    /* also compare the part after the last dot (right name, wrong group) */
+    const char *kd = strrchr(name, '.');
+    if (s->dot && kd && strcmp(s->dot, kd) == 0) {
+        d = d < 2 ? d : 2;
     }
+    if (d < s->best) {
+        s->best = d;
+        snprintf(s->name, sizeof s->name, "%s", name);
+    }
+    return 0;
+}
+
+/* The known key nearest to an unknown one, if near enough to be a typo; else NULL. */
+static const char *suggest(const struct cl_system *sys, const char *key, char *buf, size_t len)
+{
+    struct nearest s = {key, strrchr(key, '.'), 1000, ""};
+    walk_keys(sys, nearest_fn, &s);
     int limit = (int)strlen(key) / 3 + 1;
-    return (bi >= 0 && best <= (limit > 3 ? 3 : limit)) ? keys[bi] : NULL;
+    if (s.name[0] && s.best <= (limit > 3 ? 3 : limit)) {
+        snprintf(buf, len, "%s", s.name);
+        return buf;
+    }
+    return NULL;
 }
 
 static int parse_bool(const char *v, int *out)
@@ -371,7 +399,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
 {
     char why[256];
     double x;
-    if (ref->kind == K_TABLE) {
+    if (ref->k) {
         const struct cl_key *k = ref->k;
         char *field = (char *)sc + k->offset;
         switch (k->type) {
@@ -438,8 +466,9 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
         }
         return -1;
     }
-    if (ref->kind == K_EFFECT) {
-        if (parse_bool(v, &sc->effect_on[ref->i]) != 0) {
+    const struct cl_syskey *sk = &ref->s;
+    if (sk->kind == CL_SK_EFFECT) {
+        if (parse_bool(v, &sc->effect_on[sk->i]) != 0) {
             snprintf(what, wl, "'%s' is not a switch (expected on or off)", v);
             return -1;
         }
@@ -449,24 +478,24 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
         snprintf(what, wl, "'%s': %s (expected a number or constant expression)", v, why);
         return -1;
     }
-    if (ref->kind == K_INITIAL) {
-        sc->initial[ref->i] = x;
+    if (sk->kind == CL_SK_INITIAL) {
+        sc->initial[sk->i] = x;
         return 0;
     }
-    if (!check_bound(x, ref->p->bound)) {
-        snprintf(what, wl, "%.17g is out of range (expected %s [%s])", x, bound_text(ref->p->bound),
-                 ref->p->unit);
+    if (!check_bound(x, sk->param->bound)) {
+        snprintf(what, wl, "%.17g is out of range (expected %s [%s])", x, bound_text(sk->param->bound),
+                 sk->param->unit);
         return -1;
     }
-    if (ref->kind == K_PARAM) {
-        sc->param[ref->i] = x;
+    if (sk->kind == CL_SK_PARAM) {
+        sc->param[sk->i] = x;
     } else {
-        sc->effect_param[ref->i][ref->j] = x;
+        sc->effect_param[sk->i][sk->j] = x;
     }
     return 0;
 }
 
-static int find_entry(struct entry *ent, int n, const char *key)
+static int find_entry(const struct cl_scene_entry *ent, int n, const char *key)
 {
     for (int i = 0; i < n; i++) {
         if (strcmp(ent[i].key, key) == 0) {
@@ -567,6 +596,38 @@ static void append_config(struct cl_scene *sc, size_t *n, const char *key, const
     }
 }
 
+struct config_dump {
+    struct cl_scene *sc;
+    size_t *n;
+};
+
+/* One system key's line of the config dump (an effect's parameters only when it is on). */
+static int config_fn(const struct cl_syskey *k, void *user)
+{
+    struct config_dump *d = user;
+    struct cl_scene *sc = d->sc;
+    char val[40];
+    switch (k->kind) {
+    case CL_SK_PARAM:
+        snprintf(val, sizeof val, "%.17g", sc->param[k->i]);
+        break;
+    case CL_SK_INITIAL:
+        snprintf(val, sizeof val, "%.17g", sc->initial[k->i]);
+        break;
+    case CL_SK_EFFECT:
+        snprintf(val, sizeof val, "%s", sc->effect_on[k->i] ? "on" : "off");
+        break;
+    case CL_SK_EFFECT_PARAM:
+        if (!sc->effect_on[k->i]) {
+            return 0;
+        }
+        snprintf(val, sizeof val, "%.17g", sc->effect_param[k->i][k->j]);
+        break;
+    }
+    append_config(sc, d->n, k->name, val, k->unit);
+    return 0;
+}
+
 static void build_config(struct cl_scene *sc)
 {
     size_t n = 0;
@@ -575,7 +636,6 @@ static void build_config(struct cl_scene *sc)
                               sc->sweep_key, sc->sweep_text, sc->sweep_n);
     }
     char key[128], val[CL_PATH_MAX + 8];
-    const struct cl_system *sys = sc->sys;
     for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
         const char *field = (const char *)sc + k->offset;
         full_name(k, key, sizeof key);
@@ -594,28 +654,8 @@ static void build_config(struct cl_scene *sc)
         }
         append_config(sc, &n, key, val, k->unit);
     }
-    for (int i = 0; sys->params[i].name; i++) {
-        snprintf(key, sizeof key, "parameters.%s", sys->params[i].name);
-        snprintf(val, sizeof val, "%.17g", sc->param[i]);
-        append_config(sc, &n, key, val, sys->params[i].unit);
-    }
-    for (int i = 0; i < sys->dim; i++) {
-        snprintf(key, sizeof key, "initial.%s", sys->state_names[i]);
-        snprintf(val, sizeof val, "%.17g", sc->initial[i]);
-        append_config(sc, &n, key, val, sys->state_units[i]);
-    }
-    for (int i = 0; sys->effects && sys->effects[i].name; i++) {
-        snprintf(key, sizeof key, "effects.%s", sys->effects[i].name);
-        append_config(sc, &n, key, sc->effect_on[i] ? "on" : "off", "");
-        if (!sc->effect_on[i]) {
-            continue;
-        }
-        for (int j = 0; sys->effects[i].params[j].name; j++) {
-            snprintf(key, sizeof key, "effects.%s", sys->effects[i].params[j].name);
-            snprintf(val, sizeof val, "%.17g", sc->effect_param[i][j]);
-            append_config(sc, &n, key, val, sys->effects[i].params[j].unit);
-        }
-    }
+    struct config_dump d = {sc, &n};
+    cl_system_keys(sc->sys, config_fn, &d);
 }
 
 #define CL_SWEEP_MAX 1000000
@@ -628,8 +668,8 @@ static int is_sweep(const char *v)
 /* Keys that can be swept: those whose admissible values do not depend on other keys. */
 static int numeric_ref(const struct keyref *ref)
 {
-    return ref->kind == K_PARAM || ref->kind == K_INITIAL || ref->kind == K_EFFECT_PARAM ||
-           (ref->kind == K_TABLE && (ref->k->offset == OFFSET(rtol) || ref->k->offset == OFFSET(atol)));
+    return ref->k ? ref->k->offset == OFFSET(rtol) || ref->k->offset == OFFSET(atol)
+                  : ref->s.kind != CL_SK_EFFECT;
 }
 
 /* Split "a, b, c" at top-level commas into at most max parts of at most 128 characters. */
@@ -723,14 +763,14 @@ static int parse_sweep(const char *v, double **out, char *what, size_t wl)
     return m;
 }
 
-/* Resolve time.transient, the analyses and the trajectory switch (after all keys are read). */
-static int resolve_analyses(struct cl_scene *sc, char *key, size_t kl, char *what, size_t wl)
+/* ---- relations between keys: one small check per key, in the order they are tried ---- */
+
+/* time.transient: seconds or "N%" of the run, resolved into sc->transient. */
+static int check_transient(struct cl_scene *sc, char *what, size_t wl)
 {
-    const struct cl_system *sys = sc->sys;
     char why[256];
     size_t n = strlen(sc->transient_text);
     double x;
-    snprintf(key, kl, "time.transient");
     if (n && sc->transient_text[n - 1] == '%') {
         char num[32];
         snprintf(num, sizeof num, "%.*s", (int)(n - 1), sc->transient_text);
@@ -747,125 +787,217 @@ static int resolve_analyses(struct cl_scene *sc, char *key, size_t kl, char *wha
         }
         sc->transient = x;
     }
+    return 0;
+}
+
+/* Parse a surface with its direction (up|down|both) into S; *has = 1 when one is given. */
+static int resolve_surface(const struct cl_scene *sc, const char *text, const char *dir, struct cl_surface *S,
+                           int *has, char *what, size_t wl)
+{
     static const char *dirs[] = {"down", "both", "up"};
-    for (int pass = 0; pass < 2; pass++) {
-        const char *text = pass ? sc->bif_text : sc->sect_text;
-        const char *dir = pass ? sc->bif_dir : sc->sect_dir;
-        struct cl_surface *S = pass ? &sc->bif : &sc->section;
-        if (!text[0]) {
-            continue;
-        }
-        snprintf(key, kl, "%s.surface", pass ? "bifurcation" : "section");
-        S->direction = 0;
-        for (int d = 0; d < 3; d++) {
-            if (strcmp(dir, dirs[d]) == 0) {
-                S->direction = d - 1;
-            }
-        }
-        if (cl_surface_parse(sys, text, S, what, wl) != 0) {
-            return -1;
-        }
-        *(pass ? &sc->has_bif : &sc->has_section) = 1;
+    if (!text[0]) {
+        return 0;
     }
-    sc->bif_nrecord = 0;
-    if (sc->has_bif) {
-        char parts[CL_MAX_DIM + 2][128];
-        snprintf(key, kl, "bifurcation.record");
-        int m = sc->bif_record_text[0] ? split_commas(sc->bif_record_text, parts, CL_MAX_DIM + 1) : 0;
-        if (m < 0) {
-            snprintf(what, wl, "'%s' (expected state names separated by commas)", sc->bif_record_text);
-            return -1;
+    S->direction = 0;
+    for (int d = 0; d < 3; d++) {
+        if (strcmp(dir, dirs[d]) == 0) {
+            S->direction = d - 1;
         }
-        for (int i = 0; i < m; i++) {
-            char *b = parts[i];
-            trim(b);
-            int found = strcmp(b, sys->time_name) == 0 ? sys->dim : -1; /* the time: index dim */
-            for (int j = 0; j < sys->dim; j++) {
-                if (strcmp(b, sys->state_names[j]) == 0) {
-                    found = j;
-                }
-            }
-            if (found < 0) {
-                snprintf(what, wl, "'%.100s' is not a state of %s (expected some of %s, ...)", b, sys->name,
-                         sys->state_names[0]);
-                return -1;
-            }
-            sc->bif_record[sc->bif_nrecord++] = found;
-        }
-        if (m == 0) {
-            for (int j = 0; j < sys->dim; j++) {
-                sc->bif_record[sc->bif_nrecord++] = j;
-            }
-        }
-    } else if (sc->bif_record_text[0]) {
-        snprintf(key, kl, "bifurcation.record");
-        snprintf(what, wl, "given without bifurcation.surface (expected a bifurcation surface too)");
+    }
+    if (cl_surface_parse(sc->sys, text, S, what, wl) != 0) {
         return -1;
     }
-    snprintf(key, kl, "sensitivity.threshold");
+    *has = 1;
+    return 0;
+}
+
+static int check_section(struct cl_scene *sc, char *what, size_t wl)
+{
+    return resolve_surface(sc, sc->sect_text, sc->sect_dir, &sc->section, &sc->has_section, what, wl);
+}
+
+static int check_bifurcation(struct cl_scene *sc, char *what, size_t wl)
+{
+    return resolve_surface(sc, sc->bif_text, sc->bif_dir, &sc->bif, &sc->has_bif, what, wl);
+}
+
+/* bifurcation.record: state names (or the time) into sc->bif_record. */
+static int check_bif_record(struct cl_scene *sc, char *what, size_t wl)
+{
+    const struct cl_system *sys = sc->sys;
+    sc->bif_nrecord = 0;
+    if (!sc->has_bif) {
+        if (sc->bif_record_text[0]) {
+            snprintf(what, wl, "given without bifurcation.surface (expected a bifurcation surface too)");
+            return -1;
+        }
+        return 0;
+    }
+    char parts[CL_MAX_DIM + 2][128];
+    int m = sc->bif_record_text[0] ? split_commas(sc->bif_record_text, parts, CL_MAX_DIM + 1) : 0;
+    if (m < 0) {
+        snprintf(what, wl, "'%s' (expected state names separated by commas)", sc->bif_record_text);
+        return -1;
+    }
+    for (int i = 0; i < m; i++) {
+        char *b = parts[i];
+        trim(b);
+        int found = strcmp(b, sys->time_name) == 0 ? sys->dim : -1; /* the time: index dim */
+        for (int j = 0; j < sys->dim; j++) {
+            if (strcmp(b, sys->state_names[j]) == 0) {
+                found = j;
+            }
+        }
+        if (found < 0) {
+            snprintf(what, wl, "'%.100s' is not a state of %s (expected some of %s, ...)", b, sys->name,
+                     sys->state_names[0]);
+            return -1;
+        }
+        sc->bif_record[sc->bif_nrecord++] = found;
+    }
+    if (m == 0) {
+        for (int j = 0; j < sys->dim; j++) {
+            sc->bif_record[sc->bif_nrecord++] = j;
+        }
+    }
+    return 0;
+}
+
+static int check_sensitivity(struct cl_scene *sc, char *what, size_t wl)
+{
     if (sc->sens_threshold > 0 && sc->sweep_n < 2) {
         snprintf(what, wl, "needs a sweep of at least two initial states to compare (expected e.g. initial.gamma = [1, 1.0001])");
         return -1;
     }
-    snprintf(key, kl, "integrator.max_order");
+    return 0;
+}
+
+static int check_max_order(struct cl_scene *sc, char *what, size_t wl)
+{
     if (sc->max_order > 12) {
         snprintf(what, wl, "%ld is too large (expected 0 .. 12; BDF allows 1 .. 5)", sc->max_order);
         return -1;
     }
-    snprintf(key, kl, "precision.repeats");
+    return 0;
+}
+
+static int check_prec_repeats(struct cl_scene *sc, char *what, size_t wl)
+{
     if (sc->prec_repeats > 64) {
         snprintf(what, wl, "%ld is too large (expected 1 .. 64)", sc->prec_repeats);
         return -1;
     }
-    snprintf(key, kl, "lyapunov.blocks");
+    return 0;
+}
+
+static int check_lyap_blocks(struct cl_scene *sc, char *what, size_t wl)
+{
     if (sc->lyap_blocks > 1000) {
         snprintf(what, wl, "%ld is too large (expected 2 .. 1000)", sc->lyap_blocks);
         return -1;
     }
-    snprintf(key, kl, "time.samples");
+    return 0;
+}
+
+static int check_samples(struct cl_scene *sc, char *what, size_t wl)
+{
     if (sc->samples > 1000000000L) {
         snprintf(what, wl, "%ld is too large (expected at most 1e9 output times)", sc->samples);
         return -1;
     }
-    snprintf(key, kl, "lyapunov.exponents");
-    if (sc->lyap_k > 0) {
-        double nren = (sc->t_end - sc->t_start) / sc->lyap_tau;
-        if (nren > 1e9) {
-            snprintf(key, kl, "lyapunov.tau");
-            snprintf(what, wl, "%g gives %.3g re-orthonormalisations (expected at most 1e9: a larger tau)", sc->lyap_tau, nren);
-            return -1;
-        }
-        int twin = strcmp(sc->lyap_method, "two_trajectory") == 0;
-        if (sc->lyap_k > sys->dim) {
-            snprintf(what, wl, "%ld exceeds the state dimension (expected 1 .. %d)", sc->lyap_k, sys->dim);
-            return -1;
-        }
-        if (twin && sc->lyap_k != 1) {
-            snprintf(what, wl, "two_trajectory gives only the maximal exponent (expected lyapunov.exponents = 1)");
-            return -1;
-        }
-        if (!twin && !sys->jac) {
-            snprintf(what, wl, "system %s has no Jacobian for the tangent method (expected lyapunov.method = two_trajectory)",
-                     sys->name);
-            return -1;
-        }
-        if (sc->out_work) {
-            snprintf(what, wl, "the work W cannot be integrated together with a Lyapunov analysis (expected output.work = off)");
-            return -1;
-        }
-        snprintf(key, kl, "lyapunov.tau");
-        if (sc->lyap_tau > sc->t_end - sc->t_start - sc->transient) {
-            snprintf(what, wl, "%g is longer than the counted time %g (expected tau <= time.end - time.start - time.transient)",
-                     sc->lyap_tau, sc->t_end - sc->t_start - sc->transient);
-            return -1;
-        }
+    return 0;
+}
+
+/* lyapunov.tau, first: the number of re-orthonormalisations stays countable. */
+static int check_lyap_count(struct cl_scene *sc, char *what, size_t wl)
+{
+    double nren = (sc->t_end - sc->t_start) / sc->lyap_tau;
+    if (sc->lyap_k > 0 && nren > 1e9) {
+        snprintf(what, wl, "%g gives %.3g re-orthonormalisations (expected at most 1e9: a larger tau)", sc->lyap_tau, nren);
+        return -1;
     }
-    snprintf(key, kl, "output.trajectory");
+    return 0;
+}
+
+static int check_lyap_exponents(struct cl_scene *sc, char *what, size_t wl)
+{
+    const struct cl_system *sys = sc->sys;
+    int twin = strcmp(sc->lyap_method, "two_trajectory") == 0;
+    if (sc->lyap_k <= 0) {
+        return 0;
+    }
+    if (sc->lyap_k > sys->dim) {
+        snprintf(what, wl, "%ld exceeds the state dimension (expected 1 .. %d)", sc->lyap_k, sys->dim);
+        return -1;
+    }
+    if (twin && sc->lyap_k != 1) {
+        snprintf(what, wl, "two_trajectory gives only the maximal exponent (expected lyapunov.exponents = 1)");
+        return -1;
+    }
+    if (!twin && !sys->jac) {
+        snprintf(what, wl, "system %s has no Jacobian for the tangent method (expected lyapunov.method = two_trajectory)",
+                 sys->name);
+        return -1;
+    }
+    if (sc->out_work) {
+        snprintf(what, wl, "the work W cannot be integrated together with a Lyapunov analysis (expected output.work = off)");
+        return -1;
+    }
+    return 0;
+}
+
+/* lyapunov.tau, then: at least one interval fits in the counted time. */
+static int check_lyap_tau(struct cl_scene *sc, char *what, size_t wl)
+{
+    if (sc->lyap_k > 0 && sc->lyap_tau > sc->t_end - sc->t_start - sc->transient) {
+        snprintf(what, wl, "%g is longer than the counted time %g (expected tau <= time.end - time.start - time.transient)",
+                 sc->lyap_tau, sc->t_end - sc->t_start - sc->transient);
+        return -1;
+    }
+    return 0;
+}
+
+/* output.trajectory: resolved from auto; the scene must ask for something. */
+static int check_trajectory(struct cl_scene *sc, char *what, size_t wl)
+{
     sc->out_trajectory = strcmp(sc->traj_mode, "on") == 0 ||
                          (strcmp(sc->traj_mode, "auto") == 0 && !sc->has_section && !sc->has_bif && sc->lyap_k == 0);
     if (!sc->out_trajectory && !sc->has_section && !sc->has_bif && sc->sens_threshold <= 0 && sc->lyap_k == 0) {
         snprintf(what, wl, "the scene asks for nothing (expected output.trajectory = on or an analysis)");
         return -1;
+    }
+    return 0;
+}
+
+/* Each check resolves or checks one key (named in its error) after all keys are read; the
+ * first failure wins, so the order is part of the messages. */
+static const struct {
+    const char *key;
+    int (*check)(struct cl_scene *sc, char *what, size_t wl);
+} relations[] = {
+    {"time.transient", check_transient},
+    {"section.surface", check_section},
+    {"bifurcation.surface", check_bifurcation},
+    {"bifurcation.record", check_bif_record},
+    {"sensitivity.threshold", check_sensitivity},
+    {"integrator.max_order", check_max_order},
+    {"precision.repeats", check_prec_repeats},
+    {"lyapunov.blocks", check_lyap_blocks},
+    {"time.samples", check_samples},
+    {"lyapunov.tau", check_lyap_count},
+    {"lyapunov.exponents", check_lyap_exponents},
+    {"lyapunov.tau", check_lyap_tau},
+    {"output.trajectory", check_trajectory},
+};
+
+/* Run the checks; on failure *key names the key and what[] says what is wrong. */
+static int resolve_analyses(struct cl_scene *sc, const char **key, char *what, size_t wl)
+{
+    for (size_t i = 0; i < sizeof relations / sizeof relations[0]; i++) {
+        if (relations[i].check(sc, what, wl) != 0) {
+            *key = relations[i].key;
+            return -1;
+        }
     }
     return 0;
 }
@@ -900,188 +1032,188 @@ enum cl_status cl_scene_load_text(struct cl_scene *sc, const char *name, const c
     return scene_parse(sc, name, sets, nsets, e);
 }
 
-/* Parse sc->text (owned by sc; freed on failure). */
-static enum cl_status scene_parse(struct cl_scene *sc, const char *path, const char *const *sets, int nsets,
-                                  struct cl_error *e)
+/* Pass 1: every (key, value, line) of the file, then the --set overrides, into r. */
+static enum cl_status collect_entries(struct reader *r, const char *path, const char *const *sets, int nsets,
+                                      struct cl_error *e)
 {
-    char wb[CL_PATH_MAX + 32], what[768];
-    static char keys[512][96];
-    static struct keyref refs[512];
-    struct reader r;
-    enum cl_status st;
-
-    snprintf(sc->path, sizeof sc->path, "%s", path);
-    memset(&r, 0, sizeof r);
-    r.sc = sc;
-    r.ent = calloc(MAX_ENTRIES, sizeof *r.ent);
-    if (!r.ent) {
-        free(sc->text);
-        sc->text = NULL;
-        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
-    }
-    /* Pass 1: the file, then the --set overrides. */
     ini_inline_comment_prefixes = ";#";
     ini_allow_multiline = false;
-    r.pos = sc->text;
-    int rc = ini_parse_stream(stream_reader, &r, collect_handler, &r);
-    if (r.msg[0]) {
-        st = cl_error_set(e, CL_ERR_SCENE, "%s", r.msg);
-        goto fail;
+    r->pos = r->sc->text;
+    int rc = ini_parse_stream(stream_reader, r, collect_handler, r);
+    if (r->msg[0]) {
+        return cl_error_set(e, CL_ERR_SCENE, "%s", r->msg);
     }
     if (rc > 0) {
-        st = cl_error_set(e, CL_ERR_SCENE,
-                          "%s:%d: syntax error (expected 'key = value', '[group]' or a comment)", path, rc);
-        goto fail;
+        return cl_error_set(e, CL_ERR_SCENE,
+                            "%s:%d: syntax error (expected 'key = value', '[group]' or a comment)", path, rc);
     }
     if (rc < 0) {
-        st = cl_error_set(e, CL_ERR_SCENE, "%s: cannot parse the scene (inih error %d)", path, rc);
-        goto fail;
+        return cl_error_set(e, CL_ERR_SCENE, "%s: cannot parse the scene (inih error %d)", path, rc);
     }
     for (int i = 0; i < nsets; i++) {
         const char *eq = strchr(sets[i], '=');
         char key[160];
         if (!eq || eq == sets[i] || (size_t)(eq - sets[i]) >= sizeof key) {
-            st = cl_error_set(e, CL_ERR_USAGE, "--set %s: expected GROUP.KEY=VALUE", sets[i]);
-            goto fail;
+            return cl_error_set(e, CL_ERR_USAGE, "--set %s: expected GROUP.KEY=VALUE", sets[i]);
         }
         memcpy(key, sets[i], (size_t)(eq - sets[i]));
         key[eq - sets[i]] = '\0';
         trim(key);
-        if (!add_entry(&r, key, eq + 1, 0)) {
-            st = cl_error_set(e, CL_ERR_USAGE, "%s", r.msg);
-            goto fail;
+        if (!add_entry(r, key, eq + 1, 0)) {
+            return cl_error_set(e, CL_ERR_USAGE, "%s", r->msg);
         }
     }
+    return CL_OK;
+}
 
-    /* Defaults, then the system. */
+static int default_fn(const struct cl_syskey *k, void *user)
+{
+    struct cl_scene *sc = user;
+    if (k->kind == CL_SK_PARAM) {
+        sc->param[k->i] = k->def;
+    } else if (k->kind == CL_SK_INITIAL) {
+        sc->initial[k->i] = k->def;
+    } else if (k->kind == CL_SK_EFFECT_PARAM) {
+        sc->effect_param[k->i][k->j] = k->def;
+    }
+    return 0;
+}
+
+/* The table's defaults, then the system: its factory makes the instance from the entries,
+ * and the instance's keys get their defaults. */
+static enum cl_status make_system(struct cl_scene *sc, struct reader *r, struct cl_error *e)
+{
+    char wb[CL_PATH_MAX + 32], what[768];
     for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
         if (!k->def) {
             continue;
         }
-        struct keyref ref = {K_TABLE, k, NULL, 0, 0};
+        struct keyref ref = {.k = k};
         if (set_value(sc, &ref, k->def, what, sizeof what) != 0) {
-            st = cl_error_set(e, CL_ERR_SCENE, "internal: bad default for %s: %s", k->name, what);
-            goto fail;
+            return cl_error_set(e, CL_ERR_SCENE, "internal: bad default for %s: %s", k->name, what);
         }
     }
-    int si = find_entry(r.ent, r.n, "system");
+    int si = find_entry(r->ent, r->n, "system");
     if (si >= 0) {
-        struct keyref ref = {K_TABLE, &cl_scene_keys[0], NULL, 0, 0};
-        if (set_value(sc, &ref, r.ent[si].value, what, sizeof what) != 0) {
-            st = cl_error_set(e, CL_ERR_SCENE, "%s: system: %s", where(sc, r.ent[si].line, wb, sizeof wb), what);
-            goto fail;
+        struct keyref ref = {.k = &cl_scene_keys[0]};
+        if (set_value(sc, &ref, r->ent[si].value, what, sizeof what) != 0) {
+            return cl_error_set(e, CL_ERR_SCENE, "%s: system: %s", where(sc, r->ent[si].line, wb, sizeof wb), what);
         }
     }
-    if (!(sc->sys = cl_registry_system(sc->system))) {
+    if (!(sc->sys_factory = cl_registry_factory(sc->system))) {
         char list[512];
         size_t n = 0;
-        for (int i = 0; cl_systems[i]; i++) {
-            n += (size_t)snprintf(list + n, sizeof list - n, "%s%s", i ? ", " : "", cl_systems[i]->name);
+        for (int i = 0; cl_system_factories[i]; i++) {
+            n += (size_t)snprintf(list + n, sizeof list - n, "%s%s", i ? ", " : "", cl_system_factories[i]->name);
         }
-        st = cl_error_set(e, CL_ERR_SCENE, "%s: system: unknown system '%s' (expected one of %s)",
-                          where(sc, si >= 0 ? r.ent[si].line : -1, wb, sizeof wb), sc->system, list);
-        goto fail;
+        return cl_error_set(e, CL_ERR_SCENE, "%s: system: unknown system '%s' (expected one of %s)",
+                            where(sc, si >= 0 ? r->ent[si].line : -1, wb, sizeof wb), sc->system, list);
     }
-    const struct cl_system *sys = sc->sys;
-    for (int i = 0; sys->params[i].name; i++) {
-        sc->param[i] = sys->params[i].def;
+    if (si >= 0) {
+        r->ent[si].used = 1;
     }
-    for (int i = 0; i < sys->dim; i++) {
-        sc->initial[i] = sys->initial[i];
+    if (!(sc->sys = sc->sys_factory->create(sc->sys_factory, r->ent, r->n, sc->path, e))) {
+        return e->code != CL_OK ? e->code : cl_error_set(e, CL_ERR_SCENE, "%s: system: cannot make %s", sc->path, sc->system);
     }
-    for (int i = 0; sys->effects && sys->effects[i].name; i++) {
-        for (int j = 0; sys->effects[i].params[j].name; j++) {
-            sc->effect_param[i][j] = sys->effects[i].params[j].def;
-        }
-    }
+    cl_system_keys(sc->sys, default_fn, sc);
+    return CL_OK;
+}
 
-    /* Pass 2: every entry against the keys of this system. */
-    int nk = all_keys(sys, keys, refs, 512);
-    for (int i = 0; i < r.n; i++) {
-        struct entry *en = &r.ent[i];
-        int ki = -1;
-        for (int j = 0; j < nk; j++) {
-            if (strcmp(keys[j], en->key) == 0) {
-                ki = j;
-                break;
-            }
+/* Read a sweep value: the members into sc->sweep_values, member 0 into the key. */
+static int apply_sweep(struct cl_scene *sc, const struct keyref *ref, const struct cl_scene_entry *en, char *what,
+                       size_t wl)
+{
+    char num[40];
+    int m = parse_sweep(en->value, &sc->sweep_values, what, wl);
+    for (int j = 0; m > 0 && j < m; j++) {
+        snprintf(num, sizeof num, "%.17g", sc->sweep_values[j]);
+        if (set_value(sc, ref, num, what, wl) != 0) {
+            m = -1;
         }
-        if (ki < 0) {
-            const char *s = suggest(en->key, keys, nk);
-            char hint[160] = "";
+    }
+    if (m <= 0) {
+        return -1;
+    }
+    snprintf(num, sizeof num, "%.17g", sc->sweep_values[0]);
+    set_value(sc, ref, num, what, wl);
+    sc->sweep_n = m;
+    snprintf(sc->sweep_key, sizeof sc->sweep_key, "%.95s", en->key); /* keys are shorter (cl_syskey.name) */
+    snprintf(sc->sweep_text, sizeof sc->sweep_text, "%s", en->value);
+    return 0;
+}
+
+/* Pass 2: every entry not taken by the system's factory against the keys of this system. */
+static enum cl_status apply_entries(struct cl_scene *sc, struct reader *r, struct cl_error *e)
+{
+    char wb[CL_PATH_MAX + 32], what[768];
+    const struct cl_system *sys = sc->sys;
+    for (int i = 0; i < r->n; i++) {
+        struct cl_scene_entry *en = &r->ent[i];
+        struct keyref ref;
+        if (en->used && strcmp(en->key, "system") != 0) {
+            continue; /* read by the factory */
+        }
+        if (!find_key(sys, en->key, &ref)) {
+            char near[128], hint[160] = "";
+            const char *s = suggest(sys, en->key, near, sizeof near);
             if (s) {
                 snprintf(hint, sizeof hint, "; did you mean '%s'?", s);
             }
-            st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: unknown key for system %s%s (see `chaoslab run --help`)",
-                              where(sc, en->line, wb, sizeof wb), en->key, sys->name, hint);
-            goto fail;
+            return cl_error_set(e, CL_ERR_SCENE, "%s: %s: unknown key for system %s%s (see `chaoslab run --help`)",
+                                where(sc, en->line, wb, sizeof wb), en->key, sys->name, hint);
         }
-        if (is_sweep(en->value) && !numeric_ref(&refs[ki])) {
-            st = cl_error_set(e, CL_ERR_SCENE,
-                              "%s: %s: cannot be swept (expected a single value; sweeps take initial.*, parameters.*, "
-                              "effect parameters, integrator.rtol or integrator.atol)",
-                              where(sc, en->line, wb, sizeof wb), en->key);
-            goto fail;
+        if (is_sweep(en->value) && !numeric_ref(&ref)) {
+            return cl_error_set(e, CL_ERR_SCENE,
+                                "%s: %s: cannot be swept (expected a single value; sweeps take initial.*, parameters.*, "
+                                "effect parameters, integrator.rtol or integrator.atol)",
+                                where(sc, en->line, wb, sizeof wb), en->key);
         }
         if (is_sweep(en->value)) {
             if (sc->sweep_n) {
-                st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: a second sweep (expected one swept key; %s is swept already)",
-                                  where(sc, en->line, wb, sizeof wb), en->key, sc->sweep_key);
-                goto fail;
+                return cl_error_set(e, CL_ERR_SCENE, "%s: %s: a second sweep (expected one swept key; %s is swept already)",
+                                    where(sc, en->line, wb, sizeof wb), en->key, sc->sweep_key);
             }
-            int m = parse_sweep(en->value, &sc->sweep_values, what, sizeof what);
-            for (int j = 0; m > 0 && j < m; j++) {
-                char num[40];
-                snprintf(num, sizeof num, "%.17g", sc->sweep_values[j]);
-                if (set_value(sc, &refs[ki], num, what, sizeof what) != 0) {
-                    m = -1;
-                }
+            if (apply_sweep(sc, &ref, en, what, sizeof what) != 0) {
+                return cl_error_set(e, CL_ERR_SCENE, "%s: %s: %s", where(sc, en->line, wb, sizeof wb), en->key, what);
             }
-            if (m <= 0) {
-                st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: %s", where(sc, en->line, wb, sizeof wb), en->key, what);
-                goto fail;
-            }
-            char num[40];
-            snprintf(num, sizeof num, "%.17g", sc->sweep_values[0]);
-            set_value(sc, &refs[ki], num, what, sizeof what);
-            sc->sweep_n = m;
-            snprintf(sc->sweep_key, sizeof sc->sweep_key, "%s", en->key);
-            snprintf(sc->sweep_text, sizeof sc->sweep_text, "%s", en->value);
-        } else if (set_value(sc, &refs[ki], en->value, what, sizeof what) != 0) {
-            st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: %s", where(sc, en->line, wb, sizeof wb), en->key, what);
-            goto fail;
+        } else if (set_value(sc, &ref, en->value, what, sizeof what) != 0) {
+            return cl_error_set(e, CL_ERR_SCENE, "%s: %s: %s", where(sc, en->line, wb, sizeof wb), en->key, what);
         }
-        en->used = ki + 1;
+        en->used = 1;
     }
+    return CL_OK;
+}
 
-    /* Required keys and relations between keys. */
+/* Required keys and relations between keys (after every key is read). */
+static enum cl_status check_scene(struct cl_scene *sc, struct reader *rd, const char *path, struct cl_error *e)
+{
+    char wb[CL_PATH_MAX + 32], what[768];
+    const struct cl_system *sys = sc->sys;
+    const struct reader r = *rd; /* the method checks below read r.ent, r.n */
+    enum cl_status st;
     for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
         char key[128];
         full_name(k, key, sizeof key);
         if (!k->def && find_entry(r.ent, r.n, key) < 0) {
-            st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: missing required key (expected %s [%s])",
-                              path, key, k->doc, k->unit);
-            goto fail;
+            return cl_error_set(e, CL_ERR_SCENE, "%s: %s: missing required key (expected %s [%s])",
+                                path, key, k->doc, k->unit);
         }
     }
     int ie = find_entry(r.ent, r.n, "time.end");
     if (!isfinite(sc->t_end - sc->t_start)) {
-        st = cl_error_set(e, CL_ERR_SCENE, "%s: time.end: time.end - time.start = %g - %g is not finite (expected a finite span)",
-                          where(sc, r.ent[ie].line, wb, sizeof wb), sc->t_end, sc->t_start);
-        goto fail;
+        return cl_error_set(e, CL_ERR_SCENE, "%s: time.end: time.end - time.start = %g - %g is not finite (expected a finite span)",
+                            where(sc, r.ent[ie].line, wb, sizeof wb), sc->t_end, sc->t_start);
     }
     if (!(sc->t_end > sc->t_start)) {
-        st = cl_error_set(e, CL_ERR_SCENE, "%s: time.end: %.17g is not after time.start = %.17g (expected time.end > time.start)",
-                          where(sc, r.ent[ie].line, wb, sizeof wb), sc->t_end, sc->t_start);
-        goto fail;
+        return cl_error_set(e, CL_ERR_SCENE, "%s: time.end: %.17g is not after time.start = %.17g (expected time.end > time.start)",
+                            where(sc, r.ent[ie].line, wb, sizeof wb), sc->t_end, sc->t_start);
     }
     for (int i = 0; i < r.n; i++) {
-        if (r.ent[i].used && refs[r.ent[i].used - 1].kind == K_EFFECT_PARAM &&
-            !sc->effect_on[refs[r.ent[i].used - 1].i]) {
-            const char *eff = sys->effects[refs[r.ent[i].used - 1].i].name;
-            st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: parameter of an effect that is off (expected effects.%s = on)",
-                              where(sc, r.ent[i].line, wb, sizeof wb), r.ent[i].key, eff);
-            goto fail;
+        struct keyref ref;
+        if (find_key(sys, r.ent[i].key, &ref) && !ref.k && ref.s.kind == CL_SK_EFFECT_PARAM &&
+            !sc->effect_on[ref.s.i]) {
+            return cl_error_set(e, CL_ERR_SCENE, "%s: %s: parameter of an effect that is off (expected effects.%s = on)",
+                                where(sc, r.ent[i].line, wb, sizeof wb), r.ent[i].key, sys->effects[ref.s.i].name);
         }
     }
     int im = find_entry(r.ent, r.n, "integrator.method");
@@ -1115,19 +1247,42 @@ static enum cl_status scene_parse(struct cl_scene *sc, const char *path, const c
         }
         if (!any) {
             int iw = find_entry(r.ent, r.n, "output.work");
-            st = cl_error_set(e, CL_ERR_SCENE, "%s: output.work: no non-conservative effect is on, so W = 0 (expected effects.damping or effects.drive = on)",
-                              where(sc, r.ent[iw].line, wb, sizeof wb));
-            goto fail;
+            return cl_error_set(e, CL_ERR_SCENE, "%s: output.work: no non-conservative effect is on, so W = 0 (expected effects.damping or effects.drive = on)",
+                                where(sc, r.ent[iw].line, wb, sizeof wb));
         }
     }
-    {
-        char key[64];
-        if (resolve_analyses(sc, key, sizeof key, what, sizeof what) != 0) {
-            int ik = find_entry(r.ent, r.n, key);
-            st = cl_error_set(e, CL_ERR_SCENE, "%s: %s: %s", where(sc, ik >= 0 ? r.ent[ik].line : -1, wb, sizeof wb),
-                              key, what);
-            goto fail;
-        }
+    const char *key = "";
+    if (resolve_analyses(sc, &key, what, sizeof what) != 0) {
+        int ik = find_entry(r.ent, r.n, key);
+        return cl_error_set(e, CL_ERR_SCENE, "%s: %s: %s", where(sc, ik >= 0 ? r.ent[ik].line : -1, wb, sizeof wb),
+                            key, what);
+    }
+    return CL_OK;
+fail:
+    return st;
+}
+
+/* Parse sc->text (owned by sc; freed on failure, with the system instance). */
+static enum cl_status scene_parse(struct cl_scene *sc, const char *path, const char *const *sets, int nsets,
+                                  struct cl_error *e)
+{
+    struct reader r;
+    enum cl_status st;
+
+    snprintf(sc->path, sizeof sc->path, "%s", path);
+    memset(&r, 0, sizeof r);
+    r.sc = sc;
+    r.ent = calloc(MAX_ENTRIES, sizeof *r.ent);
+    if (!r.ent) {
+        free(sc->text);
+        sc->text = NULL;
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    if ((st = collect_entries(&r, path, sets, nsets, e)) != CL_OK || (st = make_system(sc, &r, e)) != CL_OK ||
+        (st = apply_entries(sc, &r, e)) != CL_OK || (st = check_scene(sc, &r, path, e)) != CL_OK) {
+        free(r.ent);
+        cl_scene_free(sc);
+        return st;
     }
     if (!sc->out_file[0]) {
         default_out_file(sc);
@@ -1135,13 +1290,6 @@ static enum cl_status scene_parse(struct cl_scene *sc, const char *path, const c
     build_config(sc);
     free(r.ent);
     return CL_OK;
-fail:
-    free(r.ent);
-    free(sc->text);
-    sc->text = NULL;
-    free(sc->sweep_values);
-    sc->sweep_values = NULL;
-    return st;
 }
 
 void cl_scene_free(struct cl_scene *sc)
@@ -1150,29 +1298,30 @@ void cl_scene_free(struct cl_scene *sc)
     sc->text = NULL;
     free(sc->sweep_values);
     sc->sweep_values = NULL;
+    if (sc->sys && sc->sys_factory) {
+        sc->sys_factory->destroy((struct cl_system *)sc->sys); /* the scene owns its instance */
+    }
+    sc->sys = NULL;
+    sc->sys_factory = NULL;
 }
 
 enum cl_status cl_scene_member(const struct cl_scene *sc, int i, struct cl_scene *out,
                                struct cl_error *e)
 {
-    char keys[512][96]; /* local: members are made on several threads at once */
-    struct keyref refs[512];
+    struct keyref ref;
     char what[512], num[40];
     memcpy(out, sc, sizeof *out);
     if (!sc->sweep_n) {
         return CL_OK;
     }
-    int nk = all_keys(sc->sys, keys, refs, 512);
-    for (int j = 0; j < nk; j++) {
-        if (strcmp(keys[j], sc->sweep_key) == 0) {
-            snprintf(num, sizeof num, "%.17g", sc->sweep_values[i]);
-            if (set_value(out, &refs[j], num, what, sizeof what) != 0) {
-                return cl_error_set(e, CL_ERR_SCENE, "%s: %s member %d: %s", sc->path, sc->sweep_key, i, what);
-            }
-            return CL_OK;
-        }
+    if (!find_key(sc->sys, sc->sweep_key, &ref)) {
+        return cl_error_set(e, CL_ERR_SCENE, "%s: swept key %s not found", sc->path, sc->sweep_key);
     }
-    return cl_error_set(e, CL_ERR_SCENE, "%s: swept key %s not found", sc->path, sc->sweep_key);
+    snprintf(num, sizeof num, "%.17g", sc->sweep_values[i]);
+    if (set_value(out, &ref, num, what, sizeof what) != 0) {
+        return cl_error_set(e, CL_ERR_SCENE, "%s: %s member %d: %s", sc->path, sc->sweep_key, i, what);
+    }
+    return CL_OK;
 }
 
 void cl_scene_model(const struct cl_scene *sc, struct cl_model *m)
@@ -1198,6 +1347,20 @@ void cl_scene_model(const struct cl_scene *sc, struct cl_model *m)
     }
 }
 
+/* One system key's line of --help. */
+static int print_key_fn(const struct cl_syskey *k, void *user)
+{
+    FILE *f = user;
+    if (k->kind == CL_SK_EFFECT) {
+        fprintf(f, "    %-24s %-10s default %-14s %s\n", k->name, "-", "off", k->doc);
+    } else if (k->kind == CL_SK_EFFECT_PARAM) {
+        fprintf(f, "      %-22s %-10s default %-14.6g %s\n", k->name, k->unit, k->def, k->doc);
+    } else {
+        fprintf(f, "    %-24s %-10s default %-14.6g %s\n", k->name, k->unit, k->def, k->doc);
+    }
+    return 0;
+}
+
 void cl_scene_print_keys(FILE *f)
 {
     char key[128];
@@ -1208,27 +1371,13 @@ void cl_scene_print_keys(FILE *f)
                 k->def ? (k->def[0] ? k->def : "(see text)") : "(required)", k->doc,
                 k->choices ? "; one of " : "", k->choices ? k->choices : "");
     }
-    for (int s = 0; cl_systems[s]; s++) {
-        const struct cl_system *sys = cl_systems[s];
-        fprintf(f, "  system = %s:\n", sys->name);
-        for (int i = 0; sys->params[i].name; i++) {
-            snprintf(key, sizeof key, "parameters.%s", sys->params[i].name);
-            fprintf(f, "    %-24s %-10s default %-14.6g %s\n", key, sys->params[i].unit, sys->params[i].def,
-                    sys->params[i].doc);
+    for (int s = 0; cl_system_factories[s]; s++) {
+        const struct cl_system_factory *fac = cl_system_factories[s];
+        if (!fac->builtin) {
+            fprintf(f, "  system = %s: %s (its keys come from the scene)\n", fac->name, fac->doc);
+            continue;
         }
-        for (int i = 0; i < sys->dim; i++) {
-            snprintf(key, sizeof key, "initial.%s", sys->state_names[i]);
-            fprintf(f, "    %-24s %-10s default %-14.6g initial value\n", key, sys->state_units[i],
-                    sys->initial[i]);
-        }
-        for (int i = 0; sys->effects && sys->effects[i].name; i++) {
-            snprintf(key, sizeof key, "effects.%s", sys->effects[i].name);
-            fprintf(f, "    %-24s %-10s default %-14s %s\n", key, "-", "off", sys->effects[i].doc);
-            for (int j = 0; sys->effects[i].params[j].name; j++) {
-                snprintf(key, sizeof key, "effects.%s", sys->effects[i].params[j].name);
-                fprintf(f, "      %-22s %-10s default %-14.6g %s\n", key, sys->effects[i].params[j].unit,
-                        sys->effects[i].params[j].def, sys->effects[i].params[j].doc);
-            }
-        }
+        fprintf(f, "  system = %s:\n", fac->name);
+        cl_system_keys(fac->builtin, print_key_fn, f);
     }
 }

@@ -63,9 +63,10 @@ static void geometry(const double *y, const double *p, struct geom *g)
     g->Q = p[MM] * g->st + p[R1] * g->sd;
 }
 
-static int sp_rhs(double t, const double *y, double *dydt, const double *p)
+static int sp_rhs(double t, const double *y, double *dydt, const double *p, const void *ctx)
 {
     (void)t;
+    (void)ctx;
     struct geom g;
     geometry(y, p, &g);
     if (p[L0] != 0.0 && !(g.l > SP_L_MIN * p[L0])) {
@@ -79,8 +80,9 @@ static int sp_rhs(double t, const double *y, double *dydt, const double *p)
     return 0;
 }
 
-static double sp_energy(const double *y, const double *p)
+static double sp_energy(const double *y, const double *p, const void *ctx)
 {
+    (void)ctx;
     struct geom g;
     geometry(y, p, &g);
     double T = 0.5 * p[M1] * p[R1] * p[R1] * y[GD] * y[GD] +
@@ -91,9 +93,10 @@ static double sp_energy(const double *y, const double *p)
 
 /* Jacobian nonzeros (NOTES-SUNDIALS "Model"): with F'/l = k l0 / l^3,
  * dl/dgamma = r1 P / l and dl/dtheta = -r2 Q / l. */
-static void sp_jac(double t, const double *y, double *J, const double *p)
+static void sp_jac(double t, const double *y, double *J, const double *p, const void *ctx)
 {
     (void)t;
+    (void)ctx;
     struct geom g;
     geometry(y, p, &g);
     for (int i = 0; i < 16; i++) {
@@ -117,19 +120,22 @@ static const struct cl_param gravity_params[] = {
     {"gravity_angle", 0.0, "rad", CL_ANY, "direction of g, counter-clockwise from -y"},
     {NULL, 0, NULL, CL_ANY, NULL},
 };
-static void gravity_rhs(double t, const double *y, double *dydt, const double *p, const double *q)
+static void gravity_rhs(double t, const double *y, double *dydt, const double *p, const double *q, const void *ctx)
 {
+    (void)ctx;
     (void)t;
     dydt[GD] += q[GRAV_G] * sin(y[G] - q[GRAV_A]) / p[R1];
     dydt[THD] += q[GRAV_G] * sin(y[TH] - q[GRAV_A]) / p[R2];
 }
-static double gravity_energy(const double *y, const double *p, const double *q)
+static double gravity_energy(const double *y, const double *p, const double *q, const void *ctx)
 {
+    (void)ctx;
     return q[GRAV_G] * (p[M1] * p[R1] * cos(y[G] - q[GRAV_A]) +
                         p[M2] * (p[R2] * cos(y[TH] - q[GRAV_A]) + p[MM] * cos(q[GRAV_A])));
 }
-static void gravity_jac(double t, const double *y, double *J, const double *p, const double *q)
+static void gravity_jac(double t, const double *y, double *J, const double *p, const double *q, const void *ctx)
 {
+    (void)ctx;
     (void)t;
     J[1 * 4 + 0] += q[GRAV_G] * cos(y[G] - q[GRAV_A]) / p[R1];
     J[3 * 4 + 2] += q[GRAV_G] * cos(y[TH] - q[GRAV_A]) / p[R2];
@@ -142,20 +148,23 @@ static const struct cl_param damping_params[] = {
     {"c2", 0.1, "N m s/rad", CL_NONNEGATIVE, "viscous damping at pivot 2"},
     {NULL, 0, NULL, CL_ANY, NULL},
 };
-static void damping_rhs(double t, const double *y, double *dydt, const double *p, const double *q)
+static void damping_rhs(double t, const double *y, double *dydt, const double *p, const double *q, const void *ctx)
 {
+    (void)ctx;
     (void)t;
     dydt[GD] -= q[DAMP_C1] * y[GD] / (p[M1] * p[R1] * p[R1]);
     dydt[THD] -= q[DAMP_C2] * y[THD] / (p[M2] * p[R2] * p[R2]);
 }
-static double damping_power(double t, const double *y, const double *p, const double *q)
+static double damping_power(double t, const double *y, const double *p, const double *q, const void *ctx)
 {
+    (void)ctx;
     (void)t;
     (void)p;
     return -q[DAMP_C1] * y[GD] * y[GD] - q[DAMP_C2] * y[THD] * y[THD];
 }
-static void damping_jac(double t, const double *y, double *J, const double *p, const double *q)
+static void damping_jac(double t, const double *y, double *J, const double *p, const double *q, const void *ctx)
 {
+    (void)ctx;
     (void)t;
     (void)y;
     J[1 * 4 + 1] -= q[DAMP_C1] / (p[M1] * p[R1] * p[R1]);
@@ -169,13 +178,15 @@ static const struct cl_param drive_params[] = {
     {"drive_omega", 1.0, "rad/s", CL_ANY, "angular frequency omega of the drive"},
     {NULL, 0, NULL, CL_ANY, NULL},
 };
-static void drive_rhs(double t, const double *y, double *dydt, const double *p, const double *q)
+static void drive_rhs(double t, const double *y, double *dydt, const double *p, const double *q, const void *ctx)
 {
+    (void)ctx;
     (void)y;
     dydt[GD] += q[DRIVE_A] * cos(q[DRIVE_W] * t) / (p[M1] * p[R1] * p[R1]);
 }
-static double drive_power(double t, const double *y, const double *p, const double *q)
+static double drive_power(double t, const double *y, const double *p, const double *q, const void *ctx)
 {
+    (void)ctx;
     (void)p;
     return q[DRIVE_A] * cos(q[DRIVE_W] * t) * y[GD];
 }
@@ -208,4 +219,13 @@ const struct cl_system cl_system_spring_pendulum = {
     .exact = NULL,
     .singular = "the masses meet (spring length l < 1e-3 l0, where the force direction is undefined)",
     .rate_of = rate_of,
+    .ctx = NULL,
+};
+
+const struct cl_system_factory cl_system_spring_pendulum_factory = {
+    .name = "spring_pendulum",
+    .doc = "planar coupled spring pendulum (thesis §1.4, eqs. 1.6-1.7)",
+    .builtin = &cl_system_spring_pendulum,
+    .create = cl_system_builtin_create,
+    .destroy = cl_system_builtin_destroy,
 };

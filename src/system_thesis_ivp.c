@@ -11,22 +11,25 @@ static const char *const units[] = {"1"};
 static const double initial[] = {1.0};
 static const struct cl_param params[] = {{NULL, 0, NULL, CL_ANY, NULL}};
 
-static int ivp_rhs(double x, const double *y, double *dydt, const double *p)
+static int ivp_rhs(double x, const double *y, double *dydt, const double *p, const void *ctx)
 {
     (void)p;
+    (void)ctx;
     dydt[0] = y[0] * (x * x - 1.0);
     return 0;
 }
 
-static void ivp_jac(double x, const double *y, double *J, const double *p)
+static void ivp_jac(double x, const double *y, double *J, const double *p, const void *ctx)
 {
+    (void)ctx;
     (void)y;
     (void)p;
     J[0] = x * x - 1.0;
 }
 
-static void ivp_exact(double x, double *y, const double *p)
+static void ivp_exact(double x, double *y, const double *p, const void *ctx)
 {
+    (void)ctx;
     (void)p;
     y[0] = exp((x * x * x - 3.0 * x + 2.0) / 3.0);
 }
@@ -45,4 +48,13 @@ const struct cl_system cl_system_thesis_ivp = {
     .energy = NULL,
     .jac = ivp_jac,
     .exact = ivp_exact,
+    .ctx = NULL,
+};
+
+const struct cl_system_factory cl_system_thesis_ivp_factory = {
+    .name = "thesis_ivp",
+    .doc = "test IVP y' = y x^2 - y, y(1) = 1 (thesis Fig 2.1), exact solution known",
+    .builtin = &cl_system_thesis_ivp,
+    .create = cl_system_builtin_create,
+    .destroy = cl_system_builtin_destroy,
 };

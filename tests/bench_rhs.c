@@ -97,7 +97,7 @@ static void state(long i, double *y)
 }
 
 /* Keeps the compiler from treating the callee as known (everything goes through these). */
-static int (*volatile sys_rhs_ptr)(double, const double *, double *, const double *);
+static int (*volatile sys_rhs_ptr)(double, const double *, double *, const double *, const void *);
 static int (*volatile model_rhs_ptr)(double, const double *, double *, struct cl_model *) = cl_model_rhs;
 
 static int sundials_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
@@ -125,10 +125,10 @@ static double run(enum variant v, long calls, struct cl_model *m, N_Vector ny, N
         }
         break;
     case V_SYS: {
-        int (*f)(double, const double *, double *, const double *) = sys_rhs_ptr;
+        int (*f)(double, const double *, double *, const double *, const void *) = sys_rhs_ptr;
         for (long i = 0; i < calls; i++) {
             state(i, y);
-            bad += f(0.0, y, dy, m->p);
+            bad += f(0.0, y, dy, m->p, m->sys->ctx);
             acc += dy[1] + dy[3];
         }
         break;

@@ -76,8 +76,8 @@ static void print_dictionary(void)
     word("[parameters]");
     word("[initial]");
     word("[effects]");
-    for (int s = 0; cl_systems[s]; s++) {
-        const struct cl_system *sys = cl_systems[s];
+    for (int s = 0; cl_system_factories[s] && cl_system_factories[s]->builtin; s++) {
+        const struct cl_system *sys = cl_system_factories[s]->builtin;
         word(sys->name);
         word(sys->time_name);
         for (int i = 0; sys->params[i].name; i++) {
@@ -248,7 +248,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     cl_expr_eval(copy, &x, why, sizeof why);
     struct cl_surface S;
     memset(&S, 0, sizeof S);
-    cl_surface_parse(cl_systems[0], copy, &S, why, sizeof why);
+    cl_surface_parse(cl_system_factories[0]->builtin, copy, &S, why, sizeof why);
     free(copy);
     return 0;
 }

@@ -24,7 +24,7 @@ static double global_error(const struct cl_method *meth, int nsteps)
         printf("  %s N=%d: %s\n", meth->name, nsteps, e.msg);
         return NAN;
     }
-    m.sys->exact(x1, &exact, m.p);
+    m.sys->exact(x1, &exact, m.p, m.sys->ctx);
     return fabs(y1 - exact) / fabs(exact);
 }
 

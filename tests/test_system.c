@@ -154,7 +154,7 @@ static void test_effects_off(void)
     }
     double y[4] = {2.385, -0.7, 3.0, 0.4}, f[4], g[4];
     cl_model_rhs(1.25, y, f, &m);
-    sys->rhs(1.25, y, g, m.p);
+    sys->rhs(1.25, y, g, m.p, sys->ctx);
     check_true(m.n_active == 0 && memcmp(f, g, sizeof f) == 0, "no effect enabled: model rhs == system rhs bit for bit");
 }
 
@@ -162,9 +162,9 @@ static void test_effects_off(void)
  * with every effect combination, at random states: section roots rely on them instead of f. */
 static void test_rate_of(void)
 {
-    for (int k = 0; cl_systems[k]; k++) {
-        const struct cl_system *sys = cl_systems[k];
-        if (!sys->rate_of) {
+    for (int k = 0; cl_system_factories[k]; k++) {
+        const struct cl_system *sys = cl_system_factories[k]->builtin;
+        if (!sys || !sys->rate_of) {
             continue;
         }
         int ne = 0, bad = 0, rows = 0;
