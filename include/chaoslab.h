@@ -50,6 +50,16 @@ enum cl_status cl_error_set(struct cl_error *e, enum cl_status code, const char 
 /* Evaluate a constant expression: numbers, pi, e, + - * / ^, parentheses, and the functions
  * sqrt sin cos tan exp log abs. Returns 0 and sets *out, or -1 with a reason in why[why_len]. */
 int cl_expr_eval(const char *text, double *out, char *why, size_t why_len);
+/* The same with n named variables names[i] = values[i] (they shadow pi, e and the functions'
+ * names); an unknown name's message lists them. */
+int cl_expr_eval_vars(const char *text, const char *const *names, const double *values, int n, double *out,
+                      char *why, size_t why_len);
+/* text as a linear form c + sum a[i] names[i] (n <= CL_MAX_DIM), exactly: the coefficients by
+ * forward differentiation, c its value with every variable 0 (either may be non-finite: the
+ * caller checks). Returns 0; -1 on a syntax error (why); -2 when text is not linear in the
+ * variables: term[term_len] is its first top-level term that is not, why says so. */
+int cl_expr_linear(const char *text, const char *const *names, int n, double *a, double *c, char *term,
+                   size_t term_len, char *why, size_t why_len);
 
 /* ===== Systems and effects ===== */
 

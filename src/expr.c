@@ -1,9 +1,16 @@
-/* expr.c - constant expressions in scene values: "pi", "3*pi/4", "1e-10", "2^-20", "sqrt(2)/2".
+/* expr.c - constant expressions in scene values: "pi", "3*pi/4", "1e-10", "2^-20", "sqrt(2)/2",
+ * and the same with named variables ("2*gamma - theta/2").
  * Recursive descent over the grammar
  *   expr := term (('+'|'-') term)*      term := unary (('*'|'/') unary)*
  *   unary := ('+'|'-') unary | power    power := atom ('^' unary)?      (right-associative)
  *   atom := number | name | name '(' expr ')' | '(' expr ')'
- * The whole text must be consumed; the result must be finite. */
+ * The whole text must be consumed; the result must be finite.
+ *
+ * Linear forms (cl_expr_linear): every value carries, besides its number, its derivatives with
+ * respect to the variables and the set of variables it depends on (forward differentiation).
+ * A product of two dependent values, a division by one, a power or a function of one is not
+ * linear; otherwise the derivatives are the exact coefficients, computed by the same operations
+ * as by hand (2*gamma/3 -> 2/3), so no tolerance is needed. */
 #include "chaoslab.h"
 
 #include <ctype.h>
@@ -12,6 +19,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+struct val {
+    double v;             /* the value (variables at their values; linear forms: at 0) */
+    double d[CL_MAX_DIM]; /* linear forms: d v / d var_k, for k in dep */
+    unsigned dep;         /* bit k: depends on variable k */
+    int nonlinear;        /* 1: not linear in the variables */
+};
+
 struct parser {
     const char *s;   /* current position */
     const char *start;
@@ -19,11 +33,26 @@ struct parser {
     size_t why_len;
     int failed;
     int depth;       /* nesting depth, bounded so hostile input cannot exhaust the stack */
+    const char *const *names; /* n variable names, or NULL */
+    const double *values;     /* their values (NULL in linear mode: all 0) */
+    int n;
+    int nd;          /* derivatives tracked: n in linear mode, else 0 */
+    int level;       /* parse_expr nesting: 1 is the top level */
+    const char *nl_b, *nl_e; /* the first top-level term that is not linear */
 };
 
 #define EXPR_MAX_DEPTH 64
 
-static double parse_expr(struct parser *p);
+static struct val parse_expr(struct parser *p);
+
+static struct val constant(double v)
+{
+    struct val r;
+    r.v = v;
+    r.dep = 0;
+    r.nonlinear = 0;
+    return r;
+}
 
 static void fail(struct parser *p, const char *what)
 {
@@ -49,19 +78,32 @@ static const struct {
 };
 
 /* Parse "expr )" after an opening parenthesis. */
-static double parse_group(struct parser *p)
+static struct val parse_group(struct parser *p)
 {
-    double v = parse_expr(p);
+    struct val v = parse_expr(p);
     skip_ws(p);
     if (*p->s != ')') {
         fail(p, "missing ')'");
-        return 0;
+        return constant(0);
     }
     p->s++;
     return v;
 }
 
-static double parse_atom(struct parser *p)
+static void unknown_name(struct parser *p)
+{
+    char known[512];
+    size_t k = 0;
+    known[0] = '\0';
+    for (int i = 0; i < p->n && k < sizeof known; i++) {
+        k += (size_t)snprintf(known + k, sizeof known - k, "%s, ", p->names[i]);
+    }
+    char what[640];
+    snprintf(what, sizeof what, "unknown name (known: %spi, e, sqrt, sin, cos, tan, exp, log, abs)", known);
+    fail(p, what);
+}
+
+static struct val parse_atom(struct parser *p)
 {
     skip_ws(p);
     if (*p->s == '(') {
@@ -73,10 +115,10 @@ static double parse_atom(struct parser *p)
         double v = strtod(p->s, &end);
         if (end == p->s) {
             fail(p, "bad number");
-            return 0;
+            return constant(0);
         }
         p->s = end;
-        return v;
+        return constant(v);
     }
     if (isalpha((unsigned char)*p->s) || *p->s == '_') {
         const char *b = p->s;
@@ -84,56 +126,85 @@ static double parse_atom(struct parser *p)
             p->s++;
         }
         size_t n = (size_t)(p->s - b);
+        for (int i = 0; i < p->n; i++) { /* variables first: they may shadow pi, e, ... */
+            if (strlen(p->names[i]) == n && strncmp(b, p->names[i], n) == 0) {
+                struct val r = constant(p->values ? p->values[i] : 0.0);
+                if (p->nd) {
+                    for (int k = 0; k < p->nd; k++) {
+                        r.d[k] = 0.0;
+                    }
+                    r.d[i] = 1.0;
+                    r.dep = 1u << i;
+                }
+                return r;
+            }
+        }
         if (n == 2 && strncmp(b, "pi", 2) == 0) {
-            return M_PI;
+            return constant(M_PI);
         }
         if (n == 1 && *b == 'e') {
-            return M_E;
+            return constant(M_E);
         }
         for (int i = 0; functions[i].name; i++) {
             if (strlen(functions[i].name) == n && strncmp(b, functions[i].name, n) == 0) {
                 skip_ws(p);
                 if (*p->s != '(') {
                     fail(p, "expected '(' after function name");
-                    return 0;
+                    return constant(0);
                 }
                 p->s++;
-                return functions[i].fn(parse_group(p));
+                struct val a = parse_group(p);
+                struct val r = constant(functions[i].fn(a.v));
+                r.nonlinear = a.nonlinear || a.dep;
+                return r;
             }
         }
         p->s = b;
-        fail(p, "unknown name (known: pi, e, sqrt, sin, cos, tan, exp, log, abs)");
-        return 0;
+        unknown_name(p);
+        return constant(0);
     }
     fail(p, *p->s ? "unexpected character" : "unexpected end");
-    return 0;
+    return constant(0);
 }
 
-static double parse_unary(struct parser *p);
+static struct val parse_unary(struct parser *p);
 
-static double parse_power(struct parser *p)
+static struct val parse_power(struct parser *p)
 {
-    double base = parse_atom(p);
+    struct val base = parse_atom(p);
     skip_ws(p);
     if (*p->s == '^') {
         p->s++;
-        double ex = parse_unary(p);
-        return pow(base, ex);
+        struct val ex = parse_unary(p);
+        struct val r = constant(pow(base.v, ex.v));
+        r.nonlinear = base.nonlinear || ex.nonlinear || base.dep || ex.dep;
+        return r;
     }
     return base;
 }
 
-static double parse_unary(struct parser *p)
+static struct val negate(struct val u, int nd)
+{
+    u.v = -u.v;
+    for (int k = 0; k < nd; k++) {
+        if (u.dep & (1u << k)) {
+            u.d[k] = -u.d[k];
+        }
+    }
+    return u;
+}
+
+static struct val parse_unary(struct parser *p)
 {
     skip_ws(p);
     if (++p->depth > EXPR_MAX_DEPTH) {
         fail(p, "expression nested too deeply");
-        return 0;
+        return constant(0);
     }
-    double v;
+    struct val v;
     if (*p->s == '-') {
         p->s++;
-        v = -parse_unary(p);
+        v = negate(parse_unary(p), p->nd);
     } else if (*p->s == '+') {
         p->s++;
         v = parse_unary(p);
@@ -144,9 +215,34 @@ static double parse_unary(struct parser *p)
     return v;
 }
 
-static double parse_term(struct parser *p)
+/* u * w, or u / w when div; derivatives only where a variable enters. */
+static struct val product(struct val u, struct val w, int div, int nd)
 {
-    double v = parse_unary(p);
+    struct val r = constant(div ? u.v / w.v : u.v * w.v);
+    r.nonlinear = u.nonlinear || w.nonlinear || (u.dep && w.dep) || (div && w.dep);
+    r.dep = u.dep | w.dep;
+    for (int k = 0; k < nd && !r.nonlinear; k++) {
+        unsigned bit = 1u << k;
+        r.d[k] = (u.dep & bit) ? (div ? u.d[k] / w.v : u.d[k] * w.v) : (w.dep & bit) ? u.v * w.d[k] : 0.0;
+    }
+    return r;
+}
+
+static struct val sum(struct val u, struct val w, int sub, int nd)
+{
+    struct val r = constant(sub ? u.v - w.v : u.v + w.v);
+    r.nonlinear = u.nonlinear || w.nonlinear;
+    r.dep = u.dep | w.dep;
+    for (int k = 0; k < nd; k++) {
+        double a = (u.dep & (1u << k)) ? u.d[k] : 0.0, b = (w.dep & (1u << k)) ? w.d[k] : 0.0;
+        r.d[k] = sub ? a - b : a + b;
+    }
+    return r;
+}
+
+static struct val parse_term(struct parser *p)
+{
+    struct val v = parse_unary(p);
     for (;;) {
         skip_ws(p);
         if (p->failed) {
@@ -154,23 +250,41 @@ static double parse_term(struct parser *p)
         }
         if (*p->s == '*') {
             p->s++;
-            v *= parse_unary(p);
+            v = product(v, parse_unary(p), 0, p->nd);
         } else if (*p->s == '/') {
             p->s++;
-            v /= parse_unary(p);
+            v = product(v, parse_unary(p), 1, p->nd);
         } else {
             return v;
         }
     }
 }
 
-static double parse_expr(struct parser *p)
+/* One term of the top level, noting the first one that is not linear. */
+static struct val top_term(struct parser *p)
+{
+    skip_ws(p);
+    const char *b = p->s;
+    struct val t = parse_term(p);
+    if (p->level == 1 && t.nonlinear && !p->nl_b) {
+        const char *e = p->s;
+        while (e > b && (e[-1] == ' ' || e[-1] == '\t')) {
+            e--;
+        }
+        p->nl_b = b;
+        p->nl_e = e;
+    }
+    return t;
+}
+
+static struct val parse_expr(struct parser *p)
 {
     if (++p->depth > EXPR_MAX_DEPTH) {
         fail(p, "expression nested too deeply");
-        return 0;
+        return constant(0);
     }
-    double v = parse_term(p);
+    p->level++;
+    struct val v = top_term(p);
     for (;;) {
         skip_ws(p);
         if (p->failed) {
@@ -178,38 +292,76 @@ static double parse_expr(struct parser *p)
         }
         if (*p->s == '+') {
             p->s++;
-            v += parse_term(p);
+            v = sum(v, top_term(p), 0, p->nd);
         } else if (*p->s == '-') {
             p->s++;
-            v -= parse_term(p);
+            v = sum(v, top_term(p), 1, p->nd);
         } else {
             break;
         }
     }
+    p->level--;
     p->depth--;
     return v;
 }
 
+/* Parse all of text with p set up; -1 with p->why filled on a syntax error. */
+static int parse_all(struct parser *p, struct val *out)
+{
+    skip_ws(p);
+    if (!*p->s) {
+        snprintf(p->why, p->why_len, "empty value");
+        return -1;
+    }
+    *out = parse_expr(p);
+    skip_ws(p);
+    if (!p->failed && *p->s) {
+        fail(p, "unexpected trailing text");
+    }
+    return p->failed ? -1 : 0;
+}
+
+int cl_expr_eval_vars(const char *text, const char *const *names, const double *values, int n, double *out,
+                      char *why, size_t why_len)
+{
+    struct parser p = {text, text, why, why_len, 0, 0, names, values, n, 0, 0, NULL, NULL};
+    struct val v;
+    if (parse_all(&p, &v) != 0) {
+        return -1;
+    }
+    if (!isfinite(v.v)) {
+        snprintf(why, why_len, "value is not finite (%g)", v.v);
+        return -1;
+    }
+    *out = v.v;
+    return 0;
+}
+
 int cl_expr_eval(const char *text, double *out, char *why, size_t why_len)
 {
-    struct parser p = {text, text, why, why_len, 0, 0};
-    skip_ws(&p);
-    if (!*p.s) {
-        snprintf(why, why_len, "empty value");
+    return cl_expr_eval_vars(text, NULL, NULL, 0, out, why, why_len);
+}
+
+int cl_expr_linear(const char *text, const char *const *names, int n, double *a, double *c, char *term,
+                   size_t term_len, char *why, size_t why_len)
+{
+    if (n > CL_MAX_DIM) {
+        snprintf(why, why_len, "more than %d variables", CL_MAX_DIM);
         return -1;
     }
-    double v = parse_expr(&p);
-    skip_ws(&p);
-    if (!p.failed && *p.s) {
-        fail(&p, "unexpected trailing text");
-    }
-    if (p.failed) {
+    struct parser p = {text, text, why, why_len, 0, 0, names, NULL, n, n, 0, NULL, NULL};
+    struct val v;
+    if (parse_all(&p, &v) != 0) {
         return -1;
     }
-    if (!isfinite(v)) {
-        snprintf(why, why_len, "value is not finite (%g)", v);
-        return -1;
+    if (v.nonlinear) {
+        snprintf(term, term_len, "%.*s", (int)(p.nl_e - p.nl_b), p.nl_b);
+        snprintf(why, why_len, "term '%s' is not linear", term);
+        return -2;
     }
-    *out = v;
+    for (int k = 0; k < n; k++) {
+        a[k] = (v.dep & (1u << k)) ? v.d[k] : 0.0;
+    }
+    *c = v.v;
     return 0;
 }

@@ -12,120 +12,42 @@
 #include <stdio.h>
 #include <string.h>
 
-/* Add one side of the equation ("2*gamma - theta + pi/2") to S with sign sg. */
-static int parse_side(const struct cl_system *sys, const char *txt, double sg, struct cl_surface *S,
-                      char *why, size_t wl)
+/* "gamma, gamma_dot, theta, theta_dot, e.g. "gamma - theta = 0"" for messages. */
+static void allowed(const struct cl_system *sys, char *buf, size_t len)
 {
-    char buf[256];
-    snprintf(buf, sizeof buf, "%s", txt);
-    /* split at top-level + and - that are binary (not after '(' 'e' '*' '/' '^' or at start) */
-    char *p = buf, *term = buf;
-    int depth = 0;
-    double sign = 1.0;
-    for (;; p++) {
-        char ch = *p;
-        int split = 0;
-        if (ch == '(') {
-            depth++;
-        } else if (ch == ')') {
-            depth--;
-        } else if ((ch == '+' || ch == '-') && depth == 0) {
-            char *q = p;
-            while (q > buf && isspace((unsigned char)q[-1])) {
-                q--;
-            }
-            int unary = q == buf || strchr("(*/^+-", q[-1]) ||
-                        ((q[-1] == 'e' || q[-1] == 'E') && q - 1 > buf && isdigit((unsigned char)q[-2]));
-            split = !unary;
-        }
-        if (split || ch == '\0') {
-            *p = '\0';
-            /* term: constant, name, c*name, name*c, name/c */
-            char t[256];
-            snprintf(t, sizeof t, "%s", term);
-            char *b = t;
-            while (isspace((unsigned char)*b)) {
-                b++;
-            }
-            size_t n = strlen(b);
-            while (n && isspace((unsigned char)b[n - 1])) {
-                b[--n] = '\0';
-            }
-            if (n == 0) {
-                snprintf(why, wl, "empty term in '%s'", txt);
-                return -1;
-            }
-            int var = -1;
-            char *vp = NULL;
-            for (int i = 0; i < sys->dim; i++) {
-                size_t ln = strlen(sys->state_names[i]);
-                for (char *f = strstr(b, sys->state_names[i]); f; f = strstr(f + 1, sys->state_names[i])) {
-                    int left = f == b || !(isalnum((unsigned char)f[-1]) || f[-1] == '_');
-                    int right = !(isalnum((unsigned char)f[ln]) || f[ln] == '_');
-                    if (left && right) {
-                        if (var >= 0) {
-                            snprintf(why, wl, "term '%s' is not linear (expected coefficient * state)", b);
-                            return -1;
-                        }
-                        var = i;
-                        vp = f;
-                    }
-                }
-            }
-            double coef = 1.0;
-            char num[256], cwhy[160];
-            if (var < 0) {
-                if (cl_expr_eval(b, &coef, cwhy, sizeof cwhy) != 0) {
-                    snprintf(why, wl, "term '%s': %s (expected a state name or a constant)", b, cwhy);
-                    return -1;
-                }
-                S->c -= sg * sign * coef;
-            } else {
-                size_t ln = strlen(sys->state_names[var]);
-                /* the rest around the name must be "c*" before or "*c" / "/c" after */
-                char before[256], after[256];
-                snprintf(before, sizeof before, "%.*s", (int)(vp - b), b);
-                snprintf(after, sizeof after, "%s", vp + ln);
-                char *bb = before, *aa = after;
-                size_t lb = strlen(bb);
-                while (lb && isspace((unsigned char)bb[lb - 1])) {
-                    bb[--lb] = '\0';
-                }
-                while (isspace((unsigned char)*aa)) {
-                    aa++;
-                }
-                if (lb) {
-                    if (bb[lb - 1] != '*') {
-                        snprintf(why, wl, "term '%s' is not linear (expected coefficient * %s)", b, sys->state_names[var]);
-                        return -1;
-                    }
-                    bb[lb - 1] = '\0';
-                    if (cl_expr_eval(bb, &coef, cwhy, sizeof cwhy) != 0) {
-                        snprintf(why, wl, "coefficient '%s': %s", bb, cwhy);
-                        return -1;
-                    }
-                }
-                if (*aa) {
-                    double d;
-                    if ((*aa != '*' && *aa != '/') || cl_expr_eval(aa + 1, &d, cwhy, sizeof cwhy) != 0) {
-                        snprintf(why, wl, "term '%s' is not linear (expected coefficient * %s)", b, sys->state_names[var]);
-                        return -1;
-                    }
-                    coef = *aa == '*' ? coef * d : coef / d;
-                }
-                (void)num;
-                S->a[var] += sg * sign * coef;
-            }
-            if (ch == '\0') {
-                break;
-            }
-            sign = ch == '-' ? -1.0 : 1.0;
-            term = p + 1;
-        }
+    size_t n = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < sys->dim && n < len; i++) {
+        n += (size_t)snprintf(buf + n, len - n, "%s%s", i ? ", " : "", sys->state_names[i]);
     }
-    return 0;
+    if (n < len) {
+        snprintf(buf + n, len - n, ", e.g. \"%s = 0\"", sys->state_names[0]);
+    }
 }
 
+/* One side of the equation as c + a . x (a linear form in the state names). */
+static int parse_side(const struct cl_system *sys, const char *txt, double *a, double *c, char *why, size_t wl)
+{
+    char term[256], ewhy[640], ok[256];
+    int rc = cl_expr_linear(txt, sys->state_names, sys->dim, a, c, term, sizeof term, ewhy, sizeof ewhy);
+    if (rc == 0) {
+        return 0;
+    }
+    allowed(sys, ok, sizeof ok);
+    if (rc == -2) {
+        snprintf(why, wl, "term '%s' is not linear (expected a linear equation in %s)", term, ok);
+    } else {
+        size_t b = strspn(txt, " \t"), e = strlen(txt);
+        while (e > b && (txt[e - 1] == ' ' || txt[e - 1] == '\t')) {
+            e--;
+        }
+        snprintf(why, wl, "'%.*s': %s (expected a linear equation in %s)", (int)(e - b), txt + b, ewhy, ok);
+    }
+    return -1;
+}
+
+/* The surface lhs = rhs is g(x) = lhs - rhs = a . x - c = 0: both sides are linear forms
+ * (cl_expr_linear), so a = a_lhs - a_rhs and c = c_rhs - c_lhs, exactly. */
 int cl_surface_parse(const struct cl_system *sys, const char *text, struct cl_surface *S, char *why,
                      size_t why_len)
 {
@@ -139,10 +61,15 @@ int cl_surface_parse(const struct cl_system *sys, const char *text, struct cl_su
         return -1;
     }
     char lhs[256];
+    double al[CL_MAX_DIM], ar[CL_MAX_DIM], cl, cr;
     snprintf(lhs, sizeof lhs, "%.*s", (int)(eq - text), text);
-    if (parse_side(sys, lhs, 1.0, S, why, why_len) != 0 || parse_side(sys, eq + 1, -1.0, S, why, why_len) != 0) {
+    if (parse_side(sys, lhs, al, &cl, why, why_len) != 0 || parse_side(sys, eq + 1, ar, &cr, why, why_len) != 0) {
         return -1;
     }
+    for (int i = 0; i < sys->dim; i++) {
+        S->a[i] = 0.0 + (al[i] - ar[i]); /* 0.0 +: no -0 coefficient */
+    }
+    S->c = 0.0 - (cl - cr);
     int any = 0;
     for (int i = 0; i < sys->dim; i++) {
         if (!isfinite(S->a[i])) {

@@ -279,11 +279,98 @@ static void test_memory_flat(void)
     check_le((double)b / (double)a, 1.10, "peak RSS of a 10x longer section run grows by at most 10 %%");
 }
 
+/* Constant expressions with named variables (the base of the surface parser). */
+static void test_expr_vars(void)
+{
+    static const char *const names[] = {"gamma", "theta", "e"};
+    static const double values[] = {2.385, -0.5, 10.0};
+    double x = 0;
+    char why[256];
+    check_true(cl_expr_eval_vars("2*gamma - theta/2", names, values, 2, &x, why, sizeof why) == 0 &&
+                   x == 2 * 2.385 - -0.5 / 2,
+               "2*gamma - theta/2 at gamma = 2.385, theta = -0.5 gives %.17g", x);
+    check_true(cl_expr_eval_vars("e", names, values, 3, &x, why, sizeof why) == 0 && x == 10.0,
+               "a variable shadows the constant e");
+    check_true(cl_expr_eval_vars("sqrt(gamma^2)", names, values, 1, &x, why, sizeof why) == 0 && x == 2.385,
+               "variables inside functions and powers");
+    check_true(cl_expr_eval_vars("gamma + phi", names, values, 2, &x, why, sizeof why) == -1 &&
+                   strstr(why, "unknown name (known: gamma, theta, pi, e, sqrt") && strstr(why, "column 9"),
+               "an unknown name lists the variables: %s", why);
+    check_true(cl_expr_eval_vars("gamma / (theta + 0.5)", names, values, 2, &x, why, sizeof why) == -1 &&
+                   strstr(why, "not finite"),
+               "a non-finite value is an error: %s", why);
+    check_true(cl_expr_eval_vars("gamma *", names, values, 2, &x, why, sizeof why) == -1 &&
+                   strstr(why, "unexpected end"),
+               "a syntax error: %s", why);
+    check_true(cl_expr_eval("gamma", &x, why, sizeof why) == -1 &&
+                   strcmp(why, "unknown name (known: pi, e, sqrt, sin, cos, tan, exp, log, abs) at column 1") == 0,
+               "without variables the message is as before: %s", why);
+    double a[3], c;
+    char term[64];
+    check_true(cl_expr_linear("3*pi/4*gamma - theta/7 + 1", names, 2, a, &c, term, sizeof term, why, sizeof why) == 0 &&
+                   a[0] == 3 * M_PI / 4 && a[1] == -1.0 / 7 && c == 1.0,
+               "linear form: coefficients and constant exact");
+    check_true(cl_expr_linear("1 + gamma*(theta + 1)", names, 2, a, &c, term, sizeof term, why, sizeof why) == -2 &&
+                   strcmp(term, "gamma*(theta + 1)") == 0,
+               "not linear: the offending term is named ('%s')", term);
+}
+
+/* Surfaces: coefficients exactly as written, messages for bad ones. */
+static void test_surface_parse(void)
+{
+    const struct cl_system *sys = cl_registry_system("spring_pendulum");
+    static const struct {
+        const char *text;
+        double a[4], c;
+        int kinematic;
+    } good[] = {
+        {"gamma = 0", {1, 0, 0, 0}, 0, 1},
+        {"gamma - theta = 0", {1, 0, -1, 0}, 0, 1},
+        {"2*gamma = pi", {2, 0, 0, 0}, M_PI, 1},
+        {"theta_dot = 0", {0, 0, 0, 1}, 0, 0},
+        {"gamma - theta/2 = -pi/2", {1, 0, -0.5, 0}, -M_PI / 2, 1},
+        {"-gamma = 1", {-1, 0, 0, 0}, 1, 1},
+        {"0.1*gamma + 0.2 = 0.3 - theta*0.7", {0.1, 0, 0.7, 0}, 0.3 - 0.2, 1},
+        {"gamma/3*2 + gamma_dot = 0", {1.0 / 3 * 2, 1, 0, 0}, 0, 0},
+    };
+    for (size_t i = 0; i < sizeof good / sizeof good[0]; i++) {
+        struct cl_surface S = {0};
+        char why[512] = "";
+        int rc = cl_surface_parse(sys, good[i].text, &S, why, sizeof why);
+        int same = rc == 0 && S.c == good[i].c && S.kinematic == good[i].kinematic;
+        for (int k = 0; k < 4; k++) {
+            same = same && S.a[k] == good[i].a[k] && !signbit(S.a[k]) == !signbit(good[i].a[k] + 0.0);
+        }
+        check_true(same, "surface '%s': a = (%g, %g, %g, %g), c = %.17g exactly %s", good[i].text, S.a[0], S.a[1],
+                   S.a[2], S.a[3], S.c, why);
+    }
+    static const struct {
+        const char *text, *msg;
+    } bad[] = {
+        {"gamma*theta = 0", "term 'gamma*theta' is not linear (expected a linear equation in gamma, gamma_dot, theta, "
+                            "theta_dot, e.g. \"gamma = 0\")"},
+        {"sin(gamma) = 0", "term 'sin(gamma)' is not linear"},
+        {"1 = 0", "'1 = 0' involves no state variable"},
+        {"gamma", "'gamma' is not an equation"},
+        {"gamma/0 = 0", "'gamma/0 = 0': the coefficient of gamma is not finite"},
+        {"2*gamma - theta/0 = pi", "the coefficient of theta is not finite"},
+        {"phi = 0", "'phi': unknown name (known: gamma, gamma_dot, theta, theta_dot, pi"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        struct cl_surface S = {0};
+        char why[512] = "";
+        int rc = cl_surface_parse(sys, bad[i].text, &S, why, sizeof why);
+        check_true(rc == -1 && strstr(why, bad[i].msg) != NULL, "surface '%s' rejected: %s", bad[i].text, why);
+    }
+}
+
 int main(void)
 {
     if (!mkdtemp(dir)) {
         return 1;
     }
+    test_expr_vars();
+    test_surface_parse();
     test_on_surface();
     test_exact_period();
     test_no_missed_crossings();

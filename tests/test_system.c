@@ -208,9 +208,154 @@ static void test_rate_of(void)
     }
 }
 
+/* A system made at run time: a factory reads its equation's constant from the scene's entries
+ * into a ctx, and every callback (system and effect) sees that ctx through the model. */
+struct osc_ctx {
+    double w2;   /* omega^2 [1/s^2], from the entry oscillator.omega */
+    int magic;
+};
+static const char *const osc_names[] = {"x", "v"};
+static const char *const osc_units[] = {"m", "m/s"};
+static const double osc_initial[] = {1.0, 0.0};
+static const struct cl_param osc_params[] = {{"m", 1.0, "kg", CL_POSITIVE, "mass"}, {NULL, 0, NULL, CL_ANY, NULL}};
+static const struct cl_param osc_push_params[] = {{"push", 0.5, "N", CL_ANY, "constant force"},
+                                                  {NULL, 0, NULL, CL_ANY, NULL}};
+static int osc_rhs(double t, const double *y, double *dydt, const double *p, const void *ctx)
+{
+    (void)t;
+    (void)p;
+    const struct osc_ctx *c = ctx;
+    if (!c || c->magic != 2385) {
+        return 1;
+    }
+    dydt[0] = y[1];
+    dydt[1] = -c->w2 * y[0];
+    return 0;
+}
+static double osc_energy(const double *y, const double *p, const void *ctx)
+{
+    const struct osc_ctx *c = ctx;
+    return 0.5 * p[0] * (y[1] * y[1] + c->w2 * y[0] * y[0]);
+}
+static void osc_jac(double t, const double *y, double *J, const double *p, const void *ctx)
+{
+    (void)t;
+    (void)y;
+    (void)p;
+    const struct osc_ctx *c = ctx;
+    J[0] = 0, J[1] = 1, J[2] = -c->w2, J[3] = 0;
+}
+static void push_rhs(double t, const double *y, double *dydt, const double *p, const double *q, const void *ctx)
+{
+    (void)t;
+    (void)y;
+    const struct osc_ctx *c = ctx;
+    dydt[1] += c->magic == 2385 ? q[0] / p[0] : NAN;
+}
+static double push_power(double t, const double *y, const double *p, const double *q, const void *ctx)
+{
+    (void)t;
+    (void)p;
+    const struct osc_ctx *c = ctx;
+    return c->magic == 2385 ? q[0] * y[1] : NAN;
+}
+static const struct cl_effect osc_effects[] = {
+    {"push", "constant force", osc_push_params, push_rhs, NULL, push_power, NULL},
+    {NULL, NULL, NULL, NULL, NULL, NULL, NULL},
+};
+
+static struct cl_system *osc_create(const struct cl_system_factory *f, struct cl_scene_entry *ent, int n,
+                                    const char *path, struct cl_error *e)
+{
+    struct osc_ctx *c = malloc(sizeof *c);
+    struct cl_system *s = malloc(sizeof *s);
+    if (!c || !s) {
+        free(c);
+        free(s);
+        cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+        return NULL;
+    }
+    c->w2 = -1;
+    c->magic = 2385;
+    for (int i = 0; i < n; i++) {
+        char why[256];
+        double w;
+        if (strcmp(ent[i].key, "oscillator.omega") == 0) {
+            if (cl_expr_eval(ent[i].value, &w, why, sizeof why) != 0) {
+                cl_error_set(e, CL_ERR_SCENE, "%s:%d: oscillator.omega: %s", path, ent[i].line, why);
+                free(c);
+                free(s);
+                return NULL;
+            }
+            c->w2 = w * w;
+            ent[i].used = 1;
+        }
+    }
+    *s = (struct cl_system){.name = f->name, .doc = f->doc, .dim = 2, .state_names = osc_names,
+                            .state_units = osc_units, .initial = osc_initial, .params = osc_params,
+                            .effects = osc_effects, .time_name = "t", .rhs = osc_rhs, .energy = osc_energy,
+                            .jac = osc_jac, .ctx = c};
+    return s;
+}
+static void osc_destroy(struct cl_system *s)
+{
+    if (s) {
+        free((void *)s->ctx);
+        free(s);
+    }
+}
+
+static int count_keys(const struct cl_syskey *k, void *user)
+{
+    char *names = user;
+    strcat(names, k->name);
+    strcat(names, " ");
+    return 0;
+}
+
+static void test_runtime_system(void)
+{
+    const struct cl_system_factory f = {"oscillator", "harmonic oscillator with omega from the scene", NULL,
+                                        osc_create, osc_destroy};
+    struct cl_scene_entry ent[2] = {{"time.end", "1", 3, 0}, {"oscillator.omega", "2*1.5", 7, 0}};
+    struct cl_error e = {0};
+    struct cl_system *sys = f.create(&f, ent, 2, "osc.ini", &e);
+    check_true(sys && ent[1].used && !ent[0].used, "a factory makes an instance from the scene's entries and marks "
+               "the entries it read");
+    if (!sys) {
+        return;
+    }
+    struct cl_model m = {0};
+    m.sys = sys;
+    m.p[0] = 2.0;
+    m.neq = 2;
+    double y[2] = {0.7, -0.3}, f1[2], J[4], y3[3] = {0.7, -0.3, 0}, f3[3];
+    int rc = cl_model_rhs(0.0, y, f1, &m);
+    check_true(rc == 0 && f1[0] == -0.3 && f1[1] == -9.0 * 0.7, "rhs sees the instance's ctx (omega^2 = 9)");
+    check_true(cl_model_jac(0.0, y, J, &m) == 0 && J[2] == -9.0, "jac sees the ctx");
+    check_true(cl_model_energy(&m, y) == 0.5 * 2.0 * (y[1] * y[1] + 9.0 * y[0] * y[0]), "energy sees the ctx");
+    m.active[0] = &sys->effects[0];
+    m.q[0][0] = 0.5;
+    m.n_active = 1;
+    m.with_work = 1;
+    m.neq = 3;
+    rc = cl_model_rhs(0.0, y3, f3, &m);
+    check_true(rc == 0 && f3[1] == -9.0 * 0.7 + 0.25 && f3[2] == 0.5 * -0.3,
+               "effect rhs and power see the system's ctx");
+    char names[512] = "";
+    cl_system_keys(sys, count_keys, names);
+    check_true(strcmp(names, "parameters.m initial.x initial.v effects.push effects.push ") == 0,
+               "cl_system_keys walks the instance's keys: %s", names);
+    struct cl_scene_entry badent[1] = {{"oscillator.omega", "2*", 9, 0}};
+    check_true(!f.create(&f, badent, 1, "osc.ini", &e) && strstr(e.msg, "osc.ini:9: oscillator.omega: ") == e.msg,
+               "a factory's error names file:line: key (%s)", e.msg);
+    f.destroy(sys);
+}
+
 int main(void)
 {
     srand(2385);
+    test_runtime_system();
     test_rhs();
     test_jacobian();
     test_effects_off();
