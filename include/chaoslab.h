@@ -460,8 +460,18 @@ struct cl_scene {
     char config[16384];              /* resolved configuration, "key = value" lines */
 };
 
-/* A copy of sc with the sweep's member i applied (shares sc's text and sweep values: do not
- * free the copy). */
+/* Sweeps (sweep_spec.c). 1 when a value is a sweep ("range(" or "[" first). */
+int cl_sweep_is(const char *v);
+/* Split "a, b, c" at top-level commas into at most max parts of at most 128 characters; returns
+ * the count, or -1 when there are more or longer parts. */
+int cl_sweep_split(const char *v, char parts[][128], int max);
+/* The member values of "range(start, stop, step)" (stop included when it lies on the grid, to
+ * 1e-9 step) or "[v1, v2, ...]" into *out (malloc'ed, caller frees). Returns the count, or -1
+ * with what[wl] saying what is wrong. */
+int cl_sweep_parse(const char *v, double **out, char *what, size_t wl);
+
+/* A copy of sc with the sweep's member i applied (shares sc's text, sweep values and system
+ * instance: do not free the copy). */
 enum cl_status cl_scene_member(const struct cl_scene *sc, int i, struct cl_scene *out,
                                struct cl_error *e);
 

@@ -658,109 +658,11 @@ static void build_config(struct cl_scene *sc)
     cl_system_keys(sc->sys, config_fn, &d);
 }
 
-#define CL_SWEEP_MAX 1000000
-
-static int is_sweep(const char *v)
-{
-    return strncmp(v, "range(", 6) == 0 || v[0] == '[';
-}
-
 /* Keys that can be swept: those whose admissible values do not depend on other keys. */
 static int numeric_ref(const struct keyref *ref)
 {
     return ref->k ? ref->k->offset == OFFSET(rtol) || ref->k->offset == OFFSET(atol)
                   : ref->s.kind != CL_SK_EFFECT;
-}
-
-/* Split "a, b, c" at top-level commas into at most max parts of at most 128 characters. */
-static int split_commas(const char *v, char parts[][128], int max)
-{
-    int n = 0, depth = 0;
-    const char *b = v;
-    for (const char *p = v;; p++) {
-        if (*p == '(' || *p == '[') {
-            depth++;
-        } else if (*p == ')' || *p == ']') {
-            depth--;
-        }
-        if ((*p == ',' && depth == 0) || *p == '\0') {
-            if (n == max || p - b >= 128) {
-                return -1;
-            }
-            snprintf(parts[n], 128, "%.*s", (int)(p - b), b);
-            n++;
-            if (!*p) {
-                break;
-            }
-            b = p + 1;
-        }
-    }
-    return n;
-}
-
-/* "range(start, stop, step)" (stop included when it lies on the grid, to 1e-9 step) or
- * "[v1, v2, ...]": the member values. Returns the count, or -1 with what[] filled. */
-static int parse_sweep(const char *v, double **out, char *what, size_t wl)
-{
-    char body[256], parts[4][128], why[160];
-    size_t n = strlen(v);
-    int isrange = strncmp(v, "range(", 6) == 0;
-    if ((isrange && v[n - 1] != ')') || (!isrange && v[n - 1] != ']') || n >= sizeof body) {
-        snprintf(what, wl, "'%s' is not a sweep (expected range(start, stop, step) or [v1, v2, ...])", v);
-        return -1;
-    }
-    snprintf(body, sizeof body, "%.*s", (int)(n - (isrange ? 7 : 2)), v + (isrange ? 6 : 1));
-    if (isrange) {
-        double a[3];
-        if (split_commas(body, parts, 4) != 3) {
-            snprintf(what, wl, "'%s': expected range(start, stop, step)", v);
-            return -1;
-        }
-        for (int i = 0; i < 3; i++) {
-            if (cl_expr_eval(parts[i], &a[i], why, sizeof why) != 0) {
-                snprintf(what, wl, "'%s': %s", parts[i], why);
-                return -1;
-            }
-        }
-        if (a[2] == 0.0 || (a[1] - a[0]) / a[2] < -1e-9) {
-            snprintf(what, wl, "'%s': the step must be nonzero and lead from start to stop", v);
-            return -1;
-        }
-        double cnt = floor((a[1] - a[0]) / a[2] + 1e-9) + 1;
-        if (cnt > CL_SWEEP_MAX) {
-            snprintf(what, wl, "'%s' has %.0f members (expected at most %d)", v, cnt, CL_SWEEP_MAX);
-            return -1;
-        }
-        *out = malloc((size_t)cnt * sizeof **out);
-        if (!*out) {
-            snprintf(what, wl, "out of memory");
-            return -1;
-        }
-        for (int i = 0; i < (int)cnt; i++) {
-            (*out)[i] = a[0] + i * a[2]; /* from the index, no accumulated rounding */
-        }
-        return (int)cnt;
-    }
-    int cap = 4096;
-    char(*items)[128] = malloc((size_t)cap * sizeof *items);
-    int m = items ? split_commas(body, items, cap) : -1;
-    if (m <= 0) {
-        free(items);
-        snprintf(what, wl, "'%s': expected [v1, v2, ...] with at most %d values", v, cap);
-        return -1;
-    }
-    *out = malloc((size_t)m * sizeof **out);
-    for (int i = 0; i < m; i++) {
-        if (cl_expr_eval(items[i], &(*out)[i], why, sizeof why) != 0) {
-            snprintf(what, wl, "'%s': %s", items[i], why);
-            free(items);
-            free(*out);
-            *out = NULL;
-            return -1;
-        }
-    }
-    free(items);
-    return m;
 }
 
 /* ---- relations between keys: one small check per key, in the order they are tried ---- */
@@ -834,7 +736,7 @@ static int check_bif_record(struct cl_scene *sc, char *what, size_t wl)
         return 0;
     }
     char parts[CL_MAX_DIM + 2][128];
-    int m = sc->bif_record_text[0] ? split_commas(sc->bif_record_text, parts, CL_MAX_DIM + 1) : 0;
+    int m = sc->bif_record_text[0] ? cl_sweep_split(sc->bif_record_text, parts, CL_MAX_DIM + 1) : 0;
     if (m < 0) {
         snprintf(what, wl, "'%s' (expected state names separated by commas)", sc->bif_record_text);
         return -1;
@@ -1124,7 +1026,7 @@ static int apply_sweep(struct cl_scene *sc, const struct keyref *ref, const stru
                        size_t wl)
 {
     char num[40];
-    int m = parse_sweep(en->value, &sc->sweep_values, what, wl);
+    int m = cl_sweep_parse(en->value, &sc->sweep_values, what, wl);
     for (int j = 0; m > 0 && j < m; j++) {
         snprintf(num, sizeof num, "%.17g", sc->sweep_values[j]);
         if (set_value(sc, ref, num, what, wl) != 0) {
@@ -1162,13 +1064,13 @@ static enum cl_status apply_entries(struct cl_scene *sc, struct reader *r, struc
             return cl_error_set(e, CL_ERR_SCENE, "%s: %s: unknown key for system %s%s (see `chaoslab run --help`)",
                                 where(sc, en->line, wb, sizeof wb), en->key, sys->name, hint);
         }
-        if (is_sweep(en->value) && !numeric_ref(&ref)) {
+        if (cl_sweep_is(en->value) && !numeric_ref(&ref)) {
             return cl_error_set(e, CL_ERR_SCENE,
                                 "%s: %s: cannot be swept (expected a single value; sweeps take initial.*, parameters.*, "
                                 "effect parameters, integrator.rtol or integrator.atol)",
                                 where(sc, en->line, wb, sizeof wb), en->key);
         }
-        if (is_sweep(en->value)) {
+        if (cl_sweep_is(en->value)) {
             if (sc->sweep_n) {
                 return cl_error_set(e, CL_ERR_SCENE, "%s: %s: a second sweep (expected one swept key; %s is swept already)",
                                     where(sc, en->line, wb, sizeof wb), en->key, sc->sweep_key);

@@ -7,7 +7,6 @@
  * at most one sign change of s (NOTES-SUNDIALS §3: 531 of 531 crossings instead of 525). */
 #include "chaoslab.h"
 
-#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>

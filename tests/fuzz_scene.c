@@ -76,9 +76,12 @@ static void print_dictionary(void)
     word("[parameters]");
     word("[initial]");
     word("[effects]");
-    for (int s = 0; cl_system_factories[s] && cl_system_factories[s]->builtin; s++) {
+    for (int s = 0; cl_system_factories[s]; s++) {
         const struct cl_system *sys = cl_system_factories[s]->builtin;
-        word(sys->name);
+        word(cl_system_factories[s]->name);
+        if (!sys) {
+            continue; /* its keys come from the scene */
+        }
         word(sys->time_name);
         for (int i = 0; sys->params[i].name; i++) {
             word(sys->params[i].name);
