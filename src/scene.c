@@ -6,11 +6,13 @@
  * exactly like a value in the file. Numbers are constant expressions (expr.c: "pi", "3*pi/4").
  * Comments start with '#' or ';' at the start of a line or after whitespace.
  *
- * Reading happens in two passes: collect every (key, value, line) with duplicate and syntax
- * checks, then resolve them against the key table (which needs the system, since the system
- * decides the keys parameters.*, initial.* and effects.*). The first error stops the run with
- * "SCENE:LINE: KEY: what is wrong (expected ...)"; nothing is written before the scene is
- * fully checked. */
+ * Reading happens in passes (scene_parse): collect every (key, value, line) with duplicate and
+ * syntax checks (collect_entries); make the system instance with its factory, which may read
+ * entries of its own (make_system); resolve the other entries against the key table and the
+ * instance's keys parameters.*, initial.*, effects.* (apply_entries, one walk: walk_keys); then
+ * the relations between keys (check_scene, and the table `relations`). The first error stops
+ * the run with "SCENE:LINE: KEY: what is wrong (expected ...)"; nothing is written before the
+ * scene is fully checked. No state outside the scene and the caller's buffers. */
 #include "chaoslab.h"
 
 #include <ctype.h>

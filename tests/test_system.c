@@ -352,9 +352,32 @@ static void test_runtime_system(void)
     f.destroy(sys);
 }
 
+/* A scene owns the instance its factory made; sweep members share it. */
+static void test_scene_instance(void)
+{
+    static const char text[] = "[time]\nend = 1\n[initial]\ngamma = [1, 2.385]\n";
+    struct cl_scene *sc = calloc(2, sizeof *sc);
+    struct cl_error e = {0};
+    if (!sc || cl_scene_load_text(&sc[0], "inst.ini", text, sizeof text - 1, NULL, 0, &e) != CL_OK) {
+        check_true(0, "scene loads: %s", e.msg);
+        free(sc);
+        return;
+    }
+    const struct cl_system *tmpl = cl_registry_system("spring_pendulum");
+    check_true(sc[0].sys && sc[0].sys != tmpl && sc[0].sys->rhs == tmpl->rhs && sc[0].sys_factory &&
+                   strcmp(sc[0].sys_factory->name, "spring_pendulum") == 0,
+               "the scene's system is an instance made by the spring_pendulum factory");
+    check_true(cl_scene_member(&sc[0], 1, &sc[1], &e) == CL_OK && sc[1].sys == sc[0].sys && sc[1].initial[0] == 2.385,
+               "a sweep member shares the scene's instance");
+    cl_scene_free(&sc[0]);
+    check_true(sc[0].sys == NULL && sc[0].text == NULL, "cl_scene_free destroys the instance");
+    free(sc);
+}
+
 int main(void)
 {
     srand(2385);
+    test_scene_instance();
     test_runtime_system();
     test_rhs();
     test_jacobian();
