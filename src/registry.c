@@ -1,27 +1,34 @@
-/* registry.c - the static tables that name every system, method and engine chaoslab has.
- * Adding a system: one file system_<name>.c defining cl_system_<name>, plus one line below. */
+/* registry.c - the static tables that name every system factory, method, engine, analysis and
+ * sweep executor chaoslab has. Adding a system: one file system_<name>.c defining
+ * cl_system_<name>_factory, plus one line below; the same for the others. */
 #include "run.h"
 
 #include <stdio.h>
 #include <string.h>
 
-extern const struct cl_system cl_system_spring_pendulum;
-extern const struct cl_system cl_system_thesis_ivp;
+extern const struct cl_system_factory cl_system_spring_pendulum_factory;
+extern const struct cl_system_factory cl_system_thesis_ivp_factory;
 
-const struct cl_system *const cl_systems[] = {
-    &cl_system_spring_pendulum,
-    &cl_system_thesis_ivp,
+const struct cl_system_factory *const cl_system_factories[] = {
+    &cl_system_spring_pendulum_factory,
+    &cl_system_thesis_ivp_factory,
     NULL,
 };
 
-const struct cl_system *cl_registry_system(const char *name)
+const struct cl_system_factory *cl_registry_factory(const char *name)
 {
-    for (int i = 0; cl_systems[i]; i++) {
-        if (strcmp(cl_systems[i]->name, name) == 0) {
-            return cl_systems[i];
+    for (int i = 0; cl_system_factories[i]; i++) {
+        if (strcmp(cl_system_factories[i]->name, name) == 0) {
+            return cl_system_factories[i];
         }
     }
     return NULL;
+}
+
+const struct cl_system *cl_registry_system(const char *name)
+{
+    const struct cl_system_factory *f = cl_registry_factory(name);
+    return f ? f->builtin : NULL;
 }
 
 const struct cl_method *cl_registry_method(const char *name)
