@@ -208,6 +208,8 @@ struct cl_model {
 /* Prepare tangent integration with k vectors: the sparsity pattern of J, neq. Returns -1 if the
  * system has no Jacobian. */
 int cl_model_tangent_init(struct cl_model *m, int k);
+/* Prepare the two-trajectory method: a second copy of the state after the first. */
+void cl_model_twin_init(struct cl_model *m);
 
 /* f of the integrated system: conservative part, enabled effects, and dW/dt when with_work.
  * Returns 0, 1 where the system is singular, 2 when an interrupt was requested. */
@@ -483,7 +485,8 @@ enum cl_status cl_scene_load(struct cl_scene *sc, const char *path, const char *
 enum cl_status cl_scene_load_text(struct cl_scene *sc, const char *name, const char *text, size_t len,
                                   const char *const *sets, int nsets, struct cl_error *e);
 void cl_scene_free(struct cl_scene *sc);
-/* Build the model the scene describes. */
+/* Build the model the scene describes: the system, its parameters, the enabled effects and the
+ * work W when output.work is on (analyses extend it: tangent vectors, a second trajectory). */
 void cl_scene_model(const struct cl_scene *sc, struct cl_model *m);
 /* Print the key table (for --help / list). */
 void cl_scene_print_keys(FILE *f);

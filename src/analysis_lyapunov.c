@@ -64,6 +64,13 @@ static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
         return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
     }
     c->state[a] = L;
+    /* the tangent system V' = J V (or the thesis's second trajectory) only for this analysis */
+    int twin = strcmp(sc->lyap_method, "two_trajectory") == 0;
+    if (twin) {
+        cl_model_twin_init(&c->m);
+    } else if (cl_model_tangent_init(&c->m, (int)sc->lyap_k) != 0) {
+        return cl_error_set(e, CL_ERR_SCENE, "system %s has no Jacobian for the tangent method", sc->sys->name);
+    }
     if (!(L->ly = cl_lyap_create(sc->sys->dim, (int)sc->lyap_k, c->m.twin, sc->lyap_delta0, (int)sc->lyap_blocks, e))) {
         return e->code;
     }

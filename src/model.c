@@ -57,6 +57,14 @@ int cl_model_tangent_init(struct cl_model *m, int k)
     return 0;
 }
 
+void cl_model_twin_init(struct cl_model *m)
+{
+    m->twin = 1;
+    m->ntan = 0;
+    m->with_work = 0;
+    m->neq = 2 * m->sys->dim;
+}
+
 int cl_model_interrupted(const struct cl_model *m)
 {
     return m->interrupt && *m->interrupt;

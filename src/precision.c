@@ -99,8 +99,7 @@ static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_prec
     struct cl_model m;
     cl_scene_model(sc, &m);
     m.interrupt = po->interrupt;
-    m.with_work = 0;
-    m.ntan = m.twin = 0;
+    m.with_work = 0; /* the state alone: no work W */
     m.neq = sc->sys->dim;
     const struct cl_engine *eng = cl_registry_engine(meth->engine);
     struct cl_integrator_opts o = {tol, tol, dt, sc->max_steps, exact, sc->h0, (int)sc->max_order,
@@ -143,7 +142,7 @@ static double rhs_cost(const struct cl_scene *sc, const double *Y)
 {
     struct cl_model m;
     cl_scene_model(sc, &m);
-    m.with_work = m.ntan = m.twin = 0;
+    m.with_work = 0;
     m.neq = sc->sys->dim;
     int n = sc->sys->dim;
     double f[CL_MAX_NEQ], acc = 0, best = INFINITY;

@@ -1243,12 +1243,6 @@ void cl_scene_model(const struct cl_scene *sc, struct cl_model *m)
     }
     m->with_work = sc->out_work;
     m->neq = sys->dim + m->with_work;
-    if (sc->lyap_k > 0 && strcmp(sc->lyap_method, "two_trajectory") == 0) {
-        m->twin = 1;
-        m->neq = 2 * sys->dim;
-    } else if (sc->lyap_k > 0) {
-        cl_model_tangent_init(m, (int)sc->lyap_k);
-    }
 }
 
 /* One system key's line of --help. */
