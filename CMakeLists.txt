@@ -74,10 +74,11 @@ if(NOT CL_GIT_REVISION)
   set(CL_GIT_REVISION "unknown")
 endif()
 
-# Every src/*.c but main.c is the library: adding a system, engine, analysis or sweep executor is
-# a new file plus its table row, no edit here.
+# Every src/*.c but the command line (main.c, cli*.c) is the library: adding a system, engine,
+# analysis or sweep executor is a new file plus its table row, no edit here.
 file(GLOB CL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
-list(REMOVE_ITEM CL_CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.c)
+file(GLOB CL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/main.c ${CMAKE_SOURCE_DIR}/src/cli*.c)
+list(REMOVE_ITEM CL_CORE_SOURCES ${CL_CLI_SOURCES})
 add_library(chaoslab_core STATIC ${CL_CORE_SOURCES})
 target_include_directories(chaoslab_core PUBLIC include)
 target_compile_definitions(chaoslab_core PRIVATE
@@ -87,7 +88,7 @@ target_compile_definitions(chaoslab_core PRIVATE
 target_link_libraries(chaoslab_core PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::nvecserial
   GSL::gsl hdf5::hdf5 hdf5::hdf5_hl PkgConfig::INIH OpenMP::OpenMP_C m)
 
-add_executable(chaoslab src/main.c)
+add_executable(chaoslab ${CL_CLI_SOURCES})
 target_link_libraries(chaoslab PRIVATE chaoslab_core)
 
 enable_testing()

@@ -1,0 +1,45 @@
+/* cli.h - what the commands of the command line share: messages with the program name and exit
+ * codes, progress on stderr, the signal state. main.c dispatches to one cli_<command>.c per
+ * command family; these files are the only code that prints and chooses exit codes. */
+#ifndef CL_CLI_H
+#define CL_CLI_H
+
+#include "chaoslab.h"
+
+#include <signal.h>
+#include <stddef.h>
+
+extern const char *const cl_cli_prog; /* "chaoslab" */
+
+/* The first SIGINT/SIGTERM sets cl_cli_interrupted (runs stop at the next RHS evaluation and keep
+ * what they computed); a second removes cl_cli_tmp_file (the run's temporary file, "" if none)
+ * and exits at once. */
+extern volatile sig_atomic_t cl_cli_interrupted;
+extern char cl_cli_tmp_file[CL_PATH_MAX + 32];
+void cl_cli_on_signal(int sig);
+
+/* Print "chaoslab: MESSAGE" for e; the exit code of its status. */
+int cl_cli_fail(const struct cl_error *e);
+/* Print a usage error for command cmd (NULL: none) pointing to its --help; returns 2. */
+int cl_cli_usage(const char *cmd, const char *msg);
+int cl_cli_unknown_option(const char *cmd, const char *opt);
+
+/* Progress on stderr when it is a terminal (cl_progress_fn; user: struct cl_cli_progress). */
+struct cl_cli_progress {
+    int tty;     /* 1: stderr is a terminal */
+    double last; /* last report [s, monotonic] */
+    double t0;   /* start [s, monotonic] */
+};
+int cl_cli_progress(double frac, void *user);
+double cl_cli_now(void);                               /* monotonic clock [s] */
+void cl_cli_human_time(double s, char *buf, size_t len); /* "12.3 us", "4.56 ms", "7.89 s" */
+
+/* The commands: argc/argv after the command name; the return value is the exit code. */
+int cl_cli_run(int argc, char **argv);        /* cli_run.c */
+int cl_cli_precision(int argc, char **argv);  /* cli_precision.c */
+int cl_cli_dump(int argc, char **argv);       /* cli_tools.c */
+int cl_cli_info(int argc, char **argv);
+int cl_cli_plot(int argc, char **argv);
+int cl_cli_list(int argc, char **argv);
+
+#endif /* CL_CLI_H */

@@ -1,0 +1,216 @@
+/* cli_precision.c - `chaoslab precision`: options, the study (precision.c), its table and the
+ * cheapest method per error target. */
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+#include <sundials/sundials_config.h>
+
+/* ---- precision ---- */
+
+static void help_precision(void)
+{
+    printf("usage: chaoslab precision SCENE [--methods M,M,...] [--tols T,T,...] [--dts D,D,...] [--repeat N]\n"
+           "                            [--set GROUP.KEY=VALUE]... [-o OUT.h5]\n\n"
+           "A work-precision study on the scene's trajectory: every adaptive method at every tolerance\n"
+           "(rtol = atol), every fixed-step method at every step, N timed repeats interleaved across all\n"
+           "configurations. Errors against a reference at 1e-13 (dop853; gsl_rk8pd beside it gives the\n"
+           "reference's own error: smaller errors are marked not resolved), measured up to the horizon\n"
+           "where the two references agree to 1e-9 (chaotic orbits). Prints the table and the cheapest\n"
+           "method per error target (the Pareto front); writes /precision (default SCENE_precision.h5).\n"
+           "The lists and the repeats come from the scene's [precision] keys (precision.methods, .tols, .dts,\n"
+           ".repeats; see `chaoslab run --help` for their defaults); the options override them.\n");
+}
+
+static int split_list(const char *arg, char parts[][64], int max)
+{
+    int n = 0;
+    const char *b = arg;
+    for (const char *p = arg;; p++) {
+        if (*p == ',' || !*p) {
+            if (n < max && p > b && p - b < 64) {
+                snprintf(parts[n++], 64, "%.*s", (int)(p - b), b);
+            }
+            if (!*p) {
+                break;
+            }
+            b = p + 1;
+        }
+    }
+    return n;
+}
+
+int cl_cli_precision(int argc, char **argv)
+{
+    const char *scene = NULL, *out = NULL, *mlist = NULL, *tlist = NULL, *dlist = NULL; /* NULL: the scene's */
+    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+    int nsets = 0, repeats = 0;
+    struct cl_error e = {CL_OK, ""};
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            help_precision();
+            free(sets);
+            return 0;
+        } else if ((strcmp(a, "--methods") == 0 || strcmp(a, "--tols") == 0 || strcmp(a, "--dts") == 0 ||
+                    strcmp(a, "-o") == 0 || strcmp(a, "--set") == 0 || strcmp(a, "--repeat") == 0) && i + 1 >= argc) {
+            free(sets);
+            return cl_cli_usage("precision", "an option lacks its value");
+        } else if (strcmp(a, "--methods") == 0) {
+            mlist = argv[++i];
+        } else if (strcmp(a, "--tols") == 0) {
+            tlist = argv[++i];
+        } else if (strcmp(a, "--dts") == 0) {
+            dlist = argv[++i];
+        } else if (strcmp(a, "-o") == 0) {
+            out = argv[++i];
+        } else if (strcmp(a, "--set") == 0) {
+            sets[nsets++] = argv[++i];
+        } else if (strcmp(a, "--repeat") == 0) {
+            repeats = atoi(argv[++i]);
+            if (repeats < 1 || repeats > 64) {
+                free(sets);
+                return cl_cli_usage("precision", "--repeat needs a count from 1 to 64");
+            }
+        } else if (a[0] == '-' && a[1]) {
+            free(sets);
+            return cl_cli_unknown_option("precision", a);
+        } else if (!scene) {
+            scene = a;
+        } else {
+            free(sets);
+            return cl_cli_usage("precision", "more than one scene given");
+        }
+    }
+    if (!scene) {
+        free(sets);
+        return cl_cli_usage("precision", "no scene given");
+    }
+    struct cl_scene *sc = calloc(1, sizeof *sc);
+    struct cl_precision_opts *po = calloc(1, sizeof *po);
+    struct cl_precision *res = calloc(1, sizeof *res);
+    if (!sc || !po || !res || cl_scene_load(sc, scene, sets, nsets, &e) != CL_OK) {
+        free(sets);
+        free(po);
+        free(res);
+        int rc = sc ? cl_cli_fail(&e) : 1;
+        free(sc);
+        return rc;
+    }
+    free(sets);
+    mlist = mlist ? mlist : sc->prec_methods;
+    tlist = tlist ? tlist : sc->prec_tols;
+    dlist = dlist ? dlist : sc->prec_dts;
+    repeats = repeats ? repeats : (int)sc->prec_repeats;
+    char ms[32][64], ts[32][64], ds[32][64];
+    int nm = split_list(mlist, ms, 32), nt = split_list(tlist, ts, 32), nd = split_list(dlist, ds, 32);
+    for (int i = 0; i < nm; i++) {
+        const struct cl_method *me = cl_registry_method(ms[i]);
+        if (!me) {
+            fprintf(stderr, "%s precision: --methods: unknown method '%s' (expected one of %s)\n", cl_cli_prog, ms[i],
+                    cl_registry_method_list());
+            cl_scene_free(sc);
+            free(sc);
+            free(po);
+            free(res);
+            return 2;
+        }
+        int fixed = me->p == 0 && me->engine != CL_ENGINE_CVODE && !(me->engine == CL_ENGINE_GSL && me->cvode_lmm == 4);
+        for (int j = 0; j < (fixed ? nd : nt) && po->nruns < CL_PRECISION_MAX; j++) {
+            char why[128];
+            double v;
+            if (cl_expr_eval(fixed ? ds[j] : ts[j], &v, why, sizeof why) != 0 || !(v > 0)) {
+                fprintf(stderr, "%s precision: '%s' is not a positive number (%s)\n", cl_cli_prog, fixed ? ds[j] : ts[j], why);
+                cl_scene_free(sc);
+                free(sc);
+                free(po);
+                free(res);
+                return 2;
+            }
+            po->methods[po->nruns] = me;
+            po->values[po->nruns] = v;
+            po->fixed[po->nruns++] = fixed;
+        }
+    }
+    po->repeats = repeats;
+    po->ref_tol = 1e-13;
+    po->ref_agree = 1e-9;
+    struct cl_cli_progress pr = {isatty(2), 0, cl_cli_now()};
+    po->progress = cl_cli_progress;
+    po->progress_user = &pr;
+    po->interrupt = &cl_cli_interrupted;
+    signal(SIGINT, cl_cli_on_signal);
+    char path[CL_PATH_MAX + 32];
+    if (out) {
+        snprintf(path, sizeof path, "%s", out);
+    } else {
+        snprintf(path, sizeof path, "%.*s_precision.h5", (int)strlen(sc->out_file) - 3, sc->out_file);
+    }
+    if (cl_precision_study(sc, po, res, &e) != CL_OK || cl_precision_write(path, sc, res, &e) != CL_OK) {
+        cl_scene_free(sc);
+        free(sc);
+        free(po);
+        free(res);
+        return cl_cli_fail(&e);
+    }
+    printf("%s precision: %s, t = %g .. %g s, %ld output times, %d repeats (interleaved)\n", cl_cli_prog, scene, sc->t_start,
+           sc->t_end, sc->samples, res->repeats);
+    printf("  reference: dop853 at 1e-13, its own error %.2e (|dop853 - gsl_rk8pd|); errors measured up to t = %g%s\n",
+           res->ref_error, res->horizon, res->horizon < sc->t_end ? " (beyond it the references disagree: chaos)" : "");
+    printf("  one RHS evaluation: %.1f ns (tight loop); floor = RHS evaluations x that\n", res->rhs_ns);
+    if (sc->has_section) {
+        printf("  section points: each of the reference's crossings against the nearest in time, max |dt|, |dx| "
+               "(reference's own: %.2e, %ld unmatched)\n",
+               res->ref_sect_error, res->ref_sect_missed);
+    }
+    printf("\n");
+    printf("  %-30s %-9s %10s %10s %9s %8s %9s %9s %10s %9s\n", "method", "tol / dt", "wall ms", "floor ms", "RHS", "steps",
+           "rejected", "err_max", "err_end", "|dE/E0|");
+    for (int j = 0; j < res->nruns; j++) {
+        const struct cl_precision_run *r = &res->runs[j];
+        if (r->failed) {
+            printf("  %-30s %-9.1e failed: %.80s\n", r->method->name, r->tol, r->why);
+            continue;
+        }
+        printf("  %-30s %-9.1e %10.3f %10.3f %9ld %8ld %9ld %9.2e%s %10.2e %9.2e", r->method->name, r->tol,
+               r->wall * 1e3, r->floor * 1e3, r->stats.rhs_evals, r->stats.steps, r->stats.failed, r->err_max,
+               r->resolved ? " " : "*", r->err_end, r->max_de);
+        if (sc->has_section) {
+            printf("   section %.2e (%ld points", r->sect_err, r->sect_count);
+            printf(r->sect_missed ? ", %ld unmatched)" : ")", r->sect_missed);
+        }
+        printf("\n");
+    }
+    printf("  (* not resolved: below the reference's own error)\n\n  cheapest per error target (Pareto front, median wall time):\n");
+    for (int d = 3; d <= 12; d++) {
+        double target = pow(10.0, -d);
+        int best = -1;
+        for (int j = 0; j < res->nruns; j++) {
+            const struct cl_precision_run *r = &res->runs[j];
+            if (!r->failed && r->err_max <= target && (best < 0 || r->wall < res->runs[best].wall)) {
+                best = j;
+            }
+        }
+        if (best >= 0) {
+            printf("    err <= 1e-%02d: %-30s at %-8.1e %8.3f ms\n", d, res->runs[best].method->name, res->runs[best].tol,
+                   res->runs[best].wall * 1e3);
+        } else {
+            printf("    err <= 1e-%02d: none of the runs\n", d);
+        }
+    }
+    printf("  wrote %s (/precision)\n", path);
+    cl_scene_free(sc);
+    free(sc);
+    free(po);
+    free(res);
+    return 0;
+}
+

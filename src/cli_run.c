@@ -1,0 +1,248 @@
+/* cli_run.c - `chaoslab run`: options, the run, and the summary it prints (what was computed,
+ * how accurately, at what cost). */
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+#include <sundials/sundials_config.h>
+
+static void help_run(void)
+{
+    printf("usage: chaoslab run SCENE [-o OUT.h5] [--set GROUP.KEY=VALUE]... [--threads N] [--repeat N] [--quiet]\n\n"
+           "Integrates the scene and writes an HDF5 file (default: output.file, else SCENE's name\n"
+           "with .h5). The file is written under a temporary name and renamed into place on\n"
+           "success only: a failed run leaves an existing file untouched. --set values are read\n"
+           "exactly like values in the file (expressions such as 3*pi/4 work). --repeat N times the\n"
+           "integration N times and records the median, min and max wall time. Progress goes to\n"
+           "stderr when it is a terminal.\n"
+           "A sweep gives one numeric key a list or a range instead of a value:\n"
+           "  initial.gamma = range(0, pi, 0.01)      or      initial.gamma = [1, 1.0001]\n"
+           "Members run in parallel on --threads N threads (default: all cores); the datasets do not\n"
+           "depend on the thread count. Every dataset of a sweep starts with a column named after the\n"
+           "swept key.\n\n");
+    cl_scene_print_keys(stdout);
+}
+
+
+int cl_cli_run(int argc, char **argv)
+{
+    const char *scene = NULL, *out = NULL;
+    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+    int nsets = 0, repeats = 1, quiet = 0, threads = 0;
+    struct cl_error e = {CL_OK, ""};
+    if (!sets) {
+        return 1;
+    }
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            help_run();
+            free(sets);
+            return 0;
+        } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
+            if (++i >= argc) {
+                free(sets);
+                return cl_cli_usage("run", "-o needs a file name");
+            }
+            out = argv[i];
+        } else if (strcmp(a, "--set") == 0) {
+            if (++i >= argc) {
+                free(sets);
+                return cl_cli_usage("run", "--set needs GROUP.KEY=VALUE");
+            }
+            sets[nsets++] = argv[i];
+        } else if (strncmp(a, "--set=", 6) == 0) {
+            sets[nsets++] = a + 6;
+        } else if (strcmp(a, "--repeat") == 0) {
+            char *end;
+            if (++i >= argc || (repeats = (int)strtol(argv[i], &end, 10)) < 1 || *end || repeats > 1000) {
+                free(sets);
+                return cl_cli_usage("run", "--repeat needs a count from 1 to 1000");
+            }
+        } else if (strcmp(a, "--threads") == 0 || strcmp(a, "-j") == 0) {
+            char *end;
+            if (++i >= argc || (threads = (int)strtol(argv[i], &end, 10)) < 1 || *end || threads > 1024) {
+                free(sets);
+                return cl_cli_usage("run", "--threads needs a count from 1 to 1024");
+            }
+        } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
+            quiet = 1;
+        } else if (a[0] == '-' && a[1]) {
+            free(sets);
+            return cl_cli_unknown_option("run", a);
+        } else if (!scene) {
+            scene = a;
+        } else {
+            free(sets);
+            return cl_cli_usage("run", "more than one scene given");
+        }
+    }
+    if (!scene) {
+        free(sets);
+        return cl_cli_usage("run", "no scene given");
+    }
+    struct cl_scene *sc = calloc(1, sizeof *sc);
+    if (!sc) {
+        free(sets);
+        return 1;
+    }
+    if (cl_scene_load(sc, scene, sets, nsets, &e) != CL_OK) {
+        free(sets);
+        free(sc);
+        return cl_cli_fail(&e);
+    }
+    free(sets);
+    struct cl_cli_progress pr = {isatty(2), 0, cl_cli_now()};
+    struct cl_run_opts o = {.out_path = out, .repeats = repeats, .threads = threads, .progress = cl_cli_progress,
+                            .progress_user = &pr, .interrupt = &cl_cli_interrupted, .tmp_name = cl_cli_tmp_file,
+                            .tmp_name_len = sizeof cl_cli_tmp_file};
+    struct cl_run_result r;
+    signal(SIGINT, cl_cli_on_signal);
+    signal(SIGTERM, cl_cli_on_signal);
+    enum cl_status st = cl_run_scene(sc, &o, &r, &e);
+    if (pr.tty && pr.last > 0) {
+        fprintf(stderr, "\r%60s\r", "");
+    }
+    if (st != CL_OK) {
+        cl_scene_free(sc);
+        free(sc);
+        int code = cl_cli_fail(&e);
+        if (e.code == CL_ERR_IO) {
+            /* After a failed H5Fclose (disk full) HDF5 1.10's atexit clean-up dereferences the
+             * half-closed file and crashes; nothing is left to flush, so leave without it. */
+            fflush(stdout);
+            fflush(stderr);
+            _exit(code);
+        }
+        return code;
+    }
+    if (!quiet) {
+        const struct cl_method *m = sc->meth;
+        char w[32], wmin[32], wmax[32];
+        cl_cli_human_time(r.wall, w, sizeof w);
+        cl_cli_human_time(r.wall_min, wmin, sizeof wmin);
+        cl_cli_human_time(r.wall_max, wmax, sizeof wmax);
+        printf("%s: %s\n", cl_cli_prog, scene);
+        int seconds = strcmp(sc->sys->time_name, "t") == 0;
+        printf("  system    %s, %s = %g .. %g%s", sc->sys->name, sc->sys->time_name,
+               sc->t_start, sc->t_end, seconds ? " s" : "");
+        if (sc->out_trajectory || sc->sens_threshold > 0) {
+            printf(", %ld output times", sc->samples);
+        }
+        if (sc->transient > 0) {
+            printf(", first %g s dropped", sc->transient);
+        }
+        printf("\n");
+        if (sc->sweep_n) {
+            printf("  sweep     %s = %s: %d members on %d thread%s\n", sc->sweep_key, sc->sweep_text,
+                   r.members, r.threads, r.threads == 1 ? "" : "s");
+        }
+        printf("  method    %s (%s, order %d", m->name, cl_registry_engine_name(m->engine), m->q);
+        if (m->p > 0) {
+            printf("(%d)", m->p);
+        }
+        if (m->stages > 0) {
+            printf(", %d stages", m->stages);
+        }
+        if (sc->dt > 0) {
+            printf("), fixed step dt = %g s (rtol and atol are ignored)\n", sc->dt);
+        } else {
+            printf("), adaptive, rtol = %g, atol = %g\n", sc->rtol, sc->atol);
+        }
+        if (sc->out_trajectory || sc->sens_threshold > 0) {
+            printf("  outputs   %s\n", r.output_note);
+        } else {
+            const char *comma = strchr(r.output_note, ';');
+            printf("  stepping  no trajectory written%s\n", comma ? comma : "");
+        }
+        if (sc->has_section || sc->has_bif) {
+            printf("  crossings %ld found", r.stats.crossings);
+            if (sc->has_section) {
+                printf("; /section %ld (%s, %s)", r.section_rows, sc->section.text, sc->sect_dir);
+            }
+            if (sc->has_bif) {
+                printf("; /bifurcation %ld (%s, %s)", r.bif_rows, sc->bif.text, sc->bif_dir);
+            }
+            printf("\n            max |surface(x)| = %.1e after refinement; %ld duplicates dropped, %ld direction breaks, "
+                   "%ld tangencies rejected\n", r.max_residual, r.duplicates, r.direction_breaks, r.stats.grazing);
+            if (sc->meth->engine == CL_ENGINE_GSL) {
+                printf("            GSL: crossings by step-end sign changes; %ld steps had an extremum of the surface function\n"
+                       "            without a sign change and may hide a pair of crossings (ARKODE methods split such steps)\n",
+                       r.stats.suspect);
+            }
+        }
+        if (sc->lyap_k > 0) {
+            printf("  lyapunov  %s, tau = %g s, %s basis%s, counted %.6g s%s:\n            ", sc->lyap_method,
+                   sc->lyap_tau, sc->lyap_basis, sc->sweep_n ? " (member 0)" : "", r.lyap_time,
+                   isnan(r.t_stopped) ? "" : " (stopped early: target error reached)");
+            double sum = 0;
+            for (int i = 0; i < sc->lyap_k; i++) {
+                printf("%slambda_%d = %+.6f +- %.1e", i ? ", " : "", i + 1, r.lambda[i], r.lambda_err[i]);
+                sum += r.lambda[i];
+            }
+            printf(" 1/s\n");
+            if (sc->lyap_k == sc->sys->dim) {
+                printf("            sum = %+.3e 1/s (the mean trace of J)\n", sum);
+            }
+            if (sc->sweep_n) {
+                printf("            lambda_1 over the %d members: %+.6f .. %+.6f 1/s (largest at %s = %.6g); see /lyapunov\n",
+                       r.members, r.lyap1_min, r.lyap1_max, sc->sweep_key, sc->sweep_values[r.lyap1_argmax]);
+            }
+        }
+        if (sc->sens_threshold > 0) {
+            if (isnan(r.sens_first_t)) {
+                printf("  separation never reached %g for %d member(s) (see /sensitivity)\n", sc->sens_threshold, r.sens_n);
+            } else {
+                printf("  separation passed %g first at t = %.6g s (%d member(s) compared; /separation, /sensitivity)\n",
+                       sc->sens_threshold, r.sens_first_t, r.sens_n);
+            }
+        }
+        printf("  counters  %ld steps, %ld attempts, %ld rejected, %ld RHS evaluations", r.stats.steps,
+               r.stats.attempts, r.stats.failed, r.stats.rhs_evals);
+        if (r.stats.jac_evals) {
+            printf(", %ld Jacobians", r.stats.jac_evals);
+        }
+        printf("\n");
+        if (!isnan(r.e0)) {
+            char over[96];
+            snprintf(over, sizeof over, "%s%s%s%s%s", sc->out_trajectory ? "outputs" : "",
+                     sc->out_trajectory && (sc->has_section || sc->has_bif) ? ", " : "",
+                     sc->has_section || sc->has_bif ? "crossings" : "",
+                     sc->lyap_k > 0 && (sc->out_trajectory || sc->has_section || sc->has_bif) ? ", " : "",
+                     sc->lyap_k > 0 ? "re-orthonormalisations" : "");
+            if (sc->sweep_n) {
+                printf("  energy    max |E - E0|/|E0| = %.3e over the %s of all members (absolute where E0 = 0)\n",
+                       r.max_rel_energy_error, over);
+            } else {
+                printf("  energy    E0 = %.15g J, max |E - E0|%s = %.3e over the %s\n", r.e0,
+                       r.e0 != 0 ? "/|E0|" : " (E0 = 0: absolute)", r.max_rel_energy_error, over);
+            }
+        }
+        if (sc->out_work) {
+            printf("  balance   max |E - E0 - W| = %.3e J (work of damping and drive integrated)\n",
+                   r.max_balance_error);
+        }
+        if (repeats > 1) {
+            printf("  wall time %s (median of %d runs; min %s, max %s)\n", w, repeats, wmin, wmax);
+        } else {
+            printf("  wall time %s (one run; --repeat N for a median)\n", w);
+        }
+        printf("  wrote     %s", out ? out : sc->out_file);
+        if (sc->out_trajectory) {
+            printf(" (/trajectory %ld rows)", r.rows);
+        }
+        printf("\n");
+    }
+    cl_scene_free(sc);
+    free(sc);
+    return 0;
+}
+

@@ -1,0 +1,347 @@
+/* cli_tools.c - the commands that read results and describe the program: dump, info, plot, list. */
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+#include <sundials/sundials_config.h>
+
+static void help_dump(void)
+{
+    printf("usage: chaoslab dump OUT.h5 DATASET [--binary]\n\n"
+           "Prints DATASET (e.g. /trajectory) as whitespace-separated columns, first line\n"
+           "'# name name ...', every value with 17 significant digits (exact round trip).\n"
+           "--binary writes raw little-endian doubles, row by row, without a header; gnuplot reads\n"
+           "them with binary format='%%Ndouble' (N = number of columns, see `chaoslab info`).\n");
+}
+
+static void help_info(void)
+{
+    printf("usage: chaoslab info OUT.h5 [--attr NAME]\n\n"
+           "Shows the datasets (shape, columns, units) and the root attributes: the scene text,\n"
+           "the resolved configuration, method, tolerances, counters, wall time, versions.\n"
+           "--attr NAME prints only that root attribute's value (for scripts); --attr /DATASET/NAME\n"
+           "one of a dataset's attributes (e.g. /section/max_residual).\n");
+}
+
+static void help_plot(void)
+{
+    printf("usage: chaoslab plot OUT.h5 [-o DIR]\n\n"
+           "Renders every figure that fits the datasets in the file with the gnuplot scripts in\n"
+           "%s (pngcairo) into DIR (default: the file's directory) and prints their paths.\n"
+           "/trajectory gives: time series, phase portrait, energy error (log and linear).\n",
+           cl_scripts_dir());
+}
+
+static void help_list(void)
+{
+    printf("usage: chaoslab list\n\nShows systems (parameters with defaults and units), effects, "
+           "methods (name, engine, order,\nembedded order, stages, fixed/adaptive), analyses and outputs.\n");
+}
+
+
+/* ---- list ---- */
+
+/* list_all prints a system's keys in three passes over cl_system_keys: the state line, the
+ * parameters, the effects with their parameters. */
+struct list_pass {
+    enum cl_syskey_kind kind; /* CL_SK_INITIAL, CL_SK_PARAM, or CL_SK_EFFECT (with its parameters) */
+    int n;                    /* keys printed so far */
+};
+
+static int list_key(const struct cl_syskey *k, void *user)
+{
+    struct list_pass *lp = user;
+    const char *base = strchr(k->name, '.') + 1; /* the name without its group */
+    if (k->kind == CL_SK_INITIAL && lp->kind == CL_SK_INITIAL) {
+        printf("%s%s [%s]", lp->n++ ? ", " : "", base, k->unit);
+    } else if (k->kind == CL_SK_PARAM && lp->kind == CL_SK_PARAM) {
+        printf("      %-6s = %-8g %-8s %s\n", base, k->def, k->unit, k->doc);
+    } else if (k->kind == CL_SK_EFFECT && lp->kind == CL_SK_EFFECT) {
+        printf("      %-8s %s\n", base, k->doc);
+    } else if (k->kind == CL_SK_EFFECT_PARAM && lp->kind == CL_SK_EFFECT) {
+        printf("        effects.%-16s = %-6g %-10s %s\n", base, k->def, k->unit, k->doc);
+    }
+    return 0;
+}
+
+static int list_all(void)
+{
+    printf("systems:\n");
+    for (int s = 0; cl_system_factories[s]; s++) {
+        const struct cl_system_factory *fac = cl_system_factories[s];
+        const struct cl_system *sys = fac->builtin;
+        if (!sys) {
+            printf("  %s: %s\n    (state, parameters and effects come from the scene)\n", fac->name, fac->doc);
+            continue;
+        }
+        struct list_pass lp = {CL_SK_INITIAL, 0};
+        printf("  %s: %s\n    state: ", sys->name, sys->doc);
+        cl_system_keys(sys, list_key, &lp);
+        printf("\n    parameters:\n");
+        lp.kind = CL_SK_PARAM;
+        cl_system_keys(sys, list_key, &lp);
+        if (sys->effects) {
+            printf("    effects (effects.NAME = on; off by default, and then not computed):\n");
+            lp.kind = CL_SK_EFFECT;
+            cl_system_keys(sys, list_key, &lp);
+        }
+    }
+    printf("\nmethods (integrator.method = NAME or ALIAS):\n");
+    printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %s\n", "name", "alias", "engine", "order", "embed",
+           "stages", "steps", "description");
+    for (int i = 0; cl_methods[i].name; i++) {
+        const struct cl_method *m = &cl_methods[i];
+        char q[8], p[8], st[8];
+        snprintf(q, sizeof q, m->engine == CL_ENGINE_CVODE ? "1-%d" : "%d", m->q);
+        snprintf(p, sizeof p, "%d", m->p);
+        snprintf(st, sizeof st, "%d", m->stages);
+        printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %s\n", m->name, m->alias ? m->alias : "-",
+               cl_registry_engine_name(m->engine), q, m->engine == CL_ENGINE_CVODE ? "-" : p,
+               m->engine == CL_ENGINE_CVODE ? "-" : st,
+               m->engine == CL_ENGINE_CVODE || (m->engine == CL_ENGINE_GSL && m->cvode_lmm == 4) ? "adaptive"
+               : m->p > 0 || m->engine == CL_ENGINE_GSL ? "both" : "fixed",
+               m->doc);
+    }
+    printf("  (\"both\": adaptive with rtol/atol, or fixed with integrator.dt. Tables affected by the\n"
+           "   SUNDIALS < 6.7 false-FSAL bug get a genuine FSAL stage appended: %s.)\n",
+           cl_sundials_has_false_fsal_bug() ? "active, this build links SUNDIALS " SUNDIALS_VERSION
+                                            : "not needed with SUNDIALS " SUNDIALS_VERSION);
+    printf("\nanalyses:\n"
+           "  section      section.surface = \"gamma = 0\", section.direction = up|down|both: Poincare\n"
+           "               crossings by ARKODE/CVODE root finding, refined onto the true trajectory\n"
+           "  bifurcation  bifurcation.surface, .direction, .record: coordinates at every crossing after\n"
+           "               time.transient, one row per crossing, the swept value first\n"
+           "  sensitivity  sensitivity.threshold with a sweep of initial states: separation from member 0\n"
+           "  lyapunov     lyapunov.exponents = k (tangent-linear system, QR every lyapunov.tau) or\n"
+           "               lyapunov.method = two_trajectory (the thesis's method): exponents with errors\n"
+           "  sweeps       initial.*, parameters.*, effect parameters, rtol, atol = range(a, b, step) or [v1, ...]\n"
+           "  precision    `chaoslab precision SCENE`: work-precision study of methods x tolerances\n");
+    printf("\noutputs:\n"
+           "  /trajectory   t, state, [work], energy, energy_rel_error, [energy_balance_error] at time.samples times\n"
+           "  /section      t, state, direction (+1/-1) at each recorded crossing\n"
+           "  /bifurcation  recorded coordinates at each crossing of the bifurcation surface\n"
+           "  /separation   t, |x_i(t) - x_0(t)| per sweep member; /sensitivity: when it passed the threshold\n"
+           "  /lyapunov     lambda_1..k and error_1..k per member; /lyapunov_history: running estimates\n"
+           "  /precision    (chaoslab precision) wall time, RHS evaluations, errors per method and tolerance\n"
+           "  (with a sweep every dataset starts with the swept key's value)\n");
+    return 0;
+}
+
+
+/* ---- dump, info ---- */
+
+int cl_cli_dump(int argc, char **argv)
+{
+    const char *file = NULL, *ds = NULL;
+    int binary = 0;
+    struct cl_error e = {CL_OK, ""};
+    for (int i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            help_dump();
+            return 0;
+        } else if (strcmp(argv[i], "--binary") == 0 || strcmp(argv[i], "-b") == 0) {
+            binary = 1;
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return cl_cli_unknown_option("dump", argv[i]);
+        } else if (!file) {
+            file = argv[i];
+        } else if (!ds) {
+            ds = argv[i];
+        } else {
+            return cl_cli_usage("dump", "too many arguments");
+        }
+    }
+    if (!file || !ds) {
+        return cl_cli_usage("dump", "expected OUT.h5 DATASET");
+    }
+    if (cl_h5_dump(file, ds, binary, stdout, &e) != CL_OK) {
+        return cl_cli_fail(&e);
+    }
+    return 0;
+}
+
+int cl_cli_info(int argc, char **argv)
+{
+    const char *file = NULL, *attr = NULL;
+    struct cl_error e = {CL_OK, ""};
+    for (int i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            help_info();
+            return 0;
+        } else if (strcmp(argv[i], "--attr") == 0 || strcmp(argv[i], "-a") == 0) {
+            if (++i >= argc) {
+                return cl_cli_usage("info", "--attr needs a name");
+            }
+            attr = argv[i];
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return cl_cli_unknown_option("info", argv[i]);
+        } else if (!file) {
+            file = argv[i];
+        } else {
+            return cl_cli_usage("info", "too many arguments");
+        }
+    }
+    if (!file) {
+        return cl_cli_usage("info", "expected OUT.h5");
+    }
+    enum cl_status st = attr ? cl_h5_print_attr(file, attr, stdout, &e) : cl_h5_info(file, stdout, &e);
+    return st == CL_OK ? 0 : cl_cli_fail(&e);
+}
+
+
+/* ---- plot ---- */
+
+static int self_path(char *buf, size_t len)
+{
+    ssize_t n = readlink("/proc/self/exe", buf, len - 1);
+    if (n <= 0) {
+        return -1;
+    }
+    buf[n] = '\0';
+    return 0;
+}
+
+/* Run gnuplot on one script with the given variables; returns its exit status. */
+static int run_gnuplot(const char *script, const char *vars)
+{
+    pid_t pid = fork();
+    if (pid < 0) {
+        return -1;
+    }
+    if (pid == 0) {
+        FILE *nul = freopen("/dev/null", "r", stdin);
+        (void)nul;
+        execlp("gnuplot", "gnuplot", "-e", vars, script, (char *)NULL);
+        _exit(127);
+    }
+    int status = 0;
+    if (waitpid(pid, &status, 0) < 0) {
+        return -1;
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+int cl_cli_plot(int argc, char **argv)
+{
+    const char *file = NULL, *dir = NULL;
+    struct cl_error e = {CL_OK, ""};
+    for (int i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            help_plot();
+            return 0;
+        } else if (strcmp(argv[i], "-o") == 0) {
+            if (++i >= argc) {
+                return cl_cli_usage("plot", "-o needs a directory");
+            }
+            dir = argv[i];
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return cl_cli_unknown_option("plot", argv[i]);
+        } else if (!file) {
+            file = argv[i];
+        } else {
+            return cl_cli_usage("plot", "too many arguments");
+        }
+    }
+    if (!file) {
+        return cl_cli_usage("plot", "expected OUT.h5");
+    }
+    char list[4096], self[CL_PATH_MAX], outdir[CL_PATH_MAX], stem[CL_PATH_MAX];
+    if (cl_h5_list(file, list, sizeof list, &e) != CL_OK) {
+        return cl_cli_fail(&e);
+    }
+    if (strchr(file, '\'') || (dir && strchr(dir, '\''))) {
+        return cl_cli_usage("plot", "paths with a single quote are not supported");
+    }
+    if (self_path(self, sizeof self) != 0) {
+        snprintf(self, sizeof self, "chaoslab");
+    }
+    const char *base = strrchr(file, '/');
+    base = base ? base + 1 : file;
+    snprintf(stem, sizeof stem, "%s", base);
+    char *dot = strrchr(stem, '.');
+    if (dot && dot != stem) {
+        *dot = '\0';
+    }
+    if (dir) {
+        snprintf(outdir, sizeof outdir, "%s", dir);
+        struct stat st;
+        if (stat(dir, &st) != 0 && mkdir(dir, 0777) != 0) {
+            fprintf(stderr, "%s plot: %s: cannot create the directory: %s\n", cl_cli_prog, dir, strerror(errno));
+            return 1;
+        }
+    } else {
+        snprintf(outdir, sizeof outdir, "%.*s", base == file ? 1 : (int)(base - file - 1),
+                 base == file ? "." : file);
+    }
+    static const struct {
+        const char *dataset, *script, *suffix;
+    } figs[] = {
+        {"/trajectory", "timeseries.gp", "timeseries"},
+        {"/trajectory", "phase.gp", "phase"},
+        {"/trajectory", "energy.gp", "energy"},
+    };
+    int made = 0, failed = 0;
+    /* The energy figure needs an energy column (systems without an energy have none). */
+    FILE *cols = NULL;
+    char *colbuf = NULL;
+    size_t collen = 0;
+    int has_energy = 0;
+    if ((cols = open_memstream(&colbuf, &collen)) != NULL) {
+        struct cl_error e2 = {CL_OK, ""};
+        cl_h5_print_columns(file, "/trajectory", cols, &e2);
+        fclose(cols);
+        has_energy = colbuf && strstr(colbuf, " energy") != NULL;
+        free(colbuf);
+    }
+    for (size_t i = 0; i < sizeof figs / sizeof figs[0]; i++) {
+        char needle[160];
+        snprintf(needle, sizeof needle, "%s", figs[i].dataset);
+        int found = 0;
+        for (char *l = list; l && *l;) {
+            char *nl = strchr(l, '\n');
+            size_t n = nl ? (size_t)(nl - l) : strlen(l);
+            if (n == strlen(needle) && strncmp(l, needle, n) == 0) {
+                found = 1;
+            }
+            l = nl ? nl + 1 : NULL;
+        }
+        if (!found || (strcmp(figs[i].suffix, "energy") == 0 && !has_energy)) {
+            continue;
+        }
+        char script[CL_PATH_MAX + 64], png[3 * CL_PATH_MAX], vars[6 * CL_PATH_MAX];
+        snprintf(script, sizeof script, "%s/%s", cl_scripts_dir(), figs[i].script);
+        snprintf(png, sizeof png, "%s/%s_%s.png", outdir, stem, figs[i].suffix);
+        snprintf(vars, sizeof vars, "cl='%s'; file='%s'; out='%s'", self, file, png);
+        int rc = run_gnuplot(script, vars);
+        if (rc == 0) {
+            printf("%s\n", png);
+            made++;
+        } else {
+            fprintf(stderr, "%s plot: gnuplot failed on %s (status %d)\n", cl_cli_prog, script, rc);
+            failed++;
+        }
+    }
+    if (!made && !failed) {
+        fprintf(stderr, "%s plot: %s has no dataset a figure is made from\n", cl_cli_prog, file);
+        return 1;
+    }
+    return failed ? 1 : 0;
+}
+
+
+int cl_cli_list(int argc, char **argv)
+{
+    if (argc > 0 && (strcmp(argv[0], "--help") == 0 || strcmp(argv[0], "-h") == 0)) {
+        help_list();
+        return 0;
+    }
+    return list_all();
+}
