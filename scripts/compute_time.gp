@@ -26,33 +26,9 @@ array fname[n]
 if (exists("files")) { do for [i = 1:n] { fname[i] = word(files, i) } } else { fname[1] = file }
 if (!exists("out")) out = "compute_time.png"
 
-# ---- helpers (the same in every chaoslab script) ----
-q(s) = "'" . s . "'"
-attr(f, a) = system(q(cl) . " info " . q(f) . " --attr " . a . " 2>/dev/null")
-header(f) = system(q(cl) . " dump " . q(f) . " /trajectory 2>/dev/null | head -n 1")
-units(f) = system(q(cl) . " info " . q(f) . ' 2>/dev/null | awk ''$1 == "/trajectory" { f = 1 } f && $1 == "units:" { print; exit }''')
-src(f) = "< " . q(cl) . " dump " . q(f) . " /trajectory"
-esc(s) = (_p = strstrt(s, "_")) ? s[1:_p - 1] . "\\_" . esc(s[_p + 1:]) : s
-isnan(x) = (x != x)
-# gnuplot 5.4 reads "1e-10" (no decimal point) as 1 plus trailing garbage: insert ".0" first
-num(s) = (_k = strstrt(s, "e"), _k > 1 && !strstrt(s, ".") && s ne "none" ? real(s[1:_k - 1] . ".0" . s[_k:]) : real(s))
-_e(x) = floor(log10(abs(x)) + 1e-12)
-_m(x) = abs(x) / 10.0**_e(x)
-sci(x) = isnan(x) ? "n/a" : (x == 0 ? "0" : (sprintf("%.1f", _m(x)) eq "10.0" ? \
-         sprintf("1.0×10^{%d}", _e(x) + 1) : sprintf("%.1f×10^{%d}", _m(x), _e(x))))
-nice(x) = isnan(x) ? "n/a" : (x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("1e%d", _e(x)) : sprintf("%g", x))
-mname(f) = (_a = attr(f, "method_alias"), _a ne "" ? _a : attr(f, "method"))
-tunit(f) = (_u = word(units(f), 2), _u eq "1" || _u eq "" ? "" : " " . _u)
-tol(f) = attr(f, "step_mode") eq "fixed" ? sprintf("dt = %g%s", num(attr(f, "dt")), tunit(f)) : \
-         sprintf("rtol = %s, atol = %s", nice(num(attr(f, "rtol"))), nice(num(attr(f, "atol"))))
-# how the outputs were made (adaptive steps): "interpolated" between steps, or "exact" (a step ends on each)
-outmode(f) = (_o = attr(f, "outputs"), strstrt(_o, "interpolated") == 1 ? "interpolated" : strstrt(_o, "exact") == 1 ? "exact" : "")
-colof(h, name) = (_c = 0, sum [_j = 2:words(h)] (word(h, _j) eq name ? (_c = _j - 1, 0) : 0), _c)
-# accuracy of the run for titles: max |dE/E0| (or |dE| when E0 = 0), "" for a system without energy
-accuracy(f, h) = colof(h, "energy_rel_error") ? sprintf("max |ΔE/E_0| = %s", sci(num(attr(f, "max_energy_error")))) : \
-                 colof(h, "energy_abs_error") ? sprintf("max |ΔE| = %s J", sci(num(attr(f, "max_energy_error")))) : ""
-notstate(w) = (w eq "work" || w eq "energy" || w eq "energy_rel_error" || w eq "energy_abs_error" || \
-               w eq "energy_balance_error")
+# ---- helpers: scripts/lib.gp (beside this script, found through ARG0, its path) ----
+_dir(s) = strstrt(s, "/") ? s[1:strstrt(s, "/")] . _dir(s[strstrt(s, "/") + 1:]) : ""
+load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
 
 array wt[n]; array wlo[n]; array whi[n]; array rep[n]; array top[n]; array lab[n]; array note[n]
 ymax = 0; reps = 0; mixed = 0

@@ -43,22 +43,12 @@ if (!exists("extra")) extra = ""
 if (!exists("extra_prefix")) extra_prefix = "scipy "
 if (!exists("extra_note")) extra_note = ""
 
-# ---- helpers (the same in every chaoslab script) ----
-q(s) = "'" . s . "'"
-attr(f, a) = system(q(cl) . " info " . q(f) . " --attr " . a . " 2>/dev/null")
-esc(s) = (_p = strstrt(s, "_")) ? s[1:_p - 1] . "\\_" . esc(s[_p + 1:]) : s
-isnan(x) = (x != x)
-# gnuplot 5.4 reads "1e-10" (no decimal point) as 1 plus trailing garbage: insert ".0" first
-num(s) = (_k = strstrt(s, "e"), _k > 1 && !strstrt(s, ".") && s ne "none" ? real(s[1:_k - 1] . ".0" . s[_k:]) : real(s))
-_e(x) = floor(log10(abs(x)) + 1e-12)
-_m(x) = abs(x) / 10.0**_e(x)
-sci(x) = isnan(x) ? "n/a" : (x == 0 ? "0" : (sprintf("%.1f", _m(x)) eq "10.0" ? \
-         sprintf("1.0×10^{%d}", _e(x) + 1) : sprintf("%.1f×10^{%d}", _m(x), _e(x))))
-nice(x) = isnan(x) ? "n/a" : (x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("1e%d", _e(x)) : sprintf("%g", x))
+# ---- helpers: scripts/lib.gp (beside this script, found through ARG0, its path) ----
+_dir(s) = strstrt(s, "/") ? s[1:strstrt(s, "/")] . _dir(s[strstrt(s, "/") + 1:]) : ""
+load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
 # a tolerance as a power of ten (10^{-8}) where it is one, a step as "dt = 0.01"
 pow10(x) = x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("10^{%d}", _e(x)) : sprintf("%g", x)
 tolstr(x, fx) = fx ? sprintf("dt %g", x) : pow10(x)
-cfg(f, key) = system(q(cl) . " info " . q(f) . " --attr config 2>/dev/null | awk '$1 == \"" . key . "\" { print $3; exit }'")
 # alias and order of a method from `chaoslab list` (the table's name, alias, engine, order columns)
 listcol(name, c) = system(q(cl) . " list 2>/dev/null | awk '$1 == \"" . name . "\" && $7 ~ /^(fixed|both|adaptive)$/ { print $" . c . "; exit }'")
 fmtms(x) = x >= 100 ? sprintf("%.0f ms", x) : x >= 10 ? sprintf("%.1f ms", x) : sprintf("%.2f ms", x)

@@ -24,33 +24,9 @@ if (!exists("x")) x = "theta"
 if (!exists("y")) y = "theta_dot"
 if (!exists("size")) size = "900,750"
 
-# ---- helpers (the same in every chaoslab script) ----
-q(s) = "'" . s . "'"
-attr(f, a) = system(q(cl) . " info " . q(f) . " --attr " . a . " 2>/dev/null")
-esc(s) = (_p = strstrt(s, "_")) ? s[1:_p - 1] . "\\_" . esc(s[_p + 1:]) : s
-isnan(x) = (x != x)
-# gnuplot 5.4 reads "1e-10" (no decimal point) as 1 plus trailing garbage: insert ".0" first
-num(s) = (_k = strstrt(s, "e"), _k > 1 && !strstrt(s, ".") && s ne "none" ? real(s[1:_k - 1] . ".0" . s[_k:]) : real(s))
-_e(x) = floor(log10(abs(x)) + 1e-12)
-_m(x) = abs(x) / 10.0**_e(x)
-sci(x) = isnan(x) ? "n/a" : (x == 0 ? "0" : (sprintf("%.1f", _m(x)) eq "10.0" ? \
-         sprintf("1.0×10^{%d}", _e(x) + 1) : sprintf("%.1f×10^{%d}", _m(x), _e(x))))
-nice(x) = isnan(x) ? "n/a" : (x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("1e%d", _e(x)) : sprintf("%g", x))
-mname(f) = (_a = attr(f, "method_alias"), _a ne "" ? _a : attr(f, "method"))
-tol(f) = attr(f, "step_mode") eq "fixed" ? sprintf("dt = %g s", num(attr(f, "dt"))) : \
-         sprintf("rtol = %s, atol = %s", nice(num(attr(f, "rtol"))), nice(num(attr(f, "atol"))))
-colof(h, name) = (_c = 0, sum [_j = 2:words(h)] (word(h, _j) eq name ? (_c = _j - 1, 0) : 0), _c)
-# a key of the resolved configuration (root attribute "config"), without its unit comment
-cfg(f, k) = system(q(cl) . " info " . q(f) . " --attr config 2>/dev/null | awk -v k=" . q(k) . \
-            " 'index($0, k \" = \") == 1 { v = substr($0, length(k) + 4); sub(/ *#.*/, \"\", v); print v; exit }'")
-# an attribute of a dataset (chaoslab info shows root attributes only): h5dump, "" without it
-dattr(f, d, a) = system("h5dump -m %.17g -a " . q(d . "/" . a) . " " . q(f) . " 2>/dev/null | " . \
-                 "awk '/\\(0\\):/ { sub(/^[^:]*: */, \"\"); gsub(/\"/, \"\"); print; exit }'")
-dheader(f, d) = system(q(cl) . " dump " . q(f) . " " . d . " 2>/dev/null | head -n 1")
-dsrc(f, d) = "< " . q(cl) . " dump " . q(f) . " " . d
-greek(n) = n eq "gamma" ? "γ" : n eq "theta" ? "θ" : n eq "gamma_dot" ? "dγ/dt" : n eq "theta_dot" ? "dθ/dt" : esc(n)
-unitof(f, d, n) = (_h = dheader(f, d), _u = system(q(cl) . " info " . q(f) . " 2>/dev/null | awk -v d=" . q(d) . \
-                  " '$1 == d { f = 1 } f && $1 == \"units:\" { print; exit }'"), word(_u, colof(_h, n) + 1))
+# ---- helpers: scripts/lib.gp (beside this script, found through ARG0, its path) ----
+_dir(s) = strstrt(s, "/") ? s[1:strstrt(s, "/")] . _dir(s[strstrt(s, "/") + 1:]) : ""
+load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
 
 h = dheader(file, "/section")
 if (h eq "") {
