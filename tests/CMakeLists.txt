@@ -36,3 +36,11 @@ set_tests_properties(test_sundials_same PROPERTIES TIMEOUT 900)
 add_executable(test_sweep test_sweep.c)
 target_link_libraries(test_sweep PRIVATE chaoslab_core)
 add_test(NAME test_sweep COMMAND test_sweep)
+
+# Every generated number in README.md and docs/*.md is what its command prints today (timing
+# blocks excepted; scripts/readme-numbers rewrites them). Uses the release build in build/.
+if(NOT CL_SANITIZE)
+  add_test(NAME test_readme_numbers COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/readme-numbers --check
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(test_readme_numbers PROPERTIES LABELS docs TIMEOUT 600)
+endif()
