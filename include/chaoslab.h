@@ -180,19 +180,50 @@ struct cl_tableau {
     const double *d; /* s embedding weights, or NULL */
 };
 
+/* CVODE's linear multistep family (CV_ADAMS, CV_BDF in integrator_cvode.c). */
+enum cl_cvode_lmm { CL_CVODE_NONE, CL_CVODE_ADAMS, CL_CVODE_BDF };
+/* GSL's odeiv2 step type (gsl_odeiv2_step_* in integrator_gsl.c). */
+enum cl_gsl_stepper { CL_GSL_NONE, CL_GSL_RK8PD, CL_GSL_RKCK, CL_GSL_RKF45, CL_GSL_RK4, CL_GSL_MSADAMS };
+
+/* What a method can do, asked with cl_method_can. */
+enum cl_method_cap {
+    CL_CAP_ADAPTIVE,     /* adaptive steps with rtol/atol */
+    CL_CAP_FIXED_STEP,   /* fixed steps integrator.dt */
+    CL_CAP_CROSSINGS,    /* finds crossings of surfaces (section, bifurcation) */
+    CL_CAP_ROOT_FINDING, /* crossings by the library's root finder, whose s' root functions split steps
+                            at extrema (a pair inside one step is not missed); else step-end sign changes */
+    CL_CAP_JACOBIAN,     /* uses the Jacobian (Newton iteration: analytic, or difference quotients) */
+    CL_CAP_MULTISTEP,    /* multistep, variable order: its history restarts on every reset */
+    CL_CAP_EMBEDDED,     /* an embedded error estimate (p > 0) */
+    CL_CAP_DENSE_OUTPUT  /* an interpolant between step ends (dense_degree > 0) */
+};
+#define CL_CAP(c) (1u << (c)) /* the bit of capability c in cl_method.caps */
+
 struct cl_method {
     const char *name;             /* scene value integrator.method */
     const char *alias;            /* short alias, or NULL */
     enum cl_engine_id engine;
     int arkode_table;             /* ARKODE_ERKTableID for built-in tables, -1 otherwise */
     const struct cl_tableau *tab; /* custom table, or NULL */
-    int cvode_lmm;                /* CV_ADAMS or CV_BDF for the CVODE engine; GSL: index of the
-                                     gsl_odeiv2 step type in integrator_gsl.c */
-    int q, p, stages;             /* order, embedding order (0: fixed-step only), stages */
+    enum cl_cvode_lmm lmm;        /* CVODE engine: Adams or BDF (CL_CVODE_NONE otherwise) */
+    enum cl_gsl_stepper gsl;      /* GSL engine: the step type (CL_GSL_NONE otherwise) */
+    int q, p, stages;             /* order (multistep: highest), embedding order (0: none), stages */
+    int dense_degree;             /* degree of the interpolant at outputs between step ends: ERKStep's
+                                     Hermite min(q - 1, 5) (at least 1), CVODE's of the current order
+                                     (up to q); 0: no dense output (GSL) */
+    unsigned caps;                /* CL_CAP() bits of the capabilities that are not read off q, p,
+                                     dense_degree (ask cl_method_can, not this) */
     const char *doc;              /* one line, with the reference */
 };
 
 extern const struct cl_method cl_methods[]; /* NULL-name-terminated */
+
+/* 1 if method m can do cap, else 0. */
+int cl_method_can(const struct cl_method *m, enum cl_method_cap cap);
+/* 1 if outputs are exact (a stop at every output) by default for m, with fixed steps or not:
+ * fixed steps stop at the outputs anyway, and where the interpolant's degree is below q - 1 (or
+ * there is none) it, not the method, would limit the outputs' accuracy. */
+int cl_method_exact_default(const struct cl_method *m, int fixed_step);
 
 /* ===== Surfaces of section (section.c) ===== */
 
@@ -221,20 +252,9 @@ struct cl_crossing {
  * Returns 0, or -1 with a reason in why. */
 int cl_surface_parse(const struct cl_system *sys, const char *text, struct cl_surface *S, char *why,
                      size_t why_len);
-/* Root functions for the engines: g[2k] = a_k . x - c_k (the surface), g[2k+1] = a_k . f (its
- * time derivative, whose roots split steps so that two crossings inside one step are not
- * missed). */
-/* The surface function s(x) = a . x - c over the system's dim state components. */
+/* The surface function s(x) = a . x - c over the system's dim state components. (The engines'
+ * root functions and Henon's step onto the surface: src/engine.h.) */
 double cl_surface_value(const struct cl_surface *S, int dim, const double *x);
-int cl_surface_roots(struct cl_model *m, const struct cl_surface *S, int n, double t,
-                     const double *x, double *g);
-/* The surface whose crossing SUNDIALS reported in rootinfo (2 root functions per surface), or
- * -1 when only extrema of surface functions were found. */
-int cl_surface_which(const int *rootinfo, int nsurf);
-/* Move (t, x), a point on the true trajectory near surface S, exactly onto it with one RK4
- * step of Henon's system (M. Henon, Physica D 5 (1982) 412): with s = a.x - c as independent
- * variable, dx/ds = f/s', dt/ds = 1/s', one step of size -s(x). Returns 0, or -1 when s' = 0. */
-int cl_surface_henon(struct cl_model *m, const struct cl_surface *S, double *t, double *x);
 
 struct cl_integrator_opts {
     double rtol, atol;  /* relative, absolute tolerance (adaptive mode) */
@@ -254,7 +274,8 @@ struct cl_stats {
     long conv_failed; /* nonlinear solver convergence failures (CVODE) */
     long rhs_evals;   /* right-hand side evaluations */
     long jac_evals;   /* Jacobian evaluations (CVODE BDF) */
-    long root_evals;  /* root-function evaluations (each costs one RHS, counted in rhs_evals) */
+    long root_evals;  /* root-function evaluations by the SUNDIALS root finder (GSL: 0); each costs
+                         one RHS, counted in rhs_evals, unless every surface is kinematic */
     long crossings;   /* surface crossings returned (both directions) */
     long grazing;     /* roots rejected as tangencies (s' = 0, the Henon step would leave the step) */
     long suspect;     /* GSL: steps where s' changed sign but s did not (a pair of crossings may hide there) */

@@ -4,6 +4,7 @@
  * come from CVODE's own interpolant, of the current method order; with exact outputs a stop
  * time is set at every output instead. */
 #include "chaoslab.h"
+#include "engine.h"
 
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
@@ -18,75 +19,47 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 struct cv {
+    struct cl_engine_base b;   /* first: model, options, surfaces, counters, crossing */
     SUNContext ctx;            /* owned */
     void *mem;                 /* CVODE memory, owned */
     N_Vector y;                /* owned */
     SUNMatrix A;               /* BDF only, owned */
     SUNLinearSolver LS;        /* BDF only, owned */
     SUNNonlinearSolver NLS;    /* Adams only, owned */
-    struct cl_model *m;        /* not owned */
-    struct cl_integrator_opts o;
-    char solver_msg[512];
-    struct cl_rhs_failure fail; /* the first failure of f */
     char note[160];
-    struct cl_surface surf[CL_MAX_SURFACES];
-    int nsurf;
-    long root_evals, ncross, grazing;
-    long nrhs0; /* m->nrhs at creation */
-    int have_crossing;
-    struct cl_crossing crossing;
 };
 
 static int cv_g(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
 {
-    struct cv *s = ud;
-    s->root_evals++;
-    int rc = cl_surface_roots(s->m, s->surf, s->nsurf, t, NV_DATA_S(y), g);
-    cl_rhs_failure_note(&s->fail, rc, t, NV_DATA_S(y), s->m->neq);
-    return rc ? -1 : 0;
+    return cl_engine_roots(ud, t, NV_DATA_S(y), g) ? -1 : 0;
 }
 
 static enum cl_status cv_reset(void *p, double t, const double *y, struct cl_error *e)
 {
     struct cv *s = p;
-    memcpy(NV_DATA_S(s->y), y, (size_t)s->m->neq * sizeof(double));
+    memcpy(NV_DATA_S(s->y), y, (size_t)s->b.m->neq * sizeof(double));
     if (CVodeReInit(s->mem, t, s->y) != 0) {
-        return cl_error_set(e, CL_ERR_SOLVER, "CVodeReInit at t = %.17g failed: %s", t, s->solver_msg);
+        return cl_error_set(e, CL_ERR_SOLVER, "CVodeReInit at t = %.17g failed: %s", t, s->b.solver_msg);
     }
     return CL_OK;
 }
 
-static int cv_crossing(void *p, struct cl_crossing *c)
-{
-    struct cv *s = p;
-    if (s->have_crossing) {
-        *c = s->crossing;
-    }
-    return s->have_crossing;
-}
-
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 {
-    struct cv *s = ud;
-    int rc = cl_model_rhs(t, NV_DATA_S(y), NV_DATA_S(ydot), s->m);
-    if (rc != 0) {
-        cl_rhs_failure_note(&s->fail, rc, t, NV_DATA_S(y), s->m->neq);
-        return -1;
-    }
-    return 0;
+    return cl_engine_rhs(ud, t, NV_DATA_S(y), NV_DATA_S(ydot)) ? -1 : 0;
 }
 
 static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_Vector t1,
                   N_Vector t2, N_Vector t3)
 {
-    struct cv *s = ud;
-    int n = s->m->neq;
+    const struct cl_engine_base *b = ud;
+    int n = b->m->neq;
     double Jr[(CL_MAX_DIM + 1) * (CL_MAX_DIM + 1)];
     (void)fy;
     (void)t1;
     (void)t2;
     (void)t3;
-    if (cl_model_jac(t, NV_DATA_S(y), Jr, s->m) != 0) {
+    if (cl_model_jac(t, NV_DATA_S(y), Jr, b->m) != 0) {
         return -1;
     }
     for (int i = 0; i < n; i++) {
@@ -95,14 +68,6 @@ static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud,
         }
     }
     return 0;
-}
-
-static void cv_errhandler(int code, const char *module, const char *function, char *msg, void *ud)
-{
-    struct cv *s = ud;
-    (void)code;
-    (void)module;
-    snprintf(s->solver_msg, sizeof s->solver_msg, "%s: %s", function, msg);
 }
 
 static void cv_free(void *p)
@@ -141,10 +106,8 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
         cl_error_set(e, CL_ERR_NOMEM, "out of memory creating the CVODE integrator");
         return NULL;
     }
-    s->m = m;
-    s->nrhs0 = m->nrhs;
-    s->o = *o;
-    if (o->dt > 0.0) {
+    cl_engine_base_init(&s->b, m, meth, o);
+    if (o->dt > 0.0 && !cl_method_can(meth, CL_CAP_FIXED_STEP)) {
         cl_error_set(e, CL_ERR_SCENE,
                      "%s is adaptive only: remove integrator.dt and give rtol/atol", meth->name);
         goto fail;
@@ -154,14 +117,14 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
         goto fail;
     }
     memcpy(NV_DATA_S(s->y), y0, (size_t)m->neq * sizeof(double));
-    if (!(s->mem = CVodeCreate(meth->cvode_lmm, s->ctx))) {
+    if (!(s->mem = CVodeCreate(meth->lmm == CL_CVODE_BDF ? CV_BDF : CV_ADAMS, s->ctx))) {
         cl_error_set(e, CL_ERR_SOLVER, "CVodeCreate failed");
         goto fail;
     }
-    CVodeSetErrHandlerFn(s->mem, cv_errhandler, s);
-    if (CVodeInit(s->mem, cv_rhs, t0, s->y) != 0 || CVodeSetUserData(s->mem, s) != 0 ||
+    CVodeSetErrHandlerFn(s->mem, cl_engine_errhandler, &s->b);
+    if (CVodeInit(s->mem, cv_rhs, t0, s->y) != 0 || CVodeSetUserData(s->mem, &s->b) != 0 ||
         CVodeSStolerances(s->mem, o->rtol, o->atol) != 0) {
-        cl_error_set(e, CL_ERR_SOLVER, "CVODE set-up failed: %s", s->solver_msg);
+        cl_error_set(e, CL_ERR_SOLVER, "CVODE set-up failed: %s", s->b.solver_msg);
         goto fail;
     }
     CVodeSetMaxNumSteps(s->mem, o->max_steps);
@@ -170,15 +133,15 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
     }
     if (o->max_order > 0 && CVodeSetMaxOrd(s->mem, o->max_order) != 0) {
         cl_error_set(e, CL_ERR_SCENE, "integrator.max_order = %d is not allowed for %s: %s", o->max_order, meth->name,
-                     s->solver_msg);
+                     s->b.solver_msg);
         goto fail;
     }
-    if (meth->cvode_lmm == CV_BDF) {
+    if (cl_method_can(meth, CL_CAP_JACOBIAN)) { /* BDF: Newton iteration */
         if (!(s->A = SUNDenseMatrix(m->neq, m->neq, s->ctx)) ||
             !(s->LS = SUNLinSol_Dense(s->y, s->A, s->ctx)) ||
             CVodeSetLinearSolver(s->mem, s->LS, s->A) != 0) {
             cl_error_set(e, CL_ERR_SOLVER, "CVODE dense linear solver set-up failed: %s",
-                         s->solver_msg);
+                         s->b.solver_msg);
             goto fail;
         }
         if (m->sys->jac && !m->ntan && !m->twin) {
@@ -188,16 +151,14 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
         if (!(s->NLS = SUNNonlinSol_FixedPoint(s->y, 0, s->ctx)) ||
             CVodeSetNonlinearSolver(s->mem, s->NLS) != 0) {
             cl_error_set(e, CL_ERR_SOLVER, "CVODE fixed-point solver set-up failed: %s",
-                         s->solver_msg);
+                         s->b.solver_msg);
             goto fail;
         }
     }
-    if (o->nsurf > 0) {
+    if (s->b.nsurf > 0) {
         int dirs[2 * CL_MAX_SURFACES] = {0};
-        s->nsurf = o->nsurf < CL_MAX_SURFACES ? o->nsurf : CL_MAX_SURFACES;
-        memcpy(s->surf, o->surf, (size_t)s->nsurf * sizeof *s->surf);
-        if (CVodeRootInit(s->mem, 2 * s->nsurf, cv_g) != 0 || CVodeSetRootDirection(s->mem, dirs) != 0) {
-            cl_error_set(e, CL_ERR_SOLVER, "CVodeRootInit failed: %s", s->solver_msg);
+        if (CVodeRootInit(s->mem, 2 * s->b.nsurf, cv_g) != 0 || CVodeSetRootDirection(s->mem, dirs) != 0) {
+            cl_error_set(e, CL_ERR_SOLVER, "CVodeRootInit failed: %s", s->b.solver_msg);
             goto fail;
         }
         CVodeSetNoInactiveRootWarn(s->mem);
@@ -205,7 +166,7 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
     snprintf(s->note, sizeof s->note, "%s",
              o->exact_outputs ? "exact (stop time at every output)"
                               : "interpolated (CVODE interpolant of the current order)");
-    if (meth->cvode_lmm == CV_BDF) {
+    if (cl_method_can(meth, CL_CAP_JACOBIAN)) {
         strncat(s->note, m->sys->jac ? "; analytic Jacobian" : "; difference-quotient Jacobian",
                 sizeof s->note - strlen(s->note) - 1);
     }
@@ -220,13 +181,13 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
     struct cv *s = p;
     long nst = 0;
     CVodeGetNumSteps(s->mem, &nst);
-    long left = s->o.max_steps - nst;
+    long left = cl_engine_steps_left(&s->b, nst);
     CVodeSetMaxNumSteps(s->mem, left > 0 ? left : 1);
     sunrealtype tret = 0;
     int flag;
-    s->have_crossing = 0;
+    s->b.have_crossing = 0;
     for (;;) {
-        if (s->o.exact_outputs) {
+        if (s->b.o.exact_outputs) {
             CVodeSetStopTime(s->mem, tout);
         }
         flag = CVode(s->mem, tout, s->y, &tret, CV_NORMAL);
@@ -235,29 +196,19 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
         }
         int rf[2 * CL_MAX_SURFACES] = {0};
         CVodeGetRootInfo(s->mem, rf);
-        int k = cl_surface_which(rf, s->nsurf);
+        int k = cl_engine_which(rf, s->b.nsurf);
         if (k < 0) {
             continue;
         }
         /* CVODE's root state comes from its interpolant of the current order (accurate to about
          * the tolerance); one Henon step puts it on the surface. */
-        struct cl_crossing *c = &s->crossing;
-        c->t = tret;
-        memcpy(c->y, NV_DATA_S(s->y), (size_t)s->m->neq * sizeof(double));
+        s->b.crossing.t = tret;
+        memcpy(s->b.crossing.y, NV_DATA_S(s->y), (size_t)s->b.m->neq * sizeof(double));
         double hl = 0;
         CVodeGetLastStep(s->mem, &hl);
-        if (cl_surface_henon(s->m, &s->surf[k], &c->t, c->y) != 0 || fabs(c->t - tret) > fabs(hl)) {
-            s->grazing++; /* s' = 0 at the root: a tangency, not a crossing */
-            continue;
+        if (cl_engine_accept_crossing(&s->b, k, rf[2 * k] > 0 ? 1 : -1, tret, hl, t, y)) {
+            return CL_OK;
         }
-        c->residual = fabs(cl_surface_value(&s->surf[k], s->m->sys->dim, c->y));
-        c->surface = k;
-        c->direction = rf[2 * k] > 0 ? 1 : -1;
-        s->have_crossing = 1;
-        s->ncross++;
-        *t = c->t;
-        memcpy(y, c->y, (size_t)s->m->neq * sizeof(double));
-        return CL_OK;
     }
     *t = tret;
     if (flag < 0) {
@@ -268,24 +219,24 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
         char st[512] = "";
         N_Vector yc = NULL;
         if (CVodeGetCurrentState(s->mem, &yc) == 0 && yc) {
-            cl_model_format_state(s->m, NV_DATA_S(yc), st, sizeof st);
+            cl_model_format_state(s->b.m, NV_DATA_S(yc), st, sizeof st);
         }
         enum cl_status rc = CL_ERR_SOLVER;
-        if (s->fail.code) {
-            rc = cl_model_rhs_error(s->m, s->fail.code, s->fail.t, s->fail.y, e);
+        if (s->b.fail.code) {
+            rc = cl_engine_rhs_error(&s->b, tcur, NULL, e);
         } else if (flag == CV_TOO_MUCH_WORK) {
-            cl_error_set(e, CL_ERR_SOLVER,
-                         "step budget exhausted: integrator.max_steps = %ld steps taken, the run got to t = %.17g "
-                         "with step size %.3g (%s)%s", s->o.max_steps, tcur, h, st,
-                         s->A ? "; raise integrator.max_steps" : "; if that step is tiny the problem is stiff: try integrator.method = cvode_bdf");
+            cl_engine_budget_error(&s->b, tcur, h, yc ? NV_DATA_S(yc) : NULL,
+                                   s->A ? "; raise integrator.max_steps"
+                                        : "; if that step is tiny the problem is stiff: try integrator.method = cvode_bdf",
+                                   e);
         } else {
             cl_error_set(e, CL_ERR_SOLVER, "CVODE failed with %s at t = %.17g, step %.3g (%s)%s%s",
-                         name ? name : "?", tcur, h, st, s->solver_msg[0] ? ": " : "", s->solver_msg);
+                         name ? name : "?", tcur, h, st, s->b.solver_msg[0] ? ": " : "", s->b.solver_msg);
         }
         free(name);
         return rc;
     }
-    memcpy(y, NV_DATA_S(s->y), (size_t)s->m->neq * sizeof(double));
+    memcpy(y, NV_DATA_S(s->y), (size_t)s->b.m->neq * sizeof(double));
     return CL_OK;
 }
 
@@ -293,7 +244,7 @@ static void cv_stats(void *p, struct cl_stats *st)
 {
     struct cv *s = p;
     long v = 0;
-    memset(st, 0, sizeof *st);
+    cl_engine_stats_base(&s->b, st); /* rhs_evals: every evaluation, steps, Newton, roots */
     CVodeGetNumSteps(s->mem, &v);
     st->steps = v;
     CVodeGetNumErrTestFails(s->mem, &v);
@@ -301,10 +252,6 @@ static void cv_stats(void *p, struct cl_stats *st)
     CVodeGetNumNonlinSolvConvFails(s->mem, &v);
     st->conv_failed = v;
     st->attempts = st->steps + st->failed + st->conv_failed;
-    st->rhs_evals = s->m->nrhs - s->nrhs0; /* every evaluation: steps, Newton, roots */
-    st->root_evals = s->root_evals;
-    st->crossings = s->ncross;
-    st->grazing = s->grazing;
     if (s->LS) {
         CVodeGetNumJacEvals(s->mem, &v);
         st->jac_evals = v;
@@ -326,7 +273,7 @@ const struct cl_engine cl_engine_cvode = {
     .doc = "SUNDIALS CVODE, variable-order Adams or BDF",
     .create = cv_create,
     .advance = cv_advance,
-    .crossing = cv_crossing,
+    .crossing = cl_engine_crossing,
     .reset = cv_reset,
     .stats = cv_stats,
     .free = cv_free,

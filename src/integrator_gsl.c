@@ -10,6 +10,7 @@
  * on the surface. A pair of crossings inside one step shows no sign change and is missed; a sign
  * change of s' = a.f between step ends without one of s flags such a step, and is counted. */
 #include "chaoslab.h"
+#include "engine.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
@@ -20,9 +21,7 @@
 #include <string.h>
 
 struct gslint {
-    struct cl_model *m;                 /* not owned */
-    const struct cl_method *meth;
-    struct cl_integrator_opts o;
+    struct cl_engine_base b;            /* first: model, options, surfaces, counters, crossing */
     gsl_odeiv2_system sys, hsys;        /* the ODE, and Henon's system for crossings */
     gsl_odeiv2_step *step, *hstep;      /* owned */
     gsl_odeiv2_control *con;            /* owned (adaptive only) */
@@ -34,56 +33,36 @@ struct gslint {
     double t_prev, y_prev[CL_MAX_NEQ];  /* the start of the last step */
     gsl_odeiv2_step *bstep;             /* stepper for the Brent search, owned */
     gsl_root_fsolver *brent;            /* owned */
-    struct cl_surface surf[CL_MAX_SURFACES];
-    int nsurf, hk;                      /* hk: the surface Henon's system uses now */
+    int hk;                             /* the surface Henon's system uses now */
     double g[2 * CL_MAX_SURFACES];      /* s and s' at the current step end */
-    struct cl_rhs_failure fail;         /* the first failure of f */
-    long steps, failed, ncross, suspect;
-    int have_crossing;
-    struct cl_crossing crossing;
+    long steps;                         /* steps taken (for integrator.max_steps) */
     char note[200];
 };
 
-static const gsl_odeiv2_step_type *step_type(int i)
+static const gsl_odeiv2_step_type *step_type(enum cl_gsl_stepper v)
 {
-    const gsl_odeiv2_step_type *types[] = {gsl_odeiv2_step_rk8pd, gsl_odeiv2_step_rkck, gsl_odeiv2_step_rkf45,
-                                           gsl_odeiv2_step_rk4, gsl_odeiv2_step_msadams};
-    return i >= 0 && i < 5 ? types[i] : NULL;
+    switch (v) {
+    case CL_GSL_RK8PD: return gsl_odeiv2_step_rk8pd;
+    case CL_GSL_RKCK: return gsl_odeiv2_step_rkck;
+    case CL_GSL_RKF45: return gsl_odeiv2_step_rkf45;
+    case CL_GSL_RK4: return gsl_odeiv2_step_rk4;
+    case CL_GSL_MSADAMS: return gsl_odeiv2_step_msadams;
+    case CL_GSL_NONE: break;
+    }
+    return NULL;
 }
 
 static int gsl_f(double t, const double y[], double f[], void *ud)
 {
-    struct gslint *s = ud;
-    int rc = cl_model_rhs(t, y, f, s->m);
-    if (rc != 0) {
-        cl_rhs_failure_note(&s->fail, rc, t, y, s->m->neq);
-        return GSL_EBADFUNC;
-    }
-    return GSL_SUCCESS;
+    return cl_engine_rhs(ud, t, y, f) ? GSL_EBADFUNC : GSL_SUCCESS;
 }
 
-/* Henon's system z = (t, x): dz/ds = (1, f) / (a . f). */
+/* Henon's system for the surface hk, integrated by GSL's own stepper (hstep). */
 static int gsl_henon(double sv, const double z[], double dz[], void *ud)
 {
     struct gslint *s = ud;
-    double f[CL_MAX_NEQ];
     (void)sv;
-    if (gsl_f(z[0], z + 1, f, ud) != GSL_SUCCESS) {
-        return GSL_EBADFUNC;
-    }
-    const struct cl_surface *S = &s->surf[s->hk];
-    double sd = 0;
-    for (int i = 0; i < s->m->sys->dim; i++) {
-        sd += S->a[i] * f[i];
-    }
-    if (sd == 0.0) {
-        return GSL_EBADFUNC;
-    }
-    dz[0] = 1.0 / sd;
-    for (int i = 0; i < s->m->neq; i++) {
-        dz[i + 1] = f[i] / sd;
-    }
-    return GSL_SUCCESS;
+    return cl_engine_henon_rhs(&s->b, &s->b.surf[s->hk], z, dz, &s->b.fail) ? GSL_EBADFUNC : GSL_SUCCESS;
 }
 
 static void gsl_free_(void *p)
@@ -121,24 +100,22 @@ static void *gsl_create(struct cl_model *m, const struct cl_method *meth, const 
 {
     gsl_set_error_handler_off();
     struct gslint *s = calloc(1, sizeof *s);
-    const gsl_odeiv2_step_type *T = step_type(meth->cvode_lmm);
+    const gsl_odeiv2_step_type *T = step_type(meth->gsl);
     if (!s || !T) {
         free(s);
         cl_error_set(e, CL_ERR_NOMEM, "cannot create the GSL integrator");
         return NULL;
     }
-    s->m = m;
-    s->meth = meth;
-    s->o = *o;
-    s->sys = (gsl_odeiv2_system){gsl_f, NULL, (size_t)m->neq, s};
+    cl_engine_base_init(&s->b, m, meth, o);
+    s->sys = (gsl_odeiv2_system){gsl_f, NULL, (size_t)m->neq, &s->b};
     s->hsys = (gsl_odeiv2_system){gsl_henon, NULL, (size_t)m->neq + 1, s};
-    if (meth->cvode_lmm == 4) { /* msadams: through the driver, adaptive only, no crossings */
-        if (o->dt > 0.0 || o->nsurf > 0) {
-            cl_error_set(e, CL_ERR_SCENE, "gsl_msadams runs through GSL's driver: adaptive steps only, and no "
-                                          "crossings (expected no integrator.dt and no section/bifurcation)");
-            free(s);
-            return NULL;
-        }
+    if ((o->dt > 0.0 && !cl_method_can(meth, CL_CAP_FIXED_STEP)) || (o->nsurf > 0 && !cl_method_can(meth, CL_CAP_CROSSINGS))) {
+        cl_error_set(e, CL_ERR_SCENE, "%s runs through GSL's driver: adaptive steps only, and no "
+                                      "crossings (expected no integrator.dt and no section/bifurcation)", meth->name);
+        free(s);
+        return NULL;
+    }
+    if (cl_method_can(meth, CL_CAP_MULTISTEP)) { /* multistep steppers need GSL's driver */
         if (!(s->drv = gsl_odeiv2_driver_alloc_y_new(&s->sys, T, o->h0 > 0.0 ? o->h0 : 1e-3, o->atol, o->rtol))) {
             cl_error_set(e, CL_ERR_NOMEM, "cannot allocate the GSL driver");
             free(s);
@@ -159,21 +136,18 @@ static void *gsl_create(struct cl_model *m, const struct cl_method *meth, const 
     s->t = t0;
     s->h = o->dt > 0.0 ? o->dt : (o->h0 > 0.0 ? o->h0 : 1e-3);
     memcpy(s->y, y0, (size_t)m->neq * sizeof *y0);
-    if (o->nsurf > 0) {
-        s->nsurf = o->nsurf < CL_MAX_SURFACES ? o->nsurf : CL_MAX_SURFACES;
-        memcpy(s->surf, o->surf, (size_t)s->nsurf * sizeof *s->surf);
-        const gsl_odeiv2_step_type *one = meth->cvode_lmm == 4 ? gsl_odeiv2_step_rk8pd : T; /* one-step method */
-        if (!(s->hstep = gsl_odeiv2_step_alloc(one, (size_t)m->neq + 1)) ||
-            !(s->bstep = gsl_odeiv2_step_alloc(one, (size_t)m->neq)) ||
+    if (s->b.nsurf > 0) { /* the Henon and Brent steps use the method's own (one-step) stepper */
+        if (!(s->hstep = gsl_odeiv2_step_alloc(T, (size_t)m->neq + 1)) ||
+            !(s->bstep = gsl_odeiv2_step_alloc(T, (size_t)m->neq)) ||
             !(s->brent = gsl_root_fsolver_alloc(gsl_root_fsolver_brent)) ||
-            cl_surface_roots(m, s->surf, s->nsurf, s->t, s->y, s->g) != 0) {
+            cl_engine_surface_roots(&s->b, s->t, s->y, s->g) != 0) {
             cl_error_set(e, CL_ERR_SOLVER, "cannot set up crossings for the GSL engine");
             gsl_free_(s);
             return NULL;
         }
     }
     snprintf(s->note, sizeof s->note, "exact (GSL has no dense output: the last step before each output is shortened)%s",
-             s->nsurf ? "; crossings: step-end sign change + Henon step (pairs inside one step are missed)" : "");
+             s->b.nsurf ? "; crossings: step-end sign change + Henon step (pairs inside one step are missed)" : "");
     return s;
 }
 
@@ -181,7 +155,7 @@ static void *gsl_create(struct cl_model *m, const struct cl_method *meth, const 
 static int from_start(struct gslint *s, double tau, double *x)
 {
     double err[CL_MAX_NEQ];
-    memcpy(x, s->y_prev, (size_t)s->m->neq * sizeof *x);
+    memcpy(x, s->y_prev, (size_t)s->b.m->neq * sizeof *x);
     if (tau == s->t_prev) {
         return 0;
     }
@@ -196,24 +170,13 @@ static double s_at(double tau, void *ud)
     if (from_start(s, tau, x) != 0) {
         return NAN;
     }
-    return cl_surface_value(&s->surf[s->hk], s->m->sys->dim, x);
-}
-
-/* A crossing's refinement stopped because f failed or an interrupt arrived: say which (the RHS's
- * own message, as the main loop does), not that the refinement failed. */
-static enum cl_status rhs_failure(const struct gslint *s, struct cl_error *e)
-{
-    if (s->fail.code) {
-        return cl_model_rhs_error(s->m, s->fail.code, s->fail.t, s->fail.y, e);
-    }
-    return cl_model_rhs_error(s->m, 2, s->t, s->y, e); /* 2: interrupted (cl_model_rhs) */
+    return cl_surface_value(&s->b.surf[s->hk], s->b.m->sys->dim, x);
 }
 
 /* A crossing of surface k in the last step [t_prev, t]: its time by Brent's method, then one
  * Henon step for the last residual. */
 static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
 {
-    int n = s->m->neq;
     double z[CL_MAX_NEQ + 1], err[CL_MAX_NEQ + 1];
     s->hk = k;
     gsl_function F = {s_at, s};
@@ -232,27 +195,25 @@ static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
         }
     }
     z[0] = tr;
+    /* when f failed or an interrupt arrived, say which (the RHS's own message, as the main loop
+     * does), not that the refinement failed */
     if (from_start(s, tr, z + 1) != 0) {
-        if (s->fail.code || cl_model_interrupted(s->m)) {
-            return rhs_failure(s, e);
+        if (s->b.fail.code || cl_model_interrupted(s->b.m)) {
+            return cl_engine_rhs_error(&s->b, s->t, s->y, e);
         }
         return cl_error_set(e, CL_ERR_SOLVER, "GSL: locating the crossing near t = %.17g failed", s->t);
     }
-    double sv = cl_surface_value(&s->surf[k], s->m->sys->dim, z + 1);
+    double sv = cl_surface_value(&s->b.surf[k], s->b.m->sys->dim, z + 1);
     double ds = -sv;
     gsl_odeiv2_step_reset(s->hstep);
     if (ds != 0.0 && gsl_odeiv2_step_apply(s->hstep, sv, ds, z, err, NULL, NULL, &s->hsys) != GSL_SUCCESS) {
-        if (s->fail.code || cl_model_interrupted(s->m)) {
-            return rhs_failure(s, e);
+        if (s->b.fail.code || cl_model_interrupted(s->b.m)) {
+            return cl_engine_rhs_error(&s->b, s->t, s->y, e);
         }
         return cl_error_set(e, CL_ERR_SOLVER, "GSL: the Henon step onto the surface failed at t = %.17g", s->t);
     }
-    struct cl_crossing *c = &s->crossing;
-    c->t = z[0];
-    memcpy(c->y, z + 1, (size_t)n * sizeof *z);
-    c->surface = k;
-    c->direction = s->g[2 * k] > 0 ? 1 : -1; /* s went from <= 0 to > 0: up */
-    c->residual = fabs(cl_surface_value(&s->surf[k], s->m->sys->dim, c->y));
+    s->b.crossing.t = z[0];
+    memcpy(s->b.crossing.y, z + 1, (size_t)s->b.m->neq * sizeof *z);
     return CL_OK;
 }
 
@@ -260,87 +221,72 @@ static enum cl_status gsl_advance(void *p, double tout, double *t, double *y, st
 {
     struct gslint *s = p;
     int status;
-    s->have_crossing = 0;
+    s->b.have_crossing = 0;
     if (s->drv) {
         status = gsl_odeiv2_driver_apply(s->drv, &s->t, tout, s->y);
         if (status != GSL_SUCCESS) {
             char st[512];
-            if (s->fail.code) {
-                return cl_model_rhs_error(s->m, s->fail.code, s->fail.t, s->fail.y, e);
+            if (s->b.fail.code) {
+                return cl_engine_rhs_error(&s->b, s->t, s->y, e);
             }
-            cl_model_format_state(s->m, s->y, st, sizeof st);
+            cl_model_format_state(s->b.m, s->y, st, sizeof st);
             return cl_error_set(e, CL_ERR_SOLVER, "GSL msadams failed (%s) at t = %.17g (%s)%s", gsl_strerror(status),
                                 s->t, st, status == GSL_EMAXITER ? "; integrator.max_steps reached" : "");
         }
         *t = s->t;
-        memcpy(y, s->y, (size_t)s->m->neq * sizeof *y);
+        memcpy(y, s->y, (size_t)s->b.m->neq * sizeof *y);
         return CL_OK;
     }
     while (s->t < tout) {
-        if (s->steps >= s->o.max_steps) {
-            char st[512];
-            cl_model_format_state(s->m, s->y, st, sizeof st);
-            return cl_error_set(e, CL_ERR_SOLVER,
-                                "step budget exhausted: integrator.max_steps = %ld steps taken, the run got to t = %.17g "
-                                "with step size %.3g (%s); if that step is tiny the problem is stiff: try integrator.method = cvode_bdf",
-                                s->o.max_steps, s->t, s->h, st);
+        if (cl_engine_steps_left(&s->b, s->steps) <= 0) {
+            return cl_engine_budget_error(&s->b, s->t, s->h, s->y,
+                                          "; if that step is tiny the problem is stiff: try integrator.method = cvode_bdf", e);
         }
         double gprev[2 * CL_MAX_SURFACES];
         memcpy(gprev, s->g, sizeof gprev);
         s->t_prev = s->t;
-        memcpy(s->y_prev, s->y, (size_t)s->m->neq * sizeof *s->y);
-        if (s->o.dt > 0.0) {
-            double h = fmin(s->o.dt, tout - s->t);
+        memcpy(s->y_prev, s->y, (size_t)s->b.m->neq * sizeof *s->y);
+        if (s->b.o.dt > 0.0) {
+            double h = fmin(s->b.o.dt, tout - s->t);
             status = gsl_odeiv2_evolve_apply_fixed_step(s->ev, NULL, s->step, &s->sys, &s->t, h, s->y);
         } else {
             status = gsl_odeiv2_evolve_apply(s->ev, s->con, s->step, &s->sys, &s->t, tout, &s->h, s->y);
         }
         if (status != GSL_SUCCESS) {
-            if (s->fail.code) {
-                return cl_model_rhs_error(s->m, s->fail.code, s->fail.t, s->fail.y, e);
+            if (s->b.fail.code) {
+                return cl_engine_rhs_error(&s->b, s->t, s->y, e);
             }
             char st[512];
-            cl_model_format_state(s->m, s->y, st, sizeof st);
+            cl_model_format_state(s->b.m, s->y, st, sizeof st);
             return cl_error_set(e, CL_ERR_SOLVER, "GSL %s failed (%s) at t = %.17g, step %.3g (%s)",
                                 gsl_odeiv2_step_name(s->step), gsl_strerror(status), s->t, s->h, st);
         }
         s->steps++;
-        if (s->nsurf) {
-            int rc = cl_surface_roots(s->m, s->surf, s->nsurf, s->t, s->y, s->g);
+        if (s->b.nsurf) {
+            int rc = cl_engine_surface_roots(&s->b, s->t, s->y, s->g);
             if (rc != 0) {
-                return cl_model_rhs_error(s->m, rc, s->t, s->y, e);
+                return cl_model_rhs_error(s->b.m, rc, s->t, s->y, e);
             }
-            for (int k = 0; k < s->nsurf; k++) {
+            for (int k = 0; k < s->b.nsurf; k++) {
                 int crossed = (gprev[2 * k] <= 0.0) != (s->g[2 * k] <= 0.0);
                 if (!crossed && (gprev[2 * k + 1] > 0.0) != (s->g[2 * k + 1] > 0.0)) {
-                    s->suspect++; /* s has an extremum in this step: it may have dipped through 0 and back */
+                    s->b.suspect++; /* s has an extremum in this step: it may have dipped through 0 and back */
                 }
                 if (crossed) {
                     enum cl_status st = henon_back(s, k, e);
                     if (st != CL_OK) {
                         return st;
                     }
-                    s->have_crossing = 1;
-                    s->ncross++;
-                    *t = s->crossing.t;
-                    memcpy(y, s->crossing.y, (size_t)s->m->neq * sizeof *y);
+                    /* s went from <= 0 to > 0: up */
+                    cl_engine_crossing_record(&s->b, k, s->g[2 * k] > 0 ? 1 : -1, t, y);
                     return CL_OK; /* the integrator already stands at the step end */
                 }
             }
         }
     }
     *t = s->t;
-    memcpy(y, s->y, (size_t)s->m->neq * sizeof *y);
+    memcpy(y, s->y, (size_t)s->b.m->neq * sizeof *y);
     return CL_OK;
-}
-
-static int gsl_crossing(void *p, struct cl_crossing *c)
-{
-    struct gslint *s = p;
-    if (s->have_crossing) {
-        *c = s->crossing;
-    }
-    return s->have_crossing;
 }
 
 static enum cl_status gsl_reset(void *p, double t, const double *y, struct cl_error *e)
@@ -351,15 +297,15 @@ static enum cl_status gsl_reset(void *p, double t, const double *y, struct cl_er
     s->count_done += (long)ev->count; /* GSL's reset zeroes its counters */
     s->failed_done += (long)ev->failed_steps;
     s->t = t;
-    memcpy(s->y, y, (size_t)s->m->neq * sizeof *y);
+    memcpy(s->y, y, (size_t)s->b.m->neq * sizeof *y);
     if (s->drv) {
         gsl_odeiv2_driver_reset(s->drv);
         return CL_OK;
     }
     gsl_odeiv2_evolve_reset(s->ev);
     gsl_odeiv2_step_reset(s->step);
-    if (s->nsurf) {
-        cl_surface_roots(s->m, s->surf, s->nsurf, s->t, s->y, s->g);
+    if (s->b.nsurf) {
+        cl_engine_surface_roots(&s->b, s->t, s->y, s->g);
     }
     return CL_OK;
 }
@@ -367,14 +313,11 @@ static enum cl_status gsl_reset(void *p, double t, const double *y, struct cl_er
 static void gsl_stats(void *p, struct cl_stats *st)
 {
     struct gslint *s = p;
-    memset(st, 0, sizeof *st);
+    cl_engine_stats_base(&s->b, st);
     const gsl_odeiv2_evolve *ev = s->drv ? s->drv->e : s->ev;
     st->attempts = s->count_done + (long)ev->count;
     st->failed = s->failed_done + (long)ev->failed_steps;
     st->steps = st->attempts - st->failed;
-    st->rhs_evals = s->m->nrhs;
-    st->crossings = s->ncross;
-    st->suspect = s->suspect;
     st->last_step = s->h;
 }
 
@@ -388,7 +331,7 @@ const struct cl_engine cl_engine_gsl = {
     .doc = "GSL odeiv2 (evolve/control/step), max-norm error test, no dense output, no root finding",
     .create = gsl_create,
     .advance = gsl_advance,
-    .crossing = gsl_crossing,
+    .crossing = cl_engine_crossing,
     .reset = gsl_reset,
     .stats = gsl_stats,
     .free = gsl_free_,

@@ -143,8 +143,7 @@ static int cmd_list(void)
         printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %s\n", m->name, m->alias ? m->alias : "-",
                cl_registry_engine_name(m->engine), q, m->engine == CL_ENGINE_CVODE ? "-" : p,
                m->engine == CL_ENGINE_CVODE ? "-" : st,
-               m->engine == CL_ENGINE_CVODE || (m->engine == CL_ENGINE_GSL && m->cvode_lmm == 4) ? "adaptive"
-               : m->p > 0 || m->engine == CL_ENGINE_GSL ? "both" : "fixed",
+               !cl_method_can(m, CL_CAP_FIXED_STEP) ? "adaptive" : cl_method_can(m, CL_CAP_ADAPTIVE) ? "both" : "fixed",
                m->doc);
     }
     printf("  (\"both\": adaptive with rtol/atol, or fixed with integrator.dt. Tables affected by the\n"
@@ -343,7 +342,7 @@ static int cmd_run(int argc, char **argv)
                    r.members, r.threads, r.threads == 1 ? "" : "s");
         }
         printf("  method    %s (%s, order %d", m->name, cl_registry_engine_name(m->engine), m->q);
-        if (m->p > 0) {
+        if (cl_method_can(m, CL_CAP_EMBEDDED)) {
             printf("(%d)", m->p);
         }
         if (m->stages > 0) {
@@ -370,7 +369,7 @@ static int cmd_run(int argc, char **argv)
             }
             printf("\n            max |surface(x)| = %.1e after refinement; %ld duplicates dropped, %ld direction breaks, "
                    "%ld tangencies rejected\n", r.max_residual, r.duplicates, r.direction_breaks, r.stats.grazing);
-            if (sc->meth->engine == CL_ENGINE_GSL) {
+            if (!cl_method_can(sc->meth, CL_CAP_ROOT_FINDING)) {
                 printf("            GSL: crossings by step-end sign changes; %ld steps had an extremum of the surface function\n"
                        "            without a sign change and may hide a pair of crossings (ARKODE methods split such steps)\n",
                        r.stats.suspect);
@@ -552,7 +551,8 @@ static int cmd_precision(int argc, char **argv)
             free(res);
             return 2;
         }
-        int fixed = me->p == 0 && me->engine != CL_ENGINE_CVODE && !(me->engine == CL_ENGINE_GSL && me->cvode_lmm == 4);
+        /* a method without an error estimate of its own is studied at fixed steps */
+        int fixed = cl_method_can(me, CL_CAP_FIXED_STEP) && !cl_method_can(me, CL_CAP_EMBEDDED);
         for (int j = 0; j < (fixed ? nd : nt) && po->nruns < CL_PRECISION_MAX; j++) {
             char why[128];
             double v;

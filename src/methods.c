@@ -1,6 +1,7 @@
 /* methods.c - the integration methods chaoslab knows, as data: ARKODE's built-in explicit
  * tables by their SUNDIALS names, custom Butcher tables (forward Euler, Heun, classical RK4,
- * DOP853), and CVODE's Adams and BDF. Also the SUNDIALS 6.4.1 false-FSAL workaround.
+ * DOP853, Prince-Dormand 8(7), Verner 9(8)), CVODE's Adams and BDF, and GSL's odeiv2 steppers,
+ * each with its capabilities (cl_method_can). Also the SUNDIALS 6.4.1 false-FSAL workaround.
  *
  * False FSAL (NOTES-SUNDIALS §0.1): ERKStep before 6.7.0 treats every table with c[s-1] = 1 as
  * first-same-as-last and reuses the last stage's f as f(y_{n+1}), which is wrong unless
@@ -10,7 +11,6 @@
 #include "chaoslab.h"
 
 #include <arkode/arkode_butcher_erk.h>
-#include <cvode/cvode.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -290,23 +290,38 @@ static const double vern98_d[VERN98_S] = {
 };
 static const struct cl_tableau vern98 = {VERN98_S, 9, 8, vern98_c, vern98_A, vern98_b, vern98_d};
 
-#define ERK(id, alias, s, q, p, doc)                                                               \
-    {#id, alias, CL_ENGINE_ARKODE_ERK, id, NULL, 0, q, p, s, doc}
-#define CUSTOM(name, tab, doc)                                                                     \
-    {name, NULL, CL_ENGINE_ARKODE_ERK, -1, &tab, 0, 0, 0, 0, doc}
+/* ERKStep: fixed or (with an embedding) adaptive steps, crossings by its root finder, and the
+ * Hermite interpolant of degree q - 1 at outputs, which ERKStep caps at 5 (at least 1). */
+#define ERK_CAPS(p)                                                                                \
+    (CL_CAP(CL_CAP_FIXED_STEP) | CL_CAP(CL_CAP_CROSSINGS) | CL_CAP(CL_CAP_ROOT_FINDING) |         \
+     ((p) > 0 ? CL_CAP(CL_CAP_ADAPTIVE) : 0u))
+#define ERK_DENSE(q) ((q) - 1 > 5 ? 5 : (q) - 1 < 1 ? 1 : (q) - 1)
+#define ERK(id, al, s_, q_, p_, doc_)                                                              \
+    {.name = #id, .alias = al, .engine = CL_ENGINE_ARKODE_ERK, .arkode_table = id, .q = q_, .p = p_,  \
+     .stages = s_, .dense_degree = ERK_DENSE(q_), .caps = ERK_CAPS(p_), .doc = doc_}
+#define TABLE(nm, tab_, q_, p_, s_, doc_)                                                          \
+    {.name = nm, .engine = CL_ENGINE_ARKODE_ERK, .arkode_table = -1, .tab = &tab_, .q = q_, .p = p_,  \
+     .stages = s_, .dense_degree = ERK_DENSE(q_), .caps = ERK_CAPS(p_), .doc = doc_}
+/* CVODE: adaptive only, variable order up to q, interpolant of the current order, root finder. */
+#define CVODE_CAPS                                                                                 \
+    (CL_CAP(CL_CAP_ADAPTIVE) | CL_CAP(CL_CAP_CROSSINGS) | CL_CAP(CL_CAP_ROOT_FINDING) |           \
+     CL_CAP(CL_CAP_MULTISTEP))
+#define CVODE(nm, al, lmm_, q_, caps_, doc_)                                                       \
+    {.name = nm, .alias = al, .engine = CL_ENGINE_CVODE, .arkode_table = -1, .lmm = lmm_, .q = q_,   \
+     .dense_degree = q_, .caps = caps_, .doc = doc_}
+/* GSL: no dense output, no root finder (crossings by step-end sign changes). */
+#define GSL_ONESTEP_CAPS (CL_CAP(CL_CAP_ADAPTIVE) | CL_CAP(CL_CAP_FIXED_STEP) | CL_CAP(CL_CAP_CROSSINGS))
+#define GSL(nm, al, v, q_, p_, s_, caps_, doc_)                                                    \
+    {.name = nm, .alias = al, .engine = CL_ENGINE_GSL, .arkode_table = -1, .gsl = v, .q = q_, .p = p_, \
+     .stages = s_, .caps = caps_, .doc = doc_}
 
-/* name, alias, engine, ARKODE table id, custom table, CVODE lmm, q, p, stages, doc */
 const struct cl_method cl_methods[] = {
-    {"euler", NULL, CL_ENGINE_ARKODE_ERK, -1, &euler, 0, 1, 0, 1, "forward Euler (fixed step)"},
-    {"heun", NULL, CL_ENGINE_ARKODE_ERK, -1, &heun, 0, 2, 0, 2,
-     "Heun's method, the thesis's RK2 (fixed step)"},
-    {"rk4", NULL, CL_ENGINE_ARKODE_ERK, -1, &rk4, 0, 4, 0, 4, "classical Runge-Kutta (fixed step)"},
-    {"dop853", NULL, CL_ENGINE_ARKODE_ERK, -1, &dop853, 0, 8, 5, 12,
-     "Dormand-Prince 8(5), Hairer's DOP853 coefficients, scipy's DOP853"},
-    {"pd87", NULL, CL_ENGINE_ARKODE_ERK, -1, &pd87, 0, 8, 7, 13,
-     "Prince-Dormand 8(7) in ARKODE (GSL rk8pd's coefficients; 7th-order embedding)"},
-    {"vern98", NULL, CL_ENGINE_ARKODE_ERK, -1, &vern98, 0, 9, 8, 16,
-     "Verner's most efficient 9(8) in ARKODE (16 stages; 8th-order embedding)"},
+    TABLE("euler", euler, 1, 0, 1, "forward Euler (fixed step)"),
+    TABLE("heun", heun, 2, 0, 2, "Heun's method, the thesis's RK2 (fixed step)"),
+    TABLE("rk4", rk4, 4, 0, 4, "classical Runge-Kutta (fixed step)"),
+    TABLE("dop853", dop853, 8, 5, 12, "Dormand-Prince 8(5), Hairer's DOP853 coefficients, scipy's DOP853"),
+    TABLE("pd87", pd87, 8, 7, 13, "Prince-Dormand 8(7) in ARKODE (GSL rk8pd's coefficients; 7th-order embedding)"),
+    TABLE("vern98", vern98, 9, 8, 16, "Verner's most efficient 9(8) in ARKODE (16 stages; 8th-order embedding)"),
     ERK(ARKODE_HEUN_EULER_2_1_2, "heun_euler", 2, 2, 1, "Heun-Euler 2(1)"),
     ERK(ARKODE_BOGACKI_SHAMPINE_4_2_3, "bs32", 4, 3, 2, "Bogacki-Shampine 3(2), scipy's RK23"),
     ERK(ARKODE_ARK324L2SA_ERK_4_2_3, "ark324", 4, 3, 2, "Kennedy-Carpenter ARK3(2)4L[2]SA, explicit part"),
@@ -322,20 +337,38 @@ const struct cl_method cl_methods[] = {
     ERK(ARKODE_KNOTH_WOLKE_3_3, "knoth_wolke3", 3, 3, 0, "Knoth-Wolke 3 (fixed step)"),
     ERK(ARKODE_ARK437L2SA_ERK_7_3_4, "ark437", 7, 4, 3, "Kennedy-Carpenter ARK4(3)7L[2]SA, explicit part"),
     ERK(ARKODE_ARK548L2SAb_ERK_8_4_5, "ark548b", 8, 5, 4, "Kennedy-Carpenter ARK5(4)8L[2]SAb, explicit part"),
-    {"cvode_adams", "adams", CL_ENGINE_CVODE, -1, NULL, CV_ADAMS, 12, 0, 0,
-     "CVODE Adams-Moulton, orders 1-12, fixed-point iteration (non-stiff)"},
-    {"cvode_bdf", "bdf", CL_ENGINE_CVODE, -1, NULL, CV_BDF, 5, 0, 0,
-     "CVODE BDF, orders 1-5, Newton with dense direct solver and analytic Jacobian (stiff)"},
-    {"gsl_rk8pd", "rk8pd", CL_ENGINE_GSL, -1, NULL, 0, 8, 7, 13,
-     "GSL odeiv2 Prince-Dormand 8(7) (GSL's own stepping; outputs exact, no dense output)"},
-    {"gsl_rkck", "rkck", CL_ENGINE_GSL, -1, NULL, 1, 5, 4, 6, "GSL odeiv2 Cash-Karp 5(4)"},
-    {"gsl_rkf45", "rkf45", CL_ENGINE_GSL, -1, NULL, 2, 5, 4, 6, "GSL odeiv2 Runge-Kutta-Fehlberg 4(5)"},
-    {"gsl_rk4", NULL, CL_ENGINE_GSL, -1, NULL, 3, 4, 0, 4,
-     "GSL odeiv2 classical RK4 (fixed step; adaptive via GSL's step doubling)"},
-    {"gsl_msadams", "msadams", CL_ENGINE_GSL, -1, NULL, 4, 12, 0, 0,
-     "GSL odeiv2 variable-order Adams (orders 1-12, functional iteration)"},
-    {NULL, NULL, 0, -1, NULL, 0, 0, 0, 0, NULL},
+    CVODE("cvode_adams", "adams", CL_CVODE_ADAMS, 12, CVODE_CAPS,
+          "CVODE Adams-Moulton, orders 1-12, fixed-point iteration (non-stiff)"),
+    CVODE("cvode_bdf", "bdf", CL_CVODE_BDF, 5, CVODE_CAPS | CL_CAP(CL_CAP_JACOBIAN),
+          "CVODE BDF, orders 1-5, Newton with dense direct solver and analytic Jacobian (stiff)"),
+    GSL("gsl_rk8pd", "rk8pd", CL_GSL_RK8PD, 8, 7, 13, GSL_ONESTEP_CAPS,
+        "GSL odeiv2 Prince-Dormand 8(7) (GSL's own stepping; outputs exact, no dense output)"),
+    GSL("gsl_rkck", "rkck", CL_GSL_RKCK, 5, 4, 6, GSL_ONESTEP_CAPS, "GSL odeiv2 Cash-Karp 5(4)"),
+    GSL("gsl_rkf45", "rkf45", CL_GSL_RKF45, 5, 4, 6, GSL_ONESTEP_CAPS, "GSL odeiv2 Runge-Kutta-Fehlberg 4(5)"),
+    GSL("gsl_rk4", NULL, CL_GSL_RK4, 4, 0, 4, GSL_ONESTEP_CAPS,
+        "GSL odeiv2 classical RK4 (fixed step; adaptive via GSL's step doubling)"),
+    /* through GSL's driver: adaptive only, no crossings */
+    GSL("gsl_msadams", "msadams", CL_GSL_MSADAMS, 12, 0, 0, CL_CAP(CL_CAP_ADAPTIVE) | CL_CAP(CL_CAP_MULTISTEP),
+        "GSL odeiv2 variable-order Adams (orders 1-12, functional iteration)"),
+    {.name = NULL},
 };
+
+int cl_method_can(const struct cl_method *m, enum cl_method_cap cap)
+{
+    switch (cap) {
+    case CL_CAP_EMBEDDED:
+        return m->p > 0;
+    case CL_CAP_DENSE_OUTPUT:
+        return m->dense_degree > 0;
+    default:
+        return (m->caps & CL_CAP(cap)) != 0;
+    }
+}
+
+int cl_method_exact_default(const struct cl_method *m, int fixed_step)
+{
+    return fixed_step || !cl_method_can(m, CL_CAP_DENSE_OUTPUT) || m->dense_degree < m->q - 1;
+}
 
 int cl_sundials_has_false_fsal_bug(void)
 {

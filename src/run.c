@@ -75,10 +75,7 @@ static int want_exact(const struct cl_scene *sc)
     if (strcmp(sc->outputs, "interpolate") == 0) {
         return 0;
     }
-    if (sc->dt > 0.0) {
-        return 1;
-    }
-    return sc->meth->engine == CL_ENGINE_ARKODE_ERK && sc->meth->q - 1 > 5;
+    return cl_method_exact_default(sc->meth, sc->dt > 0.0);
 }
 
 enum cl_status cl_run_integrate(struct cl_model *m, const struct cl_method *meth,
@@ -910,7 +907,7 @@ static enum cl_status write_analysis_attrs(struct cl_h5 *h, const struct cl_scen
             cl_h5_attr_long(h, obj, "duplicates_dropped", r->duplicates, e) != CL_OK ||
             cl_h5_attr_long(h, obj, "direction_breaks", r->direction_breaks, e) != CL_OK ||
             cl_h5_attr_long(h, obj, "tangencies_rejected", r->stats.grazing, e) != CL_OK ||
-            (sc->meth->engine == CL_ENGINE_GSL &&
+            (!cl_method_can(sc->meth, CL_CAP_ROOT_FINDING) &&
              cl_h5_attr_long(h, obj, "steps_that_may_hide_a_pair", r->stats.suspect, e) != CL_OK) ||
             cl_h5_attr_string(h, obj, "accuracy",
                               "each crossing re-integrated from the exact start of its step to the root "

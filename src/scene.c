@@ -1097,12 +1097,12 @@ static enum cl_status scene_parse(struct cl_scene *sc, const char *path, const c
                           where(sc, r.ent[id].line, wb, sizeof wb), sc->dt);
         goto fail;
     }
-    if (sc->meth->engine == CL_ENGINE_ARKODE_ERK && sc->meth->p == 0 && sc->dt == 0.0) {
+    if (!cl_method_can(sc->meth, CL_CAP_ADAPTIVE) && sc->dt == 0.0) {
         st = cl_error_set(e, CL_ERR_SCENE, "%s: integrator.dt: method %s is fixed-step only (no embedded error estimate) (expected integrator.dt > 0)",
                           where(sc, im >= 0 ? r.ent[im].line : -1, wb, sizeof wb), sc->meth->name);
         goto fail;
     }
-    if (sc->meth->engine == CL_ENGINE_CVODE && sc->dt > 0.0) {
+    if (!cl_method_can(sc->meth, CL_CAP_FIXED_STEP) && sc->dt > 0.0) {
         int id = find_entry(r.ent, r.n, "integrator.dt");
         st = cl_error_set(e, CL_ERR_SCENE, "%s: integrator.dt: %s is adaptive only (expected no integrator.dt)",
                           where(sc, r.ent[id].line, wb, sizeof wb), sc->meth->name);

@@ -232,14 +232,14 @@ static void test_orders(void)
 {
     for (int i = 0; cl_methods[i].name; i++) {
         const struct cl_method *m = &cl_methods[i];
-        if (m->engine == CL_ENGINE_CVODE || m->cvode_lmm == 4 /* gsl msadams: multistep */) {
+        if (!cl_method_can(m, CL_CAP_FIXED_STEP)) { /* observed_order takes fixed steps */
             continue;
         }
         double err = 0;
         int n = 0;
         double q = observed_order(m, &err, &n);
         check_abs(q, m->q, 0.2, "%s: observed order (error %.2e at %d steps)", m->name, err, n);
-        if (m->p > 0 && m->engine == CL_ENGINE_ARKODE_ERK) {
+        if (cl_method_can(m, CL_CAP_EMBEDDED) && m->engine == CL_ENGINE_ARKODE_ERK) {
             struct cl_method em;
             struct cl_tableau tab;
             double *store[3];

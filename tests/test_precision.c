@@ -65,7 +65,7 @@ static void test_rates(void)
         /* The rate is asymptotic; before it, the next error term (a higher power of tol) steepens
          * the slope, most for Verner's pair, whose principal error coefficients are minimised
          * (vern98: 1.2): 0.2 below, 0.3 above. CVODE's variable order: 0.3 both ways. */
-        double lo = m->engine == CL_ENGINE_CVODE ? 0.3 : 0.2, hi = 0.3;
+        double lo = cl_method_can(m, CL_CAP_MULTISTEP) ? 0.3 : 0.2, hi = 0.3;
         check_true(slope >= want - lo && slope <= want + hi,
                    "%s: error falls like tol^%.2f (log-log slope %.3f over 1e-5..1e-9, in [-%.1f, +%.1f])",
                    m->name, want, slope, lo, hi);

@@ -1,0 +1,82 @@
+/* engine.h - what the three engines (integrator_*.c) share, internal to them: the state every
+ * engine keeps whatever its library (model, options, surfaces, counters, the first RHS failure,
+ * the current crossing) and the plumbing around it (callback bodies, crossing acceptance, error
+ * messages, counters). engine.c implements it; main.c and the tests do not need it.
+ *
+ * Each engine's state struct begins with a struct cl_engine_base, so a pointer to the state is a
+ * pointer to its base (C11 6.7.2.1) and cl_engine_crossing serves directly as the vtable's
+ * crossing(). */
+#ifndef CL_ENGINE_H
+#define CL_ENGINE_H
+
+#include "chaoslab.h"
+
+struct cl_engine_base {
+    struct cl_model *m;               /* not owned */
+    const struct cl_method *meth;     /* not owned (static table) */
+    struct cl_integrator_opts o;      /* copy; o.surf is the caller's: use surf[] */
+    struct cl_surface surf[CL_MAX_SURFACES]; /* copies of the surfaces of section */
+    int nsurf;                        /* surfaces in use (0: no crossings) */
+    struct cl_rhs_failure fail;       /* the first failure of f in a step (not in Henon steps) */
+    long nrhs0;                       /* m->nrhs at creation */
+    long root_evals;                  /* root-function evaluations by the library's root finder */
+    long ncross;                      /* crossings returned */
+    long grazing;                     /* roots rejected as tangencies */
+    long suspect;                     /* GSL: steps where s' changed sign but s did not */
+    int have_crossing;                /* the last advance stopped at a crossing */
+    struct cl_crossing crossing;      /* that crossing */
+    char solver_msg[512];             /* last message the library reported (SUNDIALS), "" if none */
+};
+
+/* Fill b for integrating m with meth and o: copies the options and up to CL_MAX_SURFACES
+ * surfaces, zeroes the counters, notes m->nrhs. */
+void cl_engine_base_init(struct cl_engine_base *b, struct cl_model *m, const struct cl_method *meth,
+                         const struct cl_integrator_opts *o);
+/* f at (t, y) into f; a failure is kept in b->fail. Returns cl_model_rhs's code (0: ok). */
+int cl_engine_rhs(struct cl_engine_base *b, double t, const double *y, double *f);
+/* The surfaces' root functions at (t, x): g[2k] = a_k . x - c_k (the surface), g[2k+1] = a_k . f
+ * (its time derivative, whose roots split steps so that two crossings inside one step are not
+ * missed). f is not evaluated when every surface is kinematic. Returns cl_model_rhs's code. */
+int cl_engine_surface_roots(struct cl_engine_base *b, double t, const double *x, double *g);
+/* The body of a library's root callback: cl_engine_surface_roots, counted in b->root_evals, a
+ * failure kept in b->fail. Returns cl_model_rhs's code. */
+int cl_engine_roots(struct cl_engine_base *b, double t, const double *x, double *g);
+/* The surface whose crossing SUNDIALS reported in rootinfo (2 root functions per surface), or -1
+ * when only extrema of surface functions were found. */
+int cl_engine_which(const int *rootinfo, int nsurf);
+/* Henon's system for surface S: z = (t, x), dz/ds = (1, f) / (a . f). Returns 0, or -1 when f
+ * fails (kept in *fail unless fail is NULL) or a . f is 0 or not finite. */
+int cl_engine_henon_rhs(struct cl_engine_base *b, const struct cl_surface *S, const double *z, double *dz,
+                        struct cl_rhs_failure *fail);
+/* Move (t, x), a point on the true trajectory near surface k, exactly onto it with one RK4 step of
+ * Henon's system (M. Henon, Physica D 5 (1982) 412): with s = a.x - c as independent variable,
+ * dx/ds = f/s', dt/ds = 1/s', one step of size -s(x). Returns 0, or -1 when s' = 0 or f fails. */
+int cl_engine_henon(struct cl_engine_base *b, int k, double *t, double *x);
+/* The library found a crossing of surface k in direction (+1/-1) at t_root inside a step of size
+ * h, and b->crossing.t, .y hold the point there. Henon-step it onto the surface; when that fails or
+ * moves the time by more than |h| (s' = 0 at the root: a tangency, not a crossing) count it in
+ * b->grazing and return 0; else record it (cl_engine_crossing_record) and return 1. */
+int cl_engine_accept_crossing(struct cl_engine_base *b, int k, int direction, double t_root, double h,
+                              double *t, double *y);
+/* b->crossing.t, .y are on surface k, crossed in direction: set its surface, direction and
+ * residual, count it, make the advance report it, and copy it to (*t, y). */
+void cl_engine_crossing_record(struct cl_engine_base *b, int k, int direction, double *t, double *y);
+/* The vtable's crossing(): 1 and *c filled if the last advance stopped at a crossing. */
+int cl_engine_crossing(void *state, struct cl_crossing *c);
+/* Steps left of integrator.max_steps after taken steps (<= 0: the budget is spent). */
+long cl_engine_steps_left(const struct cl_engine_base *b, long taken);
+/* The "step budget exhausted" error at (t, y) (y NULL: state unknown) with step size h; advice
+ * ends the message ("; raise integrator.max_steps"). */
+enum cl_status cl_engine_budget_error(const struct cl_engine_base *b, double t, double h, const double *y,
+                                      const char *advice, struct cl_error *e);
+/* The error for the RHS failure kept in b->fail or, when none was kept, for an interrupt at (t, y). */
+enum cl_status cl_engine_rhs_error(const struct cl_engine_base *b, double t, const double *y,
+                                   struct cl_error *e);
+/* SUNDIALS error handler (ARKODE's and CVODE's have this signature): keeps the message in
+ * ((struct cl_engine_base *)base)->solver_msg for the error that follows. */
+void cl_engine_errhandler(int code, const char *module, const char *function, char *msg, void *base);
+/* The counters every engine keeps: st zeroed, then rhs_evals (since creation), root_evals,
+ * crossings, grazing, suspect. */
+void cl_engine_stats_base(const struct cl_engine_base *b, struct cl_stats *st);
+
+#endif /* CL_ENGINE_H */
