@@ -339,11 +339,106 @@ static void test_output_modes(void)
                maxerr[0], maxerr[1]);
 }
 
+/* The time where the exact solution of the Fig 2.1 problem crosses y = c in [lo, hi]: bisection
+ * on ln y(x) - ln c = (x^3 - 3x + 2)/3 - ln c, independent of every engine. */
+static double ivp_crossing(double lo, double hi, double c)
+{
+    double glo = (lo * lo * lo - 3 * lo + 2) / 3 - log(c);
+    for (int i = 0; i < 200 && hi - lo > 1e-15; i++) {
+        double mid = 0.5 * (lo + hi), g = (mid * mid * mid - 3 * mid + 2) / 3 - log(c);
+        if ((g > 0) == (glo > 0)) {
+            lo = mid, glo = g;
+        } else {
+            hi = mid;
+        }
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* Every method does what cl_method_can says, no more: its engine refuses fixed steps, adaptive
+ * steps or crossings it cannot do, and where it accepts them, fixed steps are exactly dt and the
+ * one crossing of y = 2.385 is found, in the right direction, on the surface, at the exact
+ * solution's crossing time. On [1.25, 3] y rises through it (x_c ~ 1.83), on [-0.875, 0.875]
+ * it falls (x_c ~ -0.21); s' = y (x^2 - 1) has no zero there, so there is nothing to graze.
+ * Bounds on the time: fixed steps dt = 1/512 (the grid points are binary, so 896 steps exactly):
+ * Euler, the lowest order, has a global error <= (h M / 2L)(exp(L dx) - 1) (M = max |y''| <= 22,
+ * L = max |f_y| <= 2.4 up to x_c on the rising leg): <= 0.03 in y, so <= 5e-3 in x where y' ~ 5.6
+ * (falling leg: <= 3e-3): bound 1e-2. Adaptive at rtol = atol = 1e-8: the global error is a
+ * modest multiple of the tolerance (amplification exp(L dx) <= 4 here), so the time is good to
+ * ~1e-8: bound 1e-6. The Henon step puts the point on the surface to round-off: 1e-12. */
+static void test_capabilities(void)
+{
+    const struct cl_system *sys = cl_registry_system("thesis_ivp");
+    const double c = 2.385, dt = 1.0 / 512;
+    const struct {
+        double x0, x1;
+        int dir;
+    } legs[2] = {{1.25, 3.0, +1}, {-0.875, 0.875, -1}};
+    struct cl_surface S = {.direction = 0};
+    char why[160];
+    check_true(cl_surface_parse(sys, "y = 2.385", &S, why, sizeof why) == 0, "surface y = 2.385 (%s)", why);
+    for (int i = 0; cl_methods[i].name; i++) {
+        const struct cl_method *me = &cl_methods[i];
+        const struct cl_engine *eng = cl_registry_engine(me->engine);
+        for (int mode = 0; mode < 4; mode++) {
+            int fixed = mode & 1, surf = mode >> 1;
+            int can = cl_method_can(me, fixed ? CL_CAP_FIXED_STEP : CL_CAP_ADAPTIVE) &&
+                      (!surf || cl_method_can(me, CL_CAP_CROSSINGS));
+            const char *what = fixed ? (surf ? "fixed steps, crossings" : "fixed steps")
+                                     : (surf ? "adaptive, crossings" : "adaptive");
+            for (int l = 0; l < 2; l++) {
+                struct cl_model md = {0};
+                md.sys = sys;
+                md.neq = 1;
+                struct cl_integrator_opts o = {1e-8, 1e-8, fixed ? dt : 0, 10000000, 1, 0, 0, surf, surf ? &S : NULL};
+                struct cl_error e = {CL_OK, ""};
+                double y0, y = 0, t = 0, tc = NAN, res = NAN;
+                sys->exact(legs[l].x0, &y0, md.p);
+                void *st = eng->create(&md, me, &o, legs[l].x0, &y0, &e);
+                if (!can) {
+                    check_true(st == NULL, "%s cannot do %s: refused (%s)", me->name, what, e.msg);
+                    if (st) {
+                        eng->free(st);
+                    }
+                    break;
+                }
+                if (!check_true(st != NULL, "%s can do %s: accepted (%s)", me->name, what, e.msg)) {
+                    break;
+                }
+                struct cl_crossing cr;
+                int n = 0, dir = 0;
+                enum cl_status rc;
+                while ((rc = eng->advance(st, legs[l].x1, &t, &y, &e)) == CL_OK && eng->crossing(st, &cr)) {
+                    n++;
+                    tc = cr.t, dir = cr.direction, res = cr.residual;
+                }
+                struct cl_stats stats;
+                eng->stats(st, &stats);
+                eng->free(st);
+                check_true(rc == CL_OK && t == legs[l].x1, "%s, %s, x in [%g, %g]: reaches the end (%s)", me->name,
+                           what, legs[l].x0, legs[l].x1, e.msg);
+                if (fixed) {
+                    check_true(stats.steps == 896, "%s, %s: %ld steps of dt = 1/512 over 1.75 (want 896)", me->name,
+                               what, stats.steps);
+                }
+                if (surf) {
+                    double xc = ivp_crossing(legs[l].x0, legs[l].x1, c);
+                    check_true(n == 1 && dir == legs[l].dir, "%s, %s: %d crossing(s) of y = 2.385, direction %+d (want 1, %+d)",
+                               me->name, what, n, dir, legs[l].dir);
+                    check_abs(tc, xc, fixed ? 1e-2 : 1e-6, "%s, %s: crossing time", me->name, what);
+                    check_le(res, 1e-12, "%s, %s: crossing on the surface", me->name, what);
+                }
+            }
+        }
+    }
+}
+
 int main(void)
 {
     test_fsal_detection();
     test_order_conditions();
     test_orders();
     test_output_modes();
+    test_capabilities();
     return check_summary();
 }
