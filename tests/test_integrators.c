@@ -337,6 +337,9 @@ static void test_output_modes(void)
     check_true(maxerr[0] > 10 * maxerr[1],
                "dop853 interpolated outputs are limited by the interpolant (%.1e vs %.1e exact)",
                maxerr[0], maxerr[1]);
+    check_true(cl_method_exact_default(dop, 0) && dop->dense_degree < dop->q - 1,
+               "so outputs are exact by default for dop853: its interpolant (degree %d) is below q - 1 = %d",
+               dop->dense_degree, dop->q - 1);
 }
 
 /* The time where the exact solution of the Fig 2.1 problem crosses y = c in [lo, hi]: bisection
@@ -417,6 +420,11 @@ static void test_capabilities(void)
                 eng->free(st);
                 check_true(rc == CL_OK && t == legs[l].x1, "%s, %s, x in [%g, %g]: reaches the end (%s)", me->name,
                            what, legs[l].x0, legs[l].x1, e.msg);
+                /* BDF is the one method defined with a Newton iteration (its doc), which needs J */
+                int newton = strstr(me->doc, "Newton") != NULL;
+                check_true(cl_method_can(me, CL_CAP_JACOBIAN) == newton && (stats.jac_evals > 0) == newton,
+                           "%s, %s: %ld Jacobian evaluations (Newton iteration: %s)", me->name, what, stats.jac_evals,
+                           newton ? "yes" : "no");
                 if (fixed) {
                     check_true(stats.steps == 896, "%s, %s: %ld steps of dt = 1/512 over 1.75 (want 896)", me->name,
                                what, stats.steps);
