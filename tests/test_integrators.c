@@ -444,20 +444,20 @@ static void test_capabilities(void)
 }
 
 /* A pair of crossings inside one step: y = exp((x - 1)^2 (x + 2)/3) has its minimum 1 at x = 1,
- * so y = 1 + 2.5e-7 is crossed down and up again at 1 -+ 5e-4, both inside the fixed step
- * [1 - 1/1024, 1 + 1/1024] (grid from 0.875 + 1/1024, dt = 1/512). s' = y (x^2 - 1) changes
- * sign at x = 1: a root finder that splits the step there (CL_CAP_ROOT_FINDING) should find both, a
- * step-end sign test finds neither and flags the step (stats.suspect). Methods of order >= 4:
- * their global error at x = 1 (~h^4 = 7e-11) is far below the dip 2.5e-7 (Euler's, ~1e-3, is
- * not). Time bound: the state error ~1e-10 over |y'| = 2 * 5e-4 y gives ~1e-7: 1e-5. */
+ * so y = 1.000625 is crossed down and up again at x ~ 1 -+ 0.025, both inside the fixed step
+ * [1 - 1/32, 1 + 1/32] (grid from 0.90625, dt = 1/16). s' = y (x^2 - 1) changes sign at x = 1:
+ * a root finder that splits the step there (CL_CAP_ROOT_FINDING) finds both, a step-end sign
+ * test finds neither and flags the step (stats.suspect). Methods of order >= 4: their global
+ * error at x = 1 (~h^5 per step, h^4 = 1.5e-5 times a small constant) is well below the dip
+ * 6.25e-4. Time bound: a state error <= 1e-6 over |y'| = 0.05 near the crossings: 2e-5 -> 1e-4. */
 static void test_crossing_pairs(void)
 {
     const struct cl_system *sys = cl_registry_system("thesis_ivp");
-    const double eps = 2.5e-7, x0 = 0.875 + 1.0 / 1024, x1 = x0 + 0.25;
+    const double eps = 6.25e-4, x0 = 0.90625, x1 = x0 + 0.25;
     struct cl_surface S = {.direction = 0};
     char why[160];
-    check_true(cl_surface_parse(sys, "y = 1.00000025", &S, why, sizeof why) == 0, "surface y = 1 + 2.5e-7 (%s)", why);
-    const double want[2] = {ivp_crossing(0.99, 1.0, 1 + eps), ivp_crossing(1.0, 1.01, 1 + eps)};
+    check_true(cl_surface_parse(sys, "y = 1.000625", &S, why, sizeof why) == 0, "surface y = 1.000625 (%s)", why);
+    const double want[2] = {ivp_crossing(0.95, 1.0, 1 + eps), ivp_crossing(1.0, 1.05, 1 + eps)};
     for (int i = 0; cl_methods[i].name; i++) {
         const struct cl_method *me = &cl_methods[i];
         if (!cl_method_can(me, CL_CAP_FIXED_STEP) || !cl_method_can(me, CL_CAP_CROSSINGS) || me->q < 4) {
@@ -467,7 +467,7 @@ static void test_crossing_pairs(void)
         struct cl_model md = {0};
         md.sys = sys;
         md.neq = 1;
-        struct cl_integrator_opts o = {1e-8, 1e-8, 1.0 / 512, 100000, 1, 0, 0, 1, &S};
+        struct cl_integrator_opts o = {1e-8, 1e-8, 1.0 / 16, 100000, 1, 0, 0, 1, &S};
         struct cl_error e = {CL_OK, ""};
         double y0, y = 0, t = 0, tc[2] = {NAN, NAN};
         int dir[2] = {0, 0}, n = 0;
@@ -487,15 +487,10 @@ static void test_crossing_pairs(void)
         eng->stats(st, &stats);
         eng->free(st);
         if (cl_method_can(me, CL_CAP_ROOT_FINDING)) {
-            /* Known defect, not of this test: after the first crossing ERKStep 6.4.1 stops with
-             * ARK_ILL_INPUT ("Root found at and very near t"), so the second (want[1]) is not
-             * reached yet. Only the first is required until that is fixed. */
-            check_true(n >= 1 && dir[0] == -1,
-                       "%s: a root finder finds the first crossing of a pair inside one step (%d found)", me->name, n);
-            check_abs(tc[0], want[0], 1e-5, "%s: the first (down)", me->name);
-            if (n == 2) {
-                check_abs(tc[1], want[1], 1e-5, "%s: the second (up)", me->name);
-            }
+            check_true(n == 2 && dir[0] == -1 && dir[1] == 1,
+                       "%s: a root finder finds both crossings of a pair inside one step (%d found)", me->name, n);
+            check_abs(tc[0], want[0], 1e-4, "%s: the first (down)", me->name);
+            check_abs(tc[1], want[1], 1e-4, "%s: the second (up)", me->name);
         } else {
             check_true(n == 0 && stats.suspect >= 1,
                        "%s: a step-end sign test misses the pair (%d found) and flags the step (%ld suspect)",
