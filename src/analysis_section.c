@@ -34,7 +34,7 @@ static enum cl_status crossing_attrs(struct cl_h5 *h, const char *obj, const str
         cl_h5_attr_long(h, obj, "duplicates_dropped", r->duplicates, e) != CL_OK ||
         cl_h5_attr_long(h, obj, "direction_breaks", r->direction_breaks, e) != CL_OK ||
         cl_h5_attr_long(h, obj, "tangencies_rejected", r->stats.grazing, e) != CL_OK ||
-        (sc->meth->engine == CL_ENGINE_GSL &&
+        (!cl_method_can(sc->meth, CL_CAP_ROOT_FINDING) &&
          cl_h5_attr_long(h, obj, "steps_that_may_hide_a_pair", r->stats.suspect, e) != CL_OK) ||
         cl_h5_attr_string(h, obj, "accuracy",
                           "each crossing re-integrated from the exact start of its step to the root "

@@ -123,7 +123,8 @@ int cl_cli_precision(int argc, char **argv)
             free(res);
             return 2;
         }
-        int fixed = me->p == 0 && me->engine != CL_ENGINE_CVODE && !(me->engine == CL_ENGINE_GSL && me->cvode_lmm == 4);
+        /* a method without an error estimate of its own is studied at fixed steps */
+        int fixed = cl_method_can(me, CL_CAP_FIXED_STEP) && !cl_method_can(me, CL_CAP_EMBEDDED);
         for (int j = 0; j < (fixed ? nd : nt) && po->nruns < CL_PRECISION_MAX; j++) {
             char why[128];
             double v;

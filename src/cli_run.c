@@ -146,7 +146,7 @@ int cl_cli_run(int argc, char **argv)
                    r.members, r.threads, r.threads == 1 ? "" : "s");
         }
         printf("  method    %s (%s, order %d", m->name, cl_registry_engine_name(m->engine), m->q);
-        if (m->p > 0) {
+        if (cl_method_can(m, CL_CAP_EMBEDDED)) {
             printf("(%d)", m->p);
         }
         if (m->stages > 0) {
@@ -173,7 +173,7 @@ int cl_cli_run(int argc, char **argv)
             }
             printf("\n            max |surface(x)| = %.1e after refinement; %ld duplicates dropped, %ld direction breaks, "
                    "%ld tangencies rejected\n", r.max_residual, r.duplicates, r.direction_breaks, r.stats.grazing);
-            if (sc->meth->engine == CL_ENGINE_GSL) {
+            if (!cl_method_can(sc->meth, CL_CAP_ROOT_FINDING)) {
                 printf("            GSL: crossings by step-end sign changes; %ld steps had an extremum of the surface function\n"
                        "            without a sign change and may hide a pair of crossings (ARKODE methods split such steps)\n",
                        r.stats.suspect);

@@ -106,8 +106,7 @@ static int list_all(void)
         printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %s\n", m->name, m->alias ? m->alias : "-",
                cl_registry_engine_name(m->engine), q, m->engine == CL_ENGINE_CVODE ? "-" : p,
                m->engine == CL_ENGINE_CVODE ? "-" : st,
-               m->engine == CL_ENGINE_CVODE || (m->engine == CL_ENGINE_GSL && m->cvode_lmm == 4) ? "adaptive"
-               : m->p > 0 || m->engine == CL_ENGINE_GSL ? "both" : "fixed",
+               !cl_method_can(m, CL_CAP_FIXED_STEP) ? "adaptive" : cl_method_can(m, CL_CAP_ADAPTIVE) ? "both" : "fixed",
                m->doc);
     }
     printf("  (\"both\": adaptive with rtol/atol, or fixed with integrator.dt. Tables affected by the\n"

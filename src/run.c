@@ -20,10 +20,7 @@ static int want_exact(const struct cl_scene *sc)
     if (strcmp(sc->outputs, "interpolate") == 0) {
         return 0;
     }
-    if (sc->dt > 0.0) {
-        return 1;
-    }
-    return sc->meth->engine == CL_ENGINE_ARKODE_ERK && sc->meth->q - 1 > 5;
+    return cl_method_exact_default(sc->meth, sc->dt > 0.0);
 }
 
 enum cl_status cl_run_integrate(struct cl_model *m, const struct cl_method *meth,

@@ -232,14 +232,14 @@ static void test_orders(void)
 {
     for (int i = 0; cl_methods[i].name; i++) {
         const struct cl_method *m = &cl_methods[i];
-        if (m->engine == CL_ENGINE_CVODE || m->cvode_lmm == 4 /* gsl msadams: multistep */) {
+        if (!cl_method_can(m, CL_CAP_FIXED_STEP)) { /* observed_order takes fixed steps */
             continue;
         }
         double err = 0;
         int n = 0;
         double q = observed_order(m, &err, &n);
         check_abs(q, m->q, 0.2, "%s: observed order (error %.2e at %d steps)", m->name, err, n);
-        if (m->p > 0 && m->engine == CL_ENGINE_ARKODE_ERK) {
+        if (cl_method_can(m, CL_CAP_EMBEDDED) && m->engine == CL_ENGINE_ARKODE_ERK) {
             struct cl_method em;
             struct cl_tableau tab;
             double *store[3];
@@ -337,6 +337,166 @@ static void test_output_modes(void)
     check_true(maxerr[0] > 10 * maxerr[1],
                "dop853 interpolated outputs are limited by the interpolant (%.1e vs %.1e exact)",
                maxerr[0], maxerr[1]);
+    check_true(cl_method_exact_default(dop, 0) && dop->dense_degree < dop->q - 1,
+               "so outputs are exact by default for dop853: its interpolant (degree %d) is below q - 1 = %d",
+               dop->dense_degree, dop->q - 1);
+}
+
+/* The time where the exact solution of the Fig 2.1 problem crosses y = c in [lo, hi]: bisection
+ * on ln y(x) - ln c = (x^3 - 3x + 2)/3 - ln c, independent of every engine. */
+static double ivp_crossing(double lo, double hi, double c)
+{
+    double glo = (lo * lo * lo - 3 * lo + 2) / 3 - log(c);
+    for (int i = 0; i < 200 && hi - lo > 1e-15; i++) {
+        double mid = 0.5 * (lo + hi), g = (mid * mid * mid - 3 * mid + 2) / 3 - log(c);
+        if ((g > 0) == (glo > 0)) {
+            lo = mid, glo = g;
+        } else {
+            hi = mid;
+        }
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* Every method does what cl_method_can says, no more: its engine refuses fixed steps, adaptive
+ * steps or crossings it cannot do, and where it accepts them, fixed steps are exactly dt and the
+ * one crossing of y = 2.385 is found, in the right direction, on the surface, at the exact
+ * solution's crossing time. On [1.25, 3] y rises through it (x_c ~ 1.83), on [-0.875, 0.875]
+ * it falls (x_c ~ -0.21); s' = y (x^2 - 1) has no zero there, so there is nothing to graze.
+ * Bounds on the time: fixed steps dt = 1/512 (the grid points are binary, so 896 steps exactly):
+ * Euler, the lowest order, has a global error <= (h M / 2L)(exp(L dx) - 1) (M = max |y''| <= 22,
+ * L = max |f_y| <= 2.4 up to x_c on the rising leg): <= 0.03 in y, so <= 5e-3 in x where y' ~ 5.6
+ * (falling leg: <= 3e-3): bound 1e-2. Adaptive at rtol = atol = 1e-8: the global error is a
+ * modest multiple of the tolerance (amplification exp(L dx) <= 4 here), so the time is good to
+ * ~1e-8: bound 1e-6. The Henon step puts the point on the surface to round-off: 1e-12. */
+static void test_capabilities(void)
+{
+    const struct cl_system *sys = cl_registry_system("thesis_ivp");
+    const double c = 2.385, dt = 1.0 / 512;
+    const struct {
+        double x0, x1;
+        int dir;
+    } legs[2] = {{1.25, 3.0, +1}, {-0.875, 0.875, -1}};
+    struct cl_surface S = {.direction = 0};
+    char why[160] = "";
+    check_true(cl_surface_parse(sys, "y = 2.385", &S, why, sizeof why) == 0, "surface y = 2.385 (%s)", why);
+    for (int i = 0; cl_methods[i].name; i++) {
+        const struct cl_method *me = &cl_methods[i];
+        const struct cl_engine *eng = cl_registry_engine(me->engine);
+        for (int mode = 0; mode < 4; mode++) {
+            int fixed = mode & 1, surf = mode >> 1;
+            int can = cl_method_can(me, fixed ? CL_CAP_FIXED_STEP : CL_CAP_ADAPTIVE) &&
+                      (!surf || cl_method_can(me, CL_CAP_CROSSINGS));
+            const char *what = fixed ? (surf ? "fixed steps, crossings" : "fixed steps")
+                                     : (surf ? "adaptive, crossings" : "adaptive");
+            for (int l = 0; l < 2; l++) {
+                struct cl_model md = {0};
+                md.sys = sys;
+                md.neq = 1;
+                struct cl_integrator_opts o = {1e-8, 1e-8, fixed ? dt : 0, 10000000, 1, 0, 0, surf, surf ? &S : NULL};
+                struct cl_error e = {CL_OK, ""};
+                double y0, y = 0, t = 0, tc = NAN, res = NAN;
+                sys->exact(legs[l].x0, &y0, md.p, sys->ctx);
+                void *st = eng->create(&md, me, &o, legs[l].x0, &y0, &e);
+                if (!can) {
+                    check_true(st == NULL, "%s cannot do %s: refused (%s)", me->name, what, e.msg);
+                    if (st) {
+                        eng->free(st);
+                    }
+                    break;
+                }
+                if (!check_true(st != NULL, "%s can do %s: accepted (%s)", me->name, what, e.msg)) {
+                    break;
+                }
+                struct cl_crossing cr;
+                int n = 0, dir = 0;
+                enum cl_status rc;
+                while ((rc = eng->advance(st, legs[l].x1, &t, &y, &e)) == CL_OK && eng->crossing(st, &cr)) {
+                    n++;
+                    tc = cr.t, dir = cr.direction, res = cr.residual;
+                }
+                struct cl_stats stats;
+                eng->stats(st, &stats);
+                eng->free(st);
+                check_true(rc == CL_OK && t == legs[l].x1, "%s, %s, x in [%g, %g]: reaches the end (%s)", me->name,
+                           what, legs[l].x0, legs[l].x1, e.msg);
+                /* BDF is the one method defined with a Newton iteration (its doc), which needs J */
+                int newton = strstr(me->doc, "Newton") != NULL;
+                check_true(cl_method_can(me, CL_CAP_JACOBIAN) == newton && (stats.jac_evals > 0) == newton,
+                           "%s, %s: %ld Jacobian evaluations (Newton iteration: %s)", me->name, what, stats.jac_evals,
+                           newton ? "yes" : "no");
+                check_true((stats.root_evals > 0) == (surf && cl_method_can(me, CL_CAP_ROOT_FINDING)),
+                           "%s, %s: %ld root-function evaluations by a root finder", me->name, what, stats.root_evals);
+                if (fixed) {
+                    check_true(stats.steps == 896, "%s, %s: %ld steps of dt = 1/512 over 1.75 (want 896)", me->name,
+                               what, stats.steps);
+                }
+                if (surf) {
+                    double xc = ivp_crossing(legs[l].x0, legs[l].x1, c);
+                    check_true(n == 1 && dir == legs[l].dir, "%s, %s: %d crossing(s) of y = 2.385, direction %+d (want 1, %+d)",
+                               me->name, what, n, dir, legs[l].dir);
+                    check_abs(tc, xc, fixed ? 1e-2 : 1e-6, "%s, %s: crossing time", me->name, what);
+                    check_le(res, 1e-12, "%s, %s: crossing on the surface", me->name, what);
+                }
+            }
+        }
+    }
+}
+
+/* A pair of crossings inside one step: y = exp((x - 1)^2 (x + 2)/3) has its minimum 1 at x = 1,
+ * so y = 1.000625 is crossed down and up again at x ~ 1 -+ 0.025, both inside the fixed step
+ * [1 - 1/32, 1 + 1/32] (grid from 0.90625, dt = 1/16). s' = y (x^2 - 1) changes sign at x = 1:
+ * a root finder that splits the step there (CL_CAP_ROOT_FINDING) finds both, a step-end sign
+ * test finds neither and flags the step (stats.suspect). Methods of order >= 4: their global
+ * error at x = 1 (~h^5 per step, h^4 = 1.5e-5 times a small constant) is well below the dip
+ * 6.25e-4. Time bound: a state error <= 1e-6 over |y'| = 0.05 near the crossings: 2e-5 -> 1e-4. */
+static void test_crossing_pairs(void)
+{
+    const struct cl_system *sys = cl_registry_system("thesis_ivp");
+    const double eps = 6.25e-4, x0 = 0.90625, x1 = x0 + 0.25;
+    struct cl_surface S = {.direction = 0};
+    char why[160] = "";
+    check_true(cl_surface_parse(sys, "y = 1.000625", &S, why, sizeof why) == 0, "surface y = 1.000625 (%s)", why);
+    const double want[2] = {ivp_crossing(0.95, 1.0, 1 + eps), ivp_crossing(1.0, 1.05, 1 + eps)};
+    for (int i = 0; cl_methods[i].name; i++) {
+        const struct cl_method *me = &cl_methods[i];
+        if (!cl_method_can(me, CL_CAP_FIXED_STEP) || !cl_method_can(me, CL_CAP_CROSSINGS) || me->q < 4) {
+            continue;
+        }
+        const struct cl_engine *eng = cl_registry_engine(me->engine);
+        struct cl_model md = {0};
+        md.sys = sys;
+        md.neq = 1;
+        struct cl_integrator_opts o = {1e-8, 1e-8, 1.0 / 16, 100000, 1, 0, 0, 1, &S};
+        struct cl_error e = {CL_OK, ""};
+        double y0, y = 0, t = 0, tc[2] = {NAN, NAN};
+        int dir[2] = {0, 0}, n = 0;
+        sys->exact(x0, &y0, md.p, sys->ctx);
+        void *st = eng->create(&md, me, &o, x0, &y0, &e);
+        if (!check_true(st != NULL, "%s: created (%s)", me->name, e.msg)) {
+            continue;
+        }
+        struct cl_crossing cr;
+        while (eng->advance(st, x1, &t, &y, &e) == CL_OK && eng->crossing(st, &cr)) {
+            if (n < 2) {
+                tc[n] = cr.t, dir[n] = cr.direction;
+            }
+            n++;
+        }
+        struct cl_stats stats;
+        eng->stats(st, &stats);
+        eng->free(st);
+        if (cl_method_can(me, CL_CAP_ROOT_FINDING)) {
+            check_true(n == 2 && dir[0] == -1 && dir[1] == 1,
+                       "%s: a root finder finds both crossings of a pair inside one step (%d found)", me->name, n);
+            check_abs(tc[0], want[0], 1e-4, "%s: the first (down)", me->name);
+            check_abs(tc[1], want[1], 1e-4, "%s: the second (up)", me->name);
+        } else {
+            check_true(n == 0 && stats.suspect >= 1,
+                       "%s: a step-end sign test misses the pair (%d found) and flags the step (%ld suspect)",
+                       me->name, n, stats.suspect);
+        }
+    }
 }
 
 int main(void)
@@ -345,5 +505,7 @@ int main(void)
     test_order_conditions();
     test_orders();
     test_output_modes();
+    test_capabilities();
+    test_crossing_pairs();
     return check_summary();
 }
