@@ -262,8 +262,15 @@ static enum cl_status erk_advance(void *p, double tout, double *t, double *y, st
     long nst = 0;
     ERKStepGetNumSteps(s->mem, &nst);
     long left = cl_engine_steps_left(&s->b, nst);
-    if (left <= 0) {
-        left = 1; /* let ERKStep report ARK_TOO_MUCH_WORK with its context */
+    if (left <= 0) { /* the budget is spent: not one step more (ERKStep's limit is per call) */
+        double tcur = 0, h = 0;
+        ERKStepGetCurrentTime(s->mem, &tcur);
+        ERKStepGetCurrentStep(s->mem, &h);
+        ERKStepGetDky(s->mem, tcur, 0, s->y);
+        *t = tcur;
+        return cl_engine_budget_error(&s->b, tcur, h, cl_nvector_data(s->y),
+                                      "; if that step is tiny for this problem it is stiff for an explicit method: "
+                                      "try integrator.method = cvode_bdf (or raise integrator.max_steps)", e);
     }
     ERKStepSetMaxNumSteps(s->mem, left);
     sunrealtype tret = 0;

@@ -182,7 +182,19 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
     long nst = 0;
     CVodeGetNumSteps(s->mem, &nst);
     long left = cl_engine_steps_left(&s->b, nst);
-    CVodeSetMaxNumSteps(s->mem, left > 0 ? left : 1);
+    if (left <= 0) { /* the budget is spent: not one step more (CVODE's limit is per call) */
+        double tcur = 0, h = 0;
+        N_Vector yc = NULL;
+        CVodeGetCurrentTime(s->mem, &tcur);
+        CVodeGetCurrentStep(s->mem, &h);
+        CVodeGetCurrentState(s->mem, &yc);
+        *t = tcur;
+        return cl_engine_budget_error(&s->b, tcur, h, yc ? NV_DATA_S(yc) : NULL,
+                                      s->A ? "; raise integrator.max_steps"
+                                           : "; if that step is tiny the problem is stiff: try integrator.method = cvode_bdf",
+                                      e);
+    }
+    CVodeSetMaxNumSteps(s->mem, left);
     sunrealtype tret = 0;
     int flag;
     s->b.have_crossing = 0;

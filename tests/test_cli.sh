@@ -122,5 +122,22 @@ done
 "$CL" list | grep -q "ARKODE_VERNER_8_5_6" && pass "list shows the ARKODE tables" || fail "list lacks tables"
 "$CL" --version | grep -q "SUNDIALS 6" && pass "--version names the libraries" || fail "--version lacks libraries"
 
+# integrator.max_steps holds over the whole run even when every output takes one step (Heun,
+# dt = the output spacing): 10 steps, then exit 1 with the partial file, for each engine's way of
+# stepping (ERKStep fixed, CVODE adaptive with outputs 0.04 s apart, GSL fixed).
+for m in "heun" "cvode_adams --set integrator.dt=0" "gsl_rk4"; do
+    # shellcheck disable=SC2086
+    "$CL" run "$SRC/../data/scenes/fig2_4_heun.ini" -o "$W/budget.h5" --quiet --set integrator.max_steps=10 \
+        --set integrator.method=$m > "$W/stdout" 2>&1
+    rc=$?
+    steps=$("$CL" info "$W/budget.incomplete.h5" --attr steps 2>/dev/null)
+    if [ $rc -eq 1 ] && grep -q "max_steps = 10 steps taken" "$W/stdout" && [ "$steps" -le 10 ]; then
+        pass "max_steps = 10 stops the run after $steps steps ($m)"
+    else
+        fail "max_steps = 10 with $m: rc $rc, $steps steps, $(cat "$W/stdout")"
+    fi
+    rm -f "$W/budget.incomplete.h5"
+done
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]
