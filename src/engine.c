@@ -5,7 +5,7 @@
  * Why two root functions per surface: a step-end sign test misses a pair of crossings inside
  * one step (s dips through zero and back). Between two such crossings s has an extremum, where
  * s' = a . f changes sign; making s' a root function splits the step there, so each part holds
- * at most one sign change of s (NOTES-SUNDIALS §3: 531 of 531 crossings instead of 525). */
+ * at most one sign change of s (docs/sections.md, "Root functions": 531 of 531 crossings instead of 525). */
 #include "engine.h"
 
 #include <math.h>

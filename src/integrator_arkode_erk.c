@@ -3,7 +3,7 @@
  * Every table goes through cl_tableau_fsal_fix (the SUNDIALS 6.4.1 false-FSAL bug, methods.c).
  * Outputs: either ERKStep's Hermite interpolant at the maximum degree min(q-1, 5), or, with
  * exact outputs, a stop time at every output and Hermite degree 3 (degrees 4-5 cost extra RHS
- * evaluations that the stop time makes useless; NOTES-SUNDIALS §2). */
+ * evaluations that the stop time makes useless; docs/accuracy.md, "Outputs"). */
 #include "chaoslab.h"
 #include "engine.h"
 
@@ -197,7 +197,7 @@ fail:
 
 /* Put a root ERKStep reported onto the true trajectory: re-integrate from the exact start of
  * the step that holds it (y_n from the interpolant at tau = -1, exact) to t_root with a second
- * ERKStep and a stop time, then one Henon step onto the surface (NOTES-SUNDIALS §3, recipe B:
+ * ERKStep and a stop time, then one Henon step onto the surface (docs/sections.md, "Refining the root state":
  * crossings to 1e-15..1e-12 instead of the interpolant's 1e-10..4e-8). This puts the root's
  * state in s->b.crossing, and the size of the step that holds it in *hp. */
 static enum cl_status refine(struct erk *s, double troot, double *hp, struct cl_error *e)

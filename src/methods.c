@@ -3,7 +3,7 @@
  * DOP853, Prince-Dormand 8(7), Verner 9(8)), CVODE's Adams and BDF, and GSL's odeiv2 steppers,
  * each with its capabilities (cl_method_can). Also the SUNDIALS 6.4.1 false-FSAL workaround.
  *
- * False FSAL (NOTES-SUNDIALS §0.1): ERKStep before 6.7.0 treats every table with c[s-1] = 1 as
+ * False FSAL (docs/accuracy.md, "SUNDIALS 6.4.1 and first-same-as-last"): ERKStep before 6.7.0 treats every table with c[s-1] = 1 as
  * first-same-as-last and reuses the last stage's f as f(y_{n+1}), which is wrong unless
  * A[s-1][:] = b; the order drops (DOP853 8 -> 5, RK4 4 -> 3). The fix appends one genuine
  * FSAL stage (A[s][:] = b, c[s] = 1, b[s] = d[s] = 0): exact also for time-dependent f and at
@@ -38,7 +38,7 @@ static const struct cl_tableau rk4 = {4, 4, 0, rk4_c, rk4_A, rk4_b, NULL};
  * ODEs I, 2nd ed., §II.10; dop853.f). 12 stages; embedding d = b - E5 of order 5. Hairer's code
  * combines the 5th- and 3rd-order estimates as err5^2 / sqrt(err5^2 + 0.01 err3^2); ARKODE takes
  * one embedding and treats it as order p = 5, so its controller sees a pessimistic estimate and
- * takes more, smaller steps than dop853.f at the same tolerance (NOTES-SUNDIALS §2: ~3.6x an
+ * takes more, smaller steps than dop853.f at the same tolerance (docs/accuracy.md, "DOP853's single embedding": ~3.6x an
  * 8(7) pair), and the solution is more accurate than the tolerance asks. */
 #define DOP853_S 12
 static const double dop853_c[DOP853_S] = {

@@ -2,7 +2,7 @@
  *
  * At n = 4 the serial vector's per-call overhead and the store->load chain of its in-place fused
  * LinearCombination (z may alias an X[i], so every sum goes through memory) cost as much as the
- * arithmetic (NOTES-OVERHEAD §1-§2). Here the data sits right behind the content struct, and the
+ * arithmetic (docs/performance.md, "Small vectors"). Here the data sits right behind the content struct, and the
  * hot operations (linear combination, linear sum, scale, const, prod, div, abs, inv, addconst,
  * min, max norm, WRMS norm) have the length fixed at compile time for n = 4, 5, 8, 12, 16, 20
  * (state, state + work, 1..4 tangent vectors); other lengths and the cold operations use loops

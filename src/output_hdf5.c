@@ -2,7 +2,7 @@
  * with run length), string and number attributes, and the readers behind `dump` and `info`.
  * Every dataset carries the attributes "columns" and "units" (space-separated, one word per
  * column) and "description". Files use the 1.8 format or later so attributes may exceed 64 KiB
- * (NOTES-SUNDIALS §0.7). */
+ * (docs/sections.md, "Memory"). */
 #include "chaoslab.h"
 
 #include <hdf5.h>

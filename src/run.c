@@ -10,8 +10,8 @@
 
 /* Exact outputs where the interpolant cannot keep up: ERKStep caps Hermite at degree 5, so for
  * methods of order >= 7 it is the interpolant, not the method, that limits output accuracy
- * (NOTES-SUNDIALS §2: DOP853 at 1e-10 3.4e-8 interpolated, 3.4e-12 exact). Fixed steps stop at
- * the outputs too, so a sample is a step end and not a low-order interpolation. */
+ * (test_integrators: DOP853 at 1e-10 is 2.3e-8 off interpolated, 5.4e-12 exact; docs/accuracy.md).
+ * Fixed steps stop at the outputs too, so a sample is a step end, not a low-order interpolation. */
 static int want_exact(const struct cl_scene *sc)
 {
     if (strcmp(sc->outputs, "exact") == 0) {

@@ -91,7 +91,7 @@ static double sp_energy(const double *y, const double *p, const void *ctx)
     return T + 0.5 * p[K] * s * s;
 }
 
-/* Jacobian nonzeros (NOTES-SUNDIALS "Model"): with F'/l = k l0 / l^3,
+/* Jacobian nonzeros, from differentiating f above: with F'/l = k l0 / l^3,
  * dl/dgamma = r1 P / l and dl/dtheta = -r2 Q / l. */
 static void sp_jac(double t, const double *y, double *J, const double *p, const void *ctx)
 {
