@@ -1,14 +1,22 @@
-/* chaoslab.h - the one public header: every type and prototype main.c and the tests use.
+/* chaoslab.h - the one public header: every type and prototype the command line and the tests
+ * use. Internal seams have their own headers beside the code: src/run.h (analyses, members,
+ * executors, the output file), src/engine.h (what the engines share), src/cli.h (the commands).
  *
  * chaoslab turns a scene (an INI file: system, parameters, effects, initial state, integrator,
- * outputs) into an HDF5 file. The pieces, one file each in src/:
- *   status.c     status codes and error messages          expr.c    constant expressions ("3*pi/4")
- *   scene.c      the scene key table, parsing, --set       registry.c systems, methods, engines by name
- *   model.c      a system plus its enabled effects         methods.c  Runge-Kutta tables (data)
- *   system_*.c   one file per dynamical system             integrator_*.c one file per engine
- *   run.c        the run loop (outputs, energy, counters)  output_hdf5.c the HDF5 file (write, read)
- * Conventions: functions return enum cl_status and fill a caller-owned struct cl_error; only main()
- * prints and exits. Units are SI unless a field says otherwise. */
+ * analyses) into an HDF5 file. Data flows one way: scene -> model -> run loop -> analyses ->
+ * output file. The pieces, one concern per file in src/ (README "Layout" lists them all):
+ *   scene.c, sweep_spec.c, expr.c   the key table, INI passes, --set; sweeps; expressions
+ *   system.c, system_*.c, model.c   system factories and instances; a system plus its effects
+ *   methods.c, registry.c           Runge-Kutta tables and capabilities; everything by name
+ *   engine.c, integrator_*.c        what engines share; one file per integration library
+ *   run.c, run_scene.c, member.c    one member's loop; a scene to a file; a member's results
+ *   analysis_*.c, lyapunov.c        one file per analysis; QR re-orthonormalisation
+ *   sweep_*.c                       executors that run sweep members (OpenMP, serial)
+ *   output_file.c, output_hdf5.c    temporary file, rename, provenance; HDF5 tables
+ *   precision.c                     work-precision studies
+ *   main.c, cli*.c                  the command line, the only code that prints and exits
+ * Conventions: functions return enum cl_status and fill a caller-owned struct cl_error. Units are
+ * SI unless a field says otherwise. */
 #ifndef CHAOSLAB_H
 #define CHAOSLAB_H
 
