@@ -4,6 +4,7 @@
  * row buffer: trajectory, section, bifurcation, Lyapunov (and its history), sensitivity. */
 #include "../src/run.h"
 #include "check.h"
+#include "runscene.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -22,18 +23,6 @@ static const char *scene =
 static const char *datasets[] = {"/trajectory", "/section", "/bifurcation", "/lyapunov", "/lyapunov_history",
                                  "/separation", "/sensitivity"};
 #define NDS (sizeof datasets / sizeof datasets[0])
-
-static char *bytes(const char *h5, const char *ds, size_t *len)
-{
-    char *buf = NULL;
-    struct cl_error e = {CL_OK, ""};
-    FILE *m = open_memstream(&buf, len);
-    if (cl_h5_dump(h5, ds, 1, m, &e) != CL_OK) {
-        printf("dump %s %s: %s\n", h5, ds, e.msg);
-    }
-    fclose(m);
-    return buf;
-}
 
 static int run(const struct cl_scene *sc, const char *executor, int threads, const char *h5)
 {
@@ -68,7 +57,7 @@ int main(void)
     size_t rlen[NDS];
     char *rb[NDS];
     for (size_t d = 0; d < NDS; d++) {
-        rb[d] = bytes(ref, datasets[d], &rlen[d]);
+        rb[d] = dataset_bytes(ref, datasets[d], &rlen[d]);
         /* not vacuous: every dataset holds rows of every member but member 0 (/separation) */
         check_true(rlen[d] >= 4 * sizeof(double) * 3, "serial: %s holds %zu bytes (expected rows)", datasets[d], rlen[d]);
     }
@@ -83,7 +72,7 @@ int main(void)
         }
         for (size_t d = 0; d < NDS; d++) {
             size_t len;
-            char *b = bytes(h5, datasets[d], &len);
+            char *b = dataset_bytes(h5, datasets[d], &len);
             check_true(len == rlen[d] && memcmp(b, rb[d], len) == 0, "%s executor, %d thread(s): %s byte-identical "
                        "to the serial executor's (%zu vs %zu bytes)", runs[k].ex, runs[k].threads, datasets[d], len,
                        rlen[d]);
