@@ -537,7 +537,7 @@ def report_ch3(rep, a):
     rhsl = p.get("rhs_list", "").split(",") if a.python else []
     nsec = lambda h, d: len(h.table(d))
     cols = ["", "wall s", "steps", "RHS evals", "<crossings"]
-    t = rep.table("ch3_fig3_7", ["== Fig 3.7 workload: Poincare section gamma = 0 upward, gamma(0) = 1.4 (the issue's value: the thesis's",
+    t = rep.table("ch3_fig3_7", ["== Fig 3.7 workload: Poincare section gamma = 0 upward, gamma(0) = 1.4 (the thesis's",
                                  "   Fig 3.8; its Fig 3.7 is gamma(0) = 1.8), theta(0) = pi, t = 0..10000 s, DOP853 rtol = atol = 1e-13"], cols)
     t.add("chaoslab, 1 thread", median3(h37), h37.attr("steps"), h37.attr("rhs_evals"),
           "%d up (%s both ways)" % (nsec(h37, "/section"), h37.attr("crossings_found")))
