@@ -111,6 +111,7 @@ int main(void)
                memcmp(back.rows[2][1].d, mb.rows[2][1].d, 668 * sizeof(double)) == 0 && back.value == mb.value &&
                back.stats.steps == 12345 && back.scalars[3][7] == -0.125 && strcmp(back.err.msg, "member note") == 0,
                "the unpacked member has the same rows and numbers");
+    cl_member_free(&back);
     check_true(cl_member_unpack(buf, len - 8, &back, &e) == CL_ERR_IO, "a truncated packed member is refused (%s)",
                e.msg);
     free(buf);
