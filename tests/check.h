@@ -66,6 +66,13 @@ __attribute__((format(printf, 2, 3), unused)) static int check_true(int cond, co
     return cond;
 }
 
+/* max(a, b), but NaN when either is NaN: fmax() drops a NaN argument, so a running maximum built
+ * with it would pass a bound however many NaNs it saw. */
+__attribute__((unused)) static double check_max(double a, double b)
+{
+    return isnan(a) || isnan(b) ? NAN : fmax(a, b);
+}
+
 static int check_summary(void)
 {
     printf("%d failure(s)\n", check_failures);

@@ -4,6 +4,7 @@
 #define CL_RUNSCENE_H
 
 #include "chaoslab.h"
+#include "check.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -38,14 +39,20 @@ __attribute__((unused)) static int scene_run(const char *dir, const char *name, 
     return 0;
 }
 
-/* A dataset as raw doubles (the binary dump), malloc'ed; *len in bytes. */
+/* A dataset as raw doubles (the binary dump), malloc'ed; *len in bytes. A dataset that cannot be
+ * read is a failed check (an empty buffer would otherwise pass every "for each row" check). */
 __attribute__((unused)) static char *dataset_bytes(const char *h5, const char *ds, size_t *len)
 {
     char *buf = NULL;
     struct cl_error e = {CL_OK, ""};
     FILE *m = open_memstream(&buf, len);
+    if (!m) {
+        check_true(0, "open_memstream for %s", ds);
+        *len = 0;
+        return NULL;
+    }
     if (cl_h5_dump(h5, ds, 1, m, &e) != CL_OK) {
-        printf("dump %s %s: %s\n", h5, ds, e.msg);
+        check_true(0, "dump %s %s: %s", h5, ds, e.msg);
     }
     fclose(m);
     return buf;
@@ -84,11 +91,11 @@ __attribute__((unused)) static long child_peak_rss(const char *dir, const char *
         }
         _exit(0);
     }
-    int status;
-    struct rusage ru;
-    wait4(pid, &status, 0, &ru);
-    if (read(fd[0], out, sizeof *out) != (ssize_t)sizeof *out) {
-        out->ok = 0;
+    int status = 0;
+    struct rusage ru = {0};
+    if (pid < 0 || wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0 ||
+        read(fd[0], out, sizeof *out) != (ssize_t)sizeof *out) {
+        out->ok = 0; /* no child, or it crashed: not a result */
     }
     close(fd[0]);
     close(fd[1]);

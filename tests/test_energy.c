@@ -34,29 +34,43 @@ static int energy_errors(struct cl_model *m, const char *method, double rtol, do
                          int nout, const double *y0, double *rel, double *balance, double *yT)
 {
     const struct cl_method *meth = cl_registry_method(method);
+    if (!meth) {
+        check_true(0, "method %s is registered", method);
+        *rel = *balance = NAN;
+        return -1;
+    }
     const struct cl_engine *eng = cl_registry_engine(meth->engine);
     struct cl_integrator_opts o = {rtol, rtol, dt, 100000000, 1, 0, 0, 0, NULL};
     struct cl_error e = {CL_OK, ""};
     double y[5] = {0}, t;
     memcpy(y, y0, 4 * sizeof *y);
     double E0 = cl_model_energy(m, y);
+    /* A failed run is a failed check, and leaves NaN (which fails every later bound) rather than
+     * the numbers of the previous call. */
+    *rel = *balance = NAN;
+    if (yT) {
+        for (int i = 0; i < 4; i++) {
+            yT[i] = NAN;
+        }
+    }
     void *s = eng->create(m, meth, &o, 0.0, y, &e);
     if (!s) {
-        printf("create failed: %s\n", e.msg);
+        check_true(0, "%s: create: %s", method, e.msg);
         return -1;
     }
     *rel = 0;
     *balance = 0;
     for (int k = 1; k <= nout; k++) {
         if (eng->advance(s, T * k / nout, &t, y, &e) != CL_OK) {
-            printf("advance failed: %s\n", e.msg);
+            check_true(0, "%s: advance to t = %g: %s", method, T * k / nout, e.msg);
+            *rel = *balance = NAN;
             eng->free(s);
             return -1;
         }
         double E = cl_model_energy(m, y);
-        *rel = fmax(*rel, fabs(E - E0) / fabs(E0));
+        *rel = check_max(*rel, fabs(E - E0) / fabs(E0));
         if (m->with_work) {
-            *balance = fmax(*balance, fabs(E - E0 - y[4]) / fabs(E0));
+            *balance = check_max(*balance, fabs(E - E0 - y[4]) / fabs(E0));
         }
     }
     if (yT) {
@@ -122,8 +136,8 @@ int main(void)
     energy_errors(&m, "verner65", 1e-12, 0, 10, 1, ic26, &rel, &bal, yc);
     double dab = 0, dac = 0;
     for (int i = 0; i < 4; i++) {
-        dab = fmax(dab, fabs(ya[i] - yb[i]));
-        dac = fmax(dac, fabs(ya[i] - yc[i]));
+        dab = check_max(dab, fabs(ya[i] - yb[i]));
+        dac = check_max(dac, fabs(ya[i] - yc[i]));
     }
     check_le(dab, 1e-8, "dop853 and fehlberg78 at 1e-12 agree at t = 10 (max abs state difference)");
     check_le(dac, 1e-8, "dop853 and verner65 at 1e-12 agree at t = 10 (max abs state difference)");
@@ -133,7 +147,7 @@ int main(void)
     check_le(rel, 1e-8, "cvode_adams rtol 1e-11: max |dE/E0| over 10 s");
     dab = 0;
     for (int i = 0; i < 4; i++) {
-        dab = fmax(dab, fabs(ya[i] - yb[i]));
+        dab = check_max(dab, fabs(ya[i] - yb[i]));
     }
     check_le(dab, 1e-7, "cvode_adams 1e-11 agrees with dop853 1e-12 at t = 10");
     energy_errors(&m, "cvode_bdf", 1e-10, 0, 10, 100, ic26, &rel, &bal, yb);

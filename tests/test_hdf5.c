@@ -46,10 +46,14 @@ int main(void)
     struct cl_scene sc;
     struct cl_error e = {CL_OK, ""};
     struct capture cap = {0};
-    check_true(cl_scene_load(&sc, scene, NULL, 0, &e) == CL_OK, "scene loads (%s)", e.msg);
+    if (!check_true(cl_scene_load(&sc, scene, NULL, 0, &e) == CL_OK, "scene loads (%s)", e.msg)) {
+        return check_summary();
+    }
     struct cl_run_opts o = {.out_path = out, .repeats = 1, .threads = 1, .sample = on_sample, .sample_user = &cap};
     struct cl_run_result r;
-    check_true(cl_run_scene(&sc, &o, &r, &e) == CL_OK, "run succeeds (%s)", e.msg);
+    if (!check_true(cl_run_scene(&sc, &o, &r, &e) == CL_OK, "run succeeds (%s)", e.msg)) {
+        return check_summary();
+    }
     check_true(cap.n == 2500 && cap.ncol == 9, "captured %ld rows of %d columns (want 2500 x 9)", cap.n, cap.ncol);
 
     /* text dump */
@@ -87,22 +91,20 @@ int main(void)
 
     /* provenance */
     hid_t fh = H5Fopen(out, H5F_ACC_RDONLY, H5P_DEFAULT);
-    char s[4096];
+    if (!check_true(fh >= 0, "the output file opens with HDF5")) {
+        return check_summary();
+    }
+    char s[4096] = "";
     long nfe = 0, complete = 0;
     double rtol = 0;
-    H5LTget_attribute_string(fh, "/", "scene_text", s);
-    check_true(strcmp(s, text) == 0, "root attribute scene_text is the scene file's text");
-    H5LTget_attribute_string(fh, "/", "method", s);
-    check_true(strcmp(s, "ARKODE_DORMAND_PRINCE_7_4_5") == 0, "method attribute names the SUNDIALS table (%s)", s);
-    H5LTget_attribute_long(fh, "/", "rhs_evals", &nfe);
-    check_true(nfe == r.stats.rhs_evals && nfe > 0, "rhs_evals attribute = the run's counter (%ld)", nfe);
-    H5LTget_attribute_double(fh, "/", "rtol", &rtol);
-    check_true(rtol == 1e-9, "rtol attribute = 1e-9");
-    H5LTget_attribute_long(fh, "/", "complete", &complete);
-    check_true(complete == 1, "file marked complete");
+    check_true(H5LTget_attribute_string(fh, "/", "scene_text", s) >= 0 && strcmp(s, text) == 0, "root attribute scene_text is the scene file's text");
+    s[0] = '\0';
+    check_true(H5LTget_attribute_string(fh, "/", "method", s) >= 0 && strcmp(s, "ARKODE_DORMAND_PRINCE_7_4_5") == 0, "method attribute names the SUNDIALS table (%s)", s);
+    check_true(H5LTget_attribute_long(fh, "/", "rhs_evals", &nfe) >= 0 && nfe == r.stats.rhs_evals && nfe > 0, "rhs_evals attribute = the run's counter (%ld)", nfe);
+    check_true(H5LTget_attribute_double(fh, "/", "rtol", &rtol) >= 0 && rtol == 1e-9, "rtol attribute = 1e-9");
+    check_true(H5LTget_attribute_long(fh, "/", "complete", &complete) >= 0 && complete == 1, "file marked complete");
     static char cfg[16384];
-    H5LTget_attribute_string(fh, "/", "config", cfg);
-    check_true(strstr(cfg, "initial.theta = 2.3561944901923448") != NULL && strstr(cfg, "effects.c1 = 0.050000000000000003"),
+    check_true(H5LTget_attribute_string(fh, "/", "config", cfg) >= 0 && strstr(cfg, "initial.theta = 2.3561944901923448") != NULL && strstr(cfg, "effects.c1 = 0.050000000000000003"),
                "config attribute holds every resolved key (theta = 3*pi/4 evaluated)");
     H5Fclose(fh);
 

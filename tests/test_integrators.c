@@ -146,7 +146,7 @@ static double oc_residual(int s, const double *A, const double *b, int n, int *n
         for (int k = 0; k < s; k++) {
             phi += b[k] * v[0][k];
         }
-        worst = fmax(worst, fabs(phi * gamma - 1.0));
+        worst = check_max(worst, fabs(phi * gamma - 1.0));
         ++*ntrees;
         /* successor: p = last index with level > 2, q = last index before p one level up */
         int pp = n - 1;
@@ -214,7 +214,7 @@ static void test_order_conditions(void)
             }
             double in = 0;
             for (int n = 1; n <= order; n++) {
-                in = fmax(in, oc_residual(tab.s, tab.A, w, n, &nt));
+                in = check_max(in, oc_residual(tab.s, tab.A, w, n, &nt));
             }
             double out = order < OC_MAXN ? oc_residual(tab.s, tab.A, w, order + 1, &nt) : 1;
             check_true(in < 1e-12, "%s%s: order conditions up to order %d hold (max relative residual %.1e)",
@@ -284,9 +284,9 @@ static void test_fsal_detection(void)
                 }
                 in = (struct cl_tableau){B->stages, B->q, B->p, B->c, A, B->b, B->d};
             }
-            cl_tableau_fsal_fix(&in, &out, &fixed);
+            int rc = cl_tableau_fsal_fix(&in, &out, &fixed);
             int want = pass == 0 && cl_sundials_has_false_fsal_bug();
-            check_true(fixed == want && out.s == in.s + want,
+            check_true(rc == 0 && fixed == want && out.s == in.s + want,
                        "%s: false-FSAL workaround %s (stages %d -> %d)", *n, want ? "applied" : "not applied",
                        in.s, out.s);
             cl_tableau_free(&out);
@@ -318,14 +318,21 @@ static void test_output_modes(void)
                                        pass != 0, 0, 0, 0, NULL};
         const struct cl_engine *eng = cl_registry_engine(dop->engine);
         void *s = eng->create(&m, dop, &o, 0.0, y0, &e);
+        if (!check_true(s != NULL, "dop853 output-mode run %d: create (%s)", pass, e.msg)) {
+            return;
+        }
         double y[4], t;
         for (int k = 1; k < nout; k++) {
-            eng->advance(s, 40.0 * k / (nout - 1), &t, y, &e);
+            if (eng->advance(s, 40.0 * k / (nout - 1), &t, y, &e) != CL_OK) {
+                check_true(0, "dop853 output-mode run %d: advance to %g: %s", pass, 40.0 * k / (nout - 1), e.msg);
+                maxerr[pass < 0 ? 0 : pass] = NAN;
+                break;
+            }
             for (int j = 0; j < 4; j++) {
                 if (pass < 0) {
                     ref[k][j] = y[j];
-                } else if (fabs(y[j] - ref[k][j]) > maxerr[pass]) {
-                    maxerr[pass] = fabs(y[j] - ref[k][j]);
+                } else {
+                    maxerr[pass] = check_max(maxerr[pass], fabs(y[j] - ref[k][j]));
                 }
             }
         }

@@ -136,9 +136,11 @@ static void test_threads_and_basis(void)
     }
     hid_t f = H5Fopen(h1, H5F_ACC_RDONLY, H5P_DEFAULT);
     long seed = 0;
-    H5LTget_attribute_long(f, "/lyapunov", "seed", &seed);
-    H5Fclose(f);
-    check_true(seed == 2385, "the seed of the random basis is in the file (%ld)", seed);
+    int rc = f >= 0 ? H5LTget_attribute_long(f, "/lyapunov", "seed", &seed) : -1;
+    if (f >= 0) {
+        H5Fclose(f);
+    }
+    check_true(rc >= 0 && seed == 2385, "the seed of the random basis is in the file (%ld)", seed);
     cl_scene_free(&a);
     cl_scene_free(&b);
     /* random and identity bases give the same exponents within the errors */
@@ -150,6 +152,8 @@ static void test_threads_and_basis(void)
                  "identity and random initial basis: lambda_1 agree within the errors");
         cl_scene_free(&a);
         cl_scene_free(&b);
+    } else {
+        check_true(0, "identity and random basis runs");
     }
 }
 

@@ -1,6 +1,6 @@
 /* test_lyapunov_long.c (ctest label "long") - renormalisation keeps the tangent vectors finite
  * over T = 1e5 with tau = 10 (growth e^(0.64 * 10) ~ 600 per interval, 10^4 intervals: without
- * it they would overflow after ~1100 s): no NaN or Inf anywhere, the spectrum stays paired. */
+ * it they would overflow after ~1100 s): one history row per interval, the spectrum stays paired. */
 #include "chaoslab.h"
 #include "check.h"
 
@@ -27,20 +27,27 @@ int main(void)
         printf("FAIL: %s\n", e.msg);
         return 1;
     }
+    /* /lyapunov_history: one row (t, lambda_1..4) per counted re-orthonormalisation. A NaN or an
+     * Inf cannot reach it (the writer refuses such rows, and the run fails above), so what is
+     * checked is what renormalisation must give: T / tau = 10^4 rows (fewer than 20000: none
+     * thinned), at t = 10 j, and the last row the reported exponents. */
     char *buf = NULL;
     size_t len = 0;
     FILE *m = open_memstream(&buf, &len);
-    cl_h5_dump(h5, "/lyapunov_history", 1, m, &e);
+    check_true(cl_h5_dump(h5, "/lyapunov_history", 1, m, &e) == CL_OK, "dump /lyapunov_history (%s)", e.msg);
     fclose(m);
     const double *d = (const double *)buf;
-    size_t n = len / sizeof *d, bad = 0;
+    size_t n = len / sizeof *d / 5, off_grid = 0;
     for (size_t i = 0; i < n; i++) {
-        bad += !isfinite(d[i]);
+        off_grid += !(fabs(d[i * 5] - 10.0 * (double)(i + 1)) <= 1e-9 * d[i * 5]);
     }
-    printf("T = 1e5, tau = 10: lambda = %.5f %.5f %.5f %.5f (errors %.1e %.1e %.1e %.1e), %zu history values\n",
+    printf("T = 1e5, tau = 10: lambda = %.5f %.5f %.5f %.5f (errors %.1e %.1e %.1e %.1e), %zu history rows\n",
            r.lambda[0], r.lambda[1], r.lambda[2], r.lambda[3], r.lambda_err[0], r.lambda_err[1], r.lambda_err[2],
            r.lambda_err[3], n);
-    check_true(n > 1000 && bad == 0, "no NaN or Inf in /lyapunov_history (%zu of %zu)", bad, n);
+    check_true(n == 10000 && off_grid == 0, "/lyapunov_history: %zu rows (want T/tau = 10000), %zu off the grid t = 10 j",
+               n, off_grid);
+    check_true(n > 0 && memcmp(d + (n - 1) * 5 + 1, r.lambda, 4 * sizeof *d) == 0,
+               "the last history row is the reported spectrum");
     check_true(r.lambda[0] > 0.5 && r.lambda[0] < 0.8, "lambda_1 = %.4f stays in the chaotic range", r.lambda[0]);
     check_le(fabs(r.lambda[0] + r.lambda[3]), r.lambda_err[0] + r.lambda_err[3], "pairing lambda_1 + lambda_4 within errors");
     check_le(fabs(r.lambda[1]), r.lambda_err[1] + 1e-3, "lambda_2 -> 0");

@@ -32,6 +32,16 @@ static int study(const char *file, const char *text, const char *const *names, c
         cl_scene_free(sc);
         return -1;
     }
+    /* a run that failed carries no error to compare: each one is a check of its own */
+    int failed = 0;
+    for (int i = 0; i < res->nruns; i++) {
+        if (res->runs[i].failed) {
+            failed++;
+            check_true(0, "study %s: %s at %g failed: %s", file, res->runs[i].method->name, res->runs[i].tol,
+                       res->runs[i].why);
+        }
+    }
+    check_true(res->nruns == po.nruns && failed == 0, "study %s: all %d runs completed", file, po.nruns);
     return 0;
 }
 
@@ -102,11 +112,15 @@ static void test_gsl_agrees(void)
     struct cl_integrator_opts o = {1e-12, 1e-12, 0, 100000000, 1, 0, 0, 0, NULL};
     struct cl_error e = {CL_OK, ""};
     struct cl_stats st;
-    cl_run_integrate(&m, cl_registry_method("dop853"), &o, 0, y0, 10, a, &st, &e);
-    cl_run_integrate(&m, cl_registry_method("gsl_rk8pd"), &o, 0, y0, 10, b, &st, &e);
+    if (!check_true(cl_run_integrate(&m, cl_registry_method("dop853"), &o, 0, y0, 10, a, &st, &e) == CL_OK,
+                    "dop853 integrates to t = 10 (%s)", e.msg) ||
+        !check_true(cl_run_integrate(&m, cl_registry_method("gsl_rk8pd"), &o, 0, y0, 10, b, &st, &e) == CL_OK,
+                    "gsl_rk8pd integrates to t = 10 (%s)", e.msg)) {
+        return;
+    }
     double d = 0;
     for (int i = 0; i < 4; i++) {
-        d = fmax(d, fabs(a[i] - b[i]));
+        d = check_max(d, fabs(a[i] - b[i]));
     }
     check_le(d, 1e-9, "gsl_rk8pd and dop853 at 1e-12 agree at t = 10 (max |dy|)");
 }

@@ -53,7 +53,7 @@ static void test_on_surface(void)
     for (long i = 0; i < n; i++) {
         const double *x = d + i * 6 + 1, f[4] = {0};
         double s = x[0] - x[2] / 2 + M_PI / 2;
-        worst = fmax(worst, fabs(s));
+        worst = check_max(worst, fabs(s));
         cl_model_rhs(d[i * 6], x, (double *)f, &m);
         double sdot = f[0] - f[2] / 2;
         wrong_dir += !(sdot < 0) || d[i * 6 + 5] != -1;
@@ -92,7 +92,7 @@ static void test_exact_period(void)
     long n;
     double *d = rows_of(h5, "/section", 6, &n), worst = 0;
     for (long i = 1; i < n; i++) {
-        worst = fmax(worst, fabs((d[i * 6] - d[(i - 1) * 6]) - T) / T);
+        worst = check_max(worst, fabs((d[i * 6] - d[(i - 1) * 6]) - T) / T);
     }
     check_true(n >= 10, "M = 0, l0 = 0, m1 r1^2 = m2 r2^2: %ld upward crossings of gamma - theta = 0 (period %.12g s)", n, T);
     check_le(worst, 1e-9, "successive crossings are one exact period 4K(sin(phi0/2))/w0 apart (max relative error)");
@@ -129,9 +129,18 @@ static void test_no_missed_crossings(void)
     double y[4], t = 0, prev = sc.initial[0];
     memcpy(y, sc.initial, sizeof y);
     void *s = eng->create(&m, sc.meth, &o, 0.0, y, &e);
+    if (!check_true(s != NULL, "scan: create (%s)", e.msg)) {
+        free(d);
+        cl_scene_free(&sc);
+        return;
+    }
     long N = 100L * r.stats.steps, scan = 0;
     for (long i = 1; i <= N; i++) {
-        eng->advance(s, 1000.0 * (double)i / (double)N, &t, y, &e);
+        if (eng->advance(s, 1000.0 * (double)i / (double)N, &t, y, &e) != CL_OK) {
+            check_true(0, "scan: advance to %g: %s", 1000.0 * (double)i / (double)N, e.msg);
+            scan = -1;
+            break;
+        }
         scan += prev < 0 && y[0] >= 0;
         prev = y[0];
     }
@@ -213,10 +222,19 @@ static void test_independent(void)
     double y[4], t;
     memcpy(y, sc.initial, sizeof y);
     void *s = eng->create(&m, ref, &o, 0.0, y, &e);
+    if (!check_true(s != NULL, "fehlberg78 reference: create (%s)", e.msg)) {
+        free(d);
+        cl_scene_free(&sc);
+        return;
+    }
     for (long i = 0; i < n; i++) {
-        eng->advance(s, d[i * 6], &t, y, &e);
+        if (eng->advance(s, d[i * 6], &t, y, &e) != CL_OK) {
+            check_true(0, "fehlberg78 reference: advance to crossing %ld: %s", i, e.msg);
+            worst = NAN;
+            break;
+        }
         for (int j = 0; j < 4; j++) {
-            worst = fmax(worst, fabs(y[j] - d[i * 6 + 1 + j]));
+            worst = check_max(worst, fabs(y[j] - d[i * 6 + 1 + j]));
         }
     }
     eng->free(s);
@@ -243,7 +261,7 @@ static void test_cvode(void)
     double *da = rows_of(ha, "/section", 6, &na), *db = rows_of(hb, "/section", 6, &nb), worst = 0;
     for (long i = 0; i < na && i < nb; i++) {
         for (int j = 0; j < 5; j++) {
-            worst = fmax(worst, fabs(da[i * 6 + j] - db[i * 6 + j]));
+            worst = check_max(worst, fabs(da[i * 6 + j] - db[i * 6 + j]));
         }
     }
     check_true(na == nb && na > 40, "cvode_adams finds the same crossings as dop853 (%ld vs %ld)", nb, na);

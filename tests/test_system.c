@@ -62,7 +62,9 @@ static void test_rhs(void)
             }
             double y[4] = {urand(-M_PI, M_PI), urand(-3, 3), urand(-M_PI, M_PI), urand(-3, 3)};
             double f[4];
-            cl_model_rhs(t, y, f, &m);
+            if (cl_model_rhs(t, y, f, &m) != 0) { /* M > r1 + r2: the masses cannot meet */
+                worst[combo] = NAN;
+            }
             /* Euler-Lagrange: m_i r_i^2 q_i'' = -dV/dq_i + Q_i (T is diagonal and constant). */
             double want[4], h = 1e-5;
             for (int i = 0; i < 2; i++) {
@@ -86,10 +88,7 @@ static void test_rhs(void)
             }
             double scale = fabs(want[1]) + fabs(want[3]) + 1e-3;
             for (int i = 0; i < 4; i++) {
-                double d = fabs(f[i] - want[i]) / scale;
-                if (d > worst[combo]) {
-                    worst[combo] = d;
-                }
+                worst[combo] = check_max(worst[combo], fabs(f[i] - want[i]) / scale);
             }
         }
         check_le(worst[combo], 1e-6, "rhs = Euler-Lagrange, 200 random states (gravity %s, damping %s, drive %s)",
@@ -119,9 +118,11 @@ static void test_jacobian(void)
             }
             double y[4] = {urand(-M_PI, M_PI), urand(-3, 3), urand(-M_PI, M_PI), urand(-3, 3)};
             double J[16], t = urand(0, 10), jmax = 0;
-            cl_model_jac(t, y, J, &m);
+            if (cl_model_jac(t, y, J, &m) != 0) {
+                worst = NAN;
+            }
             for (int i = 0; i < 16; i++) {
-                jmax = fmax(jmax, fabs(J[i]));
+                jmax = check_max(jmax, fabs(J[i]));
             }
             for (int j = 0; j < 4; j++) {
                 double yp[4], ym[4], fp[4], fm[4], h = 1e-6 * (1 + fabs(y[j]));
@@ -129,11 +130,12 @@ static void test_jacobian(void)
                 memcpy(ym, y, sizeof ym);
                 yp[j] += h;
                 ym[j] -= h;
-                cl_model_rhs(t, yp, fp, &m);
-                cl_model_rhs(t, ym, fm, &m);
+                if (cl_model_rhs(t, yp, fp, &m) != 0 || cl_model_rhs(t, ym, fm, &m) != 0) {
+                    worst = NAN;
+                }
                 for (int i = 0; i < 4; i++) {
                     double fd = (fp[i] - fm[i]) / (2 * h);
-                    worst = fmax(worst, fabs(J[i * 4 + j] - fd) / jmax);
+                    worst = check_max(worst, fabs(J[i * 4 + j] - fd) / jmax);
                 }
             }
         }
@@ -153,9 +155,8 @@ static void test_effects_off(void)
         m.p[i] = sys->params[i].def;
     }
     double y[4] = {2.385, -0.7, 3.0, 0.4}, f[4], g[4];
-    cl_model_rhs(1.25, y, f, &m);
-    sys->rhs(1.25, y, g, m.p);
-    check_true(m.n_active == 0 && memcmp(f, g, sizeof f) == 0, "no effect enabled: model rhs == system rhs bit for bit");
+    int rc = cl_model_rhs(1.25, y, f, &m) | sys->rhs(1.25, y, g, m.p);
+    check_true(rc == 0 && m.n_active == 0 && memcmp(f, g, sizeof f) == 0, "no effect enabled: model rhs == system rhs bit for bit");
 }
 
 /* The kinematic rows a system declares (rate_of: dy_i/dt = y_j) hold exactly, for every system,

@@ -141,12 +141,13 @@ else
 fi
 
 # 11. Reproducibility: the same scene twice gives bit-identical datasets.
-"$CL" run "$W/good.ini" -o "$W/a.h5" --quiet && "$CL" run "$W/good.ini" -o "$W/b.h5" --quiet
-if "$CL" dump "$W/a.h5" /trajectory --binary | cmp -s - "$W/b.bin" 2>/dev/null || {
-    "$CL" dump "$W/b.h5" /trajectory --binary > "$W/b.bin"; "$CL" dump "$W/a.h5" /trajectory --binary | cmp -s - "$W/b.bin"; }; then
-    pass "two runs of one scene: /trajectory bit-identical"
+rm -f "$W/a.h5" "$W/b.h5"
+if "$CL" run "$W/good.ini" -o "$W/a.h5" --quiet && "$CL" run "$W/good.ini" -o "$W/b.h5" --quiet &&
+    "$CL" dump "$W/a.h5" /trajectory --binary > "$W/a.bin" && "$CL" dump "$W/b.h5" /trajectory --binary > "$W/b.bin" &&
+    [ "$(wc -c < "$W/a.bin")" -eq $((20001 * 7 * 8)) ] && cmp -s "$W/a.bin" "$W/b.bin"; then
+    pass "two runs of one scene: /trajectory bit-identical (20001 rows)"
 else
-    fail "repeated runs differ"
+    fail "repeated runs differ, or did not run: $(ls -l "$W"/a.bin "$W"/b.bin 2>&1)"
 fi
 
 echo "$fails failure(s)"

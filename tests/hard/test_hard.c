@@ -32,9 +32,10 @@ static void test_equilibrium(void)
     double *d, dev = 0;
     long n = rows(h5, "/trajectory", 7, &d);
     for (long i = 0; i < n; i++) {
-        dev = fmax(dev, fmax(fabs(d[i * 7 + 1]), fabs(d[i * 7 + 3] - M_PI)));
-        dev = fmax(dev, fmax(fabs(d[i * 7 + 2]), fabs(d[i * 7 + 4])));
+        dev = check_max(dev, check_max(fabs(d[i * 7 + 1]), fabs(d[i * 7 + 3] - M_PI)));
+        dev = check_max(dev, check_max(fabs(d[i * 7 + 2]), fabs(d[i * 7 + 4])));
     }
+    check_true(n == 1001, "equilibrium: %ld trajectory rows (want the 1001 default samples)", n);
     check_le(dev, 4e-16, "exact equilibrium (rest at gamma = 0, theta = pi): max deviation over 1000 s");
     check_true(r.e0 == 0.0, "E0 = 0 there");
     free(d);
@@ -58,13 +59,18 @@ static void test_perturbation(void)
     }
     double *d, worst = 0;
     long n = rows(h5, "/trajectory", 7, &d);
+    if (!check_true(n == 1001, "perturbation: %ld trajectory rows (want 1001)", n)) {
+        free(d);
+        cl_scene_free(&sc);
+        return;
+    }
     for (long i = 0; i < n; i++) {
         double t = d[i * 7], dx = 0;
         double dev[4] = {d[i * 7 + 1], d[i * 7 + 2], d[i * 7 + 3] - M_PI, d[i * 7 + 4]};
         for (int j = 0; j < 4; j++) {
             dx += dev[j] * dev[j];
         }
-        worst = fmax(worst, sqrt(dx) / (sqrt(4e-24) * (1 + t)));
+        worst = check_max(worst, sqrt(dx) / (sqrt(4e-24) * (1 + t)));
     }
     double gam = d[(n - 1) * 7 + 1];
     printf("perturbation 1e-12: gamma(1000) = %.6e (free motion: 1e-12 + 1e-12 * 1000 = %.6e)\n", gam, 1.001e-9);
@@ -95,11 +101,11 @@ static void test_scales(void)
     long na = rows(ha, "/trajectory", 7, &da), nb = rows(hb, "/trajectory", 7, &db);
     for (long i = 0; i < na && i < nb; i++) {
         for (int j = 1; j <= 4; j++) {
-            worst = fmax(worst, fabs(da[i * 7 + j] - db[i * 7 + j]));
+            worst = check_max(worst, fabs(da[i * 7 + j] - db[i * 7 + j]));
         }
     }
     printf("rescaled units: E0 = %.6g J vs %.6g J; steps %ld vs %ld\n", ra.e0, rb.e0, ra.stats.steps, rb.stats.steps);
-    check_true(na == nb && labs(ra.stats.steps - rb.stats.steps) <= ra.stats.steps / 20,
+    check_true(na == 501 && na == nb && labs(ra.stats.steps - rb.stats.steps) <= ra.stats.steps / 20,
                "the same outputs, and steps within 5 %% (rounding of the rescaled right-hand side differs)");
     /* regular orbit: a difference of rounding size grows only linearly; bound 100 x rtol */
     check_le(worst, 1e-8, "angles agree over 50 s in rescaled units (regular orbit, rtol 1e-10)");
@@ -128,6 +134,8 @@ static void test_divisions(void)
         check_true(strstr(buf, "energy_abs_error") != NULL, "a member with E0 = 0: the error column is absolute (%.60s)", buf);
         check_true(isfinite(r.max_rel_energy_error), "and finite (%g)", r.max_rel_energy_error);
         cl_scene_free(&sc);
+    } else {
+        check_true(0, "E0 = 0 sweep run");
     }
     /* l0 = 0: F = k, regular everywhere. */
     const char *l0 = "[parameters]\nl0 = 0\n[initial]\ngamma = 1.82\ntheta = pi\n[time]\nend = 40\n";

@@ -1,5 +1,5 @@
 /* test_hard_long.c (ctest labels "hard" and "long") - a 1e5 s chaotic section run: peak memory
- * the same as for 1e4 s within 10 % (crossings stream to the file), no NaN, and the energy drift
+ * the same as for 1e4 s within 10 % (crossings stream to the file), the crossing rate the same, and the energy drift
  * within the bound the tolerance gives: each accepted step's local error is below rtol in the
  * WRMS norm, the energy is smooth with |grad E| |x| / |E| of order 1 here, so after N steps
  * |dE/E0| <= N rtol (errors of one sign: the worst case). */
@@ -30,7 +30,11 @@ int main(void)
                b.section_rows);
     check_le((double)rb / (double)ra, 1.10, "peak RSS at 1e5 s within 10 %% of 1e4 s");
     check_le(b.max_energy_error, b.steps * rtol, "energy drift over 1e5 s within N rtol");
-    check_true(isfinite(b.max_energy_error), "no NaN (datasets are checked on write)");
+    /* On one chaotic orbit the number of crossings grows with the time: the crossing rate of
+     * gamma = 0 is an average over the chaotic sea, the same over both spans to the statistical
+     * error of thousands of returns (a few %); 20 % leaves room for sticky episodes near islands. */
+    check_rel((double)b.section_rows / (double)a.section_rows, 10.0, 0.2,
+              "crossings per second the same over 1e4 s and 1e5 s (ratio of counts)");
     char cmd[600];
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
     if (system(cmd) != 0) {
