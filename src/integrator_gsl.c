@@ -116,6 +116,19 @@ static void gsl_free_(void *p)
     free(s);
 }
 
+/* Surface values at the start (t0, or a reset): a start exactly on a surface is no crossing (SUNDIALS
+ * reports no root at the initial time), so s = 0 there takes the sign s' gives it. */
+static int start_roots(struct gslint *s)
+{
+    int rc = cl_surface_roots(s->m, s->surf, s->nsurf, s->t, s->y, s->g);
+    for (int k = 0; rc == 0 && k < s->nsurf; k++) {
+        if (s->g[2 * k] == 0.0) {
+            s->g[2 * k] = s->g[2 * k + 1];
+        }
+    }
+    return rc;
+}
+
 static void *gsl_create(struct cl_model *m, const struct cl_method *meth, const struct cl_integrator_opts *o,
                         double t0, const double *y0, struct cl_error *e)
 {
@@ -166,7 +179,7 @@ static void *gsl_create(struct cl_model *m, const struct cl_method *meth, const 
         if (!(s->hstep = gsl_odeiv2_step_alloc(one, (size_t)m->neq + 1)) ||
             !(s->bstep = gsl_odeiv2_step_alloc(one, (size_t)m->neq)) ||
             !(s->brent = gsl_root_fsolver_alloc(gsl_root_fsolver_brent)) ||
-            cl_surface_roots(m, s->surf, s->nsurf, s->t, s->y, s->g) != 0) {
+            start_roots(s) != 0) {
             cl_error_set(e, CL_ERR_SOLVER, "cannot set up crossings for the GSL engine");
             gsl_free_(s);
             return NULL;
@@ -359,7 +372,7 @@ static enum cl_status gsl_reset(void *p, double t, const double *y, struct cl_er
     gsl_odeiv2_evolve_reset(s->ev);
     gsl_odeiv2_step_reset(s->step);
     if (s->nsurf) {
-        cl_surface_roots(s->m, s->surf, s->nsurf, s->t, s->y, s->g);
+        start_roots(s);
     }
     return CL_OK;
 }

@@ -100,6 +100,50 @@ static void test_exact_period(void)
     cl_scene_free(&sc);
 }
 
+/* The exact pendulum of test_exact_period started on the surface: phi = gamma - theta = 0 at
+ * t = 0 with phi' = v > 0, amplitude phi_max (v^2 = 2 w0^2 (1 - cos phi_max)). phi then vanishes
+ * exactly at t = j T/2, alternately downwards (j odd) and upwards. The start is not a crossing
+ * (SUNDIALS reports no root at the initial time; every engine must agree), none is reported twice
+ * or in the wrong direction, and the times are j T/2 to the accuracy of test_exact_period. The run
+ * ends at 19.75 T, between crossings 39 and 40, so the count is 39 for every engine. */
+static void test_start_on_surface(void)
+{
+    const double k = 20, r1 = 1, r2 = 2, m1 = 2, m2 = 0.5, phimax = 2.0, I = m1 * r1 * r1;
+    const double w0 = sqrt(2 * k * r1 * r2 / I), v = sqrt(2 * w0 * w0 * (1 - cos(phimax)));
+    const double T = 4 * gsl_sf_ellint_Kcomp(sin(phimax / 2), GSL_PREC_DOUBLE) / w0;
+    static const char *methods[] = {"vern98", "dop853", "cvode_adams", "gsl_rk8pd", NULL};
+    for (int mi = 0; methods[mi]; mi++) {
+        char text[1024];
+        snprintf(text, sizeof text,
+                 "[parameters]\nk = %g\nm1 = %g\nm2 = %g\nr1 = %g\nr2 = %g\nM = 0\nl0 = 0\n"
+                 "[initial]\ngamma = 0\ngamma_dot = %.17g\ntheta = 0\ntheta_dot = %.17g\n"
+                 "[integrator]\nmethod = %s\nrtol = 1e-12\natol = 1e-12\n[time]\nend = %.17g\n"
+                 "[section]\nsurface = gamma - theta = 0\ndirection = both\n",
+                 k, m1, m2, r1, r2, 0.7 + v / 2, 0.7 - v / 2, methods[mi], 19.75 * T);
+        struct cl_scene sc;
+        struct cl_run_result r;
+        char h5[600];
+        if (run_text("onsurf", text, &sc, &r, 1, h5, sizeof h5) != 0) {
+            check_true(0, "%s: start-on-surface run", methods[mi]);
+            continue;
+        }
+        long n;
+        double *d = rows_of(h5, "/section", 6, &n), worst = 0;
+        int wrong_dir = 0;
+        for (long i = 0; i < n; i++) {
+            worst = check_max(worst, fabs(d[i * 6] - (double)(i + 1) * T / 2) / T);
+            wrong_dir += d[i * 6 + 5] != (i % 2 == 0 ? -1 : 1);
+        }
+        check_true(n == 39 && wrong_dir == 0 && r.duplicates == 0 && r.direction_breaks == 0,
+                   "%s: a start on the surface is no crossing: %ld crossings (want 39), first at t = %.3g, %d in the "
+                   "wrong direction, %ld duplicates, %ld direction breaks", methods[mi], n, n ? d[0] : -1.0, wrong_dir,
+                   r.duplicates, r.direction_breaks);
+        check_le(worst, 1e-9, "%s: crossing j at j T/2 (max relative error in T)", methods[mi]);
+        free(d);
+        cl_scene_free(&sc);
+    }
+}
+
 /* The root finder against a scan of the same trajectory: same method, same tolerance,
  * interpolated outputs (so the steps are the same) at 1/100 of the mean step; sign changes of
  * gamma counted upwards. */
@@ -304,6 +348,7 @@ int main(void)
     }
     test_on_surface();
     test_exact_period();
+    test_start_on_surface();
     test_no_missed_crossings();
     test_threads();
     test_independent();
