@@ -56,6 +56,26 @@ int main(void)
     }
     check_true(cap.n == 2500 && cap.ncol == 9, "captured %ld rows of %d columns (want 2500 x 9)", cap.n, cap.ncol);
 
+    /* The error columns are what their names say: energy_rel_error = (E - E0)/|E0| and
+     * energy_balance_error = E - E0 - W, E0 the energy of row 0 (t = 0, the initial state), to a
+     * few ulps of the computed quotient; the summary's maximum is the column's. */
+    if (cap.n == 2500 && cap.ncol == 9) {
+        double E0 = cap.rows[6], worst_rel = 0, worst_bal = 0, colmax = 0;
+        for (long i = 0; i < cap.n; i++) {
+            const double *w = cap.rows + i * 9;
+            double rel = (w[6] - E0) / fabs(E0), bal = w[6] - E0 - w[5];
+            worst_rel = check_max(worst_rel, fabs(w[7] - rel));
+            worst_bal = check_max(worst_bal, fabs(w[8] - bal));
+            colmax = check_max(colmax, fabs(w[7]));
+        }
+        check_true(cap.rows[0] == 0 && cap.rows[5] == 0 && cap.rows[7] == 0 && fabs(E0) > 1,
+                   "row 0: t = 0, W = 0, error 0, E0 = %g", E0);
+        check_le(worst_rel, 1e-15 * colmax + 1e-300, "energy_rel_error = (E - E0)/|E0| in every row");
+        check_le(worst_bal, 4 * 2.2e-16 * fabs(E0), "energy_balance_error = E - E0 - W in every row");
+        check_true(r.max_rel_energy_error == colmax, "the run's max relative energy error %.3e is the column's %.3e",
+                   r.max_rel_energy_error, colmax);
+    }
+
     /* text dump */
     char *buf = NULL;
     size_t len = 0;

@@ -209,6 +209,39 @@ static void test_rate_of(void)
     }
 }
 
+/* The energy the model reports is T + V with V from the Cartesian positions (potential() above,
+ * written independently of the system's formulas), every term included: constants too, since
+ * energy_rel_error divides by E0. Round-off: a few ulps of the largest term. */
+static void test_energy_formula(void)
+{
+    const struct cl_system *sys = cl_registry_system("spring_pendulum");
+    for (int grav = 0; grav < 2; grav++) {
+        double worst = 0;
+        for (int trial = 0; trial < 200; trial++) {
+            struct cl_model m = {0};
+            m.sys = sys;
+            m.neq = 4;
+            double p[7] = {urand(1, 50), urand(0.3, 5), urand(0.3, 5), urand(0.3, 2), urand(0.3, 2), urand(0, 3), 0};
+            p[MM] = p[R1] + p[R2] + urand(0.5, 3);
+            memcpy(m.p, p, sizeof p);
+            double g = urand(1, 12), a = urand(-M_PI, M_PI);
+            if (grav) {
+                m.active[0] = &sys->effects[0]; /* gravity */
+                m.q[0][0] = g;
+                m.q[0][1] = a;
+                m.n_active = 1;
+            }
+            double y[4] = {urand(-M_PI, M_PI), urand(-3, 3), urand(-M_PI, M_PI), urand(-3, 3)};
+            double T = 0.5 * p[M1] * p[R1] * p[R1] * y[1] * y[1] + 0.5 * p[M2] * p[R2] * p[R2] * y[3] * y[3];
+            double V = potential(y, p, grav, g, a);
+            double scale = fabs(T) + fabs(V) + (grav ? g * (p[M1] * p[R1] + p[M2] * (p[R2] + p[MM])) : 0);
+            worst = check_max(worst, fabs(cl_model_energy(&m, y) - (T + V)) / scale);
+        }
+        check_le(worst, 1e-13, "energy = T + V from Cartesian positions, 200 random states (gravity %s)",
+                 grav ? "on" : "off");
+    }
+}
+
 int main(void)
 {
     srand(2385);
@@ -216,5 +249,6 @@ int main(void)
     test_jacobian();
     test_effects_off();
     test_rate_of();
+    test_energy_formula();
     return check_summary();
 }

@@ -32,8 +32,9 @@ int main(void)
     check_le(b.max_energy_error, b.steps * rtol, "energy drift over 1e5 s within N rtol");
     /* On one chaotic orbit the number of crossings grows with the time: the crossing rate of
      * gamma = 0 is an average over the chaotic sea, the same over both spans to the statistical
-     * error of thousands of returns (a few %); 20 % leaves room for sticky episodes near islands. */
-    check_rel((double)b.section_rows / (double)a.section_rows, 10.0, 0.2,
+     * error of ~5000 returns (1/sqrt(5000) = 1.4 %; sticky episodes near islands correlate the
+     * returns and widen that a few times): 10 %. */
+    check_rel((double)b.section_rows / (double)a.section_rows, 10.0, 0.1,
               "crossings per second the same over 1e4 s and 1e5 s (ratio of counts)");
     char cmd[600];
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);

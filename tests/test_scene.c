@@ -1,0 +1,118 @@
+/* test_scene.c - the scene reader against its documentation: every default a minimal scene
+ * resolves to is the value README.md's key table states (an independent reference: the table in
+ * src/scene.c drives parsing, --help and the provenance alike, so only the README can tell a
+ * wrong default from an intended one); range() and list sweeps have the members their
+ * definition gives, in order. */
+#include "chaoslab.h"
+#include "check.h"
+
+#include <string.h>
+
+static int load(const char *text, struct cl_scene *sc)
+{
+    struct cl_error e = {CL_OK, ""};
+    if (cl_scene_load_text(sc, "t.ini", text, strlen(text), NULL, 0, &e) != CL_OK) {
+        check_true(0, "scene '%s' loads: %s", text, e.msg);
+        return -1;
+    }
+    return 0;
+}
+
+/* README.md, "Scenes", the key table: default column. */
+static void test_defaults(void)
+{
+    struct cl_scene sc;
+    if (load("[time]\nend = 1\n", &sc) != 0) {
+        return;
+    }
+    check_true(strcmp(sc.system, "spring_pendulum") == 0 && sc.sys == cl_registry_system("spring_pendulum"),
+               "system = spring_pendulum (%s)", sc.system);
+    static const double par[7] = {20, 2, 2, 1, 1, 1, 3}; /* k, m1, m2, r1, r2, l0, M */
+    static const char *pn[7] = {"k", "m1", "m2", "r1", "r2", "l0", "M"};
+    for (int i = 0; i < 7; i++) {
+        check_true(strcmp(sc.sys->params[i].name, pn[i]) == 0 && sc.param[i] == par[i], "parameters.%s = %g (%g)", pn[i],
+                   par[i], sc.param[i]);
+    }
+    check_true(sc.initial[0] == 0 && sc.initial[1] == 0 && sc.initial[2] == M_PI && sc.initial[3] == 0,
+               "initial = 0, 0, pi, 0 (%g %g %g %g)", sc.initial[0], sc.initial[1], sc.initial[2], sc.initial[3]);
+    /* effects: gravity g = 9.81, gravity_angle = 0; damping c1 = c2 = 0.1; drive 1, 1; all off */
+    static const double eff[3][2] = {{9.81, 0}, {0.1, 0.1}, {1, 1}};
+    for (int i = 0; i < 3; i++) {
+        check_true(!sc.effect_on[i] && sc.effect_param[i][0] == eff[i][0] && sc.effect_param[i][1] == eff[i][1],
+                   "effects.%s off, parameters %g, %g (%g, %g)", sc.sys->effects[i].name, eff[i][0], eff[i][1],
+                   sc.effect_param[i][0], sc.effect_param[i][1]);
+    }
+    check_true(strcmp(sc.method, "vern98") == 0 && sc.meth == cl_registry_method("vern98"), "integrator.method = vern98 (%s)",
+               sc.method);
+    check_true(sc.rtol == 1e-10 && sc.atol == 1e-10, "integrator.rtol = atol = 1e-10 (%g, %g)", sc.rtol, sc.atol);
+    check_true(sc.dt == 0 && sc.h0 == 0 && sc.max_steps == 100000000 && sc.max_order == 0,
+               "integrator.dt = 0, h0 = 0, max_steps = 1e8, max_order = 0 (%g %g %ld %ld)", sc.dt, sc.h0, sc.max_steps,
+               sc.max_order);
+    check_true(strcmp(sc.outputs, "auto") == 0, "integrator.outputs = auto (%s)", sc.outputs);
+    check_true(sc.t_start == 0 && sc.t_end == 1 && sc.samples == 1001 && sc.transient == 0,
+               "time.start = 0, samples = 1001, transient = 0 (%g %ld %g)", sc.t_start, sc.samples, sc.transient);
+    check_true(!sc.has_section && !sc.has_bif && strcmp(sc.sect_dir, "up") == 0 && strcmp(sc.bif_dir, "both") == 0,
+               "no section or bifurcation; section.direction = up, bifurcation.direction = both (%s, %s)", sc.sect_dir,
+               sc.bif_dir);
+    check_true(sc.sens_threshold == 0 && sc.sweep_n == 0, "sensitivity.threshold = 0, no sweep");
+    check_true(sc.lyap_k == 0 && strcmp(sc.lyap_method, "tangent") == 0, "lyapunov.exponents = 0, method = tangent (%s)",
+               sc.lyap_method);
+    check_true(sc.lyap_tau == 1 && strcmp(sc.lyap_basis, "random") == 0 && sc.lyap_seed == 1,
+               "lyapunov.tau = 1, basis = random, seed = 1 (%g %s %ld)", sc.lyap_tau, sc.lyap_basis, sc.lyap_seed);
+    check_true(sc.lyap_delta0 == 1e-8 && sc.lyap_target == 0 && sc.lyap_blocks == 10,
+               "lyapunov.delta0 = 1e-8, target_error = 0, blocks = 10 (%g %g %ld)", sc.lyap_delta0, sc.lyap_target,
+               sc.lyap_blocks);
+    check_true(sc.prec_repeats == 5 && strcmp(sc.prec_methods, "vern98,pd87,dop853,rk45,verner65,fehlberg78,rk8pd,cvode_adams") == 0,
+               "precision.repeats = 5, methods = the eight of the README (%s)", sc.prec_methods);
+    check_true(strcmp(sc.traj_mode, "auto") == 0 && sc.out_trajectory == 1 && sc.out_work == 0,
+               "output.trajectory = auto (on without a section), work = off (%s %d %d)", sc.traj_mode, sc.out_trajectory,
+               sc.out_work);
+    cl_scene_free(&sc);
+}
+
+/* range(a, b, h) has the members a + i h, i = 0 .. floor((b - a)/h) (README "Sweeps": the stop is
+ * included when it lies on the grid; the index, not a running sum, gives each member). */
+static void check_range(const char *range, int n, double a, double h)
+{
+    char text[256];
+    snprintf(text, sizeof text, "[initial]\ngamma = %s\n[time]\nend = 1\n", range);
+    struct cl_scene sc;
+    if (load(text, &sc) != 0) {
+        return;
+    }
+    int bad = 0;
+    for (int i = 0; i < sc.sweep_n && i < n; i++) {
+        bad += sc.sweep_values[i] != a + i * h;
+    }
+    check_true(sc.sweep_n == n && bad == 0 && strcmp(sc.sweep_key, "initial.gamma") == 0,
+               "%s: %d members a + i h (got %d, %d differ)", range, n, sc.sweep_n, bad);
+    cl_scene_free(&sc);
+}
+
+static void test_sweeps(void)
+{
+    check_range("range(0, 1, 0.1)", 11, 0, 0.1);       /* 1/0.1 = 10 in exact arithmetic, stop on the grid */
+    check_range("range(0.3, 3.1, 0.4)", 8, 0.3, 0.4);  /* (3.1 - 0.3)/0.4 = 7 */
+    check_range("range(0, 1, 0.3)", 4, 0, 0.3);        /* 0, 0.3, 0.6, 0.9: the stop is off the grid */
+    check_range("range(1.5, 1.5, 0.1)", 1, 1.5, 0.1);  /* start = stop: one member */
+    check_range("range(1, 0, -0.25)", 5, 1, -0.25);    /* a negative step counts down */
+    /* a list keeps its order */
+    struct cl_scene sc;
+    if (load("[parameters]\nk = [30, 10, 20, 1/4]\n[time]\nend = 1\n", &sc) == 0) {
+        check_true(sc.sweep_n == 4 && sc.sweep_values[0] == 30 && sc.sweep_values[1] == 10 && sc.sweep_values[2] == 20 &&
+                       sc.sweep_values[3] == 0.25 && strcmp(sc.sweep_key, "parameters.k") == 0,
+                   "[30, 10, 20, 1/4]: 4 members in the order written");
+        /* member i is the scene with the swept key set to value i */
+        struct cl_scene m;
+        struct cl_error e = {CL_OK, ""};
+        check_true(cl_scene_member(&sc, 2, &m, &e) == CL_OK && m.param[0] == 20, "member 2 has parameters.k = 20 (%s)", e.msg);
+        cl_scene_free(&sc);
+    }
+}
+
+int main(void)
+{
+    test_defaults();
+    test_sweeps();
+    return check_summary();
+}
