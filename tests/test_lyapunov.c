@@ -59,6 +59,18 @@ static void test_damped_sum(void)
     double want = -(c1 / (m1 * r1 * r1) + c2 / (m2 * r2 * r2));
     check_rel(sum, want, 1e-6, "damping: sum of exponents = trace J = -(c1/(m1 r1^2) + c2/(m2 r2^2)), T = 1000");
     cl_scene_free(&sc);
+    /* With a transient the sum rule still holds exactly (Liouville: the volume of the tangent
+     * parallelepiped grows like exp(trace J t), trace J constant here), but only over the counted
+     * time T - transient: an estimate divided by the whole T would come out at half of it. */
+    const char *sets[] = {"time.transient=50%"};
+    if (run_text("damp_tr", text, sets, 1, &sc, &r, 1, h5, sizeof h5) != 0) {
+        check_true(0, "damped run with transient");
+        return;
+    }
+    sum = r.lambda[0] + r.lambda[1] + r.lambda[2] + r.lambda[3];
+    check_rel(sum, want, 1e-6, "damping, transient 50 %%: sum of exponents = trace J over the counted time");
+    check_rel(r.lyap_time, 500, 1e-12, "counted time = T - transient = 500 s");
+    cl_scene_free(&sc);
 }
 
 /* On a regular (quasi-periodic) orbit tangent vectors grow linearly, so lambda_1(T) = (ln T + c)/T. */

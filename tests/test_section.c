@@ -144,6 +144,39 @@ static void test_start_on_surface(void)
     }
 }
 
+/* time.transient drops the crossings before start + transient and changes nothing else: the
+ * section of a run with a 30 % transient is, bit for bit, the tail t >= 90 of the section of the
+ * same run without one (the same steps; only the record differs). */
+static void test_transient(void)
+{
+    const char *text = "[initial]\ngamma = 3.1\ntheta = pi\n[time]\nend = 300\n[section]\nsurface = gamma = 0\n";
+    const char *sets[] = {"time.transient=30%"};
+    struct cl_scene sa, sb;
+    struct cl_run_result ra, rb;
+    char ha[600], hb[600];
+    if (run_text("tr0", text, &sa, &ra, 1, ha, sizeof ha) != 0) {
+        check_true(0, "run without transient");
+        return;
+    }
+    if (scene_run(dir, "tr30", text, sets, 1, &sb, &rb, 1, hb, sizeof hb) != 0) {
+        check_true(0, "run with transient");
+        cl_scene_free(&sa);
+        return;
+    }
+    long na, nb, first = 0;
+    double *a = rows_of(ha, "/section", 6, &na), *b = rows_of(hb, "/section", 6, &nb);
+    while (first < na && a[first * 6] < 90.0) {
+        first++;
+    }
+    check_true(nb > 50 && nb == na - first && memcmp(a + first * 6, b, (size_t)nb * 6 * sizeof *b) == 0,
+               "transient 30 %% of 300 s: the %ld crossings are the %ld of the full run at t >= 90, bit for bit", nb,
+               na - first);
+    free(a);
+    free(b);
+    cl_scene_free(&sa);
+    cl_scene_free(&sb);
+}
+
 /* The root finder against a scan of the same trajectory: same method, same tolerance,
  * interpolated outputs (so the steps are the same) at 1/100 of the mean step; sign changes of
  * gamma counted upwards. */
@@ -349,6 +382,7 @@ int main(void)
     test_on_surface();
     test_exact_period();
     test_start_on_surface();
+    test_transient();
     test_no_missed_crossings();
     test_threads();
     test_independent();
