@@ -73,6 +73,42 @@ static void test_damped_sum(void)
     cl_scene_free(&sc);
 }
 
+/* The error estimate, recomputed from /lyapunov_history by its definition (lyapunov.c and the
+ * /lyapunov error_estimate attribute): max of the standard error of the mean of B = 10 equal-time
+ * block exponents and the drift |lambda(T) - lambda(T/2)|. On a regular orbit lambda(T) =
+ * (ln T + c)/T, so the drift, (ln T + c - 2 ln 2)/T, is most of the bias that the block
+ * fluctuations miss: the estimate must be at least the drift. S(t) = lambda(t) t rebuilt from
+ * the file: a few ulps, 1e-9 relative. */
+static void check_error_estimate(const char *h5, double T, double lambda, double err)
+{
+    size_t len = 0;
+    double *h = (double *)dataset_bytes(h5, "/lyapunov_history", &len);
+    long n = (long)(len / (2 * sizeof *h)), ih = -1;
+    if (!check_true(n == (long)T, "history: %ld rows (want T/tau = %g)", n, T)) {
+        free(h);
+        return;
+    }
+    for (long j = 0; j < n && h[2 * j] <= T / 2; j++) {
+        ih = j;
+    }
+    double drift = fabs(h[2 * (n - 1) + 1] - h[2 * ih + 1]), sum = 0, sum2 = 0, pt = 0, pS = 0;
+    const int B = 10;
+    for (int b = 1; b <= B; b++) {
+        long j = (long)(T * b / B) - 1; /* row j is t = j + 1 */
+        double bt = h[2 * j], bS = h[2 * j + 1] * bt, x = (bS - pS) / (bt - pt);
+        sum += x;
+        sum2 += x * x;
+        pt = bt;
+        pS = bS;
+    }
+    double mean = sum / B, se = sqrt(fmax(sum2 - B * mean * mean, 0) / (B - 1) / B);
+    printf("T = %g: lambda_1 = %.3e, error %.3e; from the history: block standard error %.3e, drift %.3e\n", T, lambda,
+           err, se, drift);
+    check_rel(err, fmax(se, drift), 1e-9, "error estimate = max(block standard error, |lambda(T) - lambda(T/2)|)");
+    check_true(err >= drift && drift > 0, "on a regular orbit the error covers the drift of the ln T / T convergence");
+    free(h);
+}
+
 /* On a regular (quasi-periodic) orbit tangent vectors grow linearly, so lambda_1(T) = (ln T + c)/T. */
 static void test_regular(void)
 {
@@ -90,6 +126,9 @@ static void test_regular(void)
         }
         lam[i] = r.lambda[0];
         a[i] = lam[i] * T[i] / log(T[i]);
+        if (i == 2) {
+            check_error_estimate(h5, T[i], r.lambda[0], r.lambda_err[0]);
+        }
         cl_scene_free(&sc);
     }
     /* least-squares slope of log lambda against log(ln T / T) */

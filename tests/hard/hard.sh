@@ -74,7 +74,8 @@ fi
 if "$CL" run "$W/stiff.ini" -o "$W/bdf.h5" --set integrator.method=cvode_bdf --set integrator.rtol=1e-10 \
     --set integrator.atol=1e-10 --set integrator.max_steps=1e8 --quiet 2> "$W/err"; then
     e=$(attr "$W/bdf.h5" max_energy_error)
-    "$CL" run "$W/stiff.ini" -o "$W/dop.h5" --set integrator.max_steps=1e8 --quiet
+    rm -f "$W/dop.h5"
+    "$CL" run "$W/stiff.ini" -o "$W/dop.h5" --set integrator.max_steps=1e8 --quiet || fail "dop853 with an unlimited step budget on the stiff scene"
     ed=$(attr "$W/dop.h5" max_energy_error)
     if awk -v e="$e" 'BEGIN{exit !(e < 1e-4)}'; then
         pass "stiff spring: cvode_bdf (rtol 1e-10) completes 10 s, max |dE/E0| = $e (< 1e-4; dop853 rtol 1e-8: $ed, $(attr "$W/dop.h5" steps) steps vs BDF $(attr "$W/bdf.h5" steps))"
