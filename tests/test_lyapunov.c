@@ -164,6 +164,32 @@ static void test_two_methods(void)
     cl_scene_free(&b);
 }
 
+/* The same with damping and a drive (the twin trajectory must feel the effects too): on this
+ * driven damped orbit both methods estimate the same lambda_1, within their combined errors. */
+static void test_two_methods_effects(void)
+{
+    const char *text = "[initial]\ngamma = 3.1\ntheta = pi\n[effects]\ndamping = on\nc1 = 0.05\nc2 = 0.05\ndrive = on\n"
+                       "drive_amplitude = 3\ndrive_omega = 2.385\n[time]\nend = 1000\n[lyapunov]\nexponents = 1\ntau = 0.5\n";
+    const char *s2[] = {"lyapunov.method=two_trajectory"};
+    struct cl_scene a, b;
+    struct cl_run_result ra, rb;
+    char h1[600], h2[600];
+    if (run_text("tan_fx", text, NULL, 0, &a, &ra, 1, h1, sizeof h1) != 0) {
+        check_true(0, "tangent run with effects");
+        return;
+    }
+    if (run_text("twin_fx", text, s2, 1, &b, &rb, 1, h2, sizeof h2) != 0) {
+        check_true(0, "two-trajectory run with effects");
+        cl_scene_free(&a);
+        return;
+    }
+    check_le(fabs(ra.lambda[0] - rb.lambda[0]), ra.lambda_err[0] + rb.lambda_err[0],
+             "damping + drive: tangent (%.4f) and two-trajectory (%.4f) MLE agree within their combined errors",
+             ra.lambda[0], rb.lambda[0]);
+    cl_scene_free(&a);
+    cl_scene_free(&b);
+}
+
 static void test_threads_and_basis(void)
 {
     const char *text = "[initial]\ngamma = range(0.5, 3.0, 0.5)\ntheta = pi\n[time]\nend = 200\n"
@@ -233,6 +259,7 @@ int main(void)
     test_damped_sum();
     test_regular();
     test_two_methods();
+    test_two_methods_effects();
     test_threads_and_basis();
     test_stop_rule();
     char cmd[700];
