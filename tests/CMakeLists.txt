@@ -3,9 +3,12 @@ foreach(t test_integrators test_system test_energy test_hdf5 test_section test_l
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE chaoslab_core)
   add_test(NAME ${t} COMMAND ${t})
+  # Each runs in seconds to a minute: a runaway (a bug that makes steps tiny) fails in 5 minutes, not ctest's 25.
+  set_tests_properties(${t} PROPERTIES TIMEOUT 300)
 endforeach()
 
 add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:chaoslab> ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(test_cli PROPERTIES TIMEOUT 600)
 
 # Benchmark program for scripts/bench (not a test: no add_test).
 add_executable(bench_rhs bench_rhs.c)
@@ -24,7 +27,7 @@ add_executable(test_hard hard/test_hard.c)
 target_link_libraries(test_hard PRIVATE chaoslab_core)
 add_test(NAME test_hard COMMAND test_hard)
 add_test(NAME test_hard_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/hard/hard.sh $<TARGET_FILE:chaoslab>)
-set_tests_properties(test_hard test_hard_cli PROPERTIES LABELS hard)
+set_tests_properties(test_hard test_hard_cli PROPERTIES LABELS hard TIMEOUT 300)
 add_executable(test_hard_long hard/test_hard_long.c)
 target_link_libraries(test_hard_long PRIVATE chaoslab_core)
 add_test(NAME test_hard_long COMMAND test_hard_long)

@@ -9,6 +9,12 @@
 
 static int check_failures = 0;
 
+/* Line-buffered stdout: the PASS/FAIL lines before a crash or a ctest timeout still reach the log. */
+__attribute__((constructor, unused)) static void check_line_buffered(void)
+{
+    setvbuf(stdout, NULL, _IOLBF, 0);
+}
+
 static void check_report(int ok, const char *fmt, va_list ap)
 {
     printf("%s: ", ok ? "PASS" : "FAIL");
