@@ -9,6 +9,12 @@
 
 static int check_failures = 0;
 
+/* Line-buffered stdout: the PASS/FAIL lines before a crash or a ctest timeout still reach the log. */
+__attribute__((constructor, unused)) static void check_line_buffered(void)
+{
+    setvbuf(stdout, NULL, _IOLBF, 0);
+}
+
 static void check_report(int ok, const char *fmt, va_list ap)
 {
     printf("%s: ", ok ? "PASS" : "FAIL");
@@ -64,6 +70,13 @@ __attribute__((format(printf, 2, 3), unused)) static int check_true(int cond, co
     check_report(cond, fmt, ap);
     va_end(ap);
     return cond;
+}
+
+/* max(a, b), but NaN when either is NaN: fmax() drops a NaN argument, so a running maximum built
+ * with it would pass a bound however many NaNs it saw. */
+__attribute__((unused)) static double check_max(double a, double b)
+{
+    return isnan(a) || isnan(b) ? NAN : fmax(a, b);
 }
 
 static int check_summary(void)

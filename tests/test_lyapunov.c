@@ -59,6 +59,54 @@ static void test_damped_sum(void)
     double want = -(c1 / (m1 * r1 * r1) + c2 / (m2 * r2 * r2));
     check_rel(sum, want, 1e-6, "damping: sum of exponents = trace J = -(c1/(m1 r1^2) + c2/(m2 r2^2)), T = 1000");
     cl_scene_free(&sc);
+    /* With a transient the sum rule still holds exactly (Liouville: the volume of the tangent
+     * parallelepiped grows like exp(trace J t), trace J constant here), but only over the counted
+     * time T - transient: an estimate divided by the whole T would come out at half of it. */
+    const char *sets[] = {"time.transient=50%"};
+    if (run_text("damp_tr", text, sets, 1, &sc, &r, 1, h5, sizeof h5) != 0) {
+        check_true(0, "damped run with transient");
+        return;
+    }
+    sum = r.lambda[0] + r.lambda[1] + r.lambda[2] + r.lambda[3];
+    check_rel(sum, want, 1e-6, "damping, transient 50 %%: sum of exponents = trace J over the counted time");
+    check_rel(r.lyap_time, 500, 1e-12, "counted time = T - transient = 500 s");
+    cl_scene_free(&sc);
+}
+
+/* The error estimate, recomputed from /lyapunov_history by its definition (lyapunov.c and the
+ * /lyapunov error_estimate attribute): max of the standard error of the mean of B = 10 equal-time
+ * block exponents and the drift |lambda(T) - lambda(T/2)|. On a regular orbit lambda(T) =
+ * (ln T + c)/T, so the drift, (ln T + c - 2 ln 2)/T, is most of the bias that the block
+ * fluctuations miss: the estimate must be at least the drift. S(t) = lambda(t) t rebuilt from
+ * the file: a few ulps, 1e-9 relative. */
+static void check_error_estimate(const char *h5, double T, double lambda, double err)
+{
+    size_t len = 0;
+    double *h = (double *)dataset_bytes(h5, "/lyapunov_history", &len);
+    long n = (long)(len / (2 * sizeof *h)), ih = -1;
+    if (!check_true(n == (long)T, "history: %ld rows (want T/tau = %g)", n, T)) {
+        free(h);
+        return;
+    }
+    for (long j = 0; j < n && h[2 * j] <= T / 2; j++) {
+        ih = j;
+    }
+    double drift = fabs(h[2 * (n - 1) + 1] - h[2 * ih + 1]), sum = 0, sum2 = 0, pt = 0, pS = 0;
+    const int B = 10;
+    for (int b = 1; b <= B; b++) {
+        long j = (long)(T * b / B) - 1; /* row j is t = j + 1 */
+        double bt = h[2 * j], bS = h[2 * j + 1] * bt, x = (bS - pS) / (bt - pt);
+        sum += x;
+        sum2 += x * x;
+        pt = bt;
+        pS = bS;
+    }
+    double mean = sum / B, se = sqrt(fmax(sum2 - B * mean * mean, 0) / (B - 1) / B);
+    printf("T = %g: lambda_1 = %.3e, error %.3e; from the history: block standard error %.3e, drift %.3e\n", T, lambda,
+           err, se, drift);
+    check_rel(err, fmax(se, drift), 1e-9, "error estimate = max(block standard error, |lambda(T) - lambda(T/2)|)");
+    check_true(err >= drift && drift > 0, "on a regular orbit the error covers the drift of the ln T / T convergence");
+    free(h);
 }
 
 /* On a regular (quasi-periodic) orbit tangent vectors grow linearly, so lambda_1(T) = (ln T + c)/T. */
@@ -78,6 +126,9 @@ static void test_regular(void)
         }
         lam[i] = r.lambda[0];
         a[i] = lam[i] * T[i] / log(T[i]);
+        if (i == 2) {
+            check_error_estimate(h5, T[i], r.lambda[0], r.lambda_err[0]);
+        }
         cl_scene_free(&sc);
     }
     /* least-squares slope of log lambda against log(ln T / T) */
@@ -113,6 +164,32 @@ static void test_two_methods(void)
     cl_scene_free(&b);
 }
 
+/* The same with damping and a drive (the twin trajectory must feel the effects too): on this
+ * driven damped orbit both methods estimate the same lambda_1, within their combined errors. */
+static void test_two_methods_effects(void)
+{
+    const char *text = "[initial]\ngamma = 3.1\ntheta = pi\n[effects]\ndamping = on\nc1 = 0.05\nc2 = 0.05\ndrive = on\n"
+                       "drive_amplitude = 3\ndrive_omega = 2.385\n[time]\nend = 1000\n[lyapunov]\nexponents = 1\ntau = 0.5\n";
+    const char *s2[] = {"lyapunov.method=two_trajectory"};
+    struct cl_scene a, b;
+    struct cl_run_result ra, rb;
+    char h1[600], h2[600];
+    if (run_text("tan_fx", text, NULL, 0, &a, &ra, 1, h1, sizeof h1) != 0) {
+        check_true(0, "tangent run with effects");
+        return;
+    }
+    if (run_text("twin_fx", text, s2, 1, &b, &rb, 1, h2, sizeof h2) != 0) {
+        check_true(0, "two-trajectory run with effects");
+        cl_scene_free(&a);
+        return;
+    }
+    check_le(fabs(ra.lambda[0] - rb.lambda[0]), ra.lambda_err[0] + rb.lambda_err[0],
+             "damping + drive: tangent (%.4f) and two-trajectory (%.4f) MLE agree within their combined errors",
+             ra.lambda[0], rb.lambda[0]);
+    cl_scene_free(&a);
+    cl_scene_free(&b);
+}
+
 static void test_threads_and_basis(void)
 {
     const char *text = "[initial]\ngamma = range(0.5, 3.0, 0.5)\ntheta = pi\n[time]\nend = 200\n"
@@ -136,9 +213,11 @@ static void test_threads_and_basis(void)
     }
     hid_t f = H5Fopen(h1, H5F_ACC_RDONLY, H5P_DEFAULT);
     long seed = 0;
-    H5LTget_attribute_long(f, "/lyapunov", "seed", &seed);
-    H5Fclose(f);
-    check_true(seed == 2385, "the seed of the random basis is in the file (%ld)", seed);
+    int rc = f >= 0 ? H5LTget_attribute_long(f, "/lyapunov", "seed", &seed) : -1;
+    if (f >= 0) {
+        H5Fclose(f);
+    }
+    check_true(rc >= 0 && seed == 2385, "the seed of the random basis is in the file (%ld)", seed);
     cl_scene_free(&a);
     cl_scene_free(&b);
     /* random and identity bases give the same exponents within the errors */
@@ -150,6 +229,8 @@ static void test_threads_and_basis(void)
                  "identity and random initial basis: lambda_1 agree within the errors");
         cl_scene_free(&a);
         cl_scene_free(&b);
+    } else {
+        check_true(0, "identity and random basis runs");
     }
 }
 
@@ -178,6 +259,7 @@ int main(void)
     test_damped_sum();
     test_regular();
     test_two_methods();
+    test_two_methods_effects();
     test_threads_and_basis();
     test_stop_rule();
     char cmd[700];

@@ -53,7 +53,7 @@ static void test_on_surface(void)
     for (long i = 0; i < n; i++) {
         const double *x = d + i * 6 + 1, f[4] = {0};
         double s = x[0] - x[2] / 2 + M_PI / 2;
-        worst = fmax(worst, fabs(s));
+        worst = check_max(worst, fabs(s));
         cl_model_rhs(d[i * 6], x, (double *)f, &m);
         double sdot = f[0] - f[2] / 2;
         wrong_dir += !(sdot < 0) || d[i * 6 + 5] != -1;
@@ -92,12 +92,89 @@ static void test_exact_period(void)
     long n;
     double *d = rows_of(h5, "/section", 6, &n), worst = 0;
     for (long i = 1; i < n; i++) {
-        worst = fmax(worst, fabs((d[i * 6] - d[(i - 1) * 6]) - T) / T);
+        worst = check_max(worst, fabs((d[i * 6] - d[(i - 1) * 6]) - T) / T);
     }
     check_true(n >= 10, "M = 0, l0 = 0, m1 r1^2 = m2 r2^2: %ld upward crossings of gamma - theta = 0 (period %.12g s)", n, T);
     check_le(worst, 1e-9, "successive crossings are one exact period 4K(sin(phi0/2))/w0 apart (max relative error)");
     free(d);
     cl_scene_free(&sc);
+}
+
+/* The exact pendulum of test_exact_period started on the surface: phi = gamma - theta = 0 at
+ * t = 0 with phi' = v > 0, amplitude phi_max (v^2 = 2 w0^2 (1 - cos phi_max)). phi then vanishes
+ * exactly at t = j T/2, alternately downwards (j odd) and upwards. The start is not a crossing
+ * (SUNDIALS reports no root at the initial time; every engine must agree), none is reported twice
+ * or in the wrong direction, and the times are j T/2 to the accuracy of test_exact_period. The run
+ * ends at 19.75 T, between crossings 39 and 40, so the count is 39 for every engine. */
+static void test_start_on_surface(void)
+{
+    const double k = 20, r1 = 1, r2 = 2, m1 = 2, m2 = 0.5, phimax = 2.0, I = m1 * r1 * r1;
+    const double w0 = sqrt(2 * k * r1 * r2 / I), v = sqrt(2 * w0 * w0 * (1 - cos(phimax)));
+    const double T = 4 * gsl_sf_ellint_Kcomp(sin(phimax / 2), GSL_PREC_DOUBLE) / w0;
+    static const char *methods[] = {"vern98", "dop853", "cvode_adams", "gsl_rk8pd", NULL};
+    for (int mi = 0; methods[mi]; mi++) {
+        char text[1024];
+        snprintf(text, sizeof text,
+                 "[parameters]\nk = %g\nm1 = %g\nm2 = %g\nr1 = %g\nr2 = %g\nM = 0\nl0 = 0\n"
+                 "[initial]\ngamma = 0\ngamma_dot = %.17g\ntheta = 0\ntheta_dot = %.17g\n"
+                 "[integrator]\nmethod = %s\nrtol = 1e-12\natol = 1e-12\n[time]\nend = %.17g\n"
+                 "[section]\nsurface = gamma - theta = 0\ndirection = both\n",
+                 k, m1, m2, r1, r2, 0.7 + v / 2, 0.7 - v / 2, methods[mi], 19.75 * T);
+        struct cl_scene sc;
+        struct cl_run_result r;
+        char h5[600];
+        if (run_text("onsurf", text, &sc, &r, 1, h5, sizeof h5) != 0) {
+            check_true(0, "%s: start-on-surface run", methods[mi]);
+            continue;
+        }
+        long n;
+        double *d = rows_of(h5, "/section", 6, &n), worst = 0;
+        int wrong_dir = 0;
+        for (long i = 0; i < n; i++) {
+            worst = check_max(worst, fabs(d[i * 6] - (double)(i + 1) * T / 2) / T);
+            wrong_dir += d[i * 6 + 5] != (i % 2 == 0 ? -1 : 1);
+        }
+        check_true(n == 39 && wrong_dir == 0 && r.duplicates == 0 && r.direction_breaks == 0,
+                   "%s: a start on the surface is no crossing: %ld crossings (want 39), first at t = %.3g, %d in the "
+                   "wrong direction, %ld duplicates, %ld direction breaks", methods[mi], n, n ? d[0] : -1.0, wrong_dir,
+                   r.duplicates, r.direction_breaks);
+        check_le(worst, 1e-9, "%s: crossing j at j T/2 (max relative error in T)", methods[mi]);
+        free(d);
+        cl_scene_free(&sc);
+    }
+}
+
+/* time.transient drops the crossings before start + transient and changes nothing else: the
+ * section of a run with a 30 % transient is, bit for bit, the tail t >= 90 of the section of the
+ * same run without one (the same steps; only the record differs). */
+static void test_transient(void)
+{
+    const char *text = "[initial]\ngamma = 3.1\ntheta = pi\n[time]\nend = 300\n[section]\nsurface = gamma = 0\n";
+    const char *sets[] = {"time.transient=30%"};
+    struct cl_scene sa, sb;
+    struct cl_run_result ra, rb;
+    char ha[600], hb[600];
+    if (run_text("tr0", text, &sa, &ra, 1, ha, sizeof ha) != 0) {
+        check_true(0, "run without transient");
+        return;
+    }
+    if (scene_run(dir, "tr30", text, sets, 1, &sb, &rb, 1, hb, sizeof hb) != 0) {
+        check_true(0, "run with transient");
+        cl_scene_free(&sa);
+        return;
+    }
+    long na, nb, first = 0;
+    double *a = rows_of(ha, "/section", 6, &na), *b = rows_of(hb, "/section", 6, &nb);
+    while (first < na && a[first * 6] < 90.0) {
+        first++;
+    }
+    check_true(nb > 50 && nb == na - first && memcmp(a + first * 6, b, (size_t)nb * 6 * sizeof *b) == 0,
+               "transient 30 %% of 300 s: the %ld crossings are the %ld of the full run at t >= 90, bit for bit", nb,
+               na - first);
+    free(a);
+    free(b);
+    cl_scene_free(&sa);
+    cl_scene_free(&sb);
 }
 
 /* The root finder against a scan of the same trajectory: same method, same tolerance,
@@ -129,9 +206,18 @@ static void test_no_missed_crossings(void)
     double y[4], t = 0, prev = sc.initial[0];
     memcpy(y, sc.initial, sizeof y);
     void *s = eng->create(&m, sc.meth, &o, 0.0, y, &e);
+    if (!check_true(s != NULL, "scan: create (%s)", e.msg)) {
+        free(d);
+        cl_scene_free(&sc);
+        return;
+    }
     long N = 100L * r.stats.steps, scan = 0;
     for (long i = 1; i <= N; i++) {
-        eng->advance(s, 1000.0 * (double)i / (double)N, &t, y, &e);
+        if (eng->advance(s, 1000.0 * (double)i / (double)N, &t, y, &e) != CL_OK) {
+            check_true(0, "scan: advance to %g: %s", 1000.0 * (double)i / (double)N, e.msg);
+            scan = -1;
+            break;
+        }
         scan += prev < 0 && y[0] >= 0;
         prev = y[0];
     }
@@ -213,10 +299,19 @@ static void test_independent(void)
     double y[4], t;
     memcpy(y, sc.initial, sizeof y);
     void *s = eng->create(&m, ref, &o, 0.0, y, &e);
+    if (!check_true(s != NULL, "fehlberg78 reference: create (%s)", e.msg)) {
+        free(d);
+        cl_scene_free(&sc);
+        return;
+    }
     for (long i = 0; i < n; i++) {
-        eng->advance(s, d[i * 6], &t, y, &e);
+        if (eng->advance(s, d[i * 6], &t, y, &e) != CL_OK) {
+            check_true(0, "fehlberg78 reference: advance to crossing %ld: %s", i, e.msg);
+            worst = NAN;
+            break;
+        }
         for (int j = 0; j < 4; j++) {
-            worst = fmax(worst, fabs(y[j] - d[i * 6 + 1 + j]));
+            worst = check_max(worst, fabs(y[j] - d[i * 6 + 1 + j]));
         }
     }
     eng->free(s);
@@ -243,7 +338,7 @@ static void test_cvode(void)
     double *da = rows_of(ha, "/section", 6, &na), *db = rows_of(hb, "/section", 6, &nb), worst = 0;
     for (long i = 0; i < na && i < nb; i++) {
         for (int j = 0; j < 5; j++) {
-            worst = fmax(worst, fabs(da[i * 6 + j] - db[i * 6 + j]));
+            worst = check_max(worst, fabs(da[i * 6 + j] - db[i * 6 + j]));
         }
     }
     check_true(na == nb && na > 40, "cvode_adams finds the same crossings as dop853 (%ld vs %ld)", nb, na);
@@ -373,6 +468,8 @@ int main(void)
     test_surface_parse();
     test_on_surface();
     test_exact_period();
+    test_start_on_surface();
+    test_transient();
     test_no_missed_crossings();
     test_threads();
     test_independent();

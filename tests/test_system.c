@@ -62,7 +62,9 @@ static void test_rhs(void)
             }
             double y[4] = {urand(-M_PI, M_PI), urand(-3, 3), urand(-M_PI, M_PI), urand(-3, 3)};
             double f[4];
-            cl_model_rhs(t, y, f, &m);
+            if (cl_model_rhs(t, y, f, &m) != 0) { /* M > r1 + r2: the masses cannot meet */
+                worst[combo] = NAN;
+            }
             /* Euler-Lagrange: m_i r_i^2 q_i'' = -dV/dq_i + Q_i (T is diagonal and constant). */
             double want[4], h = 1e-5;
             for (int i = 0; i < 2; i++) {
@@ -86,10 +88,7 @@ static void test_rhs(void)
             }
             double scale = fabs(want[1]) + fabs(want[3]) + 1e-3;
             for (int i = 0; i < 4; i++) {
-                double d = fabs(f[i] - want[i]) / scale;
-                if (d > worst[combo]) {
-                    worst[combo] = d;
-                }
+                worst[combo] = check_max(worst[combo], fabs(f[i] - want[i]) / scale);
             }
         }
         check_le(worst[combo], 1e-6, "rhs = Euler-Lagrange, 200 random states (gravity %s, damping %s, drive %s)",
@@ -119,9 +118,11 @@ static void test_jacobian(void)
             }
             double y[4] = {urand(-M_PI, M_PI), urand(-3, 3), urand(-M_PI, M_PI), urand(-3, 3)};
             double J[16], t = urand(0, 10), jmax = 0;
-            cl_model_jac(t, y, J, &m);
+            if (cl_model_jac(t, y, J, &m) != 0) {
+                worst = NAN;
+            }
             for (int i = 0; i < 16; i++) {
-                jmax = fmax(jmax, fabs(J[i]));
+                jmax = check_max(jmax, fabs(J[i]));
             }
             for (int j = 0; j < 4; j++) {
                 double yp[4], ym[4], fp[4], fm[4], h = 1e-6 * (1 + fabs(y[j]));
@@ -129,11 +130,12 @@ static void test_jacobian(void)
                 memcpy(ym, y, sizeof ym);
                 yp[j] += h;
                 ym[j] -= h;
-                cl_model_rhs(t, yp, fp, &m);
-                cl_model_rhs(t, ym, fm, &m);
+                if (cl_model_rhs(t, yp, fp, &m) != 0 || cl_model_rhs(t, ym, fm, &m) != 0) {
+                    worst = NAN;
+                }
                 for (int i = 0; i < 4; i++) {
                     double fd = (fp[i] - fm[i]) / (2 * h);
-                    worst = fmax(worst, fabs(J[i * 4 + j] - fd) / jmax);
+                    worst = check_max(worst, fabs(J[i * 4 + j] - fd) / jmax);
                 }
             }
         }
@@ -153,9 +155,8 @@ static void test_effects_off(void)
         m.p[i] = sys->params[i].def;
     }
     double y[4] = {2.385, -0.7, 3.0, 0.4}, f[4], g[4];
-    cl_model_rhs(1.25, y, f, &m);
-    sys->rhs(1.25, y, g, m.p, sys->ctx);
-    check_true(m.n_active == 0 && memcmp(f, g, sizeof f) == 0, "no effect enabled: model rhs == system rhs bit for bit");
+    int rc = cl_model_rhs(1.25, y, f, &m) | sys->rhs(1.25, y, g, m.p, sys->ctx);
+    check_true(rc == 0 && m.n_active == 0 && memcmp(f, g, sizeof f) == 0, "no effect enabled: model rhs == system rhs bit for bit");
 }
 
 /* The kinematic rows a system declares (rate_of: dy_i/dt = y_j) hold exactly, for every system,
@@ -374,6 +375,39 @@ static void test_scene_instance(void)
     free(sc);
 }
 
+/* The energy the model reports is T + V with V from the Cartesian positions (potential() above,
+ * written independently of the system's formulas), every term included: constants too, since
+ * energy_rel_error divides by E0. Round-off: a few ulps of the largest term. */
+static void test_energy_formula(void)
+{
+    const struct cl_system *sys = cl_registry_system("spring_pendulum");
+    for (int grav = 0; grav < 2; grav++) {
+        double worst = 0;
+        for (int trial = 0; trial < 200; trial++) {
+            struct cl_model m = {0};
+            m.sys = sys;
+            m.neq = 4;
+            double p[7] = {urand(1, 50), urand(0.3, 5), urand(0.3, 5), urand(0.3, 2), urand(0.3, 2), urand(0, 3), 0};
+            p[MM] = p[R1] + p[R2] + urand(0.5, 3);
+            memcpy(m.p, p, sizeof p);
+            double g = urand(1, 12), a = urand(-M_PI, M_PI);
+            if (grav) {
+                m.active[0] = &sys->effects[0]; /* gravity */
+                m.q[0][0] = g;
+                m.q[0][1] = a;
+                m.n_active = 1;
+            }
+            double y[4] = {urand(-M_PI, M_PI), urand(-3, 3), urand(-M_PI, M_PI), urand(-3, 3)};
+            double T = 0.5 * p[M1] * p[R1] * p[R1] * y[1] * y[1] + 0.5 * p[M2] * p[R2] * p[R2] * y[3] * y[3];
+            double V = potential(y, p, grav, g, a);
+            double scale = fabs(T) + fabs(V) + (grav ? g * (p[M1] * p[R1] + p[M2] * (p[R2] + p[MM])) : 0);
+            worst = check_max(worst, fabs(cl_model_energy(&m, y) - (T + V)) / scale);
+        }
+        check_le(worst, 1e-13, "energy = T + V from Cartesian positions, 200 random states (gravity %s)",
+                 grav ? "on" : "off");
+    }
+}
+
 int main(void)
 {
     srand(2385);
@@ -383,5 +417,6 @@ int main(void)
     test_jacobian();
     test_effects_off();
     test_rate_of();
+    test_energy_formula();
     return check_summary();
 }

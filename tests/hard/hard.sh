@@ -74,7 +74,8 @@ fi
 if "$CL" run "$W/stiff.ini" -o "$W/bdf.h5" --set integrator.method=cvode_bdf --set integrator.rtol=1e-10 \
     --set integrator.atol=1e-10 --set integrator.max_steps=1e8 --quiet 2> "$W/err"; then
     e=$(attr "$W/bdf.h5" max_energy_error)
-    "$CL" run "$W/stiff.ini" -o "$W/dop.h5" --set integrator.max_steps=1e8 --quiet
+    rm -f "$W/dop.h5"
+    "$CL" run "$W/stiff.ini" -o "$W/dop.h5" --set integrator.max_steps=1e8 --quiet || fail "dop853 with an unlimited step budget on the stiff scene"
     ed=$(attr "$W/dop.h5" max_energy_error)
     if awk -v e="$e" 'BEGIN{exit !(e < 1e-4)}'; then
         pass "stiff spring: cvode_bdf (rtol 1e-10) completes 10 s, max |dE/E0| = $e (< 1e-4; dop853 rtol 1e-8: $ed, $(attr "$W/dop.h5" steps) steps vs BDF $(attr "$W/bdf.h5" steps))"
@@ -141,12 +142,13 @@ else
 fi
 
 # 11. Reproducibility: the same scene twice gives bit-identical datasets.
-"$CL" run "$W/good.ini" -o "$W/a.h5" --quiet && "$CL" run "$W/good.ini" -o "$W/b.h5" --quiet
-if "$CL" dump "$W/a.h5" /trajectory --binary | cmp -s - "$W/b.bin" 2>/dev/null || {
-    "$CL" dump "$W/b.h5" /trajectory --binary > "$W/b.bin"; "$CL" dump "$W/a.h5" /trajectory --binary | cmp -s - "$W/b.bin"; }; then
-    pass "two runs of one scene: /trajectory bit-identical"
+rm -f "$W/a.h5" "$W/b.h5"
+if "$CL" run "$W/good.ini" -o "$W/a.h5" --quiet && "$CL" run "$W/good.ini" -o "$W/b.h5" --quiet &&
+    "$CL" dump "$W/a.h5" /trajectory --binary > "$W/a.bin" && "$CL" dump "$W/b.h5" /trajectory --binary > "$W/b.bin" &&
+    [ "$(wc -c < "$W/a.bin")" -eq $((20001 * 7 * 8)) ] && cmp -s "$W/a.bin" "$W/b.bin"; then
+    pass "two runs of one scene: /trajectory bit-identical (20001 rows)"
 else
-    fail "repeated runs differ"
+    fail "repeated runs differ, or did not run: $(ls -l "$W"/a.bin "$W"/b.bin 2>&1)"
 fi
 
 echo "$fails failure(s)"
