@@ -35,15 +35,6 @@ void cl_engine_base_init(struct cl_engine_base *b, struct cl_model *m, const str
     }
 }
 
-int cl_engine_rhs(struct cl_engine_base *b, double t, const double *y, double *f)
-{
-    int rc = cl_model_rhs(t, y, f, b->m);
-    if (rc != 0) {
-        cl_rhs_failure_note(&b->fail, rc, t, y, b->m->neq);
-    }
-    return rc;
-}
-
 int cl_engine_surface_roots(struct cl_engine_base *b, double t, const double *x, double *g)
 {
     struct cl_model *m = b->m;

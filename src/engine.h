@@ -33,7 +33,14 @@ struct cl_engine_base {
 void cl_engine_base_init(struct cl_engine_base *b, struct cl_model *m, const struct cl_method *meth,
                          const struct cl_integrator_opts *o);
 /* f at (t, y) into f; a failure is kept in b->fail. Returns cl_model_rhs's code (0: ok). */
-int cl_engine_rhs(struct cl_engine_base *b, double t, const double *y, double *f);
+static inline int cl_engine_rhs(struct cl_engine_base *b, double t, const double *y, double *f)
+{
+    int rc = cl_model_rhs(t, y, f, b->m); /* inline: it is on the path of every RHS evaluation */
+    if (rc != 0) {
+        cl_rhs_failure_note(&b->fail, rc, t, y, b->m->neq);
+    }
+    return rc;
+}
 /* The surfaces' root functions at (t, x): g[2k] = a_k . x - c_k (the surface), g[2k+1] = a_k . f
  * (its time derivative, whose roots split steps so that two crossings inside one step are not
  * missed). f is not evaluated when every surface is kinematic. Returns cl_model_rhs's code. */
