@@ -96,18 +96,28 @@ static void test_rhs(void)
     }
 }
 
+/* A spring-pendulum model with random parameters (p: a copy of them; M > r1 + r2, so the masses
+ * cannot meet) and no effects. */
+static void random_model(struct cl_model *m, const struct cl_system *sys, double *p)
+{
+    memset(m, 0, sizeof *m);
+    m->sys = sys;
+    m->neq = 4;
+    double q[7] = {urand(1, 50), urand(0.3, 5), urand(0.3, 5), urand(0.3, 2), urand(0.3, 2), urand(0, 3), 0};
+    q[MM] = q[R1] + q[R2] + urand(0.5, 3);
+    memcpy(p, q, sizeof q);
+    memcpy(m->p, q, sizeof q);
+}
+
 static void test_jacobian(void)
 {
     const struct cl_system *sys = cl_registry_system("spring_pendulum");
     for (int combo = 0; combo < 8; combo++) {
         double worst = 0;
         for (int trial = 0; trial < 200; trial++) {
-            struct cl_model m = {0};
-            m.sys = sys;
-            m.neq = 4;
-            double p[7] = {urand(1, 50), urand(0.3, 5), urand(0.3, 5), urand(0.3, 2), urand(0.3, 2), urand(0, 3), 0};
-            p[MM] = p[R1] + p[R2] + urand(0.5, 3);
-            memcpy(m.p, p, sizeof p);
+            struct cl_model m;
+            double p[7];
+            random_model(&m, sys, p);
             for (int e = 0; e < 3; e++) {
                 if (combo & (1 << e)) {
                     m.active[m.n_active] = &sys->effects[e];
@@ -384,12 +394,9 @@ static void test_energy_formula(void)
     for (int grav = 0; grav < 2; grav++) {
         double worst = 0;
         for (int trial = 0; trial < 200; trial++) {
-            struct cl_model m = {0};
-            m.sys = sys;
-            m.neq = 4;
-            double p[7] = {urand(1, 50), urand(0.3, 5), urand(0.3, 5), urand(0.3, 2), urand(0.3, 2), urand(0, 3), 0};
-            p[MM] = p[R1] + p[R2] + urand(0.5, 3);
-            memcpy(m.p, p, sizeof p);
+            struct cl_model m;
+            double p[7];
+            random_model(&m, sys, p);
             double g = urand(1, 12), a = urand(-M_PI, M_PI);
             if (grav) {
                 m.active[0] = &sys->effects[0]; /* gravity */
