@@ -48,6 +48,57 @@ static int split_list(const char *arg, char parts[][64], int max)
     return n;
 }
 
+/* The study's table, the reference's own error and the cheapest method per error target. */
+static void print_study(const struct cl_scene *sc, const struct cl_precision *res, const char *scene, const char *path)
+{
+    printf("%s precision: %s, t = %g .. %g s, %ld output times, %d repeats (interleaved)\n", cl_cli_prog, scene, sc->t_start,
+           sc->t_end, sc->samples, res->repeats);
+    printf("  reference: dop853 at 1e-13, its own error %.2e (|dop853 - gsl_rk8pd|); errors measured up to t = %g%s\n",
+           res->ref_error, res->horizon, res->horizon < sc->t_end ? " (beyond it the references disagree: chaos)" : "");
+    printf("  one RHS evaluation: %.1f ns (tight loop); floor = RHS evaluations x that\n", res->rhs_ns);
+    if (sc->has_section) {
+        printf("  section points: each of the reference's crossings against the nearest in time, max |dt|, |dx| "
+               "(reference's own: %.2e, %ld unmatched)\n",
+               res->ref_sect_error, res->ref_sect_missed);
+    }
+    printf("\n");
+    printf("  %-30s %-9s %10s %10s %9s %8s %9s %9s %10s %9s\n", "method", "tol / dt", "wall ms", "floor ms", "RHS", "steps",
+           "rejected", "err_max", "err_end", "|dE/E0|");
+    for (int j = 0; j < res->nruns; j++) {
+        const struct cl_precision_run *r = &res->runs[j];
+        if (r->failed) {
+            printf("  %-30s %-9.1e failed: %.80s\n", r->method->name, r->tol, r->why);
+            continue;
+        }
+        printf("  %-30s %-9.1e %10.3f %10.3f %9ld %8ld %9ld %9.2e%s %10.2e %9.2e", r->method->name, r->tol,
+               r->wall * 1e3, r->floor * 1e3, r->stats.rhs_evals, r->stats.steps, r->stats.failed, r->err_max,
+               r->resolved ? " " : "*", r->err_end, r->max_de);
+        if (sc->has_section) {
+            printf("   section %.2e (%ld points", r->sect_err, r->sect_count);
+            printf(r->sect_missed ? ", %ld unmatched)" : ")", r->sect_missed);
+        }
+        printf("\n");
+    }
+    printf("  (* not resolved: below the reference's own error)\n\n  cheapest per error target (Pareto front, median wall time):\n");
+    for (int d = 3; d <= 12; d++) {
+        double target = pow(10.0, -d);
+        int best = -1;
+        for (int j = 0; j < res->nruns; j++) {
+            const struct cl_precision_run *r = &res->runs[j];
+            if (!r->failed && r->err_max <= target && (best < 0 || r->wall < res->runs[best].wall)) {
+                best = j;
+            }
+        }
+        if (best >= 0) {
+            printf("    err <= 1e-%02d: %-30s at %-8.1e %8.3f ms\n", d, res->runs[best].method->name, res->runs[best].tol,
+                   res->runs[best].wall * 1e3);
+        } else {
+            printf("    err <= 1e-%02d: none of the runs\n", d);
+        }
+    }
+    printf("  wrote %s (/precision)\n", path);
+}
+
 int cl_cli_precision(int argc, char **argv)
 {
     const char *scene = NULL, *out = NULL, *mlist = NULL, *tlist = NULL, *dlist = NULL; /* NULL: the scene's */
@@ -162,52 +213,7 @@ int cl_cli_precision(int argc, char **argv)
         free(res);
         return cl_cli_fail(&e);
     }
-    printf("%s precision: %s, t = %g .. %g s, %ld output times, %d repeats (interleaved)\n", cl_cli_prog, scene, sc->t_start,
-           sc->t_end, sc->samples, res->repeats);
-    printf("  reference: dop853 at 1e-13, its own error %.2e (|dop853 - gsl_rk8pd|); errors measured up to t = %g%s\n",
-           res->ref_error, res->horizon, res->horizon < sc->t_end ? " (beyond it the references disagree: chaos)" : "");
-    printf("  one RHS evaluation: %.1f ns (tight loop); floor = RHS evaluations x that\n", res->rhs_ns);
-    if (sc->has_section) {
-        printf("  section points: each of the reference's crossings against the nearest in time, max |dt|, |dx| "
-               "(reference's own: %.2e, %ld unmatched)\n",
-               res->ref_sect_error, res->ref_sect_missed);
-    }
-    printf("\n");
-    printf("  %-30s %-9s %10s %10s %9s %8s %9s %9s %10s %9s\n", "method", "tol / dt", "wall ms", "floor ms", "RHS", "steps",
-           "rejected", "err_max", "err_end", "|dE/E0|");
-    for (int j = 0; j < res->nruns; j++) {
-        const struct cl_precision_run *r = &res->runs[j];
-        if (r->failed) {
-            printf("  %-30s %-9.1e failed: %.80s\n", r->method->name, r->tol, r->why);
-            continue;
-        }
-        printf("  %-30s %-9.1e %10.3f %10.3f %9ld %8ld %9ld %9.2e%s %10.2e %9.2e", r->method->name, r->tol,
-               r->wall * 1e3, r->floor * 1e3, r->stats.rhs_evals, r->stats.steps, r->stats.failed, r->err_max,
-               r->resolved ? " " : "*", r->err_end, r->max_de);
-        if (sc->has_section) {
-            printf("   section %.2e (%ld points", r->sect_err, r->sect_count);
-            printf(r->sect_missed ? ", %ld unmatched)" : ")", r->sect_missed);
-        }
-        printf("\n");
-    }
-    printf("  (* not resolved: below the reference's own error)\n\n  cheapest per error target (Pareto front, median wall time):\n");
-    for (int d = 3; d <= 12; d++) {
-        double target = pow(10.0, -d);
-        int best = -1;
-        for (int j = 0; j < res->nruns; j++) {
-            const struct cl_precision_run *r = &res->runs[j];
-            if (!r->failed && r->err_max <= target && (best < 0 || r->wall < res->runs[best].wall)) {
-                best = j;
-            }
-        }
-        if (best >= 0) {
-            printf("    err <= 1e-%02d: %-30s at %-8.1e %8.3f ms\n", d, res->runs[best].method->name, res->runs[best].tol,
-                   res->runs[best].wall * 1e3);
-        } else {
-            printf("    err <= 1e-%02d: none of the runs\n", d);
-        }
-    }
-    printf("  wrote %s (/precision)\n", path);
+    print_study(sc, res, scene, path);
     cl_scene_free(sc);
     free(sc);
     free(po);
