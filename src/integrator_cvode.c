@@ -27,7 +27,26 @@ struct cv {
     SUNLinearSolver LS;        /* BDF only, owned */
     SUNNonlinearSolver NLS;    /* Adams only, owned */
     char note[160];
+    long done[4];              /* CVODE's counters before the last CVodeReInit, which zeroes them:
+                                  steps, error-test and convergence failures, Jacobians */
 };
+
+/* CVODE's counters since creation (its own ones restart at every CVodeReInit). */
+static void counters(const struct cv *s, long c[4])
+{
+    long v = 0;
+    CVodeGetNumSteps(s->mem, &v);
+    c[0] = s->done[0] + v;
+    CVodeGetNumErrTestFails(s->mem, &v);
+    c[1] = s->done[1] + v;
+    CVodeGetNumNonlinSolvConvFails(s->mem, &v);
+    c[2] = s->done[2] + v;
+    c[3] = s->done[3];
+    if (s->LS) {
+        CVodeGetNumJacEvals(s->mem, &v);
+        c[3] += v;
+    }
+}
 
 static int cv_g(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
 {
@@ -38,6 +57,7 @@ static enum cl_status cv_reset(void *p, double t, const double *y, struct cl_err
 {
     struct cv *s = p;
     memcpy(NV_DATA_S(s->y), y, (size_t)s->b.m->neq * sizeof(double));
+    counters(s, s->done); /* CVodeReInit zeroes CVODE's own */
     if (CVodeReInit(s->mem, t, s->y) != 0) {
         return cl_error_set(e, CL_ERR_SOLVER, "CVodeReInit at t = %.17g failed: %s", t, s->b.solver_msg);
     }
@@ -179,9 +199,9 @@ fail:
 static enum cl_status cv_advance(void *p, double tout, double *t, double *y, struct cl_error *e)
 {
     struct cv *s = p;
-    long nst = 0;
-    CVodeGetNumSteps(s->mem, &nst);
-    long left = cl_engine_steps_left(&s->b, nst);
+    long c[4];
+    counters(s, c);
+    long left = cl_engine_steps_left(&s->b, c[0]); /* over the whole run, across re-initialisations */
     if (left <= 0) { /* the budget is spent: not one step more (CVODE's limit is per call) */
         double tcur = 0, h = 0;
         N_Vector yc = NULL;
@@ -255,21 +275,14 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
 static void cv_stats(void *p, struct cl_stats *st)
 {
     struct cv *s = p;
-    long v = 0;
+    long c[4];
     cl_engine_stats_base(&s->b, st); /* rhs_evals: every evaluation, steps, Newton, roots */
-    CVodeGetNumSteps(s->mem, &v);
-    st->steps = v;
-    CVodeGetNumErrTestFails(s->mem, &v);
-    st->failed = v;
-    CVodeGetNumNonlinSolvConvFails(s->mem, &v);
-    st->conv_failed = v;
+    counters(s, c);
+    st->steps = c[0];
+    st->failed = c[1];
+    st->conv_failed = c[2];
     st->attempts = st->steps + st->failed + st->conv_failed;
-    if (s->LS) {
-        CVodeGetNumJacEvals(s->mem, &v);
-        st->jac_evals = v;
-        CVodeGetNumLinRhsEvals(s->mem, &v);
-        st->rhs_evals += v;
-    }
+    st->jac_evals = c[3]; /* rhs_evals already holds the difference-quotient Jacobian's evaluations */
     sunrealtype h = 0;
     CVodeGetLastStep(s->mem, &h);
     st->last_step = h;

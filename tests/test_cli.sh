@@ -139,5 +139,27 @@ for m in "heun" "cvode_adams --set integrator.dt=0" "gsl_rk4"; do
     rm -f "$W/budget.incomplete.h5"
 done
 
+# CVODE restarts at every re-orthonormalisation (CVodeReInit zeroes its counters): a Lyapunov run
+# reports the steps of all 50 segments (at least one each), and max_steps holds over all of them.
+for m in cvode_adams cvode_bdf; do
+    if "$CL" run "$SRC/../data/scenes/fig3_6_convergence.ini" -o "$W/lyap.h5" --quiet --set time.end=50 \
+        --set integrator.method=$m > "$W/stdout" 2>&1; then
+        steps=$("$CL" info "$W/lyap.h5" --attr steps)
+        [ "$steps" -ge 50 ] && pass "$m Lyapunov run: $steps steps over 50 segments" || fail "$m Lyapunov run: $steps steps"
+    else
+        fail "$m Lyapunov run: $(cat "$W/stdout")"
+    fi
+    "$CL" run "$SRC/../data/scenes/fig3_6_convergence.ini" -o "$W/lyap.h5" --quiet --set time.end=50 \
+        --set integrator.method=$m --set integrator.max_steps=500 > "$W/stdout" 2>&1
+    rc=$?
+    steps=$("$CL" info "$W/lyap.incomplete.h5" --attr steps 2>/dev/null)
+    if [ $rc -eq 1 ] && grep -q "max_steps = 500 steps taken" "$W/stdout" && [ "${steps:-0}" -le 500 ]; then
+        pass "$m Lyapunov run: max_steps = 500 holds across the restarts ($steps steps)"
+    else
+        fail "$m Lyapunov run, max_steps = 500: rc $rc, ${steps:-no} steps, $(cat "$W/stdout")"
+    fi
+    rm -f "$W/lyap.incomplete.h5"
+done
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]
