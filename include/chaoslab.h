@@ -58,6 +58,9 @@ enum cl_status cl_error_set(struct cl_error *e, enum cl_status code, const char 
 /* Evaluate a constant expression: numbers, pi, e, + - * / ^, parentheses, and the functions
  * sqrt sin cos tan exp log abs. Returns 0 and sets *out, or -1 with a reason in why[why_len]. */
 int cl_expr_eval(const char *text, double *out, char *why, size_t why_len);
+/* x in the fewest significant digits (15 to 17) that read back as x: 0.1, not 0.10000000000000001.
+ * Returns buf (len >= 32). */
+const char *cl_expr_format(double x, char *buf, size_t len);
 /* The same with n named variables names[i] = values[i] (they shadow pi, e and the functions'
  * names); an unknown name's message lists them. */
 int cl_expr_eval_vars(const char *text, const char *const *names, const double *values, int n, double *out,

@@ -365,3 +365,14 @@ int cl_expr_linear(const char *text, const char *const *names, int n, double *a,
     *c = v.v;
     return 0;
 }
+
+const char *cl_expr_format(double x, char *buf, size_t len)
+{
+    for (int digits = 15; digits <= 17; digits++) { /* the shortest that reads back as x */
+        snprintf(buf, len, "%.*g", digits, x);
+        if (strtod(buf, NULL) == x || digits == 17) {
+            break;
+        }
+    }
+    return buf;
+}

@@ -169,9 +169,9 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
     if (o->h0 > 0.0 && o->dt <= 0.0) {
         ERKStepSetInitStep(s->mem, o->h0);
     }
-    snprintf(s->note, sizeof s->note, "%s%s, Hermite degree %d",
-             o->exact_outputs ? "exact (stop time at every output)" : "interpolated",
-             s->fsal_fixed ? "; false-FSAL workaround: one FSAL stage appended" : "", degree);
+    /* (the false-FSAL workaround, when it applies, is said once: in `chaoslab list`) */
+    snprintf(s->note, sizeof s->note, "%s, Hermite degree %d",
+             o->exact_outputs ? "exact (stop time at every output)" : "interpolated", degree);
     if (s->b.nsurf > 0) {
         int dirs[2 * CL_MAX_SURFACES] = {0};
         if (ERKStepRootInit(s->mem, 2 * s->b.nsurf, erk_g) != 0 ||

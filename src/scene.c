@@ -105,7 +105,7 @@ const struct cl_key cl_scene_keys[] = {
     {"output", "file", CL_T_STRING, OFF(out_file), "", "", NULL, 0, 0,
      "HDF5 output file; default: the scene's name with .h5, in the current directory"},
     {"output", "trajectory", CL_T_CHOICE, OFF(traj_mode), "auto", "", "auto|on|off",  0, 0,
-     "write /trajectory (state, energy and its error at every output time); auto: on unless the scene has a section or bifurcation analysis"},
+     "write /trajectory (state, energy and its error at every output time); auto: on unless the scene has a section, bifurcation or Lyapunov analysis"},
     {"output", "work", CL_T_BOOL, OFF(out_work), "off", "", NULL, 0, 0,
      "integrate the work W of the non-conservative effects (one extra state) and write it"},
     {NULL, NULL, 0, 0, 0, NULL, NULL, NULL, 0, 0, NULL},
@@ -399,7 +399,7 @@ static const char *bound_text(enum cl_bound b)
 static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *v, char *what,
                      size_t wl)
 {
-    char why[256];
+    char why[256], nb[32];
     double x;
     if (ref->k) {
         const struct cl_key *k = ref->k;
@@ -411,7 +411,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
                 return -1;
             }
             if ((k->min_open && !(x > k->min)) || (!k->min_open && !(x >= k->min))) {
-                snprintf(what, wl, "%.17g is out of range (expected %s %g)", x,
+                snprintf(what, wl, "%s is out of range (expected %s %g)", cl_expr_format(x, nb, sizeof nb),
                          k->min_open ? ">" : ">=", k->min);
                 return -1;
             }
@@ -423,11 +423,12 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
                 return -1;
             }
             if (x != floor(x) || fabs(x) > 9e15) {
-                snprintf(what, wl, "%.17g is not an integer (expected an integer)", x);
+                snprintf(what, wl, "%s is not an integer (expected an integer)", cl_expr_format(x, nb, sizeof nb));
                 return -1;
             }
             if (x < k->min) {
-                snprintf(what, wl, "%.17g is out of range (expected an integer >= %g)", x, k->min);
+                snprintf(what, wl, "%s is out of range (expected an integer >= %g)", cl_expr_format(x, nb, sizeof nb),
+                         k->min);
                 return -1;
             }
             *(long *)field = (long)x;
@@ -485,7 +486,8 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
         return 0;
     }
     if (!check_bound(x, sk->param->bound)) {
-        snprintf(what, wl, "%.17g is out of range (expected %s [%s])", x, bound_text(sk->param->bound),
+        snprintf(what, wl, "%s is out of range (expected %s [%s])", cl_expr_format(x, nb, sizeof nb),
+                 bound_text(sk->param->bound),
                  sk->param->unit);
         return -1;
     }
@@ -1109,8 +1111,10 @@ static enum cl_status check_scene(struct cl_scene *sc, struct reader *rd, const 
                             where(sc, r.ent[ie].line, wb, sizeof wb), sc->t_end, sc->t_start);
     }
     if (!(sc->t_end > sc->t_start)) {
-        return cl_error_set(e, CL_ERR_SCENE, "%s: time.end: %.17g is not after time.start = %.17g (expected time.end > time.start)",
-                            where(sc, r.ent[ie].line, wb, sizeof wb), sc->t_end, sc->t_start);
+        char n1[32], n2[32];
+        return cl_error_set(e, CL_ERR_SCENE, "%s: time.end: %s is not after time.start = %s (expected time.end > time.start)",
+                            where(sc, r.ent[ie].line, wb, sizeof wb), cl_expr_format(sc->t_end, n1, sizeof n1),
+                            cl_expr_format(sc->t_start, n2, sizeof n2));
     }
     for (int i = 0; i < r.n; i++) {
         struct keyref ref;
@@ -1129,8 +1133,9 @@ static enum cl_status check_scene(struct cl_scene *sc, struct reader *rd, const 
     }
     if (sc->dt > 0.0 && !(sc->dt <= sc->t_end - sc->t_start)) {
         int id = find_entry(r.ent, r.n, "integrator.dt");
-        st = cl_error_set(e, CL_ERR_SCENE, "%s: integrator.dt: %.17g is longer than the run (expected 0 < dt <= time.end - time.start)",
-                          where(sc, r.ent[id].line, wb, sizeof wb), sc->dt);
+        char n1[32];
+        st = cl_error_set(e, CL_ERR_SCENE, "%s: integrator.dt: %s is longer than the run (expected 0 < dt <= time.end - time.start)",
+                          where(sc, r.ent[id].line, wb, sizeof wb), cl_expr_format(sc->dt, n1, sizeof n1));
         goto fail;
     }
     if (!cl_method_can(sc->meth, CL_CAP_ADAPTIVE) && sc->dt == 0.0) {

@@ -161,5 +161,13 @@ for m in cvode_adams cvode_bdf; do
     rm -f "$W/lyap.incomplete.h5"
 done
 
+# The run summary speaks of the run, not of SUNDIALS internals: the false-FSAL workaround (Heun's
+# table gets it) is said once, in `chaoslab list`.
+"$CL" run "$SRC/../data/scenes/fig2_4_heun.ini" -o "$W/heun.h5" > "$W/stdout" 2>&1
+if grep -qi "fsal" "$W/stdout"; then fail "the run summary mentions FSAL: $(grep -i fsal "$W/stdout")"; else pass "the run summary does not mention the false-FSAL workaround"; fi
+"$CL" list | grep -q "false-FSAL bug" && pass "list explains the false-FSAL workaround" || fail "list lacks the false-FSAL note"
+"$CL" run --help | grep -q "unless the scene has a section, bifurcation or Lyapunov analysis" &&
+    pass "run --help: output.trajectory = auto is off with a Lyapunov analysis too" || fail "run --help: output.trajectory auto text"
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]

@@ -6,6 +6,7 @@
 #include "chaoslab.h"
 #include "check.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 static int load(const char *text, struct cl_scene *sc)
@@ -110,9 +111,33 @@ static void test_sweeps(void)
     }
 }
 
+/* Numbers in messages: the fewest significant digits (15..17) that read back as the value, so a
+ * user's -0.1 is echoed as -0.1, and every value still reads back exactly. */
+static void test_format(void)
+{
+    const struct {
+        double x;
+        const char *want;
+    } cases[] = {{-0.1, "-0.1"}, {1e-20, "1e-20"}, {1e-17, "1e-17"}, {1.0 / 3.0, "0.3333333333333333"},
+                 {2.0 / 3.0, "0.6666666666666666"}, {0.1 + 0.2, "0.30000000000000004"}, {20, "20"}};
+    char buf[32];
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        cl_expr_format(cases[i].x, buf, sizeof buf);
+        check_true(strcmp(buf, cases[i].want) == 0, "format %.17g as %s (got %s)", cases[i].x, cases[i].want, buf);
+    }
+    int bad = 0;
+    srand(2385);
+    for (int i = 0; i < 100000; i++) {
+        double x = ((double)rand() / RAND_MAX - 0.5) * pow(10.0, rand() % 40 - 20);
+        bad += strtod(cl_expr_format(x, buf, sizeof buf), NULL) != x;
+    }
+    check_true(bad == 0, "100000 random values read back exactly from their short form (%d did not)", bad);
+}
+
 int main(void)
 {
     test_defaults();
     test_sweeps();
+    test_format();
     return check_summary();
 }
