@@ -689,6 +689,9 @@ struct cl_precision {
 enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_precision_opts *po,
                                   struct cl_precision *out, struct cl_error *e);
 
+/* Whether path can be written (not a directory, in a writable directory), before any work. */
+enum cl_status cl_output_check(const char *path, struct cl_error *e);
+
 /* Write /precision (temporary file, renamed into place). */
 enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, const struct cl_precision *p,
                                   struct cl_error *e);

@@ -35,6 +35,16 @@ int cl_cli_unknown_option(const char *cmd, const char *opt)
     return cl_cli_usage(cmd, msg);
 }
 
+int cl_cli_check_set(const char *cmd, const char *arg)
+{
+    char msg[512];
+    if (strchr(arg, '=')) {
+        return 0;
+    }
+    snprintf(msg, sizeof msg, "--set %.200s: expected GROUP.KEY=VALUE in one word (e.g. --set %.200s=1)", arg, arg);
+    return cl_cli_usage(cmd, msg);
+}
+
 
 volatile sig_atomic_t cl_cli_interrupted = 0;
 char cl_cli_tmp_file[CL_PATH_MAX + 32]; /* the run's temporary file while it exists */

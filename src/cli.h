@@ -23,6 +23,9 @@ int cl_cli_fail(const struct cl_error *e);
 /* Print a usage error for command cmd (NULL: none) pointing to its --help; returns 2. */
 int cl_cli_usage(const char *cmd, const char *msg);
 int cl_cli_unknown_option(const char *cmd, const char *opt);
+/* 0 when arg, the value after --set, is GROUP.KEY=VALUE; else a usage error (returns 2) that
+ * shows how to write it: `--set initial.gamma 1` would otherwise take 1 for a second scene. */
+int cl_cli_check_set(const char *cmd, const char *arg);
 
 /* Progress on stderr when it is a terminal (cl_progress_fn; user: struct cl_cli_progress). */
 struct cl_cli_progress {

@@ -124,6 +124,10 @@ int cl_cli_precision(int argc, char **argv)
         } else if (strcmp(a, "-o") == 0) {
             out = argv[++i];
         } else if (strcmp(a, "--set") == 0) {
+            if (cl_cli_check_set("precision", argv[i + 1]) != 0) {
+                free(sets);
+                return 2;
+            }
             sets[nsets++] = argv[++i];
         } else if (strcmp(a, "--repeat") == 0) {
             repeats = atoi(argv[++i]);
@@ -205,6 +209,13 @@ int cl_cli_precision(int argc, char **argv)
         snprintf(path, sizeof path, "%s", out);
     } else {
         snprintf(path, sizeof path, "%.*s_precision.h5", (int)strlen(sc->out_file) - 3, sc->out_file);
+    }
+    if (cl_output_check(path, &e) != CL_OK) { /* before the study, not after it */
+        cl_scene_free(sc);
+        free(sc);
+        free(po);
+        free(res);
+        return cl_cli_fail(&e);
     }
     if (cl_precision_study(sc, po, res, &e) != CL_OK || cl_precision_write(path, sc, res, &e) != CL_OK) {
         cl_scene_free(sc);

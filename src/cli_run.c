@@ -180,6 +180,10 @@ int cl_cli_run(int argc, char **argv)
                 free(sets);
                 return cl_cli_usage("run", "--set needs GROUP.KEY=VALUE");
             }
+            if (cl_cli_check_set("run", argv[i]) != 0) {
+                free(sets);
+                return 2;
+            }
             sets[nsets++] = argv[i];
         } else if (strncmp(a, "--set=", 6) == 0) {
             sets[nsets++] = a + 6;

@@ -52,7 +52,7 @@ const char *cl_scripts_dir(void)
 }
 
 /* Target checks that need no integration: a directory, or a directory we cannot write into. */
-static enum cl_status check_target(const char *path, struct cl_error *e)
+enum cl_status cl_output_check(const char *path, struct cl_error *e)
 {
     struct stat st;
     if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
@@ -85,7 +85,7 @@ enum cl_status cl_output_open(struct cl_output *o, const char *target, char *tmp
     snprintf(o->target, sizeof o->target, "%s", target);
     o->tmp_name = tmp_name;
     o->tmp_name_len = tmp_name_len;
-    enum cl_status st = check_target(target, e);
+    enum cl_status st = cl_output_check(target, e);
     if (st != CL_OK) {
         return st;
     }

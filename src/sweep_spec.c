@@ -94,6 +94,15 @@ int cl_sweep_parse(const char *v, double **out, char *what, size_t wl)
     }
     *out = malloc((size_t)m * sizeof **out);
     for (int i = 0; i < m; i++) {
+        if (strspn(items[i], " \t") == strlen(items[i])) {
+            snprintf(what, wl, "'%s': value %d of %d is empty (%s)", v, i + 1, m,
+                     i == m - 1 ? "a comma after the last value?" : i == 0 ? "a comma before the first value?"
+                                                                         : "two commas in a row?");
+            free(items);
+            free(*out);
+            *out = NULL;
+            return -1;
+        }
         if (cl_expr_eval(items[i], &(*out)[i], why, sizeof why) != 0) {
             snprintf(what, wl, "'%s': %s", items[i], why);
             free(items);

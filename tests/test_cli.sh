@@ -169,5 +169,21 @@ if grep -qi "fsal" "$W/stdout"; then fail "the run summary mentions FSAL: $(grep
 "$CL" run --help | grep -q "unless the scene has a section, bifurcation or Lyapunov analysis" &&
     pass "run --help: output.trajectory = auto is off with a Lyapunov analysis too" || fail "run --help: output.trajectory auto text"
 
+# Fail before working: `--set KEY VALUE` (no '=') is a usage error naming the fix, not "more than
+# one scene given"; `precision -o` into a missing directory fails before the study (no table).
+for c in run precision; do
+    "$CL" $c "$SRC/../data/scenes/fig2_6_dop853_precise.ini" --set initial.gamma 1 > "$W/stdout" 2>&1
+    rc=$?
+    [ $rc -eq 2 ] && grep -q "expected GROUP.KEY=VALUE in one word (e.g. --set initial.gamma=1)" "$W/stdout" &&
+        pass "$c --set KEY VALUE: exit 2 with the fix" || fail "$c --set KEY VALUE: rc $rc, $(cat "$W/stdout")"
+done
+"$CL" precision "$SRC/../data/scenes/fig2_6_dop853_precise.ini" -o "$W/nodir/p.h5" > "$W/stdout" 2> "$W/stderr"
+rc=$?
+if [ $rc -eq 1 ] && grep -q "output directory .*nodir does not exist" "$W/stderr" && [ ! -s "$W/stdout" ]; then
+    pass "precision -o into a missing directory fails before the study"
+else
+    fail "precision -o nodir: rc $rc, stdout $(wc -c < "$W/stdout") bytes, $(cat "$W/stderr")"
+fi
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]
