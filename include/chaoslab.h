@@ -492,6 +492,7 @@ struct cl_scene {
     double *sweep_values;            /* sweep_n values, owned */
     const struct cl_method *meth;    /* resolved integrator.method */
     char config[16384];              /* resolved configuration, "key = value" lines */
+    char warnings[1024];             /* what is likely a mistake but allowed, one per line ("" = none) */
 };
 
 /* Sweeps (sweep_spec.c). 1 when a value is a sweep ("range(" or "[" first). */
@@ -607,6 +608,8 @@ struct cl_run_result {
     int lyap1_argmax;        /* member with the largest lambda_1 */
     double t_stopped;        /* member 0 stopped early at this time (target_error), else NAN */
     double sens_first_t;     /* earliest time a separation passed the threshold (NAN: never) */
+    char warnings[2048];     /* the scene's warnings and the run's (a result likely worthless), one per
+                                line; also the file's root attribute "warnings" ("" = none) */
 };
 
 /* Progress callback: fraction done in [0, 1]; return nonzero to interrupt. */

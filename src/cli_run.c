@@ -250,6 +250,12 @@ int cl_cli_run(int argc, char **argv)
         }
         return code;
     }
+    for (const char *w = r.warnings; *w;) { /* to stderr, also with --quiet; the exit code stays 0 */
+        const char *nl = strchr(w, '\n');
+        int len = nl ? (int)(nl - w) : (int)strlen(w);
+        fprintf(stderr, "%s: warning: %.*s\n", cl_cli_prog, len, w);
+        w += len + (nl != NULL);
+    }
     if (!quiet) {
         print_summary(sc, &r, scene, out, repeats);
     }

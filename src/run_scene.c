@@ -334,10 +334,31 @@ static enum cl_status write_provenance(struct cl_output *out, const struct cl_sc
     return CL_OK;
 }
 
+/* The scene's warnings, and the run's: a conservative run (no damping, no drive) whose energy
+ * error passed 1e-2 has integrated something else than the system. */
+static void run_warnings(const struct cl_scene *sc, struct cl_run_result *r)
+{
+    size_t n = (size_t)snprintf(r->warnings, sizeof r->warnings, "%s", sc->warnings);
+    int conservative = 1;
+    for (int i = 0; sc->sys->effects && sc->sys->effects[i].name; i++) {
+        conservative = conservative && !(sc->effect_on[i] && sc->sys->effects[i].power);
+    }
+    if (conservative && !isnan(r->e0) && r->max_rel_energy_error > 1e-2 && n < sizeof r->warnings) {
+        snprintf(r->warnings + n, sizeof r->warnings - n,
+                 "max |E - E0|%s = %.2g on a conservative system: the integration is too coarse for its results "
+                 "to mean much (tighten integrator.rtol/atol or integrator.dt)\n",
+                 r->e0 != 0.0 ? "/|E0|" : "", r->max_rel_energy_error);
+    }
+}
+
 /* Provenance, then each analysis's attributes. */
 static enum cl_status write_attrs(struct cl_output *out, struct cl_collect *C, struct cl_error *e)
 {
+    run_warnings(C->P->sc, C->r);
     enum cl_status st = write_provenance(out, C->P->sc, C->r, e);
+    if (st == CL_OK && C->r->warnings[0] && cl_h5_attr_string(out->h, "/", "warnings", C->r->warnings, e) != CL_OK) {
+        st = e->code;
+    }
     for (int a = 0; a < C->P->n_an && st == CL_OK; a++) {
         if (C->P->an[a]->finish) {
             st = C->P->an[a]->finish(out->h, C, a, e);

@@ -1171,6 +1171,35 @@ fail:
     return st;
 }
 
+/* Allowed but likely a mistake: a sweep of one member, an angle far outside [-2 pi, 2 pi] (degrees
+ * typed for radians). One line each in sc->warnings; they change nothing else. */
+static void scene_warnings(struct cl_scene *sc)
+{
+    const struct cl_system *sys = sc->sys;
+    size_t n = 0;
+    sc->warnings[0] = '\0';
+    if (sc->sweep_n == 1) {
+        n += (size_t)snprintf(sc->warnings + n, sizeof sc->warnings - n,
+                              "%s = %s is a sweep of one member (a range step longer than the range?)\n",
+                              sc->sweep_key, sc->sweep_text);
+    }
+    for (int i = 0; i < sys->dim && n < sizeof sc->warnings; i++) {
+        char key[96];
+        snprintf(key, sizeof key, "initial.%s", sys->state_names[i]);
+        int swept = strcmp(key, sc->sweep_key) == 0;
+        double worst = sc->initial[i];
+        for (int j = 0; swept && j < sc->sweep_n; j++) {
+            worst = fabs(sc->sweep_values[j]) > fabs(worst) ? sc->sweep_values[j] : worst;
+        }
+        if (strcmp(sys->state_units[i], "rad") == 0 && fabs(worst) > 2 * M_PI * (1 + 1e-12)) {
+            char nb[32];
+            n += (size_t)snprintf(sc->warnings + n, sizeof sc->warnings - n,
+                                  "%s = %s rad is outside [-2 pi, 2 pi]: degrees? (%s degrees = %.6g rad)\n", key,
+                                  cl_expr_format(worst, nb, sizeof nb), nb, worst * M_PI / 180.0);
+        }
+    }
+}
+
 /* Parse sc->text (owned by sc; freed on failure, with the system instance). */
 static enum cl_status scene_parse(struct cl_scene *sc, const char *path, const char *const *sets, int nsets,
                                   struct cl_error *e)
@@ -1196,6 +1225,7 @@ static enum cl_status scene_parse(struct cl_scene *sc, const char *path, const c
     if (!sc->out_file[0]) {
         default_out_file(sc);
     }
+    scene_warnings(sc);
     build_config(sc);
     free(r.ent);
     return CL_OK;

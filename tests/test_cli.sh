@@ -185,5 +185,34 @@ else
     fail "precision -o nodir: rc $rc, stdout $(wc -c < "$W/stdout") bytes, $(cat "$W/stderr")"
 fi
 
+# Warnings where a result is likely worthless: stderr and the file's "warnings" attribute, exit 0;
+# none for an ordinary run.
+warn_case() { # label, expected text, run arguments...
+    label=$1 want=$2; shift 2
+    "$CL" run "$@" -o "$W/warn.h5" --quiet > "$W/stdout" 2> "$W/stderr"
+    rc=$?
+    attr=$("$CL" info "$W/warn.h5" --attr warnings 2>/dev/null)
+    if [ $rc -eq 0 ] && grep -q "^chaoslab: warning: .*$want" "$W/stderr" && printf '%s' "$attr" | grep -q "$want"; then
+        pass "warning, $label: exit 0, on stderr and in /warnings"
+    else
+        fail "warning, $label: rc $rc, stderr $(cat "$W/stderr"), attribute '$attr'"
+    fi
+}
+P26=$SRC/../data/scenes/fig2_6_dop853_precise.ini
+warn_case "an angle in degrees" "initial.gamma = 90 rad is outside \[-2 pi, 2 pi\]: degrees?" "$P26" --set initial.gamma=90
+warn_case "a sweep of one member" "is a sweep of one member" "$P26" --set "initial.gamma=range(0, pi, 100)"
+warn_case "Lyapunov exponents from euler at dt 0.01" "on a conservative system: the integration is too coarse" \
+    "$SRC/../data/scenes/fig3_6_convergence.ini" --set integrator.method=euler --set integrator.dt=0.01 --set time.end=100
+"$CL" run "$P26" -o "$W/warn.h5" --quiet > "$W/stdout" 2> "$W/stderr"
+if [ ! -s "$W/stderr" ] && ! "$CL" info "$W/warn.h5" --attr warnings > /dev/null 2>&1; then
+    pass "no warning for an ordinary run"
+else
+    fail "an ordinary run warns: $(cat "$W/stderr")"
+fi
+"$CL" run "$P26" -o "$W/warn.h5" --quiet --set effects.damping=on --set integrator.method=euler --set integrator.dt=0.01 \
+    > "$W/stdout" 2> "$W/stderr"
+[ ! -s "$W/stderr" ] && pass "no energy warning where energy is not conserved (damping)" ||
+    fail "damped run warns about energy: $(cat "$W/stderr")"
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]
