@@ -64,8 +64,20 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     if (m->stages > 0) {
         printf(", %d stages", m->stages);
     }
-    if (sc->dt > 0) {
+    double used = r.stats.steps > 0 ? (sc->t_end - sc->t_start) * r.members / (double)r.stats.steps : sc->dt;
+    if (sc->dt > 0 && fabs(used - sc->dt) <= 1e-9 * sc->dt) {
         printf("), fixed step dt = %g s (rtol and atol are ignored)\n", sc->dt);
+    } else if (sc->dt > 0) {
+        /* the steps were shortened to land on every output (or stop): say what was integrated */
+        printf("), fixed step dt = %g s asked, %g s on average used (rtol and atol are ignored)\n", sc->dt, used);
+        if (sc->out_trajectory || sc->sens_threshold > 0) {
+            double gap = (sc->t_end - sc->t_start) / (double)(sc->samples - 1), k = floor(gap / sc->dt);
+            printf("            steps are shortened to land on the outputs every %g s; steps that divide it: "
+                   "%g (%g per output)%s", gap, gap / (k + 1), k + 1, k >= 1 ? ", " : "\n");
+            if (k >= 1) {
+                printf("%g (%g per output)\n", gap / k, k);
+            }
+        }
     } else {
         printf("), adaptive, rtol = %g, atol = %g\n", sc->rtol, sc->atol);
     }

@@ -214,5 +214,24 @@ fi
 [ ! -s "$W/stderr" ] && pass "no energy warning where energy is not conserved (damping)" ||
     fail "damped run warns about energy: $(cat "$W/stderr")"
 
+# Steps and outputs as they are: a fixed dt that does not divide the output spacing is reported as
+# the step actually used, with the steps that divide it; precision marks rows whose steps are pinned
+# to the outputs, names methods as typed, and claims no error target from an unresolved row.
+"$CL" run "$P26" -o "$W/dt.h5" --set integrator.method=rk4 --set integrator.dt=0.007 > "$W/stdout" 2>&1
+grep -q "fixed step dt = 0.007 s asked, 0.00666667 s on average used" "$W/stdout" &&
+    grep -q "steps that divide it: 0.00666667 (6 per output), 0.008 (5 per output)" "$W/stdout" &&
+    pass "rk4 dt = 0.007 on 0.04 s outputs: the step used and the ones that divide the spacing" ||
+    fail "rk4 dt = 0.007: $(grep -A1 method "$W/stdout")"
+"$CL" run "$P26" -o "$W/dt.h5" --set integrator.method=rk4 --set integrator.dt=0.008 > "$W/stdout" 2>&1
+grep -q "fixed step dt = 0.008 s (rtol and atol are ignored)" "$W/stdout" && pass "rk4 dt = 0.008: the step as asked" ||
+    fail "rk4 dt = 0.008: $(grep method "$W/stdout")"
+"$CL" precision "$P26" --methods vern98,rk45 --tols 1e-4,1e-13 --repeat 1 -o "$W/p.h5" > "$W/stdout" 2>&1
+grep -Eq "^  vern98 +1.0e-04 .* 10[0-4][0-9]= " "$W/stdout" && grep -q "steps are pinned to the 1001 outputs" "$W/stdout" &&
+    pass "precision: vern98 at 1e-4 is marked as pinned to the outputs" || fail "precision pinned marker: $(cat "$W/stdout")"
+grep -Eq "^  rk45 +1.0e-04" "$W/stdout" && ! grep -q "ARKODE_DORMAND_PRINCE" "$W/stdout" &&
+    pass "precision: methods named as typed (rk45)" || fail "precision: method names"
+grep -q "err <= 1e-12: not measurable (below the reference's own error" "$W/stdout" &&
+    pass "precision: no Pareto claim below the reference's own error" || fail "precision Pareto: $(grep 'err <=' "$W/stdout")"
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]
