@@ -46,6 +46,13 @@ static enum cl_status at_sample(struct cl_member_run *c, int a, const double *fu
 static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
 {
     C->r->rows = C->nrows[a][0];
+    if (C->P->with_work &&
+        cl_h5_attr_string(h, "/trajectory", "work",
+                          "W(t): the work done on the system by the non-conservative effects since t0 (damping removes "
+                          "energy, W < 0; the drive can add it, W > 0), so E - E0 - W = 0 up to the integration error "
+                          "(column energy_balance_error)", e) != CL_OK) {
+        return e->code;
+    }
     if (C->P->e0_zero &&
         cl_h5_attr_string(h, "/trajectory", "energy_error",
                           "absolute E - E0: the relative error is undefined because E0 = 0", e) != CL_OK) {

@@ -79,22 +79,42 @@ enum cl_status cl_h5_attr_string(struct cl_h5 *h, const char *obj, const char *n
     return CL_OK;
 }
 
-enum cl_status cl_h5_attr_double(struct cl_h5 *h, const char *obj, const char *name,
-                                 double value, struct cl_error *e)
+/* A number as a true scalar attribute (dataspace H5S_SCALAR: h5py reads a number, not a
+ * 1-element array), replacing one of the same name. */
+static enum cl_status attr_scalar(struct cl_h5 *h, const char *obj, const char *name, hid_t type,
+                                  const void *value, struct cl_error *e)
 {
-    if (H5LTset_attribute_double(h->file, obj, name, &value, 1) < 0) {
+    hid_t o = H5Oopen(h->file, obj, H5P_DEFAULT), sp = H5Screate(H5S_SCALAR), a = -1;
+    herr_t rc = -1;
+    if (o >= 0 && sp >= 0 && (H5Aexists(o, name) <= 0 || H5Adelete(o, name) >= 0) &&
+        (a = H5Acreate2(o, name, type, sp, H5P_DEFAULT, H5P_DEFAULT)) >= 0) {
+        rc = H5Awrite(a, type, value);
+    }
+    if (a >= 0) {
+        H5Aclose(a);
+    }
+    if (sp >= 0) {
+        H5Sclose(sp);
+    }
+    if (o >= 0) {
+        H5Oclose(o);
+    }
+    if (rc < 0) {
         return cl_error_set(e, CL_ERR_IO, "%s: writing attribute %s failed", h->path, name);
     }
     return CL_OK;
 }
 
+enum cl_status cl_h5_attr_double(struct cl_h5 *h, const char *obj, const char *name,
+                                 double value, struct cl_error *e)
+{
+    return attr_scalar(h, obj, name, H5T_NATIVE_DOUBLE, &value, e);
+}
+
 enum cl_status cl_h5_attr_long(struct cl_h5 *h, const char *obj, const char *name, long value,
                                struct cl_error *e)
 {
-    if (H5LTset_attribute_long(h->file, obj, name, &value, 1) < 0) {
-        return cl_error_set(e, CL_ERR_IO, "%s: writing attribute %s failed", h->path, name);
-    }
-    return CL_OK;
+    return attr_scalar(h, obj, name, H5T_NATIVE_LONG, &value, e);
 }
 
 static void join_words(char *buf, size_t len, int n, const char *const *w)

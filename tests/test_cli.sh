@@ -233,5 +233,10 @@ grep -Eq "^  rk45 +1.0e-04" "$W/stdout" && ! grep -q "ARKODE_DORMAND_PRINCE" "$W
 grep -q "err <= 1e-12: not measurable (below the reference's own error" "$W/stdout" &&
     pass "precision: no Pareto claim below the reference's own error" || fail "precision Pareto: $(grep 'err <=' "$W/stdout")"
 
+# The work W states its sign convention where it is written.
+"$CL" run "$P26" -o "$W/work.h5" --quiet --set effects.damping=on --set output.work=on > /dev/null 2>&1
+"$CL" info "$W/work.h5" --attr /trajectory/work 2>/dev/null | grep -q "damping removes energy, W < 0" &&
+    pass "/trajectory states the sign of the work W" || fail "/trajectory lacks the work's sign convention"
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]

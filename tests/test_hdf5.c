@@ -126,6 +126,18 @@ int main(void)
     static char cfg[16384];
     check_true(H5LTget_attribute_string(fh, "/", "config", cfg) >= 0 && strstr(cfg, "initial.theta = 2.3561944901923448") != NULL && strstr(cfg, "effects.c1 = 0.050000000000000003"),
                "config attribute holds every resolved key (theta = 3*pi/4 evaluated)");
+    /* numbers are true scalars (h5py reads a number, not a 1-element array) */
+    const char *nums[] = {"rtol", "rhs_evals", "complete", "wall_time", "energy_initial"};
+    for (size_t i = 0; i < sizeof nums / sizeof nums[0]; i++) {
+        hid_t a = H5Aopen(fh, nums[i], H5P_DEFAULT), sp = a >= 0 ? H5Aget_space(a) : -1;
+        check_true(sp >= 0 && H5Sget_simple_extent_type(sp) == H5S_SCALAR, "attribute %s is a scalar", nums[i]);
+        if (sp >= 0) {
+            H5Sclose(sp);
+        }
+        if (a >= 0) {
+            H5Aclose(a);
+        }
+    }
     H5Fclose(fh);
 
     /* the temporary file is gone */
