@@ -125,19 +125,23 @@ done
 # integrator.max_steps holds over the whole run even when every output takes one step (Heun,
 # dt = the output spacing): 10 steps, then exit 1 with the partial file, for each engine's way of
 # stepping (ERKStep fixed, CVODE adaptive with outputs 0.04 s apart, GSL fixed).
-for m in "heun" "cvode_adams --set integrator.dt=0" "gsl_rk4"; do
-    # shellcheck disable=SC2086
-    "$CL" run "$SRC/../data/scenes/fig2_4_heun.ini" -o "$W/budget.h5" --quiet --set integrator.max_steps=10 \
-        --set integrator.method=$m > "$W/stdout" 2>&1
+# budget_case SCENE MAX LABEL ARGS...: the run stops with exit 1 after at most MAX steps, and its
+# partial file says how many it took.
+budget_case() {
+    scene=$1 max=$2 label=$3; shift 3
+    "$CL" run "$scene" -o "$W/budget.h5" --quiet --set integrator.max_steps="$max" "$@" > "$W/stdout" 2>&1
     rc=$?
     steps=$("$CL" info "$W/budget.incomplete.h5" --attr steps 2>/dev/null)
-    if [ $rc -eq 1 ] && grep -q "max_steps = 10 steps taken" "$W/stdout" && [ "$steps" -le 10 ]; then
-        pass "max_steps = 10 stops the run after $steps steps ($m)"
+    if [ $rc -eq 1 ] && grep -q "max_steps = $max steps taken" "$W/stdout" && [ "${steps:-0}" -le "$max" ]; then
+        pass "max_steps = $max stops the run after $steps steps ($label)"
     else
-        fail "max_steps = 10 with $m: rc $rc, $steps steps, $(cat "$W/stdout")"
+        fail "max_steps = $max, $label: rc $rc, ${steps:-no} steps, $(cat "$W/stdout")"
     fi
     rm -f "$W/budget.incomplete.h5"
-done
+}
+budget_case "$SRC/../data/scenes/fig2_4_heun.ini" 10 heun --set integrator.method=heun
+budget_case "$SRC/../data/scenes/fig2_4_heun.ini" 10 cvode_adams --set integrator.method=cvode_adams --set integrator.dt=0
+budget_case "$SRC/../data/scenes/fig2_4_heun.ini" 10 gsl_rk4 --set integrator.method=gsl_rk4
 
 # CVODE restarts at every re-orthonormalisation (CVodeReInit zeroes its counters): a Lyapunov run
 # reports the steps of all 50 segments (at least one each), and max_steps holds over all of them.
@@ -149,16 +153,8 @@ for m in cvode_adams cvode_bdf; do
     else
         fail "$m Lyapunov run: $(cat "$W/stdout")"
     fi
-    "$CL" run "$SRC/../data/scenes/fig3_6_convergence.ini" -o "$W/lyap.h5" --quiet --set time.end=50 \
-        --set integrator.method=$m --set integrator.max_steps=500 > "$W/stdout" 2>&1
-    rc=$?
-    steps=$("$CL" info "$W/lyap.incomplete.h5" --attr steps 2>/dev/null)
-    if [ $rc -eq 1 ] && grep -q "max_steps = 500 steps taken" "$W/stdout" && [ "${steps:-0}" -le 500 ]; then
-        pass "$m Lyapunov run: max_steps = 500 holds across the restarts ($steps steps)"
-    else
-        fail "$m Lyapunov run, max_steps = 500: rc $rc, ${steps:-no} steps, $(cat "$W/stdout")"
-    fi
-    rm -f "$W/lyap.incomplete.h5"
+    budget_case "$SRC/../data/scenes/fig3_6_convergence.ini" 500 "$m Lyapunov run, across the restarts" \
+        --set time.end=50 --set integrator.method=$m
 done
 
 # The run summary speaks of the run, not of SUNDIALS internals: the false-FSAL workaround (Heun's
