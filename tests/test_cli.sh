@@ -226,6 +226,10 @@ grep -Eq "^  vern98 +1.0e-04 .* 10[0-4][0-9]= " "$W/stdout" && grep -q "steps ar
     pass "precision: vern98 at 1e-4 is marked as pinned to the outputs" || fail "precision pinned marker: $(cat "$W/stdout")"
 grep -Eq "^  rk45 +1.0e-04" "$W/stdout" && ! grep -q "ARKODE_DORMAND_PRINCE" "$W/stdout" &&
     pass "precision: methods named as typed (rk45)" || fail "precision: method names"
+# vern98 at 1e-13 is below the reference's own error (unresolved) and cheaper than rk45 at 1e-13: it
+# must not be named for 1e-11
+grep -Eq "err <= 1e-11: rk45 +at 1.0e-13" "$W/stdout" && pass "precision: an unresolved row claims no target" ||
+    fail "precision: err <= 1e-11 from $(grep 'err <= 1e-11' "$W/stdout")"
 grep -q "err <= 1e-12: not measurable (below the reference's own error" "$W/stdout" &&
     pass "precision: no Pareto claim below the reference's own error" || fail "precision Pareto: $(grep 'err <=' "$W/stdout")"
 
