@@ -40,6 +40,13 @@ const char *cl_plan_sweep_unit(const struct cl_scene *sc)
             return s->params[i].unit;
         }
     }
+    for (int i = 0; strncmp(sc->sweep_key, "effects.", 8) == 0 && s->effects && s->effects[i].name; i++) {
+        for (int j = 0; s->effects[i].params[j].name; j++) {
+            if (strcmp(s->effects[i].params[j].name, name) == 0) {
+                return s->effects[i].params[j].unit;
+            }
+        }
+    }
     for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
         if (strcmp(k->name, name) == 0 && strncmp(sc->sweep_key, k->group, strlen(k->group)) == 0) {
             return k->unit[0] ? k->unit : "1";

@@ -233,6 +233,13 @@ grep -Eq "err <= 1e-11: rk45 +at 1.0e-13" "$W/stdout" && pass "precision: an unr
 grep -q "err <= 1e-12: not measurable (below the reference's own error" "$W/stdout" &&
     pass "precision: no Pareto claim below the reference's own error" || fail "precision Pareto: $(grep 'err <=' "$W/stdout")"
 
+# A swept effect parameter keeps its unit in every dataset's first column.
+"$CL" run "$P26" -o "$W/sweepunit.h5" --quiet --set effects.damping=on --set "effects.c1=[0.1, 0.2]" --set time.end=1 \
+    > /dev/null 2>&1
+"$CL" info "$W/sweepunit.h5" --attr /trajectory/units 2>/dev/null | grep -q "^N m s/rad s " &&
+    pass "a swept effect parameter (effects.c1) has its unit N m s/rad" ||
+    fail "swept effect parameter unit: $("$CL" info "$W/sweepunit.h5" --attr /trajectory/units 2>&1)"
+
 # The work W states its sign convention where it is written.
 "$CL" run "$P26" -o "$W/work.h5" --quiet --set effects.damping=on --set output.work=on > /dev/null 2>&1
 "$CL" info "$W/work.h5" --attr /trajectory/work 2>/dev/null | grep -q "damping removes energy, W < 0" &&
