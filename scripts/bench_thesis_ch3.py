@@ -2,7 +2,7 @@
 """The thesis's way of computing Figs 3.7-3.8 and 3.10 (Appendix A.2), timed: the python part of scripts/bench.
 
 Poincare section (Appendix A.2, "Abbildungen 3.8, 3.7, 3.9"): solve_ivp DOP853, rtol = atol = 1e-13,
-IC [gamma, gamma_dot, theta, theta_dot] = [1.4, 0, pi, 0] (the issue's gamma(0); the thesis's
+IC [gamma, gamma_dot, theta, theta_dot] = [1.4, 0, pi, 0] (the benchmark's gamma(0); the thesis's
 Fig 3.8), t_eval = np.linspace(0, 10000, 1000000); a point (theta[i], theta_dot[i]) is recorded
 for every sample i with gamma[i] * gamma[i+1] < 0 and gamma_dot[i] > 0 (the sample *before* the
 sign change). With --fig37-span S < 10000 only the samples of that same grid with t <= S are
