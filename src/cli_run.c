@@ -33,15 +33,14 @@ static void help_run(void)
 
 
 /* The summary of a finished run: what was computed, how accurately, at what cost, where it went. */
-static void print_summary(const struct cl_scene *sc, const struct cl_run_result *rr, const char *scene,
+static void print_summary(const struct cl_scene *sc, const struct cl_run_result *r, const char *scene,
                           const char *out, int repeats)
 {
-    const struct cl_run_result r = *rr;
     const struct cl_method *m = sc->meth;
     char w[32], wmin[32], wmax[32];
-    cl_cli_human_time(r.wall, w, sizeof w);
-    cl_cli_human_time(r.wall_min, wmin, sizeof wmin);
-    cl_cli_human_time(r.wall_max, wmax, sizeof wmax);
+    cl_cli_human_time(r->wall, w, sizeof w);
+    cl_cli_human_time(r->wall_min, wmin, sizeof wmin);
+    cl_cli_human_time(r->wall_max, wmax, sizeof wmax);
     printf("%s: %s\n", cl_cli_prog, scene);
     int seconds = strcmp(sc->sys->time_name, "t") == 0;
     printf("  system    %s, %s = %g .. %g%s", sc->sys->name, sc->sys->time_name,
@@ -55,7 +54,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     printf("\n");
     if (sc->sweep_n) {
         printf("  sweep     %s = %s: %d members on %d thread%s\n", sc->sweep_key, sc->sweep_text,
-               r.members, r.threads, r.threads == 1 ? "" : "s");
+               r->members, r->threads, r->threads == 1 ? "" : "s");
     }
     printf("  method    %s (%s, order %d", m->name, cl_registry_engine_name(m->engine), m->q);
     if (cl_method_can(m, CL_CAP_EMBEDDED)) {
@@ -64,7 +63,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     if (m->stages > 0) {
         printf(", %d stages", m->stages);
     }
-    double used = r.stats.steps > 0 ? (sc->t_end - sc->t_start) * r.members / (double)r.stats.steps : sc->dt;
+    double used = r->stats.steps > 0 ? (sc->t_end - sc->t_start) * r->members / (double)r->stats.steps : sc->dt;
     if (sc->dt > 0 && fabs(used - sc->dt) <= 1e-9 * sc->dt) {
         printf("), fixed step dt = %g s (rtol and atol are ignored)\n", sc->dt);
     } else if (sc->dt > 0) {
@@ -82,35 +81,35 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         printf("), adaptive, rtol = %g, atol = %g\n", sc->rtol, sc->atol);
     }
     if (sc->out_trajectory || sc->sens_threshold > 0) {
-        printf("  outputs   %s\n", r.output_note);
+        printf("  outputs   %s\n", r->output_note);
     } else {
-        const char *comma = strchr(r.output_note, ';');
+        const char *comma = strchr(r->output_note, ';');
         printf("  stepping  no trajectory written%s\n", comma ? comma : "");
     }
     if (sc->has_section || sc->has_bif) {
-        printf("  crossings %ld found", r.stats.crossings);
+        printf("  crossings %ld found", r->stats.crossings);
         if (sc->has_section) {
-            printf("; /section %ld (%s, %s)", r.section_rows, sc->section.text, sc->sect_dir);
+            printf("; /section %ld (%s, %s)", r->section_rows, sc->section.text, sc->sect_dir);
         }
         if (sc->has_bif) {
-            printf("; /bifurcation %ld (%s, %s)", r.bif_rows, sc->bif.text, sc->bif_dir);
+            printf("; /bifurcation %ld (%s, %s)", r->bif_rows, sc->bif.text, sc->bif_dir);
         }
         printf("\n            max |surface(x)| = %.1e after refinement; %ld duplicates dropped, %ld direction breaks, "
-               "%ld tangencies rejected\n", r.max_residual, r.duplicates, r.direction_breaks, r.stats.grazing);
+               "%ld tangencies rejected\n", r->max_residual, r->duplicates, r->direction_breaks, r->stats.grazing);
         if (!cl_method_can(sc->meth, CL_CAP_ROOT_FINDING)) {
             printf("            GSL: crossings by step-end sign changes; %ld steps had an extremum of the surface function\n"
                    "            without a sign change and may hide a pair of crossings (ARKODE methods split such steps)\n",
-                   r.stats.suspect);
+                   r->stats.suspect);
         }
     }
     if (sc->lyap_k > 0) {
         printf("  lyapunov  %s, tau = %g s, %s basis%s, counted %.6g s%s:\n            ", sc->lyap_method,
-               sc->lyap_tau, sc->lyap_basis, sc->sweep_n ? " (member 0)" : "", r.lyap_time,
-               isnan(r.t_stopped) ? "" : " (stopped early: target error reached)");
+               sc->lyap_tau, sc->lyap_basis, sc->sweep_n ? " (member 0)" : "", r->lyap_time,
+               isnan(r->t_stopped) ? "" : " (stopped early: target error reached)");
         double sum = 0;
         for (int i = 0; i < sc->lyap_k; i++) {
-            printf("%slambda_%d = %+.6f +- %.1e", i ? ", " : "", i + 1, r.lambda[i], r.lambda_err[i]);
-            sum += r.lambda[i];
+            printf("%slambda_%d = %+.6f +- %.1e", i ? ", " : "", i + 1, r->lambda[i], r->lambda_err[i]);
+            sum += r->lambda[i];
         }
         printf(" 1/s\n");
         if (sc->lyap_k == sc->sys->dim) {
@@ -118,24 +117,24 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         }
         if (sc->sweep_n) {
             printf("            lambda_1 over the %d members: %+.6f .. %+.6f 1/s (largest at %s = %.6g); see /lyapunov\n",
-                   r.members, r.lyap1_min, r.lyap1_max, sc->sweep_key, sc->sweep_values[r.lyap1_argmax]);
+                   r->members, r->lyap1_min, r->lyap1_max, sc->sweep_key, sc->sweep_values[r->lyap1_argmax]);
         }
     }
     if (sc->sens_threshold > 0) {
-        if (isnan(r.sens_first_t)) {
-            printf("  separation never reached %g for %d member(s) (see /sensitivity)\n", sc->sens_threshold, r.sens_n);
+        if (isnan(r->sens_first_t)) {
+            printf("  separation never reached %g for %d member(s) (see /sensitivity)\n", sc->sens_threshold, r->sens_n);
         } else {
             printf("  separation passed %g first at t = %.6g s (%d member(s) compared; /separation, /sensitivity)\n",
-                   sc->sens_threshold, r.sens_first_t, r.sens_n);
+                   sc->sens_threshold, r->sens_first_t, r->sens_n);
         }
     }
-    printf("  counters  %ld steps, %ld attempts, %ld rejected, %ld RHS evaluations", r.stats.steps,
-           r.stats.attempts, r.stats.failed, r.stats.rhs_evals);
-    if (r.stats.jac_evals) {
-        printf(", %ld Jacobians", r.stats.jac_evals);
+    printf("  counters  %ld steps, %ld attempts, %ld rejected, %ld RHS evaluations", r->stats.steps,
+           r->stats.attempts, r->stats.failed, r->stats.rhs_evals);
+    if (r->stats.jac_evals) {
+        printf(", %ld Jacobians", r->stats.jac_evals);
     }
     printf("\n");
-    if (!isnan(r.e0)) {
+    if (!isnan(r->e0)) {
         char over[96];
         snprintf(over, sizeof over, "%s%s%s%s%s", sc->out_trajectory ? "outputs" : "",
                  sc->out_trajectory && (sc->has_section || sc->has_bif) ? ", " : "",
@@ -144,15 +143,15 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
                  sc->lyap_k > 0 ? "re-orthonormalisations" : "");
         if (sc->sweep_n) {
             printf("  energy    max |E - E0|/|E0| = %.3e over the %s of all members (absolute where E0 = 0)\n",
-                   r.max_rel_energy_error, over);
+                   r->max_rel_energy_error, over);
         } else {
-            printf("  energy    E0 = %.15g J, max |E - E0|%s = %.3e over the %s\n", r.e0,
-                   r.e0 != 0 ? "/|E0|" : " (E0 = 0: absolute)", r.max_rel_energy_error, over);
+            printf("  energy    E0 = %.15g J, max |E - E0|%s = %.3e over the %s\n", r->e0,
+                   r->e0 != 0 ? "/|E0|" : " (E0 = 0: absolute)", r->max_rel_energy_error, over);
         }
     }
     if (sc->out_work) {
         printf("  balance   max |E - E0 - W| = %.3e J (work of damping and drive integrated)\n",
-               r.max_balance_error);
+               r->max_balance_error);
     }
     if (repeats > 1) {
         printf("  wall time %s (median of %d runs; min %s, max %s)\n", w, repeats, wmin, wmax);
@@ -161,7 +160,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     }
     printf("  wrote     %s", out ? out : sc->out_file);
     if (sc->out_trajectory) {
-        printf(" (/trajectory %ld rows)", r.rows);
+        printf(" (/trajectory %ld rows)", r->rows);
     }
     printf("\n");
 }

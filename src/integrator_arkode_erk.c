@@ -21,7 +21,6 @@ struct erk {
     SUNContext ctx;           /* owned */
     void *mem;                /* ERKStep memory, owned */
     N_Vector y;               /* working state, owned */
-    int fsal_fixed;           /* 1 when the false-FSAL workaround changed the table */
     char note[256];
     void *helper;             /* second ERKStep that re-integrates to each crossing, owned */
     N_Vector yh;              /* its vector, owned */
@@ -118,7 +117,7 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
     struct erk *s = calloc(1, sizeof *s);
     struct cl_tableau tab = {0};
     ARKodeButcherTable B = NULL;
-    int flag = 0;
+    int flag = 0, fsal_fixed = 0; /* the false-FSAL workaround changed the table (said in `chaoslab list`) */
     if (!s) {
         cl_error_set(e, CL_ERR_NOMEM, "out of memory creating the ARKODE integrator");
         return NULL;
@@ -135,7 +134,7 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
     }
     ERKStepSetErrHandlerFn(s->mem, cl_engine_errhandler, &s->b);
     ERKStepSetUserData(s->mem, &s->b);
-    if (load_table(meth, &tab, &s->fsal_fixed) != 0 ||
+    if (load_table(meth, &tab, &fsal_fixed) != 0 ||
         !(B = ARKodeButcherTable_Create(tab.s, tab.q, tab.p, (double *)tab.c, (double *)tab.A,
                                         (double *)tab.b, (double *)tab.d))) {
         cl_error_set(e, CL_ERR_SOLVER, "cannot build the Butcher table of %s", meth->name);

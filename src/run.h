@@ -215,7 +215,8 @@ struct cl_output {
     size_t tmp_name_len;
 };
 
-/* Check the target (not a directory, its directory writable) and create the temporary file. */
+/* Check the target (not a directory, its directory writable) and create the temporary file; on
+ * failure nothing is left behind. */
 enum cl_status cl_output_open(struct cl_output *o, const char *target, char *tmp_name, size_t tmp_name_len,
                               struct cl_error *e);
 /* Close and create the temporary file anew (repeated timing runs). */

@@ -25,28 +25,29 @@ void cl_table_col(struct cl_table_spec *t, const char *name, const char *unit)
     }
 }
 
+struct unit_of {
+    const char *key;  /* the full key looked for */
+    const char *unit; /* its unit, when found */
+};
+
+static int unit_of_key(const struct cl_syskey *k, void *user)
+{
+    struct unit_of *u = user;
+    if (strcmp(k->name, u->key) != 0) {
+        return 0;
+    }
+    u->unit = k->unit;
+    return 1;
+}
+
 const char *cl_plan_sweep_unit(const struct cl_scene *sc)
 {
-    const struct cl_system *s = sc->sys;
+    struct unit_of u = {sc->sweep_key, NULL};
+    if (cl_system_keys(sc->sys, unit_of_key, &u) && u.unit && u.unit[0]) {
+        return u.unit; /* initial.*, parameters.*, effect parameters */
+    }
     const char *dot = strchr(sc->sweep_key, '.');
     const char *name = dot ? dot + 1 : sc->sweep_key;
-    for (int i = 0; strncmp(sc->sweep_key, "initial.", 8) == 0 && i < s->dim; i++) {
-        if (strcmp(s->state_names[i], name) == 0) {
-            return s->state_units[i];
-        }
-    }
-    for (int i = 0; strncmp(sc->sweep_key, "parameters.", 11) == 0 && s->params[i].name; i++) {
-        if (strcmp(s->params[i].name, name) == 0) {
-            return s->params[i].unit;
-        }
-    }
-    for (int i = 0; strncmp(sc->sweep_key, "effects.", 8) == 0 && s->effects && s->effects[i].name; i++) {
-        for (int j = 0; s->effects[i].params[j].name; j++) {
-            if (strcmp(s->effects[i].params[j].name, name) == 0) {
-                return s->effects[i].params[j].unit;
-            }
-        }
-    }
     for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
         if (strcmp(k->name, name) == 0 && strncmp(sc->sweep_key, k->group, strlen(k->group)) == 0) {
             return k->unit[0] ? k->unit : "1";
@@ -400,8 +401,10 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
     if (repeats > 1024) {
         repeats = 1024;
     }
-    if ((st = cl_output_open(&out, target, o ? o->tmp_name : NULL, o ? o->tmp_name_len : 0, e)) != CL_OK ||
-        (st = cl_plan_make(sc, P, e)) != CL_OK) {
+    if ((st = cl_output_open(&out, target, o ? o->tmp_name : NULL, o ? o->tmp_name_len : 0, e)) != CL_OK) {
+        goto done; /* cl_output_open leaves nothing behind */
+    }
+    if ((st = cl_plan_make(sc, P, e)) != CL_OK) {
         cl_output_discard(&out, e);
         goto done;
     }
