@@ -68,7 +68,8 @@ int cl_expr_eval_vars(const char *text, const char *const *names, const double *
 /* text as a linear form c + sum a[i] names[i] (n <= CL_MAX_DIM), exactly: the coefficients by
  * forward differentiation, c its value with every variable 0 (either may be non-finite: the
  * caller checks). Returns 0; -1 on a syntax error (why); -2 when text is not linear in the
- * variables: term[term_len] is its first top-level term that is not, why says so. */
+ * variables: term[term_len] is its first top-level term that is not, why says so; -3 when it
+ * uses an unknown name: term is that name, why says so. */
 int cl_expr_linear(const char *text, const char *const *names, int n, double *a, double *c, char *term,
                    size_t term_len, char *why, size_t why_len);
 
@@ -465,7 +466,11 @@ struct cl_scene {
     char sect_text[128];             /* section.surface ("" = no section analysis) */
     char sect_dir[8];                /* section.direction: up|down|both (default up) */
     struct cl_surface section;       /* resolved section surface */
-    int has_section;
+    int has_section;                 /* 1: a section surface is given */
+    char strobe_period_text[128];    /* section.period: expression ("" = no stroboscopic section) */
+    char strobe_phase_text[128];     /* section.phase: expression (default "0") */
+    double strobe_period, strobe_phase; /* resolved for this member [time unit] */
+    int has_strobe;                  /* 1: a stroboscopic section (section.period) is given */
     char bif_text[128];              /* bifurcation.surface ("" = none) */
     char bif_dir[8];                 /* bifurcation.direction (default both) */
     char bif_record_text[128];       /* bifurcation.record: state names (default: all) */

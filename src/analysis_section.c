@@ -5,6 +5,8 @@
  * the wrong direction or in the transient (run.c); these record what is left. */
 #include "run.h"
 
+#include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char *const dirs[] = {"down", "both", "up"};
@@ -85,7 +87,8 @@ static enum cl_status section_finish(struct cl_h5 *h, struct cl_collect *C, int 
 {
     const struct cl_scene *sc = C->P->sc;
     C->r->section_rows = C->nrows[a][0];
-    if (cl_h5_attr_string(h, "/section", "surface", sc->section.text, e) != CL_OK ||
+    if (cl_h5_attr_string(h, "/section", "kind", "surface", e) != CL_OK ||
+        cl_h5_attr_string(h, "/section", "surface", sc->section.text, e) != CL_OK ||
         cl_h5_attr_string(h, "/section", "direction", dirs[sc->section.direction + 1], e) != CL_OK) {
         return e->code;
     }
@@ -99,6 +102,122 @@ const struct cl_analysis cl_analysis_section = {
     .plan = section_plan,
     .at_crossing = section_crossing,
     .finish = section_finish,
+};
+
+/* ---- /section, stroboscopic: the state once per period, t = t0 + phase + k period ---- */
+
+static int strobe_wanted(const struct cl_scene *sc)
+{
+    return sc->has_strobe;
+}
+
+static enum cl_status strobe_plan(struct cl_plan *P, int a, struct cl_error *e)
+{
+    (void)e;
+    const struct cl_system *s = P->sc->sys;
+    struct cl_table_spec *t = &P->tab[a][P->ntab[a]++];
+    t->dataset = "/section";
+    t->doc = "stroboscopic section: the state at t = time.start + phase + k*period, k = 0, 1, ... (exact stops)";
+    t->block = 1024;
+    t->member_rows = 1;
+    lead_cols(P, t);
+    cl_table_col(t, s->time_name, P->time_unit);
+    for (int i = 0; i < s->dim; i++) {
+        cl_table_col(t, s->state_names[i], s->state_units[i]);
+    }
+    P->exact_stops = 1; /* the engine ends a step on every record time: no interpolation */
+    return CL_OK;
+}
+
+struct strobe {
+    long k; /* index of the next record */
+};
+
+/* The record time of index k, from the index (not by accumulation). */
+static double strobe_time(const struct cl_scene *sc, long k)
+{
+    return sc->t_start + sc->strobe_phase + (double)k * sc->strobe_period;
+}
+
+static enum cl_status strobe_begin(struct cl_member_run *c, int a, struct cl_error *e)
+{
+    const struct cl_scene *sc = c->sc;
+    struct strobe *S = calloc(1, sizeof *S);
+    if (!S) {
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    /* the first record after the transient */
+    double k0 = ceil((c->t_tr - sc->t_start - sc->strobe_phase) / sc->strobe_period);
+    S->k = k0 > 0 ? (long)k0 : 0;
+    while (S->k > 0 && strobe_time(sc, S->k - 1) >= c->t_tr) {
+        S->k--;
+    }
+    while (strobe_time(sc, S->k) < c->t_tr) {
+        S->k++;
+    }
+    c->state[a] = S;
+    return CL_OK;
+}
+
+static double strobe_next(const struct cl_member_run *c, int a)
+{
+    const struct strobe *S = c->state[a];
+    double t = strobe_time(c->sc, S->k);
+    return t <= c->sc->t_end ? t : INFINITY;
+}
+
+static enum cl_status strobe_stop(struct cl_member_run *c, int a, int *reset, int *halt, struct cl_error *e)
+{
+    (void)reset;
+    (void)halt;
+    struct strobe *S = c->state[a];
+    double row[CL_COLS_MAX];
+    int dim = c->sc->sys->dim;
+    row[0] = c->mb->value;
+    row[c->off] = c->t;
+    memcpy(row + c->off + 1, c->y, (size_t)dim * sizeof *row);
+    S->k++;
+    cl_member_note_energy(c, c->y);
+    return cl_rows_push(&c->mb->rows[a][0], row, e);
+}
+
+static enum cl_status strobe_end(struct cl_member_run *c, int a, enum cl_status st, struct cl_error *e)
+{
+    (void)st;
+    (void)e;
+    free(c->state[a]);
+    c->state[a] = NULL;
+    return CL_OK;
+}
+
+static enum cl_status strobe_finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
+{
+    const struct cl_scene *sc = C->P->sc;
+    C->r->section_rows = C->nrows[a][0];
+    if (cl_h5_attr_string(h, "/section", "kind", "stroboscopic", e) != CL_OK ||
+        cl_h5_attr_string(h, "/section", "period_expression", sc->strobe_period_text, e) != CL_OK ||
+        cl_h5_attr_string(h, "/section", "phase_expression", sc->strobe_phase_text, e) != CL_OK ||
+        (!C->P->swept && (cl_h5_attr_double(h, "/section", "period", sc->strobe_period, e) != CL_OK ||
+                          cl_h5_attr_double(h, "/section", "phase", sc->strobe_phase, e) != CL_OK)) ||
+        cl_h5_attr_string(h, "/section", "accuracy",
+                          "every record at an exact stop of the integration (a step ends there): the state at "
+                          "that time to the integrator's tolerance, no interpolation or root finding",
+                          e) != CL_OK) {
+        return e->code;
+    }
+    return CL_OK;
+}
+
+const struct cl_analysis cl_analysis_strobe = {
+    .name = "strobe",
+    .doc = "/section: stroboscopic section, the state at t = time.start + section.phase + k*section.period",
+    .wanted = strobe_wanted,
+    .plan = strobe_plan,
+    .begin = strobe_begin,
+    .next_stop = strobe_next,
+    .at_stop = strobe_stop,
+    .end = strobe_end,
+    .finish = strobe_finish,
 };
 
 /* ---- /bifurcation ---- */

@@ -102,6 +102,10 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
                    r->stats.suspect);
         }
     }
+    if (sc->has_strobe) {
+        printf("  section   /section %ld records, stroboscopic: t = %g + %g + k*%.17g s (section.period = %s; exact stops)\n",
+               r->section_rows, sc->t_start, sc->strobe_phase, sc->strobe_period, sc->strobe_period_text);
+    }
     if (sc->lyap_k > 0) {
         printf("  lyapunov  %s, tau = %g s, %s basis%s, counted %.6g s%s:\n            ", sc->lyap_method,
                sc->lyap_tau, sc->lyap_basis, sc->sweep_n ? " (member 0)" : "", r->lyap_time,
@@ -136,11 +140,16 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     printf("\n");
     if (!isnan(r->e0)) {
         char over[96];
-        snprintf(over, sizeof over, "%s%s%s%s%s", sc->out_trajectory ? "outputs" : "",
-                 sc->out_trajectory && (sc->has_section || sc->has_bif) ? ", " : "",
-                 sc->has_section || sc->has_bif ? "crossings" : "",
-                 sc->lyap_k > 0 && (sc->out_trajectory || sc->has_section || sc->has_bif) ? ", " : "",
-                 sc->lyap_k > 0 ? "re-orthonormalisations" : "");
+        const char *parts[] = {sc->out_trajectory ? "outputs" : NULL, sc->has_section || sc->has_bif ? "crossings" : NULL,
+                               sc->has_strobe ? "stroboscopic records" : NULL,
+                               sc->lyap_k > 0 ? "re-orthonormalisations" : NULL};
+        size_t n = 0;
+        over[0] = '\0';
+        for (size_t i = 0; i < sizeof parts / sizeof parts[0]; i++) {
+            if (parts[i]) {
+                n += (size_t)snprintf(over + n, sizeof over - n, "%s%s", n ? ", " : "", parts[i]);
+            }
+        }
         if (sc->sweep_n) {
             printf("  energy    max |E - E0|/|E0| = %.3e over the %s of all members (absolute where E0 = 0)\n",
                    r->max_rel_energy_error, over);

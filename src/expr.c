@@ -39,6 +39,8 @@ struct parser {
     int nd;          /* derivatives tracked: n in linear mode, else 0 */
     int level;       /* parse_expr nesting: 1 is the top level */
     const char *nl_b, *nl_e; /* the first top-level term that is not linear */
+    const char *un_b;        /* the first unknown name, un_n characters (NULL: none) */
+    size_t un_n;
 };
 
 #define EXPR_MAX_DEPTH 64
@@ -160,6 +162,10 @@ static struct val parse_atom(struct parser *p)
             }
         }
         p->s = b;
+        if (!p->failed) {
+            p->un_b = b;
+            p->un_n = n;
+        }
         unknown_name(p);
         return constant(0);
     }
@@ -324,7 +330,7 @@ static int parse_all(struct parser *p, struct val *out)
 int cl_expr_eval_vars(const char *text, const char *const *names, const double *values, int n, double *out,
                       char *why, size_t why_len)
 {
-    struct parser p = {text, text, why, why_len, 0, 0, names, values, n, 0, 0, NULL, NULL};
+    struct parser p = {text, text, why, why_len, 0, 0, names, values, n, 0, 0, NULL, NULL, NULL, 0};
     struct val v;
     if (parse_all(&p, &v) != 0) {
         return -1;
@@ -349,9 +355,13 @@ int cl_expr_linear(const char *text, const char *const *names, int n, double *a,
         snprintf(why, why_len, "more than %d variables", CL_MAX_DIM);
         return -1;
     }
-    struct parser p = {text, text, why, why_len, 0, 0, names, NULL, n, n, 0, NULL, NULL};
+    struct parser p = {text, text, why, why_len, 0, 0, names, NULL, n, n, 0, NULL, NULL, NULL, 0};
     struct val v;
     if (parse_all(&p, &v) != 0) {
+        if (p.un_b) {
+            snprintf(term, term_len, "%.*s", (int)p.un_n, p.un_b);
+            return -3;
+        }
         return -1;
     }
     if (v.nonlinear) {

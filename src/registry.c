@@ -98,6 +98,7 @@ int cl_system_nparams(const struct cl_system *sys)
 const struct cl_analysis *const cl_analyses[] = {
     &cl_analysis_trajectory,
     &cl_analysis_section,
+    &cl_analysis_strobe,
     &cl_analysis_bifurcation,
     &cl_analysis_lyapunov,
     &cl_analysis_sensitivity,

@@ -170,7 +170,7 @@ static enum cl_status stops_until(struct loop *L, double tout, int *halt, struct
             break;
         }
         int reset = 0;
-        if ((st = advance_to(L, ts, e)) != CL_OK ||
+        if ((ts > c->t && (st = advance_to(L, ts, e)) != CL_OK) ||
             (st = P->an[who]->at_stop(c, who, &reset, halt, e)) != CL_OK) {
             break;
         }

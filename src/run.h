@@ -168,6 +168,7 @@ struct cl_analysis {
 
 extern const struct cl_analysis cl_analysis_trajectory; /* analysis_trajectory.c */
 extern const struct cl_analysis cl_analysis_section;    /* analysis_section.c */
+extern const struct cl_analysis cl_analysis_strobe;     /* analysis_section.c */
 extern const struct cl_analysis cl_analysis_bifurcation; /* analysis_section.c */
 extern const struct cl_analysis cl_analysis_sensitivity; /* analysis_sensitivity.c */
 extern const struct cl_analysis cl_analysis_lyapunov;   /* analysis_lyapunov.c */

@@ -69,6 +69,11 @@ const struct cl_key cl_scene_keys[] = {
      "Poincare section: a linear surface over the state, e.g. \"gamma = 0\" or \"gamma - theta = 0\"; writes /section"},
     {"section", "direction", CL_T_CHOICE, OFF(sect_dir), "up", "", "up|down|both", 0, 0,
      "crossing direction recorded: up (surface function increasing), down, both"},
+    {"section", "period", CL_T_STRING, OFF(strobe_period_text), "", "s", NULL, 0, 0,
+     "stroboscopic section (instead of a surface): the state at t = time.start + phase + k*period, at exact stop "
+     "times; an expression of the parameters, e.g. \"2*pi/drive_omega\"; writes /section"},
+    {"section", "phase", CL_T_STRING, OFF(strobe_phase_text), "0", "s", NULL, 0, 0,
+     "stroboscopic section: time of the first record after time.start, in [0, period); an expression like section.period"},
     {"bifurcation", "surface", CL_T_STRING, OFF(bif_text), "", "", NULL, 0, 0,
      "bifurcation diagram: surface whose crossings record points (thesis: \"theta_dot = 0\"); writes /bifurcation"},
     {"bifurcation", "direction", CL_T_CHOICE, OFF(bif_dir), "both", "", "up|down|both", 0, 0,
@@ -722,6 +727,147 @@ static int check_section(struct cl_scene *sc, char *what, size_t wl)
     return resolve_surface(sc, sc->sect_text, sc->sect_dir, &sc->section, &sc->has_section, what, wl);
 }
 
+/* The names an expression of the parameters may use: parameters.NAME and effects.NAME of the
+ * effects that are on, by their short NAME; off[] collects the names of effects that are off. */
+struct param_names {
+    const struct cl_scene *sc;
+    int n, noff;
+    char names[CL_MAX_PARAMS + CL_MAX_EFFECTS * CL_MAX_EFFECT_PARAMS][96];
+    const char *ptr[CL_MAX_PARAMS + CL_MAX_EFFECTS * CL_MAX_EFFECT_PARAMS];
+    double val[CL_MAX_PARAMS + CL_MAX_EFFECTS * CL_MAX_EFFECT_PARAMS];
+    char off[CL_MAX_EFFECTS * CL_MAX_EFFECT_PARAMS][96];
+    int off_effect[CL_MAX_EFFECTS * CL_MAX_EFFECT_PARAMS];
+};
+
+static int param_name_fn(const struct cl_syskey *k, void *user)
+{
+    struct param_names *pn = user;
+    const char *dot = strchr(k->name, '.');
+    const char *name = dot ? dot + 1 : k->name;
+    if (k->kind == CL_SK_PARAM || (k->kind == CL_SK_EFFECT_PARAM && pn->sc->effect_on[k->i])) {
+        snprintf(pn->names[pn->n], sizeof pn->names[0], "%s", name);
+        pn->ptr[pn->n] = pn->names[pn->n];
+        pn->val[pn->n++] = k->kind == CL_SK_PARAM ? pn->sc->param[k->i] : pn->sc->effect_param[k->i][k->j];
+    } else if (k->kind == CL_SK_EFFECT_PARAM) {
+        pn->off_effect[pn->noff] = k->i;
+        snprintf(pn->off[pn->noff++], sizeof pn->off[0], "%s", name);
+    }
+    return 0;
+}
+
+/* Evaluate an expression of the parameters (e.g. "2*pi/drive_omega") into *x. */
+static int eval_params(const struct cl_scene *sc, const char *text, double *x, char *what, size_t wl)
+{
+    static struct param_names pn; /* large; filled anew on every call (scenes load one at a time) */
+    char why[640];
+    memset(&pn, 0, sizeof pn);
+    pn.sc = sc;
+    cl_system_keys(sc->sys, param_name_fn, &pn);
+    for (const char *s = text; *s;) { /* a parameter of an effect that is off: say so */
+        if (isalpha((unsigned char)*s) || *s == '_') {
+            const char *b = s;
+            while (isalnum((unsigned char)*s) || *s == '_') {
+                s++;
+            }
+            for (int i = 0; i < pn.noff; i++) {
+                if (strlen(pn.off[i]) == (size_t)(s - b) && strncmp(b, pn.off[i], (size_t)(s - b)) == 0) {
+                    const char *eff = sc->sys->effects[pn.off_effect[i]].name;
+                    snprintf(what, wl, "'%s': %s is a parameter of the effect %s, which is off (expected effects.%s = on)",
+                             text, pn.off[i], eff, eff);
+                    return -1;
+                }
+            }
+        } else {
+            s++;
+        }
+    }
+    if (cl_expr_eval_vars(text, pn.ptr, pn.val, pn.n, x, why, sizeof why) != 0) {
+        snprintf(what, wl, "'%s': %s (expected a constant expression of numbers and parameters)", text, why);
+        return -1;
+    }
+    return 0;
+}
+
+/* section.period: a stroboscopic section at t = time.start + phase + k period (evaluated for
+ * every sweep member: the period may depend on a swept parameter). */
+static int strobe_period(struct cl_scene *sc, char *what, size_t wl)
+{
+    double T;
+    sc->has_strobe = 0;
+    if (!sc->strobe_period_text[0]) {
+        return 0;
+    }
+    if (sc->sect_text[0]) {
+        snprintf(what, wl, "given together with section.surface (expected one kind of section: a surface, or a period)");
+        return -1;
+    }
+    if (eval_params(sc, sc->strobe_period_text, &T, what, wl) != 0) {
+        return -1;
+    }
+    if (!(T > 0)) {
+        char nb[32];
+        snprintf(what, wl, "'%s' = %s (expected a period > 0)", sc->strobe_period_text, cl_expr_format(T, nb, sizeof nb));
+        return -1;
+    }
+    if ((sc->t_end - sc->t_start) / T > 1e9) {
+        snprintf(what, wl, "'%s' = %g gives %.3g records (expected at most 1e9: a longer period)",
+                 sc->strobe_period_text, T, (sc->t_end - sc->t_start) / T);
+        return -1;
+    }
+    sc->strobe_period = T;
+    sc->has_strobe = 1;
+    return 0;
+}
+
+/* section.phase: the first record's offset from time.start, in [0, period). */
+static int strobe_phase(struct cl_scene *sc, char *what, size_t wl)
+{
+    double ph;
+    if (!sc->has_strobe) {
+        if (strcmp(sc->strobe_phase_text, "0") != 0) {
+            snprintf(what, wl, "given without section.period (expected a period too, e.g. section.period = 2*pi/drive_omega)");
+            return -1;
+        }
+        return 0;
+    }
+    if (eval_params(sc, sc->strobe_phase_text, &ph, what, wl) != 0) {
+        return -1;
+    }
+    if (!(ph >= 0 && ph < sc->strobe_period)) {
+        char nb[32], nb2[32];
+        snprintf(what, wl, "'%s' = %s (expected a phase in [0, period) = [0, %s))", sc->strobe_phase_text,
+                 cl_expr_format(ph, nb, sizeof nb), cl_expr_format(sc->strobe_period, nb2, sizeof nb2));
+        return -1;
+    }
+    sc->strobe_phase = ph;
+    return 0;
+}
+
+/* Both, for one member; *key names the key that failed. */
+static int resolve_strobe(struct cl_scene *sc, const char **key, char *what, size_t wl)
+{
+    *key = "section.period";
+    if (strobe_period(sc, what, wl) != 0) {
+        return -1;
+    }
+    *key = "section.phase";
+    return strobe_phase(sc, what, wl);
+}
+
+/* With a sweep: the period and phase of every member, before any work. */
+static int check_strobe_members(struct cl_scene *sc, char *what, size_t wl)
+{
+    for (int i = 0; sc->has_strobe && i < sc->sweep_n; i++) {
+        static struct cl_scene m; /* large; scenes are checked one at a time */
+        struct cl_error e = {CL_OK, ""};
+        if (cl_scene_member(sc, i, &m, &e) != CL_OK) {
+            snprintf(what, wl, "%s", e.msg);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 static int check_bifurcation(struct cl_scene *sc, char *what, size_t wl)
 {
     return resolve_surface(sc, sc->bif_text, sc->bif_dir, &sc->bif, &sc->has_bif, what, wl);
@@ -866,9 +1012,10 @@ static int check_lyap_tau(struct cl_scene *sc, char *what, size_t wl)
 /* output.trajectory: resolved from auto; the scene must ask for something. */
 static int check_trajectory(struct cl_scene *sc, char *what, size_t wl)
 {
+    int sections = sc->has_section || sc->has_strobe || sc->has_bif;
     sc->out_trajectory = strcmp(sc->traj_mode, "on") == 0 ||
-                         (strcmp(sc->traj_mode, "auto") == 0 && !sc->has_section && !sc->has_bif && sc->lyap_k == 0);
-    if (!sc->out_trajectory && !sc->has_section && !sc->has_bif && sc->sens_threshold <= 0 && sc->lyap_k == 0) {
+                         (strcmp(sc->traj_mode, "auto") == 0 && !sections && sc->lyap_k == 0);
+    if (!sc->out_trajectory && !sections && sc->sens_threshold <= 0 && sc->lyap_k == 0) {
         snprintf(what, wl, "the scene asks for nothing (expected output.trajectory = on or an analysis)");
         return -1;
     }
@@ -883,6 +1030,9 @@ static const struct {
 } relations[] = {
     {"time.transient", check_transient},
     {"section.surface", check_section},
+    {"section.period", strobe_period},
+    {"section.phase", strobe_phase},
+    {"section.period", check_strobe_members},
     {"bifurcation.surface", check_bifurcation},
     {"bifurcation.record", check_bif_record},
     {"sensitivity.threshold", check_sensitivity},
@@ -1259,6 +1409,10 @@ enum cl_status cl_scene_member(const struct cl_scene *sc, int i, struct cl_scene
     snprintf(num, sizeof num, "%.17g", sc->sweep_values[i]);
     if (set_value(out, &ref, num, what, sizeof what) != 0) {
         return cl_error_set(e, CL_ERR_SCENE, "%s: %s member %d: %s", sc->path, sc->sweep_key, i, what);
+    }
+    const char *key;
+    if (resolve_strobe(out, &key, what, sizeof what) != 0) {
+        return cl_error_set(e, CL_ERR_SCENE, "with sweep member %d (%s = %s), %s %s", i, sc->sweep_key, num, key, what);
     }
     return CL_OK;
 }

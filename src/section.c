@@ -28,7 +28,13 @@ static int parse_side(const struct cl_system *sys, const char *txt, double *a, d
         return 0;
     }
     allowed(sys, ok, sizeof ok);
-    if (rc == -2) {
+    if (rc == -3 && strcmp(term, sys->time_name) == 0) {
+        snprintf(why, wl, "'%s' is the time, which a surface of section cannot use (expected a linear equation in %s; "
+                 "for the state at fixed times, a stroboscopic section: section.period = T, e.g. 2*pi/drive_omega)",
+                 term, ok);
+    } else if (rc == -3) {
+        snprintf(why, wl, "'%s' is not a state of %s (expected a linear equation in %s)", term, sys->name, ok);
+    } else if (rc == -2) {
         snprintf(why, wl, "term '%s' is not linear (expected a linear equation in %s)", term, ok);
     } else {
         size_t b = strspn(txt, " \t"), e = strlen(txt);

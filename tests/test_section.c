@@ -449,7 +449,9 @@ static void test_surface_parse(void)
         {"gamma", "'gamma' is not an equation"},
         {"gamma/0 = 0", "'gamma/0 = 0': the coefficient of gamma is not finite"},
         {"2*gamma - theta/0 = pi", "the coefficient of theta is not finite"},
-        {"phi = 0", "'phi': unknown name (known: gamma, gamma_dot, theta, theta_dot, pi"},
+        {"phi = 0", "'phi' is not a state of spring_pendulum (expected a linear equation in gamma, gamma_dot, theta, theta_dot"},
+        {"t = 0", "'t' is the time, which a surface of section cannot use (expected a linear equation in gamma, gamma_dot, "
+                  "theta, theta_dot, e.g. \"gamma = 0\"; for the state at fixed times, a stroboscopic section: section.period"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         struct cl_surface S = {0};
@@ -459,6 +461,77 @@ static void test_surface_parse(void)
     }
 }
 
+/* A stroboscopic section records the state at t = t0 + phase + k T exactly: on the thesis IVP
+ * y' = y x^2 - y (exact solution y = exp((x^3 - 3x + 2)/3)) every record's time is that formula
+ * to the bit and its state the exact solution to the integration's accuracy, for every engine:
+ * rtol 1e-12 keeps the global error of this short, smooth run within 10 rtol for the one-step
+ * methods (rk45 measured 1.4e-13; read from its degree-4 interpolant instead of an exact stop,
+ * 1.4e-11) and 100 rtol for CVODE's multistep Adams (2.3e-11). The transient drops earlier records. */
+static void test_strobe_exact(void)
+{
+    static const char *const methods[] = {"vern98", "rk45", "bs32", "cvode_adams", "gsl_rk8pd", "rk4"};
+    for (size_t mi = 0; mi < sizeof methods / sizeof methods[0]; mi++) {
+        char text[512];
+        int fixed = strcmp(methods[mi], "rk4") == 0;
+        snprintf(text, sizeof text,
+                 "system = thesis_ivp\n[integrator]\nmethod = %s\nrtol = 1e-12\natol = 1e-12\n%s"
+                 "[time]\nstart = 1\nend = 2\ntransient = 0.3\n[section]\nperiod = 0.1\nphase = 0.05\n",
+                 methods[mi], fixed ? "dt = 1e-4\n" : "");
+        struct cl_scene sc;
+        struct cl_run_result r;
+        char h5[600];
+        if (run_text("strobe", text, &sc, &r, 1, h5, sizeof h5) != 0) {
+            check_true(0, "%s: stroboscopic run", methods[mi]);
+            continue;
+        }
+        long n;
+        double *d = rows_of(h5, "/section", 2, &n), worst = 0;
+        int times = 0;
+        for (long i = 0; i < n; i++) {
+            double t = 1 + 0.05 + (double)(i + 3) * 0.1, y = exp((t * t * t - 3 * t + 2) / 3);
+            times += d[i * 2] == t;
+            worst = check_max(worst, fabs(d[i * 2 + 1] - y) / y);
+        }
+        check_true(n == 7 && times == 7, "%s: 7 records at x = 1 + 0.05 + k 0.1, k = 3 .. 9, to the bit (%ld records, "
+                   "%d times exact)", methods[mi], n, times);
+        check_le(worst, fixed ? 1e-12 : strcmp(methods[mi], "cvode_adams") == 0 ? 1e-10 : 1e-11,
+                 "%s: each record is the exact solution at its time", methods[mi]);
+        check_true(r.section_rows == n, "%s: the result counts the records", methods[mi]);
+        free(d);
+        cl_scene_free(&sc);
+    }
+}
+
+/* The period is an expression of the parameters, evaluated for each sweep member: with the drive
+ * swept, member i records every 2 pi / omega_i; a system parameter works too. */
+static void test_strobe_sweep(void)
+{
+    const char *text = "[effects]\ndrive = on\ndrive_omega = [1, 2.5]\n[time]\nend = 40\n"
+                       "[section]\nperiod = 2*pi/drive_omega + 0*k\nphase = pi/drive_omega/2\n";
+    struct cl_scene sc;
+    struct cl_run_result r;
+    char h5[600];
+    if (run_text("strobe_sweep", text, &sc, &r, 1, h5, sizeof h5) != 0) {
+        check_true(0, "stroboscopic sweep run");
+        return;
+    }
+    long n;
+    double *d = rows_of(h5, "/section", 6, &n);
+    long count[2] = {0, 0};
+    int bad = 0;
+    for (long i = 0; i < n; i++) {
+        int m = d[i * 6] == 1 ? 0 : 1;
+        double w = m == 0 ? 1 : 2.5, T = 2 * M_PI / w;
+        bad += d[i * 6 + 1] != T / 4 + (double)count[m] * T;
+        count[m]++;
+    }
+    check_true(count[0] == 7 && count[1] == 16 && bad == 0,
+               "sweep drive_omega = [1, 2.5]: 7 and 16 records, at pi/(2 w) + k 2 pi/w (%ld, %ld; %d off)", count[0],
+               count[1], bad);
+    free(d);
+    cl_scene_free(&sc);
+}
+
 int main(void)
 {
     if (!mkdtemp(dir)) {
@@ -466,6 +539,8 @@ int main(void)
     }
     test_expr_vars();
     test_surface_parse();
+    test_strobe_exact();
+    test_strobe_sweep();
     test_on_surface();
     test_exact_period();
     test_start_on_surface();
