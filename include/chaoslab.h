@@ -462,7 +462,9 @@ struct cl_scene {
     char out_file[CL_PATH_MAX];      /* output.file (default: scene name with .h5) */
     char traj_mode[8];               /* output.trajectory: auto|on|off (auto: on unless a crossing analysis) */
     int out_trajectory;              /* resolved output.trajectory */
-    int out_work;                    /* output.work: integrate the work W (default off) */
+    char work_mode[8];               /* output.work: auto|on|off (default auto) */
+    int out_work;                    /* resolved: integrate the work W (auto: where energy is not conserved) */
+    int conservative;                /* resolved: 1 when no enabled effect does work (energy is conserved) */
     char sect_text[128];             /* section.surface ("" = no section analysis) */
     char sect_dir[8];                /* section.direction: up|down|both (default up) */
     struct cl_surface section;       /* resolved section surface */

@@ -10,9 +10,10 @@
 # Variables: cl (chaoslab executable, default "chaoslab"), file or files (space-separated list of
 # HDF5 files), out (PNG, default: first file's name with _energy.png), tmax (optional: last time
 # shown [s]), title (optional). Data are read through `chaoslab dump FILE /trajectory`; the error
-# column is found by name: energy_rel_error, or energy_abs_error [J] when E0 = 0. When the run
-# integrated the work W of damping/drive (energy_balance_error), the top panel shows the balance
-# error |E - E0 - W| (the accuracy), the bottom one the physical change of E.
+# column is found by name: energy_rel_error, or energy_abs_error [J] when E0 = 0. Where damping or
+# drive do work the energy is not conserved: the columns are energy_rel_change/energy_abs_change,
+# and with the work W integrated (energy_balance_error) the top panel shows the balance error
+# |E - E0 - W| (the accuracy), the bottom one the physical change of E.
 
 if (!exists("cl")) cl = "chaoslab"
 # file: one name (may contain spaces); files: a list split at whitespace
@@ -40,7 +41,7 @@ load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
 array ec[n]     # column of the signed error (relative, or absolute when E0 = 0)
 array tc[n]     # column shown on the log axis (the error, or the energy balance error)
 array lab[n]
-nrel = 0; nabs = 0; nbal = 0; gmax = 0; lmax = 0
+nrel = 0; nabs = 0; nbal = 0; nchg = 0; gmax = 0; lmax = 0
 tsel = exists("tmax") ? sprintf("[*:%.17g]", tmax) : "[*:*]"
 do for [i = 1:n] {
     f = fname[i]
@@ -49,14 +50,17 @@ do for [i = 1:n] {
         print sprintf("energy.gp: cannot read /trajectory of %s", f)
         exit status 1
     }
-    ec[i] = colof(h, "energy_rel_error")
-    if (ec[i] > 0) { nrel = nrel + 1; what = "|ΔE/E_0|" } else {
-        ec[i] = colof(h, "energy_abs_error")
+    # the energy column: its error (conservative), or its change where effects do work
+    chg = colof(h, "energy_rel_change") + colof(h, "energy_abs_change") > 0
+    nchg = nchg + chg
+    ec[i] = colof(h, chg ? "energy_rel_change" : "energy_rel_error")
+    if (ec[i] > 0) { nrel = nrel + 1; what = chg ? "|ΔE/E_0| (change)" : "|ΔE/E_0|" } else {
+        ec[i] = colof(h, chg ? "energy_abs_change" : "energy_abs_error")
         if (ec[i] == 0) {
-            print sprintf("energy.gp: %s has no energy error column (a system without energy?)", f)
+            print sprintf("energy.gp: %s has no energy column (a system without energy?)", f)
             exit status 1
         }
-        nabs = nabs + 1; what = "|ΔE| (J, E_0 = 0)"
+        nabs = nabs + 1; what = chg ? "|ΔE| (J, E_0 = 0; change)" : "|ΔE| (J, E_0 = 0)"
     }
     tc[i] = colof(h, "energy_balance_error")
     if (tc[i] > 0) { nbal = nbal + 1; what = "|E-E_0-W| (J)" } else { tc[i] = ec[i] }
@@ -73,16 +77,19 @@ if (nabs == 0) { ylog = "|ΔE/E_0|"; ylin = "ΔE/E_0" } else {
     if (nrel == 0) { ylog = "|ΔE| (J)"; ylin = "ΔE (J)" } else {
         ylog = "|ΔE/E_0|, or |ΔE| (J) if E_0 = 0"; ylin = "ΔE/E_0, or ΔE (J) if E_0 = 0" }
 }
-if (nbal > 0) { ylog = ylog . " or |E-E_0-W| (J)"; ylin = ylin . " (physical)" }
-if (nbal == n) { ylog = "|E-E_0-W| (J)" }
+if (nchg > nbal) { ylog = ylog . " (change where effects do work)" }
+if (nbal > 0) { ylog = ylog . " or |E-E_0-W| (J)"; ylin = ylin . " (physical change)" }
+if (nbal == n) { ylog = "|E-E_0-W| (J), the energy error" }
 # the linear panel shows dE/E0 in units of a power of ten when it is small (the thesis: "scaled by 1e-9")
 fexp = gmax > 0 ? floor(log10(gmax) + 1e-12) : 0
 fexp = (fexp < -2 || fexp > 3) ? fexp : 0
 fac = 10.0**fexp
 if (fexp != 0) { ylin = ylin . sprintf(" (×10^{%d})", fexp) }
 if (!exists("title")) {
-    title = n == 1 ? sprintf("Energy %s: %s, %s", nbal ? "balance error (top) and change (bottom)" : "error", esc(mname(fname[1])), tol(fname[1])) : \
-            "Energy error of the methods compared"
+    title = n == 1 ? sprintf("Energy %s: %s, %s", nbal ? "balance error |E-E_0-W| (top) and change (bottom)" : \
+                             nchg ? "change (effects do work; no error measure without output.work)" : "error", \
+                             esc(mname(fname[1])), tol(fname[1])) : \
+            nchg ? "Energy of the methods compared" : "Energy error of the methods compared"
 }
 
 # ---- layout (in pixels, so it holds for any number of files): title, two panels, legend below ----

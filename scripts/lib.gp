@@ -34,10 +34,20 @@ tol(f) = attr(f, "step_mode") eq "fixed" ? sprintf("dt = %g%s", num(attr(f, "dt"
 # how the outputs were made (adaptive steps): "interpolated" between steps, or "exact" (a step ends on each)
 outmode(f) = (_o = attr(f, "outputs"), strstrt(_o, "interpolated") == 1 ? "interpolated" : strstrt(_o, "exact") == 1 ? "exact" : "")
 # accuracy of the run for titles: max |dE/E0| (or |dE| when E0 = 0), "" for a system without energy
-accuracy(f, h) = colof(h, "energy_rel_error") ? sprintf("max |ΔE/E_0| = %s", sci(num(attr(f, "max_energy_error")))) : \
-                 colof(h, "energy_abs_error") ? sprintf("max |ΔE| = %s J", sci(num(attr(f, "max_energy_error")))) : ""
+# Where no effect does work the energy error is the accuracy; where one does (damping, drive),
+# E - E0 is physics and the balance |E - E0 - W| is the error (root attributes of any result).
+_de(f, a) = (_x = num(attr(f, a)), num(attr(f, "energy_initial")) == 0 ? sprintf("|ΔE| = %s J", sci(_x)) : \
+            sprintf("|ΔE/E_0| = %s", sci(_x)))
+eacc(f) = attr(f, "max_energy_error") ne "" ? "max " . _de(f, "max_energy_error") : \
+          attr(f, "max_energy_balance_error") ne "" ? \
+              sprintf("max |E-E_0-W| = %s J (effects do work: max %s)", \
+                      sci(num(attr(f, "max_energy_balance_error"))), _de(f, "max_energy_change")) : \
+          attr(f, "max_energy_change") ne "" ? \
+              sprintf("energy change max %s (effects do work; no error measure without output.work)", \
+                      _de(f, "max_energy_change")) : ""
+accuracy(f, h) = eacc(f)
 notstate(w) = (w eq "work" || w eq "energy" || w eq "energy_rel_error" || w eq "energy_abs_error" || \
-               w eq "energy_balance_error")
+               w eq "energy_rel_change" || w eq "energy_abs_change" || w eq "energy_balance_error")
 
 # ---- any dataset, and the configuration ----
 # a key of the resolved configuration (root attribute "config"), without its unit comment

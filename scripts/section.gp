@@ -1,16 +1,18 @@
 # section.gp - Poincaré section of one chaoslab run: the crossings in /section, theta vs theta_dot
-# (thesis Figs 3.7-3.9: surface gamma = 0 crossed with gamma_dot > 0).
+# (thesis Figs 3.7-3.9: surface gamma = 0 crossed with gamma_dot > 0), or the records of a
+# stroboscopic section (/section kind = stroboscopic: the state once per section.period).
 #
 # One point per recorded crossing. The title names the initial state gamma(0), the surface and direction,
 # the number of crossings and the time span; the subtitle says how accurate the points are: method and
 # tolerance, how far the points lie from the surface (max_residual of /section, read with h5dump) and the
-# largest energy error at the crossings (root attribute max_energy_error).
+# largest energy error at the crossings (root attribute max_energy_error; where effects do work, the
+# balance |E - E0 - W|). An angle on the x axis that winds beyond 2 pi is shown modulo 2 pi.
 #
 #   gnuplot -e "cl='build/chaoslab'; file='out/fig3_8_section_gamma1_4.h5'; out='out/fig3_8.png'" scripts/section.gp
 #
 # Variables: cl (chaoslab executable, default "chaoslab"), file, out (default: file's name with
 # _section.png), fig (optional: prefix of the title, e.g. "Fig 3.8"), x, y (optional: the column
-# names plotted, default theta and theta_dot), title (optional: replaces the first title line),
+# names plotted, default theta and theta_dot, or the first state and the next), title (optional: replaces the first title line),
 # ps (optional: point size, default 0.35, 0.2 above 10000 points), size (optional: "W,H" in pixels,
 # default "900,750"). A sweep (first column the swept key) colours the points by the member's value.
 
@@ -20,8 +22,6 @@ if (!exists("file")) {
     exit status 2
 }
 if (!exists("out")) out = (strstrt(file, ".h5") ? file[1:strstrt(file, ".h5") - 1] : file) . "_section.png"
-if (!exists("x")) x = "theta"
-if (!exists("y")) y = "theta_dot"
 if (!exists("size")) size = "900,750"
 
 # ---- helpers: scripts/lib.gp (beside this script, found through ARG0, its path) ----
@@ -33,14 +33,21 @@ if (h eq "") {
     print sprintf("section.gp: %s has no /section (does the scene have a [section] surface?)", file)
     exit status 1
 }
+# default axes: theta and theta_dot (the thesis's), else the first state and the next
+swept = attr(file, "sweep_key") ne ""
+_s1 = word(h, swept ? 4 : 3)
+if (!exists("x")) x = colof(h, "theta") ? "theta" : _s1
+if (!exists("y")) y = colof(h, "theta_dot") ? "theta_dot" : word(h, colof(h, x) + 2)
 cx = colof(h, x); cy = colof(h, y)
 if (cx == 0 || cy == 0) {
     print sprintf("section.gp: /section of %s has no column %s or %s (columns:%s)", file, x, y, h[2:])
     exit status 1
 }
-swept = word(h, 2) ne "t"
 stats dsrc(file, "/section") using cx nooutput
 npts = STATS_records
+xspan = STATS_max - STATS_min
+kind = dattr(file, "/section", "kind")
+strobe = kind eq "stroboscopic"
 surface = dattr(file, "/section", "surface")
 dir = dattr(file, "/section", "direction")
 res = dattr(file, "/section", "max_residual")
@@ -50,21 +57,34 @@ t0 = num(cfg(file, "time.start")); t1 = num(cfg(file, "time.end"))
 g0 = num(cfg(file, "initial.gamma"))
 keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)
 # the initial state named in the title: gamma(0), or the sweep's key and values
-ic = swept ? sprintf("%s = %s", keyname(word(h, 2)), attr(file, "sweep_values")) : sprintf("γ(0) = %g rad", g0)
-eerr = num(attr(file, "max_energy_error"))
+s0 = word(h, swept ? 4 : 3)
+ic = swept ? sprintf("%s = %s", keyname(word(h, 2)), attr(file, "sweep_values")) : \
+     sprintf("%s(0) = %g %s", greek(s0), num(cfg(file, "initial." . s0)), unitof(file, "/section", s0))
+# an angle that winds around (a driven pendulum that rotates) is shown modulo 2 pi, in [-pi, pi)
+wrapx = unitof(file, "/section", x) eq "rad" && xspan > 2 * pi
+wr(v) = wrapx ? v - 2 * pi * floor((v + pi) / (2 * pi)) : v
 # the direction in words, for the thesis's surface gamma = 0: up = "dγ/dt > 0"
 sname = word(surface, 1)
 dword = dir eq "up" ? (words(surface) == 3 ? sprintf(", d%s/dt > 0", greek(sname)) : ", crossed upward") : \
         dir eq "down" ? (words(surface) == 3 ? sprintf(", d%s/dt < 0", greek(sname)) : ", crossed downward") : ", both directions"
+if (strobe) {
+    pex = dattr(file, "/section", "period_expression"); phx = dattr(file, "/section", "phase_expression")
+    per = dattr(file, "/section", "period")
+    pdesc = esc(pex) . (per ne "" && pex ne per ? sprintf(" = %.6g s", num(per)) : " s")
+}
 if (!exists("title")) {
-    title = sprintf("%sPoincaré section %s%s, %s", exists("fig") ? fig . ": " : "", \
+    title = strobe ? sprintf("%sStroboscopic section at t = t_0 %sk·T, T = %s; %s", \
+                             exists("fig") ? fig . ": " : "", phx eq "0" ? "+ " : "+ " . esc(phx) . " + ", pdesc, ic) : \
+            sprintf("%sPoincaré section %s%s, %s", exists("fig") ? fig . ": " : "", \
                     words(surface) == 3 ? greek(sname) . " = " . word(surface, 3) : surface, dword, ic)
 }
-sub1 = sprintf("%d crossings in t = %g … %g s%s; %s, %s", npts, t0, t1, \
-               (transient ne "" && transient ne "0") ? " (after a transient of " . transient . ")" : "", esc(mname(file)), tol(file))
+sub1 = sprintf("%d %s in t = %g … %g s%s; %s, %s", npts, strobe ? "records" : "crossings", t0, t1, \
+               (transient ne "" && transient ne "0") ? " (after a transient of " . transient . \
+               (strstrt(transient, "%") ? ")" : " s)") : "", esc(mname(file)), tol(file))
 rname = words(surface) == 3 ? "|" . greek(sname) . "|" : "|surface(x)|"
-sub2 = sprintf("every point on the surface: max %s %s (root finding + Hénon step); max |ΔE/E_0| = %s at the crossings", \
-               rname, res == 0 ? "= 0 exactly" : "= " . sci(res), sci(eerr))
+sub2 = strobe ? sprintf("every point an exact stop of the integration; %s", eacc(file)) : \
+       sprintf("every point on the surface: max %s %s (root finding + Hénon step); %s at the crossings", \
+               rname, res == 0 ? "= 0 exactly" : "= " . sci(res), eacc(file))
 if (!exists("ps")) ps = npts > 10000 ? 0.2 : 0.35
 
 set terminal pngcairo enhanced size @size font "sans,11"
@@ -73,14 +93,14 @@ set output out
 set grid
 unset key
 set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}", title, sub1, sub2) offset 0, -0.3
-set xlabel sprintf("%s (%s)", greek(x), unitof(file, "/section", x))
+set xlabel sprintf("%s%s (%s)", greek(x), wrapx ? " mod 2π" : "", unitof(file, "/section", x))
 set ylabel sprintf("%s (%s)", greek(y), unitof(file, "/section", y))
 set offsets graph 0.03, graph 0.03, graph 0.03, graph 0.03
 if (swept) {
     set palette rgbformulae 33, 13, 10
     set cblabel keyname(word(h, 2))
-    plot dsrc(file, "/section") using cx:cy:1 with points pt 7 ps ps lc palette
+    plot dsrc(file, "/section") using (wr(column(cx))):cy:1 with points pt 7 ps ps lc palette
 } else {
-    plot dsrc(file, "/section") using cx:cy with points pt 7 ps ps lc rgb "#1f77b4"
+    plot dsrc(file, "/section") using (wr(column(cx))):cy with points pt 7 ps ps lc rgb "#1f77b4"
 }
 set output

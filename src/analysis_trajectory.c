@@ -1,5 +1,6 @@
 /* analysis_trajectory.c - /trajectory: the state at every output time, with the energy and its
- * error (and the work W and the balance E - E0 - W when output.work is on). Only when the scene
+ * error, or its change where effects do work (then the work W and the balance E - E0 - W, the
+ * error, when output.work is on). Only when the scene
  * asks for it (output.trajectory; auto: on unless the scene has a crossing analysis). */
 #include "run.h"
 
@@ -14,7 +15,11 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     const struct cl_system *s = P->sc->sys;
     struct cl_table_spec *t = &P->tab[a][P->ntab[a]++];
     t->dataset = "/trajectory";
-    t->doc = P->has_energy ? "state at the output times, energy and its error" : "state at the output times";
+    int cons = P->sc->conservative; /* else the energy changes: its change is no error, the balance is */
+    t->doc = !P->has_energy ? "state at the output times"
+             : cons         ? "state at the output times, energy and its error"
+             : P->with_work ? "state at the output times, work W, energy, its change and the balance E - E0 - W"
+                            : "state at the output times, energy and its change (no error measure: output.work is off)";
     t->block = 1024;
     t->member_rows = 1;
     if (P->swept) {
@@ -29,7 +34,9 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     }
     if (P->has_energy) {
         cl_table_col(t, "energy", "J");
-        cl_table_col(t, P->e0_zero ? "energy_abs_error" : "energy_rel_error", P->e0_zero ? "J" : "1");
+        cl_table_col(t, P->e0_zero ? (cons ? "energy_abs_error" : "energy_abs_change")
+                                   : (cons ? "energy_rel_error" : "energy_rel_change"),
+                     P->e0_zero ? "J" : "1");
         if (P->with_work) {
             cl_table_col(t, "energy_balance_error", "J");
         }
@@ -54,8 +61,8 @@ static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struc
         return e->code;
     }
     if (C->P->e0_zero &&
-        cl_h5_attr_string(h, "/trajectory", "energy_error",
-                          "absolute E - E0: the relative error is undefined because E0 = 0", e) != CL_OK) {
+        cl_h5_attr_string(h, "/trajectory", C->P->sc->conservative ? "energy_error" : "energy_change",
+                          "absolute E - E0: the relative one is undefined because E0 = 0", e) != CL_OK) {
         return e->code;
     }
     return CL_OK;

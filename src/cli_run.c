@@ -150,17 +150,22 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
                 n += (size_t)snprintf(over + n, sizeof over - n, "%s%s", n ? ", " : "", parts[i]);
             }
         }
+        /* where effects do work, E - E0 is the physics, not an error: the balance E - E0 - W is */
+        const char *what = sc->conservative ? "" : " (energy change: effects do work; not an error)";
         if (sc->sweep_n) {
-            printf("  energy    max |E - E0|/|E0| = %.3e over the %s of all members (absolute where E0 = 0)\n",
-                   r->max_rel_energy_error, over);
+            printf("  energy    max |E - E0|/|E0| = %.3e over the %s of all members (absolute where E0 = 0)%s\n",
+                   r->max_rel_energy_error, over, what);
         } else {
-            printf("  energy    E0 = %.15g J, max |E - E0|%s = %.3e over the %s\n", r->e0,
-                   r->e0 != 0 ? "/|E0|" : " (E0 = 0: absolute)", r->max_rel_energy_error, over);
+            printf("  energy    E0 = %.15g J, max |E - E0|%s = %.3e over the %s%s\n", r->e0,
+                   r->e0 != 0 ? "/|E0|" : " (E0 = 0: absolute)", r->max_rel_energy_error, over, what);
         }
-    }
-    if (sc->out_work) {
-        printf("  balance   max |E - E0 - W| = %.3e J (work of damping and drive integrated)\n",
-               r->max_balance_error);
+        if (sc->out_work) {
+            printf("  balance   max |E - E0 - W| = %.3e J over the %s: the energy error (W, the work of the effects, "
+                   "integrated)\n", r->max_balance_error, over);
+        } else if (!sc->conservative) {
+            printf("  balance   not measured (%s): no energy error where effects do work\n",
+                   sc->lyap_k > 0 ? "the work W is not integrated with a Lyapunov analysis" : "output.work = off");
+        }
     }
     if (repeats > 1) {
         printf("  wall time %s (median of %d runs; min %s, max %s)\n", w, repeats, wmin, wmax);

@@ -299,7 +299,7 @@ static enum cl_status write_provenance(struct cl_output *out, const struct cl_sc
         {"wall_time_min", r->wall_min},
         {"wall_time_max", r->wall_max},
         {"energy_initial", r->e0},
-        {"max_energy_error", r->max_rel_energy_error},
+        {sc->conservative ? "max_energy_error" : "max_energy_change", r->max_rel_energy_error},
         {"max_energy_balance_error", sc->out_work ? r->max_balance_error : NAN},
     };
     for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++) {
@@ -347,11 +347,7 @@ static enum cl_status write_provenance(struct cl_output *out, const struct cl_sc
 static void run_warnings(const struct cl_scene *sc, struct cl_run_result *r)
 {
     size_t n = (size_t)snprintf(r->warnings, sizeof r->warnings, "%s", sc->warnings);
-    int conservative = 1;
-    for (int i = 0; sc->sys->effects && sc->sys->effects[i].name; i++) {
-        conservative = conservative && !(sc->effect_on[i] && sc->sys->effects[i].power);
-    }
-    if (conservative && !isnan(r->e0) && r->max_rel_energy_error > 1e-2 && n < sizeof r->warnings) {
+    if (sc->conservative && !isnan(r->e0) && r->max_rel_energy_error > 1e-2 && n < sizeof r->warnings) {
         snprintf(r->warnings + n, sizeof r->warnings - n,
                  "max |E - E0|%s = %.2g on a conservative system: the integration is too coarse for its results "
                  "to mean much (tighten integrator.rtol/atol or integrator.dt)\n",

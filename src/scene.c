@@ -111,8 +111,10 @@ const struct cl_key cl_scene_keys[] = {
      "HDF5 output file; default: the scene's name with .h5, in the current directory"},
     {"output", "trajectory", CL_T_CHOICE, OFF(traj_mode), "auto", "", "auto|on|off",  0, 0,
      "write /trajectory (state, energy and its error at every output time); auto: on unless the scene has a section, bifurcation or Lyapunov analysis"},
-    {"output", "work", CL_T_BOOL, OFF(out_work), "off", "", NULL, 0, 0,
-     "integrate the work W of the non-conservative effects (one extra state) and write it"},
+    {"output", "work", CL_T_CHOICE, OFF(work_mode), "auto", "", "auto|on|off", 0, 0,
+     "integrate the work W of the non-conservative effects (one extra state, inside the error control) and write it "
+     "with the balance E - E0 - W, the accuracy of a run whose energy is not conserved; auto: on when an effect that "
+     "does work (damping, drive) is on, the system has an energy and there is no Lyapunov analysis"},
     {NULL, NULL, 0, 0, 0, NULL, NULL, NULL, 0, 0, NULL},
 };
 
@@ -991,10 +993,6 @@ static int check_lyap_exponents(struct cl_scene *sc, char *what, size_t wl)
                  sys->name);
         return -1;
     }
-    if (sc->out_work) {
-        snprintf(what, wl, "the work W cannot be integrated together with a Lyapunov analysis (expected output.work = off)");
-        return -1;
-    }
     return 0;
 }
 
@@ -1022,6 +1020,30 @@ static int check_trajectory(struct cl_scene *sc, char *what, size_t wl)
     return 0;
 }
 
+/* output.work: resolved from auto (on where the energy is not conserved and can be balanced). */
+static int check_work(struct cl_scene *sc, char *what, size_t wl)
+{
+    const struct cl_system *sys = sc->sys;
+    sc->conservative = 1;
+    for (int i = 0; sys->effects && sys->effects[i].name; i++) {
+        sc->conservative = sc->conservative && !(sc->effect_on[i] && sys->effects[i].power);
+    }
+    if (strcmp(sc->work_mode, "auto") == 0) {
+        sc->out_work = !sc->conservative && sys->energy && sc->lyap_k == 0;
+        return 0;
+    }
+    sc->out_work = strcmp(sc->work_mode, "on") == 0;
+    if (sc->out_work && sc->conservative) {
+        snprintf(what, wl, "no non-conservative effect is on, so W = 0 (expected effects.damping or effects.drive = on)");
+        return -1;
+    }
+    if (sc->out_work && sc->lyap_k > 0) {
+        snprintf(what, wl, "the work W cannot be integrated together with a Lyapunov analysis (expected output.work = off)");
+        return -1;
+    }
+    return 0;
+}
+
 /* Each check resolves or checks one key (named in its error) after all keys are read; the
  * first failure wins, so the order is part of the messages. */
 static const struct {
@@ -1044,6 +1066,7 @@ static const struct {
     {"lyapunov.exponents", check_lyap_exponents},
     {"lyapunov.tau", check_lyap_tau},
     {"output.trajectory", check_trajectory},
+    {"output.work", check_work},
 };
 
 /* Run the checks; on failure *key names the key and what[] says what is wrong. */
@@ -1298,17 +1321,6 @@ static enum cl_status check_scene(struct cl_scene *sc, struct reader *rd, const 
         st = cl_error_set(e, CL_ERR_SCENE, "%s: integrator.dt: %s is adaptive only (expected no integrator.dt)",
                           where(sc, r.ent[id].line, wb, sizeof wb), sc->meth->name);
         goto fail;
-    }
-    if (sc->out_work) {
-        int any = 0;
-        for (int i = 0; sys->effects && sys->effects[i].name; i++) {
-            any |= sc->effect_on[i] && sys->effects[i].power;
-        }
-        if (!any) {
-            int iw = find_entry(r.ent, r.n, "output.work");
-            return cl_error_set(e, CL_ERR_SCENE, "%s: output.work: no non-conservative effect is on, so W = 0 (expected effects.damping or effects.drive = on)",
-                                where(sc, r.ent[iw].line, wb, sizeof wb));
-        }
     }
     const char *key = "";
     if (resolve_analyses(sc, &key, what, sizeof what) != 0) {

@@ -1,5 +1,5 @@
 /* test_hard_long.c (ctest labels "hard" and "long") - a 1e5 s chaotic section run: peak memory
- * the same as for 1e4 s within 10 % (crossings stream to the file), the crossing rate the same, and the energy drift
+ * grows less than the extra crossings would take (they stream to the file), the crossing rate the same, and the energy drift
  * within the bound the tolerance gives: each accepted step's local error is below rtol in the
  * WRMS norm, the energy is smooth with |grad E| |x| / |E| of order 1 here, so after N steps
  * |dE/E0| <= N rtol (errors of one sign: the worst case). */
@@ -28,7 +28,12 @@ int main(void)
            b.section_rows, b.steps, rb, b.max_energy_error, b.steps * rtol);
     check_true(a.ok && b.ok && b.section_rows > 5 * a.section_rows, "both runs complete; the long one records %ld crossings",
                b.section_rows);
-    check_le((double)rb / (double)ra, 1.10, "peak RSS at 1e5 s within 10 %% of 1e4 s");
+    /* Held in memory, the extra crossings (6 doubles each) would grow the peak RSS by at least
+     * their size (up to twice with doubling buffers); streamed, by HDF5's chunk index and caches
+     * only (measured 0.4 of it): at most 3/4 of that size. */
+    double extra_kib = (double)(b.section_rows - a.section_rows) * 6 * 8 / 1024.0;
+    check_le((double)(rb - ra), 0.75 * extra_kib, "peak RSS at 1e5 s grows by less than 3/4 of the extra crossings' "
+             "size (%.0f KiB): they stream to the file", extra_kib);
     check_le(b.max_energy_error, b.steps * rtol, "energy drift over 1e5 s within N rtol");
     /* On one chaotic orbit the number of crossings grows with the time: the crossing rate of
      * gamma = 0 is an average over the chaotic sea, the same over both spans to the statistical
