@@ -677,7 +677,8 @@ struct cl_precision_run {
     double wall, wall_min, wall_max; /* median, min, max over the repeats [s] */
     struct cl_stats stats;
     double err_end, err_max;    /* max-norm state error at the horizon, and max over the outputs up to it */
-    double max_de;              /* max |E - E0| / |E0| over the outputs */
+    double max_de;              /* max |E - E0| / |E0| over the outputs (|E - E0| when E0 = 0); where
+                                   effects do work, the balance max |E - E0 - W| [J] (W integrated) */
     double floor;               /* rhs_evals x measured RHS cost [s] */
     int resolved;               /* err_max above the reference's own error */
     double sect_err;            /* section scenes: max |dt|, |dx| of the crossings up to the horizon, matched in time */

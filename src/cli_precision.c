@@ -58,6 +58,10 @@ static void print_study(const struct cl_scene *sc, const struct cl_precision *re
     printf("  reference: dop853 at 1e-13, its own error %.2e (|dop853 - gsl_rk8pd|); errors measured up to t = %g%s\n",
            res->ref_error, res->horizon, res->horizon < sc->t_end ? " (beyond it the references disagree: chaos)" : "");
     printf("  one RHS evaluation: %.1f ns (tight loop); floor = RHS evaluations x that\n", res->rhs_ns);
+    if (!sc->conservative) {
+        printf("  energy: effects do work, so E changes; every run integrates the work W too and |E-E0-W| [J] is its\n"
+               "          energy error (the balance)\n");
+    }
     if (sc->has_section) {
         printf("  section points: each of the reference's crossings against the nearest in time, max |dt|, |dx| "
                "(reference's own: %.2e, %ld unmatched)\n",
@@ -65,7 +69,7 @@ static void print_study(const struct cl_scene *sc, const struct cl_precision *re
     }
     printf("\n");
     printf("  %-30s %-9s %10s %10s %9s %8s %9s %9s %10s %9s\n", "method", "tol / dt", "wall ms", "floor ms", "RHS", "steps",
-           "rejected", "err_max", "err_end", "|dE/E0|");
+           "rejected", "err_max", "err_end", sc->conservative ? "|dE/E0|" : "|E-E0-W|");
     for (int j = 0; j < res->nruns; j++) {
         const struct cl_precision_run *r = &res->runs[j];
         if (r->failed) {

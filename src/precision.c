@@ -92,15 +92,22 @@ static double section_error(const struct xings *R, const struct xings *X, int di
     return worst;
 }
 
+/* The model every run of a study integrates: the state, plus the work W where effects do work
+ * (the energy is then not conserved, and the balance E - E0 - W is the energy error). */
+static void precision_model(const struct cl_scene *sc, struct cl_model *m)
+{
+    cl_scene_model(sc, m);
+    m->with_work = !sc->conservative && cl_model_has_energy(m);
+    m->neq = sc->sys->dim + m->with_work;
+}
+
 static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_precision_opts *po,
                                  const struct cl_method *meth, double tol, double dt, int exact, double *Y, struct cl_stats *st, double *wall, double *max_de,
                                  struct xings *X, struct cl_error *e)
 {
     struct cl_model m;
-    cl_scene_model(sc, &m);
+    precision_model(sc, &m);
     m.interrupt = po->interrupt;
-    m.with_work = 0; /* the state alone: no work W */
-    m.neq = sc->sys->dim;
     const struct cl_engine *eng = cl_registry_engine(meth->engine);
     struct cl_integrator_opts o = {tol, tol, dt, sc->max_steps, exact, sc->h0, (int)sc->max_order,
                                    sc->has_section ? 1 : 0, sc->has_section ? &sc->section : NULL};
@@ -126,9 +133,9 @@ static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_prec
             }
         }
         memcpy(Y + k * n, y, (size_t)n * sizeof *y);
-        if (!isnan(e0)) {
+        if (!isnan(e0)) { /* |dE/E0| (|dE| when E0 = 0), or the balance |E - E0 - W| [J] */
             double E = cl_model_energy(&m, y);
-            *max_de = fmax(*max_de, fabs(e0 != 0.0 ? (E - e0) / fabs(e0) : E - e0));
+            *max_de = fmax(*max_de, m.with_work ? fabs(E - e0 - y[n]) : fabs(e0 != 0.0 ? (E - e0) / fabs(e0) : E - e0));
         }
     }
     *wall = now() - t0;
@@ -141,16 +148,18 @@ static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_prec
 static double rhs_cost(const struct cl_scene *sc, const double *Y)
 {
     struct cl_model m;
-    cl_scene_model(sc, &m);
-    m.with_work = 0;
-    m.neq = sc->sys->dim;
+    precision_model(sc, &m);
     int n = sc->sys->dim;
-    double f[CL_MAX_NEQ], acc = 0, best = INFINITY;
+    double f[CL_MAX_NEQ], yw[CL_MAX_NEQ] = {0}, acc = 0, best = INFINITY;
     long calls = 200000;
     for (int rep = 0; rep < 5; rep++) {
         double t0 = now();
         for (long i = 0; i < calls; i++) {
             const double *y = Y + (i % sc->samples) * n;
+            if (m.with_work) { /* the state plus W = 0 (Y holds the state only) */
+                memcpy(yw, y, (size_t)n * sizeof *yw);
+                y = yw;
+            }
             cl_model_rhs(sc->t_start, y, f, &m);
             acc += f[1];
         }

@@ -245,5 +245,57 @@ grep -q "err <= 1e-12: not measurable (below the reference's own error" "$W/stdo
 "$CL" info "$W/work.h5" --attr /trajectory/work 2>/dev/null | grep -q "damping removes energy, W < 0" &&
     pass "/trajectory states the sign of the work W" || fail "/trajectory lacks the work's sign convention"
 
+# Where effects do work the energy changes: the columns and attributes call it the change, W is
+# integrated by default (output.work = auto) and the balance E - E0 - W is the error, bounded like
+# an energy drift: at most N steps x rtol x |E0| (each step's local error below rtol).
+"$CL" run "$P26" -o "$W/damped.h5" --set effects.damping=on --set effects.drive=on --set time.end=10 \
+    --set output.work=auto > "$W/stdout" 2>&1
+cols=$("$CL" dump "$W/damped.h5" /trajectory 2>/dev/null | head -n 1)
+[ "$cols" = "# t gamma gamma_dot theta theta_dot work energy energy_rel_change energy_balance_error" ] &&
+    pass "damping and drive on: /trajectory has work, energy_rel_change and the balance" || fail "damped columns: $cols"
+"$CL" info "$W/damped.h5" --attr max_energy_change > /dev/null 2>&1 &&
+    ! "$CL" info "$W/damped.h5" --attr max_energy_error > /dev/null 2>&1 &&
+    pass "damped run: max_energy_change, no max_energy_error" || fail "damped run: energy attributes"
+bal=$("$CL" info "$W/damped.h5" --attr max_energy_balance_error 2>/dev/null)
+steps=$("$CL" info "$W/damped.h5" --attr steps 2>/dev/null)
+e0=$("$CL" info "$W/damped.h5" --attr energy_initial 2>/dev/null)
+awk -v b="$bal" -v n="$steps" -v e="$e0" 'BEGIN { exit !(b != "" && b + 0 <= n * 1e-10 * e) }' &&
+    pass "damped run: balance $bal J <= N rtol |E0| = $steps x 1e-10 x $e0" || fail "damped balance $bal (N = $steps)"
+grep -q "max |E - E0|/|E0| = .*(energy change: effects do work; not an error)" "$W/stdout" &&
+    grep -q "balance   max |E - E0 - W| = .* the energy error" "$W/stdout" &&
+    pass "damped run summary: the change is no error, the balance is" || fail "damped summary: $(cat "$W/stdout")"
+"$CL" run "$P26" -o "$W/nowork.h5" --set effects.damping=on --set time.end=1 --set output.work=off > "$W/stdout" 2>&1
+grep -q "balance   not measured (output.work = off)" "$W/stdout" && pass "output.work = off: the summary says no balance" ||
+    fail "no-work summary: $(cat "$W/stdout")"
+"$CL" run "$P26" -o "$W/cons.h5" --set time.end=1 --quiet > /dev/null 2>&1
+cols=$("$CL" dump "$W/cons.h5" /trajectory 2>/dev/null | head -n 1)
+[ "$cols" = "# t gamma gamma_dot theta theta_dot energy energy_rel_error" ] &&
+    pass "conservative run: energy_rel_error, no work integrated" || fail "conservative columns: $cols"
+expect_fail 2 "output.work: no non-conservative effect is on, so W = 0" run "$P26" --set output.work=on -o out.h5
+expect_fail 2 "output.work: the work W cannot be integrated together with a Lyapunov analysis" run "$P26" \
+    --set effects.damping=on --set output.work=on --set lyapunov.exponents=1 -o out.h5
+"$CL" precision "$P26" --set effects.damping=on --set time.end=2 --methods rk45 --tols 1e-8 -o "$W/pd.h5" \
+    > "$W/stdout" 2>&1
+grep -q "|E-E0-W|$" "$W/stdout" && grep -q "every run integrates the work W too" "$W/stdout" &&
+    pass "precision with damping reports the balance |E-E0-W|" || fail "precision damping: $(cat "$W/stdout")"
+
+# A stroboscopic section: the state once per drive period, into /section.
+"$CL" run "$P26" -o "$W/strobe.h5" --set effects.drive=on --set effects.drive_omega=2 --set time.end=31.5 \
+    --set "section.period=2*pi/drive_omega" --set output.trajectory=off > "$W/stdout" 2>&1
+n=$("$CL" dump "$W/strobe.h5" /section 2>/dev/null | grep -vc "^#")
+[ "$n" = 11 ] && grep -q "section   /section 11 records, stroboscopic" "$W/stdout" &&
+    pass "stroboscopic section: 11 records in 31.5 s at T = pi" || fail "stroboscopic records: $n; $(cat "$W/stdout")"
+expect_fail 2 "section.period: given together with section.surface (expected one kind of section" run "$P26" \
+    --set "section.period=1" --set "section.surface=gamma = 0" -o out.h5
+expect_fail 2 "section.period: '2*pi/drive_omega': drive_omega is a parameter of the effect drive, which is off" run \
+    "$P26" --set "section.period=2*pi/drive_omega" -o out.h5
+expect_fail 2 "section.phase: given without section.period" run "$P26" --set "section.phase=1" -o out.h5
+expect_fail 2 "section.phase: '7' = 7 (expected a phase in [0, period) = [0, 6.283185307179586))" run "$P26" \
+    --set "section.period=2*pi" --set "section.phase=7" -o out.h5
+expect_fail 2 "section.period: with sweep member 1 (effects.drive_omega = 0), section.period '2*pi/drive_omega': value is not finite" \
+    run "$P26" --set effects.drive=on --set "effects.drive_omega=[1, 0]" --set "section.period=2*pi/drive_omega" -o out.h5
+expect_fail 2 "section.surface: 't' is the time, which a surface of section cannot use" run "$P26" \
+    --set "section.surface=t = 0" -o out.h5
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]
