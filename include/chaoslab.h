@@ -6,7 +6,9 @@
  * analyses) into an HDF5 file. Data flows one way: scene -> model -> run loop -> analyses ->
  * output file. The pieces, one concern per file in src/ (README "Layout" lists them all):
  *   scene.c, sweep_spec.c, expr.c   the key table, INI passes, --set; sweeps; expressions
- *   system.c, system_*.c, model.c   system factories and instances; a system plus its effects
+ *   system.c, system_*.c, model.c   system factories and instances (one file per system:
+ *                                   system_spring_pendulum.c, system_pendulum.c,
+ *                                   system_thesis_ivp.c); a system plus its effects
  *   methods.c, registry.c           Runge-Kutta tables and capabilities; everything by name
  *   engine.c, integrator_*.c        what engines share; one file per integration library
  *   run.c, run_scene.c, member.c    one member's loop; a scene to a file; a member's results

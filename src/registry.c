@@ -7,10 +7,12 @@
 #include <string.h>
 
 extern const struct cl_system_factory cl_system_spring_pendulum_factory;
+extern const struct cl_system_factory cl_system_pendulum_factory;
 extern const struct cl_system_factory cl_system_thesis_ivp_factory;
 
 const struct cl_system_factory *const cl_system_factories[] = {
     &cl_system_spring_pendulum_factory,
+    &cl_system_pendulum_factory,
     &cl_system_thesis_ivp_factory,
     NULL,
 };

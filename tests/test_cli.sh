@@ -245,5 +245,37 @@ grep -q "err <= 1e-12: not measurable (below the reference's own error" "$W/stdo
 "$CL" info "$W/work.h5" --attr /trajectory/work 2>/dev/null | grep -q "damping removes energy, W < 0" &&
     pass "/trajectory states the sign of the work W" || fail "/trajectory lacks the work's sign convention"
 
+# The simple pendulum from the command line: listed; damping and drive (the drive with the spring
+# pendulum's key names) run and keep E - E0 - W at the tolerance; the period between section
+# crossings at phi0 = 0.2 is the exact 4 sqrt(r/g) K(sin(phi0/2)) (K by the AGM).
+"$CL" list | grep -q "^  pendulum: damped driven simple pendulum" && "$CL" list | grep -q "state: phi \[rad\], phi_dot \[rad/s\]" &&
+    pass "list shows the pendulum and its state" || fail "list lacks the pendulum"
+printf 'system = pendulum\n[parameters]\nm = 2.385\nr = 0.7\n[initial]\nphi = 1\n[effects]\ndamping = on\nc = 0.3\ndrive = on\ndrive_amplitude = 2\ndrive_omega = 2.1\n[output]\nwork = on\n[time]\nend = 20\nsamples = 201\n' > "$W/pend.ini"
+if "$CL" run "$W/pend.ini" -o "$W/pend.h5" --quiet > "$W/stdout" 2>&1; then
+    cols=$("$CL" info "$W/pend.h5" --attr /trajectory/columns)
+    bal=$("$CL" info "$W/pend.h5" --attr max_energy_balance_error)
+    [ "$("$CL" info "$W/pend.h5" --attr system)" = pendulum ] &&
+        [ "$cols" = "t phi phi_dot work energy energy_rel_error energy_balance_error" ] &&
+        awk -v b="$bal" 'BEGIN { exit !(b < 1e-8) }' &&
+        pass "system = pendulum with damping and drive runs: $cols; max |E - E0 - W| = $bal J" ||
+        fail "pendulum with damping and drive: system $("$CL" info "$W/pend.h5" --attr system), columns '$cols', balance $bal"
+else
+    fail "system = pendulum with damping and drive: $(cat "$W/stdout")"
+fi
+printf 'system = pendulum\n[parameters]\nr = 0.7\ng = 3.71\n[section]\nsurface = phi = 0\ndirection = up\n[integrator]\nrtol = 1e-12\natol = 1e-12\n[time]\nend = 30\n' > "$W/pendsec.ini"
+if "$CL" run "$W/pendsec.ini" -o "$W/pendsec.h5" --quiet > "$W/stdout" 2>&1 &&
+    "$CL" dump "$W/pendsec.h5" /section > "$W/pendsec.txt" 2>&1; then
+    res=$(awk '!/^#/ { if (n == 0) t0 = $1; t1 = $1; n++ }
+        END { k = sin(0.1); a = 1; b = sqrt(1 - k * k)
+              for (i = 0; i < 8; i++) { c = (a + b) / 2; b = sqrt(a * b); a = c }
+              T = 4 * sqrt(0.7 / 3.71) * 3.14159265358979324 / (2 * a); Tm = (t1 - t0) / (n - 1)
+              printf "%d crossings: %.12g s, exact %.12g s, rel. difference %.1e ", n, Tm, T, (Tm - T) / T
+              print (n >= 5 && (Tm - T) / T < 1e-9 && (T - Tm) / T < 1e-9) }' "$W/pendsec.txt")
+    [ "${res##* }" = 1 ] && pass "pendulum phi0 = 0.2: the period between section crossings is 4 sqrt(r/g) K(sin(phi0/2)): ${res% *}" ||
+        fail "pendulum section period: $res"
+else
+    fail "pendulum section run: $(cat "$W/stdout" "$W/pendsec.txt" 2>/dev/null)"
+fi
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]

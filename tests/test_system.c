@@ -1,7 +1,10 @@
 /* test_system.c - the spring_pendulum right-hand side equals the Euler-Lagrange equations
  * computed independently (Cartesian positions -> V by hand, dV/dq by central differences) at
  * random states and parameter sets, with every combination of effects on and off; and the
- * analytic Jacobian equals central differences of the right-hand side. */
+ * analytic Jacobian equals central differences of the right-hand side. For every built-in
+ * system: the kinematic rows, the Jacobian against central differences, and dE/dt = the power
+ * of the enabled effects. The simple pendulum: f and E from the bob's Cartesian position, and
+ * its small-amplitude period with the phi0^2 / 16 correction. */
 #include "chaoslab.h"
 #include "check.h"
 
@@ -415,6 +418,257 @@ static void test_energy_formula(void)
     }
 }
 
+/* A model of a built-in system with every parameter at its default times urand(0.9, 1.2) (for
+ * the spring pendulum M >= 2.7 > r1 + r2: l >= 0.3, far from the singularity), the effects of
+ * mask combo on with parameters urand(0.1, 2), and a random state initial + urand(-2, 2). */
+static void random_instance(struct cl_model *m, const struct cl_system *sys, int combo, double *y)
+{
+    memset(m, 0, sizeof *m);
+    m->sys = sys;
+    m->neq = sys->dim;
+    for (int i = 0; sys->params[i].name; i++) {
+        m->p[i] = sys->params[i].def * urand(0.9, 1.2);
+    }
+    for (int e = 0; sys->effects && sys->effects[e].name; e++) {
+        if (combo & (1 << e)) {
+            m->active[m->n_active] = &sys->effects[e];
+            for (int q = 0; q < CL_MAX_EFFECT_PARAMS; q++) {
+                m->q[m->n_active][q] = urand(0.1, 2);
+            }
+            m->n_active++;
+        }
+    }
+    for (int i = 0; i < sys->dim; i++) {
+        y[i] = sys->initial[i] + urand(-2, 2);
+    }
+}
+
+static int effect_count(const struct cl_system *sys)
+{
+    int ne = 0;
+    while (sys->effects && sys->effects[ne].name) {
+        ne++;
+    }
+    return ne;
+}
+
+/* Every built-in system's analytic Jacobian (system plus enabled effects) equals central
+ * differences of its f, with every effect combination. With h = 1e-6 (1 + |y_j|) the difference
+ * quotient is off by h^2 |f'''| / 6 (about 1e-12 here) plus the round-off eps |f| / h (about
+ * 1e-9 |J|max for |f| up to ten times |J|max): the bound 1e-7 of the largest entry leaves a
+ * factor 50, and a wrong sign or factor in any term is an O(1) error of its entry. */
+static void test_jacobian_all(void)
+{
+    for (int k = 0; cl_system_factories[k]; k++) {
+        const struct cl_system *sys = cl_system_factories[k]->builtin;
+        if (!sys || !sys->jac) {
+            continue;
+        }
+        int n = sys->dim, ne = effect_count(sys);
+        for (int combo = 0; combo < (1 << ne); combo++) {
+            double worst = 0;
+            for (int trial = 0; trial < 200; trial++) {
+                struct cl_model m;
+                double y[CL_MAX_DIM] = {0}, J[CL_MAX_DIM * CL_MAX_DIM], t = urand(0, 10), jmax = 0;
+                random_instance(&m, sys, combo, y);
+                if (cl_model_jac(t, y, J, &m) != 0) {
+                    worst = NAN;
+                }
+                for (int i = 0; i < n * n; i++) {
+                    jmax = check_max(jmax, fabs(J[i]));
+                }
+                for (int j = 0; j < n; j++) {
+                    double yp[CL_MAX_DIM], ym[CL_MAX_DIM], fp[CL_MAX_NEQ], fm[CL_MAX_NEQ];
+                    double h = 1e-6 * (1 + fabs(y[j]));
+                    memcpy(yp, y, sizeof yp);
+                    memcpy(ym, y, sizeof ym);
+                    yp[j] += h;
+                    ym[j] -= h;
+                    if (cl_model_rhs(t, yp, fp, &m) != 0 || cl_model_rhs(t, ym, fm, &m) != 0) {
+                        worst = NAN;
+                    }
+                    for (int i = 0; i < n; i++) {
+                        worst = check_max(worst, fabs(J[i * n + j] - (fp[i] - fm[i]) / (2 * h)) / jmax);
+                    }
+                }
+            }
+            check_le(worst, 1e-7, "%s: analytic Jacobian = central differences of f, 200 random states (effects "
+                     "mask %d of %d)", sys->name, combo, (1 << ne) - 1);
+        }
+    }
+}
+
+/* Every built-in system with an energy: along f, dE/dt = grad E . f (grad E by central
+ * differences of the model's energy, conservative effects included) equals the power of the
+ * enabled non-conservative effects, dW/dt, which the model integrates with output.work = on;
+ * both 0 without effects. Error of the difference quotient: eps |E| / h relative to
+ * sum |dE/dy_i f_i| (h = 1e-6 (1 + |y_i|); measured up to 5e-8, E holding constants such as the
+ * spring pendulum's gravity term); bound 1e-6, while a wrong term of E or of a power is O(1). */
+static void test_energy_rate_all(void)
+{
+    for (int k = 0; cl_system_factories[k]; k++) {
+        const struct cl_system *sys = cl_system_factories[k]->builtin;
+        if (!sys || !sys->energy) {
+            continue;
+        }
+        int n = sys->dim, ne = effect_count(sys);
+        for (int combo = 0; combo < (1 << ne); combo++) {
+            double worst = 0, pmax = 0;
+            for (int trial = 0; trial < 200; trial++) {
+                struct cl_model m;
+                double y[CL_MAX_NEQ] = {0}, f[CL_MAX_NEQ], t = urand(0, 10);
+                random_instance(&m, sys, combo, y);
+                m.with_work = 1;
+                m.neq = n + 1;
+                if (cl_model_rhs(t, y, f, &m) != 0) {
+                    worst = NAN;
+                    continue;
+                }
+                double dE = 0, scale = fabs(f[n]);
+                for (int i = 0; i < n; i++) {
+                    double yp[CL_MAX_NEQ], ym[CL_MAX_NEQ], h = 1e-6 * (1 + fabs(y[i]));
+                    memcpy(yp, y, sizeof yp);
+                    memcpy(ym, y, sizeof ym);
+                    yp[i] += h;
+                    ym[i] -= h;
+                    double term = (cl_model_energy(&m, yp) - cl_model_energy(&m, ym)) / (2 * h) * f[i];
+                    dE += term;
+                    scale += fabs(term);
+                }
+                worst = check_max(worst, fabs(dE - f[n]) / scale);
+                pmax = check_max(pmax, fabs(f[n]));
+            }
+            check_le(worst, 1e-6, "%s: dE/dt along f = power of the enabled effects (max |P| %.3g W), 200 random "
+                     "states (effects mask %d of %d)", sys->name, pmax, combo, (1 << ne) - 1);
+        }
+    }
+}
+
+/* --- the simple pendulum --- */
+enum { PM, PR, PG };
+
+static const struct cl_effect *pendulum_effect(const struct cl_system *sys, const char *name)
+{
+    for (int i = 0; sys->effects && sys->effects[i].name; i++) {
+        if (strcmp(sys->effects[i].name, name) == 0) {
+            return &sys->effects[i];
+        }
+    }
+    return NULL;
+}
+
+/* f and E of the pendulum from the bob at (x, y) = (r sin phi, -r cos phi): the torque about the
+ * pivot of the weight (0, -m g) is x F_y - y F_x = -m g r sin phi, plus -c phi_dot and
+ * A cos(omega t), over the moment of inertia m r^2; V = m g (y + r), zero hanging at rest. */
+static void test_pendulum_formulas(void)
+{
+    const struct cl_system *sys = cl_registry_system("pendulum");
+    if (!check_true(sys && sys->dim == 2 && cl_system_nparams(sys) == 3 && strcmp(sys->state_names[0], "phi") == 0 &&
+                        strcmp(sys->state_names[1], "phi_dot") == 0 && strcmp(sys->params[PM].name, "m") == 0 &&
+                        strcmp(sys->params[PR].name, "r") == 0 && strcmp(sys->params[PG].name, "g") == 0 &&
+                        pendulum_effect(sys, "damping") && pendulum_effect(sys, "drive"),
+                    "pendulum is registered: state phi, phi_dot; parameters m, r, g; effects damping, drive")) {
+        return;
+    }
+    for (int combo = 0; combo < 4; combo++) {
+        double worst = 0;
+        for (int trial = 0; trial < 200; trial++) {
+            struct cl_model m = {0};
+            m.sys = sys;
+            m.neq = 2;
+            m.p[PM] = urand(0.2, 5);
+            m.p[PR] = urand(0.2, 3);
+            m.p[PG] = urand(0, 25);
+            double c = urand(0, 2), A = urand(-3, 3), w = urand(0.1, 5), t = urand(0, 100);
+            if (combo & 1) {
+                m.active[m.n_active] = pendulum_effect(sys, "damping");
+                m.q[m.n_active++][0] = c;
+            }
+            if (combo & 2) {
+                m.active[m.n_active] = pendulum_effect(sys, "drive");
+                m.q[m.n_active][0] = A;
+                m.q[m.n_active++][1] = w;
+            }
+            double y[2] = {urand(-2 * M_PI, 2 * M_PI), urand(-5, 5)}, f[2];
+            double bx = m.p[PR] * sin(y[0]), by = -m.p[PR] * cos(y[0]), Fx = 0, Fy = -m.p[PM] * m.p[PG];
+            double torque = bx * Fy - by * Fx, tmax = fabs(torque), inertia = m.p[PM] * m.p[PR] * m.p[PR];
+            if (combo & 1) {
+                torque -= c * y[1];
+                tmax += fabs(c * y[1]);
+            }
+            if (combo & 2) {
+                torque += A * cos(w * t);
+                tmax += fabs(A);
+            }
+            if (cl_model_rhs(t, y, f, &m) != 0) {
+                worst = NAN;
+            }
+            worst = check_max(worst, fabs(f[0] - y[1]));
+            worst = check_max(worst, fabs(f[1] - torque / inertia) / (tmax / inertia + 1e-300));
+        }
+        check_le(worst, 1e-13, "pendulum: f = (phi_dot, torque / (m r^2)) from the bob's position, 200 random states "
+                 "(damping %s, drive %s)", combo & 1 ? "on" : "off", combo & 2 ? "on" : "off");
+    }
+    double worst = 0;
+    for (int trial = 0; trial < 200; trial++) {
+        struct cl_model m = {0};
+        m.sys = sys;
+        m.neq = 2;
+        m.p[PM] = urand(0.2, 5);
+        m.p[PR] = urand(0.2, 3);
+        m.p[PG] = urand(0, 25);
+        double y[2] = {urand(-2 * M_PI, 2 * M_PI), urand(-5, 5)};
+        double by = -m.p[PR] * cos(y[0]);
+        double T = 0.5 * m.p[PM] * m.p[PR] * m.p[PR] * y[1] * y[1], V = m.p[PM] * m.p[PG] * (by + m.p[PR]);
+        /* V's round-off is that of by + r: a few ulps of m g r */
+        worst = check_max(worst, fabs(cl_model_energy(&m, y) - (T + V)) / (T + m.p[PM] * m.p[PG] * m.p[PR]));
+    }
+    check_le(worst, 1e-14, "pendulum: E = m r^2 phi_dot^2 / 2 + m g (y_bob + r), 200 random states");
+    struct cl_model m0 = {0};
+    m0.sys = sys;
+    m0.neq = 2;
+    m0.p[PM] = 2.385, m0.p[PR] = 0.7, m0.p[PG] = 9.81;
+    double rest[2] = {0, 0}, top[2] = {M_PI, 0}, small[2] = {1e-4, 0};
+    check_true(cl_model_energy(&m0, rest) == 0.0, "pendulum: E = 0 hanging at rest");
+    check_rel(cl_model_energy(&m0, top), 2 * 2.385 * 9.81 * 0.7, 1e-15, "pendulum: E = 2 m g r upside down at rest");
+    check_rel(cl_model_energy(&m0, small), 0.5 * 2.385 * 9.81 * 0.7 * 1e-8 * (1 - 1e-8 / 12), 1e-14,
+              "pendulum: E = m g r phi^2 / 2 (1 - phi^2 / 12) at phi = 1e-4 (no cancellation in 1 - cos phi)");
+}
+
+/* Small oscillations without effects: after one linear period T0 = 2 pi sqrt(r / g) from rest at
+ * phi0 = 1e-3, phi is back at phi0 up to O(phi0^4). The true period is T0 (1 + phi0^2 / 16 + ...)
+ * (Lindstedt-Poincare), so at T0 the bob is still short of its turning point by the phase
+ * 2 pi delta, delta = phi0^2 / 16 = 6.25e-8, and phi_dot(T0) = phi0 omega0 2 pi delta (1.5e-9
+ * rad/s for r = 1, g = 9.81). Measuring delta to 1e-3 needs phi_dot to 1.5e-12 rad/s (rtol =
+ * atol = 1e-14 gives about 1e-16); the next term of the series, 11 phi0^4 / 3072, is 6e-8 of
+ * delta. A linearised sin (delta = 0) or a wrong g / r fails it. */
+static void test_pendulum_period(void)
+{
+    const struct cl_system *sys = cl_registry_system("pendulum");
+    static const double cases[2][3] = {{1.0, 1.0, 9.81}, {2.385, 0.7, 3.71}}; /* m, r, g */
+    for (int c = 0; c < 2 && sys; c++) {
+        struct cl_model m = {0};
+        m.sys = sys;
+        m.neq = 2;
+        for (int i = 0; i < 3; i++) {
+            m.p[i] = cases[c][i];
+        }
+        double phi0 = 1e-3, w0 = sqrt(m.p[PG] / m.p[PR]), T0 = 2 * M_PI / w0;
+        double y0[2] = {phi0, 0}, y1[2] = {NAN, NAN};
+        struct cl_integrator_opts o = {1e-14, 1e-14, 0, 100000000, 1, 0, 0, 0, NULL};
+        struct cl_error e = {CL_OK, ""};
+        if (!check_true(cl_run_integrate(&m, cl_registry_method("vern98"), &o, 0, y0, T0, y1, NULL, &e) == CL_OK,
+                        "pendulum m = %g, r = %g, g = %g: one linear period integrates%s%s", m.p[PM], m.p[PR],
+                        m.p[PG], e.msg[0] ? ": " : "", e.msg)) {
+            continue;
+        }
+        check_le(fabs(y1[0] - phi0) / phi0, 1e-6, "pendulum r = %g, g = %g, phi0 = 1e-3: phi(T0) = phi0 after one "
+                 "linear period T0 = 2 pi sqrt(r/g) = %.6g s", m.p[PR], m.p[PG], T0);
+        check_rel(y1[1] / (2 * M_PI * phi0 * w0), phi0 * phi0 / 16, 1e-3, "pendulum r = %g, g = %g: period "
+                  "correction (T - T0)/T0 = phi0^2 / 16, from phi_dot(T0)", m.p[PR], m.p[PG]);
+    }
+}
+
 int main(void)
 {
     srand(2385);
@@ -425,5 +679,9 @@ int main(void)
     test_effects_off();
     test_rate_of();
     test_energy_formula();
+    test_jacobian_all();
+    test_energy_rate_all();
+    test_pendulum_formulas();
+    test_pendulum_period();
     return check_summary();
 }
