@@ -54,7 +54,6 @@ res = dattr(file, "/section", "max_residual")
 res = res eq "" ? NaN : num(res)
 transient = cfg(file, "time.transient")
 t0 = num(cfg(file, "time.start")); t1 = num(cfg(file, "time.end"))
-g0 = num(cfg(file, "initial.gamma"))
 keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)
 # the initial state named in the title: gamma(0), or the sweep's key and values
 s0 = word(h, swept ? 4 : 3)

@@ -103,8 +103,10 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         }
     }
     if (sc->has_strobe) {
-        printf("  section   /section %ld records, stroboscopic: t = %g + %g + k*%.17g s (section.period = %s; exact stops)\n",
-               r->section_rows, sc->t_start, sc->strobe_phase, sc->strobe_period, sc->strobe_period_text);
+        char t0[32], T[32];
+        printf("  section   /section %ld records, stroboscopic at t = %s + k*%s s (section.period = %s; exact stops)\n",
+               r->section_rows, cl_expr_format(sc->t_start + sc->strobe_phase, t0, sizeof t0),
+               cl_expr_format(sc->strobe_period, T, sizeof T), sc->strobe_period_text);
     }
     if (sc->lyap_k > 0) {
         printf("  lyapunov  %s, tau = %g s, %s basis%s, counted %.6g s%s:\n            ", sc->lyap_method,
