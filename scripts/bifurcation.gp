@@ -25,6 +25,7 @@ if (!exists("ps")) ps = 0.25
 # ---- helpers: scripts/lib.gp (beside this script, found through ARG0, its path) ----
 _dir(s) = strstrt(s, "/") ? s[1:strstrt(s, "/")] . _dir(s[strstrt(s, "/") + 1:]) : ""
 load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
+_m = clbroken("bifurcation.gp"); if (_m ne "") { print _m; exit status 1 }
 
 h = dheader(file, "/bifurcation")
 if (h eq "") {

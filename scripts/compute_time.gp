@@ -29,6 +29,7 @@ if (!exists("out")) out = "compute_time.png"
 # ---- helpers: scripts/lib.gp (beside this script, found through ARG0, its path) ----
 _dir(s) = strstrt(s, "/") ? s[1:strstrt(s, "/")] . _dir(s[strstrt(s, "/") + 1:]) : ""
 load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
+_m = clbroken("compute_time.gp"); if (_m ne "") { print _m; exit status 1 }
 
 array wt[n]; array wlo[n]; array whi[n]; array rep[n]; array top[n]; array lab[n]; array note[n]
 ymax = 0; reps = 0; mixed = 0

@@ -35,6 +35,7 @@ if (!exists("out")) {
 # ---- helpers: scripts/lib.gp (beside this script, found through ARG0, its path) ----
 _dir(s) = strstrt(s, "/") ? s[1:strstrt(s, "/")] . _dir(s[strstrt(s, "/") + 1:]) : ""
 load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
+_m = clbroken("energy.gp"); if (_m ne "") { print _m; exit status 1 }
 
 # ---- per file: columns, labels, largest error in the plotted range ----
 array ec[n]     # column of the signed error (relative, or absolute when E0 = 0)

@@ -7,8 +7,14 @@
 #   load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
 # It only defines functions (no settings, no output); they read the variable cl (the chaoslab
 # executable), which the script sets before calling them. Names beginning with _ are scratch.
+# Every script first checks that cl runs, before it reads anything through it:
+#   _m = clbroken("NAME.gp"); if (_m ne "") { print _m; exit status 1 }
 
 q(s) = "'" . s . "'"
+# "" when cl runs as the chaoslab binary (its --version line starts with "chaoslab "), else the message
+# for script: without this check every reader below returns "" and the script blames the file
+clbroken(script) = (_v = system(q(cl) . " --version 2>/dev/null | head -n 1"), strstrt(_v, "chaoslab ") == 1 ? "" : \
+                   sprintf("%s: cannot run the chaoslab binary '%s' (set cl='path/to/chaoslab')", script, cl))
 attr(f, a) = system(q(cl) . " info " . q(f) . " --attr " . a . " 2>/dev/null")
 esc(s) = (_p = strstrt(s, "_")) ? s[1:_p - 1] . "\\_" . esc(s[_p + 1:]) : s
 isnan(x) = (x != x)

@@ -28,6 +28,7 @@ if (!exists("dodge")) dodge = 0
 # ---- helpers: scripts/lib.gp (beside this script, found through ARG0, its path) ----
 _dir(s) = strstrt(s, "/") ? s[1:strstrt(s, "/")] . _dir(s[strstrt(s, "/") + 1:]) : ""
 load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
+_m = clbroken("lyapunov.gp"); if (_m ne "") { print _m; exit status 1 }
 
 # ---- the files ----
 nf = 1

@@ -27,6 +27,7 @@ if (!exists("thesis_T")) thesis_T = 100
 # ---- helpers: scripts/lib.gp (beside this script, found through ARG0, its path) ----
 _dir(s) = strstrt(s, "/") ? s[1:strstrt(s, "/")] . _dir(s[strstrt(s, "/") + 1:]) : ""
 load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
+_m = clbroken("lyapunov_convergence.gp"); if (_m ne "") { print _m; exit status 1 }
 
 h = dheader(file, "/lyapunov_history")
 hl = dheader(file, "/lyapunov")

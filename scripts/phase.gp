@@ -21,6 +21,7 @@ if (!exists("out")) out = (strstrt(file, ".h5") ? file[1:strstrt(file, ".h5") - 
 # ---- helpers: scripts/lib.gp (beside this script, found through ARG0, its path) ----
 _dir(s) = strstrt(s, "/") ? s[1:strstrt(s, "/")] . _dir(s[strstrt(s, "/") + 1:]) : ""
 load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
+_m = clbroken("phase.gp"); if (_m ne "") { print _m; exit status 1 }
 
 h = header(file)
 if (h eq "") {

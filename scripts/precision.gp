@@ -46,6 +46,7 @@ if (!exists("extra_note")) extra_note = ""
 # ---- helpers: scripts/lib.gp (beside this script, found through ARG0, its path) ----
 _dir(s) = strstrt(s, "/") ? s[1:strstrt(s, "/")] . _dir(s[strstrt(s, "/") + 1:]) : ""
 load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
+_m = clbroken("precision.gp"); if (_m ne "") { print _m; exit status 1 }
 # a tolerance as a power of ten (10^{-8}) where it is one, a step as "dt = 0.01"
 pow10(x) = x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("10^{%d}", _e(x)) : sprintf("%g", x)
 tolstr(x, fx) = fx ? sprintf("dt %g", x) : pow10(x)

@@ -25,6 +25,7 @@ if (!exists("size")) size = "1000,750"
 # ---- helpers: scripts/lib.gp (beside this script, found through ARG0, its path) ----
 _dir(s) = strstrt(s, "/") ? s[1:strstrt(s, "/")] . _dir(s[strstrt(s, "/") + 1:]) : ""
 load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
+_m = clbroken("sensitivity.gp"); if (_m ne "") { print _m; exit status 1 }
 
 h = dheader(file, "/trajectory")
 hs = dheader(file, "/separation")

@@ -9,6 +9,8 @@ endforeach()
 
 add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:chaoslab> ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(test_cli PROPERTIES TIMEOUT 600)
+add_test(NAME test_plot COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.sh $<TARGET_FILE:chaoslab> ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(test_plot PROPERTIES TIMEOUT 300)
 
 # Benchmark program for scripts/bench (not a test: no add_test).
 add_executable(bench_rhs bench_rhs.c)
