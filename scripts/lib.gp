@@ -27,6 +27,8 @@ sci(x) = isnan(x) ? "n/a" : (x == 0 ? "0" : (sprintf("%.1f", _m(x)) eq "10.0" ? 
 nice(x) = isnan(x) ? "n/a" : (x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("1e%d", _e(x)) : sprintf("%g", x))
 mname(f) = (_a = attr(f, "method_alias"), _a ne "" ? _a : attr(f, "method"))
 colof(h, name) = (_c = 0, sum [_j = 2:words(h)] (word(h, _j) eq name ? (_c = _j - 1, 0) : 0), _c)
+# a wall time in ms with three significant digits or so: "0.52 ms", "12.3 ms", "456 ms"
+fmtms(x) = x >= 100 ? sprintf("%.0f ms", x) : x >= 10 ? sprintf("%.1f ms", x) : sprintf("%.2f ms", x)
 
 # ---- /trajectory ----
 header(f) = system(q(cl) . " dump " . q(f) . " /trajectory 2>/dev/null | head -n 1")
@@ -54,6 +56,8 @@ dattr(f, d, a) = system("h5dump -m %.17g -a " . q(d . "/" . a) . " " . q(f) . " 
                  "awk '/\\(0\\):/ { sub(/^[^:]*: */, \"\"); gsub(/\"/, \"\"); print; exit }'")
 dheader(f, d) = system(q(cl) . " dump " . q(f) . " " . d . " 2>/dev/null | head -n 1")
 dsrc(f, d) = "< " . q(cl) . " dump " . q(f) . " " . d
+# alias and order of a method from `chaoslab list` (the table's name, alias, engine, order columns)
+listcol(name, c) = system(q(cl) . " list 2>/dev/null | awk '$1 == \"" . name . "\" && $7 ~ /^(fixed|both|adaptive)$/ { print $" . c . "; exit }'")
 greek(n) = n eq "gamma" ? "γ" : n eq "theta" ? "θ" : n eq "gamma_dot" ? "dγ/dt" : n eq "theta_dot" ? "dθ/dt" : esc(n)
 # initial.gamma -> γ(0)
 keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)

@@ -11,7 +11,8 @@
 #
 # Variables: cl (chaoslab executable, default "chaoslab"), file, out (default: file's name with
 # _panels.png), fig (optional: prefix of the title, e.g. "Fig 3.4"), x, y (optional: the columns
-# plotted, default gamma and gamma_dot), xmin, xmax, ymin, ymax (optional: the window shown, a zoom;
+# plotted, default gamma and gamma_dot; without them the first state column q with a q_dot, else the
+# first state against time), xmin, xmax, ymin, ymax (optional: the window shown, a zoom;
 # each one alone is allowed), tmin (optional: drop outputs before tmin [s]), cols (optional: panels per
 # row, default 3), lw (optional: line width, default 0.6), title (optional: replaces the first title
 # line), size (optional: "W,H" in pixels; default 1200 wide, 360 px per row, 900 x 700 for one panel).
@@ -23,6 +24,7 @@ if (!exists("file")) {
     exit status 2
 }
 if (!exists("out")) out = (strstrt(file, ".h5") ? file[1:strstrt(file, ".h5") - 1] : file) . "_panels.png"
+_xygiven = exists("x") || exists("y")
 if (!exists("x")) x = "gamma"
 if (!exists("y")) y = "gamma_dot"
 if (!exists("lw")) lw = 0.6
@@ -37,12 +39,20 @@ if (h eq "") {
     print sprintf("phase_panels.gp: cannot read /trajectory of %s (output.trajectory = off?)", file)
     exit status 1
 }
-cx = colof(h, x); cy = colof(h, y); ct = colof(h, "t"); ce = colof(h, "energy_rel_error")
+swept = word(h, 2) ne "t"
+# another system: its first pair q, q_dot of state columns, or (a one-dimensional one) its state against time
+if (!_xygiven && (colof(h, x) == 0 || colof(h, y) == 0)) {
+    swept = attr(file, "sweep_key") ne ""
+    _s0 = swept ? 4 : 3                 # the word of h of the first state (after "#", the swept key, the time)
+    x = ""
+    do for [j = _s0:words(h)] { _w = word(h, j); if (x eq "" && !notstate(_w) && colof(h, _w . "_dot") > 0) { x = _w; y = _w . "_dot" } }
+    if (x eq "") { x = word(h, _s0 - 1); y = word(h, _s0) }
+}
+cx = colof(h, x); cy = colof(h, y); ct = swept ? 2 : 1; ce = colof(h, "energy_rel_error")
 if (cx == 0 || cy == 0) {
     print sprintf("phase_panels.gp: /trajectory of %s has no column %s or %s (columns:%s)", file, x, y, h[2:])
     exit status 1
 }
-swept = word(h, 2) ne "t"
 key = swept ? word(h, 2) : "initial." . x
 tcut = exists("tmin") ? sprintf("%.17g", tmin) : "-1e300"
 # one pass over the data: a datablock $D with one block (two blank lines) per member, and per member
@@ -65,6 +75,7 @@ gmax = 0
 do for [i = 1:np] { gmax = merr[i] > gmax ? merr[i] : gmax }
 if (!swept) { mval[1] = cfg(file, key) }
 kunit = swept ? unitof(file, "/trajectory", key) : unitof(file, "/trajectory", x)
+kunit = kunit eq "1" ? "" : kunit     # a dimensionless value has no unit to name
 
 if (!exists("cols")) cols = np >= 3 ? 3 : np
 rows = (np + cols - 1) / cols
@@ -82,11 +93,13 @@ win = (exists("xmin") || exists("xmax") ? sprintf("%s ∈ %s", greek(x), rng(exi
       ((exists("xmin") || exists("xmax")) && (exists("ymin") || exists("ymax")) ? ", " : "") . \
       (exists("ymin") || exists("ymax") ? sprintf("%s ∈ %s", greek(y), rng(exists("ymin") ? sprintf("%g", ymin) : "…", exists("ymax") ? sprintf("%g", ymax) : "…")) : "")
 if (!exists("title")) {
-    title = sprintf("%sPhase portrait%s %s – %s%s%s", exists("fig") ? fig . ": " : "", np > 1 ? "s" : "", greek(x), greek(y), \
+    title = sprintf("%s%s%s%s", exists("fig") ? fig . ": " : "", cx == ct ? sprintf("State %s against %s", greek(y), greek(x)) : \
+                    sprintf("Phase portrait%s %s – %s", np > 1 ? "s" : "", greek(x), greek(y)), \
                     np == 1 && mval[1] ne "" ? sprintf(", %s = %s %s", keyname(key), vstr(mval[1]), kunit) : "", zoom ? " (zoom)" : "")
 }
 sub1 = sprintf("%s, %d outputs%s; %s, %s", tfrom, mrows[1], np > 1 ? " per member" : "", esc(mname(file)), tol(file))
-sub2 = sprintf("%smax |ΔE/E_0| = %s over %s", zoom ? "window " . win . "; " : "", sci(gmax), np > 1 ? "all members" : "all outputs")
+sub2 = sprintf("%s%s", zoom ? "window " . win . (ce ? "; " : "") : "", \
+               ce ? sprintf("max |ΔE/E_0| = %s over %s", sci(gmax), np > 1 ? "all members" : "all outputs") : "")
 
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8
@@ -103,13 +116,17 @@ if (exists("ymax")) { set yrange [:ymax] }
 _s1(r) = 10.0**floor(log10(r / 6.0))
 xstep(r) = r <= 0 ? 1 : (r / _s1(r) <= 12 ? 2 * _s1(r) : r / _s1(r) <= 30 ? 5 * _s1(r) : 10 * _s1(r))
 top = np == 1 ? 0.85 : 1 - 115.0 / (110 + 360 * rows)
+# at least 65 px under the lowest row for its tics and label
+_H = real(size[strstrt(size, ",") + 1:])
+bot = np == 1 ? 0.1 : (65.0 / _H > 0.06 ? 65.0 / _H : 0.06)
 set multiplot layout rows, cols title sprintf("{/:Bold %s}\n{/*0.85 %s}\n{/*0.85 %s}", title, sub1, sub2) font "sans,13" \
-    margins 0.07, 0.98, (np == 1 ? 0.1 : 0.06), top spacing 0.07, (np == 1 ? 0 : 0.09)
+    margins 0.07, 0.98, bot, top spacing 0.07, (np == 1 ? 0 : 0.09)
 set xlabel lab(x) offset 0, 0.5
 set ylabel lab(y) offset 0.8, 0
 do for [i = 1:np] {
     if (np > 1) {
-        set title sprintf("%s = %s %s   {/*0.85 (max |ΔE/E_0| = %s)}", keyname(key), vstr(mval[i]), kunit, sci(merr[i])) offset 0, -0.6
+        set title sprintf("%s = %s %s%s", keyname(key), vstr(mval[i]), kunit, \
+                          ce ? sprintf("   {/*0.85 (max |ΔE/E_0| = %s)}", sci(merr[i])) : "") offset 0, -0.6
     }
     _lo = exists("xmin") ? xmin : mlo[i]; _hi = exists("xmax") ? xmax : mhi[i]
     set xtics xstep(1.1 * (_hi - _lo))

@@ -49,10 +49,7 @@ load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
 _m = clbroken("precision.gp"); if (_m ne "") { print _m; exit status 1 }
 # a tolerance as a power of ten (10^{-8}) where it is one, a step as "dt = 0.01"
 pow10(x) = x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("10^{%d}", _e(x)) : sprintf("%g", x)
-tolstr(x, fx) = fx ? sprintf("dt %g", x) : pow10(x)
-# alias and order of a method from `chaoslab list` (the table's name, alias, engine, order columns)
-listcol(name, c) = system(q(cl) . " list 2>/dev/null | awk '$1 == \"" . name . "\" && $7 ~ /^(fixed|both|adaptive)$/ { print $" . c . "; exit }'")
-fmtms(x) = x >= 100 ? sprintf("%.0f ms", x) : x >= 10 ? sprintf("%.1f ms", x) : sprintf("%.2f ms", x)
+tolstr(x, fx) = fx ? sprintf("dt %g s", x) : pow10(x)
 
 # ---- the study: /precision and its attributes ----
 src = "< " . q(cl) . " dump " . q(file) . " /precision"

@@ -3,14 +3,16 @@
 # Top panel: one state variable (default gamma) against t for every member of the sweep; bottom
 # panel: the Euclidean state distance |x_i(t) - x_0(t)| to member 0 (/separation) on a log axis, with the
 # threshold (sensitivity.threshold) as a dashed line and the first time each member passed it
-# (/sensitivity) as a dotted vertical line. The title says how accurate the runs are: method,
+# (/sensitivity) as a dotted vertical line. A file without /trajectory (output.trajectory = off) gets
+# the distance panel alone. The title says how accurate the runs are: method,
 # tolerance and the largest energy error |ΔE/E0| over the outputs of all members.
 #
 #   gnuplot -e "cl='build/chaoslab'; file='out/fig3_2_sensitivity.h5'; out='out/fig3_2.png'" scripts/sensitivity.gp
 #
 # Variables: cl (chaoslab executable, default "chaoslab"), file, out (default: file's name with
 # _sensitivity.png), fig (optional: prefix of the title, e.g. "Fig 3.2"), y (optional: the state
-# column of the top panel, default gamma), title (optional: replaces the first title line),
+# column of the top panel, default gamma, else the first state column), title (optional: replaces
+# the first title line),
 # size (optional: "W,H" in pixels, default "1000,750").
 
 if (!exists("cl")) cl = "chaoslab"
@@ -19,6 +21,7 @@ if (!exists("file")) {
     exit status 2
 }
 if (!exists("out")) out = (strstrt(file, ".h5") ? file[1:strstrt(file, ".h5") - 1] : file) . "_sensitivity.png"
+_ygiven = exists("y")
 if (!exists("y")) y = "gamma"
 if (!exists("size")) size = "1000,750"
 
@@ -29,13 +32,16 @@ _m = clbroken("sensitivity.gp"); if (_m ne "") { print _m; exit status 1 }
 
 h = dheader(file, "/trajectory")
 hs = dheader(file, "/separation")
-if (h eq "" || hs eq "") {
-    print sprintf("sensitivity.gp: %s needs /trajectory and /separation (a sweep with sensitivity.threshold > 0 and output.trajectory on)", file)
+if (hs eq "") {
+    print sprintf("sensitivity.gp: %s has no /separation (a sweep with sensitivity.threshold > 0)", file)
     exit status 1
 }
-key = word(h, 2)
+traj = h ne ""          # without /trajectory (output.trajectory = off): the distance panel alone
+key = word(hs, 2)
+# without gamma: the first state column (after the swept key and the time)
+if (traj && !_ygiven && colof(h, y) == 0) { y = word(h, 4) }
 cy = colof(h, y); ct = colof(h, "t")
-if (cy == 0) {
+if (traj && cy == 0) {
     print sprintf("sensitivity.gp: /trajectory of %s has no column %s (columns:%s)", file, y, h[2:])
     exit status 1
 }
@@ -44,11 +50,15 @@ split(ds, blk, lst) = sprintf("< %s dump %s %s | awk '%s'", q(cl), q(file), ds, 
      'BEGIN { print "' . blk . ' << EOD" } /^#/ { next } ' . \
      '{ if (n == 0 || $1 != last) { if (n) print "\n"; n++; val[n] = $1; last = $1 } print } ' . \
      'END { print "EOD"; print "' . lst . ' << EOD"; for (i = 1; i <= n; i++) print val[i]; print "EOD" }')
-load split("/trajectory", "$T", "$TM")
+if (traj) { load split("/trajectory", "$T", "$TM") }
 load split("/separation", "$S", "$SM")
 load split("/sensitivity", "$R", "$RM")
-nt = |$TM|; ns = |$SM|
-kunit = unitof(file, "/trajectory", key)
+ns = |$SM|; nt = ns + 1
+# the members' values: member 0 (the reference; the config holds its value) and the compared ones
+array MV[nt]
+if (traj) { MV[1] = $TM[1] } else { MV[1] = cfg(file, key) }
+do for [i = 1:ns] { MV[i + 1] = $SM[i] }
+kunit = unitof(file, "/separation", key)
 thr = num(cfg(file, "sensitivity.threshold"))
 thru = unitof(file, "/separation", "separation")
 eerr = num(attr(file, "max_energy_error"))
@@ -65,8 +75,9 @@ do for [i = 1:ns] {
 }
 vstr(v) = sprintf("%.10g", real(v))
 if (!exists("title")) {
-    title = sprintf("%sSensitivity to the initial state: %s(t) for %s", exists("fig") ? fig . ": " : "", greek(y), \
-                    nt == 2 ? sprintf("%s = %s and %s %s", keyname(key), vstr($TM[1]), vstr($TM[2]), kunit) : \
+    title = sprintf("%sSensitivity to the initial state: %s for %s", exists("fig") ? fig . ": " : "", \
+                    traj ? greek(y) . "(t)" : "|x_i(t) - x_0(t)|", \
+                    nt == 2 ? sprintf("%s = %s and %s %s", keyname(key), vstr(MV[1]), vstr(MV[2]), kunit) : \
                     sprintf("%d values of %s", nt, keyname(key)))
 }
 sub1 = sprintf("t = %g … %g s, %s, %s; max |ΔE/E_0| = %s over the outputs of all members", t0, t1, esc(mname(file)), tol(file), sci(eerr))
@@ -83,15 +94,17 @@ set rmargin at screen 0.97
 set grid
 set xrange [t0:t1]
 # top panel: the state variable of every member
-set tmargin at screen 0.88
-set bmargin at screen 0.52
-set format x ""
-set ylabel sprintf("%s (%s)", greek(y), unitof(file, "/trajectory", y))
-set key top left horizontal box opaque samplen 2
-plot for [i = 1:nt] $T index (i - 1) using ct:cy with lines lw 1.3 lt i \
-     title sprintf("%s = %s %s", keyname(key), vstr($TM[i]), kunit)
+if (traj) {
+    set tmargin at screen 0.88
+    set bmargin at screen 0.52
+    set format x ""
+    set ylabel sprintf("%s (%s)", greek(y), unitof(file, "/trajectory", y))
+    set key top left horizontal box opaque samplen 2
+    plot for [i = 1:nt] $T index (i - 1) using ct:cy with lines lw 1.3 lt i \
+         title sprintf("%s = %s %s", keyname(key), vstr(MV[i]), kunit)
+}
 # bottom panel: separation from member 0, threshold, threshold time
-set tmargin at screen 0.47
+set tmargin at screen (traj ? 0.47 : 0.88)
 set bmargin at screen 0.10
 set format x "%g"
 set xlabel "t (s)" offset 0, 0.3
@@ -99,6 +112,11 @@ set xlabel "t (s)" offset 0, 0.3
 sunits = system(q(cl) . " info " . q(file) . " 2>/dev/null | awk '$1 == \"/trajectory\" { f = 1 } f && $1 == \"units:\" { print; exit }'")
 su = ""
 do for [j = ct + 1:words(h) - 1] { _w = word(h, j + 1); if (_w ne "energy" && _w ne "energy_rel_error" && _w ne "energy_abs_error" && _w ne "work" && _w ne "energy_balance_error" && !strstrt(su, word(sunits, j + 1) . ",")) { su = su . word(sunits, j + 1) . ", " } }
+# without /trajectory: the units of the initial values in the configuration ("initial.gamma = 1  # rad")
+if (!traj) {
+    su = system(q(cl) . " info " . q(file) . " --attr config 2>/dev/null | awk '/^initial\\./ && /#/ " . \
+                "{ u = $0; sub(/.*# */, \"\", u); if (!(u in seen)) { seen[u] = 1; printf \"%s, \", u } }'")
+}
 su = strlen(su) > 2 ? su[1:strlen(su) - 2] : "state units"
 set ylabel sprintf("|x_i(t) - x_0(t)| (%s)", thru eq "state" ? su : thru)
 set logscale y
@@ -112,7 +130,7 @@ do for [i = 1:ns] {
     }
 }
 plot for [i = 1:ns] $S index (i - 1) using 2:3 with lines lw 1.3 lt (i + 1) \
-       title sprintf("%s = %s %s vs %s %s, |x_i(0) - x_0(0)| = %s", keyname(key), vstr($SM[i]), kunit, vstr($TM[1]), kunit, sci(isep[i])), \
+       title sprintf("%s = %s %s vs %s %s, |x_i(0) - x_0(0)| = %s", keyname(key), vstr($SM[i]), kunit, vstr(MV[1]), kunit, sci(isep[i])), \
      (thr > 0 ? thr : NaN) with lines dt 2 lw 1.2 lc rgb "#d62728" \
        title sprintf("threshold %g (%s): passed at %s", thr, thru eq "state" ? su : thru, ns == 1 ? (isnan(tt[1]) ? "never (before t_{end})" : sprintf("t = %g s (output spacing %g s)", tt[1], dtout)) : "the dotted lines")
 unset multiplot
