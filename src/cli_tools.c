@@ -31,15 +31,6 @@ static void help_info(void)
            "one of a dataset's attributes (e.g. /section/max_residual).\n");
 }
 
-static void help_plot(void)
-{
-    printf("usage: chaoslab plot OUT.h5 [-o DIR]\n\n"
-           "Renders every figure that fits the datasets in the file with the gnuplot scripts in\n"
-           "%s (pngcairo) into DIR (default: the file's directory) and prints their paths.\n"
-           "/trajectory gives: time series, phase portrait, energy error (log and linear).\n",
-           cl_scripts_dir());
-}
-
 static void help_list(void)
 {
     printf("usage: chaoslab list\n\nShows systems (parameters with defaults and units), effects, "
@@ -198,6 +189,158 @@ int cl_cli_info(int argc, char **argv)
 
 /* ---- plot ---- */
 
+/* What a figure needs besides its dataset (all bits of plot_figure.needs must hold). */
+enum plot_need {
+    PLOT_ONE_RUN = 1 << 0,  /* one run, not a sweep: the script draws one run against time */
+    PLOT_SWEEP = 1 << 1,    /* a sweep: the datasets start with the swept key */
+    PLOT_ENERGY = 1 << 2,   /* /trajectory has an energy column (systems without an energy have none) */
+    PLOT_SPECTRUM = 1 << 3, /* /lyapunov has two exponents or more */
+};
+
+/* Each bit of enum plot_need: in the table of plot --help, and in the message why no figure was made. */
+static const struct {
+    const char *brief, *text;
+} plot_need_doc[] = {
+    {"one run", "one run (not a sweep)"},
+    {"sweep", "a sweep"},
+    {"energy", "an energy column"},
+    {"k >= 2", "two exponents or more"},
+};
+enum { N_PLOT_NEEDS = sizeof plot_need_doc / sizeof plot_need_doc[0] };
+
+/* The figures `chaoslab plot` makes: every row whose dataset is in the file and whose needs hold,
+ * in this order. help_plot lists this table. */
+static const struct plot_figure {
+    const char *dataset; /* the dataset the figure is drawn from */
+    const char *script;  /* gnuplot script in cl_scripts_dir() */
+    const char *suffix;  /* DIR/STEM_SUFFIX.png */
+    unsigned needs;      /* enum plot_need bits, all required; 0 = the dataset alone */
+    const char *doc;     /* what it shows */
+} plot_figures[] = {
+    {"/trajectory", "timeseries.gp", "timeseries", PLOT_ONE_RUN, "the state against time"},
+    {"/trajectory", "phase.gp", "phase", PLOT_ONE_RUN, "phase portraits"},
+    {"/trajectory", "energy.gp", "energy", PLOT_ONE_RUN | PLOT_ENERGY, "energy error, log and linear"},
+    {"/trajectory", "phase_panels.gp", "panels", PLOT_SWEEP, "a phase portrait per member"},
+    {"/sensitivity", "sensitivity.gp", "sensitivity", PLOT_SWEEP, "separation from member 0"},
+    {"/section", "section.gp", "section", 0, "the Poincare section"},
+    {"/bifurcation", "bifurcation.gp", "bifurcation", PLOT_SWEEP, "recorded points vs swept value"},
+    {"/lyapunov", "lyapunov.gp", "lyapunov", PLOT_SWEEP, "lambda_1 vs swept value"},
+    {"/lyapunov", "lyapunov_spectrum.gp", "spectrum", PLOT_SWEEP | PLOT_SPECTRUM, "all exponents vs swept value"},
+    {"/lyapunov_history", "lyapunov_convergence.gp", "convergence", 0, "lambda_i(t) (sweep: last member)"},
+    {"/precision", "precision.gp", "precision", 0, "error vs wall time, RHS evals"},
+    {"/precision", "compute_time.gp", "compute_time", 0, "wall time of every run"},
+};
+enum { N_PLOT_FIGURES = sizeof plot_figures / sizeof plot_figures[0] };
+
+static void help_plot(void)
+{
+    printf("usage: chaoslab plot OUT.h5 [-o DIR]\n\n"
+           "Renders every figure that fits the datasets in the file with the gnuplot scripts in\n"
+           "%s (pngcairo) into DIR (default: the file's directory) as\n"
+           "STEM_SUFFIX.png (STEM: the file's name without .h5) and prints their paths. The figures:\n\n"
+           "  %-18s %-16s %-24s %-13s %s\n",
+           cl_scripts_dir(), "dataset", "needs", "script", "SUFFIX", "shows");
+    for (int i = 0; i < N_PLOT_FIGURES; i++) {
+        const struct plot_figure *f = &plot_figures[i];
+        char needs[64] = "";
+        for (int b = 0; b < N_PLOT_NEEDS; b++) {
+            if (f->needs & (1u << b)) {
+                size_t n = strlen(needs);
+                snprintf(needs + n, sizeof needs - n, "%s%s", n ? ", " : "", plot_need_doc[b].brief);
+            }
+        }
+        printf("  %-18s %-16s %-24s %-13s %s\n", f->dataset, needs[0] ? needs : "-", f->script, f->suffix, f->doc);
+    }
+    printf("\n(\"sweep\": a file with the root attribute sweep_key; \"energy\": an energy column in /trajectory;\n"
+           "\"k >= 2\": /lyapunov has lambda_2.) Exit 1 when a script fails, or when no figure fits the file\n"
+           "(the message says which figure needs what the file lacks).\n");
+}
+
+/* What the figures' needs are checked against, read once from the file. */
+struct plot_file {
+    char list[4096]; /* its datasets, one per line (cl_h5_list) */
+    char traj[1024]; /* the columns of /trajectory ("" without it) */
+    char lyap[1024]; /* the columns of /lyapunov ("" without it) */
+    int sweep;       /* 1: the file has the root attribute sweep_key */
+};
+
+/* 1 when the newline-separated list holds the line name. */
+static int has_line(const char *list, const char *name)
+{
+    size_t n = strlen(name);
+    for (const char *l = list; *l;) {
+        const char *nl = strchr(l, '\n');
+        size_t len = nl ? (size_t)(nl - l) : strlen(l);
+        if (len == n && strncmp(l, name, n) == 0) {
+            return 1;
+        }
+        if (!nl) {
+            break;
+        }
+        l = nl + 1;
+    }
+    return 0;
+}
+
+/* 1 when the space-separated names hold name. */
+static int has_word(const char *names, const char *name)
+{
+    size_t n = strlen(name);
+    for (const char *w = names; (w = strstr(w, name)) != NULL; w += n) {
+        if ((w == names || w[-1] == ' ') && (w[n] == '\0' || w[n] == ' ' || w[n] == '\n')) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* What print(file, name, out, e) writes, into buf ("" when it fails). */
+static void capture(enum cl_status (*print)(const char *, const char *, FILE *, struct cl_error *),
+                    const char *file, const char *name, char *buf, size_t len)
+{
+    char *mem = NULL;
+    size_t n = 0;
+    struct cl_error e = {CL_OK, ""};
+    FILE *out = open_memstream(&mem, &n);
+    buf[0] = '\0';
+    if (!out) {
+        return;
+    }
+    enum cl_status st = print(file, name, out, &e);
+    fclose(out);
+    if (st == CL_OK && mem) {
+        snprintf(buf, len, "%s", mem);
+    }
+    free(mem);
+}
+
+static enum cl_status plot_file_read(const char *file, struct plot_file *pf, struct cl_error *e)
+{
+    char key[256];
+    if (cl_h5_list(file, pf->list, sizeof pf->list, e) != CL_OK) {
+        return e->code;
+    }
+    pf->traj[0] = pf->lyap[0] = '\0';
+    if (has_line(pf->list, "/trajectory")) {
+        capture(cl_h5_print_columns, file, "/trajectory", pf->traj, sizeof pf->traj);
+    }
+    if (has_line(pf->list, "/lyapunov")) {
+        capture(cl_h5_print_columns, file, "/lyapunov", pf->lyap, sizeof pf->lyap);
+    }
+    capture(cl_h5_print_attr, file, "sweep_key", key, sizeof key);
+    pf->sweep = key[0] != '\0';
+    return CL_OK;
+}
+
+/* The bits of enum plot_need that do not hold for pf. */
+static unsigned plot_unmet(const struct plot_figure *f, const struct plot_file *pf)
+{
+    unsigned holds = (pf->sweep ? PLOT_SWEEP : PLOT_ONE_RUN) |
+                     (has_word(pf->traj, "energy") ? PLOT_ENERGY : 0u) |
+                     (has_word(pf->lyap, "lambda_2") ? PLOT_SPECTRUM : 0u);
+    return f->needs & ~holds;
+}
+
 static int self_path(char *buf, size_t len)
 {
     ssize_t n = readlink("/proc/self/exe", buf, len - 1);
@@ -252,8 +395,9 @@ int cl_cli_plot(int argc, char **argv)
     if (!file) {
         return cl_cli_usage("plot", "expected OUT.h5");
     }
-    char list[4096], self[CL_PATH_MAX], outdir[CL_PATH_MAX], stem[CL_PATH_MAX];
-    if (cl_h5_list(file, list, sizeof list, &e) != CL_OK) {
+    struct plot_file pf;
+    char self[CL_PATH_MAX], outdir[CL_PATH_MAX], stem[CL_PATH_MAX];
+    if (plot_file_read(file, &pf, &e) != CL_OK) {
         return cl_cli_fail(&e);
     }
     if (strchr(file, '\'') || (dir && strchr(dir, '\''))) {
@@ -280,44 +424,27 @@ int cl_cli_plot(int argc, char **argv)
         snprintf(outdir, sizeof outdir, "%.*s", base == file ? 1 : (int)(base - file - 1),
                  base == file ? "." : file);
     }
-    static const struct {
-        const char *dataset, *script, *suffix;
-    } figs[] = {
-        {"/trajectory", "timeseries.gp", "timeseries"},
-        {"/trajectory", "phase.gp", "phase"},
-        {"/trajectory", "energy.gp", "energy"},
-    };
     int made = 0, failed = 0;
-    /* The energy figure needs an energy column (systems without an energy have none). */
-    FILE *cols = NULL;
-    char *colbuf = NULL;
-    size_t collen = 0;
-    int has_energy = 0;
-    if ((cols = open_memstream(&colbuf, &collen)) != NULL) {
-        struct cl_error e2 = {CL_OK, ""};
-        cl_h5_print_columns(file, "/trajectory", cols, &e2);
-        fclose(cols);
-        has_energy = colbuf && strstr(colbuf, " energy") != NULL;
-        free(colbuf);
-    }
-    for (size_t i = 0; i < sizeof figs / sizeof figs[0]; i++) {
-        char needle[160];
-        snprintf(needle, sizeof needle, "%s", figs[i].dataset);
-        int found = 0;
-        for (char *l = list; l && *l;) {
-            char *nl = strchr(l, '\n');
-            size_t n = nl ? (size_t)(nl - l) : strlen(l);
-            if (n == strlen(needle) && strncmp(l, needle, n) == 0) {
-                found = 1;
-            }
-            l = nl ? nl + 1 : NULL;
+    char why[1024] = ""; /* the figures not made though their dataset is there, and what they need */
+    for (int i = 0; i < N_PLOT_FIGURES; i++) {
+        const struct plot_figure *f = &plot_figures[i];
+        if (!has_line(pf.list, f->dataset)) {
+            continue;
         }
-        if (!found || (strcmp(figs[i].suffix, "energy") == 0 && !has_energy)) {
+        unsigned unmet = plot_unmet(f, &pf);
+        if (unmet) {
+            for (int b = 0; b < N_PLOT_NEEDS; b++) {
+                if (unmet & (1u << b)) {
+                    size_t n = strlen(why);
+                    snprintf(why + n, sizeof why - n, "%s%s needs %s", n ? "; " : "", f->script, plot_need_doc[b].text);
+                    break;
+                }
+            }
             continue;
         }
         char script[CL_PATH_MAX + 64], png[3 * CL_PATH_MAX], vars[6 * CL_PATH_MAX];
-        snprintf(script, sizeof script, "%s/%s", cl_scripts_dir(), figs[i].script);
-        snprintf(png, sizeof png, "%s/%s_%s.png", outdir, stem, figs[i].suffix);
+        snprintf(script, sizeof script, "%s/%s", cl_scripts_dir(), f->script);
+        snprintf(png, sizeof png, "%s/%s_%s.png", outdir, stem, f->suffix);
         snprintf(vars, sizeof vars, "cl='%s'; file='%s'; out='%s'", self, file, png);
         int rc = run_gnuplot(script, vars);
         if (rc == 0) {
@@ -329,7 +456,12 @@ int cl_cli_plot(int argc, char **argv)
         }
     }
     if (!made && !failed) {
-        fprintf(stderr, "%s plot: %s has no dataset a figure is made from\n", cl_cli_prog, file);
+        if (why[0]) {
+            fprintf(stderr, "%s plot: %s: no figure fits this file (%s)\n", cl_cli_prog, file, why);
+        } else {
+            fprintf(stderr, "%s plot: %s has no dataset a figure is made from (see `%s plot --help`)\n",
+                    cl_cli_prog, file, cl_cli_prog);
+        }
         return 1;
     }
     return failed ? 1 : 0;

@@ -1,6 +1,10 @@
 #!/bin/sh
-# test_plot.sh CHAOSLAB TESTS_DIR - the figures: every gnuplot script in scripts/ refuses a chaoslab
-# binary that does not run (exit 1, one message naming the script and cl, not the file).
+# test_plot.sh CHAOSLAB TESTS_DIR - the figures: `chaoslab plot` on a shortened scene of every kind of
+# result (trajectory, section, bifurcation, Lyapunov sweep and single run, sensitivity, precision study,
+# a system without energy) makes exactly the figures of its table, each a non-empty PNG, exit 0 and not a
+# word on stderr (no gnuplot warnings); a file that no figure fits fails with a message that says why;
+# every gnuplot script in scripts/ refuses a chaoslab binary that does not run (exit 1, one message
+# naming the script and cl, not the file).
 set -u
 CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 SRC=$(cd "$2" && pwd)
@@ -30,6 +34,82 @@ for s in "$SCRIPTS"/*.gp; do
         fi
     done
 done
+
+# ---- chaoslab plot: the figures of each kind of result ----
+SC=$SRC/../data/scenes
+# run LABEL OUT ARGS...: chaoslab run (or precision, as the first of ARGS) into $W/OUT.h5
+run() {
+    label=$1 out=$2; shift 2
+    if [ "$1" = precision ]; then shift; set -- precision "$@" -o "$W/$out.h5"; else set -- run "$@" -o "$W/$out.h5" --quiet; fi
+    "$CL" "$@" > "$W/run.log" 2>&1 || fail "$label: chaoslab $*: $(tail -3 "$W/run.log")"
+}
+# plot_case LABEL FILE SUFFIX...: `chaoslab plot FILE -o DIR` prints DIR/STEM_SUFFIX.png for each SUFFIX in
+# this order and nothing else, each a non-empty PNG, exit 0, stderr empty
+plot_case() {
+    label=$1 f=$2; shift 2
+    stem=$(basename "$f" .h5)
+    rm -rf "$W/png"
+    "$CL" plot "$f" -o "$W/png" > "$W/stdout" 2> "$W/stderr"
+    rc=$?
+    : > "$W/want"
+    for s in "$@"; do echo "$W/png/${stem}_$s.png" >> "$W/want"; done
+    bad=""
+    for s in "$@"; do
+        png=$W/png/${stem}_$s.png
+        if [ ! -s "$png" ] || [ "$(head -c 4 "$png" | od -An -c | tr -d ' ')" != "211PNG" ]; then bad="$bad ${stem}_$s.png"; fi
+    done
+    if [ $rc -ne 0 ] || [ -s "$W/stderr" ] || ! cmp -s "$W/stdout" "$W/want" || [ -n "$bad" ] ||
+        [ "$(ls "$W/png" | wc -l)" -ne $# ]; then
+        fail "plot $label: rc $rc, stderr '$(cat "$W/stderr")', printed '$(cat "$W/stdout" | tr '\n' ' ')', not a PNG:${bad:- -}, in the directory: $(ls "$W/png" | tr '\n' ' ')"
+    else
+        pass "plot $label: exit 0, $* ($(ls -l "$W/png" | awk 'NR > 1 { printf "%s%d", n++ ? " " : "", $5 }') bytes), stderr empty"
+    fi
+}
+# plot_fails LABEL FILE MESSAGE: chaoslab plot FILE exits 1 with MESSAGE (one line) and makes no PNG
+plot_fails() {
+    label=$1 f=$2 msg=$3
+    rm -rf "$W/png"
+    "$CL" plot "$f" -o "$W/png" > "$W/stdout" 2> "$W/stderr"
+    rc=$?
+    if [ $rc -eq 1 ] && grep -qF -- "$msg" "$W/stderr" && [ "$(wc -l < "$W/stderr")" -eq 1 ] && [ ! -s "$W/stdout" ] &&
+        [ -z "$(ls "$W/png" 2>/dev/null)" ]; then
+        pass "plot $label: exit 1, $(cat "$W/stderr")"
+    else
+        fail "plot $label: rc $rc, stderr '$(cat "$W/stderr")' (want '$msg'), stdout '$(cat "$W/stdout")'"
+    fi
+}
+
+run trajectory traj "$SC/fig2_6_dop853_precise.ini" --set time.end=5
+plot_case "a trajectory" "$W/traj.h5" timeseries phase energy
+run section section "$SC/fig3_8_section_gamma1_4.ini" --set time.end=200
+plot_case "a Poincare section" "$W/section.h5" section
+run bifurcation bif "$SC/fig3_10_bifurcation.ini" --set time.end=5
+plot_case "a bifurcation sweep" "$W/bif.h5" bifurcation
+run "spectrum sweep" spectrum "$SC/fig3_6_spectrum_sweep.ini" --set time.end=20
+plot_case "a Lyapunov spectrum sweep" "$W/spectrum.h5" lyapunov spectrum convergence
+run "lambda_1 sweep" mle "$SC/fig3_6_mle_sweep.ini" --set time.end=5 --set "initial.gamma=[0.5, 1.5, pi]"
+plot_case "a lambda_1 sweep" "$W/mle.h5" lyapunov convergence
+run "Lyapunov run" conv "$SC/fig3_6_convergence.ini" --set time.end=50
+plot_case "a Lyapunov run" "$W/conv.h5" convergence
+run sensitivity sens "$SC/fig3_2_sensitivity.ini" --set time.end=10
+plot_case "a sensitivity sweep" "$W/sens.h5" panels sensitivity
+run "sensitivity without trajectory" sens_only "$SC/fig3_2_sensitivity.ini" --set time.end=10 --set output.trajectory=off
+plot_case "a sensitivity sweep without /trajectory" "$W/sens_only.h5" sensitivity
+run precision study precision "$SC/fig2_8_precision.ini" --methods dop853,rk45,heun --tols 1e-6,1e-8 --dts 0.01 --repeat 1 \
+    --set time.end=10
+plot_case "a precision study" "$W/study.h5" precision compute_time
+printf 'system = thesis_ivp\n[time]\nend = 2\n' > "$W/ivp.ini"
+run "thesis_ivp" ivp "$W/ivp.ini"
+plot_case "a system without energy" "$W/ivp.h5" timeseries phase
+run "thesis_ivp sweep" ivps "$W/ivp.ini" --set "initial.y=[1, 2]"
+plot_case "a sweep of a system without energy" "$W/ivps.h5" panels
+# what does not fit: a bifurcation of one run, a file without any of the datasets
+run "one-run bifurcation" bif1 "$SC/fig3_10_bifurcation.ini" --set time.end=10 --set initial.gamma=2
+plot_fails "a bifurcation of one run" "$W/bif1.h5" "bif1.h5: no figure fits this file (bifurcation.gp needs a sweep)"
+h5copy -i "$W/traj.h5" -o "$W/other.h5" -s /trajectory -d /copy
+plot_fails "a file without a figure's dataset" "$W/other.h5" "other.h5 has no dataset a figure is made from"
+"$CL" plot --help | grep -Eq '^  /bifurcation +sweep +bifurcation.gp +bifurcation ' &&
+    pass "plot --help lists the figures by dataset" || fail "plot --help: $("$CL" plot --help)"
 
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]
