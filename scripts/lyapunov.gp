@@ -14,7 +14,9 @@
 # _lyapunov.png), file2, file3 (optional: more /lyapunov sweeps of the same key, drawn in the same axes),
 # fig (optional: prefix of the title, e.g. "Fig 3.6"), title (optional: replaces the first title line),
 # size (optional: "W,H" in pixels, default "1100,750"), dodge (optional: shift of file2/file3's points
-# along x in axis units so that overlapping error bars stay visible, default 0).
+# along x in axis units so that overlapping error bars stay visible, default 0), verbose (optional, 1:
+# print the title lines on stderr). The subtitle gives lambda_1 ± error at each file's own right end
+# (its largest swept value), and each file's sweep where they differ.
 
 if (!exists("cl")) cl = "chaoslab"
 if (!exists("file")) {
@@ -36,7 +38,8 @@ array F[3]
 F[1] = file
 if (exists("file2") && file2 ne "") { nf = nf + 1; F[nf] = file2 }
 if (exists("file3") && file3 ne "") { nf = nf + 1; F[nf] = file3 }
-array KEY[3]; array CL1[3]; array CE1[3]; array LEG[3]; array TOLS[3]; array EERR[3]; array NM[3]
+array KEY[3]; array CL1[3]; array CE1[3]; array LEG[3]; array TOLS[3]; array EERR[3]; array NM[3]; array SV[3]
+array SHORT[3]
 array LAST[3]; array LASTE[3]; array LASTX[3]
 do for [i = 1:nf] {
     f = F[i]
@@ -66,6 +69,8 @@ do for [i = 1:nf] {
     TOLS[i] = esc(mname(f)) . ", " . tol(f)
     EERR[i] = num(attr(f, "max_energy_error"))
     NM[i] = int(num(attr(f, "members")))
+    SV[i] = attr(f, "sweep_values")
+    SHORT[i] = meth eq "two_trajectory" ? "two trajectories" : sprintf("%s, T = %g s", esc(meth), T)
     # the member at the right end (largest swept value): lambda_1 ± error_1 for the subtitle
     stats dsrc(f, "/lyapunov") using 1 nooutput
     xmax_i = STATS_max
@@ -92,20 +97,33 @@ ictext = ""
 do for [j = 1:words(ics) / 2] {
     ictext = ictext . sprintf(", %s = %s", keyname("initial." . word(ics, 2 * j - 1)), icname(num(word(ics, 2 * j))))
 }
-sub1 = sprintf("%s = %s: %d members%s", keyname(key), attr(F[1], "sweep_values"), NM[1], ictext)
+# the sweep: one, or each file's where they differ
+same_sweep = 1
+do for [i = 2:nf] { if (SV[i] ne SV[1] || NM[i] != NM[1]) { same_sweep = 0 } }
+sub1 = sprintf("%s = %s: %d members", keyname(key), SV[1], NM[1])
+if (!same_sweep) {
+    sub1 = sprintf("%s = %s: %d members (%s)", keyname(key), SV[1], NM[1], SHORT[1])
+    do for [i = 2:nf] { sub1 = sub1 . sprintf(", %s: %d members (%s)", SV[i], NM[i], SHORT[i]) }
+}
+sub1 = sub1 . ictext
 sub2 = sprintf("%s; max |ΔE/E_0| = %s (all members%s)", \
                same_tol ? TOLS[1] : TOLS[1] . " | " . TOLS[2] . (nf > 2 ? " | " . TOLS[3] : ""), sci(eerr), \
                nf > 1 ? " and files" : "")
-sub3 = "λ_1 ± error at " . keyname(key) . sprintf(" = %g: ", LASTX[1])
+# lambda_1 ± error at each file's right end, named with that file's own swept value (one "at" when all
+# files end at the same value)
+same_x = 1
+do for [i = 2:nf] { if (abs(LASTX[i] - LASTX[1]) > 1e-12 * (1 + abs(LASTX[1]))) { same_x = 0 } }
+sub3 = "λ_1 ± error" . (same_x ? sprintf(" at %s = %s", keyname(key), icname(LASTX[1])) : "") . ": "
 do for [i = 1:nf] {
-    sub3 = sub3 . sprintf("%s%.3f ± %.3f (%s)", i > 1 ? ", " : "", LAST[i], LASTE[i], \
-                          attr(F[i], "/lyapunov/method") eq "two_trajectory" ? "two trajectories" : \
-                          sprintf("tangent, T = %g s", num(attr(F[i], "/lyapunov/counted_time_member0"))))
+    sub3 = sub3 . sprintf("%s%.3f ± %.3f (%s%s)", i > 1 ? ", " : "", LAST[i], LASTE[i], SHORT[i], \
+                          same_x ? "" : sprintf(", at %s = %s", keyname(key), icname(LASTX[i])))
 }
 sub3 = sub3 . " 1/s"
 # the error bar, in the words of the file (error_estimate of /lyapunov), folded to the figure's width
 ebar = system(q(cl) . " info " . q(F[1]) . " --attr /lyapunov/error_estimate 2>/dev/null | fold -s -w 150") . \
        sprintf(" (lyapunov.blocks = %s)", cfg(F[1], "lyapunov.blocks"))
+
+if (exists("verbose") && verbose) { print title; print sub1; print sub2; print sub3 }
 
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8

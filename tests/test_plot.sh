@@ -89,6 +89,26 @@ run "spectrum sweep" spectrum "$SC/fig3_6_spectrum_sweep.ini" --set time.end=20
 plot_case "a Lyapunov spectrum sweep" "$W/spectrum.h5" lyapunov spectrum convergence
 run "lambda_1 sweep" mle "$SC/fig3_6_mle_sweep.ini" --set time.end=5 --set "initial.gamma=[0.5, 1.5, pi]"
 plot_case "a lambda_1 sweep" "$W/mle.h5" lyapunov convergence
+# lyapunov.gp with file2: each file's lambda_1 at the right end is named with that file's own swept value
+# (it was once labelled with file 1's: the two-trajectory value at 3.1 shown as at pi)
+run "two-trajectory sweep" twin "$SC/fig3_6_two_trajectory.ini" --set time.end=5 --set "initial.gamma=[0.5, 1.5, 3.1]"
+# lambda_1 ± error_1 of the member with the largest swept value, as lyapunov.gp prints it
+last() { "$CL" dump "$1" /lyapunov | awk 'NR > 1 && (n++ == 0 || $1 > x) { x = $1; l = $2; e = $3 } END { printf "%.3f ± %.3f", l, e }'; }
+for order in "mle twin" "twin mle"; do
+    set -- $order
+    gnuplot -e "cl='$CL'; file='$W/$1.h5'; file2='$W/$2.h5'; out='$W/lyap.png'; verbose=1" "$SCRIPTS/lyapunov.gp" \
+        > "$W/stdout" 2> "$W/stderr"
+    rc=$?
+    line=$(grep '^λ_1 ± error' "$W/stderr")
+    want_mle="$(last "$W/mle.h5") (tangent, T = 5 s, at γ(0) = π)"
+    want_twin="$(last "$W/twin.h5") (two trajectories, at γ(0) = 3.1)"
+    if [ $rc -eq 0 ] && [ -s "$W/lyap.png" ] && [ "$(grep -c '' "$W/stderr")" -eq 4 ] &&
+        printf '%s' "$line" | grep -qF "$want_mle" && printf '%s' "$line" | grep -qF "$want_twin"; then
+        pass "lyapunov.gp file=$1 file2=$2: each right end named with its own value: $line"
+    else
+        fail "lyapunov.gp file=$1 file2=$2: rc $rc, '$line' (want '$want_mle' and '$want_twin'), stderr $(cat "$W/stderr")"
+    fi
+done
 run "Lyapunov run" conv "$SC/fig3_6_convergence.ini" --set time.end=50
 plot_case "a Lyapunov run" "$W/conv.h5" convergence
 run sensitivity sens "$SC/fig3_2_sensitivity.ini" --set time.end=10
