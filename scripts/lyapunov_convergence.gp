@@ -115,7 +115,9 @@ set xzeroaxis lt -1 lw 1
 mark = !isnan(lam_thesis) && thesis_T < tmax * (1 - 1e-9)
 if (mark) {
     set arrow 1 from thesis_T, graph 0 to thesis_T, graph 1 nohead lc rgb "#555555" dt 3 lw 1.5 front
+    # right of the line, or left of it in the right quarter of the axis (the text stays inside the panel)
     set label 1 sprintf("thesis: T = %g s", thesis_T) at thesis_T, graph 0.96 offset 0.5, 0 left font "sans,9" front
+    if (log(thesis_T / tmin) > 0.75 * log(tmax / tmin)) { set label 1 offset -0.5, 0 right }
 }
 plot for [i = 1:nexp] '+' using 1:(LAM[i] - ERR[i]):(LAM[i] + ERR[i]) with filledcurves \
          lc rgb COL[i] fs transparent solid 0.25 noborder notitle, \
