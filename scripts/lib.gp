@@ -7,8 +7,14 @@
 #   load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
 # It only defines functions (no settings, no output); they read the variable cl (the chaoslab
 # executable), which the script sets before calling them. Names beginning with _ are scratch.
+# Every script first checks that cl runs, before it reads anything through it:
+#   _m = clbroken("NAME.gp"); if (_m ne "") { print _m; exit status 1 }
 
 q(s) = "'" . s . "'"
+# "" when cl runs as the chaoslab binary (its --version line starts with "chaoslab "), else the message
+# for script: without this check every reader below returns "" and the script blames the file
+clbroken(script) = (_v = system(q(cl) . " --version 2>/dev/null | head -n 1"), strstrt(_v, "chaoslab ") == 1 ? "" : \
+                   sprintf("%s: cannot run the chaoslab binary '%s' (set cl='path/to/chaoslab')", script, cl))
 attr(f, a) = system(q(cl) . " info " . q(f) . " --attr " . a . " 2>/dev/null")
 esc(s) = (_p = strstrt(s, "_")) ? s[1:_p - 1] . "\\_" . esc(s[_p + 1:]) : s
 isnan(x) = (x != x)
@@ -21,6 +27,8 @@ sci(x) = isnan(x) ? "n/a" : (x == 0 ? "0" : (sprintf("%.1f", _m(x)) eq "10.0" ? 
 nice(x) = isnan(x) ? "n/a" : (x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("1e%d", _e(x)) : sprintf("%g", x))
 mname(f) = (_a = attr(f, "method_alias"), _a ne "" ? _a : attr(f, "method"))
 colof(h, name) = (_c = 0, sum [_j = 2:words(h)] (word(h, _j) eq name ? (_c = _j - 1, 0) : 0), _c)
+# a wall time in ms with three significant digits or so: "0.52 ms", "12.3 ms", "456 ms"
+fmtms(x) = x >= 100 ? sprintf("%.0f ms", x) : x >= 10 ? sprintf("%.1f ms", x) : sprintf("%.2f ms", x)
 
 # ---- /trajectory ----
 header(f) = system(q(cl) . " dump " . q(f) . " /trajectory 2>/dev/null | head -n 1")
@@ -58,6 +66,8 @@ dattr(f, d, a) = system("h5dump -m %.17g -a " . q(d . "/" . a) . " " . q(f) . " 
                  "awk '/\\(0\\):/ { sub(/^[^:]*: */, \"\"); gsub(/\"/, \"\"); print; exit }'")
 dheader(f, d) = system(q(cl) . " dump " . q(f) . " " . d . " 2>/dev/null | head -n 1")
 dsrc(f, d) = "< " . q(cl) . " dump " . q(f) . " " . d
+# alias and order of a method from `chaoslab list` (the table's name, alias, engine, order columns)
+listcol(name, c) = system(q(cl) . " list 2>/dev/null | awk '$1 == \"" . name . "\" && $7 ~ /^(fixed|both|adaptive)$/ { print $" . c . "; exit }'")
 greek(n) = n eq "gamma" ? "γ" : n eq "theta" ? "θ" : n eq "gamma_dot" ? "dγ/dt" : n eq "theta_dot" ? "dθ/dt" : esc(n)
 # initial.gamma -> γ(0)
 keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)

@@ -27,6 +27,7 @@ if (!exists("thesis_T")) thesis_T = 100
 # ---- helpers: scripts/lib.gp (beside this script, found through ARG0, its path) ----
 _dir(s) = strstrt(s, "/") ? s[1:strstrt(s, "/")] . _dir(s[strstrt(s, "/") + 1:]) : ""
 load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
+_m = clbroken("lyapunov_convergence.gp"); if (_m ne "") { print _m; exit status 1 }
 
 h = dheader(file, "/lyapunov_history")
 hl = dheader(file, "/lyapunov")
@@ -114,7 +115,9 @@ set xzeroaxis lt -1 lw 1
 mark = !isnan(lam_thesis) && thesis_T < tmax * (1 - 1e-9)
 if (mark) {
     set arrow 1 from thesis_T, graph 0 to thesis_T, graph 1 nohead lc rgb "#555555" dt 3 lw 1.5 front
+    # right of the line, or left of it in the right quarter of the axis (the text stays inside the panel)
     set label 1 sprintf("thesis: T = %g s", thesis_T) at thesis_T, graph 0.96 offset 0.5, 0 left font "sans,9" front
+    if (log(thesis_T / tmin) > 0.75 * log(tmax / tmin)) { set label 1 offset -0.5, 0 right }
 }
 plot for [i = 1:nexp] '+' using 1:(LAM[i] - ERR[i]):(LAM[i] + ERR[i]) with filledcurves \
          lc rgb COL[i] fs transparent solid 0.25 noborder notitle, \
