@@ -49,7 +49,6 @@ transient = cfg(file, "time.transient")
 t0 = num(cfg(file, "time.start")); t1 = num(cfg(file, "time.end"))
 members = int(num(attr(file, "members")))
 sweep = attr(file, "sweep_values")
-eerr = num(attr(file, "max_energy_error"))
 sname = word(surface, 1)
 rname = words(surface) == 3 ? "|" . greek(sname) . "|" : "|surface(x)|"
 dword = dir eq "both" ? "every crossing" : dir eq "up" ? "upward crossings" : "downward crossings"
@@ -60,8 +59,8 @@ if (!exists("title")) {
 sub1 = sprintf("%s = %s: %d members, t = %g … %g s%s, %d points; %s, %s", keyname(key), sweep, members, t0, t1, \
                (transient ne "" && transient ne "0") ? sprintf(", first %s dropped", transient) : "", npts, \
                esc(mname(file)), tol(file))
-sub2 = sprintf("every point on the surface: max %s = %s (root finding + Hénon step); max |ΔE/E_0| = %s at the crossings", \
-               rname, res == 0 ? "0 exactly" : sci(res), sci(eerr))
+sub2 = sprintf("every point on the surface: max %s = %s (root finding + Hénon step); %s at the crossings", \
+               rname, res == 0 ? "0 exactly" : sci(res), eacc(file))
 
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8

@@ -68,7 +68,8 @@ dheader(f, d) = system(q(cl) . " dump " . q(f) . " " . d . " 2>/dev/null | head 
 dsrc(f, d) = "< " . q(cl) . " dump " . q(f) . " " . d
 # alias and order of a method from `chaoslab list` (the table's name, alias, engine, order columns)
 listcol(name, c) = system(q(cl) . " list 2>/dev/null | awk '$1 == \"" . name . "\" && $7 ~ /^(fixed|both|adaptive)$/ { print $" . c . "; exit }'")
-greek(n) = n eq "gamma" ? "γ" : n eq "theta" ? "θ" : n eq "gamma_dot" ? "dγ/dt" : n eq "theta_dot" ? "dθ/dt" : esc(n)
+greek(n) = n eq "gamma" ? "γ" : n eq "theta" ? "θ" : n eq "gamma_dot" ? "dγ/dt" : n eq "theta_dot" ? "dθ/dt" : \
+           n eq "phi" ? "φ" : n eq "phi_dot" ? "dφ/dt" : esc(n)
 # initial.gamma -> γ(0)
 keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)
 unitof(f, d, n) = (_h = dheader(f, d), _u = system(q(cl) . " info " . q(f) . " 2>/dev/null | awk -v d=" . q(d) . \

@@ -38,7 +38,7 @@ array F[3]
 F[1] = file
 if (exists("file2") && file2 ne "") { nf = nf + 1; F[nf] = file2 }
 if (exists("file3") && file3 ne "") { nf = nf + 1; F[nf] = file3 }
-array KEY[3]; array CL1[3]; array CE1[3]; array LEG[3]; array TOLS[3]; array EERR[3]; array NM[3]; array SV[3]
+array KEY[3]; array CL1[3]; array CE1[3]; array LEG[3]; array TOLS[3]; array EERR[3]; array CHG[3]; array NM[3]; array SV[3]
 array SHORT[3]
 array LAST[3]; array LASTE[3]; array LASTX[3]
 do for [i = 1:nf] {
@@ -67,7 +67,9 @@ do for [i = 1:nf] {
                      meth eq "tangent" ? "tangent-linear system" : esc(meth), T, tau, \
                      meth eq "two_trajectory" ? sprintf(", δ_0 = %s", nice(d0)) : "")
     TOLS[i] = esc(mname(f)) . ", " . tol(f)
-    EERR[i] = num(attr(f, "max_energy_error"))
+    # the energy error, or (damping, drive: W is not integrated with a Lyapunov analysis) its change
+    _a = attr(f, "max_energy_error"); CHG[i] = _a eq ""; _a = _a eq "" ? attr(f, "max_energy_change") : _a
+    EERR[i] = _a eq "" ? NaN : num(_a)
     NM[i] = int(num(attr(f, "members")))
     SV[i] = attr(f, "sweep_values")
     SHORT[i] = meth eq "two_trajectory" ? "two trajectories" : sprintf("%s, T = %g s", esc(meth), T)
@@ -85,6 +87,8 @@ same_tol = 1
 do for [i = 2:nf] { if (TOLS[i] ne TOLS[1]) { same_tol = 0 } }
 eerr = EERR[1]
 do for [i = 2:nf] { if (EERR[i] > eerr) { eerr = EERR[i] } }
+anychg = 0
+do for [i = 1:nf] { anychg = anychg || CHG[i] }
 
 if (!exists("title")) {
     title = sprintf("%sMaximal Lyapunov exponent λ_1 against %s", exists("fig") ? fig . ": " : "", keyname(key))
@@ -106,8 +110,9 @@ if (!same_sweep) {
     do for [i = 2:nf] { sub1 = sub1 . sprintf(", %s: %d members (%s)", SV[i], NM[i], SHORT[i]) }
 }
 sub1 = sub1 . ictext
-sub2 = sprintf("%s; max |ΔE/E_0| = %s (all members%s)", \
-               same_tol ? TOLS[1] : TOLS[1] . " | " . TOLS[2] . (nf > 2 ? " | " . TOLS[3] : ""), sci(eerr), \
+sub2 = sprintf("%s; %s = %s (all members%s)", \
+               same_tol ? TOLS[1] : TOLS[1] . " | " . TOLS[2] . (nf > 2 ? " | " . TOLS[3] : ""), \
+               anychg ? "energy change (effects do work) max |ΔE/E_0|" : "max |ΔE/E_0|", sci(eerr), \
                nf > 1 ? " and files" : "")
 # lambda_1 ± error at each file's right end, named with that file's own swept value (one "at" when all
 # files end at the same value)

@@ -63,7 +63,6 @@ do for [i = 1:nexp] {
 }
 meth = attr(file, "/lyapunov/method")
 tau = num(attr(file, "/lyapunov/tau"))
-eerr = num(attr(file, "max_energy_error"))
 g0 = num(cfg(file, "initial.gamma"))
 # lambda_1 at the thesis's T (the history row nearest to it)
 if (thesis_T > tmin && thesis_T <= tmax) {
@@ -77,10 +76,10 @@ ic = swept ? sprintf("%s = %g (a member of %s = %s)", keyname(key), member, keyn
 if (!exists("title")) {
     title = sprintf("%sConvergence of the Lyapunov exponents: running estimates λ_i(t), %s", exists("fig") ? fig . ": " : "", ic)
 }
-sub1 = sprintf("%s, %d exponent%s, re-orthonormalised every τ = %g s (%d history rows, t = %g … %g s); %s, %s; max |ΔE/E_0| = %s", \
+sub1 = sprintf("%s, %d exponent%s, re-orthonormalised every τ = %g s (%d history rows, t = %g … %g s); %s, %s; %s", \
                meth eq "tangent" ? "tangent-linear system (exact Jacobian, QR)" : \
                meth eq "two_trajectory" ? "two trajectories" : esc(meth), nexp, nexp > 1 ? "s" : "", tau, nrows, tmin, tmax, \
-               esc(mname(file)), tol(file), sci(eerr))
+               esc(mname(file)), tol(file), eacc(file))
 sub2 = sprintf("λ_i(T = %g s) ± error:", tmax)
 do for [i = 1:nexp] { sub2 = sub2 . sprintf("%s λ_%d = %+.4f ± %.4f", i > 1 ? "," : "", i, LAM[i], ERR[i]) }
 sub2 = sub2 . " 1/s" . (isnan(lam_thesis) ? "" : sprintf("; at the thesis's T = %g s: λ_1 = %.3f 1/s", thesis_T, lam_thesis))

@@ -52,7 +52,6 @@ meth = attr(file, "/lyapunov/method")
 T = num(attr(file, "/lyapunov/counted_time_member0"))
 tau = num(attr(file, "/lyapunov/tau"))
 members = int(num(attr(file, "members")))
-eerr = num(attr(file, "max_energy_error"))
 lsum(dummy) = sum [_i = 0:nexp - 1] column(c1 + _i)
 lpair(i) = column(c1 + i - 1) + column(c1 + nexp - i)
 stats dsrc(file, "/lyapunov") using 1 nooutput
@@ -83,9 +82,9 @@ if (!exists("title")) {
                     nexp == 2 ? "λ_1 ≥ λ_2" : sprintf("λ_1 ≥ … ≥ λ_%d", nexp), keyname(key))
 }
 sub1 = sprintf("%s = %s: %d members%s", keyname(key), attr(file, "sweep_values"), members, ictext)
-sub2 = sprintf("%s, T = %g s, τ = %g s; %s, %s; max |ΔE/E_0| = %s (all members)", \
+sub2 = sprintf("%s, T = %g s, τ = %g s; %s, %s; %s (all members)", \
                meth eq "tangent" ? "tangent-linear system (exact Jacobian, QR)" : esc(meth), \
-               T, tau, esc(mname(file)), tol(file), sci(eerr))
+               T, tau, esc(mname(file)), tol(file), eacc(file))
 sub3 = sprintf("at %s = %g: %s 1/s", keyname(key), xmax, endtxt)
 ebar = system(q(cl) . " info " . q(file) . " --attr /lyapunov/error_estimate 2>/dev/null | fold -s -w 150") . \
        sprintf(" (lyapunov.blocks = %s)", cfg(file, "lyapunov.blocks"))

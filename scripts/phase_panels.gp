@@ -48,7 +48,12 @@ if (!_xygiven && (colof(h, x) == 0 || colof(h, y) == 0)) {
     do for [j = _s0:words(h)] { _w = word(h, j); if (x eq "" && !notstate(_w) && colof(h, _w . "_dot") > 0) { x = _w; y = _w . "_dot" } }
     if (x eq "") { x = word(h, _s0 - 1); y = word(h, _s0) }
 }
-cx = colof(h, x); cy = colof(h, y); ct = swept ? 2 : 1; ce = colof(h, "energy_rel_error")
+cx = colof(h, x); cy = colof(h, y); ct = swept ? 2 : 1
+# the energy's accuracy: its error, or where effects do work the balance E - E0 - W (else its change)
+ce = colof(h, "energy_balance_error") ? colof(h, "energy_balance_error") : \
+     colof(h, "energy_rel_error") ? colof(h, "energy_rel_error") : colof(h, "energy_rel_change")
+elab = colof(h, "energy_balance_error") ? "|E-E_0-W| (J)" : colof(h, "energy_rel_error") ? "|ΔE/E_0|" : \
+       "|ΔE/E_0| (change: effects do work)"
 if (cx == 0 || cy == 0) {
     print sprintf("phase_panels.gp: /trajectory of %s has no column %s or %s (columns:%s)", file, x, y, h[2:])
     exit status 1
@@ -99,7 +104,7 @@ if (!exists("title")) {
 }
 sub1 = sprintf("%s, %d outputs%s; %s, %s", tfrom, mrows[1], np > 1 ? " per member" : "", esc(mname(file)), tol(file))
 sub2 = sprintf("%s%s", zoom ? "window " . win . (ce ? "; " : "") : "", \
-               ce ? sprintf("max |ΔE/E_0| = %s over %s", sci(gmax), np > 1 ? "all members" : "all outputs") : "")
+               ce ? sprintf("max %s = %s over %s", elab, sci(gmax), np > 1 ? "all members" : "all outputs") : "")
 
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8
@@ -126,7 +131,7 @@ set ylabel lab(y) offset 0.8, 0
 do for [i = 1:np] {
     if (np > 1) {
         set title sprintf("%s = %s %s%s", keyname(key), vstr(mval[i]), kunit, \
-                          ce ? sprintf("   {/*0.85 (max |ΔE/E_0| = %s)}", sci(merr[i])) : "") offset 0, -0.6
+                          ce ? sprintf("   {/*0.85 (max %s = %s)}", elab, sci(merr[i])) : "") offset 0, -0.6
     }
     _lo = exists("xmin") ? xmin : mlo[i]; _hi = exists("xmax") ? xmax : mhi[i]
     set xtics xstep(1.1 * (_hi - _lo))

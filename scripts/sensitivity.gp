@@ -61,7 +61,6 @@ do for [i = 1:ns] { MV[i + 1] = $SM[i] }
 kunit = unitof(file, "/separation", key)
 thr = num(cfg(file, "sensitivity.threshold"))
 thru = unitof(file, "/separation", "separation")
-eerr = num(attr(file, "max_energy_error"))
 t0 = num(cfg(file, "time.start")); t1 = num(cfg(file, "time.end"))
 # the threshold time is the first output time at or above the threshold: resolved to the output spacing
 dtout = (t1 - t0) / (num(cfg(file, "time.samples")) - 1)
@@ -80,7 +79,7 @@ if (!exists("title")) {
                     nt == 2 ? sprintf("%s = %s and %s %s", keyname(key), vstr(MV[1]), vstr(MV[2]), kunit) : \
                     sprintf("%d values of %s", nt, keyname(key)))
 }
-sub1 = sprintf("t = %g … %g s, %s, %s; max |ΔE/E_0| = %s over the outputs of all members", t0, t1, esc(mname(file)), tol(file), sci(eerr))
+sub1 = sprintf("t = %g … %g s, %s, %s; %s over the outputs of all members", t0, t1, esc(mname(file)), tol(file), eacc(file))
 
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8
@@ -111,7 +110,7 @@ set xlabel "t (s)" offset 0, 0.3
 # the separation mixes the state's units ("state units"): name them
 sunits = system(q(cl) . " info " . q(file) . " 2>/dev/null | awk '$1 == \"/trajectory\" { f = 1 } f && $1 == \"units:\" { print; exit }'")
 su = ""
-do for [j = ct + 1:words(h) - 1] { _w = word(h, j + 1); if (_w ne "energy" && _w ne "energy_rel_error" && _w ne "energy_abs_error" && _w ne "work" && _w ne "energy_balance_error" && !strstrt(su, word(sunits, j + 1) . ",")) { su = su . word(sunits, j + 1) . ", " } }
+do for [j = ct + 1:words(h) - 1] { _w = word(h, j + 1); if (_w ne "energy" && !notstate(_w) && !strstrt(su, word(sunits, j + 1) . ",")) { su = su . word(sunits, j + 1) . ", " } }
 # without /trajectory: the units of the initial values in the configuration ("initial.gamma = 1  # rad")
 if (!traj) {
     su = system(q(cl) . " info " . q(file) . " --attr config 2>/dev/null | awk '/^initial\\./ && /#/ " . \

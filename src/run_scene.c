@@ -299,7 +299,7 @@ static enum cl_status write_provenance(struct cl_output *out, const struct cl_sc
         {"wall_time_min", r->wall_min},
         {"wall_time_max", r->wall_max},
         {"energy_initial", r->e0},
-        {sc->conservative ? "max_energy_error" : "max_energy_change", r->max_rel_energy_error},
+        {sc->conservative ? "max_energy_error" : "max_energy_change", isnan(r->e0) ? NAN : r->max_rel_energy_error},
         {"max_energy_balance_error", sc->out_work ? r->max_balance_error : NAN},
     };
     for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++) {

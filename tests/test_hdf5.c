@@ -56,7 +56,7 @@ int main(void)
     }
     check_true(cap.n == 2500 && cap.ncol == 9, "captured %ld rows of %d columns (want 2500 x 9)", cap.n, cap.ncol);
 
-    /* The error columns are what their names say: energy_rel_error = (E - E0)/|E0| and
+    /* The energy columns are what their names say: energy_rel_change = (E - E0)/|E0| and
      * energy_balance_error = E - E0 - W, E0 the energy of row 0 (t = 0, the initial state), to a
      * few ulps of the computed quotient; the summary's maximum is the column's. */
     if (cap.n == 2500 && cap.ncol == 9) {
@@ -70,7 +70,7 @@ int main(void)
         }
         check_true(cap.rows[0] == 0 && cap.rows[5] == 0 && cap.rows[7] == 0 && fabs(E0) > 1,
                    "row 0: t = 0, W = 0, error 0, E0 = %g", E0);
-        check_le(worst_rel, 1e-15 * colmax + 1e-300, "energy_rel_error = (E - E0)/|E0| in every row");
+        check_le(worst_rel, 1e-15 * colmax + 1e-300, "energy_rel_change = (E - E0)/|E0| in every row");
         check_le(worst_bal, 4 * 2.2e-16 * fabs(E0), "energy_balance_error = E - E0 - W in every row");
         check_true(r.max_rel_energy_error == colmax, "the run's max relative energy error %.3e is the column's %.3e",
                    r.max_rel_energy_error, colmax);
@@ -83,7 +83,7 @@ int main(void)
     check_true(cl_h5_dump(out, "/trajectory", 0, mem, &e) == CL_OK, "text dump (%s)", e.msg);
     fclose(mem);
     char *line = strtok(buf, "\n");
-    check_true(line && strcmp(line, "# t gamma gamma_dot theta theta_dot work energy energy_rel_error "
+    check_true(line && strcmp(line, "# t gamma gamma_dot theta theta_dot work energy energy_rel_change "
                                     "energy_balance_error") == 0,
                "dump header names the columns: %s", line ? line : "(none)");
     long row = 0, mismatches = 0;

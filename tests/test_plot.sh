@@ -118,6 +118,14 @@ plot_case "a sensitivity sweep without /trajectory" "$W/sens_only.h5" sensitivit
 run precision study precision "$SC/fig2_8_precision.ini" --methods dop853,rk45,heun --tols 1e-6,1e-8 --dts 0.01 --repeat 1 \
     --set time.end=10
 plot_case "a precision study" "$W/study.h5" precision compute_time
+run "stroboscopic section" strobe "$SC/driven_pendulum_strobe.ini" --set time.end=300
+plot_case "a stroboscopic section" "$W/strobe.h5" section
+run "damped trajectory" damped "$SC/fig2_6_dop853_precise.ini" --set effects.damping=on --set output.work=auto \
+    --set time.end=5
+plot_case "a damped trajectory (energy balance)" "$W/damped.h5" timeseries phase energy
+run "damped Lyapunov sweep" dlyap "$SC/fig3_6_mle_sweep.ini" --set effects.damping=on --set time.end=5 \
+    --set "initial.gamma=[1, 2]"
+plot_case "a damped Lyapunov sweep (energy change)" "$W/dlyap.h5" lyapunov convergence
 printf 'system = thesis_ivp\n[time]\nend = 2\n' > "$W/ivp.ini"
 run "thesis_ivp" ivp "$W/ivp.ini"
 plot_case "a system without energy" "$W/ivp.h5" timeseries phase
