@@ -532,14 +532,19 @@ struct cl_h5_table;                /* an extendible 2-D dataset written in block
 /* Create a new file at path (truncating). */
 struct cl_h5 *cl_h5_create(const char *path, struct cl_error *e);
 enum cl_status cl_h5_close(struct cl_h5 *h, struct cl_error *e);
+/* Attributes of obj ("/" or a dataset), replacing one of the same name. Strings are
+ * variable-length UTF-8 (h5py reads str): one as a scalar, n as a 1-D array; numbers are scalars. */
 enum cl_status cl_h5_attr_string(struct cl_h5 *h, const char *obj, const char *name,
                                  const char *value, struct cl_error *e);
+enum cl_status cl_h5_attr_strings(struct cl_h5 *h, const char *obj, const char *name, int n,
+                                  const char *const *values, struct cl_error *e);
 enum cl_status cl_h5_attr_double(struct cl_h5 *h, const char *obj, const char *name,
                                  double value, struct cl_error *e);
 enum cl_status cl_h5_attr_long(struct cl_h5 *h, const char *obj, const char *name, long value,
                                struct cl_error *e);
-/* Create dataset name with ncol columns (names and units are stored as attributes). Rows are
- * buffered and written in blocks of block_rows. */
+/* Create dataset name with ncol columns (names and units are stored as the string-array
+ * attributes "columns" and "units", ncol elements each; doc as "description"). Rows are buffered
+ * and written in blocks of block_rows. */
 struct cl_h5_table *cl_h5_table_create(struct cl_h5 *h, const char *name, int ncol,
                                        const char *const *cols, const char *const *units,
                                        const char *doc, size_t block_rows, struct cl_error *e);
@@ -552,7 +557,8 @@ long cl_h5_table_rows(const struct cl_h5_table *t);
 enum cl_status cl_h5_dump(const char *path, const char *dataset, int binary, FILE *out,
                           struct cl_error *e);
 enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e);
-/* Print one root attribute's value. */
+/* Print one attribute's value: "NAME" a root attribute, "/DATASET/NAME" one of a dataset. A
+ * string array is one line, its elements separated by a space, a space inside one printed as '·'. */
 enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out,
                                 struct cl_error *e);
 /* Print a dataset's "columns" attribute (space-separated names) and a newline. */

@@ -3,7 +3,7 @@
 #
 # One dot per recorded crossing. The title names the surface, its direction, the number of points and
 # members, the transient dropped; the subtitle how accurate the points are: method and tolerance, the
-# distance of the points from the surface (max_residual of /bifurcation, read with h5dump) and the
+# distance of the points from the surface (max_residual of /bifurcation) and the
 # largest energy error at the crossings of all members (root attribute max_energy_error).
 #
 #   gnuplot -e "cl='build/chaoslab'; file='out/fig3_10_bifurcation.h5'; out='out/fig3_10.png'" scripts/bifurcation.gp

@@ -22,12 +22,24 @@ nice(x) = isnan(x) ? "n/a" : (x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("1e%d", _
 mname(f) = (_a = attr(f, "method_alias"), _a ne "" ? _a : attr(f, "method"))
 colof(h, name) = (_c = 0, sum [_j = 2:words(h)] (word(h, _j) eq name ? (_c = _j - 1, 0) : 0), _c)
 
+# ---- units ----
+# `chaoslab info` prints a dataset's units as "    units:   U1 U2 ...", one word per column, a
+# space inside a unit written as "·" (the unit "N m s/rad" is the word "N·m·s/rad"). unspace(w)
+# gives the unit back; unitn(u, c) is the unit of column c (1 = the first) of such a line u.
+unspace(w) = (_p = strstrt(w, "·")) ? w[1:_p - 1] . " " . unspace(w[_p + strlen("·"):]) : w
+unitn(u, c) = c > 0 ? unspace(word(u, c + 1)) : ""
+# the units line of dataset d
+dunits(f, d) = system(q(cl) . " info " . q(f) . " 2>/dev/null | awk -v d=" . q(d) . \
+                      " '$1 == d { f = 1 } f && $1 == \"units:\" { print; exit }'")
+
 # ---- /trajectory ----
 header(f) = system(q(cl) . " dump " . q(f) . " /trajectory 2>/dev/null | head -n 1")
-units(f) = system(q(cl) . " info " . q(f) . ' 2>/dev/null | awk ''$1 == "/trajectory" { f = 1 } f && $1 == "units:" { print; exit }''')
+units(f) = dunits(f, "/trajectory")
 src(f) = "< " . q(cl) . " dump " . q(f) . " /trajectory"
-# the time unit of /trajectory (" s"; "" for a dimensionless system; " s" for a file without /trajectory)
-tunit(f) = (_u = word(units(f), 2), _u eq "1" ? "" : _u eq "" ? " s" : " " . _u)
+# the time unit of /trajectory: of its column t, else of its first column (a system whose independent
+# variable has another name); " s", "" for a dimensionless system, " s" for a file without /trajectory
+tunit(f) = (_u = unitof(f, "/trajectory", "t"), _u = _u ne "" ? _u : unitn(units(f), 1), \
+            _u eq "1" ? "" : _u eq "" ? " s" : " " . _u)
 # the step control of a run: "rtol = 1e-10, atol = 1e-10", or "dt = 0.001 s" for fixed steps
 tol(f) = attr(f, "step_mode") eq "fixed" ? sprintf("dt = %g%s", num(attr(f, "dt")), tunit(f)) : \
          sprintf("rtol = %s, atol = %s", nice(num(attr(f, "rtol"))), nice(num(attr(f, "atol"))))
@@ -43,13 +55,12 @@ notstate(w) = (w eq "work" || w eq "energy" || w eq "energy_rel_error" || w eq "
 # a key of the resolved configuration (root attribute "config"), without its unit comment
 cfg(f, k) = system(q(cl) . " info " . q(f) . " --attr config 2>/dev/null | awk -v k=" . q(k) . \
             " 'index($0, k \" = \") == 1 { v = substr($0, length(k) + 4); sub(/ *#.*/, \"\", v); print v; exit }'")
-# an attribute of a dataset (chaoslab info shows root attributes only): h5dump, "" without it
-dattr(f, d, a) = system("h5dump -m %.17g -a " . q(d . "/" . a) . " " . q(f) . " 2>/dev/null | " . \
-                 "awk '/\\(0\\):/ { sub(/^[^:]*: */, \"\"); gsub(/\"/, \"\"); print; exit }'")
+# an attribute of dataset d ("" without it)
+dattr(f, d, a) = attr(f, d . "/" . a)
 dheader(f, d) = system(q(cl) . " dump " . q(f) . " " . d . " 2>/dev/null | head -n 1")
 dsrc(f, d) = "< " . q(cl) . " dump " . q(f) . " " . d
 greek(n) = n eq "gamma" ? "γ" : n eq "theta" ? "θ" : n eq "gamma_dot" ? "dγ/dt" : n eq "theta_dot" ? "dθ/dt" : esc(n)
 # initial.gamma -> γ(0)
 keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)
-unitof(f, d, n) = (_h = dheader(f, d), _u = system(q(cl) . " info " . q(f) . " 2>/dev/null | awk -v d=" . q(d) . \
-                  " '$1 == d { f = 1 } f && $1 == \"units:\" { print; exit }'"), word(_u, colof(_h, n) + 1))
+# the unit of column n of dataset d ("" without such a column)
+unitof(f, d, n) = unitn(dunits(f, d), colof(dheader(f, d), n))

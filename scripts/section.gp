@@ -3,7 +3,7 @@
 #
 # One point per recorded crossing. The title names the initial state gamma(0), the surface and direction,
 # the number of crossings and the time span; the subtitle says how accurate the points are: method and
-# tolerance, how far the points lie from the surface (max_residual of /section, read with h5dump) and the
+# tolerance, how far the points lie from the surface (max_residual of /section) and the
 # largest energy error at the crossings (root attribute max_energy_error).
 #
 #   gnuplot -e "cl='build/chaoslab'; file='out/fig3_8_section_gamma1_4.h5'; out='out/fig3_8.png'" scripts/section.gp

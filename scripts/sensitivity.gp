@@ -95,11 +95,11 @@ set bmargin at screen 0.10
 set format x "%g"
 set xlabel "t (s)" offset 0, 0.3
 # the separation mixes the state's units ("state units"): name them
-sunits = system(q(cl) . " info " . q(file) . " 2>/dev/null | awk '$1 == \"/trajectory\" { f = 1 } f && $1 == \"units:\" { print; exit }'")
+sunits = units(file)
 su = ""
-do for [j = ct + 1:words(h) - 1] { _w = word(h, j + 1); if (_w ne "energy" && _w ne "energy_rel_error" && _w ne "energy_abs_error" && _w ne "work" && _w ne "energy_balance_error" && !strstrt(su, word(sunits, j + 1) . ",")) { su = su . word(sunits, j + 1) . ", " } }
+do for [j = ct + 1:words(h) - 1] { _w = word(h, j + 1); if (_w ne "energy" && _w ne "energy_rel_error" && _w ne "energy_abs_error" && _w ne "work" && _w ne "energy_balance_error" && !strstrt(su, unitn(sunits, j) . ",")) { su = su . unitn(sunits, j) . ", " } }
 su = strlen(su) > 2 ? su[1:strlen(su) - 2] : "state units"
-set ylabel sprintf("|x_i(t) - x_0(t)| (%s)", thru eq "state" ? su : thru)
+set ylabel sprintf("|x_i(t) - x_0(t)| (%s)", thru eq "state units" ? su : thru)
 set logscale y
 set format y "10^{%L}"
 set key bottom right vertical box opaque samplen 2
@@ -113,6 +113,6 @@ do for [i = 1:ns] {
 plot for [i = 1:ns] $S index (i - 1) using 2:3 with lines lw 1.3 lt (i + 1) \
        title sprintf("%s = %s %s vs %s %s, |x_i(0) - x_0(0)| = %s", keyname(key), vstr($SM[i]), kunit, vstr($TM[1]), kunit, sci(isep[i])), \
      (thr > 0 ? thr : NaN) with lines dt 2 lw 1.2 lc rgb "#d62728" \
-       title sprintf("threshold %g (%s): passed at %s", thr, thru eq "state" ? su : thru, ns == 1 ? (isnan(tt[1]) ? "never (before t_{end})" : sprintf("t = %g s (output spacing %g s)", tt[1], dtout)) : "the dotted lines")
+       title sprintf("threshold %g (%s): passed at %s", thr, thru eq "state units" ? su : thru, ns == 1 ? (isnan(tt[1]) ? "never (before t_{end})" : sprintf("t = %g s (output spacing %g s)", tt[1], dtout)) : "the dotted lines")
 unset multiplot
 set output

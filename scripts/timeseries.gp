@@ -27,7 +27,7 @@ if (h eq "") {
 }
 u = units(file)
 tname = word(h, 2)
-tu = word(u, 2)
+tu = unitn(u, 1)
 # the columns to plot: gamma and theta when both exist, else every state column
 cg = colof(h, "gamma"); ct = colof(h, "theta")
 if (cg > 0 && ct > 0) { cols = sprintf("%d %d", cg, ct) } else {
@@ -39,9 +39,9 @@ if (nc == 0) {
     print sprintf("timeseries.gp: %s has no state column", file)
     exit status 1
 }
-yunit = word(u, int(word(cols, 1)) + 1)
+yunit = unitn(u, int(word(cols, 1)))
 same = 1
-do for [j = 1:nc] { if (word(u, int(word(cols, j)) + 1) ne yunit) { same = 0 } }
+do for [j = 1:nc] { if (unitn(u, int(word(cols, j))) ne yunit) { same = 0 } }
 acc = accuracy(file, h)
 # with damping or drive, E changes for real: the accuracy is the energy balance error |E - E0 - W|
 _cb = colof(h, "energy_balance_error")
@@ -69,5 +69,5 @@ set ylabel same ? (cg > 0 && ct > 0 ? sprintf("angle (%s)", yunit) : sprintf("st
 if (exists("tmax")) { set xrange [*:tmax]; set autoscale xfixmin } else { set autoscale xfix }
 lname(c) = (_n = word(h, c + 1), _n eq "gamma" ? "γ" : _n eq "theta" ? "θ" : esc(_n))
 plot for [j = 1:nc] src(file) using 1:(column(int(word(cols, j)))) with lines lw 1.2 lt j \
-     title sprintf("%s(%s) (%s)", lname(int(word(cols, j))), tname, word(u, int(word(cols, j)) + 1))
+     title sprintf("%s(%s) (%s)", lname(int(word(cols, j))), tname, unitn(u, int(word(cols, j))))
 set output

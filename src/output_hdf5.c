@@ -1,8 +1,14 @@
 /* output_hdf5.c - the HDF5 file: extendible 2-D datasets written in blocks (memory does not grow
  * with run length), string and number attributes, and the readers behind `dump` and `info`.
- * Every dataset carries the attributes "columns" and "units" (space-separated, one word per
- * column) and "description". Files use the 1.8 format or later so attributes may exceed 64 KiB
- * (docs/sections.md, "Memory"). */
+ * Every string attribute is a variable-length UTF-8 string (h5py reads str, not bytes), every
+ * number a scalar. Every dataset carries "description" and the 1-D string arrays "columns" and
+ * "units", one element per column. Files use the 1.8 format or later so attributes may exceed
+ * 64 KiB (docs/sections.md, "Memory").
+ *
+ * The readers print a string array on one line, its elements separated by one space and a space
+ * inside an element printed as U+00B7 '·' ("N m s/rad" -> "N·m·s/rad"), so that splitting the
+ * line at blanks gives the elements back (scripts/lib.gp). They read fixed-length and scalar
+ * strings too (files of earlier versions). */
 #include "chaoslab.h"
 
 #include <hdf5.h>
@@ -69,14 +75,64 @@ enum cl_status cl_h5_close(struct cl_h5 *h, struct cl_error *e)
     return st;
 }
 
-enum cl_status cl_h5_attr_string(struct cl_h5 *h, const char *obj, const char *name,
-                                 const char *value, struct cl_error *e)
+/* The type of every string written: variable-length, UTF-8. */
+static hid_t vlstr_type(void)
 {
-    if (H5LTset_attribute_string(h->file, obj, name, value) < 0) {
+    hid_t t = H5Tcopy(H5T_C_S1);
+    if (t >= 0 && (H5Tset_size(t, H5T_VARIABLE) < 0 || H5Tset_cset(t, H5T_CSET_UTF8) < 0)) {
+        H5Tclose(t);
+        t = -1;
+    }
+    return t;
+}
+
+/* Strings as one attribute, replacing one of the same name: n < 0 a scalar (values[0]), else a
+ * 1-D array of n. */
+static enum cl_status attr_strings(struct cl_h5 *h, const char *obj, const char *name, int n,
+                                   const char *const *values, struct cl_error *e)
+{
+    hsize_t dim = n < 0 ? 1 : (hsize_t)n;
+    hid_t o = H5Oopen(h->file, obj, H5P_DEFAULT), t = vlstr_type(), a = -1;
+    hid_t sp = n < 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &dim, NULL);
+    herr_t rc = -1;
+    int ok = 1;
+    for (int i = 0; i < (n < 0 ? 1 : n); i++) {
+        ok &= values[i] != NULL;
+    }
+    if (ok && o >= 0 && t >= 0 && sp >= 0 && (H5Aexists(o, name) <= 0 || H5Adelete(o, name) >= 0) &&
+        (a = H5Acreate2(o, name, t, sp, H5P_DEFAULT, H5P_DEFAULT)) >= 0) {
+        rc = H5Awrite(a, t, values);
+    }
+    if (a >= 0) {
+        H5Aclose(a);
+    }
+    if (sp >= 0) {
+        H5Sclose(sp);
+    }
+    if (t >= 0) {
+        H5Tclose(t);
+    }
+    if (o >= 0) {
+        H5Oclose(o);
+    }
+    if (rc < 0) {
         return cl_error_set(e, CL_ERR_IO, "%s: writing attribute %s%s%s failed", h->path, obj,
                             strcmp(obj, "/") ? "/" : "", name);
     }
     return CL_OK;
+}
+
+enum cl_status cl_h5_attr_string(struct cl_h5 *h, const char *obj, const char *name,
+                                 const char *value, struct cl_error *e)
+{
+    const char *v = value ? value : "";
+    return attr_strings(h, obj, name, -1, &v, e);
+}
+
+enum cl_status cl_h5_attr_strings(struct cl_h5 *h, const char *obj, const char *name, int n,
+                                  const char *const *values, struct cl_error *e)
+{
+    return attr_strings(h, obj, name, n < 0 ? 0 : n, values, e);
 }
 
 /* A number as a true scalar attribute (dataspace H5S_SCALAR: h5py reads a number, not a
@@ -117,21 +173,11 @@ enum cl_status cl_h5_attr_long(struct cl_h5 *h, const char *obj, const char *nam
     return attr_scalar(h, obj, name, H5T_NATIVE_LONG, &value, e);
 }
 
-static void join_words(char *buf, size_t len, int n, const char *const *w)
-{
-    size_t k = 0;
-    buf[0] = '\0';
-    for (int i = 0; i < n && k < len; i++) {
-        k += (size_t)snprintf(buf + k, len - k, "%s%s", i ? " " : "", w[i]);
-    }
-}
-
 struct cl_h5_table *cl_h5_table_create(struct cl_h5 *h, const char *name, int ncol,
                                        const char *const *cols, const char *const *units,
                                        const char *doc, size_t block_rows, struct cl_error *e)
 {
     struct cl_h5_table *t = calloc(1, sizeof *t);
-    char words[2048];
     if (!t || !(t->buf = malloc(block_rows * (size_t)ncol * sizeof *t->buf))) {
         free(t);
         cl_error_set(e, CL_ERR_NOMEM, "out of memory");
@@ -154,12 +200,8 @@ struct cl_h5_table *cl_h5_table_create(struct cl_h5 *h, const char *name, int nc
         free(t);
         return NULL;
     }
-    join_words(words, sizeof words, ncol, cols);
-    if (cl_h5_attr_string(h, name, "columns", words, e) != CL_OK) {
-        goto fail;
-    }
-    join_words(words, sizeof words, ncol, units);
-    if (cl_h5_attr_string(h, name, "units", words, e) != CL_OK ||
+    if (attr_strings(h, name, "columns", ncol, cols, e) != CL_OK ||
+        attr_strings(h, name, "units", ncol, units, e) != CL_OK ||
         cl_h5_attr_string(h, name, "description", doc, e) != CL_OK) {
         goto fail;
     }
@@ -242,25 +284,126 @@ static hid_t open_read(const char *path, struct cl_error *e)
     return file;
 }
 
+static void free_strings(char **v, size_t n)
+{
+    for (size_t i = 0; v && i < n; i++) {
+        free(v[i]);
+    }
+    free(v);
+}
+
+/* The strings of an open string attribute, scalar or 1-D, variable or fixed length: *n of them
+ * into *out (each malloc'ed; free with free_strings), *scalar = 1 for a scalar. Returns 0, or -1
+ * when it is not a string attribute or cannot be read. */
+static int attr_read_strings(hid_t a, char ***out, int *n, int *scalar)
+{
+    hid_t ft = H5Aget_type(a), sp = H5Aget_space(a), mt = -1;
+    hssize_t np = sp >= 0 ? H5Sget_simple_extent_npoints(sp) : -1;
+    char **v = NULL;
+    int rc = -1;
+    *out = NULL;
+    *n = 0;
+    *scalar = sp >= 0 && H5Sget_simple_extent_type(sp) == H5S_SCALAR;
+    if (ft >= 0 && H5Tget_class(ft) == H5T_STRING && np >= 0 && H5Sget_simple_extent_ndims(sp) <= 1 &&
+        (v = calloc((size_t)np + 1, sizeof *v)) != NULL) {
+        if (H5Tis_variable_str(ft) > 0) {
+            char **raw = calloc((size_t)np + 1, sizeof *raw);
+            if (raw && (mt = H5Tcopy(H5T_C_S1)) >= 0 && H5Tset_size(mt, H5T_VARIABLE) >= 0 &&
+                H5Tset_cset(mt, H5Tget_cset(ft)) >= 0 && H5Aread(a, mt, raw) >= 0) {
+                rc = 0;
+                for (hssize_t i = 0; i < np; i++) {
+                    rc |= (v[i] = strdup(raw[i] ? raw[i] : "")) ? 0 : -1;
+                }
+                H5Dvlen_reclaim(mt, sp, H5P_DEFAULT, raw);
+            }
+            free(raw);
+        } else {
+            size_t sz = H5Tget_size(ft);
+            char *raw = malloc((size_t)np * sz + 1);
+            if (raw && H5Aread(a, ft, raw) >= 0) {
+                rc = 0;
+                for (hssize_t i = 0; i < np; i++) {
+                    rc |= (v[i] = strndup(raw + (size_t)i * sz, sz)) ? 0 : -1;
+                }
+            }
+            free(raw);
+        }
+    }
+    if (rc == 0) {
+        *out = v;
+        *n = (int)np;
+    } else {
+        free_strings(v, np > 0 ? (size_t)np : 0);
+    }
+    if (mt >= 0) {
+        H5Tclose(mt);
+    }
+    if (sp >= 0) {
+        H5Sclose(sp);
+    }
+    if (ft >= 0) {
+        H5Tclose(ft);
+    }
+    return rc;
+}
+
+/* Strings as one line (malloc'ed): a scalar as it is; the elements of an array separated by one
+ * space, each space inside an element written as U+00B7 (see the top of the file). */
+static char *strings_line(char *const *v, int n, int scalar)
+{
+    static const char dot[] = "\xc2\xb7";
+    size_t len = 1;
+    for (int i = 0; i < n; i++) {
+        len += 1 + strlen(v[i]) * (sizeof dot - 1);
+    }
+    char *line = malloc(len), *p = line;
+    if (!line) {
+        return NULL;
+    }
+    for (int i = 0; i < n; i++) {
+        if (i) {
+            *p++ = ' ';
+        }
+        for (const char *c = v[i]; *c; c++) {
+            if (*c == ' ' && !scalar) {
+                memcpy(p, dot, sizeof dot - 1);
+                p += sizeof dot - 1;
+            } else {
+                *p++ = *c;
+            }
+        }
+    }
+    *p = '\0';
+    return line;
+}
+
+/* A string attribute of an open attribute as one line (strings_line), or NULL. */
+static char *attr_line(hid_t a)
+{
+    char **v = NULL, *line = NULL;
+    int n = 0, scalar = 0;
+    if (attr_read_strings(a, &v, &n, &scalar) == 0) {
+        line = strings_line(v, n, scalar);
+        free_strings(v, (size_t)n);
+    }
+    return line;
+}
+
+/* The string attribute name of obj as one line into *out (malloc'ed). Returns 0, or -1 when
+ * there is none. */
 static int read_attr_string(hid_t loc, const char *obj, const char *name, char **out)
 {
-    hsize_t dims = 0;
-    H5T_class_t cls;
-    size_t size = 0;
+    *out = NULL;
     if (H5Aexists_by_name(loc, obj, name, H5P_DEFAULT) <= 0) {
         return -1;
     }
-    if (H5LTget_attribute_info(loc, obj, name, &dims, &cls, &size) < 0 || cls != H5T_STRING) {
+    hid_t a = H5Aopen_by_name(loc, obj, name, H5P_DEFAULT, H5P_DEFAULT);
+    if (a < 0) {
         return -1;
     }
-    *out = malloc(size + 1);
-    if (!*out || H5LTget_attribute_string(loc, obj, name, *out) < 0) {
-        free(*out);
-        *out = NULL;
-        return -1;
-    }
-    (*out)[size] = '\0';
-    return 0;
+    *out = attr_line(a);
+    H5Aclose(a);
+    return *out ? 0 : -1;
 }
 
 enum cl_status cl_h5_dump(const char *path, const char *dataset, int binary, FILE *out,
@@ -365,10 +508,8 @@ static herr_t print_attr_cb(hid_t loc, const char *name, const H5A_info_t *info,
     H5T_class_t cls = H5Tget_class(t);
     fprintf(w->out, "    %-24s ", name);
     if (cls == H5T_STRING) {
-        size_t sz = H5Tget_size(t);
-        char *s = malloc(sz + 1);
-        if (s && H5Aread(a, t, s) >= 0) {
-            s[sz] = '\0';
+        char *s = attr_line(a);
+        if (s) {
             if (strchr(s, '\n')) {
                 fputs("|\n", w->out);
                 for (char *l = strtok(s, "\n"); l; l = strtok(NULL, "\n")) {
@@ -495,11 +636,11 @@ enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out, s
         hid_t t = H5Aget_type(a);
         H5T_class_t cls = H5Tget_class(t);
         if (cls == H5T_STRING) {
-            size_t sz = H5Tget_size(t);
-            char *s = malloc(sz + 1);
-            if (s && H5Aread(a, t, s) >= 0) {
-                s[sz] = '\0';
+            char *s = attr_line(a);
+            if (s) {
                 fprintf(out, "%s\n", s);
+            } else {
+                st = cl_error_set(e, CL_ERR_IO, "%s: reading attribute '%s' of %s failed", path, name, obj);
             }
             free(s);
         } else if (cls == H5T_INTEGER) {

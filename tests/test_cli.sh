@@ -236,8 +236,9 @@ grep -q "err <= 1e-12: not measurable (below the reference's own error" "$W/stdo
 # A swept effect parameter keeps its unit in every dataset's first column.
 "$CL" run "$P26" -o "$W/sweepunit.h5" --quiet --set effects.damping=on --set "effects.c1=[0.1, 0.2]" --set time.end=1 \
     > /dev/null 2>&1
-"$CL" info "$W/sweepunit.h5" --attr /trajectory/units 2>/dev/null | grep -q "^N m s/rad s " &&
-    pass "a swept effect parameter (effects.c1) has its unit N m s/rad" ||
+# (info prints a string array on one line, a space inside an element as U+00B7)
+"$CL" info "$W/sweepunit.h5" --attr /trajectory/units 2>/dev/null | grep -q "^N·m·s/rad s " &&
+    pass "a swept effect parameter (effects.c1) has its unit N m s/rad (printed N·m·s/rad)" ||
     fail "swept effect parameter unit: $("$CL" info "$W/sweepunit.h5" --attr /trajectory/units 2>&1)"
 
 # The work W states its sign convention where it is written.

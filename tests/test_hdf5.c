@@ -1,7 +1,10 @@
 /* test_hdf5.c - the HDF5 round trip: what `dump` prints (text, 17 digits) and writes (binary)
- * equals the samples the run computed, bit for bit; the file carries its provenance. */
+ * equals the samples the run computed, bit for bit; the file carries its provenance; every file
+ * is readable by other programs as h5check.h describes (strings UTF-8 and variable length,
+ * numbers scalars, one unit per column), for every dataset a run can write. */
 #include "chaoslab.h"
 #include "check.h"
+#include "h5check.h"
 
 #include <hdf5.h>
 #include <hdf5_hl.h>
@@ -25,6 +28,75 @@ static void on_sample(const double *row, int ncol, void *user)
     memcpy(c->rows + c->n * ncol, row, (size_t)ncol * sizeof *row);
     c->ncol = ncol;
     c->n++;
+}
+
+/* Run text (a scene) into DIR/NAME.h5 with the library; 0 when it ran (or stopped part-way
+ * with an incomplete file when incomplete is set). */
+static int run_text(const char *dir, const char *name, const char *text, int incomplete, char *out, size_t len)
+{
+    struct cl_scene sc;
+    struct cl_error e = {CL_OK, ""};
+    struct cl_run_result r;
+    snprintf(out, len, "%s/%s.h5", dir, name);
+    if (!check_true(cl_scene_load_text(&sc, name, text, strlen(text), NULL, 0, &e) == CL_OK, "%s loads (%s)", name, e.msg)) {
+        return -1;
+    }
+    struct cl_run_opts o = {.out_path = out, .repeats = 1, .threads = 1};
+    enum cl_status st = cl_run_scene(&sc, &o, &r, &e);
+    cl_scene_free(&sc);
+    if (incomplete) {
+        snprintf(out, len, "%s/%s.incomplete.h5", dir, name);
+        return check_true(st != CL_OK && access(out, F_OK) == 0, "%s stops part-way into %s (%s)", name, out, e.msg) ? 0 : -1;
+    }
+    return check_true(st == CL_OK, "%s runs (%s)", name, e.msg) ? 0 : -1;
+}
+
+/* Every dataset a run writes (one scene asks for all seven), a sweep over an effect parameter
+ * whose unit has spaces, and a file kept after a failure: strings, scalars, one unit per column. */
+static void test_every_dataset(const char *dir)
+{
+    const char *all = "[initial]\ngamma = [1.4, 1.4001]\n[time]\nend = 20\n[section]\nsurface = gamma = 0\n"
+                      "[bifurcation]\nsurface = theta_dot = 0\nrecord = gamma_dot\n[sensitivity]\nthreshold = 1e-3\n"
+                      "[lyapunov]\nexponents = 2\n[effects]\ndamping = on\nc1 = 0.01\n[output]\ntrajectory = on\n";
+    const char *unit = "[initial]\ngamma = 1.82\n[effects]\ndamping = on\nc1 = [0.1, 0.2]\n[time]\nend = 1\nsamples = 11\n";
+    const char *budget = "[integrator]\nmax_steps = 50\n[time]\nend = 40\n";
+    char out[512];
+    if (run_text(dir, "all", all, 0, out, sizeof out) == 0) {
+        check_true(h5check_file(out, "all analyses") == 7, "all analyses: 7 datasets checked");
+        unlink(out);
+    }
+    if (run_text(dir, "unit", unit, 0, out, sizeof out) == 0) {
+        h5check_file(out, "swept c1");
+        hid_t fh = H5Fopen(out, H5F_ACC_RDONLY, H5P_DEFAULT);
+        char **u = NULL, **c = NULL;
+        int nu = 0, nc = 0;
+        int ok = fh >= 0 && h5check_read(fh, "/trajectory", "units", 1, &u, &nu) &&
+                 h5check_read(fh, "/trajectory", "columns", 1, &c, &nc);
+        check_true(ok && nu == nc && nu > 1 && strcmp(c[0], "effects.c1") == 0 && strcmp(u[0], "N m s/rad") == 0 && strcmp(u[1], "s") == 0,
+                   "swept c1: column 0 %s has the one unit '%s' (then '%s')", nc ? c[0] : "?", nu ? u[0] : "?",
+                   nu > 1 ? u[1] : "?");
+        h5check_free(u, nu);
+        h5check_free(c, nc);
+        if (fh >= 0) {
+            H5Fclose(fh);
+        }
+        /* info prints the units one word per column (a space inside a unit as U+00B7) */
+        char *buf = NULL;
+        size_t len = 0;
+        struct cl_error e = {CL_OK, ""};
+        FILE *mem = open_memstream(&buf, &len);
+        check_true(cl_h5_info(out, mem, &e) == CL_OK, "info of %s (%s)", out, e.msg);
+        fclose(mem);
+        check_true(buf && strstr(buf, "\n    columns: effects.c1 t gamma gamma_dot theta theta_dot energy energy_rel_error\n"
+                                      "    units:   N\xc2\xb7m\xc2\xb7s/rad s rad rad/s rad rad/s J 1\n"),
+                   "info: one unit word per column, N m s/rad printed N\xc2\xb7m\xc2\xb7s/rad");
+        free(buf);
+        unlink(out);
+    }
+    if (run_text(dir, "budget", budget, 1, out, sizeof out) == 0) {
+        h5check_file(out, "incomplete");
+        unlink(out);
+    }
 }
 
 int main(void)
@@ -117,14 +189,13 @@ int main(void)
     char s[4096] = "";
     long nfe = 0, complete = 0;
     double rtol = 0;
-    check_true(H5LTget_attribute_string(fh, "/", "scene_text", s) >= 0 && strcmp(s, text) == 0, "root attribute scene_text is the scene file's text");
-    s[0] = '\0';
-    check_true(H5LTget_attribute_string(fh, "/", "method", s) >= 0 && strcmp(s, "ARKODE_DORMAND_PRINCE_7_4_5") == 0, "method attribute names the SUNDIALS table (%s)", s);
+    check_true(h5check_string(fh, "/", "scene_text", s, sizeof s) && strcmp(s, text) == 0, "root attribute scene_text is the scene file's text");
+    check_true(h5check_string(fh, "/", "method", s, sizeof s) && strcmp(s, "ARKODE_DORMAND_PRINCE_7_4_5") == 0, "method attribute names the SUNDIALS table (%s)", s);
     check_true(H5LTget_attribute_long(fh, "/", "rhs_evals", &nfe) >= 0 && nfe == r.stats.rhs_evals && nfe > 0, "rhs_evals attribute = the run's counter (%ld)", nfe);
     check_true(H5LTget_attribute_double(fh, "/", "rtol", &rtol) >= 0 && rtol == 1e-9, "rtol attribute = 1e-9");
     check_true(H5LTget_attribute_long(fh, "/", "complete", &complete) >= 0 && complete == 1, "file marked complete");
     static char cfg[16384];
-    check_true(H5LTget_attribute_string(fh, "/", "config", cfg) >= 0 && strstr(cfg, "initial.theta = 2.3561944901923448") != NULL && strstr(cfg, "effects.c1 = 0.050000000000000003"),
+    check_true(h5check_string(fh, "/", "config", cfg, sizeof cfg) && strstr(cfg, "initial.theta = 2.3561944901923448") != NULL && strstr(cfg, "effects.c1 = 0.050000000000000003"),
                "config attribute holds every resolved key (theta = 3*pi/4 evaluated)");
     /* numbers are true scalars (h5py reads a number, not a 1-element array) */
     const char *nums[] = {"rtol", "rhs_evals", "complete", "wall_time", "energy_initial"};
@@ -139,6 +210,7 @@ int main(void)
         }
     }
     H5Fclose(fh);
+    check_true(h5check_file(out, "round trip") == 1, "round trip: the file has one dataset");
 
     /* the temporary file is gone */
     char tmp[300];
@@ -146,8 +218,9 @@ int main(void)
     check_true(access(tmp, F_OK) != 0, "no temporary file left behind");
     unlink(out);
     unlink(scene);
-    rmdir(dir);
     free(cap.rows);
     cl_scene_free(&sc);
+    test_every_dataset(dir);
+    rmdir(dir);
     return check_summary();
 }
