@@ -657,6 +657,8 @@ enum cl_status cl_run_integrate(struct cl_model *m, const struct cl_method *meth
 struct cl_precision_opts {
     int nruns;                                 /* configurations */
     const struct cl_method *methods[CL_PRECISION_MAX];
+    const char *names[CL_PRECISION_MAX];       /* each run's method as requested (name or alias; not
+                                                  owned); NULL: the method's name */
     double values[CL_PRECISION_MAX];           /* tolerance (rtol = atol), or dt when fixed */
     int fixed[CL_PRECISION_MAX];               /* 1: values[] is a fixed step */
     int repeats;                               /* timed repeats, interleaved (default 5) */
@@ -669,6 +671,7 @@ struct cl_precision_opts {
 
 struct cl_precision_run {
     const struct cl_method *method;
+    char name[64];              /* the method as requested: its name or alias */
     double tol;                 /* rtol = atol, or dt */
     int fixed;
     int failed;                 /* 1: the run failed (why) */
@@ -701,7 +704,9 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
 /* Whether path can be written (not a directory, in a writable directory), before any work. */
 enum cl_status cl_output_check(const char *path, struct cl_error *e);
 
-/* Write /precision (temporary file, renamed into place). */
+/* Write /precision (temporary file, renamed into place): one row per run that did not fail; its
+ * attribute "methods" lists the runs' methods as requested, each once, in the order of the runs,
+ * and column method_index is the row's method in that list (0-based). */
 enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, const struct cl_precision *p,
                                   struct cl_error *e);
 

@@ -135,7 +135,8 @@ def method_aliases(cl):
 
 
 def display_names(cl, names):
-    """The study's method names (attribute method_names) as displayed: the alias where there is one."""
+    """The study's methods (attribute methods of /precision, as requested: names or aliases) as
+    displayed: the alias where there is one."""
     alias = method_aliases(cl)
     return [alias[n] if alias.get(n, "-") != "-" else n for n in names.split()]
 
@@ -335,7 +336,7 @@ def report_ch2(rep, a):
 # ==== precision: Fig 2.8 as a work-precision study ===============================================
 
 def precision_rows(rep, h5):
-    names = display_names(rep.cl, h5.attr("/precision/method_names"))
+    names = display_names(rep.cl, h5.attr("/precision/methods"))
     rows = h5.table("/precision")
     for r in rows:
         r["name"] = names[int(r["method_index"])]
@@ -469,7 +470,7 @@ def report_goal(rep, a):
     for spec in a.study:
         name, scene, tols, reps = spec.split(":")
         h = rep.h5("goal_%s.h5" % name)
-        names = h.attr("/precision/method_names").split()
+        names = h.attr("/precision/methods").split()
         rows = h.table("/precision")
         runs = [dict(grp=names[int(r["method_index"])], meth=names[int(r["method_index"])], tl=r["tol_or_dt"],
                      w1=r["wall"] * 1e3, e=r["err_max"], res=r["resolved"]) for r in rows]

@@ -29,8 +29,9 @@
 # legend, default "scipy "), extra_note (optional: a line under the title describing the extra runs).
 #
 #   gnuplot -e "cl='build/chaoslab'; file='study.h5'; extra='scipy.txt'; out='study.png'" scripts/precision.gp
-# Data are read through `chaoslab dump FILE /precision`, the attributes of /precision (method_names,
-# reference_error, horizon, rhs_ns, repeats) through `chaoslab info FILE --attr /precision/NAME`.
+# Data are read through `chaoslab dump FILE /precision`, the attributes of /precision (methods: the
+# study's methods as requested, which column method_index indexes from 0; reference_error, horizon,
+# rhs_ns, repeats) through `chaoslab info FILE --attr /precision/NAME`.
 
 if (!exists("cl")) cl = "chaoslab"
 if (!exists("file")) {
@@ -49,8 +50,8 @@ load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
 # a tolerance as a power of ten (10^{-8}) where it is one, a step as "dt = 0.01"
 pow10(x) = x > 0 && abs(_m(x) - 1) < 1e-9 ? sprintf("10^{%d}", _e(x)) : sprintf("%g", x)
 tolstr(x, fx) = fx ? sprintf("dt %g", x) : pow10(x)
-# alias and order of a method from `chaoslab list` (the table's name, alias, engine, order columns)
-listcol(name, c) = system(q(cl) . " list 2>/dev/null | awk '$1 == \"" . name . "\" && $7 ~ /^(fixed|both|adaptive)$/ { print $" . c . "; exit }'")
+# alias and order of a method, by name or alias, from `chaoslab list` (its name, alias, engine, order columns)
+listcol(name, c) = system(q(cl) . " list 2>/dev/null | awk '($1 == \"" . name . "\" || $2 == \"" . name . "\") && $7 ~ /^(fixed|both|adaptive)$/ { print $" . c . "; exit }'")
 fmtms(x) = x >= 100 ? sprintf("%.0f ms", x) : x >= 10 ? sprintf("%.1f ms", x) : sprintf("%.2f ms", x)
 
 # ---- the study: /precision and its attributes ----
@@ -66,7 +67,7 @@ if (hdr[1:strlen(want)] ne want) {
     print sprintf("precision.gp: unexpected columns in /precision of %s:\n  %s\n  expected\n  %s", file, hdr, want)
     exit status 1
 }
-names   = attr(file, "/precision/method_names")
+names   = attr(file, "/precision/methods")
 ref_err = num(attr(file, "/precision/reference_error"))
 horizon = num(attr(file, "/precision/horizon"))
 rhs_ns  = num(attr(file, "/precision/rhs_ns"))

@@ -49,8 +49,8 @@ static int split_list(const char *arg, char parts[][64], int max)
 }
 
 /* The study's table, the reference's own error and the cheapest method per error target. */
-static void print_study(const struct cl_scene *sc, const struct cl_precision *res, const char *const *typed,
-                        const char *scene, const char *path)
+static void print_study(const struct cl_scene *sc, const struct cl_precision *res, const char *scene,
+                        const char *path)
 {
     int pinned_any = 0;
     printf("%s precision: %s, t = %g .. %g s, %ld output times, %d repeats (interleaved)\n", cl_cli_prog, scene, sc->t_start,
@@ -69,13 +69,13 @@ static void print_study(const struct cl_scene *sc, const struct cl_precision *re
     for (int j = 0; j < res->nruns; j++) {
         const struct cl_precision_run *r = &res->runs[j];
         if (r->failed) {
-            printf("  %-30s %-9.1e failed: %.80s\n", typed[j], r->tol, r->why);
+            printf("  %-30s %-9.1e failed: %.80s\n", r->name, r->tol, r->why);
             continue;
         }
         /* about one step per output interval: the outputs, not the tolerance, set the steps */
         int pinned = (double)r->stats.steps <= 1.05 * (double)(sc->samples - 1);
         pinned_any |= pinned;
-        printf("  %-30s %-9.1e %10.3f %10.3f %9ld %7ld%s %9ld %9.2e%s %10.2e %9.2e", typed[j], r->tol,
+        printf("  %-30s %-9.1e %10.3f %10.3f %9ld %7ld%s %9ld %9.2e%s %10.2e %9.2e", r->name, r->tol,
                r->wall * 1e3, r->floor * 1e3, r->stats.rhs_evals, r->stats.steps, pinned ? "=" : " ", r->stats.failed,
                r->err_max, r->resolved ? " " : "*", r->err_end, r->max_de);
         if (sc->has_section) {
@@ -101,7 +101,7 @@ static void print_study(const struct cl_scene *sc, const struct cl_precision *re
             }
         }
         if (best >= 0) {
-            printf("    err <= 1e-%02d: %-30s at %-8.1e %8.3f ms\n", d, typed[best], res->runs[best].tol,
+            printf("    err <= 1e-%02d: %-30s at %-8.1e %8.3f ms\n", d, res->runs[best].name, res->runs[best].tol,
                    res->runs[best].wall * 1e3);
         } else if (target < res->ref_error) {
             printf("    err <= 1e-%02d: not measurable (below the reference's own error %.2e)\n", d, res->ref_error);
@@ -178,7 +178,6 @@ int cl_cli_precision(int argc, char **argv)
     tlist = tlist ? tlist : sc->prec_tols;
     dlist = dlist ? dlist : sc->prec_dts;
     repeats = repeats ? repeats : (int)sc->prec_repeats;
-    const char *typed[CL_PRECISION_MAX] = {0};
     char ms[32][64], ts[32][64], ds[32][64];
     int nm = split_list(mlist, ms, 32), nt = split_list(tlist, ts, 32), nd = split_list(dlist, ds, 32);
     for (int i = 0; i < nm; i++) {
@@ -205,7 +204,7 @@ int cl_cli_precision(int argc, char **argv)
                 free(res);
                 return 2;
             }
-            typed[po->nruns] = ms[i]; /* as the user wrote it: name or alias */
+            po->names[po->nruns] = ms[i]; /* as the user wrote it: name or alias */
             po->methods[po->nruns] = me;
             po->values[po->nruns] = v;
             po->fixed[po->nruns++] = fixed;
@@ -239,7 +238,7 @@ int cl_cli_precision(int argc, char **argv)
         free(res);
         return cl_cli_fail(&e);
     }
-    print_study(sc, res, typed, scene, path);
+    print_study(sc, res, scene, path);
     cl_scene_free(sc);
     free(sc);
     free(po);

@@ -226,6 +226,7 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
             double tol = po->values[j];
             int fixed = po->fixed[j];
             p->method = me;
+            snprintf(p->name, sizeof p->name, "%s", po->names[j] ? po->names[j] : me->name);
             p->tol = tol;
             p->fixed = fixed;
             struct cl_error e2 = {CL_OK, ""};
@@ -295,29 +296,35 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
                                  "floor", "resolved", "section_err", "section_points", "section_missed"};
     static const char *units[] = {"1", "1 or s", "1", "s", "s", "s", "1", "1", "1", "state units", "state units",
                                   "1", "s", "1", "s and state units", "1", "1"};
-    char names[4096] = "";
-    size_t nn = 0;
+    /* the methods as requested, each once in the order of the runs: what method_index indexes */
+    const char *methods[CL_PRECISION_MAX];
+    int nmethods = 0, index[CL_PRECISION_MAX];
+    for (int j = 0; j < p->nruns; j++) {
+        int k = 0;
+        while (k < nmethods && strcmp(methods[k], p->runs[j].name) != 0) {
+            k++;
+        }
+        if (k == nmethods) {
+            methods[nmethods++] = p->runs[j].name;
+        }
+        index[j] = k;
+    }
     struct cl_output out;
     if (cl_output_open(&out, path, NULL, 0, e) != CL_OK) {
         return e->code;
     }
     struct cl_h5 *h = out.h;
     struct cl_h5_table *t = cl_h5_table_create(h, "/precision", 17, cols, units,
-                                               "one row per method and tolerance (or fixed step): cost and measured error",
+                                               "one row per method and tolerance (or fixed step): cost and measured error; "
+                                               "method_index: the row's method in the attribute methods (0 = the first)",
                                                256, e);
     enum cl_status st = t ? CL_OK : e->code;
     for (int j = 0; st == CL_OK && j < p->nruns; j++) {
         const struct cl_precision_run *r = &p->runs[j];
-        int idx = -1;
-        for (int i = 0; cl_methods[i].name; i++) {
-            if (&cl_methods[i] == r->method) {
-                idx = i;
-            }
-        }
         if (r->failed) {
             continue;
         }
-        double row[17] = {idx, r->tol, r->fixed, r->wall, r->wall_min, r->wall_max, (double)r->stats.rhs_evals,
+        double row[17] = {index[j], r->tol, r->fixed, r->wall, r->wall_min, r->wall_max, (double)r->stats.rhs_evals,
                           (double)r->stats.steps, (double)r->stats.failed, r->err_end, r->err_max,
                           isnan(r->max_de) ? 0.0 : r->max_de, r->floor, r->resolved, r->sect_err, (double)r->sect_count,
                           (double)r->sect_missed};
@@ -327,11 +334,8 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
         enum cl_status c = cl_h5_table_close(t, st == CL_OK ? e : NULL);
         st = st == CL_OK ? c : st;
     }
-    for (int i = 0; cl_methods[i].name && nn < sizeof names; i++) {
-        nn += (size_t)snprintf(names + nn, sizeof names - nn, "%s%s", i ? " " : "", cl_methods[i].name);
-    }
     if (st == CL_OK) {
-        if (cl_h5_attr_string(h, "/precision", "method_names", names, e) != CL_OK ||
+        if (cl_h5_attr_strings(h, "/precision", "methods", nmethods, methods, e) != CL_OK ||
             cl_h5_attr_double(h, "/precision", "reference_error", p->ref_error, e) != CL_OK ||
             cl_h5_attr_double(h, "/precision", "reference_section_error", p->ref_sect_error, e) != CL_OK ||
             cl_h5_attr_string(h, "/precision", "section_err",

@@ -226,6 +226,12 @@ grep -Eq "^  vern98 +1.0e-04 .* 10[0-4][0-9]= " "$W/stdout" && grep -q "steps ar
     pass "precision: vern98 at 1e-4 is marked as pinned to the outputs" || fail "precision pinned marker: $(cat "$W/stdout")"
 grep -Eq "^  rk45 +1.0e-04" "$W/stdout" && ! grep -q "ARKODE_DORMAND_PRINCE" "$W/stdout" &&
     pass "precision: methods named as typed (rk45)" || fail "precision: method names"
+# the file names them as typed too, and method_index counts in that list: rows 0 0 1 1
+pm=$("$CL" info "$W/p.h5" --attr /precision/methods 2>&1)
+pi=$("$CL" dump "$W/p.h5" /precision 2>&1 | awk '!/^#/ { printf "%s%s", n++ ? " " : "", $1 }')
+[ "$pm" = "vern98 rk45" ] && [ "$pi" = "0 0 1 1" ] &&
+    pass "precision: /precision/methods = '$pm' (as typed), method_index = $pi" ||
+    fail "precision: /precision/methods = '$pm', method_index = '$pi' (want 'vern98 rk45', '0 0 1 1')"
 # vern98 at 1e-13 is below the reference's own error (unresolved) and cheaper than rk45 at 1e-13: it
 # must not be named for 1e-11
 grep -Eq "err <= 1e-11: rk45 +at 1.0e-13" "$W/stdout" && pass "precision: an unresolved row claims no target" ||

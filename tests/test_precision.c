@@ -3,8 +3,12 @@
  * GSL rk8pd and ARKODE DOP853 agree. */
 #include "chaoslab.h"
 #include "check.h"
+#include "h5check.h"
 
+#include <hdf5.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 /* A study of the scene text: every method in names (NULL-terminated) at every tolerance, one
  * repeat, reference at 1e-13, horizon at 1e-9 agreement. Returns 0, or -1 after a failed check. */
@@ -148,11 +152,83 @@ static void test_section_matching(void)
     cl_scene_free(&sc);
 }
 
+/* The written file: /precision's attribute methods lists the methods as requested (an alias as
+ * the alias, one method typed two ways twice), column method_index indexes it from 0, so
+ * methods[method_index[i]] is the method requested for row i; strings and units as h5check.h says. */
+static void test_written_file(void)
+{
+    static const char *typed[] = {"rk8pd", "ARKODE_DORMAND_PRINCE_7_4_5", "rk45", "rk4"};
+    const double tols[2] = {1e-6, 1e-8}, dt = 0.01;
+    static struct cl_precision_opts po;
+    static struct cl_precision res;
+    struct cl_scene sc;
+    struct cl_error e = {CL_OK, ""};
+    char dir[] = "/tmp/cl_test_precision_XXXXXX", path[256];
+    if (!mkdtemp(dir) || cl_scene_load_text(&sc, "file.ini", fig26, strlen(fig26), NULL, 0, &e) != CL_OK) {
+        check_true(0, "written file: scene and directory (%s)", e.msg);
+        return;
+    }
+    snprintf(path, sizeof path, "%s/study.h5", dir);
+    memset(&po, 0, sizeof po);
+    for (int i = 0; i < 4; i++) {
+        const struct cl_method *m = cl_registry_method(typed[i]);
+        int fixed = !cl_method_can(m, CL_CAP_EMBEDDED);
+        for (int j = 0; j < (fixed ? 1 : 2); j++) {
+            po.methods[po.nruns] = m;
+            po.names[po.nruns] = typed[i];
+            po.fixed[po.nruns] = fixed;
+            po.values[po.nruns++] = fixed ? dt : tols[j];
+        }
+    }
+    po.repeats = 1;
+    po.ref_tol = 1e-13;
+    po.ref_agree = 1e-9;
+    if (!check_true(cl_precision_study(&sc, &po, &res, &e) == CL_OK && cl_precision_write(path, &sc, &res, &e) == CL_OK,
+                    "written file: study of %d runs written to %s (%s)", po.nruns, path, e.msg)) {
+        cl_scene_free(&sc);
+        return;
+    }
+    h5check_file(path, "precision file");
+    hid_t fh = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t ds = fh >= 0 ? H5Dopen2(fh, "/precision", H5P_DEFAULT) : -1, sp = ds >= 0 ? H5Dget_space(ds) : -1;
+    hsize_t dims[2] = {0, 0};
+    char **methods = NULL;
+    int nm = 0;
+    int ok = sp >= 0 && H5Sget_simple_extent_dims(sp, dims, NULL) == 2 && dims[1] == 17 &&
+             h5check_read(fh, "/precision", "methods", 1, &methods, &nm);
+    double *rows = ok ? malloc(dims[0] * dims[1] * sizeof *rows) : NULL;
+    ok = ok && rows && H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows) >= 0;
+    check_true(ok && nm == 4 && (long)dims[0] == po.nruns, "written file: %d rows (want %d), methods has %d names (want 4)",
+               ok ? (int)dims[0] : -1, po.nruns, nm);
+    for (int i = 0; ok && nm == 4 && i < po.nruns && i < (int)dims[0]; i++) {
+        double mi = rows[i * 17];
+        int k = (int)mi;
+        check_true(mi == k && k >= 0 && k < nm && strcmp(methods[k], po.names[i]) == 0 && rows[i * 17 + 1] == po.values[i],
+                   "row %d: methods[method_index = %g] = %s, requested %s at %g", i, mi, k >= 0 && k < nm ? methods[k] : "?",
+                   po.names[i], po.values[i]);
+    }
+    free(rows);
+    h5check_free(methods, nm);
+    if (sp >= 0) {
+        H5Sclose(sp);
+    }
+    if (ds >= 0) {
+        H5Dclose(ds);
+    }
+    if (fh >= 0) {
+        H5Fclose(fh);
+    }
+    unlink(path);
+    rmdir(dir);
+    cl_scene_free(&sc);
+}
+
 int main(void)
 {
     test_rates();
     test_chaotic_horizon();
     test_gsl_agrees();
     test_section_matching();
+    test_written_file();
     return check_summary();
 }
