@@ -40,6 +40,12 @@ add_executable(test_sweep test_sweep.c)
 target_link_libraries(test_sweep PRIVATE chaoslab_core)
 add_test(NAME test_sweep COMMAND test_sweep)
 
+# The README's Python example (h5py + numpy) runs on a fresh result, and h5py reads every attribute
+# as str or a scalar number, one unit per column. Fails (does not skip) without h5py.
+add_test(NAME test_readme_python COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_readme_python.py
+         $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}/README.md)
+set_tests_properties(test_readme_python PROPERTIES LABELS docs TIMEOUT 300)
+
 # Every generated number in README.md and docs/*.md is what its command prints today (timing
 # blocks excepted; scripts/readme-numbers rewrites them). Uses the release build in build/.
 if(NOT CL_SANITIZE)
