@@ -246,6 +246,11 @@ grep -q "err <= 1e-12: not measurable (below the reference's own error" "$W/stdo
 "$CL" info "$W/sweepunit.h5" --attr /trajectory/units 2>/dev/null | grep -q "^N·m·s/rad s " &&
     pass "a swept effect parameter (effects.c1) has its unit N m s/rad (printed N·m·s/rad)" ||
     fail "swept effect parameter unit: $("$CL" info "$W/sweepunit.h5" --attr /trajectory/units 2>&1)"
+# scripts/lib.gp reads that line back: one unit per column, its spaces restored (the axis labels)
+lg=$(gnuplot -e "cl='$CL'; f='$W/sweepunit.h5'; load '$SRC/../scripts/lib.gp'" \
+     -e "print unitof(f, '/trajectory', 'effects.c1') . '|' . unitof(f, '/trajectory', 'theta_dot') . '|' . tunit(f)" 2>&1)
+[ "$lg" = "N m s/rad|rad/s| s" ] && pass "lib.gp: unitof gives 'N m s/rad' and 'rad/s', tunit ' s' on the sweep" ||
+    fail "lib.gp on the sweep over effects.c1: unitof|unitof|tunit = '$lg' (want 'N m s/rad|rad/s| s')"
 
 # The work W states its sign convention where it is written.
 "$CL" run "$P26" -o "$W/work.h5" --quiet --set effects.damping=on --set output.work=on > /dev/null 2>&1
