@@ -135,7 +135,8 @@ def main():
             with h5py.File(run, "r") as f:
                 cols, units = list(f["trajectory"].attrs["columns"]), list(f["trajectory"].attrs["units"])
                 method = f.attrs["method"]
-            check(out.startswith(method + ":") and "max |dE/E0|" in out,
+            check(isinstance(method, str), "h5py reads the root attribute method as a str (%r)" % (method,))
+            check(out.startswith("%s:" % method) and "max |dE/E0|" in out,
                   "the example names the method (%s) and the energy error" % method)
             check(all("%s [%s]" % (c, u) in out for c, u in zip(cols, units)),
                   "the example prints every column with its unit (%d)" % len(cols))
