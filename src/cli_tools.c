@@ -28,7 +28,9 @@ static void help_info(void)
            "Shows the datasets (shape, columns, units) and the root attributes: the scene text,\n"
            "the resolved configuration, method, tolerances, counters, wall time, versions.\n"
            "--attr NAME prints only that root attribute's value (for scripts); --attr /DATASET/NAME\n"
-           "one of a dataset's attributes (e.g. /section/max_residual).\n");
+           "one of a dataset's attributes (e.g. /section/max_residual). A string array (columns,\n"
+           "units, /precision/methods) is one line, one word per element: a space inside an element\n"
+           "is printed as \xc2\xb7 (the unit \"N m s/rad\" as N\xc2\xb7m\xc2\xb7s/rad).\n");
 }
 
 static void help_plot(void)
