@@ -541,14 +541,19 @@ struct cl_h5_table;                /* an extendible 2-D dataset written in block
 /* Create a new file at path (truncating). */
 struct cl_h5 *cl_h5_create(const char *path, struct cl_error *e);
 enum cl_status cl_h5_close(struct cl_h5 *h, struct cl_error *e);
+/* Attributes of obj ("/" or a dataset), replacing one of the same name. Strings are
+ * variable-length UTF-8 (h5py reads str): one as a scalar, n as a 1-D array; numbers are scalars. */
 enum cl_status cl_h5_attr_string(struct cl_h5 *h, const char *obj, const char *name,
                                  const char *value, struct cl_error *e);
+enum cl_status cl_h5_attr_strings(struct cl_h5 *h, const char *obj, const char *name, int n,
+                                  const char *const *values, struct cl_error *e);
 enum cl_status cl_h5_attr_double(struct cl_h5 *h, const char *obj, const char *name,
                                  double value, struct cl_error *e);
 enum cl_status cl_h5_attr_long(struct cl_h5 *h, const char *obj, const char *name, long value,
                                struct cl_error *e);
-/* Create dataset name with ncol columns (names and units are stored as attributes). Rows are
- * buffered and written in blocks of block_rows. */
+/* Create dataset name with ncol columns (names and units are stored as the string-array
+ * attributes "columns" and "units", ncol elements each; doc as "description"). Rows are buffered
+ * and written in blocks of block_rows. */
 struct cl_h5_table *cl_h5_table_create(struct cl_h5 *h, const char *name, int ncol,
                                        const char *const *cols, const char *const *units,
                                        const char *doc, size_t block_rows, struct cl_error *e);
@@ -561,7 +566,8 @@ long cl_h5_table_rows(const struct cl_h5_table *t);
 enum cl_status cl_h5_dump(const char *path, const char *dataset, int binary, FILE *out,
                           struct cl_error *e);
 enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e);
-/* Print one root attribute's value. */
+/* Print one attribute's value: "NAME" a root attribute, "/DATASET/NAME" one of a dataset. A
+ * string array is one line, its elements separated by a space, a space inside one printed as '·'. */
 enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out,
                                 struct cl_error *e);
 /* Print a dataset's "columns" attribute (space-separated names) and a newline. */
@@ -660,6 +666,8 @@ enum cl_status cl_run_integrate(struct cl_model *m, const struct cl_method *meth
 struct cl_precision_opts {
     int nruns;                                 /* configurations */
     const struct cl_method *methods[CL_PRECISION_MAX];
+    const char *names[CL_PRECISION_MAX];       /* each run's method as requested (name or alias; not
+                                                  owned); NULL: the method's name */
     double values[CL_PRECISION_MAX];           /* tolerance (rtol = atol), or dt when fixed */
     int fixed[CL_PRECISION_MAX];               /* 1: values[] is a fixed step */
     int repeats;                               /* timed repeats, interleaved (default 5) */
@@ -672,6 +680,7 @@ struct cl_precision_opts {
 
 struct cl_precision_run {
     const struct cl_method *method;
+    char name[64];              /* the method as requested: its name or alias */
     double tol;                 /* rtol = atol, or dt */
     int fixed;
     int failed;                 /* 1: the run failed (why) */
@@ -705,7 +714,9 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
 /* Whether path can be written (not a directory, in a writable directory), before any work. */
 enum cl_status cl_output_check(const char *path, struct cl_error *e);
 
-/* Write /precision (temporary file, renamed into place). */
+/* Write /precision (temporary file, renamed into place): one row per run that did not fail; its
+ * attribute "methods" lists the runs' methods as requested, each once, in the order of the runs,
+ * and column method_index is the row's method in that list (0-based). */
 enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, const struct cl_precision *p,
                                   struct cl_error *e);
 

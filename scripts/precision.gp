@@ -29,8 +29,9 @@
 # legend, default "scipy "), extra_note (optional: a line under the title describing the extra runs).
 #
 #   gnuplot -e "cl='build/chaoslab'; file='study.h5'; extra='scipy.txt'; out='study.png'" scripts/precision.gp
-# Data are read through `chaoslab dump FILE /precision`, the attributes of /precision (method_names,
-# reference_error, horizon, rhs_ns, repeats) through `chaoslab info FILE --attr /precision/NAME`.
+# Data are read through `chaoslab dump FILE /precision`, the attributes of /precision (methods: the
+# study's methods as requested, which column method_index indexes from 0; reference_error, horizon,
+# rhs_ns, repeats) through `chaoslab info FILE --attr /precision/NAME`.
 
 if (!exists("cl")) cl = "chaoslab"
 if (!exists("file")) {
@@ -64,7 +65,7 @@ if (hdr[1:strlen(want)] ne want) {
     print sprintf("precision.gp: unexpected columns in /precision of %s:\n  %s\n  expected\n  %s", file, hdr, want)
     exit status 1
 }
-names   = attr(file, "/precision/method_names")
+names   = attr(file, "/precision/methods")
 ref_err = num(attr(file, "/precision/reference_error"))
 horizon = num(attr(file, "/precision/horizon"))
 rhs_ns  = num(attr(file, "/precision/rhs_ns"))

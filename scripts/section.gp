@@ -4,7 +4,7 @@
 #
 # One point per recorded crossing. The title names the initial state gamma(0), the surface and direction,
 # the number of crossings and the time span; the subtitle says how accurate the points are: method and
-# tolerance, how far the points lie from the surface (max_residual of /section, read with h5dump) and the
+# tolerance, how far the points lie from the surface (max_residual of /section) and the
 # largest energy error at the crossings (root attribute max_energy_error; where effects do work, the
 # balance |E - E0 - W|). An angle on the x axis that winds beyond 2 pi is shown modulo 2 pi.
 #

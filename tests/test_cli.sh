@@ -226,6 +226,12 @@ grep -Eq "^  vern98 +1.0e-04 .* 10[0-4][0-9]= " "$W/stdout" && grep -q "steps ar
     pass "precision: vern98 at 1e-4 is marked as pinned to the outputs" || fail "precision pinned marker: $(cat "$W/stdout")"
 grep -Eq "^  rk45 +1.0e-04" "$W/stdout" && ! grep -q "ARKODE_DORMAND_PRINCE" "$W/stdout" &&
     pass "precision: methods named as typed (rk45)" || fail "precision: method names"
+# the file names them as typed too, and method_index counts in that list: rows 0 0 1 1
+pm=$("$CL" info "$W/p.h5" --attr /precision/methods 2>&1)
+pi=$("$CL" dump "$W/p.h5" /precision 2>&1 | awk '!/^#/ { printf "%s%s", n++ ? " " : "", $1 }')
+[ "$pm" = "vern98 rk45" ] && [ "$pi" = "0 0 1 1" ] &&
+    pass "precision: /precision/methods = '$pm' (as typed), method_index = $pi" ||
+    fail "precision: /precision/methods = '$pm', method_index = '$pi' (want 'vern98 rk45', '0 0 1 1')"
 # vern98 at 1e-13 is below the reference's own error (unresolved) and cheaper than rk45 at 1e-13: it
 # must not be named for 1e-11
 grep -Eq "err <= 1e-11: rk45 +at 1.0e-13" "$W/stdout" && pass "precision: an unresolved row claims no target" ||
@@ -236,9 +242,15 @@ grep -q "err <= 1e-12: not measurable (below the reference's own error" "$W/stdo
 # A swept effect parameter keeps its unit in every dataset's first column.
 "$CL" run "$P26" -o "$W/sweepunit.h5" --quiet --set effects.damping=on --set "effects.c1=[0.1, 0.2]" --set time.end=1 \
     > /dev/null 2>&1
-"$CL" info "$W/sweepunit.h5" --attr /trajectory/units 2>/dev/null | grep -q "^N m s/rad s " &&
-    pass "a swept effect parameter (effects.c1) has its unit N m s/rad" ||
+# (info prints a string array on one line, a space inside an element as U+00B7)
+"$CL" info "$W/sweepunit.h5" --attr /trajectory/units 2>/dev/null | grep -q "^N·m·s/rad s " &&
+    pass "a swept effect parameter (effects.c1) has its unit N m s/rad (printed N·m·s/rad)" ||
     fail "swept effect parameter unit: $("$CL" info "$W/sweepunit.h5" --attr /trajectory/units 2>&1)"
+# scripts/lib.gp reads that line back: one unit per column, its spaces restored (the axis labels)
+lg=$(gnuplot -e "cl='$CL'; f='$W/sweepunit.h5'; load '$SRC/../scripts/lib.gp'" \
+     -e "print unitof(f, '/trajectory', 'effects.c1') . '|' . unitof(f, '/trajectory', 'theta_dot') . '|' . tunit(f)" 2>&1)
+[ "$lg" = "N m s/rad|rad/s| s" ] && pass "lib.gp: unitof gives 'N m s/rad' and 'rad/s', tunit ' s' on the sweep" ||
+    fail "lib.gp on the sweep over effects.c1: unitof|unitof|tunit = '$lg' (want 'N m s/rad|rad/s| s')"
 
 # The work W states its sign convention where it is written.
 "$CL" run "$P26" -o "$W/work.h5" --quiet --set effects.damping=on --set output.work=on > /dev/null 2>&1
