@@ -61,6 +61,9 @@ if (hdr eq "") {
 }
 want = "# method_index tol_or_dt fixed wall wall_min wall_max rhs_evals steps rejected err_end err_max max_energy_error floor resolved"
 # the first 14 columns are what this script draws (section_err, section_points, section_missed may follow)
+# where damping or drive do work, column 12 is the balance |E - E0 - W| [J] instead
+_bal = strstrt(hdr, " max_energy_balance_error ")
+if (_bal) { hdr = hdr[1:_bal] . "max_energy_error" . hdr[_bal + strlen(" max_energy_balance_error"):] }
 if (hdr[1:strlen(want)] ne want) {
     print sprintf("precision.gp: unexpected columns in /precision of %s:\n  %s\n  expected\n  %s", file, hdr, want)
     exit status 1

@@ -300,11 +300,16 @@ done:
 enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, const struct cl_precision *p,
                                   struct cl_error *e)
 {
-    static const char *cols[] = {"method_index", "tol_or_dt", "fixed", "wall", "wall_min", "wall_max",
+    const char *cols[] = {"method_index", "tol_or_dt", "fixed", "wall", "wall_min", "wall_max",
                                  "rhs_evals", "steps", "rejected", "err_end", "err_max", "max_energy_error",
                                  "floor", "resolved", "section_err", "section_points", "section_missed"};
-    static const char *units[] = {"1", "1 or s", "1", "s", "s", "s", "1", "1", "1", "state units", "state units",
+    const char *units[] = {"1", "1 or s", "1", "s", "s", "s", "1", "1", "1", "state units", "state units",
                                   "1", "s", "1", "s and state units", "1", "1"};
+    /* where effects do work every run integrated W: column 11 is the balance |E - E0 - W| [J] */
+    if (!sc->conservative) {
+        cols[11] = "max_energy_balance_error";
+        units[11] = "J";
+    }
     /* the methods as requested, each once in the order of the runs: what method_index indexes */
     const char *methods[CL_PRECISION_MAX];
     int nmethods = 0, index[CL_PRECISION_MAX];

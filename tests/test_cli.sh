@@ -290,6 +290,21 @@ expect_fail 2 "output.work: the work W cannot be integrated together with a Lyap
     > "$W/stdout" 2>&1
 grep -q "|E-E0-W|$" "$W/stdout" && grep -q "every run integrates the work W too" "$W/stdout" &&
     pass "precision with damping reports the balance |E-E0-W|" || fail "precision damping: $(cat "$W/stdout")"
+# ... and that balance is an error (N steps x rtol x |E0| at most), not the change of E (~1e-2 here)
+awk -v e0="$("$CL" info "$W/damped.h5" --attr energy_initial)" '$1 == "rk45" && $2 == "1.0e-08" {
+        n = $6 + 0; b = $NF + 0; ok = b > 0 && b <= n * 1e-8 * e0; found = 1 }
+    END { exit !(found && ok) }' "$W/stdout" && pass "precision with damping: |E-E0-W| within N rtol |E0|" ||
+    fail "precision damping balance: $(grep rk45 "$W/stdout")"
+[ "$("$CL" info "$W/pd.h5" --attr /precision/columns | awk '{ print $12 }')" = max_energy_balance_error ] &&
+    pass "precision file with damping: column max_energy_balance_error" ||
+    fail "precision columns: $("$CL" info "$W/pd.h5" --attr /precision/columns)"
+# The figures' accuracy phrase (lib.gp eacc): the energy error, or the balance where effects do work
+ea=$(gnuplot -e "cl='$CL'; load '$SRC/../scripts/lib.gp'" -e "print eacc('$W/cons.h5')" 2>&1)
+eb=$(gnuplot -e "cl='$CL'; load '$SRC/../scripts/lib.gp'" -e "print eacc('$W/damped.h5')" 2>&1)
+case "$ea|$eb" in
+    "max |ΔE/E_0| = "*"|max |E-E_0-W| = "*" J (effects do work: max |ΔE/E_0| = "*")") pass "lib.gp eacc: '$ea', '$eb'" ;;
+    *) fail "lib.gp eacc: conservative '$ea', damped '$eb'" ;;
+esac
 
 # A stroboscopic section: the state once per drive period, into /section.
 "$CL" run "$P26" -o "$W/strobe.h5" --set effects.drive=on --set effects.drive_omega=2 --set time.end=31.5 \

@@ -87,8 +87,9 @@ static void test_every_dataset(const char *dir)
         FILE *mem = open_memstream(&buf, &len);
         check_true(cl_h5_info(out, mem, &e) == CL_OK, "info of %s (%s)", out, e.msg);
         fclose(mem);
-        check_true(buf && strstr(buf, "\n    columns: effects.c1 t gamma gamma_dot theta theta_dot energy energy_rel_error\n"
-                                      "    units:   N\xc2\xb7m\xc2\xb7s/rad s rad rad/s rad rad/s J 1\n"),
+        check_true(buf && strstr(buf, "\n    columns: effects.c1 t gamma gamma_dot theta theta_dot work energy energy_rel_change "
+                                      "energy_balance_error\n"
+                                      "    units:   N\xc2\xb7m\xc2\xb7s/rad s rad rad/s rad rad/s J J 1 J\n"),
                    "info: one unit word per column, N m s/rad printed N\xc2\xb7m\xc2\xb7s/rad");
         free(buf);
         unlink(out);
