@@ -224,10 +224,10 @@ static const struct plot_figure {
 } plot_figures[] = {
     {"/trajectory", "timeseries.gp", "timeseries", PLOT_ONE_RUN, "the state against time"},
     {"/trajectory", "phase.gp", "phase", PLOT_ONE_RUN, "phase portraits"},
-    {"/trajectory", "energy.gp", "energy", PLOT_ONE_RUN | PLOT_ENERGY, "energy error, log and linear"},
+    {"/trajectory", "energy.gp", "energy", PLOT_ONE_RUN | PLOT_ENERGY, "energy error (or balance), log and linear"},
     {"/trajectory", "phase_panels.gp", "panels", PLOT_SWEEP, "a phase portrait per member"},
     {"/sensitivity", "sensitivity.gp", "sensitivity", PLOT_SWEEP, "separation from member 0"},
-    {"/section", "section.gp", "section", 0, "the Poincare section"},
+    {"/section", "section.gp", "section", 0, "Poincare or stroboscopic section"},
     {"/bifurcation", "bifurcation.gp", "bifurcation", PLOT_SWEEP, "recorded points vs swept value"},
     {"/lyapunov", "lyapunov.gp", "lyapunov", PLOT_SWEEP, "lambda_1 vs swept value"},
     {"/lyapunov", "lyapunov_spectrum.gp", "spectrum", PLOT_SWEEP | PLOT_SPECTRUM, "all exponents vs swept value"},
