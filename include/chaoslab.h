@@ -391,18 +391,12 @@ extern const struct cl_engine cl_engine_cvode;
 extern const struct cl_engine cl_engine_gsl;
 
 struct _generic_N_Vector; /* SUNDIALS' N_Vector and SUNContext, without its headers */
-struct _SUNContext;
+struct SUNContext_;
 /* A SUNDIALS N_Vector of n doubles for small systems (nvector_small.c), NULL on failure. */
-struct _generic_N_Vector *cl_nvector_new(int n, struct _SUNContext *ctx);
+struct _generic_N_Vector *cl_nvector_new(int n, struct SUNContext_ *ctx);
 /* The data array of a cl_nvector_new vector or of any of its clones. */
 double *cl_nvector_data(struct _generic_N_Vector *v);
 
-/* Work around the SUNDIALS 6.4.1 false-FSAL bug: return the table to hand ARKODE (possibly with
- * one genuine FSAL stage appended), in *out (caller frees out->c/A/b/d via cl_tableau_free).
- * *fixed is set to 1 when the table was changed. */
-int cl_tableau_fsal_fix(const struct cl_tableau *in, struct cl_tableau *out, int *fixed);
-void cl_tableau_free(struct cl_tableau *t);
-int cl_sundials_has_false_fsal_bug(void);
 
 /* Registries (registry.c): NULL when not found. */
 extern const struct cl_system_factory *const cl_system_factories[]; /* NULL-terminated */

@@ -102,10 +102,7 @@ static int list_all(void)
                !cl_method_can(m, CL_CAP_FIXED_STEP) ? "adaptive" : cl_method_can(m, CL_CAP_ADAPTIVE) ? "both" : "fixed",
                m->doc);
     }
-    printf("  (\"both\": adaptive with rtol/atol, or fixed with integrator.dt. Tables affected by the\n"
-           "   SUNDIALS < 6.7 false-FSAL bug get a genuine FSAL stage appended: %s.)\n",
-           cl_sundials_has_false_fsal_bug() ? "active, this build links SUNDIALS " SUNDIALS_VERSION
-                                            : "not needed with SUNDIALS " SUNDIALS_VERSION);
+    printf("  (\"both\": adaptive with rtol/atol, or fixed with integrator.dt.)\n");
     printf("\nanalyses:\n"
            "  section      section.surface = \"gamma = 0\", section.direction = up|down|both: Poincare\n"
            "               crossings by ARKODE/CVODE root finding, refined onto the true trajectory\n"

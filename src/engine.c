@@ -9,6 +9,8 @@
 #include "engine.h"
 
 #include <math.h>
+#include <sundials/sundials_errors.h>
+#include <sundials/sundials_logger.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -209,12 +211,30 @@ enum cl_status cl_engine_rhs_error(const struct cl_engine_base *b, double t, con
     return cl_model_rhs_error(b->m, 2, t, y, e); /* 2: interrupted (cl_model_rhs) */
 }
 
-void cl_engine_errhandler(int code, const char *module, const char *function, char *msg, void *base)
+static void errhandler(int line, const char *func, const char *file, const char *msg, SUNErrCode code, void *base,
+                       SUNContext ctx)
 {
     struct cl_engine_base *b = base;
+    (void)line;
+    (void)file;
     (void)code;
-    (void)module;
-    snprintf(b->solver_msg, sizeof b->solver_msg, "%s: %s", function, msg);
+    (void)ctx;
+    snprintf(b->solver_msg, sizeof b->solver_msg, "%s: %s", func, msg);
+}
+
+int cl_engine_context(struct cl_engine_base *b, SUNContext *ctx)
+{
+    SUNLogger log = NULL;
+    *ctx = NULL;
+    if (SUNContext_Create(SUN_COMM_NULL, ctx) != SUN_SUCCESS || SUNContext_ClearErrHandlers(*ctx) != SUN_SUCCESS ||
+        SUNContext_PushErrHandler(*ctx, errhandler, b) != SUN_SUCCESS || SUNContext_GetLogger(*ctx, &log) != SUN_SUCCESS ||
+        SUNLogger_SetWarningFilename(log, "") != SUN_SUCCESS || SUNLogger_SetErrorFilename(log, "") != SUN_SUCCESS) {
+        if (*ctx) {
+            SUNContext_Free(ctx);
+        }
+        return -1;
+    }
+    return 0;
 }
 
 void cl_engine_stats_base(const struct cl_engine_base *b, struct cl_stats *st)

@@ -11,6 +11,8 @@
 
 #include "chaoslab.h"
 
+#include <sundials/sundials_context.h>
+
 struct cl_engine_base {
     struct cl_model *m;               /* not owned */
     const struct cl_method *meth;     /* not owned (static table) */
@@ -79,9 +81,11 @@ enum cl_status cl_engine_budget_error(const struct cl_engine_base *b, double t, 
 /* The error for the RHS failure kept in b->fail or, when none was kept, for an interrupt at (t, y). */
 enum cl_status cl_engine_rhs_error(const struct cl_engine_base *b, double t, const double *y,
                                    struct cl_error *e);
-/* SUNDIALS error handler (ARKODE's and CVODE's have this signature): keeps the message in
- * ((struct cl_engine_base *)base)->solver_msg for the error that follows. */
-void cl_engine_errhandler(int code, const char *module, const char *function, char *msg, void *base);
+/* A SUNDIALS context for one engine: SUN_COMM_NULL (no MPI), SUNDIALS' own printing to stderr
+ * replaced by a handler that keeps each error message in b->solver_msg for the chaoslab message
+ * that follows (a user reads chaoslab's one line, not the library's), warnings not printed.
+ * Returns 0, or -1 (no context made). */
+int cl_engine_context(struct cl_engine_base *b, SUNContext *ctx);
 /* The counters every engine keeps: st zeroed, then rhs_evals (since creation), root_evals,
  * crossings, grazing, suspect. */
 void cl_engine_stats_base(const struct cl_engine_base *b, struct cl_stats *st);

@@ -1,6 +1,5 @@
 /* integrator_arkode_erk.c - the ARKODE ERKStep engine: explicit Runge-Kutta tables, adaptive
  * (embedded error estimate, WRMS norm, rtol/atol) or fixed step (integrator.dt).
- * Every table goes through cl_tableau_fsal_fix (the SUNDIALS 6.4.1 false-FSAL bug, methods.c).
  * Outputs: either ERKStep's Hermite interpolant at the maximum degree min(q-1, 5), or, with
  * exact outputs, a stop time at every output and Hermite degree 3 (degrees 4-5 cost extra RHS
  * evaluations that the stop time makes useless; docs/accuracy.md, "Outputs"). */
@@ -62,10 +61,10 @@ static void erk_free(void *p)
         return;
     }
     if (s->mem) {
-        ERKStepFree(&s->mem);
+        ARKodeFree(&s->mem);
     }
     if (s->helper) {
-        ERKStepFree(&s->helper);
+        ARKodeFree(&s->helper);
     }
     if (s->table) {
         ARKodeButcherTable_Free(s->table);
@@ -82,32 +81,15 @@ static void erk_free(void *p)
     free(s);
 }
 
-/* The method's table as a cl_tableau copy (built-in tables are loaded from ARKODE). */
-static int load_table(const struct cl_method *meth, struct cl_tableau *t, int *fixed)
+/* The method's Butcher table: chaoslab's own (methods.c) or one of ARKODE's, by its ID. */
+static ARKodeButcherTable load_table(const struct cl_method *meth)
 {
-    if (meth->tab) {
-        return cl_tableau_fsal_fix(meth->tab, t, fixed);
+    const struct cl_tableau *t = meth->tab;
+    if (!t) {
+        return ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)meth->arkode_table);
     }
-    ARKodeButcherTable B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)meth->arkode_table);
-    if (!B) {
-        return -1;
-    }
-    int s = B->stages;
-    double *A = malloc((size_t)(s * s) * sizeof *A);
-    if (!A) {
-        ARKodeButcherTable_Free(B);
-        return -1;
-    }
-    for (int i = 0; i < s; i++) {
-        for (int j = 0; j < s; j++) {
-            A[i * s + j] = B->A[i][j];
-        }
-    }
-    struct cl_tableau in = {s, B->q, B->p, B->c, A, B->b, B->p > 0 ? B->d : NULL};
-    int rc = cl_tableau_fsal_fix(&in, t, fixed);
-    free(A);
-    ARKodeButcherTable_Free(B);
-    return rc;
+    return ARKodeButcherTable_Create(t->s, t->q, t->p, (sunrealtype *)t->c, (sunrealtype *)t->A, (sunrealtype *)t->b,
+                                     (sunrealtype *)t->d);
 }
 
 static void *erk_create(struct cl_model *m, const struct cl_method *meth,
@@ -115,15 +97,14 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
                         struct cl_error *e)
 {
     struct erk *s = calloc(1, sizeof *s);
-    struct cl_tableau tab = {0};
     ARKodeButcherTable B = NULL;
-    int flag = 0, fsal_fixed = 0; /* the false-FSAL workaround changed the table (said in `chaoslab list`) */
+    int flag = 0;
     if (!s) {
         cl_error_set(e, CL_ERR_NOMEM, "out of memory creating the ARKODE integrator");
         return NULL;
     }
     cl_engine_base_init(&s->b, m, meth, o);
-    if (SUNContext_Create(NULL, &s->ctx) != 0 || !(s->y = cl_nvector_new(m->neq, s->ctx))) {
+    if (cl_engine_context(&s->b, &s->ctx) != 0 || !(s->y = cl_nvector_new(m->neq, s->ctx))) {
         cl_error_set(e, CL_ERR_NOMEM, "cannot create the SUNDIALS context or vector");
         goto fail;
     }
@@ -132,11 +113,8 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
         cl_error_set(e, CL_ERR_SOLVER, "ERKStepCreate failed");
         goto fail;
     }
-    ERKStepSetErrHandlerFn(s->mem, cl_engine_errhandler, &s->b);
-    ERKStepSetUserData(s->mem, &s->b);
-    if (load_table(meth, &tab, &fsal_fixed) != 0 ||
-        !(B = ARKodeButcherTable_Create(tab.s, tab.q, tab.p, (double *)tab.c, (double *)tab.A,
-                                        (double *)tab.b, (double *)tab.d))) {
+    ARKodeSetUserData(s->mem, &s->b);
+    if (!(B = load_table(meth))) {
         cl_error_set(e, CL_ERR_SOLVER, "cannot build the Butcher table of %s", meth->name);
         goto fail;
     }
@@ -145,7 +123,7 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
         goto fail;
     }
     if (o->dt > 0.0) {
-        flag = ERKStepSetFixedStep(s->mem, o->dt);
+        flag = ARKodeSetFixedStep(s->mem, o->dt);
     } else if (!cl_method_can(meth, CL_CAP_ADAPTIVE)) {
         cl_error_set(e, CL_ERR_SCENE,
                      "method %s has no embedded error estimate, so it cannot adapt its step: "
@@ -153,7 +131,7 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
                      meth->name);
         goto fail;
     } else {
-        flag = ERKStepWFtolerances(s->mem, erk_ewt);
+        flag = ARKodeWFtolerances(s->mem, erk_ewt);
     }
     if (flag != 0) {
         cl_error_set(e, CL_ERR_SOLVER, "setting the step mode failed: %s", s->b.solver_msg);
@@ -163,32 +141,27 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
     if (o->exact_outputs && degree > 3) {
         degree = 3;
     }
-    ERKStepSetInterpolantDegree(s->mem, degree);
-    ERKStepSetMaxNumSteps(s->mem, o->max_steps);
+    ARKodeSetInterpolantDegree(s->mem, degree);
+    ARKodeSetMaxNumSteps(s->mem, o->max_steps);
     if (o->h0 > 0.0 && o->dt <= 0.0) {
-        ERKStepSetInitStep(s->mem, o->h0);
+        ARKodeSetInitStep(s->mem, o->h0);
     }
-    /* (the false-FSAL workaround, when it applies, is said once: in `chaoslab list`) */
     snprintf(s->note, sizeof s->note, "%s, Hermite degree %d",
              o->exact_outputs ? "exact (stop time at every output)" : "interpolated", degree);
     if (s->b.nsurf > 0) {
         int dirs[2 * CL_MAX_SURFACES] = {0};
-        if (ERKStepRootInit(s->mem, 2 * s->b.nsurf, erk_g) != 0 ||
-            ERKStepSetRootDirection(s->mem, dirs) != 0) {
-            cl_error_set(e, CL_ERR_SOLVER, "ERKStepRootInit failed: %s", s->b.solver_msg);
+        if (ARKodeRootInit(s->mem, 2 * s->b.nsurf, erk_g) != 0 ||
+            ARKodeSetRootDirection(s->mem, dirs) != 0) {
+            cl_error_set(e, CL_ERR_SOLVER, "ARKodeRootInit failed: %s", s->b.solver_msg);
             goto fail;
         }
-        ERKStepSetNoInactiveRootWarn(s->mem);
+        ARKodeSetNoInactiveRootWarn(s->mem);
     }
     s->table = B;
-    cl_tableau_free(&tab);
     return s;
 fail:
     if (B) {
         ARKodeButcherTable_Free(B);
-    }
-    if (tab.c) {
-        cl_tableau_free(&tab);
     }
     erk_free(s);
     return NULL;
@@ -203,33 +176,32 @@ static enum cl_status refine(struct erk *s, double troot, double *hp, struct cl_
 {
     double tcur = 0, h = 0, tr = 0;
     int neq = s->b.m->neq;
-    ERKStepGetCurrentTime(s->mem, &tcur);
-    ERKStepGetLastStep(s->mem, &h);
+    ARKodeGetCurrentTime(s->mem, &tcur);
+    ARKodeGetLastStep(s->mem, &h);
     *hp = h;
     if (!s->helper) {
         if (!(s->yh = N_VClone(s->y)) || !(s->helper = ERKStepCreate(erk_rhs, tcur - h, s->y, s->ctx))) {
             return cl_error_set(e, CL_ERR_NOMEM, "cannot create the section helper integrator");
         }
-        ERKStepSetErrHandlerFn(s->helper, cl_engine_errhandler, &s->b);
-        ERKStepSetUserData(s->helper, &s->b);
+        ARKodeSetUserData(s->helper, &s->b);
         ERKStepSetTable(s->helper, s->table);
         if (s->b.o.dt > 0.0) {
-            ERKStepSetFixedStep(s->helper, s->b.o.dt);
+            ARKodeSetFixedStep(s->helper, s->b.o.dt);
         } else {
-            ERKStepSStolerances(s->helper, s->b.o.rtol, s->b.o.atol);
+            ARKodeSStolerances(s->helper, s->b.o.rtol, s->b.o.atol);
         }
-        ERKStepSetInterpolantDegree(s->helper, 3);
-        ERKStepSetMaxNumSteps(s->helper, -1);
+        ARKodeSetInterpolantDegree(s->helper, 3);
+        ARKodeSetMaxNumSteps(s->helper, -1);
     }
-    ERKStepGetDky(s->mem, tcur - h, 0, s->yh);
-    ERKStepReset(s->helper, tcur - h, s->yh);
+    ARKodeGetDky(s->mem, tcur - h, 0, s->yh);
+    ARKodeReset(s->helper, tcur - h, s->yh);
     if (s->b.o.dt > 0.0) {
-        ERKStepSetFixedStep(s->helper, s->b.o.dt);
+        ARKodeSetFixedStep(s->helper, s->b.o.dt);
     }
     double *yc = s->b.crossing.y;
     if (troot > tcur - h) {
-        ERKStepSetStopTime(s->helper, troot);
-        int flag = ERKStepEvolve(s->helper, troot, s->yh, &tr, ARK_NORMAL);
+        ARKodeSetStopTime(s->helper, troot);
+        int flag = ARKodeEvolve(s->helper, troot, s->yh, &tr, ARK_NORMAL);
         if (flag < 0) {
             if (s->b.fail.code) { /* an interrupt, or f undefined: say which, as erk_advance does */
                 return cl_engine_rhs_error(&s->b, troot, yc, e);
@@ -248,9 +220,9 @@ static enum cl_status erk_reset(void *p, double t, const double *y, struct cl_er
     struct erk *s = p;
     memcpy(cl_nvector_data(s->y), y, (size_t)s->b.m->neq * sizeof(double));
     double h = 0;
-    ERKStepGetCurrentStep(s->mem, &h); /* keep the step size: a reset would estimate it anew */
-    if (ERKStepReset(s->mem, t, s->y) != 0 || (s->b.o.dt <= 0.0 && h > 0.0 && ERKStepSetInitStep(s->mem, h) != 0)) {
-        return cl_error_set(e, CL_ERR_SOLVER, "ERKStepReset at t = %.17g failed: %s", t, s->b.solver_msg);
+    ARKodeGetCurrentStep(s->mem, &h); /* keep the step size: a reset would estimate it anew */
+    if (ARKodeReset(s->mem, t, s->y) != 0 || (s->b.o.dt <= 0.0 && h > 0.0 && ARKodeSetInitStep(s->mem, h) != 0)) {
+        return cl_error_set(e, CL_ERR_SOLVER, "ARKodeReset at t = %.17g failed: %s", t, s->b.solver_msg);
     }
     return CL_OK;
 }
@@ -259,32 +231,32 @@ static enum cl_status erk_advance(void *p, double tout, double *t, double *y, st
 {
     struct erk *s = p;
     long nst = 0;
-    ERKStepGetNumSteps(s->mem, &nst);
+    ARKodeGetNumSteps(s->mem, &nst);
     long left = cl_engine_steps_left(&s->b, nst);
     if (left <= 0) { /* the budget is spent: not one step more (ERKStep's limit is per call) */
         double tcur = 0, h = 0;
-        ERKStepGetCurrentTime(s->mem, &tcur);
-        ERKStepGetCurrentStep(s->mem, &h);
-        ERKStepGetDky(s->mem, tcur, 0, s->y);
+        ARKodeGetCurrentTime(s->mem, &tcur);
+        ARKodeGetCurrentStep(s->mem, &h);
+        ARKodeGetDky(s->mem, tcur, 0, s->y);
         *t = tcur;
         return cl_engine_budget_error(&s->b, tcur, h, cl_nvector_data(s->y),
                                       "; if that step is tiny for this problem it is stiff for an explicit method: "
                                       "try integrator.method = cvode_bdf (or raise integrator.max_steps)", e);
     }
-    ERKStepSetMaxNumSteps(s->mem, left);
+    ARKodeSetMaxNumSteps(s->mem, left);
     sunrealtype tret = 0;
     int flag;
     s->b.have_crossing = 0;
     for (;;) {
         if (s->b.o.exact_outputs) {
-            ERKStepSetStopTime(s->mem, tout); /* one-shot in 6.4.1: set before every call */
+            ARKodeSetStopTime(s->mem, tout); /* one-shot in 6.4.1: set before every call */
         }
-        flag = ERKStepEvolve(s->mem, tout, s->y, &tret, ARK_NORMAL);
+        flag = ARKodeEvolve(s->mem, tout, s->y, &tret, ARK_NORMAL);
         if (flag != ARK_ROOT_RETURN) {
             break;
         }
         int rf[2 * CL_MAX_SURFACES] = {0};
-        ERKStepGetRootInfo(s->mem, rf);
+        ARKodeGetRootInfo(s->mem, rf);
         int k = cl_engine_which(rf, s->b.nsurf);
         if (k < 0) {
             continue; /* an extremum of a surface function: it only splits the step */
@@ -300,20 +272,20 @@ static enum cl_status erk_advance(void *p, double tout, double *t, double *y, st
     }
     *t = tret;
     if (flag < 0) {
-        char st[512], *name = ERKStepGetReturnFlagName(flag);
+        char st[512], *name = ARKodeGetReturnFlagName(flag);
         double tcur = tret, h = 0;
-        ERKStepGetCurrentTime(s->mem, &tcur);
-        ERKStepGetCurrentStep(s->mem, &h);
+        ARKodeGetCurrentTime(s->mem, &tcur);
+        ARKodeGetCurrentStep(s->mem, &h);
         enum cl_status rc = CL_ERR_SOLVER;
         if (s->b.fail.code) {
             rc = cl_engine_rhs_error(&s->b, tcur, cl_nvector_data(s->y), e);
         } else if (flag == ARK_TOO_MUCH_WORK) {
-            ERKStepGetDky(s->mem, tcur, 0, s->y);
+            ARKodeGetDky(s->mem, tcur, 0, s->y);
             cl_engine_budget_error(&s->b, tcur, h, cl_nvector_data(s->y),
                                    "; if that step is tiny for this problem it is stiff for an explicit method: "
                                    "try integrator.method = cvode_bdf (or raise integrator.max_steps)", e);
         } else {
-            ERKStepGetDky(s->mem, tcur, 0, s->y);
+            ARKodeGetDky(s->mem, tcur, 0, s->y);
             cl_model_format_state(s->b.m, cl_nvector_data(s->y), st, sizeof st);
             cl_error_set(e, CL_ERR_SOLVER, "ERKStep failed with %s at t = %.17g, step %.3g (%s)%s%s",
                          name ? name : "?", tcur, h, st, s->b.solver_msg[0] ? ": " : "", s->b.solver_msg);
@@ -330,14 +302,14 @@ static void erk_stats(void *p, struct cl_stats *st)
     struct erk *s = p;
     long v = 0;
     cl_engine_stats_base(&s->b, st); /* rhs_evals: every evaluation, steps, roots, helper */
-    ERKStepGetNumSteps(s->mem, &v);
+    ARKodeGetNumSteps(s->mem, &v);
     st->steps = v;
-    ERKStepGetNumStepAttempts(s->mem, &v);
+    ARKodeGetNumStepAttempts(s->mem, &v);
     st->attempts = v;
-    ERKStepGetNumErrTestFails(s->mem, &v);
+    ARKodeGetNumErrTestFails(s->mem, &v);
     st->failed = v;
     sunrealtype h = 0;
-    ERKStepGetLastStep(s->mem, &h);
+    ARKodeGetLastStep(s->mem, &h);
     st->last_step = h;
 }
 

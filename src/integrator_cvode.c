@@ -132,7 +132,7 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
                      "%s is adaptive only: remove integrator.dt and give rtol/atol", meth->name);
         goto fail;
     }
-    if (SUNContext_Create(NULL, &s->ctx) != 0 || !(s->y = N_VNew_Serial(m->neq, s->ctx))) {
+    if (cl_engine_context(&s->b, &s->ctx) != 0 || !(s->y = N_VNew_Serial(m->neq, s->ctx))) {
         cl_error_set(e, CL_ERR_NOMEM, "cannot create the SUNDIALS context or vector");
         goto fail;
     }
@@ -141,7 +141,6 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
         cl_error_set(e, CL_ERR_SOLVER, "CVodeCreate failed");
         goto fail;
     }
-    CVodeSetErrHandlerFn(s->mem, cl_engine_errhandler, &s->b);
     if (CVodeInit(s->mem, cv_rhs, t0, s->y) != 0 || CVodeSetUserData(s->mem, &s->b) != 0 ||
         CVodeSStolerances(s->mem, o->rtol, o->atol) != 0) {
         cl_error_set(e, CL_ERR_SOLVER, "CVODE set-up failed: %s", s->b.solver_msg);

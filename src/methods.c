@@ -1,13 +1,7 @@
 /* methods.c - the integration methods chaoslab knows, as data: ARKODE's built-in explicit
  * tables by their SUNDIALS names, custom Butcher tables (forward Euler, Heun, classical RK4,
  * DOP853, Prince-Dormand 8(7), Verner 9(8)), CVODE's Adams and BDF, and GSL's odeiv2 steppers,
- * each with its capabilities (cl_method_can). Also the SUNDIALS 6.4.1 false-FSAL workaround.
- *
- * False FSAL (docs/accuracy.md, "SUNDIALS 6.4.1 and first-same-as-last"): ERKStep before 6.7.0 treats every table with c[s-1] = 1 as
- * first-same-as-last and reuses the last stage's f as f(y_{n+1}), which is wrong unless
- * A[s-1][:] = b; the order drops (DOP853 8 -> 5, RK4 4 -> 3). The fix appends one genuine
- * FSAL stage (A[s][:] = b, c[s] = 1, b[s] = d[s] = 0): exact also for time-dependent f and at
- * the same RHS count as a correct non-FSAL method. */
+ * each with its capabilities (cl_method_can). */
 #include "chaoslab.h"
 
 #include <arkode/arkode_butcher_erk.h>
@@ -184,8 +178,7 @@ static const struct cl_tableau pd87 = {PD87_S, 8, 7, pd87_c, pd87_A, pd87_b, pd8
 /* Verner's "most efficient" 9(8) pair, 16 stages (J. H. Verner, Numer. Algorithms 53 (2010)
  * 383-396; coefficients RKV98.IIa.Efficient from his published tables, to 40 digits, rounded to
  * double here): order 9 with an 8th-order embedding. Stages 15 and 16 sit at c = 1; b16 = 0, so
- * the pair is not FSAL (cl_tableau_fsal_fix appends f(y_n+1) for SUNDIALS 6.4.1, 16 RHS per
- * step). test_integrators checks the order conditions up to order 9. */
+ * the pair is not FSAL (16 RHS per step). test_integrators checks the order conditions up to order 9. */
 #define VERN98_S 16
 static const double vern98_c[VERN98_S] = {
     0.0, 0.03462, 0.09702435063878044594828361677100617517633,
@@ -368,61 +361,4 @@ int cl_method_can(const struct cl_method *m, enum cl_method_cap cap)
 int cl_method_exact_default(const struct cl_method *m, int fixed_step)
 {
     return fixed_step || !cl_method_can(m, CL_CAP_DENSE_OUTPUT) || m->dense_degree < m->q - 1;
-}
-
-int cl_sundials_has_false_fsal_bug(void)
-{
-    /* Fixed in 6.7.0 (SUNDIALS CHANGELOG). */
-    return SUNDIALS_VERSION_MAJOR < 6 || (SUNDIALS_VERSION_MAJOR == 6 && SUNDIALS_VERSION_MINOR < 7);
-}
-
-void cl_tableau_free(struct cl_tableau *t)
-{
-    free((void *)t->c);
-    free((void *)t->A);
-    free((void *)t->b);
-    free((void *)t->d);
-    memset(t, 0, sizeof *t);
-}
-
-int cl_tableau_fsal_fix(const struct cl_tableau *in, struct cl_tableau *out, int *fixed)
-{
-    int s = in->s;
-    int affected = 0;
-    if (cl_sundials_has_false_fsal_bug() && fabs(in->c[s - 1] - 1.0) < 1e-10) {
-        for (int j = 0; j < s; j++) {
-            if (in->A[(s - 1) * s + j] != in->b[j]) {
-                affected = 1;
-            }
-        }
-    }
-    int S = affected ? s + 1 : s;
-    double *c = calloc((size_t)S, sizeof *c), *A = calloc((size_t)(S * S), sizeof *A);
-    double *b = calloc((size_t)S, sizeof *b), *d = in->d ? calloc((size_t)S, sizeof *d) : NULL;
-    if (!c || !A || !b || (in->d && !d)) {
-        free(c);
-        free(A);
-        free(b);
-        free(d);
-        return -1;
-    }
-    for (int i = 0; i < s; i++) {
-        c[i] = in->c[i];
-        b[i] = in->b[i];
-        if (d) {
-            d[i] = in->d[i];
-        }
-        for (int j = 0; j < s; j++) {
-            A[i * S + j] = in->A[i * s + j];
-        }
-    }
-    if (affected) {
-        c[s] = 1.0;
-        for (int j = 0; j < s; j++) {
-            A[s * S + j] = in->b[j];
-        }
-    }
-    *out = (struct cl_tableau){S, in->q, in->p, c, A, b, d};
-    *fixed = affected;
-    return 0;
 }

@@ -20,9 +20,9 @@
 #include <sundials/sundials_nvector.h>
 
 struct small_content {
-    realtype *data;   /* buf, or an array set with N_VSetArrayPointer (not owned) */
+    sunrealtype *data;   /* buf, or an array set with N_VSetArrayPointer (not owned) */
     sunindextype n;
-    realtype buf[];   /* n entries; absent in CloneEmpty vectors */
+    sunrealtype buf[];   /* n entries; absent in CloneEmpty vectors */
 };
 
 #define CONTENT(v) ((struct small_content *)(v)->content)
@@ -45,10 +45,10 @@ double *cl_nvector_data(N_Vector v)
 /* ===== Kernels with the length as a parameter: inlined with a constant n into the fixed-n
  * wrappers below, or with LEN(x) into the generic ones. ===== */
 
-KERNEL void k_linearsum(sunindextype n, realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z)
+KERNEL void k_linearsum(sunindextype n, sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z)
 {
-    const realtype *xd = D(x), *yd = D(y);
-    realtype *zd = D(z);
+    const sunrealtype *xd = D(x), *yd = D(y);
+    sunrealtype *zd = D(z);
     /* the serial vector's case analysis, in its order (nvector_serial.c, N_VLinearSum_Serial) */
     if (b == 1.0 && z == y) { /* y <- a x + y */
         if (a == 1.0) {
@@ -109,31 +109,31 @@ KERNEL void k_linearsum(sunindextype n, realtype a, N_Vector x, realtype b, N_Ve
     for (sunindextype i = 0; i < n; i++) zd[i] = (a * xd[i]) + (b * yd[i]);
 }
 
-KERNEL void k_const(sunindextype n, realtype c, N_Vector z)
+KERNEL void k_const(sunindextype n, sunrealtype c, N_Vector z)
 {
-    realtype *zd = D(z);
+    sunrealtype *zd = D(z);
     for (sunindextype i = 0; i < n; i++) zd[i] = c;
 }
 
 KERNEL void k_prod(sunindextype n, N_Vector x, N_Vector y, N_Vector z)
 {
-    const realtype *xd = D(x), *yd = D(y);
-    realtype *zd = D(z);
+    const sunrealtype *xd = D(x), *yd = D(y);
+    sunrealtype *zd = D(z);
     for (sunindextype i = 0; i < n; i++) zd[i] = xd[i] * yd[i];
 }
 
 KERNEL void k_div(sunindextype n, N_Vector x, N_Vector y, N_Vector z)
 {
-    const realtype *xd = D(x), *yd = D(y);
-    realtype *zd = D(z);
+    const sunrealtype *xd = D(x), *yd = D(y);
+    sunrealtype *zd = D(z);
     for (sunindextype i = 0; i < n; i++) zd[i] = xd[i] / yd[i];
 }
 
 /* c*x equals the serial vector's copy (c == 1) and negation (c == -1) bit for bit */
-KERNEL void k_scale(sunindextype n, realtype c, N_Vector x, N_Vector z)
+KERNEL void k_scale(sunindextype n, sunrealtype c, N_Vector x, N_Vector z)
 {
-    const realtype *xd = D(x);
-    realtype *zd = D(z);
+    const sunrealtype *xd = D(x);
+    sunrealtype *zd = D(z);
     if (c == 1.0) {
         for (sunindextype i = 0; i < n; i++) zd[i] = xd[i];
     } else {
@@ -143,55 +143,55 @@ KERNEL void k_scale(sunindextype n, realtype c, N_Vector x, N_Vector z)
 
 KERNEL void k_abs(sunindextype n, N_Vector x, N_Vector z)
 {
-    const realtype *xd = D(x);
-    realtype *zd = D(z);
+    const sunrealtype *xd = D(x);
+    sunrealtype *zd = D(z);
     for (sunindextype i = 0; i < n; i++) zd[i] = SUNRabs(xd[i]);
 }
 
 KERNEL void k_inv(sunindextype n, N_Vector x, N_Vector z)
 {
-    const realtype *xd = D(x);
-    realtype *zd = D(z);
+    const sunrealtype *xd = D(x);
+    sunrealtype *zd = D(z);
     for (sunindextype i = 0; i < n; i++) zd[i] = 1.0 / xd[i];
 }
 
-KERNEL void k_addconst(sunindextype n, N_Vector x, realtype b, N_Vector z)
+KERNEL void k_addconst(sunindextype n, N_Vector x, sunrealtype b, N_Vector z)
 {
-    const realtype *xd = D(x);
-    realtype *zd = D(z);
+    const sunrealtype *xd = D(x);
+    sunrealtype *zd = D(z);
     for (sunindextype i = 0; i < n; i++) zd[i] = xd[i] + b;
 }
 
-KERNEL realtype k_wsqrsum(sunindextype n, N_Vector x, N_Vector w)
+KERNEL sunrealtype k_wsqrsum(sunindextype n, N_Vector x, N_Vector w)
 {
-    const realtype *xd = D(x), *wd = D(w);
-    realtype sum = 0.0;
+    const sunrealtype *xd = D(x), *wd = D(w);
+    sunrealtype sum = 0.0;
     for (sunindextype i = 0; i < n; i++) {
-        realtype p = xd[i] * wd[i];
+        sunrealtype p = xd[i] * wd[i];
         sum += p * p;
     }
     return sum;
 }
 
-KERNEL realtype k_wrmsnorm(sunindextype n, N_Vector x, N_Vector w)
+KERNEL sunrealtype k_wrmsnorm(sunindextype n, N_Vector x, N_Vector w)
 {
-    return SUNRsqrt(k_wsqrsum(n, x, w) / (realtype)n);
+    return SUNRsqrt(k_wsqrsum(n, x, w) / (sunrealtype)n);
 }
 
-KERNEL realtype k_min(sunindextype n, N_Vector x)
+KERNEL sunrealtype k_min(sunindextype n, N_Vector x)
 {
-    const realtype *xd = D(x);
-    realtype m = xd[0];
+    const sunrealtype *xd = D(x);
+    sunrealtype m = xd[0];
     for (sunindextype i = 1; i < n; i++) {
         if (xd[i] < m) m = xd[i];
     }
     return m;
 }
 
-KERNEL realtype k_maxnorm(sunindextype n, N_Vector x)
+KERNEL sunrealtype k_maxnorm(sunindextype n, N_Vector x)
 {
-    const realtype *xd = D(x);
-    realtype m = 0.0;
+    const sunrealtype *xd = D(x);
+    sunrealtype m = 0.0;
     for (sunindextype i = 0; i < n; i++) {
         if (SUNRabs(xd[i]) > m) m = SUNRabs(xd[i]);
     }
@@ -201,10 +201,10 @@ KERNEL realtype k_maxnorm(sunindextype n, N_Vector x)
 /* z = sum c[i] X[i] with the serial vector's semantics: nvec 1 and 2 are Scale and LinearSum; for
  * nvec >= 3 element j gets c[0] x0[j] + c[1] x1[j] + ... added left to right, and an X[i] (i >= 1)
  * that is z itself contributes the partial sum (the serial kernel updates z in place). */
-static int k_lincomb_inplace(sunindextype n, int nvec, realtype *c, N_Vector *X, N_Vector z)
+static int k_lincomb_inplace(sunindextype n, int nvec, sunrealtype *c, N_Vector *X, N_Vector z)
 {
-    realtype *zd = D(z);
-    const realtype *x = D(X[0]);
+    sunrealtype *zd = D(z);
+    const sunrealtype *x = D(X[0]);
     if (X[0] == z) {
         if (c[0] != 1.0) {
             for (sunindextype j = 0; j < n; j++) zd[j] *= c[0];
@@ -213,7 +213,7 @@ static int k_lincomb_inplace(sunindextype n, int nvec, realtype *c, N_Vector *X,
         for (sunindextype j = 0; j < n; j++) zd[j] = c[0] * x[j];
     }
     for (int i = 1; i < nvec; i++) {
-        const realtype ci = c[i];
+        const sunrealtype ci = c[i];
         x = D(X[i]);
         for (sunindextype j = 0; j < n; j++) zd[j] += ci * x[j];
     }
@@ -222,20 +222,20 @@ static int k_lincomb_inplace(sunindextype n, int nvec, realtype *c, N_Vector *X,
 
 /* The same for a constant n, the sums in a local array (registers) instead of going through z;
  * z is written last, so the rare z == X[i] (i >= 1) can still switch to the in-place kernel. */
-KERNEL int k_lincomb_fixed(sunindextype n, int nvec, realtype *c, N_Vector *X, N_Vector z)
+KERNEL int k_lincomb_fixed(sunindextype n, int nvec, sunrealtype *c, N_Vector *X, N_Vector z)
 {
-    realtype s[FIXED_MAX]; /* n <= FIXED_MAX, a constant here */
-    const realtype *x = D(X[0]);
+    sunrealtype s[FIXED_MAX]; /* n <= FIXED_MAX, a constant here */
+    const sunrealtype *x = D(X[0]);
     for (sunindextype j = 0; j < n; j++) s[j] = c[0] * x[j];
     for (int i = 1; i < nvec; i++) {
         if (X[i] == z) {
             return k_lincomb_inplace(n, nvec, c, X, z);
         }
-        const realtype ci = c[i];
+        const sunrealtype ci = c[i];
         x = D(X[i]);
         for (sunindextype j = 0; j < n; j++) s[j] += ci * x[j];
     }
-    realtype *zd = D(z);
+    sunrealtype *zd = D(z);
     for (sunindextype j = 0; j < n; j++) zd[j] = s[j];
     return 0;
 }
@@ -258,7 +258,7 @@ static N_Vector small_alloc(N_Vector w, sunindextype n, int with_data, SUNContex
         N_VFreeEmpty(v);
         return NULL;
     }
-    size_t bytes = sizeof(struct small_content) + (with_data ? (size_t)n * sizeof(realtype) : 0);
+    size_t bytes = sizeof(struct small_content) + (with_data ? (size_t)n * sizeof(sunrealtype) : 0);
     struct small_content *c = malloc(bytes);
     if (!c) {
         N_VFreeEmpty(v);
@@ -296,12 +296,12 @@ static void small_space(N_Vector v, sunindextype *lrw, sunindextype *liw)
     *liw = 1;
 }
 
-static realtype *small_getarraypointer(N_Vector v)
+static sunrealtype *small_getarraypointer(N_Vector v)
 {
     return D(v);
 }
 
-static void small_setarraypointer(realtype *data, N_Vector v)
+static void small_setarraypointer(sunrealtype *data, N_Vector v)
 {
     if (LEN(v) > 0) {
         CONTENT(v)->data = data;
@@ -313,23 +313,23 @@ static sunindextype small_getlength(N_Vector v)
     return LEN(v);
 }
 
-static void g_linearsum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z)
+static void g_linearsum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z)
 {
     k_linearsum(LEN(x), a, x, b, y, z);
 }
-static void g_const(realtype c, N_Vector z) { k_const(LEN(z), c, z); }
+static void g_const(sunrealtype c, N_Vector z) { k_const(LEN(z), c, z); }
 static void g_prod(N_Vector x, N_Vector y, N_Vector z) { k_prod(LEN(x), x, y, z); }
 static void g_div(N_Vector x, N_Vector y, N_Vector z) { k_div(LEN(x), x, y, z); }
-static void g_scale(realtype c, N_Vector x, N_Vector z) { k_scale(LEN(x), c, x, z); }
+static void g_scale(sunrealtype c, N_Vector x, N_Vector z) { k_scale(LEN(x), c, x, z); }
 static void g_abs(N_Vector x, N_Vector z) { k_abs(LEN(x), x, z); }
 static void g_inv(N_Vector x, N_Vector z) { k_inv(LEN(x), x, z); }
-static void g_addconst(N_Vector x, realtype b, N_Vector z) { k_addconst(LEN(x), x, b, z); }
-static realtype g_wsqrsum(N_Vector x, N_Vector w) { return k_wsqrsum(LEN(x), x, w); }
-static realtype g_wrmsnorm(N_Vector x, N_Vector w) { return k_wrmsnorm(LEN(x), x, w); }
-static realtype g_min(N_Vector x) { return k_min(LEN(x), x); }
-static realtype g_maxnorm(N_Vector x) { return k_maxnorm(LEN(x), x); }
+static void g_addconst(N_Vector x, sunrealtype b, N_Vector z) { k_addconst(LEN(x), x, b, z); }
+static sunrealtype g_wsqrsum(N_Vector x, N_Vector w) { return k_wsqrsum(LEN(x), x, w); }
+static sunrealtype g_wrmsnorm(N_Vector x, N_Vector w) { return k_wrmsnorm(LEN(x), x, w); }
+static sunrealtype g_min(N_Vector x) { return k_min(LEN(x), x); }
+static sunrealtype g_maxnorm(N_Vector x) { return k_maxnorm(LEN(x), x); }
 
-static int g_lincomb(int nvec, realtype *c, N_Vector *X, N_Vector z)
+static int g_lincomb(int nvec, sunrealtype *c, N_Vector *X, N_Vector z)
 {
     if (nvec < 1) return -1;
     if (nvec == 1) {
@@ -343,57 +343,57 @@ static int g_lincomb(int nvec, realtype *c, N_Vector *X, N_Vector z)
     return k_lincomb_inplace(LEN(z), nvec, c, X, z);
 }
 
-static realtype small_dotprod(N_Vector x, N_Vector y)
+static sunrealtype small_dotprod(N_Vector x, N_Vector y)
 {
-    const realtype *xd = D(x), *yd = D(y);
-    realtype sum = 0.0;
+    const sunrealtype *xd = D(x), *yd = D(y);
+    sunrealtype sum = 0.0;
     for (sunindextype i = 0; i < LEN(x); i++) sum += xd[i] * yd[i];
     return sum;
 }
 
-static realtype small_wsqrsummask(N_Vector x, N_Vector w, N_Vector id)
+static sunrealtype small_wsqrsummask(N_Vector x, N_Vector w, N_Vector id)
 {
-    const realtype *xd = D(x), *wd = D(w), *idd = D(id);
-    realtype sum = 0.0;
+    const sunrealtype *xd = D(x), *wd = D(w), *idd = D(id);
+    sunrealtype sum = 0.0;
     for (sunindextype i = 0; i < LEN(x); i++) {
         if (idd[i] > 0.0) {
-            realtype p = xd[i] * wd[i];
+            sunrealtype p = xd[i] * wd[i];
             sum += p * p;
         }
     }
     return sum;
 }
 
-static realtype small_wrmsnormmask(N_Vector x, N_Vector w, N_Vector id)
+static sunrealtype small_wrmsnormmask(N_Vector x, N_Vector w, N_Vector id)
 {
-    return SUNRsqrt(small_wsqrsummask(x, w, id) / (realtype)LEN(x));
+    return SUNRsqrt(small_wsqrsummask(x, w, id) / (sunrealtype)LEN(x));
 }
 
-static realtype small_wl2norm(N_Vector x, N_Vector w)
+static sunrealtype small_wl2norm(N_Vector x, N_Vector w)
 {
     return SUNRsqrt(g_wsqrsum(x, w));
 }
 
-static realtype small_l1norm(N_Vector x)
+static sunrealtype small_l1norm(N_Vector x)
 {
-    const realtype *xd = D(x);
-    realtype sum = 0.0;
+    const sunrealtype *xd = D(x);
+    sunrealtype sum = 0.0;
     for (sunindextype i = 0; i < LEN(x); i++) sum += SUNRabs(xd[i]);
     return sum;
 }
 
-static void small_compare(realtype c, N_Vector x, N_Vector z)
+static void small_compare(sunrealtype c, N_Vector x, N_Vector z)
 {
-    const realtype *xd = D(x);
-    realtype *zd = D(z);
+    const sunrealtype *xd = D(x);
+    sunrealtype *zd = D(z);
     for (sunindextype i = 0; i < LEN(x); i++) zd[i] = (SUNRabs(xd[i]) >= c) ? 1.0 : 0.0;
 }
 
-static booleantype small_invtest(N_Vector x, N_Vector z)
+static sunbooleantype small_invtest(N_Vector x, N_Vector z)
 {
-    const realtype *xd = D(x);
-    realtype *zd = D(z);
-    booleantype ok = SUNTRUE;
+    const sunrealtype *xd = D(x);
+    sunrealtype *zd = D(z);
+    sunbooleantype ok = SUNTRUE;
     for (sunindextype i = 0; i < LEN(x); i++) {
         if (xd[i] == 0.0) {
             ok = SUNFALSE;
@@ -404,10 +404,10 @@ static booleantype small_invtest(N_Vector x, N_Vector z)
     return ok;
 }
 
-static booleantype small_constrmask(N_Vector c, N_Vector x, N_Vector m)
+static sunbooleantype small_constrmask(N_Vector c, N_Vector x, N_Vector m)
 {
-    const realtype *cd = D(c), *xd = D(x);
-    realtype *md = D(m);
+    const sunrealtype *cd = D(c), *xd = D(x);
+    sunrealtype *md = D(m);
     int violated = 0;
     for (sunindextype i = 0; i < LEN(x); i++) {
         md[i] = 0.0;
@@ -422,11 +422,11 @@ static booleantype small_constrmask(N_Vector c, N_Vector x, N_Vector m)
     return violated ? SUNFALSE : SUNTRUE;
 }
 
-static realtype small_minquotient(N_Vector num, N_Vector denom)
+static sunrealtype small_minquotient(N_Vector num, N_Vector denom)
 {
-    const realtype *nd = D(num), *dd = D(denom);
+    const sunrealtype *nd = D(num), *dd = D(denom);
     int first = 1;
-    realtype m = BIG_REAL;
+    sunrealtype m = SUN_BIG_REAL;
     for (sunindextype i = 0; i < LEN(num); i++) {
         if (dd[i] == 0.0) {
             continue;
@@ -443,26 +443,26 @@ static realtype small_minquotient(N_Vector num, N_Vector denom)
 
 /* Z[i] = a[i] x + Y[i]: every special case of the serial vector (axpy in place, x + y, y - x)
  * rounds exactly like a x + y, so one formula serves (also in place, element by element). */
-static int small_scaleaddmulti(int nvec, realtype *a, N_Vector x, N_Vector *Y, N_Vector *Z)
+static int small_scaleaddmulti(int nvec, sunrealtype *a, N_Vector x, N_Vector *Y, N_Vector *Z)
 {
     if (nvec < 1) return -1;
-    const realtype *xd = D(x);
+    const sunrealtype *xd = D(x);
     sunindextype n = LEN(x);
     for (int i = 0; i < nvec; i++) {
-        const realtype *yd = D(Y[i]);
-        realtype *zd = D(Z[i]);
+        const sunrealtype *yd = D(Y[i]);
+        sunrealtype *zd = D(Z[i]);
         for (sunindextype j = 0; j < n; j++) zd[j] = a[i] * xd[j] + yd[j];
     }
     return 0;
 }
 
-static int small_dotprodmulti(int nvec, N_Vector x, N_Vector *Y, realtype *dots)
+static int small_dotprodmulti(int nvec, N_Vector x, N_Vector *Y, sunrealtype *dots)
 {
     if (nvec < 1) return -1;
-    const realtype *xd = D(x);
+    const sunrealtype *xd = D(x);
     for (int i = 0; i < nvec; i++) {
-        const realtype *yd = D(Y[i]);
-        realtype sum = 0.0;
+        const sunrealtype *yd = D(Y[i]);
+        sunrealtype sum = 0.0;
         for (sunindextype j = 0; j < LEN(x); j++) sum += xd[j] * yd[j];
         dots[i] = sum;
     }
@@ -471,7 +471,7 @@ static int small_dotprodmulti(int nvec, N_Vector x, N_Vector *Y, realtype *dots)
 
 /* Vector arrays: each vector goes through its own (possibly fixed-n) operation; the serial
  * vector's array kernels do the same arithmetic per element. */
-static int small_linearsumvectorarray(int nvec, realtype a, N_Vector *X, realtype b, N_Vector *Y, N_Vector *Z)
+static int small_linearsumvectorarray(int nvec, sunrealtype a, N_Vector *X, sunrealtype b, N_Vector *Y, N_Vector *Z)
 {
     if (nvec < 1) return -1;
     for (int i = 0; i < nvec; i++) {
@@ -480,7 +480,7 @@ static int small_linearsumvectorarray(int nvec, realtype a, N_Vector *X, realtyp
     return 0;
 }
 
-static int small_scalevectorarray(int nvec, realtype *c, N_Vector *X, N_Vector *Z)
+static int small_scalevectorarray(int nvec, sunrealtype *c, N_Vector *X, N_Vector *Z)
 {
     if (nvec < 1) return -1;
     for (int i = 0; i < nvec; i++) {
@@ -489,7 +489,7 @@ static int small_scalevectorarray(int nvec, realtype *c, N_Vector *X, N_Vector *
     return 0;
 }
 
-static int small_constvectorarray(int nvec, realtype c, N_Vector *Z)
+static int small_constvectorarray(int nvec, sunrealtype c, N_Vector *Z)
 {
     if (nvec < 1) return -1;
     for (int i = 0; i < nvec; i++) {
@@ -498,7 +498,7 @@ static int small_constvectorarray(int nvec, realtype c, N_Vector *Z)
     return 0;
 }
 
-static int small_wrmsnormvectorarray(int nvec, N_Vector *X, N_Vector *W, realtype *nrm)
+static int small_wrmsnormvectorarray(int nvec, N_Vector *X, N_Vector *W, sunrealtype *nrm)
 {
     if (nvec < 1) return -1;
     for (int i = 0; i < nvec; i++) {
@@ -507,7 +507,7 @@ static int small_wrmsnormvectorarray(int nvec, N_Vector *X, N_Vector *W, realtyp
     return 0;
 }
 
-static int small_wrmsnormmaskvectorarray(int nvec, N_Vector *X, N_Vector *W, N_Vector id, realtype *nrm)
+static int small_wrmsnormmaskvectorarray(int nvec, N_Vector *X, N_Vector *W, N_Vector id, sunrealtype *nrm)
 {
     if (nvec < 1) return -1;
     for (int i = 0; i < nvec; i++) {
@@ -516,23 +516,23 @@ static int small_wrmsnormmaskvectorarray(int nvec, N_Vector *X, N_Vector *W, N_V
     return 0;
 }
 
-static int small_scaleaddmultivectorarray(int nvec, int nsum, realtype *a, N_Vector *X, N_Vector **Y,
+static int small_scaleaddmultivectorarray(int nvec, int nsum, sunrealtype *a, N_Vector *X, N_Vector **Y,
                                           N_Vector **Z)
 {
     if (nvec < 1 || nsum < 1) return -1;
     for (int i = 0; i < nvec; i++) {
         sunindextype n = LEN(X[i]);
-        const realtype *xd = D(X[i]);
+        const sunrealtype *xd = D(X[i]);
         for (int j = 0; j < nsum; j++) {
-            const realtype *yd = D(Y[j][i]);
-            realtype *zd = D(Z[j][i]);
+            const sunrealtype *yd = D(Y[j][i]);
+            sunrealtype *zd = D(Z[j][i]);
             for (sunindextype k = 0; k < n; k++) zd[k] = a[j] * xd[k] + yd[k];
         }
     }
     return 0;
 }
 
-static int small_lincombvectorarray(int nvec, int nsum, realtype *c, N_Vector **X, N_Vector *Z)
+static int small_lincombvectorarray(int nvec, int nsum, sunrealtype *c, N_Vector **X, N_Vector *Z)
 {
     if (nvec < 1 || nsum < 1) return -1;
     N_Vector col[nsum];
@@ -546,14 +546,14 @@ static int small_lincombvectorarray(int nvec, int nsum, realtype *c, N_Vector **
 static int small_bufsize(N_Vector x, sunindextype *size)
 {
     if (!x) return -1;
-    *size = LEN(x) * (sunindextype)sizeof(realtype);
+    *size = LEN(x) * (sunindextype)sizeof(sunrealtype);
     return 0;
 }
 
 static int small_bufpack(N_Vector x, void *buf)
 {
     if (!x || !buf) return -1;
-    realtype *b = buf;
+    sunrealtype *b = buf;
     for (sunindextype i = 0; i < LEN(x); i++) b[i] = D(x)[i];
     return 0;
 }
@@ -561,7 +561,7 @@ static int small_bufpack(N_Vector x, void *buf)
 static int small_bufunpack(N_Vector x, void *buf)
 {
     if (!x || !buf) return -1;
-    const realtype *b = buf;
+    const sunrealtype *b = buf;
     for (sunindextype i = 0; i < LEN(x); i++) D(x)[i] = b[i];
     return 0;
 }
@@ -580,22 +580,22 @@ static void small_print(N_Vector x)
 /* ===== Fixed-n hot operations ===== */
 
 #define FIXED_OPS(N)                                                                                         \
-    static void linearsum_##N(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z)                    \
+    static void linearsum_##N(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z)                    \
     {                                                                                                        \
         k_linearsum(N, a, x, b, y, z);                                                                       \
     }                                                                                                        \
-    static void const_##N(realtype c, N_Vector z) { k_const(N, c, z); }                                     \
+    static void const_##N(sunrealtype c, N_Vector z) { k_const(N, c, z); }                                     \
     static void prod_##N(N_Vector x, N_Vector y, N_Vector z) { k_prod(N, x, y, z); }                        \
     static void div_##N(N_Vector x, N_Vector y, N_Vector z) { k_div(N, x, y, z); }                          \
-    static void scale_##N(realtype c, N_Vector x, N_Vector z) { k_scale(N, c, x, z); }                      \
+    static void scale_##N(sunrealtype c, N_Vector x, N_Vector z) { k_scale(N, c, x, z); }                      \
     static void abs_##N(N_Vector x, N_Vector z) { k_abs(N, x, z); }                                         \
     static void inv_##N(N_Vector x, N_Vector z) { k_inv(N, x, z); }                                         \
-    static void addconst_##N(N_Vector x, realtype b, N_Vector z) { k_addconst(N, x, b, z); }                \
-    static realtype wsqrsum_##N(N_Vector x, N_Vector w) { return k_wsqrsum(N, x, w); }                      \
-    static realtype wrmsnorm_##N(N_Vector x, N_Vector w) { return k_wrmsnorm(N, x, w); }                    \
-    static realtype min_##N(N_Vector x) { return k_min(N, x); }                                             \
-    static realtype maxnorm_##N(N_Vector x) { return k_maxnorm(N, x); }                                     \
-    static int lincomb_##N(int nvec, realtype *c, N_Vector *X, N_Vector z)                                  \
+    static void addconst_##N(N_Vector x, sunrealtype b, N_Vector z) { k_addconst(N, x, b, z); }                \
+    static sunrealtype wsqrsum_##N(N_Vector x, N_Vector w) { return k_wsqrsum(N, x, w); }                      \
+    static sunrealtype wrmsnorm_##N(N_Vector x, N_Vector w) { return k_wrmsnorm(N, x, w); }                    \
+    static sunrealtype min_##N(N_Vector x) { return k_min(N, x); }                                             \
+    static sunrealtype maxnorm_##N(N_Vector x) { return k_maxnorm(N, x); }                                     \
+    static int lincomb_##N(int nvec, sunrealtype *c, N_Vector *X, N_Vector z)                                  \
     {                                                                                                        \
         if (nvec < 1) return -1;                                                                             \
         if (nvec == 1) {                                                                                     \

@@ -34,8 +34,6 @@ add_executable(test_hard_long hard/test_hard_long.c)
 target_link_libraries(test_hard_long PRIVATE chaoslab_core)
 add_test(NAME test_hard_long COMMAND test_hard_long)
 set_tests_properties(test_hard_long PROPERTIES LABELS "hard;long" TIMEOUT 1800)
-add_test(NAME test_sundials_same COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sundials_same.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:chaoslab>)
-set_tests_properties(test_sundials_same PROPERTIES TIMEOUT 900)
 
 # The sweep seam: executors give byte-identical files; members survive their packed form.
 add_executable(test_sweep test_sweep.c)

@@ -193,7 +193,7 @@ int main(int argc, char **argv)
     sys_rhs_ptr = sys->rhs;
 
     SUNContext ctx = NULL;
-    if (SUNContext_Create(NULL, &ctx) != 0) {
+    if (SUNContext_Create(SUN_COMM_NULL, &ctx) != 0) {
         fprintf(stderr, "bench_rhs: SUNContext_Create failed\n");
         return 1;
     }

@@ -120,7 +120,7 @@ for c in "--help" "run --help" "dump --help" "info --help" "plot --help" "list -
 done
 "$CL" run --help | grep -q "parameters.k" && pass "run --help lists the scene keys" || fail "run --help lacks keys"
 "$CL" list | grep -q "ARKODE_VERNER_8_5_6" && pass "list shows the ARKODE tables" || fail "list lacks tables"
-"$CL" --version | grep -q "SUNDIALS 6" && pass "--version names the libraries" || fail "--version lacks libraries"
+"$CL" --version | grep -q "SUNDIALS 7\.[1-9]" && pass "--version names the libraries" || fail "--version lacks libraries"
 
 # integrator.max_steps holds over the whole run even when every output takes one step (Heun,
 # dt = the output spacing): 10 steps, then exit 1 with the partial file, for each engine's way of
@@ -157,11 +157,6 @@ for m in cvode_adams cvode_bdf; do
         --set time.end=50 --set integrator.method=$m
 done
 
-# The run summary speaks of the run, not of SUNDIALS internals: the false-FSAL workaround (Heun's
-# table gets it) is said once, in `chaoslab list`.
-"$CL" run "$SRC/../data/scenes/fig2_4_heun.ini" -o "$W/heun.h5" > "$W/stdout" 2>&1
-if grep -qi "fsal" "$W/stdout"; then fail "the run summary mentions FSAL: $(grep -i fsal "$W/stdout")"; else pass "the run summary does not mention the false-FSAL workaround"; fi
-"$CL" list | grep -q "false-FSAL bug" && pass "list explains the false-FSAL workaround" || fail "list lacks the false-FSAL note"
 "$CL" run --help | grep -q "unless the scene has a section, bifurcation or Lyapunov analysis" &&
     pass "run --help: output.trajectory = auto is off with a Lyapunov analysis too" || fail "run --help: output.trajectory auto text"
 

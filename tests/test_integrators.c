@@ -1,8 +1,9 @@
 /* test_integrators.c - every explicit method reaches its nominal order, and so does its
  * embedded method, on the thesis's Fig 2.1 problem y' = y x^2 - y, y(1) = 1 (exact solution
- * exp((x^3 - 3x + 2)/3), non-autonomous so wrong stage times show). This is the test that
- * catches the SUNDIALS 6.4.1 false-FSAL bug: without the workaround RK4 shows order 3 and
- * DOP853 order 5. Observed order from fixed steps h, h/2: log2(e(h)/e(h/2)).
+ * exp((x^3 - 3x + 2)/3), non-autonomous so wrong stage times show). It guards any SUNDIALS:
+ * ERKStep before 6.7.0 reused the last stage of every table with c[s-1] = 1 as f(y_{n+1})
+ * (false FSAL), and RK4 then showed order 3, DOP853 order 5. Observed order from fixed steps
+ * h, h/2: log2(e(h)/e(h/2)).
  * Also: exact outputs against interpolated outputs for DOP853 on the spring pendulum. */
 #include "chaoslab.h"
 #include "check.h"
@@ -258,46 +259,6 @@ static void test_orders(void)
     }
 }
 
-/* The false-FSAL workaround applies exactly where the 6.4.1 bug would strike. */
-static void test_fsal_detection(void)
-{
-    static const char *affected[] = {"rk4", "heun", "dop853", "ARKODE_VERNER_8_5_6",
-                                     "ARKODE_FEHLBERG_13_7_8", "ARKODE_HEUN_EULER_2_1_2", NULL};
-    static const char *clean[] = {"euler", "ARKODE_DORMAND_PRINCE_7_4_5",
-                                  "ARKODE_BOGACKI_SHAMPINE_4_2_3", "ARKODE_CASH_KARP_6_4_5", NULL};
-    for (int pass = 0; pass < 2; pass++) {
-        for (const char **n = pass ? clean : affected; *n; n++) {
-            const struct cl_method *m = cl_registry_method(*n);
-            struct cl_tableau in, out;
-            int fixed = -1;
-            ARKodeButcherTable B = NULL;
-            double *A = NULL;
-            if (m->tab) {
-                in = *m->tab;
-            } else {
-                B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)m->arkode_table);
-                A = malloc((size_t)(B->stages * B->stages) * sizeof *A);
-                for (int i = 0; i < B->stages; i++) {
-                    for (int j = 0; j < B->stages; j++) {
-                        A[i * B->stages + j] = B->A[i][j];
-                    }
-                }
-                in = (struct cl_tableau){B->stages, B->q, B->p, B->c, A, B->b, B->d};
-            }
-            int rc = cl_tableau_fsal_fix(&in, &out, &fixed);
-            int want = pass == 0 && cl_sundials_has_false_fsal_bug();
-            check_true(rc == 0 && fixed == want && out.s == in.s + want,
-                       "%s: false-FSAL workaround %s (stages %d -> %d)", *n, want ? "applied" : "not applied",
-                       in.s, out.s);
-            cl_tableau_free(&out);
-            free(A);
-            if (B) {
-                ARKodeButcherTable_Free(B);
-            }
-        }
-    }
-}
-
 /* Interpolated outputs cap DOP853's accuracy (Hermite degree <= 5); exact outputs do not.
  * Reference: DOP853 at rtol = atol = 1e-13 with exact outputs. */
 static void test_output_modes(void)
@@ -508,7 +469,6 @@ static void test_crossing_pairs(void)
 
 int main(void)
 {
-    test_fsal_detection();
     test_order_conditions();
     test_orders();
     test_output_modes();
