@@ -330,6 +330,17 @@ const struct cl_method cl_methods[] = {
     ERK(ARKODE_KNOTH_WOLKE_3_3, "knoth_wolke3", 3, 3, 0, "Knoth-Wolke 3 (fixed step)"),
     ERK(ARKODE_ARK437L2SA_ERK_7_3_4, "ark437", 7, 4, 3, "Kennedy-Carpenter ARK4(3)7L[2]SA, explicit part"),
     ERK(ARKODE_ARK548L2SAb_ERK_8_4_5, "ark548b", 8, 5, 4, "Kennedy-Carpenter ARK5(4)8L[2]SAb, explicit part"),
+    /* new in SUNDIALS 6.7-7.1. Not offered: ARKODE_VERNER_9_5_6 and ARKODE_VERNER_13_7_8, whose
+     * 7.1.1 coefficients satisfy their order conditions only to 2e-10 and 5e-12 (test_integrators'
+     * check; observed order 2.1 instead of 6 and 7.0 instead of 8 on the Fig 2.1 problem). */
+    ERK(ARKODE_ARK2_ERK_3_1_2, "ark2", 3, 2, 1, "ARK2 2(1) (Giraldo et al.), explicit part"),
+    ERK(ARKODE_SOFRONIOU_SPALETTA_5_3_4, "sofroniou_spaletta43", 5, 4, 3, "Sofroniou-Spaletta 4(3)"),
+    ERK(ARKODE_SHU_OSHER_3_2_3, "shu_osher32", 3, 3, 2, "Shu-Osher SSP 3(2)"),
+    ERK(ARKODE_VERNER_10_6_7, "verner76", 10, 7, 6, "Verner 7(6) efficient, 10 stages"),
+    ERK(ARKODE_VERNER_16_8_9, "verner98", 16, 9, 8, "Verner 9(8) efficient, 16 stages, as ARKODE ships it"),
+    ERK(ARKODE_FORWARD_EULER_1_1, "forward_euler", 1, 1, 0, "forward Euler, ARKODE's table (fixed step)"),
+    ERK(ARKODE_RALSTON_EULER_2_1_2, "ralston21", 2, 2, 1, "Ralston 2(1)"),
+    ERK(ARKODE_EXPLICIT_MIDPOINT_EULER_2_1_2, "midpoint21", 2, 2, 1, "explicit midpoint 2(1)"),
     CVODE("cvode_adams", "adams", CL_CVODE_ADAMS, 12, CVODE_CAPS,
           "CVODE Adams-Moulton, orders 1-12, fixed-point iteration (non-stiff)"),
     CVODE("cvode_bdf", "bdf", CL_CVODE_BDF, 5, CVODE_CAPS | CL_CAP(CL_CAP_JACOBIAN),

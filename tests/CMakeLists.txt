@@ -8,6 +8,7 @@ foreach(t test_integrators test_system test_energy test_hdf5 test_section test_l
 endforeach()
 
 add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:chaoslab> ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME test_build_sundials COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_build_sundials.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_cli PROPERTIES TIMEOUT 600)
 add_test(NAME test_plot COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.sh $<TARGET_FILE:chaoslab> ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(test_plot PROPERTIES TIMEOUT 300)
