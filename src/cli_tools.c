@@ -231,6 +231,7 @@ static const struct plot_figure {
     {"/lyapunov_history", "lyapunov_convergence.gp", "convergence", 0, "lambda_i(t) (sweep: last member)"},
     {"/precision", "precision.gp", "precision", 0, "error vs wall time, RHS evals"},
     {"/precision", "compute_time.gp", "compute_time", 0, "wall time of every run"},
+    {"/precision", "precision_energy.gp", "energy_cost", 0, "energy and state error vs RHS evaluations"},
 };
 enum { N_PLOT_FIGURES = sizeof plot_figures / sizeof plot_figures[0] };
 

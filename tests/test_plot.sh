@@ -117,7 +117,7 @@ run "sensitivity without trajectory" sens_only "$SC/fig3_2_sensitivity.ini" --se
 plot_case "a sensitivity sweep without /trajectory" "$W/sens_only.h5" sensitivity
 run precision study precision "$SC/fig2_8_precision.ini" --methods dop853,rk45,heun --tols 1e-6,1e-8 --dts 0.01 --repeat 1 \
     --set time.end=10
-plot_case "a precision study" "$W/study.h5" precision compute_time
+plot_case "a precision study" "$W/study.h5" precision compute_time energy_cost
 run "stroboscopic section" strobe "$SC/driven_pendulum_strobe.ini" --set time.end=300
 plot_case "a stroboscopic section" "$W/strobe.h5" section
 run "damped trajectory" damped "$SC/fig2_6_dop853_precise.ini" --set effects.damping=on --set output.work=auto \
