@@ -116,6 +116,14 @@ struct cl_effect {
     /* Add the effect's contribution to the Jacobian (row-major dim x dim), or NULL if none. */
     void (*jac)(double t, const double *y, double *J, const double *p, const double *q,
                 const void *ctx);
+    /* 1: the effect keeps a separable system separable (struct cl_system.separable): it adds to
+     * the velocity rows only, terms of t and the positions alone (a conservative force, a
+     * time-dependent torque). 0 (default): it breaks separability; the symplectic (SPRK) methods
+     * refuse it. */
+    int separable;
+    /* When separable = 0: why, completing "effects.<name> ...", e.g. "makes the velocity equation
+     * depend on the velocities" (NULL: "is not declared separable"). */
+    const char *not_separable;
 };
 
 /* A system INSTANCE: made by its factory (struct cl_system_factory) from a scene, read-only
@@ -146,6 +154,17 @@ struct cl_system {
      * parameters and effects (effects act on the other rows); -1 otherwise. NULL: none. Lets a
      * section on positions evaluate s' = a . f without the right-hand side. */
     const int *rate_of;
+    /* 1: the conservative system is separable, H = T(v) + V(t, q) with a constant mass matrix:
+     * the positions are the rows with rate_of[i] >= 0 and their rates are the velocities
+     * y[rate_of[i]] alone (velocities are momenta scaled by the constant masses), the other rows
+     * (the velocities) have rates of t and the positions alone. The symplectic methods (SPRKStep)
+     * integrate it as f1 = the velocity rows of rhs (forces), f2 = the position rows (rate_of);
+     * model.c builds the split (cl_model_split), also for tangent vectors, whose Jacobian blocks
+     * split the same way. Requires rate_of. 0 (default): not separable. */
+    int separable;
+    /* When separable = 0: why, completing "system <name> ...", e.g. "is a first-order equation
+     * with no positions and velocities" (NULL: "is not declared separable"). */
+    const char *not_separable;
     const void *ctx;                     /* the instance's data, handed to every callback; owned
                                             by the instance, freed by its factory's destroy
                                             (default NULL) */
@@ -241,6 +260,15 @@ void cl_rhs_failure_note(struct cl_rhs_failure *f, int code, double t, const dou
 /* The error for an RHS failure (code from cl_model_rhs) at (t, y). */
 enum cl_status cl_model_rhs_error(const struct cl_model *m, int code, double t, const double *y,
                                   struct cl_error *e);
+/* Whether m (the system and its enabled effects) is separable, as the symplectic methods need:
+ * 1, or 0 with the reason in why[len] ("effects.damping makes ..., so the system is not
+ * separable" or "system thesis_ivp ..."). */
+int cl_model_separable(const struct cl_model *m, char *why, size_t len);
+/* The partition of the integrated state for a separable m (SPRKStep): src[r] = the row whose
+ * value is row r's rate for the position rows (the state's, the tangent vectors', the second
+ * trajectory's), -1 for the velocity rows, r < m->neq. Returns 0, or -1 when m is not separable
+ * or integrates the work W (whose rate depends on t and the velocities together). */
+int cl_model_split(const struct cl_model *m, int *src);
 /* Jacobian of the integrated system (row-major neq x neq); -1 when the system has none. */
 int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m);
 /* Energy including conservative effects; NAN if the system has none. */
@@ -251,7 +279,7 @@ void cl_model_format_state(const struct cl_model *m, const double *y, char *buf,
 
 /* ===== Methods and engines (methods.c, registry.c, integrator_*.c) ===== */
 
-enum cl_engine_id { CL_ENGINE_ARKODE_ERK, CL_ENGINE_CVODE, CL_ENGINE_GSL };
+enum cl_engine_id { CL_ENGINE_ARKODE_ERK, CL_ENGINE_CVODE, CL_ENGINE_GSL, CL_ENGINE_ARKODE_SPRK };
 
 /* An explicit Runge-Kutta table: s stages, order q, embedding order p (0: none). */
 struct cl_tableau {
@@ -277,7 +305,8 @@ enum cl_method_cap {
     CL_CAP_JACOBIAN,     /* uses the Jacobian (Newton iteration: analytic, or difference quotients) */
     CL_CAP_MULTISTEP,    /* multistep, variable order: its history restarts on every reset */
     CL_CAP_EMBEDDED,     /* an embedded error estimate (p > 0) */
-    CL_CAP_DENSE_OUTPUT  /* an interpolant between step ends (dense_degree > 0) */
+    CL_CAP_DENSE_OUTPUT, /* an interpolant between step ends (dense_degree > 0) */
+    CL_CAP_SYMPLECTIC    /* symplectic partitioned RK (SPRKStep): fixed steps, separable systems only */
 };
 #define CL_CAP(c) (1u << (c)) /* the bit of capability c in cl_method.caps */
 
@@ -285,7 +314,8 @@ struct cl_method {
     const char *name;             /* scene value integrator.method */
     const char *alias;            /* short alias, or NULL */
     enum cl_engine_id engine;
-    int arkode_table;             /* ARKODE_ERKTableID for built-in tables, -1 otherwise */
+    int arkode_table;             /* ARKODE_ERKTableID for ERKStep's built-in tables,
+                                     ARKODE_SPRKMethodID for SPRKStep's; -1 otherwise */
     const struct cl_tableau *tab; /* custom table, or NULL */
     enum cl_cvode_lmm lmm;        /* CVODE engine: Adams or BDF (CL_CVODE_NONE otherwise) */
     enum cl_gsl_stepper gsl;      /* GSL engine: the step type (CL_GSL_NONE otherwise) */
@@ -347,6 +377,8 @@ struct cl_integrator_opts {
     int max_order;      /* CVODE: highest order (0: the method's own maximum) */
     int nsurf;          /* number of surfaces to find crossings of (0: none) */
     const struct cl_surface *surf; /* nsurf surfaces, not owned */
+    int compensated;    /* SPRK methods: 1 = compensated summation of the increments
+                           (SPRKStepSetUseCompensatedSums; default 0) */
 };
 
 struct cl_stats {
@@ -389,6 +421,7 @@ struct cl_engine {
 extern const struct cl_engine cl_engine_arkode_erk;
 extern const struct cl_engine cl_engine_cvode;
 extern const struct cl_engine cl_engine_gsl;
+extern const struct cl_engine cl_engine_arkode_sprk;
 
 struct _generic_N_Vector; /* SUNDIALS' N_Vector and SUNContext, without its headers */
 struct SUNContext_;
@@ -447,6 +480,7 @@ struct cl_scene {
     char method[CL_NAME_MAX];        /* integrator.method (default vern98) */
     double rtol, atol;               /* integrator.rtol, .atol (default 1e-10, 1e-10) */
     double dt;                       /* integrator.dt, 0 = adaptive (default 0) */
+    int compensated;                 /* integrator.compensated: SPRK compensated sums (default 0 = off) */
     long max_steps;                  /* integrator.max_steps (default 100000000) */
     double h0;                       /* integrator.h0: initial step, 0 = estimated (default 0) */
     long max_order;                  /* integrator.max_order: CVODE's highest order, 0 = 12 (Adams) or 5 (BDF) */

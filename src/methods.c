@@ -1,10 +1,12 @@
 /* methods.c - the integration methods chaoslab knows, as data: ARKODE's built-in explicit
  * tables by their SUNDIALS names, custom Butcher tables (forward Euler, Heun, classical RK4,
- * DOP853, Prince-Dormand 8(7), Verner 9(8)), CVODE's Adams and BDF, and GSL's odeiv2 steppers,
+ * DOP853, Prince-Dormand 8(7), Verner 9(8)), ARKODE's symplectic partitioned tables (SPRKStep),
+ * CVODE's Adams and BDF, and GSL's odeiv2 steppers,
  * each with its capabilities (cl_method_can). */
 #include "chaoslab.h"
 
 #include <arkode/arkode_butcher_erk.h>
+#include <arkode/arkode_sprk.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -308,6 +310,16 @@ static const struct cl_tableau vern98 = {VERN98_S, 9, 8, vern98_c, vern98_A, ver
     {.name = nm, .alias = al, .engine = CL_ENGINE_GSL, .arkode_table = -1, .gsl = v, .q = q_, .p = p_, \
      .stages = s_, .caps = caps_, .doc = doc_}
 
+/* SPRKStep: symplectic partitioned Runge-Kutta tables by their SUNDIALS names, fixed steps only
+ * (no error estimate), for separable systems (struct cl_system.separable); crossings by its root
+ * finder, Lagrange interpolation of degree min(q - 1, 5) (at least 1) between step ends. */
+#define SPRK_CAPS                                                                                  \
+    (CL_CAP(CL_CAP_FIXED_STEP) | CL_CAP(CL_CAP_CROSSINGS) | CL_CAP(CL_CAP_ROOT_FINDING) |         \
+     CL_CAP(CL_CAP_SYMPLECTIC))
+#define SPRK(id, al, s_, q_, doc_)                                                                 \
+    {.name = #id, .alias = al, .engine = CL_ENGINE_ARKODE_SPRK, .arkode_table = id, .q = q_,        \
+     .stages = s_, .dense_degree = ERK_DENSE(q_), .caps = SPRK_CAPS, .doc = doc_}
+
 const struct cl_method cl_methods[] = {
     TABLE("euler", euler, 1, 0, 1, "forward Euler (fixed step)"),
     TABLE("heun", heun, 2, 0, 2, "Heun's method, the thesis's RK2 (fixed step)"),
@@ -343,6 +355,18 @@ const struct cl_method cl_methods[] = {
     /* through GSL's driver: adaptive only, no crossings */
     GSL("gsl_msadams", "msadams", CL_GSL_MSADAMS, 12, 0, 0, CL_CAP(CL_CAP_ADAPTIVE) | CL_CAP(CL_CAP_MULTISTEP),
         "GSL odeiv2 variable-order Adams (orders 1-12, functional iteration)"),
+    SPRK(ARKODE_SPRK_EULER_1_1, NULL, 1, 1, "symplectic Euler (SPRK, fixed step)"),
+    SPRK(ARKODE_SPRK_LEAPFROG_2_2, "leapfrog", 2, 2, "Stormer-Verlet leapfrog (SPRK, fixed step)"),
+    SPRK(ARKODE_SPRK_PSEUDO_LEAPFROG_2_2, NULL, 2, 2, "pseudo-leapfrog, velocity first (SPRK, fixed step)"),
+    SPRK(ARKODE_SPRK_MCLACHLAN_2_2, NULL, 2, 2, "McLachlan's optimal 2-stage order 2 (SPRK, fixed step)"),
+    SPRK(ARKODE_SPRK_RUTH_3_3, NULL, 3, 3, "Ruth 1983, order 3 (SPRK, fixed step)"),
+    SPRK(ARKODE_SPRK_MCLACHLAN_3_3, NULL, 3, 3, "McLachlan 1992, order 3 (SPRK, fixed step)"),
+    SPRK(ARKODE_SPRK_CANDY_ROZMUS_4_4, NULL, 4, 4, "Candy-Rozmus 1991, order 4 (SPRK, fixed step)"),
+    SPRK(ARKODE_SPRK_MCLACHLAN_4_4, "mclachlan4", 4, 4, "McLachlan 1992, order 4 (SPRK, fixed step)"),
+    SPRK(ARKODE_SPRK_MCLACHLAN_5_6, NULL, 6, 5, "McLachlan 1992, order 5 (SPRK, fixed step)"),
+    SPRK(ARKODE_SPRK_YOSHIDA_6_8, "yoshida6", 8, 6, "Yoshida 1990, order 6 (SPRK, fixed step)"),
+    SPRK(ARKODE_SPRK_SUZUKI_UMENO_8_16, "suzuki8", 16, 8, "Suzuki-Umeno 1993, order 8 (SPRK, fixed step)"),
+    SPRK(ARKODE_SPRK_SOFRONIOU_10_36, "sofroniou10", 36, 10, "Sofroniou-Spaletta 2005, order 10 (SPRK, fixed step)"),
     {.name = NULL},
 };
 

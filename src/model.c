@@ -215,3 +215,38 @@ enum cl_status cl_model_rhs_error(const struct cl_model *m, int code, double t, 
     return cl_error_set(e, CL_ERR_SOLVER, "%s is singular at t = %.17g (%s): %s", m->sys->name, t, st,
                         m->sys->singular ? m->sys->singular : "the right-hand side is undefined there");
 }
+
+int cl_model_separable(const struct cl_model *m, char *why, size_t len)
+{
+    const struct cl_system *s = m->sys;
+    if (!s->separable || !s->rate_of) {
+        snprintf(why, len, "system %s %s, so it is not separable", s->name,
+                 s->not_separable ? s->not_separable : "is not declared separable");
+        return 0;
+    }
+    for (int i = 0; i < m->n_active; i++) {
+        if (!m->active[i]->separable) {
+            snprintf(why, len, "effects.%s %s, so the system is not separable", m->active[i]->name,
+                     m->active[i]->not_separable ? m->active[i]->not_separable : "is not declared separable");
+            return 0;
+        }
+    }
+    return 1;
+}
+
+int cl_model_split(const struct cl_model *m, int *src)
+{
+    char why[256];
+    int n = m->sys->dim;
+    if (!cl_model_separable(m, why, sizeof why) || m->with_work) {
+        return -1;
+    }
+    /* The state, then each tangent vector or the second trajectory: blocks of n rows laid out
+     * like the state, so each block's position rows take their rates from its own velocity rows
+     * (dq'/dt = q_dot' for a trajectory, d dq/dt = d q_dot for a tangent vector). */
+    for (int r = 0; r < m->neq; r++) {
+        int b = r / n, i = r % n;
+        src[r] = m->sys->rate_of[i] >= 0 ? b * n + m->sys->rate_of[i] : -1;
+    }
+    return 0;
+}

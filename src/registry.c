@@ -66,6 +66,7 @@ static const struct {
     {CL_ENGINE_ARKODE_ERK, &cl_engine_arkode_erk},
     {CL_ENGINE_CVODE, &cl_engine_cvode},
     {CL_ENGINE_GSL, &cl_engine_gsl},
+    {CL_ENGINE_ARKODE_SPRK, &cl_engine_arkode_sprk},
 };
 
 const struct cl_engine *cl_registry_engine(enum cl_engine_id id)

@@ -47,6 +47,9 @@ const struct cl_key cl_scene_keys[] = {
      "absolute tolerance (adaptive methods), >= 1e-15"},
     {"integrator", "dt", CL_T_DOUBLE, OFF(dt), "0", "s", NULL, 0, 0,
      "fixed step size; 0 = adaptive steps; when set, rtol and atol are ignored"},
+    {"integrator", "compensated", CL_T_BOOL, OFF(compensated), "off", "", NULL, 0, 0,
+     "SPRK (symplectic) methods only: compensated summation of the step increments "
+     "(SPRKStepSetUseCompensatedSums), against round-off growth over many small steps"},
     {"integrator", "max_steps", CL_T_LONG, OFF(max_steps), "100000000", "1", NULL, 1, 0,
      "limit on the number of steps over the whole run"},
     {"integrator", "h0", CL_T_DOUBLE, OFF(h0), "0", "s", NULL, 0, 0,
@@ -1028,8 +1031,10 @@ static int check_work(struct cl_scene *sc, char *what, size_t wl)
     for (int i = 0; sys->effects && sys->effects[i].name; i++) {
         sc->conservative = sc->conservative && !(sc->effect_on[i] && sys->effects[i].power);
     }
+    int sprk = cl_method_can(sc->meth, CL_CAP_SYMPLECTIC);
     if (strcmp(sc->work_mode, "auto") == 0) {
-        sc->out_work = !sc->conservative && sys->energy && sc->lyap_k == 0;
+        /* SPRK: off, W's rate depends on t and the velocities together (not separable) */
+        sc->out_work = !sc->conservative && sys->energy && sc->lyap_k == 0 && !sprk;
         return 0;
     }
     sc->out_work = strcmp(sc->work_mode, "on") == 0;
@@ -1037,8 +1042,40 @@ static int check_work(struct cl_scene *sc, char *what, size_t wl)
         snprintf(what, wl, "no non-conservative effect is on, so W = 0 (expected effects.damping or effects.drive = on)");
         return -1;
     }
+    if (sc->out_work && sprk) {
+        snprintf(what, wl, "the work W cannot be integrated by the symplectic method %s: its rate depends on t and the "
+                 "velocities together, which does not split into positions and velocities (expected output.work = off "
+                 "or auto with SPRK)", sc->meth->name);
+        return -1;
+    }
     if (sc->out_work && sc->lyap_k > 0) {
         snprintf(what, wl, "the work W cannot be integrated together with a Lyapunov analysis (expected output.work = off)");
+        return -1;
+    }
+    return 0;
+}
+
+/* integrator.method: a symplectic (SPRK) method needs a separable system and effects. */
+static int check_separable(struct cl_scene *sc, char *what, size_t wl)
+{
+    char why[384];
+    struct cl_model m;
+    if (!cl_method_can(sc->meth, CL_CAP_SYMPLECTIC)) {
+        return 0;
+    }
+    cl_scene_model(sc, &m);
+    if (!cl_model_separable(&m, why, sizeof why)) {
+        const char *fix = "a separable system";
+        char fb[96];
+        for (int i = 0; i < m.n_active; i++) {
+            if (!m.active[i]->separable) {
+                snprintf(fb, sizeof fb, "effects.%s = off", m.active[i]->name);
+                fix = fb;
+                break;
+            }
+        }
+        snprintf(what, wl, "%s: symplectic methods need H = T(v) + V(t, q), the velocities' rate a function of t "
+                 "and the positions alone (expected %s or a non-SPRK method)", why, fix);
         return -1;
     }
     return 0;
@@ -1067,6 +1104,7 @@ static const struct {
     {"lyapunov.tau", check_lyap_tau},
     {"output.trajectory", check_trajectory},
     {"output.work", check_work},
+    {"integrator.method", check_separable},
 };
 
 /* Run the checks; on failure *key names the key and what[] says what is wrong. */
@@ -1309,6 +1347,19 @@ static enum cl_status check_scene(struct cl_scene *sc, struct reader *rd, const 
         char n1[32];
         st = cl_error_set(e, CL_ERR_SCENE, "%s: integrator.dt: %s is longer than the run (expected 0 < dt <= time.end - time.start)",
                           where(sc, r.ent[id].line, wb, sizeof wb), cl_expr_format(sc->dt, n1, sizeof n1));
+        goto fail;
+    }
+    if (cl_method_can(sc->meth, CL_CAP_SYMPLECTIC) && sc->dt == 0.0) {
+        st = cl_error_set(e, CL_ERR_SCENE, "%s: integrator.dt: method %s is symplectic: SPRK methods are fixed-step, "
+                          "they have no error estimate to adapt the step with (expected integrator.dt > 0)",
+                          where(sc, im >= 0 ? r.ent[im].line : -1, wb, sizeof wb), sc->meth->name);
+        goto fail;
+    }
+    if (sc->compensated && !cl_method_can(sc->meth, CL_CAP_SYMPLECTIC)) {
+        int ic = find_entry(r.ent, r.n, "integrator.compensated");
+        st = cl_error_set(e, CL_ERR_SCENE, "%s: integrator.compensated: only SPRK (symplectic) methods have compensated "
+                          "sums, not %s (expected integrator.compensated = off or an ARKODE_SPRK_* method)",
+                          where(sc, ic >= 0 ? r.ent[ic].line : -1, wb, sizeof wb), sc->meth->name);
         goto fail;
     }
     if (!cl_method_can(sc->meth, CL_CAP_ADAPTIVE) && sc->dt == 0.0) {

@@ -109,10 +109,11 @@ static double drive_power(double t, const double *y, const double *p, const doub
 /* The drive has no Jacobian term: its torque does not depend on the state. */
 static const struct cl_effect effects[] = {
     {"damping", "viscous damping torque -c phi_dot at the pivot",
-     damping_params, damping_rhs, NULL, damping_power, damping_jac},
+     damping_params, damping_rhs, NULL, damping_power, damping_jac, 0,
+     "makes the velocity equation depend on the velocities"},
     {"drive", "periodic torque drive_amplitude cos(drive_omega t) at the pivot",
-     drive_params, drive_rhs, NULL, drive_power, NULL},
-    {NULL, NULL, NULL, NULL, NULL, NULL, NULL},
+     drive_params, drive_rhs, NULL, drive_power, NULL, 1, NULL},
+    {NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL},
 };
 
 static const int rate_of[2] = {1, -1}; /* d phi/dt = phi_dot */
@@ -133,6 +134,7 @@ const struct cl_system cl_system_pendulum = {
     .exact = NULL,
     .singular = NULL,
     .rate_of = rate_of,
+    .separable = 1, /* H = m r^2 phi_dot^2 / 2 + V(phi); the drive makes V depend on t */
     .ctx = NULL,
 };
 

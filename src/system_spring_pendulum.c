@@ -15,7 +15,9 @@
  *   gravity: uniform field g along the unit vector (sin a, -cos a) (a = 0: along -y). It adds
  *     V_g = g (m1 r1 cos(gamma - a) + m2 (r2 cos(theta - a) + M cos a)) to the energy.
  *   damping: viscous torques -c1 gamma_dot and -c2 theta_dot at the pivots.
- *   drive:   a torque A cos(omega t) on pendulum 1. */
+ *   drive:   a torque A cos(omega t) on pendulum 1.
+ * Separable (H = T(gamma_dot, theta_dot) + V(t, gamma, theta), the symplectic methods' class) with
+ * gravity and the drive (V then depends on t); damping breaks it. */
 #define _GNU_SOURCE /* sincos */
 #include "chaoslab.h"
 
@@ -193,12 +195,13 @@ static double drive_power(double t, const double *y, const double *p, const doub
 
 static const struct cl_effect effects[] = {
     {"gravity", "uniform gravity g at angle gravity_angle (conservative: adds to E)",
-     gravity_params, gravity_rhs, gravity_energy, NULL, gravity_jac},
+     gravity_params, gravity_rhs, gravity_energy, NULL, gravity_jac, 1, NULL},
     {"damping", "viscous damping torques -c1 gamma_dot, -c2 theta_dot at the pivots",
-     damping_params, damping_rhs, NULL, damping_power, damping_jac},
+     damping_params, damping_rhs, NULL, damping_power, damping_jac, 0,
+     "makes the velocity equation depend on the velocities"},
     {"drive", "periodic torque drive_amplitude cos(drive_omega t) on pendulum 1",
-     drive_params, drive_rhs, NULL, drive_power, NULL},
-    {NULL, NULL, NULL, NULL, NULL, NULL, NULL},
+     drive_params, drive_rhs, NULL, drive_power, NULL, 1, NULL},
+    {NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL},
 };
 
 static const int rate_of[4] = {1, -1, 3, -1}; /* d gamma/dt = gamma_dot, d theta/dt = theta_dot */
@@ -219,6 +222,9 @@ const struct cl_system cl_system_spring_pendulum = {
     .exact = NULL,
     .singular = "the masses meet (spring length l < 1e-3 l0, where the force direction is undefined)",
     .rate_of = rate_of,
+    /* T = m1 r1^2 gamma_dot^2 / 2 + m2 r2^2 theta_dot^2 / 2 has a constant mass matrix and V(q)
+     * the spring's: the velocities are scaled momenta, gamma'' and theta'' depend on the angles. */
+    .separable = 1,
     .ctx = NULL,
 };
 

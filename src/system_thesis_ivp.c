@@ -48,6 +48,7 @@ const struct cl_system cl_system_thesis_ivp = {
     .energy = NULL,
     .jac = ivp_jac,
     .exact = ivp_exact,
+    .not_separable = "is one first-order equation, without positions and velocities",
     .ctx = NULL,
 };
 

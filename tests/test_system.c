@@ -274,8 +274,8 @@ static double push_power(double t, const double *y, const double *p, const doubl
     return c->magic == 2385 ? q[0] * y[1] : NAN;
 }
 static const struct cl_effect osc_effects[] = {
-    {"push", "constant force", osc_push_params, push_rhs, NULL, push_power, NULL},
-    {NULL, NULL, NULL, NULL, NULL, NULL, NULL},
+    {"push", "constant force", osc_push_params, push_rhs, NULL, push_power, NULL, 1, NULL},
+    {NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL},
 };
 
 static struct cl_system *osc_create(const struct cl_system_factory *f, struct cl_scene_entry *ent, int n,
@@ -655,7 +655,7 @@ static void test_pendulum_period(void)
         }
         double phi0 = 1e-3, w0 = sqrt(m.p[PG] / m.p[PR]), T0 = 2 * M_PI / w0;
         double y0[2] = {phi0, 0}, y1[2] = {NAN, NAN};
-        struct cl_integrator_opts o = {1e-14, 1e-14, 0, 100000000, 1, 0, 0, 0, NULL};
+        struct cl_integrator_opts o = {1e-14, 1e-14, 0, 100000000, 1, 0, 0, 0, NULL, 0};
         struct cl_error e = {CL_OK, ""};
         if (!check_true(cl_run_integrate(&m, cl_registry_method("vern98"), &o, 0, y0, T0, y1, NULL, &e) == CL_OK,
                         "pendulum m = %g, r = %g, g = %g: one linear period integrates%s%s", m.p[PM], m.p[PR],
