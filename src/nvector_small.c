@@ -259,7 +259,9 @@ static N_Vector small_alloc(N_Vector w, sunindextype n, int with_data, SUNContex
         return NULL;
     }
     size_t bytes = sizeof(struct small_content) + (with_data ? (size_t)n * sizeof(sunrealtype) : 0);
-    struct small_content *c = malloc(bytes);
+    /* Zeroed: SPRKStep 7.1.1 clones its compensated-sum error vector (SPRKStepSetUseCompensatedSums)
+     * and sums into it without setting it first; uninitialised it gave O(1) errors (test_sprk). */
+    struct small_content *c = calloc(1, bytes);
     if (!c) {
         N_VFreeEmpty(v);
         return NULL;
