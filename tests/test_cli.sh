@@ -351,5 +351,32 @@ else
     fail "pendulum section run: $(cat "$W/stdout" "$W/pendsec.txt" 2>/dev/null)"
 fi
 
+# Symplectic (SPRK) methods: the messages of what they cannot do, and one run of each kind.
+expect_fail 2 "integrator.method: effects.damping makes the velocity equation depend on the velocities, so the system is not separable: symplectic methods need H = T(v) + V(t, q)" \
+    run "$W/good.ini" -o "$W/out.h5" --set integrator.method=leapfrog --set integrator.dt=0.01 --set effects.damping=on
+expect_fail 2 "(expected effects.damping = off or a non-SPRK method)" \
+    run "$W/good.ini" -o "$W/out.h5" --set integrator.method=leapfrog --set integrator.dt=0.01 --set effects.damping=on
+printf 'system = thesis_ivp\n[time]\nstart = 1\nend = 3\n' > "$W/ivp.ini"
+expect_fail 2 "integrator.method: system thesis_ivp is one first-order equation, without positions and velocities, so it is not separable" \
+    run "$W/ivp.ini" -o "$W/out.h5" --set integrator.method=yoshida6 --set integrator.dt=0.01
+expect_fail 2 "integrator.dt: method ARKODE_SPRK_MCLACHLAN_4_4 is symplectic: SPRK methods are fixed-step, they have no error estimate to adapt the step with (expected integrator.dt > 0)" \
+    run "$W/good.ini" -o "$W/out.h5" --set integrator.method=mclachlan4 --set integrator.dt=0
+expect_fail 2 "integrator.compensated: only SPRK (symplectic) methods have compensated sums, not dop853 (expected integrator.compensated = off or an ARKODE_SPRK_* method)" \
+    run "$W/good.ini" -o "$W/out.h5" --set integrator.method=dop853 --set integrator.compensated=on
+expect_fail 2 "output.work: the work W cannot be integrated by the symplectic method ARKODE_SPRK_LEAPFROG_2_2" \
+    run "$W/good.ini" -o "$W/out.h5" --set integrator.method=leapfrog --set integrator.dt=0.01 --set effects.drive=on --set output.work=on
+# the drive keeps the system separable (V depends on t); output.work = auto resolves to off
+if "$CL" run "$W/good.ini" -o "$W/sprk.h5" --set integrator.method=leapfrog --set integrator.dt=0.01 --set effects.drive=on \
+    --set effects.gravity=on --set integrator.compensated=on > "$W/stdout" 2>&1 &&
+    "$CL" info "$W/sprk.h5" > "$W/info.txt" 2>&1 && ! grep -q '\bW\b' "$W/info.txt" &&
+    grep -q "arkode_sprk" "$W/stdout" && grep -q "compensated sums" "$W/stdout"; then
+    pass "leapfrog with gravity and the drive, compensated sums: runs, no work W integrated (output.work = auto = off)"
+else
+    fail "leapfrog with gravity and the drive: $(cat "$W/stdout" "$W/info.txt" 2>/dev/null)"
+fi
+"$CL" list > "$W/list.txt" 2>&1
+grep -q "ARKODE_SPRK_SOFRONIOU_10_36 *sofroniou10 *arkode_sprk *10 " "$W/list.txt" && pass "list shows the SPRK tables (engine arkode_sprk, order)" ||
+    fail "list lacks the SPRK tables: $(grep SPRK "$W/list.txt")"
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]
