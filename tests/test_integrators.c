@@ -233,8 +233,8 @@ static void test_orders(void)
 {
     for (int i = 0; cl_methods[i].name; i++) {
         const struct cl_method *m = &cl_methods[i];
-        if (!cl_method_can(m, CL_CAP_FIXED_STEP)) { /* observed_order takes fixed steps */
-            continue;
+        if (!cl_method_can(m, CL_CAP_FIXED_STEP) || cl_method_can(m, CL_CAP_SYMPLECTIC)) {
+            continue; /* observed_order takes fixed steps; the thesis IVP is not separable (test_sprk) */
         }
         double err = 0;
         int n = 0;
@@ -351,6 +351,9 @@ static void test_capabilities(void)
     for (int i = 0; cl_methods[i].name; i++) {
         const struct cl_method *me = &cl_methods[i];
         const struct cl_engine *eng = cl_registry_engine(me->engine);
+        if (cl_method_can(me, CL_CAP_SYMPLECTIC)) {
+            continue; /* the thesis IVP is not separable: test_sprk */
+        }
         for (int mode = 0; mode < 4; mode++) {
             int fixed = mode & 1, surf = mode >> 1;
             int can = cl_method_can(me, fixed ? CL_CAP_FIXED_STEP : CL_CAP_ADAPTIVE) &&
@@ -428,8 +431,9 @@ static void test_crossing_pairs(void)
     const double want[2] = {ivp_crossing(0.95, 1.0, 1 + eps), ivp_crossing(1.0, 1.05, 1 + eps)};
     for (int i = 0; cl_methods[i].name; i++) {
         const struct cl_method *me = &cl_methods[i];
-        if (!cl_method_can(me, CL_CAP_FIXED_STEP) || !cl_method_can(me, CL_CAP_CROSSINGS) || me->q < 4) {
-            continue;
+        if (!cl_method_can(me, CL_CAP_FIXED_STEP) || !cl_method_can(me, CL_CAP_CROSSINGS) || me->q < 4 ||
+            cl_method_can(me, CL_CAP_SYMPLECTIC)) {
+            continue; /* SPRK: the thesis IVP is not separable (test_sprk) */
         }
         const struct cl_engine *eng = cl_registry_engine(me->engine);
         struct cl_model md = {0};
