@@ -1,4 +1,4 @@
-/* engine.h - what the three engines (integrator_*.c) share, internal to them: the state every
+/* engine.h - what the engines (integrator_*.c) share, internal to them: the state every
  * engine keeps whatever its library (model, options, surfaces, counters, the first RHS failure,
  * the current crossing) and the plumbing around it (callback bodies, crossing acceptance, error
  * messages, counters). engine.c implements it; main.c and the tests do not need it.
