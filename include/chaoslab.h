@@ -116,6 +116,9 @@ struct cl_effect {
     /* Add the effect's contribution to the Jacobian (row-major dim x dim), or NULL if none. */
     void (*jac)(double t, const double *y, double *J, const double *p, const double *q,
                 const void *ctx);
+    /* Add the gradient of energy (dim entries, J per state unit) to g, or NULL (default; a
+     * conservative effect needs it for relaxation). */
+    void (*grad)(const double *y, double *g, const double *p, const double *q, const void *ctx);
 };
 
 /* A system INSTANCE: made by its factory (struct cl_system_factory) from a scene, read-only
@@ -149,6 +152,9 @@ struct cl_system {
     const void *ctx;                     /* the instance's data, handed to every callback; owned
                                             by the instance, freed by its factory's destroy
                                             (default NULL) */
+    /* Analytic gradient dE/dy of energy into g (dim entries, J per state unit), or NULL
+     * (default): relaxation needs it. */
+    void (*grad)(const double *y, double *g, const double *p, const void *ctx);
 };
 
 int cl_system_nparams(const struct cl_system *sys);
@@ -246,6 +252,9 @@ int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m)
 /* Energy including conservative effects; NAN if the system has none. */
 double cl_model_energy(const struct cl_model *m, const double *y);
 int cl_model_has_energy(const struct cl_model *m);
+/* Gradient of cl_model_energy over the system's dim state components into g; -1 (g untouched)
+ * when the system or an enabled effect with energy has no gradient, or there is no energy. */
+int cl_model_energy_grad(const struct cl_model *m, const double *y, double *g);
 /* "gamma = 1.5, gamma_dot = ..." for error messages. */
 void cl_model_format_state(const struct cl_model *m, const double *y, char *buf, size_t len);
 

@@ -186,6 +186,26 @@ double cl_model_energy(const struct cl_model *m, const double *y)
     return E;
 }
 
+int cl_model_energy_grad(const struct cl_model *m, const double *y, double *g)
+{
+    const struct cl_system *s = m->sys;
+    if (!s->energy || !s->grad) {
+        return -1;
+    }
+    for (int i = 0; i < m->n_active; i++) {
+        if (m->active[i]->energy && !m->active[i]->grad) {
+            return -1;
+        }
+    }
+    s->grad(y, g, m->p, s->ctx);
+    for (int i = 0; i < m->n_active; i++) {
+        if (m->active[i]->grad) {
+            m->active[i]->grad(y, g, m->p, m->q[i], s->ctx);
+        }
+    }
+    return 0;
+}
+
 void cl_model_format_state(const struct cl_model *m, const double *y, char *buf, size_t len)
 {
     size_t n = 0;

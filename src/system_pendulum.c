@@ -49,6 +49,14 @@ static double pd_energy(const double *y, const double *p, const void *ctx)
     return 0.5 * p[M] * p[R] * p[R] * y[PHID] * y[PHID] + 2.0 * p[M] * p[G] * p[R] * s * s;
 }
 
+/* dE/dy: dV/dphi = m g r sin phi. */
+static void pd_grad(const double *y, double *g, const double *p, const void *ctx)
+{
+    (void)ctx;
+    g[PHI] = p[M] * p[G] * p[R] * sin(y[PHI]);
+    g[PHID] = p[M] * p[R] * p[R] * y[PHID];
+}
+
 static void pd_jac(double t, const double *y, double *J, const double *p, const void *ctx)
 {
     (void)t;
@@ -109,10 +117,10 @@ static double drive_power(double t, const double *y, const double *p, const doub
 /* The drive has no Jacobian term: its torque does not depend on the state. */
 static const struct cl_effect effects[] = {
     {"damping", "viscous damping torque -c phi_dot at the pivot",
-     damping_params, damping_rhs, NULL, damping_power, damping_jac},
+     damping_params, damping_rhs, NULL, damping_power, damping_jac, NULL},
     {"drive", "periodic torque drive_amplitude cos(drive_omega t) at the pivot",
-     drive_params, drive_rhs, NULL, drive_power, NULL},
-    {NULL, NULL, NULL, NULL, NULL, NULL, NULL},
+     drive_params, drive_rhs, NULL, drive_power, NULL, NULL},
+    {NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL},
 };
 
 static const int rate_of[2] = {1, -1}; /* d phi/dt = phi_dot */
@@ -129,6 +137,7 @@ const struct cl_system cl_system_pendulum = {
     .time_name = "t",
     .rhs = pd_rhs,
     .energy = pd_energy,
+    .grad = pd_grad,
     .jac = pd_jac,
     .exact = NULL,
     .singular = NULL,

@@ -91,6 +91,20 @@ static double sp_energy(const double *y, const double *p, const void *ctx)
     return T + 0.5 * p[K] * s * s;
 }
 
+/* dE/dy: dV/dgamma = k (l - l0) dl/dgamma = F r1 P, dV/dtheta = -F r2 Q (F = k (l - l0) / l),
+ * so that gamma'' = -dV/dgamma / (m1 r1^2) as in f. */
+static void sp_grad(const double *y, double *gr, const double *p, const void *ctx)
+{
+    (void)ctx;
+    struct geom g;
+    geometry(y, p, &g);
+    double F = p[L0] != 0.0 ? p[K] * (1.0 - p[L0] / g.l) : p[K];
+    gr[G] = F * p[R1] * g.P;
+    gr[GD] = p[M1] * p[R1] * p[R1] * y[GD];
+    gr[TH] = -F * p[R2] * g.Q;
+    gr[THD] = p[M2] * p[R2] * p[R2] * y[THD];
+}
+
 /* Jacobian nonzeros, from differentiating f above: with F'/l = k l0 / l^3,
  * dl/dgamma = r1 P / l and dl/dtheta = -r2 Q / l. */
 static void sp_jac(double t, const double *y, double *J, const double *p, const void *ctx)
@@ -132,6 +146,12 @@ static double gravity_energy(const double *y, const double *p, const double *q, 
     (void)ctx;
     return q[GRAV_G] * (p[M1] * p[R1] * cos(y[G] - q[GRAV_A]) +
                         p[M2] * (p[R2] * cos(y[TH] - q[GRAV_A]) + p[MM] * cos(q[GRAV_A])));
+}
+static void gravity_grad(const double *y, double *gr, const double *p, const double *q, const void *ctx)
+{
+    (void)ctx;
+    gr[G] -= q[GRAV_G] * p[M1] * p[R1] * sin(y[G] - q[GRAV_A]);
+    gr[TH] -= q[GRAV_G] * p[M2] * p[R2] * sin(y[TH] - q[GRAV_A]);
 }
 static void gravity_jac(double t, const double *y, double *J, const double *p, const double *q, const void *ctx)
 {
@@ -193,12 +213,12 @@ static double drive_power(double t, const double *y, const double *p, const doub
 
 static const struct cl_effect effects[] = {
     {"gravity", "uniform gravity g at angle gravity_angle (conservative: adds to E)",
-     gravity_params, gravity_rhs, gravity_energy, NULL, gravity_jac},
+     gravity_params, gravity_rhs, gravity_energy, NULL, gravity_jac, gravity_grad},
     {"damping", "viscous damping torques -c1 gamma_dot, -c2 theta_dot at the pivots",
-     damping_params, damping_rhs, NULL, damping_power, damping_jac},
+     damping_params, damping_rhs, NULL, damping_power, damping_jac, NULL},
     {"drive", "periodic torque drive_amplitude cos(drive_omega t) on pendulum 1",
-     drive_params, drive_rhs, NULL, drive_power, NULL},
-    {NULL, NULL, NULL, NULL, NULL, NULL, NULL},
+     drive_params, drive_rhs, NULL, drive_power, NULL, NULL},
+    {NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL},
 };
 
 static const int rate_of[4] = {1, -1, 3, -1}; /* d gamma/dt = gamma_dot, d theta/dt = theta_dot */
@@ -215,6 +235,7 @@ const struct cl_system cl_system_spring_pendulum = {
     .time_name = "t",
     .rhs = sp_rhs,
     .energy = sp_energy,
+    .grad = sp_grad,
     .jac = sp_jac,
     .exact = NULL,
     .singular = "the masses meet (spring length l < 1e-3 l0, where the force direction is undefined)",

@@ -274,8 +274,8 @@ static double push_power(double t, const double *y, const double *p, const doubl
     return c->magic == 2385 ? q[0] * y[1] : NAN;
 }
 static const struct cl_effect osc_effects[] = {
-    {"push", "constant force", osc_push_params, push_rhs, NULL, push_power, NULL},
-    {NULL, NULL, NULL, NULL, NULL, NULL, NULL},
+    {"push", "constant force", osc_push_params, push_rhs, NULL, push_power, NULL, NULL},
+    {NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL},
 };
 
 static struct cl_system *osc_create(const struct cl_system_factory *f, struct cl_scene_entry *ent, int n,
@@ -544,6 +544,50 @@ static void test_energy_rate_all(void)
     }
 }
 
+/* Every built-in system with an energy, every combination of its effects: the analytic gradient
+ * (system plus conservative effects, what relaxation uses) equals central differences of the
+ * model's energy. Error of the quotient: h^2 |E'''| + eps |E| / h with h = 1e-5 (1 + |y_i|),
+ * relative to max_i |dE/dy_i| + 1 (measured up to 2.5e-8); bound 1e-6, while a wrong term or sign
+ * is O(1). */
+static void test_energy_grad_all(void)
+{
+    for (int k = 0; cl_system_factories[k]; k++) {
+        const struct cl_system *sys = cl_system_factories[k]->builtin;
+        if (!sys || !sys->energy) {
+            continue;
+        }
+        check_true(sys->grad != NULL, "%s: a system with an energy has its gradient", sys->name);
+        int n = sys->dim, ne = effect_count(sys);
+        for (int combo = 0; combo < (1 << ne); combo++) {
+            double worst = 0;
+            for (int trial = 0; trial < 200; trial++) {
+                struct cl_model m;
+                double y[CL_MAX_NEQ] = {0}, g[CL_MAX_DIM] = {0};
+                random_instance(&m, sys, combo, y);
+                if (cl_model_energy_grad(&m, y, g) != 0) {
+                    worst = NAN;
+                    continue;
+                }
+                double d[CL_MAX_DIM], scale = 1;
+                for (int i = 0; i < n; i++) {
+                    double yp[CL_MAX_NEQ], ym[CL_MAX_NEQ], h = 1e-5 * (1 + fabs(y[i]));
+                    memcpy(yp, y, sizeof yp);
+                    memcpy(ym, y, sizeof ym);
+                    yp[i] += h;
+                    ym[i] -= h;
+                    d[i] = (cl_model_energy(&m, yp) - cl_model_energy(&m, ym)) / (2 * h);
+                    scale = check_max(scale, fabs(d[i]));
+                }
+                for (int i = 0; i < n; i++) {
+                    worst = check_max(worst, fabs(g[i] - d[i]) / scale);
+                }
+            }
+            check_le(worst, 1e-6, "%s: analytic energy gradient = central differences of E, 200 random states "
+                     "(effects mask %d of %d)", sys->name, combo, (1 << ne) - 1);
+        }
+    }
+}
+
 /* --- the simple pendulum --- */
 enum { PM, PR, PG };
 
@@ -681,6 +725,7 @@ int main(void)
     test_energy_formula();
     test_jacobian_all();
     test_energy_rate_all();
+    test_energy_grad_all();
     test_pendulum_formulas();
     test_pendulum_period();
     return check_summary();
