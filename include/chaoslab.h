@@ -286,7 +286,9 @@ enum cl_method_cap {
     CL_CAP_JACOBIAN,     /* uses the Jacobian (Newton iteration: analytic, or difference quotients) */
     CL_CAP_MULTISTEP,    /* multistep, variable order: its history restarts on every reset */
     CL_CAP_EMBEDDED,     /* an embedded error estimate (p > 0) */
-    CL_CAP_DENSE_OUTPUT  /* an interpolant between step ends (dense_degree > 0) */
+    CL_CAP_DENSE_OUTPUT, /* an interpolant between step ends (dense_degree > 0) */
+    CL_CAP_RELAXATION    /* relaxation Runge-Kutta (integrator.relaxation): ERKStep, order >= 2 and every
+                            weight b_i >= 0 (SUNDIALS refuses a negative one), read off the table */
 };
 #define CL_CAP(c) (1u << (c)) /* the bit of capability c in cl_method.caps */
 
@@ -356,6 +358,8 @@ struct cl_integrator_opts {
     int max_order;      /* CVODE: highest order (0: the method's own maximum) */
     int nsurf;          /* number of surfaces to find crossings of (0: none) */
     const struct cl_surface *surf; /* nsurf surfaces, not owned */
+    int relax;          /* 1: relaxation RK, the energy kept at every step end and output (ERKStep
+                           only; needs cl_model_energy_grad; default 0) */
 };
 
 struct cl_stats {
@@ -371,6 +375,14 @@ struct cl_stats {
     long grazing;     /* roots rejected as tangencies (s' = 0, the Henon step would leave the step) */
     long suspect;     /* GSL: steps where s' changed sign but s did not (a pair of crossings may hide there) */
     double last_step; /* size of the last step */
+    long relax_fn_evals;    /* relaxation (0 without): energy evaluations by ARKODE's relaxation solver */
+    long relax_jac_evals;   /* its gradient evaluations */
+    long relax_fails;       /* steps whose relaxation failed (the step is then retried smaller) */
+    long relax_bound_fails; /* of those: r outside [0.8, 1.2] */
+    long relax_solve_fails; /* of those: the nonlinear solve for r failed */
+    long relax_solve_iters; /* Newton iterations for r */
+    long projections;       /* outputs projected onto E = E0 (chaoslab's Newton steps along grad E) */
+    long projection_iters;  /* Newton steps of those projections */
 };
 
 /* An integration engine: one small vtable per file integrator_<engine>.c. */
@@ -460,6 +472,7 @@ struct cl_scene {
     double h0;                       /* integrator.h0: initial step, 0 = estimated (default 0) */
     long max_order;                  /* integrator.max_order: CVODE's highest order, 0 = 12 (Adams) or 5 (BDF) */
     char outputs[16];                /* integrator.outputs: auto|exact|interpolate */
+    int relaxation;                  /* integrator.relaxation: relaxation RK keeps the energy (default off) */
     double t_start, t_end;           /* time.start (default 0), time.end (required) [s] */
     long samples;                    /* time.samples: output times incl. both ends (default 1001) */
     char transient_text[32];         /* time.transient: seconds or "N%" of the run (default 0) */

@@ -2,7 +2,12 @@
  * (embedded error estimate, WRMS norm, rtol/atol) or fixed step (integrator.dt).
  * Outputs: either ERKStep's Hermite interpolant at the maximum degree min(q-1, 5), or, with
  * exact outputs, a stop time at every output and Hermite degree 3 (degrees 4-5 cost extra RHS
- * evaluations that the stop time makes useless; docs/accuracy.md, "Outputs"). */
+ * evaluations that the stop time makes useless; docs/accuracy.md, "Outputs").
+ * Relaxation (integrator.relaxation; Ketcheson, SINUM 57 (2019) 2850; Ranocha et al., SISC 42
+ * (2020) A612): ARKODE scales each step by r so that E(y_n+1) = E(y_n) (ARKodeSetRelaxFn with
+ * the model's energy and analytic gradient). Its step ends move off any stop time, so outputs
+ * are never stops: the interpolant at the output time, projected back onto E = E0 along grad E
+ * by Newton steps (project below; docs/relaxation.md). */
 #include "chaoslab.h"
 #include "engine.h"
 
@@ -24,6 +29,9 @@ struct erk {
     void *helper;             /* second ERKStep that re-integrates to each crossing, owned */
     N_Vector yh;              /* its vector, owned */
     ARKodeButcherTable table; /* the table both use, owned */
+    double e0;                /* J, energy at the initial state: the level outputs are projected onto
+                                 under relaxation (default NAN: no relaxation) */
+    long projections, projection_iters; /* outputs projected, Newton steps (default 0) */
 };
 
 static int erk_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
@@ -52,6 +60,47 @@ static int erk_ewt(N_Vector y, N_Vector w, void *ud)
 static int erk_g(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
 {
     return cl_engine_roots(ud, t, cl_nvector_data(y), g) ? -1 : 0;
+}
+
+/* Relaxation's invariant and its gradient (relaxation runs only on the plain state, neq = dim). */
+static int erk_relax_fn(N_Vector y, sunrealtype *r, void *ud)
+{
+    const struct cl_engine_base *b = ud;
+    *r = cl_model_energy(b->m, cl_nvector_data(y));
+    return isfinite(*r) ? 0 : 1; /* > 0: recoverable, ARKODE retries with a smaller step */
+}
+
+static int erk_relax_jac(N_Vector y, N_Vector J, void *ud)
+{
+    const struct cl_engine_base *b = ud;
+    return cl_model_energy_grad(b->m, cl_nvector_data(y), cl_nvector_data(J)) == 0 ? 0 : -1;
+}
+
+/* Put y back onto E(y) = e0 along grad E: y <- y - (E(y) - e0) grad E / |grad E|^2, until
+ * |E - e0| <= 4 eps |e0| (one or two steps from the interpolant's 1e-4..1e-8; at most 4). The
+ * correction is of the size of the interpolation error, so the state stays as accurate as the
+ * interpolant was while the energy error drops to round-off. */
+static void project(struct erk *s, double *y)
+{
+    const struct cl_model *m = s->b.m;
+    int n = m->sys->dim;
+    s->projections++;
+    for (int it = 0; it < 4; it++) {
+        double dE = cl_model_energy(m, y) - s->e0, g[CL_MAX_DIM] = {0}, g2 = 0;
+        if (!(fabs(dE) > 4.0 * 2.220446049250313e-16 * fabs(s->e0)) || cl_model_energy_grad(m, y, g) != 0) {
+            return;
+        }
+        for (int i = 0; i < n; i++) {
+            g2 += g[i] * g[i];
+        }
+        if (!(g2 > 0.0)) {
+            return;
+        }
+        for (int i = 0; i < n; i++) {
+            y[i] -= dE * g[i] / g2;
+        }
+        s->projection_iters++;
+    }
 }
 
 static void erk_free(void *p)
@@ -104,6 +153,7 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
         return NULL;
     }
     cl_engine_base_init(&s->b, m, meth, o);
+    s->e0 = NAN;
     if (cl_engine_context(&s->b, &s->ctx) != 0 || !(s->y = cl_nvector_new(m->neq, s->ctx))) {
         cl_error_set(e, CL_ERR_NOMEM, "cannot create the SUNDIALS context or vector");
         goto fail;
@@ -137,8 +187,27 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
         cl_error_set(e, CL_ERR_SOLVER, "setting the step mode failed: %s", s->b.solver_msg);
         goto fail;
     }
+    if (o->relax) {
+        double g[CL_MAX_DIM];
+        if (m->neq != m->sys->dim || cl_model_energy_grad(m, y0, g) != 0) {
+            cl_error_set(e, CL_ERR_SCENE, "relaxation needs the system's energy and its gradient and the plain state "
+                         "(no work, tangent vectors or second trajectory)");
+            goto fail;
+        }
+        s->e0 = cl_model_energy(m, y0);
+        /* The residual E(y_n + r d) - E(y_n) - r h sum b_i grad E . f_i is computed to about eps |E|:
+         * ARKODE's default residual tolerance (4 eps, absolute) cannot be met once |E| >> 1 and
+         * the step is short (from rest the first steps are ~1e-8 s), and failing relaxations
+         * shrink the step until t + h = t. Measured in |E0|. */
+        if ((flag = ARKodeSetRelaxFn(s->mem, erk_relax_fn, erk_relax_jac)) != 0 ||
+            (flag = ARKodeSetRelaxResTol(s->mem, 4.0 * 2.220446049250313e-16 * fmax(fabs(s->e0), 1e-300))) != 0) {
+            cl_error_set(e, CL_ERR_SCENE, "relaxation with %s failed: %s", meth->name, s->b.solver_msg);
+            goto fail;
+        }
+    }
+    int exact = o->exact_outputs && !o->relax; /* a stop under relaxation collapses the step */
     int degree = meth->dense_degree;
-    if (o->exact_outputs && degree > 3) {
+    if (exact && degree > 3) {
         degree = 3;
     }
     ARKodeSetInterpolantDegree(s->mem, degree);
@@ -146,8 +215,13 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
     if (o->h0 > 0.0 && o->dt <= 0.0) {
         ARKodeSetInitStep(s->mem, o->h0);
     }
-    snprintf(s->note, sizeof s->note, "%s, Hermite degree %d",
-             o->exact_outputs ? "exact (stop time at every output)" : "interpolated", degree);
+    if (o->relax) {
+        snprintf(s->note, sizeof s->note, "relaxation at every step; outputs interpolated (Hermite degree %d) and "
+                 "projected onto E = E0 along grad E", degree);
+    } else {
+        snprintf(s->note, sizeof s->note, "%s, Hermite degree %d",
+                 exact ? "exact (stop time at every output)" : "interpolated", degree);
+    }
     if (s->b.nsurf > 0) {
         int dirs[2 * CL_MAX_SURFACES] = {0};
         if (ARKodeRootInit(s->mem, 2 * s->b.nsurf, erk_g) != 0 ||
@@ -248,7 +322,7 @@ static enum cl_status erk_advance(void *p, double tout, double *t, double *y, st
     int flag;
     s->b.have_crossing = 0;
     for (;;) {
-        if (s->b.o.exact_outputs) {
+        if (s->b.o.exact_outputs && !s->b.o.relax) {
             ARKodeSetStopTime(s->mem, tout); /* one-shot in 6.4.1: set before every call */
         }
         flag = ARKodeEvolve(s->mem, tout, s->y, &tret, ARK_NORMAL);
@@ -293,6 +367,9 @@ static enum cl_status erk_advance(void *p, double tout, double *t, double *y, st
         free(name);
         return rc;
     }
+    if (s->b.o.relax) {
+        project(s, cl_nvector_data(s->y)); /* the output only: ERKStep keeps its own state */
+    }
     memcpy(y, cl_nvector_data(s->y), (size_t)s->b.m->neq * sizeof(double));
     return CL_OK;
 }
@@ -311,6 +388,16 @@ static void erk_stats(void *p, struct cl_stats *st)
     sunrealtype h = 0;
     ARKodeGetLastStep(s->mem, &h);
     st->last_step = h;
+    if (s->b.o.relax) {
+        ARKodeGetNumRelaxFnEvals(s->mem, &st->relax_fn_evals);
+        ARKodeGetNumRelaxJacEvals(s->mem, &st->relax_jac_evals);
+        ARKodeGetNumRelaxFails(s->mem, &st->relax_fails);
+        ARKodeGetNumRelaxBoundFails(s->mem, &st->relax_bound_fails);
+        ARKodeGetNumRelaxSolveFails(s->mem, &st->relax_solve_fails);
+        ARKodeGetNumRelaxSolveIters(s->mem, &st->relax_solve_iters);
+        st->projections = s->projections;
+        st->projection_iters = s->projection_iters;
+    }
 }
 
 static const char *erk_note(void *p)

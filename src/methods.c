@@ -346,9 +346,34 @@ const struct cl_method cl_methods[] = {
     {.name = NULL},
 };
 
+/* Relaxation: ERKStep, order >= 2, no negative weight (custom tables here, ARKODE's loaded). */
+static int relaxable(const struct cl_method *m)
+{
+    if (m->engine != CL_ENGINE_ARKODE_ERK || m->q < 2) {
+        return 0;
+    }
+    if (m->tab) {
+        for (int i = 0; i < m->tab->s; i++) {
+            if (m->tab->b[i] < 0.0) {
+                return 0;
+            }
+        }
+        return 1;
+    }
+    ARKodeButcherTable B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)m->arkode_table);
+    int ok = B != NULL;
+    for (int i = 0; B && i < B->stages; i++) {
+        ok = ok && B->b[i] >= 0.0;
+    }
+    ARKodeButcherTable_Free(B);
+    return ok;
+}
+
 int cl_method_can(const struct cl_method *m, enum cl_method_cap cap)
 {
     switch (cap) {
+    case CL_CAP_RELAXATION:
+        return relaxable(m);
     case CL_CAP_EMBEDDED:
         return m->p > 0;
     case CL_CAP_DENSE_OUTPUT:

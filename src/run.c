@@ -14,6 +14,9 @@
  * Fixed steps stop at the outputs too, so a sample is a step end, not a low-order interpolation. */
 static int want_exact(const struct cl_scene *sc)
 {
+    if (sc->relaxation) {
+        return 0; /* stops collapse the step under relaxation: interpolate and project instead */
+    }
     if (strcmp(sc->outputs, "exact") == 0) {
         return 1;
     }
@@ -197,7 +200,7 @@ void cl_run_member(const struct cl_plan *P, const struct cl_scene *sc, double va
     c->m.interrupt = o ? o->interrupt : NULL;
     L.eng = cl_registry_engine(sc->meth->engine);
     struct cl_integrator_opts io = {sc->rtol, sc->atol, sc->dt, sc->max_steps, want_exact(sc) || P->exact_stops,
-                                    sc->h0, (int)sc->max_order, P->nsurf, P->surf};
+                                    sc->h0, (int)sc->max_order, P->nsurf, P->surf, sc->relaxation};
     long nout = P->need_samples ? sc->samples : 2;
     c->off = P->swept;
     mb->value = value;

@@ -57,6 +57,9 @@ const struct cl_key cl_scene_keys[] = {
     {"integrator", "outputs", CL_T_CHOICE, OFF(outputs), "auto", "", "auto|exact|interpolate", 0, 0,
      "exact: stop at every output time; interpolate: use the integrator's interpolant; auto: "
      "exact where the interpolant's order is below the method's (order >= 7) or steps are fixed"},
+    {"integrator", "relaxation", CL_T_BOOL, OFF(relaxation), "off", "", NULL, 0, 0,
+     "on: relaxation Runge-Kutta keeps the energy to round-off at every step, and outputs are interpolated and "
+     "projected onto E = E0 (explicit RK methods with weights b_i >= 0, see `chaoslab list`; conservative scenes)"},
     {"time", "start", CL_T_DOUBLE, OFF(t_start), "0", "s", NULL, -INFINITY, 0,
      "initial time"},
     {"time", "end", CL_T_DOUBLE, OFF(t_end), NULL, "s", NULL, -INFINITY, 0,
@@ -1044,6 +1047,77 @@ static int check_work(struct cl_scene *sc, char *what, size_t wl)
     return 0;
 }
 
+/* Some methods relaxation can use, for messages: "fehlberg78, rk45, ..." (at most n). */
+static void relaxable_methods(char *buf, size_t len, int n)
+{
+    size_t k = 0;
+    buf[0] = '\0';
+    for (int i = 0; cl_methods[i].name && n > 0 && k < len; i++) {
+        const struct cl_method *m = &cl_methods[i];
+        if (cl_method_can(m, CL_CAP_RELAXATION)) {
+            k += (size_t)snprintf(buf + k, len - k, "%s%s", k ? ", " : "", m->alias ? m->alias : m->name);
+            n--;
+        }
+    }
+}
+
+/* integrator.relaxation: the scene must have an invariant with a gradient, and the method must
+ * be one relaxation can use; the analyses that stop at exact times or modify the state refuse. */
+static int check_relaxation(struct cl_scene *sc, char *what, size_t wl)
+{
+    const struct cl_system *sys = sc->sys;
+    char some[256];
+    if (!sc->relaxation) {
+        return 0;
+    }
+    relaxable_methods(some, sizeof some, 6);
+    if (!sys->energy || !sys->grad) {
+        snprintf(what, wl, "system %s has no energy %s, so relaxation has no invariant to keep (expected integrator.relaxation = off)",
+                 sys->name, sys->energy ? "gradient" : "function");
+        return -1;
+    }
+    for (int i = 0; sys->effects && sys->effects[i].name; i++) {
+        const struct cl_effect *ef = &sys->effects[i];
+        if (sc->effect_on[i] && ef->power) {
+            snprintf(what, wl, "effects.%s does work, so the energy is not conserved: relaxation needs an invariant "
+                     "(expected effects.%s = off)", ef->name, ef->name);
+            return -1;
+        }
+        if (sc->effect_on[i] && ef->energy && !ef->grad) {
+            snprintf(what, wl, "effects.%s has no energy gradient, which relaxation needs (expected effects.%s = off)",
+                     ef->name, ef->name);
+            return -1;
+        }
+    }
+    if (sc->meth->engine != CL_ENGINE_ARKODE_ERK) {
+        snprintf(what, wl, "%s is a %s method: relaxation is for ARKODE's explicit Runge-Kutta methods (expected "
+                 "integrator.method = one of %s, ...)", sc->meth->name, cl_registry_engine_name(sc->meth->engine), some);
+        return -1;
+    }
+    if (!cl_method_can(sc->meth, CL_CAP_RELAXATION)) {
+        snprintf(what, wl, "%s %s, which relaxation cannot use (SUNDIALS refuses such tables; expected "
+                 "integrator.method = one of %s, ...; `chaoslab list` marks them)", sc->meth->name,
+                 sc->meth->q < 2 ? "has order 1" : "has a negative weight b_i", some);
+        return -1;
+    }
+    if (strcmp(sc->outputs, "exact") == 0) {
+        snprintf(what, wl, "a stop at every output cannot be combined with relaxation, which moves each step's end "
+                 "(expected integrator.outputs = auto or interpolate: outputs are interpolated and projected onto E = E0)");
+        return -1;
+    }
+    const char *an = sc->lyap_k > 0 ? "lyapunov.exponents" : sc->has_section ? "section.surface" :
+                     sc->has_strobe ? "section.period" : sc->has_bif ? "bifurcation.surface" : NULL;
+    if (an) {
+        snprintf(what, wl, "%s cannot be combined with relaxation: %s (expected integrator.relaxation = off)", an,
+                 sc->lyap_k > 0 ? "relaxation scales the whole step, tangent vectors included, so they would no "
+                                  "longer solve the tangent system"
+                                : "its points come from stops or re-integrations without relaxation, which would not keep "
+                                  "the energy");
+        return -1;
+    }
+    return 0;
+}
+
 /* Each check resolves or checks one key (named in its error) after all keys are read; the
  * first failure wins, so the order is part of the messages. */
 static const struct {
@@ -1067,6 +1141,7 @@ static const struct {
     {"lyapunov.tau", check_lyap_tau},
     {"output.trajectory", check_trajectory},
     {"output.work", check_work},
+    {"integrator.relaxation", check_relaxation},
 };
 
 /* Run the checks; on failure *key names the key and what[] says what is wrong. */
