@@ -198,9 +198,9 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
         /* The residual E(y_n + r d) - E(y_n) - r h sum b_i grad E . f_i is computed to about eps |E|:
          * ARKODE's default residual tolerance (4 eps, absolute) cannot be met once |E| >> 1 and
          * the step is short (from rest the first steps are ~1e-8 s), and failing relaxations
-         * shrink the step until t + h = t. Measured in |E0|. */
+         * shrink the step until t + h = t. So: 4 eps max(|E0|, 1). */
         if ((flag = ARKodeSetRelaxFn(s->mem, erk_relax_fn, erk_relax_jac)) != 0 ||
-            (flag = ARKodeSetRelaxResTol(s->mem, 4.0 * 2.220446049250313e-16 * fmax(fabs(s->e0), 1e-300))) != 0) {
+            (flag = ARKodeSetRelaxResTol(s->mem, 4.0 * 2.220446049250313e-16 * fmax(fabs(s->e0), 1.0))) != 0) {
             cl_error_set(e, CL_ERR_SCENE, "relaxation with %s failed: %s", meth->name, s->b.solver_msg);
             goto fail;
         }
