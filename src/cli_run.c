@@ -140,6 +140,13 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         printf(", %ld Jacobians", r->stats.jac_evals);
     }
     printf("\n");
+    if (sc->relaxation) {
+        const struct cl_stats *t = &r->stats;
+        printf("  relax     %ld energy and %ld gradient evaluations, %ld Newton iterations for r, %ld failed "
+               "relaxations (%ld r outside [0.8, 1.2], %ld unsolved); %ld outputs projected onto E = E0 in %ld "
+               "Newton steps\n", t->relax_fn_evals, t->relax_jac_evals, t->relax_solve_iters, t->relax_fails,
+               t->relax_bound_fails, t->relax_solve_fails, t->projections, t->projection_iters);
+    }
     if (!isnan(r->e0)) {
         char over[96];
         const char *parts[] = {sc->out_trajectory ? "outputs" : NULL, sc->has_section || sc->has_bif ? "crossings" : NULL,

@@ -147,6 +147,14 @@ static void add_stats(struct cl_stats *a, const struct cl_stats *b)
     a->crossings += b->crossings;
     a->grazing += b->grazing;
     a->suspect += b->suspect;
+    a->relax_fn_evals += b->relax_fn_evals;
+    a->relax_jac_evals += b->relax_jac_evals;
+    a->relax_fails += b->relax_fails;
+    a->relax_bound_fails += b->relax_bound_fails;
+    a->relax_solve_fails += b->relax_solve_fails;
+    a->relax_solve_iters += b->relax_solve_iters;
+    a->projections += b->projections;
+    a->projection_iters += b->projection_iters;
     a->last_step = b->last_step;
 }
 
@@ -327,9 +335,28 @@ static enum cl_status write_provenance(struct cl_output *out, const struct cl_sc
         {"jac_evals", r->stats.jac_evals},
         {"repeats", r->repeats},
         {"threads", r->threads},
+        {"relaxation", sc->relaxation},
     };
     for (size_t i = 0; i < sizeof lng / sizeof lng[0]; i++) {
         if (cl_h5_attr_long(h, "/", lng[i].name, lng[i].v, e) != CL_OK) {
+            return e->code;
+        }
+    }
+    const struct {
+        const char *name;
+        long v;
+    } rlx[] = { /* relaxation only (ARKodeGetNumRelax*; projections: outputs put back onto E = E0) */
+        {"relax_fn_evals", r->stats.relax_fn_evals},
+        {"relax_jac_evals", r->stats.relax_jac_evals},
+        {"relax_fails", r->stats.relax_fails},
+        {"relax_bound_fails", r->stats.relax_bound_fails},
+        {"relax_solve_fails", r->stats.relax_solve_fails},
+        {"relax_solve_iters", r->stats.relax_solve_iters},
+        {"relax_projections", r->stats.projections},
+        {"relax_projection_iters", r->stats.projection_iters},
+    };
+    for (size_t i = 0; sc->relaxation && i < sizeof rlx / sizeof rlx[0]; i++) {
+        if (cl_h5_attr_long(h, "/", rlx[i].name, rlx[i].v, e) != CL_OK) {
             return e->code;
         }
     }
