@@ -88,21 +88,22 @@ static int list_all(void)
         }
     }
     printf("\nmethods (integrator.method = NAME or ALIAS):\n");
-    printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %s\n", "name", "alias", "engine", "order", "embed",
-           "stages", "steps", "description");
+    printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %-5s %s\n", "name", "alias", "engine", "order", "embed",
+           "stages", "steps", "relax", "description");
     for (int i = 0; cl_methods[i].name; i++) {
         const struct cl_method *m = &cl_methods[i];
         char q[8], p[8], st[8];
         snprintf(q, sizeof q, m->engine == CL_ENGINE_CVODE ? "1-%d" : "%d", m->q);
         snprintf(p, sizeof p, "%d", m->p);
         snprintf(st, sizeof st, "%d", m->stages);
-        printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %s\n", m->name, m->alias ? m->alias : "-",
+        printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %-5s %s\n", m->name, m->alias ? m->alias : "-",
                cl_registry_engine_name(m->engine), q, m->engine == CL_ENGINE_CVODE ? "-" : p,
                m->engine == CL_ENGINE_CVODE ? "-" : st,
                !cl_method_can(m, CL_CAP_FIXED_STEP) ? "adaptive" : cl_method_can(m, CL_CAP_ADAPTIVE) ? "both" : "fixed",
-               m->doc);
+               cl_method_can(m, CL_CAP_RELAXATION) ? "yes" : "-", m->doc);
     }
-    printf("  (\"both\": adaptive with rtol/atol, or fixed with integrator.dt.)\n");
+    printf("  (\"both\": adaptive with rtol/atol, or fixed with integrator.dt. relax \"yes\": integrator.relaxation = on\n"
+           "  works: an explicit Runge-Kutta table of order >= 2 whose weights b_i are all >= 0.)\n");
     printf("\nanalyses:\n"
            "  section      section.surface = \"gamma = 0\", section.direction = up|down|both: Poincare\n"
            "               crossings by ARKODE/CVODE root finding, refined onto the true trajectory\n"

@@ -1047,16 +1047,19 @@ static int check_work(struct cl_scene *sc, char *what, size_t wl)
     return 0;
 }
 
-/* Some methods relaxation can use, for messages: "fehlberg78, rk45, ..." (at most n). */
+/* Some adaptive methods relaxation can use, highest order first, for messages: "fehlberg78,
+ * verner65, ..." (at most n). */
 static void relaxable_methods(char *buf, size_t len, int n)
 {
     size_t k = 0;
     buf[0] = '\0';
-    for (int i = 0; cl_methods[i].name && n > 0 && k < len; i++) {
-        const struct cl_method *m = &cl_methods[i];
-        if (cl_method_can(m, CL_CAP_RELAXATION)) {
-            k += (size_t)snprintf(buf + k, len - k, "%s%s", k ? ", " : "", m->alias ? m->alias : m->name);
-            n--;
+    for (int q = 9; q >= 2; q--) {
+        for (int i = 0; cl_methods[i].name && n > 0 && k < len; i++) {
+            const struct cl_method *m = &cl_methods[i];
+            if (m->q == q && m->p > 0 && cl_method_can(m, CL_CAP_RELAXATION)) {
+                k += (size_t)snprintf(buf + k, len - k, "%s%s", k ? ", " : "", m->alias ? m->alias : m->name);
+                n--;
+            }
         }
     }
 }
