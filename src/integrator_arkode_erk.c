@@ -195,12 +195,17 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
             goto fail;
         }
         s->e0 = cl_model_energy(m, y0);
-        /* The residual E(y_n + r d) - E(y_n) - r h sum b_i grad E . f_i is computed to about eps |E|:
-         * ARKODE's default residual tolerance (4 eps, absolute) cannot be met once |E| >> 1 and
-         * the step is short (from rest the first steps are ~1e-8 s), and failing relaxations
-         * shrink the step until t + h = t. So: 4 eps max(|E0|, 1). */
+        /* ARKODE's Newton iteration for r stops when the residual F(r) = E(y_n + r d) - E(y_n) -
+         * r h sum b_i grad E(z_i) . f(z_i) is below res_tol or the update below rel_tol |r|. F is
+         * computed to a few eps |E| and F'(1) = O(h^2 |E|), so the defaults (4 eps absolute, 4 eps
+         * relative) cannot be met once |E| >> 1 or h is short: from rest the first steps are ~1e-8 s,
+         * every failed relaxation shrinks the step, and it collapses to t + h = t (fixed steps fail
+         * with ARK_RELAX_FAIL). So: 8 eps max(|E0|, 1) for F, and sqrt(eps) for the update (Newton
+         * converges quadratically: the error after an update below 1.5e-8 is ~1e-16). */
+        double eps = 2.220446049250313e-16;
         if ((flag = ARKodeSetRelaxFn(s->mem, erk_relax_fn, erk_relax_jac)) != 0 ||
-            (flag = ARKodeSetRelaxResTol(s->mem, 4.0 * 2.220446049250313e-16 * fmax(fabs(s->e0), 1.0))) != 0) {
+            (flag = ARKodeSetRelaxResTol(s->mem, 8.0 * eps * fmax(fabs(s->e0), 1.0))) != 0 ||
+            (flag = ARKodeSetRelaxTol(s->mem, 1.5e-8, 1e-14)) != 0) {
             cl_error_set(e, CL_ERR_SCENE, "relaxation with %s failed: %s", meth->name, s->b.solver_msg);
             goto fail;
         }
