@@ -281,6 +281,36 @@ cols=$("$CL" dump "$W/cons.h5" /trajectory 2>/dev/null | head -n 1)
 expect_fail 2 "output.work: no non-conservative effect is on, so W = 0" run "$P26" --set output.work=on -o out.h5
 expect_fail 2 "output.work: the work W cannot be integrated together with a Lyapunov analysis" run "$P26" \
     --set effects.damping=on --set output.work=on --set lyapunov.exponents=1 -o out.h5
+# Relaxation: refused where there is no invariant or the method cannot; on, it keeps E and says so.
+R="--set integrator.relaxation=on"
+printf '[time]\nend = 1\n' > "$W/empty_ivp.ini"
+expect_fail 2 "integrator.relaxation: effects.damping does work, so the energy is not conserved: relaxation needs an invariant (expected effects.damping = off)" \
+    run "$P26" $R --set effects.damping=on -o out.h5
+expect_fail 2 "integrator.relaxation: effects.drive does work" run "$P26" $R --set effects.drive=on -o out.h5
+expect_fail 2 "integrator.relaxation: dop853 has a negative weight b_i, which relaxation cannot use (SUNDIALS refuses such tables; expected integrator.method = one of fehlberg78," \
+    run "$P26" $R -o out.h5
+expect_fail 2 "integrator.relaxation: cvode_bdf is a cvode method: relaxation is for ARKODE's explicit Runge-Kutta methods (expected integrator.method = one of fehlberg78," \
+    run "$P26" $R --set integrator.method=cvode_bdf -o out.h5
+expect_fail 2 "integrator.relaxation: gsl_rk8pd is a gsl method" run "$P26" $R --set integrator.method=gsl_rk8pd -o out.h5
+expect_fail 2 "integrator.relaxation: system thesis_ivp has no energy function" \
+    run "$W/empty_ivp.ini" --set system=thesis_ivp --set time.end=1 $R --set integrator.method=rk4 --set integrator.dt=0.1 -o out.h5
+expect_fail 2 "integrator.relaxation: lyapunov.exponents cannot be combined with relaxation" \
+    run "$P26" $R --set integrator.method=fehlberg78 --set lyapunov.exponents=1 -o out.h5
+expect_fail 2 "integrator.relaxation: section.surface cannot be combined with relaxation" \
+    run "$P26" $R --set integrator.method=fehlberg78 --set section.surface=gamma=0 -o out.h5
+expect_fail 2 "integrator.relaxation: a stop at every output cannot be combined with relaxation" \
+    run "$P26" $R --set integrator.method=fehlberg78 --set integrator.outputs=exact -o out.h5
+"$CL" run "$P26" $R --set integrator.method=fehlberg78 --set integrator.rtol=1e-6 --set integrator.atol=1e-6 \
+    --set time.end=20 -o "$W/relax.h5" > "$W/stdout" 2>&1
+grep -q "^  outputs   relaxation at every step; outputs interpolated (Hermite degree 5) and projected onto E = E0" "$W/stdout" &&
+    grep -q "^  relax     [0-9]* energy and [0-9]* gradient evaluations" "$W/stdout" &&
+    [ "$("$CL" info "$W/relax.h5" --attr relaxation)" = 1 ] &&
+    [ "$("$CL" info "$W/relax.h5" --attr relax_projections)" = 1000 ] &&
+    awk -v d="$("$CL" info "$W/relax.h5" --attr max_energy_error)" 'BEGIN { exit !(d + 0 <= 1e-13) }' &&
+    pass "relaxation run: summary, counters and max |dE/E0| = $("$CL" info "$W/relax.h5" --attr max_energy_error)" ||
+    fail "relaxation run: $(cat "$W/stdout")"
+"$CL" list | grep -q "^  ARKODE_FEHLBERG_13_7_8 .* yes   Fehlberg 8(7)" && "$CL" list | grep -q "^  dop853 .* both      -     " &&
+    pass "list marks the methods relaxation can use" || fail "list: relax column"
 "$CL" precision "$P26" --set effects.damping=on --set time.end=2 --methods rk45 --tols 1e-8 -o "$W/pd.h5" \
     > "$W/stdout" 2>&1
 grep -q "|E-E0-W|$" "$W/stdout" && grep -q "every run integrates the work W too" "$W/stdout" &&
