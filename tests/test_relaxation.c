@@ -44,6 +44,13 @@ static int run(const struct cl_model *m0, const char *method, int relax, double 
         de = check_max(de, fabs(cl_model_energy(&m, y) - E0) / fabs(E0));
     }
     *maxde = de;
+    struct cl_stats st;
+    eng->stats(s, &st);
+    if (relax) { /* the step ends themselves are relaxed, not only the outputs projected */
+        check_true(st.relax_fn_evals > st.steps && st.relax_jac_evals > st.steps && st.projections == nout,
+                   "%s dt %g: relaxation at every step (%ld energy, %ld gradient evaluations, %ld steps), %ld of %d "
+                   "outputs projected", method, dt, st.relax_fn_evals, st.relax_jac_evals, st.steps, st.projections, nout);
+    }
     if (yT) {
         memcpy(yT, y, sizeof y);
     }
