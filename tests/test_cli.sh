@@ -301,7 +301,7 @@ expect_fail 2 "integrator.relaxation: section.surface cannot be combined with re
 expect_fail 2 "integrator.relaxation: a stop at every output cannot be combined with relaxation" \
     run "$P26" $R --set integrator.method=fehlberg78 --set integrator.outputs=exact -o out.h5
 "$CL" run "$P26" $R --set integrator.method=fehlberg78 --set integrator.rtol=1e-6 --set integrator.atol=1e-6 \
-    --set time.end=20 -o "$W/relax.h5" > "$W/stdout" 2>&1
+    --set time.end=20 --set integrator.max_steps=100000 -o "$W/relax.h5" > "$W/stdout" 2>&1
 grep -q "^  outputs   relaxation at every step; outputs interpolated (Hermite degree 5) and projected onto E = E0" "$W/stdout" &&
     grep -q "^  relax     [0-9]* energy and [0-9]* gradient evaluations" "$W/stdout" &&
     [ "$("$CL" info "$W/relax.h5" --attr relaxation)" = 1 ] &&

@@ -18,14 +18,15 @@ static void default_model(struct cl_model *m)
     m->neq = 4;
 }
 
-/* Integrate to T with nout outputs; max |E - E0| / |E0| over them, the state at T. */
+/* Integrate to T with nout outputs; max |E - E0| / |E0| over them, the state at T. At most 1e6 steps
+ * (the runs below take up to 80000): a relaxation that keeps failing shrinks the step without end. */
 static int run(const struct cl_model *m0, const char *method, int relax, double rtol, double dt, double T, int nout,
                const double *y0, double *maxde, double *yT)
 {
     struct cl_model m = *m0;
     const struct cl_method *meth = cl_registry_method(method);
     const struct cl_engine *eng = cl_registry_engine(meth->engine);
-    struct cl_integrator_opts o = {rtol, rtol, dt, 100000000, !relax && cl_method_exact_default(meth, dt > 0),
+    struct cl_integrator_opts o = {rtol, rtol, dt, 1000000, !relax && cl_method_exact_default(meth, dt > 0),
                                    0, 0, 0, NULL, relax};
     struct cl_error e = {CL_OK, ""};
     double y[4], t, E0 = cl_model_energy(&m, y0);
