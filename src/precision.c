@@ -183,6 +183,10 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
     int n = sc->sys->dim;
     long S = sc->samples;
     memset(out, 0, sizeof *out);
+    if (sc->relaxation) { /* its references (DOP853, GSL rk8pd) and most methods cannot relax */
+        return cl_error_set(e, CL_ERR_SCENE, "%s: integrator.relaxation: a work-precision study runs its methods "
+                            "without relaxation (expected integrator.relaxation = off)", sc->path);
+    }
     double *R1 = malloc((size_t)(S * n) * sizeof *R1), *R2 = malloc((size_t)(S * n) * sizeof *R2);
     double *Y = malloc((size_t)(S * n) * sizeof *Y);
     if (!R1 || !R2 || !Y) {

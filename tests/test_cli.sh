@@ -309,6 +309,8 @@ grep -q "^  outputs   relaxation at every step; outputs interpolated (Hermite de
     awk -v d="$("$CL" info "$W/relax.h5" --attr max_energy_error)" 'BEGIN { exit !(d + 0 <= 1e-13) }' &&
     pass "relaxation run: summary, counters and max |dE/E0| = $("$CL" info "$W/relax.h5" --attr max_energy_error)" ||
     fail "relaxation run: $(cat "$W/stdout")"
+expect_fail 2 "integrator.relaxation: a work-precision study runs its methods without relaxation" \
+    precision "$P26" $R --set integrator.method=fehlberg78 --methods fehlberg78 --tols 1e-8 -o out.h5
 "$CL" list | grep -q "^  ARKODE_FEHLBERG_13_7_8 .* yes   Fehlberg 8(7)" && "$CL" list | grep -q "^  dop853 .* both      -     " &&
     pass "list marks the methods relaxation can use" || fail "list: relax column"
 "$CL" precision "$P26" --set effects.damping=on --set time.end=2 --methods rk45 --tols 1e-8 -o "$W/pd.h5" \
