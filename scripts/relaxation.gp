@@ -1,12 +1,23 @@
 # relaxation.gp - relaxation fixes the energy, not the phase: |dE/E0| (top) and the max-norm state
 # error against a tight reference (bottom) over time, without and with integrator.relaxation.
-# Data: the file scripts/relaxation writes (t, dE off, dE on, error off, error on, reference agreement).
-#   gnuplot -e "dat='out/relaxation.dat'; out='out/relaxation.png'" scripts/relaxation.gp
-if (!exists("dat")) { print "relaxation.gp: set dat='out/relaxation.dat' (run scripts/relaxation)"; exit status 2 }
+# Data: the file scripts/relaxation writes (t, dE off, dE on, error off, error on, reference agreement);
+# file: the run without relaxation, whose attributes (read with cl, the chaoslab binary) name the method
+# and tolerance in the title.
+#   gnuplot -e "cl='build/chaoslab'; dat='out/relaxation.dat'; file='out/relax_off.h5'; out='out/relaxation.png'" \
+#       scripts/relaxation.gp
+if (!exists("cl")) cl = "chaoslab"
+_dir(s) = strstrt(s, "/") ? s[1:strstrt(s, "/")] . _dir(s[strstrt(s, "/") + 1:]) : ""
+load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
+_m = clbroken("relaxation.gp"); if (_m ne "") { print _m; exit status 1 }
+if (!exists("dat") || !exists("file")) {
+    print "relaxation.gp: set dat='out/relaxation.dat' and file='out/relax_off.h5' (run scripts/relaxation)"
+    exit status 2
+}
 if (!exists("out")) out = "relaxation.png"
 set terminal pngcairo size 900,800 font ",10"
 set output out
-set multiplot layout 2,1 title "Spring pendulum, Fehlberg 7(8), rtol = atol = 1e-6, IC [1.82, 0, {/Symbol p}, 0]"
+set multiplot layout 2,1 title sprintf("%s, %s, rtol = atol = %s: relaxation fixes the energy, not the phase", \
+    esc(attr(file, "system")), esc(mname(file)), nice(num(attr(file, "rtol"))))
 set logscale y
 set format y "10^{%L}"
 set grid
