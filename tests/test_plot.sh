@@ -139,5 +139,13 @@ plot_fails "a file without a figure's dataset" "$W/other.h5" "other.h5 has no da
 "$CL" plot --help | grep -Eq '^  /bifurcation +sweep +bifurcation.gp +bifurcation ' &&
     pass "plot --help lists the figures by dataset" || fail "plot --help: $("$CL" plot --help)"
 
+# scripts/relaxation: four runs, the figure, and relaxation's energy error at round-off while the state error stays
+if CL="$CL" "$SCRIPTS/relaxation" "$W/relax" > "$W/stdout" 2> "$W/stderr" && [ -s "$W/relax/relaxation.png" ] &&
+    awk '/^max \|dE\/E0\|/ { ok = $NF + 0 <= 1e-13 && $(NF - 2) + 0 > 1e-8 } END { exit !ok }' "$W/stdout"; then
+    pass "scripts/relaxation: $(head -n 2 "$W/stdout" | tr '\n' ';')"
+else
+    fail "scripts/relaxation: $(cat "$W/stdout" "$W/stderr")"
+fi
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]
