@@ -116,6 +116,9 @@ struct cl_effect {
     /* Add the effect's contribution to the Jacobian (row-major dim x dim), or NULL if none. */
     void (*jac)(double t, const double *y, double *J, const double *p, const double *q,
                 const void *ctx);
+    /* Add the gradient of energy (dim entries, J per state unit) to g, or NULL (default; a
+     * conservative effect needs it for relaxation). */
+    void (*grad)(const double *y, double *g, const double *p, const double *q, const void *ctx);
     /* 1: the effect keeps a separable system separable (struct cl_system.separable): it adds to
      * the velocity rows only, terms of t and the positions alone (a conservative force, a
      * time-dependent torque). 0 (default): it breaks separability; the symplectic (SPRK) methods
@@ -168,6 +171,9 @@ struct cl_system {
     const void *ctx;                     /* the instance's data, handed to every callback; owned
                                             by the instance, freed by its factory's destroy
                                             (default NULL) */
+    /* Analytic gradient dE/dy of energy into g (dim entries, J per state unit), or NULL
+     * (default): relaxation needs it. */
+    void (*grad)(const double *y, double *g, const double *p, const void *ctx);
 };
 
 int cl_system_nparams(const struct cl_system *sys);
@@ -274,6 +280,9 @@ int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m)
 /* Energy including conservative effects; NAN if the system has none. */
 double cl_model_energy(const struct cl_model *m, const double *y);
 int cl_model_has_energy(const struct cl_model *m);
+/* Gradient of cl_model_energy over the system's dim state components into g; -1 (g untouched)
+ * when the system or an enabled effect with energy has no gradient, or there is no energy. */
+int cl_model_energy_grad(const struct cl_model *m, const double *y, double *g);
 /* "gamma = 1.5, gamma_dot = ..." for error messages. */
 void cl_model_format_state(const struct cl_model *m, const double *y, char *buf, size_t len);
 
@@ -306,7 +315,9 @@ enum cl_method_cap {
     CL_CAP_MULTISTEP,    /* multistep, variable order: its history restarts on every reset */
     CL_CAP_EMBEDDED,     /* an embedded error estimate (p > 0) */
     CL_CAP_DENSE_OUTPUT, /* an interpolant between step ends (dense_degree > 0) */
-    CL_CAP_SYMPLECTIC    /* symplectic partitioned RK (SPRKStep): fixed steps, separable systems only */
+    CL_CAP_SYMPLECTIC,   /* symplectic partitioned RK (SPRKStep): fixed steps, separable systems only */
+    CL_CAP_RELAXATION    /* relaxation Runge-Kutta (integrator.relaxation): ERKStep, order >= 2 and every
+                            weight b_i >= 0 (SUNDIALS refuses a negative one), read off the table */
 };
 #define CL_CAP(c) (1u << (c)) /* the bit of capability c in cl_method.caps */
 
@@ -379,6 +390,8 @@ struct cl_integrator_opts {
     const struct cl_surface *surf; /* nsurf surfaces, not owned */
     int compensated;    /* SPRK methods: 1 = compensated summation of the increments
                            (SPRKStepSetUseCompensatedSums; default 0) */
+    int relax;          /* 1: relaxation RK, the energy kept at every step end and output (ERKStep
+                           only; needs cl_model_energy_grad; default 0) */
 };
 
 struct cl_stats {
@@ -394,6 +407,14 @@ struct cl_stats {
     long grazing;     /* roots rejected as tangencies (s' = 0, the Henon step would leave the step) */
     long suspect;     /* GSL: steps where s' changed sign but s did not (a pair of crossings may hide there) */
     double last_step; /* size of the last step */
+    long relax_fn_evals;    /* relaxation (0 without): energy evaluations by ARKODE's relaxation solver */
+    long relax_jac_evals;   /* its gradient evaluations */
+    long relax_fails;       /* steps whose relaxation failed (the step is then retried smaller) */
+    long relax_bound_fails; /* of those: r outside [0.8, 1.2] */
+    long relax_solve_fails; /* of those: the nonlinear solve for r failed */
+    long relax_solve_iters; /* Newton iterations for r */
+    long projections;       /* outputs projected onto E = E0 (chaoslab's Newton steps along grad E) */
+    long projection_iters;  /* Newton steps of those projections */
 };
 
 /* An integration engine: one small vtable per file integrator_<engine>.c. */
@@ -485,6 +506,7 @@ struct cl_scene {
     double h0;                       /* integrator.h0: initial step, 0 = estimated (default 0) */
     long max_order;                  /* integrator.max_order: CVODE's highest order, 0 = 12 (Adams) or 5 (BDF) */
     char outputs[16];                /* integrator.outputs: auto|exact|interpolate */
+    int relaxation;                  /* integrator.relaxation: relaxation RK keeps the energy (default off) */
     double t_start, t_end;           /* time.start (default 0), time.end (required) [s] */
     long samples;                    /* time.samples: output times incl. both ends (default 1001) */
     char transient_text[32];         /* time.transient: seconds or "N%" of the run (default 0) */

@@ -110,7 +110,7 @@ static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_prec
     m.interrupt = po->interrupt;
     const struct cl_engine *eng = cl_registry_engine(meth->engine);
     struct cl_integrator_opts o = {tol, tol, dt, sc->max_steps, exact, sc->h0, (int)sc->max_order,
-                                   sc->has_section ? 1 : 0, sc->has_section ? &sc->section : NULL, sc->compensated};
+                                   sc->has_section ? 1 : 0, sc->has_section ? &sc->section : NULL, sc->compensated, 0};
     int n = sc->sys->dim;
     double y[CL_MAX_NEQ] = {0}, t = sc->t_start, span = sc->t_end - sc->t_start;
     memcpy(y, sc->initial, (size_t)n * sizeof *y);
@@ -183,6 +183,10 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
     int n = sc->sys->dim;
     long S = sc->samples;
     memset(out, 0, sizeof *out);
+    if (sc->relaxation) { /* its references (DOP853, GSL rk8pd) and most methods cannot relax */
+        return cl_error_set(e, CL_ERR_SCENE, "%s: integrator.relaxation: a work-precision study runs its methods "
+                            "without relaxation (expected integrator.relaxation = off)", sc->path);
+    }
     double *R1 = malloc((size_t)(S * n) * sizeof *R1), *R2 = malloc((size_t)(S * n) * sizeof *R2);
     double *Y = malloc((size_t)(S * n) * sizeof *Y);
     if (!R1 || !R2 || !Y) {
