@@ -347,7 +347,22 @@ struct cl_integrator_opts {
     int max_order;      /* CVODE: highest order (0: the method's own maximum) */
     int nsurf;          /* number of surfaces to find crossings of (0: none) */
     const struct cl_surface *surf; /* nsurf surfaces, not owned */
+    int controller;     /* ARKODE ERK, adaptive: enum cl_controller (CL_CTRL_NONE: ERKStep's own) */
+    double soderlind[5]; /* CL_CTRL_SODERLIND: its parameters k1..k5 */
 };
+
+/* Step-size controllers of ARKODE's adaptive ERK (SUNDIALS' SUNAdaptController_*),
+ * integrator.controller; CVODE and GSL have their own step control (CL_CTRL_NONE). */
+enum cl_controller { CL_CTRL_NONE /* "default" */, CL_CTRL_PID, CL_CTRL_PI, CL_CTRL_I, CL_CTRL_EXPGUS, CL_CTRL_IMPGUS,
+                     CL_CTRL_IMEXGUS, CL_CTRL_SODERLIND };
+/* The controller chosen when integrator.controller is auto (README, "Step controllers"). */
+#define CL_CTRL_DEFAULT CL_CTRL_PI
+/* Names by enum cl_controller ("default", the engine's own, first), NULL-terminated (integrator_arkode_erk.c). */
+extern const char *const cl_controller_names[];
+/* The enum cl_controller of name, or -1. */
+int cl_controller_find(const char *name);
+/* Read "k1, k2, k3, k4, k5" (constant expressions) into k; 0, or -1 if it is not five numbers (scene.c). */
+int cl_parse_soderlind(const char *text, double k[5]);
 
 struct cl_stats {
     long steps;       /* accepted steps */
@@ -451,6 +466,11 @@ struct cl_scene {
     double h0;                       /* integrator.h0: initial step, 0 = estimated (default 0) */
     long max_order;                  /* integrator.max_order: CVODE's highest order, 0 = 12 (Adams) or 5 (BDF) */
     char outputs[16];                /* integrator.outputs: auto|exact|interpolate */
+    char controller[16];             /* integrator.controller; resolved: auto becomes the default for
+                                        adaptive ERK methods and "default" elsewhere */
+    int ctrl;                        /* resolved: enum cl_controller */
+    char soderlind_text[128];        /* integrator.soderlind: "k1, k2, k3, k4, k5" */
+    double soderlind[5];             /* resolved integrator.soderlind */
     double t_start, t_end;           /* time.start (default 0), time.end (required) [s] */
     long samples;                    /* time.samples: output times incl. both ends (default 1001) */
     char transient_text[32];         /* time.transient: seconds or "N%" of the run (default 0) */
@@ -489,6 +509,7 @@ struct cl_scene {
     char prec_tols[128];             /* precision.tols: its tolerances */
     char prec_dts[128];              /* precision.dts: its steps for fixed-step methods */
     long prec_repeats;               /* precision.repeats: timed repeats, interleaved (default 5) */
+    char prec_controllers[128];      /* precision.controllers: step controllers of ERK methods ("" = the scene's) */
     char sweep_key[96];              /* the swept key ("" = no sweep) */
     char sweep_text[256];            /* its value as written, e.g. "range(0, pi, 0.1)" */
     int sweep_n;                     /* members (0 = no sweep) */
@@ -664,6 +685,9 @@ struct cl_precision_opts {
                                                   owned); NULL: the method's name */
     double values[CL_PRECISION_MAX];           /* tolerance (rtol = atol), or dt when fixed */
     int fixed[CL_PRECISION_MAX];               /* 1: values[] is a fixed step */
+    int controllers[CL_PRECISION_MAX];         /* enum cl_controller of each run (CL_CTRL_NONE: non-ERK, fixed) */
+    double soderlind[5];                       /* parameters of CL_CTRL_SODERLIND runs */
+    int by_controller;                         /* 1: the study compares controllers (rows name them) */
     int repeats;                               /* timed repeats, interleaved (default 5) */
     double ref_tol;                            /* reference tolerance (default 1e-13) */
     double ref_agree;                          /* horizon: references agree to this (default 1e-9) */
@@ -677,6 +701,7 @@ struct cl_precision_run {
     char name[64];              /* the method as requested: its name or alias */
     double tol;                 /* rtol = atol, or dt */
     int fixed;
+    int controller;             /* enum cl_controller */
     int failed;                 /* 1: the run failed (why) */
     char why[256];
     double wall, wall_min, wall_max; /* median, min, max over the repeats [s] */
@@ -693,6 +718,7 @@ struct cl_precision_run {
 
 struct cl_precision {
     int nruns, repeats;
+    int by_controller;          /* 1: rows name their controller too */
     struct cl_precision_run runs[CL_PRECISION_MAX];
     double ref_error;           /* max |DOP853 - GSL rk8pd| at ref_tol up to the horizon */
     double ref_sect_error;      /* the same for the section points */

@@ -14,6 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sundials/sundials_context.h>
+#include <sunadaptcontroller/sunadaptcontroller_imexgus.h>
+#include <sunadaptcontroller/sunadaptcontroller_soderlind.h>
 
 struct erk {
     struct cl_engine_base b;  /* first: model, options, surfaces, counters, crossing */
@@ -24,7 +26,50 @@ struct erk {
     void *helper;             /* second ERKStep that re-integrates to each crossing, owned */
     N_Vector yh;              /* its vector, owned */
     ARKodeButcherTable table; /* the table both use, owned */
+    SUNAdaptController ctrl;  /* step controller (integrator.controller), owned; NULL: ERKStep's own */
 };
+
+const char *const cl_controller_names[] = {"default", "pid", "pi", "i", "expgus", "impgus", "imexgus", "soderlind",
+                                           NULL};
+
+int cl_controller_find(const char *name)
+{
+    for (int i = 0; cl_controller_names[i]; i++) {
+        if (strcmp(cl_controller_names[i], name) == 0) {
+            return i;
+        }
+    }
+    return -1;
+}
+
+/* SUNDIALS' controller c with its default parameters (Soderlind: k[0..4]); NULL for CL_CTRL_NONE. */
+static SUNAdaptController make_controller(int c, const double *k, SUNContext ctx)
+{
+    SUNAdaptController C = NULL;
+    switch (c) {
+    case CL_CTRL_PID:
+        return SUNAdaptController_PID(ctx);
+    case CL_CTRL_PI:
+        return SUNAdaptController_PI(ctx);
+    case CL_CTRL_I:
+        return SUNAdaptController_I(ctx);
+    case CL_CTRL_EXPGUS:
+        return SUNAdaptController_ExpGus(ctx);
+    case CL_CTRL_IMPGUS:
+        return SUNAdaptController_ImpGus(ctx);
+    case CL_CTRL_IMEXGUS:
+        return SUNAdaptController_ImExGus(ctx);
+    case CL_CTRL_SODERLIND:
+        if ((C = SUNAdaptController_Soderlind(ctx)) &&
+            SUNAdaptController_SetParams_Soderlind(C, k[0], k[1], k[2], k[3], k[4]) != SUN_SUCCESS) {
+            SUNAdaptController_Destroy(C);
+            C = NULL;
+        }
+        return C;
+    default:
+        return NULL;
+    }
+}
 
 static int erk_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 {
@@ -74,6 +119,9 @@ static void erk_free(void *p)
     }
     if (s->y) {
         N_VDestroy(s->y);
+    }
+    if (s->ctrl) { /* ARKODE does not free a controller it was given */
+        SUNAdaptController_Destroy(s->ctrl);
     }
     if (s->ctx) {
         SUNContext_Free(&s->ctx);
@@ -136,6 +184,20 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
     if (flag != 0) {
         cl_error_set(e, CL_ERR_SOLVER, "setting the step mode failed: %s", s->b.solver_msg);
         goto fail;
+    }
+    if (o->controller != CL_CTRL_NONE) {
+        if (o->dt > 0.0) { /* the scene refuses this too; here for other callers */
+            cl_error_set(e, CL_ERR_SCENE, "step controller %s with fixed steps: fixed steps have no step control",
+                         cl_controller_names[o->controller]);
+            goto fail;
+        }
+        if (!(s->ctrl = make_controller(o->controller, o->soderlind, s->ctx)) ||
+            ARKodeSetAdaptController(s->mem, s->ctrl) != 0) {
+            cl_error_set(e, CL_ERR_SOLVER, "cannot set the step controller %s: %s",
+                         o->controller > 0 && o->controller <= CL_CTRL_SODERLIND ? cl_controller_names[o->controller] : "?",
+                         s->b.solver_msg);
+            goto fail;
+        }
     }
     int degree = meth->dense_degree;
     if (o->exact_outputs && degree > 3) {

@@ -197,7 +197,8 @@ void cl_run_member(const struct cl_plan *P, const struct cl_scene *sc, double va
     c->m.interrupt = o ? o->interrupt : NULL;
     L.eng = cl_registry_engine(sc->meth->engine);
     struct cl_integrator_opts io = {sc->rtol, sc->atol, sc->dt, sc->max_steps, want_exact(sc) || P->exact_stops,
-                                    sc->h0, (int)sc->max_order, P->nsurf, P->surf};
+                                    sc->h0, (int)sc->max_order, P->nsurf, P->surf, sc->ctrl, {0}};
+    memcpy(io.soderlind, sc->soderlind, sizeof io.soderlind);
     long nout = P->need_samples ? sc->samples : 2;
     c->off = P->swept;
     mb->value = value;

@@ -57,6 +57,13 @@ const struct cl_key cl_scene_keys[] = {
     {"integrator", "outputs", CL_T_CHOICE, OFF(outputs), "auto", "", "auto|exact|interpolate", 0, 0,
      "exact: stop at every output time; interpolate: use the integrator's interpolant; auto: "
      "exact where the interpolant's order is below the method's (order >= 7) or steps are fixed"},
+    {"integrator", "controller", CL_T_CHOICE, OFF(controller), "auto", "",
+     "auto|default|pid|pi|i|expgus|impgus|imexgus|soderlind", 0, 0,
+     "ARKODE ERK methods with adaptive steps: SUNDIALS' step-size controller (SUNAdaptController); auto: pi "
+     "(README, \"Step controllers\"); default: the engine's own step control (ERKStep's built-in one; the only "
+     "choice for CVODE and GSL methods and fixed steps, and what auto resolves to there)"},
+    {"integrator", "soderlind", CL_T_STRING, OFF(soderlind_text), "1.25, 0.5, -0.75, 0.25, 0.75", "1", NULL, 0, 0,
+     "integrator.controller = soderlind: its parameters k1, k2, k3, k4, k5 (default: SUNDIALS' own)"},
     {"time", "start", CL_T_DOUBLE, OFF(t_start), "0", "s", NULL, -INFINITY, 0,
      "initial time"},
     {"time", "end", CL_T_DOUBLE, OFF(t_end), NULL, "s", NULL, -INFINITY, 0,
@@ -105,6 +112,9 @@ const struct cl_key cl_scene_keys[] = {
      "`chaoslab precision`: tolerances (rtol = atol) of the adaptive methods"},
     {"precision", "dts", CL_T_STRING, OFF(prec_dts), "0.02,0.01,0.005", "s", NULL, 0, 0,
      "`chaoslab precision`: steps of the fixed-step methods"},
+    {"precision", "controllers", CL_T_STRING, OFF(prec_controllers), "", "", NULL, 0, 0,
+     "`chaoslab precision`: step controllers of the ERK methods with adaptive steps, compared (comma-separated, "
+     "names as integrator.controller; \"\" = the scene's integrator.controller)"},
     {"precision", "repeats", CL_T_LONG, OFF(prec_repeats), "5", "1", NULL, 1, 0,
      "`chaoslab precision`: timed repeats of every run, interleaved across runs (at most 64)"},
     {"output", "file", CL_T_STRING, OFF(out_file), "", "", NULL, 0, 0,
@@ -1264,6 +1274,68 @@ static enum cl_status apply_entries(struct cl_scene *sc, struct reader *r, struc
 }
 
 /* Required keys and relations between keys (after every key is read). */
+/* integrator.controller: auto becomes CL_CTRL_DEFAULT for ERK methods with adaptive steps and
+ * "default" (the engine's own step control) elsewhere (so the resolved configuration says which ran); a controller named for fixed steps or for
+ * a CVODE or GSL method, which control their steps themselves, is refused; integrator.soderlind is
+ * read into its five numbers. */
+static enum cl_status resolve_controller(struct cl_scene *sc, const struct reader *r, struct cl_error *e)
+{
+    char wb[700];
+    int ic = find_entry(r->ent, r->n, "integrator.controller"), is = find_entry(r->ent, r->n, "integrator.soderlind");
+    int erk = sc->meth->engine == CL_ENGINE_ARKODE_ERK, fixed = sc->dt > 0.0;
+    if (strcmp(sc->controller, "auto") == 0 || strcmp(sc->controller, "default") == 0) {
+        int dflt = strcmp(sc->controller, "default") == 0;
+        sc->ctrl = erk && !fixed && !dflt ? CL_CTRL_DEFAULT : CL_CTRL_NONE;
+        snprintf(sc->controller, sizeof sc->controller, "%s", cl_controller_names[sc->ctrl]);
+    } else if (!erk) {
+        return cl_error_set(e, CL_ERR_SCENE,
+                            "%s: integrator.controller: method %s runs on %s, which controls its steps itself; "
+                            "step controllers are for ARKODE ERK methods (expected integrator.controller = auto or default)",
+                            where(sc, ic >= 0 ? r->ent[ic].line : -1, wb, sizeof wb), sc->meth->name,
+                            cl_registry_engine_name(sc->meth->engine));
+    } else if (fixed) {
+        return cl_error_set(e, CL_ERR_SCENE,
+                            "%s: integrator.controller: fixed steps (integrator.dt) have no step control "
+                            "(expected integrator.controller = auto or default, or integrator.dt = 0)",
+                            where(sc, ic >= 0 ? r->ent[ic].line : -1, wb, sizeof wb));
+    } else {
+        sc->ctrl = cl_controller_find(sc->controller);
+    }
+    if (cl_parse_soderlind(sc->soderlind_text, sc->soderlind) != 0) {
+        return cl_error_set(e, CL_ERR_SCENE, "%s: integrator.soderlind: '%s' is not five numbers (expected \"k1, k2, k3, k4, k5\")",
+                            where(sc, is >= 0 ? r->ent[is].line : -1, wb, sizeof wb), sc->soderlind_text);
+    }
+    if (is >= 0 && sc->ctrl != CL_CTRL_SODERLIND) {
+        return cl_error_set(e, CL_ERR_SCENE, "%s: integrator.soderlind: set, but the controller is %s "
+                            "(expected integrator.controller = soderlind)",
+                            where(sc, r->ent[is].line, wb, sizeof wb), sc->controller);
+    }
+    return CL_OK;
+}
+
+int cl_parse_soderlind(const char *text, double k[5])
+{
+    char part[64], why[128];
+    const char *b = text;
+    int n = 0;
+    for (const char *p = text;; p++) {
+        if (*p == ',' || !*p) {
+            if (n >= 5 || p - b >= (long)sizeof part) {
+                return -1;
+            }
+            snprintf(part, sizeof part, "%.*s", (int)(p - b), b);
+            if (cl_expr_eval(part, &k[n++], why, sizeof why) != 0) {
+                return -1;
+            }
+            if (!*p) {
+                break;
+            }
+            b = p + 1;
+        }
+    }
+    return n == 5 ? 0 : -1;
+}
+
 static enum cl_status check_scene(struct cl_scene *sc, struct reader *rd, const char *path, struct cl_error *e)
 {
     char wb[CL_PATH_MAX + 32], what[768];
@@ -1320,6 +1392,9 @@ static enum cl_status check_scene(struct cl_scene *sc, struct reader *rd, const 
         int id = find_entry(r.ent, r.n, "integrator.dt");
         st = cl_error_set(e, CL_ERR_SCENE, "%s: integrator.dt: %s is adaptive only (expected no integrator.dt)",
                           where(sc, r.ent[id].line, wb, sizeof wb), sc->meth->name);
+        goto fail;
+    }
+    if ((st = resolve_controller(sc, &r, e)) != CL_OK) {
         goto fail;
     }
     const char *key = "";

@@ -19,7 +19,7 @@ static double global_error(const struct cl_method *meth, int nsteps)
     m.sys = cl_registry_system("thesis_ivp");
     m.neq = 1;
     double x0 = 1.0, x1 = 3.0, y0 = 1.0, y1 = 0, exact;
-    struct cl_integrator_opts o = {0, 0, (x1 - x0) / nsteps, 100000000, 1, 0, 0, 0, NULL};
+    struct cl_integrator_opts o = {0, 0, (x1 - x0) / nsteps, 100000000, 1, 0, 0, 0, NULL, CL_CTRL_NONE, {0}};
     struct cl_error e = {CL_OK, ""};
     if (cl_run_integrate(&m, meth, &o, x0, &y0, x1, &y1, NULL, &e) != CL_OK) {
         printf("  %s N=%d: %s\n", meth->name, nsteps, e.msg);
@@ -276,7 +276,7 @@ static void test_output_modes(void)
     struct cl_error e = {CL_OK, ""};
     for (int pass = -1; pass < 2; pass++) {
         struct cl_integrator_opts o = {pass < 0 ? 1e-13 : 1e-10, pass < 0 ? 1e-13 : 1e-10, 0, 100000000,
-                                       pass != 0, 0, 0, 0, NULL};
+                                       pass != 0, 0, 0, 0, NULL, CL_CTRL_NONE, {0}};
         const struct cl_engine *eng = cl_registry_engine(dop->engine);
         void *s = eng->create(&m, dop, &o, 0.0, y0, &e);
         if (!check_true(s != NULL, "dop853 output-mode run %d: create (%s)", pass, e.msg)) {
@@ -361,7 +361,7 @@ static void test_capabilities(void)
                 struct cl_model md = {0};
                 md.sys = sys;
                 md.neq = 1;
-                struct cl_integrator_opts o = {1e-8, 1e-8, fixed ? dt : 0, 10000000, 1, 0, 0, surf, surf ? &S : NULL};
+                struct cl_integrator_opts o = {1e-8, 1e-8, fixed ? dt : 0, 10000000, 1, 0, 0, surf, surf ? &S : NULL, CL_CTRL_NONE, {0}};
                 struct cl_error e = {CL_OK, ""};
                 double y0, y = 0, t = 0, tc = NAN, res = NAN;
                 sys->exact(legs[l].x0, &y0, md.p, sys->ctx);
@@ -435,7 +435,7 @@ static void test_crossing_pairs(void)
         struct cl_model md = {0};
         md.sys = sys;
         md.neq = 1;
-        struct cl_integrator_opts o = {1e-8, 1e-8, 1.0 / 16, 100000, 1, 0, 0, 1, &S};
+        struct cl_integrator_opts o = {1e-8, 1e-8, 1.0 / 16, 100000, 1, 0, 0, 1, &S, CL_CTRL_NONE, {0}};
         struct cl_error e = {CL_OK, ""};
         double y0, y = 0, t = 0, tc[2] = {NAN, NAN};
         int dir[2] = {0, 0}, n = 0;
@@ -467,6 +467,80 @@ static void test_crossing_pairs(void)
     }
 }
 
+/* One adaptive run of meth with step controller c (k: Soderlind parameters) on the Fig 2.1 problem
+ * at rtol = atol = tol: the relative error at x = 3, and the steps and RHS evaluations. */
+static double controller_run(const struct cl_method *meth, int c, const double *k, double tol, long *steps,
+                             long *rhs, double *y1)
+{
+    struct cl_model m = {0};
+    m.sys = cl_registry_system("thesis_ivp");
+    m.neq = 1;
+    double x0 = 1.0, x1 = 3.0, y0 = 1.0, y = 0, t = 0, exact;
+    struct cl_integrator_opts o = {tol, tol, 0, 100000000, 1, 0, 0, 0, NULL, c, {0}};
+    memcpy(o.soderlind, k, sizeof o.soderlind);
+    struct cl_error e = {CL_OK, ""};
+    const struct cl_engine *eng = cl_registry_engine(meth->engine);
+    void *s = eng->create(&m, meth, &o, x0, &y0, &e);
+    if (!s) {
+        printf("  %s %s: %s\n", meth->name, cl_controller_names[c], e.msg);
+        return NAN;
+    }
+    for (int i = 1; i <= 20 && eng->advance(s, x0 + (x1 - x0) * i / 20.0, &t, &y, &e) == CL_OK; i++) {
+    }
+    struct cl_stats st;
+    eng->stats(s, &st);
+    eng->free(s);
+    *steps = st.steps;
+    *rhs = st.rhs_evals;
+    *y1 = y;
+    m.sys->exact(x1, &exact, m.p, m.sys->ctx);
+    return t == x1 ? fabs(y - exact) / fabs(exact) : NAN;
+}
+
+/* integrator.controller: every controller reaches its tolerance (within 100x) with each of the
+ * default ERK methods; each named one is the SUNDIALS controller of that name: PID, PI, I,
+ * ExpGus and ImpGus are Soderlind controllers with fixed parameters (SUNDIALS' guide,
+ * SUNAdaptController_Soderlind), so a run with soderlind and those parameters must take the same
+ * steps to the same bit; ImExGus is its own kind and differs from all of them. */
+static void test_controllers(void)
+{
+    static const double zero[5] = {0}, sod[5] = {1.25, 0.5, -0.75, 0.25, 0.75};
+    static const struct {
+        const char *name;
+        double k[5];
+    } same[] = {{"pid", {0.58, -0.21, 0.1, 0, 0}}, {"pi", {0.8, -0.31, 0, 0, 0}}, {"i", {1, 0, 0, 0, 0}},
+                {"expgus", {0.367 + 0.268, -0.268, 0, 0, 0}}, {"impgus", {0.98 + 0.95, -0.95, 0, 1, 0}}};
+    const char *meths[] = {"vern98", "pd87", "dop853"};
+    for (int im = 0; im < 3; im++) {
+        const struct cl_method *me = cl_registry_method(meths[im]);
+        for (int c = 0; cl_controller_names[c]; c++) {
+            for (double tol = 1e-6; tol >= 1e-10; tol *= 1e-2) {
+                long steps, rhs;
+                double y1, err = controller_run(me, c, sod, tol, &steps, &rhs, &y1);
+                check_true(err <= 100 * tol, "%s, controller %s, tol %.0e: error %.2e <= 100 tol (%ld steps)",
+                           me->name, cl_controller_names[c], tol, err, steps);
+            }
+        }
+        long s_im = 0, r_im = 0;
+        double y_im = 0;
+        controller_run(me, cl_controller_find("imexgus"), zero, 1e-10, &s_im, &r_im, &y_im);
+        for (size_t j = 0; j < sizeof same / sizeof same[0]; j++) {
+            long s1, r1, s2, r2;
+            double y1, y2;
+            int c = cl_controller_find(same[j].name);
+            check_true(c > 0, "controller %s is known", same[j].name);
+            controller_run(me, c, zero, 1e-10, &s1, &r1, &y1);
+            controller_run(me, CL_CTRL_SODERLIND, same[j].k, 1e-10, &s2, &r2, &y2);
+            check_true(s1 == s2 && r1 == r2 && y1 == y2,
+                       "%s: %s = soderlind(%g, %g, %g, %g, %g): %ld/%ld steps, %ld/%ld RHS, y %.17g/%.17g", me->name,
+                       same[j].name, same[j].k[0], same[j].k[1], same[j].k[2], same[j].k[3], same[j].k[4], s1, s2, r1,
+                       r2, y1, y2);
+            check_true(s1 != s_im || y1 != y_im, "%s: imexgus differs from %s", me->name, same[j].name);
+        }
+    }
+    check_true(cl_controller_find("nonsense") == -1, "an unknown controller is -1");
+}
+
 int main(void)
 {
     test_order_conditions();
@@ -474,5 +548,6 @@ int main(void)
     test_output_modes();
     test_capabilities();
     test_crossing_pairs();
+    test_controllers();
     return check_summary();
 }
