@@ -19,6 +19,7 @@
 static void help_precision(void)
 {
     printf("usage: chaoslab precision SCENE [--methods M,M,...] [--tols T,T,...] [--dts D,D,...] [--repeat N]\n"
+           "                            [--controllers C,C,...]\n"
            "                            [--set GROUP.KEY=VALUE]... [-o OUT.h5]\n\n"
            "A work-precision study on the scene's trajectory: every adaptive method at every tolerance\n"
            "(rtol = atol), every fixed-step method at every step, N timed repeats interleaved across all\n"
@@ -27,7 +28,9 @@ static void help_precision(void)
            "where the two references agree to 1e-9 (chaotic orbits). Prints the table and the cheapest\n"
            "method per error target (the Pareto front); writes /precision (default SCENE_precision.h5).\n"
            "The lists and the repeats come from the scene's [precision] keys (precision.methods, .tols, .dts,\n"
-           ".repeats; see `chaoslab run --help` for their defaults); the options override them.\n");
+           ".controllers, .repeats; see `chaoslab run --help` for their defaults); the options override them.\n"
+           "With controllers (integrator.controller's names), every ARKODE ERK method runs at every tolerance\n"
+           "with each of them, and its rows name method and controller; the other methods run once.\n");
 }
 
 static int split_list(const char *arg, char parts[][64], int max)
@@ -46,6 +49,16 @@ static int split_list(const char *arg, char parts[][64], int max)
         }
     }
     return n;
+}
+
+/* A row's name: the method as requested, and its controller when the study compares controllers. */
+static void row_label(const struct cl_precision *res, const struct cl_precision_run *r, char *buf, size_t len)
+{
+    if (res->by_controller) {
+        snprintf(buf, len, "%s %s", r->name, cl_controller_names[r->controller]);
+    } else {
+        snprintf(buf, len, "%s", r->name);
+    }
 }
 
 /* The study's table, the reference's own error and the cheapest method per error target. */
@@ -72,14 +85,16 @@ static void print_study(const struct cl_scene *sc, const struct cl_precision *re
            "rejected", "err_max", "err_end", sc->conservative ? "|dE/E0|" : "|E-E0-W|");
     for (int j = 0; j < res->nruns; j++) {
         const struct cl_precision_run *r = &res->runs[j];
+        char label[96];
+        row_label(res, r, label, sizeof label);
         if (r->failed) {
-            printf("  %-30s %-9.1e failed: %.80s\n", r->name, r->tol, r->why);
+            printf("  %-30s %-9.1e failed: %.80s\n", label, r->tol, r->why);
             continue;
         }
         /* about one step per output interval: the outputs, not the tolerance, set the steps */
         int pinned = (double)r->stats.steps <= 1.05 * (double)(sc->samples - 1);
         pinned_any |= pinned;
-        printf("  %-30s %-9.1e %10.3f %10.3f %9ld %7ld%s %9ld %9.2e%s %10.2e %9.2e", r->name, r->tol,
+        printf("  %-30s %-9.1e %10.3f %10.3f %9ld %7ld%s %9ld %9.2e%s %10.2e %9.2e", label, r->tol,
                r->wall * 1e3, r->floor * 1e3, r->stats.rhs_evals, r->stats.steps, pinned ? "=" : " ", r->stats.failed,
                r->err_max, r->resolved ? " " : "*", r->err_end, r->max_de);
         if (sc->has_section) {
@@ -105,7 +120,9 @@ static void print_study(const struct cl_scene *sc, const struct cl_precision *re
             }
         }
         if (best >= 0) {
-            printf("    err <= 1e-%02d: %-30s at %-8.1e %8.3f ms\n", d, res->runs[best].name, res->runs[best].tol,
+            char label[96];
+            row_label(res, &res->runs[best], label, sizeof label);
+            printf("    err <= 1e-%02d: %-30s at %-8.1e %8.3f ms\n", d, label, res->runs[best].tol,
                    res->runs[best].wall * 1e3);
         } else if (target < res->ref_error) {
             printf("    err <= 1e-%02d: not measurable (below the reference's own error %.2e)\n", d, res->ref_error);
@@ -118,7 +135,7 @@ static void print_study(const struct cl_scene *sc, const struct cl_precision *re
 
 int cl_cli_precision(int argc, char **argv)
 {
-    const char *scene = NULL, *out = NULL, *mlist = NULL, *tlist = NULL, *dlist = NULL; /* NULL: the scene's */
+    const char *scene = NULL, *out = NULL, *mlist = NULL, *tlist = NULL, *dlist = NULL, *clist = NULL; /* NULL: the scene's */
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
     int nsets = 0, repeats = 0;
     struct cl_error e = {CL_OK, ""};
@@ -129,7 +146,7 @@ int cl_cli_precision(int argc, char **argv)
             free(sets);
             return 0;
         } else if ((strcmp(a, "--methods") == 0 || strcmp(a, "--tols") == 0 || strcmp(a, "--dts") == 0 ||
-                    strcmp(a, "-o") == 0 || strcmp(a, "--set") == 0 || strcmp(a, "--repeat") == 0) && i + 1 >= argc) {
+                    strcmp(a, "--controllers") == 0 || strcmp(a, "-o") == 0 || strcmp(a, "--set") == 0 || strcmp(a, "--repeat") == 0) && i + 1 >= argc) {
             free(sets);
             return cl_cli_usage("precision", "an option lacks its value");
         } else if (strcmp(a, "--methods") == 0) {
@@ -138,6 +155,8 @@ int cl_cli_precision(int argc, char **argv)
             tlist = argv[++i];
         } else if (strcmp(a, "--dts") == 0) {
             dlist = argv[++i];
+        } else if (strcmp(a, "--controllers") == 0) {
+            clist = argv[++i];
         } else if (strcmp(a, "-o") == 0) {
             out = argv[++i];
         } else if (strcmp(a, "--set") == 0) {
@@ -182,8 +201,27 @@ int cl_cli_precision(int argc, char **argv)
     tlist = tlist ? tlist : sc->prec_tols;
     dlist = dlist ? dlist : sc->prec_dts;
     repeats = repeats ? repeats : (int)sc->prec_repeats;
-    char ms[32][64], ts[32][64], ds[32][64];
+    clist = clist ? clist : sc->prec_controllers;
+    char ms[32][64], ts[32][64], ds[32][64], cs[16][64];
     int nm = split_list(mlist, ms, 32), nt = split_list(tlist, ts, 32), nd = split_list(dlist, ds, 32);
+    int nc = split_list(clist, cs, 16), ctrl[16];
+    for (int i = 0; i < nc; i++) {
+        ctrl[i] = cl_controller_find(cs[i]);
+        if (ctrl[i] < 0) {
+            fprintf(stderr, "%s precision: --controllers: unknown step controller '%s' (expected some of "
+                    "default, pid, pi, i, expgus, impgus, imexgus, soderlind)\n", cl_cli_prog, cs[i]);
+            cl_scene_free(sc);
+            free(sc);
+            free(po);
+            free(res);
+            return 2;
+        }
+    }
+    po->by_controller = nc > 0;
+    if (nc == 0) { /* the scene's controller, or the default where the scene's method is not an ERK one */
+        ctrl[nc++] = sc->meth->engine == CL_ENGINE_ARKODE_ERK && sc->dt <= 0.0 ? sc->ctrl : CL_CTRL_DEFAULT;
+    }
+    memcpy(po->soderlind, sc->soderlind, sizeof po->soderlind);
     for (int i = 0; i < nm; i++) {
         const struct cl_method *me = cl_registry_method(ms[i]);
         if (!me) {
@@ -197,6 +235,8 @@ int cl_cli_precision(int argc, char **argv)
         }
         /* a method without an error estimate of its own is studied at fixed steps */
         int fixed = cl_method_can(me, CL_CAP_FIXED_STEP) && !cl_method_can(me, CL_CAP_EMBEDDED);
+        int erk = me->engine == CL_ENGINE_ARKODE_ERK && !fixed;
+        for (int c = 0; c < (erk ? nc : 1); c++)
         for (int j = 0; j < (fixed ? nd : nt) && po->nruns < CL_PRECISION_MAX; j++) {
             char why[128];
             double v;
@@ -211,6 +251,7 @@ int cl_cli_precision(int argc, char **argv)
             po->names[po->nruns] = ms[i]; /* as the user wrote it: name or alias */
             po->methods[po->nruns] = me;
             po->values[po->nruns] = v;
+            po->controllers[po->nruns] = erk ? ctrl[c] : CL_CTRL_NONE;
             po->fixed[po->nruns++] = fixed;
         }
     }

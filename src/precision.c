@@ -102,7 +102,7 @@ static void precision_model(const struct cl_scene *sc, struct cl_model *m)
 }
 
 static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_precision_opts *po,
-                                 const struct cl_method *meth, double tol, double dt, int exact, double *Y, struct cl_stats *st, double *wall, double *max_de,
+                                 const struct cl_method *meth, int ctrl, double tol, double dt, int exact, double *Y, struct cl_stats *st, double *wall, double *max_de,
                                  struct xings *X, struct cl_error *e)
 {
     struct cl_model m;
@@ -110,7 +110,8 @@ static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_prec
     m.interrupt = po->interrupt;
     const struct cl_engine *eng = cl_registry_engine(meth->engine);
     struct cl_integrator_opts o = {tol, tol, dt, sc->max_steps, exact, sc->h0, (int)sc->max_order,
-                                   sc->has_section ? 1 : 0, sc->has_section ? &sc->section : NULL};
+                                   sc->has_section ? 1 : 0, sc->has_section ? &sc->section : NULL, ctrl, {0}};
+    memcpy(o.soderlind, po->soderlind, sizeof o.soderlind);
     int n = sc->sys->dim;
     double y[CL_MAX_NEQ] = {0}, t = sc->t_start, span = sc->t_end - sc->t_start;
     memcpy(y, sc->initial, (size_t)n * sizeof *y);
@@ -196,8 +197,8 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
     enum cl_status rc;
     const struct cl_method *ra = cl_registry_method("dop853"), *rb = cl_registry_method("gsl_rk8pd");
     struct xings XR = {0}, XR2 = {0}, XY = {0};
-    if ((rc = trajectory(sc, po, ra, po->ref_tol, 0, 1, R1, &st, &wall, &de, &XR, e)) != CL_OK ||
-        (rc = trajectory(sc, po, rb, po->ref_tol, 0, 1, R2, &st, &wall, &de, &XR2, e)) != CL_OK) {
+    if ((rc = trajectory(sc, po, ra, CL_CTRL_NONE, po->ref_tol, 0, 1, R1, &st, &wall, &de, &XR, e)) != CL_OK ||
+        (rc = trajectory(sc, po, rb, CL_CTRL_NONE, po->ref_tol, 0, 1, R2, &st, &wall, &de, &XR2, e)) != CL_OK) {
         goto done;
     }
     /* the horizon: the last output before the two references first disagree by ref_agree */
@@ -226,6 +227,7 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
         goto done;
     }
     out->nruns = nr;
+    out->by_controller = po->by_controller;
     double walls[CL_PRECISION_MAX][64];
     int reps = po->repeats < 1 ? 1 : (po->repeats > 64 ? 64 : po->repeats);
     for (int round = 0; round < reps; round++) {
@@ -238,10 +240,11 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
             snprintf(p->name, sizeof p->name, "%s", po->names[j] ? po->names[j] : me->name);
             p->tol = tol;
             p->fixed = fixed;
+            p->controller = po->controllers[j];
             struct cl_error e2 = {CL_OK, ""};
             /* exact outputs for every method, so the interpolant is not what is measured */
             XY.n = 0;
-            rc = trajectory(sc, po, me, fixed ? 0 : tol, fixed ? tol : 0, 1, Y, &st, &wall, &de, &XY, &e2);
+            rc = trajectory(sc, po, me, po->controllers[j], fixed ? 0 : tol, fixed ? tol : 0, 1, Y, &st, &wall, &de, &XY, &e2);
             if (rc != CL_OK) {
                 p->failed = 1;
                 snprintf(p->why, sizeof p->why, "%s", e2.msg);
@@ -302,9 +305,10 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
 {
     const char *cols[] = {"method_index", "tol_or_dt", "fixed", "wall", "wall_min", "wall_max",
                                  "rhs_evals", "steps", "rejected", "err_end", "err_max", "max_energy_error",
-                                 "floor", "resolved", "section_err", "section_points", "section_missed"};
+                                 "floor", "resolved", "section_err", "section_points", "section_missed",
+                                 "controller_index"};
     const char *units[] = {"1", "1 or s", "1", "s", "s", "s", "1", "1", "1", "state units", "state units",
-                                  "1", "s", "1", "s and state units", "1", "1"};
+                                  "1", "s", "1", "s and state units", "1", "1", "1"};
     /* where effects do work every run integrated W: column 11 is the balance |E - E0 - W| [J] */
     if (!sc->conservative) {
         cols[11] = "max_energy_balance_error";
@@ -323,14 +327,29 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
         }
         index[j] = k;
     }
+    /* the controllers of the runs, each once in the order of the runs: what controller_index indexes */
+    const char *ctrls[CL_PRECISION_MAX];
+    int nctrls = 0, cindex[CL_PRECISION_MAX];
+    for (int j = 0; j < p->nruns; j++) {
+        const char *c = cl_controller_names[p->runs[j].controller];
+        int k = 0;
+        while (k < nctrls && strcmp(ctrls[k], c) != 0) {
+            k++;
+        }
+        if (k == nctrls) {
+            ctrls[nctrls++] = c;
+        }
+        cindex[j] = k;
+    }
     struct cl_output out;
     if (cl_output_open(&out, path, NULL, 0, e) != CL_OK) {
         return e->code;
     }
     struct cl_h5 *h = out.h;
-    struct cl_h5_table *t = cl_h5_table_create(h, "/precision", 17, cols, units,
+    struct cl_h5_table *t = cl_h5_table_create(h, "/precision", 18, cols, units,
                                                "one row per method and tolerance (or fixed step): cost and measured error; "
-                                               "method_index: the row's method in the attribute methods (0 = the first)",
+                                               "method_index: the row's method in the attribute methods (0 = the first); "
+                                               "controller_index: its step controller in the attribute controllers",
                                                256, e);
     enum cl_status st = t ? CL_OK : e->code;
     for (int j = 0; st == CL_OK && j < p->nruns; j++) {
@@ -338,10 +357,10 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
         if (r->failed) {
             continue;
         }
-        double row[17] = {index[j], r->tol, r->fixed, r->wall, r->wall_min, r->wall_max, (double)r->stats.rhs_evals,
+        double row[18] = {index[j], r->tol, r->fixed, r->wall, r->wall_min, r->wall_max, (double)r->stats.rhs_evals,
                           (double)r->stats.steps, (double)r->stats.failed, r->err_end, r->err_max,
                           isnan(r->max_de) ? 0.0 : r->max_de, r->floor, r->resolved, r->sect_err, (double)r->sect_count,
-                          (double)r->sect_missed};
+                          (double)r->sect_missed, cindex[j]};
         st = cl_h5_table_append(t, row, e);
     }
     if (t) {
@@ -350,6 +369,7 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
     }
     if (st == CL_OK) {
         if (cl_h5_attr_strings(h, "/precision", "methods", nmethods, methods, e) != CL_OK ||
+            cl_h5_attr_strings(h, "/precision", "controllers", nctrls, ctrls, e) != CL_OK ||
             cl_h5_attr_double(h, "/precision", "reference_error", p->ref_error, e) != CL_OK ||
             cl_h5_attr_double(h, "/precision", "reference_section_error", p->ref_sect_error, e) != CL_OK ||
             cl_h5_attr_string(h, "/precision", "section_err",

@@ -113,7 +113,7 @@ static void test_gsl_agrees(void)
     }
     m.neq = 4;
     double y0[4] = {1.82, 0, M_PI, 0}, a[4], b[4];
-    struct cl_integrator_opts o = {1e-12, 1e-12, 0, 100000000, 1, 0, 0, 0, NULL};
+    struct cl_integrator_opts o = {1e-12, 1e-12, 0, 100000000, 1, 0, 0, 0, NULL, CL_CTRL_NONE, {0}};
     struct cl_error e = {CL_OK, ""};
     struct cl_stats st;
     if (!check_true(cl_run_integrate(&m, cl_registry_method("dop853"), &o, 0, y0, 10, a, &st, &e) == CL_OK,
@@ -154,7 +154,9 @@ static void test_section_matching(void)
 
 /* The written file: /precision's attribute methods lists the methods as requested (an alias as
  * the alias, one method typed two ways twice), column method_index indexes it from 0, so
- * methods[method_index[i]] is the method requested for row i; strings and units as h5check.h says. */
+ * methods[method_index[i]] is the method requested for row i; likewise the attribute controllers and
+ * column controller_index name each row's step controller (ERK rows at two, others "default");
+ * strings and units as h5check.h says. */
 static void test_written_file(void)
 {
     static const char *typed[] = {"rk8pd", "ARKODE_DORMAND_PRINCE_7_4_5", "rk45", "rk4"};
@@ -177,6 +179,8 @@ static void test_written_file(void)
             po.methods[po.nruns] = m;
             po.names[po.nruns] = typed[i];
             po.fixed[po.nruns] = fixed;
+            po.controllers[po.nruns] = m->engine == CL_ENGINE_ARKODE_ERK && !fixed
+                                           ? (j ? CL_CTRL_IMPGUS : CL_CTRL_PI) : CL_CTRL_NONE;
             po.values[po.nruns++] = fixed ? dt : tols[j];
         }
     }
@@ -192,23 +196,29 @@ static void test_written_file(void)
     hid_t fh = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     hid_t ds = fh >= 0 ? H5Dopen2(fh, "/precision", H5P_DEFAULT) : -1, sp = ds >= 0 ? H5Dget_space(ds) : -1;
     hsize_t dims[2] = {0, 0};
-    char **methods = NULL;
-    int nm = 0;
-    int ok = sp >= 0 && H5Sget_simple_extent_dims(sp, dims, NULL) == 2 && dims[1] == 17 &&
-             h5check_read(fh, "/precision", "methods", 1, &methods, &nm);
+    char **methods = NULL, **ctrls = NULL;
+    int nm = 0, nc = 0;
+    int ok = sp >= 0 && H5Sget_simple_extent_dims(sp, dims, NULL) == 2 && dims[1] == 18 &&
+             h5check_read(fh, "/precision", "methods", 1, &methods, &nm) &&
+             h5check_read(fh, "/precision", "controllers", 1, &ctrls, &nc);
     double *rows = ok ? malloc(dims[0] * dims[1] * sizeof *rows) : NULL;
     ok = ok && rows && H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows) >= 0;
     check_true(ok && nm == 4 && (long)dims[0] == po.nruns, "written file: %d rows (want %d), methods has %d names (want 4)",
                ok ? (int)dims[0] : -1, po.nruns, nm);
     for (int i = 0; ok && nm == 4 && i < po.nruns && i < (int)dims[0]; i++) {
-        double mi = rows[i * 17];
-        int k = (int)mi;
-        check_true(mi == k && k >= 0 && k < nm && strcmp(methods[k], po.names[i]) == 0 && rows[i * 17 + 1] == po.values[i],
+        double mi = rows[i * 18], ci = rows[i * 18 + 17];
+        int k = (int)mi, c = (int)ci;
+        check_true(mi == k && k >= 0 && k < nm && strcmp(methods[k], po.names[i]) == 0 && rows[i * 18 + 1] == po.values[i],
                    "row %d: methods[method_index = %g] = %s, requested %s at %g", i, mi, k >= 0 && k < nm ? methods[k] : "?",
                    po.names[i], po.values[i]);
+        check_true(ci == c && c >= 0 && c < nc && strcmp(ctrls[c], cl_controller_names[po.controllers[i]]) == 0,
+                   "row %d: controllers[controller_index = %g] = %s, requested %s", i, ci, c >= 0 && c < nc ? ctrls[c] : "?",
+                   cl_controller_names[po.controllers[i]]);
     }
+    check_true(nc == 3, "written file: controllers has %d names (want 3: default, pi, impgus)", nc);
     free(rows);
     h5check_free(methods, nm);
+    h5check_free(ctrls, nc);
     if (sp >= 0) {
         H5Sclose(sp);
     }
