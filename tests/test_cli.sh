@@ -68,6 +68,21 @@ expect_fail 2 "unknown option '--bogus'" run "$W/good.ini" --bogus
 expect_fail 2 "no scene given" run
 expect_fail 2 "unknown command 'frobnicate'" frobnicate
 
+# Step controllers: only for ARKODE ERK methods with adaptive steps; integrator.soderlind only with soderlind.
+expect_fail 2 "integrator.controller: method cvode_adams runs on cvode, which controls its steps itself" run "$W/good.ini" \
+    -o "$W/out.h5" --set integrator.method=cvode_adams --set integrator.controller=pid
+expect_fail 2 "integrator.controller: method gsl_rk8pd runs on gsl, which controls its steps itself" run "$W/good.ini" \
+    -o "$W/out.h5" --set integrator.method=gsl_rk8pd --set integrator.controller=soderlind
+expect_fail 2 "integrator.controller: fixed steps (integrator.dt) have no step control" run "$W/good.ini" -o "$W/out.h5" \
+    --set integrator.dt=0.01 --set integrator.controller=i
+expect_fail 2 "integrator.controller: 'pd' is not a known choice (expected one of auto|default|pid|pi|i|expgus|impgus|imexgus|soderlind)" run \
+    "$W/good.ini" -o "$W/out.h5" --set integrator.controller=pd
+expect_fail 2 "integrator.soderlind: '1, 2' is not five numbers" run "$W/good.ini" -o "$W/out.h5" \
+    --set integrator.controller=soderlind --set "integrator.soderlind=1, 2"
+expect_fail 2 "integrator.soderlind: set, but the controller is impgus" run "$W/good.ini" -o "$W/out.h5" \
+    --set integrator.controller=impgus --set "integrator.soderlind=1, 0, 0, 0, 0"
+expect_fail 2 "--controllers: unknown step controller 'pd'" precision "$W/good.ini" -o "$W/out.h5" --controllers pi,pd
+
 # Output paths that cannot be written: exit 1, nothing lost.
 mkdir "$W/outdir.h5"
 expect_fail 1 "output path is a directory" run "$W/good.ini" -o "$W/outdir.h5"
@@ -233,6 +248,23 @@ grep -Eq "err <= 1e-11: rk45 +at 1.0e-13" "$W/stdout" && pass "precision: an unr
     fail "precision: err <= 1e-11 from $(grep 'err <= 1e-11' "$W/stdout")"
 grep -q "err <= 1e-12: not measurable (below the reference's own error" "$W/stdout" &&
     pass "precision: no Pareto claim below the reference's own error" || fail "precision Pareto: $(grep 'err <=' "$W/stdout")"
+
+# precision --controllers: ERK rows once per controller, named method + controller; others once ("default").
+"$CL" precision "$P26" --set time.end=4 --methods rk45,gsl_rk8pd --tols 1e-8 --controllers pi,impgus --repeat 1 \
+    -o "$W/pc.h5" > "$W/stdout" 2>&1
+pc=$("$CL" info "$W/pc.h5" --attr /precision/controllers 2>&1)
+ci=$("$CL" dump "$W/pc.h5" /precision 2>&1 | awk '!/^#/ { printf "%s%s", n++ ? " " : "", $NF }')
+grep -q "rk45 impgus" "$W/stdout" && [ "$pc" = "pi impgus default" ] && [ "$ci" = "0 1 2" ] &&
+    pass "precision --controllers: rows 'rk45 pi', 'rk45 impgus', gsl_rk8pd once; controllers = '$pc', index $ci" ||
+    fail "precision --controllers: controllers '$pc', controller_index '$ci', table $(grep -c rk45 "$W/stdout") rk45 rows"
+# the resolved controller is recorded: auto is pi for vern98, default for CVODE
+"$CL" run "$W/good.ini" -o "$W/ctl.h5" --quiet --set integrator.method=vern98 >/dev/null 2>&1
+"$CL" run "$W/good.ini" -o "$W/ctl2.h5" --quiet --set integrator.method=cvode_adams >/dev/null 2>&1
+c1=$("$CL" info "$W/ctl.h5" --attr config 2>&1 | grep -o "integrator.controller = [a-z]*")
+c2=$("$CL" info "$W/ctl2.h5" --attr config 2>&1 | grep -o "integrator.controller = [a-z]*")
+[ "$c1" = "integrator.controller = pi" ] && [ "$c2" = "integrator.controller = default" ] &&
+    pass "the recorded configuration names the controller that ran ($c1; cvode: $c2)" ||
+    fail "recorded controller: vern98 '$c1', cvode_adams '$c2'"
 
 # A swept effect parameter keeps its unit in every dataset's first column.
 "$CL" run "$P26" -o "$W/sweepunit.h5" --quiet --set effects.damping=on --set "effects.c1=[0.1, 0.2]" --set time.end=1 \
