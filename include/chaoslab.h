@@ -356,7 +356,7 @@ struct cl_integrator_opts {
 enum cl_controller { CL_CTRL_NONE /* "default" */, CL_CTRL_PID, CL_CTRL_PI, CL_CTRL_I, CL_CTRL_EXPGUS, CL_CTRL_IMPGUS,
                      CL_CTRL_IMEXGUS, CL_CTRL_SODERLIND };
 /* The controller chosen when integrator.controller is auto (README, "Step controllers"). */
-#define CL_CTRL_DEFAULT CL_CTRL_PI
+#define CL_CTRL_DEFAULT CL_CTRL_SODERLIND
 /* Names by enum cl_controller ("default", the engine's own, first), NULL-terminated (integrator_arkode_erk.c). */
 extern const char *const cl_controller_names[];
 /* The enum cl_controller of name, or -1. */

@@ -231,7 +231,9 @@ grep -q "fixed step dt = 0.007 s asked, 0.00666667 s on average used" "$W/stdout
 "$CL" run "$P26" -o "$W/dt.h5" --set integrator.method=rk4 --set integrator.dt=0.008 > "$W/stdout" 2>&1
 grep -q "fixed step dt = 0.008 s (rtol and atol are ignored)" "$W/stdout" && pass "rk4 dt = 0.008: the step as asked" ||
     fail "rk4 dt = 0.008: $(grep method "$W/stdout")"
-"$CL" precision "$P26" --methods vern98,rk45 --tols 1e-4,1e-13 --repeat 1 -o "$W/p.h5" > "$W/stdout" 2>&1
+# (ERKStep's own controller: there vern98 at 1e-13 is below the reference's error, an unresolved row)
+"$CL" precision "$P26" --methods vern98,rk45 --tols 1e-4,1e-13 --repeat 1 --set integrator.controller=default \
+    -o "$W/p.h5" > "$W/stdout" 2>&1
 grep -Eq "^  vern98 +1.0e-04 .* 10[0-4][0-9]= " "$W/stdout" && grep -q "steps are pinned to the 1001 outputs" "$W/stdout" &&
     pass "precision: vern98 at 1e-4 is marked as pinned to the outputs" || fail "precision pinned marker: $(cat "$W/stdout")"
 grep -Eq "^  rk45 +1.0e-04" "$W/stdout" && ! grep -q "ARKODE_DORMAND_PRINCE" "$W/stdout" &&
@@ -257,12 +259,12 @@ ci=$("$CL" dump "$W/pc.h5" /precision 2>&1 | awk '!/^#/ { printf "%s%s", n++ ? "
 grep -q "rk45 impgus" "$W/stdout" && [ "$pc" = "pi impgus default" ] && [ "$ci" = "0 1 2" ] &&
     pass "precision --controllers: rows 'rk45 pi', 'rk45 impgus', gsl_rk8pd once; controllers = '$pc', index $ci" ||
     fail "precision --controllers: controllers '$pc', controller_index '$ci', table $(grep -c rk45 "$W/stdout") rk45 rows"
-# the resolved controller is recorded: auto is pi for vern98, default for CVODE
+# the resolved controller is recorded: auto is soderlind for vern98, default for CVODE
 "$CL" run "$W/good.ini" -o "$W/ctl.h5" --quiet --set integrator.method=vern98 >/dev/null 2>&1
 "$CL" run "$W/good.ini" -o "$W/ctl2.h5" --quiet --set integrator.method=cvode_adams >/dev/null 2>&1
 c1=$("$CL" info "$W/ctl.h5" --attr config 2>&1 | grep -o "integrator.controller = [a-z]*")
 c2=$("$CL" info "$W/ctl2.h5" --attr config 2>&1 | grep -o "integrator.controller = [a-z]*")
-[ "$c1" = "integrator.controller = pi" ] && [ "$c2" = "integrator.controller = default" ] &&
+[ "$c1" = "integrator.controller = soderlind" ] && [ "$c2" = "integrator.controller = default" ] &&
     pass "the recorded configuration names the controller that ran ($c1; cvode: $c2)" ||
     fail "recorded controller: vern98 '$c1', cvode_adams '$c2'"
 

@@ -37,7 +37,9 @@ static void test_hamiltonian(void)
     check_le(fabs(l[0] + l[3]), e[0] + e[3], "Hamiltonian pairing |lambda_1 + lambda_4| within the reported errors");
     check_le(fabs(l[1] + l[2]), e[1] + e[2], "Hamiltonian pairing |lambda_2 + lambda_3| within the reported errors");
     check_le(fmin(fabs(l[1]), fabs(l[2])), fmax(e[1], e[2]), "one exponent is zero (the flow direction) within its error");
-    check_le(fabs(l[0] + l[1] + l[2] + l[3]), 1e-12, "sum of exponents = 0 to round-off (trace J = 0)");
+    /* the tangent flow's integration error at rtol 1e-10 over 1000 s: 3e-12 with the default (Soderlind)
+     * controller, 6e-13 with ERKStep's own; a wrong Jacobian gives ~0.1 */
+    check_le(fabs(l[0] + l[1] + l[2] + l[3]), 1e-11, "sum of exponents = 0 to the integration error (trace J = 0)");
     cl_scene_free(&sc);
 }
 
