@@ -2,7 +2,10 @@
  * (embedded error estimate, WRMS norm, rtol/atol) or fixed step (integrator.dt).
  * Outputs: either ERKStep's Hermite interpolant at the maximum degree min(q-1, 5), or, with
  * exact outputs, a stop time at every output and Hermite degree 3 (degrees 4-5 cost extra RHS
- * evaluations that the stop time makes useless; docs/accuracy.md, "Outputs"). */
+ * evaluations that the stop time makes useless; docs/accuracy.md, "Outputs").
+ * Step control: SUNDIALS' SUNAdaptController named by integrator.controller (made with the engine's
+ * context, owned and freed by the engine), or ERKStep's built-in one; the section helper below keeps
+ * the built-in one (it only re-integrates the piece of one step). */
 #include "chaoslab.h"
 #include "engine.h"
 
@@ -187,8 +190,7 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
     }
     if (o->controller != CL_CTRL_NONE) {
         if (o->dt > 0.0) { /* the scene refuses this too; here for other callers */
-            cl_error_set(e, CL_ERR_SCENE, "step controller %s with fixed steps: fixed steps have no step control",
-                         cl_controller_names[o->controller]);
+            cl_error_set(e, CL_ERR_SCENE, "a step controller with fixed steps: fixed steps have no step control");
             goto fail;
         }
         if (!(s->ctrl = make_controller(o->controller, o->soderlind, s->ctx)) ||
