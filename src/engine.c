@@ -10,7 +10,6 @@
 
 #include <math.h>
 #include <sundials/sundials_errors.h>
-#include <sundials/sundials_logger.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -224,11 +223,10 @@ static void errhandler(int line, const char *func, const char *file, const char 
 
 int cl_engine_context(struct cl_engine_base *b, SUNContext *ctx)
 {
-    SUNLogger log = NULL;
     *ctx = NULL;
+    /* (SUNDIALS' logger is compiled out: scripts/build-sundials, SUNDIALS_LOGGING_LEVEL=0) */
     if (SUNContext_Create(SUN_COMM_NULL, ctx) != SUN_SUCCESS || SUNContext_ClearErrHandlers(*ctx) != SUN_SUCCESS ||
-        SUNContext_PushErrHandler(*ctx, errhandler, b) != SUN_SUCCESS || SUNContext_GetLogger(*ctx, &log) != SUN_SUCCESS ||
-        SUNLogger_SetWarningFilename(log, "") != SUN_SUCCESS || SUNLogger_SetErrorFilename(log, "") != SUN_SUCCESS) {
+        SUNContext_PushErrHandler(*ctx, errhandler, b) != SUN_SUCCESS) {
         if (*ctx) {
             SUNContext_Free(ctx);
         }
