@@ -401,7 +401,7 @@ struct cl_integrator_opts {
 enum cl_controller { CL_CTRL_NONE /* "default" */, CL_CTRL_PID, CL_CTRL_PI, CL_CTRL_I, CL_CTRL_EXPGUS, CL_CTRL_IMPGUS,
                      CL_CTRL_IMEXGUS, CL_CTRL_SODERLIND };
 /* The controller chosen when integrator.controller is auto (README, "Step controllers"). */
-#define CL_CTRL_DEFAULT CL_CTRL_SODERLIND
+#define CL_CTRL_DEFAULT CL_CTRL_NONE
 /* Names by enum cl_controller ("default", the engine's own, first), NULL-terminated (integrator_arkode_erk.c). */
 extern const char *const cl_controller_names[];
 /* The enum cl_controller of name, or -1. */
@@ -742,6 +742,8 @@ struct cl_precision_opts {
     double values[CL_PRECISION_MAX];           /* tolerance (rtol = atol), or dt when fixed */
     int fixed[CL_PRECISION_MAX];               /* 1: values[] is a fixed step */
     int controllers[CL_PRECISION_MAX];         /* enum cl_controller of each run (CL_CTRL_NONE: non-ERK, fixed) */
+    int relax[CL_PRECISION_MAX];               /* 1: the run uses relaxation RK (a method named NAME+relaxation;
+                                                  default 0) */
     double soderlind[5];                       /* parameters of CL_CTRL_SODERLIND runs */
     int by_controller;                         /* 1: the study compares controllers (rows name them) */
     int repeats;                               /* timed repeats, interleaved (default 5) */

@@ -223,9 +223,25 @@ int cl_cli_precision(int argc, char **argv)
     }
     memcpy(po->soderlind, sc->soderlind, sizeof po->soderlind);
     for (int i = 0; i < nm; i++) {
-        const struct cl_method *me = cl_registry_method(ms[i]);
+        /* NAME+relaxation: the method with relaxation RK (a conservative scene, a method that can) */
+        char base[64];
+        const char *plus = strstr(ms[i], "+relaxation");
+        int relax = plus && plus[strlen("+relaxation")] == '\0';
+        snprintf(base, sizeof base, "%.*s", relax ? (int)(plus - ms[i]) : (int)strlen(ms[i]), ms[i]);
+        const struct cl_method *me = cl_registry_method(base);
+        if (me && relax && (!cl_method_can(me, CL_CAP_RELAXATION) || !sc->conservative || !sc->sys->grad)) {
+            fprintf(stderr, "%s precision: --methods: %s: %s (expected a method `chaoslab list` marks in its relax "
+                    "column, on a scene without damping or drive)\n", cl_cli_prog, ms[i],
+                    !cl_method_can(me, CL_CAP_RELAXATION) ? "this method cannot use relaxation"
+                                                          : "the scene's energy is not conserved, or has no gradient");
+            cl_scene_free(sc);
+            free(sc);
+            free(po);
+            free(res);
+            return 2;
+        }
         if (!me) {
-            fprintf(stderr, "%s precision: --methods: unknown method '%s' (expected one of %s)\n", cl_cli_prog, ms[i],
+            fprintf(stderr, "%s precision: --methods: unknown method '%s' (expected one of %s, each optionally +relaxation)\n", cl_cli_prog, ms[i],
                     cl_registry_method_list());
             cl_scene_free(sc);
             free(sc);
@@ -252,6 +268,7 @@ int cl_cli_precision(int argc, char **argv)
             po->methods[po->nruns] = me;
             po->values[po->nruns] = v;
             po->controllers[po->nruns] = erk ? ctrl[c] : CL_CTRL_NONE;
+            po->relax[po->nruns] = relax;
             po->fixed[po->nruns++] = fixed;
         }
     }

@@ -102,7 +102,7 @@ static void precision_model(const struct cl_scene *sc, struct cl_model *m)
 }
 
 static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_precision_opts *po,
-                                 const struct cl_method *meth, int ctrl, double tol, double dt, int exact, double *Y, struct cl_stats *st, double *wall, double *max_de,
+                                 const struct cl_method *meth, int ctrl, int relax, double tol, double dt, int exact, double *Y, struct cl_stats *st, double *wall, double *max_de,
                                  struct xings *X, struct cl_error *e)
 {
     struct cl_model m;
@@ -110,7 +110,7 @@ static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_prec
     m.interrupt = po->interrupt;
     const struct cl_engine *eng = cl_registry_engine(meth->engine);
     struct cl_integrator_opts o = {tol, tol, dt, sc->max_steps, exact, sc->h0, (int)sc->max_order,
-                                   sc->has_section ? 1 : 0, sc->has_section ? &sc->section : NULL, sc->compensated, 0, ctrl, {0}};
+                                   sc->has_section ? 1 : 0, sc->has_section ? &sc->section : NULL, sc->compensated, relax, ctrl, {0}};
     memcpy(o.soderlind, po->soderlind, sizeof o.soderlind);
     int n = sc->sys->dim;
     double y[CL_MAX_NEQ] = {0}, t = sc->t_start, span = sc->t_end - sc->t_start;
@@ -186,7 +186,8 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
     memset(out, 0, sizeof *out);
     if (sc->relaxation) { /* its references (DOP853, GSL rk8pd) and most methods cannot relax */
         return cl_error_set(e, CL_ERR_SCENE, "%s: integrator.relaxation: a work-precision study runs its methods "
-                            "without relaxation (expected integrator.relaxation = off)", sc->path);
+                            "without relaxation, unless one is named NAME+relaxation (expected integrator.relaxation "
+                            "= off; e.g. --methods fehlberg78,fehlberg78+relaxation)", sc->path);
     }
     double *R1 = malloc((size_t)(S * n) * sizeof *R1), *R2 = malloc((size_t)(S * n) * sizeof *R2);
     double *Y = malloc((size_t)(S * n) * sizeof *Y);
@@ -201,8 +202,8 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
     enum cl_status rc;
     const struct cl_method *ra = cl_registry_method("dop853"), *rb = cl_registry_method("gsl_rk8pd");
     struct xings XR = {0}, XR2 = {0}, XY = {0};
-    if ((rc = trajectory(sc, po, ra, CL_CTRL_NONE, po->ref_tol, 0, 1, R1, &st, &wall, &de, &XR, e)) != CL_OK ||
-        (rc = trajectory(sc, po, rb, CL_CTRL_NONE, po->ref_tol, 0, 1, R2, &st, &wall, &de, &XR2, e)) != CL_OK) {
+    if ((rc = trajectory(sc, po, ra, CL_CTRL_NONE, 0, po->ref_tol, 0, 1, R1, &st, &wall, &de, &XR, e)) != CL_OK ||
+        (rc = trajectory(sc, po, rb, CL_CTRL_NONE, 0, po->ref_tol, 0, 1, R2, &st, &wall, &de, &XR2, e)) != CL_OK) {
         goto done;
     }
     /* the horizon: the last output before the two references first disagree by ref_agree */
@@ -248,7 +249,7 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
             struct cl_error e2 = {CL_OK, ""};
             /* exact outputs for every method, so the interpolant is not what is measured */
             XY.n = 0;
-            rc = trajectory(sc, po, me, po->controllers[j], fixed ? 0 : tol, fixed ? tol : 0, 1, Y, &st, &wall, &de, &XY, &e2);
+            rc = trajectory(sc, po, me, po->controllers[j], po->relax[j], fixed ? 0 : tol, fixed ? tol : 0, 1, Y, &st, &wall, &de, &XY, &e2);
             if (rc != CL_OK) {
                 p->failed = 1;
                 snprintf(p->why, sizeof p->why, "%s", e2.msg);

@@ -65,9 +65,9 @@ const struct cl_key cl_scene_keys[] = {
      "projected onto E = E0 (explicit RK methods with weights b_i >= 0, see `chaoslab list`; conservative scenes)"},
     {"integrator", "controller", CL_T_CHOICE, OFF(controller), "auto", "",
      "auto|default|pid|pi|i|expgus|impgus|imexgus|soderlind", 0, 0,
-     "ARKODE ERK methods with adaptive steps: SUNDIALS' step-size controller (SUNAdaptController); auto: soderlind "
-     "(README, \"Step controllers\"); default: the engine's own step control (ERKStep's built-in one; the only "
-     "choice for CVODE and GSL methods and fixed steps, and what auto resolves to there)"},
+     "ARKODE ERK methods with adaptive steps: SUNDIALS' step-size controller (SUNAdaptController); default: the "
+     "engine's own step control (ERKStep's built-in one; the only choice for CVODE and GSL methods and fixed "
+     "steps); auto: default (README, \"Choosing the step controller\")"},
     {"integrator", "soderlind", CL_T_STRING, OFF(soderlind_text), "1.25,0.5,-0.75,0.25,0.75", "1", NULL, 0, 0,
      "integrator.controller = soderlind: its parameters k1, k2, k3, k4, k5 (default: SUNDIALS' own)"},
     {"time", "start", CL_T_DOUBLE, OFF(t_start), "0", "s", NULL, -INFINITY, 0,

@@ -259,12 +259,15 @@ ci=$("$CL" dump "$W/pc.h5" /precision 2>&1 | awk '!/^#/ { printf "%s%s", n++ ? "
 grep -q "rk45 impgus" "$W/stdout" && [ "$pc" = "pi impgus default" ] && [ "$ci" = "0 1 2" ] &&
     pass "precision --controllers: rows 'rk45 pi', 'rk45 impgus', gsl_rk8pd once; controllers = '$pc', index $ci" ||
     fail "precision --controllers: controllers '$pc', controller_index '$ci', table $(grep -c rk45 "$W/stdout") rk45 rows"
-# the resolved controller is recorded: auto is soderlind for vern98, default for CVODE
-"$CL" run "$W/good.ini" -o "$W/ctl.h5" --quiet --set integrator.method=vern98 >/dev/null 2>&1
+# the resolved controller is recorded: auto is ERKStep's own (default), a named one is recorded as such
+"$CL" run "$W/good.ini" -o "$W/ctl.h5" --quiet --set integrator.method=vern98 --set integrator.controller=impgus >/dev/null 2>&1
 "$CL" run "$W/good.ini" -o "$W/ctl2.h5" --quiet --set integrator.method=cvode_adams >/dev/null 2>&1
+"$CL" run "$W/good.ini" -o "$W/ctl3.h5" --quiet --set integrator.method=vern98 >/dev/null 2>&1
 c1=$("$CL" info "$W/ctl.h5" --attr config 2>&1 | grep -o "integrator.controller = [a-z]*")
 c2=$("$CL" info "$W/ctl2.h5" --attr config 2>&1 | grep -o "integrator.controller = [a-z]*")
-[ "$c1" = "integrator.controller = soderlind" ] && [ "$c2" = "integrator.controller = default" ] &&
+c3=$("$CL" info "$W/ctl3.h5" --attr config 2>&1 | grep -o "integrator.controller = [a-z]*")
+[ "$c1" = "integrator.controller = impgus" ] && [ "$c2" = "integrator.controller = default" ] &&
+    [ "$c3" = "integrator.controller = default" ] &&
     pass "the recorded configuration names the controller that ran ($c1; cvode: $c2)" ||
     fail "recorded controller: vern98 '$c1', cvode_adams '$c2'"
 
