@@ -60,7 +60,7 @@ set grid
 set logscale xy
 set format x "10^{%L}"; set format y "10^{%L}"
 set xlabel "RHS evaluations"
-set key bottom left font "sans,9" spacing 1.0 samplen 2
+set key top right font "sans,9" spacing 1.0 samplen 2
 set ylabel ename
 set title sprintf("energy: %s over the outputs", bal ? "the balance |E - E_0 - W|" : "max |ΔE/E_0|")
 plot for [g = 0:G - 1] src using (int(column(cmi)) == g ? column(crhs) : NaN):(column(cen) > 0 ? column(cen) : NaN) \

@@ -447,5 +447,20 @@ fi
 grep -q "ARKODE_SPRK_SOFRONIOU_10_36 *sofroniou10 *arkode_sprk *10 " "$W/list.txt" && pass "list shows the SPRK tables (engine arkode_sprk, order)" ||
     fail "list lacks the SPRK tables: $(grep SPRK "$W/list.txt")"
 
+# A precision study runs a method with relaxation as NAME+relaxation: its energy error is round-off
+# (<= 1e-13 over 50 s, the relaxation tests' bound), the plain method's is not; a method or a scene
+# relaxation cannot use is refused before any work.
+"$CL" precision "$P26" --set time.end=50 --methods fehlberg78,fehlberg78+relaxation --tols 1e-6 --repeat 1 \
+    -o "$W/prelax.h5" > "$W/stdout" 2>&1
+awk '$1 == "fehlberg78" { plain = $NF + 0 } $1 == "fehlberg78+relaxation" { rel = $NF + 0; found = 1 }
+    END { exit !(found && rel <= 1e-13 && plain > 1e-9) }' "$W/stdout" &&
+    [ "$("$CL" info "$W/prelax.h5" --attr /precision/methods)" = "fehlberg78 fehlberg78+relaxation" ] &&
+    pass "precision: fehlberg78+relaxation keeps |dE/E0| <= 1e-13, the plain method does not" ||
+    fail "precision with relaxation: $(grep fehlberg78 "$W/stdout")"
+expect_fail 2 "precision: --methods: dop853+relaxation: this method cannot use relaxation" precision "$P26" \
+    --methods dop853+relaxation --tols 1e-6 -o out.h5
+expect_fail 2 "precision: --methods: fehlberg78+relaxation: the scene's energy is not conserved" precision "$P26" \
+    --set effects.damping=on --methods fehlberg78+relaxation --tols 1e-6 -o out.h5
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]
