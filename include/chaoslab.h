@@ -16,6 +16,7 @@
  *   sweep_*.c                       executors that run sweep members (OpenMP, serial)
  *   output_file.c, output_hdf5.c    temporary file, rename, provenance; HDF5 tables
  *   precision.c                     work-precision studies
+ *   status.c, section.c             status codes and error messages; linear surfaces of section
  *   main.c, cli*.c                  the command line, the only code that prints and exits
  * Conventions: functions return enum cl_status and fill a caller-owned struct cl_error. Units are
  * SI unless a field says otherwise. */
