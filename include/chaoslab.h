@@ -10,7 +10,8 @@
  *                                   system_spring_pendulum.c, system_pendulum.c,
  *                                   system_thesis_ivp.c); a system plus its effects
  *   methods.c, registry.c           Runge-Kutta tables and capabilities; everything by name
- *   engine.c, integrator_*.c        what engines share; one file per integration library
+ *   engine.c, engine_arkode.c,      what engines share (and the two ARKODE ones); one file
+ *   integrator_*.c                  per integration library
  *   run.c, run_scene.c, member.c    one member's loop; a scene to a file; a member's results
  *   analysis_*.c, lyapunov.c        one file per analysis; QR re-orthonormalisation
  *   sweep_*.c                       executors that run sweep members (OpenMP, serial)

@@ -12,6 +12,7 @@
 #include "chaoslab.h"
 
 #include <sundials/sundials_context.h>
+#include <sundials/sundials_nvector.h>
 
 struct cl_engine_base {
     struct cl_model *m;               /* not owned */
@@ -90,5 +91,30 @@ int cl_engine_context(struct cl_engine_base *b, SUNContext *ctx);
 /* The counters every engine keeps: st zeroed, then rhs_evals (since creation), root_evals,
  * crossings, grazing, suspect. */
 void cl_engine_stats_base(const struct cl_engine_base *b, struct cl_stats *st);
+
+/* ===== The ARKODE engines (engine_arkode.c): ERKStep and SPRKStep through ARKode* calls ===== */
+
+struct cl_arkode {
+    struct cl_engine_base b;  /* first: model, options, surfaces, counters, crossing */
+    SUNContext ctx;           /* owned (freed by cl_arkode_free_context, after the engine's own objects) */
+    void *mem;                /* the stepper's memory, owned */
+    N_Vector y;               /* working state, owned */
+    void *helper;             /* a second stepper that re-integrates to each crossing, owned (NULL until needed) */
+    N_Vector yh;              /* its vector, owned */
+    const char *stepper;      /* "ERKStep", "SPRKStep": named in messages */
+    const char *budget_advice; /* ends the step-budget message ("; raise integrator.max_steps") */
+    int stop_at_outputs;      /* 1: a stop time at every output (exact outputs) */
+    /* The helper: a stepper of the same method, configured like a->mem, at t0 with a->y as template. */
+    void *(*helper_create)(struct cl_arkode *a, double t0);
+};
+
+/* Advance to tout, or to the next accepted crossing (the engine's advance() contract). */
+enum cl_status cl_arkode_advance(struct cl_arkode *a, double tout, double *t, double *y, struct cl_error *e);
+/* The counters: steps, attempts, error-test failures, the last step, and the base counters. */
+void cl_arkode_stats(const struct cl_arkode *a, struct cl_stats *st);
+/* Free the steppers and vectors; then the engine frees its own objects and calls
+ * cl_arkode_free_context. */
+void cl_arkode_free(struct cl_arkode *a);
+void cl_arkode_free_context(struct cl_arkode *a);
 
 #endif /* CL_ENGINE_H */

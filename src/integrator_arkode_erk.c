@@ -27,14 +27,9 @@
 #include <sunadaptcontroller/sunadaptcontroller_soderlind.h>
 
 struct erk {
-    struct cl_engine_base b;  /* first: model, options, surfaces, counters, crossing */
-    SUNContext ctx;           /* owned */
-    void *mem;                /* ERKStep memory, owned */
-    N_Vector y;               /* working state, owned */
+    struct cl_arkode a;       /* first: the base, ERKStep, its vector, the crossing helper */
     char note[256];
-    void *helper;             /* second ERKStep that re-integrates to each crossing, owned */
-    N_Vector yh;              /* its vector, owned */
-    ARKodeButcherTable table; /* the table both use, owned */
+    ARKodeButcherTable table; /* the table both steppers use, owned */
     double e0;                /* J, energy at the initial state: the level outputs are projected onto
                                  under relaxation (default NAN: no relaxation) */
     long projections, projection_iters; /* outputs projected, Newton steps (default 0) */
@@ -131,7 +126,7 @@ static int erk_relax_jac(N_Vector y, N_Vector J, void *ud)
  * interpolant was while the energy error drops to round-off. */
 static void project(struct erk *s, double *y)
 {
-    const struct cl_model *m = s->b.m;
+    const struct cl_model *m = s->a.b.m;
     int n = m->sys->dim;
     s->projections++;
     for (int it = 0; it < 4; it++) {
@@ -158,27 +153,14 @@ static void erk_free(void *p)
     if (!s) {
         return;
     }
-    if (s->mem) {
-        ARKodeFree(&s->mem);
-    }
-    if (s->helper) {
-        ARKodeFree(&s->helper);
-    }
+    cl_arkode_free(&s->a);
     if (s->table) {
         ARKodeButcherTable_Free(s->table);
-    }
-    if (s->yh) {
-        N_VDestroy(s->yh);
-    }
-    if (s->y) {
-        N_VDestroy(s->y);
     }
     if (s->ctrl) { /* ARKODE does not free a controller it was given */
         SUNAdaptController_Destroy(s->ctrl);
     }
-    if (s->ctx) {
-        SUNContext_Free(&s->ctx);
-    }
+    cl_arkode_free_context(&s->a);
     free(s);
 }
 
@@ -193,6 +175,8 @@ static ARKodeButcherTable load_table(const struct cl_method *meth)
                                      (sunrealtype *)t->d);
 }
 
+static void *erk_helper(struct cl_arkode *a, double t0);
+
 static void *erk_create(struct cl_model *m, const struct cl_method *meth,
                         const struct cl_integrator_opts *o, double t0, const double *y0,
                         struct cl_error *e)
@@ -204,28 +188,33 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
         cl_error_set(e, CL_ERR_NOMEM, "out of memory creating the ARKODE integrator");
         return NULL;
     }
-    cl_engine_base_init(&s->b, m, meth, o);
+    cl_engine_base_init(&s->a.b, m, meth, o);
+    s->a.stepper = "ERKStep";
+    s->a.budget_advice = "; if that step is tiny for this problem it is stiff for an explicit method: "
+                         "try integrator.method = cvode_bdf (or raise integrator.max_steps)";
+    s->a.stop_at_outputs = o->exact_outputs && !o->relax; /* a stop under relaxation collapses the step */
+    s->a.helper_create = erk_helper;
     s->e0 = NAN;
-    if (cl_engine_context(&s->b, &s->ctx) != 0 || !(s->y = cl_nvector_new(m->neq, s->ctx))) {
+    if (cl_engine_context(&s->a.b, &s->a.ctx) != 0 || !(s->a.y = cl_nvector_new(m->neq, s->a.ctx))) {
         cl_error_set(e, CL_ERR_NOMEM, "cannot create the SUNDIALS context or vector");
         goto fail;
     }
-    memcpy(cl_nvector_data(s->y), y0, (size_t)m->neq * sizeof(double));
-    if (!(s->mem = ERKStepCreate(erk_rhs, t0, s->y, s->ctx))) {
+    memcpy(cl_nvector_data(s->a.y), y0, (size_t)m->neq * sizeof(double));
+    if (!(s->a.mem = ERKStepCreate(erk_rhs, t0, s->a.y, s->a.ctx))) {
         cl_error_set(e, CL_ERR_SOLVER, "ERKStepCreate failed");
         goto fail;
     }
-    ARKodeSetUserData(s->mem, &s->b);
+    ARKodeSetUserData(s->a.mem, &s->a.b);
     if (!(B = load_table(meth))) {
         cl_error_set(e, CL_ERR_SOLVER, "cannot build the Butcher table of %s", meth->name);
         goto fail;
     }
-    if ((flag = ERKStepSetTable(s->mem, B)) != 0) {
-        cl_error_set(e, CL_ERR_SOLVER, "ERKStepSetTable(%s) failed: %s", meth->name, s->b.solver_msg);
+    if ((flag = ERKStepSetTable(s->a.mem, B)) != 0) {
+        cl_error_set(e, CL_ERR_SOLVER, "ERKStepSetTable(%s) failed: %s", meth->name, s->a.b.solver_msg);
         goto fail;
     }
     if (o->dt > 0.0) {
-        flag = ARKodeSetFixedStep(s->mem, o->dt);
+        flag = ARKodeSetFixedStep(s->a.mem, o->dt);
     } else if (!cl_method_can(meth, CL_CAP_ADAPTIVE)) {
         cl_error_set(e, CL_ERR_SCENE,
                      "method %s has no embedded error estimate, so it cannot adapt its step: "
@@ -233,10 +222,10 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
                      meth->name);
         goto fail;
     } else {
-        flag = ARKodeWFtolerances(s->mem, erk_ewt);
+        flag = ARKodeWFtolerances(s->a.mem, erk_ewt);
     }
     if (flag != 0) {
-        cl_error_set(e, CL_ERR_SOLVER, "setting the step mode failed: %s", s->b.solver_msg);
+        cl_error_set(e, CL_ERR_SOLVER, "setting the step mode failed: %s", s->a.b.solver_msg);
         goto fail;
     }
     if (o->controller != CL_CTRL_NONE) {
@@ -244,11 +233,11 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
             cl_error_set(e, CL_ERR_SCENE, "a step controller with fixed steps: fixed steps have no step control");
             goto fail;
         }
-        if (!(s->ctrl = make_controller(o->controller, o->soderlind, s->ctx)) ||
-            ARKodeSetAdaptController(s->mem, s->ctrl) != 0) {
+        if (!(s->ctrl = make_controller(o->controller, o->soderlind, s->a.ctx)) ||
+            ARKodeSetAdaptController(s->a.mem, s->ctrl) != 0) {
             cl_error_set(e, CL_ERR_SOLVER, "cannot set the step controller %s: %s",
                          o->controller > 0 && o->controller <= CL_CTRL_SODERLIND ? cl_controller_names[o->controller] : "?",
-                         s->b.solver_msg);
+                         s->a.b.solver_msg);
             goto fail;
         }
     }
@@ -268,10 +257,10 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
          * with ARK_RELAX_FAIL). So: 8 eps max(|E0|, 1) for F, and sqrt(eps) for the update (Newton
          * converges quadratically: the error after an update below 1.5e-8 is ~1e-16). */
         double eps = 2.220446049250313e-16;
-        if ((flag = ARKodeSetRelaxFn(s->mem, erk_relax_fn, erk_relax_jac)) != 0 ||
-            (flag = ARKodeSetRelaxResTol(s->mem, 8.0 * eps * fmax(fabs(s->e0), 1.0))) != 0 ||
-            (flag = ARKodeSetRelaxTol(s->mem, 1.5e-8, 1e-14)) != 0) {
-            cl_error_set(e, CL_ERR_SCENE, "relaxation with %s failed: %s", meth->name, s->b.solver_msg);
+        if ((flag = ARKodeSetRelaxFn(s->a.mem, erk_relax_fn, erk_relax_jac)) != 0 ||
+            (flag = ARKodeSetRelaxResTol(s->a.mem, 8.0 * eps * fmax(fabs(s->e0), 1.0))) != 0 ||
+            (flag = ARKodeSetRelaxTol(s->a.mem, 1.5e-8, 1e-14)) != 0) {
+            cl_error_set(e, CL_ERR_SCENE, "relaxation with %s failed: %s", meth->name, s->a.b.solver_msg);
             goto fail;
         }
     }
@@ -280,10 +269,10 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
     if (exact && degree > 3) {
         degree = 3;
     }
-    ARKodeSetInterpolantDegree(s->mem, degree);
-    ARKodeSetMaxNumSteps(s->mem, o->max_steps);
+    ARKodeSetInterpolantDegree(s->a.mem, degree);
+    ARKodeSetMaxNumSteps(s->a.mem, o->max_steps);
     if (o->h0 > 0.0 && o->dt <= 0.0) {
-        ARKodeSetInitStep(s->mem, o->h0);
+        ARKodeSetInitStep(s->a.mem, o->h0);
     }
     if (o->relax) {
         snprintf(s->note, sizeof s->note, "relaxation at every step; outputs interpolated (Hermite degree %d) and "
@@ -292,14 +281,14 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
         snprintf(s->note, sizeof s->note, "%s, Hermite degree %d",
                  exact ? "exact (stop time at every output)" : "interpolated", degree);
     }
-    if (s->b.nsurf > 0) {
+    if (s->a.b.nsurf > 0) {
         int dirs[2 * CL_MAX_SURFACES] = {0};
-        if (ARKodeRootInit(s->mem, 2 * s->b.nsurf, erk_g) != 0 ||
-            ARKodeSetRootDirection(s->mem, dirs) != 0) {
-            cl_error_set(e, CL_ERR_SOLVER, "ARKodeRootInit failed: %s", s->b.solver_msg);
+        if (ARKodeRootInit(s->a.mem, 2 * s->a.b.nsurf, erk_g) != 0 ||
+            ARKodeSetRootDirection(s->a.mem, dirs) != 0) {
+            cl_error_set(e, CL_ERR_SOLVER, "ARKodeRootInit failed: %s", s->a.b.solver_msg);
             goto fail;
         }
-        ARKodeSetNoInactiveRootWarn(s->mem);
+        ARKodeSetNoInactiveRootWarn(s->a.mem);
     }
     s->table = B;
     return s;
@@ -311,62 +300,34 @@ fail:
     return NULL;
 }
 
-/* Put a root ERKStep reported onto the true trajectory: re-integrate from the exact start of
- * the step that holds it (y_n from the interpolant at tau = -1, exact) to t_root with a second
- * ERKStep and a stop time, then one Henon step onto the surface (docs/sections.md, "Refining the root state":
- * crossings to 1e-15..1e-12 instead of the interpolant's 1e-10..4e-8). This puts the root's
- * state in s->b.crossing, and the size of the step that holds it in *hp. */
-static enum cl_status refine(struct erk *s, double troot, double *hp, struct cl_error *e)
+/* The crossing helper (engine_arkode.c): a second ERKStep with the same table and step mode, with
+ * ERKStep's built-in controller (it only re-integrates the piece of one step), Hermite degree 3. */
+static void *erk_helper(struct cl_arkode *a, double t0)
 {
-    double tcur = 0, h = 0, tr = 0;
-    int neq = s->b.m->neq;
-    ARKodeGetCurrentTime(s->mem, &tcur);
-    ARKodeGetLastStep(s->mem, &h);
-    *hp = h;
-    if (!s->helper) {
-        if (!(s->yh = N_VClone(s->y)) || !(s->helper = ERKStepCreate(erk_rhs, tcur - h, s->y, s->ctx))) {
-            return cl_error_set(e, CL_ERR_NOMEM, "cannot create the section helper integrator");
-        }
-        ARKodeSetUserData(s->helper, &s->b);
-        ERKStepSetTable(s->helper, s->table);
-        if (s->b.o.dt > 0.0) {
-            ARKodeSetFixedStep(s->helper, s->b.o.dt);
-        } else {
-            ARKodeSStolerances(s->helper, s->b.o.rtol, s->b.o.atol);
-        }
-        ARKodeSetInterpolantDegree(s->helper, 3);
-        ARKodeSetMaxNumSteps(s->helper, -1);
+    struct erk *s = (struct erk *)a;
+    void *mem = ERKStepCreate(erk_rhs, t0, a->y, a->ctx);
+    if (!mem) {
+        return NULL;
     }
-    ARKodeGetDky(s->mem, tcur - h, 0, s->yh);
-    ARKodeReset(s->helper, tcur - h, s->yh);
-    if (s->b.o.dt > 0.0) {
-        ARKodeSetFixedStep(s->helper, s->b.o.dt);
+    ARKodeSetUserData(mem, &a->b);
+    ERKStepSetTable(mem, s->table);
+    if (a->b.o.dt > 0.0) {
+        ARKodeSetFixedStep(mem, a->b.o.dt);
+    } else {
+        ARKodeSStolerances(mem, a->b.o.rtol, a->b.o.atol);
     }
-    double *yc = s->b.crossing.y;
-    if (troot > tcur - h) {
-        ARKodeSetStopTime(s->helper, troot);
-        int flag = ARKodeEvolve(s->helper, troot, s->yh, &tr, ARK_NORMAL);
-        if (flag < 0) {
-            if (s->b.fail.code) { /* an interrupt, or f undefined: say which, as erk_advance does */
-                return cl_engine_rhs_error(&s->b, troot, yc, e);
-            }
-            return cl_error_set(e, CL_ERR_SOLVER, "re-integrating to the crossing at t = %.17g failed: %s",
-                                troot, s->b.solver_msg);
-        }
-    }
-    memcpy(yc, cl_nvector_data(s->yh), (size_t)neq * sizeof *yc);
-    s->b.crossing.t = troot;
-    return CL_OK;
+    ARKodeSetInterpolantDegree(mem, 3);
+    return mem;
 }
 
 static enum cl_status erk_reset(void *p, double t, const double *y, struct cl_error *e)
 {
     struct erk *s = p;
-    memcpy(cl_nvector_data(s->y), y, (size_t)s->b.m->neq * sizeof(double));
+    memcpy(cl_nvector_data(s->a.y), y, (size_t)s->a.b.m->neq * sizeof(double));
     double h = 0;
-    ARKodeGetCurrentStep(s->mem, &h); /* keep the step size: a reset would estimate it anew */
-    if (ARKodeReset(s->mem, t, s->y) != 0 || (s->b.o.dt <= 0.0 && h > 0.0 && ARKodeSetInitStep(s->mem, h) != 0)) {
-        return cl_error_set(e, CL_ERR_SOLVER, "ARKodeReset at t = %.17g failed: %s", t, s->b.solver_msg);
+    ARKodeGetCurrentStep(s->a.mem, &h); /* keep the step size: a reset would estimate it anew */
+    if (ARKodeReset(s->a.mem, t, s->a.y) != 0 || (s->a.b.o.dt <= 0.0 && h > 0.0 && ARKodeSetInitStep(s->a.mem, h) != 0)) {
+        return cl_error_set(e, CL_ERR_SOLVER, "ARKodeReset at t = %.17g failed: %s", t, s->a.b.solver_msg);
     }
     return CL_OK;
 }
@@ -374,97 +335,24 @@ static enum cl_status erk_reset(void *p, double t, const double *y, struct cl_er
 static enum cl_status erk_advance(void *p, double tout, double *t, double *y, struct cl_error *e)
 {
     struct erk *s = p;
-    long nst = 0;
-    ARKodeGetNumSteps(s->mem, &nst);
-    long left = cl_engine_steps_left(&s->b, nst);
-    if (left <= 0) { /* the budget is spent: not one step more (ERKStep's limit is per call) */
-        double tcur = 0, h = 0;
-        ARKodeGetCurrentTime(s->mem, &tcur);
-        ARKodeGetCurrentStep(s->mem, &h);
-        ARKodeGetDky(s->mem, tcur, 0, s->y);
-        *t = tcur;
-        return cl_engine_budget_error(&s->b, tcur, h, cl_nvector_data(s->y),
-                                      "; if that step is tiny for this problem it is stiff for an explicit method: "
-                                      "try integrator.method = cvode_bdf (or raise integrator.max_steps)", e);
+    enum cl_status st = cl_arkode_advance(&s->a, tout, t, y, e);
+    if (st == CL_OK && !s->a.b.have_crossing && s->a.b.o.relax) {
+        project(s, y); /* the output only: ERKStep keeps its own state */
     }
-    ARKodeSetMaxNumSteps(s->mem, left);
-    sunrealtype tret = 0;
-    int flag;
-    s->b.have_crossing = 0;
-    for (;;) {
-        if (s->b.o.exact_outputs && !s->b.o.relax) {
-            ARKodeSetStopTime(s->mem, tout); /* one-shot in 6.4.1: set before every call */
-        }
-        flag = ARKodeEvolve(s->mem, tout, s->y, &tret, ARK_NORMAL);
-        if (flag != ARK_ROOT_RETURN) {
-            break;
-        }
-        int rf[2 * CL_MAX_SURFACES] = {0};
-        ARKodeGetRootInfo(s->mem, rf);
-        int k = cl_engine_which(rf, s->b.nsurf);
-        if (k < 0) {
-            continue; /* an extremum of a surface function: it only splits the step */
-        }
-        double h;
-        enum cl_status st = refine(s, tret, &h, e);
-        if (st != CL_OK) {
-            return st;
-        }
-        if (cl_engine_accept_crossing(&s->b, k, rf[2 * k] > 0 ? 1 : -1, tret, h, t, y)) {
-            return CL_OK;
-        }
-    }
-    *t = tret;
-    if (flag < 0) {
-        char st[512], *name = ARKodeGetReturnFlagName(flag);
-        double tcur = tret, h = 0;
-        ARKodeGetCurrentTime(s->mem, &tcur);
-        ARKodeGetCurrentStep(s->mem, &h);
-        enum cl_status rc = CL_ERR_SOLVER;
-        if (s->b.fail.code) {
-            rc = cl_engine_rhs_error(&s->b, tcur, cl_nvector_data(s->y), e);
-        } else if (flag == ARK_TOO_MUCH_WORK) {
-            ARKodeGetDky(s->mem, tcur, 0, s->y);
-            cl_engine_budget_error(&s->b, tcur, h, cl_nvector_data(s->y),
-                                   "; if that step is tiny for this problem it is stiff for an explicit method: "
-                                   "try integrator.method = cvode_bdf (or raise integrator.max_steps)", e);
-        } else {
-            ARKodeGetDky(s->mem, tcur, 0, s->y);
-            cl_model_format_state(s->b.m, cl_nvector_data(s->y), st, sizeof st);
-            cl_error_set(e, CL_ERR_SOLVER, "ERKStep failed with %s at t = %.17g, step %.3g (%s)%s%s",
-                         name ? name : "?", tcur, h, st, s->b.solver_msg[0] ? ": " : "", s->b.solver_msg);
-        }
-        free(name);
-        return rc;
-    }
-    if (s->b.o.relax) {
-        project(s, cl_nvector_data(s->y)); /* the output only: ERKStep keeps its own state */
-    }
-    memcpy(y, cl_nvector_data(s->y), (size_t)s->b.m->neq * sizeof(double));
-    return CL_OK;
+    return st;
 }
 
 static void erk_stats(void *p, struct cl_stats *st)
 {
     struct erk *s = p;
-    long v = 0;
-    cl_engine_stats_base(&s->b, st); /* rhs_evals: every evaluation, steps, roots, helper */
-    ARKodeGetNumSteps(s->mem, &v);
-    st->steps = v;
-    ARKodeGetNumStepAttempts(s->mem, &v);
-    st->attempts = v;
-    ARKodeGetNumErrTestFails(s->mem, &v);
-    st->failed = v;
-    sunrealtype h = 0;
-    ARKodeGetLastStep(s->mem, &h);
-    st->last_step = h;
-    if (s->b.o.relax) {
-        ARKodeGetNumRelaxFnEvals(s->mem, &st->relax_fn_evals);
-        ARKodeGetNumRelaxJacEvals(s->mem, &st->relax_jac_evals);
-        ARKodeGetNumRelaxFails(s->mem, &st->relax_fails);
-        ARKodeGetNumRelaxBoundFails(s->mem, &st->relax_bound_fails);
-        ARKodeGetNumRelaxSolveFails(s->mem, &st->relax_solve_fails);
-        ARKodeGetNumRelaxSolveIters(s->mem, &st->relax_solve_iters);
+    cl_arkode_stats(&s->a, st);
+    if (s->a.b.o.relax) {
+        ARKodeGetNumRelaxFnEvals(s->a.mem, &st->relax_fn_evals);
+        ARKodeGetNumRelaxJacEvals(s->a.mem, &st->relax_jac_evals);
+        ARKodeGetNumRelaxFails(s->a.mem, &st->relax_fails);
+        ARKodeGetNumRelaxBoundFails(s->a.mem, &st->relax_bound_fails);
+        ARKodeGetNumRelaxSolveFails(s->a.mem, &st->relax_solve_fails);
+        ARKodeGetNumRelaxSolveIters(s->a.mem, &st->relax_solve_iters);
         st->projections = s->projections;
         st->projection_iters = s->projection_iters;
     }

@@ -28,14 +28,9 @@
 #include <sundials/sundials_nvector.h>
 
 struct sprk {
-    struct cl_engine_base b;  /* first: model, options, surfaces, counters, crossing */
+    struct cl_arkode a;       /* first: the base, SPRKStep, its vector, the crossing helper */
     int src[CL_MAX_NEQ];      /* cl_model_split: a position row's rate is y[src[r]]; -1 velocity rows */
-    SUNContext ctx;           /* owned */
-    void *mem;                /* SPRKStep memory, owned */
-    N_Vector y;               /* working state, owned */
     char note[256];
-    void *helper;             /* second SPRKStep that re-integrates to each crossing, owned */
-    N_Vector yh;              /* its vector, owned */
 };
 
 /* f1: the velocity rows' rate (forces and their tangent blocks); position rows 0. */
@@ -43,10 +38,10 @@ static int sprk_f1(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 {
     struct sprk *s = ud;
     double *f = cl_nvector_data(ydot);
-    if (cl_engine_rhs(&s->b, t, cl_nvector_data(y), f) != 0) {
+    if (cl_engine_rhs(&s->a.b, t, cl_nvector_data(y), f) != 0) {
         return -1; /* unrecoverable: f is undefined there, or an interrupt */
     }
-    for (int r = 0; r < s->b.m->neq; r++) {
+    for (int r = 0; r < s->a.b.m->neq; r++) {
         if (s->src[r] >= 0) {
             f[r] = 0.0;
         }
@@ -61,7 +56,7 @@ static int sprk_f2(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
     const struct sprk *s = ud;
     const double *yd = cl_nvector_data(y);
     double *f = cl_nvector_data(ydot);
-    for (int r = 0; r < s->b.m->neq; r++) {
+    for (int r = 0; r < s->a.b.m->neq; r++) {
         f[r] = s->src[r] >= 0 ? yd[s->src[r]] : 0.0;
     }
     return 0;
@@ -78,21 +73,8 @@ static void sprk_free(void *p)
     if (!s) {
         return;
     }
-    if (s->mem) {
-        ARKodeFree(&s->mem);
-    }
-    if (s->helper) {
-        ARKodeFree(&s->helper);
-    }
-    if (s->yh) {
-        N_VDestroy(s->yh);
-    }
-    if (s->y) {
-        N_VDestroy(s->y);
-    }
-    if (s->ctx) {
-        SUNContext_Free(&s->ctx);
-    }
+    cl_arkode_free(&s->a);
+    cl_arkode_free_context(&s->a);
     free(s);
 }
 
@@ -101,13 +83,15 @@ static void sprk_free(void *p)
 static int setup(struct sprk *s, void *mem)
 {
     int flag;
-    if ((flag = SPRKStepSetMethodName(mem, s->b.meth->name)) != 0 || (flag = ARKodeSetUserData(mem, s)) != 0 ||
-        (flag = ARKodeSetFixedStep(mem, s->b.o.dt)) != 0 ||
-        (flag = SPRKStepSetUseCompensatedSums(mem, s->b.o.compensated ? SUNTRUE : SUNFALSE)) != 0) {
+    if ((flag = SPRKStepSetMethodName(mem, s->a.b.meth->name)) != 0 || (flag = ARKodeSetUserData(mem, s)) != 0 ||
+        (flag = ARKodeSetFixedStep(mem, s->a.b.o.dt)) != 0 ||
+        (flag = SPRKStepSetUseCompensatedSums(mem, s->a.b.o.compensated ? SUNTRUE : SUNFALSE)) != 0) {
         return flag;
     }
     return 0;
 }
+
+static void *sprk_helper(struct cl_arkode *a, double t0);
 
 static void *sprk_create(struct cl_model *m, const struct cl_method *meth,
                          const struct cl_integrator_opts *o, double t0, const double *y0,
@@ -120,7 +104,11 @@ static void *sprk_create(struct cl_model *m, const struct cl_method *meth,
         cl_error_set(e, CL_ERR_NOMEM, "out of memory creating the SPRKStep integrator");
         return NULL;
     }
-    cl_engine_base_init(&s->b, m, meth, o);
+    cl_engine_base_init(&s->a.b, m, meth, o);
+    s->a.stepper = "SPRKStep";
+    s->a.budget_advice = "; raise integrator.max_steps";
+    s->a.stop_at_outputs = o->exact_outputs;
+    s->a.helper_create = sprk_helper;
     if (!(o->dt > 0.0)) {
         cl_error_set(e, CL_ERR_SCENE, "method %s is symplectic: SPRK methods are fixed-step (expected integrator.dt > 0)",
                      meth->name);
@@ -134,40 +122,40 @@ static void *sprk_create(struct cl_model *m, const struct cl_method *meth,
         cl_error_set(e, CL_ERR_SCENE, "the work W cannot be integrated by a symplectic method (expected output.work = off)");
         goto fail;
     }
-    if (cl_engine_context(&s->b, &s->ctx) != 0 || !(s->y = cl_nvector_new(m->neq, s->ctx))) {
+    if (cl_engine_context(&s->a.b, &s->a.ctx) != 0 || !(s->a.y = cl_nvector_new(m->neq, s->a.ctx))) {
         cl_error_set(e, CL_ERR_NOMEM, "cannot create the SUNDIALS context or vector");
         goto fail;
     }
-    memcpy(cl_nvector_data(s->y), y0, (size_t)m->neq * sizeof(double));
-    if (!(s->mem = SPRKStepCreate(sprk_f1, sprk_f2, t0, s->y, s->ctx))) {
+    memcpy(cl_nvector_data(s->a.y), y0, (size_t)m->neq * sizeof(double));
+    if (!(s->a.mem = SPRKStepCreate(sprk_f1, sprk_f2, t0, s->a.y, s->a.ctx))) {
         cl_error_set(e, CL_ERR_SOLVER, "SPRKStepCreate failed");
         goto fail;
     }
-    if ((flag = setup(s, s->mem)) != 0) {
+    if ((flag = setup(s, s->a.mem)) != 0) {
         cl_error_set(e, CL_ERR_SOLVER, "setting up SPRKStep with %s failed (flag %d): %s", meth->name, flag,
-                     s->b.solver_msg);
+                     s->a.b.solver_msg);
         goto fail;
     }
     ARKodeSPRKTable tab = NULL;
-    if (SPRKStepGetCurrentMethod(s->mem, &tab) != 0 || !tab || tab->q != meth->q || tab->stages != meth->stages) {
+    if (SPRKStepGetCurrentMethod(s->a.mem, &tab) != 0 || !tab || tab->q != meth->q || tab->stages != meth->stages) {
         cl_error_set(e, CL_ERR_SOLVER, "SPRKStep's table %s is not of order %d with %d stages", meth->name, meth->q,
                      meth->stages);
         goto fail;
     }
-    ARKodeSetInterpolantType(s->mem, ARK_INTERP_LAGRANGE);
-    ARKodeSetInterpolantDegree(s->mem, meth->dense_degree);
-    ARKodeSetMaxNumSteps(s->mem, o->max_steps);
+    ARKodeSetInterpolantType(s->a.mem, ARK_INTERP_LAGRANGE);
+    ARKodeSetInterpolantDegree(s->a.mem, meth->dense_degree);
+    ARKodeSetMaxNumSteps(s->a.mem, o->max_steps);
     snprintf(s->note, sizeof s->note, "%s, Lagrange degree %d%s",
              o->exact_outputs ? "exact (stop time at every output)" : "interpolated", meth->dense_degree,
              o->compensated ? ", compensated sums" : "");
-    if (s->b.nsurf > 0) {
+    if (s->a.b.nsurf > 0) {
         int dirs[2 * CL_MAX_SURFACES] = {0};
-        if (ARKodeRootInit(s->mem, 2 * s->b.nsurf, sprk_g) != 0 ||
-            ARKodeSetRootDirection(s->mem, dirs) != 0) {
-            cl_error_set(e, CL_ERR_SOLVER, "ARKodeRootInit failed: %s", s->b.solver_msg);
+        if (ARKodeRootInit(s->a.mem, 2 * s->a.b.nsurf, sprk_g) != 0 ||
+            ARKodeSetRootDirection(s->a.mem, dirs) != 0) {
+            cl_error_set(e, CL_ERR_SOLVER, "ARKodeRootInit failed: %s", s->a.b.solver_msg);
             goto fail;
         }
-        ARKodeSetNoInactiveRootWarn(s->mem);
+        ARKodeSetNoInactiveRootWarn(s->a.mem);
     }
     return s;
 fail:
@@ -175,131 +163,39 @@ fail:
     return NULL;
 }
 
-/* Put a root onto the true trajectory: re-integrate from the exact start of the step that holds
- * it (y_n, a node of the Lagrange interpolant) to t_root with a second SPRKStep and a stop time
- * (one shortened step), leaving the Henon step onto the surface to cl_engine_accept_crossing.
- * This puts the root's state in s->b.crossing, and the size of the step that holds it in *hp. */
-static enum cl_status refine(struct sprk *s, double troot, double *hp, struct cl_error *e)
+/* The crossing helper (engine_arkode.c): a second SPRKStep with the same table and settings; its
+ * Lagrange interpolant's nodes are step ends, so the step start it restarts from is exact. */
+static void *sprk_helper(struct cl_arkode *a, double t0)
 {
-    double tcur = 0, h = 0, tr = 0;
-    int neq = s->b.m->neq;
-    ARKodeGetCurrentTime(s->mem, &tcur);
-    ARKodeGetLastStep(s->mem, &h);
-    *hp = h;
-    if (!s->helper) {
-        if (!(s->yh = N_VClone(s->y)) || !(s->helper = SPRKStepCreate(sprk_f1, sprk_f2, tcur - h, s->y, s->ctx)) ||
-            setup(s, s->helper) != 0) {
-            return cl_error_set(e, CL_ERR_NOMEM, "cannot create the section helper integrator");
-        }
-        ARKodeSetInterpolantType(s->helper, ARK_INTERP_LAGRANGE);
-        ARKodeSetMaxNumSteps(s->helper, -1);
+    struct sprk *s = (struct sprk *)a;
+    void *mem = SPRKStepCreate(sprk_f1, sprk_f2, t0, a->y, a->ctx);
+    if (mem && setup(s, mem) != 0) {
+        ARKodeFree(&mem);
     }
-    ARKodeGetDky(s->mem, tcur - h, 0, s->yh);
-    ARKodeReset(s->helper, tcur - h, s->yh);
-    ARKodeSetFixedStep(s->helper, s->b.o.dt);
-    double *yc = s->b.crossing.y;
-    if (troot > tcur - h) {
-        ARKodeSetStopTime(s->helper, troot);
-        int flag = ARKodeEvolve(s->helper, troot, s->yh, &tr, ARK_NORMAL);
-        if (flag < 0) {
-            if (s->b.fail.code) {
-                return cl_engine_rhs_error(&s->b, troot, yc, e);
-            }
-            return cl_error_set(e, CL_ERR_SOLVER, "re-integrating to the crossing at t = %.17g failed: %s",
-                                troot, s->b.solver_msg);
-        }
+    if (mem) {
+        ARKodeSetInterpolantType(mem, ARK_INTERP_LAGRANGE);
     }
-    memcpy(yc, cl_nvector_data(s->yh), (size_t)neq * sizeof *yc);
-    s->b.crossing.t = troot;
-    return CL_OK;
+    return mem;
 }
 
 static enum cl_status sprk_reset(void *p, double t, const double *y, struct cl_error *e)
 {
     struct sprk *s = p;
-    memcpy(cl_nvector_data(s->y), y, (size_t)s->b.m->neq * sizeof(double));
-    if (ARKodeReset(s->mem, t, s->y) != 0 || ARKodeSetFixedStep(s->mem, s->b.o.dt) != 0) {
-        return cl_error_set(e, CL_ERR_SOLVER, "ARKodeReset at t = %.17g failed: %s", t, s->b.solver_msg);
+    memcpy(cl_nvector_data(s->a.y), y, (size_t)s->a.b.m->neq * sizeof(double));
+    if (ARKodeReset(s->a.mem, t, s->a.y) != 0 || ARKodeSetFixedStep(s->a.mem, s->a.b.o.dt) != 0) {
+        return cl_error_set(e, CL_ERR_SOLVER, "ARKodeReset at t = %.17g failed: %s", t, s->a.b.solver_msg);
     }
     return CL_OK;
 }
 
 static enum cl_status sprk_advance(void *p, double tout, double *t, double *y, struct cl_error *e)
 {
-    struct sprk *s = p;
-    long nst = 0;
-    ARKodeGetNumSteps(s->mem, &nst);
-    long left = cl_engine_steps_left(&s->b, nst);
-    if (left <= 0) { /* the budget is spent: not one step more */
-        double tcur = 0;
-        ARKodeGetCurrentTime(s->mem, &tcur);
-        ARKodeGetDky(s->mem, tcur, 0, s->y);
-        *t = tcur;
-        return cl_engine_budget_error(&s->b, tcur, s->b.o.dt, cl_nvector_data(s->y), "; raise integrator.max_steps", e);
-    }
-    ARKodeSetMaxNumSteps(s->mem, left);
-    sunrealtype tret = 0;
-    int flag;
-    s->b.have_crossing = 0;
-    for (;;) {
-        if (s->b.o.exact_outputs) {
-            ARKodeSetStopTime(s->mem, tout);
-        }
-        flag = ARKodeEvolve(s->mem, tout, s->y, &tret, ARK_NORMAL);
-        if (flag != ARK_ROOT_RETURN) {
-            break;
-        }
-        int rf[2 * CL_MAX_SURFACES] = {0};
-        ARKodeGetRootInfo(s->mem, rf);
-        int k = cl_engine_which(rf, s->b.nsurf);
-        if (k < 0) {
-            continue; /* an extremum of a surface function: it only splits the search */
-        }
-        double h;
-        enum cl_status st = refine(s, tret, &h, e);
-        if (st != CL_OK) {
-            return st;
-        }
-        if (cl_engine_accept_crossing(&s->b, k, rf[2 * k] > 0 ? 1 : -1, tret, h, t, y)) {
-            return CL_OK;
-        }
-    }
-    *t = tret;
-    if (flag < 0) {
-        char st[512], *name = ARKodeGetReturnFlagName(flag);
-        double tcur = tret;
-        ARKodeGetCurrentTime(s->mem, &tcur);
-        enum cl_status rc = CL_ERR_SOLVER;
-        if (s->b.fail.code) {
-            rc = cl_engine_rhs_error(&s->b, tcur, cl_nvector_data(s->y), e);
-        } else if (flag == ARK_TOO_MUCH_WORK) {
-            ARKodeGetDky(s->mem, tcur, 0, s->y);
-            cl_engine_budget_error(&s->b, tcur, s->b.o.dt, cl_nvector_data(s->y), "; raise integrator.max_steps", e);
-        } else {
-            ARKodeGetDky(s->mem, tcur, 0, s->y);
-            cl_model_format_state(s->b.m, cl_nvector_data(s->y), st, sizeof st);
-            cl_error_set(e, CL_ERR_SOLVER, "SPRKStep failed with %s at t = %.17g, step %.3g (%s)%s%s",
-                         name ? name : "?", tcur, s->b.o.dt, st, s->b.solver_msg[0] ? ": " : "", s->b.solver_msg);
-        }
-        free(name);
-        return rc;
-    }
-    memcpy(y, cl_nvector_data(s->y), (size_t)s->b.m->neq * sizeof(double));
-    return CL_OK;
+    return cl_arkode_advance(p, tout, t, y, e);
 }
 
 static void sprk_stats(void *p, struct cl_stats *st)
 {
-    struct sprk *s = p;
-    long v = 0;
-    cl_engine_stats_base(&s->b, st); /* rhs_evals: every f1 (and root) evaluation, helper included */
-    ARKodeGetNumSteps(s->mem, &v);
-    st->steps = v;
-    ARKodeGetNumStepAttempts(s->mem, &v);
-    st->attempts = v;
-    sunrealtype h = 0;
-    ARKodeGetLastStep(s->mem, &h);
-    st->last_step = h;
+    cl_arkode_stats(p, st); /* rhs_evals: every f1 (and root) evaluation, helper included */
 }
 
 static const char *sprk_note(void *p)
