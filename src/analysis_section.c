@@ -47,6 +47,38 @@ static enum cl_status crossing_attrs(struct cl_h5 *h, const char *obj, const str
     return CL_OK;
 }
 
+/* /section of either kind: [swept key], the time, the state (the caller adds more columns). */
+static struct cl_table_spec *section_table(struct cl_plan *P, int a, const char *doc)
+{
+    const struct cl_system *s = P->sc->sys;
+    struct cl_table_spec *t = &P->tab[a][P->ntab[a]++];
+    t->dataset = "/section";
+    t->doc = doc;
+    t->block = 1024;
+    t->member_rows = 1;
+    lead_cols(P, t);
+    cl_table_col(t, s->time_name, P->time_unit);
+    for (int i = 0; i < s->dim; i++) {
+        cl_table_col(t, s->state_names[i], s->state_units[i]);
+    }
+    return t;
+}
+
+/* Push a /section row: [swept value], t, the state, then direction when with_dir. */
+static enum cl_status section_row(struct cl_member_run *c, int a, double t, const double *y, int with_dir,
+                                  double dir, struct cl_error *e)
+{
+    double row[CL_COLS_MAX];
+    int dim = c->sc->sys->dim;
+    row[0] = c->mb->value;
+    row[c->off] = t;
+    memcpy(row + c->off + 1, y, (size_t)dim * sizeof *row);
+    if (with_dir) {
+        row[c->off + 1 + dim] = dir;
+    }
+    return cl_rows_push(&c->mb->rows[a][0], row, e);
+}
+
 /* ---- /section ---- */
 
 static int section_wanted(const struct cl_scene *sc)
@@ -56,17 +88,8 @@ static int section_wanted(const struct cl_scene *sc)
 
 static enum cl_status section_plan(struct cl_plan *P, int a, struct cl_error *e)
 {
-    const struct cl_system *s = P->sc->sys;
-    struct cl_table_spec *t = &P->tab[a][P->ntab[a]++];
-    t->dataset = "/section";
-    t->doc = "crossings of the section surface: time, state on the surface, direction (+1 up, -1 down)";
-    t->block = 1024;
-    t->member_rows = 1;
-    lead_cols(P, t);
-    cl_table_col(t, s->time_name, P->time_unit);
-    for (int i = 0; i < s->dim; i++) {
-        cl_table_col(t, s->state_names[i], s->state_units[i]);
-    }
+    struct cl_table_spec *t =
+        section_table(P, a, "crossings of the section surface: time, state on the surface, direction (+1 up, -1 down)");
     cl_table_col(t, "direction", "1");
     return add_surface(P, a, &P->sc->section, e);
 }
@@ -74,13 +97,7 @@ static enum cl_status section_plan(struct cl_plan *P, int a, struct cl_error *e)
 static enum cl_status section_crossing(struct cl_member_run *c, int a, const struct cl_crossing *x,
                                        struct cl_error *e)
 {
-    double row[CL_COLS_MAX];
-    int dim = c->sc->sys->dim;
-    row[0] = c->mb->value;
-    row[c->off] = x->t;
-    memcpy(row + c->off + 1, x->y, (size_t)dim * sizeof *row);
-    row[c->off + 1 + dim] = x->direction;
-    return cl_rows_push(&c->mb->rows[a][0], row, e);
+    return section_row(c, a, x->t, x->y, 1, x->direction, e);
 }
 
 static enum cl_status section_finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
@@ -114,17 +131,7 @@ static int strobe_wanted(const struct cl_scene *sc)
 static enum cl_status strobe_plan(struct cl_plan *P, int a, struct cl_error *e)
 {
     (void)e;
-    const struct cl_system *s = P->sc->sys;
-    struct cl_table_spec *t = &P->tab[a][P->ntab[a]++];
-    t->dataset = "/section";
-    t->doc = "stroboscopic section: the state at t = time.start + phase + k*period, k = 0, 1, ... (exact stops)";
-    t->block = 1024;
-    t->member_rows = 1;
-    lead_cols(P, t);
-    cl_table_col(t, s->time_name, P->time_unit);
-    for (int i = 0; i < s->dim; i++) {
-        cl_table_col(t, s->state_names[i], s->state_units[i]);
-    }
+    section_table(P, a, "stroboscopic section: the state at t = time.start + phase + k*period, k = 0, 1, ... (exact stops)");
     P->exact_stops = 1; /* the engine ends a step on every record time: no interpolation */
     return CL_OK;
 }
@@ -171,14 +178,9 @@ static enum cl_status strobe_stop(struct cl_member_run *c, int a, int *reset, in
     (void)reset;
     (void)halt;
     struct strobe *S = c->state[a];
-    double row[CL_COLS_MAX];
-    int dim = c->sc->sys->dim;
-    row[0] = c->mb->value;
-    row[c->off] = c->t;
-    memcpy(row + c->off + 1, c->y, (size_t)dim * sizeof *row);
     S->k++;
     cl_member_note_energy(c, c->y);
-    return cl_rows_push(&c->mb->rows[a][0], row, e);
+    return section_row(c, a, c->t, c->y, 0, 0.0, e);
 }
 
 static enum cl_status strobe_end(struct cl_member_run *c, int a, enum cl_status st, struct cl_error *e)
