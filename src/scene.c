@@ -776,7 +776,7 @@ static int param_name_fn(const struct cl_syskey *k, void *user)
 /* Evaluate an expression of the parameters (e.g. "2*pi/drive_omega") into *x. */
 static int eval_params(const struct cl_scene *sc, const char *text, double *x, char *what, size_t wl)
 {
-    static struct param_names pn; /* large; filled anew on every call (scenes load one at a time) */
+    struct param_names pn; /* on the stack: sweep members resolve their period on their own threads */
     char why[640];
     memset(&pn, 0, sizeof pn);
     pn.sc = sc;
