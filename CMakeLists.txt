@@ -1,9 +1,11 @@
 cmake_minimum_required(VERSION 3.18)
-project(chaoslab VERSION 0.1.0 LANGUAGES C)
+project(chaoslab VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
@@ -31,10 +33,14 @@ find_package(GSL 2.6 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+# Scene-defined systems: GiNaC (computer algebra, C++), nettle (SHA-256 of the compiled-code cache).
+pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 find_package(OpenMP REQUIRED COMPONENTS C)
 
 add_compile_definitions(_DEFAULT_SOURCE)
-add_compile_options(-Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror=deprecated-declarations)
+add_compile_options(-Wall -Wextra -Wshadow -Werror=deprecated-declarations
+  $<$<COMPILE_LANGUAGE:C>:-Wstrict-prototypes> $<$<COMPILE_LANGUAGE:C>:-Wmissing-prototypes>)
 if(CL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -50,7 +56,7 @@ endif()
 
 # Every src/*.c but the command line (main.c, cli*.c) is the library: adding a system, engine,
 # analysis or sweep executor is a new file plus its table row, no edit here.
-file(GLOB CL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
+file(GLOB CL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c ${CMAKE_SOURCE_DIR}/src/*.cc)
 file(GLOB CL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/main.c ${CMAKE_SOURCE_DIR}/src/cli*.c)
 list(REMOVE_ITEM CL_CORE_SOURCES ${CL_CLI_SOURCES})
 add_library(chaoslab_core STATIC ${CL_CORE_SOURCES})
@@ -60,7 +66,7 @@ target_compile_definitions(chaoslab_core PRIVATE
   CL_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts" CL_GSL_VERSION="${GSL_VERSION}"
   CL_SUNDIALS_BUILD="${CL_SUNDIALS_BUILD}")
 target_link_libraries(chaoslab_core PUBLIC SUNDIALS::core SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::nvecserial
-  GSL::gsl hdf5::hdf5 hdf5::hdf5_hl PkgConfig::INIH OpenMP::OpenMP_C m)
+  GSL::gsl hdf5::hdf5 hdf5::hdf5_hl PkgConfig::INIH PkgConfig::GINAC PkgConfig::NETTLE OpenMP::OpenMP_C ${CMAKE_DL_LIBS} m)
 
 add_executable(chaoslab ${CL_CLI_SOURCES})
 target_link_libraries(chaoslab PRIVATE chaoslab_core)

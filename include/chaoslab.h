@@ -77,6 +77,26 @@ int cl_expr_eval_vars(const char *text, const char *const *names, const double *
 int cl_expr_linear(const char *text, const char *const *names, int n, double *a, double *c, char *term,
                    size_t term_len, char *why, size_t why_len);
 
+/* An expression as a tree (cl_expr_parse), for the computer algebra of scene-defined systems
+ * (symbolic.cc): nodes in an array, children before parents. */
+enum cl_expr_op {
+    CL_EX_NUM, CL_EX_VAR, CL_EX_PI, CL_EX_E,             /* leaves: num; variable names[ix]; pi; e */
+    CL_EX_ADD, CL_EX_SUB, CL_EX_MUL, CL_EX_DIV, CL_EX_POW, /* a op b */
+    CL_EX_NEG,                                           /* -a */
+    CL_EX_FUN                                            /* function ix of sqrt sin cos tan exp log abs, of a */
+};
+struct cl_expr_node {
+    enum cl_expr_op op;
+    int a, b;   /* children (node indices), -1 where none */
+    double num; /* CL_EX_NUM: the number as read */
+    int ix;     /* CL_EX_VAR: index into names; CL_EX_FUN: function index */
+};
+/* Parse text (the language of cl_expr_eval_vars) into at most max_nodes nodes of tree, *root the
+ * top one. Returns the node count; -1 on a syntax error (why, with the column); -3 for an
+ * unknown name (unknown[unknown_len] is the name, why says where). */
+int cl_expr_parse(const char *text, const char *const *names, int n, struct cl_expr_node *tree, int max_nodes,
+                  int *root, char *unknown, size_t unknown_len, char *why, size_t why_len);
+
 /* ===== Systems and effects ===== */
 
 #define CL_MAX_DIM 8            /* largest state dimension of any system */
@@ -176,6 +196,12 @@ struct cl_system {
     /* Analytic gradient dE/dy of energy into g (dim entries, J per state unit), or NULL
      * (default): relaxation needs it. */
     void (*grad)(const double *y, double *g, const double *p, const void *ctx);
+    /* A system defined by scene text: its derived equations, readable, one per line (NULL for
+     * the built-in systems, whose equations are in their doc and source). */
+    const char *equations;
+    /* How its code was made, for the summary and the file: "compiled by ... in 0.15 s" or
+     * "from the cache ..." (NULL for the built-in systems). */
+    const char *code_note;
 };
 
 int cl_system_nparams(const struct cl_system *sys);
@@ -579,6 +605,10 @@ struct cl_scene {
 
 /* Sweeps (sweep_spec.c). 1 when a value is a sweep ("range(" or "[" first). */
 int cl_sweep_is(const char *v);
+/* A scene's boolean (on off true false yes no 1 0): 0 and *out, or -1. */
+int cl_scene_parse_bool(const char *v, int *out);
+/* Edit distance of two short words (1000 when either is longer than 120 characters). */
+int cl_levenshtein(const char *a, const char *b);
 /* Split "a, b, c" at top-level commas into at most max parts of at most 128 characters; returns
  * the count, or -1 when there are more or longer parts. */
 int cl_sweep_split(const char *v, char parts[][128], int max);

@@ -24,6 +24,7 @@ struct val {
     double d[CL_MAX_DIM]; /* linear forms: d v / d var_k, for k in dep */
     unsigned dep;         /* bit k: depends on variable k */
     int nonlinear;        /* 1: not linear in the variables */
+    int node;             /* tree mode (cl_expr_parse): its node, or -1 */
 };
 
 struct parser {
@@ -41,6 +42,8 @@ struct parser {
     const char *nl_b, *nl_e; /* the first top-level term that is not linear */
     const char *un_b;        /* the first unknown name, un_n characters (NULL: none) */
     size_t un_n;
+    struct cl_expr_node *tree; /* tree mode: the nodes built so far (NULL: no tree) */
+    int ntree, max_tree;
 };
 
 #define EXPR_MAX_DEPTH 64
@@ -53,7 +56,25 @@ static struct val constant(double v)
     r.v = v;
     r.dep = 0;
     r.nonlinear = 0;
+    r.node = -1;
     return r;
+}
+
+static void fail(struct parser *p, const char *what);
+
+/* Tree mode: append a node (children a, b: node indices or -1) and return its index; -1 when not
+ * building a tree or after a failure. */
+static int node(struct parser *p, enum cl_expr_op op, int a, int b, double num, int ix)
+{
+    if (!p->tree || p->failed) {
+        return -1;
+    }
+    if (p->ntree >= p->max_tree) {
+        fail(p, "expression too long");
+        return -1;
+    }
+    p->tree[p->ntree] = (struct cl_expr_node){op, a, b, num, ix};
+    return p->ntree++;
 }
 
 static void fail(struct parser *p, const char *what)
@@ -120,7 +141,9 @@ static struct val parse_atom(struct parser *p)
             return constant(0);
         }
         p->s = end;
-        return constant(v);
+        struct val r = constant(v);
+        r.node = node(p, CL_EX_NUM, -1, -1, v, 0);
+        return r;
     }
     if (isalpha((unsigned char)*p->s) || *p->s == '_') {
         const char *b = p->s;
@@ -138,14 +161,19 @@ static struct val parse_atom(struct parser *p)
                     r.d[i] = 1.0;
                     r.dep = 1u << i;
                 }
+                r.node = node(p, CL_EX_VAR, -1, -1, 0.0, i);
                 return r;
             }
         }
         if (n == 2 && strncmp(b, "pi", 2) == 0) {
-            return constant(M_PI);
+            struct val r = constant(M_PI);
+            r.node = node(p, CL_EX_PI, -1, -1, M_PI, 0);
+            return r;
         }
         if (n == 1 && *b == 'e') {
-            return constant(M_E);
+            struct val r = constant(M_E);
+            r.node = node(p, CL_EX_E, -1, -1, M_E, 0);
+            return r;
         }
         for (int i = 0; functions[i].name; i++) {
             if (strlen(functions[i].name) == n && strncmp(b, functions[i].name, n) == 0) {
@@ -158,6 +186,7 @@ static struct val parse_atom(struct parser *p)
                 struct val a = parse_group(p);
                 struct val r = constant(functions[i].fn(a.v));
                 r.nonlinear = a.nonlinear || a.dep;
+                r.node = node(p, CL_EX_FUN, a.node, -1, 0.0, i);
                 return r;
             }
         }
@@ -184,6 +213,7 @@ static struct val parse_power(struct parser *p)
         struct val ex = parse_unary(p);
         struct val r = constant(pow(base.v, ex.v));
         r.nonlinear = base.nonlinear || ex.nonlinear || base.dep || ex.dep;
+        r.node = node(p, CL_EX_POW, base.node, ex.node, 0.0, 0);
         return r;
     }
     return base;
@@ -211,6 +241,7 @@ static struct val parse_unary(struct parser *p)
     if (*p->s == '-') {
         p->s++;
         v = negate(parse_unary(p), p->nd);
+        v.node = node(p, CL_EX_NEG, v.node, -1, 0.0, 0);
     } else if (*p->s == '+') {
         p->s++;
         v = parse_unary(p);
@@ -256,10 +287,16 @@ static struct val parse_term(struct parser *p)
         }
         if (*p->s == '*') {
             p->s++;
-            v = product(v, parse_unary(p), 0, p->nd);
+            struct val w = parse_unary(p);
+            int a = v.node;
+            v = product(v, w, 0, p->nd);
+            v.node = node(p, CL_EX_MUL, a, w.node, 0.0, 0);
         } else if (*p->s == '/') {
             p->s++;
-            v = product(v, parse_unary(p), 1, p->nd);
+            struct val w = parse_unary(p);
+            int a = v.node;
+            v = product(v, w, 1, p->nd);
+            v.node = node(p, CL_EX_DIV, a, w.node, 0.0, 0);
         } else {
             return v;
         }
@@ -298,10 +335,16 @@ static struct val parse_expr(struct parser *p)
         }
         if (*p->s == '+') {
             p->s++;
-            v = sum(v, top_term(p), 0, p->nd);
+            struct val w = top_term(p);
+            int a = v.node;
+            v = sum(v, w, 0, p->nd);
+            v.node = node(p, CL_EX_ADD, a, w.node, 0.0, 0);
         } else if (*p->s == '-') {
             p->s++;
-            v = sum(v, top_term(p), 1, p->nd);
+            struct val w = top_term(p);
+            int a = v.node;
+            v = sum(v, w, 1, p->nd);
+            v.node = node(p, CL_EX_SUB, a, w.node, 0.0, 0);
         } else {
             break;
         }
@@ -330,7 +373,7 @@ static int parse_all(struct parser *p, struct val *out)
 int cl_expr_eval_vars(const char *text, const char *const *names, const double *values, int n, double *out,
                       char *why, size_t why_len)
 {
-    struct parser p = {text, text, why, why_len, 0, 0, names, values, n, 0, 0, NULL, NULL, NULL, 0};
+    struct parser p = {text, text, why, why_len, 0, 0, names, values, n, 0, 0, NULL, NULL, NULL, 0, NULL, 0, 0};
     struct val v;
     if (parse_all(&p, &v) != 0) {
         return -1;
@@ -355,7 +398,7 @@ int cl_expr_linear(const char *text, const char *const *names, int n, double *a,
         snprintf(why, why_len, "more than %d variables", CL_MAX_DIM);
         return -1;
     }
-    struct parser p = {text, text, why, why_len, 0, 0, names, NULL, n, n, 0, NULL, NULL, NULL, 0};
+    struct parser p = {text, text, why, why_len, 0, 0, names, NULL, n, n, 0, NULL, NULL, NULL, 0, NULL, 0, 0};
     struct val v;
     if (parse_all(&p, &v) != 0) {
         if (p.un_b) {
@@ -374,6 +417,25 @@ int cl_expr_linear(const char *text, const char *const *names, int n, double *a,
     }
     *c = v.v;
     return 0;
+}
+
+int cl_expr_parse(const char *text, const char *const *names, int n, struct cl_expr_node *tree, int max_nodes,
+                  int *root, char *unknown, size_t unknown_len, char *why, size_t why_len)
+{
+    struct parser p = {text, text, why, why_len, 0, 0, names, NULL, n, 0, 0, NULL, NULL, NULL, 0, tree, 0, max_nodes};
+    struct val v;
+    if (unknown_len) {
+        unknown[0] = '\0';
+    }
+    if (parse_all(&p, &v) != 0) {
+        if (p.un_b) {
+            snprintf(unknown, unknown_len, "%.*s", (int)p.un_n, p.un_b);
+            return -3;
+        }
+        return -1;
+    }
+    *root = v.node;
+    return p.ntree;
 }
 
 const char *cl_expr_format(double x, char *buf, size_t len)

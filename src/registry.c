@@ -9,11 +9,15 @@
 extern const struct cl_system_factory cl_system_spring_pendulum_factory;
 extern const struct cl_system_factory cl_system_pendulum_factory;
 extern const struct cl_system_factory cl_system_thesis_ivp_factory;
+extern const struct cl_system_factory cl_system_lagrangian_factory;
+extern const struct cl_system_factory cl_system_ode_factory;
 
 const struct cl_system_factory *const cl_system_factories[] = {
     &cl_system_spring_pendulum_factory,
     &cl_system_pendulum_factory,
     &cl_system_thesis_ivp_factory,
+    &cl_system_lagrangian_factory,
+    &cl_system_ode_factory,
     NULL,
 };
 

@@ -314,7 +314,7 @@ static int find_key(const struct cl_system *sys, const char *key, struct keyref 
     return walk_keys(sys, lookup_fn, &l);
 }
 
-static int levenshtein(const char *a, const char *b)
+int cl_levenshtein(const char *a, const char *b)
 {
     int la = (int)strlen(a), lb = (int)strlen(b);
     int row[128];
@@ -348,7 +348,7 @@ static int nearest_fn(const struct keyref *ref, const char *name, void *user)
 {
     (void)ref;
     struct nearest *s = user;
-    int d = levenshtein(s->key, name);
+    int d = cl_levenshtein(s->key, name);
     /* also compare the part after the last dot (right name, wrong group) */
     const char *kd = strrchr(name, '.');
     if (s->dot && kd && strcmp(s->dot, kd) == 0) {
@@ -374,7 +374,7 @@ static const char *suggest(const struct cl_system *sys, const char *key, char *b
     return NULL;
 }
 
-static int parse_bool(const char *v, int *out)
+int cl_scene_parse_bool(const char *v, int *out)
 {
     static const char *yes[] = {"on", "true", "yes", "1"}, *no[] = {"off", "false", "no", "0"};
     for (int i = 0; i < 4; i++) {
@@ -457,7 +457,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
             *(long *)field = (long)x;
             return 0;
         case CL_T_BOOL:
-            if (parse_bool(v, (int *)field) != 0) {
+            if (cl_scene_parse_bool(v, (int *)field) != 0) {
                 snprintf(what, wl, "'%s' is not a switch (expected on or off)", v);
                 return -1;
             }
@@ -494,7 +494,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
     }
     const struct cl_syskey *sk = &ref->s;
     if (sk->kind == CL_SK_EFFECT) {
-        if (parse_bool(v, &sc->effect_on[sk->i]) != 0) {
+        if (cl_scene_parse_bool(v, &sc->effect_on[sk->i]) != 0) {
             snprintf(what, wl, "'%s' is not a switch (expected on or off)", v);
             return -1;
         }

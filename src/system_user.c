@@ -1,0 +1,715 @@
+/* system_user.c - what the systems a scene defines share: their names and parameters from the
+ * scene's entries, effects ([effect.NAME] with its switch effects.NAME and its parameters
+ * effects.PARAM, like the built-in systems' effects), parsing expressions into trees (expr.c,
+ * the one expression language of scenes), the derivation (symbolic.cc), the compiled code
+ * (compiled.c), and the struct cl_system the rest of chaoslab sees.
+ *
+ * Names never reach the generated C (symbols are printed as y[i], p[j], q[k]); they are still
+ * checked to be identifiers that are not C keywords or function names, so no name can be read as
+ * anything but a name. parameters.* and initial.* and effects.* are read here for their names and
+ * defaults only: the scene's second pass sets their values (sweeps included) as for any system. */
+#include "system_user.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const reserved[] = {
+    /* C keywords (C11) */
+    "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else", "enum", "extern",
+    "float", "for", "goto", "if", "inline", "int", "long", "register", "restrict", "return", "short", "signed",
+    "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void", "volatile", "while", "_Bool",
+    "_Complex", "_Imaginary", "_Alignas", "_Alignof", "_Atomic", "_Generic", "_Noreturn", "_Static_assert",
+    "_Thread_local", "asm", "main",
+    /* the expression language's own names */
+    "t", "pi", "e", "sqrt", "sin", "cos", "tan", "exp", "log", "abs",
+    /* C library functions the generated code or math.h may use */
+    "fabs", "pow", "isfinite", "isnan", "isinf", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "floor",
+    "ceil", "fmod", "hypot", "cbrt", "exp2", "log2", "log10", "log1p", "expm1", "round", "trunc", "fmin", "fmax",
+    "system", "exit", "abort", "malloc", "free", "printf", "errno", "NULL", NULL};
+
+int cl_user_check_name(const char *name, char *why, size_t len)
+{
+    size_t n = strlen(name);
+    if (n == 0) {
+        snprintf(why, len, "empty name");
+        return -1;
+    }
+    if (n >= CL_USER_NAME) {
+        snprintf(why, len, "name '%.20s...' is longer than %d characters", name, CL_USER_NAME - 1);
+        return -1;
+    }
+    if (!isalpha((unsigned char)name[0]) && name[0] != '_') {
+        snprintf(why, len, "'%s' is not a name (expected a letter or '_', then letters, digits or '_')", name);
+        return -1;
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (!isalnum((unsigned char)name[i]) && name[i] != '_') {
+            snprintf(why, len, "'%s' is not a name (expected letters, digits or '_' only)", name);
+            return -1;
+        }
+    }
+    if (strncmp(name, "cl_", 3) == 0 || strncmp(name, "__", 2) == 0) {
+        snprintf(why, len, "'%s' is reserved (names may not start with cl_ or __)", name);
+        return -1;
+    }
+    for (int i = 0; reserved[i]; i++) {
+        if (strcmp(name, reserved[i]) == 0) {
+            snprintf(why, len, "'%s' is reserved (a C keyword, a function or a name of the expression language)", name);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+const char *cl_user_where(const struct cl_user *u, const struct cl_scene_entry *en, char *buf, size_t len)
+{
+    if (!en) {
+        snprintf(buf, len, "%.600s", u->path);
+    } else if (en->line > 0) {
+        snprintf(buf, len, "%.600s:%d", u->path, en->line);
+    } else {
+        snprintf(buf, len, "--set");
+    }
+    return buf;
+}
+
+static enum cl_status fail_at(const struct cl_user *u, const struct cl_scene_entry *en, struct cl_error *e,
+                              const char *what)
+{
+    char wb[700];
+    return cl_error_set(e, CL_ERR_SCENE, "%s: %s: %s", cl_user_where(u, en, wb, sizeof wb), en ? en->key : "system",
+                        what);
+}
+
+struct cl_user *cl_user_new(enum cl_sym_kind kind, const char *name, const char *path, struct cl_error *e)
+{
+    struct cl_user *u = calloc(1, sizeof *u);
+    if (!u) {
+        cl_error_set(e, CL_ERR_NOMEM, "%s: system %s: out of memory", path, name);
+        return NULL;
+    }
+    u->kind = kind;
+    u->path = path;
+    u->sys.name = name;
+    u->sys.time_name = "t";
+    for (int i = 0; i < CL_MAX_EFFECTS; i++) {
+        u->ecompiled[i] = -1;
+        u->symeff[i].R.root = u->symeff[i].V.root = -1;
+        for (int j = 0; j < CL_MAX_DIM; j++) {
+            u->symeff[i].term[j].root = -1;
+        }
+    }
+    for (int j = 0; j < CL_MAX_DIM; j++) {
+        u->sym.rhs[j].root = -1;
+    }
+    u->sym.energy.root = u->sym.L.root = u->sym.T.root = u->sym.V.root = -1;
+    return u;
+}
+
+static int find_name(const struct cl_user *u, const char *name)
+{
+    for (int i = 0; i < u->nnames; i++) {
+        if (strcmp(u->name_str[i], name) == 0) {
+            return i;
+        }
+    }
+    return -1;
+}
+
+static int add_name(struct cl_user *u, const char *name, enum cl_sym_role role, int ix)
+{
+    u->names[u->nnames] = (struct cl_sym_name){name, role, ix, -1};
+    u->name_str[u->nnames] = name;
+    return u->nnames++;
+}
+
+enum cl_status cl_user_add_state(struct cl_user *u, const char *name, const struct cl_scene_entry *en,
+                                 struct cl_error *e)
+{
+    char why[300];
+    if (u->dim >= CL_MAX_DIM) {
+        snprintf(why, sizeof why, "more than %d state variables (chaoslab's largest state)", CL_MAX_DIM);
+        return fail_at(u, en, e, why);
+    }
+    if (cl_user_check_name(name, why, sizeof why) != 0) {
+        return fail_at(u, en, e, why);
+    }
+    for (int i = 0; i < u->dim; i++) {
+        if (strcmp(u->state[i], name) == 0) {
+            snprintf(why, sizeof why, "'%s' is named twice", name);
+            return fail_at(u, en, e, why);
+        }
+    }
+    int i = u->dim++;
+    snprintf(u->state[i], CL_USER_NAME, "%s", name);
+    u->state_ptr[i] = u->state[i];
+    u->unit_ptr[i] = "";
+    u->rate_of[i] = -1;
+    u->state_ent[i] = en;
+    return CL_OK;
+}
+
+static int prefixed(const char *key, const char *group, const char **rest)
+{
+    size_t n = strlen(group);
+    if (strncmp(key, group, n) == 0 && key[n] == '.') {
+        *rest = key + n + 1;
+        return 1;
+    }
+    return 0;
+}
+
+/* The default of a parameter: its value when it is a constant expression, else 0 (a sweep or an
+ * error, which the scene's second pass reads or reports). */
+static double default_of(const char *value)
+{
+    double v = 0.0;
+    char why[200];
+    if (cl_sweep_is(value) || cl_expr_eval(value, &v, why, sizeof why) != 0) {
+        return 0.0;
+    }
+    return v;
+}
+
+static int effect_index(const struct cl_user *u, const char *name)
+{
+    for (int i = 0; i < u->neff; i++) {
+        if (strcmp(u->ename[i], name) == 0) {
+            return i;
+        }
+    }
+    return -1;
+}
+
+enum cl_status cl_user_read_common(struct cl_user *u, struct cl_scene_entry *ent, int n,
+                                   int (*effect_key)(const struct cl_user *u, const char *key, char *why, size_t len),
+                                   struct cl_error *e)
+{
+    char why[400];
+    const char *rest;
+    /* the state, then t, in the names */
+    for (int i = 0; i < u->dim; i++) {
+        add_name(u, u->state[i], CL_SYM_STATE, i);
+    }
+    add_name(u, "t", CL_SYM_TIME, 0);
+    /* parameters */
+    for (int i = 0; i < n; i++) {
+        if (!prefixed(ent[i].key, "parameters", &rest)) {
+            continue;
+        }
+        if (cl_user_check_name(rest, why, sizeof why) != 0) {
+            return fail_at(u, &ent[i], e, why);
+        }
+        if (find_name(u, rest) >= 0) {
+            snprintf(why, sizeof why, "'%s' is already the name of a state variable", rest);
+            return fail_at(u, &ent[i], e, why);
+        }
+        if (u->np >= CL_MAX_PARAMS) {
+            snprintf(why, sizeof why, "more than %d parameters", CL_MAX_PARAMS);
+            return fail_at(u, &ent[i], e, why);
+        }
+        int j = u->np++;
+        snprintf(u->pname[j], CL_USER_NAME, "%s", rest);
+        u->params[j] = (struct cl_param){u->pname[j], default_of(ent[i].value), "", CL_ANY, "parameter of the scene"};
+        add_name(u, u->pname[j], CL_SYM_PARAM, j);
+    }
+    /* effects: [effect.NAME] sections declare them */
+    for (int i = 0; i < n; i++) {
+        if (!prefixed(ent[i].key, "effect", &rest)) {
+            continue;
+        }
+        const char *dot = strchr(rest, '.');
+        char name[CL_USER_NAME + 8];
+        snprintf(name, sizeof name, "%.*s", dot ? (int)(dot - rest) : (int)strlen(rest), rest);
+        if (!dot) {
+            return fail_at(u, &ent[i], e, "expected a key inside a section [effect.NAME]");
+        }
+        if (cl_user_check_name(name, why, sizeof why) != 0) {
+            return fail_at(u, &ent[i], e, why);
+        }
+        if (effect_index(u, name) < 0) {
+            if (u->neff >= CL_MAX_EFFECTS) {
+                snprintf(why, sizeof why, "more than %d effects", CL_MAX_EFFECTS);
+                return fail_at(u, &ent[i], e, why);
+            }
+            snprintf(u->ename[u->neff++], CL_USER_NAME, "%s", name);
+        }
+    }
+    /* effects.*: switches of declared effects, or effect parameters */
+    for (int i = 0; i < n; i++) {
+        if (!prefixed(ent[i].key, "effects", &rest)) {
+            continue;
+        }
+        int k = effect_index(u, rest);
+        if (k >= 0) {
+            if (cl_scene_parse_bool(ent[i].value, &u->eon[k]) != 0) {
+                return fail_at(u, &ent[i], e, "expected on or off");
+            }
+            continue;
+        }
+        if (cl_user_check_name(rest, why, sizeof why) != 0) {
+            return fail_at(u, &ent[i], e, why);
+        }
+        if (find_name(u, rest) >= 0) {
+            snprintf(why, sizeof why, "'%s' is already a parameter or state variable", rest);
+            return fail_at(u, &ent[i], e, why);
+        }
+        if (u->nnames >= CL_USER_NAMES) {
+            return fail_at(u, &ent[i], e, "too many effect parameters");
+        }
+        int j = add_name(u, rest, CL_SYM_EPARAM, -1);
+        u->eparam_ent[j] = &ent[i];
+    }
+    /* [effect.NAME] keys: parsed once every name is known */
+    for (int k = 0; k < u->neff; k++) {
+        u->effect_expr_from[k] = u->nexpr;
+        for (int i = 0; i < n; i++) {
+            char pre[CL_USER_NAME + 16];
+            snprintf(pre, sizeof pre, "effect.%s", u->ename[k]);
+            if (!prefixed(ent[i].key, pre, &rest)) {
+                continue;
+            }
+            ent[i].used = 1;
+            int slot = effect_key(u, rest, why, sizeof why);
+            if (slot < 0) {
+                return fail_at(u, &ent[i], e, why);
+            }
+            int x = cl_user_parse(u, &ent[i], e);
+            if (x < 0) {
+                return e->code;
+            }
+            struct cl_sym_effect *se = &u->symeff[k];
+            struct cl_sym_expr *dst = slot == 0 ? &se->R : slot == 1 ? &se->V : &se->term[slot - 2];
+            *dst = cl_user_tree(u, x);
+        }
+        u->effect_expr_to[k] = u->nexpr;
+    }
+    /* initial.* must name the state */
+    for (int i = 0; i < n; i++) {
+        if (prefixed(ent[i].key, "initial", &rest)) {
+            int found = 0;
+            for (int j = 0; j < u->dim; j++) {
+                found |= strcmp(u->state[j], rest) == 0;
+            }
+            if (!found) {
+                char list[600];
+                size_t m = 0;
+                for (int j = 0; j < u->dim && m < sizeof list; j++) {
+                    m += (size_t)snprintf(list + m, sizeof list - m, "%s%s", j ? ", " : "", u->state[j]);
+                }
+                snprintf(why, sizeof why, "'%s' is not a state variable (the state is %s)%s", rest, list,
+                         u->kind == CL_SYM_ODE ? "; every state variable needs its equation in [equations]" : "");
+                return fail_at(u, &ent[i], e, why);
+            }
+        }
+    }
+    return CL_OK;
+}
+
+/* The name nearest to word among the known ones, for "did you mean". */
+static const char *nearest(const struct cl_user *u, const char *word)
+{
+    const char *best = NULL;
+    int bd = 3;
+    static const char *const fn[] = {"sqrt", "sin", "cos", "tan", "exp", "log", "abs", "pi", NULL};
+    for (int i = 0; i < u->nnames; i++) {
+        int d = cl_levenshtein(word, u->name_str[i]);
+        if (d < bd || (d == bd && !best && d <= 2)) {
+            bd = d;
+            best = u->name_str[i];
+        }
+    }
+    for (int i = 0; fn[i]; i++) {
+        int d = cl_levenshtein(word, fn[i]);
+        if (d < bd) {
+            bd = d;
+            best = fn[i];
+        }
+    }
+    return bd <= 2 ? best : NULL;
+}
+
+int cl_user_parse(struct cl_user *u, const struct cl_scene_entry *en, struct cl_error *e)
+{
+    char why[900], unknown[128], what[1200];
+    if (u->nexpr >= CL_USER_EXPRS) {
+        fail_at(u, en, e, "too many expressions in one system");
+        return -1;
+    }
+    struct cl_user_expr *x = &u->expr[u->nexpr];
+    x->ent = en;
+    if (!(x->nodes = malloc(CL_USER_NODES * sizeof *x->nodes))) {
+        cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+        return -1;
+    }
+    int rc = cl_expr_parse(en->value, u->name_str, u->nnames, x->nodes, CL_USER_NODES, &x->root, unknown,
+                           sizeof unknown, why, sizeof why);
+    if (rc == -3) {
+        const char *col = strstr(why, " at column ");
+        const char *near = nearest(u, unknown);
+        size_t ul = strlen(unknown);
+        char hint[300] = "";
+        if (ul > 4 && strcmp(unknown + ul - 4, "_dot") == 0) {
+            snprintf(hint, sizeof hint, "; %s is a velocity, but %.*s is not a coordinate", unknown, (int)ul - 4,
+                     unknown);
+        } else if (near) {
+            snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
+        } else {
+            snprintf(hint, sizeof hint, " (declare it under [parameters])");
+        }
+        snprintf(what, sizeof what, "unknown name '%s'%s%s", unknown, col ? col : "", hint);
+        free(x->nodes);
+        x->nodes = NULL;
+        fail_at(u, en, e, what);
+        return -1;
+    }
+    if (rc < 0) {
+        snprintf(what, sizeof what, "%s", why);
+        free(x->nodes);
+        x->nodes = NULL;
+        fail_at(u, en, e, what);
+        return -1;
+    }
+    return u->nexpr++;
+}
+
+struct cl_sym_expr cl_user_tree(const struct cl_user *u, int i)
+{
+    struct cl_sym_expr s = {NULL, -1};
+    if (i >= 0) {
+        s.nodes = u->expr[i].nodes;
+        s.root = u->expr[i].root;
+    }
+    return s;
+}
+
+/* 1 when expression x uses name index k. */
+static int uses(const struct cl_user_expr *x, int k)
+{
+    for (int i = 0; x->nodes && i <= x->root; i++) {
+        if (x->nodes[i].op == CL_EX_VAR && x->nodes[i].ix == k) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* Each effect parameter belongs to the one effect whose expressions use it. */
+static enum cl_status resolve_effect_params(struct cl_user *u, struct cl_error *e)
+{
+    char why[400];
+    for (int k = 0; k < u->nnames; k++) {
+        if (u->names[k].role != CL_SYM_EPARAM) {
+            continue;
+        }
+        int owner = -1;
+        for (int f = 0; f < u->neff; f++) {
+            for (int x = u->effect_expr_from[f]; x < u->effect_expr_to[f]; x++) {
+                if (uses(&u->expr[x], k)) {
+                    if (owner >= 0 && owner != f) {
+                        snprintf(why, sizeof why,
+                                 "used by effects %s and %s (an effect parameter belongs to one effect; declare a "
+                                 "shared value under [parameters])", u->ename[owner], u->ename[f]);
+                        return fail_at(u, u->eparam_ent[k], e, why);
+                    }
+                    owner = f;
+                }
+            }
+        }
+        for (int x = 0; x < u->nexpr; x++) {
+            int in_effect = 0;
+            for (int f = 0; f < u->neff; f++) {
+                in_effect |= x >= u->effect_expr_from[f] && x < u->effect_expr_to[f];
+            }
+            if (!in_effect && uses(&u->expr[x], k)) {
+                snprintf(why, sizeof why, "uses effects.%s, an effect parameter (the system's own expressions take "
+                         "[parameters] only)", u->name_str[k]);
+                return fail_at(u, u->expr[x].ent, e, why);
+            }
+        }
+        if (owner < 0) {
+            return fail_at(u, u->eparam_ent[k], e,
+                           "neither an effect's switch nor a parameter used by an effect's expressions "
+                           "(effects are declared by sections [effect.NAME])");
+        }
+        if (u->neparam[owner] >= CL_MAX_EFFECT_PARAMS) {
+            snprintf(why, sizeof why, "effect %s has more than %d parameters", u->ename[owner], CL_MAX_EFFECT_PARAMS);
+            return fail_at(u, u->eparam_ent[k], e, why);
+        }
+        int j = u->neparam[owner]++;
+        snprintf(u->epname[owner][j], CL_USER_NAME, "%s", u->name_str[k]);
+        u->eparams[owner][j] = (struct cl_param){u->epname[owner][j], default_of(u->eparam_ent[k]->value), "", CL_ANY,
+                                                 "parameter of the effect"};
+        u->names[k].ix = j;
+        u->names[k].eff = owner; /* re-indexed to the compiled effects below */
+    }
+    return CL_OK;
+}
+
+/* ---- the instance's callbacks: the compiled functions behind the system's signatures ---- */
+
+static int u_rhs(double t, const double *y, double *f, const double *p, const void *ctx)
+{
+    const struct cl_user *u = ctx;
+    return u->general ? cl_lagrangian_rhs(u, t, y, f, p) : u->rhs(t, y, f, p);
+}
+
+static void u_jac(double t, const double *y, double *J, const double *p, const void *ctx)
+{
+    const struct cl_user *u = ctx;
+    if (u->general) {
+        cl_lagrangian_jac(u, t, y, J, p);
+    } else {
+        u->jac(t, y, J, p);
+    }
+}
+
+static double u_energy(const double *y, const double *p, const void *ctx)
+{
+    const struct cl_user *u = ctx;
+    return u->energy(y, p);
+}
+
+static void u_grad(const double *y, double *g, const double *p, const void *ctx)
+{
+    const struct cl_user *u = ctx;
+    u->grad(y, g, p);
+}
+
+/* One set of effect callbacks per declared effect index (struct cl_effect's callbacks do not
+ * say which effect they serve). */
+#define CL_USER_EFFECT(K)                                                                                      \
+    static void e##K##_rhs(double t, const double *y, double *f, const double *p, const double *q,            \
+                           const void *ctx)                                                                    \
+    {                                                                                                          \
+        const struct cl_user *u = ctx;                                                                         \
+        if (u->general) {                                                                                      \
+            cl_lagrangian_effect_rhs(u, K, t, y, f, p, q);                                                     \
+        } else {                                                                                               \
+            u->eff[K].rhs(t, y, f, p, q);                                                                      \
+        }                                                                                                      \
+    }                                                                                                          \
+    static void e##K##_jac(double t, const double *y, double *J, const double *p, const double *q,            \
+                           const void *ctx)                                                                    \
+    {                                                                                                          \
+        const struct cl_user *u = ctx;                                                                         \
+        if (u->general) {                                                                                      \
+            cl_lagrangian_effect_jac(u, K, t, y, J, p, q);                                                     \
+        } else {                                                                                               \
+            u->eff[K].jac(t, y, J, p, q);                                                                      \
+        }                                                                                                      \
+    }                                                                                                          \
+    static double e##K##_power(double t, const double *y, const double *p, const double *q, const void *ctx)  \
+    {                                                                                                          \
+        const struct cl_user *u = ctx;                                                                         \
+        return u->eff[K].power(t, y, p, q);                                                                    \
+    }                                                                                                          \
+    static double e##K##_energy(const double *y, const double *p, const double *q, const void *ctx)           \
+    {                                                                                                          \
+        const struct cl_user *u = ctx;                                                                         \
+        return u->eff[K].energy(y, p, q);                                                                      \
+    }                                                                                                          \
+    static void e##K##_grad(const double *y, double *g, const double *p, const double *q, const void *ctx)    \
+    {                                                                                                          \
+        const struct cl_user *u = ctx;                                                                         \
+        u->eff[K].grad(y, g, p, q);                                                                            \
+    }
+CL_USER_EFFECT(0)
+CL_USER_EFFECT(1)
+CL_USER_EFFECT(2)
+CL_USER_EFFECT(3)
+#if CL_MAX_EFFECTS != 4
+#error "one CL_USER_EFFECT line per effect"
+#endif
+
+static const struct {
+    void (*rhs)(double, const double *, double *, const double *, const double *, const void *);
+    void (*jac)(double, const double *, double *, const double *, const double *, const void *);
+    double (*power)(double, const double *, const double *, const double *, const void *);
+    double (*energy)(const double *, const double *, const double *, const void *);
+    void (*grad)(const double *, double *, const double *, const double *, const void *);
+} effect_fns[CL_MAX_EFFECTS] = {
+    {e0_rhs, e0_jac, e0_power, e0_energy, e0_grad},
+    {e1_rhs, e1_jac, e1_power, e1_energy, e1_grad},
+    {e2_rhs, e2_jac, e2_power, e2_energy, e2_grad},
+    {e3_rhs, e3_jac, e3_power, e3_energy, e3_grad},
+};
+
+static void *need(struct cl_user *u, const char *name, int *missing)
+{
+    void *f = cl_compiled_sym(&u->code, name);
+    if (!f) {
+        *missing = 1;
+    }
+    return f;
+}
+
+enum cl_status cl_user_finish(struct cl_user *u, struct cl_error *e)
+{
+    char why[1200];
+    enum cl_status st = resolve_effect_params(u, e);
+    if (st != CL_OK) {
+        return st;
+    }
+    /* only the enabled effects are derived and compiled */
+    struct cl_sym_effect on[CL_MAX_EFFECTS];
+    int non = 0;
+    for (int k = 0; k < u->neff; k++) {
+        if (u->eon[k]) {
+            u->ecompiled[k] = non;
+            on[non] = u->symeff[k];
+            on[non].name = u->ename[k];
+            non++;
+        }
+    }
+    for (int k = 0; k < u->nnames; k++) {
+        if (u->names[k].role == CL_SYM_EPARAM) {
+            u->names[k].eff = u->ecompiled[u->names[k].eff];
+        }
+    }
+    u->sym.kind = u->kind;
+    u->sym.dim = u->dim;
+    u->sym.ncoord = u->ncoord;
+    u->sym.nnames = u->nnames;
+    u->sym.names = u->names;
+    u->sym.neff = non;
+    u->sym.eff = on;
+    struct cl_sym_result r;
+    if (cl_sym_derive(&u->sym, &r, why, sizeof why) != 0) {
+        const struct cl_scene_entry *en = NULL;
+        if (r.part == CL_SYM_PART_EFFECT) {
+            int k = 0, seen = -1;
+            for (; k < u->neff; k++) {
+                seen += u->eon[k];
+                if (seen == r.part_index) {
+                    break;
+                }
+            }
+            en = k < u->neff && u->effect_expr_from[k] < u->effect_expr_to[k] ? u->expr[u->effect_expr_from[k]].ent : NULL;
+        } else if (r.part == CL_SYM_PART_ENERGY) {
+            for (int x = 0; x < u->nexpr; x++) {
+                if (strstr(u->expr[x].ent->key, "invariant.")) {
+                    en = u->expr[x].ent;
+                }
+            }
+        } else if (u->nexpr > 0) {
+            en = u->expr[0].ent; /* the model: L, T or the first equation */
+            for (int x = 0; x < u->nexpr; x++) {
+                if (strcmp(u->expr[x].ent->key, "lagrangian.L") == 0 || strcmp(u->expr[x].ent->key, "lagrangian.T") == 0) {
+                    en = u->expr[x].ent;
+                    break;
+                }
+            }
+        }
+        return fail_at(u, en, e, why);
+    }
+    st = cl_compiled_load(r.source, &u->code, e);
+    if (st != CL_OK) {
+        cl_sym_result_free(&r);
+        return st;
+    }
+    u->equations = r.show;
+    r.show = NULL;
+    u->general = r.general;
+    u->has_energy = r.has_energy;
+    int missing = 0;
+    if (u->general) {
+        u->mb = (cl_u_mb_fn)need(u, "cl_u_mb", &missing);
+        u->dmb = (cl_u_dmb_fn)need(u, "cl_u_dmb", &missing);
+    } else {
+        u->rhs = (cl_u_rhs_fn)need(u, "cl_u_rhs", &missing);
+        u->jac = (cl_u_jac_fn)need(u, "cl_u_jac", &missing);
+    }
+    if (r.has_energy) {
+        u->energy = (cl_u_energy_fn)need(u, "cl_u_energy", &missing);
+        u->grad = (cl_u_grad_fn)need(u, "cl_u_grad", &missing);
+    }
+    for (int k = 0; k < u->neff; k++) {
+        struct cl_effect *ef = &u->effects[k];
+        snprintf(u->edoc[k], sizeof u->edoc[k], "effect [effect.%s] of the scene", u->ename[k]);
+        *ef = (struct cl_effect){.name = u->ename[k], .doc = u->edoc[k], .params = u->eparams[k],
+                                 .rhs = effect_fns[k].rhs, .jac = effect_fns[k].jac, .separable = 0,
+                                 .not_separable = "has terms that depend on the velocities (or a state-dependent mass matrix)"};
+        int c = u->ecompiled[k];
+        if (c < 0) {
+            continue; /* off: nothing compiled, never called */
+        }
+        char nm[64];
+#define SYM(field, type, suffix)                                                                                       \
+    snprintf(nm, sizeof nm, "cl_u_e%d_%s", c, suffix);                                                                 \
+    u->eff[k].field = (type)need(u, nm, &missing)
+        if (u->general) {
+            SYM(g, cl_u_eg_fn, "g");
+            SYM(dg, cl_u_eg_fn, "dg");
+        } else {
+            SYM(rhs, cl_u_erhs_fn, "rhs");
+            SYM(jac, cl_u_erhs_fn, "jac");
+        }
+        if (r.eff_power[c]) {
+            SYM(power, cl_u_epower_fn, "power");
+            ef->power = effect_fns[k].power;
+        }
+        if (r.eff_energy[c]) {
+            SYM(energy, cl_u_eenergy_fn, "energy");
+            SYM(grad, cl_u_egrad_fn, "grad");
+            ef->energy = effect_fns[k].energy;
+            ef->grad = effect_fns[k].grad;
+        }
+#undef SYM
+        ef->separable = r.eff_separable[c];
+    }
+    if (missing) {
+        cl_sym_result_free(&r);
+        return cl_error_set(e, CL_ERR_IO, "%s: the compiled system lacks a function it should define", u->path);
+    }
+    u->params[u->np] = (struct cl_param){NULL, 0, NULL, CL_ANY, NULL};
+    for (int k = 0; k < u->neff; k++) {
+        u->eparams[k][u->neparam[k]] = (struct cl_param){NULL, 0, NULL, CL_ANY, NULL};
+    }
+    struct cl_system *s = &u->sys;
+    s->dim = u->dim;
+    s->state_names = u->state_ptr;
+    s->state_units = u->unit_ptr;
+    s->initial = u->initial;
+    s->params = u->params;
+    s->effects = u->neff ? u->effects : NULL;
+    s->rhs = u_rhs;
+    s->jac = u_jac;
+    s->energy = r.has_energy ? u_energy : NULL;
+    s->grad = r.has_energy ? u_grad : NULL;
+    s->singular = "the right-hand side is not finite there (a division by zero, sqrt or log of a negative number, "
+                  "or a singular mass matrix)";
+    s->rate_of = u->kind == CL_SYM_LAGRANGIAN ? u->rate_of : NULL;
+    s->separable = u->kind == CL_SYM_LAGRANGIAN && r.separable;
+    snprintf(u->not_sep, sizeof u->not_sep, "%s", r.not_separable);
+    s->not_separable = u->not_sep;
+    if (u->code.cached) {
+        snprintf(u->code_note, sizeof u->code_note, "code from the cache (%s.so), loaded in %.3f s", u->code.key,
+                 u->code.seconds);
+    } else {
+        snprintf(u->code_note, sizeof u->code_note, "code compiled by %s in %.3f s (cache key %s)", u->code.compiler,
+                 u->code.seconds, u->code.key);
+    }
+    s->code_note = u->code_note;
+    s->equations = u->equations;
+    s->ctx = u;
+    cl_sym_result_free(&r);
+    return CL_OK;
+}
+
+void cl_user_destroy(struct cl_system *sys)
+{
+    struct cl_user *u = (struct cl_user *)sys;
+    if (!u) {
+        return;
+    }
+    for (int i = 0; i < u->nexpr; i++) {
+        free(u->expr[i].nodes);
+    }
+    cl_compiled_close(&u->code);
+    free(u->equations);
+    free(u);
+}
