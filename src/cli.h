@@ -44,5 +44,6 @@ int cl_cli_dump(int argc, char **argv);       /* cli_tools.c */
 int cl_cli_info(int argc, char **argv);
 int cl_cli_plot(int argc, char **argv);
 int cl_cli_list(int argc, char **argv);
+int cl_cli_show(int argc, char **argv);
 
 #endif /* CL_CLI_H */

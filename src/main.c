@@ -1,4 +1,4 @@
-/* main.c - the command line: dispatches run, precision, dump, info, plot, list to their
+/* main.c - the command line: dispatches run, precision, dump, info, plot, list, show to their
  * cli_*.c files, which are the only code that prints messages and chooses exit codes (0 success,
  * 1 the run failed, 2 bad usage or bad scene). */
 #include "cli.h"
@@ -16,7 +16,8 @@ static void help_main(void)
            "  info OUT.h5 [--attr NAME]           datasets, columns, units, provenance\n"
            "  plot OUT.h5 [-o DIR]                render the figures that fit the file (PNG)\n"
            "  precision SCENE [--methods ...] [--tols ...]   work-precision study: error against cost\n"
-           "  list                                systems, effects, methods, outputs\n\n"
+           "  list                                systems, effects, methods, outputs\n"
+           "  show SCENE [--set GROUP.KEY=VALUE]  the system of a scene: state, values, derived equations\n\n"
            "options: --help (also after a command), --version\n"
            "exit codes: 0 success, 1 the run failed (solver, I/O), 2 bad usage or bad scene\n"
            "Scenes are INI files; see `chaoslab run --help` for every key and data/scenes/ for examples.\n");
@@ -56,8 +57,11 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "list") == 0) {
         return cl_cli_list(argc - 2, argv + 2);
     }
+    if (strcmp(cmd, "show") == 0) {
+        return cl_cli_show(argc - 2, argv + 2);
+    }
     char msg[256];
-    snprintf(msg, sizeof msg, "unknown command '%s' (expected run, precision, dump, info, plot or list)", cmd);
+    snprintf(msg, sizeof msg, "unknown command '%s' (expected run, precision, dump, info, plot, list or show)", cmd);
     return cl_cli_usage(NULL, msg);
 }
 

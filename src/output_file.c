@@ -4,6 +4,7 @@
  * complete = 0; and the provenance every file carries (scene text, resolved configuration,
  * code and library versions, time of creation). Used by `run` (run.c) and `precision`. */
 #include "run.h"
+#include "symbolic.h"
 
 #include <errno.h>
 #include <gsl/gsl_version.h>
@@ -38,11 +39,11 @@ const char *cl_version(void)
 
 const char *cl_versions_libs(void)
 {
-    static char buf[320];
+    static char buf[400];
     unsigned maj = 0, min = 0, rel = 0;
     H5get_libversion(&maj, &min, &rel);
-    snprintf(buf, sizeof buf, "SUNDIALS %s (%s), GSL %s, HDF5 %u.%u.%u", SUNDIALS_VERSION,
-             CL_SUNDIALS_BUILD, GSL_VERSION, maj, min, rel);
+    snprintf(buf, sizeof buf, "SUNDIALS %s (%s), GSL %s, HDF5 %u.%u.%u, GiNaC %s", SUNDIALS_VERSION,
+             CL_SUNDIALS_BUILD, GSL_VERSION, maj, min, rel, cl_sym_version());
     return buf;
 }
 
@@ -139,6 +140,10 @@ enum cl_status cl_output_provenance(struct cl_output *o, const struct cl_scene *
         if (cl_h5_attr_string(o->h, "/", strs[i].name, strs[i].value, e) != CL_OK) {
             return e->code;
         }
+    }
+    if (sc->sys->equations && (cl_h5_attr_string(o->h, "/", "system_equations", sc->sys->equations, e) != CL_OK ||
+                               cl_h5_attr_string(o->h, "/", "system_code", sc->sys->code_note, e) != CL_OK)) {
+        return e->code;
     }
     return CL_OK;
 }

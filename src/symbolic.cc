@@ -292,11 +292,17 @@ std::string unused(const char *names)
     return std::string("    ") + names + "\n";
 }
 
+/* For people, as GiNaC prints: e, or its normal form (over a common denominator) when shorter. */
 std::string readable(const ex &e)
 {
-    std::ostringstream os;
-    os << e;
-    return os.str();
+    std::ostringstream raw, nor;
+    raw << e;
+    try {
+        nor << e.normal();
+    } catch (const std::exception &) {
+        return raw.str();
+    }
+    return nor.str().size() < raw.str().size() ? nor.str() : raw.str();
 }
 
 bool depends_on_any(const ex &e, const std::vector<ex> &syms)
@@ -495,6 +501,10 @@ struct derivation {
             }
             T += build(m.m, st) * v2 / 2;
         }
+        if (s.nmass) { /* positions in sines and cosines: sin^2 = 1 - cos^2 collapses |r'|^2 (x = l sin q,
+                          y = -l cos q gives l^2 q_dot^2, not l^2 (sin^2 + cos^2) q_dot^2) */
+            T = T.expand().subs(pow(sin(wild(0)), 2) == 1 - pow(cos(wild(0)), 2), subs_options::algebraic).expand();
+        }
         return T - build(s.V, st);
     }
 
@@ -692,6 +702,13 @@ extern "C" int cl_sym_derive(const struct cl_sym_system *s, struct cl_sym_result
         std::snprintf(why, len, "cannot derive the equations: %s", x.what());
     }
     return -1;
+}
+
+extern "C" const char *cl_sym_version(void)
+{
+    static char v[32];
+    std::snprintf(v, sizeof v, "%d.%d.%d", GINACLIB_MAJOR_VERSION, GINACLIB_MINOR_VERSION, GINACLIB_MICRO_VERSION);
+    return v;
 }
 
 extern "C" void cl_sym_result_free(struct cl_sym_result *r)

@@ -98,6 +98,8 @@ struct cl_sym_result {
  * r->part saying where (CL_SYM_PART_NONE: an internal failure). */
 int cl_sym_derive(const struct cl_sym_system *s, struct cl_sym_result *r, char *why, size_t len);
 void cl_sym_result_free(struct cl_sym_result *r);
+/* The GiNaC version ("1.8.6"). */
+const char *cl_sym_version(void);
 
 #ifdef __cplusplus
 }
