@@ -209,7 +209,7 @@ int cl_system_nparams(const struct cl_system *sys);
 /* One "key = value" of a scene, as read (before the key table is applied). */
 struct cl_scene_entry {
     char key[128];        /* group.key */
-    char value[256];      /* trimmed value text */
+    char value[2048];     /* trimmed value text (continuation lines joined with a space) */
     int line;             /* line in the scene file; 0 for --set */
     int used;             /* nonzero once a key (or a factory) has taken the entry */
 };

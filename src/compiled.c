@@ -101,7 +101,7 @@ static int private_dir(const char *dir, char *why, size_t len)
         return -1;
     }
     if ((st.st_mode & 077) && chmod(dir, 0700) != 0) {
-        snprintf(why, len, "cannot make the cache directory %s private: %s", dir, strerror(errno));
+        snprintf(why, len, "cannot make the cache directory %.600s private: %s", dir, strerror(errno));
         return -1;
     }
     return 0;
@@ -202,7 +202,7 @@ static void read_log(const char *path, char *out, size_t len)
 static int build(const char *dir, const char *cc, const char *key, const char *text, size_t n, const char *c_path,
                  const char *so_path, char *why, size_t wl)
 {
-    char tc[PATH_MAX], tso[PATH_MAX], tlog[PATH_MAX], def[128], tmpenv[PATH_MAX + 8];
+    char tc[PATH_MAX + 32], tso[PATH_MAX + 32], tlog[PATH_MAX + 32], def[128], tmpenv[PATH_MAX + 8];
     snprintf(tc, sizeof tc, "%s/build-XXXXXX.c", dir);
     int fd = mkstemps(tc, 2);
     if (fd < 0) {

@@ -147,6 +147,7 @@ struct reader {
     int line;             /* line number of the line last handed to inih */
     char msg[1024];       /* first error */
     int err_line;
+    int indented;         /* the line last handed to inih starts with a space or tab */
 };
 
 static const char *where(const struct cl_scene *sc, int line, char *buf, size_t len)
@@ -174,6 +175,7 @@ static char *stream_reader(char *str, int num, void *stream)
     }
     memcpy(str, r->pos, len);
     str[len] = '\0';
+    r->indented = str[0] == ' ' || str[0] == '\t';
     r->pos += len;
     r->line++;
     return str;
@@ -237,6 +239,25 @@ static int collect_handler(void *user, const char *section, const char *name, co
         snprintf(key, sizeof key, "%s.%s", section, name);
     } else {
         snprintf(key, sizeof key, "%s", name);
+    }
+    if (r->indented && r->n > 0 && strcmp(r->ent[r->n - 1].key, key) == 0) {
+        /* an indented line continues the value above it (long expressions) */
+        struct cl_scene_entry *en = &r->ent[r->n - 1];
+        size_t have = strlen(en->value), cut = 0;
+        while (value[cut] && !((value[cut] == '#' || value[cut] == ';') && (cut == 0 || value[cut - 1] == ' ' ||
+                                                                            value[cut - 1] == '\t'))) {
+            cut++; /* inih leaves the inline comment of a continuation line */
+        }
+        if (have + 1 + cut >= MAX_VALUE) {
+            char wb[640];
+            snprintf(r->msg, sizeof r->msg, "%s: %s: value too long (expected at most %d characters)",
+                     where(r->sc, r->line, wb, sizeof wb), key, MAX_VALUE - 1);
+            r->err_line = r->line;
+            return 0;
+        }
+        snprintf(en->value + have, MAX_VALUE - have, " %.*s", (int)cut, value);
+        trim(en->value);
+        return 1;
     }
     if (!add_entry(r, key, value, r->line)) {
         r->err_line = r->line;
@@ -1242,7 +1263,7 @@ static enum cl_status collect_entries(struct reader *r, const char *path, const 
                                       struct cl_error *e)
 {
     ini_inline_comment_prefixes = ";#";
-    ini_allow_multiline = false;
+    ini_allow_multiline = true; /* an indented line continues the value above it */
     r->pos = r->sc->text;
     int rc = ini_parse_stream(stream_reader, r, collect_handler, r);
     if (r->msg[0]) {
@@ -1343,7 +1364,7 @@ static int apply_sweep(struct cl_scene *sc, const struct keyref *ref, const stru
     set_value(sc, ref, num, what, wl);
     sc->sweep_n = m;
     snprintf(sc->sweep_key, sizeof sc->sweep_key, "%.95s", en->key); /* keys are shorter (cl_syskey.name) */
-    snprintf(sc->sweep_text, sizeof sc->sweep_text, "%s", en->value);
+    snprintf(sc->sweep_text, sizeof sc->sweep_text, "%.255s", en->value);
     return 0;
 }
 

@@ -236,7 +236,7 @@ enum cl_status cl_user_read_common(struct cl_user *u, struct cl_scene_entry *ent
                 snprintf(why, sizeof why, "more than %d effects", CL_MAX_EFFECTS);
                 return fail_at(u, &ent[i], e, why);
             }
-            snprintf(u->ename[u->neff++], CL_USER_NAME, "%s", name);
+            snprintf(u->ename[u->neff++], CL_USER_NAME, "%.63s", name);
         }
     }
     /* effects.*: switches of declared effects, or effect parameters */
@@ -301,7 +301,7 @@ enum cl_status cl_user_read_common(struct cl_user *u, struct cl_scene_entry *ent
                 for (int j = 0; j < u->dim && m < sizeof list; j++) {
                     m += (size_t)snprintf(list + m, sizeof list - m, "%s%s", j ? ", " : "", u->state[j]);
                 }
-                snprintf(why, sizeof why, "'%s' is not a state variable (the state is %s)%s", rest, list,
+                snprintf(why, sizeof why, "'%.100s' is not a state variable (the state is %.200s)%s", rest, list,
                          u->kind == CL_SYM_ODE ? "; every state variable needs its equation in [equations]" : "");
                 return fail_at(u, &ent[i], e, why);
             }
