@@ -50,7 +50,7 @@ t0 = num(cfg(file, "time.start")); t1 = num(cfg(file, "time.end"))
 members = int(num(attr(file, "members")))
 sweep = attr(file, "sweep_values")
 sname = word(surface, 1)
-rname = words(surface) == 3 ? "|" . greek(sname) . "|" : "|surface(x)|"
+rname = words(surface) == 3 ? "|" . greek(sname) . (word(surface, 3) eq "0" ? "" : " - " . word(surface, 3)) . "|" : "|surface(x)|"
 dword = dir eq "both" ? "every crossing" : dir eq "up" ? "upward crossings" : "downward crossings"
 if (!exists("title")) {
     title = sprintf("%sBifurcation diagram: %s at %s of %s", exists("fig") ? fig . ": " : "", \
@@ -68,8 +68,8 @@ set output out
 set grid
 unset key
 set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}", title, sub1, sub2) offset 0, -0.3
-set xlabel sprintf("%s (%s)", keyname(key), unitof(file, "/bifurcation", key))
-set ylabel sprintf("%s (%s)", greek(y), unitof(file, "/bifurcation", y))
+set xlabel ulab(keyname(key), unitof(file, "/bifurcation", key))
+set ylabel ulab(greek(y), unitof(file, "/bifurcation", y))
 set autoscale xfix
 set offsets graph 0.02, graph 0.02, graph 0.03, graph 0.03
 plot dsrc(file, "/bifurcation") using 1:cy with points pt 7 ps ps lc rgb "#1f77b4"

@@ -34,7 +34,10 @@ fmtms(x) = x >= 100 ? sprintf("%.0f ms", x) : x >= 10 ? sprintf("%.1f ms", x) : 
 # `chaoslab info` prints a dataset's units as "    units:   U1 U2 ...", one word per column, a
 # space inside a unit written as "·" (the unit "N m s/rad" is the word "N·m·s/rad"). unspace(w)
 # gives the unit back; unitn(u, c) is the unit of column c (1 = the first) of such a line u.
-unspace(w) = (_p = strstrt(w, "·")) ? w[1:_p - 1] . " " . unspace(w[_p + strlen("·"):]) : w
+# An element printed as "-" is an empty unit (unknown: systems written in a scene without [units]).
+unspace(w) = w eq "-" ? "" : (_p = strstrt(w, "·")) ? w[1:_p - 1] . " " . unspace(w[_p + strlen("·"):]) : w
+# an axis label "NAME (UNIT)", or NAME alone when the unit is unknown
+ulab(n, u) = u eq "" ? n : sprintf("%s (%s)", n, u)
 unitn(u, c) = c > 0 ? unspace(word(u, c + 1)) : ""
 # the units line of dataset d
 dunits(f, d) = system(q(cl) . " info " . q(f) . " 2>/dev/null | awk -v d=" . q(d) . \

@@ -135,7 +135,7 @@ set encoding utf8
 set output out
 set grid
 set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}\n{/*0.9 %s}", title, sub1, sub2, sub3) offset 0, -0.3
-set xlabel sprintf("%s (%s)", keyname(key), unitof(F[1], "/lyapunov", key))
+set xlabel ulab(keyname(key), unitof(F[1], "/lyapunov", key))
 set ylabel sprintf("λ_1 (%s)", unitof(F[1], "/lyapunov", "lambda_1"))
 set key top left box opaque spacing 1.2 title "λ_1 ± error ({/:Italic error bar: see below})"
 set bmargin 7

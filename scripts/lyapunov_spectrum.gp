@@ -106,7 +106,7 @@ set lmargin 12; set rmargin 3
 set tmargin 6.5; set bmargin 3
 set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}\n{/*0.9 %s}", title, sub1, sub2, sub3) offset 0, -0.3
 set grid
-set xlabel sprintf("%s (%s)", keyname(key), xunit) offset 0, 0.5
+set xlabel ulab(keyname(key), xunit) offset 0, 0.5
 set ylabel sprintf("λ_i (%s)", lunit)
 set key top left Left reverse box opaque title "λ_i ± error" spacing 1.1
 set autoscale xfix
@@ -130,7 +130,7 @@ if (four) {
     set logscale y
     set format y "10^{%T}"
     set ylabel sprintf("|λ| (%s)", lunit)
-    set xlabel sprintf("%s (%s)", keyname(key), xunit) offset 0, 0.3
+    set xlabel ulab(keyname(key), xunit) offset 0, 0.3
     unset xzeroaxis
     set key inside center center horizontal maxrows 3 box opaque title "checks (log scale; exact zeros not drawn)" font "sans,10" spacing 1.1
     set label 1 sprintf("max |Σλ_i| = %s %s%s", sci(maxsum), lunit, \

@@ -63,7 +63,7 @@ if (!exists("title")) {
 }
 lname(c) = (_n = word(h, c + 1), _n eq "gamma" ? "γ" : _n eq "theta" ? "θ" : _n eq "gamma_dot" ? "dγ/dt" : \
             _n eq "theta_dot" ? "dθ/dt" : esc(_n))
-alabel(c) = sprintf("%s (%s)", lname(c), unitn(u, c))
+alabel(c) = ulab(lname(c), unitn(u, c))
 t0 = exists("tmin") ? tmin : -1e300
 
 set terminal pngcairo enhanced size 900, 600 font "sans,11"

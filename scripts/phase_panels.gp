@@ -90,7 +90,7 @@ transient = cfg(file, "time.transient")
 tfrom = exists("tmin") ? sprintf("t = %g … %g s", tmin, t1) : \
         (transient ne "" && transient ne "0") ? sprintf("t = %g … %g s, first %s dropped", t0, t1, transient) : sprintf("t = %g … %g s", t0, t1)
 zoom = exists("xmin") || exists("xmax") || exists("ymin") || exists("ymax")
-lab(n) = sprintf("%s (%s)", greek(n), unitof(file, "/trajectory", n))
+lab(n) = ulab(greek(n), unitof(file, "/trajectory", n))
 vstr(v) = sprintf("%g", real(v))
 # the zoom window, for the title: "γ ∈ [a, b], dγ/dt ∈ [c, d]"
 rng(a, b) = sprintf("[%s, %s]", a, b)

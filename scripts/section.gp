@@ -81,7 +81,7 @@ if (!exists("title")) {
 sub1 = sprintf("%d %s in t = %g … %g s%s; %s, %s", npts, strobe ? "records" : "crossings", t0, t1, \
                (transient ne "" && transient ne "0") ? " (after a transient of " . transient . \
                (strstrt(transient, "%") ? ")" : " s)") : "", esc(mname(file)), tol(file))
-rname = words(surface) == 3 ? "|" . greek(sname) . "|" : "|surface(x)|"
+rname = words(surface) == 3 ? "|" . greek(sname) . (word(surface, 3) eq "0" ? "" : " - " . word(surface, 3)) . "|" : "|surface(x)|"
 sub2 = strobe ? sprintf("every point an exact stop of the integration; %s", eacc(file)) : \
        sprintf("every point on the surface: max %s %s (root finding + Hénon step); %s at the crossings", \
                rname, res == 0 ? "= 0 exactly" : "= " . sci(res), eacc(file))
@@ -93,8 +93,8 @@ set output out
 set grid
 unset key
 set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}", title, sub1, sub2) offset 0, -0.3
-set xlabel sprintf("%s%s (%s)", greek(x), wrapx ? " mod 2π" : "", unitof(file, "/section", x))
-set ylabel sprintf("%s (%s)", greek(y), unitof(file, "/section", y))
+set xlabel ulab(greek(x) . (wrapx ? " mod 2π" : ""), unitof(file, "/section", x))
+set ylabel ulab(greek(y), unitof(file, "/section", y))
 set offsets graph 0.03, graph 0.03, graph 0.03, graph 0.03
 if (swept) {
     set palette rgbformulae 33, 13, 10

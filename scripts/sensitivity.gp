@@ -97,7 +97,7 @@ if (traj) {
     set tmargin at screen 0.88
     set bmargin at screen 0.52
     set format x ""
-    set ylabel sprintf("%s (%s)", greek(y), unitof(file, "/trajectory", y))
+    set ylabel ulab(greek(y), unitof(file, "/trajectory", y))
     set key top left horizontal box opaque samplen 2
     plot for [i = 1:nt] $T index (i - 1) using ct:cy with lines lw 1.3 lt i \
          title sprintf("%s = %s %s", keyname(key), vstr(MV[i]), kunit)

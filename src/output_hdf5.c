@@ -6,7 +6,7 @@
  * 64 KiB (docs/sections.md, "Memory").
  *
  * The readers print a string array on one line, its elements separated by one space and a space
- * inside an element printed as U+00B7 '·' ("N m s/rad" -> "N·m·s/rad"), so that splitting the
+ * inside an element printed as U+00B7 '·' ("N m s/rad" -> "N·m·s/rad") and an empty one as "-", so that splitting the
  * line at blanks gives the elements back (scripts/lib.gp). They read fixed-length and scalar
  * strings too (files of earlier versions). */
 #include "chaoslab.h"
@@ -354,7 +354,7 @@ static char *strings_line(char *const *v, int n, int scalar)
     static const char dot[] = "\xc2\xb7";
     size_t len = 1;
     for (int i = 0; i < n; i++) {
-        len += 1 + strlen(v[i]) * (sizeof dot - 1);
+        len += 2 + strlen(v[i]) * (sizeof dot - 1);
     }
     char *line = malloc(len), *p = line;
     if (!line) {
@@ -363,6 +363,9 @@ static char *strings_line(char *const *v, int n, int scalar)
     for (int i = 0; i < n; i++) {
         if (i) {
             *p++ = ' ';
+        }
+        if (!scalar && !v[i][0]) {
+            *p++ = '-'; /* an empty element (an unknown unit) stays one word */
         }
         for (const char *c = v[i]; *c; c++) {
             if (*c == ' ' && !scalar) {

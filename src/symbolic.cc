@@ -19,7 +19,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -97,34 +99,269 @@ bool present(const cl_sym_expr &x)
     return x.root >= 0;
 }
 
-/* ---- C printing with common subexpressions ---- */
+/* ---- C printing with common subexpressions, in a canonical form ----
+ *
+ * GiNaC orders the operands of sums and products by hashes seeded from addresses, which differ
+ * from process to process, and normalises (a - b)^2 to (b - a)^2 by whichever term comes first.
+ * Printed as GiNaC holds it, the same scene would give another C text (another cache entry) and
+ * other roundings in every run. So the expressions are first rewritten into a canonical form of
+ * their own (struct cnode), which depends on the mathematics alone: a sum is c times a sum whose
+ * first term (in the order of the terms' canonical texts) has coefficient 1; a product is c
+ * times its non-numeric factors, each with its exponent, in canonical order; an integer power
+ * takes the coefficient of its base out. Equal subexpressions have equal keys; a key met twice
+ * is computed once (a temporary), and every function call once. */
 
-struct emitter {
+struct cnode;
+using cref = std::shared_ptr<cnode>;
+
+/* c * n: n == nullptr is the number c itself. */
+struct cval {
+    numeric c;
+    cref n;
+};
+
+struct cnode {
+    enum kind { SYM, ADD, MUL, POW, FUN } k;
+    std::string key;                             /* canonical text */
+    std::string name;                            /* SYM: its C spelling; FUN: the function */
+    std::vector<std::pair<numeric, cref>> terms; /* ADD: coefficient, term; the first coefficient 1 */
+    numeric constant;                            /* ADD: its number term */
+    std::vector<std::pair<cref, numeric>> fac;   /* MUL: factor, integer or rational exponent */
+    cval base;                                   /* POW (symbolic exponent), FUN (argument) */
+    cval expo;                                   /* POW: the exponent */
+};
+
+std::string numkey(const numeric &v)
+{
+    std::ostringstream os;
+    os << v;
+    return os.str();
+}
+
+struct canonizer {
     const symtab &st;
-    std::map<ex, int, ex_is_less> count;
-    std::map<ex, std::string, ex_is_less> temp;
-    std::ostringstream body;
-    int ntemp = 0;
-    explicit emitter(const symtab &s) : st(s) {}
+    std::map<std::string, cref> pool; /* one node per key */
+    explicit canonizer(const symtab &s) : st(s) {}
 
-    static bool leaf(const ex &e) { return is_a<symbol>(e) || is_a<numeric>(e) || is_a<constant>(e); }
-
-    void tally(const ex &e)
+    cref intern(cnode &&n)
     {
-        if (leaf(e)) {
-            return;
+        auto it = pool.find(n.key);
+        if (it != pool.end()) {
+            return it->second;
         }
-        if (count[e]++ > 0) {
-            return; /* its parts are counted once, where it is computed */
-        }
-        for (size_t i = 0; i < e.nops(); i++) {
-            tally(e.op(i));
-        }
+        auto p = std::make_shared<cnode>(std::move(n));
+        pool[p->key] = p;
+        return p;
     }
 
-    static std::string number(double d)
+    cref sym(const std::string &cname)
+    {
+        cnode n;
+        n.k = cnode::SYM;
+        n.name = cname;
+        n.key = cname;
+        return intern(std::move(n));
+    }
+
+    static std::string vkey(const cval &v)
+    {
+        return v.n ? (v.c == 1 ? v.n->key : numkey(v.c) + "*" + v.n->key) : "#" + numkey(v.c);
+    }
+
+    /* A product of factors with exponents (merged by key), times c. */
+    cval product(numeric c, std::vector<std::pair<cref, numeric>> fs)
+    {
+        std::map<std::string, std::pair<cref, numeric>> m;
+        for (auto &f : fs) {
+            if (f.first->k == cnode::MUL) { /* flatten */
+                for (auto &g : f.first->fac) {
+                    auto &slot = m[g.first->key];
+                    slot.first = g.first;
+                    slot.second += g.second * f.second;
+                }
+                continue;
+            }
+            auto &slot = m[f.first->key];
+            slot.first = f.first;
+            slot.second += f.second;
+        }
+        cnode n;
+        n.k = cnode::MUL;
+        for (auto &kv : m) {
+            if (!kv.second.second.is_zero()) {
+                n.fac.push_back(kv.second);
+            }
+        }
+        if (n.fac.empty()) {
+            return {c, nullptr};
+        }
+        if (n.fac.size() == 1 && n.fac[0].second == 1) {
+            return {c, n.fac[0].first};
+        }
+        n.key = "*(";
+        for (auto &f : n.fac) {
+            n.key += f.first->key + "^" + numkey(f.second) + ",";
+        }
+        n.key += ")";
+        return {c, intern(std::move(n))};
+    }
+
+    cval sum(const std::vector<cval> &ts)
+    {
+        std::map<std::string, std::pair<numeric, cref>> m;
+        numeric constant = 0;
+        for (auto &t : ts) {
+            if (!t.n) {
+                constant += t.c;
+                continue;
+            }
+            if (t.n->k == cnode::ADD) { /* flatten c * (sum) */
+                constant += t.c * t.n->constant;
+                for (auto &u : t.n->terms) {
+                    auto &slot = m[u.second->key];
+                    slot.first += t.c * u.first;
+                    slot.second = u.second;
+                }
+                continue;
+            }
+            auto &slot = m[t.n->key];
+            slot.first += t.c;
+            slot.second = t.n;
+        }
+        std::vector<std::pair<numeric, cref>> terms;
+        for (auto &kv : m) {
+            if (!kv.second.first.is_zero()) {
+                terms.push_back(kv.second);
+            }
+        }
+        if (terms.empty()) {
+            return {constant, nullptr};
+        }
+        if (terms.size() == 1 && constant.is_zero()) {
+            return {terms[0].first, terms[0].second};
+        }
+        numeric lead = terms[0].first; /* map order: the smallest key first */
+        cnode n;
+        n.k = cnode::ADD;
+        n.constant = constant / lead;
+        n.key = "+(";
+        for (auto &t : terms) {
+            n.terms.push_back({t.first / lead, t.second});
+            n.key += numkey(t.first / lead) + "*" + t.second->key + ",";
+        }
+        n.key += numkey(n.constant) + ")";
+        return {lead, intern(std::move(n))};
+    }
+
+    /* The node of c * n with c inside (n a sum: its coefficients times c), or nullptr. */
+    cref scaled(const cval &v)
+    {
+        if (v.c == 1) {
+            return v.n;
+        }
+        if (v.n->k != cnode::ADD) {
+            return nullptr;
+        }
+        cnode n;
+        n.k = cnode::ADD;
+        n.constant = v.n->constant * v.c;
+        n.key = "+(";
+        for (auto &t : v.n->terms) {
+            n.terms.push_back({t.first * v.c, t.second});
+            n.key += numkey(t.first * v.c) + "*" + t.second->key + ",";
+        }
+        n.key += numkey(n.constant) + ")";
+        return intern(std::move(n));
+    }
+
+    cval of(const ex &e)
+    {
+        if (is_a<numeric>(e)) {
+            numeric v = ex_to<numeric>(e);
+            if (!v.is_real()) {
+                throw failure{CL_SYM_PART_MODEL, 0, "the equations are complex-valued"};
+            }
+            return {v, nullptr};
+        }
+        if (is_a<constant>(e)) {
+            return {ex_to<numeric>(e.evalf()), nullptr};
+        }
+        if (is_a<symbol>(e)) {
+            auto it = st.c.find(e);
+            if (it == st.c.end()) {
+                throw failure{CL_SYM_PART_NONE, 0, "internal: a symbol without a C name"};
+            }
+            return {1, sym(it->second)};
+        }
+        if (is_a<add>(e)) {
+            std::vector<cval> ts;
+            for (size_t i = 0; i < e.nops(); i++) {
+                ts.push_back(of(e.op(i)));
+            }
+            return sum(ts);
+        }
+        if (is_a<mul>(e)) {
+            numeric c = 1;
+            std::vector<std::pair<cref, numeric>> fs;
+            for (size_t i = 0; i < e.nops(); i++) {
+                cval f = of(e.op(i));
+                c *= f.c;
+                if (f.n) {
+                    fs.push_back({f.n, 1});
+                }
+            }
+            return product(c, fs);
+        }
+        if (is_a<power>(e)) {
+            cval b = of(e.op(0)), x = of(e.op(1));
+            if (!x.n && b.n && x.c.is_rational()) {
+                if (x.c.is_integer()) { /* (c b)^k = c^k b^k */
+                    return product(b.c.power(x.c), {{b.n, x.c}});
+                }
+                cref sb = scaled(b); /* a fractional power of a definite base: no sign to normalise */
+                if (sb) {
+                    return product(1, {{sb, x.c}});
+                }
+            }
+            if (!x.n && !b.n) {
+                return {ex_to<numeric>(pow(b.c, x.c).evalf()), nullptr};
+            }
+            cnode n;
+            n.k = cnode::POW;
+            n.base = b;
+            n.expo = x;
+            n.key = "^(" + vkey(b) + "," + vkey(x) + ")";
+            return {1, intern(std::move(n))};
+        }
+        if (is_a<function>(e)) {
+            std::string fn = ex_to<function>(e).get_name(), c;
+            if (fn == "sin" || fn == "cos" || fn == "tan" || fn == "exp" || fn == "log") c = fn;
+            else if (fn == "abs") c = "fabs";
+            else throw failure{CL_SYM_PART_MODEL, 0, "the equations need the function " + fn +
+                                                   ", which chaoslab cannot print as C"};
+            cnode n;
+            n.k = cnode::FUN;
+            n.name = c;
+            n.base = of(e.op(0));
+            n.key = c + "(" + vkey(n.base) + ")";
+            return {1, intern(std::move(n))};
+        }
+        std::ostringstream os;
+        os << e;
+        throw failure{CL_SYM_PART_MODEL, 0, "cannot print '" + os.str() + "' as C"};
+    }
+};
+
+struct emitter {
+    std::map<std::string, int> count;
+    std::map<std::string, std::string> temp;
+    std::ostringstream body;
+    int ntemp = 0;
+
+    static std::string number(const numeric &v)
     {
         char buf[48];
+        double d = v.to_double();
         std::snprintf(buf, sizeof buf, "%.17g", d);
         std::string s(buf);
         if (s.find_first_of(".eni") == std::string::npos) {
@@ -133,128 +370,126 @@ struct emitter {
         return d < 0 ? "(" + s + ")" : s;
     }
 
-    /* The C of e as an operand: a temporary, a leaf, or a parenthesised expression. */
-    std::string operand(const ex &e)
+    void tally(const cref &n)
     {
-        std::string s = emit(e);
-        return s;
-    }
-
-    /* e as a named value (a temporary unless it is a leaf): for a base used several times. */
-    std::string named(const ex &e)
-    {
-        std::string s = emit(e);
-        if (leaf(e) || temp.count(e)) {
-            return s;
+        if (!n || n->k == cnode::SYM) {
+            return;
         }
-        return declare(e, s);
+        if (count[n->key]++ > 0) {
+            return; /* its parts are counted once, where it is computed */
+        }
+        if (n->k == cnode::ADD) {
+            for (auto &t : n->terms) tally(t.second);
+        } else if (n->k == cnode::MUL) {
+            for (auto &f : n->fac) tally(f.first);
+        } else {
+            tally(n->base.n);
+            tally(n->expo.n);
+        }
     }
 
-    std::string declare(const ex &e, const std::string &s)
+    std::string declare(const cref &n, const std::string &s)
     {
         std::string nm = "t" + std::to_string(ntemp++);
         body << "    const double " << nm << " = " << s << ";\n";
-        temp[e] = nm;
+        temp[n->key] = nm;
         return nm;
     }
 
-    std::string power_c(const ex &base, const ex &expo)
+    /* n as a named value (a temporary unless a symbol): for a base used several times. */
+    std::string named(const cref &n)
     {
-        if (is_a<numeric>(expo)) {
-            numeric k = ex_to<numeric>(expo);
-            if (k.is_integer() && abs(k) <= 8) {
-                long n = k.to_long();
-                long a = n < 0 ? -n : n;
-                std::string b = named(base), s;
-                if (a == 1) {
-                    s = b;
-                } else {
-                    std::string sq = "(" + b + " * " + b + ")"; /* x^a by squaring: a <= 8 */
-                    if (a == 2) s = sq;
-                    else if (a == 3) s = "(" + sq + " * " + b + ")";
-                    else if (a == 4) s = "(" + sq + " * " + sq + ")";
-                    else {
-                        std::string q4 = "(" + sq + " * " + sq + ")";
-                        s = a == 5 ? "(" + q4 + " * " + b + ")" : a == 6 ? "(" + q4 + " * " + sq + ")"
-                          : a == 7 ? "(" + q4 + " * " + sq + " * " + b + ")" : "(" + q4 + " * " + q4 + ")";
-                    }
-                }
-                return n < 0 ? "(1.0 / " + s + ")" : s;
-            }
-            if (k.is_rational() && k.denom() == 2 && abs(k.numer()) <= 7) {
-                long n = k.numer().to_long(), a = n < 0 ? -n : n;
-                std::string b = named(base), r = "sqrt(" + b + ")";
-                if (a > 1) {
-                    r = "(" + r + " * " + power_c(base, numeric((a - 1) / 2)) + ")";
-                }
-                return n < 0 ? "(1.0 / " + r + ")" : r;
-            }
+        std::string s = emit(n);
+        if (n->k == cnode::SYM || temp.count(n->key)) {
+            return s;
         }
-        return "pow(" + emit(base) + ", " + emit(expo) + ")";
+        return declare(n, s);
     }
 
-    std::string emit(const ex &e)
+    std::string val(const cval &v)
     {
-        if (is_a<symbol>(e)) {
-            auto it = st.c.find(e);
-            if (it == st.c.end()) {
-                throw failure{CL_SYM_PART_NONE, 0, "internal: a symbol without a C name"};
+        if (!v.n) {
+            return number(v.c);
+        }
+        std::string s = emit(v.n);
+        return v.c == 1 ? s : v.c == -1 ? "(-" + s + ")" : "(" + number(v.c) + " * " + s + ")";
+    }
+
+    /* b^k for a rational k: products for |k| <= 8, sqrt for halves, pow otherwise. */
+    std::string power_c(const cref &b, const numeric &k)
+    {
+        numeric a = abs(k);
+        std::string r;
+        if (k.is_integer() && a <= 8) {
+            long n = a.to_long();
+            std::string x = named(b), sq = "(" + x + " * " + x + ")";
+            r = n == 1 ? x : n == 2 ? sq : n == 3 ? "(" + sq + " * " + x + ")" : n == 4 ? "(" + sq + " * " + sq + ")"
+              : n == 5 ? "(" + sq + " * " + sq + " * " + x + ")" : n == 6 ? "(" + sq + " * " + sq + " * " + sq + ")"
+              : n == 7 ? "(" + sq + " * " + sq + " * " + sq + " * " + x + ")"
+                       : "(" + sq + " * " + sq + " * " + sq + " * " + sq + ")";
+        } else if (k.is_rational() && k.denom() == 2 && a <= 8) {
+            std::string x = named(b), sk = "sqrt:" + b->key;
+            auto hit = temp.find(sk);
+            if (hit != temp.end()) {
+                r = hit->second;
+            } else { /* every square root once */
+                r = "t" + std::to_string(ntemp++);
+                body << "    const double " << r << " = sqrt(" << x << ");\n";
+                temp[sk] = r;
             }
-            return it->second;
-        }
-        if (is_a<numeric>(e)) {
-            numeric v = ex_to<numeric>(e);
-            if (!v.is_real()) {
-                throw failure{CL_SYM_PART_MODEL, 0, "the equations are complex-valued"};
+            if (a > 1) {
+                r = "(" + r + " * " + power_c(b, (a - numeric(1, 2))) + ")";
             }
-            return number(v.to_double());
+        } else {
+            return "pow(" + emit(b) + ", " + number(k) + ")";
         }
-        if (is_a<constant>(e)) {
-            return number(ex_to<numeric>(e.evalf()).to_double());
+        return k.is_negative() ? "(1.0 / " + r + ")" : r;
+    }
+
+    std::string emit(const cref &n)
+    {
+        if (n->k == cnode::SYM) {
+            return n->name;
         }
-        auto hit = temp.find(e);
+        auto hit = temp.find(n->key);
         if (hit != temp.end()) {
             return hit->second;
         }
         std::string s;
-        if (is_a<add>(e)) {
+        switch (n->k) {
+        case cnode::ADD:
             s = "(";
-            for (size_t i = 0; i < e.nops(); i++) {
-                s += (i ? " + " : "") + emit(e.op(i));
+            for (size_t i = 0; i < n->terms.size(); i++) {
+                s += (i ? " + " : "") + val({n->terms[i].first, n->terms[i].second});
+            }
+            if (!n->constant.is_zero()) {
+                s += " + " + number(n->constant);
             }
             s += ")";
-        } else if (is_a<mul>(e)) {
+            break;
+        case cnode::MUL: {
             std::string num, den;
-            for (size_t i = 0; i < e.nops(); i++) {
-                const ex &f = e.op(i);
-                if (is_a<power>(f) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_negative()) {
-                    den += (den.empty() ? "" : " * ") + emit(pow(f.op(0), -f.op(1)));
+            for (auto &f : n->fac) {
+                if (f.second.is_negative()) {
+                    den += (den.empty() ? "" : " * ") + power_c(f.first, -f.second);
                 } else {
-                    num += (num.empty() ? "" : " * ") + emit(f);
+                    num += (num.empty() ? "" : " * ") + power_c(f.first, f.second);
                 }
             }
-            if (num.empty()) {
-                num = "1.0";
-            }
-            s = den.empty() ? "(" + num + ")" : "(" + num + " / (" + den + "))";
-        } else if (is_a<power>(e)) {
-            s = power_c(e.op(0), e.op(1));
-        } else if (is_a<function>(e)) {
-            std::string fn = ex_to<function>(e).get_name(), c;
-            if (fn == "sin" || fn == "cos" || fn == "tan" || fn == "exp" || fn == "log") c = fn;
-            else if (fn == "abs") c = "fabs";
-            else throw failure{CL_SYM_PART_MODEL, 0, "the equations need the function " + fn +
-                                                   ", which chaoslab cannot print as C"};
-            s = c + "(" + emit(e.op(0)) + ")";
-            return declare(e, s); /* every call once: sin and cos are the expensive part */
-        } else {
-            std::ostringstream os;
-            os << e;
-            throw failure{CL_SYM_PART_MODEL, 0, "cannot print '" + os.str() + "' as C"};
+            s = num.empty() ? "(1.0 / (" + den + "))" : den.empty() ? "(" + num + ")" : "(" + num + " / (" + den + "))";
+            break;
         }
-        auto c = count.find(e);
+        case cnode::POW:
+            s = "pow(" + val(n->base) + ", " + val(n->expo) + ")";
+            break;
+        case cnode::FUN:
+            return declare(n, n->name + "(" + val(n->base) + ")"); /* every call once */
+        default:
+            break;
+        }
+        auto c = count.find(n->key);
         if (c != count.end() && c->second > 1) {
-            return declare(e, s);
+            return declare(n, s);
         }
         return s;
     }
@@ -270,16 +505,20 @@ struct output {
 std::string function_c(const symtab &st, const std::string &sig, const std::vector<output> &outs, bool add,
                        const std::string &tail)
 {
-    emitter em(st);
+    canonizer cz(st);
+    emitter em;
+    std::vector<cval> vals;
     for (auto &o : outs) {
-        em.tally(o.value);
+        vals.push_back(cz.of(o.value));
+        em.tally(vals.back().n);
     }
     std::ostringstream lines;
-    for (auto &o : outs) {
+    for (size_t i = 0; i < outs.size(); i++) {
+        const output &o = outs[i];
         if (add && o.value.is_zero()) {
             continue;
         }
-        std::string v = em.emit(o.value);
+        std::string v = em.val(vals[i]);
         lines << "    " << o.lhs << (add ? " += " : " = ") << v << ";\n";
     }
     std::ostringstream f;

@@ -76,6 +76,12 @@ static void print_dictionary(void)
     word("[parameters]");
     word("[initial]");
     word("[effects]");
+    static const char *user[] = {"[lagrangian]", "coordinates = ", "L = ", "T = ", "V = ", "[mass.a]", "m = ",
+                                 "x = ", "y = ", "z = ", "[equations]", "[invariant]", "energy = ", "[effect.d]",
+                                 "R = ", "Q.", "_dot", "q", "q_dot", "effects.d = on", "\n    ", NULL};
+    for (int i = 0; user[i]; i++) {
+        word(user[i]);
+    }
     for (int s = 0; cl_system_factories[s]; s++) {
         const struct cl_system *sys = cl_system_factories[s]->builtin;
         word(cl_system_factories[s]->name);
@@ -116,6 +122,10 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
         print_dictionary();
         exit(0);
     }
+    /* Systems written in the scene are parsed and derived (GiNaC) but never compiled: no C
+     * compiler is found, so loading stops after the derivation with an error, and nothing is
+     * written to a cache. */
+    setenv("CHAOSLAB_CC", "/nonexistent/cc", 1);
     return 0;
 }
 
