@@ -202,7 +202,11 @@ struct cl_system {
     /* How its code was made, for the summary and the file: "compiled by ... in 0.15 s" or
      * "from the cache ..." (NULL for the built-in systems). */
     const char *code_note;
+    /* Unit of energy (and of the work W), or NULL for "J" (default). */
+    const char *energy_unit;
 };
+/* sys->energy_unit, or "J". */
+const char *cl_system_energy_unit(const struct cl_system *sys);
 
 int cl_system_nparams(const struct cl_system *sys);
 

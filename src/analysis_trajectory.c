@@ -30,15 +30,15 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
         cl_table_col(t, s->state_names[i], s->state_units[i]);
     }
     if (P->with_work) {
-        cl_table_col(t, "work", "J");
+        cl_table_col(t, "work", cl_system_energy_unit(s));
     }
     if (P->has_energy) {
-        cl_table_col(t, "energy", "J");
+        cl_table_col(t, "energy", cl_system_energy_unit(s));
         cl_table_col(t, P->e0_zero ? (cons ? "energy_abs_error" : "energy_abs_change")
                                    : (cons ? "energy_rel_error" : "energy_rel_change"),
-                     P->e0_zero ? "J" : "1");
+                     P->e0_zero ? cl_system_energy_unit(s) : "1");
         if (P->with_work) {
-            cl_table_col(t, "energy_balance_error", "J");
+            cl_table_col(t, "energy_balance_error", cl_system_energy_unit(s));
         }
     }
     P->need_samples = 1;

@@ -168,12 +168,14 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
             printf("  energy    max |E - E0|/|E0| = %.3e over the %s of all members (absolute where E0 = 0)%s\n",
                    r->max_rel_energy_error, over, what);
         } else {
-            printf("  energy    E0 = %.15g J, max |E - E0|%s = %.3e over the %s%s\n", r->e0,
+            const char *eu = cl_system_energy_unit(sc->sys);
+            printf("  energy    E0 = %.15g%s%s, max |E - E0|%s = %.3e over the %s%s\n", r->e0, *eu ? " " : "", eu,
                    r->e0 != 0 ? "/|E0|" : " (E0 = 0: absolute)", r->max_rel_energy_error, over, what);
         }
         if (sc->out_work) {
-            printf("  balance   max |E - E0 - W| = %.3e J over the %s: the energy error (W, the work of the effects, "
-                   "integrated)\n", r->max_balance_error, over);
+            printf("  balance   max |E - E0 - W| = %.3e%s%s over the %s: the energy error (W, the work of the effects, "
+                   "integrated)\n", r->max_balance_error, *cl_system_energy_unit(sc->sys) ? " " : "",
+                   cl_system_energy_unit(sc->sys), over);
         } else if (!sc->conservative) {
             printf("  balance   not measured (%s): no energy error where effects do work\n",
                    sc->lyap_k > 0 ? "the work W is not integrated with a Lyapunov analysis" : "output.work = off");

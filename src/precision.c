@@ -317,7 +317,7 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
     /* where effects do work every run integrated W: column 11 is the balance |E - E0 - W| [J] */
     if (!sc->conservative) {
         cols[11] = "max_energy_balance_error";
-        units[11] = "J";
+        units[11] = cl_system_energy_unit(sc->sys);
     }
     /* the methods as requested, each once in the order of the runs: what method_index indexes */
     const char *methods[CL_PRECISION_MAX];

@@ -26,6 +26,11 @@ void cl_system_builtin_destroy(struct cl_system *sys)
     free(sys);
 }
 
+const char *cl_system_energy_unit(const struct cl_system *sys)
+{
+    return sys->energy_unit ? sys->energy_unit : "J";
+}
+
 int cl_system_keys(const struct cl_system *sys, int (*fn)(const struct cl_syskey *k, void *user),
                    void *user)
 {

@@ -288,6 +288,37 @@ enum cl_status cl_user_read_common(struct cl_user *u, struct cl_scene_entry *ent
         }
         u->effect_expr_to[k] = u->nexpr;
     }
+    /* [units]: NAME = unit for a state variable or parameter (a coordinate's velocity gets unit/s) */
+    for (int i = 0; i < n; i++) {
+        if (!prefixed(ent[i].key, "units", &rest)) {
+            continue;
+        }
+        ent[i].used = 1;
+        char *dst = strcmp(rest, "energy") == 0 ? u->eunit : NULL;
+        for (int j = 0; j < u->dim; j++) {
+            dst = strcmp(u->state[j], rest) == 0 ? u->sunit[j] : dst;
+        }
+        for (int j = 0; j < u->np; j++) {
+            dst = strcmp(u->pname[j], rest) == 0 ? u->punit[j] : dst;
+        }
+        if (!dst) {
+            snprintf(why, sizeof why, "'%.100s' is neither a state variable, a parameter nor energy", rest);
+            return fail_at(u, &ent[i], e, why);
+        }
+        if (strlen(ent[i].value) >= sizeof u->sunit[0] || strpbrk(ent[i].value, "\"'\\")) {
+            return fail_at(u, &ent[i], e, "expected a unit of at most 39 characters without quotes, e.g. rad or m/s");
+        }
+        snprintf(dst, sizeof u->sunit[0], "%s", ent[i].value);
+    }
+    for (int j = 0; j < u->dim; j++) {
+        if (u->kind == CL_SYM_LAGRANGIAN && j % 2 == 1 && !u->sunit[j][0] && u->sunit[j - 1][0]) {
+            snprintf(u->sunit[j], sizeof u->sunit[j], "%.30s/s", u->sunit[j - 1]);
+        }
+        u->unit_ptr[j] = u->sunit[j];
+    }
+    for (int j = 0; j < u->np; j++) {
+        u->params[j].unit = u->punit[j];
+    }
     /* initial.* must name the state */
     for (int i = 0; i < n; i++) {
         if (prefixed(ent[i].key, "initial", &rest)) {
@@ -701,6 +732,7 @@ enum cl_status cl_user_finish(struct cl_user *u, struct cl_error *e)
     }
     s->code_note = u->code_note;
     s->equations = u->equations;
+    s->energy_unit = u->eunit;
     s->ctx = u;
     cl_sym_result_free(&r);
     return CL_OK;

@@ -82,6 +82,8 @@ struct cl_user {
     } eff[CL_MAX_EFFECTS];                  /* by declared effect */
     char *equations;                        /* readable derived equations (owned) */
     char doc[256], not_sep[200], code_note[600];
+    char sunit[CL_MAX_DIM][40], punit[CL_MAX_PARAMS][40]; /* [units] of the state and parameters */
+    char eunit[40];                         /* [units] energy = ... ("" unknown) */
 };
 
 /* A new instance of kind for the scene path; NULL (e filled) when out of memory. */

@@ -120,6 +120,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     (void)argv;
     if (getenv("CL_FUZZ_DICT")) {
         print_dictionary();
+        fflush(stdout); /* before LeakSanitizer's exit handler, which may end the process first */
         exit(0);
     }
     /* Systems written in the scene are parsed and derived (GiNaC) but never compiled: no C
