@@ -27,7 +27,23 @@ static void help_run(void)
            "  initial.gamma = range(0, pi, 0.01)      or      initial.gamma = [1, 1.0001]\n"
            "Members run in parallel on --threads N threads (default: all cores); the datasets do not\n"
            "depend on the thread count. Every dataset of a sweep starts with a column named after the\n"
-           "swept key.\n\n");
+           "swept key.\n\n"
+           "A system written in the scene (`chaoslab show SCENE` prints what chaoslab derives from it):\n"
+           "  system = lagrangian  [lagrangian] coordinates = q1, q2 (velocities q1_dot, q2_dot; the state is\n"
+           "                       q1, q1_dot, q2, q2_dot) and L = ..., or T = ... and V = ..., or point masses\n"
+           "                       [mass.NAME] m = ..., x = ..., y = ... (z = ... optional) in the coordinates\n"
+           "                       with V = ...; [initial] gives every coordinate (velocities default to 0)\n"
+           "  system = ode         [equations] NAME = its time derivative, one line per state variable, in\n"
+           "                       state order; [initial] gives each; optional [invariant] energy = ...\n"
+           "  both                 [parameters] NAME = value; [units] NAME = unit (state, parameters, energy);\n"
+           "                       effects [effect.NAME], on only with effects.NAME = on (then compiled in):\n"
+           "                       Lagrangian R = Rayleigh function, Q.COORD = generalized force, V = potential;\n"
+           "                       ODE STATE = term added to its derivative; their parameters are the other\n"
+           "                       keys of [effects]. An indented line continues the value above it.\n"
+           "  expressions          numbers, pi, e, + - * / ^, ( ), sqrt sin cos tan exp log abs, t, the state\n"
+           "                       and parameter names (identifiers, not C keywords or function names)\n"
+           "  code                 derived by GiNaC, compiled once by the C compiler (cc, or $CHAOSLAB_CC) into\n"
+           "                       $XDG_CACHE_HOME/chaoslab (default ~/.cache/chaoslab, mode 0700)\n\n");
     cl_scene_print_keys(stdout);
 }
 
