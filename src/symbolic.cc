@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <sstream>
@@ -97,164 +98,435 @@ bool present(const cl_sym_expr &x)
     return x.root >= 0;
 }
 
-/* ---- C printing with common subexpressions ---- */
+/* ---- C printing with common subexpressions ----
+ *
+ * GiNaC keeps the terms of a sum and the factors of a product in the order of hash values that
+ * mix in addresses of its type information, which change with the process's address layout; its
+ * choices of sign follow that order (it may keep (a - b)^2 or (b - a)^2, and so a - b or b - a
+ * in the derivatives). Printed as GiNaC holds them, the same scene gave another C text on every
+ * run (another cache key: a compile on every run) and other rounding (sums added in another
+ * order). So the expressions are first rewritten into a form of their own that depends on the
+ * mathematics alone: each node is identified by a hash of its structure (symbols by their C
+ * names, numbers by their exact value, sums and products as sets of their operands); equal
+ * terms of a sum and equal bases of a product are merged; a sum is kept with the sign that
+ * makes its first term (in hash order) positive, the sign going to the coefficient outside;
+ * x^(n/2) is a power of the node sqrt(x). C is printed from that form, operands in hash order. */
 
-struct emitter {
+struct cnode {
+    enum kind_t { NUM, SYM, ADD, MUL, SQRT, POW, FUN } kind;
+    std::string text;                           /* NUM, SYM: the C text; FUN: the C function */
+    numeric k;                                  /* ADD: the constant term; MUL: a numeric factor */
+    std::vector<std::pair<int, numeric>> part;  /* ADD: (term, coefficient); MUL: (base, exponent) */
+    std::vector<int> arg;                       /* SQRT, FUN: {x}; POW: {base, exponent} */
+    unsigned long long h = 0;
+};
+
+/* value = c * node (node -1: the number c alone) */
+struct scaled_ref {
+    numeric c;
+    int id;
+};
+
+std::string c_number(double d)
+{
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%.17g", d);
+    std::string s(buf);
+    if (s.find_first_of(".eni") == std::string::npos) {
+        s += ".0";
+    }
+    return d < 0 ? "(" + s + ")" : s;
+}
+
+std::string exact_text(const numeric &v)
+{
+    std::ostringstream os;
+    os << v;
+    return os.str();
+}
+
+unsigned long long text_hash(const std::string &s)
+{
+    unsigned long long h = 1469598103934665603ULL; /* FNV-1a */
+    for (unsigned char c : s) {
+        h = (h ^ c) * 1099511628211ULL;
+    }
+    return h;
+}
+
+unsigned long long mix(unsigned long long h, unsigned long long v)
+{
+    h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    return h * 0xff51afd7ed558ccdULL;
+}
+
+struct canon {
     const symtab &st;
-    std::map<ex, int, ex_is_less> count;
-    std::map<ex, std::string, ex_is_less> temp;
-    std::ostringstream body;
-    int ntemp = 0;
-    explicit emitter(const symtab &s) : st(s) {}
+    std::vector<cnode> nodes;
+    std::map<unsigned long long, int> byhash;
+    std::map<ex, scaled_ref, ex_is_less> memo;
+    explicit canon(const symtab &s) : st(s) {}
 
-    static bool leaf(const ex &e) { return is_a<symbol>(e) || is_a<numeric>(e) || is_a<constant>(e); }
-
-    void tally(const ex &e)
+    int intern(cnode n)
     {
-        if (leaf(e)) {
-            return;
+        auto by = [this](const std::pair<int, numeric> &a, const std::pair<int, numeric> &b) {
+            return nodes[a.first].h < nodes[b.first].h;
+        };
+        std::sort(n.part.begin(), n.part.end(), by);
+        unsigned long long h = text_hash(std::to_string((int)n.kind) + ":" + n.text + ":" + exact_text(n.k));
+        for (auto &pr : n.part) {
+            h = mix(mix(h, nodes[pr.first].h), text_hash(exact_text(pr.second)));
         }
-        if (count[e]++ > 0) {
-            return; /* its parts are counted once, where it is computed */
+        for (int a : n.arg) {
+            h = mix(h, nodes[a].h);
         }
+        n.h = h;
+        auto it = byhash.find(h);
+        if (it != byhash.end()) {
+            return it->second;
+        }
+        nodes.push_back(n);
+        return byhash[h] = (int)nodes.size() - 1;
+    }
+
+    int leaf(cnode::kind_t kind, const std::string &text)
+    {
+        cnode n;
+        n.kind = kind;
+        n.text = text;
+        return intern(n);
+    }
+
+    static numeric real(const numeric &v)
+    {
+        if (!v.is_real()) {
+            throw failure{CL_SYM_PART_MODEL, 0, "the equations are complex-valued"};
+        }
+        return v;
+    }
+
+    /* the node of c * node id */
+    int scale(const numeric &c, int id)
+    {
+        if (id < 0) {
+            return leaf(cnode::NUM, c_number(c.to_double()));
+        }
+        if (c == 1) {
+            return id;
+        }
+        cnode n = nodes[id];
+        if (n.kind == cnode::ADD) {
+            for (auto &pr : n.part) {
+                pr.second *= c;
+            }
+            n.k *= c;
+            return intern(n);
+        }
+        if (n.kind == cnode::MUL) {
+            n.k *= c;
+            return intern(n);
+        }
+        cnode m;
+        m.kind = cnode::MUL;
+        m.k = c;
+        m.part.push_back({id, numeric(1)});
+        return intern(m);
+    }
+
+    /* base^x into the factors (k, fac) of a product */
+    void raise(numeric cb, int idb, const numeric &x, numeric &k, std::map<int, numeric> &fac)
+    {
+        if (idb < 0) {
+            if (x.is_integer()) {
+                k *= real(cb.power(x));
+                return;
+            }
+            if (!cb.is_positive()) {
+                throw failure{CL_SYM_PART_MODEL, 0, "the equations are complex-valued"};
+            }
+            idb = leaf(cnode::NUM, c_number(cb.to_double()));
+            cb = 1;
+        }
+        if (cb != 1) {
+            if (x.is_integer()) {
+                k *= cb.power(x);
+            } else {
+                idb = scale(cb, idb);
+            }
+        }
+        if (x.is_integer()) {
+            fac[idb] += x;
+        } else if (x.is_rational() && x.denom() == 2) {
+            numeric n = x.numer(), s = n.is_positive() ? 1 : -1;
+            cnode q;
+            q.kind = cnode::SQRT;
+            q.arg.push_back(idb);
+            fac[idb] += (n - s) / 2;
+            fac[intern(q)] += s;
+        } else {
+            cnode p;
+            p.kind = cnode::POW;
+            p.arg = {idb, leaf(cnode::NUM, c_number(x.to_double()))};
+            fac[intern(p)] += 1;
+        }
+    }
+
+    void factor(const ex &f, numeric &k, std::map<int, numeric> &fac)
+    {
+        if (is_a<power>(f) && is_a<numeric>(f.op(1))) {
+            scaled_ref b = of(f.op(0));
+            raise(b.c, b.id, real(ex_to<numeric>(f.op(1))), k, fac);
+        } else {
+            scaled_ref r = of(f);
+            k *= r.c;
+            if (r.id >= 0) {
+                fac[r.id] += 1;
+            }
+        }
+    }
+
+    scaled_ref product(const ex &e)
+    {
+        numeric k = 1;
+        std::map<int, numeric> fac;
+        if (is_a<mul>(e)) {
+            for (size_t i = 0; i < e.nops(); i++) {
+                factor(e.op(i), k, fac);
+            }
+        } else {
+            factor(e, k, fac);
+        }
+        cnode n;
+        n.kind = cnode::MUL;
+        n.k = 1;
+        for (auto &f : fac) {
+            if (!f.second.is_zero()) {
+                n.part.push_back(f);
+            }
+        }
+        if (k.is_zero() || n.part.empty()) {
+            return {k, -1};
+        }
+        if (n.part.size() == 1 && n.part[0].second == 1) {
+            return {k, n.part[0].first};
+        }
+        return {k, intern(n)};
+    }
+
+    scaled_ref sum(const ex &e)
+    {
+        numeric k0 = 0;
+        std::map<int, numeric> acc;
         for (size_t i = 0; i < e.nops(); i++) {
-            tally(e.op(i));
-        }
-    }
-
-    static std::string number(double d)
-    {
-        char buf[48];
-        std::snprintf(buf, sizeof buf, "%.17g", d);
-        std::string s(buf);
-        if (s.find_first_of(".eni") == std::string::npos) {
-            s += ".0";
-        }
-        return d < 0 ? "(" + s + ")" : s;
-    }
-
-    /* The C of e as an operand: a temporary, a leaf, or a parenthesised expression. */
-    std::string operand(const ex &e)
-    {
-        std::string s = emit(e);
-        return s;
-    }
-
-    /* e as a named value (a temporary unless it is a leaf): for a base used several times. */
-    std::string named(const ex &e)
-    {
-        std::string s = emit(e);
-        if (leaf(e) || temp.count(e)) {
-            return s;
-        }
-        return declare(e, s);
-    }
-
-    std::string declare(const ex &e, const std::string &s)
-    {
-        std::string nm = "t" + std::to_string(ntemp++);
-        body << "    const double " << nm << " = " << s << ";\n";
-        temp[e] = nm;
-        return nm;
-    }
-
-    std::string power_c(const ex &base, const ex &expo)
-    {
-        if (is_a<numeric>(expo)) {
-            numeric k = ex_to<numeric>(expo);
-            if (k.is_integer() && abs(k) <= 8) {
-                long n = k.to_long();
-                long a = n < 0 ? -n : n;
-                std::string b = named(base), s;
-                if (a == 1) {
-                    s = b;
-                } else {
-                    std::string sq = "(" + b + " * " + b + ")"; /* x^a by squaring: a <= 8 */
-                    if (a == 2) s = sq;
-                    else if (a == 3) s = "(" + sq + " * " + b + ")";
-                    else if (a == 4) s = "(" + sq + " * " + sq + ")";
-                    else {
-                        std::string q4 = "(" + sq + " * " + sq + ")";
-                        s = a == 5 ? "(" + q4 + " * " + b + ")" : a == 6 ? "(" + q4 + " * " + sq + ")"
-                          : a == 7 ? "(" + q4 + " * " + sq + " * " + b + ")" : "(" + q4 + " * " + q4 + ")";
-                    }
-                }
-                return n < 0 ? "(1.0 / " + s + ")" : s;
-            }
-            if (k.is_rational() && k.denom() == 2 && abs(k.numer()) <= 7) {
-                long n = k.numer().to_long(), a = n < 0 ? -n : n;
-                std::string b = named(base), r = "sqrt(" + b + ")";
-                if (a > 1) {
-                    r = "(" + r + " * " + power_c(base, numeric((a - 1) / 2)) + ")";
-                }
-                return n < 0 ? "(1.0 / " + r + ")" : r;
+            scaled_ref r = of(e.op(i));
+            if (r.id < 0) {
+                k0 += r.c;
+            } else {
+                acc[r.id] += r.c;
             }
         }
-        return "pow(" + emit(base) + ", " + emit(expo) + ")";
+        cnode n;
+        n.kind = cnode::ADD;
+        for (auto &a : acc) {
+            if (!a.second.is_zero()) {
+                n.part.push_back(a);
+            }
+        }
+        if (n.part.empty()) {
+            return {k0, -1};
+        }
+        if (n.part.size() == 1 && k0.is_zero()) {
+            return {n.part[0].second, n.part[0].first};
+        }
+        auto first = std::min_element(n.part.begin(), n.part.end(),
+                                      [this](const std::pair<int, numeric> &a, const std::pair<int, numeric> &b) {
+                                          return nodes[a.first].h < nodes[b.first].h;
+                                      });
+        numeric s = first->second.is_negative() ? -1 : 1;
+        for (auto &pr : n.part) {
+            pr.second *= s;
+        }
+        n.k = k0 * s;
+        return {s, intern(n)};
     }
 
-    std::string emit(const ex &e)
+    scaled_ref of(const ex &e)
     {
-        if (is_a<symbol>(e)) {
+        auto m = memo.find(e);
+        if (m != memo.end()) {
+            return m->second;
+        }
+        scaled_ref r;
+        if (is_a<numeric>(e)) {
+            r = {real(ex_to<numeric>(e)), -1};
+        } else if (is_a<constant>(e)) {
+            r = {1, leaf(cnode::NUM, c_number(ex_to<numeric>(e.evalf()).to_double()))};
+        } else if (is_a<symbol>(e)) {
             auto it = st.c.find(e);
             if (it == st.c.end()) {
                 throw failure{CL_SYM_PART_NONE, 0, "internal: a symbol without a C name"};
             }
-            return it->second;
-        }
-        if (is_a<numeric>(e)) {
-            numeric v = ex_to<numeric>(e);
-            if (!v.is_real()) {
-                throw failure{CL_SYM_PART_MODEL, 0, "the equations are complex-valued"};
-            }
-            return number(v.to_double());
-        }
-        if (is_a<constant>(e)) {
-            return number(ex_to<numeric>(e.evalf()).to_double());
-        }
-        auto hit = temp.find(e);
-        if (hit != temp.end()) {
-            return hit->second;
-        }
-        std::string s;
-        if (is_a<add>(e)) {
-            s = "(";
-            for (size_t i = 0; i < e.nops(); i++) {
-                s += (i ? " + " : "") + emit(e.op(i));
-            }
-            s += ")";
-        } else if (is_a<mul>(e)) {
-            std::string num, den;
-            for (size_t i = 0; i < e.nops(); i++) {
-                const ex &f = e.op(i);
-                if (is_a<power>(f) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_negative()) {
-                    den += (den.empty() ? "" : " * ") + emit(pow(f.op(0), -f.op(1)));
-                } else {
-                    num += (num.empty() ? "" : " * ") + emit(f);
-                }
-            }
-            if (num.empty()) {
-                num = "1.0";
-            }
-            s = den.empty() ? "(" + num + ")" : "(" + num + " / (" + den + "))";
+            r = {1, leaf(cnode::SYM, it->second)};
+        } else if (is_a<add>(e)) {
+            r = sum(e);
+        } else if (is_a<mul>(e) || (is_a<power>(e) && is_a<numeric>(e.op(1)))) {
+            r = product(e);
         } else if (is_a<power>(e)) {
-            s = power_c(e.op(0), e.op(1));
+            scaled_ref b = of(e.op(0)), x = of(e.op(1));
+            cnode p;
+            p.kind = cnode::POW;
+            p.arg = {scale(b.c, b.id), scale(x.c, x.id)};
+            r = {1, intern(p)};
         } else if (is_a<function>(e)) {
             std::string fn = ex_to<function>(e).get_name(), c;
             if (fn == "sin" || fn == "cos" || fn == "tan" || fn == "exp" || fn == "log") c = fn;
             else if (fn == "abs") c = "fabs";
             else throw failure{CL_SYM_PART_MODEL, 0, "the equations need the function " + fn +
                                                    ", which chaoslab cannot print as C"};
-            s = c + "(" + emit(e.op(0)) + ")";
-            return declare(e, s); /* every call once: sin and cos are the expensive part */
+            scaled_ref a = of(e.op(0));
+            cnode f;
+            f.kind = cnode::FUN;
+            f.text = c;
+            f.arg = {scale(a.c, a.id)};
+            r = {1, intern(f)};
         } else {
             std::ostringstream os;
             os << e;
             throw failure{CL_SYM_PART_MODEL, 0, "cannot print '" + os.str() + "' as C"};
         }
-        auto c = count.find(e);
-        if (c != count.end() && c->second > 1) {
-            return declare(e, s);
+        memo[e] = r;
+        return r;
+    }
+};
+
+struct emitter {
+    canon cn;
+    std::map<int, int> count;
+    std::map<int, std::string> temp;
+    std::ostringstream body;
+    int ntemp = 0;
+    explicit emitter(const symtab &s) : cn(s) {}
+
+    bool leaf(int id) const { return cn.nodes[id].kind == cnode::NUM || cn.nodes[id].kind == cnode::SYM; }
+
+    void tally(int id)
+    {
+        if (id < 0 || leaf(id)) {
+            return;
+        }
+        if (count[id]++ > 0) {
+            return; /* its parts are counted once, where it is computed */
+        }
+        const cnode &n = cn.nodes[id];
+        for (auto &pr : n.part) {
+            tally(pr.first);
+        }
+        for (int a : n.arg) {
+            tally(a);
+        }
+    }
+
+    std::string declare(int id, const std::string &s)
+    {
+        std::string nm = "t" + std::to_string(ntemp++);
+        body << "    const double " << nm << " = " << s << ";\n";
+        temp[id] = nm;
+        return nm;
+    }
+
+    /* id as a named value (a temporary unless it is a leaf): for a base used several times */
+    std::string named(int id)
+    {
+        std::string s = emit(id);
+        if (leaf(id) || temp.count(id)) {
+            return s;
+        }
+        return declare(id, s);
+    }
+
+    /* x^a, a > 0 an integer */
+    std::string power_c(int base, const numeric &a)
+    {
+        if (a == 1) {
+            return emit(base);
+        }
+        std::string b = named(base);
+        if (!a.is_integer() || a > 8) {
+            return "pow(" + b + ", " + c_number(a.to_double()) + ")";
+        }
+        long n = a.to_long();
+        std::string sq = "(" + b + " * " + b + ")"; /* x^n by squaring: n <= 8 */
+        if (n == 2) return sq;
+        if (n == 3) return "(" + sq + " * " + b + ")";
+        std::string q4 = "(" + sq + " * " + sq + ")";
+        if (n == 4) return q4;
+        if (n == 5) return "(" + q4 + " * " + b + ")";
+        if (n == 6) return "(" + q4 + " * " + sq + ")";
+        if (n == 7) return "(" + q4 + " * " + sq + " * " + b + ")";
+        return "(" + q4 + " * " + q4 + ")";
+    }
+
+    /* c * x as C, c a number */
+    std::string times(const numeric &c, const std::string &x)
+    {
+        if (c == 1) return x;
+        if (c == -1) return "(-" + x + ")";
+        return "(" + c_number(c.to_double()) + " * " + x + ")";
+    }
+
+    std::string emit(int id)
+    {
+        const cnode &n = cn.nodes[id];
+        if (leaf(id)) {
+            return n.text;
+        }
+        auto hit = temp.find(id);
+        if (hit != temp.end()) {
+            return hit->second;
+        }
+        std::string s;
+        switch (n.kind) {
+        case cnode::ADD: {
+            s = "(";
+            bool first = true;
+            for (auto &pr : n.part) {
+                numeric mag = abs(pr.second);
+                std::string t = mag == 1 ? emit(pr.first) : c_number(mag.to_double()) + " * " + emit(pr.first);
+                s += (first ? (pr.second.is_negative() ? "-" : "") : (pr.second.is_negative() ? " - " : " + ")) + t;
+                first = false;
+            }
+            if (!n.k.is_zero()) {
+                s += (n.k.is_negative() ? " - " : " + ") + c_number(abs(n.k).to_double());
+            }
+            s += ")";
+            break;
+        }
+        case cnode::MUL: {
+            std::string num, den;
+            if (n.k != 1) {
+                num = c_number(n.k.to_double());
+            }
+            for (auto &pr : n.part) {
+                if (pr.second.is_negative()) {
+                    den += (den.empty() ? "" : " * ") + power_c(pr.first, -pr.second);
+                } else {
+                    num += (num.empty() ? "" : " * ") + power_c(pr.first, pr.second);
+                }
+            }
+            if (num.empty()) {
+                num = "1.0";
+            }
+            bool one = n.k == 1 && n.part.size() == 1; /* x^k alone: power_c's own parentheses */
+            s = !den.empty() ? "(" + num + " / (" + den + "))" : one ? num : "(" + num + ")";
+            break;
+        }
+        case cnode::SQRT: s = "sqrt(" + emit(n.arg[0]) + ")"; break;
+        case cnode::POW: s = "pow(" + emit(n.arg[0]) + ", " + emit(n.arg[1]) + ")"; break;
+        case cnode::FUN: return declare(id, n.text + "(" + emit(n.arg[0]) + ")"); /* every call once */
+        default: break;
+        }
+        if (count[id] > 1) {
+            return declare(id, s);
         }
         return s;
     }
@@ -271,16 +543,18 @@ std::string function_c(const symtab &st, const std::string &sig, const std::vect
                        const std::string &tail)
 {
     emitter em(st);
+    std::vector<scaled_ref> v;
     for (auto &o : outs) {
-        em.tally(o.value);
+        v.push_back(em.cn.of(o.value));
+        em.tally(v.back().id);
     }
     std::ostringstream lines;
-    for (auto &o : outs) {
-        if (add && o.value.is_zero()) {
+    for (size_t i = 0; i < outs.size(); i++) {
+        if (add && v[i].id < 0 && v[i].c.is_zero()) {
             continue;
         }
-        std::string v = em.emit(o.value);
-        lines << "    " << o.lhs << (add ? " += " : " = ") << v << ";\n";
+        std::string s = v[i].id < 0 ? c_number(v[i].c.to_double()) : em.times(v[i].c, em.emit(v[i].id));
+        lines << "    " << outs[i].lhs << (add ? " += " : " = ") << s << ";\n";
     }
     std::ostringstream f;
     f << sig << "\n{\n" << em.body.str() << lines.str() << tail << "}\n\n";

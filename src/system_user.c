@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 static const char *const reserved[] = {
     /* C keywords (C11) */
@@ -578,7 +579,12 @@ enum cl_status cl_user_finish(struct cl_user *u, struct cl_error *e)
     u->sym.neff = non;
     u->sym.eff = on;
     struct cl_sym_result r;
-    if (cl_sym_derive(&u->sym, &r, why, sizeof why) != 0) {
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    int drc = cl_sym_derive(&u->sym, &r, why, sizeof why);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    u->derive_seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    if (drc != 0) {
         const struct cl_scene_entry *en = NULL;
         if (r.part == CL_SYM_PART_EFFECT) {
             int k = 0, seen = -1;
@@ -687,11 +693,11 @@ enum cl_status cl_user_finish(struct cl_user *u, struct cl_error *e)
     snprintf(u->not_sep, sizeof u->not_sep, "%s", r.not_separable);
     s->not_separable = u->not_sep;
     if (u->code.cached) {
-        snprintf(u->code_note, sizeof u->code_note, "code from the cache (%s.so), loaded in %.3f s", u->code.key,
-                 u->code.seconds);
+        snprintf(u->code_note, sizeof u->code_note, "equations derived in %.3f s, code from the cache (%s.so), loaded in %.3f s",
+                 u->derive_seconds, u->code.key, u->code.seconds);
     } else {
-        snprintf(u->code_note, sizeof u->code_note, "code compiled by %s in %.3f s (cache key %s)", u->code.compiler,
-                 u->code.seconds, u->code.key);
+        snprintf(u->code_note, sizeof u->code_note, "equations derived in %.3f s, code compiled by %s in %.3f s (cache key %s)",
+                 u->derive_seconds, u->code.compiler, u->code.seconds, u->code.key);
     }
     s->code_note = u->code_note;
     s->equations = u->equations;

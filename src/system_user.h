@@ -66,6 +66,7 @@ struct cl_user {
     int effect_expr_from[CL_MAX_EFFECTS], effect_expr_to[CL_MAX_EFFECTS]; /* expr[] ranges */
     /* the compiled code */
     struct cl_compiled code;
+    double derive_seconds;                  /* s, cl_sym_derive's wall time */
     int general, has_energy;
     cl_u_rhs_fn rhs;
     cl_u_jac_fn jac;

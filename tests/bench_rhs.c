@@ -12,10 +12,21 @@
  *   rhs_chain_ns, ..._min       cl_model_rhs where each state depends on the previous result
  *                               (latency: Runge-Kutta stages depend on each other like this)
  * The repetitions go round robin over the variants.
- * Usage: bench_rhs [CALLS [REPS [STATES.txt]]]   (defaults 2000000, 9, and one state near the
- * Fig 2.6 initial state). STATES.txt: `chaoslab dump OUT.h5 /trajectory` text; its states are
- * evaluated in turn, which gives the cost along that orbit. */
+ * Usage: bench_rhs [--scene SCENE [--compare SYSTEM]] [CALLS [REPS [STATES.txt]]]   (defaults
+ * 2000000, 9, and one state near the Fig 2.6 initial state). STATES.txt: `chaoslab dump OUT.h5
+ * /trajectory` text; its states are evaluated in turn, which gives the cost along that orbit.
+ *
+ * --scene SCENE: the system of a scene (its parameters and effects; a 4-dimensional state) instead
+ * of the built-in spring pendulum; for a system the scene defines (system = lagrangian, ode) also
+ *   derive_s, code_s, code_cached   the derivation's wall time (GiNaC), the compile or cache-load
+ *                                   time of its code (compiled.c), 1 when it came from the cache
+ *   mb_ns, mb_ns_min                a Lagrangian with a non-diagonal mass matrix: the generated
+ *                                   M and b alone (the rest of sys_rhs_ns is the Cholesky solve)
+ * --compare SYSTEM: f of the scene's system against the built-in SYSTEM (same parameter values by
+ * name) at 10000 random states (angles uniform in [-pi, pi], velocities in [-3, 3]):
+ *   check_max_rel_diff   max over states of max_i |f_i - f_ref,i| / max_i |f_ref,i| */
 #include "chaoslab.h"
+#include "../src/system_user.h"
 
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -106,8 +117,9 @@ static int sundials_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 }
 static int (*volatile sundials_rhs_ptr)(sunrealtype, N_Vector, N_Vector, void *) = sundials_rhs;
 
-enum variant { V_MODEL, V_SYS, V_SUNDIALS, V_CHAIN, NV };
-static const char *const vname[NV] = {"rhs_ns", "sys_rhs_ns", "sundials_rhs_ns", "rhs_chain_ns"};
+enum variant { V_MODEL, V_SYS, V_SUNDIALS, V_CHAIN, V_MB, NV };
+static const char *const vname[NV] = {"rhs_ns", "sys_rhs_ns", "sundials_rhs_ns", "rhs_chain_ns", "mb_ns"};
+static cl_u_mb_fn volatile mb_ptr; /* V_MB: the generated M, b of a general Lagrangian */
 
 /* One timed repetition of `calls` evaluations; returns seconds, adds to *sum. */
 static double run(enum variant v, long calls, struct cl_model *m, N_Vector ny, N_Vector ndy,
@@ -156,6 +168,16 @@ static double run(enum variant v, long calls, struct cl_model *m, N_Vector ny, N
             }
         }
         break;
+    case V_MB: {
+        double M[CL_MAX_DIM * CL_MAX_DIM], b[CL_MAX_DIM];
+        cl_u_mb_fn f = mb_ptr;
+        for (long i = 0; i < calls; i++) {
+            state(i, y);
+            bad += f(0.0, y, m->p, M, b);
+            acc += b[0] + M[1];
+        }
+        break;
+    }
     default:
         break;
     }
@@ -165,32 +187,104 @@ static double run(enum variant v, long calls, struct cl_model *m, N_Vector ny, N
     return dt;
 }
 
+/* max over random states of max_i |f_i - g_i| / max_i |g_i|, f of m, g of the built-in ref with
+ * the parameters of the same names (defaults for the others). -1 when ref is unknown. */
+static double compare(const struct cl_model *m, const char *ref_name)
+{
+    const struct cl_system *ref = cl_registry_system(ref_name);
+    if (!ref || ref->dim != m->sys->dim) {
+        return -1.0;
+    }
+    double rp[CL_MAX_PARAMS];
+    for (int i = 0; i < cl_system_nparams(ref); i++) {
+        rp[i] = ref->params[i].def;
+        for (int j = 0; j < cl_system_nparams(m->sys); j++) {
+            if (strcmp(ref->params[i].name, m->sys->params[j].name) == 0) {
+                rp[i] = m->p[j];
+            }
+        }
+    }
+    unsigned long long x = 88172645463325252ULL; /* xorshift64 */
+    double worst = 0.0;
+    for (int s = 0; s < 10000; s++) {
+        double y[CL_MAX_DIM], f[CL_MAX_DIM], g[CL_MAX_DIM], num = 0.0, den = 0.0;
+        for (int i = 0; i < ref->dim; i++) {
+            x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+            double u = (double)(x >> 11) * 0x1.0p-53;
+            y[i] = i % 2 == 0 ? M_PI * (2.0 * u - 1.0) : 3.0 * (2.0 * u - 1.0);
+        }
+        if (m->sys->rhs(0.0, y, f, m->p, m->sys->ctx) != 0 || ref->rhs(0.0, y, g, rp, ref->ctx) != 0) {
+            continue;
+        }
+        for (int i = 0; i < ref->dim; i++) {
+            num = fmax(num, fabs(f[i] - g[i]));
+            den = fmax(den, fabs(g[i]));
+        }
+        worst = fmax(worst, num / den);
+    }
+    return worst;
+}
+
 int main(int argc, char **argv)
 {
+    const char *scene = NULL, *ref = NULL;
+    while (argc > 2 && (strcmp(argv[1], "--scene") == 0 || strcmp(argv[1], "--compare") == 0)) {
+        *(strcmp(argv[1], "--scene") == 0 ? &scene : &ref) = argv[2];
+        argv += 2;
+        argc -= 2;
+    }
     long calls = argc > 1 ? strtol(argv[1], NULL, 10) : 2000000L;
     int reps = argc > 2 ? (int)strtol(argv[2], NULL, 10) : 9;
-    if (calls < 1 || reps < 1 || reps > 1000 || argc > 4) {
-        fprintf(stderr, "usage: bench_rhs [CALLS [REPS [STATES.txt]]]  (CALLS >= 1, 1 <= REPS <= 1000)\n");
+    if (calls < 1 || reps < 1 || reps > 1000 || argc > 4 || (ref && !scene)) {
+        fprintf(stderr, "usage: bench_rhs [--scene SCENE [--compare SYSTEM]] [CALLS [REPS [STATES.txt]]]  (CALLS >= 1, "
+                        "1 <= REPS <= 1000)\n");
         return 2;
     }
     if (argc > 3 && load_states(argv[3]) != 0) {
         return 1;
     }
-    const struct cl_system *sys = cl_registry_system("spring_pendulum");
-    if (!sys) {
-        fprintf(stderr, "bench_rhs: system spring_pendulum not registered\n");
-        return 1;
-    }
     struct cl_model m;
     memset(&m, 0, sizeof m);
-    m.sys = sys;
-    for (int i = 0; i < cl_system_nparams(sys); i++) {
-        m.p[i] = sys->params[i].def; /* thesis §3.2 defaults */
+    const struct cl_system *sys;
+    const struct cl_user *user = NULL;
+    static struct cl_scene sc;
+    if (scene) {
+        struct cl_error e = {0};
+        if (cl_scene_load(&sc, scene, NULL, 0, &e) != CL_OK) {
+            fprintf(stderr, "bench_rhs: %s\n", e.msg);
+            return 1;
+        }
+        cl_scene_model(&sc, &m);
+        sys = m.sys;
+        m.with_work = 0;
+        m.neq = sys->dim;
+        if (strcmp(sys->name, "lagrangian") == 0 || strcmp(sys->name, "ode") == 0) {
+            user = sys->ctx;
+        }
+    } else {
+        sys = cl_registry_system("spring_pendulum");
+        if (!sys) {
+            fprintf(stderr, "bench_rhs: system spring_pendulum not registered\n");
+            return 1;
+        }
+        m.sys = sys;
+        for (int i = 0; i < cl_system_nparams(sys); i++) {
+            m.p[i] = sys->params[i].def; /* thesis §3.2 defaults */
+        }
+        m.n_active = 0;
+        m.with_work = 0;
+        m.neq = sys->dim;
     }
-    m.n_active = 0;
-    m.with_work = 0;
-    m.neq = sys->dim;
+    if (sys->dim != 4) {
+        fprintf(stderr, "bench_rhs: %s has %d state variables (4 expected)\n", sys->name, sys->dim);
+        return 1;
+    }
     sys_rhs_ptr = sys->rhs;
+    int nv = V_MB;
+    if (user && user->general) {
+        mb_ptr = user->mb;
+        nv = NV;
+    }
 
     SUNContext ctx = NULL;
     if (SUNContext_Create(SUN_COMM_NULL, &ctx) != 0) {
@@ -216,7 +310,13 @@ int main(int argc, char **argv)
     if (m.nrhs != calls / 10 + 1) {
         fprintf(stderr, "bench_rhs: cl_model_rhs counted %ld calls of %ld\n", m.nrhs, calls / 10 + 1);
     }
-    printf("calls %ld\nreps %d\n", calls, reps);
+    printf("system %s\ncalls %ld\nreps %d\n", sys->name, calls, reps);
+    if (user) {
+        printf("derive_s %.4f\ncode_s %.4f\ncode_cached %d\n", user->derive_seconds, user->code.seconds, user->code.cached);
+    }
+    if (ref) {
+        printf("check_max_rel_diff %.3e\ncheck_against %s\n", compare(&m, ref), ref);
+    }
     if (nstates > 0) {
         printf("states %ld (from %s)\n", nstates, argv[3]);
     } else {
@@ -224,11 +324,11 @@ int main(int argc, char **argv)
     }
     /* Round robin over the variants, so that a slow phase of the machine hits all alike. */
     for (int r = 0; r < reps; r++) {
-        for (int v = 0; v < NV; v++) {
+        for (int v = 0; v < nv; v++) {
             t[v * reps + r] = run((enum variant)v, calls, &m, ny, ndy, &sum, &fails) / (double)calls * 1e9;
         }
     }
-    for (int v = 0; v < NV; v++) {
+    for (int v = 0; v < nv; v++) {
         double med = median(t + v * reps, reps);
         printf("%s %.2f\n%s_min %.2f\n", vname[v], med, vname[v], t[v * reps]);
     }

@@ -462,5 +462,21 @@ expect_fail 2 "precision: --methods: dop853+relaxation: this method cannot use r
 expect_fail 2 "precision: --methods: fehlberg78+relaxation: the scene's energy is not conserved" precision "$P26" \
     --set effects.damping=on --methods fehlberg78+relaxation --tols 1e-6 -o out.h5
 
+# A system written in the scene is compiled once: the generated C depends on the equations alone (not on
+# GiNaC's hash order, which changes with the address layout of each process), so three runs with one
+# cache leave one entry and give byte-identical crossings.
+UL=$SRC/../bench/lagrangian_fig3_8.ini
+mkdir -p "$W/cache"
+for i in 1 2 3; do
+    XDG_CACHE_HOME=$W/cache "$CL" run "$UL" --set time.end=30 -o "$W/user$i.h5" --quiet > "$W/stdout" 2>&1 &&
+        "$CL" dump "$W/user$i.h5" /section > "$W/user$i.txt" 2>&1
+done
+nc=$(ls "$W/cache/chaoslab" 2>/dev/null | grep -c '\.c$')
+if [ "$nc" -eq 1 ] && [ -s "$W/user1.txt" ] && cmp -s "$W/user1.txt" "$W/user2.txt" && cmp -s "$W/user1.txt" "$W/user3.txt"; then
+    pass "system = lagrangian: three runs, one cache entry, identical crossings"
+else
+    fail "system = lagrangian: $nc cache entries after three runs (want 1), crossings identical: $(cmp "$W/user1.txt" "$W/user2.txt" 2>&1; cmp "$W/user1.txt" "$W/user3.txt" 2>&1)"
+fi
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]
