@@ -614,7 +614,7 @@ enum cl_status cl_user_finish(struct cl_user *u, struct cl_error *e)
     clock_gettime(CLOCK_MONOTONIC, &t0);
     int drc = cl_sym_derive(&u->sym, &r, why, sizeof why);
     clock_gettime(CLOCK_MONOTONIC, &t1);
-    double derive_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    u->derive_seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     if (drc != 0) {
         const struct cl_scene_entry *en = NULL;
         if (r.part == CL_SYM_PART_EFFECT) {
@@ -725,10 +725,10 @@ enum cl_status cl_user_finish(struct cl_user *u, struct cl_error *e)
     s->not_separable = u->not_sep;
     if (u->code.cached) {
         snprintf(u->code_note, sizeof u->code_note, "equations derived in %.3f s; code from the cache (%.12s...), "
-                 "loaded in %.3f s", derive_s, u->code.key, u->code.seconds);
+                 "loaded in %.3f s", u->derive_seconds, u->code.key, u->code.seconds);
     } else {
         snprintf(u->code_note, sizeof u->code_note, "equations derived in %.3f s; compiled by %.200s in %.3f s "
-                 "(cached as %.12s...)", derive_s, u->code.compiler, u->code.seconds, u->code.key);
+                 "(cached as %.12s...)", u->derive_seconds, u->code.compiler, u->code.seconds, u->code.key);
     }
     s->code_note = u->code_note;
     s->equations = u->equations;
