@@ -829,8 +829,13 @@ struct derivation {
             for (int i = 0; i < n; i++) {
                 show << "d " << s.names[2 * i].name << "/dt = " << s.names[2 * i + 1].name << "\n";
             }
+            show << "M d/dt (";
             for (int i = 0; i < n; i++) {
-                show << "sum_j M[" << i << "][j] d q_j_dot/dt = " << readable(b[i]) << "\n";
+                show << (i ? ", " : "") << s.names[2 * i + 1].name;
+            }
+            show << ") = b, solved at every step (Cholesky), with\n";
+            for (int i = 0; i < n; i++) {
+                show << "b[" << i << "] = " << readable(b[i]) << "\n";
             }
             for (int i = 0; i < n; i++) {
                 for (int j = 0; j < n; j++) {
