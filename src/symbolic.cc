@@ -362,6 +362,11 @@ struct emitter {
     {
         char buf[48];
         double d = v.to_double();
+        if (!std::isfinite(d)) {
+            throw failure{CL_SYM_PART_MODEL, 0, "the equations hold a number beyond the range of a double (" +
+                                                numkey(v).substr(0, 40) + (numkey(v).size() > 40 ? "..." : "") +
+                                                "): rescale the parameters or the exponents"};
+        }
         std::snprintf(buf, sizeof buf, "%.17g", d);
         std::string s(buf);
         if (s.find_first_of(".eni") == std::string::npos) {
@@ -531,17 +536,38 @@ std::string unused(const char *names)
     return std::string("    ") + names + "\n";
 }
 
-/* For people, as GiNaC prints: e, or its normal form (over a common denominator) when shorter. */
+bool small_powers(const ex &e);
+
+/* For people, as GiNaC prints: e, or its normal form (over a common denominator) when shorter
+ * (tried only on short texts without high powers of sums, where it is cheap). */
 std::string readable(const ex &e)
 {
     std::ostringstream raw, nor;
     raw << e;
+    if (raw.str().size() > 2000 || !small_powers(e)) {
+        return raw.str();
+    }
     try {
         nor << e.normal();
     } catch (const std::exception &) {
         return raw.str();
     }
     return nor.str().size() < raw.str().size() ? nor.str() : raw.str();
+}
+
+/* No power of a sum above the 4th in e: expanding it stays cheap. */
+bool small_powers(const ex &e)
+{
+    if (is_a<power>(e) && is_a<add>(e.op(0)) &&
+        (!is_a<numeric>(e.op(1)) || abs(ex_to<numeric>(e.op(1))) > 4)) {
+        return false;
+    }
+    for (size_t i = 0; i < e.nops(); i++) {
+        if (!small_powers(e.op(i))) {
+            return false;
+        }
+    }
+    return true;
 }
 
 bool depends_on_any(const ex &e, const std::vector<ex> &syms)
@@ -740,7 +766,7 @@ struct derivation {
             }
             T += build(m.m, st) * v2 / 2;
         }
-        if (s.nmass) { /* positions in sines and cosines: sin^2 = 1 - cos^2 collapses |r'|^2 (x = l sin q,
+        if (s.nmass && small_powers(T)) { /* positions in sines and cosines: sin^2 = 1 - cos^2 collapses |r'|^2 (x = l sin q,
                           y = -l cos q gives l^2 q_dot^2, not l^2 (sin^2 + cos^2) q_dot^2) */
             T = T.expand().subs(pow(sin(wild(0)), 2) == 1 - pow(cos(wild(0)), 2), subs_options::algebraic).expand();
         }
