@@ -63,16 +63,22 @@ do for [i = 1:nexp] {
 }
 meth = attr(file, "/lyapunov/method")
 tau = num(attr(file, "/lyapunov/tau"))
-g0 = num(cfg(file, "initial.gamma"))
+# the initial value named in the title: the scene's first (gamma of the spring pendulum), with its unit
+k0 = system(q(cl) . " info " . q(file) . " --attr config 2>/dev/null | awk '/^initial[.]/ { print $1; exit }'")
+u0 = k0 eq "" ? "" : system(q(cl) . " info " . q(file) . " --attr config 2>/dev/null | awk -v k=" . q(k0) . \
+                            " '$1 == k { sub(/^[^#]*#? */, \"\"); print; exit }'")
 # lambda_1 at the thesis's T (the history row nearest to it)
 if (thesis_T > tmin && thesis_T <= tmax) {
-    stats sel("/lyapunov_history") using (abs(column(ct) - thesis_T) <= 0.5 * tau * (1 + 1e-9) ? column(c1) : NaN) nooutput
+    # (the nearest, not one within tau/2: a long run's history is thinned to log-spaced rows)
+    stats sel("/lyapunov_history") using (abs(column(ct) - thesis_T)) nooutput
+    _dmin = STATS_min
+    stats sel("/lyapunov_history") using (abs(column(ct) - thesis_T) <= _dmin * (1 + 1e-9) ? column(c1) : NaN) nooutput
     lam_thesis = STATS_records > 0 ? STATS_mean : NaN
 } else {
     lam_thesis = NaN
 }
 ic = swept ? sprintf("%s = %g (a member of %s = %s)", keyname(key), member, keyname(key), attr(file, "sweep_values")) : \
-             sprintf("γ(0) = %g rad", g0)
+             (k0 eq "" ? "" : sprintf("%s = %g%s", keyname(k0), num(cfg(file, k0)), u0 eq "" ? "" : " " . u0))
 if (!exists("title")) {
     title = sprintf("%sConvergence of the Lyapunov exponents: running estimates λ_i(t), %s", exists("fig") ? fig . ": " : "", ic)
 }
@@ -107,8 +113,11 @@ set xrange [tmin:tmax]
 set xlabel sprintf("t (%s)", tunit)
 set ylabel sprintf("λ_i(t) (%s)", lunit)
 set key bottom right box opaque title "running estimate; band: λ_i(T) ± error" font "sans,10"
-set yrange [-2:2]
-set ytics 0.5
+# [-2, 2] (the thesis's exponents), widened to every final lambda_i (Lorenz: lambda_3 = -14.6)
+ylo = -2; yhi = 2
+do for [i = 1:nexp] { ylo = LAM[i] < ylo + 0.5 ? floor(LAM[i] - 1) : ylo; yhi = LAM[i] > yhi - 0.5 ? ceil(LAM[i] + 1) : yhi }
+set yrange [ylo:yhi]
+if (ylo == -2 && yhi == 2) { set ytics 0.5 } else { set ytics autofreq }
 set xzeroaxis lt -1 lw 1
 # the marker only inside the axis (at T = t_max the subtitle says it)
 mark = !isnan(lam_thesis) && thesis_T < tmax * (1 - 1e-9)

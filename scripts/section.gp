@@ -12,7 +12,7 @@
 #
 # Variables: cl (chaoslab executable, default "chaoslab"), file, out (default: file's name with
 # _section.png), fig (optional: prefix of the title, e.g. "Fig 3.8"), x, y (optional: the column
-# names plotted, default theta and theta_dot, or the first state and the next), title (optional: replaces the first title line),
+# names plotted, default theta and theta_dot, or as said below), title (optional: replaces the first title line),
 # ps (optional: point size, default 0.35, 0.2 above 10000 points), size (optional: "W,H" in pixels,
 # default "900,750"). A sweep (first column the swept key) colours the points by the member's value.
 
@@ -34,11 +34,20 @@ if (h eq "") {
     print sprintf("section.gp: %s has no /section (does the scene have a [section] surface?)", file)
     exit status 1
 }
-# default axes: theta and theta_dot (the thesis's), else the first state and the next
+# default axes: theta and theta_dot (the thesis's); else the first state that is neither the variable s of
+# a surface "s = c" nor its rate s_dot or momentum ps (fixed by c, the direction and the energy), and its
+# own rate or momentum, or the next state (Henon-Heiles, x = 0: y and py)
 swept = attr(file, "sweep_key") ne ""
 _s1 = word(h, swept ? 4 : 3)
-if (!exists("x")) x = colof(h, "theta") ? "theta" : _s1
-if (!exists("y")) y = colof(h, "theta_dot") ? "theta_dot" : word(h, colof(h, x) + 2)
+_sv = words(dattr(file, "/section", "surface")) == 3 ? word(dattr(file, "/section", "surface"), 1) : ""
+_skip(w) = _sv ne "" && (w eq _sv || w eq _sv . "_dot" || w eq "p" . _sv)
+if (!exists("x")) {
+    x = colof(h, "theta") ? "theta" : ""
+    do for [_j = (swept ? 4 : 3):words(h) - 1] { if (x eq "" && !_skip(word(h, _j))) { x = word(h, _j) } }
+    x = x eq "" ? _s1 : x
+}
+if (!exists("y")) y = colof(h, "theta_dot") ? "theta_dot" : colof(h, x . "_dot") ? x . "_dot" : \
+                      colof(h, "p" . x) ? "p" . x : word(h, colof(h, x) + 2)
 cx = colof(h, x); cy = colof(h, y)
 if (cx == 0 || cy == 0) {
     print sprintf("section.gp: /section of %s has no column %s or %s (columns:%s)", file, x, y, h[2:])

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <sstream>
@@ -108,6 +109,54 @@ struct emitter {
     explicit emitter(const symtab &s) : st(s) {}
 
     static bool leaf(const ex &e) { return is_a<symbol>(e) || is_a<numeric>(e) || is_a<constant>(e); }
+
+    /* A key of e that does not depend on GiNaC's order of the operands of sums and products, which
+     * follows hash values made from type-info addresses and so changes with the address-space layout
+     * from run to run. Operands printed in key order make the same scene print the same C every time
+     * (one cache entry, bit-identical results). */
+    std::map<ex, std::string, ex_is_less> keys;
+    const std::string &key(const ex &e)
+    {
+        auto it = keys.find(e);
+        if (it != keys.end()) {
+            return it->second;
+        }
+        std::string k;
+        if (is_a<symbol>(e)) {
+            auto c = st.c.find(e);
+            k = "s" + (c != st.c.end() ? c->second : ex_to<symbol>(e).get_name());
+        } else if (is_a<numeric>(e) || is_a<constant>(e)) {
+            std::ostringstream os;
+            os << e;
+            k = "n" + os.str();
+        } else {
+            std::vector<std::string> parts;
+            for (size_t i = 0; i < e.nops(); i++) {
+                parts.push_back(key(e.op(i)));
+            }
+            if (is_a<add>(e) || is_a<mul>(e)) {
+                std::sort(parts.begin(), parts.end());
+            }
+            k = is_a<add>(e) ? "+(" : is_a<mul>(e) ? "*(" : is_a<power>(e) ? "^(" :
+                is_a<function>(e) ? ex_to<function>(e).get_name() + "(" : "?(";
+            for (const std::string &p : parts) {
+                k += p + ",";
+            }
+            k += ")";
+        }
+        return keys[e] = k;
+    }
+
+    /* The operands of a sum or product in key order. */
+    std::vector<ex> ordered(const ex &e)
+    {
+        std::vector<ex> ops;
+        for (size_t i = 0; i < e.nops(); i++) {
+            ops.push_back(e.op(i));
+        }
+        std::stable_sort(ops.begin(), ops.end(), [this](const ex &a, const ex &b) { return key(a) < key(b); });
+        return ops;
+    }
 
     void tally(const ex &e)
     {
@@ -219,14 +268,13 @@ struct emitter {
         std::string s;
         if (is_a<add>(e)) {
             s = "(";
-            for (size_t i = 0; i < e.nops(); i++) {
-                s += (i ? " + " : "") + emit(e.op(i));
+            for (const ex &a : ordered(e)) {
+                s += (s.size() > 1 ? " + " : "") + emit(a);
             }
             s += ")";
         } else if (is_a<mul>(e)) {
             std::string num, den;
-            for (size_t i = 0; i < e.nops(); i++) {
-                const ex &f = e.op(i);
+            for (const ex &f : ordered(e)) {
                 if (is_a<power>(f) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_negative()) {
                     den += (den.empty() ? "" : " * ") + emit(pow(f.op(0), -f.op(1)));
                 } else {
@@ -271,15 +319,20 @@ std::string function_c(const symtab &st, const std::string &sig, const std::vect
                        const std::string &tail)
 {
     emitter em(st);
+    /* Expanded: GiNaC groups the terms of a derivative in an order that changes from run to run
+     * (emitter::key), so only the expanded sum of monomials is the same expression every time. */
+    std::vector<ex> value;
     for (auto &o : outs) {
-        em.tally(o.value);
+        value.push_back(o.value.expand());
+        em.tally(value.back());
     }
     std::ostringstream lines;
-    for (auto &o : outs) {
-        if (add && o.value.is_zero()) {
+    for (size_t i = 0; i < outs.size(); i++) {
+        const output &o = outs[i];
+        if (add && value[i].is_zero()) {
             continue;
         }
-        std::string v = em.emit(o.value);
+        std::string v = em.emit(value[i]);
         lines << "    " << o.lhs << (add ? " += " : " = ") << v << ";\n";
     }
     std::ostringstream f;

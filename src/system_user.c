@@ -146,7 +146,9 @@ enum cl_status cl_user_add_state(struct cl_user *u, const char *name, const stru
     int i = u->dim++;
     snprintf(u->state[i], CL_USER_NAME, "%s", name);
     u->state_ptr[i] = u->state[i];
-    u->unit_ptr[i] = "";
+    /* A scene declares no units: "1" (as thesis_ivp's y), never "", which would leave the column
+     * without its word on the units line of `chaoslab info` (one word per column). */
+    u->unit_ptr[i] = "1";
     u->rate_of[i] = -1;
     u->state_ent[i] = en;
     return CL_OK;

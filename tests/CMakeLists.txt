@@ -48,6 +48,16 @@ add_test(NAME test_readme_python COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tes
          $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}/README.md)
 set_tests_properties(test_readme_python PROPERTIES LABELS docs TIMEOUT 300)
 
+# The shipped scenes of systems written in the scene (data/scenes/double_pendulum.ini, kepler.ini, lorenz.ini,
+# rossler.ini, henon_heiles.ini) against truths computed in the test: closed forms (normal modes, the Kepler
+# ellipse, the trace of the Jacobian), published Lyapunov exponents, the invariants evaluated by hand.
+# h5py + numpy as test_readme_python; ~12 s together.
+foreach(t double_pendulum kepler lorenz_rossler henon_heiles)
+  add_test(NAME test_scene_${t} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_${t}.py
+           $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}/data/scenes)
+  set_tests_properties(test_scene_${t} PROPERTIES TIMEOUT 300)
+endforeach()
+
 # Every generated number in README.md and docs/*.md is what its command prints today (timing
 # blocks excepted; scripts/readme-numbers rewrites them). Uses the release build in build/.
 if(NOT CL_SANITIZE)

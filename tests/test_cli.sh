@@ -9,6 +9,8 @@ CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 SRC=$2
 W=$(mktemp -d)
 trap 'rm -rf "$W"' EXIT
+# systems written in a scene compile into this private cache, not the user's
+export XDG_CACHE_HOME="$W/cache"
 fails=0
 pass() { echo "PASS: $*"; }
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
@@ -127,6 +129,24 @@ for f in "$SRC"/../data/scenes/*.ini; do
     bare=$(grep -E '^[[:space:]]*[A-Za-z_]+[[:space:]]*=' "$f" | grep -v '#' | head -1)
     [ -z "$bare" ] && pass "data/scenes/$(basename "$f"): every key commented" || fail "$(basename "$f"): uncommented key: $bare"
 done
+
+# A system written in the scene prints the same C in every process: GiNaC orders the terms of sums and
+# products by hashes made from addresses, which change from run to run (address-space randomisation), so
+# symbolic.cc prints expanded expressions in an order of its own. Five runs: one cache entry, one result.
+mkdir "$W/det"
+for i in 1 2 3 4 5; do
+    XDG_CACHE_HOME="$W/det/cache" "$CL" run "$SRC/../data/scenes/double_pendulum.ini" -o "$W/det/run$i.h5" --quiet \
+        --set time.end=2 --set time.samples=3 > /dev/null 2>&1
+    "$CL" dump "$W/det/run$i.h5" /trajectory > "$W/det/run$i.txt" 2>&1
+done
+nsrc=$(ls "$W/det/cache/chaoslab/"*.c 2>/dev/null | wc -l)
+same=1
+for i in 2 3 4 5; do cmp -s "$W/det/run1.txt" "$W/det/run$i.txt" || same=0; done
+if [ "$nsrc" -eq 1 ] && [ $same -eq 1 ] && [ -s "$W/det/run1.txt" ]; then
+    pass "double_pendulum.ini in five processes: one generated source in the cache, bit-identical trajectories"
+else
+    fail "double_pendulum.ini in five processes: $nsrc generated sources (want 1), trajectories identical: $same"
+fi
 
 # Help, version, list.
 for c in "--help" "run --help" "dump --help" "info --help" "plot --help" "list --help" "--version" "list"; do

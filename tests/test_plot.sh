@@ -11,6 +11,8 @@ SRC=$(cd "$2" && pwd)
 SCRIPTS=$SRC/../scripts
 W=$(mktemp -d)
 trap 'rm -rf "$W"' EXIT
+# systems written in a scene compile into this private cache, not the user's
+export XDG_CACHE_HOME="$W/cache"
 fails=0
 pass() { echo "PASS: $*"; }
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
@@ -131,6 +133,14 @@ run "thesis_ivp" ivp "$W/ivp.ini"
 plot_case "a system without energy" "$W/ivp.h5" timeseries phase
 run "thesis_ivp sweep" ivps "$W/ivp.ini" --set "initial.y=[1, 2]"
 plot_case "a sweep of a system without energy" "$W/ivps.h5" panels
+# systems written in the scene: states named otherwise, units "1"; a section x = 0 drawn in (y, py); a
+# Lyapunov history thinned to log-spaced rows (lorenz: 25000 re-orthonormalisations)
+run "double pendulum" dp "$SC/double_pendulum.ini" --set time.end=5
+plot_case "a lagrangian system" "$W/dp.h5" timeseries phase energy
+run "Lorenz spectrum" lorenz "$SC/lorenz.ini" --set time.end=2510
+plot_case "an ode system's Lyapunov spectrum" "$W/lorenz.h5" convergence
+run "Henon-Heiles sections" hh "$SC/henon_heiles.ini" --set time.end=500
+plot_case "an ode system's section sweep with lambda_1" "$W/hh.h5" section lyapunov convergence
 # what does not fit: a bifurcation of one run, a file without any of the datasets
 run "one-run bifurcation" bif1 "$SC/fig3_10_bifurcation.ini" --set time.end=10 --set initial.gamma=2
 plot_fails "a bifurcation of one run" "$W/bif1.h5" "bif1.h5: no figure fits this file (bifurcation.gp needs a sweep)"
