@@ -147,7 +147,7 @@ enum cl_status cl_user_add_state(struct cl_user *u, const char *name, const stru
     int i = u->dim++;
     snprintf(u->state[i], CL_USER_NAME, "%s", name);
     u->state_ptr[i] = u->state[i];
-    u->unit_ptr[i] = "";
+    u->unit_ptr[i] = u->sunit[i]; /* "1" unless [units] says otherwise (read_common) */
     u->rate_of[i] = -1;
     u->state_ent[i] = en;
     return CL_OK;
@@ -310,14 +310,24 @@ enum cl_status cl_user_read_common(struct cl_user *u, struct cl_scene_entry *ent
         }
         snprintf(dst, sizeof u->sunit[0], "%s", ent[i].value);
     }
+    /* Without [units]: "1" (as thesis_ivp's y) for the state, the parameters and the energy, a
+     * coordinate's velocity its unit per second; a unit is never "" (every column has one). */
     for (int j = 0; j < u->dim; j++) {
-        if (u->kind == CL_SYM_LAGRANGIAN && j % 2 == 1 && !u->sunit[j][0] && u->sunit[j - 1][0]) {
-            snprintf(u->sunit[j], sizeof u->sunit[j], "%.30s/s", u->sunit[j - 1]);
+        if (u->kind == CL_SYM_LAGRANGIAN && j % 2 == 1 && !u->sunit[j][0]) {
+            snprintf(u->sunit[j], sizeof u->sunit[j], "%.30s/s", u->sunit[j - 1][0] ? u->sunit[j - 1] : "1");
+        } else if (!u->sunit[j][0]) {
+            snprintf(u->sunit[j], sizeof u->sunit[j], "1");
         }
         u->unit_ptr[j] = u->sunit[j];
     }
     for (int j = 0; j < u->np; j++) {
+        if (!u->punit[j][0]) {
+            snprintf(u->punit[j], sizeof u->punit[j], "1");
+        }
         u->params[j].unit = u->punit[j];
+    }
+    if (!u->eunit[0]) {
+        snprintf(u->eunit, sizeof u->eunit, "1");
     }
     /* initial.* must name the state */
     for (int i = 0; i < n; i++) {
