@@ -52,6 +52,9 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         printf(", first %g s dropped", sc->transient);
     }
     printf("\n");
+    if (sc->sys->code_note) { /* a system from scene text: compiled now, or loaded from the cache */
+        printf("  code      %s\n", sc->sys->code_note);
+    }
     if (sc->sweep_n) {
         printf("  sweep     %s = %s: %d members on %d thread%s\n", sc->sweep_key, sc->sweep_text,
                r->members, r->threads, r->threads == 1 ? "" : "s");

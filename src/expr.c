@@ -198,7 +198,17 @@ static struct val parse_atom(struct parser *p)
         unknown_name(p);
         return constant(0);
     }
-    fail(p, *p->s ? "unexpected character" : "unexpected end");
+    char what[96];
+    if (*p->s) {
+        snprintf(what, sizeof what, isprint((unsigned char)*p->s) ? "unexpected '%c'" : "unexpected byte 0x%02x",
+                 isprint((unsigned char)*p->s) ? *p->s : (unsigned char)*p->s);
+    } else {
+        snprintf(what, sizeof what, "unexpected end");
+    }
+    fail(p, what);
+    if (p->failed && strlen(p->why) + 60 < p->why_len) {
+        strcat(p->why, " (expected a number, a name, a function or '(')");
+    }
     return constant(0);
 }
 

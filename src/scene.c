@@ -1477,7 +1477,10 @@ static enum cl_status check_scene(struct cl_scene *sc, struct reader *rd, const 
                             where(sc, r.ent[ie].line, wb, sizeof wb), cl_expr_format(sc->t_end, n1, sizeof n1),
                             cl_expr_format(sc->t_start, n2, sizeof n2));
     }
-    for (int i = 0; i < r.n; i++) {
+    /* A built-in effect's parameter set while the effect is off is a mistake. A scene-defined
+     * system declares its effect parameters by giving them (effects.PARAM = default), whether the
+     * effect is on or off, as its own parameters. */
+    for (int i = 0; sc->sys_factory->builtin && i < r.n; i++) {
         struct keyref ref;
         if (find_key(sys, r.ent[i].key, &ref) && !ref.k && ref.s.kind == CL_SK_EFFECT_PARAM &&
             !sc->effect_on[ref.s.i]) {

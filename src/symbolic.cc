@@ -15,6 +15,7 @@
 
 #include <ginac/ginac.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -99,21 +100,171 @@ bool present(const cl_sym_expr &x)
 
 /* ---- C printing with common subexpressions ---- */
 
+/* A hash of an expression that does not depend on where the process was loaded. GiNaC orders the
+ * terms of a sum or product by hash values seeded with type_info addresses, so with address
+ * space randomisation the same scene would print its sums in another order on every run: other
+ * round-off, other bits, and another cache key each time. The printer orders the operands of
+ * sums and products by this hash instead (symbols by their C spelling, numbers by their exact
+ * value), so the C text is a function of the scene alone. */
+struct canon {
+    const symtab &st;
+    std::map<ex, unsigned long long, ex_is_less> memo;
+    explicit canon(const symtab &s) : st(s) {}
+
+    static unsigned long long mix(unsigned long long h, unsigned long long v)
+    {
+        h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+        return h * 0x100000001b3ULL;
+    }
+    static unsigned long long text(const std::string &s)
+    {
+        unsigned long long h = 0xcbf29ce484222325ULL;
+        for (unsigned char c : s) {
+            h = (h ^ c) * 0x100000001b3ULL;
+        }
+        return h;
+    }
+
+    unsigned long long of(const ex &e)
+    {
+        auto it = memo.find(e);
+        if (it != memo.end()) {
+            return it->second;
+        }
+        unsigned long long h;
+        if (is_a<symbol>(e)) {
+            auto c = st.c.find(e);
+            h = mix(1, text(c != st.c.end() ? c->second : ex_to<symbol>(e).get_name()));
+        } else if (is_a<numeric>(e) || is_a<constant>(e)) {
+            std::ostringstream os;
+            os << e;
+            h = mix(2, text(os.str()));
+        } else if (is_a<add>(e) && sign_of_sum(e) < 0) {
+            h = of(-e); /* a sum and its negation: one hash (sign_of_sum) */
+        } else if (is_a<mul>(e)) {
+            numeric coef;
+            unsigned long long rest;
+            split(e, coef, rest);
+            h = mix(4, mix(of(coef), rest));
+        } else {
+            std::vector<unsigned long long> kids;
+            for (size_t i = 0; i < e.nops(); i++) {
+                kids.push_back(of(e.op(i)));
+            }
+            if (is_a<add>(e)) {
+                std::sort(kids.begin(), kids.end());
+            }
+            std::string head = is_a<add>(e) ? "+" : is_a<mul>(e) ? "*" : is_a<power>(e) ? "^"
+                             : is_a<function>(e) ? ex_to<function>(e).get_name() : "?";
+            h = mix(3, text(head));
+            for (auto k : kids) {
+                h = mix(h, k);
+            }
+        }
+        memo[e] = h;
+        return h;
+    }
+
+    /* A term t = coef * rest as printed: coef the numeric coefficient with the signs of the sums
+     * among the factors (canon::sign_of_sum), rest's hash without them. */
+    void split(const ex &t, numeric &coef, unsigned long long &rest)
+    {
+        coef = 1;
+        if (is_a<numeric>(t)) {
+            coef = ex_to<numeric>(t);
+            rest = 5;
+            return;
+        }
+        if (!is_a<mul>(t)) {
+            rest = of(t);
+            return;
+        }
+        std::vector<unsigned long long> kids;
+        for (size_t i = 0; i < t.nops(); i++) {
+            const ex &f = t.op(i);
+            if (is_a<numeric>(f)) {
+                coef *= ex_to<numeric>(f);
+                continue;
+            }
+            ex b = is_a<power>(f) ? f.op(0) : f, x = is_a<power>(f) ? f.op(1) : ex(1);
+            if (is_a<add>(b) && is_a<numeric>(x) && ex_to<numeric>(x).is_integer() && sign_of_sum(b) < 0 &&
+                ex_to<numeric>(x).is_odd()) {
+                coef = -coef;
+            }
+            kids.push_back(mix(of(b), of(x)));
+        }
+        std::sort(kids.begin(), kids.end());
+        rest = 6;
+        for (auto k : kids) {
+            rest = mix(rest, k);
+        }
+    }
+
+    /* -1 when the sum s is to be printed as -(-s): its first term in this order (of the terms
+     * without their numeric coefficients) has a negative coefficient. GiNaC moves the sign of a
+     * sum that is a factor between the sum and the product's coefficient as its address-seeded
+     * order says (-(a - b) x or (b - a) x); the printer writes every sum in the one form this
+     * rule picks and carries the sign to the product. Negation is exact in floating point: the
+     * text changes, never a value. */
+    int sign_of_sum(const ex &s)
+    {
+        unsigned long long best = 0;
+        int sign = 1;
+        for (size_t i = 0; i < s.nops(); i++) {
+            numeric c;
+            unsigned long long h;
+            split(s.op(i), c, h);
+            if (i == 0 || h < best) {
+                best = h;
+                sign = c.is_negative() ? -1 : 1;
+            }
+        }
+        return sign;
+    }
+
+    /* e with sums in the sign sign_of_sum picks: *sign = -1 when the result is -e. */
+    ex turned(const ex &e, int *sign)
+    {
+        *sign = 1;
+        if (is_a<add>(e) && sign_of_sum(e) < 0) {
+            *sign = -1;
+            return -e;
+        }
+        return e;
+    }
+
+    /* The operands of e, sums and products in hash order. */
+    std::vector<ex> operands(const ex &e)
+    {
+        std::vector<ex> v;
+        for (size_t i = 0; i < e.nops(); i++) {
+            v.push_back(e.op(i));
+        }
+        if (is_a<add>(e) || is_a<mul>(e)) {
+            std::stable_sort(v.begin(), v.end(), [this](const ex &a, const ex &b) { return of(a) < of(b); });
+        }
+        return v;
+    }
+};
+
 struct emitter {
     const symtab &st;
     std::map<ex, int, ex_is_less> count;
     std::map<ex, std::string, ex_is_less> temp;
     std::ostringstream body;
     int ntemp = 0;
-    explicit emitter(const symtab &s) : st(s) {}
+    canon order;
+    explicit emitter(const symtab &s) : st(s), order(s) {}
 
     static bool leaf(const ex &e) { return is_a<symbol>(e) || is_a<numeric>(e) || is_a<constant>(e); }
 
-    void tally(const ex &e)
+    void tally(const ex &e0)
     {
-        if (leaf(e)) {
+        if (leaf(e0)) {
             return;
         }
+        int sg;
+        ex e = order.turned(e0, &sg); /* a sum and its negation are one subexpression */
         if (count[e]++ > 0) {
             return; /* its parts are counted once, where it is computed */
         }
@@ -141,13 +292,15 @@ struct emitter {
     }
 
     /* e as a named value (a temporary unless it is a leaf): for a base used several times. */
-    std::string named(const ex &e)
+    std::string named(const ex &e0)
     {
+        int sg;
+        ex e = order.turned(e0, &sg);
         std::string s = emit(e);
-        if (leaf(e) || temp.count(e)) {
-            return s;
+        if (!leaf(e) && !temp.count(e)) {
+            s = declare(e, s);
         }
-        return declare(e, s);
+        return sg < 0 ? "(-" + s + ")" : s;
     }
 
     std::string declare(const ex &e, const std::string &s)
@@ -165,7 +318,8 @@ struct emitter {
             if (k.is_integer() && abs(k) <= 8) {
                 long n = k.to_long();
                 long a = n < 0 ? -n : n;
-                std::string b = named(base), s;
+                int sg;
+                std::string b = named(order.turned(base, &sg)), s;
                 if (a == 1) {
                     s = b;
                 } else {
@@ -179,7 +333,8 @@ struct emitter {
                           : a == 7 ? "(" + q4 + " * " + sq + " * " + b + ")" : "(" + q4 + " * " + q4 + ")";
                     }
                 }
-                return n < 0 ? "(1.0 / " + s + ")" : s;
+                s = n < 0 ? "(1.0 / " + s + ")" : s;
+                return sg < 0 && (a & 1) ? "(-" + s + ")" : s;
             }
             if (k.is_rational() && k.denom() == 2 && abs(k.numer()) <= 7) {
                 long n = k.numer().to_long(), a = n < 0 ? -n : n;
@@ -212,26 +367,58 @@ struct emitter {
         if (is_a<constant>(e)) {
             return number(ex_to<numeric>(e.evalf()).to_double());
         }
+        if (is_a<add>(e)) { /* a sum and its negation share one text (canon::sign_of_sum) */
+            int sg;
+            ex k = order.turned(e, &sg);
+            auto hit = temp.find(k);
+            std::string s;
+            if (hit != temp.end()) {
+                s = hit->second;
+            } else {
+                s = "(";
+                std::vector<ex> terms = order.operands(k);
+                for (size_t i = 0; i < terms.size(); i++) {
+                    s += (i ? " + " : "") + emit(terms[i]);
+                }
+                s += ")";
+                auto c = count.find(k);
+                if (c != count.end() && c->second > 1) {
+                    s = declare(k, s);
+                }
+            }
+            return sg < 0 ? "(-" + s + ")" : s;
+        }
         auto hit = temp.find(e);
         if (hit != temp.end()) {
             return hit->second;
         }
         std::string s;
-        if (is_a<add>(e)) {
-            s = "(";
-            for (size_t i = 0; i < e.nops(); i++) {
-                s += (i ? " + " : "") + emit(e.op(i));
-            }
-            s += ")";
-        } else if (is_a<mul>(e)) {
+        if (is_a<mul>(e)) {
+            /* the numeric coefficient first, with the signs of the sums among the factors */
             std::string num, den;
-            for (size_t i = 0; i < e.nops(); i++) {
-                const ex &f = e.op(i);
-                if (is_a<power>(f) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_negative()) {
-                    den += (den.empty() ? "" : " * ") + emit(pow(f.op(0), -f.op(1)));
-                } else {
-                    num += (num.empty() ? "" : " * ") + emit(f);
+            numeric coef(1);
+            for (const ex &f : order.operands(e)) {
+                if (is_a<numeric>(f)) {
+                    coef *= ex_to<numeric>(f);
+                    continue;
                 }
+                ex b = is_a<power>(f) ? f.op(0) : f, x = is_a<power>(f) ? f.op(1) : ex(1);
+                if (is_a<numeric>(x) && ex_to<numeric>(x).is_integer()) {
+                    int sg;
+                    b = order.turned(b, &sg);
+                    if (sg < 0 && ex_to<numeric>(x).is_odd()) {
+                        coef = -coef;
+                    }
+                }
+                if (is_a<numeric>(x) && ex_to<numeric>(x).is_negative()) {
+                    ex d = x.is_equal(-1) ? b : pow(b, -x);
+                    den += (den.empty() ? "" : " * ") + emit(d);
+                } else {
+                    num += (num.empty() ? "" : " * ") + emit(x.is_equal(1) ? b : pow(b, x));
+                }
+            }
+            if (!coef.is_equal(1)) {
+                num = (coef.is_equal(-1) ? std::string("(-1.0)") : emit(coef)) + (num.empty() ? "" : " * ") + num;
             }
             if (num.empty()) {
                 num = "1.0";
@@ -520,8 +707,9 @@ struct derivation {
         }
         ex det = M.determinant();
         if (det.normal().is_zero()) {
-            throw failure{CL_SYM_PART_MODEL, 0, "the mass matrix d2L/dq_dot^2 is singular (its determinant " +
-                                                readable(det) + " vanishes): every velocity must enter L quadratically"};
+            throw failure{CL_SYM_PART_MODEL, 0, "the mass matrix d2L/dq_dot^2 is singular (its determinant is " +
+                                                readable(det.normal()) + "): every velocity must enter L "
+                                                "quadratically, with a positive definite kinetic energy"};
         }
         std::vector<ex> state(st.y);
         bool mconst = true, diagonal = true;

@@ -687,10 +687,10 @@ enum cl_status cl_user_finish(struct cl_user *u, struct cl_error *e)
     snprintf(u->not_sep, sizeof u->not_sep, "%s", r.not_separable);
     s->not_separable = u->not_sep;
     if (u->code.cached) {
-        snprintf(u->code_note, sizeof u->code_note, "code from the cache (%s.so), loaded in %.3f s", u->code.key,
+        snprintf(u->code_note, sizeof u->code_note, "from the cache (%s.so), loaded in %.3f s", u->code.key,
                  u->code.seconds);
     } else {
-        snprintf(u->code_note, sizeof u->code_note, "code compiled by %s in %.3f s (cache key %s)", u->code.compiler,
+        snprintf(u->code_note, sizeof u->code_note, "compiled by %s in %.3f s (cache key %s)", u->code.compiler,
                  u->code.seconds, u->code.key);
     }
     s->code_note = u->code_note;

@@ -8,6 +8,15 @@ foreach(t test_integrators test_system test_energy test_hdf5 test_section test_l
   set_tests_properties(${t} PROPERTIES TIMEOUT 300)
 endforeach()
 
+# A system written in a scene (system = lagrangian) against the built-in spring pendulum.
+add_executable(test_user_system test_user_system.c)
+target_link_libraries(test_user_system PRIVATE chaoslab_core)
+add_test(NAME test_user_system COMMAND test_user_system ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_user_system PROPERTIES TIMEOUT 300)
+
+add_test(NAME test_user_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_user_cli.sh $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_user_cli PROPERTIES TIMEOUT 300)
+
 add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:chaoslab> ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME test_build_sundials COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_build_sundials.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_cli PROPERTIES TIMEOUT 600)

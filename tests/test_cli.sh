@@ -8,6 +8,7 @@ set -u
 CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 SRC=$2
 W=$(mktemp -d)
+export XDG_CACHE_HOME="$W/cache" # scenes that define a system compile it: into a private cache
 trap 'rm -rf "$W"' EXIT
 fails=0
 pass() { echo "PASS: $*"; }
