@@ -334,6 +334,8 @@ struct emitter {
                     }
                 }
                 s = n < 0 ? "(1.0 / " + s + ")" : s;
+                /* GiNaC writes an odd power of a sum as -1 times the power when it turns the sum,
+                 * so this reaches the product's branch; kept for a power printed on its own */
                 return sg < 0 && (a & 1) ? "(-" + s + ")" : s;
             }
             if (k.is_rational() && k.denom() == 2 && abs(k.numer()) <= 7) {

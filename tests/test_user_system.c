@@ -310,6 +310,45 @@ static void test_leapfrog(void)
     }
 }
 
+/* The printer's signs: sums that it writes as -(-s) (either of s and -s is one of them) in odd
+ * and even powers, as factors and divisors, against the same formulas in C. */
+static void test_printer(void)
+{
+    static const char text[] = "system = ode\n[equations]\n"
+                               "x = (x - 2*y)^3 + (2*y - x)^2*z - 3/(x - z)^3\n"
+                               "y = (2*y - x)^3*(z - y) / (y - z - 4) + sqrt((z - x)^2 + 1)\n"
+                               "z = -(x - y)*(y - x)^5 + (z - 2*x)^(-1) - (2*x - z)^(-2)\n"
+                               "u = (y - x)^3\nv = (x - y)^3\n" /* alone: not a term or a factor */
+                               "[initial]\nx = 1\ny = 0\nz = 0\nu = 0\nv = 0\n[time]\nend = 1\n";
+    struct cl_scene sc;
+    struct cl_error e = {CL_OK, ""};
+    if (cl_scene_load_text(&sc, "printer.ini", text, sizeof text - 1, NULL, 0, &e) != CL_OK) {
+        check_true(0, "printer.ini: %s", e.msg);
+        return;
+    }
+    struct cl_model m;
+    cl_scene_model(&sc, &m);
+    double worst = 0;
+    for (int trial = 0; trial < 200; trial++) {
+        double x = urand(-2, 2), y = urand(-2, 2), z = urand(6, 9), f[5], w[5];
+        double y3[5] = {x, y, z, 0, 0};
+        w[0] = pow(x - 2 * y, 3) + pow(2 * y - x, 2) * z - 3 / pow(x - z, 3);
+        w[1] = pow(2 * y - x, 3) * (z - y) / (y - z - 4) + sqrt(pow(z - x, 2) + 1);
+        w[2] = -(x - y) * pow(y - x, 5) + 1 / (z - 2 * x) - 1 / pow(2 * x - z, 2);
+        w[3] = pow(y - x, 3);
+        w[4] = pow(x - y, 3);
+        if (cl_model_rhs(0, y3, f, &m) != 0) {
+            check_true(0, "printer.ini: f defined");
+            break;
+        }
+        for (int i = 0; i < 5; i++) {
+            worst = check_max(worst, fabs(f[i] - w[i]) / (fabs(w[i]) + 1));
+        }
+    }
+    check_le(worst, 1e-13, "odd and even powers, factors and divisors of sums of either sign: f equals the C formulas");
+    cl_scene_free(&sc);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -337,6 +376,7 @@ int main(int argc, char **argv)
         return 2;
     }
     srand(2385);
+    test_printer();
     test_functions();
     test_trajectory();
     test_section();
