@@ -256,6 +256,32 @@ struct emitter {
     canon order;
     explicit emitter(const symtab &s) : st(s), order(s) {}
 
+    /* The key of an integer power of a sum among the subexpressions: the turned sum (canon) to
+     * the exponent's magnitude, which is what is printed; other expressions are their own key.
+     * A key is looked up, never printed: GiNaC may evaluate it into another form. */
+    ex power_key(const ex &f)
+    {
+        if (is_a<power>(f) && is_a<add>(f.op(0)) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_integer()) {
+            int sg;
+            return pow(order.turned(f.op(0), &sg), abs(ex_to<numeric>(f.op(1))));
+        }
+        return f;
+    }
+
+    /* b^x, x an integer of either sign, printed as b^|x| with b turned: a temporary when the
+     * power occurs more than once. */
+    std::string power_piece(const ex &b, const ex &xa)
+    {
+        ex key = pow(b, xa); /* b is turned already, xa > 0: power_key of b^(+-xa) */
+        auto hit = temp.find(key);
+        if (hit != temp.end()) {
+            return hit->second;
+        }
+        std::string s = power_c(b, xa);
+        auto c = count.find(key);
+        return c != count.end() && c->second > 1 ? declare(key, s) : s;
+    }
+
     static bool leaf(const ex &e) { return is_a<symbol>(e) || is_a<numeric>(e) || is_a<constant>(e); }
 
     void tally(const ex &e0)
@@ -265,6 +291,9 @@ struct emitter {
         }
         int sg;
         ex e = order.turned(e0, &sg); /* a sum and its negation are one subexpression */
+        if (is_a<power>(e0)) {
+            e = power_key(e0);
+        }
         if (count[e]++ > 0) {
             return; /* its parts are counted once, where it is computed */
         }
@@ -405,18 +434,23 @@ struct emitter {
                     continue;
                 }
                 ex b = is_a<power>(f) ? f.op(0) : f, x = is_a<power>(f) ? f.op(1) : ex(1);
+                int sg = 1;
                 if (is_a<numeric>(x) && ex_to<numeric>(x).is_integer()) {
-                    int sg;
                     b = order.turned(b, &sg);
                     if (sg < 0 && ex_to<numeric>(x).is_odd()) {
                         coef = -coef;
                     }
                 }
+                /* no new GiNaC power here: its evaluation may turn the sum back into a product
+                 * with -1, and printing that would come back to this factor */
+                bool integer = is_a<numeric>(x) && ex_to<numeric>(x).is_integer();
                 if (is_a<numeric>(x) && ex_to<numeric>(x).is_negative()) {
-                    ex d = x.is_equal(-1) ? b : pow(b, -x);
-                    den += (den.empty() ? "" : " * ") + emit(d);
+                    ex xa = -x;
+                    den += (den.empty() ? "" : " * ") +
+                           (xa.is_equal(1) ? emit(b) : integer && is_a<add>(b) ? power_piece(b, xa) : power_c(b, xa));
                 } else {
-                    num += (num.empty() ? "" : " * ") + emit(x.is_equal(1) ? b : pow(b, x));
+                    num += (num.empty() ? "" : " * ") +
+                           (x.is_equal(1) ? emit(b) : integer && is_a<add>(b) ? power_piece(b, x) : emit(f));
                 }
             }
             if (!coef.is_equal(1)) {
