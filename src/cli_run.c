@@ -68,7 +68,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         printf(", first %g s dropped", sc->transient);
     }
     printf("\n");
-    if (sc->sys->code_note) {
+    if (sc->sys->code_note) { /* a system from scene text: compiled now, or loaded from the cache */
         printf("  code      %s\n", sc->sys->code_note);
     }
     if (sc->sweep_n) {

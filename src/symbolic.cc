@@ -795,8 +795,8 @@ struct derivation {
         }
         ex det = M.determinant();
         if (det.normal().is_zero()) {
-            throw failure{CL_SYM_PART_MODEL, 0, "the mass matrix d2L/dq_dot^2 is singular (its determinant " +
-                                                readable(det) + " vanishes): every velocity must enter L quadratically"};
+            throw failure{CL_SYM_PART_MODEL, 0, "the mass matrix d2L/dq_dot^2 is singular (its determinant is 0): every "
+                                                "velocity must enter L quadratically"};
         }
         std::vector<ex> state(st.y);
         bool mconst = true, diagonal = true;

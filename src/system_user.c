@@ -734,11 +734,11 @@ enum cl_status cl_user_finish(struct cl_user *u, struct cl_error *e)
     snprintf(u->not_sep, sizeof u->not_sep, "%s", r.not_separable);
     s->not_separable = u->not_sep;
     if (u->code.cached) {
-        snprintf(u->code_note, sizeof u->code_note, "equations derived in %.3f s; code from the cache (%.12s...), "
+        snprintf(u->code_note, sizeof u->code_note, "equations derived in %.3f s; code from the cache (%s.so), "
                  "loaded in %.3f s", u->derive_seconds, u->code.key, u->code.seconds);
     } else {
         snprintf(u->code_note, sizeof u->code_note, "equations derived in %.3f s; compiled by %.200s in %.3f s "
-                 "(cached as %.12s...)", u->derive_seconds, u->code.compiler, u->code.seconds, u->code.key);
+                 "(cache key %s)", u->derive_seconds, u->code.compiler, u->code.seconds, u->code.key);
     }
     s->code_note = u->code_note;
     s->equations = u->equations;
