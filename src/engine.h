@@ -117,4 +117,7 @@ void cl_arkode_stats(const struct cl_arkode *a, struct cl_stats *st);
 void cl_arkode_free(struct cl_arkode *a);
 void cl_arkode_free_context(struct cl_arkode *a);
 
+/* The smallest adaptive step, in units of DBL_EPSILON |tout|: below it t + h rounds to t. */
+#define CL_HMIN_ULPS 4.0
+
 #endif /* CL_ENGINE_H */

@@ -5,6 +5,9 @@
  * and what is particular to it (the table, relaxation, step controller; the f1/f2 split). */
 #include "engine.h"
 
+#include <float.h>
+#include <math.h>
+
 #include <arkode/arkode.h>
 #include <stdlib.h>
 #include <string.h>
@@ -98,6 +101,14 @@ enum cl_status cl_arkode_advance(struct cl_arkode *a, double tout, double *t, do
     sunrealtype tret = 0;
     int flag;
     a->b.have_crossing = 0;
+    /* No step below the resolution of t near tout (t + h would round to t): where the solution
+     * runs into a singularity (x' = -1/x at x -> 0) the steps shrink to nothing without f ever
+     * being non-finite; the run then stops with ARKODE's hmin failure instead of spending the
+     * whole step budget. */
+    double hmin = CL_HMIN_ULPS * DBL_EPSILON * fabs(tout);
+    if (a->b.o.dt <= 0.0) {
+        ARKodeSetMinStep(a->mem, hmin);
+    }
     for (;;) {
         if (a->stop_at_outputs) {
             ARKodeSetStopTime(a->mem, tout);
@@ -126,6 +137,7 @@ enum cl_status cl_arkode_advance(struct cl_arkode *a, double tout, double *t, do
         char st[512], *name = ARKodeGetReturnFlagName(flag);
         double tcur = tret, h = step_now(a);
         ARKodeGetCurrentTime(a->mem, &tcur);
+        *t = tcur; /* where the integration got to (tret may be left at an earlier time) */
         enum cl_status rc = CL_ERR_SOLVER;
         if (a->b.fail.code) {
             rc = cl_engine_rhs_error(&a->b, tcur, cl_nvector_data(a->y), e);
@@ -135,8 +147,11 @@ enum cl_status cl_arkode_advance(struct cl_arkode *a, double tout, double *t, do
         } else {
             ARKodeGetDky(a->mem, tcur, 0, a->y);
             cl_model_format_state(a->b.m, cl_nvector_data(a->y), st, sizeof st);
-            cl_error_set(e, CL_ERR_SOLVER, "%s failed with %s at t = %.17g, step %.3g (%s)%s%s", a->stepper,
-                         name ? name : "?", tcur, h, st, a->b.solver_msg[0] ? ": " : "", a->b.solver_msg);
+            int collapsed = a->b.o.dt <= 0.0 && fabs(h) <= 2.0 * hmin;
+            cl_error_set(e, CL_ERR_SOLVER, "%s failed with %s at t = %.17g, step %.3g (%s)%s%s%s", a->stepper,
+                         name ? name : "?", tcur, h, st, a->b.solver_msg[0] ? ": " : "", a->b.solver_msg,
+                         collapsed ? "; the step fell to the resolution of t: the solution is singular there "
+                                     "(or too stiff for an explicit method)" : "");
         }
         free(name);
         return rc;

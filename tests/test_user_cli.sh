@@ -68,6 +68,18 @@ y = 0
 [time]
 end = 3
 samples = 31"
+# x' = -1/x runs into its pole at t = x0^2/2 = 0.5 without f ever being non-finite: the steps shrink
+# to the resolution of t and the run stops there (not after the whole step budget of 1e8 steps)
+stops ode_pole "the step fell to the resolution of t" "system = ode
+[equations]
+x = -1/x
+[initial]
+x = 1
+[time]
+end = 1
+samples = 101"
+grep -q 'at t = 0.4999999' "$W/stderr" && pass "the pole is met at t = 0.4999999...: $(head -c 120 "$W/stderr")" ||
+    fail "the pole of x' = -1/x (t = 0.5) not where the run stopped: $(cat "$W/stderr")"
 # M = [[1, t], [t, 1]] is singular at t = 1 and not positive definite after; at rest the
 # accelerations are 0 before, so the run reaches t = 1 exactly
 stops lagrangian_singular_M "lagrangian is singular at t = 1 (a = 1, a_dot = 0, b = 0, b_dot = 0)" "system = lagrangian
