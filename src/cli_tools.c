@@ -72,7 +72,8 @@ static int list_all(void)
         const struct cl_system_factory *fac = cl_system_factories[s];
         const struct cl_system *sys = fac->builtin;
         if (!sys) {
-            printf("  %s: %s\n    (state, parameters and effects come from the scene)\n", fac->name, fac->doc);
+            printf("  %s: %s\n    (state, parameters and effects come from the scene;\n    `chaoslab show SCENE` prints the derived "
+                   "equations; `chaoslab run --help` the sections)\n", fac->name, fac->doc);
             continue;
         }
         struct list_pass lp = {CL_SK_INITIAL, 0};
