@@ -140,8 +140,9 @@ std::string numkey(const numeric &v)
 
 struct canonizer {
     const symtab &st;
+    bool names;                       /* symbols by their scene names (for people), not as C */
     std::map<std::string, cref> pool; /* one node per key */
-    explicit canonizer(const symtab &s) : st(s) {}
+    explicit canonizer(const symtab &s, bool by_name = false) : st(s), names(by_name) {}
 
     cref intern(cnode &&n)
     {
@@ -287,6 +288,9 @@ struct canonizer {
             return {ex_to<numeric>(e.evalf()), nullptr};
         }
         if (is_a<symbol>(e)) {
+            if (names) {
+                return {1, sym(ex_to<symbol>(e).get_name())};
+            }
             auto it = st.c.find(e);
             if (it == st.c.end()) {
                 throw failure{CL_SYM_PART_NONE, 0, "internal: a symbol without a C name"};
@@ -536,23 +540,91 @@ std::string unused(const char *names)
     return std::string("    ") + names + "\n";
 }
 
-bool small_powers(const ex &e);
+/* For people: the canonical form (so the text, like the C, is the same in every process) in the
+ * scene's names and the expression language: 1/2*m*v^2, sqrt(...), fractions p/q up to 6 digits. */
+struct infix {
+    static std::string number(const numeric &v)
+    {
+        if (v.is_integer() || (v.is_rational() && abs(v.denom()) < 1000000 && abs(v.numer()) < 1000000)) {
+            return numkey(v);
+        }
+        char b[40];
+        return cl_expr_format(v.to_double(), b, sizeof b);
+    }
 
-/* For people, as GiNaC prints: e, or its normal form (over a common denominator) when shorter
- * (tried only on short texts without high powers of sums, where it is cheap). */
-std::string readable(const ex &e)
+    static std::string power(const std::string &b, const numeric &k, bool atom)
+    {
+        if (k == numeric(1, 2)) return "sqrt(" + b + ")";
+        std::string base = atom ? b : "(" + b + ")";
+        if (k == 1) return base;
+        return base + "^" + (k.is_negative() || !k.is_integer() ? "(" + number(k) + ")" : number(k));
+    }
+
+    static bool is_atom(const cref &n) { return n->k != cnode::ADD; }
+
+    static std::string product(const cref &n)
+    {
+        std::string num, den;
+        for (auto &f : n->fac) {
+            std::string b = node(f.first);
+            bool atom = is_atom(f.first);
+            if (f.second.is_negative()) {
+                den += (den.empty() ? "" : "*") + power(b, -f.second, atom);
+            } else {
+                num += (num.empty() ? "" : "*") + power(b, f.second, atom);
+            }
+        }
+        int nden = 0;
+        for (auto &f : n->fac) {
+            nden += f.second.is_negative();
+        }
+        return (num.empty() ? "1" : num) + (den.empty() ? "" : nden > 1 ? "/(" + den + ")" : "/" + den);
+    }
+
+    /* c * (the text of n), with its sign in front. */
+    static std::string term(const numeric &c, const cref &n)
+    {
+        std::string body = n->k == cnode::ADD ? "(" + node(n) + ")" : node(n);
+        if (c == 1) return body;
+        if (c == -1) return "-" + body;
+        return number(c) + "*" + body;
+    }
+
+    static std::string node(const cref &n)
+    {
+        switch (n->k) {
+        case cnode::SYM: return n->name;
+        case cnode::FUN: return n->name + "(" + val(n->base) + ")";
+        case cnode::POW: return "(" + val(n->base) + ")^(" + val(n->expo) + ")";
+        case cnode::MUL: return product(n);
+        case cnode::ADD: {
+            std::string s;
+            for (auto &t : n->terms) {
+                std::string x = term(t.first, t.second);
+                s += s.empty() ? x : (x[0] == '-' ? " - " + x.substr(1) : " + " + x);
+            }
+            if (!n->constant.is_zero()) {
+                std::string x = number(n->constant);
+                s += x[0] == '-' ? " - " + x.substr(1) : " + " + x;
+            }
+            return s;
+        }
+        }
+        return "?";
+    }
+
+    static std::string val(const cval &v)
+    {
+        if (!v.n) return number(v.c);
+        return term(v.c, v.n);
+    }
+};
+
+std::string readable(const symtab &st, const ex &e)
 {
-    std::ostringstream raw, nor;
-    raw << e;
-    if (raw.str().size() > 2000 || !small_powers(e)) {
-        return raw.str();
-    }
-    try {
-        nor << e.normal();
-    } catch (const std::exception &) {
-        return raw.str();
-    }
-    return nor.str().size() < raw.str().size() ? nor.str() : raw.str();
+    canonizer cz(st, true);
+    cval v = cz.of(e);
+    return v.n && v.n->k == cnode::ADD && v.c == 1 ? infix::node(v.n) : infix::val(v);
 }
 
 /* No power of a sum above the 4th in e: expanding it stays cheap. */
@@ -660,7 +732,7 @@ struct derivation {
         src << function_c(st, "void cl_u_jac(double t, const double *y, double *J, const double *p)",
                           outs("J", jacobian_of(f)), false, unused("(void)t;"));
         for (int i = 0; i < dim; i++) {
-            show << "d " << s.names[i].name << "/dt = " << readable(f[i]) << "\n";
+            show << "d " << s.names[i].name << "/dt = " << readable(st, f[i]) << "\n";
         }
     }
 
@@ -671,7 +743,7 @@ struct derivation {
                           "    return E;\n");
         src << function_c(st, "void cl_u_grad(const double *y, double *g, const double *p)", outs("g", gradient_of(E)),
                           false, "");
-        show << "E = " << readable(E) << "\n";
+        show << "E = " << readable(st, E) << "\n";
     }
 
     std::vector<ex> velocities() const
@@ -737,11 +809,11 @@ struct derivation {
         }
         for (int i = 0; i < (int)g.size(); i++) {
             if (!g[i].is_zero()) {
-                show << "effect " << s.eff[k].name << ": d " << s.names[i].name << "/dt += " << readable(g[i]) << "\n";
+                show << "effect " << s.eff[k].name << ": d " << s.names[i].name << "/dt += " << readable(st, g[i]) << "\n";
             }
         }
         if (!power.is_zero()) {
-            show << "effect " << s.eff[k].name << ": dW/dt = " << readable(power) << "\n";
+            show << "effect " << s.eff[k].name << ": dW/dt = " << readable(st, power) << "\n";
         }
     }
 
@@ -861,15 +933,15 @@ struct derivation {
             }
             show << ") = b, solved at every step (Cholesky), with\n";
             for (int i = 0; i < n; i++) {
-                show << "b[" << i << "] = " << readable(b[i]) << "\n";
+                show << "b[" << i << "] = " << readable(st, b[i]) << "\n";
             }
             for (int i = 0; i < n; i++) {
                 for (int j = 0; j < n; j++) {
-                    show << "M[" << i << "][" << j << "] = " << readable(M(i, j)) << "\n";
+                    show << "M[" << i << "][" << j << "] = " << readable(st, M(i, j)) << "\n";
                 }
             }
         }
-        show << "L = " << readable(L) << "\n";
+        show << "L = " << readable(st, L) << "\n";
         if (!L.has(st.t)) {
             ex E = -L;
             for (int i = 0; i < n; i++) {
@@ -924,7 +996,7 @@ struct derivation {
             r.eff_power[k] = 1;
             src << function_c(st, "double " + K + "_power(double t, const double *y, " + pq + ")", {{"double P", power}},
                               false, u + "    return P;\n");
-            show << "effect " << s.eff[k].name << ": dW/dt = " << readable(power) << "\n";
+            show << "effect " << s.eff[k].name << ": dW/dt = " << readable(st, power) << "\n";
         }
         if (has_v) {
             r.eff_energy[k] = 1;
@@ -935,7 +1007,7 @@ struct derivation {
         }
         for (int i = 0; i < n; i++) {
             if (!Q[i].is_zero()) {
-                show << "effect " << s.eff[k].name << ": Q_" << s.names[2 * i].name << " += " << readable(Q[i]) << "\n";
+                show << "effect " << s.eff[k].name << ": Q_" << s.names[2 * i].name << " += " << readable(st, Q[i]) << "\n";
             }
         }
     }

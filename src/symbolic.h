@@ -25,11 +25,11 @@
 #ifndef CL_SYMBOLIC_H
 #define CL_SYMBOLIC_H
 
-#include "chaoslab.h"
-
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+#include "chaoslab.h"
 
 enum cl_sym_kind { CL_SYM_ODE, CL_SYM_LAGRANGIAN };
 enum cl_sym_role { CL_SYM_STATE, CL_SYM_TIME, CL_SYM_PARAM, CL_SYM_EPARAM };
