@@ -103,8 +103,9 @@ int cl_expr_parse(const char *text, const char *const *names, int n, struct cl_e
 #define CL_MAX_PARAMS 16        /* largest parameter count of any system */
 #define CL_MAX_EFFECTS 4        /* largest effect count of any system */
 #define CL_MAX_EFFECT_PARAMS 4  /* largest parameter count of any effect */
-/* Largest integrated state: the state plus dim tangent vectors, or plus the work W. */
-#define CL_MAX_NEQ (CL_MAX_DIM * (CL_MAX_DIM + 1) + 1)
+/* Largest integrated state: the state plus dim tangent vectors and the two MEGNO quadratures, or
+ * plus the work W. */
+#define CL_MAX_NEQ (CL_MAX_DIM * (CL_MAX_DIM + 1) + 2)
 
 enum cl_bound {
     CL_ANY = 0,      /* any finite value */
@@ -268,7 +269,11 @@ struct cl_model {
     int ntan;       /* tangent vectors integrated with the state, V' = J(x) V, stored column after
                        column in y[dim + j*dim ...] (default 0: none) */
     int twin;       /* 1: y[dim .. 2 dim) is a second trajectory (two-trajectory Lyapunov method) */
-    int neq;        /* equations integrated: dim + with_work + ntan*dim + twin*dim */
+    int megno;      /* 1: two quadratures after the tangent vectors, y[dim + ntan*dim] = int s (d.d')/|d|^2 ds
+                       and the next = int Y ds, for tangent column megno_col (analysis_chaos.c; default 0) */
+    int megno_col;  /* that column */
+    double megno_t0;/* s = t - megno_t0 */
+    int neq;        /* equations integrated: dim + with_work + ntan*dim + twin*dim + 2*megno */
     int jac_nnz;    /* structural nonzeros of J (tangent mode), found by cl_model_tangent_init */
     unsigned char jac_i[CL_MAX_DIM * CL_MAX_DIM], jac_j[CL_MAX_DIM * CL_MAX_DIM];
     long nrhs;      /* right-hand side evaluations counted by cl_model_rhs */
@@ -279,6 +284,9 @@ struct cl_model {
 /* Prepare tangent integration with k vectors: the sparsity pattern of J, neq. Returns -1 if the
  * system has no Jacobian. */
 int cl_model_tangent_init(struct cl_model *m, int k);
+/* After cl_model_tangent_init: integrate the two MEGNO quadratures for tangent column col from
+ * time t0 (neq grows by 2; call again after a later cl_model_tangent_init). */
+void cl_model_megno_init(struct cl_model *m, int col, double t0);
 /* Prepare the two-trajectory method: a second copy of the state after the first. */
 void cl_model_twin_init(struct cl_model *m);
 
@@ -593,6 +601,12 @@ struct cl_scene {
     double lyap_delta0;              /* lyapunov.delta0: two-trajectory separation (default 1e-8) */
     double lyap_target;              /* lyapunov.target_error: stop when error_1 <= it (0 = off) */
     long lyap_blocks;                /* lyapunov.blocks: blocks for the error estimate (default 10) */
+    char chaos_text[64];             /* chaos.indicators: "megno, fli, sali, gali" or a subset ("" = none) */
+    int chaos_mask;                  /* resolved: CL_CHAOS_* bits (0 = no chaos-indicator analysis) */
+    long chaos_k;                    /* chaos.vectors: deviation vectors (default 2; SALI and GALI need >= 2) */
+    double chaos_tau;                /* chaos.tau: renormalisation interval [s] (default 1) */
+    long chaos_seed;                 /* chaos.seed: seed of the random orthonormal initial vectors (default 1) */
+    int chaos_series;                /* chaos.series: 1 writes /chaos_series (default off) */
     char prec_methods[256];          /* precision.methods: methods of `chaoslab precision` */
     char prec_tols[128];             /* precision.tols: its tolerances */
     char prec_dts[128];              /* precision.dts: its steps for fixed-step methods */
@@ -606,6 +620,8 @@ struct cl_scene {
     char config[16384];              /* resolved configuration, "key = value" lines */
     char warnings[1024];             /* what is likely a mistake but allowed, one per line ("" = none) */
 };
+
+enum { CL_CHAOS_MEGNO = 1, CL_CHAOS_FLI = 2, CL_CHAOS_SALI = 4, CL_CHAOS_GALI = 8 }; /* chaos.indicators */
 
 /* Sweeps (sweep_spec.c). 1 when a value is a sweep ("range(" or "[" first). */
 int cl_sweep_is(const char *v);
@@ -728,6 +744,7 @@ struct cl_run_result {
     double lyap_time;        /* counted time of member 0 [s] */
     double lyap1_min, lyap1_max; /* lambda_1 over all members */
     int lyap1_argmax;        /* member with the largest lambda_1 */
+    double chaos[5];         /* member 0's megno, megno_lambda, fli, sali, gali_k (NAN: not asked) */
     double t_stopped;        /* member 0 stopped early at this time (target_error), else NAN */
     double sens_first_t;     /* earliest time a separation passed the threshold (NAN: never) */
     char warnings[2048];     /* the scene's warnings and the run's (a result likely worthless), one per

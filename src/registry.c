@@ -108,6 +108,7 @@ const struct cl_analysis *const cl_analyses[] = {
     &cl_analysis_strobe,
     &cl_analysis_bifurcation,
     &cl_analysis_lyapunov,
+    &cl_analysis_chaos,
     &cl_analysis_sensitivity,
     NULL,
 };

@@ -172,6 +172,7 @@ extern const struct cl_analysis cl_analysis_strobe;     /* analysis_section.c */
 extern const struct cl_analysis cl_analysis_bifurcation; /* analysis_section.c */
 extern const struct cl_analysis cl_analysis_sensitivity; /* analysis_sensitivity.c */
 extern const struct cl_analysis cl_analysis_lyapunov;   /* analysis_lyapunov.c */
+extern const struct cl_analysis cl_analysis_chaos;      /* analysis_chaos.c (after lyapunov: its tangent columns follow) */
 extern const struct cl_analysis *const cl_analyses[];    /* registry.c, NULL-terminated */
 
 /* ===== Sweep executors ===== */

@@ -239,6 +239,9 @@ static enum cl_status integrate_all(struct cl_collect *C, const struct cl_run_op
     struct cl_run_result *r = C->r;
     enum cl_status st;
     r->sens_first_t = NAN;
+    for (int i = 0; i < 5; i++) {
+        r->chaos[i] = NAN;
+    }
     r->members = sc->sweep_n ? sc->sweep_n : 1;
     if (!sc->sweep_n) {
         struct cl_member *mb = calloc(1, sizeof *mb);

@@ -112,6 +112,18 @@ const struct cl_key cl_scene_keys[] = {
      "stop a run early when the error of lambda_1 falls to this (0 = run to time.end)"},
     {"lyapunov", "blocks", CL_T_LONG, OFF(lyap_blocks), "10", "1", NULL, 2, 0,
      "blocks of the counted time for the error estimate (standard error of block means)"},
+    {"chaos", "indicators", CL_T_STRING, OFF(chaos_text), "", "", NULL, 0, 0,
+     "chaos indicators from the tangent system, any of megno, fli, sali, gali (comma-separated; \"\" = none); "
+     "writes /chaos (README, \"Chaos indicators\")"},
+    {"chaos", "vectors", CL_T_LONG, OFF(chaos_k), "2", "1", NULL, 1, 0,
+     "deviation vectors evolved by V' = J V, each only rescaled to unit length (never orthogonalised); SALI uses "
+     "the first two, GALI_k all k (2 .. state dimension), MEGNO and FLI the first"},
+    {"chaos", "tau", CL_T_DOUBLE, OFF(chaos_tau), "1", "s", NULL, 0, 1,
+     "interval of the rescalings, at which FLI, SALI and GALI are measured and /chaos_series gets a row"},
+    {"chaos", "seed", CL_T_LONG, OFF(chaos_seed), "1", "1", NULL, 0, 0,
+     "seed of the random orthonormal initial deviation vectors (recorded in the file)"},
+    {"chaos", "series", CL_T_BOOL, OFF(chaos_series), "off", "", NULL, 0, 0,
+     "on: also write /chaos_series, the indicators at every chaos.tau"},
     {"precision", "methods", CL_T_STRING, OFF(prec_methods), "vern98,pd87,dop853,rk45,verner65,fehlberg78,rk8pd,cvode_adams", "",
      NULL, 0, 0, "`chaoslab precision`: the methods compared (comma-separated)"},
     {"precision", "tols", CL_T_STRING, OFF(prec_tols), "1e-4,1e-6,1e-8,1e-10,1e-12", "1", NULL, 0, 0,
@@ -1033,6 +1045,73 @@ static int check_lyap_exponents(struct cl_scene *sc, char *what, size_t wl)
     return 0;
 }
 
+/* chaos.indicators: the list into a mask, and what the indicators need (a Jacobian, tangent
+ * columns left beside lyapunov.exponents, two vectors for SALI and GALI). */
+static int check_chaos(struct cl_scene *sc, char *what, size_t wl)
+{
+    static const struct {
+        const char *name;
+        int bit;
+    } names[] = {{"megno", CL_CHAOS_MEGNO}, {"fli", CL_CHAOS_FLI}, {"sali", CL_CHAOS_SALI}, {"gali", CL_CHAOS_GALI}};
+    const struct cl_system *sys = sc->sys;
+    char parts[8][128];
+    int m = sc->chaos_text[0] ? cl_sweep_split(sc->chaos_text, parts, 8) : 0;
+    sc->chaos_mask = 0;
+    if (m < 0) {
+        snprintf(what, wl, "'%s' (expected some of megno, fli, sali, gali separated by commas)", sc->chaos_text);
+        return -1;
+    }
+    for (int i = 0; i < m; i++) {
+        trim(parts[i]);
+        int bit = 0;
+        for (size_t j = 0; j < sizeof names / sizeof names[0]; j++) {
+            bit = strcmp(parts[i], names[j].name) == 0 ? names[j].bit : bit;
+        }
+        if (!bit) {
+            snprintf(what, wl, "'%.100s' is not a chaos indicator (expected some of megno, fli, sali, gali; the "
+                     "Lyapunov exponents are lyapunov.exponents)", parts[i]);
+            return -1;
+        }
+        sc->chaos_mask |= bit;
+    }
+    if (!sc->chaos_mask) {
+        return 0;
+    }
+    if (!sys->jac) {
+        snprintf(what, wl, "system %s has no Jacobian, and the indicators need the tangent system V' = J V "
+                 "(expected a system with a Jacobian, or chaos.indicators = \"\")", sys->name);
+        return -1;
+    }
+    long lk = strcmp(sc->lyap_method, "two_trajectory") == 0 ? 0 : sc->lyap_k;
+    if (sc->lyap_k > 0 && lk == 0) {
+        snprintf(what, wl, "cannot be combined with lyapunov.method = two_trajectory, whose second trajectory takes "
+                 "the place of the tangent vectors (expected lyapunov.method = tangent)");
+        return -1;
+    }
+    if ((sc->chaos_mask & (CL_CHAOS_SALI | CL_CHAOS_GALI)) && sc->chaos_k < 2) {
+        snprintf(what, wl, "SALI and GALI need chaos.vectors >= 2 (it is %ld)", sc->chaos_k);
+        return -1;
+    }
+    if (sc->chaos_k + lk > sys->dim) {
+        snprintf(what, wl, "chaos.vectors = %ld%s exceeds the state dimension %d (expected at most %ld)", sc->chaos_k,
+                 lk ? " with the lyapunov.exponents tangent vectors" : "", sys->dim, sys->dim - lk);
+        return -1;
+    }
+    double span = sc->t_end - sc->t_start;
+    if (span / sc->chaos_tau > 1e9 || sc->chaos_tau > span / 4) {
+        snprintf(what, wl, "chaos.tau = %g gives %.3g rescalings (expected 4 .. 1e9: megno_lambda fits the second half "
+                 "of the run)", sc->chaos_tau, span / sc->chaos_tau);
+        return -1;
+    }
+    if ((sc->chaos_mask & CL_CHAOS_MEGNO) && cl_method_can(sc->meth, CL_CAP_SYMPLECTIC)) {
+        snprintf(what, wl, "megno cannot be integrated by the symplectic method %s: its quadratures' rates depend on "
+                 "positions and velocities together (expected an explicit method, or fli, sali, gali only)",
+                 sc->meth->name);
+        return -1;
+    }
+    return 0;
+}
+
 /* lyapunov.tau, then: at least one interval fits in the counted time. */
 static int check_lyap_tau(struct cl_scene *sc, char *what, size_t wl)
 {
@@ -1049,8 +1128,8 @@ static int check_trajectory(struct cl_scene *sc, char *what, size_t wl)
 {
     int sections = sc->has_section || sc->has_strobe || sc->has_bif;
     sc->out_trajectory = strcmp(sc->traj_mode, "on") == 0 ||
-                         (strcmp(sc->traj_mode, "auto") == 0 && !sections && sc->lyap_k == 0);
-    if (!sc->out_trajectory && !sections && sc->sens_threshold <= 0 && sc->lyap_k == 0) {
+                         (strcmp(sc->traj_mode, "auto") == 0 && !sections && sc->lyap_k == 0 && !sc->chaos_mask);
+    if (!sc->out_trajectory && !sections && sc->sens_threshold <= 0 && sc->lyap_k == 0 && !sc->chaos_mask) {
         snprintf(what, wl, "the scene asks for nothing (expected output.trajectory = on or an analysis)");
         return -1;
     }
@@ -1068,7 +1147,7 @@ static int check_work(struct cl_scene *sc, char *what, size_t wl)
     int sprk = cl_method_can(sc->meth, CL_CAP_SYMPLECTIC);
     if (strcmp(sc->work_mode, "auto") == 0) {
         /* SPRK: off, W's rate depends on t and the velocities together (not separable) */
-        sc->out_work = !sc->conservative && sys->energy && sc->lyap_k == 0 && !sprk;
+        sc->out_work = !sc->conservative && sys->energy && sc->lyap_k == 0 && !sc->chaos_mask && !sprk;
         return 0;
     }
     sc->out_work = strcmp(sc->work_mode, "on") == 0;
@@ -1082,8 +1161,9 @@ static int check_work(struct cl_scene *sc, char *what, size_t wl)
                  "or auto with SPRK)", sc->meth->name);
         return -1;
     }
-    if (sc->out_work && sc->lyap_k > 0) {
-        snprintf(what, wl, "the work W cannot be integrated together with a Lyapunov analysis (expected output.work = off)");
+    if (sc->out_work && (sc->lyap_k > 0 || sc->chaos_mask)) {
+        snprintf(what, wl, "the work W cannot be integrated together with a %s analysis (expected output.work = off)",
+                 sc->lyap_k > 0 ? "Lyapunov" : "chaos-indicator");
         return -1;
     }
     return 0;
@@ -1176,11 +1256,13 @@ static int check_relaxation(struct cl_scene *sc, char *what, size_t wl)
                  "(expected integrator.outputs = auto or interpolate: outputs are interpolated and projected onto E = E0)");
         return -1;
     }
-    const char *an = sc->lyap_k > 0 ? "lyapunov.exponents" : sc->has_section ? "section.surface" :
+    int tangent = sc->lyap_k > 0 || sc->chaos_mask;
+    const char *an = sc->lyap_k > 0 ? "lyapunov.exponents" : sc->chaos_mask ? "chaos.indicators" :
+                     sc->has_section ? "section.surface" :
                      sc->has_strobe ? "section.period" : sc->has_bif ? "bifurcation.surface" : NULL;
     if (an) {
         snprintf(what, wl, "%s cannot be combined with relaxation: %s (expected integrator.relaxation = off)", an,
-                 sc->lyap_k > 0 ? "relaxation scales the whole step, tangent vectors included, so they would no "
+                 tangent ? "relaxation scales the whole step, tangent vectors included, so they would no "
                                   "longer solve the tangent system"
                                 : "its points come from stops or re-integrations without relaxation, which would not keep "
                                   "the energy");
@@ -1210,6 +1292,7 @@ static const struct {
     {"lyapunov.tau", check_lyap_count},
     {"lyapunov.exponents", check_lyap_exponents},
     {"lyapunov.tau", check_lyap_tau},
+    {"chaos.indicators", check_chaos},
     {"output.trajectory", check_trajectory},
     {"output.work", check_work},
     {"integrator.method", check_separable},

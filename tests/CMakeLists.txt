@@ -1,6 +1,6 @@
 # One test executable per area; each prints PASS/FAIL lines and exits with its failure count.
 foreach(t test_integrators test_system test_energy test_hdf5 test_section test_lyapunov test_precision test_scene test_sprk
-        test_relaxation)
+        test_relaxation test_chaos)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE chaoslab_core)
   add_test(NAME ${t} COMMAND ${t})
