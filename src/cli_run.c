@@ -145,6 +145,21 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
                    r->members, r->lyap1_min, r->lyap1_max, sc->sweep_key, sc->sweep_values[r->lyap1_argmax]);
         }
     }
+    if (sc->chaos_mask) {
+        static const char *names[] = {"megno", "megno_lambda", "fli", "sali"};
+        printf("  chaos     %ld deviation vectors, chaos.tau = %g s%s:\n           ", sc->chaos_k, sc->chaos_tau,
+               sc->sweep_n ? " (member 0)" : "");
+        for (int i = 0, n = 0; i < 5; i++) {
+            if (!isnan(r->chaos[i])) {
+                if (i == 4) {
+                    printf("%s gali_%ld = %.6g", n++ ? "," : "", sc->chaos_k, r->chaos[i]);
+                } else {
+                    printf("%s %s = %.6g", n++ ? "," : "", names[i], r->chaos[i]);
+                }
+            }
+        }
+        printf("%s\n", sc->sweep_n ? "; see /chaos" : "");
+    }
     if (sc->sens_threshold > 0) {
         if (isnan(r->sens_first_t)) {
             printf("  separation never reached %g for %d member(s) (see /sensitivity)\n", sc->sens_threshold, r->sens_n);
@@ -170,7 +185,8 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         char over[96];
         const char *parts[] = {sc->out_trajectory ? "outputs" : NULL, sc->has_section || sc->has_bif ? "crossings" : NULL,
                                sc->has_strobe ? "stroboscopic records" : NULL,
-                               sc->lyap_k > 0 ? "re-orthonormalisations" : NULL};
+                               sc->lyap_k > 0 ? "re-orthonormalisations" : NULL,
+                               sc->chaos_mask ? "rescalings" : NULL};
         size_t n = 0;
         over[0] = '\0';
         for (size_t i = 0; i < sizeof parts / sizeof parts[0]; i++) {
@@ -194,7 +210,8 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
                    cl_system_energy_unit(sc->sys), over);
         } else if (!sc->conservative) {
             printf("  balance   not measured (%s): no energy error where effects do work\n",
-                   sc->lyap_k > 0 ? "the work W is not integrated with a Lyapunov analysis" : "output.work = off");
+                   sc->lyap_k > 0 ? "the work W is not integrated with a Lyapunov analysis"
+                   : sc->chaos_mask ? "the work W is not integrated with chaos indicators" : "output.work = off");
         }
     }
     if (repeats > 1) {

@@ -115,6 +115,8 @@ static int list_all(void)
            "  sensitivity  sensitivity.threshold with a sweep of initial states: separation from member 0\n"
            "  lyapunov     lyapunov.exponents = k (tangent-linear system, QR every lyapunov.tau) or\n"
            "               lyapunov.method = two_trajectory (the thesis's method): exponents with errors\n"
+           "  chaos        chaos.indicators = megno, fli, sali, gali (any of them): MEGNO <Y> and its slope,\n"
+           "               FLI, SALI, GALI_k from chaos.vectors deviation vectors rescaled every chaos.tau\n"
            "  sweeps       initial.*, parameters.*, effect parameters, rtol, atol = range(a, b, step) or [v1, ...]\n"
            "  precision    `chaoslab precision SCENE`: work-precision study of methods x tolerances\n");
     printf("\noutputs:\n"
@@ -124,6 +126,7 @@ static int list_all(void)
            "  /bifurcation  recorded coordinates at each crossing of the bifurcation surface\n"
            "  /separation   t, |x_i(t) - x_0(t)| per sweep member; /sensitivity: when it passed the threshold\n"
            "  /lyapunov     lambda_1..k and error_1..k per member; /lyapunov_history: running estimates\n"
+           "  /chaos        megno, megno_lambda, fli, sali, gali_k per member; /chaos_series: at every chaos.tau\n"
            "  /precision    (chaoslab precision) wall time, RHS evaluations, errors per method and tolerance\n"
            "  (with a sweep every dataset starts with the swept key's value)\n");
     return 0;
@@ -231,6 +234,8 @@ static const struct plot_figure {
     {"/lyapunov", "lyapunov.gp", "lyapunov", PLOT_SWEEP, "lambda_1 vs swept value"},
     {"/lyapunov", "lyapunov_spectrum.gp", "spectrum", PLOT_SWEEP | PLOT_SPECTRUM, "all exponents vs swept value"},
     {"/lyapunov_history", "lyapunov_convergence.gp", "convergence", 0, "lambda_i(t) (sweep: last member)"},
+    {"/chaos", "chaos.gp", "chaos", PLOT_SWEEP, "MEGNO, FLI, SALI, GALI vs swept value"},
+    {"/chaos_series", "chaos.gp", "chaos", PLOT_ONE_RUN, "MEGNO, FLI, SALI, GALI against time"},
     {"/precision", "precision.gp", "precision", 0, "error vs wall time, RHS evals"},
     {"/precision", "compute_time.gp", "compute_time", 0, "wall time of every run"},
     {"/precision", "precision_energy.gp", "energy_cost", 0, "energy and state error vs RHS evaluations"},

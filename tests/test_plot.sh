@@ -141,6 +141,16 @@ run "Lorenz spectrum" lorenz "$SC/lorenz.ini" --set time.end=2510
 plot_case "an ode system's Lyapunov spectrum" "$W/lorenz.h5" convergence
 run "Henon-Heiles sections" hh "$SC/henon_heiles.ini" --set time.end=500
 plot_case "an ode system's section sweep with lambda_1" "$W/hh.h5" section lyapunov convergence
+# chaos indicators: against time for one run with chaos.series = on, against the swept key for a sweep; one
+# run without the series has no figure and says so
+printf '[initial]\ngamma = 1.4\ntheta = pi\n[time]\nend = 50\n[chaos]\nindicators = megno, fli, sali, gali\nseries = on\n' \
+    > "$W/chaos.ini"
+run "chaos series" chaos "$W/chaos.ini"
+plot_case "chaos indicators of one run" "$W/chaos.h5" chaos
+run "chaos sweep" chaoss "$W/chaos.ini" --set "initial.gamma=[1.4, 2.5, 3.1]" --set chaos.series=off
+plot_case "chaos indicators of a sweep" "$W/chaoss.h5" chaos
+run "chaos without series" chaos1 "$W/chaos.ini" --set chaos.series=off
+plot_fails "chaos indicators of one run without the series" "$W/chaos1.h5" "no figure fits this file (chaos.gp needs a sweep)"
 # what does not fit: a bifurcation of one run, a file without any of the datasets
 run "one-run bifurcation" bif1 "$SC/fig3_10_bifurcation.ini" --set time.end=10 --set initial.gamma=2
 plot_fails "a bifurcation of one run" "$W/bif1.h5" "bif1.h5: no figure fits this file (bifurcation.gp needs a sweep)"
