@@ -132,6 +132,15 @@ static void test_pendulum(void)
                2.0 - yh, 2.0 - y);
     check_abs(r.chaos[1], 0.0, 1e-3, "pendulum: megno_lambda ~ 0");
     check_abs(fli - at(&t, half, 2), log10(2.0), 0.02, "pendulum: FLI(T) - FLI(T/2) = log10 2 (linear growth)");
+    /* FLI is a maximum over time (Froeschle et al.): never decreasing, though |v| itself oscillates
+     * with the orbit (the steps of the series) */
+    long drops = 0, flat = 0;
+    for (long i = 1; i < t.n; i++) {
+        drops += at(&t, i, 2) < at(&t, i - 1, 2);
+        flat += at(&t, i, 2) == at(&t, i - 1, 2);
+    }
+    check_true(drops == 0 && flat > 0, "pendulum: FLI never decreases and is flat where |v| falls back (%ld of %ld rows)",
+               flat, t.n);
     check_abs(slope(&t, 0, 4, 100, 1, 1), -2.0, 0.05, "pendulum: GALI_2 ~ t^-2 (log-log slope over t >= 100)");
     check_gali2_sali(&t, 3, 4, "pendulum");
     free(t.d);
