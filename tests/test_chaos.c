@@ -246,6 +246,25 @@ static void test_sweep(void)
     check_true(t.n == 2 && at(&t, 0, 3) > 0.01 && at(&t, 1, 3) < 1e-8, "sweep: SALI %.2e (regular), %.2e (chaotic)",
                at(&t, 0, 3), t.n > 1 ? at(&t, 1, 3) : NAN);
     free(t.d);
+    /* members on two threads: the same bytes (each member's integration is independent) */
+    struct cl_scene sc;
+    char h1[600], h2[600];
+    const char *sets[] = {"chaos.series=on"};
+    if (scene_run(dir, "sweep_t", text, sets, 1, &sc, &r, 1, h1, sizeof h1) == 0) {
+        cl_scene_free(&sc);
+        if (scene_run(dir, "sweep_t", text, sets, 1, &sc, &r, 2, h2, sizeof h2) == 0) {
+            cl_scene_free(&sc);
+            for (int i = 0; i < 2; i++) {
+                const char *ds = i ? "/chaos_series" : "/chaos";
+                size_t l1 = 0, l2 = 0;
+                char *x = dataset_bytes(h1, ds, &l1), *y = dataset_bytes(h2, ds, &l2);
+                check_true(x && y && l1 == l2 && l1 > 0 && memcmp(x, y, l1) == 0, "sweep: %s identical on 1 and 2 threads "
+                           "(%zu bytes)", ds, l1);
+                free(x);
+                free(y);
+            }
+        }
+    }
 }
 
 /* What cannot be: the message names the key and says why. */
