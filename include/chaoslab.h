@@ -706,6 +706,7 @@ double cl_lyap_history(const struct cl_lyap *l, long j, double *lambda);
 
 struct cl_run_result {
     struct cl_stats stats;   /* integrator counters */
+    int resumed;             /* sweep members taken from the journal of an earlier run (--resume) */
     double wall;             /* wall time of the integration [s] (median over repeats) */
     double wall_min, wall_max; /* over repeats */
     int repeats;             /* runs timed */
@@ -752,6 +753,7 @@ struct cl_run_opts {
     char *tmp_name;          /* if not NULL: holds the temporary file while it exists, else "" (for a
                                 signal handler that must remove it) */
     size_t tmp_name_len;     /* its capacity (CL_PATH_MAX + 32 is enough) */
+    int resume;              /* 1: a sweep continues from the journal (TARGET.resume) of a run that stopped */
 };
 
 /* Run a scene: integrate, write the HDF5 file to a temporary name beside the target and rename

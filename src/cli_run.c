@@ -16,7 +16,8 @@
 
 static void help_run(void)
 {
-    printf("usage: chaoslab run SCENE [-o OUT.h5] [--set GROUP.KEY=VALUE]... [--threads N] [--repeat N] [--quiet]\n\n"
+    printf("usage: chaoslab run SCENE [-o OUT.h5] [--set GROUP.KEY=VALUE]... [--threads N] [--repeat N] [--resume]\n"
+           "                    [--quiet]\n\n"
            "Integrates the scene and writes an HDF5 file (default: output.file, else SCENE's name\n"
            "with .h5). The file is written under a temporary name and renamed into place on\n"
            "success only: a failed run leaves an existing file untouched. --set values are read\n"
@@ -27,7 +28,9 @@ static void help_run(void)
            "  initial.gamma = range(0, pi, 0.01)      or      initial.gamma = [1, 1.0001]\n"
            "Members run in parallel on --threads N threads (default: all cores); the datasets do not\n"
            "depend on the thread count. Every dataset of a sweep starts with a column named after the\n"
-           "swept key.\n\n"
+           "swept key. A sweep keeps its finished members in OUT.resume as it goes (removed when it\n"
+           "completes); after a kill (SIGTERM, SIGINT) or a failure, --resume computes only the missing\n"
+           "members, and the file equals an uninterrupted run's.\n\n"
            "A system written in the scene (`chaoslab show SCENE` prints what chaoslab derives from it):\n"
            "  system = lagrangian  [lagrangian] coordinates = q1, q2 (velocities q1_dot, q2_dot; the state is\n"
            "                       q1, q1_dot, q2, q2_dot) and L = ..., or T = ... and V = ..., or point masses\n"
@@ -74,6 +77,10 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     if (sc->sweep_n) {
         printf("  sweep     %s = %s: %d members on %d thread%s\n", sc->sweep_key, sc->sweep_text,
                r->members, r->threads, r->threads == 1 ? "" : "s");
+    }
+    if (r->resumed) {
+        printf("  resumed   %d of the %d members from the journal of an earlier run, %d computed now\n", r->resumed,
+               r->members, r->members - r->resumed);
     }
     printf("  method    %s (%s, order %d", m->name, cl_registry_engine_name(m->engine), m->q);
     if (cl_method_can(m, CL_CAP_EMBEDDED)) {
@@ -213,7 +220,7 @@ int cl_cli_run(int argc, char **argv)
 {
     const char *scene = NULL, *out = NULL;
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    int nsets = 0, repeats = 1, quiet = 0, threads = 0;
+    int nsets = 0, repeats = 1, quiet = 0, threads = 0, resume = 0;
     struct cl_error e = {CL_OK, ""};
     if (!sets) {
         return 1;
@@ -256,6 +263,8 @@ int cl_cli_run(int argc, char **argv)
             }
         } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
             quiet = 1;
+        } else if (strcmp(a, "--resume") == 0) {
+            resume = 1;
         } else if (a[0] == '-' && a[1]) {
             free(sets);
             return cl_cli_unknown_option("run", a);
@@ -284,7 +293,7 @@ int cl_cli_run(int argc, char **argv)
     struct cl_cli_progress pr = {isatty(2), 0, cl_cli_now()};
     struct cl_run_opts o = {.out_path = out, .repeats = repeats, .threads = threads, .progress = cl_cli_progress,
                             .progress_user = &pr, .interrupt = &cl_cli_interrupted, .tmp_name = cl_cli_tmp_file,
-                            .tmp_name_len = sizeof cl_cli_tmp_file};
+                            .tmp_name_len = sizeof cl_cli_tmp_file, .resume = resume};
     struct cl_run_result r;
     signal(SIGINT, cl_cli_on_signal);
     signal(SIGTERM, cl_cli_on_signal);

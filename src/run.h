@@ -130,6 +130,7 @@ struct cl_collect {
     long nrows[CL_ANALYSES_MAX][CL_TABLES_MAX];           /* rows written, read before closing */
     struct cl_run_result *r;
     struct cl_rows ref[CL_ANALYSES_MAX];  /* member 0's rows, for analyses that compare with it */
+    struct cl_journal *journal;           /* a sweep's finished members as they are collected, or NULL */
 };
 
 /* ===== Analyses ===== */
@@ -203,6 +204,25 @@ extern const struct cl_executor cl_executor_openmp; /* sweep_openmp.c */
 extern const struct cl_executor cl_executor_serial; /* sweep_serial.c */
 extern const struct cl_executor *const cl_executors[]; /* registry.c, NULL-terminated; [0] the default */
 const struct cl_executor *cl_registry_executor(const char *name); /* NULL: unknown */
+
+/* ===== The journal of a sweep's finished members (journal.c) ===== */
+
+struct cl_journal;
+/* TARGET's journal path (TARGET without .h5, plus .resume) into buf. */
+void cl_journal_path(const char *target, char *buf, size_t len);
+/* Open the journal of sweep sc writing TARGET: with resume, an existing one of this scene and
+ * configuration (*have = its members, read back with cl_journal_read before appending; none:
+ * *have = 0); else a new, empty one. */
+enum cl_status cl_journal_open(const struct cl_scene *sc, const char *target, int resume, struct cl_journal **j,
+                               int *have, struct cl_error *e);
+/* The next journal member, in member order. */
+enum cl_status cl_journal_read(struct cl_journal *j, struct cl_member *mb, struct cl_error *e);
+/* Append a finished member (flushed). */
+enum cl_status cl_journal_append(struct cl_journal *j, const struct cl_member *mb, struct cl_error *e);
+int cl_journal_members(const struct cl_journal *j);
+const char *cl_journal_name(const struct cl_journal *j);
+/* Close; remove: delete the file (the run finished). Accepts NULL. */
+void cl_journal_close(struct cl_journal *j, int remove);
 
 /* ===== The output file (output_file.c) ===== */
 

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 static double now(void)
 {
@@ -208,6 +209,7 @@ static enum cl_status collect(struct cl_collect *C, int i, struct cl_member *mb,
 struct sweep_user {
     struct cl_collect *C;
     const struct cl_run_opts *o;
+    int first; /* member index of the executor's member 0 (members before it came from the journal) */
 };
 
 static void sweep_run(void *user, int i, struct cl_member *mb)
@@ -219,6 +221,7 @@ static void sweep_run(void *user, int i, struct cl_member *mb)
         mb->st = cl_error_set(&mb->err, CL_ERR_NOMEM, "out of memory");
         return;
     }
+    i += u->first;
     if ((mb->st = cl_scene_member(sc, i, msc, &mb->err)) == CL_OK) {
         cl_run_member(u->C->P, msc, sc->sweep_values[i], u->o, 0, mb);
     }
@@ -228,7 +231,35 @@ static void sweep_run(void *user, int i, struct cl_member *mb)
 static enum cl_status sweep_collect(void *user, int i, struct cl_member *mb, struct cl_error *e)
 {
     struct sweep_user *u = user;
-    return collect(u->C, i, mb, e);
+    if (u->C->journal && mb->st == CL_OK && cl_journal_append(u->C->journal, mb, e) != CL_OK) {
+        return e->code;
+    }
+    return collect(u->C, i + u->first, mb, e);
+}
+
+/* The journal's members (an earlier run's), fed to the analyses as if just computed. */
+static enum cl_status replay(struct cl_collect *C, int have, const struct cl_run_opts *o, struct cl_error *e)
+{
+    for (int i = 0; i < have; i++) {
+        struct cl_member *mb = calloc(1, sizeof *mb);
+        if (!mb) {
+            return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+        }
+        enum cl_status st = cl_journal_read(C->journal, mb, e);
+        if (st == CL_OK) {
+            st = collect(C, i, mb, e);
+        }
+        cl_member_free(mb);
+        free(mb);
+        if (st != CL_OK) {
+            return st;
+        }
+    }
+    if (have && o && o->progress) {
+        o->progress((double)have / C->P->sc->sweep_n, o->progress_user);
+    }
+    C->r->resumed = have;
+    return CL_OK;
 }
 
 /* All members of the scene: one streams into the file; a sweep runs through the executor. */
@@ -256,14 +287,18 @@ static enum cl_status integrate_all(struct cl_collect *C, const struct cl_run_op
         cl_member_free(mb);
         free(mb);
     } else {
-        struct sweep_user u = {C, o};
-        struct cl_sweep_job job = {sc->sweep_n, o ? o->threads : 0, 0, sweep_run, sweep_collect, &u,
+        int have = cl_journal_members(C->journal);
+        struct sweep_user u = {C, o, have};
+        struct cl_sweep_job job = {sc->sweep_n - have, o ? o->threads : 0, 0, sweep_run, sweep_collect, &u,
                                    o ? o->progress : NULL, o ? o->progress_user : NULL};
         const struct cl_executor *ex = o && o->executor ? cl_registry_executor(o->executor) : cl_executors[0];
         if (!ex) {
             return cl_error_set(e, CL_ERR_USAGE, "unknown sweep executor '%s'", o->executor);
         }
-        st = ex->run(&job, e);
+        st = replay(C, have, o, e);
+        if (st == CL_OK && job.n > 0) {
+            st = ex->run(&job, e);
+        }
         r->threads = job.threads_used;
     }
     for (int a = 0; a < P->n_an; a++) {
@@ -433,6 +468,13 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
     }
     C->P = P;
     C->r = r;
+    if (sc->sweep_n && repeats == 1) {
+        int have = 0;
+        if ((st = cl_journal_open(sc, target, o && o->resume, &C->journal, &have, e)) != CL_OK) {
+            cl_output_discard(&out, e);
+            goto done;
+        }
+    }
     for (int rep = 0; rep < repeats; rep++) {
         memset(r, 0, sizeof *r);
         if ((rep > 0 && (st = cl_output_restart(&out, e)) != CL_OK) || (st = open_tables(out.h, C, e)) != CL_OK) {
@@ -453,6 +495,15 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
     if ((st = write_attrs(&out, C, e)) != CL_OK || (st = cl_output_commit(&out, e)) != CL_OK) {
         goto fail;
     }
+    cl_journal_close(C->journal, 1); /* finished: nothing to resume */
+    C->journal = NULL;
+    if (o && o->resume) { /* the earlier run's partial file is superseded */
+        char inc[CL_PATH_MAX + 32];
+        size_t n = strlen(target);
+        int h5 = n > 3 && strcmp(target + n - 3, ".h5") == 0;
+        snprintf(inc, sizeof inc, "%.*s.incomplete.h5", (int)(h5 ? n - 3 : n), target);
+        unlink(inc);
+    }
     goto done;
 fail:
     close_tables(C, st, NULL); /* flushes what was computed */
@@ -469,11 +520,19 @@ fail:
             snprintf(what, sizeof what, "what was computed up to t = %.10g is", r->t_reached);
         }
         if (write_attrs(&out, C, &e2) == CL_OK && cl_output_keep(&out, r->t_reached, what, e) == CL_OK) {
+            if (C->journal) {
+                size_t n = strlen(e->msg);
+                snprintf(e->msg + n, sizeof e->msg - n, "; `chaoslab run --resume` continues from the %d finished "
+                         "members in %s", cl_journal_members(C->journal), cl_journal_name(C->journal));
+            }
             goto done;
         }
     }
     cl_output_discard(&out, e);
 done:
+    if (C) {
+        cl_journal_close(C->journal, 0); /* kept where a run stopped: --resume reads it */
+    }
     free(P);
     free(C);
     return st;

@@ -74,3 +74,7 @@ if(NOT CL_SANITIZE)
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(test_readme_numbers PROPERTIES LABELS docs TIMEOUT 600)
 endif()
+
+# A sweep killed part-way continues with --resume to the same datasets (tests/test_resume.sh).
+add_test(NAME test_resume COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_resume.sh $<TARGET_FILE:chaoslab>)
+set_tests_properties(test_resume PROPERTIES TIMEOUT 300)
