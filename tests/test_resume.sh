@@ -64,22 +64,33 @@ for sig in TERM INT; do
     fi
 done
 
-# A journal cut short: the last whole member is where it ends.
+# A journal cut short, or with a damaged last member: it ends at the last whole, intact member.
 rm -f part*.h5 part.resume
 "$CL" run sw.ini -o part.h5 --threads 1 --quiet 2> stderr.txt &
 pid=$!
 sleep 1.5
 kill -TERM $pid
 wait $pid
-size=$(wc -c < part.resume)
-head -c $((size - 100)) part.resume > cut && mv cut part.resume
-"$CL" run sw.ini -o part.h5 --threads 1 --resume > stdout.txt 2> stderr.txt
-rc=$?
-if [ $rc -eq 0 ] && same_as_full part.h5; then
-    pass "a journal cut short: resumed from $(sed -n 's/^  resumed   \([0-9]*\) of.*/\1/p' stdout.txt) whole members, the file equals the uninterrupted run's"
-else
-    fail "a journal cut short: rc $rc, $(cat stderr.txt)"
-fi
+cp part.resume journal.orig
+cp part.incomplete.h5 incomplete.orig
+size=$(wc -c < journal.orig)
+for damage in cut flip; do
+    cp journal.orig part.resume
+    cp incomplete.orig part.incomplete.h5
+    rm -f part.h5
+    if [ $damage = cut ]; then
+        head -c $((size - 100)) journal.orig > part.resume
+    else # one byte of the last member's rows changed
+        printf 'X' | dd of=part.resume bs=1 seek=$((size - 50)) conv=notrunc 2>/dev/null
+    fi
+    "$CL" run sw.ini -o part.h5 --threads 1 --resume > stdout.txt 2> stderr.txt
+    rc=$?
+    if [ $rc -eq 0 ] && same_as_full part.h5; then
+        pass "a journal $damage: resumed from $(sed -n 's/^  resumed   \([0-9]*\) of.*/\1/p' stdout.txt) intact members, the file equals the uninterrupted run's"
+    else
+        fail "a journal $damage: rc $rc, $(cat stderr.txt)"
+    fi
+done
 
 # Another configuration never continues the journal.
 rm -f part*.h5 part.resume
