@@ -76,14 +76,23 @@ int cl_cli_progress(double frac, void *user)
     if (cl_cli_interrupted) {
         return 1;
     }
-    if (p->tty) {
-        double t = cl_cli_now();
-        if (t - p->last > 0.25 && t - p->t0 > 1.0) {
-            double eta = frac > 0 ? (t - p->t0) * (1 - frac) / frac : 0;
-            fprintf(stderr, "\r%s: %5.1f%%  elapsed %.1f s  remaining ~%.0f s   ", cl_cli_prog, 100 * frac,
-                    t - p->t0, eta);
-            p->last = t;
+    double t = cl_cli_now();
+    if (p->tty && t - p->last > 0.25 && t - p->t0 > 1.0) {
+        double eta = frac > 0 ? (t - p->t0) * (1 - frac) / frac : 0;
+        if (p->members) {
+            long done = lround(frac * p->members);
+            fprintf(stderr, "\r%s: %ld of %d members  %.3g members/s  elapsed %.1f s  remaining ~%.0f s   ", cl_cli_prog,
+                    done, p->members, done / (t - p->t0), t - p->t0, eta);
+        } else {
+            fprintf(stderr, "\r%s: %5.1f%%  elapsed %.1f s  remaining ~%.0f s   ", cl_cli_prog, 100 * frac, t - p->t0,
+                    eta);
         }
+        p->last = t;
+    } else if (!p->tty && p->members && t - p->last > 60.0 && t - p->t0 > 60.0) {
+        long done = lround(frac * p->members);
+        fprintf(stderr, "%s: %ld of %d members, %.3g members/s, elapsed %.0f s, remaining ~%.0f s\n", cl_cli_prog, done,
+                p->members, done / (t - p->t0), t - p->t0, frac > 0 ? (t - p->t0) * (1 - frac) / frac : 0);
+        p->last = t;
     }
     return 0;
 }

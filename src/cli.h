@@ -32,6 +32,8 @@ struct cl_cli_progress {
     int tty;     /* 1: stderr is a terminal */
     double last; /* last report [s, monotonic] */
     double t0;   /* start [s, monotonic] */
+    int members; /* a sweep's members (0: not a sweep): reports count members, members/s, and also go,
+                    a line a minute, to a stderr that is not a terminal (a batch job's log) */
 };
 int cl_cli_progress(double frac, void *user);
 double cl_cli_now(void);                               /* monotonic clock [s] */

@@ -290,7 +290,7 @@ int cl_cli_run(int argc, char **argv)
         return cl_cli_fail(&e);
     }
     free(sets);
-    struct cl_cli_progress pr = {isatty(2), 0, cl_cli_now()};
+    struct cl_cli_progress pr = {isatty(2), 0, cl_cli_now(), sc->sweep_n};
     struct cl_run_opts o = {.out_path = out, .repeats = repeats, .threads = threads, .progress = cl_cli_progress,
                             .progress_user = &pr, .interrupt = &cl_cli_interrupted, .tmp_name = cl_cli_tmp_file,
                             .tmp_name_len = sizeof cl_cli_tmp_file, .resume = resume};
