@@ -533,6 +533,8 @@ extern const struct cl_key cl_scene_keys[]; /* NULL-group-terminated */
 
 #define CL_PATH_MAX 4096
 #define CL_NAME_MAX 64
+#define CL_SWEEP_KEYS_MAX 4     /* keys one scene can sweep (members: their outer product) */
+#define CL_SWEEP_MAX 1000000    /* members of a sweep at most */
 
 struct cl_scene {
     char path[CL_PATH_MAX];          /* scene file as given ("-" for none) */
@@ -598,10 +600,12 @@ struct cl_scene {
     char prec_dts[128];              /* precision.dts: its steps for fixed-step methods */
     long prec_repeats;               /* precision.repeats: timed repeats, interleaved (default 5) */
     char prec_controllers[128];      /* precision.controllers: step controllers of ERK methods ("" = the scene's) */
-    char sweep_key[96];              /* the swept key ("" = no sweep) */
-    char sweep_text[256];            /* its value as written, e.g. "range(0, pi, 0.1)" */
-    int sweep_n;                     /* members (0 = no sweep) */
-    double *sweep_values;            /* sweep_n values, owned */
+    int sweep_nkeys;                 /* swept keys (0 = no sweep), in scene order: the first varies slowest */
+    char sweep_keys[CL_SWEEP_KEYS_MAX][96];   /* the swept keys */
+    char sweep_texts[CL_SWEEP_KEYS_MAX][256]; /* each one's value as written, e.g. "range(0, pi, 0.1)" */
+    int sweep_len[CL_SWEEP_KEYS_MAX];         /* each one's number of values */
+    double *sweep_vals[CL_SWEEP_KEYS_MAX];    /* each one's values, owned */
+    int sweep_n;                     /* members: the product of sweep_len (0 = no sweep) */
     const struct cl_method *meth;    /* resolved integrator.method */
     char config[16384];              /* resolved configuration, "key = value" lines */
     char warnings[1024];             /* what is likely a mistake but allowed, one per line ("" = none) */
@@ -620,6 +624,13 @@ int cl_sweep_split(const char *v, char parts[][128], int max);
  * 1e-9 step) or "[v1, v2, ...]" into *out (malloc'ed, caller frees). Returns the count, or -1
  * with what[wl] saying what is wrong. */
 int cl_sweep_parse(const char *v, double **out, char *what, size_t wl);
+
+/* The swept values of member i (row-major: the last key varies fastest) into v[sweep_nkeys]. */
+void cl_scene_member_values(const struct cl_scene *sc, int i, double *v);
+/* "KEY = VALUE, KEY2 = VALUE2" of member i (for messages). */
+void cl_scene_member_name(const struct cl_scene *sc, int i, char *buf, size_t len);
+/* "KEY1 x KEY2" (sep " x ") or the like: the swept keys, or their texts (texts = 1), joined by sep. */
+void cl_scene_sweep_join(const struct cl_scene *sc, int texts, const char *sep, char *buf, size_t len);
 
 /* A copy of sc with the sweep's member i applied (shares sc's text, sweep values and system
  * instance: do not free the copy). */
@@ -649,7 +660,8 @@ struct cl_h5_table;                /* an extendible 2-D dataset written in block
 struct cl_h5 *cl_h5_create(const char *path, struct cl_error *e);
 enum cl_status cl_h5_close(struct cl_h5 *h, struct cl_error *e);
 /* Attributes of obj ("/" or a dataset), replacing one of the same name. Strings are
- * variable-length UTF-8 (h5py reads str): one as a scalar, n as a 1-D array; numbers are scalars. */
+ * variable-length UTF-8 (h5py reads str): one as a scalar, n as a 1-D array; numbers are scalars
+ * (cl_h5_attr_longs: a 1-D integer array). */
 enum cl_status cl_h5_attr_string(struct cl_h5 *h, const char *obj, const char *name,
                                  const char *value, struct cl_error *e);
 enum cl_status cl_h5_attr_strings(struct cl_h5 *h, const char *obj, const char *name, int n,
@@ -658,6 +670,9 @@ enum cl_status cl_h5_attr_double(struct cl_h5 *h, const char *obj, const char *n
                                  double value, struct cl_error *e);
 enum cl_status cl_h5_attr_long(struct cl_h5 *h, const char *obj, const char *name, long value,
                                struct cl_error *e);
+/* n >= 1 integers as a 1-D array attribute (printed space-separated by `chaoslab info`). */
+enum cl_status cl_h5_attr_longs(struct cl_h5 *h, const char *obj, const char *name, int n, const long *values,
+                                struct cl_error *e);
 /* Create dataset name with ncol columns (names and units are stored as the string-array
  * attributes "columns" and "units", ncol elements each; doc as "description"). Rows are buffered
  * and written in blocks of block_rows. */

@@ -33,9 +33,7 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     t[HIST].block = 1024;
     for (int j = LYAP; j <= HIST; j++) {
         t[j].member_rows = 1;
-        if (P->swept) {
-            cl_table_col(&t[j], sc->sweep_key, cl_plan_sweep_unit(sc));
-        }
+        cl_plan_swept_cols(P, &t[j]);
     }
     cl_table_col(&t[HIST], sc->sys->time_name, P->time_unit);
     for (int i = 0; i < sc->lyap_k; i++) {
@@ -120,11 +118,11 @@ static enum cl_status rows(struct cl_member_run *c, int a, struct cl_lyap *ly, s
 {
     struct cl_member *mb = c->mb;
     int k = (int)c->sc->lyap_k, off = c->off;
-    double row[2 * CL_MAX_DIM + 2], lam[CL_MAX_DIM], *lambda = mb->scalars[a], *lerr = mb->scalars[a] + CL_MAX_DIM;
+    double row[CL_COLS_MAX], lam[CL_MAX_DIM], *lambda = mb->scalars[a], *lerr = mb->scalars[a] + CL_MAX_DIM;
     enum cl_status st = CL_OK;
     cl_lyap_estimate(ly, lambda, lerr);
     mb->scalars[a][S_TIME] = cl_lyap_counted_time(ly);
-    row[0] = mb->value;
+    cl_member_lead(mb, row);
     for (int i = 0; i < k; i++) {
         row[off + i] = lambda[i];
         row[off + k + i] = lerr[i];

@@ -13,9 +13,7 @@ static const char *const dirs[] = {"down", "both", "up"};
 
 static void lead_cols(struct cl_plan *P, struct cl_table_spec *t)
 {
-    if (P->swept) {
-        cl_table_col(t, P->sc->sweep_key, cl_plan_sweep_unit(P->sc));
-    }
+    cl_plan_swept_cols(P, t);
 }
 
 static enum cl_status add_surface(struct cl_plan *P, int a, const struct cl_surface *S, struct cl_error *e)
@@ -64,13 +62,13 @@ static struct cl_table_spec *section_table(struct cl_plan *P, int a, const char 
     return t;
 }
 
-/* Push a /section row: [swept value], t, the state, then direction when with_dir. */
+/* Push a /section row: [swept values], t, the state, then direction when with_dir. */
 static enum cl_status section_row(struct cl_member_run *c, int a, double t, const double *y, int with_dir,
                                   double dir, struct cl_error *e)
 {
     double row[CL_COLS_MAX];
     int dim = c->sc->sys->dim;
-    row[0] = c->mb->value;
+    cl_member_lead(c->mb, row);
     row[c->off] = t;
     memcpy(row + c->off + 1, y, (size_t)dim * sizeof *row);
     if (with_dir) {
@@ -250,7 +248,7 @@ static enum cl_status bif_crossing(struct cl_member_run *c, int a, const struct 
 {
     const struct cl_scene *sc = c->sc;
     double row[CL_COLS_MAX];
-    row[0] = c->mb->value;
+    cl_member_lead(c->mb, row);
     for (int i = 0; i < sc->bif_nrecord; i++) {
         row[c->off + i] = sc->bif_record[i] < sc->sys->dim ? x->y[sc->bif_record[i]] : x->t;
     }

@@ -34,7 +34,7 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
                   "between output samples; time.end if never), reached (1/0)";
     t[SENS].block = 256;
     for (int j = SEP; j <= SENS; j++) {
-        cl_table_col(&t[j], P->sc->sweep_key, cl_plan_sweep_unit(P->sc));
+        cl_plan_swept_cols(P, &t[j]);
     }
     cl_table_col(&t[SEP], s->time_name, P->time_unit);
     cl_table_col(&t[SEP], "separation", "state units");
@@ -62,7 +62,7 @@ static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_memb
         return CL_OK;
     }
     int dim = sc->sys->dim, nc = dim + 1;
-    double row[4], tcross = sc->t_end, d0 = 0, prev_d = 0, prev_t = 0;
+    double row[CL_SWEEP_KEYS_MAX + 3], tcross = sc->t_end, d0 = 0, prev_d = 0, prev_t = 0;
     int reached = 0;
     for (long j = 0; j < me->n && j < ref->n; j++) {
         const double *x = me->d + j * nc, *x0 = ref->d + j * nc;
@@ -85,17 +85,17 @@ static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_memb
         }
         prev_d = d;
         prev_t = x[0];
-        row[0] = mb->value;
-        row[1] = x[0];
-        row[2] = d;
+        int o = cl_member_lead(mb, row);
+        row[o] = x[0];
+        row[o + 1] = d;
         if ((st = cl_h5_table_append(C->T[a][SEP], row, e)) != CL_OK) {
             return st;
         }
     }
-    row[0] = mb->value;
-    row[1] = d0;
-    row[2] = tcross;
-    row[3] = reached;
+    int o = cl_member_lead(mb, row);
+    row[o] = d0;
+    row[o + 1] = tcross;
+    row[o + 2] = reached;
     if ((st = cl_h5_table_append(C->T[a][SENS], row, e)) != CL_OK) {
         return st;
     }

@@ -22,9 +22,7 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
                             : "state at the output times, energy and its change (no error measure: output.work is off)";
     t->block = 1024;
     t->member_rows = 1;
-    if (P->swept) {
-        cl_table_col(t, P->sc->sweep_key, cl_plan_sweep_unit(P->sc));
-    }
+    cl_plan_swept_cols(P, t);
     cl_table_col(t, s->time_name, P->time_unit);
     for (int i = 0; i < s->dim; i++) {
         cl_table_col(t, s->state_names[i], s->state_units[i]);

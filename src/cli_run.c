@@ -23,11 +23,13 @@ static void help_run(void)
            "exactly like values in the file (expressions such as 3*pi/4 work). --repeat N times the\n"
            "integration N times and records the median, min and max wall time. Progress goes to\n"
            "stderr when it is a terminal.\n"
-           "A sweep gives one numeric key a list or a range instead of a value:\n"
+           "A sweep gives a numeric key a list or a range instead of a value:\n"
            "  initial.gamma = range(0, pi, 0.01)      or      initial.gamma = [1, 1.0001]\n"
+           "Up to %d keys may be swept: the members are the grid of every combination (at most %d),\n"
+           "in row-major order of the keys as the scene gives them (the first varies slowest).\n"
            "Members run in parallel on --threads N threads (default: all cores); the datasets do not\n"
-           "depend on the thread count. Every dataset of a sweep starts with a column named after the\n"
-           "swept key.\n\n"
+           "depend on the thread count. Every dataset of a sweep starts with one column per swept key,\n"
+           "named after it, in that order.\n\n"
            "A system written in the scene (`chaoslab show SCENE` prints what chaoslab derives from it):\n"
            "  system = lagrangian  [lagrangian] coordinates = q1, q2 (velocities q1_dot, q2_dot; the state is\n"
            "                       q1, q1_dot, q2, q2_dot) and L = ..., or T = ... and V = ..., or point masses\n"
@@ -43,7 +45,7 @@ static void help_run(void)
            "  expressions          numbers, pi, e, + - * / ^, ( ), sqrt sin cos tan exp log abs, t, the state\n"
            "                       and parameter names (identifiers, not C keywords or function names)\n"
            "  code                 derived by GiNaC, compiled once by the C compiler (cc, or $CHAOSLAB_CC) into\n"
-           "                       $XDG_CACHE_HOME/chaoslab (default ~/.cache/chaoslab, mode 0700)\n\n");
+           "                       $XDG_CACHE_HOME/chaoslab (default ~/.cache/chaoslab, mode 0700)\n\n", CL_SWEEP_KEYS_MAX, CL_SWEEP_MAX);
     cl_scene_print_keys(stdout);
 }
 
@@ -71,9 +73,21 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     if (sc->sys->code_note) { /* a system from scene text: compiled now, or loaded from the cache */
         printf("  code      %s\n", sc->sys->code_note);
     }
-    if (sc->sweep_n) {
-        printf("  sweep     %s = %s: %d members on %d thread%s\n", sc->sweep_key, sc->sweep_text,
+    if (sc->sweep_nkeys == 1) {
+        printf("  sweep     %s = %s: %d members on %d thread%s\n", sc->sweep_keys[0], sc->sweep_texts[0],
                r->members, r->threads, r->threads == 1 ? "" : "s");
+    } else if (sc->sweep_nkeys > 1) {
+        char keys[CL_SWEEP_KEYS_MAX * 100], shape[64] = "";
+        size_t n = 0;
+        cl_scene_sweep_join(sc, 0, " x ", keys, sizeof keys);
+        for (int k = 0; k < sc->sweep_nkeys; k++) {
+            n += (size_t)snprintf(shape + n, sizeof shape - n, "%s%d", k ? " x " : "", sc->sweep_len[k]);
+        }
+        printf("  sweep     %s = %s = %d members on %d thread%s\n", keys, shape, r->members, r->threads,
+               r->threads == 1 ? "" : "s");
+        for (int k = 0; k < sc->sweep_nkeys; k++) {
+            printf("            %s = %s\n", sc->sweep_keys[k], sc->sweep_texts[k]);
+        }
     }
     printf("  method    %s (%s, order %d", m->name, cl_registry_engine_name(m->engine), m->q);
     if (cl_method_can(m, CL_CAP_EMBEDDED)) {
@@ -141,8 +155,15 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
             printf("            sum = %+.3e 1/s (the mean trace of J)\n", sum);
         }
         if (sc->sweep_n) {
-            printf("            lambda_1 over the %d members: %+.6f .. %+.6f 1/s (largest at %s = %.6g); see /lyapunov\n",
-                   r->members, r->lyap1_min, r->lyap1_max, sc->sweep_key, sc->sweep_values[r->lyap1_argmax]);
+            char at[CL_SWEEP_KEYS_MAX * 130];
+            double v[CL_SWEEP_KEYS_MAX];
+            size_t n = 0;
+            cl_scene_member_values(sc, r->lyap1_argmax, v);
+            for (int k = 0; k < sc->sweep_nkeys; k++) {
+                n += (size_t)snprintf(at + n, sizeof at - n, "%s%s = %.6g", k ? ", " : "", sc->sweep_keys[k], v[k]);
+            }
+            printf("            lambda_1 over the %d members: %+.6f .. %+.6f 1/s (largest at %s); see /lyapunov\n",
+                   r->members, r->lyap1_min, r->lyap1_max, at);
         }
     }
     if (sc->sens_threshold > 0) {

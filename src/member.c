@@ -50,6 +50,12 @@ void cl_rows_free(struct cl_rows *b)
     b->n = b->cap = 0;
 }
 
+int cl_member_lead(const struct cl_member *mb, double *row)
+{
+    memcpy(row, mb->swept, (size_t)mb->nswept * sizeof *row);
+    return mb->nswept;
+}
+
 void cl_member_free(struct cl_member *mb)
 {
     for (int a = 0; a < CL_ANALYSES_MAX; a++) {

@@ -173,6 +173,48 @@ enum cl_status cl_h5_attr_long(struct cl_h5 *h, const char *obj, const char *nam
     return attr_scalar(h, obj, name, H5T_NATIVE_LONG, &value, e);
 }
 
+enum cl_status cl_h5_attr_longs(struct cl_h5 *h, const char *obj, const char *name, int n, const long *values,
+                                struct cl_error *e)
+{
+    hsize_t dim = (hsize_t)(n < 1 ? 1 : n);
+    hid_t o = H5Oopen(h->file, obj, H5P_DEFAULT), sp = H5Screate_simple(1, &dim, NULL), a = -1;
+    herr_t rc = -1;
+    if (n >= 1 && o >= 0 && sp >= 0 && (H5Aexists(o, name) <= 0 || H5Adelete(o, name) >= 0) &&
+        (a = H5Acreate2(o, name, H5T_NATIVE_LONG, sp, H5P_DEFAULT, H5P_DEFAULT)) >= 0) {
+        rc = H5Awrite(a, H5T_NATIVE_LONG, values);
+    }
+    if (a >= 0) {
+        H5Aclose(a);
+    }
+    if (sp >= 0) {
+        H5Sclose(sp);
+    }
+    if (o >= 0) {
+        H5Oclose(o);
+    }
+    if (rc < 0) {
+        return cl_error_set(e, CL_ERR_IO, "%s: writing attribute %s failed", h->path, name);
+    }
+    return CL_OK;
+}
+
+/* An integer attribute of at most 64 values on one line, space-separated. Returns 0, or -1. */
+static int print_longs(hid_t a, FILE *out)
+{
+    hid_t sp = H5Aget_space(a);
+    hssize_t n = H5Sget_simple_extent_npoints(sp);
+    long v[64];
+    H5Sclose(sp);
+    if (n < 1 || n > 64 || H5Aread(a, H5T_NATIVE_LONG, v) < 0) {
+        return -1;
+    }
+    for (hssize_t i = 0; i < n; i++) {
+        fprintf(out, "%s%ld", i ? " " : "", v[i]);
+    }
+    fputc('\n', out);
+    return 0;
+}
+
 struct cl_h5_table *cl_h5_table_create(struct cl_h5 *h, const char *name, int ncol,
                                        const char *const *cols, const char *const *units,
                                        const char *doc, size_t block_rows, struct cl_error *e)
@@ -523,10 +565,8 @@ static herr_t print_attr_cb(hid_t loc, const char *name, const H5A_info_t *info,
             }
         }
         free(s);
-    } else if (cls == H5T_INTEGER && n == 1) {
-        long v = 0;
-        H5Aread(a, H5T_NATIVE_LONG, &v);
-        fprintf(w->out, "%ld\n", v);
+    } else if (cls == H5T_INTEGER && n >= 1 && n <= 64) {
+        print_longs(a, w->out);
     } else if (cls == H5T_FLOAT && n == 1) {
         double v = 0;
         H5Aread(a, H5T_NATIVE_DOUBLE, &v);
@@ -647,9 +687,9 @@ enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out, s
             }
             free(s);
         } else if (cls == H5T_INTEGER) {
-            long v = 0;
-            H5Aread(a, H5T_NATIVE_LONG, &v);
-            fprintf(out, "%ld\n", v);
+            if (print_longs(a, out) != 0) {
+                st = cl_error_set(e, CL_ERR_IO, "%s: attribute '%s' of %s is not a short integer list", path, name, obj);
+            }
         } else {
             double v = 0;
             H5Aread(a, H5T_NATIVE_DOUBLE, &v);

@@ -117,9 +117,8 @@ static enum cl_status sample(struct loop *L, const struct cl_run_opts *o, int is
     struct cl_member_run *c = &L->c;
     const struct cl_plan *P = c->P;
     double row[CL_COLS_MAX], *y = c->y;
-    int n = c->off, dim = c->sc->sys->dim;
+    int n = cl_member_lead(c->mb, row), dim = c->sc->sys->dim;
     enum cl_status st = CL_OK;
-    row[0] = c->mb->value;
     row[n++] = c->t;
     for (int i = 0; i < dim; i++) {
         row[n++] = y[i];
@@ -184,7 +183,7 @@ static enum cl_status stops_until(struct loop *L, double tout, int *halt, struct
     return st;
 }
 
-void cl_run_member(const struct cl_plan *P, const struct cl_scene *sc, double value,
+void cl_run_member(const struct cl_plan *P, const struct cl_scene *sc, const double *swept,
                    const struct cl_run_opts *o, int is_single, struct cl_member *mb)
 {
     struct loop L;
@@ -203,8 +202,10 @@ void cl_run_member(const struct cl_plan *P, const struct cl_scene *sc, double va
                                     sc->h0, (int)sc->max_order, P->nsurf, P->surf, sc->compensated, sc->relaxation, sc->ctrl, {0}};
     memcpy(io.soderlind, sc->soderlind, sizeof io.soderlind);
     long nout = P->need_samples ? sc->samples : 2;
-    c->off = P->swept;
-    mb->value = value;
+    c->off = mb->nswept = P->swept;
+    if (P->swept) {
+        memcpy(mb->swept, swept, (size_t)P->swept * sizeof *swept);
+    }
     memcpy(c->y, sc->initial, (size_t)sc->sys->dim * sizeof *c->y);
     c->e0 = cl_model_energy(&c->m, c->y);
     c->t_tr = sc->t_start + sc->transient;

@@ -59,7 +59,7 @@ struct cl_plan {
     int surf_owner[CL_MAX_SURFACES];                   /* analysis index that records its crossings */
     int need_samples;   /* 1: the state is sampled at every output time (else at start and end only) */
     int exact_stops;    /* 1: an analysis modifies the state at its stops (the engine stops exactly) */
-    int swept;          /* 1: every dataset starts with the swept key's column */
+    int swept;          /* swept keys (0 without a sweep): every dataset starts with their columns */
     int has_energy, with_work;
     int e0_zero;        /* 1: some member starts with E0 = 0 (energy error is absolute) */
     const char *time_unit; /* "s" for t, "1" for other independent variables */
@@ -68,8 +68,10 @@ struct cl_plan {
 
 /* Build the plan for a scene (the analyses it asks for, their datasets, the surfaces). */
 enum cl_status cl_plan_make(const struct cl_scene *sc, struct cl_plan *P, struct cl_error *e);
-/* The unit of the swept key. */
-const char *cl_plan_sweep_unit(const struct cl_scene *sc);
+/* The unit of swept key k. */
+const char *cl_plan_sweep_unit(const struct cl_scene *sc, int k);
+/* Add the swept keys' columns to t (none without a sweep): every table of an analysis starts so. */
+void cl_plan_swept_cols(const struct cl_plan *P, struct cl_table_spec *t);
 
 /* ===== One member's results ===== */
 
@@ -78,7 +80,8 @@ const char *cl_plan_sweep_unit(const struct cl_scene *sc);
 struct cl_member {
     enum cl_status st;          /* the member's status (CL_OK: finished) */
     struct cl_error err;        /* its error, without the member prefix */
-    double value;               /* the swept key's value (0 without a sweep) */
+    int nswept;                 /* swept keys (0 without a sweep) */
+    double swept[CL_SWEEP_KEYS_MAX]; /* the member's value of each */
     struct cl_stats stats;      /* integrator counters */
     double e0;                  /* initial energy [J] (NAN without energy) */
     double max_rel, max_bal;    /* max |E - E0|/|E0| (or |E - E0|), max |E - E0 - W| at exact points */
@@ -92,6 +95,8 @@ struct cl_member {
 };
 
 void cl_member_free(struct cl_member *mb);
+/* Write the member's swept values at the start of row; returns how many (the offset of the rest). */
+int cl_member_lead(const struct cl_member *mb, double *row);
 /* A member as one flat byte buffer (no pointers), e.g. to send it to another process:
  * cl_member_packed_size bytes, written by cl_member_pack; cl_member_unpack makes a member with
  * its own row buffers from it (free with cl_member_free). */
@@ -109,17 +114,17 @@ struct cl_member_run {
     double t, y[CL_MAX_NEQ];    /* where the integration stands */
     double e0;                  /* initial energy */
     double t_tr;                /* end of the transient: earlier outputs and crossings are dropped */
-    int off;                    /* 1 with a sweep: column 0 of every row is the swept value */
+    int off;                    /* swept keys: the first off columns of every row are the swept values */
     void *state[CL_ANALYSES_MAX]; /* each analysis's working state for this member (owned by it) */
 };
 
 /* Fold the energy at an exact point (t, y) of the true trajectory into the member's maxima. */
 void cl_member_note_energy(struct cl_member_run *c, const double *y);
 
-/* Integrate one member of plan P (its scene sc, swept value value) into mb; the status is in
- * mb->st. is_single: the only member (the sample hook and progress of o apply). Rows go to the
- * sinks already set in mb->rows, else into the buffers. */
-void cl_run_member(const struct cl_plan *P, const struct cl_scene *sc, double value,
+/* Integrate one member of plan P (its scene sc, swept values swept[P->swept]) into mb; the status
+ * is in mb->st. is_single: the only member (the sample hook and progress of o apply). Rows go to
+ * the sinks already set in mb->rows, else into the buffers. */
+void cl_run_member(const struct cl_plan *P, const struct cl_scene *sc, const double *swept,
                    const struct cl_run_opts *o, int is_single, struct cl_member *mb);
 
 /* ===== Collecting members in member order ===== */
@@ -141,7 +146,7 @@ struct cl_analysis {
     const char *doc;
     /* 1 when the scene asks for it. */
     int (*wanted)(const struct cl_scene *sc);
-    /* Add its tables to P->tab[a] (after the swept key's column when P->swept), its surfaces, and
+    /* Add its tables to P->tab[a] (after the swept keys' columns, cl_plan_swept_cols), its surfaces, and
      * what it needs from the integration (P->need_samples, P->exact_stops). */
     enum cl_status (*plan)(struct cl_plan *P, int a, struct cl_error *e);
     /* Per member, before the integration starts (the initial state is in c->y and may be
@@ -151,8 +156,8 @@ struct cl_analysis {
     double (*next_stop)(const struct cl_member_run *c, int a);
     /* At that stop: may change c->y (*reset = 1 then) or end the member early (*halt = 1). */
     enum cl_status (*at_stop)(struct cl_member_run *c, int a, int *reset, int *halt, struct cl_error *e);
-    /* An output sample after the transient: row (after the swept column) = t, state, work,
-     * energy, error, balance as P->sample_ncol says; full is the row with the swept column. */
+    /* An output sample after the transient: row (after the swept columns) = t, state, work,
+     * energy, error, balance as P->sample_ncol says; full is the row with the swept columns. */
     enum cl_status (*at_sample)(struct cl_member_run *c, int a, const double *full, struct cl_error *e);
     /* A crossing of one of its surfaces after the transient, in the surface's direction. */
     enum cl_status (*at_crossing)(struct cl_member_run *c, int a, const struct cl_crossing *x,

@@ -40,20 +40,28 @@ static int unit_of_key(const struct cl_syskey *k, void *user)
     return 1;
 }
 
-const char *cl_plan_sweep_unit(const struct cl_scene *sc)
+const char *cl_plan_sweep_unit(const struct cl_scene *sc, int j)
 {
-    struct unit_of u = {sc->sweep_key, NULL};
+    const char *key = sc->sweep_keys[j];
+    struct unit_of u = {key, NULL};
     if (cl_system_keys(sc->sys, unit_of_key, &u) && u.unit && u.unit[0]) {
         return u.unit; /* initial.*, parameters.*, effect parameters */
     }
-    const char *dot = strchr(sc->sweep_key, '.');
-    const char *name = dot ? dot + 1 : sc->sweep_key;
+    const char *dot = strchr(key, '.');
+    const char *name = dot ? dot + 1 : key;
     for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
-        if (strcmp(k->name, name) == 0 && strncmp(sc->sweep_key, k->group, strlen(k->group)) == 0) {
+        if (strcmp(k->name, name) == 0 && strncmp(key, k->group, strlen(k->group)) == 0) {
             return k->unit[0] ? k->unit : "1";
         }
     }
     return "1";
+}
+
+void cl_plan_swept_cols(const struct cl_plan *P, struct cl_table_spec *t)
+{
+    for (int k = 0; k < P->swept; k++) {
+        cl_table_col(t, P->sc->sweep_keys[k], cl_plan_sweep_unit(P->sc, k));
+    }
 }
 
 enum cl_status cl_plan_make(const struct cl_scene *sc, struct cl_plan *P, struct cl_error *e)
@@ -61,7 +69,7 @@ enum cl_status cl_plan_make(const struct cl_scene *sc, struct cl_plan *P, struct
     struct cl_model m;
     memset(P, 0, sizeof *P);
     P->sc = sc;
-    P->swept = sc->sweep_n > 0;
+    P->swept = sc->sweep_n ? sc->sweep_nkeys : 0;
     /* The energy error column is relative unless some member starts with E0 = 0. */
     for (int i = 0; i < (sc->sweep_n ? sc->sweep_n : 1); i++) {
         struct cl_scene *msc = malloc(sizeof *msc);
@@ -180,9 +188,9 @@ static enum cl_status collect(struct cl_collect *C, int i, struct cl_member *mb,
     if (mb->st != CL_OK) {
         *e = mb->err;
         if (sc->sweep_n) {
-            char msg[sizeof e->msg];
-            snprintf(msg, sizeof msg, "sweep member %d (%.90s = %.17g): %.800s", i, sc->sweep_key,
-                     sc->sweep_values[i], mb->err.msg);
+            char msg[sizeof e->msg], name[512];
+            cl_scene_member_name(sc, i, name, sizeof name);
+            snprintf(msg, sizeof msg, "sweep member %d (%.400s): %.560s", i, name, mb->err.msg);
             snprintf(e->msg, sizeof e->msg, "%s", msg);
         }
         /* keep the failed member's rows up to its failure too */
@@ -220,7 +228,9 @@ static void sweep_run(void *user, int i, struct cl_member *mb)
         return;
     }
     if ((mb->st = cl_scene_member(sc, i, msc, &mb->err)) == CL_OK) {
-        cl_run_member(u->C->P, msc, sc->sweep_values[i], u->o, 0, mb);
+        double v[CL_SWEEP_KEYS_MAX];
+        cl_scene_member_values(sc, i, v);
+        cl_run_member(u->C->P, msc, v, u->o, 0, mb);
     }
     free(msc);
 }
@@ -251,7 +261,7 @@ static enum cl_status integrate_all(struct cl_collect *C, const struct cl_run_op
             }
         }
         r->threads = 1;
-        cl_run_member(P, sc, 0.0, o, 1, mb);
+        cl_run_member(P, sc, NULL, o, 1, mb);
         st = collect(C, 0, mb, e);
         cl_member_free(mb);
         free(mb);
@@ -360,11 +370,27 @@ static enum cl_status write_provenance(struct cl_output *out, const struct cl_sc
             return e->code;
         }
     }
-    if (sc->sweep_n &&
-        (cl_h5_attr_string(h, "/", "sweep_key", sc->sweep_key, e) != CL_OK ||
-         cl_h5_attr_string(h, "/", "sweep_values", sc->sweep_text, e) != CL_OK ||
-         cl_h5_attr_long(h, "/", "sweep_members", sc->sweep_n, e) != CL_OK)) {
-        return e->code;
+    if (sc->sweep_n) {
+        /* one key: its name and text; a grid: "KEY1 x KEY2" and "TEXT1 x TEXT2"; sweep_keys,
+         * sweep_texts and sweep_shape list each key (the first varies slowest) */
+        char keys[CL_SWEEP_KEYS_MAX * 100], texts[CL_SWEEP_KEYS_MAX * 260];
+        const char *kv[CL_SWEEP_KEYS_MAX], *tv[CL_SWEEP_KEYS_MAX];
+        long shape[CL_SWEEP_KEYS_MAX];
+        for (int k = 0; k < sc->sweep_nkeys; k++) {
+            kv[k] = sc->sweep_keys[k];
+            tv[k] = sc->sweep_texts[k];
+            shape[k] = sc->sweep_len[k];
+        }
+        cl_scene_sweep_join(sc, 0, " x ", keys, sizeof keys);
+        cl_scene_sweep_join(sc, 1, " x ", texts, sizeof texts);
+        if (cl_h5_attr_string(h, "/", "sweep_key", keys, e) != CL_OK ||
+            cl_h5_attr_string(h, "/", "sweep_values", texts, e) != CL_OK ||
+            cl_h5_attr_long(h, "/", "sweep_members", sc->sweep_n, e) != CL_OK ||
+            cl_h5_attr_strings(h, "/", "sweep_keys", sc->sweep_nkeys, kv, e) != CL_OK ||
+            cl_h5_attr_strings(h, "/", "sweep_texts", sc->sweep_nkeys, tv, e) != CL_OK ||
+            cl_h5_attr_longs(h, "/", "sweep_shape", sc->sweep_nkeys, shape, e) != CL_OK) {
+            return e->code;
+        }
     }
     return CL_OK;
 }

@@ -679,9 +679,13 @@ static int config_fn(const struct cl_syskey *k, void *user)
 static void build_config(struct cl_scene *sc)
 {
     size_t n = 0;
+    for (int k = 0; k < sc->sweep_nkeys; k++) {
+        n += (size_t)snprintf(sc->config + n, sizeof sc->config - n, "# sweep: %s = %s (%d values)\n", sc->sweep_keys[k],
+                              sc->sweep_texts[k], sc->sweep_len[k]);
+    }
     if (sc->sweep_n) {
-        n += (size_t)snprintf(sc->config, sizeof sc->config, "# sweep: %s = %s (%d members; the value below is member 0)\n",
-                              sc->sweep_key, sc->sweep_text, sc->sweep_n);
+        n += (size_t)snprintf(sc->config + n, sizeof sc->config - n, "# sweep: %d members%s; the values below are member 0\n",
+                              sc->sweep_n, sc->sweep_nkeys > 1 ? " (the outer product, the first key slowest)" : "");
     }
     char key[128], val[CL_PATH_MAX + 8];
     for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
@@ -1345,14 +1349,23 @@ static enum cl_status make_system(struct cl_scene *sc, struct reader *r, struct 
     return CL_OK;
 }
 
-/* Read a sweep value: the members into sc->sweep_values, member 0 into the key. */
+/* Read a sweep value as the next swept key: its values into sc->sweep_vals[k], its first value into
+ * the key; the members become the outer product with the keys swept before it. */
 static int apply_sweep(struct cl_scene *sc, const struct keyref *ref, const struct cl_scene_entry *en, char *what,
                        size_t wl)
 {
     char num[40];
-    int m = cl_sweep_parse(en->value, &sc->sweep_values, what, wl);
+    int k = sc->sweep_nkeys;
+    if (k == CL_SWEEP_KEYS_MAX) {
+        char keys[4 * 100];
+        cl_scene_sweep_join(sc, 0, ", ", keys, sizeof keys);
+        snprintf(what, wl, "a sweep of more than %d keys (expected at most %d swept keys; %s are swept already)",
+                 CL_SWEEP_KEYS_MAX, CL_SWEEP_KEYS_MAX, keys);
+        return -1;
+    }
+    int m = cl_sweep_parse(en->value, &sc->sweep_vals[k], what, wl);
     for (int j = 0; m > 0 && j < m; j++) {
-        snprintf(num, sizeof num, "%.17g", sc->sweep_values[j]);
+        snprintf(num, sizeof num, "%.17g", sc->sweep_vals[k][j]);
         if (set_value(sc, ref, num, what, wl) != 0) {
             m = -1;
         }
@@ -1360,11 +1373,24 @@ static int apply_sweep(struct cl_scene *sc, const struct keyref *ref, const stru
     if (m <= 0) {
         return -1;
     }
-    snprintf(num, sizeof num, "%.17g", sc->sweep_values[0]);
+    double total = (sc->sweep_n ? (double)sc->sweep_n : 1.0) * m;
+    snprintf(sc->sweep_keys[k], sizeof sc->sweep_keys[k], "%.95s", en->key); /* keys are shorter (cl_syskey.name) */
+    snprintf(sc->sweep_texts[k], sizeof sc->sweep_texts[k], "%.255s", en->value);
+    sc->sweep_len[k] = m;
+    sc->sweep_nkeys = k + 1; /* owns sweep_vals[k] from here (freed with the scene) */
+    if (total > CL_SWEEP_MAX) {
+        char keys[4 * 100], shape[64] = "";
+        size_t n = 0;
+        cl_scene_sweep_join(sc, 0, " x ", keys, sizeof keys);
+        for (int j = 0; j <= k; j++) {
+            n += (size_t)snprintf(shape + n, sizeof shape - n, "%s%d", j ? " x " : "", sc->sweep_len[j]);
+        }
+        snprintf(what, wl, "the sweep %s has %s = %.0f members (expected at most %d)", keys, shape, total, CL_SWEEP_MAX);
+        return -1;
+    }
+    snprintf(num, sizeof num, "%.17g", sc->sweep_vals[k][0]);
     set_value(sc, ref, num, what, wl);
-    sc->sweep_n = m;
-    snprintf(sc->sweep_key, sizeof sc->sweep_key, "%.95s", en->key); /* keys are shorter (cl_syskey.name) */
-    snprintf(sc->sweep_text, sizeof sc->sweep_text, "%.255s", en->value);
+    sc->sweep_n = (int)total;
     return 0;
 }
 
@@ -1395,10 +1421,6 @@ static enum cl_status apply_entries(struct cl_scene *sc, struct reader *r, struc
                                 where(sc, en->line, wb, sizeof wb), en->key);
         }
         if (cl_sweep_is(en->value)) {
-            if (sc->sweep_n) {
-                return cl_error_set(e, CL_ERR_SCENE, "%s: %s: a second sweep (expected one swept key; %s is swept already)",
-                                    where(sc, en->line, wb, sizeof wb), en->key, sc->sweep_key);
-            }
             if (apply_sweep(sc, &ref, en, what, sizeof what) != 0) {
                 return cl_error_set(e, CL_ERR_SCENE, "%s: %s: %s", where(sc, en->line, wb, sizeof wb), en->key, what);
             }
@@ -1568,18 +1590,21 @@ static void scene_warnings(struct cl_scene *sc)
     const struct cl_system *sys = sc->sys;
     size_t n = 0;
     sc->warnings[0] = '\0';
-    if (sc->sweep_n == 1) {
-        n += (size_t)snprintf(sc->warnings + n, sizeof sc->warnings - n,
-                              "%s = %s is a sweep of one member (a range step longer than the range?)\n",
-                              sc->sweep_key, sc->sweep_text);
+    for (int k = 0; k < sc->sweep_nkeys && n < sizeof sc->warnings; k++) {
+        if (sc->sweep_len[k] == 1) {
+            n += (size_t)snprintf(sc->warnings + n, sizeof sc->warnings - n,
+                                  "%s = %s is a sweep of one %s (a range step longer than the range?)\n",
+                                  sc->sweep_keys[k], sc->sweep_texts[k], sc->sweep_nkeys > 1 ? "value" : "member");
+        }
     }
     for (int i = 0; i < sys->dim && n < sizeof sc->warnings; i++) {
         char key[96];
         snprintf(key, sizeof key, "initial.%s", sys->state_names[i]);
-        int swept = strcmp(key, sc->sweep_key) == 0;
         double worst = sc->initial[i];
-        for (int j = 0; swept && j < sc->sweep_n; j++) {
-            worst = fabs(sc->sweep_values[j]) > fabs(worst) ? sc->sweep_values[j] : worst;
+        for (int k = 0; k < sc->sweep_nkeys; k++) {
+            for (int j = 0; strcmp(key, sc->sweep_keys[k]) == 0 && j < sc->sweep_len[k]; j++) {
+                worst = fabs(sc->sweep_vals[k][j]) > fabs(worst) ? sc->sweep_vals[k][j] : worst;
+            }
         }
         if (strcmp(sys->state_units[i], "rad") == 0 && fabs(worst) > 2 * M_PI * (1 + 1e-12)) {
             char nb[32];
@@ -1625,8 +1650,10 @@ void cl_scene_free(struct cl_scene *sc)
 {
     free(sc->text);
     sc->text = NULL;
-    free(sc->sweep_values);
-    sc->sweep_values = NULL;
+    for (int k = 0; k < CL_SWEEP_KEYS_MAX; k++) {
+        free(sc->sweep_vals[k]);
+        sc->sweep_vals[k] = NULL;
+    }
     if (sc->sys && sc->sys_factory) {
         sc->sys_factory->destroy((struct cl_system *)sc->sys); /* the scene owns its instance */
     }
@@ -1638,21 +1665,26 @@ enum cl_status cl_scene_member(const struct cl_scene *sc, int i, struct cl_scene
                                struct cl_error *e)
 {
     struct keyref ref;
-    char what[512], num[40];
+    char what[512], num[40], name[512];
+    double v[CL_SWEEP_KEYS_MAX];
     memcpy(out, sc, sizeof *out);
     if (!sc->sweep_n) {
         return CL_OK;
     }
-    if (!find_key(sc->sys, sc->sweep_key, &ref)) {
-        return cl_error_set(e, CL_ERR_SCENE, "%s: swept key %s not found", sc->path, sc->sweep_key);
-    }
-    snprintf(num, sizeof num, "%.17g", sc->sweep_values[i]);
-    if (set_value(out, &ref, num, what, sizeof what) != 0) {
-        return cl_error_set(e, CL_ERR_SCENE, "%s: %s member %d: %s", sc->path, sc->sweep_key, i, what);
+    cl_scene_member_values(sc, i, v);
+    for (int k = 0; k < sc->sweep_nkeys; k++) {
+        if (!find_key(sc->sys, sc->sweep_keys[k], &ref)) {
+            return cl_error_set(e, CL_ERR_SCENE, "%s: swept key %s not found", sc->path, sc->sweep_keys[k]);
+        }
+        snprintf(num, sizeof num, "%.17g", v[k]);
+        if (set_value(out, &ref, num, what, sizeof what) != 0) {
+            return cl_error_set(e, CL_ERR_SCENE, "%s: %s member %d: %s", sc->path, sc->sweep_keys[k], i, what);
+        }
     }
     const char *key;
     if (resolve_strobe(out, &key, what, sizeof what) != 0) {
-        return cl_error_set(e, CL_ERR_SCENE, "with sweep member %d (%s = %s), %s %s", i, sc->sweep_key, num, key, what);
+        cl_scene_member_name(sc, i, name, sizeof name);
+        return cl_error_set(e, CL_ERR_SCENE, "with sweep member %d (%s), %s %s", i, name, key, what);
     }
     return CL_OK;
 }

@@ -1,14 +1,14 @@
 /* sweep_spec.c - the values of a swept scene key: "range(start, stop, step)" or "[v1, v2, ...]"
  * (each a constant expression), and the top-level comma split that lists share with other keys.
- * Member i of a sweep is sweep_values[i]; cl_scene_member applies it to a copy of the scene. */
+ * A scene sweeps up to CL_SWEEP_KEYS_MAX keys; its members are the outer product of their values
+ * in row-major order (the first swept key varies slowest): member i has the values
+ * cl_scene_member_values gives, which cl_scene_member applies to a copy of the scene. */
 #include "chaoslab.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#define CL_SWEEP_MAX 1000000
 
 int cl_sweep_is(const char *v)
 {
@@ -113,4 +113,32 @@ int cl_sweep_parse(const char *v, double **out, char *what, size_t wl)
     }
     free(items);
     return m;
+}
+
+void cl_scene_member_values(const struct cl_scene *sc, int i, double *v)
+{
+    for (int k = sc->sweep_nkeys - 1; k >= 0; k--) {
+        v[k] = sc->sweep_vals[k][i % sc->sweep_len[k]];
+        i /= sc->sweep_len[k];
+    }
+}
+
+void cl_scene_member_name(const struct cl_scene *sc, int i, char *buf, size_t len)
+{
+    double v[CL_SWEEP_KEYS_MAX];
+    size_t n = 0;
+    buf[0] = '\0';
+    cl_scene_member_values(sc, i, v);
+    for (int k = 0; k < sc->sweep_nkeys && n < len; k++) {
+        n += (size_t)snprintf(buf + n, len - n, "%s%.95s = %.17g", k ? ", " : "", sc->sweep_keys[k], v[k]);
+    }
+}
+
+void cl_scene_sweep_join(const struct cl_scene *sc, int texts, const char *sep, char *buf, size_t len)
+{
+    size_t n = 0;
+    buf[0] = '\0';
+    for (int k = 0; k < sc->sweep_nkeys && n < len; k++) {
+        n += (size_t)snprintf(buf + n, len - n, "%s%s", k ? sep : "", texts ? sc->sweep_texts[k] : sc->sweep_keys[k]);
+    }
 }

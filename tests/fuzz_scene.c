@@ -184,14 +184,16 @@ static void load(const char *text, size_t len, const char *const *sets, int nset
      * reader accepts on its own too (the relations between keys: time.end > time.start,
      * lyapunov.exponents <= dim, ...). Reload a few members with the member's value as one more
      * --set (the relation "a sensitivity needs a sweep" is switched off for that). */
-    int n = sc.sweep_n;
-    char key[sizeof sc.sweep_key];
-    double val[4] = {0};
+    int n = sc.sweep_n, nk = sc.sweep_nkeys;
+    char key[CL_SWEEP_KEYS_MAX][sizeof sc.sweep_keys[0]];
+    double val[4][CL_SWEEP_KEYS_MAX] = {{0}};
     int idx[4] = {1, 2, n / 2, n - 1}, sens = sc.sens_threshold > 0;
-    snprintf(key, sizeof key, "%s", sc.sweep_key);
+    for (int k = 0; k < nk; k++) {
+        snprintf(key[k], sizeof key[k], "%s", sc.sweep_keys[k]);
+    }
     for (int i = 0; i < 4; i++) {
         if (idx[i] > 0 && idx[i] < n) {
-            val[i] = sc.sweep_values[idx[i]];
+            cl_scene_member_values(&sc, idx[i], val[i]);
             if (cl_scene_member(&sc, idx[i], &member, &e) != CL_OK) {
                 fprintf(stderr, "fuzz_scene: cl_scene_member %d: %s\n", idx[i], e.msg);
                 abort();
@@ -204,21 +206,23 @@ static void load(const char *text, size_t len, const char *const *sets, int nset
         if (!(idx[i] > 0 && idx[i] < n) || (i > 0 && idx[i] == idx[i - 1])) {
             continue;
         }
-        char one[160];
-        const char *msets[8];
+        char one[CL_SWEEP_KEYS_MAX][160];
+        const char *msets[8 + CL_SWEEP_KEYS_MAX];
         int k = 0;
         for (int j = 0; j < nsets && k < 5; j++) {
             msets[k++] = sets[j];
         }
-        snprintf(one, sizeof one, "%s=%.17g", key, val[i]);
-        msets[k++] = one;
+        for (int q = 0; q < nk; q++) {
+            snprintf(one[q], sizeof one[q], "%s=%.17g", key[q], val[i][q]);
+            msets[k++] = one[q];
+        }
         if (sens) {
             msets[k++] = "sensitivity.threshold=0";
             msets[k++] = "output.trajectory=on";
         }
         if (cl_scene_load_text(&member, "fuzz.ini", text, len, msets, k, &e) != CL_OK) {
             fprintf(stderr, "fuzz_scene: sweep member %d (%s) of an accepted scene is rejected alone: %s\n",
-                    idx[i], one, e.msg);
+                    idx[i], one[0], e.msg);
             abort();
         }
         check_loaded(&member);

@@ -102,7 +102,8 @@ __attribute__((unused)) static herr_t h5check_attr_cb(hid_t loc, const char *nam
     hid_t a = H5Aopen(loc, name, H5P_DEFAULT), t = H5Aget_type(a), sp = H5Aget_space(a);
     H5T_class_t cls = H5Tget_class(t);
     int ok = cls == H5T_STRING ? h5check_is_vlstr(a, 0, NULL) || h5check_is_vlstr(a, 1, NULL)
-                               : (cls == H5T_INTEGER || cls == H5T_FLOAT) && H5Sget_simple_extent_type(sp) == H5S_SCALAR;
+                               : ((cls == H5T_INTEGER || cls == H5T_FLOAT) && H5Sget_simple_extent_type(sp) == H5S_SCALAR) ||
+                                     (cls == H5T_INTEGER && H5Sget_simple_extent_ndims(sp) == 1); /* sweep_shape */
     if (!ok) {
         size_t k = strlen(w->bad);
         snprintf(w->bad + k, sizeof w->bad - k, " %s", name);
@@ -136,7 +137,7 @@ __attribute__((unused)) static int h5check_file(const char *path, const char *wh
     }
     struct h5check_walk w = {""};
     H5Aiterate2(fh, H5_INDEX_NAME, H5_ITER_INC, NULL, h5check_attr_cb, &w);
-    check_true(w.bad[0] == '\0', "%s: root attributes are UTF-8 variable-length strings or scalar numbers%s%s", what,
+    check_true(w.bad[0] == '\0', "%s: root attributes are UTF-8 variable-length strings, scalar numbers or integer lists%s%s", what,
                w.bad[0] ? "; not:" : "", w.bad);
     static char list[2048];
     char *lp = list;
@@ -150,7 +151,7 @@ __attribute__((unused)) static int h5check_file(const char *path, const char *wh
         long ncol = rank == 2 ? (long)dims[1] : 1;
         w.bad[0] = '\0';
         H5Aiterate2(ds, H5_INDEX_NAME, H5_ITER_INC, NULL, h5check_attr_cb, &w);
-        check_true(w.bad[0] == '\0', "%s: attributes of %s are UTF-8 variable-length strings or scalar numbers%s%s", what,
+        check_true(w.bad[0] == '\0', "%s: attributes of %s are UTF-8 variable-length strings, scalar numbers or integer lists%s%s", what,
                    name, w.bad[0] ? "; not:" : "", w.bad);
         char **cols = NULL, **units = NULL, desc[256];
         int nc = 0, nu = 0, empty = 0;

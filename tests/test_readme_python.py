@@ -80,7 +80,8 @@ def attr_problems(obj):
         if isinstance(v, (bytes, np.bytes_)):
             bad.append("%s: bytes %r" % (name, v[:40]))
         elif isinstance(v, np.ndarray):
-            if v.ndim != 1 or not all(isinstance(s, str) for s in v):
+            ints = v.ndim == 1 and np.issubdtype(v.dtype, np.integer)  # sweep_shape
+            if not ints and (v.ndim != 1 or not all(isinstance(s, str) for s in v)):
                 bad.append("%s: array %s of %s" % (name, v.shape, v.dtype))
         elif not (np.ndim(v) == 0 and isinstance(v.item() if hasattr(v, "item") else v, (int, float))):
             bad.append("%s: %s" % (name, type(v).__name__))
@@ -93,7 +94,7 @@ def check_file(path, what):
     """Every attribute of the file and its datasets; columns and units of every dataset."""
     with h5py.File(path, "r") as f:
         bad = attr_problems(f)
-        check(not bad, "%s: root attributes are str or scalar numbers%s" % (what, "; not: " + ", ".join(bad) if bad else ""))
+        check(not bad, "%s: root attributes are str, scalar numbers or integer lists%s" % (what, "; not: " + ", ".join(bad) if bad else ""))
         names = [n for n in f if isinstance(f[n], h5py.Dataset)]
         check(len(names) > 0, "%s: has datasets (%s)" % (what, " ".join(names)))
         for n in names:

@@ -83,9 +83,9 @@ static void check_range(const char *range, int n, double a, double h)
     }
     int bad = 0;
     for (int i = 0; i < sc.sweep_n && i < n; i++) {
-        bad += sc.sweep_values[i] != a + i * h;
+        bad += sc.sweep_vals[0][i] != a + i * h;
     }
-    check_true(sc.sweep_n == n && bad == 0 && strcmp(sc.sweep_key, "initial.gamma") == 0,
+    check_true(sc.sweep_n == n && bad == 0 && strcmp(sc.sweep_keys[0], "initial.gamma") == 0,
                "%s: %d members a + i h (got %d, %d differ)", range, n, sc.sweep_n, bad);
     cl_scene_free(&sc);
 }
@@ -100,8 +100,8 @@ static void test_sweeps(void)
     /* a list keeps its order */
     struct cl_scene sc;
     if (load("[parameters]\nk = [30, 10, 20, 1/4]\n[time]\nend = 1\n", &sc) == 0) {
-        check_true(sc.sweep_n == 4 && sc.sweep_values[0] == 30 && sc.sweep_values[1] == 10 && sc.sweep_values[2] == 20 &&
-                       sc.sweep_values[3] == 0.25 && strcmp(sc.sweep_key, "parameters.k") == 0,
+        check_true(sc.sweep_n == 4 && sc.sweep_vals[0][0] == 30 && sc.sweep_vals[0][1] == 10 && sc.sweep_vals[0][2] == 20 &&
+                       sc.sweep_vals[0][3] == 0.25 && strcmp(sc.sweep_keys[0], "parameters.k") == 0,
                    "[30, 10, 20, 1/4]: 4 members in the order written");
         /* member i is the scene with the swept key set to value i */
         struct cl_scene m;

@@ -266,7 +266,7 @@ static void test_threads(void)
     for (long i = 0; i < n; i++) {
         int found = 0;
         for (int j = 0; j < s1.sweep_n; j++) {
-            found |= d[i * 3] == s1.sweep_values[j];
+            found |= d[i * 3] == s1.sweep_vals[0][j];
         }
         first_ok &= found;
     }

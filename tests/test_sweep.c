@@ -88,7 +88,9 @@ int main(void)
     /* The packed form: a member with rows in several buffers comes back identical. */
     struct cl_member mb, back;
     memset(&mb, 0, sizeof mb);
-    mb.value = 2.385;
+    mb.nswept = 2;
+    mb.swept[0] = 2.385;
+    mb.swept[1] = -7.5;
     mb.stats.steps = 12345;
     mb.scalars[3][7] = -0.125;
     snprintf(mb.err.msg, sizeof mb.err.msg, "member note");
@@ -108,7 +110,8 @@ int main(void)
     check_true(cl_member_unpack(buf, len, &back, &e) == CL_OK, "a packed member unpacks (%s)", e.msg);
     check_true(back.rows[0][0].n == 1000 && back.rows[2][1].n == 334 &&
                memcmp(back.rows[0][0].d, mb.rows[0][0].d, 3000 * sizeof(double)) == 0 &&
-               memcmp(back.rows[2][1].d, mb.rows[2][1].d, 668 * sizeof(double)) == 0 && back.value == mb.value &&
+               memcmp(back.rows[2][1].d, mb.rows[2][1].d, 668 * sizeof(double)) == 0 && back.nswept == 2 &&
+               back.swept[0] == 2.385 && back.swept[1] == -7.5 &&
                back.stats.steps == 12345 && back.scalars[3][7] == -0.125 && strcmp(back.err.msg, "member note") == 0,
                "the unpacked member has the same rows and numbers");
     cl_member_free(&back);
