@@ -50,6 +50,10 @@ set_tests_properties(test_hard_long PROPERTIES LABELS "hard;long" TIMEOUT 1800)
 add_executable(test_sweep test_sweep.c)
 target_link_libraries(test_sweep PRIVATE chaoslab_core)
 add_test(NAME test_sweep COMMAND test_sweep)
+# Sweeps of several keys: member order, rows against single runs, executors, the limits.
+add_executable(test_grid test_grid.c)
+target_link_libraries(test_grid PRIVATE chaoslab_core)
+add_test(NAME test_grid COMMAND test_grid)
 
 # The README's Python example (h5py + numpy) runs on a fresh result, and h5py reads every attribute
 # as str or a scalar number, one unit per column. Fails (does not skip) without h5py.
