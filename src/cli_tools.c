@@ -115,7 +115,8 @@ static int list_all(void)
            "  sensitivity  sensitivity.threshold with a sweep of initial states: separation from member 0\n"
            "  lyapunov     lyapunov.exponents = k (tangent-linear system, QR every lyapunov.tau) or\n"
            "               lyapunov.method = two_trajectory (the thesis's method): exponents with errors\n"
-           "  sweeps       initial.*, parameters.*, effect parameters, rtol, atol = range(a, b, step) or [v1, ...]\n"
+           "  sweeps       initial.*, parameters.*, effect parameters, rtol, atol = range(a, b, step) or [v1, ...];\n"
+           "               up to 4 keys: every combination, the first key slowest\n"
            "  precision    `chaoslab precision SCENE`: work-precision study of methods x tolerances\n");
     printf("\noutputs:\n"
            "  /trajectory   t, state, energy, energy_rel_error at time.samples times; where damping or drive\n"
@@ -125,7 +126,7 @@ static int list_all(void)
            "  /separation   t, |x_i(t) - x_0(t)| per sweep member; /sensitivity: when it passed the threshold\n"
            "  /lyapunov     lambda_1..k and error_1..k per member; /lyapunov_history: running estimates\n"
            "  /precision    (chaoslab precision) wall time, RHS evaluations, errors per method and tolerance\n"
-           "  (with a sweep every dataset starts with the swept key's value)\n");
+           "  (with a sweep every dataset starts with the swept keys' values)\n");
     return 0;
 }
 
@@ -267,6 +268,7 @@ struct plot_file {
     char traj[1024]; /* the columns of /trajectory ("" without it) */
     char lyap[1024]; /* the columns of /lyapunov ("" without it) */
     int sweep;       /* 1: the file has the root attribute sweep_key */
+    char grid[256];  /* the swept keys of a sweep of several keys, "KEY1 x KEY2" ("" otherwise) */
 };
 
 /* 1 when the newline-separated list holds the line name. */
@@ -334,6 +336,12 @@ static enum cl_status plot_file_read(const char *file, struct plot_file *pf, str
     }
     capture(cl_h5_print_attr, file, "sweep_key", key, sizeof key);
     pf->sweep = key[0] != '\0';
+    capture(cl_h5_print_attr, file, "sweep_keys", pf->grid, sizeof pf->grid);
+    if (!strchr(pf->grid, ' ')) {
+        pf->grid[0] = '\0'; /* one key */
+    } else {
+        snprintf(pf->grid, sizeof pf->grid, "%.*s", (int)strcspn(key, "\n"), key);
+    }
     return CL_OK;
 }
 
@@ -407,6 +415,11 @@ int cl_cli_plot(int argc, char **argv)
     }
     if (strchr(file, '\'') || (dir && strchr(dir, '\''))) {
         return cl_cli_usage("plot", "paths with a single quote are not supported");
+    }
+    if (pf.grid[0]) { /* the scripts read one swept column */
+        fprintf(stderr, "%s plot: %s: no figure fits this file (it sweeps the grid %s; the figures draw one run or a "
+                "sweep of one key)\n", cl_cli_prog, file, pf.grid);
+        return 1;
     }
     if (self_path(self, sizeof self) != 0) {
         snprintf(self, sizeof self, "chaoslab");

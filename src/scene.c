@@ -679,13 +679,17 @@ static int config_fn(const struct cl_syskey *k, void *user)
 static void build_config(struct cl_scene *sc)
 {
     size_t n = 0;
-    for (int k = 0; k < sc->sweep_nkeys; k++) {
+    if (sc->sweep_nkeys == 1) {
+        n += (size_t)snprintf(sc->config, sizeof sc->config, "# sweep: %s = %s (%d members; the value below is member 0)\n",
+                              sc->sweep_keys[0], sc->sweep_texts[0], sc->sweep_n);
+    }
+    for (int k = 0; sc->sweep_nkeys > 1 && k < sc->sweep_nkeys; k++) {
         n += (size_t)snprintf(sc->config + n, sizeof sc->config - n, "# sweep: %s = %s (%d values)\n", sc->sweep_keys[k],
                               sc->sweep_texts[k], sc->sweep_len[k]);
     }
-    if (sc->sweep_n) {
-        n += (size_t)snprintf(sc->config + n, sizeof sc->config - n, "# sweep: %d members%s; the values below are member 0\n",
-                              sc->sweep_n, sc->sweep_nkeys > 1 ? " (the outer product, the first key slowest)" : "");
+    if (sc->sweep_nkeys > 1) {
+        n += (size_t)snprintf(sc->config + n, sizeof sc->config - n, "# sweep: %d members (every combination, the "
+                              "first key slowest); the values below are member 0\n", sc->sweep_n);
     }
     char key[128], val[CL_PATH_MAX + 8];
     for (const struct cl_key *k = cl_scene_keys; k->group; k++) {

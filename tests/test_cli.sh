@@ -305,6 +305,18 @@ lg=$(gnuplot -e "cl='$CL'; f='$W/sweepunit.h5'; load '$SRC/../scripts/lib.gp'" \
 [ "$lg" = "N m s/rad|rad/s| s" ] && pass "lib.gp: unitof gives 'N m s/rad' and 'rad/s', tunit ' s' on the sweep" ||
     fail "lib.gp on the sweep over effects.c1: unitof|unitof|tunit = '$lg' (want 'N m s/rad|rad/s| s')"
 
+# A grid: the summary names every key and the shape, in the scene's order of the keys (the file gives
+# [parameters] k before [initial] gamma; --set keeps a key's place); plot draws no one-key figure from it.
+"$CL" run "$P26" -o "$W/grid.h5" --set "initial.gamma=[1.4, 2.5, 3.1]" --set "parameters.k=[30, 40]" --set time.end=1 \
+    > "$W/stdout" 2>&1
+grep -qF "sweep     parameters.k x initial.gamma = 2 x 3 = 6 members on" "$W/stdout" &&
+    pass "run prints the grid: $(grep -F "sweep " "$W/stdout")" || fail "grid summary: $(cat "$W/stdout")"
+"$CL" plot "$W/grid.h5" -o "$W/gridfig" >/dev/null 2>"$W/stderr"
+rc=$?
+[ "$rc" -eq 1 ] && grep -qF "no figure fits this file (it sweeps the grid parameters.k x initial.gamma" "$W/stderr" &&
+    [ -z "$(ls "$W/gridfig" 2>/dev/null)" ] && pass "plot on a grid: exit 1, no figure: $(cat "$W/stderr")" ||
+    fail "plot on a grid: exit $rc, $(cat "$W/stderr"), made: $(ls "$W/gridfig" 2>/dev/null)"
+
 # The work W states its sign convention where it is written.
 "$CL" run "$P26" -o "$W/work.h5" --quiet --set effects.damping=on --set output.work=on > /dev/null 2>&1
 "$CL" info "$W/work.h5" --attr /trajectory/work 2>/dev/null | grep -q "damping removes energy, W < 0" &&
