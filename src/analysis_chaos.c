@@ -65,9 +65,7 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     t[SERIES].block = 1024;
     for (int j = 0; j < P->ntab[a]; j++) {
         t[j].member_rows = 1;
-        if (P->swept) {
-            cl_table_col(&t[j], sc->sweep_key, cl_plan_sweep_unit(sc));
-        }
+        cl_plan_swept_cols(P, &t[j]);
     }
     cl_table_col(&t[SERIES], sc->sys->time_name, P->time_unit);
     if (mask & CL_CHAOS_MEGNO) {
@@ -270,7 +268,7 @@ static enum cl_status series_row(struct cl_member_run *c, int a, const double *v
     if (!c->sc->chaos_series) {
         return CL_OK;
     }
-    row[0] = c->mb->value;
+    cl_member_lead(c->mb, row);
     row[c->off] = c->t;
     fill(c->sc, v, row, c->off + 1, 0);
     return cl_rows_push(&c->mb->rows[a][SERIES], row, e);
@@ -358,7 +356,7 @@ static enum cl_status end(struct cl_member_run *c, int a, enum cl_status st, str
             }
             v[I_LAMBDA] = c->m.megno ? megno_lambda(R, c->sc->t_start, c->t) : NAN;
             memcpy(mb->scalars[a], v, sizeof v);
-            row[0] = mb->value;
+            cl_member_lead(mb, row);
             fill(c->sc, v, row, c->off, 1);
             if (st == CL_OK && new_time) {
                 st = series_row(c, a, v, e);
