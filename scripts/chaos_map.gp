@@ -8,15 +8,13 @@
 # Variables: cl (chaoslab executable, default "chaoslab"), file, ind (the indicator column: megno (default),
 # megno_lambda, fli, sali or gali_k), out (default: file's name with _chaos_map_IND.png), title (optional:
 # replaces the first title line), size (optional: "W,H" in pixels, default "900,750"), cbmax (optional: upper end
-# of the colour scale, e.g. 8 for MEGNO so that the regular/chaotic border stands out).
+# of the colour scale; MEGNO: 8 by default, so that the regular/chaotic border stands out).
 
 if (!exists("cl")) cl = "chaoslab"
 if (!exists("file")) {
     print "chaos_map.gp: set file='grid.h5' (and cl, ind, out) with gnuplot -e"
     exit status 2
 }
-if (!exists("ind")) ind = "megno"
-if (!exists("out")) out = (strstrt(file, ".h5") ? file[1:strstrt(file, ".h5") - 1] : file) . "_chaos_map_" . ind . ".png"
 if (!exists("size")) size = "900,750"
 
 # ---- helpers: scripts/lib.gp (beside this script, found through ARG0, its path) ----
@@ -29,6 +27,11 @@ if (h eq "") {
     print sprintf("chaos_map.gp: %s has no /chaos (does the scene have [chaos] indicators?)", file)
     exit status 1
 }
+if (!exists("ind")) {   # the first indicator the file has
+    ind = colof(h, "megno") ? "megno" : colof(h, "fli") ? "fli" : colof(h, "sali") ? "sali" : "gali_2"
+    do for [_w in "gali_2 gali_3 gali_4 gali_5 gali_6 gali_7 gali_8"] { if (ind eq "gali_2" && colof(h, _w)) { ind = _w } }
+}
+if (!exists("out")) out = (strstrt(file, ".h5") ? file[1:strstrt(file, ".h5") - 1] : file) . "_chaos_map_" . ind . ".png"
 isind(w) = w eq "megno" || w eq "megno_lambda" || w eq "fli" || w eq "sali" || strstrt(w, "gali_") == 1
 kx = word(h, 2); ky = word(h, 3)
 c = colof(h, ind)
@@ -58,7 +61,10 @@ set ylabel ulab(keyname(ky), unitof(file, "/chaos", ky))
 set cblabel meaning
 set palette rgbformulae 33, 13, 10
 if (islog) { set logscale cb; set format cb "10^{%L}" }
-if (exists("cbmax")) { set cbrange [:cbmax] }
+# MEGNO: the scale ends at 8 by default (chaotic values grow like lambda t / 2 without bound and would
+# squeeze the regular ~2 and the border into one colour); larger values take the top colour
+if (!exists("cbmax") && ind eq "megno") { cbmax = 8 }
+if (exists("cbmax")) { set cbrange [0:cbmax] }
 set autoscale xfix; set autoscale yfix
 set key off
 plot dsrc(file, "/chaos") using 1:2:(islog ? floor16(column(c)) : column(c)) with image

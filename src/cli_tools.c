@@ -203,6 +203,8 @@ enum plot_need {
     PLOT_SWEEP = 1 << 1,    /* a sweep: the datasets start with the swept key */
     PLOT_ENERGY = 1 << 2,   /* /trajectory has an energy column (systems without an energy have none) */
     PLOT_SPECTRUM = 1 << 3, /* /lyapunov has two exponents or more */
+    PLOT_GRID2 = 1 << 4,    /* a sweep of two keys: the datasets start with both (a map) */
+    PLOT_NOGRID = 1 << 5,   /* implied by every figure without PLOT_GRID2: one run or a sweep of one key */
 };
 
 /* Each bit of enum plot_need: in the table of plot --help, and in the message why no figure was made. */
@@ -213,6 +215,8 @@ static const struct {
     {"sweep", "a sweep"},
     {"energy", "an energy column"},
     {"k >= 2", "two exponents or more"},
+    {"2-key grid", "a sweep of two keys"},
+    {"not a grid", "one run or a sweep of one key"},
 };
 enum { N_PLOT_NEEDS = sizeof plot_need_doc / sizeof plot_need_doc[0] };
 
@@ -237,6 +241,7 @@ static const struct plot_figure {
     {"/lyapunov_history", "lyapunov_convergence.gp", "convergence", 0, "lambda_i(t) (sweep: last member)"},
     {"/chaos", "chaos.gp", "chaos", PLOT_SWEEP, "MEGNO, FLI, SALI, GALI vs swept value"},
     {"/chaos_series", "chaos.gp", "chaos", PLOT_ONE_RUN, "MEGNO, FLI, SALI, GALI against time"},
+    {"/chaos", "chaos_map.gp", "chaos_map", PLOT_GRID2, "a chaos indicator over the plane of two swept keys"},
     {"/precision", "precision.gp", "precision", 0, "error vs wall time, RHS evals"},
     {"/precision", "compute_time.gp", "compute_time", 0, "wall time of every run"},
     {"/precision", "precision_energy.gp", "energy_cost", 0, "energy and state error vs RHS evaluations"},
@@ -353,10 +358,14 @@ static enum cl_status plot_file_read(const char *file, struct plot_file *pf, str
 /* The bits of enum plot_need that do not hold for pf. */
 static unsigned plot_unmet(const struct plot_figure *f, const struct plot_file *pf)
 {
+    const char *x = strstr(pf->grid, " x ");
+    int two = x && !strstr(x + 3, " x ");
     unsigned holds = (pf->sweep ? PLOT_SWEEP : PLOT_ONE_RUN) |
                      (has_word(pf->traj, "energy") ? PLOT_ENERGY : 0u) |
-                     (has_word(pf->lyap, "lambda_2") ? PLOT_SPECTRUM : 0u);
-    return f->needs & ~holds;
+                     (has_word(pf->lyap, "lambda_2") ? PLOT_SPECTRUM : 0u) |
+                     (two ? PLOT_GRID2 : 0u) | (pf->grid[0] ? 0u : PLOT_NOGRID);
+    unsigned needs = f->needs | (f->needs & PLOT_GRID2 ? 0u : PLOT_NOGRID);
+    return needs & ~holds;
 }
 
 static int self_path(char *buf, size_t len)
@@ -421,11 +430,6 @@ int cl_cli_plot(int argc, char **argv)
     if (strchr(file, '\'') || (dir && strchr(dir, '\''))) {
         return cl_cli_usage("plot", "paths with a single quote are not supported");
     }
-    if (pf.grid[0]) { /* the scripts read one swept column */
-        fprintf(stderr, "%s plot: %s: no figure fits this file (it sweeps the grid %s; the figures draw one run or a "
-                "sweep of one key)\n", cl_cli_prog, file, pf.grid);
-        return 1;
-    }
     if (self_path(self, sizeof self) != 0) {
         snprintf(self, sizeof self, "chaoslab");
     }
@@ -455,6 +459,9 @@ int cl_cli_plot(int argc, char **argv)
             continue;
         }
         unsigned unmet = plot_unmet(f, &pf);
+        if (unmet & (PLOT_GRID2 | PLOT_NOGRID)) {
+            continue; /* a map of a file that is no grid, or a one-key figure of a grid: not worth a word */
+        }
         if (unmet) {
             for (int b = 0; b < N_PLOT_NEEDS; b++) {
                 if (unmet & (1u << b)) {
@@ -479,7 +486,10 @@ int cl_cli_plot(int argc, char **argv)
         }
     }
     if (!made && !failed) {
-        if (why[0]) {
+        if (pf.grid[0]) { /* the scripts read one swept column; the maps two */
+            fprintf(stderr, "%s plot: %s: no figure fits this file (it sweeps the grid %s; the figures draw one run, a "
+                    "sweep of one key, or a chaos map of two)\n", cl_cli_prog, file, pf.grid);
+        } else if (why[0]) {
             fprintf(stderr, "%s plot: %s: no figure fits this file (%s)\n", cl_cli_prog, file, why);
         } else {
             fprintf(stderr, "%s plot: %s has no dataset a figure is made from (see `%s plot --help`)\n",

@@ -151,6 +151,10 @@ run "chaos sweep" chaoss "$W/chaos.ini" --set "initial.gamma=[1.4, 2.5, 3.1]" --
 plot_case "chaos indicators of a sweep" "$W/chaoss.h5" chaos
 run "chaos without series" chaos1 "$W/chaos.ini" --set chaos.series=off
 plot_fails "chaos indicators of one run without the series" "$W/chaos1.h5" "no figure fits this file (chaos.gp needs a sweep)"
+# a chaos map: MEGNO over a grid of two swept keys (the shipped map, 4 x 3 points over 20 s)
+run "chaos map" cmap "$SC/megno_map.ini" --set "initial.gamma=[0.5, 1.4, 2.5, 3.1]" \
+    --set "initial.theta=[2.8, 3.1, 3.4]" --set time.end=20
+plot_case "a chaos indicator over two swept keys" "$W/cmap.h5" chaos_map
 # what does not fit: a bifurcation of one run, a file without any of the datasets
 run "one-run bifurcation" bif1 "$SC/fig3_10_bifurcation.ini" --set time.end=10 --set initial.gamma=2
 plot_fails "a bifurcation of one run" "$W/bif1.h5" "bif1.h5: no figure fits this file (bifurcation.gp needs a sweep)"
