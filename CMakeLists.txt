@@ -30,13 +30,32 @@ if(SUNDIALS_VERSION VERSION_LESS 7.1 OR NOT SUNDIALS_VERSION VERSION_LESS 8)
   message(FATAL_ERROR "chaoslab needs SUNDIALS 7.x, at least 7.1 (found ${SUNDIALS_VERSION}): run scripts/build-sundials")
 endif()
 find_package(GSL 2.6 REQUIRED)
+# The serial HDF5, explicitly: with libopenmpi-dev (and possibly libhdf5-openmpi-dev) installed, the
+# `hdf5` pkg-config alias and h5pcc point at the MPI flavour; FindHDF5 with HDF5_PREFER_PARALLEL off
+# uses h5cc, the serial build. Only rank 0 writes files, so the MPI flavour is never wanted.
+set(HDF5_PREFER_PARALLEL OFF)
 find_package(HDF5 REQUIRED COMPONENTS C HL)
+if(HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "FindHDF5 found a parallel (MPI) HDF5 (${HDF5_C_LIBRARIES}): chaoslab needs the serial one "
+          "(libhdf5-dev; set HDF5_C_COMPILER_EXECUTABLE=/usr/bin/h5cc)")
+endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 # Scene-defined systems: GiNaC (computer algebra, C++), nettle (SHA-256 of the compiled-code cache).
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 find_package(OpenMP REQUIRED COMPONENTS C)
+# MPI (optional): found, src/sweep_mpi.c is built with it and CL_HAVE_MPI is defined (the "mpi" sweep
+# executor, `mpirun -np N chaoslab run SCENE`); not found, chaoslab builds without it.
+option(CL_MPI "Build the MPI sweep executor when MPI is found" ON)
+if(CL_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+if(MPI_C_FOUND)
+  message(STATUS "MPI ${MPI_C_VERSION}: the mpi sweep executor is built (${MPI_C_LIBRARIES})")
+else()
+  message(STATUS "MPI not found (or CL_MPI=OFF): no mpi sweep executor")
+endif()
 
 add_compile_definitions(_DEFAULT_SOURCE)
 add_compile_options(-Wall -Wextra -Wshadow -Werror=deprecated-declarations
@@ -59,6 +78,9 @@ endif()
 file(GLOB CL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c ${CMAKE_SOURCE_DIR}/src/*.cc)
 file(GLOB CL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/main.c ${CMAKE_SOURCE_DIR}/src/cli*.c)
 list(REMOVE_ITEM CL_CORE_SOURCES ${CL_CLI_SOURCES})
+if(NOT MPI_C_FOUND)
+  list(REMOVE_ITEM CL_CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/sweep_mpi.c)
+endif()
 add_library(chaoslab_core STATIC ${CL_CORE_SOURCES})
 target_include_directories(chaoslab_core PUBLIC include)
 target_compile_definitions(chaoslab_core PRIVATE
@@ -67,6 +89,10 @@ target_compile_definitions(chaoslab_core PRIVATE
   CL_SUNDIALS_BUILD="${CL_SUNDIALS_BUILD}")
 target_link_libraries(chaoslab_core PUBLIC SUNDIALS::core SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::nvecserial
   GSL::gsl hdf5::hdf5 hdf5::hdf5_hl PkgConfig::INIH PkgConfig::GINAC PkgConfig::NETTLE OpenMP::OpenMP_C ${CMAKE_DL_LIBS} m)
+if(MPI_C_FOUND)
+  target_compile_definitions(chaoslab_core PUBLIC CL_HAVE_MPI=1)
+  target_link_libraries(chaoslab_core PUBLIC MPI::MPI_C)
+endif()
 
 add_executable(chaoslab ${CL_CLI_SOURCES})
 target_link_libraries(chaoslab PRIVATE chaoslab_core)

@@ -1,6 +1,7 @@
 /* cli_run.c - `chaoslab run`: options, the run, and the summary it prints (what was computed,
  * how accurately, at what cost). */
 #include "cli.h"
+#include "sweep_mpi.h"
 
 #include <errno.h>
 #include <math.h>
@@ -278,6 +279,10 @@ int cl_cli_run(int argc, char **argv)
     if (cl_scene_load(sc, scene, sets, nsets, &e) != CL_OK) {
         free(sets);
         free(sc);
+        if (cl_mpi_rank() > 0) {
+            cl_mpi_worker_done(&e); /* rank 0 reports it */
+            return 1;
+        }
         return cl_cli_fail(&e);
     }
     free(sets);
@@ -286,6 +291,21 @@ int cl_cli_run(int argc, char **argv)
                             .progress_user = &pr, .interrupt = &cl_cli_interrupted, .tmp_name = cl_cli_tmp_file,
                             .tmp_name_len = sizeof cl_cli_tmp_file};
     struct cl_run_result r;
+    if (cl_mpi_active()) {
+        o.executor = "mpi";
+    }
+    if (cl_mpi_rank() > 0) {
+        /* Another MPI rank: integrate the members rank 0 hands out (a scene without a sweep: idle);
+         * rank 0 prints, writes and reports a failure sent to it. */
+        signal(SIGINT, cl_cli_on_signal);
+        signal(SIGTERM, cl_cli_on_signal);
+        o.progress = NULL;
+        enum cl_status st = sc->sweep_n ? cl_run_scene_serve(sc, &o, &e) : CL_OK;
+        cl_mpi_worker_done(st == CL_OK ? NULL : &e);
+        cl_scene_free(sc);
+        free(sc);
+        return st == CL_OK ? 0 : 1;
+    }
     signal(SIGINT, cl_cli_on_signal);
     signal(SIGTERM, cl_cli_on_signal);
     enum cl_status st = cl_run_scene(sc, &o, &r, &e);

@@ -2,6 +2,7 @@
  * cli_*.c files, which are the only code that prints messages and chooses exit codes (0 success,
  * 1 the run failed, 2 bad usage or bad scene). */
 #include "cli.h"
+#include "sweep_mpi.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -24,7 +25,7 @@ static void help_main(void)
 }
 
 
-int main(int argc, char **argv)
+static int command(int argc, char **argv)
 {
     if (argc < 2) {
         help_main();
@@ -65,3 +66,26 @@ int main(int argc, char **argv)
     return cl_cli_usage(NULL, msg);
 }
 
+
+/* Under mpirun (or srun), MPI is initialised: `run` runs on every rank (rank 0 prints and writes,
+ * the others integrate sweep members and stay silent); any other command runs on rank 0 only. */
+int main(int argc, char **argv)
+{
+    if (cl_mpi_start(&argc, &argv) != 0) {
+        fprintf(stderr, "%s: MPI could not be initialised\n", cl_cli_prog);
+        return 1;
+    }
+    int code = 0, worker = cl_mpi_rank() > 0;
+    if (worker) {
+        /* silent: what a worker has to say (a failed member, a scene it could not load) goes to
+         * rank 0, which prints one message */
+        if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) {
+            code = 1;
+        }
+    }
+    if (!worker || (argc >= 2 && strcmp(argv[1], "run") == 0)) {
+        code = command(argc, argv);
+    }
+    cl_mpi_stop();
+    return worker ? 0 : code;
+}

@@ -116,6 +116,9 @@ const struct cl_analysis *const cl_analyses[] = {
 const struct cl_executor *const cl_executors[] = {
     &cl_executor_openmp,
     &cl_executor_serial,
+#ifdef CL_HAVE_MPI
+    &cl_executor_mpi,
+#endif
     NULL,
 };
 

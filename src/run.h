@@ -201,6 +201,9 @@ struct cl_executor {
 
 extern const struct cl_executor cl_executor_openmp; /* sweep_openmp.c */
 extern const struct cl_executor cl_executor_serial; /* sweep_serial.c */
+#ifdef CL_HAVE_MPI
+extern const struct cl_executor cl_executor_mpi;    /* sweep_mpi.c (built with MPI) */
+#endif
 extern const struct cl_executor *const cl_executors[]; /* registry.c, NULL-terminated; [0] the default */
 const struct cl_executor *cl_registry_executor(const char *name); /* NULL: unknown */
 

@@ -4,6 +4,7 @@
  * configuration, method, tolerances, counters, versions) and the output-file policy
  * (output_file.c: temporary file, rename on success, OUT.incomplete.h5 when stopped part-way). */
 #include "run.h"
+#include "sweep_mpi.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -231,6 +232,27 @@ static enum cl_status sweep_collect(void *user, int i, struct cl_member *mb, str
     return collect(u->C, i, mb, e);
 }
 
+enum cl_status cl_run_scene_serve(const struct cl_scene *sc, const struct cl_run_opts *o, struct cl_error *e)
+{
+    struct cl_plan *P = malloc(sizeof *P);
+    struct cl_collect *C = calloc(1, sizeof *C);
+    enum cl_status st;
+    const struct cl_executor *ex = o && o->executor ? cl_registry_executor(o->executor) : cl_executors[0];
+    if (!P || !C) {
+        st = cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    } else if (!ex) {
+        st = cl_error_set(e, CL_ERR_USAGE, "unknown sweep executor '%s'", o->executor);
+    } else if ((st = cl_plan_make(sc, P, e)) == CL_OK) {
+        C->P = P;
+        struct sweep_user u = {C, o};
+        struct cl_sweep_job job = {sc->sweep_n, o ? o->threads : 0, 0, sweep_run, NULL, &u, NULL, NULL};
+        st = ex->run(&job, e);
+    }
+    free(P);
+    free(C);
+    return st;
+}
+
 /* All members of the scene: one streams into the file; a sweep runs through the executor. */
 static enum cl_status integrate_all(struct cl_collect *C, const struct cl_run_opts *o, struct cl_error *e)
 {
@@ -335,6 +357,7 @@ static enum cl_status write_provenance(struct cl_output *out, const struct cl_sc
         {"jac_evals", r->stats.jac_evals},
         {"repeats", r->repeats},
         {"threads", r->threads},
+        {"mpi_ranks", cl_mpi_ranks()},
         {"relaxation", sc->relaxation},
     };
     for (size_t i = 0; i < sizeof lng / sizeof lng[0]; i++) {
