@@ -73,8 +73,20 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         printf("  code      %s\n", sc->sys->code_note);
     }
     if (sc->sweep_n) {
-        printf("  sweep     %s = %s: %d members on %d thread%s\n", sc->sweep_key, sc->sweep_text,
-               r->members, r->threads, r->threads == 1 ? "" : "s");
+        printf("  sweep     %s = %s: %d members on ", sc->sweep_key, sc->sweep_text, r->members);
+        if (cl_mpi_ranks() > 1) {
+            printf("%d MPI ranks x ", cl_mpi_ranks());
+        }
+        printf("%d thread%s\n", r->threads, r->threads == 1 ? "" : "s");
+        long got;
+        double bytes, secs;
+        cl_mpi_gather_stats(&got, &bytes, &secs);
+        if (cl_mpi_ranks() > 1) {
+            char each[32];
+            cl_cli_human_time(got ? secs / (double)got : 0.0, each, sizeof each);
+            printf("            %ld members from the other ranks (%.3g kB packed), %s each to receive and unpack%s\n",
+                   got, bytes / 1e3, each, repeats > 1 ? " (all runs)" : "");
+        }
     }
     printf("  method    %s (%s, order %d", m->name, cl_registry_engine_name(m->engine), m->q);
     if (cl_method_can(m, CL_CAP_EMBEDDED)) {

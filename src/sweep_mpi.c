@@ -8,10 +8,12 @@
  * executor's for any ranks x threads. Chunks shrink as the sweep ends (members differ in cost by
  * orders of magnitude): at most 4 per worker thread, at most remaining / (2 ranks).
  *
- * Messages (tags below): a worker sends IDLE (its thread count) when it wants work, RESULT (member
+ * Messages (tags below): a worker sends IDLE (its thread count) to ask for a chunk, RESULT (member
  * index + packed member) for each member, FAIL (status + message) when it cannot go on; rank 0
- * answers IDLE with CHUNK (first, end) or, at the end of the command, QUIT. A worker sends IDLE
- * only when all its results are sent, so rank 0 knows which workers still owe members. MPI calls
+ * answers each IDLE with one CHUNK (first, end) or, at the end of the command, QUIT. A worker asks
+ * for its next chunk as soon as it gets one, so one chunk waits while it computes the other and
+ * the round trip is hidden. Rank 0 counts the members each worker owes: after a failure it
+ * receives (and drops) them before returning, and it releases a worker only when it owes none. MPI calls
  * are made only by the threads that called MPI_Init_thread (MPI_THREAD_FUNNELED). Waiting sides
  * poll with short sleeps (20 us growing to 1 ms) instead of MPI's busy wait, so an idle rank does
  * not take a core from a computing one. */
@@ -39,7 +41,17 @@ static struct {
     int *quit;         /* rank 0: worker w was released */
     int *threads;      /* rank 0: the threads worker w said it runs */
     int *owed;         /* rank 0: members handed to worker w and not yet back */
+    long got_members;  /* rank 0: members received from other ranks (all jobs of the command) */
+    double got_bytes;  /* their packed size */
+    double got_time;   /* seconds spent receiving and unpacking them */
 } M;
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static void pause_for(long *us)
 {
@@ -87,6 +99,13 @@ int cl_mpi_ranks(void)
     return M.active ? M.ranks : 1;
 }
 
+void cl_mpi_gather_stats(long *members, double *bytes, double *seconds)
+{
+    *members = M.got_members;
+    *bytes = M.got_bytes;
+    *seconds = M.got_time;
+}
+
 /* ---- rank 0 ---- */
 
 struct master {
@@ -112,7 +131,11 @@ static int take(int *src, int *tag, unsigned char **buf, int *len, struct cl_err
         cl_error_set(e, CL_ERR_NOMEM, "out of memory receiving %d bytes from MPI rank %d", *len, s.MPI_SOURCE);
         return -1;
     }
+    double t0 = now();
     MPI_Recv(*buf, *len, MPI_BYTE, s.MPI_SOURCE, s.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (s.MPI_TAG == TAG_RESULT) {
+        M.got_time += now() - t0;
+    }
     *src = s.MPI_SOURCE;
     *tag = s.MPI_TAG;
     return 1;
@@ -123,7 +146,6 @@ static void note_message(int src, int tag, const unsigned char *buf, int len)
 {
     if (tag == TAG_IDLE) {
         M.waiting[src] = 1;
-        M.owed[src] = 0;
         if (len >= (int)sizeof(int)) {
             memcpy(&M.threads[src], buf, sizeof(int));
         }
@@ -162,7 +184,7 @@ static int give(struct master *S, int w)
     }
     ab[1] = ab[0] + got;
     M.waiting[w] = 0;
-    M.owed[w] = got;
+    M.owed[w] += got;
     MPI_Send(ab, 2, MPI_INT, w, TAG_CHUNK, MPI_COMM_WORLD);
     return 1;
 }
@@ -192,6 +214,7 @@ static enum cl_status on_message(struct master *S, int src, int tag, const unsig
         return cl_error_set(e, CL_ERR_IO, "MPI rank %d sent member %lld, which it was not given", src, (long long)i);
     }
     M.owed[src]--;
+    double t0 = now();
     struct cl_member *mb = malloc(sizeof *mb);
     if (!mb) {
         return cl_error_set(e, CL_ERR_NOMEM, "out of memory receiving sweep member %lld", (long long)i);
@@ -203,6 +226,9 @@ static enum cl_status on_message(struct master *S, int src, int tag, const unsig
     }
 #pragma omp critical(cl_mpi_queue)
     S->slot[i] = mb;
+    M.got_time += now() - t0;
+    M.got_members++;
+    M.got_bytes += len;
     return CL_OK;
 }
 
@@ -411,8 +437,8 @@ static enum cl_status worker_run(struct cl_sweep_job *job, struct cl_error *e)
     int threads = job->threads > 0 ? job->threads : omp_get_max_threads();
     enum cl_status st = CL_OK;
     job->threads_used = threads;
+    MPI_Send(&threads, 1, MPI_INT, 0, TAG_IDLE, MPI_COMM_WORLD);
     while (st == CL_OK && !M.released) {
-        MPI_Send(&threads, 1, MPI_INT, 0, TAG_IDLE, MPI_COMM_WORLD);
         if (wait_rank0() == TAG_QUIT) {
             MPI_Recv(NULL, 0, MPI_BYTE, 0, TAG_QUIT, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
             M.released = 1;
@@ -420,6 +446,7 @@ static enum cl_status worker_run(struct cl_sweep_job *job, struct cl_error *e)
         }
         int ab[2];
         MPI_Recv(ab, 2, MPI_INT, 0, TAG_CHUNK, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        MPI_Send(&threads, 1, MPI_INT, 0, TAG_IDLE, MPI_COMM_WORLD); /* the next one, meanwhile */
         int m = ab[1] - ab[0];
         struct cl_member *mbs = calloc((size_t)m, sizeof *mbs);
         if (!mbs) {
@@ -477,7 +504,7 @@ void cl_mpi_stop(void)
             int left = 0, src, tag, len;
             unsigned char *buf;
             for (int w = 1; w < M.ranks; w++) {
-                if (!M.quit[w] && M.waiting[w]) {
+                if (!M.quit[w] && M.waiting[w] && !M.owed[w]) {
                     MPI_Send(NULL, 0, MPI_BYTE, w, TAG_QUIT, MPI_COMM_WORLD);
                     M.quit[w] = 1;
                 }
