@@ -74,3 +74,11 @@ if(NOT CL_SANITIZE)
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(test_readme_numbers PROPERTIES LABELS docs TIMEOUT 600)
 endif()
+
+# The MPI sweep executor (only when CMake found MPI): ranks x threads give the serial file, a failing
+# member stops the run cleanly, a scene without a sweep runs on rank 0.
+if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME test_mpi COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.sh $<TARGET_FILE:chaoslab>
+           ${MPIEXEC_EXECUTABLE} ${CMAKE_SOURCE_DIR}/data/scenes)
+  set_tests_properties(test_mpi PROPERTIES TIMEOUT 300)
+endif()
