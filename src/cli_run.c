@@ -79,13 +79,14 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         }
         printf("%d thread%s\n", r->threads, r->threads == 1 ? "" : "s");
         long got;
-        double bytes, secs;
-        cl_mpi_gather_stats(&got, &bytes, &secs);
+        double bytes, secs, put;
+        cl_mpi_gather_stats(&got, &bytes, &secs, &put);
         if (cl_mpi_ranks() > 1) {
-            char each[32];
+            char each[32], write[32];
             cl_cli_human_time(got ? secs / (double)got : 0.0, each, sizeof each);
-            printf("            %ld members from the other ranks (%.3g kB packed), %s each to receive and unpack%s\n",
-                   got, bytes / 1e3, each, repeats > 1 ? " (all runs)" : "");
+            cl_cli_human_time(put, write, sizeof write);
+            printf("            %ld members from the other ranks (%.3g kB packed), %s each to receive and unpack, "
+                   "%s each to write%s\n", got, bytes / 1e3, each, write, repeats > 1 ? " (all runs)" : "");
         }
     }
     printf("  method    %s (%s, order %d", m->name, cl_registry_engine_name(m->engine), m->q);

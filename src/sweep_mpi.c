@@ -44,6 +44,8 @@ static struct {
     long got_members;  /* rank 0: members received from other ranks (all jobs of the command) */
     double got_bytes;  /* their packed size */
     double got_time;   /* seconds spent receiving and unpacking them */
+    long put_members;  /* rank 0: members collected (written), all jobs */
+    double put_time;   /* seconds spent in the job's collect (writing them) */
 } M;
 
 static double now(void)
@@ -99,11 +101,12 @@ int cl_mpi_ranks(void)
     return M.active ? M.ranks : 1;
 }
 
-void cl_mpi_gather_stats(long *members, double *bytes, double *seconds)
+void cl_mpi_gather_stats(long *members, double *bytes, double *seconds, double *write_each)
 {
     *members = M.got_members;
     *bytes = M.got_bytes;
     *seconds = M.got_time;
+    *write_each = M.put_members ? M.put_time / (double)M.put_members : 0.0;
 }
 
 /* ---- rank 0 ---- */
@@ -289,7 +292,10 @@ static enum cl_status dispatch(struct master *S, int nt, struct cl_error *e)
                 }
                 break;
             }
+            double t0 = now();
             st = job->collect(job->user, S->done, mb, e);
+            M.put_time += now() - t0;
+            M.put_members++;
             cl_member_free(mb);
             free(mb);
 #pragma omp critical(cl_mpi_queue)

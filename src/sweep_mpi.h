@@ -21,8 +21,9 @@ int cl_mpi_active(void); /* 1: MPI is initialised (launched) */
 int cl_mpi_rank(void);   /* this process's rank (0 when not active) */
 int cl_mpi_ranks(void);  /* processes of the run (1 when not active) */
 /* Rank 0: the members received from other ranks so far, their packed bytes and the seconds spent
- * receiving and unpacking them (the gather's cost on the rank that collects). */
-void cl_mpi_gather_stats(long *members, double *bytes, double *seconds);
+ * receiving and unpacking them (the gather's cost on the rank that collects); the mean seconds
+ * collect took per member (writing it into the file). */
+void cl_mpi_gather_stats(long *members, double *bytes, double *seconds, double *write_each);
 /* A non-zero rank that cannot take part (its scene did not load, ...): send e to rank 0, which
  * stops the sweep with it, and wait to be released. Without e (NULL): report idle. */
 void cl_mpi_worker_done(const struct cl_error *e);
@@ -37,10 +38,10 @@ static inline void cl_mpi_stop(void) {}
 static inline int cl_mpi_active(void) { return 0; }
 static inline int cl_mpi_rank(void) { return 0; }
 static inline int cl_mpi_ranks(void) { return 1; }
-static inline void cl_mpi_gather_stats(long *members, double *bytes, double *seconds)
+static inline void cl_mpi_gather_stats(long *members, double *bytes, double *seconds, double *write_each)
 {
     *members = 0;
-    *bytes = *seconds = 0;
+    *bytes = *seconds = *write_each = 0;
 }
 static inline void cl_mpi_worker_done(const struct cl_error *e) { (void)e; }
 #endif
