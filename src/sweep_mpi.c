@@ -522,6 +522,9 @@ void cl_mpi_stop(void)
             struct cl_error e = {CL_OK, ""};
             if (take(&src, &tag, &buf, &len, &e) > 0) {
                 note_message(src, tag, buf, len);
+                if (tag == TAG_RESULT && M.owed[src] > 0) {
+                    M.owed[src]--; /* a member of a sweep that stopped: dropped */
+                }
                 free(buf);
                 us = 20;
             } else {
