@@ -14,7 +14,7 @@
  *   integrator_*.c                  per integration library
  *   run.c, run_scene.c, member.c    one member's loop; a scene to a file; a member's results
  *   analysis_*.c, lyapunov.c        one file per analysis; QR re-orthonormalisation
- *   sweep_*.c                       executors that run sweep members (OpenMP, serial)
+ *   sweep_*.c                       executors that run sweep members (OpenMP, serial, MPI)
  *   output_file.c, output_hdf5.c    temporary file, rename, provenance; HDF5 tables
  *   precision.c                     work-precision studies
  *   status.c, section.c             status codes and error messages; linear surfaces of section
