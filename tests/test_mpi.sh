@@ -10,7 +10,8 @@
 #    the same rows as the serial run's;
 #  - a scene without a sweep under mpirun: rank 0 runs it (the same trajectory), the others idle;
 #  - without mpirun, MPI is not initialised (mpi_ranks = 1).
-# Every mpirun gets `timeout`: a protocol that hangs fails here instead of stalling ctest.
+# Every mpirun gets `timeout` (a protocol that hangs fails here instead of stalling ctest) and
+# </dev/null (mpirun forwards its stdin to rank 0 and would eat a caller's input).
 set -u
 CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 MPIRUN=$2
@@ -48,7 +49,7 @@ for np in 1 2 3; do
     for t in 1 2; do
         what="mpirun -np $np, --threads $t"
         rm -f "$W/m.h5"
-        timeout 60 "$MPIRUN" -q -np $np "$CL" run "$SWEEP" -o "$W/m.h5" --threads $t "$@" >"$W/out" 2>"$W/err"
+        timeout 60 "$MPIRUN" -q -np $np "$CL" run "$SWEEP" -o "$W/m.h5" --threads $t "$@" </dev/null >"$W/out" 2>"$W/err"
         rc=$?
         got=$(sed -n 's/^ *\([0-9]*\) members from the other ranks.*/\1/p' "$W/out")
         if [ $rc -ne 0 ]; then
@@ -80,7 +81,7 @@ if [ $rc -ne 1 ] || ! grep -q 'sweep member 7 ' "$W/ref.err"; then
 fi
 for np in 2 3; do
     what="mpirun -np $np, a failing member"
-    timeout 30 "$MPIRUN" -q -np $np "$CL" run "$SWEEP" -o "$W/f.h5" --threads 2 -q "$@" >"$W/out" 2>"$W/err"
+    timeout 30 "$MPIRUN" -q -np $np "$CL" run "$SWEEP" -o "$W/f.h5" --threads 2 -q "$@" </dev/null >"$W/out" 2>"$W/err"
     rc=$?
     if [ $rc -eq 124 ]; then
         fail "$what: hangs (killed after 30 s)"
@@ -97,7 +98,7 @@ done
 # A scene without a sweep: rank 0 runs it, the others idle and exit 0.
 ONE=$SCENES/fig2_4_heun.ini
 "$CL" run "$ONE" -o "$W/one.h5" -q 2>/dev/null
-timeout 30 "$MPIRUN" -q -np 2 "$CL" run "$ONE" -o "$W/onem.h5" >"$W/out" 2>"$W/err"
+timeout 30 "$MPIRUN" -q -np 2 "$CL" run "$ONE" -o "$W/onem.h5" </dev/null >"$W/out" 2>"$W/err"
 rc=$?
 if [ $rc -ne 0 ] || ! same_dsets "$W/one.h5" "$W/onem.h5" /trajectory; then
     fail "mpirun -np 2, no sweep: exit $rc, or the trajectory differs: $(cat "$W/err")"
@@ -108,7 +109,7 @@ else
 fi
 
 # A scene that does not load: one message, exit 2, no hang.
-timeout 30 "$MPIRUN" -q -np 2 "$CL" run "$W/missing.ini" >"$W/out" 2>"$W/err"
+timeout 30 "$MPIRUN" -q -np 2 "$CL" run "$W/missing.ini" </dev/null >"$W/out" 2>"$W/err"
 rc=$?
 if [ $rc -eq 2 ] && [ "$(wc -l <"$W/err")" -eq 1 ] && grep -q 'cannot read the scene' "$W/err"; then
     pass "mpirun -np 2, a missing scene: exit 2, one message"
