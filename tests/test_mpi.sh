@@ -9,6 +9,7 @@
 #    the timeout with exit 1 and the serial run's one-line message, and the incomplete file holds
 #    the same rows as the serial run's;
 #  - a scene without a sweep under mpirun: rank 0 runs it (the same trajectory), the others idle;
+#  - a missing scene and bad usage give one message from rank 0 (the others stay silent);
 #  - without mpirun, MPI is not initialised (mpi_ranks = 1).
 # Every mpirun gets `timeout` (a protocol that hangs fails here instead of stalling ctest) and
 # </dev/null (mpirun forwards its stdin to rank 0 and would eat a caller's input).
@@ -115,6 +116,15 @@ if [ $rc -eq 2 ] && [ "$(wc -l <"$W/err")" -eq 1 ] && grep -q 'cannot read the s
     pass "mpirun -np 2, a missing scene: exit 2, one message"
 else
     fail "mpirun -np 2, a missing scene: exit $rc, '$(cat "$W/err")'"
+fi
+
+# Bad usage: every rank parses the command line; only rank 0 says what is wrong.
+timeout 30 "$MPIRUN" -q -np 2 "$CL" run "$ONE" --bogus </dev/null >"$W/out" 2>"$W/err"
+rc=$?
+if [ $rc -eq 2 ] && [ "$(wc -l <"$W/err")" -eq 1 ] && [ ! -s "$W/out" ]; then
+    pass "mpirun -np 2, bad usage: exit 2, one message: $(cat "$W/err")"
+else
+    fail "mpirun -np 2, bad usage: exit $rc, stderr '$(cat "$W/err")', stdout '$(cat "$W/out")'"
 fi
 
 echo "$fails failure(s)"
