@@ -1,6 +1,7 @@
 /* cli_run.c - `chaoslab run`: options, the run, and the summary it prints (what was computed,
  * how accurately, at what cost). */
 #include "cli.h"
+#include "sweep_mpi.h"
 
 #include <errno.h>
 #include <math.h>
@@ -32,7 +33,9 @@ static void help_run(void)
            "depend on the thread count. Every dataset of a sweep starts with one column per swept key,\n"
            "named after it, in that order. A sweep keeps its finished members in OUT.resume as it goes\n"
            "(removed when it completes); after a kill (SIGTERM, SIGINT) or a failure, --resume computes\n"
-           "only the missing members, and the file equals an uninterrupted run's.\n\n"
+           "only the missing members, and the file equals an uninterrupted run's. Built with MPI,\n"
+           "`mpirun -np R chaoslab run SCENE` spreads the members over R processes, each on its --threads;\n"
+           "rank 0 prints and writes the same datasets (see the README).\n\n"
            "A system written in the scene (`chaoslab show SCENE` prints what chaoslab derives from it):\n"
            "  system = lagrangian  [lagrangian] coordinates = q1, q2 (velocities q1_dot, q2_dot; the state is\n"
            "                       q1, q1_dot, q2, q2_dot) and L = ..., or T = ... and V = ..., or point masses\n"
@@ -77,8 +80,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         printf("  code      %s\n", sc->sys->code_note);
     }
     if (sc->sweep_nkeys == 1) {
-        printf("  sweep     %s = %s: %d members on %d thread%s\n", sc->sweep_keys[0], sc->sweep_texts[0],
-               r->members, r->threads, r->threads == 1 ? "" : "s");
+        printf("  sweep     %s = %s: %d members on ", sc->sweep_keys[0], sc->sweep_texts[0], r->members);
     } else if (sc->sweep_nkeys > 1) {
         char keys[CL_SWEEP_KEYS_MAX * 100], shape[64] = "";
         size_t n = 0;
@@ -86,10 +88,25 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         for (int k = 0; k < sc->sweep_nkeys; k++) {
             n += (size_t)snprintf(shape + n, sizeof shape - n, "%s%d", k ? " x " : "", sc->sweep_len[k]);
         }
-        printf("  sweep     %s = %s = %d members on %d thread%s\n", keys, shape, r->members, r->threads,
-               r->threads == 1 ? "" : "s");
-        for (int k = 0; k < sc->sweep_nkeys; k++) {
+        printf("  sweep     %s = %s = %d members on ", keys, shape, r->members);
+    }
+    if (sc->sweep_n) {
+        if (cl_mpi_ranks() > 1) {
+            printf("%d MPI ranks x ", cl_mpi_ranks());
+        }
+        printf("%d thread%s\n", r->threads, r->threads == 1 ? "" : "s");
+        for (int k = 0; sc->sweep_nkeys > 1 && k < sc->sweep_nkeys; k++) {
             printf("            %s = %s\n", sc->sweep_keys[k], sc->sweep_texts[k]);
+        }
+        long got;
+        double bytes, secs, put;
+        cl_mpi_gather_stats(&got, &bytes, &secs, &put);
+        if (cl_mpi_ranks() > 1) {
+            char each[32], write[32];
+            cl_cli_human_time(got ? secs / (double)got : 0.0, each, sizeof each);
+            cl_cli_human_time(put, write, sizeof write);
+            printf("            %ld members from the other ranks (%.3g kB packed), %s each to receive and unpack, "
+                   "%s each to write%s\n", got, bytes / 1e3, each, write, repeats > 1 ? " (all runs)" : "");
         }
     }
     if (r->resumed) {
@@ -325,6 +342,10 @@ int cl_cli_run(int argc, char **argv)
     if (cl_scene_load(sc, scene, sets, nsets, &e) != CL_OK) {
         free(sets);
         free(sc);
+        if (cl_mpi_rank() > 0) {
+            cl_mpi_worker_done(&e); /* rank 0 reports it */
+            return 1;
+        }
         return cl_cli_fail(&e);
     }
     free(sets);
@@ -333,6 +354,21 @@ int cl_cli_run(int argc, char **argv)
                             .progress_user = &pr, .interrupt = &cl_cli_interrupted, .tmp_name = cl_cli_tmp_file,
                             .tmp_name_len = sizeof cl_cli_tmp_file, .resume = resume};
     struct cl_run_result r;
+    if (cl_mpi_active()) {
+        o.executor = "mpi";
+    }
+    if (cl_mpi_rank() > 0) {
+        /* Another MPI rank: integrate the members rank 0 hands out (a scene without a sweep: idle);
+         * rank 0 prints, writes and reports a failure sent to it. */
+        signal(SIGINT, cl_cli_on_signal);
+        signal(SIGTERM, cl_cli_on_signal);
+        o.progress = NULL;
+        enum cl_status st = sc->sweep_n ? cl_run_scene_serve(sc, &o, &e) : CL_OK;
+        cl_mpi_worker_done(st == CL_OK ? NULL : &e);
+        cl_scene_free(sc);
+        free(sc);
+        return st == CL_OK ? 0 : 1;
+    }
     signal(SIGINT, cl_cli_on_signal);
     signal(SIGTERM, cl_cli_on_signal);
     enum cl_status st = cl_run_scene(sc, &o, &r, &e);

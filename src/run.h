@@ -196,6 +196,9 @@ struct cl_sweep_job {
     void *user;
     cl_progress_fn progress;     /* fraction of members collected; may be NULL */
     void *progress_user;
+    int first;                   /* the scene's index of member 0 (members before it were resumed from the
+                                    journal): processes exchange scene indices, member i of the job is
+                                    first + i (default 0) */
 };
 
 struct cl_executor {
@@ -208,6 +211,9 @@ struct cl_executor {
 
 extern const struct cl_executor cl_executor_openmp; /* sweep_openmp.c */
 extern const struct cl_executor cl_executor_serial; /* sweep_serial.c */
+#ifdef CL_HAVE_MPI
+extern const struct cl_executor cl_executor_mpi;    /* sweep_mpi.c (built with MPI) */
+#endif
 extern const struct cl_executor *const cl_executors[]; /* registry.c, NULL-terminated; [0] the default */
 const struct cl_executor *cl_registry_executor(const char *name); /* NULL: unknown */
 

@@ -82,3 +82,10 @@ endif()
 # A sweep killed part-way continues with --resume to the same datasets (tests/test_resume.sh).
 add_test(NAME test_resume COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_resume.sh $<TARGET_FILE:chaoslab>)
 set_tests_properties(test_resume PROPERTIES TIMEOUT 300)
+# The MPI sweep executor (only when CMake found MPI): ranks x threads give the serial file, a failing
+# member stops the run cleanly, a scene without a sweep runs on rank 0.
+if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME test_mpi COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.sh $<TARGET_FILE:chaoslab>
+           ${MPIEXEC_EXECUTABLE} ${CMAKE_SOURCE_DIR}/data/scenes)
+  set_tests_properties(test_mpi PROPERTIES TIMEOUT 300)
+endif()
