@@ -1,6 +1,9 @@
 #!/bin/bash
-# A Slurm batch script for a large sweep over MPI ranks: a map of the maximal Lyapunov exponent
-# (Fig 3.6's member: t = 0 .. 100 s, DOP853 at 1e-10, tau = 0.1 s) over 10^6 initial values.
+# A Slurm batch script for a large sweep over MPI ranks: by default a MEGNO map of the spring
+# pendulum over a 1000 x 1000 grid of initial angles (data/scenes/megno_map.ini at t = 0 .. 200 s);
+# with a scene argument, its own sweep (e.g. Fig 3.6's maximal-Lyapunov member over 10^6 values).
+# A job killed at the end of its time slot (Slurm sends SIGTERM) keeps its finished members in
+# OUT.resume: resubmit with RESUME=1 and only the missing members are computed.
 # docs/mpi.md has the scaling model behind the numbers below (about 12.8 ms per member on one
 # core, 3.6 core-hours in all; rank 0 stops keeping up beyond about 140 cores while every member
 # also writes its 1001-row /lyapunov_history).
@@ -20,7 +23,7 @@ set -euo pipefail
 
 ROOT=${CHAOSLAB_ROOT:-$HOME/chaoslab}
 CL=$ROOT/build/chaoslab
-SCENE=${1:-$ROOT/data/scenes/fig3_6_mle_sweep.ini}
+SCENE=${1:-$ROOT/data/scenes/megno_map.ini}
 OUT=${2:-$SLURM_SUBMIT_DIR/map-$SLURM_JOB_ID.h5}
 THREADS=${SLURM_CPUS_PER_TASK:-1}
 
@@ -29,8 +32,12 @@ THREADS=${SLURM_CPUS_PER_TASK:-1}
 export XDG_CACHE_HOME=$SLURM_SUBMIT_DIR/.chaoslab-cache
 export OMP_PLACES=cores OMP_PROC_BIND=close
 
-# 10^6 members along gamma(0) (one swept key; a scene with a grid of two keys works the same way).
-SETS=(--set 'initial.gamma=range(0.000003, 3.1, 0.0000031)')
+# 10^6 members: the grid gamma(0) x theta(0), 1000 x 1000 (the first key varies slowest).
+SETS=()
+if [ -z "${1:-}" ]; then
+    SETS=(--set 'initial.gamma=range(0.0031, 3.1, 0.0031)' --set 'initial.theta=range(0.00628, 6.28, 0.00628)')
+fi
+[ "${RESUME:-0}" = 1 ] && SETS+=(--resume)
 
 # Open MPI's mpirun reads the allocation from Slurm: one rank per task, each bound to its
 # --cpus-per-task cores. (With a Slurm built with PMIx: srun --mpi=pmix --cpu-bind=cores "$CL" ...)

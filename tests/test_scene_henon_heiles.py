@@ -17,6 +17,11 @@ properties computed here from the section points:
    area, less where the 1024 boxes of n = 32 approach the number of points).
 3. lambda_1: regular below 3 ln T / T (a quasi-periodic orbit's tangent vector grows linearly, so
    lambda_1(T) ~ ln(c T) / T), chaotic above 0.05 1/s (= 20 times that bound) and above 10 error_1.
+4. Chaos indicators of the same orbits (a second run with [chaos] megno, sali beside lambda_1, 10^4 s):
+   regular: MEGNO <Y> = 2 + O(ln T / T) (Cincotta & Simo 2000: within 0.05 at T = 10^4), SALI stays
+   above 1e-2 (two deviation vectors of a torus stay apart); chaotic: MEGNO's slope estimate
+   megno_lambda agrees with lambda_1 of the same run within 3 error_1, <Y> above lambda_1 T / 4 (it
+   grows like lambda_1 t / 2), SALI below 1e-8 (it falls like e^-(lambda_1 - lambda_2) t).
 Prints PASS/FAIL lines; exit status 1 on any failure.
 """
 import math
@@ -84,6 +89,22 @@ def main():
                 print("%s: radius jump %.2f of its range (no curve)" % (what, jump))
                 check(lam > 20 * lam_bound and lam > 10 * elam, "%s: lambda_1 = %.4f +- %.4f 1/s (> 20 * 3 ln T / T = %.3f "
                       "and > 10 error_1)" % (what, lam, elam, 20 * lam_bound))
+        f = sc.run("henon_heiles.ini", "--set", "time.end=10000", "--set", "chaos.indicators=megno, sali",
+                   "--set", "lyapunov.exponents=1")
+        if not f:
+            done()
+        ch, ly = table(f, "chaos"), table(f, "lyapunov")
+        T = 10000.0
+        for k, what in ((0, "regular, E = 1/12"), (1, "chaotic, E = 1/6")):
+            Y, lm, sali = float(ch["megno"][k]), float(ch["megno_lambda"][k]), float(ch["sali"][k])
+            lam, elam = float(ly["lambda_1"][k]), float(ly["error_1"][k])
+            if k == 0:
+                check(abs(Y - 2) < 0.05 and sali > 1e-2, "%s: MEGNO <Y> = %.4f (2 within 0.05), SALI = %.3f (> 1e-2)" % (
+                    what, Y, sali))
+            else:
+                check(abs(lm - lam) < 3 * elam and Y > lam * T / 4 and sali < 1e-8,
+                      "%s: megno_lambda = %.4f against lambda_1 = %.4f +- %.4f (within 3 error_1), <Y> = %.1f "
+                      "(> lambda_1 T / 4 = %.1f), SALI = %.1e (< 1e-8)" % (what, lm, lam, elam, Y, lam * T / 4, sali))
     done()
 
 
