@@ -577,6 +577,7 @@ struct cl_scene {
     char traj_mode[8];               /* output.trajectory: auto|on|off (auto: on unless a crossing analysis) */
     int out_trajectory;              /* resolved output.trajectory */
     char work_mode[8];               /* output.work: auto|on|off (default auto) */
+    char on_failure[8];              /* sweep.on_failure: stop|record (default stop) */
     int out_work;                    /* resolved: integrate the work W (auto: where energy is not conserved) */
     int conservative;                /* resolved: 1 when no enabled effect does work (energy is conserved) */
     char sect_text[128];             /* section.surface ("" = no section analysis) */
@@ -749,6 +750,7 @@ struct cl_run_result {
     char output_note[256];   /* how outputs were produced (interpolated or exact) */
     int exact_outputs;       /* 1 when stopping at every output */
     int members;             /* sweep members run (1 without a sweep) */
+    int failed_members;      /* sweep.on_failure = record: members that failed (listed in /failures) */
     int threads;             /* threads used */
     long section_rows;       /* crossings written to /section */
     long bif_rows;           /* points written to /bifurcation */

@@ -33,7 +33,9 @@ static void help_run(void)
            "depend on the thread count. Every dataset of a sweep starts with one column per swept key,\n"
            "named after it, in that order. A sweep keeps its finished members in OUT.resume as it goes\n"
            "(removed when it completes); after a kill (SIGTERM, SIGINT) or a failure, --resume computes\n"
-           "only the missing members, and the file equals an uninterrupted run's. Built with MPI,\n"
+           "only the missing members, and the file equals an uninterrupted run's. A failing member stops\n"
+           "the sweep (exit 1, OUT.incomplete.h5); with sweep.on_failure = record it is listed in /failures\n"
+           "and the sweep goes on (exit 0). Built with MPI,\n"
            "`mpirun -np R chaoslab run SCENE` spreads the members over R processes, each on its --threads;\n"
            "rank 0 prints and writes the same datasets (see the README).\n\n"
            "A system written in the scene (`chaoslab show SCENE` prints what chaoslab derives from it):\n"
@@ -108,6 +110,10 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
             printf("            %ld members from the other ranks (%.3g kB packed), %s each to receive and unpack, "
                    "%s each to write%s\n", got, bytes / 1e3, each, write, repeats > 1 ? " (all runs)" : "");
         }
+    }
+    if (r->failed_members) {
+        printf("  failed    %d of the %d members (sweep.on_failure = record): /failures in %s, the messages in "
+               "its attribute messages\n", r->failed_members, r->members, out);
     }
     if (r->resumed) {
         printf("  resumed   %d of the %d members from the journal of an earlier run, %d computed now\n", r->resumed,

@@ -136,6 +136,9 @@ struct cl_collect {
     struct cl_run_result *r;
     struct cl_rows ref[CL_ANALYSES_MAX];  /* member 0's rows, for analyses that compare with it */
     struct cl_journal *journal;           /* a sweep's finished members as they are collected, or NULL */
+    struct cl_h5_table *failures;         /* sweep.on_failure = record: /failures, one row per failed member */
+    char *fail_msgs;                      /* its attribute messages, one line per failed member (owned) */
+    size_t fail_len;
 };
 
 /* ===== Analyses ===== */

@@ -109,10 +109,32 @@ enum cl_status cl_plan_make(const struct cl_scene *sc, struct cl_plan *P, struct
 
 /* ---- datasets ---- */
 
+/* sweep.on_failure = record: a sweep member whose integration fails is recorded, not fatal. */
+static int records_failures(const struct cl_scene *sc)
+{
+    return sc->sweep_n && strcmp(sc->on_failure, "record") == 0;
+}
+
 static enum cl_status open_tables(struct cl_h5 *h, struct cl_collect *C, struct cl_error *e)
 {
     const struct cl_plan *P = C->P;
     memset(C->T, 0, sizeof C->T);
+    free(C->fail_msgs);
+    C->fail_msgs = NULL;
+    C->fail_len = 0;
+    if (records_failures(P->sc)) {
+        struct cl_table_spec t = {0};
+        cl_plan_swept_cols(P, &t);
+        cl_table_col(&t, "member", "1");
+        cl_table_col(&t, "t_reached", P->time_unit);
+        cl_table_col(&t, "status", "1");
+        if (!(C->failures = cl_h5_table_create(h, "/failures", t.ncol, t.cols, t.units,
+                                               "sweep members whose run failed (sweep.on_failure = record): the "
+                                               "member index, the time its integration reached, its exit-code "
+                                               "class; attribute messages: one line per member", 64, e))) {
+            return e->code;
+        }
+    }
     for (int a = 0; a < P->n_an; a++) {
         for (int j = 0; j < P->ntab[a]; j++) {
             const struct cl_table_spec *t = &P->tab[a][j];
@@ -140,7 +162,39 @@ static enum cl_status close_tables(struct cl_collect *C, enum cl_status st, stru
             C->T[a][j] = NULL;
         }
     }
-    return st;
+    enum cl_status fst = cl_h5_table_close(C->failures, st == CL_OK ? e : NULL);
+    C->failures = NULL;
+    return st == CL_OK ? fst : st;
+}
+
+/* sweep.on_failure = record: member i failed (mb->st); a row of /failures and a line of its
+ * messages. Its rows up to the failure are dropped: the datasets hold the finished members. */
+static enum cl_status record_failure(struct cl_collect *C, int i, struct cl_member *mb, struct cl_error *e)
+{
+    const struct cl_scene *sc = C->P->sc;
+    double row[CL_SWEEP_KEYS_MAX + 3];
+    int k = C->P->swept;
+    cl_scene_member_values(sc, i, row);
+    row[k] = i;
+    row[k + 1] = mb->t_reached;
+    row[k + 2] = cl_status_exit_code(mb->st);
+    char name[512], line[sizeof mb->err.msg + 600];
+    cl_scene_member_name(sc, i, name, sizeof name);
+    int n = snprintf(line, sizeof line, "member %d (%.400s): %s\n", i, name, mb->err.msg);
+    char *m = realloc(C->fail_msgs, C->fail_len + (size_t)n + 1);
+    if (!m) {
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    memcpy(m + C->fail_len, line, (size_t)n + 1);
+    C->fail_msgs = m;
+    C->fail_len += (size_t)n;
+    C->r->failed_members++;
+    for (int a = 0; a < C->P->n_an; a++) {
+        for (int j = 0; j < C->P->ntab[a]; j++) {
+            cl_rows_free(&mb->rows[a][j]);
+        }
+    }
+    return cl_h5_table_append(C->failures, row, e);
 }
 
 /* ---- members ---- */
@@ -187,6 +241,9 @@ static enum cl_status collect(struct cl_collect *C, int i, struct cl_member *mb,
     r->max_residual = fmax(r->max_residual, mb->max_res);
     r->duplicates += mb->dup;
     r->direction_breaks += mb->breaks;
+    if (mb->st == CL_ERR_SOLVER && records_failures(sc)) {
+        return record_failure(C, i, mb, e);
+    }
     if (mb->st != CL_OK) {
         *e = mb->err;
         if (sc->sweep_n) {
@@ -242,7 +299,8 @@ static void sweep_run(void *user, int i, struct cl_member *mb)
 static enum cl_status sweep_collect(void *user, int i, struct cl_member *mb, struct cl_error *e)
 {
     struct sweep_user *u = user;
-    if (u->C->journal && mb->st == CL_OK && cl_journal_append(u->C->journal, mb, e) != CL_OK) {
+    int go_on = mb->st == CL_OK || (mb->st == CL_ERR_SOLVER && records_failures(u->C->P->sc));
+    if (u->C->journal && go_on && cl_journal_append(u->C->journal, mb, e) != CL_OK) {
         return e->code;
     }
     return collect(u->C, i + u->first, mb, e);
@@ -467,6 +525,12 @@ static void run_warnings(const struct cl_scene *sc, struct cl_run_result *r)
                  "to mean much (tighten integrator.rtol/atol or integrator.dt)\n",
                  r->e0 != 0.0 ? "/|E0|" : "", r->max_rel_energy_error);
     }
+    n = strlen(r->warnings);
+    if (r->failed_members && n < sizeof r->warnings) {
+        snprintf(r->warnings + n, sizeof r->warnings - n, "%d of the %d sweep members failed (sweep.on_failure = "
+                 "record): their rows are not in the datasets; /failures lists them, its attribute messages says "
+                 "why\n", r->failed_members, r->members);
+    }
 }
 
 /* Provenance, then each analysis's attributes. */
@@ -475,6 +539,11 @@ static enum cl_status write_attrs(struct cl_output *out, struct cl_collect *C, s
     run_warnings(C->P->sc, C->r);
     enum cl_status st = write_provenance(out, C->P->sc, C->r, e);
     if (st == CL_OK && C->r->warnings[0] && cl_h5_attr_string(out->h, "/", "warnings", C->r->warnings, e) != CL_OK) {
+        st = e->code;
+    }
+    if (st == CL_OK && records_failures(C->P->sc) &&
+        (cl_h5_attr_long(out->h, "/", "failed_members", C->r->failed_members, e) != CL_OK ||
+         cl_h5_attr_string(out->h, "/failures", "messages", C->fail_msgs ? C->fail_msgs : "", e) != CL_OK)) {
         st = e->code;
     }
     for (int a = 0; a < C->P->n_an && st == CL_OK; a++) {
@@ -584,6 +653,7 @@ fail:
 done:
     if (C) {
         cl_journal_close(C->journal, 0); /* kept where a run stopped: --resume reads it */
+        free(C->fail_msgs);
     }
     free(P);
     free(C);

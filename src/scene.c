@@ -135,6 +135,9 @@ const struct cl_key cl_scene_keys[] = {
      "names as integrator.controller; \"\" = the scene's integrator.controller)"},
     {"precision", "repeats", CL_T_LONG, OFF(prec_repeats), "5", "1", NULL, 1, 0,
      "`chaoslab precision`: timed repeats of every run, interleaved across runs (at most 64)"},
+    {"sweep", "on_failure", CL_T_CHOICE, OFF(on_failure), "stop", "", "stop|record", 0, 0,
+     "a sweep member whose run fails: stop the run (OUT.incomplete.h5, exit 1), or record it in /failures and go "
+     "on (a complete file, exit 0; README, \"Failed and interrupted runs\"); ignored without a sweep"},
     {"output", "file", CL_T_STRING, OFF(out_file), "", "", NULL, 0, 0,
      "HDF5 output file; default: the scene's name with .h5, in the current directory"},
     {"output", "trajectory", CL_T_CHOICE, OFF(traj_mode), "auto", "", "auto|on|off",  0, 0,

@@ -82,6 +82,9 @@ endif()
 # A sweep killed part-way continues with --resume to the same datasets (tests/test_resume.sh).
 add_test(NAME test_resume COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_resume.sh $<TARGET_FILE:chaoslab>)
 set_tests_properties(test_resume PROPERTIES TIMEOUT 300)
+# sweep.on_failure = record: failed members in /failures, the sweep goes on (tests/test_on_failure.sh).
+add_test(NAME test_on_failure COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_on_failure.sh $<TARGET_FILE:chaoslab>)
+set_tests_properties(test_on_failure PROPERTIES TIMEOUT 120)
 # The MPI sweep executor (only when CMake found MPI): ranks x threads give the serial file, a failing
 # member stops the run cleanly, a scene without a sweep runs on rank 0.
 if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
