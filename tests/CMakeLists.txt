@@ -21,7 +21,8 @@ add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARG
 add_test(NAME test_build_sundials COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_build_sundials.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_cli PROPERTIES TIMEOUT 600)
 add_test(NAME test_plot COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.sh $<TARGET_FILE:chaoslab> ${CMAKE_CURRENT_SOURCE_DIR})
-set_tests_properties(test_plot PROPERTIES TIMEOUT 300)
+# (about 1 min; several under the sanitizers, where every gnuplot script's calls to chaoslab are 3x slower)
+set_tests_properties(test_plot PROPERTIES TIMEOUT 1200)
 
 # Benchmark program for scripts/bench (not a test: no add_test).
 add_executable(bench_rhs bench_rhs.c)

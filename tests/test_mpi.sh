@@ -20,6 +20,10 @@ SCENES=$3
 W=$(mktemp -d)
 trap 'rm -rf "$W"' EXIT
 export XDG_CACHE_HOME="$W/cache"
+# Under AddressSanitizer (scripts/test --sanitize) Open MPI's own allocations, many in plugins it has
+# unloaded by exit (no module name to suppress), are reported as leaks: leak checking is off for these
+# runs (chaoslab's code paths are leak-checked by the tests without MPI).
+export ASAN_OPTIONS="${ASAN_OPTIONS:-}${ASAN_OPTIONS:+:}detect_leaks=0"
 # As root mpirun refuses to start without these; -np 3 on 2 cores needs oversubscription.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 fails=0
