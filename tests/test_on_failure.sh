@@ -94,6 +94,9 @@ rc=$?
 
 MPIRUN=$(command -v mpirun || true)
 if [ -n "$MPIRUN" ]; then
+    # Under AddressSanitizer Open MPI's own allocations (many in plugins unloaded by exit) read as leaks:
+    # no leak checking for the mpirun runs (as in test_mpi.sh).
+    export ASAN_OPTIONS="${ASAN_OPTIONS:-}${ASAN_OPTIONS:+:}detect_leaks=0"
     export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
     for t in 1 2; do
         rm -f m.h5
