@@ -25,12 +25,16 @@ end = 2000
 exponents = 2
 EOF
 "$CL" run sw.ini -o full.h5 --threads 1 --quiet || fail "the uninterrupted sweep failed"
-"$CL" dump full.h5 /lyapunov > full.txt
+DSETS=$("$CL" info full.h5 | sed -n 's|^  \(/[a-z_]*\) .*|\1|p')
+for d in $DSETS; do
+    "$CL" dump full.h5 "$d" > "full$(echo "$d" | tr / _).txt"
+done
+[ "$(echo $DSETS)" = "/lyapunov /lyapunov_history" ] || fail "the sweep writes $DSETS (want /lyapunov /lyapunov_history)"
 
-# same_as_full FILE: every dataset of FILE equals full.h5's (h5diff -c compares values exactly)
+# same_as_full FILE: every dataset of FILE dumps to the same text (17 digits) as full.h5's
 same_as_full() {
-    for d in /lyapunov; do
-        "$CL" dump "$1" "$d" > got.txt 2>&1 && cmp -s got.txt full.txt || return 1
+    for d in $DSETS; do
+        "$CL" dump "$1" "$d" > got.txt 2>&1 && cmp -s got.txt "full$(echo "$d" | tr / _).txt" || return 1
     done
 }
 
@@ -58,7 +62,7 @@ for sig in TERM INT; do
     resumed=$(sed -n 's/^  resumed   \([0-9]*\) of.*/\1/p' stdout.txt)
     if [ $rc -eq 0 ] && same_as_full part.h5 && [ ! -e part.resume ] && [ ! -e part.incomplete.h5 ] &&
         [ "${resumed:-0}" = "${done_before:-x}" ]; then
-        pass "SIG$sig: --resume took $resumed members from the journal, computed the rest; /lyapunov equals the uninterrupted run's; journal and partial file removed"
+        pass "SIG$sig: --resume took $resumed members from the journal, computed the rest; its datasets equal the uninterrupted run's; journal and partial file removed"
     else
         fail "SIG$sig: --resume: rc $rc, resumed '$resumed' (journal had '$done_before'), files: $(ls), $(cat stderr.txt)"
     fi
@@ -80,8 +84,8 @@ for damage in cut flip; do
     rm -f part.h5
     if [ $damage = cut ]; then
         head -c $((size - 100)) journal.orig > part.resume
-    else # one byte of the last member's rows changed
-        printf 'X' | dd of=part.resume bs=1 seek=$((size - 50)) conv=notrunc 2>/dev/null
+    else # one byte of the last member's last row changed (the last double before its 8-byte hash)
+        printf 'X' | dd of=part.resume bs=1 seek=$((size - 11)) conv=notrunc 2>/dev/null
     fi
     "$CL" run sw.ini -o part.h5 --threads 1 --resume > stdout.txt 2> stderr.txt
     rc=$?
