@@ -82,7 +82,7 @@ endif()
 
 # A sweep killed part-way continues with --resume to the same datasets (tests/test_resume.sh).
 add_test(NAME test_resume COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_resume.sh $<TARGET_FILE:chaoslab>)
-set_tests_properties(test_resume PROPERTIES TIMEOUT 300)
+set_tests_properties(test_resume PROPERTIES TIMEOUT 900)
 # sweep.on_failure = record: failed members in /failures, the sweep goes on (tests/test_on_failure.sh).
 add_test(NAME test_on_failure COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_on_failure.sh $<TARGET_FILE:chaoslab>)
 set_tests_properties(test_on_failure PROPERTIES TIMEOUT 120)

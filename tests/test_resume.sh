@@ -31,6 +31,16 @@ for d in $DSETS; do
 done
 [ "$(echo $DSETS)" = "/lyapunov /lyapunov_history" ] || fail "the sweep writes $DSETS (want /lyapunov /lyapunov_history)"
 
+# wait_member JOURNAL: until the journal holds a finished member (a member packs to several kB; the header
+# is ~100 bytes), at most 60 s: slow builds (the sanitizers) then still kill the sweep part-way
+wait_member() {
+    n=0
+    while [ "$(wc -c < "$1" 2>/dev/null || echo 0)" -lt 4000 ] && [ $n -lt 240 ]; do
+        sleep 0.25
+        n=$((n + 1))
+    done
+}
+
 # same_as_full FILE: every dataset of FILE dumps to the same text (17 digits) as full.h5's
 same_as_full() {
     for d in $DSETS; do
@@ -42,7 +52,7 @@ for sig in TERM INT; do
     rm -f part*.h5 part.resume
     "$CL" run sw.ini -o part.h5 --threads 1 --quiet > stdout.txt 2> stderr.txt &
     pid=$!
-    sleep 1.5
+    wait_member part.resume
     kill -$sig $pid
     wait $pid
     rc=$?
@@ -72,7 +82,7 @@ done
 rm -f part*.h5 part.resume
 "$CL" run sw.ini -o part.h5 --threads 1 --quiet 2> stderr.txt &
 pid=$!
-sleep 1.5
+wait_member part.resume
 kill -TERM $pid
 wait $pid
 cp part.resume journal.orig
