@@ -418,6 +418,14 @@ int cl_surface_parse(const struct cl_system *sys, const char *text, struct cl_su
 /* The surface function s(x) = a . x - c over the system's dim state components. (The engines'
  * root functions and Henon's step onto the surface: src/engine.h.) */
 double cl_surface_value(const struct cl_surface *S, int dim, const double *x);
+/* Crossings of two runs matched by time (precision.c, analysis_verify.c): each of the reference's nr
+ * rows R (stride doubles each, the time first) against the row of X (nx rows, the same layout)
+ * nearest in time within a quarter of the gap to the reference's neighbours: a pair of crossings one
+ * run resolves and the other misses would shift every later index. Rows after tmax are left out.
+ * match[k] = the index in X of R's row k, or -1. Returns the pairs; *missed = the rows of either
+ * run without a partner (before tmax). */
+long cl_section_match(const double *R, long nr, const double *X, long nx, int stride, double tmax, long *match,
+                      long *missed);
 
 struct cl_integrator_opts {
     double rtol, atol;  /* relative, absolute tolerance (adaptive mode) */
@@ -610,6 +618,14 @@ struct cl_scene {
     double chaos_tau;                /* chaos.tau: renormalisation interval [s] (default 1) */
     long chaos_seed;                 /* chaos.seed: seed of the random orthonormal initial vectors (default 1) */
     int chaos_series;                /* chaos.series: 1 writes /chaos_series (default off) */
+    int verify;                      /* verify.on: every member integrated a second time, independently, and
+                                        compared (analysis_verify.c; default off) */
+    char verify_method[CL_NAME_MAX]; /* verify.method: the reference's method, or auto (default auto) */
+    double verify_threshold;         /* verify.threshold: state difference that ends the trust horizon
+                                        [state units] (default 1e-6) */
+    const struct cl_method *verify_meth; /* resolved: the reference method */
+    double verify_rtol, verify_atol; /* resolved: the reference's tolerances (100x tighter, at least 1e-14) */
+    int verify_ref;                  /* 1: this scene is a verification's reference run (internal, default 0) */
     char prec_methods[256];          /* precision.methods: methods of `chaoslab precision` */
     char prec_tols[128];             /* precision.tols: its tolerances */
     char prec_dts[128];              /* precision.dts: its steps for fixed-step methods */
@@ -765,6 +781,23 @@ struct cl_run_result {
     double chaos[5];         /* member 0's megno, megno_lambda, fli, sali, gali_k (NAN: not asked) */
     double t_stopped;        /* member 0 stopped early at this time (target_error), else NAN */
     double sens_first_t;     /* earliest time a separation passed the threshold (NAN: never) */
+    struct cl_verify_result {/* verify.on (analysis_verify.c): the run against its reference */
+        double horizon;      /* trust horizon: the earliest output time, over the members, where
+                                max |x - x_ref| > verify.threshold (INFINITY: never) */
+        int members_past;    /* members that have a horizon */
+        double max_state;    /* max |x - x_ref| over every output of every member [state units] */
+        double max_energy;   /* max |E - E_ref| over the outputs (NAN without energy) */
+        double state_end;    /* member 0's max |x - x_ref| at its last output */
+        long cross_matched;  /* crossings matched in time with the reference's */
+        long cross_unmatched;/* crossings of either run without a partner */
+        double cross_dt, cross_dx; /* max |t - t_ref|, max |x - x_ref| over the matched crossings */
+        double cross_horizon;/* the earliest crossing where |x - x_ref| > verify.threshold (INFINITY: never) */
+        double lyap_sigma;   /* member 0: max |lambda_i - lambda_ref,i| / sqrt(err_i^2 + err_ref,i^2) (NAN: none) */
+        double lambda_ref[CL_MAX_DIM], lambda_ref_err[CL_MAX_DIM]; /* member 0's reference exponents */
+        long ref_steps, ref_rhs;  /* the reference runs' steps and RHS evaluations, all members */
+        double ref_wall;     /* wall time of the reference runs [s] (summed over members) */
+        int ref_failed;      /* members whose reference run failed (compared up to where it stopped) */
+    } verify;
     char warnings[2048];     /* the scene's warnings and the run's (a result likely worthless), one per
                                 line; also the file's root attribute "warnings" ("" = none) */
 };

@@ -78,6 +78,9 @@ cfg(f, k) = system(q(cl) . " info " . q(f) . " --attr config 2>/dev/null | awk -
             " 'index($0, k \" = \") == 1 { v = substr($0, length(k) + 4); sub(/ *#.*/, \"\", v); print v; exit }'")
 # an attribute of dataset d ("" without it)
 dattr(f, d, a) = attr(f, d . "/" . a)
+# the trust horizon of a verified run (root attribute trust_horizon, verify.on), NaN when there is none:
+# the figures shade or grey out what lies past it
+horizon(f) = (_hz = attr(f, "trust_horizon"), _hz eq "" ? NaN : real(_hz))
 dheader(f, d) = system(q(cl) . " dump " . q(f) . " " . d . " 2>/dev/null | head -n 1")
 dsrc(f, d) = "< " . q(cl) . " dump " . q(f) . " " . d
 # alias and order of a method from `chaoslab list` (the table's name, alias, engine, order columns)

@@ -65,6 +65,8 @@ lname(c) = (_n = word(h, c + 1), _n eq "gamma" ? "γ" : _n eq "theta" ? "θ" : _
             _n eq "theta_dot" ? "dθ/dt" : esc(_n))
 alabel(c) = ulab(lname(c), unitn(u, c))
 t0 = exists("tmin") ? tmin : -1e300
+H = horizon(file)
+if (!isnan(H)) { title = title . sprintf("\n{/*0.85 grey: past the trust horizon t = %g s (verify)}", H) }
 
 set terminal pngcairo enhanced size 900, 600 font "sans,11"
 set encoding utf8
@@ -78,7 +80,12 @@ do for [k = 1:np] {
     cx = int(word(px, k)); cy = int(word(py, k))
     set xlabel alabel(cx)
     set ylabel alabel(cy) offset 1, 0
-    plot src(file) using ($1 >= t0 ? column(cx) : NaN):(column(cy)) with lines lw 0.8 lt k
+    if (isnan(H)) {
+        plot src(file) using ($1 >= t0 ? column(cx) : NaN):(column(cy)) with lines lw 0.8 lt k
+    } else { # past the trust horizon in grey, under the part that can be trusted
+        plot src(file) using ($1 >= t0 && $1 >= H ? column(cx) : NaN):(column(cy)) with lines lw 0.6 lc rgb "#c4c4c4", \
+             src(file) using ($1 >= t0 && $1 <= H ? column(cx) : NaN):(column(cy)) with lines lw 0.8 lt k
+    }
 }
 unset multiplot
 set output

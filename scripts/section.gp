@@ -95,6 +95,7 @@ sub2 = strobe ? sprintf("every point an exact stop of the integration; %s", eacc
        sprintf("every point on the surface: max %s %s (root finding + Hénon step); %s at the crossings", \
                rname, res == 0 ? "= 0 exactly" : "= " . sci(res), eacc(file))
 if (!exists("ps")) ps = npts > 10000 ? 0.2 : 0.35
+if (!swept && !isnan(horizon(file))) { sub2 = sub2 . sprintf("; grey: past the trust horizon t = %g s", horizon(file)) }
 
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8
@@ -110,6 +111,12 @@ if (swept) {
     set cblabel keyname(word(h, 2))
     plot dsrc(file, "/section") using (wr(column(cx))):cy:1 with points pt 7 ps ps lc palette
 } else {
-    plot dsrc(file, "/section") using (wr(column(cx))):cy with points pt 7 ps ps lc rgb "#1f77b4"
+    H = horizon(file)
+    if (isnan(H)) {
+        plot dsrc(file, "/section") using (wr(column(cx))):cy with points pt 7 ps ps lc rgb "#1f77b4"
+    } else { # a verified run: the points past its trust horizon in grey
+        plot dsrc(file, "/section") using ($1 > H ? wr(column(cx)) : NaN):cy with points pt 7 ps ps lc rgb "#c4c4c4", \
+             dsrc(file, "/section") using ($1 <= H ? wr(column(cx)) : NaN):cy with points pt 7 ps ps lc rgb "#1f77b4"
+    }
 }
 set output

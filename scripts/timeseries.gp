@@ -7,7 +7,8 @@
 #   gnuplot -e "cl='build/chaoslab'; file='run.h5'; out='run_timeseries.png'" scripts/timeseries.gp
 #
 # Variables: cl (chaoslab executable, default "chaoslab"), file, out (default: file's name with
-# _timeseries.png), tmax (optional: last time shown), title (optional).
+# _timeseries.png), tmax (optional: last time shown), title (optional). A verified run (verify.on)
+# has what lies past its trust horizon shaded grey.
 
 if (!exists("cl")) cl = "chaoslab"
 if (!exists("file")) {
@@ -68,6 +69,12 @@ set bmargin 5.5
 set xlabel sprintf("%s (%s)", tname, tu)
 set ylabel same ? (cg > 0 && ct > 0 ? sprintf("angle (%s)", yunit) : sprintf("state (%s)", yunit)) : "state (units in legend)"
 if (exists("tmax")) { set xrange [*:tmax]; set autoscale xfixmin } else { set autoscale xfix }
+H = horizon(file)
+if (!isnan(H)) { # a verified run: past its trust horizon the curves are a shadow of the orbit, not the orbit
+    set object 1 rect from first H, graph 0 to graph 1, graph 1 behind fc rgb "#e4e4e4" fs solid 1.0 noborder
+    set label 1 sprintf(" past the trust horizon %s = %g %s", tname, H, tu) at first H, graph 0.96 left front \
+        font "sans,9" tc rgb "#555555"
+}
 lname(c) = (_n = word(h, c + 1), _n eq "gamma" ? "γ" : _n eq "theta" ? "θ" : esc(_n))
 plot for [j = 1:nc] src(file) using 1:(column(int(word(cols, j)))) with lines lw 1.2 lt j \
      title sprintf("%s(%s) (%s)", lname(int(word(cols, j))), tname, unitn(u, int(word(cols, j))))

@@ -18,13 +18,16 @@
 static void help_run(void)
 {
     printf("usage: chaoslab run SCENE [-o OUT.h5] [--set GROUP.KEY=VALUE]... [--threads N] [--repeat N] [--resume]\n"
-           "                    [--quiet]\n\n"
+           "                    [--verify] [--quiet]\n\n"
            "Integrates the scene and writes an HDF5 file (default: output.file, else SCENE's name\n"
            "with .h5). The file is written under a temporary name and renamed into place on\n"
            "success only: a failed run leaves an existing file untouched. --set values are read\n"
            "exactly like values in the file (expressions such as 3*pi/4 work). --repeat N times the\n"
            "integration N times and records the median, min and max wall time. Progress goes to\n"
-           "stderr when it is a terminal.\n"
+           "stderr when it is a terminal. --verify (verify.on = on) integrates every member a second\n"
+           "time with an independent reference (another method, 100x tighter tolerance), writes the\n"
+           "difference over time (/verify) and reports the trust horizon: the first output time where\n"
+           "the two differ by more than verify.threshold.\n"
            "A sweep gives a numeric key a list or a range instead of a value:\n"
            "  initial.gamma = range(0, pi, 0.01)      or      initial.gamma = [1, 1.0001]\n"
            "Up to %d keys may be swept: the members are the grid of every combination (at most %d),\n"
@@ -57,6 +60,60 @@ static void help_run(void)
     cl_scene_print_keys(stdout);
 }
 
+
+/* The verification: the reference, the trust horizon, the crossings and exponents compared. */
+static void print_verify(const struct cl_scene *sc, const struct cl_run_result *r)
+{
+    const struct cl_verify_result *v = &r->verify;
+    int seconds = strcmp(sc->sys->time_name, "t") == 0;
+    const char *s = seconds ? " s" : "";
+    double factor = sc->dt > 0 ? 0 : sc->rtol / sc->verify_rtol;
+    char floor[96] = "";
+    if (sc->dt == 0 && factor < 99) { /* the 1e-14 floor */
+        snprintf(floor, sizeof floor, " (%.3gx tighter: at the 1e-14 floor, near round-off)", factor);
+    }
+    printf("  verify    reference %s (%s), rtol = %g, atol = %g%s: %ld steps, %ld RHS evaluations%s\n",
+           sc->verify_meth->name, cl_registry_engine_name(sc->verify_meth->engine), sc->verify_rtol, sc->verify_atol,
+           floor, v->ref_steps, v->ref_rhs, sc->sweep_n ? " (all members)" : "");
+    if (isfinite(v->horizon)) {
+        printf("            trust horizon %s = %.6g%s (outputs every %.3g%s): from there on max |x - x_ref| > %g "
+               "(verify.threshold)%s; max %.3g over the run\n", sc->sys->time_name, v->horizon, s,
+               (sc->t_end - sc->t_start) / (double)(sc->samples - 1), s, sc->verify_threshold,
+               sc->sweep_n ? " in the earliest member" : "", v->max_state);
+        if (sc->sweep_n) {
+            printf("            %d of the %d members pass the threshold (/verify)\n", v->members_past, r->members);
+        }
+    } else {
+        printf("            no trust horizon: max |x - x_ref| = %.3g <= %g (verify.threshold) at every output%s\n",
+               v->max_state, sc->verify_threshold, sc->sweep_n ? " of every member" : "");
+    }
+    if (!isnan(v->max_energy)) {
+        printf("            max |E - E_ref| = %.3g%s%s over the outputs\n", v->max_energy,
+               *cl_system_energy_unit(sc->sys) ? " " : "", cl_system_energy_unit(sc->sys));
+    }
+    if (sc->has_section || sc->has_strobe || sc->has_bif) {
+        printf("            crossings%s: %ld matched in time (max |t - t_ref| = %.3g%s, max |x - x_ref| = %.3g), %ld "
+               "without a partner", isfinite(v->horizon) ? " up to the horizon" : "", v->cross_matched, v->cross_dt, s,
+               v->cross_dx, v->cross_unmatched);
+        if (isfinite(v->cross_horizon)) {
+            printf("; |x - x_ref| > %g first at %s = %.6g%s", sc->verify_threshold, sc->sys->time_name,
+                   v->cross_horizon, s);
+        }
+        printf("\n");
+    }
+    if (sc->lyap_k > 0 && !isnan(v->lyap_sigma)) {
+        printf("            lyapunov%s: reference", sc->sweep_n ? " (member 0)" : "");
+        for (int i = 0; i < sc->lyap_k; i++) {
+            printf("%s lambda_%d = %+.6f +- %.1e", i ? "," : "", i + 1, v->lambda_ref[i], v->lambda_ref_err[i]);
+        }
+        printf(" 1/s; largest difference %.2f combined errors%s\n", v->lyap_sigma,
+               v->lyap_sigma <= 3 ? " (they agree)" : " (they disagree: beyond 3 combined errors)");
+    }
+    if (v->ref_failed) {
+        printf("            the reference run failed for %d member%s: compared up to where it stopped\n", v->ref_failed,
+               v->ref_failed == 1 ? "" : "s");
+    }
+}
 
 /* The summary of a finished run: what was computed, how accurately, at what cost, where it went. */
 static void print_summary(const struct cl_scene *sc, const struct cl_run_result *r, const char *scene,
@@ -219,6 +276,9 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
                    sc->sens_threshold, r->sens_first_t, r->sens_n);
         }
     }
+    if (sc->verify) {
+        print_verify(sc, r);
+    }
     printf("  counters  %ld steps, %ld attempts, %ld rejected, %ld RHS evaluations", r->stats.steps,
            r->stats.attempts, r->stats.failed, r->stats.rhs_evals);
     if (r->stats.jac_evals) {
@@ -265,10 +325,16 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
                    : sc->chaos_mask ? "the work W is not integrated with chaos indicators" : "output.work = off");
         }
     }
+    char refw[64] = "";
+    if (sc->verify) {
+        char t[32];
+        cl_cli_human_time(r->verify.ref_wall / repeats, t, sizeof t);
+        snprintf(refw, sizeof refw, "; the reference %s of it", t);
+    }
     if (repeats > 1) {
-        printf("  wall time %s (median of %d runs; min %s, max %s)\n", w, repeats, wmin, wmax);
+        printf("  wall time %s (median of %d runs; min %s, max %s%s)\n", w, repeats, wmin, wmax, refw);
     } else {
-        printf("  wall time %s (one run; --repeat N for a median)\n", w);
+        printf("  wall time %s (one run; --repeat N for a median%s)\n", w, refw);
     }
     printf("  wrote     %s", out ? out : sc->out_file);
     if (sc->out_trajectory) {
@@ -326,6 +392,8 @@ int cl_cli_run(int argc, char **argv)
             quiet = 1;
         } else if (strcmp(a, "--resume") == 0) {
             resume = 1;
+        } else if (strcmp(a, "--verify") == 0) {
+            sets[nsets++] = "verify.on=on";
         } else if (a[0] == '-' && a[1]) {
             free(sets);
             return cl_cli_unknown_option("run", a);

@@ -242,6 +242,7 @@ static const struct plot_figure {
     {"/chaos", "chaos.gp", "chaos", PLOT_SWEEP, "MEGNO, FLI, SALI, GALI vs swept value"},
     {"/chaos_series", "chaos.gp", "chaos", PLOT_ONE_RUN, "MEGNO, FLI, SALI, GALI against time"},
     {"/chaos", "chaos_map.gp", "chaos_map", PLOT_GRID2, "a chaos indicator over the plane of two swept keys"},
+    {"/verify", "verify.gp", "verify", PLOT_ONE_RUN, "the run against its reference, the trust horizon"},
     {"/precision", "precision.gp", "precision", 0, "error vs wall time, RHS evals"},
     {"/precision", "compute_time.gp", "compute_time", 0, "wall time of every run"},
     {"/precision", "precision_energy.gp", "energy_cost", 0, "energy and state error vs RHS evaluations"},

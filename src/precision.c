@@ -53,42 +53,25 @@ static int xings_push(struct xings *x, double t, const double *y, int dim)
     return 0;
 }
 
-/* Section points up to time tmax: each of the reference's crossings R against the crossing of X
- * nearest in time. A pair of crossings inside one step that one method resolves and another
- * misses (GSL's step-end sign test) would shift every later index, so crossings are matched by
- * time: within a quarter of the gap to the reference's neighbours. Returns the max |dt|, |dx| over
- * the matched ones; *count = matched, *missed = reference crossings without a match plus crossings
- * of X without one (before tmax). */
+/* Section points up to time tmax, matched by time (cl_section_match): the max |dt|, |dx| over the
+ * pairs; *count = pairs, *missed = crossings of either run without one. */
 static double section_error(const struct xings *R, const struct xings *X, int dim, double tmax, long *count,
                             long *missed)
 {
     double worst = 0;
-    long j = 0;
-    *count = *missed = 0;
-    for (long k = 0; k < R->n && R->d[k * (dim + 1)] <= tmax; k++) {
-        double tk = R->d[k * (dim + 1)], w = INFINITY;
-        if (k > 0) {
-            w = fmin(w, 0.25 * (tk - R->d[(k - 1) * (dim + 1)]));
-        }
-        if (k + 1 < R->n) {
-            w = fmin(w, 0.25 * (R->d[(k + 1) * (dim + 1)] - tk));
-        }
-        while (j < X->n && X->d[j * (dim + 1)] < tk - w) {
-            j++, ++*missed; /* a crossing the reference does not have */
-        }
-        if (j < X->n && fabs(X->d[j * (dim + 1)] - tk) <= w) {
-            for (int i = 0; i <= dim; i++) {
-                worst = fmax(worst, fabs(X->d[j * (dim + 1) + i] - R->d[k * (dim + 1) + i]));
-            }
-            ++*count;
-            j++;
-        } else {
-            ++*missed;
+    long *match = malloc((size_t)(R->n > 0 ? R->n : 1) * sizeof *match);
+    if (!match) {
+        *count = 0;
+        *missed = R->n + X->n;
+        return INFINITY;
+    }
+    *count = cl_section_match(R->d, R->n, X->d, X->n, dim + 1, tmax, match, missed);
+    for (long k = 0; k < R->n; k++) {
+        for (int i = 0; match[k] >= 0 && i <= dim; i++) {
+            worst = fmax(worst, fabs(X->d[match[k] * (dim + 1) + i] - R->d[k * (dim + 1) + i]));
         }
     }
-    while (j < X->n && X->d[j * (dim + 1)] <= tmax) {
-        j++, ++*missed;
-    }
+    free(match);
     return worst;
 }
 

@@ -110,6 +110,7 @@ const struct cl_analysis *const cl_analyses[] = {
     &cl_analysis_lyapunov,
     &cl_analysis_chaos,
     &cl_analysis_sensitivity,
+    &cl_analysis_verify,
     NULL,
 };
 

@@ -30,7 +30,7 @@ void cl_rows_free(struct cl_rows *b);
 /* ===== The plan: what a scene computes and writes ===== */
 
 #define CL_ANALYSES_MAX 8 /* analyses a scene can run at once */
-#define CL_TABLES_MAX 3   /* row tables per analysis */
+#define CL_TABLES_MAX 4   /* row tables per analysis */
 #define CL_COLS_MAX (2 * CL_MAX_DIM + 8)
 
 /* One table of rows an analysis produces: a dataset, or an internal buffer (dataset NULL). */
@@ -59,6 +59,8 @@ struct cl_plan {
     int surf_owner[CL_MAX_SURFACES];                   /* analysis index that records its crossings */
     int need_samples;   /* 1: the state is sampled at every output time (else at start and end only) */
     int exact_stops;    /* 1: an analysis modifies the state at its stops (the engine stops exactly) */
+    int keep_rows;      /* 1: a member's rows are kept until it is collected, never streamed (an analysis
+                           compares them at the member's end: verify.on; default 0) */
     int swept;          /* swept keys (0 without a sweep): every dataset starts with their columns */
     int has_energy, with_work;
     int e0_zero;        /* 1: some member starts with E0 = 0 (energy error is absolute) */
@@ -180,6 +182,7 @@ extern const struct cl_analysis cl_analysis_section;    /* analysis_section.c */
 extern const struct cl_analysis cl_analysis_strobe;     /* analysis_section.c */
 extern const struct cl_analysis cl_analysis_bifurcation; /* analysis_section.c */
 extern const struct cl_analysis cl_analysis_sensitivity; /* analysis_sensitivity.c */
+extern const struct cl_analysis cl_analysis_verify;     /* analysis_verify.c (last: it compares the others' rows) */
 extern const struct cl_analysis cl_analysis_lyapunov;   /* analysis_lyapunov.c */
 extern const struct cl_analysis cl_analysis_chaos;      /* analysis_chaos.c (after lyapunov: its tangent columns follow) */
 extern const struct cl_analysis *const cl_analyses[];    /* registry.c, NULL-terminated */

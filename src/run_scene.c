@@ -371,7 +371,7 @@ static enum cl_status integrate_all(struct cl_collect *C, const struct cl_run_op
         }
         for (int a = 0; a < P->n_an; a++) {
             for (int j = 0; j < P->ntab[a]; j++) {
-                mb->rows[a][j].sink = P->tab[a][j].member_rows ? C->T[a][j] : NULL;
+                mb->rows[a][j].sink = P->tab[a][j].member_rows && !P->keep_rows ? C->T[a][j] : NULL;
             }
         }
         r->threads = 1;
@@ -524,6 +524,11 @@ static void run_warnings(const struct cl_scene *sc, struct cl_run_result *r)
                  "max |E - E0|%s = %.2g on a conservative system: the integration is too coarse for its results "
                  "to mean much (tighten integrator.rtol/atol or integrator.dt)\n",
                  r->e0 != 0.0 ? "/|E0|" : "", r->max_rel_energy_error);
+    }
+    n = strlen(r->warnings);
+    if (sc->verify && r->verify.ref_failed && n < sizeof r->warnings) {
+        snprintf(r->warnings + n, sizeof r->warnings - n, "the verification's reference run (%s) failed for %d "
+                 "member(s): /verify compares up to where it stopped\n", sc->verify_meth->name, r->verify.ref_failed);
     }
     n = strlen(r->warnings);
     if (r->failed_members && n < sizeof r->warnings) {

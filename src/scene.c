@@ -124,6 +124,15 @@ const struct cl_key cl_scene_keys[] = {
      "seed of the random orthonormal initial deviation vectors (recorded in the file)"},
     {"chaos", "series", CL_T_BOOL, OFF(chaos_series), "off", "", NULL, 0, 0,
      "on: also write /chaos_series, the indicators at every chaos.tau"},
+    {"verify", "on", CL_T_BOOL, OFF(verify), "off", "", NULL, 0, 0,
+     "on (or `chaoslab run --verify`): integrate every member a second time with an independent reference (another "
+     "method, 100x tighter tolerance) and write /verify, the difference over time, and the trust horizon (README, "
+     "\"Verification and the trust horizon\")"},
+    {"verify", "method", CL_T_STRING, OFF(verify_method), "auto", "", NULL, 0, 0,
+     "the reference's method: auto = vern98, or for vern98 runs gsl_rk8pd (another library; dop853 when the scene "
+     "has crossings); or an adaptive method other than integrator.method"},
+    {"verify", "threshold", CL_T_DOUBLE, OFF(verify_threshold), "1e-6", "state units", NULL, 0, 1,
+     "the trust horizon is the first output time where max |x - x_ref| exceeds this"},
     {"precision", "methods", CL_T_STRING, OFF(prec_methods), "vern98,pd87,dop853,rk45,verner65,fehlberg78,rk8pd,cvode_adams", "",
      NULL, 0, 0, "`chaoslab precision`: the methods compared (comma-separated)"},
     {"precision", "tols", CL_T_STRING, OFF(prec_tols), "1e-4,1e-6,1e-8,1e-10,1e-12", "1", NULL, 0, 0,
@@ -1282,6 +1291,53 @@ static int check_relaxation(struct cl_scene *sc, char *what, size_t wl)
     return 0;
 }
 
+/* verify.method: the reference of a verification, resolved from auto, and its tolerances, 100x
+ * tighter than the run's (fixed steps: 1e-13), never below 1e-14 (towards round-off the reference
+ * stops improving). auto: the most accurate method that is not the run's own, vern98 (Verner 9(8),
+ * ARKODE; on the thesis orbit gamma(0) = 1.4 at 1e-12 it is 6e-10 from a 1e-14 run, GSL's rk8pd
+ * 6e-9); for a vern98 run GSL's rk8pd (another library), or dop853 when the scene has crossings
+ * (GSL finds them by step-end sign changes and misses pairs inside a step). */
+static int check_verify(struct cl_scene *sc, char *what, size_t wl)
+{
+    if (!sc->verify) {
+        sc->verify_meth = NULL;
+        return 0;
+    }
+    int crossings = sc->has_section || sc->has_bif;
+    const char *name = strcmp(sc->verify_method, "auto") != 0 ? sc->verify_method
+                       : strcmp(sc->meth->name, "vern98") != 0 ? "vern98"
+                       : crossings ? "dop853" : "gsl_rk8pd";
+    const struct cl_method *vm = cl_registry_method(name);
+    if (!vm) {
+        snprintf(what, wl, "unknown method '%s' (expected auto or one of %s)", sc->verify_method,
+                 cl_registry_method_list());
+        return -1;
+    }
+    if (vm == sc->meth) {
+        snprintf(what, wl, "%s is integrator.method: the reference must be integrated independently (expected auto "
+                 "or another method)", vm->name);
+        return -1;
+    }
+    if (!cl_method_can(vm, CL_CAP_ADAPTIVE) || cl_method_can(vm, CL_CAP_SYMPLECTIC)) {
+        snprintf(what, wl, "%s has no error control, and the reference is integrated to a tolerance (expected an "
+                 "adaptive method)", vm->name);
+        return -1;
+    }
+    if (crossings && !cl_method_can(vm, CL_CAP_CROSSINGS)) {
+        snprintf(what, wl, "%s cannot find crossings, which the scene's section or bifurcation needs (expected "
+                 "auto or a method that finds crossings)", vm->name);
+        return -1;
+    }
+    sc->verify_meth = vm;
+    char t[32];
+    /* to three digits: 1e-10 / 100 is 9.9999999999999998e-13 in binary, the intent is 1e-12 */
+    snprintf(t, sizeof t, "%.3g", sc->dt > 0.0 ? 1e-13 : fmax(sc->rtol / 100.0, 1e-14));
+    sc->verify_rtol = strtod(t, NULL);
+    snprintf(t, sizeof t, "%.3g", sc->dt > 0.0 ? 1e-13 : fmax(sc->atol / 100.0, 1e-14));
+    sc->verify_atol = strtod(t, NULL);
+    return 0;
+}
+
 /* Each check resolves or checks one key (named in its error) after all keys are read; the
  * first failure wins, so the order is part of the messages. */
 static const struct {
@@ -1308,6 +1364,7 @@ static const struct {
     {"output.work", check_work},
     {"integrator.method", check_separable},
     {"integrator.relaxation", check_relaxation},
+    {"verify.method", check_verify},
 };
 
 /* Run the checks; on failure *key names the key and what[] says what is wrong. */

@@ -107,3 +107,36 @@ double cl_surface_value(const struct cl_surface *S, int dim, const double *x)
 {
     return dot(S->a, x, dim) - S->c;
 }
+
+long cl_section_match(const double *R, long nr, const double *X, long nx, int stride, double tmax, long *match,
+                      long *missed)
+{
+    long j = 0, pairs = 0;
+    *missed = 0;
+    for (long k = 0; k < nr; k++) {
+        double tk = R[k * stride], w = INFINITY;
+        match[k] = -1;
+        if (tk > tmax) {
+            continue;
+        }
+        if (k > 0) {
+            w = fmin(w, 0.25 * (tk - R[(k - 1) * stride]));
+        }
+        if (k + 1 < nr) {
+            w = fmin(w, 0.25 * (R[(k + 1) * stride] - tk));
+        }
+        while (j < nx && X[j * stride] < tk - w) {
+            j++, ++*missed; /* a crossing the reference does not have */
+        }
+        if (j < nx && fabs(X[j * stride] - tk) <= w) {
+            match[k] = j++;
+            pairs++;
+        } else {
+            ++*missed;
+        }
+    }
+    while (j < nx && X[j * stride] <= tmax) {
+        j++, ++*missed;
+    }
+    return pairs;
+}
