@@ -69,7 +69,8 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     int crossings = sc->has_section || sc->has_strobe || sc->has_bif;
     t[VCROSS].dataset = crossings ? "/verify_crossings" : NULL;
     t[VCROSS].doc = "crossings of the run up to the trust horizon, matched in time with the reference's (source 1: "
-                    "/section, 2: /bifurcation): t, t_ref, |t - t_ref|, max |x - x_ref| over the recorded coordinates";
+                    "/section, 2: /bifurcation): t, t_ref, |t - t_ref|, max |x - x_ref| over the recorded coordinates (a "
+                    "bifurcation.record without t: paired in order, t and t_ref are the point's index)";
     t[VCROSS].block = 1024;
     t[VCROSS].member_rows = 1;
     cl_plan_swept_cols(P, &t[VCROSS]);

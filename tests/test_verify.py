@@ -101,6 +101,21 @@ with Scenes() as sc:
                   "regular orbit at rtol 1e-10: crossings agree to %.1e s, %.1e (well inside 1e-6)"
                   % (vc["time_difference"].max(), vc["state_difference"].max()))
 
+    # ---- bifurcation points: by time where the time is recorded, else in order ----
+    for rec, how in [("t, gamma_dot", "by time"), ("gamma_dot", "in order")]:
+        f = sc.run("fig3_10_bifurcation.ini", "--set", "initial.gamma=[1.4, 1.5]", "--set", "bifurcation.record=" + rec,
+                   "--verify")
+        if f is not None:
+            vc, b = table(f, "/verify_crossings"), table(f, "/bifurcation")
+            ok = len(vc["t"]) == len(b["gamma_dot"]) > 0 and np.all(vc["source"] == 2)
+            check(ok and vc["state_difference"].max() < 1e-7 and f["/verify_crossings"].attrs["unmatched"] == 0,
+                  "bifurcation.record = %s: %d of %d points paired %s, max |dx| %.1e (regular orbits at 1e-10)"
+                  % (rec, len(vc["t"]), len(b["gamma_dot"]), how, vc["state_difference"].max() if ok else -1))
+            if rec.startswith("t"):
+                check(np.array_equal(vc["t"], b["t"]) and vc["time_difference"].max() < 1e-7,
+                      "paired by time: t of /verify_crossings = t of /bifurcation, |dt| <= %.1e s"
+                      % vc["time_difference"].max())
+
     # ---- Lyapunov exponents: the run's and its reference's agree within their errors ----
     ly = ["--set", "time.end=400", "--set", "integrator.rtol=1e-10", "--set", "integrator.atol=1e-10", "--set",
           "lyapunov.exponents=2", "--set", "section.surface="]
