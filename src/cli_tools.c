@@ -119,6 +119,8 @@ static int list_all(void)
            "               FLI, SALI, GALI_k from chaos.vectors deviation vectors rescaled every chaos.tau\n"
            "  sweeps       initial.*, parameters.*, effect parameters, rtol, atol = range(a, b, step) or [v1, ...];\n"
            "               up to 4 keys: every combination, the first key slowest\n"
+           "  verify       verify.on (run --verify): every member again with an independent reference at a\n"
+           "               100x tighter tolerance; the difference over time and the trust horizon\n"
            "  precision    `chaoslab precision SCENE`: work-precision study of methods x tolerances\n");
     printf("\noutputs:\n"
            "  /trajectory   t, state, energy, energy_rel_error at time.samples times; where damping or drive\n"
@@ -128,6 +130,8 @@ static int list_all(void)
            "  /separation   t, |x_i(t) - x_0(t)| per sweep member; /sensitivity: when it passed the threshold\n"
            "  /lyapunov     lambda_1..k and error_1..k per member; /lyapunov_history: running estimates\n"
            "  /chaos        megno, megno_lambda, fli, sali, gali_k per member; /chaos_series: at every chaos.tau\n"
+           "  /verify       t, max |x - x_ref|, |E - E_ref|; /verify_crossings, /verify_lyapunov: the same for\n"
+           "                crossings (paired in time) and exponents (in combined errors)\n"
            "  /precision    (chaoslab precision) wall time, RHS evaluations, errors per method and tolerance\n"
            "  (with a sweep every dataset starts with the swept keys' values)\n");
     return 0;

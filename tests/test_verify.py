@@ -70,6 +70,12 @@ with Scenes() as sc:
         check(ref.attrs["steps"] == a["reference_steps"] and ref.attrs["rhs_evals"] == a["reference_rhs_evals"],
               "the reference's steps and RHS evaluations are those of the run by hand (%d, %d)"
               % (a["reference_steps"], a["reference_rhs_evals"]))
+        p = subprocess.run([sc.cl, "plot", f.filename, "-o", sc.w + "/plots"], capture_output=True, text=True, env=sc.env)
+        pngs = p.stdout.split()
+        check(p.returncode == 0 and any(x.endswith("_verify.png") for x in pngs) and
+              all(open(x, "rb").read(8) == b"\x89PNG\r\n\x1a\n" for x in pngs),
+              "chaoslab plot draws the verify figure and the shaded ones: %s (%s)"
+              % (" ".join(x.rsplit("/", 1)[-1] for x in pngs), p.stderr.strip()[:200]))
         g = sc.run(CHAOTIC, *TRAJ, "--verify", "--set", "verify.threshold=1e-3")
         if g is not None:
             h3 = g.attrs.get("trust_horizon")
