@@ -32,9 +32,7 @@ struct cl_journal {
 
 void cl_journal_path(const char *target, char *buf, size_t len)
 {
-    size_t n = strlen(target);
-    int h5 = n > 3 && strcmp(target + n - 3, ".h5") == 0;
-    snprintf(buf, len, "%.*s.resume", (int)(h5 ? n - 3 : n), target);
+    cl_output_sibling(target, ".resume", buf, len);
 }
 
 static void identity(const struct cl_scene *sc, char *hex)

@@ -167,13 +167,18 @@ enum cl_status cl_output_commit(struct cl_output *o, struct cl_error *e)
     return CL_OK;
 }
 
+void cl_output_sibling(const char *target, const char *suffix, char *buf, size_t len)
+{
+    size_t n = strlen(target);
+    int h5 = n > 3 && strcmp(target + n - 3, ".h5") == 0;
+    snprintf(buf, len, "%.*s%s", (int)(h5 ? n - 3 : n), target, suffix);
+}
+
 enum cl_status cl_output_keep(struct cl_output *o, double t_reached, const char *what, struct cl_error *e)
 {
     char inc[CL_PATH_MAX + 32];
     struct cl_error e2 = {CL_OK, ""};
-    size_t n = strlen(o->target);
-    int h5 = n > 3 && strcmp(o->target + n - 3, ".h5") == 0;
-    snprintf(inc, sizeof inc, "%.*s.incomplete.h5", (int)(h5 ? n - 3 : n), o->target);
+    cl_output_sibling(o->target, ".incomplete.h5", inc, sizeof inc);
     if (!o->h || cl_h5_attr_long(o->h, "/", "complete", 0, &e2) != CL_OK ||
         cl_h5_attr_string(o->h, "/", "error", e->msg, &e2) != CL_OK ||
         cl_h5_attr_double(o->h, "/", "t_reached", t_reached, &e2) != CL_OK) {

@@ -269,6 +269,8 @@ enum cl_status cl_output_commit(struct cl_output *o, struct cl_error *e);
  * ending in its verb ("what was computed up to t = 3 is").
  * Returns CL_OK when kept (the caller then returns its failure), else discards nothing itself. */
 enum cl_status cl_output_keep(struct cl_output *o, double t_reached, const char *what, struct cl_error *e);
+/* TARGET without .h5, plus suffix (".incomplete.h5", ".resume"): the files kept beside a target. */
+void cl_output_sibling(const char *target, const char *suffix, char *buf, size_t len);
 /* Close and remove the temporary file; e->msg names the target instead of the temporary file. */
 void cl_output_discard(struct cl_output *o, struct cl_error *e);
 

@@ -625,9 +625,7 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
     C->journal = NULL;
     if (o && o->resume) { /* the earlier run's partial file is superseded */
         char inc[CL_PATH_MAX + 32];
-        size_t n = strlen(target);
-        int h5 = n > 3 && strcmp(target + n - 3, ".h5") == 0;
-        snprintf(inc, sizeof inc, "%.*s.incomplete.h5", (int)(h5 ? n - 3 : n), target);
+        cl_output_sibling(target, ".incomplete.h5", inc, sizeof inc);
         unlink(inc);
     }
     goto done;
