@@ -612,6 +612,7 @@ struct cl_scene {
     double lyap_delta0;              /* lyapunov.delta0: two-trajectory separation (default 1e-8) */
     double lyap_target;              /* lyapunov.target_error: stop when error_1 <= it (0 = off) */
     long lyap_blocks;                /* lyapunov.blocks: blocks for the error estimate (default 10) */
+    int lyap_history;                /* lyapunov.history: write /lyapunov_history (default on) */
     char chaos_text[64];             /* chaos.indicators: "megno, fli, sali, gali" or a subset ("" = none) */
     int chaos_mask;                  /* resolved: CL_CHAOS_* bits (0 = no chaos-indicator analysis) */
     long chaos_k;                    /* chaos.vectors: deviation vectors (default 2; SALI and GALI need >= 2) */

@@ -28,7 +28,7 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     t[LYAP].doc = "Lyapunov exponents lambda_1..k in QR order (largest first in the limit; finite-time estimates of "
                   "nearly equal exponents may swap) and their error estimates, one row per run or sweep member";
     t[LYAP].block = 256;
-    t[HIST].dataset = "/lyapunov_history";
+    t[HIST].dataset = sc->lyap_history ? "/lyapunov_history" : NULL;
     t[HIST].doc = "running estimates lambda_i(t) = (1/(t - t0)) sum log R_ii at the re-orthonormalisations";
     t[HIST].block = 1024;
     for (int j = LYAP; j <= HIST; j++) {
@@ -133,7 +133,7 @@ static enum cl_status rows(struct cl_member_run *c, int a, struct cl_lyap *ly, s
     long n = cl_lyap_count(ly);
     double next = -INFINITY, t0 = n ? cl_lyap_history(ly, 0, lam) : 0, t1 = n ? cl_lyap_history(ly, n - 1, lam) : 0;
     double factor = n > 20000 && t0 > 0 ? pow(t1 / t0, 1.0 / 2000.0) : 0.0;
-    for (long j = 0; j < n && st == CL_OK; j++) {
+    for (long j = 0; c->sc->lyap_history && j < n && st == CL_OK; j++) {
         double t = cl_lyap_history(ly, j, lam);
         if (factor > 0.0 && t < next && j != n - 1) {
             continue;

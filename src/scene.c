@@ -112,6 +112,9 @@ const struct cl_key cl_scene_keys[] = {
      "stop a run early when the error of lambda_1 falls to this (0 = run to time.end)"},
     {"lyapunov", "blocks", CL_T_LONG, OFF(lyap_blocks), "10", "1", NULL, 2, 0,
      "blocks of the counted time for the error estimate (standard error of block means)"},
+    {"lyapunov", "history", CL_T_BOOL, OFF(lyap_history), "on", "", NULL, 0, 0,
+     "write /lyapunov_history, the running estimates at the re-orthonormalisations (up to ~2000 rows a member); off "
+     "keeps a large map's file, its memory and its MPI traffic small"},
     {"chaos", "indicators", CL_T_STRING, OFF(chaos_text), "", "", NULL, 0, 0,
      "chaos indicators from the tangent system, any of megno, fli, sali, gali (comma-separated; \"\" = none); "
      "writes /chaos (README, \"Chaos indicators\")"},

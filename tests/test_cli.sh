@@ -511,5 +511,20 @@ else
     fail "system = lagrangian: $nc cache entries after three runs (want 1), crossings identical: $(cmp "$W/user1.txt" "$W/user2.txt" 2>&1; cmp "$W/user1.txt" "$W/user3.txt" 2>&1)"
 fi
 
+# lyapunov.history = off: no /lyapunov_history, the same /lyapunov
+LS=$SRC/../data/scenes/fig3_6_mle_sweep.ini
+if "$CL" run "$LS" --set time.end=20 -o "$W/hist_on.h5" --quiet && \
+   "$CL" run "$LS" --set time.end=20 --set lyapunov.history=off -o "$W/hist_off.h5" --quiet; then
+    "$CL" dump "$W/hist_on.h5" /lyapunov > "$W/lyap_on.txt"; "$CL" dump "$W/hist_off.h5" /lyapunov > "$W/lyap_off.txt"
+    if "$CL" info "$W/hist_on.h5" | grep -q "^  /lyapunov_history " && ! "$CL" info "$W/hist_off.h5" | grep -q "^  /lyapunov_history " && \
+       cmp -s "$W/lyap_on.txt" "$W/lyap_off.txt"; then
+        pass "lyapunov.history = off: no /lyapunov_history, /lyapunov unchanged"
+    else
+        fail "lyapunov.history = off: /lyapunov_history still written or /lyapunov changed"
+    fi
+else
+    fail "lyapunov.history runs failed"
+fi
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]
