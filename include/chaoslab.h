@@ -205,6 +205,9 @@ struct cl_system {
     const char *code_note;
     /* Unit of energy (and of the work W), or NULL for "J" (default). */
     const char *energy_unit;
+    /* How to draw it in the plane (`chaoslab animate`, the geometry figure of `plot`), or NULL
+     * (default): not drawable. Built-ins: static; a system from scene text: owned by the instance. */
+    const struct cl_drawing *drawing;
 };
 /* sys->energy_unit, or "J". */
 const char *cl_system_energy_unit(const struct cl_system *sys);
@@ -870,6 +873,82 @@ enum cl_status cl_output_check(const char *path, struct cl_error *e);
 enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, const struct cl_precision *p,
                                   struct cl_error *e);
 
+
+/* ===== Drawing mechanical systems (draw.c) ===== */
+
+#define CL_DRAW_MAX 16 /* drawn points of one system at most */
+
+/* A drawn point: a fixed pivot (a square) or a moving bob (a disc that leaves a trace). */
+enum cl_draw_kind { CL_DRAW_PIVOT, CL_DRAW_BOB };
+/* What joins two drawn points: a rod (a straight bar) or a spring (a zigzag). */
+enum cl_draw_link_kind { CL_DRAW_ROD, CL_DRAW_SPRING };
+struct cl_draw_link {
+    int a, b;                    /* the two points (indices) */
+    enum cl_draw_link_kind kind;
+};
+
+/* A system's drawing: named points whose positions follow from the time, the state and the
+ * parameters, and the rods and springs between them. */
+struct cl_drawing {
+    int npoints;                       /* drawn points, 1 .. CL_DRAW_MAX */
+    const char *const *names;          /* npoints labels */
+    const enum cl_draw_kind *kinds;    /* npoints kinds */
+    int nlinks;                        /* rods and springs (0: none) */
+    const struct cl_draw_link *links;  /* nlinks */
+    const char *unit;                  /* unit of the positions ("m"; "" unknown) */
+    /* Point i at (xy[2 i], xy[2 i + 1]) at time t for the state y and parameters p; ctx is the
+     * system's. Returns 0, nonzero when a position cannot be evaluated. */
+    int (*points)(double t, const double *y, const double *p, double *xy, const void *ctx);
+};
+
+/* The positions of sys's drawn points (sys->drawing must not be NULL) into xy[2 npoints].
+ * Returns 0, or -1 when one is not finite. */
+int cl_draw_points(const struct cl_system *sys, const double *p, double t, const double *y, double *xy);
+/* A spring from a to b drawn as a zigzag of 2 coils - 1 teeth of half-width w between straight
+ * ends of a sixth of its length: 2 coils + 3 points into out[2 (2 coils + 3)]; returns their count. */
+int cl_draw_zigzag(const double a[2], const double b[2], double w, int coils, double *out);
+
+/* A result file opened for drawing: its scene re-created from the stored text and the resolved
+ * configuration (so nothing but the run writes it), and /trajectory in memory. */
+struct cl_draw_file {
+    char path[CL_PATH_MAX];
+    char label[CL_NAME_MAX + 256];    /* the system's name, and the scene's file name for a system
+                                         written in the scene ("lagrangian: double_pendulum.ini") */
+    struct cl_scene *sc;              /* the re-created scene (owned) */
+    const struct cl_drawing *dr;      /* sc->sys->drawing */
+    long nrows;                       /* rows of /trajectory */
+    int ncol;                         /* its columns */
+    double *rows;                     /* nrows x ncol, row-major (owned) */
+    int ycol[CL_MAX_DIM];             /* the column of each state variable (t is column 0) */
+};
+/* Open path for drawing. Exit-2 errors (CL_ERR_USAGE) name the file: no /trajectory, a sweep,
+ * a system without a drawing; CL_ERR_IO when it cannot be read. Free with cl_draw_close. */
+enum cl_status cl_draw_open(const char *path, struct cl_draw_file *df, struct cl_error *e);
+void cl_draw_close(struct cl_draw_file *df); /* accepts a closed or zeroed one */
+
+/* What to draw of a file (cl_draw_write). */
+struct cl_draw_opts {
+    double from, to;   /* time window [time unit]; NAN: the first, last time of /trajectory */
+    int frames;        /* frames, evenly spaced in time (rows nearest to them; default 200) */
+    double trace;      /* the path of the last trace time units behind each bob, fading (0: none;
+                          a still: the whole window, not faded) */
+    int still;         /* 1: one frame at `from` with the bobs' paths over the window and the
+                          parameter list (scripts/geometry.gp); 0: an animation (scripts/animate.gp) */
+};
+/* What cl_draw_write wrote. */
+struct cl_draw_summary {
+    int frames;        /* frames written (fewer than asked when the window has fewer rows) */
+    double from, to;   /* times of the first and last frame */
+    double trace;      /* the trace length used */
+    double extent[4];  /* xmin, xmax, ymin, ymax of every point over the window */
+};
+/* Write df's frames for the gnuplot scripts: data, a gnuplot datablock $F<i> per frame i = 0, 1,
+ * ... holding up to five blocks (the kinds the drawing has, in the order rods, springs, traces,
+ * pivots, bobs; rows x y [rgb] [name]; two blank lines between blocks), and vars (gnuplot
+ * assignments: nframes, the blocks' places b_rods ... b_bobs (-1: none), the frame times T[],
+ * the square view, the labels; a still also params and state, its lists of values). */
+enum cl_status cl_draw_write(const struct cl_draw_file *df, const struct cl_draw_opts *o, FILE *data, FILE *vars,
+                             struct cl_draw_summary *sum, struct cl_error *e);
 
 /* Version strings. */
 const char *cl_version(void);          /* "0.1.0 (git abc123)" */

@@ -39,6 +39,11 @@ int cl_cli_progress(double frac, void *user);
 double cl_cli_now(void);                               /* monotonic clock [s] */
 void cl_cli_human_time(double s, char *buf, size_t len); /* "12.3 us", "4.56 ms", "7.89 s" */
 
+/* Run gnuplot on script with the variables vars ("a='x'; b=2", given to -e) and stdin from
+ * /dev/null; its stderr goes to the file errlog (NULL: ours). Returns its exit status, -1 when it
+ * could not run or was killed (cli_tools.c). */
+int cl_cli_gnuplot(const char *script, const char *vars, const char *errlog);
+
 /* The commands: argc/argv after the command name; the return value is the exit code. */
 int cl_cli_run(int argc, char **argv);        /* cli_run.c */
 int cl_cli_precision(int argc, char **argv);  /* cli_precision.c */
@@ -47,5 +52,6 @@ int cl_cli_info(int argc, char **argv);
 int cl_cli_plot(int argc, char **argv);
 int cl_cli_list(int argc, char **argv);
 int cl_cli_show(int argc, char **argv);
+int cl_cli_animate(int argc, char **argv);    /* cli_animate.c */
 
 #endif /* CL_CLI_H */

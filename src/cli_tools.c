@@ -205,6 +205,7 @@ enum plot_need {
     PLOT_SPECTRUM = 1 << 3, /* /lyapunov has two exponents or more */
     PLOT_GRID2 = 1 << 4,    /* a sweep of two keys: the datasets start with both (a map) */
     PLOT_NOGRID = 1 << 5,   /* implied by every figure without PLOT_GRID2: one run or a sweep of one key */
+    PLOT_DRAWING = 1 << 6,  /* a system with a drawing (struct cl_drawing), re-created from the stored scene */
 };
 
 /* Each bit of enum plot_need: in the table of plot --help, and in the message why no figure was made. */
@@ -217,6 +218,7 @@ static const struct {
     {"k >= 2", "two exponents or more"},
     {"2-key grid", "a sweep of two keys"},
     {"not a grid", "one run or a sweep of one key"},
+    {"drawing", "a system with a drawing (see `chaoslab animate --help`)"},
 };
 enum { N_PLOT_NEEDS = sizeof plot_need_doc / sizeof plot_need_doc[0] };
 
@@ -231,6 +233,7 @@ static const struct plot_figure {
 } plot_figures[] = {
     {"/trajectory", "timeseries.gp", "timeseries", PLOT_ONE_RUN, "the state against time"},
     {"/trajectory", "phase.gp", "phase", PLOT_ONE_RUN, "phase portraits"},
+    {"/trajectory", "geometry.gp", "geometry", PLOT_ONE_RUN | PLOT_DRAWING, "the system drawn at the first output, its values"},
     {"/trajectory", "energy.gp", "energy", PLOT_ONE_RUN | PLOT_ENERGY, "energy error (or balance), log and linear"},
     {"/trajectory", "phase_panels.gp", "panels", PLOT_SWEEP, "a phase portrait per member"},
     {"/sensitivity", "sensitivity.gp", "sensitivity", PLOT_SWEEP, "separation from member 0"},
@@ -268,7 +271,8 @@ static void help_plot(void)
         printf("  %-18s %-16s %-24s %-13s %s\n", f->dataset, needs[0] ? needs : "-", f->script, f->suffix, f->doc);
     }
     printf("\n(\"sweep\": a file with the root attribute sweep_key; \"energy\": an energy column in /trajectory;\n"
-           "\"k >= 2\": /lyapunov has lambda_2.) Exit 1 when a script fails, or when no figure fits the file\n"
+           "\"k >= 2\": /lyapunov has lambda_2; \"drawing\": a system `chaoslab animate` draws, re-created from the\n"
+           "scene stored in the file.) Exit 1 when a script fails, or when no figure fits the file\n"
            "(the message says which figure needs what the file lacks).\n");
 }
 
@@ -279,6 +283,8 @@ struct plot_file {
     char lyap[1024]; /* the columns of /lyapunov ("" without it) */
     int sweep;       /* 1: the file has the root attribute sweep_key */
     char grid[256];  /* the swept keys of a sweep of several keys, "KEY1 x KEY2" ("" otherwise) */
+    int drawable;    /* 1: one run of a system with a drawing: df is open */
+    struct cl_draw_file df;
 };
 
 /* 1 when the newline-separated list holds the line name. */
@@ -352,7 +358,38 @@ static enum cl_status plot_file_read(const char *file, struct plot_file *pf, str
     } else {
         snprintf(pf->grid, sizeof pf->grid, "%.*s", (int)strcspn(key, "\n"), key);
     }
+    struct cl_error ignore = {CL_OK, ""}; /* not drawable: the figure's need says so */
+    pf->drawable = pf->traj[0] && !pf->sweep && cl_draw_open(file, &pf->df, &ignore) == CL_OK;
     return CL_OK;
+}
+
+/* The geometry figure: the frame at the first output, written beside the PNG for the script,
+ * then removed. Returns gnuplot's status. */
+static int plot_geometry(struct plot_file *pf, const char *script, const char *vars, const char *png)
+{
+    char dat[3 * CL_PATH_MAX + 64], gp[3 * CL_PATH_MAX + 64], all[16 * CL_PATH_MAX];
+    struct cl_draw_opts o = {NAN, NAN, 1, 0.0, 1};
+    struct cl_error e = {CL_OK, ""};
+    snprintf(dat, sizeof dat, "%s.tmp.%ld.dat", png, (long)getpid());
+    snprintf(gp, sizeof gp, "%s.tmp.%ld.gp", png, (long)getpid());
+    FILE *d = fopen(dat, "w"), *v = fopen(gp, "w");
+    enum cl_status st = d && v ? cl_draw_write(&pf->df, &o, d, v, NULL, &e) : CL_ERR_IO;
+    if (d && fclose(d) != 0) {
+        st = CL_ERR_IO;
+    }
+    if (v && fclose(v) != 0) {
+        st = CL_ERR_IO;
+    }
+    int rc = -1;
+    if (st == CL_OK) {
+        snprintf(all, sizeof all, "%s; data='%s'; vars='%s'", vars, dat, gp);
+        rc = cl_cli_gnuplot(script, all, NULL);
+    } else {
+        fprintf(stderr, "%s plot: %s\n", cl_cli_prog, e.msg[0] ? e.msg : "cannot write the geometry's frame");
+    }
+    unlink(dat);
+    unlink(gp);
+    return rc;
 }
 
 /* The bits of enum plot_need that do not hold for pf. */
@@ -363,7 +400,8 @@ static unsigned plot_unmet(const struct plot_figure *f, const struct plot_file *
     unsigned holds = (pf->sweep ? PLOT_SWEEP : PLOT_ONE_RUN) |
                      (has_word(pf->traj, "energy") ? PLOT_ENERGY : 0u) |
                      (has_word(pf->lyap, "lambda_2") ? PLOT_SPECTRUM : 0u) |
-                     (two ? PLOT_GRID2 : 0u) | (pf->grid[0] ? 0u : PLOT_NOGRID);
+                     (two ? PLOT_GRID2 : 0u) | (pf->grid[0] ? 0u : PLOT_NOGRID) |
+                     (pf->drawable ? PLOT_DRAWING : 0u);
     unsigned needs = f->needs | (f->needs & PLOT_GRID2 ? 0u : PLOT_NOGRID);
     return needs & ~holds;
 }
@@ -378,8 +416,7 @@ static int self_path(char *buf, size_t len)
     return 0;
 }
 
-/* Run gnuplot on one script with the given variables; returns its exit status. */
-static int run_gnuplot(const char *script, const char *vars)
+int cl_cli_gnuplot(const char *script, const char *vars, const char *errlog)
 {
     pid_t pid = fork();
     if (pid < 0) {
@@ -388,6 +425,9 @@ static int run_gnuplot(const char *script, const char *vars)
     if (pid == 0) {
         FILE *nul = freopen("/dev/null", "r", stdin);
         (void)nul;
+        if (errlog && !freopen(errlog, "w", stderr)) {
+            _exit(126);
+        }
         execlp("gnuplot", "gnuplot", "-e", vars, script, (char *)NULL);
         _exit(127);
     }
@@ -397,6 +437,8 @@ static int run_gnuplot(const char *script, const char *vars)
     }
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
+
+static int plot_render(const char *file, const char *dir, struct plot_file *pf);
 
 int cl_cli_plot(int argc, char **argv)
 {
@@ -422,11 +464,25 @@ int cl_cli_plot(int argc, char **argv)
     if (!file) {
         return cl_cli_usage("plot", "expected OUT.h5");
     }
-    struct plot_file pf;
-    char self[CL_PATH_MAX], outdir[CL_PATH_MAX], stem[CL_PATH_MAX];
-    if (plot_file_read(file, &pf, &e) != CL_OK) {
+    struct plot_file *pf = calloc(1, sizeof *pf);
+    if (!pf) {
+        cl_error_set(&e, CL_ERR_NOMEM, "out of memory");
         return cl_cli_fail(&e);
     }
+    if (plot_file_read(file, pf, &e) != CL_OK) {
+        free(pf);
+        return cl_cli_fail(&e);
+    }
+    int rc = plot_render(file, dir, pf);
+    cl_draw_close(&pf->df);
+    free(pf);
+    return rc;
+}
+
+/* The figures of one file whose datasets pf lists (cl_cli_plot). Returns the exit code. */
+static int plot_render(const char *file, const char *dir, struct plot_file *pf)
+{
+    char self[CL_PATH_MAX], outdir[CL_PATH_MAX], stem[CL_PATH_MAX];
     if (strchr(file, '\'') || (dir && strchr(dir, '\''))) {
         return cl_cli_usage("plot", "paths with a single quote are not supported");
     }
@@ -455,10 +511,10 @@ int cl_cli_plot(int argc, char **argv)
     char why[1024] = ""; /* the figures not made though their dataset is there, and what they need */
     for (int i = 0; i < N_PLOT_FIGURES; i++) {
         const struct plot_figure *f = &plot_figures[i];
-        if (!has_line(pf.list, f->dataset)) {
+        if (!has_line(pf->list, f->dataset)) {
             continue;
         }
-        unsigned unmet = plot_unmet(f, &pf);
+        unsigned unmet = plot_unmet(f, pf);
         if (unmet & (PLOT_GRID2 | PLOT_NOGRID)) {
             continue; /* a map of a file that is no grid, or a one-key figure of a grid: not worth a word */
         }
@@ -476,7 +532,7 @@ int cl_cli_plot(int argc, char **argv)
         snprintf(script, sizeof script, "%s/%s", cl_scripts_dir(), f->script);
         snprintf(png, sizeof png, "%s/%s_%s.png", outdir, stem, f->suffix);
         snprintf(vars, sizeof vars, "cl='%s'; file='%s'; out='%s'", self, file, png);
-        int rc = run_gnuplot(script, vars);
+        int rc = f->needs & PLOT_DRAWING ? plot_geometry(pf, script, vars, png) : cl_cli_gnuplot(script, vars, NULL);
         if (rc == 0) {
             printf("%s\n", png);
             made++;
@@ -486,9 +542,9 @@ int cl_cli_plot(int argc, char **argv)
         }
     }
     if (!made && !failed) {
-        if (pf.grid[0]) { /* the scripts read one swept column; the maps two */
+        if (pf->grid[0]) { /* the scripts read one swept column; the maps two */
             fprintf(stderr, "%s plot: %s: no figure fits this file (it sweeps the grid %s; the figures draw one run, a "
-                    "sweep of one key, or a chaos map of two)\n", cl_cli_prog, file, pf.grid);
+                    "sweep of one key, or a chaos map of two)\n", cl_cli_prog, file, pf->grid);
         } else if (why[0]) {
             fprintf(stderr, "%s plot: %s: no figure fits this file (%s)\n", cl_cli_prog, file, why);
         } else {

@@ -1,4 +1,4 @@
-/* main.c - the command line: dispatches run, precision, dump, info, plot, list, show to their
+/* main.c - the command line: dispatches run, precision, dump, info, plot, animate, list, show to their
  * cli_*.c files, which are the only code that prints messages and chooses exit codes (0 success,
  * 1 the run failed, 2 bad usage or bad scene). */
 #include "cli.h"
@@ -16,6 +16,7 @@ static void help_main(void)
            "  dump OUT.h5 DATASET [--binary]      print a dataset as columns (gnuplot reads it)\n"
            "  info OUT.h5 [--attr NAME]           datasets, columns, units, provenance\n"
            "  plot OUT.h5 [-o DIR]                render the figures that fit the file (PNG)\n"
+           "  animate OUT.h5 [-o FILE.gif]        the motion of a mechanical system as an animated GIF\n"
            "  precision SCENE [--methods ...] [--tols ...]   work-precision study: error against cost\n"
            "  list                                systems, effects, methods, outputs\n"
            "  show SCENE [--set GROUP.KEY=VALUE]  the system of a scene: state, values, derived equations\n\n"
@@ -55,6 +56,9 @@ static int command(int argc, char **argv)
     if (strcmp(cmd, "plot") == 0) {
         return cl_cli_plot(argc - 2, argv + 2);
     }
+    if (strcmp(cmd, "animate") == 0) {
+        return cl_cli_animate(argc - 2, argv + 2);
+    }
     if (strcmp(cmd, "list") == 0) {
         return cl_cli_list(argc - 2, argv + 2);
     }
@@ -62,7 +66,7 @@ static int command(int argc, char **argv)
         return cl_cli_show(argc - 2, argv + 2);
     }
     char msg[256];
-    snprintf(msg, sizeof msg, "unknown command '%s' (expected run, precision, dump, info, plot, list or show)", cmd);
+    snprintf(msg, sizeof msg, "unknown command '%s' (expected run, precision, dump, info, plot, animate, list or show)", cmd);
     return cl_cli_usage(NULL, msg);
 }
 

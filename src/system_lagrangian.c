@@ -12,6 +12,10 @@
  *   R = ...                       a Rayleigh dissipation function (forces -dR/dq_dot),
  *   Q.gamma = ...                 a generalized force on a coordinate (a drive),
  *   V = ...                       a potential of the coordinates (conservative: adds to E)
+ *   [draw]                        optional, for `chaoslab animate` and the geometry figure: the
+ *   pivot = 0, 0                  point masses are drawn at their (x, y) (z is not drawn); NAME =
+ *   rods = pivot-bob1, bob1-bob2  x, y adds a point (a pivot when it uses neither the state nor
+ *   springs = bob1-bob2           t), rods and springs join points (system_user.c)
  *
  * symbolic.cc derives M = d2L/dq_dot2, the rest b of the Euler-Lagrange equations, the energy
  * and the Jacobian. A diagonal M gives explicit equations; otherwise each right-hand side call
@@ -311,6 +315,17 @@ static struct cl_system *lagrangian_create(const struct cl_system_factory *f, st
         goto fail;
     }
     u->sym.mass = NULL; /* masses lived on this stack: the derivation is done */
+    /* the drawing: every point mass a bob at its (x, y) (z is not drawn), then [draw] (after the
+     * derivation, whose messages about the masses' expressions come first) */
+    for (int a = 0; a < nmass; a++) {
+        const struct cl_scene_entry *ex = &ent[mslot[a][1]], *ey = &ent[mslot[a][2]];
+        if (cl_user_draw_point(u, mname[a], ex->value, ey->value, ex, ey, e) != CL_OK) {
+            goto fail;
+        }
+    }
+    if (cl_user_read_draw(u, ent, n, e) != CL_OK) {
+        goto fail;
+    }
     return &u->sys;
 fail:
     cl_user_destroy(&u->sys);

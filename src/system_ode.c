@@ -9,6 +9,9 @@
  *   energy = ...
  *   [effect.NAME]          optional terms, on only with effects.NAME = on: STATE = term added
  *   y = A*cos(w*t)         to d STATE/dt; effects.A, effects.w are its parameters
+ *   [draw]                 optional, for `chaoslab animate`: NAME = x, y points in the state,
+ *   sun = 0, 0             t and parameters (a pivot when it uses neither the state nor t),
+ *   planet = x, y          rods = a-b, springs = a-b (system_user.c)
  *
  * The Jacobian and the gradient of the invariant are derived symbolically (symbolic.cc); an
  * effect's power is grad E . term (the rate of change of the invariant it causes). */
@@ -92,7 +95,7 @@ static struct cl_system *ode_create(const struct cl_system_factory *f, struct cl
     }
     snprintf(u->doc, sizeof u->doc, "first-order system of %d equations from the scene", u->dim);
     u->sys.doc = u->doc;
-    if (cl_user_finish(u, e) != CL_OK) {
+    if (cl_user_finish(u, e) != CL_OK || cl_user_read_draw(u, ent, n, e) != CL_OK) {
         goto fail;
     }
     return &u->sys;

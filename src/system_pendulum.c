@@ -126,6 +126,32 @@ static const struct cl_effect effects[] = {
 
 static const int rate_of[2] = {1, -1}; /* d phi/dt = phi_dot */
 
+/* The drawing (draw.c): the pivot and the bob at the end of the rod. */
+static const char *const draw_names[] = {"pivot", "m"};
+static const enum cl_draw_kind draw_kinds[] = {CL_DRAW_PIVOT, CL_DRAW_BOB};
+static const struct cl_draw_link draw_links[] = {{0, 1, CL_DRAW_ROD}};
+
+static int pd_points(double t, const double *y, const double *p, double *xy, const void *ctx)
+{
+    (void)t;
+    (void)ctx;
+    xy[0] = 0.0;
+    xy[1] = 0.0;
+    xy[2] = p[R] * sin(y[PHI]);
+    xy[3] = -p[R] * cos(y[PHI]);
+    return 0;
+}
+
+static const struct cl_drawing drawing = {
+    .npoints = 2,
+    .names = draw_names,
+    .kinds = draw_kinds,
+    .nlinks = 1,
+    .links = draw_links,
+    .unit = "m",
+    .points = pd_points,
+};
+
 const struct cl_system cl_system_pendulum = {
     .name = "pendulum",
     .doc = "damped driven simple pendulum m r^2 phi'' = -m g r sin phi (Baker & Gollub)",
@@ -145,6 +171,7 @@ const struct cl_system cl_system_pendulum = {
     .rate_of = rate_of,
     .separable = 1, /* H = m r^2 phi_dot^2 / 2 + V(phi); the drive makes V depend on t */
     .ctx = NULL,
+    .drawing = &drawing,
 };
 
 const struct cl_system_factory cl_system_pendulum_factory = {

@@ -226,6 +226,40 @@ static const struct cl_effect effects[] = {
 
 static const int rate_of[4] = {1, -1, 3, -1}; /* d gamma/dt = gamma_dot, d theta/dt = theta_dot */
 
+/* The drawing (draw.c): the pivots, the masses at the ends of their rods, the spring between the
+ * masses, at the positions of the header comment. */
+static const char *const draw_names[] = {"pivot1", "pivot2", "m1", "m2"};
+static const enum cl_draw_kind draw_kinds[] = {CL_DRAW_PIVOT, CL_DRAW_PIVOT, CL_DRAW_BOB, CL_DRAW_BOB};
+static const struct cl_draw_link draw_links[] = {{0, 2, CL_DRAW_ROD}, {1, 3, CL_DRAW_ROD}, {2, 3, CL_DRAW_SPRING}};
+
+static int sp_points(double t, const double *y, const double *p, double *xy, const void *ctx)
+{
+    (void)t;
+    (void)ctx;
+    double sg, cg, st, ct;
+    sincos(y[G], &sg, &cg);
+    sincos(y[TH], &st, &ct);
+    xy[0] = 0.0; /* pivot 1 */
+    xy[1] = 0.0;
+    xy[2] = 0.0; /* pivot 2 */
+    xy[3] = p[MM];
+    xy[4] = -p[R1] * sg; /* mass 1 */
+    xy[5] = p[R1] * cg;
+    xy[6] = -p[R2] * st; /* mass 2 */
+    xy[7] = p[MM] + p[R2] * ct;
+    return 0;
+}
+
+static const struct cl_drawing drawing = {
+    .npoints = 4,
+    .names = draw_names,
+    .kinds = draw_kinds,
+    .nlinks = 3,
+    .links = draw_links,
+    .unit = "m",
+    .points = sp_points,
+};
+
 const struct cl_system cl_system_spring_pendulum = {
     .name = "spring_pendulum",
     .doc = "planar coupled spring pendulum (thesis §1.4, eqs. 1.6-1.7)",
@@ -247,6 +281,7 @@ const struct cl_system cl_system_spring_pendulum = {
      * the spring's: the velocities are scaled momenta, gamma'' and theta'' depend on the angles. */
     .separable = 1,
     .ctx = NULL,
+    .drawing = &drawing,
 };
 
 const struct cl_system_factory cl_system_spring_pendulum_factory = {

@@ -2,7 +2,8 @@
  * scene's entries, effects ([effect.NAME] with its switch effects.NAME and its parameters
  * effects.PARAM, like the built-in systems' effects), parsing expressions into trees (expr.c,
  * the one expression language of scenes), the derivation (symbolic.cc), the compiled code
- * (compiled.c), and the struct cl_system the rest of chaoslab sees.
+ * (compiled.c), the drawing ([draw] and the point masses: positions evaluated by expr.c from the
+ * texts, rods and springs between named points), and the struct cl_system the rest of chaoslab sees.
  *
  * Names never reach the generated C (symbols are printed as y[i], p[j], q[k]); they are still
  * checked to be identifiers that are not C keywords or function names, so no name can be read as
@@ -748,11 +749,249 @@ enum cl_status cl_user_finish(struct cl_user *u, struct cl_error *e)
     return CL_OK;
 }
 
+/* ---- the drawing: [mass.NAME] positions and [draw] ---- */
+
+/* The names a drawn position may use: the state, t, the parameters (the first names, in this
+ * order: cl_user_read_common adds them so). */
+static int draw_nnames(const struct cl_user *u)
+{
+    return u->dim + 1 + u->np;
+}
+
+static int u_draw_points(double t, const double *y, const double *p, double *xy, const void *ctx)
+{
+    const struct cl_user *u = ctx;
+    double v[CL_USER_NAMES];
+    char why[300];
+    for (int i = 0; i < u->dim; i++) {
+        v[i] = y[i];
+    }
+    v[u->dim] = t;
+    for (int j = 0; j < u->np; j++) {
+        v[u->dim + 1 + j] = p[j];
+    }
+    for (int i = 0; i < u->ndraw; i++) {
+        for (int c = 0; c < 2; c++) {
+            if (cl_expr_eval_vars(u->draw_text[i][c], u->name_str, v, draw_nnames(u), &xy[2 * i + c], why,
+                                  sizeof why) != 0) {
+                return 1;
+            }
+        }
+    }
+    return 0;
+}
+
+static int draw_find(const struct cl_user *u, const char *name)
+{
+    for (int i = 0; i < u->ndraw; i++) {
+        if (strcmp(u->draw_name[i], name) == 0) {
+            return i;
+        }
+    }
+    return -1;
+}
+
+/* Check text as a drawn position; *moving = 1 when it uses the state or t. 0, or -1 (e filled). */
+static int draw_check(struct cl_user *u, const char *text, const struct cl_scene_entry *en, int *moving,
+                      struct cl_error *e)
+{
+    char why[600], unknown[128], what[1200];
+    struct cl_expr_node *nodes = malloc(CL_USER_NODES * sizeof *nodes);
+    int root = -1;
+    if (!nodes) {
+        cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+        return -1;
+    }
+    int rc = cl_expr_parse(text, u->name_str, draw_nnames(u), nodes, CL_USER_NODES, &root, unknown, sizeof unknown,
+                           why, sizeof why);
+    if (rc < 0) {
+        if (rc == -3) {
+            snprintf(what, sizeof what, "unknown name '%s' in '%.300s' (a drawn position takes the state, t and "
+                     "[parameters])", unknown, text);
+        } else {
+            snprintf(what, sizeof what, "'%.300s': %.600s", text, why);
+        }
+        free(nodes);
+        fail_at(u, en, e, what);
+        return -1;
+    }
+    for (int i = 0; i < rc; i++) {
+        *moving |= nodes[i].op == CL_EX_VAR && nodes[i].ix <= u->dim; /* the state, or t (index dim) */
+    }
+    free(nodes);
+    return 0;
+}
+
+enum cl_status cl_user_draw_point(struct cl_user *u, const char *name, const char *x, const char *y,
+                                  const struct cl_scene_entry *ex, const struct cl_scene_entry *ey, struct cl_error *e)
+{
+    char why[300];
+    if (u->ndraw >= CL_DRAW_MAX) {
+        snprintf(why, sizeof why, "more than %d drawn points", CL_DRAW_MAX);
+        return fail_at(u, ex, e, why);
+    }
+    if (draw_find(u, name) >= 0) {
+        snprintf(why, sizeof why, "'%s' is drawn already (as a point mass [mass.%s], or twice in [draw])", name, name);
+        return fail_at(u, ex, e, why);
+    }
+    int moving = 0;
+    if (draw_check(u, x, ex, &moving, e) != 0 || draw_check(u, y, ey, &moving, e) != 0) {
+        return e->code;
+    }
+    int i = u->ndraw;
+    snprintf(u->draw_name[i], CL_USER_NAME, "%s", name);
+    u->draw_name_ptr[i] = u->draw_name[i];
+    u->draw_text[i][0] = strdup(x);
+    u->draw_text[i][1] = strdup(y);
+    u->ndraw++; /* owns the texts from here (freed by cl_user_destroy) */
+    if (!u->draw_text[i][0] || !u->draw_text[i][1]) {
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    u->draw_kind[i] = moving ? CL_DRAW_BOB : CL_DRAW_PIVOT;
+    return CL_OK;
+}
+
+/* "x, y" split at its top-level comma into two trimmed texts (malloc'ed together in *buf).
+ * 0, or -1 when there are not exactly two parts. */
+static int split_pair(const char *v, char **buf, const char **a, const char **b)
+{
+    int depth = 0, at = -1, commas = 0;
+    for (int i = 0; v[i]; i++) {
+        depth += v[i] == '(' ? 1 : v[i] == ')' ? -1 : 0;
+        if (v[i] == ',' && depth == 0) {
+            at = commas++ ? at : i;
+        }
+    }
+    if (commas != 1 || !(*buf = strdup(v))) {
+        return -1;
+    }
+    char *s = *buf, *c = s + at;
+    *c = '\0';
+    for (char *part[2] = {s, c + 1}, **q = part; q < part + 2; q++) {
+        while (**q == ' ' || **q == '\t') {
+            (*q)++;
+        }
+        size_t n = strlen(*q);
+        while (n && ((*q)[n - 1] == ' ' || (*q)[n - 1] == '\t')) {
+            (*q)[--n] = '\0';
+        }
+        *(q == part ? a : b) = *q;
+    }
+    return **a && **b ? 0 : -1;
+}
+
+/* draw.rods or draw.springs: "a-b, c-d" into u->draw_links. */
+static enum cl_status draw_links(struct cl_user *u, const struct cl_scene_entry *en, enum cl_draw_link_kind kind,
+                                 struct cl_error *e)
+{
+    char buf[sizeof en->value], why[1200];
+    snprintf(buf, sizeof buf, "%s", en->value);
+    for (char *save = NULL, *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        char *dash = strchr(tok, '-'), *end[2];
+        int ix[2] = {-1, -1};
+        if (!dash || strchr(dash + 1, '-')) {
+            snprintf(why, sizeof why, "'%.100s' is not a pair of points (expected NAME-NAME, e.g. pivot-bob1, "
+                     "separated by commas)", tok);
+            return fail_at(u, en, e, why);
+        }
+        *dash = '\0';
+        char *nm[2] = {tok, dash + 1};
+        for (int k = 0; k < 2; k++) {
+            while (*nm[k] == ' ' || *nm[k] == '\t') {
+                nm[k]++;
+            }
+            end[k] = nm[k] + strlen(nm[k]);
+            while (end[k] > nm[k] && (end[k][-1] == ' ' || end[k][-1] == '\t')) {
+                *--end[k] = '\0';
+            }
+            if ((ix[k] = draw_find(u, nm[k])) < 0) {
+                char list[600];
+                size_t m = 0;
+                for (int j = 0; j < u->ndraw && m < sizeof list; j++) {
+                    m += (size_t)snprintf(list + m, sizeof list - m, "%s%s", j ? ", " : "", u->draw_name[j]);
+                }
+                snprintf(why, sizeof why, "'%.100s' is not a drawn point (the points: %.600s; a point is NAME = x, y in "
+                         "[draw], or a point mass [mass.NAME])", nm[k], u->ndraw ? list : "none");
+                return fail_at(u, en, e, why);
+            }
+        }
+        if (ix[0] == ix[1]) {
+            snprintf(why, sizeof why, "'%s-%s' joins a point to itself", nm[0], nm[1]);
+            return fail_at(u, en, e, why);
+        }
+        if (u->ndlinks >= 2 * CL_DRAW_MAX) {
+            snprintf(why, sizeof why, "more than %d rods and springs", 2 * CL_DRAW_MAX);
+            return fail_at(u, en, e, why);
+        }
+        u->draw_links[u->ndlinks++] = (struct cl_draw_link){ix[0], ix[1], kind};
+    }
+    return CL_OK;
+}
+
+enum cl_status cl_user_read_draw(struct cl_user *u, struct cl_scene_entry *ent, int n, struct cl_error *e)
+{
+    const struct cl_scene_entry *rods = NULL, *springs = NULL;
+    char why[400];
+    const char *rest;
+    for (int i = 0; i < n; i++) {
+        if (!prefixed(ent[i].key, "draw", &rest)) {
+            continue;
+        }
+        ent[i].used = 1;
+        if (strcmp(rest, "rods") == 0 || strcmp(rest, "springs") == 0) {
+            *(rest[0] == 'r' ? &rods : &springs) = &ent[i];
+            continue;
+        }
+        if (strcmp(rest, "unit") == 0) {
+            if (strlen(ent[i].value) >= sizeof u->draw_unit || strpbrk(ent[i].value, "\"'\\")) {
+                return fail_at(u, &ent[i], e, "expected a unit of at most 39 characters without quotes, e.g. m");
+            }
+            snprintf(u->draw_unit, sizeof u->draw_unit, "%s", ent[i].value);
+            continue;
+        }
+        int ok = rest[0] && (isalpha((unsigned char)rest[0]) || rest[0] == '_') && strlen(rest) < CL_USER_NAME;
+        for (const char *c = rest; ok && *c; c++) {
+            ok = isalnum((unsigned char)*c) || *c == '_';
+        }
+        if (!ok) {
+            snprintf(why, sizeof why, "'%.100s' cannot name a drawn point (expected a name of letters, digits and _, "
+                     "or rods, springs, unit)", rest);
+            return fail_at(u, &ent[i], e, why);
+        }
+        char *buf = NULL;
+        const char *x = NULL, *y = NULL;
+        if (split_pair(ent[i].value, &buf, &x, &y) != 0) {
+            free(buf);
+            return fail_at(u, &ent[i], e, "expected the position 'x, y': two expressions separated by a comma");
+        }
+        enum cl_status st = cl_user_draw_point(u, rest, x, y, &ent[i], &ent[i], e);
+        free(buf);
+        if (st != CL_OK) {
+            return st;
+        }
+    }
+    if ((rods && draw_links(u, rods, CL_DRAW_ROD, e) != CL_OK) ||
+        (springs && draw_links(u, springs, CL_DRAW_SPRING, e) != CL_OK)) {
+        return e->code;
+    }
+    if (u->ndraw > 0) {
+        u->drawing = (struct cl_drawing){.npoints = u->ndraw, .names = u->draw_name_ptr, .kinds = u->draw_kind,
+                                         .nlinks = u->ndlinks, .links = u->draw_links, .unit = u->draw_unit,
+                                         .points = u_draw_points};
+        u->sys.drawing = &u->drawing;
+    }
+    return CL_OK;
+}
+
 void cl_user_destroy(struct cl_system *sys)
 {
     struct cl_user *u = (struct cl_user *)sys;
     if (!u) {
         return;
+    }
+    for (int i = 0; i < u->ndraw; i++) {
+        free(u->draw_text[i][0]);
+        free(u->draw_text[i][1]);
     }
     for (int i = 0; i < u->nexpr; i++) {
         free(u->expr[i].nodes);

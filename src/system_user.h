@@ -85,6 +85,16 @@ struct cl_user {
     char doc[256], not_sep[200], code_note[600];
     char sunit[CL_MAX_DIM][40], punit[CL_MAX_PARAMS][40]; /* [units] of the state and parameters */
     char eunit[40];                         /* [units] energy = ... ("" unknown) */
+    /* the drawing (draw.c): the point masses, then the points of [draw] (cl_user_read_draw) */
+    int ndraw;                              /* drawn points (0: the system has no drawing) */
+    char draw_name[CL_DRAW_MAX][CL_USER_NAME];
+    const char *draw_name_ptr[CL_DRAW_MAX];
+    char *draw_text[CL_DRAW_MAX][2];        /* each point's x and y expressions (owned) */
+    enum cl_draw_kind draw_kind[CL_DRAW_MAX]; /* a pivot when its position uses neither the state nor t */
+    int ndlinks;
+    struct cl_draw_link draw_links[2 * CL_DRAW_MAX]; /* draw.rods, then draw.springs */
+    char draw_unit[40];                     /* draw.unit ("" unknown) */
+    struct cl_drawing drawing;              /* sys.drawing when ndraw > 0 */
 };
 
 /* A new instance of kind for the scene path; NULL (e filled) when out of memory. */
@@ -118,6 +128,14 @@ void cl_lagrangian_effect_rhs(const struct cl_user *u, int k, double t, const do
                               const double *q);
 void cl_lagrangian_effect_jac(const struct cl_user *u, int k, double t, const double *y, double *J, const double *p,
                               const double *q);
+/* Add a drawn point name at (x, y), expressions in the state, t and the parameters (ex, ey: the
+ * entries they come from, for messages). */
+enum cl_status cl_user_draw_point(struct cl_user *u, const char *name, const char *x, const char *y,
+                                  const struct cl_scene_entry *ex, const struct cl_scene_entry *ey, struct cl_error *e);
+/* Read the section [draw] (marking its entries used): NAME = x, y (a point), rods = a-b, ...,
+ * springs = a-b, ..., unit = UNIT; then, when there is a point (a [draw] one or a point mass added
+ * before), u->sys.drawing is the drawing. */
+enum cl_status cl_user_read_draw(struct cl_user *u, struct cl_scene_entry *ent, int n, struct cl_error *e);
 /* The factories' destroy. */
 void cl_user_destroy(struct cl_system *sys);
 

@@ -93,3 +93,14 @@ if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
            ${MPIEXEC_EXECUTABLE} ${CMAKE_SOURCE_DIR}/data/scenes)
   set_tests_properties(test_mpi PROPERTIES TIMEOUT 300)
 endif()
+
+# Drawings of mechanical systems (draw.c) against their geometry: rod lengths, the spring length l, the
+# frames chaoslab animate writes; files that cannot be drawn (tests/test_draw.c, a few seconds). The GIF
+# itself, its frame count and the command's messages: tests/test_animate.sh.
+add_executable(test_draw test_draw.c)
+target_link_libraries(test_draw PRIVATE chaoslab_core)
+add_test(NAME test_draw COMMAND test_draw ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_draw PROPERTIES TIMEOUT 300)
+add_test(NAME test_animate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_animate.sh $<TARGET_FILE:chaoslab>
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_animate PROPERTIES TIMEOUT 300)

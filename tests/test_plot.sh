@@ -82,7 +82,7 @@ plot_fails() {
 }
 
 run trajectory traj "$SC/fig2_6_dop853_precise.ini" --set time.end=5
-plot_case "a trajectory" "$W/traj.h5" timeseries phase energy
+plot_case "a trajectory" "$W/traj.h5" timeseries phase geometry energy
 run section section "$SC/fig3_8_section_gamma1_4.ini" --set time.end=200
 plot_case "a Poincare section" "$W/section.h5" section
 run bifurcation bif "$SC/fig3_10_bifurcation.ini" --set time.end=5
@@ -124,7 +124,7 @@ run "stroboscopic section" strobe "$SC/driven_pendulum_strobe.ini" --set time.en
 plot_case "a stroboscopic section" "$W/strobe.h5" section
 run "damped trajectory" damped "$SC/fig2_6_dop853_precise.ini" --set effects.damping=on --set output.work=auto \
     --set time.end=5
-plot_case "a damped trajectory (energy balance)" "$W/damped.h5" timeseries phase energy
+plot_case "a damped trajectory (energy balance)" "$W/damped.h5" timeseries phase geometry energy
 run "damped Lyapunov sweep" dlyap "$SC/fig3_6_mle_sweep.ini" --set effects.damping=on --set time.end=5 \
     --set "initial.gamma=[1, 2]"
 plot_case "a damped Lyapunov sweep (energy change)" "$W/dlyap.h5" lyapunov convergence
@@ -136,7 +136,7 @@ plot_case "a sweep of a system without energy" "$W/ivps.h5" panels
 # systems written in the scene: states named otherwise, units "1"; a section x = 0 drawn in (y, py); a
 # Lyapunov history thinned to log-spaced rows (lorenz: 25000 re-orthonormalisations)
 run "double pendulum" dp "$SC/double_pendulum.ini" --set time.end=5
-plot_case "a lagrangian system" "$W/dp.h5" timeseries phase energy
+plot_case "a lagrangian system" "$W/dp.h5" timeseries phase geometry energy
 run "Lorenz spectrum" lorenz "$SC/lorenz.ini" --set time.end=2510
 plot_case "an ode system's Lyapunov spectrum" "$W/lorenz.h5" convergence
 run "Henon-Heiles sections" hh "$SC/henon_heiles.ini" --set time.end=500
