@@ -11,7 +11,7 @@
  *                                   system_thesis_ivp.c); a system plus its effects
  *   methods.c, registry.c           Runge-Kutta tables and capabilities; everything by name
  *   engine.c, engine_arkode.c,      what engines share (and the two ARKODE ones); one file
- *   integrator_*.c                  per integration library
+ *   integrator_*.c, stability.c     per integration library; explicit tables' stability limits
  *   run.c, run_scene.c, member.c    one member's loop; a scene to a file; a member's results
  *   analysis_*.c, lyapunov.c        one file per analysis; QR re-orthonormalisation
  *   sweep_*.c                       executors that run sweep members (OpenMP, serial, MPI)
@@ -434,6 +434,8 @@ struct cl_integrator_opts {
                            only; needs cl_model_energy_grad; default 0) */
     int controller;     /* ARKODE ERK, adaptive: enum cl_controller (CL_CTRL_NONE: ERKStep's own) */
     double soderlind[5]; /* CL_CTRL_SODERLIND: its parameters k1..k5 */
+    int stability;      /* ARKODE ERK, adaptive: 1 = cap each step at the stability limit of the system's
+                           Jacobian and count the steps it sized (needs sys->jac; default 0 = off) */
 };
 
 /* Step-size controllers of ARKODE's adaptive ERK (SUNDIALS' SUNAdaptController_*),
@@ -470,6 +472,16 @@ struct cl_stats {
     long relax_solve_iters; /* Newton iterations for r */
     long projections;       /* outputs projected onto E = E0 (chaoslab's Newton steps along grad E) */
     long projection_iters;  /* Newton steps of those projections */
+    int stab_checked;       /* 1: ARKODE ERK adaptive steps checked against the table's stability region
+                               (integrator.stability; README "Stability-limited steps"; default 0) */
+    long stab_limited;      /* step attempts whose next size the stability limit set (ARKodeGetNumExpSteps) */
+    long acc_limited;       /* those the error estimate set (ARKodeGetNumAccSteps); the two sum to attempts */
+    double stab_first_t;    /* s, start of the first accepted step the stability limit sized (NAN: none) */
+    double stab_last_t;     /* s, end of the last one (NAN: none) */
+    double stab_time;       /* s, the time the accepted stability-sized steps cover */
+    double stab_span;       /* s, the time all accepted steps cover (the share's denominator) */
+    long stab_jac_evals;    /* Jacobians the check evaluated */
+    long stab_eigen_solves; /* of those, eigenvalue solves (where the norm bound did not settle it) */
 };
 
 /* An integration engine: one small vtable per file integrator_<engine>.c. */
@@ -569,6 +581,8 @@ struct cl_scene {
     int ctrl;                        /* resolved: enum cl_controller */
     char soderlind_text[128];        /* integrator.soderlind: "k1, k2, k3, k4, k5" */
     double soderlind[5];             /* resolved integrator.soderlind */
+    char stability[8];               /* integrator.stability: auto|on|off; resolved to on or off (default auto) */
+    int stab;                        /* resolved: 1 checks the steps against the stability region */
     double t_start, t_end;           /* time.start (default 0), time.end (required) [s] */
     long samples;                    /* time.samples: output times incl. both ends (default 1001) */
     char transient_text[32];         /* time.transient: seconds or "N%" of the run (default 0) */

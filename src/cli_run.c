@@ -225,6 +225,17 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         printf(", %ld Jacobians", r->stats.jac_evals);
     }
     printf("\n");
+    if (r->stats.stab_checked && r->stats.stab_limited > 0) { /* integrator.stability */
+        const struct cl_stats *t = &r->stats;
+        double share = (double)t->stab_limited / (double)(t->stab_limited + t->acc_limited);
+        printf("  stability %ld of %ld step sizes (%.4g %%) set by the stability limit, not the error estimate "
+               "(t = %.6g .. %.6g s, %.4g %% of the time)\n", t->stab_limited, t->stab_limited + t->acc_limited,
+               100 * share, t->stab_first_t, t->stab_last_t, t->stab_span > 0 ? 100 * t->stab_time / t->stab_span : 0.0);
+        if (share > 0.5) {
+            printf("            mostly stability-limited: stiff for an explicit method; an implicit one takes the "
+                   "steps accuracy allows: integrator.method = cvode_bdf (alias bdf)\n");
+        }
+    }
     if (sc->relaxation) {
         const struct cl_stats *t = &r->stats;
         printf("  relax     %ld energy and %ld gradient evaluations, %ld Newton iterations for r, %ld failed "

@@ -11,7 +11,11 @@
  *
  * Step control: SUNDIALS' SUNAdaptController named by integrator.controller (made with the engine's
  * context, owned and freed by the engine), or ERKStep's built-in one; the section helper below keeps
- * the built-in one (it only re-integrates the piece of one step). */
+ * the built-in one (it only re-integrates the piece of one step).
+ * Stability (integrator.stability; engine.h "Stability", README "Stability-limited steps"): a
+ * stability function gives ARKODE the step the table's stability region allows for the eigenvalues
+ * of the system's Jacobian (stability.c), ARKODE caps each step at CL_STAB_CFL times it and counts
+ * the steps it capped; erk_stab below also notes when and for how long (first, last, time). */
 #include "chaoslab.h"
 #include "engine.h"
 
@@ -34,6 +38,17 @@ struct erk {
                                  under relaxation (default NAN: no relaxation) */
     long projections, projection_iters; /* outputs projected, Newton steps (default 0) */
     SUNAdaptController ctrl;  /* step controller (integrator.controller), owned; NULL: ERKStep's own */
+    struct cl_stab stab;      /* the stability check (integrator.stability); stab.R NULL when off */
+    long stab_seen;           /* ARKodeGetNumExpSteps at the last call of the stability function */
+    int stab_bound;           /* 1: that call returned a limit (ARKODE may have taken it) */
+    int stab_open;            /* 1: ARKODE's hold band is closed (fixed-step bounds 1, 1) near the limit */
+    double stab_t;            /* s, the end of the last accepted step that function saw */
+    double stab_h;            /* s, its size (0: none yet) */
+    double stab_span;         /* s, the time all accepted steps it saw cover (steps redone after a reset
+                                 count again, in both) */
+    double stab_first, stab_last; /* s, start of the first and end of the last accepted step whose size
+                                     the stability limit set (NAN: none yet) */
+    double stab_time;         /* s, the time those steps cover (default 0) */
 };
 
 const char *const cl_controller_names[] = {"default", "pid", "pi", "i", "expgus", "impgus", "imexgus", "soderlind",
@@ -101,6 +116,52 @@ static int erk_ewt(N_Vector y, N_Vector w, void *ud)
     return 0;
 }
 
+/* ARKODE's stability function (ARKodeSetStabilityFn). ARKODE calls it once per step attempt,
+ * after the error test, with the attempt's end (t = t_n + h) when the step passed and the old
+ * t_n when it failed (arkCheckTemporalError, arkode.c in SUNDIALS 7.1.1), and then counts the
+ * attempt's decision in ARKodeGetNumExpSteps or ARKodeGetNumAccSteps. So the decision taken
+ * here at the previous call shows now: if NumExpSteps grew, the step just attempted got its size
+ * from the stability limit, and if it passed (t moved), it goes into first / last / time. After
+ * a call that returned no limit (0) the decision was the error estimate's, and nothing is asked:
+ * on most steps this costs a comparison or two. */
+static int erk_stab(N_Vector y, sunrealtype t, sunrealtype *hstab, void *ud)
+{
+    struct erk *s = ud;
+    long nexp = s->stab_seen;
+    if (s->stab_bound) {
+        ARKodeGetNumExpSteps(s->a.mem, &nexp);
+    }
+    int limited = nexp > s->stab_seen; /* the attempt just judged had the size the limit set */
+    s->stab_seen = nexp;
+    int first = s->stab_h == 0.0; /* no step passed yet: ARKODE may grow the next one 1e4-fold */
+    double h = fabs(t - s->stab_t);
+    if (h > 0.0) { /* the attempt passed: the step [stab_t, t] */
+        if (limited) {
+            if (isnan(s->stab_first)) {
+                s->stab_first = s->stab_t;
+            }
+            s->stab_last = t;
+            s->stab_time += h;
+        }
+        s->stab_span += h;
+        s->stab_t = t;
+        s->stab_h = h;
+    } else {
+        ARKodeGetCurrentStep(s->a.mem, &h); /* a failed attempt (rare): its size */
+    }
+    double hs = cl_stab_skip(&s->stab, h, first) ? 0.0 : cl_stab_step(&s->stab, t, cl_nvector_data(y), h, first);
+    /* ARKODE keeps the step when the new one is 1 to 1.5 times it (ARKodeSetFixedStepBounds, there
+     * for implicit methods' Jacobian reuse), so a step below the cap by less than that would never
+     * grow to it: with the cap inside that band, the band is closed (1, 1) until it is not. */
+    int open = hs > 0.0 && CL_STAB_CFL * hs < CL_STAB_HOLD * h;
+    if (open != s->stab_open && ARKodeSetFixedStepBounds(s->a.mem, 1.0, open ? 1.0 : CL_STAB_HOLD) == 0) {
+        s->stab_open = open;
+    }
+    s->stab_bound = hs > 0.0;
+    *hstab = hs;
+    return 0;
+}
+
 static int erk_g(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
 {
     return cl_engine_roots(ud, t, cl_nvector_data(y), g) ? -1 : 0;
@@ -160,6 +221,7 @@ static void erk_free(void *p)
     if (s->ctrl) { /* ARKODE does not free a controller it was given */
         SUNAdaptController_Destroy(s->ctrl);
     }
+    cl_stab_free(&s->stab);
     cl_arkode_free_context(&s->a);
     free(s);
 }
@@ -241,6 +303,18 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
             goto fail;
         }
     }
+    /* The stability check: adaptive steps only (a fixed step has no size to choose). */
+    if (o->stability && o->dt <= 0.0) {
+        if (cl_stab_init(&s->stab, m, meth, CL_STAB_CFL, e) != CL_OK) {
+            goto fail;
+        }
+        if (ARKodeSetStabilityFn(s->a.mem, erk_stab, s) != 0 || ARKodeSetCFLFraction(s->a.mem, CL_STAB_CFL) != 0) {
+            cl_error_set(e, CL_ERR_SOLVER, "cannot set the stability function: %s", s->a.b.solver_msg);
+            goto fail;
+        }
+        s->stab_t = t0;
+    }
+    s->stab_first = s->stab_last = NAN;
     if (o->relax) {
         double g[CL_MAX_DIM];
         if (m->neq != m->sys->dim || cl_model_energy_grad(m, y0, g) != 0) {
@@ -329,6 +403,7 @@ static enum cl_status erk_reset(void *p, double t, const double *y, struct cl_er
     if (ARKodeReset(s->a.mem, t, s->a.y) != 0 || (s->a.b.o.dt <= 0.0 && h > 0.0 && ARKodeSetInitStep(s->a.mem, h) != 0)) {
         return cl_error_set(e, CL_ERR_SOLVER, "ARKodeReset at t = %.17g failed: %s", t, s->a.b.solver_msg);
     }
+    s->stab_t = t; /* the next step starts here */
     return CL_OK;
 }
 
@@ -355,6 +430,17 @@ static void erk_stats(void *p, struct cl_stats *st)
         ARKodeGetNumRelaxSolveIters(s->a.mem, &st->relax_solve_iters);
         st->projections = s->projections;
         st->projection_iters = s->projection_iters;
+    }
+    if (s->stab.R) {
+        st->stab_checked = 1;
+        ARKodeGetNumExpSteps(s->a.mem, &st->stab_limited);
+        ARKodeGetNumAccSteps(s->a.mem, &st->acc_limited);
+        st->stab_first_t = s->stab_first;
+        st->stab_last_t = s->stab_last;
+        st->stab_time = s->stab_time;
+        st->stab_span = s->stab_span;
+        st->stab_jac_evals = s->stab.jac_evals;
+        st->stab_eigen_solves = s->stab.eigen_solves;
     }
 }
 

@@ -110,7 +110,7 @@ static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_prec
     m.interrupt = po->interrupt;
     const struct cl_engine *eng = cl_registry_engine(meth->engine);
     struct cl_integrator_opts o = {tol, tol, dt, sc->max_steps, exact, sc->h0, (int)sc->max_order,
-                                   sc->has_section ? 1 : 0, sc->has_section ? &sc->section : NULL, sc->compensated, relax, ctrl, {0}};
+                                   sc->has_section ? 1 : 0, sc->has_section ? &sc->section : NULL, sc->compensated, relax, ctrl, {0}, 0};
     memcpy(o.soderlind, po->soderlind, sizeof o.soderlind);
     int n = sc->sys->dim;
     double y[CL_MAX_NEQ] = {0}, t = sc->t_start, span = sc->t_end - sc->t_start;

@@ -199,7 +199,7 @@ void cl_run_member(const struct cl_plan *P, const struct cl_scene *sc, const dou
     c->m.interrupt = o ? o->interrupt : NULL;
     L.eng = cl_registry_engine(sc->meth->engine);
     struct cl_integrator_opts io = {sc->rtol, sc->atol, sc->dt, sc->max_steps, want_exact(sc) || P->exact_stops,
-                                    sc->h0, (int)sc->max_order, P->nsurf, P->surf, sc->compensated, sc->relaxation, sc->ctrl, {0}};
+                                    sc->h0, (int)sc->max_order, P->nsurf, P->surf, sc->compensated, sc->relaxation, sc->ctrl, {0}, sc->stab};
     memcpy(io.soderlind, sc->soderlind, sizeof io.soderlind);
     long nout = P->need_samples ? sc->samples : 2;
     c->off = mb->nswept = P->swept;

@@ -220,6 +220,20 @@ static void add_stats(struct cl_stats *a, const struct cl_stats *b)
     a->projections += b->projections;
     a->projection_iters += b->projection_iters;
     a->last_step = b->last_step;
+    if (b->stab_checked) { /* integrator.stability: counts add up, first/last over the members (fmin/fmax skip NAN) */
+        if (!a->stab_checked) {
+            a->stab_first_t = a->stab_last_t = NAN;
+        }
+        a->stab_checked = 1;
+        a->stab_limited += b->stab_limited;
+        a->acc_limited += b->acc_limited;
+        a->stab_first_t = fmin(a->stab_first_t, b->stab_first_t);
+        a->stab_last_t = fmax(a->stab_last_t, b->stab_last_t);
+        a->stab_time += b->stab_time;
+        a->stab_span += b->stab_span;
+        a->stab_jac_evals += b->stab_jac_evals;
+        a->stab_eigen_solves += b->stab_eigen_solves;
+    }
 }
 
 /* Fold a finished member into the result and write its rows, in member order. */
@@ -486,6 +500,34 @@ static enum cl_status write_provenance(struct cl_output *out, const struct cl_sc
     };
     for (size_t i = 0; sc->relaxation && i < sizeof rlx / sizeof rlx[0]; i++) {
         if (cl_h5_attr_long(h, "/", rlx[i].name, rlx[i].v, e) != CL_OK) {
+            return e->code;
+        }
+    }
+    const struct cl_stats *sb = &r->stats; /* integrator.stability only (README "Stability-limited steps") */
+    const struct {
+        const char *name;
+        long v;
+    } stl[] = {
+        {"steps_stability_limited", sb->stab_limited},
+        {"steps_accuracy_limited", sb->acc_limited},
+        {"stability_jac_evals", sb->stab_jac_evals},
+        {"stability_eigen_solves", sb->stab_eigen_solves},
+    };
+    const struct {
+        const char *name;
+        double v;
+    } std[] = { /* NAN (no stability-limited step): not written */
+        {"stability_limited_first_t", sb->stab_first_t},
+        {"stability_limited_last_t", sb->stab_last_t},
+        {"stability_limited_time_share", sb->stab_span > 0 ? sb->stab_time / sb->stab_span : NAN},
+    };
+    for (size_t i = 0; sb->stab_checked && i < sizeof stl / sizeof stl[0]; i++) {
+        if (cl_h5_attr_long(h, "/", stl[i].name, stl[i].v, e) != CL_OK) {
+            return e->code;
+        }
+    }
+    for (size_t i = 0; sb->stab_checked && i < sizeof std / sizeof std[0]; i++) {
+        if (!isnan(std[i].v) && cl_h5_attr_double(h, "/", std[i].name, std[i].v, e) != CL_OK) {
             return e->code;
         }
     }

@@ -70,6 +70,10 @@ const struct cl_key cl_scene_keys[] = {
      "steps); auto: default (README, \"Choosing the step controller\")"},
     {"integrator", "soderlind", CL_T_STRING, OFF(soderlind_text), "1.25,0.5,-0.75,0.25,0.75", "1", NULL, 0, 0,
      "integrator.controller = soderlind: its parameters k1, k2, k3, k4, k5 (default: SUNDIALS' own)"},
+    {"integrator", "stability", CL_T_CHOICE, OFF(stability), "auto", "", "auto|on|off", 0, 0,
+     "ARKODE ERK methods with adaptive steps: cap each step at the stability limit of the table for the "
+     "eigenvalues of the system's Jacobian, and count the steps it sized; auto: on where the system has a "
+     "Jacobian (README \"Stability-limited steps\")"},
     {"time", "start", CL_T_DOUBLE, OFF(t_start), "0", "s", NULL, -INFINITY, 0,
      "initial time"},
     {"time", "end", CL_T_DOUBLE, OFF(t_end), NULL, "s", NULL, -INFINITY, 0,
@@ -1284,6 +1288,25 @@ static int check_relaxation(struct cl_scene *sc, char *what, size_t wl)
 
 /* Each check resolves or checks one key (named in its error) after all keys are read; the
  * first failure wins, so the order is part of the messages. */
+/* integrator.stability: auto becomes on for an ARKODE ERK method with adaptive steps on a system
+ * with a Jacobian and off elsewhere (the resolved configuration says which ran); on where the
+ * steps cannot be checked is refused. */
+static int check_stability(struct cl_scene *sc, char *what, size_t wl)
+{
+    int erk = sc->meth->engine == CL_ENGINE_ARKODE_ERK, fixed = sc->dt > 0.0, jac = sc->sys->jac != NULL;
+    if (strcmp(sc->stability, "on") == 0 && !(erk && !fixed && jac)) {
+        snprintf(what, wl, "%s (expected integrator.stability = auto or off)",
+                 !erk ? "only ARKODE's explicit Runge-Kutta methods take a stability limit (CVODE, GSL and SPRK "
+                        "methods choose their steps themselves)"
+                 : fixed ? "fixed steps (integrator.dt) have no step size to limit"
+                         : "the system has no Jacobian, whose eigenvalues the check needs");
+        return -1;
+    }
+    sc->stab = strcmp(sc->stability, "off") != 0 && erk && !fixed && jac;
+    snprintf(sc->stability, sizeof sc->stability, "%s", sc->stab ? "on" : "off");
+    return 0;
+}
+
 static const struct {
     const char *key;
     int (*check)(struct cl_scene *sc, char *what, size_t wl);
@@ -1308,6 +1331,7 @@ static const struct {
     {"output.work", check_work},
     {"integrator.method", check_separable},
     {"integrator.relaxation", check_relaxation},
+    {"integrator.stability", check_stability},
 };
 
 /* Run the checks; on failure *key names the key and what[] says what is wrong. */

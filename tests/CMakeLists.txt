@@ -1,6 +1,6 @@
 # One test executable per area; each prints PASS/FAIL lines and exits with its failure count.
 foreach(t test_integrators test_system test_energy test_hdf5 test_section test_lyapunov test_precision test_scene test_sprk
-        test_relaxation test_chaos)
+        test_relaxation test_chaos test_stability)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE chaoslab_core)
   add_test(NAME ${t} COMMAND ${t})
@@ -16,6 +16,10 @@ set_tests_properties(test_user_system PROPERTIES TIMEOUT 300)
 
 add_test(NAME test_user_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_user_cli.sh $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_user_cli PROPERTIES TIMEOUT 300)
+
+# Stability-limited steps in the run summary and the file (the stiff case names cvode_bdf).
+add_test(NAME test_stability_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_stability_cli.sh $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_stability_cli PROPERTIES TIMEOUT 300)
 
 add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:chaoslab> ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME test_build_sundials COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_build_sundials.sh ${CMAKE_SOURCE_DIR})

@@ -19,7 +19,7 @@ static double global_error(const struct cl_method *meth, int nsteps)
     m.sys = cl_registry_system("thesis_ivp");
     m.neq = 1;
     double x0 = 1.0, x1 = 3.0, y0 = 1.0, y1 = 0, exact;
-    struct cl_integrator_opts o = {0, 0, (x1 - x0) / nsteps, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}};
+    struct cl_integrator_opts o = {0, 0, (x1 - x0) / nsteps, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
     struct cl_error e = {CL_OK, ""};
     if (cl_run_integrate(&m, meth, &o, x0, &y0, x1, &y1, NULL, &e) != CL_OK) {
         printf("  %s N=%d: %s\n", meth->name, nsteps, e.msg);
@@ -276,7 +276,7 @@ static void test_output_modes(void)
     struct cl_error e = {CL_OK, ""};
     for (int pass = -1; pass < 2; pass++) {
         struct cl_integrator_opts o = {pass < 0 ? 1e-13 : 1e-10, pass < 0 ? 1e-13 : 1e-10, 0, 100000000,
-                                       pass != 0, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}};
+                                       pass != 0, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
         const struct cl_engine *eng = cl_registry_engine(dop->engine);
         void *s = eng->create(&m, dop, &o, 0.0, y0, &e);
         if (!check_true(s != NULL, "dop853 output-mode run %d: create (%s)", pass, e.msg)) {
@@ -364,7 +364,7 @@ static void test_capabilities(void)
                 struct cl_model md = {0};
                 md.sys = sys;
                 md.neq = 1;
-                struct cl_integrator_opts o = {1e-8, 1e-8, fixed ? dt : 0, 10000000, 1, 0, 0, surf, surf ? &S : NULL, 0, 0, CL_CTRL_NONE, {0}};
+                struct cl_integrator_opts o = {1e-8, 1e-8, fixed ? dt : 0, 10000000, 1, 0, 0, surf, surf ? &S : NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
                 struct cl_error e = {CL_OK, ""};
                 double y0, y = 0, t = 0, tc = NAN, res = NAN;
                 sys->exact(legs[l].x0, &y0, md.p, sys->ctx);
@@ -439,7 +439,7 @@ static void test_crossing_pairs(void)
         struct cl_model md = {0};
         md.sys = sys;
         md.neq = 1;
-        struct cl_integrator_opts o = {1e-8, 1e-8, 1.0 / 16, 100000, 1, 0, 0, 1, &S, 0, 0, CL_CTRL_NONE, {0}};
+        struct cl_integrator_opts o = {1e-8, 1e-8, 1.0 / 16, 100000, 1, 0, 0, 1, &S, 0, 0, CL_CTRL_NONE, {0}, 0};
         struct cl_error e = {CL_OK, ""};
         double y0, y = 0, t = 0, tc[2] = {NAN, NAN};
         int dir[2] = {0, 0}, n = 0;
@@ -480,7 +480,7 @@ static double controller_run(const struct cl_method *meth, int c, const double *
     m.sys = cl_registry_system("thesis_ivp");
     m.neq = 1;
     double x0 = 1.0, x1 = 3.0, y0 = 1.0, y = 0, t = 0, exact;
-    struct cl_integrator_opts o = {tol, tol, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, c, {0}};
+    struct cl_integrator_opts o = {tol, tol, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, c, {0}, 0};
     memcpy(o.soderlind, k, sizeof o.soderlind);
     struct cl_error e = {CL_OK, ""};
     const struct cl_engine *eng = cl_registry_engine(meth->engine);

@@ -113,7 +113,7 @@ static void test_gsl_agrees(void)
     }
     m.neq = 4;
     double y0[4] = {1.82, 0, M_PI, 0}, a[4], b[4];
-    struct cl_integrator_opts o = {1e-12, 1e-12, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}};
+    struct cl_integrator_opts o = {1e-12, 1e-12, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
     struct cl_error e = {CL_OK, ""};
     struct cl_stats st;
     if (!check_true(cl_run_integrate(&m, cl_registry_method("dop853"), &o, 0, y0, 10, a, &st, &e) == CL_OK,

@@ -52,7 +52,7 @@ static const struct cl_system ho = {
 static double run_error(struct cl_model *m, const struct cl_method *meth, double t1, int nsteps, const double *y0,
                         double want[][CL_MAX_DIM])
 {
-    struct cl_integrator_opts o = {0, 0, t1 / nsteps, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}};
+    struct cl_integrator_opts o = {0, 0, t1 / nsteps, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
     struct cl_error e = {CL_OK, ""};
     double y[CL_MAX_NEQ], err = 0;
     memcpy(y, y0, (size_t)m->sys->dim * sizeof *y);
@@ -108,7 +108,7 @@ static void test_orders(void)
     sp.neq = 4;
     const double sp_y0[4] = {1.4, 0.0, M_PI, 0.0}, T = 2.0;
     double sp_ref[K + 1][CL_MAX_DIM];
-    struct cl_integrator_opts ro = {1e-13, 1e-13, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}};
+    struct cl_integrator_opts ro = {1e-13, 1e-13, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
     struct cl_error e = {CL_OK, ""};
     memcpy(sp_ref[0], sp_y0, sizeof sp_y0);
     for (int k = 1; k <= K; k++) {
@@ -163,7 +163,7 @@ static void energy_growth(const char *method, double *worst_a, double t1a, doubl
     m.neq = 4;
     const struct cl_method *meth = cl_registry_method(method);
     const struct cl_engine *eng = cl_registry_engine(meth->engine);
-    struct cl_integrator_opts o = {0, 0, 0.01, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}};
+    struct cl_integrator_opts o = {0, 0, 0.01, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
     struct cl_error e = {CL_OK, ""};
     double y[4] = {1.82, 0.0, M_PI, 0.0}, t = 0;
     double e0 = cl_model_energy(&m, y);
@@ -291,7 +291,7 @@ static void test_compensated(void)
     const struct cl_method *meth = cl_registry_method("yoshida6");
     double y1[2], y2[2], want[2];
     ho_exact(50.0, want, NULL, NULL);
-    struct cl_integrator_opts o = {0, 0, 1e-3, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}};
+    struct cl_integrator_opts o = {0, 0, 1e-3, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
     struct cl_error e = {CL_OK, ""};
     int ok = cl_run_integrate(&m, meth, &o, 0.0, ho_initial, 50.0, y1, NULL, &e) == CL_OK;
     o.compensated = 1;

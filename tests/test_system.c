@@ -699,7 +699,7 @@ static void test_pendulum_period(void)
         }
         double phi0 = 1e-3, w0 = sqrt(m.p[PG] / m.p[PR]), T0 = 2 * M_PI / w0;
         double y0[2] = {phi0, 0}, y1[2] = {NAN, NAN};
-        struct cl_integrator_opts o = {1e-14, 1e-14, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}};
+        struct cl_integrator_opts o = {1e-14, 1e-14, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
         struct cl_error e = {CL_OK, ""};
         if (!check_true(cl_run_integrate(&m, cl_registry_method("vern98"), &o, 0, y0, T0, y1, NULL, &e) == CL_OK,
                         "pendulum m = %g, r = %g, g = %g: one linear period integrates%s%s", m.p[PM], m.p[PR],
