@@ -128,7 +128,11 @@ void cl_arkode_free_context(struct cl_arkode *a);
  * to the boundary of that region along the ray at angle phi. ARKODE (arkAdapt, arkode_adapt.c in
  * SUNDIALS 7.1.1) calls the stability function once per step attempt, after the error test, and
  * takes h = min(h_acc, cfl h_stab); it counts the attempts where cfl h_stab was the smaller
- * (ARKodeGetNumExpSteps) and the others (ARKodeGetNumAccSteps; the two sum to the attempts).
+ * (ARKodeGetNumExpSteps) and the others (ARKodeGetNumAccSteps; the two sum to the attempts; its
+ * own default stability function returns 0, "none", so every run counts as accuracy-limited).
+ * ERKStepSetStabilityFn, ERKStepSetCFLFraction and ERKStepGetNum{Exp,Acc}Steps are 7.1's
+ * deprecated names for the same calls (arkode_erkstep.h); the counters are zeroed only on
+ * creation, not by ARKodeReset. Ties (h_acc = cfl h_stab) count as stability-limited.
  *
  * Which eigenvalues count: those with Re lambda < -CL_STAB_DAMPING_MIN |lambda|, damped modes.
  * Growing ones (Re lambda > 0: a saddle, chaos) are the physics, which accuracy must follow; no
