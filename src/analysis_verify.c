@@ -121,6 +121,9 @@ static void reference_scene(const struct cl_scene *sc, struct cl_scene *ref)
     ref->compensated = 0;
     ref->relaxation = 0;
     ref->ctrl = CL_CTRL_NONE;
+    /* integrator.stability = auto, as a run of the scene with the reference's method would resolve it */
+    ref->stab = sc->verify_meth->engine == CL_ENGINE_ARKODE_ERK && sc->sys->jac != NULL;
+    snprintf(ref->stability, sizeof ref->stability, "%s", ref->stab ? "on" : "off");
     snprintf(ref->outputs, sizeof ref->outputs, "auto");
     ref->verify_ref = 1;
 }
