@@ -769,6 +769,8 @@ struct cl_run_result {
                                 line; also the file's root attribute "warnings" ("" = none) */
 };
 
+struct cl_cost; /* what a run will write and hold (src/run.h) */
+
 /* Progress callback: fraction done in [0, 1]; return nonzero to interrupt. */
 typedef int (*cl_progress_fn)(double fraction, void *user);
 /* Sample hook (tests): called with each output row (t, state..., energy, error). */
@@ -788,6 +790,10 @@ struct cl_run_opts {
                                 signal handler that must remove it) */
     size_t tmp_name_len;     /* its capacity (CL_PATH_MAX + 32 is enough) */
     int resume;              /* 1: a sweep continues from the journal (TARGET.resume) of a run that stopped */
+    /* Called once with the run's estimated cost (struct cl_cost, src/run.h) when it passed the
+     * check of free space and memory, before anything is written; may be NULL. */
+    void (*on_cost)(const struct cl_cost *cost, void *user);
+    void *cost_user;
 };
 
 /* Run a scene: integrate, write the HDF5 file to a temporary name beside the target and rename

@@ -70,28 +70,53 @@ double cl_cli_now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+void cl_cli_progress_line(const struct cl_cli_progress *p, double frac, double now, char *buf, size_t len)
+{
+    double elapsed = now - p->t0, dt = p->based ? now - p->base_wall : 0, df = p->based ? frac - p->base_frac : 0;
+    double left = df > 0 && dt > 0 ? dt * (1 - frac) / df : NAN; /* at the rate since the first report */
+    char rem[48];
+    if (isnan(left)) {
+        snprintf(rem, sizeof rem, "remaining ?");
+    } else {
+        snprintf(rem, sizeof rem, "remaining ~%.*f s", left < 10 ? 1 : 0, left);
+    }
+    if (p->members) {
+        long done = lround(frac * p->members);
+        snprintf(buf, len, "%ld of %d members, %.3g members/s, elapsed %.1f s, %s", done, p->members,
+                 dt > 0 ? df * p->members / dt : 0.0, elapsed, rem);
+    } else if (p->t_end > p->t_start) {
+        double span = p->t_end - p->t_start, t = p->t_start + frac * span;
+        const char *name = p->time_name ? p->time_name : "t", *unit = p->time_unit ? p->time_unit : "";
+        double rate = dt > 0 ? df * span / dt : 0.0; /* simulated time per wall second */
+        snprintf(buf, len, "%s = %.6g of %.6g%s%s (%.1f%%), %.4g %s/s, elapsed %.1f s, %s", name, t, p->t_end,
+                 *unit ? " " : "", unit, 100 * frac, rate, *unit ? unit : name, elapsed, rem);
+    } else {
+        snprintf(buf, len, "%.1f%%, elapsed %.1f s, %s", 100 * frac, elapsed, rem);
+    }
+}
+
 int cl_cli_progress(double frac, void *user)
 {
     struct cl_cli_progress *p = user;
+    char line[256];
     if (cl_cli_interrupted) {
         return 1;
     }
     double t = cl_cli_now();
+    if (!p->based) {
+        p->based = 1;
+        p->base_wall = t;
+        p->base_frac = frac;
+    }
     if (p->tty && t - p->last > 0.25 && t - p->t0 > 1.0) {
-        double eta = frac > 0 ? (t - p->t0) * (1 - frac) / frac : 0;
-        if (p->members) {
-            long done = lround(frac * p->members);
-            fprintf(stderr, "\r%s: %ld of %d members  %.3g members/s  elapsed %.1f s  remaining ~%.0f s   ", cl_cli_prog,
-                    done, p->members, done / (t - p->t0), t - p->t0, eta);
-        } else {
-            fprintf(stderr, "\r%s: %5.1f%%  elapsed %.1f s  remaining ~%.0f s   ", cl_cli_prog, 100 * frac, t - p->t0,
-                    eta);
-        }
+        cl_cli_progress_line(p, frac, t, line, sizeof line);
+        int n = fprintf(stderr, "\r%s: %s", cl_cli_prog, line) - 1;
+        fprintf(stderr, "%*s", p->width > n ? p->width - n : 0, ""); /* over the rest of a longer line */
+        p->width = n > p->width ? n : p->width;
         p->last = t;
-    } else if (!p->tty && p->members && t - p->last > 60.0 && t - p->t0 > 60.0) {
-        long done = lround(frac * p->members);
-        fprintf(stderr, "%s: %ld of %d members, %.3g members/s, elapsed %.0f s, remaining ~%.0f s\n", cl_cli_prog, done,
-                p->members, done / (t - p->t0), t - p->t0, frac > 0 ? (t - p->t0) * (1 - frac) / frac : 0);
+    } else if (!p->tty && t - p->last > 60.0 && t - p->t0 > 60.0) {
+        cl_cli_progress_line(p, frac, t, line, sizeof line);
+        fprintf(stderr, "%s: %s\n", cl_cli_prog, line);
         p->last = t;
     }
     return 0;

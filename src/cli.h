@@ -27,15 +27,27 @@ int cl_cli_unknown_option(const char *cmd, const char *opt);
  * shows how to write it: `--set initial.gamma 1` would otherwise take 1 for a second scene. */
 int cl_cli_check_set(const char *cmd, const char *arg);
 
-/* Progress on stderr when it is a terminal (cl_progress_fn; user: struct cl_cli_progress). */
+/* Progress on stderr (cl_progress_fn; user: struct cl_cli_progress): on a terminal a line rewritten
+ * in place every 0.25 s after the first second, else (a batch job's log) a line a minute after the
+ * first minute. */
 struct cl_cli_progress {
     int tty;     /* 1: stderr is a terminal */
     double last; /* last report [s, monotonic] */
     double t0;   /* start [s, monotonic] */
-    int members; /* a sweep's members (0: not a sweep): reports count members, members/s, and also go,
-                    a line a minute, to a stderr that is not a terminal (a batch job's log) */
+    int members; /* a sweep's members (0: not a sweep): reports count members and members/s */
+    double t_start, t_end; /* one run's span (t_end > t_start): fraction f is at t_start + f (t_end - t_start),
+                              and reports give t, simulated time per wall second; else a percentage */
+    const char *time_name; /* the independent variable ("t"; NULL: "t") */
+    const char *time_unit; /* its unit ("s"; NULL or "": none) */
+    double base_wall, base_frac; /* the first report's time and fraction: rates count from it (not the
+                                    set-up before the integration, nor a sweep's resumed members) */
+    int based;   /* 1 once base_* are set */
+    int width;   /* characters of the last line on a terminal (to clear it) */
 };
 int cl_cli_progress(double frac, void *user);
+/* The report at fraction frac and monotonic time now, without the program name: "t = 1.2e+04 of 3e+04 s
+ * (40.0%), 1.05e+03 s/s, elapsed 11.5 s, remaining ~17 s"; "120 of 600 members, ..."; "40.0%, ...". */
+void cl_cli_progress_line(const struct cl_cli_progress *p, double frac, double now, char *buf, size_t len);
 double cl_cli_now(void);                               /* monotonic clock [s] */
 void cl_cli_human_time(double s, char *buf, size_t len); /* "12.3 us", "4.56 ms", "7.89 s" */
 

@@ -275,7 +275,7 @@ int cl_cli_precision(int argc, char **argv)
     po->repeats = repeats;
     po->ref_tol = 1e-13;
     po->ref_agree = 1e-9;
-    struct cl_cli_progress pr = {isatty(2), 0, cl_cli_now(), 0};
+    struct cl_cli_progress pr = {.tty = isatty(2), .t0 = cl_cli_now()};
     po->progress = cl_cli_progress;
     po->progress_user = &pr;
     po->interrupt = &cl_cli_interrupted;

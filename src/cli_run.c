@@ -1,6 +1,7 @@
 /* cli_run.c - `chaoslab run`: options, the run, and the summary it prints (what was computed,
  * how accurately, at what cost). */
 #include "cli.h"
+#include "run.h"
 #include "sweep_mpi.h"
 
 #include <errno.h>
@@ -18,13 +19,23 @@
 static void help_run(void)
 {
     printf("usage: chaoslab run SCENE [-o OUT.h5] [--set GROUP.KEY=VALUE]... [--threads N] [--repeat N] [--resume]\n"
-           "                    [--quiet]\n\n"
+           "                    [--quiet] [--dry-run]\n\n"
            "Integrates the scene and writes an HDF5 file (default: output.file, else SCENE's name\n"
            "with .h5). The file is written under a temporary name and renamed into place on\n"
            "success only: a failed run leaves an existing file untouched. --set values are read\n"
            "exactly like values in the file (expressions such as 3*pi/4 work). --repeat N times the\n"
-           "integration N times and records the median, min and max wall time. Progress goes to\n"
-           "stderr when it is a terminal.\n"
+           "integration N times and records the median, min and max wall time. Progress (t = X of T s,\n"
+           "simulated seconds per wall second, time left; a sweep's members) goes to stderr when it is a\n"
+           "terminal, else a line a minute.\n"
+           "Before integrating, chaoslab computes what the run will write: the rows of every dataset (from\n"
+           "time.samples, lyapunov.tau, chaos.tau, section.period and the members; crossings of a surface\n"
+           "are not known in advance), the file's size, a sweep's journal, and the rows held in memory. A\n"
+           "run whose file and journal exceed the free space of the target's file system, or whose rows\n"
+           "exceed the available memory, is refused (exit 2, nothing written, an existing file untouched)\n"
+           "with one message naming the keys. The estimate goes to stderr before runs that write more than\n"
+           "100 MB or hold more than 1 GB (not with --quiet); the summary's `wrote` line gives the size\n"
+           "written next to it. --dry-run prints the plan and its cost and writes nothing (exit 0, or 2\n"
+           "when the run would be refused).\n"
            "A sweep gives a numeric key a list or a range instead of a value:\n"
            "  initial.gamma = range(0, pi, 0.01)      or      initial.gamma = [1, 1.0001]\n"
            "Up to %d keys may be swept: the members are the grid of every combination (at most %d),\n"
@@ -60,7 +71,7 @@ static void help_run(void)
 
 /* The summary of a finished run: what was computed, how accurately, at what cost, where it went. */
 static void print_summary(const struct cl_scene *sc, const struct cl_run_result *r, const char *scene,
-                          const char *out, int repeats)
+                          const char *out, int repeats, const struct cl_cost *cost)
 {
     const struct cl_method *m = sc->meth;
     char w[32], wmin[32], wmax[32];
@@ -270,18 +281,148 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     } else {
         printf("  wall time %s (one run; --repeat N for a median)\n", w);
     }
-    printf("  wrote     %s", out ? out : sc->out_file);
+    const char *path = out ? out : sc->out_file;
+    printf("  wrote     %s", path);
+    struct stat fst;
+    if (cost && stat(path, &fst) == 0) { /* the size against the estimate made before the run */
+        char got[32], want[32];
+        cl_cost_human((double)fst.st_size, got, sizeof got);
+        cl_cost_human(cost->file, want, sizeof want);
+        printf(", %s (estimated %s%s)", got, want, cost->unknown ? " without the crossings" : "");
+    }
     if (sc->out_trajectory) {
-        printf(" (/trajectory %ld rows)", r->rows);
+        printf(", /trajectory %ld rows", r->rows);
     }
     printf("\n");
+}
+
+/* A table's rows as the plan prints them: "1001", "<= 2002", "?" (not known in advance). */
+static void cost_rows(const struct cl_cost_table *T, double rows, char *buf, size_t len)
+{
+    if (T->kind == CL_COST_UNKNOWN) {
+        snprintf(buf, len, "?");
+    } else {
+        snprintf(buf, len, rows < 1e15 ? "%s%.0f" : "%s%.4g", T->kind == CL_COST_AT_MOST ? "<= " : "", rows);
+    }
+}
+
+/* --dry-run: what the run would write and hold, where, and whether it fits. */
+static void print_plan(const struct cl_scene *sc, const struct cl_cost *c, const char *scene)
+{
+    char b[32], f[32], m[32], j[32], d[32];
+    printf("%s: %s: the plan (dry run: nothing integrated, nothing written)\n", cl_cli_prog, scene);
+    if (sc->sweep_n) {
+        char keys[CL_SWEEP_KEYS_MAX * 100];
+        cl_scene_sweep_join(sc, 0, " x ", keys, sizeof keys);
+        printf("  members   %d (sweep of %s); the rows of %d at a time in memory, %d integrated at a time\n",
+               c->members, keys, c->in_flight, c->running);
+    } else {
+        printf("  members   1 (no sweep): rows go straight into the file\n");
+    }
+    printf("  %-26s %12s %7s %10s  %s\n", "dataset", "rows", "columns", "bytes",
+           sc->sweep_n ? "rows from (per member)" : "rows from");
+    for (int t = 0; t < c->ntab; t++) {
+        const struct cl_cost_table *T = &c->tab[t];
+        char rows[48];
+        if (!T->dataset) {
+            continue;
+        }
+        cost_rows(T, T->rows, rows, sizeof rows);
+        cl_cost_human(T->bytes, b, sizeof b);
+        printf("  %-26s %12s %7d %10s  %s", T->name, rows, T->ncol, b, T->why);
+        if (T->kind == CL_COST_UNKNOWN) {
+            cl_cost_human(cl_cost_chunked((double)T->block, T->ncol, T->block), b, sizeof b);
+            printf(" (each %zu rows: %s)", T->block, b);
+        }
+        printf("\n");
+    }
+    for (int t = 0; t < c->ntab; t++) {
+        const struct cl_cost_table *T = &c->tab[t];
+        char rows[48];
+        if (T->dataset || T->mem <= 0) {
+            continue;
+        }
+        cost_rows(T, T->mem_rows, rows, sizeof rows);
+        cl_cost_human(T->mem, b, sizeof b);
+        printf("  %-26s %12s %7d %10s  %s, %d member%s at a time\n", T->name, rows, T->ncol, b, T->why, T->at_once,
+               T->at_once == 1 ? "" : "s");
+    }
+    cl_cost_human(c->file, f, sizeof f);
+    cl_cost_human(c->meta, m, sizeof m);
+    printf("  file      %s: %s%s (whole chunks of the datasets, metadata and provenance ~%s)\n", c->target,
+           c->unknown ? "at least " : "", f, m);
+    if (c->unknown) {
+        printf("            crossings are not known before the integration: their datasets count 0 rows here\n");
+    }
+    if (c->journal > 0) {
+        cl_cost_human(c->journal, j, sizeof j);
+        printf("  journal   %s as the sweep runs (OUT.resume, removed when it completes)\n", j);
+    }
+    cl_cost_human(c->disk, d, sizeof d);
+    if (isnan(c->free_disk)) {
+        printf("  disk      %s needed; the free space of %s is unknown\n", d, c->dir);
+    } else {
+        cl_cost_human(c->free_disk, f, sizeof f);
+        printf("  disk      %s needed, %s free in %s\n", d, f, c->dir);
+    }
+    cl_cost_human(c->mem, m, sizeof m);
+    printf("  memory    %s at the peak", m);
+    if (c->mem_pack > 0) {
+        cl_cost_human(c->mem_pack, j, sizeof j);
+        printf(" (with %s of a member packed for the journal)", j);
+    }
+    if (!isnan(c->mem_avail)) {
+        cl_cost_human(c->mem_avail, f, sizeof f);
+        printf(", %s available", f);
+    }
+    printf("\n");
+}
+
+/* Where on_cost keeps the estimate for the summary, and whether to say it before the run. */
+struct cost_note {
+    struct cl_cost *cost;          /* the estimate (owned by cl_cli_run) */
+    int quiet;
+    struct cl_cli_progress *pr;    /* the integration starts now: its rates count from here, unless
+                                      resumed members come first (their report is the start then) */
+    int resume;
+};
+
+/* The estimate before a run that writes more than this or holds more than that. */
+#define CL_CLI_COST_LINE_DISK 100e6
+#define CL_CLI_COST_LINE_MEM 1e9
+
+static void on_cost(const struct cl_cost *c, void *user)
+{
+    struct cost_note *n = user;
+    *n->cost = *c;
+    if (!n->resume) {
+        n->pr->based = 1;
+        n->pr->base_wall = cl_cli_now();
+        n->pr->base_frac = 0.0;
+    }
+    if (n->quiet || (c->disk < CL_CLI_COST_LINE_DISK && c->mem < CL_CLI_COST_LINE_MEM)) {
+        return;
+    }
+    char f[32], j[64] = "", m[32], fr[32] = "?";
+    cl_cost_human(c->file, f, sizeof f);
+    cl_cost_human(c->mem, m, sizeof m);
+    if (!isnan(c->free_disk)) {
+        cl_cost_human(c->free_disk, fr, sizeof fr);
+    }
+    if (c->journal > 0) {
+        char jb[32];
+        cl_cost_human(c->journal, jb, sizeof jb);
+        snprintf(j, sizeof j, " and a %s journal", jb);
+    }
+    fprintf(stderr, "%s: this run writes %s%s to %s%s, holds %s in memory; %s free in %s\n", cl_cli_prog,
+            c->unknown ? "at least " : "", f, c->target, j, m, fr, c->dir);
 }
 
 int cl_cli_run(int argc, char **argv)
 {
     const char *scene = NULL, *out = NULL;
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    int nsets = 0, repeats = 1, quiet = 0, threads = 0, resume = 0;
+    int nsets = 0, repeats = 1, quiet = 0, threads = 0, resume = 0, dry = 0;
     struct cl_error e = {CL_OK, ""};
     if (!sets) {
         return 1;
@@ -326,6 +467,8 @@ int cl_cli_run(int argc, char **argv)
             quiet = 1;
         } else if (strcmp(a, "--resume") == 0) {
             resume = 1;
+        } else if (strcmp(a, "--dry-run") == 0) {
+            dry = 1;
         } else if (a[0] == '-' && a[1]) {
             free(sets);
             return cl_cli_unknown_option("run", a);
@@ -355,13 +498,37 @@ int cl_cli_run(int argc, char **argv)
         return cl_cli_fail(&e);
     }
     free(sets);
-    struct cl_cli_progress pr = {isatty(2), 0, cl_cli_now(), sc->sweep_n};
+    struct cl_cli_progress pr = {.tty = isatty(2), .t0 = cl_cli_now(), .members = sc->sweep_n, .t_start = sc->t_start,
+                                 .t_end = sc->t_end, .time_name = sc->sys->time_name,
+                                 .time_unit = strcmp(sc->sys->time_name, "t") == 0 ? "s" : ""};
     struct cl_run_opts o = {.out_path = out, .repeats = repeats, .threads = threads, .progress = cl_cli_progress,
                             .progress_user = &pr, .interrupt = &cl_cli_interrupted, .tmp_name = cl_cli_tmp_file,
                             .tmp_name_len = sizeof cl_cli_tmp_file, .resume = resume};
     struct cl_run_result r;
+    struct cl_cost *cost = calloc(1, sizeof *cost);
+    struct cost_note note = {cost, quiet, &pr, resume};
+    if (!cost) {
+        cl_scene_free(sc);
+        free(sc);
+        return 1;
+    }
+    o.on_cost = on_cost;
+    o.cost_user = &note;
     if (cl_mpi_active()) {
         o.executor = "mpi";
+    }
+    if (dry) { /* the plan and its cost; rank 0 prints, the others have nothing to do */
+        enum cl_status st = cl_mpi_rank() > 0 ? CL_OK : cl_cost_scene(sc, &o, cost, &e);
+        if (st == CL_OK && cl_mpi_rank() == 0) {
+            print_plan(sc, cost, scene);
+            fflush(stdout);
+            st = cl_cost_check(cost, sc, &e);
+        }
+        cl_mpi_worker_done(NULL);
+        cl_scene_free(sc);
+        free(sc);
+        free(cost);
+        return st == CL_OK ? 0 : cl_cli_fail(&e);
     }
     if (cl_mpi_rank() > 0) {
         /* Another MPI rank: integrate the members rank 0 hands out (a scene without a sweep: idle);
@@ -373,17 +540,19 @@ int cl_cli_run(int argc, char **argv)
         cl_mpi_worker_done(st == CL_OK ? NULL : &e);
         cl_scene_free(sc);
         free(sc);
+        free(cost);
         return st == CL_OK ? 0 : 1;
     }
     signal(SIGINT, cl_cli_on_signal);
     signal(SIGTERM, cl_cli_on_signal);
     enum cl_status st = cl_run_scene(sc, &o, &r, &e);
     if (pr.tty && pr.last > 0) {
-        fprintf(stderr, "\r%60s\r", "");
+        fprintf(stderr, "\r%*s\r", pr.width, "");
     }
     if (st != CL_OK) {
         cl_scene_free(sc);
         free(sc);
+        free(cost);
         int code = cl_cli_fail(&e);
         if (e.code == CL_ERR_IO) {
             /* After a failed H5Fclose (disk full) HDF5 1.10's atexit clean-up dereferences the
@@ -401,10 +570,11 @@ int cl_cli_run(int argc, char **argv)
         w += len + (nl != NULL);
     }
     if (!quiet) {
-        print_summary(sc, &r, scene, out, repeats);
+        print_summary(sc, &r, scene, out, repeats, cost);
     }
     cl_scene_free(sc);
     free(sc);
+    free(cost);
     return 0;
 }
 

@@ -63,9 +63,26 @@ struct loop {
     struct cl_member_run c;
     const struct cl_engine *eng;
     void *s;                            /* engine state */
+    const struct cl_run_opts *o;        /* its progress callback, for the only member (single = 1) */
+    int single;
     int last_dir[CL_MAX_SURFACES];      /* direction of the last crossing of each surface */
     double last_t[CL_MAX_SURFACES];     /* its time */
 };
+
+/* Progress of the only member at its current time, between output samples (crossings, stops): a
+ * run without samples reports too. Nonzero from the callback interrupts. */
+static enum cl_status progress_between(struct loop *L, struct cl_error *e)
+{
+    const struct cl_scene *sc = L->c.sc;
+    double span = sc->t_end - sc->t_start;
+    if (!L->single || !L->o || !L->o->progress || L->c.P->need_samples || !(span > 0)) {
+        return CL_OK;
+    }
+    if (L->o->progress((L->c.t - sc->t_start) / span, L->o->progress_user)) {
+        return cl_error_set(e, CL_ERR_INTERRUPTED, "interrupted at t = %.17g", L->c.t);
+    }
+    return CL_OK;
+}
 
 /* One crossing: drop it (reported twice, wrong direction, in the transient) or hand it to the
  * analysis that owns the surface. */
@@ -103,7 +120,7 @@ static enum cl_status advance_to(struct loop *L, double target, struct cl_error 
         if (!L->eng->crossing(L->s, &x)) {
             break;
         }
-        if ((st = on_crossing(L, &x, e)) != CL_OK) {
+        if ((st = on_crossing(L, &x, e)) != CL_OK || (st = progress_between(L, e)) != CL_OK) {
             break;
         }
     }
@@ -179,6 +196,9 @@ static enum cl_status stops_until(struct loop *L, double tout, int *halt, struct
         if (reset) {
             st = L->eng->reset(L->s, c->t, c->y, e);
         }
+        if (st == CL_OK) {
+            st = progress_between(L, e);
+        }
     }
     return st;
 }
@@ -192,6 +212,8 @@ void cl_run_member(const struct cl_plan *P, const struct cl_scene *sc, const dou
     enum cl_status st = CL_OK;
     int begun = 0;
     memset(&L, 0, sizeof L);
+    L.o = o;
+    L.single = is_single;
     c->P = P;
     c->sc = sc;
     c->mb = mb;

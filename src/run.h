@@ -269,4 +269,74 @@ enum cl_status cl_output_keep(struct cl_output *o, double t_reached, const char 
 /* Close and remove the temporary file; e->msg names the target instead of the temporary file. */
 void cl_output_discard(struct cl_output *o, struct cl_error *e);
 
+/* ===== What a run will write and hold, before it starts (cost.c) ===== */
+
+enum cl_cost_kind {
+    CL_COST_EXACT,   /* the rows a finished run writes */
+    CL_COST_AT_MOST, /* an upper bound (thinned or stopped early) */
+    CL_COST_UNKNOWN  /* not known before the integration (crossings): counted as 0 */
+};
+
+/* One table: a dataset, or rows held in memory only. */
+struct cl_cost_table {
+    const char *name;     /* the dataset, or what is held ("the Lyapunov history in memory"); static */
+    const char *dataset;  /* "/trajectory"; NULL: held in memory only */
+    int ncol;             /* values per row */
+    size_t block;         /* rows per HDF5 chunk */
+    double rows;          /* rows in the file, all members */
+    enum cl_cost_kind kind;
+    double bytes;         /* in the file: ceil(rows/block) x block x ncol x 8 [bytes] */
+    double mem_rows;      /* rows in memory at the peak */
+    double mem;           /* bytes in memory at the peak: mem_rows and the write block */
+    int at_once;          /* members whose rows mem_rows counts (1 without a sweep) */
+    char why[200];        /* what drives the rows: "time.samples = 1001 output times" */
+};
+
+#define CL_COST_TABLES (CL_ANALYSES_MAX * (CL_TABLES_MAX + 2) + 4)
+
+struct cl_cost {
+    char target[CL_PATH_MAX];   /* the output file */
+    char dir[CL_PATH_MAX];      /* its directory (where the temporary file and the journal go too) */
+    int members;                /* 1 without a sweep */
+    int in_flight;              /* members whose rows are held at once (OpenMP: 4 x threads) */
+    int running;                /* members integrated at once (threads) */
+    int ntab;
+    struct cl_cost_table tab[CL_COST_TABLES];
+    int unknown;                /* datasets whose rows are not known in advance */
+    double strings;             /* provenance strings: scene text, configuration, equations [bytes] */
+    double meta;                /* the file's metadata [bytes] (model in cost.c) */
+    double file;                /* the output file [bytes]: meta and every dataset's chunks */
+    double journal;             /* a sweep's journal TARGET.resume while it runs [bytes] (0: none) */
+    double disk;                /* file + journal: what the target's file system must hold [bytes] */
+    double free_disk;           /* free there for this user (statvfs f_bavail) [bytes]; NAN: unknown (a file
+                                   system that reports no blocks, e.g. /proc) */
+    double mem_pack;            /* memory of a member packed for the journal (or the serial executor) [bytes] */
+    double mem;                 /* memory at the peak [bytes]: every table's mem and mem_pack */
+    double mem_avail;           /* MemAvailable of /proc/meminfo [bytes], NAN: unknown */
+};
+
+/* The rows member `member` (its scene msc) gives table j of analysis a, by the rule of cost.c
+ * for that table; *kind says how well it is known, why (if not NULL) what drives it. */
+double cl_cost_rows(const struct cl_plan *P, int a, int j, const struct cl_scene *msc, int member,
+                    enum cl_cost_kind *kind, char *why, size_t why_len);
+/* Estimate what plan P run with o writes to target and holds in memory, and the free space and
+ * memory there are. */
+enum cl_status cl_cost_estimate(const struct cl_plan *P, const struct cl_run_opts *o, const char *target,
+                                struct cl_cost *c, struct cl_error *e);
+/* The same from a scene (makes its plan): `chaoslab run --dry-run`. */
+enum cl_status cl_cost_scene(const struct cl_scene *sc, const struct cl_run_opts *o, struct cl_cost *c,
+                             struct cl_error *e);
+/* Add a table (a pass outside the analyses that writes or holds rows); the totals follow. */
+enum cl_status cl_cost_add(struct cl_cost *c, const char *name, const char *dataset, int ncol, size_t block,
+                           double rows, double mem_rows, enum cl_cost_kind kind, const char *why, struct cl_error *e);
+/* Set a dataset's rows (e.g. the crossings a finished run found) and recompute the totals. */
+void cl_cost_set_rows(struct cl_cost *c, const char *dataset, double rows);
+/* CL_ERR_USAGE (exit 2) with one message naming the keys when the file and journal exceed the
+ * free space of the target's file system, or the memory what is available; else CL_OK. */
+enum cl_status cl_cost_check(const struct cl_cost *c, const struct cl_scene *sc, struct cl_error *e);
+/* Bytes in whole chunks: ceil(rows/block) x block x ncol x 8. */
+double cl_cost_chunked(double rows, int ncol, size_t block);
+/* "74.3 kB", "56.0 GB" (decimal units: 1 kB = 1000 bytes). */
+void cl_cost_human(double bytes, char *buf, size_t len);
+
 #endif /* CL_RUN_H */

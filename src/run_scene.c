@@ -560,6 +560,23 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* The run's cost (cost.c): refused when it cannot fit, else handed to o->on_cost. */
+static enum cl_status cost_check(const struct cl_plan *P, const struct cl_run_opts *o, const char *target,
+                                 struct cl_error *e)
+{
+    struct cl_cost *c = malloc(sizeof *c);
+    enum cl_status st;
+    if (!c) {
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    if ((st = cl_cost_estimate(P, o, target, c, e)) == CL_OK && (st = cl_cost_check(c, P->sc, e)) == CL_OK &&
+        o && o->on_cost) {
+        o->on_cost(c, o->cost_user);
+    }
+    free(c);
+    return st;
+}
+
 enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts *o,
                             struct cl_run_result *r, struct cl_error *e)
 {
@@ -580,12 +597,13 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
     if (repeats > 1024) {
         repeats = 1024;
     }
+    /* The plan, and what it will write and hold, before any file exists: a run that cannot fit
+     * is refused with nothing written. */
+    if ((st = cl_plan_make(sc, P, e)) != CL_OK || (st = cost_check(P, o, target, e)) != CL_OK) {
+        goto done;
+    }
     if ((st = cl_output_open(&out, target, o ? o->tmp_name : NULL, o ? o->tmp_name_len : 0, e)) != CL_OK) {
         goto done; /* cl_output_open leaves nothing behind */
-    }
-    if ((st = cl_plan_make(sc, P, e)) != CL_OK) {
-        cl_output_discard(&out, e);
-        goto done;
     }
     C->P = P;
     C->r = r;

@@ -93,3 +93,17 @@ if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
            ${MPIEXEC_EXECUTABLE} ${CMAKE_SOURCE_DIR}/data/scenes)
   set_tests_properties(test_mpi PROPERTIES TIMEOUT 300)
 endif()
+# What a run will write, estimated before it starts (src/cost.c), against real files: rows and size.
+add_executable(test_cost test_cost.c)
+target_link_libraries(test_cost PRIVATE chaoslab_core)
+add_test(NAME test_cost COMMAND sh -c "d=$(mktemp -d) && $<TARGET_FILE:test_cost> ${CMAKE_SOURCE_DIR}/data/scenes $d; s=$?; rm -rf $d; exit $s")
+set_tests_properties(test_cost PROPERTIES TIMEOUT 300)
+# The progress line of `chaoslab run` (src/cli.c, compiled in): its content and when it is printed.
+add_executable(test_progress test_progress.c ${CMAKE_SOURCE_DIR}/src/cli.c)
+target_link_libraries(test_progress PRIVATE chaoslab_core)
+add_test(NAME test_progress COMMAND test_progress)
+# The cost on the command line: --dry-run, refusals (disk, memory, a 128 kB tmpfs where mount works),
+# the estimate before a large run and the size after it, the memory against the peak RSS, progress.
+add_test(NAME test_cost_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cost.sh $<TARGET_FILE:chaoslab>
+         ${CMAKE_SOURCE_DIR}/data/scenes $<IF:$<BOOL:${CL_SANITIZE}>,sanitize,plain>)
+set_tests_properties(test_cost_cli PROPERTIES TIMEOUT 300)
