@@ -125,10 +125,10 @@ check "a 76 kB run: no estimate on stderr" [ ! -s "$T/q.err" ]
 
 # ---- progress on a terminal ----
 if command -v script >/dev/null 2>&1; then
-    prog() { # prog NAME ARGS...: the progress lines of a run under a pseudo-terminal
+    prog() { # prog NAME ARGS...: the progress lines of a run under a pseudo-terminal (stdin not read: /dev/null)
         name=$1
         shift
-        script -qec "$CL run $* -q" /dev/null | tr '\r' '\n' | grep -a '^chaoslab: ' >"$T/$name.prog"
+        script -qec "$CL run $* -q" /dev/null </dev/null | tr '\r' '\n' | grep -a '^chaoslab: ' >"$T/$name.prog"
     }
     re='^chaoslab: t = [0-9.e+]+ of %s s \([0-9.]+%%\), [0-9.e+]+ s/s, elapsed [0-9.]+ s, remaining ~[0-9.]+ s'
     prog traj "$S/fig2_6_dop853_precise.ini" --set time.end=20000 --set time.samples=500000 -o "$T/p1.h5"
