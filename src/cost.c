@@ -564,6 +564,9 @@ enum cl_status cl_cost_estimate(const struct cl_plan *P, const struct cl_run_opt
                          c->running * y->pack_max / sizeof(double), CL_COST_EXACT,
                          "verify.on: the reference run's rows of one member, per running member", e);
         c->tab[c->ntab - 1].at_once = c->running;
+        /* /verify's ~20 attributes (reference, tolerances, horizon, counters, the definition text):
+         * ~5 kB in the file, measured on fig3_9_section_gamma3_1.ini (HDF5 1.10, compact storage) */
+        c->strings += 5000;
     }
     free(y);
     free(msc);
