@@ -8,6 +8,7 @@
 
 #include <signal.h>
 #include <stddef.h>
+#include <stdio.h>
 
 extern const char *const cl_cli_prog; /* "chaoslab" */
 
@@ -56,6 +57,40 @@ void cl_cli_human_time(double s, char *buf, size_t len); /* "12.3 us", "4.56 ms"
  * could not run or was killed (cli_tools.c). */
 int cl_cli_gnuplot(const char *script, const char *vars, const char *errlog);
 
+/* A command's option as --help, the manual page and the completion show it. */
+struct cl_cli_option {
+    const char *flag; /* "--set", or with aliases "-o, --output" */
+    const char *arg;  /* its value's placeholder ("OUT.h5", "GROUP.KEY=VALUE"); NULL: takes none */
+    const char *doc;  /* one sentence */
+    int repeats;      /* 1: may be given more than once */
+};
+
+/* A command: the table (cl_cli_commands, main.c) drives dispatch, `chaoslab --help`, the manual
+ * page and the completion. The usage line is "chaoslab NAME OPERANDS [OPTION ARG]...", from the options. */
+struct cl_cli_command {
+    const char *name;     /* "run" */
+    const char *operands; /* the positional arguments, space-separated ("SCENE", "OUT.h5 DATASET", "") */
+    const char *brief;    /* one line for `chaoslab --help` */
+    int (*run)(int argc, char **argv);   /* argc/argv after the command name; returns the exit code */
+    /* The text of --help after the usage line, in plain text: paragraphs of lines, a blank line
+     * between paragraphs, lines starting with two spaces shown verbatim (the manual page fills the
+     * rest). NULL: none. */
+    void (*describe)(FILE *f);
+    const struct cl_cli_option *options; /* NULL-flag-terminated; NULL: none */
+    int hidden;           /* 1: not in `chaoslab --help` (the manual page documents it) */
+};
+extern const struct cl_cli_command *const cl_cli_commands[]; /* NULL-terminated, in help order */
+const struct cl_cli_command *cl_cli_command_find(const char *name); /* NULL when unknown */
+/* Print c's --help: the usage line (wrapped), the describe text, the options. */
+void cl_cli_help(const struct cl_cli_command *c, FILE *f);
+/* The description of chaoslab itself, also the manual page's (main.c). */
+extern const char cl_cli_about[];
+
+/* The commands' tables (in their cli_*.c files). */
+extern const struct cl_cli_command cl_cli_command_run, cl_cli_command_precision, cl_cli_command_dump,
+    cl_cli_command_info, cl_cli_command_plot, cl_cli_command_animate, cl_cli_command_list,
+    cl_cli_command_show, cl_cli_command_man, cl_cli_command_complete;
+
 /* The commands: argc/argv after the command name; the return value is the exit code. */
 int cl_cli_run(int argc, char **argv);        /* cli_run.c */
 int cl_cli_precision(int argc, char **argv);  /* cli_precision.c */
@@ -65,5 +100,7 @@ int cl_cli_plot(int argc, char **argv);
 int cl_cli_list(int argc, char **argv);
 int cl_cli_show(int argc, char **argv);
 int cl_cli_animate(int argc, char **argv);    /* cli_animate.c */
+int cl_cli_man(int argc, char **argv);        /* cli_man.c: the manual page in roff */
+int cl_cli_complete(int argc, char **argv);   /* cli_man.c: word lists for the shell completion */
 
 #endif /* CL_CLI_H */

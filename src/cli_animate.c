@@ -18,22 +18,13 @@
 #define ANIM_SIZE 480     /* default width and height [pixels] */
 #define ANIM_TRACE_DIV 20 /* default trace: the window over this */
 
-static void help_animate(void)
+static void describe_animate(FILE *f)
 {
-    printf("usage: chaoslab animate OUT.h5 [-o FILE.gif] [--frames N] [--fps N] [--trace SECONDS]\n"
-           "                        [--from T] [--to T] [--size WxH]\n\n"
-           "Draws the motion of a mechanical system from a result file's /trajectory as an animated GIF\n"
+    fprintf(f, "Draws the motion of a mechanical system from a result file's /trajectory as an animated GIF\n"
            "(gnuplot's gif terminal, %s/animate.gp): the pivots (black squares), the rods, the\n"
            "springs (zigzags), the masses (discs) and the trace of each mass over the last SECONDS, fading.\n"
            "The frames are the rows of /trajectory nearest to evenly spaced times from --from to --to (not\n"
-           "interpolated); the system is re-created from the scene stored in the file, with the run's values.\n"
-           "  -o FILE.gif       the GIF (default: OUT.gif beside OUT.h5), renamed into place when complete\n"
-           "  --frames N        frames, 2 .. 10000 (default %d; fewer when the window has fewer rows)\n"
-           "  --fps N           frames per second of playback, 1 .. 100 (default %d; GIF delays are whole\n"
-           "                    hundredths of a second, so 30 plays at 33.3)\n"
-           "  --trace SECONDS   length of the traces in the trajectory's time (default: the window / %d; 0: none)\n"
-           "  --from T, --to T  the time window (default: the first and the last time of /trajectory)\n"
-           "  --size WxH        pixels, 64 .. 4096 each (default %dx%d)\n\n"
+           "interpolated); the system is re-created from the scene stored in the file, with the run's values.\n\n"
            "Drawn systems: spring_pendulum (pivots (0, 0) and (0, M), rods r1 and r2, the spring between the\n"
            "masses m1 and m2), pendulum (pivot, rod r, mass m), and systems written in the scene:\n"
            "system = lagrangian draws its point masses [mass.NAME] at (x, y) (z is not drawn); a section\n"
@@ -50,7 +41,32 @@ static void help_animate(void)
            "Exit 2, with one message naming the file: no /trajectory (a section run: set\n"
            "output.trajectory = on), a sweep, a system without a drawing; exit 1: I/O (an -o that cannot\n"
            "be written) or gnuplot failed.\n",
-           cl_scripts_dir(), ANIM_FRAMES, ANIM_FPS, ANIM_TRACE_DIV, ANIM_SIZE, ANIM_SIZE);
+           cl_scripts_dir());
+}
+
+#define CL_STR_(x) #x
+#define CL_STR(x) CL_STR_(x)
+static const struct cl_cli_option animate_options[] = {
+    {"-o", "FILE.gif", "the GIF (default: OUT.gif beside OUT.h5), renamed into place when complete", 0},
+    {"--frames", "N", "frames, 2 .. 10000 (default " CL_STR(ANIM_FRAMES) "; fewer when the window has fewer rows)", 0},
+    {"--fps", "N", "frames per second of playback, 1 .. 100 (default " CL_STR(ANIM_FPS) "; GIF delays are whole "
+     "hundredths of a second, so 30 plays at 33.3)", 0},
+    {"--trace", "SECONDS", "length of the traces in the trajectory's time (default: the window / "
+     CL_STR(ANIM_TRACE_DIV) "; 0: none)", 0},
+    {"--from", "T", "the start of the time window (default: the first time of /trajectory)", 0},
+    {"--to", "T", "the end of the time window (default: the last time of /trajectory)", 0},
+    {"--size", "WxH", "pixels, 64 .. 4096 each (default " CL_STR(ANIM_SIZE) "x" CL_STR(ANIM_SIZE) ")", 0},
+    {NULL, NULL, NULL, 0},
+};
+
+const struct cl_cli_command cl_cli_command_animate = {
+    .name = "animate", .operands = "OUT.h5", .brief = "the motion of a mechanical system as an animated GIF",
+    .run = cl_cli_animate, .describe = describe_animate, .options = animate_options,
+};
+
+static void help_animate(void)
+{
+    cl_cli_help(&cl_cli_command_animate, stdout);
 }
 
 /* Strict numbers: the whole text, finite (doubles) or in [lo, hi] (integers). 0, or -1. */

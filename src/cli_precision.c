@@ -16,12 +16,9 @@
 
 /* ---- precision ---- */
 
-static void help_precision(void)
+static void describe_precision(FILE *f)
 {
-    printf("usage: chaoslab precision SCENE [--methods M,M,...] [--tols T,T,...] [--dts D,D,...] [--repeat N]\n"
-           "                            [--controllers C,C,...]\n"
-           "                            [--set GROUP.KEY=VALUE]... [-o OUT.h5]\n\n"
-           "A work-precision study on the scene's trajectory: every adaptive method at every tolerance\n"
+    fprintf(f, "A work-precision study on the scene's trajectory: every adaptive method at every tolerance\n"
            "(rtol = atol), every fixed-step method at every step, N timed repeats interleaved across all\n"
            "configurations. Errors against a reference at 1e-13 (dop853; gsl_rk8pd beside it gives the\n"
            "reference's own error: smaller errors are marked not resolved), measured up to the horizon\n"
@@ -31,6 +28,27 @@ static void help_precision(void)
            ".controllers, .repeats; see `chaoslab run --help` for their defaults); the options override them.\n"
            "With controllers (integrator.controller's names), every ARKODE ERK method runs at every tolerance\n"
            "with each of them, and its rows name method and controller; the other methods run once.\n");
+}
+
+static const struct cl_cli_option precision_options[] = {
+    {"--methods", "M,M,...", "the methods compared (precision.methods)", 0},
+    {"--tols", "T,T,...", "the tolerances of the adaptive methods, rtol = atol (precision.tols)", 0},
+    {"--dts", "D,D,...", "the steps of the fixed-step methods (precision.dts)", 0},
+    {"--repeat", "N", "timed repeats of every configuration, 1 .. 64 (precision.repeats)", 0},
+    {"--controllers", "C,C,...", "the step-size controllers of the ARKODE ERK methods (precision.controllers)", 0},
+    {"--set", "GROUP.KEY=VALUE", "a scene key's value, read like a value in the file", 1},
+    {"-o", "OUT.h5", "the file to write (default: SCENE_precision.h5)", 0},
+    {NULL, NULL, NULL, 0},
+};
+
+const struct cl_cli_command cl_cli_command_precision = {
+    .name = "precision", .operands = "SCENE", .brief = "work-precision study: error against cost",
+    .run = cl_cli_precision, .describe = describe_precision, .options = precision_options,
+};
+
+static void help_precision(void)
+{
+    cl_cli_help(&cl_cli_command_precision, stdout);
 }
 
 static int split_list(const char *arg, char parts[][64], int max)

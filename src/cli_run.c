@@ -16,11 +16,9 @@
 #include <unistd.h>
 #include <sundials/sundials_config.h>
 
-static void help_run(void)
+static void describe_run(FILE *f)
 {
-    printf("usage: chaoslab run SCENE [-o OUT.h5] [--set GROUP.KEY=VALUE]... [--threads N] [--repeat N] [--resume]\n"
-           "                    [--verify] [--dry-run] [--quiet]\n\n"
-           "Integrates the scene and writes an HDF5 file (default: output.file, else SCENE's name\n"
+    fprintf(f, "Integrates the scene and writes an HDF5 file (default: output.file, else SCENE's name\n"
            "with .h5). The file is written under a temporary name and renamed into place on\n"
            "success only: a failed run leaves an existing file untouched. --set values are read\n"
            "exactly like values in the file (expressions such as 3*pi/4 work). --repeat N times the\n"
@@ -71,7 +69,30 @@ static void help_run(void)
            "  expressions          numbers, pi, e, + - * / ^, ( ), sqrt sin cos tan exp log abs, t, the state\n"
            "                       and parameter names (identifiers, not C keywords or function names)\n"
            "  code                 derived by GiNaC, compiled once by the C compiler (cc, or $CHAOSLAB_CC) into\n"
-           "                       $XDG_CACHE_HOME/chaoslab (default ~/.cache/chaoslab, mode 0700)\n\n", CL_SWEEP_KEYS_MAX, CL_SWEEP_MAX);
+           "                       $XDG_CACHE_HOME/chaoslab (default ~/.cache/chaoslab, mode 0700)\n", CL_SWEEP_KEYS_MAX, CL_SWEEP_MAX);
+}
+
+static const struct cl_cli_option run_options[] = {
+    {"-o, --output", "OUT.h5", "the file to write (default: output.file, else SCENE's name with .h5)", 0},
+    {"--set", "GROUP.KEY=VALUE", "a scene key's value, read like a value in the file (also --set=GROUP.KEY=VALUE)", 1},
+    {"--threads, -j", "N", "threads for a sweep's members, 1 .. 1024 (default: all cores)", 0},
+    {"--repeat", "N", "time the integration N times, 1 .. 1000: median, min and max wall time", 0},
+    {"--resume", NULL, "a sweep computes only the members missing from OUT.resume", 0},
+    {"--verify", NULL, "integrate again with an independent reference (verify.on = on)", 0},
+    {"--dry-run", NULL, "print the plan and its cost, write nothing", 0},
+    {"--quiet, -q", NULL, "no summary", 0},
+    {NULL, NULL, NULL, 0},
+};
+
+const struct cl_cli_command cl_cli_command_run = {
+    .name = "run", .operands = "SCENE", .brief = "run a scene", .run = cl_cli_run, .describe = describe_run,
+    .options = run_options,
+};
+
+static void help_run(void)
+{
+    cl_cli_help(&cl_cli_command_run, stdout);
+    printf("\n");
     cl_scene_print_keys(stdout);
 }
 

@@ -13,19 +13,32 @@
 #include <unistd.h>
 #include <sundials/sundials_config.h>
 
-static void help_dump(void)
+static void describe_dump(FILE *f)
 {
-    printf("usage: chaoslab dump OUT.h5 DATASET [--binary]\n\n"
-           "Prints DATASET (e.g. /trajectory) as whitespace-separated columns, first line\n"
+    fprintf(f, "Prints DATASET (e.g. /trajectory) as whitespace-separated columns, first line\n"
            "'# name name ...', every value with 17 significant digits (exact round trip).\n"
            "--binary writes raw little-endian doubles, row by row, without a header; gnuplot reads\n"
            "them with binary format='%%Ndouble' (N = number of columns, see `chaoslab info`).\n");
 }
 
-static void help_info(void)
+static const struct cl_cli_option dump_options[] = {
+    {"--binary", NULL, "raw little-endian doubles, row by row, without a header", 0},
+    {NULL, NULL, NULL, 0},
+};
+
+const struct cl_cli_command cl_cli_command_dump = {
+    .name = "dump", .operands = "OUT.h5 DATASET", .brief = "print a dataset as columns (gnuplot reads it)",
+    .run = cl_cli_dump, .describe = describe_dump, .options = dump_options,
+};
+
+static void help_dump(void)
 {
-    printf("usage: chaoslab info OUT.h5 [--attr NAME]\n\n"
-           "Shows the datasets (shape, columns, units) and the root attributes: the scene text,\n"
+    cl_cli_help(&cl_cli_command_dump, stdout);
+}
+
+static void describe_info(FILE *f)
+{
+    fprintf(f, "Shows the datasets (shape, columns, units) and the root attributes: the scene text,\n"
            "the resolved configuration, method, tolerances, counters, wall time, versions.\n"
            "--attr NAME prints only that root attribute's value (for scripts); --attr /DATASET/NAME\n"
            "one of a dataset's attributes (e.g. /section/max_residual). A string array (columns,\n"
@@ -33,10 +46,35 @@ static void help_info(void)
            "is printed as \xc2\xb7 (the unit \"N m s/rad\" as N\xc2\xb7m\xc2\xb7s/rad).\n");
 }
 
+static const struct cl_cli_option info_options[] = {
+    {"--attr", "NAME", "print only the root attribute NAME, or /DATASET/NAME a dataset's", 0},
+    {NULL, NULL, NULL, 0},
+};
+
+const struct cl_cli_command cl_cli_command_info = {
+    .name = "info", .operands = "OUT.h5", .brief = "datasets, columns, units, provenance", .run = cl_cli_info,
+    .describe = describe_info, .options = info_options,
+};
+
+static void help_info(void)
+{
+    cl_cli_help(&cl_cli_command_info, stdout);
+}
+
+static void describe_list(FILE *f)
+{
+    fprintf(f, "Shows systems (parameters with defaults and units), effects, methods (name, engine, order,\n"
+            "embedded order, stages, fixed/adaptive), analyses and outputs.\n");
+}
+
+const struct cl_cli_command cl_cli_command_list = {
+    .name = "list", .operands = "", .brief = "systems, effects, methods, outputs", .run = cl_cli_list,
+    .describe = describe_list,
+};
+
 static void help_list(void)
 {
-    printf("usage: chaoslab list\n\nShows systems (parameters with defaults and units), effects, "
-           "methods (name, engine, order,\nembedded order, stages, fixed/adaptive), analyses and outputs.\n");
+    cl_cli_help(&cl_cli_command_list, stdout);
 }
 
 
@@ -256,10 +294,9 @@ static const struct plot_figure {
 };
 enum { N_PLOT_FIGURES = sizeof plot_figures / sizeof plot_figures[0] };
 
-static void help_plot(void)
+static void describe_plot(FILE *out)
 {
-    printf("usage: chaoslab plot OUT.h5 [-o DIR]\n\n"
-           "Renders every figure that fits the datasets in the file with the gnuplot scripts in\n"
+    fprintf(out, "Renders every figure that fits the datasets in the file with the gnuplot scripts in\n"
            "%s (pngcairo) into DIR (default: the file's directory) as\n"
            "STEM_SUFFIX.png (STEM: the file's name without .h5) and prints their paths. The figures:\n\n"
            "  %-18s %-16s %-24s %-13s %s\n",
@@ -273,12 +310,27 @@ static void help_plot(void)
                 snprintf(needs + n, sizeof needs - n, "%s%s", n ? ", " : "", plot_need_doc[b].brief);
             }
         }
-        printf("  %-18s %-16s %-24s %-13s %s\n", f->dataset, needs[0] ? needs : "-", f->script, f->suffix, f->doc);
+        fprintf(out, "  %-18s %-16s %-24s %-13s %s\n", f->dataset, needs[0] ? needs : "-", f->script, f->suffix, f->doc);
     }
-    printf("\n(\"sweep\": a file with the root attribute sweep_key; \"energy\": an energy column in /trajectory;\n"
+    fprintf(out, "\n(\"sweep\": a file with the root attribute sweep_key; \"energy\": an energy column in /trajectory;\n"
            "\"k >= 2\": /lyapunov has lambda_2; \"drawing\": a system `chaoslab animate` draws, re-created from the\n"
            "scene stored in the file.) Exit 1 when a script fails, or when no figure fits the file\n"
            "(the message says which figure needs what the file lacks).\n");
+}
+
+static const struct cl_cli_option plot_options[] = {
+    {"-o", "DIR", "the directory of the PNG files (default: the file's directory)", 0},
+    {NULL, NULL, NULL, 0},
+};
+
+const struct cl_cli_command cl_cli_command_plot = {
+    .name = "plot", .operands = "OUT.h5", .brief = "render the figures that fit the file (PNG)", .run = cl_cli_plot,
+    .describe = describe_plot, .options = plot_options,
+};
+
+static void help_plot(void)
+{
+    cl_cli_help(&cl_cli_command_plot, stdout);
 }
 
 /* What the figures' needs are checked against, read once from the file. */
@@ -564,13 +616,27 @@ static int plot_render(const char *file, const char *dir, struct plot_file *pf)
 
 /* ---- show ---- */
 
-static void help_show(void)
+static void describe_show(FILE *f)
 {
-    printf("usage: chaoslab show SCENE [--set GROUP.KEY=VALUE]...\n\n"
-           "Shows the system a scene defines, without running it: the state, the parameters and effects with\n"
+    fprintf(f, "Shows the system a scene defines, without running it: the state, the parameters and effects with\n"
            "their values, and for a system written in the scene (system = lagrangian or ode) the equations\n"
            "chaoslab derived from it (first-order form, mass matrix, energy, effects), whether the symplectic\n"
            "methods apply, and how its code was made (compiled, or from the cache).\n");
+}
+
+static const struct cl_cli_option show_options[] = {
+    {"--set", "GROUP.KEY=VALUE", "a scene key's value, read like a value in the file", 1},
+    {NULL, NULL, NULL, 0},
+};
+
+const struct cl_cli_command cl_cli_command_show = {
+    .name = "show", .operands = "SCENE", .brief = "the system of a scene: state, values, derived equations",
+    .run = cl_cli_show, .describe = describe_show, .options = show_options,
+};
+
+static void help_show(void)
+{
+    cl_cli_help(&cl_cli_command_show, stdout);
 }
 
 static int show_key(const struct cl_syskey *k, void *user)

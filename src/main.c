@@ -1,28 +1,68 @@
-/* main.c - the command line: dispatches run, precision, dump, info, plot, animate, list, show to their
- * cli_*.c files, which are the only code that prints messages and chooses exit codes (0 success,
- * 1 the run failed, 2 bad usage or bad scene). */
+/* main.c - the command line: the table of commands (cl_cli_commands) dispatches run, precision,
+ * dump, info, plot, animate, list, show, man and complete to their cli_*.c files, which are the
+ * only code that prints messages and chooses exit codes (0 success, 1 the run failed, 2 bad usage
+ * or bad scene). The same table makes `chaoslab --help`, the manual page and the completion. */
 #include "cli.h"
 #include "sweep_mpi.h"
 
 #include <stdio.h>
 #include <string.h>
 
+const char cl_cli_about[] = "simulate chaotic mechanical systems from scene files (HDF5 out, gnuplot figures)";
+
+/* The commands in the order of `chaoslab --help` and the manual page. */
+const struct cl_cli_command *const cl_cli_commands[] = {
+    &cl_cli_command_run, &cl_cli_command_dump, &cl_cli_command_info, &cl_cli_command_plot,
+    &cl_cli_command_animate, &cl_cli_command_precision, &cl_cli_command_list, &cl_cli_command_show,
+    &cl_cli_command_man, &cl_cli_command_complete, NULL,
+};
+
+const struct cl_cli_command *cl_cli_command_find(const char *name)
+{
+    for (int i = 0; cl_cli_commands[i]; i++) {
+        if (strcmp(cl_cli_commands[i]->name, name) == 0) {
+            return cl_cli_commands[i];
+        }
+    }
+    return NULL;
+}
+
 static void help_main(void)
 {
-    printf("chaoslab - simulate chaotic mechanical systems from scene files (HDF5 out, gnuplot figures)\n\n"
-           "usage: chaoslab COMMAND [ARGS]\n\n"
-           "commands:\n"
-           "  run SCENE [-o OUT.h5] [--set GROUP.KEY=VALUE]... [--threads N]   run a scene\n"
-           "  dump OUT.h5 DATASET [--binary]      print a dataset as columns (gnuplot reads it)\n"
-           "  info OUT.h5 [--attr NAME]           datasets, columns, units, provenance\n"
-           "  plot OUT.h5 [-o DIR]                render the figures that fit the file (PNG)\n"
-           "  animate OUT.h5 [-o FILE.gif]        the motion of a mechanical system as an animated GIF\n"
-           "  precision SCENE [--methods ...] [--tols ...]   work-precision study: error against cost\n"
-           "  list                                systems, effects, methods, outputs\n"
-           "  show SCENE [--set GROUP.KEY=VALUE]  the system of a scene: state, values, derived equations\n\n"
-           "options: --help (also after a command), --version\n"
-           "exit codes: 0 success, 1 the run failed (solver, I/O), 2 bad usage or bad scene\n"
-           "Scenes are INI files; see `chaoslab run --help` for every key and data/scenes/ for examples.\n");
+    printf("%s - %s\n\nusage: chaoslab COMMAND [ARGS]\n\ncommands:\n", cl_cli_prog, cl_cli_about);
+    for (int i = 0; cl_cli_commands[i]; i++) {
+        const struct cl_cli_command *c = cl_cli_commands[i];
+        char head[64];
+        if (c->hidden) {
+            continue;
+        }
+        snprintf(head, sizeof head, "%s%s%s", c->name, c->operands[0] ? " " : "", c->operands);
+        printf("  %-22s %s\n", head, c->brief);
+    }
+    static const struct {
+        int exit_status;
+        const char *text;
+    } statuses[] = {
+#define CL_X_EXIT(code, exit_status, text) {exit_status, text},
+        CL_STATUS_LIST(CL_X_EXIT)
+#undef CL_X_EXIT
+    };
+    printf("\noptions: --help (also after a command: its options), --version\nexit codes:");
+    for (int code = 0; code <= 2; code++) { /* "0 success; 1 integrator failed, ...; 2 ..." */
+        int n = 0;
+        for (size_t i = 0; i < sizeof statuses / sizeof statuses[0]; i++) {
+            if (statuses[i].exit_status == code) {
+                printf("%s", n ? ", " : code ? "; " : " ");
+                if (n++ == 0) {
+                    printf("%d ", code);
+                }
+                printf("%s", statuses[i].text);
+            }
+        }
+    }
+    printf("\n"
+           "Scenes are INI files; see `chaoslab run --help` for every key and data/scenes/ for examples;\n"
+           "`chaoslab man | man -l -` is the manual.\n");
 }
 
 
@@ -41,32 +81,20 @@ static int command(int argc, char **argv)
         printf("chaoslab %s\n%s\n", cl_version(), cl_versions_libs());
         return 0;
     }
-    if (strcmp(cmd, "run") == 0) {
-        return cl_cli_run(argc - 2, argv + 2);
+    const struct cl_cli_command *c = cl_cli_command_find(cmd);
+    if (c) {
+        return c->run(argc - 2, argv + 2);
     }
-    if (strcmp(cmd, "dump") == 0) {
-        return cl_cli_dump(argc - 2, argv + 2);
+    char msg[512];
+    size_t n = (size_t)snprintf(msg, sizeof msg, "unknown command '%.100s' (expected", cmd);
+    for (int i = 0; cl_cli_commands[i] && n < sizeof msg; i++) {
+        if (!cl_cli_commands[i]->hidden) {
+            n += (size_t)snprintf(msg + n, sizeof msg - n, " %s", cl_cli_commands[i]->name);
+        }
     }
-    if (strcmp(cmd, "precision") == 0) {
-        return cl_cli_precision(argc - 2, argv + 2);
+    if (n < sizeof msg) {
+        snprintf(msg + n, sizeof msg - n, ")");
     }
-    if (strcmp(cmd, "info") == 0) {
-        return cl_cli_info(argc - 2, argv + 2);
-    }
-    if (strcmp(cmd, "plot") == 0) {
-        return cl_cli_plot(argc - 2, argv + 2);
-    }
-    if (strcmp(cmd, "animate") == 0) {
-        return cl_cli_animate(argc - 2, argv + 2);
-    }
-    if (strcmp(cmd, "list") == 0) {
-        return cl_cli_list(argc - 2, argv + 2);
-    }
-    if (strcmp(cmd, "show") == 0) {
-        return cl_cli_show(argc - 2, argv + 2);
-    }
-    char msg[256];
-    snprintf(msg, sizeof msg, "unknown command '%s' (expected run, precision, dump, info, plot, animate, list or show)", cmd);
     return cl_cli_usage(NULL, msg);
 }
 

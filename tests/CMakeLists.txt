@@ -127,3 +127,8 @@ add_test(NAME test_progress COMMAND test_progress)
 add_test(NAME test_cost_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cost.sh $<TARGET_FILE:chaoslab>
          ${CMAKE_SOURCE_DIR}/data/scenes $<IF:$<BOOL:${CL_SANITIZE}>,sanitize,plain>)
 set_tests_properties(test_cost_cli PROPERTIES TIMEOUT 300)
+# The manual page (`chaoslab man`) against --help's tables, and the bash completion (tests/test_man.sh,
+# tests/test_completion.sh).
+add_test(NAME test_man COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_man.sh $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR})
+add_test(NAME test_completion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_completion.sh $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_man test_completion PROPERTIES TIMEOUT 120)
