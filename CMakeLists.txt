@@ -83,10 +83,15 @@ if(NOT MPI_C_FOUND)
 endif()
 add_library(chaoslab_core STATIC ${CL_CORE_SOURCES})
 target_include_directories(chaoslab_core PUBLIC include)
+# Where the installed binary finds its data (datadir.c): PREFIX/share/chaoslab relative to PREFIX/bin;
+# the source tree only for the binary in this build tree.
+include(GNUInstallDirs)
+set(CL_DATA_DESTINATION "${CMAKE_INSTALL_DATADIR}/chaoslab")
+file(RELATIVE_PATH CL_DATA_REL "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${CL_DATA_DESTINATION}")
 target_compile_definitions(chaoslab_core PRIVATE
   CL_VERSION="${PROJECT_VERSION}" CL_GIT_REVISION="${CL_GIT_REVISION}"
-  CL_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts" CL_GSL_VERSION="${GSL_VERSION}"
-  CL_SUNDIALS_BUILD="${CL_SUNDIALS_BUILD}")
+  CL_GSL_VERSION="${GSL_VERSION}" CL_SUNDIALS_BUILD="${CL_SUNDIALS_BUILD}"
+  CL_DATA_REL="${CL_DATA_REL}" CL_BUILD_DIR="${CMAKE_BINARY_DIR}" CL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(chaoslab_core PUBLIC SUNDIALS::core SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::nvecserial
   GSL::gsl hdf5::hdf5 hdf5::hdf5_hl PkgConfig::INIH PkgConfig::GINAC PkgConfig::NETTLE OpenMP::OpenMP_C ${CMAKE_DL_LIBS} m)
 if(MPI_C_FOUND)
@@ -96,6 +101,46 @@ endif()
 
 add_executable(chaoslab ${CL_CLI_SOURCES})
 target_link_libraries(chaoslab PRIVATE chaoslab_core)
+
+# ---- Installing: `cmake --install build --prefix P` (README "Install") ----
+# P/bin/chaoslab, P/share/chaoslab/{scripts,scenes}, the man page generated from the key table
+# (`chaoslab man`), the bash completion. Uninstall: xargs rm < build/install_manifest.txt.
+install(TARGETS chaoslab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+file(GLOB CL_GP_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/*.gp)
+install(FILES ${CL_GP_SCRIPTS} DESTINATION ${CL_DATA_DESTINATION}/scripts)
+file(GLOB CL_SCENES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/scenes/*.ini)
+install(FILES ${CL_SCENES} DESTINATION ${CL_DATA_DESTINATION}/scenes)
+if(EXISTS ${CMAKE_SOURCE_DIR}/src/cli_man.c)
+  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/chaoslab.1
+    COMMAND $<TARGET_FILE:chaoslab> man > ${CMAKE_BINARY_DIR}/chaoslab.1
+    DEPENDS chaoslab COMMENT "chaoslab.1: the man page from the key table")
+  add_custom_target(manpage ALL DEPENDS ${CMAKE_BINARY_DIR}/chaoslab.1)
+  install(FILES ${CMAKE_BINARY_DIR}/chaoslab.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()
+if(EXISTS ${CMAKE_SOURCE_DIR}/data/completion/chaoslab.bash)
+  install(FILES ${CMAKE_SOURCE_DIR}/data/completion/chaoslab.bash
+    DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME chaoslab)
+endif()
+
+# ---- The Debian package: scripts/package (cpack -G DEB) ----
+# Installed under /usr; runtime dependencies from dpkg-shlibdeps on the binary (SUNDIALS is linked
+# statically from build/sundials); gnuplot draws the figures, gcc compiles systems written in a scene.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME chaoslab)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_CONTACT "chaoslab maintainers <chaoslab@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "simulate chaotic mechanical systems from scene files (HDF5 out, gnuplot figures)")
+set(CPACK_PACKAGE_DESCRIPTION "chaoslab turns a scene (an INI file: a dynamical system, its parameters, effects,
+initial state, integrator and analyses) into an HDF5 file: trajectories, Poincare sections, bifurcation diagrams,
+Lyapunov exponents, chaos indicators, work-precision studies; gnuplot scripts render the figures.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "gnuplot-nox | gnuplot")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gcc, libc6-dev, openmpi-bin")
+set(CPACK_STRIP_FILES ON)
+include(CPack)
 
 enable_testing()
 add_subdirectory(tests)

@@ -1007,6 +1007,12 @@ enum cl_status cl_draw_write(const struct cl_draw_file *df, const struct cl_draw
 /* Version strings. */
 const char *cl_version(void);          /* "0.1.0 (git abc123)" */
 const char *cl_versions_libs(void);    /* "SUNDIALS 6.4.1, GSL 2.7.1, HDF5 1.10.8" */
+/* The data directories (datadir.c): the gnuplot scripts and the example scenes, from $CHAOSLAB_DATA,
+ * else relative to the binary (PREFIX/bin -> PREFIX/share/chaoslab), else, for a binary in its build
+ * tree, the source tree; NULL when none holds the scripts. cl_data_where: where they were found and
+ * how, or where they were looked for (for --version and messages). */
 const char *cl_scripts_dir(void);
+const char *cl_scenes_dir(void);
+const char *cl_data_where(void);
 
 #endif /* CHAOSLAB_H */

@@ -133,3 +133,17 @@ void cl_cli_human_time(double s, char *buf, size_t len)
     }
 }
 
+
+const char *cl_cli_scripts(const char *cmd)
+{
+    const char *d = cl_scripts_dir();
+    if (!d) {
+        fprintf(stderr, "%s %s: the gnuplot scripts were not found: %s\n", cl_cli_prog, cmd, cl_data_where());
+    }
+    return d;
+}
+
+const char *cl_cli_scripts_shown(void)
+{
+    return cl_scripts_dir() ? cl_scripts_dir() : "(not found: see chaoslab --version)";
+}

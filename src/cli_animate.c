@@ -50,7 +50,7 @@ static void help_animate(void)
            "Exit 2, with one message naming the file: no /trajectory (a section run: set\n"
            "output.trajectory = on), a sweep, a system without a drawing; exit 1: I/O (an -o that cannot\n"
            "be written) or gnuplot failed.\n",
-           cl_scripts_dir(), ANIM_FRAMES, ANIM_FPS, ANIM_TRACE_DIV, ANIM_SIZE, ANIM_SIZE);
+           cl_cli_scripts_shown(), ANIM_FRAMES, ANIM_FPS, ANIM_TRACE_DIV, ANIM_SIZE, ANIM_SIZE);
 }
 
 /* Strict numbers: the whole text, finite (doubles) or in [lo, hi] (integers). 0, or -1. */
@@ -169,7 +169,11 @@ int cl_cli_animate(int argc, char **argv)
         int h5 = n > 3 && strcmp(file + n - 3, ".h5") == 0;
         snprintf(target, sizeof target, "%.*s.gif", (int)(h5 ? n - 3 : n), file);
     }
-    if (strchr(target, '\'') || strchr(cl_scripts_dir(), '\'')) {
+    const char *scripts = cl_cli_scripts("animate");
+    if (!scripts) {
+        return 1;
+    }
+    if (strchr(target, '\'') || strchr(scripts, '\'')) {
         return cl_cli_usage("animate", "paths with a single quote are not supported");
     }
     if (cl_output_check(target, &e) != CL_OK) {
@@ -215,7 +219,7 @@ int cl_cli_animate(int argc, char **argv)
     snprintf(self + (sn > 0 ? sn : 0), sizeof self - (size_t)(sn > 0 ? sn : 0), "%s", sn > 0 ? "" : "chaoslab");
     int delay = (int)lround(100.0 / fps);
     char script[CL_PATH_MAX + 64], gpvars[6 * CL_PATH_MAX + 256];
-    snprintf(script, sizeof script, "%s/animate.gp", cl_scripts_dir());
+    snprintf(script, sizeof script, "%s/animate.gp", scripts);
     snprintf(gpvars, sizeof gpvars, "cl='%s'; data='%s'; vars='%s'; out='%s'; delay=%d; width=%d; height=%d",
              strchr(self, '\'') ? "chaoslab" : self, tmp.dat, tmp.gp, tmp.gif, delay, width, height);
     double g0 = cl_cli_now();

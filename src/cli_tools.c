@@ -263,7 +263,7 @@ static void help_plot(void)
            "%s (pngcairo) into DIR (default: the file's directory) as\n"
            "STEM_SUFFIX.png (STEM: the file's name without .h5) and prints their paths. The figures:\n\n"
            "  %-18s %-16s %-24s %-13s %s\n",
-           cl_scripts_dir(), "dataset", "needs", "script", "SUFFIX", "shows");
+           cl_cli_scripts_shown(), "dataset", "needs", "script", "SUFFIX", "shows");
     for (int i = 0; i < N_PLOT_FIGURES; i++) {
         const struct plot_figure *f = &plot_figures[i];
         char needs[64] = "";
@@ -468,6 +468,10 @@ int cl_cli_plot(int argc, char **argv)
     }
     if (!file) {
         return cl_cli_usage("plot", "expected OUT.h5");
+    }
+    const char *scripts = cl_cli_scripts("plot");
+    if (!scripts) {
+        return 1;
     }
     struct plot_file *pf = calloc(1, sizeof *pf);
     if (!pf) {

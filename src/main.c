@@ -22,7 +22,8 @@ static void help_main(void)
            "  show SCENE [--set GROUP.KEY=VALUE]  the system of a scene: state, values, derived equations\n\n"
            "options: --help (also after a command), --version\n"
            "exit codes: 0 success, 1 the run failed (solver, I/O), 2 bad usage or bad scene\n"
-           "Scenes are INI files; see `chaoslab run --help` for every key and data/scenes/ for examples.\n");
+           "Scenes are INI files; see `chaoslab run --help` for every key and %s for examples\n"
+           "(--version says where chaoslab found its data).\n", cl_scenes_dir() ? cl_scenes_dir() : "data/scenes/");
 }
 
 
@@ -38,7 +39,7 @@ static int command(int argc, char **argv)
         return 0;
     }
     if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0) {
-        printf("chaoslab %s\n%s\n", cl_version(), cl_versions_libs());
+        printf("chaoslab %s\n%s\ndata: %s\n", cl_version(), cl_versions_libs(), cl_data_where());
         return 0;
     }
     if (strcmp(cmd, "run") == 0) {

@@ -23,9 +23,6 @@
 #ifndef CL_GIT_REVISION
 #define CL_GIT_REVISION "unknown"
 #endif
-#ifndef CL_SCRIPTS_DIR
-#define CL_SCRIPTS_DIR "scripts"
-#endif
 /* CL_SUNDIALS_BUILD (from CMakeLists.txt) says which SUNDIALS build was linked: the optimised
  * one scripts/build-sundials makes from Debian's source package, or the binary package. */
 #ifndef CL_SUNDIALS_BUILD
@@ -45,11 +42,6 @@ const char *cl_versions_libs(void)
     snprintf(buf, sizeof buf, "SUNDIALS %s (%s), GSL %s, HDF5 %u.%u.%u, GiNaC %s", SUNDIALS_VERSION,
              CL_SUNDIALS_BUILD, GSL_VERSION, maj, min, rel, cl_sym_version());
     return buf;
-}
-
-const char *cl_scripts_dir(void)
-{
-    return CL_SCRIPTS_DIR;
 }
 
 /* Target checks that need no integration: a directory, or a directory we cannot write into. */

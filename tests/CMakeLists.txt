@@ -127,3 +127,11 @@ add_test(NAME test_progress COMMAND test_progress)
 add_test(NAME test_cost_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cost.sh $<TARGET_FILE:chaoslab>
          ${CMAKE_SOURCE_DIR}/data/scenes $<IF:$<BOOL:${CL_SANITIZE}>,sanitize,plain>)
 set_tests_properties(test_cost_cli PROPERTIES TIMEOUT 300)
+
+# Installed, chaoslab works without its build and source trees (hidden in a private mount namespace):
+# cmake --install into a moved prefix, run, plot, precision, a scene-defined system, man -l; the Debian
+# package's fields and contents, installed into and removed from a scratch root (tests/test_install.sh).
+if(NOT CL_SANITIZE)
+  add_test(NAME test_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(test_install PROPERTIES TIMEOUT 600 LABELS install)
+endif()
