@@ -16,6 +16,7 @@
  *   analysis_*.c, lyapunov.c        one file per analysis; QR re-orthonormalisation
  *   sweep_*.c                       executors that run sweep members (OpenMP, serial, MPI)
  *   output_file.c, output_hdf5.c    temporary file, rename, provenance; HDF5 tables
+ *   datadir.c                       where the scripts and scenes are (relative to the binary)
  *   precision.c                     work-precision studies
  *   status.c, section.c             status codes and error messages; linear surfaces of section
  *   main.c, cli*.c                  the command line, the only code that prints and exits
