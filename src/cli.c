@@ -133,3 +133,30 @@ void cl_cli_human_time(double s, char *buf, size_t len)
     }
 }
 
+
+const char *cl_cli_scripts(const char *cmd)
+{
+    const char *d = cl_scripts_dir();
+    if (!d) {
+        fprintf(stderr, "%s %s: the gnuplot scripts were not found: %s\n", cl_cli_prog, cmd, cl_data_where());
+    }
+    return d;
+}
+
+int cl_cli_generic_paths;
+
+const char *cl_cli_scripts_shown(void)
+{
+    if (cl_cli_generic_paths) { /* the manual page: the same for every installation */
+        return "PREFIX/share/chaoslab/scripts";
+    }
+    return cl_scripts_dir() ? cl_scripts_dir() : "(not found: see chaoslab --version)";
+}
+
+const char *cl_cli_scenes_shown(void)
+{
+    if (cl_cli_generic_paths) {
+        return "PREFIX/share/chaoslab/scenes";
+    }
+    return cl_scenes_dir() ? cl_scenes_dir() : "data/scenes";
+}

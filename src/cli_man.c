@@ -444,6 +444,8 @@ int cl_cli_man(int argc, char **argv)
     if (argc > 0) {
         return cl_cli_usage("man", "too many arguments");
     }
+    cl_cli_generic_paths = 1; /* the page is the same whichever binary writes it */
     man_page(stdout);
+    cl_cli_generic_paths = 0;
     return 0;
 }

@@ -61,8 +61,9 @@ static void help_main(void)
         }
     }
     printf("\n"
-           "Scenes are INI files; see `chaoslab run --help` for every key and data/scenes/ for examples;\n"
-           "`chaoslab man | man -l -` is the manual.\n");
+           "Scenes are INI files; see `chaoslab run --help` for every key and %s for examples\n"
+           "(--version says where chaoslab found its data); `chaoslab man | man -l -` is the manual.\n",
+           cl_cli_scenes_shown());
 }
 
 
@@ -78,7 +79,7 @@ static int command(int argc, char **argv)
         return 0;
     }
     if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0) {
-        printf("chaoslab %s\n%s\n", cl_version(), cl_versions_libs());
+        printf("chaoslab %s\n%s\ndata: %s\n", cl_version(), cl_versions_libs(), cl_data_where());
         return 0;
     }
     const struct cl_cli_command *c = cl_cli_command_find(cmd);

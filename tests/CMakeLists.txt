@@ -132,3 +132,11 @@ set_tests_properties(test_cost_cli PROPERTIES TIMEOUT 300)
 add_test(NAME test_man COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_man.sh $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR})
 add_test(NAME test_completion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_completion.sh $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_man test_completion PROPERTIES TIMEOUT 120)
+
+# Installed, chaoslab works without its build and source trees (hidden in a private mount namespace):
+# cmake --install into a moved prefix, run, plot, precision, a scene-defined system, man -l; the Debian
+# package's fields and contents, installed into and removed from a scratch root (tests/test_install.sh).
+if(NOT CL_SANITIZE)
+  add_test(NAME test_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(test_install PROPERTIES TIMEOUT 600 LABELS install)
+endif()
