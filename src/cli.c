@@ -138,7 +138,7 @@ const char *cl_cli_scripts(const char *cmd)
 {
     const char *d = cl_scripts_dir();
     if (!d) {
-        fprintf(stderr, "%s %s: the gnuplot scripts were not found: %s\n", cl_cli_prog, cmd, cl_data_where());
+        fprintf(stderr, "%s %s: no gnuplot scripts: data directory %s\n", cl_cli_prog, cmd, cl_data_where());
     }
     return d;
 }

@@ -66,6 +66,19 @@ if "\$CL" run "\$S/lorenz.ini" --set time.end=20 --set time.transient=0 -o loren
 else
     no "lorenz: \$(cat lorenz.err)"
 fi
+# CHAOSLAB_DATA: a binary away from its data finds it through the variable, and says so
+mkdir -p elsewhere && cp "\$CL" elsewhere/chaoslab
+v=\$(CHAOSLAB_DATA=$P/share/chaoslab elsewhere/chaoslab --version 2>&1 | tail -1)
+if [ "\$v" = "data: $P/share/chaoslab (CHAOSLAB_DATA)" ] &&
+   CHAOSLAB_DATA=$P/share/chaoslab elsewhere/chaoslab plot run.h5 -o figs2 > /dev/null 2>&1 && [ -s figs2/run_section.png ]; then
+    ok "CHAOSLAB_DATA: \$v; plot works from a copy of the binary elsewhere"
+else
+    no "CHAOSLAB_DATA: \$v"
+fi
+elsewhere/chaoslab plot run.h5 -o figs3 > /dev/null 2> nodata.err
+rc=\$?
+[ \$rc -eq 1 ] && grep -q "no gnuplot scripts: data directory not found" nodata.err && [ ! -e figs3/run_section.png ] &&
+    ok "no data beside a copied binary: plot exits 1: \$(cat nodata.err)" || no "no data: exit \$rc: \$(cat nodata.err)"
 if man -l "$P/share/man/man1/chaoslab.1" > man.txt 2> man.err && grep -q "integrator.method" man.txt; then
     ok "man -l: \$(wc -l < man.txt) lines, integrator.method among the keys"
 else
@@ -82,7 +95,7 @@ fi
 cat "$T/checks.out"
 grep -q "NOTE: the source tree is hidden" "$T/checks.out" || echo "NOTE: the source tree was not hidden"
 fails=$((fails + $(grep -c '^FAIL' "$T/checks.out")))
-[ "$(grep -c '^PASS' "$T/checks.out")" -ge 7 ] || fail "fewer checks passed than run"
+[ "$(grep -c '^PASS' "$T/checks.out")" -ge 9 ] || fail "fewer checks passed than run"
 
 # ---- the Debian package ----
 if cpack -G DEB -B "$T/pkg" --config "$B/CPackConfig.cmake" > "$T/cpack.log" 2>&1; then
