@@ -21,6 +21,11 @@ if cmake --install "$B" --prefix "$T/p" > "$T/install.log" 2>&1; then
 else
     fail "cmake --install: $(tail -3 "$T/install.log")"
 fi
+if grep -q "$SRC\|$B" "$T/p/share/man/man1/chaoslab.1" 2>/dev/null; then
+    fail "the installed man page names the build or source tree: $(grep -m1 "$SRC\|$B" "$T/p/share/man/man1/chaoslab.1")"
+else
+    pass "the installed man page names no path of the build or source tree (PREFIX/share/chaoslab/...)"
+fi
 for f in bin/chaoslab share/chaoslab/scripts/lib.gp share/chaoslab/scripts/section.gp \
          share/chaoslab/scenes/fig3_8_section_gamma1_4.ini share/man/man1/chaoslab.1 \
          share/bash-completion/completions/chaoslab; do
