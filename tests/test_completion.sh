@@ -31,9 +31,13 @@ EOS
 mkdir sub
 : > notes.txt
 
-# COMPREPLY for the line $1 (cursor at its end), one word a line, from a fresh plain bash.
+# COMPREPLY for the line $1 (cursor at its end), one word a line, from a fresh plain bash (the
+# sanitizers' options pass through: without the leak suppressions a sanitized binary's exit
+# report would replace what it printed).
 comp() {
     env -i PATH="$PATH" HOME="$W" XDG_CACHE_HOME="$W/cache" LINE="$1" SCRIPT="$SRC/data/completion/chaoslab.bash" \
+        ${ASAN_OPTIONS+ASAN_OPTIONS="$ASAN_OPTIONS"} ${LSAN_OPTIONS+LSAN_OPTIONS="$LSAN_OPTIONS"} \
+        ${UBSAN_OPTIONS+UBSAN_OPTIONS="$UBSAN_OPTIONS"} \
         bash --norc --noprofile -c '
         . "$SCRIPT" || exit 3
         declare -F _init_completion _filedir >/dev/null && { echo "bash-completion is loaded" >&2; exit 3; }
