@@ -853,6 +853,9 @@ struct cl_run_opts {
 enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts *o,
                             struct cl_run_result *r, struct cl_error *e);
 
+/* Seconds on the monotonic clock (CLOCK_MONOTONIC), for wall times. */
+double cl_clock_now(void);
+
 /* Integrate m from (t0, y0) to t1 with meth and opts, no output (tests, benchmarks).
  * y0 has m->neq entries; y1 receives the final state. */
 enum cl_status cl_run_integrate(struct cl_model *m, const struct cl_method *meth,

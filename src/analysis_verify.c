@@ -22,13 +22,6 @@ enum { VER, VCROSS, VLYAP, VSAMP };  /* tables; VSAMP: the reference's samples (
 enum { S_HORIZON, S_MAX_X, S_MAX_E, S_END_X, S_MATCHED, S_UNMATCHED, S_CROSS_DT, S_CROSS_DX, S_CROSS_HORIZON,
        S_SIGMA, S_REF_FAILED, S_REF_STEPS, S_REF_RHS, S_REF_WALL, S_N };
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* The analyses whose results are compared: index in the plan, or -1. */
 static int find(const struct cl_plan *P, const struct cl_analysis *an)
 {
@@ -148,7 +141,7 @@ static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
     }
     reference_scene(c->sc, rsc);
     struct cl_run_opts ro = {.interrupt = c->m.interrupt};
-    double t0 = now();
+    double t0 = cl_clock_now();
     cl_run_member(c->P, rsc, c->mb->swept, &ro, 0, V->ref);
     free(rsc);
     for (int i = 0; i < S_N; i++) {
@@ -157,7 +150,7 @@ static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
     s[S_HORIZON] = s[S_CROSS_HORIZON] = INFINITY;
     s[S_SIGMA] = NAN;
     s[S_MAX_E] = c->P->has_energy ? 0.0 : NAN;
-    s[S_REF_WALL] = now() - t0;
+    s[S_REF_WALL] = cl_clock_now() - t0;
     s[S_REF_STEPS] = (double)V->ref->stats.steps;
     s[S_REF_RHS] = (double)V->ref->stats.rhs_evals;
     if (V->ref->st == CL_ERR_INTERRUPTED) {

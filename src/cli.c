@@ -65,9 +65,7 @@ void cl_cli_on_signal(int sig)
 
 double cl_cli_now(void)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    return cl_clock_now();
 }
 
 void cl_cli_progress_line(const struct cl_cli_progress *p, double frac, double now, char *buf, size_t len)

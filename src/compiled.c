@@ -33,13 +33,6 @@ extern char **environ;
 
 #define CL_CC_FLAGS "-O2 -fno-math-errno -fPIC -shared -w"
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* The compiler: $CHAOSLAB_CC or cc, searched in PATH, resolved to its real path. */
 static int find_compiler(char *path, size_t len, struct stat *st)
 {
@@ -272,7 +265,7 @@ enum cl_status cl_compiled_load(const char *source, struct cl_compiled *c, struc
 {
     char why[700], cc[PATH_MAX], dir[PATH_MAX], c_path[PATH_MAX + 80], so_path[PATH_MAX + 80];
     struct stat cst;
-    double t0 = now();
+    double t0 = cl_clock_now();
     memset(c, 0, sizeof *c);
     if (find_compiler(cc, sizeof cc, &cst) != 0) {
         return cl_error_set(e, CL_ERR_SCENE,
@@ -324,7 +317,7 @@ enum cl_status cl_compiled_load(const char *source, struct cl_compiled *c, struc
         rmdir(dir);
     }
     snprintf(c->compiler, sizeof c->compiler, "%s", cc);
-    c->seconds = now() - t0;
+    c->seconds = cl_clock_now() - t0;
     return CL_OK;
 }
 

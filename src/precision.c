@@ -21,13 +21,6 @@
 #include <string.h>
 #include <time.h>
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* Integrate the scene's model with meth at tolerance tol (or fixed step dt) through the output
  * times; the states into Y (samples x dim). */
 /* Section crossings of one run (the scene's section surface and direction): t and the state. */
@@ -99,7 +92,7 @@ static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_prec
     double y[CL_MAX_NEQ] = {0}, t = sc->t_start, span = sc->t_end - sc->t_start;
     memcpy(y, sc->initial, (size_t)n * sizeof *y);
     double e0 = cl_model_energy(&m, y);
-    double t0 = now();
+    double t0 = cl_clock_now();
     void *s = eng->create(&m, meth, &o, sc->t_start, y, e);
     if (!s) {
         return e->code;
@@ -122,7 +115,7 @@ static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_prec
             *max_de = fmax(*max_de, m.with_work ? fabs(E - e0 - y[n]) : fabs(e0 != 0.0 ? (E - e0) / fabs(e0) : E - e0));
         }
     }
-    *wall = now() - t0;
+    *wall = cl_clock_now() - t0;
     eng->stats(s, st);
     eng->free(s);
     return rc;
@@ -137,7 +130,7 @@ static double rhs_cost(const struct cl_scene *sc, const double *Y)
     double f[CL_MAX_NEQ], yw[CL_MAX_NEQ] = {0}, acc = 0, best = INFINITY;
     long calls = 200000;
     for (int rep = 0; rep < 5; rep++) {
-        double t0 = now();
+        double t0 = cl_clock_now();
         for (long i = 0; i < calls; i++) {
             const double *y = Y + (i % sc->samples) * n;
             if (m.with_work) { /* the state plus W = 0 (Y holds the state only) */
@@ -147,7 +140,7 @@ static double rhs_cost(const struct cl_scene *sc, const double *Y)
             cl_model_rhs(sc->t_start, y, f, &m);
             acc += f[1];
         }
-        best = fmin(best, (now() - t0) / (double)calls);
+        best = fmin(best, (cl_clock_now() - t0) / (double)calls);
     }
     if (acc == 12345.678) { /* keep the loop */
         best *= 1.0000001;

@@ -7,6 +7,7 @@
 
 #include <math.h>
 #include <string.h>
+#include <time.h>
 
 /* Exact outputs where the interpolant cannot keep up: ERKStep caps Hermite at degree 5, so for
  * methods of order >= 7 it is the interpolant, not the method, that limits output accuracy
@@ -43,6 +44,13 @@ enum cl_status cl_run_integrate(struct cl_model *m, const struct cl_method *meth
     }
     eng->free(s);
     return rc;
+}
+
+double cl_clock_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* ---- the loop ---- */

@@ -12,13 +12,6 @@
 #include <time.h>
 #include <unistd.h>
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 void cl_table_col(struct cl_table_spec *t, const char *name, const char *unit)
 {
     if (t->ncol < CL_COLS_MAX) {
@@ -666,9 +659,9 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
         if ((rep > 0 && (st = cl_output_restart(&out, e)) != CL_OK) || (st = open_tables(out.h, C, e)) != CL_OK) {
             goto fail;
         }
-        double t0 = now();
+        double t0 = cl_clock_now();
         st = integrate_all(C, o, e);
-        walls[rep] = now() - t0;
+        walls[rep] = cl_clock_now() - t0;
         if ((st = close_tables(C, st, e)) != CL_OK) {
             goto fail;
         }
