@@ -708,7 +708,8 @@ void cl_scene_print_keys(FILE *f);
 struct cl_h5;                      /* an open output file */
 struct cl_h5_table;                /* an extendible 2-D dataset written in blocks */
 
-/* Create a new file at path (truncating). */
+/* Create a new file at path, which must not exist yet (O_CREAT|O_EXCL: never through a symbolic
+ * link); on failure errno is EEXIST when something is at path already. */
 struct cl_h5 *cl_h5_create(const char *path, struct cl_error *e);
 enum cl_status cl_h5_close(struct cl_h5 *h, struct cl_error *e);
 /* Attributes of obj ("/" or a dataset), replacing one of the same name. Strings are
@@ -846,6 +847,10 @@ struct cl_run_opts {
      * check of free space and memory, before anything is written; may be NULL. */
     void (*on_cost)(const struct cl_cost *cost, void *user);
     void *cost_user;
+    /* Called with one line (no newline) for what the run did beside its work: the unfinished file
+     * of a killed run removed, --resume without a journal; may be NULL. */
+    void (*on_note)(const char *line, void *user);
+    void *note_user;
 };
 
 /* Run a scene: integrate, write the HDF5 file to a temporary name beside the target and rename

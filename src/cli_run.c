@@ -521,6 +521,13 @@ static void on_cost(const struct cl_cost *c, void *user)
             c->unknown ? "at least " : "", f, c->target, j, m, fr, c->dir);
 }
 
+/* A line the run says beside its work (a killed run's file removed, a journal not found). */
+static void on_note(const char *line, void *user)
+{
+    (void)user;
+    fprintf(stderr, "%s: %s\n", cl_cli_prog, line);
+}
+
 int cl_cli_run(int argc, char **argv)
 {
     const char *scene = NULL, *out = NULL;
@@ -619,6 +626,7 @@ int cl_cli_run(int argc, char **argv)
     }
     o.on_cost = on_cost;
     o.cost_user = &note;
+    o.on_note = on_note;
     if (cl_mpi_active()) {
         o.executor = "mpi";
     }

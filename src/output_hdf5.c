@@ -12,9 +12,13 @@
 #include "chaoslab.h"
 
 #include <hdf5.h>
+#include <errno.h>
+#include <fcntl.h>
 #include <hdf5_hl.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 struct cl_h5 {
     hid_t file;
@@ -52,14 +56,44 @@ struct cl_h5 *cl_h5_create(const char *path, struct cl_error *e)
     snprintf(h->path, sizeof h->path, "%s", path);
     hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
     H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
-    h->file = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    h->file = H5Fcreate(path, H5F_ACC_EXCL, H5P_DEFAULT, fapl); /* O_CREAT|O_EXCL: never through a link */
     H5Pclose(fapl);
     if (h->file < 0) {
-        cl_error_set(e, CL_ERR_IO, "%s: cannot create the HDF5 file", path);
+        /* Why: HDF5 keeps errno to itself, so ask the file system the same question. */
+        struct stat st;
+        int err = 0;
+        if (lstat(path, &st) == 0) {
+            err = EEXIST;
+        } else {
+            int fd = open(path, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0600);
+            err = fd < 0 ? errno : 0;
+            if (fd >= 0) {
+                close(fd);
+                unlink(path);
+            }
+        }
+        if (err) {
+            cl_error_set(e, CL_ERR_IO, "%s: cannot create the HDF5 file: %s", path, strerror(err));
+        } else {
+            cl_error_set(e, CL_ERR_IO, "%s: cannot create the HDF5 file", path);
+        }
         free(h);
+        errno = err;
         return NULL;
     }
     return h;
+}
+
+/* ": REASON" for a failed write or close whose cause HDF5 does not pass on, when errno names one
+ * of the file system's (disk full, quota, I/O error, too large), else "". */
+static const char *io_reason(int err)
+{
+    static char buf[128];
+    if (err == ENOSPC || err == EDQUOT || err == EIO || err == EFBIG) {
+        snprintf(buf, sizeof buf, ": %s", strerror(err));
+        return buf;
+    }
+    return "";
 }
 
 enum cl_status cl_h5_close(struct cl_h5 *h, struct cl_error *e)
@@ -68,8 +102,9 @@ enum cl_status cl_h5_close(struct cl_h5 *h, struct cl_error *e)
         return CL_OK;
     }
     enum cl_status st = CL_OK;
+    errno = 0;
     if (H5Fclose(h->file) < 0) {
-        st = cl_error_set(e, CL_ERR_IO, "%s: closing the HDF5 file failed", h->path);
+        st = cl_error_set(e, CL_ERR_IO, "%s: closing the HDF5 file failed%s", h->path, io_reason(errno));
     }
     free(h);
     return st;
@@ -262,18 +297,22 @@ enum cl_status cl_h5_table_flush(struct cl_h5_table *t, struct cl_error *e)
     }
     hsize_t newd[2] = {t->rows + t->nbuf, (hsize_t)t->ncol};
     hsize_t start[2] = {t->rows, 0}, count[2] = {t->nbuf, (hsize_t)t->ncol};
+    errno = 0;
     if (H5Dset_extent(t->ds, newd) < 0) {
-        return cl_error_set(e, CL_ERR_IO, "%s: extending %s failed", t->h->path, t->name);
+        return cl_error_set(e, CL_ERR_IO, "%s: extending %s failed%s", t->h->path, t->name, io_reason(errno));
     }
     hid_t fs = H5Dget_space(t->ds), ms = H5Screate_simple(2, count, NULL);
+    errno = 0;
     herr_t rc = H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
     if (rc >= 0) {
         rc = H5Dwrite(t->ds, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, t->buf);
     }
+    int err = errno;
     H5Sclose(fs);
     H5Sclose(ms);
     if (rc < 0) {
-        return cl_error_set(e, CL_ERR_IO, "%s: writing %s failed (disk full?)", t->h->path, t->name);
+        const char *why = io_reason(err);
+        return cl_error_set(e, CL_ERR_IO, "%s: writing %s failed%s", t->h->path, t->name, *why ? why : " (disk full?)");
     }
     t->rows += t->nbuf;
     t->nbuf = 0;
@@ -300,8 +339,9 @@ enum cl_status cl_h5_table_close(struct cl_h5_table *t, struct cl_error *e)
         return CL_OK;
     }
     enum cl_status st = cl_h5_table_flush(t, e);
+    errno = 0;
     if (H5Dclose(t->ds) < 0 && st == CL_OK) {
-        st = cl_error_set(e, CL_ERR_IO, "%s: closing %s failed", t->h->path, t->name);
+        st = cl_error_set(e, CL_ERR_IO, "%s: closing %s failed%s", t->h->path, t->name, io_reason(errno));
     }
     free(t->buf);
     free(t);

@@ -254,8 +254,8 @@ struct cl_output {
     size_t tmp_name_len;
 };
 
-/* Check the target (not a directory, its directory writable) and create the temporary file; on
- * failure nothing is left behind. */
+/* Check the target (a name, not there or a regular file, its directory writable) and create the
+ * temporary file TARGET.tmp.PID.RANDOM exclusively; on failure nothing is left behind. */
 enum cl_status cl_output_open(struct cl_output *o, const char *target, char *tmp_name, size_t tmp_name_len,
                               struct cl_error *e);
 /* Close and create the temporary file anew (repeated timing runs). */
@@ -271,6 +271,10 @@ enum cl_status cl_output_commit(struct cl_output *o, struct cl_error *e);
 enum cl_status cl_output_keep(struct cl_output *o, double t_reached, const char *what, struct cl_error *e);
 /* TARGET without .h5, plus suffix (".incomplete.h5", ".resume"): the files kept beside a target. */
 void cl_output_sibling(const char *target, const char *suffix, char *buf, size_t len);
+/* The temporary files TARGET.tmp.PID[.RANDOM] beside target of runs that were killed (SIGKILL):
+ * our own regular files whose process is gone are removed, those of a running process left; one
+ * line each to note (may be NULL). */
+void cl_output_clean_stale(const char *target, void (*note)(const char *line, void *user), void *user);
 /* Close and remove the temporary file; e->msg names the target instead of the temporary file. */
 void cl_output_discard(struct cl_output *o, struct cl_error *e);
 

@@ -639,7 +639,14 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
     }
     /* The plan, and what it will write and hold, before any file exists: a run that cannot fit
      * is refused with nothing written. */
-    if ((st = cl_plan_make(sc, P, e)) != CL_OK || (st = cost_check(P, o, target, e)) != CL_OK) {
+    if ((st = cl_plan_make(sc, P, e)) != CL_OK) {
+        goto done;
+    }
+    /* A killed run's unfinished file beside the target: removed before the free space is counted. */
+    if (target[0]) {
+        cl_output_clean_stale(target, o ? o->on_note : NULL, o ? o->note_user : NULL);
+    }
+    if ((st = cost_check(P, o, target, e)) != CL_OK) {
         goto done;
     }
     if ((st = cl_output_open(&out, target, o ? o->tmp_name : NULL, o ? o->tmp_name_len : 0, e)) != CL_OK) {
