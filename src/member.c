@@ -96,6 +96,12 @@ void cl_member_pack(const struct cl_member *mb, unsigned char *buf)
     memcpy(buf, &head, sizeof head);
 }
 
+/* 1 when the n bytes of s hold a NUL. */
+static int terminated(const char *s, size_t n)
+{
+    return memchr(s, '\0', n) != NULL;
+}
+
 enum cl_status cl_member_unpack(const unsigned char *buf, size_t len, struct cl_member *mb, struct cl_error *e)
 {
     if (len < sizeof *mb) {
@@ -103,26 +109,45 @@ enum cl_status cl_member_unpack(const unsigned char *buf, size_t len, struct cl_
                             sizeof *mb);
     }
     memcpy(mb, buf, sizeof *mb);
-    size_t need = 0;
+    /* What every later reader takes for granted, checked before anything is sized from it. */
+    const char *bad = NULL;
+    if (!terminated(mb->err.msg, sizeof mb->err.msg) || !terminated(mb->note, sizeof mb->note)) {
+        bad = "a string runs past its buffer";
+    } else if (mb->nswept < 0 || mb->nswept > CL_SWEEP_KEYS_MAX) {
+        bad = "its count of swept keys is out of range";
+    }
+    size_t rows_bytes = len - sizeof *mb, need = 0;
     for (int a = 0; a < CL_ANALYSES_MAX; a++) {
         for (int j = 0; j < CL_TABLES_MAX; j++) {
             struct cl_rows *r = &mb->rows[a][j];
             r->d = NULL;
             r->sink = NULL;
+            if (!bad && (r->ncol < 0 || r->ncol > CL_COLS_MAX || r->n < 0 ||
+                         (r->ncol && (size_t)r->n > rows_bytes / sizeof(double) / (size_t)r->ncol))) {
+                bad = "a table's rows or columns are out of range";
+            }
+            if (bad) {
+                r->n = r->cap = 0;
+                continue;
+            }
             r->cap = r->n;
-            need += (size_t)(r->n * r->ncol) * sizeof(double);
+            need += (size_t)r->n * (size_t)r->ncol * sizeof(double);
         }
     }
-    if (need != len - sizeof *mb) {
+    if (bad) {
+        memset(mb->rows, 0, sizeof mb->rows);
+        return cl_error_set(e, CL_ERR_IO, "a packed member is malformed: %s", bad);
+    }
+    if (need != rows_bytes) {
         memset(mb->rows, 0, sizeof mb->rows);
         return cl_error_set(e, CL_ERR_IO, "a packed member holds %zu bytes of rows where its header says %zu",
-                            len - sizeof *mb, need);
+                            rows_bytes, need);
     }
     const unsigned char *p = buf + sizeof *mb;
     for (int a = 0; a < CL_ANALYSES_MAX; a++) {
         for (int j = 0; j < CL_TABLES_MAX; j++) {
             struct cl_rows *r = &mb->rows[a][j];
-            size_t n = (size_t)(r->n * r->ncol) * sizeof(double);
+            size_t n = (size_t)r->n * (size_t)r->ncol * sizeof(double);
             if (n && !(r->d = malloc(n))) {
                 cl_member_free(mb);
                 return cl_error_set(e, CL_ERR_NOMEM, "out of memory unpacking a member");
@@ -131,6 +156,45 @@ enum cl_status cl_member_unpack(const unsigned char *buf, size_t len, struct cl_
                 memcpy(r->d, p, n);
             }
             p += n;
+        }
+    }
+    return CL_OK;
+}
+
+enum cl_status cl_member_check(const struct cl_member *mb, const struct cl_plan *P, int i, struct cl_error *e)
+{
+    const struct cl_scene *sc = P->sc;
+    double v[CL_SWEEP_KEYS_MAX] = {0};
+    if (mb->st != CL_OK && mb->st != CL_ERR_SOLVER) {
+        return cl_error_set(e, CL_ERR_USAGE, "its status is %d, never kept", (int)mb->st);
+    }
+    if (i < 0 || (sc->sweep_n ? i >= sc->sweep_n : i > 0)) {
+        return cl_error_set(e, CL_ERR_USAGE, "member %d is not one of the %d", i, sc->sweep_n);
+    }
+    if (mb->nswept != P->swept) {
+        return cl_error_set(e, CL_ERR_USAGE, "it has %d swept keys, the plan %d", mb->nswept, P->swept);
+    }
+    if (P->swept) {
+        cl_scene_member_values(sc, i, v);
+        if (memcmp(v, mb->swept, (size_t)P->swept * sizeof *v) != 0) {
+            return cl_error_set(e, CL_ERR_USAGE, "its swept values are not member %d's", i);
+        }
+    }
+    for (int a = 0; a < CL_ANALYSES_MAX; a++) {
+        for (int j = 0; j < CL_TABLES_MAX; j++) {
+            const struct cl_rows *r = &mb->rows[a][j];
+            int planned = a < P->n_an && j < P->ntab[a];
+            int want = planned ? P->tab[a][j].ncol : 0;
+            if (r->ncol == want || (r->n == 0 && r->ncol == 0)) {
+                continue;
+            }
+            const char *ds = planned && P->tab[a][j].dataset ? P->tab[a][j].dataset : NULL;
+            if (!planned) {
+                return cl_error_set(e, CL_ERR_USAGE, "it has rows (%ld x %d) in table %d.%d, which the plan has not",
+                                    r->n, r->ncol, a, j);
+            }
+            return cl_error_set(e, CL_ERR_USAGE, "table %s%s has %d columns, the plan %d", ds ? ds : P->an[a]->name,
+                                ds ? "" : " (in memory)", r->ncol, want);
         }
     }
     return CL_OK;

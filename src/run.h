@@ -105,6 +105,9 @@ int cl_member_lead(const struct cl_member *mb, double *row);
 size_t cl_member_packed_size(const struct cl_member *mb);
 void cl_member_pack(const struct cl_member *mb, unsigned char *buf);
 enum cl_status cl_member_unpack(const unsigned char *buf, size_t len, struct cl_member *mb, struct cl_error *e);
+/* Member i as read back from a journal against the plan: a kept status, its swept keys and values,
+ * every table's columns as planned (unplanned tables empty); the reason in e (CL_ERR_USAGE). */
+enum cl_status cl_member_check(const struct cl_member *mb, const struct cl_plan *P, int i, struct cl_error *e);
 
 /* ===== The integration of one member, as the analyses see it ===== */
 

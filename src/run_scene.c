@@ -6,9 +6,11 @@
 #include "run.h"
 #include "sweep_mpi.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -322,6 +324,12 @@ static enum cl_status replay(struct cl_collect *C, int have, const struct cl_run
             return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
         }
         enum cl_status st = cl_journal_read(C->journal, mb, e);
+        if (st == CL_OK && (st = cl_member_check(mb, C->P, i, e)) != CL_OK) {
+            char msg[sizeof e->msg];
+            snprintf(msg, sizeof msg, "journal %.600s: record %d does not match the scene's plan (%.300s); run "
+                     "without --resume to start over", cl_journal_name(C->journal), i, e->msg);
+            snprintf(e->msg, sizeof e->msg, "%s", msg);
+        }
         if (st == CL_OK) {
             st = collect(C, i, mb, e);
         }
@@ -656,6 +664,14 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
     C->r = r;
     if (sc->sweep_n && repeats == 1) {
         int have = 0;
+        char jp[CL_PATH_MAX + 16];
+        struct stat jst;
+        cl_journal_path(target, jp, sizeof jp);
+        if (o && o->resume && o->on_note && lstat(jp, &jst) != 0 && errno == ENOENT) {
+            char line[sizeof jp + 64];
+            snprintf(line, sizeof line, "no journal %s; starting from the beginning", jp);
+            o->on_note(line, o->note_user);
+        }
         if ((st = cl_journal_open(sc, target, o && o->resume, &C->journal, &have, e)) != CL_OK) {
             cl_output_discard(&out, e);
             goto done;
@@ -713,6 +729,11 @@ fail:
         }
     }
     cl_output_discard(&out, e);
+    if (st == CL_ERR_IO && C->journal && cl_journal_members(C->journal) > 0) { /* disk full, say */
+        size_t n = strlen(e->msg);
+        snprintf(e->msg + n, sizeof e->msg - n, "; the journal %s keeps the %d finished members: `chaoslab run "
+                 "--resume` continues from them", cl_journal_name(C->journal), cl_journal_members(C->journal));
+    }
 done:
     if (C) {
         cl_journal_close(C->journal, 0); /* kept where a run stopped: --resume reads it */

@@ -140,3 +140,10 @@ if(NOT CL_SANITIZE)
   add_test(NAME test_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
   set_tests_properties(test_install PROPERTIES TIMEOUT 600 LABELS install)
 endif()
+
+# What `run` writes beside its target and refuses (tests/test_outputs.sh): targets that are not
+# regular files, links at the temporary and journal names, killed runs' leftovers, edited journals.
+add_executable(member_edit member_edit.c)
+target_link_libraries(member_edit PRIVATE chaoslab_core)
+add_test(NAME test_outputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_outputs.sh $<TARGET_FILE:chaoslab> $<TARGET_FILE:member_edit>)
+set_tests_properties(test_outputs PROPERTIES TIMEOUT 300)

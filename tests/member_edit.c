@@ -1,0 +1,50 @@
+/* member_edit IN OUT - the journal record IN (one packed member, as cl_member_pack writes it)
+ * with the first table that has more than one column reshaped to one column (n x ncol rows
+ * become n*ncol x 1: the same bytes, a header that no longer matches the plan), packed to OUT.
+ * For tests/test_outputs.sh, which finds the record and recomputes its checksum: the layout of
+ * the packed form comes from the code, never from offsets written in the test. */
+#include "../src/run.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+
+int main(int argc, char **argv)
+{
+    if (argc != 3) {
+        fprintf(stderr, "usage: member_edit IN OUT\n");
+        return 2;
+    }
+    FILE *f = fopen(argv[1], "rb");
+    static unsigned char buf[1 << 24];
+    size_t n = f ? fread(buf, 1, sizeof buf, f) : 0;
+    if (f) {
+        fclose(f);
+    }
+    struct cl_member *mb = calloc(1, sizeof *mb);
+    struct cl_error e = {CL_OK, ""};
+    if (!mb || cl_member_unpack(buf, n, mb, &e) != CL_OK) {
+        fprintf(stderr, "member_edit: %s: %s\n", argv[1], e.msg);
+        return 1;
+    }
+    for (int a = 0; a < CL_ANALYSES_MAX; a++) {
+        for (int j = 0; j < CL_TABLES_MAX; j++) {
+            struct cl_rows *r = &mb->rows[a][j];
+            if (r->n > 0 && r->ncol > 1) {
+                printf("table %d.%d: %ld x %d -> %ld x 1\n", a, j, r->n, r->ncol, r->n * r->ncol);
+                r->n *= r->ncol;
+                r->ncol = 1;
+                size_t len = cl_member_packed_size(mb);
+                unsigned char *out = malloc(len);
+                cl_member_pack(mb, out);
+                FILE *g = fopen(argv[2], "wb");
+                int ok = g && fwrite(out, 1, len, g) == len;
+                if (g) {
+                    fclose(g);
+                }
+                return ok ? 0 : 1;
+            }
+        }
+    }
+    fprintf(stderr, "member_edit: no table with rows of more than one column\n");
+    return 1;
+}
