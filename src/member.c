@@ -65,9 +65,57 @@ void cl_member_free(struct cl_member *mb)
     }
 }
 
-size_t cl_member_packed_size(const struct cl_member *mb)
+/* The packed form (no pointers): the header struct cl_member, as 8-byte words of which only those
+ * not zero are stored, after a bitmap of which ones they are (a header is about 4 kB, mostly
+ * unused tables, scalars and message buffer: a typical member packs it into a few hundred bytes),
+ * then every table's n x ncol rows in table order. */
+#define HEAD_WORDS ((sizeof(struct cl_member) + 7) / 8)
+#define HEAD_MAP ((HEAD_WORDS + 7) / 8)
+
+/* The header as packed into w (HEAD_WORDS words): pointers cleared, capacities = rows, the bytes
+ * of the strings after their NUL zeroed. */
+static void head_words(const struct cl_member *mb, unsigned char *w)
 {
-    size_t n = sizeof *mb;
+    struct cl_member head;
+    memcpy(&head, mb, sizeof head);
+    for (int a = 0; a < CL_ANALYSES_MAX; a++) {
+        for (int j = 0; j < CL_TABLES_MAX; j++) {
+            head.rows[a][j].d = NULL;
+            head.rows[a][j].sink = NULL;
+            head.rows[a][j].cap = head.rows[a][j].n;
+        }
+    }
+    size_t k = strnlen(head.err.msg, sizeof head.err.msg);
+    memset(head.err.msg + k, 0, sizeof head.err.msg - k);
+    k = strnlen(head.note, sizeof head.note);
+    memset(head.note + k, 0, sizeof head.note - k);
+    memset(w, 0, HEAD_WORDS * 8);
+    memcpy(w, &head, sizeof head);
+}
+
+/* The packed header of w into out (NULL: only its size); returns its bytes. */
+static size_t head_pack(const unsigned char *w, unsigned char *out)
+{
+    static const unsigned char zero[8];
+    size_t n = HEAD_MAP;
+    if (out) {
+        memset(out, 0, HEAD_MAP);
+    }
+    for (size_t i = 0; i < HEAD_WORDS; i++) {
+        if (memcmp(w + 8 * i, zero, 8) != 0) {
+            if (out) {
+                out[i / 8] |= (unsigned char)(1u << (i % 8));
+                memcpy(out + n, w + 8 * i, 8);
+            }
+            n += 8;
+        }
+    }
+    return n;
+}
+
+static size_t rows_bytes(const struct cl_member *mb)
+{
+    size_t n = 0;
     for (int a = 0; a < CL_ANALYSES_MAX; a++) {
         for (int j = 0; j < CL_TABLES_MAX; j++) {
             n += (size_t)(mb->rows[a][j].n * mb->rows[a][j].ncol) * sizeof(double);
@@ -76,10 +124,18 @@ size_t cl_member_packed_size(const struct cl_member *mb)
     return n;
 }
 
+size_t cl_member_packed_size(const struct cl_member *mb)
+{
+    unsigned char w[HEAD_WORDS * 8];
+    head_words(mb, w);
+    return head_pack(w, NULL) + rows_bytes(mb);
+}
+
 void cl_member_pack(const struct cl_member *mb, unsigned char *buf)
 {
-    struct cl_member head = *mb;
-    unsigned char *p = buf + sizeof head;
+    unsigned char w[HEAD_WORDS * 8];
+    head_words(mb, w);
+    unsigned char *p = buf + head_pack(w, buf);
     for (int a = 0; a < CL_ANALYSES_MAX; a++) {
         for (int j = 0; j < CL_TABLES_MAX; j++) {
             const struct cl_rows *r = &mb->rows[a][j];
@@ -88,12 +144,8 @@ void cl_member_pack(const struct cl_member *mb, unsigned char *buf)
                 memcpy(p, r->d, len);
             }
             p += len;
-            head.rows[a][j].d = NULL; /* no pointers in the packed form */
-            head.rows[a][j].sink = NULL;
-            head.rows[a][j].cap = r->n;
         }
     }
-    memcpy(buf, &head, sizeof head);
 }
 
 /* 1 when the n bytes of s hold a NUL. */
@@ -104,11 +156,24 @@ static int terminated(const char *s, size_t n)
 
 enum cl_status cl_member_unpack(const unsigned char *buf, size_t len, struct cl_member *mb, struct cl_error *e)
 {
-    if (len < sizeof *mb) {
-        return cl_error_set(e, CL_ERR_IO, "a packed member of %zu bytes is shorter than its header (%zu)", len,
-                            sizeof *mb);
+    unsigned char w[HEAD_WORDS * 8];
+    size_t head = HEAD_MAP;
+    memset(w, 0, sizeof w);
+    memset(mb, 0, sizeof *mb);
+    if (len < HEAD_MAP) {
+        return cl_error_set(e, CL_ERR_IO, "a packed member of %zu bytes is shorter than its header's map (%zu)", len,
+                            (size_t)HEAD_MAP);
     }
-    memcpy(mb, buf, sizeof *mb);
+    for (size_t i = 0; i < HEAD_WORDS; i++) {
+        if (buf[i / 8] & (1u << (i % 8))) {
+            if (len - head < 8) {
+                return cl_error_set(e, CL_ERR_IO, "a packed member of %zu bytes is shorter than its header", len);
+            }
+            memcpy(w + 8 * i, buf + head, 8);
+            head += 8;
+        }
+    }
+    memcpy(mb, w, sizeof *mb);
     /* What every later reader takes for granted, checked before anything is sized from it. */
     const char *bad = NULL;
     if (!terminated(mb->err.msg, sizeof mb->err.msg) || !terminated(mb->note, sizeof mb->note)) {
@@ -116,14 +181,14 @@ enum cl_status cl_member_unpack(const unsigned char *buf, size_t len, struct cl_
     } else if (mb->nswept < 0 || mb->nswept > CL_SWEEP_KEYS_MAX) {
         bad = "its count of swept keys is out of range";
     }
-    size_t rows_bytes = len - sizeof *mb, need = 0;
+    size_t rows_len = len - head, need = 0;
     for (int a = 0; a < CL_ANALYSES_MAX; a++) {
         for (int j = 0; j < CL_TABLES_MAX; j++) {
             struct cl_rows *r = &mb->rows[a][j];
             r->d = NULL;
             r->sink = NULL;
             if (!bad && (r->ncol < 0 || r->ncol > CL_COLS_MAX || r->n < 0 ||
-                         (r->ncol && (size_t)r->n > rows_bytes / sizeof(double) / (size_t)r->ncol))) {
+                         (r->ncol && (size_t)r->n > rows_len / sizeof(double) / (size_t)r->ncol))) {
                 bad = "a table's rows or columns are out of range";
             }
             if (bad) {
@@ -138,12 +203,12 @@ enum cl_status cl_member_unpack(const unsigned char *buf, size_t len, struct cl_
         memset(mb->rows, 0, sizeof mb->rows);
         return cl_error_set(e, CL_ERR_IO, "a packed member is malformed: %s", bad);
     }
-    if (need != rows_bytes) {
+    if (need != rows_len) {
         memset(mb->rows, 0, sizeof mb->rows);
         return cl_error_set(e, CL_ERR_IO, "a packed member holds %zu bytes of rows where its header says %zu",
-                            rows_bytes, need);
+                            rows_len, need);
     }
-    const unsigned char *p = buf + sizeof *mb;
+    const unsigned char *p = buf + head;
     for (int a = 0; a < CL_ANALYSES_MAX; a++) {
         for (int j = 0; j < CL_TABLES_MAX; j++) {
             struct cl_rows *r = &mb->rows[a][j];

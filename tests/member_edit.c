@@ -1,6 +1,7 @@
 /* member_edit IN OUT - the journal record IN (one packed member, as cl_member_pack writes it)
  * with the first table that has more than one column reshaped to one column (n x ncol rows
- * become n*ncol x 1: the same bytes, a header that no longer matches the plan), packed to OUT.
+ * become n*ncol x 1: the same bytes, a header that no longer matches the plan), packed to OUT;
+ * on stderr "header H bytes", what the record holds beside the rows.
  * For tests/test_outputs.sh, which finds the record and recomputes its checksum: the layout of
  * the packed form comes from the code, never from offsets written in the test. */
 #include "../src/run.h"
@@ -26,6 +27,13 @@ int main(int argc, char **argv)
         fprintf(stderr, "member_edit: %s: %s\n", argv[1], e.msg);
         return 1;
     }
+    size_t rows = 0;
+    for (int a = 0; a < CL_ANALYSES_MAX; a++) {
+        for (int j = 0; j < CL_TABLES_MAX; j++) {
+            rows += (size_t)(mb->rows[a][j].n * mb->rows[a][j].ncol) * sizeof(double);
+        }
+    }
+    fprintf(stderr, "header %zu bytes\n", n - rows); /* the packed member beside its rows */
     for (int a = 0; a < CL_ANALYSES_MAX; a++) {
         for (int j = 0; j < CL_TABLES_MAX; j++) {
             struct cl_rows *r = &mb->rows[a][j];

@@ -170,7 +170,14 @@ n = int.from_bytes(b[pos:pos + 8], 'little')
 open('rec.bin', 'wb').write(b[pos + 8:pos + 8 + n])
 open('rec.pos', 'w').write('%d %d' % (pos, n))
 EOF2
-"$EDIT" rec.bin rec2.bin > edit.txt || fail "member_edit: $(cat edit.txt)"
+"$EDIT" rec.bin rec2.bin > edit.txt 2> head.txt || fail "member_edit: $(cat edit.txt head.txt)"
+# a record holds its member's rows and a header of what is used (the struct is about 4 kB, mostly empty)
+hb=$(sed -n 's/^header \([0-9]*\) bytes$/\1/p' head.txt)
+if [ -n "$hb" ] && [ "$hb" -lt 1024 ]; then
+    pass "a journal record's header packs into $hb bytes"
+else
+    fail "a journal record's header: '$hb' bytes (want under 1024): $(cat head.txt)"
+fi
 python3 - <<'EOF2' || fail "cannot put the edited record back"
 b = bytearray(open('journal.orig', 'rb').read())
 pos, n = map(int, open('rec.pos').read().split())
