@@ -143,7 +143,7 @@ endif()
 
 # What `run` writes beside its target and refuses (tests/test_outputs.sh): targets that are not
 # regular files, links at the temporary and journal names, killed runs' leftovers, edited journals.
-add_executable(member_edit member_edit.c)
-target_link_libraries(member_edit PRIVATE chaoslab_core)
-add_test(NAME test_outputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_outputs.sh $<TARGET_FILE:chaoslab> $<TARGET_FILE:member_edit>)
+add_executable(outputs_helper outputs_helper.c)
+target_link_libraries(outputs_helper PRIVATE chaoslab_core)
+add_test(NAME test_outputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_outputs.sh $<TARGET_FILE:chaoslab> $<TARGET_FILE:outputs_helper>)
 set_tests_properties(test_outputs PROPERTIES TIMEOUT 300)

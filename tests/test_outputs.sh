@@ -1,5 +1,5 @@
 #!/bin/sh
-# test_outputs.sh CHAOSLAB MEMBER_EDIT - what `run` writes beside its target, and what it refuses:
+# test_outputs.sh CHAOSLAB OUTPUTS_HELPER - what `run` writes beside its target, and what it refuses:
 # a target that is not a regular file (a device, a FIFO, a link to one) is refused before any
 # work and stays as it was; the temporary file and the journal never follow a symbolic link
 # planted at their names; a killed run's temporary file is removed by the next run (one of a
@@ -8,7 +8,7 @@
 # a sweep stopped by a full disk says that --resume continues it.
 set -u
 CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-EDIT=$(cd "$(dirname "$2")" && pwd)/$(basename "$2")
+HELPER=$(cd "$(dirname "$2")" && pwd)/$(basename "$2")
 W=$(mktemp -d)
 trap 'rm -rf "$W"' EXIT
 fails=0
@@ -115,6 +115,16 @@ else
     fail "--resume from a link: rc $rc, precious: $(head -c 40 precious.txt | tr -cd '[:print:]'), $(cat err.txt)"
 fi
 rm -f shared/sw.resume
+# the HDF5 file itself is created exclusively: a link at its name is refused, never followed
+ln -s "$W/precious.txt" shared/x.h5
+"$HELPER" create shared/x.h5 > out.txt
+rc=$?
+if [ $rc -ne 0 ] && cmp -s precious.txt precious.orig && grep -q '^refused (errno EEXIST)' out.txt; then
+    pass "cl_h5_create on a link: $(cat out.txt); the linked file unchanged"
+else
+    fail "cl_h5_create on a link: rc $rc, $(cat out.txt), precious: $(head -c 40 precious.txt | tr -cd '[:print:]')"
+fi
+rm -f shared/x.h5
 
 # ---- a killed run's temporary file ----
 # wait_for PATTERN: until a file matching the shell pattern exists, at most 60 s
@@ -170,7 +180,7 @@ n = int.from_bytes(b[pos:pos + 8], 'little')
 open('rec.bin', 'wb').write(b[pos + 8:pos + 8 + n])
 open('rec.pos', 'w').write('%d %d' % (pos, n))
 EOF2
-"$EDIT" rec.bin rec2.bin > edit.txt 2> head.txt || fail "member_edit: $(cat edit.txt head.txt)"
+"$HELPER" edit rec.bin rec2.bin > edit.txt 2> head.txt || fail "outputs_helper edit: $(cat edit.txt head.txt)"
 # a record holds its member's rows and a header of what is used (the struct is about 4 kB, mostly empty)
 hb=$(sed -n 's/^header \([0-9]*\) bytes$/\1/p' head.txt)
 if [ -n "$hb" ] && [ "$hb" -lt 1024 ]; then

@@ -1,20 +1,45 @@
-/* member_edit IN OUT - the journal record IN (one packed member, as cl_member_pack writes it)
+/* outputs_helper edit IN OUT | create PATH - for tests/test_outputs.sh.
+ *
+ * edit: the journal record IN (one packed member, as cl_member_pack writes it)
  * with the first table that has more than one column reshaped to one column (n x ncol rows
  * become n*ncol x 1: the same bytes, a header that no longer matches the plan), packed to OUT;
  * on stderr "header H bytes", what the record holds beside the rows.
+ *
+ * create: cl_h5_create(PATH), which must refuse whatever is at PATH already (a symbolic link
+ * among them: never followed); prints "created" or "refused (errno EEXIST): MESSAGE".
  * For tests/test_outputs.sh, which finds the record and recomputes its checksum: the layout of
  * the packed form comes from the code, never from offsets written in the test. */
 #include "../src/run.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+
+static int create(const char *path)
+{
+    struct cl_error e = {CL_OK, ""};
+    errno = 0;
+    struct cl_h5 *h = cl_h5_create(path, &e);
+    if (h) {
+        cl_h5_close(h, NULL);
+        printf("created\n");
+        return 0;
+    }
+    printf("refused (errno %s): %s\n", errno == EEXIST ? "EEXIST" : strerror(errno), e.msg);
+    return 1;
+}
 
 int main(int argc, char **argv)
 {
-    if (argc != 3) {
-        fprintf(stderr, "usage: member_edit IN OUT\n");
+    if (argc == 3 && strcmp(argv[1], "create") == 0) {
+        return create(argv[2]);
+    }
+    if (argc != 4 || strcmp(argv[1], "edit") != 0) {
+        fprintf(stderr, "usage: outputs_helper edit IN OUT | create PATH\n");
         return 2;
     }
+    argv++;
     FILE *f = fopen(argv[1], "rb");
     static unsigned char buf[1 << 24];
     size_t n = f ? fread(buf, 1, sizeof buf, f) : 0;
@@ -24,7 +49,7 @@ int main(int argc, char **argv)
     struct cl_member *mb = calloc(1, sizeof *mb);
     struct cl_error e = {CL_OK, ""};
     if (!mb || cl_member_unpack(buf, n, mb, &e) != CL_OK) {
-        fprintf(stderr, "member_edit: %s: %s\n", argv[1], e.msg);
+        fprintf(stderr, "outputs_helper: %s: %s\n", argv[1], e.msg);
         return 1;
     }
     size_t rows = 0;
@@ -53,6 +78,6 @@ int main(int argc, char **argv)
             }
         }
     }
-    fprintf(stderr, "member_edit: no table with rows of more than one column\n");
+    fprintf(stderr, "outputs_helper: no table with rows of more than one column\n");
     return 1;
 }
