@@ -50,6 +50,7 @@ int main(int argc, char **argv)
     struct cl_error e = {CL_OK, ""};
     if (!mb || cl_member_unpack(buf, n, mb, &e) != CL_OK) {
         fprintf(stderr, "outputs_helper: %s: %s\n", argv[1], e.msg);
+        free(mb);
         return 1;
     }
     size_t rows = 0;
@@ -74,10 +75,15 @@ int main(int argc, char **argv)
                 if (g) {
                     fclose(g);
                 }
+                free(out);
+                cl_member_free(mb);
+                free(mb);
                 return ok ? 0 : 1;
             }
         }
     }
     fprintf(stderr, "outputs_helper: no table with rows of more than one column\n");
+    cl_member_free(mb);
+    free(mb);
     return 1;
 }

@@ -36,6 +36,15 @@ end = 2000
 exponents = 2
 EOF2
 
+# 200001 samples (11 MB) over a few seconds
+cat > long.ini <<'EOF2'
+[initial]
+theta = 1
+[time]
+end = 20000
+samples = 200001
+EOF2
+
 # ---- a target that exists and is not a regular file ----
 kind() { stat -c '%F %t %T' "$1" 2>/dev/null; }
 mkfifo ff
@@ -243,7 +252,7 @@ if [ $ROOT = 1 ] && command -v unshare > /dev/null && unshare -m true 2> /dev/nu
     mkdir full
     cp sw.ini full/
     unshare -m sh -c '
-        mount -t tmpfs -o size=4m tmpfs full || exit 3
+        mount -t tmpfs -o size=16m tmpfs full || exit 3
         cp sw.ini full/
         cd full
         "$1" run sw.ini -o f.h5 --threads 1 --quiet > out1.txt 2> err1.txt &
@@ -263,6 +272,20 @@ if [ $ROOT = 1 ] && command -v unshare > /dev/null && unshare -m true 2> /dev/nu
         echo $? > rc2
         cp out1.txt err1.txt rc1 out2.txt err2.txt rc2 ../ 2> /dev/null
         [ -f f.h5 ] && echo yes > ../made
+        rm -f f.h5
+        # a single run (no journal) writing its trajectory when the disk fills
+        "$1" run ../long.ini -o t.h5 --quiet > /dev/null 2> ../err3.txt &
+        pid=$!
+        n=0
+        while [ -z "$(ls t.h5.tmp.* 2> /dev/null)" ] && kill -0 $pid 2> /dev/null && [ $n -lt 600 ]; do
+            sleep 0.05
+            n=$((n + 1))
+        done
+        dd if=/dev/zero of=fill bs=64k 2> /dev/null
+        wait $pid
+        echo $? > ../rc3
+        rm -f fill
+        ls > ../left3.txt
     ' sh "$CL"
     if [ "$(cat rc1 2>/dev/null)" != 0 ] && grep -q 'No space left on device' err1.txt &&
         grep -q 'the journal f.resume keeps the [0-9]* finished members: .chaoslab run --resume. continues from them' err1.txt &&
@@ -270,6 +293,12 @@ if [ $ROOT = 1 ] && command -v unshare > /dev/null && unshare -m true 2> /dev/nu
         pass "a full disk mid-sweep: '$(cat err1.txt)'; --resume then finished it ($(sed -n 's/^  resumed   //p' out2.txt))"
     else
         fail "a full disk: rc $(cat rc1 2>/dev/null) '$(cat err1.txt 2>/dev/null)', resume rc $(cat rc2 2>/dev/null) $(cat err2.txt 2>/dev/null)"
+    fi
+    if [ "$(cat rc3 2>/dev/null)" = 1 ] && grep -q 't.h5: .* failed: No space left on device' err3.txt &&
+        ! grep -q 't.h5' left3.txt; then
+        pass "a full disk mid-run: '$(cat err3.txt)', no temporary file left"
+    else
+        fail "a full disk mid-run: rc $(cat rc3 2>/dev/null), '$(cat err3.txt 2>/dev/null)', left $(cat left3.txt 2>/dev/null)"
     fi
 else
     skip "a full disk: mounting a small tmpfs in a private namespace needs root (unshare -m)"
