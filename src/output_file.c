@@ -159,12 +159,11 @@ static enum cl_status create_tmp(struct cl_output *o, struct cl_error *e)
             o->tmp[0] = '\0';
             return cl_error_set(e, CL_ERR_IO, "%.200s...: output path: %s", o->target, strerror(ENAMETOOLONG));
         }
-        tell_tmp(o, o->tmp);
         errno = 0;
         if ((o->h = cl_h5_create(o->tmp, e))) {
+            tell_tmp(o, o->tmp); /* only once it is ours: a signal handler removes it */
             return CL_OK;
         }
-        tell_tmp(o, "");
         if (errno != EEXIST) {
             name_target(o, e);
             o->tmp[0] = '\0'; /* not made: nothing to remove */
