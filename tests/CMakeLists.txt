@@ -140,3 +140,9 @@ if(NOT CL_SANITIZE)
   add_test(NAME test_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
   set_tests_properties(test_install PROPERTIES TIMEOUT 600 LABELS install)
 endif()
+
+# The compiled-code cache when others or bad luck interfere: the cache folder swapped for a link, a folder above it
+# others can write, no or a read-only HOME, a truncated .so, umask 002, two builders at once, a compiler's path with
+# C in it, a compiler that hangs, makes nothing or meets a full disk (about 10 s).
+add_test(NAME test_cache COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cache.sh $<TARGET_FILE:chaoslab>)
+set_tests_properties(test_cache PROPERTIES TIMEOUT 300)
