@@ -405,7 +405,9 @@ static int load_fd(struct cl_compiled *c, int fd, char *why, size_t wl)
     snprintf(name, sizeof name, "/proc/self/fd/%d", fd);
     void *h = dlopen(name, RTLD_NOW | RTLD_LOCAL);
     if (!h) {
-        snprintf(why, wl, "cannot load the compiled system: %s", dlerror());
+        const char *err = dlerror();
+        snprintf(why, wl, "cannot load the compiled system: %s%s", err ? err : "dlopen failed",
+                 access("/proc/self/fd", X_OK) != 0 ? " (chaoslab loads it through /proc/self/fd: is /proc mounted?)" : "");
         return -1;
     }
     const char *key = dlsym(h, "cl_u_key");
@@ -646,17 +648,45 @@ static int run_compiler(const char *cc, int bfd, const char *key, size_t csize, 
     return result;
 }
 
+/* Build directories of runs killed while compiling (SIGKILL leaves them): removed once older than a
+ * day, and than twice the time limit, so that no running build's directory can be taken. */
+static void remove_stale_builds(struct cache *k, double limit)
+{
+    int d2 = dup(k->fd);
+    DIR *d = d2 >= 0 ? fdopendir(d2) : NULL;
+    if (!d) {
+        if (d2 >= 0) {
+            close(d2);
+        }
+        return;
+    }
+    time_t now = time(NULL);
+    double age = fmax(86400.0, 2 * limit);
+    for (struct dirent *de; (de = readdir(d));) {
+        struct stat st;
+        if (strncmp(de->d_name, "build-", 6) != 0 || fstatat(k->fd, de->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0 ||
+            !S_ISDIR(st.st_mode) || difftime(now, st.st_mtime) < age) {
+            continue;
+        }
+        int b = openat(k->fd, de->d_name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+        if (b >= 0) {
+            clear_dir(b);
+            close(b);
+            unlinkat(k->fd, de->d_name, AT_REMOVEDIR);
+        }
+    }
+    closedir(d);
+}
+
 /* Build text (n bytes) into a fresh build directory of k and load the result (c->handle); for the
  * persistent cache, then rename it over the entry KEY.c/KEY.so. 0, -1 (why), or a stopping
  * signal's number (the build directory is removed in every case). */
-static int build(struct cache *k, const char *cc, const char *text, size_t n, struct cl_compiled *c, char *why,
-                 size_t wl)
+static int build(struct cache *k, const char *cc, double limit, const char *text, size_t n, struct cl_compiled *c,
+                 char *why, size_t wl)
 {
     char bname[48], c_name[80], so_name[80];
-    double limit = cc_timeout();
-    if (limit < 0) {
-        snprintf(why, wl, "CHAOSLAB_CC_TIMEOUT=%.100s is not a positive number of seconds", getenv("CHAOSLAB_CC_TIMEOUT"));
-        return -1;
+    if (k->persistent) {
+        remove_stale_builds(k, limit);
     }
     int made = -1;
     for (int tries = 0; tries < 100 && made != 0; tries++) {
@@ -758,6 +788,11 @@ enum cl_status cl_compiled_load(const char *source, struct cl_compiled *c, struc
                             "no C compiler found (looked for %s in PATH): a scene-defined system is compiled; install gcc",
                             getenv("CHAOSLAB_CC") ? getenv("CHAOSLAB_CC") : "cc");
     }
+    double limit = cc_timeout();
+    if (limit < 0) {
+        return cl_error_set(e, CL_ERR_USAGE, "CHAOSLAB_CC_TIMEOUT=%.100s is not a positive number of seconds",
+                            getenv("CHAOSLAB_CC_TIMEOUT"));
+    }
     size_t sl = strlen(source);
     if (sl > CL_CC_MAX_C) {
         return cl_error_set(e, CL_ERR_SCENE,
@@ -790,7 +825,7 @@ enum cl_status cl_compiled_load(const char *source, struct cl_compiled *c, struc
     }
     if (rc != 0) {
         why[0] = '\0';
-        rc = build(&k, cc, text, n, c, why, sizeof why);
+        rc = build(&k, cc, limit, text, n, c, why, sizeof why);
     }
     free(text);
     close_cache(&k);

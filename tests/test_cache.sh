@@ -211,14 +211,21 @@ runs "$T"
 key=$(entry "$T/chaoslab")
 size=$(wc -c < "$T/chaoslab/$key.so")
 head -c 3000 "$T/chaoslab/$key.so" > cut && cat cut > "$T/chaoslab/$key.so"
+# with the build directories of two runs killed while compiling: one two days ago, one now (maybe still running)
+mkdir "$T/chaoslab/build-00000000000000aa" "$T/chaoslab/build-00000000000000bb"
+touch "$T/chaoslab/build-00000000000000aa/s.c" "$T/chaoslab/build-00000000000000bb/s.c"
+touch -d '2 days ago' "$T/chaoslab/build-00000000000000aa"
 runs "$T"
 if [ "$rc" -ne 0 ] || ! code | grep -q "compiled by" || ! same_numbers; then
     fail "a .so cut to 3000 bytes: exit $rc (want 0, rebuilt) $(cat err) $(code)"
 elif [ "$(wc -c < "$T/chaoslab/$key.so")" -ne "$size" ]; then
     fail "a .so cut to 3000 bytes: the entry was not rebuilt ($(wc -c < "$T/chaoslab/$key.so") bytes)"
+elif [ -e "$T/chaoslab/build-00000000000000aa" ] || [ ! -e "$T/chaoslab/build-00000000000000bb/s.c" ]; then
+    fail "a build directory two days old is kept, or a recent one removed: $(ls "$T/chaoslab")"
 else
     runs "$T"
-    code | grep -q "from the cache" && pass "a .so cut to 3000 bytes is rebuilt (exit 0), then loaded from the cache" ||
+    code | grep -q "from the cache" &&
+        pass "a .so cut to 3000 bytes is rebuilt (exit 0), then loaded from the cache; a 2-day-old build directory went" ||
         fail "after the rebuild: $(code)"
 fi
 
