@@ -401,7 +401,7 @@ static int elf_whole(int fd, off_t size)
  * 1 not the object of c->key, -1 dlopen failed (why). fd stays the caller's unless 0. */
 static int load_fd(struct cl_compiled *c, int fd, char *why, size_t wl)
 {
-    char name[48];
+    char name[PATH_MAX];
     snprintf(name, sizeof name, "/proc/self/fd/%d", fd);
     void *h = dlopen(name, RTLD_NOW | RTLD_LOCAL);
     if (!h) {

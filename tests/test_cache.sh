@@ -31,6 +31,7 @@ fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 cd "$W" || exit 1
 mkdir bin tmp
 ROOT=0
+NOLEAKS="${ASAN_OPTIONS:-}${ASAN_OPTIONS:+:}detect_leaks=0" # for runs under strace (LeakSanitizer cannot run under ptrace)
 [ "$(id -u)" -eq 0 ] && ROOT=1
 
 cat > osc.ini <<'EOF'
@@ -121,7 +122,7 @@ fi
 if command -v strace >/dev/null 2>&1; then
     A=$W/audit
     traced() { # traced LOG: one traced run into $A
-        env XDG_CACHE_HOME="$A" TMPDIR="$W/tmp" strace -f -qq -s 256 -e trace=%file -o "$W/$1" \
+        env XDG_CACHE_HOME="$A" TMPDIR="$W/tmp" ASAN_OPTIONS="$NOLEAKS" strace -f -qq -s 256 -e trace=%file -o "$W/$1" \
             "$CL" run "$W/osc.ini" -o "$W/o.h5" >"$W/out" 2>"$W/err"
         rc=$?
     }
@@ -256,7 +257,7 @@ if [ -e "$W/hold" ]; then rm -f "$W/hold"; : > "$W/held"; read x < "$W/go"; fi
 exec cc "\$@"
 EOF
     chmod 755 bin/cc-hold
-    env XDG_CACHE_HOME="$R" CHAOSLAB_CC="$W/bin/cc-hold" strace -qq -o /dev/null -e trace=rename,renameat,renameat2 \
+    env XDG_CACHE_HOME="$R" CHAOSLAB_CC="$W/bin/cc-hold" ASAN_OPTIONS="$NOLEAKS" strace -qq -o /dev/null -e trace=rename,renameat,renameat2 \
         -e inject=rename,renameat,renameat2:signal=SIGSTOP:when=1 "$CL" run "$W/osc.ini" -o "$W/a.h5" >a.out 2>a.err &
     spid=$!
     half() { ls "$R/chaoslab" 2>/dev/null | grep -qE '^[0-9a-f]{64}\.(c|so)$'; }
@@ -316,21 +317,23 @@ fi
 mkfifo never
 cat > bin/cc-stuck <<EOF
 #!/bin/sh
-echo \$\$ > "$W/stuck.pid"
-exec cat "$W/never"
+cat "$W/never" &
+echo \$! > "$W/stuck.pid"
+wait
 EOF
 chmod 755 bin/cc-stuck
 S=$W/stuck
 runs "$S" CHAOSLAB_CC="$W/bin/cc-stuck" CHAOSLAB_CC_TIMEOUT=2 timeout 60
 spid=$(cat stuck.pid 2>/dev/null)
+gone() { ! kill -0 "$spid" 2>/dev/null || [ "$(ps -o stat= -p "$spid" | cut -c1)" = Z ]; } # killed: at most a zombie
 if [ "$rc" -ne 1 ] || ! grep -q "did not finish within 2 s on the generated code" err; then
     fail "a compiler blocked on a FIFO, CHAOSLAB_CC_TIMEOUT=2: exit $rc (want 1) $(cat err)"
 elif ! grep -q '^chaoslab: compiling the system ([0-9]* kB of C) \.\.\.$' err; then
     fail "no note while the compiler ran over a second: $(cat err)"
 elif [ -n "$(ls -A "$S/chaoslab")" ]; then
     fail "the stopped compilation left files: $(ls -A "$S/chaoslab")"
-elif [ -z "$spid" ] || kill -0 "$spid" 2>/dev/null; then
-    fail "the compiler (pid $spid) is still running"
+elif [ -z "$spid" ] || ! wait_for gone; then
+    fail "the compiler's child (pid $spid, blocked on the FIFO) is still running"
 else
     pass "a compiler that never finishes is killed after 2 s, nothing left: $(tr '\n' ' ' < err)"
 fi
