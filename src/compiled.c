@@ -583,7 +583,7 @@ static int run_compiler(const char *cc, int bfd, const char *key, size_t csize, 
                 noted = 1;
             }
             double wait = fmin(deadline, noted ? deadline : t0 + CL_CC_NOTE_AFTER) - t;
-            int ms = wait > 1000 ? 1000 : (int)(wait * 1000) + 1;
+            int ms = wait > 1000 ? 1000 : wait > 0 ? (int)(wait * 1000) + 1 : 0; /* never < 0: poll would wait forever */
             struct pollfd pf[2];
             int np = 0;
             if (out_open) {
