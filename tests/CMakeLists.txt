@@ -147,3 +147,8 @@ add_executable(outputs_helper outputs_helper.c)
 target_link_libraries(outputs_helper PRIVATE chaoslab_core)
 add_test(NAME test_outputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_outputs.sh $<TARGET_FILE:chaoslab> $<TARGET_FILE:outputs_helper>)
 set_tests_properties(test_outputs PROPERTIES TIMEOUT 300)
+# The compiled-code cache when others or bad luck interfere: the cache folder swapped for a link, a folder above it
+# others can write, no or a read-only HOME, a truncated .so, umask 002, two builders at once, a compiler's path with
+# C in it, a compiler that hangs, makes nothing or meets a full disk (about 10 s).
+add_test(NAME test_cache COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cache.sh $<TARGET_FILE:chaoslab>)
+set_tests_properties(test_cache PROPERTIES TIMEOUT 300)
