@@ -1007,6 +1007,11 @@ struct cl_draw_summary {
  * the square view, the labels; a still also params and state, its lists of values). */
 enum cl_status cl_draw_write(const struct cl_draw_file *df, const struct cl_draw_opts *o, FILE *data, FILE *vars,
                              struct cl_draw_summary *sum, struct cl_error *e);
+/* Write s to f as a gnuplot single-quoted string: gnuplot substitutes nothing inside one (no
+ * `command`, no @macro), a ' is written ''; a control character becomes a space, except that
+ * with lines = 1 a newline becomes ' . "\n" . ' (the string continues on the next line). Every
+ * text from a scene or a result file reaches gnuplot through this. */
+void cl_draw_gp_quote(FILE *f, const char *s, int lines);
 
 /* Version strings. */
 const char *cl_version(void);          /* "0.1.0 (git abc123)" */

@@ -10,7 +10,10 @@
 # Every script first checks that cl runs, before it reads anything through it:
 #   _m = clbroken("NAME.gp"); if (_m ne "") { print _m; exit status 1 }
 
-q(s) = "'" . s . "'"
+# s as one word for /bin/sh, in single quotes (a ' inside written '\''): file names and every text
+# read from a result file reach the shell only through q()
+_sq(s) = (_p = strstrt(s, "'")) ? s[1:_p - 1] . "'\\''" . _sq(s[_p + 1:]) : s
+q(s) = "'" . _sq(s) . "'"
 # "" when cl runs as the chaoslab binary (its --version line starts with "chaoslab "), else the message
 # for script: without this check every reader below returns "" and the script blames the file
 clbroken(script) = (_v = system(q(cl) . " --version 2>/dev/null | head -n 1"), strstrt(_v, "chaoslab ") == 1 ? "" : \
@@ -84,7 +87,7 @@ horizon(f) = (_hz = attr(f, "trust_horizon"), _hz eq "" ? NaN : real(_hz))
 dheader(f, d) = system(q(cl) . " dump " . q(f) . " " . d . " 2>/dev/null | head -n 1")
 dsrc(f, d) = "< " . q(cl) . " dump " . q(f) . " " . d
 # alias and order of a method from `chaoslab list` (the table's name, alias, engine, order columns)
-listcol(name, c) = system(q(cl) . " list 2>/dev/null | awk '($1 == \"" . name . "\" || $2 == \"" . name . "\") && $7 ~ /^(fixed|both|adaptive)$/ { print $" . c . "; exit }'")
+listcol(name, c) = system(q(cl) . " list 2>/dev/null | awk -v n=" . q(name) . " '($1 == n || $2 == n) && $7 ~ /^(fixed|both|adaptive)$/ { print $" . c . "; exit }'")
 greek(n) = n eq "gamma" ? "γ" : n eq "theta" ? "θ" : n eq "gamma_dot" ? "dγ/dt" : n eq "theta_dot" ? "dθ/dt" : \
            n eq "phi" ? "φ" : n eq "phi_dot" ? "dφ/dt" : esc(n)
 # initial.gamma -> γ(0)

@@ -65,6 +65,30 @@ void cl_cli_human_time(double s, char *buf, size_t len); /* "12.3 us", "4.56 ms"
  * /dev/null; its stderr goes to the file errlog (NULL: ours). Returns its exit status, -1 when it
  * could not run or was killed (cli_tools.c). */
 int cl_cli_gnuplot(const char *script, const char *vars, const char *errlog);
+/* Append "; NAME='VALUE'" (no "; " at the start of vars) to the -e text vars[len], VALUE as a
+ * gnuplot single-quoted string (' written ''; nothing is substituted inside). Returns 0, or -1
+ * when it does not fit or VALUE holds a control character (a newline would end the command). */
+int cl_cli_gp_assign(char *vars, size_t len, const char *name, const char *value);
+
+/* 0 when path is a finished chaoslab result file (the root attribute complete, 1 or 0: an
+ * OUT.incomplete.h5 is one too); else fills e (CL_ERR_IO: not readable, not HDF5, or no complete
+ * attribute: the temporary file of a killed run) and returns its status (cli_tools.c). */
+enum cl_status cl_cli_check_result(const char *path, struct cl_error *e);
+
+/* The private temporary folder of `plot` and `animate` (cli_tools.c): PREFIX.tmp.XXXXXX made
+ * with mkdtemp (mode 0700, a name nobody can guess), beside the output. Its files are created
+ * there with O_CREAT|O_EXCL|O_NOFOLLOW, gnuplot writes the figure there, and the finished figure
+ * is renamed into place: nothing is opened by a predictable name in the output folder. One
+ * folder per process; SIGINT/SIGTERM (cl_cli_tmpdir_on_signal) remove it and exit. */
+#define CL_CLI_TMPDIR_FILES 4
+enum cl_status cl_cli_tmpdir_make(const char *prefix, struct cl_error *e);
+/* The path of file name (a plain name) in the folder, remembered in slot 0 .. CL_CLI_TMPDIR_FILES - 1
+ * for the removal. */
+const char *cl_cli_tmpdir_path(int slot, const char *name);
+/* Create that file for writing (O_EXCL|O_NOFOLLOW, mode 0600); NULL with e filled. */
+FILE *cl_cli_tmpdir_create(int slot, const char *name, struct cl_error *e);
+void cl_cli_tmpdir_remove(void); /* its files and itself; nothing when none was made */
+void cl_cli_tmpdir_on_signal(int sig);
 
 /* A command's option as --help, the manual page and the completion show it. */
 struct cl_cli_option {

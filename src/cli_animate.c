@@ -90,20 +90,6 @@ static int parse_int(const char *s, long lo, long hi, int *v)
     return 0;
 }
 
-/* The temporary files of one animation, beside the target. */
-struct anim_tmp {
-    char gif[CL_PATH_MAX + 64], dat[CL_PATH_MAX + 64], gp[CL_PATH_MAX + 64], log[CL_PATH_MAX + 64];
-};
-
-static void tmp_remove(const struct anim_tmp *t)
-{
-    unlink(t->gif);
-    unlink(t->dat);
-    unlink(t->gp);
-    unlink(t->log);
-    cl_cli_tmp_file[0] = '\0';
-}
-
 /* "1.23 MB", "456 kB", "789 B" */
 static void human_size(double b, char *buf, size_t len)
 {
@@ -189,10 +175,7 @@ int cl_cli_animate(int argc, char **argv)
     if (!scripts) {
         return 1;
     }
-    if (strchr(target, '\'') || strchr(scripts, '\'')) {
-        return cl_cli_usage("animate", "paths with a single quote are not supported");
-    }
-    if (cl_output_check(target, &e) != CL_OK) {
+    if (cl_output_check(target, &e) != CL_OK || cl_cli_check_result(file, &e) != CL_OK) {
         return cl_cli_fail(&e);
     }
     double t0 = cl_cli_now();
@@ -204,22 +187,21 @@ int cl_cli_animate(int argc, char **argv)
     double from = isnan(o.from) ? first : o.from, to = isnan(o.to) ? last : o.to;
     o.frames = frames;
     o.trace = isnan(trace) ? (to - from) / ANIM_TRACE_DIV : trace;
-    struct anim_tmp tmp;
-    long pid = (long)getpid();
-    snprintf(tmp.gif, sizeof tmp.gif, "%s.tmp.%ld.gif", target, pid);
-    snprintf(tmp.dat, sizeof tmp.dat, "%s.tmp.%ld.dat", target, pid);
-    snprintf(tmp.gp, sizeof tmp.gp, "%s.tmp.%ld.gp", target, pid);
-    snprintf(tmp.log, sizeof tmp.log, "%s.tmp.%ld.log", target, pid);
-    snprintf(cl_cli_tmp_file, sizeof cl_cli_tmp_file, "%.4100s", tmp.gif);
-    signal(SIGINT, cl_cli_on_signal);
-    signal(SIGTERM, cl_cli_on_signal);
+    /* the frames, gnuplot's messages and the GIF in a private folder beside the target (0700, a name
+     * nobody can guess): no file is opened by a predictable name where others may write */
     struct cl_draw_summary sum;
-    FILE *data = fopen(tmp.dat, "w"), *vars = fopen(tmp.gp, "w");
-    enum cl_status st = CL_OK;
-    if (!data || !vars) {
-        st = cl_error_set(&e, CL_ERR_IO, "%s: cannot write the frames beside it: %s", target, strerror(errno));
-    } else {
-        st = cl_draw_write(&df, &o, data, vars, &sum, &e);
+    FILE *data = NULL, *vars = NULL;
+    enum cl_status st = cl_cli_tmpdir_make(target, &e);
+    if (st == CL_OK) {
+        signal(SIGINT, cl_cli_tmpdir_on_signal);
+        signal(SIGTERM, cl_cli_tmpdir_on_signal);
+        cl_cli_tmpdir_path(0, "animation.gif");
+        cl_cli_tmpdir_path(3, "gnuplot.log");
+        if (!(data = cl_cli_tmpdir_create(1, "frames.dat", &e)) || !(vars = cl_cli_tmpdir_create(2, "frames.gp", &e))) {
+            st = e.code;
+        } else {
+            st = cl_draw_write(&df, &o, data, vars, &sum, &e);
+        }
     }
     if ((data && fclose(data) != 0 && st == CL_OK) || (vars && fclose(vars) != 0 && st == CL_OK)) {
         st = cl_error_set(&e, CL_ERR_IO, "%s: writing the frames beside it failed", target);
@@ -228,23 +210,32 @@ int cl_cli_animate(int argc, char **argv)
     snprintf(sysbuf, sizeof sysbuf, "%s", df.label);
     cl_draw_close(&df);
     if (st != CL_OK) {
-        tmp_remove(&tmp);
+        cl_cli_tmpdir_remove();
         return cl_cli_fail(&e);
     }
     ssize_t sn = readlink("/proc/self/exe", self, sizeof self - 1);
     snprintf(self + (sn > 0 ? sn : 0), sizeof self - (size_t)(sn > 0 ? sn : 0), "%s", sn > 0 ? "" : "chaoslab");
     int delay = (int)lround(100.0 / fps);
-    char script[CL_PATH_MAX + 64], gpvars[6 * CL_PATH_MAX + 256];
+    char script[CL_PATH_MAX + 64], gpvars[6 * CL_PATH_MAX + 256], num[96];
+    const char *gif = cl_cli_tmpdir_path(0, "animation.gif"), *logf = cl_cli_tmpdir_path(3, "gnuplot.log");
     snprintf(script, sizeof script, "%s/animate.gp", scripts);
-    snprintf(gpvars, sizeof gpvars, "cl='%s'; data='%s'; vars='%s'; out='%s'; delay=%d; width=%d; height=%d",
-             strchr(self, '\'') ? "chaoslab" : self, tmp.dat, tmp.gp, tmp.gif, delay, width, height);
+    snprintf(num, sizeof num, "; delay=%d; width=%d; height=%d", delay, width, height);
+    gpvars[0] = '\0';
+    if (cl_cli_gp_assign(gpvars, sizeof gpvars, "cl", self) != 0 ||
+        cl_cli_gp_assign(gpvars, sizeof gpvars, "data", cl_cli_tmpdir_path(1, "frames.dat")) != 0 ||
+        cl_cli_gp_assign(gpvars, sizeof gpvars, "vars", cl_cli_tmpdir_path(2, "frames.gp")) != 0 ||
+        cl_cli_gp_assign(gpvars, sizeof gpvars, "out", gif) != 0 || strlen(gpvars) + strlen(num) >= sizeof gpvars) {
+        cl_cli_tmpdir_remove();
+        return cl_cli_usage("animate", "paths with control characters (or too long) are not supported");
+    }
+    strcat(gpvars, num);
     double g0 = cl_cli_now();
-    int rc = cl_cli_gnuplot(script, gpvars, tmp.log);
+    int rc = cl_cli_gnuplot(script, gpvars, logf);
     double g1 = cl_cli_now();
     struct stat sb;
-    if (rc != 0 || cl_cli_interrupted || stat(tmp.gif, &sb) != 0 || sb.st_size == 0) {
+    if (rc != 0 || lstat(gif, &sb) != 0 || !S_ISREG(sb.st_mode) || sb.st_size == 0) {
         char log[600] = "";
-        FILE *lf = fopen(tmp.log, "r");
+        FILE *lf = fopen(logf, "r");
         if (lf) {
             size_t n = fread(log, 1, sizeof log - 1, lf);
             log[n] = '\0';
@@ -256,22 +247,18 @@ int cl_cli_animate(int argc, char **argv)
                 log[--n] = '\0';
             }
         }
-        tmp_remove(&tmp);
-        if (cl_cli_interrupted) {
-            fprintf(stderr, "%s animate: interrupted; %s not written\n", cl_cli_prog, target);
-        } else {
-            fprintf(stderr, "%s animate: gnuplot failed on %s (status %d)%s%s; %s not written\n", cl_cli_prog, script,
-                    rc, log[0] ? ": " : "", log, target);
-        }
+        cl_cli_tmpdir_remove();
+        fprintf(stderr, "%s animate: gnuplot failed on %s (status %d)%s%s; %s not written\n", cl_cli_prog, script,
+                rc, log[0] ? ": " : "", log, target);
         return 1;
     }
-    if (rename(tmp.gif, target) != 0) {
+    if (rename(gif, target) != 0) {
         fprintf(stderr, "%s animate: %s: cannot move the finished GIF into place: %s\n", cl_cli_prog, target,
                 strerror(errno));
-        tmp_remove(&tmp);
+        cl_cli_tmpdir_remove();
         return 1;
     }
-    tmp_remove(&tmp);
+    cl_cli_tmpdir_remove();
     char size[32], wall[32], gwall[32];
     human_size((double)sb.st_size, size, sizeof size);
     cl_cli_human_time(g1 - t0, wall, sizeof wall);

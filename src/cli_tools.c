@@ -2,6 +2,7 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -202,7 +203,7 @@ int cl_cli_dump(int argc, char **argv)
     if (!file || !ds) {
         return cl_cli_usage("dump", "expected OUT.h5 DATASET");
     }
-    if (cl_h5_dump(file, ds, binary, stdout, &e) != CL_OK) {
+    if (cl_cli_check_result(file, &e) != CL_OK || cl_h5_dump(file, ds, binary, stdout, &e) != CL_OK) {
         return cl_cli_fail(&e);
     }
     return 0;
@@ -232,7 +233,10 @@ int cl_cli_info(int argc, char **argv)
     if (!file) {
         return cl_cli_usage("info", "expected OUT.h5");
     }
-    enum cl_status st = attr ? cl_h5_print_attr(file, attr, stdout, &e) : cl_h5_info(file, stdout, &e);
+    enum cl_status st = cl_cli_check_result(file, &e);
+    if (st == CL_OK) {
+        st = attr ? cl_h5_print_attr(file, attr, stdout, &e) : cl_h5_info(file, stdout, &e);
+    }
     return st == CL_OK ? 0 : cl_cli_fail(&e);
 }
 
@@ -415,21 +419,24 @@ static enum cl_status plot_file_read(const char *file, struct plot_file *pf, str
     } else {
         snprintf(pf->grid, sizeof pf->grid, "%.*s", (int)strcspn(key, "\n"), key);
     }
-    struct cl_error ignore = {CL_OK, ""}; /* not drawable: the figure's need says so */
-    pf->drawable = pf->traj[0] && !pf->sweep && cl_draw_open(file, &pf->df, &ignore) == CL_OK;
+    struct cl_error why = {CL_OK, ""}; /* not drawable (CL_ERR_USAGE): the figure's need says so */
+    pf->drawable = pf->traj[0] && !pf->sweep && cl_draw_open(file, &pf->df, &why) == CL_OK;
+    if (pf->traj[0] && !pf->sweep && !pf->drawable && why.code != CL_ERR_USAGE) {
+        /* a stored scene that cannot be re-created (a unit or name this build refuses, a damaged
+         * /trajectory): the other figures are drawn, this one is not, and the reason is said */
+        fprintf(stderr, "%s plot: no geometry figure: %s\n", cl_cli_prog, why.msg);
+    }
     return CL_OK;
 }
 
-/* The geometry figure: the frame at the first output, written beside the PNG for the script,
- * then removed. Returns gnuplot's status. */
-static int plot_geometry(struct plot_file *pf, const char *script, const char *vars, const char *png)
+/* The geometry figure: the frame at the first output, written into the private temporary folder
+ * for the script (files data and vars), then removed. Returns gnuplot's status. */
+static int plot_geometry(struct plot_file *pf, const char *script, const char *vars)
 {
-    char dat[3 * CL_PATH_MAX + 64], gp[3 * CL_PATH_MAX + 64], all[16 * CL_PATH_MAX];
+    char all[16 * CL_PATH_MAX];
     struct cl_draw_opts o = {NAN, NAN, 1, 0.0, 1};
     struct cl_error e = {CL_OK, ""};
-    snprintf(dat, sizeof dat, "%s.tmp.%ld.dat", png, (long)getpid());
-    snprintf(gp, sizeof gp, "%s.tmp.%ld.gp", png, (long)getpid());
-    FILE *d = fopen(dat, "w"), *v = fopen(gp, "w");
+    FILE *d = cl_cli_tmpdir_create(1, "frame.dat", &e), *v = d ? cl_cli_tmpdir_create(2, "frame.gp", &e) : NULL;
     enum cl_status st = d && v ? cl_draw_write(&pf->df, &o, d, v, NULL, &e) : CL_ERR_IO;
     if (d && fclose(d) != 0) {
         st = CL_ERR_IO;
@@ -438,14 +445,18 @@ static int plot_geometry(struct plot_file *pf, const char *script, const char *v
         st = CL_ERR_IO;
     }
     int rc = -1;
+    snprintf(all, sizeof all, "%s", vars);
+    if (st == CL_OK && (cl_cli_gp_assign(all, sizeof all, "data", cl_cli_tmpdir_path(1, "frame.dat")) != 0 ||
+                        cl_cli_gp_assign(all, sizeof all, "vars", cl_cli_tmpdir_path(2, "frame.gp")) != 0)) {
+        st = cl_error_set(&e, CL_ERR_USAGE, "the temporary folder's path is too long for gnuplot");
+    }
     if (st == CL_OK) {
-        snprintf(all, sizeof all, "%s; data='%s'; vars='%s'", vars, dat, gp);
         rc = cl_cli_gnuplot(script, all, NULL);
     } else {
         fprintf(stderr, "%s plot: %s\n", cl_cli_prog, e.msg[0] ? e.msg : "cannot write the geometry's frame");
     }
-    unlink(dat);
-    unlink(gp);
+    unlink(cl_cli_tmpdir_path(1, "frame.dat"));
+    unlink(cl_cli_tmpdir_path(2, "frame.gp"));
     return rc;
 }
 
@@ -473,6 +484,8 @@ static int self_path(char *buf, size_t len)
     return 0;
 }
 
+static volatile pid_t gnuplot_pid; /* the running gnuplot (0: none), for cl_cli_tmpdir_on_signal */
+
 int cl_cli_gnuplot(const char *script, const char *vars, const char *errlog)
 {
     pid_t pid = fork();
@@ -488,11 +501,131 @@ int cl_cli_gnuplot(const char *script, const char *vars, const char *errlog)
         execlp("gnuplot", "gnuplot", "-e", vars, script, (char *)NULL);
         _exit(127);
     }
+    gnuplot_pid = pid;
     int status = 0;
-    if (waitpid(pid, &status, 0) < 0) {
+    pid_t w;
+    while ((w = waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
+    }
+    gnuplot_pid = 0;
+    if (w < 0) {
         return -1;
     }
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+int cl_cli_gp_assign(char *vars, size_t len, const char *name, const char *value)
+{
+    size_t n = strlen(vars);
+    int w = snprintf(vars + n, len - n, "%s%s='", n ? "; " : "", name);
+    if (w < 0 || (size_t)w >= len - n) {
+        return -1;
+    }
+    n += (size_t)w;
+    for (const char *c = value; *c; c++) {
+        if ((unsigned char)*c < 0x20 || *c == 0x7f) {
+            return -1;
+        }
+        if (n + 3 >= len) {
+            return -1;
+        }
+        if (*c == '\'') {
+            vars[n++] = '\'';
+        }
+        vars[n++] = *c;
+    }
+    if (n + 2 > len) {
+        return -1;
+    }
+    vars[n++] = '\'';
+    vars[n] = '\0';
+    return 0;
+}
+
+enum cl_status cl_cli_check_result(const char *path, struct cl_error *e)
+{
+    char *mem = NULL;
+    size_t n = 0;
+    FILE *f = open_memstream(&mem, &n);
+    if (!f) {
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    char list[64];
+    enum cl_status st = cl_h5_list(path, list, sizeof list, e); /* readable, HDF5 */
+    if (st == CL_OK && cl_h5_print_attr(path, "complete", f, e) != CL_OK) {
+        st = cl_error_set(e, CL_ERR_IO, "%s: not a finished chaoslab result file (no 'complete' attribute): a run "
+                          "killed before it finished leaves its temporary file (OUT.h5.tmp.PID) so; run the scene "
+                          "again", path);
+    }
+    fclose(f);
+    free(mem);
+    return st;
+}
+
+/* ---- the private temporary folder of plot and animate ---- */
+
+static char tmpdir[CL_PATH_MAX + 32];                         /* "" when none */
+static char tmpdir_file[CL_CLI_TMPDIR_FILES][CL_PATH_MAX + 96]; /* its files ("" unused) */
+
+enum cl_status cl_cli_tmpdir_make(const char *prefix, struct cl_error *e)
+{
+    char t[sizeof tmpdir];
+    if (snprintf(t, sizeof t, "%s.tmp.XXXXXX", prefix) >= (int)sizeof t) {
+        return cl_error_set(e, CL_ERR_USAGE, "%.200s...: the path is too long", prefix);
+    }
+    if (!mkdtemp(t)) {
+        return cl_error_set(e, CL_ERR_IO, "%s: cannot make a temporary folder beside it: %s", prefix, strerror(errno));
+    }
+    for (int i = 0; i < CL_CLI_TMPDIR_FILES; i++) {
+        tmpdir_file[i][0] = '\0';
+    }
+    memcpy(tmpdir, t, sizeof t);
+    return CL_OK;
+}
+
+const char *cl_cli_tmpdir_path(int slot, const char *name)
+{
+    snprintf(tmpdir_file[slot], sizeof tmpdir_file[slot], "%s/%s", tmpdir, name);
+    return tmpdir_file[slot];
+}
+
+FILE *cl_cli_tmpdir_create(int slot, const char *name, struct cl_error *e)
+{
+    const char *p = cl_cli_tmpdir_path(slot, name);
+    int fd = open(p, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0600);
+    FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
+    if (!f) {
+        cl_error_set(e, CL_ERR_IO, "%s: cannot create: %s", p, strerror(errno));
+        if (fd >= 0) {
+            close(fd);
+        }
+    }
+    return f;
+}
+
+void cl_cli_tmpdir_remove(void)
+{
+    if (!tmpdir[0]) {
+        return;
+    }
+    for (int i = 0; i < CL_CLI_TMPDIR_FILES; i++) {
+        if (tmpdir_file[i][0]) {
+            unlink(tmpdir_file[i]);
+        }
+    }
+    rmdir(tmpdir);
+    tmpdir[0] = '\0';
+}
+
+void cl_cli_tmpdir_on_signal(int sig)
+{
+    static const char msg[] = "chaoslab: interrupted; nothing written\n";
+    if (gnuplot_pid > 0) {
+        kill(gnuplot_pid, SIGTERM);
+    }
+    cl_cli_tmpdir_remove();
+    ssize_t w = write(2, msg, sizeof msg - 1);
+    (void)w;
+    _exit(128 + sig);
 }
 
 static int plot_render(const char *file, const char *dir, struct plot_file *pf);
@@ -530,7 +663,7 @@ int cl_cli_plot(int argc, char **argv)
         cl_error_set(&e, CL_ERR_NOMEM, "out of memory");
         return cl_cli_fail(&e);
     }
-    if (plot_file_read(file, pf, &e) != CL_OK) {
+    if (cl_cli_check_result(file, &e) != CL_OK || plot_file_read(file, pf, &e) != CL_OK) {
         free(pf);
         return cl_cli_fail(&e);
     }
@@ -570,6 +703,15 @@ static int plot_render(const char *file, const char *dir, struct plot_file *pf)
     }
     int made = 0, failed = 0;
     char why[1024] = ""; /* the figures not made though their dataset is there, and what they need */
+    char prefix[CL_PATH_MAX + 256];
+    struct cl_error e = {CL_OK, ""};
+    snprintf(prefix, sizeof prefix, "%s/%.200s.plot", outdir, stem);
+    if (cl_cli_tmpdir_make(prefix, &e) != CL_OK) {
+        return cl_cli_fail(&e);
+    }
+    signal(SIGINT, cl_cli_tmpdir_on_signal);
+    signal(SIGTERM, cl_cli_tmpdir_on_signal);
+    const char *tmp_png = cl_cli_tmpdir_path(0, "figure.png");
     for (int i = 0; i < N_PLOT_FIGURES; i++) {
         const struct plot_figure *f = &plot_figures[i];
         if (!has_line(pf->list, f->dataset)) {
@@ -592,16 +734,28 @@ static int plot_render(const char *file, const char *dir, struct plot_file *pf)
         char script[CL_PATH_MAX + 64], png[3 * CL_PATH_MAX], vars[6 * CL_PATH_MAX];
         snprintf(script, sizeof script, "%s/%s", cl_scripts_dir(), f->script);
         snprintf(png, sizeof png, "%s/%s_%s.png", outdir, stem, f->suffix);
-        snprintf(vars, sizeof vars, "cl='%s'; file='%s'; out='%s'", self, file, png);
-        int rc = f->needs & PLOT_DRAWING ? plot_geometry(pf, script, vars, png) : cl_cli_gnuplot(script, vars, NULL);
-        if (rc == 0) {
+        vars[0] = '\0';
+        if (cl_cli_gp_assign(vars, sizeof vars, "cl", self) != 0 || cl_cli_gp_assign(vars, sizeof vars, "file", file) != 0 ||
+            cl_cli_gp_assign(vars, sizeof vars, "out", tmp_png) != 0) {
+            cl_cli_tmpdir_remove();
+            return cl_cli_usage("plot", "paths with control characters (or too long) are not supported");
+        }
+        int rc = f->needs & PLOT_DRAWING ? plot_geometry(pf, script, vars) : cl_cli_gnuplot(script, vars, NULL);
+        struct stat sb;
+        if (rc == 0 && lstat(tmp_png, &sb) == 0 && S_ISREG(sb.st_mode) && rename(tmp_png, png) == 0) {
             printf("%s\n", png);
             made++;
+        } else if (rc == 0) {
+            fprintf(stderr, "%s plot: %s: cannot move the figure into place: %s\n", cl_cli_prog, png, strerror(errno));
+            unlink(tmp_png);
+            failed++;
         } else {
             fprintf(stderr, "%s plot: gnuplot failed on %s (status %d)\n", cl_cli_prog, script, rc);
+            unlink(tmp_png);
             failed++;
         }
     }
+    cl_cli_tmpdir_remove();
     if (!made && !failed) {
         if (pf->grid[0]) { /* the scripts read one swept column; the maps two */
             fprintf(stderr, "%s plot: %s: no figure fits this file (it sweeps the grid %s; the figures draw one run, a "

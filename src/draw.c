@@ -9,6 +9,7 @@
  * not interpolated). Nothing is added to the run: a scene computes and writes only what it asks. */
 #include "chaoslab.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -240,6 +241,14 @@ enum cl_status cl_draw_open(const char *path, struct cl_draw_file *df, struct cl
         goto fail;
     }
     memcpy(df->rows, bin, blen);
+    for (long r = 0; r < df->nrows; r++) { /* the frames are picked in time: t finite, never decreasing */
+        double t = df->rows[r * nw];
+        if (!isfinite(t) || (r > 0 && t < df->rows[(r - 1) * nw])) {
+            st = cl_error_set(e, CL_ERR_IO, "%s: /trajectory: the time of row %ld (%g) is not finite or decreases",
+                              path, r + 1, t);
+            goto fail;
+        }
+    }
     st = CL_OK;
     goto done;
 fail:
@@ -274,19 +283,31 @@ static int fade(int c, double a)
     return (r << 16) | (g << 8) | b;
 }
 
-/* s as a gnuplot double-quoted string. */
-static void gp_string(FILE *f, const char *s)
+void cl_draw_gp_quote(FILE *f, const char *s, int lines)
+{
+    fputc('\'', f);
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '\n' && lines) {
+            fputs("' . \"\\n\" . '", f); /* the newline is a constant of this writer, outside the text */
+        } else if (c < 0x20 || c == 0x7f) {
+            fputc(' ', f);
+        } else if (c == '\'') {
+            fputs("''", f);
+        } else {
+            fputc(c, f);
+        }
+    }
+    fputc('\'', f);
+}
+
+/* A drawn point's name as a word of the frames' datablock, in double quotes (gnuplot's data
+ * string); the names are identifiers (system_user.c), anything else is written as _. */
+static void data_name(FILE *f, const char *s)
 {
     fputc('"', f);
     for (; *s; s++) {
-        if (*s == '\n') {
-            fputs("\\n", f);
-        } else {
-            if (*s == '"' || *s == '\\') {
-                fputc('\\', f);
-            }
-            fputc(*s, f);
-        }
+        fputc(isalnum((unsigned char)*s) || *s == '_' ? *s : '_', f);
     }
     fputc('"', f);
 }
@@ -403,9 +424,9 @@ enum cl_status cl_draw_write(const struct cl_draw_file *df, const struct cl_draw
     fprintf(vars, "xmin = %.17g\nxmax = %.17g\nymin = %.17g\nymax = %.17g\n", cx - 0.5 * span, cx + 0.5 * span,
             cy - 0.5 * span, cy + 0.5 * span);
     fprintf(vars, "trace = %.17g\nsystem = ", trace);
-    gp_string(vars, df->label);
+    cl_draw_gp_quote(vars, df->label, 0);
     fprintf(vars, "\nlunit = ");
-    gp_string(vars, d->unit ? d->unit : "");
+    cl_draw_gp_quote(vars, d->unit ? d->unit : "", 0);
     fprintf(vars, "\narray T[%d]\n", frames);
     long w = 0;        /* the working row of the current frame */
     double t_frame0 = 0; /* the first frame's time */
@@ -475,7 +496,9 @@ enum cl_status cl_draw_write(const struct cl_draw_file *df, const struct cl_draw
                     continue;
                 }
                 int c = kind == CL_DRAW_BOB ? bob_rgb[b++ % (int)(sizeof bob_rgb / sizeof bob_rgb[0])] : 0;
-                fprintf(data, "%.17g %.17g %d \"%s\"\n", q[2 * i], q[2 * i + 1], c, d->names[i]);
+                fprintf(data, "%.17g %.17g %d ", q[2 * i], q[2 * i + 1], c);
+                data_name(data, d->names[i]);
+                fputc('\n', data);
             }
             fputs("\n\n", data);
         }
@@ -486,7 +509,7 @@ enum cl_status cl_draw_write(const struct cl_draw_file *df, const struct cl_draw
             buf[0] = '\0';
             cl_system_keys(sys, info_key, &in);
             fprintf(vars, "params = ");
-            gp_string(vars, buf);
+            cl_draw_gp_quote(vars, buf, 1);
             in.n = 0;
             buf[0] = '\0';
             double y[CL_MAX_DIM];
@@ -496,7 +519,7 @@ enum cl_status cl_draw_write(const struct cl_draw_file *df, const struct cl_draw
                                          unit_suffix(sys->state_units[i], u, sizeof u));
             }
             fprintf(vars, "\nstate = ");
-            gp_string(vars, buf);
+            cl_draw_gp_quote(vars, buf, 1);
             fputc('\n', vars);
         }
     }

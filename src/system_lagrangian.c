@@ -23,6 +23,11 @@
  * Jacobian uses d(M^-1 b)/dy_k = M^-1 (db/dy_k - dM/dy_k M^-1 b). */
 #include "system_user.h"
 
+/* The longest [mass.NAME] NAME: inih keeps 49 characters of a section name and cuts a longer one
+ * without a word, so "mass." + NAME of 49 characters may be a cut one and is refused, never used. */
+#define MASS_NAME_MAX 43
+
+#include <ctype.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <stdio.h>
@@ -238,6 +243,18 @@ static struct cl_system *lagrangian_create(const struct cl_system_factory *f, st
             a++;
         }
         if (a == nmass) {
+            size_t len = (size_t)(dot - nm);
+            int ok = len <= MASS_NAME_MAX && (isalpha((unsigned char)nm[0]) || nm[0] == '_');
+            for (size_t k = 0; ok && k < len; k++) {
+                ok = isalnum((unsigned char)nm[k]) || nm[k] == '_';
+            }
+            if (!ok) { /* the name labels the mass in the drawing: a name, as a drawn point's */
+                cl_error_set(e, CL_ERR_SCENE, "%s: %s: '%.*s' cannot name a point mass (expected [mass.NAME] with a "
+                             "NAME of letters, digits and _, not starting with a digit, at most %d characters)",
+                             cl_user_where(u, &ent[i], wb, sizeof wb), ent[i].key, len > 100 ? 100 : (int)len, nm,
+                             MASS_NAME_MAX);
+                goto fail;
+            }
             if (nmass >= NC * 4) {
                 cl_error_set(e, CL_ERR_SCENE, "%s: %s: more than %d point masses",
                              cl_user_where(u, &ent[i], wb, sizeof wb), ent[i].key, NC * 4);

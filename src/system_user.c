@@ -86,6 +86,46 @@ static enum cl_status fail_at(const struct cl_user *u, const struct cl_scene_ent
                         what);
 }
 
+/* 1 when s can be a unit: at most 39 bytes of letters, digits, spaces, / * ^ . - + ( ) % _ and
+ * well-formed UTF-8 letters and signs from U+00A0 on (µ, °, Ω, ·). A unit reaches figure labels
+ * and gnuplot: no quote, backquote, $, @, backslash, ;, # or control character can be one. */
+static int unit_ok(const char *s)
+{
+    const unsigned char *c = (const unsigned char *)s;
+    if (strlen(s) >= 40) {
+        return 0;
+    }
+    while (*c) {
+        if (*c < 0x80) {
+            if (!isalnum(*c) && !strchr(" /*^.-+()%_", *c)) {
+                return 0;
+            }
+            c++;
+            continue;
+        }
+        int n = *c >= 0xf0 && *c <= 0xf4 ? 3 : *c >= 0xe0 ? 2 : *c >= 0xc2 ? 1 : -1; /* continuation bytes */
+        if (n < 0 || *c > 0xf4) {
+            return 0;
+        }
+        unsigned long cp = *c & (0x3f >> n);
+        for (int k = 1; k <= n; k++) {
+            if ((c[k] & 0xc0) != 0x80) {
+                return 0;
+            }
+            cp = cp << 6 | (c[k] & 0x3f);
+        }
+        if (cp < 0xa0 || (n == 2 && cp < 0x800) || (n == 3 && (cp < 0x10000 || cp > 0x10ffff)) ||
+            (cp >= 0xd800 && cp <= 0xdfff)) {
+            return 0; /* C1 controls, overlong forms, surrogates */
+        }
+        c += n + 1;
+    }
+    return 1;
+}
+
+#define UNIT_WHY "expected a unit of at most 39 characters: letters, digits, spaces and / * ^ . - + ( ) % _ " \
+                 "(UTF-8 signs such as \xc2\xb5 \xc2\xb0 \xce\xa9 too), e.g. "
+
 struct cl_user *cl_user_new(enum cl_sym_kind kind, const char *name, const char *path, struct cl_error *e)
 {
     struct cl_user *u = calloc(1, sizeof *u);
@@ -306,8 +346,8 @@ enum cl_status cl_user_read_common(struct cl_user *u, struct cl_scene_entry *ent
             snprintf(why, sizeof why, "'%.100s' is neither a state variable, a parameter nor energy", rest);
             return fail_at(u, &ent[i], e, why);
         }
-        if (strlen(ent[i].value) >= sizeof u->sunit[0] || strpbrk(ent[i].value, "\"'\\")) {
-            return fail_at(u, &ent[i], e, "expected a unit of at most 39 characters without quotes, e.g. rad or m/s");
+        if (strlen(ent[i].value) >= sizeof u->sunit[0] || !unit_ok(ent[i].value)) {
+            return fail_at(u, &ent[i], e, UNIT_WHY "rad or m/s");
         }
         snprintf(dst, sizeof u->sunit[0], "%s", ent[i].value);
     }
@@ -943,8 +983,8 @@ enum cl_status cl_user_read_draw(struct cl_user *u, struct cl_scene_entry *ent, 
             continue;
         }
         if (strcmp(rest, "unit") == 0) {
-            if (strlen(ent[i].value) >= sizeof u->draw_unit || strpbrk(ent[i].value, "\"'\\")) {
-                return fail_at(u, &ent[i], e, "expected a unit of at most 39 characters without quotes, e.g. m");
+            if (strlen(ent[i].value) >= sizeof u->draw_unit || !unit_ok(ent[i].value)) {
+                return fail_at(u, &ent[i], e, UNIT_WHY "m");
             }
             snprintf(u->draw_unit, sizeof u->draw_unit, "%s", ent[i].value);
             continue;

@@ -140,3 +140,12 @@ if(NOT CL_SANITIZE)
   add_test(NAME test_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
   set_tests_properties(test_install PROPERTIES TIMEOUT 600 LABELS install)
 endif()
+
+# Hostile text and planted files (tests/test_hostile.sh, ~10 s): units with backquotes refused at run; a
+# received result file rewritten with h5py (backquote units, scene path, column units), a scene and a result
+# named with backquotes and $(...): plot and animate run no command; [mass.NAME] names; symlinks planted
+# under the old temporary names and a figure's name leave their target unchanged; a file without the
+# complete attribute is refused by info, dump, plot and animate. h5py as test_readme_python.
+add_test(NAME test_hostile COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile.sh $<TARGET_FILE:chaoslab>
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_hostile PROPERTIES TIMEOUT 300)

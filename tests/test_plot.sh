@@ -158,7 +158,12 @@ plot_case "a chaos indicator over two swept keys" "$W/cmap.h5" chaos_map
 # what does not fit: a bifurcation of one run, a file without any of the datasets
 run "one-run bifurcation" bif1 "$SC/fig3_10_bifurcation.ini" --set time.end=10 --set initial.gamma=2
 plot_fails "a bifurcation of one run" "$W/bif1.h5" "bif1.h5: no figure fits this file (bifurcation.gp needs a sweep)"
-h5copy -i "$W/traj.h5" -o "$W/other.h5" -s /trajectory -d /copy
+# (a finished result file, complete = 1, whose /trajectory is renamed /copy)
+for py in python3 /usr/bin/python3; do
+    "$py" -c 'import h5py' 2> /dev/null && break
+done
+"$py" -c 'import h5py, shutil, sys; shutil.copy(sys.argv[1], sys.argv[2]); h5py.File(sys.argv[2], "r+").move("trajectory", "copy")' \
+    "$W/traj.h5" "$W/other.h5" || fail "h5py: other.h5"
 plot_fails "a file without a figure's dataset" "$W/other.h5" "other.h5 has no dataset a figure is made from"
 "$CL" plot --help | grep -Eq '^  /bifurcation +sweep +bifurcation.gp +bifurcation ' &&
     pass "plot --help lists the figures by dataset" || fail "plot --help: $("$CL" plot --help)"
