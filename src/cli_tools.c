@@ -431,7 +431,7 @@ static enum cl_status plot_file_read(const char *file, struct plot_file *pf, str
 
 /* The geometry figure: the frame at the first output, written into the private temporary folder
  * for the script (files data and vars), then removed. Returns gnuplot's status. */
-static int plot_geometry(struct plot_file *pf, const char *script, const char *vars)
+static int plot_geometry(struct plot_file *pf, const char *script, const char *vars, const char *png)
 {
     char all[16 * CL_PATH_MAX];
     struct cl_draw_opts o = {NAN, NAN, 1, 0.0, 1};
@@ -453,7 +453,7 @@ static int plot_geometry(struct plot_file *pf, const char *script, const char *v
     if (st == CL_OK) {
         rc = cl_cli_gnuplot(script, all, NULL);
     } else {
-        fprintf(stderr, "%s plot: %s\n", cl_cli_prog, e.msg[0] ? e.msg : "cannot write the geometry's frame");
+        fprintf(stderr, "%s plot: %s: %s\n", cl_cli_prog, png, e.msg[0] ? e.msg : "cannot write the geometry's frame");
     }
     unlink(cl_cli_tmpdir_path(1, "frame.dat"));
     unlink(cl_cli_tmpdir_path(2, "frame.gp"));
@@ -677,9 +677,6 @@ int cl_cli_plot(int argc, char **argv)
 static int plot_render(const char *file, const char *dir, struct plot_file *pf)
 {
     char self[CL_PATH_MAX], outdir[CL_PATH_MAX], stem[CL_PATH_MAX];
-    if (strchr(file, '\'') || (dir && strchr(dir, '\''))) {
-        return cl_cli_usage("plot", "paths with a single quote are not supported");
-    }
     if (self_path(self, sizeof self) != 0) {
         snprintf(self, sizeof self, "chaoslab");
     }
@@ -740,7 +737,7 @@ static int plot_render(const char *file, const char *dir, struct plot_file *pf)
             cl_cli_tmpdir_remove();
             return cl_cli_usage("plot", "paths with control characters (or too long) are not supported");
         }
-        int rc = f->needs & PLOT_DRAWING ? plot_geometry(pf, script, vars) : cl_cli_gnuplot(script, vars, NULL);
+        int rc = f->needs & PLOT_DRAWING ? plot_geometry(pf, script, vars, png) : cl_cli_gnuplot(script, vars, NULL);
         struct stat sb;
         if (rc == 0 && lstat(tmp_png, &sb) == 0 && S_ISREG(sb.st_mode) && rename(tmp_png, png) == 0) {
             printf("%s\n", png);

@@ -285,7 +285,8 @@ static int fade(int c, double a)
 
 void cl_draw_gp_quote(FILE *f, const char *s, int lines)
 {
-    fputc('\'', f);
+    const int quote = '\''; /* gnuplot's single quote: inside it, no `command` and no @macro is substituted */
+    fputc(quote, f);
     for (; *s; s++) {
         unsigned char c = (unsigned char)*s;
         if (c == '\n' && lines) {
@@ -298,7 +299,7 @@ void cl_draw_gp_quote(FILE *f, const char *s, int lines)
             fputc(c, f);
         }
     }
-    fputc('\'', f);
+    fputc(quote, f);
 }
 
 /* A drawn point's name as a word of the frames' datablock, in double quotes (gnuplot's data

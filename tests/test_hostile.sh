@@ -11,7 +11,8 @@
 #  - symlinks planted under the temporary names the old code used (NAME.tmp.PID.dat/.gp/.gif/.log for the
 #    PIDs from chaoslab's own on) and at a figure's final name, pointing at a precious file: it is unchanged;
 #  - a file without the root attribute complete (a killed run's OUT.h5.tmp.PID) is refused by info, dump,
-#    plot and animate with "not a finished chaoslab result file"; complete = 0 (OUT.incomplete.h5) is read.
+#    plot and animate with "not a finished chaoslab result file"; complete = 0 (OUT.incomplete.h5) is read;
+#  - a /trajectory whose time is NaN is refused with the row, not drawn.
 set -u
 CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 SRC=$(cd "$2" && pwd)
@@ -78,12 +79,12 @@ else
 fi
 
 # ---- (b) a received hostile result file ----
-mkdir "$W/b" "$W/b/recv"
+mkdir "$W/b" "$W/b/recv" "$W/b/recv2"
 scene "$W/b/ok.ini" m m
 (cd "$W/b" && "$CL" run ok.ini -o ok.h5 --quiet > /dev/null 2>&1) || fail "the run of ok.ini"
 # hostile.h5: units and [draw] unit with backquotes in the stored scene (refused when re-created);
 # path.h5: a valid scene, but the stored scene path and /trajectory's units carry backquotes, $(...), quotes
-"$PY" - "$W/b/ok.h5" "$W/b/recv/hostile.h5" "$W/b/recv/path.h5" <<'PY' || fail "rewriting the result files with h5py"
+"$PY" - "$W/b/ok.h5" "$W/b/recv/hostile.h5" "$W/b/recv2/path.h5" <<'PY' || fail "rewriting the result files with h5py"
 import shutil, sys, h5py
 src, hostile, path = sys.argv[1:4]
 for dst in (hostile, path):
@@ -113,15 +114,16 @@ if [ -z "$(markers "$W/b")" ] && [ $rc -eq 0 ] && [ -s p1/hostile_timeseries.png
 else
     fail "received hostile.h5: markers '$(markers "$W/b")', plot rc $rc ($(cat err); made $(ls p1 2>/dev/null | tr '\n' ' ')), animate rc $arc ($(cat aerr))"
 fi
+cd "$W/b/recv2" || exit 1
 "$CL" plot path.h5 -o p2 > out 2> err
 rc=$?
 "$CL" animate path.h5 -o p.gif --frames 5 > aout 2> aerr
 arc=$?
-if [ -z "$(markers "$W/b")" ] && [ $rc -eq 0 ] && [ -s p2/path_geometry.png ] && [ -s p2/path_timeseries.png ] &&
+if [ -z "$(markers "$W/b/recv2")" ] && [ $rc -eq 0 ] && [ ! -s err ] && [ -s p2/path_geometry.png ] && [ -s p2/path_timeseries.png ] &&
     [ $arc -eq 0 ] && [ -s p.gif ] && grep -q "^chaoslab animate: path.h5: ode: it's\`touch PWNED_BY_PATH\`" aout; then
     pass "a received file with a backquote scene path and column unit: figures and GIF drawn, no marker"
 else
-    fail "received path.h5: markers '$(markers "$W/b")', plot rc $rc ($(cat err)), animate rc $arc ($(cat aerr))"
+    fail "received path.h5: markers '$(markers "$W/b/recv2")', plot rc $rc ($(cat err)), animate rc $arc ($(cat aerr))"
 fi
 cd "$W" || exit 1
 
@@ -130,17 +132,17 @@ mkdir "$W/c"
 name="dp\`touch PWNED_BY_FILENAME\`\$(touch PWNED_BY_DOLLAR)'q"
 scene "$W/c/$name.ini" m m
 cd "$W/c" || exit 1
-"$CL" run "$name.ini" -o "fn\`touch PWNED_BY_H5NAME\`\$(touch PWNED_H5).h5" --quiet > out 2> err
+h5="fn'\`touch PWNED_BY_H5NAME\`\$(touch PWNED_H5)'.h5"
+"$CL" run "$name.ini" -o "$h5" --quiet > out 2> err
 rc=$?
-h5="fn\`touch PWNED_BY_H5NAME\`\$(touch PWNED_H5).h5"
 "$CL" plot "$h5" -o figs > pout 2> perr
 prc=$?
-"$CL" animate "$h5" -o "a\`touch PWNED_GIF\`.gif" --frames 5 > aout 2> aerr
+"$CL" animate "$h5" -o "a'\`touch PWNED_GIF\`.gif" --frames 5 > aout 2> aerr
 arc=$?
-stem="fn\`touch PWNED_BY_H5NAME\`\$(touch PWNED_H5)"
+stem="fn'\`touch PWNED_BY_H5NAME\`\$(touch PWNED_H5)'"
 if [ $rc -eq 0 ] && [ $prc -eq 0 ] && [ $arc -eq 0 ] && [ -s "figs/${stem}_geometry.png" ] &&
-    [ -s "figs/${stem}_phase.png" ] && [ -s "a\`touch PWNED_GIF\`.gif" ] && [ -z "$(markers "$W/c")" ] &&
-    [ -z "$(ls figs | grep -v '\.png$')" ]; then
+    [ -s "figs/${stem}_phase.png" ] && [ -s "a'\`touch PWNED_GIF\`.gif" ] && [ -z "$(markers "$W/c")" ] &&
+    [ -z "$(ls figs | grep -v '\.png$')" ] && [ ! -s perr ]; then
     pass "a scene and a result named with backquotes, \$(...) and a quote: run, plot, animate, no marker"
 else
     fail "file names: run rc $rc ($(cat err)), plot rc $prc ($(cat perr)), animate rc $arc ($(cat aerr)), markers '$(markers "$W/c")', figs: $(ls figs 2>/dev/null | tr '\n' ' ')"
@@ -258,6 +260,18 @@ if "$CL" info "$W/k/ok.incomplete.h5" --attr complete > "$W/k/out" 2> "$W/k/err"
     pass "info reads a file marked complete = 0 (OUT.incomplete.h5)"
 else
     fail "info on complete = 0: $(cat "$W/k/out" "$W/k/err")"
+fi
+
+# ---- a damaged /trajectory: a time that is not finite ----
+"$PY" -c 'import h5py, shutil, sys; shutil.copy(sys.argv[1], sys.argv[2]); f = h5py.File(sys.argv[2], "r+"); f["trajectory"][3, 0] = float("nan"); f.close()' \
+    "$W/b/ok.h5" "$W/k/nan.h5" || fail "h5py: nan.h5"
+"$CL" animate "$W/k/nan.h5" -o "$W/k/nan.gif" > "$W/k/out" 2> "$W/k/err"
+rc=$?
+if [ $rc -eq 1 ] && [ ! -e "$W/k/nan.gif" ] &&
+    grep -q "^chaoslab: $W/k/nan.h5: /trajectory: the time of row 4 (nan) is not finite or decreases" "$W/k/err"; then
+    pass "a /trajectory time that is NaN: animate says so, rc 1"
+else
+    fail "nan.h5: rc $rc (want 1), stderr $(cat "$W/k/err")"
 fi
 
 echo "$fails failure(s)"
