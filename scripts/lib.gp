@@ -18,7 +18,7 @@ q(s) = "'" . _sq(s) . "'"
 # for script: without this check every reader below returns "" and the script blames the file
 clbroken(script) = (_v = system(q(cl) . " --version 2>/dev/null | head -n 1"), strstrt(_v, "chaoslab ") == 1 ? "" : \
                    sprintf("%s: cannot run the chaoslab binary '%s' (set cl='path/to/chaoslab')", script, cl))
-attr(f, a) = system(q(cl) . " info " . q(f) . " --attr " . a . " 2>/dev/null")
+attr(f, a) = system(q(cl) . " info " . q(f) . " --attr " . q(a) . " 2>/dev/null")
 esc(s) = (_p = strstrt(s, "_")) ? s[1:_p - 1] . "\\_" . esc(s[_p + 1:]) : s
 isnan(x) = (x != x)
 # gnuplot 5.4 reads "1e-10" (no decimal point) as 1 plus trailing garbage: insert ".0" first
@@ -84,8 +84,8 @@ dattr(f, d, a) = attr(f, d . "/" . a)
 # the trust horizon of a verified run (root attribute trust_horizon, verify.on), NaN when there is none:
 # the figures shade or grey out what lies past it
 horizon(f) = (_hz = attr(f, "trust_horizon"), _hz eq "" ? NaN : real(_hz))
-dheader(f, d) = system(q(cl) . " dump " . q(f) . " " . d . " 2>/dev/null | head -n 1")
-dsrc(f, d) = "< " . q(cl) . " dump " . q(f) . " " . d
+dheader(f, d) = system(q(cl) . " dump " . q(f) . " " . q(d) . " 2>/dev/null | head -n 1")
+dsrc(f, d) = "< " . q(cl) . " dump " . q(f) . " " . q(d)
 # alias and order of a method from `chaoslab list` (the table's name, alias, engine, order columns)
 listcol(name, c) = system(q(cl) . " list 2>/dev/null | awk -v n=" . q(name) . " '($1 == n || $2 == n) && $7 ~ /^(fixed|both|adaptive)$/ { print $" . c . "; exit }'")
 greek(n) = n eq "gamma" ? "γ" : n eq "theta" ? "θ" : n eq "gamma_dot" ? "dγ/dt" : n eq "theta_dot" ? "dθ/dt" : \

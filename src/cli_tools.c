@@ -556,7 +556,14 @@ enum cl_status cl_cli_check_result(const char *path, struct cl_error *e)
                           "killed before it finished leaves its temporary file (OUT.h5.tmp.PID) so; run the scene "
                           "again", path);
     }
-    fclose(f);
+    if (fclose(f) != 0 && st == CL_OK) {
+        st = cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    if (st == CL_OK && (!mem || (strcmp(mem, "1\n") != 0 && strcmp(mem, "0\n") != 0))) {
+        int k = mem ? (int)strcspn(mem, "\n") : 0;
+        st = cl_error_set(e, CL_ERR_IO, "%s: not a chaoslab result file (its attribute 'complete' is '%.*s', expected "
+                          "1, or 0 for OUT.incomplete.h5)", path, k > 40 ? 40 : k, mem ? mem : "");
+    }
     free(mem);
     return st;
 }
@@ -618,7 +625,7 @@ void cl_cli_tmpdir_remove(void)
 
 void cl_cli_tmpdir_on_signal(int sig)
 {
-    static const char msg[] = "chaoslab: interrupted; nothing written\n";
+    static const char msg[] = "chaoslab: interrupted; its temporary files removed\n";
     if (gnuplot_pid > 0) {
         kill(gnuplot_pid, SIGTERM);
     }

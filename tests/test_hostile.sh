@@ -241,6 +241,9 @@ with h5py.File(killed, 'r+') as f:
     del f.attrs['complete']
 with h5py.File(inc, 'r+') as f:
     f.attrs['complete'] = 0
+shutil.copy(src, killed + '.yes')
+with h5py.File(killed + '.yes', 'r+') as f:
+    f.attrs['complete'] = 'yes'
 PY
 for cmd in "info" "info --attr system" "dump /trajectory" "plot -o $W/k/p" "animate -o $W/k/k.gif"; do
     set -- $cmd
@@ -256,6 +259,13 @@ for cmd in "info" "info --attr system" "dump /trajectory" "plot -o $W/k/p" "anim
         fail "$cmd on a file without 'complete': rc $rc (want 1), stdout $(head -c 200 "$W/k/out"), stderr $(cat "$W/k/err")"
     fi
 done
+"$CL" info "$W/k/run.h5.tmp.4242.yes" > "$W/k/out" 2> "$W/k/err"
+rc=$?
+if [ $rc -eq 1 ] && [ ! -s "$W/k/out" ] && grep -q "^chaoslab: $W/k/run.h5.tmp.4242.yes: not a chaoslab result file (its attribute 'complete' is 'yes', expected 1" "$W/k/err"; then
+    pass "info on complete = 'yes': rc 1, $(cut -c1-120 "$W/k/err")"
+else
+    fail "info on complete = 'yes': rc $rc, stderr $(cat "$W/k/err")"
+fi
 if "$CL" info "$W/k/ok.incomplete.h5" --attr complete > "$W/k/out" 2> "$W/k/err" && [ "$(cat "$W/k/out")" = 0 ]; then
     pass "info reads a file marked complete = 0 (OUT.incomplete.h5)"
 else
