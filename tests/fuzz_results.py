@@ -29,6 +29,7 @@ the fuzzer goes on with other inputs (each signature is kept once) and exits 1 a
 Copy a kept input into tests/fuzz-regressions/ once its bug is fixed.
 """
 import glob
+import multiprocessing
 import os
 import random
 import re
@@ -412,7 +413,9 @@ def m_raw(path, rng):
         fh.write(b)
 
 
-def mutate(src, dst, rng):
+def mutate_in_child(src, dst, seed):
+    """The mutations of mutate(), in a child process: libhdf5 may hang or crash on a damaged input."""
+    rng = random.Random(seed)
     shutil.copyfile(src, dst)
     done = []
     if rng.random() < 0.8:
@@ -420,14 +423,34 @@ def mutate(src, dst, rng):
             with h5py.File(dst, "r+") as f:
                 for _ in range(rng.choice([1, 1, 2, 3])):
                     m = rng.choice(STRUCTURED)
-                    m(f, rng)
                     done.append(m.__name__)
+                    m(f, rng)
         except Exception as x:  # a mutation that h5py refuses: keep what was written
             done.append("(h5py: %s)" % type(x).__name__)
     if rng.random() < 0.15 or not done:
         m_raw(dst, rng)
         done.append("m_raw")
-    return done
+    with open(dst + ".why", "w") as fh:
+        fh.write(", ".join(done))
+
+
+def mutate(src, dst, rng):
+    """dst = src mutated; returns what was done. At most 30 s, else src with raw mutations only."""
+    seed = rng.randrange(2 ** 32)
+    p = multiprocessing.get_context("fork").Process(target=mutate_in_child, args=(src, dst, seed))
+    p.start()
+    p.join(30)
+    if p.is_alive() or p.exitcode != 0 or not os.path.exists(dst + ".why"):
+        if p.is_alive():
+            p.kill()
+            p.join()
+        shutil.copyfile(src, dst)
+        m_raw(dst, rng)
+        return ["(h5py failed or hung on the input)", "m_raw"]
+    with open(dst + ".why") as fh:
+        why = fh.read().split(", ")
+    os.remove(dst + ".why")
+    return why
 
 
 # ---- running ----
@@ -506,18 +529,14 @@ def san_reports(d):
     return rep
 
 
-def datasets_of(cl, h5, cwd, env):
+def names_of(cl, h5, cwd, env):
+    """The datasets and the root attributes that `chaoslab info` lists (it may fail or hang: bounded)."""
     rc, out, _ = run([cl, "info", h5], cwd, env, 10)
-    names = re.findall(r"^  (/\S+)", out.decode(errors="replace"), re.M)
-    return names[:12]
-
-
-def attrs_of(h5):
-    try:
-        with h5py.File(h5, "r") as f:
-            return list(f.attrs)
-    except Exception:
-        return ["config", "scene_text", "sweep_key"]
+    text = out.decode(errors="replace")
+    ds = re.findall(r"^  (/\S+)", text, re.M)
+    at = text.split("\n  attributes:\n", 1)
+    attrs = re.findall(r"^    (\w+) ", at[1], re.M) if len(at) == 2 else []
+    return ds[:12], attrs or ["config", "scene_text", "sweep_key"]
 
 
 def one_input(cl, h5src, name, env, rng):
@@ -529,9 +548,10 @@ def one_input(cl, h5src, name, env, rng):
     h5 = os.path.join(w, name)
     shutil.copyfile(h5src, h5)
     cmds = [([cl, "info", name], 10)]
-    for a in rng.sample(attrs_of(h5), min(3, len(attrs_of(h5)))) + ["scene_text"]:
+    ds, attrs = names_of(cl, name, w, env)
+    for a in rng.sample(attrs, min(3, len(attrs))) + ["scene_text"]:
         cmds.append(([cl, "info", name, "--attr", a], 10))
-    for d in datasets_of(cl, name, w, env):
+    for d in ds:
         cmds.append(([cl, "dump", name, d], 10))
         cmds.append(([cl, "dump", "--binary", name, d], 10))
     cmds.append(([cl, "plot", name, "-o", "pl"], 90))
