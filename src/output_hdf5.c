@@ -672,14 +672,22 @@ enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e)
             continue;
         }
         hid_t sp = H5Dget_space(ds);
-        hsize_t dims[2] = {0, 0};
-        int rank = H5Sget_simple_extent_dims(sp, dims, NULL);
+        /* H5S_MAX_RANK dimensions: a received file may hold a dataset of any rank (the readers refuse it). */
+        hsize_t dims[H5S_MAX_RANK] = {0};
+        int rank = H5Sget_simple_extent_ndims(sp);
+        if (rank >= 0 && rank <= H5S_MAX_RANK) {
+            H5Sget_simple_extent_dims(sp, dims, NULL);
+        }
         char *cols = NULL, *units = NULL, *doc = NULL;
         read_attr_string(file, name, "columns", &cols);
         read_attr_string(file, name, "units", &units);
         read_attr_string(file, name, "description", &doc);
-        fprintf(out, "  %s  %llu x %llu  %s\n", name, (unsigned long long)dims[0],
-                (unsigned long long)(rank > 1 ? dims[1] : 1), doc ? doc : "");
+        if (rank > 2) {
+            fprintf(out, "  %s  rank %d (not a chaoslab table)  %s\n", name, rank, doc ? doc : "");
+        } else {
+            fprintf(out, "  %s  %llu x %llu  %s\n", name, (unsigned long long)dims[0],
+                    (unsigned long long)(rank > 1 ? dims[1] : 1), doc ? doc : "");
+        }
         fprintf(out, "    columns: %s\n    units:   %s\n", cols ? cols : "?", units ? units : "?");
         H5Aiterate_by_name(file, name, H5_INDEX_NAME, H5_ITER_INC, NULL, print_dsattr_cb, &w, H5P_DEFAULT);
         free(cols);

@@ -12,7 +12,8 @@
 #    PIDs from chaoslab's own on) and at a figure's final name, pointing at a precious file: it is unchanged;
 #  - a file without the root attribute complete (a killed run's OUT.h5.tmp.PID) is refused by info, dump,
 #    plot and animate with "not a finished chaoslab result file"; complete = 0 (OUT.incomplete.h5) is read;
-#  - a /trajectory whose time is NaN is refused with the row, not drawn.
+#  - a /trajectory whose time is NaN is refused with the row, not drawn; one of rank 4 is listed by info
+#    with its rank and refused by dump (info once wrote its dimensions past a two-element array).
 set -u
 CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 SRC=$(cd "$2" && pwd)
@@ -282,6 +283,25 @@ if [ $rc -eq 1 ] && [ ! -e "$W/k/nan.gif" ] &&
     pass "a /trajectory time that is NaN: animate says so, rc 1"
 else
     fail "nan.h5: rc $rc (want 1), stderr $(cat "$W/k/err")"
+fi
+
+# ---- a dataset of rank 4 in a finished file: info lists it, dump refuses it, neither writes past its array ----
+"$PY" -c 'import h5py, shutil, sys; shutil.copy(sys.argv[1], sys.argv[2]); f = h5py.File(sys.argv[2], "r+"); d = f["trajectory"][...]
+del f["trajectory"]; f.create_dataset("trajectory", data=d.reshape((1, 1) + d.shape)); f.close()' \
+    "$W/b/ok.h5" "$W/k/rank4.h5" || fail "h5py: rank4.h5"
+"$CL" info "$W/k/rank4.h5" > "$W/k/out" 2> "$W/k/err"
+rc=$?
+if [ $rc -eq 0 ] && grep -q "/trajectory  rank 4 (not a chaoslab table)" "$W/k/out"; then
+    pass "info on a rank-4 dataset names its rank, rc 0"
+else
+    fail "info rank4.h5: rc $rc (want 0), $(cat "$W/k/out" "$W/k/err" | head -5)"
+fi
+"$CL" dump "$W/k/rank4.h5" /trajectory > "$W/k/out" 2> "$W/k/err"
+rc=$?
+if [ $rc -eq 2 ] && grep -q "/trajectory is not a table (rank 4)" "$W/k/err"; then
+    pass "dump of a rank-4 dataset refused, rc 2"
+else
+    fail "dump rank4.h5: rc $rc (want 2), $(cat "$W/k/err")"
 fi
 
 echo "$fails failure(s)"
