@@ -15,6 +15,9 @@
 
 #include <ginac/ginac.h>
 
+#include <malloc.h>
+#include <time.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -34,7 +37,96 @@ struct failure {
     cl_sym_part part;
     int index;
     std::string what;
+    const cl_expr_node *at = nullptr; /* the scene expression it concerns, when not the part's own */
 };
+
+/* ---- the bounds of a derivation (CL_SYM_MAX_TERMS, CL_SYM_MAX_MB) ----
+ * Between GiNaC's operations every derived expression is measured (derivation::bounded); within one
+ * (an expansion, a determinant) only its allocations can be seen: while a derivation runs on this
+ * thread, operator new (below) adds what it hands out to the derivation's budget and throws
+ * over_budget beyond CL_SYM_MAX_MB. The same calls look at the clock now and then, for the note
+ * after a second. */
+struct over_budget : std::bad_alloc {
+    const char *what() const noexcept override { return "over the derivation's memory budget"; }
+};
+
+double seconds_now()
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Where a derivation is, for the messages: kept outside the derivation, which is gone when its
+ * exception is caught. */
+struct place {
+    std::string doing = "the equations";    /* what is being derived */
+    const cl_sym_expr *blame = nullptr;      /* the scene expression it comes from (nullptr: the model) */
+    cl_sym_part part = CL_SYM_PART_MODEL;
+    int index = 0;
+};
+
+struct budget {
+    long long live = 0;          /* bytes handed out and not yet freed since the start */
+    long long limit = (long long)CL_SYM_MAX_MB << 20;
+    unsigned long calls = 0;     /* allocations since the last look at the clock */
+    double t0 = seconds_now();   /* s, the start */
+    bool noted = false;          /* the note "takes a while" is printed */
+    std::string *doing = nullptr; /* what is being derived (place::doing) */
+
+    void tick()
+    {
+        if (noted || seconds_now() - t0 < 1.0) {
+            return;
+        }
+        noted = true;
+        /* The only print outside main: GiNaC's operations cannot return to report progress. */
+        std::fprintf(stderr, "chaoslab: the derivation of the equations takes a while (now: %s; it is refused beyond "
+                     "%d terms per expression or %d MB)\n", doing ? doing->c_str() : "the equations",
+                     CL_SYM_MAX_TERMS, CL_SYM_MAX_MB);
+    }
+};
+
+thread_local budget *active = nullptr;
+
+} // namespace
+
+/* Every allocation of the program goes through these; they cost one thread-local test unless a
+ * derivation runs on this thread. (operator new[], the nothrow and sized forms call them.) */
+void *operator new(std::size_t n)
+{
+    budget *b = active;
+    if (b && b->live + (long long)n > b->limit) {
+        throw over_budget();
+    }
+    void *p = std::malloc(n ? n : 1);
+    if (!p) {
+        throw std::bad_alloc();
+    }
+    if (b) {
+        b->live += (long long)malloc_usable_size(p);
+        if (++b->calls >= 65536) {
+            b->calls = 0;
+            b->tick();
+        }
+    }
+    return p;
+}
+
+void operator delete(void *p) noexcept
+{
+    if (p && active) {
+        active->live -= (long long)malloc_usable_size(p);
+    }
+    std::free(p);
+}
+
+void operator delete(void *p, std::size_t) noexcept
+{
+    ::operator delete(p);
+}
+
+namespace {
 
 /* The GiNaC symbols of a system and their C spellings. */
 struct symtab {
@@ -48,6 +140,9 @@ struct symtab {
  * arithmetic on it is exact until the final rounding to double when C is printed. */
 ex exact(double v)
 {
+    if (!std::isfinite(v)) { /* cl_expr_parse refuses these; converting one to an integer is undefined */
+        throw failure{CL_SYM_PART_MODEL, 0, "a number is not finite"};
+    }
     if (v == std::floor(v) && std::fabs(v) < 9007199254740992.0) {
         return numeric((long)v);
     }
@@ -71,7 +166,23 @@ ex tree(const cl_sym_expr &x, int node, const symtab &st)
     case CL_EX_SUB: return tree(x, n.a, st) - tree(x, n.b, st);
     case CL_EX_MUL: return tree(x, n.a, st) * tree(x, n.b, st);
     case CL_EX_DIV: return tree(x, n.a, st) / tree(x, n.b, st);
-    case CL_EX_POW: return pow(tree(x, n.a, st), tree(x, n.b, st));
+    case CL_EX_POW: {
+        ex b = tree(x, n.a, st), k = tree(x, n.b, st);
+        if (is_a<numeric>(b) && is_a<numeric>(k) && !ex_to<numeric>(b).is_zero() && ex_to<numeric>(k).is_rational()) {
+            /* a number to a number is computed exactly: 2^(10^10) would need 10^10 bits and hours */
+            const numeric &nb = ex_to<numeric>(b);
+            double bits = std::fabs(ex_to<numeric>(k).to_double()) *
+                          (double)std::max(nb.numer().int_length(), nb.denom().int_length());
+            if (bits > 65536) {
+                std::ostringstream os;
+                os << b << "^" << k;
+                std::string t = os.str();
+                throw failure{CL_SYM_PART_MODEL, 0, "the number " + (t.size() > 60 ? t.substr(0, 60) + "..." : t) +
+                                                    " is beyond the range of a double"};
+            }
+        }
+        return pow(b, k);
+    }
     case CL_EX_NEG: return -tree(x, n.a, st);
     case CL_EX_FUN: {
         ex a = tree(x, n.a, st);
@@ -514,6 +625,9 @@ struct output {
 std::string function_c(const symtab &st, const std::string &sig, const std::vector<output> &outs, bool add,
                        const std::string &tail)
 {
+    if (active && active->doing) {
+        *active->doing = "the C code of " + sig.substr(0, sig.find('('));
+    }
     canonizer cz(st);
     emitter em;
     std::vector<cval> vals;
@@ -661,13 +775,50 @@ char *dup(const std::string &s)
     return p;
 }
 
+/* The nodes of e's tree, counted up to lim + 1. */
+size_t nodes_upto(const ex &e, size_t lim, size_t n = 0)
+{
+    n++;
+    for (size_t i = 0; i < e.nops() && n <= lim; i++) {
+        n = nodes_upto(e.op(i), lim, n);
+    }
+    return n;
+}
+
 struct derivation {
     const cl_sym_system &s;
     cl_sym_result &r;
+    place &at;
     symtab st;
     std::ostringstream src, show;
     int dim;
-    explicit derivation(const cl_sym_system &sys, cl_sym_result &res) : s(sys), r(res), dim(sys.dim) {}
+    explicit derivation(const cl_sym_system &sys, cl_sym_result &res, place &where)
+        : s(sys), r(res), at(where), dim(sys.dim) {}
+
+    /* e, the derivation of what: refused when its tree has more than lim nodes. */
+    const ex &bounded(const ex &e, const std::string &what, size_t lim = CL_SYM_MAX_TERMS)
+    {
+        at.doing = what;
+        if (active) {
+            active->tick();
+        }
+        if (nodes_upto(e, lim) > lim) {
+            throw failure{at.part, at.index, "the derivation of " + what + " grows beyond " + std::to_string(lim) +
+                                             " terms (the bound of every derived expression)",
+                          at.blame ? at.blame->nodes : nullptr};
+        }
+        return e;
+    }
+
+    /* Where the next steps come from: the scene expression x (nullptr: the model), part, index. */
+    void from(const cl_sym_expr *x, cl_sym_part part = CL_SYM_PART_MODEL, int index = 0)
+    {
+        at.blame = x;
+        at.part = part;
+        at.index = index;
+    }
+
+    std::string state_name(int k) const { return s.names[k].name; }
 
     void symbols()
     {
@@ -690,22 +841,28 @@ struct derivation {
         }
     }
 
-    std::vector<ex> jacobian_of(const std::vector<ex> &f) const
+    /* of: what f is ("", "effect NAME's "); rows: the scene expression of each f[i], or nullptr. */
+    std::vector<ex> jacobian_of(const std::vector<ex> &f, const std::string &of = "",
+                                const std::vector<const cl_sym_expr *> *rows = nullptr)
     {
         std::vector<ex> J(f.size() * dim);
         for (size_t i = 0; i < f.size(); i++) {
+            if (rows) {
+                from((*rows)[i]);
+            }
             for (int k = 0; k < dim; k++) {
-                J[i * dim + k] = f[i].diff(ex_to<symbol>(st.y[k]));
+                J[i * dim + k] = bounded(f[i].diff(ex_to<symbol>(st.y[k])), "the Jacobian entry d(" + of + "d " +
+                                         state_name((int)i) + "/dt)/d " + state_name(k));
             }
         }
         return J;
     }
 
-    std::vector<ex> gradient_of(const ex &E) const
+    std::vector<ex> gradient_of(const ex &E, const std::string &what = "E")
     {
         std::vector<ex> g(dim);
         for (int k = 0; k < dim; k++) {
-            g[k] = E.diff(ex_to<symbol>(st.y[k]));
+            g[k] = bounded(E.diff(ex_to<symbol>(st.y[k])), "the gradient entry d" + what + "/d " + state_name(k));
         }
         return g;
     }
@@ -719,8 +876,8 @@ struct derivation {
         return o;
     }
 
-    /* rhs and jac of an explicit f (dim entries). */
-    void explicit_system(const std::vector<ex> &f)
+    /* rhs and jac of an explicit f (dim entries); rows as jacobian_of. */
+    void explicit_system(const std::vector<ex> &f, const std::vector<const cl_sym_expr *> *rows = nullptr)
     {
         std::string fin = "    return !(";
         for (int i = 0; i < dim; i++) {
@@ -730,7 +887,7 @@ struct derivation {
         src << function_c(st, "int cl_u_rhs(double t, const double *y, double *f, const double *p)", outs("f", f), false,
                           unused("(void)t;") + fin);
         src << function_c(st, "void cl_u_jac(double t, const double *y, double *J, const double *p)",
-                          outs("J", jacobian_of(f)), false, unused("(void)t;"));
+                          outs("J", jacobian_of(f, "", rows)), false, unused("(void)t;"));
         for (int i = 0; i < dim; i++) {
             show << "d " << s.names[i].name << "/dt = " << readable(st, f[i]) << "\n";
         }
@@ -758,13 +915,17 @@ struct derivation {
     void ode()
     {
         std::vector<ex> f(dim);
+        std::vector<const cl_sym_expr *> rows(dim);
         for (int i = 0; i < dim; i++) {
-            f[i] = build(s.rhs[i], st);
+            rows[i] = &s.rhs[i];
+            from(rows[i]);
+            f[i] = bounded(build(s.rhs[i], st), "d " + state_name(i) + "/dt");
         }
-        explicit_system(f);
+        explicit_system(f, &rows);
         ex E;
         if (present(s.energy)) {
-            E = build(s.energy, st);
+            from(&s.energy, CL_SYM_PART_ENERGY);
+            E = bounded(build(s.energy, st), "the invariant");
             if (E.has(st.t)) {
                 throw failure{CL_SYM_PART_ENERGY, 0, "depends on t (expected a conserved quantity of the state)"};
             }
@@ -774,10 +935,13 @@ struct derivation {
         for (int k = 0; k < s.neff; k++) {
             std::vector<ex> g(dim);
             ex power = 0;
+            from(nullptr, CL_SYM_PART_EFFECT, k);
+            std::string of = "effect " + std::string(s.eff[k].name) + "'s ";
             for (int i = 0; i < dim; i++) {
-                g[i] = build(s.eff[k].term[i], st);
+                g[i] = bounded(build(s.eff[k].term[i], st), of + "d " + state_name(i) + "/dt");
                 if (r.has_energy) {
                     power += E.diff(ex_to<symbol>(st.y[i])) * g[i]; /* dW/dt = grad E . g */
+                    bounded(power, of + "power");
                 }
             }
             effect_common(k, g, power, 0, ex(0));
@@ -794,7 +958,8 @@ struct derivation {
         src << function_c(st, "void " + K + "_rhs(double t, const double *y, double *f, " + pq, outs("f", g), true,
                           unused("(void)t; (void)p; (void)q; (void)y;"));
         src << function_c(st, "void " + K + "_jac(double t, const double *y, double *J, " + pq,
-                          outs("J", jacobian_of(g)), true, unused("(void)t; (void)p; (void)q; (void)y;"));
+                          outs("J", jacobian_of(g, "effect " + std::string(s.eff[k].name) + "'s ")), true,
+                          unused("(void)t; (void)p; (void)q; (void)y;"));
         if (!power.is_zero()) {
             r.eff_power[k] = 1;
             src << function_c(st, "double " + K + "_power(double t, const double *y, " + pq, {{"double P", power}},
@@ -804,8 +969,9 @@ struct derivation {
             r.eff_energy[k] = 1;
             src << function_c(st, "double " + K + "_energy(const double *y, " + pq, {{"double V", V}}, false,
                               unused("(void)p; (void)q; (void)y;") + "    return V;\n");
-            src << function_c(st, "void " + K + "_grad(const double *y, double *g, " + pq, outs("g", gradient_of(V)),
-                              true, unused("(void)p; (void)q; (void)y;"));
+            src << function_c(st, "void " + K + "_grad(const double *y, double *g, " + pq,
+                              outs("g", gradient_of(V, "V of effect " + std::string(s.eff[k].name))), true,
+                              unused("(void)p; (void)q; (void)y;"));
         }
         for (int i = 0; i < (int)g.size(); i++) {
             if (!g[i].is_zero()) {
@@ -817,12 +983,17 @@ struct derivation {
         }
     }
 
-    ex lagrangian() const
+    /* L; what follows from it is blamed on L, on T, or on the mass position with the largest velocity. */
+    ex lagrangian()
     {
         if (present(s.L)) {
-            return build(s.L, st);
+            from(&s.L);
+            return bounded(build(s.L, st), "L");
         }
-        ex T = build(s.T, st);
+        from(present(s.T) ? &s.T : nullptr);
+        ex T = bounded(build(s.T, st), "T");
+        const cl_sym_expr *largest = at.blame;
+        size_t most = 0;
         for (int a = 0; a < s.nmass; a++) { /* T = sum m |r'|^2 / 2, r' = sum_i dr/dq_i q_dot_i */
             const cl_sym_mass &m = s.mass[a];
             ex v2 = 0;
@@ -830,19 +1001,32 @@ struct derivation {
                 if (!present(*c)) {
                     continue;
                 }
+                from(c);
                 ex x = build(*c, st), xd = x.diff(st.t);
                 for (int i = 0; i < s.ncoord; i++) {
                     xd += x.diff(ex_to<symbol>(st.y[2 * i])) * st.y[2 * i + 1];
                 }
+                bounded(xd, "the velocity of this position");
+                size_t z = nodes_upto(xd, CL_SYM_MAX_TERMS);
+                if (z > most) {
+                    most = z;
+                    largest = c;
+                }
                 v2 += pow(xd, 2);
             }
-            T += build(m.m, st) * v2 / 2;
+            from(&m.m);
+            T += bounded(build(m.m, st) * v2 / 2, "the kinetic energy of this mass");
         }
+        from(largest);
+        bounded(T, "the kinetic energy T");
         if (s.nmass && small_powers(T)) { /* positions in sines and cosines: sin^2 = 1 - cos^2 collapses |r'|^2 (x = l sin q,
                           y = -l cos q gives l^2 q_dot^2, not l^2 (sin^2 + cos^2) q_dot^2) */
-            T = T.expand().subs(pow(sin(wild(0)), 2) == 1 - pow(cos(wild(0)), 2), subs_options::algebraic).expand();
+            at.doing = "the expanded kinetic energy T";
+            T = bounded(T.expand(), at.doing);
+            T = T.subs(pow(sin(wild(0)), 2) == 1 - pow(cos(wild(0)), 2), subs_options::algebraic).expand();
+            bounded(T, at.doing);
         }
-        return T - build(s.V, st);
+        return bounded(T - build(s.V, st), "the Lagrangian T - V");
     }
 
     void lagrange()
@@ -856,16 +1040,20 @@ struct derivation {
         matrix M(n, n);
         std::vector<ex> b(n), pmom(n);
         for (int i = 0; i < n; i++) {
-            pmom[i] = L.diff(ex_to<symbol>(v[i]));
+            std::string qi = state_name(2 * i), ij = "[" + std::to_string(i) + "][";
+            pmom[i] = bounded(L.diff(ex_to<symbol>(v[i])), "the momentum dL/d " + state_name(2 * i + 1));
             for (int j = 0; j < n; j++) {
-                M(i, j) = pmom[i].diff(ex_to<symbol>(v[j]));
+                M(i, j) = bounded(pmom[i].diff(ex_to<symbol>(v[j])), "the mass matrix entry M" + ij + std::to_string(j) + "]");
             }
-            b[i] = L.diff(ex_to<symbol>(qs[i])) - pmom[i].diff(st.t);
+            std::string bi = "b[" + std::to_string(i) + "] (the equation of " + qi + ")";
+            b[i] = bounded(L.diff(ex_to<symbol>(qs[i])) - pmom[i].diff(st.t), bi);
             for (int j = 0; j < n; j++) {
                 b[i] -= pmom[i].diff(ex_to<symbol>(qs[j])) * v[j];
+                bounded(b[i], bi);
             }
         }
-        ex det = M.determinant();
+        at.doing = "the determinant of the mass matrix";
+        ex det = bounded(M.determinant(), at.doing, 8 * (size_t)CL_SYM_MAX_TERMS); /* only tested for 0 */
         if (det.normal().is_zero()) {
             throw failure{CL_SYM_PART_MODEL, 0, "the mass matrix d2L/dq_dot^2 is singular (its determinant is 0): every "
                                                 "velocity must enter L quadratically"};
@@ -894,7 +1082,7 @@ struct derivation {
             std::vector<ex> f(dim);
             for (int i = 0; i < n; i++) {
                 f[2 * i] = v[i];
-                f[2 * i + 1] = b[i] / M(i, i);
+                f[2 * i + 1] = bounded(b[i] / M(i, i), "d " + state_name(2 * i + 1) + "/dt");
             }
             explicit_system(f);
         } else {
@@ -916,10 +1104,13 @@ struct derivation {
             for (int k = 0; k < dim; k++) {
                 const symbol &yk = ex_to<symbol>(st.y[k]);
                 for (int i = 0; i < n; i++) {
+                    std::string by = "/d " + state_name(k), ij = "[" + std::to_string(i) + "][";
                     for (int j = 0; j < n; j++) {
-                        od.push_back({"dM[" + std::to_string(k * n * n + i * n + j) + "]", M(i, j).diff(yk)});
+                        od.push_back({"dM[" + std::to_string(k * n * n + i * n + j) + "]",
+                                      bounded(M(i, j).diff(yk), "dM" + ij + std::to_string(j) + "]" + by)});
                     }
-                    od.push_back({"db[" + std::to_string(k * n + i) + "]", b[i].diff(yk)});
+                    od.push_back({"db[" + std::to_string(k * n + i) + "]",
+                                  bounded(b[i].diff(yk), "db[" + std::to_string(i) + "]" + by)});
                 }
             }
             src << function_c(st, "void cl_u_dmb(double t, const double *y, const double *p, double *dM, double *db)",
@@ -947,17 +1138,20 @@ struct derivation {
             for (int i = 0; i < n; i++) {
                 E += v[i] * pmom[i];
             }
-            energy_functions(E);
+            energy_functions(bounded(E, "the energy E"));
         }
         for (int k = 0; k < s.neff; k++) {
             const cl_sym_effect &ef = s.eff[k];
+            from(nullptr, CL_SYM_PART_EFFECT, k);
+            std::string of = "effect " + std::string(ef.name) + "'s ";
             ex R = build(ef.R, st), V = build(ef.V, st), power = 0;
             std::vector<ex> Q(n);
             bool vdep = false;
             for (int i = 0; i < n; i++) {
                 ex nc = build(ef.term[i], st) - R.diff(ex_to<symbol>(v[i])); /* non-conservative part */
-                Q[i] = nc - V.diff(ex_to<symbol>(qs[i]));
+                Q[i] = bounded(nc - V.diff(ex_to<symbol>(qs[i])), of + "force Q_" + state_name(2 * i));
                 power += nc * v[i];
+                bounded(power, of + "power");
                 vdep = vdep || depends_on_any(Q[i], v);
             }
             if (V.has(st.t) || depends_on_any(V, v)) {
@@ -968,7 +1162,7 @@ struct derivation {
             if (diagonal) {
                 std::vector<ex> g(dim, ex(0));
                 for (int i = 0; i < n; i++) {
-                    g[2 * i + 1] = Q[i] / M(i, i);
+                    g[2 * i + 1] = bounded(Q[i] / M(i, i), of + "d " + state_name(2 * i + 1) + "/dt");
                 }
                 effect_common(k, g, power.expand().is_zero() ? ex(0) : power, present(ef.V), V);
             } else {
@@ -986,7 +1180,9 @@ struct derivation {
         for (int i = 0; i < n; i++) {
             og.push_back({"g[" + std::to_string(i) + "]", Q[i]});
             for (int kk = 0; kk < dim; kk++) {
-                od.push_back({"dg[" + std::to_string(kk * n + i) + "]", Q[i].diff(ex_to<symbol>(st.y[kk]))});
+                od.push_back({"dg[" + std::to_string(kk * n + i) + "]",
+                              bounded(Q[i].diff(ex_to<symbol>(st.y[kk])), "effect " + std::string(s.eff[k].name) +
+                                      "'s dQ_" + state_name(2 * i) + "/d " + state_name(kk))});
             }
         }
         std::string u = unused("(void)t; (void)p; (void)q; (void)y;");
@@ -1003,7 +1199,8 @@ struct derivation {
             src << function_c(st, "double " + K + "_energy(const double *y, " + pq + ")", {{"double V", V}}, false,
                               unused("(void)p; (void)q; (void)y;") + "    return V;\n");
             src << function_c(st, "void " + K + "_grad(const double *y, double *g, " + pq + ")",
-                              outs("g", gradient_of(V)), true, unused("(void)p; (void)q; (void)y;"));
+                              outs("g", gradient_of(V, "V of effect " + std::string(s.eff[k].name))), true,
+                              unused("(void)p; (void)q; (void)y;"));
         }
         for (int i = 0; i < n; i++) {
             if (!Q[i].is_zero()) {
@@ -1018,8 +1215,15 @@ struct derivation {
 extern "C" int cl_sym_derive(const struct cl_sym_system *s, struct cl_sym_result *r, char *why, size_t len)
 {
     std::memset(r, 0, sizeof *r);
+    place where;
+    budget bud;
+    bud.doing = &where.doing;
+    struct deactivate {
+        ~deactivate() { active = nullptr; }
+    } on_return;
+    active = &bud;
     try {
-        derivation d(*s, *r);
+        derivation d(*s, *r, where);
         d.symbols();
         d.src << "/* generated by chaoslab from a scene; do not edit */\n#include <math.h>\n\n";
         if (s->kind == CL_SYM_ODE) {
@@ -1038,7 +1242,21 @@ extern "C" int cl_sym_derive(const struct cl_sym_system *s, struct cl_sym_result
     } catch (const failure &f) {
         r->part = f.part;
         r->part_index = f.index;
+        r->at = f.at;
         std::snprintf(why, len, "%s", f.what.c_str());
+    } catch (const over_budget &) {
+        active = nullptr;
+        r->part = where.part;
+        r->part_index = where.index;
+        r->at = where.blame ? where.blame->nodes : NULL;
+        std::snprintf(why, len, "the derivation of %s needs more than %d MB of memory (the bound of a derivation)",
+                      where.doing.c_str(), CL_SYM_MAX_MB);
+    } catch (const std::bad_alloc &) {
+        active = nullptr;
+        r->part = where.part;
+        r->part_index = where.index;
+        r->at = where.blame ? where.blame->nodes : NULL;
+        std::snprintf(why, len, "out of memory in the derivation of %s", where.doing.c_str());
     } catch (const std::exception &x) {
         r->part = CL_SYM_PART_MODEL;
         std::snprintf(why, len, "cannot derive the equations: %s", x.what());

@@ -77,6 +77,13 @@ struct cl_sym_system {
     const struct cl_sym_effect *eff;    /* the enabled effects only */
 };
 
+/* Bounds on a derivation: every derived expression (a velocity, an entry of the mass matrix or of a
+ * Jacobian, ...) is measured as it is made and refused beyond CL_SYM_MAX_TERMS nodes of its tree
+ * (realistic systems stay below a thousand: a chain of four pendulums has 801 at most, its mass
+ * matrix's determinant 14819), and the memory GiNaC allocates while deriving beyond CL_SYM_MAX_MB. */
+#define CL_SYM_MAX_TERMS 20000
+#define CL_SYM_MAX_MB 1024
+
 /* What went wrong, for the caller to name the scene key. */
 enum cl_sym_part { CL_SYM_PART_NONE, CL_SYM_PART_MODEL, CL_SYM_PART_ENERGY, CL_SYM_PART_EFFECT };
 
@@ -92,10 +99,13 @@ struct cl_sym_result {
     int eff_energy[CL_MAX_EFFECTS];    /* effect k has a potential (cl_u_eK_energy, _grad) */
     enum cl_sym_part part;  /* on failure: which input was wrong */
     int part_index;         /* CL_SYM_PART_EFFECT: which effect */
+    const struct cl_expr_node *at; /* on failure: the nodes of the scene expression it concerns (the one
+                                      whose derivation grew), or NULL */
 };
 
 /* Derive the equations of s and print their C. Returns 0, or -1 with why[len] filled and
- * r->part saying where (CL_SYM_PART_NONE: an internal failure). */
+ * r->part saying where (CL_SYM_PART_NONE: an internal failure). A derivation that takes longer than
+ * a second says so once on stderr (the only sign of life while GiNaC works). */
 int cl_sym_derive(const struct cl_sym_system *s, struct cl_sym_result *r, char *why, size_t len);
 void cl_sym_result_free(struct cl_sym_result *r);
 /* The GiNaC version ("1.8.6"). */

@@ -652,6 +652,9 @@ enum cl_status cl_user_finish(struct cl_user *u, struct cl_error *e)
                 }
             }
         }
+        for (int x = 0; r.at && x < u->nexpr; x++) { /* the expression whose derivation failed */
+            en = u->expr[x].nodes == r.at ? u->expr[x].ent : en;
+        }
         return fail_at(u, en, e, why);
     }
     st = cl_compiled_load(r.source, &u->code, e);
