@@ -140,6 +140,14 @@ static struct val parse_atom(struct parser *p)
             fail(p, "bad number");
             return constant(0);
         }
+        if (!isfinite(v)) { /* 1e999, 0x1p99999, 400 digits: strtod gives inf, which would be taken for a number */
+            char what[96];
+            int len = (int)(end - p->s);
+            snprintf(what, sizeof what, "number %.*s%s is not finite (beyond the range of a double)", len > 24 ? 24 : len,
+                     p->s, len > 24 ? "..." : "");
+            fail(p, what);
+            return constant(0);
+        }
         p->s = end;
         struct val r = constant(v);
         r.node = node(p, CL_EX_NUM, -1, -1, v, 0);

@@ -24,7 +24,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <poll.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #define OFF(f) offsetof(struct cl_scene, f), sizeof(((struct cl_scene *)0)->f)
 #define OFFSET(f) offsetof(struct cl_scene, f)
@@ -586,33 +589,74 @@ static int find_entry(const struct cl_scene_entry *ent, int n, const char *key)
 
 static enum cl_status check_text(const char *path, const char *buf, size_t n, struct cl_error *e);
 
+#define SCENE_READ_WAIT 10 /* s, how long a pipe may stay silent */
+
 /* Read the file into sc->text with the checks inih cannot do: a directory, binary data,
- * overlong lines (inih r55 would cut them silently). */
+ * overlong lines (inih r55 would cut them silently). A pipe (`chaoslab run <(cat S)`, a FIFO) is
+ * read as it comes; opened without blocking and polled, so a FIFO nobody writes cannot hang the
+ * command: it is given up after SCENE_READ_WAIT s of silence. Devices and sockets are refused. */
 static enum cl_status read_text(struct cl_scene *sc, const char *path, struct cl_error *e)
 {
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
     struct stat stt;
-    if (stat(path, &stt) != 0) {
-        return cl_error_set(e, CL_ERR_SCENE, "%s: cannot read the scene: %s", path, strerror(errno));
+    if (fd < 0 || fstat(fd, &stt) != 0) {
+        int err = errno;
+        if (fd >= 0) {
+            close(fd);
+        }
+        if (err == EISDIR) {
+            return cl_error_set(e, CL_ERR_SCENE, "%s: is a directory (expected a scene file)", path);
+        }
+        return cl_error_set(e, CL_ERR_SCENE, "%s: cannot read the scene: %s", path, strerror(err));
     }
     if (S_ISDIR(stt.st_mode)) {
+        close(fd);
         return cl_error_set(e, CL_ERR_SCENE, "%s: is a directory (expected a scene file)", path);
     }
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        return cl_error_set(e, CL_ERR_SCENE, "%s: cannot read the scene: %s", path, strerror(errno));
+    if (!S_ISREG(stt.st_mode) && !S_ISFIFO(stt.st_mode)) {
+        close(fd);
+        return cl_error_set(e, CL_ERR_SCENE, "%s: is a %s, not a regular file or a pipe (expected a scene file)", path,
+                            S_ISCHR(stt.st_mode) ? "character device" : S_ISBLK(stt.st_mode) ? "block device"
+                            : S_ISSOCK(stt.st_mode) ? "socket" : "special file");
     }
     size_t cap = 1 << 20, n = 0;
     char *buf = malloc(cap + 1);
     if (!buf) {
-        fclose(f);
+        close(fd);
         return cl_error_set(e, CL_ERR_NOMEM, "%s: out of memory", path);
     }
-    n = fread(buf, 1, cap + 1, f);
-    int rerr = ferror(f);
-    fclose(f);
-    if (rerr) {
+    int err = 0, silent = 0;
+    while (n <= cap) {
+        struct pollfd pf = {fd, POLLIN, 0};
+        int pr = poll(&pf, 1, SCENE_READ_WAIT * 1000);
+        if (pr == 0) {
+            silent = 1;
+            break;
+        }
+        if (pr < 0 && errno != EINTR) {
+            err = errno;
+            break;
+        }
+        ssize_t k = pr < 0 ? -1 : read(fd, buf + n, cap + 1 - n);
+        if (k > 0) {
+            n += (size_t)k;
+        } else if (k == 0) {
+            break; /* the end, or the writer closed the pipe */
+        } else if (pr >= 0 && errno != EAGAIN && errno != EINTR) {
+            err = errno;
+            break;
+        }
+    }
+    close(fd);
+    if (silent) {
         free(buf);
-        return cl_error_set(e, CL_ERR_SCENE, "%s: cannot read the scene: read error", path);
+        return cl_error_set(e, CL_ERR_SCENE, "%s: nothing %sto read from the %s after %d s (expected a scene file; "
+                            "a FIFO needs a writer)", path, n ? "more " : "", S_ISFIFO(stt.st_mode) ? "pipe" : "file",
+                            SCENE_READ_WAIT);
+    }
+    if (err) {
+        free(buf);
+        return cl_error_set(e, CL_ERR_SCENE, "%s: cannot read the scene: %s", path, strerror(err));
     }
     if (n > cap) {
         free(buf);
