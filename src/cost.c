@@ -598,6 +598,15 @@ static const struct cl_cost_table *heaviest(const struct cl_cost *c, int by_mem)
 enum cl_status cl_cost_check(const struct cl_cost *c, const struct cl_scene *sc, struct cl_error *e)
 {
     char need[32], have[32], part[32], extra[128] = "";
+    /* Fixed steps: the step count is known before the run (the engine would stop at max_steps after
+     * integrating that far; 4e13 steps of dt = 1e-12 over 40 s is minutes of work to learn it). */
+    double span = sc->t_end - sc->t_start, steps = sc->dt > 0.0 ? ceil(span / sc->dt * (1.0 - 1e-12)) : 0.0;
+    if (sc->dt > 0.0 && steps > (double)sc->max_steps) {
+        return cl_error_set(e, CL_ERR_USAGE,
+                            "%s: the run needs (time.end - time.start) / integrator.dt = (%g - %g) / %g = %.4g fixed "
+                            "steps, more than integrator.max_steps = %ld; raise integrator.dt or integrator.max_steps",
+                            sc->path, sc->t_end, sc->t_start, sc->dt, steps, sc->max_steps);
+    }
     if (!isnan(c->free_disk) && c->disk > c->free_disk) {
         const struct cl_cost_table *T = heaviest(c, 0);
         if (!T) { /* metadata alone */
