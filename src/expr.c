@@ -144,7 +144,7 @@ static struct val parse_atom(struct parser *p)
             char what[96];
             int len = (int)(end - p->s);
             snprintf(what, sizeof what, "number %.*s%s is not finite (beyond the range of a double)", len > 24 ? 24 : len,
-                     p->s, len > 24 ? "..." : "");
+                     p->s, len > 24 ? "…" : "");
             fail(p, what);
             return constant(0);
         }

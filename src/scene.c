@@ -473,11 +473,27 @@ static const char *bound_text(enum cl_bound b)
     return b == CL_POSITIVE ? "a number > 0" : b == CL_NONNEGATIVE ? "a number >= 0" : "a finite number";
 }
 
+/* v as a message quotes it: whole up to 60 bytes, else its first 57 and "…", so that the reason that
+ * follows is never cut off by the message's length. */
+static const char *clip(const char *v, char buf[64])
+{
+    size_t n = strlen(v);
+    if (n <= 60) {
+        return v;
+    }
+    size_t k = 57;
+    while (k > 0 && ((unsigned char)v[k] & 0xC0) == 0x80) { /* not inside a UTF-8 character */
+        k--;
+    }
+    snprintf(buf, 64, "%.*s…", (int)k, v);
+    return buf;
+}
+
 /* Read value v for key ref into sc. Returns 0, or -1 with what[] saying what is wrong. */
 static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *v, char *what,
                      size_t wl)
 {
-    char why[256], nb[32];
+    char why[256], nb[32], cb[64];
     double x;
     if (ref->k) {
         const struct cl_key *k = ref->k;
@@ -485,7 +501,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
         switch (k->type) {
         case CL_T_DOUBLE:
             if (cl_expr_eval(v, &x, why, sizeof why) != 0) {
-                snprintf(what, wl, "'%s': %s (expected a number or constant expression)", v, why);
+                snprintf(what, wl, "'%s': %s (expected a number or constant expression)", clip(v, cb), why);
                 return -1;
             }
             if ((k->min_open && !(x > k->min)) || (!k->min_open && !(x >= k->min))) {
@@ -497,7 +513,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
             return 0;
         case CL_T_LONG:
             if (cl_expr_eval(v, &x, why, sizeof why) != 0) {
-                snprintf(what, wl, "'%s': %s (expected an integer)", v, why);
+                snprintf(what, wl, "'%s': %s (expected an integer)", clip(v, cb), why);
                 return -1;
             }
             if (x != floor(x) || fabs(x) > 9e15) {
@@ -513,7 +529,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
             return 0;
         case CL_T_BOOL:
             if (cl_scene_parse_bool(v, (int *)field) != 0) {
-                snprintf(what, wl, "'%s' is not a switch (expected on or off)", v);
+                snprintf(what, wl, "'%s' is not a switch (expected on or off)", clip(v, cb));
                 return -1;
             }
             return 0;
@@ -521,7 +537,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
             size_t cap = k->size;
             if (parse_string(v, field, cap) != 0) {
                 snprintf(what, wl, "'%s' is not a valid string (expected text, optionally in "
-                                   "double quotes, shorter than %zu characters)", v, cap);
+                                   "double quotes, shorter than %zu characters)", clip(v, cb), cap);
                 return -1;
             }
             return 0;
@@ -541,7 +557,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
                     c = bar ? bar + 1 : NULL;
                 }
             }
-            snprintf(what, wl, "'%s' is not a known choice (expected one of %s)", v, k->choices);
+            snprintf(what, wl, "'%s' is not a known choice (expected one of %s)", clip(v, cb), k->choices);
             return -1;
         }
         }
@@ -550,13 +566,13 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
     const struct cl_syskey *sk = &ref->s;
     if (sk->kind == CL_SK_EFFECT) {
         if (cl_scene_parse_bool(v, &sc->effect_on[sk->i]) != 0) {
-            snprintf(what, wl, "'%s' is not a switch (expected on or off)", v);
+            snprintf(what, wl, "'%s' is not a switch (expected on or off)", clip(v, cb));
             return -1;
         }
         return 0;
     }
     if (cl_expr_eval(v, &x, why, sizeof why) != 0) {
-        snprintf(what, wl, "'%s': %s (expected a number or constant expression)", v, why);
+        snprintf(what, wl, "'%s': %s (expected a number or constant expression)", clip(v, cb), why);
         return -1;
     }
     if (sk->kind == CL_SK_INITIAL) {
@@ -904,7 +920,8 @@ static int eval_params(const struct cl_scene *sc, const char *text, double *x, c
         }
     }
     if (cl_expr_eval_vars(text, pn.ptr, pn.val, pn.n, x, why, sizeof why) != 0) {
-        snprintf(what, wl, "'%s': %s (expected a constant expression of numbers and parameters)", text, why);
+        char cb[64];
+        snprintf(what, wl, "'%s': %s (expected a constant expression of numbers and parameters)", clip(text, cb), why);
         return -1;
     }
     return 0;
