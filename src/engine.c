@@ -201,9 +201,41 @@ enum cl_status cl_engine_budget_error(const struct cl_engine_base *b, double t, 
                         b->o.max_steps, t, h, st, advice);
 }
 
+static int all_finite(double t, const double *y, int n)
+{
+    int ok = isfinite(t);
+    for (int i = 0; i < n; i++) {
+        ok = ok && isfinite(y[i]);
+    }
+    return ok;
+}
+
 enum cl_status cl_engine_rhs_error(const struct cl_engine_base *b, double t, const double *y,
                                    struct cl_error *e)
 {
+    int n = b->m->neq;
+    if (b->fail.code == 1 && !all_finite(b->fail.t, b->fail.y, n) && isfinite(t) && (!y || !all_finite(t, y, n))) {
+        return cl_error_set(e, CL_ERR_SOLVER, "%s: a step from t = %.17g reached values that are not finite (the "
+                            "right-hand side overflowed: are the parameters far too large?)", b->m->sys->name, t);
+    }
+    if (b->fail.code == 1 && !all_finite(b->fail.t, b->fail.y, n) && y && all_finite(t, y, n)) {
+        /* f failed at a point made of NaN or Inf: not a state of the run, but a trial step from (t, y)
+         * after f overflowed. Say where the run was and what f is there. */
+        char st[512];
+        double f[CL_MAX_NEQ];
+        int rc = cl_model_rhs(t, y, f, b->m), bad = -1;
+        for (int i = 0; i < n && rc == 0 && bad < 0; i++) {
+            bad = isfinite(f[i]) ? -1 : i;
+        }
+        cl_model_format_state(b->m, y, st, sizeof st);
+        if (bad >= 0 && bad < b->m->sys->dim) {
+            return cl_error_set(e, CL_ERR_SOLVER, "%s: the right-hand side is not finite at t = %.17g (%s): d %s/dt = "
+                                "%g (beyond the range of a double: are the parameters far too large?)", b->m->sys->name,
+                                t, st, b->m->sys->state_names[bad], f[bad]);
+        }
+        return cl_error_set(e, CL_ERR_SOLVER, "%s: a step from t = %.17g (%s) reached values that are not finite "
+                            "(the right-hand side overflowed; are the parameters far too large?)", b->m->sys->name, t, st);
+    }
     if (b->fail.code) {
         return cl_model_rhs_error(b->m, b->fail.code, b->fail.t, b->fail.y, e);
     }

@@ -98,7 +98,8 @@ enum cl_status cl_arkode_advance(struct cl_arkode *a, double tout, double *t, do
         return cl_engine_budget_error(&a->b, tcur, step_now(a), cl_nvector_data(a->y), a->budget_advice, e);
     }
     ARKodeSetMaxNumSteps(a->mem, left);
-    sunrealtype tret = 0;
+    sunrealtype tret = 0, tstart = 0;
+    ARKodeGetCurrentTime(a->mem, &tstart); /* where this advance starts: a failure reports no earlier time */
     int flag;
     a->b.have_crossing = 0;
     /* No step below the resolution of t near tout (t + h would round to t): where the solution
@@ -137,6 +138,9 @@ enum cl_status cl_arkode_advance(struct cl_arkode *a, double tout, double *t, do
         char st[512], *name = ARKodeGetReturnFlagName(flag);
         double tcur = tret, h = step_now(a);
         ARKodeGetCurrentTime(a->mem, &tcur);
+        if (!isfinite(tcur)) {
+            tcur = tstart; /* a first step made of NaN (f overflowed at the start) */
+        }
         *t = tcur; /* where the integration got to (tret may be left at an earlier time) */
         enum cl_status rc = CL_ERR_SOLVER;
         if (a->b.fail.code) {

@@ -1755,6 +1755,17 @@ static enum cl_status check_scene(struct cl_scene *sc, struct reader *rd, const 
                             where(sc, r.ent[ie].line, wb, sizeof wb), cl_expr_format(sc->t_end, n1, sizeof n1),
                             cl_expr_format(sc->t_start, n2, sizeof n2));
     }
+    /* A span the arithmetic of t cannot resolve into steps: relative to t (a million rounding steps
+     * of the larger end), or absolutely tiny (the integrators' step estimates square it: below
+     * 1e-100 they underflow, and ARKODE fails at step 0). */
+    double span = sc->t_end - sc->t_start, tmag = fmax(fabs(sc->t_start), fabs(sc->t_end));
+    if (span < 1e6 * DBL_EPSILON * tmag || span < 1e-100) {
+        char n1[32], n2[32];
+        return cl_error_set(e, CL_ERR_SCENE, "%s: time.end: time.end - time.start = %s - %s = %g is below the "
+                            "resolution of t (expected a span of at least %g)", where(sc, r.ent[ie].line, wb, sizeof wb),
+                            cl_expr_format(sc->t_end, n1, sizeof n1), cl_expr_format(sc->t_start, n2, sizeof n2), span,
+                            fmax(1e6 * DBL_EPSILON * tmag, 1e-100));
+    }
     /* A built-in effect's parameter set while the effect is off is a mistake. A scene-defined
      * system declares its effect parameters by giving them (effects.PARAM = default), whether the
      * effect is on or off, as its own parameters. */
