@@ -140,3 +140,10 @@ if(NOT CL_SANITIZE)
   add_test(NAME test_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
   set_tests_properties(test_install PROPERTIES TIMEOUT 600 LABELS install)
 endif()
+
+# Scenes that ask for the impossible are refused at once (tests/test_limits.sh, ~25 s): number literals
+# beyond a double, derivations beyond their bounds (under a 2 GB address space), a FIFO as the scene,
+# a fixed-step budget beyond integrator.max_steps, and the messages of overflowing runs.
+add_test(NAME test_limits COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_limits.sh $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}
+         $<IF:$<BOOL:${CL_SANITIZE}>,sanitize,plain>)
+set_tests_properties(test_limits PROPERTIES TIMEOUT 300)
