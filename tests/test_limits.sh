@@ -24,14 +24,15 @@ fail() { echo "FAIL: $*"; echo x >> "$W/failed"; } # (a file: some checks run in
 cd "$W" || exit 1
 
 # refused NAME RC WANT COMMAND...: exit RC (not timeout's 124), stderr holds WANT; RC 2 (refused
-# before the run): no NAME.h5 or NAME.incomplete.h5 written. A regression cannot take the machine: 60 s, and (unsanitized) 2 GB.
+# before the run): no NAME.h5 or NAME.incomplete.h5 written. A regression cannot take the machine:
+# GUARD s (default 60), and (unsanitized) 2 GB of address space.
 refused() {
     name=$1 want_rc=$2 want=$3
     shift 3
     if [ "$SAN" = sanitize ]; then
-        timeout 60 "$@" >"$W/$name.out" 2>"$W/$name.err"
+        timeout "${GUARD:-60}" "$@" >"$W/$name.out" 2>"$W/$name.err"
     else
-        (ulimit -v 2000000; exec timeout 60 "$@") >"$W/$name.out" 2>"$W/$name.err"
+        (ulimit -v 2000000; exec timeout "${GUARD:-60}" "$@") >"$W/$name.out" 2>"$W/$name.err"
     fi
     rc=$?
     if [ "$rc" -ne "$want_rc" ]; then
@@ -115,7 +116,8 @@ q4 = 0.1
 end = 1
 samples = 11
 EOF
-refused d5 2 "d5.ini:7: mass.a.x: the derivation of the expanded kinetic energy T needs more than 1024 MB of memory" \
+# (about 5 s of GiNaC's work before the bound trips: a longer guard for a loaded or sanitized machine)
+GUARD=240 refused d5 2 "d5.ini:7: mass.a.x: the derivation of the expanded kinetic energy T needs more than 1024 MB of memory" \
     "$CL" show d5.ini
 grep -q "the derivation of the equations takes a while (now: the expanded kinetic energy T" "$W/d5.err" &&
     [ "$(grep -c 'takes a while' "$W/d5.err")" -eq 1 ] && pass "d5: one note that the derivation takes a while" ||
