@@ -117,8 +117,10 @@ end = 1
 samples = 11
 EOF
 # (about 5 s of GiNaC's work before the bound trips: a longer guard for a loaded or sanitized machine)
-GUARD=240 refused d5 2 "d5.ini:7: mass.a.x: the derivation of the expanded kinetic energy T needs more than 1024 MB of memory" \
+GUARD=240
+refused d5 2 "d5.ini:7: mass.a.x: the derivation of the expanded kinetic energy T needs more than 1024 MB of memory" \
     "$CL" show d5.ini
+GUARD=60
 grep -q "the derivation of the equations takes a while (now: the expanded kinetic energy T" "$W/d5.err" &&
     [ "$(grep -c 'takes a while' "$W/d5.err")" -eq 1 ] && pass "d5: one note that the derivation takes a while" ||
     fail "d5: no single note that the derivation takes a while: $(cat "$W/d5.err")"
