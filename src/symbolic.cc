@@ -137,12 +137,9 @@ struct symtab {
 };
 
 /* An exact rational for a double read from the scene: 0.1 is the double nearest 1/10, so
- * arithmetic on it is exact until the final rounding to double when C is printed. */
+ * arithmetic on it is exact until the final rounding to double when C is printed. v is finite. */
 ex exact(double v)
 {
-    if (!std::isfinite(v)) { /* cl_expr_parse refuses these; converting one to an integer is undefined */
-        throw failure{CL_SYM_PART_MODEL, 0, "a number is not finite"};
-    }
     if (v == std::floor(v) && std::fabs(v) < 9007199254740992.0) {
         return numeric((long)v);
     }
@@ -158,7 +155,11 @@ ex tree(const cl_sym_expr &x, int node, const symtab &st)
 {
     const cl_expr_node &n = x.nodes[node];
     switch (n.op) {
-    case CL_EX_NUM: return exact(n.num);
+    case CL_EX_NUM:
+        if (!std::isfinite(n.num)) { /* cl_expr_parse refuses these; exact() of one would be undefined */
+            throw failure{CL_SYM_PART_MODEL, 0, "a number is not finite", x.nodes};
+        }
+        return exact(n.num);
     case CL_EX_VAR: return st.sym[n.ix];
     case CL_EX_PI: return Pi;
     case CL_EX_E: return exp(ex(1));
@@ -178,7 +179,7 @@ ex tree(const cl_sym_expr &x, int node, const symtab &st)
                 os << b << "^" << k;
                 std::string t = os.str();
                 throw failure{CL_SYM_PART_MODEL, 0, "the number " + (t.size() > 60 ? t.substr(0, 60) + "..." : t) +
-                                                    " is beyond the range of a double"};
+                                                    " is beyond the range of a double", x.nodes};
             }
         }
         return pow(b, k);
