@@ -613,7 +613,9 @@ static enum cl_status check_text(const char *path, const char *buf, size_t n, st
  * command: it is given up after SCENE_READ_WAIT s of silence. Devices and sockets are refused. */
 static enum cl_status read_text(struct cl_scene *sc, const char *path, struct cl_error *e)
 {
-    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    int flags = O_RDONLY | O_NOCTTY | O_CLOEXEC;
+    flags |= O_NONBLOCK; /* a FIFO without a writer: open returns at once, and poll waits */
+    int fd = open(path, flags);
     struct stat stt;
     if (fd < 0 || fstat(fd, &stt) != 0) {
         int err = errno;
