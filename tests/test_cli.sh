@@ -158,9 +158,10 @@ done
 "$CL" list | grep -q "ARKODE_VERNER_8_5_6" && pass "list shows the ARKODE tables" || fail "list lacks tables"
 "$CL" --version | grep -q "SUNDIALS 7\.[1-9]" && pass "--version names the libraries" || fail "--version lacks libraries"
 
-# integrator.max_steps holds over the whole run even when every output takes one step (Heun,
-# dt = the output spacing): 10 steps, then exit 1 with the partial file, for each engine's way of
-# stepping (ERKStep fixed, CVODE adaptive with outputs 0.04 s apart, GSL fixed).
+# integrator.max_steps holds over the whole run even when every output takes one step: 10 steps
+# (CVODE adaptive with outputs 0.04 s apart), or 2000 with fixed steps whose 1000 steps of dt pass the
+# check before the run but whose 100001 outputs cut them (ERKStep fixed, GSL fixed); then exit 1
+# with the partial file.
 # budget_case SCENE MAX LABEL ARGS...: the run stops with exit 1 after at most MAX steps, and its
 # partial file says how many it took.
 budget_case() {
@@ -175,9 +176,9 @@ budget_case() {
     fi
     rm -f "$W/budget.incomplete.h5"
 }
-budget_case "$SRC/../data/scenes/fig2_4_heun.ini" 10 heun --set integrator.method=heun
+budget_case "$SRC/../data/scenes/fig2_4_heun.ini" 2000 heun --set integrator.method=heun --set time.samples=100001
 budget_case "$SRC/../data/scenes/fig2_4_heun.ini" 10 cvode_adams --set integrator.method=cvode_adams --set integrator.dt=0
-budget_case "$SRC/../data/scenes/fig2_4_heun.ini" 10 gsl_rk4 --set integrator.method=gsl_rk4
+budget_case "$SRC/../data/scenes/fig2_4_heun.ini" 2000 gsl_rk4 --set integrator.method=gsl_rk4 --set time.samples=100001
 
 # CVODE restarts at every re-orthonormalisation (CVodeReInit zeroes its counters): a Lyapunov run
 # reports the steps of all 50 segments (at least one each), and max_steps holds over all of them.
