@@ -24,7 +24,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <poll.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #define OFF(f) offsetof(struct cl_scene, f), sizeof(((struct cl_scene *)0)->f)
 #define OFFSET(f) offsetof(struct cl_scene, f)
@@ -470,11 +473,27 @@ static const char *bound_text(enum cl_bound b)
     return b == CL_POSITIVE ? "a number > 0" : b == CL_NONNEGATIVE ? "a number >= 0" : "a finite number";
 }
 
+/* v as a message quotes it: whole up to 60 bytes, else its first 57 and "…", so that the reason that
+ * follows is never cut off by the message's length. */
+static const char *clip(const char *v, char buf[64])
+{
+    size_t n = strlen(v);
+    if (n <= 60) {
+        return v;
+    }
+    size_t k = 57;
+    while (k > 0 && ((unsigned char)v[k] & 0xC0) == 0x80) { /* not inside a UTF-8 character */
+        k--;
+    }
+    snprintf(buf, 64, "%.*s…", (int)k, v);
+    return buf;
+}
+
 /* Read value v for key ref into sc. Returns 0, or -1 with what[] saying what is wrong. */
 static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *v, char *what,
                      size_t wl)
 {
-    char why[256], nb[32];
+    char why[256], nb[32], cb[64];
     double x;
     if (ref->k) {
         const struct cl_key *k = ref->k;
@@ -482,7 +501,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
         switch (k->type) {
         case CL_T_DOUBLE:
             if (cl_expr_eval(v, &x, why, sizeof why) != 0) {
-                snprintf(what, wl, "'%s': %s (expected a number or constant expression)", v, why);
+                snprintf(what, wl, "'%s': %s (expected a number or constant expression)", clip(v, cb), why);
                 return -1;
             }
             if ((k->min_open && !(x > k->min)) || (!k->min_open && !(x >= k->min))) {
@@ -494,7 +513,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
             return 0;
         case CL_T_LONG:
             if (cl_expr_eval(v, &x, why, sizeof why) != 0) {
-                snprintf(what, wl, "'%s': %s (expected an integer)", v, why);
+                snprintf(what, wl, "'%s': %s (expected an integer)", clip(v, cb), why);
                 return -1;
             }
             if (x != floor(x) || fabs(x) > 9e15) {
@@ -510,7 +529,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
             return 0;
         case CL_T_BOOL:
             if (cl_scene_parse_bool(v, (int *)field) != 0) {
-                snprintf(what, wl, "'%s' is not a switch (expected on or off)", v);
+                snprintf(what, wl, "'%s' is not a switch (expected on or off)", clip(v, cb));
                 return -1;
             }
             return 0;
@@ -518,7 +537,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
             size_t cap = k->size;
             if (parse_string(v, field, cap) != 0) {
                 snprintf(what, wl, "'%s' is not a valid string (expected text, optionally in "
-                                   "double quotes, shorter than %zu characters)", v, cap);
+                                   "double quotes, shorter than %zu characters)", clip(v, cb), cap);
                 return -1;
             }
             return 0;
@@ -538,7 +557,7 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
                     c = bar ? bar + 1 : NULL;
                 }
             }
-            snprintf(what, wl, "'%s' is not a known choice (expected one of %s)", v, k->choices);
+            snprintf(what, wl, "'%s' is not a known choice (expected one of %s)", clip(v, cb), k->choices);
             return -1;
         }
         }
@@ -547,13 +566,13 @@ static int set_value(struct cl_scene *sc, const struct keyref *ref, const char *
     const struct cl_syskey *sk = &ref->s;
     if (sk->kind == CL_SK_EFFECT) {
         if (cl_scene_parse_bool(v, &sc->effect_on[sk->i]) != 0) {
-            snprintf(what, wl, "'%s' is not a switch (expected on or off)", v);
+            snprintf(what, wl, "'%s' is not a switch (expected on or off)", clip(v, cb));
             return -1;
         }
         return 0;
     }
     if (cl_expr_eval(v, &x, why, sizeof why) != 0) {
-        snprintf(what, wl, "'%s': %s (expected a number or constant expression)", v, why);
+        snprintf(what, wl, "'%s': %s (expected a number or constant expression)", clip(v, cb), why);
         return -1;
     }
     if (sk->kind == CL_SK_INITIAL) {
@@ -586,33 +605,76 @@ static int find_entry(const struct cl_scene_entry *ent, int n, const char *key)
 
 static enum cl_status check_text(const char *path, const char *buf, size_t n, struct cl_error *e);
 
+#define SCENE_READ_WAIT 10 /* s, how long a pipe may stay silent */
+
 /* Read the file into sc->text with the checks inih cannot do: a directory, binary data,
- * overlong lines (inih r55 would cut them silently). */
+ * overlong lines (inih r55 would cut them silently). A pipe (`chaoslab run <(cat S)`, a FIFO) is
+ * read as it comes; opened without blocking and polled, so a FIFO nobody writes cannot hang the
+ * command: it is given up after SCENE_READ_WAIT s of silence. Devices and sockets are refused. */
 static enum cl_status read_text(struct cl_scene *sc, const char *path, struct cl_error *e)
 {
+    int flags = O_RDONLY | O_NOCTTY | O_CLOEXEC;
+    flags |= O_NONBLOCK; /* a FIFO without a writer: open returns at once, and poll waits */
+    int fd = open(path, flags);
     struct stat stt;
-    if (stat(path, &stt) != 0) {
-        return cl_error_set(e, CL_ERR_SCENE, "%s: cannot read the scene: %s", path, strerror(errno));
+    if (fd < 0 || fstat(fd, &stt) != 0) {
+        int err = errno;
+        if (fd >= 0) {
+            close(fd);
+        }
+        if (err == EISDIR) {
+            return cl_error_set(e, CL_ERR_SCENE, "%s: is a directory (expected a scene file)", path);
+        }
+        return cl_error_set(e, CL_ERR_SCENE, "%s: cannot read the scene: %s", path, strerror(err));
     }
     if (S_ISDIR(stt.st_mode)) {
+        close(fd);
         return cl_error_set(e, CL_ERR_SCENE, "%s: is a directory (expected a scene file)", path);
     }
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        return cl_error_set(e, CL_ERR_SCENE, "%s: cannot read the scene: %s", path, strerror(errno));
+    if (!S_ISREG(stt.st_mode) && !S_ISFIFO(stt.st_mode)) {
+        close(fd);
+        return cl_error_set(e, CL_ERR_SCENE, "%s: is a %s, not a regular file or a pipe (expected a scene file)", path,
+                            S_ISCHR(stt.st_mode) ? "character device" : S_ISBLK(stt.st_mode) ? "block device"
+                            : S_ISSOCK(stt.st_mode) ? "socket" : "special file");
     }
     size_t cap = 1 << 20, n = 0;
     char *buf = malloc(cap + 1);
     if (!buf) {
-        fclose(f);
+        close(fd);
         return cl_error_set(e, CL_ERR_NOMEM, "%s: out of memory", path);
     }
-    n = fread(buf, 1, cap + 1, f);
-    int rerr = ferror(f);
-    fclose(f);
-    if (rerr) {
+    int err = 0, silent = 0;
+    while (n <= cap) {
+        struct pollfd pf = {fd, POLLIN, 0};
+        int pr = poll(&pf, 1, SCENE_READ_WAIT * 1000);
+        if (pr == 0) {
+            silent = 1;
+            break;
+        }
+        if (pr < 0 && errno != EINTR) {
+            err = errno;
+            break;
+        }
+        ssize_t k = pr < 0 ? -1 : read(fd, buf + n, cap + 1 - n);
+        if (k > 0) {
+            n += (size_t)k;
+        } else if (k == 0) {
+            break; /* the end, or the writer closed the pipe */
+        } else if (pr >= 0 && errno != EAGAIN && errno != EINTR) {
+            err = errno;
+            break;
+        }
+    }
+    close(fd);
+    if (silent) {
         free(buf);
-        return cl_error_set(e, CL_ERR_SCENE, "%s: cannot read the scene: read error", path);
+        return cl_error_set(e, CL_ERR_SCENE, "%s: nothing %sto read from the %s after %d s (expected a scene file; "
+                            "a FIFO needs a writer)", path, n ? "more " : "", S_ISFIFO(stt.st_mode) ? "pipe" : "file",
+                            SCENE_READ_WAIT);
+    }
+    if (err) {
+        free(buf);
+        return cl_error_set(e, CL_ERR_SCENE, "%s: cannot read the scene: %s", path, strerror(err));
     }
     if (n > cap) {
         free(buf);
@@ -860,7 +922,8 @@ static int eval_params(const struct cl_scene *sc, const char *text, double *x, c
         }
     }
     if (cl_expr_eval_vars(text, pn.ptr, pn.val, pn.n, x, why, sizeof why) != 0) {
-        snprintf(what, wl, "'%s': %s (expected a constant expression of numbers and parameters)", text, why);
+        char cb[64];
+        snprintf(what, wl, "'%s': %s (expected a constant expression of numbers and parameters)", clip(text, cb), why);
         return -1;
     }
     return 0;
@@ -1693,6 +1756,17 @@ static enum cl_status check_scene(struct cl_scene *sc, struct reader *rd, const 
         return cl_error_set(e, CL_ERR_SCENE, "%s: time.end: %s is not after time.start = %s (expected time.end > time.start)",
                             where(sc, r.ent[ie].line, wb, sizeof wb), cl_expr_format(sc->t_end, n1, sizeof n1),
                             cl_expr_format(sc->t_start, n2, sizeof n2));
+    }
+    /* A span the arithmetic of t cannot resolve into steps: relative to t (a million rounding steps
+     * of the larger end), or absolutely tiny (the integrators' step estimates square it: below
+     * 1e-100 they underflow, and ARKODE fails at step 0). */
+    double span = sc->t_end - sc->t_start, tmag = fmax(fabs(sc->t_start), fabs(sc->t_end));
+    if (span < 1e6 * DBL_EPSILON * tmag || span < 1e-100) {
+        char n1[32], n2[32];
+        return cl_error_set(e, CL_ERR_SCENE, "%s: time.end: time.end - time.start = %s - %s = %g is below the "
+                            "resolution of t (expected a span of at least %g)", where(sc, r.ent[ie].line, wb, sizeof wb),
+                            cl_expr_format(sc->t_end, n1, sizeof n1), cl_expr_format(sc->t_start, n2, sizeof n2), span,
+                            fmax(1e6 * DBL_EPSILON * tmag, 1e-100));
     }
     /* A built-in effect's parameter set while the effect is off is a mistake. A scene-defined
      * system declares its effect parameters by giving them (effects.PARAM = default), whether the
