@@ -14,6 +14,8 @@
 #    plot and animate with "not a finished chaoslab result file"; complete = 0 (OUT.incomplete.h5) is read;
 #  - a /trajectory whose time is NaN is refused with the row, not drawn; one of rank 4 is listed by info
 #    with its rank and refused by dump (info once wrote its dimensions past a two-element array).
+#  - a received file whose stored scene makes the derivation explode (ten nested sin/cos in a mass position):
+#    animate refuses it at once under the derivation bounds, naming the expression.
 set -u
 CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 SRC=$(cd "$2" && pwd)
@@ -302,6 +304,24 @@ if [ $rc -eq 2 ] && grep -q "/trajectory is not a table (rank 4)" "$W/k/err"; th
     pass "dump of a rank-4 dataset refused, rc 2"
 else
     fail "dump rank4.h5: rc $rc (want 2), $(cat "$W/k/err")"
+fi
+
+# ---- a received file whose stored scene's derivation explodes: animate refuses it in moments ----
+mkdir -p "$W/d"
+if "$CL" run "$SRC/data/scenes/double_pendulum.ini" -o "$W/d/dp.h5" --set time.end=2 > /dev/null 2>&1 &&
+    "$PY" -c 'import h5py, sys; f = h5py.File(sys.argv[1], "r+"); s = f.attrs["scene_text"]
+s = s.decode() if isinstance(s, bytes) else s; old = "x = l1*sin(theta1) + l2*sin(theta2)"; assert old in s
+f.attrs["scene_text"] = s.replace(old, "x = l1*sin(theta1) + " + "sin(cos(" * 5 + "theta1*theta2" + ")+theta2)*theta2" * 5); f.close()' \
+        "$W/d/dp.h5"; then
+    timeout 60 "$CL" animate "$W/d/dp.h5" -o "$W/d/dp.gif" > "$W/d/out" 2> "$W/d/err"
+    rc=$?
+    if [ $rc -eq 2 ] && [ ! -e "$W/d/dp.gif" ] && grep -q "mass.bob2.x: the derivation of .* grows beyond" "$W/d/err"; then
+        pass "a stored scene whose derivation explodes: animate refuses it, naming mass.bob2.x, rc 2"
+    else
+        fail "exploding stored scene: rc $rc (want 2; 124 = still deriving after 60 s), $(cat "$W/d/err")"
+    fi
+else
+    fail "could not make the exploding result file"
 fi
 
 echo "$fails failure(s)"
