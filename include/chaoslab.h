@@ -57,6 +57,11 @@ int cl_status_exit_code(enum cl_status s); /* 0 ok, 1 run failed, 2 bad usage or
 /* Fill e with code and a formatted message; returns code. */
 enum cl_status cl_error_set(struct cl_error *e, enum cl_status code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
+/* Notes from deep inside a computation that cannot return to say it (a slow derivation or compilation, a
+ * fallback taken): one line, without the program name, handed to the sink main sets; dropped without one. */
+typedef void (*cl_note_fn)(const char *line);
+void cl_note_set(cl_note_fn sink);
+void cl_note(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 /* ===== Constant expressions (expr.c) ===== */
 

@@ -60,18 +60,6 @@
 #define BUILD_C "s.c"   /* names inside a build directory */
 #define BUILD_SO "s.so"
 
-/* One line on stderr, "chaoslab: ...". */
-static void note(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-static void note(const char *fmt, ...)
-{
-    char line[1024];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(line, sizeof line, fmt, ap);
-    va_end(ap);
-    fprintf(stderr, "chaoslab: %s\n", line);
-}
-
 /* The compiler: $CHAOSLAB_CC or cc, searched in PATH, resolved to its real path. */
 static int find_compiler(char *path, struct stat *st)
 {
@@ -288,7 +276,7 @@ static int open_cache(struct cache *k, char *why, size_t wl)
         return r > 0 ? 0 : -1;
     }
     if (!said) {
-        note("no persistent code cache: %s; compiling in a private temporary directory (removed after loading)",
+        cl_note("no persistent code cache: %s; compiling in a private temporary directory (removed after loading)",
              reason);
         said = 1;
     }
@@ -579,7 +567,7 @@ static int run_compiler(const char *cc, int bfd, const char *key, size_t csize, 
                 break;
             }
             if (!noted && t - t0 >= CL_CC_NOTE_AFTER) {
-                note("compiling the system (%zu kB of C) ...", (csize + 1023) / 1024);
+                cl_note("compiling the system (%zu kB of C) ...", (csize + 1023) / 1024);
                 noted = 1;
             }
             double wait = fmin(deadline, noted ? deadline : t0 + CL_CC_NOTE_AFTER) - t;

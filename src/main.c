@@ -102,8 +102,14 @@ static int command(int argc, char **argv)
 
 /* Under mpirun (or srun), MPI is initialised: `run` runs on every rank (rank 0 prints and writes,
  * the others integrate sweep members and stay silent); any other command runs on rank 0 only. */
+static void print_note(const char *line)
+{
+    fprintf(stderr, "%s: %s\n", cl_cli_prog, line);
+}
+
 int main(int argc, char **argv)
 {
+    cl_note_set(print_note);
     if (cl_mpi_start(&argc, &argv) != 0) {
         fprintf(stderr, "%s: MPI could not be initialised\n", cl_cli_prog);
         return 1;

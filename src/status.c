@@ -39,3 +39,23 @@ enum cl_status cl_error_set(struct cl_error *e, enum cl_status code, const char 
     }
     return code;
 }
+
+static cl_note_fn note_sink; /* set once by main before any work; NULL: notes are dropped */
+
+void cl_note_set(cl_note_fn sink)
+{
+    note_sink = sink;
+}
+
+void cl_note(const char *fmt, ...)
+{
+    if (!note_sink) {
+        return;
+    }
+    char line[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(line, sizeof line, fmt, ap);
+    va_end(ap);
+    note_sink(line);
+}

@@ -80,9 +80,9 @@ struct budget {
             return;
         }
         noted = true;
-        /* The only print outside main: GiNaC's operations cannot return to report progress. */
-        std::fprintf(stderr, "chaoslab: the derivation of the equations takes a while (now: %s; it is refused beyond "
-                     "%d terms per expression or %d MB)\n", doing ? doing->c_str() : "the equations",
+        /* GiNaC's operations cannot return to report progress: a note to main's sink. */
+        cl_note("the derivation of the equations takes a while (now: %s; it is refused beyond "
+                     "%d terms per expression or %d MB)", doing ? doing->c_str() : "the equations",
                      CL_SYM_MAX_TERMS, CL_SYM_MAX_MB);
     }
 };
