@@ -166,7 +166,7 @@ set_tests_properties(test_hostile PROPERTIES TIMEOUT 300)
 add_test(NAME test_limits COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_limits.sh $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}
          $<IF:$<BOOL:${CL_SANITIZE}>,sanitize,plain>)
 set_tests_properties(test_limits PROPERTIES TIMEOUT 600)
-# cl_sym_derive on a tree with a number that is not finite; cl_expr_parse refuses the literal.
+# cl_sym_derive on a tree with a number that is not finite; cl_expr_parse refuses the literal; C over 8 MB is not compiled.
 add_executable(test_symbolic_limits test_symbolic_limits.c)
 target_link_libraries(test_symbolic_limits PRIVATE chaoslab_core)
 add_test(NAME test_symbolic_limits COMMAND test_symbolic_limits)

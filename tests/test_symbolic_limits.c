@@ -1,13 +1,16 @@
 /* test_symbolic_limits.c - cl_sym_derive (src/symbolic.cc) on trees the parser would refuse:
  * a number that is not finite (1e999 read past cl_expr_parse) is refused, never converted to an
  * integer (undefined behaviour; on x86-64 it became -1024); and cl_expr_parse itself refuses the
- * literal, naming it. */
+ * literal, naming it; and cl_compiled_load refuses generated C beyond CL_CC_MAX_C without compiling it. */
 #include "chaoslab.h"
+#include "../src/compiled.h"
 #include "../src/symbolic.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static int fails;
 
@@ -61,6 +64,37 @@ int main(void)
         fails++;
     } else {
         printf("PASS: cl_expr_parse refuses 1e999: %s\n", why);
+    }
+    /* C one byte over the cap: refused with its size before the compiler (here one that always fails, so
+     * a missing check shows as the compiler's failure) or the cache is touched */
+    size_t big = CL_CC_MAX_C + 1;
+    char *src = malloc(big + 1), cache[] = "/tmp/test_symbolic_limits.XXXXXX";
+    if (!src || !mkdtemp(cache)) {
+        printf("FAIL: no memory or scratch folder\n");
+        return fails + 1;
+    }
+    memset(src, ' ', big);
+    memcpy(src, "/*", 2);
+    memcpy(src + big - 2, "*/", 2);
+    src[big] = '\0';
+    setenv("XDG_CACHE_HOME", cache, 1);
+    setenv("CHAOSLAB_CC", "/bin/false", 1);
+    struct cl_compiled c;
+    struct cl_error e = {CL_OK, ""};
+    enum cl_status st = cl_compiled_load(src, &c, &e);
+    if (st != CL_ERR_SCENE || !strstr(e.msg, "too large to compile: 8.0 MB of C (at most 8 MB)")) {
+        printf("FAIL: %zu bytes of C: status %d '%s'\n", big, (int)st, e.msg);
+        fails++;
+        if (st == CL_OK) {
+            cl_compiled_close(&c);
+        }
+    } else {
+        printf("PASS: %zu bytes of C refused: %s\n", big, e.msg);
+    }
+    free(src);
+    if (rmdir(cache) != 0) { /* still empty: the refusal came before the cache was made */
+        printf("FAIL: the refused C left something in %s\n", cache);
+        fails++;
     }
     printf("%d failure(s)\n", fails);
     return fails;
