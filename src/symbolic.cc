@@ -45,9 +45,12 @@ struct failure {
  * (an expansion, a determinant) only its allocations can be seen: while a derivation runs on this
  * thread, operator new (below) adds what it hands out to the derivation's budget and throws
  * over_budget beyond CL_SYM_MAX_MB. The same calls look at the clock now and then, for the note
- * after a second. */
+ * after a second and over_time beyond the time bound. */
 struct over_budget : std::bad_alloc {
     const char *what() const noexcept override { return "over the derivation's memory budget"; }
+};
+struct over_time : std::bad_alloc {
+    const char *what() const noexcept override { return "over the derivation's time budget"; }
 };
 
 double seconds_now()
@@ -71,19 +74,24 @@ struct budget {
     long long limit = (long long)CL_SYM_MAX_MB << 20;
     unsigned long calls = 0;     /* allocations since the last look at the clock */
     double t0 = seconds_now();   /* s, the start */
+    double max_seconds = CL_SYM_MAX_SECONDS; /* s, the time bound */
     bool noted = false;          /* the note "takes a while" is printed */
     std::string *doing = nullptr; /* what is being derived (place::doing) */
 
     void tick()
     {
-        if (noted || seconds_now() - t0 < 1.0) {
+        double dt = seconds_now() - t0;
+        if (dt > max_seconds) {
+            throw over_time();
+        }
+        if (noted || dt < 1.0) {
             return;
         }
         noted = true;
         /* GiNaC's operations cannot return to report progress: a note to main's sink. */
         cl_note("the derivation of the equations takes a while (now: %s; it is refused beyond "
-                     "%d terms per expression or %d MB)", doing ? doing->c_str() : "the equations",
-                     CL_SYM_MAX_TERMS, CL_SYM_MAX_MB);
+                "%d terms per expression, %d MB or %g s)", doing ? doing->c_str() : "the equations",
+                CL_SYM_MAX_TERMS, CL_SYM_MAX_MB, max_seconds);
     }
 };
 
@@ -96,8 +104,14 @@ thread_local budget *active = nullptr;
 void *operator new(std::size_t n)
 {
     budget *b = active;
-    if (b && b->live + (long long)n > b->limit) {
-        throw over_budget();
+    if (b) {
+        if (b->live + (long long)n > b->limit) {
+            throw over_budget();
+        }
+        if (++b->calls >= 65536) { /* before the allocation: what tick throws leaks nothing */
+            b->calls = 0;
+            b->tick();
+        }
     }
     void *p = std::malloc(n ? n : 1);
     if (!p) {
@@ -105,10 +119,6 @@ void *operator new(std::size_t n)
     }
     if (b) {
         b->live += (long long)malloc_usable_size(p);
-        if (++b->calls >= 65536) {
-            b->calls = 0;
-            b->tick();
-        }
     }
     return p;
 }
@@ -1213,12 +1223,28 @@ struct derivation {
 
 } // namespace
 
+extern "C" double cl_sym_time_bound(void)
+{
+    const char *lim = std::getenv("CHAOSLAB_DERIVE_TIMEOUT");
+    if (!lim || !*lim) {
+        return CL_SYM_MAX_SECONDS;
+    }
+    char *end = nullptr;
+    double v = std::strtod(lim, &end);
+    return *end || !(v > 0) || !std::isfinite(v) ? -1.0 : v;
+}
+
 extern "C" int cl_sym_derive(const struct cl_sym_system *s, struct cl_sym_result *r, char *why, size_t len)
 {
     std::memset(r, 0, sizeof *r);
     place where;
     budget bud;
     bud.doing = &where.doing;
+    if ((bud.max_seconds = cl_sym_time_bound()) < 0) {
+        std::snprintf(why, len, "CHAOSLAB_DERIVE_TIMEOUT=%.100s is not a positive number of seconds",
+                      std::getenv("CHAOSLAB_DERIVE_TIMEOUT"));
+        return -1;
+    }
     struct deactivate {
         ~deactivate() { active = nullptr; }
     } on_return;
@@ -1252,6 +1278,13 @@ extern "C" int cl_sym_derive(const struct cl_sym_system *s, struct cl_sym_result
         r->at = where.blame ? where.blame->nodes : NULL;
         std::snprintf(why, len, "the derivation of %s needs more than %d MB of memory (the bound of a derivation)",
                       where.doing.c_str(), CL_SYM_MAX_MB);
+    } catch (const over_time &) {
+        active = nullptr;
+        r->part = where.part;
+        r->part_index = where.index;
+        r->at = where.blame ? where.blame->nodes : NULL;
+        std::snprintf(why, len, "the derivation of %s takes longer than %g s (the bound of a derivation; "
+                      "CHAOSLAB_DERIVE_TIMEOUT to change it)", where.doing.c_str(), bud.max_seconds);
     } catch (const std::bad_alloc &) {
         active = nullptr;
         r->part = where.part;

@@ -80,9 +80,11 @@ struct cl_sym_system {
 /* Bounds on a derivation: every derived expression (a velocity, an entry of the mass matrix or of a
  * Jacobian, ...) is measured as it is made and refused beyond CL_SYM_MAX_TERMS nodes of its tree
  * (realistic systems stay below a thousand: a chain of four pendulums has 801 at most, its mass
- * matrix's determinant 14819), and the memory GiNaC allocates while deriving beyond CL_SYM_MAX_MB. */
+ * matrix's determinant 14819), the memory GiNaC allocates while deriving beyond CL_SYM_MAX_MB, and
+ * the time it takes beyond CL_SYM_MAX_SECONDS (or $CHAOSLAB_DERIVE_TIMEOUT seconds). */
 #define CL_SYM_MAX_TERMS 20000
 #define CL_SYM_MAX_MB 1024
+#define CL_SYM_MAX_SECONDS 120.0 /* s, default time bound of a derivation ($CHAOSLAB_DERIVE_TIMEOUT) */
 
 /* What went wrong, for the caller to name the scene key. */
 enum cl_sym_part { CL_SYM_PART_NONE, CL_SYM_PART_MODEL, CL_SYM_PART_ENERGY, CL_SYM_PART_EFFECT };
@@ -106,6 +108,9 @@ struct cl_sym_result {
 /* Derive the equations of s and print their C. Returns 0, or -1 with why[len] filled and
  * r->part saying where (CL_SYM_PART_NONE: an internal failure). A derivation that takes longer than
  * a second says so once on stderr (the only sign of life while GiNaC works). */
+/* s, the time bound of a derivation: $CHAOSLAB_DERIVE_TIMEOUT or CL_SYM_MAX_SECONDS; -1 when the
+ * variable is not a positive number. */
+double cl_sym_time_bound(void);
 int cl_sym_derive(const struct cl_sym_system *s, struct cl_sym_result *r, char *why, size_t len);
 void cl_sym_result_free(struct cl_sym_result *r);
 /* The GiNaC version ("1.8.6"). */

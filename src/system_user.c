@@ -662,6 +662,10 @@ enum cl_status cl_user_finish(struct cl_user *u, struct cl_error *e)
     u->sym.eff = on;
     struct cl_sym_result r;
     struct timespec t0, t1;
+    if (cl_sym_time_bound() < 0) {
+        return cl_error_set(e, CL_ERR_USAGE, "CHAOSLAB_DERIVE_TIMEOUT=%.100s is not a positive number of seconds",
+                            getenv("CHAOSLAB_DERIVE_TIMEOUT"));
+    }
     clock_gettime(CLOCK_MONOTONIC, &t0);
     int drc = cl_sym_derive(&u->sym, &r, why, sizeof why);
     clock_gettime(CLOCK_MONOTONIC, &t1);

@@ -3,7 +3,8 @@
 # with one message naming the file, line and key (or the time and state), and nothing written:
 # a number literal beyond the range of a double (1e999, 0x1p99999) in an equation; a derivation that
 # grows beyond its bounds (nested functions in a mass's position, a polynomial whose kinetic energy
-# expands beyond the memory bound, an exact power 2^(10^10)), refused in seconds under a 2 GB address
+# expands beyond the memory bound or, with CHAOSLAB_DERIVE_TIMEOUT=1, beyond the time bound, an exact power
+# 2^(10^10)), refused in seconds under a 2 GB address
 # space, while the shipped scene-defined systems and a chain of four pendulums still derive; a FIFO
 # nobody writes as the scene (given up after 10 s; a pipe with a writer, <(cat S), still works);
 # a fixed-step run whose step count exceeds integrator.max_steps; a long rejected --set value (the
@@ -118,9 +119,15 @@ samples = 11
 EOF
 # (about 5 s of GiNaC's work before the bound trips: a longer guard for a loaded or sanitized machine)
 GUARD=240
+# (the time bound set beyond the guard: the memory bound is what trips, however slow the machine)
 refused d5 2 "d5.ini:7: mass.a.x: the derivation of the expanded kinetic energy T needs more than 1024 MB of memory" \
-    "$CL" show d5.ini
+    env CHAOSLAB_DERIVE_TIMEOUT=1000 "$CL" show d5.ini
 GUARD=60
+# the time bound (CHAOSLAB_DERIVE_TIMEOUT, default 120 s) trips first when it is shorter, naming the same expression
+refused d5_time 2 "d5.ini:7: mass.a.x: the derivation of the expanded kinetic energy T takes longer than 1 s" \
+    env CHAOSLAB_DERIVE_TIMEOUT=1 "$CL" show d5.ini
+refused d5_badtime 2 "CHAOSLAB_DERIVE_TIMEOUT=soon is not a positive number of seconds" \
+    env CHAOSLAB_DERIVE_TIMEOUT=soon "$CL" show d5.ini
 grep -q "the derivation of the equations takes a while (now: the expanded kinetic energy T" "$W/d5.err" &&
     [ "$(grep -c 'takes a while' "$W/d5.err")" -eq 1 ] && pass "d5: one note that the derivation takes a while" ||
     fail "d5: no single note that the derivation takes a while: $(cat "$W/d5.err")"
