@@ -418,8 +418,11 @@ enum cl_status cl_draw_write(const struct cl_draw_file *df, const struct cl_draw
     b_trace = nbobs && trace > 0 ? nb++ : -1;
     b_pivots = npivots ? nb++ : -1;
     b_bobs = nbobs ? nb++ : -1;
-    fprintf(vars, "# frames of %s for scripts/%s (written by chaoslab, read by the script)\n", df->path,
+    /* the file's name too only as a quoted string: in the comment, a newline in it would end the comment */
+    fprintf(vars, "# frames for scripts/%s (written by chaoslab, read by the script)\nsource = ",
             o->still ? "geometry.gp" : "animate.gp");
+    cl_draw_gp_quote(vars, df->path, 0);
+    fputc('\n', vars);
     fprintf(vars, "nframes = %d\nnblocks = %d\nb_rods = %d\nb_springs = %d\nb_trace = %d\nb_pivots = %d\nb_bobs = %d\n",
             frames, nb, b_rods, b_springs, b_trace, b_pivots, b_bobs);
     fprintf(vars, "xmin = %.17g\nxmax = %.17g\nymin = %.17g\nymax = %.17g\n", cx - 0.5 * span, cx + 0.5 * span,

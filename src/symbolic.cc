@@ -24,6 +24,7 @@
 #include <cstring>
 #include <algorithm>
 #include <map>
+#include <new>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -100,7 +101,9 @@ thread_local budget *active = nullptr;
 } // namespace
 
 /* Every allocation of the program goes through these; they cost one thread-local test unless a
- * derivation runs on this thread. (operator new[], the nothrow and sized forms call them.) */
+ * derivation runs on this thread. Every replaceable form that is not over-aligned is defined here,
+ * on malloc and free: a sanitizer's runtime supplies the forms a program leaves out, and its
+ * nothrow new freed by this delete would be a mismatch. */
 void *operator new(std::size_t n)
 {
     budget *b = active;
@@ -132,6 +135,45 @@ void operator delete(void *p) noexcept
 }
 
 void operator delete(void *p, std::size_t) noexcept
+{
+    ::operator delete(p);
+}
+
+void *operator new[](std::size_t n)
+{
+    return ::operator new(n);
+}
+
+void *operator new(std::size_t n, const std::nothrow_t &) noexcept
+{
+    try {
+        return ::operator new(n);
+    } catch (...) {
+        return nullptr;
+    }
+}
+
+void *operator new[](std::size_t n, const std::nothrow_t &) noexcept
+{
+    return ::operator new(n, std::nothrow);
+}
+
+void operator delete[](void *p) noexcept
+{
+    ::operator delete(p);
+}
+
+void operator delete[](void *p, std::size_t) noexcept
+{
+    ::operator delete(p);
+}
+
+void operator delete(void *p, const std::nothrow_t &) noexcept
+{
+    ::operator delete(p);
+}
+
+void operator delete[](void *p, const std::nothrow_t &) noexcept
 {
     ::operator delete(p);
 }

@@ -16,6 +16,7 @@
 #    with its rank and refused by dump (info once wrote its dimensions past a two-element array).
 #  - a received file whose stored scene makes the derivation explode (ten nested sin/cos in a mass position):
 #    animate refuses it at once under the derivation bounds, naming the expression.
+#  - a result named with newlines and gnuplot's !cmd: animate runs nothing (the name once ended a comment line).
 set -u
 CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 SRC=$(cd "$2" && pwd)
@@ -149,6 +150,17 @@ if [ $rc -eq 0 ] && [ $prc -eq 0 ] && [ $arc -eq 0 ] && [ -s "figs/${stem}_geome
     pass "a scene and a result named with backquotes, \$(...) and a quote: run, plot, animate, no marker"
 else
     fail "file names: run rc $rc ($(cat err)), plot rc $prc ($(cat perr)), animate rc $arc ($(cat aerr)), markers '$(markers "$W/c")', figs: $(ls figs 2>/dev/null | tr '\n' ' ')"
+fi
+# a result whose name holds newlines and gnuplot's shell escape (!cmd at the start of a line): animate
+# writes the name into the frames file only as a quoted string (once it ended a comment line there)
+nl=$(printf 'r\n!touch PWNED_BY_NEWLINE\n.h5')
+cp "$h5" "$nl"
+"$CL" animate "$nl" -o nl.gif --frames 3 > nout 2> nerr
+nrc=$?
+if [ $nrc -eq 0 ] && [ -s nl.gif ] && [ -z "$(markers "$W/c")" ]; then
+    pass "a result named with newlines and !touch: animate draws it, no marker"
+else
+    fail "newline name: animate rc $nrc ($(cat nerr)), markers '$(markers "$W/c")'"
 fi
 cd "$W" || exit 1
 
