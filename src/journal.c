@@ -31,13 +31,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#ifndef CL_VERSION
-#define CL_VERSION "0.0.0"
-#endif
-#ifndef CL_GIT_REVISION
-#define CL_GIT_REVISION "unknown"
-#endif
-
 #define JOURNAL_MAGIC "chaoslab resume 2\n"
 #define JOURNAL_MAGIC_ANY "chaoslab resume "
 
@@ -151,7 +144,7 @@ static const char *journal_version(void)
     if (!v[0]) {
         char id[80] = "unknown";
         dl_iterate_phdr(build_id_of, id);
-        snprintf(v, sizeof v, "%s (git %s) build %s", CL_VERSION, CL_GIT_REVISION, id);
+        snprintf(v, sizeof v, "%s build %s", cl_version(), id);
     }
     return v;
 }
