@@ -131,15 +131,18 @@ if command -v script >/dev/null 2>&1; then
         script -qec "$CL run $* -q" /dev/null </dev/null | tr '\r' '\n' | grep -a '^chaoslab: ' >"$T/$name.prog"
     }
     re='^chaoslab: t = [0-9.e+]+ of %s s \([0-9.]+%%\), [0-9.e+]+ s/s, elapsed [0-9.]+ s, remaining ~[0-9.]+ s'
-    prog traj "$S/fig2_6_dop853_precise.ini" --set time.end=20000 --set time.samples=500000 -o "$T/p1.h5"
-    check "progress, a trajectory: $(tail -1 "$T/traj.prog")" grep -Eq "$(printf "$re" 20000)" "$T/traj.prog"
-    prog sect "$S/fig3_9_section_gamma3_1.ini" --set time.end=6000 -o "$T/p2.h5"
+    # The line appears once a run has taken a second: each run below takes 3-5 s on an idle 2-core
+    # machine (a run that ends within the second prints none, so the margin is what keeps this from
+    # depending on the machine's speed).
+    prog traj "$S/fig2_6_dop853_precise.ini" --set time.end=60000 --set time.samples=500000 -o "$T/p1.h5"
+    check "progress, a trajectory: $(tail -1 "$T/traj.prog")" grep -Eq "$(printf "$re" 60000)" "$T/traj.prog"
+    prog sect "$S/fig3_9_section_gamma3_1.ini" --set time.end=25000 -o "$T/p2.h5"
     check "progress, a section (no output times: at the crossings): $(tail -1 "$T/sect.prog")" \
-        grep -Eq "$(printf "$re" 6000)" "$T/sect.prog"
-    prog lyap "$S/fig3_6_convergence.ini" --set time.end=10000 -o "$T/p3.h5"
+        grep -Eq "$(printf "$re" 25000)" "$T/sect.prog"
+    prog lyap "$S/fig3_6_convergence.ini" --set time.end=30000 -o "$T/p3.h5"
     check "progress, Lyapunov exponents (at the re-orthonormalisations): $(tail -1 "$T/lyap.prog")" \
-        grep -Eq "$(printf "$re" 10000)" "$T/lyap.prog"
-    prog sweep "$S/fig3_10_bifurcation.ini" --set time.end=150 --threads 2 -o "$T/p4.h5"
+        grep -Eq "$(printf "$re" 30000)" "$T/lyap.prog"
+    prog sweep "$S/fig3_10_bifurcation.ini" --set time.end=450 --threads 2 -o "$T/p4.h5"
     check "progress, a sweep: $(tail -1 "$T/sweep.prog")" \
         grep -Eq '^chaoslab: [0-9]+ of 315 members, [0-9.e+]+ members/s, elapsed [0-9.]+ s, remaining ~[0-9.]+ s' \
         "$T/sweep.prog"
