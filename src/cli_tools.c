@@ -1,4 +1,5 @@
-/* cli_tools.c - the commands that read results and describe the program: dump, info, plot, list. */
+/* cli_tools.c - the commands that read results and describe the program: dump, info, plot, list, show
+ * (gnuplot and the temporary folder plot shares with animate: cli_gnuplot.c). */
 #include "cli.h"
 
 #include <errno.h>
@@ -484,63 +485,6 @@ static int self_path(char *buf, size_t len)
     return 0;
 }
 
-static volatile pid_t gnuplot_pid; /* the running gnuplot (0: none), for cl_cli_tmpdir_on_signal */
-
-int cl_cli_gnuplot(const char *script, const char *vars, const char *errlog)
-{
-    pid_t pid = fork();
-    if (pid < 0) {
-        return -1;
-    }
-    if (pid == 0) {
-        FILE *nul = freopen("/dev/null", "r", stdin);
-        (void)nul;
-        if (errlog && !freopen(errlog, "w", stderr)) {
-            _exit(126);
-        }
-        execlp("gnuplot", "gnuplot", "-e", vars, script, (char *)NULL);
-        _exit(127);
-    }
-    gnuplot_pid = pid;
-    int status = 0;
-    pid_t w;
-    while ((w = waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
-    }
-    gnuplot_pid = 0;
-    if (w < 0) {
-        return -1;
-    }
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-int cl_cli_gp_assign(char *vars, size_t len, const char *name, const char *value)
-{
-    size_t n = strlen(vars);
-    int w = snprintf(vars + n, len - n, "%s%s='", n ? "; " : "", name);
-    if (w < 0 || (size_t)w >= len - n) {
-        return -1;
-    }
-    n += (size_t)w;
-    for (const char *c = value; *c; c++) {
-        if ((unsigned char)*c < 0x20 || *c == 0x7f) {
-            return -1;
-        }
-        if (n + 3 >= len) {
-            return -1;
-        }
-        if (*c == '\'') {
-            vars[n++] = '\'';
-        }
-        vars[n++] = *c;
-    }
-    if (n + 2 > len) {
-        return -1;
-    }
-    vars[n++] = '\'';
-    vars[n] = '\0';
-    return 0;
-}
-
 enum cl_status cl_cli_check_result(const char *path, struct cl_error *e)
 {
     char *mem = NULL;
@@ -553,7 +497,7 @@ enum cl_status cl_cli_check_result(const char *path, struct cl_error *e)
     enum cl_status st = cl_h5_list(path, list, sizeof list, e); /* readable, HDF5 */
     if (st == CL_OK && cl_h5_print_attr(path, "complete", f, e) != CL_OK) {
         st = cl_error_set(e, CL_ERR_IO, "%s: not a finished chaoslab result file (no 'complete' attribute): a run "
-                          "killed before it finished leaves its temporary file (OUT.h5.tmp.PID) so; run the scene "
+                          "killed before it finished leaves its temporary file (OUT.h5.tmp.PID.RANDOM) so; run the scene "
                           "again", path);
     }
     if (fclose(f) != 0 && st == CL_OK) {
@@ -566,73 +510,6 @@ enum cl_status cl_cli_check_result(const char *path, struct cl_error *e)
     }
     free(mem);
     return st;
-}
-
-/* ---- the private temporary folder of plot and animate ---- */
-
-static char tmpdir[CL_PATH_MAX + 32];                         /* "" when none */
-static char tmpdir_file[CL_CLI_TMPDIR_FILES][CL_PATH_MAX + 96]; /* its files ("" unused) */
-
-enum cl_status cl_cli_tmpdir_make(const char *prefix, struct cl_error *e)
-{
-    char t[sizeof tmpdir];
-    if (snprintf(t, sizeof t, "%s.tmp.XXXXXX", prefix) >= (int)sizeof t) {
-        return cl_error_set(e, CL_ERR_USAGE, "%.200s...: the path is too long", prefix);
-    }
-    if (!mkdtemp(t)) {
-        return cl_error_set(e, CL_ERR_IO, "%s: cannot make a temporary folder beside it: %s", prefix, strerror(errno));
-    }
-    for (int i = 0; i < CL_CLI_TMPDIR_FILES; i++) {
-        tmpdir_file[i][0] = '\0';
-    }
-    memcpy(tmpdir, t, sizeof t);
-    return CL_OK;
-}
-
-const char *cl_cli_tmpdir_path(int slot, const char *name)
-{
-    snprintf(tmpdir_file[slot], sizeof tmpdir_file[slot], "%s/%s", tmpdir, name);
-    return tmpdir_file[slot];
-}
-
-FILE *cl_cli_tmpdir_create(int slot, const char *name, struct cl_error *e)
-{
-    const char *p = cl_cli_tmpdir_path(slot, name);
-    int fd = open(p, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0600);
-    FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
-    if (!f) {
-        cl_error_set(e, CL_ERR_IO, "%s: cannot create: %s", p, strerror(errno));
-        if (fd >= 0) {
-            close(fd);
-        }
-    }
-    return f;
-}
-
-void cl_cli_tmpdir_remove(void)
-{
-    if (!tmpdir[0]) {
-        return;
-    }
-    for (int i = 0; i < CL_CLI_TMPDIR_FILES; i++) {
-        if (tmpdir_file[i][0]) {
-            unlink(tmpdir_file[i]);
-        }
-    }
-    rmdir(tmpdir);
-    tmpdir[0] = '\0';
-}
-
-void cl_cli_tmpdir_on_signal(int sig)
-{
-    static const char msg[] = "chaoslab: interrupted; its temporary files removed\n";
-    if (gnuplot_pid > 0) {
-        kill(gnuplot_pid, SIGTERM);
-    }
-    cl_cli_tmpdir_remove();
-    ssize_t w = write(2, msg, sizeof msg - 1);
-    (void)w;
-    _exit(128 + sig);
 }
 
 static int plot_render(const char *file, const char *dir, struct plot_file *pf);
