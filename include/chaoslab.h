@@ -865,6 +865,9 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
 
 /* Seconds on the monotonic clock (CLOCK_MONOTONIC), for wall times. */
 double cl_clock_now(void);
+/* digits (at most 32) hex digits nobody can predict, NUL-terminated (getrandom; the clock, the pid and
+ * a counter if it fails), for names of temporary files and folders. */
+void cl_random_hex(char *hex, int digits);
 
 /* Integrate m from (t0, y0) to t1 with meth and opts, no output (tests, benchmarks).
  * y0 has m->neq entries; y1 receives the final state. */

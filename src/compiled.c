@@ -123,13 +123,9 @@ static void escape_path(const char *path, char *out)
 /* prefix and 16 random hex digits. */
 static void random_name(char *buf, size_t len, const char *prefix)
 {
-    uint64_t r = 0;
-    if (getrandom(&r, sizeof r, GRND_NONBLOCK) != (ssize_t)sizeof r) {
-        struct timespec ts;
-        clock_gettime(CLOCK_REALTIME, &ts);
-        r = ((uint64_t)ts.tv_nsec << 24) ^ (uint64_t)ts.tv_sec ^ ((uint64_t)getpid() << 44) ^ (uintptr_t)buf;
-    }
-    snprintf(buf, len, "%s%016llx", prefix, (unsigned long long)r);
+    char hex[17];
+    cl_random_hex(hex, 16);
+    snprintf(buf, len, "%s%s", prefix, hex);
 }
 
 /* The cache directory, held open. */

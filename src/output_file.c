@@ -128,32 +128,13 @@ static void name_target(const struct cl_output *o, struct cl_error *e)
     }
 }
 
-/* 12 hex digits nobody can predict (getrandom; the clock and a counter if that fails). */
-static void random_hex(char *hex)
-{
-    static unsigned long count;
-    unsigned char b[6];
-    if (getrandom(b, sizeof b, 0) != (ssize_t)sizeof b) {
-        struct timespec ts;
-        clock_gettime(CLOCK_REALTIME, &ts);
-        unsigned long long v = (unsigned long long)ts.tv_nsec * 2654435761u ^ (unsigned long long)ts.tv_sec ^
-                               (++count << 40);
-        for (int i = 0; i < 6; i++) {
-            b[i] = (unsigned char)(v >> (8 * i));
-        }
-    }
-    for (int i = 0; i < 6; i++) {
-        snprintf(hex + 2 * i, 3, "%02x", b[i]);
-    }
-}
-
 /* A new temporary file TARGET.tmp.PID.RANDOM, created exclusively (O_CREAT|O_EXCL: never through a
  * symbolic link someone planted); a name that exists already is drawn again. */
 static enum cl_status create_tmp(struct cl_output *o, struct cl_error *e)
 {
     for (int attempt = 0; attempt < 100; attempt++) {
         char hex[16];
-        random_hex(hex);
+        cl_random_hex(hex, 12);
         int n = snprintf(o->tmp, sizeof o->tmp, "%s.tmp.%ld.%s", o->target, (long)getpid(), hex);
         if (n < 0 || (size_t)n >= sizeof o->tmp) {
             o->tmp[0] = '\0';
