@@ -45,7 +45,7 @@ pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 find_package(OpenMP REQUIRED COMPONENTS C)
-# MPI (optional): found, src/sweep_mpi.c is built with it and CL_HAVE_MPI is defined (the "mpi" sweep
+# MPI (optional): found, src/sweep/mpi.c is built with it and CL_HAVE_MPI is defined (the "mpi" sweep
 # executor, `mpirun -np N chaoslab run SCENE`); not found, chaoslab builds without it.
 option(CL_MPI "Build the MPI sweep executor when MPI is found" ON)
 if(CL_MPI)
@@ -73,16 +73,31 @@ if(NOT CL_GIT_REVISION)
   set(CL_GIT_REVISION "unknown")
 endif()
 
-# Every src/*.c but the command line (main.c, cli*.c) is the library: adding a system, engine,
-# analysis or sweep executor is a new file plus its table row, no edit here.
-file(GLOB CL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c ${CMAKE_SOURCE_DIR}/src/*.cc)
-file(GLOB CL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/main.c ${CMAKE_SOURCE_DIR}/src/cli*.c)
-list(REMOVE_ITEM CL_CORE_SOURCES ${CL_CLI_SOURCES})
-if(NOT MPI_C_FOUND)
-  list(REMOVE_ITEM CL_CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/sweep_mpi.c)
+# The sources, folder by folder (src/README-less: docs/manual/layout.md says what each holds). Adding a
+# system, engine, analysis, executor or command is a new file here plus its table row.
+set(CL_CORE_SOURCES
+  src/registry.c src/status.c src/expr.c src/run.c src/run_scene.c src/member.c src/journal.c src/cost.c
+  src/precision.c)
+set(CL_SCENE_SOURCES src/scene/scene.c src/scene/sweep.c)
+set(CL_SYSTEM_SOURCES src/system/system.c src/system/model.c src/system/surface.c src/system/draw.c
+  src/system/spring_pendulum.c src/system/pendulum.c src/system/thesis_ivp.c)
+set(CL_USER_SOURCES src/system/user/user.c src/system/user/ode.c src/system/user/lagrangian.c
+  src/system/user/symbolic.cc src/system/user/compiled.c)
+set(CL_ENGINE_SOURCES src/engine/engine.c src/engine/methods.c src/engine/arkode.c src/engine/erk.c src/engine/sprk.c
+  src/engine/cvode.c src/engine/gsl.c src/engine/nvector_small.c src/engine/stability.c)
+set(CL_ANALYSIS_SOURCES src/analysis/trajectory.c src/analysis/section.c src/analysis/sensitivity.c
+  src/analysis/lyapunov.c src/analysis/lyapunov_qr.c src/analysis/chaos.c src/analysis/verify.c)
+set(CL_SWEEP_SOURCES src/sweep/openmp.c src/sweep/serial.c)
+if(MPI_C_FOUND)
+  list(APPEND CL_SWEEP_SOURCES src/sweep/mpi.c)
 endif()
+set(CL_OUTPUT_SOURCES src/output/file.c src/output/hdf5.c)
+set(CL_CLI_SOURCES src/main.c src/cli/cli.c src/cli/datadir.c src/cli/run.c src/cli/precision.c src/cli/tools.c
+  src/cli/animate.c src/cli/gnuplot.c src/cli/man.c src/cli/complete.c)
+list(APPEND CL_CORE_SOURCES ${CL_SCENE_SOURCES} ${CL_SYSTEM_SOURCES} ${CL_USER_SOURCES} ${CL_ENGINE_SOURCES}
+  ${CL_ANALYSIS_SOURCES} ${CL_SWEEP_SOURCES} ${CL_OUTPUT_SOURCES})
 add_library(chaoslab_core STATIC ${CL_CORE_SOURCES})
-target_include_directories(chaoslab_core PUBLIC include)
+target_include_directories(chaoslab_core PUBLIC include src)
 # Where the installed binary finds its data (datadir.c): PREFIX/share/chaoslab relative to PREFIX/bin;
 # the source tree only for the binary in this build tree.
 include(GNUInstallDirs)
@@ -101,6 +116,8 @@ endif()
 
 add_executable(chaoslab ${CL_CLI_SOURCES})
 target_link_libraries(chaoslab PRIVATE chaoslab_core)
+target_compile_definitions(chaoslab PRIVATE CL_DATA_REL="${CL_DATA_REL}" CL_BUILD_DIR="${CMAKE_BINARY_DIR}"
+  CL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # ---- Installing: `cmake --install build --prefix P` (README "Install") ----
 # P/bin/chaoslab, P/share/chaoslab/{scripts,scenes}, the man page generated from the key table
@@ -110,17 +127,13 @@ file(GLOB CL_GP_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/*.gp)
 install(FILES ${CL_GP_SCRIPTS} DESTINATION ${CL_DATA_DESTINATION}/scripts)
 file(GLOB CL_SCENES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/scenes/*.ini)
 install(FILES ${CL_SCENES} DESTINATION ${CL_DATA_DESTINATION}/scenes)
-if(EXISTS ${CMAKE_SOURCE_DIR}/src/cli_man.c)
-  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/chaoslab.1
-    COMMAND $<TARGET_FILE:chaoslab> man > ${CMAKE_BINARY_DIR}/chaoslab.1
-    DEPENDS chaoslab COMMENT "chaoslab.1: the man page from the key table")
-  add_custom_target(manpage ALL DEPENDS ${CMAKE_BINARY_DIR}/chaoslab.1)
-  install(FILES ${CMAKE_BINARY_DIR}/chaoslab.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
-endif()
-if(EXISTS ${CMAKE_SOURCE_DIR}/data/completion/chaoslab.bash)
-  install(FILES ${CMAKE_SOURCE_DIR}/data/completion/chaoslab.bash
-    DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME chaoslab)
-endif()
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/chaoslab.1
+  COMMAND $<TARGET_FILE:chaoslab> man > ${CMAKE_BINARY_DIR}/chaoslab.1
+  DEPENDS chaoslab COMMENT "chaoslab.1: the man page from the key table")
+add_custom_target(manpage ALL DEPENDS ${CMAKE_BINARY_DIR}/chaoslab.1)
+install(FILES ${CMAKE_BINARY_DIR}/chaoslab.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${CMAKE_SOURCE_DIR}/data/completion/chaoslab.bash
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME chaoslab)
 
 # ---- The Debian package: scripts/package (cpack -G DEB) ----
 # Installed under /usr; runtime dependencies from dpkg-shlibdeps on the binary (SUNDIALS is linked

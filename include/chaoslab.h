@@ -1,25 +1,14 @@
-/* chaoslab.h - the one public header: every type and prototype the command line and the tests
- * use. Internal seams have their own headers beside the code: src/run.h (analyses, members,
- * executors, the output file), src/engine.h (what the engines share), src/cli.h (the commands).
+/* chaoslab.h - the API of the command line (src/cli/) and of programs that embed chaoslab: status and
+ * errors, the scene (load, members, keys), the descriptions of systems and methods that `list`, `show`
+ * and --help print, runs and their results, the cost estimate, work-precision studies, the result
+ * file's readers, drawing a result, versions and data folders. No SUNDIALS type and no engine or
+ * analysis internals: each plug-in family has its own header beside its code (src/system/system.h,
+ * src/engine/engine.h, src/analysis/analysis.h, src/sweep/sweep.h, src/output/output.h,
+ * src/scene/scene.h, src/cli/cli.h; the core's src/run.h and src/expr.h).
  *
  * chaoslab turns a scene (an INI file: system, parameters, effects, initial state, integrator,
  * analyses) into an HDF5 file. Data flows one way: scene -> model -> run loop -> analyses ->
- * output file. The pieces, one concern per file in src/ (README "Layout" lists them all):
- *   scene.c, sweep_spec.c, expr.c   the key table, INI passes, --set; sweeps; expressions
- *   system.c, system_*.c, model.c   system factories and instances (one file per system:
- *                                   system_spring_pendulum.c, system_pendulum.c,
- *                                   system_thesis_ivp.c); a system plus its effects
- *   methods.c, registry.c           Runge-Kutta tables and capabilities; everything by name
- *   engine.c, engine_arkode.c,      what engines share (and the two ARKODE ones); one file
- *   integrator_*.c, stability.c     per integration library; explicit tables' stability limits
- *   run.c, run_scene.c, member.c    one member's loop; a scene to a file; a member's results
- *   analysis_*.c, lyapunov.c        one file per analysis; QR re-orthonormalisation
- *   sweep_*.c                       executors that run sweep members (OpenMP, serial, MPI)
- *   output_file.c, output_hdf5.c    temporary file, rename, provenance; HDF5 tables
- *   datadir.c                       where the scripts and scenes are (relative to the binary)
- *   precision.c                     work-precision studies
- *   status.c, section.c             status codes and error messages; linear surfaces of section
- *   main.c, cli*.c                  the command line, the only code that prints and exits
+ * output file -> figures (docs/manual/layout.md names every file).
  * Conventions: functions return enum cl_status and fill a caller-owned struct cl_error. Units are
  * SI unless a field says otherwise. */
 #ifndef CHAOSLAB_H
@@ -73,36 +62,6 @@ int cl_expr_eval(const char *text, double *out, char *why, size_t why_len);
 const char *cl_expr_format(double x, char *buf, size_t len);
 /* The same with n named variables names[i] = values[i] (they shadow pi, e and the functions'
  * names); an unknown name's message lists them. */
-int cl_expr_eval_vars(const char *text, const char *const *names, const double *values, int n, double *out,
-                      char *why, size_t why_len);
-/* text as a linear form c + sum a[i] names[i] (n <= CL_MAX_DIM), exactly: the coefficients by
- * forward differentiation, c its value with every variable 0 (either may be non-finite: the
- * caller checks). Returns 0; -1 on a syntax error (why); -2 when text is not linear in the
- * variables: term[term_len] is its first top-level term that is not, why says so; -3 when it
- * uses an unknown name: term is that name, why says so. */
-int cl_expr_linear(const char *text, const char *const *names, int n, double *a, double *c, char *term,
-                   size_t term_len, char *why, size_t why_len);
-
-/* An expression as a tree (cl_expr_parse), for the computer algebra of scene-defined systems
- * (symbolic.cc): nodes in an array, children before parents. */
-enum cl_expr_op {
-    CL_EX_NUM, CL_EX_VAR, CL_EX_PI, CL_EX_E,             /* leaves: num; variable names[ix]; pi; e */
-    CL_EX_ADD, CL_EX_SUB, CL_EX_MUL, CL_EX_DIV, CL_EX_POW, /* a op b */
-    CL_EX_NEG,                                           /* -a */
-    CL_EX_FUN                                            /* function ix of sqrt sin cos tan exp log abs, of a */
-};
-struct cl_expr_node {
-    enum cl_expr_op op;
-    int a, b;   /* children (node indices), -1 where none */
-    double num; /* CL_EX_NUM: the number as read */
-    int ix;     /* CL_EX_VAR: index into names; CL_EX_FUN: function index */
-};
-/* Parse text (the language of cl_expr_eval_vars) into at most max_nodes nodes of tree, *root the
- * top one. Returns the node count; -1 on a syntax error (why, with the column); -3 for an
- * unknown name (unknown[unknown_len] is the name, why says where). */
-int cl_expr_parse(const char *text, const char *const *names, int n, struct cl_expr_node *tree, int max_nodes,
-                  int *root, char *unknown, size_t unknown_len, char *why, size_t why_len);
-
 /* ===== Systems and effects ===== */
 
 #define CL_MAX_DIM 8            /* largest state dimension of any system */
@@ -266,75 +225,6 @@ struct cl_syskey {
 int cl_system_keys(const struct cl_system *sys, int (*fn)(const struct cl_syskey *k, void *user),
                    void *user);
 
-/* ===== Model: a system with parameter values and the enabled effects (model.c) ===== */
-
-struct cl_model {
-    const struct cl_system *sys;                      /* not owned */
-    double p[CL_MAX_PARAMS];                          /* system parameter values */
-    int n_active;                                     /* number of enabled effects */
-    const struct cl_effect *active[CL_MAX_EFFECTS];   /* the enabled effects, not owned */
-    double q[CL_MAX_EFFECTS][CL_MAX_EFFECT_PARAMS];   /* their parameter values */
-    int with_work;  /* 1: y[dim] is W, the work done by non-conservative effects (default 0) */
-    int ntan;       /* tangent vectors integrated with the state, V' = J(x) V, stored column after
-                       column in y[dim + j*dim ...] (default 0: none) */
-    int twin;       /* 1: y[dim .. 2 dim) is a second trajectory (two-trajectory Lyapunov method) */
-    int megno;      /* 1: two quadratures after the tangent vectors, y[dim + ntan*dim] = int s (d.d')/|d|^2 ds
-                       and the next = int Y ds, for tangent column megno_col (analysis_chaos.c; default 0) */
-    int megno_col;  /* that column */
-    double megno_t0;/* s = t - megno_t0 */
-    int neq;        /* equations integrated: dim + with_work + ntan*dim + twin*dim + 2*megno */
-    int jac_nnz;    /* structural nonzeros of J (tangent mode), found by cl_model_tangent_init */
-    unsigned char jac_i[CL_MAX_DIM * CL_MAX_DIM], jac_j[CL_MAX_DIM * CL_MAX_DIM];
-    long nrhs;      /* right-hand side evaluations counted by cl_model_rhs */
-    const volatile sig_atomic_t *interrupt; /* nonzero *interrupt stops the integration at the next
-                                               RHS evaluation (set by the caller; NULL: never) */
-};
-
-/* Prepare tangent integration with k vectors: the sparsity pattern of J, neq. Returns -1 if the
- * system has no Jacobian. */
-int cl_model_tangent_init(struct cl_model *m, int k);
-/* After cl_model_tangent_init: integrate the two MEGNO quadratures for tangent column col from
- * time t0 (neq grows by 2; call again after a later cl_model_tangent_init). */
-void cl_model_megno_init(struct cl_model *m, int col, double t0);
-/* Prepare the two-trajectory method: a second copy of the state after the first. */
-void cl_model_twin_init(struct cl_model *m);
-
-/* f of the integrated system: conservative part, enabled effects, and dW/dt when with_work.
- * Returns 0, 1 where the system is singular, 2 when an interrupt was requested. */
-int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m);
-/* 1 when the caller asked the integration of m to stop (m->interrupt). */
-int cl_model_interrupted(const struct cl_model *m);
-/* The first failure of f in a run, which each engine keeps for its error message. */
-struct cl_rhs_failure {
-    int code;              /* cl_model_rhs's return value; 0: none (default) */
-    double t;              /* s, where */
-    double y[CL_MAX_NEQ];  /* state units, the state there */
-};
-/* Keep (t, y) if code != 0 and no failure is kept yet. */
-void cl_rhs_failure_note(struct cl_rhs_failure *f, int code, double t, const double *y, int neq);
-/* The error for an RHS failure (code from cl_model_rhs) at (t, y). */
-enum cl_status cl_model_rhs_error(const struct cl_model *m, int code, double t, const double *y,
-                                  struct cl_error *e);
-/* Whether m (the system and its enabled effects) is separable, as the symplectic methods need:
- * 1, or 0 with the reason in why[len] ("effects.damping makes ..., so the system is not
- * separable" or "system thesis_ivp ..."). */
-int cl_model_separable(const struct cl_model *m, char *why, size_t len);
-/* The partition of the integrated state for a separable m (SPRKStep): src[r] = the row whose
- * value is row r's rate for the position rows (the state's, the tangent vectors', the second
- * trajectory's), -1 for the velocity rows, r < m->neq. Returns 0, or -1 when m is not separable
- * or integrates the work W (whose rate depends on t and the velocities together). */
-int cl_model_split(const struct cl_model *m, int *src);
-/* Jacobian of the integrated system (row-major neq x neq); -1 when the system has none. */
-int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m);
-/* Energy including conservative effects; NAN if the system has none. */
-double cl_model_energy(const struct cl_model *m, const double *y);
-int cl_model_has_energy(const struct cl_model *m);
-/* Gradient of cl_model_energy over the system's dim state components into g; -1 (g untouched)
- * when the system or an enabled effect with energy has no gradient, or there is no energy. */
-int cl_model_energy_grad(const struct cl_model *m, const double *y, double *g);
-/* "gamma = 1.5, gamma_dot = ..." for error messages. */
-void cl_model_format_state(const struct cl_model *m, const double *y, char *buf, size_t len);
-
 /* ===== Methods and engines (methods.c, registry.c, integrator_*.c) ===== */
 
 enum cl_engine_id { CL_ENGINE_ARKODE_ERK, CL_ENGINE_CVODE, CL_ENGINE_GSL, CL_ENGINE_ARKODE_SPRK };
@@ -411,50 +301,6 @@ struct cl_surface {
                              needs no right-hand side; set by cl_surface_parse (default 0) */
 };
 
-/* One crossing found by an engine: on the true trajectory and on the surface. */
-struct cl_crossing {
-    int surface;                /* index into the surfaces the engine was given */
-    int direction;              /* +1 up, -1 down */
-    double t;                   /* crossing time */
-    double y[CL_MAX_NEQ];       /* state there (neq entries) */
-    double residual;            /* |a . y - c| after refinement */
-};
-
-/* Parse "gamma - theta = 0", "2*gamma = pi", "theta_dot = 0" over sys's state names.
- * Returns 0, or -1 with a reason in why. */
-int cl_surface_parse(const struct cl_system *sys, const char *text, struct cl_surface *S, char *why,
-                     size_t why_len);
-/* The surface function s(x) = a . x - c over the system's dim state components. (The engines'
- * root functions and Henon's step onto the surface: src/engine.h.) */
-double cl_surface_value(const struct cl_surface *S, int dim, const double *x);
-/* Crossings of two runs matched by time (precision.c, analysis_verify.c): each of the reference's nr
- * rows R (stride doubles each, the time first) against the row of X (nx rows, the same layout)
- * nearest in time within a quarter of the gap to the reference's neighbours: a pair of crossings one
- * run resolves and the other misses would shift every later index. Rows after tmax are left out.
- * match[k] = the index in X of R's row k, or -1. Returns the pairs; *missed = the rows of either
- * run without a partner (before tmax). */
-long cl_section_match(const double *R, long nr, const double *X, long nx, int stride, double tmax, long *match,
-                      long *missed);
-
-struct cl_integrator_opts {
-    double rtol, atol;  /* relative, absolute tolerance (adaptive mode) */
-    double dt;          /* fixed step [time unit]; 0 selects adaptive steps */
-    long max_steps;     /* limit on steps over the whole run */
-    int exact_outputs;  /* 1: stop exactly at every output time; 0: interpolate */
-    double h0;          /* initial step; 0: the integrator estimates it (default 0) */
-    int max_order;      /* CVODE: highest order (0: the method's own maximum) */
-    int nsurf;          /* number of surfaces to find crossings of (0: none) */
-    const struct cl_surface *surf; /* nsurf surfaces, not owned */
-    int compensated;    /* SPRK methods: 1 = compensated summation of the increments
-                           (SPRKStepSetUseCompensatedSums; default 0) */
-    int relax;          /* 1: relaxation RK, the energy kept at every step end and output (ERKStep
-                           only; needs cl_model_energy_grad; default 0) */
-    int controller;     /* ARKODE ERK, adaptive: enum cl_controller (CL_CTRL_NONE: ERKStep's own) */
-    double soderlind[5]; /* CL_CTRL_SODERLIND: its parameters k1..k5 */
-    int stability;      /* ARKODE ERK, adaptive: 1 = cap each step at the stability limit of the system's
-                           Jacobian and count the steps it sized (needs sys->jac; default 0 = off) */
-};
-
 /* Step-size controllers of ARKODE's adaptive ERK (SUNDIALS' SUNAdaptController_*),
  * integrator.controller; CVODE and GSL have their own step control (CL_CTRL_NONE). */
 enum cl_controller { CL_CTRL_NONE /* "default" */, CL_CTRL_PID, CL_CTRL_PI, CL_CTRL_I, CL_CTRL_EXPGUS, CL_CTRL_IMPGUS,
@@ -500,41 +346,6 @@ struct cl_stats {
     long stab_jac_evals;    /* Jacobians the check evaluated */
     long stab_eigen_solves; /* of those, eigenvalue solves (where the norm bound did not settle it) */
 };
-
-/* An integration engine: one small vtable per file integrator_<engine>.c. */
-struct cl_engine {
-    const char *name;
-    const char *doc;
-    /* Set up integration of m from (t0, y0). Returns NULL with e filled on failure. */
-    void *(*create)(struct cl_model *m, const struct cl_method *meth,
-                    const struct cl_integrator_opts *o, double t0, const double *y0,
-                    struct cl_error *e);
-    /* Advance to tout; on success *t == tout and y holds the state there, or, when surfaces
-     * were given, the advance may stop earlier at a crossing (then crossing() returns 1 and
-     * the next advance continues towards tout). */
-    enum cl_status (*advance)(void *s, double tout, double *t, double *y, struct cl_error *e);
-    /* 1 and *c filled if the last advance stopped at a crossing, else 0. */
-    int (*crossing)(void *s, struct cl_crossing *c);
-    /* Continue from a modified state (t, y) (after re-orthonormalising tangent vectors). */
-    enum cl_status (*reset)(void *s, double t, const double *y, struct cl_error *e);
-    void (*stats)(void *s, struct cl_stats *st);
-    void (*free)(void *s);
-    /* Interpolation and exactness this engine gives at outputs for meth (for the summary). */
-    const char *(*output_note)(void *s);
-};
-
-extern const struct cl_engine cl_engine_arkode_erk;
-extern const struct cl_engine cl_engine_cvode;
-extern const struct cl_engine cl_engine_gsl;
-extern const struct cl_engine cl_engine_arkode_sprk;
-
-struct _generic_N_Vector; /* SUNDIALS' N_Vector and SUNContext, without its headers */
-struct SUNContext_;
-/* A SUNDIALS N_Vector of n doubles for small systems (nvector_small.c), NULL on failure. */
-struct _generic_N_Vector *cl_nvector_new(int n, struct SUNContext_ *ctx);
-/* The data array of a cl_nvector_new vector or of any of its clones. */
-double *cl_nvector_data(struct _generic_N_Vector *v);
-
 
 /* Registries (registry.c): NULL when not found. */
 extern const struct cl_system_factory *const cl_system_factories[]; /* NULL-terminated */
@@ -668,20 +479,6 @@ struct cl_scene {
 
 enum { CL_CHAOS_MEGNO = 1, CL_CHAOS_FLI = 2, CL_CHAOS_SALI = 4, CL_CHAOS_GALI = 8 }; /* chaos.indicators */
 
-/* Sweeps (sweep_spec.c). 1 when a value is a sweep ("range(" or "[" first). */
-int cl_sweep_is(const char *v);
-/* A scene's boolean (on off true false yes no 1 0): 0 and *out, or -1. */
-int cl_scene_parse_bool(const char *v, int *out);
-/* Edit distance of two short words (1000 when either is longer than 120 characters). */
-int cl_levenshtein(const char *a, const char *b);
-/* Split "a, b, c" at top-level commas into at most max parts of at most 128 characters; returns
- * the count, or -1 when there are more or longer parts. */
-int cl_sweep_split(const char *v, char parts[][128], int max);
-/* The member values of "range(start, stop, step)" (stop included when it lies on the grid, to
- * 1e-9 step) or "[v1, v2, ...]" into *out (malloc'ed, caller frees). Returns the count, or -1
- * with what[wl] saying what is wrong. */
-int cl_sweep_parse(const char *v, double **out, char *what, size_t wl);
-
 /* The swept values of member i (row-major: the last key varies fastest) into v[sweep_nkeys]. */
 void cl_scene_member_values(const struct cl_scene *sc, int i, double *v);
 /* "KEY = VALUE, KEY2 = VALUE2" of member i (for messages). */
@@ -702,45 +499,8 @@ enum cl_status cl_scene_load(struct cl_scene *sc, const char *path, const char *
 enum cl_status cl_scene_load_text(struct cl_scene *sc, const char *name, const char *text, size_t len,
                                   const char *const *sets, int nsets, struct cl_error *e);
 void cl_scene_free(struct cl_scene *sc);
-/* Build the model the scene describes: the system, its parameters, the enabled effects and the
- * work W when output.work is on (analyses extend it: tangent vectors, a second trajectory). */
-void cl_scene_model(const struct cl_scene *sc, struct cl_model *m);
 /* Print the key table (for --help / list). */
 void cl_scene_print_keys(FILE *f);
-
-/* ===== HDF5 output (output_hdf5.c) ===== */
-
-struct cl_h5;                      /* an open output file */
-struct cl_h5_table;                /* an extendible 2-D dataset written in blocks */
-
-/* Create a new file at path, which must not exist yet (O_CREAT|O_EXCL: never through a symbolic
- * link); on failure errno is EEXIST when something is at path already. */
-struct cl_h5 *cl_h5_create(const char *path, struct cl_error *e);
-enum cl_status cl_h5_close(struct cl_h5 *h, struct cl_error *e);
-/* Attributes of obj ("/" or a dataset), replacing one of the same name. Strings are
- * variable-length UTF-8 (h5py reads str): one as a scalar, n as a 1-D array; numbers are scalars
- * (cl_h5_attr_longs: a 1-D integer array). */
-enum cl_status cl_h5_attr_string(struct cl_h5 *h, const char *obj, const char *name,
-                                 const char *value, struct cl_error *e);
-enum cl_status cl_h5_attr_strings(struct cl_h5 *h, const char *obj, const char *name, int n,
-                                  const char *const *values, struct cl_error *e);
-enum cl_status cl_h5_attr_double(struct cl_h5 *h, const char *obj, const char *name,
-                                 double value, struct cl_error *e);
-enum cl_status cl_h5_attr_long(struct cl_h5 *h, const char *obj, const char *name, long value,
-                               struct cl_error *e);
-/* n >= 1 integers as a 1-D array attribute (printed space-separated by `chaoslab info`). */
-enum cl_status cl_h5_attr_longs(struct cl_h5 *h, const char *obj, const char *name, int n, const long *values,
-                                struct cl_error *e);
-/* Create dataset name with ncol columns (names and units are stored as the string-array
- * attributes "columns" and "units", ncol elements each; doc as "description"). Rows are buffered
- * and written in blocks of block_rows. */
-struct cl_h5_table *cl_h5_table_create(struct cl_h5 *h, const char *name, int ncol,
-                                       const char *const *cols, const char *const *units,
-                                       const char *doc, size_t block_rows, struct cl_error *e);
-enum cl_status cl_h5_table_append(struct cl_h5_table *t, const double *row, struct cl_error *e);
-enum cl_status cl_h5_table_flush(struct cl_h5_table *t, struct cl_error *e);
-enum cl_status cl_h5_table_close(struct cl_h5_table *t, struct cl_error *e); /* flushes */
-long cl_h5_table_rows(const struct cl_h5_table *t);
 
 /* Readers for dump and info. */
 enum cl_status cl_h5_dump(const char *path, const char *dataset, int binary, FILE *out,
@@ -755,25 +515,6 @@ enum cl_status cl_h5_print_columns(const char *path, const char *dataset, FILE *
                                    struct cl_error *e);
 /* Names of the datasets at the root, one per line, into buf. */
 enum cl_status cl_h5_list(const char *path, char *buf, size_t len, struct cl_error *e);
-
-/* ===== Lyapunov exponents (lyapunov.c) ===== */
-
-struct cl_lyap; /* accumulators and QR workspace */
-
-/* k exponents of a dim-dimensional system; twin = 1: the two-trajectory method (k = 1) with
- * separation delta0. blocks: B for the error estimate. */
-struct cl_lyap *cl_lyap_create(int dim, int k, int twin, double delta0, int blocks, struct cl_error *e);
-void cl_lyap_free(struct cl_lyap *l);
-/* Set the tangent part of y (identity basis, or a random orthonormal one from seed). */
-int cl_lyap_init(struct cl_lyap *l, double *y, int random_basis, unsigned long seed);
-/* Re-orthonormalise the tangent part of y at t (the previous one was at t_prev); counting = 0
- * during the transient. Returns 0, -1 if the tangent vectors degenerated, -2 out of memory. */
-int cl_lyap_renormalize(struct cl_lyap *l, double t_prev, double t, double *y, int counting);
-/* Estimates lambda_i and their errors (see lyapunov.c for the error estimate). */
-void cl_lyap_estimate(const struct cl_lyap *l, double *lambda, double *err);
-double cl_lyap_counted_time(const struct cl_lyap *l);
-long cl_lyap_count(const struct cl_lyap *l);
-double cl_lyap_history(const struct cl_lyap *l, long j, double *lambda);
 
 /* ===== Runs (run.c) ===== */
 
@@ -869,12 +610,53 @@ double cl_clock_now(void);
  * a counter if it fails), for names of temporary files and folders. */
 void cl_random_hex(char *hex, int digits);
 
-/* Integrate m from (t0, y0) to t1 with meth and opts, no output (tests, benchmarks).
- * y0 has m->neq entries; y1 receives the final state. */
-enum cl_status cl_run_integrate(struct cl_model *m, const struct cl_method *meth,
-                                const struct cl_integrator_opts *o, double t0,
-                                const double *y0, double t1, double *y1,
-                                struct cl_stats *st, struct cl_error *e);
+/* ===== What a run will write and hold, before it starts (cost.c) ===== */
+
+enum cl_cost_kind {
+    CL_COST_EXACT,   /* the rows a finished run writes */
+    CL_COST_AT_MOST, /* an upper bound (thinned or stopped early) */
+    CL_COST_UNKNOWN  /* not known before the integration (crossings): counted as 0 */
+};
+
+/* One table: a dataset, or rows held in memory only. */
+struct cl_cost_table {
+    const char *name;     /* the dataset, or what is held ("the Lyapunov history in memory"); static */
+    const char *dataset;  /* "/trajectory"; NULL: held in memory only */
+    int ncol;             /* values per row */
+    size_t block;         /* rows per HDF5 chunk */
+    double rows;          /* rows in the file, all members */
+    enum cl_cost_kind kind;
+    double bytes;         /* in the file: ceil(rows/block) x block x ncol x 8 [bytes] */
+    double mem_rows;      /* rows in memory at the peak */
+    double mem;           /* bytes in memory at the peak: mem_rows and the write block */
+    int at_once;          /* members whose rows mem_rows counts (1 without a sweep) */
+    char why[200];        /* what drives the rows: "time.samples = 1001 output times" */
+};
+
+#define CL_ANALYSES_MAX 8 /* analyses a scene can run at once */
+#define CL_TABLES_MAX 4   /* row tables per analysis */
+#define CL_COST_TABLES (CL_ANALYSES_MAX * (CL_TABLES_MAX + 2) + 4)
+
+struct cl_cost {
+    char target[CL_PATH_MAX];   /* the output file */
+    char dir[CL_PATH_MAX];      /* its directory (where the temporary file and the journal go too) */
+    int members;                /* 1 without a sweep */
+    int in_flight;              /* members whose rows are held at once (OpenMP: 4 x threads) */
+    int running;                /* members integrated at once (threads) */
+    int ntab;
+    struct cl_cost_table tab[CL_COST_TABLES];
+    int unknown;                /* datasets whose rows are not known in advance */
+    double strings;             /* provenance strings: scene text, configuration, equations [bytes] */
+    double meta;                /* the file's metadata [bytes] (model in cost.c) */
+    double file;                /* the output file [bytes]: meta and every dataset's chunks */
+    double journal;             /* a sweep's journal TARGET.resume while it runs [bytes] (0: none) */
+    double disk;                /* file + journal: what the target's file system must hold [bytes] */
+    double free_disk;           /* free there for this user (statvfs f_bavail) [bytes]; NAN: unknown (a file
+                                   system that reports no blocks, e.g. /proc) */
+    double mem_pack;            /* memory of a member packed for the journal (or the serial executor) [bytes] */
+    double mem;                 /* memory at the peak [bytes]: every table's mem and mem_pack */
+    double mem_avail;           /* MemAvailable of /proc/meminfo [bytes], NAN: unknown */
+};
 
 /* ===== Work-precision studies (precision.c) ===== */
 
@@ -944,40 +726,6 @@ enum cl_status cl_output_check(const char *path, struct cl_error *e);
 enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, const struct cl_precision *p,
                                   struct cl_error *e);
 
-
-/* ===== Drawing mechanical systems (draw.c) ===== */
-
-#define CL_DRAW_MAX 16 /* drawn points of one system at most */
-
-/* A drawn point: a fixed pivot (a square) or a moving bob (a disc that leaves a trace). */
-enum cl_draw_kind { CL_DRAW_PIVOT, CL_DRAW_BOB };
-/* What joins two drawn points: a rod (a straight bar) or a spring (a zigzag). */
-enum cl_draw_link_kind { CL_DRAW_ROD, CL_DRAW_SPRING };
-struct cl_draw_link {
-    int a, b;                    /* the two points (indices) */
-    enum cl_draw_link_kind kind;
-};
-
-/* A system's drawing: named points whose positions follow from the time, the state and the
- * parameters, and the rods and springs between them. */
-struct cl_drawing {
-    int npoints;                       /* drawn points, 1 .. CL_DRAW_MAX */
-    const char *const *names;          /* npoints labels */
-    const enum cl_draw_kind *kinds;    /* npoints kinds */
-    int nlinks;                        /* rods and springs (0: none) */
-    const struct cl_draw_link *links;  /* nlinks */
-    const char *unit;                  /* unit of the positions ("m"; "" unknown) */
-    /* Point i at (xy[2 i], xy[2 i + 1]) at time t for the state y and parameters p; ctx is the
-     * system's. Returns 0, nonzero when a position cannot be evaluated. */
-    int (*points)(double t, const double *y, const double *p, double *xy, const void *ctx);
-};
-
-/* The positions of sys's drawn points (sys->drawing must not be NULL) into xy[2 npoints].
- * Returns 0, or -1 when one is not finite. */
-int cl_draw_points(const struct cl_system *sys, const double *p, double t, const double *y, double *xy);
-/* A spring from a to b drawn as a zigzag of 2 coils - 1 teeth of half-width w between straight
- * ends of a sixth of its length: 2 coils + 3 points into out[2 (2 coils + 3)]; returns their count. */
-int cl_draw_zigzag(const double a[2], const double b[2], double w, int coils, double *out);
 
 /* A result file opened for drawing: its scene re-created from the stored text and the resolved
  * configuration (so nothing but the run writes it), and /trajectory in memory. */

@@ -1,6 +1,6 @@
 # animate.gp - the motion of a mechanical system as an animated GIF (`chaoslab animate`).
 #
-# chaoslab animate re-creates the system from the result file, writes the frames (src/draw.c) to
+# chaoslab animate re-creates the system from the result file, writes the frames (src/system/draw.c) to
 # two temporary files beside the GIF, and runs this script:
 #
 #   gnuplot -e "cl='build/chaoslab'; data='F.dat'; vars='F.gp'; out='F.gif'; delay=4" scripts/animate.gp

@@ -2,7 +2,7 @@
 # trajectory, the points named, the paths of its masses over the run (light), and the parameter
 # values and the state listed beside it (`chaoslab plot`, beside the phase portraits).
 #
-# chaoslab plot re-creates the system from the result file, writes the frame (src/draw.c, as for
+# chaoslab plot re-creates the system from the result file, writes the frame (src/system/draw.c, as for
 # `chaoslab animate`: see scripts/animate.gp) to two temporary files beside the PNG, and runs
 #
 #   gnuplot -e "cl='build/chaoslab'; file='run.h5'; out='run_geometry.png'; data='F.dat'; vars='F.gp'" scripts/geometry.gp

@@ -11,7 +11,7 @@
  * A product of two dependent values, a division by one, a power or a function of one is not
  * linear; otherwise the derivatives are the exact coefficients, computed by the same operations
  * as by hand (2*gamma/3 -> 2/3), so no tolerance is needed. */
-#include "chaoslab.h"
+#include "expr.h"
 
 #include <ctype.h>
 #include <math.h>

@@ -19,6 +19,7 @@
  * with O_NOFOLLOW and must be a regular file: a link planted at its name is never followed. */
 #define _GNU_SOURCE /* dl_iterate_phdr */
 #include "run.h"
+#include "output/output.h"
 
 #include <errno.h>
 #include <fcntl.h>

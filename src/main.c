@@ -2,8 +2,8 @@
  * dump, info, plot, animate, list, show, man and complete to their cli_*.c files, which are the
  * only code that prints messages and chooses exit codes (0 success, 1 the run failed, 2 bad usage
  * or bad scene). The same table makes `chaoslab --help`, the manual page and the completion. */
-#include "cli.h"
-#include "sweep_mpi.h"
+#include "cli/cli.h"
+#include "sweep/mpi.h"
 
 #include <stdio.h>
 #include <string.h>

@@ -2,6 +2,8 @@
  * sweep executor chaoslab has. Adding a system: one file system_<name>.c defining
  * cl_system_<name>_factory, plus one line below; the same for the others. */
 #include "run.h"
+#include "engine/engine.h"
+#include "sweep/sweep.h"
 
 #include <stdio.h>
 #include <string.h>

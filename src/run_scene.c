@@ -4,7 +4,9 @@
  * configuration, method, tolerances, counters, versions) and the output-file policy
  * (output_file.c: temporary file, rename on success, OUT.incomplete.h5 when stopped part-way). */
 #include "run.h"
-#include "sweep_mpi.h"
+#include "output/output.h"
+#include "sweep/sweep.h"
+#include "sweep/mpi.h"
 
 #include <errno.h>
 #include <math.h>

@@ -118,8 +118,8 @@ add_executable(test_cost test_cost.c)
 target_link_libraries(test_cost PRIVATE chaoslab_core)
 add_test(NAME test_cost COMMAND sh -c "d=$(mktemp -d) && $<TARGET_FILE:test_cost> ${CMAKE_SOURCE_DIR}/data/scenes $d; s=$?; rm -rf $d; exit $s")
 set_tests_properties(test_cost PROPERTIES TIMEOUT 300)
-# The progress line of `chaoslab run` (src/cli.c, compiled in): its content and when it is printed.
-add_executable(test_progress test_progress.c ${CMAKE_SOURCE_DIR}/src/cli.c)
+# The progress line of `chaoslab run` (src/cli/cli.c, compiled in): its content and when it is printed.
+add_executable(test_progress test_progress.c ${CMAKE_SOURCE_DIR}/src/cli/cli.c ${CMAKE_SOURCE_DIR}/src/cli/datadir.c)
 target_link_libraries(test_progress PRIVATE chaoslab_core)
 add_test(NAME test_progress COMMAND test_progress)
 # The cost on the command line: --dry-run, refusals (disk, memory, a 128 kB tmpfs where mount works),

@@ -26,7 +26,8 @@
  * name) at 10000 random states (angles uniform in [-pi, pi], velocities in [-3, 3]):
  *   check_max_rel_diff   max over states of max_i |f_i - f_ref,i| / max_i |f_ref,i| */
 #include "chaoslab.h"
-#include "../src/system_user.h"
+#include "run.h"
+#include "system/user/user.h"
 
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>

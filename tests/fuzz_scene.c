@@ -11,6 +11,7 @@
  *   4. the same copy as a surface of section of the first system (cl_surface_parse).
  * A crash, a sanitizer report, a leak, a hang or a broken invariant (abort) is a bug. */
 #include "chaoslab.h"
+#include "run.h"
 
 #include <limits.h>
 #include <math.h>

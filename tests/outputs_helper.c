@@ -9,7 +9,7 @@
  * among them: never followed); prints "created" or "refused (errno EEXIST): MESSAGE".
  * For tests/test_outputs.sh, which finds the record and recomputes its checksum: the layout of
  * the packed form comes from the code, never from offsets written in the test. */
-#include "../src/run.h"
+#include "run.h"
 
 #include <errno.h>
 #include <stdio.h>

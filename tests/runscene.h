@@ -4,6 +4,7 @@
 #define CL_RUNSCENE_H
 
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 
 #include <stdio.h>

@@ -6,6 +6,7 @@
  * exp(-lambda_1 t)), the identity SALI/sqrt 2 <= GALI_2 <= SALI, a sweep's swept column, and the
  * refusals. */
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 #include "runscene.h"
 

@@ -8,7 +8,7 @@
  * section, Lyapunov exponents (counted after a transient; a history thinned to 2002 rows), chaos
  * indicators with their series over a sweep of two keys, a Lyapunov sweep, a sensitivity sweep, a
  * bifurcation sweep, a sweep whose members' stroboscopic period differs. Usage: test_cost SCENES_DIR TMPDIR */
-#include "../src/run.h"
+#include "run.h"
 #include "check.h"
 
 #include <hdf5.h>

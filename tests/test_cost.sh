@@ -1,5 +1,5 @@
 #!/bin/sh
-# test_cost.sh - `chaoslab run` says what a run will cost before it starts (src/cost.c, src/cli_run.c):
+# test_cost.sh - `chaoslab run` says what a run will cost before it starts (src/cost.c, src/cli/run.c):
 # --dry-run prints the plan and writes nothing; a run that cannot fit is refused (exit 2, one message
 # naming the keys, nothing written, an existing output untouched): too big for the disk (a sweep of
 # 1001 members x 1e9 output times: 64 TB, more than any disk here), too big for the memory (64

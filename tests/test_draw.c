@@ -1,9 +1,9 @@
 /* test_draw.c SRC - the drawings of mechanical systems (draw.c, struct cl_drawing) against their
  * geometry, computed here from the formulas, not from chaoslab:
- *   spring_pendulum (src/system_spring_pendulum.c header): pivots (0, 0), (0, M), x1 = -r1 sin gamma,
+ *   spring_pendulum (src/system/spring_pendulum.c header): pivots (0, 0), (0, M), x1 = -r1 sin gamma,
  *     y1 = r1 cos gamma, x2 = -r2 sin theta, y2 = M + r2 cos theta, and the spring length
  *     l^2 = M^2 + 2M(r2 cos theta - r1 cos gamma) + r1^2 + r2^2 - 2 r1 r2 cos(gamma - theta);
- *   pendulum (src/system_pendulum.c header): pivot (0, 0), the mass at (r sin phi, -r cos phi);
+ *   pendulum (src/system/pendulum.c header): pivot (0, 0), the mass at (r sin phi, -r cos phi);
  *   the scene-defined double pendulum (data/scenes/double_pendulum.ini): |bob1 - pivot| = l1 and
  *     |bob2 - bob1| = l2 in every row;
  *   data/scenes/lagrangian_spring_pendulum.ini's [draw] section: the built-in's points.
@@ -13,6 +13,7 @@
  * values from the file's resolved configuration, not the scene text's. Also the files that cannot
  * be drawn: no /trajectory, a sweep, a system without a drawing (CL_ERR_USAGE, exit 2). */
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 #include "runscene.h"
 
@@ -331,7 +332,7 @@ static void test_spring_pendulum(const char *dir)
     cl_draw_close(&df);
 }
 
-/* ---- pendulum (src/system_pendulum.c header): pivot (0, 0), x = r sin phi, y = -r cos phi ---- */
+/* ---- pendulum (src/system/pendulum.c header): pivot (0, 0), x = r sin phi, y = -r cos phi ---- */
 
 static void test_pendulum(const char *dir)
 {

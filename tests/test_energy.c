@@ -3,6 +3,7 @@
  * E - E0 - W holds with damping and drive, two independent high-order methods agree, and
  * gravity (conservative) keeps the total energy. */
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 
 #include <string.h>

@@ -3,7 +3,7 @@
  * column per swept key; a grid member's rows are, bit for bit, those of a single run with --set of
  * its values; every executor gives byte-identical datasets of a grid; the limits (4 keys, the
  * member cap) are refused with messages naming the keys. */
-#include "../src/run.h"
+#include "run.h"
 #include "check.h"
 #include "runscene.h"
 

@@ -3,6 +3,7 @@
  * is readable by other programs as h5check.h describes (strings UTF-8 and variable length,
  * numbers scalars, one unit per column), for every dataset a run can write. */
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 #include "h5check.h"
 

@@ -6,6 +6,7 @@
  * h, h/2: log2(e(h)/e(h/2)).
  * Also: exact outputs against interpolated outputs for DOP853 on the spring pendulum. */
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 
 #include <arkode/arkode_butcher_erk.h>

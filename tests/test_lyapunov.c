@@ -3,6 +3,7 @@
  * thesis's two-trajectory method, bit-identical sweeps for 1 and 2 threads, random bases,
  * the stopping rule. */
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 #include "runscene.h"
 

@@ -2,6 +2,7 @@
  * over T = 1e5 with tau = 10 (growth e^(0.64 * 10) ~ 600 per interval, 10^4 intervals: without
  * it they would overflow after ~1100 s): one history row per interval, the spectrum stays paired. */
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 
 #include <stdlib.h>

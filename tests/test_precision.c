@@ -2,6 +2,7 @@
  * error falls with the tolerance at the rate its order predicts, the reference checks itself,
  * GSL rk8pd and ARKODE DOP853 agree. */
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 #include "h5check.h"
 

@@ -1,10 +1,10 @@
-/* test_progress.c - the progress line of `chaoslab run` (src/cli.c): its content for one run (t of
+/* test_progress.c - the progress line of `chaoslab run` (src/cli/cli.c): its content for one run (t of
  * the span, simulated seconds per wall second, time left at that rate), a sweep (members, members
  * per second) and a percentage (no span), with rates counted from the first report; and when it is
  * printed: on a stderr that is not a terminal, one line after the first minute and not again
  * within a minute. The numbers are chosen so every figure is exact: t = 0.25 x 30000, rate
  * 0.25 x 30000 s / 10 s, remaining 0.75 x 10 s / 0.25. */
-#include "../src/cli.h"
+#include "cli/cli.h"
 #include "check.h"
 
 #include <stdio.h>

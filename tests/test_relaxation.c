@@ -3,6 +3,7 @@
  * without relaxation drifts, the method's order kept with fixed steps, and which methods
  * qualify (weights b_i >= 0). */
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 
 #include <math.h>

@@ -1,9 +1,10 @@
 /* test_scene.c - the scene reader against its documentation: every default a minimal scene
  * resolves to is the value README.md's key table states (an independent reference: the table in
- * src/scene.c drives parsing, --help and the provenance alike, so only the README can tell a
+ * src/scene/scene.c drives parsing, --help and the provenance alike, so only the README can tell a
  * wrong default from an intended one); range() and list sweeps have the members their
  * definition gives, in order. */
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 
 #include <stdlib.h>

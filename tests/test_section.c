@@ -4,6 +4,7 @@
  * missed or doubled crossings against a fine scan of the same trajectory; sweeps identical
  * for 1 and 2 threads; section points agree with an independent integration to 100 x rtol. */
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 #include "runscene.h"
 

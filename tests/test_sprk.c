@@ -10,6 +10,7 @@
  *    volume) and lambda_1 agrees with the two-trajectory method on the same map;
  *  - compensated sums change the result by round-off only. */
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 #include "runscene.h"
 

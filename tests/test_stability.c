@@ -24,9 +24,10 @@
  *    one step in 50 and (but at rk45's 1e-3) eigenvalues on few of those;
  *  - integrator.stability resolved (auto) and refused where it cannot check. */
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 #include "runscene.h"
-#include "../src/engine.h"
+#include "engine/stability.h"
 
 #include <complex.h>
 #include <stdlib.h>

@@ -2,7 +2,7 @@
  * number of threads, and a member survives its packed form (what a distributed executor sends).
  * The scene runs every analysis at once on a 5-member sweep, so each member fills every kind of
  * row buffer: trajectory, section, bifurcation, Lyapunov (and its history), sensitivity. */
-#include "../src/run.h"
+#include "run.h"
 #include "check.h"
 #include "runscene.h"
 

@@ -1,10 +1,11 @@
-/* test_symbolic_limits.c - cl_sym_derive (src/symbolic.cc) on trees the parser would refuse:
+/* test_symbolic_limits.c - cl_sym_derive (src/system/user/symbolic.cc) on trees the parser would refuse:
  * a number that is not finite (1e999 read past cl_expr_parse) is refused, never converted to an
  * integer (undefined behaviour; on x86-64 it became -1024); and cl_expr_parse itself refuses the
  * literal, naming it; and cl_compiled_load refuses generated C beyond CL_CC_MAX_C without compiling it. */
 #include "chaoslab.h"
-#include "../src/compiled.h"
-#include "../src/symbolic.h"
+#include "run.h"
+#include "system/user/compiled.h"
+#include "system/user/symbolic.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -6,6 +6,7 @@
  * of the enabled effects. The simple pendulum: f and E from the bob's Cartesian position, and
  * its small-amplitude period with the phi0^2 / 16 correction. */
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 
 #include <stdlib.h>

@@ -1,7 +1,7 @@
 /* test_user_system.c SOURCE_DIR - a system written in a scene gives the built-in's numbers:
  * data/scenes/lagrangian_spring_pendulum.ini (system = lagrangian, L of the spring pendulum with
  * gravity, damping and drive as [effect.NAME] sections) against system = spring_pendulum
- * (src/system_spring_pendulum.c, hand-written equations).
+ * (src/system/spring_pendulum.c, hand-written equations).
  *
  * What is compared, and why the tolerances:
  * - f, J and E at random states, parameters and effect parameters, for all 8 combinations of the
@@ -21,6 +21,7 @@
  * - Separability: the scene's system is separable (constant M, forces of the positions and t),
  *   so leapfrog runs on it and matches the built-in's leapfrog (dt = 1e-3, 10 s) to 1e-11. */
 #include "chaoslab.h"
+#include "run.h"
 #include "check.h"
 #include "runscene.h"
 

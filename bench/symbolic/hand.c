@@ -1,6 +1,6 @@
 /* hand.c - the hand-written reference right-hand sides and energy.
  * rhs_sp_hand: the formulas as written (l from the law of cosines; sin and cos of gamma, theta and
- * gamma - theta). rhs_sp_hand2: the same formulas the way src/system_spring_pendulum.c evaluates
+ * gamma - theta). rhs_sp_hand2: the same formulas the way src/system/spring_pendulum.c evaluates
  * them (one sincos per angle; sin/cos(gamma - theta) by the difference identities). */
 #define _GNU_SOURCE /* sincos */
 #include "hand.h"

@@ -2,6 +2,7 @@
  * exact equilibrium and 1e-12 perturbations, rescaled units, E0 = 0, a zero-length spring, a
  * surface never crossed, a one-member sweep. */
 #include "chaoslab.h"
+#include "run.h"
 #include "../check.h"
 #include "../runscene.h"
 

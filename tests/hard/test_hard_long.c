@@ -4,6 +4,7 @@
  * WRMS norm, the energy is smooth with |grad E| |x| / |E| of order 1 here, so after N steps
  * |dE/E0| <= N rtol (errors of one sign: the worst case). */
 #include "chaoslab.h"
+#include "run.h"
 #include "../check.h"
 #include "../runscene.h"
 

@@ -1,0 +1,180 @@
+/* analysis.h - the analysis family: row buffers, the plan of a scene's datasets, one member's results,
+ * the integration of a member as an analysis sees it, collecting members, and struct cl_analysis.
+ * An analysis never includes engine/engine.h: what it needs of a crossing is in system/surface.h. */
+#ifndef CL_ANALYSIS_H
+#define CL_ANALYSIS_H
+
+#include "system/surface.h"
+#include "output/hdf5.h"
+
+/* ===== Row buffers: streamed into a dataset (one member) or kept until collected (sweeps) ===== */
+
+struct cl_rows {
+    double *d;                /* n x ncol rows, owned */
+    long n, cap;              /* rows held, rows allocated */
+    int ncol;                 /* values per row */
+    struct cl_h5_table *sink; /* when set, rows go straight to this dataset (not owned) */
+};
+
+/* Append a row; a non-finite value is refused (never into a dataset). */
+enum cl_status cl_rows_push(struct cl_rows *b, const double *row, struct cl_error *e);
+/* Append every held row to t (if not NULL), then empty b. */
+enum cl_status cl_rows_drain(struct cl_rows *b, struct cl_h5_table *t, struct cl_error *e);
+void cl_rows_free(struct cl_rows *b);
+
+/* ===== The plan: what a scene computes and writes ===== */
+
+#define CL_COLS_MAX (2 * CL_MAX_DIM + 8)
+
+/* One table of rows an analysis produces: a dataset, or an internal buffer (dataset NULL). */
+struct cl_table_spec {
+    const char *dataset;  /* "/trajectory", or NULL: rows kept for collect() only */
+    const char *doc;      /* the dataset's one-line description */
+    size_t block;         /* rows per HDF5 write */
+    int member_rows;      /* 1: members push rows into it; 0: written by collect() only */
+    int ncol;
+    const char *cols[CL_COLS_MAX];
+    const char *units[CL_COLS_MAX];
+};
+
+void cl_table_col(struct cl_table_spec *t, const char *name, const char *unit);
+
+struct cl_analysis;
+
+struct cl_plan {
+    const struct cl_scene *sc;
+    int n_an;                                          /* active analyses */
+    const struct cl_analysis *an[CL_ANALYSES_MAX];     /* in registry order */
+    int ntab[CL_ANALYSES_MAX];
+    struct cl_table_spec tab[CL_ANALYSES_MAX][CL_TABLES_MAX];
+    int nsurf;                                         /* surfaces of section in the integration */
+    struct cl_surface surf[CL_MAX_SURFACES];
+    int surf_owner[CL_MAX_SURFACES];                   /* analysis index that records its crossings */
+    int need_samples;   /* 1: the state is sampled at every output time (else at start and end only) */
+    int exact_stops;    /* 1: an analysis modifies the state at its stops (the engine stops exactly) */
+    int keep_rows;      /* 1: a member's rows are kept until it is collected, never streamed (an analysis
+                           compares them at the member's end: verify.on; default 0) */
+    int swept;          /* swept keys (0 without a sweep): every dataset starts with their columns */
+    int has_energy, with_work;
+    int e0_zero;        /* 1: some member starts with E0 = 0 (energy error is absolute) */
+    const char *time_unit; /* "s" for t, "1" for other independent variables */
+    int sample_ncol;    /* values in a sample row: t, state, [work], [energy, error, [balance]] */
+};
+
+/* Build the plan for a scene (the analyses it asks for, their datasets, the surfaces). */
+enum cl_status cl_plan_make(const struct cl_scene *sc, struct cl_plan *P, struct cl_error *e);
+/* The unit of swept key k. */
+const char *cl_plan_sweep_unit(const struct cl_scene *sc, int k);
+/* Add the swept keys' columns to t (none without a sweep): every table of an analysis starts so. */
+void cl_plan_swept_cols(const struct cl_plan *P, struct cl_table_spec *t);
+
+/* ===== One member's results ===== */
+
+#define CL_MEMBER_SCALARS (2 * CL_MAX_DIM + 4)
+
+struct cl_member {
+    enum cl_status st;          /* the member's status (CL_OK: finished) */
+    struct cl_error err;        /* its error, without the member prefix */
+    int nswept;                 /* swept keys (0 without a sweep) */
+    double swept[CL_SWEEP_KEYS_MAX]; /* the member's value of each */
+    struct cl_stats stats;      /* integrator counters */
+    double e0;                  /* initial energy [J] (NAN without energy) */
+    double max_rel, max_bal;    /* max |E - E0|/|E0| (or |E - E0|), max |E - E0 - W| at exact points */
+    double max_res;             /* max |surface(x*)| over the recorded crossings */
+    long dup, breaks;           /* crossings dropped as duplicates; direction breaks */
+    double t_reached;           /* last time the integration reached */
+    char note[256];             /* how the engine produced the outputs */
+    int exact;                  /* 1: exact stops at the outputs */
+    struct cl_rows rows[CL_ANALYSES_MAX][CL_TABLES_MAX];   /* each analysis's rows */
+    double scalars[CL_ANALYSES_MAX][CL_MEMBER_SCALARS];    /* each analysis's summary numbers */
+};
+
+void cl_member_free(struct cl_member *mb);
+/* Write the member's swept values at the start of row; returns how many (the offset of the rest). */
+int cl_member_lead(const struct cl_member *mb, double *row);
+/* A member as one flat byte buffer (no pointers), e.g. to send it to another process:
+ * cl_member_packed_size bytes, written by cl_member_pack; cl_member_unpack makes a member with
+ * its own row buffers from it (free with cl_member_free). */
+size_t cl_member_packed_size(const struct cl_member *mb);
+void cl_member_pack(const struct cl_member *mb, unsigned char *buf);
+enum cl_status cl_member_unpack(const unsigned char *buf, size_t len, struct cl_member *mb, struct cl_error *e);
+/* Member i as read back from a journal against the plan: a kept status, its swept keys and values,
+ * every table's columns as planned (unplanned tables empty); the reason in e (CL_ERR_USAGE). */
+enum cl_status cl_member_check(const struct cl_member *mb, const struct cl_plan *P, int i, struct cl_error *e);
+
+/* ===== The integration of one member, as the analyses see it ===== */
+
+struct cl_member_run {
+    const struct cl_plan *P;
+    const struct cl_scene *sc;  /* the member's scene (sweep value applied) */
+    struct cl_member *mb;
+    struct cl_model m;
+    double t, y[CL_MAX_NEQ];    /* where the integration stands */
+    double e0;                  /* initial energy */
+    double t_tr;                /* end of the transient: earlier outputs and crossings are dropped */
+    int off;                    /* swept keys: the first off columns of every row are the swept values */
+    void *state[CL_ANALYSES_MAX]; /* each analysis's working state for this member (owned by it) */
+};
+
+/* Fold the energy at an exact point (t, y) of the true trajectory into the member's maxima. */
+void cl_member_note_energy(struct cl_member_run *c, const double *y);
+
+/* ===== Collecting members in member order ===== */
+
+struct cl_collect {
+    const struct cl_plan *P;
+    struct cl_h5_table *T[CL_ANALYSES_MAX][CL_TABLES_MAX]; /* open datasets (NULL: internal) */
+    long nrows[CL_ANALYSES_MAX][CL_TABLES_MAX];           /* rows written, read before closing */
+    struct cl_run_result *r;
+    struct cl_rows ref[CL_ANALYSES_MAX];  /* member 0's rows, for analyses that compare with it */
+    struct cl_journal *journal;           /* a sweep's finished members as they are collected, or NULL */
+    struct cl_h5_table *failures;         /* sweep.on_failure = record: /failures, one row per failed member */
+    char *fail_msgs;                      /* its attribute messages, one line per failed member (owned) */
+    size_t fail_len;
+};
+
+/* ===== Analyses ===== */
+
+/* An analysis: hooks the run loop calls; NULL hooks are skipped. Index a is the analysis's
+ * position in the plan (its rows are mb->rows[a], its state c->state[a]). */
+struct cl_analysis {
+    const char *name;
+    const char *doc;
+    /* 1 when the scene asks for it. */
+    int (*wanted)(const struct cl_scene *sc);
+    /* Add its tables to P->tab[a] (after the swept keys' columns, cl_plan_swept_cols), its surfaces, and
+     * what it needs from the integration (P->need_samples, P->exact_stops). */
+    enum cl_status (*plan)(struct cl_plan *P, int a, struct cl_error *e);
+    /* Per member, before the integration starts (the initial state is in c->y and may be
+     * extended, e.g. by tangent vectors). */
+    enum cl_status (*begin)(struct cl_member_run *c, int a, struct cl_error *e);
+    /* The next time it needs the integration to stop exactly (INFINITY: none). */
+    double (*next_stop)(const struct cl_member_run *c, int a);
+    /* At that stop: may change c->y (*reset = 1 then) or end the member early (*halt = 1). */
+    enum cl_status (*at_stop)(struct cl_member_run *c, int a, int *reset, int *halt, struct cl_error *e);
+    /* An output sample after the transient: row (after the swept columns) = t, state, work,
+     * energy, error, balance as P->sample_ncol says; full is the row with the swept columns. */
+    enum cl_status (*at_sample)(struct cl_member_run *c, int a, const double *full, struct cl_error *e);
+    /* A crossing of one of its surfaces after the transient, in the surface's direction. */
+    enum cl_status (*at_crossing)(struct cl_member_run *c, int a, const struct cl_crossing *x,
+                                  struct cl_error *e);
+    /* After the integration (st: how it ended); frees c->state[a]. */
+    enum cl_status (*end)(struct cl_member_run *c, int a, enum cl_status st, struct cl_error *e);
+    /* Fold member i into the result and write what its rows do not (in member order). The
+     * member's rows are drained into their datasets by the caller afterwards. */
+    enum cl_status (*collect)(struct cl_collect *C, int a, int i, struct cl_member *mb, struct cl_error *e);
+    /* After all members: attributes of its datasets and its summary numbers in the result. */
+    enum cl_status (*finish)(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e);
+};
+
+extern const struct cl_analysis cl_analysis_trajectory; /* analysis_trajectory.c */
+extern const struct cl_analysis cl_analysis_section;    /* analysis_section.c */
+extern const struct cl_analysis cl_analysis_strobe;     /* analysis_section.c */
+extern const struct cl_analysis cl_analysis_bifurcation; /* analysis_section.c */
+extern const struct cl_analysis cl_analysis_sensitivity; /* analysis_sensitivity.c */
+extern const struct cl_analysis cl_analysis_verify;     /* analysis_verify.c (last: it compares the others' rows) */
+extern const struct cl_analysis cl_analysis_lyapunov;   /* analysis_lyapunov.c */
+extern const struct cl_analysis cl_analysis_chaos;      /* analysis_chaos.c (after lyapunov: its tangent columns follow) */
+extern const struct cl_analysis *const cl_analyses[];    /* registry.c, NULL-terminated */
+
+#endif /* CL_ANALYSIS_H */

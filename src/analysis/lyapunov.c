@@ -1,0 +1,216 @@
+/* analysis_lyapunov.c - Lyapunov exponents: the tangent vectors (or the thesis's second
+ * trajectory) are integrated with the state (model.c), re-orthonormalised every lyapunov.tau
+ * at exact stops (lyapunov.c: QR, accumulated log R_ii), and the exponents with their error
+ * estimates are written to /lyapunov, their running estimates to /lyapunov_history. */
+#include "analysis/analysis.h"
+#include "analysis/lyapunov_qr.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int wanted(const struct cl_scene *sc)
+{
+    return sc->lyap_k > 0;
+}
+
+enum { LYAP, HIST };                      /* its tables */
+enum { S_T_STOPPED = 2 * CL_MAX_DIM, S_TIME }; /* member scalars after lambda[k], error[k] */
+
+static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
+{
+    (void)e;
+    static const char *lam[] = {"lambda_1", "lambda_2", "lambda_3", "lambda_4", "lambda_5", "lambda_6", "lambda_7", "lambda_8"};
+    static const char *err[] = {"error_1", "error_2", "error_3", "error_4", "error_5", "error_6", "error_7", "error_8"};
+    const struct cl_scene *sc = P->sc;
+    struct cl_table_spec *t = P->tab[a];
+    P->ntab[a] = 2;
+    t[LYAP].dataset = "/lyapunov";
+    t[LYAP].doc = "Lyapunov exponents lambda_1..k in QR order (largest first in the limit; finite-time estimates of "
+                  "nearly equal exponents may swap) and their error estimates, one row per run or sweep member";
+    t[LYAP].block = 256;
+    t[HIST].dataset = sc->lyap_history ? "/lyapunov_history" : NULL;
+    t[HIST].doc = "running estimates lambda_i(t) = (1/(t - t0)) sum log R_ii at the re-orthonormalisations";
+    t[HIST].block = 1024;
+    for (int j = LYAP; j <= HIST; j++) {
+        t[j].member_rows = 1;
+        cl_plan_swept_cols(P, &t[j]);
+    }
+    cl_table_col(&t[HIST], sc->sys->time_name, P->time_unit);
+    for (int i = 0; i < sc->lyap_k; i++) {
+        cl_table_col(&t[LYAP], lam[i], "1/s");
+        cl_table_col(&t[HIST], lam[i], "1/s");
+    }
+    for (int i = 0; i < sc->lyap_k; i++) {
+        cl_table_col(&t[LYAP], err[i], "1/s");
+    }
+    P->exact_stops = 1; /* re-orthonormalisation needs the exact state at its times */
+    return CL_OK;
+}
+
+struct lyap_run {
+    struct cl_lyap *ly;
+    long jren, nren;  /* next re-orthonormalisation (index), their number */
+    long check_every; /* check lyapunov.target_error every so many */
+};
+
+static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
+{
+    const struct cl_scene *sc = c->sc;
+    struct lyap_run *L = calloc(1, sizeof *L);
+    c->mb->scalars[a][S_T_STOPPED] = NAN;
+    if (!L) {
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    c->state[a] = L;
+    /* the tangent system V' = J V (or the thesis's second trajectory) only for this analysis */
+    int twin = strcmp(sc->lyap_method, "two_trajectory") == 0;
+    if (twin) {
+        cl_model_twin_init(&c->m);
+    } else if (cl_model_tangent_init(&c->m, (int)sc->lyap_k) != 0) {
+        return cl_error_set(e, CL_ERR_SCENE, "system %s has no Jacobian for the tangent method", sc->sys->name);
+    }
+    if (!(L->ly = cl_lyap_create(sc->sys->dim, (int)sc->lyap_k, c->m.twin, sc->lyap_delta0, (int)sc->lyap_blocks, e))) {
+        return e->code;
+    }
+    if (cl_lyap_init(L->ly, c->y, strcmp(sc->lyap_basis, "random") == 0, (unsigned long)sc->lyap_seed) != 0) {
+        return cl_error_set(e, CL_ERR_SOLVER, "cannot build the initial tangent basis");
+    }
+    L->jren = 1;
+    L->nren = (long)floor((sc->t_end - sc->t_start) / sc->lyap_tau * (1 + 1e-12));
+    L->check_every = L->nren / 100 + 1;
+    return CL_OK;
+}
+
+static double next_stop(const struct cl_member_run *c, int a)
+{
+    const struct lyap_run *L = c->state[a];
+    return L->jren <= L->nren ? c->sc->t_start + c->sc->lyap_tau * (double)L->jren : INFINITY;
+}
+
+static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *halt, struct cl_error *e)
+{
+    const struct cl_scene *sc = c->sc;
+    struct lyap_run *L = c->state[a];
+    cl_member_note_energy(c, c->y); /* an exact stop on the true trajectory: check the energy */
+    double tprev = sc->t_start + sc->lyap_tau * (double)(L->jren - 1);
+    int counting = tprev >= c->t_tr - 1e-12 * (1 + fabs(c->t_tr));
+    int rc = cl_lyap_renormalize(L->ly, tprev, c->t, c->y, counting);
+    if (rc != 0) {
+        return cl_error_set(e, rc == -2 ? CL_ERR_NOMEM : CL_ERR_SOLVER,
+                            "re-orthonormalisation at t = %.17g failed: the tangent vectors degenerated", c->t);
+    }
+    *reset = 1;
+    L->jren++;
+    if (counting && sc->lyap_target > 0 && L->jren % L->check_every == 0 && cl_lyap_count(L->ly) >= 2 * sc->lyap_blocks) {
+        double lam[CL_MAX_DIM], err[CL_MAX_DIM];
+        cl_lyap_estimate(L->ly, lam, err);
+        if (err[0] <= sc->lyap_target) {
+            *halt = 1;
+            c->mb->scalars[a][S_T_STOPPED] = c->t;
+        }
+    }
+    return CL_OK;
+}
+
+/* /lyapunov and the history (every counted re-orthonormalisation, or about 2000 log-spaced
+ * ones when there are more than 20000). */
+static enum cl_status rows(struct cl_member_run *c, int a, struct cl_lyap *ly, struct cl_error *e)
+{
+    struct cl_member *mb = c->mb;
+    int k = (int)c->sc->lyap_k, off = c->off;
+    double row[CL_COLS_MAX], lam[CL_MAX_DIM], *lambda = mb->scalars[a], *lerr = mb->scalars[a] + CL_MAX_DIM;
+    enum cl_status st = CL_OK;
+    cl_lyap_estimate(ly, lambda, lerr);
+    mb->scalars[a][S_TIME] = cl_lyap_counted_time(ly);
+    cl_member_lead(mb, row);
+    for (int i = 0; i < k; i++) {
+        row[off + i] = lambda[i];
+        row[off + k + i] = lerr[i];
+    }
+    if ((st = cl_rows_push(&mb->rows[a][LYAP], row, e)) != CL_OK) {
+        return st;
+    }
+    long n = cl_lyap_count(ly);
+    double next = -INFINITY, t0 = n ? cl_lyap_history(ly, 0, lam) : 0, t1 = n ? cl_lyap_history(ly, n - 1, lam) : 0;
+    double factor = n > 20000 && t0 > 0 ? pow(t1 / t0, 1.0 / 2000.0) : 0.0;
+    for (long j = 0; c->sc->lyap_history && j < n && st == CL_OK; j++) {
+        double t = cl_lyap_history(ly, j, lam);
+        if (factor > 0.0 && t < next && j != n - 1) {
+            continue;
+        }
+        next = t * factor;
+        row[off] = t;
+        memcpy(row + off + 1, lam, (size_t)k * sizeof *lam);
+        st = cl_rows_push(&mb->rows[a][HIST], row, e);
+    }
+    return st;
+}
+
+static enum cl_status end(struct cl_member_run *c, int a, enum cl_status st, struct cl_error *e)
+{
+    struct lyap_run *L = c->state[a];
+    if (L && L->ly && st == CL_OK) {
+        st = rows(c, a, L->ly, e);
+    }
+    if (L) {
+        cl_lyap_free(L->ly);
+        free(L);
+    }
+    c->state[a] = NULL;
+    return st;
+}
+
+static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_member *mb, struct cl_error *e)
+{
+    (void)e;
+    struct cl_run_result *r = C->r;
+    const double *s = mb->scalars[a];
+    if (i == 0 || s[0] > r->lyap1_max) {
+        r->lyap1_max = s[0];
+        r->lyap1_argmax = i;
+    }
+    if (i == 0 || s[0] < r->lyap1_min) {
+        r->lyap1_min = s[0];
+    }
+    if (i == 0) {
+        memcpy(r->lambda, s, sizeof r->lambda);
+        memcpy(r->lambda_err, s + CL_MAX_DIM, sizeof r->lambda_err);
+        r->lyap_time = s[S_TIME];
+        r->t_stopped = s[S_T_STOPPED];
+    }
+    return CL_OK;
+}
+
+static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
+{
+    (void)a;
+    const struct cl_scene *sc = C->P->sc;
+    if (cl_h5_attr_string(h, "/lyapunov", "method", sc->lyap_method, e) != CL_OK ||
+        cl_h5_attr_double(h, "/lyapunov", "tau", sc->lyap_tau, e) != CL_OK ||
+        cl_h5_attr_string(h, "/lyapunov", "basis", sc->lyap_basis, e) != CL_OK ||
+        cl_h5_attr_long(h, "/lyapunov", "seed", sc->lyap_seed, e) != CL_OK ||
+        cl_h5_attr_double(h, "/lyapunov", "delta0", strcmp(sc->lyap_method, "two_trajectory") == 0 ? sc->lyap_delta0 : NAN, e) != CL_OK ||
+        cl_h5_attr_double(h, "/lyapunov", "transient", sc->transient, e) != CL_OK ||
+        cl_h5_attr_double(h, "/lyapunov", "counted_time_member0", C->r->lyap_time, e) != CL_OK ||
+        cl_h5_attr_string(h, "/lyapunov", "error_estimate",
+                          "max of (a) the standard error of the mean of lyapunov.blocks equal-time block exponents "
+                          "(lambda(T) is their mean) and (b) |lambda(T) - lambda(T/2)|, which shows the slow "
+                          "ln T / T convergence that block fluctuations miss", e) != CL_OK) {
+        return e->code;
+    }
+    return CL_OK;
+}
+
+const struct cl_analysis cl_analysis_lyapunov = {
+    .name = "lyapunov",
+    .doc = "/lyapunov, /lyapunov_history: Lyapunov exponents from the tangent system (or two trajectories)",
+    .wanted = wanted,
+    .plan = plan,
+    .begin = begin,
+    .next_stop = next_stop,
+    .at_stop = at_stop,
+    .end = end,
+    .collect = collect,
+    .finish = finish,
+};

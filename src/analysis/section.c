@@ -1,0 +1,277 @@
+/* analysis_section.c - crossings of surfaces of section: /section (Poincare section: time, the
+ * state on the surface, direction) and /bifurcation (chosen coordinates at each crossing after
+ * the transient; with a sweep, a bifurcation diagram). The engines put every crossing on the
+ * true trajectory and on the surface (engine.c); the run loop drops repeated ones and those in
+ * the wrong direction or in the transient (run.c); these record what is left. */
+#include "analysis/analysis.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const dirs[] = {"down", "both", "up"};
+
+static void lead_cols(struct cl_plan *P, struct cl_table_spec *t)
+{
+    cl_plan_swept_cols(P, t);
+}
+
+static enum cl_status add_surface(struct cl_plan *P, int a, const struct cl_surface *S, struct cl_error *e)
+{
+    if (P->nsurf >= CL_MAX_SURFACES) {
+        return cl_error_set(e, CL_ERR_SCENE, "%s: more than %d surfaces of section", P->sc->path, CL_MAX_SURFACES);
+    }
+    P->surf_owner[P->nsurf] = a;
+    P->surf[P->nsurf++] = *S;
+    return CL_OK;
+}
+
+/* The accuracy attributes of the crossings, on the first crossing dataset of the scene. */
+static enum cl_status crossing_attrs(struct cl_h5 *h, const char *obj, const struct cl_scene *sc,
+                                     const struct cl_run_result *r, struct cl_error *e)
+{
+    if (cl_h5_attr_double(h, obj, "max_residual", r->max_residual, e) != CL_OK ||
+        cl_h5_attr_long(h, obj, "duplicates_dropped", r->duplicates, e) != CL_OK ||
+        cl_h5_attr_long(h, obj, "direction_breaks", r->direction_breaks, e) != CL_OK ||
+        cl_h5_attr_long(h, obj, "tangencies_rejected", r->stats.grazing, e) != CL_OK ||
+        (!cl_method_can(sc->meth, CL_CAP_ROOT_FINDING) &&
+         cl_h5_attr_long(h, obj, "steps_that_may_hide_a_pair", r->stats.suspect, e) != CL_OK) ||
+        cl_h5_attr_string(h, obj, "accuracy",
+                          "each crossing re-integrated from the exact start of its step to the root "
+                          "time, then one Henon step onto the surface; max_residual = max |surface(x)|",
+                          e) != CL_OK) {
+        return e->code;
+    }
+    return CL_OK;
+}
+
+/* /section of either kind: [swept key], the time, the state (the caller adds more columns). */
+static struct cl_table_spec *section_table(struct cl_plan *P, int a, const char *doc)
+{
+    const struct cl_system *s = P->sc->sys;
+    struct cl_table_spec *t = &P->tab[a][P->ntab[a]++];
+    t->dataset = "/section";
+    t->doc = doc;
+    t->block = 1024;
+    t->member_rows = 1;
+    lead_cols(P, t);
+    cl_table_col(t, s->time_name, P->time_unit);
+    for (int i = 0; i < s->dim; i++) {
+        cl_table_col(t, s->state_names[i], s->state_units[i]);
+    }
+    return t;
+}
+
+/* Push a /section row: [swept values], t, the state, then direction when with_dir. */
+static enum cl_status section_row(struct cl_member_run *c, int a, double t, const double *y, int with_dir,
+                                  double dir, struct cl_error *e)
+{
+    double row[CL_COLS_MAX];
+    int dim = c->sc->sys->dim;
+    cl_member_lead(c->mb, row);
+    row[c->off] = t;
+    memcpy(row + c->off + 1, y, (size_t)dim * sizeof *row);
+    if (with_dir) {
+        row[c->off + 1 + dim] = dir;
+    }
+    return cl_rows_push(&c->mb->rows[a][0], row, e);
+}
+
+/* ---- /section ---- */
+
+static int section_wanted(const struct cl_scene *sc)
+{
+    return sc->has_section;
+}
+
+static enum cl_status section_plan(struct cl_plan *P, int a, struct cl_error *e)
+{
+    struct cl_table_spec *t =
+        section_table(P, a, "crossings of the section surface: time, state on the surface, direction (+1 up, -1 down)");
+    cl_table_col(t, "direction", "1");
+    return add_surface(P, a, &P->sc->section, e);
+}
+
+static enum cl_status section_crossing(struct cl_member_run *c, int a, const struct cl_crossing *x,
+                                       struct cl_error *e)
+{
+    return section_row(c, a, x->t, x->y, 1, x->direction, e);
+}
+
+static enum cl_status section_finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
+{
+    const struct cl_scene *sc = C->P->sc;
+    C->r->section_rows = C->nrows[a][0];
+    if (cl_h5_attr_string(h, "/section", "kind", "surface", e) != CL_OK ||
+        cl_h5_attr_string(h, "/section", "surface", sc->section.text, e) != CL_OK ||
+        cl_h5_attr_string(h, "/section", "direction", dirs[sc->section.direction + 1], e) != CL_OK) {
+        return e->code;
+    }
+    return crossing_attrs(h, "/section", sc, C->r, e);
+}
+
+const struct cl_analysis cl_analysis_section = {
+    .name = "section",
+    .doc = "/section: Poincare section, every crossing of section.surface on the true trajectory",
+    .wanted = section_wanted,
+    .plan = section_plan,
+    .at_crossing = section_crossing,
+    .finish = section_finish,
+};
+
+/* ---- /section, stroboscopic: the state once per period, t = t0 + phase + k period ---- */
+
+static int strobe_wanted(const struct cl_scene *sc)
+{
+    return sc->has_strobe;
+}
+
+static enum cl_status strobe_plan(struct cl_plan *P, int a, struct cl_error *e)
+{
+    (void)e;
+    section_table(P, a, "stroboscopic section: the state at t = time.start + phase + k*period, k = 0, 1, ... (exact stops)");
+    P->exact_stops = 1; /* the engine ends a step on every record time: no interpolation */
+    return CL_OK;
+}
+
+struct strobe {
+    long k; /* index of the next record */
+};
+
+/* The record time of index k, from the index (not by accumulation). */
+static double strobe_time(const struct cl_scene *sc, long k)
+{
+    return sc->t_start + sc->strobe_phase + (double)k * sc->strobe_period;
+}
+
+static enum cl_status strobe_begin(struct cl_member_run *c, int a, struct cl_error *e)
+{
+    const struct cl_scene *sc = c->sc;
+    struct strobe *S = calloc(1, sizeof *S);
+    if (!S) {
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    /* the first record after the transient */
+    double k0 = ceil((c->t_tr - sc->t_start - sc->strobe_phase) / sc->strobe_period);
+    S->k = k0 > 0 ? (long)k0 : 0;
+    while (S->k > 0 && strobe_time(sc, S->k - 1) >= c->t_tr) {
+        S->k--;
+    }
+    while (strobe_time(sc, S->k) < c->t_tr) {
+        S->k++;
+    }
+    c->state[a] = S;
+    return CL_OK;
+}
+
+static double strobe_next(const struct cl_member_run *c, int a)
+{
+    const struct strobe *S = c->state[a];
+    double t = strobe_time(c->sc, S->k);
+    return t <= c->sc->t_end ? t : INFINITY;
+}
+
+static enum cl_status strobe_stop(struct cl_member_run *c, int a, int *reset, int *halt, struct cl_error *e)
+{
+    (void)reset;
+    (void)halt;
+    struct strobe *S = c->state[a];
+    S->k++;
+    cl_member_note_energy(c, c->y);
+    return section_row(c, a, c->t, c->y, 0, 0.0, e);
+}
+
+static enum cl_status strobe_end(struct cl_member_run *c, int a, enum cl_status st, struct cl_error *e)
+{
+    (void)st;
+    (void)e;
+    free(c->state[a]);
+    c->state[a] = NULL;
+    return CL_OK;
+}
+
+static enum cl_status strobe_finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
+{
+    const struct cl_scene *sc = C->P->sc;
+    C->r->section_rows = C->nrows[a][0];
+    if (cl_h5_attr_string(h, "/section", "kind", "stroboscopic", e) != CL_OK ||
+        cl_h5_attr_string(h, "/section", "period_expression", sc->strobe_period_text, e) != CL_OK ||
+        cl_h5_attr_string(h, "/section", "phase_expression", sc->strobe_phase_text, e) != CL_OK ||
+        (!C->P->swept && (cl_h5_attr_double(h, "/section", "period", sc->strobe_period, e) != CL_OK ||
+                          cl_h5_attr_double(h, "/section", "phase", sc->strobe_phase, e) != CL_OK)) ||
+        cl_h5_attr_string(h, "/section", "accuracy",
+                          "every record at an exact stop of the integration (a step ends there): the state at "
+                          "that time to the integrator's tolerance, no interpolation or root finding",
+                          e) != CL_OK) {
+        return e->code;
+    }
+    return CL_OK;
+}
+
+const struct cl_analysis cl_analysis_strobe = {
+    .name = "strobe",
+    .doc = "/section: stroboscopic section, the state at t = time.start + section.phase + k*section.period",
+    .wanted = strobe_wanted,
+    .plan = strobe_plan,
+    .begin = strobe_begin,
+    .next_stop = strobe_next,
+    .at_stop = strobe_stop,
+    .end = strobe_end,
+    .finish = strobe_finish,
+};
+
+/* ---- /bifurcation ---- */
+
+static int bif_wanted(const struct cl_scene *sc)
+{
+    return sc->has_bif;
+}
+
+static enum cl_status bif_plan(struct cl_plan *P, int a, struct cl_error *e)
+{
+    const struct cl_scene *sc = P->sc;
+    const struct cl_system *s = sc->sys;
+    struct cl_table_spec *t = &P->tab[a][P->ntab[a]++];
+    t->dataset = "/bifurcation";
+    t->doc = "recorded coordinates at each crossing of the bifurcation surface after the transient";
+    t->block = 1024;
+    t->member_rows = 1;
+    lead_cols(P, t);
+    for (int i = 0; i < sc->bif_nrecord; i++) {
+        int j = sc->bif_record[i]; /* j = dim: the time */
+        cl_table_col(t, j < s->dim ? s->state_names[j] : s->time_name, j < s->dim ? s->state_units[j] : P->time_unit);
+    }
+    return add_surface(P, a, &sc->bif, e);
+}
+
+static enum cl_status bif_crossing(struct cl_member_run *c, int a, const struct cl_crossing *x, struct cl_error *e)
+{
+    const struct cl_scene *sc = c->sc;
+    double row[CL_COLS_MAX];
+    cl_member_lead(c->mb, row);
+    for (int i = 0; i < sc->bif_nrecord; i++) {
+        row[c->off + i] = sc->bif_record[i] < sc->sys->dim ? x->y[sc->bif_record[i]] : x->t;
+    }
+    return cl_rows_push(&c->mb->rows[a][0], row, e);
+}
+
+static enum cl_status bif_finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
+{
+    const struct cl_scene *sc = C->P->sc;
+    C->r->bif_rows = C->nrows[a][0];
+    if (cl_h5_attr_string(h, "/bifurcation", "surface", sc->bif.text, e) != CL_OK ||
+        cl_h5_attr_string(h, "/bifurcation", "direction", dirs[sc->bif.direction + 1], e) != CL_OK ||
+        cl_h5_attr_double(h, "/bifurcation", "transient", sc->transient, e) != CL_OK) {
+        return e->code;
+    }
+    return sc->has_section ? CL_OK : crossing_attrs(h, "/bifurcation", sc, C->r, e);
+}
+
+const struct cl_analysis cl_analysis_bifurcation = {
+    .name = "bifurcation",
+    .doc = "/bifurcation: chosen coordinates at every crossing of bifurcation.surface after the transient",
+    .wanted = bif_wanted,
+    .plan = bif_plan,
+    .at_crossing = bif_crossing,
+    .finish = bif_finish,
+};

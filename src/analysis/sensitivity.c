@@ -1,0 +1,123 @@
+/* analysis_sensitivity.c - sensitive dependence on the initial state: with a sweep of at least
+ * two members, the Euclidean distance in state space of every member to member 0 at every output
+ * time (/separation), and per member the first time it passed sensitivity.threshold
+ * (/sensitivity). The one analysis that compares members: collect() keeps member 0's samples,
+ * which arrive first whatever the executor. */
+#include "analysis/analysis.h"
+
+#include <math.h>
+
+static int wanted(const struct cl_scene *sc)
+{
+    return sc->sens_threshold > 0;
+}
+
+enum { STATES, SEP, SENS }; /* its tables */
+
+static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
+{
+    (void)e;
+    const struct cl_system *s = P->sc->sys;
+    struct cl_table_spec *t = P->tab[a];
+    P->ntab[a] = 3;
+    /* t and the state at every sample, kept for the comparison with member 0 */
+    t[STATES].member_rows = 1;
+    cl_table_col(&t[STATES], s->time_name, P->time_unit);
+    for (int i = 0; i < s->dim; i++) {
+        cl_table_col(&t[STATES], s->state_names[i], s->state_units[i]);
+    }
+    t[SEP].dataset = "/separation";
+    t[SEP].doc = "Euclidean distance in state space to member 0 at every output time";
+    t[SEP].block = 1024;
+    t[SENS].dataset = "/sensitivity";
+    t[SENS].doc = "per member: initial separation, first time it reached sensitivity.threshold (log-linear "
+                  "between output samples; time.end if never), reached (1/0)";
+    t[SENS].block = 256;
+    for (int j = SEP; j <= SENS; j++) {
+        cl_plan_swept_cols(P, &t[j]);
+    }
+    cl_table_col(&t[SEP], s->time_name, P->time_unit);
+    cl_table_col(&t[SEP], "separation", "state units");
+    cl_table_col(&t[SENS], "initial_separation", "state units");
+    cl_table_col(&t[SENS], "threshold_time", P->time_unit);
+    cl_table_col(&t[SENS], "reached", "1");
+    P->need_samples = 1;
+    return CL_OK;
+}
+
+static enum cl_status at_sample(struct cl_member_run *c, int a, const double *full, struct cl_error *e)
+{
+    return cl_rows_push(&c->mb->rows[a][STATES], full + c->off, e);
+}
+
+static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_member *mb, struct cl_error *e)
+{
+    const struct cl_scene *sc = C->P->sc;
+    struct cl_rows *ref = &C->ref[a], *me = &mb->rows[a][STATES];
+    enum cl_status st;
+    if (i == 0) {
+        *ref = *me;
+        me->d = NULL;
+        me->n = me->cap = 0;
+        return CL_OK;
+    }
+    int dim = sc->sys->dim, nc = dim + 1;
+    double row[CL_SWEEP_KEYS_MAX + 3], tcross = sc->t_end, d0 = 0, prev_d = 0, prev_t = 0;
+    int reached = 0;
+    for (long j = 0; j < me->n && j < ref->n; j++) {
+        const double *x = me->d + j * nc, *x0 = ref->d + j * nc;
+        double d2 = 0;
+        for (int q = 1; q <= dim; q++) {
+            d2 += (x[q] - x0[q]) * (x[q] - x0[q]);
+        }
+        double d = sqrt(d2);
+        if (j == 0) {
+            d0 = d;
+        }
+        if (!reached && d >= sc->sens_threshold) {
+            reached = 1;
+            tcross = x[0];
+            if (j > 0 && prev_d > 0 && d > prev_d) {
+                /* separations grow exponentially: interpolate log d linearly between samples */
+                double w = (log(sc->sens_threshold) - log(prev_d)) / (log(d) - log(prev_d));
+                tcross = prev_t + w * (x[0] - prev_t);
+            }
+        }
+        prev_d = d;
+        prev_t = x[0];
+        int o = cl_member_lead(mb, row);
+        row[o] = x[0];
+        row[o + 1] = d;
+        if ((st = cl_h5_table_append(C->T[a][SEP], row, e)) != CL_OK) {
+            return st;
+        }
+    }
+    int o = cl_member_lead(mb, row);
+    row[o] = d0;
+    row[o + 1] = tcross;
+    row[o + 2] = reached;
+    if ((st = cl_h5_table_append(C->T[a][SENS], row, e)) != CL_OK) {
+        return st;
+    }
+    C->r->sens_n++;
+    if (reached && (isnan(C->r->sens_first_t) || tcross < C->r->sens_first_t)) {
+        C->r->sens_first_t = tcross;
+    }
+    return CL_OK;
+}
+
+static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
+{
+    (void)a;
+    return cl_h5_attr_double(h, "/sensitivity", "threshold", C->P->sc->sens_threshold, e);
+}
+
+const struct cl_analysis cl_analysis_sensitivity = {
+    .name = "sensitivity",
+    .doc = "/separation, /sensitivity: distance of every sweep member to member 0 over time",
+    .wanted = wanted,
+    .plan = plan,
+    .at_sample = at_sample,
+    .collect = collect,
+    .finish = finish,
+};

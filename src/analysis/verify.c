@@ -1,0 +1,402 @@
+/* analysis_verify.c - verification (verify.on): every member is integrated a second time,
+ * independently, before its own run: another engine and a 100x tighter tolerance (scene.c
+ * check_verify chooses and records them), the same output times, surfaces and analyses. The run
+ * is then compared with that reference as it goes:
+ *   /verify            at every output time: max |x - x_ref| over the state, |E - E_ref|
+ *   /verify_crossings  every crossing of /section and /bifurcation against the reference's
+ *                      crossing nearest in time (cl_section_match): |t - t_ref|, max |x - x_ref|
+ *   /verify_lyapunov   each exponent against the reference's, in units of their combined error
+ * The trust horizon is the first output time where max |x - x_ref| exceeds verify.threshold: on a
+ * chaotic orbit the run's own error grows like exp(lambda_1 t), and past the horizon its state is
+ * a shadow, not the orbit of its initial condition (the reference's error, ~100x smaller, is the
+ * floor of what the comparison can see). */
+#include "analysis/analysis.h"
+#include "run.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+enum { VER, VCROSS, VLYAP, VSAMP };  /* tables; VSAMP: the reference's samples (internal) */
+/* member scalars */
+enum { S_HORIZON, S_MAX_X, S_MAX_E, S_END_X, S_MATCHED, S_UNMATCHED, S_CROSS_DT, S_CROSS_DX, S_CROSS_HORIZON,
+       S_SIGMA, S_REF_FAILED, S_REF_STEPS, S_REF_RHS, S_REF_WALL, S_N };
+
+/* The analyses whose results are compared: index in the plan, or -1. */
+static int find(const struct cl_plan *P, const struct cl_analysis *an)
+{
+    for (int a = 0; a < P->n_an; a++) {
+        if (P->an[a] == an) {
+            return a;
+        }
+    }
+    return -1;
+}
+
+static int wanted(const struct cl_scene *sc)
+{
+    return sc->verify;
+}
+
+static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
+{
+    (void)e;
+    const struct cl_scene *sc = P->sc;
+    const struct cl_system *s = sc->sys;
+    struct cl_table_spec *t = P->tab[a];
+    P->ntab[a] = 4;
+    t[VER].dataset = "/verify";
+    t[VER].doc = P->has_energy ? "the run against its reference (attribute reference_method) at every output time: "
+                                 "max |x - x_ref| over the state, |E - E_ref|"
+                               : "the run against its reference (attribute reference_method) at every output time: "
+                                 "max |x - x_ref| over the state";
+    t[VER].block = 1024;
+    t[VER].member_rows = 1;
+    cl_plan_swept_cols(P, &t[VER]);
+    cl_table_col(&t[VER], s->time_name, P->time_unit);
+    cl_table_col(&t[VER], "state_difference", "state units");
+    if (P->has_energy) {
+        cl_table_col(&t[VER], "energy_difference", cl_system_energy_unit(s));
+    }
+    /* crossings: only where the scene has them */
+    int crossings = sc->has_section || sc->has_strobe || sc->has_bif;
+    t[VCROSS].dataset = crossings ? "/verify_crossings" : NULL;
+    t[VCROSS].doc = "crossings of the run up to the trust horizon, matched in time with the reference's (source 1: "
+                    "/section, 2: /bifurcation): t, t_ref, |t - t_ref|, max |x - x_ref| over the recorded coordinates (a "
+                    "bifurcation.record without t: paired in order, t and t_ref are the point's index)";
+    t[VCROSS].block = 1024;
+    t[VCROSS].member_rows = 1;
+    cl_plan_swept_cols(P, &t[VCROSS]);
+    cl_table_col(&t[VCROSS], "source", "1");
+    cl_table_col(&t[VCROSS], s->time_name, P->time_unit);
+    cl_table_col(&t[VCROSS], "time_reference", P->time_unit);
+    cl_table_col(&t[VCROSS], "time_difference", P->time_unit);
+    cl_table_col(&t[VCROSS], "state_difference", "state units");
+    t[VLYAP].dataset = sc->lyap_k > 0 ? "/verify_lyapunov" : NULL;
+    t[VLYAP].doc = "each Lyapunov exponent against the reference's: the difference in units of the combined error "
+                   "sqrt(error^2 + error_reference^2)";
+    t[VLYAP].block = 64;
+    t[VLYAP].member_rows = 1;
+    cl_plan_swept_cols(P, &t[VLYAP]);
+    cl_table_col(&t[VLYAP], "exponent", "1");
+    cl_table_col(&t[VLYAP], "lambda", "1/s");
+    cl_table_col(&t[VLYAP], "error", "1/s");
+    cl_table_col(&t[VLYAP], "lambda_reference", "1/s");
+    cl_table_col(&t[VLYAP], "error_reference", "1/s");
+    cl_table_col(&t[VLYAP], "difference", "1/s");
+    cl_table_col(&t[VLYAP], "sigmas", "1");
+    t[VSAMP].dataset = NULL; /* the reference's t, state, [E] at the outputs */
+    t[VSAMP].member_rows = 1;
+    cl_table_col(&t[VSAMP], s->time_name, P->time_unit);
+    for (int i = 0; i < s->dim; i++) {
+        cl_table_col(&t[VSAMP], s->state_names[i], s->state_units[i]);
+    }
+    if (P->has_energy) {
+        cl_table_col(&t[VSAMP], "energy", cl_system_energy_unit(s));
+    }
+    P->need_samples = 1; /* the two runs are compared at every output time */
+    P->keep_rows = 1;    /* and their crossings at the member's end */
+    return CL_OK;
+}
+
+/* A member's reference: its scene with the reference method and tolerances, adaptive steps, the
+ * method's own outputs and controller, no relaxation. */
+static void reference_scene(const struct cl_scene *sc, struct cl_scene *ref)
+{
+    *ref = *sc;
+    ref->meth = sc->verify_meth;
+    snprintf(ref->method, sizeof ref->method, "%s", sc->verify_meth->name);
+    ref->rtol = sc->verify_rtol;
+    ref->atol = sc->verify_atol;
+    ref->dt = 0.0;
+    ref->h0 = 0.0;
+    ref->max_order = 0;
+    ref->compensated = 0;
+    ref->relaxation = 0;
+    ref->ctrl = CL_CTRL_NONE;
+    /* integrator.stability = auto, as a run of the scene with the reference's method would resolve it */
+    ref->stab = sc->verify_meth->engine == CL_ENGINE_ARKODE_ERK && sc->sys->jac != NULL;
+    snprintf(ref->stability, sizeof ref->stability, "%s", ref->stab ? "on" : "off");
+    snprintf(ref->outputs, sizeof ref->outputs, "auto");
+    ref->verify_ref = 1;
+}
+
+struct vrun {
+    struct cl_member *ref; /* the reference member (its rows: every analysis's, and VSAMP) */
+    long k;                /* its next sample */
+};
+
+static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
+{
+    double *s = c->mb->scalars[a];
+    if (c->sc->verify_ref) {
+        return CL_OK; /* the reference itself: at_sample keeps its samples */
+    }
+    struct vrun *V = calloc(1, sizeof *V);
+    struct cl_scene *rsc = malloc(sizeof *rsc);
+    if (!V || !rsc || !(V->ref = calloc(1, sizeof *V->ref))) {
+        free(rsc);
+        free(V);
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory for the reference run");
+    }
+    reference_scene(c->sc, rsc);
+    struct cl_run_opts ro = {.interrupt = c->m.interrupt};
+    double t0 = cl_clock_now();
+    cl_run_member(c->P, rsc, c->mb->swept, &ro, 0, V->ref);
+    free(rsc);
+    for (int i = 0; i < S_N; i++) {
+        s[i] = 0.0;
+    }
+    s[S_HORIZON] = s[S_CROSS_HORIZON] = INFINITY;
+    s[S_SIGMA] = NAN;
+    s[S_MAX_E] = c->P->has_energy ? 0.0 : NAN;
+    s[S_REF_WALL] = cl_clock_now() - t0;
+    s[S_REF_STEPS] = (double)V->ref->stats.steps;
+    s[S_REF_RHS] = (double)V->ref->stats.rhs_evals;
+    if (V->ref->st == CL_ERR_INTERRUPTED) {
+        cl_member_free(V->ref);
+        free(V->ref);
+        free(V);
+        return cl_error_set(e, CL_ERR_INTERRUPTED, "interrupted in the verification's reference run");
+    }
+    /* A reference that failed is compared up to where it stopped (the warning says so). */
+    s[S_REF_FAILED] = V->ref->st != CL_OK;
+    c->state[a] = V;
+    return CL_OK;
+}
+
+static enum cl_status at_sample(struct cl_member_run *c, int a, const double *full, struct cl_error *e)
+{
+    const struct cl_plan *P = c->P;
+    int dim = c->sc->sys->dim, off = c->off;
+    double row[CL_COLS_MAX];
+    if (c->sc->verify_ref) {
+        row[0] = full[off];
+        memcpy(row + 1, full + off + 1, (size_t)dim * sizeof *row);
+        if (P->has_energy) {
+            row[1 + dim] = full[off + 1 + dim + P->with_work];
+        }
+        return cl_rows_push(&c->mb->rows[a][VSAMP], row, e);
+    }
+    struct vrun *V = c->state[a];
+    const struct cl_rows *R = &V->ref->rows[a][VSAMP];
+    double t = full[off], *s = c->mb->scalars[a];
+    if (V->k >= R->n) {
+        return CL_OK; /* past where a failed reference stopped */
+    }
+    const double *q = R->d + V->k++ * R->ncol;
+    if (fabs(q[0] - t) > 1e-12 * (1.0 + fabs(t))) {
+        return cl_error_set(e, CL_ERR_SOLVER, "the verification's reference sampled t = %.17g where the run sampled "
+                            "t = %.17g", q[0], t);
+    }
+    double dx = 0.0;
+    for (int i = 0; i < dim; i++) {
+        dx = fmax(dx, fabs(full[off + 1 + i] - q[1 + i]));
+    }
+    int n = cl_member_lead(c->mb, row);
+    row[n++] = t;
+    row[n++] = dx;
+    if (P->has_energy) {
+        double dE = fabs(full[off + 1 + dim + P->with_work] - q[1 + dim]);
+        row[n++] = dE;
+        s[S_MAX_E] = fmax(s[S_MAX_E], dE);
+    }
+    s[S_MAX_X] = fmax(s[S_MAX_X], dx);
+    s[S_END_X] = dx;
+    if (dx > c->sc->verify_threshold && t < s[S_HORIZON]) {
+        s[S_HORIZON] = t;
+    }
+    return cl_rows_push(&c->mb->rows[a][VER], row, e);
+}
+
+/* The crossings of analysis b (its table 0; source 1 or 2 in /verify_crossings), run against
+ * reference, matched by the time in column toff of the row after the swept values (-1: no time
+ * recorded, then by order); xoff, nx: the compared coordinates. Only up to the trust horizon: past
+ * it the two are on different orbits, and crossings paired by time are not the same points. */
+static enum cl_status compare_crossings(struct cl_member_run *c, int a, int b, int source, int toff, int xoff, int nx,
+                                        const struct cl_member *ref, struct cl_error *e)
+{
+    const struct cl_rows *X = &c->mb->rows[b][0], *R = &ref->rows[b][0];
+    double *s = c->mb->scalars[a], row[CL_COLS_MAX];
+    int off = c->off, stride = X->ncol;
+    long nr = R->n, *match = malloc((size_t)(nr > 0 ? nr : 1) * sizeof *match), missed = 0;
+    enum cl_status st = CL_OK;
+    if (!match) {
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory comparing crossings");
+    }
+    if (toff >= 0 && nr > 0 && X->n > 0) {
+        cl_section_match(R->d + off + toff, nr, X->d + off + toff, X->n, stride, s[S_HORIZON], match, &missed);
+    } else {
+        for (long k = 0; k < nr; k++) {
+            match[k] = k < X->n ? k : -1;
+        }
+        missed = labs(nr - X->n);
+    }
+    s[S_UNMATCHED] += (double)missed;
+    for (long k = 0; k < nr && st == CL_OK; k++) {
+        if (match[k] < 0) {
+            continue;
+        }
+        const double *x = X->d + match[k] * stride + off, *r = R->d + k * stride + off;
+        double dx = 0.0, t = toff >= 0 ? x[toff] : (double)match[k], tr = toff >= 0 ? r[toff] : (double)k;
+        for (int i = 0; i < nx; i++) {
+            dx = fmax(dx, fabs(x[xoff + i] - r[xoff + i]));
+        }
+        s[S_MATCHED] += 1.0;
+        s[S_CROSS_DT] = fmax(s[S_CROSS_DT], fabs(t - tr));
+        s[S_CROSS_DX] = fmax(s[S_CROSS_DX], dx);
+        if (dx > c->sc->verify_threshold && t < s[S_CROSS_HORIZON]) {
+            s[S_CROSS_HORIZON] = t;
+        }
+        int n = cl_member_lead(c->mb, row);
+        row[n++] = source;
+        row[n++] = t;
+        row[n++] = tr;
+        row[n++] = fabs(t - tr);
+        row[n++] = dx;
+        st = cl_rows_push(&c->mb->rows[a][VCROSS], row, e);
+    }
+    free(match);
+    return st;
+}
+
+/* The exponents of analysis b (member scalars lambda[k], error[k]) against the reference's. */
+static enum cl_status compare_lyapunov(struct cl_member_run *c, int a, int b, const struct cl_member *ref,
+                                       struct cl_error *e)
+{
+    const double *l = c->mb->scalars[b], *lr = ref->scalars[b];
+    double *s = c->mb->scalars[a], row[CL_COLS_MAX];
+    enum cl_status st = CL_OK;
+    for (int i = 0; i < c->sc->lyap_k && st == CL_OK; i++) {
+        double err = l[CL_MAX_DIM + i], err_r = lr[CL_MAX_DIM + i], d = l[i] - lr[i];
+        double comb = sqrt(err * err + err_r * err_r), sig = comb > 0 ? fabs(d) / comb : (d == 0 ? 0 : INFINITY);
+        int n = cl_member_lead(c->mb, row);
+        s[S_SIGMA] = isnan(s[S_SIGMA]) ? sig : fmax(s[S_SIGMA], sig);
+        row[n++] = i + 1;
+        row[n++] = l[i];
+        row[n++] = err;
+        row[n++] = lr[i];
+        row[n++] = err_r;
+        row[n++] = d;
+        row[n++] = isfinite(sig) ? sig : 1e300;
+        st = cl_rows_push(&c->mb->rows[a][VLYAP], row, e);
+    }
+    return st;
+}
+
+static enum cl_status end(struct cl_member_run *c, int a, enum cl_status st, struct cl_error *e)
+{
+    struct vrun *V = c->state[a];
+    c->state[a] = NULL;
+    if (!V) {
+        return st;
+    }
+    const struct cl_plan *P = c->P;
+    const struct cl_scene *sc = c->sc;
+    int dim = sc->sys->dim, as = find(P, &cl_analysis_section), ast = find(P, &cl_analysis_strobe);
+    int ab = find(P, &cl_analysis_bifurcation), al = find(P, &cl_analysis_lyapunov);
+    if (st == CL_OK && as >= 0) { /* /section: t, state, direction */
+        st = compare_crossings(c, a, as, 1, 0, 1, dim, V->ref, e);
+    }
+    if (st == CL_OK && ast >= 0) { /* stroboscopic /section: t, state */
+        st = compare_crossings(c, a, ast, 1, 0, 1, dim, V->ref, e);
+    }
+    if (st == CL_OK && ab >= 0) { /* /bifurcation: the recorded coordinates, the time among them or not */
+        int toff = -1;
+        for (int i = 0; i < sc->bif_nrecord; i++) {
+            toff = sc->bif_record[i] == dim ? i : toff;
+        }
+        st = compare_crossings(c, a, ab, 2, toff, 0, sc->bif_nrecord, V->ref, e);
+    }
+    if (st == CL_OK && al >= 0 && V->ref->st == CL_OK) {
+        st = compare_lyapunov(c, a, al, V->ref, e);
+    }
+    cl_member_free(V->ref);
+    free(V->ref);
+    free(V);
+    return st;
+}
+
+static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_member *mb, struct cl_error *e)
+{
+    (void)e;
+    struct cl_verify_result *v = &C->r->verify;
+    const double *s = mb->scalars[a];
+    if (i == 0) {
+        memset(v, 0, sizeof *v);
+        v->horizon = v->cross_horizon = INFINITY;
+        v->max_energy = s[S_MAX_E];
+        v->state_end = s[S_END_X];
+        v->lyap_sigma = s[S_SIGMA];
+        int al = find(C->P, &cl_analysis_lyapunov);
+        for (long k = 0; al >= 0 && k < mb->rows[a][VLYAP].n; k++) {
+            const double *row = mb->rows[a][VLYAP].d + k * mb->rows[a][VLYAP].ncol + mb->nswept;
+            v->lambda_ref[k] = row[3];
+            v->lambda_ref_err[k] = row[4];
+        }
+    }
+    v->horizon = fmin(v->horizon, s[S_HORIZON]);
+    v->members_past += isfinite(s[S_HORIZON]);
+    v->max_state = fmax(v->max_state, s[S_MAX_X]);
+    v->max_energy = fmax(v->max_energy, s[S_MAX_E]);
+    v->cross_matched += (long)s[S_MATCHED];
+    v->cross_unmatched += (long)s[S_UNMATCHED];
+    v->cross_dt = fmax(v->cross_dt, s[S_CROSS_DT]);
+    v->cross_dx = fmax(v->cross_dx, s[S_CROSS_DX]);
+    v->cross_horizon = fmin(v->cross_horizon, s[S_CROSS_HORIZON]);
+    v->ref_failed += s[S_REF_FAILED] != 0.0;
+    v->ref_steps += (long)s[S_REF_STEPS];
+    v->ref_rhs += (long)s[S_REF_RHS];
+    v->ref_wall += s[S_REF_WALL];
+    return CL_OK;
+}
+
+static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
+{
+    (void)a;
+    const struct cl_scene *sc = C->P->sc;
+    const struct cl_verify_result *v = &C->r->verify;
+    if (cl_h5_attr_string(h, "/verify", "reference_method", sc->verify_meth->name, e) != CL_OK ||
+        cl_h5_attr_string(h, "/verify", "reference_engine", cl_registry_engine_name(sc->verify_meth->engine), e) != CL_OK ||
+        cl_h5_attr_double(h, "/verify", "reference_rtol", sc->verify_rtol, e) != CL_OK ||
+        cl_h5_attr_double(h, "/verify", "reference_atol", sc->verify_atol, e) != CL_OK ||
+        cl_h5_attr_double(h, "/verify", "threshold", sc->verify_threshold, e) != CL_OK ||
+        cl_h5_attr_double(h, "/verify", "max_state_difference", v->max_state, e) != CL_OK ||
+        (C->P->has_energy && cl_h5_attr_double(h, "/verify", "max_energy_difference", v->max_energy, e) != CL_OK) ||
+        cl_h5_attr_long(h, "/verify", "reference_steps", v->ref_steps, e) != CL_OK ||
+        cl_h5_attr_long(h, "/verify", "reference_rhs_evals", v->ref_rhs, e) != CL_OK ||
+        cl_h5_attr_double(h, "/verify", "reference_wall_time", v->ref_wall, e) != CL_OK ||
+        cl_h5_attr_long(h, "/verify", "reference_failed_members", v->ref_failed, e) != CL_OK ||
+        cl_h5_attr_long(h, "/verify", "members_past_horizon", v->members_past, e) != CL_OK ||
+        cl_h5_attr_string(h, "/verify", "trust_horizon_definition",
+                          "the first output time where max |x - x_ref| > threshold (the earliest over the members); "
+                          "absent when the run and its reference agree to the threshold at every output", e) != CL_OK) {
+        return e->code;
+    }
+    /* the horizon also at the root, where `chaoslab info` and the plots look for it */
+    if (isfinite(v->horizon) && (cl_h5_attr_double(h, "/verify", "trust_horizon", v->horizon, e) != CL_OK ||
+                                 cl_h5_attr_double(h, "/", "trust_horizon", v->horizon, e) != CL_OK)) {
+        return e->code;
+    }
+    if (C->P->tab[a][VCROSS].dataset &&
+        (cl_h5_attr_long(h, "/verify_crossings", "matched", v->cross_matched, e) != CL_OK ||
+         cl_h5_attr_long(h, "/verify_crossings", "unmatched", v->cross_unmatched, e) != CL_OK ||
+         (isfinite(v->cross_horizon) &&
+          cl_h5_attr_double(h, "/verify_crossings", "trust_horizon", v->cross_horizon, e) != CL_OK))) {
+        return e->code;
+    }
+    return CL_OK;
+}
+
+const struct cl_analysis cl_analysis_verify = {
+    .name = "verify",
+    .doc = "/verify, /verify_crossings, /verify_lyapunov: the run against an independent reference, the trust horizon",
+    .wanted = wanted,
+    .plan = plan,
+    .begin = begin,
+    .at_sample = at_sample,
+    .end = end,
+    .collect = collect,
+    .finish = finish,
+};

@@ -1,0 +1,160 @@
+/* cli.c - what the commands share: messages and exit codes, progress, the signal state. */
+#include "cli/cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+#include <sundials/sundials_config.h>
+
+const char *const cl_cli_prog = "chaoslab";
+
+int cl_cli_fail(const struct cl_error *e)
+{
+    fprintf(stderr, "%s: %s\n", cl_cli_prog, e->msg);
+    return cl_status_exit_code(e->code);
+}
+
+int cl_cli_usage(const char *cmd, const char *msg)
+{
+    fprintf(stderr, "%s%s%s: %s (see `%s%s%s --help`)\n", cl_cli_prog, cmd ? " " : "", cmd ? cmd : "", msg,
+            cl_cli_prog, cmd ? " " : "", cmd ? cmd : "");
+    return 2;
+}
+
+int cl_cli_unknown_option(const char *cmd, const char *opt)
+{
+    char msg[256];
+    snprintf(msg, sizeof msg, "unknown option '%s'", opt);
+    return cl_cli_usage(cmd, msg);
+}
+
+int cl_cli_check_set(const char *cmd, const char *arg)
+{
+    char msg[512];
+    if (strchr(arg, '=')) {
+        return 0;
+    }
+    snprintf(msg, sizeof msg, "--set %.200s: expected GROUP.KEY=VALUE in one word (e.g. --set %.200s=1)", arg, arg);
+    return cl_cli_usage(cmd, msg);
+}
+
+
+volatile sig_atomic_t cl_cli_interrupted = 0;
+char cl_cli_tmp_file[CL_PATH_MAX + 32]; /* the run's temporary file while it exists */
+
+/* First SIGINT/SIGTERM: stop at the next right-hand side evaluation and keep what was computed
+ * (marked incomplete). Second: remove the temporary file and exit at once. */
+void cl_cli_on_signal(int sig)
+{
+    if (cl_cli_interrupted) {
+        if (cl_cli_tmp_file[0]) {
+            unlink(cl_cli_tmp_file);
+        }
+        _exit(128 + sig);
+    }
+    cl_cli_interrupted = 1;
+}
+
+
+double cl_cli_now(void)
+{
+    return cl_clock_now();
+}
+
+void cl_cli_progress_line(const struct cl_cli_progress *p, double frac, double now, char *buf, size_t len)
+{
+    double elapsed = now - p->t0, dt = p->based ? now - p->base_wall : 0, df = p->based ? frac - p->base_frac : 0;
+    double left = df > 0 && dt > 0 ? dt * (1 - frac) / df : NAN; /* at the rate since the first report */
+    char rem[48];
+    if (isnan(left)) {
+        snprintf(rem, sizeof rem, "remaining ?");
+    } else {
+        snprintf(rem, sizeof rem, "remaining ~%.*f s", left < 10 ? 1 : 0, left);
+    }
+    if (p->members) {
+        long done = lround(frac * p->members);
+        snprintf(buf, len, "%ld of %d members, %.3g members/s, elapsed %.1f s, %s", done, p->members,
+                 dt > 0 ? df * p->members / dt : 0.0, elapsed, rem);
+    } else if (p->t_end > p->t_start) {
+        double span = p->t_end - p->t_start, t = p->t_start + frac * span;
+        const char *name = p->time_name ? p->time_name : "t", *unit = p->time_unit ? p->time_unit : "";
+        double rate = dt > 0 ? df * span / dt : 0.0; /* simulated time per wall second */
+        snprintf(buf, len, "%s = %.6g of %.6g%s%s (%.1f%%), %.4g %s/s, elapsed %.1f s, %s", name, t, p->t_end,
+                 *unit ? " " : "", unit, 100 * frac, rate, *unit ? unit : name, elapsed, rem);
+    } else {
+        snprintf(buf, len, "%.1f%%, elapsed %.1f s, %s", 100 * frac, elapsed, rem);
+    }
+}
+
+int cl_cli_progress(double frac, void *user)
+{
+    struct cl_cli_progress *p = user;
+    char line[256];
+    if (cl_cli_interrupted) {
+        return 1;
+    }
+    double t = cl_cli_now();
+    if (!p->based) {
+        p->based = 1;
+        p->base_wall = t;
+        p->base_frac = frac;
+    }
+    if (p->tty && t - p->last > 0.25 && t - p->t0 > 1.0) {
+        cl_cli_progress_line(p, frac, t, line, sizeof line);
+        int n = fprintf(stderr, "\r%s: %s", cl_cli_prog, line) - 1;
+        fprintf(stderr, "%*s", p->width > n ? p->width - n : 0, ""); /* over the rest of a longer line */
+        p->width = n > p->width ? n : p->width;
+        p->last = t;
+    } else if (!p->tty && t - p->last > 60.0 && t - p->t0 > 60.0) {
+        cl_cli_progress_line(p, frac, t, line, sizeof line);
+        fprintf(stderr, "%s: %s\n", cl_cli_prog, line);
+        p->last = t;
+    }
+    return 0;
+}
+
+void cl_cli_human_time(double s, char *buf, size_t len)
+{
+    if (s < 1e-3) {
+        snprintf(buf, len, "%.1f us", s * 1e6);
+    } else if (s < 1) {
+        snprintf(buf, len, "%.2f ms", s * 1e3);
+    } else {
+        snprintf(buf, len, "%.2f s", s);
+    }
+}
+
+
+const char *cl_cli_scripts(const char *cmd)
+{
+    const char *d = cl_scripts_dir();
+    if (!d) {
+        fprintf(stderr, "%s %s: no gnuplot scripts: data directory %s\n", cl_cli_prog, cmd, cl_data_where());
+    }
+    return d;
+}
+
+int cl_cli_generic_paths;
+
+const char *cl_cli_scripts_shown(void)
+{
+    if (cl_cli_generic_paths) { /* the manual page: the same for every installation */
+        return "PREFIX/share/chaoslab/scripts";
+    }
+    return cl_scripts_dir() ? cl_scripts_dir() : "(not found: see chaoslab --version)";
+}
+
+const char *cl_cli_scenes_shown(void)
+{
+    if (cl_cli_generic_paths) {
+        return "PREFIX/share/chaoslab/scenes";
+    }
+    return cl_scenes_dir() ? cl_scenes_dir() : "data/scenes";
+}

@@ -1,0 +1,354 @@
+/* output_file.c - how every chaoslab file is written: under a temporary name beside the target,
+ * renamed into place only on success, so a failed run never clobbers an existing file; a run
+ * that stopped part-way (solver failure, interrupt) is kept as TARGET.incomplete.h5 with
+ * complete = 0; and the provenance every file carries (scene text, resolved configuration,
+ * code and library versions, time of creation). Used by `run` (run.c) and `precision`. */
+#include "output/output.h"
+#include "system/user/symbolic.h"
+
+#include <ctype.h>
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <gsl/gsl_version.h>
+#include <hdf5.h>
+#include <libgen.h>
+#include <stdio.h>
+#include <string.h>
+#include <sundials/sundials_config.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <sys/random.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#ifndef CL_VERSION
+#define CL_VERSION "0.0.0"
+#endif
+#ifndef CL_GIT_REVISION
+#define CL_GIT_REVISION "unknown"
+#endif
+/* CL_SUNDIALS_BUILD (from CMakeLists.txt) says which SUNDIALS build was linked: the optimised
+ * one scripts/build-sundials makes from Debian's source package, or the binary package. */
+#ifndef CL_SUNDIALS_BUILD
+#define CL_SUNDIALS_BUILD "unknown build"
+#endif
+
+const char *cl_version(void)
+{
+    return CL_VERSION " (git " CL_GIT_REVISION ")";
+}
+
+const char *cl_versions_libs(void)
+{
+    static char buf[400];
+    unsigned maj = 0, min = 0, rel = 0;
+    H5get_libversion(&maj, &min, &rel);
+    snprintf(buf, sizeof buf, "SUNDIALS %s (%s), GSL %s, HDF5 %u.%u.%u, GiNaC %s", SUNDIALS_VERSION,
+             CL_SUNDIALS_BUILD, GSL_VERSION, maj, min, rel, cl_sym_version());
+    return buf;
+}
+
+/* What a file of mode m is, in words ("character device"). */
+static const char *kind_name(mode_t m)
+{
+    return S_ISDIR(m) ? "directory" : S_ISCHR(m) ? "character device" : S_ISBLK(m) ? "block device"
+         : S_ISFIFO(m) ? "FIFO" : S_ISSOCK(m) ? "socket" : S_ISLNK(m) ? "symbolic link" : "special file";
+}
+
+/* path may be replaced by a rename: it does not exist, or it is a regular file (or a symbolic link,
+ * which the rename replaces, to one or to nothing). A device, FIFO, socket or directory (or a link
+ * to one) never is: `-o /dev/null` as root would otherwise put an HDF5 file in its place. */
+static enum cl_status replaceable(const char *path, const char *what, struct cl_error *e)
+{
+    struct stat st;
+    if (lstat(path, &st) != 0) {
+        if (errno == ENOENT) {
+            return CL_OK;
+        }
+        return cl_error_set(e, CL_ERR_IO, "%s: %s", path, strerror(errno));
+    }
+    if (S_ISLNK(st.st_mode) && stat(path, &st) != 0) {
+        return CL_OK; /* a dangling link: the rename replaces the link itself */
+    }
+    if (S_ISDIR(st.st_mode) && !what) {
+        return cl_error_set(e, CL_ERR_IO, "%s: output path is a directory (expected a file name)", path);
+    }
+    if (!S_ISREG(st.st_mode)) {
+        return cl_error_set(e, CL_ERR_IO, "%s%s: exists and is not a regular file (%s); chaoslab replaces only "
+                            "regular files", what ? what : "", path, kind_name(st.st_mode));
+    }
+    return CL_OK;
+}
+
+/* Target checks that need no integration: an empty name, something that is not a regular file,
+ * a directory we cannot write into. */
+enum cl_status cl_output_check(const char *path, struct cl_error *e)
+{
+    struct stat st;
+    if (!path[0]) {
+        return cl_error_set(e, CL_ERR_USAGE, "the output file name is empty");
+    }
+    if (strlen(path) >= CL_PATH_MAX) {
+        return cl_error_set(e, CL_ERR_IO, "%.200s...: output path: %s", path, strerror(ENAMETOOLONG));
+    }
+    enum cl_status rs = replaceable(path, NULL, e);
+    if (rs != CL_OK) {
+        return rs;
+    }
+    char dir[CL_PATH_MAX];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *d = dirname(dir);
+    if (stat(d, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        return cl_error_set(e, CL_ERR_IO, "%s: output directory %s does not exist", path, d);
+    }
+    if (access(d, W_OK) != 0) {
+        return cl_error_set(e, CL_ERR_IO, "%s: output directory %s is not writable: %s", path, d,
+                            strerror(errno));
+    }
+    return CL_OK;
+}
+
+static void tell_tmp(struct cl_output *o, const char *name)
+{
+    if (o->tmp_name && o->tmp_name_len) {
+        snprintf(o->tmp_name, o->tmp_name_len, "%s", name);
+    }
+}
+
+/* e->msg names the target instead of the temporary file (which the user never asked for). */
+static void name_target(const struct cl_output *o, struct cl_error *e)
+{
+    char *at = o->tmp[0] ? strstr(e->msg, o->tmp) : NULL;
+    if (at) {
+        char msg[sizeof e->msg];
+        snprintf(msg, sizeof msg, "%.*s%.600s%.400s", (int)(at - e->msg), e->msg, o->target, at + strlen(o->tmp));
+        snprintf(e->msg, sizeof e->msg, "%s", msg);
+    }
+}
+
+/* A new temporary file TARGET.tmp.PID.RANDOM, created exclusively (O_CREAT|O_EXCL: never through a
+ * symbolic link someone planted); a name that exists already is drawn again. */
+static enum cl_status create_tmp(struct cl_output *o, struct cl_error *e)
+{
+    for (int attempt = 0; attempt < 100; attempt++) {
+        char hex[16];
+        cl_random_hex(hex, 12);
+        int n = snprintf(o->tmp, sizeof o->tmp, "%s.tmp.%ld.%s", o->target, (long)getpid(), hex);
+        if (n < 0 || (size_t)n >= sizeof o->tmp) {
+            o->tmp[0] = '\0';
+            return cl_error_set(e, CL_ERR_IO, "%.200s...: output path: %s", o->target, strerror(ENAMETOOLONG));
+        }
+        errno = 0;
+        if ((o->h = cl_h5_create(o->tmp, e))) {
+            tell_tmp(o, o->tmp); /* only once it is ours: a signal handler removes it */
+            return CL_OK;
+        }
+        if (errno != EEXIST) {
+            name_target(o, e);
+            o->tmp[0] = '\0'; /* not made: nothing to remove */
+            return e->code;
+        }
+    }
+    o->tmp[0] = '\0';
+    return cl_error_set(e, CL_ERR_IO, "%s: cannot find a free temporary name beside it", o->target);
+}
+
+enum cl_status cl_output_open(struct cl_output *o, const char *target, char *tmp_name, size_t tmp_name_len,
+                              struct cl_error *e)
+{
+    memset(o, 0, sizeof *o);
+    snprintf(o->target, sizeof o->target, "%s", target);
+    o->tmp_name = tmp_name;
+    o->tmp_name_len = tmp_name_len;
+    enum cl_status st = cl_output_check(target, e);
+    if (st != CL_OK) {
+        return st;
+    }
+    if (create_tmp(o, e) != CL_OK) {
+        cl_output_discard(o, e);
+        return e->code;
+    }
+    return CL_OK;
+}
+
+/* name is TARGET.tmp.PID or TARGET.tmp.PID.RANDOM (base: TARGET's last component): its PID, else 0. */
+static long stale_pid(const char *name, const char *base)
+{
+    size_t bl = strlen(base);
+    if (strncmp(name, base, bl) != 0 || strncmp(name + bl, ".tmp.", 5) != 0) {
+        return 0;
+    }
+    const char *p = name + bl + 5;
+    char *end;
+    if (!isdigit((unsigned char)*p)) {
+        return 0;
+    }
+    errno = 0;
+    long pid = strtol(p, &end, 10);
+    if (errno || pid <= 0 || pid > 0x7fffffffL) {
+        return 0;
+    }
+    if (*end == '.') {
+        size_t k = 0;
+        for (end++; isxdigit((unsigned char)end[k]); k++) {
+        }
+        if (k != 12 || end[k]) {
+            return 0;
+        }
+    } else if (*end) {
+        return 0;
+    }
+    return pid;
+}
+
+void cl_output_clean_stale(const char *target, void (*note)(const char *line, void *user), void *user)
+{
+    char dir[CL_PATH_MAX], base[CL_PATH_MAX], line[CL_PATH_MAX + 200];
+    snprintf(dir, sizeof dir, "%s", target);
+    snprintf(base, sizeof base, "%s", target);
+    const char *d = dirname(dir), *b = basename(base);
+    DIR *dp = opendir(d);
+    if (!dp) {
+        return;
+    }
+    int dfd = dirfd(dp);
+    struct dirent *de;
+    while ((de = readdir(dp))) {
+        long pid = stale_pid(de->d_name, b);
+        struct stat st;
+        if (!pid || pid == (long)getpid() || fstatat(dfd, de->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0 ||
+            !S_ISREG(st.st_mode) || st.st_uid != geteuid()) {
+            continue; /* only our own regular files */
+        }
+        const char *sep = strcmp(d, ".") == 0 && target[0] != '.' ? "" : "/";
+        const char *dd = *sep ? d : "";
+        if (kill((pid_t)pid, 0) != 0 && errno == ESRCH) {
+            if (unlinkat(dfd, de->d_name, 0) == 0) {
+                snprintf(line, sizeof line, "removed %s%s%s, the unfinished file of a run (process %ld) that is "
+                         "gone (%.1f MB freed)", dd, sep, de->d_name, pid, (double)st.st_size / 1e6);
+            } else {
+                snprintf(line, sizeof line, "%s%s%s, the unfinished file of a run (process %ld) that is gone, "
+                         "cannot be removed: %s", dd, sep, de->d_name, pid, strerror(errno));
+            }
+        } else {
+            snprintf(line, sizeof line, "%s%s%s (%.1f MB) is being written by process %ld, still running; left "
+                     "alone", dd, sep, de->d_name, (double)st.st_size / 1e6, pid);
+        }
+        if (note) {
+            note(line, user);
+        }
+    }
+    closedir(dp);
+}
+
+enum cl_status cl_output_restart(struct cl_output *o, struct cl_error *e)
+{
+    if (o->h) {
+        cl_h5_close(o->h, NULL);
+        o->h = NULL;
+    }
+    if (o->tmp[0]) {
+        unlink(o->tmp);
+    }
+    return create_tmp(o, e);
+}
+
+enum cl_status cl_output_provenance(struct cl_output *o, const struct cl_scene *sc, struct cl_error *e)
+{
+    char utc[64], h5v[64];
+    time_t tt = time(NULL);
+    struct tm tmv;
+    gmtime_r(&tt, &tmv);
+    strftime(utc, sizeof utc, "%Y-%m-%dT%H:%M:%SZ", &tmv);
+    unsigned maj = 0, min = 0, rel = 0;
+    H5get_libversion(&maj, &min, &rel);
+    snprintf(h5v, sizeof h5v, "%u.%u.%u", maj, min, rel);
+    const struct {
+        const char *name, *value;
+    } strs[] = {
+        {"scene_path", sc->path},
+        {"scene_text", sc->text ? sc->text : ""},
+        {"config", sc->config},
+        {"chaoslab_version", CL_VERSION},
+        {"git_revision", CL_GIT_REVISION},
+        {"libraries", cl_versions_libs()},
+        {"sundials_version", SUNDIALS_VERSION},
+        {"sundials_build", CL_SUNDIALS_BUILD},
+        {"gsl_version", GSL_VERSION},
+        {"hdf5_version", h5v},
+        {"created_utc", utc},
+        {"system", sc->sys->name},
+    };
+    for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++) {
+        if (cl_h5_attr_string(o->h, "/", strs[i].name, strs[i].value, e) != CL_OK) {
+            return e->code;
+        }
+    }
+    if (sc->sys->equations && (cl_h5_attr_string(o->h, "/", "system_equations", sc->sys->equations, e) != CL_OK ||
+                               cl_h5_attr_string(o->h, "/", "system_code", sc->sys->code_note, e) != CL_OK)) {
+        return e->code;
+    }
+    return CL_OK;
+}
+
+enum cl_status cl_output_commit(struct cl_output *o, struct cl_error *e)
+{
+    enum cl_status st = cl_h5_attr_long(o->h, "/", "complete", 1, e);
+    if (st != CL_OK) {
+        return st;
+    }
+    st = cl_h5_close(o->h, e);
+    o->h = NULL;
+    if (st != CL_OK || (st = replaceable(o->target, "", e)) != CL_OK) {
+        return st;
+    }
+    if (rename(o->tmp, o->target) != 0) {
+        return cl_error_set(e, CL_ERR_IO, "%s: cannot move the finished file into place: %s", o->target,
+                            strerror(errno));
+    }
+    tell_tmp(o, "");
+    return CL_OK;
+}
+
+void cl_output_sibling(const char *target, const char *suffix, char *buf, size_t len)
+{
+    size_t n = strlen(target);
+    int h5 = n > 3 && strcmp(target + n - 3, ".h5") == 0;
+    snprintf(buf, len, "%.*s%s", (int)(h5 ? n - 3 : n), target, suffix);
+}
+
+enum cl_status cl_output_keep(struct cl_output *o, double t_reached, const char *what, struct cl_error *e)
+{
+    char inc[CL_PATH_MAX + 32];
+    struct cl_error e2 = {CL_OK, ""};
+    cl_output_sibling(o->target, ".incomplete.h5", inc, sizeof inc);
+    if (!o->h || cl_h5_attr_long(o->h, "/", "complete", 0, &e2) != CL_OK ||
+        cl_h5_attr_string(o->h, "/", "error", e->msg, &e2) != CL_OK ||
+        cl_h5_attr_double(o->h, "/", "t_reached", t_reached, &e2) != CL_OK) {
+        return CL_ERR_IO;
+    }
+    enum cl_status st = cl_h5_close(o->h, &e2);
+    o->h = NULL;
+    if (st != CL_OK || replaceable(inc, "", &e2) != CL_OK || rename(o->tmp, inc) != 0) {
+        return CL_ERR_IO;
+    }
+    size_t len = strlen(e->msg);
+    snprintf(e->msg + len, sizeof e->msg - len, "; %s in %s (marked incomplete)", what, inc);
+    tell_tmp(o, "");
+    return CL_OK;
+}
+
+void cl_output_discard(struct cl_output *o, struct cl_error *e)
+{
+    if (o->h) {
+        cl_h5_close(o->h, NULL);
+        o->h = NULL;
+    }
+    if (o->tmp[0]) {
+        unlink(o->tmp);
+    }
+    tell_tmp(o, "");
+    name_target(o, e); /* the temporary file no longer exists */
+}
