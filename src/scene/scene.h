@@ -3,14 +3,8 @@
 #ifndef CL_SCENE_H
 #define CL_SCENE_H
 
-#include "chaoslab.h"
+#include "util.h"
 
-/* Sweeps (sweep.c). 1 when a value is a sweep ("range(" or "[" first). */
-int cl_sweep_is(const char *v);
-/* A scene's boolean (on off true false yes no 1 0): 0 and *out, or -1. */
-int cl_scene_parse_bool(const char *v, int *out);
-/* Edit distance of two short words (1000 when either is longer than 120 characters). */
-int cl_levenshtein(const char *a, const char *b);
 /* Split "a, b, c" at top-level commas into at most max parts of at most 128 characters; returns
  * the count, or -1 when there are more or longer parts. */
 int cl_sweep_split(const char *v, char parts[][128], int max);

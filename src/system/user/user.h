@@ -5,6 +5,7 @@
 #ifndef CL_SYSTEM_USER_H
 #define CL_SYSTEM_USER_H
 
+#include "util.h"
 #include "system/user/compiled.h"
 #include "system/user/symbolic.h"
 
