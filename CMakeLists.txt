@@ -58,7 +58,7 @@ else()
 endif()
 
 add_compile_definitions(_DEFAULT_SOURCE)
-add_compile_options(-Wall -Wextra -Wshadow -Werror=deprecated-declarations -Werror=implicit-function-declaration
+add_compile_options(-Wall -Wextra -Wshadow -Werror=deprecated-declarations $<$<COMPILE_LANGUAGE:C>:-Werror=implicit-function-declaration>
   $<$<COMPILE_LANGUAGE:C>:-Wstrict-prototypes> $<$<COMPILE_LANGUAGE:C>:-Wmissing-prototypes>)
 if(CL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
