@@ -1,4 +1,4 @@
-# One test executable per area; each prints PASS/FAIL lines and exits with its failure count.
+# One test executable per area; each prints PASS/FAIL lines and its failure count, and exits 0 or 1.
 foreach(t test_integrators test_system test_energy test_hdf5 test_section test_lyapunov test_precision test_scene test_sprk
         test_relaxation test_chaos test_stability)
   add_executable(${t} ${t}.c)

@@ -1,5 +1,6 @@
 /* check.h - minimal test helpers in the style of GSL's gsl_test: each check prints a PASS or
- * FAIL line with its context; main returns the number of failures (ctest: 0 = pass). */
+ * FAIL line with its context; main returns check_summary(): 0 when every check passed, 1 when any
+ * failed (the count is printed; an exit status would wrap at 256). */
 #ifndef CL_CHECK_H
 #define CL_CHECK_H
 

@@ -36,6 +36,8 @@ static void test_equilibrium(void)
         dev = check_max(dev, check_max(fabs(d[i * 7 + 2]), fabs(d[i * 7 + 4])));
     }
     check_true(n == 1001, "equilibrium: %ld trajectory rows (want the 1001 default samples)", n);
+    /* f(x*) = 0 exactly, so every step returns x* itself; 4e-16 is below one ulp of pi (4.4e-16),
+     * so only a state that left x* fails */
     check_le(dev, 4e-16, "exact equilibrium (rest at gamma = 0, theta = pi): max deviation over 1000 s");
     check_true(r.e0 == 0.0, "E0 = 0 there");
     free(d);
@@ -74,8 +76,12 @@ static void test_perturbation(void)
     }
     double gam = d[(n - 1) * 7 + 1];
     printf("perturbation 1e-12: gamma(1000) = %.6e (free motion: 1e-12 + 1e-12 * 1000 = %.6e)\n", gam, 1.001e-9);
-    check_le(worst, 1.0 + 1e-6, "1e-12 perturbation grows no faster than |dx0| (1 + t) (the linearisation's bound)");
-    check_rel(gam, 1.001e-9, 1e-6, "gamma(1000) follows free motion gamma0 + gamma_dot0 t");
+    /* slack over the bound 1: the nonlinear terms are relative O(|dx|^2) = 1e-18, the rounding of the
+     * ratio 1e-16 */
+    check_le(worst, 1.0 + 1e-12, "1e-12 perturbation grows no faster than |dx0| (1 + t) (the linearisation's bound)");
+    /* a Runge-Kutta step integrates free motion (a line) exactly; the cubic accelerations, |dx|^3 =
+     * 1e-27 rad/s^2 over 1000 s, move gamma by 5e-22 rad (5e-13 relative), rounding of t ~1e-13 */
+    check_rel(gam, 1.001e-9, 1e-10, "gamma(1000) follows free motion gamma0 + gamma_dot0 t");
     free(d);
     cl_scene_free(&sc);
 }
@@ -109,8 +115,12 @@ static void test_scales(void)
                "the same outputs, and steps within 5 %% (rounding of the rescaled right-hand side differs)");
     /* regular orbit: a difference of rounding size grows only linearly; bound 100 x rtol */
     check_le(worst, 1e-8, "angles agree over 50 s in rescaled units (regular orbit, rtol 1e-10)");
-    check_rel(rb.max_rel_energy_error + 1e-300, ra.max_rel_energy_error + 1e-300, 0.5,
-              "the relative energy error is the same in both unit systems");
+    /* Both errors are vern98's truncation error (1.4e-10 at rtol 1e-10, not rounding: neither is 0), which
+     * scales as h^9: step counts within 5 % (above) allow a ratio up to 1.05^9 = 1.55. */
+    double lo = fmin(ra.max_rel_energy_error, rb.max_rel_energy_error);
+    double hi = fmax(ra.max_rel_energy_error, rb.max_rel_energy_error);
+    check_true(lo > 0 && hi <= 1.55 * lo, "the relative energy error is the same in both unit systems to 1.05^9 = 1.55 "
+               "(%.4g vs %.4g)", ra.max_rel_energy_error, rb.max_rel_energy_error);
     free(da);
     free(db);
     cl_scene_free(&sa);
@@ -122,9 +132,12 @@ static void test_divisions(void)
     struct cl_scene sc;
     struct cl_run_result r;
     char h5[600];
-    /* E0 = 0 with motion impossible (the equilibrium), so use a zero-energy start of a sweep
-     * member: the column becomes absolute and says so. */
-    const char *e0 = "[initial]\ngamma = [0, 0.5]\ntheta = pi\n[time]\nend = 10\n";
+    /* E0 = 0 in motion: gravity g = 1.5 m/s^2 upwards (gravity_angle = pi) gives V_g = -6 g = -9 J at
+     * gamma = 0, theta = pi (spring at rest length), cancelled by T = m1 r1^2 gamma_dot^2 / 2 = 9 J at
+     * gamma_dot = 3: E0 = 9 - 9 = 0 exactly in double. Member 0 of the sweep starts there; its error column is
+     * absolute (E - E0, the relative one is undefined) and says so. */
+    const char *e0 = "[effects]\ngravity = on\ng = 1.5\ngravity_angle = pi\n"
+                     "[initial]\ngamma_dot = [3, 2]\ntheta = pi\n[time]\nend = 10\n";
     if (scene_run(dir, "e0", e0, NULL, 0, &sc, &r, 1, h5, sizeof h5) == 0) {
         char buf[256];
         FILE *m = fmemopen(buf, sizeof buf, "w");
@@ -132,12 +145,26 @@ static void test_divisions(void)
         cl_h5_print_columns(h5, "/trajectory", m, &e);
         fclose(m);
         check_true(strstr(buf, "energy_abs_error") != NULL, "a member with E0 = 0: the error column is absolute (%.60s)", buf);
-        check_true(isfinite(r.max_rel_energy_error), "and finite (%g)", r.max_rel_energy_error);
+        /* The bound E0 = 0 makes necessary: the terms that cancel are 9 J each, and a regular orbit at
+         * rtol 1e-10 keeps the energy to 1e-9 of their size (the band of the l0 = 0 case below), so
+         * |E - E0| <= 1e-9 * 9 J. A column divided by |E0| (or |E0| + tiny) would be far beyond it. */
+        double *d, worst = 0;
+        long n = rows(h5, "/trajectory", 8, &d), n0 = 0;
+        for (long i = 0; i < n; i++) {
+            if (d[i * 8] == 3.0) {
+                worst = check_max(worst, fabs(d[i * 8 + 7]));
+                n0++;
+            }
+        }
+        check_true(r.e0 == 0.0 && n0 == 1001, "member 0 starts at E0 = %g J exactly (%ld rows)", r.e0, n0);
+        check_le(worst, 9e-9, "and its absolute error |E - E0| in J stays within 1e-9 of the 9 J that cancel");
+        free(d);
         cl_scene_free(&sc);
     } else {
         check_true(0, "E0 = 0 sweep run");
     }
-    /* l0 = 0: F = k, regular everywhere. */
+    /* l0 = 0: F = k, regular everywhere. Bound 10 x rtol (1e-10): a regular orbit over 40 s keeps
+     * the energy to a few rtol (2e-12 measured). */
     const char *l0 = "[parameters]\nl0 = 0\n[initial]\ngamma = 1.82\ntheta = pi\n[time]\nend = 40\n";
     if (scene_run(dir, "l0", l0, NULL, 0, &sc, &r, 1, h5, sizeof h5) == 0) {
         check_le(r.max_rel_energy_error, 1e-9, "zero-length spring (l0 = 0): runs, energy kept");
