@@ -26,6 +26,7 @@
  * name) at 10000 random states (angles uniform in [-pi, pi], velocities in [-3, 3]):
  *   check_max_rel_diff   max over states of max_i |f_i - f_ref,i| / max_i |f_ref,i| */
 #include "chaoslab.h"
+#include "model_default.h"
 #include "../src/system_user.h"
 
 #include <nvector/nvector_serial.h>
@@ -262,18 +263,8 @@ int main(int argc, char **argv)
             user = sys->ctx;
         }
     } else {
-        sys = cl_registry_system("spring_pendulum");
-        if (!sys) {
-            fprintf(stderr, "bench_rhs: system spring_pendulum not registered\n");
-            return 1;
-        }
-        m.sys = sys;
-        for (int i = 0; i < cl_system_nparams(sys); i++) {
-            m.p[i] = sys->params[i].def; /* thesis §3.2 defaults */
-        }
-        m.n_active = 0;
-        m.with_work = 0;
-        m.neq = sys->dim;
+        model_default(&m); /* thesis §3.2 defaults */
+        sys = m.sys;
     }
     if (sys->dim != 4) {
         fprintf(stderr, "bench_rhs: %s has %d state variables (4 expected)\n", sys->name, sys->dim);

@@ -4,18 +4,9 @@
  * gravity (conservative) keeps the total energy. */
 #include "chaoslab.h"
 #include "check.h"
+#include "model_default.h"
 
 #include <string.h>
-
-static void default_model(struct cl_model *m)
-{
-    memset(m, 0, sizeof *m);
-    m->sys = cl_registry_system("spring_pendulum");
-    for (int i = 0; m->sys->params[i].name; i++) {
-        m->p[i] = m->sys->params[i].def;
-    }
-    m->neq = 4;
-}
 
 static void enable(struct cl_model *m, const char *name, double q0, double q1)
 {
@@ -40,7 +31,7 @@ static int energy_errors(struct cl_model *m, const char *method, double rtol, do
         return -1;
     }
     const struct cl_engine *eng = cl_registry_engine(meth->engine);
-    struct cl_integrator_opts o = {rtol, rtol, dt, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+    struct cl_integrator_opts o = {.rtol = rtol, .atol = rtol, .dt = dt, .max_steps = 100000000, .exact_outputs = 1};
     struct cl_error e = {CL_OK, ""};
     double y[5] = {0}, t;
     memcpy(y, y0, 4 * sizeof *y);
@@ -88,7 +79,7 @@ int main(void)
     double rel, bal, r[3];
 
     /* DOP853 at 1e-10: the thesis's Fig 2.7 shows ~1e-10; bound 1e-9 over 40 s. */
-    default_model(&m);
+    model_default(&m);
     energy_errors(&m, "dop853", 1e-10, 0, 40, 1000, ic26, &rel, &bal, NULL);
     check_le(rel, 1e-9, "dop853 rtol=atol=1e-10, 40 s: max |dE/E0|");
 
@@ -107,7 +98,7 @@ int main(void)
      * shrinks with it (W integrated as one extra state). */
     double b[2];
     for (int i = 0; i < 2; i++) {
-        default_model(&m);
+        model_default(&m);
         enable(&m, "damping", 0.3, 0.2);
         enable(&m, "drive", 1.5, 2.385);
         m.with_work = 1;
@@ -123,14 +114,14 @@ int main(void)
     check_le(b[1], 100 * 1e-11, "energy balance E - E0 - W at rtol 1e-11, within 100 x rtol");
 
     /* Gravity is conservative: the total energy (with the gravitational potential) is kept. */
-    default_model(&m);
+    model_default(&m);
     enable(&m, "gravity", 9.81, 0.3);
     energy_errors(&m, "dop853", 1e-10, 0, 40, 400, ic26, &rel, &bal, NULL);
     check_le(rel, 1e-9, "gravity on: dop853 1e-10 keeps E = T + V + V_g to 1e-9 over 40 s");
 
     /* Two different high-order methods at 1e-12 agree at t = 10. */
     double ya[4], yb[4], yc[4];
-    default_model(&m);
+    model_default(&m);
     energy_errors(&m, "dop853", 1e-12, 0, 10, 1, ic26, &rel, &bal, ya);
     energy_errors(&m, "fehlberg78", 1e-12, 0, 10, 1, ic26, &rel, &bal, yb);
     energy_errors(&m, "verner65", 1e-12, 0, 10, 1, ic26, &rel, &bal, yc);

@@ -7,6 +7,7 @@
  * Also: exact outputs against interpolated outputs for DOP853 on the spring pendulum. */
 #include "chaoslab.h"
 #include "check.h"
+#include "model_default.h"
 
 #include <arkode/arkode_butcher_erk.h>
 #include <float.h>
@@ -19,7 +20,7 @@ static double global_error(const struct cl_method *meth, int nsteps)
     m.sys = cl_registry_system("thesis_ivp");
     m.neq = 1;
     double x0 = 1.0, x1 = 3.0, y0 = 1.0, y1 = 0, exact;
-    struct cl_integrator_opts o = {0, 0, (x1 - x0) / nsteps, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+    struct cl_integrator_opts o = {.dt = (x1 - x0) / nsteps, .max_steps = 100000000, .exact_outputs = 1};
     struct cl_error e = {CL_OK, ""};
     if (cl_run_integrate(&m, meth, &o, x0, &y0, x1, &y1, NULL, &e) != CL_OK) {
         printf("  %s N=%d: %s\n", meth->name, nsteps, e.msg);
@@ -264,19 +265,15 @@ static void test_orders(void)
 static void test_output_modes(void)
 {
     const struct cl_method *dop = cl_registry_method("dop853");
-    struct cl_model m = {0};
-    m.sys = cl_registry_system("spring_pendulum");
-    for (int i = 0; m.sys->params[i].name; i++) {
-        m.p[i] = m.sys->params[i].def;
-    }
-    m.neq = 4;
+    struct cl_model m;
+    model_default(&m);
     double y0[4] = {1.82, 0, M_PI, 0};
     const int nout = 101;
     double ref[101][4], maxerr[2] = {0, 0};
     struct cl_error e = {CL_OK, ""};
     for (int pass = -1; pass < 2; pass++) {
-        struct cl_integrator_opts o = {pass < 0 ? 1e-13 : 1e-10, pass < 0 ? 1e-13 : 1e-10, 0, 100000000,
-                                       pass != 0, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+        struct cl_integrator_opts o = {.rtol = pass < 0 ? 1e-13 : 1e-10, .atol = pass < 0 ? 1e-13 : 1e-10,
+            .max_steps = 100000000, .exact_outputs = pass != 0};
         const struct cl_engine *eng = cl_registry_engine(dop->engine);
         void *s = eng->create(&m, dop, &o, 0.0, y0, &e);
         if (!check_true(s != NULL, "dop853 output-mode run %d: create (%s)", pass, e.msg)) {
@@ -364,7 +361,8 @@ static void test_capabilities(void)
                 struct cl_model md = {0};
                 md.sys = sys;
                 md.neq = 1;
-                struct cl_integrator_opts o = {1e-8, 1e-8, fixed ? dt : 0, 10000000, 1, 0, 0, surf, surf ? &S : NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+                struct cl_integrator_opts o = {.rtol = 1e-8, .atol = 1e-8, .dt = fixed ? dt : 0,
+                    .max_steps = 10000000, .exact_outputs = 1, .nsurf = surf, .surf = surf ? &S : NULL};
                 struct cl_error e = {CL_OK, ""};
                 double y0, y = 0, t = 0, tc = NAN, res = NAN;
                 sys->exact(legs[l].x0, &y0, md.p, sys->ctx);
@@ -439,7 +437,8 @@ static void test_crossing_pairs(void)
         struct cl_model md = {0};
         md.sys = sys;
         md.neq = 1;
-        struct cl_integrator_opts o = {1e-8, 1e-8, 1.0 / 16, 100000, 1, 0, 0, 1, &S, 0, 0, CL_CTRL_NONE, {0}, 0};
+        struct cl_integrator_opts o = {.rtol = 1e-8, .atol = 1e-8, .dt = 1.0 / 16, .max_steps = 100000,
+            .exact_outputs = 1, .nsurf = 1, .surf = &S};
         struct cl_error e = {CL_OK, ""};
         double y0, y = 0, t = 0, tc[2] = {NAN, NAN};
         int dir[2] = {0, 0}, n = 0;
@@ -480,7 +479,8 @@ static double controller_run(const struct cl_method *meth, int c, const double *
     m.sys = cl_registry_system("thesis_ivp");
     m.neq = 1;
     double x0 = 1.0, x1 = 3.0, y0 = 1.0, y = 0, t = 0, exact;
-    struct cl_integrator_opts o = {tol, tol, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, c, {0}, 0};
+    struct cl_integrator_opts o = {.rtol = tol, .atol = tol, .max_steps = 100000000, .exact_outputs = 1,
+        .controller = c};
     memcpy(o.soderlind, k, sizeof o.soderlind);
     struct cl_error e = {CL_OK, ""};
     const struct cl_engine *eng = cl_registry_engine(meth->engine);

@@ -3,6 +3,7 @@
  * GSL rk8pd and ARKODE DOP853 agree. */
 #include "chaoslab.h"
 #include "check.h"
+#include "model_default.h"
 #include "h5check.h"
 
 #include <hdf5.h>
@@ -106,14 +107,10 @@ static void test_chaotic_horizon(void)
 /* GSL rk8pd and ARKODE DOP853 at 1e-12 from the Fig 2.6 state agree at t = 10 to 1e-9. */
 static void test_gsl_agrees(void)
 {
-    struct cl_model m = {0};
-    m.sys = cl_registry_system("spring_pendulum");
-    for (int i = 0; m.sys->params[i].name; i++) {
-        m.p[i] = m.sys->params[i].def;
-    }
-    m.neq = 4;
+    struct cl_model m;
+    model_default(&m);
     double y0[4] = {1.82, 0, M_PI, 0}, a[4], b[4];
-    struct cl_integrator_opts o = {1e-12, 1e-12, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+    struct cl_integrator_opts o = {.rtol = 1e-12, .atol = 1e-12, .max_steps = 100000000, .exact_outputs = 1};
     struct cl_error e = {CL_OK, ""};
     struct cl_stats st;
     if (!check_true(cl_run_integrate(&m, cl_registry_method("dop853"), &o, 0, y0, 10, a, &st, &e) == CL_OK,

@@ -4,19 +4,10 @@
  * qualify (weights b_i >= 0). */
 #include "chaoslab.h"
 #include "check.h"
+#include "model_default.h"
 
 #include <math.h>
 #include <string.h>
-
-static void default_model(struct cl_model *m)
-{
-    memset(m, 0, sizeof *m);
-    m->sys = cl_registry_system("spring_pendulum");
-    for (int i = 0; m->sys->params[i].name; i++) {
-        m->p[i] = m->sys->params[i].def;
-    }
-    m->neq = 4;
-}
 
 /* Integrate to T with nout outputs; max |E - E0| / |E0| over them, the state at T. At most 1e6 steps
  * (the runs below take up to 80000): a relaxation that keeps failing shrinks the step without end. */
@@ -26,8 +17,8 @@ static int run(const struct cl_model *m0, const char *method, int relax, double 
     struct cl_model m = *m0;
     const struct cl_method *meth = cl_registry_method(method);
     const struct cl_engine *eng = cl_registry_engine(meth->engine);
-    struct cl_integrator_opts o = {rtol, rtol, dt, 1000000, !relax && cl_method_exact_default(meth, dt > 0),
-                                   0, 0, 0, NULL, 0, relax, CL_CTRL_NONE, {0}, 0};
+    struct cl_integrator_opts o = {.rtol = rtol, .atol = rtol, .dt = dt, .max_steps = 1000000,
+        .exact_outputs = !relax && cl_method_exact_default(meth, dt > 0), .relax = relax};
     struct cl_error e = {CL_OK, ""};
     double y[4], t, E0 = cl_model_energy(&m, y0);
     *maxde = NAN;
@@ -74,7 +65,7 @@ int main(void)
 {
     struct cl_model m;
     double de_on, de_off;
-    default_model(&m);
+    model_default(&m);
 
     /* Fehlberg 7(8) at rtol = atol = 1e-6 over 1000 s, outputs every 0.1 s: relaxation keeps E to
      * round-off at every output (measured 1.2e-15), without it the energy drifts (7e-5 with a stop

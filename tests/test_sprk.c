@@ -11,6 +11,7 @@
  *  - compensated sums change the result by round-off only. */
 #include "chaoslab.h"
 #include "check.h"
+#include "model_default.h"
 #include "runscene.h"
 
 #include <float.h>
@@ -52,7 +53,7 @@ static const struct cl_system ho = {
 static double run_error(struct cl_model *m, const struct cl_method *meth, double t1, int nsteps, const double *y0,
                         double want[][CL_MAX_DIM])
 {
-    struct cl_integrator_opts o = {0, 0, t1 / nsteps, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+    struct cl_integrator_opts o = {.dt = t1 / nsteps, .max_steps = 100000000, .exact_outputs = 1};
     struct cl_error e = {CL_OK, ""};
     double y[CL_MAX_NEQ], err = 0;
     memcpy(y, y0, (size_t)m->sys->dim * sizeof *y);
@@ -100,15 +101,11 @@ static void test_orders(void)
         ho_exact(10.0 * k / K, ho_want[k], NULL, NULL);
     }
 
-    struct cl_model sp = {0};
-    sp.sys = cl_registry_system("spring_pendulum");
-    for (int i = 0; sp.sys->params[i].name; i++) {
-        sp.p[i] = sp.sys->params[i].def;
-    }
-    sp.neq = 4;
+    struct cl_model sp;
+    model_default(&sp);
     const double sp_y0[4] = {1.4, 0.0, M_PI, 0.0}, T = 2.0;
     double sp_ref[K + 1][CL_MAX_DIM];
-    struct cl_integrator_opts ro = {1e-13, 1e-13, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+    struct cl_integrator_opts ro = {.rtol = 1e-13, .atol = 1e-13, .max_steps = 100000000, .exact_outputs = 1};
     struct cl_error e = {CL_OK, ""};
     memcpy(sp_ref[0], sp_y0, sizeof sp_y0);
     for (int k = 1; k <= K; k++) {
@@ -155,15 +152,11 @@ static void test_orders(void)
 /* Largest |E - E0| / |E0| at outputs every 0.1 s up to t1a and up to t1b. */
 static void energy_growth(const char *method, double *worst_a, double t1a, double *worst_b, double t1b)
 {
-    struct cl_model m = {0};
-    m.sys = cl_registry_system("spring_pendulum");
-    for (int i = 0; m.sys->params[i].name; i++) {
-        m.p[i] = m.sys->params[i].def;
-    }
-    m.neq = 4;
+    struct cl_model m;
+    model_default(&m);
     const struct cl_method *meth = cl_registry_method(method);
     const struct cl_engine *eng = cl_registry_engine(meth->engine);
-    struct cl_integrator_opts o = {0, 0, 0.01, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+    struct cl_integrator_opts o = {.dt = 0.01, .max_steps = 100000000, .exact_outputs = 1};
     struct cl_error e = {CL_OK, ""};
     double y[4] = {1.82, 0.0, M_PI, 0.0}, t = 0;
     double e0 = cl_model_energy(&m, y);
@@ -291,7 +284,7 @@ static void test_compensated(void)
     const struct cl_method *meth = cl_registry_method("yoshida6");
     double y1[2], y2[2], want[2];
     ho_exact(50.0, want, NULL, NULL);
-    struct cl_integrator_opts o = {0, 0, 1e-3, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+    struct cl_integrator_opts o = {.dt = 1e-3, .max_steps = 100000000, .exact_outputs = 1};
     struct cl_error e = {CL_OK, ""};
     int ok = cl_run_integrate(&m, meth, &o, 0.0, ho_initial, 50.0, y1, NULL, &e) == CL_OK;
     o.compensated = 1;

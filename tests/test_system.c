@@ -7,6 +7,7 @@
  * its small-amplitude period with the phi0^2 / 16 correction. */
 #include "chaoslab.h"
 #include "check.h"
+#include "model_default.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -160,13 +161,9 @@ static void test_jacobian(void)
  * system's f bit for bit. */
 static void test_effects_off(void)
 {
-    const struct cl_system *sys = cl_registry_system("spring_pendulum");
-    struct cl_model m = {0};
-    m.sys = sys;
-    m.neq = 4;
-    for (int i = 0; sys->params[i].name; i++) {
-        m.p[i] = sys->params[i].def;
-    }
+    struct cl_model m;
+    model_default(&m);
+    const struct cl_system *sys = m.sys;
     double y[4] = {2.385, -0.7, 3.0, 0.4}, f[4], g[4];
     int rc = cl_model_rhs(1.25, y, f, &m) | sys->rhs(1.25, y, g, m.p, sys->ctx);
     check_true(rc == 0 && m.n_active == 0 && memcmp(f, g, sizeof f) == 0, "no effect enabled: model rhs == system rhs bit for bit");
@@ -699,7 +696,7 @@ static void test_pendulum_period(void)
         }
         double phi0 = 1e-3, w0 = sqrt(m.p[PG] / m.p[PR]), T0 = 2 * M_PI / w0;
         double y0[2] = {phi0, 0}, y1[2] = {NAN, NAN};
-        struct cl_integrator_opts o = {1e-14, 1e-14, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+        struct cl_integrator_opts o = {.rtol = 1e-14, .atol = 1e-14, .max_steps = 100000000, .exact_outputs = 1};
         struct cl_error e = {CL_OK, ""};
         if (!check_true(cl_run_integrate(&m, cl_registry_method("vern98"), &o, 0, y0, T0, y1, NULL, &e) == CL_OK,
                         "pendulum m = %g, r = %g, g = %g: one linear period integrates%s%s", m.p[PM], m.p[PR],
