@@ -1,18 +1,36 @@
-# One test executable per area; each prints PASS/FAIL lines and its failure count, and exits 0 or 1.
-foreach(t test_integrators test_system test_energy test_hdf5 test_section test_lyapunov test_precision test_scene test_sprk
-        test_relaxation test_chaos test_stability)
-  add_executable(${t} ${t}.c)
+# The C programs of tests/ (tests/NAME.c or tests/hard/NAME.c), each linked with chaoslab_core. The test
+# programs print PASS/FAIL lines and their failure count, and exit 0 or 1. Not tests (no add_test):
+# outputs_helper (run by test_outputs.sh), test_cost (run through sh below), bench_rhs (scripts/bench).
+set(cl_test_programs test_integrators test_system test_energy test_hdf5 test_section test_lyapunov test_precision
+    test_scene test_sprk test_relaxation test_chaos test_stability
+    test_user_system    # a system written in a scene (system = lagrangian) against the built-in spring pendulum
+    test_sweep          # the sweep seam: executors give byte-identical files; members survive their packed form
+    test_grid           # sweeps of several keys: member order, rows against single runs, executors, the limits
+    test_draw           # drawings of mechanical systems (draw.c) against their geometry
+    test_progress       # the progress line of `chaoslab run` (src/cli.c, compiled in)
+    test_symbolic_limits # cl_sym_derive on a tree with a number that is not finite; C over 8 MB is not compiled
+    test_lyapunov_long  # long cases: ctest label "long", run by scripts/test-long (not by scripts/test)
+    hard/test_hard hard/test_hard_long) # the hard cases: label "hard"; the 1e5 s ones also "long"
+foreach(src ${cl_test_programs} test_cost outputs_helper bench_rhs)
+  get_filename_component(t ${src} NAME)
+  add_executable(${t} ${src}.c)
   target_link_libraries(${t} PRIVATE chaoslab_core)
-  add_test(NAME ${t} COMMAND ${t})
-  # Each runs in seconds to a minute: a runaway (a bug that makes steps tiny) fails in 5 minutes, not ctest's 25.
-  set_tests_properties(${t} PROPERTIES TIMEOUT 300)
 endforeach()
-
-# A system written in a scene (system = lagrangian) against the built-in spring pendulum.
-add_executable(test_user_system test_user_system.c)
-target_link_libraries(test_user_system PRIVATE chaoslab_core)
-add_test(NAME test_user_system COMMAND test_user_system ${CMAKE_SOURCE_DIR})
-set_tests_properties(test_user_system PROPERTIES TIMEOUT 300)
+target_sources(test_progress PRIVATE ${CMAKE_SOURCE_DIR}/src/cli.c)
+# the arguments of those that read the source tree
+set(test_user_system_args ${CMAKE_SOURCE_DIR})
+set(test_draw_args ${CMAKE_SOURCE_DIR})
+foreach(src ${cl_test_programs})
+  get_filename_component(t ${src} NAME)
+  add_test(NAME ${t} COMMAND ${t} ${${t}_args})
+endforeach()
+# Each runs in seconds to a minute: a runaway (a bug that makes steps tiny) fails in 5 minutes, not ctest's 25.
+set_tests_properties(test_integrators test_system test_energy test_hdf5 test_section test_lyapunov test_precision
+                     test_scene test_sprk test_relaxation test_chaos test_stability test_user_system test_draw
+                     PROPERTIES TIMEOUT 300)
+set_tests_properties(test_lyapunov_long PROPERTIES LABELS long TIMEOUT 1800)
+set_tests_properties(test_hard PROPERTIES LABELS hard TIMEOUT 300)
+set_tests_properties(test_hard_long PROPERTIES LABELS "hard;long" TIMEOUT 1800)
 
 add_test(NAME test_user_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_user_cli.sh $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_user_cli PROPERTIES TIMEOUT 300)
@@ -28,37 +46,9 @@ add_test(NAME test_plot COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.sh $<TA
 # (about 1 min; several under the sanitizers, where every gnuplot script's calls to chaoslab are 3x slower)
 set_tests_properties(test_plot PROPERTIES TIMEOUT 1200)
 
-# Benchmark program for scripts/bench (not a test: no add_test).
-add_executable(bench_rhs bench_rhs.c)
-target_link_libraries(bench_rhs PRIVATE chaoslab_core)
-
-# Long cases: ctest label "long", run by scripts/test-long (not by scripts/test).
-foreach(t test_lyapunov_long)
-  add_executable(${t} ${t}.c)
-  target_link_libraries(${t} PRIVATE chaoslab_core)
-  add_test(NAME ${t} COMMAND ${t})
-  set_tests_properties(${t} PROPERTIES LABELS long TIMEOUT 1800)
-endforeach()
-
-# The hard cases (tests/hard/): ctest label "hard"; the 1e5 s ones also "long".
-add_executable(test_hard hard/test_hard.c)
-target_link_libraries(test_hard PRIVATE chaoslab_core)
-add_test(NAME test_hard COMMAND test_hard)
+# The hard cases at the command line (tests/hard/hard.sh): label "hard".
 add_test(NAME test_hard_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/hard/hard.sh $<TARGET_FILE:chaoslab>)
-set_tests_properties(test_hard test_hard_cli PROPERTIES LABELS hard TIMEOUT 300)
-add_executable(test_hard_long hard/test_hard_long.c)
-target_link_libraries(test_hard_long PRIVATE chaoslab_core)
-add_test(NAME test_hard_long COMMAND test_hard_long)
-set_tests_properties(test_hard_long PROPERTIES LABELS "hard;long" TIMEOUT 1800)
-
-# The sweep seam: executors give byte-identical files; members survive their packed form.
-add_executable(test_sweep test_sweep.c)
-target_link_libraries(test_sweep PRIVATE chaoslab_core)
-add_test(NAME test_sweep COMMAND test_sweep)
-# Sweeps of several keys: member order, rows against single runs, executors, the limits.
-add_executable(test_grid test_grid.c)
-target_link_libraries(test_grid PRIVATE chaoslab_core)
-add_test(NAME test_grid COMMAND test_grid)
+set_tests_properties(test_hard_cli PROPERTIES LABELS hard TIMEOUT 300)
 
 # The README's Python example (h5py + numpy) runs on a fresh result, and h5py reads every attribute
 # as str or a scalar number, one unit per column. Fails (does not skip) without h5py.
@@ -103,25 +93,15 @@ if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
   set_tests_properties(test_mpi PROPERTIES TIMEOUT 300)
 endif()
 
-# Drawings of mechanical systems (draw.c) against their geometry: rod lengths, the spring length l, the
-# frames chaoslab animate writes; files that cannot be drawn (tests/test_draw.c, a few seconds). The GIF
-# itself, its frame count and the command's messages: tests/test_animate.sh.
-add_executable(test_draw test_draw.c)
-target_link_libraries(test_draw PRIVATE chaoslab_core)
-add_test(NAME test_draw COMMAND test_draw ${CMAKE_SOURCE_DIR})
-set_tests_properties(test_draw PROPERTIES TIMEOUT 300)
+# `chaoslab animate` (tests/test_animate.sh): the GIF itself, its frame count and the command's messages. The
+# drawings against their geometry (rod lengths, the spring length l, the frames animate writes; files that
+# cannot be drawn): test_draw above, a few seconds.
 add_test(NAME test_animate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_animate.sh $<TARGET_FILE:chaoslab>
          ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_animate PROPERTIES TIMEOUT 300)
 # What a run will write, estimated before it starts (src/cost.c), against real files: rows and size.
-add_executable(test_cost test_cost.c)
-target_link_libraries(test_cost PRIVATE chaoslab_core)
 add_test(NAME test_cost COMMAND sh -c "d=$(mktemp -d) && $<TARGET_FILE:test_cost> ${CMAKE_SOURCE_DIR}/data/scenes $d; s=$?; rm -rf $d; exit $s")
 set_tests_properties(test_cost PROPERTIES TIMEOUT 300)
-# The progress line of `chaoslab run` (src/cli.c, compiled in): its content and when it is printed.
-add_executable(test_progress test_progress.c ${CMAKE_SOURCE_DIR}/src/cli.c)
-target_link_libraries(test_progress PRIVATE chaoslab_core)
-add_test(NAME test_progress COMMAND test_progress)
 # The cost on the command line: --dry-run, refusals (disk, memory, a 128 kB tmpfs where mount works),
 # the estimate before a large run and the size after it, the memory against the peak RSS, progress.
 add_test(NAME test_cost_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cost.sh $<TARGET_FILE:chaoslab>
@@ -143,8 +123,6 @@ endif()
 
 # What `run` writes beside its target and refuses (tests/test_outputs.sh): targets that are not
 # regular files, links at the temporary and journal names, killed runs' leftovers, edited journals.
-add_executable(outputs_helper outputs_helper.c)
-target_link_libraries(outputs_helper PRIVATE chaoslab_core)
 add_test(NAME test_outputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_outputs.sh $<TARGET_FILE:chaoslab> $<TARGET_FILE:outputs_helper>)
 set_tests_properties(test_outputs PROPERTIES TIMEOUT 300)
 # The compiled-code cache when others or bad luck interfere: the cache folder swapped for a link, a folder above it
@@ -166,7 +144,3 @@ set_tests_properties(test_hostile PROPERTIES TIMEOUT 300)
 add_test(NAME test_limits COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_limits.sh $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}
          $<IF:$<BOOL:${CL_SANITIZE}>,sanitize,plain>)
 set_tests_properties(test_limits PROPERTIES TIMEOUT 600)
-# cl_sym_derive on a tree with a number that is not finite; cl_expr_parse refuses the literal; C over 8 MB is not compiled.
-add_executable(test_symbolic_limits test_symbolic_limits.c)
-target_link_libraries(test_symbolic_limits PRIVATE chaoslab_core)
-add_test(NAME test_symbolic_limits COMMAND test_symbolic_limits)
