@@ -1,8 +1,8 @@
-/* test_scene.c - the scene reader against its documentation: every default a minimal scene
- * resolves to is the value README.md's key table states (an independent reference: the table in
- * src/scene.c drives parsing, --help and the provenance alike, so only the README can tell a
- * wrong default from an intended one); range() and list sweeps have the members their
- * definition gives, in order. */
+/* test_scene.c - the scene reader against a second copy of its defaults: every default a minimal
+ * scene resolves to equals the value written here by hand from the documented key table (the
+ * table in src/scene.c drives parsing, --help, the manual and the provenance alike, so only a copy
+ * kept apart from it tells a wrong default from an intended one; a default changed on purpose is
+ * changed here too); range() and list sweeps have the members their definition gives, in order. */
 #include "chaoslab.h"
 #include "check.h"
 
@@ -19,7 +19,7 @@ static int load(const char *text, struct cl_scene *sc)
     return 0;
 }
 
-/* README.md, "Scenes", the key table: default column. */
+/* The defaults, copied by hand from the key table's default column (`chaoslab run --help`). */
 static void test_defaults(void)
 {
     struct cl_scene sc;
