@@ -14,44 +14,10 @@ import tempfile
 import time
 
 
-def _reexec_with_h5py():
-    """Import h5py and numpy, or run the script with an interpreter that has them, or fail."""
-    try:
-        import h5py  # noqa: F401
-        import numpy  # noqa: F401
-        return
-    except ImportError as exc:
-        why = str(exc)
-    cand = "/usr/bin/python3"
-    if os.access(cand, os.X_OK) and os.path.realpath(cand) != os.path.realpath(sys.executable):
-        if subprocess.run([cand, "-c", "import h5py, numpy"], capture_output=True).returncode == 0:
-            print("(h5py is not importable by %s; running with %s)" % (sys.executable, cand), flush=True)
-            os.execv(cand, [cand] + sys.argv)
-    print("FAIL: h5py and numpy are not importable by %s (%s): install the Debian packages python3-h5py "
-          "python3-numpy (scripts/install-deps does)" % (sys.executable, why))
-    sys.exit(1)
-
-
-_reexec_with_h5py()
+import h5util  # noqa: E402,F401  (h5py and numpy, or a re-run with /usr/bin/python3)
+from h5util import check, done  # noqa: E402,F401
 import h5py  # noqa: E402
 import numpy as np  # noqa: E402,F401
-
-fails = 0
-
-
-def check(ok, what):
-    """Print PASS or FAIL with what; count the failures."""
-    global fails
-    print("%s: %s" % ("PASS" if ok else "FAIL", what), flush=True)
-    if not ok:
-        fails += 1
-    return ok
-
-
-def done():
-    """Exit with status 1 after any failure."""
-    print("%d failure%s" % (fails, "" if fails == 1 else "s"))
-    sys.exit(1 if fails else 0)
 
 
 class Scenes:

@@ -1,5 +1,5 @@
 /* test_lyapunov_long.c (ctest label "long") - renormalisation keeps the tangent vectors finite
- * over T = 1e5 with tau = 10 (growth e^(0.64 * 10) ~ 600 per interval, 10^4 intervals: without
+ * over T = 1e5 with tau = 10 (growth e^(0.67 * 10) ~ 800 per interval, 10^4 intervals: without
  * it they would overflow after ~1100 s): one history row per interval, the spectrum stays paired. */
 #include "chaoslab.h"
 #include "check.h"
@@ -39,6 +39,7 @@ int main(void)
     const double *d = (const double *)buf;
     size_t n = len / sizeof *d / 5, off_grid = 0;
     for (size_t i = 0; i < n; i++) {
+        /* 1e-9: the stop times are reached to the rounding of t, 1e4 sums of tau, ~1e4 eps = 2e-12 relative */
         off_grid += !(fabs(d[i * 5] - 10.0 * (double)(i + 1)) <= 1e-9 * d[i * 5]);
     }
     printf("T = 1e5, tau = 10: lambda = %.5f %.5f %.5f %.5f (errors %.1e %.1e %.1e %.1e), %zu history rows\n",
@@ -48,8 +49,14 @@ int main(void)
                n, off_grid);
     check_true(n > 0 && memcmp(d + (n - 1) * 5 + 1, r.lambda, 4 * sizeof *d) == 0,
                "the last history row is the reported spectrum");
-    check_true(r.lambda[0] > 0.5 && r.lambda[0] < 0.8, "lambda_1 = %.4f stays in the chaotic range", r.lambda[0]);
+    /* docs/lyapunov.md (generated, these settings): lambda_1 = 0.6655 +- 0.0043 1/s. Another equally valid
+     * trajectory (another method or step sequence) moves it by about that error; +-0.045 is 10 of them and
+     * holds the T = 1000 estimates of all methods there (0.649 .. 0.682). */
+    check_true(fabs(r.lambda[0] - 0.6655) <= 0.045, "lambda_1 = %.4f within 0.045 of 0.6655 (docs/lyapunov.md)",
+               r.lambda[0]);
     check_le(fabs(r.lambda[0] + r.lambda[3]), r.lambda_err[0] + r.lambda_err[3], "pairing lambda_1 + lambda_4 within errors");
+    /* lambda_2 = 0 (the flow direction); a finite-time estimate approaches it as ln T / T = 1.2e-4 at T = 1e5:
+     * 1e-3 is 10 of that */
     check_le(fabs(r.lambda[1]), r.lambda_err[1] + 1e-3, "lambda_2 -> 0");
     free(buf);
     unlink(h5);

@@ -25,40 +25,10 @@ import tempfile
 MARK = "<!-- tested: tests/test_readme_python.py -->"
 
 
-def reexec_with_h5py():
-    """Import h5py and numpy, or run this script with an interpreter that has them, or fail."""
-    try:
-        import h5py  # noqa: F401
-        import numpy  # noqa: F401
-        return
-    except ImportError as exc:
-        why = str(exc)
-    tried = [sys.executable]
-    for cand in ("/usr/bin/python3",):
-        if os.path.realpath(cand) in (os.path.realpath(t) for t in tried) or not os.access(cand, os.X_OK):
-            continue
-        tried.append(cand)
-        if subprocess.run([cand, "-c", "import h5py, numpy"], capture_output=True).returncode == 0:
-            print("(h5py is not importable by %s; running with %s)" % (sys.executable, cand), flush=True)
-            os.execv(cand, [cand] + sys.argv)
-    print("FAIL: h5py and numpy are not importable by %s (%s): install the Debian packages python3-h5py "
-          "python3-numpy (scripts/install-deps does)" % (" nor ".join(tried), why))
-    sys.exit(1)
-
-
-reexec_with_h5py()
+import h5util  # noqa: E402  (h5py and numpy, or a re-run with /usr/bin/python3)
+from h5util import check  # noqa: E402
 import h5py  # noqa: E402
 import numpy as np  # noqa: E402
-
-fails = 0
-
-
-def check(ok, what):
-    global fails
-    print("%s: %s" % ("PASS" if ok else "FAIL", what), flush=True)
-    if not ok:
-        fails += 1
-    return ok
 
 
 def example(readme):
@@ -162,8 +132,8 @@ def main():
                 idx = [int(i) for i in f["precision"][:, 0]]
             check([methods[i] for i in idx] == ["rk8pd", "rk8pd", "vern98", "vern98"],
                   "precision: methods[method_index] = %s (methods %s, as typed)" % ([methods[i] for i in idx], methods))
-    print("%d failure(s)" % fails)
-    return 1 if fails else 0
+    print("%d failure(s)" % h5util.fails)
+    return 1 if h5util.fails else 0
 
 
 if __name__ == "__main__":

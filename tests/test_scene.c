@@ -64,7 +64,7 @@ static void test_defaults(void)
                "lyapunov.delta0 = 1e-8, target_error = 0, blocks = 10 (%g %g %ld)", sc.lyap_delta0, sc.lyap_target,
                sc.lyap_blocks);
     check_true(sc.prec_repeats == 5 && strcmp(sc.prec_methods, "vern98,pd87,dop853,rk45,verner65,fehlberg78,rk8pd,cvode_adams") == 0,
-               "precision.repeats = 5, methods = the eight of the README (%s)", sc.prec_methods);
+               "precision.repeats = 5, methods = the eight documented defaults (%s)", sc.prec_methods);
     check_true(strcmp(sc.traj_mode, "auto") == 0 && sc.out_trajectory == 1 && sc.out_work == 0,
                "output.trajectory = auto (on without a section), work = off (%s %d %d)", sc.traj_mode, sc.out_trajectory,
                sc.out_work);

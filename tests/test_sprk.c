@@ -248,6 +248,9 @@ static void test_section(const char *dir)
     printf("  leapfrog dt = 0.005, gamma(0) = 1.4, 300 s: %ld crossings of gamma = 0 (vern98: %ld), max |s(x*)| %.2g\n",
            r.section_rows, rr.section_rows, r.max_residual);
     check_true(r.section_rows > 10, "leapfrog finds section crossings (%ld)", r.section_rows);
+    /* the Henon step lands on s = 0 to its rounding (1.7e-21 measured); without it a crossing keeps the
+     * root finder's residual, about its time tolerance (~100 eps t = 7e-12 s at t = 300 s) times |ds/dt| ~ 1/s:
+     * 1e-12 lies between */
     check_le(r.max_residual, 1e-12, "leapfrog's crossings lie on the surface after refinement");
     check_true(labs(r.section_rows - rr.section_rows) <= 1, "leapfrog finds the crossings vern98 finds (%ld, %ld)",
                r.section_rows, rr.section_rows);
@@ -271,9 +274,16 @@ static void test_lyapunov(const char *dir)
     double sum = r.lambda[0] + r.lambda[1] + r.lambda[2] + r.lambda[3];
     printf("  mclachlan4 dt = 0.005, gamma(0) = 3.1, 300 s: tangent lambda_1 %.6f, two-trajectory %.6f, sum of the 4 "
            "exponents %.2g 1/s\n", r.lambda[0], rt.lambda[0], sum);
+    /* sum = mean log det of the step map's Jacobian = 0 for a symplectic map; per interval the QR's
+     * rounding, ~4 eps = 1e-15: 1e-12 is a thousand times that */
     check_le(fabs(sum), 1e-12, "mclachlan4 tangent exponents sum to 0 (the symplectic map preserves volume)");
+    /* docs/lyapunov.md: lambda_1 = 0.65 .. 0.68 1/s on this orbit; at T = 300 the estimate's error is ~0.05, so
+     * 0.3 asks only for clearly positive */
     check_true(r.lambda[0] > 0.3, "a positive lambda_1 on the chaotic orbit gamma(0) = 3.1 (%g)", r.lambda[0]);
-    check_abs(r.lambda[0], rt.lambda[0], 0.01, "mclachlan4 tangent lambda_1 against the two-trajectory method");
+    /* Fixed steps: both follow the same trajectory and differ only by the two-trajectory method's finite
+     * separation, O(delta0 e^(lambda tau)) = O(1e-8) per interval times the curvature of f (4e-7 measured);
+     * 1e-5 leaves a factor 25 (another trajectory would differ by ~0.01, docs/lyapunov.md). */
+    check_abs(r.lambda[0], rt.lambda[0], 1e-5, "mclachlan4 tangent lambda_1 against the two-trajectory method");
     cl_scene_free(&sc);
     cl_scene_free(&st);
 }
@@ -293,8 +303,11 @@ static void test_compensated(void)
     double d1 = fmax(fabs(y1[0] - want[0]), fabs(y1[1] - want[1]));
     double d2 = fmax(fabs(y2[0] - want[0]), fabs(y2[1] - want[1]));
     printf("  yoshida6 dt = 1e-3, 50000 steps: error %.3g plain, %.3g compensated\n", d1, d2);
-    check_le(d2, 1e-11, "compensated sums: the error stays at round-off level");
-    check_le(fabs(y1[0] - y2[0]), 1e-10, "compensated sums change x by round-off only");
+    /* yoshida6's truncation error, dt^6 T = 5e-17, is below rounding: plain sums round N = 5e4 times, up to
+     * N eps = 1.1e-11 (4.6e-11 measured: several roundings a step); compensated ones leave the increments' own
+     * rounding, ~eps T |f| = 1e-14 (4.9e-15 measured) */
+    check_le(d2, 1e-13, "compensated sums: the error stays at round-off level");
+    check_le(fabs(y1[0] - y2[0]), 1e-10, "compensated sums change x by round-off only (10 N eps)");
 }
 
 int main(void)

@@ -43,6 +43,9 @@ if "$CL" run pr.ini -o pr.h5 > out.txt 2> err.txt; then
     lim=$("$CL" info pr.h5 --attr steps_stability_limited)
     acc=$("$CL" info pr.h5 --attr steps_accuracy_limited)
     att=$("$CL" info pr.h5 --attr step_attempts)
+    # >= 99 %: rk45's stability interval on the real axis is [-3.3, 0], so h_stab = 3.3 / L = 3.3e-4 s, 200 x
+    # below the accuracy step on the smooth solution cos t, ~rtol^(1/5) = 0.06 s: every step but the few of
+    # the start (the ramp from h0, < 60 of ~6000) is stability-limited (6720 of 6720 measured)
     if [ "$((lim + acc))" -eq "$att" ] && [ "$((100 * lim))" -ge "$((99 * att))" ]; then
         pass "stiff: the file records $lim stability-limited and $acc accuracy-limited of $att attempts"
     else
