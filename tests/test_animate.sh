@@ -4,15 +4,9 @@
 # default output name; the summary; the scene-defined double pendulum; the files that cannot be animated (no
 # /trajectory, not drawable, a sweep, an -o that cannot be written, a failing gnuplot) give one message, the exit
 # code, and leave no file (neither the GIF nor a temporary one). The geometry and the frames' numbers: test_draw.
-set -u
-CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+. "$(dirname "$0")/lib.sh"
 SRC=$(cd "$2" && pwd)
-W=$(mktemp -d)
-trap 'rm -rf "$W"' EXIT
 export XDG_CACHE_HOME="$W/cache"
-fails=0
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 
 # gif_info FILE: "FRAMES GCES DELAY" (DELAY: of the first graphic control extension, 1/100 s), or "bad: why"
 gif_info() {

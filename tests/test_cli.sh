@@ -4,17 +4,11 @@
 # line says "# expect: MESSAGE") gives that one-line message, exit code 2, and leaves a
 # pre-existing output file byte-identical; bad usage gives exit 2; unwritable outputs give
 # exit 1 and lose nothing; --help, --version, list, dump, info and plot work.
-set -u
-CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+. "$(dirname "$0")/lib.sh"
 SRC=$2
-W=$(mktemp -d)
 export XDG_CACHE_HOME="$W/cache" # scenes that define a system compile it: into a private cache
-trap 'rm -rf "$W"' EXIT
 # systems written in a scene compile into this private cache, not the user's
 export XDG_CACHE_HOME="$W/cache"
-fails=0
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 
 # A pre-existing output file that no failed run may touch.
 printf 'precious bytes\n' > "$W/out.h5"

@@ -17,21 +17,10 @@
 #  - a received file whose stored scene makes the derivation explode (ten nested sin/cos in a mass position):
 #    animate refuses it at once under the derivation bounds, naming the expression.
 #  - a result named with newlines and gnuplot's !cmd: animate runs nothing (the name once ended a comment line).
-set -u
-CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+. "$(dirname "$0")/lib.sh"
 SRC=$(cd "$2" && pwd)
-W=$(mktemp -d)
-trap 'rm -rf "$W"' EXIT
 export XDG_CACHE_HOME="$W/cache"
-fails=0
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-# a Python with h5py (the one on PATH may lack it)
-PY=
-for p in python3 /usr/bin/python3; do
-    if "$p" -c 'import h5py' 2> /dev/null; then PY=$p; break; fi
-done
-[ -n "$PY" ] || { echo "FAIL: no python3 with h5py (apt-get install python3-h5py)"; exit 1; }
+need_h5py
 # markers W: the marker files the hostile texts would create, anywhere under W ("" when none)
 markers() { find "$1" -name 'PWNED*' | sort | tr '\n' ' '; }
 

@@ -11,16 +11,12 @@
 # reason is kept whole); a parameter so large that f overflows (the time and state where the run
 # was, not NaN); a time span below the resolution of t.
 # sanitize: a sanitizer build (its shadow memory needs more than the 2 GB address space).
-set -u
-CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+. "$(dirname "$0")/lib.sh"
 SRC=$(cd "$2" && pwd)
 SAN=${3:-plain}
-W=$(mktemp -d)
-trap 'rm -rf "$W"' EXIT
 trap 'exit 1' INT TERM
 export XDG_CACHE_HOME="$W/cache"
 : > "$W/failed"
-pass() { echo "PASS: $*"; }
 fail() { echo "FAIL: $*"; echo x >> "$W/failed"; } # (a file: some checks run in the background)
 cd "$W" || exit 1
 

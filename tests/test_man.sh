@@ -7,14 +7,8 @@
 # its section, and the command's parser accepts it; the exit statuses are CL_STATUS_LIST's of
 # include/chaoslab.h, each under its code, and the program exits with them; text lines carry no
 # unescaped hyphen and no line starts with a dot that is not a known macro.
-set -u
-CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+. "$(dirname "$0")/lib.sh"
 SRC=$(cd "$2" && pwd)
-W=$(mktemp -d)
-trap 'rm -rf "$W"' EXIT
-fails=0
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 cd "$W" || exit 1
 
 "$CL" man > man.1 && [ -s man.1 ] && pass "chaoslab man prints a page" || fail "chaoslab man failed"

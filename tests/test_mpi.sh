@@ -13,12 +13,9 @@
 #  - without mpirun, MPI is not initialised (mpi_ranks = 1).
 # Every mpirun gets `timeout` (a protocol that hangs fails here instead of stalling ctest) and
 # </dev/null (mpirun forwards its stdin to rank 0 and would eat a caller's input).
-set -u
-CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+. "$(dirname "$0")/lib.sh"
 MPIRUN=$2
 SCENES=$3
-W=$(mktemp -d)
-trap 'rm -rf "$W"' EXIT
 export XDG_CACHE_HOME="$W/cache"
 # Under AddressSanitizer (scripts/test --sanitize) Open MPI's own allocations, many in plugins it has
 # unloaded by exit (no module name to suppress), are reported as leaks: leak checking is off for these
@@ -26,9 +23,6 @@ export XDG_CACHE_HOME="$W/cache"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-}${ASAN_OPTIONS:+:}detect_leaks=0"
 # As root mpirun refuses to start without these; -np 3 on 2 cores needs oversubscription.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-fails=0
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 
 SWEEP=$SCENES/fig3_6_mle_sweep.ini
 set -- --set 'initial.gamma=range(0, 1.1, 0.1)' --set time.end=20

@@ -10,14 +10,8 @@
 #  - record without failures: failed_members = 0 and an empty /failures; without a sweep the key is
 #    ignored (a failing single run still exits 1);
 #  - under `mpirun -np 2` (when mpirun exists): the same datasets, exit 0.
-set -u
-CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-W=$(mktemp -d)
-trap 'rm -rf "$W"' EXIT
+. "$(dirname "$0")/lib.sh"
 export XDG_CACHE_HOME="$W/cache"
-fails=0
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 attr() { "$CL" info "$1" --attr "$2" 2>/dev/null; }
 same() { # same A.h5 B.h5 DATASET: both dump to the same bytes
     "$CL" dump "$1" "$3" --binary >"$W/da" 2>/dev/null && "$CL" dump "$2" "$3" --binary >"$W/db" 2>/dev/null &&

@@ -6,14 +6,8 @@
 # running process is left); a journal record edited to pass its checksum, a journal of another
 # build or with a cut header is refused with its reason; file system errors name their cause;
 # a sweep stopped by a full disk says that --resume continues it.
-set -u
-CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+. "$(dirname "$0")/lib.sh"
 HELPER=$(cd "$(dirname "$2")" && pwd)/$(basename "$2")
-W=$(mktemp -d)
-trap 'rm -rf "$W"' EXIT
-fails=0
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 skip() { echo "SKIP: $*"; }
 cd "$W" || exit 1
 ROOT=0
@@ -136,14 +130,6 @@ fi
 rm -f shared/x.h5
 
 # ---- a killed run's temporary file ----
-# wait_for PATTERN: until a file matching the shell pattern exists, at most 60 s
-wait_for() {
-    n=0
-    while [ -z "$(ls $1 2>/dev/null)" ] && [ $n -lt 600 ]; do
-        sleep 0.1
-        n=$((n + 1))
-    done
-}
 "$CL" run sw.ini -o k.h5 --threads 1 --quiet > /dev/null 2>&1 &
 pid=$!
 wait_for "k.h5.tmp.$pid.*"
@@ -164,18 +150,9 @@ fi
 rm -f k.h5.tmp.* k.resume k.incomplete.h5
 
 # ---- journal records edited to pass their checksum; other builds; damaged headers ----
-# wait_member JOURNAL: until the journal holds a finished member (several kB), at most 60 s
-size() { if [ -f "$1" ]; then wc -c < "$1"; else echo 0; fi; }
-wait_member() {
-    n=0
-    while [ "$(size "$1")" -lt 4000 ] && [ $n -lt 600 ]; do
-        sleep 0.1
-        n=$((n + 1))
-    done
-}
 "$CL" run sw.ini -o j.h5 --threads 1 --quiet 2> /dev/null &
 pid=$!
-wait_member j.resume
+wait_size j.resume 4000 # a finished member (several kB) in the journal, at most 60 s
 kill -9 $pid
 wait $pid 2>/dev/null
 rm -f j.h5.tmp.*

@@ -5,17 +5,11 @@
 # word on stderr (no gnuplot warnings); a file that no figure fits fails with a message that says why;
 # every gnuplot script in scripts/ refuses a chaoslab binary that does not run (exit 1, one message
 # naming the script and cl, not the file).
-set -u
-CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+. "$(dirname "$0")/lib.sh"
 SRC=$(cd "$2" && pwd)
 SCRIPTS=$SRC/../scripts
-W=$(mktemp -d)
-trap 'rm -rf "$W"' EXIT
 # systems written in a scene compile into this private cache, not the user's
 export XDG_CACHE_HOME="$W/cache"
-fails=0
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 
 # A result file the scripts could read, so that only cl is wrong.
 printf '[initial]\ngamma = 1.82\n[time]\nend = 1\nsamples = 11\n' > "$W/run.ini"
@@ -159,10 +153,8 @@ plot_case "a chaos indicator over two swept keys" "$W/cmap.h5" chaos_map
 run "one-run bifurcation" bif1 "$SC/fig3_10_bifurcation.ini" --set time.end=10 --set initial.gamma=2
 plot_fails "a bifurcation of one run" "$W/bif1.h5" "bif1.h5: no figure fits this file (bifurcation.gp needs a sweep)"
 # (a finished result file, complete = 1, whose /trajectory is renamed /copy)
-for py in python3 /usr/bin/python3; do
-    "$py" -c 'import h5py' 2> /dev/null && break
-done
-"$py" -c 'import h5py, shutil, sys; shutil.copy(sys.argv[1], sys.argv[2]); h5py.File(sys.argv[2], "r+").move("trajectory", "copy")' \
+need_h5py
+"$PY" -c 'import h5py, shutil, sys; shutil.copy(sys.argv[1], sys.argv[2]); h5py.File(sys.argv[2], "r+").move("trajectory", "copy")' \
     "$W/traj.h5" "$W/other.h5" || fail "h5py: other.h5"
 plot_fails "a file without a figure's dataset" "$W/other.h5" "other.h5 has no dataset a figure is made from"
 "$CL" plot --help | grep -Eq '^  /bifurcation +sweep +bifurcation.gp +bifurcation ' &&

@@ -5,13 +5,7 @@
 # byte, to an uninterrupted run's, then removes the journal and the partial file. A journal is
 # never continued by another scene or configuration; a journal cut short (a kill mid-write) is
 # read up to its last whole member.
-set -u
-CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-W=$(mktemp -d)
-trap 'rm -rf "$W"' EXIT
-fails=0
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+. "$(dirname "$0")/lib.sh"
 cd "$W" || exit 1
 
 # 17 members of a Lyapunov sweep, about 0.25 s each (2000 s of the spring pendulum, two exponents) on one thread
@@ -33,13 +27,7 @@ done
 
 # wait_member JOURNAL: until the journal holds a finished member (a member packs to several kB; the header
 # is ~100 bytes), at most 60 s: slow builds (the sanitizers) then still kill the sweep part-way
-wait_member() {
-    n=0
-    while [ "$(wc -c < "$1" 2>/dev/null || echo 0)" -lt 4000 ] && [ $n -lt 240 ]; do
-        sleep 0.25
-        n=$((n + 1))
-    done
-}
+wait_member() { wait_size "$1" 4000; }
 
 # same_as_full FILE: every dataset of FILE dumps to the same text (17 digits) as full.h5's
 same_as_full() {

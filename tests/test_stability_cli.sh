@@ -5,15 +5,9 @@
 # the counts (they sum to the step attempts); the thesis's non-stiff orbit prints no stability line
 # and records 0; integrator.stability = off prints none and records none; = on where it cannot
 # check is refused (exit 2, the key named).
-set -u
-CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+. "$(dirname "$0")/lib.sh"
 SRC=$(cd "$2" && pwd)
-W=$(mktemp -d)
-trap 'rm -rf "$W"' EXIT
 export XDG_CACHE_HOME="$W/xdg"
-fails=0
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 cd "$W" || exit 1
 
 cat > pr.ini <<'EOF'

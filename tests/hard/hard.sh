@@ -130,7 +130,7 @@ kept=$(before "$W/keep.incomplete.h5") want=$(before "$W/short.h5")
 if [ $rc -eq 1 ] && grep -q "interrupted at t = " "$W/err" && cmp -s "$W/keep.h5" "$W/keep.ref" &&
     [ "$(attr "$W/keep.incomplete.h5" complete)" = 0 ] && h5dump -H "$W/keep.incomplete.h5" > /dev/null 2>&1 &&
     [ "$kept" -eq "$want" ]; then
-    pass "SIGINT while integrating: exit 1, $rows crossings kept in keep.incomplete.h5 (complete = 0, h5dump reads it; the $kept before t = $tcut as the reference's), target untouched"
+    pass "SIGINT while integrating: exit 1, the crossings kept in keep.incomplete.h5 (the $kept before t = $tcut as in a run to 21 s; complete = 0, h5dump reads it), target untouched"
 else
     fail "SIGINT: rc $rc, $(cat "$W/err"), rows $rows, before t = $tcut: $kept kept, $want in the reference"
 fi
