@@ -49,9 +49,10 @@ int main(void)
                n, off_grid);
     check_true(n > 0 && memcmp(d + (n - 1) * 5 + 1, r.lambda, 4 * sizeof *d) == 0,
                "the last history row is the reported spectrum");
-    /* docs/lyapunov.md (generated, these settings): lambda_1 = 0.6655 +- 0.0043 1/s. Another equally valid
-     * trajectory (another method or step sequence) moves it by about that error; +-0.045 is 10 of them and
-     * holds the T = 1000 estimates of all methods there (0.649 .. 0.682). */
+    /* docs/lyapunov.md: lambda_1 = 0.6655 +- 0.0043 1/s over T = 1e5 s, tau = 10 s from the same start
+     * (fig3_6_convergence.ini). This scene's other tolerances follow another, equally valid trajectory
+     * (0.6537 +- 0.0089 measured); +-0.045 is 5 such errors and holds the T = 1000 estimates of every
+     * method listed there (0.649 .. 0.682). */
     check_true(fabs(r.lambda[0] - 0.6655) <= 0.045, "lambda_1 = %.4f within 0.045 of 0.6655 (docs/lyapunov.md)",
                r.lambda[0]);
     check_le(fabs(r.lambda[0] + r.lambda[3]), r.lambda_err[0] + r.lambda_err[3], "pairing lambda_1 + lambda_4 within errors");
