@@ -130,7 +130,10 @@ static void test_pendulum(void)
     check_le(2.0 - y, bound, "pendulum: 2 - <Y>(T) within (pi ln(cT) + 2)/(cT)");
     check_true(y < 2.0 && 2.0 - y < 0.7 * (2.0 - yh), "pendulum: <Y> approaches 2 from below, ~ln t/t (%.4f, %.4f)",
                2.0 - yh, 2.0 - y);
+    /* <Y> tends to a constant, so the slope megno_lambda is at most O(<Y>/T) = 2/T = 1e-3 (1.7e-5 measured) */
     check_abs(r.chaos[1], 0.0, 1e-3, "pendulum: megno_lambda ~ 0");
+    /* log10 2 + O(1/(cT)^2) (c = 3), and the max over time follows |v|'s oscillation along the orbit in steps:
+     * 0.02 is 7 % of log10 2 (9e-5 measured) */
     check_abs(fli - at(&t, half, 2), log10(2.0), 0.02, "pendulum: FLI(T) - FLI(T/2) = log10 2 (linear growth)");
     /* FLI is a maximum over time (Froeschle et al.): never decreasing, though |v| itself oscillates
      * with the orbit (the steps of the series) */
@@ -141,6 +144,8 @@ static void test_pendulum(void)
     }
     check_true(drops == 0 && flat > 0, "pendulum: FLI never decreases and is flat where |v| falls back (%ld of %ld rows)",
                flat, t.n);
+    /* GALI_2 = 1/(|v_1||v_2|) exactly, |v| = sqrt(1 + (ct)^2) oscillating along the orbit: over t >= 100 the 1 bends
+     * the slope by O(1/(ct)^2) = 1e-5, the oscillation by a few 1e-3 (-2.004 measured); 0.05 */
     check_abs(slope(&t, 0, 4, 100, 1, 1), -2.0, 0.05, "pendulum: GALI_2 ~ t^-2 (log-log slope over t >= 100)");
     check_gali2_sali(&t, 3, 4, "pendulum");
     free(t.d);
@@ -175,6 +180,7 @@ static void test_regular(void)
         if (k == 3) {
             /* pendulum bound with c ~ 10^FLI/T = 3: 0.015; measured 0.016 (two frequencies) */
             check_abs(r.chaos[0], 2.0, 0.03, "regular orbit: MEGNO <Y>(2000) = 2 within ~ln(cT)/(cT)");
+            /* as the pendulum's: at most 2/T = 1e-3 (2.5e-5 measured) */
             check_abs(r.chaos[1], 0.0, 1e-3, "regular orbit: megno_lambda ~ 0");
             check_le(0.1, smin, "regular orbit: SALI stays away from 0 (min over t >= 100)");
             check_true(r.chaos[2] < 5, "regular orbit: FLI = %.3f grows only like log10 t", r.chaos[2]);
@@ -223,6 +229,8 @@ static void test_chaotic(void)
     }
     double rate = -(m * sxy - sx * sy) / (m * sxx - sx * sx);
     printf("chaotic: SALI decay rate %.3f 1/s from %g points; max SALI over t >= 100 = %.2e\n", rate, m, smax);
+    /* SALI ~ e^(-(lambda_1 - lambda_2) t) = e^(-65) at 100 s: far below 1e-8, which only asks that it fell to
+     * the rounding of the aligned vectors and stayed there */
     check_le(smax, 1e-8, "chaotic: SALI < 1e-8 for t >= 100 s");
     check_true(rate > 0.5 * l1 && rate < 2 * l1, "chaotic: SALI ~ exp(-lambda_1 t) (rate %.3f, lambda_1 %.3f)", rate, l1);
     check_gali2_sali(&t, 3, 4, "chaotic");

@@ -78,6 +78,8 @@ static void case_run(const char *scenes, const char *tmp, const char *scene, con
     }
     struct stat st;
     double size = stat(out, &st) == 0 ? (double)st.st_size : -1;
+    /* 10 %: src/cost.c's size model takes its metadata from measured ranges (11-13 kB, 16-18 kB), +-1 kB of
+     * files as small as ~20 kB (+-2.1 % at the worst measured) */
     check_rel(c->file, size, 0.10, "%s: file %.0f bytes, estimated %.0f (%.0f before the crossings were known), "
               "%+.1f %%", name, size, c->file, before, 100 * (c->file - size) / size);
     /* the metadata model's margin: a few kB (9 kB + 3.5 kB per dataset fitted to 11-18 kB), 0.1 % of the chunks' index */

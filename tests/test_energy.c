@@ -91,6 +91,8 @@ int main(void)
         energy_errors(&m, "heun", 0, 0.001 / (1 << i), 10, 250, ic26, &r[i], &bal, NULL);
     }
     printf("heun max |dE/E0| over 10 s: dt 0.001 %.3e, 0.0005 %.3e, 0.00025 %.3e\n", r[0], r[1], r[2]);
+    /* ratio 2^2 = 4 plus the share of the dt^3 term (above), still ~10 % at dt = 0.001 (4.37 measured); 20 %
+     * holds it and fails the neighbouring orders (ratio 2 or 8) */
     check_rel(r[0] / r[1], 4.0, 0.2, "heun: halving dt 0.001 -> 0.0005 divides the energy error by 4");
     check_rel(r[1] / r[2], 4.0, 0.2, "heun: halving dt 0.0005 -> 0.00025 divides the energy error by 4");
 
@@ -110,6 +112,8 @@ int main(void)
             check_true(rel > 1e-2, "damping + drive change the energy (|dE/E0| = %.2e)", rel);
         }
     }
+    /* tolerance proportionality: the global error is C rtol, C the error growth over 40 s of this regular
+     * damped orbit, well below 100 (0.014 and 5e-4 measured) */
     check_le(b[0], 100 * 1e-8, "energy balance E - E0 - W at rtol 1e-8, within 100 x rtol");
     check_le(b[1], 100 * 1e-11, "energy balance E - E0 - W at rtol 1e-11, within 100 x rtol");
 
@@ -130,18 +134,24 @@ int main(void)
         dab = check_max(dab, fabs(ya[i] - yb[i]));
         dac = check_max(dac, fabs(ya[i] - yc[i]));
     }
+    /* each is within its global error of the exact state: on a regular orbit the ~1e3 local errors of 1e-12
+     * add at most linearly, 1e-9; 1e-8 leaves a factor 10 (5e-11 measured) */
     check_le(dab, 1e-8, "dop853 and fehlberg78 at 1e-12 agree at t = 10 (max abs state difference)");
     check_le(dac, 1e-8, "dop853 and verner65 at 1e-12 agree at t = 10 (max abs state difference)");
 
     /* CVODE: Adams and BDF reach the same state and keep the energy at their tolerance. */
     energy_errors(&m, "cvode_adams", 1e-11, 0, 10, 100, ic26, &rel, &bal, yb);
+    /* Adams' variable order keeps its global error at ~50 rtol here (4.8e-10 measured); bound 1000 rtol */
     check_le(rel, 1e-8, "cvode_adams rtol 1e-11: max |dE/E0| over 10 s");
     dab = 0;
     for (int i = 0; i < 4; i++) {
         dab = check_max(dab, fabs(ya[i] - yb[i]));
     }
+    /* the state errors of the two, ~the energy error's 1e-9 (3.2e-9 measured): 1e-7 leaves a factor 30 */
     check_le(dab, 1e-7, "cvode_adams 1e-11 agrees with dop853 1e-12 at t = 10");
     energy_errors(&m, "cvode_bdf", 1e-10, 0, 10, 100, ic26, &rel, &bal, yb);
+    /* BDF orders 3-5 are not stable on the imaginary axis: an undamped oscillation drifts in energy beyond
+     * the tolerance (1.7e-8 measured; 5e-6 for the stiff spring of hard.sh), so 1e4 rtol */
     check_le(rel, 1e-6, "cvode_bdf rtol 1e-10 (analytic Jacobian): max |dE/E0| over 10 s");
     return check_summary();
 }

@@ -143,7 +143,9 @@ int main(void)
         }
         check_true(cap.rows[0] == 0 && cap.rows[5] == 0 && cap.rows[7] == 0 && fabs(E0) > 1,
                    "row 0: t = 0, W = 0, error 0, E0 = %g", E0);
-        check_le(worst_rel, 1e-15 * colmax + 1e-300, "energy_rel_change = (E - E0)/|E0| in every row");
+        /* 1e-15 = 4.5 eps of the column's largest value: both quotients round E - E0 and the division (<= 0
+         * when the column is all 0, which check_le accepts) */
+        check_le(worst_rel, 1e-15 * colmax, "energy_rel_change = (E - E0)/|E0| in every row");
         check_le(worst_bal, 4 * 2.2e-16 * fabs(E0), "energy_balance_error = E - E0 - W in every row");
         check_true(r.max_rel_energy_error == colmax, "the run's max relative energy error %.3e is the column's %.3e",
                    r.max_rel_energy_error, colmax);

@@ -240,6 +240,8 @@ static void test_orders(void)
         double err = 0;
         int n = 0;
         double q = observed_order(m, &err, &n);
+        /* the order fitted to successive halvings is q + O(h) from the next error term (q - 0.16 at the worst
+         * measured, ARK548's 4.84); 0.2 tells q from q - 1 */
         check_abs(q, m->q, 0.2, "%s: observed order (error %.2e at %d steps)", m->name, err, n);
         if (cl_method_can(m, CL_CAP_EMBEDDED) && m->engine == CL_ENGINE_ARKODE_ERK) {
             struct cl_method em;
@@ -298,6 +300,8 @@ static void test_output_modes(void)
     }
     printf("dop853 rtol 1e-10, 100 outputs over 40 s: max error interpolated %.2e, exact %.2e\n",
            maxerr[0], maxerr[1]);
+    /* against the 1e-13 run: dop853's global error on this regular orbit, ~C rtol with C of order 1 over 40 s
+     * (5.4e-12 measured); 1e-9 = 10 rtol */
     check_le(maxerr[1], 1e-9, "dop853 exact outputs at rtol 1e-10 are accurate to 1e-9");
     check_true(maxerr[0] > 10 * maxerr[1],
                "dop853 interpolated outputs are limited by the interpolant (%.1e vs %.1e exact)",
@@ -404,6 +408,9 @@ static void test_capabilities(void)
                     double xc = ivp_crossing(legs[l].x0, legs[l].x1, c);
                     check_true(n == 1 && dir == legs[l].dir, "%s, %s: %d crossing(s) of y = 2.385, direction %+d (want 1, %+d)",
                                me->name, what, n, dir, legs[l].dir);
+                    /* fixed dt = 1/512: Euler's global error, ~dt t |y''| / 2 = 4e-4 measured, under 1e-2; adaptive
+                     * at rtol 1e-8: the time error is the state error over |y'|, 2e-7 at the worst measured
+                     * (ARK437), under 1e-6. On the surface: the Henon step's rounding, far under 1e-12. */
                     check_abs(tc, xc, fixed ? 1e-2 : 1e-6, "%s, %s: crossing time", me->name, what);
                     check_le(res, 1e-12, "%s, %s: crossing on the surface", me->name, what);
                 }

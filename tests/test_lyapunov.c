@@ -59,6 +59,8 @@ static void test_damped_sum(void)
     }
     double sum = r.lambda[0] + r.lambda[1] + r.lambda[2] + r.lambda[3];
     double want = -(c1 / (m1 * r1 * r1) + c2 / (m2 * r2 * r2));
+    /* the sum is exactly the time mean of trace J, a constant here: what is left is the integration error of
+     * the tangent vectors' volume, ~rtol over T (3e-11 relative measured, the undamped sum 6e-13); 1e-6 */
     check_rel(sum, want, 1e-6, "damping: sum of exponents = trace J = -(c1/(m1 r1^2) + c2/(m2 r2^2)), T = 1000");
     cl_scene_free(&sc);
     /* With a transient the sum rule still holds exactly (Liouville: the volume of the tangent
@@ -71,6 +73,7 @@ static void test_damped_sum(void)
     }
     sum = r.lambda[0] + r.lambda[1] + r.lambda[2] + r.lambda[3];
     check_rel(sum, want, 1e-6, "damping, transient 50 %%: sum of exponents = trace J over the counted time");
+    /* the counted time is a difference of two stop times, each reached to the rounding of t (~1e-13 at 1000 s) */
     check_rel(r.lyap_time, 500, 1e-12, "counted time = T - transient = 500 s");
     cl_scene_free(&sc);
 }
@@ -106,6 +109,7 @@ static void check_error_estimate(const char *h5, double T, double lambda, double
     double mean = sum / B, se = sqrt(fmax(sum2 - B * mean * mean, 0) / (B - 1) / B);
     printf("T = %g: lambda_1 = %.3e, error %.3e; from the history: block standard error %.3e, drift %.3e\n", T, lambda,
            err, se, drift);
+    /* recomputed here from the 17-digit history: only the rounding of the two sums of squares differs */
     check_rel(err, fmax(se, drift), 1e-9, "error estimate = max(block standard error, |lambda(T) - lambda(T/2)|)");
     check_true(err >= drift && drift > 0, "on a regular orbit the error covers the drift of the ln T / T convergence");
     free(h);
@@ -142,6 +146,8 @@ static void test_regular(void)
     double slope = (3 * sxy - sx * sy) / (3 * sxx - sx * sx);
     printf("gamma(0) = 1.4: lambda_1(T) = %.3e, %.3e, %.3e for T = 1e2, 1e3, 1e4; lambda T / ln T = %.3f, %.3f, %.3f\n",
            lam[0], lam[1], lam[2], a[0], a[1], a[2]);
+    /* lambda_1(T) = (ln T + c)/T: against ln T / T the slope is 1 + O(c / ln T), c of order 1 (docs/lyapunov.md:
+     * lambda T / ln T = 0.90 .. 1.07), so 0.1 (0.993 measured) */
     check_abs(slope, 1.0, 0.1, "regular orbit: lambda_1 falls like ln T / T (log-log slope over T = 1e2..1e4)");
     check_true(lam[0] > lam[1] && lam[1] > lam[2] && lam[2] > 0, "and decreases towards 0");
 }

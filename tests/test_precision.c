@@ -66,6 +66,8 @@ static void test_rates(void)
     if (study("fig26.ini", fig26, names, tols, 5, &sc, &res) != 0) {
         return;
     }
+    /* two 8th-order methods of two libraries at 1e-13 over 10 s: each within ~1e3 steps x 1e-13 = 1e-10 of the
+     * exact state on this regular orbit (2.5e-13 measured) */
     check_le(res.ref_error, 1e-10, "reference self-check: |dop853 - gsl_rk8pd| at 1e-13 over 10 s");
     check_true(res.horizon == 10.0, "regular orbit: the references agree over the whole run (horizon %g)", res.horizon);
     for (int i = 0; names[i]; i++) {
@@ -123,6 +125,7 @@ static void test_gsl_agrees(void)
     for (int i = 0; i < 4; i++) {
         d = check_max(d, fabs(a[i] - b[i]));
     }
+    /* as above at 1e-12: ~1e3 steps x 1e-12 (1.2e-12 measured) */
     check_le(d, 1e-9, "gsl_rk8pd and dop853 at 1e-12 agree at t = 10 (max |dy|)");
 }
 

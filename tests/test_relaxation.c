@@ -86,6 +86,7 @@ int main(void)
         }
     }
     run(&mg, "fehlberg78", 1, 1e-6, 0, 200, 2000, ic, &de_on, NULL);
+    /* as without gravity: relaxation leaves the rounding of E, a few eps (7.7e-16 measured); 1e-13 = 450 eps */
     check_le(de_on, 1e-13, "fehlberg78 rtol 1e-6, 200 s, gravity on, relaxation: max |dE/E0| over 2000 outputs");
 
     /* Fixed steps: relaxation keeps the method's order. Errors at T = 10 s against a tight
@@ -106,6 +107,7 @@ int main(void)
         for (int i = 0; i < 3; i++) {
             run(&m, conv[c].name, 1, 0, conv[c].dt / (1 << i), 10, 100, ic, &de_on, y);
             err[i] = maxdiff(y, ref);
+            /* the rounding of E, a few eps (8.5e-16 measured), as above */
             check_le(de_on, 1e-13, "%s dt %g, relaxation: max |dE/E0| over 100 outputs", conv[c].name,
                      conv[c].dt / (1 << i));
         }

@@ -59,6 +59,8 @@ static void test_on_surface(void)
         wrong_dir += !(sdot < 0) || d[i * 6 + 5] != -1;
     }
     check_true(n > 50, "chaotic run gamma(0) = 3.1, 300 s: %ld downward crossings of gamma - theta/2 = -pi/2", n);
+    /* the Henon step lands on the surface to rounding (4.4e-16 measured); a crossing left where the root finder
+     * put it is off by its time tolerance times |ds/dt|, ~1e-11 (test_sprk) */
     check_le(worst, 1e-12, "every section point satisfies the surface");
     check_true(wrong_dir == 0, "every section point crosses downwards (%d wrong)", wrong_dir);
     free(d);
@@ -95,6 +97,8 @@ static void test_exact_period(void)
         worst = check_max(worst, fabs((d[i * 6] - d[(i - 1) * 6]) - T) / T);
     }
     check_true(n >= 10, "M = 0, l0 = 0, m1 r1^2 = m2 r2^2: %ld upward crossings of gamma - theta = 0 (period %.12g s)", n, T);
+    /* rtol 1e-12 over 30 s: the crossing times carry the global error over |ds/dt|, ~1e3 rtol at most
+     * (1.9e-12 measured) */
     check_le(worst, 1e-9, "successive crossings are one exact period 4K(sin(phi0/2))/w0 apart (max relative error)");
     free(d);
     cl_scene_free(&sc);
@@ -138,6 +142,7 @@ static void test_start_on_surface(void)
                    "%s: a start on the surface is no crossing: %ld crossings (want 39), first at t = %.3g, %d in the "
                    "wrong direction, %ld duplicates, %ld direction breaks", methods[mi], n, n ? d[0] : -1.0, wrong_dir,
                    r.duplicates, r.direction_breaks);
+        /* as test_exact_period, 1e3 rtol; CVODE's Adams comes nearest (2.6e-10 measured) */
         check_le(worst, 1e-9, "%s: crossing j at j T/2 (max relative error in T)", methods[mi]);
         free(d);
         cl_scene_free(&sc);
@@ -317,6 +322,8 @@ static void test_independent(void)
         }
     }
     eng->free(s);
+    /* dop853's global error at rtol 1e-10, C rtol with C = 5 measured (4.6e-10), against a reference 1000 times
+     * finer: 100 rtol */
     check_le(worst, 100 * 1e-10, "section points (dop853 1e-10) vs fehlberg78 1e-13 stopped at each crossing: max |dx|");
     check_true(n > 40, "%ld crossings compared", n);
     free(d);
