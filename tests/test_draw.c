@@ -21,6 +21,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Lengths in m: positions of order 1-3 m from sin/cos and one sqrt, a few ulps (~1e-15) each; 1e-12 also
+ * holds the 17-digit text of the frames file */
 #define TOL 1e-12
 
 /* ---- the frames as cl_draw_write writes them ---- */
@@ -297,6 +299,7 @@ static void test_spring_pendulum(const char *dir)
     }
     check_true(shape_ok && checked == 25, "every frame (%d of 25): a row of /trajectory, 5 blocks: 2 rods, 1 spring of "
                "23 points (2 coils + 3, 10 coils), 2 traces, 2 pivots, 2 masses", checked);
+    /* the nearest row is at most half a row's spacing dt away, plus the rounding of t (1e-12 at t <= 20) */
     check_le(dtime, 0.5 * dt + 1e-12, "frame times evenly spaced over t = %g .. %g to half a row (the nearest row)", t0, t1);
     check_le(drod, TOL, "frames: the rods join pivot1-m1 and pivot2-m2, of lengths r1 and r2 [m]");
     check_le(dspr, TOL, "frames: the spring runs from m1 to m2, end to end the spring length l [m]");
@@ -498,6 +501,7 @@ static void test_lagrangian_spring(const char *src, const char *dir)
             dmax = check_max(dmax, fabs(a[i] - b[i]));
         }
     }
+    /* the same formulas evaluated in another order: an ulp or so of the 1-3 m positions (0 measured) */
     check_le(dmax, 1e-15, "lagrangian_spring_pendulum.ini [draw] positions = the built-in's in all %ld rows (r1 = 1.3, "
              "M = 2.9)", df.nrows);
     cl_draw_close(&df);

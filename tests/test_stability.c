@@ -60,17 +60,22 @@ static void test_polynomials(void)
             fact *= j;
             worst = check_max(worst, fabs(R->gamma[j] * fact - 1));
         }
+        /* the tables' 16-17 digit coefficients multiplied over up to 13 stages: ~1e-14 (1.5e-14 at the worst) */
         check_le(worst, 1e-12, "%s: gamma_j = 1/j! for j <= q = %d", m->name, m->q);
         printf("region %s %s: real %.4f imaginary %.4f smallest %.4f\n", m->name, m->alias ? m->alias : "-", R->real,
                R->imag, R->r_min); /* for the README's table (scripts/readme-numbers) */
     }
     const struct cl_stab_region *R = region("rk45");
     if (R) {
+        /* Hairer, Norsett & Wanner I, II.4: DOPRI5's stability polynomial ends 1/600 z^6; rounding as above */
         check_rel(R->gamma[6], 1.0 / 600, 1e-12, "DOPRI5: gamma_6 = 1/600");
         check_abs(R->gamma[7], 0, 1e-15, "DOPRI5: gamma_7 = 0 (the 7th stage is the FSAL one)");
     }
 }
 
+/* Exact boundaries (2, 2 sqrt 2, sqrt 3) to the bisection's 1e-15 (src/stability.c) with room, the absent
+ * imaginary intervals to the first step of the march (0 found); the published ones to half their last digit
+ * (Hairer & Wanner II, IV.2: 2.785, 3.31; Shu-Osher 2.5127). */
 static void test_boundaries(void)
 {
     const struct cl_stab_region *R;
@@ -122,6 +127,7 @@ static void test_rays(void)
         }
         check_le(inside, 1.0, "%s: |R| <= 1 just inside the boundary on all %d rays", m->name, CL_STAB_RAYS);
         check_true(outside > 1.0, "%s: |R| > 1 just outside the boundary on every ray (min %.12g)", m->name, outside);
+        /* both bisect to 1e-15 relative; they differ only where |R| - 1 is flat near the root (1.1e-12 at worst) */
         check_le(fine, 1e-9, "%s: a march of step %g finds the same boundaries", m->name, CL_STAB_DR / 50);
         double over = -INFINITY;
         for (int i = 1; i < 2000; i++) { /* eigenvalues of modulus 1 at angles between the rays */
@@ -129,11 +135,14 @@ static void test_rays(void)
             double exact = cl_stability_boundary(R->gamma, R->stages, M_PI / 2 + delta, CL_STAB_DR / 50);
             over = fmax(over, cl_stability_step(R, &wr, &wi, 1) / exact - 1);
         }
+        /* between two rays h_stab takes the smaller boundary; the boundary's own curvature between rays 1 degree
+         * apart can still put it a little beyond (7e-5 relative at the worst, ARK548) */
         check_le(over, 1e-4, "%s: h_stab between rays never beyond the boundary at the eigenvalue's angle", m->name);
     }
     double wr[3] = {-1, 0, 2}, wi[3] = {0, 3, 0};
     const struct cl_stab_region *R = region("rk45");
     if (R) {
+        /* the eigenvalue -1 alone: h_stab = r_real / 1, to one rounding */
         check_rel(cl_stability_step(R, wr, wi, 3), R->real, 1e-15, "h_stab: the imaginary and the growing eigenvalues do not count");
         check_true(isinf(cl_stability_step(R, wr + 1, wi + 1, 2)), "h_stab: none counts: no limit");
         double ur = -0.009, ui = 1; /* damping ratio 0.009 < CL_STAB_DAMPING_MIN */
@@ -203,8 +212,10 @@ static void test_prothero_robinson(void)
             check_rel(5.0 / (double)s->steps, CL_STAB_CFL * R->real / 1e4, 0.01, "%s: mean step = cfl r_real / L",
                       methods[i]);
         }
+        /* the step estimate's ramp to h_stab = 3.3e-4 s takes a few steps (limited from t = 5e-4); 0.01 s = 20 of them */
         check_le(s->stab_first_t, 0.01, "%s: limited from the start (t = %g)", methods[i], s->stab_first_t);
         check_true(s->stab_last_t >= 5 - 1e-3, "%s: limited to the end (t = %g)", methods[i], s->stab_last_t);
+        /* the ramp at the start and the last step past t_end, < 0.1 % of 5 s (0.9997 measured): 1 % */
         check_rel(s->stab_time / s->stab_span, 1, 0.01, "%s: limited steps cover the time", methods[i]);
         check_true(attr(h5, "steps_stability_limited") == (double)s->stab_limited &&
                        attr(h5, "steps_accuracy_limited") == (double)s->acc_limited &&
@@ -214,6 +225,7 @@ static void test_prothero_robinson(void)
         char *b = dataset_bytes(h5, "/trajectory", &len); /* 11 rows: t, x first */
         if (b && len >= 11 * 2 * sizeof(double)) {
             const double *last = (const double *)b + 10 * (len / sizeof(double) / 11);
+            /* x = cos t exactly; rtol = atol = 1e-6 per step on a contracting problem (the error decays at rate L): 1e-5 */
             check_abs(last[1], cos(last[0]), 1e-5, "%s: x(5) = cos 5", methods[i]);
         }
         free(b);
@@ -231,6 +243,7 @@ static void test_prothero_robinson(void)
     const char *bdf[] = {"integrator.method=cvode_bdf"};
     if (run("pr_bdf", pr_text, bdf, 1, &r, h5, sizeof h5) == 0) {
         check_true(!r.stats.stab_checked, "cvode_bdf: not checked (auto)");
+        /* BDF's step is set by accuracy on cos t, ~0.05 s, against rk45's 3.3e-4 s: 150 times fewer, so under 1 % */
         check_le((double)r.stats.steps, 0.01 * (double)rk45_steps, "cvode_bdf: steps set by accuracy alone, under 1 %% of rk45's");
     }
 }
@@ -334,6 +347,8 @@ static void test_thesis_orbits(void)
                    s->steps);
         free(a);
         free(b);
+        /* a limit found CL_STAB_SLACK = 4 times beyond the step is trusted for 1, 2, 4 .. 256 steps (src/engine.h):
+         * a far limit costs a few Jacobians per doubling run, 1 in 60 .. 230 measured; 1 in 50 */
         check_le((double)s->stab_jac_evals, 0.02 * (double)s->attempts,
                  "thesis orbit, %s: a Jacobian on at most one step in 50 (%ld of %ld)", cases[i].name, s->stab_jac_evals,
                  s->attempts);
