@@ -95,6 +95,8 @@ static void test_rhs(void)
                 worst[combo] = check_max(worst[combo], fabs(f[i] - want[i]) / scale);
             }
         }
+        /* dV/dq by central differences, h = 1e-5: h^2 |V'''| + eps |V| / h ~ 1e-10 .. 1e-11 relative to the scale
+         * (1.6e-9 at the worst measured); 1e-6 */
         check_le(worst[combo], 1e-6, "rhs = Euler-Lagrange, 200 random states (gravity %s, damping %s, drive %s)",
                  combo & 1 ? "on" : "off", combo & 2 ? "on" : "off", combo & 4 ? "on" : "off");
     }
@@ -153,6 +155,7 @@ static void test_jacobian(void)
                 }
             }
         }
+        /* h = 1e-6 (1 + |y_j|): h^2 |f'''| + eps |f| / h ~ 2e-10 relative to max |J| (1.2e-9 at the worst measured) */
         check_le(worst, 1e-7, "analytic Jacobian = central differences, 200 random states (effects mask %d)", combo);
     }
 }
@@ -410,6 +413,7 @@ static void test_energy_formula(void)
             double scale = fabs(T) + fabs(V) + (grav ? g * (p[M1] * p[R1] + p[M2] * (p[R2] + p[MM])) : 0);
             worst = check_max(worst, fabs(cl_model_energy(&m, y) - (T + V)) / scale);
         }
+        /* the same energy by another sum of the same terms: a few eps of the scale (2.7e-15 measured); 450 eps */
         check_le(worst, 1e-13, "energy = T + V from Cartesian positions, 200 random states (gravity %s)",
                  grav ? "on" : "off");
     }
@@ -647,6 +651,7 @@ static void test_pendulum_formulas(void)
             worst = check_max(worst, fabs(f[0] - y[1]));
             worst = check_max(worst, fabs(f[1] - torque / inertia) / (tmax / inertia + 1e-300));
         }
+        /* the torque from the bob's position against the closed form: rounding only (4.3e-16 measured) */
         check_le(worst, 1e-13, "pendulum: f = (phi_dot, torque / (m r^2)) from the bob's position, 200 random states "
                  "(damping %s, drive %s)", combo & 1 ? "on" : "off", combo & 2 ? "on" : "off");
     }
@@ -671,6 +676,8 @@ static void test_pendulum_formulas(void)
     m0.p[PM] = 2.385, m0.p[PR] = 0.7, m0.p[PG] = 9.81;
     double rest[2] = {0, 0}, top[2] = {M_PI, 0}, small[2] = {1e-4, 0};
     check_true(cl_model_energy(&m0, rest) == 0.0, "pendulum: E = 0 hanging at rest");
+    /* a product of four doubles both ways, two roundings each: 1e-15 = 4.5 eps; below, the series' next term
+     * phi^4 / 360 = 3e-19 relative, so rounding again (with no cancellation in 1 - cos): 1e-14 */
     check_rel(cl_model_energy(&m0, top), 2 * 2.385 * 9.81 * 0.7, 1e-15, "pendulum: E = 2 m g r upside down at rest");
     check_rel(cl_model_energy(&m0, small), 0.5 * 2.385 * 9.81 * 0.7 * 1e-8 * (1 - 1e-8 / 12), 1e-14,
               "pendulum: E = m g r phi^2 / 2 (1 - phi^2 / 12) at phi = 1e-4 (no cancellation in 1 - cos phi)");
@@ -703,8 +710,12 @@ static void test_pendulum_period(void)
                         m.p[PG], e.msg[0] ? ": " : "", e.msg)) {
             continue;
         }
-        check_le(fabs(y1[0] - phi0) / phi0, 1e-6, "pendulum r = %g, g = %g, phi0 = 1e-3: phi(T0) = phi0 after one "
+        /* the period shift moves phi(T0) by phi0 (1 - cos(2 pi phi0^2 / 16)) = 8e-14 phi0; vern98 at atol 1e-14 adds
+         * at most ~100 steps x 1e-14 = 1e-12 rad, 1e-9 of phi0 (2.3e-13 measured): 1e-8 */
+        check_le(fabs(y1[0] - phi0) / phi0, 1e-8, "pendulum r = %g, g = %g, phi0 = 1e-3: phi(T0) = phi0 after one "
                  "linear period T0 = 2 pi sqrt(r/g) = %.6g s", m.p[PR], m.p[PG], T0);
+        /* the series' next term, 11 phi0^2 / 192 = 6e-8 relative; phi_dot(T0) = 2 pi phi0 w0 phi0^2 / 16 ~ 1e-9 rad/s
+         * carries up to ~1e-12 of integration error (atol 1e-14 x ~100 steps): 1e-3 (1.1e-7 measured) */
         check_rel(y1[1] / (2 * M_PI * phi0 * w0), phi0 * phi0 / 16, 1e-3, "pendulum r = %g, g = %g: period "
                   "correction (T - T0)/T0 = phi0^2 / 16, from phi_dot(T0)", m.p[PR], m.p[PG]);
     }

@@ -140,6 +140,8 @@ static void test_functions(void)
                 we = check_max(we, fabs(eu - eb) / se);
             }
         }
+        /* the derived C and the built-in's hand-written C compute the same terms in another order: a few eps of
+         * the scale (4.6e-15 at the worst measured); 1e-13 = 450 eps */
         check_le(wf, 1e-13, "mask %d (gravity %d damping %d drive %d): f equals the built-in's, 500 random states", mask,
                  mask & 1, mask >> 1 & 1, mask >> 2 & 1);
         check_le(wj, 1e-13, "mask %d: J equals the built-in's", mask);
@@ -181,6 +183,8 @@ static void test_trajectory(void)
             }
             de = check_max(de, fabs(u[r * cols + 5] - b[r * cols + 5]) / fabs(b[5]));
         }
+        /* the two right-hand sides differ by rounding, which the orbit amplifies as it does a 1e-15 change of
+         * gamma(0): dp measures that amplification (3.5e-12), bounded at 1e-11; d gets 10 times more room */
         check_le(dp, 1e-11, "reference: the built-in moved by 1e-15 in gamma(0) differs by this over t = 0..40");
         check_le(d, 1e-10, "IC [1.82, 0, pi, 0], t = 0..40: the scene's trajectory equals the built-in's (max abs over the state)");
         check_le(de, 1e-13, "the energy columns agree (relative to E0)");
@@ -226,6 +230,7 @@ static void test_section(void)
             double eb = cl_model_energy(&mb, &b[r * cols + 1]), eu = cl_model_energy(&mu, &u[r * cols + 1]);
             de = check_max(de, fabs(eu - eb) / fabs(eb));
         }
+        /* as above over 1000 s: a 1e-15 shift moves the crossings by 3.5e-10, bounded at 1e-9 for both */
         check_le(dp, 1e-9, "reference: the built-in's crossings move by this when gamma(0) moves by 1e-15");
         check_le(d, 1e-9, "Fig 3.8 section, %ld crossings in 1000 s: t and the state equal the built-in's", nb);
         /* each is E0 to its integration error (max_rel_energy_error, ~1e-13): equal to twice that */
@@ -265,6 +270,8 @@ static void test_work(void)
             wmax = check_max(wmax, fabs(b[r * cols + 5]));
         }
         check_true(wmax > 1, "the effects do work (max |W| = %.3g J)", wmax);
+        /* W is integrated as a state at rtol 1e-10: the two runs differ by their rounding, amplified as above
+         * (5.3e-14 measured) under 1e-10 = rtol; the balance is C rtol, C of order 1 (1.2e-13 J measured): 1e-9 J */
         check_le(dw / wmax, 1e-10, "damping + drive: W equals the built-in's (relative to max |W|)");
         check_le(db, 1e-9, "the scene's balance E - E0 - W stays at the tolerance (J)");
         check_le(fabs(ru.max_balance_error - rb.max_balance_error), 1e-9, "the same max balance error (%.3g, %.3g J)",
@@ -300,6 +307,8 @@ static void test_leapfrog(void)
                     d = check_max(d, fabs(u[r * cols + c] - b[r * cols + c]));
                 }
             }
+            /* fixed steps, the same sequence: only the right-hand sides' rounding differs, 1e4 steps x ~1e-15 with
+             * the regular orbit's linear growth (2.3e-13 measured); 1e-11 */
             check_le(d, 1e-11, "leapfrog dt = 1e-3, 10 s%s: the scene's trajectory equals the built-in's",
                      eff ? " (gravity and drive on)" : "");
         }
@@ -345,6 +354,7 @@ static void test_printer(void)
             worst = check_max(worst, fabs(f[i] - w[i]) / (fabs(w[i]) + 1));
         }
     }
+    /* the parsed expressions against the same formulas in C: rounding of a few operations (1.7e-15 measured) */
     check_le(worst, 1e-13, "odd and even powers, factors and divisors of sums of either sign: f equals the C formulas");
     cl_scene_free(&sc);
 }
