@@ -331,6 +331,7 @@ cols=$("$CL" dump "$W/damped.h5" /trajectory 2>/dev/null | head -n 1)
 bal=$("$CL" info "$W/damped.h5" --attr max_energy_balance_error 2>/dev/null)
 steps=$("$CL" info "$W/damped.h5" --attr steps 2>/dev/null)
 e0=$("$CL" info "$W/damped.h5" --attr energy_initial 2>/dev/null)
+# N rtol |E0|: the balance's global error is at most the steps' local errors (rtol 1e-10 each) added up
 awk -v b="$bal" -v n="$steps" -v e="$e0" 'BEGIN { exit !(b != "" && b + 0 <= n * 1e-10 * e) }' &&
     pass "damped run: balance $bal J <= N rtol |E0| = $steps x 1e-10 x $e0" || fail "damped balance $bal (N = $steps)"
 grep -q "max |E - E0|/|E0| = .*(energy change: effects do work; not an error)" "$W/stdout" &&
@@ -371,6 +372,7 @@ grep -q "^  outputs   relaxation at every step; outputs interpolated (Hermite de
     grep -q "^  relax     [0-9]* energy and [0-9]* gradient evaluations" "$W/stdout" &&
     [ "$("$CL" info "$W/relax.h5" --attr relaxation)" = 1 ] &&
     [ "$("$CL" info "$W/relax.h5" --attr relax_projections)" = 1000 ] &&
+    # relaxation keeps E to its rounding, a few eps (test_relaxation: 1e-15 measured); 1e-13 = 450 eps
     awk -v d="$("$CL" info "$W/relax.h5" --attr max_energy_error)" 'BEGIN { exit !(d + 0 <= 1e-13) }' &&
     pass "relaxation run: summary, counters and max |dE/E0| = $("$CL" info "$W/relax.h5" --attr max_energy_error)" ||
     fail "relaxation run: $(cat "$W/stdout")"
@@ -427,6 +429,7 @@ if "$CL" run "$W/pend.ini" -o "$W/pend.h5" --quiet > "$W/stdout" 2>&1; then
     bal=$("$CL" info "$W/pend.h5" --attr max_energy_balance_error)
     [ "$("$CL" info "$W/pend.h5" --attr system)" = pendulum ] &&
         [ "$cols" = "t phi phi_dot work energy energy_rel_change energy_balance_error" ] &&
+        # the default rtol 1e-10 over 20 s of a damped driven orbit: C rtol with C < 100 (test_energy's bound)
         awk -v b="$bal" 'BEGIN { exit !(b < 1e-8) }' &&
         pass "system = pendulum with damping and drive runs: $cols; max |E - E0 - W| = $bal J" ||
         fail "pendulum with damping and drive: system $("$CL" info "$W/pend.h5" --attr system), columns '$cols', balance $bal"

@@ -162,6 +162,7 @@ plot_fails "a file without a figure's dataset" "$W/other.h5" "other.h5 has no da
 
 # scripts/relaxation: four runs, the figure, and relaxation's energy error at round-off while the state error stays
 if CL="$CL" "$SCRIPTS/relaxation" "$W/relax" > "$W/stdout" 2> "$W/stderr" && [ -s "$W/relax/relaxation.png" ] &&
+    # relaxation at rounding (450 eps, as test_relaxation), the run without it drifting (7e-5 there) beyond 1e-8
     awk '/^max \|dE\/E0\|/ { ok = $NF + 0 <= 1e-13 && $(NF - 2) + 0 > 1e-8 } END { exit !ok }' "$W/stdout"; then
     pass "scripts/relaxation: $(head -n 2 "$W/stdout" | tr '\n' ';')"
 else

@@ -124,6 +124,7 @@ static void test_orders(void)
         double elo = NAN;
         int nlo = 0;
         double q = observed_order(&ho_m, meth, 10.0, ho_initial, ho_want, 1e-12, &elo, &nlo);
+        /* as test_integrators: the fitted order is q + O(h) from the next error term; 0.2 tells q from q - 1 */
         check_abs(q, meth->q, 0.2, "%s observed order on the harmonic oscillator (t = 10, N = %d, error %.2g)",
                   meth->name, nlo, elo);
         q = observed_order(&sp, meth, T, sp_y0, sp_ref, 2e-12, &elo, &nlo);
