@@ -15,9 +15,7 @@
 # - A compiler that never finishes is killed after CHAOSLAB_CC_TIMEOUT (its whole process group),
 #   with a note after a second and nothing left in the cache; one that writes no object, or runs
 #   out of disk space, is reported with its own words.
-set -u
-CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-W=$(mktemp -d)
+. "$(dirname "$0")/lib.sh" # its trap is replaced below
 MOUNTS=""
 cleanup() {
     for m in $MOUNTS; do umount "$m" 2>/dev/null; done
@@ -25,9 +23,6 @@ cleanup() {
     rm -rf "$W"
 }
 trap cleanup EXIT
-fails=0
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 cd "$W" || exit 1
 mkdir bin tmp
 ROOT=0

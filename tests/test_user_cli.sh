@@ -7,16 +7,11 @@
 # never loaded; a cache directory of another user is refused; a world-writable XDG_CACHE_HOME is
 # used through a private subdirectory; without HOME and XDG_CACHE_HOME a private temporary
 # directory is used and removed.
-set -u
-CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+. "$(dirname "$0")/lib.sh" # its trap is replaced below
 SRC=$(cd "$2" && pwd)
-W=$(mktemp -d)
 trap 'rm -rf "$W"; rm -f /tmp/pwned.chaoslab' EXIT
 export XDG_CACHE_HOME="$W/xdg"
 C="$XDG_CACHE_HOME/chaoslab"
-fails=0
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 cd "$W" || exit 1
 
 # One line of the summary: the code line says how the system's code was made.
