@@ -8,6 +8,7 @@
 #include "chaoslab.h"
 #include "run.h"
 #include "check.h"
+#include "model_default.h"
 
 #include <arkode/arkode_butcher_erk.h>
 #include <float.h>
@@ -20,7 +21,7 @@ static double global_error(const struct cl_method *meth, int nsteps)
     m.sys = cl_registry_system("thesis_ivp");
     m.neq = 1;
     double x0 = 1.0, x1 = 3.0, y0 = 1.0, y1 = 0, exact;
-    struct cl_integrator_opts o = {0, 0, (x1 - x0) / nsteps, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+    struct cl_integrator_opts o = {.dt = (x1 - x0) / nsteps, .max_steps = 100000000, .exact_outputs = 1};
     struct cl_error e = {CL_OK, ""};
     if (cl_run_integrate(&m, meth, &o, x0, &y0, x1, &y1, NULL, &e) != CL_OK) {
         printf("  %s N=%d: %s\n", meth->name, nsteps, e.msg);
@@ -240,6 +241,8 @@ static void test_orders(void)
         double err = 0;
         int n = 0;
         double q = observed_order(m, &err, &n);
+        /* the order fitted to successive halvings is q + O(h) from the next error term (q - 0.16 at the worst
+         * measured, ARK548's 4.84); 0.2 tells q from q - 1 */
         check_abs(q, m->q, 0.2, "%s: observed order (error %.2e at %d steps)", m->name, err, n);
         if (cl_method_can(m, CL_CAP_EMBEDDED) && m->engine == CL_ENGINE_ARKODE_ERK) {
             struct cl_method em;
@@ -265,19 +268,15 @@ static void test_orders(void)
 static void test_output_modes(void)
 {
     const struct cl_method *dop = cl_registry_method("dop853");
-    struct cl_model m = {0};
-    m.sys = cl_registry_system("spring_pendulum");
-    for (int i = 0; m.sys->params[i].name; i++) {
-        m.p[i] = m.sys->params[i].def;
-    }
-    m.neq = 4;
+    struct cl_model m;
+    model_default(&m);
     double y0[4] = {1.82, 0, M_PI, 0};
     const int nout = 101;
     double ref[101][4], maxerr[2] = {0, 0};
     struct cl_error e = {CL_OK, ""};
     for (int pass = -1; pass < 2; pass++) {
-        struct cl_integrator_opts o = {pass < 0 ? 1e-13 : 1e-10, pass < 0 ? 1e-13 : 1e-10, 0, 100000000,
-                                       pass != 0, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+        struct cl_integrator_opts o = {.rtol = pass < 0 ? 1e-13 : 1e-10, .atol = pass < 0 ? 1e-13 : 1e-10,
+            .max_steps = 100000000, .exact_outputs = pass != 0};
         const struct cl_engine *eng = cl_registry_engine(dop->engine);
         void *s = eng->create(&m, dop, &o, 0.0, y0, &e);
         if (!check_true(s != NULL, "dop853 output-mode run %d: create (%s)", pass, e.msg)) {
@@ -302,6 +301,8 @@ static void test_output_modes(void)
     }
     printf("dop853 rtol 1e-10, 100 outputs over 40 s: max error interpolated %.2e, exact %.2e\n",
            maxerr[0], maxerr[1]);
+    /* against the 1e-13 run: dop853's global error on this regular orbit, ~C rtol with C of order 1 over 40 s
+     * (5.4e-12 measured); 1e-9 = 10 rtol */
     check_le(maxerr[1], 1e-9, "dop853 exact outputs at rtol 1e-10 are accurate to 1e-9");
     check_true(maxerr[0] > 10 * maxerr[1],
                "dop853 interpolated outputs are limited by the interpolant (%.1e vs %.1e exact)",
@@ -365,7 +366,8 @@ static void test_capabilities(void)
                 struct cl_model md = {0};
                 md.sys = sys;
                 md.neq = 1;
-                struct cl_integrator_opts o = {1e-8, 1e-8, fixed ? dt : 0, 10000000, 1, 0, 0, surf, surf ? &S : NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+                struct cl_integrator_opts o = {.rtol = 1e-8, .atol = 1e-8, .dt = fixed ? dt : 0,
+                    .max_steps = 10000000, .exact_outputs = 1, .nsurf = surf, .surf = surf ? &S : NULL};
                 struct cl_error e = {CL_OK, ""};
                 double y0, y = 0, t = 0, tc = NAN, res = NAN;
                 sys->exact(legs[l].x0, &y0, md.p, sys->ctx);
@@ -407,6 +409,9 @@ static void test_capabilities(void)
                     double xc = ivp_crossing(legs[l].x0, legs[l].x1, c);
                     check_true(n == 1 && dir == legs[l].dir, "%s, %s: %d crossing(s) of y = 2.385, direction %+d (want 1, %+d)",
                                me->name, what, n, dir, legs[l].dir);
+                    /* fixed dt = 1/512: Euler's global error, ~dt t |y''| / 2 = 4e-4 measured, under 1e-2; adaptive
+                     * at rtol 1e-8: the time error is the state error over |y'|, 2e-7 at the worst measured
+                     * (ARK437), under 1e-6. On the surface: the Henon step's rounding, far under 1e-12. */
                     check_abs(tc, xc, fixed ? 1e-2 : 1e-6, "%s, %s: crossing time", me->name, what);
                     check_le(res, 1e-12, "%s, %s: crossing on the surface", me->name, what);
                 }
@@ -440,7 +445,8 @@ static void test_crossing_pairs(void)
         struct cl_model md = {0};
         md.sys = sys;
         md.neq = 1;
-        struct cl_integrator_opts o = {1e-8, 1e-8, 1.0 / 16, 100000, 1, 0, 0, 1, &S, 0, 0, CL_CTRL_NONE, {0}, 0};
+        struct cl_integrator_opts o = {.rtol = 1e-8, .atol = 1e-8, .dt = 1.0 / 16, .max_steps = 100000,
+            .exact_outputs = 1, .nsurf = 1, .surf = &S};
         struct cl_error e = {CL_OK, ""};
         double y0, y = 0, t = 0, tc[2] = {NAN, NAN};
         int dir[2] = {0, 0}, n = 0;
@@ -481,7 +487,8 @@ static double controller_run(const struct cl_method *meth, int c, const double *
     m.sys = cl_registry_system("thesis_ivp");
     m.neq = 1;
     double x0 = 1.0, x1 = 3.0, y0 = 1.0, y = 0, t = 0, exact;
-    struct cl_integrator_opts o = {tol, tol, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, c, {0}, 0};
+    struct cl_integrator_opts o = {.rtol = tol, .atol = tol, .max_steps = 100000000, .exact_outputs = 1,
+        .controller = c};
     memcpy(o.soderlind, k, sizeof o.soderlind);
     struct cl_error e = {CL_OK, ""};
     const struct cl_engine *eng = cl_registry_engine(meth->engine);

@@ -4,6 +4,7 @@
 #include "chaoslab.h"
 #include "run.h"
 #include "check.h"
+#include "model_default.h"
 #include "h5check.h"
 
 #include <hdf5.h>
@@ -66,6 +67,8 @@ static void test_rates(void)
     if (study("fig26.ini", fig26, names, tols, 5, &sc, &res) != 0) {
         return;
     }
+    /* two 8th-order methods of two libraries at 1e-13 over 10 s: each within ~1e3 steps x 1e-13 = 1e-10 of the
+     * exact state on this regular orbit (2.5e-13 measured) */
     check_le(res.ref_error, 1e-10, "reference self-check: |dop853 - gsl_rk8pd| at 1e-13 over 10 s");
     check_true(res.horizon == 10.0, "regular orbit: the references agree over the whole run (horizon %g)", res.horizon);
     for (int i = 0; names[i]; i++) {
@@ -107,14 +110,10 @@ static void test_chaotic_horizon(void)
 /* GSL rk8pd and ARKODE DOP853 at 1e-12 from the Fig 2.6 state agree at t = 10 to 1e-9. */
 static void test_gsl_agrees(void)
 {
-    struct cl_model m = {0};
-    m.sys = cl_registry_system("spring_pendulum");
-    for (int i = 0; m.sys->params[i].name; i++) {
-        m.p[i] = m.sys->params[i].def;
-    }
-    m.neq = 4;
+    struct cl_model m;
+    model_default(&m);
     double y0[4] = {1.82, 0, M_PI, 0}, a[4], b[4];
-    struct cl_integrator_opts o = {1e-12, 1e-12, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+    struct cl_integrator_opts o = {.rtol = 1e-12, .atol = 1e-12, .max_steps = 100000000, .exact_outputs = 1};
     struct cl_error e = {CL_OK, ""};
     struct cl_stats st;
     if (!check_true(cl_run_integrate(&m, cl_registry_method("dop853"), &o, 0, y0, 10, a, &st, &e) == CL_OK,
@@ -127,6 +126,7 @@ static void test_gsl_agrees(void)
     for (int i = 0; i < 4; i++) {
         d = check_max(d, fabs(a[i] - b[i]));
     }
+    /* as above at 1e-12: ~1e3 steps x 1e-12 (1.2e-12 measured) */
     check_le(d, 1e-9, "gsl_rk8pd and dop853 at 1e-12 agree at t = 10 (max |dy|)");
 }
 

@@ -1,8 +1,8 @@
-/* test_scene.c - the scene reader against its documentation: every default a minimal scene
- * resolves to is the value README.md's key table states (an independent reference: the table in
- * src/scene/scene.c drives parsing, --help and the provenance alike, so only the README can tell a
- * wrong default from an intended one); range() and list sweeps have the members their
- * definition gives, in order. */
+/* test_scene.c - the scene reader against a second copy of its defaults: every default a minimal
+ * scene resolves to equals the value written here by hand from the documented key table (the
+ * table in src/scene/scene.c drives parsing, --help, the manual and the provenance alike, so only a copy
+ * kept apart from it tells a wrong default from an intended one; a default changed on purpose is
+ * changed here too); range() and list sweeps have the members their definition gives, in order. */
 #include "chaoslab.h"
 #include "run.h"
 #include "check.h"
@@ -20,7 +20,7 @@ static int load(const char *text, struct cl_scene *sc)
     return 0;
 }
 
-/* README.md, "Scenes", the key table: default column. */
+/* The defaults, copied by hand from the key table's default column (`chaoslab run --help`). */
 static void test_defaults(void)
 {
     struct cl_scene sc;
@@ -65,7 +65,7 @@ static void test_defaults(void)
                "lyapunov.delta0 = 1e-8, target_error = 0, blocks = 10 (%g %g %ld)", sc.lyap_delta0, sc.lyap_target,
                sc.lyap_blocks);
     check_true(sc.prec_repeats == 5 && strcmp(sc.prec_methods, "vern98,pd87,dop853,rk45,verner65,fehlberg78,rk8pd,cvode_adams") == 0,
-               "precision.repeats = 5, methods = the eight of the README (%s)", sc.prec_methods);
+               "precision.repeats = 5, methods = the eight documented defaults (%s)", sc.prec_methods);
     check_true(strcmp(sc.traj_mode, "auto") == 0 && sc.out_trajectory == 1 && sc.out_work == 0,
                "output.trajectory = auto (on without a section), work = off (%s %d %d)", sc.traj_mode, sc.out_trajectory,
                sc.out_work);

@@ -12,6 +12,7 @@
 #include "chaoslab.h"
 #include "run.h"
 #include "check.h"
+#include "model_default.h"
 #include "runscene.h"
 
 #include <float.h>
@@ -53,7 +54,7 @@ static const struct cl_system ho = {
 static double run_error(struct cl_model *m, const struct cl_method *meth, double t1, int nsteps, const double *y0,
                         double want[][CL_MAX_DIM])
 {
-    struct cl_integrator_opts o = {0, 0, t1 / nsteps, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+    struct cl_integrator_opts o = {.dt = t1 / nsteps, .max_steps = 100000000, .exact_outputs = 1};
     struct cl_error e = {CL_OK, ""};
     double y[CL_MAX_NEQ], err = 0;
     memcpy(y, y0, (size_t)m->sys->dim * sizeof *y);
@@ -101,15 +102,11 @@ static void test_orders(void)
         ho_exact(10.0 * k / K, ho_want[k], NULL, NULL);
     }
 
-    struct cl_model sp = {0};
-    sp.sys = cl_registry_system("spring_pendulum");
-    for (int i = 0; sp.sys->params[i].name; i++) {
-        sp.p[i] = sp.sys->params[i].def;
-    }
-    sp.neq = 4;
+    struct cl_model sp;
+    model_default(&sp);
     const double sp_y0[4] = {1.4, 0.0, M_PI, 0.0}, T = 2.0;
     double sp_ref[K + 1][CL_MAX_DIM];
-    struct cl_integrator_opts ro = {1e-13, 1e-13, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+    struct cl_integrator_opts ro = {.rtol = 1e-13, .atol = 1e-13, .max_steps = 100000000, .exact_outputs = 1};
     struct cl_error e = {CL_OK, ""};
     memcpy(sp_ref[0], sp_y0, sizeof sp_y0);
     for (int k = 1; k <= K; k++) {
@@ -128,6 +125,7 @@ static void test_orders(void)
         double elo = NAN;
         int nlo = 0;
         double q = observed_order(&ho_m, meth, 10.0, ho_initial, ho_want, 1e-12, &elo, &nlo);
+        /* as test_integrators: the fitted order is q + O(h) from the next error term; 0.2 tells q from q - 1 */
         check_abs(q, meth->q, 0.2, "%s observed order on the harmonic oscillator (t = 10, N = %d, error %.2g)",
                   meth->name, nlo, elo);
         q = observed_order(&sp, meth, T, sp_y0, sp_ref, 2e-12, &elo, &nlo);
@@ -156,15 +154,11 @@ static void test_orders(void)
 /* Largest |E - E0| / |E0| at outputs every 0.1 s up to t1a and up to t1b. */
 static void energy_growth(const char *method, double *worst_a, double t1a, double *worst_b, double t1b)
 {
-    struct cl_model m = {0};
-    m.sys = cl_registry_system("spring_pendulum");
-    for (int i = 0; m.sys->params[i].name; i++) {
-        m.p[i] = m.sys->params[i].def;
-    }
-    m.neq = 4;
+    struct cl_model m;
+    model_default(&m);
     const struct cl_method *meth = cl_registry_method(method);
     const struct cl_engine *eng = cl_registry_engine(meth->engine);
-    struct cl_integrator_opts o = {0, 0, 0.01, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+    struct cl_integrator_opts o = {.dt = 0.01, .max_steps = 100000000, .exact_outputs = 1};
     struct cl_error e = {CL_OK, ""};
     double y[4] = {1.82, 0.0, M_PI, 0.0}, t = 0;
     double e0 = cl_model_energy(&m, y);
@@ -256,6 +250,9 @@ static void test_section(const char *dir)
     printf("  leapfrog dt = 0.005, gamma(0) = 1.4, 300 s: %ld crossings of gamma = 0 (vern98: %ld), max |s(x*)| %.2g\n",
            r.section_rows, rr.section_rows, r.max_residual);
     check_true(r.section_rows > 10, "leapfrog finds section crossings (%ld)", r.section_rows);
+    /* the Henon step lands on s = 0 to its rounding (1.7e-21 measured); without it a crossing keeps the
+     * root finder's residual, about its time tolerance (~100 eps t = 7e-12 s at t = 300 s) times |ds/dt| ~ 1/s:
+     * 1e-12 lies between */
     check_le(r.max_residual, 1e-12, "leapfrog's crossings lie on the surface after refinement");
     check_true(labs(r.section_rows - rr.section_rows) <= 1, "leapfrog finds the crossings vern98 finds (%ld, %ld)",
                r.section_rows, rr.section_rows);
@@ -279,9 +276,16 @@ static void test_lyapunov(const char *dir)
     double sum = r.lambda[0] + r.lambda[1] + r.lambda[2] + r.lambda[3];
     printf("  mclachlan4 dt = 0.005, gamma(0) = 3.1, 300 s: tangent lambda_1 %.6f, two-trajectory %.6f, sum of the 4 "
            "exponents %.2g 1/s\n", r.lambda[0], rt.lambda[0], sum);
+    /* sum = mean log det of the step map's Jacobian = 0 for a symplectic map; per interval the QR's
+     * rounding, ~4 eps = 1e-15: 1e-12 is a thousand times that */
     check_le(fabs(sum), 1e-12, "mclachlan4 tangent exponents sum to 0 (the symplectic map preserves volume)");
+    /* docs/lyapunov.md: lambda_1 = 0.65 .. 0.68 1/s on this orbit; at T = 300 the estimate's error is ~0.05, so
+     * 0.3 asks only for clearly positive */
     check_true(r.lambda[0] > 0.3, "a positive lambda_1 on the chaotic orbit gamma(0) = 3.1 (%g)", r.lambda[0]);
-    check_abs(r.lambda[0], rt.lambda[0], 0.01, "mclachlan4 tangent lambda_1 against the two-trajectory method");
+    /* Fixed steps: both follow the same trajectory and differ only by the two-trajectory method's finite
+     * separation, O(delta0 e^(lambda tau)) = O(1e-8) per interval times the curvature of f (4e-7 measured);
+     * 1e-5 leaves a factor 25 (another trajectory would differ by ~0.01, docs/lyapunov.md). */
+    check_abs(r.lambda[0], rt.lambda[0], 1e-5, "mclachlan4 tangent lambda_1 against the two-trajectory method");
     cl_scene_free(&sc);
     cl_scene_free(&st);
 }
@@ -292,7 +296,7 @@ static void test_compensated(void)
     const struct cl_method *meth = cl_registry_method("yoshida6");
     double y1[2], y2[2], want[2];
     ho_exact(50.0, want, NULL, NULL);
-    struct cl_integrator_opts o = {0, 0, 1e-3, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+    struct cl_integrator_opts o = {.dt = 1e-3, .max_steps = 100000000, .exact_outputs = 1};
     struct cl_error e = {CL_OK, ""};
     int ok = cl_run_integrate(&m, meth, &o, 0.0, ho_initial, 50.0, y1, NULL, &e) == CL_OK;
     o.compensated = 1;
@@ -301,8 +305,11 @@ static void test_compensated(void)
     double d1 = fmax(fabs(y1[0] - want[0]), fabs(y1[1] - want[1]));
     double d2 = fmax(fabs(y2[0] - want[0]), fabs(y2[1] - want[1]));
     printf("  yoshida6 dt = 1e-3, 50000 steps: error %.3g plain, %.3g compensated\n", d1, d2);
-    check_le(d2, 1e-11, "compensated sums: the error stays at round-off level");
-    check_le(fabs(y1[0] - y2[0]), 1e-10, "compensated sums change x by round-off only");
+    /* yoshida6's truncation error, dt^6 T = 5e-17, is below rounding: plain sums round N = 5e4 times, up to
+     * N eps = 1.1e-11 (4.6e-11 measured: several roundings a step); compensated ones leave the increments' own
+     * rounding, ~eps T |f| = 1e-14 (4.9e-15 measured) */
+    check_le(d2, 1e-13, "compensated sums: the error stays at round-off level");
+    check_le(fabs(y1[0] - y2[0]), 1e-10, "compensated sums change x by round-off only (10 N eps)");
 }
 
 int main(void)

@@ -8,6 +8,7 @@
 #include "chaoslab.h"
 #include "run.h"
 #include "check.h"
+#include "model_default.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -95,6 +96,8 @@ static void test_rhs(void)
                 worst[combo] = check_max(worst[combo], fabs(f[i] - want[i]) / scale);
             }
         }
+        /* dV/dq by central differences, h = 1e-5: h^2 |V'''| + eps |V| / h ~ 1e-10 .. 1e-11 relative to the scale
+         * (1.6e-9 at the worst measured); 1e-6 */
         check_le(worst[combo], 1e-6, "rhs = Euler-Lagrange, 200 random states (gravity %s, damping %s, drive %s)",
                  combo & 1 ? "on" : "off", combo & 2 ? "on" : "off", combo & 4 ? "on" : "off");
     }
@@ -153,6 +156,7 @@ static void test_jacobian(void)
                 }
             }
         }
+        /* h = 1e-6 (1 + |y_j|): h^2 |f'''| + eps |f| / h ~ 2e-10 relative to max |J| (1.2e-9 at the worst measured) */
         check_le(worst, 1e-7, "analytic Jacobian = central differences, 200 random states (effects mask %d)", combo);
     }
 }
@@ -161,13 +165,9 @@ static void test_jacobian(void)
  * system's f bit for bit. */
 static void test_effects_off(void)
 {
-    const struct cl_system *sys = cl_registry_system("spring_pendulum");
-    struct cl_model m = {0};
-    m.sys = sys;
-    m.neq = 4;
-    for (int i = 0; sys->params[i].name; i++) {
-        m.p[i] = sys->params[i].def;
-    }
+    struct cl_model m;
+    model_default(&m);
+    const struct cl_system *sys = m.sys;
     double y[4] = {2.385, -0.7, 3.0, 0.4}, f[4], g[4];
     int rc = cl_model_rhs(1.25, y, f, &m) | sys->rhs(1.25, y, g, m.p, sys->ctx);
     check_true(rc == 0 && m.n_active == 0 && memcmp(f, g, sizeof f) == 0, "no effect enabled: model rhs == system rhs bit for bit");
@@ -414,6 +414,7 @@ static void test_energy_formula(void)
             double scale = fabs(T) + fabs(V) + (grav ? g * (p[M1] * p[R1] + p[M2] * (p[R2] + p[MM])) : 0);
             worst = check_max(worst, fabs(cl_model_energy(&m, y) - (T + V)) / scale);
         }
+        /* the same energy by another sum of the same terms: a few eps of the scale (2.7e-15 measured); 450 eps */
         check_le(worst, 1e-13, "energy = T + V from Cartesian positions, 200 random states (gravity %s)",
                  grav ? "on" : "off");
     }
@@ -651,6 +652,7 @@ static void test_pendulum_formulas(void)
             worst = check_max(worst, fabs(f[0] - y[1]));
             worst = check_max(worst, fabs(f[1] - torque / inertia) / (tmax / inertia + 1e-300));
         }
+        /* the torque from the bob's position against the closed form: rounding only (4.3e-16 measured) */
         check_le(worst, 1e-13, "pendulum: f = (phi_dot, torque / (m r^2)) from the bob's position, 200 random states "
                  "(damping %s, drive %s)", combo & 1 ? "on" : "off", combo & 2 ? "on" : "off");
     }
@@ -675,6 +677,8 @@ static void test_pendulum_formulas(void)
     m0.p[PM] = 2.385, m0.p[PR] = 0.7, m0.p[PG] = 9.81;
     double rest[2] = {0, 0}, top[2] = {M_PI, 0}, small[2] = {1e-4, 0};
     check_true(cl_model_energy(&m0, rest) == 0.0, "pendulum: E = 0 hanging at rest");
+    /* a product of four doubles both ways, two roundings each: 1e-15 = 4.5 eps; below, the series' next term
+     * phi^4 / 360 = 3e-19 relative, so rounding again (with no cancellation in 1 - cos): 1e-14 */
     check_rel(cl_model_energy(&m0, top), 2 * 2.385 * 9.81 * 0.7, 1e-15, "pendulum: E = 2 m g r upside down at rest");
     check_rel(cl_model_energy(&m0, small), 0.5 * 2.385 * 9.81 * 0.7 * 1e-8 * (1 - 1e-8 / 12), 1e-14,
               "pendulum: E = m g r phi^2 / 2 (1 - phi^2 / 12) at phi = 1e-4 (no cancellation in 1 - cos phi)");
@@ -700,15 +704,19 @@ static void test_pendulum_period(void)
         }
         double phi0 = 1e-3, w0 = sqrt(m.p[PG] / m.p[PR]), T0 = 2 * M_PI / w0;
         double y0[2] = {phi0, 0}, y1[2] = {NAN, NAN};
-        struct cl_integrator_opts o = {1e-14, 1e-14, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
+        struct cl_integrator_opts o = {.rtol = 1e-14, .atol = 1e-14, .max_steps = 100000000, .exact_outputs = 1};
         struct cl_error e = {CL_OK, ""};
         if (!check_true(cl_run_integrate(&m, cl_registry_method("vern98"), &o, 0, y0, T0, y1, NULL, &e) == CL_OK,
                         "pendulum m = %g, r = %g, g = %g: one linear period integrates%s%s", m.p[PM], m.p[PR],
                         m.p[PG], e.msg[0] ? ": " : "", e.msg)) {
             continue;
         }
-        check_le(fabs(y1[0] - phi0) / phi0, 1e-6, "pendulum r = %g, g = %g, phi0 = 1e-3: phi(T0) = phi0 after one "
+        /* the period shift moves phi(T0) by phi0 (1 - cos(2 pi phi0^2 / 16)) = 8e-14 phi0; vern98 at atol 1e-14 adds
+         * at most ~100 steps x 1e-14 = 1e-12 rad, 1e-9 of phi0 (2.3e-13 measured): 1e-8 */
+        check_le(fabs(y1[0] - phi0) / phi0, 1e-8, "pendulum r = %g, g = %g, phi0 = 1e-3: phi(T0) = phi0 after one "
                  "linear period T0 = 2 pi sqrt(r/g) = %.6g s", m.p[PR], m.p[PG], T0);
+        /* the series' next term, 11 phi0^2 / 192 = 6e-8 relative; phi_dot(T0) = 2 pi phi0 w0 phi0^2 / 16 ~ 1e-9 rad/s
+         * carries up to ~1e-12 of integration error (atol 1e-14 x ~100 steps): 1e-3 (1.1e-7 measured) */
         check_rel(y1[1] / (2 * M_PI * phi0 * w0), phi0 * phi0 / 16, 1e-3, "pendulum r = %g, g = %g: period "
                   "correction (T - T0)/T0 = phi0^2 / 16, from phi_dot(T0)", m.p[PR], m.p[PG]);
     }
