@@ -225,23 +225,10 @@ struct cl_syskey {
 int cl_system_keys(const struct cl_system *sys, int (*fn)(const struct cl_syskey *k, void *user),
                    void *user);
 
-/* ===== Methods and engines (methods.c, registry.c, integrator_*.c) ===== */
+/* ===== Methods (src/engine/methods.c; the engines' side in src/engine/methods.h) ===== */
 
-enum cl_engine_id { CL_ENGINE_ARKODE_ERK, CL_ENGINE_CVODE, CL_ENGINE_GSL, CL_ENGINE_ARKODE_SPRK };
-
-/* An explicit Runge-Kutta table: s stages, order q, embedding order p (0: none). */
-struct cl_tableau {
-    int s, q, p;
-    const double *c; /* s nodes */
-    const double *A; /* s x s, row-major, strictly lower triangular */
-    const double *b; /* s weights */
-    const double *d; /* s embedding weights, or NULL */
-};
-
-/* CVODE's linear multistep family (CV_ADAMS, CV_BDF in integrator_cvode.c). */
-enum cl_cvode_lmm { CL_CVODE_NONE, CL_CVODE_ADAMS, CL_CVODE_BDF };
-/* GSL's odeiv2 step type (gsl_odeiv2_step_* in integrator_gsl.c). */
-enum cl_gsl_stepper { CL_GSL_NONE, CL_GSL_RK8PD, CL_GSL_RKCK, CL_GSL_RKF45, CL_GSL_RK4, CL_GSL_MSADAMS };
+struct cl_engine;  /* an engine's hooks (src/engine/engine.h) */
+struct cl_tableau; /* an explicit Runge-Kutta table (src/engine/methods.h) */
 
 /* What a method can do, asked with cl_method_can. */
 enum cl_method_cap {
@@ -255,20 +242,29 @@ enum cl_method_cap {
     CL_CAP_EMBEDDED,     /* an embedded error estimate (p > 0) */
     CL_CAP_DENSE_OUTPUT, /* an interpolant between step ends (dense_degree > 0) */
     CL_CAP_SYMPLECTIC,   /* symplectic partitioned RK (SPRKStep): fixed steps, separable systems only */
-    CL_CAP_RELAXATION    /* relaxation Runge-Kutta (integrator.relaxation): ERKStep, order >= 2 and every
+    CL_CAP_RELAXATION,   /* relaxation Runge-Kutta (integrator.relaxation): ERKStep, order >= 2 and every
                             weight b_i >= 0 (SUNDIALS refuses a negative one), read off the table */
+    CL_CAP_ERK_TABLE,    /* an explicit Runge-Kutta (Butcher) table that ARKODE's ERKStep runs: relaxation
+                            is for these (CL_CAP_RELAXATION then says whether the weights allow it) */
+    CL_CAP_CONTROLLER,   /* its adaptive steps take a step controller (integrator.controller: ARKODE's
+                            SUNAdaptController); elsewhere the library controls its steps itself */
+    CL_CAP_STABILITY_LIMIT /* its adaptive steps can be capped at the stability limit of the table for the
+                              system's Jacobian (integrator.stability; README "Stability-limited steps") */
 };
 #define CL_CAP(c) (1u << (c)) /* the bit of capability c in cl_method.caps */
 
+/* One method: a row of cl_methods[]. What the engine needs beyond this (the table, the controllers) is
+ * in src/engine/methods.h. */
 struct cl_method {
-    const char *name;             /* scene value integrator.method */
+    const char *name;             /* scene value integrator.method: SUNDIALS' or GSL's name, or chaoslab's own */
     const char *alias;            /* short alias, or NULL */
-    enum cl_engine_id engine;
-    int arkode_table;             /* ARKODE_ERKTableID for ERKStep's built-in tables,
-                                     ARKODE_SPRKMethodID for SPRKStep's; -1 otherwise */
-    const struct cl_tableau *tab; /* custom table, or NULL */
-    enum cl_cvode_lmm lmm;        /* CVODE engine: Adams or BDF (CL_CVODE_NONE otherwise) */
-    enum cl_gsl_stepper gsl;      /* GSL engine: the step type (CL_GSL_NONE otherwise) */
+    const char *former;           /* a name the method had before, still accepted (`list`: "alias of
+                                     NAME"), or NULL */
+    const struct cl_engine *engine; /* the engine that runs it (its name: cl_method_engine_name) */
+    int variant;                  /* the engine's own id of the method: ARKODE_ERKTableID (ERKStep's built-in
+                                     tables), ARKODE_SPRKMethodID (SPRKStep), CV_ADAMS or CV_BDF (CVODE),
+                                     enum cl_gsl_stepper (GSL); -1 for a custom table (tab) */
+    const struct cl_tableau *tab; /* custom table (ERKStep), or NULL */
     int q, p, stages;             /* order (multistep: highest), embedding order (0: none), stages */
     int dense_degree;             /* degree of the interpolant at outputs between step ends: ERKStep's
                                      Hermite min(q - 1, 5) (at least 1), CVODE's of the current order
@@ -282,10 +278,8 @@ extern const struct cl_method cl_methods[]; /* NULL-name-terminated */
 
 /* 1 if method m can do cap, else 0. */
 int cl_method_can(const struct cl_method *m, enum cl_method_cap cap);
-/* 1 if outputs are exact (a stop at every output) by default for m, with fixed steps or not:
- * fixed steps stop at the outputs anyway, and where the interpolant's degree is below q - 1 (or
- * there is none) it, not the method, would limit the outputs' accuracy. */
-int cl_method_exact_default(const struct cl_method *m, int fixed_step);
+/* The name of the engine that runs m ("arkode_erk", "cvode", "gsl", "arkode_sprk"). */
+const char *cl_method_engine_name(const struct cl_method *m);
 
 /* ===== Surfaces of section (section.c) ===== */
 
@@ -301,14 +295,15 @@ struct cl_surface {
                              needs no right-hand side; set by cl_surface_parse (default 0) */
 };
 
-/* Step-size controllers of ARKODE's adaptive ERK (SUNDIALS' SUNAdaptController_*),
- * integrator.controller; CVODE and GSL have their own step control (CL_CTRL_NONE). */
+/* Step-size controllers of ARKODE's adaptive ERK (SUNDIALS' SUNAdaptController_*; the methods with
+ * CL_CAP_CONTROLLER), integrator.controller; the other engines have their own step control (CL_CTRL_NONE).
+ * The order is that of the rows of cl_controllers[] (src/engine/methods.c). */
 enum cl_controller { CL_CTRL_NONE /* "default" */, CL_CTRL_PID, CL_CTRL_PI, CL_CTRL_I, CL_CTRL_EXPGUS, CL_CTRL_IMPGUS,
                      CL_CTRL_IMEXGUS, CL_CTRL_SODERLIND };
 /* The controller chosen when integrator.controller is auto (README, "Step controllers"). */
 #define CL_CTRL_DEFAULT CL_CTRL_NONE
-/* Names by enum cl_controller ("default", the engine's own, first), NULL-terminated (integrator_arkode_erk.c). */
-extern const char *const cl_controller_names[];
+/* The name of enum cl_controller c ("default": the engine's own), or "?" outside the enum. */
+const char *cl_controller_name(int c);
 /* The enum cl_controller of name, or -1. */
 int cl_controller_find(const char *name);
 /* Read "k1, k2, k3, k4, k5" (constant expressions) into k; 0, or -1 if it is not five numbers (scene.c). */
@@ -352,10 +347,9 @@ extern const struct cl_system_factory *const cl_system_factories[]; /* NULL-term
 const struct cl_system_factory *cl_registry_factory(const char *name);
 /* The built-in instance of system name (f->builtin), for tests and listings. */
 const struct cl_system *cl_registry_system(const char *name);
+/* The method named name: its name, alias or former name. */
 const struct cl_method *cl_registry_method(const char *name);
-const struct cl_engine *cl_registry_engine(enum cl_engine_id id);
-const char *cl_registry_engine_name(enum cl_engine_id id);
-/* Comma-separated list of known method names and aliases (static buffer). */
+/* Comma-separated list of the methods, each by its alias or else its name (static buffer). */
 const char *cl_registry_method_list(void);
 
 /* ===== Scenes (scene.c) ===== */

@@ -85,7 +85,7 @@ static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_prec
     struct cl_model m;
     precision_model(sc, &m);
     m.interrupt = po->interrupt;
-    const struct cl_engine *eng = cl_registry_engine(meth->engine);
+    const struct cl_engine *eng = meth->engine;
     struct cl_integrator_opts o = {tol, tol, dt, sc->max_steps, exact, sc->h0, (int)sc->max_order,
                                    sc->has_section ? 1 : 0, sc->has_section ? &sc->section : NULL, sc->compensated, relax, ctrl, {0}, 0};
     memcpy(o.soderlind, po->soderlind, sizeof o.soderlind);
@@ -313,7 +313,7 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
     const char *ctrls[CL_PRECISION_MAX];
     int nctrls = 0, cindex[CL_PRECISION_MAX];
     for (int j = 0; j < p->nruns; j++) {
-        const char *c = cl_controller_names[p->runs[j].controller];
+        const char *c = cl_controller_name(p->runs[j].controller);
         int k = 0;
         while (k < nctrls && strcmp(ctrls[k], c) != 0) {
             k++;

@@ -1,6 +1,7 @@
-/* registry.c - the static tables that name every system factory, method, engine, analysis and
- * sweep executor chaoslab has. Adding a system: one file system_<name>.c defining
- * cl_system_<name>_factory, plus one line below; the same for the others. */
+/* registry.c - the static tables that name every system factory, method, analysis and sweep
+ * executor chaoslab has (each method names its engine: methods.c).
+ * Adding a system: one file system_<name>.c defining cl_system_<name>_factory, plus one line
+ * below; the same for the others. */
 #include "run.h"
 #include "engine/engine.h"
 #include "sweep/sweep.h"
@@ -42,8 +43,8 @@ const struct cl_system *cl_registry_system(const char *name)
 const struct cl_method *cl_registry_method(const char *name)
 {
     for (int i = 0; cl_methods[i].name; i++) {
-        if (strcmp(cl_methods[i].name, name) == 0 ||
-            (cl_methods[i].alias && strcmp(cl_methods[i].alias, name) == 0)) {
+        if (strcmp(cl_methods[i].name, name) == 0 || (cl_methods[i].alias && strcmp(cl_methods[i].alias, name) == 0) ||
+            (cl_methods[i].former && strcmp(cl_methods[i].former, name) == 0)) {
             return &cl_methods[i];
         }
     }
@@ -63,32 +64,6 @@ const char *cl_registry_method_list(void)
         }
     }
     return buf;
-}
-
-static const struct {
-    enum cl_engine_id id;
-    const struct cl_engine *engine;
-} engines[] = {
-    {CL_ENGINE_ARKODE_ERK, &cl_engine_arkode_erk},
-    {CL_ENGINE_CVODE, &cl_engine_cvode},
-    {CL_ENGINE_GSL, &cl_engine_gsl},
-    {CL_ENGINE_ARKODE_SPRK, &cl_engine_arkode_sprk},
-};
-
-const struct cl_engine *cl_registry_engine(enum cl_engine_id id)
-{
-    for (size_t i = 0; i < sizeof engines / sizeof engines[0]; i++) {
-        if (engines[i].id == id) {
-            return engines[i].engine;
-        }
-    }
-    return NULL;
-}
-
-const char *cl_registry_engine_name(enum cl_engine_id id)
-{
-    const struct cl_engine *e = cl_registry_engine(id);
-    return e ? e->name : "?";
 }
 
 int cl_system_nparams(const struct cl_system *sys)

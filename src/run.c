@@ -4,6 +4,7 @@
  * (analysis_*.c); how members are scheduled is the executor's (sweep_*.c); the file is
  * run_scene.c's and output_file.c's. */
 #include "run.h"
+#include "engine/methods.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -36,7 +37,7 @@ enum cl_status cl_run_integrate(struct cl_model *m, const struct cl_method *meth
                                 const double *y0, double t1, double *y1,
                                 struct cl_stats *st, struct cl_error *e)
 {
-    const struct cl_engine *eng = cl_registry_engine(meth->engine);
+    const struct cl_engine *eng = meth->engine;
     void *s = eng->create(m, meth, o, t0, y0, e);
     if (!s) {
         return e->code;
@@ -252,7 +253,7 @@ void cl_run_member(const struct cl_plan *P, const struct cl_scene *sc, const dou
     c->mb = mb;
     cl_scene_model(sc, &c->m);
     c->m.interrupt = o ? o->interrupt : NULL;
-    L.eng = cl_registry_engine(sc->meth->engine);
+    L.eng = sc->meth->engine;
     struct cl_integrator_opts io = {sc->rtol, sc->atol, sc->dt, sc->max_steps, want_exact(sc) || P->exact_stops,
                                     sc->h0, (int)sc->max_order, P->nsurf, P->surf, sc->compensated, sc->relaxation, sc->ctrl, {0}, sc->stab};
     memcpy(io.soderlind, sc->soderlind, sizeof io.soderlind);

@@ -432,7 +432,7 @@ static enum cl_status write_provenance(struct cl_output *out, const struct cl_sc
     } strs[] = {
         {"method", mt->name},
         {"method_alias", mt->alias ? mt->alias : ""},
-        {"engine", cl_registry_engine_name(mt->engine)},
+        {"engine", cl_method_engine_name(mt)},
         {"step_mode", sc->dt > 0.0 ? "fixed" : "adaptive"},
         {"outputs", r->output_note},
     };

@@ -7,6 +7,7 @@
  * Also: exact outputs against interpolated outputs for DOP853 on the spring pendulum. */
 #include "chaoslab.h"
 #include "run.h"
+#include "engine/methods.h"
 #include "check.h"
 
 #include <arkode/arkode_butcher_erk.h>
@@ -70,7 +71,7 @@ static int embedded_method(const struct cl_method *meth, struct cl_method *em, s
         A = malloc((size_t)(s * s) * sizeof *A);
         memcpy(A, meth->tab->A, (size_t)(s * s) * sizeof *A);
     } else {
-        B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)meth->arkode_table);
+        B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)meth->variant);
         s = B->stages;
         c = B->c;
         d = B->d;
@@ -89,7 +90,7 @@ static int embedded_method(const struct cl_method *meth, struct cl_method *em, s
     }
     *tab = (struct cl_tableau){s, meth->p, 0, cc, A, bb, NULL};
     *em = *meth;
-    em->arkode_table = -1;
+    em->variant = -1;
     em->tab = tab;
     em->q = meth->p;
     em->p = 0;
@@ -184,7 +185,7 @@ static void test_order_conditions(void)
     }
     for (int i = 0; cl_methods[i].name; i++) {
         const struct cl_method *m = &cl_methods[i];
-        if (m->engine != CL_ENGINE_ARKODE_ERK) {
+        if (!cl_method_can(m, CL_CAP_ERK_TABLE)) {
             continue;
         }
         struct cl_tableau tab = {0};
@@ -193,7 +194,7 @@ static void test_order_conditions(void)
         if (m->tab) {
             tab = *m->tab;
         } else { /* an ARKODE table: a copy */
-            ARKodeButcherTable B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)m->arkode_table);
+            ARKodeButcherTable B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)m->variant);
             int ns = B->stages;
             double *A = store[0] = calloc((size_t)(ns * ns), sizeof *A);
             double *bd = store[1] = calloc((size_t)(2 * ns), sizeof *bd);
@@ -241,7 +242,7 @@ static void test_orders(void)
         int n = 0;
         double q = observed_order(m, &err, &n);
         check_abs(q, m->q, 0.2, "%s: observed order (error %.2e at %d steps)", m->name, err, n);
-        if (cl_method_can(m, CL_CAP_EMBEDDED) && m->engine == CL_ENGINE_ARKODE_ERK) {
+        if (cl_method_can(m, CL_CAP_EMBEDDED) && cl_method_can(m, CL_CAP_ERK_TABLE)) {
             struct cl_method em;
             struct cl_tableau tab;
             double *store[3];
@@ -278,7 +279,7 @@ static void test_output_modes(void)
     for (int pass = -1; pass < 2; pass++) {
         struct cl_integrator_opts o = {pass < 0 ? 1e-13 : 1e-10, pass < 0 ? 1e-13 : 1e-10, 0, 100000000,
                                        pass != 0, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
-        const struct cl_engine *eng = cl_registry_engine(dop->engine);
+        const struct cl_engine *eng = dop->engine;
         void *s = eng->create(&m, dop, &o, 0.0, y0, &e);
         if (!check_true(s != NULL, "dop853 output-mode run %d: create (%s)", pass, e.msg)) {
             return;
@@ -351,7 +352,7 @@ static void test_capabilities(void)
     check_true(cl_surface_parse(sys, "y = 2.385", &S, why, sizeof why) == 0, "surface y = 2.385 (%s)", why);
     for (int i = 0; cl_methods[i].name; i++) {
         const struct cl_method *me = &cl_methods[i];
-        const struct cl_engine *eng = cl_registry_engine(me->engine);
+        const struct cl_engine *eng = me->engine;
         if (cl_method_can(me, CL_CAP_SYMPLECTIC)) {
             continue; /* the thesis IVP is not separable: test_sprk */
         }
@@ -436,7 +437,7 @@ static void test_crossing_pairs(void)
             cl_method_can(me, CL_CAP_SYMPLECTIC)) {
             continue; /* SPRK: the thesis IVP is not separable (test_sprk) */
         }
-        const struct cl_engine *eng = cl_registry_engine(me->engine);
+        const struct cl_engine *eng = me->engine;
         struct cl_model md = {0};
         md.sys = sys;
         md.neq = 1;
@@ -484,10 +485,10 @@ static double controller_run(const struct cl_method *meth, int c, const double *
     struct cl_integrator_opts o = {tol, tol, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, c, {0}, 0};
     memcpy(o.soderlind, k, sizeof o.soderlind);
     struct cl_error e = {CL_OK, ""};
-    const struct cl_engine *eng = cl_registry_engine(meth->engine);
+    const struct cl_engine *eng = meth->engine;
     void *s = eng->create(&m, meth, &o, x0, &y0, &e);
     if (!s) {
-        printf("  %s %s: %s\n", meth->name, cl_controller_names[c], e.msg);
+        printf("  %s %s: %s\n", meth->name, cl_controllers[c].name, e.msg);
         return NAN;
     }
     for (int i = 1; i <= 20 && eng->advance(s, x0 + (x1 - x0) * i / 20.0, &t, &y, &e) == CL_OK; i++) {
@@ -518,12 +519,12 @@ static void test_controllers(void)
     const char *meths[] = {"vern98", "pd87", "dop853"};
     for (int im = 0; im < 3; im++) {
         const struct cl_method *me = cl_registry_method(meths[im]);
-        for (int c = 0; cl_controller_names[c]; c++) {
+        for (int c = 0; cl_controllers[c].name; c++) {
             for (double tol = 1e-6; tol >= 1e-10; tol *= 1e-2) {
                 long steps, rhs;
                 double y1, err = controller_run(me, c, sod, tol, &steps, &rhs, &y1);
                 check_true(err <= 100 * tol, "%s, controller %s, tol %.0e: error %.2e <= 100 tol (%ld steps)",
-                           me->name, cl_controller_names[c], tol, err, steps);
+                           me->name, cl_controllers[c].name, tol, err, steps);
             }
         }
         long s_im = 0, r_im = 0;

@@ -3,6 +3,7 @@
  * GSL rk8pd and ARKODE DOP853 agree. */
 #include "chaoslab.h"
 #include "run.h"
+#include "engine/methods.h"
 #include "check.h"
 #include "h5check.h"
 
@@ -76,7 +77,7 @@ static void test_rates(void)
             sx += x, sy += y, sxx += x * x, sxy += x * y;
         }
         double slope = (5 * sxy - sx * sy) / (5 * sxx - sx * sx);
-        double want = m->engine == CL_ENGINE_ARKODE_ERK ? (double)m->q / (m->p + 1) : 1.0;
+        double want = cl_method_can(m, CL_CAP_ERK_TABLE) ? (double)m->q / (m->p + 1) : 1.0;
         /* The rate is asymptotic; before it, the next error term (a higher power of tol) steepens
          * the slope, most for Verner's pair, whose principal error coefficients are minimised
          * (vern98: 1.2): 0.2 below, 0.3 above. CVODE's variable order: 0.3 both ways. */
@@ -180,7 +181,7 @@ static void test_written_file(void)
             po.methods[po.nruns] = m;
             po.names[po.nruns] = typed[i];
             po.fixed[po.nruns] = fixed;
-            po.controllers[po.nruns] = m->engine == CL_ENGINE_ARKODE_ERK && !fixed
+            po.controllers[po.nruns] = cl_method_can(m, CL_CAP_CONTROLLER) && !fixed
                                            ? (j ? CL_CTRL_IMPGUS : CL_CTRL_PI) : CL_CTRL_NONE;
             po.values[po.nruns++] = fixed ? dt : tols[j];
         }
@@ -212,9 +213,9 @@ static void test_written_file(void)
         check_true(mi == k && k >= 0 && k < nm && strcmp(methods[k], po.names[i]) == 0 && rows[i * 18 + 1] == po.values[i],
                    "row %d: methods[method_index = %g] = %s, requested %s at %g", i, mi, k >= 0 && k < nm ? methods[k] : "?",
                    po.names[i], po.values[i]);
-        check_true(ci == c && c >= 0 && c < nc && strcmp(ctrls[c], cl_controller_names[po.controllers[i]]) == 0,
+        check_true(ci == c && c >= 0 && c < nc && strcmp(ctrls[c], cl_controllers[po.controllers[i]].name) == 0,
                    "row %d: controllers[controller_index = %g] = %s, requested %s", i, ci, c >= 0 && c < nc ? ctrls[c] : "?",
-                   cl_controller_names[po.controllers[i]]);
+                   cl_controllers[po.controllers[i]].name);
     }
     check_true(nc == 3, "written file: controllers has %d names (want 3: default, pi, impgus)", nc);
     free(rows);

@@ -4,6 +4,7 @@
  * qualify (weights b_i >= 0). */
 #include "chaoslab.h"
 #include "run.h"
+#include "engine/methods.h"
 #include "check.h"
 
 #include <math.h>
@@ -26,7 +27,7 @@ static int run(const struct cl_model *m0, const char *method, int relax, double 
 {
     struct cl_model m = *m0;
     const struct cl_method *meth = cl_registry_method(method);
-    const struct cl_engine *eng = cl_registry_engine(meth->engine);
+    const struct cl_engine *eng = meth->engine;
     struct cl_integrator_opts o = {rtol, rtol, dt, 1000000, !relax && cl_method_exact_default(meth, dt > 0),
                                    0, 0, 0, NULL, 0, relax, CL_CTRL_NONE, {0}, 0};
     struct cl_error e = {CL_OK, ""};

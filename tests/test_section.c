@@ -203,7 +203,7 @@ static void test_no_missed_crossings(void)
     cl_scene_model(&sc, &m);
     struct cl_integrator_opts o = {sc.rtol, sc.atol, 0, sc.max_steps, 0, 1e-3, 0, 0, NULL, 0, 0, sc.ctrl, {0}, 0};
     memcpy(o.soderlind, sc.soderlind, sizeof o.soderlind);
-    const struct cl_engine *eng = cl_registry_engine(sc.meth->engine);
+    const struct cl_engine *eng = sc.meth->engine;
     struct cl_error e = {CL_OK, ""};
     double y[4], t = 0, prev = sc.initial[0];
     memcpy(y, sc.initial, sizeof y);
@@ -295,7 +295,7 @@ static void test_independent(void)
     struct cl_model m;
     cl_scene_model(&sc, &m);
     const struct cl_method *ref = cl_registry_method("fehlberg78");
-    const struct cl_engine *eng = cl_registry_engine(ref->engine);
+    const struct cl_engine *eng = ref->engine;
     struct cl_integrator_opts o = {1e-13, 1e-13, 0, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
     struct cl_error e = {CL_OK, ""};
     double y[4], t;

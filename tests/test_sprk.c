@@ -121,7 +121,7 @@ static void test_orders(void)
     }
     int n = 0;
     for (const struct cl_method *meth = cl_methods; meth->name; meth++) {
-        if (meth->engine != CL_ENGINE_ARKODE_SPRK) {
+        if (!cl_method_can(meth, CL_CAP_SYMPLECTIC)) {
             continue;
         }
         n++;
@@ -163,7 +163,7 @@ static void energy_growth(const char *method, double *worst_a, double t1a, doubl
     }
     m.neq = 4;
     const struct cl_method *meth = cl_registry_method(method);
-    const struct cl_engine *eng = cl_registry_engine(meth->engine);
+    const struct cl_engine *eng = meth->engine;
     struct cl_integrator_opts o = {0, 0, 0.01, 100000000, 1, 0, 0, 0, NULL, 0, 0, CL_CTRL_NONE, {0}, 0};
     struct cl_error e = {CL_OK, ""};
     double y[4] = {1.82, 0.0, M_PI, 0.0}, t = 0;

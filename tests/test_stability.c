@@ -49,7 +49,7 @@ static const struct cl_stab_region *region(const char *name)
 static void test_polynomials(void)
 {
     for (const struct cl_method *m = cl_methods; m->name; m++) {
-        if (m->engine != CL_ENGINE_ARKODE_ERK) {
+        if (!cl_method_can(m, CL_CAP_ERK_TABLE)) {
             continue;
         }
         const struct cl_stab_region *R = cl_stability_region(m);
@@ -109,7 +109,7 @@ static void test_rays(void)
 {
     double d0 = asin(CL_STAB_DAMPING_MIN);
     for (const struct cl_method *m = cl_methods; m->name; m++) {
-        const struct cl_stab_region *R = m->engine == CL_ENGINE_ARKODE_ERK ? cl_stability_region(m) : NULL;
+        const struct cl_stab_region *R = cl_method_can(m, CL_CAP_ERK_TABLE) ? cl_stability_region(m) : NULL;
         if (!R) {
             continue;
         }

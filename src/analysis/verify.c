@@ -116,7 +116,7 @@ static void reference_scene(const struct cl_scene *sc, struct cl_scene *ref)
     ref->relaxation = 0;
     ref->ctrl = CL_CTRL_NONE;
     /* integrator.stability = auto, as a run of the scene with the reference's method would resolve it */
-    ref->stab = sc->verify_meth->engine == CL_ENGINE_ARKODE_ERK && sc->sys->jac != NULL;
+    ref->stab = cl_method_can(sc->verify_meth, CL_CAP_STABILITY_LIMIT) && sc->sys->jac != NULL;
     snprintf(ref->stability, sizeof ref->stability, "%s", ref->stab ? "on" : "off");
     snprintf(ref->outputs, sizeof ref->outputs, "auto");
     ref->verify_ref = 1;
@@ -358,7 +358,7 @@ static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struc
     const struct cl_scene *sc = C->P->sc;
     const struct cl_verify_result *v = &C->r->verify;
     if (cl_h5_attr_string(h, "/verify", "reference_method", sc->verify_meth->name, e) != CL_OK ||
-        cl_h5_attr_string(h, "/verify", "reference_engine", cl_registry_engine_name(sc->verify_meth->engine), e) != CL_OK ||
+        cl_h5_attr_string(h, "/verify", "reference_engine", cl_method_engine_name(sc->verify_meth), e) != CL_OK ||
         cl_h5_attr_double(h, "/verify", "reference_rtol", sc->verify_rtol, e) != CL_OK ||
         cl_h5_attr_double(h, "/verify", "reference_atol", sc->verify_atol, e) != CL_OK ||
         cl_h5_attr_double(h, "/verify", "threshold", sc->verify_threshold, e) != CL_OK ||

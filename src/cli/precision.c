@@ -73,7 +73,7 @@ static int split_list(const char *arg, char parts[][64], int max)
 static void row_label(const struct cl_precision *res, const struct cl_precision_run *r, char *buf, size_t len)
 {
     if (res->by_controller) {
-        snprintf(buf, len, "%s %s", r->name, cl_controller_names[r->controller]);
+        snprintf(buf, len, "%s %s", r->name, cl_controller_name(r->controller));
     } else {
         snprintf(buf, len, "%s", r->name);
     }
@@ -237,7 +237,7 @@ int cl_cli_precision(int argc, char **argv)
     }
     po->by_controller = nc > 0;
     if (nc == 0) { /* the scene's controller, or the default where the scene's method is not an ERK one */
-        ctrl[nc++] = sc->meth->engine == CL_ENGINE_ARKODE_ERK && sc->dt <= 0.0 ? sc->ctrl : CL_CTRL_DEFAULT;
+        ctrl[nc++] = cl_method_can(sc->meth, CL_CAP_CONTROLLER) && sc->dt <= 0.0 ? sc->ctrl : CL_CTRL_DEFAULT;
     }
     memcpy(po->soderlind, sc->soderlind, sizeof po->soderlind);
     for (int i = 0; i < nm; i++) {
@@ -269,7 +269,7 @@ int cl_cli_precision(int argc, char **argv)
         }
         /* a method without an error estimate of its own is studied at fixed steps */
         int fixed = cl_method_can(me, CL_CAP_FIXED_STEP) && !cl_method_can(me, CL_CAP_EMBEDDED);
-        int erk = me->engine == CL_ENGINE_ARKODE_ERK && !fixed;
+        int erk = cl_method_can(me, CL_CAP_CONTROLLER) && !fixed;
         for (int c = 0; c < (erk ? nc : 1); c++)
         for (int j = 0; j < (fixed ? nd : nt) && po->nruns < CL_PRECISION_MAX; j++) {
             char why[128];

@@ -109,7 +109,7 @@ static void print_verify(const struct cl_scene *sc, const struct cl_run_result *
         snprintf(floor, sizeof floor, " (%.3gx tighter: at the 1e-14 floor, near round-off)", factor);
     }
     printf("  verify    reference %s (%s), rtol = %g, atol = %g%s: %ld steps, %ld RHS evaluations%s\n",
-           sc->verify_meth->name, cl_registry_engine_name(sc->verify_meth->engine), sc->verify_rtol, sc->verify_atol,
+           sc->verify_meth->name, cl_method_engine_name(sc->verify_meth), sc->verify_rtol, sc->verify_atol,
            floor, v->ref_steps, v->ref_rhs, sc->sweep_n ? " (all members)" : "");
     if (isfinite(v->horizon)) {
         printf("            trust horizon %s = %.6g%s (outputs every %.3g%s): from there on max |x - x_ref| > %g "
@@ -212,7 +212,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         printf("  resumed   %d of the %d members from the journal of an earlier run, %d computed now\n", r->resumed,
                r->members, r->members - r->resumed);
     }
-    printf("  method    %s (%s, order %d", m->name, cl_registry_engine_name(m->engine), m->q);
+    printf("  method    %s (%s, order %d", m->name, cl_method_engine_name(m), m->q);
     if (cl_method_can(m, CL_CAP_EMBEDDED)) {
         printf("(%d)", m->p);
     }

@@ -134,14 +134,21 @@ static int list_all(void)
     for (int i = 0; cl_methods[i].name; i++) {
         const struct cl_method *m = &cl_methods[i];
         char q[8], p[8], st[8];
-        snprintf(q, sizeof q, m->engine == CL_ENGINE_CVODE ? "1-%d" : "%d", m->q);
+        int multistep = cl_method_can(m, CL_CAP_MULTISTEP); /* variable order 1..q, no stages */
+        snprintf(q, sizeof q, multistep ? "1-%d" : "%d", m->q);
         snprintf(p, sizeof p, "%d", m->p);
         snprintf(st, sizeof st, "%d", m->stages);
         printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %-5s %s\n", m->name, m->alias ? m->alias : "-",
-               cl_registry_engine_name(m->engine), q, m->engine == CL_ENGINE_CVODE ? "-" : p,
-               m->engine == CL_ENGINE_CVODE ? "-" : st,
+               cl_method_engine_name(m), q, multistep ? "-" : p, multistep ? "-" : st,
                !cl_method_can(m, CL_CAP_FIXED_STEP) ? "adaptive" : cl_method_can(m, CL_CAP_ADAPTIVE) ? "both" : "fixed",
                cl_method_can(m, CL_CAP_RELAXATION) ? "yes" : "-", m->doc);
+    }
+    for (int i = 0; cl_methods[i].name; i++) { /* the names methods had before: still accepted */
+        const struct cl_method *m = &cl_methods[i];
+        if (m->former) {
+            printf("  %-32s alias of %s%s%s%s\n", m->former, m->alias ? m->alias : m->name, m->alias ? " (" : "",
+                   m->alias ? m->name : "", m->alias ? ")" : "");
+        }
     }
     printf("  (\"both\": adaptive with rtol/atol, or fixed with integrator.dt. relax \"yes\": integrator.relaxation = on\n"
            "  works: an explicit Runge-Kutta table of order >= 2 whose weights b_i are all >= 0.)\n");

@@ -1,16 +1,25 @@
-/* engine_arkode.c - what the two ARKODE engines (integrator_arkode_erk.c, integrator_arkode_sprk.c)
- * share through ARKODE's generic ARKode* calls: the advance loop with the step budget, root
+/* arkode.c - what the two ARKODE engines (erk.c, sprk.c) share through ARKODE's generic ARKode* calls: the advance loop with the step budget, root
  * returns and the refinement of each crossing onto the true trajectory, the error messages, the
  * step counters and the clean-up. Each engine supplies its stepper's creation (main and helper)
- * and what is particular to it (the table, relaxation, step controller; the f1/f2 split). */
+ * and what is particular to it (the table, relaxation, step controller; the f1/f2 split).
+ * Every ARKode* call's flag is checked where it is made: a failed setter or reset on the crossing
+ * helper would otherwise show up later as a wrong crossing rather than as an error. */
 #include "engine/engine.h"
 
 #include <float.h>
 #include <math.h>
 
 #include <arkode/arkode.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+void cl_arkode_got(int flag, const char *call)
+{
+    if (flag != ARK_SUCCESS) {
+        cl_note("%s failed (flag %d): the counters it reads are reported as 0", call, flag);
+    }
+}
 
 void cl_arkode_free(struct cl_arkode *a)
 {
@@ -44,24 +53,35 @@ void cl_arkode_free_context(struct cl_arkode *a)
 static enum cl_status refine(struct cl_arkode *a, double troot, double *hp, struct cl_error *e)
 {
     double tcur = 0, h = 0, tr = 0;
-    ARKodeGetCurrentTime(a->mem, &tcur);
-    ARKodeGetLastStep(a->mem, &h);
+    int flag;
+    if ((flag = ARKodeGetCurrentTime(a->mem, &tcur)) != ARK_SUCCESS || (flag = ARKodeGetLastStep(a->mem, &h)) != ARK_SUCCESS) {
+        return cl_error_set(e, CL_ERR_SOLVER, "locating the crossing at t = %.17g: ARKodeGetCurrentTime or "
+                            "ARKodeGetLastStep failed (%d): %s", troot, flag, a->b.solver_msg);
+    }
     *hp = h;
     if (!a->helper) {
-        if (!(a->yh = N_VClone(a->y)) || !(a->helper = a->helper_create(a, tcur - h))) {
+        if (!(a->yh = N_VClone(a->y))) {
             return cl_error_set(e, CL_ERR_NOMEM, "cannot create the section helper integrator");
         }
-        ARKodeSetMaxNumSteps(a->helper, -1);
+        if (!(a->helper = a->helper_create(a, tcur - h, e))) {
+            return e->code;
+        }
+        if ((flag = ARKodeSetMaxNumSteps(a->helper, -1)) != ARK_SUCCESS) {
+            return cl_error_set(e, CL_ERR_SOLVER, "setting up the section helper integrator: ARKodeSetMaxNumSteps "
+                                "failed (%d): %s", flag, a->b.solver_msg);
+        }
     }
-    ARKodeGetDky(a->mem, tcur - h, 0, a->yh);
-    ARKodeReset(a->helper, tcur - h, a->yh);
-    if (a->b.o.dt > 0.0) {
-        ARKodeSetFixedStep(a->helper, a->b.o.dt);
+    const char *call = "ARKodeGetDky";
+    if ((flag = ARKodeGetDky(a->mem, tcur - h, 0, a->yh)) != ARK_SUCCESS ||
+        (call = "ARKodeReset", flag = ARKodeReset(a->helper, tcur - h, a->yh)) != ARK_SUCCESS ||
+        (a->b.o.dt > 0.0 && (call = "ARKodeSetFixedStep", flag = ARKodeSetFixedStep(a->helper, a->b.o.dt)) != ARK_SUCCESS) ||
+        (troot > tcur - h && (call = "ARKodeSetStopTime", flag = ARKodeSetStopTime(a->helper, troot)) != ARK_SUCCESS)) {
+        return cl_error_set(e, CL_ERR_SOLVER, "re-integrating to the crossing at t = %.17g: %s on the section helper "
+                            "failed (%d): %s", troot, call, flag, a->b.solver_msg);
     }
     double *yc = a->b.crossing.y;
     if (troot > tcur - h) {
-        ARKodeSetStopTime(a->helper, troot);
-        int flag = ARKodeEvolve(a->helper, troot, a->yh, &tr, ARK_NORMAL);
+        flag = ARKodeEvolve(a->helper, troot, a->yh, &tr, ARK_NORMAL);
         if (flag < 0) {
             if (a->b.fail.code) { /* an interrupt, or f undefined: say which, as the advance does */
                 return cl_engine_rhs_error(&a->b, troot, yc, e);
@@ -79,8 +99,8 @@ static enum cl_status refine(struct cl_arkode *a, double troot, double *hp, stru
 static double step_now(const struct cl_arkode *a)
 {
     double h = a->b.o.dt;
-    if (!(h > 0.0)) {
-        ARKodeGetCurrentStep(a->mem, &h);
+    if (!(h > 0.0) && ARKodeGetCurrentStep(a->mem, &h) != ARK_SUCCESS) {
+        h = NAN; /* (only for a message: "step nan") */
     }
     return h;
 }
@@ -88,43 +108,57 @@ static double step_now(const struct cl_arkode *a)
 enum cl_status cl_arkode_advance(struct cl_arkode *a, double tout, double *t, double *y, struct cl_error *e)
 {
     long nst = 0;
-    ARKodeGetNumSteps(a->mem, &nst);
+    int flag;
+    if ((flag = ARKodeGetNumSteps(a->mem, &nst)) != ARK_SUCCESS) {
+        return cl_error_set(e, CL_ERR_SOLVER, "%s: ARKodeGetNumSteps failed (%d): %s", a->stepper, flag, a->b.solver_msg);
+    }
     long left = cl_engine_steps_left(&a->b, nst);
     if (left <= 0) { /* the budget is spent: not one step more (ARKODE's limit is per call) */
         double tcur = 0;
-        ARKodeGetCurrentTime(a->mem, &tcur);
-        ARKodeGetDky(a->mem, tcur, 0, a->y);
+        if ((flag = ARKodeGetCurrentTime(a->mem, &tcur)) != ARK_SUCCESS ||
+            (flag = ARKodeGetDky(a->mem, tcur, 0, a->y)) != ARK_SUCCESS) {
+            return cl_error_set(e, CL_ERR_SOLVER, "%s: the state where the step budget ran out: ARKodeGetCurrentTime or "
+                                "ARKodeGetDky failed (%d): %s", a->stepper, flag, a->b.solver_msg);
+        }
         *t = tcur;
         return cl_engine_budget_error(&a->b, tcur, step_now(a), cl_nvector_data(a->y), a->budget_advice, e);
     }
-    ARKodeSetMaxNumSteps(a->mem, left);
     sunrealtype tret = 0, tstart = 0;
-    ARKodeGetCurrentTime(a->mem, &tstart); /* where this advance starts: a failure reports no earlier time */
-    int flag;
+    /* tstart: where this advance starts: a failure reports no earlier time */
+    if ((flag = ARKodeSetMaxNumSteps(a->mem, left)) != ARK_SUCCESS ||
+        (flag = ARKodeGetCurrentTime(a->mem, &tstart)) != ARK_SUCCESS) {
+        return cl_error_set(e, CL_ERR_SOLVER, "%s: ARKodeSetMaxNumSteps or ARKodeGetCurrentTime failed (%d): %s",
+                            a->stepper, flag, a->b.solver_msg);
+    }
     a->b.have_crossing = 0;
     /* No step below the resolution of t near tout (t + h would round to t): where the solution
      * runs into a singularity (x' = -1/x at x -> 0) the steps shrink to nothing without f ever
      * being non-finite; the run then stops with ARKODE's hmin failure instead of spending the
      * whole step budget. */
     double hmin = CL_HMIN_ULPS * DBL_EPSILON * fabs(tout);
-    if (a->b.o.dt <= 0.0) {
-        ARKodeSetMinStep(a->mem, hmin);
+    if (a->b.o.dt <= 0.0 && (flag = ARKodeSetMinStep(a->mem, hmin)) != ARK_SUCCESS) {
+        return cl_error_set(e, CL_ERR_SOLVER, "%s: ARKodeSetMinStep(%g) failed (%d): %s", a->stepper, hmin, flag,
+                            a->b.solver_msg);
     }
     for (;;) {
-        if (a->stop_at_outputs) {
-            ARKodeSetStopTime(a->mem, tout);
+        if (a->stop_at_outputs && (flag = ARKodeSetStopTime(a->mem, tout)) != ARK_SUCCESS) {
+            return cl_error_set(e, CL_ERR_SOLVER, "%s: ARKodeSetStopTime(%.17g) failed (%d): %s", a->stepper, tout, flag,
+                                a->b.solver_msg);
         }
         flag = ARKodeEvolve(a->mem, tout, a->y, &tret, ARK_NORMAL);
         if (flag != ARK_ROOT_RETURN) {
             break;
         }
         int rf[2 * CL_MAX_SURFACES] = {0};
-        ARKodeGetRootInfo(a->mem, rf);
+        if ((flag = ARKodeGetRootInfo(a->mem, rf)) != ARK_SUCCESS) {
+            return cl_error_set(e, CL_ERR_SOLVER, "%s: ARKodeGetRootInfo failed (%d): %s", a->stepper, flag,
+                                a->b.solver_msg);
+        }
         int k = cl_engine_which(rf, a->b.nsurf);
         if (k < 0) {
             continue; /* an extremum of a surface function: it only splits the step */
         }
-        double h;
+        double h = 0;
         enum cl_status st = refine(a, tret, &h, e);
         if (st != CL_OK) {
             return st;
@@ -137,7 +171,9 @@ enum cl_status cl_arkode_advance(struct cl_arkode *a, double tout, double *t, do
     if (flag < 0) {
         char st[512], *name = ARKodeGetReturnFlagName(flag);
         double tcur = tret, h = step_now(a);
-        ARKodeGetCurrentTime(a->mem, &tcur);
+        if (ARKodeGetCurrentTime(a->mem, &tcur) != ARK_SUCCESS) {
+            tcur = tret;
+        }
         if (!isfinite(tcur)) {
             tcur = tstart; /* a first step made of NaN (f overflowed at the start) */
         }
@@ -146,11 +182,14 @@ enum cl_status cl_arkode_advance(struct cl_arkode *a, double tout, double *t, do
         if (a->b.fail.code) {
             rc = cl_engine_rhs_error(&a->b, tcur, cl_nvector_data(a->y), e);
         } else if (flag == ARK_TOO_MUCH_WORK) {
-            ARKodeGetDky(a->mem, tcur, 0, a->y);
-            cl_engine_budget_error(&a->b, tcur, h, cl_nvector_data(a->y), a->budget_advice, e);
+            int got = ARKodeGetDky(a->mem, tcur, 0, a->y) == ARK_SUCCESS; /* else: the state is unknown */
+            cl_engine_budget_error(&a->b, tcur, h, got ? cl_nvector_data(a->y) : NULL, a->budget_advice, e);
         } else {
-            ARKodeGetDky(a->mem, tcur, 0, a->y);
-            cl_model_format_state(a->b.m, cl_nvector_data(a->y), st, sizeof st);
+            if (ARKodeGetDky(a->mem, tcur, 0, a->y) == ARK_SUCCESS) {
+                cl_model_format_state(a->b.m, cl_nvector_data(a->y), st, sizeof st);
+            } else {
+                snprintf(st, sizeof st, "state unknown: ARKodeGetDky failed");
+            }
             int collapsed = a->b.o.dt <= 0.0 && fabs(h) <= 2.0 * hmin;
             cl_error_set(e, CL_ERR_SOLVER, "%s failed with %s at t = %.17g, step %.3g (%s)%s%s%s", a->stepper,
                          name ? name : "?", tcur, h, st, a->b.solver_msg[0] ? ": " : "", a->b.solver_msg,
@@ -168,14 +207,15 @@ void cl_arkode_stats(const struct cl_arkode *a, struct cl_stats *st)
 {
     long v = 0;
     cl_engine_stats_base(&a->b, st); /* rhs_evals: every evaluation, steps, roots, helper */
-    ARKodeGetNumSteps(a->mem, &v);
+    cl_arkode_got(ARKodeGetNumSteps(a->mem, &v), "ARKodeGetNumSteps");
     st->steps = v;
-    ARKodeGetNumStepAttempts(a->mem, &v);
+    v = 0;
+    cl_arkode_got(ARKodeGetNumStepAttempts(a->mem, &v), "ARKodeGetNumStepAttempts");
     st->attempts = v;
     v = 0; /* (none with fixed steps) */
-    ARKodeGetNumErrTestFails(a->mem, &v);
+    cl_arkode_got(ARKodeGetNumErrTestFails(a->mem, &v), "ARKodeGetNumErrTestFails");
     st->failed = v;
     sunrealtype h = 0;
-    ARKodeGetLastStep(a->mem, &h);
+    cl_arkode_got(ARKodeGetLastStep(a->mem, &h), "ARKodeGetLastStep");
     st->last_step = h;
 }

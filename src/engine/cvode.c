@@ -1,4 +1,4 @@
-/* integrator_cvode.c - the CVODE engine: variable-order Adams-Moulton (orders 1-12, fixed-point
+/* cvode.c - the CVODE engine: variable-order Adams-Moulton (orders 1-12, fixed-point
  * iteration) for non-stiff problems, BDF (orders 1-5, Newton iteration with the dense direct
  * linear solver and the system's analytic Jacobian) for stiff ones. Always adaptive. Outputs
  * come from CVODE's own interpolant, of the current method order; with exact outputs a stop
@@ -30,21 +30,24 @@ struct cv {
                                   steps, error-test and convergence failures, Jacobians */
 };
 
-/* CVODE's counters since creation (its own ones restart at every CVodeReInit). */
-static void counters(const struct cv *s, long c[4])
+/* CVODE's counters since creation (its own ones restart at every CVodeReInit). Returns CV_SUCCESS, or
+ * the flag of the getter that failed, named in *call (the counters it reads stay at their old totals). */
+static int counters(const struct cv *s, long c[4], const char **call)
 {
-    long v = 0;
-    CVodeGetNumSteps(s->mem, &v);
-    c[0] = s->done[0] + v;
-    CVodeGetNumErrTestFails(s->mem, &v);
-    c[1] = s->done[1] + v;
-    CVodeGetNumNonlinSolvConvFails(s->mem, &v);
-    c[2] = s->done[2] + v;
-    c[3] = s->done[3];
-    if (s->LS) {
-        CVodeGetNumJacEvals(s->mem, &v);
-        c[3] += v;
+    long v[4] = {0};
+    int flag;
+    if ((*call = "CVodeGetNumSteps", flag = CVodeGetNumSteps(s->mem, &v[0])) != CV_SUCCESS ||
+        (*call = "CVodeGetNumErrTestFails", flag = CVodeGetNumErrTestFails(s->mem, &v[1])) != CV_SUCCESS ||
+        (*call = "CVodeGetNumNonlinSolvConvFails", flag = CVodeGetNumNonlinSolvConvFails(s->mem, &v[2])) != CV_SUCCESS ||
+        (s->LS && (*call = "CVodeGetNumJacEvals", flag = CVodeGetNumJacEvals(s->mem, &v[3])) != CV_SUCCESS)) {
+        v[0] = v[1] = v[2] = v[3] = 0;
+    } else {
+        flag = CV_SUCCESS;
     }
+    for (int i = 0; i < 4; i++) {
+        c[i] = s->done[i] + v[i];
+    }
+    return flag;
 }
 
 static int cv_g(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
@@ -56,7 +59,12 @@ static enum cl_status cv_reset(void *p, double t, const double *y, struct cl_err
 {
     struct cv *s = p;
     memcpy(NV_DATA_S(s->y), y, (size_t)s->b.m->neq * sizeof(double));
-    counters(s, s->done); /* CVodeReInit zeroes CVODE's own */
+    const char *call;
+    int flag = counters(s, s->done, &call); /* CVodeReInit zeroes CVODE's own */
+    if (flag != CV_SUCCESS) {
+        return cl_error_set(e, CL_ERR_SOLVER, "%s before the CVodeReInit at t = %.17g failed (%d): %s", call, t, flag,
+                            s->b.solver_msg);
+    }
     if (CVodeReInit(s->mem, t, s->y) != 0) {
         return cl_error_set(e, CL_ERR_SOLVER, "CVodeReInit at t = %.17g failed: %s", t, s->b.solver_msg);
     }
@@ -136,7 +144,7 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
         goto fail;
     }
     memcpy(NV_DATA_S(s->y), y0, (size_t)m->neq * sizeof(double));
-    if (!(s->mem = CVodeCreate(meth->lmm == CL_CVODE_BDF ? CV_BDF : CV_ADAMS, s->ctx))) {
+    if (!(s->mem = CVodeCreate(meth->variant, s->ctx))) { /* CV_ADAMS or CV_BDF (methods.c) */
         cl_error_set(e, CL_ERR_SOLVER, "CVodeCreate failed");
         goto fail;
     }
@@ -145,9 +153,12 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
         cl_error_set(e, CL_ERR_SOLVER, "CVODE set-up failed: %s", s->b.solver_msg);
         goto fail;
     }
-    CVodeSetMaxNumSteps(s->mem, o->max_steps);
-    if (o->h0 > 0.0) {
-        CVodeSetInitStep(s->mem, o->h0);
+    int flag;
+    if ((flag = CVodeSetMaxNumSteps(s->mem, o->max_steps)) != CV_SUCCESS ||
+        (o->h0 > 0.0 && (flag = CVodeSetInitStep(s->mem, o->h0)) != CV_SUCCESS)) {
+        cl_error_set(e, CL_ERR_SOLVER, "CVodeSetMaxNumSteps(%ld) or CVodeSetInitStep(%g) failed (%d): %s", o->max_steps,
+                     o->h0, flag, s->b.solver_msg);
+        goto fail;
     }
     if (o->max_order > 0 && CVodeSetMaxOrd(s->mem, o->max_order) != 0) {
         cl_error_set(e, CL_ERR_SCENE, "integrator.max_order = %d is not allowed for %s: %s", o->max_order, meth->name,
@@ -162,8 +173,9 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
                          s->b.solver_msg);
             goto fail;
         }
-        if (m->sys->jac && !m->ntan && !m->twin) {
-            CVodeSetJacFn(s->mem, cv_jac);
+        if (m->sys->jac && !m->ntan && !m->twin && (flag = CVodeSetJacFn(s->mem, cv_jac)) != CV_SUCCESS) {
+            cl_error_set(e, CL_ERR_SOLVER, "CVodeSetJacFn failed (%d): %s", flag, s->b.solver_msg);
+            goto fail;
         }
     } else {
         if (!(s->NLS = SUNNonlinSol_FixedPoint(s->y, 0, s->ctx)) ||
@@ -179,7 +191,10 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
             cl_error_set(e, CL_ERR_SOLVER, "CVodeRootInit failed: %s", s->b.solver_msg);
             goto fail;
         }
-        CVodeSetNoInactiveRootWarn(s->mem);
+        if ((flag = CVodeSetNoInactiveRootWarn(s->mem)) != CV_SUCCESS) {
+            cl_error_set(e, CL_ERR_SOLVER, "CVodeSetNoInactiveRootWarn failed (%d): %s", flag, s->b.solver_msg);
+            goto fail;
+        }
     }
     snprintf(s->note, sizeof s->note, "%s",
              o->exact_outputs ? "exact (stop time at every output)"
@@ -198,34 +213,45 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
 {
     struct cv *s = p;
     long c[4];
-    counters(s, c);
+    const char *call;
+    int flag = counters(s, c, &call);
+    if (flag != CV_SUCCESS) {
+        return cl_error_set(e, CL_ERR_SOLVER, "CVODE: %s failed (%d): %s", call, flag, s->b.solver_msg);
+    }
     long left = cl_engine_steps_left(&s->b, c[0]); /* over the whole run, across re-initialisations */
     if (left <= 0) { /* the budget is spent: not one step more (CVODE's limit is per call) */
         double tcur = 0, h = 0;
         N_Vector yc = NULL;
-        CVodeGetCurrentTime(s->mem, &tcur);
-        CVodeGetCurrentStep(s->mem, &h);
-        CVodeGetCurrentState(s->mem, &yc);
+        if ((flag = CVodeGetCurrentTime(s->mem, &tcur)) != CV_SUCCESS || (flag = CVodeGetCurrentStep(s->mem, &h)) != CV_SUCCESS ||
+            (flag = CVodeGetCurrentState(s->mem, &yc)) != CV_SUCCESS) {
+            return cl_error_set(e, CL_ERR_SOLVER, "CVODE: the state where the step budget ran out: CVodeGetCurrentTime, "
+                                "CVodeGetCurrentStep or CVodeGetCurrentState failed (%d): %s", flag, s->b.solver_msg);
+        }
         *t = tcur;
         return cl_engine_budget_error(&s->b, tcur, h, yc ? NV_DATA_S(yc) : NULL,
                                       s->A ? "; raise integrator.max_steps"
                                            : "; if that step is tiny the problem is stiff: try integrator.method = cvode_bdf",
                                       e);
     }
-    CVodeSetMaxNumSteps(s->mem, left);
+    if ((flag = CVodeSetMaxNumSteps(s->mem, left)) != CV_SUCCESS) {
+        return cl_error_set(e, CL_ERR_SOLVER, "CVODE: CVodeSetMaxNumSteps(%ld) failed (%d): %s", left, flag,
+                            s->b.solver_msg);
+    }
     sunrealtype tret = 0;
-    int flag;
     s->b.have_crossing = 0;
     for (;;) {
-        if (s->b.o.exact_outputs) {
-            CVodeSetStopTime(s->mem, tout);
+        if (s->b.o.exact_outputs && (flag = CVodeSetStopTime(s->mem, tout)) != CV_SUCCESS) {
+            return cl_error_set(e, CL_ERR_SOLVER, "CVODE: CVodeSetStopTime(%.17g) failed (%d): %s", tout, flag,
+                                s->b.solver_msg);
         }
         flag = CVode(s->mem, tout, s->y, &tret, CV_NORMAL);
         if (flag != CV_ROOT_RETURN) {
             break;
         }
         int rf[2 * CL_MAX_SURFACES] = {0};
-        CVodeGetRootInfo(s->mem, rf);
+        if ((flag = CVodeGetRootInfo(s->mem, rf)) != CV_SUCCESS) {
+            return cl_error_set(e, CL_ERR_SOLVER, "CVODE: CVodeGetRootInfo failed (%d): %s", flag, s->b.solver_msg);
+        }
         int k = cl_engine_which(rf, s->b.nsurf);
         if (k < 0) {
             continue;
@@ -235,7 +261,9 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
         s->b.crossing.t = tret;
         memcpy(s->b.crossing.y, NV_DATA_S(s->y), (size_t)s->b.m->neq * sizeof(double));
         double hl = 0;
-        CVodeGetLastStep(s->mem, &hl);
+        if ((flag = CVodeGetLastStep(s->mem, &hl)) != CV_SUCCESS) {
+            return cl_error_set(e, CL_ERR_SOLVER, "CVODE: CVodeGetLastStep failed (%d): %s", flag, s->b.solver_msg);
+        }
         if (cl_engine_accept_crossing(&s->b, k, rf[2 * k] > 0 ? 1 : -1, tret, hl, t, y)) {
             return CL_OK;
         }
@@ -243,9 +271,13 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
     *t = tret;
     if (flag < 0) {
         char *name = CVodeGetReturnFlagName(flag);
-        double tcur = tret, h = 0;
-        CVodeGetCurrentTime(s->mem, &tcur);
-        CVodeGetCurrentStep(s->mem, &h);
+        double tcur = tret, h = NAN; /* (NAN: "step nan" if CVODE cannot say) */
+        if (CVodeGetCurrentTime(s->mem, &tcur) != CV_SUCCESS) {
+            tcur = tret;
+        }
+        if (CVodeGetCurrentStep(s->mem, &h) != CV_SUCCESS) {
+            h = NAN;
+        }
         char st[512] = "";
         N_Vector yc = NULL;
         if (CVodeGetCurrentState(s->mem, &yc) == 0 && yc) {
@@ -274,15 +306,21 @@ static void cv_stats(void *p, struct cl_stats *st)
 {
     struct cv *s = p;
     long c[4];
+    const char *call;
     cl_engine_stats_base(&s->b, st); /* rhs_evals: every evaluation, steps, Newton, roots */
-    counters(s, c);
+    int flag = counters(s, c, &call);
+    if (flag != CV_SUCCESS) {
+        cl_note("%s failed (flag %d): the counters it reads are reported as 0", call, flag);
+    }
     st->steps = c[0];
     st->failed = c[1];
     st->conv_failed = c[2];
     st->attempts = st->steps + st->failed + st->conv_failed;
     st->jac_evals = c[3]; /* rhs_evals already holds the difference-quotient Jacobian's evaluations */
     sunrealtype h = 0;
-    CVodeGetLastStep(s->mem, &h);
+    if ((flag = CVodeGetLastStep(s->mem, &h)) != CV_SUCCESS) {
+        cl_note("CVodeGetLastStep failed (flag %d): the last step is reported as 0", flag);
+    }
     st->last_step = h;
 }
 

@@ -1,6 +1,7 @@
-/* engine.c - the plumbing the three engines share (engine.h): their common state, the bodies of
- * the RHS and root callbacks, the acceptance of a crossing (Henon step, tangency rule, counters),
- * the step-budget and RHS-failure messages, and the counters every engine reports.
+/* engine.c - the plumbing the four engines (ERKStep, SPRKStep, CVODE, GSL) share (engine.h): their
+ * common state, the bodies of the RHS and root callbacks, the acceptance of a crossing (Henon step,
+ * tangency rule, counters), the step-budget and RHS-failure messages, and the counters every engine
+ * reports.
  *
  * Why two root functions per surface: a step-end sign test misses a pair of crossings inside
  * one step (s dips through zero and back). Between two such crossings s has an extremum, where

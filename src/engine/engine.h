@@ -1,4 +1,4 @@
-/* engine.h - what the engines (integrator_*.c) share, internal to them: the state every
+/* engine.h - what the engines (erk.c, sprk.c, cvode.c, gsl.c) share, internal to them: the state every
  * engine keeps whatever its library (model, options, surfaces, counters, the first RHS failure,
  * the current crossing) and the plumbing around it (callback bodies, crossing acceptance, error
  * messages, counters). engine.c implements it; main.c and the tests do not need it.
@@ -147,7 +147,7 @@ int cl_engine_context(struct cl_engine_base *b, SUNContext *ctx);
  * crossings, grazing, suspect. */
 void cl_engine_stats_base(const struct cl_engine_base *b, struct cl_stats *st);
 
-/* ===== The ARKODE engines (engine_arkode.c): ERKStep and SPRKStep through ARKode* calls ===== */
+/* ===== The ARKODE engines (arkode.c): ERKStep and SPRKStep through ARKode* calls ===== */
 
 struct cl_arkode {
     struct cl_engine_base b;  /* first: model, options, surfaces, counters, crossing */
@@ -159,8 +159,9 @@ struct cl_arkode {
     const char *stepper;      /* "ERKStep", "SPRKStep": named in messages */
     const char *budget_advice; /* ends the step-budget message ("; raise integrator.max_steps") */
     int stop_at_outputs;      /* 1: a stop time at every output (exact outputs) */
-    /* The helper: a stepper of the same method, configured like a->mem, at t0 with a->y as template. */
-    void *(*helper_create)(struct cl_arkode *a, double t0);
+    /* The helper: a stepper of the same method, configured like a->mem, at t0 with a->y as template;
+     * NULL with e filled (naming the failed call) on failure. */
+    void *(*helper_create)(struct cl_arkode *a, double t0, struct cl_error *e);
 };
 
 /* Advance to tout, or to the next accepted crossing (the engine's advance() contract). */
@@ -171,6 +172,9 @@ void cl_arkode_stats(const struct cl_arkode *a, struct cl_stats *st);
  * cl_arkode_free_context. */
 void cl_arkode_free(struct cl_arkode *a);
 void cl_arkode_free_context(struct cl_arkode *a);
+/* A counter getter's flag, in the stats hook that cannot return an error: a note naming call when
+ * it is not ARK_SUCCESS (the counter keeps the 0 it was given). */
+void cl_arkode_got(int flag, const char *call);
 
 /* The smallest adaptive step, in units of DBL_EPSILON |tout|: below it t + h rounds to t. */
 #define CL_HMIN_ULPS 4.0

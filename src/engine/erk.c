@@ -1,4 +1,4 @@
-/* integrator_arkode_erk.c - the ARKODE ERKStep engine: explicit Runge-Kutta tables, adaptive
+/* erk.c - the ARKODE ERKStep engine: explicit Runge-Kutta tables, adaptive
  * (embedded error estimate, WRMS norm, rtol/atol) or fixed step (integrator.dt).
  * Outputs: either ERKStep's Hermite interpolant at the maximum degree min(q-1, 5), or, with
  * exact outputs, a stop time at every output and Hermite degree 3 (degrees 4-5 cost extra RHS
@@ -9,16 +9,19 @@
  * are never stops: the interpolant at the output time, projected back onto E = E0 along grad E
  * by Newton steps (project below; docs/relaxation.md).
  *
- * Step control: SUNDIALS' SUNAdaptController named by integrator.controller (made with the engine's
- * context, owned and freed by the engine), or ERKStep's built-in one; the section helper below keeps
+ * Step control: SUNDIALS' SUNAdaptController named by integrator.controller (its constructor is a row
+ * of cl_controllers[], methods.c; made with the engine's context, owned and freed by the engine), or
+ * ERKStep's built-in one; the section helper below keeps
  * the built-in one (it only re-integrates the piece of one step).
  * Stability (integrator.stability; engine.h "Stability", README "Stability-limited steps"): a
  * stability function gives ARKODE the step the table's stability region allows for the eigenvalues
  * of the system's Jacobian (stability.c), ARKODE caps each step at CL_STAB_CFL times it and counts
  * the steps it capped; erk_stab below also notes when and for how long (first, last, time). */
+#include "engine/methods.h"
 #include "engine/stability.h"
 
 #include <arkode/arkode_butcher_erk.h>
+#include <float.h>
 #include <arkode/arkode_erkstep.h>
 #include <math.h>
 #include <sundials/sundials_nvector.h>
@@ -50,46 +53,27 @@ struct erk {
     double stab_time;         /* s, the time those steps cover (default 0) */
 };
 
-const char *const cl_controller_names[] = {"default", "pid", "pi", "i", "expgus", "impgus", "imexgus", "soderlind",
-                                           NULL};
-
-int cl_controller_find(const char *name)
+/* SUNDIALS' controller c (a row of cl_controllers[]) with its default parameters, Soderlind's set to
+ * k[0..4]; NULL for CL_CTRL_NONE or when SUNDIALS fails (with the failed call in why). */
+static SUNAdaptController make_controller(int c, const double *k, SUNContext ctx, char *why, size_t wl)
 {
-    for (int i = 0; cl_controller_names[i]; i++) {
-        if (strcmp(cl_controller_names[i], name) == 0) {
-            return i;
-        }
-    }
-    return -1;
-}
-
-/* SUNDIALS' controller c with its default parameters (Soderlind: k[0..4]); NULL for CL_CTRL_NONE. */
-static SUNAdaptController make_controller(int c, const double *k, SUNContext ctx)
-{
-    SUNAdaptController C = NULL;
-    switch (c) {
-    case CL_CTRL_PID:
-        return SUNAdaptController_PID(ctx);
-    case CL_CTRL_PI:
-        return SUNAdaptController_PI(ctx);
-    case CL_CTRL_I:
-        return SUNAdaptController_I(ctx);
-    case CL_CTRL_EXPGUS:
-        return SUNAdaptController_ExpGus(ctx);
-    case CL_CTRL_IMPGUS:
-        return SUNAdaptController_ImpGus(ctx);
-    case CL_CTRL_IMEXGUS:
-        return SUNAdaptController_ImExGus(ctx);
-    case CL_CTRL_SODERLIND:
-        if ((C = SUNAdaptController_Soderlind(ctx)) &&
-            SUNAdaptController_SetParams_Soderlind(C, k[0], k[1], k[2], k[3], k[4]) != SUN_SUCCESS) {
-            SUNAdaptController_Destroy(C);
-            C = NULL;
-        }
-        return C;
-    default:
+    if (c <= CL_CTRL_NONE || c > CL_CTRL_SODERLIND || !cl_controllers[c].make) {
+        snprintf(why, wl, "no such controller");
         return NULL;
     }
+    SUNAdaptController C = cl_controllers[c].make(ctx);
+    if (!C) {
+        snprintf(why, wl, "its SUNAdaptController constructor failed");
+        return NULL;
+    }
+    SUNErrCode flag;
+    if (cl_controllers[c].soderlind &&
+        (flag = SUNAdaptController_SetParams_Soderlind(C, k[0], k[1], k[2], k[3], k[4])) != SUN_SUCCESS) {
+        snprintf(why, wl, "SUNAdaptController_SetParams_Soderlind failed (%d)", (int)flag);
+        SUNAdaptController_Destroy(C);
+        return NULL;
+    }
+    return C;
 }
 
 static int erk_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
@@ -127,8 +111,9 @@ static int erk_stab(N_Vector y, sunrealtype t, sunrealtype *hstab, void *ud)
 {
     struct erk *s = ud;
     long nexp = s->stab_seen;
-    if (s->stab_bound) {
-        ARKodeGetNumExpSteps(s->a.mem, &nexp);
+    if (s->stab_bound && ARKodeGetNumExpSteps(s->a.mem, &nexp) != ARK_SUCCESS) {
+        snprintf(s->a.b.solver_msg, sizeof s->a.b.solver_msg, "ARKodeGetNumExpSteps failed in the stability function");
+        return -1;
     }
     int limited = nexp > s->stab_seen; /* the attempt just judged had the size the limit set */
     s->stab_seen = nexp;
@@ -145,8 +130,9 @@ static int erk_stab(N_Vector y, sunrealtype t, sunrealtype *hstab, void *ud)
         s->stab_span += h;
         s->stab_t = t;
         s->stab_h = h;
-    } else {
-        ARKodeGetCurrentStep(s->a.mem, &h); /* a failed attempt (rare): its size */
+    } else if (ARKodeGetCurrentStep(s->a.mem, &h) != ARK_SUCCESS) { /* a failed attempt (rare): its size */
+        snprintf(s->a.b.solver_msg, sizeof s->a.b.solver_msg, "ARKodeGetCurrentStep failed in the stability function");
+        return -1;
     }
     double hs = cl_stab_skip(&s->stab, h, first) ? 0.0 : cl_stab_step(&s->stab, t, cl_nvector_data(y), h, first);
     /* ARKODE keeps the step when the new one is 1 to 1.5 times it (ARKodeSetFixedStepBounds, there
@@ -191,7 +177,7 @@ static void project(struct erk *s, double *y)
     s->projections++;
     for (int it = 0; it < 4; it++) {
         double dE = cl_model_energy(m, y) - s->e0, g[CL_MAX_DIM] = {0}, g2 = 0;
-        if (!(fabs(dE) > 4.0 * 2.220446049250313e-16 * fabs(s->e0)) || cl_model_energy_grad(m, y, g) != 0) {
+        if (!(fabs(dE) > 4.0 * DBL_EPSILON * fabs(s->e0)) || cl_model_energy_grad(m, y, g) != 0) {
             return;
         }
         for (int i = 0; i < n; i++) {
@@ -230,13 +216,13 @@ static ARKodeButcherTable load_table(const struct cl_method *meth)
 {
     const struct cl_tableau *t = meth->tab;
     if (!t) {
-        return ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)meth->arkode_table);
+        return ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)meth->variant);
     }
     return ARKodeButcherTable_Create(t->s, t->q, t->p, (sunrealtype *)t->c, (sunrealtype *)t->A, (sunrealtype *)t->b,
                                      (sunrealtype *)t->d);
 }
 
-static void *erk_helper(struct cl_arkode *a, double t0);
+static void *erk_helper(struct cl_arkode *a, double t0, struct cl_error *e);
 
 static void *erk_create(struct cl_model *m, const struct cl_method *meth,
                         const struct cl_integrator_opts *o, double t0, const double *y0,
@@ -265,7 +251,10 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
         cl_error_set(e, CL_ERR_SOLVER, "ERKStepCreate failed");
         goto fail;
     }
-    ARKodeSetUserData(s->a.mem, &s->a.b);
+    if ((flag = ARKodeSetUserData(s->a.mem, &s->a.b)) != ARK_SUCCESS) {
+        cl_error_set(e, CL_ERR_SOLVER, "ARKodeSetUserData failed (%d): %s", flag, s->a.b.solver_msg);
+        goto fail;
+    }
     if (!(B = load_table(meth))) {
         cl_error_set(e, CL_ERR_SOLVER, "cannot build the Butcher table of %s", meth->name);
         goto fail;
@@ -294,11 +283,15 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
             cl_error_set(e, CL_ERR_SCENE, "a step controller with fixed steps: fixed steps have no step control");
             goto fail;
         }
-        if (!(s->ctrl = make_controller(o->controller, o->soderlind, s->a.ctx)) ||
-            ARKodeSetAdaptController(s->a.mem, s->ctrl) != 0) {
-            cl_error_set(e, CL_ERR_SOLVER, "cannot set the step controller %s: %s",
-                         o->controller > 0 && o->controller <= CL_CTRL_SODERLIND ? cl_controller_names[o->controller] : "?",
-                         s->a.b.solver_msg);
+        char why[128];
+        if (!(s->ctrl = make_controller(o->controller, o->soderlind, s->a.ctx, why, sizeof why))) {
+            cl_error_set(e, CL_ERR_SOLVER, "cannot set the step controller %s: %s", cl_controller_name(o->controller),
+                         why);
+            goto fail;
+        }
+        if ((flag = ARKodeSetAdaptController(s->a.mem, s->ctrl)) != ARK_SUCCESS) {
+            cl_error_set(e, CL_ERR_SOLVER, "cannot set the step controller %s: ARKodeSetAdaptController failed (%d): %s",
+                         cl_controller_name(o->controller), flag, s->a.b.solver_msg);
             goto fail;
         }
     }
@@ -329,7 +322,7 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
          * every failed relaxation shrinks the step, and it collapses to t + h = t (fixed steps fail
          * with ARK_RELAX_FAIL). So: 8 eps max(|E0|, 1) for F, and sqrt(eps) for the update (Newton
          * converges quadratically: the error after an update below 1.5e-8 is ~1e-16). */
-        double eps = 2.220446049250313e-16;
+        double eps = DBL_EPSILON;
         if ((flag = ARKodeSetRelaxFn(s->a.mem, erk_relax_fn, erk_relax_jac)) != 0 ||
             (flag = ARKodeSetRelaxResTol(s->a.mem, 8.0 * eps * fmax(fabs(s->e0), 1.0))) != 0 ||
             (flag = ARKodeSetRelaxTol(s->a.mem, 1.5e-8, 1e-14)) != 0) {
@@ -342,10 +335,17 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
     if (exact && degree > 3) {
         degree = 3;
     }
-    ARKodeSetInterpolantDegree(s->a.mem, degree);
-    ARKodeSetMaxNumSteps(s->a.mem, o->max_steps);
-    if (o->h0 > 0.0 && o->dt <= 0.0) {
-        ARKodeSetInitStep(s->a.mem, o->h0);
+    if ((flag = ARKodeSetInterpolantDegree(s->a.mem, degree)) != ARK_SUCCESS) {
+        cl_error_set(e, CL_ERR_SOLVER, "ARKodeSetInterpolantDegree(%d) failed (%d): %s", degree, flag, s->a.b.solver_msg);
+        goto fail;
+    }
+    if ((flag = ARKodeSetMaxNumSteps(s->a.mem, o->max_steps)) != ARK_SUCCESS) {
+        cl_error_set(e, CL_ERR_SOLVER, "ARKodeSetMaxNumSteps(%ld) failed (%d): %s", o->max_steps, flag, s->a.b.solver_msg);
+        goto fail;
+    }
+    if (o->h0 > 0.0 && o->dt <= 0.0 && (flag = ARKodeSetInitStep(s->a.mem, o->h0)) != ARK_SUCCESS) {
+        cl_error_set(e, CL_ERR_SOLVER, "ARKodeSetInitStep(%g) failed (%d): %s", o->h0, flag, s->a.b.solver_msg);
+        goto fail;
     }
     if (o->relax) {
         snprintf(s->note, sizeof s->note, "relaxation at every step; outputs interpolated (Hermite degree %d) and "
@@ -361,7 +361,10 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
             cl_error_set(e, CL_ERR_SOLVER, "ARKodeRootInit failed: %s", s->a.b.solver_msg);
             goto fail;
         }
-        ARKodeSetNoInactiveRootWarn(s->a.mem);
+        if ((flag = ARKodeSetNoInactiveRootWarn(s->a.mem)) != ARK_SUCCESS) {
+            cl_error_set(e, CL_ERR_SOLVER, "ARKodeSetNoInactiveRootWarn failed (%d): %s", flag, s->a.b.solver_msg);
+            goto fail;
+        }
     }
     s->table = B;
     return s;
@@ -373,23 +376,29 @@ fail:
     return NULL;
 }
 
-/* The crossing helper (engine_arkode.c): a second ERKStep with the same table and step mode, with
+/* The crossing helper (arkode.c): a second ERKStep with the same table and step mode, with
  * ERKStep's built-in controller (it only re-integrates the piece of one step), Hermite degree 3. */
-static void *erk_helper(struct cl_arkode *a, double t0)
+static void *erk_helper(struct cl_arkode *a, double t0, struct cl_error *e)
 {
     struct erk *s = (struct erk *)a;
     void *mem = ERKStepCreate(erk_rhs, t0, a->y, a->ctx);
     if (!mem) {
+        cl_error_set(e, CL_ERR_NOMEM, "cannot create the section helper integrator: ERKStepCreate failed");
         return NULL;
     }
-    ARKodeSetUserData(mem, &a->b);
-    ERKStepSetTable(mem, s->table);
-    if (a->b.o.dt > 0.0) {
-        ARKodeSetFixedStep(mem, a->b.o.dt);
-    } else {
-        ARKodeSStolerances(mem, a->b.o.rtol, a->b.o.atol);
+    int flag;
+    const char *call = "ARKodeSetUserData";
+    if ((flag = ARKodeSetUserData(mem, &a->b)) != ARK_SUCCESS ||
+        (call = "ERKStepSetTable", flag = ERKStepSetTable(mem, s->table)) != ARK_SUCCESS ||
+        (a->b.o.dt > 0.0 ? (call = "ARKodeSetFixedStep", flag = ARKodeSetFixedStep(mem, a->b.o.dt))
+                         : (call = "ARKodeSStolerances", flag = ARKodeSStolerances(mem, a->b.o.rtol, a->b.o.atol))) !=
+            ARK_SUCCESS ||
+        (call = "ARKodeSetInterpolantDegree", flag = ARKodeSetInterpolantDegree(mem, 3)) != ARK_SUCCESS) {
+        cl_error_set(e, CL_ERR_SOLVER, "setting up the section helper integrator: %s failed (%d): %s", call, flag,
+                     a->b.solver_msg);
+        ARKodeFree(&mem);
+        return NULL;
     }
-    ARKodeSetInterpolantDegree(mem, 3);
     return mem;
 }
 
@@ -398,7 +407,10 @@ static enum cl_status erk_reset(void *p, double t, const double *y, struct cl_er
     struct erk *s = p;
     memcpy(cl_nvector_data(s->a.y), y, (size_t)s->a.b.m->neq * sizeof(double));
     double h = 0;
-    ARKodeGetCurrentStep(s->a.mem, &h); /* keep the step size: a reset would estimate it anew */
+    if (ARKodeGetCurrentStep(s->a.mem, &h) != ARK_SUCCESS) { /* keep the step size: a reset would estimate it anew */
+        return cl_error_set(e, CL_ERR_SOLVER, "ARKodeGetCurrentStep before the reset at t = %.17g failed: %s", t,
+                            s->a.b.solver_msg);
+    }
     if (ARKodeReset(s->a.mem, t, s->a.y) != 0 || (s->a.b.o.dt <= 0.0 && h > 0.0 && ARKodeSetInitStep(s->a.mem, h) != 0)) {
         return cl_error_set(e, CL_ERR_SOLVER, "ARKodeReset at t = %.17g failed: %s", t, s->a.b.solver_msg);
     }
@@ -421,19 +433,19 @@ static void erk_stats(void *p, struct cl_stats *st)
     struct erk *s = p;
     cl_arkode_stats(&s->a, st);
     if (s->a.b.o.relax) {
-        ARKodeGetNumRelaxFnEvals(s->a.mem, &st->relax_fn_evals);
-        ARKodeGetNumRelaxJacEvals(s->a.mem, &st->relax_jac_evals);
-        ARKodeGetNumRelaxFails(s->a.mem, &st->relax_fails);
-        ARKodeGetNumRelaxBoundFails(s->a.mem, &st->relax_bound_fails);
-        ARKodeGetNumRelaxSolveFails(s->a.mem, &st->relax_solve_fails);
-        ARKodeGetNumRelaxSolveIters(s->a.mem, &st->relax_solve_iters);
+        cl_arkode_got(ARKodeGetNumRelaxFnEvals(s->a.mem, &st->relax_fn_evals), "ARKodeGetNumRelaxFnEvals");
+        cl_arkode_got(ARKodeGetNumRelaxJacEvals(s->a.mem, &st->relax_jac_evals), "ARKodeGetNumRelaxJacEvals");
+        cl_arkode_got(ARKodeGetNumRelaxFails(s->a.mem, &st->relax_fails), "ARKodeGetNumRelaxFails");
+        cl_arkode_got(ARKodeGetNumRelaxBoundFails(s->a.mem, &st->relax_bound_fails), "ARKodeGetNumRelaxBoundFails");
+        cl_arkode_got(ARKodeGetNumRelaxSolveFails(s->a.mem, &st->relax_solve_fails), "ARKodeGetNumRelaxSolveFails");
+        cl_arkode_got(ARKodeGetNumRelaxSolveIters(s->a.mem, &st->relax_solve_iters), "ARKodeGetNumRelaxSolveIters");
         st->projections = s->projections;
         st->projection_iters = s->projection_iters;
     }
     if (s->stab.R) {
         st->stab_checked = 1;
-        ARKodeGetNumExpSteps(s->a.mem, &st->stab_limited);
-        ARKodeGetNumAccSteps(s->a.mem, &st->acc_limited);
+        cl_arkode_got(ARKodeGetNumExpSteps(s->a.mem, &st->stab_limited), "ARKodeGetNumExpSteps");
+        cl_arkode_got(ARKodeGetNumAccSteps(s->a.mem, &st->acc_limited), "ARKodeGetNumAccSteps");
         st->stab_first_t = s->stab_first;
         st->stab_last_t = s->stab_last;
         st->stab_time = s->stab_time;

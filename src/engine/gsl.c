@@ -1,4 +1,4 @@
-/* integrator_gsl.c - the GSL odeiv2 engine: rk8pd, rkck, rkf45, rk4, msadams with GSL's own
+/* gsl.c - the GSL odeiv2 engine: rk8pd, rkck, rkf45, rk4, msadams with GSL's own
  * step control (gsl_odeiv2_evolve_apply; the error test is a max norm, |err_i| <= atol + rtol
  * |y_i|, where SUNDIALS uses a WRMS norm, up to sqrt(n) looser) or fixed steps.
  * GSL has no dense output: every advance ends exactly at its target time (the last step is
@@ -10,6 +10,7 @@
  * on the surface. A pair of crossings inside one step shows no sign change and is missed; a sign
  * change of s' = a.f between step ends without one of s flags such a step, and is counted. */
 #include "engine/engine.h"
+#include "engine/methods.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
@@ -51,20 +52,20 @@ static const gsl_odeiv2_step_type *step_type(enum cl_gsl_stepper v)
     return NULL;
 }
 
-static int gsl_f(double t, const double y[], double f[], void *ud)
+static int gslint_rhs(double t, const double y[], double f[], void *ud)
 {
     return cl_engine_rhs(ud, t, y, f) ? GSL_EBADFUNC : GSL_SUCCESS;
 }
 
 /* Henon's system for the surface hk, integrated by GSL's own stepper (hstep). */
-static int gsl_henon(double sv, const double z[], double dz[], void *ud)
+static int gslint_henon(double sv, const double z[], double dz[], void *ud)
 {
     struct gslint *s = ud;
     (void)sv;
     return cl_engine_henon_rhs(&s->b, &s->b.surf[s->hk], z, dz, &s->b.fail) ? GSL_EBADFUNC : GSL_SUCCESS;
 }
 
-static void gsl_free_(void *p)
+static void gslint_free(void *p)
 {
     struct gslint *s = p;
     if (!s) {
@@ -107,20 +108,20 @@ static int start_roots(struct gslint *s)
     return rc;
 }
 
-static void *gsl_create(struct cl_model *m, const struct cl_method *meth, const struct cl_integrator_opts *o,
+static void *gslint_create(struct cl_model *m, const struct cl_method *meth, const struct cl_integrator_opts *o,
                         double t0, const double *y0, struct cl_error *e)
 {
     gsl_set_error_handler_off();
     struct gslint *s = calloc(1, sizeof *s);
-    const gsl_odeiv2_step_type *T = step_type(meth->gsl);
+    const gsl_odeiv2_step_type *T = step_type((enum cl_gsl_stepper)meth->variant);
     if (!s || !T) {
         free(s);
         cl_error_set(e, CL_ERR_NOMEM, "cannot create the GSL integrator");
         return NULL;
     }
     cl_engine_base_init(&s->b, m, meth, o);
-    s->sys = (gsl_odeiv2_system){gsl_f, NULL, (size_t)m->neq, &s->b};
-    s->hsys = (gsl_odeiv2_system){gsl_henon, NULL, (size_t)m->neq + 1, s};
+    s->sys = (gsl_odeiv2_system){gslint_rhs, NULL, (size_t)m->neq, &s->b};
+    s->hsys = (gsl_odeiv2_system){gslint_henon, NULL, (size_t)m->neq + 1, s};
     if ((o->dt > 0.0 && !cl_method_can(meth, CL_CAP_FIXED_STEP)) || (o->nsurf > 0 && !cl_method_can(meth, CL_CAP_CROSSINGS))) {
         cl_error_set(e, CL_ERR_SCENE, "%s runs through GSL's driver: adaptive steps only, and no "
                                       "crossings (expected no integrator.dt and no section/bifurcation)", meth->name);
@@ -133,7 +134,11 @@ static void *gsl_create(struct cl_model *m, const struct cl_method *meth, const 
             free(s);
             return NULL;
         }
-        gsl_odeiv2_driver_set_nmax(s->drv, (unsigned long)o->max_steps);
+        if (gsl_odeiv2_driver_set_nmax(s->drv, (unsigned long)o->max_steps) != GSL_SUCCESS) {
+            cl_error_set(e, CL_ERR_SOLVER, "gsl_odeiv2_driver_set_nmax(%ld) failed", o->max_steps);
+            gslint_free(s);
+            return NULL;
+        }
         s->t = t0;
         memcpy(s->y, y0, (size_t)m->neq * sizeof *y0);
         snprintf(s->note, sizeof s->note, "exact (GSL driver: stops at every output)");
@@ -142,7 +147,7 @@ static void *gsl_create(struct cl_model *m, const struct cl_method *meth, const 
     if (!(s->step = gsl_odeiv2_step_alloc(T, (size_t)m->neq)) || !(s->ev = gsl_odeiv2_evolve_alloc((size_t)m->neq)) ||
         (o->dt <= 0.0 && !(s->con = gsl_odeiv2_control_y_new(o->atol, o->rtol)))) {
         cl_error_set(e, CL_ERR_NOMEM, "cannot allocate the GSL %s stepper", gsl_odeiv2_step_name(s->step));
-        gsl_free_(s);
+        gslint_free(s);
         return NULL;
     }
     s->t = t0;
@@ -154,7 +159,7 @@ static void *gsl_create(struct cl_model *m, const struct cl_method *meth, const 
             !(s->brent = gsl_root_fsolver_alloc(gsl_root_fsolver_brent)) ||
             start_roots(s) != 0) {
             cl_error_set(e, CL_ERR_SOLVER, "cannot set up crossings for the GSL engine");
-            gsl_free_(s);
+            gslint_free(s);
             return NULL;
         }
     }
@@ -171,7 +176,9 @@ static int from_start(struct gslint *s, double tau, double *x)
     if (tau == s->t_prev) {
         return 0;
     }
-    gsl_odeiv2_step_reset(s->bstep);
+    if (gsl_odeiv2_step_reset(s->bstep) != GSL_SUCCESS) {
+        return -1;
+    }
     return gsl_odeiv2_step_apply(s->bstep, s->t_prev, tau - s->t_prev, x, err, NULL, NULL, &s->sys) == GSL_SUCCESS ? 0 : -1;
 }
 
@@ -217,8 +224,8 @@ static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
     }
     double sv = cl_surface_value(&s->b.surf[k], s->b.m->sys->dim, z + 1);
     double ds = -sv;
-    gsl_odeiv2_step_reset(s->hstep);
-    if (ds != 0.0 && gsl_odeiv2_step_apply(s->hstep, sv, ds, z, err, NULL, NULL, &s->hsys) != GSL_SUCCESS) {
+    if (gsl_odeiv2_step_reset(s->hstep) != GSL_SUCCESS ||
+        (ds != 0.0 && gsl_odeiv2_step_apply(s->hstep, sv, ds, z, err, NULL, NULL, &s->hsys) != GSL_SUCCESS)) {
         if (s->b.fail.code || cl_model_interrupted(s->b.m)) {
             return cl_engine_rhs_error(&s->b, s->t, s->y, e);
         }
@@ -229,7 +236,7 @@ static enum cl_status henon_back(struct gslint *s, int k, struct cl_error *e)
     return CL_OK;
 }
 
-static enum cl_status gsl_advance(void *p, double tout, double *t, double *y, struct cl_error *e)
+static enum cl_status gslint_advance(void *p, double tout, double *t, double *y, struct cl_error *e)
 {
     struct gslint *s = p;
     int status;
@@ -301,28 +308,28 @@ static enum cl_status gsl_advance(void *p, double tout, double *t, double *y, st
     return CL_OK;
 }
 
-static enum cl_status gsl_reset(void *p, double t, const double *y, struct cl_error *e)
+static enum cl_status gslint_reset(void *p, double t, const double *y, struct cl_error *e)
 {
     struct gslint *s = p;
-    (void)e;
     const gsl_odeiv2_evolve *ev = s->drv ? s->drv->e : s->ev;
     s->count_done += (long)ev->count; /* GSL's reset zeroes its counters */
     s->failed_done += (long)ev->failed_steps;
     s->t = t;
     memcpy(s->y, y, (size_t)s->b.m->neq * sizeof *y);
     if (s->drv) {
-        gsl_odeiv2_driver_reset(s->drv);
+        if (gsl_odeiv2_driver_reset(s->drv) != GSL_SUCCESS) {
+            return cl_error_set(e, CL_ERR_SOLVER, "gsl_odeiv2_driver_reset at t = %.17g failed", t);
+        }
         return CL_OK;
     }
-    gsl_odeiv2_evolve_reset(s->ev);
-    gsl_odeiv2_step_reset(s->step);
-    if (s->b.nsurf) {
-        start_roots(s);
+    if (gsl_odeiv2_evolve_reset(s->ev) != GSL_SUCCESS || gsl_odeiv2_step_reset(s->step) != GSL_SUCCESS) {
+        return cl_error_set(e, CL_ERR_SOLVER, "gsl_odeiv2_evolve_reset or gsl_odeiv2_step_reset at t = %.17g failed", t);
     }
-    return CL_OK;
+    int rc = s->b.nsurf ? start_roots(s) : 0;
+    return rc ? cl_model_rhs_error(s->b.m, rc, s->t, s->y, e) : CL_OK;
 }
 
-static void gsl_stats(void *p, struct cl_stats *st)
+static void gslint_stats(void *p, struct cl_stats *st)
 {
     struct gslint *s = p;
     cl_engine_stats_base(&s->b, st);
@@ -333,7 +340,7 @@ static void gsl_stats(void *p, struct cl_stats *st)
     st->last_step = s->h;
 }
 
-static const char *gsl_note(void *p)
+static const char *gslint_note(void *p)
 {
     return ((struct gslint *)p)->note;
 }
@@ -341,11 +348,11 @@ static const char *gsl_note(void *p)
 const struct cl_engine cl_engine_gsl = {
     .name = "gsl",
     .doc = "GSL odeiv2 (evolve/control/step), max-norm error test, no dense output, no root finding",
-    .create = gsl_create,
-    .advance = gsl_advance,
+    .create = gslint_create,
+    .advance = gslint_advance,
     .crossing = cl_engine_crossing,
-    .reset = gsl_reset,
-    .stats = gsl_stats,
-    .free = gsl_free_,
-    .output_note = gsl_note,
+    .reset = gslint_reset,
+    .stats = gslint_stats,
+    .free = gslint_free,
+    .output_note = gslint_note,
 };

@@ -1,15 +1,28 @@
 /* methods.c - the integration methods chaoslab knows, as data: ARKODE's built-in explicit
  * tables by their SUNDIALS names, custom Butcher tables (forward Euler, Heun, classical RK4,
  * DOP853, Prince-Dormand 8(7), Verner 9(8)), ARKODE's symplectic partitioned tables (SPRKStep),
- * CVODE's Adams and BDF, and GSL's odeiv2 steppers,
- * each with its capabilities (cl_method_can). */
+ * CVODE's Adams and BDF, and GSL's odeiv2 steppers, each with its engine, the engine's own id
+ * (variant) and its capabilities (cl_method_can); and the step controllers of ARKODE's ERK.
+ *
+ * Names: a row's name is its library's (SUNDIALS' ID, GSL's gsl_ name) or, for chaoslab's own
+ * tables, a short plain one. Where one method exists twice, from two tables or on two engines, the
+ * names say which: the plain name is chaoslab's table on ERKStep (vern98, pd87, heun, euler), an
+ * arkode_ alias ARKODE's built-in table (arkode_verner98, arkode_heun_euler, arkode_forward_euler),
+ * a gsl_ name GSL's stepper (gsl_rk8pd). The names these had before (verner98, heun_euler,
+ * forward_euler, rk8pd) stay accepted as each row's former name, so a scene naming them runs the
+ * same method; the result file's method and method_alias attributes hold the row's name and its
+ * current alias, the resolved configuration what the scene wrote. */
 #include "engine/engine.h"
+#include "engine/methods.h"
 
 #include <arkode/arkode_butcher_erk.h>
 #include <arkode/arkode_sprk.h>
+#include <cvode/cvode.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sunadaptcontroller/sunadaptcontroller_imexgus.h>
+#include <sunadaptcontroller/sunadaptcontroller_soderlind.h>
 #include <sundials/sundials_config.h>
 
 /* Forward Euler. */
@@ -289,26 +302,29 @@ static const struct cl_tableau vern98 = {VERN98_S, 9, 8, vern98_c, vern98_A, ver
  * Hermite interpolant of degree q - 1 at outputs, which ERKStep caps at 5 (at least 1). */
 #define ERK_CAPS(p)                                                                                \
     (CL_CAP(CL_CAP_FIXED_STEP) | CL_CAP(CL_CAP_CROSSINGS) | CL_CAP(CL_CAP_ROOT_FINDING) |         \
+     CL_CAP(CL_CAP_ERK_TABLE) | CL_CAP(CL_CAP_CONTROLLER) | CL_CAP(CL_CAP_STABILITY_LIMIT) |      \
      ((p) > 0 ? CL_CAP(CL_CAP_ADAPTIVE) : 0u))
 #define ERK_DENSE(q) ((q) - 1 > 5 ? 5 : (q) - 1 < 1 ? 1 : (q) - 1)
-#define ERK(id, al, s_, q_, p_, doc_)                                                              \
-    {.name = #id, .alias = al, .engine = CL_ENGINE_ARKODE_ERK, .arkode_table = id, .q = q_, .p = p_,  \
-     .stages = s_, .dense_degree = ERK_DENSE(q_), .caps = ERK_CAPS(p_), .doc = doc_}
+#define ERK(id, al, s_, q_, p_, doc_) ERK_WAS(id, al, NULL, s_, q_, p_, doc_)
+#define ERK_WAS(id, al, was, s_, q_, p_, doc_)                                                     \
+    {.name = #id, .alias = al, .former = was, .engine = &cl_engine_arkode_erk, .variant = id,       \
+     .q = q_, .p = p_, .stages = s_, .dense_degree = ERK_DENSE(q_), .caps = ERK_CAPS(p_), .doc = doc_}
 #define TABLE(nm, tab_, q_, p_, s_, doc_)                                                          \
-    {.name = nm, .engine = CL_ENGINE_ARKODE_ERK, .arkode_table = -1, .tab = &tab_, .q = q_, .p = p_,  \
+    {.name = nm, .engine = &cl_engine_arkode_erk, .variant = -1, .tab = &tab_, .q = q_, .p = p_,    \
      .stages = s_, .dense_degree = ERK_DENSE(q_), .caps = ERK_CAPS(p_), .doc = doc_}
 /* CVODE: adaptive only, variable order up to q, interpolant of the current order, root finder. */
 #define CVODE_CAPS                                                                                 \
     (CL_CAP(CL_CAP_ADAPTIVE) | CL_CAP(CL_CAP_CROSSINGS) | CL_CAP(CL_CAP_ROOT_FINDING) |           \
      CL_CAP(CL_CAP_MULTISTEP))
 #define CVODE(nm, al, lmm_, q_, caps_, doc_)                                                       \
-    {.name = nm, .alias = al, .engine = CL_ENGINE_CVODE, .arkode_table = -1, .lmm = lmm_, .q = q_,   \
+    {.name = nm, .alias = al, .engine = &cl_engine_cvode, .variant = lmm_, .q = q_,                 \
      .dense_degree = q_, .caps = caps_, .doc = doc_}
 /* GSL: no dense output, no root finder (crossings by step-end sign changes). */
 #define GSL_ONESTEP_CAPS (CL_CAP(CL_CAP_ADAPTIVE) | CL_CAP(CL_CAP_FIXED_STEP) | CL_CAP(CL_CAP_CROSSINGS))
-#define GSL(nm, al, v, q_, p_, s_, caps_, doc_)                                                    \
-    {.name = nm, .alias = al, .engine = CL_ENGINE_GSL, .arkode_table = -1, .gsl = v, .q = q_, .p = p_, \
-     .stages = s_, .caps = caps_, .doc = doc_}
+#define GSL(nm, al, v, q_, p_, s_, caps_, doc_) GSL_WAS(nm, al, NULL, v, q_, p_, s_, caps_, doc_)
+#define GSL_WAS(nm, al, was, v, q_, p_, s_, caps_, doc_)                                           \
+    {.name = nm, .alias = al, .former = was, .engine = &cl_engine_gsl, .variant = v, .q = q_,       \
+     .p = p_, .stages = s_, .caps = caps_, .doc = doc_}
 
 /* SPRKStep: symplectic partitioned Runge-Kutta tables by their SUNDIALS names, fixed steps only
  * (no error estimate), for separable systems (struct cl_system.separable); crossings by its root
@@ -317,7 +333,7 @@ static const struct cl_tableau vern98 = {VERN98_S, 9, 8, vern98_c, vern98_A, ver
     (CL_CAP(CL_CAP_FIXED_STEP) | CL_CAP(CL_CAP_CROSSINGS) | CL_CAP(CL_CAP_ROOT_FINDING) |         \
      CL_CAP(CL_CAP_SYMPLECTIC))
 #define SPRK(id, al, s_, q_, doc_)                                                                 \
-    {.name = #id, .alias = al, .engine = CL_ENGINE_ARKODE_SPRK, .arkode_table = id, .q = q_,        \
+    {.name = #id, .alias = al, .engine = &cl_engine_arkode_sprk, .variant = id, .q = q_,            \
      .stages = s_, .dense_degree = ERK_DENSE(q_), .caps = SPRK_CAPS, .doc = doc_}
 
 const struct cl_method cl_methods[] = {
@@ -327,7 +343,8 @@ const struct cl_method cl_methods[] = {
     TABLE("dop853", dop853, 8, 5, 12, "Dormand-Prince 8(5), Hairer's DOP853 coefficients, scipy's DOP853"),
     TABLE("pd87", pd87, 8, 7, 13, "Prince-Dormand 8(7) in ARKODE (GSL rk8pd's coefficients; 7th-order embedding)"),
     TABLE("vern98", vern98, 9, 8, 16, "Verner's most efficient 9(8) in ARKODE (16 stages; 8th-order embedding)"),
-    ERK(ARKODE_HEUN_EULER_2_1_2, "heun_euler", 2, 2, 1, "Heun-Euler 2(1)"),
+    ERK_WAS(ARKODE_HEUN_EULER_2_1_2, "arkode_heun_euler", "heun_euler", 2, 2, 1,
+            "Heun-Euler 2(1): heun with an embedded Euler step, ARKODE's table"),
     ERK(ARKODE_BOGACKI_SHAMPINE_4_2_3, "bs32", 4, 3, 2, "Bogacki-Shampine 3(2), scipy's RK23"),
     ERK(ARKODE_ARK324L2SA_ERK_4_2_3, "ark324", 4, 3, 2, "Kennedy-Carpenter ARK3(2)4L[2]SA, explicit part"),
     ERK(ARKODE_ZONNEVELD_5_3_4, "zonneveld43", 5, 4, 3, "Zonneveld 4(3)"),
@@ -349,15 +366,17 @@ const struct cl_method cl_methods[] = {
     ERK(ARKODE_SOFRONIOU_SPALETTA_5_3_4, "sofroniou_spaletta43", 5, 4, 3, "Sofroniou-Spaletta 4(3)"),
     ERK(ARKODE_SHU_OSHER_3_2_3, "shu_osher32", 3, 3, 2, "Shu-Osher SSP 3(2)"),
     ERK(ARKODE_VERNER_10_6_7, "verner76", 10, 7, 6, "Verner 7(6) efficient, 10 stages"),
-    ERK(ARKODE_VERNER_16_8_9, "verner98", 16, 9, 8, "Verner 9(8) efficient, 16 stages, as ARKODE ships it"),
-    ERK(ARKODE_FORWARD_EULER_1_1, "forward_euler", 1, 1, 0, "forward Euler, ARKODE's table (fixed step)"),
+    ERK_WAS(ARKODE_VERNER_16_8_9, "arkode_verner98", "verner98", 16, 9, 8,
+            "Verner 9(8) efficient, 16 stages, as ARKODE ships it (vern98: chaoslab's table)"),
+    ERK_WAS(ARKODE_FORWARD_EULER_1_1, "arkode_forward_euler", "forward_euler", 1, 1, 0,
+            "forward Euler, ARKODE's table (fixed step)"),
     ERK(ARKODE_RALSTON_EULER_2_1_2, "ralston21", 2, 2, 1, "Ralston 2(1)"),
     ERK(ARKODE_EXPLICIT_MIDPOINT_EULER_2_1_2, "midpoint21", 2, 2, 1, "explicit midpoint 2(1)"),
-    CVODE("cvode_adams", "adams", CL_CVODE_ADAMS, 12, CVODE_CAPS,
+    CVODE("cvode_adams", "adams", CV_ADAMS, 12, CVODE_CAPS,
           "CVODE Adams-Moulton, orders 1-12, fixed-point iteration (non-stiff)"),
-    CVODE("cvode_bdf", "bdf", CL_CVODE_BDF, 5, CVODE_CAPS | CL_CAP(CL_CAP_JACOBIAN),
+    CVODE("cvode_bdf", "bdf", CV_BDF, 5, CVODE_CAPS | CL_CAP(CL_CAP_JACOBIAN),
           "CVODE BDF, orders 1-5, Newton with dense direct solver and analytic Jacobian (stiff)"),
-    GSL("gsl_rk8pd", "rk8pd", CL_GSL_RK8PD, 8, 7, 13, GSL_ONESTEP_CAPS,
+    GSL_WAS("gsl_rk8pd", NULL, "rk8pd", CL_GSL_RK8PD, 8, 7, 13, GSL_ONESTEP_CAPS,
         "GSL odeiv2 Prince-Dormand 8(7) (GSL's own stepping; outputs exact, no dense output)"),
     GSL("gsl_rkck", "rkck", CL_GSL_RKCK, 5, 4, 6, GSL_ONESTEP_CAPS, "GSL odeiv2 Cash-Karp 5(4)"),
     GSL("gsl_rkf45", "rkf45", CL_GSL_RKF45, 5, 4, 6, GSL_ONESTEP_CAPS, "GSL odeiv2 Runge-Kutta-Fehlberg 4(5)"),
@@ -381,10 +400,10 @@ const struct cl_method cl_methods[] = {
     {.name = NULL},
 };
 
-/* Relaxation: ERKStep, order >= 2, no negative weight (custom tables here, ARKODE's loaded). */
+/* Relaxation: an ERKStep table, order >= 2, no negative weight (custom tables here, ARKODE's loaded). */
 static int relaxable(const struct cl_method *m)
 {
-    if (m->engine != CL_ENGINE_ARKODE_ERK || m->q < 2) {
+    if (!(m->caps & CL_CAP(CL_CAP_ERK_TABLE)) || m->q < 2) {
         return 0;
     }
     if (m->tab) {
@@ -395,7 +414,7 @@ static int relaxable(const struct cl_method *m)
         }
         return 1;
     }
-    ARKodeButcherTable B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)m->arkode_table);
+    ARKodeButcherTable B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)m->variant);
     int ok = B != NULL;
     for (int i = 0; B && i < B->stages; i++) {
         ok = ok && B->b[i] >= 0.0;
@@ -421,4 +440,37 @@ int cl_method_can(const struct cl_method *m, enum cl_method_cap cap)
 int cl_method_exact_default(const struct cl_method *m, int fixed_step)
 {
     return fixed_step || !cl_method_can(m, CL_CAP_DENSE_OUTPUT) || m->dense_degree < m->q - 1;
+}
+
+const char *cl_method_engine_name(const struct cl_method *m)
+{
+    return m->engine->name;
+}
+
+/* SUNDIALS' controllers by enum cl_controller; the constructors set their default parameters. */
+const struct cl_controller_def cl_controllers[] = {
+    [CL_CTRL_NONE] = {"default", NULL, 0},
+    [CL_CTRL_PID] = {"pid", SUNAdaptController_PID, 0},
+    [CL_CTRL_PI] = {"pi", SUNAdaptController_PI, 0},
+    [CL_CTRL_I] = {"i", SUNAdaptController_I, 0},
+    [CL_CTRL_EXPGUS] = {"expgus", SUNAdaptController_ExpGus, 0},
+    [CL_CTRL_IMPGUS] = {"impgus", SUNAdaptController_ImpGus, 0},
+    [CL_CTRL_IMEXGUS] = {"imexgus", SUNAdaptController_ImExGus, 0},
+    [CL_CTRL_SODERLIND] = {"soderlind", SUNAdaptController_Soderlind, 1},
+    {NULL, NULL, 0},
+};
+
+const char *cl_controller_name(int c)
+{
+    return c >= 0 && c <= CL_CTRL_SODERLIND ? cl_controllers[c].name : "?";
+}
+
+int cl_controller_find(const char *name)
+{
+    for (int i = 0; cl_controllers[i].name; i++) {
+        if (strcmp(cl_controllers[i].name, name) == 0) {
+            return i;
+        }
+    }
+    return -1;
 }

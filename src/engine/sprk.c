@@ -1,4 +1,4 @@
-/* integrator_arkode_sprk.c - the ARKODE SPRKStep engine: symplectic partitioned Runge-Kutta tables
+/* sprk.c - the ARKODE SPRKStep engine: symplectic partitioned Runge-Kutta tables
  * (ARKODE_SPRK_*, methods.c) at a fixed step integrator.dt, for separable systems
  * H = T(v) + V(t, q) (struct cl_system.separable).
  *
@@ -14,7 +14,7 @@
  * shortened, as ERKStep's), or Lagrange interpolation of degree min(q - 1, 5) between step ends.
  * Crossings: ARKODE's root finder on the engine's root functions, then the state re-integrated
  * from the step's start to the root with a second SPRKStep and one Henon step onto the surface, as
- * in integrator_arkode_erk.c. rhs_evals counts f1 (a full right-hand side each); f2 is a copy. */
+ * in erk.c. rhs_evals counts f1 (a full right-hand side each); f2 is a copy. */
 #include "engine/engine.h"
 
 #include <arkode/arkode_sprk.h>
@@ -77,20 +77,24 @@ static void sprk_free(void *p)
     free(s);
 }
 
-/* The settings the main integrator and the crossing helper share: the table by its SUNDIALS name,
- * the fixed step, compensated sums. Returns 0 or ARKODE's flag. */
-static int setup(struct sprk *s, void *mem)
+/* The settings the main integrator and the crossing helper share: the table by its SUNDIALS name
+ * (the row's name, methods.c), the fixed step, compensated sums, Lagrange interpolation. Returns 0,
+ * or ARKODE's flag with the failed call in *call. */
+static int setup(struct sprk *s, void *mem, const char **call)
 {
     int flag;
-    if ((flag = SPRKStepSetMethodName(mem, s->a.b.meth->name)) != 0 || (flag = ARKodeSetUserData(mem, s)) != 0 ||
-        (flag = ARKodeSetFixedStep(mem, s->a.b.o.dt)) != 0 ||
-        (flag = SPRKStepSetUseCompensatedSums(mem, s->a.b.o.compensated ? SUNTRUE : SUNFALSE)) != 0) {
+    if ((*call = "SPRKStepSetMethodName", flag = SPRKStepSetMethodName(mem, s->a.b.meth->name)) != 0 ||
+        (*call = "ARKodeSetUserData", flag = ARKodeSetUserData(mem, s)) != 0 ||
+        (*call = "ARKodeSetFixedStep", flag = ARKodeSetFixedStep(mem, s->a.b.o.dt)) != 0 ||
+        (*call = "SPRKStepSetUseCompensatedSums",
+         flag = SPRKStepSetUseCompensatedSums(mem, s->a.b.o.compensated ? SUNTRUE : SUNFALSE)) != 0 ||
+        (*call = "ARKodeSetInterpolantType", flag = ARKodeSetInterpolantType(mem, ARK_INTERP_LAGRANGE)) != 0) {
         return flag;
     }
     return 0;
 }
 
-static void *sprk_helper(struct cl_arkode *a, double t0);
+static void *sprk_helper(struct cl_arkode *a, double t0, struct cl_error *e);
 
 static void *sprk_create(struct cl_model *m, const struct cl_method *meth,
                          const struct cl_integrator_opts *o, double t0, const double *y0,
@@ -130,8 +134,9 @@ static void *sprk_create(struct cl_model *m, const struct cl_method *meth,
         cl_error_set(e, CL_ERR_SOLVER, "SPRKStepCreate failed");
         goto fail;
     }
-    if ((flag = setup(s, s->a.mem)) != 0) {
-        cl_error_set(e, CL_ERR_SOLVER, "setting up SPRKStep with %s failed (flag %d): %s", meth->name, flag,
+    const char *call = "";
+    if ((flag = setup(s, s->a.mem, &call)) != 0) {
+        cl_error_set(e, CL_ERR_SOLVER, "setting up SPRKStep with %s failed (%s, flag %d): %s", meth->name, call, flag,
                      s->a.b.solver_msg);
         goto fail;
     }
@@ -141,9 +146,12 @@ static void *sprk_create(struct cl_model *m, const struct cl_method *meth,
                      meth->stages);
         goto fail;
     }
-    ARKodeSetInterpolantType(s->a.mem, ARK_INTERP_LAGRANGE);
-    ARKodeSetInterpolantDegree(s->a.mem, meth->dense_degree);
-    ARKodeSetMaxNumSteps(s->a.mem, o->max_steps);
+    if ((flag = ARKodeSetInterpolantDegree(s->a.mem, meth->dense_degree)) != ARK_SUCCESS ||
+        (flag = ARKodeSetMaxNumSteps(s->a.mem, o->max_steps)) != ARK_SUCCESS) {
+        cl_error_set(e, CL_ERR_SOLVER, "ARKodeSetInterpolantDegree(%d) or ARKodeSetMaxNumSteps(%ld) failed (%d): %s",
+                     meth->dense_degree, o->max_steps, flag, s->a.b.solver_msg);
+        goto fail;
+    }
     snprintf(s->note, sizeof s->note, "%s, Lagrange degree %d%s",
              o->exact_outputs ? "exact (stop time at every output)" : "interpolated", meth->dense_degree,
              o->compensated ? ", compensated sums" : "");
@@ -154,7 +162,10 @@ static void *sprk_create(struct cl_model *m, const struct cl_method *meth,
             cl_error_set(e, CL_ERR_SOLVER, "ARKodeRootInit failed: %s", s->a.b.solver_msg);
             goto fail;
         }
-        ARKodeSetNoInactiveRootWarn(s->a.mem);
+        if ((flag = ARKodeSetNoInactiveRootWarn(s->a.mem)) != ARK_SUCCESS) {
+            cl_error_set(e, CL_ERR_SOLVER, "ARKodeSetNoInactiveRootWarn failed (%d): %s", flag, s->a.b.solver_msg);
+            goto fail;
+        }
     }
     return s;
 fail:
@@ -162,17 +173,22 @@ fail:
     return NULL;
 }
 
-/* The crossing helper (engine_arkode.c): a second SPRKStep with the same table and settings; its
+/* The crossing helper (arkode.c): a second SPRKStep with the same table and settings; its
  * Lagrange interpolant's nodes are step ends, so the step start it restarts from is exact. */
-static void *sprk_helper(struct cl_arkode *a, double t0)
+static void *sprk_helper(struct cl_arkode *a, double t0, struct cl_error *e)
 {
     struct sprk *s = (struct sprk *)a;
     void *mem = SPRKStepCreate(sprk_f1, sprk_f2, t0, a->y, a->ctx);
-    if (mem && setup(s, mem) != 0) {
-        ARKodeFree(&mem);
+    const char *call = "";
+    int flag;
+    if (!mem) {
+        cl_error_set(e, CL_ERR_NOMEM, "cannot create the section helper integrator: SPRKStepCreate failed");
+        return NULL;
     }
-    if (mem) {
-        ARKodeSetInterpolantType(mem, ARK_INTERP_LAGRANGE);
+    if ((flag = setup(s, mem, &call)) != 0) {
+        cl_error_set(e, CL_ERR_SOLVER, "setting up the section helper integrator: %s failed (%d): %s", call, flag,
+                     a->b.solver_msg);
+        ARKodeFree(&mem);
     }
     return mem;
 }

@@ -17,6 +17,7 @@
  * stages), and kept for the process: a fixed table of CL_STAB_CACHE entries behind a mutex, so the
  * sweep executors' threads may ask at once. The per-engine check (cl_stab_*) below evaluates the
  * Jacobian and its eigenvalues only when the limit may be near (engine.h). */
+#include "engine/methods.h"
 #include "engine/stability.h"
 
 #include <arkode/arkode_butcher_erk.h>
@@ -131,16 +132,16 @@ static int region_fill(struct cl_stab_region *R, int s, const double *A, const d
     return 0;
 }
 
-/* The table of an ARKODE ERK method (methods.c): chaoslab's own, or ARKODE's by its ID. */
+/* The table of a method the stability limit applies to (methods.c): chaoslab's own, or ARKODE's by its ID. */
 static int region_of(const struct cl_method *meth, struct cl_stab_region *R)
 {
-    if (meth->engine != CL_ENGINE_ARKODE_ERK) {
+    if (!cl_method_can(meth, CL_CAP_STABILITY_LIMIT)) {
         return -1;
     }
     if (meth->tab) {
         return region_fill(R, meth->tab->s, meth->tab->A, meth->tab->b);
     }
-    ARKodeButcherTable B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)meth->arkode_table);
+    ARKodeButcherTable B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)meth->variant);
     if (!B || B->stages > CL_STAB_MAX_STAGES) {
         ARKodeButcherTable_Free(B);
         return -1;

@@ -80,9 +80,9 @@ int cl_stability_poly(int s, const double *A, const double *b, double *gamma);
 /* The first r > 0 where |R(r e^(i phi))| passes 1 (0 when it does at once), R = sum gamma_j z^j
  * of degree s: a march of step dr (CL_STAB_DR for the regions), then bisection to 1e-15 relative. */
 double cl_stability_boundary(const double *gamma, int s, double phi, double dr);
-/* The region of an ARKODE ERK method (meth->tab or ARKODE's table by ID), computed on the first
- * call and kept for the process (thread-safe; not owned by the caller). NULL for other engines
- * or tables over CL_STAB_MAX_STAGES stages. */
+/* The region of a method with CL_CAP_STABILITY_LIMIT (meth->tab or ARKODE's table by ID), computed
+ * on the first call and kept for the process (thread-safe; not owned by the caller). NULL for other
+ * methods or tables over CL_STAB_MAX_STAGES stages. */
 const struct cl_stab_region *cl_stability_region(const struct cl_method *meth);
 /* h_stab = min r(arg lambda) / |lambda| over the n eigenvalues (wr + i wi) that count (above);
  * INFINITY when none does. Between rays: the smaller of the two neighbours' r. */

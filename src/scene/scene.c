@@ -1332,9 +1332,9 @@ static int check_relaxation(struct cl_scene *sc, char *what, size_t wl)
             return -1;
         }
     }
-    if (sc->meth->engine != CL_ENGINE_ARKODE_ERK) {
+    if (!cl_method_can(sc->meth, CL_CAP_ERK_TABLE)) {
         snprintf(what, wl, "%s is a %s method: relaxation is for ARKODE's explicit Runge-Kutta methods (expected "
-                 "integrator.method = one of %s, ...)", sc->meth->name, cl_registry_engine_name(sc->meth->engine), some);
+                 "integrator.method = one of %s, ...)", sc->meth->name, cl_method_engine_name(sc->meth), some);
         return -1;
     }
     if (!cl_method_can(sc->meth, CL_CAP_RELAXATION)) {
@@ -1417,7 +1417,7 @@ static int check_verify(struct cl_scene *sc, char *what, size_t wl)
  * steps cannot be checked is refused. */
 static int check_stability(struct cl_scene *sc, char *what, size_t wl)
 {
-    int erk = sc->meth->engine == CL_ENGINE_ARKODE_ERK, fixed = sc->dt > 0.0, jac = sc->sys->jac != NULL;
+    int erk = cl_method_can(sc->meth, CL_CAP_STABILITY_LIMIT), fixed = sc->dt > 0.0, jac = sc->sys->jac != NULL;
     if (strcmp(sc->stability, "on") == 0 && !(erk && !fixed && jac)) {
         snprintf(what, wl, "%s (expected integrator.stability = auto or off)",
                  !erk ? "only ARKODE's explicit Runge-Kutta methods take a stability limit (CVODE, GSL and SPRK "
@@ -1680,17 +1680,17 @@ static enum cl_status resolve_controller(struct cl_scene *sc, const struct reade
 {
     char wb[700];
     int ic = find_entry(r->ent, r->n, "integrator.controller"), is = find_entry(r->ent, r->n, "integrator.soderlind");
-    int erk = sc->meth->engine == CL_ENGINE_ARKODE_ERK, fixed = sc->dt > 0.0;
+    int erk = cl_method_can(sc->meth, CL_CAP_CONTROLLER), fixed = sc->dt > 0.0;
     if (strcmp(sc->controller, "auto") == 0 || strcmp(sc->controller, "default") == 0) {
         int dflt = strcmp(sc->controller, "default") == 0;
         sc->ctrl = erk && !fixed && !dflt ? CL_CTRL_DEFAULT : CL_CTRL_NONE;
-        snprintf(sc->controller, sizeof sc->controller, "%s", cl_controller_names[sc->ctrl]);
+        snprintf(sc->controller, sizeof sc->controller, "%s", cl_controller_name(sc->ctrl));
     } else if (!erk) {
         return cl_error_set(e, CL_ERR_SCENE,
                             "%s: integrator.controller: method %s runs on %s, which controls its steps itself; "
                             "step controllers are for ARKODE ERK methods (expected integrator.controller = auto or default)",
                             where(sc, ic >= 0 ? r->ent[ic].line : -1, wb, sizeof wb), sc->meth->name,
-                            cl_registry_engine_name(sc->meth->engine));
+                            cl_method_engine_name(sc->meth));
     } else if (fixed) {
         return cl_error_set(e, CL_ERR_SCENE,
                             "%s: integrator.controller: fixed steps (integrator.dt) have no step control "

@@ -1,0 +1,41 @@
+/* methods.h - the method table as the engines read it (methods.c): chaoslab's own Butcher tables,
+ * GSL's step types, the step controllers with their SUNDIALS constructors. What the commands print
+ * of a method (name, aliases, orders, capabilities) is struct cl_method in chaoslab.h; this header
+ * adds what running it needs. Plain data: the scene reads it too (the controllers' names). */
+#ifndef CL_ENGINE_METHODS_H
+#define CL_ENGINE_METHODS_H
+
+#include "chaoslab.h"
+
+/* An explicit Runge-Kutta table: s stages, order q, embedding order p (0: none). */
+struct cl_tableau {
+    int s, q, p;
+    const double *c; /* s nodes */
+    const double *A; /* s x s, row-major, strictly lower triangular */
+    const double *b; /* s weights */
+    const double *d; /* s embedding weights, or NULL */
+};
+
+/* GSL's odeiv2 step type (gsl_odeiv2_step_* in gsl.c): cl_method.variant of the GSL engine's rows. */
+enum cl_gsl_stepper { CL_GSL_NONE, CL_GSL_RK8PD, CL_GSL_RKCK, CL_GSL_RKF45, CL_GSL_RK4, CL_GSL_MSADAMS };
+
+struct _generic_SUNAdaptController; /* SUNDIALS' SUNAdaptController and SUNContext, without its headers */
+struct SUNContext_;
+
+/* A step controller of ARKODE's adaptive ERK (integrator.controller), by enum cl_controller. */
+struct cl_controller_def {
+    const char *name; /* scene value integrator.controller */
+    /* SUNDIALS' constructor with its default parameters (NULL: ERKStep's own controller, CL_CTRL_NONE) */
+    struct _generic_SUNAdaptController *(*make)(struct SUNContext_ *ctx);
+    int soderlind;    /* 1: its parameters are integrator.soderlind's k1..k5 (SUNAdaptController_SetParams_Soderlind) */
+};
+
+/* The controllers by enum cl_controller, NULL-name-terminated. */
+extern const struct cl_controller_def cl_controllers[];
+
+/* 1 if outputs are exact (a stop at every output) by default for m, with fixed steps or not:
+ * fixed steps stop at the outputs anyway, and where the interpolant's degree is below q - 1 (or
+ * there is none) it, not the method, would limit the outputs' accuracy. */
+int cl_method_exact_default(const struct cl_method *m, int fixed_step);
+
+#endif /* CL_ENGINE_METHODS_H */
