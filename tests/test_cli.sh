@@ -156,6 +156,20 @@ for c in "--help" "run --help" "dump --help" "info --help" "plot --help" "list -
 done
 "$CL" run --help | grep -q "parameters.k" && pass "run --help lists the scene keys" || fail "run --help lacks keys"
 "$CL" list | grep -q "ARKODE_VERNER_8_5_6" && pass "list shows the ARKODE tables" || fail "list lacks tables"
+# renamed methods: list marks the former names as aliases, and a scene naming one runs the same method
+"$CL" list | grep -q "^  verner98 *alias of arkode_verner98 (ARKODE_VERNER_16_8_9)$" &&
+    "$CL" list | grep -q "^  rk8pd *alias of gsl_rk8pd$" && pass "list marks the former names as aliases" ||
+    fail "list: former names: $("$CL" list | grep "alias of")"
+for pair in verner98:arkode_verner98 heun_euler:arkode_heun_euler forward_euler:arkode_euler rk8pd:gsl_rk8pd; do
+    old=${pair%%:*} new=${pair#*:} fx=
+    case $old in forward_euler) fx="--set integrator.dt=0.01" ;; esac
+    # shellcheck disable=SC2086
+    "$CL" run "$W/good.ini" -o "$W/old_$old.h5" --quiet --set integrator.method="$old" $fx > /dev/null 2>&1 &&
+        "$CL" run "$W/good.ini" -o "$W/new_$old.h5" --quiet --set integrator.method="$new" $fx > /dev/null 2>&1 &&
+        "$CL" dump "$W/old_$old.h5" /trajectory > "$W/old_$old.txt" && "$CL" dump "$W/new_$old.h5" /trajectory > "$W/new_$old.txt" &&
+        cmp -s "$W/old_$old.txt" "$W/new_$old.txt" && pass "integrator.method = $old runs $new" ||
+        fail "integrator.method = $old and $new differ"
+done
 "$CL" --version | grep -q "SUNDIALS 7\.[1-9]" && pass "--version names the libraries" || fail "--version lacks libraries"
 
 # integrator.max_steps holds over the whole run even when every output takes one step: 10 steps

@@ -75,7 +75,9 @@ only "$P animate small.h5 --f" --frames --fps --from
 only "$P run s" small.ini sub/
 only "$P info " small.h5 sub/
 has "$P run small.ini --set integrator.m" integrator.method=
-only "$P run small.ini --set integrator.method=vern" vern98 verner65 verner76 verner98
+only "$P run small.ini --set integrator.method=vern" vern98 verner65 verner76
+# the tables ARKODE ships beside chaoslab's own by the same method are offered by their arkode_ names
+only "$P run small.ini --set integrator.method=arkode_" arkode_heun_euler arkode_verner98 arkode_euler
 got=$(comp "$P run small.ini --set integrator.method=")
 nbad=0
 for m in $got; do "$CL" list | grep -qw -- "$m" || nbad=$((nbad + 1)); done

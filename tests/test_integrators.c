@@ -4,7 +4,8 @@
  * ERKStep before 6.7.0 reused the last stage of every table with c[s-1] = 1 as f(y_{n+1})
  * (false FSAL), and RK4 then showed order 3, DOP853 order 5. Observed order from fixed steps
  * h, h/2: log2(e(h)/e(h/2)).
- * Also: exact outputs against interpolated outputs for DOP853 on the spring pendulum. */
+ * Also: exact outputs against interpolated outputs for DOP853 on the spring pendulum; every name a
+ * method answers to (its name, alias and former name) finds that method and no other. */
 #include "chaoslab.h"
 #include "run.h"
 #include "engine/methods.h"
@@ -547,8 +548,63 @@ static void test_controllers(void)
     check_true(cl_controller_find("nonsense") == -1, "an unknown controller is -1");
 }
 
+/* Names: each of a row's names (name, alias, former name) finds that row, no name belongs to two rows,
+ * and the renamed methods answer to their former names (scenes that name them run the same method). */
+static void test_names(void)
+{
+    int clash = 0, lost = 0;
+    for (const struct cl_method *m = cl_methods; m->name; m++) {
+        const char *names[3] = {m->name, m->alias, m->former};
+        for (int k = 0; k < 3; k++) {
+            lost += names[k] && cl_registry_method(names[k]) != m;
+            for (const struct cl_method *o = cl_methods; names[k] && o->name; o++) {
+                clash += o != m && (strcmp(o->name, names[k]) == 0 || (o->alias && strcmp(o->alias, names[k]) == 0) ||
+                                    (o->former && strcmp(o->former, names[k]) == 0));
+            }
+        }
+    }
+    check_true(lost == 0 && clash == 0, "every name finds its own method (%d lost, %d shared)", lost, clash);
+    /* the capabilities that were engine comparisons: ERKStep's rows, all of them, and no other */
+    int wrong = 0;
+    for (const struct cl_method *m = cl_methods; m->name; m++) {
+        int erk = m->engine == &cl_engine_arkode_erk;
+        int bad = cl_method_can(m, CL_CAP_CONTROLLER) != erk || cl_method_can(m, CL_CAP_STABILITY_LIMIT) != erk ||
+                  cl_method_can(m, CL_CAP_ERK_TABLE) != erk;
+        if (bad) {
+            printf("  %s: controller %d, stability limit %d, ERK table %d on engine %s\n", m->name,
+                   cl_method_can(m, CL_CAP_CONTROLLER), cl_method_can(m, CL_CAP_STABILITY_LIMIT),
+                   cl_method_can(m, CL_CAP_ERK_TABLE), cl_method_engine_name(m));
+        }
+        wrong += bad;
+    }
+    check_true(wrong == 0, "controllers, the stability limit and relaxation's tables are ERKStep's rows (%d wrong)", wrong);
+    static const struct {
+        const char *former, *name, *alias;
+    } renamed[] = {
+        {"verner98", "ARKODE_VERNER_16_8_9", "arkode_verner98"},
+        {"heun_euler", "ARKODE_HEUN_EULER_2_1_2", "arkode_heun_euler"},
+        {"forward_euler", "ARKODE_FORWARD_EULER_1_1", "arkode_euler"},
+        {"rk8pd", "gsl_rk8pd", NULL},
+    };
+    for (size_t i = 0; i < sizeof renamed / sizeof renamed[0]; i++) {
+        const struct cl_method *m = cl_registry_method(renamed[i].former);
+        check_true(m && strcmp(m->name, renamed[i].name) == 0 && m->former && strcmp(m->former, renamed[i].former) == 0 &&
+                       (renamed[i].alias ? m->alias && strcmp(m->alias, renamed[i].alias) == 0 : !m->alias),
+                   "%s is the former name of %s (alias %s): found %s", renamed[i].former, renamed[i].name,
+                   renamed[i].alias ? renamed[i].alias : "none", m ? m->name : "nothing");
+    }
+    /* chaoslab's own tables keep their plain names; the same methods from other tables or engines differ */
+    check_true(cl_registry_method("vern98") != cl_registry_method("verner98") &&
+                   cl_registry_method("pd87") != cl_registry_method("rk8pd") &&
+                   cl_registry_method("heun") != cl_registry_method("heun_euler") &&
+                   cl_registry_method("euler") != cl_registry_method("forward_euler") &&
+                   cl_registry_method("vern98")->tab && cl_registry_method("pd87")->tab,
+               "vern98, pd87, heun, euler are chaoslab's tables, apart from ARKODE's and GSL's");
+}
+
 int main(void)
 {
+    test_names();
     test_order_conditions();
     test_orders();
     test_output_modes();

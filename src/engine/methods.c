@@ -7,7 +7,7 @@
  * Names: a row's name is its library's (SUNDIALS' ID, GSL's gsl_ name) or, for chaoslab's own
  * tables, a short plain one. Where one method exists twice, from two tables or on two engines, the
  * names say which: the plain name is chaoslab's table on ERKStep (vern98, pd87, heun, euler), an
- * arkode_ alias ARKODE's built-in table (arkode_verner98, arkode_heun_euler, arkode_forward_euler),
+ * arkode_ alias ARKODE's built-in table (arkode_verner98, arkode_heun_euler, arkode_euler),
  * a gsl_ name GSL's stepper (gsl_rk8pd). The names these had before (verner98, heun_euler,
  * forward_euler, rk8pd) stay accepted as each row's former name, so a scene naming them runs the
  * same method; the result file's method and method_alias attributes hold the row's name and its
@@ -368,7 +368,7 @@ const struct cl_method cl_methods[] = {
     ERK(ARKODE_VERNER_10_6_7, "verner76", 10, 7, 6, "Verner 7(6) efficient, 10 stages"),
     ERK_WAS(ARKODE_VERNER_16_8_9, "arkode_verner98", "verner98", 16, 9, 8,
             "Verner 9(8) efficient, 16 stages, as ARKODE ships it (vern98: chaoslab's table)"),
-    ERK_WAS(ARKODE_FORWARD_EULER_1_1, "arkode_forward_euler", "forward_euler", 1, 1, 0,
+    ERK_WAS(ARKODE_FORWARD_EULER_1_1, "arkode_euler", "forward_euler", 1, 1, 0,
             "forward Euler, ARKODE's table (fixed step)"),
     ERK(ARKODE_RALSTON_EULER_2_1_2, "ralston21", 2, 2, 1, "Ralston 2(1)"),
     ERK(ARKODE_EXPLICIT_MIDPOINT_EULER_2_1_2, "midpoint21", 2, 2, 1, "explicit midpoint 2(1)"),
