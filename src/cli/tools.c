@@ -129,7 +129,7 @@ static int list_all(void)
         }
     }
     printf("\nmethods (integrator.method = NAME or ALIAS):\n");
-    printf("  %-32s %-20s %-10s %5s %5s %6s  %-9s %-5s %s\n", "name", "alias", "engine", "order", "embed",
+    printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %-5s %s\n", "name", "alias", "engine", "order", "embed",
            "stages", "steps", "relax", "description");
     for (int i = 0; cl_methods[i].name; i++) {
         const struct cl_method *m = &cl_methods[i];
@@ -138,7 +138,7 @@ static int list_all(void)
         snprintf(q, sizeof q, multistep ? "1-%d" : "%d", m->q);
         snprintf(p, sizeof p, "%d", m->p);
         snprintf(st, sizeof st, "%d", m->stages);
-        printf("  %-32s %-20s %-10s %5s %5s %6s  %-9s %-5s %s\n", m->name, m->alias ? m->alias : "-",
+        printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %-5s %s\n", m->name, m->alias ? m->alias : "-",
                cl_method_engine_name(m), q, multistep ? "-" : p, multistep ? "-" : st,
                !cl_method_can(m, CL_CAP_FIXED_STEP) ? "adaptive" : cl_method_can(m, CL_CAP_ADAPTIVE) ? "both" : "fixed",
                cl_method_can(m, CL_CAP_RELAXATION) ? "yes" : "-", m->doc);
