@@ -31,7 +31,7 @@ static int energy_errors(struct cl_model *m, const char *method, double rtol, do
         *rel = *balance = NAN;
         return -1;
     }
-    const struct cl_engine *eng = cl_registry_engine(meth->engine);
+    const struct cl_engine *eng = meth->engine;
     struct cl_integrator_opts o = {.rtol = rtol, .atol = rtol, .dt = dt, .max_steps = 100000000, .exact_outputs = 1};
     struct cl_error e = {CL_OK, ""};
     double y[5] = {0}, t;

@@ -4,9 +4,11 @@
  * ERKStep before 6.7.0 reused the last stage of every table with c[s-1] = 1 as f(y_{n+1})
  * (false FSAL), and RK4 then showed order 3, DOP853 order 5. Observed order from fixed steps
  * h, h/2: log2(e(h)/e(h/2)).
- * Also: exact outputs against interpolated outputs for DOP853 on the spring pendulum. */
+ * Also: exact outputs against interpolated outputs for DOP853 on the spring pendulum; every name a
+ * method answers to (its name, alias and former name) finds that method and no other. */
 #include "chaoslab.h"
 #include "run.h"
+#include "engine/methods.h"
 #include "check.h"
 #include "model_default.h"
 
@@ -71,7 +73,7 @@ static int embedded_method(const struct cl_method *meth, struct cl_method *em, s
         A = malloc((size_t)(s * s) * sizeof *A);
         memcpy(A, meth->tab->A, (size_t)(s * s) * sizeof *A);
     } else {
-        B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)meth->arkode_table);
+        B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)meth->variant);
         s = B->stages;
         c = B->c;
         d = B->d;
@@ -90,7 +92,7 @@ static int embedded_method(const struct cl_method *meth, struct cl_method *em, s
     }
     *tab = (struct cl_tableau){s, meth->p, 0, cc, A, bb, NULL};
     *em = *meth;
-    em->arkode_table = -1;
+    em->variant = -1;
     em->tab = tab;
     em->q = meth->p;
     em->p = 0;
@@ -185,7 +187,7 @@ static void test_order_conditions(void)
     }
     for (int i = 0; cl_methods[i].name; i++) {
         const struct cl_method *m = &cl_methods[i];
-        if (m->engine != CL_ENGINE_ARKODE_ERK) {
+        if (!cl_method_can(m, CL_CAP_ERK_TABLE)) {
             continue;
         }
         struct cl_tableau tab = {0};
@@ -194,7 +196,7 @@ static void test_order_conditions(void)
         if (m->tab) {
             tab = *m->tab;
         } else { /* an ARKODE table: a copy */
-            ARKodeButcherTable B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)m->arkode_table);
+            ARKodeButcherTable B = ARKodeButcherTable_LoadERK((ARKODE_ERKTableID)m->variant);
             int ns = B->stages;
             double *A = store[0] = calloc((size_t)(ns * ns), sizeof *A);
             double *bd = store[1] = calloc((size_t)(2 * ns), sizeof *bd);
@@ -244,7 +246,7 @@ static void test_orders(void)
         /* the order fitted to successive halvings is q + O(h) from the next error term (q - 0.16 at the worst
          * measured, ARK548's 4.84); 0.2 tells q from q - 1 */
         check_abs(q, m->q, 0.2, "%s: observed order (error %.2e at %d steps)", m->name, err, n);
-        if (cl_method_can(m, CL_CAP_EMBEDDED) && m->engine == CL_ENGINE_ARKODE_ERK) {
+        if (cl_method_can(m, CL_CAP_EMBEDDED) && cl_method_can(m, CL_CAP_ERK_TABLE)) {
             struct cl_method em;
             struct cl_tableau tab;
             double *store[3];
@@ -277,7 +279,7 @@ static void test_output_modes(void)
     for (int pass = -1; pass < 2; pass++) {
         struct cl_integrator_opts o = {.rtol = pass < 0 ? 1e-13 : 1e-10, .atol = pass < 0 ? 1e-13 : 1e-10,
             .max_steps = 100000000, .exact_outputs = pass != 0};
-        const struct cl_engine *eng = cl_registry_engine(dop->engine);
+        const struct cl_engine *eng = dop->engine;
         void *s = eng->create(&m, dop, &o, 0.0, y0, &e);
         if (!check_true(s != NULL, "dop853 output-mode run %d: create (%s)", pass, e.msg)) {
             return;
@@ -352,7 +354,7 @@ static void test_capabilities(void)
     check_true(cl_surface_parse(sys, "y = 2.385", &S, why, sizeof why) == 0, "surface y = 2.385 (%s)", why);
     for (int i = 0; cl_methods[i].name; i++) {
         const struct cl_method *me = &cl_methods[i];
-        const struct cl_engine *eng = cl_registry_engine(me->engine);
+        const struct cl_engine *eng = me->engine;
         if (cl_method_can(me, CL_CAP_SYMPLECTIC)) {
             continue; /* the thesis IVP is not separable: test_sprk */
         }
@@ -441,7 +443,7 @@ static void test_crossing_pairs(void)
             cl_method_can(me, CL_CAP_SYMPLECTIC)) {
             continue; /* SPRK: the thesis IVP is not separable (test_sprk) */
         }
-        const struct cl_engine *eng = cl_registry_engine(me->engine);
+        const struct cl_engine *eng = me->engine;
         struct cl_model md = {0};
         md.sys = sys;
         md.neq = 1;
@@ -491,10 +493,10 @@ static double controller_run(const struct cl_method *meth, int c, const double *
         .controller = c};
     memcpy(o.soderlind, k, sizeof o.soderlind);
     struct cl_error e = {CL_OK, ""};
-    const struct cl_engine *eng = cl_registry_engine(meth->engine);
+    const struct cl_engine *eng = meth->engine;
     void *s = eng->create(&m, meth, &o, x0, &y0, &e);
     if (!s) {
-        printf("  %s %s: %s\n", meth->name, cl_controller_names[c], e.msg);
+        printf("  %s %s: %s\n", meth->name, cl_controllers[c].name, e.msg);
         return NAN;
     }
     for (int i = 1; i <= 20 && eng->advance(s, x0 + (x1 - x0) * i / 20.0, &t, &y, &e) == CL_OK; i++) {
@@ -525,12 +527,12 @@ static void test_controllers(void)
     const char *meths[] = {"vern98", "pd87", "dop853"};
     for (int im = 0; im < 3; im++) {
         const struct cl_method *me = cl_registry_method(meths[im]);
-        for (int c = 0; cl_controller_names[c]; c++) {
+        for (int c = 0; cl_controllers[c].name; c++) {
             for (double tol = 1e-6; tol >= 1e-10; tol *= 1e-2) {
                 long steps, rhs;
                 double y1, err = controller_run(me, c, sod, tol, &steps, &rhs, &y1);
                 check_true(err <= 100 * tol, "%s, controller %s, tol %.0e: error %.2e <= 100 tol (%ld steps)",
-                           me->name, cl_controller_names[c], tol, err, steps);
+                           me->name, cl_controllers[c].name, tol, err, steps);
             }
         }
         long s_im = 0, r_im = 0;
@@ -553,8 +555,63 @@ static void test_controllers(void)
     check_true(cl_controller_find("nonsense") == -1, "an unknown controller is -1");
 }
 
+/* Names: each of a row's names (name, alias, former name) finds that row, no name belongs to two rows,
+ * and the renamed methods answer to their former names (scenes that name them run the same method). */
+static void test_names(void)
+{
+    int clash = 0, lost = 0;
+    for (const struct cl_method *m = cl_methods; m->name; m++) {
+        const char *names[3] = {m->name, m->alias, m->former};
+        for (int k = 0; k < 3; k++) {
+            lost += names[k] && cl_registry_method(names[k]) != m;
+            for (const struct cl_method *o = cl_methods; names[k] && o->name; o++) {
+                clash += o != m && (strcmp(o->name, names[k]) == 0 || (o->alias && strcmp(o->alias, names[k]) == 0) ||
+                                    (o->former && strcmp(o->former, names[k]) == 0));
+            }
+        }
+    }
+    check_true(lost == 0 && clash == 0, "every name finds its own method (%d lost, %d shared)", lost, clash);
+    /* the capabilities that were engine comparisons: ERKStep's rows, all of them, and no other */
+    int wrong = 0;
+    for (const struct cl_method *m = cl_methods; m->name; m++) {
+        int erk = m->engine == &cl_engine_arkode_erk;
+        int bad = cl_method_can(m, CL_CAP_CONTROLLER) != erk || cl_method_can(m, CL_CAP_STABILITY_LIMIT) != erk ||
+                  cl_method_can(m, CL_CAP_ERK_TABLE) != erk;
+        if (bad) {
+            printf("  %s: controller %d, stability limit %d, ERK table %d on engine %s\n", m->name,
+                   cl_method_can(m, CL_CAP_CONTROLLER), cl_method_can(m, CL_CAP_STABILITY_LIMIT),
+                   cl_method_can(m, CL_CAP_ERK_TABLE), cl_method_engine_name(m));
+        }
+        wrong += bad;
+    }
+    check_true(wrong == 0, "controllers, the stability limit and relaxation's tables are ERKStep's rows (%d wrong)", wrong);
+    static const struct {
+        const char *former, *name, *alias;
+    } renamed[] = {
+        {"verner98", "ARKODE_VERNER_16_8_9", "arkode_verner98"},
+        {"heun_euler", "ARKODE_HEUN_EULER_2_1_2", "arkode_heun_euler"},
+        {"forward_euler", "ARKODE_FORWARD_EULER_1_1", "arkode_euler"},
+        {"rk8pd", "gsl_rk8pd", NULL},
+    };
+    for (size_t i = 0; i < sizeof renamed / sizeof renamed[0]; i++) {
+        const struct cl_method *m = cl_registry_method(renamed[i].former);
+        check_true(m && strcmp(m->name, renamed[i].name) == 0 && m->former && strcmp(m->former, renamed[i].former) == 0 &&
+                       (renamed[i].alias ? m->alias && strcmp(m->alias, renamed[i].alias) == 0 : !m->alias),
+                   "%s is the former name of %s (alias %s): found %s", renamed[i].former, renamed[i].name,
+                   renamed[i].alias ? renamed[i].alias : "none", m ? m->name : "nothing");
+    }
+    /* chaoslab's own tables keep their plain names; the same methods from other tables or engines differ */
+    check_true(cl_registry_method("vern98") != cl_registry_method("verner98") &&
+                   cl_registry_method("pd87") != cl_registry_method("rk8pd") &&
+                   cl_registry_method("heun") != cl_registry_method("heun_euler") &&
+                   cl_registry_method("euler") != cl_registry_method("forward_euler") &&
+                   cl_registry_method("vern98")->tab && cl_registry_method("pd87")->tab,
+               "vern98, pd87, heun, euler are chaoslab's tables, apart from ARKODE's and GSL's");
+}
+
 int main(void)
 {
+    test_names();
     test_order_conditions();
     test_orders();
     test_output_modes();

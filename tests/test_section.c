@@ -209,7 +209,7 @@ static void test_no_missed_crossings(void)
     struct cl_integrator_opts o = {.rtol = sc.rtol, .atol = sc.atol, .max_steps = sc.max_steps, .h0 = 1e-3,
         .controller = sc.ctrl};
     memcpy(o.soderlind, sc.soderlind, sizeof o.soderlind);
-    const struct cl_engine *eng = cl_registry_engine(sc.meth->engine);
+    const struct cl_engine *eng = sc.meth->engine;
     struct cl_error e = {CL_OK, ""};
     double y[4], t = 0, prev = sc.initial[0];
     memcpy(y, sc.initial, sizeof y);
@@ -301,7 +301,7 @@ static void test_independent(void)
     struct cl_model m;
     cl_scene_model(&sc, &m);
     const struct cl_method *ref = cl_registry_method("fehlberg78");
-    const struct cl_engine *eng = cl_registry_engine(ref->engine);
+    const struct cl_engine *eng = ref->engine;
     struct cl_integrator_opts o = {.rtol = 1e-13, .atol = 1e-13, .max_steps = 100000000, .exact_outputs = 1};
     struct cl_error e = {CL_OK, ""};
     double y[4], t;
