@@ -11,13 +11,13 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 option(CL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
-# SUNDIALS 7: the optimised static build of Debian 13's source package that scripts/build-sundials
+# SUNDIALS 7: the optimised static build of Debian 13's source package that dev/build-sundials
 # leaves in build/sundials (whatever the build directory); no other SUNDIALS is used. 7.x exports
 # SameMajorVersion compatibility: give no version, check it here.
 set(CL_SUNDIALS_LOCAL_DIR "${CMAKE_SOURCE_DIR}/build/sundials")
 set(CL_SUNDIALS_LOCAL_CONFIG "${CL_SUNDIALS_LOCAL_DIR}/install/lib/cmake/sundials")
 if(NOT EXISTS "${CL_SUNDIALS_LOCAL_DIR}/stamp" OR NOT EXISTS "${CL_SUNDIALS_LOCAL_CONFIG}/SUNDIALSConfig.cmake")
-  message(FATAL_ERROR "no SUNDIALS 7 in ${CL_SUNDIALS_LOCAL_DIR}: run scripts/build-sundials (or scripts/install-deps) first")
+  message(FATAL_ERROR "no SUNDIALS 7 in ${CL_SUNDIALS_LOCAL_DIR}: run dev/build-sundials (or scripts/install-deps) first")
 endif()
 unset(SUNDIALS_DIR CACHE)
 find_package(SUNDIALS REQUIRED CONFIG COMPONENTS core arkode cvode nvecserial
@@ -27,7 +27,7 @@ string(REGEX REPLACE "^description=" "" CL_SUNDIALS_BUILD "${CL_SUNDIALS_BUILD}"
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CL_SUNDIALS_LOCAL_DIR}/stamp")
 message(STATUS "SUNDIALS ${SUNDIALS_VERSION}: ${CL_SUNDIALS_BUILD}")
 if(SUNDIALS_VERSION VERSION_LESS 7.1 OR NOT SUNDIALS_VERSION VERSION_LESS 8)
-  message(FATAL_ERROR "chaoslab needs SUNDIALS 7.x, at least 7.1 (found ${SUNDIALS_VERSION}): run scripts/build-sundials")
+  message(FATAL_ERROR "chaoslab needs SUNDIALS 7.x, at least 7.1 (found ${SUNDIALS_VERSION}): run dev/build-sundials")
 endif()
 find_package(GSL 2.6 REQUIRED)
 # The serial HDF5, explicitly: with libopenmpi-dev (and possibly libhdf5-openmpi-dev) installed, the
@@ -106,7 +106,7 @@ target_link_libraries(chaoslab PRIVATE chaoslab_core)
 # P/bin/chaoslab, P/share/chaoslab/{scripts,scenes}, the man page generated from the key table
 # (`chaoslab man`), the bash completion. Uninstall: xargs rm < build/install_manifest.txt.
 install(TARGETS chaoslab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-file(GLOB CL_GP_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/*.gp)
+file(GLOB CL_GP_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/gnuplot/*.gp)
 install(FILES ${CL_GP_SCRIPTS} DESTINATION ${CL_DATA_DESTINATION}/scripts)
 file(GLOB CL_SCENES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/scenes/*.ini)
 install(FILES ${CL_SCENES} DESTINATION ${CL_DATA_DESTINATION}/scenes)

@@ -4,8 +4,9 @@
  *   2. relative to the binary: BINDIR/CL_DATA_REL (an installed chaoslab, PREFIX/bin/chaoslab and
  *      PREFIX/share/chaoslab; CMakeLists.txt computes the relative path from the install layout);
  *   3. the source tree, for the binary in its own build tree only (its directory is CL_BUILD_DIR or
- *      below it): CL_SOURCE_DIR/scripts and CL_SOURCE_DIR/data/scenes.
- * The first that holds scripts/lib.gp wins. */
+ *      below it): CL_SOURCE_DIR/scripts/gnuplot and CL_SOURCE_DIR/data/scenes (installed, the gnuplot
+ *      scripts are PREFIX/share/chaoslab/scripts).
+ * The first whose scripts directory holds lib.gp wins. */
 #include "chaoslab.h"
 
 #include <limits.h>
@@ -84,7 +85,7 @@ static void find(void)
     canon(build, sizeof build);
     size_t bl = strlen(build);
     if (bl && strncmp(bindir, build, bl) == 0 && (bindir[bl] == '\0' || bindir[bl] == '/')) {
-        snprintf(s, sizeof s, "%s/scripts", CL_SOURCE_DIR);
+        snprintf(s, sizeof s, "%s/scripts/gnuplot", CL_SOURCE_DIR);
         if (has_lib(s)) {
             snprintf(D.scripts, sizeof D.scripts, "%.*s", CL_PATH_MAX, s);
             snprintf(D.scenes, sizeof D.scenes, "%s/data/scenes", CL_SOURCE_DIR);

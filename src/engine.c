@@ -256,7 +256,7 @@ static void errhandler(int line, const char *func, const char *file, const char 
 int cl_engine_context(struct cl_engine_base *b, SUNContext *ctx)
 {
     *ctx = NULL;
-    /* (SUNDIALS' logger is compiled out: scripts/build-sundials, SUNDIALS_LOGGING_LEVEL=0) */
+    /* (SUNDIALS' logger is compiled out: dev/build-sundials, SUNDIALS_LOGGING_LEVEL=0) */
     if (SUNContext_Create(SUN_COMM_NULL, ctx) != SUN_SUCCESS || SUNContext_ClearErrHandlers(*ctx) != SUN_SUCCESS ||
         SUNContext_PushErrHandler(*ctx, errhandler, b) != SUN_SUCCESS) {
         if (*ctx) {

@@ -85,7 +85,7 @@ enum cl_status cl_engine_rhs_error(const struct cl_engine_base *b, double t, con
 /* A SUNDIALS context for one engine: SUN_COMM_NULL (no MPI), SUNDIALS' own printing to stderr
  * replaced by a handler that keeps each error message in b->solver_msg for the chaoslab message
  * that follows (a user reads chaoslab's one line, not the library's; its logger, which would print
- * warnings itself, is compiled out by scripts/build-sundials).
+ * warnings itself, is compiled out by dev/build-sundials).
  * Returns 0, or -1 (no context made). */
 int cl_engine_context(struct cl_engine_base *b, SUNContext *ctx);
 /* The counters every engine keeps: st zeroed, then rhs_evals (since creation), root_evals,

@@ -30,7 +30,7 @@
 #define CL_GIT_REVISION "unknown"
 #endif
 /* CL_SUNDIALS_BUILD (from CMakeLists.txt) says which SUNDIALS build was linked: the optimised
- * one scripts/build-sundials makes from Debian's source package, or the binary package. */
+ * one dev/build-sundials makes from Debian's source package, or the binary package. */
 #ifndef CL_SUNDIALS_BUILD
 #define CL_SUNDIALS_BUILD "unknown build"
 #endif

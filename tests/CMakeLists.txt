@@ -28,11 +28,11 @@ add_test(NAME test_plot COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.sh $<TA
 # (about 1 min; several under the sanitizers, where every gnuplot script's calls to chaoslab are 3x slower)
 set_tests_properties(test_plot PROPERTIES TIMEOUT 1200)
 
-# Benchmark program for scripts/bench (not a test: no add_test).
+# Benchmark program for bench/bench (not a test: no add_test).
 add_executable(bench_rhs bench_rhs.c)
 target_link_libraries(bench_rhs PRIVATE chaoslab_core)
 
-# Long cases: ctest label "long", run by scripts/test-long (not by scripts/test).
+# Long cases: ctest label "long", run by dev/test-long (not by scripts/test).
 foreach(t test_lyapunov_long)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE chaoslab_core)
@@ -82,9 +82,9 @@ foreach(t double_pendulum kepler lorenz_rossler henon_heiles)
 endforeach()
 
 # Every generated number in README.md and docs/*.md is what its command prints today (timing
-# blocks excepted; scripts/readme-numbers rewrites them). Uses the release build in build/.
+# blocks excepted; dev/readme-numbers rewrites them). Uses the release build in build/.
 if(NOT CL_SANITIZE)
-  add_test(NAME test_readme_numbers COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/readme-numbers --check
+  add_test(NAME test_readme_numbers COMMAND python3 ${CMAKE_SOURCE_DIR}/dev/readme-numbers --check
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(test_readme_numbers PROPERTIES LABELS docs TIMEOUT 600)
 endif()

@@ -5,7 +5,7 @@
  * model call behind a SUNDIALS-style callback taking N_Vectors through a function pointer (what
  * ARKODE calls). The state changes slightly on every call (nothing can be hoisted) and a checksum
  * of the results is printed (nothing can be dropped). Each variant runs REPS times; the median
- * and the minimum per call are printed as machine-readable lines "key value" for scripts/bench:
+ * and the minimum per call are printed as machine-readable lines "key value" for bench/bench:
  *   rhs_ns, rhs_ns_min          cl_model_rhs, independent calls (throughput)
  *   sys_rhs_ns, sys_rhs_ns_min  sys->rhs, independent calls
  *   sundials_rhs_ns, ..._min    N_Vector callback -> cl_model_rhs, independent calls

@@ -2,7 +2,7 @@
 """fuzz_results.py - mutation fuzzer of the result-file readers: chaoslab info, dump, plot, animate.
 
 Usage: fuzz_results.py CHAOSLAB WORKDIR SECONDS [REGRESSION.h5 ...]
-  (scripts/fuzz runs it; SECONDS = 0: only the seeds and the regression inputs, once each)
+  (dev/fuzz runs it; SECONDS = 0: only the seeds and the regression inputs, once each)
 
 Seeds: small result files made by CHAOSLAB in WORKDIR/seeds (remade when CHAOSLAB is newer): a run
 with a section, a sweep and a two-key chaos map, a Lyapunov run, a verified run, a scene-defined

@@ -1,4 +1,4 @@
-/* fuzz_scene.c - libFuzzer target for the scene reader (built and run by scripts/fuzz).
+/* fuzz_scene.c - libFuzzer target for the scene reader (built and run by dev/fuzz).
  *
  * Each input is used four ways:
  *   1. the whole input as a scene file (cl_scene_load_text); when it loads, the model built
@@ -46,7 +46,7 @@ static void word(const char *s)
 }
 
 /* With CL_FUZZ_DICT set: print a dictionary of every scene key, group, choice, system, method
- * and expression token, from the program's own tables, and exit (scripts/fuzz). */
+ * and expression token, from the program's own tables, and exit (dev/fuzz). */
 static void print_dictionary(void)
 {
     static const char *extra[] = {

@@ -121,7 +121,7 @@ GP
 chmod +x "$W/fake/gnuplot"
 OLDPATH=$PATH
 PATH="$W/fake:$PATH"
-refused "gnuplot fails" 1 "gnuplot failed on $SRC/scripts/animate.gp (status 3): broken terminal; $W/bad/x.gif not written" \
+refused "gnuplot fails" 1 "gnuplot failed on $SRC/scripts/gnuplot/animate.gp (status 3): broken terminal; $W/bad/x.gif not written" \
     "$W/sp.h5" -o "$W/bad/x.gif"
 PATH=$OLDPATH
 "$CL" animate --help | grep -q '^  springs = a-b ' && pass "animate --help explains [draw]" || fail "animate --help"

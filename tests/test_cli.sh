@@ -300,8 +300,8 @@ c3=$("$CL" info "$W/ctl3.h5" --attr config 2>&1 | grep -o "integrator.controller
 "$CL" info "$W/sweepunit.h5" --attr /trajectory/units 2>/dev/null | grep -q "^N·m·s/rad s " &&
     pass "a swept effect parameter (effects.c1) has its unit N m s/rad (printed N·m·s/rad)" ||
     fail "swept effect parameter unit: $("$CL" info "$W/sweepunit.h5" --attr /trajectory/units 2>&1)"
-# scripts/lib.gp reads that line back: one unit per column, its spaces restored (the axis labels)
-lg=$(gnuplot -e "cl='$CL'; f='$W/sweepunit.h5'; load '$SRC/../scripts/lib.gp'" \
+# scripts/gnuplot/lib.gp reads that line back: one unit per column, its spaces restored (the axis labels)
+lg=$(gnuplot -e "cl='$CL'; f='$W/sweepunit.h5'; load '$SRC/../scripts/gnuplot/lib.gp'" \
      -e "print unitof(f, '/trajectory', 'effects.c1') . '|' . unitof(f, '/trajectory', 'theta_dot') . '|' . tunit(f)" 2>&1)
 [ "$lg" = "N m s/rad|rad/s| s" ] && pass "lib.gp: unitof gives 'N m s/rad' and 'rad/s', tunit ' s' on the sweep" ||
     fail "lib.gp on the sweep over effects.c1: unitof|unitof|tunit = '$lg' (want 'N m s/rad|rad/s| s')"
@@ -397,8 +397,8 @@ awk -v e0="$("$CL" info "$W/damped.h5" --attr energy_initial)" '$1 == "rk45" && 
     pass "precision file with damping: column max_energy_balance_error" ||
     fail "precision columns: $("$CL" info "$W/pd.h5" --attr /precision/columns)"
 # The figures' accuracy phrase (lib.gp eacc): the energy error, or the balance where effects do work
-ea=$(gnuplot -e "cl='$CL'; load '$SRC/../scripts/lib.gp'" -e "print eacc('$W/cons.h5')" 2>&1)
-eb=$(gnuplot -e "cl='$CL'; load '$SRC/../scripts/lib.gp'" -e "print eacc('$W/damped.h5')" 2>&1)
+ea=$(gnuplot -e "cl='$CL'; load '$SRC/../scripts/gnuplot/lib.gp'" -e "print eacc('$W/cons.h5')" 2>&1)
+eb=$(gnuplot -e "cl='$CL'; load '$SRC/../scripts/gnuplot/lib.gp'" -e "print eacc('$W/damped.h5')" 2>&1)
 case "$ea|$eb" in
     "max |ΔE/E_0| = "*"|max |E-E_0-W| = "*" J (effects do work: max |ΔE/E_0| = "*")") pass "lib.gp eacc: '$ea', '$eb'" ;;
     *) fail "lib.gp eacc: conservative '$ea', damped '$eb'" ;;

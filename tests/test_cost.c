@@ -82,7 +82,7 @@ static void case_run(const char *scenes, const char *tmp, const char *scene, con
               "%+.1f %%", name, size, c->file, before, 100 * (c->file - size) / size);
     /* the metadata model's margin: a few kB (9 kB + 3.5 kB per dataset fitted to 11-18 kB), 0.1 % of the chunks' index */
     check_abs(c->file, size, 3000 + 1e-3 * size, "%s: estimate within 3 kB + 0.1 %% of the file", name);
-    printf("size: %s", scene); /* for scripts/readme-numbers */
+    printf("size: %s", scene); /* for dev/readme-numbers */
     for (int i = 0; i < nsets; i++) {
         printf(" --set %s", sets[i]);
     }

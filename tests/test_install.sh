@@ -45,7 +45,7 @@ CL=$P/bin/chaoslab
 S=$P/share/chaoslab/scenes
 ok() { echo "PASS: \$*"; }
 no() { echo "FAIL: \$*"; }
-[ -e "$SRC/scripts/lib.gp" ] && echo "NOTE: the source tree is visible" || echo "NOTE: the source tree is hidden"
+[ -e "$SRC/scripts/gnuplot/lib.gp" ] && echo "NOTE: the source tree is visible" || echo "NOTE: the source tree is hidden"
 v=\$("\$CL" --version 2>&1)
 echo "\$v" | grep -q "^data: $P/share/chaoslab (relative to the binary" && ok "--version: \$(echo "\$v" | tail -1)" ||
     no "--version does not find the data beside the binary: \$v"

@@ -3,12 +3,12 @@
 # result (trajectory, section, bifurcation, Lyapunov sweep and single run, sensitivity, precision study,
 # a system without energy) makes exactly the figures of its table, each a non-empty PNG, exit 0 and not a
 # word on stderr (no gnuplot warnings); a file that no figure fits fails with a message that says why;
-# every gnuplot script in scripts/ refuses a chaoslab binary that does not run (exit 1, one message
+# every gnuplot script in scripts/gnuplot/ refuses a chaoslab binary that does not run (exit 1, one message
 # naming the script and cl, not the file).
 set -u
 CL=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 SRC=$(cd "$2" && pwd)
-SCRIPTS=$SRC/../scripts
+SCRIPTS=$SRC/../scripts/gnuplot
 W=$(mktemp -d)
 trap 'rm -rf "$W"' EXIT
 # systems written in a scene compile into this private cache, not the user's
@@ -169,7 +169,7 @@ plot_fails "a file without a figure's dataset" "$W/other.h5" "other.h5 has no da
     pass "plot --help lists the figures by dataset" || fail "plot --help: $("$CL" plot --help)"
 
 # scripts/relaxation: four runs, the figure, and relaxation's energy error at round-off while the state error stays
-if CL="$CL" "$SCRIPTS/relaxation" "$W/relax" > "$W/stdout" 2> "$W/stderr" && [ -s "$W/relax/relaxation.png" ] &&
+if CL="$CL" "$SRC/../scripts/relaxation" "$W/relax" > "$W/stdout" 2> "$W/stderr" && [ -s "$W/relax/relaxation.png" ] &&
     awk '/^max \|dE\/E0\|/ { ok = $NF + 0 <= 1e-13 && $(NF - 2) + 0 > 1e-8 } END { exit !ok }' "$W/stdout"; then
     pass "scripts/relaxation: $(head -n 2 "$W/stdout" | tr '\n' ';')"
 else

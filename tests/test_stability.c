@@ -62,7 +62,7 @@ static void test_polynomials(void)
         }
         check_le(worst, 1e-12, "%s: gamma_j = 1/j! for j <= q = %d", m->name, m->q);
         printf("region %s %s: real %.4f imaginary %.4f smallest %.4f\n", m->name, m->alias ? m->alias : "-", R->real,
-               R->imag, R->r_min); /* for the README's table (scripts/readme-numbers) */
+               R->imag, R->r_min); /* for the README's table (dev/readme-numbers) */
     }
     const struct cl_stab_region *R = region("rk45");
     if (R) {

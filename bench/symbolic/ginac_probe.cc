@@ -14,7 +14,7 @@
  *             x^(-1/2) as 1/sqrt(x), negative powers as divisions.
  * GiNaC orders the terms of sums and products by hash values seeded from an address (the type's
  * name string), so under address-space randomisation the same input gives differently ordered, and
- * differently rounded, C in different processes; scripts/bench-symbolic counts the distinct texts.
+ * differently rounded, C in different processes; bench/bench-symbolic counts the distinct texts.
  * Usage: ginac_probe OUTDIR [REPS]   Prints markdown. */
 #include <ginac/ginac.h>
 

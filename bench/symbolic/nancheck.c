@@ -1,4 +1,4 @@
-/* nancheck.c - the check chaoslab relies on before writing a state (a probe for scripts/bench-symbolic):
+/* nancheck.c - the check chaoslab relies on before writing a state (a probe for bench/bench-symbolic):
  * compiled with the generated code's flags, it must still see NaN and inf. */
 #include <math.h>
 

@@ -1,4 +1,4 @@
-/* symbench.c - the measuring side of scripts/bench-symbolic (a probe, not part of chaoslab).
+/* symbench.c - the measuring side of bench/bench-symbolic (a probe, not part of chaoslab).
  *
  * Modes (each prints "key value" lines):
  *   symbench time-cmd REPS CMD ARGS...
