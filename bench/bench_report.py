@@ -329,7 +329,7 @@ def report_ch2(rep, a):
     te.note("reference check: chaoslab dop853 at 1e-13 (exact outputs) vs the scipy 1e-13 reference: %s"
             " (max |dy|; the floor for the state errors above)" % sc.get("traj.ref13.state_err", "n/a"),
             "scipy timing: median of %s runs after one warm-up, time.perf_counter around solve_ivp;"
-            " Python RHS from SPEC.md (math module), args= like the thesis's dSdt." % a.py_runs)
+            " Python RHS written by hand from thesis eqs. 1.6-1.7 (math module), args= like the thesis's dSdt." % a.py_runs)
     te.emit()
 
 

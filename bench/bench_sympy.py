@@ -13,7 +13,7 @@ lambdified (--modules, default math: the RHS is called on Python floats) over
 (gamma, gamma_dot, theta, theta_dot, k, m1, m2, r1, r2, l0, M). The right-hand side returns
 [gamma_dot, gamma'', theta_dot, theta''] with the parameters passed through solve_ivp's args=.
 
-Sanity check (untimed): the lambdified RHS against the hand-written one (SPEC.md, thesis eqs.
+Sanity check (untimed): the lambdified RHS against the hand-written one (thesis eqs.
 1.6-1.7: l^2 = M^2 + 2M(r2 cos th - r1 cos g) + r1^2 + r2^2 - 2 r1 r2 cos(g - th),
 F = k(1 - l0/l), g'' = -F (M sin g + r2 sin(g - th))/(m1 r1), th'' = F (M sin th + r1 sin(g - th))/(m2 r2))
 at --check-states random states (gamma, theta uniform in [-pi, pi], velocities in [-3, 3]);
@@ -140,7 +140,7 @@ def derive(modules):
 
 
 def rhs_hand(t, y, k, m1, m2, r1, r2, l0, M):
-    """Thesis eqs. 1.6-1.7 by hand (SPEC.md)."""
+    """Thesis eqs. 1.6-1.7 by hand."""
     g, gd, th, thd = y
     sd = math.sin(g - th)
     l = math.sqrt(M * M + 2.0 * M * (r2 * math.cos(th) - r1 * math.cos(g)) + r1 * r1 + r2 * r2

@@ -4,7 +4,7 @@
 scipy.integrate.solve_ivp with method DOP853 and RK45 at rtol = atol = 1e-10 (the "precise"
 variants), t_eval at 1001 equally spaced times in [0, 40], IC [gamma, gamma_dot, theta, theta_dot]
 = [1.82, 0, pi, 0], thesis default parameters (k = 20, m1 = m2 = 2, r1 = r2 = 1, l0 = 1, M = 3).
-The right-hand side is written by hand from SPEC.md (thesis eqs. 1.6-1.7) with the math module and
+The right-hand side is written by hand from thesis eqs. 1.6-1.7 with the math module and
 returns a list, passed its parameters through args= like the thesis's dSdt. (The thesis's own
 dSdt called sympy-lambdified numpy expressions on scalars, which is slower still: these figures
 are a generous Python baseline.)
@@ -38,7 +38,7 @@ METHODS = ("DOP853", "RK45")
 
 
 def dSdt(t, S, k, l0, m1, m2, r1, r2, M):
-    """Thesis eqs. 1.6-1.7, state [gamma, gamma_dot, theta, theta_dot] (SPEC.md)."""
+    """Thesis eqs. 1.6-1.7, state [gamma, gamma_dot, theta, theta_dot]."""
     g, gd, th, thd = S
     sd = math.sin(g - th)
     l = math.sqrt(M * M + 2.0 * M * (r2 * math.cos(th) - r1 * math.cos(g)) + r1 * r1 + r2 * r2
@@ -52,7 +52,7 @@ ARGS = (K, L0, M1, M2, R1, R2, M0)
 
 
 def energy(y):
-    """E = T + V for an array y of shape (4, n) (SPEC.md)."""
+    """E = T + V for an array y of shape (4, n)."""
     g, gd, th, thd = y
     l = np.sqrt(M0 ** 2 + 2 * M0 * (R2 * np.cos(th) - R1 * np.cos(g)) + R1 ** 2 + R2 ** 2
                 - 2 * R1 * R2 * np.cos(g - th))

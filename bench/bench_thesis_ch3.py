@@ -18,7 +18,7 @@ range(0, 3.14, 0.1)) and the wall time is scaled by 315 / N.
 
 Right-hand sides: "thesis" is Appendix A.2's code verbatim (sympy derives the Euler-Lagrange
 equations, lambdify turns them into numpy expressions called on Python floats); it needs sympy.
-"math" is written by hand from SPEC.md with the math module (bench/bench_thesis.py's dSdt),
+"math" is written by hand from thesis eqs. 1.6-1.7 with the math module (bench/bench_thesis.py's dSdt),
 about 20 times cheaper per call: a faster Python than the thesis's. Timed: solve_ivp plus the
 thesis's crossing detection (its list comprehension / loop), time.perf_counter, one run each.
 

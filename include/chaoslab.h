@@ -4,7 +4,7 @@
  *
  * chaoslab turns a scene (an INI file: system, parameters, effects, initial state, integrator,
  * analyses) into an HDF5 file. Data flows one way: scene -> model -> run loop -> analyses ->
- * output file. The pieces, one concern per file in src/ (README "Layout" lists them all):
+ * output file. The pieces, one concern per file in src/ (docs/manual/layout.md lists them all):
  *   scene.c, sweep_spec.c, expr.c   the key table, INI passes, --set; sweeps; expressions
  *   system.c, system_*.c, model.c   system factories and instances (one file per system:
  *                                   system_spring_pendulum.c, system_pendulum.c,
@@ -1004,7 +1004,7 @@ struct cl_draw_opts {
     double trace;      /* the path of the last trace time units behind each bob, fading (0: none;
                           a still: the whole window, not faded) */
     int still;         /* 1: one frame at `from` with the bobs' paths over the window and the
-                          parameter list (scripts/geometry.gp); 0: an animation (scripts/animate.gp) */
+                          parameter list (scripts/gnuplot/geometry.gp); 0: an animation (scripts/gnuplot/animate.gp) */
 };
 /* What cl_draw_write wrote. */
 struct cl_draw_summary {

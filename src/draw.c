@@ -1,7 +1,7 @@
 /* draw.c - drawing a mechanical system in the plane: the positions of its drawn points
  * (struct cl_drawing: a built-in system's static table, or a scene's [draw] and [mass.NAME]
- * sections), and a result file's frames as data for scripts/animate.gp (the GIF of `chaoslab
- * animate`) and scripts/geometry.gp (the still of `chaoslab plot`).
+ * sections), and a result file's frames as data for scripts/gnuplot/animate.gp (the GIF of `chaoslab
+ * animate`) and scripts/gnuplot/geometry.gp (the still of `chaoslab plot`).
  *
  * The file is drawn from what it stores: the scene text and the resolved configuration (root
  * attributes scene_text and config) re-create the system with the run's parameter values, and

@@ -7,7 +7,7 @@
  *
  * The readers print a string array on one line, its elements separated by one space and a space
  * inside an element printed as U+00B7 '·' ("N m s/rad" -> "N·m·s/rad") and an empty one as "-", so that splitting the
- * line at blanks gives the elements back (scripts/lib.gp). They read fixed-length and scalar
+ * line at blanks gives the elements back (scripts/gnuplot/lib.gp). They read fixed-length and scalar
  * strings too (files of earlier versions). */
 #include "chaoslab.h"
 

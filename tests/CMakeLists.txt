@@ -81,7 +81,7 @@ foreach(t double_pendulum kepler lorenz_rossler henon_heiles)
   set_tests_properties(test_scene_${t} PROPERTIES TIMEOUT 300)
 endforeach()
 
-# Every generated number in README.md and docs/*.md is what its command prints today (timing
+# Every generated number in README.md and docs/**/*.md is what its command prints today (timing
 # blocks excepted; dev/readme-numbers rewrites them). Uses the release build in build/.
 if(NOT CL_SANITIZE)
   add_test(NAME test_readme_numbers COMMAND python3 ${CMAKE_SOURCE_DIR}/dev/readme-numbers --check

@@ -1,6 +1,6 @@
 /* test_scene.c - the scene reader against its documentation: every default a minimal scene
- * resolves to is the value README.md's key table states (an independent reference: the table in
- * src/scene.c drives parsing, --help and the provenance alike, so only the README can tell a
+ * resolves to is the value docs/manual/scenes.md's key table states (an independent reference: the table in
+ * src/scene.c drives parsing, --help and the provenance alike, so only the documentation can tell a
  * wrong default from an intended one); range() and list sweeps have the members their
  * definition gives, in order. */
 #include "chaoslab.h"
@@ -19,7 +19,7 @@ static int load(const char *text, struct cl_scene *sc)
     return 0;
 }
 
-/* README.md, "Scenes", the key table: default column. */
+/* docs/manual/scenes.md, the key table: default column. */
 static void test_defaults(void)
 {
     struct cl_scene sc;
@@ -71,7 +71,7 @@ static void test_defaults(void)
     cl_scene_free(&sc);
 }
 
-/* range(a, b, h) has the members a + i h, i = 0 .. floor((b - a)/h) (README "Sweeps": the stop is
+/* range(a, b, h) has the members a + i h, i = 0 .. floor((b - a)/h) (docs/manual/sweeps.md: the stop is
  * included when it lies on the grid; the index, not a running sum, gives each member). */
 static void check_range(const char *range, int n, double a, double h)
 {

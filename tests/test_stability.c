@@ -1,5 +1,5 @@
 /* test_stability.c - stability-limited steps of the explicit Runge-Kutta methods (stability.c,
- * integrator_arkode_erk.c; README "Stability-limited steps").
+ * integrator_arkode_erk.c; docs/manual/methods.md, "Stability-limited steps").
  *  - the stability polynomials: gamma_j = 1/j! up to each table's order q (R(z) = e^z + O(z^(q+1))
  *    for any table of order q), DOPRI5's R = sum_{j<=5} z^j/j! + z^6/600 (Hairer-Wanner II, §IV.2);
  *  - the boundaries against the published ones: forward Euler and Heun 2 on the real axis and
@@ -62,7 +62,7 @@ static void test_polynomials(void)
         }
         check_le(worst, 1e-12, "%s: gamma_j = 1/j! for j <= q = %d", m->name, m->q);
         printf("region %s %s: real %.4f imaginary %.4f smallest %.4f\n", m->name, m->alias ? m->alias : "-", R->real,
-               R->imag, R->r_min); /* for the README's table (dev/readme-numbers) */
+               R->imag, R->r_min); /* for the table of docs/manual/methods.md (dev/readme-numbers) */
     }
     const struct cl_stab_region *R = region("rk45");
     if (R) {

@@ -1,6 +1,6 @@
 #!/bin/sh
 # test_stability_cli.sh CHAOSLAB SOURCE_DIR - stability-limited steps in `chaoslab run`'s summary
-# and file (README "Stability-limited steps"): the stiff Prothero-Robinson problem with rk45 prints
+# and file (docs/manual/methods.md, "Stability-limited steps"): the stiff Prothero-Robinson problem with rk45 prints
 # the stability line, says it is mostly stability-limited and names cvode_bdf; the file records
 # the counts (they sum to the step attempts); the thesis's non-stiff orbit prints no stability line
 # and records 0; integrator.stability = off prints none and records none; = on where it cannot
