@@ -746,7 +746,7 @@ struct cl_draw_opts {
     double trace;      /* the path of the last trace time units behind each bob, fading (0: none;
                           a still: the whole window, not faded) */
     int still;         /* 1: one frame at `from` with the bobs' paths over the window and the
-                          parameter list (scripts/geometry.gp); 0: an animation (scripts/animate.gp) */
+                          parameter list (scripts/gnuplot/geometry.gp); 0: an animation (scripts/gnuplot/animate.gp) */
 };
 /* What cl_draw_write wrote. */
 struct cl_draw_summary {

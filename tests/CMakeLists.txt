@@ -1,6 +1,6 @@
 # The C programs of tests/ (tests/NAME.c or tests/hard/NAME.c), each linked with chaoslab_core. The test
 # programs print PASS/FAIL lines and their failure count, and exit 0 or 1. Not tests (no add_test):
-# outputs_helper (run by test_outputs.sh), test_cost (run through sh below), bench_rhs (scripts/bench).
+# outputs_helper (run by test_outputs.sh), test_cost (run through sh below), bench_rhs (bench/bench).
 set(cl_test_programs test_integrators test_system test_energy test_hdf5 test_section test_lyapunov test_precision
     test_scene test_sprk test_relaxation test_chaos test_stability
     test_user_system    # a system written in a scene (system = lagrangian) against the built-in spring pendulum
@@ -9,7 +9,7 @@ set(cl_test_programs test_integrators test_system test_energy test_hdf5 test_sec
     test_draw           # drawings of mechanical systems (draw.c) against their geometry
     test_progress       # the progress line of `chaoslab run` (src/cli/cli.c, compiled in)
     test_symbolic_limits # cl_sym_derive on a tree with a number that is not finite; C over 8 MB is not compiled
-    test_lyapunov_long  # long cases: ctest label "long", run by scripts/test-long (not by scripts/test)
+    test_lyapunov_long  # long cases: ctest label "long", run by dev/test-long (not by scripts/test)
     hard/test_hard hard/test_hard_long) # the hard cases: label "hard"; the 1e5 s ones also "long"
 foreach(src ${cl_test_programs} test_cost outputs_helper bench_rhs)
   get_filename_component(t ${src} NAME)
@@ -71,10 +71,10 @@ foreach(t double_pendulum kepler lorenz_rossler henon_heiles)
   set_tests_properties(test_scene_${t} PROPERTIES TIMEOUT 300)
 endforeach()
 
-# Every generated number in README.md and docs/*.md is what its command prints today (timing
-# blocks excepted; scripts/readme-numbers rewrites them). Uses the release build in build/.
+# Every generated number in README.md and docs/**/*.md is what its command prints today (timing
+# blocks excepted; dev/readme-numbers rewrites them). Uses the release build in build/.
 if(NOT CL_SANITIZE)
-  add_test(NAME test_readme_numbers COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/readme-numbers --check
+  add_test(NAME test_readme_numbers COMMAND python3 ${CMAKE_SOURCE_DIR}/dev/readme-numbers --check
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(test_readme_numbers PROPERTIES LABELS docs TIMEOUT 600)
 endif()

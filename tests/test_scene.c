@@ -72,7 +72,7 @@ static void test_defaults(void)
     cl_scene_free(&sc);
 }
 
-/* range(a, b, h) has the members a + i h, i = 0 .. floor((b - a)/h) (README "Sweeps": the stop is
+/* range(a, b, h) has the members a + i h, i = 0 .. floor((b - a)/h) (docs/manual/sweeps.md: the stop is
  * included when it lies on the grid; the index, not a running sum, gives each member). */
 static void check_range(const char *range, int n, double a, double h)
 {
