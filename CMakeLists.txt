@@ -86,7 +86,8 @@ set(CL_USER_SOURCES src/system/user/user.c src/system/user/ode.c src/system/user
 set(CL_ENGINE_SOURCES src/engine/engine.c src/engine/methods.c src/engine/arkode.c src/engine/erk.c src/engine/sprk.c
   src/engine/cvode.c src/engine/gsl.c src/engine/nvector_small.c src/engine/stability.c)
 set(CL_ANALYSIS_SOURCES src/analysis/trajectory.c src/analysis/section.c src/analysis/sensitivity.c
-  src/analysis/lyapunov.c src/analysis/lyapunov_qr.c src/analysis/chaos.c src/analysis/verify.c)
+  src/analysis/lyapunov.c src/analysis/lyapunov_qr.c src/analysis/chaos.c src/analysis/verify.c
+  src/analysis/plan.c src/analysis/report.c)
 set(CL_SWEEP_SOURCES src/sweep/openmp.c src/sweep/serial.c)
 if(MPI_C_FOUND)
   list(APPEND CL_SWEEP_SOURCES src/sweep/mpi.c)

@@ -286,6 +286,9 @@ int cl_method_can(const struct cl_method *m, enum cl_method_cap cap);
  * fixed steps stop at the outputs anyway, and where the interpolant's degree is below q - 1 (or
  * there is none) it, not the method, would limit the outputs' accuracy. */
 int cl_method_exact_default(const struct cl_method *m, int fixed_step);
+/* 1 if integrator.stability = auto checks the steps of m against the stability limit: an ARKODE
+ * explicit Runge-Kutta method with adaptive steps on a system with a Jacobian (has_jac). */
+int cl_method_stability_auto(const struct cl_method *m, int fixed_step, int has_jac);
 
 /* ===== Surfaces of section (section.c) ===== */
 
@@ -518,6 +521,34 @@ enum cl_status cl_h5_list(const char *path, char *buf, size_t len, struct cl_err
 
 /* ===== Runs (run.c) ===== */
 
+/* What the analyses of a finished run report (their report hooks, in registry order): the lines
+ * of the summary, printed as `  LABEL     TEXT`, and the numbers behind them by name. */
+#define CL_REPORT_LINES 32
+#define CL_REPORT_VALUES 96
+struct cl_report {
+    int nline;
+    struct cl_report_line {
+        char label[16];        /* "lyapunov"; "" continues the line above */
+        char text[1024];
+    } line[CL_REPORT_LINES];
+    int nvalue;
+    struct cl_report_value {
+        char name[24];         /* "lambda_1", "section_rows" */
+        double v;              /* full precision */
+    } value[CL_REPORT_VALUES];
+    double inner_wall;         /* wall time of integrations an analysis ran itself, all members [s]
+                                  (verify's reference; 0: none) */
+    const char *inner_what;    /* what they were: "the reference" (NULL: none) */
+};
+
+/* Add a line to rep (label "" continues the one above); silently dropped beyond CL_REPORT_LINES. */
+void cl_report_line(struct cl_report *rep, const char *label, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+/* Set the number called name (replacing one of that name). */
+void cl_report_set(struct cl_report *rep, const char *name, double v);
+/* The number called name; NAN when the run reported none. */
+double cl_report_value(const struct cl_report *rep, const char *name);
+
 struct cl_run_result {
     struct cl_stats stats;   /* integrator counters */
     int resumed;             /* sweep members taken from the journal of an earlier run (--resume) */
@@ -534,36 +565,7 @@ struct cl_run_result {
     int members;             /* sweep members run (1 without a sweep) */
     int failed_members;      /* sweep.on_failure = record: members that failed (listed in /failures) */
     int threads;             /* threads used */
-    long section_rows;       /* crossings written to /section */
-    long bif_rows;           /* points written to /bifurcation */
-    double max_residual;     /* max |surface(x*)| over the recorded crossings */
-    long duplicates;         /* crossings dropped as duplicates (same direction, same time) */
-    long direction_breaks;   /* two crossings in the same direction in a row (one missed) */
-    int sens_n;              /* members compared with member 0 (sensitivity) */
-    double lambda[CL_MAX_DIM], lambda_err[CL_MAX_DIM]; /* Lyapunov exponents of member 0 and errors */
-    double lyap_time;        /* counted time of member 0 [s] */
-    double lyap1_min, lyap1_max; /* lambda_1 over all members */
-    int lyap1_argmax;        /* member with the largest lambda_1 */
-    double chaos[5];         /* member 0's megno, megno_lambda, fli, sali, gali_k (NAN: not asked) */
-    double t_stopped;        /* member 0 stopped early at this time (target_error), else NAN */
-    double sens_first_t;     /* earliest time a separation passed the threshold (NAN: never) */
-    struct cl_verify_result {/* verify.on (analysis_verify.c): the run against its reference */
-        double horizon;      /* trust horizon: the earliest output time, over the members, where
-                                max |x - x_ref| > verify.threshold (INFINITY: never) */
-        int members_past;    /* members that have a horizon */
-        double max_state;    /* max |x - x_ref| over every output of every member [state units] */
-        double max_energy;   /* max |E - E_ref| over the outputs (NAN without energy) */
-        double state_end;    /* member 0's max |x - x_ref| at its last output */
-        long cross_matched;  /* crossings matched in time with the reference's */
-        long cross_unmatched;/* crossings of either run without a partner */
-        double cross_dt, cross_dx; /* max |t - t_ref|, max |x - x_ref| over the matched crossings */
-        double cross_horizon;/* the earliest crossing where |x - x_ref| > verify.threshold (INFINITY: never) */
-        double lyap_sigma;   /* member 0: max |lambda_i - lambda_ref,i| / sqrt(err_i^2 + err_ref,i^2) (NAN: none) */
-        double lambda_ref[CL_MAX_DIM], lambda_ref_err[CL_MAX_DIM]; /* member 0's reference exponents */
-        long ref_steps, ref_rhs;  /* the reference runs' steps and RHS evaluations, all members */
-        double ref_wall;     /* wall time of the reference runs [s] (summed over members) */
-        int ref_failed;      /* members whose reference run failed (compared up to where it stopped) */
-    } verify;
+    struct cl_report report; /* what each analysis reports: lines of the summary, named numbers */
     char warnings[2048];     /* the scene's warnings and the run's (a result likely worthless), one per
                                 line; also the file's root attribute "warnings" ("" = none) */
 };

@@ -22,8 +22,8 @@
  * is packed once more to append it to the journal. Pages counted are those written (realloc's
  * doubling reserves up to twice as much address space, which costs nothing until touched).
  *
- * Rows are counted per member with the analyses' own rules (rules[] below); crossings of a
- * surface are not known before the integration, so those tables count as "unknown" and the
+ * Rows are counted per member by the analyses themselves (their estimate_rows and estimate_held
+ * hooks, analysis.h); crossings of a surface are not known before the integration, so those tables count as "unknown" and the
  * check uses what is known (a lower bound of the size). */
 #include "run.h"
 
@@ -40,260 +40,17 @@
 #define META_CHUNK 56.0       /* bytes per chunk: its share of the v1 B-tree */
 #define JOURNAL_HEAD 128.0    /* bytes of the journal's text header */
 
-/* ---- rows per member, one rule per table of an analysis ---- */
-
-/* What one member puts into one table. */
-struct est {
-    double n;                /* rows */
-    enum cl_cost_kind kind;
-    char why[200];           /* what drives n (filled for the first member only; may stay "") */
-};
-
-/* Output times at or after the transient (run.c: a sample is taken when t >= time.start +
- * time.transient; output k is at time.start + span k/(samples - 1), the last exactly time.end). */
-static double samples_kept(const struct cl_scene *sc)
-{
-    long nout = sc->samples;
-    double span = sc->t_end - sc->t_start, t_tr = sc->t_start + sc->transient;
-    if (nout < 2 || sc->transient <= 0) {
-        return (double)(nout < 2 ? 0 : nout);
-    }
-#define TOUT(k) ((k) == nout - 1 ? sc->t_end : sc->t_start + span * (double)(k) / (double)(nout - 1))
-    double g = ceil(sc->transient * (double)(nout - 1) / span);
-    long k0 = g < 0 ? 0 : g > (double)nout ? nout : (long)g;
-    while (k0 > 0 && TOUT(k0 - 1) >= t_tr) {
-        k0--;
-    }
-    while (k0 < nout && TOUT(k0) < t_tr) {
-        k0++;
-    }
-#undef TOUT
-    return (double)(nout - k0);
-}
-
-static void rows_samples(const struct cl_plan *P, const struct cl_scene *sc, int i, struct est *r)
-{
-    (void)P;
-    (void)i;
-    r->n = samples_kept(sc);
-    snprintf(r->why, sizeof r->why, "time.samples = %ld output times%s", sc->samples,
-             r->n < (double)sc->samples ? " (those in time.transient dropped)" : "");
-}
-
-/* Rows for every member but member 0 (the reference it is compared with). */
-static void rows_samples_others(const struct cl_plan *P, const struct cl_scene *sc, int i, struct est *r)
-{
-    rows_samples(P, sc, i, r);
-    r->n = i == 0 ? 0 : r->n;
-    snprintf(r->why, sizeof r->why, "time.samples = %ld output times per member but member 0", sc->samples);
-}
-
-static void rows_one(const struct cl_plan *P, const struct cl_scene *sc, int i, struct est *r)
-{
-    (void)P;
-    (void)sc;
-    (void)i;
-    r->n = 1;
-    snprintf(r->why, sizeof r->why, "one row per member");
-}
-
-static void rows_one_others(const struct cl_plan *P, const struct cl_scene *sc, int i, struct est *r)
-{
-    (void)P;
-    (void)sc;
-    r->n = i == 0 ? 0 : 1;
-    snprintf(r->why, sizeof r->why, "one row per member but member 0");
-}
-
-/* One row per Lyapunov exponent (/verify_lyapunov). */
-static void rows_exponents(const struct cl_plan *P, const struct cl_scene *sc, int i, struct est *r)
-{
-    (void)P;
-    (void)i;
-    r->n = (double)sc->lyap_k;
-    snprintf(r->why, sizeof r->why, "lyapunov.exponents = %ld rows per member", sc->lyap_k);
-}
-
-static void rows_crossings(const struct cl_plan *P, const struct cl_scene *sc, int i, struct est *r)
-{
-    (void)P;
-    (void)sc;
-    (void)i;
-    r->n = 0;
-    r->kind = CL_COST_UNKNOWN;
-    snprintf(r->why, sizeof r->why, "one row per crossing: not known before the integration");
-}
-
-/* Re-orthonormalisations counted (analysis_lyapunov.c: every tau, those starting after the
- * transient): jren = *first .. nren, at t = time.start + tau jren. */
-static double lyap_counted(const struct cl_scene *sc, long *first)
-{
-    long nren = (long)floor((sc->t_end - sc->t_start) / sc->lyap_tau * (1 + 1e-12));
-    double t_tr = sc->t_start + sc->transient, eps = 1e-12 * (1 + fabs(t_tr));
-    long j = 1;
-    if (sc->transient > 0) { /* the first j with tprev = t_start + tau (j - 1) >= t_tr - eps */
-        double g = floor((t_tr - eps - sc->t_start) / sc->lyap_tau);
-        j = g < 0 ? 1 : g > (double)nren ? nren + 1 : (long)g + 1;
-        while (j > 1 && sc->t_start + sc->lyap_tau * (double)(j - 2) >= t_tr - eps) {
-            j--;
-        }
-        while (j <= nren && sc->t_start + sc->lyap_tau * (double)(j - 1) < t_tr - eps) {
-            j++;
-        }
-    }
-    if (first) {
-        *first = j;
-    }
-    return (double)(nren - j + 1);
-}
-
-/* The history keeps every counted one, or when there are more than 20000, a log-spaced subset
- * (analysis_lyapunov.c rows()): the first, then each at or after factor x the last kept
- * (factor^2000 = t_last/t_first), and the last. Found here by jumping from kept to kept: at
- * most 2002 steps. */
-static void rows_lyap_history(const struct cl_plan *P, const struct cl_scene *sc, int i, struct est *r)
-{
-    (void)P;
-    (void)i;
-    long j0;
-    double n = lyap_counted(sc, &j0);
-#define HIST_T(m) (sc->t_start + sc->lyap_tau * (double)(j0 + (m)))
-    double t0 = n > 0 ? HIST_T(0) : 0, t1 = n > 0 ? HIST_T((long)n - 1) : 0;
-    double factor = n > 20000 && t0 > 0 ? pow(t1 / t0, 1.0 / 2000.0) : 0.0;
-    r->n = n;
-    if (factor > 0.0) {
-        long m = 0, last = (long)n - 1, kept = 1;
-        while (m < last) {
-            double next = HIST_T(m) * factor;
-            double g = ceil((next - sc->t_start) / sc->lyap_tau) - (double)j0;
-            long k = g < (double)(m + 1) ? m + 1 : g > (double)last ? last : (long)g;
-            while (k > m + 1 && HIST_T(k - 1) >= next) {
-                k--;
-            }
-            while (k < last && HIST_T(k) < next) {
-                k++;
-            }
-            m = k;
-            kept++;
-        }
-        r->n = (double)kept;
-    }
-#undef HIST_T
-    r->kind = sc->lyap_target > 0 ? CL_COST_AT_MOST : CL_COST_EXACT;
-    snprintf(r->why, sizeof r->why, "(time.end - time.start)/lyapunov.tau = %.6g re-orthonormalisations%s%s", n,
-             r->n < n ? ", log-spaced" : "", sc->lyap_target > 0 ? " (fewer when lyapunov.target_error stops it)" : "");
-}
-
-/* analysis_chaos.c: a row at every rescaling and one at the end unless it falls on the last. */
-static void rows_chaos_series(const struct cl_plan *P, const struct cl_scene *sc, int i, struct est *r)
-{
-    (void)P;
-    (void)i;
-    long nstop = (long)floor((sc->t_end - sc->t_start) / sc->chaos_tau * (1 + 1e-12));
-    double t_last = sc->t_start + sc->chaos_tau * (double)nstop;
-    int end_row = nstop == 0 || sc->t_end > t_last * (1 + 1e-14) + 1e-14;
-    r->n = (double)nstop + end_row;
-    snprintf(r->why, sizeof r->why, "(time.end - time.start)/chaos.tau = %ld rescalings%s", nstop,
-             end_row ? " and the end" : "");
-}
-
-/* analysis_section.c: records at t_start + phase + k period from the first after the transient
- * up to time.end. */
-static void rows_strobe(const struct cl_plan *P, const struct cl_scene *sc, int i, struct est *r)
-{
-    (void)P;
-    (void)i;
-    double T = sc->strobe_period, t0 = sc->t_start + sc->strobe_phase, t_tr = sc->t_start + sc->transient;
-#define STROBE(k) (sc->t_start + sc->strobe_phase + (double)(k) * T)
-    double g0 = ceil((t_tr - t0) / T), g1 = floor((sc->t_end - t0) / T);
-    long k0 = g0 > 0 ? (long)g0 : 0, k1 = g1 > -1 ? (long)g1 : -1;
-    while (k0 > 0 && STROBE(k0 - 1) >= t_tr) {
-        k0--;
-    }
-    while (STROBE(k0) < t_tr) {
-        k0++;
-    }
-    while (STROBE(k1 + 1) <= sc->t_end) {
-        k1++;
-    }
-    while (k1 >= 0 && STROBE(k1) > sc->t_end) {
-        k1--;
-    }
-#undef STROBE
-    r->n = k1 >= k0 ? (double)(k1 - k0 + 1) : 0;
-    snprintf(r->why, sizeof r->why, "(time.end - time.start)/section.period = %.6g records", r->n);
-}
-
-/* The rule of each table: the analysis, the table's dataset (NULL: rows kept for collect() only),
- * the rows one member gives it. A table without a rule counts as unknown. */
-static const struct rule {
-    const struct cl_analysis *an;
-    const char *dataset;
-    void (*rows)(const struct cl_plan *P, const struct cl_scene *sc, int member, struct est *r);
-} rules[] = {
-    {&cl_analysis_trajectory, "/trajectory", rows_samples},
-    {&cl_analysis_section, "/section", rows_crossings},
-    {&cl_analysis_strobe, "/section", rows_strobe},
-    {&cl_analysis_bifurcation, "/bifurcation", rows_crossings},
-    {&cl_analysis_sensitivity, NULL, rows_samples},
-    {&cl_analysis_sensitivity, "/separation", rows_samples_others},
-    {&cl_analysis_sensitivity, "/sensitivity", rows_one_others},
-    {&cl_analysis_lyapunov, "/lyapunov", rows_one},
-    {&cl_analysis_lyapunov, "/lyapunov_history", rows_lyap_history},
-    {&cl_analysis_chaos, "/chaos", rows_one},
-    {&cl_analysis_chaos, "/chaos_series", rows_chaos_series},
-    {&cl_analysis_verify, "/verify", rows_samples},
-    {&cl_analysis_verify, "/verify_crossings", rows_crossings},
-    {&cl_analysis_verify, "/verify_lyapunov", rows_exponents},
-    {&cl_analysis_verify, NULL, rows_samples}, /* the reference's samples (and /verify_crossings, /verify_lyapunov
-                                                  when the scene has none: no rows) */
-};
-
-/* What an analysis holds in memory beyond its rows while a member runs, as rows of doubles. */
-static void held_lyap(const struct cl_scene *sc, struct est *r)
-{
-    r->n = lyap_counted(sc, NULL); /* lyapunov.c: the time and the k sums at every counted one */
-    snprintf(r->why, sizeof r->why, "(time.end - time.start)/lyapunov.tau = %.6g re-orthonormalisations", r->n);
-}
-
-static void held_chaos(const struct cl_scene *sc, struct est *r)
-{
-    double nstop = floor((sc->t_end - sc->t_start) / sc->chaos_tau * (1 + 1e-12));
-    r->n = sc->chaos_mask & CL_CHAOS_MEGNO ? nstop + 1 : 0; /* (t, <Y>) at every rescaling and the end */
-    snprintf(r->why, sizeof r->why, "(time.end - time.start)/chaos.tau = %.6g rescalings", nstop);
-}
-
-static const struct held {
-    const struct cl_analysis *an;
-    const char *name;
-    void (*rows)(const struct cl_scene *sc, struct est *r);
-    int ncol_k;     /* columns: ncol + ncol_k x (lyapunov.exponents) */
-    int ncol;
-} helds[] = {
-    {&cl_analysis_lyapunov, "Lyapunov history in memory", held_lyap, 1, 1},
-    {&cl_analysis_chaos, "MEGNO history in memory", held_chaos, 0, 2},
-};
-
-static int same(const char *a, const char *b)
-{
-    return (!a && !b) || (a && b && strcmp(a, b) == 0);
-}
+/* ---- rows per member: each analysis's estimate_rows hook ---- */
 
 double cl_cost_rows(const struct cl_plan *P, int a, int j, const struct cl_scene *msc, int member,
                     enum cl_cost_kind *kind, char *why, size_t why_len)
 {
-    struct est r = {0, CL_COST_EXACT, ""};
-    const struct rule *u = NULL;
-    for (size_t k = 0; k < sizeof rules / sizeof rules[0] && !u; k++) {
-        if (rules[k].an == P->an[a] && same(rules[k].dataset, P->tab[a][j].dataset)) {
-            u = &rules[k];
-        }
-    }
-    if (u) {
-        u->rows(P, msc, member, &r);
+    struct cl_estimate r = {0, CL_COST_EXACT, "", NULL, 0};
+    if (P->an[a]->estimate_rows) {
+        P->an[a]->estimate_rows(P, a, j, msc, member, &r);
     } else {
         r.kind = CL_COST_UNKNOWN;
-        snprintf(r.why, sizeof r.why, "not estimated (no rule in cost.c)");
+        snprintf(r.why, sizeof r.why, "not estimated (no estimate_rows in analysis %s)", P->an[a]->name);
     }
     if (kind) {
         *kind = r.kind;
@@ -444,8 +201,8 @@ struct tally {
     double ref[CL_ANALYSES_MAX][CL_TABLES_MAX];   /* member 0's rows kept for the whole sweep */
     enum cl_cost_kind kind[CL_ANALYSES_MAX][CL_TABLES_MAX];
     char why[CL_ANALYSES_MAX][CL_TABLES_MAX][200];
-    double held[CL_ANALYSES_MAX][sizeof helds / sizeof helds[0]]; /* rows of a running member, the most */
-    char held_why[CL_ANALYSES_MAX][sizeof helds / sizeof helds[0]][200];
+    double held[CL_ANALYSES_MAX];                  /* rows of a running member, the most */
+    struct cl_estimate held_first[CL_ANALYSES_MAX]; /* member 0's: its name, columns, what drives it */
     double packed;                                 /* bytes of rows in the journal, all members */
     double pack_max;                               /* of one member, the most */
 };
@@ -475,14 +232,12 @@ static void tally_member(const struct cl_plan *P, const struct cl_scene *msc, in
                 }
             }
         }
-        for (size_t h = 0; h < sizeof helds / sizeof helds[0]; h++) {
-            if (helds[h].an == P->an[a]) {
-                struct est r = {0, CL_COST_EXACT, ""};
-                helds[h].rows(msc, &r);
-                y->held[a][h] = fmax(y->held[a][h], r.n);
-                if (i == 0) {
-                    snprintf(y->held_why[a][h], sizeof y->held_why[a][h], "%s", r.why);
-                }
+        if (P->an[a]->estimate_held) {
+            struct cl_estimate r = {0, CL_COST_EXACT, "", NULL, 0};
+            P->an[a]->estimate_held(P, a, msc, &r);
+            y->held[a] = fmax(y->held[a], r.n);
+            if (i == 0) {
+                y->held_first[a] = r;
             }
         }
     }
@@ -544,13 +299,10 @@ enum cl_status cl_cost_estimate(const struct cl_plan *P, const struct cl_run_opt
                              c->in_flight * y->buf[a][j] + y->ref[a][j], y->kind[a][j], y->why[a][j], e);
             c->tab[c->ntab - 1].at_once = y->buf[a][j] > 0 ? c->in_flight : 1;
         }
-        for (size_t h = 0; h < sizeof helds / sizeof helds[0] && st == CL_OK; h++) {
-            if (helds[h].an == P->an[a] && y->held[a][h] > 0) {
-                int ncol = helds[h].ncol + helds[h].ncol_k * (int)sc->lyap_k;
-                st = cl_cost_add(c, helds[h].name, NULL, ncol, 0, 0, c->running * y->held[a][h], CL_COST_EXACT,
-                                 y->held_why[a][h], e);
-                c->tab[c->ntab - 1].at_once = c->running;
-            }
+        const struct cl_estimate *h = &y->held_first[a];
+        if (st == CL_OK && P->an[a]->estimate_held && y->held[a] > 0) {
+            st = cl_cost_add(c, h->name, NULL, h->ncol, 0, 0, c->running * y->held[a], CL_COST_EXACT, h->why, e);
+            c->tab[c->ntab - 1].at_once = c->running;
         }
     }
     if (st == CL_OK && sc->sweep_n && strcmp(sc->on_failure, "record") == 0) {
@@ -643,19 +395,4 @@ enum cl_status cl_cost_check(const struct cl_cost *c, const struct cl_scene *sc,
                             T->at_once == 1 ? "" : "s", T->mem_rows, T->ncol);
     }
     return CL_OK;
-}
-
-enum cl_status cl_cost_scene(const struct cl_scene *sc, const struct cl_run_opts *o, struct cl_cost *c,
-                             struct cl_error *e)
-{
-    struct cl_plan *P = malloc(sizeof *P);
-    enum cl_status st;
-    if (!P) {
-        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
-    }
-    if ((st = cl_plan_make(sc, P, e)) == CL_OK) {
-        st = cl_cost_estimate(P, o, o && o->out_path ? o->out_path : sc->out_file, c, e);
-    }
-    free(P);
-    return st;
 }

@@ -48,7 +48,7 @@ double cl_cost_rows(const struct cl_plan *P, int a, int j, const struct cl_scene
  * memory there are. */
 enum cl_status cl_cost_estimate(const struct cl_plan *P, const struct cl_run_opts *o, const char *target,
                                 struct cl_cost *c, struct cl_error *e);
-/* The same from a scene (makes its plan): `chaoslab run --dry-run`. */
+/* The same from a scene (makes its plan; run_scene.c): `chaoslab run --dry-run`. */
 enum cl_status cl_cost_scene(const struct cl_scene *sc, const struct cl_run_opts *o, struct cl_cost *c,
                              struct cl_error *e);
 /* Add a table (a pass outside the analyses that writes or holds rows); the totals follow. */

@@ -1,4 +1,4 @@
-/* run_scene.c - a scene from start to file: the plan (which analyses, which datasets), the
+/* run_scene.c - a scene from start to file: the plan (analysis/plan.c), the cost check, the
  * members (one streams straight into the file; a sweep goes through an executor and is collected
  * in member order), the provenance (what produced every number: scene text, resolved
  * configuration, method, tolerances, counters, versions) and the output-file policy
@@ -15,94 +15,6 @@
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
-
-void cl_table_col(struct cl_table_spec *t, const char *name, const char *unit)
-{
-    if (t->ncol < CL_COLS_MAX) {
-        t->cols[t->ncol] = name;
-        t->units[t->ncol++] = unit;
-    }
-}
-
-struct unit_of {
-    const char *key;  /* the full key looked for */
-    const char *unit; /* its unit, when found */
-};
-
-static int unit_of_key(const struct cl_syskey *k, void *user)
-{
-    struct unit_of *u = user;
-    if (strcmp(k->name, u->key) != 0) {
-        return 0;
-    }
-    u->unit = k->unit;
-    return 1;
-}
-
-const char *cl_plan_sweep_unit(const struct cl_scene *sc, int j)
-{
-    const char *key = sc->sweep_keys[j];
-    struct unit_of u = {key, NULL};
-    if (cl_system_keys(sc->sys, unit_of_key, &u) && u.unit && u.unit[0]) {
-        return u.unit; /* initial.*, parameters.*, effect parameters */
-    }
-    const char *dot = strchr(key, '.');
-    const char *name = dot ? dot + 1 : key;
-    for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
-        if (strcmp(k->name, name) == 0 && strncmp(key, k->group, strlen(k->group)) == 0) {
-            return k->unit[0] ? k->unit : "1";
-        }
-    }
-    return "1";
-}
-
-void cl_plan_swept_cols(const struct cl_plan *P, struct cl_table_spec *t)
-{
-    for (int k = 0; k < P->swept; k++) {
-        cl_table_col(t, P->sc->sweep_keys[k], cl_plan_sweep_unit(P->sc, k));
-    }
-}
-
-enum cl_status cl_plan_make(const struct cl_scene *sc, struct cl_plan *P, struct cl_error *e)
-{
-    struct cl_model m;
-    memset(P, 0, sizeof *P);
-    P->sc = sc;
-    P->swept = sc->sweep_n ? sc->sweep_nkeys : 0;
-    /* The energy error column is relative unless some member starts with E0 = 0. */
-    for (int i = 0; i < (sc->sweep_n ? sc->sweep_n : 1); i++) {
-        struct cl_scene *msc = malloc(sizeof *msc);
-        if (!msc || cl_scene_member(sc, i, msc, e) != CL_OK) {
-            free(msc);
-            return msc ? e->code : cl_error_set(e, CL_ERR_NOMEM, "out of memory");
-        }
-        cl_scene_model(msc, &m);
-        double y0[CL_MAX_DIM] = {0};
-        memcpy(y0, msc->initial, sizeof y0);
-        P->e0_zero |= cl_model_energy(&m, y0) == 0.0;
-        free(msc);
-    }
-    cl_scene_model(sc, &m);
-    P->has_energy = cl_model_has_energy(&m);
-    P->with_work = m.with_work;
-    P->time_unit = strcmp(sc->sys->time_name, "t") == 0 ? "s" : "1";
-    P->sample_ncol = 1 + sc->sys->dim + P->with_work + (P->has_energy ? 2 + P->with_work : 0);
-    for (int i = 0; cl_analyses[i]; i++) {
-        if (!cl_analyses[i]->wanted(sc)) {
-            continue;
-        }
-        if (P->n_an == CL_ANALYSES_MAX) {
-            return cl_error_set(e, CL_ERR_SCENE, "%s: more than %d analyses", sc->path, CL_ANALYSES_MAX);
-        }
-        int a = P->n_an++;
-        P->an[a] = cl_analyses[i];
-        enum cl_status st = P->an[a]->plan ? P->an[a]->plan(P, a, e) : CL_OK;
-        if (st != CL_OK) {
-            return st;
-        }
-    }
-    return CL_OK;
-}
 
 /* ---- datasets ---- */
 
@@ -249,9 +161,9 @@ static enum cl_status collect(struct cl_collect *C, int i, struct cl_member *mb,
     }
     r->max_rel_energy_error = fmax(r->max_rel_energy_error, mb->max_rel);
     r->max_balance_error = fmax(r->max_balance_error, mb->max_bal);
-    r->max_residual = fmax(r->max_residual, mb->max_res);
-    r->duplicates += mb->dup;
-    r->direction_breaks += mb->breaks;
+    C->max_res = fmax(C->max_res, mb->max_res);
+    C->dup += mb->dup;
+    C->breaks += mb->breaks;
     if (mb->st == CL_ERR_SOLVER && records_failures(sc)) {
         return record_failure(C, i, mb, e);
     }
@@ -376,10 +288,9 @@ static enum cl_status integrate_all(struct cl_collect *C, const struct cl_run_op
     const struct cl_scene *sc = P->sc;
     struct cl_run_result *r = C->r;
     enum cl_status st;
-    r->sens_first_t = NAN;
-    for (int i = 0; i < 5; i++) {
-        r->chaos[i] = NAN;
-    }
+    memset(C->sum, 0, sizeof C->sum);
+    C->max_res = 0.0;
+    C->dup = C->breaks = 0;
     r->members = sc->sweep_n ? sc->sweep_n : 1;
     if (!sc->sweep_n) {
         struct cl_member *mb = calloc(1, sizeof *mb);
@@ -561,8 +472,10 @@ static enum cl_status write_provenance(struct cl_output *out, const struct cl_sc
 
 /* The scene's warnings, and the run's: a conservative run (no damping, no drive) whose energy
  * error passed 1e-2 has integrated something else than the system. */
-static void run_warnings(const struct cl_scene *sc, struct cl_run_result *r)
+static void run_warnings(const struct cl_collect *C)
 {
+    const struct cl_scene *sc = C->P->sc;
+    struct cl_run_result *r = C->r;
     size_t n = (size_t)snprintf(r->warnings, sizeof r->warnings, "%s", sc->warnings);
     if (sc->conservative && !isnan(r->e0) && r->max_rel_energy_error > 1e-2 && n < sizeof r->warnings) {
         snprintf(r->warnings + n, sizeof r->warnings - n,
@@ -570,10 +483,11 @@ static void run_warnings(const struct cl_scene *sc, struct cl_run_result *r)
                  "to mean much (tighten integrator.rtol/atol or integrator.dt)\n",
                  r->e0 != 0.0 ? "/|E0|" : "", r->max_rel_energy_error);
     }
-    n = strlen(r->warnings);
-    if (sc->verify && r->verify.ref_failed && n < sizeof r->warnings) {
-        snprintf(r->warnings + n, sizeof r->warnings - n, "the verification's reference run (%s) failed for %d "
-                 "member(s): /verify compares up to where it stopped\n", sc->verify_meth->name, r->verify.ref_failed);
+    for (int a = 0; a < C->P->n_an; a++) {
+        n = strlen(r->warnings);
+        if (C->P->an[a]->warn && n < sizeof r->warnings) {
+            C->P->an[a]->warn(C, a, r->warnings + n, sizeof r->warnings - n);
+        }
     }
     n = strlen(r->warnings);
     if (r->failed_members && n < sizeof r->warnings) {
@@ -586,7 +500,7 @@ static void run_warnings(const struct cl_scene *sc, struct cl_run_result *r)
 /* Provenance, then each analysis's attributes. */
 static enum cl_status write_attrs(struct cl_output *out, struct cl_collect *C, struct cl_error *e)
 {
-    run_warnings(C->P->sc, C->r);
+    run_warnings(C);
     enum cl_status st = write_provenance(out, C->P->sc, C->r, e);
     if (st == CL_OK && C->r->warnings[0] && cl_h5_attr_string(out->h, "/", "warnings", C->r->warnings, e) != CL_OK) {
         st = e->code;
@@ -599,6 +513,11 @@ static enum cl_status write_attrs(struct cl_output *out, struct cl_collect *C, s
     for (int a = 0; a < C->P->n_an && st == CL_OK; a++) {
         if (C->P->an[a]->finish) {
             st = C->P->an[a]->finish(out->h, C, a, e);
+        }
+    }
+    for (int a = 0; a < C->P->n_an && st == CL_OK; a++) {
+        if (C->P->an[a]->report) {
+            C->P->an[a]->report(C, a, &C->r->report);
         }
     }
     return st;
@@ -743,5 +662,21 @@ done:
     }
     free(P);
     free(C);
+    return st;
+}
+
+/* The plan of sc and its cost, nothing run: `chaoslab run --dry-run`. */
+enum cl_status cl_cost_scene(const struct cl_scene *sc, const struct cl_run_opts *o, struct cl_cost *c,
+                             struct cl_error *e)
+{
+    struct cl_plan *P = malloc(sizeof *P);
+    enum cl_status st;
+    if (!P) {
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    if ((st = cl_plan_make(sc, P, e)) == CL_OK) {
+        st = cl_cost_estimate(P, o, o && o->out_path ? o->out_path : sc->out_file, c, e);
+    }
+    free(P);
     return st;
 }

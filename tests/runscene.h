@@ -85,7 +85,7 @@ __attribute__((unused)) static long child_peak_rss(const char *dir, const char *
         char h5[600];
         struct child_result c = {0, 0, 0, 0};
         if (scene_run(dir, name, text, NULL, 0, &sc, &r, 1, h5, sizeof h5) == 0) {
-            c = (struct child_result){r.section_rows, r.stats.steps, r.max_rel_energy_error, 1};
+            c = (struct child_result){(long)cl_report_value(&r.report, "section_rows"), r.stats.steps, r.max_rel_energy_error, 1};
         }
         if (write(fd[1], &c, sizeof c) != (ssize_t)sizeof c) {
             _exit(2);

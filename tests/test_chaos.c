@@ -101,7 +101,7 @@ static void test_harmonic(void)
     check_abs(at(&t, 0, 2), 0.0, 1e-8, "harmonic oscillator: FLI = 0 (|v_i| = 1)");
     check_abs(at(&t, 0, 3), sqrt(2.0), 1e-8, "harmonic oscillator: SALI = sqrt 2 (the vectors stay orthogonal)");
     check_abs(at(&t, 0, 4), 1.0, 1e-8, "harmonic oscillator: GALI_2 = 1");
-    check_true(r.chaos[0] == at(&t, 0, 0) && r.chaos[4] == at(&t, 0, 4), "the run result holds member 0's values");
+    check_true(cl_report_value(&r.report, "megno") == at(&t, 0, 0) && cl_report_value(&r.report, "gali") == at(&t, 0, 4), "the run result holds member 0's values");
     free(t.d);
 }
 
@@ -126,12 +126,12 @@ static void test_pendulum(void)
     double T = at(&t, t.n - 1, 0), y = at(&t, t.n - 1, 1), yh = at(&t, half, 1), fli = at(&t, t.n - 1, 2);
     double c = pow(10.0, fli) / T, bound = (M_PI * log(c * T) + 2.0) / (c * T);
     printf("pendulum phi(0) = 1: <Y>(%g) = %.6f, <Y>(%g) = %.6f, shear c = %.3f, bound %.4f; FLI %.4f, %.4f; "
-           "megno_lambda %.2e\n", T / 2, yh, T, y, c, bound, at(&t, half, 2), fli, r.chaos[1]);
+           "megno_lambda %.2e\n", T / 2, yh, T, y, c, bound, at(&t, half, 2), fli, cl_report_value(&r.report, "megno_lambda"));
     check_true(at(&t, half, 0) == T / 2, "series row %ld is t = T/2", half);
     check_le(2.0 - y, bound, "pendulum: 2 - <Y>(T) within (pi ln(cT) + 2)/(cT)");
     check_true(y < 2.0 && 2.0 - y < 0.7 * (2.0 - yh), "pendulum: <Y> approaches 2 from below, ~ln t/t (%.4f, %.4f)",
                2.0 - yh, 2.0 - y);
-    check_abs(r.chaos[1], 0.0, 1e-3, "pendulum: megno_lambda ~ 0");
+    check_abs(cl_report_value(&r.report, "megno_lambda"), 0.0, 1e-3, "pendulum: megno_lambda ~ 0");
     check_abs(fli - at(&t, half, 2), log10(2.0), 0.02, "pendulum: FLI(T) - FLI(T/2) = log10 2 (linear growth)");
     /* FLI is a maximum over time (Froeschle et al.): never decreasing, though |v| itself oscillates
      * with the orbit (the steps of the series) */
@@ -171,14 +171,14 @@ static void test_regular(void)
             smin = at(&t, i, 0) >= 100 ? fmin(smin, at(&t, i, 3)) : smin;
         }
         printf("gamma(0) = 1.4, T = 2000, k = %d: <Y> = %.5f, megno_lambda = %.2e, FLI = %.3f, min SALI over t >= 100 "
-               "= %.3f, GALI_%d slope %.4f\n", k, r.chaos[0], r.chaos[1], r.chaos[2], smin, k, g);
+               "= %.3f, GALI_%d slope %.4f\n", k, cl_report_value(&r.report, "megno"), cl_report_value(&r.report, "megno_lambda"), cl_report_value(&r.report, "fli"), smin, k, g);
         check_abs(g, -2.0 * (k - 2), 0.1, "regular orbit: GALI_%d ~ t^-%d", k, 2 * (k - 2));
         if (k == 3) {
             /* pendulum bound with c ~ 10^FLI/T = 3: 0.015; measured 0.016 (two frequencies) */
-            check_abs(r.chaos[0], 2.0, 0.03, "regular orbit: MEGNO <Y>(2000) = 2 within ~ln(cT)/(cT)");
-            check_abs(r.chaos[1], 0.0, 1e-3, "regular orbit: megno_lambda ~ 0");
+            check_abs(cl_report_value(&r.report, "megno"), 2.0, 0.03, "regular orbit: MEGNO <Y>(2000) = 2 within ~ln(cT)/(cT)");
+            check_abs(cl_report_value(&r.report, "megno_lambda"), 0.0, 1e-3, "regular orbit: megno_lambda ~ 0");
             check_le(0.1, smin, "regular orbit: SALI stays away from 0 (min over t >= 100)");
-            check_true(r.chaos[2] < 5, "regular orbit: FLI = %.3f grows only like log10 t", r.chaos[2]);
+            check_true(cl_report_value(&r.report, "fli") < 5, "regular orbit: FLI = %.3f grows only like log10 t", cl_report_value(&r.report, "fli"));
         }
         free(t.d);
     }
@@ -203,13 +203,13 @@ static void test_chaotic(void)
         free(t.d);
         return;
     }
-    double T = 2000, l1 = r.lambda[0], err = r.lambda_err[0], smax = 0;
+    double T = 2000, l1 = cl_report_value(&r.report, "lambda_1"), err = cl_report_value(&r.report, "lambda_err_1"), smax = 0;
     printf("gamma(0) = 3.1, T = 2000: lambda_1 = %.4f +- %.4f; <Y> = %.2f (2<Y>/T = %.4f), megno_lambda = %.4f, "
-           "FLI ln10/T = %.4f, SALI %.2e, GALI_2 %.2e\n", l1, err, r.chaos[0], 2 * r.chaos[0] / T, r.chaos[1],
-           r.chaos[2] * M_LN10 / T, r.chaos[3], r.chaos[4]);
-    check_le(fabs(2 * r.chaos[0] / T - l1), 2 * err + 10 / T, "chaotic: 2<Y>/T = lambda_1 within 2 error_1 + O(1/T)");
-    check_le(fabs(r.chaos[1] - l1), 3 * sqrt(3.0) * err, "chaotic: megno_lambda = lambda_1 within 3 sqrt 3 error_1");
-    check_le(fabs(r.chaos[2] * M_LN10 / T - l1), 2 * err + 10 / T, "chaotic: FLI ln 10 / T = lambda_1");
+           "FLI ln10/T = %.4f, SALI %.2e, GALI_2 %.2e\n", l1, err, cl_report_value(&r.report, "megno"), 2 * cl_report_value(&r.report, "megno") / T, cl_report_value(&r.report, "megno_lambda"),
+           cl_report_value(&r.report, "fli") * M_LN10 / T, cl_report_value(&r.report, "sali"), cl_report_value(&r.report, "gali"));
+    check_le(fabs(2 * cl_report_value(&r.report, "megno") / T - l1), 2 * err + 10 / T, "chaotic: 2<Y>/T = lambda_1 within 2 error_1 + O(1/T)");
+    check_le(fabs(cl_report_value(&r.report, "megno_lambda") - l1), 3 * sqrt(3.0) * err, "chaotic: megno_lambda = lambda_1 within 3 sqrt 3 error_1");
+    check_le(fabs(cl_report_value(&r.report, "fli") * M_LN10 / T - l1), 2 * err + 10 / T, "chaotic: FLI ln 10 / T = lambda_1");
     double sx = 0, sy = 0, sxx = 0, sxy = 0, m = 0;
     for (long i = 0; i < t.n; i++) {
         double ti = at(&t, i, 0), s = at(&t, i, 3);

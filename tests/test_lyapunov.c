@@ -31,7 +31,14 @@ static void test_hamiltonian(void)
         check_true(0, "hamiltonian run");
         return;
     }
-    const double *l = r.lambda, *e = r.lambda_err;
+    double l[4], e[4];
+    for (int i = 0; i < 4; i++) {
+        char name[24];
+        snprintf(name, sizeof name, "lambda_%d", i + 1);
+        l[i] = cl_report_value(&r.report, name);
+        snprintf(name, sizeof name, "lambda_err_%d", i + 1);
+        e[i] = cl_report_value(&r.report, name);
+    }
     printf("gamma(0) = 3.1, T = 1000: lambda = %.5f %.5f %.5f %.5f, errors %.1e %.1e %.1e %.1e\n", l[0], l[1], l[2],
            l[3], e[0], e[1], e[2], e[3]);
     check_true(l[0] > 0.3 && l[0] > 5 * e[0], "chaotic orbit: lambda_1 = %.4f clearly positive (error %.1e)", l[0], e[0]);
@@ -58,7 +65,7 @@ static void test_damped_sum(void)
         check_true(0, "damped run");
         return;
     }
-    double sum = r.lambda[0] + r.lambda[1] + r.lambda[2] + r.lambda[3];
+    double sum = cl_report_value(&r.report, "lambda_1") + cl_report_value(&r.report, "lambda_2") + cl_report_value(&r.report, "lambda_3") + cl_report_value(&r.report, "lambda_4");
     double want = -(c1 / (m1 * r1 * r1) + c2 / (m2 * r2 * r2));
     check_rel(sum, want, 1e-6, "damping: sum of exponents = trace J = -(c1/(m1 r1^2) + c2/(m2 r2^2)), T = 1000");
     cl_scene_free(&sc);
@@ -70,9 +77,9 @@ static void test_damped_sum(void)
         check_true(0, "damped run with transient");
         return;
     }
-    sum = r.lambda[0] + r.lambda[1] + r.lambda[2] + r.lambda[3];
+    sum = cl_report_value(&r.report, "lambda_1") + cl_report_value(&r.report, "lambda_2") + cl_report_value(&r.report, "lambda_3") + cl_report_value(&r.report, "lambda_4");
     check_rel(sum, want, 1e-6, "damping, transient 50 %%: sum of exponents = trace J over the counted time");
-    check_rel(r.lyap_time, 500, 1e-12, "counted time = T - transient = 500 s");
+    check_rel(cl_report_value(&r.report, "lyap_time"), 500, 1e-12, "counted time = T - transient = 500 s");
     cl_scene_free(&sc);
 }
 
@@ -127,10 +134,10 @@ static void test_regular(void)
             check_true(0, "regular run");
             return;
         }
-        lam[i] = r.lambda[0];
+        lam[i] = cl_report_value(&r.report, "lambda_1");
         a[i] = lam[i] * T[i] / log(T[i]);
         if (i == 2) {
-            check_error_estimate(h5, T[i], r.lambda[0], r.lambda_err[0]);
+            check_error_estimate(h5, T[i], cl_report_value(&r.report, "lambda_1"), cl_report_value(&r.report, "lambda_err_1"));
         }
         cl_scene_free(&sc);
     }
@@ -159,9 +166,9 @@ static void test_two_methods(void)
         check_true(0, "two-method runs");
         return;
     }
-    printf("T = 3000, tau = 0.5: tangent %.4f +- %.1e, two-trajectory %.4f +- %.1e\n", ra.lambda[0], ra.lambda_err[0],
-           rb.lambda[0], rb.lambda_err[0]);
-    check_le(fabs(ra.lambda[0] - rb.lambda[0]), ra.lambda_err[0] + rb.lambda_err[0],
+    printf("T = 3000, tau = 0.5: tangent %.4f +- %.1e, two-trajectory %.4f +- %.1e\n", cl_report_value(&ra.report, "lambda_1"), cl_report_value(&ra.report, "lambda_err_1"),
+           cl_report_value(&rb.report, "lambda_1"), cl_report_value(&rb.report, "lambda_err_1"));
+    check_le(fabs(cl_report_value(&ra.report, "lambda_1") - cl_report_value(&rb.report, "lambda_1")), cl_report_value(&ra.report, "lambda_err_1") + cl_report_value(&rb.report, "lambda_err_1"),
              "tangent-linear and two-trajectory MLE agree within their combined errors");
     cl_scene_free(&a);
     cl_scene_free(&b);
@@ -186,9 +193,9 @@ static void test_two_methods_effects(void)
         cl_scene_free(&a);
         return;
     }
-    check_le(fabs(ra.lambda[0] - rb.lambda[0]), ra.lambda_err[0] + rb.lambda_err[0],
+    check_le(fabs(cl_report_value(&ra.report, "lambda_1") - cl_report_value(&rb.report, "lambda_1")), cl_report_value(&ra.report, "lambda_err_1") + cl_report_value(&rb.report, "lambda_err_1"),
              "damping + drive: tangent (%.4f) and two-trajectory (%.4f) MLE agree within their combined errors",
-             ra.lambda[0], rb.lambda[0]);
+             cl_report_value(&ra.report, "lambda_1"), cl_report_value(&rb.report, "lambda_1"));
     cl_scene_free(&a);
     cl_scene_free(&b);
 }
@@ -228,7 +235,7 @@ static void test_threads_and_basis(void)
     const char *sr[] = {"time.end=1000", "lyapunov.exponents=2", "lyapunov.basis=random", "lyapunov.seed=7"};
     if (run_text("basis_i", chaotic, si, 3, &a, &ra, 1, h1, sizeof h1) == 0 &&
         run_text("basis_r", chaotic, sr, 4, &b, &rb, 1, h2, sizeof h2) == 0) {
-        check_le(fabs(ra.lambda[0] - rb.lambda[0]), ra.lambda_err[0] + rb.lambda_err[0],
+        check_le(fabs(cl_report_value(&ra.report, "lambda_1") - cl_report_value(&rb.report, "lambda_1")), cl_report_value(&ra.report, "lambda_err_1") + cl_report_value(&rb.report, "lambda_err_1"),
                  "identity and random initial basis: lambda_1 agree within the errors");
         cl_scene_free(&a);
         cl_scene_free(&b);
@@ -247,9 +254,9 @@ static void test_stop_rule(void)
         check_true(0, "stop run");
         return;
     }
-    check_true(!isnan(r.t_stopped) && r.t_stopped < 20000, "target error 0.05 reached: stopped at t = %g of 20000",
-               r.t_stopped);
-    check_le(r.lambda_err[0], 0.05, "the reported error at the stop is within the target");
+    check_true(!isnan(cl_report_value(&r.report, "t_stopped")) && cl_report_value(&r.report, "t_stopped") < 20000, "target error 0.05 reached: stopped at t = %g of 20000",
+               cl_report_value(&r.report, "t_stopped"));
+    check_le(cl_report_value(&r.report, "lambda_err_1"), 0.05, "the reported error at the stop is within the target");
     cl_scene_free(&sc);
 }
 

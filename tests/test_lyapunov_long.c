@@ -43,15 +43,17 @@ int main(void)
         off_grid += !(fabs(d[i * 5] - 10.0 * (double)(i + 1)) <= 1e-9 * d[i * 5]);
     }
     printf("T = 1e5, tau = 10: lambda = %.5f %.5f %.5f %.5f (errors %.1e %.1e %.1e %.1e), %zu history rows\n",
-           r.lambda[0], r.lambda[1], r.lambda[2], r.lambda[3], r.lambda_err[0], r.lambda_err[1], r.lambda_err[2],
-           r.lambda_err[3], n);
+           cl_report_value(&r.report, "lambda_1"), cl_report_value(&r.report, "lambda_2"), cl_report_value(&r.report, "lambda_3"), cl_report_value(&r.report, "lambda_4"), cl_report_value(&r.report, "lambda_err_1"), cl_report_value(&r.report, "lambda_err_2"), cl_report_value(&r.report, "lambda_err_3"),
+           cl_report_value(&r.report, "lambda_err_4"), n);
     check_true(n == 10000 && off_grid == 0, "/lyapunov_history: %zu rows (want T/tau = 10000), %zu off the grid t = 10 j",
                n, off_grid);
-    check_true(n > 0 && memcmp(d + (n - 1) * 5 + 1, r.lambda, 4 * sizeof *d) == 0,
+    double lam[4] = {cl_report_value(&r.report, "lambda_1"), cl_report_value(&r.report, "lambda_2"),
+                     cl_report_value(&r.report, "lambda_3"), cl_report_value(&r.report, "lambda_4")};
+    check_true(n > 0 && memcmp(d + (n - 1) * 5 + 1, lam, 4 * sizeof *d) == 0,
                "the last history row is the reported spectrum");
-    check_true(r.lambda[0] > 0.5 && r.lambda[0] < 0.8, "lambda_1 = %.4f stays in the chaotic range", r.lambda[0]);
-    check_le(fabs(r.lambda[0] + r.lambda[3]), r.lambda_err[0] + r.lambda_err[3], "pairing lambda_1 + lambda_4 within errors");
-    check_le(fabs(r.lambda[1]), r.lambda_err[1] + 1e-3, "lambda_2 -> 0");
+    check_true(cl_report_value(&r.report, "lambda_1") > 0.5 && cl_report_value(&r.report, "lambda_1") < 0.8, "lambda_1 = %.4f stays in the chaotic range", cl_report_value(&r.report, "lambda_1"));
+    check_le(fabs(cl_report_value(&r.report, "lambda_1") + cl_report_value(&r.report, "lambda_4")), cl_report_value(&r.report, "lambda_err_1") + cl_report_value(&r.report, "lambda_err_4"), "pairing lambda_1 + lambda_4 within errors");
+    check_le(fabs(cl_report_value(&r.report, "lambda_2")), cl_report_value(&r.report, "lambda_err_2") + 1e-3, "lambda_2 -> 0");
     free(buf);
     unlink(h5);
     unlink(path);

@@ -135,10 +135,10 @@ static void test_start_on_surface(void)
             worst = check_max(worst, fabs(d[i * 6] - (double)(i + 1) * T / 2) / T);
             wrong_dir += d[i * 6 + 5] != (i % 2 == 0 ? -1 : 1);
         }
-        check_true(n == 39 && wrong_dir == 0 && r.duplicates == 0 && r.direction_breaks == 0,
+        check_true(n == 39 && wrong_dir == 0 && cl_report_value(&r.report, "duplicates") == 0 && cl_report_value(&r.report, "direction_breaks") == 0,
                    "%s: a start on the surface is no crossing: %ld crossings (want 39), first at t = %.3g, %d in the "
                    "wrong direction, %ld duplicates, %ld direction breaks", methods[mi], n, n ? d[0] : -1.0, wrong_dir,
-                   r.duplicates, r.direction_breaks);
+                   (long)cl_report_value(&r.report, "duplicates"), (long)cl_report_value(&r.report, "direction_breaks"));
         check_le(worst, 1e-9, "%s: crossing j at j T/2 (max relative error in T)", methods[mi]);
         free(d);
         cl_scene_free(&sc);
@@ -231,9 +231,9 @@ static void test_no_missed_crossings(void)
     check_true(st.steps == r.stats.steps, "the scan follows the same steps (%ld == %ld)", st.steps, r.stats.steps);
     check_true(n == scan, "chaotic 1000 s run: root finding finds every crossing the 100x finer scan finds (%ld vs %ld)",
                n, scan);
-    check_true(dups == 0 && r.duplicates == 0 && r.direction_breaks == 0,
-               "no crossing reported twice (%d close pairs, %ld dropped, %ld direction breaks)", dups, r.duplicates,
-               r.direction_breaks);
+    check_true(dups == 0 && cl_report_value(&r.report, "duplicates") == 0 && cl_report_value(&r.report, "direction_breaks") == 0,
+               "no crossing reported twice (%d close pairs, %ld dropped, %ld direction breaks)", dups, (long)cl_report_value(&r.report, "duplicates"),
+               (long)cl_report_value(&r.report, "direction_breaks"));
     free(d);
     cl_scene_free(&sc);
 }
@@ -347,7 +347,7 @@ static void test_cvode(void)
     /* CVODE Adams' global error at rtol 1e-11 grows to ~1e-7 over 100 s on this orbit (it is
      * 3e-9 at t = 10 in test_energy): the bound is that error, not the section refinement. */
     check_le(worst, 1e-6, "cvode_adams 1e-11 section points agree with dop853 1e-10 (max |dt|, |dx|)");
-    check_le(rb.max_residual, 1e-12, "cvode_adams crossings lie on the surface after the Henon step");
+    check_le(cl_report_value(&rb.report, "max_residual"), 1e-12, "cvode_adams crossings lie on the surface after the Henon step");
     free(da);
     free(db);
     cl_scene_free(&a);
@@ -498,7 +498,7 @@ static void test_strobe_exact(void)
                    "%d times exact)", methods[mi], n, times);
         check_le(worst, fixed ? 1e-12 : strcmp(methods[mi], "cvode_adams") == 0 ? 1e-10 : 1e-11,
                  "%s: each record is the exact solution at its time", methods[mi]);
-        check_true(r.section_rows == n, "%s: the result counts the records", methods[mi]);
+        check_true(cl_report_value(&r.report, "section_rows") == n, "%s: the result counts the records", methods[mi]);
         free(d);
         cl_scene_free(&sc);
     }

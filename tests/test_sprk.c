@@ -254,11 +254,11 @@ static void test_section(const char *dir)
         return;
     }
     printf("  leapfrog dt = 0.005, gamma(0) = 1.4, 300 s: %ld crossings of gamma = 0 (vern98: %ld), max |s(x*)| %.2g\n",
-           r.section_rows, rr.section_rows, r.max_residual);
-    check_true(r.section_rows > 10, "leapfrog finds section crossings (%ld)", r.section_rows);
-    check_le(r.max_residual, 1e-12, "leapfrog's crossings lie on the surface after refinement");
-    check_true(labs(r.section_rows - rr.section_rows) <= 1, "leapfrog finds the crossings vern98 finds (%ld, %ld)",
-               r.section_rows, rr.section_rows);
+           (long)cl_report_value(&r.report, "section_rows"), (long)cl_report_value(&rr.report, "section_rows"), cl_report_value(&r.report, "max_residual"));
+    check_true((long)cl_report_value(&r.report, "section_rows") > 10, "leapfrog finds section crossings (%ld)", (long)cl_report_value(&r.report, "section_rows"));
+    check_le(cl_report_value(&r.report, "max_residual"), 1e-12, "leapfrog's crossings lie on the surface after refinement");
+    check_true(labs((long)cl_report_value(&r.report, "section_rows") - (long)cl_report_value(&rr.report, "section_rows")) <= 1, "leapfrog finds the crossings vern98 finds (%ld, %ld)",
+               (long)cl_report_value(&r.report, "section_rows"), (long)cl_report_value(&rr.report, "section_rows"));
     cl_scene_free(&sc);
     cl_scene_free(&sr);
 }
@@ -276,12 +276,12 @@ static void test_lyapunov(const char *dir)
         check_true(0, "Lyapunov runs");
         return;
     }
-    double sum = r.lambda[0] + r.lambda[1] + r.lambda[2] + r.lambda[3];
+    double sum = cl_report_value(&r.report, "lambda_1") + cl_report_value(&r.report, "lambda_2") + cl_report_value(&r.report, "lambda_3") + cl_report_value(&r.report, "lambda_4");
     printf("  mclachlan4 dt = 0.005, gamma(0) = 3.1, 300 s: tangent lambda_1 %.6f, two-trajectory %.6f, sum of the 4 "
-           "exponents %.2g 1/s\n", r.lambda[0], rt.lambda[0], sum);
+           "exponents %.2g 1/s\n", cl_report_value(&r.report, "lambda_1"), cl_report_value(&rt.report, "lambda_1"), sum);
     check_le(fabs(sum), 1e-12, "mclachlan4 tangent exponents sum to 0 (the symplectic map preserves volume)");
-    check_true(r.lambda[0] > 0.3, "a positive lambda_1 on the chaotic orbit gamma(0) = 3.1 (%g)", r.lambda[0]);
-    check_abs(r.lambda[0], rt.lambda[0], 0.01, "mclachlan4 tangent lambda_1 against the two-trajectory method");
+    check_true(cl_report_value(&r.report, "lambda_1") > 0.3, "a positive lambda_1 on the chaotic orbit gamma(0) = 3.1 (%g)", cl_report_value(&r.report, "lambda_1"));
+    check_abs(cl_report_value(&r.report, "lambda_1"), cl_report_value(&rt.report, "lambda_1"), 0.01, "mclachlan4 tangent lambda_1 against the two-trajectory method");
     cl_scene_free(&sc);
     cl_scene_free(&st);
 }

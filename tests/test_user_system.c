@@ -213,7 +213,7 @@ static void test_section(void)
     double *b = run_read(&sb, "sec_b", "/section", &nb, cols, &rb);
     double *u = run_read(&su, "sec_u", "/section", &nu, cols, &ru);
     double *q = run_read(&sp, "sec_p", "/section", &np, cols, &rp);
-    if (check_true(b && u && q && nb > 50 && nb == nu && np == nb && rb.section_rows == nb,
+    if (check_true(b && u && q && nb > 50 && nb == nu && np == nb && (long)cl_report_value(&rb.report, "section_rows") == nb,
                    "the same number of crossings (%ld, %ld, %ld)", nb, nu, np)) {
         double d = 0, dp = 0, de = 0;
         for (long r = 0; r < nb; r++) {

@@ -35,6 +35,15 @@ struct cl_table_spec {
     int ncol;
     const char *cols[CL_COLS_MAX];
     const char *units[CL_COLS_MAX];
+    /* What the verification compares with its reference run (verify.c), columns counted from 0
+     * with the swept ones: */
+    int source;           /* > 0: the rows are points of the true trajectory (crossings, records), named
+                             source in /verify_crossings (1 /section, 2 /bifurcation); 0: not compared */
+    int time_col;         /* source > 0: the column of the independent variable; -1: none recorded
+                             (the rows are paired in order) */
+    int state_col, nstate;/* source > 0: the compared coordinates, nstate columns from state_col */
+    int value_col, nvalue;/* nvalue > 0: estimates with errors, nvalue values from value_col and their
+                             errors right after them (/lyapunov); 0: none */
 };
 
 void cl_table_col(struct cl_table_spec *t, const char *name, const char *unit);
@@ -67,6 +76,21 @@ enum cl_status cl_plan_make(const struct cl_scene *sc, struct cl_plan *P, struct
 const char *cl_plan_sweep_unit(const struct cl_scene *sc, int k);
 /* Add the swept keys' columns to t (none without a sweep): every table of an analysis starts so. */
 void cl_plan_swept_cols(const struct cl_plan *P, struct cl_table_spec *t);
+
+/* What one member gives a table, or holds in memory while it runs, estimated before the run from
+ * its scene (cost.c sums the members' estimates into the totals). */
+struct cl_estimate {
+    double n;                /* rows (doubles x ncol each) */
+    enum cl_cost_kind kind;  /* how well n is known (preset: CL_COST_EXACT) */
+    char why[200];           /* what drives n: "time.samples = 1001 output times" (may stay "") */
+    const char *name;        /* held rows only: what they are, "Lyapunov history in memory" */
+    int ncol;                /* held rows only: values per row */
+};
+
+/* The output times at or after the transient: the rows a table of samples gets from one member. */
+void cl_plan_rows_samples(const struct cl_scene *sc, struct cl_estimate *r);
+/* A table of crossings: one row per crossing, not known before the integration. */
+void cl_plan_rows_crossings(struct cl_estimate *r);
 
 /* ===== One member's results ===== */
 
@@ -121,6 +145,8 @@ void cl_member_note_energy(struct cl_member_run *c, const double *y);
 
 /* ===== Collecting members in member order ===== */
 
+#define CL_COLLECT_SCALARS 48
+
 struct cl_collect {
     const struct cl_plan *P;
     struct cl_h5_table *T[CL_ANALYSES_MAX][CL_TABLES_MAX]; /* open datasets (NULL: internal) */
@@ -131,7 +157,14 @@ struct cl_collect {
     struct cl_h5_table *failures;         /* sweep.on_failure = record: /failures, one row per failed member */
     char *fail_msgs;                      /* its attribute messages, one line per failed member (owned) */
     size_t fail_len;
+    double max_res;                       /* max |surface(x*)| over the recorded crossings, all members */
+    long dup, breaks;                     /* crossings dropped as duplicates; direction breaks (all members) */
+    double sum[CL_ANALYSES_MAX][CL_COLLECT_SCALARS]; /* each analysis's numbers over the members, zero
+                                                        before member 0 (its layout; read by its report) */
 };
+
+/* The rows written to dataset ds of the plan (-1: none planned). */
+long cl_collect_rows(const struct cl_collect *C, const char *ds);
 
 /* ===== Analyses ===== */
 
@@ -165,6 +198,19 @@ struct cl_analysis {
     enum cl_status (*collect)(struct cl_collect *C, int a, int i, struct cl_member *mb, struct cl_error *e);
     /* After all members: attributes of its datasets and its summary numbers in the result. */
     enum cl_status (*finish)(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e);
+    /* The rows member `member` (its scene msc) gives table j of P->tab[a], before the run (cost.c).
+     * NULL: its tables count as unknown. */
+    void (*estimate_rows)(const struct cl_plan *P, int a, int j, const struct cl_scene *msc, int member,
+                          struct cl_estimate *r);
+    /* What a running member holds in memory beyond its rows (histories), r->n rows of r->ncol
+     * values named r->name (r->n = 0: nothing). NULL: nothing. */
+    void (*estimate_held)(const struct cl_plan *P, int a, const struct cl_scene *msc, struct cl_estimate *r);
+    /* After finish: its lines of the summary and their numbers (cl_report_line, cl_report_set),
+     * from what collect and finish stored. NULL: it reports nothing. */
+    void (*report)(const struct cl_collect *C, int a, struct cl_report *rep);
+    /* Before the attributes are written: its warnings about the run (a result likely worthless),
+     * one per line ending in a newline, appended to buf[len]. NULL: none. */
+    void (*warn)(const struct cl_collect *C, int a, char *buf, size_t len);
 };
 
 extern const struct cl_analysis cl_analysis_trajectory; /* analysis_trajectory.c */

@@ -8,8 +8,8 @@
  *   MEGNO, Cincotta & Simo, A&AS 147 (2000) 205: Y(t) = (2/t) int_0^t s (v'.v)/|v|^2 ds and
  *     <Y>(t) = (1/t) int_0^t Y ds (s, t from time.start) for v = v_1; -> 2 on quasi-periodic
  *     orbits (tori with shear), -> 0 on stable isochronous periodic orbits, ~ lambda t / 2 on
- *     chaotic ones. Both integrals are two extra ODE states (model.c, cl_model_megno_init), so
- *     their error is the integrator's, under the same rtol/atol as the state: no quadrature over
+ *     chaotic ones. Both integrals are two extra ODE states (the model's extra quadratures:
+ *     megno_integrand below), so their error is the integrator's, under the same rtol/atol as the state: no quadrature over
  *     the stop grid. megno_lambda = 2 x the least-squares slope of <Y> against t over the
  *     rescaling times in the second half of the run (since <Y> ~ lambda t / 2).
  *   FLI, Froeschle, Lega & Gonczi, CMDA 67 (1997) 41: the maximum over the rescaling times (and
@@ -32,6 +32,7 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -98,7 +99,28 @@ struct chaos_run {
     long nh, cap;
     gsl_matrix *A;         /* n x k workspace for the QR of U */
     gsl_vector *tau;
+    int megno;             /* 1: the model integrates MEGNO's two quadratures (megno_integrand) */
+    double t0;             /* time.start: s = t - t0 */
 };
+
+/* MEGNO (Cincotta & Simo, A&AS 147 (2000) 205): I1' = s (d'.d)/|d|^2, the integrand of
+ * Y = (2/s) I1 with s = t - t0, and I2' = Y, so <Y>(t) = I2 / t, for d = v_1 (the model's tangent
+ * column col0). (d'.d)/|d|^2 does not change when d is rescaled, so the renormalisations at
+ * chaos.tau leave both untouched. */
+static void megno_integrand(double t, const double *y, const double *dydt, double *dq, const struct cl_model *m,
+                            void *ctx)
+{
+    const struct chaos_run *R = ctx;
+    int n = m->sys->dim;
+    const double *d = y + n + R->col0 * n, *dd = dydt + n + R->col0 * n, *q = y + n + m->ntan * n;
+    double dot = 0.0, d2 = 0.0, ts = t - R->t0;
+    for (int i = 0; i < n; i++) {
+        dot += dd[i] * d[i];
+        d2 += d[i] * d[i];
+    }
+    dq[0] = d2 > 0.0 ? ts * dot / d2 : 0.0;
+    dq[1] = ts > 0.0 ? 2.0 * q[0] / ts : 0.0; /* I1 = O(s^2): Y(0) = 0 */
+}
 
 static void run_free(struct chaos_run *R)
 {
@@ -174,7 +196,9 @@ static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
         return cl_error_set(e, CL_ERR_SOLVER, "cannot build the initial deviation vectors");
     }
     if (sc->chaos_mask & CL_CHAOS_MEGNO) {
-        cl_model_megno_init(&c->m, R->col0, sc->t_start);
+        R->megno = 1;
+        R->t0 = sc->t_start;
+        cl_model_quad_init(&c->m, 2, megno_integrand, R);
         c->y[R->n + c->m.ntan * R->n] = 0.0;
         c->y[R->n + c->m.ntan * R->n + 1] = 0.0;
     }
@@ -212,7 +236,7 @@ static int measure(struct cl_member_run *c, struct chaos_run *R, double *v, doub
     }
     R->fli_max = fmax(R->fli_max, fli);
     v[I_FLI] = R->fli_max;
-    if (c->m.megno) {
+    if (R->megno) {
         double s = c->t - sc->t_start;
         v[I_MEGNO] = s > 0 ? c->y[n + c->m.ntan * n + 1] / s : 0.0;
     }
@@ -316,7 +340,7 @@ static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *h
     }
     *reset = 1;
     R->j++;
-    if (c->m.megno && keep(R, c->t, v[I_MEGNO]) != 0) {
+    if (R->megno && keep(R, c->t, v[I_MEGNO]) != 0) {
         return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
     }
     return series_row(c, a, v, e);
@@ -352,10 +376,10 @@ static enum cl_status end(struct cl_member_run *c, int a, enum cl_status st, str
             st = cl_error_set(e, CL_ERR_SOLVER, "chaos indicators at t = %.17g: a deviation vector degenerated", c->t);
         } else {
             int new_time = last == 0 || c->t > t_last * (1 + 1e-14) + 1e-14;
-            if (c->m.megno && new_time && keep(R, c->t, v[I_MEGNO]) != 0) {
+            if (R->megno && new_time && keep(R, c->t, v[I_MEGNO]) != 0) {
                 st = cl_error_set(e, CL_ERR_NOMEM, "out of memory");
             }
-            v[I_LAMBDA] = c->m.megno ? megno_lambda(R, c->sc->t_start, c->t) : NAN;
+            v[I_LAMBDA] = R->megno ? megno_lambda(R, c->sc->t_start, c->t) : NAN;
             memcpy(mb->scalars[a], v, sizeof v);
             cl_member_lead(mb, row);
             fill(c->sc, v, row, c->off, 1);
@@ -372,18 +396,22 @@ static enum cl_status end(struct cl_member_run *c, int a, enum cl_status st, str
     return st;
 }
 
+/* Its numbers (C->sum[a]): member 0's indicators, NAN where not asked, and whether it was collected. */
+enum { R_MEGNO, R_LAMBDA, R_FLI, R_SALI, R_GALI, R_SET };
+
 static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_member *mb, struct cl_error *e)
 {
     (void)e;
     if (i == 0) {
         const double *s = mb->scalars[a];
         int mask = C->P->sc->chaos_mask;
-        double *r = C->r->chaos;
-        r[0] = mask & CL_CHAOS_MEGNO ? s[I_MEGNO] : NAN;
-        r[1] = mask & CL_CHAOS_MEGNO ? s[I_LAMBDA] : NAN;
-        r[2] = mask & CL_CHAOS_FLI ? s[I_FLI] : NAN;
-        r[3] = mask & CL_CHAOS_SALI ? s[I_SALI] : NAN;
-        r[4] = mask & CL_CHAOS_GALI ? s[I_GALI] : NAN;
+        double *r = C->sum[a];
+        r[R_MEGNO] = mask & CL_CHAOS_MEGNO ? s[I_MEGNO] : NAN;
+        r[R_LAMBDA] = mask & CL_CHAOS_MEGNO ? s[I_LAMBDA] : NAN;
+        r[R_FLI] = mask & CL_CHAOS_FLI ? s[I_FLI] : NAN;
+        r[R_SALI] = mask & CL_CHAOS_SALI ? s[I_SALI] : NAN;
+        r[R_GALI] = mask & CL_CHAOS_GALI ? s[I_GALI] : NAN;
+        r[R_SET] = 1;
     }
     return CL_OK;
 }
@@ -409,6 +437,61 @@ static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struc
     return CL_OK;
 }
 
+/* Member 0's indicators, those the scene asks for. */
+static void report(const struct cl_collect *C, int a, struct cl_report *rep)
+{
+    static const char *names[] = {"megno", "megno_lambda", "fli", "sali", "gali"};
+    const struct cl_scene *sc = C->P->sc;
+    const double *r = C->sum[a];
+    char text[sizeof rep->line[0].text];
+    size_t n = 0;
+    text[0] = '\0';
+    cl_report_line(rep, "chaos", "%ld deviation vectors, chaos.tau = %g s%s:", sc->chaos_k, sc->chaos_tau,
+                   sc->sweep_n ? " (member 0)" : "");
+    for (int i = 0; i < 5; i++) {
+        double v = r[R_SET] ? r[i] : NAN;
+        cl_report_set(rep, names[i], v);
+        if (isnan(v) || n >= sizeof text) {
+            continue;
+        }
+        if (i == R_GALI) {
+            n += (size_t)snprintf(text + n, sizeof text - n, "%sgali_%ld = %.6g", n ? ", " : "", sc->chaos_k, v);
+        } else {
+            n += (size_t)snprintf(text + n, sizeof text - n, "%s%s = %.6g", n ? ", " : "", names[i], v);
+        }
+    }
+    cl_report_line(rep, "", "%s%s", text, sc->sweep_n ? "; see /chaos" : "");
+}
+
+/* /chaos one row per member; /chaos_series a row at every rescaling and one at the end unless it falls on the last. */
+static void estimate_rows(const struct cl_plan *P, int a, int j, const struct cl_scene *sc, int member,
+                          struct cl_estimate *r)
+{
+    (void)member;
+    if (strcmp(P->tab[a][j].dataset, "/chaos") == 0) {
+        r->n = 1;
+        snprintf(r->why, sizeof r->why, "one row per member");
+        return;
+    }
+    long nstop = (long)floor((sc->t_end - sc->t_start) / sc->chaos_tau * (1 + 1e-12));
+    double t_last = sc->t_start + sc->chaos_tau * (double)nstop;
+    int end_row = nstop == 0 || sc->t_end > t_last * (1 + 1e-14) + 1e-14;
+    r->n = (double)nstop + end_row;
+    snprintf(r->why, sizeof r->why, "(time.end - time.start)/chaos.tau = %ld rescalings%s", nstop,
+             end_row ? " and the end" : "");
+}
+
+/* (t, <Y>) at every rescaling and the end, for MEGNO. */
+static void estimate_held(const struct cl_plan *P, int a, const struct cl_scene *sc, struct cl_estimate *r)
+{
+    (void)P, (void)a;
+    double nstop = floor((sc->t_end - sc->t_start) / sc->chaos_tau * (1 + 1e-12));
+    r->n = sc->chaos_mask & CL_CHAOS_MEGNO ? nstop + 1 : 0;
+    snprintf(r->why, sizeof r->why, "(time.end - time.start)/chaos.tau = %.6g rescalings", nstop);
+    r->name = "MEGNO history in memory";
+    r->ncol = 2;
+}
+
 const struct cl_analysis cl_analysis_chaos = {
     .name = "chaos",
     .doc = "/chaos, /chaos_series: MEGNO, FLI, SALI, GALI_k from the tangent system (chaos.indicators)",
@@ -420,4 +503,7 @@ const struct cl_analysis cl_analysis_chaos = {
     .end = end,
     .collect = collect,
     .finish = finish,
+    .estimate_rows = estimate_rows,
+    .estimate_held = estimate_held,
+    .report = report,
 };

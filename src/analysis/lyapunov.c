@@ -6,6 +6,7 @@
 #include "analysis/lyapunov_qr.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -44,6 +45,8 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     for (int i = 0; i < sc->lyap_k; i++) {
         cl_table_col(&t[LYAP], err[i], "1/s");
     }
+    t[LYAP].value_col = P->swept; /* the exponents with their errors after them, as verify compares them */
+    t[LYAP].nvalue = (int)sc->lyap_k;
     P->exact_stops = 1; /* re-orthonormalisation needs the exact state at its times */
     return CL_OK;
 }
@@ -161,30 +164,33 @@ static enum cl_status end(struct cl_member_run *c, int a, enum cl_status st, str
     return st;
 }
 
+/* Its numbers over the members (C->sum[a]): member 0's exponents and errors, counted time and
+ * stop, and lambda_1's range with the member of its largest. */
+enum { R_LAMBDA, R_ERR = R_LAMBDA + CL_MAX_DIM, R_TIME = R_ERR + CL_MAX_DIM, R_STOPPED, R_MIN, R_MAX, R_ARGMAX };
+
 static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_member *mb, struct cl_error *e)
 {
     (void)e;
-    struct cl_run_result *r = C->r;
+    double *r = C->sum[a];
     const double *s = mb->scalars[a];
-    if (i == 0 || s[0] > r->lyap1_max) {
-        r->lyap1_max = s[0];
-        r->lyap1_argmax = i;
+    if (i == 0 || s[0] > r[R_MAX]) {
+        r[R_MAX] = s[0];
+        r[R_ARGMAX] = i;
     }
-    if (i == 0 || s[0] < r->lyap1_min) {
-        r->lyap1_min = s[0];
+    if (i == 0 || s[0] < r[R_MIN]) {
+        r[R_MIN] = s[0];
     }
     if (i == 0) {
-        memcpy(r->lambda, s, sizeof r->lambda);
-        memcpy(r->lambda_err, s + CL_MAX_DIM, sizeof r->lambda_err);
-        r->lyap_time = s[S_TIME];
-        r->t_stopped = s[S_T_STOPPED];
+        memcpy(r + R_LAMBDA, s, CL_MAX_DIM * sizeof *r);
+        memcpy(r + R_ERR, s + CL_MAX_DIM, CL_MAX_DIM * sizeof *r);
+        r[R_TIME] = s[S_TIME];
+        r[R_STOPPED] = s[S_T_STOPPED];
     }
     return CL_OK;
 }
 
 static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
 {
-    (void)a;
     const struct cl_scene *sc = C->P->sc;
     if (cl_h5_attr_string(h, "/lyapunov", "method", sc->lyap_method, e) != CL_OK ||
         cl_h5_attr_double(h, "/lyapunov", "tau", sc->lyap_tau, e) != CL_OK ||
@@ -192,7 +198,7 @@ static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struc
         cl_h5_attr_long(h, "/lyapunov", "seed", sc->lyap_seed, e) != CL_OK ||
         cl_h5_attr_double(h, "/lyapunov", "delta0", strcmp(sc->lyap_method, "two_trajectory") == 0 ? sc->lyap_delta0 : NAN, e) != CL_OK ||
         cl_h5_attr_double(h, "/lyapunov", "transient", sc->transient, e) != CL_OK ||
-        cl_h5_attr_double(h, "/lyapunov", "counted_time_member0", C->r->lyap_time, e) != CL_OK ||
+        cl_h5_attr_double(h, "/lyapunov", "counted_time_member0", C->sum[a][R_TIME], e) != CL_OK ||
         cl_h5_attr_string(h, "/lyapunov", "error_estimate",
                           "max of (a) the standard error of the mean of lyapunov.blocks equal-time block exponents "
                           "(lambda(T) is their mean) and (b) |lambda(T) - lambda(T/2)|, which shows the slow "
@@ -200,6 +206,130 @@ static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struc
         return e->code;
     }
     return CL_OK;
+}
+
+static void report(const struct cl_collect *C, int a, struct cl_report *rep)
+{
+    const struct cl_scene *sc = C->P->sc;
+    const double *r = C->sum[a];
+    char text[sizeof rep->line[0].text], name[24];
+    size_t n = 0;
+    cl_report_line(rep, "lyapunov", "%s, tau = %g s, %s basis%s, counted %.6g s%s:", sc->lyap_method, sc->lyap_tau,
+                   sc->lyap_basis, sc->sweep_n ? " (member 0)" : "", r[R_TIME],
+                   isnan(r[R_STOPPED]) ? "" : " (stopped early: target error reached)");
+    double sum = 0;
+    text[0] = '\0';
+    for (int i = 0; i < sc->lyap_k && n < sizeof text; i++) {
+        n += (size_t)snprintf(text + n, sizeof text - n, "%slambda_%d = %+.6f +- %.1e", i ? ", " : "", i + 1,
+                              r[R_LAMBDA + i], r[R_ERR + i]);
+        sum += r[R_LAMBDA + i];
+        snprintf(name, sizeof name, "lambda_%d", i + 1);
+        cl_report_set(rep, name, r[R_LAMBDA + i]);
+        snprintf(name, sizeof name, "lambda_err_%d", i + 1);
+        cl_report_set(rep, name, r[R_ERR + i]);
+    }
+    cl_report_line(rep, "", "%s 1/s", text);
+    if (sc->lyap_k == sc->sys->dim) {
+        cl_report_line(rep, "", "sum = %+.3e 1/s (the mean trace of J)", sum);
+    }
+    if (sc->sweep_n) {
+        char at[CL_SWEEP_KEYS_MAX * 130];
+        double v[CL_SWEEP_KEYS_MAX];
+        size_t m = 0;
+        at[0] = '\0';
+        cl_scene_member_values(sc, (int)r[R_ARGMAX], v);
+        for (int k = 0; k < sc->sweep_nkeys && m < sizeof at; k++) {
+            m += (size_t)snprintf(at + m, sizeof at - m, "%s%s = %.6g", k ? ", " : "", sc->sweep_keys[k], v[k]);
+        }
+        cl_report_line(rep, "", "lambda_1 over the %d members: %+.6f .. %+.6f 1/s (largest at %s); see /lyapunov",
+                       C->r->members, r[R_MIN], r[R_MAX], at);
+    }
+    cl_report_set(rep, "lyap_time", r[R_TIME]);
+    cl_report_set(rep, "t_stopped", r[R_STOPPED]);
+    cl_report_set(rep, "lyap1_min", r[R_MIN]);
+    cl_report_set(rep, "lyap1_max", r[R_MAX]);
+    cl_report_set(rep, "lyap1_argmax", r[R_ARGMAX]);
+}
+
+/* Re-orthonormalisations counted (analysis_lyapunov.c: every tau, those starting after the
+ * transient): jren = *first .. nren, at t = time.start + tau jren. */
+static double lyap_counted(const struct cl_scene *sc, long *first)
+{
+    long nren = (long)floor((sc->t_end - sc->t_start) / sc->lyap_tau * (1 + 1e-12));
+    double t_tr = sc->t_start + sc->transient, eps = 1e-12 * (1 + fabs(t_tr));
+    long j = 1;
+    if (sc->transient > 0) { /* the first j with tprev = t_start + tau (j - 1) >= t_tr - eps */
+        double g = floor((t_tr - eps - sc->t_start) / sc->lyap_tau);
+        j = g < 0 ? 1 : g > (double)nren ? nren + 1 : (long)g + 1;
+        while (j > 1 && sc->t_start + sc->lyap_tau * (double)(j - 2) >= t_tr - eps) {
+            j--;
+        }
+        while (j <= nren && sc->t_start + sc->lyap_tau * (double)(j - 1) < t_tr - eps) {
+            j++;
+        }
+    }
+    if (first) {
+        *first = j;
+    }
+    return (double)(nren - j + 1);
+}
+
+/* The history keeps every counted one, or when there are more than 20000, a log-spaced subset
+ * (analysis_lyapunov.c rows()): the first, then each at or after factor x the last kept
+ * (factor^2000 = t_last/t_first), and the last. Found here by jumping from kept to kept: at
+ * most 2002 steps. */
+static void rows_history(const struct cl_scene *sc, struct cl_estimate *r)
+{
+    long j0;
+    double n = lyap_counted(sc, &j0);
+#define HIST_T(m) (sc->t_start + sc->lyap_tau * (double)(j0 + (m)))
+    double t0 = n > 0 ? HIST_T(0) : 0, t1 = n > 0 ? HIST_T((long)n - 1) : 0;
+    double factor = n > 20000 && t0 > 0 ? pow(t1 / t0, 1.0 / 2000.0) : 0.0;
+    r->n = n;
+    if (factor > 0.0) {
+        long m = 0, last = (long)n - 1, kept = 1;
+        while (m < last) {
+            double next = HIST_T(m) * factor;
+            double g = ceil((next - sc->t_start) / sc->lyap_tau) - (double)j0;
+            long k = g < (double)(m + 1) ? m + 1 : g > (double)last ? last : (long)g;
+            while (k > m + 1 && HIST_T(k - 1) >= next) {
+                k--;
+            }
+            while (k < last && HIST_T(k) < next) {
+                k++;
+            }
+            m = k;
+            kept++;
+        }
+        r->n = (double)kept;
+    }
+#undef HIST_T
+    r->kind = sc->lyap_target > 0 ? CL_COST_AT_MOST : CL_COST_EXACT;
+    snprintf(r->why, sizeof r->why, "(time.end - time.start)/lyapunov.tau = %.6g re-orthonormalisations%s%s", n,
+             r->n < n ? ", log-spaced" : "", sc->lyap_target > 0 ? " (fewer when lyapunov.target_error stops it)" : "");
+}
+
+/* /lyapunov one row per member, /lyapunov_history one per counted re-orthonormalisation. */
+static void estimate_rows(const struct cl_plan *P, int a, int j, const struct cl_scene *msc, int member,
+                          struct cl_estimate *r)
+{
+    (void)member;
+    if (strcmp(P->tab[a][j].dataset, "/lyapunov") == 0) {
+        r->n = 1;
+        snprintf(r->why, sizeof r->why, "one row per member");
+    } else {
+        rows_history(msc, r);
+    }
+}
+
+/* The time and the k sums at every counted re-orthonormalisation (lyapunov_qr.c). */
+static void estimate_held(const struct cl_plan *P, int a, const struct cl_scene *sc, struct cl_estimate *r)
+{
+    (void)a;
+    r->n = lyap_counted(sc, NULL);
+    snprintf(r->why, sizeof r->why, "(time.end - time.start)/lyapunov.tau = %.6g re-orthonormalisations", r->n);
+    r->name = "Lyapunov history in memory";
+    r->ncol = 1 + (int)P->sc->lyap_k;
 }
 
 const struct cl_analysis cl_analysis_lyapunov = {
@@ -213,4 +343,7 @@ const struct cl_analysis cl_analysis_lyapunov = {
     .end = end,
     .collect = collect,
     .finish = finish,
+    .estimate_rows = estimate_rows,
+    .estimate_held = estimate_held,
+    .report = report,
 };

@@ -6,6 +6,7 @@
 #include "analysis/analysis.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -28,11 +29,12 @@ static enum cl_status add_surface(struct cl_plan *P, int a, const struct cl_surf
 
 /* The accuracy attributes of the crossings, on the first crossing dataset of the scene. */
 static enum cl_status crossing_attrs(struct cl_h5 *h, const char *obj, const struct cl_scene *sc,
-                                     const struct cl_run_result *r, struct cl_error *e)
+                                     const struct cl_collect *C, struct cl_error *e)
 {
-    if (cl_h5_attr_double(h, obj, "max_residual", r->max_residual, e) != CL_OK ||
-        cl_h5_attr_long(h, obj, "duplicates_dropped", r->duplicates, e) != CL_OK ||
-        cl_h5_attr_long(h, obj, "direction_breaks", r->direction_breaks, e) != CL_OK ||
+    const struct cl_run_result *r = C->r;
+    if (cl_h5_attr_double(h, obj, "max_residual", C->max_res, e) != CL_OK ||
+        cl_h5_attr_long(h, obj, "duplicates_dropped", C->dup, e) != CL_OK ||
+        cl_h5_attr_long(h, obj, "direction_breaks", C->breaks, e) != CL_OK ||
         cl_h5_attr_long(h, obj, "tangencies_rejected", r->stats.grazing, e) != CL_OK ||
         (!cl_method_can(sc->meth, CL_CAP_ROOT_FINDING) &&
          cl_h5_attr_long(h, obj, "steps_that_may_hide_a_pair", r->stats.suspect, e) != CL_OK) ||
@@ -43,6 +45,47 @@ static enum cl_status crossing_attrs(struct cl_h5 *h, const char *obj, const str
         return e->code;
     }
     return CL_OK;
+}
+
+/* The summary's crossings (section.surface, bifurcation.surface, one block for both): how many,
+ * how accurately. Given by the first of the scene's crossing analyses. */
+static void crossings_report(const struct cl_collect *C, struct cl_report *rep)
+{
+    const struct cl_scene *sc = C->P->sc;
+    const struct cl_stats *t = &C->r->stats;
+    long ns = cl_collect_rows(C, "/section"), nb = cl_collect_rows(C, "/bifurcation");
+    char text[sizeof rep->line[0].text];
+    size_t n = (size_t)snprintf(text, sizeof text, "%ld found", t->crossings);
+    if (sc->has_section) {
+        n += (size_t)snprintf(text + n, sizeof text - n, "; /section %ld (%s, %s)", ns, sc->section.text, sc->sect_dir);
+    }
+    if (sc->has_bif && n < sizeof text) {
+        snprintf(text + n, sizeof text - n, "; /bifurcation %ld (%s, %s)", nb, sc->bif.text, sc->bif_dir);
+    }
+    cl_report_line(rep, "crossings", "%s", text);
+    cl_report_line(rep, "", "max |surface(x)| = %.1e after refinement; %ld duplicates dropped, %ld direction breaks, "
+                   "%ld tangencies rejected", C->max_res, C->dup, C->breaks, t->grazing);
+    if (!cl_method_can(sc->meth, CL_CAP_ROOT_FINDING)) {
+        cl_report_line(rep, "", "GSL: crossings by step-end sign changes; %ld steps had an extremum of the surface "
+                       "function", t->suspect);
+        cl_report_line(rep, "", "without a sign change and may hide a pair of crossings (ARKODE methods split such "
+                       "steps)");
+    }
+}
+
+/* The crossings' quality and /section's rows, by name (every crossing analysis). */
+static void crossing_values(const struct cl_collect *C, struct cl_report *rep)
+{
+    long ns = cl_collect_rows(C, "/section"), nb = cl_collect_rows(C, "/bifurcation");
+    if (ns >= 0) {
+        cl_report_set(rep, "section_rows", (double)ns);
+    }
+    if (nb >= 0) {
+        cl_report_set(rep, "bif_rows", (double)nb);
+    }
+    cl_report_set(rep, "max_residual", C->max_res);
+    cl_report_set(rep, "duplicates", (double)C->dup);
+    cl_report_set(rep, "direction_breaks", (double)C->breaks);
 }
 
 /* /section of either kind: [swept key], the time, the state (the caller adds more columns). */
@@ -59,6 +102,10 @@ static struct cl_table_spec *section_table(struct cl_plan *P, int a, const char 
     for (int i = 0; i < s->dim; i++) {
         cl_table_col(t, s->state_names[i], s->state_units[i]);
     }
+    t->source = 1; /* verify: matched by the time, the state compared */
+    t->time_col = P->swept;
+    t->state_col = P->swept + 1;
+    t->nstate = s->dim;
     return t;
 }
 
@@ -101,13 +148,28 @@ static enum cl_status section_crossing(struct cl_member_run *c, int a, const str
 static enum cl_status section_finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
 {
     const struct cl_scene *sc = C->P->sc;
-    C->r->section_rows = C->nrows[a][0];
+    (void)a;
     if (cl_h5_attr_string(h, "/section", "kind", "surface", e) != CL_OK ||
         cl_h5_attr_string(h, "/section", "surface", sc->section.text, e) != CL_OK ||
         cl_h5_attr_string(h, "/section", "direction", dirs[sc->section.direction + 1], e) != CL_OK) {
         return e->code;
     }
-    return crossing_attrs(h, "/section", sc, C->r, e);
+    return crossing_attrs(h, "/section", sc, C, e);
+}
+
+static void section_report(const struct cl_collect *C, int a, struct cl_report *rep)
+{
+    (void)a;
+    crossings_report(C, rep);
+    crossing_values(C, rep);
+}
+
+/* One row per crossing: not known before the run. */
+static void crossings_estimate(const struct cl_plan *P, int a, int j, const struct cl_scene *msc, int member,
+                               struct cl_estimate *r)
+{
+    (void)P, (void)a, (void)j, (void)msc, (void)member;
+    cl_plan_rows_crossings(r);
 }
 
 const struct cl_analysis cl_analysis_section = {
@@ -117,6 +179,8 @@ const struct cl_analysis cl_analysis_section = {
     .plan = section_plan,
     .at_crossing = section_crossing,
     .finish = section_finish,
+    .estimate_rows = crossings_estimate,
+    .report = section_report,
 };
 
 /* ---- /section, stroboscopic: the state once per period, t = t0 + phase + k period ---- */
@@ -193,7 +257,7 @@ static enum cl_status strobe_end(struct cl_member_run *c, int a, enum cl_status 
 static enum cl_status strobe_finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
 {
     const struct cl_scene *sc = C->P->sc;
-    C->r->section_rows = C->nrows[a][0];
+    (void)a;
     if (cl_h5_attr_string(h, "/section", "kind", "stroboscopic", e) != CL_OK ||
         cl_h5_attr_string(h, "/section", "period_expression", sc->strobe_period_text, e) != CL_OK ||
         cl_h5_attr_string(h, "/section", "phase_expression", sc->strobe_phase_text, e) != CL_OK ||
@@ -208,6 +272,48 @@ static enum cl_status strobe_finish(struct cl_h5 *h, struct cl_collect *C, int a
     return CL_OK;
 }
 
+/* The crossings block first when the scene also has a bifurcation, then the records. */
+static void strobe_report(const struct cl_collect *C, int a, struct cl_report *rep)
+{
+    (void)a;
+    const struct cl_scene *sc = C->P->sc;
+    char t0[32], T[32];
+    if (sc->has_bif && !sc->has_section) {
+        crossings_report(C, rep);
+    }
+    cl_report_line(rep, "section", "/section %ld records, stroboscopic at t = %s + k*%s s (section.period = %s; exact "
+                   "stops)", cl_collect_rows(C, "/section"), cl_expr_format(sc->t_start + sc->strobe_phase, t0, sizeof t0),
+                   cl_expr_format(sc->strobe_period, T, sizeof T), sc->strobe_period_text);
+    crossing_values(C, rep);
+}
+
+/* Records at t_start + phase + k period from the first after the transient
+ * up to time.end. */
+static void strobe_estimate(const struct cl_plan *P, int a, int j, const struct cl_scene *sc, int member,
+                            struct cl_estimate *r)
+{
+    (void)P, (void)a, (void)j, (void)member;
+    double T = sc->strobe_period, t0 = sc->t_start + sc->strobe_phase, t_tr = sc->t_start + sc->transient;
+#define STROBE(k) (sc->t_start + sc->strobe_phase + (double)(k) * T)
+    double g0 = ceil((t_tr - t0) / T), g1 = floor((sc->t_end - t0) / T);
+    long k0 = g0 > 0 ? (long)g0 : 0, k1 = g1 > -1 ? (long)g1 : -1;
+    while (k0 > 0 && STROBE(k0 - 1) >= t_tr) {
+        k0--;
+    }
+    while (STROBE(k0) < t_tr) {
+        k0++;
+    }
+    while (STROBE(k1 + 1) <= sc->t_end) {
+        k1++;
+    }
+    while (k1 >= 0 && STROBE(k1) > sc->t_end) {
+        k1--;
+    }
+#undef STROBE
+    r->n = k1 >= k0 ? (double)(k1 - k0 + 1) : 0;
+    snprintf(r->why, sizeof r->why, "(time.end - time.start)/section.period = %.6g records", r->n);
+}
+
 const struct cl_analysis cl_analysis_strobe = {
     .name = "strobe",
     .doc = "/section: stroboscopic section, the state at t = time.start + section.phase + k*section.period",
@@ -218,6 +324,8 @@ const struct cl_analysis cl_analysis_strobe = {
     .at_stop = strobe_stop,
     .end = strobe_end,
     .finish = strobe_finish,
+    .estimate_rows = strobe_estimate,
+    .report = strobe_report,
 };
 
 /* ---- /bifurcation ---- */
@@ -237,9 +345,14 @@ static enum cl_status bif_plan(struct cl_plan *P, int a, struct cl_error *e)
     t->block = 1024;
     t->member_rows = 1;
     lead_cols(P, t);
+    t->source = 2; /* verify: the recorded coordinates, matched by the time among them or in order */
+    t->time_col = -1;
+    t->state_col = P->swept;
+    t->nstate = sc->bif_nrecord;
     for (int i = 0; i < sc->bif_nrecord; i++) {
         int j = sc->bif_record[i]; /* j = dim: the time */
         cl_table_col(t, j < s->dim ? s->state_names[j] : s->time_name, j < s->dim ? s->state_units[j] : P->time_unit);
+        t->time_col = j == s->dim ? P->swept + i : t->time_col;
     }
     return add_surface(P, a, &sc->bif, e);
 }
@@ -258,14 +371,25 @@ static enum cl_status bif_crossing(struct cl_member_run *c, int a, const struct 
 static enum cl_status bif_finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
 {
     const struct cl_scene *sc = C->P->sc;
-    C->r->bif_rows = C->nrows[a][0];
+    (void)a;
     if (cl_h5_attr_string(h, "/bifurcation", "surface", sc->bif.text, e) != CL_OK ||
         cl_h5_attr_string(h, "/bifurcation", "direction", dirs[sc->bif.direction + 1], e) != CL_OK ||
         cl_h5_attr_double(h, "/bifurcation", "transient", sc->transient, e) != CL_OK) {
         return e->code;
     }
-    return sc->has_section ? CL_OK : crossing_attrs(h, "/bifurcation", sc, C->r, e);
+    return sc->has_section ? CL_OK : crossing_attrs(h, "/bifurcation", sc, C, e);
 }
+
+/* The crossings block, unless /section's analysis (either kind) gave it. */
+static void bif_report(const struct cl_collect *C, int a, struct cl_report *rep)
+{
+    (void)a;
+    if (!C->P->sc->has_section && !C->P->sc->has_strobe) {
+        crossings_report(C, rep);
+    }
+    crossing_values(C, rep);
+}
+
 
 const struct cl_analysis cl_analysis_bifurcation = {
     .name = "bifurcation",
@@ -274,4 +398,6 @@ const struct cl_analysis cl_analysis_bifurcation = {
     .plan = bif_plan,
     .at_crossing = bif_crossing,
     .finish = bif_finish,
+    .estimate_rows = crossings_estimate,
+    .report = bif_report,
 };

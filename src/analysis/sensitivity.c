@@ -6,6 +6,8 @@
 #include "analysis/analysis.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <string.h>
 
 static int wanted(const struct cl_scene *sc)
 {
@@ -13,6 +15,8 @@ static int wanted(const struct cl_scene *sc)
 }
 
 enum { STATES, SEP, SENS }; /* its tables */
+/* Its numbers over the members (C->sum[a]): members compared, whether and when one first passed. */
+enum { R_N, R_REACHED, R_FIRST_T };
 
 static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
 {
@@ -99,9 +103,11 @@ static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_memb
     if ((st = cl_h5_table_append(C->T[a][SENS], row, e)) != CL_OK) {
         return st;
     }
-    C->r->sens_n++;
-    if (reached && (isnan(C->r->sens_first_t) || tcross < C->r->sens_first_t)) {
-        C->r->sens_first_t = tcross;
+    double *r = C->sum[a];
+    r[R_N]++;
+    if (reached && (!r[R_REACHED] || tcross < r[R_FIRST_T])) {
+        r[R_FIRST_T] = tcross;
+        r[R_REACHED] = 1;
     }
     return CL_OK;
 }
@@ -112,6 +118,39 @@ static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struc
     return cl_h5_attr_double(h, "/sensitivity", "threshold", C->P->sc->sens_threshold, e);
 }
 
+static void report(const struct cl_collect *C, int a, struct cl_report *rep)
+{
+    const struct cl_scene *sc = C->P->sc;
+    const double *r = C->sum[a];
+    if (!r[R_REACHED]) {
+        cl_report_line(rep, "separation", "never reached %g for %d member(s) (see /sensitivity)", sc->sens_threshold,
+                       (int)r[R_N]);
+    } else {
+        cl_report_line(rep, "separation", "passed %g first at t = %.6g s (%d member(s) compared; /separation, "
+                       "/sensitivity)", sc->sens_threshold, r[R_FIRST_T], (int)r[R_N]);
+    }
+    cl_report_set(rep, "sens_n", r[R_N]);
+    cl_report_set(rep, "sens_first_t", r[R_REACHED] ? r[R_FIRST_T] : NAN);
+}
+
+/* Member 0's states (kept, compared with every other), /separation a row per output time and
+ * /sensitivity one row per member, both but for member 0 (the reference). */
+static void estimate_rows(const struct cl_plan *P, int a, int j, const struct cl_scene *msc, int member,
+                          struct cl_estimate *r)
+{
+    const char *ds = P->tab[a][j].dataset;
+    if (!ds) {
+        cl_plan_rows_samples(msc, r);
+    } else if (strcmp(ds, "/separation") == 0) {
+        cl_plan_rows_samples(msc, r);
+        r->n = member == 0 ? 0 : r->n;
+        snprintf(r->why, sizeof r->why, "time.samples = %ld output times per member but member 0", msc->samples);
+    } else {
+        r->n = member == 0 ? 0 : 1;
+        snprintf(r->why, sizeof r->why, "one row per member but member 0");
+    }
+}
+
 const struct cl_analysis cl_analysis_sensitivity = {
     .name = "sensitivity",
     .doc = "/separation, /sensitivity: distance of every sweep member to member 0 over time",
@@ -120,4 +159,6 @@ const struct cl_analysis cl_analysis_sensitivity = {
     .at_sample = at_sample,
     .collect = collect,
     .finish = finish,
+    .estimate_rows = estimate_rows,
+    .report = report,
 };

@@ -4,6 +4,8 @@
  * asks for it (output.trajectory; auto: on unless the scene has a crossing analysis). */
 #include "analysis/analysis.h"
 
+#include <stdio.h>
+
 static int wanted(const struct cl_scene *sc)
 {
     return sc->out_trajectory;
@@ -66,6 +68,14 @@ static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struc
     return CL_OK;
 }
 
+/* A row at every output time after the transient. */
+static void estimate_rows(const struct cl_plan *P, int a, int j, const struct cl_scene *msc, int member,
+                          struct cl_estimate *r)
+{
+    (void)P, (void)a, (void)j, (void)member;
+    cl_plan_rows_samples(msc, r);
+}
+
 const struct cl_analysis cl_analysis_trajectory = {
     .name = "trajectory",
     .doc = "/trajectory: state, energy and its error at every output time",
@@ -73,4 +83,5 @@ const struct cl_analysis cl_analysis_trajectory = {
     .plan = plan,
     .at_sample = at_sample,
     .finish = finish,
+    .estimate_rows = estimate_rows,
 };

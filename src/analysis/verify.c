@@ -14,6 +14,7 @@
 #include "run.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -23,16 +24,10 @@ enum { VER, VCROSS, VLYAP, VSAMP };  /* tables; VSAMP: the reference's samples (
 enum { S_HORIZON, S_MAX_X, S_MAX_E, S_END_X, S_MATCHED, S_UNMATCHED, S_CROSS_DT, S_CROSS_DX, S_CROSS_HORIZON,
        S_SIGMA, S_REF_FAILED, S_REF_STEPS, S_REF_RHS, S_REF_WALL, S_N };
 
-/* The analyses whose results are compared: index in the plan, or -1. */
-static int find(const struct cl_plan *P, const struct cl_analysis *an)
-{
-    for (int a = 0; a < P->n_an; a++) {
-        if (P->an[a] == an) {
-            return a;
-        }
-    }
-    return -1;
-}
+/* Its numbers over the members (C->sum[a]), for the summary and the attributes. */
+enum { V_HORIZON, V_PAST, V_MAX_X, V_MAX_E, V_END_X, V_MATCHED, V_UNMATCHED, V_CROSS_DT, V_CROSS_DX,
+       V_CROSS_HORIZON, V_SIGMA, V_REF_STEPS, V_REF_RHS, V_REF_WALL, V_REF_FAILED, V_LREF,
+       V_LREF_ERR = V_LREF + CL_MAX_DIM, V_N = V_LREF_ERR + CL_MAX_DIM };
 
 static int wanted(const struct cl_scene *sc)
 {
@@ -116,7 +111,7 @@ static void reference_scene(const struct cl_scene *sc, struct cl_scene *ref)
     ref->relaxation = 0;
     ref->ctrl = CL_CTRL_NONE;
     /* integrator.stability = auto, as a run of the scene with the reference's method would resolve it */
-    ref->stab = sc->verify_meth->engine == CL_ENGINE_ARKODE_ERK && sc->sys->jac != NULL;
+    ref->stab = cl_method_stability_auto(sc->verify_meth, 0, sc->sys->jac != NULL);
     snprintf(ref->stability, sizeof ref->stability, "%s", ref->stab ? "on" : "off");
     snprintf(ref->outputs, sizeof ref->outputs, "auto");
     ref->verify_ref = 1;
@@ -210,23 +205,23 @@ static enum cl_status at_sample(struct cl_member_run *c, int a, const double *fu
     return cl_rows_push(&c->mb->rows[a][VER], row, e);
 }
 
-/* The crossings of analysis b (its table 0; source 1 or 2 in /verify_crossings), run against
- * reference, matched by the time in column toff of the row after the swept values (-1: no time
- * recorded, then by order); xoff, nx: the compared coordinates. Only up to the trust horizon: past
+/* The crossings of table j of analysis b (its spec: source, time and state columns), run against
+ * reference, matched by the time (no time recorded: by order). Only up to the trust horizon: past
  * it the two are on different orbits, and crossings paired by time are not the same points. */
-static enum cl_status compare_crossings(struct cl_member_run *c, int a, int b, int source, int toff, int xoff, int nx,
-                                        const struct cl_member *ref, struct cl_error *e)
+static enum cl_status compare_crossings(struct cl_member_run *c, int a, int b, int j, const struct cl_member *ref,
+                                        struct cl_error *e)
 {
-    const struct cl_rows *X = &c->mb->rows[b][0], *R = &ref->rows[b][0];
+    const struct cl_table_spec *T = &c->P->tab[b][j];
+    const struct cl_rows *X = &c->mb->rows[b][j], *R = &ref->rows[b][j];
     double *s = c->mb->scalars[a], row[CL_COLS_MAX];
-    int off = c->off, stride = X->ncol;
+    int stride = X->ncol, tc = T->time_col, xc = T->state_col;
     long nr = R->n, *match = malloc((size_t)(nr > 0 ? nr : 1) * sizeof *match), missed = 0;
     enum cl_status st = CL_OK;
     if (!match) {
         return cl_error_set(e, CL_ERR_NOMEM, "out of memory comparing crossings");
     }
-    if (toff >= 0 && nr > 0 && X->n > 0) {
-        cl_section_match(R->d + off + toff, nr, X->d + off + toff, X->n, stride, s[S_HORIZON], match, &missed);
+    if (tc >= 0 && nr > 0 && X->n > 0) {
+        cl_section_match(R->d + tc, nr, X->d + tc, X->n, stride, s[S_HORIZON], match, &missed);
     } else {
         for (long k = 0; k < nr; k++) {
             match[k] = k < X->n ? k : -1;
@@ -238,10 +233,10 @@ static enum cl_status compare_crossings(struct cl_member_run *c, int a, int b, i
         if (match[k] < 0) {
             continue;
         }
-        const double *x = X->d + match[k] * stride + off, *r = R->d + k * stride + off;
-        double dx = 0.0, t = toff >= 0 ? x[toff] : (double)match[k], tr = toff >= 0 ? r[toff] : (double)k;
-        for (int i = 0; i < nx; i++) {
-            dx = fmax(dx, fabs(x[xoff + i] - r[xoff + i]));
+        const double *x = X->d + match[k] * stride, *r = R->d + k * stride;
+        double dx = 0.0, t = tc >= 0 ? x[tc] : (double)match[k], tr = tc >= 0 ? r[tc] : (double)k;
+        for (int i = 0; i < T->nstate; i++) {
+            dx = fmax(dx, fabs(x[xc + i] - r[xc + i]));
         }
         s[S_MATCHED] += 1.0;
         s[S_CROSS_DT] = fmax(s[S_CROSS_DT], fabs(t - tr));
@@ -250,7 +245,7 @@ static enum cl_status compare_crossings(struct cl_member_run *c, int a, int b, i
             s[S_CROSS_HORIZON] = t;
         }
         int n = cl_member_lead(c->mb, row);
-        row[n++] = source;
+        row[n++] = T->source;
         row[n++] = t;
         row[n++] = tr;
         row[n++] = fabs(t - tr);
@@ -261,15 +256,21 @@ static enum cl_status compare_crossings(struct cl_member_run *c, int a, int b, i
     return st;
 }
 
-/* The exponents of analysis b (member scalars lambda[k], error[k]) against the reference's. */
-static enum cl_status compare_lyapunov(struct cl_member_run *c, int a, int b, const struct cl_member *ref,
-                                       struct cl_error *e)
+/* The estimates of table j of analysis b (its spec: nvalue values and their errors, the table's
+ * last row) against the reference's, in units of their combined error. */
+static enum cl_status compare_estimates(struct cl_member_run *c, int a, int b, int j, const struct cl_member *ref,
+                                        struct cl_error *e)
 {
-    const double *l = c->mb->scalars[b], *lr = ref->scalars[b];
+    const struct cl_table_spec *T = &c->P->tab[b][j];
+    const struct cl_rows *X = &c->mb->rows[b][j], *R = &ref->rows[b][j];
     double *s = c->mb->scalars[a], row[CL_COLS_MAX];
     enum cl_status st = CL_OK;
-    for (int i = 0; i < c->sc->lyap_k && st == CL_OK; i++) {
-        double err = l[CL_MAX_DIM + i], err_r = lr[CL_MAX_DIM + i], d = l[i] - lr[i];
+    if (X->n < 1 || R->n < 1) {
+        return CL_OK;
+    }
+    const double *l = X->d + (X->n - 1) * X->ncol + T->value_col, *lr = R->d + (R->n - 1) * R->ncol + T->value_col;
+    for (int i = 0; i < T->nvalue && st == CL_OK; i++) {
+        double err = l[T->nvalue + i], err_r = lr[T->nvalue + i], d = l[i] - lr[i];
         double comb = sqrt(err * err + err_r * err_r), sig = comb > 0 ? fabs(d) / comb : (d == 0 ? 0 : INFINITY);
         int n = cl_member_lead(c->mb, row);
         s[S_SIGMA] = isnan(s[S_SIGMA]) ? sig : fmax(s[S_SIGMA], sig);
@@ -293,24 +294,15 @@ static enum cl_status end(struct cl_member_run *c, int a, enum cl_status st, str
         return st;
     }
     const struct cl_plan *P = c->P;
-    const struct cl_scene *sc = c->sc;
-    int dim = sc->sys->dim, as = find(P, &cl_analysis_section), ast = find(P, &cl_analysis_strobe);
-    int ab = find(P, &cl_analysis_bifurcation), al = find(P, &cl_analysis_lyapunov);
-    if (st == CL_OK && as >= 0) { /* /section: t, state, direction */
-        st = compare_crossings(c, a, as, 1, 0, 1, dim, V->ref, e);
-    }
-    if (st == CL_OK && ast >= 0) { /* stroboscopic /section: t, state */
-        st = compare_crossings(c, a, ast, 1, 0, 1, dim, V->ref, e);
-    }
-    if (st == CL_OK && ab >= 0) { /* /bifurcation: the recorded coordinates, the time among them or not */
-        int toff = -1;
-        for (int i = 0; i < sc->bif_nrecord; i++) {
-            toff = sc->bif_record[i] == dim ? i : toff;
+    /* every other analysis's tables whose specs say what to compare, in plan order */
+    for (int b = 0; b < P->n_an && st == CL_OK; b++) {
+        for (int j = 0; b != a && j < P->ntab[b] && st == CL_OK; j++) {
+            if (P->tab[b][j].source > 0) {
+                st = compare_crossings(c, a, b, j, V->ref, e);
+            } else if (P->tab[b][j].nvalue > 0 && V->ref->st == CL_OK) {
+                st = compare_estimates(c, a, b, j, V->ref, e);
+            }
         }
-        st = compare_crossings(c, a, ab, 2, toff, 0, sc->bif_nrecord, V->ref, e);
-    }
-    if (st == CL_OK && al >= 0 && V->ref->st == CL_OK) {
-        st = compare_lyapunov(c, a, al, V->ref, e);
     }
     cl_member_free(V->ref);
     free(V->ref);
@@ -321,72 +313,158 @@ static enum cl_status end(struct cl_member_run *c, int a, enum cl_status st, str
 static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_member *mb, struct cl_error *e)
 {
     (void)e;
-    struct cl_verify_result *v = &C->r->verify;
+    double *v = C->sum[a];
     const double *s = mb->scalars[a];
     if (i == 0) {
-        memset(v, 0, sizeof *v);
-        v->horizon = v->cross_horizon = INFINITY;
-        v->max_energy = s[S_MAX_E];
-        v->state_end = s[S_END_X];
-        v->lyap_sigma = s[S_SIGMA];
-        int al = find(C->P, &cl_analysis_lyapunov);
-        for (long k = 0; al >= 0 && k < mb->rows[a][VLYAP].n; k++) {
+        v[V_HORIZON] = v[V_CROSS_HORIZON] = INFINITY;
+        v[V_MAX_E] = s[S_MAX_E];
+        v[V_END_X] = s[S_END_X];
+        v[V_SIGMA] = s[S_SIGMA];
+        for (long k = 0; k < mb->rows[a][VLYAP].n && k < CL_MAX_DIM; k++) {
             const double *row = mb->rows[a][VLYAP].d + k * mb->rows[a][VLYAP].ncol + mb->nswept;
-            v->lambda_ref[k] = row[3];
-            v->lambda_ref_err[k] = row[4];
+            v[V_LREF + k] = row[3];
+            v[V_LREF_ERR + k] = row[4];
         }
     }
-    v->horizon = fmin(v->horizon, s[S_HORIZON]);
-    v->members_past += isfinite(s[S_HORIZON]);
-    v->max_state = fmax(v->max_state, s[S_MAX_X]);
-    v->max_energy = fmax(v->max_energy, s[S_MAX_E]);
-    v->cross_matched += (long)s[S_MATCHED];
-    v->cross_unmatched += (long)s[S_UNMATCHED];
-    v->cross_dt = fmax(v->cross_dt, s[S_CROSS_DT]);
-    v->cross_dx = fmax(v->cross_dx, s[S_CROSS_DX]);
-    v->cross_horizon = fmin(v->cross_horizon, s[S_CROSS_HORIZON]);
-    v->ref_failed += s[S_REF_FAILED] != 0.0;
-    v->ref_steps += (long)s[S_REF_STEPS];
-    v->ref_rhs += (long)s[S_REF_RHS];
-    v->ref_wall += s[S_REF_WALL];
+    v[V_HORIZON] = fmin(v[V_HORIZON], s[S_HORIZON]);
+    v[V_PAST] += isfinite(s[S_HORIZON]);
+    v[V_MAX_X] = fmax(v[V_MAX_X], s[S_MAX_X]);
+    v[V_MAX_E] = fmax(v[V_MAX_E], s[S_MAX_E]);
+    v[V_MATCHED] += (double)(long)s[S_MATCHED];
+    v[V_UNMATCHED] += (double)(long)s[S_UNMATCHED];
+    v[V_CROSS_DT] = fmax(v[V_CROSS_DT], s[S_CROSS_DT]);
+    v[V_CROSS_DX] = fmax(v[V_CROSS_DX], s[S_CROSS_DX]);
+    v[V_CROSS_HORIZON] = fmin(v[V_CROSS_HORIZON], s[S_CROSS_HORIZON]);
+    v[V_REF_FAILED] += s[S_REF_FAILED] != 0.0;
+    v[V_REF_STEPS] += (double)(long)s[S_REF_STEPS];
+    v[V_REF_RHS] += (double)(long)s[S_REF_RHS];
+    v[V_REF_WALL] += s[S_REF_WALL];
     return CL_OK;
 }
 
 static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
 {
-    (void)a;
     const struct cl_scene *sc = C->P->sc;
-    const struct cl_verify_result *v = &C->r->verify;
+    const double *v = C->sum[a];
     if (cl_h5_attr_string(h, "/verify", "reference_method", sc->verify_meth->name, e) != CL_OK ||
         cl_h5_attr_string(h, "/verify", "reference_engine", cl_registry_engine_name(sc->verify_meth->engine), e) != CL_OK ||
         cl_h5_attr_double(h, "/verify", "reference_rtol", sc->verify_rtol, e) != CL_OK ||
         cl_h5_attr_double(h, "/verify", "reference_atol", sc->verify_atol, e) != CL_OK ||
         cl_h5_attr_double(h, "/verify", "threshold", sc->verify_threshold, e) != CL_OK ||
-        cl_h5_attr_double(h, "/verify", "max_state_difference", v->max_state, e) != CL_OK ||
-        (C->P->has_energy && cl_h5_attr_double(h, "/verify", "max_energy_difference", v->max_energy, e) != CL_OK) ||
-        cl_h5_attr_long(h, "/verify", "reference_steps", v->ref_steps, e) != CL_OK ||
-        cl_h5_attr_long(h, "/verify", "reference_rhs_evals", v->ref_rhs, e) != CL_OK ||
-        cl_h5_attr_double(h, "/verify", "reference_wall_time", v->ref_wall, e) != CL_OK ||
-        cl_h5_attr_long(h, "/verify", "reference_failed_members", v->ref_failed, e) != CL_OK ||
-        cl_h5_attr_long(h, "/verify", "members_past_horizon", v->members_past, e) != CL_OK ||
+        cl_h5_attr_double(h, "/verify", "max_state_difference", v[V_MAX_X], e) != CL_OK ||
+        (C->P->has_energy && cl_h5_attr_double(h, "/verify", "max_energy_difference", v[V_MAX_E], e) != CL_OK) ||
+        cl_h5_attr_long(h, "/verify", "reference_steps", (long)v[V_REF_STEPS], e) != CL_OK ||
+        cl_h5_attr_long(h, "/verify", "reference_rhs_evals", (long)v[V_REF_RHS], e) != CL_OK ||
+        cl_h5_attr_double(h, "/verify", "reference_wall_time", v[V_REF_WALL], e) != CL_OK ||
+        cl_h5_attr_long(h, "/verify", "reference_failed_members", (long)v[V_REF_FAILED], e) != CL_OK ||
+        cl_h5_attr_long(h, "/verify", "members_past_horizon", (long)v[V_PAST], e) != CL_OK ||
         cl_h5_attr_string(h, "/verify", "trust_horizon_definition",
                           "the first output time where max |x - x_ref| > threshold (the earliest over the members); "
                           "absent when the run and its reference agree to the threshold at every output", e) != CL_OK) {
         return e->code;
     }
     /* the horizon also at the root, where `chaoslab info` and the plots look for it */
-    if (isfinite(v->horizon) && (cl_h5_attr_double(h, "/verify", "trust_horizon", v->horizon, e) != CL_OK ||
-                                 cl_h5_attr_double(h, "/", "trust_horizon", v->horizon, e) != CL_OK)) {
+    if (isfinite(v[V_HORIZON]) && (cl_h5_attr_double(h, "/verify", "trust_horizon", v[V_HORIZON], e) != CL_OK ||
+                                   cl_h5_attr_double(h, "/", "trust_horizon", v[V_HORIZON], e) != CL_OK)) {
         return e->code;
     }
     if (C->P->tab[a][VCROSS].dataset &&
-        (cl_h5_attr_long(h, "/verify_crossings", "matched", v->cross_matched, e) != CL_OK ||
-         cl_h5_attr_long(h, "/verify_crossings", "unmatched", v->cross_unmatched, e) != CL_OK ||
-         (isfinite(v->cross_horizon) &&
-          cl_h5_attr_double(h, "/verify_crossings", "trust_horizon", v->cross_horizon, e) != CL_OK))) {
+        (cl_h5_attr_long(h, "/verify_crossings", "matched", (long)v[V_MATCHED], e) != CL_OK ||
+         cl_h5_attr_long(h, "/verify_crossings", "unmatched", (long)v[V_UNMATCHED], e) != CL_OK ||
+         (isfinite(v[V_CROSS_HORIZON]) &&
+          cl_h5_attr_double(h, "/verify_crossings", "trust_horizon", v[V_CROSS_HORIZON], e) != CL_OK))) {
         return e->code;
     }
     return CL_OK;
+}
+
+/* The reference, the trust horizon, the crossings and exponents compared. */
+static void report(const struct cl_collect *C, int a, struct cl_report *rep)
+{
+    const struct cl_scene *sc = C->P->sc;
+    const double *v = C->sum[a];
+    int seconds = strcmp(sc->sys->time_name, "t") == 0, members = C->r->members;
+    const char *s = seconds ? " s" : "";
+    double factor = sc->dt > 0 ? 0 : sc->rtol / sc->verify_rtol;
+    char floor[96] = "", text[sizeof rep->line[0].text];
+    if (sc->dt == 0 && factor < 99) { /* the 1e-14 floor */
+        snprintf(floor, sizeof floor, " (%.3gx tighter: at the 1e-14 floor, near round-off)", factor);
+    }
+    cl_report_line(rep, "verify", "reference %s (%s), rtol = %g, atol = %g%s: %ld steps, %ld RHS evaluations%s",
+                   sc->verify_meth->name, cl_registry_engine_name(sc->verify_meth->engine), sc->verify_rtol,
+                   sc->verify_atol, floor, (long)v[V_REF_STEPS], (long)v[V_REF_RHS], sc->sweep_n ? " (all members)" : "");
+    if (isfinite(v[V_HORIZON])) {
+        cl_report_line(rep, "", "trust horizon %s = %.6g%s (outputs every %.3g%s): from there on max |x - x_ref| > %g "
+                       "(verify.threshold)%s; max %.3g over the run", sc->sys->time_name, v[V_HORIZON], s,
+                       (sc->t_end - sc->t_start) / (double)(sc->samples - 1), s, sc->verify_threshold,
+                       sc->sweep_n ? " in the earliest member" : "", v[V_MAX_X]);
+        if (sc->sweep_n) {
+            cl_report_line(rep, "", "%d of the %d members pass the threshold (/verify)", (int)v[V_PAST], members);
+        }
+    } else {
+        cl_report_line(rep, "", "no trust horizon: max |x - x_ref| = %.3g <= %g (verify.threshold) at every output%s",
+                       v[V_MAX_X], sc->verify_threshold, sc->sweep_n ? " of every member" : "");
+    }
+    if (!isnan(v[V_MAX_E])) {
+        cl_report_line(rep, "", "max |E - E_ref| = %.3g%s%s over the outputs", v[V_MAX_E],
+                       *cl_system_energy_unit(sc->sys) ? " " : "", cl_system_energy_unit(sc->sys));
+    }
+    if (sc->has_section || sc->has_strobe || sc->has_bif) {
+        size_t n = (size_t)snprintf(text, sizeof text, "crossings%s: %ld matched in time (max |t - t_ref| = %.3g%s, "
+                                    "max |x - x_ref| = %.3g), %ld without a partner",
+                                    isfinite(v[V_HORIZON]) ? " up to the horizon" : "", (long)v[V_MATCHED],
+                                    v[V_CROSS_DT], s, v[V_CROSS_DX], (long)v[V_UNMATCHED]);
+        if (isfinite(v[V_CROSS_HORIZON]) && n < sizeof text) {
+            snprintf(text + n, sizeof text - n, "; |x - x_ref| > %g first at %s = %.6g%s", sc->verify_threshold,
+                     sc->sys->time_name, v[V_CROSS_HORIZON], s);
+        }
+        cl_report_line(rep, "", "%s", text);
+    }
+    if (sc->lyap_k > 0 && !isnan(v[V_SIGMA])) {
+        size_t n = (size_t)snprintf(text, sizeof text, "lyapunov%s: reference", sc->sweep_n ? " (member 0)" : "");
+        for (int i = 0; i < sc->lyap_k && i < CL_MAX_DIM && n < sizeof text; i++) {
+            n += (size_t)snprintf(text + n, sizeof text - n, "%s lambda_%d = %+.6f +- %.1e", i ? "," : "", i + 1,
+                                  v[V_LREF + i], v[V_LREF_ERR + i]);
+        }
+        cl_report_line(rep, "", "%s 1/s; largest difference %.2f combined errors%s", text, v[V_SIGMA],
+                       v[V_SIGMA] <= 3 ? " (they agree)" : " (they disagree: beyond 3 combined errors)");
+    }
+    if (v[V_REF_FAILED] > 0) {
+        cl_report_line(rep, "", "the reference run failed for %d member%s: compared up to where it stopped",
+                       (int)v[V_REF_FAILED], v[V_REF_FAILED] == 1 ? "" : "s");
+    }
+    rep->inner_wall = v[V_REF_WALL];
+    rep->inner_what = "the reference";
+    cl_report_set(rep, "trust_horizon", v[V_HORIZON]);
+    cl_report_set(rep, "max_state_difference", v[V_MAX_X]);
+    cl_report_set(rep, "state_difference_end", v[V_END_X]);
+    cl_report_set(rep, "reference_failed_members", v[V_REF_FAILED]);
+}
+
+static void warn(const struct cl_collect *C, int a, char *buf, size_t len)
+{
+    if (C->sum[a][V_REF_FAILED] > 0) {
+        snprintf(buf, len, "the verification's reference run (%s) failed for %d member(s): /verify compares up to "
+                 "where it stopped\n", C->P->sc->verify_meth->name, (int)C->sum[a][V_REF_FAILED]);
+    }
+}
+
+/* /verify a row per output time, /verify_crossings one per crossing, /verify_lyapunov one per
+ * exponent; the reference's samples (and /verify_crossings, /verify_lyapunov when the scene has
+ * none: no rows) are kept. */
+static void estimate_rows(const struct cl_plan *P, int a, int j, const struct cl_scene *msc, int member,
+                          struct cl_estimate *r)
+{
+    (void)member;
+    const char *ds = P->tab[a][j].dataset;
+    if (ds && strcmp(ds, "/verify_crossings") == 0) {
+        cl_plan_rows_crossings(r);
+    } else if (ds && strcmp(ds, "/verify_lyapunov") == 0) {
+        r->n = (double)msc->lyap_k;
+        snprintf(r->why, sizeof r->why, "lyapunov.exponents = %ld rows per member", msc->lyap_k);
+    } else {
+        cl_plan_rows_samples(msc, r);
+    }
 }
 
 const struct cl_analysis cl_analysis_verify = {
@@ -399,4 +477,7 @@ const struct cl_analysis cl_analysis_verify = {
     .end = end,
     .collect = collect,
     .finish = finish,
+    .estimate_rows = estimate_rows,
+    .report = report,
+    .warn = warn,
 };

@@ -97,60 +97,6 @@ static void help_run(void)
 }
 
 
-/* The verification: the reference, the trust horizon, the crossings and exponents compared. */
-static void print_verify(const struct cl_scene *sc, const struct cl_run_result *r)
-{
-    const struct cl_verify_result *v = &r->verify;
-    int seconds = strcmp(sc->sys->time_name, "t") == 0;
-    const char *s = seconds ? " s" : "";
-    double factor = sc->dt > 0 ? 0 : sc->rtol / sc->verify_rtol;
-    char floor[96] = "";
-    if (sc->dt == 0 && factor < 99) { /* the 1e-14 floor */
-        snprintf(floor, sizeof floor, " (%.3gx tighter: at the 1e-14 floor, near round-off)", factor);
-    }
-    printf("  verify    reference %s (%s), rtol = %g, atol = %g%s: %ld steps, %ld RHS evaluations%s\n",
-           sc->verify_meth->name, cl_registry_engine_name(sc->verify_meth->engine), sc->verify_rtol, sc->verify_atol,
-           floor, v->ref_steps, v->ref_rhs, sc->sweep_n ? " (all members)" : "");
-    if (isfinite(v->horizon)) {
-        printf("            trust horizon %s = %.6g%s (outputs every %.3g%s): from there on max |x - x_ref| > %g "
-               "(verify.threshold)%s; max %.3g over the run\n", sc->sys->time_name, v->horizon, s,
-               (sc->t_end - sc->t_start) / (double)(sc->samples - 1), s, sc->verify_threshold,
-               sc->sweep_n ? " in the earliest member" : "", v->max_state);
-        if (sc->sweep_n) {
-            printf("            %d of the %d members pass the threshold (/verify)\n", v->members_past, r->members);
-        }
-    } else {
-        printf("            no trust horizon: max |x - x_ref| = %.3g <= %g (verify.threshold) at every output%s\n",
-               v->max_state, sc->verify_threshold, sc->sweep_n ? " of every member" : "");
-    }
-    if (!isnan(v->max_energy)) {
-        printf("            max |E - E_ref| = %.3g%s%s over the outputs\n", v->max_energy,
-               *cl_system_energy_unit(sc->sys) ? " " : "", cl_system_energy_unit(sc->sys));
-    }
-    if (sc->has_section || sc->has_strobe || sc->has_bif) {
-        printf("            crossings%s: %ld matched in time (max |t - t_ref| = %.3g%s, max |x - x_ref| = %.3g), %ld "
-               "without a partner", isfinite(v->horizon) ? " up to the horizon" : "", v->cross_matched, v->cross_dt, s,
-               v->cross_dx, v->cross_unmatched);
-        if (isfinite(v->cross_horizon)) {
-            printf("; |x - x_ref| > %g first at %s = %.6g%s", sc->verify_threshold, sc->sys->time_name,
-                   v->cross_horizon, s);
-        }
-        printf("\n");
-    }
-    if (sc->lyap_k > 0 && !isnan(v->lyap_sigma)) {
-        printf("            lyapunov%s: reference", sc->sweep_n ? " (member 0)" : "");
-        for (int i = 0; i < sc->lyap_k; i++) {
-            printf("%s lambda_%d = %+.6f +- %.1e", i ? "," : "", i + 1, v->lambda_ref[i], v->lambda_ref_err[i]);
-        }
-        printf(" 1/s; largest difference %.2f combined errors%s\n", v->lyap_sigma,
-               v->lyap_sigma <= 3 ? " (they agree)" : " (they disagree: beyond 3 combined errors)");
-    }
-    if (v->ref_failed) {
-        printf("            the reference run failed for %d member%s: compared up to where it stopped\n", v->ref_failed,
-               v->ref_failed == 1 ? "" : "s");
-    }
-}
-
 /* The summary of a finished run: what was computed, how accurately, at what cost, where it went. */
 static void print_summary(const struct cl_scene *sc, const struct cl_run_result *r, const char *scene,
                           const char *out, int repeats, const struct cl_cost *cost)
@@ -242,78 +188,8 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         const char *comma = strchr(r->output_note, ';');
         printf("  stepping  no trajectory written%s\n", comma ? comma : "");
     }
-    if (sc->has_section || sc->has_bif) {
-        printf("  crossings %ld found", r->stats.crossings);
-        if (sc->has_section) {
-            printf("; /section %ld (%s, %s)", r->section_rows, sc->section.text, sc->sect_dir);
-        }
-        if (sc->has_bif) {
-            printf("; /bifurcation %ld (%s, %s)", r->bif_rows, sc->bif.text, sc->bif_dir);
-        }
-        printf("\n            max |surface(x)| = %.1e after refinement; %ld duplicates dropped, %ld direction breaks, "
-               "%ld tangencies rejected\n", r->max_residual, r->duplicates, r->direction_breaks, r->stats.grazing);
-        if (!cl_method_can(sc->meth, CL_CAP_ROOT_FINDING)) {
-            printf("            GSL: crossings by step-end sign changes; %ld steps had an extremum of the surface function\n"
-                   "            without a sign change and may hide a pair of crossings (ARKODE methods split such steps)\n",
-                   r->stats.suspect);
-        }
-    }
-    if (sc->has_strobe) {
-        char t0[32], T[32];
-        printf("  section   /section %ld records, stroboscopic at t = %s + k*%s s (section.period = %s; exact stops)\n",
-               r->section_rows, cl_expr_format(sc->t_start + sc->strobe_phase, t0, sizeof t0),
-               cl_expr_format(sc->strobe_period, T, sizeof T), sc->strobe_period_text);
-    }
-    if (sc->lyap_k > 0) {
-        printf("  lyapunov  %s, tau = %g s, %s basis%s, counted %.6g s%s:\n            ", sc->lyap_method,
-               sc->lyap_tau, sc->lyap_basis, sc->sweep_n ? " (member 0)" : "", r->lyap_time,
-               isnan(r->t_stopped) ? "" : " (stopped early: target error reached)");
-        double sum = 0;
-        for (int i = 0; i < sc->lyap_k; i++) {
-            printf("%slambda_%d = %+.6f +- %.1e", i ? ", " : "", i + 1, r->lambda[i], r->lambda_err[i]);
-            sum += r->lambda[i];
-        }
-        printf(" 1/s\n");
-        if (sc->lyap_k == sc->sys->dim) {
-            printf("            sum = %+.3e 1/s (the mean trace of J)\n", sum);
-        }
-        if (sc->sweep_n) {
-            char at[CL_SWEEP_KEYS_MAX * 130];
-            double v[CL_SWEEP_KEYS_MAX];
-            size_t n = 0;
-            cl_scene_member_values(sc, r->lyap1_argmax, v);
-            for (int k = 0; k < sc->sweep_nkeys; k++) {
-                n += (size_t)snprintf(at + n, sizeof at - n, "%s%s = %.6g", k ? ", " : "", sc->sweep_keys[k], v[k]);
-            }
-            printf("            lambda_1 over the %d members: %+.6f .. %+.6f 1/s (largest at %s); see /lyapunov\n",
-                   r->members, r->lyap1_min, r->lyap1_max, at);
-        }
-    }
-    if (sc->chaos_mask) {
-        static const char *names[] = {"megno", "megno_lambda", "fli", "sali"};
-        printf("  chaos     %ld deviation vectors, chaos.tau = %g s%s:\n           ", sc->chaos_k, sc->chaos_tau,
-               sc->sweep_n ? " (member 0)" : "");
-        for (int i = 0, n = 0; i < 5; i++) {
-            if (!isnan(r->chaos[i])) {
-                if (i == 4) {
-                    printf("%s gali_%ld = %.6g", n++ ? "," : "", sc->chaos_k, r->chaos[i]);
-                } else {
-                    printf("%s %s = %.6g", n++ ? "," : "", names[i], r->chaos[i]);
-                }
-            }
-        }
-        printf("%s\n", sc->sweep_n ? "; see /chaos" : "");
-    }
-    if (sc->sens_threshold > 0) {
-        if (isnan(r->sens_first_t)) {
-            printf("  separation never reached %g for %d member(s) (see /sensitivity)\n", sc->sens_threshold, r->sens_n);
-        } else {
-            printf("  separation passed %g first at t = %.6g s (%d member(s) compared; /separation, /sensitivity)\n",
-                   sc->sens_threshold, r->sens_first_t, r->sens_n);
-        }
-    }
-    if (sc->verify) {
-        print_verify(sc, r);
+    for (int i = 0; i < r->report.nline; i++) { /* the analyses' lines, in registry order */
+        printf("  %-9s %s\n", r->report.line[i].label, r->report.line[i].text);
     }
     printf("  counters  %ld steps, %ld attempts, %ld rejected, %ld RHS evaluations", r->stats.steps,
            r->stats.attempts, r->stats.failed, r->stats.rhs_evals);
@@ -372,11 +248,11 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
                    : sc->chaos_mask ? "the work W is not integrated with chaos indicators" : "output.work = off");
         }
     }
-    char refw[64] = "";
-    if (sc->verify) {
+    char refw[96] = "";
+    if (r->report.inner_what) {
         char t[32];
-        cl_cli_human_time(r->verify.ref_wall / repeats, t, sizeof t);
-        snprintf(refw, sizeof refw, "; the reference %s of it", t);
+        cl_cli_human_time(r->report.inner_wall / repeats, t, sizeof t);
+        snprintf(refw, sizeof refw, "; %s %s of it", r->report.inner_what, t);
     }
     if (repeats > 1) {
         printf("  wall time %s (median of %d runs; min %s, max %s%s)\n", w, repeats, wmin, wmax, refw);

@@ -422,3 +422,8 @@ int cl_method_exact_default(const struct cl_method *m, int fixed_step)
 {
     return fixed_step || !cl_method_can(m, CL_CAP_DENSE_OUTPUT) || m->dense_degree < m->q - 1;
 }
+
+int cl_method_stability_auto(const struct cl_method *m, int fixed_step, int has_jac)
+{
+    return m->engine == CL_ENGINE_ARKODE_ERK && !fixed_step && has_jac;
+}

@@ -53,17 +53,17 @@ int cl_model_tangent_init(struct cl_model *m, int k)
     }
     m->ntan = k;
     m->with_work = 0;
-    m->megno = 0;
+    m->nquad = 0;
     m->neq = n + k * n;
     return 0;
 }
 
-void cl_model_megno_init(struct cl_model *m, int col, double t0)
+void cl_model_quad_init(struct cl_model *m, int n, cl_model_quad_fn fn, void *ctx)
 {
-    m->megno = 1;
-    m->megno_col = col;
-    m->megno_t0 = t0;
-    m->neq = m->sys->dim + m->ntan * m->sys->dim + 2;
+    m->nquad = n;
+    m->quad = fn;
+    m->quad_ctx = ctx;
+    m->neq = m->sys->dim + m->ntan * m->sys->dim + n;
 }
 
 void cl_model_twin_init(struct cl_model *m)
@@ -113,19 +113,8 @@ int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m)
                 dv[m->jac_i[z]] += J[m->jac_i[z] * n + m->jac_j[z]] * v[m->jac_j[z]];
             }
         }
-        if (m->megno) {
-            /* MEGNO (Cincotta & Simo, A&AS 147 (2000) 205): I1' = s (d'.d)/|d|^2, the integrand
-             * of Y = (2/s) I1 with s = t - t0, and I2' = Y, so <Y>(t) = I2 / t. (d'.d)/|d|^2 does not change
-             * when d is rescaled, so the renormalisations at chaos.tau leave both untouched. */
-            const double *d = y + n + m->megno_col * n, *dd = dydt + n + m->megno_col * n;
-            double dot = 0.0, d2 = 0.0, ts = t - m->megno_t0;
-            for (int i = 0; i < n; i++) {
-                dot += dd[i] * d[i];
-                d2 += d[i] * d[i];
-            }
-            int q = n + m->ntan * n;
-            dydt[q] = d2 > 0.0 ? ts * dot / d2 : 0.0;
-            dydt[q + 1] = ts > 0.0 ? 2.0 * y[q] / ts : 0.0; /* I1 = O(s^2): Y(0) = 0 */
+        if (m->nquad) { /* an analysis's quadratures over the state and the tangent vectors */
+            m->quad(t, y, dydt, dydt + n + m->ntan * n, m, m->quad_ctx);
         }
         return 0;
     }
@@ -281,7 +270,7 @@ int cl_model_split(const struct cl_model *m, int *src)
 {
     char why[256];
     int n = m->sys->dim;
-    if (!cl_model_separable(m, why, sizeof why) || m->with_work || m->megno) {
+    if (!cl_model_separable(m, why, sizeof why) || m->with_work || m->nquad) {
         return -1;
     }
     /* The state, then each tangent vector or the second trajectory: blocks of n rows laid out

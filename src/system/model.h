@@ -7,6 +7,13 @@
 
 /* ===== Model: a system with parameter values and the enabled effects (model.c) ===== */
 
+struct cl_model;
+/* The integrands of a model's extra quadratures (an analysis's, cl_model_quad_init): dq[0 .. nquad)
+ * at t, from y (the integrals so far at y[dim + ntan*dim ..]) and dydt, which already holds the
+ * rates of the state and the tangent vectors; ctx is the one given with it. */
+typedef void (*cl_model_quad_fn)(double t, const double *y, const double *dydt, double *dq,
+                                 const struct cl_model *m, void *ctx);
+
 struct cl_model {
     const struct cl_system *sys;                      /* not owned */
     double p[CL_MAX_PARAMS];                          /* system parameter values */
@@ -17,11 +24,11 @@ struct cl_model {
     int ntan;       /* tangent vectors integrated with the state, V' = J(x) V, stored column after
                        column in y[dim + j*dim ...] (default 0: none) */
     int twin;       /* 1: y[dim .. 2 dim) is a second trajectory (two-trajectory Lyapunov method) */
-    int megno;      /* 1: two quadratures after the tangent vectors, y[dim + ntan*dim] = int s (d.d')/|d|^2 ds
-                       and the next = int Y ds, for tangent column megno_col (analysis_chaos.c; default 0) */
-    int megno_col;  /* that column */
-    double megno_t0;/* s = t - megno_t0 */
-    int neq;        /* equations integrated: dim + with_work + ntan*dim + twin*dim + 2*megno */
+    int nquad;      /* extra quadratures after the tangent vectors, y[dim + ntan*dim ..], whose integrands
+                       quad gives (default 0: none) */
+    cl_model_quad_fn quad;  /* their integrands (not owned; set by an analysis, e.g. analysis/chaos.c) */
+    void *quad_ctx; /* what quad gets as ctx (not owned) */
+    int neq;        /* equations integrated: dim + with_work + ntan*dim + twin*dim + nquad */
     int jac_nnz;    /* structural nonzeros of J (tangent mode), found by cl_model_tangent_init */
     unsigned char jac_i[CL_MAX_DIM * CL_MAX_DIM], jac_j[CL_MAX_DIM * CL_MAX_DIM];
     long nrhs;      /* right-hand side evaluations counted by cl_model_rhs */
@@ -32,9 +39,9 @@ struct cl_model {
 /* Prepare tangent integration with k vectors: the sparsity pattern of J, neq. Returns -1 if the
  * system has no Jacobian. */
 int cl_model_tangent_init(struct cl_model *m, int k);
-/* After cl_model_tangent_init: integrate the two MEGNO quadratures for tangent column col from
- * time t0 (neq grows by 2; call again after a later cl_model_tangent_init). */
-void cl_model_megno_init(struct cl_model *m, int col, double t0);
+/* After cl_model_tangent_init: integrate n quadratures after the tangent vectors, dq = fn(..., ctx)
+ * (neq grows by n; call again after a later cl_model_tangent_init). */
+void cl_model_quad_init(struct cl_model *m, int n, cl_model_quad_fn fn, void *ctx);
 /* Prepare the two-trajectory method: a second copy of the state after the first. */
 void cl_model_twin_init(struct cl_model *m);
 

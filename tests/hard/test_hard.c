@@ -151,7 +151,7 @@ static void test_divisions(void)
     if (scene_run(dir, "never", never, NULL, 0, &sc, &r, 1, h5, sizeof h5) == 0) {
         size_t len = 99;
         char *d = dataset_bytes(h5, "/section", &len);
-        check_true(len == 0 && r.section_rows == 0, "a surface never crossed: /section is there with 0 rows");
+        check_true(len == 0 && (long)cl_report_value(&r.report, "section_rows") == 0, "a surface never crossed: /section is there with 0 rows");
         free(d);
         cl_scene_free(&sc);
     } else {

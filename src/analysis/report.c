@@ -1,0 +1,47 @@
+/* report.c - a run's report: the summary lines the analyses give and the numbers behind them
+ * (struct cl_report, chaoslab.h), filled by each analysis's report hook after the run. */
+#include "analysis/analysis.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+void cl_report_line(struct cl_report *rep, const char *label, const char *fmt, ...)
+{
+    if (rep->nline >= CL_REPORT_LINES) {
+        return;
+    }
+    struct cl_report_line *l = &rep->line[rep->nline++];
+    snprintf(l->label, sizeof l->label, "%s", label);
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(l->text, sizeof l->text, fmt, ap);
+    va_end(ap);
+}
+
+void cl_report_set(struct cl_report *rep, const char *name, double v)
+{
+    int i = 0;
+    while (i < rep->nvalue && strcmp(rep->value[i].name, name) != 0) {
+        i++;
+    }
+    if (i == rep->nvalue) {
+        if (rep->nvalue == CL_REPORT_VALUES) {
+            return;
+        }
+        rep->nvalue++;
+        snprintf(rep->value[i].name, sizeof rep->value[i].name, "%s", name);
+    }
+    rep->value[i].v = v;
+}
+
+double cl_report_value(const struct cl_report *rep, const char *name)
+{
+    for (int i = 0; i < rep->nvalue; i++) {
+        if (strcmp(rep->value[i].name, name) == 0) {
+            return rep->value[i].v;
+        }
+    }
+    return NAN;
+}
