@@ -521,6 +521,38 @@ enum cl_status cl_h5_list(const char *path, char *buf, size_t len, struct cl_err
 
 /* ===== Runs (run.c) ===== */
 
+/* ===== The analyses as the command line shows them (their rows in registry.c) ===== */
+
+/* `chaoslab list`: a dataset and its columns ("/section", "t, state, direction ..."; a text line
+ * after the first continues it). */
+struct cl_doc_row {
+    const char *name;
+    const char *text;
+};
+/* What a figure needs besides its dataset (all bits of cl_figure.needs must hold). */
+enum cl_figure_need {
+    CL_FIG_ONE_RUN = 1 << 0,  /* one run, not a sweep: the script draws one run against time */
+    CL_FIG_SWEEP = 1 << 1,    /* a sweep: the datasets start with the swept key */
+    CL_FIG_ENERGY = 1 << 2,   /* /trajectory has an energy column (systems without an energy have none) */
+    CL_FIG_SPECTRUM = 1 << 3, /* /lyapunov has two exponents or more */
+    CL_FIG_GRID2 = 1 << 4,    /* a sweep of two keys: the datasets start with both (a map) */
+    CL_FIG_NOGRID = 1 << 5,   /* implied by every figure without CL_FIG_GRID2: one run or a sweep of one key */
+    CL_FIG_DRAWING = 1 << 6,  /* a system with a drawing (struct cl_drawing), re-created from the stored scene */
+};
+/* A figure `chaoslab plot` makes from a dataset. */
+struct cl_figure {
+    const char *dataset; /* the dataset the figure is drawn from; NULL ends a list */
+    const char *script;  /* gnuplot script in the scripts folder */
+    const char *suffix;  /* DIR/STEM_SUFFIX.png */
+    unsigned needs;      /* enum cl_figure_need bits, all required; 0 = the dataset alone */
+    const char *doc;     /* what it shows */
+};
+/* The i-th analysis of the registry: its name, its `chaoslab list` text (NULL: not listed; a line
+ * after the first continues it), its datasets ({NULL}-ended, or NULL) and its figures ({NULL}-ended,
+ * or NULL). 0 past the last. */
+int cl_registry_analysis_docs(int i, const char **name, const char **doc, const struct cl_doc_row **outputs,
+                              const struct cl_figure **figures);
+
 /* What the analyses of a finished run report (their report hooks, in registry order): the lines
  * of the summary, printed as `  LABEL     TEXT`, and the numbers behind them by name. */
 #define CL_REPORT_LINES 32

@@ -116,6 +116,25 @@ const struct cl_analysis *const cl_analyses[] = {
     NULL,
 };
 
+int cl_registry_analysis_docs(int i, const char **name, const char **doc, const struct cl_doc_row **outputs,
+                              const struct cl_figure **figures)
+{
+    for (int k = 0; k < i; k++) {
+        if (!cl_analyses[k]) {
+            return 0;
+        }
+    }
+    const struct cl_analysis *an = cl_analyses[i];
+    if (!an) {
+        return 0;
+    }
+    *name = an->name;
+    *doc = an->list_doc;
+    *outputs = an->outputs_doc;
+    *figures = an->figures;
+    return 1;
+}
+
 /* Sweep executors; the first is the default. Adding one: a file sweep_<name>.c, one line here. */
 const struct cl_executor *const cl_executors[] = {
     &cl_executor_openmp,

@@ -40,8 +40,8 @@ void cl_journal_close(struct cl_journal *j, int remove);
 
 /* ===== The cost estimate (cost.c; the tables it fills are in chaoslab.h) ===== */
 
-/* The rows member `member` (its scene msc) gives table j of analysis a, by the rule of cost.c
- * for that table; *kind says how well it is known, why (if not NULL) what drives it. */
+/* The rows member `member` (its scene msc) gives table j of analysis a, by the analysis's
+ * estimate_rows hook; *kind says how well it is known, why (if not NULL) what drives it. */
 double cl_cost_rows(const struct cl_plan *P, int a, int j, const struct cl_scene *msc, int member,
                     enum cl_cost_kind *kind, char *why, size_t why_len);
 /* Estimate what plan P run with o writes to target and holds in memory, and the free space and

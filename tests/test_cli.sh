@@ -156,6 +156,12 @@ for c in "--help" "run --help" "dump --help" "info --help" "plot --help" "list -
 done
 "$CL" run --help | grep -q "parameters.k" && pass "run --help lists the scene keys" || fail "run --help lacks keys"
 "$CL" list | grep -q "ARKODE_VERNER_8_5_6" && pass "list shows the ARKODE tables" || fail "list lacks tables"
+# The analyses and their datasets come from the analyses themselves, in registry order (src/registry.c).
+got=$("$CL" list | awk '/^analyses:/ {on = 1; next} /^$/ {on = 0} on && /^  [a-z]/ {printf "%s ", $1}')
+[ "$got" = "section strobe bifurcation lyapunov chaos sensitivity verify sweeps precision " ] &&
+    "$CL" list | grep -q "^  /chaos        megno, megno_lambda" && "$CL" plot --help | grep -q "^  /verify .* verify.gp" &&
+    pass "list and plot --help show each analysis's own text, datasets and figures" ||
+    fail "list: analyses [$got]"
 "$CL" --version | grep -q "SUNDIALS 7\.[1-9]" && pass "--version names the libraries" || fail "--version lacks libraries"
 
 # integrator.max_steps holds over the whole run even when every output takes one step: 10 steps

@@ -211,6 +211,13 @@ struct cl_analysis {
     /* Before the attributes are written: its warnings about the run (a result likely worthless),
      * one per line ending in a newline, appended to buf[len]. NULL: none. */
     void (*warn)(const struct cl_collect *C, int a, char *buf, size_t len);
+    /* `chaoslab list`: its keys and what it computes (a line after the first continues it). NULL:
+     * not listed among the analyses. */
+    const char *list_doc;
+    /* `chaoslab list`: its datasets and their columns, ended by {NULL}. NULL: none listed. */
+    const struct cl_doc_row *outputs_doc;
+    /* `chaoslab plot`: the figures drawn from its datasets, ended by {NULL}. NULL: none. */
+    const struct cl_figure *figures;
 };
 
 extern const struct cl_analysis cl_analysis_trajectory; /* analysis_trajectory.c */

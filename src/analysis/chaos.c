@@ -492,6 +492,18 @@ static void estimate_held(const struct cl_plan *P, int a, const struct cl_scene 
     r->ncol = 2;
 }
 
+static const struct cl_doc_row outputs_doc[] = {
+    {"/chaos", "megno, megno_lambda, fli, sali, gali_k per member; /chaos_series: at every chaos.tau"},
+    {NULL, NULL},
+};
+
+static const struct cl_figure figures[] = {
+    {"/chaos", "chaos.gp", "chaos", CL_FIG_SWEEP, "MEGNO, FLI, SALI, GALI vs swept value"},
+    {"/chaos_series", "chaos.gp", "chaos", CL_FIG_ONE_RUN, "MEGNO, FLI, SALI, GALI against time"},
+    {"/chaos", "chaos_map.gp", "chaos_map", CL_FIG_GRID2, "a chaos indicator over the plane of two swept keys"},
+    {NULL, NULL, NULL, 0, NULL},
+};
+
 const struct cl_analysis cl_analysis_chaos = {
     .name = "chaos",
     .doc = "/chaos, /chaos_series: MEGNO, FLI, SALI, GALI_k from the tangent system (chaos.indicators)",
@@ -506,4 +518,8 @@ const struct cl_analysis cl_analysis_chaos = {
     .estimate_rows = estimate_rows,
     .estimate_held = estimate_held,
     .report = report,
+    .list_doc = "chaos.indicators = megno, fli, sali, gali (any of them): MEGNO <Y> and its slope,\n"
+                "FLI, SALI, GALI_k from chaos.vectors deviation vectors rescaled every chaos.tau",
+    .outputs_doc = outputs_doc,
+    .figures = figures,
 };

@@ -332,6 +332,18 @@ static void estimate_held(const struct cl_plan *P, int a, const struct cl_scene 
     r->ncol = 1 + (int)P->sc->lyap_k;
 }
 
+static const struct cl_doc_row outputs_doc[] = {
+    {"/lyapunov", "lambda_1..k and error_1..k per member; /lyapunov_history: running estimates"},
+    {NULL, NULL},
+};
+
+static const struct cl_figure figures[] = {
+    {"/lyapunov", "lyapunov.gp", "lyapunov", CL_FIG_SWEEP, "lambda_1 vs swept value"},
+    {"/lyapunov", "lyapunov_spectrum.gp", "spectrum", CL_FIG_SWEEP | CL_FIG_SPECTRUM, "all exponents vs swept value"},
+    {"/lyapunov_history", "lyapunov_convergence.gp", "convergence", 0, "lambda_i(t) (sweep: last member)"},
+    {NULL, NULL, NULL, 0, NULL},
+};
+
 const struct cl_analysis cl_analysis_lyapunov = {
     .name = "lyapunov",
     .doc = "/lyapunov, /lyapunov_history: Lyapunov exponents from the tangent system (or two trajectories)",
@@ -346,4 +358,8 @@ const struct cl_analysis cl_analysis_lyapunov = {
     .estimate_rows = estimate_rows,
     .estimate_held = estimate_held,
     .report = report,
+    .list_doc = "lyapunov.exponents = k (tangent-linear system, QR every lyapunov.tau) or\n"
+                "lyapunov.method = two_trajectory (the thesis's method): exponents with errors",
+    .outputs_doc = outputs_doc,
+    .figures = figures,
 };

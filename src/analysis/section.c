@@ -172,6 +172,16 @@ static void crossings_estimate(const struct cl_plan *P, int a, int j, const stru
     cl_plan_rows_crossings(r);
 }
 
+static const struct cl_doc_row section_outputs[] = {
+    {"/section", "t, state, direction (+1/-1) at each recorded crossing; stroboscopic: t, state"},
+    {NULL, NULL},
+};
+
+static const struct cl_figure section_figures[] = {
+    {"/section", "section.gp", "section", 0, "Poincare or stroboscopic section"},
+    {NULL, NULL, NULL, 0, NULL},
+};
+
 const struct cl_analysis cl_analysis_section = {
     .name = "section",
     .doc = "/section: Poincare section, every crossing of section.surface on the true trajectory",
@@ -181,6 +191,10 @@ const struct cl_analysis cl_analysis_section = {
     .finish = section_finish,
     .estimate_rows = crossings_estimate,
     .report = section_report,
+    .list_doc = "section.surface = \"gamma = 0\", section.direction = up|down|both: Poincare\n"
+                "crossings by ARKODE/CVODE root finding, refined onto the true trajectory",
+    .outputs_doc = section_outputs,
+    .figures = section_figures,
 };
 
 /* ---- /section, stroboscopic: the state once per period, t = t0 + phase + k period ---- */
@@ -314,6 +328,7 @@ static void strobe_estimate(const struct cl_plan *P, int a, int j, const struct 
     snprintf(r->why, sizeof r->why, "(time.end - time.start)/section.period = %.6g records", r->n);
 }
 
+
 const struct cl_analysis cl_analysis_strobe = {
     .name = "strobe",
     .doc = "/section: stroboscopic section, the state at t = time.start + section.phase + k*section.period",
@@ -326,6 +341,8 @@ const struct cl_analysis cl_analysis_strobe = {
     .finish = strobe_finish,
     .estimate_rows = strobe_estimate,
     .report = strobe_report,
+    .list_doc = "section.period = \"2*pi/drive_omega\", section.phase: stroboscopic section, the\n"
+                "state at t = time.start + phase + k*period, at exact stops of the integration",
 };
 
 /* ---- /bifurcation ---- */
@@ -391,6 +408,16 @@ static void bif_report(const struct cl_collect *C, int a, struct cl_report *rep)
 }
 
 
+static const struct cl_doc_row bif_outputs[] = {
+    {"/bifurcation", "recorded coordinates at each crossing of the bifurcation surface"},
+    {NULL, NULL},
+};
+
+static const struct cl_figure bif_figures[] = {
+    {"/bifurcation", "bifurcation.gp", "bifurcation", CL_FIG_SWEEP, "recorded points vs swept value"},
+    {NULL, NULL, NULL, 0, NULL},
+};
+
 const struct cl_analysis cl_analysis_bifurcation = {
     .name = "bifurcation",
     .doc = "/bifurcation: chosen coordinates at every crossing of bifurcation.surface after the transient",
@@ -400,4 +427,8 @@ const struct cl_analysis cl_analysis_bifurcation = {
     .finish = bif_finish,
     .estimate_rows = crossings_estimate,
     .report = bif_report,
+    .list_doc = "bifurcation.surface, .direction, .record: coordinates at every crossing after\n"
+                "time.transient, one row per crossing, the swept value first",
+    .outputs_doc = bif_outputs,
+    .figures = bif_figures,
 };

@@ -151,6 +151,16 @@ static void estimate_rows(const struct cl_plan *P, int a, int j, const struct cl
     }
 }
 
+static const struct cl_doc_row outputs_doc[] = {
+    {"/separation", "t, |x_i(t) - x_0(t)| per sweep member; /sensitivity: when it passed the threshold"},
+    {NULL, NULL},
+};
+
+static const struct cl_figure figures[] = {
+    {"/sensitivity", "sensitivity.gp", "sensitivity", CL_FIG_SWEEP, "separation from member 0"},
+    {NULL, NULL, NULL, 0, NULL},
+};
+
 const struct cl_analysis cl_analysis_sensitivity = {
     .name = "sensitivity",
     .doc = "/separation, /sensitivity: distance of every sweep member to member 0 over time",
@@ -161,4 +171,7 @@ const struct cl_analysis cl_analysis_sensitivity = {
     .finish = finish,
     .estimate_rows = estimate_rows,
     .report = report,
+    .list_doc = "sensitivity.threshold with a sweep of initial states: separation from member 0",
+    .outputs_doc = outputs_doc,
+    .figures = figures,
 };

@@ -76,6 +76,21 @@ static void estimate_rows(const struct cl_plan *P, int a, int j, const struct cl
     cl_plan_rows_samples(msc, r);
 }
 
+static const struct cl_doc_row outputs_doc[] = {
+    {"/trajectory", "t, state, energy, energy_rel_error at time.samples times; where damping or drive\n"
+                    "do work: t, state, work, energy, energy_rel_change, energy_balance_error"},
+    {NULL, NULL},
+};
+
+static const struct cl_figure figures[] = {
+    {"/trajectory", "timeseries.gp", "timeseries", CL_FIG_ONE_RUN, "the state against time"},
+    {"/trajectory", "phase.gp", "phase", CL_FIG_ONE_RUN, "phase portraits"},
+    {"/trajectory", "geometry.gp", "geometry", CL_FIG_ONE_RUN | CL_FIG_DRAWING, "the system drawn at the first output, its values"},
+    {"/trajectory", "energy.gp", "energy", CL_FIG_ONE_RUN | CL_FIG_ENERGY, "energy error (or balance), log and linear"},
+    {"/trajectory", "phase_panels.gp", "panels", CL_FIG_SWEEP, "a phase portrait per member"},
+    {NULL, NULL, NULL, 0, NULL},
+};
+
 const struct cl_analysis cl_analysis_trajectory = {
     .name = "trajectory",
     .doc = "/trajectory: state, energy and its error at every output time",
@@ -84,4 +99,6 @@ const struct cl_analysis cl_analysis_trajectory = {
     .at_sample = at_sample,
     .finish = finish,
     .estimate_rows = estimate_rows,
+    .outputs_doc = outputs_doc,
+    .figures = figures,
 };

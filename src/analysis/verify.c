@@ -467,6 +467,17 @@ static void estimate_rows(const struct cl_plan *P, int a, int j, const struct cl
     }
 }
 
+static const struct cl_doc_row outputs_doc[] = {
+    {"/verify", "t, max |x - x_ref|, |E - E_ref|; /verify_crossings, /verify_lyapunov: the same for\n"
+                "crossings (paired in time) and exponents (in combined errors)"},
+    {NULL, NULL},
+};
+
+static const struct cl_figure figures[] = {
+    {"/verify", "verify.gp", "verify", CL_FIG_ONE_RUN, "the run against its reference, the trust horizon"},
+    {NULL, NULL, NULL, 0, NULL},
+};
+
 const struct cl_analysis cl_analysis_verify = {
     .name = "verify",
     .doc = "/verify, /verify_crossings, /verify_lyapunov: the run against an independent reference, the trust horizon",
@@ -480,4 +491,8 @@ const struct cl_analysis cl_analysis_verify = {
     .estimate_rows = estimate_rows,
     .report = report,
     .warn = warn,
+    .list_doc = "verify.on (run --verify): every member again with an independent reference at a\n"
+                "100x tighter tolerance; the difference over time and the trust horizon",
+    .outputs_doc = outputs_doc,
+    .figures = figures,
 };

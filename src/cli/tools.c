@@ -105,6 +105,21 @@ static int list_key(const struct cl_syskey *k, void *user)
     return 0;
 }
 
+/* "  NAME  first line", then the text's further lines under the first (NAME in width columns). */
+static void list_lines(const char *name, const char *text, int width)
+{
+    if (!text) {
+        return;
+    }
+    const char *nl = strchr(text, '\n');
+    printf("  %-*s %.*s\n", width, name, (int)(nl ? nl - text : (long)strlen(text)), text);
+    while (nl) {
+        const char *line = nl + 1;
+        nl = strchr(line, '\n');
+        printf("  %-*s %.*s\n", width, "", (int)(nl ? nl - line : (long)strlen(line)), line);
+    }
+}
+
 static int list_all(void)
 {
     printf("systems:\n");
@@ -145,35 +160,24 @@ static int list_all(void)
     }
     printf("  (\"both\": adaptive with rtol/atol, or fixed with integrator.dt. relax \"yes\": integrator.relaxation = on\n"
            "  works: an explicit Runge-Kutta table of order >= 2 whose weights b_i are all >= 0.)\n");
-    printf("\nanalyses:\n"
-           "  section      section.surface = \"gamma = 0\", section.direction = up|down|both: Poincare\n"
-           "               crossings by ARKODE/CVODE root finding, refined onto the true trajectory\n"
-           "  strobe       section.period = \"2*pi/drive_omega\", section.phase: stroboscopic section, the\n"
-           "               state at t = time.start + phase + k*period, at exact stops of the integration\n"
-           "  bifurcation  bifurcation.surface, .direction, .record: coordinates at every crossing after\n"
-           "               time.transient, one row per crossing, the swept value first\n"
-           "  sensitivity  sensitivity.threshold with a sweep of initial states: separation from member 0\n"
-           "  lyapunov     lyapunov.exponents = k (tangent-linear system, QR every lyapunov.tau) or\n"
-           "               lyapunov.method = two_trajectory (the thesis's method): exponents with errors\n"
-           "  chaos        chaos.indicators = megno, fli, sali, gali (any of them): MEGNO <Y> and its slope,\n"
-           "               FLI, SALI, GALI_k from chaos.vectors deviation vectors rescaled every chaos.tau\n"
-           "  sweeps       initial.*, parameters.*, effect parameters, rtol, atol = range(a, b, step) or [v1, ...];\n"
-           "               up to 4 keys: every combination, the first key slowest\n"
-           "  verify       verify.on (run --verify): every member again with an independent reference at a\n"
-           "               100x tighter tolerance; the difference over time and the trust horizon\n"
-           "  precision    `chaoslab precision SCENE`: work-precision study of methods x tolerances\n");
-    printf("\noutputs:\n"
-           "  /trajectory   t, state, energy, energy_rel_error at time.samples times; where damping or drive\n"
-           "                do work: t, state, work, energy, energy_rel_change, energy_balance_error\n"
-           "  /section      t, state, direction (+1/-1) at each recorded crossing; stroboscopic: t, state\n"
-           "  /bifurcation  recorded coordinates at each crossing of the bifurcation surface\n"
-           "  /separation   t, |x_i(t) - x_0(t)| per sweep member; /sensitivity: when it passed the threshold\n"
-           "  /lyapunov     lambda_1..k and error_1..k per member; /lyapunov_history: running estimates\n"
-           "  /chaos        megno, megno_lambda, fli, sali, gali_k per member; /chaos_series: at every chaos.tau\n"
-           "  /verify       t, max |x - x_ref|, |E - E_ref|; /verify_crossings, /verify_lyapunov: the same for\n"
-           "                crossings (paired in time) and exponents (in combined errors)\n"
-           "  /precision    (chaoslab precision) wall time, RHS evaluations, errors per method and tolerance\n"
-           "  (with a sweep every dataset starts with the swept keys' values)\n");
+    const char *name, *doc;
+    const struct cl_doc_row *out;
+    const struct cl_figure *fig;
+    printf("\nanalyses:\n"); /* each analysis's own text, in registry order, then what the scene or a command adds */
+    for (int i = 0; cl_registry_analysis_docs(i, &name, &doc, &out, &fig); i++) {
+        list_lines(name, doc, 12);
+    }
+    list_lines("sweeps", "initial.*, parameters.*, effect parameters, rtol, atol = range(a, b, step) or [v1, ...];\n"
+               "up to 4 keys: every combination, the first key slowest", 12);
+    list_lines("precision", "`chaoslab precision SCENE`: work-precision study of methods x tolerances", 12);
+    printf("\noutputs:\n");
+    for (int i = 0; cl_registry_analysis_docs(i, &name, &doc, &out, &fig); i++) {
+        for (int k = 0; out && out[k].name; k++) {
+            list_lines(out[k].name, out[k].text, 13);
+        }
+    }
+    list_lines("/precision", "(chaoslab precision) wall time, RHS evaluations, errors per method and tolerance", 13);
+    printf("  (with a sweep every dataset starts with the swept keys' values)\n");
     return 0;
 }
 
@@ -245,14 +249,14 @@ int cl_cli_info(int argc, char **argv)
 /* ---- plot ---- */
 
 /* What a figure needs besides its dataset (all bits of plot_figure.needs must hold). */
-enum plot_need {
-    PLOT_ONE_RUN = 1 << 0,  /* one run, not a sweep: the script draws one run against time */
-    PLOT_SWEEP = 1 << 1,    /* a sweep: the datasets start with the swept key */
-    PLOT_ENERGY = 1 << 2,   /* /trajectory has an energy column (systems without an energy have none) */
-    PLOT_SPECTRUM = 1 << 3, /* /lyapunov has two exponents or more */
-    PLOT_GRID2 = 1 << 4,    /* a sweep of two keys: the datasets start with both (a map) */
-    PLOT_NOGRID = 1 << 5,   /* implied by every figure without PLOT_GRID2: one run or a sweep of one key */
-    PLOT_DRAWING = 1 << 6,  /* a system with a drawing (struct cl_drawing), re-created from the stored scene */
+enum plot_need { /* chaoslab.h, enum cl_figure_need */
+    PLOT_ONE_RUN = CL_FIG_ONE_RUN,
+    PLOT_SWEEP = CL_FIG_SWEEP,
+    PLOT_ENERGY = CL_FIG_ENERGY,
+    PLOT_SPECTRUM = CL_FIG_SPECTRUM,
+    PLOT_GRID2 = CL_FIG_GRID2,
+    PLOT_NOGRID = CL_FIG_NOGRID,
+    PLOT_DRAWING = CL_FIG_DRAWING,
 };
 
 /* Each bit of enum plot_need: in the table of plot --help, and in the message why no figure was made. */
@@ -270,34 +274,30 @@ static const struct {
 enum { N_PLOT_NEEDS = sizeof plot_need_doc / sizeof plot_need_doc[0] };
 
 /* The figures `chaoslab plot` makes: every row whose dataset is in the file and whose needs hold,
- * in this order. help_plot lists this table. */
-static const struct plot_figure {
-    const char *dataset; /* the dataset the figure is drawn from */
-    const char *script;  /* gnuplot script in cl_scripts_dir() */
-    const char *suffix;  /* DIR/STEM_SUFFIX.png */
-    unsigned needs;      /* enum plot_need bits, all required; 0 = the dataset alone */
-    const char *doc;     /* what it shows */
-} plot_figures[] = {
-    {"/trajectory", "timeseries.gp", "timeseries", PLOT_ONE_RUN, "the state against time"},
-    {"/trajectory", "phase.gp", "phase", PLOT_ONE_RUN, "phase portraits"},
-    {"/trajectory", "geometry.gp", "geometry", PLOT_ONE_RUN | PLOT_DRAWING, "the system drawn at the first output, its values"},
-    {"/trajectory", "energy.gp", "energy", PLOT_ONE_RUN | PLOT_ENERGY, "energy error (or balance), log and linear"},
-    {"/trajectory", "phase_panels.gp", "panels", PLOT_SWEEP, "a phase portrait per member"},
-    {"/sensitivity", "sensitivity.gp", "sensitivity", PLOT_SWEEP, "separation from member 0"},
-    {"/section", "section.gp", "section", 0, "Poincare or stroboscopic section"},
-    {"/bifurcation", "bifurcation.gp", "bifurcation", PLOT_SWEEP, "recorded points vs swept value"},
-    {"/lyapunov", "lyapunov.gp", "lyapunov", PLOT_SWEEP, "lambda_1 vs swept value"},
-    {"/lyapunov", "lyapunov_spectrum.gp", "spectrum", PLOT_SWEEP | PLOT_SPECTRUM, "all exponents vs swept value"},
-    {"/lyapunov_history", "lyapunov_convergence.gp", "convergence", 0, "lambda_i(t) (sweep: last member)"},
-    {"/chaos", "chaos.gp", "chaos", PLOT_SWEEP, "MEGNO, FLI, SALI, GALI vs swept value"},
-    {"/chaos_series", "chaos.gp", "chaos", PLOT_ONE_RUN, "MEGNO, FLI, SALI, GALI against time"},
-    {"/chaos", "chaos_map.gp", "chaos_map", PLOT_GRID2, "a chaos indicator over the plane of two swept keys"},
-    {"/verify", "verify.gp", "verify", PLOT_ONE_RUN, "the run against its reference, the trust horizon"},
+ * in this order: the analyses' (their figures, registry order), then the precision study's.
+ * help_plot lists this table. */
+static const struct cl_figure plot_figures[] = {
     {"/precision", "precision.gp", "precision", 0, "error vs wall time, RHS evals"},
     {"/precision", "compute_time.gp", "compute_time", 0, "wall time of every run"},
     {"/precision", "precision_energy.gp", "energy_cost", 0, "energy and state error vs RHS evaluations"},
 };
 enum { N_PLOT_FIGURES = sizeof plot_figures / sizeof plot_figures[0] };
+
+/* Figure i of the table (NULL past the last). */
+static const struct cl_figure *plot_figure(int i)
+{
+    const char *name, *doc;
+    const struct cl_doc_row *out;
+    const struct cl_figure *fig;
+    for (int a = 0; cl_registry_analysis_docs(a, &name, &doc, &out, &fig); a++) {
+        for (int k = 0; fig && fig[k].dataset; k++, i--) {
+            if (i == 0) {
+                return &fig[k];
+            }
+        }
+    }
+    return i < N_PLOT_FIGURES ? &plot_figures[i] : NULL;
+}
 
 static void describe_plot(FILE *out)
 {
@@ -306,8 +306,8 @@ static void describe_plot(FILE *out)
            "STEM_SUFFIX.png (STEM: the file's name without .h5) and prints their paths. The figures:\n\n"
            "  %-18s %-16s %-24s %-13s %s\n",
            cl_cli_scripts_shown(), "dataset", "needs", "script", "SUFFIX", "shows");
-    for (int i = 0; i < N_PLOT_FIGURES; i++) {
-        const struct plot_figure *f = &plot_figures[i];
+    const struct cl_figure *f;
+    for (int i = 0; (f = plot_figure(i)); i++) {
         char needs[64] = "";
         for (int b = 0; b < N_PLOT_NEEDS; b++) {
             if (f->needs & (1u << b)) {
@@ -462,7 +462,7 @@ static int plot_geometry(struct plot_file *pf, const char *script, const char *v
 }
 
 /* The bits of enum plot_need that do not hold for pf. */
-static unsigned plot_unmet(const struct plot_figure *f, const struct plot_file *pf)
+static unsigned plot_unmet(const struct cl_figure *f, const struct plot_file *pf)
 {
     const char *x = strstr(pf->grid, " x ");
     int two = x && !strstr(x + 3, " x ");
@@ -593,8 +593,8 @@ static int plot_render(const char *file, const char *dir, struct plot_file *pf)
     signal(SIGINT, cl_cli_tmpdir_on_signal);
     signal(SIGTERM, cl_cli_tmpdir_on_signal);
     const char *tmp_png = cl_cli_tmpdir_path(0, "figure.png");
-    for (int i = 0; i < N_PLOT_FIGURES; i++) {
-        const struct plot_figure *f = &plot_figures[i];
+    const struct cl_figure *f;
+    for (int i = 0; (f = plot_figure(i)); i++) {
         if (!has_line(pf->list, f->dataset)) {
             continue;
         }
