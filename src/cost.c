@@ -142,20 +142,22 @@ enum cl_status cl_cost_add(struct cl_cost *c, const char *name, const char *data
     return CL_OK;
 }
 
-/* Swept keys that can change how many rows a member gives (its times, intervals, period); the
- * others (initial state, parameters, tolerances) cannot, except the period of a stroboscopic
- * section, an expression that may use the parameters. */
+/* Swept keys that can change how many rows a member gives (its times, intervals, period): any
+ * but the initial state, the parameters (system and effect) and the integrator's tolerances,
+ * except the period of a stroboscopic section, an expression that may use the parameters. */
 static int rows_vary(const struct cl_scene *sc)
 {
-    static const char *const groups[] = {"time.", "lyapunov.", "chaos.", "section."};
+    static const char *const fixed[] = {"initial.", "parameters.", "effects.", "integrator."};
     if (sc->has_strobe) {
         return 1;
     }
     for (int k = 0; k < sc->sweep_nkeys; k++) {
-        for (size_t g = 0; g < sizeof groups / sizeof groups[0]; g++) {
-            if (strncmp(sc->sweep_keys[k], groups[g], strlen(groups[g])) == 0) {
-                return 1;
-            }
+        int f = 0;
+        for (size_t g = 0; g < sizeof fixed / sizeof fixed[0]; g++) {
+            f |= strncmp(sc->sweep_keys[k], fixed[g], strlen(fixed[g])) == 0;
+        }
+        if (!f) {
+            return 1;
         }
     }
     return 0;

@@ -103,7 +103,16 @@ int cl_system_nparams(const struct cl_system *sys)
 
 
 /* The analyses a scene can ask for, in the order their datasets are made and their hooks run.
- * Adding an analysis: one file analysis_<name>.c defining its struct cl_analysis, one line here. */
+ * Adding an analysis: one file analysis/<name>.c defining its struct cl_analysis (its hooks, its
+ * list text, datasets and figures), its declaration and one line here, and its keys. */
+extern const struct cl_analysis cl_analysis_trajectory; /* analysis/trajectory.c */
+extern const struct cl_analysis cl_analysis_section;    /* analysis/section.c */
+extern const struct cl_analysis cl_analysis_strobe;     /* analysis/section.c */
+extern const struct cl_analysis cl_analysis_bifurcation; /* analysis/section.c */
+extern const struct cl_analysis cl_analysis_sensitivity; /* analysis/sensitivity.c */
+extern const struct cl_analysis cl_analysis_verify;     /* analysis/verify.c (last: it compares the others' rows) */
+extern const struct cl_analysis cl_analysis_lyapunov;   /* analysis/lyapunov.c */
+extern const struct cl_analysis cl_analysis_chaos;      /* analysis/chaos.c (after lyapunov: its tangent columns follow) */
 const struct cl_analysis *const cl_analyses[] = {
     &cl_analysis_trajectory,
     &cl_analysis_section,

@@ -220,14 +220,6 @@ struct cl_analysis {
     const struct cl_figure *figures;
 };
 
-extern const struct cl_analysis cl_analysis_trajectory; /* analysis_trajectory.c */
-extern const struct cl_analysis cl_analysis_section;    /* analysis_section.c */
-extern const struct cl_analysis cl_analysis_strobe;     /* analysis_section.c */
-extern const struct cl_analysis cl_analysis_bifurcation; /* analysis_section.c */
-extern const struct cl_analysis cl_analysis_sensitivity; /* analysis_sensitivity.c */
-extern const struct cl_analysis cl_analysis_verify;     /* analysis_verify.c (last: it compares the others' rows) */
-extern const struct cl_analysis cl_analysis_lyapunov;   /* analysis_lyapunov.c */
-extern const struct cl_analysis cl_analysis_chaos;      /* analysis_chaos.c (after lyapunov: its tangent columns follow) */
 extern const struct cl_analysis *const cl_analyses[];    /* registry.c, NULL-terminated */
 
 #endif /* CL_ANALYSIS_H */

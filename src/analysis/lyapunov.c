@@ -314,7 +314,11 @@ static void estimate_rows(const struct cl_plan *P, int a, int j, const struct cl
                           struct cl_estimate *r)
 {
     (void)member;
-    if (strcmp(P->tab[a][j].dataset, "/lyapunov") == 0) {
+    const char *ds = P->tab[a][j].dataset;
+    if (!ds) { /* lyapunov.history = off: no history rows */
+        r->kind = CL_COST_UNKNOWN;
+        snprintf(r->why, sizeof r->why, "lyapunov.history = off: no history rows");
+    } else if (strcmp(ds, "/lyapunov") == 0) {
         r->n = 1;
         snprintf(r->why, sizeof r->why, "one row per member");
     } else {
