@@ -167,6 +167,7 @@ static enum cl_status end(struct cl_member_run *c, int a, enum cl_status st, str
 /* Its numbers over the members (C->sum[a]): member 0's exponents and errors, counted time and
  * stop, and lambda_1's range with the member of its largest. */
 enum { R_LAMBDA, R_ERR = R_LAMBDA + CL_MAX_DIM, R_TIME = R_ERR + CL_MAX_DIM, R_STOPPED, R_MIN, R_MAX, R_ARGMAX };
+_Static_assert(R_ARGMAX < CL_COLLECT_SCALARS, "the Lyapunov analysis's numbers fit C->sum[a]");
 
 static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_member *mb, struct cl_error *e)
 {

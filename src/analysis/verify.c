@@ -28,6 +28,7 @@ enum { S_HORIZON, S_MAX_X, S_MAX_E, S_END_X, S_MATCHED, S_UNMATCHED, S_CROSS_DT,
 enum { V_HORIZON, V_PAST, V_MAX_X, V_MAX_E, V_END_X, V_MATCHED, V_UNMATCHED, V_CROSS_DT, V_CROSS_DX,
        V_CROSS_HORIZON, V_SIGMA, V_REF_STEPS, V_REF_RHS, V_REF_WALL, V_REF_FAILED, V_LREF,
        V_LREF_ERR = V_LREF + CL_MAX_DIM, V_N = V_LREF_ERR + CL_MAX_DIM };
+_Static_assert(V_N <= CL_COLLECT_SCALARS, "verify's numbers fit C->sum[a]");
 
 static int wanted(const struct cl_scene *sc)
 {

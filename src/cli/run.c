@@ -97,7 +97,8 @@ static void help_run(void)
 }
 
 
-/* The summary of a finished run: what was computed, how accurately, at what cost, where it went. */
+/* The summary of a finished run: what was computed, how accurately, at what cost, where it went
+ * (over 120 lines: one flat block per line of the summary, in the order printed). */
 static void print_summary(const struct cl_scene *sc, const struct cl_run_result *r, const char *scene,
                           const char *out, int repeats, const struct cl_cost *cost)
 {
