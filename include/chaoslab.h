@@ -571,6 +571,10 @@ struct cl_report {
     double inner_wall;         /* wall time of integrations an analysis ran itself, all members [s]
                                   (verify's reference; 0: none) */
     const char *inner_what;    /* what they were: "the reference" (NULL: none) */
+    char exact_points[128];    /* the exact points of the trajectory the analyses stop at, where the
+                                  energy is checked: "outputs, crossings" ("": none) */
+    const char *without_work;  /* why the work W is not integrated: "a Lyapunov analysis" (NULL: no
+                                  analysis keeps it out) */
 };
 
 /* Add a line to rep (label "" continues the one above); silently dropped beyond CL_REPORT_LINES. */

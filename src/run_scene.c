@@ -520,6 +520,7 @@ static enum cl_status write_attrs(struct cl_output *out, struct cl_collect *C, s
             C->P->an[a]->report(C, a, &C->r->report);
         }
     }
+    cl_report_plan(C->P, &C->r->report);
     return st;
 }
 

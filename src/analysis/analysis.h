@@ -218,7 +218,16 @@ struct cl_analysis {
     const struct cl_doc_row *outputs_doc;
     /* `chaoslab plot`: the figures drawn from its datasets, ended by {NULL}. NULL: none. */
     const struct cl_figure *figures;
+    /* The summary's energy line: what its exact points of the trajectory are called ("rescalings",
+     * shared names said once). NULL: it has none. */
+    const char *exact_points;
+    /* The summary's balance line: why the work W is not integrated while it runs ("a Lyapunov
+     * analysis"; the first such analysis is named). NULL: it does not keep W out. */
+    const char *without_work;
 };
+
+/* The report's words from the plan's analyses (exact_points, without_work of struct cl_report). */
+void cl_report_plan(const struct cl_plan *P, struct cl_report *rep);
 
 extern const struct cl_analysis *const cl_analyses[];    /* registry.c, NULL-terminated */
 

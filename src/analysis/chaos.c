@@ -522,4 +522,6 @@ const struct cl_analysis cl_analysis_chaos = {
                 "FLI, SALI, GALI_k from chaos.vectors deviation vectors rescaled every chaos.tau",
     .outputs_doc = outputs_doc,
     .figures = figures,
+    .exact_points = "rescalings",
+    .without_work = "chaos indicators",
 };

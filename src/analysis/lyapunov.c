@@ -367,4 +367,6 @@ const struct cl_analysis cl_analysis_lyapunov = {
                 "lyapunov.method = two_trajectory (the thesis's method): exponents with errors",
     .outputs_doc = outputs_doc,
     .figures = figures,
+    .exact_points = "re-orthonormalisations",
+    .without_work = "a Lyapunov analysis",
 };

@@ -45,3 +45,17 @@ double cl_report_value(const struct cl_report *rep, const char *name)
     }
     return NAN;
 }
+
+void cl_report_plan(const struct cl_plan *P, struct cl_report *rep)
+{
+    size_t n = strlen(rep->exact_points);
+    for (int a = 0; a < P->n_an; a++) {
+        const char *w = P->an[a]->exact_points;
+        if (w && !strstr(rep->exact_points, w) && n < sizeof rep->exact_points) {
+            n += (size_t)snprintf(rep->exact_points + n, sizeof rep->exact_points - n, "%s%s", n ? ", " : "", w);
+        }
+        if (P->an[a]->without_work && !rep->without_work) {
+            rep->without_work = P->an[a]->without_work;
+        }
+    }
+}

@@ -195,6 +195,7 @@ const struct cl_analysis cl_analysis_section = {
                 "crossings by ARKODE/CVODE root finding, refined onto the true trajectory",
     .outputs_doc = section_outputs,
     .figures = section_figures,
+    .exact_points = "crossings",
 };
 
 /* ---- /section, stroboscopic: the state once per period, t = t0 + phase + k period ---- */
@@ -343,6 +344,7 @@ const struct cl_analysis cl_analysis_strobe = {
     .report = strobe_report,
     .list_doc = "section.period = \"2*pi/drive_omega\", section.phase: stroboscopic section, the\n"
                 "state at t = time.start + phase + k*period, at exact stops of the integration",
+    .exact_points = "stroboscopic records",
 };
 
 /* ---- /bifurcation ---- */
@@ -431,4 +433,5 @@ const struct cl_analysis cl_analysis_bifurcation = {
                 "time.transient, one row per crossing, the swept value first",
     .outputs_doc = bif_outputs,
     .figures = bif_figures,
+    .exact_points = "crossings",
 };

@@ -101,4 +101,5 @@ const struct cl_analysis cl_analysis_trajectory = {
     .estimate_rows = estimate_rows,
     .outputs_doc = outputs_doc,
     .figures = figures,
+    .exact_points = "outputs",
 };

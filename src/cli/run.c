@@ -217,18 +217,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
                t->relax_bound_fails, t->relax_solve_fails, t->projections, t->projection_iters);
     }
     if (!isnan(r->e0)) {
-        char over[96];
-        const char *parts[] = {sc->out_trajectory ? "outputs" : NULL, sc->has_section || sc->has_bif ? "crossings" : NULL,
-                               sc->has_strobe ? "stroboscopic records" : NULL,
-                               sc->lyap_k > 0 ? "re-orthonormalisations" : NULL,
-                               sc->chaos_mask ? "rescalings" : NULL};
-        size_t n = 0;
-        over[0] = '\0';
-        for (size_t i = 0; i < sizeof parts / sizeof parts[0]; i++) {
-            if (parts[i]) {
-                n += (size_t)snprintf(over + n, sizeof over - n, "%s%s", n ? ", " : "", parts[i]);
-            }
-        }
+        const char *over = r->report.exact_points;
         /* where effects do work, E - E0 is the physics, not an error: the balance E - E0 - W is */
         const char *what = sc->conservative ? "" : " (energy change: effects do work; not an error)";
         if (sc->sweep_n) {
@@ -244,9 +233,12 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
                    "integrated)\n", r->max_balance_error, *cl_system_energy_unit(sc->sys) ? " " : "",
                    cl_system_energy_unit(sc->sys), over);
         } else if (!sc->conservative) {
-            printf("  balance   not measured (%s): no energy error where effects do work\n",
-                   sc->lyap_k > 0 ? "the work W is not integrated with a Lyapunov analysis"
-                   : sc->chaos_mask ? "the work W is not integrated with chaos indicators" : "output.work = off");
+            if (r->report.without_work) {
+                printf("  balance   not measured (the work W is not integrated with %s): no energy error where "
+                       "effects do work\n", r->report.without_work);
+            } else {
+                printf("  balance   not measured (output.work = off): no energy error where effects do work\n");
+            }
         }
     }
     char refw[96] = "";
