@@ -40,15 +40,15 @@ void cl_journal_close(struct cl_journal *j, int remove);
 
 /* ===== The cost estimate (cost.c; the tables it fills are in chaoslab.h) ===== */
 
-/* The rows member `member` (its scene msc) gives table j of analysis a, by the rule of cost.c
- * for that table; *kind says how well it is known, why (if not NULL) what drives it. */
+/* The rows member `member` (its scene msc) gives table j of analysis a, by the analysis's
+ * estimate_rows hook; *kind says how well it is known, why (if not NULL) what drives it. */
 double cl_cost_rows(const struct cl_plan *P, int a, int j, const struct cl_scene *msc, int member,
                     enum cl_cost_kind *kind, char *why, size_t why_len);
 /* Estimate what plan P run with o writes to target and holds in memory, and the free space and
  * memory there are. */
 enum cl_status cl_cost_estimate(const struct cl_plan *P, const struct cl_run_opts *o, const char *target,
                                 struct cl_cost *c, struct cl_error *e);
-/* The same from a scene (makes its plan): `chaoslab run --dry-run`. */
+/* The same from a scene (makes its plan; run_scene.c): `chaoslab run --dry-run`. */
 enum cl_status cl_cost_scene(const struct cl_scene *sc, const struct cl_run_opts *o, struct cl_cost *c,
                              struct cl_error *e);
 /* Add a table (a pass outside the analyses that writes or holds rows); the totals follow. */

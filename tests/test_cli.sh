@@ -164,6 +164,12 @@ for pair in verner98:arkode_verner98 heun_euler:arkode_heun_euler forward_euler:
         cmp -s "$W/old_$old.txt" "$W/new_$old.txt" && pass "integrator.method = $old runs $new" ||
         fail "integrator.method = $old and $new differ"
 done
+# The analyses and their datasets come from the analyses themselves, in registry order (src/registry.c).
+got=$("$CL" list | awk '/^analyses:/ {on = 1; next} /^$/ {on = 0} on && /^  [a-z]/ {printf "%s ", $1}')
+[ "$got" = "section strobe bifurcation lyapunov chaos sensitivity verify sweeps precision " ] &&
+    "$CL" list | grep -q "^  /chaos        megno, megno_lambda" && "$CL" plot --help | grep -q "^  /verify .* verify.gp" &&
+    pass "list and plot --help show each analysis's own text, datasets and figures" ||
+    fail "list: analyses [$got]"
 "$CL" --version | grep -q "SUNDIALS 7\.[1-9]" && pass "--version names the libraries" || fail "--version lacks libraries"
 
 # integrator.max_steps holds over the whole run even when every output takes one step: 10 steps

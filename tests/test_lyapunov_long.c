@@ -44,22 +44,24 @@ int main(void)
         off_grid += !(fabs(d[i * 5] - 10.0 * (double)(i + 1)) <= 1e-9 * d[i * 5]);
     }
     printf("T = 1e5, tau = 10: lambda = %.5f %.5f %.5f %.5f (errors %.1e %.1e %.1e %.1e), %zu history rows\n",
-           r.lambda[0], r.lambda[1], r.lambda[2], r.lambda[3], r.lambda_err[0], r.lambda_err[1], r.lambda_err[2],
-           r.lambda_err[3], n);
+           cl_report_value(&r.report, "lambda_1"), cl_report_value(&r.report, "lambda_2"), cl_report_value(&r.report, "lambda_3"), cl_report_value(&r.report, "lambda_4"), cl_report_value(&r.report, "lambda_err_1"), cl_report_value(&r.report, "lambda_err_2"), cl_report_value(&r.report, "lambda_err_3"),
+           cl_report_value(&r.report, "lambda_err_4"), n);
     check_true(n == 10000 && off_grid == 0, "/lyapunov_history: %zu rows (want T/tau = 10000), %zu off the grid t = 10 j",
                n, off_grid);
-    check_true(n > 0 && memcmp(d + (n - 1) * 5 + 1, r.lambda, 4 * sizeof *d) == 0,
+    double lam[4] = {cl_report_value(&r.report, "lambda_1"), cl_report_value(&r.report, "lambda_2"),
+                     cl_report_value(&r.report, "lambda_3"), cl_report_value(&r.report, "lambda_4")};
+    check_true(n > 0 && memcmp(d + (n - 1) * 5 + 1, lam, 4 * sizeof *d) == 0,
                "the last history row is the reported spectrum");
     /* docs/lyapunov.md: lambda_1 = 0.6655 +- 0.0043 1/s over T = 1e5 s, tau = 10 s from the same start
      * (fig3_6_convergence.ini). This scene's other tolerances follow another, equally valid trajectory
      * (0.6537 +- 0.0089 measured); +-0.045 is 5 such errors and holds the T = 1000 estimates of every
      * method listed there (0.649 .. 0.682). */
-    check_true(fabs(r.lambda[0] - 0.6655) <= 0.045, "lambda_1 = %.4f within 0.045 of 0.6655 (docs/lyapunov.md)",
-               r.lambda[0]);
-    check_le(fabs(r.lambda[0] + r.lambda[3]), r.lambda_err[0] + r.lambda_err[3], "pairing lambda_1 + lambda_4 within errors");
+    check_true(fabs(cl_report_value(&r.report, "lambda_1") - 0.6655) <= 0.045, "lambda_1 = %.4f within 0.045 of 0.6655 (docs/lyapunov.md)",
+               cl_report_value(&r.report, "lambda_1"));
+    check_le(fabs(cl_report_value(&r.report, "lambda_1") + cl_report_value(&r.report, "lambda_4")), cl_report_value(&r.report, "lambda_err_1") + cl_report_value(&r.report, "lambda_err_4"), "pairing lambda_1 + lambda_4 within errors");
     /* lambda_2 = 0 (the flow direction); a finite-time estimate approaches it as ln T / T = 1.2e-4 at T = 1e5:
      * 1e-3 is 10 of that */
-    check_le(fabs(r.lambda[1]), r.lambda_err[1] + 1e-3, "lambda_2 -> 0");
+    check_le(fabs(cl_report_value(&r.report, "lambda_2")), cl_report_value(&r.report, "lambda_err_2") + 1e-3, "lambda_2 -> 0");
     free(buf);
     unlink(h5);
     unlink(path);

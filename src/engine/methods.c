@@ -474,3 +474,8 @@ int cl_controller_find(const char *name)
     }
     return -1;
 }
+
+int cl_method_stability_auto(const struct cl_method *m, int fixed_step, int has_jac)
+{
+    return cl_method_can(m, CL_CAP_STABILITY_LIMIT) && !fixed_step && has_jac;
+}
