@@ -87,11 +87,11 @@ set(CL_ENGINE_SOURCES src/engine/engine.c src/engine/methods.c src/engine/arkode
   src/engine/cvode.c src/engine/gsl.c src/engine/nvector_small.c src/engine/stability.c)
 set(CL_ANALYSIS_SOURCES src/analysis/trajectory.c src/analysis/section.c src/analysis/sensitivity.c
   src/analysis/lyapunov.c src/analysis/lyapunov_qr.c src/analysis/chaos.c src/analysis/verify.c)
-set(CL_SWEEP_SOURCES src/sweep/openmp.c src/sweep/serial.c)
+set(CL_SWEEP_SOURCES src/sweep/sweep.c src/sweep/openmp.c src/sweep/serial.c)
 if(MPI_C_FOUND)
   list(APPEND CL_SWEEP_SOURCES src/sweep/mpi.c)
 endif()
-set(CL_OUTPUT_SOURCES src/output/file.c src/output/hdf5.c)
+set(CL_OUTPUT_SOURCES src/output/file.c src/output/provenance.c src/output/hdf5.c)
 set(CL_CLI_SOURCES src/main.c src/cli/cli.c src/cli/datadir.c src/cli/run.c src/cli/precision.c src/cli/tools.c
   src/cli/animate.c src/cli/gnuplot.c src/cli/man.c src/cli/complete.c)
 list(APPEND CL_CORE_SOURCES ${CL_SCENE_SOURCES} ${CL_SYSTEM_SOURCES} ${CL_USER_SOURCES} ${CL_ENGINE_SOURCES}

@@ -579,7 +579,7 @@ struct cl_run_opts {
     const char *out_path;    /* output file; NULL: the scene's output.file */
     int repeats;             /* time the integration this many times (default 1) */
     int threads;             /* sweep members run in parallel on this many threads (0: all cores) */
-    const char *executor;    /* sweep executor by name (registry.c: "openmp", "serial"); NULL: the default */
+    const char *executor;    /* sweep executor by name (registry.c, cl_executors[]); NULL: the default */
     cl_progress_fn progress; /* may be NULL */
     void *progress_user;
     cl_sample_fn sample;     /* may be NULL */
@@ -603,6 +603,34 @@ struct cl_run_opts {
  * it into place only on success. */
 enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts *o,
                             struct cl_run_result *r, struct cl_error *e);
+/* A worker process's part of `run` (cl_sweep_is_worker): integrate the scene's members the
+ * collecting process hands out (a scene without a sweep: none), then report done (or the failure,
+ * which that process reports) and wait to be released. */
+enum cl_status cl_run_scene_serve(const struct cl_scene *sc, const struct cl_run_opts *o, struct cl_error *e);
+
+/* ===== The processes of a sweep executor (sweep/sweep.c) ===== */
+
+/* What a sweep's processes exchanged over the command (every `run` of it). */
+struct cl_sweep_processes {
+    int processes;              /* processes of the run (1: this one only) */
+    const char *processes_name; /* what the summary calls them ("... ranks") */
+    const char *processes_attr; /* the file's root attribute that records their number */
+    long members;               /* members received from the other processes */
+    double bytes;               /* their packed size [bytes] */
+    double seconds;             /* spent receiving and unpacking them [s] */
+    double write_each;          /* mean time the collect took per member (writing it) [s] */
+};
+
+/* Start the executor whose launcher started this process, if any (it then runs the sweeps of the
+ * command: cl_sweep_started); 0 on success, else a status with e set. */
+enum cl_status cl_sweep_start(int *argc, char ***argv, struct cl_error *e);
+void cl_sweep_stop(void);                    /* release the other processes and leave; no-op if none */
+const char *cl_sweep_started(void);          /* the started executor's name (for cl_run_opts), or NULL */
+int cl_sweep_is_worker(void);                /* 1: this process integrates members another hands out */
+/* A worker that cannot take part (its scene did not load, ...): send e to the collecting process
+ * and wait to be released; e NULL: report idle. No-op in any other process. */
+void cl_sweep_done(const struct cl_error *e);
+void cl_sweep_stats(struct cl_sweep_processes *s);
 
 /* Seconds on the monotonic clock (CLOCK_MONOTONIC), for wall times. */
 double cl_clock_now(void);
@@ -641,7 +669,7 @@ struct cl_cost {
     char target[CL_PATH_MAX];   /* the output file */
     char dir[CL_PATH_MAX];      /* its directory (where the temporary file and the journal go too) */
     int members;                /* 1 without a sweep */
-    int in_flight;              /* members whose rows are held at once (OpenMP: 4 x threads) */
+    int in_flight;              /* members whose rows are held at once (the executor's in_flight) */
     int running;                /* members integrated at once (threads) */
     int ntab;
     struct cl_cost_table tab[CL_COST_TABLES];
@@ -774,9 +802,10 @@ enum cl_status cl_draw_write(const struct cl_draw_file *df, const struct cl_draw
  * text from a scene or a result file reaches gnuplot through this. */
 void cl_draw_gp_quote(FILE *f, const char *s, int lines);
 
-/* Version strings. */
+/* Version strings (output/provenance.c, which also writes them into every file). */
 const char *cl_version(void);          /* "0.1.0 (git abc123)" */
 const char *cl_versions_libs(void);    /* "SUNDIALS 6.4.1, GSL 2.7.1, HDF5 1.10.8" */
+const char *cl_sym_version(void);      /* "1.8.6": GiNaC, which derives a scene's own system (system/user/symbolic.cc) */
 /* The data directories (datadir.c): the gnuplot scripts and the example scenes, from $CHAOSLAB_DATA,
  * else relative to the binary (PREFIX/bin -> PREFIX/share/chaoslab), else, for a binary in its build
  * tree, the source tree; NULL when none holds the scripts. cl_data_where: where they were found and

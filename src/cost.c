@@ -16,8 +16,8 @@
  * within 3 kB + 0.1 %.
  *
  * Memory: one member streams its rows into the file (a block of each dataset is buffered); a
- * sweep's members keep all their rows until they are collected in member order (OpenMP: a chunk of
- * 4 x threads at a time), member 0's states are kept for the sensitivity comparison, Lyapunov and
+ * sweep's members keep all their rows until they are collected in member order (the executor's
+ * in_flight at a time), member 0's states are kept for the sensitivity comparison, Lyapunov and
  * MEGNO histories grow with every re-orthonormalisation of a running member, and a finished member
  * is packed once more to append it to the journal. Pages counted are those written (realloc's
  * doubling reserves up to twice as much address space, which costs nothing until touched).
@@ -26,9 +26,9 @@
  * surface are not known before the integration, so those tables count as "unknown" and the
  * check uses what is known (a lower bound of the size). */
 #include "run.h"
+#include "sweep/sweep.h"
 
 #include <math.h>
-#include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -515,12 +515,14 @@ enum cl_status cl_cost_estimate(const struct cl_plan *P, const struct cl_run_opt
     c->strings = (double)(strlen(sc->path) + (sc->text ? strlen(sc->text) : 0) + strlen(sc->config) +
                           (sc->sys->equations ? strlen(sc->sys->equations) : 0) +
                           (sc->sys->code_note ? strlen(sc->sys->code_note) : 0) + strlen(sc->warnings));
-    /* Members hold their rows until collected: without a sweep rows stream into the file; the
-     * OpenMP executor runs a chunk of 4 x threads and collects it, the serial one one member. */
-    int threads = o && o->threads > 0 ? o->threads : omp_get_max_threads();
-    int serial = o && o->executor && strcmp(o->executor, "serial") == 0;
-    c->in_flight = !sc->sweep_n || serial ? 1 : (4 * threads < members ? 4 * threads : members);
-    c->running = !sc->sweep_n || serial ? 1 : (threads < members ? threads : members);
+    /* Members hold their rows until collected: without a sweep rows stream into the file; a sweep
+     * holds the executor's in_flight (an unknown executor, refused by the run, counts as the default),
+     * integrating at most one member per thread. */
+    const struct cl_executor *ex = cl_sweep_executor(o ? o->executor : NULL);
+    ex = ex ? ex : cl_sweep_executor(NULL);
+    int threads = o ? o->threads : 0;
+    c->in_flight = !sc->sweep_n ? 1 : ex->in_flight(threads, members);
+    c->running = !sc->sweep_n ? 1 : cl_sweep_threads(threads, c->in_flight);
     /* Every member when a swept key changes its rows; else member 0, and member 1 for the others. */
     int vary = sc->sweep_n && rows_vary(sc);
     int nm = vary ? members : (members > 1 ? 2 : 1);
@@ -533,7 +535,7 @@ enum cl_status cl_cost_estimate(const struct cl_plan *P, const struct cl_run_opt
         c->journal = JOURNAL_HEAD + members * (sizeof(struct cl_member) + 16.0) + y->packed;
         c->mem_pack = sizeof(struct cl_member) + y->pack_max; /* a member packed to append it */
     }
-    if (sc->sweep_n && serial) {
+    if (sc->sweep_n && ex->round_trip) {
         c->mem_pack += sizeof(struct cl_member) + 2 * y->pack_max; /* packed and unpacked again */
     }
     for (int a = 0; a < P->n_an && st == CL_OK; a++) {

@@ -3,7 +3,6 @@
  * only code that prints messages and chooses exit codes (0 success, 1 the run failed, 2 bad usage
  * or bad scene). The same table makes `chaoslab --help`, the manual page and the completion. */
 #include "cli/cli.h"
-#include "sweep/mpi.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -100,24 +99,26 @@ static int command(int argc, char **argv)
 }
 
 
-/* Under mpirun (or srun), MPI is initialised: `run` runs on every rank (rank 0 prints and writes,
- * the others integrate sweep members and stay silent); any other command runs on rank 0 only. */
 static void print_note(const char *line)
 {
     fprintf(stderr, "%s: %s\n", cl_cli_prog, line);
 }
 
+/* Started by the launcher of an executor that spans processes (cl_sweep_start), `run` runs on
+ * every process (the collecting one prints and writes, the workers integrate sweep members and
+ * stay silent); any other command runs on the collecting process only. */
 int main(int argc, char **argv)
 {
     cl_note_set(print_note);
-    if (cl_mpi_start(&argc, &argv) != 0) {
-        fprintf(stderr, "%s: MPI could not be initialised\n", cl_cli_prog);
+    struct cl_error e = {CL_OK, ""};
+    if (cl_sweep_start(&argc, &argv, &e) != CL_OK) {
+        fprintf(stderr, "%s: %s\n", cl_cli_prog, e.msg);
         return 1;
     }
-    int code = 0, worker = cl_mpi_rank() > 0;
+    int code = 0, worker = cl_sweep_is_worker();
     if (worker) {
         /* silent: what a worker has to say (a failed member, a scene it could not load) goes to
-         * rank 0, which prints one message */
+         * the collecting process, which prints one message */
         if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) {
             code = 1;
         }
@@ -125,6 +126,6 @@ int main(int argc, char **argv)
     if (!worker || (argc >= 2 && strcmp(argv[1], "run") == 0)) {
         code = command(argc, argv);
     }
-    cl_mpi_stop();
+    cl_sweep_stop();
     return worker ? 0 : code;
 }

@@ -6,7 +6,6 @@
 #include "run.h"
 #include "output/output.h"
 #include "sweep/sweep.h"
-#include "sweep/mpi.h"
 
 #include <errno.h>
 #include <math.h>
@@ -352,20 +351,23 @@ enum cl_status cl_run_scene_serve(const struct cl_scene *sc, const struct cl_run
 {
     struct cl_plan *P = malloc(sizeof *P);
     struct cl_collect *C = calloc(1, sizeof *C);
-    enum cl_status st;
-    const struct cl_executor *ex = o && o->executor ? cl_registry_executor(o->executor) : cl_executors[0];
-    if (!P || !C) {
+    enum cl_status st = CL_OK;
+    const struct cl_executor *ex = cl_sweep_executor(o ? o->executor : NULL);
+    if (!sc->sweep_n) {
+        /* no members to integrate: idle */
+    } else if (!P || !C) {
         st = cl_error_set(e, CL_ERR_NOMEM, "out of memory");
     } else if (!ex) {
         st = cl_error_set(e, CL_ERR_USAGE, "unknown sweep executor '%s'", o->executor);
     } else if ((st = cl_plan_make(sc, P, e)) == CL_OK) {
         C->P = P;
         struct sweep_user u = {C, o, 0}; /* a worker runs members by their scene index */
-        struct cl_sweep_job job = {sc->sweep_n, o ? o->threads : 0, 0, sweep_run, NULL, &u, NULL, NULL, 0};
+        struct cl_sweep_job job = {.n = sc->sweep_n, .threads = o ? o->threads : 0, .run = sweep_run, .user = &u};
         st = ex->run(&job, e);
     }
     free(P);
     free(C);
+    cl_sweep_done(st == CL_OK ? NULL : e);
     return st;
 }
 
@@ -399,9 +401,10 @@ static enum cl_status integrate_all(struct cl_collect *C, const struct cl_run_op
     } else {
         int have = cl_journal_members(C->journal);
         struct sweep_user u = {C, o, have};
-        struct cl_sweep_job job = {sc->sweep_n - have, o ? o->threads : 0, 0, sweep_run, sweep_collect, &u,
-                                   o ? o->progress : NULL, o ? o->progress_user : NULL, have};
-        const struct cl_executor *ex = o && o->executor ? cl_registry_executor(o->executor) : cl_executors[0];
+        struct cl_sweep_job job = {.n = sc->sweep_n - have, .threads = o ? o->threads : 0, .run = sweep_run,
+                                   .collect = sweep_collect, .user = &u, .progress = o ? o->progress : NULL,
+                                   .progress_user = o ? o->progress_user : NULL, .first = have};
+        const struct cl_executor *ex = cl_sweep_executor(o ? o->executor : NULL);
         if (!ex) {
             return cl_error_set(e, CL_ERR_USAGE, "unknown sweep executor '%s'", o->executor);
         }
@@ -415,148 +418,6 @@ static enum cl_status integrate_all(struct cl_collect *C, const struct cl_run_op
         cl_rows_free(&C->ref[a]);
     }
     return st;
-}
-
-/* ---- provenance ---- */
-
-static enum cl_status write_provenance(struct cl_output *out, const struct cl_scene *sc,
-                                       const struct cl_run_result *r, struct cl_error *e)
-{
-    const struct cl_method *mt = sc->meth;
-    struct cl_h5 *h = out->h;
-    if (cl_output_provenance(out, sc, e) != CL_OK) {
-        return e->code;
-    }
-    const struct {
-        const char *name, *value;
-    } strs[] = {
-        {"method", mt->name},
-        {"method_alias", mt->alias ? mt->alias : ""},
-        {"engine", cl_registry_engine_name(mt->engine)},
-        {"step_mode", sc->dt > 0.0 ? "fixed" : "adaptive"},
-        {"outputs", r->output_note},
-    };
-    for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++) {
-        if (cl_h5_attr_string(h, "/", strs[i].name, strs[i].value, e) != CL_OK) {
-            return e->code;
-        }
-    }
-    const struct {
-        const char *name;
-        double v;
-    } dbl[] = {
-        {"rtol", sc->dt > 0.0 ? NAN : sc->rtol},
-        {"atol", sc->dt > 0.0 ? NAN : sc->atol},
-        {"dt", sc->dt},
-        {"wall_time", r->wall},
-        {"wall_time_min", r->wall_min},
-        {"wall_time_max", r->wall_max},
-        {"energy_initial", r->e0},
-        {sc->conservative ? "max_energy_error" : "max_energy_change", isnan(r->e0) ? NAN : r->max_rel_energy_error},
-        {"max_energy_balance_error", sc->out_work ? r->max_balance_error : NAN},
-    };
-    for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++) {
-        if (isnan(dbl[i].v)) {
-            continue; /* not applicable (no tolerances with fixed steps, no energy, no work) */
-        }
-        if (cl_h5_attr_double(h, "/", dbl[i].name, dbl[i].v, e) != CL_OK) {
-            return e->code;
-        }
-    }
-    const struct {
-        const char *name;
-        long v;
-    } lng[] = {
-        {"order", mt->q},
-        {"embedded_order", mt->p},
-        {"stages", mt->stages},
-        {"steps", r->stats.steps},
-        {"step_attempts", r->stats.attempts},
-        {"failed_steps", r->stats.failed},
-        {"rhs_evals", r->stats.rhs_evals},
-        {"root_evals", r->stats.root_evals},
-        {"crossings_found", r->stats.crossings},
-        {"members", r->members},
-        {"jac_evals", r->stats.jac_evals},
-        {"repeats", r->repeats},
-        {"threads", r->threads},
-        {"mpi_ranks", cl_mpi_ranks()},
-        {"relaxation", sc->relaxation},
-    };
-    for (size_t i = 0; i < sizeof lng / sizeof lng[0]; i++) {
-        if (cl_h5_attr_long(h, "/", lng[i].name, lng[i].v, e) != CL_OK) {
-            return e->code;
-        }
-    }
-    const struct {
-        const char *name;
-        long v;
-    } rlx[] = { /* relaxation only (ARKodeGetNumRelax*; projections: outputs put back onto E = E0) */
-        {"relax_fn_evals", r->stats.relax_fn_evals},
-        {"relax_jac_evals", r->stats.relax_jac_evals},
-        {"relax_fails", r->stats.relax_fails},
-        {"relax_bound_fails", r->stats.relax_bound_fails},
-        {"relax_solve_fails", r->stats.relax_solve_fails},
-        {"relax_solve_iters", r->stats.relax_solve_iters},
-        {"relax_projections", r->stats.projections},
-        {"relax_projection_iters", r->stats.projection_iters},
-    };
-    for (size_t i = 0; sc->relaxation && i < sizeof rlx / sizeof rlx[0]; i++) {
-        if (cl_h5_attr_long(h, "/", rlx[i].name, rlx[i].v, e) != CL_OK) {
-            return e->code;
-        }
-    }
-    const struct cl_stats *sb = &r->stats; /* integrator.stability only (README "Stability-limited steps") */
-    const struct {
-        const char *name;
-        long v;
-    } stl[] = {
-        {"steps_stability_limited", sb->stab_limited},
-        {"steps_accuracy_limited", sb->acc_limited},
-        {"stability_jac_evals", sb->stab_jac_evals},
-        {"stability_eigen_solves", sb->stab_eigen_solves},
-    };
-    const struct {
-        const char *name;
-        double v;
-    } std[] = { /* NAN (no stability-limited step): not written */
-        {"stability_limited_first_t", sb->stab_first_t},
-        {"stability_limited_last_t", sb->stab_last_t},
-        {"stability_limited_time_share", sb->stab_span > 0 ? sb->stab_time / sb->stab_span : NAN},
-    };
-    for (size_t i = 0; sb->stab_checked && i < sizeof stl / sizeof stl[0]; i++) {
-        if (cl_h5_attr_long(h, "/", stl[i].name, stl[i].v, e) != CL_OK) {
-            return e->code;
-        }
-    }
-    for (size_t i = 0; sb->stab_checked && i < sizeof std / sizeof std[0]; i++) {
-        if (!isnan(std[i].v) && cl_h5_attr_double(h, "/", std[i].name, std[i].v, e) != CL_OK) {
-            return e->code;
-        }
-    }
-    if (sc->sweep_n) {
-        /* one key: its name and text; a grid: "KEY1 x KEY2" and "TEXT1 x TEXT2"; sweep_keys,
-         * sweep_texts and sweep_shape list each key (the first varies slowest) */
-        char keys[CL_SWEEP_KEYS_MAX * 100], texts[CL_SWEEP_KEYS_MAX * 260];
-        const char *kv[CL_SWEEP_KEYS_MAX], *tv[CL_SWEEP_KEYS_MAX];
-        long shape[CL_SWEEP_KEYS_MAX];
-        for (int k = 0; k < sc->sweep_nkeys; k++) {
-            kv[k] = sc->sweep_keys[k];
-            tv[k] = sc->sweep_texts[k];
-            shape[k] = sc->sweep_len[k];
-        }
-        cl_scene_sweep_join(sc, 0, " x ", keys, sizeof keys);
-        cl_scene_sweep_join(sc, 1, " x ", texts, sizeof texts);
-        if (cl_h5_attr_string(h, "/", "sweep_key", keys, e) != CL_OK ||
-            cl_h5_attr_string(h, "/", "sweep_values", texts, e) != CL_OK ||
-            cl_h5_attr_long(h, "/", "sweep_members", sc->sweep_n, e) != CL_OK ||
-            cl_h5_attr_strings(h, "/", "sweep_keys", sc->sweep_nkeys, kv, e) != CL_OK ||
-            cl_h5_attr_strings(h, "/", "sweep_texts", sc->sweep_nkeys, tv, e) != CL_OK ||
-            cl_h5_attr_longs(h, "/", "sweep_shape", sc->sweep_nkeys, shape, e) != CL_OK) {
-            return e->code;
-        }
-    }
-    return CL_OK;
 }
 
 /* The scene's warnings, and the run's: a conservative run (no damping, no drive) whose energy
@@ -587,7 +448,9 @@ static void run_warnings(const struct cl_scene *sc, struct cl_run_result *r)
 static enum cl_status write_attrs(struct cl_output *out, struct cl_collect *C, struct cl_error *e)
 {
     run_warnings(C->P->sc, C->r);
-    enum cl_status st = write_provenance(out, C->P->sc, C->r, e);
+    struct cl_sweep_processes ps;
+    cl_sweep_stats(&ps);
+    enum cl_status st = cl_output_provenance_run(out, C->P->sc, C->r, &ps, e);
     if (st == CL_OK && C->r->warnings[0] && cl_h5_attr_string(out->h, "/", "warnings", C->r->warnings, e) != CL_OK) {
         st = e->code;
     }

@@ -2,7 +2,6 @@
  * how accurately, at what cost). */
 #include "cli/cli.h"
 #include "run.h"
-#include "sweep/mpi.h"
 
 #include <errno.h>
 #include <math.h>
@@ -186,22 +185,21 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         printf("  sweep     %s = %s = %d members on ", keys, shape, r->members);
     }
     if (sc->sweep_n) {
-        if (cl_mpi_ranks() > 1) {
-            printf("%d MPI ranks x ", cl_mpi_ranks());
+        struct cl_sweep_processes ps;
+        cl_sweep_stats(&ps);
+        if (ps.processes > 1) {
+            printf("%d %s x ", ps.processes, ps.processes_name);
         }
         printf("%d thread%s\n", r->threads, r->threads == 1 ? "" : "s");
         for (int k = 0; sc->sweep_nkeys > 1 && k < sc->sweep_nkeys; k++) {
             printf("            %s = %s\n", sc->sweep_keys[k], sc->sweep_texts[k]);
         }
-        long got;
-        double bytes, secs, put;
-        cl_mpi_gather_stats(&got, &bytes, &secs, &put);
-        if (cl_mpi_ranks() > 1) {
+        if (ps.processes > 1) {
             char each[32], write[32];
-            cl_cli_human_time(got ? secs / (double)got : 0.0, each, sizeof each);
-            cl_cli_human_time(put, write, sizeof write);
+            cl_cli_human_time(ps.members ? ps.seconds / (double)ps.members : 0.0, each, sizeof each);
+            cl_cli_human_time(ps.write_each, write, sizeof write);
             printf("            %ld members from the other ranks (%.3g kB packed), %s each to receive and unpack, "
-                   "%s each to write%s\n", got, bytes / 1e3, each, write, repeats > 1 ? " (all runs)" : "");
+                   "%s each to write%s\n", ps.members, ps.bytes / 1e3, each, write, repeats > 1 ? " (all runs)" : "");
         }
     }
     if (r->failed_members) {
@@ -603,8 +601,8 @@ int cl_cli_run(int argc, char **argv)
     if (cl_scene_load(sc, scene, sets, nsets, &e) != CL_OK) {
         free(sets);
         free(sc);
-        if (cl_mpi_rank() > 0) {
-            cl_mpi_worker_done(&e); /* rank 0 reports it */
+        if (cl_sweep_is_worker()) {
+            cl_sweep_done(&e); /* the collecting process reports it */
             return 1;
         }
         return cl_cli_fail(&e);
@@ -627,30 +625,28 @@ int cl_cli_run(int argc, char **argv)
     o.on_cost = on_cost;
     o.cost_user = &note;
     o.on_note = on_note;
-    if (cl_mpi_active()) {
-        o.executor = "mpi";
-    }
-    if (dry) { /* the plan and its cost; rank 0 prints, the others have nothing to do */
-        enum cl_status st = cl_mpi_rank() > 0 ? CL_OK : cl_cost_scene(sc, &o, cost, &e);
-        if (st == CL_OK && cl_mpi_rank() == 0) {
+    o.executor = cl_sweep_started(); /* NULL: the default */
+    int worker = cl_sweep_is_worker();
+    if (dry) { /* the plan and its cost; the collecting process prints, workers have nothing to do */
+        enum cl_status st = worker ? CL_OK : cl_cost_scene(sc, &o, cost, &e);
+        if (st == CL_OK && !worker) {
             print_plan(sc, cost, scene);
             fflush(stdout);
             st = cl_cost_check(cost, sc, &e);
         }
-        cl_mpi_worker_done(NULL);
+        cl_sweep_done(NULL);
         cl_scene_free(sc);
         free(sc);
         free(cost);
         return st == CL_OK ? 0 : cl_cli_fail(&e);
     }
-    if (cl_mpi_rank() > 0) {
-        /* Another MPI rank: integrate the members rank 0 hands out (a scene without a sweep: idle);
-         * rank 0 prints, writes and reports a failure sent to it. */
+    if (worker) {
+        /* A worker: integrate the members the collecting process hands out (a scene without a
+         * sweep: idle); that process prints, writes and reports a failure sent to it. */
         signal(SIGINT, cl_cli_on_signal);
         signal(SIGTERM, cl_cli_on_signal);
         o.progress = NULL;
-        enum cl_status st = sc->sweep_n ? cl_run_scene_serve(sc, &o, &e) : CL_OK;
-        cl_mpi_worker_done(st == CL_OK ? NULL : &e);
+        enum cl_status st = cl_run_scene_serve(sc, &o, &e);
         cl_scene_free(sc);
         free(sc);
         free(cost);

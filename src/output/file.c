@@ -1,54 +1,23 @@
-/* output_file.c - how every chaoslab file is written: under a temporary name beside the target,
+/* file.c - how every chaoslab file is written: under a temporary name beside the target,
  * renamed into place only on success, so a failed run never clobbers an existing file; a run
  * that stopped part-way (solver failure, interrupt) is kept as TARGET.incomplete.h5 with
- * complete = 0; and the provenance every file carries (scene text, resolved configuration,
- * code and library versions, time of creation). Used by `run` (run.c) and `precision`. */
+ * complete = 0. The provenance every file carries is provenance.c's. Used by `run`
+ * (run_scene.c) and `precision`. */
 #include "output/output.h"
-#include "system/user/symbolic.h"
 
 #include <ctype.h>
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
-#include <gsl/gsl_version.h>
-#include <hdf5.h>
 #include <libgen.h>
 #include <stdio.h>
 #include <string.h>
-#include <sundials/sundials_config.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <sys/random.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
-
-#ifndef CL_VERSION
-#define CL_VERSION "0.0.0"
-#endif
-#ifndef CL_GIT_REVISION
-#define CL_GIT_REVISION "unknown"
-#endif
-/* CL_SUNDIALS_BUILD (from CMakeLists.txt) says which SUNDIALS build was linked: the optimised
- * one scripts/build-sundials makes from Debian's source package, or the binary package. */
-#ifndef CL_SUNDIALS_BUILD
-#define CL_SUNDIALS_BUILD "unknown build"
-#endif
-
-const char *cl_version(void)
-{
-    return CL_VERSION " (git " CL_GIT_REVISION ")";
-}
-
-const char *cl_versions_libs(void)
-{
-    static char buf[400];
-    unsigned maj = 0, min = 0, rel = 0;
-    H5get_libversion(&maj, &min, &rel);
-    snprintf(buf, sizeof buf, "SUNDIALS %s (%s), GSL %s, HDF5 %u.%u.%u, GiNaC %s", SUNDIALS_VERSION,
-             CL_SUNDIALS_BUILD, GSL_VERSION, maj, min, rel, cl_sym_version());
-    return buf;
-}
 
 /* What a file of mode m is, in words ("character device"). */
 static const char *kind_name(mode_t m)
@@ -253,44 +222,6 @@ enum cl_status cl_output_restart(struct cl_output *o, struct cl_error *e)
         unlink(o->tmp);
     }
     return create_tmp(o, e);
-}
-
-enum cl_status cl_output_provenance(struct cl_output *o, const struct cl_scene *sc, struct cl_error *e)
-{
-    char utc[64], h5v[64];
-    time_t tt = time(NULL);
-    struct tm tmv;
-    gmtime_r(&tt, &tmv);
-    strftime(utc, sizeof utc, "%Y-%m-%dT%H:%M:%SZ", &tmv);
-    unsigned maj = 0, min = 0, rel = 0;
-    H5get_libversion(&maj, &min, &rel);
-    snprintf(h5v, sizeof h5v, "%u.%u.%u", maj, min, rel);
-    const struct {
-        const char *name, *value;
-    } strs[] = {
-        {"scene_path", sc->path},
-        {"scene_text", sc->text ? sc->text : ""},
-        {"config", sc->config},
-        {"chaoslab_version", CL_VERSION},
-        {"git_revision", CL_GIT_REVISION},
-        {"libraries", cl_versions_libs()},
-        {"sundials_version", SUNDIALS_VERSION},
-        {"sundials_build", CL_SUNDIALS_BUILD},
-        {"gsl_version", GSL_VERSION},
-        {"hdf5_version", h5v},
-        {"created_utc", utc},
-        {"system", sc->sys->name},
-    };
-    for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++) {
-        if (cl_h5_attr_string(o->h, "/", strs[i].name, strs[i].value, e) != CL_OK) {
-            return e->code;
-        }
-    }
-    if (sc->sys->equations && (cl_h5_attr_string(o->h, "/", "system_equations", sc->sys->equations, e) != CL_OK ||
-                               cl_h5_attr_string(o->h, "/", "system_code", sc->sys->code_note, e) != CL_OK)) {
-        return e->code;
-    }
-    return CL_OK;
 }
 
 enum cl_status cl_output_commit(struct cl_output *o, struct cl_error *e)

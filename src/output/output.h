@@ -1,10 +1,11 @@
-/* output.h - the output file: a temporary file beside the target, renamed into place on success (file.c). */
+/* output.h - the output file: a temporary file beside the target, renamed into place on success (file.c),
+ * and the provenance it carries (provenance.c). */
 #ifndef CL_OUTPUT_H
 #define CL_OUTPUT_H
 
 #include "output/hdf5.h"
 
-/* ===== The output file (output_file.c) ===== */
+/* ===== The output file (file.c, provenance.c) ===== */
 
 /* One output file being written: under a temporary name beside the target, renamed into place
  * on success; a run that stopped part-way is kept as TARGET.incomplete.h5 (complete = 0). */
@@ -22,8 +23,13 @@ enum cl_status cl_output_open(struct cl_output *o, const char *target, char *tmp
                               struct cl_error *e);
 /* Close and create the temporary file anew (repeated timing runs). */
 enum cl_status cl_output_restart(struct cl_output *o, struct cl_error *e);
-/* The provenance every chaoslab file carries (scene, configuration, versions, time, system). */
+/* The provenance every chaoslab file carries (scene, configuration, versions, time, system;
+ * provenance.c). */
 enum cl_status cl_output_provenance(struct cl_output *o, const struct cl_scene *sc, struct cl_error *e);
+/* A run's file: cl_output_provenance, then the method, tolerances, wall times, counters, threads,
+ * the processes (ps: their number and its attribute) and the sweep's keys (provenance.c). */
+enum cl_status cl_output_provenance_run(struct cl_output *o, const struct cl_scene *sc, const struct cl_run_result *r,
+                                        const struct cl_sweep_processes *ps, struct cl_error *e);
 /* Mark the file complete (attribute complete = 1), close it and move it into place. */
 enum cl_status cl_output_commit(struct cl_output *o, struct cl_error *e);
 /* Keep a run that stopped part-way (message in e): attributes complete = 0, error = e->msg and

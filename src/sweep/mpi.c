@@ -1,4 +1,8 @@
-/* sweep_mpi.c - the sweep executor over MPI processes (`mpirun -np N chaoslab run SCENE`).
+/* mpi.c - the sweep executor over MPI processes (`mpirun -np N chaoslab run SCENE`), built when
+ * CMake finds MPI and defines CL_HAVE_MPI. MPI is initialised only when a launcher (mpirun, srun)
+ * started the process (the start hook; otherwise this executor runs on this machine's threads):
+ * rank 0 runs the scene and writes the file, the other ranks (is_worker) integrate sweep members
+ * it hands out.
  *
  * Rank 0 runs the scene: one of its threads dispatches and collects, the others (--threads) take
  * members one at a time; every other rank asks rank 0 for chunks of member indices when idle,
@@ -7,6 +11,10 @@
  * the members to the job's collect in member order, so the file is byte-identical to the serial
  * executor's for any ranks x threads. Chunks shrink as the sweep ends (members differ in cost by
  * orders of magnitude): at most 4 per worker thread, at most remaining / (2 ranks).
+ *
+ * The protocol every non-zero rank of `chaoslab run` follows, whatever happens to it: it ends by
+ * telling rank 0 it is idle (or why it failed: the done hook) and waits until rank 0 releases it
+ * (the stop hook), so neither side waits for the other forever.
  *
  * Messages (tags below): a worker sends IDLE (its thread count) to ask for a chunk, RESULT (member
  * index + packed member) for each member, FAIL (status + message) when it cannot go on; rank 0
@@ -18,7 +26,6 @@
  * poll with short sleeps (20 us growing to 1 ms) instead of MPI's busy wait, so an idle rank does
  * not take a core from a computing one. */
 #include "sweep/sweep.h"
-#include "sweep/mpi.h"
 
 #include <limits.h>
 #include <mpi.h>
@@ -55,14 +62,17 @@ static void pause_for(long *us)
     *us = *us < 500 ? 2 * *us : 1000;
 }
 
-int cl_mpi_start(int *argc, char ***argv)
+/* Initialise MPI when a launcher started this process (OMPI_COMM_WORLD_SIZE, PMIX_RANK, PMI_RANK
+ * in the environment): 1; 0 when not launched; -1 with e set when MPI could not be initialised. */
+static int mpi_start(int *argc, char ***argv, struct cl_error *e)
 {
     if (!getenv("OMPI_COMM_WORLD_SIZE") && !getenv("PMIX_RANK") && !getenv("PMI_RANK")) {
         return 0; /* not launched: no MPI (its singleton start costs about 0.4 s) */
     }
     int provided;
     if (MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS) {
-        return 1;
+        cl_error_set(e, CL_ERR_IO, "MPI could not be initialised");
+        return -1;
     }
     MPI_Comm_rank(MPI_COMM_WORLD, &M.rank);
     MPI_Comm_size(MPI_COMM_WORLD, &M.ranks);
@@ -73,33 +83,28 @@ int cl_mpi_start(int *argc, char ***argv)
         M.threads = calloc((size_t)M.ranks, sizeof *M.threads);
         M.owed = calloc((size_t)M.ranks, sizeof *M.owed);
         if (!M.waiting || !M.quit || !M.threads || !M.owed) {
-            return 1;
+            cl_error_set(e, CL_ERR_IO, "MPI could not be initialised");
+            return -1;
         }
     }
-    return 0;
+    return 1;
 }
 
-int cl_mpi_active(void)
+static int mpi_is_worker(void)
 {
-    return M.active;
+    return M.active && M.rank > 0;
 }
 
-int cl_mpi_rank(void)
+/* Rank 0: the members received from other ranks so far, their packed bytes and the seconds spent
+ * receiving and unpacking them (the gather's cost on the rank that collects); the mean seconds
+ * collect took per member (writing it into the file). */
+static void mpi_stats(struct cl_sweep_processes *s)
 {
-    return M.active ? M.rank : 0;
-}
-
-int cl_mpi_ranks(void)
-{
-    return M.active ? M.ranks : 1;
-}
-
-void cl_mpi_gather_stats(long *members, double *bytes, double *seconds, double *write_each)
-{
-    *members = M.got_members;
-    *bytes = M.got_bytes;
-    *seconds = M.got_time;
-    *write_each = M.put_members ? M.put_time / (double)M.put_members : 0.0;
+    s->processes = M.active ? M.ranks : 1;
+    s->members = M.got_members;
+    s->bytes = M.got_bytes;
+    s->seconds = M.got_time;
+    s->write_each = M.put_members ? M.put_time / (double)M.put_members : 0.0;
 }
 
 /* ---- rank 0 ---- */
@@ -345,11 +350,8 @@ static enum cl_status dispatch(struct master *S, int nt, struct cl_error *e)
 static enum cl_status master_run(struct cl_sweep_job *job, struct cl_error *e)
 {
     int n = job->n;
-    int threads = job->threads > 0 ? job->threads : omp_get_max_threads();
+    int threads = cl_sweep_threads(job->threads, n);
     enum cl_status st = CL_OK;
-    if (threads > n) {
-        threads = n;
-    }
     job->threads_used = threads;
     struct master S = {job, calloc((size_t)n, sizeof(struct cl_member *)), 0, 0, 0, 0};
     if (!S.slot) {
@@ -436,7 +438,7 @@ static enum cl_status send_member(int64_t i, const struct cl_member *mb, struct 
 
 static enum cl_status worker_run(struct cl_sweep_job *job, struct cl_error *e)
 {
-    int threads = job->threads > 0 ? job->threads : omp_get_max_threads();
+    int threads = cl_sweep_threads(job->threads, INT_MAX);
     enum cl_status st = CL_OK;
     job->threads_used = threads;
     MPI_Send(&threads, 1, MPI_INT, 0, TAG_IDLE, MPI_COMM_WORLD);
@@ -469,7 +471,9 @@ static enum cl_status worker_run(struct cl_sweep_job *job, struct cl_error *e)
     return st;
 }
 
-void cl_mpi_worker_done(const struct cl_error *e)
+/* A non-zero rank that cannot take part (its scene did not load, ...): send e to rank 0, which
+ * stops the sweep with it, and wait to be released. Without e (NULL): report idle. */
+static void mpi_done(const struct cl_error *e)
 {
     if (!M.active || M.rank == 0 || M.released) {
         return;
@@ -495,7 +499,8 @@ void cl_mpi_worker_done(const struct cl_error *e)
     }
 }
 
-void cl_mpi_stop(void)
+/* Rank 0: release every rank still waiting; then (every rank) finalise MPI. No-op when not started. */
+static void mpi_stop(void)
 {
     if (!M.active) {
         return;
@@ -532,13 +537,20 @@ void cl_mpi_stop(void)
         free(M.threads);
         free(M.owed);
     } else {
-        cl_mpi_worker_done(NULL);
+        mpi_done(NULL);
     }
     MPI_Finalize();
     M.active = 0;
 }
 
 /* ---- the executor ---- */
+
+/* Rank 0's memory counted as the OpenMP executor's (its threads each hold a member; the members
+ * that wait out of order for an early slow one, up to WINDOW, are not counted). */
+static int mpi_in_flight(int threads, int members)
+{
+    return cl_executor_openmp.in_flight(threads, members);
+}
 
 static enum cl_status mpi_run(struct cl_sweep_job *job, struct cl_error *e)
 {
@@ -553,4 +565,10 @@ const struct cl_executor cl_executor_mpi = {
     .doc = "sweep members over MPI ranks (mpirun), chunks handed out on demand by rank 0, each rank on its "
            "threads; collected in member order by rank 0, which writes the file",
     .run = mpi_run,
+    .in_flight = mpi_in_flight,
+    .start = mpi_start,
+    .stop = mpi_stop,
+    .is_worker = mpi_is_worker,
+    .done = mpi_done,
+    .stats = mpi_stats,
 };

@@ -1,23 +1,27 @@
-/* sweep_openmp.c - the sweep executor on one machine: members run on OpenMP threads in chunks of
+/* openmp.c - the sweep executor on one machine: members run on OpenMP threads in chunks of
  * 4 x threads (dynamic schedule, one member at a time), each into its own buffer, and are handed
  * back in member order after each chunk, so the file does not depend on the number of threads
  * or on scheduling. */
 #include "sweep/sweep.h"
 
-#include <omp.h>
+#include <limits.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* A chunk: the members whose rows are held until the chunk is collected. */
+static int openmp_in_flight(int threads, int members)
+{
+    int t = cl_sweep_threads(threads, INT_MAX);
+    return 4 * t < members ? 4 * t : members;
+}
 
 static enum cl_status openmp_run(struct cl_sweep_job *job, struct cl_error *e)
 {
     int n = job->n;
-    int threads = job->threads > 0 ? job->threads : omp_get_max_threads();
+    int threads = cl_sweep_threads(job->threads, n);
     enum cl_status st = CL_OK;
-    if (threads > n) {
-        threads = n;
-    }
     job->threads_used = threads;
-    int chunk = 4 * threads;
+    int chunk = openmp_in_flight(threads, n);
     struct cl_member *mbs = calloc((size_t)chunk, sizeof *mbs);
     if (!mbs) {
         return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
@@ -47,4 +51,5 @@ const struct cl_executor cl_executor_openmp = {
     .name = "openmp",
     .doc = "sweep members on the threads of one machine (OpenMP), collected in member order",
     .run = openmp_run,
+    .in_flight = openmp_in_flight,
 };

@@ -1,4 +1,4 @@
-/* sweep_serial.c - the sweep executor that runs members one after another in this process and
+/* serial.c - the sweep executor that runs members one after another in this process and
  * hands each back through its packed form (cl_member_pack / cl_member_unpack), exactly as a
  * distributed executor receives members from other processes. The reference for any executor:
  * its files must be byte-identical to this one's. */
@@ -6,6 +6,14 @@
 
 #include <stdlib.h>
 #include <string.h>
+
+/* One member at a time. */
+static int serial_in_flight(int threads, int members)
+{
+    (void)threads;
+    (void)members;
+    return 1;
+}
 
 static enum cl_status serial_run(struct cl_sweep_job *job, struct cl_error *e)
 {
@@ -47,4 +55,6 @@ const struct cl_executor cl_executor_serial = {
     .name = "serial",
     .doc = "sweep members one after another, each handed back through its packed form (the reference executor)",
     .run = serial_run,
+    .in_flight = serial_in_flight,
+    .round_trip = 1,
 };

@@ -113,8 +113,7 @@ struct cl_sym_result {
 double cl_sym_time_bound(void);
 int cl_sym_derive(const struct cl_sym_system *s, struct cl_sym_result *r, char *why, size_t len);
 void cl_sym_result_free(struct cl_sym_result *r);
-/* The GiNaC version ("1.8.6"). */
-const char *cl_sym_version(void);
+/* cl_sym_version, GiNaC's version, is declared with the other versions in chaoslab.h. */
 
 #ifdef __cplusplus
 }
