@@ -1,8 +1,8 @@
 /* run_scene.c - a scene from start to file: the plan (which analyses, which datasets), the
  * members (one streams straight into the file; a sweep goes through an executor and is collected
- * in member order), the provenance (what produced every number: scene text, resolved
- * configuration, method, tolerances, counters, versions) and the output-file policy
- * (output_file.c: temporary file, rename on success, OUT.incomplete.h5 when stopped part-way). */
+ * in member order), the provenance written with the run's counters (output/provenance.c) and the
+ * output-file policy (output/file.c: temporary file, rename on success, OUT.incomplete.h5 when
+ * stopped part-way). */
 #include "run.h"
 #include "output/output.h"
 #include "sweep/sweep.h"
@@ -349,13 +349,15 @@ static enum cl_status replay(struct cl_collect *C, int have, const struct cl_run
 
 enum cl_status cl_run_scene_serve(const struct cl_scene *sc, const struct cl_run_opts *o, struct cl_error *e)
 {
+    if (!sc->sweep_n) {
+        cl_sweep_done(NULL); /* no members to integrate: idle */
+        return CL_OK;
+    }
     struct cl_plan *P = malloc(sizeof *P);
     struct cl_collect *C = calloc(1, sizeof *C);
-    enum cl_status st = CL_OK;
+    enum cl_status st;
     const struct cl_executor *ex = cl_sweep_executor(o ? o->executor : NULL);
-    if (!sc->sweep_n) {
-        /* no members to integrate: idle */
-    } else if (!P || !C) {
+    if (!P || !C) {
         st = cl_error_set(e, CL_ERR_NOMEM, "out of memory");
     } else if (!ex) {
         st = cl_error_set(e, CL_ERR_USAGE, "unknown sweep executor '%s'", o->executor);
