@@ -365,7 +365,7 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
                               "max over output times up to the horizon and over state components of |y - y_ref|; "
                               "reference: dop853 at the reference tolerance (gsl_rk8pd beside it gives reference_error)",
                               e) != CL_OK ||
-            cl_output_provenance(&out, sc, e) != CL_OK) {
+            cl_provenance_write(&out, sc, e) != CL_OK) {
             st = e->code;
         }
     }

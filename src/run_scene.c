@@ -452,7 +452,7 @@ static enum cl_status write_attrs(struct cl_output *out, struct cl_collect *C, s
     run_warnings(C->P->sc, C->r);
     struct cl_sweep_processes ps;
     cl_sweep_stats(&ps);
-    enum cl_status st = cl_output_provenance_run(out, C->P->sc, C->r, &ps, e);
+    enum cl_status st = cl_provenance_write_run(out, C->P->sc, C->r, &ps, e);
     if (st == CL_OK && C->r->warnings[0] && cl_h5_attr_string(out->h, "/", "warnings", C->r->warnings, e) != CL_OK) {
         st = e->code;
     }

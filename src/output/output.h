@@ -25,11 +25,11 @@ enum cl_status cl_output_open(struct cl_output *o, const char *target, char *tmp
 enum cl_status cl_output_restart(struct cl_output *o, struct cl_error *e);
 /* The provenance every chaoslab file carries (scene, configuration, versions, time, system;
  * provenance.c). */
-enum cl_status cl_output_provenance(struct cl_output *o, const struct cl_scene *sc, struct cl_error *e);
-/* A run's file: cl_output_provenance, then the method, tolerances, wall times, counters, threads,
+enum cl_status cl_provenance_write(struct cl_output *o, const struct cl_scene *sc, struct cl_error *e);
+/* A run's file: cl_provenance_write, then the method, tolerances, wall times, counters, threads,
  * the processes (ps: their number and its attribute) and the sweep's keys (provenance.c). */
-enum cl_status cl_output_provenance_run(struct cl_output *o, const struct cl_scene *sc, const struct cl_run_result *r,
-                                        const struct cl_sweep_processes *ps, struct cl_error *e);
+enum cl_status cl_provenance_write_run(struct cl_output *o, const struct cl_scene *sc, const struct cl_run_result *r,
+                                       const struct cl_sweep_processes *ps, struct cl_error *e);
 /* Mark the file complete (attribute complete = 1), close it and move it into place. */
 enum cl_status cl_output_commit(struct cl_output *o, struct cl_error *e);
 /* Keep a run that stopped part-way (message in e): attributes complete = 0, error = e->msg and

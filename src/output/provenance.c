@@ -1,8 +1,8 @@
 /* provenance.c - what produced every number of a chaoslab file, written at its root: the scene
  * (path, text, resolved configuration), the code and library versions (also `--version`), the
- * time of creation and the system (every file: cl_output_provenance); for a run, the method,
+ * time of creation and the system (every file: cl_provenance_write); for a run, the method,
  * tolerances, wall times, the integrator's counters, the processes and threads, the sweep
- * (cl_output_provenance_run). An attribute a run does not apply to is not written (tolerances
+ * (cl_provenance_write_run). An attribute a run does not apply to is not written (tolerances
  * with fixed steps, relaxation counters without relaxation, ...). */
 #include "output/output.h"
 
@@ -40,7 +40,7 @@ const char *cl_versions_libs(void)
     return buf;
 }
 
-enum cl_status cl_output_provenance(struct cl_output *o, const struct cl_scene *sc, struct cl_error *e)
+enum cl_status cl_provenance_write(struct cl_output *o, const struct cl_scene *sc, struct cl_error *e)
 {
     char utc[64], h5v[64];
     time_t tt = time(NULL);
@@ -233,10 +233,10 @@ static enum cl_status sweep_attrs(struct cl_h5 *h, const struct cl_scene *sc, st
     return CL_OK;
 }
 
-enum cl_status cl_output_provenance_run(struct cl_output *o, const struct cl_scene *sc, const struct cl_run_result *r,
-                                        const struct cl_sweep_processes *ps, struct cl_error *e)
+enum cl_status cl_provenance_write_run(struct cl_output *o, const struct cl_scene *sc, const struct cl_run_result *r,
+                                       const struct cl_sweep_processes *ps, struct cl_error *e)
 {
-    if (cl_output_provenance(o, sc, e) != CL_OK || method_attrs(o->h, sc, r, e) != CL_OK ||
+    if (cl_provenance_write(o, sc, e) != CL_OK || method_attrs(o->h, sc, r, e) != CL_OK ||
         counter_attrs(o->h, sc, r, ps, e) != CL_OK || stability_attrs(o->h, &r->stats, e) != CL_OK ||
         (sc->sweep_n && sweep_attrs(o->h, sc, e) != CL_OK)) {
         return e->code;
