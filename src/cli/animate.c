@@ -1,4 +1,4 @@
-/* cli_animate.c - `chaoslab animate`: the motion of a mechanical system from a result file, as an
+/* animate.c - `chaoslab animate`: the motion of a mechanical system from a result file, as an
  * animated GIF. draw.c re-creates the system and writes the frames; scripts/animate.gp draws them
  * with gnuplot's gif terminal. The GIF is written under a temporary name beside the target and
  * renamed into place when gnuplot succeeded, so a failure leaves no file. */

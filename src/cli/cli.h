@@ -1,6 +1,6 @@
 /* cli.h - what the commands of the command line share: messages with the program name and exit
- * codes, progress on stderr, the signal state. main.c dispatches to one cli_<command>.c per
- * command family; these files are the only code that prints and chooses exit codes. */
+ * codes, progress on stderr, the signal state. main.c dispatches to one cli/<command>.c per
+ * command; these files are the only code that prints and chooses exit codes. */
 #ifndef CL_CLI_H
 #define CL_CLI_H
 
@@ -63,7 +63,7 @@ void cl_cli_human_time(double s, char *buf, size_t len); /* "12.3 us", "4.56 ms"
 
 /* Run gnuplot on script with the variables vars ("a='x'; b=2", given to -e) and stdin from
  * /dev/null; its stderr goes to the file errlog (NULL: ours). Returns its exit status, -1 when it
- * could not run or was killed (cli_tools.c). */
+ * could not run or was killed (gnuplot.c). */
 int cl_cli_gnuplot(const char *script, const char *vars, const char *errlog);
 /* Append "; NAME='VALUE'" (no "; " at the start of vars) to the -e text vars[len], VALUE as a
  * gnuplot single-quoted string (' written ''; nothing is substituted inside). Returns 0, or -1
@@ -72,10 +72,10 @@ int cl_cli_gp_assign(char *vars, size_t len, const char *name, const char *value
 
 /* 0 when path is a finished chaoslab result file (the root attribute complete, 1 or 0: an
  * OUT.incomplete.h5 is one too); else fills e (CL_ERR_IO: not readable, not HDF5, or no complete
- * attribute: the temporary file of a killed run) and returns its status (cli_tools.c). */
+ * attribute: the temporary file of a killed run) and returns its status (cli.c). */
 enum cl_status cl_cli_check_result(const char *path, struct cl_error *e);
 
-/* The private temporary folder of `plot` and `animate` (cli_tools.c): PREFIX.tmp.XXXXXX made
+/* The private temporary folder of `plot` and `animate` (gnuplot.c): PREFIX.tmp.XXXXXX made
  * with mkdtemp (mode 0700, a name nobody can guess), beside the output. Its files are created
  * there with O_CREAT|O_EXCL|O_NOFOLLOW, gnuplot writes the figure there, and the finished figure
  * is renamed into place: nothing is opened by a predictable name in the output folder. One
@@ -119,21 +119,21 @@ void cl_cli_help(const struct cl_cli_command *c, FILE *f);
 /* The description of chaoslab itself, also the manual page's (main.c). */
 extern const char cl_cli_about[];
 
-/* The commands' tables (in their cli_*.c files). */
+/* The commands' tables (each in its command's file under cli/). */
 extern const struct cl_cli_command cl_cli_command_run, cl_cli_command_precision, cl_cli_command_dump,
     cl_cli_command_info, cl_cli_command_plot, cl_cli_command_animate, cl_cli_command_list,
     cl_cli_command_show, cl_cli_command_man, cl_cli_command_complete;
 
 /* The commands: argc/argv after the command name; the return value is the exit code. */
-int cl_cli_run(int argc, char **argv);        /* cli_run.c */
-int cl_cli_precision(int argc, char **argv);  /* cli_precision.c */
-int cl_cli_dump(int argc, char **argv);       /* cli_tools.c */
-int cl_cli_info(int argc, char **argv);
-int cl_cli_plot(int argc, char **argv);
-int cl_cli_list(int argc, char **argv);
-int cl_cli_show(int argc, char **argv);
-int cl_cli_animate(int argc, char **argv);    /* cli_animate.c */
-int cl_cli_man(int argc, char **argv);        /* cli_man.c: the manual page in roff */
-int cl_cli_complete(int argc, char **argv);   /* cli_man.c: word lists for the shell completion */
+int cl_cli_run(int argc, char **argv);        /* run.c */
+int cl_cli_precision(int argc, char **argv);  /* precision.c */
+int cl_cli_dump(int argc, char **argv);       /* dump.c */
+int cl_cli_info(int argc, char **argv);       /* info.c */
+int cl_cli_plot(int argc, char **argv);       /* plot.c */
+int cl_cli_list(int argc, char **argv);       /* list.c */
+int cl_cli_show(int argc, char **argv);       /* show.c */
+int cl_cli_animate(int argc, char **argv);    /* animate.c */
+int cl_cli_man(int argc, char **argv);        /* man.c: the manual page in roff */
+int cl_cli_complete(int argc, char **argv);   /* complete.c: word lists for the shell completion */
 
 #endif /* CL_CLI_H */

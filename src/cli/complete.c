@@ -1,4 +1,4 @@
-/* cli_complete.c - `chaoslab complete`: the word lists the shell completion
+/* complete.c - `chaoslab complete`: the word lists the shell completion
  * (data/completion/chaoslab.bash) asks for, one word a line, from the tables that also make --help
  * and the manual page, so the completion knows every command, option, key and method the binary
  * knows. Prints nothing (exit 0) when there is nothing to offer, e.g. a file it cannot read. */

@@ -1,4 +1,4 @@
-/* cli_gnuplot.c - what plot and animate share to run gnuplot: the process (killed with them), the
+/* gnuplot.c - what plot and animate share to run gnuplot: the process (killed with them), the
  * variables handed to its scripts (every value a single-quoted gnuplot string), and the private
  * temporary folder (mkdtemp, 0700) where its files are made before a figure is renamed into place. */
 #include "cli/cli.h"

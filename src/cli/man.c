@@ -1,4 +1,4 @@
-/* cli_man.c - a command's --help and `chaoslab man`, the manual page in roff (man(7) macros), both
+/* man.c - a command's --help and `chaoslab man`, the manual page in roff (man(7) macros), both
  * made from the same data: the command table (cl_cli_commands: usage, the describe text, the
  * options), the scene key table (cl_scene_keys), the systems' keys (cl_system_keys) and the exit
  * statuses (CL_STATUS_LIST). Nothing of it is written twice, so the page cannot drift from --help.

@@ -1,4 +1,4 @@
-/* cli_precision.c - `chaoslab precision`: options, the study (precision.c), its table and the
+/* precision.c - `chaoslab precision`: options, the study (precision.c), its table and the
  * cheapest method per error target. */
 #include "cli/cli.h"
 

@@ -1,0 +1,120 @@
+/* show.c - `chaoslab show`: the system a scene defines, without running it. */
+#include "cli/cli.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void describe_show(FILE *f)
+{
+    fprintf(f, "Shows the system a scene defines, without running it: the state, the parameters and effects with\n"
+           "their values, and for a system written in the scene (system = lagrangian or ode) the equations\n"
+           "chaoslab derived from it (first-order form, mass matrix, energy, effects), whether the symplectic\n"
+           "methods apply, and how its code was made (compiled, or from the cache).\n");
+}
+
+static const struct cl_cli_option show_options[] = {
+    {"--set", "GROUP.KEY=VALUE", "a scene key's value, read like a value in the file", 1},
+    {NULL, NULL, NULL, 0},
+};
+
+const struct cl_cli_command cl_cli_command_show = {
+    .name = "show", .operands = "SCENE", .brief = "the system of a scene: state, values, derived equations",
+    .run = cl_cli_show, .describe = describe_show, .options = show_options,
+};
+
+static void help_show(void)
+{
+    cl_cli_help(&cl_cli_command_show, stdout);
+}
+
+static int show_key(const struct cl_syskey *k, void *user)
+{
+    const struct cl_scene *sc = user;
+    char v[32];
+    switch (k->kind) {
+    case CL_SK_PARAM:
+        printf("  %-28s = %-12s %s\n", k->name, cl_expr_format(sc->param[k->i], v, sizeof v), k->unit);
+        break;
+    case CL_SK_INITIAL:
+        printf("  %-28s = %-12s %s\n", k->name, cl_expr_format(sc->initial[k->i], v, sizeof v), k->unit);
+        break;
+    case CL_SK_EFFECT:
+        printf("  %-28s = %s\n", k->name, sc->effect_on[k->i] ? "on" : "off");
+        break;
+    case CL_SK_EFFECT_PARAM:
+        printf("  %-28s = %-12s %s\n", k->name, cl_expr_format(sc->effect_param[k->i][k->j], v, sizeof v), k->unit);
+        break;
+    }
+    return 0;
+}
+
+int cl_cli_show(int argc, char **argv)
+{
+    const char *scene = NULL;
+    const char *sets[256];
+    int nsets = 0;
+    for (int i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            help_show();
+            return 0;
+        } else if (strcmp(argv[i], "--set") == 0) {
+            if (++i >= argc) {
+                return cl_cli_usage("show", "--set needs GROUP.KEY=VALUE");
+            }
+            if (cl_cli_check_set("show", argv[i]) != 0) {
+                return 2;
+            }
+            if (nsets < 256) {
+                sets[nsets++] = argv[i];
+            }
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return cl_cli_unknown_option("show", argv[i]);
+        } else if (scene) {
+            return cl_cli_usage("show", "too many arguments");
+        } else {
+            scene = argv[i];
+        }
+    }
+    if (!scene) {
+        return cl_cli_usage("show", "expected SCENE");
+    }
+    struct cl_scene *sc = malloc(sizeof *sc);
+    struct cl_error e = {CL_OK, ""};
+    if (!sc) {
+        cl_error_set(&e, CL_ERR_NOMEM, "out of memory");
+        return cl_cli_fail(&e);
+    }
+    if (cl_scene_load(sc, scene, sets, nsets, &e) != CL_OK) {
+        free(sc);
+        return cl_cli_fail(&e);
+    }
+    const struct cl_system *s = sc->sys;
+    printf("%s: system %s: %s\n", scene, s->name, s->doc);
+    printf("state (%d):", s->dim);
+    for (int i = 0; i < s->dim; i++) {
+        printf(" %s", s->state_names[i]);
+    }
+    printf("\nkeys and their values in this scene:\n");
+    cl_system_keys(s, show_key, sc);
+    if (s->equations) {
+        printf("derived equations:\n");
+        for (const char *l = s->equations; *l;) {
+            const char *nl = strchr(l, '\n');
+            int n = nl ? (int)(nl - l) : (int)strlen(l);
+            printf("  %.*s\n", n, l);
+            l += n + (nl ? 1 : 0);
+        }
+    } else {
+        printf("equations: built in (see its source file src/system_%s.c)\n", s->name);
+    }
+    printf("energy: %s\n", s->energy ? "conserved quantity E (energy columns; relaxation)" : "none");
+    printf("symplectic methods: %s%s\n", s->separable ? "apply (separable)" : "do not apply: the system ",
+           s->separable ? "" : (s->not_separable ? s->not_separable : "is not declared separable"));
+    if (s->code_note) {
+        printf("code: %s\n", s->code_note);
+    }
+    cl_scene_free(sc);
+    free(sc);
+    return 0;
+}
