@@ -7,6 +7,7 @@
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -46,29 +47,6 @@ static void describe_animate(FILE *f)
 
 #define CL_STR_(x) #x
 #define CL_STR(x) CL_STR_(x)
-static const struct cl_cli_option animate_options[] = {
-    {"-o", "FILE.gif", "the GIF (default: OUT.gif beside OUT.h5), renamed into place when complete", 0},
-    {"--frames", "N", "frames, 2 .. 10000 (default " CL_STR(ANIM_FRAMES) "; fewer when the window has fewer rows)", 0},
-    {"--fps", "N", "frames per second of playback, 1 .. 100 (default " CL_STR(ANIM_FPS) "; GIF delays are whole "
-     "hundredths of a second, so 30 plays at 33.3)", 0},
-    {"--trace", "SECONDS", "length of the traces in the trajectory's time (default: the window / "
-     CL_STR(ANIM_TRACE_DIV) "; 0: none)", 0},
-    {"--from", "T", "the start of the time window (default: the first time of /trajectory)", 0},
-    {"--to", "T", "the end of the time window (default: the last time of /trajectory)", 0},
-    {"--size", "WxH", "pixels, 64 .. 4096 each (default " CL_STR(ANIM_SIZE) "x" CL_STR(ANIM_SIZE) ")", 0},
-    {NULL, NULL, NULL, 0},
-};
-
-const struct cl_cli_command cl_cli_command_animate = {
-    .name = "animate", .operands = "OUT.h5", .brief = "the motion of a mechanical system as an animated GIF",
-    .run = cl_cli_animate, .describe = describe_animate, .options = animate_options,
-};
-
-static void help_animate(void)
-{
-    cl_cli_help(&cl_cli_command_animate, stdout);
-}
-
 /* Strict numbers: the whole text, finite (doubles) or in [lo, hi] (integers). 0, or -1. */
 static int parse_double(const char *s, double *v)
 {
@@ -90,6 +68,76 @@ static int parse_int(const char *s, long lo, long hi, int *v)
     return 0;
 }
 
+/* What the options of animate set. */
+struct animate_args {
+    const char *out;     /* -o FILE.gif (default NULL: OUT.gif beside OUT.h5) */
+    int frames, fps;     /* --frames (default ANIM_FRAMES), --fps (default ANIM_FPS) */
+    double trace;        /* --trace [s of the trajectory's time] (default NAN: the window / ANIM_TRACE_DIV) */
+    double from, to;     /* --from, --to [s] (default NAN: the first, the last time of /trajectory) */
+    int size[2];         /* --size WxH [pixels] (default ANIM_SIZE each) */
+};
+
+/* The usage message for a value the option refuses: "FLAG VALUE: expected o->bad". */
+static int animate_bad(const struct cl_cli_take *t)
+{
+    char msg[256];
+    snprintf(msg, sizeof msg, "%s %.100s: expected %s", t->flag, t->value, t->o->bad);
+    return cl_cli_usage(t->cmd, msg);
+}
+
+static int take_int(const struct cl_cli_take *t)
+{
+    return parse_int(t->value, t->o->min, t->o->max, t->slot) != 0 ? animate_bad(t) : 0;
+}
+
+static int take_time(const struct cl_cli_take *t)
+{
+    return parse_double(t->value, t->slot) != 0 ? animate_bad(t) : 0;
+}
+
+static int take_trace(const struct cl_cli_take *t)
+{
+    double *trace = t->slot;
+    return parse_double(t->value, trace) != 0 || *trace < 0 ? animate_bad(t) : 0;
+}
+
+static int take_size(const struct cl_cli_take *t)
+{
+    const char *v = t->value, *x = strchr(v, 'x');
+    int *size = t->slot;
+    char w[32];
+    snprintf(w, sizeof w, "%.*s", x ? (int)(x - v) : 0, v);
+    int bad = !x || (size_t)(x - v) >= sizeof w || parse_int(w, 64, 4096, &size[0]) != 0 ||
+              parse_int(x + 1, 64, 4096, &size[1]) != 0;
+    return bad ? animate_bad(t) : 0;
+}
+
+#define ANIMATE_AT(field) .at = offsetof(struct animate_args, field)
+static const struct cl_cli_option animate_options[] = {
+    {"-o", "FILE.gif", "the GIF (default: OUT.gif beside OUT.h5), renamed into place when complete", 0,
+     .take = cl_cli_take_string, ANIMATE_AT(out)},
+    {"--frames", "N", "frames, 2 .. 10000 (default " CL_STR(ANIM_FRAMES) "; fewer when the window has fewer rows)", 0,
+     .take = take_int, ANIMATE_AT(frames), .bad = "a whole number from 2 to 10000", .min = 2, .max = 10000},
+    {"--fps", "N", "frames per second of playback, 1 .. 100 (default " CL_STR(ANIM_FPS) "; GIF delays are whole "
+     "hundredths of a second, so 30 plays at 33.3)", 0,
+     .take = take_int, ANIMATE_AT(fps), .bad = "a whole number from 1 to 100", .min = 1, .max = 100},
+    {"--trace", "SECONDS", "length of the traces in the trajectory's time (default: the window / "
+     CL_STR(ANIM_TRACE_DIV) "; 0: none)", 0, .take = take_trace, ANIMATE_AT(trace), .bad = "a number of seconds >= 0"},
+    {"--from", "T", "the start of the time window (default: the first time of /trajectory)", 0, .take = take_time,
+     ANIMATE_AT(from), .bad = "a time"},
+    {"--to", "T", "the end of the time window (default: the last time of /trajectory)", 0, .take = take_time,
+     ANIMATE_AT(to), .bad = "a time"},
+    {"--size", "WxH", "pixels, 64 .. 4096 each (default " CL_STR(ANIM_SIZE) "x" CL_STR(ANIM_SIZE) ")", 0,
+     .take = take_size, ANIMATE_AT(size), .bad = "WxH, each from 64 to 4096 pixels (e.g. 480x480)"},
+    {.flag = NULL},
+};
+#undef ANIMATE_AT
+
+const struct cl_cli_command cl_cli_command_animate = {
+    .name = "animate", .operands = "OUT.h5", .brief = "the motion of a mechanical system as an animated GIF",
+    .run = cl_cli_animate, .describe = describe_animate, .options = animate_options,
+};
+
 /* "1.23 MB", "456 kB", "789 B" */
 static void human_size(double b, char *buf, size_t len)
 {
@@ -104,65 +152,20 @@ static void human_size(double b, char *buf, size_t len)
 
 int cl_cli_animate(int argc, char **argv)
 {
-    const char *file = NULL, *out = NULL;
-    int frames = ANIM_FRAMES, fps = ANIM_FPS, width = ANIM_SIZE, height = ANIM_SIZE;
-    double trace = NAN;
-    struct cl_draw_opts o = {NAN, NAN, ANIM_FRAMES, 0.0, 0};
-    struct cl_error e = {CL_OK, ""};
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        int has = i + 1 < argc;
-        char msg[256];
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            help_animate();
-            return 0;
-        } else if (strcmp(a, "-o") == 0 || strcmp(a, "--frames") == 0 || strcmp(a, "--fps") == 0 ||
-                   strcmp(a, "--trace") == 0 || strcmp(a, "--from") == 0 || strcmp(a, "--to") == 0 ||
-                   strcmp(a, "--size") == 0) {
-            if (!has) {
-                snprintf(msg, sizeof msg, "%s needs a value", a);
-                return cl_cli_usage("animate", msg);
-            }
-            const char *v = argv[++i];
-            int bad = 0;
-            if (strcmp(a, "-o") == 0) {
-                out = v;
-            } else if (strcmp(a, "--frames") == 0) {
-                bad = parse_int(v, 2, 10000, &frames);
-            } else if (strcmp(a, "--fps") == 0) {
-                bad = parse_int(v, 1, 100, &fps);
-            } else if (strcmp(a, "--trace") == 0) {
-                bad = parse_double(v, &trace) != 0 || trace < 0;
-            } else if (strcmp(a, "--from") == 0) {
-                bad = parse_double(v, &o.from);
-            } else if (strcmp(a, "--to") == 0) {
-                bad = parse_double(v, &o.to);
-            } else {
-                char *x = strchr(v, 'x');
-                char w[32];
-                snprintf(w, sizeof w, "%.*s", x ? (int)(x - v) : 0, v);
-                bad = !x || (size_t)(x - v) >= sizeof w || parse_int(w, 64, 4096, &width) != 0 ||
-                      parse_int(x + 1, 64, 4096, &height) != 0;
-            }
-            if (bad) {
-                snprintf(msg, sizeof msg, "%s %.100s: expected %s", a, v,
-                         strcmp(a, "--frames") == 0 ? "a whole number from 2 to 10000"
-                         : strcmp(a, "--fps") == 0 ? "a whole number from 1 to 100"
-                         : strcmp(a, "--trace") == 0 ? "a number of seconds >= 0"
-                         : strcmp(a, "--size") == 0 ? "WxH, each from 64 to 4096 pixels (e.g. 480x480)" : "a time");
-                return cl_cli_usage("animate", msg);
-            }
-        } else if (a[0] == '-' && a[1]) {
-            return cl_cli_unknown_option("animate", a);
-        } else if (!file) {
-            file = a;
-        } else {
-            return cl_cli_usage("animate", "too many arguments");
-        }
+    struct animate_args a = {NULL, ANIM_FRAMES, ANIM_FPS, NAN, NAN, NAN, {ANIM_SIZE, ANIM_SIZE}};
+    const char *file;
+    int nopd, prc = cl_cli_parse(&cl_cli_command_animate, argc, argv, &a, &file, 1, &nopd, "too many arguments");
+    if (prc >= 0) {
+        return prc;
     }
-    if (!file) {
+    if (nopd < 1) {
         return cl_cli_usage("animate", "expected OUT.h5");
     }
+    const char *out = a.out;
+    int frames = a.frames, fps = a.fps, width = a.size[0], height = a.size[1];
+    double trace = a.trace;
+    struct cl_draw_opts o = {a.from, a.to, ANIM_FRAMES, 0.0, 0};
+    struct cl_error e = {CL_OK, ""};
     char target[CL_PATH_MAX], self[CL_PATH_MAX];
     if (out) {
         snprintf(target, sizeof target, "%s", out);

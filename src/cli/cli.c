@@ -1,4 +1,5 @@
-/* cli.c - what the commands share: messages and exit codes, progress, the signal state. */
+/* cli.c - what the commands share: messages and exit codes, --help and the option parser (both from
+ * a command's option table), progress, the signal state. */
 #include "cli/cli.h"
 
 #include <errno.h>
@@ -45,6 +46,148 @@ int cl_cli_check_set(const char *cmd, const char *arg)
     return cl_cli_usage(cmd, msg);
 }
 
+
+#define USAGE_WIDTH 100 /* the usage line wraps before this column */
+
+/* The usage line: "usage: chaoslab NAME OPERANDS [FLAG ARG]...", wrapped under the operands. */
+static void print_usage(const struct cl_cli_command *c, FILE *f)
+{
+    char item[160];
+    int col = fprintf(f, "usage: %s %s", cl_cli_prog, c->name), indent = col + 1;
+    if (c->operands[0]) {
+        col += fprintf(f, " %s", c->operands);
+    }
+    for (const struct cl_cli_option *o = c->options; o && o->flag; o++) {
+        size_t n = strcspn(o->flag, ","); /* the first of the aliases */
+        snprintf(item, sizeof item, "[%.*s%s%s]%s", (int)n, o->flag, o->arg ? " " : "", o->arg ? o->arg : "",
+                 o->repeats ? "..." : "");
+        if (col + 1 + (int)strlen(item) > USAGE_WIDTH) {
+            col = fprintf(f, "\n%*s%s", indent, "", item) - 1;
+        } else {
+            col += fprintf(f, " %s", item);
+        }
+    }
+    fprintf(f, "\n");
+}
+
+void cl_cli_help(const struct cl_cli_command *c, FILE *f)
+{
+    print_usage(c, f);
+    if (c->describe) {
+        fprintf(f, "\n");
+        c->describe(f);
+    }
+    if (c->options && c->options->flag) {
+        fprintf(f, "\noptions:\n");
+        for (const struct cl_cli_option *o = c->options; o->flag; o++) {
+            char left[96];
+            snprintf(left, sizeof left, "%s%s%s", o->flag, o->arg ? " " : "", o->arg ? o->arg : "");
+            fprintf(f, "  %-26s %s\n", left, o->doc);
+        }
+    }
+    if (c->help_after) {
+        c->help_after(f);
+    }
+}
+
+
+int cl_cli_take_flag(const struct cl_cli_take *t)
+{
+    *(int *)t->slot = 1;
+    return 0;
+}
+
+int cl_cli_take_string(const struct cl_cli_take *t)
+{
+    *(const char **)t->slot = t->value;
+    return 0;
+}
+
+int cl_cli_take_count(const struct cl_cli_take *t)
+{
+    char *end;
+    int v = (int)strtol(t->value, &end, 10);
+    if (v < t->o->min || *end || v > t->o->max) {
+        return cl_cli_usage(t->cmd, t->o->bad);
+    }
+    *(int *)t->slot = v;
+    return 0;
+}
+
+int cl_cli_take_set(const struct cl_cli_take *t)
+{
+    struct cl_cli_sets *s = t->slot;
+    if (!t->joined && cl_cli_check_set(t->cmd, t->value) != 0) {
+        return 2;
+    }
+    if (s->n < s->max) {
+        s->v[s->n++] = t->value;
+    }
+    return 0;
+}
+
+/* 1 when word is one of the comma-separated aliases (", " between them); NULL aliases: none. */
+static int is_alias(const char *aliases, const char *word, size_t len)
+{
+    for (const char *p = aliases; p && *p;) {
+        size_t n = strcspn(p, ",");
+        if (n == len && strncmp(p, word, n) == 0) {
+            return 1;
+        }
+        p += n;
+        p += strspn(p, ", ");
+    }
+    return 0;
+}
+
+int cl_cli_parse(const struct cl_cli_command *c, int argc, char **argv, void *values, const char **operands, int max,
+                 int *n, const char *too_many)
+{
+    *n = 0;
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            cl_cli_help(c, stdout);
+            return 0;
+        }
+        const struct cl_cli_option *o = c->options;
+        struct cl_cli_take t = {c->name, NULL, a, NULL, 0, NULL};
+        for (; o && o->flag; o++) {
+            size_t len = strlen(a), head = strcspn(o->flag, ",");
+            if (is_alias(o->flag, a, len) || is_alias(o->also, a, len)) {
+                break;
+            }
+            if (o->joined && strncmp(a, o->flag, head) == 0 && a[head] == '=') {
+                t.joined = 1;
+                t.value = a + head + 1;
+                break;
+            }
+        }
+        if (o && o->flag) {
+            t.o = o;
+            t.slot = (char *)values + o->at;
+            if (o->arg && !t.joined) {
+                if (++i >= argc) {
+                    char msg[256];
+                    snprintf(msg, sizeof msg, "%s needs a value", a);
+                    return cl_cli_usage(c->name, o->missing ? o->missing : msg);
+                }
+                t.value = argv[i];
+            }
+            int rc = o->take(&t);
+            if (rc != 0) {
+                return rc;
+            }
+        } else if (a[0] == '-' && a[1]) {
+            return cl_cli_unknown_option(c->name, a);
+        } else if (*n < max) {
+            operands[(*n)++] = a;
+        } else {
+            return cl_cli_usage(c->name, too_many);
+        }
+    }
+    return -1;
+}
 
 volatile sig_atomic_t cl_cli_interrupted = 0;
 char cl_cli_tmp_file[CL_PATH_MAX + 32]; /* the run's temporary file while it exists */

@@ -90,13 +90,53 @@ FILE *cl_cli_tmpdir_create(int slot, const char *name, struct cl_error *e);
 void cl_cli_tmpdir_remove(void); /* its files and itself; nothing when none was made */
 void cl_cli_tmpdir_on_signal(int sig);
 
-/* A command's option as --help, the manual page and the completion show it. */
+struct cl_cli_take;
+struct cl_cli_command;
+
+/* A command's option as --help, the manual page and the completion show it, and as cl_cli_parse
+ * reads it: the same row. */
 struct cl_cli_option {
     const char *flag; /* "--set", or with aliases "-o, --output" */
     const char *arg;  /* its value's placeholder ("OUT.h5", "GROUP.KEY=VALUE"); NULL: takes none */
     const char *doc;  /* one sentence */
     int repeats;      /* 1: may be given more than once */
+    /* what cl_cli_parse does with it */
+    int (*take)(const struct cl_cli_take *t); /* stores the value: 0, or the exit code after a usage message */
+    size_t at;           /* where: offsetof(the command's struct of values, the field take fills) */
+    const char *missing; /* the usage message when the value is missing (NULL: "FLAG needs a value") */
+    const char *bad;     /* what take says of a value it refuses (cl_cli_take_count: the usage message) */
+    long min, max;       /* cl_cli_take_count: the range of the count */
+    const char *also;    /* aliases --help does not show ("-b"; NULL: none) */
+    int joined;          /* 1: also "FLAG=VALUE" in one word (the value then is not checked by take) */
 };
+
+/* What an option's take receives. */
+struct cl_cli_take {
+    const char *cmd;                /* the command ("run") */
+    const struct cl_cli_option *o;  /* its row */
+    const char *flag;               /* the option as given ("-j") */
+    const char *value;              /* its value (NULL: the option takes none) */
+    int joined;                     /* 1: given as FLAG=VALUE */
+    void *slot;                     /* the command's values + o->at */
+};
+/* The takes of the usual options: a flag (an int set to 1), a string (a const char * set to the
+ * value), a count (an int from o->min to o->max, else the usage message o->bad), a scene value of
+ * --set (checked by cl_cli_check_set unless joined; appended to a struct cl_cli_sets). */
+int cl_cli_take_flag(const struct cl_cli_take *t);
+int cl_cli_take_string(const struct cl_cli_take *t);
+int cl_cli_take_count(const struct cl_cli_take *t);
+int cl_cli_take_set(const struct cl_cli_take *t);
+struct cl_cli_sets {
+    const char **v; /* the values (caller's array of max) */
+    int n, max;     /* given so far; room (values beyond it are dropped) */
+};
+/* The options of a table and the operands of a command line, in their order: --help or -h prints c's
+ * help; an option of c->options is taken by its row (its value the next word); another word starting
+ * with '-' (but "-" alone) is an unknown option; the others are operands, at most max of them
+ * (operands[0 .. *n - 1]; one more: the usage message too_many). Returns -1 when the command goes on,
+ * else its exit code: 0 after the help, 2 after a usage message. */
+int cl_cli_parse(const struct cl_cli_command *c, int argc, char **argv, void *values, const char **operands, int max,
+                 int *n, const char *too_many);
 
 /* A command: the table (cl_cli_commands, main.c) drives dispatch, `chaoslab --help`, the manual
  * page and the completion. The usage line is "chaoslab NAME OPERANDS [OPTION ARG]...", from the options. */
@@ -110,11 +150,12 @@ struct cl_cli_command {
      * rest). NULL: none. */
     void (*describe)(FILE *f);
     const struct cl_cli_option *options; /* NULL-flag-terminated; NULL: none */
+    void (*help_after)(FILE *f); /* more of --help after the options (run: the scene keys); NULL: none */
     int hidden;           /* 1: not in `chaoslab --help` (the manual page documents it) */
 };
 extern const struct cl_cli_command *const cl_cli_commands[]; /* NULL-terminated, in help order */
 const struct cl_cli_command *cl_cli_command_find(const char *name); /* NULL when unknown */
-/* Print c's --help: the usage line (wrapped), the describe text, the options. */
+/* Print c's --help: the usage line (wrapped), the describe text, the options, help_after's text. */
 void cl_cli_help(const struct cl_cli_command *c, FILE *f);
 /* The description of chaoslab itself, also the manual page's (main.c). */
 extern const char cl_cli_about[];

@@ -1,8 +1,8 @@
 /* dump.c - `chaoslab dump`: a dataset of a result file as columns, or raw doubles. */
 #include "cli/cli.h"
 
+#include <stddef.h>
 #include <stdio.h>
-#include <string.h>
 
 static void describe_dump(FILE *f)
 {
@@ -12,9 +12,15 @@ static void describe_dump(FILE *f)
            "them with binary format='%%Ndouble' (N = number of columns, see `chaoslab info`).\n");
 }
 
+/* What the options of dump set. */
+struct dump_args {
+    int binary; /* 1: --binary (default 0: text) */
+};
+
 static const struct cl_cli_option dump_options[] = {
-    {"--binary", NULL, "raw little-endian doubles, row by row, without a header", 0},
-    {NULL, NULL, NULL, 0},
+    {"--binary", NULL, "raw little-endian doubles, row by row, without a header", 0, .take = cl_cli_take_flag,
+     .at = offsetof(struct dump_args, binary), .also = "-b"},
+    {.flag = NULL},
 };
 
 const struct cl_cli_command cl_cli_command_dump = {
@@ -22,36 +28,20 @@ const struct cl_cli_command cl_cli_command_dump = {
     .run = cl_cli_dump, .describe = describe_dump, .options = dump_options,
 };
 
-static void help_dump(void)
-{
-    cl_cli_help(&cl_cli_command_dump, stdout);
-}
-
 int cl_cli_dump(int argc, char **argv)
 {
-    const char *file = NULL, *ds = NULL;
-    int binary = 0;
+    struct dump_args a = {0};
+    const char *opd[2];
+    int nopd, rc = cl_cli_parse(&cl_cli_command_dump, argc, argv, &a, opd, 2, &nopd, "too many arguments");
     struct cl_error e = {CL_OK, ""};
-    for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            help_dump();
-            return 0;
-        } else if (strcmp(argv[i], "--binary") == 0 || strcmp(argv[i], "-b") == 0) {
-            binary = 1;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return cl_cli_unknown_option("dump", argv[i]);
-        } else if (!file) {
-            file = argv[i];
-        } else if (!ds) {
-            ds = argv[i];
-        } else {
-            return cl_cli_usage("dump", "too many arguments");
-        }
+    if (rc >= 0) {
+        return rc;
     }
-    if (!file || !ds) {
+    if (nopd < 2) {
         return cl_cli_usage("dump", "expected OUT.h5 DATASET");
     }
-    if (cl_cli_check_result(file, &e) != CL_OK || cl_h5_dump(file, ds, binary, stdout, &e) != CL_OK) {
+    const char *file = opd[0], *ds = opd[1];
+    if (cl_cli_check_result(file, &e) != CL_OK || cl_h5_dump(file, ds, a.binary, stdout, &e) != CL_OK) {
         return cl_cli_fail(&e);
     }
     return 0;

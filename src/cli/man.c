@@ -1,5 +1,5 @@
-/* man.c - a command's --help and `chaoslab man`, the manual page in roff (man(7) macros), both
- * made from the same data: the command table (cl_cli_commands: usage, the describe text, the
+/* man.c - `chaoslab man`, the manual page in roff (man(7) macros), made from the same data as a
+ * command's --help (cl_cli_help, cli.c): the command table (cl_cli_commands: usage, the describe text, the
  * options), the scene key table (cl_scene_keys), the systems' keys (cl_system_keys) and the exit
  * statuses (CL_STATUS_LIST). Nothing of it is written twice, so the page cannot drift from --help.
  *
@@ -12,47 +12,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#define USAGE_WIDTH 100 /* the usage line wraps before this column */
-
-/* The usage line: "usage: chaoslab NAME OPERANDS [FLAG ARG]...", wrapped under the operands. */
-static void print_usage(const struct cl_cli_command *c, FILE *f)
-{
-    char item[160];
-    int col = fprintf(f, "usage: %s %s", cl_cli_prog, c->name), indent = col + 1;
-    if (c->operands[0]) {
-        col += fprintf(f, " %s", c->operands);
-    }
-    for (const struct cl_cli_option *o = c->options; o && o->flag; o++) {
-        size_t n = strcspn(o->flag, ","); /* the first of the aliases */
-        snprintf(item, sizeof item, "[%.*s%s%s]%s", (int)n, o->flag, o->arg ? " " : "", o->arg ? o->arg : "",
-                 o->repeats ? "..." : "");
-        if (col + 1 + (int)strlen(item) > USAGE_WIDTH) {
-            col = fprintf(f, "\n%*s%s", indent, "", item) - 1;
-        } else {
-            col += fprintf(f, " %s", item);
-        }
-    }
-    fprintf(f, "\n");
-}
-
-void cl_cli_help(const struct cl_cli_command *c, FILE *f)
-{
-    print_usage(c, f);
-    if (c->describe) {
-        fprintf(f, "\n");
-        c->describe(f);
-    }
-    if (c->options && c->options->flag) {
-        fprintf(f, "\noptions:\n");
-        for (const struct cl_cli_option *o = c->options; o->flag; o++) {
-            char left[96];
-            snprintf(left, sizeof left, "%s%s%s", o->flag, o->arg ? " " : "", o->arg ? o->arg : "");
-            fprintf(f, "  %-26s %s\n", left, o->doc);
-        }
-    }
-}
-
 
 /* ---- roff ---- */
 

@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -90,20 +91,21 @@ static void describe_plot(FILE *out)
            "(the message says which figure needs what the file lacks).\n");
 }
 
+/* What the options of plot set. */
+struct plot_args {
+    const char *dir; /* -o DIR (default NULL: the file's directory) */
+};
+
 static const struct cl_cli_option plot_options[] = {
-    {"-o", "DIR", "the directory of the PNG files (default: the file's directory)", 0},
-    {NULL, NULL, NULL, 0},
+    {"-o", "DIR", "the directory of the PNG files (default: the file's directory)", 0, .take = cl_cli_take_string,
+     .at = offsetof(struct plot_args, dir), .missing = "-o needs a directory"},
+    {.flag = NULL},
 };
 
 const struct cl_cli_command cl_cli_command_plot = {
     .name = "plot", .operands = "OUT.h5", .brief = "render the figures that fit the file (PNG)", .run = cl_cli_plot,
     .describe = describe_plot, .options = plot_options,
 };
-
-static void help_plot(void)
-{
-    cl_cli_help(&cl_cli_command_plot, stdout);
-}
 
 /* What the figures' needs are checked against, read once from the file. */
 struct plot_file {
@@ -256,26 +258,14 @@ static int plot_render(const char *file, const char *dir, struct plot_file *pf);
 
 int cl_cli_plot(int argc, char **argv)
 {
-    const char *file = NULL, *dir = NULL;
+    struct plot_args a = {NULL};
+    const char *file;
+    int nopd, rc = cl_cli_parse(&cl_cli_command_plot, argc, argv, &a, &file, 1, &nopd, "too many arguments");
     struct cl_error e = {CL_OK, ""};
-    for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            help_plot();
-            return 0;
-        } else if (strcmp(argv[i], "-o") == 0) {
-            if (++i >= argc) {
-                return cl_cli_usage("plot", "-o needs a directory");
-            }
-            dir = argv[i];
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return cl_cli_unknown_option("plot", argv[i]);
-        } else if (!file) {
-            file = argv[i];
-        } else {
-            return cl_cli_usage("plot", "too many arguments");
-        }
+    if (rc >= 0) {
+        return rc;
     }
-    if (!file) {
+    if (nopd < 1) {
         return cl_cli_usage("plot", "expected OUT.h5");
     }
     const char *scripts = cl_cli_scripts("plot");
@@ -291,7 +281,7 @@ int cl_cli_plot(int argc, char **argv)
         free(pf);
         return cl_cli_fail(&e);
     }
-    int rc = plot_render(file, dir, pf);
+    rc = plot_render(file, a.dir, pf);
     cl_draw_close(&pf->df);
     free(pf);
     return rc;

@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,26 +31,48 @@ static void describe_precision(FILE *f)
            "with each of them, and its rows name method and controller; the other methods run once.\n");
 }
 
-static const struct cl_cli_option precision_options[] = {
-    {"--methods", "M,M,...", "the methods compared (precision.methods)", 0},
-    {"--tols", "T,T,...", "the tolerances of the adaptive methods, rtol = atol (precision.tols)", 0},
-    {"--dts", "D,D,...", "the steps of the fixed-step methods (precision.dts)", 0},
-    {"--repeat", "N", "timed repeats of every configuration, 1 .. 64 (precision.repeats)", 0},
-    {"--controllers", "C,C,...", "the step-size controllers of the ARKODE ERK methods (precision.controllers)", 0},
-    {"--set", "GROUP.KEY=VALUE", "a scene key's value, read like a value in the file", 1},
-    {"-o", "OUT.h5", "the file to write (default: SCENE_precision.h5)", 0},
-    {NULL, NULL, NULL, 0},
+/* What the options of precision set (NULL, 0: the scene's precision.* key). */
+struct precision_args {
+    const char *mlist, *tlist, *dlist, *clist; /* --methods, --tols, --dts, --controllers: comma-separated */
+    int repeats;                               /* --repeat N, 1 .. 64 */
+    struct cl_cli_sets sets;                   /* --set values, in their order */
+    const char *out;                           /* -o OUT.h5 (default: SCENE_precision.h5) */
 };
+
+/* --repeat N: a count from 1 to 64 (read as atoi does: "3x" is 3). */
+static int take_repeat(const struct cl_cli_take *t)
+{
+    int *repeats = t->slot;
+    *repeats = atoi(t->value);
+    if (*repeats < 1 || *repeats > 64) {
+        return cl_cli_usage(t->cmd, "--repeat needs a count from 1 to 64");
+    }
+    return 0;
+}
+
+#define PRECISION_AT(field) .at = offsetof(struct precision_args, field), .missing = "an option lacks its value"
+static const struct cl_cli_option precision_options[] = {
+    {"--methods", "M,M,...", "the methods compared (precision.methods)", 0, .take = cl_cli_take_string,
+     PRECISION_AT(mlist)},
+    {"--tols", "T,T,...", "the tolerances of the adaptive methods, rtol = atol (precision.tols)", 0,
+     .take = cl_cli_take_string, PRECISION_AT(tlist)},
+    {"--dts", "D,D,...", "the steps of the fixed-step methods (precision.dts)", 0, .take = cl_cli_take_string,
+     PRECISION_AT(dlist)},
+    {"--repeat", "N", "timed repeats of every configuration, 1 .. 64 (precision.repeats)", 0, .take = take_repeat,
+     PRECISION_AT(repeats)},
+    {"--controllers", "C,C,...", "the step-size controllers of the ARKODE ERK methods (precision.controllers)", 0,
+     .take = cl_cli_take_string, PRECISION_AT(clist)},
+    {"--set", "GROUP.KEY=VALUE", "a scene key's value, read like a value in the file", 1, .take = cl_cli_take_set,
+     PRECISION_AT(sets)},
+    {"-o", "OUT.h5", "the file to write (default: SCENE_precision.h5)", 0, .take = cl_cli_take_string, PRECISION_AT(out)},
+    {.flag = NULL},
+};
+#undef PRECISION_AT
 
 const struct cl_cli_command cl_cli_command_precision = {
     .name = "precision", .operands = "SCENE", .brief = "work-precision study: error against cost",
     .run = cl_cli_precision, .describe = describe_precision, .options = precision_options,
 };
-
-static void help_precision(void)
-{
-    cl_cli_help(&cl_cli_command_precision, stdout);
-}
 
 static int split_list(const char *arg, char parts[][64], int max)
 {
@@ -153,56 +176,18 @@ static void print_study(const struct cl_scene *sc, const struct cl_precision *re
 
 int cl_cli_precision(int argc, char **argv)
 {
-    const char *scene = NULL, *out = NULL, *mlist = NULL, *tlist = NULL, *dlist = NULL, *clist = NULL; /* NULL: the scene's */
+    const char *scene;
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    int nsets = 0, repeats = 0;
+    struct precision_args a = {.sets = {sets, 0, argc + 1}};
     struct cl_error e = {CL_OK, ""};
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            help_precision();
-            free(sets);
-            return 0;
-        } else if ((strcmp(a, "--methods") == 0 || strcmp(a, "--tols") == 0 || strcmp(a, "--dts") == 0 ||
-                    strcmp(a, "--controllers") == 0 || strcmp(a, "-o") == 0 || strcmp(a, "--set") == 0 || strcmp(a, "--repeat") == 0) && i + 1 >= argc) {
-            free(sets);
-            return cl_cli_usage("precision", "an option lacks its value");
-        } else if (strcmp(a, "--methods") == 0) {
-            mlist = argv[++i];
-        } else if (strcmp(a, "--tols") == 0) {
-            tlist = argv[++i];
-        } else if (strcmp(a, "--dts") == 0) {
-            dlist = argv[++i];
-        } else if (strcmp(a, "--controllers") == 0) {
-            clist = argv[++i];
-        } else if (strcmp(a, "-o") == 0) {
-            out = argv[++i];
-        } else if (strcmp(a, "--set") == 0) {
-            if (cl_cli_check_set("precision", argv[i + 1]) != 0) {
-                free(sets);
-                return 2;
-            }
-            sets[nsets++] = argv[++i];
-        } else if (strcmp(a, "--repeat") == 0) {
-            repeats = atoi(argv[++i]);
-            if (repeats < 1 || repeats > 64) {
-                free(sets);
-                return cl_cli_usage("precision", "--repeat needs a count from 1 to 64");
-            }
-        } else if (a[0] == '-' && a[1]) {
-            free(sets);
-            return cl_cli_unknown_option("precision", a);
-        } else if (!scene) {
-            scene = a;
-        } else {
-            free(sets);
-            return cl_cli_usage("precision", "more than one scene given");
-        }
-    }
-    if (!scene) {
+    int n, prc = sets ? cl_cli_parse(&cl_cli_command_precision, argc, argv, &a, &scene, 1, &n, "more than one scene given")
+                      : 1;
+    if (prc >= 0 || n < 1) {
         free(sets);
-        return cl_cli_usage("precision", "no scene given");
+        return prc >= 0 ? prc : cl_cli_usage("precision", "no scene given");
     }
+    const char *out = a.out, *mlist = a.mlist, *tlist = a.tlist, *dlist = a.dlist, *clist = a.clist;
+    int nsets = a.sets.n, repeats = a.repeats;
     struct cl_scene *sc = calloc(1, sizeof *sc);
     struct cl_precision_opts *po = calloc(1, sizeof *po);
     struct cl_precision *res = calloc(1, sizeof *res);

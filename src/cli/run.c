@@ -7,6 +7,7 @@
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -72,29 +73,56 @@ static void describe_run(FILE *f)
            "                       $XDG_CACHE_HOME/chaoslab (default ~/.cache/chaoslab, mode 0700)\n", CL_SWEEP_KEYS_MAX, CL_SWEEP_MAX);
 }
 
-static const struct cl_cli_option run_options[] = {
-    {"-o, --output", "OUT.h5", "the file to write (default: output.file, else SCENE's name with .h5)", 0},
-    {"--set", "GROUP.KEY=VALUE", "a scene key's value, read like a value in the file (also --set=GROUP.KEY=VALUE)", 1},
-    {"--threads, -j", "N", "threads for a sweep's members, 1 .. 1024 (default: all cores)", 0},
-    {"--repeat", "N", "time the integration N times, 1 .. 1000: median, min and max wall time", 0},
-    {"--resume", NULL, "a sweep computes only the members missing from OUT.resume", 0},
-    {"--verify", NULL, "integrate again with an independent reference (verify.on = on)", 0},
-    {"--dry-run", NULL, "print the plan and its cost, write nothing", 0},
-    {"--quiet, -q", NULL, "no summary", 0},
-    {NULL, NULL, NULL, 0},
+/* What the options of run set. */
+struct run_args {
+    const char *out;         /* -o OUT.h5 (default NULL: output.file, else SCENE's name with .h5) */
+    struct cl_cli_sets sets; /* --set values and --verify's verify.on=on, in their order */
+    int threads;             /* --threads N (default 0: all cores) */
+    int repeats;             /* --repeat N (default 1) */
+    int resume, dry, quiet;  /* 1: --resume, --dry-run, --quiet given (default 0) */
 };
+
+/* --verify: verify.on = on, as a --set at its place among them. */
+static int take_verify(const struct cl_cli_take *t)
+{
+    struct cl_cli_sets *s = t->slot;
+    s->v[s->n++] = "verify.on=on";
+    return 0;
+}
+
+/* After run's options in --help: every scene key. */
+static void help_keys(FILE *f)
+{
+    fprintf(f, "\n");
+    cl_scene_print_keys(f);
+}
+
+#define RUN_AT(field) .at = offsetof(struct run_args, field)
+static const struct cl_cli_option run_options[] = {
+    {"-o, --output", "OUT.h5", "the file to write (default: output.file, else SCENE's name with .h5)", 0,
+     .take = cl_cli_take_string, RUN_AT(out), .missing = "-o needs a file name"},
+    {"--set", "GROUP.KEY=VALUE", "a scene key's value, read like a value in the file (also --set=GROUP.KEY=VALUE)", 1,
+     .take = cl_cli_take_set, RUN_AT(sets), .missing = "--set needs GROUP.KEY=VALUE", .joined = 1},
+    {"--threads, -j", "N", "threads for a sweep's members, 1 .. 1024 (default: all cores)", 0, .take = cl_cli_take_count,
+     RUN_AT(threads), .missing = "--threads needs a count from 1 to 1024", .bad = "--threads needs a count from 1 to 1024",
+     .min = 1, .max = 1024},
+    {"--repeat", "N", "time the integration N times, 1 .. 1000: median, min and max wall time", 0,
+     .take = cl_cli_take_count, RUN_AT(repeats), .missing = "--repeat needs a count from 1 to 1000",
+     .bad = "--repeat needs a count from 1 to 1000", .min = 1, .max = 1000},
+    {"--resume", NULL, "a sweep computes only the members missing from OUT.resume", 0, .take = cl_cli_take_flag,
+     RUN_AT(resume)},
+    {"--verify", NULL, "integrate again with an independent reference (verify.on = on)", 0, .take = take_verify,
+     RUN_AT(sets)},
+    {"--dry-run", NULL, "print the plan and its cost, write nothing", 0, .take = cl_cli_take_flag, RUN_AT(dry)},
+    {"--quiet, -q", NULL, "no summary", 0, .take = cl_cli_take_flag, RUN_AT(quiet)},
+    {.flag = NULL},
+};
+#undef RUN_AT
 
 const struct cl_cli_command cl_cli_command_run = {
     .name = "run", .operands = "SCENE", .brief = "run a scene", .run = cl_cli_run, .describe = describe_run,
-    .options = run_options,
+    .options = run_options, .help_after = help_keys,
 };
-
-static void help_run(void)
-{
-    cl_cli_help(&cl_cli_command_run, stdout);
-    printf("\n");
-    cl_scene_print_keys(stdout);
-}
 
 
 /* The verification: the reference, the trust horizon, the crossings and exponents compared. */
@@ -530,71 +558,20 @@ static void on_note(const char *line, void *user)
 
 int cl_cli_run(int argc, char **argv)
 {
-    const char *scene = NULL, *out = NULL;
+    const char *scene;
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    int nsets = 0, repeats = 1, quiet = 0, threads = 0, resume = 0, dry = 0;
+    struct run_args a = {.sets = {sets, 0, argc + 1}, .repeats = 1};
     struct cl_error e = {CL_OK, ""};
     if (!sets) {
         return 1;
     }
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            help_run();
-            free(sets);
-            return 0;
-        } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
-            if (++i >= argc) {
-                free(sets);
-                return cl_cli_usage("run", "-o needs a file name");
-            }
-            out = argv[i];
-        } else if (strcmp(a, "--set") == 0) {
-            if (++i >= argc) {
-                free(sets);
-                return cl_cli_usage("run", "--set needs GROUP.KEY=VALUE");
-            }
-            if (cl_cli_check_set("run", argv[i]) != 0) {
-                free(sets);
-                return 2;
-            }
-            sets[nsets++] = argv[i];
-        } else if (strncmp(a, "--set=", 6) == 0) {
-            sets[nsets++] = a + 6;
-        } else if (strcmp(a, "--repeat") == 0) {
-            char *end;
-            if (++i >= argc || (repeats = (int)strtol(argv[i], &end, 10)) < 1 || *end || repeats > 1000) {
-                free(sets);
-                return cl_cli_usage("run", "--repeat needs a count from 1 to 1000");
-            }
-        } else if (strcmp(a, "--threads") == 0 || strcmp(a, "-j") == 0) {
-            char *end;
-            if (++i >= argc || (threads = (int)strtol(argv[i], &end, 10)) < 1 || *end || threads > 1024) {
-                free(sets);
-                return cl_cli_usage("run", "--threads needs a count from 1 to 1024");
-            }
-        } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
-            quiet = 1;
-        } else if (strcmp(a, "--resume") == 0) {
-            resume = 1;
-        } else if (strcmp(a, "--verify") == 0) {
-            sets[nsets++] = "verify.on=on";
-        } else if (strcmp(a, "--dry-run") == 0) {
-            dry = 1;
-        } else if (a[0] == '-' && a[1]) {
-            free(sets);
-            return cl_cli_unknown_option("run", a);
-        } else if (!scene) {
-            scene = a;
-        } else {
-            free(sets);
-            return cl_cli_usage("run", "more than one scene given");
-        }
-    }
-    if (!scene) {
+    int n, prc = cl_cli_parse(&cl_cli_command_run, argc, argv, &a, &scene, 1, &n, "more than one scene given");
+    if (prc >= 0 || n < 1) {
         free(sets);
-        return cl_cli_usage("run", "no scene given");
+        return prc >= 0 ? prc : cl_cli_usage("run", "no scene given");
     }
+    const char *out = a.out;
+    int nsets = a.sets.n, repeats = a.repeats, quiet = a.quiet, threads = a.threads, resume = a.resume, dry = a.dry;
     struct cl_scene *sc = calloc(1, sizeof *sc);
     if (!sc) {
         free(sets);

@@ -1,6 +1,7 @@
 /* show.c - `chaoslab show`: the system a scene defines, without running it. */
 #include "cli/cli.h"
 
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,20 +14,21 @@ static void describe_show(FILE *f)
            "methods apply, and how its code was made (compiled, or from the cache).\n");
 }
 
+/* What the options of show set. */
+struct show_args {
+    struct cl_cli_sets sets; /* --set GROUP.KEY=VALUE, in their order */
+};
+
 static const struct cl_cli_option show_options[] = {
-    {"--set", "GROUP.KEY=VALUE", "a scene key's value, read like a value in the file", 1},
-    {NULL, NULL, NULL, 0},
+    {"--set", "GROUP.KEY=VALUE", "a scene key's value, read like a value in the file", 1, .take = cl_cli_take_set,
+     .at = offsetof(struct show_args, sets), .missing = "--set needs GROUP.KEY=VALUE"},
+    {.flag = NULL},
 };
 
 const struct cl_cli_command cl_cli_command_show = {
     .name = "show", .operands = "SCENE", .brief = "the system of a scene: state, values, derived equations",
     .run = cl_cli_show, .describe = describe_show, .options = show_options,
 };
-
-static void help_show(void)
-{
-    cl_cli_help(&cl_cli_command_show, stdout);
-}
 
 static int show_key(const struct cl_syskey *k, void *user)
 {
@@ -51,32 +53,13 @@ static int show_key(const struct cl_syskey *k, void *user)
 
 int cl_cli_show(int argc, char **argv)
 {
-    const char *scene = NULL;
-    const char *sets[256];
-    int nsets = 0;
-    for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            help_show();
-            return 0;
-        } else if (strcmp(argv[i], "--set") == 0) {
-            if (++i >= argc) {
-                return cl_cli_usage("show", "--set needs GROUP.KEY=VALUE");
-            }
-            if (cl_cli_check_set("show", argv[i]) != 0) {
-                return 2;
-            }
-            if (nsets < 256) {
-                sets[nsets++] = argv[i];
-            }
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return cl_cli_unknown_option("show", argv[i]);
-        } else if (scene) {
-            return cl_cli_usage("show", "too many arguments");
-        } else {
-            scene = argv[i];
-        }
+    const char *scene, *sets[256];
+    struct show_args a = {{sets, 0, 256}};
+    int nopd, rc = cl_cli_parse(&cl_cli_command_show, argc, argv, &a, &scene, 1, &nopd, "too many arguments");
+    if (rc >= 0) {
+        return rc;
     }
-    if (!scene) {
+    if (nopd < 1) {
         return cl_cli_usage("show", "expected SCENE");
     }
     struct cl_scene *sc = malloc(sizeof *sc);
@@ -85,7 +68,7 @@ int cl_cli_show(int argc, char **argv)
         cl_error_set(&e, CL_ERR_NOMEM, "out of memory");
         return cl_cli_fail(&e);
     }
-    if (cl_scene_load(sc, scene, sets, nsets, &e) != CL_OK) {
+    if (cl_scene_load(sc, scene, a.sets.v, a.sets.n, &e) != CL_OK) {
         free(sc);
         return cl_cli_fail(&e);
     }
