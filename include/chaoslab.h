@@ -502,7 +502,7 @@ void cl_scene_free(struct cl_scene *sc);
 /* Print the key table (for --help / list). */
 void cl_scene_print_keys(FILE *f);
 
-/* Readers for dump and info. */
+/* Readers for dump and info (hdf5_read.c). */
 enum cl_status cl_h5_dump(const char *path, const char *dataset, int binary, FILE *out,
                           struct cl_error *e);
 enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e);
@@ -515,6 +515,23 @@ enum cl_status cl_h5_print_columns(const char *path, const char *dataset, FILE *
                                    struct cl_error *e);
 /* Names of the datasets at the root, one per line, into buf. */
 enum cl_status cl_h5_list(const char *path, char *buf, size_t len, struct cl_error *e);
+/* Getters of one attribute of a result file (hdf5_read.c; the printers above are built on them):
+ * attr is "NAME", a root attribute, or "/DATASET/NAME" one of a dataset's. They return CL_OK, or
+ * fill e: CL_ERR_USAGE when there is no such dataset or attribute, CL_ERR_IO when the file cannot
+ * be read or the attribute is not of the type asked. A *value or *text string is malloc'ed (free it).
+ * _text: any attribute as `chaoslab info --attr` prints it, without the newline (a string as
+ * _string gives it, up to 64 integers space-separated, else a number as %.17g);
+ * _string: a string attribute as one line (a string array's elements separated by a space, a space
+ * inside one written as U+00B7, an empty one as "-"); _double: a number (an integer converted);
+ * _longs: 1 .. max integers into values (*n of them); _long: one integer. */
+enum cl_status cl_h5_attr_get_text(const char *path, const char *attr, char **text, struct cl_error *e);
+enum cl_status cl_h5_attr_get_string(const char *path, const char *attr, char **value, struct cl_error *e);
+enum cl_status cl_h5_attr_get_double(const char *path, const char *attr, double *value, struct cl_error *e);
+enum cl_status cl_h5_attr_get_longs(const char *path, const char *attr, long *values, int max, int *n,
+                                    struct cl_error *e);
+enum cl_status cl_h5_attr_get_long(const char *path, const char *attr, long *value, struct cl_error *e);
+/* A dataset's "columns" attribute as one line (names separated by a space; malloc'ed). */
+enum cl_status cl_h5_columns(const char *path, const char *dataset, char **value, struct cl_error *e);
 
 /* ===== Runs (run.c) ===== */
 

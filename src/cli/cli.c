@@ -304,26 +304,17 @@ const char *cl_cli_scenes_shown(void)
 
 enum cl_status cl_cli_check_result(const char *path, struct cl_error *e)
 {
-    char *mem = NULL;
-    size_t n = 0;
-    FILE *f = open_memstream(&mem, &n);
-    if (!f) {
-        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
-    }
-    char list[64];
+    char list[64], *mem = NULL;
     enum cl_status st = cl_h5_list(path, list, sizeof list, e); /* readable, HDF5 */
-    if (st == CL_OK && cl_h5_print_attr(path, "complete", f, e) != CL_OK) {
+    if (st == CL_OK && cl_h5_attr_get_text(path, "complete", &mem, e) != CL_OK) {
         st = cl_error_set(e, CL_ERR_IO, "%s: not a finished chaoslab result file (no 'complete' attribute): a run "
                           "killed before it finished leaves its temporary file (OUT.h5.tmp.PID.RANDOM) so; run the scene "
                           "again", path);
     }
-    if (fclose(f) != 0 && st == CL_OK) {
-        st = cl_error_set(e, CL_ERR_NOMEM, "out of memory");
-    }
-    if (st == CL_OK && (!mem || (strcmp(mem, "1\n") != 0 && strcmp(mem, "0\n") != 0))) {
-        int k = mem ? (int)strcspn(mem, "\n") : 0;
+    if (st == CL_OK && strcmp(mem, "1") != 0 && strcmp(mem, "0") != 0) {
+        int k = (int)strcspn(mem, "\n");
         st = cl_error_set(e, CL_ERR_IO, "%s: not a chaoslab result file (its attribute 'complete' is '%.*s', expected "
-                          "1, or 0 for OUT.incomplete.h5)", path, k > 40 ? 40 : k, mem ? mem : "");
+                          "1, or 0 for OUT.incomplete.h5)", path, k > 40 ? 40 : k, mem);
     }
     free(mem);
     return st;

@@ -148,47 +148,39 @@ static int has_word(const char *names, const char *name)
     return 0;
 }
 
-/* What print(file, name, out, e) writes, into buf ("" when it fails). */
-static void capture(enum cl_status (*print)(const char *, const char *, FILE *, struct cl_error *),
-                    const char *file, const char *name, char *buf, size_t len)
+/* The columns of dataset ds into buf as a line with its newline ("" when it has none). */
+static void plot_columns(const char *file, const char *ds, char *buf, size_t len)
 {
-    char *mem = NULL;
-    size_t n = 0;
-    struct cl_error e = {CL_OK, ""};
-    FILE *out = open_memstream(&mem, &n);
+    char *cols = NULL;
+    struct cl_error none = {CL_OK, ""};
     buf[0] = '\0';
-    if (!out) {
-        return;
+    if (cl_h5_columns(file, ds, &cols, &none) == CL_OK) {
+        snprintf(buf, len, "%s\n", cols);
     }
-    enum cl_status st = print(file, name, out, &e);
-    fclose(out);
-    if (st == CL_OK && mem) {
-        snprintf(buf, len, "%s", mem);
-    }
-    free(mem);
+    free(cols);
 }
 
 static enum cl_status plot_file_read(const char *file, struct plot_file *pf, struct cl_error *e)
 {
-    char key[256];
+    char *key = NULL, *keys = NULL;
+    struct cl_error none = {CL_OK, ""}; /* a dataset or attribute the file lacks: that need does not hold */
     if (cl_h5_list(file, pf->list, sizeof pf->list, e) != CL_OK) {
         return e->code;
     }
     pf->traj[0] = pf->lyap[0] = '\0';
     if (has_line(pf->list, "/trajectory")) {
-        capture(cl_h5_print_columns, file, "/trajectory", pf->traj, sizeof pf->traj);
+        plot_columns(file, "/trajectory", pf->traj, sizeof pf->traj);
     }
     if (has_line(pf->list, "/lyapunov")) {
-        capture(cl_h5_print_columns, file, "/lyapunov", pf->lyap, sizeof pf->lyap);
+        plot_columns(file, "/lyapunov", pf->lyap, sizeof pf->lyap);
     }
-    capture(cl_h5_print_attr, file, "sweep_key", key, sizeof key);
-    pf->sweep = key[0] != '\0';
-    capture(cl_h5_print_attr, file, "sweep_keys", pf->grid, sizeof pf->grid);
-    if (!strchr(pf->grid, ' ')) {
-        pf->grid[0] = '\0'; /* one key */
-    } else {
-        snprintf(pf->grid, sizeof pf->grid, "%.*s", (int)strcspn(key, "\n"), key);
+    pf->sweep = cl_h5_attr_get_text(file, "sweep_key", &key, &none) == CL_OK;
+    pf->grid[0] = '\0'; /* one key, or none */
+    if (cl_h5_attr_get_text(file, "sweep_keys", &keys, &none) == CL_OK && strchr(keys, ' ')) {
+        snprintf(pf->grid, sizeof pf->grid, "%.*s", key ? (int)strcspn(key, "\n") : 0, key ? key : "");
     }
+    free(key);
+    free(keys);
     struct cl_error why = {CL_OK, ""}; /* not drawable (CL_ERR_USAGE): the figure's need says so */
     pf->drawable = pf->traj[0] && !pf->sweep && cl_draw_open(file, &pf->df, &why) == CL_OK;
     if (pf->traj[0] && !pf->sweep && !pf->drawable && why.code != CL_ERR_USAGE) {

@@ -1,10 +1,14 @@
-/* hdf5.h - the HDF5 writer: files, attributes and extendible tables written in blocks (hdf5.c). */
+/* hdf5.h - the HDF5 writer: files, attributes and extendible tables written in blocks (hdf5.c);
+ * the readers are declared in chaoslab.h (hdf5_read.c). */
 #ifndef CL_OUTPUT_HDF5_H
 #define CL_OUTPUT_HDF5_H
 
 #include "chaoslab.h"
 
-/* ===== HDF5 output (output_hdf5.c) ===== */
+/* ===== HDF5 output (hdf5.c) ===== */
+
+/* Silence HDF5's own error printing (once): every call is checked and reported by chaoslab. */
+void cl_h5_quiet(void);
 
 struct cl_h5;                      /* an open output file */
 struct cl_h5_table;                /* an extendible 2-D dataset written in blocks */
