@@ -214,6 +214,38 @@ int main(void)
     H5Fclose(fh);
     check_true(h5check_file(out, "round trip") == 1, "round trip: the file has one dataset");
 
+    /* the getters read the attributes the run wrote, each by its own name and type */
+    char *str = NULL;
+    long lv = 0, lvs[4] = {0};
+    int nl = 0;
+    double dv = 0;
+    check_true(cl_h5_attr_get_string(out, "method", &str, &e) == CL_OK && strcmp(str, "ARKODE_DORMAND_PRINCE_7_4_5") == 0,
+               "get_string method: %s", str ? str : e.msg);
+    free(str);
+    check_true(cl_h5_attr_get_long(out, "rhs_evals", &lv, &e) == CL_OK && lv == r.stats.rhs_evals,
+               "get_long rhs_evals: %ld (the run's %ld)", lv, r.stats.rhs_evals);
+    check_true(cl_h5_attr_get_longs(out, "complete", lvs, 4, &nl, &e) == CL_OK && nl == 1 && lvs[0] == 1,
+               "get_longs complete: %d value(s), %ld", nl, lvs[0]);
+    check_true(cl_h5_attr_get_double(out, "rtol", &dv, &e) == CL_OK && dv == 1e-9, "get_double rtol: %g", dv);
+    check_true(cl_h5_attr_get_double(out, "rhs_evals", &dv, &e) == CL_OK && dv == (double)r.stats.rhs_evals,
+               "get_double of an integer converts it: %g", dv);
+    check_true(cl_h5_attr_get_text(out, "rtol", &str, &e) == CL_OK && strcmp(str, "1.0000000000000001e-09") == 0,
+               "get_text rtol: %s", str ? str : e.msg);
+    free(str);
+    check_true(cl_h5_attr_get_string(out, "/trajectory/units", &str, &e) == CL_OK &&
+               strcmp(str, "s rad rad/s rad rad/s J J 1 J") == 0, "get_string /trajectory/units: %s", str ? str : e.msg);
+    free(str);
+    check_true(cl_h5_columns(out, "/trajectory", &str, &e) == CL_OK &&
+               strcmp(str, "t gamma gamma_dot theta theta_dot work energy energy_rel_change energy_balance_error") == 0,
+               "columns /trajectory: %s", str ? str : e.msg);
+    free(str);
+    check_true(cl_h5_attr_get_string(out, "no_such", &str, &e) == CL_ERR_USAGE && !str, "no attribute: CL_ERR_USAGE");
+    check_true(cl_h5_attr_get_string(out, "/nowhere/x", &str, &e) == CL_ERR_USAGE && strstr(e.msg, "no dataset /nowhere"),
+               "no dataset: CL_ERR_USAGE (%s)", e.msg);
+    check_true(cl_h5_attr_get_string(out, "rtol", &str, &e) == CL_ERR_IO && !str, "a number is not a string");
+    check_true(cl_h5_attr_get_long(out, "method", &lv, &e) == CL_ERR_IO, "a string is not an integer");
+    check_true(cl_h5_attr_get_double(out, "method", &dv, &e) == CL_ERR_IO, "a string is not a number");
+
     /* the temporary file is gone */
     char tmp[300];
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld", out, (long)getpid());
