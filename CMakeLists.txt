@@ -91,7 +91,7 @@ set(CL_SWEEP_SOURCES src/sweep/openmp.c src/sweep/serial.c)
 if(MPI_C_FOUND)
   list(APPEND CL_SWEEP_SOURCES src/sweep/mpi.c)
 endif()
-set(CL_OUTPUT_SOURCES src/output/file.c src/output/hdf5.c src/output/hdf5_read.c)
+set(CL_OUTPUT_SOURCES src/output/file.c src/output/hdf5.c src/output/hdf5_read.c src/output/frames.c)
 set(CL_CLI_SOURCES src/main.c src/cli/cli.c src/cli/datadir.c src/cli/run.c src/cli/precision.c src/cli/dump.c src/cli/info.c
   src/cli/plot.c src/cli/show.c src/cli/list.c
   src/cli/animate.c src/cli/gnuplot.c src/cli/man.c src/cli/complete.c)
