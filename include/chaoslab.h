@@ -744,8 +744,8 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
                                   struct cl_error *e);
 
 
-/* A result file opened for drawing: its scene re-created from the stored text and the resolved
- * configuration (so nothing but the run writes it), and /trajectory in memory. */
+/* A result file opened for drawing (output/frames.c): its scene re-created from the stored text and
+ * the resolved configuration (so nothing but the run writes it), and /trajectory in memory. */
 struct cl_draw_file {
     char path[CL_PATH_MAX];
     char label[CL_NAME_MAX + 256];    /* the system's name, and the scene's file name for a system
@@ -788,7 +788,8 @@ enum cl_status cl_draw_write(const struct cl_draw_file *df, const struct cl_draw
 /* Write s to f as a gnuplot single-quoted string: gnuplot substitutes nothing inside one (no
  * `command`, no @macro), a ' is written ''; a control character becomes a space, except that
  * with lines = 1 a newline becomes ' . "\n" . ' (the string continues on the next line). Every
- * text from a scene or a result file reaches gnuplot through this. */
+ * text from a scene or a result file reaches gnuplot through this (frames.c: the frames' variables;
+ * a command line's -e variables are quoted by the CLI's cl_cli_gp_assign). */
 void cl_draw_gp_quote(FILE *f, const char *s, int lines);
 
 /* Version strings. */

@@ -150,6 +150,39 @@ static void human_size(double b, char *buf, size_t len)
     }
 }
 
+/* gnuplot's messages (the file logf) on one line into log (at most len - 1 bytes; "" when none). */
+static void read_log(const char *logf, char *log, size_t len)
+{
+    FILE *lf = fopen(logf, "r");
+    log[0] = '\0';
+    if (lf) {
+        size_t n = fread(log, 1, len - 1, lf);
+        log[n] = '\0';
+        fclose(lf);
+        for (char *c = log; *c; c++) {
+            *c = *c == '\n' ? ' ' : *c;
+        }
+        while (n && log[n - 1] == ' ') {
+            log[--n] = '\0';
+        }
+    }
+}
+
+/* The summary's frames line: how many, when, the traces, and fewer than asked. */
+static void report(const struct cl_draw_summary *sum, const struct animate_args *a)
+{
+    printf("  frames    %d, t = %g .. %g s (one every %.4g s)", sum->frames, sum->from, sum->to,
+           sum->frames > 1 ? (sum->to - sum->from) / (sum->frames - 1) : 0.0);
+    if (sum->trace > 0) {
+        printf(", traces of the last %.4g s\n", sum->trace);
+    } else {
+        printf(", no traces\n");
+    }
+    if (sum->frames < a->frames) {
+        printf("            (%d asked: the window has only %d rows of /trajectory)\n", a->frames, sum->frames);
+    }
+}
+
 int cl_cli_animate(int argc, char **argv)
 {
     struct animate_args a = {NULL, ANIM_FRAMES, ANIM_FPS, NAN, NAN, NAN, {ANIM_SIZE, ANIM_SIZE}};
@@ -237,19 +270,8 @@ int cl_cli_animate(int argc, char **argv)
     double g1 = cl_cli_now();
     struct stat sb;
     if (rc != 0 || lstat(gif, &sb) != 0 || !S_ISREG(sb.st_mode) || sb.st_size == 0) {
-        char log[600] = "";
-        FILE *lf = fopen(logf, "r");
-        if (lf) {
-            size_t n = fread(log, 1, sizeof log - 1, lf);
-            log[n] = '\0';
-            fclose(lf);
-            for (char *c = log; *c; c++) {
-                *c = *c == '\n' ? ' ' : *c;
-            }
-            while (n && log[n - 1] == ' ') {
-                log[--n] = '\0';
-            }
-        }
+        char log[600];
+        read_log(logf, log, sizeof log);
         cl_cli_tmpdir_remove();
         fprintf(stderr, "%s animate: gnuplot failed on %s (status %d)%s%s; %s not written\n", cl_cli_prog, script,
                 rc, log[0] ? ": " : "", log, target);
@@ -267,16 +289,7 @@ int cl_cli_animate(int argc, char **argv)
     cl_cli_human_time(g1 - t0, wall, sizeof wall);
     cl_cli_human_time(g1 - g0, gwall, sizeof gwall);
     printf("%s animate: %s: %s\n", cl_cli_prog, file, sysbuf);
-    printf("  frames    %d, t = %g .. %g s (one every %.4g s)", sum.frames, sum.from, sum.to,
-           sum.frames > 1 ? (sum.to - sum.from) / (sum.frames - 1) : 0.0);
-    if (sum.trace > 0) {
-        printf(", traces of the last %.4g s\n", sum.trace);
-    } else {
-        printf(", no traces\n");
-    }
-    if (sum.frames < frames) {
-        printf("            (%d asked: the window has only %d rows of /trajectory)\n", frames, sum.frames);
-    }
+    report(&sum, &a);
     printf("  gif       %dx%d, %.4g fps (delay %d/100 s): %.2f s of playback, %s\n", width, height, 100.0 / delay, delay,
            sum.frames * delay / 100.0, size);
     printf("  wall time %s (gnuplot %s)\n", wall, gwall);

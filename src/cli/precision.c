@@ -174,6 +174,53 @@ static void print_study(const struct cl_scene *sc, const struct cl_precision *re
     printf("  wrote %s (/precision)\n", path);
 }
 
+/* The runs of the study into po: every method of ms at every tolerance of ts (an adaptive one; an
+ * ARKODE ERK one with each controller of ctrl) or every step of ds (a fixed-step one). Returns 0, or
+ * 2 after a message (an unknown method, one that cannot use relaxation, a value not positive). */
+static int add_runs(const struct cl_scene *sc, struct cl_precision_opts *po, char ms[][64], int nm, char ts[][64],
+                    int nt, char ds[][64], int nd, const int *ctrl, int nc)
+{
+    for (int i = 0; i < nm; i++) {
+        /* NAME+relaxation: the method with relaxation RK (a conservative scene, a method that can) */
+        char base[64];
+        const char *plus = strstr(ms[i], "+relaxation");
+        int relax = plus && plus[strlen("+relaxation")] == '\0';
+        snprintf(base, sizeof base, "%.*s", relax ? (int)(plus - ms[i]) : (int)strlen(ms[i]), ms[i]);
+        const struct cl_method *me = cl_registry_method(base);
+        if (me && relax && (!cl_method_can(me, CL_CAP_RELAXATION) || !sc->conservative || !sc->sys->grad)) {
+            fprintf(stderr, "%s precision: --methods: %s: %s (expected a method `chaoslab list` marks in its relax "
+                    "column, on a scene without damping or drive)\n", cl_cli_prog, ms[i],
+                    !cl_method_can(me, CL_CAP_RELAXATION) ? "this method cannot use relaxation"
+                                                          : "the scene's energy is not conserved, or has no gradient");
+            return 2;
+        }
+        if (!me) {
+            fprintf(stderr, "%s precision: --methods: unknown method '%s' (expected one of %s, each optionally +relaxation)\n", cl_cli_prog, ms[i],
+                    cl_registry_method_list());
+            return 2;
+        }
+        /* a method without an error estimate of its own is studied at fixed steps */
+        int fixed = cl_method_can(me, CL_CAP_FIXED_STEP) && !cl_method_can(me, CL_CAP_EMBEDDED);
+        int erk = me->engine == CL_ENGINE_ARKODE_ERK && !fixed;
+        for (int c = 0; c < (erk ? nc : 1); c++)
+        for (int j = 0; j < (fixed ? nd : nt) && po->nruns < CL_PRECISION_MAX; j++) {
+            char why[128];
+            double v;
+            if (cl_expr_eval(fixed ? ds[j] : ts[j], &v, why, sizeof why) != 0 || !(v > 0)) {
+                fprintf(stderr, "%s precision: '%s' is not a positive number (%s)\n", cl_cli_prog, fixed ? ds[j] : ts[j], why);
+                return 2;
+            }
+            po->names[po->nruns] = ms[i]; /* as the user wrote it: name or alias */
+            po->methods[po->nruns] = me;
+            po->values[po->nruns] = v;
+            po->controllers[po->nruns] = erk ? ctrl[c] : CL_CTRL_NONE;
+            po->relax[po->nruns] = relax;
+            po->fixed[po->nruns++] = fixed;
+        }
+    }
+    return 0;
+}
+
 int cl_cli_precision(int argc, char **argv)
 {
     const char *scene;
@@ -225,55 +272,12 @@ int cl_cli_precision(int argc, char **argv)
         ctrl[nc++] = sc->meth->engine == CL_ENGINE_ARKODE_ERK && sc->dt <= 0.0 ? sc->ctrl : CL_CTRL_DEFAULT;
     }
     memcpy(po->soderlind, sc->soderlind, sizeof po->soderlind);
-    for (int i = 0; i < nm; i++) {
-        /* NAME+relaxation: the method with relaxation RK (a conservative scene, a method that can) */
-        char base[64];
-        const char *plus = strstr(ms[i], "+relaxation");
-        int relax = plus && plus[strlen("+relaxation")] == '\0';
-        snprintf(base, sizeof base, "%.*s", relax ? (int)(plus - ms[i]) : (int)strlen(ms[i]), ms[i]);
-        const struct cl_method *me = cl_registry_method(base);
-        if (me && relax && (!cl_method_can(me, CL_CAP_RELAXATION) || !sc->conservative || !sc->sys->grad)) {
-            fprintf(stderr, "%s precision: --methods: %s: %s (expected a method `chaoslab list` marks in its relax "
-                    "column, on a scene without damping or drive)\n", cl_cli_prog, ms[i],
-                    !cl_method_can(me, CL_CAP_RELAXATION) ? "this method cannot use relaxation"
-                                                          : "the scene's energy is not conserved, or has no gradient");
-            cl_scene_free(sc);
-            free(sc);
-            free(po);
-            free(res);
-            return 2;
-        }
-        if (!me) {
-            fprintf(stderr, "%s precision: --methods: unknown method '%s' (expected one of %s, each optionally +relaxation)\n", cl_cli_prog, ms[i],
-                    cl_registry_method_list());
-            cl_scene_free(sc);
-            free(sc);
-            free(po);
-            free(res);
-            return 2;
-        }
-        /* a method without an error estimate of its own is studied at fixed steps */
-        int fixed = cl_method_can(me, CL_CAP_FIXED_STEP) && !cl_method_can(me, CL_CAP_EMBEDDED);
-        int erk = me->engine == CL_ENGINE_ARKODE_ERK && !fixed;
-        for (int c = 0; c < (erk ? nc : 1); c++)
-        for (int j = 0; j < (fixed ? nd : nt) && po->nruns < CL_PRECISION_MAX; j++) {
-            char why[128];
-            double v;
-            if (cl_expr_eval(fixed ? ds[j] : ts[j], &v, why, sizeof why) != 0 || !(v > 0)) {
-                fprintf(stderr, "%s precision: '%s' is not a positive number (%s)\n", cl_cli_prog, fixed ? ds[j] : ts[j], why);
-                cl_scene_free(sc);
-                free(sc);
-                free(po);
-                free(res);
-                return 2;
-            }
-            po->names[po->nruns] = ms[i]; /* as the user wrote it: name or alias */
-            po->methods[po->nruns] = me;
-            po->values[po->nruns] = v;
-            po->controllers[po->nruns] = erk ? ctrl[c] : CL_CTRL_NONE;
-            po->relax[po->nruns] = relax;
-            po->fixed[po->nruns++] = fixed;
-        }
+    if (add_runs(sc, po, ms, nm, ts, nt, ds, nd, ctrl, nc) != 0) {
+        cl_scene_free(sc);
+        free(sc);
+        free(po);
+        free(res);
+        return 2;
     }
     po->repeats = repeats;
     po->ref_tol = 1e-13;
