@@ -122,6 +122,10 @@ set_tests_properties(test_cost PROPERTIES TIMEOUT 300)
 add_executable(test_progress test_progress.c ${CMAKE_SOURCE_DIR}/src/cli/cli.c ${CMAKE_SOURCE_DIR}/src/cli/datadir.c)
 target_link_libraries(test_progress PRIVATE chaoslab_core)
 add_test(NAME test_progress COMMAND test_progress)
+# The option parser of every command (src/cli/cli.c, compiled in) on a table of its own.
+add_executable(test_cli_parse test_cli_parse.c ${CMAKE_SOURCE_DIR}/src/cli/cli.c ${CMAKE_SOURCE_DIR}/src/cli/datadir.c)
+target_link_libraries(test_cli_parse PRIVATE chaoslab_core)
+add_test(NAME test_cli_parse COMMAND test_cli_parse)
 # The cost on the command line: --dry-run, refusals (disk, memory, a 128 kB tmpfs where mount works),
 # the estimate before a large run and the size after it, the memory against the peak RSS, progress.
 add_test(NAME test_cost_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cost.sh $<TARGET_FILE:chaoslab>

@@ -6,6 +6,7 @@
 #include "run.h"
 #include "check.h"
 #include "h5check.h"
+#include "output/hdf5.h"
 
 #include <hdf5.h>
 #include <hdf5_hl.h>
@@ -99,6 +100,53 @@ static void test_every_dataset(const char *dir)
         h5check_file(out, "incomplete");
         unlink(out);
     }
+}
+
+/* The writer replaces an attribute written again (strings, numbers, integer lists alike), and the
+ * getters read the last values. */
+static void test_rewrite(const char *dir)
+{
+    char path[512], *str = NULL;
+    enum cl_status gst;
+    struct cl_error e = {CL_OK, ""};
+    snprintf(path, sizeof path, "%s/rewrite.h5", dir);
+    struct cl_h5 *h = cl_h5_create(path, &e);
+    if (!check_true(h != NULL, "create %s (%s)", path, e.msg)) {
+        return;
+    }
+    const long v1[3] = {1, 2, 3}, v2[2] = {4, 5};
+    const char *w1[1] = {"x"}, *w2[2] = {"p q", "r"};
+    int ok = 1;
+    for (int pass = 0; pass < 2; pass++) {
+        ok &= cl_h5_attr_string(h, "/", "s", pass ? "b" : "a", &e) == CL_OK;
+        ok &= cl_h5_attr_long(h, "/", "n", pass ? 2 : 1, &e) == CL_OK;
+        ok &= cl_h5_attr_double(h, "/", "x", pass ? 2.5 : 1.5, &e) == CL_OK;
+        ok &= cl_h5_attr_longs(h, "/", "v", pass ? 2 : 3, pass ? v2 : v1, &e) == CL_OK;
+        ok &= cl_h5_attr_strings(h, "/", "w", pass ? 2 : 1, pass ? w2 : w1, &e) == CL_OK;
+    }
+    check_true(ok, "every attribute written twice (%s)", e.msg);
+    check_true(cl_h5_close(h, &e) == CL_OK, "close (%s)", e.msg);
+    long n = 0, v[4] = {0};
+    int nv = 0;
+    double x = 0;
+    gst = cl_h5_attr_get_string(path, "s", &str, &e);
+    check_true(gst == CL_OK && strcmp(str, "b") == 0, "s rewritten: %s",
+               str ? str : e.msg);
+    free(str);
+    str = NULL;
+    gst = cl_h5_attr_get_long(path, "n", &n, &e);
+    check_true(gst == CL_OK && n == 2, "n rewritten: %ld", n);
+    gst = cl_h5_attr_get_double(path, "x", &x, &e);
+    check_true(gst == CL_OK && x == 2.5, "x rewritten: %g", x);
+    gst = cl_h5_attr_get_longs(path, "v", v, 4, &nv, &e);
+    check_true(gst == CL_OK && nv == 2 && v[0] == 4 && v[1] == 5,
+               "v rewritten: %d values", nv);
+    gst = cl_h5_attr_get_string(path, "w", &str, &e);
+    check_true(gst == CL_OK && strcmp(str, "p\xc2\xb7q r") == 0,
+               "w rewritten: %s", str ? str : e.msg);
+    free(str);
+    str = NULL;
+    unlink(path);
 }
 
 int main(void)
@@ -216,35 +264,53 @@ int main(void)
 
     /* the getters read the attributes the run wrote, each by its own name and type */
     char *str = NULL;
+    enum cl_status gst;
     long lv = 0, lvs[4] = {0};
     int nl = 0;
     double dv = 0;
-    check_true(cl_h5_attr_get_string(out, "method", &str, &e) == CL_OK && strcmp(str, "ARKODE_DORMAND_PRINCE_7_4_5") == 0,
+    gst = cl_h5_attr_get_string(out, "method", &str, &e);
+    check_true(gst == CL_OK && strcmp(str, "ARKODE_DORMAND_PRINCE_7_4_5") == 0,
                "get_string method: %s", str ? str : e.msg);
     free(str);
-    check_true(cl_h5_attr_get_long(out, "rhs_evals", &lv, &e) == CL_OK && lv == r.stats.rhs_evals,
+    str = NULL;
+    gst = cl_h5_attr_get_long(out, "rhs_evals", &lv, &e);
+    check_true(gst == CL_OK && lv == r.stats.rhs_evals,
                "get_long rhs_evals: %ld (the run's %ld)", lv, r.stats.rhs_evals);
-    check_true(cl_h5_attr_get_longs(out, "complete", lvs, 4, &nl, &e) == CL_OK && nl == 1 && lvs[0] == 1,
+    gst = cl_h5_attr_get_longs(out, "complete", lvs, 4, &nl, &e);
+    check_true(gst == CL_OK && nl == 1 && lvs[0] == 1,
                "get_longs complete: %d value(s), %ld", nl, lvs[0]);
-    check_true(cl_h5_attr_get_double(out, "rtol", &dv, &e) == CL_OK && dv == 1e-9, "get_double rtol: %g", dv);
-    check_true(cl_h5_attr_get_double(out, "rhs_evals", &dv, &e) == CL_OK && dv == (double)r.stats.rhs_evals,
+    gst = cl_h5_attr_get_double(out, "rtol", &dv, &e);
+    check_true(gst == CL_OK && dv == 1e-9, "get_double rtol: %g", dv);
+    gst = cl_h5_attr_get_double(out, "rhs_evals", &dv, &e);
+    check_true(gst == CL_OK && dv == (double)r.stats.rhs_evals,
                "get_double of an integer converts it: %g", dv);
-    check_true(cl_h5_attr_get_text(out, "rtol", &str, &e) == CL_OK && strcmp(str, "1.0000000000000001e-09") == 0,
+    gst = cl_h5_attr_get_text(out, "rtol", &str, &e);
+    check_true(gst == CL_OK && strcmp(str, "1.0000000000000001e-09") == 0,
                "get_text rtol: %s", str ? str : e.msg);
     free(str);
-    check_true(cl_h5_attr_get_string(out, "/trajectory/units", &str, &e) == CL_OK &&
+    str = NULL;
+    gst = cl_h5_attr_get_string(out, "/trajectory/units", &str, &e);
+    check_true(gst == CL_OK &&
                strcmp(str, "s rad rad/s rad rad/s J J 1 J") == 0, "get_string /trajectory/units: %s", str ? str : e.msg);
     free(str);
-    check_true(cl_h5_columns(out, "/trajectory", &str, &e) == CL_OK &&
+    str = NULL;
+    gst = cl_h5_columns(out, "/trajectory", &str, &e);
+    check_true(gst == CL_OK &&
                strcmp(str, "t gamma gamma_dot theta theta_dot work energy energy_rel_change energy_balance_error") == 0,
                "columns /trajectory: %s", str ? str : e.msg);
     free(str);
-    check_true(cl_h5_attr_get_string(out, "no_such", &str, &e) == CL_ERR_USAGE && !str, "no attribute: CL_ERR_USAGE");
-    check_true(cl_h5_attr_get_string(out, "/nowhere/x", &str, &e) == CL_ERR_USAGE && strstr(e.msg, "no dataset /nowhere"),
+    str = NULL;
+    gst = cl_h5_attr_get_string(out, "no_such", &str, &e);
+    check_true(gst == CL_ERR_USAGE && !str, "no attribute: CL_ERR_USAGE");
+    gst = cl_h5_attr_get_string(out, "/nowhere/x", &str, &e);
+    check_true(gst == CL_ERR_USAGE && strstr(e.msg, "no dataset /nowhere"),
                "no dataset: CL_ERR_USAGE (%s)", e.msg);
-    check_true(cl_h5_attr_get_string(out, "rtol", &str, &e) == CL_ERR_IO && !str, "a number is not a string");
-    check_true(cl_h5_attr_get_long(out, "method", &lv, &e) == CL_ERR_IO, "a string is not an integer");
-    check_true(cl_h5_attr_get_double(out, "method", &dv, &e) == CL_ERR_IO, "a string is not a number");
+    gst = cl_h5_attr_get_string(out, "rtol", &str, &e);
+    check_true(gst == CL_ERR_IO && !str, "a number is not a string");
+    gst = cl_h5_attr_get_long(out, "method", &lv, &e);
+    check_true(gst == CL_ERR_IO, "a string is not an integer");
+    gst = cl_h5_attr_get_double(out, "method", &dv, &e);
+    check_true(gst == CL_ERR_IO, "a string is not a number");
 
     /* the temporary file is gone */
     char tmp[300];
@@ -255,6 +321,7 @@ int main(void)
     free(cap.rows);
     cl_scene_free(&sc);
     test_every_dataset(dir);
+    test_rewrite(dir);
     rmdir(dir);
     return check_summary();
 }
