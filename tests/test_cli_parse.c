@@ -1,9 +1,9 @@
 /* test_cli_parse.c - the option parser every command uses (cl_cli_parse, src/cli/cli.c) on a table of
  * its own: each row's value lands in its own field (a flag, a string, a count in its range, the
- * --set values in order, also as --set=VALUE, taken unchecked); aliases shown and hidden ("-o,
- * --output", .also "-n")
- * select the same row; operands are kept in order up to their count; --help stops with 0; an
- * unknown option, a missing value, a count out of range and one operand too many stop with 2. */
+ * --set values in order, also as --set=VALUE, taken unchecked); aliases shown and hidden
+ * ("-o, --output", .also "-n") select the same row; operands are kept in order up to their count;
+ * --help stops with 0; an unknown option, a missing value, a count out of range and one operand
+ * too many stop with 2. */
 #include "cli/cli.h"
 #include "check.h"
 

@@ -21,7 +21,6 @@ void cl_cli_on_signal(int sig);
 
 /* Print "chaoslab: MESSAGE" for e; the exit code of its status. */
 int cl_cli_fail(const struct cl_error *e);
-/* Print a usage error for command cmd (NULL: none) pointing to its --help; returns 2. */
 /* The gnuplot scripts' directory (cl_scripts_dir), or NULL after a message saying where chaoslab looked
  * ("chaoslab CMD: ..."; the caller exits 1). For help text: cl_cli_scripts_shown(). */
 const char *cl_cli_scripts(const char *cmd);
@@ -31,7 +30,9 @@ const char *cl_cli_scenes_shown(void);
 /* 1 while `chaoslab man` writes: help text names the installed layout (PREFIX/share/chaoslab/...),
  * not this binary's data directory (default 0). */
 extern int cl_cli_generic_paths;
+/* Print a usage error for command cmd (NULL: none) pointing to its --help; returns 2. */
 int cl_cli_usage(const char *cmd, const char *msg);
+/* The usage error "unknown option 'OPT'"; returns 2. */
 int cl_cli_unknown_option(const char *cmd, const char *opt);
 /* 0 when arg, the value after --set, is GROUP.KEY=VALUE; else a usage error (returns 2) that
  * shows how to write it: `--set initial.gamma 1` would otherwise take 1 for a second scene. */
