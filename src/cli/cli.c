@@ -12,7 +12,6 @@
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
-#include <sundials/sundials_config.h>
 
 const char *const cl_cli_prog = "chaoslab";
 

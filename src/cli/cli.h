@@ -140,7 +140,8 @@ int cl_cli_parse(const struct cl_cli_command *c, int argc, char **argv, void *va
                  int *n, const char *too_many);
 
 /* A command: the table (cl_cli_commands, main.c) drives dispatch, `chaoslab --help`, the manual
- * page and the completion. The usage line is "chaoslab NAME OPERANDS [OPTION ARG]...", from the options. */
+ * page and the completion, and its options table the command's parser (cl_cli_parse). The usage line
+ * is "chaoslab NAME OPERANDS [OPTION ARG]...", from the options. */
 struct cl_cli_command {
     const char *name;     /* "run" */
     const char *operands; /* the positional arguments, space-separated ("SCENE", "OUT.h5 DATASET", "") */
