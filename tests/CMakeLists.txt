@@ -8,6 +8,7 @@ set(cl_test_programs test_integrators test_system test_energy test_hdf5 test_sec
     test_grid           # sweeps of several keys: member order, rows against single runs, executors, the limits
     test_draw           # drawings of mechanical systems (draw.c) against their geometry
     test_progress       # the progress line of `chaoslab run` (src/cli/cli.c, compiled in)
+    test_cli_parse      # the option parser of every command (src/cli/cli.c, compiled in) on a table of its own
     test_symbolic_limits # cl_sym_derive on a tree with a number that is not finite; C over 8 MB is not compiled
     test_lyapunov_long  # long cases: ctest label "long", run by dev/test-long (not by scripts/test)
     hard/test_hard hard/test_hard_long) # the hard cases: label "hard"; the 1e5 s ones also "long"
@@ -16,7 +17,9 @@ foreach(src ${cl_test_programs} test_cost outputs_helper bench_rhs)
   add_executable(${t} ${src}.c)
   target_link_libraries(${t} PRIVATE chaoslab_core)
 endforeach()
-target_sources(test_progress PRIVATE ${CMAKE_SOURCE_DIR}/src/cli/cli.c ${CMAKE_SOURCE_DIR}/src/cli/datadir.c)
+foreach(t test_progress test_cli_parse)
+  target_sources(${t} PRIVATE ${CMAKE_SOURCE_DIR}/src/cli/cli.c ${CMAKE_SOURCE_DIR}/src/cli/datadir.c)
+endforeach()
 # the arguments of those that read the source tree
 set(test_user_system_args ${CMAKE_SOURCE_DIR})
 set(test_draw_args ${CMAKE_SOURCE_DIR})

@@ -1,10 +1,11 @@
-/* cli_precision.c - `chaoslab precision`: options, the study (precision.c), its table and the
+/* precision.c - `chaoslab precision`: options, the study (precision.c), its table and the
  * cheapest method per error target. */
 #include "cli/cli.h"
 
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,7 +13,6 @@
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
-#include <sundials/sundials_config.h>
 
 /* ---- precision ---- */
 
@@ -30,26 +30,48 @@ static void describe_precision(FILE *f)
            "with each of them, and its rows name method and controller; the other methods run once.\n");
 }
 
-static const struct cl_cli_option precision_options[] = {
-    {"--methods", "M,M,...", "the methods compared (precision.methods)", 0},
-    {"--tols", "T,T,...", "the tolerances of the adaptive methods, rtol = atol (precision.tols)", 0},
-    {"--dts", "D,D,...", "the steps of the fixed-step methods (precision.dts)", 0},
-    {"--repeat", "N", "timed repeats of every configuration, 1 .. 64 (precision.repeats)", 0},
-    {"--controllers", "C,C,...", "the step-size controllers of the ARKODE ERK methods (precision.controllers)", 0},
-    {"--set", "GROUP.KEY=VALUE", "a scene key's value, read like a value in the file", 1},
-    {"-o", "OUT.h5", "the file to write (default: SCENE_precision.h5)", 0},
-    {NULL, NULL, NULL, 0},
+/* What the options of precision set (NULL, 0: the scene's precision.* key). */
+struct precision_args {
+    const char *mlist, *tlist, *dlist, *clist; /* --methods, --tols, --dts, --controllers: comma-separated */
+    int repeats;                               /* --repeat N, 1 .. 64 */
+    struct cl_cli_sets sets;                   /* --set values, in their order */
+    const char *out;                           /* -o OUT.h5 (default: SCENE_precision.h5) */
 };
+
+/* --repeat N: a count from 1 to 64 (read as atoi does: "3x" is 3). */
+static int take_repeat(const struct cl_cli_take *t)
+{
+    int *repeats = t->slot;
+    *repeats = atoi(t->value);
+    if (*repeats < 1 || *repeats > 64) {
+        return cl_cli_usage(t->cmd, "--repeat needs a count from 1 to 64");
+    }
+    return 0;
+}
+
+#define PRECISION_AT(field) .at = offsetof(struct precision_args, field), .missing = "an option lacks its value"
+static const struct cl_cli_option precision_options[] = {
+    {"--methods", "M,M,...", "the methods compared (precision.methods)", 0, .take = cl_cli_take_string,
+     PRECISION_AT(mlist)},
+    {"--tols", "T,T,...", "the tolerances of the adaptive methods, rtol = atol (precision.tols)", 0,
+     .take = cl_cli_take_string, PRECISION_AT(tlist)},
+    {"--dts", "D,D,...", "the steps of the fixed-step methods (precision.dts)", 0, .take = cl_cli_take_string,
+     PRECISION_AT(dlist)},
+    {"--repeat", "N", "timed repeats of every configuration, 1 .. 64 (precision.repeats)", 0, .take = take_repeat,
+     PRECISION_AT(repeats)},
+    {"--controllers", "C,C,...", "the step-size controllers of the ARKODE ERK methods (precision.controllers)", 0,
+     .take = cl_cli_take_string, PRECISION_AT(clist)},
+    {"--set", "GROUP.KEY=VALUE", "a scene key's value, read like a value in the file", 1, .take = cl_cli_take_set,
+     PRECISION_AT(sets)},
+    {"-o", "OUT.h5", "the file to write (default: SCENE_precision.h5)", 0, .take = cl_cli_take_string, PRECISION_AT(out)},
+    {.flag = NULL},
+};
+#undef PRECISION_AT
 
 const struct cl_cli_command cl_cli_command_precision = {
     .name = "precision", .operands = "SCENE", .brief = "work-precision study: error against cost",
     .run = cl_cli_precision, .describe = describe_precision, .options = precision_options,
 };
-
-static void help_precision(void)
-{
-    cl_cli_help(&cl_cli_command_precision, stdout);
-}
 
 static int split_list(const char *arg, char parts[][64], int max)
 {
@@ -151,58 +173,67 @@ static void print_study(const struct cl_scene *sc, const struct cl_precision *re
     printf("  wrote %s (/precision)\n", path);
 }
 
-int cl_cli_precision(int argc, char **argv)
+/* The runs of the study into po: every method of ms at every tolerance of ts (an adaptive one; an
+ * ARKODE ERK one with each controller of ctrl) or every step of ds (a fixed-step one). Returns 0, or
+ * 2 after a message (an unknown method, one that cannot use relaxation, a value not positive). */
+static int add_runs(const struct cl_scene *sc, struct cl_precision_opts *po, char ms[][64], int nm, char ts[][64],
+                    int nt, char ds[][64], int nd, const int *ctrl, int nc)
 {
-    const char *scene = NULL, *out = NULL, *mlist = NULL, *tlist = NULL, *dlist = NULL, *clist = NULL; /* NULL: the scene's */
-    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    int nsets = 0, repeats = 0;
-    struct cl_error e = {CL_OK, ""};
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            help_precision();
-            free(sets);
-            return 0;
-        } else if ((strcmp(a, "--methods") == 0 || strcmp(a, "--tols") == 0 || strcmp(a, "--dts") == 0 ||
-                    strcmp(a, "--controllers") == 0 || strcmp(a, "-o") == 0 || strcmp(a, "--set") == 0 || strcmp(a, "--repeat") == 0) && i + 1 >= argc) {
-            free(sets);
-            return cl_cli_usage("precision", "an option lacks its value");
-        } else if (strcmp(a, "--methods") == 0) {
-            mlist = argv[++i];
-        } else if (strcmp(a, "--tols") == 0) {
-            tlist = argv[++i];
-        } else if (strcmp(a, "--dts") == 0) {
-            dlist = argv[++i];
-        } else if (strcmp(a, "--controllers") == 0) {
-            clist = argv[++i];
-        } else if (strcmp(a, "-o") == 0) {
-            out = argv[++i];
-        } else if (strcmp(a, "--set") == 0) {
-            if (cl_cli_check_set("precision", argv[i + 1]) != 0) {
-                free(sets);
+    for (int i = 0; i < nm; i++) {
+        /* NAME+relaxation: the method with relaxation RK (a conservative scene, a method that can) */
+        char base[64];
+        const char *plus = strstr(ms[i], "+relaxation");
+        int relax = plus && plus[strlen("+relaxation")] == '\0';
+        snprintf(base, sizeof base, "%.*s", relax ? (int)(plus - ms[i]) : (int)strlen(ms[i]), ms[i]);
+        const struct cl_method *me = cl_registry_method(base);
+        if (me && relax && (!cl_method_can(me, CL_CAP_RELAXATION) || !sc->conservative || !sc->sys->grad)) {
+            fprintf(stderr, "%s precision: --methods: %s: %s (expected a method `chaoslab list` marks in its relax "
+                    "column, on a scene without damping or drive)\n", cl_cli_prog, ms[i],
+                    !cl_method_can(me, CL_CAP_RELAXATION) ? "this method cannot use relaxation"
+                                                          : "the scene's energy is not conserved, or has no gradient");
+            return 2;
+        }
+        if (!me) {
+            fprintf(stderr, "%s precision: --methods: unknown method '%s' (expected one of %s, each optionally +relaxation)\n", cl_cli_prog, ms[i],
+                    cl_registry_method_list());
+            return 2;
+        }
+        /* a method without an error estimate of its own is studied at fixed steps */
+        int fixed = cl_method_can(me, CL_CAP_FIXED_STEP) && !cl_method_can(me, CL_CAP_EMBEDDED);
+        int erk = cl_method_can(me, CL_CAP_CONTROLLER) && !fixed;
+        for (int c = 0; c < (erk ? nc : 1); c++)
+        for (int j = 0; j < (fixed ? nd : nt) && po->nruns < CL_PRECISION_MAX; j++) {
+            char why[128];
+            double v;
+            if (cl_expr_eval(fixed ? ds[j] : ts[j], &v, why, sizeof why) != 0 || !(v > 0)) {
+                fprintf(stderr, "%s precision: '%s' is not a positive number (%s)\n", cl_cli_prog, fixed ? ds[j] : ts[j], why);
                 return 2;
             }
-            sets[nsets++] = argv[++i];
-        } else if (strcmp(a, "--repeat") == 0) {
-            repeats = atoi(argv[++i]);
-            if (repeats < 1 || repeats > 64) {
-                free(sets);
-                return cl_cli_usage("precision", "--repeat needs a count from 1 to 64");
-            }
-        } else if (a[0] == '-' && a[1]) {
-            free(sets);
-            return cl_cli_unknown_option("precision", a);
-        } else if (!scene) {
-            scene = a;
-        } else {
-            free(sets);
-            return cl_cli_usage("precision", "more than one scene given");
+            po->names[po->nruns] = ms[i]; /* as the user wrote it: name or alias */
+            po->methods[po->nruns] = me;
+            po->values[po->nruns] = v;
+            po->controllers[po->nruns] = erk ? ctrl[c] : CL_CTRL_NONE;
+            po->relax[po->nruns] = relax;
+            po->fixed[po->nruns++] = fixed;
         }
     }
-    if (!scene) {
+    return 0;
+}
+
+int cl_cli_precision(int argc, char **argv)
+{
+    const char *scene;
+    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+    struct precision_args a = {.sets = {sets, 0, argc + 1}};
+    struct cl_error e = {CL_OK, ""};
+    int n, prc = sets ? cl_cli_parse(&cl_cli_command_precision, argc, argv, &a, &scene, 1, &n, "more than one scene given")
+                      : 1;
+    if (prc >= 0 || n < 1) {
         free(sets);
-        return cl_cli_usage("precision", "no scene given");
+        return prc >= 0 ? prc : cl_cli_usage("precision", "no scene given");
     }
+    const char *out = a.out, *mlist = a.mlist, *tlist = a.tlist, *dlist = a.dlist, *clist = a.clist;
+    int nsets = a.sets.n, repeats = a.repeats;
     struct cl_scene *sc = calloc(1, sizeof *sc);
     struct cl_precision_opts *po = calloc(1, sizeof *po);
     struct cl_precision *res = calloc(1, sizeof *res);
@@ -240,55 +271,12 @@ int cl_cli_precision(int argc, char **argv)
         ctrl[nc++] = cl_method_can(sc->meth, CL_CAP_CONTROLLER) && sc->dt <= 0.0 ? sc->ctrl : CL_CTRL_DEFAULT;
     }
     memcpy(po->soderlind, sc->soderlind, sizeof po->soderlind);
-    for (int i = 0; i < nm; i++) {
-        /* NAME+relaxation: the method with relaxation RK (a conservative scene, a method that can) */
-        char base[64];
-        const char *plus = strstr(ms[i], "+relaxation");
-        int relax = plus && plus[strlen("+relaxation")] == '\0';
-        snprintf(base, sizeof base, "%.*s", relax ? (int)(plus - ms[i]) : (int)strlen(ms[i]), ms[i]);
-        const struct cl_method *me = cl_registry_method(base);
-        if (me && relax && (!cl_method_can(me, CL_CAP_RELAXATION) || !sc->conservative || !sc->sys->grad)) {
-            fprintf(stderr, "%s precision: --methods: %s: %s (expected a method `chaoslab list` marks in its relax "
-                    "column, on a scene without damping or drive)\n", cl_cli_prog, ms[i],
-                    !cl_method_can(me, CL_CAP_RELAXATION) ? "this method cannot use relaxation"
-                                                          : "the scene's energy is not conserved, or has no gradient");
-            cl_scene_free(sc);
-            free(sc);
-            free(po);
-            free(res);
-            return 2;
-        }
-        if (!me) {
-            fprintf(stderr, "%s precision: --methods: unknown method '%s' (expected one of %s, each optionally +relaxation)\n", cl_cli_prog, ms[i],
-                    cl_registry_method_list());
-            cl_scene_free(sc);
-            free(sc);
-            free(po);
-            free(res);
-            return 2;
-        }
-        /* a method without an error estimate of its own is studied at fixed steps */
-        int fixed = cl_method_can(me, CL_CAP_FIXED_STEP) && !cl_method_can(me, CL_CAP_EMBEDDED);
-        int erk = cl_method_can(me, CL_CAP_CONTROLLER) && !fixed;
-        for (int c = 0; c < (erk ? nc : 1); c++)
-        for (int j = 0; j < (fixed ? nd : nt) && po->nruns < CL_PRECISION_MAX; j++) {
-            char why[128];
-            double v;
-            if (cl_expr_eval(fixed ? ds[j] : ts[j], &v, why, sizeof why) != 0 || !(v > 0)) {
-                fprintf(stderr, "%s precision: '%s' is not a positive number (%s)\n", cl_cli_prog, fixed ? ds[j] : ts[j], why);
-                cl_scene_free(sc);
-                free(sc);
-                free(po);
-                free(res);
-                return 2;
-            }
-            po->names[po->nruns] = ms[i]; /* as the user wrote it: name or alias */
-            po->methods[po->nruns] = me;
-            po->values[po->nruns] = v;
-            po->controllers[po->nruns] = erk ? ctrl[c] : CL_CTRL_NONE;
-            po->relax[po->nruns] = relax;
-            po->fixed[po->nruns++] = fixed;
-        }
+    if (add_runs(sc, po, ms, nm, ts, nt, ds, nd, ctrl, nc) != 0) {
+        cl_scene_free(sc);
+        free(sc);
+        free(po);
+        free(res);
+        return 2;
     }
     po->repeats = repeats;
     po->ref_tol = 1e-13;
