@@ -81,7 +81,8 @@ set(CL_CORE_SOURCES
 set(CL_SCENE_SOURCES src/scene/scene.c src/scene/sweep.c)
 set(CL_SYSTEM_SOURCES src/system/system.c src/system/model.c src/system/surface.c src/system/draw.c
   src/system/spring_pendulum.c src/system/pendulum.c src/system/thesis_ivp.c)
-set(CL_USER_SOURCES src/system/user/user.c src/system/user/ode.c src/system/user/lagrangian.c
+set(CL_USER_SOURCES src/system/user/read.c src/system/user/bind.c src/system/user/draw.c src/system/user/ode.c
+  src/system/user/lagrangian.c src/system/user/massmatrix.c
   src/system/user/symbolic.cc src/system/user/compiled.c)
 set(CL_ENGINE_SOURCES src/engine/engine.c src/engine/methods.c src/engine/arkode.c src/engine/erk.c src/engine/sprk.c
   src/engine/cvode.c src/engine/gsl.c src/engine/nvector_small.c src/engine/stability.c)

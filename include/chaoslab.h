@@ -88,7 +88,8 @@ struct cl_param {
 
 /* An optional physical term of a system. It enters the right-hand side only when the scene
  * switches it on (effects.<name> = on); its parameters are the keys effects.<param name>.
- * Every callback gets the system's ctx as its last argument (read-only: shared by threads). */
+ * Every callback gets the effect's own ctx (the field ctx below, not the system's) as its last
+ * argument (read-only: shared by threads). */
 struct cl_effect {
     const char *name;              /* switch key: effects.<name> */
     const char *doc;               /* one line */
@@ -115,6 +116,8 @@ struct cl_effect {
     /* When separable = 0: why, completing "effects.<name> ...", e.g. "makes the velocity equation
      * depend on the velocities" (NULL: "is not declared separable"). */
     const char *not_separable;
+    const void *ctx;               /* the effect's data, handed to every callback above; owned
+                                      by the system instance (default NULL: built-ins) */
 };
 
 /* A system INSTANCE: made by its factory (struct cl_system_factory) from a scene, read-only

@@ -282,8 +282,8 @@ int main(int argc, char **argv)
     }
     sys_rhs_ptr = sys->rhs;
     int nv = V_MB;
-    if (user && user->general) {
-        mb_ptr = user->mb;
+    if (user && user->bind.general) {
+        mb_ptr = user->bind.mb;
         nv = NV;
     }
 
@@ -313,7 +313,7 @@ int main(int argc, char **argv)
     }
     printf("system %s\ncalls %ld\nreps %d\n", sys->name, calls, reps);
     if (user) {
-        printf("derive_s %.4f\ncode_s %.4f\ncode_cached %d\n", user->derive_seconds, user->code.seconds, user->code.cached);
+        printf("derive_s %.4f\ncode_s %.4f\ncode_cached %d\n", user->bind.derive_seconds, user->bind.code.seconds, user->bind.code.cached);
     }
     if (ref) {
         printf("check_max_rel_diff %.3e\ncheck_against %s\n", compare(&m, ref), ref);

@@ -224,7 +224,8 @@ static void test_rate_of(void)
 }
 
 /* A system made at run time: a factory reads its equation's constant from the scene's entries
- * into a ctx, and every callback (system and effect) sees that ctx through the model. */
+ * into a ctx, and every system callback sees that ctx through the model (an effect's callbacks
+ * see the effect's own). */
 struct osc_ctx {
     double w2;   /* omega^2 [1/s^2], from the entry oscillator.omega */
     int magic;
@@ -260,23 +261,25 @@ static void osc_jac(double t, const double *y, double *J, const double *p, const
     const struct osc_ctx *c = ctx;
     J[0] = 0, J[1] = 1, J[2] = -c->w2, J[3] = 0;
 }
+/* The effect's own ctx (struct cl_effect.ctx), not the system's. */
+static const struct osc_ctx push_ctx = {0.0, 4711};
 static void push_rhs(double t, const double *y, double *dydt, const double *p, const double *q, const void *ctx)
 {
     (void)t;
     (void)y;
     const struct osc_ctx *c = ctx;
-    dydt[1] += c->magic == 2385 ? q[0] / p[0] : NAN;
+    dydt[1] += c->magic == 4711 ? q[0] / p[0] : NAN;
 }
 static double push_power(double t, const double *y, const double *p, const double *q, const void *ctx)
 {
     (void)t;
     (void)p;
     const struct osc_ctx *c = ctx;
-    return c->magic == 2385 ? q[0] * y[1] : NAN;
+    return c->magic == 4711 ? q[0] * y[1] : NAN;
 }
 static const struct cl_effect osc_effects[] = {
-    {"push", "constant force", osc_push_params, push_rhs, NULL, push_power, NULL, NULL, 1, NULL},
-    {NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL},
+    {"push", "constant force", osc_push_params, push_rhs, NULL, push_power, NULL, NULL, 1, NULL, &push_ctx},
+    {NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL, NULL},
 };
 
 static struct cl_system *osc_create(const struct cl_system_factory *f, struct cl_scene_entry *ent, int n,
@@ -356,7 +359,7 @@ static void test_runtime_system(void)
     m.neq = 3;
     rc = cl_model_rhs(0.0, y3, f3, &m);
     check_true(rc == 0 && f3[1] == -9.0 * 0.7 + 0.25 && f3[2] == 0.5 * -0.3,
-               "effect rhs and power see the system's ctx");
+               "effect rhs and power see the effect's own ctx");
     char names[512] = "";
     cl_system_keys(sys, count_keys, names);
     check_true(strcmp(names, "parameters.m initial.x initial.v effects.push effects.push ") == 0,

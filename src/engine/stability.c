@@ -271,7 +271,7 @@ double cl_stab_step(struct cl_stab *c, double t, const double *y, double h, int 
     m->sys->jac(t, y, J, m->p, m->sys->ctx); /* the system's block: tangent vectors and W add none */
     for (int i = 0; i < m->n_active; i++) {
         if (m->active[i]->jac) {
-            m->active[i]->jac(t, y, J, m->p, m->q[i], m->sys->ctx);
+            m->active[i]->jac(t, y, J, m->p, m->q[i], m->active[i]->ctx);
         }
     }
     c->jac_evals++;

@@ -11,7 +11,7 @@
 static int twin_effects(double t, const double *y, double *dydt, const struct cl_model *m)
 {
     for (int i = 0; i < m->n_active; i++) {
-        m->active[i]->rhs(t, y + m->sys->dim, dydt + m->sys->dim, m->p, m->q[i], m->sys->ctx);
+        m->active[i]->rhs(t, y + m->sys->dim, dydt + m->sys->dim, m->p, m->q[i], m->active[i]->ctx);
     }
     return 0;
 }
@@ -35,7 +35,7 @@ int cl_model_tangent_init(struct cl_model *m, int k)
         s->jac(1.25 + p, y, J, m->p, s->ctx);
         for (int i = 0; i < m->n_active; i++) {
             if (m->active[i]->jac) {
-                m->active[i]->jac(1.25 + p, y, J, m->p, m->q[i], s->ctx);
+                m->active[i]->jac(1.25 + p, y, J, m->p, m->q[i], m->active[i]->ctx);
             }
         }
         for (int i = 0; i < n * n; i++) {
@@ -90,7 +90,7 @@ int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m)
         return 1;
     }
     for (int i = 0; i < m->n_active; i++) {
-        m->active[i]->rhs(t, y, dydt, m->p, m->q[i], s->ctx);
+        m->active[i]->rhs(t, y, dydt, m->p, m->q[i], m->active[i]->ctx);
     }
     if (m->ntan) {
         /* V' = J(x) V over the structural nonzeros of J (4 of 16 for the spring pendulum, plus
@@ -100,7 +100,7 @@ int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m)
         s->jac(t, y, J, m->p, s->ctx);
         for (int i = 0; i < m->n_active; i++) {
             if (m->active[i]->jac) {
-                m->active[i]->jac(t, y, J, m->p, m->q[i], s->ctx);
+                m->active[i]->jac(t, y, J, m->p, m->q[i], m->active[i]->ctx);
             }
         }
         for (int c = 0; c < m->ntan; c++) {
@@ -136,7 +136,7 @@ int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m)
         double w = 0.0;
         for (int i = 0; i < m->n_active; i++) {
             if (m->active[i]->power) {
-                w += m->active[i]->power(t, y, m->p, m->q[i], s->ctx);
+                w += m->active[i]->power(t, y, m->p, m->q[i], m->active[i]->ctx);
             }
         }
         dydt[s->dim] = w;
@@ -155,7 +155,7 @@ int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m)
     s->jac(t, y, Js, m->p, s->ctx);
     for (int i = 0; i < m->n_active; i++) {
         if (m->active[i]->jac) {
-            m->active[i]->jac(t, y, Js, m->p, m->q[i], s->ctx);
+            m->active[i]->jac(t, y, Js, m->p, m->q[i], m->active[i]->ctx);
         }
     }
     memset(J, 0, (size_t)(N * N) * sizeof *J);
@@ -174,13 +174,13 @@ int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m)
             yp[j] = y[j] + h;
             for (int i = 0; i < m->n_active; i++) {
                 if (m->active[i]->power) {
-                    wp += m->active[i]->power(t, yp, m->p, m->q[i], s->ctx);
+                    wp += m->active[i]->power(t, yp, m->p, m->q[i], m->active[i]->ctx);
                 }
             }
             yp[j] = y[j] - h;
             for (int i = 0; i < m->n_active; i++) {
                 if (m->active[i]->power) {
-                    wm += m->active[i]->power(t, yp, m->p, m->q[i], s->ctx);
+                    wm += m->active[i]->power(t, yp, m->p, m->q[i], m->active[i]->ctx);
                 }
             }
             J[n * N + j] = (wp - wm) / (2.0 * h);
@@ -203,7 +203,7 @@ double cl_model_energy(const struct cl_model *m, const double *y)
     double E = m->sys->energy(y, m->p, m->sys->ctx);
     for (int i = 0; i < m->n_active; i++) {
         if (m->active[i]->energy) {
-            E += m->active[i]->energy(y, m->p, m->q[i], m->sys->ctx);
+            E += m->active[i]->energy(y, m->p, m->q[i], m->active[i]->ctx);
         }
     }
     return E;
@@ -223,7 +223,7 @@ int cl_model_energy_grad(const struct cl_model *m, const double *y, double *g)
     s->grad(y, g, m->p, s->ctx);
     for (int i = 0; i < m->n_active; i++) {
         if (m->active[i]->grad) {
-            m->active[i]->grad(y, g, m->p, m->q[i], s->ctx);
+            m->active[i]->grad(y, g, m->p, m->q[i], m->active[i]->ctx);
         }
     }
     return 0;

@@ -118,10 +118,10 @@ static double drive_power(double t, const double *y, const double *p, const doub
 static const struct cl_effect effects[] = {
     {"damping", "viscous damping torque -c phi_dot at the pivot",
      damping_params, damping_rhs, NULL, damping_power, damping_jac, NULL, 0,
-     "makes the velocity equation depend on the velocities"},
+     "makes the velocity equation depend on the velocities", NULL},
     {"drive", "periodic torque drive_amplitude cos(drive_omega t) at the pivot",
-     drive_params, drive_rhs, NULL, drive_power, NULL, NULL, 1, NULL},
-    {NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL},
+     drive_params, drive_rhs, NULL, drive_power, NULL, NULL, 1, NULL, NULL},
+    {NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL, NULL},
 };
 
 static const int rate_of[2] = {1, -1}; /* d phi/dt = phi_dot */

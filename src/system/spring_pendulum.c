@@ -215,13 +215,13 @@ static double drive_power(double t, const double *y, const double *p, const doub
 
 static const struct cl_effect effects[] = {
     {"gravity", "uniform gravity g at angle gravity_angle (conservative: adds to E)",
-     gravity_params, gravity_rhs, gravity_energy, NULL, gravity_jac, gravity_grad, 1, NULL},
+     gravity_params, gravity_rhs, gravity_energy, NULL, gravity_jac, gravity_grad, 1, NULL, NULL},
     {"damping", "viscous damping torques -c1 gamma_dot, -c2 theta_dot at the pivots",
      damping_params, damping_rhs, NULL, damping_power, damping_jac, NULL, 0,
-     "makes the velocity equation depend on the velocities"},
+     "makes the velocity equation depend on the velocities", NULL},
     {"drive", "periodic torque drive_amplitude cos(drive_omega t) on pendulum 1",
-     drive_params, drive_rhs, NULL, drive_power, NULL, NULL, 1, NULL},
-    {NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL},
+     drive_params, drive_rhs, NULL, drive_power, NULL, NULL, 1, NULL, NULL},
+    {NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL, NULL},
 };
 
 static const int rate_of[4] = {1, -1, 3, -1}; /* d gamma/dt = gamma_dot, d theta/dt = theta_dot */

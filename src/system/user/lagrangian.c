@@ -1,4 +1,4 @@
-/* system_lagrangian.c - a mechanical system given by its Lagrangian in the scene
+/* lagrangian.c - a mechanical system given by its Lagrangian in the scene
  * (system = lagrangian), the thesis's §1 route: generalized coordinates, then T - V.
  *
  *   system = lagrangian
@@ -15,13 +15,12 @@
  *   [draw]                        optional, for `chaoslab animate` and the geometry figure: the
  *   pivot = 0, 0                  point masses are drawn at their (x, y) (z is not drawn); NAME =
  *   rods = pivot-bob1, bob1-bob2  x, y adds a point (a pivot when it uses neither the state nor
- *   springs = bob1-bob2           t), rods and springs join points (system_user.c)
+ *   springs = bob1-bob2           t), rods and springs join points (draw.c)
  *
  * symbolic.cc derives M = d2L/dq_dot2, the rest b of the Euler-Lagrange equations, the energy
  * and the Jacobian. A diagonal M gives explicit equations; otherwise each right-hand side call
- * solves M q'' = b here, by Cholesky (GSL: M is symmetric positive definite for T > 0), and the
- * Jacobian uses d(M^-1 b)/dy_k = M^-1 (db/dy_k - dM/dy_k M^-1 b). */
-#include "system/user/user.h"
+ * solves M q'' = b (massmatrix.c, the callbacks this factory hands to cl_user_finish). */
+#include "system/user/massmatrix.h"
 
 /* The longest [mass.NAME] NAME: inih keeps 49 characters of a section name and cuts a longer one
  * without a word, so "mass." + NAME of 49 characters may be a cut one and is refused, never used. */
@@ -29,106 +28,13 @@
 
 #include <ctype.h>
 #include <gsl/gsl_errno.h>
-#include <gsl/gsl_linalg.h>
 #include <stdio.h>
 #include <string.h>
 
 #define NC (CL_MAX_DIM / 2) /* most coordinates */
 
-/* Factor M (n x n, in place) by Cholesky; -1 when it is not positive definite. */
-static int factor(int n, double *M)
-{
-    gsl_matrix_view mv = gsl_matrix_view_array(M, (size_t)n, (size_t)n);
-    return gsl_linalg_cholesky_decomp1(&mv.matrix) == GSL_SUCCESS ? 0 : -1;
-}
-
-/* x = M^-1 x with M factored. */
-static void solve(int n, double *M, double *x)
-{
-    gsl_matrix_view mv = gsl_matrix_view_array(M, (size_t)n, (size_t)n);
-    gsl_vector_view xv = gsl_vector_view_array(x, (size_t)n);
-    gsl_linalg_cholesky_svx(&mv.matrix, &xv.vector);
-}
-
-int cl_lagrangian_rhs(const struct cl_user *u, double t, const double *y, double *f, const double *p)
-{
-    int n = u->ncoord;
-    double M[NC * NC], b[NC];
-    if (u->mb(t, y, p, M, b) != 0 || factor(n, M) != 0) {
-        return 1;
-    }
-    solve(n, M, b);
-    for (int i = 0; i < n; i++) {
-        f[2 * i] = y[2 * i + 1];
-        f[2 * i + 1] = b[i];
-    }
-    return 0;
-}
-
-/* J of a = M^-1 v (v = b, or an effect's force g with its derivatives dv): column k is
- * M^-1 (dv/dy_k - dM/dy_k a), into the velocity rows of J (added when add). */
-static void accel_jac(const struct cl_user *u, double t, const double *y, const double *p, const double *v,
-                      const double *dv, double *J, int add)
-{
-    int n = u->ncoord, dim = u->dim;
-    double M[NC * NC], b[NC], a[NC], dM[CL_MAX_DIM * NC * NC], db[CL_MAX_DIM * NC], col[NC];
-    u->mb(t, y, p, M, b);
-    u->dmb(t, y, p, dM, db);
-    if (factor(n, M) != 0) {
-        return; /* the right-hand side reports it */
-    }
-    memcpy(a, v ? v : b, sizeof a);
-    solve(n, M, a);
-    for (int k = 0; k < dim; k++) {
-        for (int i = 0; i < n; i++) {
-            double s = (dv ? dv : db)[k * n + i];
-            for (int j = 0; j < n; j++) {
-                s -= dM[k * n * n + i * n + j] * a[j];
-            }
-            col[i] = s;
-        }
-        solve(n, M, col);
-        for (int i = 0; i < n; i++) {
-            double *Jik = &J[(2 * i + 1) * dim + k];
-            *Jik = add ? *Jik + col[i] : col[i];
-        }
-    }
-}
-
-void cl_lagrangian_jac(const struct cl_user *u, double t, const double *y, double *J, const double *p)
-{
-    int n = u->ncoord, dim = u->dim;
-    for (int i = 0; i < n; i++) {
-        for (int k = 0; k < dim; k++) {
-            J[2 * i * dim + k] = k == 2 * i + 1; /* dq_i/dt = q_dot_i */
-        }
-    }
-    accel_jac(u, t, y, p, NULL, NULL, J, 0);
-}
-
-void cl_lagrangian_effect_rhs(const struct cl_user *u, int k, double t, const double *y, double *f, const double *p,
-                              const double *q)
-{
-    int n = u->ncoord;
-    double M[NC * NC], b[NC], g[NC];
-    u->eff[k].g(t, y, p, q, g);
-    if (u->mb(t, y, p, M, b) != 0 || factor(n, M) != 0) {
-        return;
-    }
-    solve(n, M, g);
-    for (int i = 0; i < n; i++) {
-        f[2 * i + 1] += g[i];
-    }
-}
-
-void cl_lagrangian_effect_jac(const struct cl_user *u, int k, double t, const double *y, double *J, const double *p,
-                              const double *q)
-{
-    double g[NC], dg[CL_MAX_DIM * NC];
-    u->eff[k].g(t, y, p, q, g);
-    u->eff[k].dg(t, y, p, q, dg);
-    accel_jac(u, t, y, p, g, dg, J, 1);
-}
+static const struct cl_user_ops massmatrix_ops = {cl_massmatrix_rhs, cl_massmatrix_jac, cl_massmatrix_effect_rhs,
+                                                  cl_massmatrix_effect_jac};
 
 static int lagrangian_effect_key(const struct cl_user *u, const char *key, char *why, size_t len)
 {
@@ -139,8 +45,8 @@ static int lagrangian_effect_key(const struct cl_user *u, const char *key, char 
         return 1;
     }
     if (strncmp(key, "Q.", 2) == 0) {
-        for (int i = 0; i < u->ncoord; i++) {
-            if (strcmp(u->state[2 * i], key + 2) == 0) {
+        for (int i = 0; i < u->read.ncoord; i++) {
+            if (strcmp(u->read.state[2 * i], key + 2) == 0) {
                 return 2 + i;
             }
         }
@@ -164,7 +70,7 @@ static enum cl_status read_coordinates(struct cl_user *u, const struct cl_scene_
         while (l && (tok[l - 1] == ' ' || tok[l - 1] == '\t')) {
             tok[--l] = '\0';
         }
-        if (u->ncoord >= NC) {
+        if (u->read.ncoord >= NC) {
             return cl_error_set(e, CL_ERR_SCENE, "%s: %s: more than %d coordinates", cl_user_where(u, en, wb, sizeof wb),
                                 en->key, NC);
         }
@@ -177,10 +83,10 @@ static enum cl_status read_coordinates(struct cl_user *u, const struct cl_scene_
         if (cl_user_add_state(u, tok, en, e) != CL_OK || cl_user_add_state(u, vel, en, e) != CL_OK) {
             return e->code;
         }
-        u->rate_of[2 * u->ncoord] = 2 * u->ncoord + 1;
-        u->ncoord++;
+        u->read.rate_of[2 * u->read.ncoord] = 2 * u->read.ncoord + 1;
+        u->read.ncoord++;
     }
-    if (u->ncoord == 0) {
+    if (u->read.ncoord == 0) {
         return cl_error_set(e, CL_ERR_SCENE, "%s: %s: no coordinates (expected names separated by commas)",
                             cl_user_where(u, en, wb, sizeof wb), en->key);
     }
@@ -280,16 +186,9 @@ static struct cl_system *lagrangian_create(const struct cl_system_factory *f, st
     if (cl_user_read_common(u, ent, n, lagrangian_effect_key, e) != CL_OK) {
         goto fail;
     }
-    for (int i = 0; i < u->ncoord; i++) { /* every coordinate needs its initial value */
-        char key[160];
-        snprintf(key, sizeof key, "initial.%s", u->state[2 * i]);
-        int found = 0;
-        for (int j = 0; j < n; j++) {
-            found |= strcmp(ent[j].key, key) == 0;
-        }
-        if (!found) {
-            cl_error_set(e, CL_ERR_SCENE, "%s: %s: missing (every coordinate needs an initial value in [initial]; "
-                         "velocities default to 0)", cl_user_where(u, &ent[ic], wb, sizeof wb), key);
+    for (int i = 0; i < u->read.ncoord; i++) {
+        if (cl_user_need_initial(u, ent, n, u->read.state[2 * i], &ent[ic], "every coordinate needs an initial value "
+                                 "in [initial]; velocities default to 0", e) != CL_OK) {
             goto fail;
         }
     }
@@ -314,7 +213,7 @@ static struct cl_system *lagrangian_create(const struct cl_system_factory *f, st
         }
     }
     int slots[3] = {iL, iT, iV};
-    struct cl_sym_expr *dst[3] = {&u->sym.L, &u->sym.T, &u->sym.V};
+    struct cl_sym_expr *dst[3] = {&u->read.sym.L, &u->read.sym.T, &u->read.sym.V};
     for (int j = 0; j < 3; j++) {
         if (slots[j] >= 0) {
             int x = cl_user_parse(u, &ent[slots[j]], e);
@@ -324,14 +223,14 @@ static struct cl_system *lagrangian_create(const struct cl_system_factory *f, st
             *dst[j] = cl_user_tree(u, x);
         }
     }
-    u->sym.nmass = nmass;
-    u->sym.mass = masses;
-    snprintf(u->doc, sizeof u->doc, "Lagrangian system of %d coordinates from the scene", u->ncoord);
-    u->sys.doc = u->doc;
-    if (cl_user_finish(u, e) != CL_OK) {
+    u->read.sym.nmass = nmass;
+    u->read.sym.mass = masses;
+    snprintf(u->read.doc, sizeof u->read.doc, "Lagrangian system of %d coordinates from the scene", u->read.ncoord);
+    u->sys.doc = u->read.doc;
+    if (cl_user_finish(u, &massmatrix_ops, e) != CL_OK) {
         goto fail;
     }
-    u->sym.mass = NULL; /* masses lived on this stack: the derivation is done */
+    u->read.sym.mass = NULL; /* masses lived on this stack: the derivation is done */
     /* the drawing: every point mass a bob at its (x, y) (z is not drawn), then [draw] (after the
      * derivation, whose messages about the masses' expressions come first) */
     for (int a = 0; a < nmass; a++) {

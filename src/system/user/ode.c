@@ -1,4 +1,4 @@
-/* system_ode.c - any first-order system written in the scene (system = ode):
+/* ode.c - any first-order system written in the scene (system = ode):
  *
  *   system = ode
  *   [equations]            one line per state variable, in state order: its time derivative
@@ -11,7 +11,7 @@
  *   y = A*cos(w*t)         to d STATE/dt; effects.A, effects.w are its parameters
  *   [draw]                 optional, for `chaoslab animate`: NAME = x, y points in the state,
  *   sun = 0, 0             t and parameters (a pivot when it uses neither the state nor t),
- *   planet = x, y          rods = a-b, springs = a-b (system_user.c)
+ *   planet = x, y          rods = a-b, springs = a-b (draw.c)
  *
  * The Jacobian and the gradient of the invariant are derived symbolically (symbolic.cc); an
  * effect's power is grad E . term (the rate of change of the invariant it causes). */
@@ -22,8 +22,8 @@
 
 static int ode_effect_key(const struct cl_user *u, const char *key, char *why, size_t len)
 {
-    for (int i = 0; i < u->dim; i++) {
-        if (strcmp(u->state[i], key) == 0) {
+    for (int i = 0; i < u->read.dim; i++) {
+        if (strcmp(u->read.state[i], key) == 0) {
             return 2 + i;
         }
     }
@@ -67,35 +67,28 @@ static struct cl_system *ode_create(const struct cl_system_factory *f, struct cl
     if (cl_user_read_common(u, ent, n, ode_effect_key, e) != CL_OK) {
         goto fail;
     }
-    for (int i = 0; i < neq; i++) { /* every state variable needs an initial value */
-        char key[160];
-        snprintf(key, sizeof key, "initial.%s", u->state[i]);
-        int found = 0;
-        for (int j = 0; j < n; j++) {
-            found |= strcmp(ent[j].key, key) == 0;
-        }
-        if (!found) {
-            cl_error_set(e, CL_ERR_SCENE, "%s: %s: missing (every state variable of [equations] needs an initial value "
-                         "in [initial])", cl_user_where(u, &ent[eq[i]], wb, sizeof wb), key);
+    for (int i = 0; i < neq; i++) {
+        if (cl_user_need_initial(u, ent, n, u->read.state[i], &ent[eq[i]], "every state variable of [equations] "
+                                 "needs an initial value in [initial]", e) != CL_OK) {
             goto fail;
         }
         int x = cl_user_parse(u, &ent[eq[i]], e);
         if (x < 0) {
             goto fail;
         }
-        u->sym.rhs[i] = cl_user_tree(u, x);
+        u->read.sym.rhs[i] = cl_user_tree(u, x);
     }
-    u->sym.energy = cl_user_tree(u, -1);
+    u->read.sym.energy = cl_user_tree(u, -1);
     if (inv >= 0) {
         int x = cl_user_parse(u, &ent[inv], e);
         if (x < 0) {
             goto fail;
         }
-        u->sym.energy = cl_user_tree(u, x);
+        u->read.sym.energy = cl_user_tree(u, x);
     }
-    snprintf(u->doc, sizeof u->doc, "first-order system of %d equations from the scene", u->dim);
-    u->sys.doc = u->doc;
-    if (cl_user_finish(u, e) != CL_OK || cl_user_read_draw(u, ent, n, e) != CL_OK) {
+    snprintf(u->read.doc, sizeof u->read.doc, "first-order system of %d equations from the scene", u->read.dim);
+    u->sys.doc = u->read.doc;
+    if (cl_user_finish(u, NULL, e) != CL_OK || cl_user_read_draw(u, ent, n, e) != CL_OK) {
         goto fail;
     }
     return &u->sys;
