@@ -83,7 +83,7 @@ set(CL_SYSTEM_SOURCES src/system/system.c src/system/model.c src/system/surface.
   src/system/spring_pendulum.c src/system/pendulum.c src/system/thesis_ivp.c)
 set(CL_USER_SOURCES src/system/user/read.c src/system/user/bind.c src/system/user/draw.c src/system/user/ode.c
   src/system/user/lagrangian.c src/system/user/massmatrix.c
-  src/system/user/symbolic.cc src/system/user/compiled.c)
+  src/system/user/symbolic.cc src/system/user/cprint.cc src/system/user/compiled.c)
 set(CL_ENGINE_SOURCES src/engine/engine.c src/engine/methods.c src/engine/arkode.c src/engine/erk.c src/engine/sprk.c
   src/engine/cvode.c src/engine/gsl.c src/engine/nvector_small.c src/engine/stability.c)
 set(CL_ANALYSIS_SOURCES src/analysis/trajectory.c src/analysis/section.c src/analysis/sensitivity.c
