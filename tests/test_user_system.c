@@ -19,7 +19,9 @@
  *   reference), and the energies at the crossings agree to twice the integration's energy error.
  * - Damping + drive: the work W and the balance E - E0 - W to 1e-10.
  * - Separability: the scene's system is separable (constant M, forces of the positions and t),
- *   so leapfrog runs on it and matches the built-in's leapfrog (dt = 1e-3, 10 s) to 1e-11. */
+ *   so leapfrog runs on it and matches the built-in's leapfrog (dt = 1e-3, 10 s) to 1e-11.
+ * - A non-diagonal mass matrix (the double pendulum) with two effects: f against the closed form,
+ *   J against differences of f. */
 #include "chaoslab.h"
 #include "run.h"
 #include "check.h"
@@ -350,6 +352,79 @@ static void test_printer(void)
     cl_scene_free(&sc);
 }
 
+/* A non-diagonal mass matrix (the double pendulum, M q'' = b + Q solved each call) with two
+ * effects, a Rayleigh damping and a drive on theta1: f against the closed form, with
+ *   M = [[(m1 + m2) l1^2, m2 l1 l2 c], [m2 l1 l2 c, m2 l2^2]], c = cos(theta1 - theta2),
+ *   b = (-m2 l1 l2 s w2^2 - (m1 + m2) g l1 sin theta1, m2 l1 l2 s w1^2 - m2 g l2 sin theta2), s = sin(theta1 - theta2),
+ *   Q = (-k w1 + A cos(w t), -k w2),
+ * to 1e-13 relative (Cramer's rule here, Cholesky there), and J against central differences of f
+ * (step 1e-6: truncation ~1e-12, round-off ~1e-10 relative to the row's scale; 1e-7 asked). */
+static void test_massmatrix(void)
+{
+    static const char text[] = "system = lagrangian\n[lagrangian]\ncoordinates = theta1, theta2\n"
+                               "V = -(m1 + m2)*g*l1*cos(theta1) - m2*g*l2*cos(theta2)\n"
+                               "[mass.bob1]\nm = m1\nx = l1*sin(theta1)\ny = -l1*cos(theta1)\n"
+                               "[mass.bob2]\nm = m2\nx = l1*sin(theta1) + l2*sin(theta2)\n"
+                               "y = -l1*cos(theta1) - l2*cos(theta2)\n"
+                               "[parameters]\nm1 = 1\nm2 = 1\nl1 = 1\nl2 = 1\ng = 9.81\n"
+                               "[effect.damping]\nR = 0.5*k*(theta1_dot^2 + theta2_dot^2)\n"
+                               "[effect.drive]\nQ.theta1 = A*cos(w*t)\n"
+                               "[effects]\ndamping = on\ndrive = on\nk = 0.3\nA = 1.7\nw = 1.3\n"
+                               "[initial]\ntheta1 = 1\ntheta2 = 0\n[time]\nend = 1\n";
+    struct cl_scene sc;
+    struct cl_error e = {CL_OK, ""};
+    if (cl_scene_load_text(&sc, "massmatrix.ini", text, sizeof text - 1, NULL, 0, &e) != CL_OK) {
+        check_true(0, "massmatrix.ini: %s", e.msg);
+        return;
+    }
+    struct cl_model m;
+    cl_scene_model(&sc, &m);
+    m.with_work = 0; /* the state alone (the scene's effects do work) */
+    m.neq = 4;
+    double wf = 0, wj = 0;
+    check_true(m.n_active == 2, "two effects on (%d)", m.n_active);
+    for (int trial = 0; trial < 200 && m.n_active == 2; trial++) {
+        double m1 = urand(0.5, 3), m2 = urand(0.5, 3), l1 = urand(0.5, 2), l2 = urand(0.5, 2), g = urand(5, 12);
+        double p[5] = {m1, m2, l1, l2, g}, k = urand(0.1, 2), A = urand(0.1, 3), w = urand(0.5, 3);
+        memcpy(m.p, p, sizeof p);
+        int kd = strcmp(m.active[0]->name, "damping") == 0 ? 0 : 1;
+        m.q[kd][0] = k;
+        m.q[1 - kd][0] = strcmp(m.active[1 - kd]->params[0].name, "A") == 0 ? A : w;
+        m.q[1 - kd][1] = strcmp(m.active[1 - kd]->params[0].name, "A") == 0 ? w : A;
+        double y[4] = {urand(-3, 3), urand(-3, 3), urand(-3, 3), urand(-3, 3)}, t = urand(0, 20), f[4], J[16];
+        double c = cos(y[0] - y[2]), s = sin(y[0] - y[2]);
+        double M11 = (m1 + m2) * l1 * l1, M12 = m2 * l1 * l2 * c, M22 = m2 * l2 * l2, det = M11 * M22 - M12 * M12;
+        double r1 = -m2 * l1 * l2 * s * y[3] * y[3] - (m1 + m2) * g * l1 * sin(y[0]) - k * y[1] + A * cos(w * t);
+        double r2 = m2 * l1 * l2 * s * y[1] * y[1] - m2 * g * l2 * sin(y[2]) - k * y[3];
+        double a[2] = {(M22 * r1 - M12 * r2) / det, (M11 * r2 - M12 * r1) / det};
+        if (cl_model_rhs(t, y, f, &m) != 0 || cl_model_jac(t, y, J, &m) != 0) {
+            check_true(0, "f and J defined");
+            break;
+        }
+        double sf = fabs(a[0]) + fabs(a[1]) + fabs(y[1]) + fabs(y[3]);
+        wf = check_max(wf, fmax(fmax(fabs(f[0] - y[1]), fabs(f[2] - y[3])), fmax(fabs(f[1] - a[0]), fabs(f[3] - a[1]))) / sf);
+        for (int j = 0; j < 4; j++) {
+            double yp[4], ym[4], fp[4], fm[4], h = 1e-6;
+            memcpy(yp, y, sizeof yp);
+            memcpy(ym, y, sizeof ym);
+            yp[j] += h;
+            ym[j] -= h;
+            cl_model_rhs(t, yp, fp, &m);
+            cl_model_rhs(t, ym, fm, &m);
+            for (int i = 0; i < 4; i++) {
+                double sj = 1.0;
+                for (int q = 0; q < 4; q++) {
+                    sj = fmax(sj, fabs(J[i * 4 + q]));
+                }
+                wj = check_max(wj, fabs(J[i * 4 + j] - (fp[i] - fm[i]) / (2 * h)) / sj);
+            }
+        }
+    }
+    check_le(wf, 1e-13, "non-diagonal mass matrix with damping and drive: f = M^-1 (b + Q), 200 random states");
+    check_le(wj, 1e-7, "non-diagonal mass matrix with damping and drive: J equals the differences of f");
+    cl_scene_free(&sc);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -378,6 +453,7 @@ int main(int argc, char **argv)
     }
     srand(2385);
     test_printer();
+    test_massmatrix();
     test_functions();
     test_trajectory();
     test_section();
