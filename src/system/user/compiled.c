@@ -495,7 +495,8 @@ static double cc_timeout(void)
 }
 
 /* Run the compiler in the build directory bfd on BUILD_C: 0 it exited with status 0, -1 it failed
- * or did not finish in time (why), or the number of a stopping signal that arrived meanwhile. */
+ * or did not finish in time (why), or the number of a stopping signal that arrived meanwhile.
+ * 134 lines: one fork, exec and wait whose error paths share the pipe, the log and the process group. */
 static int run_compiler(const char *cc, int bfd, const char *key, size_t csize, double limit, struct cc_log *log,
                         char *why, size_t wl)
 {

@@ -93,6 +93,56 @@ static enum cl_status read_coordinates(struct cl_user *u, const struct cl_scene_
     return CL_OK;
 }
 
+/* The point masses: mass.NAME.m, .x, .y, .z into mname (*nmass names) and mslot (each component's
+ * entry, or -1), marking the entries used. */
+static enum cl_status read_masses(struct cl_user *u, struct cl_scene_entry *ent, int n, char (*mname)[CL_USER_NAME],
+                                  int (*mslot)[4], int *nmass, struct cl_error *e)
+{
+    char wb[700];
+    for (int i = 0; i < n; i++) {
+        if (strncmp(ent[i].key, "mass.", 5) != 0) {
+            continue;
+        }
+        ent[i].used = 1;
+        const char *nm = ent[i].key + 5, *dot = strrchr(nm, '.');
+        int comp = dot ? (strcmp(dot, ".m") == 0 ? 0 : strcmp(dot, ".x") == 0 ? 1 : strcmp(dot, ".y") == 0 ? 2
+                          : strcmp(dot, ".z") == 0 ? 3 : -1) : -1;
+        if (comp < 0 || dot == nm) {
+            cl_error_set(e, CL_ERR_SCENE, "%s: %s: unknown key (expected m, x, y or z in a section [mass.NAME])",
+                         cl_user_where(u, &ent[i], wb, sizeof wb), ent[i].key);
+            return e->code;
+        }
+        int a = 0;
+        while (a < *nmass && (strlen(mname[a]) != (size_t)(dot - nm) || strncmp(mname[a], nm, (size_t)(dot - nm)) != 0)) {
+            a++;
+        }
+        if (a == *nmass) {
+            size_t len = (size_t)(dot - nm);
+            int ok = len <= MASS_NAME_MAX && (isalpha((unsigned char)nm[0]) || nm[0] == '_');
+            for (size_t k = 0; ok && k < len; k++) {
+                ok = isalnum((unsigned char)nm[k]) || nm[k] == '_';
+            }
+            if (!ok) { /* the name labels the mass in the drawing: a name, as a drawn point's */
+                cl_error_set(e, CL_ERR_SCENE, "%s: %s: '%.*s' cannot name a point mass (expected [mass.NAME] with a "
+                             "NAME of letters, digits and _, not starting with a digit, at most %d characters)",
+                             cl_user_where(u, &ent[i], wb, sizeof wb), ent[i].key, len > 100 ? 100 : (int)len, nm,
+                             MASS_NAME_MAX);
+                return e->code;
+            }
+            if (*nmass >= NC * 4) {
+                cl_error_set(e, CL_ERR_SCENE, "%s: %s: more than %d point masses",
+                             cl_user_where(u, &ent[i], wb, sizeof wb), ent[i].key, NC * 4);
+                return e->code;
+            }
+            snprintf(mname[*nmass], CL_USER_NAME, "%.*s", (int)(dot - nm), nm);
+            mslot[*nmass][0] = mslot[*nmass][1] = mslot[*nmass][2] = mslot[*nmass][3] = -1;
+            (*nmass)++;
+        }
+        mslot[a][comp] = i;
+    }
+    return CL_OK;
+}
+
 static struct cl_system *lagrangian_create(const struct cl_system_factory *f, struct cl_scene_entry *ent, int n,
                                            const char *path, struct cl_error *e)
 {
@@ -131,46 +181,8 @@ static struct cl_system *lagrangian_create(const struct cl_system_factory *f, st
     /* point masses: mass.NAME.m, .x, .y, .z */
     int mslot[NC * 4][4], nmass = 0;
     char mname[NC * 4][CL_USER_NAME];
-    for (int i = 0; i < n; i++) {
-        if (strncmp(ent[i].key, "mass.", 5) != 0) {
-            continue;
-        }
-        ent[i].used = 1;
-        const char *nm = ent[i].key + 5, *dot = strrchr(nm, '.');
-        int comp = dot ? (strcmp(dot, ".m") == 0 ? 0 : strcmp(dot, ".x") == 0 ? 1 : strcmp(dot, ".y") == 0 ? 2
-                          : strcmp(dot, ".z") == 0 ? 3 : -1) : -1;
-        if (comp < 0 || dot == nm) {
-            cl_error_set(e, CL_ERR_SCENE, "%s: %s: unknown key (expected m, x, y or z in a section [mass.NAME])",
-                         cl_user_where(u, &ent[i], wb, sizeof wb), ent[i].key);
-            goto fail;
-        }
-        int a = 0;
-        while (a < nmass && (strlen(mname[a]) != (size_t)(dot - nm) || strncmp(mname[a], nm, (size_t)(dot - nm)) != 0)) {
-            a++;
-        }
-        if (a == nmass) {
-            size_t len = (size_t)(dot - nm);
-            int ok = len <= MASS_NAME_MAX && (isalpha((unsigned char)nm[0]) || nm[0] == '_');
-            for (size_t k = 0; ok && k < len; k++) {
-                ok = isalnum((unsigned char)nm[k]) || nm[k] == '_';
-            }
-            if (!ok) { /* the name labels the mass in the drawing: a name, as a drawn point's */
-                cl_error_set(e, CL_ERR_SCENE, "%s: %s: '%.*s' cannot name a point mass (expected [mass.NAME] with a "
-                             "NAME of letters, digits and _, not starting with a digit, at most %d characters)",
-                             cl_user_where(u, &ent[i], wb, sizeof wb), ent[i].key, len > 100 ? 100 : (int)len, nm,
-                             MASS_NAME_MAX);
-                goto fail;
-            }
-            if (nmass >= NC * 4) {
-                cl_error_set(e, CL_ERR_SCENE, "%s: %s: more than %d point masses",
-                             cl_user_where(u, &ent[i], wb, sizeof wb), ent[i].key, NC * 4);
-                goto fail;
-            }
-            snprintf(mname[nmass], CL_USER_NAME, "%.*s", (int)(dot - nm), nm);
-            mslot[nmass][0] = mslot[nmass][1] = mslot[nmass][2] = mslot[nmass][3] = -1;
-            nmass++;
-        }
-        mslot[a][comp] = i;
+    if (read_masses(u, ent, n, mname, mslot, &nmass, e) != CL_OK) {
+        goto fail;
     }
     if (iL >= 0 && (iT >= 0 || iV >= 0 || nmass)) {
         cl_error_set(e, CL_ERR_SCENE, "%s: lagrangian.L: given together with %s (expected L alone, or T and V, or point "

@@ -582,6 +582,8 @@ struct derivation {
         return bounded(T - build(s.V, st), "the Lagrangian T - V");
     }
 
+    /* 140 lines: one derivation whose steps (M, b, E, then the explicit or the general form) share
+     * its symbols, matrices and the place its messages name. */
     void lagrange()
     {
         int n = s.ncoord;

@@ -1,6 +1,7 @@
-/* symbolic.h - the computer algebra behind the systems a scene defines (system_ode.c,
- * system_lagrangian.c): one C interface to symbolic.cc, which uses GiNaC 1.8 to build the
- * equations from expression trees (cl_expr_parse), differentiate them and print C for them.
+/* symbolic.h - the computer algebra behind the systems a scene defines (ode.c,
+ * lagrangian.c): one C interface to symbolic.cc, which uses GiNaC 1.8 to build the
+ * equations from expression trees (cl_expr_parse), differentiate them and print C for them
+ * (cprint.cc).
  *
  * The generated C (one translation unit, compiled by compiled.c) defines, with y the state, p the
  * system parameters and q an effect's parameters:
@@ -21,7 +22,7 @@
  *        dM[k n n + i n + j] = dM_ij/dy_k, db[k n + i] = db_i/dy_k, k < dim
  *   void cl_u_eK_g(double t, const double *y, const double *p, const double *q, double *g)
  *        the effect's generalized force (n), and cl_u_eK_dg(..., double *dg) dg[k n + i] = dg_i/dy_k
- * and the caller solves M q'' = b (system_lagrangian.c). */
+ * and the caller solves M q'' = b (massmatrix.c). */
 #ifndef CL_SYMBOLIC_H
 #define CL_SYMBOLIC_H
 
