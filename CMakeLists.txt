@@ -76,9 +76,10 @@ endif()
 # The sources, folder by folder (src/README-less: docs/manual/layout.md says what each holds). Adding a
 # system, engine, analysis, executor or command is a new file here plus its table row.
 set(CL_CORE_SOURCES
-  src/registry.c src/status.c src/expr.c src/run.c src/run_scene.c src/member.c src/journal.c src/cost.c
+  src/registry.c src/status.c src/util.c src/expr.c src/run.c src/run_scene.c src/member.c src/journal.c src/cost.c
   src/precision.c)
-set(CL_SCENE_SOURCES src/scene/scene.c src/scene/sweep.c)
+set(CL_SCENE_SOURCES src/scene/scene.c src/scene/keys.c src/scene/read.c src/scene/resolve.c src/scene/checks.c
+  src/scene/sweep.c)
 set(CL_SYSTEM_SOURCES src/system/system.c src/system/model.c src/system/surface.c src/system/draw.c
   src/system/spring_pendulum.c src/system/pendulum.c src/system/thesis_ivp.c)
 set(CL_USER_SOURCES src/system/user/user.c src/system/user/ode.c src/system/user/lagrangian.c

@@ -311,8 +311,6 @@ enum cl_controller { CL_CTRL_NONE /* "default" */, CL_CTRL_PID, CL_CTRL_PI, CL_C
 extern const char *const cl_controller_names[];
 /* The enum cl_controller of name, or -1. */
 int cl_controller_find(const char *name);
-/* Read "k1, k2, k3, k4, k5" (constant expressions) into k; 0, or -1 if it is not five numbers (scene.c). */
-int cl_parse_soderlind(const char *text, double k[5]);
 
 struct cl_stats {
     long steps;       /* accepted steps */

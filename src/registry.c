@@ -2,6 +2,7 @@
  * sweep executor chaoslab has. Adding a system: one file system_<name>.c defining
  * cl_system_<name>_factory, plus one line below; the same for the others. */
 #include "run.h"
+#include "scene/scene.h"
 #include "engine/engine.h"
 #include "sweep/sweep.h"
 
@@ -115,6 +116,18 @@ const struct cl_analysis *const cl_analyses[] = {
     &cl_analysis_verify,
     NULL,
 };
+
+/* Every analysis's check of its own keys, in the order above (scene/checks.c, one row of its table). */
+enum cl_status cl_registry_check_scene(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
+{
+    for (int i = 0; cl_analyses[i]; i++) {
+        enum cl_status st = cl_analyses[i]->check ? cl_analyses[i]->check(sc, rd, e) : CL_OK;
+        if (st != CL_OK) {
+            return st;
+        }
+    }
+    return CL_OK;
+}
 
 /* Sweep executors; the first is the default. Adding one: a file sweep_<name>.c, one line here. */
 const struct cl_executor *const cl_executors[] = {

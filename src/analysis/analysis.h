@@ -6,6 +6,7 @@
 
 #include "system/surface.h"
 #include "output/hdf5.h"
+#include "scene/scene.h"
 
 /* ===== Row buffers: streamed into a dataset (one member) or kept until collected (sweeps) ===== */
 
@@ -165,6 +166,10 @@ struct cl_analysis {
     enum cl_status (*collect)(struct cl_collect *C, int a, int i, struct cl_member *mb, struct cl_error *e);
     /* After all members: attributes of its datasets and its summary numbers in the result. */
     enum cl_status (*finish)(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e);
+    /* The relations of its own keys, after every key of the scene is read (scene/checks.c calls every
+     * analysis's in registry order, wanted or not): resolves what they leave open into sc and refuses
+     * what cannot run with cl_scene_refuse ("SCENE:LINE: KEY: ..."). */
+    enum cl_status (*check)(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e);
 };
 
 extern const struct cl_analysis cl_analysis_trajectory; /* analysis_trajectory.c */

@@ -35,6 +35,81 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* ---- its keys: called by the scene's checks (scene/checks.c) with every analysis's, in registry order ---- */
+
+/* chaos.indicators: the list into a mask, and what the indicators need (a Jacobian, tangent
+ * columns left beside lyapunov.exponents, two vectors for SALI and GALI). */
+static int check_chaos(struct cl_scene *sc, char *what, size_t wl)
+{
+    static const struct {
+        const char *name;
+        int bit;
+    } names[] = {{"megno", CL_CHAOS_MEGNO}, {"fli", CL_CHAOS_FLI}, {"sali", CL_CHAOS_SALI}, {"gali", CL_CHAOS_GALI}};
+    const struct cl_system *sys = sc->sys;
+    char parts[8][128];
+    int m = sc->chaos_text[0] ? cl_sweep_split(sc->chaos_text, parts, 8) : 0;
+    sc->chaos_mask = 0;
+    if (m < 0) {
+        snprintf(what, wl, "'%s' (expected some of megno, fli, sali, gali separated by commas)", sc->chaos_text);
+        return -1;
+    }
+    for (int i = 0; i < m; i++) {
+        cl_util_trim(parts[i]);
+        int bit = 0;
+        for (size_t j = 0; j < sizeof names / sizeof names[0]; j++) {
+            bit = strcmp(parts[i], names[j].name) == 0 ? names[j].bit : bit;
+        }
+        if (!bit) {
+            snprintf(what, wl, "'%.100s' is not a chaos indicator (expected some of megno, fli, sali, gali; the "
+                     "Lyapunov exponents are lyapunov.exponents)", parts[i]);
+            return -1;
+        }
+        sc->chaos_mask |= bit;
+    }
+    if (!sc->chaos_mask) {
+        return 0;
+    }
+    if (!sys->jac) {
+        snprintf(what, wl, "system %s has no Jacobian, and the indicators need the tangent system V' = J V "
+                 "(expected a system with a Jacobian, or chaos.indicators = \"\")", sys->name);
+        return -1;
+    }
+    long lk = strcmp(sc->lyap_method, "two_trajectory") == 0 ? 0 : sc->lyap_k;
+    if (sc->lyap_k > 0 && lk == 0) {
+        snprintf(what, wl, "cannot be combined with lyapunov.method = two_trajectory, whose second trajectory takes "
+                 "the place of the tangent vectors (expected lyapunov.method = tangent)");
+        return -1;
+    }
+    if ((sc->chaos_mask & (CL_CHAOS_SALI | CL_CHAOS_GALI)) && sc->chaos_k < 2) {
+        snprintf(what, wl, "SALI and GALI need chaos.vectors >= 2 (it is %ld)", sc->chaos_k);
+        return -1;
+    }
+    if (sc->chaos_k + lk > sys->dim) {
+        snprintf(what, wl, "chaos.vectors = %ld%s exceeds the state dimension %d (expected at most %ld)", sc->chaos_k,
+                 lk ? " with the lyapunov.exponents tangent vectors" : "", sys->dim, sys->dim - lk);
+        return -1;
+    }
+    double span = sc->t_end - sc->t_start;
+    if (span / sc->chaos_tau > 1e9 || sc->chaos_tau > span / 4) {
+        snprintf(what, wl, "chaos.tau = %g gives %.3g rescalings (expected 4 .. 1e9: megno_lambda fits the second half "
+                 "of the run)", sc->chaos_tau, span / sc->chaos_tau);
+        return -1;
+    }
+    if ((sc->chaos_mask & CL_CHAOS_MEGNO) && cl_method_can(sc->meth, CL_CAP_SYMPLECTIC)) {
+        snprintf(what, wl, "megno cannot be integrated by the symplectic method %s: its quadratures' rates depend on "
+                 "positions and velocities together (expected an explicit method, or fli, sali, gali only)",
+                 sc->meth->name);
+        return -1;
+    }
+    return 0;
+}
+
+static enum cl_status check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
+{
+    char what[768];
+    return check_chaos(sc, what, sizeof what) != 0 ? cl_scene_refuse(sc, rd, "chaos.indicators", what, e) : CL_OK;
+}
+
 enum { CHAOS, SERIES };                                     /* its tables */
 enum { I_MEGNO, I_LAMBDA, I_FLI, I_SALI, I_GALI, I_N };     /* indicator values (and member scalars) */
 
@@ -413,6 +488,7 @@ const struct cl_analysis cl_analysis_chaos = {
     .name = "chaos",
     .doc = "/chaos, /chaos_series: MEGNO, FLI, SALI, GALI_k from the tangent system (chaos.indicators)",
     .wanted = wanted,
+    .check = check,
     .plan = plan,
     .begin = begin,
     .next_stop = next_stop,

@@ -9,6 +9,82 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* ---- its keys: called by the scene's checks (scene/checks.c) with every analysis's, in registry order ---- */
+
+static int check_lyap_blocks(struct cl_scene *sc, char *what, size_t wl)
+{
+    if (sc->lyap_blocks > 1000) {
+        snprintf(what, wl, "%ld is too large (expected 2 .. 1000)", sc->lyap_blocks);
+        return -1;
+    }
+    return 0;
+}
+
+/* lyapunov.tau, first: the number of re-orthonormalisations stays countable. */
+static int check_lyap_count(struct cl_scene *sc, char *what, size_t wl)
+{
+    double nren = (sc->t_end - sc->t_start) / sc->lyap_tau;
+    if (sc->lyap_k > 0 && nren > 1e9) {
+        snprintf(what, wl, "%g gives %.3g re-orthonormalisations (expected at most 1e9: a larger tau)", sc->lyap_tau, nren);
+        return -1;
+    }
+    return 0;
+}
+
+static int check_lyap_exponents(struct cl_scene *sc, char *what, size_t wl)
+{
+    const struct cl_system *sys = sc->sys;
+    int twin = strcmp(sc->lyap_method, "two_trajectory") == 0;
+    if (sc->lyap_k <= 0) {
+        return 0;
+    }
+    if (sc->lyap_k > sys->dim) {
+        snprintf(what, wl, "%ld exceeds the state dimension (expected 1 .. %d)", sc->lyap_k, sys->dim);
+        return -1;
+    }
+    if (twin && sc->lyap_k != 1) {
+        snprintf(what, wl, "two_trajectory gives only the maximal exponent (expected lyapunov.exponents = 1)");
+        return -1;
+    }
+    if (!twin && !sys->jac) {
+        snprintf(what, wl, "system %s has no Jacobian for the tangent method (expected lyapunov.method = two_trajectory)",
+                 sys->name);
+        return -1;
+    }
+    return 0;
+}
+
+/* lyapunov.tau, then: at least one interval fits in the counted time. */
+static int check_lyap_tau(struct cl_scene *sc, char *what, size_t wl)
+{
+    if (sc->lyap_k > 0 && sc->lyap_tau > sc->t_end - sc->t_start - sc->transient) {
+        snprintf(what, wl, "%g is longer than the counted time %g (expected tau <= time.end - time.start - time.transient)",
+                 sc->lyap_tau, sc->t_end - sc->t_start - sc->transient);
+        return -1;
+    }
+    return 0;
+}
+
+static enum cl_status check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
+{
+    static const struct {
+        const char *key;
+        int (*check)(struct cl_scene *sc, char *what, size_t wl);
+    } rows[] = {
+        {"lyapunov.blocks", check_lyap_blocks},
+        {"lyapunov.tau", check_lyap_count},
+        {"lyapunov.exponents", check_lyap_exponents},
+        {"lyapunov.tau", check_lyap_tau},
+    };
+    char what[768];
+    for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {
+        if (rows[i].check(sc, what, sizeof what) != 0) {
+            return cl_scene_refuse(sc, rd, rows[i].key, what, e);
+        }
+    }
+    return CL_OK;
+}
+
 static int wanted(const struct cl_scene *sc)
 {
     return sc->lyap_k > 0;
@@ -206,6 +282,7 @@ const struct cl_analysis cl_analysis_lyapunov = {
     .name = "lyapunov",
     .doc = "/lyapunov, /lyapunov_history: Lyapunov exponents from the tangent system (or two trajectories)",
     .wanted = wanted,
+    .check = check,
     .plan = plan,
     .begin = begin,
     .next_stop = next_stop,

@@ -9,7 +9,122 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const dirs[] = {"down", "both", "up"};
+static const char *const *const dirs = cl_surface_directions; /* by direction + 1 */
+
+/* ---- its keys: called by the scene's checks (scene/checks.c) with every analysis's, in registry order ---- */
+
+/* Parse a surface with its direction (up|down|both) into S; *has = 1 when one is given. */
+static int resolve_surface(const struct cl_scene *sc, const char *text, const char *dir, struct cl_surface *S,
+                           int *has, char *what, size_t wl)
+{
+    if (!text[0]) {
+        return 0;
+    }
+    S->direction = 0;
+    for (int d = 0; d < 3; d++) {
+        if (strcmp(dir, dirs[d]) == 0) {
+            S->direction = d - 1;
+        }
+    }
+    if (cl_surface_parse(sc->sys, text, S, what, wl) != 0) {
+        return -1;
+    }
+    *has = 1;
+    return 0;
+}
+
+/* section.surface with section.direction into sc->section. */
+static enum cl_status section_check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
+{
+    char what[768];
+    if (resolve_surface(sc, sc->sect_text, sc->sect_dir, &sc->section, &sc->has_section, what, sizeof what) != 0) {
+        return cl_scene_refuse(sc, rd, "section.surface", what, e);
+    }
+    return CL_OK;
+}
+
+/* section.period and section.phase (cl_scene_resolve_strobe); with a sweep, those of every member,
+ * before any work. */
+static enum cl_status strobe_check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
+{
+    char what[768];
+    const char *key;
+    if (cl_scene_resolve_strobe(sc, &key, what, sizeof what) != 0) {
+        return cl_scene_refuse(sc, rd, key, what, e);
+    }
+    if (!sc->has_strobe || !sc->sweep_n) {
+        return CL_OK;
+    }
+    struct cl_scene *m = malloc(sizeof *m); /* large */
+    if (!m) {
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    for (int i = 0; i < sc->sweep_n; i++) {
+        struct cl_error me = {CL_OK, ""};
+        if (cl_scene_member(sc, i, m, &me) != CL_OK) {
+            snprintf(what, sizeof what, "%s", me.msg);
+            free(m);
+            return cl_scene_refuse(sc, rd, "section.period", what, e);
+        }
+    }
+    free(m);
+    return CL_OK;
+}
+
+/* bifurcation.record: state names (or the time) into sc->bif_record. */
+static int check_bif_record(struct cl_scene *sc, char *what, size_t wl)
+{
+    const struct cl_system *sys = sc->sys;
+    sc->bif_nrecord = 0;
+    if (!sc->has_bif) {
+        if (sc->bif_record_text[0]) {
+            snprintf(what, wl, "given without bifurcation.surface (expected a bifurcation surface too)");
+            return -1;
+        }
+        return 0;
+    }
+    char parts[CL_MAX_DIM + 2][128];
+    int m = sc->bif_record_text[0] ? cl_sweep_split(sc->bif_record_text, parts, CL_MAX_DIM + 1) : 0;
+    if (m < 0) {
+        snprintf(what, wl, "'%s' (expected state names separated by commas)", sc->bif_record_text);
+        return -1;
+    }
+    for (int i = 0; i < m; i++) {
+        char *b = parts[i];
+        cl_util_trim(b);
+        int found = strcmp(b, sys->time_name) == 0 ? sys->dim : -1; /* the time: index dim */
+        for (int j = 0; j < sys->dim; j++) {
+            if (strcmp(b, sys->state_names[j]) == 0) {
+                found = j;
+            }
+        }
+        if (found < 0) {
+            snprintf(what, wl, "'%.100s' is not a state of %s (expected some of %s, ...)", b, sys->name,
+                     sys->state_names[0]);
+            return -1;
+        }
+        sc->bif_record[sc->bif_nrecord++] = found;
+    }
+    if (m == 0) {
+        for (int j = 0; j < sys->dim; j++) {
+            sc->bif_record[sc->bif_nrecord++] = j;
+        }
+    }
+    return 0;
+}
+
+/* bifurcation.surface with bifurcation.direction into sc->bif, then bifurcation.record. */
+static enum cl_status bif_check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
+{
+    char what[768];
+    if (resolve_surface(sc, sc->bif_text, sc->bif_dir, &sc->bif, &sc->has_bif, what, sizeof what) != 0) {
+        return cl_scene_refuse(sc, rd, "bifurcation.surface", what, e);
+    }
+    if (check_bif_record(sc, what, sizeof what) != 0) {
+        return cl_scene_refuse(sc, rd, "bifurcation.record", what, e);
+    }
+    return CL_OK;
+}
 
 static void lead_cols(struct cl_plan *P, struct cl_table_spec *t)
 {
@@ -114,6 +229,7 @@ const struct cl_analysis cl_analysis_section = {
     .name = "section",
     .doc = "/section: Poincare section, every crossing of section.surface on the true trajectory",
     .wanted = section_wanted,
+    .check = section_check,
     .plan = section_plan,
     .at_crossing = section_crossing,
     .finish = section_finish,
@@ -212,6 +328,7 @@ const struct cl_analysis cl_analysis_strobe = {
     .name = "strobe",
     .doc = "/section: stroboscopic section, the state at t = time.start + section.phase + k*section.period",
     .wanted = strobe_wanted,
+    .check = strobe_check,
     .plan = strobe_plan,
     .begin = strobe_begin,
     .next_stop = strobe_next,
@@ -271,6 +388,7 @@ const struct cl_analysis cl_analysis_bifurcation = {
     .name = "bifurcation",
     .doc = "/bifurcation: chosen coordinates at every crossing of bifurcation.surface after the transient",
     .wanted = bif_wanted,
+    .check = bif_check,
     .plan = bif_plan,
     .at_crossing = bif_crossing,
     .finish = bif_finish,

@@ -7,6 +7,24 @@
 
 #include <math.h>
 
+/* ---- its keys: called by the scene's checks (scene/checks.c) with every analysis's, in registry order ---- */
+
+static int check_sensitivity(struct cl_scene *sc, char *what, size_t wl)
+{
+    if (sc->sens_threshold > 0 && sc->sweep_n < 2) {
+        snprintf(what, wl, "needs a sweep of at least two initial states to compare (expected e.g. initial.gamma = [1, 1.0001])");
+        return -1;
+    }
+    return 0;
+}
+
+static enum cl_status check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
+{
+    char what[768];
+    return check_sensitivity(sc, what, sizeof what) != 0 ? cl_scene_refuse(sc, rd, "sensitivity.threshold", what, e)
+                                                         : CL_OK;
+}
+
 static int wanted(const struct cl_scene *sc)
 {
     return sc->sens_threshold > 0;
@@ -116,6 +134,7 @@ const struct cl_analysis cl_analysis_sensitivity = {
     .name = "sensitivity",
     .doc = "/separation, /sensitivity: distance of every sweep member to member 0 over time",
     .wanted = wanted,
+    .check = check,
     .plan = plan,
     .at_sample = at_sample,
     .collect = collect,

@@ -18,6 +18,61 @@
 #include <string.h>
 #include <time.h>
 
+/* ---- its keys: called by the scene's checks (scene/checks.c) with every analysis's, in registry order ---- */
+
+/* verify.method: the reference of a verification, resolved from auto, and its tolerances, 100x
+ * tighter than the run's (fixed steps: 1e-13), never below 1e-14 (towards round-off the reference
+ * stops improving). auto: the most accurate method that is not the run's own, vern98 (Verner 9(8),
+ * ARKODE; on the thesis orbit gamma(0) = 1.4 at 1e-12 it is 6e-10 from a 1e-14 run, GSL's rk8pd
+ * 6e-9); for a vern98 run GSL's rk8pd (another library), or dop853 when the scene has crossings
+ * (GSL finds them by step-end sign changes and misses pairs inside a step). */
+static int check_verify(struct cl_scene *sc, char *what, size_t wl)
+{
+    if (!sc->verify) {
+        sc->verify_meth = NULL;
+        return 0;
+    }
+    int crossings = sc->has_section || sc->has_bif;
+    const char *name = strcmp(sc->verify_method, "auto") != 0 ? sc->verify_method
+                       : strcmp(sc->meth->name, "vern98") != 0 ? "vern98"
+                       : crossings ? "dop853" : "gsl_rk8pd";
+    const struct cl_method *vm = cl_registry_method(name);
+    if (!vm) {
+        snprintf(what, wl, "unknown method '%s' (expected auto or one of %s)", sc->verify_method,
+                 cl_registry_method_list());
+        return -1;
+    }
+    if (vm == sc->meth) {
+        snprintf(what, wl, "%s is integrator.method: the reference must be integrated independently (expected auto "
+                 "or another method)", vm->name);
+        return -1;
+    }
+    if (!cl_method_can(vm, CL_CAP_ADAPTIVE) || cl_method_can(vm, CL_CAP_SYMPLECTIC)) {
+        snprintf(what, wl, "%s has no error control, and the reference is integrated to a tolerance (expected an "
+                 "adaptive method)", vm->name);
+        return -1;
+    }
+    if (crossings && !cl_method_can(vm, CL_CAP_CROSSINGS)) {
+        snprintf(what, wl, "%s cannot find crossings, which the scene's section or bifurcation needs (expected "
+                 "auto or a method that finds crossings)", vm->name);
+        return -1;
+    }
+    sc->verify_meth = vm;
+    char t[32];
+    /* to three digits: 1e-10 / 100 is 9.9999999999999998e-13 in binary, the intent is 1e-12 */
+    snprintf(t, sizeof t, "%.3g", sc->dt > 0.0 ? 1e-13 : fmax(sc->rtol / 100.0, 1e-14));
+    sc->verify_rtol = strtod(t, NULL);
+    snprintf(t, sizeof t, "%.3g", sc->dt > 0.0 ? 1e-13 : fmax(sc->atol / 100.0, 1e-14));
+    sc->verify_atol = strtod(t, NULL);
+    return 0;
+}
+
+static enum cl_status check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
+{
+    char what[768];
+    return check_verify(sc, what, sizeof what) != 0 ? cl_scene_refuse(sc, rd, "verify.method", what, e) : CL_OK;
+}
+
 enum { VER, VCROSS, VLYAP, VSAMP };  /* tables; VSAMP: the reference's samples (internal) */
 /* member scalars */
 enum { S_HORIZON, S_MAX_X, S_MAX_E, S_END_X, S_MATCHED, S_UNMATCHED, S_CROSS_DT, S_CROSS_DX, S_CROSS_HORIZON,
@@ -393,6 +448,7 @@ const struct cl_analysis cl_analysis_verify = {
     .name = "verify",
     .doc = "/verify, /verify_crossings, /verify_lyapunov: the run against an independent reference, the trust horizon",
     .wanted = wanted,
+    .check = check,
     .plan = plan,
     .begin = begin,
     .at_sample = at_sample,

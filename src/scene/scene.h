@@ -1,5 +1,6 @@
-/* scene.h - what the scene's reader shares inside the library: sweep values (sweep.c), booleans and
- * edit distances (scene.c). The scene itself (struct cl_scene) is the commands' API: chaoslab.h. */
+/* scene.h - what the scene's reader shares inside the library: sweep values (sweep.c), the
+ * stroboscopic section's resolution (resolve.c), and what the analyses' checks of their own keys
+ * are given (checks.c). The scene itself (struct cl_scene) is the commands' API: chaoslab.h. */
 #ifndef CL_SCENE_H
 #define CL_SCENE_H
 
@@ -8,9 +9,28 @@
 /* Split "a, b, c" at top-level commas into at most max parts of at most 128 characters; returns
  * the count, or -1 when there are more or longer parts. */
 int cl_sweep_split(const char *v, char parts[][128], int max);
-/* The member values of "range(start, stop, step)" (stop included when it lies on the grid, to
- * 1e-9 step) or "[v1, v2, ...]" into *out (malloc'ed, caller frees). Returns the count, or -1
+/* The member values of "range(start, stop, step)" or "[v1, v2, ...]" (stop included when it lies
+ * on the grid, to 1e-9 step) into *out (malloc'ed, caller frees). Returns the count, or -1
  * with what[wl] saying what is wrong. */
 int cl_sweep_parse(const char *v, double **out, char *what, size_t wl);
+
+/* section.period and section.phase of one member into sc->strobe_period, ->strobe_phase and
+ * ->has_strobe (the period may depend on a swept parameter). 0, or -1 with *key the key at fault
+ * and what[wl] the reason. */
+int cl_scene_resolve_strobe(struct cl_scene *sc, const char **key, char *what, size_t wl);
+
+/* The entries of a scene being checked (key, value, line): where a message points. */
+struct cl_scene_read {
+    const struct cl_scene_entry *ent;
+    int n;
+};
+/* Refuse the scene: e->msg = "SCENE:LINE: KEY: what", LINE the line of key's entry ("--set" when it
+ * was set there; the scene's name alone when it is not in the scene). Returns CL_ERR_SCENE. */
+enum cl_status cl_scene_refuse(const struct cl_scene *sc, const struct cl_scene_read *rd, const char *key,
+                               const char *what, struct cl_error *e);
+/* Every analysis's check of its own keys (struct cl_analysis.check), in registry order: the first
+ * refusal wins. Defined in registry.c beside cl_analyses[]: the scene reaches the analyses through
+ * the registry, as it reaches the systems and methods, and never includes analysis/. */
+enum cl_status cl_registry_check_scene(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e);
 
 #endif /* CL_SCENE_H */

@@ -10,11 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-int cl_sweep_is(const char *v)
-{
-    return strncmp(v, "range(", 6) == 0 || v[0] == '[';
-}
-
 /* Split "a, b, c" at top-level commas into at most max parts of at most 128 characters. */
 int cl_sweep_split(const char *v, char parts[][128], int max)
 {

@@ -293,3 +293,21 @@ int cl_model_split(const struct cl_model *m, int *src)
     }
     return 0;
 }
+
+/* The model of a scene: its system, parameters and the effects that are on (in the system's order). */
+void cl_scene_model(const struct cl_scene *sc, struct cl_model *m)
+{
+    const struct cl_system *sys = sc->sys;
+    memset(m, 0, sizeof *m);
+    m->sys = sys;
+    memcpy(m->p, sc->param, sizeof m->p);
+    for (int i = 0; sys->effects && sys->effects[i].name; i++) {
+        if (sc->effect_on[i]) {
+            m->active[m->n_active] = &sys->effects[i];
+            memcpy(m->q[m->n_active], sc->effect_param[i], sizeof m->q[0]);
+            m->n_active++;
+        }
+    }
+    m->with_work = sc->out_work;
+    m->neq = sys->dim + m->with_work;
+}

@@ -6,6 +6,8 @@
 #include <stdio.h>
 #include <string.h>
 
+const char *const cl_surface_directions[3] = {"down", "both", "up"};
+
 /* "gamma, gamma_dot, theta, theta_dot, e.g. "gamma - theta = 0"" for messages. */
 static void allowed(const struct cl_system *sys, char *buf, size_t len)
 {

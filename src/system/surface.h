@@ -13,6 +13,10 @@ struct cl_crossing {
     double residual;            /* |a . y - c| after refinement */
 };
 
+/* The crossing directions' names by direction + 1 (-1 down, 0 both, +1 up), as the scene's
+ * section.direction and bifurcation.direction give them and the result file records them. */
+extern const char *const cl_surface_directions[3];
+
 /* Parse "gamma - theta = 0", "2*gamma = pi", "theta_dot = 0" over sys's state names.
  * Returns 0, or -1 with a reason in why. */
 int cl_surface_parse(const struct cl_system *sys, const char *text, struct cl_surface *S, char *why,

@@ -210,7 +210,7 @@ static double default_of(const char *value)
 {
     double v = 0.0;
     char why[200];
-    if (cl_sweep_is(value) || cl_expr_eval(value, &v, why, sizeof why) != 0) {
+    if (cl_util_is_sweep(value) || cl_expr_eval(value, &v, why, sizeof why) != 0) {
         return 0.0;
     }
     return v;
@@ -287,7 +287,7 @@ enum cl_status cl_user_read_common(struct cl_user *u, struct cl_scene_entry *ent
         }
         int k = effect_index(u, rest);
         if (k >= 0) {
-            if (cl_scene_parse_bool(ent[i].value, &u->eon[k]) != 0) {
+            if (cl_util_parse_bool(ent[i].value, &u->eon[k]) != 0) {
                 return fail_at(u, &ent[i], e, "expected on or off");
             }
             continue;
@@ -399,14 +399,14 @@ static const char *nearest(const struct cl_user *u, const char *word)
     int bd = 3;
     static const char *const fn[] = {"sqrt", "sin", "cos", "tan", "exp", "log", "abs", "pi", NULL};
     for (int i = 0; i < u->nnames; i++) {
-        int d = cl_levenshtein(word, u->name_str[i]);
+        int d = cl_util_levenshtein(word, u->name_str[i]);
         if (d < bd || (d == bd && !best && d <= 2)) {
             bd = d;
             best = u->name_str[i];
         }
     }
     for (int i = 0; fn[i]; i++) {
-        int d = cl_levenshtein(word, fn[i]);
+        int d = cl_util_levenshtein(word, fn[i]);
         if (d < bd) {
             bd = d;
             best = fn[i];
