@@ -14,6 +14,7 @@
  * same at the last output before the horizon ("end"). The floor of a run is its RHS evaluations
  * times the cost of one RHS evaluation measured in a tight loop in the same process. */
 #include "run.h"
+#include "util.h"
 #include "output/output.h"
 
 #include <math.h>
@@ -86,9 +87,16 @@ static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_prec
     precision_model(sc, &m);
     m.interrupt = po->interrupt;
     const struct cl_engine *eng = cl_registry_engine(meth->engine);
-    struct cl_integrator_opts o = {tol, tol, dt, sc->max_steps, exact, sc->h0, (int)sc->max_order,
-                                   sc->has_section ? 1 : 0, sc->has_section ? &sc->section : NULL, sc->compensated, relax, ctrl, {0}, 0};
+    struct cl_integrator_opts o = cl_run_integrator_opts(sc); /* then what the study varies */
+    o.rtol = o.atol = tol;
+    o.dt = dt;
+    o.exact_outputs = exact;
+    o.nsurf = sc->has_section ? 1 : 0;
+    o.surf = sc->has_section ? &sc->section : NULL;
+    o.relax = relax;
+    o.controller = ctrl;
     memcpy(o.soderlind, po->soderlind, sizeof o.soderlind);
+    o.stability = 0;
     int n = sc->sys->dim;
     double y[CL_MAX_NEQ] = {0}, t = sc->t_start, span = sc->t_end - sc->t_start;
     memcpy(y, sc->initial, (size_t)n * sizeof *y);
@@ -147,12 +155,6 @@ static double rhs_cost(const struct cl_scene *sc, const double *Y)
         best *= 1.0000001;
     }
     return best * 1e9;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
 }
 
 enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_precision_opts *po,
@@ -265,10 +267,9 @@ enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_pre
         if (p->failed) {
             continue;
         }
-        qsort(walls[j], (size_t)reps, sizeof walls[j][0], cmp_double);
+        p->wall = cl_util_median(walls[j], reps);
         p->wall_min = walls[j][0];
         p->wall_max = walls[j][reps - 1];
-        p->wall = reps % 2 ? walls[j][reps / 2] : 0.5 * (walls[j][reps / 2 - 1] + walls[j][reps / 2]);
         p->floor = (double)p->stats.rhs_evals * out->rhs_ns * 1e-9;
     }
     out->repeats = reps;

@@ -236,6 +236,27 @@ static enum cl_status stops_until(struct loop *L, double tout, int *halt, struct
     return st;
 }
 
+struct cl_integrator_opts cl_run_integrator_opts(const struct cl_scene *sc)
+{
+    struct cl_integrator_opts o = {
+        .rtol = sc->rtol,
+        .atol = sc->atol,
+        .dt = sc->dt,
+        .max_steps = sc->max_steps,
+        .exact_outputs = 0,
+        .h0 = sc->h0,
+        .max_order = (int)sc->max_order,
+        .nsurf = 0,
+        .surf = NULL,
+        .compensated = sc->compensated,
+        .relax = sc->relaxation,
+        .controller = sc->ctrl,
+        .stability = sc->stab,
+    };
+    memcpy(o.soderlind, sc->soderlind, sizeof o.soderlind);
+    return o;
+}
+
 void cl_run_member(const struct cl_plan *P, const struct cl_scene *sc, const double *swept,
                    const struct cl_run_opts *o, int is_single, struct cl_member *mb)
 {
@@ -253,9 +274,10 @@ void cl_run_member(const struct cl_plan *P, const struct cl_scene *sc, const dou
     cl_scene_model(sc, &c->m);
     c->m.interrupt = o ? o->interrupt : NULL;
     L.eng = cl_registry_engine(sc->meth->engine);
-    struct cl_integrator_opts io = {sc->rtol, sc->atol, sc->dt, sc->max_steps, want_exact(sc) || P->exact_stops,
-                                    sc->h0, (int)sc->max_order, P->nsurf, P->surf, sc->compensated, sc->relaxation, sc->ctrl, {0}, sc->stab};
-    memcpy(io.soderlind, sc->soderlind, sizeof io.soderlind);
+    struct cl_integrator_opts io = cl_run_integrator_opts(sc);
+    io.exact_outputs = want_exact(sc) || P->exact_stops;
+    io.nsurf = P->nsurf;
+    io.surf = P->surf;
     long nout = P->need_samples ? sc->samples : 2;
     c->off = mb->nswept = P->swept;
     if (P->swept) {

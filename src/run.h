@@ -18,6 +18,10 @@
  * the sinks already set in mb->rows, else into the buffers. */
 void cl_run_member(const struct cl_plan *P, const struct cl_scene *sc, const double *swept,
                    const struct cl_run_opts *o, int is_single, struct cl_member *mb);
+/* The integrator options a scene asks for: tolerances, step, limits, SPRK sums, relaxation, the
+ * controller and the stability limit (exact_outputs 0 and no surfaces: the caller's; run.c and
+ * precision.c, which overrides what its study varies). */
+struct cl_integrator_opts cl_run_integrator_opts(const struct cl_scene *sc);
 
 /* ===== The journal of a sweep's finished members (journal.c) ===== */
 

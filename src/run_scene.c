@@ -4,6 +4,7 @@
  * configuration, method, tolerances, counters, versions) and the output-file policy
  * (output_file.c: temporary file, rename on success, OUT.incomplete.h5 when stopped part-way). */
 #include "run.h"
+#include "util.h"
 #include "output/output.h"
 #include "sweep/sweep.h"
 #include "sweep/mpi.h"
@@ -604,12 +605,6 @@ static enum cl_status write_attrs(struct cl_output *out, struct cl_collect *C, s
     return st;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 /* The run's cost (cost.c): refused when it cannot fit, else handed to o->on_cost. */
 static enum cl_status cost_check(const struct cl_plan *P, const struct cl_run_opts *o, const char *target,
                                  struct cl_error *e)
@@ -692,10 +687,9 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
         }
     }
     r->repeats = repeats;
-    qsort(walls, (size_t)repeats, sizeof walls[0], cmp_double);
+    r->wall = cl_util_median(walls, repeats);
     r->wall_min = walls[0];
     r->wall_max = walls[repeats - 1];
-    r->wall = repeats % 2 ? walls[repeats / 2] : 0.5 * (walls[repeats / 2 - 1] + walls[repeats / 2]);
     if ((st = write_attrs(&out, C, e)) != CL_OK || (st = cl_output_commit(&out, e)) != CL_OK) {
         goto fail;
     }

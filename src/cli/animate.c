@@ -107,7 +107,7 @@ int cl_cli_animate(int argc, char **argv)
     const char *file = NULL, *out = NULL;
     int frames = ANIM_FRAMES, fps = ANIM_FPS, width = ANIM_SIZE, height = ANIM_SIZE;
     double trace = NAN;
-    struct cl_draw_opts o = {NAN, NAN, ANIM_FRAMES, 0.0, 0};
+    struct cl_draw_opts o = {.from = NAN, .to = NAN, .frames = ANIM_FRAMES, .trace = 0.0, .still = 0};
     struct cl_error e = {CL_OK, ""};
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];

@@ -435,7 +435,7 @@ static enum cl_status plot_file_read(const char *file, struct plot_file *pf, str
 static int plot_geometry(struct plot_file *pf, const char *script, const char *vars, const char *png)
 {
     char all[16 * CL_PATH_MAX];
-    struct cl_draw_opts o = {NAN, NAN, 1, 0.0, 1};
+    struct cl_draw_opts o = {.from = NAN, .to = NAN, .frames = 1, .trace = 0.0, .still = 1};
     struct cl_error e = {CL_OK, ""};
     FILE *d = cl_cli_tmpdir_create(1, "frame.dat", &e), *v = d ? cl_cli_tmpdir_create(2, "frame.gp", &e) : NULL;
     enum cl_status st = d && v ? cl_draw_write(&pf->df, &o, d, v, NULL, &e) : CL_ERR_IO;
