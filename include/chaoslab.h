@@ -356,7 +356,7 @@ const char *cl_registry_engine_name(enum cl_engine_id id);
 /* Comma-separated list of known method names and aliases (static buffer). */
 const char *cl_registry_method_list(void);
 
-/* ===== Scenes (scene.c) ===== */
+/* ===== Scenes (scene/) ===== */
 
 enum cl_type { CL_T_DOUBLE, CL_T_LONG, CL_T_STRING, CL_T_BOOL, CL_T_CHOICE };
 

@@ -157,6 +157,7 @@ static double rhs_cost(const struct cl_scene *sc, const double *Y)
     return best * 1e9;
 }
 
+/* Over 120 lines: the references, the horizon and the interleaved timed rounds share six buffers and one exit. */
 enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_precision_opts *po,
                                   struct cl_precision *out, struct cl_error *e)
 {

@@ -1,6 +1,6 @@
 /* test_scene.c - the scene reader against its documentation: every default a minimal scene
  * resolves to is the value README.md's key table states (an independent reference: the table in
- * src/scene/scene.c drives parsing, --help and the provenance alike, so only the README can tell a
+ * src/scene/keys.c drives parsing, --help and the provenance alike, so only the README can tell a
  * wrong default from an intended one); range() and list sweeps have the members their
  * definition gives, in order. */
 #include "chaoslab.h"

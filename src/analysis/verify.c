@@ -1,5 +1,5 @@
 /* analysis_verify.c - verification (verify.on): every member is integrated a second time,
- * independently, before its own run: another engine and a 100x tighter tolerance (scene.c
+ * independently, before its own run: another engine and a 100x tighter tolerance (its
  * check_verify chooses and records them), the same output times, surfaces and analyses. The run
  * is then compared with that reference as it goes:
  *   /verify            at every output time: max |x - x_ref| over the state, |E - E_ref|

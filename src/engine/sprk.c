@@ -8,7 +8,7 @@
  * own rows and leaves the others 0. cl_model_split gives the partition of the whole integrated
  * vector, so tangent vectors (dq' = dv, dv' = J_vq(t, q) dq: the Jacobian's blocks) and the second
  * trajectory of the two-trajectory method are integrated by the same symplectic map. The work W is
- * not (its rate depends on t and the velocities together): scene.c refuses output.work with SPRK.
+ * not (its rate depends on t and the velocities together): scene/checks.c refuses output.work with SPRK.
  *
  * Outputs: fixed steps stop at every output (ARKodeSetStopTime; a step that would pass it is
  * shortened, as ERKStep's), or Lagrange interpolation of degree min(q - 1, 5) between step ends.

@@ -1,4 +1,4 @@
-/* sweep_spec.c - the values of a swept scene key: "range(start, stop, step)" or "[v1, v2, ...]"
+/* sweep.c - the values of a swept scene key: "range(start, stop, step)" or "[v1, v2, ...]"
  * (each a constant expression), and the top-level comma split that lists share with other keys.
  * A scene sweeps up to CL_SWEEP_KEYS_MAX keys; its members are the outer product of their values
  * in row-major order (the first swept key varies slowest): member i has the values
