@@ -413,41 +413,41 @@ struct cl_scene {
     long samples;                    /* time.samples: output times incl. both ends (default 1001) */
     char transient_text[32];         /* time.transient: seconds or "N%" of the run (default 0) */
     double transient;                /* resolved: outputs and crossings before t_start + transient are dropped [s] */
-    char out_file[CL_PATH_MAX];      /* output.file (default: scene name with .h5) */
-    char traj_mode[8];               /* output.trajectory: auto|on|off (auto: on unless a crossing analysis) */
-    int out_trajectory;              /* resolved output.trajectory */
-    char work_mode[8];               /* output.work: auto|on|off (default auto) */
+    char output_file[CL_PATH_MAX];   /* output.file (default: scene name with .h5) */
+    char trajectory_text[8];         /* output.trajectory: auto|on|off (auto: on unless a crossing analysis) */
+    int trajectory;                  /* resolved output.trajectory */
+    char work_text[8];               /* output.work: auto|on|off (default auto) */
     char on_failure[8];              /* sweep.on_failure: stop|record (default stop) */
-    int out_work;                    /* resolved: integrate the work W (auto: where energy is not conserved) */
+    int work;                        /* resolved: integrate the work W (auto: where energy is not conserved) */
     int conservative;                /* resolved: 1 when no enabled effect does work (energy is conserved) */
-    char sect_text[128];             /* section.surface ("" = no section analysis) */
-    char sect_dir[8];                /* section.direction: up|down|both (default up) */
+    char section_surface[128];       /* section.surface ("" = no section analysis) */
+    char section_direction[8];       /* section.direction: up|down|both (default up) */
     struct cl_surface section;       /* resolved section surface */
     int has_section;                 /* 1: a section surface is given */
-    char strobe_period_text[128];    /* section.period: expression ("" = no stroboscopic section) */
-    char strobe_phase_text[128];     /* section.phase: expression (default "0") */
-    double strobe_period, strobe_phase; /* resolved for this member [time unit] */
+    char section_period_text[128];   /* section.period: expression ("" = no stroboscopic section) */
+    char section_phase_text[128];    /* section.phase: expression (default "0") */
+    double section_period, section_phase; /* resolved for this member [time unit] */
     int has_strobe;                  /* 1: a stroboscopic section (section.period) is given */
-    char bif_text[128];              /* bifurcation.surface ("" = none) */
-    char bif_dir[8];                 /* bifurcation.direction (default both) */
-    char bif_record_text[128];       /* bifurcation.record: state names (default: all) */
-    struct cl_surface bif;           /* resolved bifurcation surface */
-    int has_bif;
-    int bif_record[CL_MAX_DIM + 1];  /* state indices recorded at bifurcation crossings (dim: the time) */
-    int bif_nrecord;
-    double sens_threshold;           /* sensitivity.threshold: separation to report (0 = off) */
-    long lyap_k;                     /* lyapunov.exponents: how many (0 = no Lyapunov analysis) */
-    char lyap_method[16];            /* lyapunov.method: tangent|two_trajectory (default tangent) */
-    double lyap_tau;                 /* lyapunov.tau: re-orthonormalisation interval [s] (default 1) */
-    char lyap_basis[16];             /* lyapunov.basis: identity|random (default random) */
-    long lyap_seed;                  /* lyapunov.seed: seed of the random basis (default 1) */
-    double lyap_delta0;              /* lyapunov.delta0: two-trajectory separation (default 1e-8) */
-    double lyap_target;              /* lyapunov.target_error: stop when error_1 <= it (0 = off) */
-    long lyap_blocks;                /* lyapunov.blocks: blocks for the error estimate (default 10) */
-    int lyap_history;                /* lyapunov.history: write /lyapunov_history (default on) */
-    char chaos_text[64];             /* chaos.indicators: "megno, fli, sali, gali" or a subset ("" = none) */
+    char bifurcation_surface[128];   /* bifurcation.surface ("" = none) */
+    char bifurcation_direction[8];   /* bifurcation.direction (default both) */
+    char bifurcation_record_text[128]; /* bifurcation.record: state names (default: all) */
+    struct cl_surface bifurcation;   /* resolved bifurcation surface */
+    int has_bifurcation;
+    int bifurcation_record[CL_MAX_DIM + 1]; /* state indices recorded at bifurcation crossings (dim: the time) */
+    int bifurcation_nrecord;
+    double sensitivity_threshold;    /* sensitivity.threshold: separation to report (0 = off) */
+    long lyapunov_exponents;         /* lyapunov.exponents: how many (0 = no Lyapunov analysis) */
+    char lyapunov_method[16];        /* lyapunov.method: tangent|two_trajectory (default tangent) */
+    double lyapunov_tau;             /* lyapunov.tau: re-orthonormalisation interval [s] (default 1) */
+    char lyapunov_basis[16];         /* lyapunov.basis: identity|random (default random) */
+    long lyapunov_seed;              /* lyapunov.seed: seed of the random basis (default 1) */
+    double lyapunov_delta0;          /* lyapunov.delta0: two-trajectory separation (default 1e-8) */
+    double lyapunov_target_error;    /* lyapunov.target_error: stop when error_1 <= it (0 = off) */
+    long lyapunov_blocks;            /* lyapunov.blocks: blocks for the error estimate (default 10) */
+    int lyapunov_history;            /* lyapunov.history: write /lyapunov_history (default on) */
+    char chaos_indicators[64];       /* chaos.indicators: "megno, fli, sali, gali" or a subset ("" = none) */
     int chaos_mask;                  /* resolved: CL_CHAOS_* bits (0 = no chaos-indicator analysis) */
-    long chaos_k;                    /* chaos.vectors: deviation vectors (default 2; SALI and GALI need >= 2) */
+    long chaos_vectors;              /* chaos.vectors: deviation vectors (default 2; SALI and GALI need >= 2) */
     double chaos_tau;                /* chaos.tau: renormalisation interval [s] (default 1) */
     long chaos_seed;                 /* chaos.seed: seed of the random orthonormal initial vectors (default 1) */
     int chaos_series;                /* chaos.series: 1 writes /chaos_series (default off) */
@@ -459,11 +459,11 @@ struct cl_scene {
     const struct cl_method *verify_meth; /* resolved: the reference method */
     double verify_rtol, verify_atol; /* resolved: the reference's tolerances (100x tighter, at least 1e-14) */
     int verify_ref;                  /* 1: this scene is a verification's reference run (internal, default 0) */
-    char prec_methods[256];          /* precision.methods: methods of `chaoslab precision` */
-    char prec_tols[128];             /* precision.tols: its tolerances */
-    char prec_dts[128];              /* precision.dts: its steps for fixed-step methods */
-    long prec_repeats;               /* precision.repeats: timed repeats, interleaved (default 5) */
-    char prec_controllers[128];      /* precision.controllers: step controllers of ERK methods ("" = the scene's) */
+    char precision_methods[256];     /* precision.methods: methods of `chaoslab precision` */
+    char precision_tols[128];        /* precision.tols: its tolerances */
+    char precision_dts[128];         /* precision.dts: its steps for fixed-step methods */
+    long precision_repeats;          /* precision.repeats: timed repeats, interleaved (default 5) */
+    char precision_controllers[128]; /* precision.controllers: step controllers of ERK methods ("" = the scene's) */
     int sweep_nkeys;                 /* swept keys (0 = no sweep), in scene order: the first varies slowest */
     char sweep_keys[CL_SWEEP_KEYS_MAX][96];   /* the swept keys */
     char sweep_texts[CL_SWEEP_KEYS_MAX][256]; /* each one's value as written, e.g. "range(0, pi, 0.1)" */

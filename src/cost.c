@@ -110,8 +110,8 @@ static void rows_exponents(const struct cl_plan *P, const struct cl_scene *sc, i
 {
     (void)P;
     (void)i;
-    r->n = (double)sc->lyap_k;
-    snprintf(r->why, sizeof r->why, "lyapunov.exponents = %ld rows per member", sc->lyap_k);
+    r->n = (double)sc->lyapunov_exponents;
+    snprintf(r->why, sizeof r->why, "lyapunov.exponents = %ld rows per member", sc->lyapunov_exponents);
 }
 
 static void rows_crossings(const struct cl_plan *P, const struct cl_scene *sc, int i, struct est *r)
@@ -128,16 +128,16 @@ static void rows_crossings(const struct cl_plan *P, const struct cl_scene *sc, i
  * transient): jren = *first .. nren, at t = time.start + tau jren. */
 static double lyap_counted(const struct cl_scene *sc, long *first)
 {
-    long nren = (long)floor((sc->t_end - sc->t_start) / sc->lyap_tau * (1 + 1e-12));
+    long nren = (long)floor((sc->t_end - sc->t_start) / sc->lyapunov_tau * (1 + 1e-12));
     double t_tr = sc->t_start + sc->transient, eps = 1e-12 * (1 + fabs(t_tr));
     long j = 1;
     if (sc->transient > 0) { /* the first j with tprev = t_start + tau (j - 1) >= t_tr - eps */
-        double g = floor((t_tr - eps - sc->t_start) / sc->lyap_tau);
+        double g = floor((t_tr - eps - sc->t_start) / sc->lyapunov_tau);
         j = g < 0 ? 1 : g > (double)nren ? nren + 1 : (long)g + 1;
-        while (j > 1 && sc->t_start + sc->lyap_tau * (double)(j - 2) >= t_tr - eps) {
+        while (j > 1 && sc->t_start + sc->lyapunov_tau * (double)(j - 2) >= t_tr - eps) {
             j--;
         }
-        while (j <= nren && sc->t_start + sc->lyap_tau * (double)(j - 1) < t_tr - eps) {
+        while (j <= nren && sc->t_start + sc->lyapunov_tau * (double)(j - 1) < t_tr - eps) {
             j++;
         }
     }
@@ -157,7 +157,7 @@ static void rows_lyap_history(const struct cl_plan *P, const struct cl_scene *sc
     (void)i;
     long j0;
     double n = lyap_counted(sc, &j0);
-#define HIST_T(m) (sc->t_start + sc->lyap_tau * (double)(j0 + (m)))
+#define HIST_T(m) (sc->t_start + sc->lyapunov_tau * (double)(j0 + (m)))
     double t0 = n > 0 ? HIST_T(0) : 0, t1 = n > 0 ? HIST_T((long)n - 1) : 0;
     double factor = n > 20000 && t0 > 0 ? pow(t1 / t0, 1.0 / 2000.0) : 0.0;
     r->n = n;
@@ -165,7 +165,7 @@ static void rows_lyap_history(const struct cl_plan *P, const struct cl_scene *sc
         long m = 0, last = (long)n - 1, kept = 1;
         while (m < last) {
             double next = HIST_T(m) * factor;
-            double g = ceil((next - sc->t_start) / sc->lyap_tau) - (double)j0;
+            double g = ceil((next - sc->t_start) / sc->lyapunov_tau) - (double)j0;
             long k = g < (double)(m + 1) ? m + 1 : g > (double)last ? last : (long)g;
             while (k > m + 1 && HIST_T(k - 1) >= next) {
                 k--;
@@ -179,9 +179,9 @@ static void rows_lyap_history(const struct cl_plan *P, const struct cl_scene *sc
         r->n = (double)kept;
     }
 #undef HIST_T
-    r->kind = sc->lyap_target > 0 ? CL_COST_AT_MOST : CL_COST_EXACT;
+    r->kind = sc->lyapunov_target_error > 0 ? CL_COST_AT_MOST : CL_COST_EXACT;
     snprintf(r->why, sizeof r->why, "(time.end - time.start)/lyapunov.tau = %.6g re-orthonormalisations%s%s", n,
-             r->n < n ? ", log-spaced" : "", sc->lyap_target > 0 ? " (fewer when lyapunov.target_error stops it)" : "");
+             r->n < n ? ", log-spaced" : "", sc->lyapunov_target_error > 0 ? " (fewer when lyapunov.target_error stops it)" : "");
 }
 
 /* analysis_chaos.c: a row at every rescaling and one at the end unless it falls on the last. */
@@ -203,8 +203,8 @@ static void rows_strobe(const struct cl_plan *P, const struct cl_scene *sc, int 
 {
     (void)P;
     (void)i;
-    double T = sc->strobe_period, t0 = sc->t_start + sc->strobe_phase, t_tr = sc->t_start + sc->transient;
-#define STROBE(k) (sc->t_start + sc->strobe_phase + (double)(k) * T)
+    double T = sc->section_period, t0 = sc->t_start + sc->section_phase, t_tr = sc->t_start + sc->transient;
+#define STROBE(k) (sc->t_start + sc->section_phase + (double)(k) * T)
     double g0 = ceil((t_tr - t0) / T), g1 = floor((sc->t_end - t0) / T);
     long k0 = g0 > 0 ? (long)g0 : 0, k1 = g1 > -1 ? (long)g1 : -1;
     while (k0 > 0 && STROBE(k0 - 1) >= t_tr) {
@@ -546,7 +546,7 @@ enum cl_status cl_cost_estimate(const struct cl_plan *P, const struct cl_run_opt
         }
         for (size_t h = 0; h < sizeof helds / sizeof helds[0] && st == CL_OK; h++) {
             if (helds[h].an == P->an[a] && y->held[a][h] > 0) {
-                int ncol = helds[h].ncol + helds[h].ncol_k * (int)sc->lyap_k;
+                int ncol = helds[h].ncol + helds[h].ncol_k * (int)sc->lyapunov_exponents;
                 st = cl_cost_add(c, helds[h].name, NULL, ncol, 0, 0, c->running * y->held[a][h], CL_COST_EXACT,
                                  y->held_why[a][h], e);
                 c->tab[c->ntab - 1].at_once = c->running;
@@ -654,7 +654,7 @@ enum cl_status cl_cost_scene(const struct cl_scene *sc, const struct cl_run_opts
         return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
     }
     if ((st = cl_plan_make(sc, P, e)) == CL_OK) {
-        st = cl_cost_estimate(P, o, o && o->out_path ? o->out_path : sc->out_file, c, e);
+        st = cl_cost_estimate(P, o, o && o->out_path ? o->out_path : sc->output_file, c, e);
     }
     free(P);
     return st;

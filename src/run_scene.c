@@ -454,7 +454,7 @@ static enum cl_status write_provenance(struct cl_output *out, const struct cl_sc
         {"wall_time_max", r->wall_max},
         {"energy_initial", r->e0},
         {sc->conservative ? "max_energy_error" : "max_energy_change", isnan(r->e0) ? NAN : r->max_rel_energy_error},
-        {"max_energy_balance_error", sc->out_work ? r->max_balance_error : NAN},
+        {"max_energy_balance_error", sc->work ? r->max_balance_error : NAN},
     };
     for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++) {
         if (isnan(dbl[i].v)) {
@@ -625,7 +625,7 @@ static enum cl_status cost_check(const struct cl_plan *P, const struct cl_run_op
 enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts *o,
                             struct cl_run_result *r, struct cl_error *e)
 {
-    const char *target = o && o->out_path ? o->out_path : sc->out_file;
+    const char *target = o && o->out_path ? o->out_path : sc->output_file;
     int repeats = o && o->repeats > 0 ? o->repeats : 1;
     enum cl_status st;
     double walls[1024] = {0};

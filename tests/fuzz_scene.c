@@ -141,18 +141,18 @@ static void check_loaded(const struct cl_scene *S)
         bad = "no system or method";
     } else if (!(span > 0) || !isfinite(span)) {
         bad = "time.end - time.start is not a positive finite number";
-    } else if (S->lyap_k < 0 || S->lyap_k > S->sys->dim) {
+    } else if (S->lyapunov_exponents < 0 || S->lyapunov_exponents > S->sys->dim) {
         bad = "lyapunov.exponents is outside 0 .. dim";
-    } else if (S->lyap_k > 0 && !(span / S->lyap_tau < 9e18)) {
+    } else if (S->lyapunov_exponents > 0 && !(span / S->lyapunov_tau < 9e18)) {
         bad = "(time.end - time.start) / lyapunov.tau does not fit a long (run.c: nren)";
-    } else if (S->max_order > INT_MAX || S->lyap_blocks > INT_MAX || S->lyap_k > INT_MAX) {
+    } else if (S->max_order > INT_MAX || S->lyapunov_blocks > INT_MAX || S->lyapunov_exponents > INT_MAX) {
         bad = "integrator.max_order, lyapunov.blocks or .exponents does not fit an int (run.c casts)";
     } else if (S->samples < 2) {
         bad = "time.samples < 2";
     }
     for (int pass = 0; !bad && pass < 2; pass++) {
-        const struct cl_surface *F = pass ? &S->bif : &S->section;
-        if (pass ? S->has_bif : S->has_section) {
+        const struct cl_surface *F = pass ? &S->bifurcation : &S->section;
+        if (pass ? S->has_bifurcation : S->has_section) {
             for (int i = 0; i < S->sys->dim; i++) {
                 bad = isfinite(F->a[i]) ? bad : "a surface coefficient is not finite";
             }
@@ -188,7 +188,7 @@ static void load(const char *text, size_t len, const char *const *sets, int nset
     int n = sc.sweep_n, nk = sc.sweep_nkeys;
     char key[CL_SWEEP_KEYS_MAX][sizeof sc.sweep_keys[0]];
     double val[4][CL_SWEEP_KEYS_MAX] = {{0}};
-    int idx[4] = {1, 2, n / 2, n - 1}, sens = sc.sens_threshold > 0;
+    int idx[4] = {1, 2, n / 2, n - 1}, sens = sc.sensitivity_threshold > 0;
     for (int k = 0; k < nk; k++) {
         snprintf(key[k], sizeof key[k], "%s", sc.sweep_keys[k]);
     }

@@ -53,22 +53,22 @@ static void test_defaults(void)
     check_true(strcmp(sc.outputs, "auto") == 0, "integrator.outputs = auto (%s)", sc.outputs);
     check_true(sc.t_start == 0 && sc.t_end == 1 && sc.samples == 1001 && sc.transient == 0,
                "time.start = 0, samples = 1001, transient = 0 (%g %ld %g)", sc.t_start, sc.samples, sc.transient);
-    check_true(!sc.has_section && !sc.has_bif && strcmp(sc.sect_dir, "up") == 0 && strcmp(sc.bif_dir, "both") == 0,
-               "no section or bifurcation; section.direction = up, bifurcation.direction = both (%s, %s)", sc.sect_dir,
-               sc.bif_dir);
-    check_true(sc.sens_threshold == 0 && sc.sweep_n == 0, "sensitivity.threshold = 0, no sweep");
-    check_true(sc.lyap_k == 0 && strcmp(sc.lyap_method, "tangent") == 0, "lyapunov.exponents = 0, method = tangent (%s)",
-               sc.lyap_method);
-    check_true(sc.lyap_tau == 1 && strcmp(sc.lyap_basis, "random") == 0 && sc.lyap_seed == 1,
-               "lyapunov.tau = 1, basis = random, seed = 1 (%g %s %ld)", sc.lyap_tau, sc.lyap_basis, sc.lyap_seed);
-    check_true(sc.lyap_delta0 == 1e-8 && sc.lyap_target == 0 && sc.lyap_blocks == 10,
-               "lyapunov.delta0 = 1e-8, target_error = 0, blocks = 10 (%g %g %ld)", sc.lyap_delta0, sc.lyap_target,
-               sc.lyap_blocks);
-    check_true(sc.prec_repeats == 5 && strcmp(sc.prec_methods, "vern98,pd87,dop853,rk45,verner65,fehlberg78,rk8pd,cvode_adams") == 0,
-               "precision.repeats = 5, methods = the eight of the README (%s)", sc.prec_methods);
-    check_true(strcmp(sc.traj_mode, "auto") == 0 && sc.out_trajectory == 1 && sc.out_work == 0,
-               "output.trajectory = auto (on without a section), work = off (%s %d %d)", sc.traj_mode, sc.out_trajectory,
-               sc.out_work);
+    check_true(!sc.has_section && !sc.has_bifurcation && strcmp(sc.section_direction, "up") == 0 && strcmp(sc.bifurcation_direction, "both") == 0,
+               "no section or bifurcation; section.direction = up, bifurcation.direction = both (%s, %s)", sc.section_direction,
+               sc.bifurcation_direction);
+    check_true(sc.sensitivity_threshold == 0 && sc.sweep_n == 0, "sensitivity.threshold = 0, no sweep");
+    check_true(sc.lyapunov_exponents == 0 && strcmp(sc.lyapunov_method, "tangent") == 0, "lyapunov.exponents = 0, method = tangent (%s)",
+               sc.lyapunov_method);
+    check_true(sc.lyapunov_tau == 1 && strcmp(sc.lyapunov_basis, "random") == 0 && sc.lyapunov_seed == 1,
+               "lyapunov.tau = 1, basis = random, seed = 1 (%g %s %ld)", sc.lyapunov_tau, sc.lyapunov_basis, sc.lyapunov_seed);
+    check_true(sc.lyapunov_delta0 == 1e-8 && sc.lyapunov_target_error == 0 && sc.lyapunov_blocks == 10,
+               "lyapunov.delta0 = 1e-8, target_error = 0, blocks = 10 (%g %g %ld)", sc.lyapunov_delta0, sc.lyapunov_target_error,
+               sc.lyapunov_blocks);
+    check_true(sc.precision_repeats == 5 && strcmp(sc.precision_methods, "vern98,pd87,dop853,rk45,verner65,fehlberg78,rk8pd,cvode_adams") == 0,
+               "precision.repeats = 5, methods = the eight of the README (%s)", sc.precision_methods);
+    check_true(strcmp(sc.trajectory_text, "auto") == 0 && sc.trajectory == 1 && sc.work == 0,
+               "output.trajectory = auto (on without a section), work = off (%s %d %d)", sc.trajectory_text, sc.trajectory,
+               sc.work);
     cl_scene_free(&sc);
 }
 

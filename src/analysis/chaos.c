@@ -47,10 +47,10 @@ static int check_chaos(struct cl_scene *sc, char *what, size_t wl)
     } names[] = {{"megno", CL_CHAOS_MEGNO}, {"fli", CL_CHAOS_FLI}, {"sali", CL_CHAOS_SALI}, {"gali", CL_CHAOS_GALI}};
     const struct cl_system *sys = sc->sys;
     char parts[8][128];
-    int m = sc->chaos_text[0] ? cl_sweep_split(sc->chaos_text, parts, 8) : 0;
+    int m = sc->chaos_indicators[0] ? cl_sweep_split(sc->chaos_indicators, parts, 8) : 0;
     sc->chaos_mask = 0;
     if (m < 0) {
-        snprintf(what, wl, "'%s' (expected some of megno, fli, sali, gali separated by commas)", sc->chaos_text);
+        snprintf(what, wl, "'%s' (expected some of megno, fli, sali, gali separated by commas)", sc->chaos_indicators);
         return -1;
     }
     for (int i = 0; i < m; i++) {
@@ -74,18 +74,18 @@ static int check_chaos(struct cl_scene *sc, char *what, size_t wl)
                  "(expected a system with a Jacobian, or chaos.indicators = \"\")", sys->name);
         return -1;
     }
-    long lk = strcmp(sc->lyap_method, "two_trajectory") == 0 ? 0 : sc->lyap_k;
-    if (sc->lyap_k > 0 && lk == 0) {
+    long lk = strcmp(sc->lyapunov_method, "two_trajectory") == 0 ? 0 : sc->lyapunov_exponents;
+    if (sc->lyapunov_exponents > 0 && lk == 0) {
         snprintf(what, wl, "cannot be combined with lyapunov.method = two_trajectory, whose second trajectory takes "
                  "the place of the tangent vectors (expected lyapunov.method = tangent)");
         return -1;
     }
-    if ((sc->chaos_mask & (CL_CHAOS_SALI | CL_CHAOS_GALI)) && sc->chaos_k < 2) {
-        snprintf(what, wl, "SALI and GALI need chaos.vectors >= 2 (it is %ld)", sc->chaos_k);
+    if ((sc->chaos_mask & (CL_CHAOS_SALI | CL_CHAOS_GALI)) && sc->chaos_vectors < 2) {
+        snprintf(what, wl, "SALI and GALI need chaos.vectors >= 2 (it is %ld)", sc->chaos_vectors);
         return -1;
     }
-    if (sc->chaos_k + lk > sys->dim) {
-        snprintf(what, wl, "chaos.vectors = %ld%s exceeds the state dimension %d (expected at most %ld)", sc->chaos_k,
+    if (sc->chaos_vectors + lk > sys->dim) {
+        snprintf(what, wl, "chaos.vectors = %ld%s exceeds the state dimension %d (expected at most %ld)", sc->chaos_vectors,
                  lk ? " with the lyapunov.exponents tangent vectors" : "", sys->dim, sys->dim - lk);
         return -1;
     }
@@ -157,7 +157,7 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
             cl_table_col(&t[j], "sali", "1");
         }
         if (mask & CL_CHAOS_GALI) {
-            cl_table_col(&t[j], gali_name(sc->chaos_k), "1");
+            cl_table_col(&t[j], gali_name(sc->chaos_vectors), "1");
         }
     }
     P->exact_stops = 1; /* the rescalings need the exact state at their times */
@@ -235,7 +235,7 @@ static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
     }
     c->state[a] = R;
     R->n = sc->sys->dim;
-    R->k = (int)sc->chaos_k;
+    R->k = (int)sc->chaos_vectors;
     R->col0 = c->m.ntan; /* after the Lyapunov analysis's tangent vectors (registry order: it begins first) */
     R->fli_max = -INFINITY;
     if (!(R->A = gsl_matrix_alloc((size_t)R->n, (size_t)R->k)) || !(R->tau = gsl_vector_alloc((size_t)R->k))) {
@@ -467,9 +467,9 @@ static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struc
 {
     (void)a;
     const struct cl_scene *sc = C->P->sc;
-    if (cl_h5_attr_string(h, "/chaos", "indicators", sc->chaos_text, e) != CL_OK ||
+    if (cl_h5_attr_string(h, "/chaos", "indicators", sc->chaos_indicators, e) != CL_OK ||
         cl_h5_attr_double(h, "/chaos", "tau", sc->chaos_tau, e) != CL_OK ||
-        cl_h5_attr_long(h, "/chaos", "vectors", sc->chaos_k, e) != CL_OK ||
+        cl_h5_attr_long(h, "/chaos", "vectors", sc->chaos_vectors, e) != CL_OK ||
         cl_h5_attr_long(h, "/chaos", "seed", sc->chaos_seed, e) != CL_OK ||
         cl_h5_attr_string(h, "/chaos", "definitions",
                           "from time.start, v_i' = J v_i from random orthonormal v_i(0), u_i = v_i/|v_i|; "

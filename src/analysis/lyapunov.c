@@ -13,8 +13,8 @@
 
 static int check_lyap_blocks(struct cl_scene *sc, char *what, size_t wl)
 {
-    if (sc->lyap_blocks > 1000) {
-        snprintf(what, wl, "%ld is too large (expected 2 .. 1000)", sc->lyap_blocks);
+    if (sc->lyapunov_blocks > 1000) {
+        snprintf(what, wl, "%ld is too large (expected 2 .. 1000)", sc->lyapunov_blocks);
         return -1;
     }
     return 0;
@@ -23,9 +23,9 @@ static int check_lyap_blocks(struct cl_scene *sc, char *what, size_t wl)
 /* lyapunov.tau, first: the number of re-orthonormalisations stays countable. */
 static int check_lyap_count(struct cl_scene *sc, char *what, size_t wl)
 {
-    double nren = (sc->t_end - sc->t_start) / sc->lyap_tau;
-    if (sc->lyap_k > 0 && nren > 1e9) {
-        snprintf(what, wl, "%g gives %.3g re-orthonormalisations (expected at most 1e9: a larger tau)", sc->lyap_tau, nren);
+    double nren = (sc->t_end - sc->t_start) / sc->lyapunov_tau;
+    if (sc->lyapunov_exponents > 0 && nren > 1e9) {
+        snprintf(what, wl, "%g gives %.3g re-orthonormalisations (expected at most 1e9: a larger tau)", sc->lyapunov_tau, nren);
         return -1;
     }
     return 0;
@@ -34,15 +34,15 @@ static int check_lyap_count(struct cl_scene *sc, char *what, size_t wl)
 static int check_lyap_exponents(struct cl_scene *sc, char *what, size_t wl)
 {
     const struct cl_system *sys = sc->sys;
-    int twin = strcmp(sc->lyap_method, "two_trajectory") == 0;
-    if (sc->lyap_k <= 0) {
+    int twin = strcmp(sc->lyapunov_method, "two_trajectory") == 0;
+    if (sc->lyapunov_exponents <= 0) {
         return 0;
     }
-    if (sc->lyap_k > sys->dim) {
-        snprintf(what, wl, "%ld exceeds the state dimension (expected 1 .. %d)", sc->lyap_k, sys->dim);
+    if (sc->lyapunov_exponents > sys->dim) {
+        snprintf(what, wl, "%ld exceeds the state dimension (expected 1 .. %d)", sc->lyapunov_exponents, sys->dim);
         return -1;
     }
-    if (twin && sc->lyap_k != 1) {
+    if (twin && sc->lyapunov_exponents != 1) {
         snprintf(what, wl, "two_trajectory gives only the maximal exponent (expected lyapunov.exponents = 1)");
         return -1;
     }
@@ -57,9 +57,9 @@ static int check_lyap_exponents(struct cl_scene *sc, char *what, size_t wl)
 /* lyapunov.tau, then: at least one interval fits in the counted time. */
 static int check_lyap_tau(struct cl_scene *sc, char *what, size_t wl)
 {
-    if (sc->lyap_k > 0 && sc->lyap_tau > sc->t_end - sc->t_start - sc->transient) {
+    if (sc->lyapunov_exponents > 0 && sc->lyapunov_tau > sc->t_end - sc->t_start - sc->transient) {
         snprintf(what, wl, "%g is longer than the counted time %g (expected tau <= time.end - time.start - time.transient)",
-                 sc->lyap_tau, sc->t_end - sc->t_start - sc->transient);
+                 sc->lyapunov_tau, sc->t_end - sc->t_start - sc->transient);
         return -1;
     }
     return 0;
@@ -87,7 +87,7 @@ static enum cl_status check(struct cl_scene *sc, const struct cl_scene_read *rd,
 
 static int wanted(const struct cl_scene *sc)
 {
-    return sc->lyap_k > 0;
+    return sc->lyapunov_exponents > 0;
 }
 
 enum { LYAP, HIST };                      /* its tables */
@@ -105,7 +105,7 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     t[LYAP].doc = "Lyapunov exponents lambda_1..k in QR order (largest first in the limit; finite-time estimates of "
                   "nearly equal exponents may swap) and their error estimates, one row per run or sweep member";
     t[LYAP].block = 256;
-    t[HIST].dataset = sc->lyap_history ? "/lyapunov_history" : NULL;
+    t[HIST].dataset = sc->lyapunov_history ? "/lyapunov_history" : NULL;
     t[HIST].doc = "running estimates lambda_i(t) = (1/(t - t0)) sum log R_ii at the re-orthonormalisations";
     t[HIST].block = 1024;
     for (int j = LYAP; j <= HIST; j++) {
@@ -113,11 +113,11 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
         cl_plan_swept_cols(P, &t[j]);
     }
     cl_table_col(&t[HIST], sc->sys->time_name, P->time_unit);
-    for (int i = 0; i < sc->lyap_k; i++) {
+    for (int i = 0; i < sc->lyapunov_exponents; i++) {
         cl_table_col(&t[LYAP], lam[i], "1/s");
         cl_table_col(&t[HIST], lam[i], "1/s");
     }
-    for (int i = 0; i < sc->lyap_k; i++) {
+    for (int i = 0; i < sc->lyapunov_exponents; i++) {
         cl_table_col(&t[LYAP], err[i], "1/s");
     }
     P->exact_stops = 1; /* re-orthonormalisation needs the exact state at its times */
@@ -140,20 +140,20 @@ static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
     }
     c->state[a] = L;
     /* the tangent system V' = J V (or the thesis's second trajectory) only for this analysis */
-    int twin = strcmp(sc->lyap_method, "two_trajectory") == 0;
+    int twin = strcmp(sc->lyapunov_method, "two_trajectory") == 0;
     if (twin) {
         cl_model_twin_init(&c->m);
-    } else if (cl_model_tangent_init(&c->m, (int)sc->lyap_k) != 0) {
+    } else if (cl_model_tangent_init(&c->m, (int)sc->lyapunov_exponents) != 0) {
         return cl_error_set(e, CL_ERR_SCENE, "system %s has no Jacobian for the tangent method", sc->sys->name);
     }
-    if (!(L->ly = cl_lyap_create(sc->sys->dim, (int)sc->lyap_k, c->m.twin, sc->lyap_delta0, (int)sc->lyap_blocks, e))) {
+    if (!(L->ly = cl_lyap_create(sc->sys->dim, (int)sc->lyapunov_exponents, c->m.twin, sc->lyapunov_delta0, (int)sc->lyapunov_blocks, e))) {
         return e->code;
     }
-    if (cl_lyap_init(L->ly, c->y, strcmp(sc->lyap_basis, "random") == 0, (unsigned long)sc->lyap_seed) != 0) {
+    if (cl_lyap_init(L->ly, c->y, strcmp(sc->lyapunov_basis, "random") == 0, (unsigned long)sc->lyapunov_seed) != 0) {
         return cl_error_set(e, CL_ERR_SOLVER, "cannot build the initial tangent basis");
     }
     L->jren = 1;
-    L->nren = (long)floor((sc->t_end - sc->t_start) / sc->lyap_tau * (1 + 1e-12));
+    L->nren = (long)floor((sc->t_end - sc->t_start) / sc->lyapunov_tau * (1 + 1e-12));
     L->check_every = L->nren / 100 + 1;
     return CL_OK;
 }
@@ -161,7 +161,7 @@ static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
 static double next_stop(const struct cl_member_run *c, int a)
 {
     const struct lyap_run *L = c->state[a];
-    return L->jren <= L->nren ? c->sc->t_start + c->sc->lyap_tau * (double)L->jren : INFINITY;
+    return L->jren <= L->nren ? c->sc->t_start + c->sc->lyapunov_tau * (double)L->jren : INFINITY;
 }
 
 static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *halt, struct cl_error *e)
@@ -169,7 +169,7 @@ static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *h
     const struct cl_scene *sc = c->sc;
     struct lyap_run *L = c->state[a];
     cl_member_note_energy(c, c->y); /* an exact stop on the true trajectory: check the energy */
-    double tprev = sc->t_start + sc->lyap_tau * (double)(L->jren - 1);
+    double tprev = sc->t_start + sc->lyapunov_tau * (double)(L->jren - 1);
     int counting = tprev >= c->t_tr - 1e-12 * (1 + fabs(c->t_tr));
     int rc = cl_lyap_renormalize(L->ly, tprev, c->t, c->y, counting);
     if (rc != 0) {
@@ -178,10 +178,10 @@ static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *h
     }
     *reset = 1;
     L->jren++;
-    if (counting && sc->lyap_target > 0 && L->jren % L->check_every == 0 && cl_lyap_count(L->ly) >= 2 * sc->lyap_blocks) {
+    if (counting && sc->lyapunov_target_error > 0 && L->jren % L->check_every == 0 && cl_lyap_count(L->ly) >= 2 * sc->lyapunov_blocks) {
         double lam[CL_MAX_DIM], err[CL_MAX_DIM];
         cl_lyap_estimate(L->ly, lam, err);
-        if (err[0] <= sc->lyap_target) {
+        if (err[0] <= sc->lyapunov_target_error) {
             *halt = 1;
             c->mb->scalars[a][S_T_STOPPED] = c->t;
         }
@@ -194,7 +194,7 @@ static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *h
 static enum cl_status rows(struct cl_member_run *c, int a, struct cl_lyap *ly, struct cl_error *e)
 {
     struct cl_member *mb = c->mb;
-    int k = (int)c->sc->lyap_k, off = c->off;
+    int k = (int)c->sc->lyapunov_exponents, off = c->off;
     double row[CL_COLS_MAX], lam[CL_MAX_DIM], *lambda = mb->scalars[a], *lerr = mb->scalars[a] + CL_MAX_DIM;
     enum cl_status st = CL_OK;
     cl_lyap_estimate(ly, lambda, lerr);
@@ -210,7 +210,7 @@ static enum cl_status rows(struct cl_member_run *c, int a, struct cl_lyap *ly, s
     long n = cl_lyap_count(ly);
     double next = -INFINITY, t0 = n ? cl_lyap_history(ly, 0, lam) : 0, t1 = n ? cl_lyap_history(ly, n - 1, lam) : 0;
     double factor = n > 20000 && t0 > 0 ? pow(t1 / t0, 1.0 / 2000.0) : 0.0;
-    for (long j = 0; c->sc->lyap_history && j < n && st == CL_OK; j++) {
+    for (long j = 0; c->sc->lyapunov_history && j < n && st == CL_OK; j++) {
         double t = cl_lyap_history(ly, j, lam);
         if (factor > 0.0 && t < next && j != n - 1) {
             continue;
@@ -262,11 +262,11 @@ static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struc
 {
     (void)a;
     const struct cl_scene *sc = C->P->sc;
-    if (cl_h5_attr_string(h, "/lyapunov", "method", sc->lyap_method, e) != CL_OK ||
-        cl_h5_attr_double(h, "/lyapunov", "tau", sc->lyap_tau, e) != CL_OK ||
-        cl_h5_attr_string(h, "/lyapunov", "basis", sc->lyap_basis, e) != CL_OK ||
-        cl_h5_attr_long(h, "/lyapunov", "seed", sc->lyap_seed, e) != CL_OK ||
-        cl_h5_attr_double(h, "/lyapunov", "delta0", strcmp(sc->lyap_method, "two_trajectory") == 0 ? sc->lyap_delta0 : NAN, e) != CL_OK ||
+    if (cl_h5_attr_string(h, "/lyapunov", "method", sc->lyapunov_method, e) != CL_OK ||
+        cl_h5_attr_double(h, "/lyapunov", "tau", sc->lyapunov_tau, e) != CL_OK ||
+        cl_h5_attr_string(h, "/lyapunov", "basis", sc->lyapunov_basis, e) != CL_OK ||
+        cl_h5_attr_long(h, "/lyapunov", "seed", sc->lyapunov_seed, e) != CL_OK ||
+        cl_h5_attr_double(h, "/lyapunov", "delta0", strcmp(sc->lyapunov_method, "two_trajectory") == 0 ? sc->lyapunov_delta0 : NAN, e) != CL_OK ||
         cl_h5_attr_double(h, "/lyapunov", "transient", sc->transient, e) != CL_OK ||
         cl_h5_attr_double(h, "/lyapunov", "counted_time_member0", C->r->lyap_time, e) != CL_OK ||
         cl_h5_attr_string(h, "/lyapunov", "error_estimate",

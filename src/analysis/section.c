@@ -37,7 +37,7 @@ static int resolve_surface(const struct cl_scene *sc, const char *text, const ch
 static enum cl_status section_check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
 {
     char what[768];
-    if (resolve_surface(sc, sc->sect_text, sc->sect_dir, &sc->section, &sc->has_section, what, sizeof what) != 0) {
+    if (resolve_surface(sc, sc->section_surface, sc->section_direction, &sc->section, &sc->has_section, what, sizeof what) != 0) {
         return cl_scene_refuse(sc, rd, "section.surface", what, e);
     }
     return CL_OK;
@@ -71,22 +71,22 @@ static enum cl_status strobe_check(struct cl_scene *sc, const struct cl_scene_re
     return CL_OK;
 }
 
-/* bifurcation.record: state names (or the time) into sc->bif_record. */
+/* bifurcation.record: state names (or the time) into sc->bifurcation_record. */
 static int check_bif_record(struct cl_scene *sc, char *what, size_t wl)
 {
     const struct cl_system *sys = sc->sys;
-    sc->bif_nrecord = 0;
-    if (!sc->has_bif) {
-        if (sc->bif_record_text[0]) {
+    sc->bifurcation_nrecord = 0;
+    if (!sc->has_bifurcation) {
+        if (sc->bifurcation_record_text[0]) {
             snprintf(what, wl, "given without bifurcation.surface (expected a bifurcation surface too)");
             return -1;
         }
         return 0;
     }
     char parts[CL_MAX_DIM + 2][128];
-    int m = sc->bif_record_text[0] ? cl_sweep_split(sc->bif_record_text, parts, CL_MAX_DIM + 1) : 0;
+    int m = sc->bifurcation_record_text[0] ? cl_sweep_split(sc->bifurcation_record_text, parts, CL_MAX_DIM + 1) : 0;
     if (m < 0) {
-        snprintf(what, wl, "'%s' (expected state names separated by commas)", sc->bif_record_text);
+        snprintf(what, wl, "'%s' (expected state names separated by commas)", sc->bifurcation_record_text);
         return -1;
     }
     for (int i = 0; i < m; i++) {
@@ -103,21 +103,21 @@ static int check_bif_record(struct cl_scene *sc, char *what, size_t wl)
                      sys->state_names[0]);
             return -1;
         }
-        sc->bif_record[sc->bif_nrecord++] = found;
+        sc->bifurcation_record[sc->bifurcation_nrecord++] = found;
     }
     if (m == 0) {
         for (int j = 0; j < sys->dim; j++) {
-            sc->bif_record[sc->bif_nrecord++] = j;
+            sc->bifurcation_record[sc->bifurcation_nrecord++] = j;
         }
     }
     return 0;
 }
 
-/* bifurcation.surface with bifurcation.direction into sc->bif, then bifurcation.record. */
+/* bifurcation.surface with bifurcation.direction into sc->bifurcation, then bifurcation.record. */
 static enum cl_status bif_check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
 {
     char what[768];
-    if (resolve_surface(sc, sc->bif_text, sc->bif_dir, &sc->bif, &sc->has_bif, what, sizeof what) != 0) {
+    if (resolve_surface(sc, sc->bifurcation_surface, sc->bifurcation_direction, &sc->bifurcation, &sc->has_bifurcation, what, sizeof what) != 0) {
         return cl_scene_refuse(sc, rd, "bifurcation.surface", what, e);
     }
     if (check_bif_record(sc, what, sizeof what) != 0) {
@@ -257,7 +257,7 @@ struct strobe {
 /* The record time of index k, from the index (not by accumulation). */
 static double strobe_time(const struct cl_scene *sc, long k)
 {
-    return sc->t_start + sc->strobe_phase + (double)k * sc->strobe_period;
+    return sc->t_start + sc->section_phase + (double)k * sc->section_period;
 }
 
 static enum cl_status strobe_begin(struct cl_member_run *c, int a, struct cl_error *e)
@@ -268,7 +268,7 @@ static enum cl_status strobe_begin(struct cl_member_run *c, int a, struct cl_err
         return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
     }
     /* the first record after the transient */
-    double k0 = ceil((c->t_tr - sc->t_start - sc->strobe_phase) / sc->strobe_period);
+    double k0 = ceil((c->t_tr - sc->t_start - sc->section_phase) / sc->section_period);
     S->k = k0 > 0 ? (long)k0 : 0;
     while (S->k > 0 && strobe_time(sc, S->k - 1) >= c->t_tr) {
         S->k--;
@@ -311,10 +311,10 @@ static enum cl_status strobe_finish(struct cl_h5 *h, struct cl_collect *C, int a
     const struct cl_scene *sc = C->P->sc;
     C->r->section_rows = C->nrows[a][0];
     if (cl_h5_attr_string(h, "/section", "kind", "stroboscopic", e) != CL_OK ||
-        cl_h5_attr_string(h, "/section", "period_expression", sc->strobe_period_text, e) != CL_OK ||
-        cl_h5_attr_string(h, "/section", "phase_expression", sc->strobe_phase_text, e) != CL_OK ||
-        (!C->P->swept && (cl_h5_attr_double(h, "/section", "period", sc->strobe_period, e) != CL_OK ||
-                          cl_h5_attr_double(h, "/section", "phase", sc->strobe_phase, e) != CL_OK)) ||
+        cl_h5_attr_string(h, "/section", "period_expression", sc->section_period_text, e) != CL_OK ||
+        cl_h5_attr_string(h, "/section", "phase_expression", sc->section_phase_text, e) != CL_OK ||
+        (!C->P->swept && (cl_h5_attr_double(h, "/section", "period", sc->section_period, e) != CL_OK ||
+                          cl_h5_attr_double(h, "/section", "phase", sc->section_phase, e) != CL_OK)) ||
         cl_h5_attr_string(h, "/section", "accuracy",
                           "every record at an exact stop of the integration (a step ends there): the state at "
                           "that time to the integrator's tolerance, no interpolation or root finding",
@@ -341,7 +341,7 @@ const struct cl_analysis cl_analysis_strobe = {
 
 static int bif_wanted(const struct cl_scene *sc)
 {
-    return sc->has_bif;
+    return sc->has_bifurcation;
 }
 
 static enum cl_status bif_plan(struct cl_plan *P, int a, struct cl_error *e)
@@ -354,11 +354,11 @@ static enum cl_status bif_plan(struct cl_plan *P, int a, struct cl_error *e)
     t->block = 1024;
     t->member_rows = 1;
     lead_cols(P, t);
-    for (int i = 0; i < sc->bif_nrecord; i++) {
-        int j = sc->bif_record[i]; /* j = dim: the time */
+    for (int i = 0; i < sc->bifurcation_nrecord; i++) {
+        int j = sc->bifurcation_record[i]; /* j = dim: the time */
         cl_table_col(t, j < s->dim ? s->state_names[j] : s->time_name, j < s->dim ? s->state_units[j] : P->time_unit);
     }
-    return add_surface(P, a, &sc->bif, e);
+    return add_surface(P, a, &sc->bifurcation, e);
 }
 
 static enum cl_status bif_crossing(struct cl_member_run *c, int a, const struct cl_crossing *x, struct cl_error *e)
@@ -366,8 +366,8 @@ static enum cl_status bif_crossing(struct cl_member_run *c, int a, const struct 
     const struct cl_scene *sc = c->sc;
     double row[CL_COLS_MAX];
     cl_member_lead(c->mb, row);
-    for (int i = 0; i < sc->bif_nrecord; i++) {
-        row[c->off + i] = sc->bif_record[i] < sc->sys->dim ? x->y[sc->bif_record[i]] : x->t;
+    for (int i = 0; i < sc->bifurcation_nrecord; i++) {
+        row[c->off + i] = sc->bifurcation_record[i] < sc->sys->dim ? x->y[sc->bifurcation_record[i]] : x->t;
     }
     return cl_rows_push(&c->mb->rows[a][0], row, e);
 }
@@ -376,8 +376,8 @@ static enum cl_status bif_finish(struct cl_h5 *h, struct cl_collect *C, int a, s
 {
     const struct cl_scene *sc = C->P->sc;
     C->r->bif_rows = C->nrows[a][0];
-    if (cl_h5_attr_string(h, "/bifurcation", "surface", sc->bif.text, e) != CL_OK ||
-        cl_h5_attr_string(h, "/bifurcation", "direction", dirs[sc->bif.direction + 1], e) != CL_OK ||
+    if (cl_h5_attr_string(h, "/bifurcation", "surface", sc->bifurcation.text, e) != CL_OK ||
+        cl_h5_attr_string(h, "/bifurcation", "direction", dirs[sc->bifurcation.direction + 1], e) != CL_OK ||
         cl_h5_attr_double(h, "/bifurcation", "transient", sc->transient, e) != CL_OK) {
         return e->code;
     }

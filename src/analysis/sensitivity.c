@@ -11,7 +11,7 @@
 
 static int check_sensitivity(struct cl_scene *sc, char *what, size_t wl)
 {
-    if (sc->sens_threshold > 0 && sc->sweep_n < 2) {
+    if (sc->sensitivity_threshold > 0 && sc->sweep_n < 2) {
         snprintf(what, wl, "needs a sweep of at least two initial states to compare (expected e.g. initial.gamma = [1, 1.0001])");
         return -1;
     }
@@ -27,7 +27,7 @@ static enum cl_status check(struct cl_scene *sc, const struct cl_scene_read *rd,
 
 static int wanted(const struct cl_scene *sc)
 {
-    return sc->sens_threshold > 0;
+    return sc->sensitivity_threshold > 0;
 }
 
 enum { STATES, SEP, SENS }; /* its tables */
@@ -92,12 +92,12 @@ static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_memb
         if (j == 0) {
             d0 = d;
         }
-        if (!reached && d >= sc->sens_threshold) {
+        if (!reached && d >= sc->sensitivity_threshold) {
             reached = 1;
             tcross = x[0];
             if (j > 0 && prev_d > 0 && d > prev_d) {
                 /* separations grow exponentially: interpolate log d linearly between samples */
-                double w = (log(sc->sens_threshold) - log(prev_d)) / (log(d) - log(prev_d));
+                double w = (log(sc->sensitivity_threshold) - log(prev_d)) / (log(d) - log(prev_d));
                 tcross = prev_t + w * (x[0] - prev_t);
             }
         }
@@ -127,7 +127,7 @@ static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_memb
 static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
 {
     (void)a;
-    return cl_h5_attr_double(h, "/sensitivity", "threshold", C->P->sc->sens_threshold, e);
+    return cl_h5_attr_double(h, "/sensitivity", "threshold", C->P->sc->sensitivity_threshold, e);
 }
 
 const struct cl_analysis cl_analysis_sensitivity = {

@@ -6,7 +6,7 @@
 
 static int wanted(const struct cl_scene *sc)
 {
-    return sc->out_trajectory;
+    return sc->trajectory;
 }
 
 static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)

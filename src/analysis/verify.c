@@ -32,7 +32,7 @@ static int check_verify(struct cl_scene *sc, char *what, size_t wl)
         sc->verify_meth = NULL;
         return 0;
     }
-    int crossings = sc->has_section || sc->has_bif;
+    int crossings = sc->has_section || sc->has_bifurcation;
     const char *name = strcmp(sc->verify_method, "auto") != 0 ? sc->verify_method
                        : strcmp(sc->meth->name, "vern98") != 0 ? "vern98"
                        : crossings ? "dop853" : "gsl_rk8pd";
@@ -115,7 +115,7 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
         cl_table_col(&t[VER], "energy_difference", cl_system_energy_unit(s));
     }
     /* crossings: only where the scene has them */
-    int crossings = sc->has_section || sc->has_strobe || sc->has_bif;
+    int crossings = sc->has_section || sc->has_strobe || sc->has_bifurcation;
     t[VCROSS].dataset = crossings ? "/verify_crossings" : NULL;
     t[VCROSS].doc = "crossings of the run up to the trust horizon, matched in time with the reference's (source 1: "
                     "/section, 2: /bifurcation): t, t_ref, |t - t_ref|, max |x - x_ref| over the recorded coordinates (a "
@@ -128,7 +128,7 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     cl_table_col(&t[VCROSS], "time_reference", P->time_unit);
     cl_table_col(&t[VCROSS], "time_difference", P->time_unit);
     cl_table_col(&t[VCROSS], "state_difference", "state units");
-    t[VLYAP].dataset = sc->lyap_k > 0 ? "/verify_lyapunov" : NULL;
+    t[VLYAP].dataset = sc->lyapunov_exponents > 0 ? "/verify_lyapunov" : NULL;
     t[VLYAP].doc = "each Lyapunov exponent against the reference's: the difference in units of the combined error "
                    "sqrt(error^2 + error_reference^2)";
     t[VLYAP].block = 64;
@@ -323,7 +323,7 @@ static enum cl_status compare_lyapunov(struct cl_member_run *c, int a, int b, co
     const double *l = c->mb->scalars[b], *lr = ref->scalars[b];
     double *s = c->mb->scalars[a], row[CL_COLS_MAX];
     enum cl_status st = CL_OK;
-    for (int i = 0; i < c->sc->lyap_k && st == CL_OK; i++) {
+    for (int i = 0; i < c->sc->lyapunov_exponents && st == CL_OK; i++) {
         double err = l[CL_MAX_DIM + i], err_r = lr[CL_MAX_DIM + i], d = l[i] - lr[i];
         double comb = sqrt(err * err + err_r * err_r), sig = comb > 0 ? fabs(d) / comb : (d == 0 ? 0 : INFINITY);
         int n = cl_member_lead(c->mb, row);
@@ -359,10 +359,10 @@ static enum cl_status end(struct cl_member_run *c, int a, enum cl_status st, str
     }
     if (st == CL_OK && ab >= 0) { /* /bifurcation: the recorded coordinates, the time among them or not */
         int toff = -1;
-        for (int i = 0; i < sc->bif_nrecord; i++) {
-            toff = sc->bif_record[i] == dim ? i : toff;
+        for (int i = 0; i < sc->bifurcation_nrecord; i++) {
+            toff = sc->bifurcation_record[i] == dim ? i : toff;
         }
-        st = compare_crossings(c, a, ab, 2, toff, 0, sc->bif_nrecord, V->ref, e);
+        st = compare_crossings(c, a, ab, 2, toff, 0, sc->bifurcation_nrecord, V->ref, e);
     }
     if (st == CL_OK && al >= 0 && V->ref->st == CL_OK) {
         st = compare_lyapunov(c, a, al, V->ref, e);

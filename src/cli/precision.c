@@ -215,11 +215,11 @@ int cl_cli_precision(int argc, char **argv)
         return rc;
     }
     free(sets);
-    mlist = mlist ? mlist : sc->prec_methods;
-    tlist = tlist ? tlist : sc->prec_tols;
-    dlist = dlist ? dlist : sc->prec_dts;
-    repeats = repeats ? repeats : (int)sc->prec_repeats;
-    clist = clist ? clist : sc->prec_controllers;
+    mlist = mlist ? mlist : sc->precision_methods;
+    tlist = tlist ? tlist : sc->precision_tols;
+    dlist = dlist ? dlist : sc->precision_dts;
+    repeats = repeats ? repeats : (int)sc->precision_repeats;
+    clist = clist ? clist : sc->precision_controllers;
     char ms[32][64], ts[32][64], ds[32][64], cs[16][64];
     int nm = split_list(mlist, ms, 32), nt = split_list(tlist, ts, 32), nd = split_list(dlist, ds, 32);
     int nc = split_list(clist, cs, 16), ctrl[16];
@@ -302,7 +302,7 @@ int cl_cli_precision(int argc, char **argv)
     if (out) {
         snprintf(path, sizeof path, "%s", out);
     } else {
-        snprintf(path, sizeof path, "%.*s_precision.h5", (int)strlen(sc->out_file) - 3, sc->out_file);
+        snprintf(path, sizeof path, "%.*s_precision.h5", (int)strlen(sc->output_file) - 3, sc->output_file);
     }
     if (cl_output_check(path, &e) != CL_OK) { /* before the study, not after it */
         cl_scene_free(sc);

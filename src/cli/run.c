@@ -127,7 +127,7 @@ static void print_verify(const struct cl_scene *sc, const struct cl_run_result *
         printf("            max |E - E_ref| = %.3g%s%s over the outputs\n", v->max_energy,
                *cl_system_energy_unit(sc->sys) ? " " : "", cl_system_energy_unit(sc->sys));
     }
-    if (sc->has_section || sc->has_strobe || sc->has_bif) {
+    if (sc->has_section || sc->has_strobe || sc->has_bifurcation) {
         printf("            crossings%s: %ld matched in time (max |t - t_ref| = %.3g%s, max |x - x_ref| = %.3g), %ld "
                "without a partner", isfinite(v->horizon) ? " up to the horizon" : "", v->cross_matched, v->cross_dt, s,
                v->cross_dx, v->cross_unmatched);
@@ -137,9 +137,9 @@ static void print_verify(const struct cl_scene *sc, const struct cl_run_result *
         }
         printf("\n");
     }
-    if (sc->lyap_k > 0 && !isnan(v->lyap_sigma)) {
+    if (sc->lyapunov_exponents > 0 && !isnan(v->lyap_sigma)) {
         printf("            lyapunov%s: reference", sc->sweep_n ? " (member 0)" : "");
-        for (int i = 0; i < sc->lyap_k; i++) {
+        for (int i = 0; i < sc->lyapunov_exponents; i++) {
             printf("%s lambda_%d = %+.6f +- %.1e", i ? "," : "", i + 1, v->lambda_ref[i], v->lambda_ref_err[i]);
         }
         printf(" 1/s; largest difference %.2f combined errors%s\n", v->lyap_sigma,
@@ -164,7 +164,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     int seconds = strcmp(sc->sys->time_name, "t") == 0;
     printf("  system    %s, %s = %g .. %g%s", sc->sys->name, sc->sys->time_name,
            sc->t_start, sc->t_end, seconds ? " s" : "");
-    if (sc->out_trajectory || sc->sens_threshold > 0) {
+    if (sc->trajectory || sc->sensitivity_threshold > 0) {
         printf(", %ld output times", sc->samples);
     }
     if (sc->transient > 0) {
@@ -225,7 +225,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     } else if (sc->dt > 0) {
         /* the steps were shortened to land on every output (or stop): say what was integrated */
         printf("), fixed step dt = %g s asked, %g s on average used (rtol and atol are ignored)\n", sc->dt, used);
-        if (sc->out_trajectory || sc->sens_threshold > 0) {
+        if (sc->trajectory || sc->sensitivity_threshold > 0) {
             double gap = (sc->t_end - sc->t_start) / (double)(sc->samples - 1), k = floor(gap / sc->dt);
             printf("            steps are shortened to land on the outputs every %g s; steps that divide it: "
                    "%g (%g per output)%s", gap, gap / (k + 1), k + 1, k >= 1 ? ", " : "\n");
@@ -236,19 +236,19 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     } else {
         printf("), adaptive, rtol = %g, atol = %g\n", sc->rtol, sc->atol);
     }
-    if (sc->out_trajectory || sc->sens_threshold > 0) {
+    if (sc->trajectory || sc->sensitivity_threshold > 0) {
         printf("  outputs   %s\n", r->output_note);
     } else {
         const char *comma = strchr(r->output_note, ';');
         printf("  stepping  no trajectory written%s\n", comma ? comma : "");
     }
-    if (sc->has_section || sc->has_bif) {
+    if (sc->has_section || sc->has_bifurcation) {
         printf("  crossings %ld found", r->stats.crossings);
         if (sc->has_section) {
-            printf("; /section %ld (%s, %s)", r->section_rows, sc->section.text, sc->sect_dir);
+            printf("; /section %ld (%s, %s)", r->section_rows, sc->section.text, sc->section_direction);
         }
-        if (sc->has_bif) {
-            printf("; /bifurcation %ld (%s, %s)", r->bif_rows, sc->bif.text, sc->bif_dir);
+        if (sc->has_bifurcation) {
+            printf("; /bifurcation %ld (%s, %s)", r->bif_rows, sc->bifurcation.text, sc->bifurcation_direction);
         }
         printf("\n            max |surface(x)| = %.1e after refinement; %ld duplicates dropped, %ld direction breaks, "
                "%ld tangencies rejected\n", r->max_residual, r->duplicates, r->direction_breaks, r->stats.grazing);
@@ -261,20 +261,20 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     if (sc->has_strobe) {
         char t0[32], T[32];
         printf("  section   /section %ld records, stroboscopic at t = %s + k*%s s (section.period = %s; exact stops)\n",
-               r->section_rows, cl_expr_format(sc->t_start + sc->strobe_phase, t0, sizeof t0),
-               cl_expr_format(sc->strobe_period, T, sizeof T), sc->strobe_period_text);
+               r->section_rows, cl_expr_format(sc->t_start + sc->section_phase, t0, sizeof t0),
+               cl_expr_format(sc->section_period, T, sizeof T), sc->section_period_text);
     }
-    if (sc->lyap_k > 0) {
-        printf("  lyapunov  %s, tau = %g s, %s basis%s, counted %.6g s%s:\n            ", sc->lyap_method,
-               sc->lyap_tau, sc->lyap_basis, sc->sweep_n ? " (member 0)" : "", r->lyap_time,
+    if (sc->lyapunov_exponents > 0) {
+        printf("  lyapunov  %s, tau = %g s, %s basis%s, counted %.6g s%s:\n            ", sc->lyapunov_method,
+               sc->lyapunov_tau, sc->lyapunov_basis, sc->sweep_n ? " (member 0)" : "", r->lyap_time,
                isnan(r->t_stopped) ? "" : " (stopped early: target error reached)");
         double sum = 0;
-        for (int i = 0; i < sc->lyap_k; i++) {
+        for (int i = 0; i < sc->lyapunov_exponents; i++) {
             printf("%slambda_%d = %+.6f +- %.1e", i ? ", " : "", i + 1, r->lambda[i], r->lambda_err[i]);
             sum += r->lambda[i];
         }
         printf(" 1/s\n");
-        if (sc->lyap_k == sc->sys->dim) {
+        if (sc->lyapunov_exponents == sc->sys->dim) {
             printf("            sum = %+.3e 1/s (the mean trace of J)\n", sum);
         }
         if (sc->sweep_n) {
@@ -291,12 +291,12 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     }
     if (sc->chaos_mask) {
         static const char *names[] = {"megno", "megno_lambda", "fli", "sali"};
-        printf("  chaos     %ld deviation vectors, chaos.tau = %g s%s:\n           ", sc->chaos_k, sc->chaos_tau,
+        printf("  chaos     %ld deviation vectors, chaos.tau = %g s%s:\n           ", sc->chaos_vectors, sc->chaos_tau,
                sc->sweep_n ? " (member 0)" : "");
         for (int i = 0, n = 0; i < 5; i++) {
             if (!isnan(r->chaos[i])) {
                 if (i == 4) {
-                    printf("%s gali_%ld = %.6g", n++ ? "," : "", sc->chaos_k, r->chaos[i]);
+                    printf("%s gali_%ld = %.6g", n++ ? "," : "", sc->chaos_vectors, r->chaos[i]);
                 } else {
                     printf("%s %s = %.6g", n++ ? "," : "", names[i], r->chaos[i]);
                 }
@@ -304,12 +304,12 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         }
         printf("%s\n", sc->sweep_n ? "; see /chaos" : "");
     }
-    if (sc->sens_threshold > 0) {
+    if (sc->sensitivity_threshold > 0) {
         if (isnan(r->sens_first_t)) {
-            printf("  separation never reached %g for %d member(s) (see /sensitivity)\n", sc->sens_threshold, r->sens_n);
+            printf("  separation never reached %g for %d member(s) (see /sensitivity)\n", sc->sensitivity_threshold, r->sens_n);
         } else {
             printf("  separation passed %g first at t = %.6g s (%d member(s) compared; /separation, /sensitivity)\n",
-                   sc->sens_threshold, r->sens_first_t, r->sens_n);
+                   sc->sensitivity_threshold, r->sens_first_t, r->sens_n);
         }
     }
     if (sc->verify) {
@@ -341,9 +341,9 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     }
     if (!isnan(r->e0)) {
         char over[96];
-        const char *parts[] = {sc->out_trajectory ? "outputs" : NULL, sc->has_section || sc->has_bif ? "crossings" : NULL,
+        const char *parts[] = {sc->trajectory ? "outputs" : NULL, sc->has_section || sc->has_bifurcation ? "crossings" : NULL,
                                sc->has_strobe ? "stroboscopic records" : NULL,
-                               sc->lyap_k > 0 ? "re-orthonormalisations" : NULL,
+                               sc->lyapunov_exponents > 0 ? "re-orthonormalisations" : NULL,
                                sc->chaos_mask ? "rescalings" : NULL};
         size_t n = 0;
         over[0] = '\0';
@@ -362,13 +362,13 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
             printf("  energy    E0 = %.15g%s%s, max |E - E0|%s = %.3e over the %s%s\n", r->e0, *eu ? " " : "", eu,
                    r->e0 != 0 ? "/|E0|" : " (E0 = 0: absolute)", r->max_rel_energy_error, over, what);
         }
-        if (sc->out_work) {
+        if (sc->work) {
             printf("  balance   max |E - E0 - W| = %.3e%s%s over the %s: the energy error (W, the work of the effects, "
                    "integrated)\n", r->max_balance_error, *cl_system_energy_unit(sc->sys) ? " " : "",
                    cl_system_energy_unit(sc->sys), over);
         } else if (!sc->conservative) {
             printf("  balance   not measured (%s): no energy error where effects do work\n",
-                   sc->lyap_k > 0 ? "the work W is not integrated with a Lyapunov analysis"
+                   sc->lyapunov_exponents > 0 ? "the work W is not integrated with a Lyapunov analysis"
                    : sc->chaos_mask ? "the work W is not integrated with chaos indicators" : "output.work = off");
         }
     }
@@ -383,7 +383,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     } else {
         printf("  wall time %s (one run; --repeat N for a median%s)\n", w, refw);
     }
-    const char *path = out ? out : sc->out_file;
+    const char *path = out ? out : sc->output_file;
     printf("  wrote     %s", path);
     struct stat fst;
     if (cost && stat(path, &fst) == 0) { /* the size against the estimate made before the run */
@@ -392,7 +392,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         cl_cost_human(cost->file, want, sizeof want);
         printf(", %s (estimated %s%s)", got, want, cost->unknown ? " without the crossings" : "");
     }
-    if (sc->out_trajectory) {
+    if (sc->trajectory) {
         printf(", /trajectory %ld rows", r->rows);
     }
     printf("\n");

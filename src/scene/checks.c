@@ -192,8 +192,8 @@ static int check_max_order(struct cl_scene *sc, char *what, size_t wl)
 
 static int check_prec_repeats(struct cl_scene *sc, char *what, size_t wl)
 {
-    if (sc->prec_repeats > 64) {
-        snprintf(what, wl, "%ld is too large (expected 1 .. 64)", sc->prec_repeats);
+    if (sc->precision_repeats > 64) {
+        snprintf(what, wl, "%ld is too large (expected 1 .. 64)", sc->precision_repeats);
         return -1;
     }
     return 0;
@@ -211,10 +211,10 @@ static int check_samples(struct cl_scene *sc, char *what, size_t wl)
 /* output.trajectory: resolved from auto; the scene must ask for something. */
 static int check_trajectory(struct cl_scene *sc, char *what, size_t wl)
 {
-    int sections = sc->has_section || sc->has_strobe || sc->has_bif;
-    sc->out_trajectory = strcmp(sc->traj_mode, "on") == 0 ||
-                         (strcmp(sc->traj_mode, "auto") == 0 && !sections && sc->lyap_k == 0 && !sc->chaos_mask);
-    if (!sc->out_trajectory && !sections && sc->sens_threshold <= 0 && sc->lyap_k == 0 && !sc->chaos_mask) {
+    int sections = sc->has_section || sc->has_strobe || sc->has_bifurcation;
+    sc->trajectory = strcmp(sc->trajectory_text, "on") == 0 ||
+                         (strcmp(sc->trajectory_text, "auto") == 0 && !sections && sc->lyapunov_exponents == 0 && !sc->chaos_mask);
+    if (!sc->trajectory && !sections && sc->sensitivity_threshold <= 0 && sc->lyapunov_exponents == 0 && !sc->chaos_mask) {
         snprintf(what, wl, "the scene asks for nothing (expected output.trajectory = on or an analysis)");
         return -1;
     }
@@ -230,25 +230,25 @@ static int check_work(struct cl_scene *sc, char *what, size_t wl)
         sc->conservative = sc->conservative && !(sc->effect_on[i] && sys->effects[i].power);
     }
     int sprk = cl_method_can(sc->meth, CL_CAP_SYMPLECTIC);
-    if (strcmp(sc->work_mode, "auto") == 0) {
+    if (strcmp(sc->work_text, "auto") == 0) {
         /* SPRK: off, W's rate depends on t and the velocities together (not separable) */
-        sc->out_work = !sc->conservative && sys->energy && sc->lyap_k == 0 && !sc->chaos_mask && !sprk;
+        sc->work = !sc->conservative && sys->energy && sc->lyapunov_exponents == 0 && !sc->chaos_mask && !sprk;
         return 0;
     }
-    sc->out_work = strcmp(sc->work_mode, "on") == 0;
-    if (sc->out_work && sc->conservative) {
+    sc->work = strcmp(sc->work_text, "on") == 0;
+    if (sc->work && sc->conservative) {
         snprintf(what, wl, "no non-conservative effect is on, so W = 0 (expected effects.damping or effects.drive = on)");
         return -1;
     }
-    if (sc->out_work && sprk) {
+    if (sc->work && sprk) {
         snprintf(what, wl, "the work W cannot be integrated by the symplectic method %s: its rate depends on t and the "
                  "velocities together, which does not split into positions and velocities (expected output.work = off "
                  "or auto with SPRK)", sc->meth->name);
         return -1;
     }
-    if (sc->out_work && (sc->lyap_k > 0 || sc->chaos_mask)) {
+    if (sc->work && (sc->lyapunov_exponents > 0 || sc->chaos_mask)) {
         snprintf(what, wl, "the work W cannot be integrated together with a %s analysis (expected output.work = off)",
-                 sc->lyap_k > 0 ? "Lyapunov" : "chaos-indicator");
+                 sc->lyapunov_exponents > 0 ? "Lyapunov" : "chaos-indicator");
         return -1;
     }
     return 0;
@@ -341,10 +341,10 @@ static int check_relaxation(struct cl_scene *sc, char *what, size_t wl)
                  "(expected integrator.outputs = auto or interpolate: outputs are interpolated and projected onto E = E0)");
         return -1;
     }
-    int tangent = sc->lyap_k > 0 || sc->chaos_mask;
-    const char *an = sc->lyap_k > 0 ? "lyapunov.exponents" : sc->chaos_mask ? "chaos.indicators" :
+    int tangent = sc->lyapunov_exponents > 0 || sc->chaos_mask;
+    const char *an = sc->lyapunov_exponents > 0 ? "lyapunov.exponents" : sc->chaos_mask ? "chaos.indicators" :
                      sc->has_section ? "section.surface" :
-                     sc->has_strobe ? "section.period" : sc->has_bif ? "bifurcation.surface" : NULL;
+                     sc->has_strobe ? "section.period" : sc->has_bifurcation ? "bifurcation.surface" : NULL;
     if (an) {
         snprintf(what, wl, "%s cannot be combined with relaxation: %s (expected integrator.relaxation = off)", an,
                  tangent ? "relaxation scales the whole step, tangent vectors included, so they would no "

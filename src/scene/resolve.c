@@ -207,7 +207,7 @@ void cl_resolve_out_file(struct cl_scene *sc)
     if (dot && dot != name) {
         *dot = '\0';
     }
-    snprintf(sc->out_file, sizeof sc->out_file, "%.4000s.h5", name);
+    snprintf(sc->output_file, sizeof sc->output_file, "%.4000s.h5", name);
 }
 
 /* The names an expression of the parameters may use: parameters.NAME and effects.NAME of the
@@ -278,27 +278,27 @@ static int strobe_period(struct cl_scene *sc, char *what, size_t wl)
 {
     double T;
     sc->has_strobe = 0;
-    if (!sc->strobe_period_text[0]) {
+    if (!sc->section_period_text[0]) {
         return 0;
     }
-    if (sc->sect_text[0]) {
+    if (sc->section_surface[0]) {
         snprintf(what, wl, "given together with section.surface (expected one kind of section: a surface, or a period)");
         return -1;
     }
-    if (eval_params(sc, sc->strobe_period_text, &T, what, wl) != 0) {
+    if (eval_params(sc, sc->section_period_text, &T, what, wl) != 0) {
         return -1;
     }
     if (!(T > 0)) {
         char nb[32];
-        snprintf(what, wl, "'%s' = %s (expected a period > 0)", sc->strobe_period_text, cl_expr_format(T, nb, sizeof nb));
+        snprintf(what, wl, "'%s' = %s (expected a period > 0)", sc->section_period_text, cl_expr_format(T, nb, sizeof nb));
         return -1;
     }
     if ((sc->t_end - sc->t_start) / T > 1e9) {
         snprintf(what, wl, "'%s' = %g gives %.3g records (expected at most 1e9: a longer period)",
-                 sc->strobe_period_text, T, (sc->t_end - sc->t_start) / T);
+                 sc->section_period_text, T, (sc->t_end - sc->t_start) / T);
         return -1;
     }
-    sc->strobe_period = T;
+    sc->section_period = T;
     sc->has_strobe = 1;
     return 0;
 }
@@ -308,22 +308,22 @@ static int strobe_phase(struct cl_scene *sc, char *what, size_t wl)
 {
     double ph;
     if (!sc->has_strobe) {
-        if (strcmp(sc->strobe_phase_text, "0") != 0) {
+        if (strcmp(sc->section_phase_text, "0") != 0) {
             snprintf(what, wl, "given without section.period (expected a period too, e.g. section.period = 2*pi/drive_omega)");
             return -1;
         }
         return 0;
     }
-    if (eval_params(sc, sc->strobe_phase_text, &ph, what, wl) != 0) {
+    if (eval_params(sc, sc->section_phase_text, &ph, what, wl) != 0) {
         return -1;
     }
-    if (!(ph >= 0 && ph < sc->strobe_period)) {
+    if (!(ph >= 0 && ph < sc->section_period)) {
         char nb[32], nb2[32];
-        snprintf(what, wl, "'%s' = %s (expected a phase in [0, period) = [0, %s))", sc->strobe_phase_text,
-                 cl_expr_format(ph, nb, sizeof nb), cl_expr_format(sc->strobe_period, nb2, sizeof nb2));
+        snprintf(what, wl, "'%s' = %s (expected a phase in [0, period) = [0, %s))", sc->section_phase_text,
+                 cl_expr_format(ph, nb, sizeof nb), cl_expr_format(sc->section_period, nb2, sizeof nb2));
         return -1;
     }
-    sc->strobe_phase = ph;
+    sc->section_phase = ph;
     return 0;
 }
 

@@ -70,7 +70,7 @@ static enum cl_status scene_parse(struct cl_scene *sc, const char *path, const c
         cl_scene_free(sc);
         return st;
     }
-    if (!sc->out_file[0]) {
+    if (!sc->output_file[0]) {
         cl_resolve_out_file(sc);
     }
     cl_checks_warnings(sc);

@@ -14,7 +14,7 @@ int cl_sweep_split(const char *v, char parts[][128], int max);
  * with what[wl] saying what is wrong. */
 int cl_sweep_parse(const char *v, double **out, char *what, size_t wl);
 
-/* section.period and section.phase of one member into sc->strobe_period, ->strobe_phase and
+/* section.period and section.phase of one member into sc->section_period, ->section_phase and
  * ->has_strobe (the period may depend on a swept parameter). 0, or -1 with *key the key at fault
  * and what[wl] the reason. */
 int cl_scene_resolve_strobe(struct cl_scene *sc, const char **key, char *what, size_t wl);

@@ -308,6 +308,6 @@ void cl_scene_model(const struct cl_scene *sc, struct cl_model *m)
             m->n_active++;
         }
     }
-    m->with_work = sc->out_work;
+    m->with_work = sc->work;
     m->neq = sys->dim + m->with_work;
 }
