@@ -4,6 +4,7 @@
  * output-file policy (output/file.c: temporary file, rename on success, OUT.incomplete.h5 when
  * stopped part-way). */
 #include "run.h"
+#include "util.h"
 #include "output/output.h"
 #include "sweep/sweep.h"
 
@@ -389,12 +390,6 @@ static enum cl_status write_attrs(struct cl_output *out, struct cl_collect *C, s
     return st;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 /* The run's cost (cost.c): refused when it cannot fit, else handed to o->on_cost. */
 static enum cl_status cost_check(const struct cl_plan *P, const struct cl_run_opts *o, const char *target,
                                  struct cl_error *e)
@@ -415,7 +410,7 @@ static enum cl_status cost_check(const struct cl_plan *P, const struct cl_run_op
 enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts *o,
                             struct cl_run_result *r, struct cl_error *e)
 {
-    const char *target = o && o->out_path ? o->out_path : sc->out_file;
+    const char *target = o && o->out_path ? o->out_path : sc->output_file;
     int repeats = o && o->repeats > 0 ? o->repeats : 1;
     enum cl_status st;
     double walls[1024] = {0};
@@ -477,10 +472,9 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
         }
     }
     r->repeats = repeats;
-    qsort(walls, (size_t)repeats, sizeof walls[0], cmp_double);
+    r->wall = cl_util_median(walls, repeats);
     r->wall_min = walls[0];
     r->wall_max = walls[repeats - 1];
-    r->wall = repeats % 2 ? walls[repeats / 2] : 0.5 * (walls[repeats / 2 - 1] + walls[repeats / 2]);
     if ((st = write_attrs(&out, C, e)) != CL_OK || (st = cl_output_commit(&out, e)) != CL_OK) {
         goto fail;
     }
@@ -541,7 +535,7 @@ enum cl_status cl_cost_scene(const struct cl_scene *sc, const struct cl_run_opts
         return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
     }
     if ((st = cl_plan_make(sc, P, e)) == CL_OK) {
-        st = cl_cost_estimate(P, o, o && o->out_path ? o->out_path : sc->out_file, c, e);
+        st = cl_cost_estimate(P, o, o && o->out_path ? o->out_path : sc->output_file, c, e);
     }
     free(P);
     return st;

@@ -6,6 +6,7 @@
 
 #include "system/surface.h"
 #include "output/hdf5.h"
+#include "scene/scene.h"
 
 /* ===== Row buffers: streamed into a dataset (one member) or kept until collected (sweeps) ===== */
 
@@ -224,6 +225,10 @@ struct cl_analysis {
     /* The summary's balance line: why the work W is not integrated while it runs ("a Lyapunov
      * analysis"; the first such analysis is named). NULL: it does not keep W out. */
     const char *without_work;
+    /* The relations of its own keys, after every key of the scene is read (scene/checks.c calls every
+     * analysis's in registry order, wanted or not): resolves what they leave open into sc and refuses
+     * what cannot run with cl_scene_refuse ("SCENE:LINE: KEY: ..."). */
+    enum cl_status (*check)(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e);
 };
 
 /* The report's words from the plan's analyses (exact_points, without_work of struct cl_report). */

@@ -36,6 +36,81 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* ---- its keys: called by the scene's checks (scene/checks.c) with every analysis's, in registry order ---- */
+
+/* chaos.indicators: the list into a mask, and what the indicators need (a Jacobian, tangent
+ * columns left beside lyapunov.exponents, two vectors for SALI and GALI). */
+static int check_chaos(struct cl_scene *sc, char *what, size_t wl)
+{
+    static const struct {
+        const char *name;
+        int bit;
+    } names[] = {{"megno", CL_CHAOS_MEGNO}, {"fli", CL_CHAOS_FLI}, {"sali", CL_CHAOS_SALI}, {"gali", CL_CHAOS_GALI}};
+    const struct cl_system *sys = sc->sys;
+    char parts[8][128];
+    int m = sc->chaos_indicators[0] ? cl_sweep_split(sc->chaos_indicators, parts, 8) : 0;
+    sc->chaos_mask = 0;
+    if (m < 0) {
+        snprintf(what, wl, "'%s' (expected some of megno, fli, sali, gali separated by commas)", sc->chaos_indicators);
+        return -1;
+    }
+    for (int i = 0; i < m; i++) {
+        cl_util_trim(parts[i]);
+        int bit = 0;
+        for (size_t j = 0; j < sizeof names / sizeof names[0]; j++) {
+            bit = strcmp(parts[i], names[j].name) == 0 ? names[j].bit : bit;
+        }
+        if (!bit) {
+            snprintf(what, wl, "'%.100s' is not a chaos indicator (expected some of megno, fli, sali, gali; the "
+                     "Lyapunov exponents are lyapunov.exponents)", parts[i]);
+            return -1;
+        }
+        sc->chaos_mask |= bit;
+    }
+    if (!sc->chaos_mask) {
+        return 0;
+    }
+    if (!sys->jac) {
+        snprintf(what, wl, "system %s has no Jacobian, and the indicators need the tangent system V' = J V "
+                 "(expected a system with a Jacobian, or chaos.indicators = \"\")", sys->name);
+        return -1;
+    }
+    long lk = strcmp(sc->lyapunov_method, "two_trajectory") == 0 ? 0 : sc->lyapunov_exponents;
+    if (sc->lyapunov_exponents > 0 && lk == 0) {
+        snprintf(what, wl, "cannot be combined with lyapunov.method = two_trajectory, whose second trajectory takes "
+                 "the place of the tangent vectors (expected lyapunov.method = tangent)");
+        return -1;
+    }
+    if ((sc->chaos_mask & (CL_CHAOS_SALI | CL_CHAOS_GALI)) && sc->chaos_vectors < 2) {
+        snprintf(what, wl, "SALI and GALI need chaos.vectors >= 2 (it is %ld)", sc->chaos_vectors);
+        return -1;
+    }
+    if (sc->chaos_vectors + lk > sys->dim) {
+        snprintf(what, wl, "chaos.vectors = %ld%s exceeds the state dimension %d (expected at most %ld)", sc->chaos_vectors,
+                 lk ? " with the lyapunov.exponents tangent vectors" : "", sys->dim, sys->dim - lk);
+        return -1;
+    }
+    double span = sc->t_end - sc->t_start;
+    if (span / sc->chaos_tau > 1e9 || sc->chaos_tau > span / 4) {
+        snprintf(what, wl, "chaos.tau = %g gives %.3g rescalings (expected 4 .. 1e9: megno_lambda fits the second half "
+                 "of the run)", sc->chaos_tau, span / sc->chaos_tau);
+        return -1;
+    }
+    if ((sc->chaos_mask & CL_CHAOS_MEGNO) && cl_method_can(sc->meth, CL_CAP_SYMPLECTIC)) {
+        snprintf(what, wl, "megno cannot be integrated by the symplectic method %s: its quadratures' rates depend on "
+                 "positions and velocities together (expected an explicit method, or fli, sali, gali only)",
+                 sc->meth->name);
+        return -1;
+    }
+    return 0;
+}
+
+static enum cl_status check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
+{
+    char what[768];
+    return check_chaos(sc, what, sizeof what) != 0 ? cl_scene_refuse(sc, rd, "chaos.indicators", what, e) : CL_OK;
+}
+
 enum { CHAOS, SERIES };                                     /* its tables */
 enum { I_MEGNO, I_LAMBDA, I_FLI, I_SALI, I_GALI, I_N };     /* indicator values (and member scalars) */
 
@@ -83,7 +158,7 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
             cl_table_col(&t[j], "sali", "1");
         }
         if (mask & CL_CHAOS_GALI) {
-            cl_table_col(&t[j], gali_name(sc->chaos_k), "1");
+            cl_table_col(&t[j], gali_name(sc->chaos_vectors), "1");
         }
     }
     P->exact_stops = 1; /* the rescalings need the exact state at their times */
@@ -182,7 +257,7 @@ static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
     }
     c->state[a] = R;
     R->n = sc->sys->dim;
-    R->k = (int)sc->chaos_k;
+    R->k = (int)sc->chaos_vectors;
     R->col0 = c->m.ntan; /* after the Lyapunov analysis's tangent vectors (registry order: it begins first) */
     R->fli_max = -INFINITY;
     if (!(R->A = gsl_matrix_alloc((size_t)R->n, (size_t)R->k)) || !(R->tau = gsl_vector_alloc((size_t)R->k))) {
@@ -420,9 +495,9 @@ static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struc
 {
     (void)a;
     const struct cl_scene *sc = C->P->sc;
-    if (cl_h5_attr_string(h, "/chaos", "indicators", sc->chaos_text, e) != CL_OK ||
+    if (cl_h5_attr_string(h, "/chaos", "indicators", sc->chaos_indicators, e) != CL_OK ||
         cl_h5_attr_double(h, "/chaos", "tau", sc->chaos_tau, e) != CL_OK ||
-        cl_h5_attr_long(h, "/chaos", "vectors", sc->chaos_k, e) != CL_OK ||
+        cl_h5_attr_long(h, "/chaos", "vectors", sc->chaos_vectors, e) != CL_OK ||
         cl_h5_attr_long(h, "/chaos", "seed", sc->chaos_seed, e) != CL_OK ||
         cl_h5_attr_string(h, "/chaos", "definitions",
                           "from time.start, v_i' = J v_i from random orthonormal v_i(0), u_i = v_i/|v_i|; "
@@ -446,7 +521,7 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
     char text[sizeof rep->line[0].text];
     size_t n = 0;
     text[0] = '\0';
-    cl_report_line(rep, "chaos", "%ld deviation vectors, chaos.tau = %g s%s:", sc->chaos_k, sc->chaos_tau,
+    cl_report_line(rep, "chaos", "%ld deviation vectors, chaos.tau = %g s%s:", sc->chaos_vectors, sc->chaos_tau,
                    sc->sweep_n ? " (member 0)" : "");
     for (int i = 0; i < 5; i++) {
         double v = r[R_SET] ? r[i] : NAN;
@@ -455,7 +530,7 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
             continue;
         }
         if (i == R_GALI) {
-            n += (size_t)snprintf(text + n, sizeof text - n, "%sgali_%ld = %.6g", n ? ", " : "", sc->chaos_k, v);
+            n += (size_t)snprintf(text + n, sizeof text - n, "%sgali_%ld = %.6g", n ? ", " : "", sc->chaos_vectors, v);
         } else {
             n += (size_t)snprintf(text + n, sizeof text - n, "%s%s = %.6g", n ? ", " : "", names[i], v);
         }
@@ -508,6 +583,7 @@ const struct cl_analysis cl_analysis_chaos = {
     .name = "chaos",
     .doc = "/chaos, /chaos_series: MEGNO, FLI, SALI, GALI_k from the tangent system (chaos.indicators)",
     .wanted = wanted,
+    .check = check,
     .plan = plan,
     .begin = begin,
     .next_stop = next_stop,

@@ -10,9 +10,85 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* ---- its keys: called by the scene's checks (scene/checks.c) with every analysis's, in registry order ---- */
+
+static int check_lyap_blocks(struct cl_scene *sc, char *what, size_t wl)
+{
+    if (sc->lyapunov_blocks > 1000) {
+        snprintf(what, wl, "%ld is too large (expected 2 .. 1000)", sc->lyapunov_blocks);
+        return -1;
+    }
+    return 0;
+}
+
+/* lyapunov.tau, first: the number of re-orthonormalisations stays countable. */
+static int check_lyap_count(struct cl_scene *sc, char *what, size_t wl)
+{
+    double nren = (sc->t_end - sc->t_start) / sc->lyapunov_tau;
+    if (sc->lyapunov_exponents > 0 && nren > 1e9) {
+        snprintf(what, wl, "%g gives %.3g re-orthonormalisations (expected at most 1e9: a larger tau)", sc->lyapunov_tau, nren);
+        return -1;
+    }
+    return 0;
+}
+
+static int check_lyap_exponents(struct cl_scene *sc, char *what, size_t wl)
+{
+    const struct cl_system *sys = sc->sys;
+    int twin = strcmp(sc->lyapunov_method, "two_trajectory") == 0;
+    if (sc->lyapunov_exponents <= 0) {
+        return 0;
+    }
+    if (sc->lyapunov_exponents > sys->dim) {
+        snprintf(what, wl, "%ld exceeds the state dimension (expected 1 .. %d)", sc->lyapunov_exponents, sys->dim);
+        return -1;
+    }
+    if (twin && sc->lyapunov_exponents != 1) {
+        snprintf(what, wl, "two_trajectory gives only the maximal exponent (expected lyapunov.exponents = 1)");
+        return -1;
+    }
+    if (!twin && !sys->jac) {
+        snprintf(what, wl, "system %s has no Jacobian for the tangent method (expected lyapunov.method = two_trajectory)",
+                 sys->name);
+        return -1;
+    }
+    return 0;
+}
+
+/* lyapunov.tau, then: at least one interval fits in the counted time. */
+static int check_lyap_tau(struct cl_scene *sc, char *what, size_t wl)
+{
+    if (sc->lyapunov_exponents > 0 && sc->lyapunov_tau > sc->t_end - sc->t_start - sc->transient) {
+        snprintf(what, wl, "%g is longer than the counted time %g (expected tau <= time.end - time.start - time.transient)",
+                 sc->lyapunov_tau, sc->t_end - sc->t_start - sc->transient);
+        return -1;
+    }
+    return 0;
+}
+
+static enum cl_status check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
+{
+    static const struct {
+        const char *key;
+        int (*check)(struct cl_scene *sc, char *what, size_t wl);
+    } rows[] = {
+        {"lyapunov.blocks", check_lyap_blocks},
+        {"lyapunov.tau", check_lyap_count},
+        {"lyapunov.exponents", check_lyap_exponents},
+        {"lyapunov.tau", check_lyap_tau},
+    };
+    char what[768];
+    for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {
+        if (rows[i].check(sc, what, sizeof what) != 0) {
+            return cl_scene_refuse(sc, rd, rows[i].key, what, e);
+        }
+    }
+    return CL_OK;
+}
+
 static int wanted(const struct cl_scene *sc)
 {
-    return sc->lyap_k > 0;
+    return sc->lyapunov_exponents > 0;
 }
 
 enum { LYAP, HIST };                      /* its tables */
@@ -30,7 +106,7 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     t[LYAP].doc = "Lyapunov exponents lambda_1..k in QR order (largest first in the limit; finite-time estimates of "
                   "nearly equal exponents may swap) and their error estimates, one row per run or sweep member";
     t[LYAP].block = 256;
-    t[HIST].dataset = sc->lyap_history ? "/lyapunov_history" : NULL;
+    t[HIST].dataset = sc->lyapunov_history ? "/lyapunov_history" : NULL;
     t[HIST].doc = "running estimates lambda_i(t) = (1/(t - t0)) sum log R_ii at the re-orthonormalisations";
     t[HIST].block = 1024;
     for (int j = LYAP; j <= HIST; j++) {
@@ -38,15 +114,15 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
         cl_plan_swept_cols(P, &t[j]);
     }
     cl_table_col(&t[HIST], sc->sys->time_name, P->time_unit);
-    for (int i = 0; i < sc->lyap_k; i++) {
+    for (int i = 0; i < sc->lyapunov_exponents; i++) {
         cl_table_col(&t[LYAP], lam[i], "1/s");
         cl_table_col(&t[HIST], lam[i], "1/s");
     }
-    for (int i = 0; i < sc->lyap_k; i++) {
+    for (int i = 0; i < sc->lyapunov_exponents; i++) {
         cl_table_col(&t[LYAP], err[i], "1/s");
     }
     t[LYAP].value_col = P->swept; /* the exponents with their errors after them, as verify compares them */
-    t[LYAP].nvalue = (int)sc->lyap_k;
+    t[LYAP].nvalue = (int)sc->lyapunov_exponents;
     P->exact_stops = 1; /* re-orthonormalisation needs the exact state at its times */
     return CL_OK;
 }
@@ -67,20 +143,20 @@ static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
     }
     c->state[a] = L;
     /* the tangent system V' = J V (or the thesis's second trajectory) only for this analysis */
-    int twin = strcmp(sc->lyap_method, "two_trajectory") == 0;
+    int twin = strcmp(sc->lyapunov_method, "two_trajectory") == 0;
     if (twin) {
         cl_model_twin_init(&c->m);
-    } else if (cl_model_tangent_init(&c->m, (int)sc->lyap_k) != 0) {
+    } else if (cl_model_tangent_init(&c->m, (int)sc->lyapunov_exponents) != 0) {
         return cl_error_set(e, CL_ERR_SCENE, "system %s has no Jacobian for the tangent method", sc->sys->name);
     }
-    if (!(L->ly = cl_lyap_create(sc->sys->dim, (int)sc->lyap_k, c->m.twin, sc->lyap_delta0, (int)sc->lyap_blocks, e))) {
+    if (!(L->ly = cl_lyap_create(sc->sys->dim, (int)sc->lyapunov_exponents, c->m.twin, sc->lyapunov_delta0, (int)sc->lyapunov_blocks, e))) {
         return e->code;
     }
-    if (cl_lyap_init(L->ly, c->y, strcmp(sc->lyap_basis, "random") == 0, (unsigned long)sc->lyap_seed) != 0) {
+    if (cl_lyap_init(L->ly, c->y, strcmp(sc->lyapunov_basis, "random") == 0, (unsigned long)sc->lyapunov_seed) != 0) {
         return cl_error_set(e, CL_ERR_SOLVER, "cannot build the initial tangent basis");
     }
     L->jren = 1;
-    L->nren = (long)floor((sc->t_end - sc->t_start) / sc->lyap_tau * (1 + 1e-12));
+    L->nren = (long)floor((sc->t_end - sc->t_start) / sc->lyapunov_tau * (1 + 1e-12));
     L->check_every = L->nren / 100 + 1;
     return CL_OK;
 }
@@ -88,7 +164,7 @@ static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
 static double next_stop(const struct cl_member_run *c, int a)
 {
     const struct lyap_run *L = c->state[a];
-    return L->jren <= L->nren ? c->sc->t_start + c->sc->lyap_tau * (double)L->jren : INFINITY;
+    return L->jren <= L->nren ? c->sc->t_start + c->sc->lyapunov_tau * (double)L->jren : INFINITY;
 }
 
 static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *halt, struct cl_error *e)
@@ -96,7 +172,7 @@ static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *h
     const struct cl_scene *sc = c->sc;
     struct lyap_run *L = c->state[a];
     cl_member_note_energy(c, c->y); /* an exact stop on the true trajectory: check the energy */
-    double tprev = sc->t_start + sc->lyap_tau * (double)(L->jren - 1);
+    double tprev = sc->t_start + sc->lyapunov_tau * (double)(L->jren - 1);
     int counting = tprev >= c->t_tr - 1e-12 * (1 + fabs(c->t_tr));
     int rc = cl_lyap_renormalize(L->ly, tprev, c->t, c->y, counting);
     if (rc != 0) {
@@ -105,10 +181,10 @@ static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *h
     }
     *reset = 1;
     L->jren++;
-    if (counting && sc->lyap_target > 0 && L->jren % L->check_every == 0 && cl_lyap_count(L->ly) >= 2 * sc->lyap_blocks) {
+    if (counting && sc->lyapunov_target_error > 0 && L->jren % L->check_every == 0 && cl_lyap_count(L->ly) >= 2 * sc->lyapunov_blocks) {
         double lam[CL_MAX_DIM], err[CL_MAX_DIM];
         cl_lyap_estimate(L->ly, lam, err);
-        if (err[0] <= sc->lyap_target) {
+        if (err[0] <= sc->lyapunov_target_error) {
             *halt = 1;
             c->mb->scalars[a][S_T_STOPPED] = c->t;
         }
@@ -121,7 +197,7 @@ static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *h
 static enum cl_status rows(struct cl_member_run *c, int a, struct cl_lyap *ly, struct cl_error *e)
 {
     struct cl_member *mb = c->mb;
-    int k = (int)c->sc->lyap_k, off = c->off;
+    int k = (int)c->sc->lyapunov_exponents, off = c->off;
     double row[CL_COLS_MAX], lam[CL_MAX_DIM], *lambda = mb->scalars[a], *lerr = mb->scalars[a] + CL_MAX_DIM;
     enum cl_status st = CL_OK;
     cl_lyap_estimate(ly, lambda, lerr);
@@ -137,7 +213,7 @@ static enum cl_status rows(struct cl_member_run *c, int a, struct cl_lyap *ly, s
     long n = cl_lyap_count(ly);
     double next = -INFINITY, t0 = n ? cl_lyap_history(ly, 0, lam) : 0, t1 = n ? cl_lyap_history(ly, n - 1, lam) : 0;
     double factor = n > 20000 && t0 > 0 ? pow(t1 / t0, 1.0 / 2000.0) : 0.0;
-    for (long j = 0; c->sc->lyap_history && j < n && st == CL_OK; j++) {
+    for (long j = 0; c->sc->lyapunov_history && j < n && st == CL_OK; j++) {
         double t = cl_lyap_history(ly, j, lam);
         if (factor > 0.0 && t < next && j != n - 1) {
             continue;
@@ -193,11 +269,11 @@ static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_memb
 static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
 {
     const struct cl_scene *sc = C->P->sc;
-    if (cl_h5_attr_string(h, "/lyapunov", "method", sc->lyap_method, e) != CL_OK ||
-        cl_h5_attr_double(h, "/lyapunov", "tau", sc->lyap_tau, e) != CL_OK ||
-        cl_h5_attr_string(h, "/lyapunov", "basis", sc->lyap_basis, e) != CL_OK ||
-        cl_h5_attr_long(h, "/lyapunov", "seed", sc->lyap_seed, e) != CL_OK ||
-        cl_h5_attr_double(h, "/lyapunov", "delta0", strcmp(sc->lyap_method, "two_trajectory") == 0 ? sc->lyap_delta0 : NAN, e) != CL_OK ||
+    if (cl_h5_attr_string(h, "/lyapunov", "method", sc->lyapunov_method, e) != CL_OK ||
+        cl_h5_attr_double(h, "/lyapunov", "tau", sc->lyapunov_tau, e) != CL_OK ||
+        cl_h5_attr_string(h, "/lyapunov", "basis", sc->lyapunov_basis, e) != CL_OK ||
+        cl_h5_attr_long(h, "/lyapunov", "seed", sc->lyapunov_seed, e) != CL_OK ||
+        cl_h5_attr_double(h, "/lyapunov", "delta0", strcmp(sc->lyapunov_method, "two_trajectory") == 0 ? sc->lyapunov_delta0 : NAN, e) != CL_OK ||
         cl_h5_attr_double(h, "/lyapunov", "transient", sc->transient, e) != CL_OK ||
         cl_h5_attr_double(h, "/lyapunov", "counted_time_member0", C->sum[a][R_TIME], e) != CL_OK ||
         cl_h5_attr_string(h, "/lyapunov", "error_estimate",
@@ -215,12 +291,12 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
     const double *r = C->sum[a];
     char text[sizeof rep->line[0].text], name[24];
     size_t n = 0;
-    cl_report_line(rep, "lyapunov", "%s, tau = %g s, %s basis%s, counted %.6g s%s:", sc->lyap_method, sc->lyap_tau,
-                   sc->lyap_basis, sc->sweep_n ? " (member 0)" : "", r[R_TIME],
+    cl_report_line(rep, "lyapunov", "%s, tau = %g s, %s basis%s, counted %.6g s%s:", sc->lyapunov_method, sc->lyapunov_tau,
+                   sc->lyapunov_basis, sc->sweep_n ? " (member 0)" : "", r[R_TIME],
                    isnan(r[R_STOPPED]) ? "" : " (stopped early: target error reached)");
     double sum = 0;
     text[0] = '\0';
-    for (int i = 0; i < sc->lyap_k && n < sizeof text; i++) {
+    for (int i = 0; i < sc->lyapunov_exponents && n < sizeof text; i++) {
         n += (size_t)snprintf(text + n, sizeof text - n, "%slambda_%d = %+.6f +- %.1e", i ? ", " : "", i + 1,
                               r[R_LAMBDA + i], r[R_ERR + i]);
         sum += r[R_LAMBDA + i];
@@ -230,7 +306,7 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
         cl_report_set(rep, name, r[R_ERR + i]);
     }
     cl_report_line(rep, "", "%s 1/s", text);
-    if (sc->lyap_k == sc->sys->dim) {
+    if (sc->lyapunov_exponents == sc->sys->dim) {
         cl_report_line(rep, "", "sum = %+.3e 1/s (the mean trace of J)", sum);
     }
     if (sc->sweep_n) {
@@ -256,16 +332,16 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
  * transient): jren = *first .. nren, at t = time.start + tau jren. */
 static double lyap_counted(const struct cl_scene *sc, long *first)
 {
-    long nren = (long)floor((sc->t_end - sc->t_start) / sc->lyap_tau * (1 + 1e-12));
+    long nren = (long)floor((sc->t_end - sc->t_start) / sc->lyapunov_tau * (1 + 1e-12));
     double t_tr = sc->t_start + sc->transient, eps = 1e-12 * (1 + fabs(t_tr));
     long j = 1;
     if (sc->transient > 0) { /* the first j with tprev = t_start + tau (j - 1) >= t_tr - eps */
-        double g = floor((t_tr - eps - sc->t_start) / sc->lyap_tau);
+        double g = floor((t_tr - eps - sc->t_start) / sc->lyapunov_tau);
         j = g < 0 ? 1 : g > (double)nren ? nren + 1 : (long)g + 1;
-        while (j > 1 && sc->t_start + sc->lyap_tau * (double)(j - 2) >= t_tr - eps) {
+        while (j > 1 && sc->t_start + sc->lyapunov_tau * (double)(j - 2) >= t_tr - eps) {
             j--;
         }
-        while (j <= nren && sc->t_start + sc->lyap_tau * (double)(j - 1) < t_tr - eps) {
+        while (j <= nren && sc->t_start + sc->lyapunov_tau * (double)(j - 1) < t_tr - eps) {
             j++;
         }
     }
@@ -283,7 +359,7 @@ static void rows_history(const struct cl_scene *sc, struct cl_estimate *r)
 {
     long j0;
     double n = lyap_counted(sc, &j0);
-#define HIST_T(m) (sc->t_start + sc->lyap_tau * (double)(j0 + (m)))
+#define HIST_T(m) (sc->t_start + sc->lyapunov_tau * (double)(j0 + (m)))
     double t0 = n > 0 ? HIST_T(0) : 0, t1 = n > 0 ? HIST_T((long)n - 1) : 0;
     double factor = n > 20000 && t0 > 0 ? pow(t1 / t0, 1.0 / 2000.0) : 0.0;
     r->n = n;
@@ -291,7 +367,7 @@ static void rows_history(const struct cl_scene *sc, struct cl_estimate *r)
         long m = 0, last = (long)n - 1, kept = 1;
         while (m < last) {
             double next = HIST_T(m) * factor;
-            double g = ceil((next - sc->t_start) / sc->lyap_tau) - (double)j0;
+            double g = ceil((next - sc->t_start) / sc->lyapunov_tau) - (double)j0;
             long k = g < (double)(m + 1) ? m + 1 : g > (double)last ? last : (long)g;
             while (k > m + 1 && HIST_T(k - 1) >= next) {
                 k--;
@@ -305,9 +381,9 @@ static void rows_history(const struct cl_scene *sc, struct cl_estimate *r)
         r->n = (double)kept;
     }
 #undef HIST_T
-    r->kind = sc->lyap_target > 0 ? CL_COST_AT_MOST : CL_COST_EXACT;
+    r->kind = sc->lyapunov_target_error > 0 ? CL_COST_AT_MOST : CL_COST_EXACT;
     snprintf(r->why, sizeof r->why, "(time.end - time.start)/lyapunov.tau = %.6g re-orthonormalisations%s%s", n,
-             r->n < n ? ", log-spaced" : "", sc->lyap_target > 0 ? " (fewer when lyapunov.target_error stops it)" : "");
+             r->n < n ? ", log-spaced" : "", sc->lyapunov_target_error > 0 ? " (fewer when lyapunov.target_error stops it)" : "");
 }
 
 /* /lyapunov one row per member, /lyapunov_history one per counted re-orthonormalisation. */
@@ -334,7 +410,7 @@ static void estimate_held(const struct cl_plan *P, int a, const struct cl_scene 
     r->n = lyap_counted(sc, NULL);
     snprintf(r->why, sizeof r->why, "(time.end - time.start)/lyapunov.tau = %.6g re-orthonormalisations", r->n);
     r->name = "Lyapunov history in memory";
-    r->ncol = 1 + (int)P->sc->lyap_k;
+    r->ncol = 1 + (int)P->sc->lyapunov_exponents;
 }
 
 static const struct cl_doc_row outputs_doc[] = {
@@ -353,6 +429,7 @@ const struct cl_analysis cl_analysis_lyapunov = {
     .name = "lyapunov",
     .doc = "/lyapunov, /lyapunov_history: Lyapunov exponents from the tangent system (or two trajectories)",
     .wanted = wanted,
+    .check = check,
     .plan = plan,
     .begin = begin,
     .next_stop = next_stop,

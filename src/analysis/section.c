@@ -10,7 +10,122 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const dirs[] = {"down", "both", "up"};
+static const char *const *const dirs = cl_surface_directions; /* by direction + 1 */
+
+/* ---- its keys: called by the scene's checks (scene/checks.c) with every analysis's, in registry order ---- */
+
+/* Parse a surface with its direction (up|down|both) into S; *has = 1 when one is given. */
+static int resolve_surface(const struct cl_scene *sc, const char *text, const char *dir, struct cl_surface *S,
+                           int *has, char *what, size_t wl)
+{
+    if (!text[0]) {
+        return 0;
+    }
+    S->direction = 0;
+    for (int d = 0; d < 3; d++) {
+        if (strcmp(dir, dirs[d]) == 0) {
+            S->direction = d - 1;
+        }
+    }
+    if (cl_surface_parse(sc->sys, text, S, what, wl) != 0) {
+        return -1;
+    }
+    *has = 1;
+    return 0;
+}
+
+/* section.surface with section.direction into sc->section. */
+static enum cl_status section_check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
+{
+    char what[768];
+    if (resolve_surface(sc, sc->section_surface, sc->section_direction, &sc->section, &sc->has_section, what, sizeof what) != 0) {
+        return cl_scene_refuse(sc, rd, "section.surface", what, e);
+    }
+    return CL_OK;
+}
+
+/* section.period and section.phase (cl_scene_resolve_strobe); with a sweep, those of every member,
+ * before any work. */
+static enum cl_status strobe_check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
+{
+    char what[768];
+    const char *key;
+    if (cl_scene_resolve_strobe(sc, &key, what, sizeof what) != 0) {
+        return cl_scene_refuse(sc, rd, key, what, e);
+    }
+    if (!sc->has_strobe || !sc->sweep_n) {
+        return CL_OK;
+    }
+    struct cl_scene *m = malloc(sizeof *m); /* large */
+    if (!m) {
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    for (int i = 0; i < sc->sweep_n; i++) {
+        struct cl_error me = {CL_OK, ""};
+        if (cl_scene_member(sc, i, m, &me) != CL_OK) {
+            snprintf(what, sizeof what, "%s", me.msg);
+            free(m);
+            return cl_scene_refuse(sc, rd, "section.period", what, e);
+        }
+    }
+    free(m);
+    return CL_OK;
+}
+
+/* bifurcation.record: state names (or the time) into sc->bifurcation_record. */
+static int check_bif_record(struct cl_scene *sc, char *what, size_t wl)
+{
+    const struct cl_system *sys = sc->sys;
+    sc->bifurcation_nrecord = 0;
+    if (!sc->has_bifurcation) {
+        if (sc->bifurcation_record_text[0]) {
+            snprintf(what, wl, "given without bifurcation.surface (expected a bifurcation surface too)");
+            return -1;
+        }
+        return 0;
+    }
+    char parts[CL_MAX_DIM + 2][128];
+    int m = sc->bifurcation_record_text[0] ? cl_sweep_split(sc->bifurcation_record_text, parts, CL_MAX_DIM + 1) : 0;
+    if (m < 0) {
+        snprintf(what, wl, "'%s' (expected state names separated by commas)", sc->bifurcation_record_text);
+        return -1;
+    }
+    for (int i = 0; i < m; i++) {
+        char *b = parts[i];
+        cl_util_trim(b);
+        int found = strcmp(b, sys->time_name) == 0 ? sys->dim : -1; /* the time: index dim */
+        for (int j = 0; j < sys->dim; j++) {
+            if (strcmp(b, sys->state_names[j]) == 0) {
+                found = j;
+            }
+        }
+        if (found < 0) {
+            snprintf(what, wl, "'%.100s' is not a state of %s (expected some of %s, ...)", b, sys->name,
+                     sys->state_names[0]);
+            return -1;
+        }
+        sc->bifurcation_record[sc->bifurcation_nrecord++] = found;
+    }
+    if (m == 0) {
+        for (int j = 0; j < sys->dim; j++) {
+            sc->bifurcation_record[sc->bifurcation_nrecord++] = j;
+        }
+    }
+    return 0;
+}
+
+/* bifurcation.surface with bifurcation.direction into sc->bifurcation, then bifurcation.record. */
+static enum cl_status bif_check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
+{
+    char what[768];
+    if (resolve_surface(sc, sc->bifurcation_surface, sc->bifurcation_direction, &sc->bifurcation, &sc->has_bifurcation, what, sizeof what) != 0) {
+        return cl_scene_refuse(sc, rd, "bifurcation.surface", what, e);
+    }
+    if (check_bif_record(sc, what, sizeof what) != 0) {
+        return cl_scene_refuse(sc, rd, "bifurcation.record", what, e);
+    }
+    return CL_OK;
+}
 
 static void lead_cols(struct cl_plan *P, struct cl_table_spec *t)
 {
@@ -57,10 +172,10 @@ static void crossings_report(const struct cl_collect *C, struct cl_report *rep)
     char text[sizeof rep->line[0].text];
     size_t n = (size_t)snprintf(text, sizeof text, "%ld found", t->crossings);
     if (sc->has_section) {
-        n += (size_t)snprintf(text + n, sizeof text - n, "; /section %ld (%s, %s)", ns, sc->section.text, sc->sect_dir);
+        n += (size_t)snprintf(text + n, sizeof text - n, "; /section %ld (%s, %s)", ns, sc->section.text, sc->section_direction);
     }
-    if (sc->has_bif && n < sizeof text) {
-        snprintf(text + n, sizeof text - n, "; /bifurcation %ld (%s, %s)", nb, sc->bif.text, sc->bif_dir);
+    if (sc->has_bifurcation && n < sizeof text) {
+        snprintf(text + n, sizeof text - n, "; /bifurcation %ld (%s, %s)", nb, sc->bifurcation.text, sc->bifurcation_direction);
     }
     cl_report_line(rep, "crossings", "%s", text);
     cl_report_line(rep, "", "max |surface(x)| = %.1e after refinement; %ld duplicates dropped, %ld direction breaks, "
@@ -186,6 +301,7 @@ const struct cl_analysis cl_analysis_section = {
     .name = "section",
     .doc = "/section: Poincare section, every crossing of section.surface on the true trajectory",
     .wanted = section_wanted,
+    .check = section_check,
     .plan = section_plan,
     .at_crossing = section_crossing,
     .finish = section_finish,
@@ -220,7 +336,7 @@ struct strobe {
 /* The record time of index k, from the index (not by accumulation). */
 static double strobe_time(const struct cl_scene *sc, long k)
 {
-    return sc->t_start + sc->strobe_phase + (double)k * sc->strobe_period;
+    return sc->t_start + sc->section_phase + (double)k * sc->section_period;
 }
 
 static enum cl_status strobe_begin(struct cl_member_run *c, int a, struct cl_error *e)
@@ -231,7 +347,7 @@ static enum cl_status strobe_begin(struct cl_member_run *c, int a, struct cl_err
         return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
     }
     /* the first record after the transient */
-    double k0 = ceil((c->t_tr - sc->t_start - sc->strobe_phase) / sc->strobe_period);
+    double k0 = ceil((c->t_tr - sc->t_start - sc->section_phase) / sc->section_period);
     S->k = k0 > 0 ? (long)k0 : 0;
     while (S->k > 0 && strobe_time(sc, S->k - 1) >= c->t_tr) {
         S->k--;
@@ -274,10 +390,10 @@ static enum cl_status strobe_finish(struct cl_h5 *h, struct cl_collect *C, int a
     const struct cl_scene *sc = C->P->sc;
     (void)a;
     if (cl_h5_attr_string(h, "/section", "kind", "stroboscopic", e) != CL_OK ||
-        cl_h5_attr_string(h, "/section", "period_expression", sc->strobe_period_text, e) != CL_OK ||
-        cl_h5_attr_string(h, "/section", "phase_expression", sc->strobe_phase_text, e) != CL_OK ||
-        (!C->P->swept && (cl_h5_attr_double(h, "/section", "period", sc->strobe_period, e) != CL_OK ||
-                          cl_h5_attr_double(h, "/section", "phase", sc->strobe_phase, e) != CL_OK)) ||
+        cl_h5_attr_string(h, "/section", "period_expression", sc->section_period_text, e) != CL_OK ||
+        cl_h5_attr_string(h, "/section", "phase_expression", sc->section_phase_text, e) != CL_OK ||
+        (!C->P->swept && (cl_h5_attr_double(h, "/section", "period", sc->section_period, e) != CL_OK ||
+                          cl_h5_attr_double(h, "/section", "phase", sc->section_phase, e) != CL_OK)) ||
         cl_h5_attr_string(h, "/section", "accuracy",
                           "every record at an exact stop of the integration (a step ends there): the state at "
                           "that time to the integrator's tolerance, no interpolation or root finding",
@@ -293,12 +409,12 @@ static void strobe_report(const struct cl_collect *C, int a, struct cl_report *r
     (void)a;
     const struct cl_scene *sc = C->P->sc;
     char t0[32], T[32];
-    if (sc->has_bif && !sc->has_section) {
+    if (sc->has_bifurcation && !sc->has_section) {
         crossings_report(C, rep);
     }
     cl_report_line(rep, "section", "/section %ld records, stroboscopic at t = %s + k*%s s (section.period = %s; exact "
-                   "stops)", cl_collect_rows(C, "/section"), cl_expr_format(sc->t_start + sc->strobe_phase, t0, sizeof t0),
-                   cl_expr_format(sc->strobe_period, T, sizeof T), sc->strobe_period_text);
+                   "stops)", cl_collect_rows(C, "/section"), cl_expr_format(sc->t_start + sc->section_phase, t0, sizeof t0),
+                   cl_expr_format(sc->section_period, T, sizeof T), sc->section_period_text);
     crossing_values(C, rep);
 }
 
@@ -308,8 +424,8 @@ static void strobe_estimate(const struct cl_plan *P, int a, int j, const struct 
                             struct cl_estimate *r)
 {
     (void)P, (void)a, (void)j, (void)member;
-    double T = sc->strobe_period, t0 = sc->t_start + sc->strobe_phase, t_tr = sc->t_start + sc->transient;
-#define STROBE(k) (sc->t_start + sc->strobe_phase + (double)(k) * T)
+    double T = sc->section_period, t0 = sc->t_start + sc->section_phase, t_tr = sc->t_start + sc->transient;
+#define STROBE(k) (sc->t_start + sc->section_phase + (double)(k) * T)
     double g0 = ceil((t_tr - t0) / T), g1 = floor((sc->t_end - t0) / T);
     long k0 = g0 > 0 ? (long)g0 : 0, k1 = g1 > -1 ? (long)g1 : -1;
     while (k0 > 0 && STROBE(k0 - 1) >= t_tr) {
@@ -334,6 +450,7 @@ const struct cl_analysis cl_analysis_strobe = {
     .name = "strobe",
     .doc = "/section: stroboscopic section, the state at t = time.start + section.phase + k*section.period",
     .wanted = strobe_wanted,
+    .check = strobe_check,
     .plan = strobe_plan,
     .begin = strobe_begin,
     .next_stop = strobe_next,
@@ -351,7 +468,7 @@ const struct cl_analysis cl_analysis_strobe = {
 
 static int bif_wanted(const struct cl_scene *sc)
 {
-    return sc->has_bif;
+    return sc->has_bifurcation;
 }
 
 static enum cl_status bif_plan(struct cl_plan *P, int a, struct cl_error *e)
@@ -367,13 +484,13 @@ static enum cl_status bif_plan(struct cl_plan *P, int a, struct cl_error *e)
     t->source = 2; /* verify: the recorded coordinates, matched by the time among them or in order */
     t->time_col = -1;
     t->state_col = P->swept;
-    t->nstate = sc->bif_nrecord;
-    for (int i = 0; i < sc->bif_nrecord; i++) {
-        int j = sc->bif_record[i]; /* j = dim: the time */
+    t->nstate = sc->bifurcation_nrecord;
+    for (int i = 0; i < sc->bifurcation_nrecord; i++) {
+        int j = sc->bifurcation_record[i]; /* j = dim: the time */
         cl_table_col(t, j < s->dim ? s->state_names[j] : s->time_name, j < s->dim ? s->state_units[j] : P->time_unit);
         t->time_col = j == s->dim ? P->swept + i : t->time_col;
     }
-    return add_surface(P, a, &sc->bif, e);
+    return add_surface(P, a, &sc->bifurcation, e);
 }
 
 static enum cl_status bif_crossing(struct cl_member_run *c, int a, const struct cl_crossing *x, struct cl_error *e)
@@ -381,8 +498,8 @@ static enum cl_status bif_crossing(struct cl_member_run *c, int a, const struct 
     const struct cl_scene *sc = c->sc;
     double row[CL_COLS_MAX];
     cl_member_lead(c->mb, row);
-    for (int i = 0; i < sc->bif_nrecord; i++) {
-        row[c->off + i] = sc->bif_record[i] < sc->sys->dim ? x->y[sc->bif_record[i]] : x->t;
+    for (int i = 0; i < sc->bifurcation_nrecord; i++) {
+        row[c->off + i] = sc->bifurcation_record[i] < sc->sys->dim ? x->y[sc->bifurcation_record[i]] : x->t;
     }
     return cl_rows_push(&c->mb->rows[a][0], row, e);
 }
@@ -391,8 +508,8 @@ static enum cl_status bif_finish(struct cl_h5 *h, struct cl_collect *C, int a, s
 {
     const struct cl_scene *sc = C->P->sc;
     (void)a;
-    if (cl_h5_attr_string(h, "/bifurcation", "surface", sc->bif.text, e) != CL_OK ||
-        cl_h5_attr_string(h, "/bifurcation", "direction", dirs[sc->bif.direction + 1], e) != CL_OK ||
+    if (cl_h5_attr_string(h, "/bifurcation", "surface", sc->bifurcation.text, e) != CL_OK ||
+        cl_h5_attr_string(h, "/bifurcation", "direction", dirs[sc->bifurcation.direction + 1], e) != CL_OK ||
         cl_h5_attr_double(h, "/bifurcation", "transient", sc->transient, e) != CL_OK) {
         return e->code;
     }
@@ -424,6 +541,7 @@ const struct cl_analysis cl_analysis_bifurcation = {
     .name = "bifurcation",
     .doc = "/bifurcation: chosen coordinates at every crossing of bifurcation.surface after the transient",
     .wanted = bif_wanted,
+    .check = bif_check,
     .plan = bif_plan,
     .at_crossing = bif_crossing,
     .finish = bif_finish,

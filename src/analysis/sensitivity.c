@@ -9,9 +9,27 @@
 #include <stdio.h>
 #include <string.h>
 
+/* ---- its keys: called by the scene's checks (scene/checks.c) with every analysis's, in registry order ---- */
+
+static int check_sensitivity(struct cl_scene *sc, char *what, size_t wl)
+{
+    if (sc->sensitivity_threshold > 0 && sc->sweep_n < 2) {
+        snprintf(what, wl, "needs a sweep of at least two initial states to compare (expected e.g. initial.gamma = [1, 1.0001])");
+        return -1;
+    }
+    return 0;
+}
+
+static enum cl_status check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
+{
+    char what[768];
+    return check_sensitivity(sc, what, sizeof what) != 0 ? cl_scene_refuse(sc, rd, "sensitivity.threshold", what, e)
+                                                         : CL_OK;
+}
+
 static int wanted(const struct cl_scene *sc)
 {
-    return sc->sens_threshold > 0;
+    return sc->sensitivity_threshold > 0;
 }
 
 enum { STATES, SEP, SENS }; /* its tables */
@@ -78,12 +96,12 @@ static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_memb
         if (j == 0) {
             d0 = d;
         }
-        if (!reached && d >= sc->sens_threshold) {
+        if (!reached && d >= sc->sensitivity_threshold) {
             reached = 1;
             tcross = x[0];
             if (j > 0 && prev_d > 0 && d > prev_d) {
                 /* separations grow exponentially: interpolate log d linearly between samples */
-                double w = (log(sc->sens_threshold) - log(prev_d)) / (log(d) - log(prev_d));
+                double w = (log(sc->sensitivity_threshold) - log(prev_d)) / (log(d) - log(prev_d));
                 tcross = prev_t + w * (x[0] - prev_t);
             }
         }
@@ -115,7 +133,7 @@ static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_memb
 static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
 {
     (void)a;
-    return cl_h5_attr_double(h, "/sensitivity", "threshold", C->P->sc->sens_threshold, e);
+    return cl_h5_attr_double(h, "/sensitivity", "threshold", C->P->sc->sensitivity_threshold, e);
 }
 
 static void report(const struct cl_collect *C, int a, struct cl_report *rep)
@@ -123,11 +141,11 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
     const struct cl_scene *sc = C->P->sc;
     const double *r = C->sum[a];
     if (!r[R_REACHED]) {
-        cl_report_line(rep, "separation", "never reached %g for %d member(s) (see /sensitivity)", sc->sens_threshold,
+        cl_report_line(rep, "separation", "never reached %g for %d member(s) (see /sensitivity)", sc->sensitivity_threshold,
                        (int)r[R_N]);
     } else {
         cl_report_line(rep, "separation", "passed %g first at t = %.6g s (%d member(s) compared; /separation, "
-                       "/sensitivity)", sc->sens_threshold, r[R_FIRST_T], (int)r[R_N]);
+                       "/sensitivity)", sc->sensitivity_threshold, r[R_FIRST_T], (int)r[R_N]);
     }
     cl_report_set(rep, "sens_n", r[R_N]);
     cl_report_set(rep, "sens_first_t", r[R_REACHED] ? r[R_FIRST_T] : NAN);
@@ -165,6 +183,7 @@ const struct cl_analysis cl_analysis_sensitivity = {
     .name = "sensitivity",
     .doc = "/separation, /sensitivity: distance of every sweep member to member 0 over time",
     .wanted = wanted,
+    .check = check,
     .plan = plan,
     .at_sample = at_sample,
     .collect = collect,

@@ -1,5 +1,5 @@
 /* analysis_verify.c - verification (verify.on): every member is integrated a second time,
- * independently, before its own run: another engine and a 100x tighter tolerance (scene.c
+ * independently, before its own run: another engine and a 100x tighter tolerance (its
  * check_verify chooses and records them), the same output times, surfaces and analyses. The run
  * is then compared with that reference as it goes:
  *   /verify            at every output time: max |x - x_ref| over the state, |E - E_ref|
@@ -18,6 +18,61 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+/* ---- its keys: called by the scene's checks (scene/checks.c) with every analysis's, in registry order ---- */
+
+/* verify.method: the reference of a verification, resolved from auto, and its tolerances, 100x
+ * tighter than the run's (fixed steps: 1e-13), never below 1e-14 (towards round-off the reference
+ * stops improving). auto: the most accurate method that is not the run's own, vern98 (Verner 9(8),
+ * ARKODE; on the thesis orbit gamma(0) = 1.4 at 1e-12 it is 6e-10 from a 1e-14 run, GSL's rk8pd
+ * 6e-9); for a vern98 run GSL's rk8pd (another library), or dop853 when the scene has crossings
+ * (GSL finds them by step-end sign changes and misses pairs inside a step). */
+static int check_verify(struct cl_scene *sc, char *what, size_t wl)
+{
+    if (!sc->verify) {
+        sc->verify_meth = NULL;
+        return 0;
+    }
+    int crossings = sc->has_section || sc->has_bifurcation;
+    const char *name = strcmp(sc->verify_method, "auto") != 0 ? sc->verify_method
+                       : strcmp(sc->meth->name, "vern98") != 0 ? "vern98"
+                       : crossings ? "dop853" : "gsl_rk8pd";
+    const struct cl_method *vm = cl_registry_method(name);
+    if (!vm) {
+        snprintf(what, wl, "unknown method '%s' (expected auto or one of %s)", sc->verify_method,
+                 cl_registry_method_list());
+        return -1;
+    }
+    if (vm == sc->meth) {
+        snprintf(what, wl, "%s is integrator.method: the reference must be integrated independently (expected auto "
+                 "or another method)", vm->name);
+        return -1;
+    }
+    if (!cl_method_can(vm, CL_CAP_ADAPTIVE) || cl_method_can(vm, CL_CAP_SYMPLECTIC)) {
+        snprintf(what, wl, "%s has no error control, and the reference is integrated to a tolerance (expected an "
+                 "adaptive method)", vm->name);
+        return -1;
+    }
+    if (crossings && !cl_method_can(vm, CL_CAP_CROSSINGS)) {
+        snprintf(what, wl, "%s cannot find crossings, which the scene's section or bifurcation needs (expected "
+                 "auto or a method that finds crossings)", vm->name);
+        return -1;
+    }
+    sc->verify_meth = vm;
+    char t[32];
+    /* to three digits: 1e-10 / 100 is 9.9999999999999998e-13 in binary, the intent is 1e-12 */
+    snprintf(t, sizeof t, "%.3g", sc->dt > 0.0 ? 1e-13 : fmax(sc->rtol / 100.0, 1e-14));
+    sc->verify_rtol = strtod(t, NULL);
+    snprintf(t, sizeof t, "%.3g", sc->dt > 0.0 ? 1e-13 : fmax(sc->atol / 100.0, 1e-14));
+    sc->verify_atol = strtod(t, NULL);
+    return 0;
+}
+
+static enum cl_status check(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
+{
+    char what[768];
+    return check_verify(sc, what, sizeof what) != 0 ? cl_scene_refuse(sc, rd, "verify.method", what, e) : CL_OK;
+}
 
 enum { VER, VCROSS, VLYAP, VSAMP };  /* tables; VSAMP: the reference's samples (internal) */
 /* member scalars */
@@ -56,7 +111,7 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
         cl_table_col(&t[VER], "energy_difference", cl_system_energy_unit(s));
     }
     /* crossings: only where the scene has them */
-    int crossings = sc->has_section || sc->has_strobe || sc->has_bif;
+    int crossings = sc->has_section || sc->has_strobe || sc->has_bifurcation;
     t[VCROSS].dataset = crossings ? "/verify_crossings" : NULL;
     t[VCROSS].doc = "crossings of the run up to the trust horizon, matched in time with the reference's (source 1: "
                     "/section, 2: /bifurcation): t, t_ref, |t - t_ref|, max |x - x_ref| over the recorded coordinates (a "
@@ -69,7 +124,7 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     cl_table_col(&t[VCROSS], "time_reference", P->time_unit);
     cl_table_col(&t[VCROSS], "time_difference", P->time_unit);
     cl_table_col(&t[VCROSS], "state_difference", "state units");
-    t[VLYAP].dataset = sc->lyap_k > 0 ? "/verify_lyapunov" : NULL;
+    t[VLYAP].dataset = sc->lyapunov_exponents > 0 ? "/verify_lyapunov" : NULL;
     t[VLYAP].doc = "each Lyapunov exponent against the reference's: the difference in units of the combined error "
                    "sqrt(error^2 + error_reference^2)";
     t[VLYAP].block = 64;
@@ -410,7 +465,7 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
         cl_report_line(rep, "", "max |E - E_ref| = %.3g%s%s over the outputs", v[V_MAX_E],
                        *cl_system_energy_unit(sc->sys) ? " " : "", cl_system_energy_unit(sc->sys));
     }
-    if (sc->has_section || sc->has_strobe || sc->has_bif) {
+    if (sc->has_section || sc->has_strobe || sc->has_bifurcation) {
         size_t n = (size_t)snprintf(text, sizeof text, "crossings%s: %ld matched in time (max |t - t_ref| = %.3g%s, "
                                     "max |x - x_ref| = %.3g), %ld without a partner",
                                     isfinite(v[V_HORIZON]) ? " up to the horizon" : "", (long)v[V_MATCHED],
@@ -421,9 +476,9 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
         }
         cl_report_line(rep, "", "%s", text);
     }
-    if (sc->lyap_k > 0 && !isnan(v[V_SIGMA])) {
+    if (sc->lyapunov_exponents > 0 && !isnan(v[V_SIGMA])) {
         size_t n = (size_t)snprintf(text, sizeof text, "lyapunov%s: reference", sc->sweep_n ? " (member 0)" : "");
-        for (int i = 0; i < sc->lyap_k && i < CL_MAX_DIM && n < sizeof text; i++) {
+        for (int i = 0; i < sc->lyapunov_exponents && i < CL_MAX_DIM && n < sizeof text; i++) {
             n += (size_t)snprintf(text + n, sizeof text - n, "%s lambda_%d = %+.6f +- %.1e", i ? "," : "", i + 1,
                                   v[V_LREF + i], v[V_LREF_ERR + i]);
         }
@@ -461,8 +516,8 @@ static void estimate_rows(const struct cl_plan *P, int a, int j, const struct cl
     if (ds && strcmp(ds, "/verify_crossings") == 0) {
         cl_plan_rows_crossings(r);
     } else if (ds && strcmp(ds, "/verify_lyapunov") == 0) {
-        r->n = (double)msc->lyap_k;
-        snprintf(r->why, sizeof r->why, "lyapunov.exponents = %ld rows per member", msc->lyap_k);
+        r->n = (double)msc->lyapunov_exponents;
+        snprintf(r->why, sizeof r->why, "lyapunov.exponents = %ld rows per member", msc->lyapunov_exponents);
     } else {
         cl_plan_rows_samples(msc, r);
     }
@@ -483,6 +538,7 @@ const struct cl_analysis cl_analysis_verify = {
     .name = "verify",
     .doc = "/verify, /verify_crossings, /verify_lyapunov: the run against an independent reference, the trust horizon",
     .wanted = wanted,
+    .check = check,
     .plan = plan,
     .begin = begin,
     .at_sample = at_sample,

@@ -197,7 +197,7 @@ int cl_cli_animate(int argc, char **argv)
     const char *out = a.out;
     int frames = a.frames, fps = a.fps, width = a.size[0], height = a.size[1];
     double trace = a.trace;
-    struct cl_draw_opts o = {a.from, a.to, ANIM_FRAMES, 0.0, 0};
+    struct cl_draw_opts o = {.from = a.from, .to = a.to, .frames = ANIM_FRAMES, .trace = 0.0, .still = 0};
     struct cl_error e = {CL_OK, ""};
     char target[CL_PATH_MAX], self[CL_PATH_MAX];
     if (out) {

@@ -138,7 +138,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     int seconds = strcmp(sc->sys->time_name, "t") == 0;
     printf("  system    %s, %s = %g .. %g%s", sc->sys->name, sc->sys->time_name,
            sc->t_start, sc->t_end, seconds ? " s" : "");
-    if (sc->out_trajectory || sc->sens_threshold > 0) {
+    if (sc->trajectory || sc->sensitivity_threshold > 0) {
         printf(", %ld output times", sc->samples);
     }
     if (sc->transient > 0) {
@@ -198,7 +198,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     } else if (sc->dt > 0) {
         /* the steps were shortened to land on every output (or stop): say what was integrated */
         printf("), fixed step dt = %g s asked, %g s on average used (rtol and atol are ignored)\n", sc->dt, used);
-        if (sc->out_trajectory || sc->sens_threshold > 0) {
+        if (sc->trajectory || sc->sensitivity_threshold > 0) {
             double gap = (sc->t_end - sc->t_start) / (double)(sc->samples - 1), k = floor(gap / sc->dt);
             printf("            steps are shortened to land on the outputs every %g s; steps that divide it: "
                    "%g (%g per output)%s", gap, gap / (k + 1), k + 1, k >= 1 ? ", " : "\n");
@@ -209,7 +209,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     } else {
         printf("), adaptive, rtol = %g, atol = %g\n", sc->rtol, sc->atol);
     }
-    if (sc->out_trajectory || sc->sens_threshold > 0) {
+    if (sc->trajectory || sc->sensitivity_threshold > 0) {
         printf("  outputs   %s\n", r->output_note);
     } else {
         const char *comma = strchr(r->output_note, ';');
@@ -254,7 +254,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
             printf("  energy    E0 = %.15g%s%s, max |E - E0|%s = %.3e over the %s%s\n", r->e0, *eu ? " " : "", eu,
                    r->e0 != 0 ? "/|E0|" : " (E0 = 0: absolute)", r->max_rel_energy_error, over, what);
         }
-        if (sc->out_work) {
+        if (sc->work) {
             printf("  balance   max |E - E0 - W| = %.3e%s%s over the %s: the energy error (W, the work of the effects, "
                    "integrated)\n", r->max_balance_error, *cl_system_energy_unit(sc->sys) ? " " : "",
                    cl_system_energy_unit(sc->sys), over);
@@ -278,7 +278,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     } else {
         printf("  wall time %s (one run; --repeat N for a median%s)\n", w, refw);
     }
-    const char *path = out ? out : sc->out_file;
+    const char *path = out ? out : sc->output_file;
     printf("  wrote     %s", path);
     struct stat fst;
     if (cost && stat(path, &fst) == 0) { /* the size against the estimate made before the run */
@@ -287,7 +287,7 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         cl_cost_human(cost->file, want, sizeof want);
         printf(", %s (estimated %s%s)", got, want, cost->unknown ? " without the crossings" : "");
     }
-    if (sc->out_trajectory) {
+    if (sc->trajectory) {
         printf(", /trajectory %ld rows", r->rows);
     }
     printf("\n");

@@ -109,7 +109,7 @@ static enum cl_status method_attrs(struct cl_h5 *h, const struct cl_scene *sc, c
         {"wall_time_max", r->wall_max},
         {"energy_initial", r->e0},
         {sc->conservative ? "max_energy_error" : "max_energy_change", isnan(r->e0) ? NAN : r->max_rel_energy_error},
-        {"max_energy_balance_error", sc->out_work ? r->max_balance_error : NAN},
+        {"max_energy_balance_error", sc->work ? r->max_balance_error : NAN},
     };
     for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++) {
         if (isnan(dbl[i].v)) {

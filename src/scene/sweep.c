@@ -1,4 +1,4 @@
-/* sweep_spec.c - the values of a swept scene key: "range(start, stop, step)" or "[v1, v2, ...]"
+/* sweep.c - the values of a swept scene key: "range(start, stop, step)" or "[v1, v2, ...]"
  * (each a constant expression), and the top-level comma split that lists share with other keys.
  * A scene sweeps up to CL_SWEEP_KEYS_MAX keys; its members are the outer product of their values
  * in row-major order (the first swept key varies slowest): member i has the values
@@ -9,11 +9,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-int cl_sweep_is(const char *v)
-{
-    return strncmp(v, "range(", 6) == 0 || v[0] == '[';
-}
 
 /* Split "a, b, c" at top-level commas into at most max parts of at most 128 characters. */
 int cl_sweep_split(const char *v, char parts[][128], int max)
