@@ -452,7 +452,7 @@ struct cl_scene {
     long chaos_seed;                 /* chaos.seed: seed of the random orthonormal initial vectors (default 1) */
     int chaos_series;                /* chaos.series: 1 writes /chaos_series (default off) */
     int verify;                      /* verify.on: every member integrated a second time, independently, and
-                                        compared (analysis_verify.c; default off) */
+                                        compared (analysis/verify.c; default off) */
     char verify_method[CL_NAME_MAX]; /* verify.method: the reference's method, or auto (default auto) */
     double verify_threshold;         /* verify.threshold: state difference that ends the trust horizon
                                         [state units] (default 1e-6) */
@@ -683,10 +683,10 @@ void cl_sweep_done(const struct cl_error *e);
 void cl_sweep_stats(struct cl_sweep_processes *s);
 
 /* Seconds on the monotonic clock (CLOCK_MONOTONIC), for wall times. */
-double cl_clock_now(void);
+double cl_util_clock_now(void);
 /* digits (at most 32) hex digits nobody can predict, NUL-terminated (getrandom; the clock, the pid and
  * a counter if it fails), for names of temporary files and folders. */
-void cl_random_hex(char *hex, int digits);
+void cl_util_random_hex(char *hex, int digits);
 
 /* ===== What a run will write and hold, before it starts (cost.c) ===== */
 
@@ -735,6 +735,17 @@ struct cl_cost {
     double mem;                 /* memory at the peak [bytes]: every table's mem and mem_pack */
     double mem_avail;           /* MemAvailable of /proc/meminfo [bytes], NAN: unknown */
 };
+
+/* What a scene will write and hold (makes its plan, runs nothing): `chaoslab run --dry-run`. */
+enum cl_status cl_cost_scene(const struct cl_scene *sc, const struct cl_run_opts *o, struct cl_cost *c,
+                             struct cl_error *e);
+/* CL_ERR_USAGE (exit 2) with one message naming the keys when the file and journal exceed the
+ * free space of the target's file system, or the memory what is available; else CL_OK. */
+enum cl_status cl_cost_check(const struct cl_cost *c, const struct cl_scene *sc, struct cl_error *e);
+/* Bytes in whole chunks: ceil(rows/block) x block x ncol x 8. */
+double cl_cost_chunked(double rows, int ncol, size_t block);
+/* "74.3 kB", "56.0 GB" (decimal units: 1 kB = 1000 bytes). */
+void cl_cost_human(double bytes, char *buf, size_t len);
 
 /* ===== Work-precision studies (precision.c) ===== */
 
@@ -819,11 +830,11 @@ struct cl_draw_file {
     int ycol[CL_MAX_DIM];             /* the column of each state variable (t is column 0) */
 };
 /* Open path for drawing. Exit-2 errors (CL_ERR_USAGE) name the file: no /trajectory, a sweep,
- * a system without a drawing; CL_ERR_IO when it cannot be read. Free with cl_draw_close. */
-enum cl_status cl_draw_open(const char *path, struct cl_draw_file *df, struct cl_error *e);
-void cl_draw_close(struct cl_draw_file *df); /* accepts a closed or zeroed one */
+ * a system without a drawing; CL_ERR_IO when it cannot be read. Free with cl_frames_close. */
+enum cl_status cl_frames_open(const char *path, struct cl_draw_file *df, struct cl_error *e);
+void cl_frames_close(struct cl_draw_file *df); /* accepts a closed or zeroed one */
 
-/* What to draw of a file (cl_draw_write). */
+/* What to draw of a file (cl_frames_write). */
 struct cl_draw_opts {
     double from, to;   /* time window [time unit]; NAN: the first, last time of /trajectory */
     int frames;        /* frames, evenly spaced in time (rows nearest to them; default 200) */
@@ -832,7 +843,7 @@ struct cl_draw_opts {
     int still;         /* 1: one frame at `from` with the bobs' paths over the window and the
                           parameter list (scripts/gnuplot/geometry.gp); 0: an animation (scripts/gnuplot/animate.gp) */
 };
-/* What cl_draw_write wrote. */
+/* What cl_frames_write wrote. */
 struct cl_draw_summary {
     int frames;        /* frames written (fewer than asked when the window has fewer rows) */
     double from, to;   /* times of the first and last frame */
@@ -844,25 +855,18 @@ struct cl_draw_summary {
  * pivots, bobs; rows x y [rgb] [name]; two blank lines between blocks), and vars (gnuplot
  * assignments: nframes, the blocks' places b_rods ... b_bobs (-1: none), the frame times T[],
  * the square view, the labels; a still also params and state, its lists of values). */
-enum cl_status cl_draw_write(const struct cl_draw_file *df, const struct cl_draw_opts *o, FILE *data, FILE *vars,
+enum cl_status cl_frames_write(const struct cl_draw_file *df, const struct cl_draw_opts *o, FILE *data, FILE *vars,
                              struct cl_draw_summary *sum, struct cl_error *e);
 /* Write s to f as a gnuplot single-quoted string: gnuplot substitutes nothing inside one (no
  * `command`, no @macro), a ' is written ''; a control character becomes a space, except that
  * with lines = 1 a newline becomes ' . "\n" . ' (the string continues on the next line). Every
  * text from a scene or a result file reaches gnuplot through this (frames.c: the frames' variables;
  * a command line's -e variables are quoted by the CLI's cl_cli_gp_assign). */
-void cl_draw_gp_quote(FILE *f, const char *s, int lines);
+void cl_frames_gp_quote(FILE *f, const char *s, int lines);
 
 /* Version strings (output/provenance.c, which also writes them into every file). */
 const char *cl_version(void);          /* "0.1.0 (git abc123)" */
 const char *cl_versions_libs(void);    /* "SUNDIALS 6.4.1, GSL 2.7.1, HDF5 1.10.8" */
 const char *cl_sym_version(void);      /* "1.8.6": GiNaC, which derives a scene's own system (system/user/symbolic.cc) */
-/* The data directories (datadir.c): the gnuplot scripts and the example scenes, from $CHAOSLAB_DATA,
- * else relative to the binary (PREFIX/bin -> PREFIX/share/chaoslab), else, for a binary in its build
- * tree, the source tree; NULL when none holds the scripts. cl_data_where: where they were found and
- * how, or where they were looked for (for --version and messages). */
-const char *cl_scripts_dir(void);
-const char *cl_scenes_dir(void);
-const char *cl_data_where(void);
 
 #endif /* CHAOSLAB_H */

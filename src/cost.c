@@ -3,7 +3,7 @@
  * memory of the rows and histories kept in memory; and the check that refuses a run that cannot
  * fit where it would write, before anything is written.
  *
- * The file's size model (HDF5 1.10, chunked datasets without compression, output_hdf5.c):
+ * The file's size model (HDF5 1.10, chunked datasets without compression, output/hdf5.c):
  *   data      a dataset of n rows x ncol doubles is stored in whole chunks of `block` rows, so it
  *             takes ceil(n / block) x block x ncol x 8 bytes (h5stat's "Raw data" equals this);
  *   index     each chunk has an entry in the dataset's v1 B-tree: 64-entry nodes of ~2.6 kB, about
@@ -135,7 +135,7 @@ enum cl_status cl_cost_add(struct cl_cost *c, const char *name, const char *data
     T->kind = kind;
     T->mem_rows = mem_rows;
     T->at_once = 1;
-    /* rows held, and a dataset's write buffer of one block (output_hdf5.c) */
+    /* rows held, and a dataset's write buffer of one block (output/hdf5.c) */
     T->mem = (mem_rows + (dataset ? (double)T->block : 0.0)) * ncol * sizeof(double);
     snprintf(T->why, sizeof T->why, "%s", why ? why : "");
     totals(c);
@@ -314,7 +314,7 @@ enum cl_status cl_cost_estimate(const struct cl_plan *P, const struct cl_run_opt
                          "one row per failed member", e);
     }
     /* verify.on: while a member runs, its reference (integrated first) holds every row it gave,
-     * as many as the member's own, in memory (analysis_verify.c). */
+     * as many as the member's own, in memory (analysis/verify.c). */
     if (st == CL_OK && sc->verify) {
         st = cl_cost_add(c, "verify reference in memory", NULL, 1, 0, 0,
                          c->running * y->pack_max / sizeof(double), CL_COST_EXACT,
@@ -399,4 +399,20 @@ enum cl_status cl_cost_check(const struct cl_cost *c, const struct cl_scene *sc,
                             T->at_once == 1 ? "" : "s", T->mem_rows, T->ncol);
     }
     return CL_OK;
+}
+
+/* The plan of sc and its cost, nothing run: `chaoslab run --dry-run`. */
+enum cl_status cl_cost_scene(const struct cl_scene *sc, const struct cl_run_opts *o, struct cl_cost *c,
+                             struct cl_error *e)
+{
+    struct cl_plan *P = malloc(sizeof *P);
+    enum cl_status st;
+    if (!P) {
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    if ((st = cl_plan_make(sc, P, e)) == CL_OK) {
+        st = cl_cost_estimate(P, o, o && o->out_path ? o->out_path : sc->output_file, c, e);
+    }
+    free(P);
+    return st;
 }

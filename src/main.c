@@ -78,7 +78,7 @@ static int command(int argc, char **argv)
         return 0;
     }
     if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0) {
-        printf("chaoslab %s\n%s\ndata: %s\n", cl_version(), cl_versions_libs(), cl_data_where());
+        printf("chaoslab %s\n%s\ndata: %s\n", cl_version(), cl_versions_libs(), cl_datadir_where());
         return 0;
     }
     const struct cl_cli_command *c = cl_cli_command_find(cmd);

@@ -48,7 +48,7 @@ static int xings_push(struct xings *x, double t, const double *y, int dim)
     return 0;
 }
 
-/* Section points up to time tmax, matched by time (cl_section_match): the max |dt|, |dx| over the
+/* Section points up to time tmax, matched by time (cl_surface_match): the max |dt|, |dx| over the
  * pairs; *count = pairs, *missed = crossings of either run without one. */
 static double section_error(const struct xings *R, const struct xings *X, int dim, double tmax, long *count,
                             long *missed)
@@ -60,7 +60,7 @@ static double section_error(const struct xings *R, const struct xings *X, int di
         *missed = R->n + X->n;
         return INFINITY;
     }
-    *count = cl_section_match(R->d, R->n, X->d, X->n, dim + 1, tmax, match, missed);
+    *count = cl_surface_match(R->d, R->n, X->d, X->n, dim + 1, tmax, match, missed);
     for (long k = 0; k < R->n; k++) {
         for (int i = 0; match[k] >= 0 && i <= dim; i++) {
             worst = fmax(worst, fabs(X->d[match[k] * (dim + 1) + i] - R->d[k * (dim + 1) + i]));
@@ -74,7 +74,7 @@ static double section_error(const struct xings *R, const struct xings *X, int di
  * (the energy is then not conserved, and the balance E - E0 - W is the energy error). */
 static void precision_model(const struct cl_scene *sc, struct cl_model *m)
 {
-    cl_scene_model(sc, m);
+    cl_model_from_scene(sc, m);
     m->with_work = !sc->conservative && cl_model_has_energy(m);
     m->neq = sc->sys->dim + m->with_work;
 }
@@ -101,7 +101,7 @@ static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_prec
     double y[CL_MAX_NEQ] = {0}, t = sc->t_start, span = sc->t_end - sc->t_start;
     memcpy(y, sc->initial, (size_t)n * sizeof *y);
     double e0 = cl_model_energy(&m, y);
-    double t0 = cl_clock_now();
+    double t0 = cl_util_clock_now();
     void *s = eng->create(&m, meth, &o, sc->t_start, y, e);
     if (!s) {
         return e->code;
@@ -124,7 +124,7 @@ static enum cl_status trajectory(const struct cl_scene *sc, const struct cl_prec
             *max_de = fmax(*max_de, m.with_work ? fabs(E - e0 - y[n]) : fabs(e0 != 0.0 ? (E - e0) / fabs(e0) : E - e0));
         }
     }
-    *wall = cl_clock_now() - t0;
+    *wall = cl_util_clock_now() - t0;
     eng->stats(s, st);
     eng->free(s);
     return rc;
@@ -139,7 +139,7 @@ static double rhs_cost(const struct cl_scene *sc, const double *Y)
     double f[CL_MAX_NEQ], yw[CL_MAX_NEQ] = {0}, acc = 0, best = INFINITY;
     long calls = 200000;
     for (int rep = 0; rep < 5; rep++) {
-        double t0 = cl_clock_now();
+        double t0 = cl_util_clock_now();
         for (long i = 0; i < calls; i++) {
             const double *y = Y + (i % sc->samples) * n;
             if (m.with_work) { /* the state plus W = 0 (Y holds the state only) */
@@ -149,7 +149,7 @@ static double rhs_cost(const struct cl_scene *sc, const double *Y)
             cl_model_rhs(sc->t_start, y, f, &m);
             acc += f[1];
         }
-        best = fmin(best, (cl_clock_now() - t0) / (double)calls);
+        best = fmin(best, (cl_util_clock_now() - t0) / (double)calls);
     }
     if (acc == 12345.678) { /* keep the loop */
         best *= 1.0000001;

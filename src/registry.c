@@ -67,17 +67,6 @@ const char *cl_registry_method_list(void)
     return buf;
 }
 
-int cl_system_nparams(const struct cl_system *sys)
-{
-    int n = 0;
-    while (sys->params[n].name) {
-        n++;
-    }
-    return n;
-}
-
-
-
 /* The analyses a scene can ask for, in the order their datasets are made and their hooks run.
  * Adding an analysis: one file analysis/<name>.c defining its struct cl_analysis (its hooks, its
  * list text, datasets and figures), its declaration and one line here, and its keys. */

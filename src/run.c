@@ -2,7 +2,7 @@
  * where an analysis asks (re-orthonormalisations), handing every output sample and every
  * crossing to the analyses that want it. What is computed and written is the analyses' business
  * (analysis_*.c); how members are scheduled is the executor's (sweep_*.c); the file is
- * run_scene.c's and output_file.c's. */
+ * run_scene.c's and output/file.c's. */
 #include "run.h"
 #include "engine/methods.h"
 
@@ -51,37 +51,9 @@ enum cl_status cl_run_integrate(struct cl_model *m, const struct cl_method *meth
     return rc;
 }
 
-double cl_clock_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-void cl_random_hex(char *hex, int digits)
-{
-    static unsigned long count;
-    unsigned char b[16];
-    digits = digits < 0 ? 0 : digits > 32 ? 32 : digits;
-    size_t nb = (size_t)(digits + 1) / 2;
-    if (getrandom(b, nb, GRND_NONBLOCK) != (ssize_t)nb) {
-        struct timespec ts;
-        clock_gettime(CLOCK_REALTIME, &ts);
-        uint64_t v = (uint64_t)ts.tv_nsec * 2654435761u ^ (uint64_t)ts.tv_sec ^ ((uint64_t)getpid() << 44) ^
-                     ((uint64_t)++count << 32);
-        for (size_t i = 0; i < nb; i++) {
-            b[i] = (unsigned char)(v >> (8 * (i % 8))) ^ (unsigned char)(i * 131);
-        }
-    }
-    for (int i = 0; i < digits; i++) {
-        hex[i] = "0123456789abcdef"[i % 2 ? b[i / 2] & 15 : b[i / 2] >> 4];
-    }
-    hex[digits] = '\0';
-}
-
 /* ---- the loop ---- */
 
-void cl_member_note_energy(struct cl_member_run *c, const double *y)
+void cl_run_note_energy(struct cl_member_run *c, const double *y)
 {
     if (!c->P->has_energy) {
         return;
@@ -140,7 +112,7 @@ static enum cl_status on_crossing(struct loop *L, const struct cl_crossing *x, s
         return CL_OK;
     }
     mb->max_res = fmax(mb->max_res, x->residual);
-    cl_member_note_energy(c, x->y); /* crossings lie on the true trajectory: check the energy there too */
+    cl_run_note_energy(c, x->y); /* crossings lie on the true trajectory: check the energy there too */
     int a = c->P->surf_owner[q];
     return c->P->an[a]->at_crossing(c, a, x, e);
 }
@@ -272,7 +244,8 @@ void cl_run_member(const struct cl_plan *P, const struct cl_scene *sc, const dou
     c->P = P;
     c->sc = sc;
     c->mb = mb;
-    cl_scene_model(sc, &c->m);
+    c->rerun = cl_run_member;
+    cl_model_from_scene(sc, &c->m);
     c->m.interrupt = o ? o->interrupt : NULL;
     L.eng = sc->meth->engine;
     struct cl_integrator_opts io = cl_run_integrator_opts(sc);

@@ -52,21 +52,11 @@ double cl_cost_rows(const struct cl_plan *P, int a, int j, const struct cl_scene
  * memory there are. */
 enum cl_status cl_cost_estimate(const struct cl_plan *P, const struct cl_run_opts *o, const char *target,
                                 struct cl_cost *c, struct cl_error *e);
-/* The same from a scene (makes its plan; run_scene.c): `chaoslab run --dry-run`. */
-enum cl_status cl_cost_scene(const struct cl_scene *sc, const struct cl_run_opts *o, struct cl_cost *c,
-                             struct cl_error *e);
 /* Add a table (a pass outside the analyses that writes or holds rows); the totals follow. */
 enum cl_status cl_cost_add(struct cl_cost *c, const char *name, const char *dataset, int ncol, size_t block,
                            double rows, double mem_rows, enum cl_cost_kind kind, const char *why, struct cl_error *e);
 /* Set a dataset's rows (e.g. the crossings a finished run found) and recompute the totals. */
 void cl_cost_set_rows(struct cl_cost *c, const char *dataset, double rows);
-/* CL_ERR_USAGE (exit 2) with one message naming the keys when the file and journal exceed the
- * free space of the target's file system, or the memory what is available; else CL_OK. */
-enum cl_status cl_cost_check(const struct cl_cost *c, const struct cl_scene *sc, struct cl_error *e);
-/* Bytes in whole chunks: ceil(rows/block) x block x ncol x 8. */
-double cl_cost_chunked(double rows, int ncol, size_t block);
-/* "74.3 kB", "56.0 GB" (decimal units: 1 kB = 1000 bytes). */
-void cl_cost_human(double bytes, char *buf, size_t len);
 
 /* Integrate m from (t0, y0) to t1 with meth and opts, no output (tests, benchmarks).
  * y0 has m->neq entries; y1 receives the final state. */

@@ -34,9 +34,9 @@ static enum cl_status open_tables(struct cl_h5 *h, struct cl_collect *C, struct 
     if (records_failures(P->sc)) {
         struct cl_table_spec t = {0};
         cl_plan_swept_cols(P, &t);
-        cl_table_col(&t, "member", "1");
-        cl_table_col(&t, "t_reached", P->time_unit);
-        cl_table_col(&t, "status", "1");
+        cl_plan_table_col(&t, "member", "1");
+        cl_plan_table_col(&t, "t_reached", P->time_unit);
+        cl_plan_table_col(&t, "status", "1");
         if (!(C->failures = cl_h5_table_create(h, "/failures", t.ncol, t.cols, t.units,
                                                "sweep members whose run failed (sweep.on_failure = record): the "
                                                "member index, the time its integration reached, its exit-code "
@@ -464,9 +464,9 @@ enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts 
         if ((rep > 0 && (st = cl_output_restart(&out, e)) != CL_OK) || (st = open_tables(out.h, C, e)) != CL_OK) {
             goto fail;
         }
-        double t0 = cl_clock_now();
+        double t0 = cl_util_clock_now();
         st = integrate_all(C, o, e);
-        walls[rep] = cl_clock_now() - t0;
+        walls[rep] = cl_util_clock_now() - t0;
         if ((st = close_tables(C, st, e)) != CL_OK) {
             goto fail;
         }
@@ -522,21 +522,5 @@ done:
     }
     free(P);
     free(C);
-    return st;
-}
-
-/* The plan of sc and its cost, nothing run: `chaoslab run --dry-run`. */
-enum cl_status cl_cost_scene(const struct cl_scene *sc, const struct cl_run_opts *o, struct cl_cost *c,
-                             struct cl_error *e)
-{
-    struct cl_plan *P = malloc(sizeof *P);
-    enum cl_status st;
-    if (!P) {
-        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
-    }
-    if ((st = cl_plan_make(sc, P, e)) == CL_OK) {
-        st = cl_cost_estimate(P, o, o && o->out_path ? o->out_path : sc->output_file, c, e);
-    }
-    free(P);
     return st;
 }

@@ -2,9 +2,13 @@
 #include "util.h"
 
 #include <ctype.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/random.h>
+#include <time.h>
+#include <unistd.h>
 
 int cl_util_is_sweep(const char *v)
 {
@@ -110,4 +114,32 @@ double cl_util_median(double *v, int n)
 {
     qsort(v, (size_t)n, sizeof v[0], cmp_double);
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double cl_util_clock_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void cl_util_random_hex(char *hex, int digits)
+{
+    static unsigned long count;
+    unsigned char b[16];
+    digits = digits < 0 ? 0 : digits > 32 ? 32 : digits;
+    size_t nb = (size_t)(digits + 1) / 2;
+    if (getrandom(b, nb, GRND_NONBLOCK) != (ssize_t)nb) {
+        struct timespec ts;
+        clock_gettime(CLOCK_REALTIME, &ts);
+        uint64_t v = (uint64_t)ts.tv_nsec * 2654435761u ^ (uint64_t)ts.tv_sec ^ ((uint64_t)getpid() << 44) ^
+                     ((uint64_t)++count << 32);
+        for (size_t i = 0; i < nb; i++) {
+            b[i] = (unsigned char)(v >> (8 * (i % 8))) ^ (unsigned char)(i * 131);
+        }
+    }
+    for (int i = 0; i < digits; i++) {
+        hex[i] = "0123456789abcdef"[i % 2 ? b[i / 2] & 15 : b[i / 2] >> 4];
+    }
+    hex[digits] = '\0';
 }

@@ -147,3 +147,7 @@ set_tests_properties(test_hostile PROPERTIES TIMEOUT 300)
 add_test(NAME test_limits COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_limits.sh $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}
          $<IF:$<BOOL:${CL_SANITIZE}>,sanitize,plain>)
 set_tests_properties(test_limits PROPERTIES TIMEOUT 600)
+
+# The house rules (docs/manual/layout.md): includes follow the layers, each object exports only its own
+# names; each check is also run on a deliberate violation and must reject it.
+add_test(NAME test_house COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_house.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})

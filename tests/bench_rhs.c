@@ -256,7 +256,7 @@ int main(int argc, char **argv)
             fprintf(stderr, "bench_rhs: %s\n", e.msg);
             return 1;
         }
-        cl_scene_model(&sc, &m);
+        cl_model_from_scene(&sc, &m);
         sys = m.sys;
         m.with_work = 0;
         m.neq = sys->dim;

@@ -160,7 +160,7 @@ static void check_loaded(const struct cl_scene *S)
         }
     }
     if (!bad) {
-        cl_scene_model(S, &m);
+        cl_model_from_scene(S, &m);
         if (m.neq < 1 || m.neq > CL_MAX_NEQ) {
             bad = "the model's neq is outside 1 .. CL_MAX_NEQ";
         }

@@ -1,4 +1,4 @@
-/* test_chaos.c - the chaos indicators (analysis_chaos.c) against their theory: the harmonic
+/* test_chaos.c - the chaos indicators (analysis/chaos.c) against their theory: the harmonic
  * oscillator (isochronous: MEGNO = 0, rotations keep SALI and GALI_2), the pendulum (a torus
  * with shear: MEGNO -> 2, FLI ~ log10 t, GALI_2 ~ t^-2), the spring pendulum's regular orbit
  * (MEGNO -> 2, SALI away from 0, GALI_k ~ t^-2(k-2)) and chaotic orbit (MEGNO ~ lambda t / 2,
@@ -68,7 +68,7 @@ static double slope(const struct table *t, int cx, int cy, double lo, int log_x,
 }
 
 /* SALI/sqrt 2 <= GALI_2 <= SALI at every row (GALI_2 = sin phi = SALI max(|u1 + u2|, |u1 - u2|)/2,
- * analysis_chaos.c), to round-off relative to 1 (GALI_2 and SALI are computed independently:
+ * analysis/chaos.c), to round-off relative to 1 (GALI_2 and SALI are computed independently:
  * QR and the two norms). */
 static void check_gali2_sali(const struct table *t, int cs, int cg, const char *what)
 {

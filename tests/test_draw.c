@@ -7,7 +7,7 @@
  *   the scene-defined double pendulum (data/scenes/double_pendulum.ini): |bob1 - pivot| = l1 and
  *     |bob2 - bob1| = l2 in every row;
  *   data/scenes/lagrangian_spring_pendulum.ini's [draw] section: the built-in's points.
- * Every row of a run's /trajectory, and every frame cl_draw_write writes (rods, springs, traces,
+ * Every row of a run's /trajectory, and every frame cl_frames_write writes (rods, springs, traces,
  * pivots, masses, frame times), to 1e-12 m: rounding of sin/cos of O(1) arguments is 1e-16.
  * Parameters differ from the scenes' (set by --set at run time): the drawing must take the run's
  * values from the file's resolved configuration, not the scene text's. Also the files that cannot
@@ -26,7 +26,7 @@
  * holds the 17-digit text of the frames file */
 #define TOL 1e-12
 
-/* ---- the frames as cl_draw_write writes them ---- */
+/* ---- the frames as cl_frames_write writes them ---- */
 
 #define PF_FRAMES 64
 #define PF_BLOCKS 5
@@ -136,10 +136,10 @@ static void write_frames(const struct cl_draw_file *df, int n, double tr, struct
     FILE *d = open_memstream(&data, &dl), *v = open_memstream(&vars, &vl);
     struct cl_draw_opts o = {NAN, NAN, n, tr, 0};
     struct cl_error e = {CL_OK, ""};
-    enum cl_status st = cl_draw_write(df, &o, d, v, sum, &e);
+    enum cl_status st = cl_frames_write(df, &o, d, v, sum, &e);
     fclose(d);
     fclose(v);
-    check_true(st == CL_OK, "cl_draw_write %s: %s", df->path, st == CL_OK ? "ok" : e.msg);
+    check_true(st == CL_OK, "cl_frames_write %s: %s", df->path, st == CL_OK ? "ok" : e.msg);
     parse_frames(data, vars, F);
     check_true(!F->bad, "the frames of %s parse ($F<i> datablocks, blocks and segments)", df->path);
     free(data);
@@ -207,7 +207,7 @@ static void test_spring_pendulum(const char *dir)
     free(sc);
     struct cl_draw_file df;
     struct cl_error e = {CL_OK, ""};
-    if (!check_true(cl_draw_open(h5, &df, &e) == CL_OK, "cl_draw_open %s: %s", h5, e.msg)) {
+    if (!check_true(cl_frames_open(h5, &df, &e) == CL_OK, "cl_frames_open %s: %s", h5, e.msg)) {
         return;
     }
     const double *p = df.sc->param;
@@ -314,7 +314,7 @@ static void test_spring_pendulum(const char *dir)
     char *data = NULL, *vars = NULL;
     size_t dl2 = 0, vl = 0;
     FILE *dd = open_memstream(&data, &dl2), *vv = open_memstream(&vars, &vl);
-    enum cl_status st = cl_draw_write(&df, &o, dd, vv, &sum, &e);
+    enum cl_status st = cl_frames_write(&df, &o, dd, vv, &sum, &e);
     fclose(dd);
     fclose(vv);
     parse_frames(data, vars, &FR);
@@ -326,13 +326,13 @@ static void test_spring_pendulum(const char *dir)
     o = (struct cl_draw_opts){30.0, NAN, 10, 0.0, 0};
     dd = open_memstream(&data, &dl2);
     vv = open_memstream(&vars, &vl);
-    st = cl_draw_write(&df, &o, dd, vv, &sum, &e);
+    st = cl_frames_write(&df, &o, dd, vv, &sum, &e);
     fclose(dd);
     fclose(vv);
     check_true(st == CL_ERR_USAGE && strstr(e.msg, "not inside"), "a window outside the trajectory: %s", e.msg);
     free(data);
     free(vars);
-    cl_draw_close(&df);
+    cl_frames_close(&df);
 }
 
 /* ---- pendulum (src/system/pendulum.c header): pivot (0, 0), x = r sin phi, y = -r cos phi ---- */
@@ -353,7 +353,7 @@ static void test_pendulum(const char *dir)
     free(sc);
     struct cl_draw_file df;
     struct cl_error e = {CL_OK, ""};
-    if (!check_true(cl_draw_open(h5, &df, &e) == CL_OK, "cl_draw_open %s: %s", h5, e.msg)) {
+    if (!check_true(cl_frames_open(h5, &df, &e) == CL_OK, "cl_frames_open %s: %s", h5, e.msg)) {
         return;
     }
     const struct cl_drawing *d = df.dr;
@@ -373,7 +373,7 @@ static void test_pendulum(const char *dir)
     }
     check_le(dpos, TOL, "pendulum: pivot (0, 0), the mass at (r sin phi, -r cos phi) in all %ld rows", df.nrows);
     check_le(drod, TOL, "pendulum: |m - pivot| = r = 0.77 m in every row");
-    cl_draw_close(&df);
+    cl_frames_close(&df);
 }
 
 /* ---- scene-defined systems ---- */
@@ -415,7 +415,7 @@ static void test_double_pendulum(const char *src, const char *dir)
     }
     struct cl_draw_file df;
     struct cl_error e = {CL_OK, ""};
-    if (!check_true(cl_draw_open(h5, &df, &e) == CL_OK, "cl_draw_open %s: %s", h5, e.msg)) {
+    if (!check_true(cl_frames_open(h5, &df, &e) == CL_OK, "cl_frames_open %s: %s", h5, e.msg)) {
         return;
     }
     const struct cl_drawing *d = df.dr;
@@ -460,7 +460,7 @@ static void test_double_pendulum(const char *src, const char *dir)
     }
     check_true(shape, "double_pendulum.ini frames: 40, blocks rods, traces, pivots, masses (no springs)");
     check_le(dr, TOL, "double_pendulum.ini frames: the drawn rods are l1 and l2 long");
-    cl_draw_close(&df);
+    cl_frames_close(&df);
 }
 
 static void test_lagrangian_spring(const char *src, const char *dir)
@@ -474,7 +474,7 @@ static void test_lagrangian_spring(const char *src, const char *dir)
     }
     struct cl_draw_file df;
     struct cl_error e = {CL_OK, ""};
-    if (!check_true(cl_draw_open(h5, &df, &e) == CL_OK, "cl_draw_open %s: %s", h5, e.msg)) {
+    if (!check_true(cl_frames_open(h5, &df, &e) == CL_OK, "cl_frames_open %s: %s", h5, e.msg)) {
         return;
     }
     const struct cl_system *bi = cl_registry_system("spring_pendulum");
@@ -505,7 +505,7 @@ static void test_lagrangian_spring(const char *src, const char *dir)
     /* the same formulas evaluated in another order: an ulp or so of the 1-3 m positions (0 measured) */
     check_le(dmax, 1e-15, "lagrangian_spring_pendulum.ini [draw] positions = the built-in's in all %ld rows (r1 = 1.3, "
              "M = 2.9)", df.nrows);
-    cl_draw_close(&df);
+    cl_frames_close(&df);
 }
 
 /* ---- files that cannot be drawn ---- */
@@ -525,10 +525,10 @@ static void refused(const char *dir, const char *name, const char *text, const c
     free(sc);
     struct cl_draw_file df;
     struct cl_error e = {CL_OK, ""};
-    enum cl_status st = cl_draw_open(h5, &df, &e);
+    enum cl_status st = cl_frames_open(h5, &df, &e);
     check_true(st == CL_ERR_USAGE && cl_status_exit_code(st) == 2 && strstr(e.msg, want) && strstr(e.msg, h5) &&
                !df.sc && !df.rows, "%s: refused (exit 2) naming the file: %s", name, e.msg);
-    cl_draw_close(&df);
+    cl_frames_close(&df);
 }
 
 int main(int argc, char **argv)

@@ -5,7 +5,8 @@ sources and the objects (after REBOUND's .github/function_prefix_checker.bash):
 1. Includes follow the layers (docs/manual/layout.md): each file of src/ may include only the headers of its own
    layer and the layers before it,
        1 core utilities   chaoslab.h util.h expr.h (status.c util.c expr.c)
-       2 system/ output/  (system/user/ may use system/; output/ may not use system/user/)
+       2 system/ output/  (system/user/ and output/ may use system/: a frame is a drawing of the system;
+                          output/ may not use system/user/)
        3 engine/
        4 scene/           (engine/methods.h only: the methods as data)
        5 analysis/        (never engine/engine.h: what an analysis needs of a crossing is system/surface.h)
@@ -76,7 +77,7 @@ def include_violation(rel, inc):
         return "the built-in systems do not depend on systems written in a scene"
     if li > lf and not (li == 4 and inc == "engine/methods.h"):
         return "layer %d (%s) includes layer %d (%s)" % (lf, ff, li, fi)
-    if li == lf and lf == 2 and ff != fi and not (ff == "system/user" and fi == "system"):
+    if li == lf and lf == 2 and ff != fi and not (ff in ("system/user", "output") and fi == "system"):
         return "%s includes %s (same layer, another family)" % (ff, fi)
     return None
 
@@ -105,9 +106,10 @@ FAMILY = {"engine": ["engine"], "analysis": ["analysis"], "sweep": ["executor", 
 STEM = {"symbolic": ["sym"], "cprint": ["cprint", "sym"], "lyapunov_qr": ["lyap"], "hdf5": ["h5"], "hdf5_read": ["h5"],
         "nvector_small": ["nvector"], "file": ["output"], "arkode": ["arkode"], "status": ["status", "error", "note"],
         "methods": ["method", "controller"], "stability": ["stab"], "member": ["rows"], "main": ["cli"],
-        "provenance": ["version", "versions"], "datadir": ["data"]}
+        "provenance": ["version", "versions"]}
 # The registry is the table of contents: its tables keep the names every family knows them by.
-EXTRA = {"registry": {"cl_analyses", "cl_executors", "cl_system_factories", "cl_methods"}}
+EXTRA = {"registry": {"cl_analyses", "cl_executors", "cl_system_factories", "cl_methods"},
+         "methods": {"cl_controllers"}}  # the controllers as data, a table beside cl_methods
 
 
 def allowed(obj_rel, sym):

@@ -50,7 +50,7 @@ static void test_on_surface(void)
     double worst = 0;
     int wrong_dir = 0;
     struct cl_model m;
-    cl_scene_model(&sc, &m);
+    cl_model_from_scene(&sc, &m);
     for (long i = 0; i < n; i++) {
         const double *x = d + i * 6 + 1, f[4] = {0};
         double s = x[0] - x[2] / 2 + M_PI / 2;
@@ -205,7 +205,7 @@ static void test_no_missed_crossings(void)
     }
     /* the scan */
     struct cl_model m;
-    cl_scene_model(&sc, &m);
+    cl_model_from_scene(&sc, &m);
     struct cl_integrator_opts o = {.rtol = sc.rtol, .atol = sc.atol, .max_steps = sc.max_steps, .h0 = 1e-3,
         .controller = sc.ctrl};
     memcpy(o.soderlind, sc.soderlind, sizeof o.soderlind);
@@ -299,7 +299,7 @@ static void test_independent(void)
     long n;
     double *d = rows_of(h5, "/section", 6, &n), worst = 0;
     struct cl_model m;
-    cl_scene_model(&sc, &m);
+    cl_model_from_scene(&sc, &m);
     const struct cl_method *ref = cl_registry_method("fehlberg78");
     const struct cl_engine *eng = ref->engine;
     struct cl_integrator_opts o = {.rtol = 1e-13, .atol = 1e-13, .max_steps = 100000000, .exact_outputs = 1};

@@ -92,8 +92,8 @@ static void test_functions(void)
             return;
         }
         struct cl_model mb, mu;
-        cl_scene_model(&sb, &mb);
-        cl_scene_model(&su, &mu);
+        cl_model_from_scene(&sb, &mb);
+        cl_model_from_scene(&su, &mu);
         int same = mb.n_active == mu.n_active && cl_system_nparams(mb.sys) == cl_system_nparams(mu.sys);
         for (int k = 0; same && k < mb.n_active; k++) {
             same = strcmp(mb.active[k]->name, mu.active[k]->name) == 0;
@@ -228,8 +228,8 @@ static void test_section(void)
                 dp = check_max(dp, fabs(q[r * cols + c] - b[r * cols + c]));
             }
             struct cl_model mb, mu; /* each system's energy at its own crossing */
-            cl_scene_model(&sb, &mb);
-            cl_scene_model(&su, &mu);
+            cl_model_from_scene(&sb, &mb);
+            cl_model_from_scene(&su, &mu);
             double eb = cl_model_energy(&mb, &b[r * cols + 1]), eu = cl_model_energy(&mu, &u[r * cols + 1]);
             de = check_max(de, fabs(eu - eb) / fabs(eb));
         }
@@ -339,7 +339,7 @@ static void test_printer(void)
         return;
     }
     struct cl_model m;
-    cl_scene_model(&sc, &m);
+    cl_model_from_scene(&sc, &m);
     double worst = 0;
     for (int trial = 0; trial < 200; trial++) {
         double x = urand(-2, 2), y = urand(-2, 2), z = urand(6, 9), f[5], w[5];
@@ -388,7 +388,7 @@ static void test_massmatrix(void)
         return;
     }
     struct cl_model m;
-    cl_scene_model(&sc, &m);
+    cl_model_from_scene(&sc, &m);
     m.with_work = 0; /* the state alone (the scene's effects do work) */
     m.neq = 4;
     double wf = 0, wj = 0;

@@ -47,7 +47,7 @@ struct cl_table_spec {
                              errors right after them (/lyapunov); 0: none */
 };
 
-void cl_table_col(struct cl_table_spec *t, const char *name, const char *unit);
+void cl_plan_table_col(struct cl_table_spec *t, const char *name, const char *unit);
 
 struct cl_analysis;
 
@@ -139,10 +139,14 @@ struct cl_member_run {
     double t_tr;                /* end of the transient: earlier outputs and crossings are dropped */
     int off;                    /* swept keys: the first off columns of every row are the swept values */
     void *state[CL_ANALYSES_MAX]; /* each analysis's working state for this member (owned by it) */
+    /* Integrate another member of this plan (scene sc, swept values swept) into mb: for an analysis
+     * that needs a second run of the same member, as verify's reference (run.c sets cl_run_member). */
+    void (*rerun)(const struct cl_plan *P, const struct cl_scene *sc, const double *swept,
+                  const struct cl_run_opts *o, int is_single, struct cl_member *mb);
 };
 
 /* Fold the energy at an exact point (t, y) of the true trajectory into the member's maxima. */
-void cl_member_note_energy(struct cl_member_run *c, const double *y);
+void cl_run_note_energy(struct cl_member_run *c, const double *y);
 
 /* ===== Collecting members in member order ===== */
 
@@ -165,7 +169,7 @@ struct cl_collect {
 };
 
 /* The rows written to dataset ds of the plan (-1: none planned). */
-long cl_collect_rows(const struct cl_collect *C, const char *ds);
+long cl_plan_collect_rows(const struct cl_collect *C, const char *ds);
 
 /* ===== Analyses ===== */
 

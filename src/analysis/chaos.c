@@ -1,4 +1,4 @@
-/* analysis_chaos.c - chaos indicators from the tangent system: MEGNO, FLI, SALI, GALI_k.
+/* analysis/chaos.c - chaos indicators from the tangent system: MEGNO, FLI, SALI, GALI_k.
  *
  * k deviation vectors v_i are integrated with the state, v_i' = J(x) v_i (model.c), from a random
  * orthonormal set (chaos.seed). Every chaos.tau the integration stops exactly, each v_i is
@@ -144,21 +144,21 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
         t[j].member_rows = 1;
         cl_plan_swept_cols(P, &t[j]);
     }
-    cl_table_col(&t[SERIES], sc->sys->time_name, P->time_unit);
+    cl_plan_table_col(&t[SERIES], sc->sys->time_name, P->time_unit);
     if (mask & CL_CHAOS_MEGNO) {
-        cl_table_col(&t[CHAOS], "megno", "1");
-        cl_table_col(&t[CHAOS], "megno_lambda", "1/s");
-        cl_table_col(&t[SERIES], "megno", "1");
+        cl_plan_table_col(&t[CHAOS], "megno", "1");
+        cl_plan_table_col(&t[CHAOS], "megno_lambda", "1/s");
+        cl_plan_table_col(&t[SERIES], "megno", "1");
     }
     for (int j = 0; j < P->ntab[a]; j++) {
         if (mask & CL_CHAOS_FLI) {
-            cl_table_col(&t[j], "fli", "1");
+            cl_plan_table_col(&t[j], "fli", "1");
         }
         if (mask & CL_CHAOS_SALI) {
-            cl_table_col(&t[j], "sali", "1");
+            cl_plan_table_col(&t[j], "sali", "1");
         }
         if (mask & CL_CHAOS_GALI) {
-            cl_table_col(&t[j], gali_name(sc->chaos_vectors), "1");
+            cl_plan_table_col(&t[j], gali_name(sc->chaos_vectors), "1");
         }
     }
     P->exact_stops = 1; /* the rescalings need the exact state at their times */
@@ -402,7 +402,7 @@ static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *h
     struct chaos_run *R = c->state[a];
     double v[I_N], norms[CL_MAX_DIM];
     int n = R->n;
-    cl_member_note_energy(c, c->y); /* an exact stop on the true trajectory: check the energy */
+    cl_run_note_energy(c, c->y); /* an exact stop on the true trajectory: check the energy */
     if (measure(c, R, v, norms) != 0) {
         return cl_error_set(e, CL_ERR_SOLVER, "chaos indicators at t = %.17g: a deviation vector degenerated", c->t);
     }

@@ -1,4 +1,4 @@
-/* analysis_lyapunov.c - Lyapunov exponents: the tangent vectors (or the thesis's second
+/* analysis/lyapunov.c - Lyapunov exponents: the tangent vectors (or the thesis's second
  * trajectory) are integrated with the state (model.c), re-orthonormalised every lyapunov.tau
  * at exact stops (lyapunov.c: QR, accumulated log R_ii), and the exponents with their error
  * estimates are written to /lyapunov, their running estimates to /lyapunov_history. */
@@ -113,13 +113,13 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
         t[j].member_rows = 1;
         cl_plan_swept_cols(P, &t[j]);
     }
-    cl_table_col(&t[HIST], sc->sys->time_name, P->time_unit);
+    cl_plan_table_col(&t[HIST], sc->sys->time_name, P->time_unit);
     for (int i = 0; i < sc->lyapunov_exponents; i++) {
-        cl_table_col(&t[LYAP], lam[i], "1/s");
-        cl_table_col(&t[HIST], lam[i], "1/s");
+        cl_plan_table_col(&t[LYAP], lam[i], "1/s");
+        cl_plan_table_col(&t[HIST], lam[i], "1/s");
     }
     for (int i = 0; i < sc->lyapunov_exponents; i++) {
-        cl_table_col(&t[LYAP], err[i], "1/s");
+        cl_plan_table_col(&t[LYAP], err[i], "1/s");
     }
     t[LYAP].value_col = P->swept; /* the exponents with their errors after them, as verify compares them */
     t[LYAP].nvalue = (int)sc->lyapunov_exponents;
@@ -171,7 +171,7 @@ static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *h
 {
     const struct cl_scene *sc = c->sc;
     struct lyap_run *L = c->state[a];
-    cl_member_note_energy(c, c->y); /* an exact stop on the true trajectory: check the energy */
+    cl_run_note_energy(c, c->y); /* an exact stop on the true trajectory: check the energy */
     double tprev = sc->t_start + sc->lyapunov_tau * (double)(L->jren - 1);
     int counting = tprev >= c->t_tr - 1e-12 * (1 + fabs(c->t_tr));
     int rc = cl_lyap_renormalize(L->ly, tprev, c->t, c->y, counting);
@@ -328,7 +328,7 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
     cl_report_set(rep, "lyap1_argmax", r[R_ARGMAX]);
 }
 
-/* Re-orthonormalisations counted (analysis_lyapunov.c: every tau, those starting after the
+/* Re-orthonormalisations counted (analysis/lyapunov.c: every tau, those starting after the
  * transient): jren = *first .. nren, at t = time.start + tau jren. */
 static double lyap_counted(const struct cl_scene *sc, long *first)
 {
@@ -352,7 +352,7 @@ static double lyap_counted(const struct cl_scene *sc, long *first)
 }
 
 /* The history keeps every counted one, or when there are more than 20000, a log-spaced subset
- * (analysis_lyapunov.c rows()): the first, then each at or after factor x the last kept
+ * (analysis/lyapunov.c rows()): the first, then each at or after factor x the last kept
  * (factor^2000 = t_last/t_first), and the last. Found here by jumping from kept to kept: at
  * most 2002 steps. */
 static void rows_history(const struct cl_scene *sc, struct cl_estimate *r)

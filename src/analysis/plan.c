@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-void cl_table_col(struct cl_table_spec *t, const char *name, const char *unit)
+void cl_plan_table_col(struct cl_table_spec *t, const char *name, const char *unit)
 {
     if (t->ncol < CL_COLS_MAX) {
         t->cols[t->ncol] = name;
@@ -53,7 +53,7 @@ const char *cl_plan_sweep_unit(const struct cl_scene *sc, int j)
 void cl_plan_swept_cols(const struct cl_plan *P, struct cl_table_spec *t)
 {
     for (int k = 0; k < P->swept; k++) {
-        cl_table_col(t, P->sc->sweep_keys[k], cl_plan_sweep_unit(P->sc, k));
+        cl_plan_table_col(t, P->sc->sweep_keys[k], cl_plan_sweep_unit(P->sc, k));
     }
 }
 
@@ -70,13 +70,13 @@ enum cl_status cl_plan_make(const struct cl_scene *sc, struct cl_plan *P, struct
             free(msc);
             return msc ? e->code : cl_error_set(e, CL_ERR_NOMEM, "out of memory");
         }
-        cl_scene_model(msc, &m);
+        cl_model_from_scene(msc, &m);
         double y0[CL_MAX_DIM] = {0};
         memcpy(y0, msc->initial, sizeof y0);
         P->e0_zero |= cl_model_energy(&m, y0) == 0.0;
         free(msc);
     }
-    cl_scene_model(sc, &m);
+    cl_model_from_scene(sc, &m);
     P->has_energy = cl_model_has_energy(&m);
     P->with_work = m.with_work;
     P->time_unit = strcmp(sc->sys->time_name, "t") == 0 ? "s" : "1";
@@ -136,7 +136,7 @@ void cl_plan_rows_crossings(struct cl_estimate *r)
     snprintf(r->why, sizeof r->why, "one row per crossing: not known before the integration");
 }
 
-long cl_collect_rows(const struct cl_collect *C, const char *ds)
+long cl_plan_collect_rows(const struct cl_collect *C, const char *ds)
 {
     for (int a = 0; a < C->P->n_an; a++) {
         for (int j = 0; j < C->P->ntab[a]; j++) {

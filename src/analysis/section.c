@@ -1,4 +1,4 @@
-/* analysis_section.c - crossings of surfaces of section: /section (Poincare section: time, the
+/* analysis/section.c - crossings of surfaces of section: /section (Poincare section: time, the
  * state on the surface, direction) and /bifurcation (chosen coordinates at each crossing after
  * the transient; with a sweep, a bifurcation diagram). The engines put every crossing on the
  * true trajectory and on the surface (engine.c); the run loop drops repeated ones and those in
@@ -168,7 +168,7 @@ static void crossings_report(const struct cl_collect *C, struct cl_report *rep)
 {
     const struct cl_scene *sc = C->P->sc;
     const struct cl_stats *t = &C->r->stats;
-    long ns = cl_collect_rows(C, "/section"), nb = cl_collect_rows(C, "/bifurcation");
+    long ns = cl_plan_collect_rows(C, "/section"), nb = cl_plan_collect_rows(C, "/bifurcation");
     char text[sizeof rep->line[0].text];
     size_t n = (size_t)snprintf(text, sizeof text, "%ld found", t->crossings);
     if (sc->has_section) {
@@ -191,7 +191,7 @@ static void crossings_report(const struct cl_collect *C, struct cl_report *rep)
 /* The crossings' quality and /section's rows, by name (every crossing analysis). */
 static void crossing_values(const struct cl_collect *C, struct cl_report *rep)
 {
-    long ns = cl_collect_rows(C, "/section"), nb = cl_collect_rows(C, "/bifurcation");
+    long ns = cl_plan_collect_rows(C, "/section"), nb = cl_plan_collect_rows(C, "/bifurcation");
     if (ns >= 0) {
         cl_report_set(rep, "section_rows", (double)ns);
     }
@@ -213,9 +213,9 @@ static struct cl_table_spec *section_table(struct cl_plan *P, int a, const char 
     t->block = 1024;
     t->member_rows = 1;
     lead_cols(P, t);
-    cl_table_col(t, s->time_name, P->time_unit);
+    cl_plan_table_col(t, s->time_name, P->time_unit);
     for (int i = 0; i < s->dim; i++) {
-        cl_table_col(t, s->state_names[i], s->state_units[i]);
+        cl_plan_table_col(t, s->state_names[i], s->state_units[i]);
     }
     t->source = 1; /* verify: matched by the time, the state compared */
     t->time_col = P->swept;
@@ -250,7 +250,7 @@ static enum cl_status section_plan(struct cl_plan *P, int a, struct cl_error *e)
 {
     struct cl_table_spec *t =
         section_table(P, a, "crossings of the section surface: time, state on the surface, direction (+1 up, -1 down)");
-    cl_table_col(t, "direction", "1");
+    cl_plan_table_col(t, "direction", "1");
     return add_surface(P, a, &P->sc->section, e);
 }
 
@@ -372,7 +372,7 @@ static enum cl_status strobe_stop(struct cl_member_run *c, int a, int *reset, in
     (void)halt;
     struct strobe *S = c->state[a];
     S->k++;
-    cl_member_note_energy(c, c->y);
+    cl_run_note_energy(c, c->y);
     return section_row(c, a, c->t, c->y, 0, 0.0, e);
 }
 
@@ -413,7 +413,7 @@ static void strobe_report(const struct cl_collect *C, int a, struct cl_report *r
         crossings_report(C, rep);
     }
     cl_report_line(rep, "section", "/section %ld records, stroboscopic at t = %s + k*%s s (section.period = %s; exact "
-                   "stops)", cl_collect_rows(C, "/section"), cl_expr_format(sc->t_start + sc->section_phase, t0, sizeof t0),
+                   "stops)", cl_plan_collect_rows(C, "/section"), cl_expr_format(sc->t_start + sc->section_phase, t0, sizeof t0),
                    cl_expr_format(sc->section_period, T, sizeof T), sc->section_period_text);
     crossing_values(C, rep);
 }
@@ -487,7 +487,7 @@ static enum cl_status bif_plan(struct cl_plan *P, int a, struct cl_error *e)
     t->nstate = sc->bifurcation_nrecord;
     for (int i = 0; i < sc->bifurcation_nrecord; i++) {
         int j = sc->bifurcation_record[i]; /* j = dim: the time */
-        cl_table_col(t, j < s->dim ? s->state_names[j] : s->time_name, j < s->dim ? s->state_units[j] : P->time_unit);
+        cl_plan_table_col(t, j < s->dim ? s->state_names[j] : s->time_name, j < s->dim ? s->state_units[j] : P->time_unit);
         t->time_col = j == s->dim ? P->swept + i : t->time_col;
     }
     return add_surface(P, a, &sc->bifurcation, e);

@@ -1,4 +1,4 @@
-/* analysis_sensitivity.c - sensitive dependence on the initial state: with a sweep of at least
+/* analysis/sensitivity.c - sensitive dependence on the initial state: with a sweep of at least
  * two members, the Euclidean distance in state space of every member to member 0 at every output
  * time (/separation), and per member the first time it passed sensitivity.threshold
  * (/sensitivity). The one analysis that compares members: collect() keeps member 0's samples,
@@ -44,9 +44,9 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     P->ntab[a] = 3;
     /* t and the state at every sample, kept for the comparison with member 0 */
     t[STATES].member_rows = 1;
-    cl_table_col(&t[STATES], s->time_name, P->time_unit);
+    cl_plan_table_col(&t[STATES], s->time_name, P->time_unit);
     for (int i = 0; i < s->dim; i++) {
-        cl_table_col(&t[STATES], s->state_names[i], s->state_units[i]);
+        cl_plan_table_col(&t[STATES], s->state_names[i], s->state_units[i]);
     }
     t[SEP].dataset = "/separation";
     t[SEP].doc = "Euclidean distance in state space to member 0 at every output time";
@@ -58,11 +58,11 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     for (int j = SEP; j <= SENS; j++) {
         cl_plan_swept_cols(P, &t[j]);
     }
-    cl_table_col(&t[SEP], s->time_name, P->time_unit);
-    cl_table_col(&t[SEP], "separation", "state units");
-    cl_table_col(&t[SENS], "initial_separation", "state units");
-    cl_table_col(&t[SENS], "threshold_time", P->time_unit);
-    cl_table_col(&t[SENS], "reached", "1");
+    cl_plan_table_col(&t[SEP], s->time_name, P->time_unit);
+    cl_plan_table_col(&t[SEP], "separation", "state units");
+    cl_plan_table_col(&t[SENS], "initial_separation", "state units");
+    cl_plan_table_col(&t[SENS], "threshold_time", P->time_unit);
+    cl_plan_table_col(&t[SENS], "reached", "1");
     P->need_samples = 1;
     return CL_OK;
 }

@@ -1,4 +1,4 @@
-/* analysis_trajectory.c - /trajectory: the state at every output time, with the energy and its
+/* analysis/trajectory.c - /trajectory: the state at every output time, with the energy and its
  * error, or its change where effects do work (then the work W and the balance E - E0 - W, the
  * error, when output.work is on). Only when the scene
  * asks for it (output.trajectory; auto: on unless the scene has a crossing analysis). */
@@ -25,20 +25,20 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     t->block = 1024;
     t->member_rows = 1;
     cl_plan_swept_cols(P, t);
-    cl_table_col(t, s->time_name, P->time_unit);
+    cl_plan_table_col(t, s->time_name, P->time_unit);
     for (int i = 0; i < s->dim; i++) {
-        cl_table_col(t, s->state_names[i], s->state_units[i]);
+        cl_plan_table_col(t, s->state_names[i], s->state_units[i]);
     }
     if (P->with_work) {
-        cl_table_col(t, "work", cl_system_energy_unit(s));
+        cl_plan_table_col(t, "work", cl_system_energy_unit(s));
     }
     if (P->has_energy) {
-        cl_table_col(t, "energy", cl_system_energy_unit(s));
-        cl_table_col(t, P->e0_zero ? (cons ? "energy_abs_error" : "energy_abs_change")
+        cl_plan_table_col(t, "energy", cl_system_energy_unit(s));
+        cl_plan_table_col(t, P->e0_zero ? (cons ? "energy_abs_error" : "energy_abs_change")
                                    : (cons ? "energy_rel_error" : "energy_rel_change"),
                      P->e0_zero ? cl_system_energy_unit(s) : "1");
         if (P->with_work) {
-            cl_table_col(t, "energy_balance_error", cl_system_energy_unit(s));
+            cl_plan_table_col(t, "energy_balance_error", cl_system_energy_unit(s));
         }
     }
     P->need_samples = 1;

@@ -1,17 +1,17 @@
-/* analysis_verify.c - verification (verify.on): every member is integrated a second time,
+/* analysis/verify.c - verification (verify.on): every member is integrated a second time,
  * independently, before its own run: another engine and a 100x tighter tolerance (its
  * check_verify chooses and records them), the same output times, surfaces and analyses. The run
  * is then compared with that reference as it goes:
  *   /verify            at every output time: max |x - x_ref| over the state, |E - E_ref|
  *   /verify_crossings  every crossing of /section and /bifurcation against the reference's
- *                      crossing nearest in time (cl_section_match): |t - t_ref|, max |x - x_ref|
+ *                      crossing nearest in time (cl_surface_match): |t - t_ref|, max |x - x_ref|
  *   /verify_lyapunov   each exponent against the reference's, in units of their combined error
  * The trust horizon is the first output time where max |x - x_ref| exceeds verify.threshold: on a
  * chaotic orbit the run's own error grows like exp(lambda_1 t), and past the horizon its state is
  * a shadow, not the orbit of its initial condition (the reference's error, ~100x smaller, is the
  * floor of what the comparison can see). */
 #include "analysis/analysis.h"
-#include "run.h"
+#include "util.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -105,10 +105,10 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     t[VER].block = 1024;
     t[VER].member_rows = 1;
     cl_plan_swept_cols(P, &t[VER]);
-    cl_table_col(&t[VER], s->time_name, P->time_unit);
-    cl_table_col(&t[VER], "state_difference", "state units");
+    cl_plan_table_col(&t[VER], s->time_name, P->time_unit);
+    cl_plan_table_col(&t[VER], "state_difference", "state units");
     if (P->has_energy) {
-        cl_table_col(&t[VER], "energy_difference", cl_system_energy_unit(s));
+        cl_plan_table_col(&t[VER], "energy_difference", cl_system_energy_unit(s));
     }
     /* crossings: only where the scene has them */
     int crossings = sc->has_section || sc->has_strobe || sc->has_bifurcation;
@@ -119,32 +119,32 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     t[VCROSS].block = 1024;
     t[VCROSS].member_rows = 1;
     cl_plan_swept_cols(P, &t[VCROSS]);
-    cl_table_col(&t[VCROSS], "source", "1");
-    cl_table_col(&t[VCROSS], s->time_name, P->time_unit);
-    cl_table_col(&t[VCROSS], "time_reference", P->time_unit);
-    cl_table_col(&t[VCROSS], "time_difference", P->time_unit);
-    cl_table_col(&t[VCROSS], "state_difference", "state units");
+    cl_plan_table_col(&t[VCROSS], "source", "1");
+    cl_plan_table_col(&t[VCROSS], s->time_name, P->time_unit);
+    cl_plan_table_col(&t[VCROSS], "time_reference", P->time_unit);
+    cl_plan_table_col(&t[VCROSS], "time_difference", P->time_unit);
+    cl_plan_table_col(&t[VCROSS], "state_difference", "state units");
     t[VLYAP].dataset = sc->lyapunov_exponents > 0 ? "/verify_lyapunov" : NULL;
     t[VLYAP].doc = "each Lyapunov exponent against the reference's: the difference in units of the combined error "
                    "sqrt(error^2 + error_reference^2)";
     t[VLYAP].block = 64;
     t[VLYAP].member_rows = 1;
     cl_plan_swept_cols(P, &t[VLYAP]);
-    cl_table_col(&t[VLYAP], "exponent", "1");
-    cl_table_col(&t[VLYAP], "lambda", "1/s");
-    cl_table_col(&t[VLYAP], "error", "1/s");
-    cl_table_col(&t[VLYAP], "lambda_reference", "1/s");
-    cl_table_col(&t[VLYAP], "error_reference", "1/s");
-    cl_table_col(&t[VLYAP], "difference", "1/s");
-    cl_table_col(&t[VLYAP], "sigmas", "1");
+    cl_plan_table_col(&t[VLYAP], "exponent", "1");
+    cl_plan_table_col(&t[VLYAP], "lambda", "1/s");
+    cl_plan_table_col(&t[VLYAP], "error", "1/s");
+    cl_plan_table_col(&t[VLYAP], "lambda_reference", "1/s");
+    cl_plan_table_col(&t[VLYAP], "error_reference", "1/s");
+    cl_plan_table_col(&t[VLYAP], "difference", "1/s");
+    cl_plan_table_col(&t[VLYAP], "sigmas", "1");
     t[VSAMP].dataset = NULL; /* the reference's t, state, [E] at the outputs */
     t[VSAMP].member_rows = 1;
-    cl_table_col(&t[VSAMP], s->time_name, P->time_unit);
+    cl_plan_table_col(&t[VSAMP], s->time_name, P->time_unit);
     for (int i = 0; i < s->dim; i++) {
-        cl_table_col(&t[VSAMP], s->state_names[i], s->state_units[i]);
+        cl_plan_table_col(&t[VSAMP], s->state_names[i], s->state_units[i]);
     }
     if (P->has_energy) {
-        cl_table_col(&t[VSAMP], "energy", cl_system_energy_unit(s));
+        cl_plan_table_col(&t[VSAMP], "energy", cl_system_energy_unit(s));
     }
     P->need_samples = 1; /* the two runs are compared at every output time */
     P->keep_rows = 1;    /* and their crossings at the member's end */
@@ -193,8 +193,8 @@ static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
     }
     reference_scene(c->sc, rsc);
     struct cl_run_opts ro = {.interrupt = c->m.interrupt};
-    double t0 = cl_clock_now();
-    cl_run_member(c->P, rsc, c->mb->swept, &ro, 0, V->ref);
+    double t0 = cl_util_clock_now();
+    c->rerun(c->P, rsc, c->mb->swept, &ro, 0, V->ref);
     free(rsc);
     for (int i = 0; i < S_N; i++) {
         s[i] = 0.0;
@@ -202,7 +202,7 @@ static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
     s[S_HORIZON] = s[S_CROSS_HORIZON] = INFINITY;
     s[S_SIGMA] = NAN;
     s[S_MAX_E] = c->P->has_energy ? 0.0 : NAN;
-    s[S_REF_WALL] = cl_clock_now() - t0;
+    s[S_REF_WALL] = cl_util_clock_now() - t0;
     s[S_REF_STEPS] = (double)V->ref->stats.steps;
     s[S_REF_RHS] = (double)V->ref->stats.rhs_evals;
     if (V->ref->st == CL_ERR_INTERRUPTED) {
@@ -277,7 +277,7 @@ static enum cl_status compare_crossings(struct cl_member_run *c, int a, int b, i
         return cl_error_set(e, CL_ERR_NOMEM, "out of memory comparing crossings");
     }
     if (tc >= 0 && nr > 0 && X->n > 0) {
-        cl_section_match(R->d + tc, nr, X->d + tc, X->n, stride, s[S_HORIZON], match, &missed);
+        cl_surface_match(R->d + tc, nr, X->d + tc, X->n, stride, s[S_HORIZON], match, &missed);
     } else {
         for (long k = 0; k < nr; k++) {
             match[k] = k < X->n ? k : -1;

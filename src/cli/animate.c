@@ -216,7 +216,7 @@ int cl_cli_animate(int argc, char **argv)
     }
     double t0 = cl_cli_now();
     struct cl_draw_file df;
-    if (cl_draw_open(file, &df, &e) != CL_OK) {
+    if (cl_frames_open(file, &df, &e) != CL_OK) {
         return cl_cli_fail(&e);
     }
     double first = df.rows[0], last = df.rows[(df.nrows - 1) * df.ncol];
@@ -236,7 +236,7 @@ int cl_cli_animate(int argc, char **argv)
         if (!(data = cl_cli_tmpdir_create(1, "frames.dat", &e)) || !(vars = cl_cli_tmpdir_create(2, "frames.gp", &e))) {
             st = e.code;
         } else {
-            st = cl_draw_write(&df, &o, data, vars, &sum, &e);
+            st = cl_frames_write(&df, &o, data, vars, &sum, &e);
         }
     }
     if ((data && fclose(data) != 0 && st == CL_OK) || (vars && fclose(vars) != 0 && st == CL_OK)) {
@@ -244,7 +244,7 @@ int cl_cli_animate(int argc, char **argv)
     }
     char sysbuf[sizeof df.label];
     snprintf(sysbuf, sizeof sysbuf, "%s", df.label);
-    cl_draw_close(&df);
+    cl_frames_close(&df);
     if (st != CL_OK) {
         cl_cli_tmpdir_remove();
         return cl_cli_fail(&e);

@@ -207,7 +207,7 @@ void cl_cli_on_signal(int sig)
 
 double cl_cli_now(void)
 {
-    return cl_clock_now();
+    return cl_util_clock_now();
 }
 
 void cl_cli_progress_line(const struct cl_cli_progress *p, double frac, double now, char *buf, size_t len)
@@ -276,9 +276,9 @@ void cl_cli_human_time(double s, char *buf, size_t len)
 
 const char *cl_cli_scripts(const char *cmd)
 {
-    const char *d = cl_scripts_dir();
+    const char *d = cl_datadir_scripts();
     if (!d) {
-        fprintf(stderr, "%s %s: no gnuplot scripts: data directory %s\n", cl_cli_prog, cmd, cl_data_where());
+        fprintf(stderr, "%s %s: no gnuplot scripts: data directory %s\n", cl_cli_prog, cmd, cl_datadir_where());
     }
     return d;
 }
@@ -290,7 +290,7 @@ const char *cl_cli_scripts_shown(void)
     if (cl_cli_generic_paths) { /* the manual page: the same for every installation */
         return "PREFIX/share/chaoslab/scripts";
     }
-    return cl_scripts_dir() ? cl_scripts_dir() : "(not found: see chaoslab --version)";
+    return cl_datadir_scripts() ? cl_datadir_scripts() : "(not found: see chaoslab --version)";
 }
 
 const char *cl_cli_scenes_shown(void)
@@ -298,7 +298,7 @@ const char *cl_cli_scenes_shown(void)
     if (cl_cli_generic_paths) {
         return "PREFIX/share/chaoslab/scenes";
     }
-    return cl_scenes_dir() ? cl_scenes_dir() : "data/scenes";
+    return cl_datadir_scenes() ? cl_datadir_scenes() : "data/scenes";
 }
 
 enum cl_status cl_cli_check_result(const char *path, struct cl_error *e)

@@ -21,7 +21,14 @@ void cl_cli_on_signal(int sig);
 
 /* Print "chaoslab: MESSAGE" for e; the exit code of its status. */
 int cl_cli_fail(const struct cl_error *e);
-/* The gnuplot scripts' directory (cl_scripts_dir), or NULL after a message saying where chaoslab looked
+/* The data directories (cli/datadir.c): the gnuplot scripts and the example scenes, from $CHAOSLAB_DATA,
+ * else relative to the binary (PREFIX/bin -> PREFIX/share/chaoslab), else, for a binary in its build
+ * tree, the source tree; NULL when none holds the scripts. cl_datadir_where: where they were found and
+ * how, or where they were looked for (for --version and messages). */
+const char *cl_datadir_scripts(void);
+const char *cl_datadir_scenes(void);
+const char *cl_datadir_where(void);
+/* The gnuplot scripts' directory (cl_datadir_scripts), or NULL after a message saying where chaoslab looked
  * ("chaoslab CMD: ..."; the caller exits 1). For help text: cl_cli_scripts_shown(). */
 const char *cl_cli_scripts(const char *cmd);
 const char *cl_cli_scripts_shown(void);

@@ -7,7 +7,7 @@
  *      below it): CL_SOURCE_DIR/scripts/gnuplot and CL_SOURCE_DIR/data/scenes (installed, the gnuplot
  *      scripts are PREFIX/share/chaoslab/scripts).
  * The first whose scripts directory holds lib.gp wins. */
-#include "chaoslab.h"
+#include "cli/cli.h"
 
 #include <limits.h>
 #include <stdio.h>
@@ -98,7 +98,7 @@ static void find(void)
              "the directory holding scripts/ and scenes/", CL_PATH_MAX, rel);
 }
 
-const char *cl_scripts_dir(void)
+const char *cl_datadir_scripts(void)
 {
     if (!D.done) {
         find();
@@ -106,7 +106,7 @@ const char *cl_scripts_dir(void)
     return D.scripts[0] ? D.scripts : NULL;
 }
 
-const char *cl_scenes_dir(void)
+const char *cl_datadir_scenes(void)
 {
     if (!D.done) {
         find();
@@ -114,7 +114,7 @@ const char *cl_scenes_dir(void)
     return D.scenes[0] ? D.scenes : NULL;
 }
 
-const char *cl_data_where(void)
+const char *cl_datadir_where(void)
 {
     if (!D.done) {
         find();

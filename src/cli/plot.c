@@ -178,7 +178,7 @@ static enum cl_status plot_file_read(const char *file, struct plot_file *pf, str
     free(key);
     free(keys);
     struct cl_error why = {CL_OK, ""}; /* not drawable (CL_ERR_USAGE): the figure's need says so */
-    pf->drawable = pf->traj[0] && !pf->sweep && cl_draw_open(file, &pf->df, &why) == CL_OK;
+    pf->drawable = pf->traj[0] && !pf->sweep && cl_frames_open(file, &pf->df, &why) == CL_OK;
     if (pf->traj[0] && !pf->sweep && !pf->drawable && why.code != CL_ERR_USAGE) {
         /* a stored scene that cannot be re-created (a unit or name this build refuses, a damaged
          * /trajectory): the other figures are drawn, this one is not, and the reason is said */
@@ -195,7 +195,7 @@ static int plot_geometry(struct plot_file *pf, const char *script, const char *v
     struct cl_draw_opts o = {.from = NAN, .to = NAN, .frames = 1, .trace = 0.0, .still = 1};
     struct cl_error e = {CL_OK, ""};
     FILE *d = cl_cli_tmpdir_create(1, "frame.dat", &e), *v = d ? cl_cli_tmpdir_create(2, "frame.gp", &e) : NULL;
-    enum cl_status st = d && v ? cl_draw_write(&pf->df, &o, d, v, NULL, &e) : CL_ERR_IO;
+    enum cl_status st = d && v ? cl_frames_write(&pf->df, &o, d, v, NULL, &e) : CL_ERR_IO;
     if (d && fclose(d) != 0) {
         st = CL_ERR_IO;
     }
@@ -270,7 +270,7 @@ int cl_cli_plot(int argc, char **argv)
         return cl_cli_fail(&e);
     }
     rc = plot_render(file, a.dir, pf);
-    cl_draw_close(&pf->df);
+    cl_frames_close(&pf->df);
     free(pf);
     return rc;
 }
@@ -331,7 +331,7 @@ static int plot_render(const char *file, const char *dir, struct plot_file *pf)
             continue;
         }
         char script[CL_PATH_MAX + 64], png[3 * CL_PATH_MAX], vars[6 * CL_PATH_MAX];
-        snprintf(script, sizeof script, "%s/%s", cl_scripts_dir(), f->script);
+        snprintf(script, sizeof script, "%s/%s", cl_datadir_scripts(), f->script);
         snprintf(png, sizeof png, "%s/%s_%s.png", outdir, stem, f->suffix);
         vars[0] = '\0';
         if (cl_cli_gp_assign(vars, sizeof vars, "cl", self) != 0 || cl_cli_gp_assign(vars, sizeof vars, "file", file) != 0 ||

@@ -1,7 +1,6 @@
-/* cli_run.c - `chaoslab run`: options, the run, and the summary it prints (what was computed,
+/* cli/run.c - `chaoslab run`: options, the run, and the summary it prints (what was computed,
  * how accurately, at what cost). */
 #include "cli/cli.h"
-#include "run.h"
 
 #include <errno.h>
 #include <math.h>

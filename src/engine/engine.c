@@ -72,7 +72,7 @@ int cl_engine_roots(struct cl_engine_base *b, double t, const double *x, double 
 {
     b->root_evals++;
     int rc = cl_engine_surface_roots(b, t, x, g);
-    cl_rhs_failure_note(&b->fail, rc, t, x, b->m->neq);
+    cl_model_failure_note(&b->fail, rc, t, x, b->m->neq);
     return rc;
 }
 
@@ -94,7 +94,7 @@ int cl_engine_henon_rhs(struct cl_engine_base *b, const struct cl_surface *S, co
     int rc = cl_model_rhs(z[0], z + 1, f, m);
     if (rc != 0) {
         if (fail) {
-            cl_rhs_failure_note(fail, rc, z[0], z + 1, m->neq);
+            cl_model_failure_note(fail, rc, z[0], z + 1, m->neq);
         }
         return -1;
     }

@@ -95,7 +95,7 @@ static inline int cl_engine_rhs(struct cl_engine_base *b, double t, const double
 {
     int rc = cl_model_rhs(t, y, f, b->m); /* inline: it is on the path of every RHS evaluation */
     if (rc != 0) {
-        cl_rhs_failure_note(&b->fail, rc, t, y, b->m->neq);
+        cl_model_failure_note(&b->fail, rc, t, y, b->m->neq);
     }
     return rc;
 }

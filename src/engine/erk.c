@@ -224,6 +224,73 @@ static ARKodeButcherTable load_table(const struct cl_method *meth)
 
 static void *erk_helper(struct cl_arkode *a, double t0, struct cl_error *e);
 
+/* The step controller and the stability check of o (adaptive steps only): 0, or -1 with e filled. */
+static int erk_set_controls(struct erk *s, struct cl_model *m, const struct cl_method *meth,
+                            const struct cl_integrator_opts *o, double t0, struct cl_error *e)
+{
+    int flag = 0;
+    if (o->controller != CL_CTRL_NONE) {
+        if (o->dt > 0.0) { /* the scene refuses this too; here for other callers */
+            cl_error_set(e, CL_ERR_SCENE, "a step controller with fixed steps: fixed steps have no step control");
+            return -1;
+        }
+        char why[128];
+        if (!(s->ctrl = make_controller(o->controller, o->soderlind, s->a.ctx, why, sizeof why))) {
+            cl_error_set(e, CL_ERR_SOLVER, "cannot set the step controller %s: %s", cl_controller_name(o->controller),
+                         why);
+            return -1;
+        }
+        if ((flag = ARKodeSetAdaptController(s->a.mem, s->ctrl)) != ARK_SUCCESS) {
+            cl_error_set(e, CL_ERR_SOLVER, "cannot set the step controller %s: ARKodeSetAdaptController failed (%d): %s",
+                         cl_controller_name(o->controller), flag, s->a.b.solver_msg);
+            return -1;
+        }
+    }
+    /* The stability check: adaptive steps only (a fixed step has no size to choose). */
+    if (o->stability && o->dt <= 0.0) {
+        if (cl_stab_init(&s->stab, m, meth, CL_STAB_CFL, e) != CL_OK) {
+            return -1;
+        }
+        if (ARKodeSetStabilityFn(s->a.mem, erk_stab, s) != 0 || ARKodeSetCFLFraction(s->a.mem, CL_STAB_CFL) != 0) {
+            cl_error_set(e, CL_ERR_SOLVER, "cannot set the stability function: %s", s->a.b.solver_msg);
+            return -1;
+        }
+        s->stab_t = t0;
+    }
+    return 0;
+}
+
+/* Relaxation (o->relax): the energy kept at every step end: 0, or -1 with e filled. */
+static int erk_set_relaxation(struct erk *s, struct cl_model *m, const struct cl_method *meth,
+                              const struct cl_integrator_opts *o, const double *y0, struct cl_error *e)
+{
+    int flag = 0;
+    if (o->relax) {
+        double g[CL_MAX_DIM];
+        if (m->neq != m->sys->dim || cl_model_energy_grad(m, y0, g) != 0) {
+            cl_error_set(e, CL_ERR_SCENE, "relaxation needs the system's energy and its gradient and the plain state "
+                         "(no work, tangent vectors or second trajectory)");
+            return -1;
+        }
+        s->e0 = cl_model_energy(m, y0);
+        /* ARKODE's Newton iteration for r stops when the residual F(r) = E(y_n + r d) - E(y_n) -
+         * r h sum b_i grad E(z_i) . f(z_i) is below res_tol or the update below rel_tol |r|. F is
+         * computed to a few eps |E| and F'(1) = O(h^2 |E|), so the defaults (4 eps absolute, 4 eps
+         * relative) cannot be met once |E| >> 1 or h is short: from rest the first steps are ~1e-8 s,
+         * every failed relaxation shrinks the step, and it collapses to t + h = t (fixed steps fail
+         * with ARK_RELAX_FAIL). So: 8 eps max(|E0|, 1) for F, and sqrt(eps) for the update (Newton
+         * converges quadratically: the error after an update below 1.5e-8 is ~1e-16). */
+        double eps = DBL_EPSILON;
+        if ((flag = ARKodeSetRelaxFn(s->a.mem, erk_relax_fn, erk_relax_jac)) != 0 ||
+            (flag = ARKodeSetRelaxResTol(s->a.mem, 8.0 * eps * fmax(fabs(s->e0), 1.0))) != 0 ||
+            (flag = ARKodeSetRelaxTol(s->a.mem, 1.5e-8, 1e-14)) != 0) {
+            cl_error_set(e, CL_ERR_SCENE, "relaxation with %s failed: %s", meth->name, s->a.b.solver_msg);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 static void *erk_create(struct cl_model *m, const struct cl_method *meth,
                         const struct cl_integrator_opts *o, double t0, const double *y0,
                         struct cl_error *e)
@@ -278,57 +345,12 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
         cl_error_set(e, CL_ERR_SOLVER, "setting the step mode failed: %s", s->a.b.solver_msg);
         goto fail;
     }
-    if (o->controller != CL_CTRL_NONE) {
-        if (o->dt > 0.0) { /* the scene refuses this too; here for other callers */
-            cl_error_set(e, CL_ERR_SCENE, "a step controller with fixed steps: fixed steps have no step control");
-            goto fail;
-        }
-        char why[128];
-        if (!(s->ctrl = make_controller(o->controller, o->soderlind, s->a.ctx, why, sizeof why))) {
-            cl_error_set(e, CL_ERR_SOLVER, "cannot set the step controller %s: %s", cl_controller_name(o->controller),
-                         why);
-            goto fail;
-        }
-        if ((flag = ARKodeSetAdaptController(s->a.mem, s->ctrl)) != ARK_SUCCESS) {
-            cl_error_set(e, CL_ERR_SOLVER, "cannot set the step controller %s: ARKodeSetAdaptController failed (%d): %s",
-                         cl_controller_name(o->controller), flag, s->a.b.solver_msg);
-            goto fail;
-        }
-    }
-    /* The stability check: adaptive steps only (a fixed step has no size to choose). */
-    if (o->stability && o->dt <= 0.0) {
-        if (cl_stab_init(&s->stab, m, meth, CL_STAB_CFL, e) != CL_OK) {
-            goto fail;
-        }
-        if (ARKodeSetStabilityFn(s->a.mem, erk_stab, s) != 0 || ARKodeSetCFLFraction(s->a.mem, CL_STAB_CFL) != 0) {
-            cl_error_set(e, CL_ERR_SOLVER, "cannot set the stability function: %s", s->a.b.solver_msg);
-            goto fail;
-        }
-        s->stab_t = t0;
+    if (erk_set_controls(s, m, meth, o, t0, e) != 0) {
+        goto fail;
     }
     s->stab_first = s->stab_last = NAN;
-    if (o->relax) {
-        double g[CL_MAX_DIM];
-        if (m->neq != m->sys->dim || cl_model_energy_grad(m, y0, g) != 0) {
-            cl_error_set(e, CL_ERR_SCENE, "relaxation needs the system's energy and its gradient and the plain state "
-                         "(no work, tangent vectors or second trajectory)");
-            goto fail;
-        }
-        s->e0 = cl_model_energy(m, y0);
-        /* ARKODE's Newton iteration for r stops when the residual F(r) = E(y_n + r d) - E(y_n) -
-         * r h sum b_i grad E(z_i) . f(z_i) is below res_tol or the update below rel_tol |r|. F is
-         * computed to a few eps |E| and F'(1) = O(h^2 |E|), so the defaults (4 eps absolute, 4 eps
-         * relative) cannot be met once |E| >> 1 or h is short: from rest the first steps are ~1e-8 s,
-         * every failed relaxation shrinks the step, and it collapses to t + h = t (fixed steps fail
-         * with ARK_RELAX_FAIL). So: 8 eps max(|E0|, 1) for F, and sqrt(eps) for the update (Newton
-         * converges quadratically: the error after an update below 1.5e-8 is ~1e-16). */
-        double eps = DBL_EPSILON;
-        if ((flag = ARKodeSetRelaxFn(s->a.mem, erk_relax_fn, erk_relax_jac)) != 0 ||
-            (flag = ARKodeSetRelaxResTol(s->a.mem, 8.0 * eps * fmax(fabs(s->e0), 1.0))) != 0 ||
-            (flag = ARKodeSetRelaxTol(s->a.mem, 1.5e-8, 1e-14)) != 0) {
-            cl_error_set(e, CL_ERR_SCENE, "relaxation with %s failed: %s", meth->name, s->a.b.solver_msg);
-            goto fail;
-        }
+    if (erk_set_relaxation(s, m, meth, o, y0, e) != 0) {
+        goto fail;
     }
     int exact = o->exact_outputs && !o->relax; /* a stop under relaxation collapses the step */
     int degree = meth->dense_degree;

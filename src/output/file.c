@@ -103,7 +103,7 @@ static enum cl_status create_tmp(struct cl_output *o, struct cl_error *e)
 {
     for (int attempt = 0; attempt < 100; attempt++) {
         char hex[16];
-        cl_random_hex(hex, 12);
+        cl_util_random_hex(hex, 12);
         int n = snprintf(o->tmp, sizeof o->tmp, "%s.tmp.%ld.%s", o->target, (long)getpid(), hex);
         if (n < 0 || (size_t)n >= sizeof o->tmp) {
             o->tmp[0] = '\0';

@@ -72,7 +72,7 @@ static int config_sets(char *config, char **sets, int max)
     return n;
 }
 
-void cl_draw_close(struct cl_draw_file *df)
+void cl_frames_close(struct cl_draw_file *df)
 {
     if (df->sc) {
         cl_scene_free(df->sc);
@@ -223,7 +223,7 @@ done:
     return st;
 }
 
-enum cl_status cl_draw_open(const char *path, struct cl_draw_file *df, struct cl_error *e)
+enum cl_status cl_frames_open(const char *path, struct cl_draw_file *df, struct cl_error *e)
 {
     memset(df, 0, sizeof *df);
     snprintf(df->path, sizeof df->path, "%s", path);
@@ -235,7 +235,7 @@ enum cl_status cl_draw_open(const char *path, struct cl_draw_file *df, struct cl
         st = load_trajectory(path, df, e);
     }
     if (st != CL_OK) {
-        cl_draw_close(df);
+        cl_frames_close(df);
     }
     return st;
 }
@@ -260,7 +260,7 @@ static int fade(int c, double a)
     return (r << 16) | (g << 8) | b;
 }
 
-void cl_draw_gp_quote(FILE *f, const char *s, int lines)
+void cl_frames_gp_quote(FILE *f, const char *s, int lines)
 {
     const int quote = '\''; /* gnuplot's single quote: inside it, no `command` and no @macro is substituted */
     fputc(quote, f);
@@ -280,7 +280,7 @@ void cl_draw_gp_quote(FILE *f, const char *s, int lines)
 }
 
 /* A drawn point's name as a word of the frames' datablock, in double quotes (gnuplot's data
- * string); the names are identifiers (system_user.c), anything else is written as _. */
+ * string); the names are identifiers (system/user/), anything else is written as _. */
 static void data_name(FILE *f, const char *s)
 {
     fputc('"', f);
@@ -326,7 +326,7 @@ static int info_key(const struct cl_syskey *k, void *user)
 }
 
 
-/* The working rows of a window and what is drawn from them (cl_draw_write). */
+/* The working rows of a window and what is drawn from them (cl_frames_write). */
 struct frames {
     const struct cl_draw_file *df;
     const struct cl_draw_opts *o;
@@ -404,16 +404,16 @@ static void frames_header(const struct frames *fr, FILE *vars)
     /* the file's name too only as a quoted string: in the comment, a newline in it would end the comment */
     fprintf(vars, "# frames for scripts/%s (written by chaoslab, read by the script)\nsource = ",
             fr->o->still ? "geometry.gp" : "animate.gp");
-    cl_draw_gp_quote(vars, df->path, 0);
+    cl_frames_gp_quote(vars, df->path, 0);
     fputc('\n', vars);
     fprintf(vars, "nframes = %d\nnblocks = %d\nb_rods = %d\nb_springs = %d\nb_trace = %d\nb_pivots = %d\nb_bobs = %d\n",
             fr->frames, fr->nb, fr->b_rods, fr->b_springs, fr->b_trace, fr->b_pivots, fr->b_bobs);
     fprintf(vars, "xmin = %.17g\nxmax = %.17g\nymin = %.17g\nymax = %.17g\n", cx - 0.5 * span, cx + 0.5 * span,
             cy - 0.5 * span, cy + 0.5 * span);
     fprintf(vars, "trace = %.17g\nsystem = ", fr->trace);
-    cl_draw_gp_quote(vars, df->label, 0);
+    cl_frames_gp_quote(vars, df->label, 0);
     fprintf(vars, "\nlunit = ");
-    cl_draw_gp_quote(vars, df->dr->unit ? df->dr->unit : "", 0);
+    cl_frames_gp_quote(vars, df->dr->unit ? df->dr->unit : "", 0);
     fprintf(vars, "\narray T[%d]\n", fr->frames);
 }
 
@@ -503,7 +503,7 @@ static void frame_values(const struct frames *fr, long w, FILE *vars)
     buf[0] = '\0';
     cl_system_keys(sys, info_key, &in);
     fprintf(vars, "params = ");
-    cl_draw_gp_quote(vars, buf, 1);
+    cl_frames_gp_quote(vars, buf, 1);
     in.n = 0;
     buf[0] = '\0';
     double y[CL_MAX_DIM];
@@ -513,7 +513,7 @@ static void frame_values(const struct frames *fr, long w, FILE *vars)
                                  unit_suffix(sys->state_units[i], u, sizeof u));
     }
     fprintf(vars, "\nstate = ");
-    cl_draw_gp_quote(vars, buf, 1);
+    cl_frames_gp_quote(vars, buf, 1);
     fputc('\n', vars);
 }
 
@@ -545,7 +545,7 @@ static void frames_layout(struct frames *fr, double from, double to)
     fr->nb = nb;
 }
 
-enum cl_status cl_draw_write(const struct cl_draw_file *df, const struct cl_draw_opts *o, FILE *data, FILE *vars,
+enum cl_status cl_frames_write(const struct cl_draw_file *df, const struct cl_draw_opts *o, FILE *data, FILE *vars,
                              struct cl_draw_summary *sum, struct cl_error *e)
 {
     struct frames fr = {.df = df, .o = o};

@@ -262,7 +262,7 @@ static int check_separable(struct cl_scene *sc, char *what, size_t wl)
     if (!cl_method_can(sc->meth, CL_CAP_SYMPLECTIC)) {
         return 0;
     }
-    cl_scene_model(sc, &m);
+    cl_model_from_scene(sc, &m);
     if (!cl_model_separable(&m, why, sizeof why)) {
         const char *fix = "a separable system";
         char fb[96];

@@ -132,10 +132,10 @@ static int take(int *src, int *tag, unsigned char **buf, int *len, struct cl_err
         cl_error_set(e, CL_ERR_NOMEM, "out of memory receiving %d bytes from MPI rank %d", *len, s.MPI_SOURCE);
         return -1;
     }
-    double t0 = cl_clock_now();
+    double t0 = cl_util_clock_now();
     MPI_Recv(*buf, *len, MPI_BYTE, s.MPI_SOURCE, s.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (s.MPI_TAG == TAG_RESULT) {
-        M.got_time += cl_clock_now() - t0;
+        M.got_time += cl_util_clock_now() - t0;
     }
     *src = s.MPI_SOURCE;
     *tag = s.MPI_TAG;
@@ -218,7 +218,7 @@ static enum cl_status on_message(struct master *S, int src, int tag, const unsig
         return cl_error_set(e, CL_ERR_IO, "MPI rank %d sent member %lld, which it was not given", src, (long long)i);
     }
     M.owed[src]--;
-    double t0 = cl_clock_now();
+    double t0 = cl_util_clock_now();
     struct cl_member *mb = malloc(sizeof *mb);
     if (!mb) {
         return cl_error_set(e, CL_ERR_NOMEM, "out of memory receiving sweep member %lld", (long long)i);
@@ -230,7 +230,7 @@ static enum cl_status on_message(struct master *S, int src, int tag, const unsig
     }
 #pragma omp critical(cl_mpi_queue)
     S->slot[i] = mb;
-    M.got_time += cl_clock_now() - t0;
+    M.got_time += cl_util_clock_now() - t0;
     M.got_members++;
     M.got_bytes += len;
     return CL_OK;
@@ -293,9 +293,9 @@ static enum cl_status dispatch(struct master *S, int nt, struct cl_error *e)
                 }
                 break;
             }
-            double t0 = cl_clock_now();
+            double t0 = cl_util_clock_now();
             st = job->collect(job->user, S->done, mb, e);
-            M.put_time += cl_clock_now() - t0;
+            M.put_time += cl_util_clock_now() - t0;
             M.put_members++;
             cl_member_free(mb);
             free(mb);

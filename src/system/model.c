@@ -227,7 +227,7 @@ void cl_model_format_state(const struct cl_model *m, const double *y, char *buf,
     }
 }
 
-void cl_rhs_failure_note(struct cl_rhs_failure *f, int code, double t, const double *y, int neq)
+void cl_model_failure_note(struct cl_rhs_failure *f, int code, double t, const double *y, int neq)
 {
     if (code != 0 && f->code == 0) {
         f->code = code;
@@ -284,7 +284,7 @@ int cl_model_split(const struct cl_model *m, int *src)
 }
 
 /* The model of a scene: its system, parameters and the effects that are on (in the system's order). */
-void cl_scene_model(const struct cl_scene *sc, struct cl_model *m)
+void cl_model_from_scene(const struct cl_scene *sc, struct cl_model *m)
 {
     const struct cl_system *sys = sc->sys;
     memset(m, 0, sizeof *m);

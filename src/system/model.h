@@ -57,7 +57,7 @@ struct cl_rhs_failure {
     double y[CL_MAX_NEQ];  /* state units, the state there */
 };
 /* Keep (t, y) if code != 0 and no failure is kept yet. */
-void cl_rhs_failure_note(struct cl_rhs_failure *f, int code, double t, const double *y, int neq);
+void cl_model_failure_note(struct cl_rhs_failure *f, int code, double t, const double *y, int neq);
 /* The error for an RHS failure (code from cl_model_rhs) at (t, y). */
 enum cl_status cl_model_rhs_error(const struct cl_model *m, int code, double t, const double *y,
                                   struct cl_error *e);
@@ -82,6 +82,6 @@ int cl_model_energy_grad(const struct cl_model *m, const double *y, double *g);
 void cl_model_format_state(const struct cl_model *m, const double *y, char *buf, size_t len);
 /* Build the model the scene describes: the system, its parameters, the enabled effects and the
  * work W when output.work is on (analyses extend it: tangent vectors, a second trajectory). */
-void cl_scene_model(const struct cl_scene *sc, struct cl_model *m);
+void cl_model_from_scene(const struct cl_scene *sc, struct cl_model *m);
 
 #endif /* CL_SYSTEM_MODEL_H */

@@ -1,4 +1,4 @@
-/* system_pendulum.c - the damped driven simple pendulum (G. L. Baker and J. P. Gollub, Chaotic
+/* system/pendulum.c - the damped driven simple pendulum (G. L. Baker and J. P. Gollub, Chaotic
  * Dynamics: An Introduction, 2nd ed., Cambridge University Press 1996).
  *
  * A massless rod of length r with a point mass m, pivot at (0, 0), in a uniform field g along -y.

@@ -1,4 +1,4 @@
-/* system_spring_pendulum.c - the planar coupled spring pendulum (thesis §1.4, eqs. 1.6-1.7).
+/* system/spring_pendulum.c - the planar coupled spring pendulum (thesis §1.4, eqs. 1.6-1.7).
  *
  * Two massless rods of lengths r1, r2 with point masses m1, m2; pivot 1 at (0, 0), pivot 2 at
  * (0, M). The masses are joined by a linear spring (k, rest length l0). Coordinates: gamma

@@ -110,7 +110,7 @@ double cl_surface_value(const struct cl_surface *S, int dim, const double *x)
     return dot(S->a, x, dim) - S->c;
 }
 
-long cl_section_match(const double *R, long nr, const double *X, long nx, int stride, double tmax, long *match,
+long cl_surface_match(const double *R, long nr, const double *X, long nx, int stride, double tmax, long *match,
                       long *missed)
 {
     long j = 0, pairs = 0;

@@ -24,13 +24,13 @@ int cl_surface_parse(const struct cl_system *sys, const char *text, struct cl_su
 /* The surface function s(x) = a . x - c over the system's dim state components. (The engines'
  * root functions and Henon's step onto the surface: src/engine.h.) */
 double cl_surface_value(const struct cl_surface *S, int dim, const double *x);
-/* Crossings of two runs matched by time (precision.c, analysis_verify.c): each of the reference's nr
+/* Crossings of two runs matched by time (precision.c, analysis/verify.c): each of the reference's nr
  * rows R (stride doubles each, the time first) against the row of X (nx rows, the same layout)
  * nearest in time within a quarter of the gap to the reference's neighbours: a pair of crossings one
  * run resolves and the other misses would shift every later index. Rows after tmax are left out.
  * match[k] = the index in X of R's row k, or -1. Returns the pairs; *missed = the rows of either
  * run without a partner (before tmax). */
-long cl_section_match(const double *R, long nr, const double *X, long nx, int stride, double tmax, long *match,
+long cl_surface_match(const double *R, long nr, const double *X, long nx, int stride, double tmax, long *match,
                       long *missed);
 
 #endif /* CL_SYSTEM_SURFACE_H */

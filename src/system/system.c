@@ -70,3 +70,12 @@ int cl_system_keys(const struct cl_system *sys, int (*fn)(const struct cl_syskey
     }
     return 0;
 }
+
+int cl_system_nparams(const struct cl_system *sys)
+{
+    int n = 0;
+    while (sys->params[n].name) {
+        n++;
+    }
+    return n;
+}

@@ -1,4 +1,4 @@
-/* system_thesis_ivp.c - the test problem of thesis Fig 2.1: y' = y x^2 - y, y(1) = 1, with the
+/* system/thesis_ivp.c - the test problem of thesis Fig 2.1: y' = y x^2 - y, y(1) = 1, with the
  * exact solution y = exp((x^3 - 3x + 2) / 3). Non-autonomous, so it exposes errors in the
  * stage times of a Runge-Kutta table (as the false FSAL of SUNDIALS before 6.7 did). The scene's
  * time.start must be 1 for the exact solution to apply. */

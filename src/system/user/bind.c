@@ -248,9 +248,9 @@ enum cl_status cl_user_finish(struct cl_user *u, const struct cl_user_ops *gener
         return cl_error_set(e, CL_ERR_USAGE, "CHAOSLAB_DERIVE_TIMEOUT=%.100s is not a positive number of seconds",
                             getenv("CHAOSLAB_DERIVE_TIMEOUT"));
     }
-    double t0 = cl_clock_now();
+    double t0 = cl_util_clock_now();
     int drc = cl_sym_derive(&u->read.sym, &r, why, sizeof why);
-    u->bind.derive_seconds = cl_clock_now() - t0;
+    u->bind.derive_seconds = cl_util_clock_now() - t0;
     if (drc != 0) {
         return cl_user_fail(u, failed_entry(u, &r), e, why);
     }

@@ -124,7 +124,7 @@ static void escape_path(const char *path, char *out)
 static void random_name(char *buf, size_t len, const char *prefix)
 {
     char hex[17];
-    cl_random_hex(hex, 16);
+    cl_util_random_hex(hex, 16);
     snprintf(buf, len, "%s%s", prefix, hex);
 }
 
@@ -550,7 +550,7 @@ static int run_compiler(const char *cc, int bfd, const char *key, size_t csize, 
         snprintf(why, wl, "cannot run the C compiler %.300s: %s", cc, strerror(rc));
     } else {
         int pidfd = (int)syscall(SYS_pidfd_open, pid, 0); /* -1 on old kernels: polled instead */
-        double t0 = cl_clock_now(), deadline = t0 + limit;
+        double t0 = cl_util_clock_now(), deadline = t0 + limit;
         int noted = 0, exited = 0, out_open = 1;
         for (;;) {
             siginfo_t si;
@@ -559,7 +559,7 @@ static int run_compiler(const char *cc, int bfd, const char *key, size_t csize, 
                 exited = 1; /* a zombie still: its group id cannot be reused before the kill below */
                 break;
             }
-            double t = cl_clock_now();
+            double t = cl_util_clock_now();
             if (got_signal || t >= deadline) {
                 break;
             }
@@ -765,7 +765,7 @@ enum cl_status cl_compiled_load(const char *source, struct cl_compiled *c, struc
 {
     char why[900], cc[PATH_MAX], esc[3 * PATH_MAX + 1];
     struct stat cst;
-    double t0 = cl_clock_now();
+    double t0 = cl_util_clock_now();
     memset(c, 0, sizeof *c);
     c->fd = -1;
     if (find_compiler(cc, &cst) != 0) {
@@ -822,7 +822,7 @@ enum cl_status cl_compiled_load(const char *source, struct cl_compiled *c, struc
         return cl_error_set(e, CL_ERR_IO, "%s", why[0] ? why : "the compiled system does not match its source");
     }
     snprintf(c->compiler, sizeof c->compiler, "%s", cc);
-    c->seconds = cl_clock_now() - t0;
+    c->seconds = cl_util_clock_now() - t0;
     return CL_OK;
 }
 
