@@ -79,7 +79,7 @@ set(CL_CORE_SOURCES
   src/registry.c src/status.c src/util.c src/expr.c src/run.c src/run_scene.c src/member.c src/journal.c src/cost.c
   src/precision.c)
 set(CL_SCENE_SOURCES src/scene/scene.c src/scene/keys.c src/scene/read.c src/scene/resolve.c src/scene/checks.c
-  src/scene/sweep.c)
+  src/scene/sweep.c src/scene/derive.c)
 set(CL_SYSTEM_SOURCES src/system/system.c src/system/model.c src/system/surface.c src/system/draw.c
   src/system/spring_pendulum.c src/system/pendulum.c src/system/thesis_ivp.c)
 set(CL_USER_SOURCES src/system/user/read.c src/system/user/bind.c src/system/user/draw.c src/system/user/ode.c

@@ -382,6 +382,8 @@ extern const struct cl_key cl_scene_keys[]; /* NULL-group-terminated */
 #define CL_SWEEP_KEYS_MAX 4     /* keys one scene can sweep (members: their outer product) */
 #define CL_SWEEP_MAX 1000000    /* members of a sweep at most */
 
+struct cl_scene_derived; /* a value that is an expression of other keys (src/scene/scene_int.h) */
+
 struct cl_scene {
     char path[CL_PATH_MAX];          /* scene file as given ("-" for none) */
     char *text;                      /* scene file text, owned */
@@ -470,6 +472,9 @@ struct cl_scene {
     int sweep_len[CL_SWEEP_KEYS_MAX];         /* each one's number of values */
     double *sweep_vals[CL_SWEEP_KEYS_MAX];    /* each one's values, owned */
     int sweep_n;                     /* members: the product of sweep_len (0 = no sweep) */
+    struct cl_scene_derived *derived; /* the keys whose values are expressions of other keys, in the order they
+                                        are evaluated (scene/derive.c); owned, shared by cl_scene_member copies */
+    int nderived;                    /* their count (0: every value is a number) */
     const struct cl_method *meth;    /* resolved integrator.method */
     char config[16384];              /* resolved configuration, "key = value" lines */
     char warnings[1024];             /* what is likely a mistake but allowed, one per line ("" = none) */
@@ -484,8 +489,12 @@ void cl_scene_member_name(const struct cl_scene *sc, int i, char *buf, size_t le
 /* "KEY1 x KEY2" (sep " x ") or the like: the swept keys, or their texts (texts = 1), joined by sep. */
 void cl_scene_sweep_join(const struct cl_scene *sc, int texts, const char *sep, char *buf, size_t len);
 
-/* A copy of sc with the sweep's member i applied (shares sc's text, sweep values and system
- * instance: do not free the copy). */
+/* A copy of sc with the sweep's member i applied: its swept values, then the values that are
+ * expressions of other keys (sc->derived), then section.period and .phase (shares sc's text, sweep
+ * values and system instance: do not free the copy). CL_ERR_SOLVER when a value has no real value
+ * for this member (e->msg "KEY = TEXT: no real value (sqrt of -0.0123) for y = 0.4, py = 0.3"): the
+ * member fails as a failed integration does, out is filled but for that value and must not be
+ * integrated. */
 enum cl_status cl_scene_member(const struct cl_scene *sc, int i, struct cl_scene *out,
                                struct cl_error *e);
 

@@ -284,7 +284,10 @@ enum cl_status cl_cost_estimate(const struct cl_plan *P, const struct cl_run_opt
     int vary = sc->sweep_n && rows_vary(sc);
     int nm = vary ? members : (members > 1 ? 2 : 1);
     for (int i = 0; i < nm && st == CL_OK; i++) {
-        if ((st = cl_scene_member(sc, i, msc, e)) == CL_OK) {
+        if ((st = cl_scene_member(sc, i, msc, e)) == CL_ERR_SOLVER) {
+            st = CL_OK; /* a member without a value for a key fails when it runs: counted as if it ran */
+        }
+        if (st == CL_OK) {
             tally_member(P, msc, i, vary || i == 0 ? 1.0 : (double)(members - 1), y);
         }
     }

@@ -44,6 +44,8 @@ struct parser {
     size_t un_n;
     struct cl_expr_node *tree; /* tree mode: the nodes built so far (NULL: no tree) */
     int ntree, max_tree;
+    char dom[128];   /* the first operation of finite operands without a finite real value, e.g. "sqrt of -2"
+                        ("" = none; cl_expr_eval_real) */
 };
 
 #define EXPR_MAX_DEPTH 64
@@ -82,6 +84,31 @@ static void fail(struct parser *p, const char *what)
     if (!p->failed) {
         snprintf(p->why, p->why_len, "%s at column %d", what, (int)(p->s - p->start) + 1);
         p->failed = 1;
+    }
+}
+
+/* An operation of finite operands a (and b) gave r: when r is not finite, note why in p->dom (the first
+ * such operation only): sqrt and log of a negative number, log of 0, a division by zero, a negative
+ * base to a fractional power, 0 to a negative power, or an overflow. */
+static void domain(struct parser *p, const char *op, double a, double b, double r)
+{
+    char *d = p->dom;
+    size_t n = sizeof p->dom;
+    if (isfinite(r) || d[0] || p->failed || !isfinite(a) || !isfinite(b)) {
+        return;
+    }
+    if (strcmp(op, "/") == 0 && b == 0) {
+        snprintf(d, n, "division by zero (%.6g/0)", a);
+    } else if (strcmp(op, "^") == 0 && a < 0 && b != floor(b)) {
+        snprintf(d, n, "(%.6g)^%.6g: a negative number to a fractional power", a, b);
+    } else if (strcmp(op, "^") == 0 && a == 0) {
+        snprintf(d, n, "0^%.6g: 0 to a negative power (division by zero)", b);
+    } else if ((strcmp(op, "sqrt") == 0 || strcmp(op, "log") == 0) && a <= 0) {
+        snprintf(d, n, "%s of %.6g", op, a);
+    } else if (strlen(op) == 1) {
+        snprintf(d, n, "%.6g %s %.6g overflows", a, op, b);
+    } else {
+        snprintf(d, n, "%s of %.6g overflows", op, a);
     }
 }
 
@@ -193,6 +220,7 @@ static struct val parse_atom(struct parser *p)
                 p->s++;
                 struct val a = parse_group(p);
                 struct val r = constant(functions[i].fn(a.v));
+                domain(p, functions[i].name, a.v, 0.0, r.v);
                 r.nonlinear = a.nonlinear || a.dep;
                 r.node = node(p, CL_EX_FUN, a.node, -1, 0.0, i);
                 return r;
@@ -230,6 +258,7 @@ static struct val parse_power(struct parser *p)
         p->s++;
         struct val ex = parse_unary(p);
         struct val r = constant(pow(base.v, ex.v));
+        domain(p, "^", base.v, ex.v, r.v);
         r.nonlinear = base.nonlinear || ex.nonlinear || base.dep || ex.dep;
         r.node = node(p, CL_EX_POW, base.node, ex.node, 0.0, 0);
         return r;
@@ -307,13 +336,17 @@ static struct val parse_term(struct parser *p)
             p->s++;
             struct val w = parse_unary(p);
             int a = v.node;
+            double x = v.v;
             v = product(v, w, 0, p->nd);
+            domain(p, "*", x, w.v, v.v);
             v.node = node(p, CL_EX_MUL, a, w.node, 0.0, 0);
         } else if (*p->s == '/') {
             p->s++;
             struct val w = parse_unary(p);
             int a = v.node;
+            double x = v.v;
             v = product(v, w, 1, p->nd);
+            domain(p, "/", x, w.v, v.v);
             v.node = node(p, CL_EX_DIV, a, w.node, 0.0, 0);
         } else {
             return v;
@@ -355,13 +388,17 @@ static struct val parse_expr(struct parser *p)
             p->s++;
             struct val w = top_term(p);
             int a = v.node;
+            double x = v.v;
             v = sum(v, w, 0, p->nd);
+            domain(p, "+", x, w.v, v.v);
             v.node = node(p, CL_EX_ADD, a, w.node, 0.0, 0);
         } else if (*p->s == '-') {
             p->s++;
             struct val w = top_term(p);
             int a = v.node;
+            double x = v.v;
             v = sum(v, w, 1, p->nd);
+            domain(p, "-", x, w.v, v.v);
             v.node = node(p, CL_EX_SUB, a, w.node, 0.0, 0);
         } else {
             break;
@@ -391,7 +428,7 @@ static int parse_all(struct parser *p, struct val *out)
 int cl_expr_eval_vars(const char *text, const char *const *names, const double *values, int n, double *out,
                       char *why, size_t why_len)
 {
-    struct parser p = {text, text, why, why_len, 0, 0, names, values, n, 0, 0, NULL, NULL, NULL, 0, NULL, 0, 0};
+    struct parser p = {text, text, why, why_len, 0, 0, names, values, n, 0, 0, NULL, NULL, NULL, 0, NULL, 0, 0, ""};
     struct val v;
     if (parse_all(&p, &v) != 0) {
         return -1;
@@ -399,6 +436,22 @@ int cl_expr_eval_vars(const char *text, const char *const *names, const double *
     if (!isfinite(v.v)) {
         snprintf(why, why_len, "value is not finite (%g)", v.v);
         return -1;
+    }
+    *out = v.v;
+    return 0;
+}
+
+int cl_expr_eval_real(const char *text, const char *const *names, const double *values, int n, double *out,
+                      char *why, size_t why_len)
+{
+    struct parser p = {text, text, why, why_len, 0, 0, names, values, n, 0, 0, NULL, NULL, NULL, 0, NULL, 0, 0, ""};
+    struct val v;
+    if (parse_all(&p, &v) != 0) {
+        return -1;
+    }
+    if (!isfinite(v.v)) {
+        snprintf(why, why_len, "%s", p.dom[0] ? p.dom : "not finite");
+        return -2;
     }
     *out = v.v;
     return 0;
@@ -416,7 +469,7 @@ int cl_expr_linear(const char *text, const char *const *names, int n, double *a,
         snprintf(why, why_len, "more than %d variables", CL_MAX_DIM);
         return -1;
     }
-    struct parser p = {text, text, why, why_len, 0, 0, names, NULL, n, n, 0, NULL, NULL, NULL, 0, NULL, 0, 0};
+    struct parser p = {text, text, why, why_len, 0, 0, names, NULL, n, n, 0, NULL, NULL, NULL, 0, NULL, 0, 0, ""};
     struct val v;
     if (parse_all(&p, &v) != 0) {
         if (p.un_b) {
@@ -440,7 +493,7 @@ int cl_expr_linear(const char *text, const char *const *names, int n, double *a,
 int cl_expr_parse(const char *text, const char *const *names, int n, struct cl_expr_node *tree, int max_nodes,
                   int *root, char *unknown, size_t unknown_len, char *why, size_t why_len)
 {
-    struct parser p = {text, text, why, why_len, 0, 0, names, NULL, n, 0, 0, NULL, NULL, NULL, 0, tree, 0, max_nodes};
+    struct parser p = {text, text, why, why_len, 0, 0, names, NULL, n, 0, 0, NULL, NULL, NULL, 0, tree, 0, max_nodes, ""};
     struct val v;
     if (unknown_len) {
         unknown[0] = '\0';

@@ -8,6 +8,13 @@
  * names); an unknown name's message lists them. */
 int cl_expr_eval_vars(const char *text, const char *const *names, const double *values, int n, double *out,
                       char *why, size_t why_len);
+/* cl_expr_eval_vars, with a value that is not real told apart: 0 and *out; -1 on a syntax error or an
+ * unknown name (why as cl_expr_eval_vars); -2 when the value has no finite real value at these values:
+ * why says the first operation that has none, with its operands ("sqrt of -0.0123", "log of 0",
+ * "division by zero (1/0)", "(-8)^0.333333: a negative number to a fractional power", "exp of 800
+ * overflows"). */
+int cl_expr_eval_real(const char *text, const char *const *names, const double *values, int n, double *out,
+                      char *why, size_t why_len);
 /* text as a linear form c + sum a[i] names[i] (n <= CL_MAX_DIM), exactly: the coefficients by
  * forward differentiation, c its value with every variable 0 (either may be non-finite: the
  * caller checks). Returns 0; -1 on a syntax error (why); -2 when text is not linear in the

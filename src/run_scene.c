@@ -211,10 +211,16 @@ static void sweep_run(void *user, int i, struct cl_member *mb)
         return;
     }
     i += u->first;
+    double v[CL_SWEEP_KEYS_MAX];
+    cl_scene_member_values(sc, i, v);
     if ((mb->st = cl_scene_member(sc, i, msc, &mb->err)) == CL_OK) {
-        double v[CL_SWEEP_KEYS_MAX];
-        cl_scene_member_values(sc, i, v);
         cl_run_member(u->C->P, msc, v, u->o, 0, mb);
+    } else if (mb->st == CL_ERR_SOLVER) {
+        /* a value without a real value for this member: it fails before its start, nothing integrated */
+        mb->nswept = u->C->P->swept;
+        memcpy(mb->swept, v, sizeof mb->swept);
+        mb->e0 = NAN;
+        mb->t_reached = sc->t_start;
     }
     free(msc);
 }

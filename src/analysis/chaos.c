@@ -535,7 +535,8 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
             n += (size_t)snprintf(text + n, sizeof text - n, "%s%s = %.6g", n ? ", " : "", names[i], v);
         }
     }
-    cl_report_line(rep, "", "%s%s", text, sc->sweep_n ? "; see /chaos" : "");
+    cl_report_line(rep, "", "%s%s", r[R_SET] ? text : "member 0 failed (sweep.on_failure = record: /failures says "
+                   "why)", sc->sweep_n ? "; see /chaos" : "");
 }
 
 /* /chaos one row per member; /chaos_series a row at every rescaling and one at the end unless it falls on the last. */

@@ -66,7 +66,12 @@ enum cl_status cl_plan_make(const struct cl_scene *sc, struct cl_plan *P, struct
     /* The energy error column is relative unless some member starts with E0 = 0. */
     for (int i = 0; i < (sc->sweep_n ? sc->sweep_n : 1); i++) {
         struct cl_scene *msc = malloc(sizeof *msc);
-        if (!msc || cl_scene_member(sc, i, msc, e) != CL_OK) {
+        enum cl_status st = msc ? cl_scene_member(sc, i, msc, e) : CL_ERR_NOMEM;
+        if (st == CL_ERR_SOLVER) { /* a member without a value for a key: it fails when it runs */
+            free(msc);
+            continue;
+        }
+        if (st != CL_OK) {
             free(msc);
             return msc ? e->code : cl_error_set(e, CL_ERR_NOMEM, "out of memory");
         }

@@ -62,7 +62,8 @@ static enum cl_status strobe_check(struct cl_scene *sc, const struct cl_scene_re
     }
     for (int i = 0; i < sc->sweep_n; i++) {
         struct cl_error me = {CL_OK, ""};
-        if (cl_scene_member(sc, i, m, &me) != CL_OK) {
+        enum cl_status st = cl_scene_member(sc, i, m, &me);
+        if (st != CL_OK && st != CL_ERR_SOLVER) { /* CL_ERR_SOLVER: a member without a value, failing when it runs */
             snprintf(what, sizeof what, "%s", me.msg);
             free(m);
             return cl_scene_refuse(sc, rd, "section.period", what, e);

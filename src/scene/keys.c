@@ -245,7 +245,15 @@ static int config_fn(const struct cl_syskey *k, void *user)
         snprintf(val, sizeof val, "%.17g", sc->effect_param[k->i][k->j]);
         break;
     }
-    append_config(sc, d->n, k->name, val, k->unit);
+    char unit[200];
+    snprintf(unit, sizeof unit, "%s", k->unit);
+    for (int i = 0; i < sc->nderived; i++) { /* a value from an expression: "KEY = VALUE  # UNIT; = TEXT" */
+        char cb[64];
+        if (strcmp(sc->derived[i].key, k->name) == 0) {
+            snprintf(unit, sizeof unit, "%s; = %s", k->unit, cl_resolve_clip(sc->derived[i].text, cb));
+        }
+    }
+    append_config(sc, d->n, k->name, val, unit);
     return 0;
 }
 
@@ -311,6 +319,13 @@ static int print_key_fn(const struct cl_syskey *k, void *user)
 void cl_scene_print_keys(FILE *f)
 {
     char key[128];
+    fprintf(f, "A value of parameters.*, initial.* or an effect parameter may be an expression of the others, each "
+               "named by its\nkey's last part (parameters.E is E, initial.py is py; swept keys too), e.g. the "
+               "Henon-Heiles px(0) at energy E:\n  initial.px = sqrt(2*E - py^2 - y^2 + 2*y^3/3)\n"
+               "Such values are evaluated for every sweep member after its swept values, each after the keys it "
+               "uses (a cycle\nor an unknown name is refused). A member where one has no real value (sqrt or log "
+               "of a negative number, a\ndivision by zero) fails with that reason (sweep.on_failure); without a "
+               "sweep the scene is refused.\n");
     fprintf(f, "Scene keys (INI: [group] then key = value; --set group.key=value):\n");
     for (const struct cl_key *k = cl_scene_keys; k->group; k++) {
         cl_keys_name(k, key, sizeof key);

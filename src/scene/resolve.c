@@ -80,7 +80,7 @@ static const char *bound_text(enum cl_bound b)
 
 /* v as a message quotes it: whole up to 60 bytes, else its first 57 and "…", so that the reason that
  * follows is never cut off by the message's length. */
-static const char *clip(const char *v, char buf[64])
+const char *cl_resolve_clip(const char *v, char buf[64])
 {
     size_t n = strlen(v);
     if (n <= 60) {
@@ -105,7 +105,7 @@ int cl_resolve_value(struct cl_scene *sc, const struct keyref *ref, const char *
         switch (k->type) {
         case CL_T_DOUBLE:
             if (cl_expr_eval(v, &x, why, sizeof why) != 0) {
-                snprintf(what, wl, "'%s': %s (expected a number or constant expression)", clip(v, cb), why);
+                snprintf(what, wl, "'%s': %s (expected a number or constant expression)", cl_resolve_clip(v, cb), why);
                 return -1;
             }
             if ((k->min_open && !(x > k->min)) || (!k->min_open && !(x >= k->min))) {
@@ -117,7 +117,7 @@ int cl_resolve_value(struct cl_scene *sc, const struct keyref *ref, const char *
             return 0;
         case CL_T_LONG:
             if (cl_expr_eval(v, &x, why, sizeof why) != 0) {
-                snprintf(what, wl, "'%s': %s (expected an integer)", clip(v, cb), why);
+                snprintf(what, wl, "'%s': %s (expected an integer)", cl_resolve_clip(v, cb), why);
                 return -1;
             }
             if (x != floor(x) || fabs(x) > 9e15) {
@@ -133,7 +133,7 @@ int cl_resolve_value(struct cl_scene *sc, const struct keyref *ref, const char *
             return 0;
         case CL_T_BOOL:
             if (cl_util_parse_bool(v, (int *)field) != 0) {
-                snprintf(what, wl, "'%s' is not a switch (expected on or off)", clip(v, cb));
+                snprintf(what, wl, "'%s' is not a switch (expected on or off)", cl_resolve_clip(v, cb));
                 return -1;
             }
             return 0;
@@ -141,7 +141,7 @@ int cl_resolve_value(struct cl_scene *sc, const struct keyref *ref, const char *
             size_t cap = k->size;
             if (parse_string(v, field, cap) != 0) {
                 snprintf(what, wl, "'%s' is not a valid string (expected text, optionally in "
-                                   "double quotes, shorter than %zu characters)", clip(v, cb), cap);
+                                   "double quotes, shorter than %zu characters)", cl_resolve_clip(v, cb), cap);
                 return -1;
             }
             return 0;
@@ -161,7 +161,7 @@ int cl_resolve_value(struct cl_scene *sc, const struct keyref *ref, const char *
                     c = bar ? bar + 1 : NULL;
                 }
             }
-            snprintf(what, wl, "'%s' is not a known choice (expected one of %s)", clip(v, cb), k->choices);
+            snprintf(what, wl, "'%s' is not a known choice (expected one of %s)", cl_resolve_clip(v, cb), k->choices);
             return -1;
         }
         }
@@ -170,13 +170,13 @@ int cl_resolve_value(struct cl_scene *sc, const struct keyref *ref, const char *
     const struct cl_syskey *sk = &ref->s;
     if (sk->kind == CL_SK_EFFECT) {
         if (cl_util_parse_bool(v, &sc->effect_on[sk->i]) != 0) {
-            snprintf(what, wl, "'%s' is not a switch (expected on or off)", clip(v, cb));
+            snprintf(what, wl, "'%s' is not a switch (expected on or off)", cl_resolve_clip(v, cb));
             return -1;
         }
         return 0;
     }
     if (cl_expr_eval(v, &x, why, sizeof why) != 0) {
-        snprintf(what, wl, "'%s': %s (expected a number or constant expression)", clip(v, cb), why);
+        snprintf(what, wl, "'%s': %s (expected a number or constant expression)", cl_resolve_clip(v, cb), why);
         return -1;
     }
     if (sk->kind == CL_SK_INITIAL) {
@@ -266,7 +266,7 @@ static int eval_params(const struct cl_scene *sc, const char *text, double *x, c
     }
     if (cl_expr_eval_vars(text, pn.ptr, pn.val, pn.n, x, why, sizeof why) != 0) {
         char cb[64];
-        snprintf(what, wl, "'%s': %s (expected a constant expression of numbers and parameters)", clip(text, cb), why);
+        snprintf(what, wl, "'%s': %s (expected a constant expression of numbers and parameters)", cl_resolve_clip(text, cb), why);
         return -1;
     }
     return 0;
@@ -466,7 +466,8 @@ enum cl_status cl_resolve_entries(struct cl_scene *sc, struct reader *r, struct 
             if (apply_sweep(sc, &ref, en, what, sizeof what) != 0) {
                 return cl_error_set(e, CL_ERR_SCENE, "%s: %s: %s", cl_util_where(sc->path, en->line, wb, sizeof wb), en->key, what);
             }
-        } else if (cl_resolve_value(sc, &ref, en->value, what, sizeof what) != 0) {
+        } else if (cl_resolve_value(sc, &ref, en->value, what, sizeof what) != 0 &&
+                   cl_derive_add(r, i, &ref, what, sizeof what) != 0) { /* not a number, nor an expression of keys */
             return cl_error_set(e, CL_ERR_SCENE, "%s: %s: %s", cl_util_where(sc->path, en->line, wb, sizeof wb), en->key, what);
         }
         en->used = 1;

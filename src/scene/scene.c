@@ -65,7 +65,8 @@ static enum cl_status scene_parse(struct cl_scene *sc, const char *path, const c
         return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
     }
     if ((st = cl_read_entries(&r, path, sets, nsets, e)) != CL_OK || (st = cl_resolve_system(sc, &r, e)) != CL_OK ||
-        (st = cl_resolve_entries(sc, &r, e)) != CL_OK || (st = cl_checks_run(sc, &r, e)) != CL_OK) {
+        (st = cl_resolve_entries(sc, &r, e)) != CL_OK || (st = cl_derive_prepare(sc, &r, e)) != CL_OK ||
+        (st = cl_checks_run(sc, &r, e)) != CL_OK) {
         free(r.ent);
         cl_scene_free(sc);
         return st;
@@ -83,6 +84,9 @@ void cl_scene_free(struct cl_scene *sc)
 {
     free(sc->text);
     sc->text = NULL;
+    free(sc->derived);
+    sc->derived = NULL;
+    sc->nderived = 0;
     for (int k = 0; k < CL_SWEEP_KEYS_MAX; k++) {
         free(sc->sweep_vals[k]);
         sc->sweep_vals[k] = NULL;
@@ -98,7 +102,7 @@ enum cl_status cl_scene_member(const struct cl_scene *sc, int i, struct cl_scene
                                struct cl_error *e)
 {
     struct keyref ref;
-    char what[512], num[40], name[512];
+    char what[1024], num[40], name[512];
     double v[CL_SWEEP_KEYS_MAX];
     memcpy(out, sc, sizeof *out);
     if (!sc->sweep_n) {
@@ -113,6 +117,10 @@ enum cl_status cl_scene_member(const struct cl_scene *sc, int i, struct cl_scene
         if (cl_resolve_value(out, &ref, num, what, sizeof what) != 0) {
             return cl_error_set(e, CL_ERR_SCENE, "%s: %s member %d: %s", sc->path, sc->sweep_keys[k], i, what);
         }
+    }
+    if (cl_derive_eval(out, what, sizeof what) != 0) {
+        /* a value without a real value for this member: the member fails, as an integration that fails */
+        return cl_error_set(e, CL_ERR_SOLVER, "%s", what);
     }
     const char *key;
     if (cl_scene_resolve_strobe(out, &key, what, sizeof what) != 0) {

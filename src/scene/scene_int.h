@@ -21,6 +21,21 @@ struct reader {
     char msg[1024];       /* first error */
     int err_line;
     int indented;         /* the line last handed to inih starts with a space or tab */
+    int derived[MAX_ENTRIES]; /* entries whose values are expressions of other keys (cl_derive_add), in order */
+    int nderived;
+};
+
+/* The names a value of a system key may use: every parameter, initial value and effect parameter. */
+#define CL_DERIVE_NAMES (CL_MAX_PARAMS + CL_MAX_DIM + CL_MAX_EFFECTS * CL_MAX_EFFECT_PARAMS)
+
+/* A key whose value is an expression of other keys (derive.c): sc->derived, in evaluation order. */
+struct cl_scene_derived {
+    char key[96];                  /* the key, e.g. "initial.px" */
+    char text[sizeof(((struct cl_scene_entry *)0)->value)]; /* its value as written */
+    int line;                      /* its line in the scene (0: --set) */
+    struct cl_syskey s;            /* the key: where its value lives, its unit and bound */
+    int self;                      /* its index among the names (derive.c's table, in cl_system_keys order) */
+    unsigned char uses[CL_DERIVE_NAMES]; /* 1 for each name its expression uses */
 };
 
 /* A key of the scene: a row of cl_scene_keys, or (k == NULL) a key of the system. */
@@ -68,6 +83,25 @@ enum cl_status cl_resolve_entries(struct cl_scene *sc, struct reader *r, struct 
 void cl_resolve_out_file(struct cl_scene *sc);
 /* Read "k1, k2, k3, k4, k5" (constant expressions) into k; 0, or -1 if it is not five numbers. */
 int cl_resolve_soderlind(const char *text, double k[5]);
+
+/* v as a message quotes it: whole up to 60 bytes, else its first 57 and "…" (into buf). */
+const char *cl_resolve_clip(const char *v, char buf[64]);
+
+/* ---- derive.c: values that are expressions of other keys ---- */
+
+/* Entry en (of r->ent, index i) for key ref did not read as a number: when its value is an
+ * expression of the names (parameters, initial values, effect parameters, by their short names),
+ * note it in r->derived and return 0; else -1, with what[] filled for an unknown name (left as
+ * the caller's message for a syntax error or an expression of numbers only). */
+int cl_derive_add(struct reader *r, int i, const struct keyref *ref, char *what, size_t wl);
+/* After every entry is read: the noted entries into sc->derived in dependency order, refusing a
+ * name of an effect that is off and a cycle ("SCENE:LINE: KEY: ..."); then their values for the
+ * scene, refused (CL_ERR_SCENE) when one has no real value and there is no sweep. */
+enum cl_status cl_derive_prepare(struct cl_scene *sc, struct reader *r, struct cl_error *e);
+/* The derived keys of sc, in order, from its current values (a member's, after its swept values).
+ * 0; or -1 with what[] = "KEY = TEXT: no real value (REASON) for NAME = V, ..." (or out of range):
+ * the first key without a value, which keeps its earlier value. */
+int cl_derive_eval(struct cl_scene *sc, char *what, size_t wl);
 
 /* ---- checks.c: the relations between keys ---- */
 
