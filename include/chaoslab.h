@@ -475,8 +475,6 @@ struct cl_scene {
     char warnings[1024];             /* what is likely a mistake but allowed, one per line ("" = none) */
 };
 
-enum { CL_CHAOS_MEGNO = 1, CL_CHAOS_FLI = 2, CL_CHAOS_SALI = 4, CL_CHAOS_GALI = 8 }; /* chaos.indicators */
-
 /* The swept values of member i (row-major: the last key varies fastest) into v[sweep_nkeys]. */
 void cl_scene_member_values(const struct cl_scene *sc, int i, double *v);
 /* "KEY = VALUE, KEY2 = VALUE2" of member i (for messages). */

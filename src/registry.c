@@ -109,6 +109,24 @@ int cl_registry_analysis_docs(int i, const char **name, const char **doc, const 
     return 1;
 }
 
+/* The first analysis, in the order above, that sc asks for with every trait of traits (scene/scene.h). */
+int cl_registry_wanted(const struct cl_scene *sc, unsigned traits, const char **key, const char **noun)
+{
+    for (int i = 0; cl_analyses[i]; i++) {
+        const struct cl_analysis *an = cl_analyses[i];
+        if ((an->traits & traits) == traits && an->wanted(sc)) {
+            if (key) {
+                *key = an->key;
+            }
+            if (noun) {
+                *noun = an->noun;
+            }
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* Every analysis's check of its own keys, in the order above (scene/checks.c, one row of its table). */
 enum cl_status cl_registry_check_scene(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
 {

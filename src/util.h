@@ -23,5 +23,14 @@ int cl_util_levenshtein(const char *a, const char *b);
 const char *cl_util_suggest(const char *word, const char *const *names, int n, char *buf, size_t len);
 /* Sort v[0..n) ascending (n >= 1) and return its median (the mean of the middle two for even n). */
 double cl_util_median(double *v, int n);
+/* The dot product a . x of two n-vectors (inline: the surfaces' root functions call it every step). */
+static inline double cl_util_dot(const double *a, const double *x, int n)
+{
+    double s = 0;
+    for (int i = 0; i < n; i++) {
+        s += a[i] * x[i];
+    }
+    return s;
+}
 
 #endif /* CL_UTIL_H */

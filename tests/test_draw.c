@@ -134,7 +134,7 @@ static void write_frames(const struct cl_draw_file *df, int n, double tr, struct
     char *data = NULL, *vars = NULL;
     size_t dl = 0, vl = 0;
     FILE *d = open_memstream(&data, &dl), *v = open_memstream(&vars, &vl);
-    struct cl_draw_opts o = {NAN, NAN, n, tr, 0};
+    struct cl_draw_opts o = {.from = NAN, .to = NAN, .frames = n, .trace = tr, .still = 0};
     struct cl_error e = {CL_OK, ""};
     enum cl_status st = cl_frames_write(df, &o, d, v, sum, &e);
     fclose(d);
@@ -310,7 +310,7 @@ static void test_spring_pendulum(const char *dir)
     check_true(names_ok, "frames: the points named pivot1, pivot2, m1, m2");
 
     /* fewer rows in the window than frames asked: every row once */
-    struct cl_draw_opts o = {2.0, 2.05, 50, 0.0, 0};
+    struct cl_draw_opts o = {.from = 2.0, .to = 2.05, .frames = 50, .trace = 0.0, .still = 0};
     char *data = NULL, *vars = NULL;
     size_t dl2 = 0, vl = 0;
     FILE *dd = open_memstream(&data, &dl2), *vv = open_memstream(&vars, &vl);

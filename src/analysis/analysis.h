@@ -180,6 +180,9 @@ struct cl_analysis {
     const char *doc;
     /* 1 when the scene asks for it. */
     int (*wanted)(const struct cl_scene *sc);
+    unsigned traits;    /* enum cl_analysis_trait bits (default 0: none) */
+    const char *key;    /* the key that asks for it, as refusals name it ("lyapunov.exponents"); NULL: none */
+    const char *noun;   /* what a refusal calls it ("a Lyapunov analysis"); NULL: "the KEY analysis" */
     /* Add its tables to P->tab[a] (after the swept keys' columns, cl_plan_swept_cols), its surfaces, and
      * what it needs from the integration (P->need_samples, P->exact_stops). */
     enum cl_status (*plan)(struct cl_plan *P, int a, struct cl_error *e);

@@ -36,6 +36,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The bits of sc->chaos_mask, from chaos.indicators. */
+enum { CL_CHAOS_MEGNO = 1, CL_CHAOS_FLI = 2, CL_CHAOS_SALI = 4, CL_CHAOS_GALI = 8 }; /* chaos.indicators */
+
 /* ---- its keys: called by the scene's checks (scene/checks.c) with every analysis's, in registry order ---- */
 
 /* chaos.indicators: the list into a mask, and what the indicators need (a Jacobian, tangent
@@ -583,6 +586,9 @@ const struct cl_analysis cl_analysis_chaos = {
     .name = "chaos",
     .doc = "/chaos, /chaos_series: MEGNO, FLI, SALI, GALI_k from the tangent system (chaos.indicators)",
     .wanted = wanted,
+    .traits = CL_AN_RESULT | CL_AN_NO_TRAJECTORY | CL_AN_TANGENT,
+    .key = "chaos.indicators",
+    .noun = "a chaos-indicator analysis",
     .check = check,
     .plan = plan,
     .begin = begin,

@@ -150,7 +150,7 @@ int cl_cli_parse(const struct cl_cli_command *c, int argc, char **argv, void *va
             return 0;
         }
         const struct cl_cli_option *o = c->options;
-        struct cl_cli_take t = {c->name, NULL, a, NULL, 0, NULL};
+        struct cl_cli_take t = {.cmd = c->name, .o = NULL, .flag = a, .value = NULL, .joined = 0, .slot = NULL};
         for (; o && o->flag; o++) {
             size_t len = strlen(a), head = strcspn(o->flag, ",");
             if (is_alias(o->flag, a, len) || is_alias(o->also, a, len)) {

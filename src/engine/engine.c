@@ -8,20 +8,12 @@
  * s' = a . f changes sign; making s' a root function splits the step there, so each part holds
  * at most one sign change of s (docs/sections.md, "Root functions": 531 of 531 crossings instead of 525). */
 #include "engine/engine.h"
+#include "util.h"
 
 #include <math.h>
 #include <sundials/sundials_errors.h>
 #include <stdio.h>
 #include <string.h>
-
-static double dot(const double *a, const double *x, int n)
-{
-    double s = 0;
-    for (int i = 0; i < n; i++) {
-        s += a[i] * x[i];
-    }
-    return s;
-}
 
 void cl_engine_base_init(struct cl_engine_base *b, struct cl_model *m, const struct cl_method *meth,
                          const struct cl_integrator_opts *o)
@@ -63,7 +55,7 @@ int cl_engine_surface_roots(struct cl_engine_base *b, double t, const double *x,
     }
     for (int k = 0; k < n; k++) {
         g[2 * k] = cl_surface_value(&S[k], sys->dim, x);
-        g[2 * k + 1] = dot(S[k].a, f, sys->dim);
+        g[2 * k + 1] = cl_util_dot(S[k].a, f, sys->dim);
     }
     return 0;
 }
@@ -98,7 +90,7 @@ int cl_engine_henon_rhs(struct cl_engine_base *b, const struct cl_surface *S, co
         }
         return -1;
     }
-    double sd = dot(S->a, f, m->sys->dim);
+    double sd = cl_util_dot(S->a, f, m->sys->dim);
     if (sd == 0.0 || !isfinite(sd)) {
         return -1;
     }

@@ -211,10 +211,9 @@ static int check_samples(struct cl_scene *sc, char *what, size_t wl)
 /* output.trajectory: resolved from auto; the scene must ask for something. */
 static int check_trajectory(struct cl_scene *sc, char *what, size_t wl)
 {
-    int sections = sc->has_section || sc->has_strobe || sc->has_bifurcation;
-    sc->trajectory = strcmp(sc->trajectory_text, "on") == 0 ||
-                         (strcmp(sc->trajectory_text, "auto") == 0 && !sections && sc->lyapunov_exponents == 0 && !sc->chaos_mask);
-    if (!sc->trajectory && !sections && sc->sensitivity_threshold <= 0 && sc->lyapunov_exponents == 0 && !sc->chaos_mask) {
+    sc->trajectory = strcmp(sc->trajectory_text, "on") == 0 || (strcmp(sc->trajectory_text, "auto") == 0 &&
+                                                                !cl_registry_wanted(sc, CL_AN_NO_TRAJECTORY, NULL, NULL));
+    if (!sc->trajectory && !cl_registry_wanted(sc, CL_AN_RESULT, NULL, NULL)) {
         snprintf(what, wl, "the scene asks for nothing (expected output.trajectory = on or an analysis)");
         return -1;
     }
@@ -232,7 +231,7 @@ static int check_work(struct cl_scene *sc, char *what, size_t wl)
     int sprk = cl_method_can(sc->meth, CL_CAP_SYMPLECTIC);
     if (strcmp(sc->work_text, "auto") == 0) {
         /* SPRK: off, W's rate depends on t and the velocities together (not separable) */
-        sc->work = !sc->conservative && sys->energy && sc->lyapunov_exponents == 0 && !sc->chaos_mask && !sprk;
+        sc->work = !sc->conservative && sys->energy && !cl_registry_wanted(sc, CL_AN_TANGENT, NULL, NULL) && !sprk;
         return 0;
     }
     sc->work = strcmp(sc->work_text, "on") == 0;
@@ -246,9 +245,9 @@ static int check_work(struct cl_scene *sc, char *what, size_t wl)
                  "or auto with SPRK)", sc->meth->name);
         return -1;
     }
-    if (sc->work && (sc->lyapunov_exponents > 0 || sc->chaos_mask)) {
-        snprintf(what, wl, "the work W cannot be integrated together with a %s analysis (expected output.work = off)",
-                 sc->lyapunov_exponents > 0 ? "Lyapunov" : "chaos-indicator");
+    const char *noun = NULL;
+    if (sc->work && cl_registry_wanted(sc, CL_AN_TANGENT, NULL, &noun)) {
+        snprintf(what, wl, "the work W cannot be integrated together with %s (expected output.work = off)", noun);
         return -1;
     }
     return 0;
@@ -341,11 +340,9 @@ static int check_relaxation(struct cl_scene *sc, char *what, size_t wl)
                  "(expected integrator.outputs = auto or interpolate: outputs are interpolated and projected onto E = E0)");
         return -1;
     }
-    int tangent = sc->lyapunov_exponents > 0 || sc->chaos_mask;
-    const char *an = sc->lyapunov_exponents > 0 ? "lyapunov.exponents" : sc->chaos_mask ? "chaos.indicators" :
-                     sc->has_section ? "section.surface" :
-                     sc->has_strobe ? "section.period" : sc->has_bifurcation ? "bifurcation.surface" : NULL;
-    if (an) {
+    const char *an = NULL;
+    int tangent = cl_registry_wanted(sc, CL_AN_TANGENT, &an, NULL);
+    if (tangent || cl_registry_wanted(sc, CL_AN_CROSSINGS, &an, NULL)) {
         snprintf(what, wl, "%s cannot be combined with relaxation: %s (expected integrator.relaxation = off)", an,
                  tangent ? "relaxation scales the whole step, tangent vectors included, so they would no "
                                   "longer solve the tangent system"
@@ -417,8 +414,8 @@ static enum cl_status resolve_controller(struct cl_scene *sc, const struct cl_sc
 /* The relations, in the order they are tried. A row's check refuses its key (what[] says why), or
  * check_at writes its own message (a key other than the one named, or several). Each resolves or
  * checks after all keys are read; the rows before "each analysis's own keys" resolve what the
- * analyses read (the span, the method, the transient), the rows after it read the analyses' results
- * (sc->has_section, ->chaos_mask, ...). */
+ * analyses read (the span, the method, the transient), the rows after it ask the registry which
+ * analyses the scene wants and what they are (cl_registry_wanted: their traits), naming none. */
 static const struct relation {
     const char *name;   /* what it checks */
     const char *key;    /* the key a refusal names */
@@ -443,10 +440,10 @@ static const struct relation {
     {"CVODE's orders", "integrator.max_order", "", check_max_order, NULL},
     {"at most 64 repeats", "precision.repeats", "", check_prec_repeats, NULL},
     {"at most 1e9 output times", "time.samples", "", check_samples, NULL},
-    {"each analysis's own keys", "", "section.* bifurcation.* lyapunov.* chaos.* sensitivity.* verify.*", NULL,
+    {"each analysis's own keys", "", "its keys (struct cl_analysis.check)", NULL,
      cl_registry_check_scene},
     {"something to write", "output.trajectory", "the analyses' keys", check_trajectory, NULL},
-    {"the work W", "output.work", "effects.* integrator.method lyapunov.exponents chaos.indicators", check_work, NULL},
+    {"the work W", "output.work", "effects.* integrator.method and the analyses' keys", check_work, NULL},
     {"SPRK needs a separable system", "integrator.method", "effects.*", check_separable, NULL},
     {"relaxation's invariant and method", "integrator.relaxation",
      "effects.* integrator.method integrator.outputs and the analyses' keys", check_relaxation, NULL},

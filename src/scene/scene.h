@@ -33,4 +33,18 @@ enum cl_status cl_scene_refuse(const struct cl_scene *sc, const struct cl_scene_
  * the registry, as it reaches the systems and methods, and never includes analysis/. */
 enum cl_status cl_registry_check_scene(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e);
 
+/* What an analysis is to the scene's relations between keys (struct cl_analysis.traits;
+ * scene/checks.c asks cl_registry_wanted, so that no relation names an analysis). */
+enum cl_analysis_trait {
+    CL_AN_RESULT = 1u << 0,      /* a result of its own: the scene asks for something */
+    CL_AN_NO_TRAJECTORY = 1u << 1, /* with it, output.trajectory = auto is off */
+    CL_AN_TANGENT = 1u << 2,     /* integrates the tangent system: no work W, no relaxation */
+    CL_AN_CROSSINGS = 1u << 3,   /* its points come from stops or re-integrations: no relaxation */
+};
+
+/* 1 when sc asks for an analysis with every trait of traits: the first in registry order, its key
+ * (*key, "lyapunov.exponents") and what a refusal calls it (*noun, "a Lyapunov analysis"), either
+ * pointer may be NULL; 0 when none. */
+int cl_registry_wanted(const struct cl_scene *sc, unsigned traits, const char **key, const char **noun);
+
 #endif /* CL_SCENE_H */

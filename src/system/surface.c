@@ -1,6 +1,7 @@
 /* section.c - linear surfaces of section a . x = c: parsing and the surface function. The root
  * functions the engines hand to SUNDIALS and Henon's step onto the surface are in engine.c. */
 #include "system/system.h"
+#include "util.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -96,18 +97,9 @@ int cl_surface_parse(const struct cl_system *sys, const char *text, struct cl_su
     return 0;
 }
 
-static double dot(const double *a, const double *x, int n)
-{
-    double s = 0;
-    for (int i = 0; i < n; i++) {
-        s += a[i] * x[i];
-    }
-    return s;
-}
-
 double cl_surface_value(const struct cl_surface *S, int dim, const double *x)
 {
-    return dot(S->a, x, dim) - S->c;
+    return cl_util_dot(S->a, x, dim) - S->c;
 }
 
 long cl_surface_match(const double *R, long nr, const double *X, long nx, int stride, double tmax, long *match,
