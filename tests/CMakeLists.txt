@@ -60,15 +60,16 @@ add_test(NAME test_readme_python COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tes
 set_tests_properties(test_readme_python PROPERTIES LABELS docs TIMEOUT 300)
 
 # The shipped scenes of systems written in the scene (data/scenes/double_pendulum.ini, kepler.ini, lorenz.ini,
-# rossler.ini, henon_heiles.ini) against truths computed in the test: closed forms (normal modes, the Kepler
-# ellipse, the trace of the Jacobian), published Lyapunov exponents, the invariants evaluated by hand.
+# rossler.ini, henon_heiles.ini, henon_heiles_energy_map.ini) against truths computed in the test: closed forms
+# (normal modes, the Kepler ellipse, the trace of the Jacobian), published Lyapunov exponents, the invariants
+# evaluated by hand (the fixed-energy map: px(0) from the energy formula, the grid points off the surface failed).
 # h5py + numpy as test_readme_python; ~12 s together.
 # verify.on: every number of /verify, /verify_crossings, /verify_lyapunov against the two runs made by hand (~3 s).
 add_test(NAME test_verify COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_verify.py $<TARGET_FILE:chaoslab>
          ${CMAKE_SOURCE_DIR}/data/scenes)
 set_tests_properties(test_verify PROPERTIES TIMEOUT 300)
 
-foreach(t double_pendulum kepler lorenz_rossler henon_heiles)
+foreach(t double_pendulum kepler lorenz_rossler henon_heiles henon_heiles_energy_map)
   add_test(NAME test_scene_${t} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_${t}.py
            $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}/data/scenes)
   set_tests_properties(test_scene_${t} PROPERTIES TIMEOUT 300)

@@ -2,7 +2,11 @@
  * scene resolves to equals the value written here by hand from the documented key table (the
  * table in src/scene/scene.c drives parsing, --help, the manual and the provenance alike, so only a copy
  * kept apart from it tells a wrong default from an intended one; a default changed on purpose is
- * changed here too); range() and list sweeps have the members their definition gives, in order. */
+ * changed here too); range() and list sweeps have the members their definition gives, in order;
+ * values that are expressions of other keys (docs/manual/scenes.md, "Values from other keys") have, in
+ * every member, the value their expression gives from that member's values, whatever the order of the
+ * keys in the file, and a cycle, an unknown name or a value without a real value is refused with the
+ * line and the key. */
 #include "chaoslab.h"
 #include "run.h"
 #include "check.h"
@@ -112,6 +116,80 @@ static void test_sweeps(void)
     }
 }
 
+/* A scene that must be refused: the message contains each of want[] (NULL-terminated). */
+static void check_refused(const char *what, const char *text, const char *const *want)
+{
+    struct cl_scene sc;
+    struct cl_error e = {CL_OK, ""};
+    enum cl_status st = cl_scene_load_text(&sc, "t.ini", text, strlen(text), NULL, 0, &e);
+    int has = st == CL_ERR_SCENE;
+    for (int i = 0; want[i]; i++) {
+        has = has && strstr(e.msg, want[i]) != NULL;
+    }
+    check_true(has, "%s: refused naming the line and the key (%s)", what, e.msg);
+    if (st == CL_OK) {
+        cl_scene_free(&sc);
+    }
+}
+
+/* Values from other keys. The expected values are the same operations done here in C on the member's
+ * values, so they are equal bit for bit (one IEEE operation each: 3*r2, 10*m1, theta/4). */
+static void test_derived(void)
+{
+    struct cl_scene sc, m;
+    struct cl_error e = {CL_OK, ""};
+    /* k uses m1, which uses the swept r2, and both come before r2 in the file: evaluated in dependency order
+     * (r2, then m1, then k) for every member; gamma uses the swept theta. param[]: k, m1, m2, r1, r2, ...;
+     * initial[]: gamma, gamma_dot, theta, theta_dot (chaoslab list). */
+    if (load("[parameters]\nk = 10*m1\nm1 = 3*r2\nr2 = [1, 2.5]\n[initial]\ngamma = theta/4\ntheta = [1, 2, 3]\n"
+             "[time]\nend = 1\n", &sc) == 0) {
+        check_true(sc.sweep_n == 6, "r2 x theta: 6 members (%d)", sc.sweep_n);
+        for (int i = 0; i < sc.sweep_n; i++) {
+            e = (struct cl_error){CL_OK, ""};
+            if (cl_scene_member(&sc, i, &m, &e) != CL_OK) {
+                check_true(0, "member %d: %s", i, e.msg);
+                continue;
+            }
+            double r2 = sc.sweep_vals[0][i / 3], th = sc.sweep_vals[1][i % 3];
+            check_true(m.param[4] == r2 && m.param[1] == 3 * r2 && m.param[0] == 10 * (3 * r2) && m.initial[2] == th &&
+                           m.initial[0] == th / 4,
+                       "member %d: r2 = %g, m1 = 3 r2 = %g, k = 10 m1 = %g, theta = %g, gamma = theta/4 = %g (got %g %g %g "
+                       "%g %g)", i, r2, 3 * r2, 30 * r2, th, th / 4, m.param[4], m.param[1], m.param[0], m.initial[2],
+                       m.initial[0]);
+        }
+        cl_scene_free(&sc);
+    }
+    /* without a sweep: a parameter naming a parameter and an effect parameter (of an effect that is on) */
+    if (load("[parameters]\nk = m1*g + 1\nm1 = 3\n[effects]\ngravity = on\ng = 9.5\n[time]\nend = 1\n", &sc) == 0) {
+        check_true(sc.param[0] == 3 * 9.5 + 1 && sc.param[1] == 3, "k = m1*g + 1 = %g (%g)", 3 * 9.5 + 1, sc.param[0]);
+        cl_scene_free(&sc);
+    }
+    /* a member where a value has no real value fails (CL_ERR_SOLVER) with the key, the reason and the values
+     * it used; the other members have theirs */
+    if (load("[parameters]\nm1 = [2, 4]\nk = sqrt(m1 - 3)\n[time]\nend = 1\n", &sc) == 0) {
+        e = (struct cl_error){CL_OK, ""};
+        enum cl_status st = cl_scene_member(&sc, 0, &m, &e);
+        check_true(st == CL_ERR_SOLVER && strstr(e.msg, "parameters.k = sqrt(m1 - 3): no real value (sqrt of -1) for m1 = 2"),
+                   "member 0 (m1 = 2): fails with the key and the reason (%d: %s)", st, e.msg);
+        e = (struct cl_error){CL_OK, ""};
+        st = cl_scene_member(&sc, 1, &m, &e);
+        check_true(st == CL_OK && m.param[0] == 1, "member 1 (m1 = 4): k = sqrt(1) = 1 (%d: %g %s)", st, m.param[0], e.msg);
+        cl_scene_free(&sc);
+    }
+    check_refused("a cycle", "[parameters]\nk = 20\nm1 = m2 + 1\nm2 = 2*m1\n[time]\nend = 1\n",
+                  (const char *const[]){"t.ini:3: parameters.m1: its value depends on itself",
+                                        "parameters.m1 = m2 + 1 -> parameters.m2 = 2*m1 -> parameters.m1", NULL});
+    check_refused("a key naming itself", "[initial]\ngamma = gamma + 1\n[time]\nend = 1\n",
+                  (const char *const[]){"t.ini:2: initial.gamma: its value depends on itself", NULL});
+    check_refused("an unknown name", "[parameters]\nk = 20\nm1 = 2*zz\n[time]\nend = 1\n",
+                  (const char *const[]){"t.ini:3: parameters.m1: '2*zz': unknown name 'zz'", NULL});
+    check_refused("an effect parameter of an effect that is off", "[parameters]\nk = 2*c1\n[time]\nend = 1\n",
+                  (const char *const[]){"t.ini:2: parameters.k:", "c1 is a parameter of the effect damping, which is off",
+                                        NULL});
+    check_refused("no real value without a sweep", "[parameters]\nm1 = 2\nk = log(m1 - 2)\n[time]\nend = 1\n",
+                  (const char *const[]){"t.ini:3: parameters.k = log(m1 - 2): no real value (log of 0) for m1 = 2", NULL});
+}
+
 /* Numbers in messages: the fewest significant digits (15..17) that read back as the value, so a
  * user's -0.1 is echoed as -0.1, and every value still reads back exactly. */
 static void test_format(void)
@@ -140,5 +218,6 @@ int main(void)
     test_defaults();
     test_sweeps();
     test_format();
+    test_derived();
     return check_summary();
 }
