@@ -4,7 +4,7 @@ MEGNO map on the energy surface E = 1/8 of H = (px^2 + py^2)/2 + (x^2 + y^2)/2 +
 initial.px = sqrt(2*E - py^2 - y^2 + 2*y^3/3) an expression of the parameter E and the swept y and py
 (docs/manual/scenes.md, "Values from other keys"), against what is computed here from the same formula:
 
-1. Each member's px(0) (the first row of its /trajectory, a 3 x 2 grid) equals sqrt(2E - py^2 - y^2 +
+1. Each member's px(0) (the first row of its /trajectory, a 3 x 2 grid from t = 2) equals sqrt(2E - py^2 - y^2 +
    2y^3/3) evaluated here to 1e-15 relative (the same IEEE operations in another order of rounding: a few
    ulps), so H(0) = E to 1e-15 absolute; along the orbit H stays within N rtol S of E (as
    test_scene_henon_heiles.py: N accepted steps each commit a local error of at most rtol relative,
@@ -37,11 +37,12 @@ def main():
     with Scenes() as sc:
         # 1. px(0) from the energy, and the energy along the orbit
         f = sc.run(SCENE, "--set", "initial.y=[-0.1, 0.2, 0.6]", "--set", "initial.py=[0.1, 0.45]", "--set",
-                   "output.trajectory=on", "--set", "time.end=20", "--set", "time.samples=201")
+                   "output.trajectory=on", "--set", "time.start=2", "--set", "time.end=22", "--set",
+                   "time.samples=201")
         if f:
             tr = table(f, "trajectory")
             rtol, N = float(f.attrs["rtol"]), int(f.attrs["steps"])
-            first = tr["t"] == 0
+            first = tr["t"] == 2
             y0, py0, px0 = tr["y"][first], tr["py"][first], tr["px"][first]
             want = np.sqrt(radicand(y0, py0))
             rel = np.max(np.abs(px0 - want) / want) if len(want) else math.inf
@@ -56,9 +57,10 @@ def main():
             check(err < bound, "max |H - E| = %.1e over the outputs (< N rtol S = %d * %g * %.3f = %.1e)" % (
                 err, N, rtol, S, bound))
             fl = table(f, "failures")
-            check(len(fl["member"]) == 1 and fl["initial.y"][0] == 0.6 and fl["initial.py"][0] == 0.45,
-                  "the one member off the surface (y = 0.6, py = 0.45: radicand %.4f) is the row of /failures" % (
-                      radicand(0.6, 0.45)))
+            check(len(fl["member"]) == 1 and fl["initial.y"][0] == 0.6 and fl["initial.py"][0] == 0.45 and
+                  fl["member"][0] == 5 and fl["t_reached"][0] == 2 and fl["status"][0] == 1,
+                  "the one member off the surface (y = 0.6, py = 0.45: radicand %.4f) is the row of /failures: member "
+                  "5, t_reached = time.start = 2, status 1" % radicand(0.6, 0.45))
 
         # 2. the whole grid: on the surface in /chaos, off it in /failures with the reason
         f = sc.run(SCENE, "--set", "time.end=20")
