@@ -179,6 +179,9 @@ static void test_derived(void)
     check_refused("a cycle", "[parameters]\nk = 20\nm1 = m2 + 1\nm2 = 2*m1\n[time]\nend = 1\n",
                   (const char *const[]){"t.ini:3: parameters.m1: its value depends on itself",
                                         "parameters.m1 = m2 + 1 -> parameters.m2 = 2*m1 -> parameters.m1", NULL});
+    check_refused("a cycle of two", "[parameters]\nm2 = m1\nm1 = m2\n[time]\nend = 1\n",
+                  (const char *const[]){"t.ini:2: parameters.m2: its value depends on itself",
+                                        "parameters.m2 = m1 -> parameters.m1 = m2 -> parameters.m2", NULL});
     check_refused("a key naming itself", "[initial]\ngamma = gamma + 1\n[time]\nend = 1\n",
                   (const char *const[]){"t.ini:2: initial.gamma: its value depends on itself", NULL});
     check_refused("an unknown name", "[parameters]\nk = 20\nm1 = 2*zz\n[time]\nend = 1\n",
