@@ -175,8 +175,8 @@ refused dt 2 "the run needs (time.end - time.start) / integrator.dt = (40 - 0) /
     "$CL" run "$SRC/data/scenes/fig2_4_heun.ini" --set integrator.dt=1e-12 --set time.end=40 -o dt.h5
 
 # ---- messages ----
-long=$(printf '1+%.0s' $(seq 400))x
-refused long_set 2 "…': unknown name (known: pi, e, sqrt, sin, cos, tan, exp, log, abs) at column 801 (expected a number or constant expression)" \
+long=$(printf '1+%.0s' $(seq 400))q   # q: no key of lorenz.ini (x would be initial.x, a value from another key)
+refused long_set 2 "…': unknown name 'q' (known: sigma, rho, beta, x, y, z, pi, e, sqrt, sin, cos, tan, exp, log, abs) at column 801 (expected a number, or an expression of numbers and the parameters, initial values and effect parameters by name)" \
     "$CL" run "$SRC/data/scenes/lorenz.ini" --set "parameters.sigma=$long" -o long_set.h5
 refused huge_k 1 "spring_pendulum: a step from t = 0 (gamma = 1.8200000000000001, gamma_dot = 0, theta = 3.1415926535897931, theta_dot = 0) reached values that are not finite" \
     "$CL" run "$SRC/data/scenes/fig2_6_dop853_precise.ini" --set parameters.k=1e308 -o huge_k.h5
