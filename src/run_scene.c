@@ -217,8 +217,8 @@ static void sweep_run(void *user, int i, struct cl_member *mb)
         cl_run_member(u->C->P, msc, v, u->o, 0, mb);
     } else if (mb->st == CL_ERR_SOLVER) {
         /* a value without a real value for this member: it fails before its start, nothing integrated */
-        mb->nswept = u->C->P->swept;
-        memcpy(mb->swept, v, sizeof mb->swept);
+        mb->nswept = u->C->P->swept; /* v holds only the swept keys' values: the rest of mb->swept stays 0 */
+        memcpy(mb->swept, v, (size_t)mb->nswept * sizeof *v);
         mb->e0 = NAN;
         mb->t_reached = sc->t_start;
     }
