@@ -501,7 +501,10 @@ void cl_scene_print_keys(FILE *f);
 /* Readers for dump and info (hdf5_read.c). */
 enum cl_status cl_h5_dump(const char *path, const char *dataset, int binary, FILE *out,
                           struct cl_error *e);
-enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e);
+/* The datasets (shape, columns, units, attributes) and the root attributes, each with its unit from
+ * the file's attribute_units (none printed for "-"); descriptions = 1: also each root attribute's
+ * description from attribute_descriptions, after "  # " on its line. */
+enum cl_status cl_h5_info(const char *path, FILE *out, int descriptions, struct cl_error *e);
 /* Print one attribute's value: "NAME" a root attribute, "/DATASET/NAME" one of a dataset. A
  * string array is one line, its elements separated by a space, a space inside one printed as '·'. */
 enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out,

@@ -59,6 +59,13 @@ add_test(NAME test_readme_python COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tes
          $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}/README.md)
 set_tests_properties(test_readme_python PROPERTIES LABELS docs TIMEOUT 300)
 
+# Every root attribute of a result file has a unit and a description (attribute_names, attribute_units,
+# attribute_descriptions), on a trajectory, section, sweep, Lyapunov, precision and stopped run; a few units
+# against their meaning; `chaoslab info` and `info --long` print them (tests/test_root_attrs.py, ~10 s).
+add_test(NAME test_root_attrs COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_root_attrs.py $<TARGET_FILE:chaoslab>
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_root_attrs PROPERTIES TIMEOUT 300)
+
 # The shipped scenes of systems written in the scene (data/scenes/double_pendulum.ini, kepler.ini, lorenz.ini,
 # rossler.ini, henon_heiles.ini) against truths computed in the test: closed forms (normal modes, the Kepler
 # ellipse, the trace of the Jacobian), published Lyapunov exponents, the invariants evaluated by hand.

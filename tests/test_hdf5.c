@@ -87,7 +87,7 @@ static void test_every_dataset(const char *dir)
         size_t len = 0;
         struct cl_error e = {CL_OK, ""};
         FILE *mem = open_memstream(&buf, &len);
-        check_true(cl_h5_info(out, mem, &e) == CL_OK, "info of %s (%s)", out, e.msg);
+        check_true(cl_h5_info(out, mem, 0, &e) == CL_OK, "info of %s (%s)", out, e.msg);
         fclose(mem);
         check_true(buf && strstr(buf, "\n    columns: effects.c1 t gamma gamma_dot theta theta_dot work energy energy_rel_change "
                                       "energy_balance_error\n"

@@ -227,7 +227,7 @@ enum cl_status cl_output_restart(struct cl_output *o, struct cl_error *e)
 enum cl_status cl_output_commit(struct cl_output *o, struct cl_error *e)
 {
     enum cl_status st = cl_h5_attr_long(o->h, "/", "complete", 1, e);
-    if (st != CL_OK) {
+    if (st != CL_OK || (st = cl_provenance_describe(o, e)) != CL_OK) {
         return st;
     }
     st = cl_h5_close(o->h, e);
@@ -257,7 +257,7 @@ enum cl_status cl_output_keep(struct cl_output *o, double t_reached, const char 
     cl_output_sibling(o->target, ".incomplete.h5", inc, sizeof inc);
     if (!o->h || cl_h5_attr_long(o->h, "/", "complete", 0, &e2) != CL_OK ||
         cl_h5_attr_string(o->h, "/", "error", e->msg, &e2) != CL_OK ||
-        cl_h5_attr_double(o->h, "/", "t_reached", t_reached, &e2) != CL_OK) {
+        cl_h5_attr_double(o->h, "/", "t_reached", t_reached, &e2) != CL_OK || cl_provenance_describe(o, &e2) != CL_OK) {
         return CL_ERR_IO;
     }
     enum cl_status st = cl_h5_close(o->h, &e2);

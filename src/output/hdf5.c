@@ -208,6 +208,29 @@ enum cl_status cl_h5_attr_longs(struct cl_h5 *h, const char *obj, const char *na
     return CL_OK;
 }
 
+struct attr_each {
+    int (*fn)(const char *name, void *user);
+    void *user;
+};
+
+static herr_t attr_each_cb(hid_t loc, const char *name, const H5A_info_t *info, void *ud)
+{
+    struct attr_each *w = ud;
+    (void)loc;
+    (void)info;
+    return w->fn(name, w->user) ? -1 : 0;
+}
+
+enum cl_status cl_h5_attr_each(struct cl_h5 *h, const char *obj, int (*fn)(const char *name, void *user), void *user,
+                               struct cl_error *e)
+{
+    struct attr_each w = {fn, user};
+    if (H5Aiterate_by_name(h->file, obj, H5_INDEX_NAME, H5_ITER_INC, NULL, attr_each_cb, &w, H5P_DEFAULT) < 0) {
+        return cl_error_set(e, CL_ERR_IO, "%s: listing the attributes of %s failed", h->path, obj);
+    }
+    return CL_OK;
+}
+
 struct cl_h5_table *cl_h5_table_create(struct cl_h5 *h, const char *name, int ncol,
                                        const char *const *cols, const char *const *units,
                                        const char *doc, size_t block_rows, struct cl_error *e)

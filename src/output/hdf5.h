@@ -31,6 +31,10 @@ enum cl_status cl_h5_attr_long(struct cl_h5 *h, const char *obj, const char *nam
 /* n >= 1 integers as a 1-D array attribute (printed space-separated by `chaoslab info`). */
 enum cl_status cl_h5_attr_longs(struct cl_h5 *h, const char *obj, const char *name, int n, const long *values,
                                 struct cl_error *e);
+/* fn(name, user) for each attribute of obj in name order; fn returns 0 to go on, else the walk
+ * stops with CL_ERR_IO in e. */
+enum cl_status cl_h5_attr_each(struct cl_h5 *h, const char *obj, int (*fn)(const char *name, void *user), void *user,
+                               struct cl_error *e);
 /* Create dataset name with ncol columns (names and units are stored as the string-array
  * attributes "columns" and "units", ncol elements each; doc as "description"). Rows are buffered
  * and written in blocks of block_rows. */

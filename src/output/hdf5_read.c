@@ -452,18 +452,80 @@ done:
     return st;
 }
 
+/* The root's index of units and descriptions (attribute_names, attribute_units,
+ * attribute_descriptions: provenance.c), as read; NULL arrays in a file without it. */
+struct root_index {
+    char **names, **units, **docs;
+    int nn, nu, nd;
+};
+
 struct walk {
     FILE *out;
     char *list;
     size_t len, n;
+    const struct root_index *ix; /* root attributes: their units (NULL: a dataset's attributes) */
+    int descriptions;            /* 1: info --long, each root attribute's description too */
 };
 
+static int index_name(const char *name)
+{
+    return strcmp(name, "attribute_names") == 0 || strcmp(name, "attribute_units") == 0 ||
+           strcmp(name, "attribute_descriptions") == 0;
+}
+
+/* The unit and description of root attribute name from the file's index ("" when it has none). */
+static void index_lookup(const struct root_index *ix, const char *name, const char **unit, const char **doc)
+{
+    *unit = *doc = "";
+    for (int i = 0; ix && i < ix->nn; i++) {
+        if (strcmp(ix->names[i], name) == 0) {
+            *unit = i < ix->nu ? ix->units[i] : "";
+            *doc = i < ix->nd ? ix->docs[i] : "";
+            return;
+        }
+    }
+}
+
+static void index_read(hid_t file, struct root_index *ix)
+{
+    const char *names[3] = {"attribute_names", "attribute_units", "attribute_descriptions"};
+    char ***v[3] = {&ix->names, &ix->units, &ix->docs};
+    int *n[3] = {&ix->nn, &ix->nu, &ix->nd};
+    for (int i = 0; i < 3; i++) {
+        int scalar = 0;
+        hid_t a = H5Aexists_by_name(file, "/", names[i], H5P_DEFAULT) > 0 ? H5Aopen(file, names[i], H5P_DEFAULT) : -1;
+        if (a < 0 || attr_read_strings(a, v[i], n[i], &scalar) != 0) {
+            *v[i] = NULL;
+            *n[i] = 0;
+        }
+        if (a >= 0) {
+            H5Aclose(a);
+        }
+    }
+}
+
+static void index_free(struct root_index *ix)
+{
+    free_strings(ix->names, (size_t)ix->nn);
+    free_strings(ix->units, (size_t)ix->nu);
+    free_strings(ix->docs, (size_t)ix->nd);
+}
+
 /* One attribute of info's listing: a string (several lines indented below a '|'), up to 64
- * integers, a number, or how many values it holds. */
+ * integers, a number, or how many values it holds; a root attribute's unit after its value
+ * (none for "-") and with --long its description after a '#'. The index itself is not listed. */
 static herr_t print_attr_cb(hid_t loc, const char *name, const H5A_info_t *info, void *ud)
 {
     struct walk *w = ud;
     (void)info;
+    if (w->ix && index_name(name)) {
+        return 0;
+    }
+    const char *unit, *doc;
+    index_lookup(w->ix, name, &unit, &doc);
+    char tail[1200] = "";
+    snprintf(tail, sizeof tail, "%s%s%s%s", *unit && strcmp(unit, "-") ? " " : "", strcmp(unit, "-") ? unit : "",
+             w->descriptions && *doc ? "  # " : "", w->descriptions ? doc : "");
     hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
     hid_t t = H5Aget_type(a), sp = H5Aget_space(a);
     hssize_t n = H5Sget_simple_extent_npoints(sp);
@@ -475,25 +537,25 @@ static herr_t print_attr_cb(hid_t loc, const char *name, const H5A_info_t *info,
         char *s = attr_line(a);
         if (s) {
             if (strchr(s, '\n')) {
-                fputs("|\n", w->out);
+                fprintf(w->out, "|%s\n", tail);
                 for (char *l = strtok(s, "\n"); l; l = strtok(NULL, "\n")) {
                     fprintf(w->out, "        %s\n", l);
                 }
             } else {
-                fprintf(w->out, "%s\n", s);
+                fprintf(w->out, "%s%s\n", s, tail);
             }
         }
         free(s);
     } else if (cls == H5T_INTEGER && n >= 1 && n <= 64) {
         char *s = attr_longs(a, v, 64, &nv) == 0 ? longs_line(v, nv) : NULL;
         if (s) {
-            fprintf(w->out, "%s\n", s);
+            fprintf(w->out, "%s%s\n", s, tail);
         }
         free(s);
     } else if (cls == H5T_FLOAT && n == 1) {
-        fprintf(w->out, "%.17g\n", attr_first_double(a));
+        fprintf(w->out, "%.17g%s\n", attr_first_double(a), tail);
     } else {
-        fprintf(w->out, "(%lld values)\n", (long long)n);
+        fprintf(w->out, "(%lld values)%s\n", (long long)n, tail);
     }
     H5Sclose(sp);
     H5Tclose(t);
@@ -529,13 +591,13 @@ enum cl_status cl_h5_list(const char *path, char *buf, size_t len, struct cl_err
     if (file < 0) {
         return CL_ERR_IO;
     }
-    struct walk w = {NULL, buf, len, 0};
+    struct walk w = {NULL, buf, len, 0, NULL, 0};
     H5Literate(file, H5_INDEX_NAME, H5_ITER_INC, NULL, list_cb, &w);
     H5Fclose(file);
     return CL_OK;
 }
 
-enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e)
+enum cl_status cl_h5_info(const char *path, FILE *out, int descriptions, struct cl_error *e)
 {
     char list[4096];
     if (cl_h5_list(path, list, sizeof list, e) != CL_OK) {
@@ -545,7 +607,7 @@ enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e)
     if (file < 0) {
         return CL_ERR_IO;
     }
-    struct walk w = {out, NULL, 0, 0};
+    struct walk w = {out, NULL, 0, 0, NULL, 0};
     fprintf(out, "%s\n  datasets:\n", path);
     for (char *name = strtok(list, "\n"); name; name = strtok(NULL, "\n")) {
         hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
@@ -577,8 +639,13 @@ enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e)
         H5Sclose(sp);
         H5Dclose(ds);
     }
+    struct root_index ix = {NULL, NULL, NULL, 0, 0, 0};
+    index_read(file, &ix);
+    w.ix = &ix;
+    w.descriptions = descriptions;
     fprintf(out, "  attributes:\n");
     H5Aiterate_by_name(file, "/", H5_INDEX_NAME, H5_ITER_INC, NULL, print_attr_cb, &w, H5P_DEFAULT);
+    index_free(&ix);
     H5Fclose(file);
     return CL_OK;
 }

@@ -15,6 +15,8 @@ struct cl_output {
     struct cl_h5 *h;               /* open while writing, else NULL */
     char *tmp_name;                /* caller's buffer told the temporary name ("" after), or NULL */
     size_t tmp_name_len;
+    char energy_unit[64];          /* the system's energy unit, for the root attributes' units
+                                      (set by cl_provenance_write; default "": J) */
 };
 
 /* Check the target (a name, not there or a regular file, its directory writable) and create the
@@ -30,6 +32,12 @@ enum cl_status cl_provenance_write(struct cl_output *o, const struct cl_scene *s
  * the processes (ps: their number and its attribute) and the sweep's keys (provenance.c). */
 enum cl_status cl_provenance_write_run(struct cl_output *o, const struct cl_scene *sc, const struct cl_run_result *r,
                                        const struct cl_sweep_processes *ps, struct cl_error *e);
+/* The unit and description of every root attribute, from the one table of provenance.c, written
+ * as three string arrays of equal length at the root: attribute_names (every root attribute, these
+ * three included, in name order), attribute_units ("-": none) and attribute_descriptions. A name
+ * the table lacks gets "" for both (tests/test_root_attrs.py fails on it). Called last, by
+ * cl_output_commit and cl_output_keep. */
+enum cl_status cl_provenance_describe(struct cl_output *o, struct cl_error *e);
 /* Mark the file complete (attribute complete = 1), close it and move it into place. */
 enum cl_status cl_output_commit(struct cl_output *o, struct cl_error *e);
 /* Keep a run that stopped part-way (message in e): attributes complete = 0, error = e->msg and
