@@ -11,7 +11,8 @@
  *   metadata  superblock, root group, object headers and attributes: 9 kB plus 3.5 kB per dataset
  *             (column names, units, descriptions, the analyses' attributes), plus the strings of the
  *             provenance (the scene's text, the resolved configuration, equations) in the global
- *             heap, measured as 11-13 kB beyond the strings for one dataset, 16-18 kB for two or three.
+ *             heap, measured as 11-13 kB beyond the strings for one dataset, 16-18 kB for two or three;
+ *             and 11.5 kB for the root's index of units and descriptions (META_INDEX).
  * tests/test_cost.c holds the estimate against the actual size of real files within 10 % and
  * within 3 kB + 0.1 %.
  *
@@ -38,6 +39,10 @@
 #define META_BASE 9000.0      /* bytes of a file with no dataset: superblock, root group, attributes */
 #define META_DATASET 3500.0   /* bytes per dataset: object header, attributes, chunk B-tree root */
 #define META_CHUNK 56.0       /* bytes per chunk: its share of the v1 B-tree */
+/* bytes of the root's index of units and descriptions (attribute_names, attribute_units,
+ * attribute_descriptions: three variable-length string arrays of ~50 elements, each in global-heap
+ * collections of at least 4 kB), measured as 11.3-11.9 kB on the files of tests/test_cost.c */
+#define META_INDEX 11500.0
 #define JOURNAL_HEAD 128.0    /* bytes of the journal's text header */
 
 /* ---- rows per member: each analysis's estimate_rows hook ---- */
@@ -103,7 +108,7 @@ static void totals(struct cl_cost *c)
         data += T->bytes + META_CHUNK * ceil(T->rows / (double)T->block);
         nds++;
     }
-    c->meta = META_BASE + META_DATASET * nds + c->strings;
+    c->meta = META_BASE + META_INDEX + META_DATASET * nds + c->strings;
     c->file = c->meta + data;
     c->disk = c->file + c->journal;
 }
