@@ -149,6 +149,81 @@ plot_fails "chaos indicators of one run without the series" "$W/chaos1.h5" "no f
 run "chaos map" cmap "$SC/megno_map.ini" --set "initial.gamma=[0.5, 1.4, 2.5, 3.1]" \
     --set "initial.theta=[2.8, 3.1, 3.4]" --set time.end=20
 plot_case "a chaos indicator over two swept keys" "$W/cmap.h5" chaos_map
+# a chaos map with failed members (sweep.on_failure = record): x' = -1, y' = sqrt(x + a + b) from x = 0 is singular
+# at t = a + b, so over t = 0 .. 1 the members with a + b < 1 fail (14 of the 5 x 4 grid, /failures), the others
+# finish. Every cell of the figure, read from the PNG's pixels at its centre, is the grey "no value" colour
+# (#a0a0a0) exactly when /failures lists its member (the map once drew a sheared pattern, or nothing, from the
+# incomplete rows of /chaos); a grid whose rows do not add up is refused with a message, not drawn.
+cat > "$W/fmap.ini" <<'INI'
+system = ode
+[equations]
+x = -1
+y = sqrt(x + a + b)
+[parameters]
+a = [0.1, 0.3, 0.5, 0.7, 0.9]
+b = [0, 0.2, 0.4, 0.6]
+[initial]
+x = 0
+y = 0
+[time]
+end = 1
+samples = 11
+[chaos]
+indicators = megno
+tau = 0.05
+[sweep]
+on_failure = record
+INI
+run "chaos map with failed members" fmap "$W/fmap.ini"
+plot_case "a chaos map with failed members" "$W/fmap.h5" chaos_map
+gnuplot -e "cl='$CL'; file='$W/fmap.h5'; out='$W/fmap.png'; verbose=1" "$SCRIPTS/chaos_map.gp" 2> "$W/area"
+"$CL" dump "$W/fmap.h5" /failures > "$W/ffail"
+if ! cmp -s "$W/fmap.png" "$W/png/fmap_chaos_map.png"; then
+    fail "chaos_map.gp by hand and chaoslab plot draw different figures of fmap.h5"
+elif python3 - "$SRC/pixels.py" "$W/fmap.png" "$W/area" "$W/ffail" > "$W/cells" <<'PY'
+import re, sys
+sys.path.insert(0, sys.argv[1].rsplit("/", 1)[0])
+from pixels import png_rgb
+_, _, rows = png_rgb(sys.argv[2])
+x0, x1, y0, y1, a0, a1, b0, b1 = map(float, re.findall(r"-?[0-9]+(?:[.][0-9]*)?(?:e-?[0-9]+)?", open(sys.argv[3]).read())[:8])
+failed = {(round(float(l.split()[0]), 6), round(float(l.split()[1]), 6)) for l in open(sys.argv[4]) if l[0] != "#"}
+bad = 0
+for a in (0.1, 0.3, 0.5, 0.7, 0.9):
+    for b in (0, 0.2, 0.4, 0.6):
+        px = round(x0 + (a - a0) / (a1 - a0) * (x1 - x0))
+        py = round(y1 - (b - b0) / (b1 - b0) * (y1 - y0))
+        rgb = rows[py][px] if 0 <= py < len(rows) and 0 <= px < len(rows[0]) else None
+        grey = rgb == (0xA0, 0xA0, 0xA0)
+        want = (round(a, 6), round(b, 6)) in failed
+        print(f"a = {a}, b = {b}: pixel ({px}, {py}) {rgb}, failed {want}")
+        bad += grey != want
+sys.exit(1 if bad or len(failed) != 14 else 0)
+PY
+then
+    pass "chaos map with 14 of 20 members failed: the failed cells grey (#a0a0a0), the others not"
+else
+    fail "chaos map with failed members: $(cat "$W/area" "$W/cells" | tr '\n' ';')"
+fi
+need_h5py
+# (the same file with /failures' first row gone)
+"$PY" - "$W/fmap.h5" "$W/fmap_short.h5" <<'PY' || fail "h5py: fmap_short.h5"
+import shutil, sys, h5py
+shutil.copy(sys.argv[1], sys.argv[2])
+with h5py.File(sys.argv[2], "r+") as f:
+    d, attrs = f["failures"][1:], dict(f["failures"].attrs)
+    del f["failures"]
+    f["failures"] = d
+    f["failures"].attrs.update(attrs)
+PY
+rm -rf "$W/png"
+"$CL" plot "$W/fmap_short.h5" -o "$W/png" > "$W/stdout" 2> "$W/stderr"
+rc=$?
+if [ $rc -eq 1 ] && [ -z "$(ls "$W/png")" ] &&
+    grep -q '/chaos has 6 rows and /failures 13, the grid (sweep_shape .5 4.) 5 x 4 points: the map cannot be drawn' "$W/stderr"; then
+    pass "a chaos map whose grid does not fill is refused: exit 1, $(head -n 1 "$W/stderr")"
+else
+    fail "a chaos map whose grid does not fill: rc $rc, $(cat "$W/stderr"), made $(ls "$W/png")"
+fi
 # what does not fit: a bifurcation of one run, a file without any of the datasets
 run "one-run bifurcation" bif1 "$SC/fig3_10_bifurcation.ini" --set time.end=10 --set initial.gamma=2
 plot_fails "a bifurcation of one run" "$W/bif1.h5" "bif1.h5: no figure fits this file (bifurcation.gp needs a sweep)"

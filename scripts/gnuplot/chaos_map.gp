@@ -8,7 +8,13 @@
 # Variables: cl (chaoslab executable, default "chaoslab"), file, ind (the indicator column: megno (default),
 # megno_lambda, fli, sali or gali_k), out (default: file's name with _chaos_map_IND.png), title (optional:
 # replaces the first title line), size (optional: "W,H" in pixels, default "900,750"), cbmax (optional: upper end
-# of the colour scale; MEGNO: 8 by default, so that the regular/chaotic border stands out).
+# of the colour scale; MEGNO: 8 by default, so that the regular/chaotic border stands out), verbose (optional: 1
+# prints the plot area's pixel bounds and the axes' ranges to stderr, for tests).
+#
+# A sweep run with sweep.on_failure = record has no /chaos row for a failed member: /failures lists it (its keys
+# and member index). The map is the complete grid all the same: the rows of /chaos fill the members that finished
+# (in member order), those of /failures are cells without a value, drawn grey and named "failed member" in the key.
+# A grid that neither fills (rows of /chaos and /failures not adding up to sweep_shape) is refused, not drawn.
 
 if (!exists("cl")) cl = "chaoslab"
 if (!exists("file")) {
@@ -46,16 +52,43 @@ meaning = ind eq "megno" ? "MEGNO ⟨Y⟩ (2: regular, >2: chaotic, 0: isochrono
           sprintf("GALI_{%s} (→ 0 exponentially: chaotic)", ind[6:])
 islog = ind eq "sali" || strstrt(ind, "gali_") == 1
 floor16(x) = x < 1e-16 ? 1e-16 : x
-if (!exists("title")) {
-    title = sprintf("%s of %s over %s and %s", meaning, esc(attr(file, "system")), keyname(kx), keyname(ky))
+# indicator names for the title (the meaning is the colour box's label)
+short = ind eq "megno" ? "MEGNO ⟨Y⟩" : ind eq "megno_lambda" ? "megno\\_lambda" : ind eq "fli" ? "FLI" : \
+        ind eq "sali" ? "SALI" : sprintf("GALI_{%s}", ind[6:])
+
+# ---- the grid: sweep_shape NX NY, the rows of /chaos and of /failures (failed members) ----
+_int(s) = (_v = real(s), _v == _v && _v >= 0 && _v < 1e9 ? int(_v) : -1)   # a count read from the file, or -1
+_shape = attr(file, "sweep_shape")
+nx = words(_shape) == 2 ? _int(word(_shape, 1)) : -1
+ny = words(_shape) == 2 ? _int(word(_shape, 2)) : -1
+nrows = _int(system(q(cl) . " dump " . q(file) . " /chaos 2>/dev/null | grep -vc '^#'"))
+nfail = _int(system(q(cl) . " dump " . q(file) . " /failures 2>/dev/null | grep -vc '^#'"))
+if (nx < 1 || ny < 1 || nrows < 0 || nfail < 0 || nrows + nfail != nx * ny) {
+    print sprintf("chaos_map.gp: %s: /chaos has %d rows and /failures %d, the grid (sweep_shape '%s') %d x %d points: " . \
+                  "the map cannot be drawn from an incomplete grid", file, nrows, nfail, _shape, nx, ny)
+    exit status 1
 }
-sub1 = sprintf("%s, %s; %s deviation vectors, chaos.tau = %s s, t = %s .. %s", esc(mname(file)), tol(file), \
-               dattr(file, "/chaos", "vectors"), dattr(file, "/chaos", "tau"), cfg(file, "time.start"), cfg(file, "time.end"))
+# every member in member order: a /chaos row (KX KY value), or KX KY NaN for a member /failures lists (its
+# third column is the member index); awk reads /failures first, then the rows after the line "#chaos"
+_awk = "BEGIN { k = 0; j = 0 } /^#chaos/ { p = 1; next } /^#/ { next } " . \
+       "!p { fx[$3] = $1; fy[$3] = $2; bad[$3] = 1; next } { rx[k] = $1; ry[k] = $2; rv[k] = $c; k++ } " . \
+       "END { for (m = 0; m < n; m++) if (m in bad) print fx[m], fy[m], \"NaN\"; else { print rx[j], ry[j], rv[j]; j++ } }"
+grid = sprintf("< { %s dump %s /failures 2>/dev/null; echo '#chaos'; %s dump %s /chaos; } | awk -v c=%d -v n=%d '%s'", \
+               q(cl), q(file), q(cl), q(file), c, nx * ny, _awk)
+
+if (!exists("title")) {
+    title = sprintf("%s of %s over %s and %s", short, esc(attr(file, "system")), keyname(kx), keyname(ky))
+}
+sub1 = sprintf("%s, %s; %s deviation vectors, chaos.tau = %g%s, t = %s .. %s%s", esc(mname(file)), tol(file), \
+               dattr(file, "/chaos", "vectors"), num(dattr(file, "/chaos", "tau")), tunit(file), \
+               cfg(file, "time.start"), cfg(file, "time.end"), tunit(file))
+sub2 = nfail > 0 ? sprintf("\n{/*0.9 %d of the %d members failed (sweep.on\\_failure = record): grey, no value}", \
+                           nfail, nx * ny) : ""
 
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8
 set output out
-set title sprintf("{/:Bold %s}\n{/*0.9 %s}", title, sub1)
+set title sprintf("{/:Bold %s}\n{/*0.9 %s}%s", title, sub1, sub2)
 set xlabel ulab(keyname(kx), unitof(file, "/chaos", kx))
 set ylabel ulab(keyname(ky), unitof(file, "/chaos", ky))
 set cblabel meaning
@@ -66,6 +99,18 @@ if (islog) { set logscale cb; set format cb "10^{%L}" }
 if (!exists("cbmax") && ind eq "megno") { cbmax = 8 }
 if (exists("cbmax")) { set cbrange [0:cbmax] }
 set autoscale xfix; set autoscale yfix
-set key off
-plot dsrc(file, "/chaos") using 1:2:(islog ? floor16(column(c)) : column(c)) with image
+# a failed member's cell is NaN, which `with image` leaves transparent: the grey behind the graph shows there
+failgrey = "#a0a0a0"
+set object 1 rectangle from graph 0, 0 to graph 1, 1 behind fillcolor rgb failgrey fillstyle solid noborder
+if (nfail > 0) { set key outside bottom center horizontal samplen 1.5; set bmargin 5 } else { set key off }
+plot grid using 1:2:(islog ? floor16($3) : $3) with image notitle, \
+     (nfail > 0 ? NaN : 1/0) with boxes fillstyle solid fillcolor rgb failgrey \
+         title sprintf("failed member (%d of %d): no value", nfail, nx * ny)
+if (exists("verbose") && verbose) {
+    # (gnuplot 5.4's pngcairo gives GPVAL_TERM_[XY]MIN/MAX in pixels, y from the bottom)
+    _h = int(real(size[strstrt(size, ",") + 1:]))
+    print sprintf("plot area: x %.1f .. %.1f, y %.1f .. %.1f pixels from the top left; %s %.17g .. %.17g, %s %.17g .. %.17g", \
+                  GPVAL_TERM_XMIN, GPVAL_TERM_XMAX, _h - GPVAL_TERM_YMAX, _h - GPVAL_TERM_YMIN, \
+                  "x", GPVAL_X_MIN, GPVAL_X_MAX, "y", GPVAL_Y_MIN, GPVAL_Y_MAX)
+}
 set output
