@@ -96,7 +96,8 @@ if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
   set_tests_properties(test_mpi PROPERTIES TIMEOUT 300)
 endif()
 
-# `chaoslab animate` (tests/test_animate.sh): the GIF itself, its frame count and the command's messages. The
+# `chaoslab animate` (tests/test_animate.sh): the GIF itself, its frame count, the colours of its frames (the traces
+# in theirs) and the command's messages. The
 # drawings against their geometry (rod lengths, the spring length l, the frames animate writes; files that
 # cannot be drawn): test_draw above, a few seconds.
 add_test(NAME test_animate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_animate.sh $<TARGET_FILE:chaoslab>

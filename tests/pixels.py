@@ -5,7 +5,8 @@ check what a figure shows rather than that it exists:
                           with its palette; no interlacing), y from the top
   gif_frames(path)     -> (width, height, frames): frames[i][y][x] = (r, g, b) of each frame of a GIF87a/89a,
                           composed as a viewer shows it (a frame's transparent pixels keep the previous
-                          frame's; disposal methods 0/1 only, the ones gnuplot's gif terminal writes)
+                          frame's; disposal methods 0/1 only, the ones gnuplot's gif terminal writes; an
+                          index past the colour table black, as viewers show it)
 
 Run as a command it prints the colour of pixels: `python3 pixels.py FILE.png X Y [X Y ...]` (one "r g b"
 line per pixel), `python3 pixels.py FILE.gif --frame I X Y ...` (frame I of the GIF), or
@@ -158,8 +159,8 @@ def gif_frames(path):
             pos += 1
             idx = _lzw(b"".join(chunks), min_size, w * h)
             for k, v in enumerate(idx[: w * h]):
-                if v != transparent:
-                    canvas[y0 + k // w][x0 + k % w] = table[v]
+                if v != transparent:  # an index past the colour table: black, as viewers show it
+                    canvas[y0 + k // w][x0 + k % w] = table[v] if v < len(table) else (0, 0, 0)
             frames.append([row[:] for row in canvas])
             transparent = None
         else:

@@ -3,7 +3,8 @@
 # descriptors and graphic control extensions, read by walking the file's blocks) and delay are the ones asked; the
 # default output name; the summary; the scene-defined double pendulum; the files that cannot be animated (no
 # /trajectory, not drawable, a sweep, an -o that cannot be written, a failing gnuplot) give one message, the exit
-# code, and leave no file (neither the GIF nor a temporary one). The geometry and the frames' numbers: test_draw.
+# code, and leave no file (neither the GIF nor a temporary one); the frames' colours (the traces in theirs, decoded
+# with tests/pixels.py). The geometry and the frames' numbers: test_draw.
 . "$(dirname "$0")/lib.sh"
 SRC=$(cd "$2" && pwd)
 export XDG_CACHE_HOME="$W/cache"
@@ -72,6 +73,40 @@ if [ $rc -eq 0 ] && [ "$info" = "12 12 4" ] && head -n 1 "$W/out" | grep -q ': l
     pass "double_pendulum.ini: 12 frames; $(head -n 1 "$W/out")"
 else
     fail "double_pendulum.ini: rc $rc, GIF '$info', stdout $(cat "$W/out"), stderr $(cat "$W/err")"
+fi
+
+# ---- the colours of the frames (decoded by tests/pixels.py) ----
+# The same 20 frames with traces of the last 2 s and without: the pixels where frames 5, 15 and 19 differ are the
+# traces', and each must have a trace colour, a bob's colour faded towards white in steps of 1/16 (src/output/
+# frames.c, fade() and DRAW_FADE_LEVELS); both bobs keep their own colours (#d62728, #1f77b4) in every frame. (Traces
+# were once black: `gif animate optimize` took one colour table from frame 0, which has no trace, and every later
+# colour was an index past it.)
+"$CL" animate "$W/sp.h5" -o "$W/tr.gif" --frames 20 --trace 2 > /dev/null 2>&1 &&
+    "$CL" animate "$W/sp.h5" -o "$W/notr.gif" --frames 20 --trace 0 > /dev/null 2>&1 || fail "animate --trace 2 / 0"
+if python3 - "$SRC/tests" "$W/tr.gif" "$W/notr.gif" > "$W/colours" <<'PY'
+import math, sys
+sys.path.insert(0, sys.argv[1])
+from pixels import gif_frames
+def fade(c, a):  # as frames.c: c blended with white, lround
+    return tuple(math.floor(255 - a * (255 - v) + 0.5) for v in ((c >> 16) & 255, (c >> 8) & 255, c & 255))
+bobs = (0xD62728, 0x1F77B4)
+trace = {fade(c, l / 16) for c in bobs for l in range(1, 17)}
+_, _, ft = gif_frames(sys.argv[2])
+_, _, fn = gif_frames(sys.argv[3])
+ok = len(ft) == len(fn) == 20
+for k in (5, 15, 19):
+    d = [p for rt, rn in zip(ft[k], fn[k]) for p, q in zip(rt, rn) if p != q]
+    other = [p for p in d if p not in trace]
+    own = [sum(p == fade(c, 1) for row in ft[k] for p in row) for c in bobs]
+    print(f"frame {k}: {len(d)} trace pixels, {len(other)} not a trace colour {sorted(set(other))[:4]}; "
+          f"pixels of the bobs' colours {own}")
+    ok = ok and len(d) > 100 and not other and min(own) > 50
+sys.exit(0 if ok else 1)
+PY
+then
+    pass "traces in the trace colours: $(tr '\n' ';' < "$W/colours")"
+else
+    fail "trace colours: $(tr '\n' ';' < "$W/colours")"
 fi
 
 # ---- refused: one message on stderr, the exit code, no file ----

@@ -28,7 +28,7 @@ if (!exists("delay")) delay = 4
 if (!exists("width")) width = 480
 if (!exists("height")) height = 480
 
-set terminal gif animate delay delay loop 0 optimize size width, height font "DejaVuSans,9"
+set terminal gif animate delay delay loop 0 size width, height font "DejaVuSans,9"
 set output out
 set size ratio -1
 set xrange [xmin:xmax]

@@ -22,6 +22,10 @@
 #define DRAW_PATH_MAX 5000     /* points of a bob's path over the window in a still at most */
 #define DRAW_COILS 10          /* a spring's zigzag: 2 DRAW_COILS - 1 teeth */
 #define DRAW_SPRING_WIDTH 0.02 /* its half-width, as a fraction of the drawing's extent */
+/* A trace fades in this many steps of colour (1, 1 - 1/N, ...): a GIF frame holds 256 colours, and a trace
+ * of DRAW_TRACE_MAX colours of its own each would fill them, every further colour (a bob's own) drawn in the
+ * nearest one left */
+#define DRAW_FADE_LEVELS 16
 
 /* The bobs' colours, in order (gnuplot's rgb integers). */
 static const int bob_rgb[] = {0xd62728, 0x1f77b4, 0x2ca02c, 0x9467bd, 0xff7f0e, 0x8c564b, 0xe377c2, 0x17becf};
@@ -464,7 +468,8 @@ static void frame_traces(const struct frames *fr, long w, double t, FILE *data)
         int c = bob_rgb[b++ % (int)(sizeof bob_rgb / sizeof bob_rgb[0])];
         for (long k = k1 - ((k1 - k0) / step) * step; k <= k1; k += step) {
             double age = fr->trace > 0 ? (t - frame_t(fr, k)) / fr->trace : 0.0;
-            int rgb = still ? fade(c, 0.3) : fade(c, 0.15 + 0.85 * (1.0 - age));
+            double a = ceil((0.15 + 0.85 * (1.0 - age)) * DRAW_FADE_LEVELS) / DRAW_FADE_LEVELS;
+            int rgb = still ? fade(c, 0.3) : fade(c, a);
             fprintf(data, "%.17g %.17g %d\n", fr->xy[k * 2 * np + 2 * i], fr->xy[k * 2 * np + 2 * i + 1], rgb);
         }
         fputc('\n', data);
