@@ -48,6 +48,11 @@ set_tests_properties(test_cli PROPERTIES TIMEOUT 600)
 add_test(NAME test_plot COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.sh $<TARGET_FILE:chaoslab> ${CMAKE_CURRENT_SOURCE_DIR})
 # (about 1 min; several under the sanitizers, where every gnuplot script's calls to chaoslab are 3x slower)
 set_tests_properties(test_plot PROPERTIES TIMEOUT 1200)
+# What the figures say (tests/test_figures.sh, the scripts' text through an svg terminal): incomplete input marked
+# or refused by every script, no unit "1", the thesis only in its system's figures, the chaos map's title on the
+# canvas, the run summary's totals and failed steps. (About 2 min.)
+add_test(NAME test_figures COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_figures.sh $<TARGET_FILE:chaoslab> ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(test_figures PROPERTIES TIMEOUT 1200)
 
 # The hard cases at the command line (tests/hard/hard.sh): label "hard".
 add_test(NAME test_hard_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/hard/hard.sh $<TARGET_FILE:chaoslab>)

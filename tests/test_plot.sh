@@ -18,7 +18,7 @@ printf '[initial]\ngamma = 1.82\n[time]\nend = 1\nsamples = 11\n' > "$W/run.ini"
 # ---- a wrong cl=: every script says it cannot run the binary, and exits 1 ----
 for s in "$SCRIPTS"/*.gp; do
     name=$(basename "$s")
-    [ "$name" = lib.gp ] && continue
+    case $name in lib*.gp) continue ;; esac   # the libraries the scripts load
     for bad in /nonexistent/chaoslab /bin/true; do
         gnuplot -e "cl='$bad'; file='$W/run.h5'; files='$W/run.h5'; out='$W/bad.png'" "$s" > "$W/stdout" 2> "$W/stderr"
         rc=$?

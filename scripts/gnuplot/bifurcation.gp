@@ -39,8 +39,13 @@ if (cy == 0 || words(h) < 3) {
     print sprintf("bifurcation.gp: /bifurcation of %s has no column %s (columns:%s)", file, y, h[2:])
     exit status 1
 }
-stats dsrc(file, "/bifurcation") using 1 nooutput
-npts = STATS_records
+# no point at all (no orbit crossed the surface, or a run stopped before one did): refused, not an empty frame
+npts = int(real(system(q(cl) . " dump " . q(file) . " /bifurcation 2>/dev/null | grep -vc '^#'")))
+if (npts == 0) {
+    print sprintf("bifurcation.gp: /bifurcation of %s has no points (no orbit crossed the surface before the run " . \
+                  "ended): nothing to draw", file)
+    exit status 1
+}
 surface = dattr(file, "/bifurcation", "surface")
 dir = dattr(file, "/bifurcation", "direction")
 res = dattr(file, "/bifurcation", "max_residual")
@@ -56,7 +61,7 @@ if (!exists("title")) {
     title = sprintf("%sBifurcation diagram: %s at %s of %s", exists("fig") ? fig . ": " : "", \
                     greek(y), dword, words(surface) == 3 ? greek(sname) . " = " . word(surface, 3) : surface)
 }
-sub1 = sprintf("%s = %s: %d members, t = %g … %g s%s, %d points; %s, %s", keyname(key), sweep, members, t0, t1, \
+sub1 = sprintf("%s = %s: %d members, t = %g … %g%s%s, %d points; %s, %s", keyname(key), sweep, members, t0, t1, tunit(file), \
                (transient ne "" && transient ne "0") ? sprintf(", first %s dropped", transient) : "", npts, \
                esc(mname(file)), tol(file))
 sub2 = sprintf("every point on the surface: max %s = %s (root finding + Hénon step); %s at the crossings", \
@@ -65,6 +70,7 @@ sub2 = sprintf("every point on the surface: max %s = %s (root finding + Hénon s
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8
 set output out
+eval incmark(file)   # a file whose run stopped early (complete = 0) says so (lib.gp)
 set grid
 unset key
 set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}", title, sub1, sub2) offset 0, -0.3
@@ -72,5 +78,9 @@ set xlabel ulab(keyname(key), unitof(file, "/bifurcation", key))
 set ylabel ulab(greek(y), unitof(file, "/bifurcation", y))
 set autoscale xfix
 set offsets graph 0.02, graph 0.02, graph 0.03, graph 0.03
+# failed members (sweep.on_failure = record): grey vertical lines at their values, named in the title
+failmarks = 1
+load _dir(exists("ARG0") ? ARG0 : "") . "lib_failed.gp"
+set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}%s", title, sub1, sub2, failline("0.9")) offset 0, -0.3
 plot dsrc(file, "/bifurcation") using 1:cy with points pt 7 ps ps lc rgb "#1f77b4"
 set output

@@ -38,6 +38,7 @@ if (h eq "") {
     print sprintf("chaos.gp: %s is one run without /chaos_series (set chaos.series = on for the time series)", file)
     exit status 1
 }
+_m = norows("chaos.gp", file, ds); if (_m ne "") { print _m; exit status 1 }
 xname = word(h, 2)
 xlab = swept ? ulab(keyname(xname), unitof(file, ds, xname)) : ulab("t", unitof(file, ds, xname))
 # the panels: every indicator column, in the file's order
@@ -55,15 +56,21 @@ members = swept ? sprintf(", %s = %s: %s members", keyname(xname), attr(file, "s
 if (!exists("title")) {
     title = sprintf("Chaos indicators of %s%s", esc(attr(file, "system")), members)
 }
-sub1 = sprintf("%s, %s; %s deviation vectors, chaos.tau = %s s%s", esc(mname(file)), tol(file), \
-               dattr(file, "/chaos", "vectors"), dattr(file, "/chaos", "tau"), \
+sub1 = sprintf("%s, %s; %s deviation vectors, chaos.tau = %g%s%s", esc(mname(file)), tol(file), \
+               dattr(file, "/chaos", "vectors"), num(dattr(file, "/chaos", "tau")), tunit(file), \
                swept ? "" : sprintf(", t = %s .. %s", cfg(file, "time.start"), cfg(file, "time.end")))
+
+# failed members of a sweep (sweep.on_failure = record): grey lines at their values, the lines broken there
+failmarks = swept
+load _dir(exists("ARG0") ? ARG0 : "") . "lib_failed.gp"
+src = swept ? msrc(file, ds, words(h) - 1) : dsrc(file, ds)
 
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8
 set output out
+eval incmark(file)   # a file whose run stopped early (complete = 0) says so (lib.gp)
 set multiplot layout (np <= 2 ? 1 : 2), (np <= 2 ? np : int((np + 1) / 2)) \
-    title sprintf("{/:Bold %s}\n{/*0.9 %s}", title, sub1)
+    title sprintf("{/:Bold %s}\n{/*0.9 %s}%s", title, sub1, failline("0.9"))
 set grid
 set key off
 set autoscale xfix
@@ -73,13 +80,13 @@ do for [i = 1:np] {
     set xlabel xlab
     set ylabel label(NAME[i])
     if (NAME[i] eq "megno") {
-        plot dsrc(file, ds) using 1:(column(c)) with linespoints pt 7 ps (swept ? 1 : 0.3) lc rgb "#1f77b4", \
+        plot src using 1:(column(c)) with linespoints pt 7 ps (swept ? 1 : 0.3) lc rgb "#1f77b4", \
              2 with lines dt 2 lc rgb "#7f7f7f"
     } else {
         if (islog(NAME[i])) {
-            plot dsrc(file, ds) using 1:(floor16(column(c))) with linespoints pt 7 ps (swept ? 1 : 0.3) lc rgb "#d62728"
+            plot src using 1:(floor16(column(c))) with linespoints pt 7 ps (swept ? 1 : 0.3) lc rgb "#d62728"
         } else {
-            plot dsrc(file, ds) using 1:(column(c)) with linespoints pt 7 ps (swept ? 1 : 0.3) lc rgb "#2ca02c"
+            plot src using 1:(column(c)) with linespoints pt 7 ps (swept ? 1 : 0.3) lc rgb "#2ca02c"
         }
     }
 }

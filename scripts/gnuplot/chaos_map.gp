@@ -88,7 +88,12 @@ sub2 = nfail > 0 ? sprintf("\n{/*0.9 %d of the %d members failed (sweep.on\\_fai
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8
 set output out
-set title sprintf("{/:Bold %s}\n{/*0.9 %s}%s", title, sub1, sub2)
+eval incmark(file)   # a file whose run stopped early (complete = 0) says so (lib.gp)
+# the title fits the canvas (it was once clipped at both sides): lines of at most W / (mean character width),
+# pngcairo's sans at 11 pt being ~9.5 pixels a character in bold, ~7 at 0.9 of that size
+_W = int(real(size[1:strstrt(size, ",") - 1]))
+set title sprintf("{/:Bold %s}\n{/*0.9 %s}%s", wrap(title, int((_W - 40) / 9.5), "}\n{/:Bold "), \
+                  wrap(sub1, int((_W - 40) / 7.0), "}\n{/*0.9 "), sub2)
 set xlabel ulab(keyname(kx), unitof(file, "/chaos", kx))
 set ylabel ulab(keyname(ky), unitof(file, "/chaos", ky))
 set cblabel meaning

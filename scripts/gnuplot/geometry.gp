@@ -30,6 +30,7 @@ if (!exists("title")) {
 set terminal pngcairo enhanced size 900, 600 font "sans,11"
 set encoding utf8
 set output out
+if (exists("file")) { eval incmark(file) }   # a file whose run stopped early (complete = 0) says so
 set label 3 title at screen 0.5, 0.96 center noenhanced font "sans,13"
 set size ratio -1
 set lmargin at screen 0.08

@@ -33,14 +33,24 @@ colof(h, name) = (_c = 0, sum [_j = 2:words(h)] (word(h, _j) eq name ? (_c = _j 
 # a wall time in ms with three significant digits or so: "0.52 ms", "12.3 ms", "456 ms"
 fmtms(x) = x >= 100 ? sprintf("%.0f ms", x) : x >= 10 ? sprintf("%.1f ms", x) : sprintf("%.2f ms", x)
 
+# s broken at spaces into lines of at most n characters (a word longer than n on a line of its own), joined by j:
+# "\n", or "}\n{/:Bold " inside an enhanced-text group (which does not span lines). A title line wider than the
+# canvas is clipped at both sides; n is the canvas width over the font's mean character width. (UTF-8: with
+# `set encoding utf8` first, strlen and s[i:j] count characters.)
+_lsp(s, n) = n < 1 ? 0 : s[n:n] eq " " ? n : _lsp(s, n - 1)
+wrap(s, n, j) = strlen(s) <= n ? s : (_w = _lsp(s, n), _w > 1 ? s[1:_w - 1] . j . wrap(s[_w + 1:], n, j) : \
+                (_w = strstrt(s, " "), _w ? s[1:_w - 1] . j . wrap(s[_w + 1:], n, j) : s))
+
 # ---- units ----
 # `chaoslab info` prints a dataset's units as "    units:   U1 U2 ...", one word per column, a
 # space inside a unit written as "·" (the unit "N m s/rad" is the word "N·m·s/rad"). unspace(w)
 # gives the unit back; unitn(u, c) is the unit of column c (1 = the first) of such a line u.
 # An element printed as "-" is an empty unit (unknown: systems written in a scene without [units]).
 unspace(w) = w eq "-" ? "" : (_p = strstrt(w, "·")) ? w[1:_p - 1] . " " . unspace(w[_p + strlen("·"):]) : w
-# an axis label "NAME (UNIT)", or NAME alone when the unit is unknown
-ulab(n, u) = u eq "" ? n : sprintf("%s (%s)", n, u)
+# an axis label "NAME (UNIT)", or NAME alone when the unit is unknown or 1 (a dimensionless quantity)
+ulab(n, u) = u eq "" || u eq "1" ? n : sprintf("%s (%s)", n, u)
+# a unit after a number: " UNIT", "" when it is unknown or 1 ("x(0) = 2.5", not "x(0) = 2.5 1")
+usuf(u) = u eq "" || u eq "1" ? "" : " " . u
 unitn(u, c) = c > 0 ? unspace(word(u, c + 1)) : ""
 # the units line of dataset d
 dunits(f, d) = system(q(cl) . " info " . q(f) . " 2>/dev/null | awk -v d=" . q(d) . \
@@ -86,6 +96,11 @@ dattr(f, d, a) = attr(f, d . "/" . a)
 horizon(f) = (_hz = attr(f, "trust_horizon"), _hz eq "" ? NaN : real(_hz))
 dheader(f, d) = system(q(cl) . " dump " . q(f) . " " . q(d) . " 2>/dev/null | head -n 1")
 dsrc(f, d) = "< " . q(cl) . " dump " . q(f) . " " . q(d)
+# the number of rows of dataset d (0 without it); norows(script, f, d): "" when d has rows, else the message of a
+# script that refuses to draw nothing (a run stopped, or every member failed, before a row was written)
+drows(f, d) = int(real(system(q(cl) . " dump " . q(f) . " " . q(d) . " 2>/dev/null | grep -vc '^#'")))
+norows(s, f, d) = drows(f, d) > 0 ? "" : sprintf("%s: %s of %s has no rows (the run stopped, or every member " . \
+                  "failed, before one was written): nothing to draw", s, d, f)
 # alias and order of a method from `chaoslab list` (the table's name, alias, engine, order columns)
 listcol(name, c) = system(q(cl) . " list 2>/dev/null | awk -v n=" . q(name) . " '($1 == n || $2 == n) && $7 ~ /^(fixed|both|adaptive)$/ { print $" . c . "; exit }'")
 greek(n) = n eq "gamma" ? "γ" : n eq "theta" ? "θ" : n eq "gamma_dot" ? "dγ/dt" : n eq "theta_dot" ? "dθ/dt" : \
@@ -94,3 +109,28 @@ greek(n) = n eq "gamma" ? "γ" : n eq "theta" ? "θ" : n eq "gamma_dot" ? "dγ/d
 keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)
 # the unit of column n of dataset d ("" without such a column)
 unitof(f, d, n) = unitn(dunits(f, d), colof(dheader(f, d), n))
+
+# ---- failed sweep members (sweep.on_failure = record): /failures lists them, no other dataset has their rows ----
+# how many (0 for a file without /failures); the figures of a sweep load lib_failed.gp, which marks them
+# failline(sz): lib_failed.gp's failnote as one more title line at the scale sz of the lines above it ("" when none
+# failed): a line of its own, as an enhanced-text group does not span lines
+failline(sz) = failnote eq "" ? "" : sprintf("\n{/*%s %s}", sz, failnote)
+nfailed(f) = int(real(system(q(cl) . " dump " . q(f) . " /failures 2>/dev/null | grep -vc '^#'")))
+# dataset d of a one-key sweep (one row per member, nc columns) with a row "VALUE NaN NaN ..." in member order for
+# each failed member (/failures: VALUE member ...): a line drawn through the rows breaks there, not joining the
+# members on either side over a value the file does not have
+_mawk = "BEGIN { k = 0; nf = 0 } /^#rows/ { p = 1; next } /^#/ { if (p) print; next } " . \
+        "!p { fx[$2] = $1; nf++; next } { r[k++] = $0 } " . \
+        "END { j = 0; for (m = 0; m < k + nf; m++) if (m in fx) { s = fx[m]; for (i = 2; i <= nc; i++) s = s \" NaN\"; " . \
+        "print s } else print r[j++] }"
+msrc(f, d, nc) = sprintf("< { %s dump %s /failures 2>/dev/null; echo '#rows'; %s dump %s %s; } | awk -v nc=%d '%s'", \
+                         q(cl), q(f), q(cl), q(f), q(d), nc, _mawk)
+
+# ---- a file whose run stopped before its end (root attribute complete = 0: OUT.incomplete.h5) ----
+# Every figure of such a file says so, in red at the top left corner of the canvas: each script runs
+#   eval incmark(file)
+# before it plots (a label, 9999, that no script unsets). incnote(f) is "" for a complete file.
+incnote(f) = attr(f, "complete") eq "0" ? "INCOMPLETE FILE (complete = 0): the run stopped before its end; " . \
+             "only what it wrote is drawn" : ""
+incmark(f) = incnote(f) eq "" ? "" : "set label 9999 \"" . incnote(f) . "\" at screen 0.004, screen 0.994 left " . \
+             "front noenhanced textcolor rgb \"#d62728\" font \"sans,9\""

@@ -40,7 +40,7 @@ if (exists("file2") && file2 ne "") { nf = nf + 1; F[nf] = file2 }
 if (exists("file3") && file3 ne "") { nf = nf + 1; F[nf] = file3 }
 array KEY[3]; array CL1[3]; array CE1[3]; array LEG[3]; array TOLS[3]; array EERR[3]; array CHG[3]; array NM[3]; array SV[3]
 array SHORT[3]
-array LAST[3]; array LASTE[3]; array LASTX[3]
+array LAST[3]; array LASTE[3]; array LASTX[3]; array NCOL[3]
 do for [i = 1:nf] {
     f = F[i]
     h = dheader(f, "/lyapunov")
@@ -48,7 +48,9 @@ do for [i = 1:nf] {
         print sprintf("lyapunov.gp: %s has no /lyapunov (does the scene have [lyapunov] exponents >= 1?)", f)
         exit status 1
     }
+    _m = norows("lyapunov.gp", f, "/lyapunov"); if (_m ne "") { print _m; exit status 1 }
     KEY[i] = word(h, 2)
+    NCOL[i] = words(h) - 1
     CL1[i] = colof(h, "lambda_1"); CE1[i] = colof(h, "error_1")
     if (KEY[i] eq "lambda_1" || CL1[i] == 0 || CE1[i] == 0) {
         print sprintf("lyapunov.gp: /lyapunov of %s is not a sweep with lambda_1 and error_1 (columns:%s)", f, h[2:])
@@ -63,7 +65,7 @@ do for [i = 1:nf] {
     tau = num(attr(f, "/lyapunov/tau"))
     d0 = num(attr(f, "/lyapunov/delta0"))
     LEG[i] = sprintf("%s, T = %g s, τ = %g s%s", \
-                     meth eq "two_trajectory" ? "two trajectories (the thesis's method)" : \
+                     meth eq "two_trajectory" ? "two trajectories" . (attr(f, "system") eq "spring_pendulum" ? " (the thesis's method)" : "") : \
                      meth eq "tangent" ? "tangent-linear system" : esc(meth), T, tau, \
                      meth eq "two_trajectory" ? sprintf(", δ_0 = %s", nice(d0)) : "")
     TOLS[i] = esc(mname(f)) . ", " . tol(f)
@@ -128,15 +130,21 @@ sub3 = sub3 . " 1/s"
 ebar = system(q(cl) . " info " . q(F[1]) . " --attr /lyapunov/error_estimate 2>/dev/null | fold -s -w 150") . \
        sprintf(" (lyapunov.blocks = %s)", cfg(F[1], "lyapunov.blocks"))
 
-if (exists("verbose") && verbose) { print title; print sub1; print sub2; print sub3 }
+# failed members of file (sweep.on_failure = record): grey lines at their values, each file's line broken there
+failmarks = 1
+load _dir(exists("ARG0") ? ARG0 : "") . "lib_failed.gp"
+sub4 = failnote ne "" ? sprintf("\n{/*0.9 %s}", failnote) : ""
+
+if (exists("verbose") && verbose) { print title; print sub1; print sub2; print sub3; if (failnote ne "") { print failnote } }
 
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8
 set output out
+do for [_i = 1:nf] { eval incmark(F[_i]) }   # a file whose run stopped early (complete = 0) says so
 set grid
-set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}\n{/*0.9 %s}", title, sub1, sub2, sub3) offset 0, -0.3
+set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}\n{/*0.9 %s}%s", title, sub1, sub2, sub3, sub4) offset 0, -0.3
 set xlabel ulab(keyname(key), unitof(F[1], "/lyapunov", key))
-set ylabel sprintf("λ_1 (%s)", unitof(F[1], "/lyapunov", "lambda_1"))
+set ylabel ulab("λ_1", unitof(F[1], "/lyapunov", "lambda_1"))
 set key top left box opaque spacing 1.2 title "λ_1 ± error ({/:Italic error bar: see below})"
 set bmargin 7
 set label 1 "error bar = " . ebar at screen 0.01, screen 0.045 left font "sans,9" noenhanced
@@ -151,8 +159,9 @@ array PS[3] = [1.5, 1.0, 1.0]
 array LW[3] = [3, 1.2, 1]
 array DT[3] = [1, 1, 2]
 array ORD[3] = [3, 1, 2]
-plot for [j = (nf == 3 ? 1 : 2):(nf == 1 ? 2 : 3)] dsrc(F[ORD[j]], "/lyapunov") \
+plot for [j = (nf == 3 ? 1 : 2):(nf == 1 ? 2 : 3)] msrc(F[ORD[j]], "/lyapunov", NCOL[ORD[j]]) \
          using ($1 + (ORD[j] - 1) * dodge):(column(CL1[ORD[j]])):(column(CE1[ORD[j]])) \
          with yerrorlines lc rgb COL[ORD[j]] pt PT[ORD[j]] ps PS[ORD[j]] lw LW[ORD[j]] dt DT[ORD[j]] notitle, \
-     for [i = 1:nf] keyentry with yerrorlines lc rgb COL[i] pt PT[i] ps PS[i] lw LW[i] dt DT[i] title (LEG[i])
+     for [i = 1:nf] keyentry with yerrorlines lc rgb COL[i] pt PT[i] ps PS[i] lw LW[i] dt DT[i] title (LEG[i]), \
+     for [_k = 1:(nfail > 0)] keyentry with lines lc rgb failgrey lw 2 title failtitle
 set output

@@ -12,7 +12,8 @@
 #
 # Variables: cl (chaoslab executable, default "chaoslab"), file, out (default: file's name with
 # _convergence.png), member (with a sweep: the swept value of the member drawn, default the last member),
-# thesis_T (s, time marked, default 100; 0 = none), fig (optional: prefix of the title, e.g. "Fig 3.6"),
+# thesis_T (s, time marked, default 100 for the thesis's spring_pendulum, 0 = none for other systems),
+# fig (optional: prefix of the title, e.g. "Fig 3.6"),
 # title (optional: replaces the first title line), size (optional: "W,H" in pixels, default "1400,700").
 
 if (!exists("cl")) cl = "chaoslab"
@@ -22,17 +23,25 @@ if (!exists("file")) {
 }
 if (!exists("out")) out = (strstrt(file, ".h5") ? file[1:strstrt(file, ".h5") - 1] : file) . "_convergence.png"
 if (!exists("size")) size = "1400,700"
-if (!exists("thesis_T")) thesis_T = 100
 
 # ---- helpers: scripts/gnuplot/lib.gp (beside this script, found through ARG0, its path) ----
 _dir(s) = strstrt(s, "/") ? s[1:strstrt(s, "/")] . _dir(s[strstrt(s, "/") + 1:]) : ""
 load _dir(exists("ARG0") ? ARG0 : "") . "lib.gp"
 _m = clbroken("lyapunov_convergence.gp"); if (_m ne "") { print _m; exit status 1 }
+# the thesis's T only for the thesis's system (a system of one's own was never in the thesis)
+if (!exists("thesis_T")) thesis_T = attr(file, "system") eq "spring_pendulum" ? 100 : 0
 
 h = dheader(file, "/lyapunov_history")
 hl = dheader(file, "/lyapunov")
 if (h eq "" || hl eq "") {
     print sprintf("lyapunov_convergence.gp: %s has no /lyapunov_history (does the scene have [lyapunov] exponents >= 1?)", file)
+    exit status 1
+}
+# no row (a run stopped before its first re-orthonormalisation): refused, not drawn from nothing
+if (int(real(system(q(cl) . " dump " . q(file) . " /lyapunov_history 2>/dev/null | grep -vc '^#'"))) == 0 || \
+    int(real(system(q(cl) . " dump " . q(file) . " /lyapunov 2>/dev/null | grep -vc '^#'"))) == 0) {
+    print sprintf("lyapunov_convergence.gp: /lyapunov_history or /lyapunov of %s has no rows (the run stopped " . \
+                  "before its first re-orthonormalisation): nothing to draw", file)
     exit status 1
 }
 swept = word(h, 2) ne "t"
@@ -78,7 +87,7 @@ if (thesis_T > tmin && thesis_T <= tmax) {
     lam_thesis = NaN
 }
 ic = swept ? sprintf("%s = %g (a member of %s = %s)", keyname(key), member, keyname(key), attr(file, "sweep_values")) : \
-             (k0 eq "" ? "" : sprintf("%s = %g%s", keyname(k0), num(cfg(file, k0)), u0 eq "" ? "" : " " . u0))
+             (k0 eq "" ? "" : sprintf("%s = %g%s", keyname(k0), num(cfg(file, k0)), usuf(u0)))
 if (!exists("title")) {
     title = sprintf("%sConvergence of the Lyapunov exponents: running estimates λ_i(t), %s", exists("fig") ? fig . ": " : "", ic)
 }
@@ -97,11 +106,15 @@ lunit = unitof(file, "/lyapunov_history", "lambda_1")
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8
 set output out
+eval incmark(file)   # a file whose run stopped early (complete = 0) says so (lib.gp)
 array COL[8] = ["#d62728", "#2ca02c", "#ff7f0e", "#1f77b4", "#9467bd", "#8c564b", "#e377c2", "#17becf"]
 # right panel: the last exponent dashed (with four, |lambda_4| = |lambda_1| nearly and lies on top of it)
 array DTS[8] = [1, 1, 1, 1, 1, 1, 1, 1]
 if (nexp > 1) { DTS[nexp] = 2 }
-set multiplot title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}", title, sub1, sub2)
+# a sweep's failed members (sweep.on_failure = record) have no history: the member drawn is a finished one
+if (swept) { load _dir(exists("ARG0") ? ARG0 : "") . "lib_failed.gp" } else { failnote = "" }
+set multiplot title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}%s", title, sub1, sub2, \
+                           failnote ne "" ? "\n{/*0.9 " . failnote . "}" : "")
 # ---- left: lambda_i(t), log time axis ----
 set origin 0, 0.06
 set size 0.5, 0.82
@@ -110,8 +123,8 @@ set grid
 set logscale x
 set format x "10^{%T}"
 set xrange [tmin:tmax]
-set xlabel sprintf("t (%s)", tunit)
-set ylabel sprintf("λ_i(t) (%s)", lunit)
+set xlabel ulab("t", tunit)
+set ylabel ulab("λ_i(t)", lunit)
 set key bottom right box opaque title "running estimate; band: λ_i(T) ± error" font "sans,10"
 # [-2, 2] (the thesis's exponents), widened to every final lambda_i (Lorenz: lambda_3 = -14.6)
 ylo = -2; yhi = 2
@@ -149,7 +162,7 @@ set yrange [10**floor(log10(ylo) - 2):10**ceil(log10(yhi) + 2.5)]
 set ytics 10
 set mytics 10
 unset xzeroaxis
-set ylabel sprintf("|λ_i(t)| (%s)", lunit)
+set ylabel ulab("|λ_i(t)|", lunit)
 set key top right horizontal maxrows 3 box opaque title "" font "sans,10"
 if (mark) {
     set arrow 1 from thesis_T, graph 0 to thesis_T, graph 1 nohead lc rgb "#555555" dt 3 lw 1.5 front

@@ -36,6 +36,7 @@ if (h eq "") {
     print sprintf("lyapunov_spectrum.gp: %s has no /lyapunov (does the scene have [lyapunov] exponents >= 1?)", file)
     exit status 1
 }
+_m = norows("lyapunov_spectrum.gp", file, "/lyapunov"); if (_m ne "") { print _m; exit status 1 }
 key = word(h, 2)
 c1 = colof(h, "lambda_1"); e1 = colof(h, "error_1")
 if (key eq "lambda_1" || c1 == 0 || e1 == 0) {
@@ -94,20 +95,26 @@ lunit = unitof(file, "/lyapunov", "lambda_1")
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8
 set output out
+eval incmark(file)   # a file whose run stopped early (complete = 0) says so (lib.gp)
 array COL[8] = ["#d62728", "#2ca02c", "#ff7f0e", "#1f77b4", "#9467bd", "#8c564b", "#e377c2", "#17becf"]
 array PT[8] = [7, 5, 9, 11, 13, 15, 7, 5]
 # the checks below the exponents need the whole spectrum of the thesis's system (four exponents)
 four = nexp == 4
+# failed members (sweep.on_failure = record): grey lines at their values in both panels, the lines broken there
+failmarks = 1
+load _dir(exists("ARG0") ? ARG0 : "") . "lib_failed.gp"
+src = msrc(file, "/lyapunov", words(h) - 1)
 set multiplot
 # ---- upper panel: the exponents ----
 set origin 0, (four ? 0.36 : 0.07)
 set size 1, (four ? 0.64 : 0.93)
 set lmargin 12; set rmargin 3
 set tmargin 6.5; set bmargin 3
-set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}\n{/*0.9 %s}", title, sub1, sub2, sub3) offset 0, -0.3
+set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}\n{/*0.9 %s}%s", title, sub1, sub2, sub3, \
+                 failnote ne "" ? "\n{/*0.9 " . failnote . "}" : "") offset 0, -0.3
 set grid
 set xlabel ulab(keyname(key), xunit) offset 0, 0.5
-set ylabel sprintf("λ_i (%s)", lunit)
+set ylabel ulab("λ_i", lunit)
 set key top left Left reverse box opaque title "λ_i ± error" spacing 1.1
 set autoscale xfix
 set offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05
@@ -115,8 +122,9 @@ set xzeroaxis lt -1 lw 1
 if (!four) {
     set label 2 "error bar = " . ebar at screen 0.01, screen 0.035 left font "sans,9" noenhanced
 }
-plot for [i = 1:nexp] dsrc(file, "/lyapunov") using 1:(column(c1 + i - 1)):(column(e1 + i - 1)) \
-         with yerrorlines lc rgb COL[i] pt PT[i] ps 1.0 lw 1.5 title sprintf("λ_%d", i)
+plot for [i = 1:nexp] src using 1:(column(c1 + i - 1)):(column(e1 + i - 1)) \
+         with yerrorlines lc rgb COL[i] pt PT[i] ps 1.0 lw 1.5 title sprintf("λ_%d", i), \
+     for [_k = 1:(nfail > 0)] keyentry with lines lc rgb failgrey lw 2 title failtitle
 # ---- lower panel: the checks ----
 if (four) {
     # With four exponents (the thesis's system: two degrees of freedom, Hamiltonian) the pair sums are tied by
@@ -129,11 +137,11 @@ if (four) {
     set tmargin 1; set bmargin 3.5
     set logscale y
     set format y "10^{%T}"
-    set ylabel sprintf("|λ| (%s)", lunit)
+    set ylabel ulab("|λ|", lunit)
     set xlabel ulab(keyname(key), xunit) offset 0, 0.3
     unset xzeroaxis
     set key inside center center horizontal maxrows 3 box opaque title "checks (log scale; exact zeros not drawn)" font "sans,10" spacing 1.1
-    set label 1 sprintf("max |Σλ_i| = %s %s%s", sci(maxsum), lunit, \
+    set label 1 sprintf("max |Σλ_i| = %s%s%s", sci(maxsum), usuf(lunit), \
                         zerosum > 0 ? sprintf(" (%d member%s with Σλ_i = 0 exactly)", zerosum, zerosum > 1 ? "s" : "") : "") \
         at graph 0.01, graph 0.2 left front font "sans,9"
     # footer: what the error bar is
@@ -150,11 +158,11 @@ if (four) {
     lnT = log(T) / T
     set yrange [10**floor(log10(ymin) - 1.5):10**ceil(log10(ymax > lnT ? ymax : lnT) + 0.3)]
     set offsets graph 0.02, graph 0.02, 0, 0
-    plot dsrc(file, "/lyapunov") using 1:(pos(lsum(0))) with linespoints lc rgb "black" pt 7 ps 0.7 lw 1.5 \
+    plot src using 1:(pos(lsum(0))) with linespoints lc rgb "black" pt 7 ps 0.7 lw 1.5 \
              title "|λ_1 + λ_2 + λ_3 + λ_4| = |mean trace of J|: 0 up to rounding", \
-         dsrc(file, "/lyapunov") using 1:(pos(lpair(1))) with linespoints lc rgb "#9467bd" pt 13 ps 0.7 lw 1 \
+         src using 1:(pos(lpair(1))) with linespoints lc rgb "#9467bd" pt 13 ps 0.7 lw 1 \
              title "|λ_1 + λ_4| = |λ_2 + λ_3| (→ 0 as T → ∞)", \
-         for [i = 2:3] dsrc(file, "/lyapunov") using 1:(pos(column(c1 + i - 1))) \
+         for [i = 2:3] src using 1:(pos(column(c1 + i - 1))) \
              with linespoints lc rgb COL[i] pt PT[i] ps 0.7 lw 1 dt 2 title sprintf("|λ_%d| (→ 0 as T → ∞)", i), \
          lnT with lines lc rgb "#7f7f7f" lw 1.5 dt 4 title sprintf("ln T / T = %.1e (T = %g s)", lnT, T)
 }

@@ -71,6 +71,7 @@ if (!isnan(H)) { title = title . sprintf("\n{/*0.85 grey: past the trust horizon
 set terminal pngcairo enhanced size 900, 600 font "sans,11"
 set encoding utf8
 set output out
+eval incmark(file)   # a file whose run stopped early (complete = 0) says so (lib.gp)
 set linetype 1 lc rgb "#1f77b4"; set linetype 2 lc rgb "#ff7f0e"; set linetype 3 lc rgb "#2ca02c"
 set grid
 unset key

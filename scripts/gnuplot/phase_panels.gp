@@ -80,7 +80,7 @@ gmax = 0
 do for [i = 1:np] { gmax = merr[i] > gmax ? merr[i] : gmax }
 if (!swept) { mval[1] = cfg(file, key) }
 kunit = swept ? unitof(file, "/trajectory", key) : unitof(file, "/trajectory", x)
-kunit = kunit eq "1" ? "" : kunit     # a dimensionless value has no unit to name
+kunit = usuf(kunit)     # " rad"; a dimensionless value has no unit to name
 
 if (!exists("cols")) cols = np >= 3 ? 3 : np
 rows = (np + cols - 1) / cols
@@ -100,15 +100,18 @@ win = (exists("xmin") || exists("xmax") ? sprintf("%s ∈ %s", greek(x), rng(exi
 if (!exists("title")) {
     title = sprintf("%s%s%s%s", exists("fig") ? fig . ": " : "", cx == ct ? sprintf("State %s against %s", greek(y), greek(x)) : \
                     sprintf("Phase portrait%s %s – %s", np > 1 ? "s" : "", greek(x), greek(y)), \
-                    np == 1 && mval[1] ne "" ? sprintf(", %s = %s %s", keyname(key), vstr(mval[1]), kunit) : "", zoom ? " (zoom)" : "")
+                    np == 1 && mval[1] ne "" ? sprintf(", %s = %s%s", keyname(key), vstr(mval[1]), kunit) : "", zoom ? " (zoom)" : "")
 }
 sub1 = sprintf("%s, %d outputs%s; %s, %s", tfrom, mrows[1], np > 1 ? " per member" : "", esc(mname(file)), tol(file))
 sub2 = sprintf("%s%s", zoom ? "window " . win . (ce ? "; " : "") : "", \
                ce ? sprintf("max %s = %s over %s", elab, sci(gmax), np > 1 ? "all members" : "all outputs") : "")
+# failed members (sweep.on_failure = record) have no rows, so no panel: the title says how many
+if (swept) { load _dir(exists("ARG0") ? ARG0 : "") . "lib_failed.gp" } else { failnote = "" }
 
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8
 set output out
+eval incmark(file)   # a file whose run stopped early (complete = 0) says so (lib.gp)
 set grid
 unset key
 set autoscale xfix
@@ -124,13 +127,13 @@ top = np == 1 ? 0.85 : 1 - 115.0 / (110 + 360 * rows)
 # at least 65 px under the lowest row for its tics and label
 _H = real(size[strstrt(size, ",") + 1:])
 bot = np == 1 ? 0.1 : (65.0 / _H > 0.06 ? 65.0 / _H : 0.06)
-set multiplot layout rows, cols title sprintf("{/:Bold %s}\n{/*0.85 %s}\n{/*0.85 %s}", title, sub1, sub2) font "sans,13" \
+set multiplot layout rows, cols title sprintf("{/:Bold %s}\n{/*0.85 %s}\n{/*0.85 %s}%s", title, sub1, sub2, failline("0.85")) font "sans,13" \
     margins 0.07, 0.98, bot, top spacing 0.07, (np == 1 ? 0 : 0.09)
 set xlabel lab(x) offset 0, 0.5
 set ylabel lab(y) offset 0.8, 0
 do for [i = 1:np] {
     if (np > 1) {
-        set title sprintf("%s = %s %s%s", keyname(key), vstr(mval[i]), kunit, \
+        set title sprintf("%s = %s%s%s", keyname(key), vstr(mval[i]), kunit, \
                           ce ? sprintf("   {/*0.85 (max %s = %s)}", elab, sci(merr[i])) : "") offset 0, -0.6
     }
     _lo = exists("xmin") ? xmin : mlo[i]; _hi = exists("xmax") ? xmax : mhi[i]

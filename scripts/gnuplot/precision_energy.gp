@@ -51,6 +51,7 @@ if (!exists("title")) {
 set terminal pngcairo enhanced size 1200, 560 font "sans,11"
 set encoding utf8
 set output out
+eval incmark(file)   # a file whose run stopped early (complete = 0) says so (lib.gp)
 set linetype 1 lc rgb "#1f77b4" pt 7; set linetype 2 lc rgb "#ff7f0e" pt 5; set linetype 3 lc rgb "#2ca02c" pt 9
 set linetype 4 lc rgb "#d62728" pt 11; set linetype 5 lc rgb "#9467bd" pt 13; set linetype 6 lc rgb "#8c564b" pt 7
 set linetype 7 lc rgb "#e377c2" pt 5; set linetype 8 lc rgb "#7f7f7f" pt 9; set linetype 9 lc rgb "#bcbd22" pt 11

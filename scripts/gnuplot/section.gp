@@ -53,8 +53,15 @@ if (cx == 0 || cy == 0) {
     print sprintf("section.gp: /section of %s has no column %s or %s (columns:%s)", file, x, y, h[2:])
     exit status 1
 }
+# no crossing at all (an orbit that never reaches the surface, or a run stopped before it did): refused, not an
+# empty frame
+npts = int(real(system(q(cl) . " dump " . q(file) . " /section 2>/dev/null | grep -vc '^#'")))
+if (npts == 0) {
+    print sprintf("section.gp: /section of %s has no points (no orbit crossed the surface before the run ended): " . \
+                  "nothing to draw", file)
+    exit status 1
+}
 stats dsrc(file, "/section") using cx nooutput
-npts = STATS_records
 xspan = STATS_max - STATS_min
 kind = dattr(file, "/section", "kind")
 strobe = kind eq "stroboscopic"
@@ -68,7 +75,7 @@ keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)
 # the initial state named in the title: gamma(0), or the sweep's key and values
 s0 = word(h, swept ? 4 : 3)
 ic = swept ? sprintf("%s = %s", keyname(word(h, 2)), attr(file, "sweep_values")) : \
-     sprintf("%s(0) = %g %s", greek(s0), num(cfg(file, "initial." . s0)), unitof(file, "/section", s0))
+     sprintf("%s(0) = %g%s", greek(s0), num(cfg(file, "initial." . s0)), usuf(unitof(file, "/section", s0)))
 # an angle that winds around (a driven pendulum that rotates) is shown modulo 2 pi, in [-pi, pi)
 wrapx = unitof(file, "/section", x) eq "rad" && xspan > 2 * pi
 wr(v) = wrapx ? v - 2 * pi * floor((v + pi) / (2 * pi)) : v
@@ -87,7 +94,7 @@ if (!exists("title")) {
             sprintf("%sPoincaré section %s%s, %s", exists("fig") ? fig . ": " : "", \
                     words(surface) == 3 ? greek(sname) . " = " . word(surface, 3) : surface, dword, ic)
 }
-sub1 = sprintf("%d %s in t = %g … %g s%s; %s, %s", npts, strobe ? "records" : "crossings", t0, t1, \
+sub1 = sprintf("%d %s in t = %g … %g%s%s; %s, %s", npts, strobe ? "records" : "crossings", t0, t1, tunit(file), \
                (transient ne "" && transient ne "0") ? " (after a transient of " . transient . \
                (strstrt(transient, "%") ? ")" : " s)") : "", esc(mname(file)), tol(file))
 rname = words(surface) == 3 ? "|" . greek(sname) . (word(surface, 3) eq "0" ? "" : " - " . word(surface, 3)) . "|" : "|surface(x)|"
@@ -96,13 +103,16 @@ sub2 = strobe ? sprintf("every point an exact stop of the integration; %s", eacc
                rname, res == 0 ? "= 0 exactly" : "= " . sci(res), eacc(file))
 if (!exists("ps")) ps = npts > 10000 ? 0.2 : 0.35
 if (!swept && !isnan(horizon(file))) { sub2 = sub2 . sprintf("; grey: past the trust horizon t = %g s", horizon(file)) }
+# a sweep's failed members (sweep.on_failure = record) have no points: the title says how many
+if (swept) { load _dir(exists("ARG0") ? ARG0 : "") . "lib_failed.gp" } else { failnote = "" }
 
 set terminal pngcairo enhanced size @size font "sans,11"
 set encoding utf8
 set output out
+eval incmark(file)   # a file whose run stopped early (complete = 0) says so (lib.gp)
 set grid
 unset key
-set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}", title, sub1, sub2) offset 0, -0.3
+set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}%s", title, sub1, sub2, failline("0.9")) offset 0, -0.3
 set xlabel ulab(greek(x) . (wrapx ? " mod 2π" : ""), unitof(file, "/section", x))
 set ylabel ulab(greek(y), unitof(file, "/section", y))
 set offsets graph 0.03, graph 0.03, graph 0.03, graph 0.03

@@ -59,6 +59,7 @@ if (!exists("title")) {
 set terminal pngcairo enhanced size 900, 600 font "sans,11"
 set encoding utf8
 set output out
+eval incmark(file)   # a file whose run stopped early (complete = 0) says so (lib.gp)
 set linetype 1 lc rgb "#1f77b4"; set linetype 2 lc rgb "#ff7f0e"; set linetype 3 lc rgb "#2ca02c"
 set linetype 4 lc rgb "#d62728"; set linetype 5 lc rgb "#9467bd"; set linetype 6 lc rgb "#8c564b"
 set linetype cycle 6
@@ -66,16 +67,16 @@ set title title font "sans,13"
 set grid
 set key at screen 0.5, screen 0.015 center bottom horizontal Left reverse samplen 3 width 2
 set bmargin 5.5
-set xlabel sprintf("%s (%s)", tname, tu)
-set ylabel same ? (cg > 0 && ct > 0 ? sprintf("angle (%s)", yunit) : sprintf("state (%s)", yunit)) : "state (units in legend)"
+set xlabel ulab(tname, tu)
+set ylabel same ? (cg > 0 && ct > 0 ? ulab("angle", yunit) : ulab("state", yunit)) : "state (units in legend)"
 if (exists("tmax")) { set xrange [*:tmax]; set autoscale xfixmin } else { set autoscale xfix }
 H = horizon(file)
 if (!isnan(H)) { # a verified run: past its trust horizon the curves are a shadow of the orbit, not the orbit
     set object 1 rect from first H, graph 0 to graph 1, graph 1 behind fc rgb "#e4e4e4" fs solid 1.0 noborder
-    set label 1 sprintf(" past the trust horizon %s = %g %s", tname, H, tu) at first H, graph 0.96 left front \
+    set label 1 sprintf(" past the trust horizon %s = %g%s", tname, H, usuf(tu)) at first H, graph 0.96 left front \
         font "sans,9" tc rgb "#555555"
 }
 lname(c) = (_n = word(h, c + 1), _n eq "gamma" ? "γ" : _n eq "theta" ? "θ" : esc(_n))
 plot for [j = 1:nc] src(file) using 1:(column(int(word(cols, j)))) with lines lw 1.2 lt j \
-     title sprintf("%s(%s) (%s)", lname(int(word(cols, j))), tname, unitn(u, int(word(cols, j))))
+     title ulab(sprintf("%s(%s)", lname(int(word(cols, j))), tname), unitn(u, int(word(cols, j))))
 set output

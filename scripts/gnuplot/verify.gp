@@ -43,6 +43,7 @@ sub = isnan(H) ? sprintf("no trust horizon: max |x - x_{ref}| = %s ≤ threshold
 set terminal pngcairo enhanced size 900, 600 font "sans,11"
 set encoding utf8
 set output out
+eval incmark(file)   # a file whose run stopped early (complete = 0) says so (lib.gp)
 set title sprintf("{/:Bold %s}\n{/*0.9 %s}", title, sub)
 set grid
 set logscale y
@@ -60,7 +61,7 @@ ds = "max |x - x_{ref}| (state units)"; th = sprintf("verify.threshold = %s", ni
 if (ce > 0) {
     plot dsrc(file, "/verify") using 1:(zero(column(cs))) with lines lw 1.3 lc rgb "#1f77b4" title ds, \
          dsrc(file, "/verify") using 1:(zero(column(ce))) with lines lw 1 lc rgb "#ff7f0e" \
-         title sprintf("|E - E_{ref}| (%s)", unitof(file, "/verify", "energy_difference")), \
+         title ulab("|E - E_{ref}|", unitof(file, "/verify", "energy_difference")), \
          thr with lines dt 3 lw 1.2 lc rgb "#d62728" title th
 } else {
     plot dsrc(file, "/verify") using 1:(zero(column(cs))) with lines lw 1.3 lc rgb "#1f77b4" title ds, \

@@ -170,7 +170,9 @@ static void crossings_report(const struct cl_collect *C, struct cl_report *rep)
     const struct cl_stats *t = &C->r->stats;
     long ns = cl_plan_collect_rows(C, "/section"), nb = cl_plan_collect_rows(C, "/bifurcation");
     char text[sizeof rep->line[0].text];
-    size_t n = (size_t)snprintf(text, sizeof text, "%ld found", t->crossings);
+    /* a sweep's count is the total over its members (as the counters line's) */
+    size_t n = sc->sweep_n ? (size_t)snprintf(text, sizeof text, "%ld found over all %d members", t->crossings, C->r->members)
+                           : (size_t)snprintf(text, sizeof text, "%ld found", t->crossings);
     if (sc->has_section) {
         n += (size_t)snprintf(text + n, sizeof text - n, "; /section %ld (%s, %s)", ns, sc->section.text, sc->section_direction);
     }

@@ -217,7 +217,12 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     for (int i = 0; i < r->report.nline; i++) { /* the analyses' lines, in registry order */
         printf("  %-9s %s\n", r->report.line[i].label, r->report.line[i].text);
     }
-    printf("  counters  %ld steps, %ld attempts, %ld rejected, %ld RHS evaluations", r->stats.steps,
+    /* a sweep's counters are sums over its members (the failed ones too); "failed steps" as the file's failed_steps */
+    char all_members[64] = "";
+    if (sc->sweep_n) {
+        snprintf(all_members, sizeof all_members, "over all %d members: ", r->members);
+    }
+    printf("  counters  %s%ld steps, %ld attempts, %ld failed steps, %ld RHS evaluations", all_members, r->stats.steps,
            r->stats.attempts, r->stats.failed, r->stats.rhs_evals);
     if (r->stats.jac_evals) {
         printf(", %ld Jacobians", r->stats.jac_evals);
@@ -226,8 +231,8 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     if (r->stats.stab_checked && r->stats.stab_limited > 0) { /* integrator.stability */
         const struct cl_stats *t = &r->stats;
         double share = (double)t->stab_limited / (double)(t->stab_limited + t->acc_limited);
-        printf("  stability %ld of %ld step sizes (%.4g %%) set by the stability limit, not the error estimate "
-               "(t = %.6g .. %.6g s, %.4g %% of the time)\n", t->stab_limited, t->stab_limited + t->acc_limited,
+        printf("  stability %s%ld of %ld step sizes (%.4g %%) set by the stability limit, not the error estimate "
+               "(t = %.6g .. %.6g s, %.4g %% of the time)\n", all_members, t->stab_limited, t->stab_limited + t->acc_limited,
                100 * share, t->stab_first_t, t->stab_last_t, t->stab_span > 0 ? 100 * t->stab_time / t->stab_span : 0.0);
         if (share > 0.5) {
             printf("            mostly stability-limited: stiff for an explicit method; an implicit one takes the "
