@@ -124,7 +124,7 @@ Wd = study ? (n > 7 ? 200 + 100 * n : 900) : (n > 4 ? 900 + 150 * (n - 4) : 900)
 set terminal pngcairo enhanced size Wd, 600 font "sans,11"
 set encoding utf8
 set output out
-do for [_i = 1:n] { eval incmark(fname[_i]) }   # a file whose run stopped early (complete = 0) says so
+do for [_i = 1:(exists("files") ? words(files) : 1)] { eval incmark(fname[_i]) }   # a file whose run stopped early (complete = 0) says so
 set linetype 1 lc rgb "#1f77b4"; set linetype 2 lc rgb "#ff7f0e"; set linetype 3 lc rgb "#2ca02c"
 set linetype 4 lc rgb "#d62728"; set linetype 5 lc rgb "#9467bd"; set linetype 6 lc rgb "#8c564b"
 set linetype 7 lc rgb "#e377c2"; set linetype 8 lc rgb "#7f7f7f"; set linetype cycle 8
