@@ -176,9 +176,28 @@ struct cl_system {
     /* How to draw it in the plane (`chaoslab animate`, the geometry figure of `plot`), or NULL
      * (default): not drawable. Built-ins: static; a system from scene text: owned by the instance. */
     const struct cl_drawing *drawing;
+    /* Which state variables are angles, periodic with period 2 pi (the recorded crossings of
+     * /section and /bifurcation and the figures wrap them to (-pi, pi], output.wrap_angles), and
+     * why: dim entries of enum cl_angle. NULL (default, the built-in systems): the state
+     * variables whose unit is "rad". A system from scene text always sets it. */
+    const int *angles;
 };
 /* sys->energy_unit, or "J". */
 const char *cl_system_energy_unit(const struct cl_system *sys);
+/* Why a state variable is an angle (struct cl_system.angles). */
+enum cl_angle {
+    CL_ANGLE_NONE = 0,    /* not an angle */
+    CL_ANGLE_UNIT = 1,    /* a built-in system's state of unit "rad" */
+    CL_ANGLE_DECLARED = 2, /* named by the scene ([lagrangian] or [ode] angles = ...) */
+    CL_ANGLE_INFERRED = 3, /* the equations are 2 pi-periodic in it (symbolic.cc) */
+};
+/* Why state i of sys is an angle: enum cl_angle (CL_ANGLE_NONE for i out of range). */
+int cl_system_angle(const struct cl_system *sys, int i);
+/* The reason in words: "unit rad", "declared", "inferred" ("" for CL_ANGLE_NONE). */
+const char *cl_system_angle_why(int why);
+/* x wrapped to (-pi, pi]: x - 2 pi k for the integer k that puts it there, computed exactly
+ * (remainder() with the double 2 pi); x itself when it is in (-pi, pi] already. */
+double cl_system_wrap_angle(double x);
 
 int cl_system_nparams(const struct cl_system *sys);
 
@@ -417,6 +436,9 @@ struct cl_scene {
     char trajectory_text[8];         /* output.trajectory: auto|on|off (auto: on unless a crossing analysis) */
     int trajectory;                  /* resolved output.trajectory */
     char work_text[8];               /* output.work: auto|on|off (default auto) */
+    int wrap_angles;                 /* output.wrap_angles: 1 (default on) writes the angles of /section and
+                                        /bifurcation wrapped to (-pi, pi] (cl_system_angle), and the figures
+                                        wrap them; /trajectory keeps the integration state */
     char on_failure[8];              /* sweep.on_failure: stop|record (default stop) */
     int work;                        /* resolved: integrate the work W (auto: where energy is not conserved) */
     int conservative;                /* resolved: 1 when no enabled effect does work (energy is conserved) */

@@ -18,6 +18,35 @@
 
 /* ---- datasets ---- */
 
+/* A dataset's angles: the attribute angle_columns names its columns that are angles (when it has any),
+ * and where t->wrap says so (/section, /bifurcation, output.wrap_angles = on) they are wrapped to
+ * (-pi, pi] as they are written, named by wrapped_columns (empty when off); /trajectory keeps them. */
+static enum cl_status angle_attrs(struct cl_h5 *h, const struct cl_table_spec *t, struct cl_h5_table *T,
+                                  struct cl_error *e)
+{
+    const char *names[CL_COLS_MAX];
+    int n = 0, wrap[CL_COLS_MAX];
+    for (int c = 0; c < t->ncol; c++) {
+        if (t->angle[c]) {
+            names[n++] = t->cols[c];
+        }
+        wrap[c] = t->wrap && t->angle[c];
+    }
+    if (n == 0) {
+        return CL_OK;
+    }
+    if (cl_h5_attr_strings(h, t->dataset, "angle_columns", n, names, e) != CL_OK) {
+        return e->code;
+    }
+    if (strcmp(t->dataset, "/trajectory") == 0) {
+        return CL_OK; /* the integration state: never wrapped */
+    }
+    if (cl_h5_attr_strings(h, t->dataset, "wrapped_columns", t->wrap ? n : 0, names, e) != CL_OK) {
+        return e->code;
+    }
+    return t->wrap ? cl_h5_table_wrap(T, wrap, e) : CL_OK;
+}
+
 /* sweep.on_failure = record: a sweep member whose integration fails is recorded, not fatal. */
 static int records_failures(const struct cl_scene *sc)
 {
@@ -47,8 +76,9 @@ static enum cl_status open_tables(struct cl_h5 *h, struct cl_collect *C, struct 
     for (int a = 0; a < P->n_an; a++) {
         for (int j = 0; j < P->ntab[a]; j++) {
             const struct cl_table_spec *t = &P->tab[a][j];
-            if (t->dataset && !(C->T[a][j] = cl_h5_table_create(h, t->dataset, t->ncol, t->cols, t->units, t->doc,
-                                                                 t->block, e))) {
+            if (t->dataset && (!(C->T[a][j] = cl_h5_table_create(h, t->dataset, t->ncol, t->cols, t->units, t->doc,
+                                                                  t->block, e)) ||
+                               angle_attrs(h, t, C->T[a][j], e) != CL_OK)) {
                 return e->code;
             }
         }

@@ -11,7 +11,10 @@
 # Variables: cl (chaoslab executable, default "chaoslab"), file, out (default: file's name with
 # _bifurcation.png), fig (optional: prefix of the title, e.g. "Fig 3.10"), y (optional: the recorded
 # column plotted, default the first recorded one), title (optional: replaces the first title line),
-# ps (optional: point size, default 0.25), size (optional: "W,H" in pixels, default "1000,700").
+# ps (optional: point size, default 0.25), size (optional: "W,H" in pixels, default "1000,700"), wrap
+# (optional: angle columns, separated by spaces, shown wrapped to (-pi, pi]). The angles are in
+# /bifurcation wrapped already (output.wrap_angles = on, attribute wrapped_columns); the axis says
+# "mod 2π" when the wrap changed one of its values (attribute wrapped_values).
 
 if (!exists("cl")) cl = "chaoslab"
 if (!exists("file")) {
@@ -41,6 +44,12 @@ if (cy == 0 || words(h) < 3) {
 }
 stats dsrc(file, "/bifurcation") using 1 nooutput
 npts = STATS_records
+_wc = dattr(file, "/bifurcation", "wrapped_columns"); _wn = dattr(file, "/bifurcation", "wrapped_values")
+_wk = (_k = 0, sum [_j = 1:words(_wc)] (word(_wc, _j) eq y ? (_k = _j, 0) : 0), _k)
+wrapy = wrapped(y)
+if (wrapy) { stats dsrc(file, "/bifurcation") using cy nooutput }
+mody = wrapy && ((_wk > 0 && int(word(_wn, _wk)) > 0) || STATS_min <= -pi || STATS_max > pi)
+wr(v) = wrapy ? wrapto(v) : v
 surface = dattr(file, "/bifurcation", "surface")
 dir = dattr(file, "/bifurcation", "direction")
 res = dattr(file, "/bifurcation", "max_residual")
@@ -69,8 +78,8 @@ set grid
 unset key
 set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}", title, sub1, sub2) offset 0, -0.3
 set xlabel ulab(keyname(key), unitof(file, "/bifurcation", key))
-set ylabel ulab(greek(y), unitof(file, "/bifurcation", y))
+set ylabel ulab(greek(y) . (mody ? " mod 2π" : ""), unitof(file, "/bifurcation", y))
 set autoscale xfix
 set offsets graph 0.02, graph 0.02, graph 0.03, graph 0.03
-plot dsrc(file, "/bifurcation") using 1:cy with points pt 7 ps ps lc rgb "#1f77b4"
+plot dsrc(file, "/bifurcation") using 1:(wr(column(cy))) with points pt 7 ps ps lc rgb "#1f77b4"
 set output

@@ -75,6 +75,20 @@ accuracy(f, h) = eacc(f)
 notstate(w) = (w eq "work" || w eq "energy" || w eq "energy_rel_error" || w eq "energy_abs_error" || \
                w eq "energy_rel_change" || w eq "energy_abs_change" || w eq "energy_balance_error")
 
+# ---- angles ----
+# wrap: the names of the columns that are angles, separated by spaces, which a figure shows wrapped to
+# (-pi, pi]; `chaoslab plot` passes a dataset's attribute angle_columns unless the run had
+# output.wrap_angles = off (by hand: wrap='theta1 theta2'). /section and /bifurcation hold them wrapped
+# already (attribute wrapped_columns), /trajectory as integrated.
+wrapped(n) = exists("wrap") ? (sum [_j = 1:words(wrap)] (word(wrap, _j) eq n ? 1 : 0)) > 0 : 0
+# v wrapped to (-pi, pi], as chaoslab writes /section and /bifurcation: v itself when it is inside
+wrapto(v) = v - 2 * pi * ceil((v - pi) / (2 * pi))
+# for lines: v wrapped, or NaN (a break in the line, not a stroke across the plot) where it jumps by more
+# than pi from the last value (it passed +-pi); _lx and _ly hold the last x and y: NaN before each plot
+_lx = NaN; _ly = NaN
+wrapx(v) = (_wv = wrapto(v), _wj = abs(_wv - _lx) > pi, _lx = _wv, _wj ? NaN : _wv)
+wrapy(v) = (_wv = wrapto(v), _wj = abs(_wv - _ly) > pi, _ly = _wv, _wj ? NaN : _wv)
+
 # ---- any dataset, and the configuration ----
 # a key of the resolved configuration (root attribute "config"), without its unit comment
 cfg(f, k) = system(q(cl) . " info " . q(f) . " --attr config 2>/dev/null | awk -v k=" . q(k) . \

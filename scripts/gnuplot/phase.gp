@@ -2,14 +2,16 @@
 #
 # Two panels side by side (multiplot). A system with other state names pairs each column NAME
 # with NAME_dot; a one-dimensional system, which has no phase plane, shows its state against the
-# independent variable instead. The title names the method, its tolerance (or dt) and the
+# independent variable instead. An angle (a column named by the variable wrap, which `chaoslab plot`
+# passes: the angles of /trajectory, stored as integrated) that leaves (-pi, pi] is shown wrapped there,
+# its axis labelled "mod 2π" and its line broken where it passes ±pi; one that stays inside is unchanged. The title names the method, its tolerance (or dt) and the
 # accuracy of the run, max |dE/E0| over the outputs.
 #
 #   gnuplot -e "cl='build/chaoslab'; file='run.h5'; out='run_phase.png'" scripts/gnuplot/phase.gp
 #
 # Variables: cl (chaoslab executable, default "chaoslab"), file, out (default: file's name with
 # _phase.png), tmin (optional: drop the transient before tmin, as the thesis drops the first 10 %),
-# title (optional).
+# title (optional), wrap (optional: the angle columns shown wrapped, separated by spaces).
 
 if (!exists("cl")) cl = "chaoslab"
 if (!exists("file")) {
@@ -63,10 +65,23 @@ if (!exists("title")) {
 }
 lname(c) = (_n = word(h, c + 1), _n eq "gamma" ? "γ" : _n eq "theta" ? "θ" : _n eq "gamma_dot" ? "dγ/dt" : \
             _n eq "theta_dot" ? "dθ/dt" : esc(_n))
-alabel(c) = ulab(lname(c), unitn(u, c))
+alabel(c, w) = ulab(lname(c) . (w ? " mod 2π" : ""), unitn(u, c))
 t0 = exists("tmin") ? tmin : -1e300
 H = horizon(file)
 if (!isnan(H)) { title = title . sprintf("\n{/*0.85 grey: past the trust horizon t = %g s (verify)}", H) }
+
+# which panels' axes are angles that leave (-pi, pi] (read before the multiplot: stats draws nothing)
+array WX[np]; array WY[np]
+do for [k = 1:np] {
+    WX[k] = 0; WY[k] = 0
+    do for [_a = 1:2] {
+        _c = int(word(_a == 1 ? px : py, k))
+        if (wrapped(word(h, _c + 1))) {
+            eval sprintf("stats src(file) using %d nooutput", _c)
+            if (_a == 1) { WX[k] = STATS_min <= -pi || STATS_max > pi } else { WY[k] = STATS_min <= -pi || STATS_max > pi }
+        }
+    }
+}
 
 set terminal pngcairo enhanced size 900, 600 font "sans,11"
 set encoding utf8
@@ -78,13 +93,19 @@ set multiplot layout 1, np title title . (exists("tmin") ? sprintf(" (t ≥ %g)"
     margins 0.08, 0.98, 0.11, 0.88 spacing 0.08, 0
 do for [k = 1:np] {
     cx = int(word(px, k)); cy = int(word(py, k))
-    set xlabel alabel(cx)
-    set ylabel alabel(cy) offset 1, 0
+    wx = WX[k]; wy = WY[k]
+    set xlabel alabel(cx, wx)
+    set ylabel alabel(cy, wy) offset 1, 0
+    if (wx) { set xrange [-pi:pi] } else { set autoscale x }
+    if (wy) { set yrange [-pi:pi] } else { set autoscale y }
+    fx(v) = wx ? wrapx(v) : v
+    fy(v) = wy ? wrapy(v) : v
+    _lx = NaN; _ly = NaN
     if (isnan(H)) {
-        plot src(file) using ($1 >= t0 ? column(cx) : NaN):(column(cy)) with lines lw 0.8 lt k
+        plot src(file) using ($1 >= t0 ? fx(column(cx)) : NaN):(fy(column(cy))) with lines lw 0.8 lt k
     } else { # past the trust horizon in grey, under the part that can be trusted
-        plot src(file) using ($1 >= t0 && $1 >= H ? column(cx) : NaN):(column(cy)) with lines lw 0.6 lc rgb "#c4c4c4", \
-             src(file) using ($1 >= t0 && $1 <= H ? column(cx) : NaN):(column(cy)) with lines lw 0.8 lt k
+        plot src(file) using ($1 >= t0 && $1 >= H ? fx(column(cx)) : NaN):(fy(column(cy))) with lines lw 0.6 lc rgb "#c4c4c4", \
+             src(file) using ($1 >= t0 && $1 <= H ? fx(column(cx)) : NaN):(fy(column(cy))) with lines lw 0.8 lt k
     }
 }
 unset multiplot

@@ -15,7 +15,9 @@
 # first state against time), xmin, xmax, ymin, ymax (optional: the window shown, a zoom;
 # each one alone is allowed), tmin (optional: drop outputs before tmin [s]), cols (optional: panels per
 # row, default 3), lw (optional: line width, default 0.6), title (optional: replaces the first title
-# line), size (optional: "W,H" in pixels; default 1200 wide, 360 px per row, 900 x 700 for one panel).
+# line), size (optional: "W,H" in pixels; default 1200 wide, 360 px per row, 900 x 700 for one panel),
+# wrap (optional: the angle columns, separated by spaces; `chaoslab plot` passes /trajectory's angles): a
+# member whose angle on an axis leaves (-pi, pi] shows it wrapped there, its line broken where it passes ±pi.
 # The data are read once (chaoslab dump), split into one block per member by awk and kept in memory.
 
 if (!exists("cl")) cl = "chaoslab"
@@ -133,9 +135,13 @@ do for [i = 1:np] {
         set title sprintf("%s = %s %s%s", keyname(key), vstr(mval[i]), kunit, \
                           ce ? sprintf("   {/*0.85 (max %s = %s)}", elab, sci(merr[i])) : "") offset 0, -0.6
     }
-    _lo = exists("xmin") ? xmin : mlo[i]; _hi = exists("xmax") ? xmax : mhi[i]
+    _wx = wrapped(x) && (mlo[i] <= -pi || mhi[i] > pi)   # this member's x leaves (-pi, pi]: wrapped
+    _lo = exists("xmin") ? xmin : _wx ? -pi : mlo[i]; _hi = exists("xmax") ? xmax : _wx ? pi : mhi[i]
     set xtics xstep(1.1 * (_hi - _lo))
-    plot $D index (i - 1) using cx:cy with lines lw lw lc rgb "#1f77b4"
+    set xlabel ulab(greek(x) . (_wx ? " mod 2π" : ""), unitof(file, "/trajectory", x)) offset 0, 0.5
+    _lx = NaN; _ly = NaN
+    plot $D index (i - 1) using (_wx ? wrapx(column(cx)) : column(cx)):(wrapped(y) ? wrapy(column(cy)) : column(cy)) \
+         with lines lw lw lc rgb "#1f77b4"
 }
 unset multiplot
 set output

@@ -6,7 +6,10 @@
 # the number of crossings and the time span; the subtitle says how accurate the points are: method and
 # tolerance, how far the points lie from the surface (max_residual of /section) and the
 # largest energy error at the crossings (root attribute max_energy_error; where effects do work, the
-# balance |E - E0 - W|). An angle on the x axis that winds beyond 2 pi is shown modulo 2 pi.
+# balance |E - E0 - W|). The angles are in /section wrapped to (-pi, pi] already (output.wrap_angles = on;
+# attribute wrapped_columns); an axis whose angle the wrap changed somewhere (attribute wrapped_values) says
+# "mod 2π". The columns named by the variable wrap are wrapped here too (files written with the wrap off
+# show their values as integrated: `chaoslab plot` then passes no wrap).
 #
 #   gnuplot -e "cl='build/chaoslab'; file='out/fig3_8_section_gamma1_4.h5'; out='out/fig3_8.png'" scripts/gnuplot/section.gp
 #
@@ -14,7 +17,8 @@
 # _section.png), fig (optional: prefix of the title, e.g. "Fig 3.8"), x, y (optional: the column
 # names plotted, default theta and theta_dot, or as said below), title (optional: replaces the first title line),
 # ps (optional: point size, default 0.35, 0.2 above 10000 points), size (optional: "W,H" in pixels,
-# default "900,750"). A sweep (first column the swept key) colours the points by the member's value.
+# default "900,750"), wrap (optional: angle columns, separated by spaces, shown wrapped to (-pi, pi]). A
+# sweep (first column the swept key) colours the points by the member's value.
 
 if (!exists("cl")) cl = "chaoslab"
 if (!exists("file")) {
@@ -55,7 +59,6 @@ if (cx == 0 || cy == 0) {
 }
 stats dsrc(file, "/section") using cx nooutput
 npts = STATS_records
-xspan = STATS_max - STATS_min
 kind = dattr(file, "/section", "kind")
 strobe = kind eq "stroboscopic"
 surface = dattr(file, "/section", "surface")
@@ -69,9 +72,13 @@ keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)
 s0 = word(h, swept ? 4 : 3)
 ic = swept ? sprintf("%s = %s", keyname(word(h, 2)), attr(file, "sweep_values")) : \
      sprintf("%s(0) = %g %s", greek(s0), num(cfg(file, "initial." . s0)), unitof(file, "/section", s0))
-# an angle that winds around (a driven pendulum that rotates) is shown modulo 2 pi, in [-pi, pi)
-wrapx = unitof(file, "/section", x) eq "rad" && xspan > 2 * pi
-wr(v) = wrapx ? v - 2 * pi * floor((v + pi) / (2 * pi)) : v
+# an angle that winds around (a driven pendulum that rotates) is shown wrapped to (-pi, pi]: as written (the
+# attribute wrapped_values counts the values the wrap changed, one per column of wrapped_columns), or here
+_wc = dattr(file, "/section", "wrapped_columns"); _wn = dattr(file, "/section", "wrapped_values")
+_wk = (_k = 0, sum [_j = 1:words(_wc)] (word(_wc, _j) eq x ? (_k = _j, 0) : 0), _k)
+wrapx = wrapped(x)
+modx = wrapx && ((_wk > 0 && int(word(_wn, _wk)) > 0) || STATS_min <= -pi || STATS_max > pi)
+wr(v) = wrapx ? wrapto(v) : v
 # the direction in words, for the thesis's surface gamma = 0: up = "dγ/dt > 0"
 sname = word(surface, 1)
 dword = dir eq "up" ? (words(surface) == 3 ? sprintf(", d%s/dt > 0", greek(sname)) : ", crossed upward") : \
@@ -103,7 +110,7 @@ set output out
 set grid
 unset key
 set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}", title, sub1, sub2) offset 0, -0.3
-set xlabel ulab(greek(x) . (wrapx ? " mod 2π" : ""), unitof(file, "/section", x))
+set xlabel ulab(greek(x) . (modx ? " mod 2π" : ""), unitof(file, "/section", x))
 set ylabel ulab(greek(y), unitof(file, "/section", y))
 set offsets graph 0.03, graph 0.03, graph 0.03, graph 0.03
 if (swept) {

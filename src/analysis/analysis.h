@@ -45,9 +45,16 @@ struct cl_table_spec {
     int state_col, nstate;/* source > 0: the compared coordinates, nstate columns from state_col */
     int value_col, nvalue;/* nvalue > 0: estimates with errors, nvalue values from value_col and their
                              errors right after them (/lyapunov); 0: none */
+    int angle[CL_COLS_MAX]; /* 1: the column is an angle of the state (cl_system_angle), named by the dataset's
+                               attribute angle_columns (default 0) */
+    int wrap;             /* 1: its angle columns are written wrapped to (-pi, pi] (output.wrap_angles; /section
+                             and /bifurcation) and named by wrapped_columns; the rows, which verify compares,
+                             keep the integration state. 0 (default): written as integrated */
 };
 
 void cl_plan_table_col(struct cl_table_spec *t, const char *name, const char *unit);
+/* A column of state variable i of s, marked as an angle when it is one. */
+void cl_plan_table_state(struct cl_table_spec *t, const struct cl_system *s, int i);
 
 struct cl_analysis;
 

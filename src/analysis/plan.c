@@ -18,6 +18,14 @@ void cl_plan_table_col(struct cl_table_spec *t, const char *name, const char *un
     }
 }
 
+void cl_plan_table_state(struct cl_table_spec *t, const struct cl_system *s, int i)
+{
+    if (t->ncol < CL_COLS_MAX) {
+        t->angle[t->ncol] = cl_system_angle(s, i) != CL_ANGLE_NONE;
+    }
+    cl_plan_table_col(t, s->state_names[i], s->state_units[i]);
+}
+
 struct unit_of {
     const char *key;  /* the full key looked for */
     const char *unit; /* its unit, when found */

@@ -215,8 +215,9 @@ static struct cl_table_spec *section_table(struct cl_plan *P, int a, const char 
     lead_cols(P, t);
     cl_plan_table_col(t, s->time_name, P->time_unit);
     for (int i = 0; i < s->dim; i++) {
-        cl_plan_table_col(t, s->state_names[i], s->state_units[i]);
+        cl_plan_table_state(t, s, i);
     }
+    t->wrap = P->sc->wrap_angles; /* the angles wrapped as they are written (the rows keep them as integrated) */
     t->source = 1; /* verify: matched by the time, the state compared */
     t->time_col = P->swept;
     t->state_col = P->swept + 1;
@@ -482,12 +483,17 @@ static enum cl_status bif_plan(struct cl_plan *P, int a, struct cl_error *e)
     t->member_rows = 1;
     lead_cols(P, t);
     t->source = 2; /* verify: the recorded coordinates, matched by the time among them or in order */
+    t->wrap = sc->wrap_angles; /* the angles wrapped as they are written */
     t->time_col = -1;
     t->state_col = P->swept;
     t->nstate = sc->bifurcation_nrecord;
     for (int i = 0; i < sc->bifurcation_nrecord; i++) {
         int j = sc->bifurcation_record[i]; /* j = dim: the time */
-        cl_plan_table_col(t, j < s->dim ? s->state_names[j] : s->time_name, j < s->dim ? s->state_units[j] : P->time_unit);
+        if (j < s->dim) {
+            cl_plan_table_state(t, s, j);
+        } else {
+            cl_plan_table_col(t, s->time_name, P->time_unit);
+        }
         t->time_col = j == s->dim ? P->swept + i : t->time_col;
     }
     return add_surface(P, a, &sc->bifurcation, e);

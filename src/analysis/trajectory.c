@@ -27,7 +27,7 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
     cl_plan_swept_cols(P, t);
     cl_plan_table_col(t, s->time_name, P->time_unit);
     for (int i = 0; i < s->dim; i++) {
-        cl_plan_table_col(t, s->state_names[i], s->state_units[i]);
+        cl_plan_table_state(t, s, i); /* angles marked, never wrapped: the integration state */
     }
     if (P->with_work) {
         cl_plan_table_col(t, "work", cl_system_energy_unit(s));

@@ -110,6 +110,7 @@ struct plot_file {
     char lyap[1024]; /* the columns of /lyapunov ("" without it) */
     int sweep;       /* 1: the file has the root attribute sweep_key */
     char grid[256];  /* the swept keys of a sweep of several keys, "KEY1 x KEY2" ("" otherwise) */
+    int wrap_off;    /* 1: the run had output.wrap_angles = off (its configuration says so) */
     int drawable;    /* 1: one run of a system with a drawing: df is open */
     struct cl_draw_file df;
 };
@@ -177,6 +178,10 @@ static enum cl_status plot_file_read(const char *file, struct plot_file *pf, str
     }
     free(key);
     free(keys);
+    char *config = NULL;
+    pf->wrap_off = cl_h5_attr_get_text(file, "config", &config, &none) == CL_OK &&
+                   (strncmp(config, "output.wrap_angles = off", 24) == 0 || strstr(config, "\noutput.wrap_angles = off"));
+    free(config);
     struct cl_error why = {CL_OK, ""}; /* not drawable (CL_ERR_USAGE): the figure's need says so */
     pf->drawable = pf->traj[0] && !pf->sweep && cl_frames_open(file, &pf->df, &why) == CL_OK;
     if (pf->traj[0] && !pf->sweep && !pf->drawable && why.code != CL_ERR_USAGE) {
@@ -216,6 +221,29 @@ static int plot_geometry(struct plot_file *pf, const char *script, const char *v
     unlink(cl_cli_tmpdir_path(1, "frame.dat"));
     unlink(cl_cli_tmpdir_path(2, "frame.gp"));
     return rc;
+}
+
+/* The gnuplot variable wrap for a figure of dataset ds: its angle columns (the attribute angle_columns,
+ * names separated by spaces), which the script wraps to (-pi, pi] (idempotent on /section and
+ * /bifurcation, written wrapped); nothing when the run had output.wrap_angles = off or there are none.
+ * The names reach gnuplot as one quoted string (cl_cli_gp_assign), which the scripts only compare with
+ * column names. Returns 0, or -1 when out of memory. */
+static int plot_wrap(const char *file, const char *ds, const struct plot_file *pf, char *vars, size_t len)
+{
+    char attr[128], *names = NULL, *more = malloc(len);
+    struct cl_error none = {CL_OK, ""};
+    if (!more) {
+        return -1;
+    }
+    snprintf(attr, sizeof attr, "%.100s/angle_columns", ds);
+    snprintf(more, len, "%s", vars);
+    if (!pf->wrap_off && cl_h5_attr_get_text(file, attr, &names, &none) == CL_OK && names[0] &&
+        cl_cli_gp_assign(more, len, "wrap", names) == 0) {
+        snprintf(vars, len, "%s", more); /* names gnuplot cannot take (a control character): not wrapped */
+    }
+    free(names);
+    free(more);
+    return 0;
 }
 
 /* The bits of enum plot_need that do not hold for pf. */
@@ -335,7 +363,7 @@ static int plot_render(const char *file, const char *dir, struct plot_file *pf)
         snprintf(png, sizeof png, "%s/%s_%s.png", outdir, stem, f->suffix);
         vars[0] = '\0';
         if (cl_cli_gp_assign(vars, sizeof vars, "cl", self) != 0 || cl_cli_gp_assign(vars, sizeof vars, "file", file) != 0 ||
-            cl_cli_gp_assign(vars, sizeof vars, "out", tmp_png) != 0) {
+            cl_cli_gp_assign(vars, sizeof vars, "out", tmp_png) != 0 || plot_wrap(file, f->dataset, pf, vars, sizeof vars) != 0) {
             cl_cli_tmpdir_remove();
             return cl_cli_usage("plot", "paths with control characters (or too long) are not supported");
         }

@@ -9,7 +9,8 @@
 static void describe_show(FILE *f)
 {
     fprintf(f, "Shows the system a scene defines, without running it: the state, the parameters and effects with\n"
-           "their values, and for a system written in the scene (system = lagrangian or ode) the equations\n"
+           "their values, the angles (wrapped to (-pi, pi] in sections and figures) and why each is one, and for\n"
+           "a system written in the scene (system = lagrangian or ode) the equations\n"
            "chaoslab derived from it (first-order form, mass matrix, energy, effects), whether the symplectic\n"
            "methods apply, and how its code was made (compiled, or from the cache).\n");
 }
@@ -49,6 +50,33 @@ static int show_key(const struct cl_syskey *k, void *user)
         break;
     }
     return 0;
+}
+
+/* The line "angles: NAME (why), ...": the state variables wrapped to (-pi, pi] in /section,
+ * /bifurcation and the figures, and why each is an angle. */
+static void show_angles(const struct cl_scene *sc)
+{
+    const struct cl_system *s = sc->sys;
+    int n = 0, inferred = 0;
+    printf("angles:");
+    for (int i = 0; i < s->dim; i++) {
+        int why = cl_system_angle(s, i);
+        if (why == CL_ANGLE_NONE) {
+            continue;
+        }
+        printf("%s %s (%s)", n++ ? "," : "", s->state_names[i], cl_system_angle_why(why));
+        inferred |= why == CL_ANGLE_INFERRED;
+    }
+    if (n == 0) {
+        printf(" none%s\n", s->angles ? " (declare them with angles = ... in [lagrangian] or [ode])" : "");
+        return;
+    }
+    printf("; %s\n", sc->wrap_angles ? "wrapped to (-pi, pi] in /section, /bifurcation and the figures "
+           "(output.wrap_angles = on; /trajectory keeps them as integrated)" : "not wrapped (output.wrap_angles = off)");
+    if (inferred) {
+        printf("  inferred: the equations, the energy and the effects use it only inside sin or cos of an integer "
+               "multiple of it (period 2 pi)\n");
+    }
 }
 
 int cl_cli_show(int argc, char **argv)
@@ -91,6 +119,7 @@ int cl_cli_show(int argc, char **argv)
     } else {
         printf("equations: built in (see its source file src/system_%s.c)\n", s->name);
     }
+    show_angles(sc);
     printf("energy: %s\n", s->energy ? "conserved quantity E (energy columns; relaxation)" : "none");
     printf("symplectic methods: %s%s\n", s->separable ? "apply (separable)" : "do not apply: the system ",
            s->separable ? "" : (s->not_separable ? s->not_separable : "is not declared separable"));

@@ -29,6 +29,8 @@ struct cl_h5_table {
     size_t nbuf;         /* rows buffered */
     double *buf;         /* block x ncol, owned */
     hsize_t rows;        /* rows written to the file */
+    int *wrap;           /* ncol flags, owned: 1 wraps the column to (-pi, pi] as it is appended (NULL: none) */
+    long *changed;       /* ncol counts, owned with wrap: values the wrap changed (attribute wrapped_values) */
 };
 
 void cl_h5_quiet(void)
@@ -277,9 +279,24 @@ enum cl_status cl_h5_table_flush(struct cl_h5_table *t, struct cl_error *e)
     return CL_OK;
 }
 
+enum cl_status cl_h5_table_wrap(struct cl_h5_table *t, const int *wrap, struct cl_error *e)
+{
+    if (!(t->wrap = malloc((size_t)t->ncol * sizeof *t->wrap)) || !(t->changed = calloc((size_t)t->ncol, sizeof *t->changed))) {
+        return cl_error_set(e, CL_ERR_NOMEM, "out of memory");
+    }
+    memcpy(t->wrap, wrap, (size_t)t->ncol * sizeof *wrap);
+    return CL_OK;
+}
+
 enum cl_status cl_h5_table_append(struct cl_h5_table *t, const double *row, struct cl_error *e)
 {
-    memcpy(t->buf + t->nbuf * (size_t)t->ncol, row, (size_t)t->ncol * sizeof *row);
+    double *dst = t->buf + t->nbuf * (size_t)t->ncol;
+    memcpy(dst, row, (size_t)t->ncol * sizeof *row);
+    for (int c = 0; t->wrap && c < t->ncol; c++) {
+        double w = t->wrap[c] ? cl_system_wrap_angle(dst[c]) : dst[c];
+        t->changed[c] += w != dst[c];
+        dst[c] = w;
+    }
     if (++t->nbuf == t->block) {
         return cl_h5_table_flush(t, e);
     }
@@ -297,11 +314,23 @@ enum cl_status cl_h5_table_close(struct cl_h5_table *t, struct cl_error *e)
         return CL_OK;
     }
     enum cl_status st = cl_h5_table_flush(t, e);
+    long changed[CL_MAX_DIM * 2 + 16];
+    int n = 0;
+    for (int c = 0; t->wrap && c < t->ncol && n < (int)(sizeof changed / sizeof *changed); c++) {
+        if (t->wrap[c]) {
+            changed[n++] = t->changed[c];
+        }
+    }
+    if (st == CL_OK && n > 0) { /* one count per column of wrapped_columns, in its order */
+        st = cl_h5_attr_longs(t->h, t->name, "wrapped_values", n, changed, e);
+    }
     errno = 0;
     if (H5Dclose(t->ds) < 0 && st == CL_OK) {
         st = cl_error_set(e, CL_ERR_IO, "%s: closing %s failed%s", t->h->path, t->name, io_reason(errno));
     }
     free(t->buf);
+    free(t->wrap);
+    free(t->changed);
     free(t);
     return st;
 }

@@ -37,6 +37,10 @@ enum cl_status cl_h5_attr_longs(struct cl_h5 *h, const char *obj, const char *na
 struct cl_h5_table *cl_h5_table_create(struct cl_h5 *h, const char *name, int ncol,
                                        const char *const *cols, const char *const *units,
                                        const char *doc, size_t block_rows, struct cl_error *e);
+/* Wrap the columns c with wrap[c] = 1 (ncol flags, copied) to (-pi, pi] in every row appended from now on
+ * (cl_system_wrap_angle: angles, output.wrap_angles); the caller's rows are not changed. Closing the table
+ * writes the attribute wrapped_values: for each wrapped column in order, how many values the wrap changed. */
+enum cl_status cl_h5_table_wrap(struct cl_h5_table *t, const int *wrap, struct cl_error *e);
 enum cl_status cl_h5_table_append(struct cl_h5_table *t, const double *row, struct cl_error *e);
 enum cl_status cl_h5_table_flush(struct cl_h5_table *t, struct cl_error *e);
 enum cl_status cl_h5_table_close(struct cl_h5_table *t, struct cl_error *e); /* flushes */

@@ -144,6 +144,10 @@ const struct cl_key cl_scene_keys[] = {
      "integrate the work W of the non-conservative effects (one extra state, inside the error control) and write it "
      "with the balance E - E0 - W, the accuracy of a run whose energy is not conserved; auto: on when an effect that "
      "does work (damping, drive) is on, the system has an energy and there is no Lyapunov analysis"},
+    {"output", "wrap_angles", CL_T_BOOL, OFF(wrap_angles), "on", "", NULL, 0, 0,
+     "write the angles (`chaoslab show` names them: unit rad of a built-in system, declared by angles = ..., or "
+     "inferred) of /section and /bifurcation wrapped to (-pi, pi], and wrap them in the figures; /trajectory keeps "
+     "the integration state, unwrapped; off: every value as integrated"},
     {NULL, NULL, 0, 0, 0, NULL, NULL, NULL, 0, 0, NULL},
 };
 

@@ -4,8 +4,10 @@
  * and `list` all use. */
 #include "system/system.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 struct cl_system *cl_system_builtin_create(const struct cl_system_factory *f, struct cl_scene_entry *ent,
                                            int n, const char *path, struct cl_error *e)
@@ -29,6 +31,30 @@ void cl_system_builtin_destroy(struct cl_system *sys)
 const char *cl_system_energy_unit(const struct cl_system *sys)
 {
     return sys->energy_unit ? sys->energy_unit : "J";
+}
+
+int cl_system_angle(const struct cl_system *sys, int i)
+{
+    if (i < 0 || i >= sys->dim) {
+        return CL_ANGLE_NONE;
+    }
+    if (sys->angles) {
+        return sys->angles[i];
+    }
+    return sys->state_units && strcmp(sys->state_units[i], "rad") == 0 ? CL_ANGLE_UNIT : CL_ANGLE_NONE;
+}
+
+const char *cl_system_angle_why(int why)
+{
+    return why == CL_ANGLE_UNIT ? "unit rad" : why == CL_ANGLE_DECLARED ? "declared" : why == CL_ANGLE_INFERRED ? "inferred" : "";
+}
+
+/* remainder(x, 2 pi) is exact (IEEE 754): x - n 2pi with n the integer nearest x / 2pi, ties to
+ * even, so [-pi, pi] with x unchanged on it; -pi (a tie to n = 0 from -pi itself only) becomes pi. */
+double cl_system_wrap_angle(double x)
+{
+    double r = remainder(x, 2.0 * M_PI);
+    return r == -M_PI ? M_PI : r;
 }
 
 int cl_system_keys(const struct cl_system *sys, int (*fn)(const struct cl_syskey *k, void *user),

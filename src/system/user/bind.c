@@ -224,6 +224,10 @@ static void fill_system(struct cl_user *u, const struct cl_sym_result *r, const 
     s->code_note = u->bind.code_note;
     s->equations = u->bind.equations;
     s->energy_unit = u->read.eunit;
+    for (int i = 0; i < u->read.dim; i++) { /* declared, else inferred; [units] rad alone makes no angle */
+        u->read.angle[i] = u->read.angle[i] ? u->read.angle[i] : r->periodic[i] ? CL_ANGLE_INFERRED : CL_ANGLE_NONE;
+    }
+    s->angles = u->read.angle;
     s->ctx = u;
 }
 

@@ -5,6 +5,9 @@
  *   [lagrangian]
  *   coordinates = gamma, theta    generalized coordinates; velocities are gamma_dot, theta_dot;
  *                                 the state is (gamma, gamma_dot, theta, theta_dot)
+ *   angles = gamma                optional: coordinates that are angles (period 2 pi), wrapped to
+ *                                 (-pi, pi] in sections and figures; the derivation infers the
+ *                                 ones that occur only in sines and cosines (symbolic.cc)
  *   L = ...                       the Lagrangian; or T = ... and V = ...; or point masses:
  *   [mass.NAME]                   m = ..., x = ..., y = ... (optionally z) in the coordinates:
  *                                 T gains m |r'|^2 / 2 (and T, V may add to it)
@@ -153,7 +156,7 @@ static struct cl_system *lagrangian_create(const struct cl_system_factory *f, st
         return NULL;
     }
     char wb[700];
-    int ic = -1, iL = -1, iT = -1, iV = -1;
+    int ic = -1, iL = -1, iT = -1, iV = -1, ia = -1;
     for (int i = 0; i < n; i++) {
         const char *k = ent[i].key;
         if (strncmp(k, "lagrangian.", 11) != 0) {
@@ -162,9 +165,10 @@ static struct cl_system *lagrangian_create(const struct cl_system_factory *f, st
         ent[i].used = 1;
         const char *r = k + 11;
         int *slot = strcmp(r, "coordinates") == 0 ? &ic : strcmp(r, "L") == 0 ? &iL : strcmp(r, "T") == 0 ? &iT
-                  : strcmp(r, "V") == 0 ? &iV : NULL;
+                  : strcmp(r, "V") == 0 ? &iV : strcmp(r, "angles") == 0 ? &ia : NULL;
         if (!slot) {
-            cl_error_set(e, CL_ERR_SCENE, "%s: %s: unknown key (expected lagrangian.coordinates, and L, or T and V)",
+            cl_error_set(e, CL_ERR_SCENE, "%s: %s: unknown key (expected lagrangian.coordinates, and L, or T and V; "
+                         "optionally angles)",
                          cl_user_where(u, &ent[i], wb, sizeof wb), k);
             goto fail;
         }
@@ -175,7 +179,7 @@ static struct cl_system *lagrangian_create(const struct cl_system_factory *f, st
                      "with coordinates = q1, q2, ... and L, or T and V, or [mass.NAME] sections)", path);
         goto fail;
     }
-    if (read_coordinates(u, &ent[ic], e) != CL_OK) {
+    if (read_coordinates(u, &ent[ic], e) != CL_OK || (ia >= 0 && cl_user_read_angles(u, &ent[ia], e) != CL_OK)) {
         goto fail;
     }
     /* point masses: mass.NAME.m, .x, .y, .z */

@@ -7,6 +7,9 @@
  *   z = x*y - beta*z
  *   [invariant]            optional: a conserved quantity (energy columns, relaxation)
  *   energy = ...
+ *   [ode]                  optional: angles = x, the state variables that are angles (period
+ *   angles = x             2 pi), wrapped to (-pi, pi] in sections and figures; the derivation
+ *                          infers the ones that occur only in sines and cosines (symbolic.cc)
  *   [effect.NAME]          optional terms, on only with effects.NAME = on: STATE = term added
  *   y = A*cos(w*t)         to d STATE/dt; effects.A, effects.w are its parameters
  *   [draw]                 optional, for `chaoslab animate`: NAME = x, y points in the state,
@@ -40,7 +43,7 @@ static struct cl_system *ode_create(const struct cl_system_factory *f, struct cl
     if (!u) {
         return NULL;
     }
-    int eq[CL_MAX_DIM], neq = 0, inv = -1;
+    int eq[CL_MAX_DIM], neq = 0, inv = -1, ang = -1;
     char wb[700];
     for (int i = 0; i < n; i++) {
         if (strncmp(ent[i].key, "equations.", 10) == 0) {
@@ -57,6 +60,14 @@ static struct cl_system *ode_create(const struct cl_system_factory *f, struct cl
             }
             inv = i;
             ent[i].used = 1;
+        } else if (strncmp(ent[i].key, "ode.", 4) == 0) {
+            if (strcmp(ent[i].key, "ode.angles") != 0) {
+                cl_error_set(e, CL_ERR_SCENE, "%s: %s: unknown key (expected ode.angles, the state variables that "
+                             "are angles)", cl_user_where(u, &ent[i], wb, sizeof wb), ent[i].key);
+                goto fail;
+            }
+            ang = i;
+            ent[i].used = 1;
         }
     }
     if (neq == 0) {
@@ -64,7 +75,8 @@ static struct cl_system *ode_create(const struct cl_system_factory *f, struct cl
                      "per state variable: NAME = its time derivative)", path);
         goto fail;
     }
-    if (cl_user_read_common(u, ent, n, ode_effect_key, e) != CL_OK) {
+    if (cl_user_read_common(u, ent, n, ode_effect_key, e) != CL_OK ||
+        (ang >= 0 && cl_user_read_angles(u, &ent[ang], e) != CL_OK)) {
         goto fail;
     }
     for (int i = 0; i < neq; i++) {

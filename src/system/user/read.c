@@ -443,6 +443,36 @@ enum cl_status cl_user_need_initial(const struct cl_user *u, const struct cl_sce
     return cl_error_set(e, CL_ERR_SCENE, "%s: %s: missing (%s)", cl_user_where(u, at, wb, sizeof wb), key, why);
 }
 
+enum cl_status cl_user_read_angles(struct cl_user *u, const struct cl_scene_entry *en, struct cl_error *e)
+{
+    char buf[sizeof en->value], why[900], list[600];
+    int lag = u->kind == CL_SYM_LAGRANGIAN, step = lag ? 2 : 1, n = 0;
+    size_t m = 0;
+    for (int j = 0; j < u->read.dim && m < sizeof list; j += step) {
+        m += (size_t)snprintf(list + m, sizeof list - m, "%s%s", j ? ", " : "", u->read.state[j]);
+    }
+    snprintf(buf, sizeof buf, "%s", en->value);
+    for (char *save = NULL, *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        cl_util_trim(tok);
+        int found = -1;
+        for (int j = 0; j < u->read.dim; j += step) {
+            found = strcmp(u->read.state[j], tok) == 0 ? j : found;
+        }
+        if (found < 0) {
+            snprintf(why, sizeof why, "'%.100s' is not a %s (expected some of %.300s, separated by commas)", tok,
+                     lag ? "coordinate" : "state variable", list);
+            return cl_user_fail(u, en, e, why);
+        }
+        u->read.angle[found] = CL_ANGLE_DECLARED;
+        n++;
+    }
+    if (n == 0) {
+        snprintf(why, sizeof why, "no names (expected some of %.300s, separated by commas)", list);
+        return cl_user_fail(u, en, e, why);
+    }
+    return CL_OK;
+}
+
 /* The name nearest to word among the known ones, for "did you mean". */
 static const char *nearest(const struct cl_user *u, const char *word)
 {

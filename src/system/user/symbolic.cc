@@ -338,6 +338,55 @@ size_t nodes_upto(const ex &e, size_t lim, size_t n = 0)
     return n;
 }
 
+/* ---- which coordinates are angles (cl_sym_result.periodic) ----
+ * What is inferred: a coordinate q is an angle, periodic with period 2 pi, when every occurrence of q
+ * in the system's expressions (a Lagrangian's L as built from L, T, V and the point masses, and its
+ * enabled effects' R, V and Q; an ODE's right-hand sides, its invariant and its enabled effects'
+ * terms) lies inside sin(k q + c) or cos(k q + c) with k a nonzero integer and c free of q: then
+ * q -> q + 2 pi changes none of them, so the motion, the energy and every figure are the same
+ * modulo 2 pi. q bare anywhere else (a length r, q^2, q sin q, sin(q/2), tan q) is no angle. Nested
+ * forms (sin(sin q), sqrt(1 - cos q)) count: the occurrence is inside a sine or cosine of q. A
+ * coordinate that occurs nowhere (a free particle's x) is not inferred: its shift symmetry says
+ * nothing about a period. The test is on GiNaC's forms, conservative: an expression periodic in
+ * another way (sin(q)^2 written 1 - cos(q)^2 is fine; q - 2 pi floor(q / 2 pi) is not an
+ * expression of the language) is simply not inferred, and the scene may declare the angle. */
+struct periodicity {
+    int inside = 0;     /* occurrences of q inside sin/cos of k q + c */
+    bool bare = false;  /* an occurrence of q elsewhere */
+};
+
+void scan_periodic(const ex &e, const ex &q, periodicity &p)
+{
+    if (p.bare || !e.has(q)) {
+        return;
+    }
+    if (e.is_equal(q)) {
+        p.bare = true;
+        return;
+    }
+    if (is_ex_the_function(e, sin) || is_ex_the_function(e, cos)) {
+        const ex &a = e.op(0);
+        ex k = a.diff(ex_to<symbol>(q));
+        if (is_a<numeric>(k) && ex_to<numeric>(k).is_integer() && !k.is_zero() && !(a - k * q).expand().has(q)) {
+            p.inside++;
+            return;
+        }
+    }
+    for (size_t i = 0; i < e.nops(); i++) {
+        scan_periodic(e.op(i), q, p);
+    }
+}
+
+/* 1 when every expression of es is 2 pi-periodic in q as above and q occurs in one of them. */
+int periodic_in(const std::vector<ex> &es, const ex &q)
+{
+    periodicity p;
+    for (const ex &e : es) {
+        scan_periodic(e, q, p);
+    }
+    return !p.bare && p.inside > 0;
+}
+
 struct derivation {
     const cl_sym_system &s;
     cl_sym_result &r;
@@ -500,6 +549,18 @@ struct derivation {
             effect_common(k, g, power, 0, ex(0));
             r.eff_separable[k] = 0;
         }
+        std::vector<ex> all(f);
+        if (present(s.energy)) {
+            all.push_back(E);
+        }
+        for (int k = 0; k < s.neff; k++) {
+            for (int i = 0; i < dim; i++) {
+                all.push_back(build(s.eff[k].term[i], st));
+            }
+        }
+        for (int i = 0; i < dim; i++) {
+            r.periodic[i] = periodic_in(all, st.y[i]);
+        }
     }
 
     /* The functions of effect k: its contribution g to f (added), its Jacobian, its power and its
@@ -582,8 +643,8 @@ struct derivation {
         return bounded(T - build(s.V, st), "the Lagrangian T - V");
     }
 
-    /* 140 lines: one derivation whose steps (M, b, E, then the explicit or the general form) share
-     * its symbols, matrices and the place its messages name. */
+    /* 150 lines: one derivation whose steps (M, b, E, then the explicit or the general form, the
+     * angles) share its symbols, matrices and the place its messages name. */
     void lagrange()
     {
         int n = s.ncoord;
@@ -723,6 +784,17 @@ struct derivation {
             } else {
                 effect_general(k, Q, power, present(ef.V), V);
             }
+        }
+        std::vector<ex> all{L};
+        for (int k = 0; k < s.neff; k++) {
+            all.push_back(build(s.eff[k].R, st));
+            all.push_back(build(s.eff[k].V, st));
+            for (int i = 0; i < n; i++) {
+                all.push_back(build(s.eff[k].term[i], st));
+            }
+        }
+        for (int i = 0; i < n; i++) {
+            r.periodic[2 * i] = periodic_in(all, qs[i]);
         }
     }
 

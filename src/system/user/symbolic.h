@@ -100,6 +100,10 @@ struct cl_sym_result {
     int eff_separable[CL_MAX_EFFECTS]; /* effect k's terms depend on t and the positions alone */
     int eff_power[CL_MAX_EFFECTS];     /* effect k does work (cl_u_eK_power) */
     int eff_energy[CL_MAX_EFFECTS];    /* effect k has a potential (cl_u_eK_energy, _grad) */
+    int periodic[CL_MAX_DIM];          /* 1: the system is 2 pi-periodic in state i, inferred (an angle): it
+                                          occurs, and only inside sin or cos of k y_i + c (k a nonzero
+                                          integer, c free of y_i), in every equation, the energy and the
+                                          enabled effects; a Lagrangian's coordinates only (symbolic.cc) */
     enum cl_sym_part part;  /* on failure: which input was wrong */
     int part_index;         /* CL_SYM_PART_EFFECT: which effect */
     const struct cl_expr_node *at; /* on failure: the nodes of the scene expression it concerns (the one
