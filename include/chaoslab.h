@@ -436,9 +436,10 @@ struct cl_scene {
     char trajectory_text[8];         /* output.trajectory: auto|on|off (auto: on unless a crossing analysis) */
     int trajectory;                  /* resolved output.trajectory */
     char work_text[8];               /* output.work: auto|on|off (default auto) */
-    int wrap_angles;                 /* output.wrap_angles: 1 (default on) writes the angles of /section and
-                                        /bifurcation wrapped to (-pi, pi] (cl_system_angle), and the figures
-                                        wrap them; /trajectory keeps the integration state */
+    char wrap_angles[8];             /* output.wrap_angles: figures|on|off (default figures: the figures wrap
+                                        the angles (cl_system_angle) that wind beyond a turn to (-pi, pi]; on:
+                                        /section and /bifurcation are written wrapped too; /trajectory keeps
+                                        the integration state) */
     char on_failure[8];              /* sweep.on_failure: stop|record (default stop) */
     int work;                        /* resolved: integrate the work W (auto: where energy is not conserved) */
     int conservative;                /* resolved: 1 when no enabled effect does work (energy is conserved) */

@@ -20,7 +20,8 @@
 
 /* A dataset's angles: the attribute angle_columns names its columns that are angles (when it has any),
  * and where t->wrap says so (/section, /bifurcation, output.wrap_angles = on) they are wrapped to
- * (-pi, pi] as they are written, named by wrapped_columns (empty when off); /trajectory keeps them. */
+ * (-pi, pi] as they are written, named by wrapped_columns (empty otherwise: the values as integrated);
+ * /trajectory keeps them. */
 static enum cl_status angle_attrs(struct cl_h5 *h, const struct cl_table_spec *t, struct cl_h5_table *T,
                                   struct cl_error *e)
 {

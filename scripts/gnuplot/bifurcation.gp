@@ -12,9 +12,9 @@
 # _bifurcation.png), fig (optional: prefix of the title, e.g. "Fig 3.10"), y (optional: the recorded
 # column plotted, default the first recorded one), title (optional: replaces the first title line),
 # ps (optional: point size, default 0.25), size (optional: "W,H" in pixels, default "1000,700"), wrap
-# (optional: angle columns, separated by spaces, shown wrapped to (-pi, pi]). The angles are in
-# /bifurcation wrapped already (output.wrap_angles = on, attribute wrapped_columns); the axis says
-# "mod 2π" when the wrap changed one of its values (attribute wrapped_values).
+# (optional: angle columns, separated by spaces; `chaoslab plot` passes /bifurcation's angle_columns): y,
+# when it is one and winds more than a turn, is shown wrapped to (-pi, pi], the axis labelled "mod 2π"
+# (also when /bifurcation was written wrapped, output.wrap_angles = on, and the wrap changed a value).
 
 if (!exists("cl")) cl = "chaoslab"
 if (!exists("file")) {
@@ -47,8 +47,8 @@ npts = STATS_records
 _wc = dattr(file, "/bifurcation", "wrapped_columns"); _wn = dattr(file, "/bifurcation", "wrapped_values")
 _wk = (_k = 0, sum [_j = 1:words(_wc)] (word(_wc, _j) eq y ? (_k = _j, 0) : 0), _k)
 wrapy = wrapped(y)
-if (wrapy) { stats dsrc(file, "/bifurcation") using cy nooutput }
-mody = wrapy && ((_wk > 0 && int(word(_wn, _wk)) > 0) || STATS_min <= -pi || STATS_max > pi)
+if (wrapy) { stats dsrc(file, "/bifurcation") using cy nooutput; wrapy = STATS_max - STATS_min > 2 * pi }
+mody = wrapy || (_wk > 0 && int(word(_wn, _wk)) > 0)
 wr(v) = wrapy ? wrapto(v) : v
 surface = dattr(file, "/bifurcation", "surface")
 dir = dattr(file, "/bifurcation", "direction")

@@ -77,9 +77,9 @@ notstate(w) = (w eq "work" || w eq "energy" || w eq "energy_rel_error" || w eq "
 
 # ---- angles ----
 # wrap: the names of the columns that are angles, separated by spaces, which a figure shows wrapped to
-# (-pi, pi]; `chaoslab plot` passes a dataset's attribute angle_columns unless the run had
-# output.wrap_angles = off (by hand: wrap='theta1 theta2'). /section and /bifurcation hold them wrapped
-# already (attribute wrapped_columns), /trajectory as integrated.
+# (-pi, pi] where they wind more than one turn; `chaoslab plot` passes a dataset's attribute angle_columns
+# ("" when the run had output.wrap_angles = off; by hand: wrap='theta1 theta2'). The datasets hold them as
+# integrated, /section and /bifurcation wrapped with output.wrap_angles = on (attribute wrapped_columns).
 wrapped(n) = exists("wrap") ? (sum [_j = 1:words(wrap)] (word(wrap, _j) eq n ? 1 : 0)) > 0 : 0
 # v wrapped to (-pi, pi], as chaoslab writes /section and /bifurcation: v itself when it is inside
 wrapto(v) = v - 2 * pi * ceil((v - pi) / (2 * pi))

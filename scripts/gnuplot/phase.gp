@@ -3,8 +3,9 @@
 # Two panels side by side (multiplot). A system with other state names pairs each column NAME
 # with NAME_dot; a one-dimensional system, which has no phase plane, shows its state against the
 # independent variable instead. An angle (a column named by the variable wrap, which `chaoslab plot`
-# passes: the angles of /trajectory, stored as integrated) that leaves (-pi, pi] is shown wrapped there,
-# its axis labelled "mod 2π" and its line broken where it passes ±pi; one that stays inside is unchanged. The title names the method, its tolerance (or dt) and the
+# passes: the angles of /trajectory, stored as integrated) that winds more than one turn (its values span
+# more than 2 pi) is shown wrapped to (-pi, pi], its axis labelled "mod 2π" and its line broken where it
+# passes ±pi; one that stays within a turn (a pendulum swinging about pi) is drawn as integrated. The title names the method, its tolerance (or dt) and the
 # accuracy of the run, max |dE/E0| over the outputs.
 #
 #   gnuplot -e "cl='build/chaoslab'; file='run.h5'; out='run_phase.png'" scripts/gnuplot/phase.gp
@@ -70,7 +71,7 @@ t0 = exists("tmin") ? tmin : -1e300
 H = horizon(file)
 if (!isnan(H)) { title = title . sprintf("\n{/*0.85 grey: past the trust horizon t = %g s (verify)}", H) }
 
-# which panels' axes are angles that leave (-pi, pi] (read before the multiplot: stats draws nothing)
+# which panels' axes are angles that wind more than a turn (read before the multiplot: stats draws nothing)
 array WX[np]; array WY[np]
 do for [k = 1:np] {
     WX[k] = 0; WY[k] = 0
@@ -78,7 +79,7 @@ do for [k = 1:np] {
         _c = int(word(_a == 1 ? px : py, k))
         if (wrapped(word(h, _c + 1))) {
             eval sprintf("stats src(file) using %d nooutput", _c)
-            if (_a == 1) { WX[k] = STATS_min <= -pi || STATS_max > pi } else { WY[k] = STATS_min <= -pi || STATS_max > pi }
+            if (_a == 1) { WX[k] = STATS_max - STATS_min > 2 * pi } else { WY[k] = STATS_max - STATS_min > 2 * pi }
         }
     }
 }

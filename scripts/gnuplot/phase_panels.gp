@@ -17,7 +17,8 @@
 # row, default 3), lw (optional: line width, default 0.6), title (optional: replaces the first title
 # line), size (optional: "W,H" in pixels; default 1200 wide, 360 px per row, 900 x 700 for one panel),
 # wrap (optional: the angle columns, separated by spaces; `chaoslab plot` passes /trajectory's angles): a
-# member whose angle on an axis leaves (-pi, pi] shows it wrapped there, its line broken where it passes ±pi.
+# member whose angle on an axis winds more than one turn (its values span more than 2 pi) shows it wrapped
+# to (-pi, pi], the axis labelled "mod 2π" and the line broken where it passes ±pi.
 # The data are read once (chaoslab dump), split into one block per member by awk and kept in memory.
 
 if (!exists("cl")) cl = "chaoslab"
@@ -63,21 +64,23 @@ if (cx == 0 || cy == 0) {
 key = swept ? word(h, 2) : "initial." . x
 tcut = exists("tmin") ? sprintf("%.17g", tmin) : "-1e300"
 # one pass over the data: a datablock $D with one block (two blank lines) per member, and per member
-# "value rows max|energy_rel_error| min(x) max(x)" in $M (the energy error column 0 = none)
-load sprintf("< %s dump %s /trajectory | awk -v sw=%d -v ct=%d -v ce=%d -v cx=%d -v tmin=%s '%s'", q(cl), q(file), swept, ct, ce, cx + 0, tcut, \
+# "value rows max|energy_rel_error| min(x) max(x) min(y) max(y)" in $M (the energy error column 0 = none)
+load sprintf("< %s dump %s /trajectory | awk -v sw=%d -v ct=%d -v ce=%d -v cx=%d -v cy=%d -v tmin=%s '%s'", q(cl), q(file), swept, ct, ce, cx + 0, cy + 0, tcut, \
      'BEGIN { print "$D << EOD" } /^#/ { next } $ct < tmin { next } ' . \
      '{ v = sw ? $1 : "-"; if (n == 0 || v != last) { if (n) print "\n"; n++; val[n] = v; last = v } print; rows[n]++; ' . \
      '  if (ce) { e = $ce < 0 ? -$ce : $ce; if (e > emax[n]) emax[n] = e } ' . \
-     '  if (rows[n] == 1 || $cx < lo[n]) lo[n] = $cx; if (rows[n] == 1 || $cx > hi[n]) hi[n] = $cx } ' . \
-     'END { print "EOD"; print "$M << EOD"; for (i = 1; i <= n; i++) printf "%s %d %.3e %.17g %.17g\n", val[i], rows[i], emax[i] + 0, lo[i], hi[i]; print "EOD" }')
+     '  if (rows[n] == 1 || $cx < lo[n]) lo[n] = $cx; if (rows[n] == 1 || $cx > hi[n]) hi[n] = $cx; ' . \
+     '  if (rows[n] == 1 || $cy < ylo[n]) ylo[n] = $cy; if (rows[n] == 1 || $cy > yhi[n]) yhi[n] = $cy } ' . \
+     'END { print "EOD"; print "$M << EOD"; for (i = 1; i <= n; i++) printf "%s %d %.3e %.17g %.17g %.17g %.17g\n", val[i], rows[i], emax[i] + 0, lo[i], hi[i], ylo[i], yhi[i]; print "EOD" }')
 np = |$M|
 if (np < 1) {
     print sprintf("phase_panels.gp: no outputs to plot in %s", file)
     exit status 1
 }
-array mval[np]; array mrows[np]; array merr[np]; array mlo[np]; array mhi[np]
+array mval[np]; array mrows[np]; array merr[np]; array mlo[np]; array mhi[np]; array mylo[np]; array myhi[np]
 do for [i = 1:np] { mval[i] = word($M[i], 1); mrows[i] = int(word($M[i], 2)); merr[i] = real(word($M[i], 3))
-                    mlo[i] = real(word($M[i], 4)); mhi[i] = real(word($M[i], 5)) }
+                    mlo[i] = real(word($M[i], 4)); mhi[i] = real(word($M[i], 5))
+                    mylo[i] = real(word($M[i], 6)); myhi[i] = real(word($M[i], 7)) }
 gmax = 0
 do for [i = 1:np] { gmax = merr[i] > gmax ? merr[i] : gmax }
 if (!swept) { mval[1] = cfg(file, key) }
@@ -135,13 +138,17 @@ do for [i = 1:np] {
         set title sprintf("%s = %s %s%s", keyname(key), vstr(mval[i]), kunit, \
                           ce ? sprintf("   {/*0.85 (max %s = %s)}", elab, sci(merr[i])) : "") offset 0, -0.6
     }
-    _wx = wrapped(x) && (mlo[i] <= -pi || mhi[i] > pi)   # this member's x leaves (-pi, pi]: wrapped
+    _wx = wrapped(x) && mhi[i] - mlo[i] > 2 * pi     # this member's x winds more than a turn: wrapped
+    _wy = wrapped(y) && myhi[i] - mylo[i] > 2 * pi
     _lo = exists("xmin") ? xmin : _wx ? -pi : mlo[i]; _hi = exists("xmax") ? xmax : _wx ? pi : mhi[i]
     set xtics xstep(1.1 * (_hi - _lo))
     set xlabel ulab(greek(x) . (_wx ? " mod 2π" : ""), unitof(file, "/trajectory", x)) offset 0, 0.5
+    set ylabel ulab(greek(y) . (_wy ? " mod 2π" : ""), unitof(file, "/trajectory", y)) offset 0.8, 0
+    if (_wy && !exists("ymin") && !exists("ymax")) { set yrange [-pi:pi] }
     _lx = NaN; _ly = NaN
-    plot $D index (i - 1) using (_wx ? wrapx(column(cx)) : column(cx)):(wrapped(y) ? wrapy(column(cy)) : column(cy)) \
+    plot $D index (i - 1) using (_wx ? wrapx(column(cx)) : column(cx)):(_wy ? wrapy(column(cy)) : column(cy)) \
          with lines lw lw lc rgb "#1f77b4"
+    if (_wy && !exists("ymin") && !exists("ymax")) { set autoscale y }
 }
 unset multiplot
 set output

@@ -6,10 +6,10 @@
 # the number of crossings and the time span; the subtitle says how accurate the points are: method and
 # tolerance, how far the points lie from the surface (max_residual of /section) and the
 # largest energy error at the crossings (root attribute max_energy_error; where effects do work, the
-# balance |E - E0 - W|). The angles are in /section wrapped to (-pi, pi] already (output.wrap_angles = on;
-# attribute wrapped_columns); an axis whose angle the wrap changed somewhere (attribute wrapped_values) says
-# "mod 2π". The columns named by the variable wrap are wrapped here too (files written with the wrap off
-# show their values as integrated: `chaoslab plot` then passes no wrap).
+# balance |E - E0 - W|). An angle on the x axis (named by the variable wrap, which `chaoslab plot` passes:
+# /section's attribute angle_columns, none with output.wrap_angles = off) that winds more than one turn is
+# shown wrapped to (-pi, pi], the axis labelled "mod 2π"; a file written with output.wrap_angles = on holds
+# them wrapped already (attribute wrapped_columns).
 #
 #   gnuplot -e "cl='build/chaoslab'; file='out/fig3_8_section_gamma1_4.h5'; out='out/fig3_8.png'" scripts/gnuplot/section.gp
 #
@@ -59,6 +59,7 @@ if (cx == 0 || cy == 0) {
 }
 stats dsrc(file, "/section") using cx nooutput
 npts = STATS_records
+xspan = STATS_max - STATS_min
 kind = dattr(file, "/section", "kind")
 strobe = kind eq "stroboscopic"
 surface = dattr(file, "/section", "surface")
@@ -72,12 +73,14 @@ keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)
 s0 = word(h, swept ? 4 : 3)
 ic = swept ? sprintf("%s = %s", keyname(word(h, 2)), attr(file, "sweep_values")) : \
      sprintf("%s(0) = %g %s", greek(s0), num(cfg(file, "initial." . s0)), unitof(file, "/section", s0))
-# an angle that winds around (a driven pendulum that rotates) is shown wrapped to (-pi, pi]: as written (the
-# attribute wrapped_values counts the values the wrap changed, one per column of wrapped_columns), or here
+# an angle on the x axis that winds more than a turn (a driven pendulum that rotates) is shown wrapped to
+# (-pi, pi] (one that swings about pi stays as integrated); without the variable wrap (by hand), an x of
+# unit rad. Written wrapped (output.wrap_angles = on): the attribute wrapped_values counts the values the
+# wrap changed, one per column of wrapped_columns, and the axis says "mod 2π" when it changed one.
 _wc = dattr(file, "/section", "wrapped_columns"); _wn = dattr(file, "/section", "wrapped_values")
 _wk = (_k = 0, sum [_j = 1:words(_wc)] (word(_wc, _j) eq x ? (_k = _j, 0) : 0), _k)
-wrapx = wrapped(x)
-modx = wrapx && ((_wk > 0 && int(word(_wn, _wk)) > 0) || STATS_min <= -pi || STATS_max > pi)
+wrapx = (exists("wrap") ? wrapped(x) : unitof(file, "/section", x) eq "rad") && xspan > 2 * pi
+modx = wrapx || (_wk > 0 && int(word(_wn, _wk)) > 0)
 wr(v) = wrapx ? wrapto(v) : v
 # the direction in words, for the thesis's surface gamma = 0: up = "dγ/dt > 0"
 sname = word(surface, 1)

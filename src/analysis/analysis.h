@@ -47,9 +47,9 @@ struct cl_table_spec {
                              errors right after them (/lyapunov); 0: none */
     int angle[CL_COLS_MAX]; /* 1: the column is an angle of the state (cl_system_angle), named by the dataset's
                                attribute angle_columns (default 0) */
-    int wrap;             /* 1: its angle columns are written wrapped to (-pi, pi] (output.wrap_angles; /section
-                             and /bifurcation) and named by wrapped_columns; the rows, which verify compares,
-                             keep the integration state. 0 (default): written as integrated */
+    int wrap;             /* 1: its angle columns are written wrapped to (-pi, pi] (output.wrap_angles = on;
+                             /section and /bifurcation) and named by wrapped_columns; the rows, which verify
+                             compares, keep the integration state. 0 (default): written as integrated */
 };
 
 void cl_plan_table_col(struct cl_table_spec *t, const char *name, const char *unit);

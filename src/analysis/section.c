@@ -217,7 +217,7 @@ static struct cl_table_spec *section_table(struct cl_plan *P, int a, const char 
     for (int i = 0; i < s->dim; i++) {
         cl_plan_table_state(t, s, i);
     }
-    t->wrap = P->sc->wrap_angles; /* the angles wrapped as they are written (the rows keep them as integrated) */
+    t->wrap = strcmp(P->sc->wrap_angles, "on") == 0; /* the angles wrapped as they are written (the rows keep them) */
     t->source = 1; /* verify: matched by the time, the state compared */
     t->time_col = P->swept;
     t->state_col = P->swept + 1;
@@ -483,7 +483,7 @@ static enum cl_status bif_plan(struct cl_plan *P, int a, struct cl_error *e)
     t->member_rows = 1;
     lead_cols(P, t);
     t->source = 2; /* verify: the recorded coordinates, matched by the time among them or in order */
-    t->wrap = sc->wrap_angles; /* the angles wrapped as they are written */
+    t->wrap = strcmp(sc->wrap_angles, "on") == 0; /* the angles wrapped as they are written */
     t->time_col = -1;
     t->state_col = P->swept;
     t->nstate = sc->bifurcation_nrecord;

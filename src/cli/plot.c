@@ -224,8 +224,9 @@ static int plot_geometry(struct plot_file *pf, const char *script, const char *v
 }
 
 /* The gnuplot variable wrap for a figure of dataset ds: its angle columns (the attribute angle_columns,
- * names separated by spaces), which the script wraps to (-pi, pi] (idempotent on /section and
- * /bifurcation, written wrapped); nothing when the run had output.wrap_angles = off or there are none.
+ * names separated by spaces), which the script wraps to (-pi, pi] where they wind more than a turn
+ * (idempotent on values written wrapped, output.wrap_angles = on); "" when the run had
+ * output.wrap_angles = off or there are none (the scripts then wrap nothing).
  * The names reach gnuplot as one quoted string (cl_cli_gp_assign), which the scripts only compare with
  * column names. Returns 0, or -1 when out of memory. */
 static int plot_wrap(const char *file, const char *ds, const struct plot_file *pf, char *vars, size_t len)
@@ -237,8 +238,8 @@ static int plot_wrap(const char *file, const char *ds, const struct plot_file *p
     }
     snprintf(attr, sizeof attr, "%.100s/angle_columns", ds);
     snprintf(more, len, "%s", vars);
-    if (!pf->wrap_off && cl_h5_attr_get_text(file, attr, &names, &none) == CL_OK && names[0] &&
-        cl_cli_gp_assign(more, len, "wrap", names) == 0) {
+    int got = !pf->wrap_off && cl_h5_attr_get_text(file, attr, &names, &none) == CL_OK;
+    if (cl_cli_gp_assign(more, len, "wrap", got ? names : "") == 0) {
         snprintf(vars, len, "%s", more); /* names gnuplot cannot take (a control character): not wrapped */
     }
     free(names);

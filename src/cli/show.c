@@ -9,7 +9,7 @@
 static void describe_show(FILE *f)
 {
     fprintf(f, "Shows the system a scene defines, without running it: the state, the parameters and effects with\n"
-           "their values, the angles (wrapped to (-pi, pi] in sections and figures) and why each is one, and for\n"
+           "their values, the angles (shown wrapped to (-pi, pi] in figures) and why each is one, and for\n"
            "a system written in the scene (system = lagrangian or ode) the equations\n"
            "chaoslab derived from it (first-order form, mass matrix, energy, effects), whether the symplectic\n"
            "methods apply, and how its code was made (compiled, or from the cache).\n");
@@ -52,8 +52,8 @@ static int show_key(const struct cl_syskey *k, void *user)
     return 0;
 }
 
-/* The line "angles: NAME (why), ...": the state variables wrapped to (-pi, pi] in /section,
- * /bifurcation and the figures, and why each is an angle. */
+/* The line "angles: NAME (why), ...": the state variables that are angles, why each is one, and where
+ * they are wrapped to (-pi, pi] (output.wrap_angles). */
 static void show_angles(const struct cl_scene *sc)
 {
     const struct cl_system *s = sc->sys;
@@ -71,8 +71,11 @@ static void show_angles(const struct cl_scene *sc)
         printf(" none%s\n", s->angles ? " (declare them with angles = ... in [lagrangian] or [ode])" : "");
         return;
     }
-    printf("; %s\n", sc->wrap_angles ? "wrapped to (-pi, pi] in /section, /bifurcation and the figures "
-           "(output.wrap_angles = on; /trajectory keeps them as integrated)" : "not wrapped (output.wrap_angles = off)");
+    printf("; %s\n", strcmp(sc->wrap_angles, "off") == 0 ? "not wrapped (output.wrap_angles = off)" :
+           strcmp(sc->wrap_angles, "on") == 0 ? "wrapped to (-pi, pi] in /section, /bifurcation and the figures "
+           "(output.wrap_angles = on; /trajectory keeps them as integrated)" :
+           "the figures show one that winds more than a turn wrapped to (-pi, pi] (output.wrap_angles = figures; "
+           "the datasets keep them as integrated, = on wraps /section and /bifurcation too)");
     if (inferred) {
         printf("  inferred: the equations, the energy and the effects use it only inside sin or cos of an integer "
                "multiple of it (period 2 pi)\n");

@@ -144,10 +144,12 @@ const struct cl_key cl_scene_keys[] = {
      "integrate the work W of the non-conservative effects (one extra state, inside the error control) and write it "
      "with the balance E - E0 - W, the accuracy of a run whose energy is not conserved; auto: on when an effect that "
      "does work (damping, drive) is on, the system has an energy and there is no Lyapunov analysis"},
-    {"output", "wrap_angles", CL_T_BOOL, OFF(wrap_angles), "on", "", NULL, 0, 0,
-     "write the angles (`chaoslab show` names them: unit rad of a built-in system, declared by angles = ..., or "
-     "inferred) of /section and /bifurcation wrapped to (-pi, pi], and wrap them in the figures; /trajectory keeps "
-     "the integration state, unwrapped; off: every value as integrated"},
+    {"output", "wrap_angles", CL_T_CHOICE, OFF(wrap_angles), "figures", "", "figures|on|off", 0, 0,
+     "the angles (`chaoslab show` names them: unit rad of a built-in system, declared by angles = ..., or "
+     "inferred); figures: the figures show an angle that winds more than one turn wrapped to (-pi, pi], the "
+     "datasets keep every value as integrated (attribute angle_columns names the angles); on: besides, /section "
+     "and /bifurcation are written with their angles wrapped to (-pi, pi] (attribute wrapped_columns); "
+     "/trajectory always keeps the integration state; off: nothing is wrapped, not even in the figures"},
     {NULL, NULL, 0, 0, 0, NULL, NULL, NULL, 0, 0, NULL},
 };
 

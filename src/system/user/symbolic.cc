@@ -340,9 +340,9 @@ size_t nodes_upto(const ex &e, size_t lim, size_t n = 0)
 
 /* ---- which coordinates are angles (cl_sym_result.periodic) ----
  * What is inferred: a coordinate q is an angle, periodic with period 2 pi, when every occurrence of q
- * in the system's expressions (a Lagrangian's L as built from L, T, V and the point masses, and its
- * enabled effects' R, V and Q; an ODE's right-hand sides, its invariant and its enabled effects'
- * terms) lies inside sin(k q + c) or cos(k q + c) with k a nonzero integer and c free of q: then
+ * in the system's expressions (a Lagrangian's L as built from L, T, V and the point masses, the
+ * masses' m and positions as written, and its enabled effects' R, V and Q; an ODE's right-hand
+ * sides, its invariant and its enabled effects' terms) lies inside sin(k q + c) or cos(k q + c) with k a nonzero integer and c free of q: then
  * q -> q + 2 pi changes none of them, so the motion, the energy and every figure are the same
  * modulo 2 pi. q bare anywhere else (a length r, q^2, q sin q, sin(q/2), tan q) is no angle. Nested
  * forms (sin(sin q), sqrt(1 - cos q)) count: the occurrence is inside a sine or cosine of q. A
@@ -786,6 +786,11 @@ struct derivation {
             }
         }
         std::vector<ex> all{L};
+        for (int a = 0; a < s.nmass; a++) { /* the positions as written: sin^2 + cos^2 may have left L */
+            for (const cl_sym_expr *c : {&s.mass[a].m, &s.mass[a].x, &s.mass[a].y, &s.mass[a].z}) {
+                all.push_back(build(*c, st));
+            }
+        }
         for (int k = 0; k < s.neff; k++) {
             all.push_back(build(s.eff[k].R, st));
             all.push_back(build(s.eff[k].V, st));
