@@ -68,6 +68,12 @@ add_test(NAME test_verify COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_verif
          ${CMAKE_SOURCE_DIR}/data/scenes)
 set_tests_properties(test_verify PROPERTIES TIMEOUT 300)
 
+# The angles (tests/test_angles.py): which state variables are angles (built in, inferred, declared), the
+# sections and diagrams written wrapped with output.wrap_angles = on only, the figures' axes (~15 s).
+add_test(NAME test_angles COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_angles.py $<TARGET_FILE:chaoslab>
+         ${CMAKE_SOURCE_DIR}/data/scenes)
+set_tests_properties(test_angles PROPERTIES TIMEOUT 300)
+
 foreach(t double_pendulum kepler lorenz_rossler henon_heiles)
   add_test(NAME test_scene_${t} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_${t}.py
            $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}/data/scenes)

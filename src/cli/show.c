@@ -68,7 +68,7 @@ static void show_angles(const struct cl_scene *sc)
         inferred |= why == CL_ANGLE_INFERRED;
     }
     if (n == 0) {
-        printf(" none%s\n", s->angles ? " (declare them with angles = ... in [lagrangian] or [ode])" : "");
+        printf(" none%s\n", s->angles ? " (angles = ... in [lagrangian] or [ode] names them)" : "");
         return;
     }
     printf("; %s\n", strcmp(sc->wrap_angles, "off") == 0 ? "not wrapped (output.wrap_angles = off)" :

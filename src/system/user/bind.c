@@ -224,8 +224,8 @@ static void fill_system(struct cl_user *u, const struct cl_sym_result *r, const 
     s->code_note = u->bind.code_note;
     s->equations = u->bind.equations;
     s->energy_unit = u->read.eunit;
-    for (int i = 0; i < u->read.dim; i++) { /* declared, else inferred; [units] rad alone makes no angle */
-        u->read.angle[i] = u->read.angle[i] ? u->read.angle[i] : r->periodic[i] ? CL_ANGLE_INFERRED : CL_ANGLE_NONE;
+    for (int i = 0; i < u->read.dim && !u->read.angles_declared; i++) { /* declared (only those), else inferred; */
+        u->read.angle[i] = r->periodic[i] ? CL_ANGLE_INFERRED : CL_ANGLE_NONE;   /* [units] rad alone makes none */
     }
     s->angles = u->read.angle;
     s->ctx = u;

@@ -6,8 +6,9 @@
  *   coordinates = gamma, theta    generalized coordinates; velocities are gamma_dot, theta_dot;
  *                                 the state is (gamma, gamma_dot, theta, theta_dot)
  *   angles = gamma                optional: coordinates that are angles (period 2 pi), wrapped to
- *                                 (-pi, pi] in sections and figures; the derivation infers the
- *                                 ones that occur only in sines and cosines (symbolic.cc)
+ *                                 (-pi, pi] in figures (output.wrap_angles); only these ("none": no
+ *                                 angle); without it the derivation infers the ones that occur only
+ *                                 in sines and cosines (symbolic.cc)
  *   L = ...                       the Lagrangian; or T = ... and V = ...; or point masses:
  *   [mass.NAME]                   m = ..., x = ..., y = ... (optionally z) in the coordinates:
  *                                 T gains m |r'|^2 / 2 (and T, V may add to it)

@@ -8,8 +8,9 @@
  *   [invariant]            optional: a conserved quantity (energy columns, relaxation)
  *   energy = ...
  *   [ode]                  optional: angles = x, the state variables that are angles (period
- *   angles = x             2 pi), wrapped to (-pi, pi] in sections and figures; the derivation
- *                          infers the ones that occur only in sines and cosines (symbolic.cc)
+ *   angles = x             2 pi), wrapped to (-pi, pi] in figures (output.wrap_angles); only these
+ *                          ("none": no angle); without it the derivation infers the ones that
+ *                          occur only in sines and cosines (symbolic.cc)
  *   [effect.NAME]          optional terms, on only with effects.NAME = on: STATE = term added
  *   y = A*cos(w*t)         to d STATE/dt; effects.A, effects.w are its parameters
  *   [draw]                 optional, for `chaoslab animate`: NAME = x, y points in the state,

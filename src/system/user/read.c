@@ -452,6 +452,11 @@ enum cl_status cl_user_read_angles(struct cl_user *u, const struct cl_scene_entr
         m += (size_t)snprintf(list + m, sizeof list - m, "%s%s", j ? ", " : "", u->read.state[j]);
     }
     snprintf(buf, sizeof buf, "%s", en->value);
+    u->read.angles_declared = 1;
+    cl_util_trim(buf);
+    if (strcmp(buf, "none") == 0) {
+        return CL_OK; /* no angle, whatever the equations are */
+    }
     for (char *save = NULL, *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
         cl_util_trim(tok);
         int found = -1;

@@ -63,6 +63,8 @@ struct cl_user_read {
     char doc[256];                          /* sys.doc, written by the factory */
     char sunit[CL_MAX_DIM][40], punit[CL_MAX_PARAMS][40]; /* [units] of the state and parameters */
     char eunit[40];                         /* [units] energy = ... ("" unknown) */
+    int angles_declared;                    /* 1: the scene has angles = ... (then only those are angles, none
+                                               inferred; "none": no angle); default 0 */
     int angle[CL_MAX_DIM];                  /* enum cl_angle of each state variable (sys.angles): declared by
                                                [lagrangian] or [ode] angles = ... (cl_user_read_angles), else
                                                inferred by the derivation (bind.c); default CL_ANGLE_NONE */
@@ -163,8 +165,9 @@ enum cl_status cl_user_need_initial(const struct cl_user *u, const struct cl_sce
 /* The message "WHERE: KEY: what" for entry en (NULL: the scene, "system"); returns CL_ERR_SCENE. */
 enum cl_status cl_user_fail(const struct cl_user *u, const struct cl_scene_entry *en, struct cl_error *e,
                             const char *what);
-/* The angles the entry en declares (lagrangian.angles, ode.angles: names separated by commas), each a
- * coordinate of a Lagrangian or a state variable of an ODE, into u->read.angle (CL_ANGLE_DECLARED);
+/* The angles the entry en declares (lagrangian.angles, ode.angles: names separated by commas, or "none"),
+ * each a coordinate of a Lagrangian or a state variable of an ODE, into u->read.angle (CL_ANGLE_DECLARED),
+ * and u->read.angles_declared = 1: the declaration replaces the inference;
  * after the state is known. An unknown name is refused with the file, line and key. */
 enum cl_status cl_user_read_angles(struct cl_user *u, const struct cl_scene_entry *en, struct cl_error *e);
 /* 1 when key is group.REST (*rest then points at REST). */
