@@ -342,8 +342,8 @@ size_t nodes_upto(const ex &e, size_t lim, size_t n = 0)
  * What is inferred: a coordinate q is an angle, periodic with period 2 pi, when every occurrence of q
  * in the system's expressions (a Lagrangian's L as built from L, T, V and the point masses, the
  * masses' m and positions as written, and its enabled effects' R, V and Q; an ODE's right-hand
- * sides, its invariant and its enabled effects' terms) lies inside sin(k q + c) or cos(k q + c) with k a nonzero integer and c free of q: then
- * q -> q + 2 pi changes none of them, so the motion, the energy and every figure are the same
+ * sides, its invariant and its enabled effects' terms) lies inside sin(k q + c) or cos(k q + c)
+ * with k a nonzero integer and c free of q: then q -> q + 2 pi changes none of them, so the motion, the energy and every figure are the same
  * modulo 2 pi. q bare anywhere else (a length r, q^2, q sin q, sin(q/2), tan q) is no angle. Nested
  * forms (sin(sin q), sqrt(1 - cos q)) count: the occurrence is inside a sine or cosine of q. A
  * coordinate that occurs nowhere (a free particle's x) is not inferred: its shift symmetry says
