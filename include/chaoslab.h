@@ -176,9 +176,9 @@ struct cl_system {
     /* How to draw it in the plane (`chaoslab animate`, the geometry figure of `plot`), or NULL
      * (default): not drawable. Built-ins: static; a system from scene text: owned by the instance. */
     const struct cl_drawing *drawing;
-    /* Which state variables are angles, periodic with period 2 pi (the recorded crossings of
-     * /section and /bifurcation and the figures wrap them to (-pi, pi], output.wrap_angles), and
-     * why: dim entries of enum cl_angle. NULL (default, the built-in systems): the state
+    /* Which state variables are angles, periodic with period 2 pi (the figures wrap them to
+     * (-pi, pi], and /section and /bifurcation with output.wrap_angles = on), and why: dim
+     * entries of enum cl_angle. NULL (default, the built-in systems): the state
      * variables whose unit is "rad". A system from scene text always sets it. */
     const int *angles;
 };
