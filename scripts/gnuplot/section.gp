@@ -6,7 +6,10 @@
 # the number of crossings and the time span; the subtitle says how accurate the points are: method and
 # tolerance, how far the points lie from the surface (max_residual of /section) and the
 # largest energy error at the crossings (root attribute max_energy_error; where effects do work, the
-# balance |E - E0 - W|). An angle on the x axis that winds beyond 2 pi is shown modulo 2 pi.
+# balance |E - E0 - W|). An angle on the x axis (named by the variable wrap, which `chaoslab plot` passes:
+# /section's attribute angle_columns, none with output.wrap_angles = off) that winds more than one turn is
+# shown wrapped to (-pi, pi], the axis labelled "mod 2π"; a file written with output.wrap_angles = on holds
+# them wrapped already (attribute wrapped_columns).
 #
 #   gnuplot -e "cl='build/chaoslab'; file='out/fig3_8_section_gamma1_4.h5'; out='out/fig3_8.png'" scripts/gnuplot/section.gp
 #
@@ -14,7 +17,8 @@
 # _section.png), fig (optional: prefix of the title, e.g. "Fig 3.8"), x, y (optional: the column
 # names plotted, default theta and theta_dot, or as said below), title (optional: replaces the first title line),
 # ps (optional: point size, default 0.35, 0.2 above 10000 points), size (optional: "W,H" in pixels,
-# default "900,750"). A sweep (first column the swept key) colours the points by the member's value.
+# default "900,750"), wrap (optional: angle columns, separated by spaces, shown wrapped to (-pi, pi]). A
+# sweep (first column the swept key) colours the points by the member's value.
 
 if (!exists("cl")) cl = "chaoslab"
 if (!exists("file")) {
@@ -76,9 +80,15 @@ keyname(k) = strstrt(k, "initial.") == 1 ? greek(k[9:]) . "(0)" : esc(k)
 s0 = word(h, swept ? 4 : 3)
 ic = swept ? sprintf("%s = %s", keyname(word(h, 2)), attr(file, "sweep_values")) : \
      sprintf("%s(0) = %g%s", greek(s0), num(cfg(file, "initial." . s0)), usuf(unitof(file, "/section", s0)))
-# an angle that winds around (a driven pendulum that rotates) is shown modulo 2 pi, in [-pi, pi)
-wrapx = unitof(file, "/section", x) eq "rad" && xspan > 2 * pi
-wr(v) = wrapx ? v - 2 * pi * floor((v + pi) / (2 * pi)) : v
+# an angle on the x axis that winds more than a turn (a driven pendulum that rotates) is shown wrapped to
+# (-pi, pi] (one that swings about pi stays as integrated); without the variable wrap (by hand), an x of
+# unit rad. Written wrapped (output.wrap_angles = on): the attribute wrapped_values counts the values the
+# wrap changed, one per column of wrapped_columns, and the axis says "mod 2π" when it changed one.
+_wc = dattr(file, "/section", "wrapped_columns"); _wn = dattr(file, "/section", "wrapped_values")
+_wk = (_k = 0, sum [_j = 1:words(_wc)] (word(_wc, _j) eq x ? (_k = _j, 0) : 0), _k)
+wrapx = (exists("wrap") ? wrapped(x) : unitof(file, "/section", x) eq "rad") && xspan > 2 * pi
+modx = wrapx || (_wk > 0 && int(word(_wn, _wk)) > 0)
+wr(v) = wrapx ? wrapto(v) : v
 # the direction in words, for the thesis's surface gamma = 0: up = "dγ/dt > 0"
 sname = word(surface, 1)
 dword = dir eq "up" ? (words(surface) == 3 ? sprintf(", d%s/dt > 0", greek(sname)) : ", crossed upward") : \
@@ -113,7 +123,7 @@ eval incmark(file)   # a file whose run stopped early (complete = 0) says so (li
 set grid
 unset key
 set title sprintf("{/:Bold %s}\n{/*0.9 %s}\n{/*0.9 %s}%s", title, sub1, sub2, failline("0.9")) offset 0, -0.3
-set xlabel ulab(greek(x) . (wrapx ? " mod 2π" : ""), unitof(file, "/section", x))
+set xlabel ulab(greek(x) . (modx ? " mod 2π" : ""), unitof(file, "/section", x))
 set ylabel ulab(greek(y), unitof(file, "/section", y))
 set offsets graph 0.03, graph 0.03, graph 0.03, graph 0.03
 if (swept) {
