@@ -68,6 +68,12 @@ add_test(NAME test_verify COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_verif
          ${CMAKE_SOURCE_DIR}/data/scenes)
 set_tests_properties(test_verify PROPERTIES TIMEOUT 300)
 
+# `chaoslab show` prints a Lagrangian scene's energy simplified (no cancelling terms) and equal to E = T + V written
+# by hand (tests/test_show_energy.py; double_pendulum.ini, lagrangian_spring_pendulum.ini; ~1 s).
+add_test(NAME test_show_energy COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_show_energy.py $<TARGET_FILE:chaoslab>
+         ${CMAKE_SOURCE_DIR}/data/scenes)
+set_tests_properties(test_show_energy PROPERTIES TIMEOUT 120)
+
 foreach(t double_pendulum kepler lorenz_rossler henon_heiles)
   add_test(NAME test_scene_${t} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_${t}.py
            $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}/data/scenes)

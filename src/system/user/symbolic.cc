@@ -23,6 +23,7 @@
 #include <cstring>
 #include <algorithm>
 #include <map>
+#include <map>
 #include <new>
 #include <memory>
 #include <sstream>
@@ -446,6 +447,34 @@ struct derivation {
         }
     }
 
+    /* E as `show` prints it: E's expanded terms grouped by their monomial in the velocities, each group with
+     * its common factors taken out, so terms that cancel (those of sum q_dot_i p_i - L) are gone; E itself
+     * when that is no smaller (or expanding would be costly). Printed only: the compiled energy is E. */
+    ex shown_energy(const ex &E) const
+    {
+        if (!small_powers(E)) {
+            return E;
+        }
+        ex x = E.expand();
+        if (nodes_upto(x, CL_SYM_MAX_TERMS) > CL_SYM_MAX_TERMS) {
+            return E;
+        }
+        std::vector<ex> v = velocities();
+        std::map<ex, ex, ex_is_less> groups;
+        for (size_t i = 0; i < (is_a<add>(x) ? x.nops() : 1); i++) {
+            ex t = is_a<add>(x) ? x.op(i) : x, mono = 1;
+            for (const ex &vi : v) {
+                mono *= pow(vi, t.degree(vi));
+            }
+            groups[mono] += t;
+        }
+        ex out = 0;
+        for (auto &g : groups) {
+            out += g.first * collect_common_factors((g.second / g.first).expand());
+        }
+        return nodes_upto(out, CL_SYM_MAX_TERMS) < nodes_upto(E, CL_SYM_MAX_TERMS) ? out : E;
+    }
+
     void energy_functions(const ex &E)
     {
         r.has_energy = 1;
@@ -453,7 +482,7 @@ struct derivation {
                           "    return E;\n");
         src << function_c(st, "void cl_u_grad(const double *y, double *g, const double *p)", outs("g", gradient_of(E)),
                           false, "");
-        show << "E = " << readable(E) << "\n";
+        show << "E = " << readable(shown_energy(E)) << "\n";
     }
 
     std::vector<ex> velocities() const
