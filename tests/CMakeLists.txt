@@ -74,6 +74,13 @@ add_test(NAME test_show_energy COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_
          ${CMAKE_SOURCE_DIR}/data/scenes)
 set_tests_properties(test_show_energy PROPERTIES TIMEOUT 120)
 
+# The summary's sum of the Lyapunov exponents against the trace of J computed by hand: constant traces (Lorenz,
+# the damped and the undamped spring pendulum) exact, Van der Pol's mean trace against Simpson's rule on the
+# trajectory; the digits printed resolve the difference (tests/test_lyapunov_sum.py; ~5 s).
+add_test(NAME test_lyapunov_sum COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_lyapunov_sum.py $<TARGET_FILE:chaoslab>
+         ${CMAKE_SOURCE_DIR}/data/scenes)
+set_tests_properties(test_lyapunov_sum PROPERTIES TIMEOUT 120)
+
 foreach(t double_pendulum kepler lorenz_rossler henon_heiles)
   add_test(NAME test_scene_${t} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_${t}.py
            $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}/data/scenes)

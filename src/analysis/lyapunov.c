@@ -92,7 +92,8 @@ static int wanted(const struct cl_scene *sc)
 }
 
 enum { LYAP, HIST };                      /* its tables */
-enum { S_T_STOPPED = 2 * CL_MAX_DIM, S_TIME }; /* member scalars after lambda[k], error[k] */
+enum { S_T_STOPPED = 2 * CL_MAX_DIM, S_TIME, S_TRACE, S_TRACE_ERR }; /* member scalars after lambda[k], error[k] */
+_Static_assert(S_TRACE_ERR < CL_MEMBER_SCALARS, "the Lyapunov analysis's member numbers fit mb->scalars[a]");
 
 static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
 {
@@ -131,6 +132,17 @@ struct lyap_run {
     struct cl_lyap *ly;
     long jren, nren;  /* next re-orthonormalisation (index), their number */
     long check_every; /* check lyapunov.target_error every so many */
+    /* The trace of J along the orbit, sampled at the re-orthonormalisations (the exponents' sum is its mean,
+     * (1/T) int tr J dt, by Liouville's formula): over the counted intervals, */
+    double tr_prev;     /* 1/s, at the previous stop (at time.start before the first) */
+    double tr_min, tr_max; /* 1/s, the smallest and largest sample (from the counted intervals' starts) */
+    double tr_int;      /* 1, int tr J dt by the trapezoid rule with step tau */
+    double tr_span;     /* s, the time those intervals cover */
+    double pair_fine, pair_coarse; /* 1, the same over complete pairs of intervals with step tau and 2 tau
+                                      (their difference / 3: the trapezoid's error, Richardson) */
+    double pair_tr, pair_int, pair_t; /* an open pair: trace at its start, its first interval's part, its start */
+    int pair_open;      /* 1: one interval of a pair is in pair_int */
+    int tr_any;         /* 1: some interval was counted */
 };
 
 static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
@@ -156,6 +168,7 @@ static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
         return cl_error_set(e, CL_ERR_SOLVER, "cannot build the initial tangent basis");
     }
     L->jren = 1;
+    L->tr_prev = cl_model_trace(c->t, c->y, &c->m);
     L->nren = (long)floor((sc->t_end - sc->t_start) / sc->lyapunov_tau * (1 + 1e-12));
     L->check_every = L->nren / 100 + 1;
     return CL_OK;
@@ -167,6 +180,29 @@ static double next_stop(const struct cl_member_run *c, int a)
     return L->jren <= L->nren ? c->sc->t_start + c->sc->lyapunov_tau * (double)L->jren : INFINITY;
 }
 
+/* Fold the counted interval [tprev, t] into the trace's integrals (tr: the trace at t). */
+static void trace_add(struct lyap_run *L, double tprev, double t, double tr)
+{
+    double part = (t - tprev) * (L->tr_prev + tr) / 2;
+    if (!L->tr_any) {
+        L->tr_min = L->tr_max = L->tr_prev;
+        L->tr_any = 1;
+    }
+    L->tr_min = fmin(L->tr_min, tr);
+    L->tr_max = fmax(L->tr_max, tr);
+    L->tr_int += part;
+    L->tr_span += t - tprev;
+    if (!L->pair_open) {
+        L->pair_tr = L->tr_prev;
+        L->pair_int = part;
+        L->pair_t = tprev;
+    } else {
+        L->pair_fine += L->pair_int + part;
+        L->pair_coarse += (t - L->pair_t) * (L->pair_tr + tr) / 2;
+    }
+    L->pair_open = !L->pair_open;
+}
+
 static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *halt, struct cl_error *e)
 {
     const struct cl_scene *sc = c->sc;
@@ -174,6 +210,11 @@ static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *h
     cl_run_note_energy(c, c->y); /* an exact stop on the true trajectory: check the energy */
     double tprev = sc->t_start + sc->lyapunov_tau * (double)(L->jren - 1);
     int counting = tprev >= c->t_tr - 1e-12 * (1 + fabs(c->t_tr));
+    double tr = cl_model_trace(c->t, c->y, &c->m);
+    if (counting) {
+        trace_add(L, tprev, c->t, tr);
+    }
+    L->tr_prev = tr;
     int rc = cl_lyap_renormalize(L->ly, tprev, c->t, c->y, counting);
     if (rc != 0) {
         return cl_error_set(e, rc == -2 ? CL_ERR_NOMEM : CL_ERR_SOLVER,
@@ -194,6 +235,23 @@ static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *h
 
 /* /lyapunov and the history (every counted re-orthonormalisation, or about 2000 log-spaced
  * ones when there are more than 20000). */
+/* The mean trace of J over the counted intervals and its error: 0 when the trace is constant (every sample
+ * equal to 1e-13 relative: the mean is exact), else the trapezoid's error estimated from step 2 tau. */
+static void trace_mean(const struct lyap_run *L, double *mean, double *err)
+{
+    *mean = *err = NAN;
+    if (!L->tr_any || !(L->tr_span > 0)) {
+        return;
+    }
+    *mean = L->tr_int / L->tr_span;
+    if (L->tr_max - L->tr_min <= 1e-13 * fmax(1.0, fabs(*mean))) {
+        *mean = (L->tr_max + L->tr_min) / 2;
+        *err = 0.0;
+        return;
+    }
+    *err = fmax(fabs(L->pair_fine - L->pair_coarse) / 3 / L->tr_span, 1e-16 * fabs(*mean));
+}
+
 static enum cl_status rows(struct cl_member_run *c, int a, struct cl_lyap *ly, struct cl_error *e)
 {
     struct cl_member *mb = c->mb;
@@ -230,6 +288,7 @@ static enum cl_status end(struct cl_member_run *c, int a, enum cl_status st, str
 {
     struct lyap_run *L = c->state[a];
     if (L && L->ly && st == CL_OK) {
+        trace_mean(L, &c->mb->scalars[a][S_TRACE], &c->mb->scalars[a][S_TRACE_ERR]);
         st = rows(c, a, L->ly, e);
     }
     if (L) {
@@ -242,8 +301,9 @@ static enum cl_status end(struct cl_member_run *c, int a, enum cl_status st, str
 
 /* Its numbers over the members (C->sum[a]): member 0's exponents and errors, counted time and
  * stop, and lambda_1's range with the member of its largest. */
-enum { R_LAMBDA, R_ERR = R_LAMBDA + CL_MAX_DIM, R_TIME = R_ERR + CL_MAX_DIM, R_STOPPED, R_MIN, R_MAX, R_ARGMAX };
-_Static_assert(R_ARGMAX < CL_COLLECT_SCALARS, "the Lyapunov analysis's numbers fit C->sum[a]");
+enum { R_LAMBDA, R_ERR = R_LAMBDA + CL_MAX_DIM, R_TIME = R_ERR + CL_MAX_DIM, R_STOPPED, R_MIN, R_MAX, R_ARGMAX, R_TRACE,
+       R_TRACE_ERR };
+_Static_assert(R_TRACE_ERR < CL_COLLECT_SCALARS, "the Lyapunov analysis's numbers fit C->sum[a]");
 
 static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_member *mb, struct cl_error *e)
 {
@@ -262,6 +322,8 @@ static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_memb
         memcpy(r + R_ERR, s + CL_MAX_DIM, CL_MAX_DIM * sizeof *r);
         r[R_TIME] = s[S_TIME];
         r[R_STOPPED] = s[S_T_STOPPED];
+        r[R_TRACE] = s[S_TRACE];
+        r[R_TRACE_ERR] = s[S_TRACE_ERR];
     }
     return CL_OK;
 }
@@ -285,6 +347,42 @@ static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struc
     return CL_OK;
 }
 
+/* The significant digits of v that its error err leaves meaningful: down to err's leading digit
+ * (at least 2, at most 17). */
+static int sig_digits(double v, double err)
+{
+    if (!(err > 0) || !isfinite(err) || v == 0) {
+        return 2;
+    }
+    double d = floor(log10(fabs(v))) - floor(log10(err)) + 1;
+    return d < 2 ? 2 : d > 17 ? 17 : (int)d;
+}
+
+/* The summary's line of the exponents' sum against the mean trace of J (Liouville: equal up to the integration's
+ * error). Both with the digits that resolve their combined error sqrt(difference^2 + the trace's own error^2)
+ * (0 for a constant trace), with round-off's 1e-15 of max |lambda_i| as its floor. */
+static void report_sum(struct cl_report *rep, double sum, double amax, double tr, double tr_err)
+{
+    cl_report_set(rep, "lyap_sum", sum);
+    cl_report_set(rep, "trace_mean", tr);
+    cl_report_set(rep, "trace_error", tr_err);
+    if (isnan(tr)) {
+        cl_report_line(rep, "", "sum = %+.3e 1/s (the mean trace of J)", sum);
+        return;
+    }
+    double diff = fabs(sum - tr), comb = fmax(sqrt(diff * diff + tr_err * tr_err), 1e-15 * amax);
+    int d = sig_digits(fabs(sum) > fabs(tr) ? sum : tr, comb);
+    char trs[64], how[96];
+    snprintf(trs, sizeof trs, tr == 0 ? "0" : "%+.*e", d - 1, tr);
+    if (tr_err == 0) {
+        snprintf(how, sizeof how, "constant");
+    } else {
+        snprintf(how, sizeof how, "its mean along the orbit, +- %.1e (trapezoid over tau)", tr_err);
+    }
+    cl_report_line(rep, "", "sum = %+.*e 1/s against the trace of J, %s: %s 1/s; difference %.1e", d - 1, sum, how, trs,
+                   diff);
+}
+
 static void report(const struct cl_collect *C, int a, struct cl_report *rep)
 {
     const struct cl_scene *sc = C->P->sc;
@@ -294,12 +392,13 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
     cl_report_line(rep, "lyapunov", "%s, tau = %g s, %s basis%s, counted %.6g s%s:", sc->lyapunov_method, sc->lyapunov_tau,
                    sc->lyapunov_basis, sc->sweep_n ? " (member 0)" : "", r[R_TIME],
                    isnan(r[R_STOPPED]) ? "" : " (stopped early: target error reached)");
-    double sum = 0;
+    double sum = 0, amax = 0;
     text[0] = '\0';
     for (int i = 0; i < sc->lyapunov_exponents && n < sizeof text; i++) {
         n += (size_t)snprintf(text + n, sizeof text - n, "%slambda_%d = %+.6f +- %.1e", i ? ", " : "", i + 1,
                               r[R_LAMBDA + i], r[R_ERR + i]);
         sum += r[R_LAMBDA + i];
+        amax = fmax(amax, fabs(r[R_LAMBDA + i]));
         snprintf(name, sizeof name, "lambda_%d", i + 1);
         cl_report_set(rep, name, r[R_LAMBDA + i]);
         snprintf(name, sizeof name, "lambda_err_%d", i + 1);
@@ -307,7 +406,7 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
     }
     cl_report_line(rep, "", "%s 1/s", text);
     if (sc->lyapunov_exponents == sc->sys->dim) {
-        cl_report_line(rep, "", "sum = %+.3e 1/s (the mean trace of J)", sum);
+        report_sum(rep, sum, amax, r[R_TRACE], r[R_TRACE_ERR]);
     }
     if (sc->sweep_n) {
         char at[CL_SWEEP_KEYS_MAX * 130];

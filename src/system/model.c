@@ -133,6 +133,32 @@ int cl_model_rhs(double t, const double *y, double *dydt, struct cl_model *m)
     return 0;
 }
 
+/* The system's dim x dim Jacobian with its enabled effects' terms, row-major into Js. */
+static void state_jac(double t, const double *y, double *Js, const struct cl_model *m)
+{
+    const struct cl_system *s = m->sys;
+    s->jac(t, y, Js, m->p, s->ctx);
+    for (int i = 0; i < m->n_active; i++) {
+        if (m->active[i]->jac) {
+            m->active[i]->jac(t, y, Js, m->p, m->q[i], m->active[i]->ctx);
+        }
+    }
+}
+
+double cl_model_trace(double t, const double *y, const struct cl_model *m)
+{
+    int n = m->sys->dim;
+    if (!m->sys->jac) {
+        return NAN;
+    }
+    double Js[CL_MAX_DIM * CL_MAX_DIM], tr = 0;
+    state_jac(t, y, Js, m);
+    for (int i = 0; i < n; i++) {
+        tr += Js[i * n + i];
+    }
+    return tr;
+}
+
 int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m)
 {
     const struct cl_system *s = m->sys;
@@ -141,12 +167,7 @@ int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m)
         return -1; /* the extended systems' Jacobians need second derivatives: none here */
     }
     double Js[CL_MAX_DIM * CL_MAX_DIM];
-    s->jac(t, y, Js, m->p, s->ctx);
-    for (int i = 0; i < m->n_active; i++) {
-        if (m->active[i]->jac) {
-            m->active[i]->jac(t, y, Js, m->p, m->q[i], m->active[i]->ctx);
-        }
-    }
+    state_jac(t, y, Js, m);
     memset(J, 0, (size_t)(N * N) * sizeof *J);
     for (int i = 0; i < n; i++) {
         for (int j = 0; j < n; j++) {

@@ -70,6 +70,9 @@ int cl_model_separable(const struct cl_model *m, char *why, size_t len);
  * trajectory's), -1 for the velocity rows, r < m->neq. Returns 0, or -1 when m is not separable
  * or integrates the work W (whose rate depends on t and the velocities together). */
 int cl_model_split(const struct cl_model *m, int *src);
+/* The trace of the system's Jacobian (its dim x dim block, with the enabled effects) at (t, y), whatever else
+ * is integrated with the state (tangent vectors); NAN when the system has no Jacobian. */
+double cl_model_trace(double t, const double *y, const struct cl_model *m);
 /* Jacobian of the integrated system (row-major neq x neq); -1 when the system has none. */
 int cl_model_jac(double t, const double *y, double *J, const struct cl_model *m);
 /* Energy including conservative effects; NAN if the system has none. */
