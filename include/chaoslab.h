@@ -559,6 +559,22 @@ struct cl_figure {
     unsigned needs;      /* enum cl_figure_need bits, all required; 0 = the dataset alone */
     const char *doc;     /* what it shows */
 };
+/* `chaoslab list --columns`: one column of a dataset. A column name in capitals stands for several: KEY each
+ * swept key (the first columns of every dataset, dataset "*"), STATE each state variable, RECORD each coordinate
+ * of bifurcation.record; a capital suffix counts, lambda_I = lambda_1, lambda_2, ... */
+struct cl_column_doc {
+    const char *dataset; /* "/trajectory", "*": every dataset; NULL ends a list */
+    const char *column;  /* its name, as the dataset's `columns` attribute has it, or a pattern as above */
+    const char *unit;    /* its unit, or how it is found ("the state's") */
+    const char *text;    /* what it holds */
+};
+/* The i-th column of every dataset chaoslab writes (the analyses' in registry order, then /failures and
+ * /precision); 0 past the last. */
+int cl_registry_column_doc(int i, struct cl_column_doc *row);
+/* The columns of /failures (run_scene.c) and of /precision (precision.c), {NULL}-ended. */
+extern const struct cl_column_doc cl_run_scene_failures_doc[];
+extern const struct cl_column_doc cl_precision_columns_doc[];
+
 /* The i-th analysis of the registry: its name, its `chaoslab list` text (NULL: not listed; a line
  * after the first continues it), its datasets ({NULL}-ended, or NULL) and its figures ({NULL}-ended,
  * or NULL). 0 past the last. */

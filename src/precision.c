@@ -284,6 +284,35 @@ done:
     return rc;
 }
 
+const struct cl_column_doc cl_precision_columns_doc[] = {
+    {"/precision", "method_index", "1", "the row's method: methods[method_index] (attribute methods, from 0)"},
+    {"/precision", "tol_or_dt", "1 or s", "rtol = atol of the run, or its fixed step dt [s] when fixed = 1"},
+    {"/precision", "fixed", "1", "1: fixed steps, 0: adaptive"},
+    {"/precision", "wall", "s", "the median wall time over the repeats"},
+    {"/precision", "wall_min", "s", "the shortest"},
+    {"/precision", "wall_max", "s", "the longest"},
+    {"/precision", "rhs_evals", "1", "right-hand side evaluations"},
+    {"/precision", "steps", "1", "steps taken"},
+    {"/precision", "rejected", "1", "steps rejected by the error test"},
+    {"/precision", "err_end", "state units", "max_i |y_i - y_ref,i| at the horizon (the last output time up to it)"},
+    {"/precision", "err_max", "state units", "the same, largest over the output times up to the horizon"},
+    {"/precision", "max_energy_error", "1", "conservative scenes: the largest |E - E0|/|E0| over the outputs (0: no "
+                                            "energy)"},
+    {"/precision", "max_energy_balance_error", "the energy's", "instead of max_energy_error where effects do work: the "
+                                                               "largest |E - E0 - W|"},
+    {"/precision", "floor", "s", "rhs_evals x the cost of one RHS evaluation in a tight loop (attribute rhs_ns): the "
+                                 "time the RHS alone takes"},
+    {"/precision", "resolved", "1", "1: err_max is above the references' own error (attribute reference_error), 0: not "
+                                    "resolved"},
+    {"/precision", "section_err", "s and state units", "section scenes: the largest |t - t_ref| and |x - x_ref| of the "
+                                                       "section points up to the horizon (attribute section_err); else 0"},
+    {"/precision", "section_points", "1", "the section points compared"},
+    {"/precision", "section_missed", "1", "crossings without a partner in the other run"},
+    {"/precision", "controller_index", "1", "the row's step controller: controllers[controller_index] (attribute "
+                                            "controllers, from 0)"},
+    {NULL, NULL, NULL, NULL},
+};
+
 enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, const struct cl_precision *p,
                                   struct cl_error *e)
 {

@@ -109,6 +109,34 @@ int cl_registry_analysis_docs(int i, const char **name, const char **doc, const 
     return 1;
 }
 
+int cl_registry_column_doc(int i, struct cl_column_doc *row)
+{
+    static const struct cl_column_doc swept[] = {
+        {"*", "KEY", "the key's", "a sweep only: the member's value of each swept key, in the scene's order; the first "
+                                  "columns of every dataset"},
+        {NULL, NULL, NULL, NULL},
+    };
+    const struct cl_column_doc *lists[CL_ANALYSES_MAX + 3];
+    int n = 0;
+    lists[n++] = swept;
+    for (int a = 0; cl_analyses[a] && n < CL_ANALYSES_MAX + 1; a++) {
+        if (cl_analyses[a]->columns_doc) {
+            lists[n++] = cl_analyses[a]->columns_doc;
+        }
+    }
+    lists[n++] = cl_run_scene_failures_doc;
+    lists[n++] = cl_precision_columns_doc;
+    for (int l = 0; l < n; l++) {
+        for (int k = 0; lists[l][k].dataset; k++) {
+            if (i-- == 0) {
+                *row = lists[l][k];
+                return 1;
+            }
+        }
+    }
+    return 0;
+}
+
 /* Every analysis's check of its own keys, in the order above (scene/checks.c, one row of its table). */
 enum cl_status cl_registry_check_scene(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e)
 {

@@ -18,6 +18,14 @@
 
 /* ---- datasets ---- */
 
+const struct cl_column_doc cl_run_scene_failures_doc[] = {
+    {"/failures", "member", "1", "the failed member's index, from 0 in sweep order"},
+    {"/failures", "t_reached", "s", "the time its integration reached"},
+    {"/failures", "status", "1", "its exit-code class: 1 the integration failed (or I/O, memory, interrupted), 2 a bad "
+                                 "scene for this member; the message is a line of the attribute messages"},
+    {NULL, NULL, NULL, NULL},
+};
+
 /* sweep.on_failure = record: a sweep member whose integration fails is recorded, not fatal. */
 static int records_failures(const struct cl_scene *sc)
 {

@@ -81,6 +81,13 @@ add_test(NAME test_lyapunov_sum COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test
          ${CMAKE_SOURCE_DIR}/data/scenes)
 set_tests_properties(test_lyapunov_sum PROPERTIES TIMEOUT 120)
 
+# Every column chaoslab writes is described once, in its analysis's table (`chaoslab list --columns`), with its
+# unit, every row of that table is a column some run writes, and docs/manual/results.md shows the same text
+# (tests/test_columns.py; eleven small runs, ~5 s).
+add_test(NAME test_columns COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_columns.py $<TARGET_FILE:chaoslab>
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_columns PROPERTIES LABELS docs TIMEOUT 120)
+
 foreach(t double_pendulum kepler lorenz_rossler henon_heiles)
   add_test(NAME test_scene_${t} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_${t}.py
            $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}/data/scenes)

@@ -5,7 +5,7 @@
  * data"); the margin is the metadata model's (9 kB + 4 kB per dataset + the provenance strings,
  * measured 11-18 kB beyond the strings), a few kB, which is under 10 % of files from 30 kB up.
  * Scenes: a trajectory (with and without a transient), a Poincare section, a stroboscopic
- * section, Lyapunov exponents (counted after a transient; a history thinned to 2002 rows), chaos
+ * section, Lyapunov exponents (counted after a transient; a history thinned to a log-spaced subset), chaos
  * indicators with their series over a sweep of two keys, a Lyapunov sweep, a sensitivity sweep, a
  * bifurcation sweep, a sweep whose members' stroboscopic period differs. Usage: test_cost SCENES_DIR TMPDIR */
 #include "run.h"

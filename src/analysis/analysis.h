@@ -221,6 +221,8 @@ struct cl_analysis {
     const char *list_doc;
     /* `chaoslab list`: its datasets and their columns, ended by {NULL}. NULL: none listed. */
     const struct cl_doc_row *outputs_doc;
+    /* `chaoslab list --columns`: every column of its datasets, ended by {NULL}. NULL: none. */
+    const struct cl_column_doc *columns_doc;
     /* `chaoslab plot`: the figures drawn from its datasets, ended by {NULL}. NULL: none. */
     const struct cl_figure *figures;
     /* The summary's energy line: what its exact points of the trajectory are called ("rescalings",

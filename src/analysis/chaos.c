@@ -567,6 +567,22 @@ static void estimate_held(const struct cl_plan *P, int a, const struct cl_scene 
     r->ncol = 2;
 }
 
+static const struct cl_column_doc columns_doc[] = {
+    {"/chaos", "megno", "1", "MEGNO <Y>(T), the time average of Y(t) = (2/t) int_0^t s (v_1'.v_1)/|v_1|^2 ds"},
+    {"/chaos", "megno_lambda", "1/s", "2 x the least-squares slope of <Y> against t at the chaos.tau times in [T/2, T] "
+                                      "(about lambda_1 on a chaotic orbit)"},
+    {"/chaos", "fli", "1", "FLI: the largest max_i log10 |v_i| over the chaos.tau times and T"},
+    {"/chaos", "sali", "1", "SALI: min(|u_1 + u_2|, |u_1 - u_2|) at T, u_i = v_i/|v_i|"},
+    {"/chaos", "gali_K", "1", "GALI_k at T (k = chaos.vectors): |u_1 ^ ... ^ u_k|, the product of the |R_ii| of the QR "
+                              "of [u_1 ... u_k]"},
+    {"/chaos_series", "t", "s", "chaos.series = on: a rescaling time (every chaos.tau) or T"},
+    {"/chaos_series", "megno", "1", "<Y>(t)"},
+    {"/chaos_series", "fli", "1", "the FLI's running maximum up to t"},
+    {"/chaos_series", "sali", "1", "SALI at t"},
+    {"/chaos_series", "gali_K", "1", "GALI_k at t"},
+    {NULL, NULL, NULL, NULL},
+};
+
 static const struct cl_doc_row outputs_doc[] = {
     {"/chaos", "megno, megno_lambda, fli, sali, gali_k per member; /chaos_series: at every chaos.tau"},
     {NULL, NULL},
@@ -597,6 +613,7 @@ const struct cl_analysis cl_analysis_chaos = {
     .list_doc = "chaos.indicators = megno, fli, sali, gali (any of them): MEGNO <Y> and its slope,\n"
                 "FLI, SALI, GALI_k from chaos.vectors deviation vectors rescaled every chaos.tau",
     .outputs_doc = outputs_doc,
+    .columns_doc = columns_doc,
     .figures = figures,
     .exact_points = "rescalings",
     .without_work = "chaos indicators",

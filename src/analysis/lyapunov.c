@@ -233,8 +233,8 @@ static enum cl_status at_stop(struct cl_member_run *c, int a, int *reset, int *h
     return CL_OK;
 }
 
-/* /lyapunov and the history (every counted re-orthonormalisation, or about 2000 log-spaced
- * ones when there are more than 20000). */
+/* /lyapunov and the history (every counted re-orthonormalisation, or when there are more than
+ * 20000 a log-spaced subset of fewer than 2000: rows_history below counts them). */
 /* The mean trace of J over the counted intervals and its error: 0 when the trace is constant (every sample
  * equal to 1e-13 relative: the mean is exact), else the trapezoid's error estimated from step 2 tau. */
 static void trace_mean(const struct lyap_run *L, double *mean, double *err)
@@ -512,6 +512,17 @@ static void estimate_held(const struct cl_plan *P, int a, const struct cl_scene 
     r->ncol = 1 + (int)P->sc->lyapunov_exponents;
 }
 
+static const struct cl_column_doc columns_doc[] = {
+    {"/lyapunov", "lambda_I", "1/s", "exponent i, i = 1 .. lyapunov.exponents, in QR order (largest first in the "
+                                     "limit), over the counted time"},
+    {"/lyapunov", "error_I", "1/s", "its error estimate: the larger of the standard error of lyapunov.blocks block "
+                                    "means and |lambda_i(T) - lambda_i(T/2)|"},
+    {"/lyapunov_history", "t", "s", "the time of a counted re-orthonormalisation (all of them, or when there are more "
+                                    "than 20000 a log-spaced subset)"},
+    {"/lyapunov_history", "lambda_I", "1/s", "the running estimate (1/(t - t0)) sum log R_ii at t"},
+    {NULL, NULL, NULL, NULL},
+};
+
 static const struct cl_doc_row outputs_doc[] = {
     {"/lyapunov", "lambda_1..k and error_1..k per member; /lyapunov_history: running estimates"},
     {NULL, NULL},
@@ -542,6 +553,7 @@ const struct cl_analysis cl_analysis_lyapunov = {
     .list_doc = "lyapunov.exponents = k (tangent-linear system, QR every lyapunov.tau) or\n"
                 "lyapunov.method = two_trajectory (the thesis's method): exponents with errors",
     .outputs_doc = outputs_doc,
+    .columns_doc = columns_doc,
     .figures = figures,
     .exact_points = "re-orthonormalisations",
     .without_work = "a Lyapunov analysis",

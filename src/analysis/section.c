@@ -287,6 +287,15 @@ static void crossings_estimate(const struct cl_plan *P, int a, int j, const stru
     cl_plan_rows_crossings(r);
 }
 
+static const struct cl_column_doc section_columns[] = {
+    {"/section", "t", "s", "the time of the crossing (root-found, then re-integrated from the step's start and put on "
+                           "the surface by one Henon step); stroboscopic: the record time time.start + phase + k period"},
+    {"/section", "STATE", "the state's", "the state at that time, on the surface"},
+    {"/section", "direction", "1", "+1: crossed with s(x) increasing (up), -1: decreasing (down); not in a "
+                                   "stroboscopic section"},
+    {NULL, NULL, NULL, NULL},
+};
+
 static const struct cl_doc_row section_outputs[] = {
     {"/section", "t, state, direction (+1/-1) at each recorded crossing; stroboscopic: t, state"},
     {NULL, NULL},
@@ -310,6 +319,7 @@ const struct cl_analysis cl_analysis_section = {
     .list_doc = "section.surface = \"gamma = 0\", section.direction = up|down|both: Poincare\n"
                 "crossings by ARKODE/CVODE root finding, refined onto the true trajectory",
     .outputs_doc = section_outputs,
+    .columns_doc = section_columns,
     .figures = section_figures,
     .exact_points = "crossings",
 };
@@ -527,6 +537,12 @@ static void bif_report(const struct cl_collect *C, int a, struct cl_report *rep)
 }
 
 
+static const struct cl_column_doc bif_columns[] = {
+    {"/bifurcation", "RECORD", "the coordinate's", "each coordinate of bifurcation.record (state names or t), in its "
+                                                  "order, at every crossing of bifurcation.surface after time.transient"},
+    {NULL, NULL, NULL, NULL},
+};
+
 static const struct cl_doc_row bif_outputs[] = {
     {"/bifurcation", "recorded coordinates at each crossing of the bifurcation surface"},
     {NULL, NULL},
@@ -550,6 +566,7 @@ const struct cl_analysis cl_analysis_bifurcation = {
     .list_doc = "bifurcation.surface, .direction, .record: coordinates at every crossing after\n"
                 "time.transient, one row per crossing, the swept value first",
     .outputs_doc = bif_outputs,
+    .columns_doc = bif_columns,
     .figures = bif_figures,
     .exact_points = "crossings",
 };

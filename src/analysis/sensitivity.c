@@ -169,6 +169,16 @@ static void estimate_rows(const struct cl_plan *P, int a, int j, const struct cl
     }
 }
 
+static const struct cl_column_doc columns_doc[] = {
+    {"/separation", "t", "s", "the output time"},
+    {"/separation", "separation", "state units", "the Euclidean distance in state space of the member to member 0 at t"},
+    {"/sensitivity", "initial_separation", "state units", "that distance at the first output time"},
+    {"/sensitivity", "threshold_time", "s", "the first time it reached sensitivity.threshold (log-linear between output "
+                                            "samples); time.end if never"},
+    {"/sensitivity", "reached", "1", "1: the threshold was reached, 0: not"},
+    {NULL, NULL, NULL, NULL},
+};
+
 static const struct cl_doc_row outputs_doc[] = {
     {"/separation", "t, |x_i(t) - x_0(t)| per sweep member; /sensitivity: when it passed the threshold"},
     {NULL, NULL},
@@ -192,5 +202,6 @@ const struct cl_analysis cl_analysis_sensitivity = {
     .report = report,
     .list_doc = "sensitivity.threshold with a sweep of initial states: separation from member 0",
     .outputs_doc = outputs_doc,
+    .columns_doc = columns_doc,
     .figures = figures,
 };

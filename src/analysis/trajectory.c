@@ -76,6 +76,24 @@ static void estimate_rows(const struct cl_plan *P, int a, int j, const struct cl
     cl_plan_rows_samples(msc, r);
 }
 
+static const struct cl_column_doc columns_doc[] = {
+    {"/trajectory", "t", "s", "the output time (time.samples equally spaced times from time.start, those before "
+                              "time.transient left out)"},
+    {"/trajectory", "STATE", "the state's", "the state at t"},
+    {"/trajectory", "work", "the energy's", "where effects do work and output.work is on: W(t), the work done on the "
+                                            "system by damping and drive since time.start (damping: W < 0)"},
+    {"/trajectory", "energy", "the energy's", "E(t), the system's energy (with its conservative effects)"},
+    {"/trajectory", "energy_rel_error", "1", "conservative: (E - E0)/|E0|, signed; its largest absolute value is the "
+                                             "root attribute max_energy_error"},
+    {"/trajectory", "energy_abs_error", "the energy's", "instead of energy_rel_error when E0 = 0: E - E0, signed"},
+    {"/trajectory", "energy_rel_change", "1", "where effects do work: (E - E0)/|E0|, signed, the energy's change (not an "
+                                              "error; largest absolute value: max_energy_change)"},
+    {"/trajectory", "energy_abs_change", "the energy's", "instead of energy_rel_change when E0 = 0: E - E0, signed"},
+    {"/trajectory", "energy_balance_error", "the energy's", "with work: E - E0 - W, signed, the energy error where "
+                                                            "effects do work (largest |.|: max_energy_balance_error)"},
+    {NULL, NULL, NULL, NULL},
+};
+
 static const struct cl_doc_row outputs_doc[] = {
     {"/trajectory", "t, state, energy, energy_rel_error at time.samples times; where damping or drive\n"
                     "do work: t, state, work, energy, energy_rel_change, energy_balance_error"},
@@ -100,6 +118,7 @@ const struct cl_analysis cl_analysis_trajectory = {
     .finish = finish,
     .estimate_rows = estimate_rows,
     .outputs_doc = outputs_doc,
+    .columns_doc = columns_doc,
     .figures = figures,
     .exact_points = "outputs",
 };

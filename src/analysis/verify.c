@@ -523,6 +523,28 @@ static void estimate_rows(const struct cl_plan *P, int a, int j, const struct cl
     }
 }
 
+static const struct cl_column_doc columns_doc[] = {
+    {"/verify", "t", "s", "the output time"},
+    {"/verify", "state_difference", "state units", "max_i |x_i - x_ref,i| over the state, run against reference"},
+    {"/verify", "energy_difference", "the energy's", "|E - E_ref| (systems with an energy)"},
+    {"/verify_crossings", "source", "1", "whose crossing it is: 1 /section, 2 /bifurcation"},
+    {"/verify_crossings", "t", "s", "the run's crossing time, up to the trust horizon (a bifurcation.record without t: "
+                                    "the point's index)"},
+    {"/verify_crossings", "time_reference", "s", "the paired crossing of the reference: the nearest in time, within a "
+                                                 "quarter of the gap to its neighbours (or the index)"},
+    {"/verify_crossings", "time_difference", "s", "|t - time_reference|"},
+    {"/verify_crossings", "state_difference", "state units", "max |x - x_ref| over the recorded coordinates"},
+    {"/verify_lyapunov", "exponent", "1", "i, the exponent's index (1 = lambda_1)"},
+    {"/verify_lyapunov", "lambda", "1/s", "the run's lambda_i"},
+    {"/verify_lyapunov", "error", "1/s", "the run's error_i"},
+    {"/verify_lyapunov", "lambda_reference", "1/s", "the reference's lambda_i"},
+    {"/verify_lyapunov", "error_reference", "1/s", "the reference's error_i"},
+    {"/verify_lyapunov", "difference", "1/s", "lambda - lambda_reference, signed"},
+    {"/verify_lyapunov", "sigmas", "1", "|difference| / sqrt(error^2 + error_reference^2), the combined errors (1e300 "
+                                        "when both errors are 0 and the exponents differ)"},
+    {NULL, NULL, NULL, NULL},
+};
+
 static const struct cl_doc_row outputs_doc[] = {
     {"/verify", "t, max |x - x_ref|, |E - E_ref|; /verify_crossings, /verify_lyapunov: the same for\n"
                 "crossings (paired in time) and exponents (in combined errors)"},
@@ -551,5 +573,6 @@ const struct cl_analysis cl_analysis_verify = {
     .list_doc = "verify.on (run --verify): every member again with an independent reference at a\n"
                 "100x tighter tolerance; the difference over time and the trust horizon",
     .outputs_doc = outputs_doc,
+    .columns_doc = columns_doc,
     .figures = figures,
 };

@@ -1,23 +1,45 @@
 /* list.c - `chaoslab list`: the systems, effects, methods, analyses and outputs this build knows. */
 #include "cli/cli.h"
 
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
 static void describe_list(FILE *f)
 {
     fprintf(f, "Shows systems (parameters with defaults and units), effects, methods (name, engine, order,\n"
-            "embedded order, stages, fixed/adaptive), analyses and outputs.\n");
+            "embedded order, stages, fixed/adaptive), analyses and outputs.\n"
+            "--columns instead prints every column of every dataset chaoslab writes, one a line:\n"
+            "DATASET, COLUMN, UNIT and what it holds, separated by tabs. A column in capitals stands for\n"
+            "several: KEY each swept key, STATE each state variable, RECORD each coordinate of\n"
+            "bifurcation.record; a capital suffix counts (lambda_I: lambda_1, lambda_2, ...).\n");
 }
+
+/* What the options of list set. */
+struct list_args {
+    int columns; /* 1: --columns (default 0: the systems, methods, analyses) */
+};
+
+static const struct cl_cli_option list_options[] = {
+    {"--columns", NULL, "every column of every dataset: DATASET, COLUMN, UNIT, meaning (tab-separated)", 0,
+     .take = cl_cli_take_flag, .at = offsetof(struct list_args, columns)},
+    {.flag = NULL},
+};
 
 const struct cl_cli_command cl_cli_command_list = {
     .name = "list", .operands = "", .brief = "systems, effects, methods, outputs", .run = cl_cli_list,
-    .describe = describe_list,
+    .describe = describe_list, .options = list_options,
 };
 
-static void help_list(void)
+/* --columns: the registry's column table, a line per column. */
+static int list_columns(void)
 {
-    cl_cli_help(&cl_cli_command_list, stdout);
+    struct cl_column_doc d;
+    printf("dataset\tcolumn\tunit\tmeaning\n");
+    for (int i = 0; cl_registry_column_doc(i, &d); i++) {
+        printf("%s\t%s\t%s\t%s\n", d.dataset, d.column, d.unit, d.text);
+    }
+    return 0;
 }
 
 /* list_all prints a system's keys in three passes over cl_system_keys: the state line, the
@@ -128,9 +150,11 @@ static int list_all(void)
 
 int cl_cli_list(int argc, char **argv)
 {
-    if (argc > 0 && (strcmp(argv[0], "--help") == 0 || strcmp(argv[0], "-h") == 0)) {
-        help_list();
-        return 0;
+    struct list_args a = {0};
+    const char *opd[1];
+    int nopd, rc = cl_cli_parse(&cl_cli_command_list, argc, argv, &a, opd, 0, &nopd, "list takes no operands");
+    if (rc >= 0) {
+        return rc;
     }
-    return list_all();
+    return a.columns ? list_columns() : list_all();
 }
