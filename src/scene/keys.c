@@ -99,8 +99,8 @@ const struct cl_key cl_scene_keys[] = {
     {"lyapunov", "blocks", CL_T_LONG, OFF(lyapunov_blocks), "10", "1", NULL, 2, 0,
      "blocks of the counted time for the error estimate (standard error of block means)"},
     {"lyapunov", "history", CL_T_BOOL, OFF(lyapunov_history), "on", "", NULL, 0, 0,
-     "write /lyapunov_history, the running estimates at the re-orthonormalisations (up to ~2000 rows a member); off "
-     "keeps a large map's file, its memory and its MPI traffic small"},
+     "write /lyapunov_history, the running estimates at the re-orthonormalisations (all up to 20000, else a "
+     "log-spaced subset of fewer than 2000 a member); off keeps a large map's file, its memory and its MPI traffic small"},
     {"chaos", "indicators", CL_T_STRING, OFF(chaos_indicators), "", "", NULL, 0, 0,
      "chaos indicators from the tangent system, any of megno, fli, sali, gali (comma-separated; \"\" = none); "
      "writes /chaos (README, \"Chaos indicators\")"},
