@@ -86,6 +86,25 @@ set_tests_properties(test_verify PROPERTIES TIMEOUT 300)
 add_test(NAME test_angles COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_angles.py $<TARGET_FILE:chaoslab>
          ${CMAKE_SOURCE_DIR}/data/scenes)
 set_tests_properties(test_angles PROPERTIES TIMEOUT 300)
+# `chaoslab show` prints a Lagrangian scene's energy simplified (no cancelling terms) and equal to E = T + V written
+# by hand (tests/test_show_energy.py; double_pendulum.ini, lagrangian_spring_pendulum.ini; ~1 s).
+add_test(NAME test_show_energy COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_show_energy.py $<TARGET_FILE:chaoslab>
+         ${CMAKE_SOURCE_DIR}/data/scenes)
+set_tests_properties(test_show_energy PROPERTIES TIMEOUT 120)
+
+# The summary's sum of the Lyapunov exponents against the trace of J computed by hand: constant traces (Lorenz,
+# the damped and the undamped spring pendulum) exact, Van der Pol's mean trace against Simpson's rule on the
+# trajectory; the digits printed resolve the difference (tests/test_lyapunov_sum.py; ~5 s).
+add_test(NAME test_lyapunov_sum COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_lyapunov_sum.py $<TARGET_FILE:chaoslab>
+         ${CMAKE_SOURCE_DIR}/data/scenes)
+set_tests_properties(test_lyapunov_sum PROPERTIES TIMEOUT 120)
+
+# Every column chaoslab writes is described once, in its analysis's table (`chaoslab list --columns`), with its
+# unit, every row of that table is a column some run writes, and docs/manual/results.md shows the same text
+# (tests/test_columns.py; eleven small runs, ~5 s).
+add_test(NAME test_columns COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_columns.py $<TARGET_FILE:chaoslab>
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_columns PROPERTIES LABELS docs TIMEOUT 120)
 
 foreach(t double_pendulum kepler lorenz_rossler henon_heiles henon_heiles_energy_map)
   add_test(NAME test_scene_${t} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_${t}.py
