@@ -344,6 +344,10 @@ struct cl_stats {
     double stab_span;       /* s, the time all accepted steps cover (the share's denominator) */
     long stab_jac_evals;    /* Jacobians the check evaluated */
     long stab_eigen_solves; /* of those, eigenvalue solves (where the norm bound did not settle it) */
+    long interp_checks;     /* interpolated outputs (ARKODE engines) checked against a re-integration with
+                               a stop there (default 0: none checked) */
+    double interp_err;      /* state units, max |x_interp - x_stop| over the state at those outputs */
+    double interp_tols;     /* 1, the same in tolerances: max |dx_i| / (rtol |x_i| + atol) (0: fixed steps) */
 };
 
 /* Registries (registry.c): NULL when not found. */

@@ -38,7 +38,10 @@ enum cl_status cl_run_integrate(struct cl_model *m, const struct cl_method *meth
                                 struct cl_stats *st, struct cl_error *e)
 {
     const struct cl_engine *eng = meth->engine;
-    void *s = eng->create(m, meth, o, t0, y0, e);
+    struct cl_integrator_opts oe = *o;
+    oe.stop_final = 1; /* the end state is the steps', never an interpolant's */
+    oe.t_final = t1;
+    void *s = eng->create(m, meth, &oe, t0, y0, e);
     if (!s) {
         return e->code;
     }
@@ -217,6 +220,8 @@ struct cl_integrator_opts cl_run_integrator_opts(const struct cl_scene *sc)
         .dt = sc->dt,
         .max_steps = sc->max_steps,
         .exact_outputs = 0,
+        .stop_final = 1, /* the last output time is a stop: the final state is never interpolated */
+        .t_final = sc->t_end,
         .h0 = sc->h0,
         .max_order = (int)sc->max_order,
         .nsurf = 0,

@@ -4,6 +4,7 @@
  * output-file policy (output/file.c: temporary file, rename on success, OUT.incomplete.h5 when
  * stopped part-way). */
 #include "run.h"
+#include "engine/methods.h"
 #include "util.h"
 #include "output/output.h"
 #include "sweep/sweep.h"
@@ -128,6 +129,9 @@ static void add_stats(struct cl_stats *a, const struct cl_stats *b)
     a->relax_solve_iters += b->relax_solve_iters;
     a->projections += b->projections;
     a->projection_iters += b->projection_iters;
+    a->interp_checks += b->interp_checks;
+    a->interp_err = fmax(a->interp_err, b->interp_err);
+    a->interp_tols = fmax(a->interp_tols, b->interp_tols);
     a->last_step = b->last_step;
     if (b->stab_checked) { /* integrator.stability: counts add up, first/last over the members (fmin/fmax skip NAN) */
         if (!a->stab_checked) {
@@ -334,6 +338,30 @@ static enum cl_status integrate_all(struct cl_collect *C, const struct cl_run_op
     return st;
 }
 
+/* integrator.outputs = interpolate where auto would stop at every output (an interpolant of lower
+ * degree than the method's order needs, or fixed steps): what it cost, as the engine measured it
+ * (struct cl_stats.interp_*: interpolated outputs against re-integrations with a stop there). */
+static void interp_warning(const struct cl_scene *sc, const struct cl_stats *st, char *buf, size_t len)
+{
+    const struct cl_method *m = sc->meth;
+    char why[160], tols[64] = "";
+    int sprk = cl_method_can(m, CL_CAP_SYMPLECTIC);
+    if (sc->dt > 0.0 && m->dense_degree >= m->q - 1) {
+        snprintf(why, sizeof why, "with fixed steps the outputs between step ends come from %s interpolant",
+                 sprk ? "SPRKStep's Lagrange" : "ERKStep's Hermite");
+    } else {
+        snprintf(why, sizeof why, "%s interpolant has degree %d, below the %d that order %d needs", sprk ?
+                 "SPRKStep's Lagrange" : "ERKStep's Hermite", m->dense_degree, m->q - 1, m->q);
+    }
+    if (st->interp_tols > 0.0) {
+        snprintf(tols, sizeof tols, ", %.2g times rtol |x| + atol", st->interp_tols);
+    }
+    snprintf(buf, len, "integrator.outputs = interpolate with %s (order %d): %s; measured at %ld outputs against a "
+             "re-integration with a stop there: max |x_interp - x_stop| = %.2g%s (the final state is an exact stop; "
+             "integrator.outputs = auto or exact stops at every output)\n", m->name, m->q, why, st->interp_checks,
+             st->interp_err, tols);
+}
+
 /* The scene's warnings, and the run's: a conservative run (no damping, no drive) whose energy
  * error passed 1e-2 has integrated something else than the system. */
 static void run_warnings(const struct cl_collect *C)
@@ -346,6 +374,10 @@ static void run_warnings(const struct cl_collect *C)
                  "max |E - E0|%s = %.2g on a conservative system: the integration is too coarse for its results "
                  "to mean much (tighten integrator.rtol/atol or integrator.dt)\n",
                  r->e0 != 0.0 ? "/|E0|" : "", r->max_rel_energy_error);
+    }
+    n = strlen(r->warnings);
+    if (r->stats.interp_checks > 0 && cl_method_exact_default(sc->meth, sc->dt > 0.0) && n < sizeof r->warnings) {
+        interp_warning(sc, &r->stats, r->warnings + n, sizeof r->warnings - n);
     }
     for (int a = 0; a < C->P->n_an; a++) {
         n = strlen(r->warnings);

@@ -68,6 +68,12 @@ add_test(NAME test_verify COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_verif
          ${CMAKE_SOURCE_DIR}/data/scenes)
 set_tests_properties(test_verify PROPERTIES TIMEOUT 300)
 
+# integrator.outputs = interpolate with vern98 (Hermite degree 5 < order 9): the final state an exact stop,
+# the warning and the measured interpolation error, an exact run's outputs attribute (~3 s).
+add_test(NAME test_outputs_interp COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_outputs_interp.py
+         $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}/data/scenes)
+set_tests_properties(test_outputs_interp PROPERTIES TIMEOUT 300)
+
 foreach(t double_pendulum kepler lorenz_rossler henon_heiles)
   add_test(NAME test_scene_${t} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_${t}.py
            $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}/data/scenes)

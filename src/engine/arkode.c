@@ -45,18 +45,17 @@ void cl_arkode_free_context(struct cl_arkode *a)
     }
 }
 
-/* Put a root the stepper reported onto the true trajectory: re-integrate from the exact start of
- * the step that holds it (y_n from the interpolant at its start, a node) to t_root with a second
- * stepper of the same method and a stop time, then leave the Henon step onto the surface to
- * cl_engine_accept_crossing (docs/sections.md, "Refining the root state"). The root's state goes
- * to a->b.crossing, the size of the step that holds it to *hp. */
-static enum cl_status refine(struct cl_arkode *a, double troot, double *hp, struct cl_error *e)
+/* Re-integrate from the exact start of the step that holds t (y_n from the interpolant at its
+ * start, a node) to t with a second stepper of the same method and a stop time: the state at t
+ * on the stepper's own steps, not the interpolant's (into a->yh). The size of the step that holds
+ * t goes to *hp; what names the caller in messages ("the crossing", "the output"). */
+static enum cl_status reintegrate(struct cl_arkode *a, double troot, double *hp, const char *what, struct cl_error *e)
 {
     double tcur = 0, h = 0, tr = 0;
     int flag;
     if ((flag = ARKodeGetCurrentTime(a->mem, &tcur)) != ARK_SUCCESS || (flag = ARKodeGetLastStep(a->mem, &h)) != ARK_SUCCESS) {
-        return cl_error_set(e, CL_ERR_SOLVER, "locating the crossing at t = %.17g: ARKodeGetCurrentTime or "
-                            "ARKodeGetLastStep failed (%d): %s", troot, flag, a->b.solver_msg);
+        return cl_error_set(e, CL_ERR_SOLVER, "locating %s at t = %.17g: ARKodeGetCurrentTime or "
+                            "ARKodeGetLastStep failed (%d): %s", what, troot, flag, a->b.solver_msg);
     }
     *hp = h;
     if (!a->helper) {
@@ -76,22 +75,65 @@ static enum cl_status refine(struct cl_arkode *a, double troot, double *hp, stru
         (call = "ARKodeReset", flag = ARKodeReset(a->helper, tcur - h, a->yh)) != ARK_SUCCESS ||
         (a->b.o.dt > 0.0 && (call = "ARKodeSetFixedStep", flag = ARKodeSetFixedStep(a->helper, a->b.o.dt)) != ARK_SUCCESS) ||
         (troot > tcur - h && (call = "ARKodeSetStopTime", flag = ARKodeSetStopTime(a->helper, troot)) != ARK_SUCCESS)) {
-        return cl_error_set(e, CL_ERR_SOLVER, "re-integrating to the crossing at t = %.17g: %s on the section helper "
-                            "failed (%d): %s", troot, call, flag, a->b.solver_msg);
+        return cl_error_set(e, CL_ERR_SOLVER, "re-integrating to %s at t = %.17g: %s on the section helper "
+                            "failed (%d): %s", what, troot, call, flag, a->b.solver_msg);
     }
-    double *yc = a->b.crossing.y;
     if (troot > tcur - h) {
         flag = ARKodeEvolve(a->helper, troot, a->yh, &tr, ARK_NORMAL);
         if (flag < 0) {
             if (a->b.fail.code) { /* an interrupt, or f undefined: say which, as the advance does */
-                return cl_engine_rhs_error(&a->b, troot, yc, e);
+                return cl_engine_rhs_error(&a->b, troot, a->b.crossing.y, e);
             }
-            return cl_error_set(e, CL_ERR_SOLVER, "re-integrating to the crossing at t = %.17g failed: %s",
+            return cl_error_set(e, CL_ERR_SOLVER, "re-integrating to %s at t = %.17g failed: %s", what,
                                 troot, a->b.solver_msg);
         }
     }
-    memcpy(yc, cl_nvector_data(a->yh), (size_t)a->b.m->neq * sizeof *yc);
+    return CL_OK;
+}
+
+/* Put a root the stepper reported onto the true trajectory: re-integrate to t_root (reintegrate),
+ * then leave the Henon step onto the surface to cl_engine_accept_crossing (docs/sections.md,
+ * "Refining the root state"). The root's state goes to a->b.crossing, the size of the step that
+ * holds it to *hp. */
+static enum cl_status refine(struct cl_arkode *a, double troot, double *hp, struct cl_error *e)
+{
+    enum cl_status st = reintegrate(a, troot, hp, "the crossing", e);
+    if (st != CL_OK) {
+        return st;
+    }
+    memcpy(a->b.crossing.y, cl_nvector_data(a->yh), (size_t)a->b.m->neq * sizeof *a->b.crossing.y);
     a->b.crossing.t = troot;
+    return CL_OK;
+}
+
+void cl_arkode_interp_check_init(struct cl_arkode *a, double t0)
+{
+    a->interp_check = a->b.o.stop_final && a->b.o.t_final > t0;
+    a->interp_every = (a->b.o.t_final - t0) / CL_INTERP_CHECKS;
+    a->interp_next = t0 + a->interp_every;
+}
+
+/* An interpolated output y at tout against the state a re-integration with a stop at tout gives
+ * (the helper's, from the start of the step that holds tout): what the interpolant costs there. */
+static enum cl_status interp_check(struct cl_arkode *a, double tout, const double *y, struct cl_error *e)
+{
+    double h = 0;
+    enum cl_status st = reintegrate(a, tout, &h, "the output", e);
+    if (st != CL_OK) {
+        return st;
+    }
+    const double *x = cl_nvector_data(a->yh);
+    for (int i = 0; i < a->b.m->sys->dim; i++) {
+        double d = fabs(y[i] - x[i]);
+        a->interp_err = fmax(a->interp_err, d);
+        if (a->b.o.dt <= 0.0) {
+            a->interp_tols = fmax(a->interp_tols, d / (a->b.o.rtol * fabs(x[i]) + a->b.o.atol));
+        }
+    }
+    a->interp_checks++;
+    while (a->interp_next <= tout) {
+        a->interp_next += a->interp_every;
+    }
     return CL_OK;
 }
 
@@ -140,8 +182,9 @@ enum cl_status cl_arkode_advance(struct cl_arkode *a, double tout, double *t, do
         return cl_error_set(e, CL_ERR_SOLVER, "%s: ARKodeSetMinStep(%g) failed (%d): %s", a->stepper, hmin, flag,
                             a->b.solver_msg);
     }
+    int final = a->b.o.stop_final && tout == a->b.o.t_final; /* the last output: never interpolated */
     for (;;) {
-        if (a->stop_at_outputs && (flag = ARKodeSetStopTime(a->mem, tout)) != ARK_SUCCESS) {
+        if ((a->stop_at_outputs || final) && (flag = ARKodeSetStopTime(a->mem, tout)) != ARK_SUCCESS) {
             return cl_error_set(e, CL_ERR_SOLVER, "%s: ARKodeSetStopTime(%.17g) failed (%d): %s", a->stepper, tout, flag,
                                 a->b.solver_msg);
         }
@@ -200,6 +243,9 @@ enum cl_status cl_arkode_advance(struct cl_arkode *a, double tout, double *t, do
         return rc;
     }
     memcpy(y, cl_nvector_data(a->y), (size_t)a->b.m->neq * sizeof(double));
+    if (a->interp_check && !a->stop_at_outputs && !final && tout >= a->interp_next) {
+        return interp_check(a, tout, y, e);
+    }
     return CL_OK;
 }
 
@@ -218,4 +264,7 @@ void cl_arkode_stats(const struct cl_arkode *a, struct cl_stats *st)
     sunrealtype h = 0;
     cl_arkode_got(ARKodeGetLastStep(a->mem, &h), "ARKodeGetLastStep");
     st->last_step = h;
+    st->interp_checks = a->interp_checks;
+    st->interp_err = a->interp_err;
+    st->interp_tols = a->interp_tols;
 }

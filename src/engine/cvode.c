@@ -198,7 +198,9 @@ static void *cv_create(struct cl_model *m, const struct cl_method *meth,
     }
     snprintf(s->note, sizeof s->note, "%s",
              o->exact_outputs ? "exact (stop time at every output)"
-                              : "interpolated (CVODE interpolant of the current order)");
+                              : o->stop_final ? "interpolated (CVODE's interpolant of the current order); the last "
+                                                "output an exact stop"
+                                              : "interpolated (CVODE's interpolant of the current order)");
     if (cl_method_can(meth, CL_CAP_JACOBIAN)) {
         strncat(s->note, m->sys->jac ? "; analytic Jacobian" : "; difference-quotient Jacobian",
                 sizeof s->note - strlen(s->note) - 1);
@@ -240,7 +242,8 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
     sunrealtype tret = 0;
     s->b.have_crossing = 0;
     for (;;) {
-        if (s->b.o.exact_outputs && (flag = CVodeSetStopTime(s->mem, tout)) != CV_SUCCESS) {
+        int final = s->b.o.stop_final && tout == s->b.o.t_final; /* the last output: never interpolated */
+        if ((s->b.o.exact_outputs || final) && (flag = CVodeSetStopTime(s->mem, tout)) != CV_SUCCESS) {
             return cl_error_set(e, CL_ERR_SOLVER, "CVODE: CVodeSetStopTime(%.17g) failed (%d): %s", tout, flag,
                                 s->b.solver_msg);
         }

@@ -19,6 +19,9 @@ struct cl_integrator_opts {
     double dt;          /* fixed step [time unit]; 0 selects adaptive steps */
     long max_steps;     /* limit on steps over the whole run */
     int exact_outputs;  /* 1: stop exactly at every output time; 0: interpolate */
+    int stop_final;     /* 1: t_final is an exact stop even when interpolating (the run's last output:
+                           the final state is never an interpolant's; default 0: no such stop) */
+    double t_final;     /* [time unit], the run's last output time, with stop_final */
     double h0;          /* initial step; 0: the integrator estimates it (default 0) */
     int max_order;      /* CVODE: highest order (0: the method's own maximum) */
     int nsurf;          /* number of surfaces to find crossings of (0: none) */
@@ -159,12 +162,26 @@ struct cl_arkode {
     const char *stepper;      /* "ERKStep", "SPRKStep": named in messages */
     const char *budget_advice; /* ends the step-budget message ("; raise integrator.max_steps") */
     int stop_at_outputs;      /* 1: a stop time at every output (exact outputs) */
+    int interp_check;         /* 1: interpolated outputs are checked against a re-integration to them
+                                 (with the helper) at CL_INTERP_CHECKS outputs spread over the run;
+                                 needs o.stop_final (default 0) */
+    double interp_next;       /* [time unit], the next output time to check at or after */
+    double interp_every;      /* [time unit], (t_final - t0) / CL_INTERP_CHECKS */
+    long interp_checks;       /* outputs checked (default 0) */
+    double interp_err;        /* [state units], max |x_interp - x_stop| over the state at those outputs */
+    double interp_tols;       /* 1, the same in tolerances: max |dx_i| / (rtol |x_i| + atol) (fixed steps: 0) */
     /* The helper: a stepper of the same method, configured like a->mem, at t0 with a->y as template;
      * NULL with e filled (naming the failed call) on failure. */
     void *(*helper_create)(struct cl_arkode *a, double t0, struct cl_error *e);
 };
 
-/* Advance to tout, or to the next accepted crossing (the engine's advance() contract). */
+/* Interpolated outputs checked against a re-integration to them, at this many outputs over a run. */
+#define CL_INTERP_CHECKS 16
+/* Turn on the check of interpolated outputs for a run from t0 (a->b.o.stop_final set). */
+void cl_arkode_interp_check_init(struct cl_arkode *a, double t0);
+
+/* Advance to tout, or to the next accepted crossing (the engine's advance() contract); tout =
+ * o.t_final (with o.stop_final) is an exact stop. */
 enum cl_status cl_arkode_advance(struct cl_arkode *a, double tout, double *t, double *y, struct cl_error *e);
 /* The counters: steps, attempts, error-test failures, the last step, and the base counters. */
 void cl_arkode_stats(const struct cl_arkode *a, struct cl_stats *st);

@@ -370,11 +370,15 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
         goto fail;
     }
     if (o->relax) {
+        s->a.b.o.stop_final = 0; /* a stop under relaxation collapses the step: the end is projected too */
         snprintf(s->note, sizeof s->note, "relaxation at every step; outputs interpolated (Hermite degree %d) and "
                  "projected onto E = E0 along grad E", degree);
+    } else if (exact) { /* what produced the outputs: the steps (degree 3 serves only the crossing helper) */
+        snprintf(s->note, sizeof s->note, "exact (stop time at every output)");
     } else {
-        snprintf(s->note, sizeof s->note, "%s, Hermite degree %d",
-                 exact ? "exact (stop time at every output)" : "interpolated", degree);
+        cl_arkode_interp_check_init(&s->a, t0);
+        snprintf(s->note, sizeof s->note, "interpolated (ERKStep's Hermite interpolant, degree %d, for a method of "
+                 "order %d)%s", degree, meth->q, s->a.b.o.stop_final ? "; the last output an exact stop" : "");
     }
     if (s->a.b.nsurf > 0) {
         int dirs[2 * CL_MAX_SURFACES] = {0};

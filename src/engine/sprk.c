@@ -152,9 +152,15 @@ static void *sprk_create(struct cl_model *m, const struct cl_method *meth,
                      meth->dense_degree, o->max_steps, flag, s->a.b.solver_msg);
         goto fail;
     }
-    snprintf(s->note, sizeof s->note, "%s, Lagrange degree %d%s",
-             o->exact_outputs ? "exact (stop time at every output)" : "interpolated", meth->dense_degree,
-             o->compensated ? ", compensated sums" : "");
+    if (o->exact_outputs) {
+        snprintf(s->note, sizeof s->note, "exact (stop time at every output)%s",
+                 o->compensated ? ", compensated sums" : "");
+    } else {
+        cl_arkode_interp_check_init(&s->a, t0);
+        snprintf(s->note, sizeof s->note, "interpolated (SPRKStep's Lagrange interpolant, degree %d, for a method of "
+                 "order %d)%s%s", meth->dense_degree, meth->q, o->stop_final ? "; the last output an exact stop" : "",
+                 o->compensated ? ", compensated sums" : "");
+    }
     if (s->a.b.nsurf > 0) {
         int dirs[2 * CL_MAX_SURFACES] = {0};
         if (ARKodeRootInit(s->a.mem, 2 * s->a.b.nsurf, sprk_g) != 0 ||

@@ -110,6 +110,9 @@ static enum cl_status method_attrs(struct cl_h5 *h, const struct cl_scene *sc, c
         {"energy_initial", r->e0},
         {sc->conservative ? "max_energy_error" : "max_energy_change", isnan(r->e0) ? NAN : r->max_rel_energy_error},
         {"max_energy_balance_error", sc->work ? r->max_balance_error : NAN},
+        /* interpolated outputs against re-integrations with a stop there (ARKODE engines) */
+        {"interpolation_error", r->stats.interp_checks > 0 ? r->stats.interp_err : NAN},
+        {"interpolation_error_tolerances", r->stats.interp_tols > 0 ? r->stats.interp_tols : NAN},
     };
     for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++) {
         if (isnan(dbl[i].v)) {
@@ -166,6 +169,10 @@ static enum cl_status counter_attrs(struct cl_h5 *h, const struct cl_scene *sc, 
         {"relax_projections", r->stats.projections},
         {"relax_projection_iters", r->stats.projection_iters},
     };
+    if (r->stats.interp_checks > 0 &&
+        cl_h5_attr_long(h, "/", "interpolation_checks", r->stats.interp_checks, e) != CL_OK) {
+        return e->code;
+    }
     for (size_t i = 0; sc->relaxation && i < sizeof rlx / sizeof rlx[0]; i++) {
         if (cl_h5_attr_long(h, "/", rlx[i].name, rlx[i].v, e) != CL_OK) {
             return e->code;
