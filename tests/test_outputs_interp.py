@@ -12,6 +12,7 @@ interpolant's error, 1e-6 .. 1e-5 on the chaotic double pendulum (data/scenes/do
     re-integrated to with a stop (attributes interpolation_checks, interpolation_error), which agrees with
     the interpolated outputs' distance from a tight reference (16 of 1000 outputs: within a factor 20
     below, never above by more than the run's own error);
+  - outputs closer together than a step end at t_final too (the end a stop from the start);
   - the `outputs` attribute of an exact run says what made the outputs, "exact (stop time at every
     output)", not an interpolant ("Hermite").
 
@@ -74,6 +75,23 @@ with Scenes() as sc:
         check(np.array_equal(xa[-1], xb[-1]) and a.attrs["steps"] == b.attrs["steps"],
               "2 outputs: interpolate and exact end in the same state (max diff %.2g, %d and %d steps)"
               % (np.max(np.abs(xa[-1] - xb[-1])), a.attrs["steps"], b.attrs["steps"]))
+    # outputs closer than a step (10001 over 10 s, steps ~0.03 s): the step that passes the last but one
+    # output would pass the end too, unless the end is a stop from the start (a stop set only on the last
+    # call lies behind the current time: ARKODE refuses it)
+    dense = ["--set", "time.samples=10001", "--set", "integrator.outputs=interpolate"]
+    for m, tol in (("vern98", TOL), ("cvode_adams", ["--set", "integrator.rtol=1e-10", "--set", "integrator.atol=1e-10"])):
+        d = sc.run(SCENE, *RUN, "--set", "integrator.method=" + m, *tol, *dense)
+        if d is not None:
+            td = table(d, "/trajectory")
+            check(td["t"][-1] == 10.0 and len(td["t"]) == 10001,
+                  "%s, 10001 interpolated outputs: all written, the last at t = %.17g" % (m, td["t"][-1]))
+    # an interpolant of the method's order (rk45, Hermite degree 4 for order 5): nothing lost, nothing measured
+    # (the check re-integrates: it is paid only where auto would have stopped at every output)
+    r45 = sc.run(SCENE, *RUN, "--set", "integrator.method=rk45", *TOL, "--set", "integrator.outputs=interpolate")
+    if r45 is not None:
+        check("interpolation_checks" not in r45.attrs and "warnings" not in r45.attrs,
+              "rk45 interpolated: no interpolation check, no warning (attributes: %s)"
+              % sorted(k for k in r45.attrs if k.startswith("interp") or k == "warnings"))
     # the summary's warning on stderr, also with --quiet
     p = subprocess.run([sc.cl, "run", os.path.join(sc.dir, SCENE), *RUN, *TOL, "--set", "time.samples=101",
                         "--set", "integrator.outputs=interpolate", "-o", os.path.join(sc.w, "w.h5"), "--quiet"],

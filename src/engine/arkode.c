@@ -182,10 +182,13 @@ enum cl_status cl_arkode_advance(struct cl_arkode *a, double tout, double *t, do
         return cl_error_set(e, CL_ERR_SOLVER, "%s: ARKodeSetMinStep(%g) failed (%d): %s", a->stepper, hmin, flag,
                             a->b.solver_msg);
     }
-    int final = a->b.o.stop_final && tout == a->b.o.t_final; /* the last output: never interpolated */
+    /* The last output is never interpolated: its time is a stop from the start, so that no step passes it
+     * while earlier outputs are interpolated. */
+    int final = a->b.o.stop_final && tout == a->b.o.t_final;
+    double tstop = a->stop_at_outputs ? tout : a->b.o.stop_final && tout <= a->b.o.t_final ? a->b.o.t_final : NAN;
     for (;;) {
-        if ((a->stop_at_outputs || final) && (flag = ARKodeSetStopTime(a->mem, tout)) != ARK_SUCCESS) {
-            return cl_error_set(e, CL_ERR_SOLVER, "%s: ARKodeSetStopTime(%.17g) failed (%d): %s", a->stepper, tout, flag,
+        if (!isnan(tstop) && (flag = ARKodeSetStopTime(a->mem, tstop)) != ARK_SUCCESS) {
+            return cl_error_set(e, CL_ERR_SOLVER, "%s: ARKodeSetStopTime(%.17g) failed (%d): %s", a->stepper, tstop, flag,
                                 a->b.solver_msg);
         }
         flag = ARKodeEvolve(a->mem, tout, a->y, &tret, ARK_NORMAL);

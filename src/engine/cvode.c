@@ -242,9 +242,10 @@ static enum cl_status cv_advance(void *p, double tout, double *t, double *y, str
     sunrealtype tret = 0;
     s->b.have_crossing = 0;
     for (;;) {
-        int final = s->b.o.stop_final && tout == s->b.o.t_final; /* the last output: never interpolated */
-        if ((s->b.o.exact_outputs || final) && (flag = CVodeSetStopTime(s->mem, tout)) != CV_SUCCESS) {
-            return cl_error_set(e, CL_ERR_SOLVER, "CVODE: CVodeSetStopTime(%.17g) failed (%d): %s", tout, flag,
+        /* the last output is never interpolated: a stop from the start, so that no step passes it */
+        double tstop = s->b.o.exact_outputs ? tout : s->b.o.stop_final && tout <= s->b.o.t_final ? s->b.o.t_final : NAN;
+        if (!isnan(tstop) && (flag = CVodeSetStopTime(s->mem, tstop)) != CV_SUCCESS) {
+            return cl_error_set(e, CL_ERR_SOLVER, "CVODE: CVodeSetStopTime(%.17g) failed (%d): %s", tstop, flag,
                                 s->b.solver_msg);
         }
         flag = CVode(s->mem, tout, s->y, &tret, CV_NORMAL);

@@ -376,7 +376,9 @@ static void *erk_create(struct cl_model *m, const struct cl_method *meth,
     } else if (exact) { /* what produced the outputs: the steps (degree 3 serves only the crossing helper) */
         snprintf(s->note, sizeof s->note, "exact (stop time at every output)");
     } else {
-        cl_arkode_interp_check_init(&s->a, t0);
+        if (cl_method_exact_default(meth, o->dt > 0.0)) { /* where auto would stop: measure what it costs */
+            cl_arkode_interp_check_init(&s->a, t0);
+        }
         snprintf(s->note, sizeof s->note, "interpolated (ERKStep's Hermite interpolant, degree %d, for a method of "
                  "order %d)%s", degree, meth->q, s->a.b.o.stop_final ? "; the last output an exact stop" : "");
     }

@@ -16,6 +16,7 @@
  * from the step's start to the root with a second SPRKStep and one Henon step onto the surface, as
  * in erk.c. rhs_evals counts f1 (a full right-hand side each); f2 is a copy. */
 #include "engine/engine.h"
+#include "engine/methods.h"
 
 #include <arkode/arkode_sprk.h>
 #include <arkode/arkode_sprkstep.h>
@@ -156,7 +157,9 @@ static void *sprk_create(struct cl_model *m, const struct cl_method *meth,
         snprintf(s->note, sizeof s->note, "exact (stop time at every output)%s",
                  o->compensated ? ", compensated sums" : "");
     } else {
-        cl_arkode_interp_check_init(&s->a, t0);
+        if (cl_method_exact_default(meth, o->dt > 0.0)) { /* where auto would stop: measure what it costs */
+            cl_arkode_interp_check_init(&s->a, t0);
+        }
         snprintf(s->note, sizeof s->note, "interpolated (SPRKStep's Lagrange interpolant, degree %d, for a method of "
                  "order %d)%s%s", meth->dense_degree, meth->q, o->stop_final ? "; the last output an exact stop" : "",
                  o->compensated ? ", compensated sums" : "");
