@@ -460,6 +460,8 @@ struct cl_scene {
     char verify_method[CL_NAME_MAX]; /* verify.method: the reference's method, or auto (default auto) */
     double verify_threshold;         /* verify.threshold: state difference that ends the trust horizon
                                         [state units] (default 1e-6) */
+    int verify_relative;             /* verify.relative: 1 makes verify.threshold relative to max(1, max |x_ref|)
+                                        [1] (default off) */
     const struct cl_method *verify_meth; /* resolved: the reference method */
     double verify_rtol, verify_atol; /* resolved: the reference's tolerances (100x tighter, at least 1e-14) */
     int verify_ref;                  /* 1: this scene is a verification's reference run (internal, default 0) */

@@ -14,6 +14,7 @@ averages of the same orbit's neighbourhood).
 
     python3 tests/test_verify.py build/chaoslab data/scenes
 """
+import os
 import subprocess
 
 from scene_check import Scenes, check, done, table, np
@@ -168,6 +169,64 @@ with Scenes() as sc:
     if f is not None and g is not None:
         check(f["/verify"].attrs["reference_method"] == "gsl_rk8pd" and g["/verify"].attrs["reference_method"] == "dop853",
               "vern98 runs: reference gsl_rk8pd without crossings, dop853 with")
+
+    # ---- a stiff run: an implicit reference (the run's own cvode_bdf, 100x tighter), of the run's cost ----
+    # Van der Pol at mu = 1000 (x' = y, y' = mu (1 - x^2) y - x; Hairer-Wanner II, sec. IV.1), 1000 s: the
+    # slow phase and the first jump (t ~ (3/2 - ln 2) mu). BDF's steps are set by accuracy, so at 100x the
+    # tolerance they grow like 100^(1/(q+1)), 2-5x for orders 1-5; vern98's steps were held to its stability
+    # region, |h| <= ~5/|lambda| with lambda ~ -2 mu (1e6 RHS evaluations against the run's ~1e3).
+    # The second scene is the same in millimetres (x(0) = 2000): states of 1e3, where an absolute
+    # threshold of 1e-6 asks for 5e-10 of the state.
+    vdp = """system = ode
+[equations]
+x = y
+y = mu*(1 - (x/X)^2)*y - x
+[parameters]
+mu = 1000
+X = %s
+[initial]
+x = %s
+y = 0
+[integrator]
+method = cvode_bdf
+rtol = 1e-6
+atol = 1e-6
+[time]
+end = 1000
+samples = 301
+"""
+    for name, X in (("vdp.ini", "1"), ("vdp_mm.ini", "1000")):
+        with open(os.path.join(sc.w, name), "w") as fh:
+            fh.write(vdp % (X, 2 * float(X)))
+    f = sc.run(os.path.join(sc.w, "vdp.ini"), "--verify")
+    if f is not None:
+        a = f["/verify"].attrs
+        check(a["reference_method"] == "cvode_bdf" and a["reference_engine"] == "cvode" and
+              a["reference_rtol"] == 1e-8 and "implicit" in a["reference_choice"],
+              "stiff run (cvode_bdf): reference %s (%s) at rtol %g, chosen by '%s'"
+              % (a["reference_method"], a["reference_engine"], a["reference_rtol"], a["reference_choice"]))
+        ratio = a["reference_rhs_evals"] / f.attrs["rhs_evals"]
+        check(1 <= ratio <= 10, "the implicit reference costs %.2gx the run's RHS evaluations (%d against %d; "
+              "BDF at 100x the tolerance: 2-5x)" % (ratio, a["reference_rhs_evals"], f.attrs["rhs_evals"]))
+    p = subprocess.run([sc.cl, "run", os.path.join(sc.w, "vdp_mm.ini"), "--verify", "-o", sc.w + "/mm.h5"],
+                       capture_output=True, text=True, env=sc.env)
+    check(p.returncode == 0 and "reference cvode_bdf (cvode)" in p.stdout and "reference chosen by auto" in p.stdout
+          and "the state reaches |x| = 2e+03" in p.stdout and "--set verify.relative=on" in p.stdout
+          and "verify.threshold=0.002" in p.stdout,
+          "the summary names the reference and says how to set the threshold for states of 1e3: %s"
+          % " / ".join(l.strip() for l in p.stdout.splitlines() if "reference" in l or "reaches" in l))
+    g = sc.run(os.path.join(sc.w, "vdp_mm.ini"), "--verify", "--set", "verify.relative=on", "--set", "output.trajectory=on")
+    h = sc.run(os.path.join(sc.w, "vdp_mm.ini"), "--verify", "--set", "verify.threshold=0.002", "--set", "output.trajectory=on")
+    if g is not None and h is not None:
+        scale = g["/verify"].attrs["state_scale"]
+        xmax = np.max(np.abs(table(g, "/trajectory")["x"]))
+        check(abs(scale - xmax) <= 1e-3 * xmax, "state_scale %.8g = max |x| of the outputs (%.8g)" % (scale, xmax))
+        v = table(g, "/verify")
+        past = v["t"][v["state_difference"] > 1e-6 * scale]
+        hg = g.attrs.get("trust_horizon")
+        check(len(past) > 0 and hg == past[0] and hg == h.attrs.get("trust_horizon") and hg > 100,
+              "verify.relative = on: the horizon %s s = the first |dx| > 1e-6 x %.4g (by hand %s), as verify.threshold"
+              " = 0.002 (%s s)" % (hg, scale, past[0] if len(past) else None, h.attrs.get("trust_horizon")))
 
     # ---- bad input: one message, exit 2 ----
     for key, want in [("verify.method=dop853", "the reference must be integrated independently"),

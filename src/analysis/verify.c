@@ -6,7 +6,8 @@
  *   /verify_crossings  every crossing of /section and /bifurcation against the reference's
  *                      crossing nearest in time (cl_surface_match): |t - t_ref|, max |x - x_ref|
  *   /verify_lyapunov   each exponent against the reference's, in units of their combined error
- * The trust horizon is the first output time where max |x - x_ref| exceeds verify.threshold: on a
+ * The trust horizon is the first output time where max |x - x_ref| exceeds verify.threshold (with
+ * verify.relative, times the state's scale max(1, max |x_ref|)): on a
  * chaotic orbit the run's own error grows like exp(lambda_1 t), and past the horizon its state is
  * a shadow, not the orbit of its initial condition (the reference's error, ~100x smaller, is the
  * floor of what the comparison can see). */
@@ -26,7 +27,15 @@
  * stops improving). auto: the most accurate method that is not the run's own, vern98 (Verner 9(8),
  * ARKODE; on the thesis orbit gamma(0) = 1.4 at 1e-12 it is 6e-10 from a 1e-14 run, GSL's rk8pd
  * 6e-9); for a vern98 run GSL's rk8pd (another library), or dop853 when the scene has crossings
- * (GSL finds them by step-end sign changes and misses pairs inside a step). */
+ * (GSL finds them by step-end sign changes and misses pairs inside a step). An implicit run
+ * (cvode_bdf) is verified by cvode_bdf at the tighter tolerance: where a problem is stiff, an
+ * explicit reference's steps are held to its stability region (|h lambda| <= ~4, Hairer-Wanner II,
+ * sec. IV.2), and stiff Van der Pol (mu = 1000) cost vern98 ~10^4x the BDF run's time; BDF's error
+ * is set by the tolerance, so 100x tighter is still ~100x more accurate. */
+static int implicit(const struct cl_method *m)
+{
+    return cl_method_can(m, CL_CAP_JACOBIAN); /* Newton iteration: the implicit methods */
+}
 static int check_verify(struct cl_scene *sc, char *what, size_t wl)
 {
     if (!sc->verify) {
@@ -35,6 +44,7 @@ static int check_verify(struct cl_scene *sc, char *what, size_t wl)
     }
     int crossings = sc->has_section || sc->has_bifurcation;
     const char *name = strcmp(sc->verify_method, "auto") != 0 ? sc->verify_method
+                       : implicit(sc->meth) ? "cvode_bdf"
                        : strcmp(sc->meth->name, "vern98") != 0 ? "vern98"
                        : crossings ? "dop853" : "gsl_rk8pd";
     const struct cl_method *vm = cl_registry_method(name);
@@ -43,7 +53,7 @@ static int check_verify(struct cl_scene *sc, char *what, size_t wl)
                  cl_registry_method_list());
         return -1;
     }
-    if (vm == sc->meth) {
+    if (vm == sc->meth && !implicit(vm)) { /* an implicit run: its own method at a tighter tolerance */
         snprintf(what, wl, "%s is integrator.method: the reference must be integrated independently (expected auto "
                  "or another method)", vm->name);
         return -1;
@@ -77,11 +87,12 @@ static enum cl_status check(struct cl_scene *sc, const struct cl_scene_read *rd,
 enum { VER, VCROSS, VLYAP, VSAMP };  /* tables; VSAMP: the reference's samples (internal) */
 /* member scalars */
 enum { S_HORIZON, S_MAX_X, S_MAX_E, S_END_X, S_MATCHED, S_UNMATCHED, S_CROSS_DT, S_CROSS_DX, S_CROSS_HORIZON,
-       S_SIGMA, S_REF_FAILED, S_REF_STEPS, S_REF_RHS, S_REF_WALL, S_N };
+       S_SIGMA, S_REF_FAILED, S_REF_STEPS, S_REF_RHS, S_REF_WALL, S_SCALE, S_SCALE_I, S_N };
+_Static_assert(S_N <= CL_MEMBER_SCALARS, "verify's member numbers fit mb->scalars[a]");
 
 /* Its numbers over the members (C->sum[a]), for the summary and the attributes. */
 enum { V_HORIZON, V_PAST, V_MAX_X, V_MAX_E, V_END_X, V_MATCHED, V_UNMATCHED, V_CROSS_DT, V_CROSS_DX,
-       V_CROSS_HORIZON, V_SIGMA, V_REF_STEPS, V_REF_RHS, V_REF_WALL, V_REF_FAILED, V_LREF,
+       V_CROSS_HORIZON, V_SIGMA, V_REF_STEPS, V_REF_RHS, V_REF_WALL, V_REF_FAILED, V_SCALE, V_SCALE_I, V_LREF,
        V_LREF_ERR = V_LREF + CL_MAX_DIM, V_N = V_LREF_ERR + CL_MAX_DIM };
 _Static_assert(V_N <= CL_COLLECT_SCALARS, "verify's numbers fit C->sum[a]");
 
@@ -213,8 +224,26 @@ static enum cl_status begin(struct cl_member_run *c, int a, struct cl_error *e)
     }
     /* A reference that failed is compared up to where it stopped (the warning says so). */
     s[S_REF_FAILED] = V->ref->st != CL_OK;
+    /* the state's scale: max |x_ref| over the outputs, and its coordinate (verify.threshold is absolute) */
+    const struct cl_rows *R = &V->ref->rows[a][VSAMP];
+    for (long k = 0; k < R->n; k++) {
+        for (int i = 0; i < c->sc->sys->dim; i++) {
+            double x = fabs(R->d[k * R->ncol + 1 + i]);
+            if (x > s[S_SCALE]) {
+                s[S_SCALE] = x;
+                s[S_SCALE_I] = i;
+            }
+        }
+    }
     c->state[a] = V;
     return CL_OK;
+}
+
+/* The state difference that ends the trust horizon: verify.threshold, or with verify.relative that
+ * times the member's state scale max(1, max |x_ref|). */
+static double threshold(const struct cl_scene *sc, const double *s)
+{
+    return sc->verify_relative ? sc->verify_threshold * fmax(1.0, s[S_SCALE]) : sc->verify_threshold;
 }
 
 static enum cl_status at_sample(struct cl_member_run *c, int a, const double *full, struct cl_error *e)
@@ -255,7 +284,7 @@ static enum cl_status at_sample(struct cl_member_run *c, int a, const double *fu
     }
     s[S_MAX_X] = fmax(s[S_MAX_X], dx);
     s[S_END_X] = dx;
-    if (dx > c->sc->verify_threshold && t < s[S_HORIZON]) {
+    if (dx > threshold(c->sc, s) && t < s[S_HORIZON]) {
         s[S_HORIZON] = t;
     }
     return cl_rows_push(&c->mb->rows[a][VER], row, e);
@@ -297,7 +326,7 @@ static enum cl_status compare_crossings(struct cl_member_run *c, int a, int b, i
         s[S_MATCHED] += 1.0;
         s[S_CROSS_DT] = fmax(s[S_CROSS_DT], fabs(t - tr));
         s[S_CROSS_DX] = fmax(s[S_CROSS_DX], dx);
-        if (dx > c->sc->verify_threshold && t < s[S_CROSS_HORIZON]) {
+        if (dx > threshold(c->sc, s) && t < s[S_CROSS_HORIZON]) {
             s[S_CROSS_HORIZON] = t;
         }
         int n = cl_member_lead(c->mb, row);
@@ -395,8 +424,30 @@ static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_memb
     v[V_REF_STEPS] += (double)(long)s[S_REF_STEPS];
     v[V_REF_RHS] += (double)(long)s[S_REF_RHS];
     v[V_REF_WALL] += s[S_REF_WALL];
+    if (i == 0 || s[S_SCALE] > v[V_SCALE]) {
+        v[V_SCALE] = s[S_SCALE];
+        v[V_SCALE_I] = s[S_SCALE_I];
+    }
     return CL_OK;
 }
+
+/* Why this reference: what the summary and the attribute reference_choice say. */
+static const char *reference_choice(const struct cl_scene *sc)
+{
+    if (strcmp(sc->verify_method, "auto") != 0) {
+        return "verify.method";
+    }
+    if (sc->verify_meth == sc->meth) {
+        return "auto: the run's own implicit method at a 100x tighter tolerance (an explicit reference's steps are "
+               "held to its stability region on a stiff problem)";
+    }
+    return implicit(sc->verify_meth) ? "auto: an implicit method, as the run's"
+                              : "auto: the most accurate explicit method that is not the run's";
+}
+
+/* With states of 1e3 and more an absolute threshold of 1e-6 asks for more digits than the run
+ * carries (rtol |x|): the summary says the threshold for the same relative difference. */
+#define CL_VERIFY_SCALE_NOTE 1e3
 
 static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struct cl_error *e)
 {
@@ -406,7 +457,11 @@ static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struc
         cl_h5_attr_string(h, "/verify", "reference_engine", cl_method_engine_name(sc->verify_meth), e) != CL_OK ||
         cl_h5_attr_double(h, "/verify", "reference_rtol", sc->verify_rtol, e) != CL_OK ||
         cl_h5_attr_double(h, "/verify", "reference_atol", sc->verify_atol, e) != CL_OK ||
+        cl_h5_attr_string(h, "/verify", "reference_choice", reference_choice(sc), e) != CL_OK ||
         cl_h5_attr_double(h, "/verify", "threshold", sc->verify_threshold, e) != CL_OK ||
+        cl_h5_attr_double(h, "/verify", "state_scale", v[V_SCALE], e) != CL_OK ||
+        cl_h5_attr_string(h, "/verify", "threshold_relative", sc->verify_relative ? "on: threshold x max(1, "
+                          "state_scale) of each member" : "off: threshold in state units", e) != CL_OK ||
         cl_h5_attr_double(h, "/verify", "max_state_difference", v[V_MAX_X], e) != CL_OK ||
         (C->P->has_energy && cl_h5_attr_double(h, "/verify", "max_energy_difference", v[V_MAX_E], e) != CL_OK) ||
         cl_h5_attr_long(h, "/verify", "reference_steps", (long)v[V_REF_STEPS], e) != CL_OK ||
@@ -415,7 +470,8 @@ static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struc
         cl_h5_attr_long(h, "/verify", "reference_failed_members", (long)v[V_REF_FAILED], e) != CL_OK ||
         cl_h5_attr_long(h, "/verify", "members_past_horizon", (long)v[V_PAST], e) != CL_OK ||
         cl_h5_attr_string(h, "/verify", "trust_horizon_definition",
-                          "the first output time where max |x - x_ref| > threshold (the earliest over the members); "
+                          "the first output time where max |x - x_ref| > threshold (times max(1, max |x_ref|) with "
+                          "threshold_relative on; the earliest over the members); "
                           "absent when the run and its reference agree to the threshold at every output", e) != CL_OK) {
         return e->code;
     }
@@ -449,17 +505,31 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
     cl_report_line(rep, "verify", "reference %s (%s), rtol = %g, atol = %g%s: %ld steps, %ld RHS evaluations%s",
                    sc->verify_meth->name, cl_method_engine_name(sc->verify_meth), sc->verify_rtol,
                    sc->verify_atol, floor, (long)v[V_REF_STEPS], (long)v[V_REF_RHS], sc->sweep_n ? " (all members)" : "");
+    cl_report_line(rep, "", "reference chosen by %s", reference_choice(sc));
+    if (v[V_SCALE] >= CL_VERIFY_SCALE_NOTE && !sc->verify_relative) {
+        int i = (int)v[V_SCALE_I];
+        cl_report_line(rep, "", "the state reaches |%s| = %.3g: verify.threshold = %g is absolute, %.2g of that; "
+                       "--set verify.relative=on makes it relative to the state's scale (--set verify.threshold=%.2g "
+                       "for the same over the whole run)", sc->sys->state_names[i], v[V_SCALE], sc->verify_threshold,
+                       sc->verify_threshold / v[V_SCALE], sc->verify_threshold * v[V_SCALE]);
+    }
+    char thr[96];
+    if (sc->verify_relative) {
+        snprintf(thr, sizeof thr, "%g x max(1, max |x_ref|)%s", sc->verify_threshold, sc->sweep_n ? " per member" : "");
+    } else {
+        snprintf(thr, sizeof thr, "%g", sc->verify_threshold);
+    }
     if (isfinite(v[V_HORIZON])) {
-        cl_report_line(rep, "", "trust horizon %s = %.6g%s (outputs every %.3g%s): from there on max |x - x_ref| > %g "
+        cl_report_line(rep, "", "trust horizon %s = %.6g%s (outputs every %.3g%s): from there on max |x - x_ref| > %s "
                        "(verify.threshold)%s; max %.3g over the run", sc->sys->time_name, v[V_HORIZON], s,
-                       (sc->t_end - sc->t_start) / (double)(sc->samples - 1), s, sc->verify_threshold,
+                       (sc->t_end - sc->t_start) / (double)(sc->samples - 1), s, thr,
                        sc->sweep_n ? " in the earliest member" : "", v[V_MAX_X]);
         if (sc->sweep_n) {
             cl_report_line(rep, "", "%d of the %d members pass the threshold (/verify)", (int)v[V_PAST], members);
         }
     } else {
-        cl_report_line(rep, "", "no trust horizon: max |x - x_ref| = %.3g <= %g (verify.threshold) at every output%s",
-                       v[V_MAX_X], sc->verify_threshold, sc->sweep_n ? " of every member" : "");
+        cl_report_line(rep, "", "no trust horizon: max |x - x_ref| = %.3g <= %s (verify.threshold) at every output%s",
+                       v[V_MAX_X], thr, sc->sweep_n ? " of every member" : "");
     }
     if (!isnan(v[V_MAX_E])) {
         cl_report_line(rep, "", "max |E - E_ref| = %.3g%s%s over the outputs", v[V_MAX_E],
@@ -471,7 +541,7 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
                                     isfinite(v[V_HORIZON]) ? " up to the horizon" : "", (long)v[V_MATCHED],
                                     v[V_CROSS_DT], s, v[V_CROSS_DX], (long)v[V_UNMATCHED]);
         if (isfinite(v[V_CROSS_HORIZON]) && n < sizeof text) {
-            snprintf(text + n, sizeof text - n, "; |x - x_ref| > %g first at %s = %.6g%s", sc->verify_threshold,
+            snprintf(text + n, sizeof text - n, "; |x - x_ref| > %s first at %s = %.6g%s", thr,
                      sc->sys->time_name, v[V_CROSS_HORIZON], s);
         }
         cl_report_line(rep, "", "%s", text);

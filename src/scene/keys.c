@@ -119,9 +119,13 @@ const struct cl_key cl_scene_keys[] = {
      "\"Verification and the trust horizon\")"},
     {"verify", "method", CL_T_STRING, OFF(verify_method), "auto", "", NULL, 0, 0,
      "the reference's method: auto = vern98, or for vern98 runs gsl_rk8pd (another library; dop853 when the scene "
-     "has crossings); or an adaptive method other than integrator.method"},
+     "has crossings), for implicit runs (cvode_bdf) cvode_bdf; or an adaptive method other than integrator.method "
+     "(an implicit one may be the run's own)"},
     {"verify", "threshold", CL_T_DOUBLE, OFF(verify_threshold), "1e-6", "state units", NULL, 0, 1,
      "the trust horizon is the first output time where max |x - x_ref| exceeds this"},
+    {"verify", "relative", CL_T_BOOL, OFF(verify_relative), "off", "", NULL, 0, 0,
+     "on: verify.threshold is relative to the state's scale, max(1, max |x_ref|) over the outputs and coordinates "
+     "(for states of 1e3 and more, where an absolute 1e-6 asks for more digits than the run carries)"},
     {"precision", "methods", CL_T_STRING, OFF(precision_methods), "vern98,pd87,dop853,rk45,verner65,fehlberg78,rk8pd,cvode_adams", "",
      NULL, 0, 0, "`chaoslab precision`: the methods compared (comma-separated)"},
     {"precision", "tols", CL_T_STRING, OFF(precision_tols), "1e-4,1e-6,1e-8,1e-10,1e-12", "1", NULL, 0, 0,
