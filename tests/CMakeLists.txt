@@ -68,6 +68,12 @@ add_test(NAME test_verify COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_verif
          ${CMAKE_SOURCE_DIR}/data/scenes)
 set_tests_properties(test_verify PROPERTIES TIMEOUT 300)
 
+# dop853's tolerance against scipy's DOP853: bench/dop853_tolerance.txt's chaoslab column re-run, its factors,
+# `chaoslab list` and the manual quoting them; the scipy column re-measured only where scipy is importable (~3 s).
+add_test(NAME test_dop853_tolerance COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_dop853_tolerance.py
+         $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_dop853_tolerance PROPERTIES TIMEOUT 300)
+
 # integrator.outputs = interpolate with vern98 (Hermite degree 5 < order 9): the final state an exact stop,
 # the warning and the measured interpolation error, an exact run's outputs attribute (~3 s).
 add_test(NAME test_outputs_interp COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_outputs_interp.py

@@ -340,7 +340,11 @@ const struct cl_method cl_methods[] = {
     TABLE("euler", euler, 1, 0, 1, "forward Euler (fixed step)"),
     TABLE("heun", heun, 2, 0, 2, "Heun's method, the thesis's RK2 (fixed step)"),
     TABLE("rk4", rk4, 4, 0, 4, "classical Runge-Kutta (fixed step)"),
-    TABLE("dop853", dop853, 8, 5, 12, "Dormand-Prince 8(5), Hairer's DOP853 coefficients, scipy's DOP853"),
+    /* not scipy's DOP853: ARKODE controls the 5th-order embedding's error alone, scipy Hairer's 5th/3rd
+     * combination (Hairer-Norsett-Wanner I, sec. II.10, eq. (10.17)); the factor measured by
+     * bench/dop853_tolerance.py into bench/dop853_tolerance.txt, checked by tests/test_dop853_tolerance.py */
+    TABLE("dop853", dop853, 8, 5, 12, "Dormand-Prince 8(5), Hairer's DOP853 coefficients with ARKODE's 5th-order "
+          "error estimate (not scipy's 5th/3rd): scipy DOP853's error at rtol r takes rtol 15-290 r here"),
     TABLE("pd87", pd87, 8, 7, 13, "Prince-Dormand 8(7) in ARKODE (GSL rk8pd's coefficients; 7th-order embedding)"),
     TABLE("vern98", vern98, 9, 8, 16, "Verner's most efficient 9(8) in ARKODE (16 stages; 8th-order embedding)"),
     ERK_WAS(ARKODE_HEUN_EULER_2_1_2, "arkode_heun_euler", "heun_euler", 2, 2, 1,
