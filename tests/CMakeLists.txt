@@ -48,6 +48,11 @@ set_tests_properties(test_cli PROPERTIES TIMEOUT 600)
 add_test(NAME test_plot COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.sh $<TARGET_FILE:chaoslab> ${CMAKE_CURRENT_SOURCE_DIR})
 # (about 1 min; several under the sanitizers, where every gnuplot script's calls to chaoslab are 3x slower)
 set_tests_properties(test_plot PROPERTIES TIMEOUT 1200)
+# What the figures say (tests/test_figures.sh, the scripts' text through an svg terminal): incomplete input marked
+# or refused by every script, no unit "1", the thesis only in its system's figures, the chaos map's title on the
+# canvas, the run summary's totals and failed steps. (About 2 min.)
+add_test(NAME test_figures COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_figures.sh $<TARGET_FILE:chaoslab> ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(test_figures PROPERTIES TIMEOUT 1200)
 
 # The hard cases at the command line (tests/hard/hard.sh): label "hard".
 add_test(NAME test_hard_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/hard/hard.sh $<TARGET_FILE:chaoslab>)
@@ -67,8 +72,9 @@ add_test(NAME test_root_attrs COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_r
 set_tests_properties(test_root_attrs PROPERTIES TIMEOUT 300)
 
 # The shipped scenes of systems written in the scene (data/scenes/double_pendulum.ini, kepler.ini, lorenz.ini,
-# rossler.ini, henon_heiles.ini) against truths computed in the test: closed forms (normal modes, the Kepler
-# ellipse, the trace of the Jacobian), published Lyapunov exponents, the invariants evaluated by hand.
+# rossler.ini, henon_heiles.ini, henon_heiles_energy_map.ini) against truths computed in the test: closed forms
+# (normal modes, the Kepler ellipse, the trace of the Jacobian), published Lyapunov exponents, the invariants
+# evaluated by hand (the fixed-energy map: px(0) from the energy formula, the grid points off the surface failed).
 # h5py + numpy as test_readme_python; ~12 s together.
 # verify.on: every number of /verify, /verify_crossings, /verify_lyapunov against the two runs made by hand (~3 s).
 add_test(NAME test_verify COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_verify.py $<TARGET_FILE:chaoslab>
@@ -87,7 +93,7 @@ add_test(NAME test_outputs_interp COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/te
          $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}/data/scenes)
 set_tests_properties(test_outputs_interp PROPERTIES TIMEOUT 300)
 
-foreach(t double_pendulum kepler lorenz_rossler henon_heiles)
+foreach(t double_pendulum kepler lorenz_rossler henon_heiles henon_heiles_energy_map)
   add_test(NAME test_scene_${t} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_${t}.py
            $<TARGET_FILE:chaoslab> ${CMAKE_SOURCE_DIR}/data/scenes)
   set_tests_properties(test_scene_${t} PROPERTIES TIMEOUT 300)
@@ -115,7 +121,8 @@ if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
   set_tests_properties(test_mpi PROPERTIES TIMEOUT 300)
 endif()
 
-# `chaoslab animate` (tests/test_animate.sh): the GIF itself, its frame count and the command's messages. The
+# `chaoslab animate` (tests/test_animate.sh): the GIF itself, its frame count, the colours of its frames (the traces
+# in theirs) and the command's messages. The
 # drawings against their geometry (rod lengths, the spring length l, the frames animate writes; files that
 # cannot be drawn): test_draw above, a few seconds.
 add_test(NAME test_animate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_animate.sh $<TARGET_FILE:chaoslab>

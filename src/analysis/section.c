@@ -62,7 +62,8 @@ static enum cl_status strobe_check(struct cl_scene *sc, const struct cl_scene_re
     }
     for (int i = 0; i < sc->sweep_n; i++) {
         struct cl_error me = {CL_OK, ""};
-        if (cl_scene_member(sc, i, m, &me) != CL_OK) {
+        enum cl_status st = cl_scene_member(sc, i, m, &me);
+        if (st != CL_OK && st != CL_ERR_SOLVER) { /* CL_ERR_SOLVER: a member without a value, failing when it runs */
             snprintf(what, sizeof what, "%s", me.msg);
             free(m);
             return cl_scene_refuse(sc, rd, "section.period", what, e);
@@ -170,7 +171,9 @@ static void crossings_report(const struct cl_collect *C, struct cl_report *rep)
     const struct cl_stats *t = &C->r->stats;
     long ns = cl_plan_collect_rows(C, "/section"), nb = cl_plan_collect_rows(C, "/bifurcation");
     char text[sizeof rep->line[0].text];
-    size_t n = (size_t)snprintf(text, sizeof text, "%ld found", t->crossings);
+    /* a sweep's count is the total over its members (as the counters line's) */
+    size_t n = sc->sweep_n ? (size_t)snprintf(text, sizeof text, "%ld found over all %d members", t->crossings, C->r->members)
+                           : (size_t)snprintf(text, sizeof text, "%ld found", t->crossings);
     if (sc->has_section) {
         n += (size_t)snprintf(text + n, sizeof text - n, "; /section %ld (%s, %s)", ns, sc->section.text, sc->section_direction);
     }
