@@ -363,6 +363,10 @@ struct cl_stats {
     double stab_span;       /* s, the time all accepted steps cover (the share's denominator) */
     long stab_jac_evals;    /* Jacobians the check evaluated */
     long stab_eigen_solves; /* of those, eigenvalue solves (where the norm bound did not settle it) */
+    long interp_checks;     /* interpolated outputs (ARKODE engines) checked against a re-integration with
+                               a stop there (default 0: none checked) */
+    double interp_err;      /* state units, max |x_interp - x_stop| over the state at those outputs */
+    double interp_tols;     /* 1, the same in tolerances: max |dx_i| / (rtol |x_i| + atol) (0: fixed steps) */
 };
 
 /* Registries (registry.c): NULL when not found. */
@@ -481,6 +485,8 @@ struct cl_scene {
     char verify_method[CL_NAME_MAX]; /* verify.method: the reference's method, or auto (default auto) */
     double verify_threshold;         /* verify.threshold: state difference that ends the trust horizon
                                         [state units] (default 1e-6) */
+    int verify_relative;             /* verify.relative: 1 makes verify.threshold relative to max(1, max |x_ref|)
+                                        [1] (default off) */
     const struct cl_method *verify_meth; /* resolved: the reference method */
     double verify_rtol, verify_atol; /* resolved: the reference's tolerances (100x tighter, at least 1e-14) */
     int verify_ref;                  /* 1: this scene is a verification's reference run (internal, default 0) */
