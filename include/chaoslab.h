@@ -1,10 +1,11 @@
-/* chaoslab.h - the API of the command line (src/cli/) and of programs that embed chaoslab: status and
- * errors, the scene (load, members, keys), the descriptions of systems and methods that `list`, `show`
- * and --help print, runs and their results, the cost estimate, work-precision studies, the result
- * file's readers, drawing a result, versions and data folders. No SUNDIALS type and no engine or
- * analysis internals: each plug-in family has its own header beside its code (src/system/system.h,
- * src/engine/engine.h, src/analysis/analysis.h, src/sweep/sweep.h, src/output/output.h,
- * src/scene/scene.h, src/cli/cli.h; the core's src/run.h and src/expr.h).
+/* chaoslab.h - the API of the command line: all that src/cli/ and src/main.c see of the library besides
+ * src/cli/cli.h. Status and errors, constant expressions, the descriptions of systems and methods that
+ * `list`, `show` and --help print, the scene (loading it, its keys and fields), the analyses' datasets and
+ * figures, runs and their results, a sweep's processes, the cost estimate, work-precision studies, the
+ * result file's readers, drawing a result, versions and the clock. No SUNDIALS type and no engine or
+ * analysis internals: what the library shares inside itself is in each family's header beside its code
+ * (src/system/system.h, src/engine/methods.h and engine.h, src/scene/scene.h, src/analysis/analysis.h,
+ * src/sweep/sweep.h, src/output/output.h and hdf5.h; the core's src/util.h, src/expr.h and src/run.h).
  *
  * chaoslab turns a scene (an INI file: system, parameters, effects, initial state, integrator,
  * analyses) into an HDF5 file. Data flows one way: scene -> model -> run loop -> analyses ->
@@ -18,9 +19,9 @@
 #include <stddef.h>
 #include <stdio.h>
 
-/* ===== Status and errors ===== */
+/* ===== Status and errors (status.c) ===== */
 
-/* X(code, exit status, description): one list, expanded into the enum and cl_status_name(). */
+/* X(code, exit status, description): one list, expanded into the enum and cl_status_name() (src/util.h). */
 #define CL_STATUS_LIST(X)                                                                          \
     X(CL_OK, 0, "success")                                                                         \
     X(CL_ERR_USAGE, 2, "bad usage")                                                                \
@@ -41,16 +42,15 @@ struct cl_error {
     char msg[1024];      /* one line with context, without the program name */
 };
 
-const char *cl_status_name(enum cl_status s);
 int cl_status_exit_code(enum cl_status s); /* 0 ok, 1 run failed, 2 bad usage or scene */
 /* Fill e with code and a formatted message; returns code. */
 enum cl_status cl_error_set(struct cl_error *e, enum cl_status code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 /* Notes from deep inside a computation that cannot return to say it (a slow derivation or compilation, a
- * fallback taken): one line, without the program name, handed to the sink main sets; dropped without one. */
+ * fallback taken; cl_note, src/util.h): one line, without the program name, handed to the sink main sets;
+ * dropped without one. */
 typedef void (*cl_note_fn)(const char *line);
 void cl_note_set(cl_note_fn sink);
-void cl_note(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 /* ===== Constant expressions (expr.c) ===== */
 
@@ -60,65 +60,18 @@ int cl_expr_eval(const char *text, double *out, char *why, size_t why_len);
 /* x in the fewest significant digits (15 to 17) that read back as x: 0.1, not 0.10000000000000001.
  * Returns buf (len >= 32). */
 const char *cl_expr_format(double x, char *buf, size_t len);
-/* The same with n named variables names[i] = values[i] (they shadow pi, e and the functions'
- * names); an unknown name's message lists them. */
-/* ===== Systems and effects ===== */
+
+/* ===== Systems (system/system.c; effects, parameters and the factories' side: src/system/system.h) ===== */
 
 #define CL_MAX_DIM 8            /* largest state dimension of any system */
 #define CL_MAX_PARAMS 16        /* largest parameter count of any system */
 #define CL_MAX_EFFECTS 4        /* largest effect count of any system */
 #define CL_MAX_EFFECT_PARAMS 4  /* largest parameter count of any effect */
-/* Largest integrated state: the state plus dim tangent vectors and the two MEGNO quadratures, or
- * plus the work W. */
-#define CL_MAX_NEQ (CL_MAX_DIM * (CL_MAX_DIM + 1) + 2)
 
-enum cl_bound {
-    CL_ANY = 0,      /* any finite value */
-    CL_POSITIVE,     /* > 0 */
-    CL_NONNEGATIVE   /* >= 0 */
-};
-
-struct cl_param {
-    const char *name;    /* scene key below parameters. (or effects.) */
-    double def;          /* default value */
-    const char *unit;    /* SI unit, "1" if dimensionless */
-    enum cl_bound bound; /* admissible range */
-    const char *doc;     /* one line */
-};
-
-/* An optional physical term of a system. It enters the right-hand side only when the scene
- * switches it on (effects.<name> = on); its parameters are the keys effects.<param name>.
- * Every callback gets the effect's own ctx (the field ctx below, not the system's) as its last
- * argument (read-only: shared by threads). */
-struct cl_effect {
-    const char *name;              /* switch key: effects.<name> */
-    const char *doc;               /* one line */
-    const struct cl_param *params; /* NULL-name-terminated */
-    /* Add the effect's contribution to dydt (system dimension). p: system parameters,
-     * q: the effect's own parameters. */
-    void (*rhs)(double t, const double *y, double *dydt, const double *p, const double *q,
-                const void *ctx);
-    /* Potential energy of a conservative effect (added to the energy), or NULL. */
-    double (*energy)(const double *y, const double *p, const double *q, const void *ctx);
-    /* Power of a non-conservative effect (dW/dt), or NULL for a conservative one. */
-    double (*power)(double t, const double *y, const double *p, const double *q, const void *ctx);
-    /* Add the effect's contribution to the Jacobian (row-major dim x dim), or NULL if none. */
-    void (*jac)(double t, const double *y, double *J, const double *p, const double *q,
-                const void *ctx);
-    /* Add the gradient of energy (dim entries, J per state unit) to g, or NULL (default; a
-     * conservative effect needs it for relaxation). */
-    void (*grad)(const double *y, double *g, const double *p, const double *q, const void *ctx);
-    /* 1: the effect keeps a separable system separable (struct cl_system.separable): it adds to
-     * the velocity rows only, terms of t and the positions alone (a conservative force, a
-     * time-dependent torque). 0 (default): it breaks separability; the symplectic (SPRK) methods
-     * refuse it. */
-    int separable;
-    /* When separable = 0: why, completing "effects.<name> ...", e.g. "makes the velocity equation
-     * depend on the velocities" (NULL: "is not declared separable"). */
-    const char *not_separable;
-    const void *ctx;               /* the effect's data, handed to every callback above; owned
-                                      by the system instance (default NULL: built-ins) */
-};
+struct cl_param;       /* a parameter: name, default, unit, bound (src/system/system.h) */
+struct cl_effect;      /* an optional physical term and its callbacks (src/system/system.h) */
+struct cl_drawing;     /* how a system is drawn in the plane (src/system/draw.h) */
+struct cl_scene_entry; /* one "key = value" of a scene, as read (src/system/system.h) */
 
 /* A system INSTANCE: made by its factory (struct cl_system_factory) from a scene, read-only
  * after creation and shared by every thread of a run. Every callback receives ctx, the
@@ -180,16 +133,6 @@ struct cl_system {
 /* sys->energy_unit, or "J". */
 const char *cl_system_energy_unit(const struct cl_system *sys);
 
-int cl_system_nparams(const struct cl_system *sys);
-
-/* One "key = value" of a scene, as read (before the key table is applied). */
-struct cl_scene_entry {
-    char key[128];        /* group.key */
-    char value[2048];     /* trimmed value text (continuation lines joined with a space) */
-    int line;             /* line in the scene file; 0 for --set */
-    int used;             /* nonzero once a key (or a factory) has taken the entry */
-};
-
 /* Makes system instances by name. A factory reads what it needs from the scene's entries
  * (marking them used) after parsing, so a system can be defined by scene text. */
 struct cl_system_factory {
@@ -204,11 +147,6 @@ struct cl_system_factory {
                                 const char *path, struct cl_error *e);
     void (*destroy)(struct cl_system *sys); /* frees an instance create made; accepts NULL */
 };
-
-/* The built-in factories' create and destroy: an instance is a heap copy of f->builtin. */
-struct cl_system *cl_system_builtin_create(const struct cl_system_factory *f, struct cl_scene_entry *ent,
-                                           int n, const char *path, struct cl_error *e);
-void cl_system_builtin_destroy(struct cl_system *sys);
 
 /* The keys a system instance adds to a scene, in the order of --help and the config dump:
  * parameters.*, initial.*, then every effects.<name> followed by its effects.<param>. */
@@ -228,7 +166,12 @@ struct cl_syskey {
 int cl_system_keys(const struct cl_system *sys, int (*fn)(const struct cl_syskey *k, void *user),
                    void *user);
 
-/* ===== Methods (src/engine/methods.c; the engines' side in src/engine/methods.h) ===== */
+/* The registry's systems (registry.c). */
+extern const struct cl_system_factory *const cl_system_factories[]; /* NULL-terminated */
+/* The built-in instance of system name (f->builtin), for tests and listings; NULL when not found. */
+const struct cl_system *cl_registry_system(const char *name);
+
+/* ===== Methods and step controllers (engine/methods.c; what running them needs: src/engine/methods.h) ===== */
 
 struct cl_engine;  /* an engine's hooks (src/engine/engine.h) */
 struct cl_tableau; /* an explicit Runge-Kutta table (src/engine/methods.h) */
@@ -254,7 +197,6 @@ enum cl_method_cap {
     CL_CAP_STABILITY_LIMIT /* its adaptive steps can be capped at the stability limit of the table for the
                               system's Jacobian (integrator.stability; README "Stability-limited steps") */
 };
-#define CL_CAP(c) (1u << (c)) /* the bit of capability c in cl_method.caps */
 
 /* One method: a row of cl_methods[]. What the engine needs beyond this (the table, the controllers) is
  * in src/engine/methods.h. */
@@ -272,8 +214,8 @@ struct cl_method {
     int dense_degree;             /* degree of the interpolant at outputs between step ends: ERKStep's
                                      Hermite min(q - 1, 5) (at least 1), CVODE's of the current order
                                      (up to q); 0: no dense output (GSL) */
-    unsigned caps;                /* CL_CAP() bits of the capabilities that are not read off q, p,
-                                     dense_degree (ask cl_method_can, not this) */
+    unsigned caps;                /* CL_CAP() bits (src/engine/methods.h) of the capabilities that are not
+                                     read off q, p, dense_degree (ask cl_method_can, not this) */
     const char *doc;              /* one line, with the reference */
 };
 
@@ -283,23 +225,6 @@ extern const struct cl_method cl_methods[]; /* NULL-name-terminated */
 int cl_method_can(const struct cl_method *m, enum cl_method_cap cap);
 /* The name of the engine that runs m ("arkode_erk", "cvode", "gsl", "arkode_sprk"). */
 const char *cl_method_engine_name(const struct cl_method *m);
-/* 1 if integrator.stability = auto checks the steps of m against the stability limit: an ARKODE
- * explicit Runge-Kutta method with adaptive steps on a system with a Jacobian (has_jac). */
-int cl_method_stability_auto(const struct cl_method *m, int fixed_step, int has_jac);
-
-/* ===== Surfaces of section (section.c) ===== */
-
-#define CL_MAX_SURFACES 2
-
-/* A linear surface a . x = c over the state, crossed in a direction. */
-struct cl_surface {
-    double a[CL_MAX_DIM]; /* coefficients over the state names */
-    double c;             /* right-hand side */
-    int direction;        /* +1 up (a.x increasing), -1 down, 0 both */
-    char text[128];       /* as written in the scene, e.g. "gamma - theta = 0" */
-    int kinematic;        /* 1: a touches only the system's kinematic rows (rate_of), so s' = a . f
-                             needs no right-hand side; set by cl_surface_parse (default 0) */
-};
 
 /* Step-size controllers of ARKODE's adaptive ERK (SUNDIALS' SUNAdaptController_*; the methods with
  * CL_CAP_CONTROLLER), integrator.controller; the other engines have their own step control (CL_CTRL_NONE).
@@ -313,45 +238,7 @@ const char *cl_controller_name(int c);
 /* The enum cl_controller of name, or -1. */
 int cl_controller_find(const char *name);
 
-struct cl_stats {
-    long steps;       /* accepted steps */
-    long attempts;    /* step attempts */
-    long failed;      /* error-test failures (rejected steps) */
-    long conv_failed; /* nonlinear solver convergence failures (CVODE) */
-    long rhs_evals;   /* right-hand side evaluations */
-    long jac_evals;   /* Jacobian evaluations (CVODE BDF) */
-    long root_evals;  /* root-function evaluations by the SUNDIALS root finder (GSL: 0); each costs
-                         one RHS, counted in rhs_evals, unless every surface is kinematic */
-    long crossings;   /* surface crossings returned (both directions) */
-    long grazing;     /* roots rejected as tangencies (s' = 0, the Henon step would leave the step) */
-    long suspect;     /* GSL: steps where s' changed sign but s did not (a pair of crossings may hide there) */
-    double last_step; /* size of the last step */
-    long relax_fn_evals;    /* relaxation (0 without): energy evaluations by ARKODE's relaxation solver */
-    long relax_jac_evals;   /* its gradient evaluations */
-    long relax_fails;       /* steps whose relaxation failed (the step is then retried smaller) */
-    long relax_bound_fails; /* of those: r outside [0.8, 1.2] */
-    long relax_solve_fails; /* of those: the nonlinear solve for r failed */
-    long relax_solve_iters; /* Newton iterations for r */
-    long projections;       /* outputs projected onto E = E0 (chaoslab's Newton steps along grad E) */
-    long projection_iters;  /* Newton steps of those projections */
-    int stab_checked;       /* 1: ARKODE ERK adaptive steps checked against the table's stability region
-                               (integrator.stability; README "Stability-limited steps"; default 0) */
-    long stab_limited;      /* step attempts whose next size the stability limit set (ARKodeGetNumExpSteps) */
-    long acc_limited;       /* those the error estimate set (ARKodeGetNumAccSteps); the two sum to attempts */
-    double stab_first_t;    /* s, start of the first accepted step the stability limit sized (NAN: none) */
-    double stab_last_t;     /* s, end of the last one (NAN: none) */
-    double stab_time;       /* s, the time the accepted stability-sized steps cover */
-    double stab_span;       /* s, the time all accepted steps cover (the share's denominator) */
-    long stab_jac_evals;    /* Jacobians the check evaluated */
-    long stab_eigen_solves; /* of those, eigenvalue solves (where the norm bound did not settle it) */
-};
-
-/* Registries (registry.c): NULL when not found. */
-extern const struct cl_system_factory *const cl_system_factories[]; /* NULL-terminated */
-const struct cl_system_factory *cl_registry_factory(const char *name);
-/* The built-in instance of system name (f->builtin), for tests and listings. */
-const struct cl_system *cl_registry_system(const char *name);
-/* The method named name: its name, alias or former name. */
+/* The method named name (registry.c): its name, alias or former name; NULL when not found. */
 const struct cl_method *cl_registry_method(const char *name);
 /* Comma-separated list of the methods, each by its alias or else its name (static buffer). */
 const char *cl_registry_method_list(void);
@@ -381,6 +268,17 @@ extern const struct cl_key cl_scene_keys[]; /* NULL-group-terminated */
 #define CL_NAME_MAX 64
 #define CL_SWEEP_KEYS_MAX 4     /* keys one scene can sweep (members: their outer product) */
 #define CL_SWEEP_MAX 1000000    /* members of a sweep at most */
+
+/* A linear surface a . x = c over the state, crossed in a direction: a scene's section.surface and
+ * bifurcation.surface, resolved (parsed by system/surface.c; its crossings: src/system/surface.h). */
+struct cl_surface {
+    double a[CL_MAX_DIM]; /* coefficients over the state names */
+    double c;             /* right-hand side */
+    int direction;        /* +1 up (a.x increasing), -1 down, 0 both */
+    char text[128];       /* as written in the scene, e.g. "gamma - theta = 0" */
+    int kinematic;        /* 1: a touches only the system's kinematic rows (rate_of), so s' = a . f
+                             needs no right-hand side; set by cl_surface_parse (default 0) */
+};
 
 struct cl_scene {
     char path[CL_PATH_MAX];          /* scene file as given ("-" for none) */
@@ -446,7 +344,8 @@ struct cl_scene {
     long lyapunov_blocks;            /* lyapunov.blocks: blocks for the error estimate (default 10) */
     int lyapunov_history;            /* lyapunov.history: write /lyapunov_history (default on) */
     char chaos_indicators[64];       /* chaos.indicators: "megno, fli, sali, gali" or a subset ("" = none) */
-    int chaos_mask;                  /* resolved: CL_CHAOS_* bits (0 = no chaos-indicator analysis) */
+    int chaos_mask;                  /* resolved: CL_CHAOS_* bits (analysis/analysis.h; 0 = no chaos-indicator
+                                        analysis) */
     long chaos_vectors;              /* chaos.vectors: deviation vectors (default 2; SALI and GALI need >= 2) */
     double chaos_tau;                /* chaos.tau: renormalisation interval [s] (default 1) */
     long chaos_seed;                 /* chaos.seed: seed of the random orthonormal initial vectors (default 1) */
@@ -475,19 +374,8 @@ struct cl_scene {
     char warnings[1024];             /* what is likely a mistake but allowed, one per line ("" = none) */
 };
 
-enum { CL_CHAOS_MEGNO = 1, CL_CHAOS_FLI = 2, CL_CHAOS_SALI = 4, CL_CHAOS_GALI = 8 }; /* chaos.indicators */
-
-/* The swept values of member i (row-major: the last key varies fastest) into v[sweep_nkeys]. */
-void cl_scene_member_values(const struct cl_scene *sc, int i, double *v);
-/* "KEY = VALUE, KEY2 = VALUE2" of member i (for messages). */
-void cl_scene_member_name(const struct cl_scene *sc, int i, char *buf, size_t len);
 /* "KEY1 x KEY2" (sep " x ") or the like: the swept keys, or their texts (texts = 1), joined by sep. */
 void cl_scene_sweep_join(const struct cl_scene *sc, int texts, const char *sep, char *buf, size_t len);
-
-/* A copy of sc with the sweep's member i applied (shares sc's text, sweep values and system
- * instance: do not free the copy). */
-enum cl_status cl_scene_member(const struct cl_scene *sc, int i, struct cl_scene *out,
-                               struct cl_error *e);
 
 /* Read and check a scene file plus --set overrides ("group.key=value"). On error e->msg is
  * "SCENE:LINE: KEY: what is wrong (expected ...)". sc->text is owned; free with cl_scene_free. */
@@ -499,39 +387,6 @@ enum cl_status cl_scene_load_text(struct cl_scene *sc, const char *name, const c
 void cl_scene_free(struct cl_scene *sc);
 /* Print the key table (for --help / list). */
 void cl_scene_print_keys(FILE *f);
-
-/* Readers for dump and info (hdf5_read.c). */
-enum cl_status cl_h5_dump(const char *path, const char *dataset, int binary, FILE *out,
-                          struct cl_error *e);
-enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e);
-/* Print one attribute's value: "NAME" a root attribute, "/DATASET/NAME" one of a dataset. A
- * string array is one line, its elements separated by a space, a space inside one printed as '·'. */
-enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out,
-                                struct cl_error *e);
-/* Print a dataset's "columns" attribute (space-separated names) and a newline. */
-enum cl_status cl_h5_print_columns(const char *path, const char *dataset, FILE *out,
-                                   struct cl_error *e);
-/* Names of the datasets at the root, one per line, into buf. */
-enum cl_status cl_h5_list(const char *path, char *buf, size_t len, struct cl_error *e);
-/* Getters of one attribute of a result file (hdf5_read.c; the printers above are built on them):
- * attr is "NAME", a root attribute, or "/DATASET/NAME" one of a dataset's. They return CL_OK, or
- * fill e: CL_ERR_USAGE when there is no such dataset or attribute, CL_ERR_IO when the file cannot
- * be read or the attribute is not of the type asked. A *value or *text string is malloc'ed (free it).
- * _text: any attribute as `chaoslab info --attr` prints it, without the newline (a string as
- * _string gives it, up to 64 integers space-separated, else a number as %.17g);
- * _string: a string attribute as one line (a string array's elements separated by a space, a space
- * inside one written as U+00B7, an empty one as "-"); _double: a number (an integer converted);
- * _longs: 1 .. max integers into values (*n of them); _long: one integer. */
-enum cl_status cl_h5_attr_get_text(const char *path, const char *attr, char **text, struct cl_error *e);
-enum cl_status cl_h5_attr_get_string(const char *path, const char *attr, char **value, struct cl_error *e);
-enum cl_status cl_h5_attr_get_double(const char *path, const char *attr, double *value, struct cl_error *e);
-enum cl_status cl_h5_attr_get_longs(const char *path, const char *attr, long *values, int max, int *n,
-                                    struct cl_error *e);
-enum cl_status cl_h5_attr_get_long(const char *path, const char *attr, long *value, struct cl_error *e);
-/* A dataset's "columns" attribute as one line (names separated by a space; malloc'ed). */
-enum cl_status cl_h5_columns(const char *path, const char *dataset, char **value, struct cl_error *e);
-
-/* ===== Runs (run.c) ===== */
 
 /* ===== The analyses as the command line shows them (their rows in registry.c) ===== */
 
@@ -565,6 +420,42 @@ struct cl_figure {
 int cl_registry_analysis_docs(int i, const char **name, const char **doc, const struct cl_doc_row **outputs,
                               const struct cl_figure **figures);
 
+/* ===== Runs (run_scene.c) ===== */
+
+/* Integrator counters: of a run (struct cl_run_result) and of each run of a precision study. */
+struct cl_stats {
+    long steps;       /* accepted steps */
+    long attempts;    /* step attempts */
+    long failed;      /* error-test failures (rejected steps) */
+    long conv_failed; /* nonlinear solver convergence failures (CVODE) */
+    long rhs_evals;   /* right-hand side evaluations */
+    long jac_evals;   /* Jacobian evaluations (CVODE BDF) */
+    long root_evals;  /* root-function evaluations by the SUNDIALS root finder (GSL: 0); each costs
+                         one RHS, counted in rhs_evals, unless every surface is kinematic */
+    long crossings;   /* surface crossings returned (both directions) */
+    long grazing;     /* roots rejected as tangencies (s' = 0, the Henon step would leave the step) */
+    long suspect;     /* GSL: steps where s' changed sign but s did not (a pair of crossings may hide there) */
+    double last_step; /* size of the last step */
+    long relax_fn_evals;    /* relaxation (0 without): energy evaluations by ARKODE's relaxation solver */
+    long relax_jac_evals;   /* its gradient evaluations */
+    long relax_fails;       /* steps whose relaxation failed (the step is then retried smaller) */
+    long relax_bound_fails; /* of those: r outside [0.8, 1.2] */
+    long relax_solve_fails; /* of those: the nonlinear solve for r failed */
+    long relax_solve_iters; /* Newton iterations for r */
+    long projections;       /* outputs projected onto E = E0 (chaoslab's Newton steps along grad E) */
+    long projection_iters;  /* Newton steps of those projections */
+    int stab_checked;       /* 1: ARKODE ERK adaptive steps checked against the table's stability region
+                               (integrator.stability; README "Stability-limited steps"; default 0) */
+    long stab_limited;      /* step attempts whose next size the stability limit set (ARKodeGetNumExpSteps) */
+    long acc_limited;       /* those the error estimate set (ARKodeGetNumAccSteps); the two sum to attempts */
+    double stab_first_t;    /* s, start of the first accepted step the stability limit sized (NAN: none) */
+    double stab_last_t;     /* s, end of the last one (NAN: none) */
+    double stab_time;       /* s, the time the accepted stability-sized steps cover */
+    double stab_span;       /* s, the time all accepted steps cover (the share's denominator) */
+    long stab_jac_evals;    /* Jacobians the check evaluated */
+    long stab_eigen_solves; /* of those, eigenvalue solves (where the norm bound did not settle it) */
+};
+
 /* What the analyses of a finished run report (their report hooks, in registry order): the lines
  * of the summary, printed as `  LABEL     TEXT`, and the numbers behind them by name. */
 #define CL_REPORT_LINES 32
@@ -589,14 +480,6 @@ struct cl_report {
                                   analysis keeps it out) */
 };
 
-/* Add a line to rep (label "" continues the one above); silently dropped beyond CL_REPORT_LINES. */
-void cl_report_line(struct cl_report *rep, const char *label, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-/* Set the number called name (replacing one of that name). */
-void cl_report_set(struct cl_report *rep, const char *name, double v);
-/* The number called name; NAN when the run reported none. */
-double cl_report_value(const struct cl_report *rep, const char *name);
-
 struct cl_run_result {
     struct cl_stats stats;   /* integrator counters */
     int resumed;             /* sweep members taken from the journal of an earlier run (--resume) */
@@ -618,7 +501,7 @@ struct cl_run_result {
                                 line; also the file's root attribute "warnings" ("" = none) */
 };
 
-struct cl_cost; /* what a run will write and hold (src/run.h) */
+struct cl_cost; /* what a run will write and hold (below) */
 
 /* Progress callback: fraction done in [0, 1]; return nonzero to interrupt. */
 typedef int (*cl_progress_fn)(double fraction, void *user);
@@ -639,7 +522,7 @@ struct cl_run_opts {
                                 signal handler that must remove it) */
     size_t tmp_name_len;     /* its capacity (CL_PATH_MAX + 32 is enough) */
     int resume;              /* 1: a sweep continues from the journal (TARGET.resume) of a run that stopped */
-    /* Called once with the run's estimated cost (struct cl_cost, src/run.h) when it passed the
+    /* Called once with the run's estimated cost (struct cl_cost, below) when it passed the
      * check of free space and memory, before anything is written; may be NULL. */
     void (*on_cost)(const struct cl_cost *cost, void *user);
     void *cost_user;
@@ -682,12 +565,6 @@ int cl_sweep_is_worker(void);                /* 1: this process integrates membe
 void cl_sweep_done(const struct cl_error *e);
 void cl_sweep_stats(struct cl_sweep_processes *s);
 
-/* Seconds on the monotonic clock (CLOCK_MONOTONIC), for wall times. */
-double cl_util_clock_now(void);
-/* digits (at most 32) hex digits nobody can predict, NUL-terminated (getrandom; the clock, the pid and
- * a counter if it fails), for names of temporary files and folders. */
-void cl_util_random_hex(char *hex, int digits);
-
 /* ===== What a run will write and hold, before it starts (cost.c) ===== */
 
 enum cl_cost_kind {
@@ -711,9 +588,9 @@ struct cl_cost_table {
     char why[200];        /* what drives the rows: "time.samples = 1001 output times" */
 };
 
-#define CL_ANALYSES_MAX 8 /* analyses a scene can run at once */
-#define CL_TABLES_MAX 4   /* row tables per analysis */
-#define CL_COST_TABLES (CL_ANALYSES_MAX * (CL_TABLES_MAX + 2) + 4)
+/* Tables a cost estimate holds: CL_ANALYSES_MAX x (CL_TABLES_MAX + 2) + 4 (src/analysis/analysis.h,
+ * which checks it). */
+#define CL_COST_TABLES 52
 
 struct cl_cost {
     char target[CL_PATH_MAX];   /* the output file */
@@ -806,15 +683,39 @@ struct cl_precision {
 enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_precision_opts *po,
                                   struct cl_precision *out, struct cl_error *e);
 
-/* Whether path can be written (not a directory, in a writable directory), before any work. */
-enum cl_status cl_output_check(const char *path, struct cl_error *e);
-
 /* Write /precision (temporary file, renamed into place): one row per run that did not fail; its
  * attribute "methods" lists the runs' methods as requested, each once, in the order of the runs,
  * and column method_index is the row's method in that list (0-based). */
 enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, const struct cl_precision *p,
                                   struct cl_error *e);
 
+/* ===== The result file: checking the target, reading it (output/file.c, output/hdf5_read.c) ===== */
+
+/* Whether path can be written (not a directory, in a writable directory), before any work. */
+enum cl_status cl_output_check(const char *path, struct cl_error *e);
+
+/* Readers for dump and info (hdf5_read.c). */
+enum cl_status cl_h5_dump(const char *path, const char *dataset, int binary, FILE *out,
+                          struct cl_error *e);
+enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e);
+/* Print one attribute's value: "NAME" a root attribute, "/DATASET/NAME" one of a dataset. A
+ * string array is one line, its elements separated by a space, a space inside one printed as '·'. */
+enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out,
+                                struct cl_error *e);
+/* Names of the datasets at the root, one per line, into buf. */
+enum cl_status cl_h5_list(const char *path, char *buf, size_t len, struct cl_error *e);
+/* One attribute of a result file as `chaoslab info --attr` prints it, without the newline (the
+ * printers above are built on it; the typed getters are in src/output/hdf5.h): attr is "NAME", a
+ * root attribute, or "/DATASET/NAME" one of a dataset's. A string as one line (a string array's
+ * elements separated by a space, a space inside one written as U+00B7, an empty one as "-"), up to
+ * 64 integers space-separated, else a number as %.17g, into *text (malloc'ed: free it). Returns
+ * CL_OK, or fills e: CL_ERR_USAGE when there is no such dataset or attribute, CL_ERR_IO when the
+ * file or the attribute cannot be read. */
+enum cl_status cl_h5_attr_get_text(const char *path, const char *attr, char **text, struct cl_error *e);
+/* A dataset's "columns" attribute as one line (names separated by a space; malloc'ed). */
+enum cl_status cl_h5_columns(const char *path, const char *dataset, char **value, struct cl_error *e);
+
+/* ===== Drawing a result file (output/frames.c) ===== */
 
 /* A result file opened for drawing (output/frames.c): its scene re-created from the stored text and
  * the resolved configuration (so nothing but the run writes it), and /trajectory in memory. */
@@ -857,16 +758,13 @@ struct cl_draw_summary {
  * the square view, the labels; a still also params and state, its lists of values). */
 enum cl_status cl_frames_write(const struct cl_draw_file *df, const struct cl_draw_opts *o, FILE *data, FILE *vars,
                              struct cl_draw_summary *sum, struct cl_error *e);
-/* Write s to f as a gnuplot single-quoted string: gnuplot substitutes nothing inside one (no
- * `command`, no @macro), a ' is written ''; a control character becomes a space, except that
- * with lines = 1 a newline becomes ' . "\n" . ' (the string continues on the next line). Every
- * text from a scene or a result file reaches gnuplot through this (frames.c: the frames' variables;
- * a command line's -e variables are quoted by the CLI's cl_cli_gp_assign). */
-void cl_frames_gp_quote(FILE *f, const char *s, int lines);
+
+/* ===== Versions and the clock (output/provenance.c, util.c) ===== */
 
 /* Version strings (output/provenance.c, which also writes them into every file). */
 const char *cl_version(void);          /* "0.1.0 (git abc123)" */
 const char *cl_versions_libs(void);    /* "SUNDIALS 6.4.1, GSL 2.7.1, HDF5 1.10.8" */
-const char *cl_sym_version(void);      /* "1.8.6": GiNaC, which derives a scene's own system (system/user/symbolic.cc) */
+/* Seconds on the monotonic clock (CLOCK_MONOTONIC), for wall times. */
+double cl_util_clock_now(void);
 
 #endif /* CHAOSLAB_H */

@@ -1,5 +1,5 @@
 /* status.c - status codes, their exit codes and descriptions, and the error message helper. */
-#include "chaoslab.h"
+#include "util.h"
 
 #include <stdarg.h>
 #include <stdio.h>

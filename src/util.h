@@ -1,6 +1,7 @@
 /* util.h - small things every layer uses, each defined once (util.c): words of a scene's values
  * (sweep or not, booleans), trimming, where a message points ("SCENE:LINE"), the edit distance
- * behind "did you mean" and its suggestion, and the median of timed repeats. */
+ * behind "did you mean" and its suggestion, the median of timed repeats, unpredictable hex digits;
+ * and, from status.c, the status names and the notes from deep inside a computation. */
 #ifndef CL_UTIL_H
 #define CL_UTIL_H
 
@@ -23,5 +24,15 @@ int cl_util_levenshtein(const char *a, const char *b);
 const char *cl_util_suggest(const char *word, const char *const *names, int n, char *buf, size_t len);
 /* Sort v[0..n) ascending (n >= 1) and return its median (the mean of the middle two for even n). */
 double cl_util_median(double *v, int n);
+/* digits (at most 32) hex digits nobody can predict, NUL-terminated (getrandom; the clock, the pid and
+ * a counter if it fails), for names of temporary files and folders. */
+void cl_util_random_hex(char *hex, int digits);
+
+/* ===== Status names and notes (status.c) ===== */
+
+const char *cl_status_name(enum cl_status s);
+/* A note from deep inside a computation that cannot return to say it: one line, without the program
+ * name, handed to the sink main set with cl_note_set (chaoslab.h); dropped without one. */
+void cl_note(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 #endif /* CL_UTIL_H */

@@ -25,6 +25,11 @@ void cl_rows_free(struct cl_rows *b);
 
 /* ===== The plan: what a scene computes and writes ===== */
 
+#define CL_ANALYSES_MAX 8 /* analyses a scene can run at once */
+#define CL_TABLES_MAX 4   /* row tables per analysis */
+_Static_assert(CL_COST_TABLES == CL_ANALYSES_MAX * (CL_TABLES_MAX + 2) + 4,
+               "struct cl_cost (chaoslab.h) holds every analysis's tables and the passes outside them");
+
 #define CL_COLS_MAX (2 * CL_MAX_DIM + 8)
 
 /* One table of rows an analysis produces: a dataset, or an internal buffer (dataset NULL). */
@@ -235,9 +240,21 @@ struct cl_analysis {
     enum cl_status (*check)(struct cl_scene *sc, const struct cl_scene_read *rd, struct cl_error *e);
 };
 
+extern const struct cl_analysis *const cl_analyses[];    /* registry.c, NULL-terminated */
+
+/* The bits of struct cl_scene.chaos_mask: the indicators chaos.indicators names (analysis/chaos.c). */
+enum { CL_CHAOS_MEGNO = 1, CL_CHAOS_FLI = 2, CL_CHAOS_SALI = 4, CL_CHAOS_GALI = 8 }; /* chaos.indicators */
+
+/* ===== The summary's report (report.c) ===== */
+
+/* Add a line to rep (label "" continues the one above); silently dropped beyond CL_REPORT_LINES. */
+void cl_report_line(struct cl_report *rep, const char *label, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+/* Set the number called name (replacing one of that name). */
+void cl_report_set(struct cl_report *rep, const char *name, double v);
+/* The number called name; NAN when the run reported none. */
+double cl_report_value(const struct cl_report *rep, const char *name);
 /* The report's words from the plan's analyses (exact_points, without_work of struct cl_report). */
 void cl_report_plan(const struct cl_plan *P, struct cl_report *rep);
-
-extern const struct cl_analysis *const cl_analyses[];    /* registry.c, NULL-terminated */
 
 #endif /* CL_ANALYSIS_H */

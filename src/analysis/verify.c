@@ -11,6 +11,7 @@
  * a shadow, not the orbit of its initial condition (the reference's error, ~100x smaller, is the
  * floor of what the comparison can see). */
 #include "analysis/analysis.h"
+#include "engine/methods.h"
 #include "util.h"
 
 #include <math.h>

@@ -5,6 +5,7 @@
  * Every ARKode* call's flag is checked where it is made: a failed setter or reset on the crossing
  * helper would otherwise show up later as a wrong crossing rather than as an error. */
 #include "engine/engine.h"
+#include "util.h"
 
 #include <float.h>
 #include <math.h>

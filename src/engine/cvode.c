@@ -4,6 +4,7 @@
  * come from CVODE's own interpolant, of the current method order; with exact outputs a stop
  * time is set at every output instead. */
 #include "engine/engine.h"
+#include "util.h"
 
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>

@@ -30,6 +30,12 @@ struct cl_controller_def {
     int soderlind;    /* 1: its parameters are integrator.soderlind's k1..k5 (SUNAdaptController_SetParams_Soderlind) */
 };
 
+#define CL_CAP(c) (1u << (c)) /* the bit of capability c in cl_method.caps */
+
+/* 1 if integrator.stability = auto checks the steps of m against the stability limit: an ARKODE
+ * explicit Runge-Kutta method with adaptive steps on a system with a Jacobian (has_jac). */
+int cl_method_stability_auto(const struct cl_method *m, int fixed_step, int has_jac);
+
 /* The controllers by enum cl_controller, NULL-name-terminated. */
 extern const struct cl_controller_def cl_controllers[];
 

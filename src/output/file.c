@@ -4,6 +4,7 @@
  * complete = 0. The provenance every file carries is provenance.c's. Used by `run`
  * (run_scene.c) and `precision`. */
 #include "output/output.h"
+#include "util.h"
 
 #include <ctype.h>
 #include <dirent.h>

@@ -6,7 +6,7 @@
  * attributes scene_text and config) re-create the system with the run's parameter values, and
  * the frames are rows of /trajectory, picked evenly in time (the rows nearest to the frame times,
  * not interpolated). Nothing is added to the run: a scene computes and writes only what it asks. */
-#include "chaoslab.h"
+#include "output/output.h"
 #include "system/draw.h"
 
 #include <ctype.h>

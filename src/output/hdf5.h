@@ -1,5 +1,6 @@
-/* hdf5.h - the HDF5 writer: files, attributes and extendible tables written in blocks (hdf5.c);
- * the readers are declared in chaoslab.h (hdf5_read.c). */
+/* hdf5.h - the HDF5 writer: files, attributes and extendible tables written in blocks (hdf5.c); the
+ * readers the library alone uses, typed attribute getters (hdf5_read.c; the commands' readers, dump,
+ * info and the text of an attribute, are in chaoslab.h). */
 #ifndef CL_OUTPUT_HDF5_H
 #define CL_OUTPUT_HDF5_H
 
@@ -41,5 +42,23 @@ enum cl_status cl_h5_table_append(struct cl_h5_table *t, const double *row, stru
 enum cl_status cl_h5_table_flush(struct cl_h5_table *t, struct cl_error *e);
 enum cl_status cl_h5_table_close(struct cl_h5_table *t, struct cl_error *e); /* flushes */
 long cl_h5_table_rows(const struct cl_h5_table *t);
+
+/* ===== Readers (hdf5_read.c) ===== */
+
+/* Print a dataset's "columns" attribute (space-separated names) and a newline. */
+enum cl_status cl_h5_print_columns(const char *path, const char *dataset, FILE *out,
+                                   struct cl_error *e);
+/* Getters of one attribute of a result file by type (cl_h5_attr_get_text, chaoslab.h, gives any as
+ * text): attr is "NAME", a root attribute, or "/DATASET/NAME" one of a dataset's. They return CL_OK, or
+ * fill e: CL_ERR_USAGE when there is no such dataset or attribute, CL_ERR_IO when the file cannot
+ * be read or the attribute is not of the type asked. A *value string is malloc'ed (free it).
+ * _string: a string attribute as one line (a string array's elements separated by a space, a space
+ * inside one written as U+00B7, an empty one as "-"); _double: a number (an integer converted);
+ * _longs: 1 .. max integers into values (*n of them); _long: one integer. */
+enum cl_status cl_h5_attr_get_string(const char *path, const char *attr, char **value, struct cl_error *e);
+enum cl_status cl_h5_attr_get_double(const char *path, const char *attr, double *value, struct cl_error *e);
+enum cl_status cl_h5_attr_get_longs(const char *path, const char *attr, long *values, int max, int *n,
+                                    struct cl_error *e);
+enum cl_status cl_h5_attr_get_long(const char *path, const char *attr, long *value, struct cl_error *e);
 
 #endif /* CL_OUTPUT_HDF5_H */

@@ -1,5 +1,5 @@
 /* output.h - the output file: a temporary file beside the target, renamed into place on success (file.c),
- * and the provenance it carries (provenance.c). */
+ * and the provenance it carries (provenance.c); the quoting of text for gnuplot (frames.c). */
 #ifndef CL_OUTPUT_H
 #define CL_OUTPUT_H
 
@@ -45,5 +45,14 @@ void cl_output_sibling(const char *target, const char *suffix, char *buf, size_t
 void cl_output_clean_stale(const char *target, void (*note)(const char *line, void *user), void *user);
 /* Close and remove the temporary file; e->msg names the target instead of the temporary file. */
 void cl_output_discard(struct cl_output *o, struct cl_error *e);
+
+/* ===== Text for gnuplot (frames.c) ===== */
+
+/* Write s to f as a gnuplot single-quoted string: gnuplot substitutes nothing inside one (no
+ * `command`, no @macro), a ' is written ''; a control character becomes a space, except that
+ * with lines = 1 a newline becomes ' . "\n" . ' (the string continues on the next line). Every
+ * text from a scene or a result file reaches gnuplot through this (frames.c: the frames' variables;
+ * a command line's -e variables are quoted by the CLI's cl_cli_gp_assign). */
+void cl_frames_gp_quote(FILE *f, const char *s, int lines);
 
 #endif /* CL_OUTPUT_H */

@@ -5,6 +5,7 @@
  * (cl_provenance_write_run). An attribute a run does not apply to is not written (tolerances
  * with fixed steps, relaxation counters without relaxation, ...). */
 #include "output/output.h"
+#include "system/system.h"
 
 #include <gsl/gsl_version.h>
 #include <hdf5.h>

@@ -1,10 +1,27 @@
-/* scene.h - what the scene's reader shares inside the library: sweep values (sweep.c), the
- * stroboscopic section's resolution (resolve.c), and what the analyses' checks of their own keys
- * are given (checks.c). The scene itself (struct cl_scene) is the commands' API: chaoslab.h. */
+/* scene.h - what the scene's reader shares inside the library: a sweep's members (sweep.c, scene.c),
+ * sweep values (sweep.c), the stroboscopic section's resolution (resolve.c), and what the analyses'
+ * checks of their own keys are given (checks.c). The scene itself (struct cl_scene) is the
+ * commands' API: chaoslab.h; the entries a scene is read into, which the system factories read too,
+ * are in system/system.h. */
 #ifndef CL_SCENE_H
 #define CL_SCENE_H
 
+#include "system/system.h"
 #include "util.h"
+
+/* ===== A sweep's members (sweep.c, scene.c) ===== */
+
+/* The swept values of member i (row-major: the last key varies fastest) into v[sweep_nkeys]. */
+void cl_scene_member_values(const struct cl_scene *sc, int i, double *v);
+/* "KEY = VALUE, KEY2 = VALUE2" of member i (for messages). */
+void cl_scene_member_name(const struct cl_scene *sc, int i, char *buf, size_t len);
+
+/* A copy of sc with the sweep's member i applied (shares sc's text, sweep values and system
+ * instance: do not free the copy). */
+enum cl_status cl_scene_member(const struct cl_scene *sc, int i, struct cl_scene *out,
+                               struct cl_error *e);
+
+/* ===== Sweep values (sweep.c) and the stroboscopic section (resolve.c) ===== */
 
 /* Split "a, b, c" at top-level commas into at most max parts of at most 128 characters; returns
  * the count, or -1 when there are more or longer parts. */
@@ -18,6 +35,8 @@ int cl_sweep_parse(const char *v, double **out, char *what, size_t wl);
  * ->has_strobe (the period may depend on a swept parameter). 0, or -1 with *key the key at fault
  * and what[wl] the reason. */
 int cl_scene_resolve_strobe(struct cl_scene *sc, const char **key, char *what, size_t wl);
+
+/* ===== What the analyses' checks of their own keys are given (checks.c) ===== */
 
 /* The entries of a scene being checked (key, value, line): where a message points. */
 struct cl_scene_read {

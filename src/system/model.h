@@ -5,6 +5,10 @@
 
 #include "chaoslab.h"
 
+/* Largest integrated state: the state plus dim tangent vectors and the two MEGNO quadratures, or
+ * plus the work W. */
+#define CL_MAX_NEQ (CL_MAX_DIM * (CL_MAX_DIM + 1) + 2)
+
 /* ===== Model: a system with parameter values and the enabled effects (model.c) ===== */
 
 struct cl_model;

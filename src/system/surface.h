@@ -4,6 +4,8 @@
 
 #include "system/model.h"
 
+#define CL_MAX_SURFACES 2 /* surfaces of section one integration tracks at most */
+
 /* One crossing found by an engine: on the true trajectory and on the surface. */
 struct cl_crossing {
     int surface;                /* index into the surfaces the engine was given */

@@ -1,5 +1,6 @@
 /* system.h - the system family's own header: what a system file (built-in or written in a scene) uses
- * besides the description in chaoslab.h: the model (model.h), surfaces (surface.h), the drawing (draw.h)
+ * besides the description in chaoslab.h: parameters and effects, the scene entries a factory reads, the
+ * built-in factories' create and destroy, the model (model.h), surfaces (surface.h), the drawing (draw.h)
  * and expressions with variables (expr.h). */
 #ifndef CL_SYSTEM_H
 #define CL_SYSTEM_H
@@ -8,5 +9,78 @@
 #include "system/draw.h"
 #include "system/model.h"
 #include "system/surface.h"
+
+/* ===== Parameters and effects ===== */
+
+enum cl_bound {
+    CL_ANY = 0,      /* any finite value */
+    CL_POSITIVE,     /* > 0 */
+    CL_NONNEGATIVE   /* >= 0 */
+};
+
+struct cl_param {
+    const char *name;    /* scene key below parameters. (or effects.) */
+    double def;          /* default value */
+    const char *unit;    /* SI unit, "1" if dimensionless */
+    enum cl_bound bound; /* admissible range */
+    const char *doc;     /* one line */
+};
+
+/* An optional physical term of a system. It enters the right-hand side only when the scene
+ * switches it on (effects.<name> = on); its parameters are the keys effects.<param name>.
+ * Every callback gets the effect's own ctx (the field ctx below, not the system's) as its last
+ * argument (read-only: shared by threads). */
+struct cl_effect {
+    const char *name;              /* switch key: effects.<name> */
+    const char *doc;               /* one line */
+    const struct cl_param *params; /* NULL-name-terminated */
+    /* Add the effect's contribution to dydt (system dimension). p: system parameters,
+     * q: the effect's own parameters. */
+    void (*rhs)(double t, const double *y, double *dydt, const double *p, const double *q,
+                const void *ctx);
+    /* Potential energy of a conservative effect (added to the energy), or NULL. */
+    double (*energy)(const double *y, const double *p, const double *q, const void *ctx);
+    /* Power of a non-conservative effect (dW/dt), or NULL for a conservative one. */
+    double (*power)(double t, const double *y, const double *p, const double *q, const void *ctx);
+    /* Add the effect's contribution to the Jacobian (row-major dim x dim), or NULL if none. */
+    void (*jac)(double t, const double *y, double *J, const double *p, const double *q,
+                const void *ctx);
+    /* Add the gradient of energy (dim entries, J per state unit) to g, or NULL (default; a
+     * conservative effect needs it for relaxation). */
+    void (*grad)(const double *y, double *g, const double *p, const double *q, const void *ctx);
+    /* 1: the effect keeps a separable system separable (struct cl_system.separable): it adds to
+     * the velocity rows only, terms of t and the positions alone (a conservative force, a
+     * time-dependent torque). 0 (default): it breaks separability; the symplectic (SPRK) methods
+     * refuse it. */
+    int separable;
+    /* When separable = 0: why, completing "effects.<name> ...", e.g. "makes the velocity equation
+     * depend on the velocities" (NULL: "is not declared separable"). */
+    const char *not_separable;
+    const void *ctx;               /* the effect's data, handed to every callback above; owned
+                                      by the system instance (default NULL: built-ins) */
+};
+
+int cl_system_nparams(const struct cl_system *sys);
+
+/* ===== What a factory reads and makes (system.c, registry.c) ===== */
+
+/* One "key = value" of a scene, as read (before the key table is applied). */
+struct cl_scene_entry {
+    char key[128];        /* group.key */
+    char value[2048];     /* trimmed value text (continuation lines joined with a space) */
+    int line;             /* line in the scene file; 0 for --set */
+    int used;             /* nonzero once a key (or a factory) has taken the entry */
+};
+
+/* The built-in factories' create and destroy: an instance is a heap copy of f->builtin. */
+struct cl_system *cl_system_builtin_create(const struct cl_system_factory *f, struct cl_scene_entry *ent,
+                                           int n, const char *path, struct cl_error *e);
+void cl_system_builtin_destroy(struct cl_system *sys);
+/* The factory of system name (registry.c); NULL when not found. */
+const struct cl_system_factory *cl_registry_factory(const char *name);
+
+/* GiNaC's version ("1.8.6"), which derives a scene's own system (system/user/symbolic.cc), for the
+ * provenance beside the other versions (chaoslab.h). */
+const char *cl_sym_version(void);
 
 #endif /* CL_SYSTEM_H */

@@ -31,6 +31,7 @@
  * rename wins with an identical entry. */
 #define _GNU_SOURCE /* pipe2, posix_spawn_file_actions_addfchdir_np */
 #include "system/user/compiled.h"
+#include "util.h"
 
 #include <dirent.h>
 #include <dlfcn.h>

@@ -31,6 +31,7 @@ extern "C" {
 #endif
 
 #include "system/system.h"
+#include "util.h"
 
 enum cl_sym_kind { CL_SYM_ODE, CL_SYM_LAGRANGIAN };
 enum cl_sym_role { CL_SYM_STATE, CL_SYM_TIME, CL_SYM_PARAM, CL_SYM_EPARAM };
@@ -114,7 +115,7 @@ struct cl_sym_result {
 double cl_sym_time_bound(void);
 int cl_sym_derive(const struct cl_sym_system *s, struct cl_sym_result *r, char *why, size_t len);
 void cl_sym_result_free(struct cl_sym_result *r);
-/* cl_sym_version, GiNaC's version, is declared with the other versions in chaoslab.h. */
+/* cl_sym_version, GiNaC's version, is declared in system/system.h (the provenance reads it). */
 
 #ifdef __cplusplus
 }
