@@ -344,7 +344,7 @@ struct cl_scene {
     long lyapunov_blocks;            /* lyapunov.blocks: blocks for the error estimate (default 10) */
     int lyapunov_history;            /* lyapunov.history: write /lyapunov_history (default on) */
     char chaos_indicators[64];       /* chaos.indicators: "megno, fli, sali, gali" or a subset ("" = none) */
-    int chaos_mask;                  /* resolved: CL_CHAOS_* bits (analysis/analysis.h; 0 = no chaos-indicator
+    int chaos_mask;                  /* resolved: CL_CHAOS_* bits (analysis/chaos.c; 0 = no chaos-indicator
                                         analysis) */
     long chaos_vectors;              /* chaos.vectors: deviation vectors (default 2; SALI and GALI need >= 2) */
     double chaos_tau;                /* chaos.tau: renormalisation interval [s] (default 1) */

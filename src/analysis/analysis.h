@@ -185,6 +185,9 @@ struct cl_analysis {
     const char *doc;
     /* 1 when the scene asks for it. */
     int (*wanted)(const struct cl_scene *sc);
+    unsigned traits;    /* enum cl_analysis_trait bits (default 0: none) */
+    const char *key;    /* the key that asks for it, as refusals name it ("lyapunov.exponents"); NULL: none */
+    const char *noun;   /* what a refusal calls it ("a Lyapunov analysis"); NULL: "the KEY analysis" */
     /* Add its tables to P->tab[a] (after the swept keys' columns, cl_plan_swept_cols), its surfaces, and
      * what it needs from the integration (P->need_samples, P->exact_stops). */
     enum cl_status (*plan)(struct cl_plan *P, int a, struct cl_error *e);
@@ -241,9 +244,6 @@ struct cl_analysis {
 };
 
 extern const struct cl_analysis *const cl_analyses[];    /* registry.c, NULL-terminated */
-
-/* The bits of struct cl_scene.chaos_mask: the indicators chaos.indicators names (analysis/chaos.c). */
-enum { CL_CHAOS_MEGNO = 1, CL_CHAOS_FLI = 2, CL_CHAOS_SALI = 4, CL_CHAOS_GALI = 8 }; /* chaos.indicators */
 
 /* ===== The summary's report (report.c) ===== */
 
