@@ -1,17 +1,11 @@
 /* chaoslab.h - the API of the command line: all that src/cli/ and src/main.c see of the library besides
- * src/cli/cli.h. Status and errors, constant expressions, the descriptions of systems and methods that
- * `list`, `show` and --help print, the scene (loading it, its keys and fields), the analyses' datasets and
- * figures, runs and their results, a sweep's processes, the cost estimate, work-precision studies, the
- * result file's readers, drawing a result, versions and the clock. No SUNDIALS type and no engine or
- * analysis internals: what the library shares inside itself is in each family's header beside its code
- * (src/system/system.h, src/engine/methods.h and engine.h, src/scene/scene.h, src/analysis/analysis.h,
- * src/sweep/sweep.h, src/output/output.h and hdf5.h; the core's src/util.h, src/expr.h and src/run.h).
+ * src/cli/cli.h. No SUNDIALS type and no engine or analysis internals: what the library shares inside
+ * itself is in each family's header beside its code (docs/manual/layout.md names every file).
  *
  * chaoslab turns a scene (an INI file: system, parameters, effects, initial state, integrator,
- * analyses) into an HDF5 file. Data flows one way: scene -> model -> run loop -> analyses ->
- * output file -> figures (docs/manual/layout.md names every file).
- * Conventions: functions return enum cl_status and fill a caller-owned struct cl_error. Units are
- * SI unless a field says otherwise. */
+ * analyses) into an HDF5 file: scene -> model -> run loop -> analyses -> output file -> figures.
+ * Functions return enum cl_status and fill a caller-owned struct cl_error. Units are SI unless a
+ * field says otherwise. */
 #ifndef CHAOSLAB_H
 #define CHAOSLAB_H
 
@@ -46,9 +40,8 @@ int cl_status_exit_code(enum cl_status s); /* 0 ok, 1 run failed, 2 bad usage or
 /* Fill e with code and a formatted message; returns code. */
 enum cl_status cl_error_set(struct cl_error *e, enum cl_status code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
-/* Notes from deep inside a computation that cannot return to say it (a slow derivation or compilation, a
- * fallback taken; cl_note, src/util.h): one line, without the program name, handed to the sink main sets;
- * dropped without one. */
+/* Where the library's notes go (a slow compilation, a fallback taken): one line each, without the
+ * program name; dropped until main sets a sink. */
 typedef void (*cl_note_fn)(const char *line);
 void cl_note_set(cl_note_fn sink);
 
@@ -57,99 +50,53 @@ void cl_note_set(cl_note_fn sink);
 /* Evaluate a constant expression: numbers, pi, e, + - * / ^, parentheses, and the functions
  * sqrt sin cos tan exp log abs. Returns 0 and sets *out, or -1 with a reason in why[why_len]. */
 int cl_expr_eval(const char *text, double *out, char *why, size_t why_len);
-/* x in the fewest significant digits (15 to 17) that read back as x: 0.1, not 0.10000000000000001.
- * Returns buf (len >= 32). */
+/* x in the fewest significant digits (15 to 17) that read back as x; returns buf (len >= 32). */
 const char *cl_expr_format(double x, char *buf, size_t len);
 
-/* ===== Systems (system/system.c; effects, parameters and the factories' side: src/system/system.h) ===== */
+/* ===== Systems and their keys (system/system.c, registry.c) ===== */
 
 #define CL_MAX_DIM 8            /* largest state dimension of any system */
 #define CL_MAX_PARAMS 16        /* largest parameter count of any system */
 #define CL_MAX_EFFECTS 4        /* largest effect count of any system */
 #define CL_MAX_EFFECT_PARAMS 4  /* largest parameter count of any effect */
 
-struct cl_param;       /* a parameter: name, default, unit, bound (src/system/system.h) */
-struct cl_effect;      /* an optional physical term and its callbacks (src/system/system.h) */
-struct cl_drawing;     /* how a system is drawn in the plane (src/system/draw.h) */
-struct cl_scene_entry; /* one "key = value" of a scene, as read (src/system/system.h) */
+struct cl_system;       /* a system instance, made by its factory from a scene (src/system/system.h) */
+struct cl_param;        /* a parameter's bound (src/system/system.h) */
+struct cl_drawing;      /* how a system is drawn (src/system/draw.h) */
+struct cl_scene_entry;  /* one "key = value" of a scene, as a factory reads it (src/system/system.h) */
 
-/* A system INSTANCE: made by its factory (struct cl_system_factory) from a scene, read-only
- * after creation and shared by every thread of a run. Every callback receives ctx, the
- * instance's own data (for a system built from scene text: its compiled equations; built-ins:
- * NULL), as its last argument and must not modify it. */
-struct cl_system {
-    const char *name;                    /* scene key system = <name> */
-    const char *doc;                     /* one line, with the thesis reference */
-    int dim;                             /* state dimension, <= CL_MAX_DIM */
-    const char *const *state_names;      /* dim names: scene keys initial.<name>, column names */
-    const char *const *state_units;      /* dim units */
-    const double *initial;               /* dim default initial values */
-    const struct cl_param *params;       /* NULL-name-terminated */
-    const struct cl_effect *effects;     /* NULL-name-terminated, or NULL */
-    const char *time_name;               /* name of the independent variable ("t", "x") */
-    /* Conservative right-hand side dydt = f(t, y; p). Returns 0, or nonzero if f is undefined. */
-    int (*rhs)(double t, const double *y, double *dydt, const double *p, const void *ctx);
-    /* Energy E(y) of the conservative system, or NULL when there is none. */
-    double (*energy)(const double *y, const double *p, const void *ctx);
-    /* Analytic Jacobian df/dy (row-major dim x dim), or NULL. */
-    void (*jac)(double t, const double *y, double *J, const double *p, const void *ctx);
-    /* Exact solution y(t) for tests, or NULL. */
-    void (*exact)(double t, double *y, const double *p, const void *ctx);
-    /* Where rhs returns nonzero, in words (NULL: never). */
-    const char *singular;
-    /* Kinematic rows: rate_of[i] = j when dy_i/dt = y_j exactly (dq/dt = q_dot), whatever the
-     * parameters and effects (effects act on the other rows); -1 otherwise. NULL: none. Lets a
-     * section on positions evaluate s' = a . f without the right-hand side. */
-    const int *rate_of;
-    /* 1: the conservative system is separable, H = T(v) + V(t, q) with a constant mass matrix:
-     * the positions are the rows with rate_of[i] >= 0 and their rates are the velocities
-     * y[rate_of[i]] alone (velocities are momenta scaled by the constant masses), the other rows
-     * (the velocities) have rates of t and the positions alone. The symplectic methods (SPRKStep)
-     * integrate it as f1 = the velocity rows of rhs (forces), f2 = the position rows (rate_of);
-     * model.c builds the split (cl_model_split), also for tangent vectors, whose Jacobian blocks
-     * split the same way. Requires rate_of. 0 (default): not separable. */
-    int separable;
-    /* When separable = 0: why, completing "system <name> ...", e.g. "is a first-order equation
-     * with no positions and velocities" (NULL: "is not declared separable"). */
-    const char *not_separable;
-    const void *ctx;                     /* the instance's data, handed to every callback; owned
-                                            by the instance, freed by its factory's destroy
-                                            (default NULL) */
-    /* Analytic gradient dE/dy of energy into g (dim entries, J per state unit), or NULL
-     * (default): relaxation needs it. */
-    void (*grad)(const double *y, double *g, const double *p, const void *ctx);
-    /* A system defined by scene text: its derived equations, readable, one per line (NULL for
-     * the built-in systems, whose equations are in their doc and source). */
-    const char *equations;
-    /* How its code was made, for the summary and the file: "compiled by ... in 0.15 s" or
-     * "from the cache ..." (NULL for the built-in systems). */
-    const char *code_note;
-    /* Unit of energy (and of the work W), or NULL for "J" (default). */
-    const char *energy_unit;
-    /* How to draw it in the plane (`chaoslab animate`, the geometry figure of `plot`), or NULL
-     * (default): not drawable. Built-ins: static; a system from scene text: owned by the instance. */
-    const struct cl_drawing *drawing;
+/* What `list`, `show` and the summary say of a system (cl_system_describe). */
+struct cl_system_about {
+    const char *name;               /* scene value system = <name> */
+    const char *doc;                /* one line, with the thesis reference */
+    int dim;                        /* state dimension, <= CL_MAX_DIM */
+    const char *const *state_names; /* dim names: scene keys initial.<name>, column names */
+    const char *time_name;          /* the independent variable ("t", "x") */
+    int has_energy;                 /* 1: a conserved energy E (energy columns, relaxation) */
+    int has_grad;                   /* 1: E's gradient too (relaxation needs it) */
+    int has_effects;                /* 1: optional effects (effects.<name>) */
+    int separable;                  /* 1: H = T(v) + V(t, q): the symplectic methods apply */
+    const char *not_separable;      /* why not, after "system <name> " (NULL: "is not declared separable") */
+    const char *equations;          /* from scene text: its derived equations, one a line (NULL: built-in) */
+    const char *code_note;          /* how its code was made: "compiled by ... in 0.15 s" (NULL: built-in) */
 };
-/* sys->energy_unit, or "J". */
+void cl_system_describe(const struct cl_system *sys, struct cl_system_about *about);
+/* The unit of energy and of the work W: "J" unless the system says otherwise. */
 const char *cl_system_energy_unit(const struct cl_system *sys);
 
-/* Makes system instances by name. A factory reads what it needs from the scene's entries
- * (marking them used) after parsing, so a system can be defined by scene text. */
+/* Makes system instances by name, reading the scene's entries (a system can be defined by scene text). */
 struct cl_system_factory {
     const char *name;                /* scene value system = <name> */
     const char *doc;                 /* one line */
-    /* The instance of a system whose keys do not depend on the scene (built-ins), for `list`,
-     * --help and tests; NULL when the system exists only from scene text. Not owned. */
-    const struct cl_system *builtin;
-    /* Make an instance from the scene's n entries (path names the scene in messages, which
-     * read "PATH:LINE: KEY: what is wrong"). Returns NULL with e filled on failure. */
+    const struct cl_system *builtin; /* the instance for `list` and --help; NULL: only from scene text */
+    /* An instance from the scene's n entries (messages "PATH:LINE: KEY: ..."); NULL with e filled. */
     struct cl_system *(*create)(const struct cl_system_factory *f, struct cl_scene_entry *ent, int n,
                                 const char *path, struct cl_error *e);
     void (*destroy)(struct cl_system *sys); /* frees an instance create made; accepts NULL */
 };
 
-/* The keys a system instance adds to a scene, in the order of --help and the config dump:
- * parameters.*, initial.*, then every effects.<name> followed by its effects.<param>. */
+/* The keys a system adds to a scene, in the order of --help and the config dump: parameters.*,
+ * initial.*, then every effects.<name> followed by its effects.<param>. */
 enum cl_syskey_kind { CL_SK_PARAM, CL_SK_INITIAL, CL_SK_EFFECT, CL_SK_EFFECT_PARAM };
 struct cl_syskey {
     char name[96];                 /* full scene key, e.g. "parameters.k" */
@@ -158,64 +105,50 @@ struct cl_syskey {
     double def;                    /* default value (effect switch: 0 = off) */
     const char *doc;               /* one line */
     const struct cl_param *param;  /* CL_SK_PARAM, CL_SK_EFFECT_PARAM: its bound etc.; else NULL */
-    int i, j;                      /* where the value lives in struct cl_scene: param[i], initial[i],
-                                      effect_on[i], effect_param[i][j] */
+    int i, j;                      /* its place in struct cl_scene: param[i], initial[i], effect_on[i],
+                                      effect_param[i][j] */
 };
-/* Call fn for every key of sys, in order; stops at and returns fn's first nonzero result (0
- * when every call returned 0). */
+/* Call fn for every key of sys, in order; returns fn's first nonzero result (0: none). */
 int cl_system_keys(const struct cl_system *sys, int (*fn)(const struct cl_syskey *k, void *user),
                    void *user);
 
-/* The registry's systems (registry.c). */
-extern const struct cl_system_factory *const cl_system_factories[]; /* NULL-terminated */
-/* The built-in instance of system name (f->builtin), for tests and listings; NULL when not found. */
+extern const struct cl_system_factory *const cl_system_factories[]; /* NULL-terminated (registry.c) */
+/* The built-in instance of system name; NULL when not found. */
 const struct cl_system *cl_registry_system(const char *name);
 
-/* ===== Methods and step controllers (engine/methods.c; what running them needs: src/engine/methods.h) ===== */
+/* ===== Methods and step controllers (engine/methods.c, registry.c) ===== */
 
-struct cl_engine;  /* an engine's hooks (src/engine/engine.h) */
-struct cl_tableau; /* an explicit Runge-Kutta table (src/engine/methods.h) */
+struct cl_engine;  /* the engine's (src/engine/engine.h) */
+struct cl_tableau; /* the engine's (src/engine/methods.h) */
 
 /* What a method can do, asked with cl_method_can. */
 enum cl_method_cap {
-    CL_CAP_ADAPTIVE,     /* adaptive steps with rtol/atol */
-    CL_CAP_FIXED_STEP,   /* fixed steps integrator.dt */
-    CL_CAP_CROSSINGS,    /* finds crossings of surfaces (section, bifurcation) */
-    CL_CAP_ROOT_FINDING, /* crossings by the library's root finder, whose s' root functions split steps
-                            at extrema (a pair inside one step is not missed); else step-end sign changes */
-    CL_CAP_JACOBIAN,     /* uses the Jacobian (Newton iteration: analytic, or difference quotients) */
-    CL_CAP_MULTISTEP,    /* multistep, variable order: its history restarts on every reset */
-    CL_CAP_EMBEDDED,     /* an embedded error estimate (p > 0) */
-    CL_CAP_DENSE_OUTPUT, /* an interpolant between step ends (dense_degree > 0) */
-    CL_CAP_SYMPLECTIC,   /* symplectic partitioned RK (SPRKStep): fixed steps, separable systems only */
-    CL_CAP_RELAXATION,   /* relaxation Runge-Kutta (integrator.relaxation): ERKStep, order >= 2 and every
-                            weight b_i >= 0 (SUNDIALS refuses a negative one), read off the table */
-    CL_CAP_ERK_TABLE,    /* an explicit Runge-Kutta (Butcher) table that ARKODE's ERKStep runs: relaxation
-                            is for these (CL_CAP_RELAXATION then says whether the weights allow it) */
-    CL_CAP_CONTROLLER,   /* its adaptive steps take a step controller (integrator.controller: ARKODE's
-                            SUNAdaptController); elsewhere the library controls its steps itself */
-    CL_CAP_STABILITY_LIMIT /* its adaptive steps can be capped at the stability limit of the table for the
-                              system's Jacobian (integrator.stability; README "Stability-limited steps") */
+    CL_CAP_ADAPTIVE,       /* adaptive steps with rtol/atol */
+    CL_CAP_FIXED_STEP,     /* fixed steps integrator.dt */
+    CL_CAP_CROSSINGS,      /* finds crossings of surfaces (section, bifurcation) */
+    CL_CAP_ROOT_FINDING,   /* crossings by a root finder (else step-end sign changes) */
+    CL_CAP_JACOBIAN,       /* uses the Jacobian (Newton iteration) */
+    CL_CAP_MULTISTEP,      /* multistep, variable order */
+    CL_CAP_EMBEDDED,       /* an embedded error estimate (p > 0) */
+    CL_CAP_DENSE_OUTPUT,   /* an interpolant between step ends (dense_degree > 0) */
+    CL_CAP_SYMPLECTIC,     /* symplectic partitioned RK: fixed steps, separable systems only */
+    CL_CAP_RELAXATION,     /* integrator.relaxation is possible */
+    CL_CAP_ERK_TABLE,      /* an explicit Runge-Kutta table that ARKODE runs */
+    CL_CAP_CONTROLLER,     /* takes integrator.controller */
+    CL_CAP_STABILITY_LIMIT /* takes integrator.stability */
 };
 
-/* One method: a row of cl_methods[]. What the engine needs beyond this (the table, the controllers) is
- * in src/engine/methods.h. */
+/* One method: a row of cl_methods[]. */
 struct cl_method {
-    const char *name;             /* scene value integrator.method: SUNDIALS' or GSL's name, or chaoslab's own */
+    const char *name;             /* scene value integrator.method */
     const char *alias;            /* short alias, or NULL */
-    const char *former;           /* a name the method had before, still accepted (`list`: "alias of
-                                     NAME"), or NULL */
+    const char *former;           /* a former name, still accepted (`list`: "alias of NAME"), or NULL */
     const struct cl_engine *engine; /* the engine that runs it (its name: cl_method_engine_name) */
-    int variant;                  /* the engine's own id of the method: ARKODE_ERKTableID (ERKStep's built-in
-                                     tables), ARKODE_SPRKMethodID (SPRKStep), CV_ADAMS or CV_BDF (CVODE),
-                                     enum cl_gsl_stepper (GSL); -1 for a custom table (tab) */
-    const struct cl_tableau *tab; /* custom table (ERKStep), or NULL */
+    int variant;                  /* the engine's own id of the method (-1: the table tab) */
+    const struct cl_tableau *tab; /* custom table, or NULL */
     int q, p, stages;             /* order (multistep: highest), embedding order (0: none), stages */
-    int dense_degree;             /* degree of the interpolant at outputs between step ends: ERKStep's
-                                     Hermite min(q - 1, 5) (at least 1), CVODE's of the current order
-                                     (up to q); 0: no dense output (GSL) */
-    unsigned caps;                /* CL_CAP() bits (src/engine/methods.h) of the capabilities that are not
-                                     read off q, p, dense_degree (ask cl_method_can, not this) */
+    int dense_degree;             /* degree of the interpolant between step ends (0: none) */
+    unsigned caps;                /* capabilities not read off q, p, dense_degree (ask cl_method_can) */
     const char *doc;              /* one line, with the reference */
 };
 
@@ -226,30 +159,26 @@ int cl_method_can(const struct cl_method *m, enum cl_method_cap cap);
 /* The name of the engine that runs m ("arkode_erk", "cvode", "gsl", "arkode_sprk"). */
 const char *cl_method_engine_name(const struct cl_method *m);
 
-/* Step-size controllers of ARKODE's adaptive ERK (SUNDIALS' SUNAdaptController_*; the methods with
- * CL_CAP_CONTROLLER), integrator.controller; the other engines have their own step control (CL_CTRL_NONE).
- * The order is that of the rows of cl_controllers[] (src/engine/methods.c). */
+/* integrator.controller of the methods with CL_CAP_CONTROLLER (CL_CTRL_NONE: the engine's own). */
 enum cl_controller { CL_CTRL_NONE /* "default" */, CL_CTRL_PID, CL_CTRL_PI, CL_CTRL_I, CL_CTRL_EXPGUS, CL_CTRL_IMPGUS,
                      CL_CTRL_IMEXGUS, CL_CTRL_SODERLIND };
-/* The controller chosen when integrator.controller is auto (README, "Step controllers"). */
-#define CL_CTRL_DEFAULT CL_CTRL_NONE
-/* The name of enum cl_controller c ("default": the engine's own), or "?" outside the enum. */
+#define CL_CTRL_DEFAULT CL_CTRL_NONE /* integrator.controller = auto */
+/* The name of enum cl_controller c, or "?" outside the enum. */
 const char *cl_controller_name(int c);
 /* The enum cl_controller of name, or -1. */
 int cl_controller_find(const char *name);
 
-/* The method named name (registry.c): its name, alias or former name; NULL when not found. */
+/* The method named name (its name, alias or former name); NULL when not found. */
 const struct cl_method *cl_registry_method(const char *name);
 /* Comma-separated list of the methods, each by its alias or else its name (static buffer). */
 const char *cl_registry_method_list(void);
 
-/* ===== Scenes (scene/) ===== */
+/* ===== Scenes: keys, fields, loading (scene/) ===== */
 
 enum cl_type { CL_T_DOUBLE, CL_T_LONG, CL_T_STRING, CL_T_BOOL, CL_T_CHOICE };
 
-/* One entry of the scene key table. The same table drives parsing, defaults, --help, `list`
- * and the HDF5 provenance. System keys (parameters.*, initial.*, effects.*) come from the
- * system's own tables. */
+/* One entry of the scene key table, which drives parsing, defaults, --help, `list` and the file's
+ * provenance (system keys come from the system: cl_system_keys). */
 struct cl_key {
     const char *group, *name; /* scene key group.name */
     enum cl_type type;
@@ -269,23 +198,20 @@ extern const struct cl_key cl_scene_keys[]; /* NULL-group-terminated */
 #define CL_SWEEP_KEYS_MAX 4     /* keys one scene can sweep (members: their outer product) */
 #define CL_SWEEP_MAX 1000000    /* members of a sweep at most */
 
-/* A linear surface a . x = c over the state, crossed in a direction: a scene's section.surface and
- * bifurcation.surface, resolved (parsed by system/surface.c; its crossings: src/system/surface.h). */
+/* A linear surface a . x = c over the state, crossed in a direction (system/surface.c). */
 struct cl_surface {
     double a[CL_MAX_DIM]; /* coefficients over the state names */
     double c;             /* right-hand side */
     int direction;        /* +1 up (a.x increasing), -1 down, 0 both */
     char text[128];       /* as written in the scene, e.g. "gamma - theta = 0" */
-    int kinematic;        /* 1: a touches only the system's kinematic rows (rate_of), so s' = a . f
-                             needs no right-hand side; set by cl_surface_parse (default 0) */
+    int kinematic;        /* 1: a touches only kinematic rows (rate_of) (default 0) */
 };
 
 struct cl_scene {
     char path[CL_PATH_MAX];          /* scene file as given ("-" for none) */
     char *text;                      /* scene file text, owned */
     char system[CL_NAME_MAX];        /* system name (default spring_pendulum) */
-    const struct cl_system *sys;     /* the system instance, made by sys_factory; owned by the
-                                        scene (cl_scene_free), shared by cl_scene_member copies */
+    const struct cl_system *sys;     /* the system instance, owned (shared by member copies) */
     const struct cl_system_factory *sys_factory; /* the factory that made sys */
     double param[CL_MAX_PARAMS];     /* parameters.* */
     double initial[CL_MAX_DIM];      /* initial.* */
@@ -300,8 +226,7 @@ struct cl_scene {
     long max_order;                  /* integrator.max_order: CVODE's highest order, 0 = 12 (Adams) or 5 (BDF) */
     char outputs[16];                /* integrator.outputs: auto|exact|interpolate */
     int relaxation;                  /* integrator.relaxation: relaxation RK keeps the energy (default off) */
-    char controller[16];             /* integrator.controller; resolved: auto becomes the default for
-                                        adaptive ERK methods and "default" elsewhere */
+    char controller[16];             /* integrator.controller (default auto) */
     int ctrl;                        /* resolved: enum cl_controller */
     char soderlind_text[128];        /* integrator.soderlind: "k1, k2, k3, k4, k5" */
     double soderlind[5];             /* resolved integrator.soderlind */
@@ -330,9 +255,9 @@ struct cl_scene {
     char bifurcation_direction[8];   /* bifurcation.direction (default both) */
     char bifurcation_record_text[128]; /* bifurcation.record: state names (default: all) */
     struct cl_surface bifurcation;   /* resolved bifurcation surface */
-    int has_bifurcation;
+    int has_bifurcation;             /* 1: a bifurcation surface is given */
     int bifurcation_record[CL_MAX_DIM + 1]; /* state indices recorded at bifurcation crossings (dim: the time) */
-    int bifurcation_nrecord;
+    int bifurcation_nrecord;         /* entries of bifurcation_record */
     double sensitivity_threshold;    /* sensitivity.threshold: separation to report (0 = off) */
     long lyapunov_exponents;         /* lyapunov.exponents: how many (0 = no Lyapunov analysis) */
     char lyapunov_method[16];        /* lyapunov.method: tangent|two_trajectory (default tangent) */
@@ -344,17 +269,14 @@ struct cl_scene {
     long lyapunov_blocks;            /* lyapunov.blocks: blocks for the error estimate (default 10) */
     int lyapunov_history;            /* lyapunov.history: write /lyapunov_history (default on) */
     char chaos_indicators[64];       /* chaos.indicators: "megno, fli, sali, gali" or a subset ("" = none) */
-    int chaos_mask;                  /* resolved: CL_CHAOS_* bits (analysis/chaos.c; 0 = no chaos-indicator
-                                        analysis) */
+    int chaos_mask;                  /* resolved: the indicators' bits (analysis/chaos.c; 0 = none) */
     long chaos_vectors;              /* chaos.vectors: deviation vectors (default 2; SALI and GALI need >= 2) */
     double chaos_tau;                /* chaos.tau: renormalisation interval [s] (default 1) */
     long chaos_seed;                 /* chaos.seed: seed of the random orthonormal initial vectors (default 1) */
     int chaos_series;                /* chaos.series: 1 writes /chaos_series (default off) */
-    int verify;                      /* verify.on: every member integrated a second time, independently, and
-                                        compared (analysis/verify.c; default off) */
+    int verify;                      /* verify.on: every member integrated again and compared (default off) */
     char verify_method[CL_NAME_MAX]; /* verify.method: the reference's method, or auto (default auto) */
-    double verify_threshold;         /* verify.threshold: state difference that ends the trust horizon
-                                        [state units] (default 1e-6) */
+    double verify_threshold;         /* verify.threshold: end of the trust horizon [state units] (default 1e-6) */
     const struct cl_method *verify_meth; /* resolved: the reference method */
     double verify_rtol, verify_atol; /* resolved: the reference's tolerances (100x tighter, at least 1e-14) */
     int verify_ref;                  /* 1: this scene is a verification's reference run (internal, default 0) */
@@ -376,35 +298,33 @@ struct cl_scene {
 
 /* "KEY1 x KEY2" (sep " x ") or the like: the swept keys, or their texts (texts = 1), joined by sep. */
 void cl_scene_sweep_join(const struct cl_scene *sc, int texts, const char *sep, char *buf, size_t len);
-
 /* Read and check a scene file plus --set overrides ("group.key=value"). On error e->msg is
- * "SCENE:LINE: KEY: what is wrong (expected ...)". sc->text is owned; free with cl_scene_free. */
+ * "SCENE:LINE: KEY: what is wrong (expected ...)". Free with cl_scene_free. */
 enum cl_status cl_scene_load(struct cl_scene *sc, const char *path, const char *const *sets,
                              int nsets, struct cl_error *e);
-/* The same from text in memory (name stands for the file in messages); text need not end in NUL. */
+/* The same from text in memory (name stands for the file in messages; output/frames.c re-creates a
+ * result's scene with it); text need not end in NUL. */
 enum cl_status cl_scene_load_text(struct cl_scene *sc, const char *name, const char *text, size_t len,
                                   const char *const *sets, int nsets, struct cl_error *e);
 void cl_scene_free(struct cl_scene *sc);
-/* Print the key table (for --help / list). */
-void cl_scene_print_keys(FILE *f);
+void cl_scene_print_keys(FILE *f); /* the key table, for --help */
 
-/* ===== The analyses as the command line shows them (their rows in registry.c) ===== */
+/* ===== The analyses' datasets and figures, for `list` and `plot` (registry.c) ===== */
 
-/* `chaoslab list`: a dataset and its columns ("/section", "t, state, direction ..."; a text line
- * after the first continues it). */
+/* A dataset and its columns ("/section", "t, state, direction ..."; a text line after the first continues it). */
 struct cl_doc_row {
     const char *name;
     const char *text;
 };
 /* What a figure needs besides its dataset (all bits of cl_figure.needs must hold). */
 enum cl_figure_need {
-    CL_FIG_ONE_RUN = 1 << 0,  /* one run, not a sweep: the script draws one run against time */
+    CL_FIG_ONE_RUN = 1 << 0,  /* one run, not a sweep */
     CL_FIG_SWEEP = 1 << 1,    /* a sweep: the datasets start with the swept key */
-    CL_FIG_ENERGY = 1 << 2,   /* /trajectory has an energy column (systems without an energy have none) */
+    CL_FIG_ENERGY = 1 << 2,   /* /trajectory has an energy column */
     CL_FIG_SPECTRUM = 1 << 3, /* /lyapunov has two exponents or more */
     CL_FIG_GRID2 = 1 << 4,    /* a sweep of two keys: the datasets start with both (a map) */
-    CL_FIG_NOGRID = 1 << 5,   /* implied by every figure without CL_FIG_GRID2: one run or a sweep of one key */
-    CL_FIG_DRAWING = 1 << 6,  /* a system with a drawing (struct cl_drawing), re-created from the stored scene */
+    CL_FIG_NOGRID = 1 << 5,   /* implied by every figure without CL_FIG_GRID2 */
+    CL_FIG_DRAWING = 1 << 6,  /* a system with a drawing */
 };
 /* A figure `chaoslab plot` makes from a dataset. */
 struct cl_figure {
@@ -414,50 +334,46 @@ struct cl_figure {
     unsigned needs;      /* enum cl_figure_need bits, all required; 0 = the dataset alone */
     const char *doc;     /* what it shows */
 };
-/* The i-th analysis of the registry: its name, its `chaoslab list` text (NULL: not listed; a line
- * after the first continues it), its datasets ({NULL}-ended, or NULL) and its figures ({NULL}-ended,
- * or NULL). 0 past the last. */
+/* The i-th analysis: its name, `list` text (NULL: not listed), datasets and figures ({NULL}-ended, or
+ * NULL). 0 past the last. */
 int cl_registry_analysis_docs(int i, const char **name, const char **doc, const struct cl_doc_row **outputs,
                               const struct cl_figure **figures);
 
-/* ===== Runs (run_scene.c) ===== */
+/* ===== Runs: options, results, the integrator's counters (run_scene.c) ===== */
 
 /* Integrator counters: of a run (struct cl_run_result) and of each run of a precision study. */
 struct cl_stats {
-    long steps;       /* accepted steps */
-    long attempts;    /* step attempts */
-    long failed;      /* error-test failures (rejected steps) */
-    long conv_failed; /* nonlinear solver convergence failures (CVODE) */
-    long rhs_evals;   /* right-hand side evaluations */
-    long jac_evals;   /* Jacobian evaluations (CVODE BDF) */
-    long root_evals;  /* root-function evaluations by the SUNDIALS root finder (GSL: 0); each costs
-                         one RHS, counted in rhs_evals, unless every surface is kinematic */
-    long crossings;   /* surface crossings returned (both directions) */
-    long grazing;     /* roots rejected as tangencies (s' = 0, the Henon step would leave the step) */
-    long suspect;     /* GSL: steps where s' changed sign but s did not (a pair of crossings may hide there) */
-    double last_step; /* size of the last step */
-    long relax_fn_evals;    /* relaxation (0 without): energy evaluations by ARKODE's relaxation solver */
+    long steps;             /* accepted steps */
+    long attempts;          /* step attempts */
+    long failed;            /* error-test failures (rejected steps) */
+    long conv_failed;       /* nonlinear solver convergence failures (CVODE) */
+    long rhs_evals;         /* right-hand side evaluations */
+    long jac_evals;         /* Jacobian evaluations (CVODE BDF) */
+    long root_evals;        /* root-function evaluations (GSL: 0) */
+    long crossings;         /* surface crossings returned (both directions) */
+    long grazing;           /* roots rejected as tangencies (s' = 0) */
+    long suspect;           /* GSL: steps where s' changed sign but s did not */
+    double last_step;       /* size of the last step */
+    long relax_fn_evals;    /* relaxation (0 without): energy evaluations */
     long relax_jac_evals;   /* its gradient evaluations */
-    long relax_fails;       /* steps whose relaxation failed (the step is then retried smaller) */
+    long relax_fails;       /* steps whose relaxation failed (then retried smaller) */
     long relax_bound_fails; /* of those: r outside [0.8, 1.2] */
     long relax_solve_fails; /* of those: the nonlinear solve for r failed */
     long relax_solve_iters; /* Newton iterations for r */
-    long projections;       /* outputs projected onto E = E0 (chaoslab's Newton steps along grad E) */
+    long projections;       /* outputs projected onto E = E0 */
     long projection_iters;  /* Newton steps of those projections */
-    int stab_checked;       /* 1: ARKODE ERK adaptive steps checked against the table's stability region
-                               (integrator.stability; README "Stability-limited steps"; default 0) */
-    long stab_limited;      /* step attempts whose next size the stability limit set (ARKodeGetNumExpSteps) */
-    long acc_limited;       /* those the error estimate set (ARKodeGetNumAccSteps); the two sum to attempts */
-    double stab_first_t;    /* s, start of the first accepted step the stability limit sized (NAN: none) */
-    double stab_last_t;     /* s, end of the last one (NAN: none) */
-    double stab_time;       /* s, the time the accepted stability-sized steps cover */
-    double stab_span;       /* s, the time all accepted steps cover (the share's denominator) */
+    int stab_checked;       /* 1: the steps were checked against the stability region (default 0) */
+    long stab_limited;      /* step attempts the stability limit sized */
+    long acc_limited;       /* those the error estimate sized; the two sum to attempts */
+    double stab_first_t;    /* start of the first accepted step the stability limit sized [s] (NAN: none) */
+    double stab_last_t;     /* end of the last one [s] (NAN: none) */
+    double stab_time;       /* the time the accepted stability-sized steps cover [s] */
+    double stab_span;       /* the time all accepted steps cover [s] */
     long stab_jac_evals;    /* Jacobians the check evaluated */
-    long stab_eigen_solves; /* of those, eigenvalue solves (where the norm bound did not settle it) */
+    long stab_eigen_solves; /* of those, eigenvalue solves */
 };
 
-/* What the analyses of a finished run report (their report hooks, in registry order): the lines
- * of the summary, printed as `  LABEL     TEXT`, and the numbers behind them by name. */
+/* What the analyses of a finished run report: summary lines `  LABEL     TEXT`, and named numbers. */
 #define CL_REPORT_LINES 32
 #define CL_REPORT_VALUES 96
 struct cl_report {
@@ -471,20 +387,17 @@ struct cl_report {
         char name[24];         /* "lambda_1", "section_rows" */
         double v;              /* full precision */
     } value[CL_REPORT_VALUES];
-    double inner_wall;         /* wall time of integrations an analysis ran itself, all members [s]
-                                  (verify's reference; 0: none) */
+    double inner_wall;         /* wall time of integrations an analysis ran itself [s] (0: none) */
     const char *inner_what;    /* what they were: "the reference" (NULL: none) */
-    char exact_points[128];    /* the exact points of the trajectory the analyses stop at, where the
-                                  energy is checked: "outputs, crossings" ("": none) */
-    const char *without_work;  /* why the work W is not integrated: "a Lyapunov analysis" (NULL: no
-                                  analysis keeps it out) */
+    char exact_points[128];    /* where the energy is checked: "outputs, crossings" ("": none) */
+    const char *without_work;  /* why W is not integrated: "a Lyapunov analysis" (NULL: no analysis) */
 };
 
 struct cl_run_result {
     struct cl_stats stats;   /* integrator counters */
     int resumed;             /* sweep members taken from the journal of an earlier run (--resume) */
     double wall;             /* wall time of the integration [s] (median over repeats) */
-    double wall_min, wall_max; /* over repeats */
+    double wall_min, wall_max; /* over repeats [s] */
     int repeats;             /* runs timed */
     double e0;               /* initial energy (NAN without energy) */
     double max_rel_energy_error; /* max |E - E0| / |E0| over the outputs (absolute if E0 = 0) */
@@ -496,54 +409,49 @@ struct cl_run_result {
     int members;             /* sweep members run (1 without a sweep) */
     int failed_members;      /* sweep.on_failure = record: members that failed (listed in /failures) */
     int threads;             /* threads used */
-    struct cl_report report; /* what each analysis reports: lines of the summary, named numbers */
-    char warnings[2048];     /* the scene's warnings and the run's (a result likely worthless), one per
-                                line; also the file's root attribute "warnings" ("" = none) */
+    struct cl_report report; /* what each analysis reports */
+    char warnings[2048];     /* the scene's and the run's warnings, one per line ("" = none) */
 };
 
 struct cl_cost; /* what a run will write and hold (below) */
 
-/* Progress callback: fraction done in [0, 1]; return nonzero to interrupt. */
+/* Progress: fraction done in [0, 1]; return nonzero to interrupt. */
 typedef int (*cl_progress_fn)(double fraction, void *user);
-/* Sample hook (tests): called with each output row (t, state..., energy, error). */
+/* Each output row (t, state..., energy, error), for tests. */
 typedef void (*cl_sample_fn)(const double *row, int ncol, void *user);
 
 struct cl_run_opts {
     const char *out_path;    /* output file; NULL: the scene's output.file */
     int repeats;             /* time the integration this many times (default 1) */
     int threads;             /* sweep members run in parallel on this many threads (0: all cores) */
-    const char *executor;    /* sweep executor by name (registry.c, cl_executors[]); NULL: the default */
+    const char *executor;    /* sweep executor by name; NULL: the default */
     cl_progress_fn progress; /* may be NULL */
     void *progress_user;
     cl_sample_fn sample;     /* may be NULL */
     void *sample_user;
     const volatile sig_atomic_t *interrupt; /* nonzero: stop at the next RHS evaluation (NULL: never) */
-    char *tmp_name;          /* if not NULL: holds the temporary file while it exists, else "" (for a
-                                signal handler that must remove it) */
+    char *tmp_name;          /* if not NULL: the temporary file while it exists, else "" (for a signal handler) */
     size_t tmp_name_len;     /* its capacity (CL_PATH_MAX + 32 is enough) */
     int resume;              /* 1: a sweep continues from the journal (TARGET.resume) of a run that stopped */
-    /* Called once with the run's estimated cost (struct cl_cost, below) when it passed the
-     * check of free space and memory, before anything is written; may be NULL. */
+    /* Called once with the estimated cost when it fits, before anything is written; may be NULL. */
     void (*on_cost)(const struct cl_cost *cost, void *user);
     void *cost_user;
-    /* Called with one line (no newline) for what the run did beside its work: the unfinished file
-     * of a killed run removed, --resume without a journal; may be NULL. */
+    /* Called with one line (no newline) for what the run did beside its work; may be NULL. */
     void (*on_note)(const char *line, void *user);
     void *note_user;
 };
 
-/* Run a scene: integrate, write the HDF5 file to a temporary name beside the target and rename
- * it into place only on success. */
+/* Run a scene: integrate, write the HDF5 file to a temporary name beside the target, rename it into
+ * place on success. */
 enum cl_status cl_run_scene(const struct cl_scene *sc, const struct cl_run_opts *o,
                             struct cl_run_result *r, struct cl_error *e);
-/* A worker process's part of `run` (cl_sweep_is_worker): integrate the scene's members the
- * collecting process hands out (a scene without a sweep: none), then report done (or the failure,
- * which that process reports) and wait to be released. */
+/* A worker process's part of `run` (cl_sweep_is_worker): integrate the members the collecting
+ * process hands out, report, and wait to be released. */
 enum cl_status cl_run_scene_serve(const struct cl_scene *sc, const struct cl_run_opts *o, struct cl_error *e);
 
-/* ===== The processes of a sweep executor (sweep/sweep.c) ===== */
+/* ===== The processes of a sweep (sweep/sweep.c) ===== */
 
-/* What a sweep's processes exchanged over the command (every `run` of it). */
+/* What a sweep's processes exchanged over the command. */
 struct cl_sweep_processes {
     int processes;              /* processes of the run (1: this one only) */
     const char *processes_name; /* what the summary calls them ("... ranks") */
@@ -551,17 +459,16 @@ struct cl_sweep_processes {
     long members;               /* members received from the other processes */
     double bytes;               /* their packed size [bytes] */
     double seconds;             /* spent receiving and unpacking them [s] */
-    double write_each;          /* mean time the collect took per member (writing it) [s] */
+    double write_each;          /* mean time the collect took per member [s] */
 };
 
-/* Start the executor whose launcher started this process, if any (it then runs the sweeps of the
- * command: cl_sweep_started); 0 on success, else a status with e set. */
+/* Start the executor whose launcher started this process, if any; CL_OK, else a status with e set. */
 enum cl_status cl_sweep_start(int *argc, char ***argv, struct cl_error *e);
 void cl_sweep_stop(void);                    /* release the other processes and leave; no-op if none */
 const char *cl_sweep_started(void);          /* the started executor's name (for cl_run_opts), or NULL */
 int cl_sweep_is_worker(void);                /* 1: this process integrates members another hands out */
-/* A worker that cannot take part (its scene did not load, ...): send e to the collecting process
- * and wait to be released; e NULL: report idle. No-op in any other process. */
+/* A worker that cannot take part: send e (NULL: idle) to the collecting process and wait to be
+ * released. No-op in any other process. */
 void cl_sweep_done(const struct cl_error *e);
 void cl_sweep_stats(struct cl_sweep_processes *s);
 
@@ -588,27 +495,24 @@ struct cl_cost_table {
     char why[200];        /* what drives the rows: "time.samples = 1001 output times" */
 };
 
-/* Tables a cost estimate holds: CL_ANALYSES_MAX x (CL_TABLES_MAX + 2) + 4 (src/analysis/analysis.h,
- * which checks it). */
-#define CL_COST_TABLES 52
+#define CL_COST_TABLES 52 /* tables of an estimate (src/analysis/analysis.h checks it) */
 
 struct cl_cost {
     char target[CL_PATH_MAX];   /* the output file */
     char dir[CL_PATH_MAX];      /* its directory (where the temporary file and the journal go too) */
     int members;                /* 1 without a sweep */
-    int in_flight;              /* members whose rows are held at once (the executor's in_flight) */
+    int in_flight;              /* members whose rows are held at once */
     int running;                /* members integrated at once (threads) */
     int ntab;
     struct cl_cost_table tab[CL_COST_TABLES];
     int unknown;                /* datasets whose rows are not known in advance */
     double strings;             /* provenance strings: scene text, configuration, equations [bytes] */
-    double meta;                /* the file's metadata [bytes] (model in cost.c) */
+    double meta;                /* the file's metadata [bytes] */
     double file;                /* the output file [bytes]: meta and every dataset's chunks */
     double journal;             /* a sweep's journal TARGET.resume while it runs [bytes] (0: none) */
     double disk;                /* file + journal: what the target's file system must hold [bytes] */
-    double free_disk;           /* free there for this user (statvfs f_bavail) [bytes]; NAN: unknown (a file
-                                   system that reports no blocks, e.g. /proc) */
-    double mem_pack;            /* memory of a member packed for the journal (or the serial executor) [bytes] */
+    double free_disk;           /* free there for this user [bytes]; NAN: unknown */
+    double mem_pack;            /* memory of a member packed for the journal [bytes] */
     double mem;                 /* memory at the peak [bytes]: every table's mem and mem_pack */
     double mem_avail;           /* MemAvailable of /proc/meminfo [bytes], NAN: unknown */
 };
@@ -616,8 +520,8 @@ struct cl_cost {
 /* What a scene will write and hold (makes its plan, runs nothing): `chaoslab run --dry-run`. */
 enum cl_status cl_cost_scene(const struct cl_scene *sc, const struct cl_run_opts *o, struct cl_cost *c,
                              struct cl_error *e);
-/* CL_ERR_USAGE (exit 2) with one message naming the keys when the file and journal exceed the
- * free space of the target's file system, or the memory what is available; else CL_OK. */
+/* CL_ERR_USAGE with one message naming the keys when the file and journal exceed the free space,
+ * or the memory what is available; else CL_OK. */
 enum cl_status cl_cost_check(const struct cl_cost *c, const struct cl_scene *sc, struct cl_error *e);
 /* Bytes in whole chunks: ceil(rows/block) x block x ncol x 8. */
 double cl_cost_chunked(double rows, int ncol, size_t block);
@@ -631,13 +535,11 @@ void cl_cost_human(double bytes, char *buf, size_t len);
 struct cl_precision_opts {
     int nruns;                                 /* configurations */
     const struct cl_method *methods[CL_PRECISION_MAX];
-    const char *names[CL_PRECISION_MAX];       /* each run's method as requested (name or alias; not
-                                                  owned); NULL: the method's name */
+    const char *names[CL_PRECISION_MAX];       /* each run's method as requested, not owned (NULL: its name) */
     double values[CL_PRECISION_MAX];           /* tolerance (rtol = atol), or dt when fixed */
     int fixed[CL_PRECISION_MAX];               /* 1: values[] is a fixed step */
     int controllers[CL_PRECISION_MAX];         /* enum cl_controller of each run (CL_CTRL_NONE: non-ERK, fixed) */
-    int relax[CL_PRECISION_MAX];               /* 1: the run uses relaxation RK (a method named NAME+relaxation;
-                                                  default 0) */
+    int relax[CL_PRECISION_MAX];               /* 1: the run uses relaxation RK (default 0) */
     double soderlind[5];                       /* parameters of CL_CTRL_SODERLIND runs */
     int by_controller;                         /* 1: the study compares controllers (rows name them) */
     int repeats;                               /* timed repeats, interleaved (default 5) */
@@ -652,7 +554,7 @@ struct cl_precision_run {
     const struct cl_method *method;
     char name[64];              /* the method as requested: its name or alias */
     double tol;                 /* rtol = atol, or dt */
-    int fixed;
+    int fixed;                  /* 1: tol is a fixed step */
     int controller;             /* enum cl_controller */
     int failed;                 /* 1: the run failed (why) */
     char why[256];
@@ -660,10 +562,10 @@ struct cl_precision_run {
     struct cl_stats stats;
     double err_end, err_max;    /* max-norm state error at the horizon, and max over the outputs up to it */
     double max_de;              /* max |E - E0| / |E0| over the outputs (|E - E0| when E0 = 0); where
-                                   effects do work, the balance max |E - E0 - W| [J] (W integrated) */
+                                   effects do work, the balance max |E - E0 - W| [J] */
     double floor;               /* rhs_evals x measured RHS cost [s] */
     int resolved;               /* err_max above the reference's own error */
-    double sect_err;            /* section scenes: max |dt|, |dx| of the crossings up to the horizon, matched in time */
+    double sect_err;            /* section scenes: max |dt|, |dx| of the crossings up to the horizon */
     long sect_count;            /* crossings compared */
     long sect_missed;           /* crossings without a partner (either run) */
 };
@@ -682,10 +584,8 @@ struct cl_precision {
 /* Run the study on the scene's trajectory (its output times). */
 enum cl_status cl_precision_study(const struct cl_scene *sc, const struct cl_precision_opts *po,
                                   struct cl_precision *out, struct cl_error *e);
-
-/* Write /precision (temporary file, renamed into place): one row per run that did not fail; its
- * attribute "methods" lists the runs' methods as requested, each once, in the order of the runs,
- * and column method_index is the row's method in that list (0-based). */
+/* Write /precision (temporary file, renamed into place): a row per run that did not fail; attribute
+ * "methods" lists the runs' methods once each, column method_index is the row's (0-based). */
 enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, const struct cl_precision *p,
                                   struct cl_error *e);
 
@@ -693,32 +593,26 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
 
 /* Whether path can be written (not a directory, in a writable directory), before any work. */
 enum cl_status cl_output_check(const char *path, struct cl_error *e);
-
-/* Readers for dump and info (hdf5_read.c). */
+/* `chaoslab dump` and `info`. */
 enum cl_status cl_h5_dump(const char *path, const char *dataset, int binary, FILE *out,
                           struct cl_error *e);
 enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e);
-/* Print one attribute's value: "NAME" a root attribute, "/DATASET/NAME" one of a dataset. A
- * string array is one line, its elements separated by a space, a space inside one printed as '·'. */
+/* Print one attribute (cl_h5_attr_get_text) and a newline. */
 enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out,
                                 struct cl_error *e);
 /* Names of the datasets at the root, one per line, into buf. */
 enum cl_status cl_h5_list(const char *path, char *buf, size_t len, struct cl_error *e);
-/* One attribute of a result file as `chaoslab info --attr` prints it, without the newline (the
- * printers above are built on it; the typed getters are in src/output/hdf5.h): attr is "NAME", a
- * root attribute, or "/DATASET/NAME" one of a dataset's. A string as one line (a string array's
- * elements separated by a space, a space inside one written as U+00B7, an empty one as "-"), up to
- * 64 integers space-separated, else a number as %.17g, into *text (malloc'ed: free it). Returns
- * CL_OK, or fills e: CL_ERR_USAGE when there is no such dataset or attribute, CL_ERR_IO when the
- * file or the attribute cannot be read. */
+/* One attribute, "NAME" of the root or "/DATASET/NAME", as one line into *text (malloc'ed): a string
+ * (an array's elements separated by a space, a space inside one written as U+00B7, an empty one as
+ * "-"), up to 64 integers, or a number as %.17g. CL_ERR_USAGE: no such dataset or attribute;
+ * CL_ERR_IO: unreadable. */
 enum cl_status cl_h5_attr_get_text(const char *path, const char *attr, char **text, struct cl_error *e);
 /* A dataset's "columns" attribute as one line (names separated by a space; malloc'ed). */
 enum cl_status cl_h5_columns(const char *path, const char *dataset, char **value, struct cl_error *e);
 
 /* ===== Drawing a result file (output/frames.c) ===== */
 
-/* A result file opened for drawing (output/frames.c): its scene re-created from the stored text and
- * the resolved configuration (so nothing but the run writes it), and /trajectory in memory. */
+/* A result file opened for drawing: its scene re-created from the stored text, /trajectory in memory. */
 struct cl_draw_file {
     char path[CL_PATH_MAX];
     char label[CL_NAME_MAX + 256];    /* the system's name, and the scene's file name for a system
@@ -730,8 +624,8 @@ struct cl_draw_file {
     double *rows;                     /* nrows x ncol, row-major (owned) */
     int ycol[CL_MAX_DIM];             /* the column of each state variable (t is column 0) */
 };
-/* Open path for drawing. Exit-2 errors (CL_ERR_USAGE) name the file: no /trajectory, a sweep,
- * a system without a drawing; CL_ERR_IO when it cannot be read. Free with cl_frames_close. */
+/* Open path for drawing: CL_ERR_USAGE (naming the file) without /trajectory, for a sweep or a system
+ * without a drawing; CL_ERR_IO when unreadable. Free with cl_frames_close. */
 enum cl_status cl_frames_open(const char *path, struct cl_draw_file *df, struct cl_error *e);
 void cl_frames_close(struct cl_draw_file *df); /* accepts a closed or zeroed one */
 
@@ -739,10 +633,8 @@ void cl_frames_close(struct cl_draw_file *df); /* accepts a closed or zeroed one
 struct cl_draw_opts {
     double from, to;   /* time window [time unit]; NAN: the first, last time of /trajectory */
     int frames;        /* frames, evenly spaced in time (rows nearest to them; default 200) */
-    double trace;      /* the path of the last trace time units behind each bob, fading (0: none;
-                          a still: the whole window, not faded) */
-    int still;         /* 1: one frame at `from` with the bobs' paths over the window and the
-                          parameter list (scripts/gnuplot/geometry.gp); 0: an animation (scripts/gnuplot/animate.gp) */
+    double trace;      /* the bobs' fading paths, this long [time unit] (0: none; a still: the window) */
+    int still;         /* 1: one frame at `from` (geometry.gp); 0: an animation (animate.gp) (default 0) */
 };
 /* What cl_frames_write wrote. */
 struct cl_draw_summary {
@@ -751,20 +643,16 @@ struct cl_draw_summary {
     double trace;      /* the trace length used */
     double extent[4];  /* xmin, xmax, ymin, ymax of every point over the window */
 };
-/* Write df's frames for the gnuplot scripts: data, a gnuplot datablock $F<i> per frame i = 0, 1,
- * ... holding up to five blocks (the kinds the drawing has, in the order rods, springs, traces,
- * pivots, bobs; rows x y [rgb] [name]; two blank lines between blocks), and vars (gnuplot
- * assignments: nframes, the blocks' places b_rods ... b_bobs (-1: none), the frame times T[],
- * the square view, the labels; a still also params and state, its lists of values). */
+/* Write df's frames for the gnuplot scripts: data, a datablock $F<i> per frame (blocks rods, springs,
+ * traces, pivots, bobs), and vars (gnuplot assignments: nframes, the blocks' places b_rods ... b_bobs,
+ * the frame times T[], the view, the labels; a still also params and state). */
 enum cl_status cl_frames_write(const struct cl_draw_file *df, const struct cl_draw_opts *o, FILE *data, FILE *vars,
                              struct cl_draw_summary *sum, struct cl_error *e);
 
 /* ===== Versions and the clock (output/provenance.c, util.c) ===== */
 
-/* Version strings (output/provenance.c, which also writes them into every file). */
-const char *cl_version(void);          /* "0.1.0 (git abc123)" */
+const char *cl_version(void);          /* "0.1.0 (git abc123)", also in every file */
 const char *cl_versions_libs(void);    /* "SUNDIALS 6.4.1, GSL 2.7.1, HDF5 1.10.8" */
-/* Seconds on the monotonic clock (CLOCK_MONOTONIC), for wall times. */
-double cl_util_clock_now(void);
+double cl_util_clock_now(void);        /* seconds on the monotonic clock, for wall times */
 
 #endif /* CHAOSLAB_H */

@@ -70,12 +70,14 @@ static int list_all(void)
             continue;
         }
         struct list_pass lp = {CL_SK_INITIAL, 0};
-        printf("  %s: %s\n    state: ", sys->name, sys->doc);
+        struct cl_system_about ab;
+        cl_system_describe(sys, &ab);
+        printf("  %s: %s\n    state: ", ab.name, ab.doc);
         cl_system_keys(sys, list_key, &lp);
         printf("\n    parameters:\n");
         lp.kind = CL_SK_PARAM;
         cl_system_keys(sys, list_key, &lp);
-        if (sys->effects) {
+        if (ab.has_effects) {
             printf("    effects (effects.NAME = on; off by default, and then not computed):\n");
             lp.kind = CL_SK_EFFECT;
             cl_system_keys(sys, list_key, &lp);

@@ -186,7 +186,9 @@ static int add_runs(const struct cl_scene *sc, struct cl_precision_opts *po, cha
         int relax = plus && plus[strlen("+relaxation")] == '\0';
         snprintf(base, sizeof base, "%.*s", relax ? (int)(plus - ms[i]) : (int)strlen(ms[i]), ms[i]);
         const struct cl_method *me = cl_registry_method(base);
-        if (me && relax && (!cl_method_can(me, CL_CAP_RELAXATION) || !sc->conservative || !sc->sys->grad)) {
+        struct cl_system_about sy;
+        cl_system_describe(sc->sys, &sy);
+        if (me && relax && (!cl_method_can(me, CL_CAP_RELAXATION) || !sc->conservative || !sy.has_grad)) {
             fprintf(stderr, "%s precision: --methods: %s: %s (expected a method `chaoslab list` marks in its relax "
                     "column, on a scene without damping or drive)\n", cl_cli_prog, ms[i],
                     !cl_method_can(me, CL_CAP_RELAXATION) ? "this method cannot use relaxation"

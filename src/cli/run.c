@@ -134,8 +134,10 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
     cl_cli_human_time(r->wall_min, wmin, sizeof wmin);
     cl_cli_human_time(r->wall_max, wmax, sizeof wmax);
     printf("%s: %s\n", cl_cli_prog, scene);
-    int seconds = strcmp(sc->sys->time_name, "t") == 0;
-    printf("  system    %s, %s = %g .. %g%s", sc->sys->name, sc->sys->time_name,
+    struct cl_system_about sy;
+    cl_system_describe(sc->sys, &sy);
+    int seconds = strcmp(sy.time_name, "t") == 0;
+    printf("  system    %s, %s = %g .. %g%s", sy.name, sy.time_name,
            sc->t_start, sc->t_end, seconds ? " s" : "");
     if (sc->trajectory || sc->sensitivity_threshold > 0) {
         printf(", %ld output times", sc->samples);
@@ -144,8 +146,8 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         printf(", first %g s dropped", sc->transient);
     }
     printf("\n");
-    if (sc->sys->code_note) { /* a system from scene text: compiled now, or loaded from the cache */
-        printf("  code      %s\n", sc->sys->code_note);
+    if (sy.code_note) { /* a system from scene text: compiled now, or loaded from the cache */
+        printf("  code      %s\n", sy.code_note);
     }
     if (sc->sweep_nkeys == 1) {
         printf("  sweep     %s = %s: %d members on ", sc->sweep_keys[0], sc->sweep_texts[0], r->members);
@@ -453,9 +455,11 @@ int cl_cli_run(int argc, char **argv)
         return cl_cli_fail(&e);
     }
     free(sets);
+    struct cl_system_about sy;
+    cl_system_describe(sc->sys, &sy);
     struct cl_cli_progress pr = {.tty = isatty(2), .t0 = cl_cli_now(), .members = sc->sweep_n, .t_start = sc->t_start,
-                                 .t_end = sc->t_end, .time_name = sc->sys->time_name,
-                                 .time_unit = strcmp(sc->sys->time_name, "t") == 0 ? "s" : ""};
+                                 .t_end = sc->t_end, .time_name = sy.time_name,
+                                 .time_unit = strcmp(sy.time_name, "t") == 0 ? "s" : ""};
     struct cl_run_opts o = {.out_path = out, .repeats = repeats, .threads = threads, .progress = cl_cli_progress,
                             .progress_user = &pr, .interrupt = &cl_cli_interrupted, .tmp_name = cl_cli_tmp_file,
                             .tmp_name_len = sizeof cl_cli_tmp_file, .resume = resume};

@@ -72,14 +72,16 @@ int cl_cli_show(int argc, char **argv)
         free(sc);
         return cl_cli_fail(&e);
     }
-    const struct cl_system *s = sc->sys;
+    struct cl_system_about ab;
+    const struct cl_system_about *s = &ab;
+    cl_system_describe(sc->sys, &ab);
     printf("%s: system %s: %s\n", scene, s->name, s->doc);
     printf("state (%d):", s->dim);
     for (int i = 0; i < s->dim; i++) {
         printf(" %s", s->state_names[i]);
     }
     printf("\nkeys and their values in this scene:\n");
-    cl_system_keys(s, show_key, sc);
+    cl_system_keys(sc->sys, show_key, sc);
     if (s->equations) {
         printf("derived equations:\n");
         for (const char *l = s->equations; *l;) {
@@ -91,7 +93,7 @@ int cl_cli_show(int argc, char **argv)
     } else {
         printf("equations: built in (see its source file src/system_%s.c)\n", s->name);
     }
-    printf("energy: %s\n", s->energy ? "conserved quantity E (energy columns; relaxation)" : "none");
+    printf("energy: %s\n", s->has_energy ? "conserved quantity E (energy columns; relaxation)" : "none");
     printf("symplectic methods: %s%s\n", s->separable ? "apply (separable)" : "do not apply: the system ",
            s->separable ? "" : (s->not_separable ? s->not_separable : "is not declared separable"));
     if (s->code_note) {

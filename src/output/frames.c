@@ -8,6 +8,7 @@
  * not interpolated). Nothing is added to the run: a scene computes and writes only what it asks. */
 #include "output/output.h"
 #include "system/draw.h"
+#include "system/system.h"
 
 #include <ctype.h>
 #include <math.h>

@@ -1,7 +1,7 @@
 /* system.c - what every system instance shares: the built-in factories' create and destroy (an
  * instance is a heap copy of the static template), and the one walk over a system's scene keys
  * (parameters.*, initial.*, effects.*) that the key lookup, defaults, --help, the config dump
- * and `list` all use. */
+ * and `list` all use; what the commands may know of an instance (cl_system_describe). */
 #include "system/system.h"
 
 #include <stdio.h>
@@ -29,6 +29,22 @@ void cl_system_builtin_destroy(struct cl_system *sys)
 const char *cl_system_energy_unit(const struct cl_system *sys)
 {
     return sys->energy_unit ? sys->energy_unit : "J";
+}
+
+void cl_system_describe(const struct cl_system *sys, struct cl_system_about *about)
+{
+    *about = (struct cl_system_about){.name = sys->name,
+                                      .doc = sys->doc,
+                                      .dim = sys->dim,
+                                      .state_names = sys->state_names,
+                                      .time_name = sys->time_name,
+                                      .has_energy = sys->energy != NULL,
+                                      .has_grad = sys->grad != NULL,
+                                      .has_effects = sys->effects != NULL,
+                                      .separable = sys->separable,
+                                      .not_separable = sys->not_separable,
+                                      .equations = sys->equations,
+                                      .code_note = sys->code_note};
 }
 
 int cl_system_keys(const struct cl_system *sys, int (*fn)(const struct cl_syskey *k, void *user),
