@@ -109,17 +109,13 @@ struct cl_syskey {
                                       effect_param[i][j] */
 };
 /* Call fn for every key of sys, in order; returns fn's first nonzero result (0: none). */
-int cl_system_keys(const struct cl_system *sys, int (*fn)(const struct cl_syskey *k, void *user),
-                   void *user);
+int cl_system_keys(const struct cl_system *sys, int (*fn)(const struct cl_syskey *k, void *user), void *user);
 
 extern const struct cl_system_factory *const cl_system_factories[]; /* NULL-terminated (registry.c) */
 /* The built-in instance of system name; NULL when not found. */
 const struct cl_system *cl_registry_system(const char *name);
 
 /* ===== Methods and step controllers (engine/methods.c, registry.c) ===== */
-
-struct cl_engine;  /* the engine's (src/engine/engine.h) */
-struct cl_tableau; /* the engine's (src/engine/methods.h) */
 
 /* What a method can do, asked with cl_method_can. */
 enum cl_method_cap {
@@ -138,22 +134,17 @@ enum cl_method_cap {
     CL_CAP_STABILITY_LIMIT /* takes integrator.stability */
 };
 
-/* One method: a row of cl_methods[]. */
-struct cl_method {
-    const char *name;             /* scene value integrator.method */
-    const char *alias;            /* short alias, or NULL */
-    const char *former;           /* a former name, still accepted (`list`: "alias of NAME"), or NULL */
-    const struct cl_engine *engine; /* the engine that runs it (its name: cl_method_engine_name) */
-    int variant;                  /* the engine's own id of the method (-1: the table tab) */
-    const struct cl_tableau *tab; /* custom table, or NULL */
-    int q, p, stages;             /* order (multistep: highest), embedding order (0: none), stages */
-    int dense_degree;             /* degree of the interpolant between step ends (0: none) */
-    unsigned caps;                /* capabilities not read off q, p, dense_degree (ask cl_method_can) */
-    const char *doc;              /* one line, with the reference */
+struct cl_method; /* a row of the method table: what running it needs (src/engine/methods.h) */
+
+/* What `list` and the summary say of a method (cl_method_describe). */
+struct cl_method_about {
+    const char *name;   /* scene value integrator.method */
+    const char *alias;  /* short alias, or NULL */
+    const char *former; /* a former name, still accepted (`list`: "alias of NAME"), or NULL */
+    int q, p, stages;   /* order (multistep: highest), embedding order (0: none), stages */
+    const char *doc;    /* one line, with the reference */
 };
-
-extern const struct cl_method cl_methods[]; /* NULL-name-terminated */
-
+void cl_method_describe(const struct cl_method *m, struct cl_method_about *about);
 /* 1 if method m can do cap, else 0. */
 int cl_method_can(const struct cl_method *m, enum cl_method_cap cap);
 /* The name of the engine that runs m ("arkode_erk", "cvode", "gsl", "arkode_sprk"). */
@@ -170,6 +161,8 @@ int cl_controller_find(const char *name);
 
 /* The method named name (its name, alias or former name); NULL when not found. */
 const struct cl_method *cl_registry_method(const char *name);
+/* The i-th method of the table, in `list` order; NULL past the last. */
+const struct cl_method *cl_registry_method_at(int i);
 /* Comma-separated list of the methods, each by its alias or else its name (static buffer). */
 const char *cl_registry_method_list(void);
 
@@ -594,12 +587,10 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
 /* Whether path can be written (not a directory, in a writable directory), before any work. */
 enum cl_status cl_output_check(const char *path, struct cl_error *e);
 /* `chaoslab dump` and `info`. */
-enum cl_status cl_h5_dump(const char *path, const char *dataset, int binary, FILE *out,
-                          struct cl_error *e);
+enum cl_status cl_h5_dump(const char *path, const char *dataset, int binary, FILE *out, struct cl_error *e);
 enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e);
 /* Print one attribute (cl_h5_attr_get_text) and a newline. */
-enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out,
-                                struct cl_error *e);
+enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out, struct cl_error *e);
 /* Names of the datasets at the root, one per line, into buf. */
 enum cl_status cl_h5_list(const char *path, char *buf, size_t len, struct cl_error *e);
 /* One attribute, "NAME" of the root or "/DATASET/NAME", as one line into *text (malloc'ed): a string

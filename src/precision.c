@@ -14,6 +14,7 @@
  * same at the last output before the horizon ("end"). The floor of a run is its RHS evaluations
  * times the cost of one RHS evaluation measured in a tight loop in the same process. */
 #include "run.h"
+#include "engine/methods.h"
 #include "util.h"
 #include "output/output.h"
 

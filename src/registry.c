@@ -5,6 +5,7 @@
 #include "run.h"
 #include "scene/scene.h"
 #include "engine/engine.h"
+#include "engine/methods.h"
 #include "sweep/sweep.h"
 
 #include <stdio.h>
@@ -50,6 +51,16 @@ const struct cl_method *cl_registry_method(const char *name)
         }
     }
     return NULL;
+}
+
+const struct cl_method *cl_registry_method_at(int i)
+{
+    for (int k = 0; k <= i; k++) {
+        if (!cl_methods[k].name) {
+            return NULL;
+        }
+    }
+    return i >= 0 ? &cl_methods[i] : NULL;
 }
 
 const char *cl_registry_method_list(void)

@@ -27,6 +27,7 @@
  * /chaos_series at every rescaling and at the end. */
 #include "analysis/analysis.h"
 #include "analysis/lyapunov_qr.h"
+#include "engine/methods.h"
 
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_randist.h>

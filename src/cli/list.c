@@ -86,23 +86,26 @@ static int list_all(void)
     printf("\nmethods (integrator.method = NAME or ALIAS):\n");
     printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %-5s %s\n", "name", "alias", "engine", "order", "embed",
            "stages", "steps", "relax", "description");
-    for (int i = 0; cl_methods[i].name; i++) {
-        const struct cl_method *m = &cl_methods[i];
+    const struct cl_method *m;
+    for (int i = 0; (m = cl_registry_method_at(i)); i++) {
+        struct cl_method_about a;
+        cl_method_describe(m, &a);
         char q[8], p[8], st[8];
         int multistep = cl_method_can(m, CL_CAP_MULTISTEP); /* variable order 1..q, no stages */
-        snprintf(q, sizeof q, multistep ? "1-%d" : "%d", m->q);
-        snprintf(p, sizeof p, "%d", m->p);
-        snprintf(st, sizeof st, "%d", m->stages);
-        printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %-5s %s\n", m->name, m->alias ? m->alias : "-",
+        snprintf(q, sizeof q, multistep ? "1-%d" : "%d", a.q);
+        snprintf(p, sizeof p, "%d", a.p);
+        snprintf(st, sizeof st, "%d", a.stages);
+        printf("  %-32s %-14s %-10s %5s %5s %6s  %-9s %-5s %s\n", a.name, a.alias ? a.alias : "-",
                cl_method_engine_name(m), q, multistep ? "-" : p, multistep ? "-" : st,
                !cl_method_can(m, CL_CAP_FIXED_STEP) ? "adaptive" : cl_method_can(m, CL_CAP_ADAPTIVE) ? "both" : "fixed",
-               cl_method_can(m, CL_CAP_RELAXATION) ? "yes" : "-", m->doc);
+               cl_method_can(m, CL_CAP_RELAXATION) ? "yes" : "-", a.doc);
     }
-    for (int i = 0; cl_methods[i].name; i++) { /* the names methods had before: still accepted */
-        const struct cl_method *m = &cl_methods[i];
-        if (m->former) {
-            printf("  %-32s alias of %s%s%s%s\n", m->former, m->alias ? m->alias : m->name, m->alias ? " (" : "",
-                   m->alias ? m->name : "", m->alias ? ")" : "");
+    for (int i = 0; (m = cl_registry_method_at(i)); i++) { /* the names methods had before: still accepted */
+        struct cl_method_about a;
+        cl_method_describe(m, &a);
+        if (a.former) {
+            printf("  %-32s alias of %s%s%s%s\n", a.former, a.alias ? a.alias : a.name, a.alias ? " (" : "",
+                   a.alias ? a.name : "", a.alias ? ")" : "");
         }
     }
     printf("  (\"both\": adaptive with rtol/atol, or fixed with integrator.dt. relax \"yes\": integrator.relaxation = on\n"

@@ -186,12 +186,14 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         printf("  resumed   %d of the %d members from the journal of an earlier run, %d computed now\n", r->resumed,
                r->members, r->members - r->resumed);
     }
-    printf("  method    %s (%s, order %d", m->name, cl_method_engine_name(m), m->q);
+    struct cl_method_about ma;
+    cl_method_describe(m, &ma);
+    printf("  method    %s (%s, order %d", ma.name, cl_method_engine_name(m), ma.q);
     if (cl_method_can(m, CL_CAP_EMBEDDED)) {
-        printf("(%d)", m->p);
+        printf("(%d)", ma.p);
     }
-    if (m->stages > 0) {
-        printf(", %d stages", m->stages);
+    if (ma.stages > 0) {
+        printf(", %d stages", ma.stages);
     }
     double used = r->stats.steps > 0 ? (sc->t_end - sc->t_start) * r->members / (double)r->stats.steps : sc->dt;
     if (sc->dt > 0 && fabs(used - sc->dt) <= 1e-9 * sc->dt) {

@@ -9,6 +9,7 @@
 #ifndef CL_ENGINE_H
 #define CL_ENGINE_H
 
+#include "engine/methods.h"
 #include "system/system.h"
 
 #include <sundials/sundials_context.h>

@@ -423,6 +423,17 @@ static int relaxable(const struct cl_method *m)
     return ok;
 }
 
+void cl_method_describe(const struct cl_method *m, struct cl_method_about *about)
+{
+    *about = (struct cl_method_about){.name = m->name,
+                                      .alias = m->alias,
+                                      .former = m->former,
+                                      .q = m->q,
+                                      .p = m->p,
+                                      .stages = m->stages,
+                                      .doc = m->doc};
+}
+
 int cl_method_can(const struct cl_method *m, enum cl_method_cap cap)
 {
     switch (cap) {

@@ -1,11 +1,13 @@
-/* methods.h - the method table as the engines read it (methods.c): chaoslab's own Butcher tables,
- * GSL's step types, the step controllers with their SUNDIALS constructors. What the commands print
- * of a method (name, aliases, orders, capabilities) is struct cl_method in chaoslab.h; this header
- * adds what running it needs. Plain data: the scene reads it too (the controllers' names). */
+/* methods.h - the method table as the engines read it (methods.c): struct cl_method and its rows,
+ * chaoslab's own Butcher tables, GSL's step types, the step controllers with their SUNDIALS
+ * constructors. What the commands print of a method (name, aliases, orders, capabilities) is
+ * cl_method_describe and cl_method_can in chaoslab.h. Plain data: the scene reads it too. */
 #ifndef CL_ENGINE_METHODS_H
 #define CL_ENGINE_METHODS_H
 
 #include "chaoslab.h"
+
+struct cl_engine; /* an engine's hooks (src/engine/engine.h) */
 
 /* An explicit Runge-Kutta table: s stages, order q, embedding order p (0: none). */
 struct cl_tableau {
@@ -29,6 +31,28 @@ struct cl_controller_def {
     struct _generic_SUNAdaptController *(*make)(struct SUNContext_ *ctx);
     int soderlind;    /* 1: its parameters are integrator.soderlind's k1..k5 (SUNAdaptController_SetParams_Soderlind) */
 };
+
+/* One method: a row of cl_methods[] (the commands see it through cl_method_describe, chaoslab.h). */
+struct cl_method {
+    const char *name;             /* scene value integrator.method: SUNDIALS' or GSL's name, or chaoslab's own */
+    const char *alias;            /* short alias, or NULL */
+    const char *former;           /* a name the method had before, still accepted (`list`: "alias of
+                                     NAME"), or NULL */
+    const struct cl_engine *engine; /* the engine that runs it (its name: cl_method_engine_name) */
+    int variant;                  /* the engine's own id of the method: ARKODE_ERKTableID (ERKStep's built-in
+                                     tables), ARKODE_SPRKMethodID (SPRKStep), CV_ADAMS or CV_BDF (CVODE),
+                                     enum cl_gsl_stepper (GSL); -1 for a custom table (tab) */
+    const struct cl_tableau *tab; /* custom table (ERKStep), or NULL */
+    int q, p, stages;             /* order (multistep: highest), embedding order (0: none), stages */
+    int dense_degree;             /* degree of the interpolant at outputs between step ends: ERKStep's
+                                     Hermite min(q - 1, 5) (at least 1), CVODE's of the current order
+                                     (up to q); 0: no dense output (GSL) */
+    unsigned caps;                /* CL_CAP() bits (below) of the capabilities that are not read
+                                     off q, p, dense_degree (ask cl_method_can, not this) */
+    const char *doc;              /* one line, with the reference */
+};
+
+extern const struct cl_method cl_methods[]; /* NULL-name-terminated */
 
 #define CL_CAP(c) (1u << (c)) /* the bit of capability c in cl_method.caps */
 

@@ -83,13 +83,14 @@ enum cl_status cl_provenance_write(struct cl_output *o, const struct cl_scene *s
 static enum cl_status method_attrs(struct cl_h5 *h, const struct cl_scene *sc, const struct cl_run_result *r,
                                    struct cl_error *e)
 {
-    const struct cl_method *mt = sc->meth;
+    struct cl_method_about mt;
+    cl_method_describe(sc->meth, &mt);
     const struct {
         const char *name, *value;
     } strs[] = {
-        {"method", mt->name},
-        {"method_alias", mt->alias ? mt->alias : ""},
-        {"engine", cl_method_engine_name(mt)},
+        {"method", mt.name},
+        {"method_alias", mt.alias ? mt.alias : ""},
+        {"engine", cl_method_engine_name(sc->meth)},
         {"step_mode", sc->dt > 0.0 ? "fixed" : "adaptive"},
         {"outputs", r->output_note},
     };
@@ -128,14 +129,15 @@ static enum cl_status method_attrs(struct cl_h5 *h, const struct cl_scene *sc, c
 static enum cl_status counter_attrs(struct cl_h5 *h, const struct cl_scene *sc, const struct cl_run_result *r,
                                     const struct cl_sweep_processes *ps, struct cl_error *e)
 {
-    const struct cl_method *mt = sc->meth;
+    struct cl_method_about mt;
+    cl_method_describe(sc->meth, &mt);
     const struct {
         const char *name;
         long v;
     } lng[] = {
-        {"order", mt->q},
-        {"embedded_order", mt->p},
-        {"stages", mt->stages},
+        {"order", mt.q},
+        {"embedded_order", mt.p},
+        {"stages", mt.stages},
         {"steps", r->stats.steps},
         {"step_attempts", r->stats.attempts},
         {"failed_steps", r->stats.failed},

@@ -5,6 +5,7 @@
  * leave open (auto values, the method, the controller); then the warnings, allowed but likely a
  * mistake. */
 #include "scene/scene_int.h"
+#include "engine/methods.h"
 #include "expr.h"
 #include "system/model.h"
 
