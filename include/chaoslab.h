@@ -304,10 +304,10 @@ void cl_scene_print_keys(FILE *f); /* the key table, for --help */
 
 /* ===== The analyses' datasets and figures, for `list` and `plot` (registry.c) ===== */
 
-/* A dataset and its columns ("/section", "t, state, direction ..."; a text line after the first continues it). */
+/* A dataset and its columns, as `list` prints them. */
 struct cl_doc_row {
-    const char *name;
-    const char *text;
+    const char *name; /* "/section" */
+    const char *text; /* "t, state, direction ..." (a line after the first continues it) */
 };
 /* What a figure needs besides its dataset (all bits of cl_figure.needs must hold). */
 enum cl_figure_need {

@@ -55,12 +55,12 @@ const struct cl_method *cl_registry_method(const char *name)
 
 const struct cl_method *cl_registry_method_at(int i)
 {
-    for (int k = 0; k <= i; k++) {
-        if (!cl_methods[k].name) {
-            return NULL;
+    for (int k = 0; cl_methods[k].name; k++) {
+        if (k == i) {
+            return &cl_methods[k];
         }
     }
-    return i >= 0 ? &cl_methods[i] : NULL;
+    return NULL;
 }
 
 const char *cl_registry_method_list(void)
