@@ -586,9 +586,11 @@ enum cl_status cl_precision_write(const char *path, const struct cl_scene *sc, c
 
 /* Whether path can be written (not a directory, in a writable directory), before any work. */
 enum cl_status cl_output_check(const char *path, struct cl_error *e);
-/* `chaoslab dump` and `info`. */
+/* `chaoslab dump`. */
 enum cl_status cl_h5_dump(const char *path, const char *dataset, int binary, FILE *out, struct cl_error *e);
-enum cl_status cl_h5_info(const char *path, FILE *out, struct cl_error *e);
+/* `chaoslab info`: the datasets (shape, columns, units, attributes) and the root attributes with their
+ * units (attribute_units; "-": none printed); descriptions = 1: each root attribute's description too. */
+enum cl_status cl_h5_info(const char *path, FILE *out, int descriptions, struct cl_error *e);
 /* Print one attribute (cl_h5_attr_get_text) and a newline. */
 enum cl_status cl_h5_print_attr(const char *path, const char *attr, FILE *out, struct cl_error *e);
 /* Names of the datasets at the root, one per line, into buf. */
