@@ -199,6 +199,8 @@ struct cl_surface {
     char text[128];       /* as written in the scene, e.g. "gamma - theta = 0" */
     int kinematic;        /* 1: a touches only kinematic rows (rate_of) (default 0) */
 };
+struct cl_scene_derived; /* a value that is an expression of other keys (src/scene/scene_int.h) */
+
 
 struct cl_scene {
     char path[CL_PATH_MAX];          /* scene file as given ("-" for none) */
@@ -284,6 +286,9 @@ struct cl_scene {
     int sweep_len[CL_SWEEP_KEYS_MAX];         /* each one's number of values */
     double *sweep_vals[CL_SWEEP_KEYS_MAX];    /* each one's values, owned */
     int sweep_n;                     /* members: the product of sweep_len (0 = no sweep) */
+    struct cl_scene_derived *derived; /* the keys whose values are expressions of other keys, in the order they
+                                        are evaluated (scene/derive.c); owned, shared by cl_scene_member copies */
+    int nderived;                    /* their count (0: every value is a number) */
     const struct cl_method *meth;    /* resolved integrator.method */
     char config[16384];              /* resolved configuration, "key = value" lines */
     char warnings[1024];             /* what is likely a mistake but allowed, one per line ("" = none) */

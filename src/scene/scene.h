@@ -16,8 +16,12 @@ void cl_scene_member_values(const struct cl_scene *sc, int i, double *v);
 /* "KEY = VALUE, KEY2 = VALUE2" of member i (for messages). */
 void cl_scene_member_name(const struct cl_scene *sc, int i, char *buf, size_t len);
 
-/* A copy of sc with the sweep's member i applied (shares sc's text, sweep values and system
- * instance: do not free the copy). */
+/* A copy of sc with the sweep's member i applied: its swept values, then the values that are
+ * expressions of other keys (sc->derived), then section.period and .phase (shares sc's text, sweep
+ * values and system instance: do not free the copy). CL_ERR_SOLVER when a value has no real value
+ * for this member (e->msg "KEY = TEXT: no real value (sqrt of -0.0123) for y = 0.4, py = 0.3"): the
+ * member fails as a failed integration does, out is filled but for that value and must not be
+ * integrated. */
 enum cl_status cl_scene_member(const struct cl_scene *sc, int i, struct cl_scene *out,
                                struct cl_error *e);
 
