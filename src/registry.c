@@ -5,6 +5,7 @@
 #include "run.h"
 #include "scene/scene.h"
 #include "engine/engine.h"
+#include "engine/methods.h"
 #include "sweep/sweep.h"
 
 #include <stdio.h>
@@ -47,6 +48,16 @@ const struct cl_method *cl_registry_method(const char *name)
         if (strcmp(cl_methods[i].name, name) == 0 || (cl_methods[i].alias && strcmp(cl_methods[i].alias, name) == 0) ||
             (cl_methods[i].former && strcmp(cl_methods[i].former, name) == 0)) {
             return &cl_methods[i];
+        }
+    }
+    return NULL;
+}
+
+const struct cl_method *cl_registry_method_at(int i)
+{
+    for (int k = 0; cl_methods[k].name; k++) {
+        if (k == i) {
+            return &cl_methods[k];
         }
     }
     return NULL;

@@ -1,6 +1,7 @@
 /* util.h - small things every layer uses, each defined once (util.c): words of a scene's values
  * (sweep or not, booleans), trimming, where a message points ("SCENE:LINE"), the edit distance
- * behind "did you mean" and its suggestion, and the median of timed repeats. */
+ * behind "did you mean" and its suggestion, the median of timed repeats, unpredictable hex digits;
+ * and, from status.c, the status names and the notes from deep inside a computation. */
 #ifndef CL_UTIL_H
 #define CL_UTIL_H
 
@@ -32,5 +33,15 @@ static inline double cl_util_dot(const double *a, const double *x, int n)
     }
     return s;
 }
+/* digits (at most 32) hex digits nobody can predict, NUL-terminated (getrandom; the clock, the pid and
+ * a counter if it fails), for names of temporary files and folders. */
+void cl_util_random_hex(char *hex, int digits);
+
+/* ===== Status names and notes (status.c) ===== */
+
+const char *cl_status_name(enum cl_status s);
+/* A note from deep inside a computation that cannot return to say it: one line, without the program
+ * name, handed to the sink main set with cl_note_set (chaoslab.h); dropped without one. */
+void cl_note(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 #endif /* CL_UTIL_H */

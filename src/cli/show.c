@@ -54,13 +54,12 @@ static int show_key(const struct cl_syskey *k, void *user)
 
 /* The line "angles: NAME (why), ...": the state variables that are angles, why each is one, and where
  * they are wrapped to (-pi, pi] (output.wrap_angles). */
-static void show_angles(const struct cl_scene *sc)
+static void show_angles(const struct cl_scene *sc, const struct cl_system_about *s)
 {
-    const struct cl_system *s = sc->sys;
     int n = 0, inferred = 0;
     printf("angles:");
     for (int i = 0; i < s->dim; i++) {
-        int why = cl_system_angle(s, i);
+        int why = cl_system_angle(sc->sys, i);
         if (why == CL_ANGLE_NONE) {
             continue;
         }
@@ -68,7 +67,7 @@ static void show_angles(const struct cl_scene *sc)
         inferred |= why == CL_ANGLE_INFERRED;
     }
     if (n == 0) {
-        printf(" none%s\n", s->angles ? " (angles = ... in [lagrangian] or [ode] names them)" : "");
+        printf(" none%s\n", s->names_angles ? " (angles = ... in [lagrangian] or [ode] names them)" : "");
         return;
     }
     printf("; %s\n", strcmp(sc->wrap_angles, "off") == 0 ? "not wrapped (output.wrap_angles = off)" :
@@ -103,14 +102,16 @@ int cl_cli_show(int argc, char **argv)
         free(sc);
         return cl_cli_fail(&e);
     }
-    const struct cl_system *s = sc->sys;
+    struct cl_system_about ab;
+    const struct cl_system_about *s = &ab;
+    cl_system_describe(sc->sys, &ab);
     printf("%s: system %s: %s\n", scene, s->name, s->doc);
     printf("state (%d):", s->dim);
     for (int i = 0; i < s->dim; i++) {
         printf(" %s", s->state_names[i]);
     }
     printf("\nkeys and their values in this scene:\n");
-    cl_system_keys(s, show_key, sc);
+    cl_system_keys(sc->sys, show_key, sc);
     if (s->equations) {
         printf("derived equations:\n");
         for (const char *l = s->equations; *l;) {
@@ -122,8 +123,8 @@ int cl_cli_show(int argc, char **argv)
     } else {
         printf("equations: built in (see its source file src/system_%s.c)\n", s->name);
     }
-    show_angles(sc);
-    printf("energy: %s\n", s->energy ? "conserved quantity E (energy columns; relaxation)" : "none");
+    show_angles(sc, s);
+    printf("energy: %s\n", s->has_energy ? "conserved quantity E (energy columns; relaxation)" : "none");
     printf("symplectic methods: %s%s\n", s->separable ? "apply (separable)" : "do not apply: the system ",
            s->separable ? "" : (s->not_separable ? s->not_separable : "is not declared separable"));
     if (s->code_note) {
