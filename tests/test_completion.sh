@@ -75,7 +75,7 @@ only "$P animate small.h5 --f" --frames --fps --from
 only "$P run s" small.ini sub/
 only "$P info " small.h5 sub/
 has "$P run small.ini --set integrator.m" integrator.method=
-only "$P run small.ini --set integrator.method=vern" vern98 verner65 verner76
+only "$P run small.ini --set integrator.method=vern" vern98 verner65 verner76 verner98
 # the tables ARKODE ships beside chaoslab's own by the same method are offered by their arkode_ names
 only "$P run small.ini --set integrator.method=arkode_" arkode_heun_euler arkode_verner98 arkode_euler
 got=$(comp "$P run small.ini --set integrator.method=")
@@ -83,6 +83,15 @@ nbad=0
 for m in $got; do "$CL" list | grep -qw -- "$m" || nbad=$((nbad + 1)); done
 [ -n "$got" ] && [ "$nbad" = 0 ] && pass "after integrator.method= every word is a method of chaoslab list ($(echo "$got" | wc -l))" ||
     fail "integrator.method=: $nbad words not in chaoslab list"
+# Every name of `chaoslab list`'s method table is offered: the names, the aliases and the former
+# names (the "alias of" rows), each accepted by integrator.method (cvode_bdf, which the stiffness
+# hint names, as much as bdf).
+"$CL" list | sed -n '/^methods (/,/^  ("both"/p' | sed '1,2d;$d' |
+    awk '$2 == "alias" && $3 == "of" { print $1; next } { print $1; if ($2 != "-") print $2 }' | sort -u > listed
+missing=$(printf '%s\n' "$got" | sort -u | comm -23 listed -)
+[ "$(wc -l < listed)" -ge 60 ] && grep -qx cvode_bdf listed && grep -qx verner98 listed && [ -z "$missing" ] &&
+    pass "after integrator.method= every name, alias and former name of chaoslab list ($(wc -l < listed))" ||
+    fail "integrator.method= does not offer $(echo $missing) ($(wc -l < listed) names listed)"
 has "$P run small.ini --set=integrator.out" integrator.outputs=
 only "$P run small.ini --set integrator.outputs=" auto exact interpolate
 has "$P run small.ini --set system=" spring_pendulum pendulum lagrangian ode

@@ -17,7 +17,7 @@ static void describe_complete(FILE *f)
                "  operands CMD          CMD's positional arguments (SCENE; OUT.h5 DATASET)\n"
                "  keys [SCENE]          the scene keys, with the system keys of SCENE (else of spring_pendulum)\n"
                "  values KEY [SCENE]    the values KEY takes: its choices, on/off, methods, systems\n"
-               "  methods               the method names and aliases\n"
+               "  methods               every method name, alias and former name `chaoslab list` shows\n"
                "  systems               the system names\n"
                "  datasets FILE         the datasets of a result file\n");
 }
@@ -82,9 +82,20 @@ static void scene_syskeys(const char *path, int (*fn)(const struct cl_syskey *k,
     }
 }
 
+/* Every name integrator.method takes, as `chaoslab list` shows them: each method's name, its alias
+ * and the name it had before (still accepted). */
 static void print_methods(void)
 {
-    print_split(cl_registry_method_list(), ", ");
+    for (int i = 0; cl_methods[i].name; i++) {
+        const struct cl_method *m = &cl_methods[i];
+        printf("%s\n", m->name);
+        if (m->alias) {
+            printf("%s\n", m->alias);
+        }
+        if (m->former) {
+            printf("%s\n", m->former);
+        }
+    }
 }
 
 static int complete_values(const char *key, const char *scene)
