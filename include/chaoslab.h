@@ -612,6 +612,8 @@ struct cl_run_result {
     int exact_outputs;       /* 1 when stopping at every output */
     int members;             /* sweep members run (1 without a sweep) */
     int failed_members;      /* sweep.on_failure = record: members that failed (listed in /failures) */
+    int lead;                /* the member whose e0, outputs and analysis numbers the summary gives: the
+                                first that finished (0 unless member 0 failed; -1: none finished) */
     int threads;             /* threads used */
     struct cl_report report; /* what each analysis reports: lines of the summary, named numbers */
     char warnings[2048];     /* the scene's warnings and the run's (a result likely worthless), one per
@@ -746,6 +748,9 @@ enum cl_status cl_cost_check(const struct cl_cost *c, const struct cl_scene *sc,
 double cl_cost_chunked(double rows, int ncol, size_t block);
 /* "74.3 kB", "56.0 GB" (decimal units: 1 kB = 1000 bytes). */
 void cl_cost_human(double bytes, char *buf, size_t len);
+/* The datasets whose rows are not known before the run, as a list: "/section", "/section and /failures",
+ * "/section, /bifurcation and /failures" ("" when every count is known). */
+void cl_cost_unknown(const struct cl_cost *c, char *buf, size_t len);
 
 /* ===== Work-precision studies (precision.c) ===== */
 

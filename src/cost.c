@@ -85,6 +85,22 @@ void cl_cost_human(double bytes, char *buf, size_t len)
     }
 }
 
+void cl_cost_unknown(const struct cl_cost *c, char *buf, size_t len)
+{
+    size_t n = 0;
+    int k = 0;
+    if (len) {
+        buf[0] = '\0';
+    }
+    for (int t = 0; t < c->ntab && n < len; t++) {
+        const struct cl_cost_table *T = &c->tab[t];
+        if (T->dataset && T->kind == CL_COST_UNKNOWN) {
+            k++;
+            n += (size_t)snprintf(buf + n, len - n, "%s%s", k == 1 ? "" : k == c->unknown ? " and " : ", ", T->dataset);
+        }
+    }
+}
+
 /* The totals from the tables (after a table's rows changed). */
 static void totals(struct cl_cost *c)
 {

@@ -154,11 +154,6 @@ static enum cl_status collect(struct cl_collect *C, int i, struct cl_member *mb,
     enum cl_status st = CL_OK;
     r->t_reached = fmax(r->t_reached, mb->t_reached);
     add_stats(&r->stats, &mb->stats);
-    if (i == 0) {
-        r->e0 = mb->e0;
-        snprintf(r->output_note, sizeof r->output_note, "%s", mb->note);
-        r->exact_outputs = mb->exact;
-    }
     r->max_rel_energy_error = fmax(r->max_rel_energy_error, mb->max_rel);
     r->max_balance_error = fmax(r->max_balance_error, mb->max_bal);
     C->max_res = fmax(C->max_res, mb->max_res);
@@ -183,6 +178,13 @@ static enum cl_status collect(struct cl_collect *C, int i, struct cl_member *mb,
             }
         }
         return mb->st;
+    }
+    if (C->lead < 0) { /* the first member that finished: its numbers are the summary's */
+        C->lead = i;
+        r->lead = i;
+        r->e0 = mb->e0;
+        snprintf(r->output_note, sizeof r->output_note, "%s", mb->note);
+        r->exact_outputs = mb->exact;
     }
     for (int a = 0; a < P->n_an && st == CL_OK; a++) {
         if (P->an[a]->collect) {
@@ -294,6 +296,8 @@ static enum cl_status integrate_all(struct cl_collect *C, const struct cl_run_op
     struct cl_run_result *r = C->r;
     enum cl_status st;
     memset(C->sum, 0, sizeof C->sum);
+    C->lead = r->lead = -1;
+    r->e0 = NAN; /* until a member finishes */
     C->max_res = 0.0;
     C->dup = C->breaks = 0;
     r->members = sc->sweep_n ? sc->sweep_n : 1;

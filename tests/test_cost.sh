@@ -6,7 +6,8 @@
 # Lyapunov histories of 1e9 re-orthonormalisations at once: 2.6 TB), and on a real small file system
 # (a 128 kB tmpfs, where mounting works) both sides of the limit; the estimate before a large run
 # and the size written next to it; the memory held against the peak RSS; the progress line on a
-# terminal (under script(1)) for a trajectory, a section (reported at crossings), a Lyapunov run
+# terminal (under script(1), CHAOSLAB_PROGRESS_EVERY=0: a report at every call, so no check depends
+# on how fast the machine is) for a trajectory, a section (reported at crossings), a Lyapunov run
 # (at its stops) and a sweep.
 # Usage: test_cost.sh CHAOSLAB SCENES_DIR [sanitize]   (sanitize: a sanitizer build, whose RSS is not the program's)
 CL=$1
@@ -128,28 +129,32 @@ if command -v script >/dev/null 2>&1; then
     prog() { # prog NAME ARGS...: the progress lines of a run under a pseudo-terminal (stdin not read: /dev/null)
         name=$1
         shift
-        script -qec "$CL run $* -q" /dev/null </dev/null | tr '\r' '\n' | grep -a '^chaoslab: ' >"$T/$name.prog"
+        CHAOSLAB_PROGRESS_EVERY=0 script -qec "$CL run $* -q" /dev/null </dev/null | tr '\r' '\n' |
+            grep -a '^chaoslab: ' >"$T/$name.prog"
     }
-    re='^chaoslab: t = [0-9.e+]+ of %s s \([0-9.]+%%\), [0-9.e+]+ s/s, elapsed [0-9.]+ s, remaining ~[0-9.]+ s'
-    # The line appears once a run has taken a second: each run below takes 3-5 s on an idle 2-core
-    # machine (a run that ends within the second prints none, so the margin is what keeps this from
-    # depending on the machine's speed).
-    prog traj "$S/fig2_6_dop853_precise.ini" --set time.end=60000 --set time.samples=500000 -o "$T/p1.h5"
-    check "progress, a trajectory: $(tail -1 "$T/traj.prog")" grep -Eq "$(printf "$re" 60000)" "$T/traj.prog"
-    prog sect "$S/fig3_9_section_gamma3_1.ini" --set time.end=25000 -o "$T/p2.h5"
+    re='^chaoslab: t = [0-9.e+]+ of %s s \([0-9.]+%%\), [0-9.e+]+ s/s, elapsed [0-9.]+ s, remaining (~[0-9.]+ s|\?)'
+    # CHAOSLAB_PROGRESS_EVERY=0: a report at every sample, crossing, stop or member, whatever the
+    # machine's speed or load (by default the first comes after a second, which a short run on an
+    # idle machine never reaches and a parallel ctest may or may not).
+    prog traj "$S/fig2_6_dop853_precise.ini" --set time.end=6000 --set time.samples=6001 -o "$T/p1.h5"
+    check "progress, a trajectory: $(tail -1 "$T/traj.prog")" grep -Eq "$(printf "$re" 6000)" "$T/traj.prog"
+    check "progress, a trajectory: a report at each of the 6001 output times ($(grep -c . "$T/traj.prog"))" \
+        [ "$(grep -Ec "$(printf "$re" 6000)" "$T/traj.prog")" -eq 6001 ]
+    prog sect "$S/fig3_9_section_gamma3_1.ini" --set time.end=2500 -o "$T/p2.h5"
     check "progress, a section (no output times: at the crossings): $(tail -1 "$T/sect.prog")" \
-        grep -Eq "$(printf "$re" 25000)" "$T/sect.prog"
-    prog lyap "$S/fig3_6_convergence.ini" --set time.end=30000 -o "$T/p3.h5"
+        grep -Eq "$(printf "$re" 2500)" "$T/sect.prog"
+    prog lyap "$S/fig3_6_convergence.ini" --set time.end=3000 -o "$T/p3.h5"
     check "progress, Lyapunov exponents (at the re-orthonormalisations): $(tail -1 "$T/lyap.prog")" \
-        grep -Eq "$(printf "$re" 30000)" "$T/lyap.prog"
-    prog sweep "$S/fig3_10_bifurcation.ini" --set time.end=450 --threads 2 -o "$T/p4.h5"
+        grep -Eq "$(printf "$re" 3000)" "$T/lyap.prog"
+    prog sweep "$S/fig3_10_bifurcation.ini" --threads 2 -o "$T/p4.h5"
     check "progress, a sweep: $(tail -1 "$T/sweep.prog")" \
-        grep -Eq '^chaoslab: [0-9]+ of 315 members, [0-9.e+]+ members/s, elapsed [0-9.]+ s, remaining ~[0-9.]+ s' \
+        grep -Eq '^chaoslab: [0-9]+ of 315 members, [0-9.e+]+ members/s, elapsed [0-9.]+ s, remaining (~[0-9.]+ s|\?)' \
         "$T/sweep.prog"
-    # t grows from line to line and the rate is what t and the elapsed time say (set-up excluded: at least)
+    # t grows from line to line and the rate is what t and the elapsed time say (set-up excluded: at
+    # least; elapsed is printed to 0.1 s, so t / (elapsed + 0.05) bounds it from below)
     check "progress: t grows, rate >= t / elapsed x 0.9" awk '
         { t = $4; r = $9; e = $12; if (n++ && t <= last) bad = 1; last = t;
-          if (r < 0.9 * t / e) bad = 1 }
+          if (r < 0.9 * t / (e + 0.05)) bad = 1 }
         END { exit bad || n < 2 }' "$T/traj.prog"
 else
     echo "SKIP: progress on a terminal (no script(1)); tests/test_progress.c checks the line itself"

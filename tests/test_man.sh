@@ -91,7 +91,7 @@ done
 "$CL" run "$W/none.ini" 2>/dev/null; [ $? = 2 ] && pass "a missing scene exits 2 (bad scene)" || fail "missing scene exit"
 "$CL" dump "$W/none.h5" /trajectory 2>/dev/null; [ $? = 1 ] && pass "an unreadable file exits 1 (I/O failed)" || fail "unreadable file exit"
 
-for s in XDG_CACHE_HOME CHAOSLAB_CC CHAOSLAB_CC_TIMEOUT CHAOSLAB_DERIVE_TIMEOUT CHAOSLAB_DATA; do
+for s in XDG_CACHE_HOME CHAOSLAB_CC CHAOSLAB_CC_TIMEOUT CHAOSLAB_DERIVE_TIMEOUT CHAOSLAB_PROGRESS_EVERY CHAOSLAB_DATA; do
     sed -n '/^\.SH ENVIRONMENT/,/^\.SH FILES/p' man.1 | grep -q "^\.B $s$" || fail "ENVIRONMENT lacks $s"
 done
 for f in '~/.cache/chaoslab' 'OUT.incomplete.h5' 'OUT.resume' 'share/chaoslab/scripts/*.gp' 'share/chaoslab/scenes/*.ini'; do

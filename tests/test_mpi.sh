@@ -113,11 +113,8 @@ printf '[initial]\ngamma = range(1.0, 3.0, 0.0625)\ntheta = pi\n[time]\nend = 20
 "$CL" run "$W/kill.ini" -o "$W/kill_ref.h5" --threads 1 --quiet
 timeout 60 "$MPIRUN" -q -np 2 "$CL" run "$W/kill.ini" -o "$W/kill.h5" --threads 1 --quiet </dev/null >"$W/out" 2>"$W/err" &
 kpid=$!
-n=0 # until rank 0 journals a finished member (a few kB), at most 60 s
-while [ "$(wc -c < "$W/kill.resume" 2>/dev/null || echo 0)" -lt 4000 ] && [ $n -lt 240 ]; do
-    sleep 0.25
-    n=$((n + 1))
-done
+# until rank 0 journals a finished member (a few kB): the event, with lib.sh's 60 s guard as the failure
+wait_size "$W/kill.resume" 4000 || fail "mpirun -np 2: no member journaled within 60 s"
 kill -TERM $kpid
 wait $kpid
 krc=$?

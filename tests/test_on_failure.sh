@@ -86,6 +86,65 @@ rc=$?
 [ $rc -eq 1 ] && [ ! -e single.h5 ] && pass "without a sweep on_failure is ignored: exit 1" ||
     fail "a failing single run with on_failure = record: exit $rc"
 
+# Member 0 fails (c = 0.5): the summary gives the numbers of the first member that finished (member
+# 1, c = 2) and says so; they are a single run's at c = 2 (the same scene, members are independent);
+# lambda_1's range is over the finishing members; the size estimate names /failures as what it
+# could not count (no surface: no crossings to blame).
+cat >"$W/f0.ini" <<'INI'
+system = ode
+[equations]
+x = -1
+y = sqrt(x + c)
+[parameters]
+c = [0.5, 2, 3, 0.75]
+[initial]
+x = 0
+y = 0
+[time]
+end = 1
+[lyapunov]
+exponents = 1
+tau = 0.1
+[chaos]
+indicators = megno, fli
+vectors = 1
+tau = 0.1
+[sweep]
+on_failure = record
+INI
+"$CL" run f0.ini -o f0.h5 >f0.out 2>f0.err
+rc=$?
+"$CL" run f0.ini -o one.h5 --set parameters.c=2 >one.out 2>&1
+who='(member 1, parameters.c = 2: the first that finished; member 0 failed)'
+val() { sed -n "/^  $2 /{n;p;}" "$1" | sed 's/; see.*//; s/^ *//'; } # the line after the label
+if [ $rc -eq 0 ] && grep -qF "  chaos     1 deviation vectors, chaos.tau = 0.1 s $who:" f0.out &&
+    [ -n "$(val one.out chaos)" ] && [ "$(val f0.out chaos)" = "$(val one.out chaos)" ]; then
+    pass "member 0 failed: the chaos line gives member 1's indicators and says so: $(val f0.out chaos)"
+else
+    fail "member 0 failed: chaos line '$(grep -A1 '^  chaos ' f0.out | tr '\n' ' ')' (a single run at c = 2: '$(val one.out chaos)')"
+fi
+if grep -qF "random basis $who, counted 1 s:" f0.out && [ -n "$(val one.out lyapunov)" ] &&
+    [ "$(val f0.out lyapunov)" = "$(val one.out lyapunov)" ] &&
+    grep -q '^            lambda_1 over the 4 members: -0.203517 .. -0.155355 1/s (largest at parameters.c = 3)' f0.out; then
+    pass "member 0 failed: the lyapunov lines give member 1's exponent and the finishing members' range"
+else
+    fail "member 0 failed: lyapunov lines '$(grep -A2 '^  lyapunov ' f0.out | tr '\n' ' ')'"
+fi
+if grep -q '^  wrote     f0.h5, [0-9.]* kB (estimated [0-9.]* kB without the rows of /failures)' f0.out &&
+    ! grep -q crossings f0.out; then
+    pass "member 0 failed: the estimate names /failures as not counted, no crossings: $(grep '^  wrote' f0.out)"
+else
+    fail "the size estimate: $(grep '^  wrote' f0.out)"
+fi
+"$CL" run f0.ini -o f0.h5 --dry-run >f0.plan 2>&1
+grep -q '^            the rows of /failures are not known before the integration: counted as 0 here' f0.plan &&
+    ! grep -q crossings f0.plan && pass "--dry-run: the rows of /failures are not known, no crossings named" ||
+    fail "--dry-run: $(grep -A1 '^  file' f0.plan)"
+"$CL" run f0.ini -o none0.h5 --set 'parameters.c=[0.5, 0.75]' >n0.out 2>&1
+grep -q '^  chaos     .*(no member finished)$' n0.out && grep -q '^  lyapunov  .*(no member finished)$' n0.out &&
+    ! grep -q '^  energy' n0.out && pass "every member failed: the summary says no member finished" ||
+    fail "every member failed: $(cat n0.out)"
+
 MPIRUN=$(command -v mpirun || true)
 if [ -n "$MPIRUN" ]; then
     # Under AddressSanitizer Open MPI's own allocations (many in plugins unloaded by exit) read as leaks:

@@ -98,7 +98,7 @@ done
 rm -f part*.h5 part.resume
 "$CL" run sw.ini -o part.h5 --threads 1 --quiet 2> /dev/null &
 pid=$!
-sleep 1
+wait_member part.resume || fail "another configuration: no member journaled within the guard time"
 kill -TERM $pid
 wait $pid
 "$CL" run sw.ini -o part.h5 --resume --set time.end=900 > stdout.txt 2> stderr.txt

@@ -165,8 +165,16 @@ struct cl_collect {
     double max_res;                       /* max |surface(x*)| over the recorded crossings, all members */
     long dup, breaks;                     /* crossings dropped as duplicates; direction breaks (all members) */
     double sum[CL_ANALYSES_MAX][CL_COLLECT_SCALARS]; /* each analysis's numbers over the members, zero
-                                                        before member 0 (its layout; read by its report) */
+                                                        before the lead member (its layout; read by its report) */
+    int lead;                             /* the first member that finished, in member order: the one whose
+                                             numbers the summary gives (0 unless member 0 failed under
+                                             sweep.on_failure = record; -1 before any, or when none did) */
 };
+
+/* " (member 0)" for a sweep, "" without; " (member 2, the first that finished: members 0 to 1 failed)"
+ * when earlier members failed; " (no member finished)" without a lead: how a report names the member
+ * whose numbers it gives. */
+void cl_report_member(const struct cl_collect *C, char *buf, size_t len);
 
 /* The rows written to dataset ds of the plan (-1: none planned). */
 long cl_plan_collect_rows(const struct cl_collect *C, const char *ds);

@@ -471,13 +471,14 @@ static enum cl_status end(struct cl_member_run *c, int a, enum cl_status st, str
     return st;
 }
 
-/* Its numbers (C->sum[a]): member 0's indicators, NAN where not asked, and whether it was collected. */
+/* Its numbers (C->sum[a]): the lead member's indicators (member 0's unless it failed), NAN where not
+ * asked, and whether it was collected. */
 enum { R_MEGNO, R_LAMBDA, R_FLI, R_SALI, R_GALI, R_SET };
 
 static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_member *mb, struct cl_error *e)
 {
     (void)e;
-    if (i == 0) {
+    if (i == C->lead) {
         const double *s = mb->scalars[a];
         int mask = C->P->sc->chaos_mask;
         double *r = C->sum[a];
@@ -512,17 +513,18 @@ static enum cl_status finish(struct cl_h5 *h, struct cl_collect *C, int a, struc
     return CL_OK;
 }
 
-/* Member 0's indicators, those the scene asks for. */
+/* The lead member's indicators (member 0's unless it failed), those the scene asks for. */
 static void report(const struct cl_collect *C, int a, struct cl_report *rep)
 {
     static const char *names[] = {"megno", "megno_lambda", "fli", "sali", "gali"};
     const struct cl_scene *sc = C->P->sc;
     const double *r = C->sum[a];
-    char text[sizeof rep->line[0].text];
+    char text[sizeof rep->line[0].text], who[sizeof rep->line[0].text / 2];
     size_t n = 0;
     text[0] = '\0';
-    cl_report_line(rep, "chaos", "%ld deviation vectors, chaos.tau = %g s%s:", sc->chaos_vectors, sc->chaos_tau,
-                   sc->sweep_n ? " (member 0)" : "");
+    cl_report_member(C, who, sizeof who);
+    cl_report_line(rep, "chaos", "%ld deviation vectors, chaos.tau = %g s%s%s", sc->chaos_vectors, sc->chaos_tau, who,
+                   r[R_SET] ? ":" : "");
     for (int i = 0; i < 5; i++) {
         double v = r[R_SET] ? r[i] : NAN;
         cl_report_set(rep, names[i], v);
@@ -535,7 +537,9 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
             n += (size_t)snprintf(text + n, sizeof text - n, "%s%s = %.6g", n ? ", " : "", names[i], v);
         }
     }
-    cl_report_line(rep, "", "%s%s", text, sc->sweep_n ? "; see /chaos" : "");
+    if (r[R_SET]) {
+        cl_report_line(rep, "", "%s%s", text, sc->sweep_n ? "; see /chaos" : "");
+    }
 }
 
 /* /chaos one row per member; /chaos_series a row at every rescaling and one at the end unless it falls on the last. */

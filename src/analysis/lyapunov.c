@@ -240,8 +240,8 @@ static enum cl_status end(struct cl_member_run *c, int a, enum cl_status st, str
     return st;
 }
 
-/* Its numbers over the members (C->sum[a]): member 0's exponents and errors, counted time and
- * stop, and lambda_1's range with the member of its largest. */
+/* Its numbers over the members (C->sum[a]): the lead member's exponents and errors, counted time
+ * and stop (member 0's unless it failed), and lambda_1's range with the member of its largest. */
 enum { R_LAMBDA, R_ERR = R_LAMBDA + CL_MAX_DIM, R_TIME = R_ERR + CL_MAX_DIM, R_STOPPED, R_MIN, R_MAX, R_ARGMAX };
 _Static_assert(R_ARGMAX < CL_COLLECT_SCALARS, "the Lyapunov analysis's numbers fit C->sum[a]");
 
@@ -250,14 +250,14 @@ static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_memb
     (void)e;
     double *r = C->sum[a];
     const double *s = mb->scalars[a];
-    if (i == 0 || s[0] > r[R_MAX]) {
+    if (i == C->lead || s[0] > r[R_MAX]) {
         r[R_MAX] = s[0];
         r[R_ARGMAX] = i;
     }
-    if (i == 0 || s[0] < r[R_MIN]) {
+    if (i == C->lead || s[0] < r[R_MIN]) {
         r[R_MIN] = s[0];
     }
-    if (i == 0) {
+    if (i == C->lead) {
         memcpy(r + R_LAMBDA, s, CL_MAX_DIM * sizeof *r);
         memcpy(r + R_ERR, s + CL_MAX_DIM, CL_MAX_DIM * sizeof *r);
         r[R_TIME] = s[S_TIME];
@@ -289,11 +289,16 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
 {
     const struct cl_scene *sc = C->P->sc;
     const double *r = C->sum[a];
-    char text[sizeof rep->line[0].text], name[24];
+    char text[sizeof rep->line[0].text], name[24], who[sizeof rep->line[0].text / 2];
     size_t n = 0;
+    cl_report_member(C, who, sizeof who);
+    if (C->lead < 0) {
+        cl_report_line(rep, "lyapunov", "%s, tau = %g s, %s basis%s", sc->lyapunov_method, sc->lyapunov_tau,
+                       sc->lyapunov_basis, who);
+        return;
+    }
     cl_report_line(rep, "lyapunov", "%s, tau = %g s, %s basis%s, counted %.6g s%s:", sc->lyapunov_method, sc->lyapunov_tau,
-                   sc->lyapunov_basis, sc->sweep_n ? " (member 0)" : "", r[R_TIME],
-                   isnan(r[R_STOPPED]) ? "" : " (stopped early: target error reached)");
+                   sc->lyapunov_basis, who, r[R_TIME], isnan(r[R_STOPPED]) ? "" : " (stopped early: target error reached)");
     double sum = 0;
     text[0] = '\0';
     for (int i = 0; i < sc->lyapunov_exponents && n < sizeof text; i++) {

@@ -59,3 +59,26 @@ void cl_report_plan(const struct cl_plan *P, struct cl_report *rep)
         }
     }
 }
+
+void cl_report_member(const struct cl_collect *C, char *buf, size_t len)
+{
+    const struct cl_scene *sc = C->P->sc;
+    char name[512];
+    if (!sc->sweep_n) {
+        if (len) {
+            buf[0] = '\0';
+        }
+    } else if (C->lead < 0) {
+        snprintf(buf, len, " (no member finished)");
+    } else if (C->lead == 0) {
+        snprintf(buf, len, " (member 0)");
+    } else {
+        cl_scene_member_name(sc, C->lead, name, sizeof name);
+        if (C->lead == 1) {
+            snprintf(buf, len, " (member 1, %s: the first that finished; member 0 failed)", name);
+        } else {
+            snprintf(buf, len, " (member %d, %s: the first that finished; members 0 to %d failed)", C->lead, name,
+                     C->lead - 1);
+        }
+    }
+}

@@ -49,7 +49,7 @@ static enum cl_status plan(struct cl_plan *P, int a, struct cl_error *e)
         cl_plan_table_col(&t[STATES], s->state_names[i], s->state_units[i]);
     }
     t[SEP].dataset = "/separation";
-    t[SEP].doc = "Euclidean distance in state space to member 0 at every output time";
+    t[SEP].doc = "Euclidean distance in state space to member 0 (the first that finished when it failed) at every output time";
     t[SEP].block = 1024;
     t[SENS].dataset = "/sensitivity";
     t[SENS].doc = "per member: initial separation, first time it reached sensitivity.threshold (log-linear "
@@ -77,7 +77,7 @@ static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_memb
     const struct cl_scene *sc = C->P->sc;
     struct cl_rows *ref = &C->ref[a], *me = &mb->rows[a][STATES];
     enum cl_status st;
-    if (i == 0) {
+    if (i == C->lead) { /* the reference: member 0, or the first that finished when it failed */
         *ref = *me;
         me->d = NULL;
         me->n = me->cap = 0;
@@ -140,12 +140,16 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
 {
     const struct cl_scene *sc = C->P->sc;
     const double *r = C->sum[a];
+    char who[sizeof rep->line[0].text / 2] = ""; /* the reference, when member 0 failed */
+    if (C->lead != 0) {
+        cl_report_member(C, who, sizeof who);
+    }
     if (!r[R_REACHED]) {
-        cl_report_line(rep, "separation", "never reached %g for %d member(s) (see /sensitivity)", sc->sensitivity_threshold,
-                       (int)r[R_N]);
+        cl_report_line(rep, "separation", "never reached %g for %d member(s) (see /sensitivity)%s",
+                       sc->sensitivity_threshold, (int)r[R_N], who);
     } else {
         cl_report_line(rep, "separation", "passed %g first at t = %.6g s (%d member(s) compared; /separation, "
-                       "/sensitivity)", sc->sensitivity_threshold, r[R_FIRST_T], (int)r[R_N]);
+                       "/sensitivity)%s", sc->sensitivity_threshold, r[R_FIRST_T], (int)r[R_N], who);
     }
     cl_report_set(rep, "sens_n", r[R_N]);
     cl_report_set(rep, "sens_first_t", r[R_REACHED] ? r[R_FIRST_T] : NAN);

@@ -371,7 +371,7 @@ static enum cl_status collect(struct cl_collect *C, int a, int i, struct cl_memb
     (void)e;
     double *v = C->sum[a];
     const double *s = mb->scalars[a];
-    if (i == 0) {
+    if (i == C->lead) { /* member 0 unless it failed */
         v[V_HORIZON] = v[V_CROSS_HORIZON] = INFINITY;
         v[V_MAX_E] = s[S_MAX_E];
         v[V_END_X] = s[S_END_X];
@@ -449,6 +449,10 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
     cl_report_line(rep, "verify", "reference %s (%s), rtol = %g, atol = %g%s: %ld steps, %ld RHS evaluations%s",
                    sc->verify_meth->name, cl_method_engine_name(sc->verify_meth), sc->verify_rtol,
                    sc->verify_atol, floor, (long)v[V_REF_STEPS], (long)v[V_REF_RHS], sc->sweep_n ? " (all members)" : "");
+    if (C->lead < 0) {
+        cl_report_line(rep, "", "no member finished: nothing compared");
+        return;
+    }
     if (isfinite(v[V_HORIZON])) {
         cl_report_line(rep, "", "trust horizon %s = %.6g%s (outputs every %.3g%s): from there on max |x - x_ref| > %g "
                        "(verify.threshold)%s; max %.3g over the run", sc->sys->time_name, v[V_HORIZON], s,
@@ -477,7 +481,9 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
         cl_report_line(rep, "", "%s", text);
     }
     if (sc->lyapunov_exponents > 0 && !isnan(v[V_SIGMA])) {
-        size_t n = (size_t)snprintf(text, sizeof text, "lyapunov%s: reference", sc->sweep_n ? " (member 0)" : "");
+        char who[sizeof text / 2];
+        cl_report_member(C, who, sizeof who);
+        size_t n = (size_t)snprintf(text, sizeof text, "lyapunov%s: reference", who);
         for (int i = 0; i < sc->lyapunov_exponents && i < CL_MAX_DIM && n < sizeof text; i++) {
             n += (size_t)snprintf(text + n, sizeof text - n, "%s lambda_%d = %+.6f +- %.1e", i ? "," : "", i + 1,
                                   v[V_LREF + i], v[V_LREF_ERR + i]);

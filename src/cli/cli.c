@@ -235,10 +235,30 @@ void cl_cli_progress_line(const struct cl_cli_progress *p, double frac, double n
     }
 }
 
+/* The interval between reports and the wait before the first [s]: CHAOSLAB_PROGRESS_EVERY, else
+ * 0.25 after 1 s on a terminal, 60 after 60 s otherwise. */
+static void progress_every(struct cl_cli_progress *p, double *every, double *first)
+{
+    if (!p->every_read) {
+        const char *env = getenv("CHAOSLAB_PROGRESS_EVERY");
+        char *end = NULL;
+        double v = env && *env ? strtod(env, &end) : NAN;
+        p->every = end && *end == '\0' && v >= 0 ? v : NAN; /* unset or not a number: the defaults */
+        p->every_read = 1;
+    }
+    if (!isnan(p->every)) {
+        *every = *first = p->every;
+    } else {
+        *every = p->tty ? 0.25 : 60.0;
+        *first = p->tty ? 1.0 : 60.0;
+    }
+}
+
 int cl_cli_progress(double frac, void *user)
 {
     struct cl_cli_progress *p = user;
     char line[256];
+    double every, first;
     if (cl_cli_interrupted) {
         return 1;
     }
@@ -248,17 +268,19 @@ int cl_cli_progress(double frac, void *user)
         p->base_wall = t;
         p->base_frac = frac;
     }
-    if (p->tty && t - p->last > 0.25 && t - p->t0 > 1.0) {
-        cl_cli_progress_line(p, frac, t, line, sizeof line);
+    progress_every(p, &every, &first);
+    if ((p->last > 0 && t - p->last < every) || t - p->t0 < first) {
+        return 0;
+    }
+    cl_cli_progress_line(p, frac, t, line, sizeof line);
+    if (p->tty) {
         int n = fprintf(stderr, "\r%s: %s", cl_cli_prog, line) - 1;
         fprintf(stderr, "%*s", p->width > n ? p->width - n : 0, ""); /* over the rest of a longer line */
         p->width = n > p->width ? n : p->width;
-        p->last = t;
-    } else if (!p->tty && t - p->last > 60.0 && t - p->t0 > 60.0) {
-        cl_cli_progress_line(p, frac, t, line, sizeof line);
+    } else {
         fprintf(stderr, "%s: %s\n", cl_cli_prog, line);
-        p->last = t;
     }
+    p->last = t;
     return 0;
 }
 

@@ -47,7 +47,8 @@ int cl_cli_check_set(const char *cmd, const char *arg);
 
 /* Progress on stderr (cl_progress_fn; user: struct cl_cli_progress): on a terminal a line rewritten
  * in place every 0.25 s after the first second, else (a batch job's log) a line a minute after the
- * first minute. */
+ * first minute. CHAOSLAB_PROGRESS_EVERY=S (seconds, >= 0) sets both the interval and the wait before
+ * the first report: 0 reports at every call (the tests: a line whatever the machine's speed). */
 struct cl_cli_progress {
     int tty;     /* 1: stderr is a terminal */
     double last; /* last report [s, monotonic] */
@@ -61,6 +62,9 @@ struct cl_cli_progress {
                                     set-up before the integration, nor a sweep's resumed members) */
     int based;   /* 1 once base_* are set */
     int width;   /* characters of the last line on a terminal (to clear it) */
+    double every; /* seconds between reports and before the first, from CHAOSLAB_PROGRESS_EVERY once read
+                     (default: 0.25 after 1 s on a terminal, 60 after 60 s otherwise) */
+    int every_read; /* 1 once every is set (default 0: read at the first report) */
 };
 int cl_cli_progress(double frac, void *user);
 /* The report at fraction frac and monotonic time now, without the program name: "t = 1.2e+04 of 3e+04 s

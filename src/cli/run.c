@@ -23,7 +23,9 @@ static void describe_run(FILE *f)
            "exactly like values in the file (expressions such as 3*pi/4 work). --repeat N times the\n"
            "integration N times and records the median, min and max wall time. Progress (t = X of T s,\n"
            "simulated seconds per wall second, time left; a sweep's members) goes to stderr when it is a\n"
-           "terminal, else a line a minute.\n"
+           "terminal (every 0.25 s after the first second), else a line a minute after the first minute;\n"
+           "CHAOSLAB_PROGRESS_EVERY=S reports every S seconds from the start instead (0: at every output\n"
+           "time, crossing, stop or member).\n"
            "Before integrating, chaoslab computes what the run will write: the rows of every dataset (from\n"
            "time.samples, lyapunov.tau, chaos.tau, section.period and the members; crossings of a surface\n"
            "are not known in advance), the file's size, a sweep's journal, and the rows held in memory. A\n"
@@ -284,7 +286,9 @@ static void print_summary(const struct cl_scene *sc, const struct cl_run_result 
         char got[32], want[32];
         cl_cost_human((double)fst.st_size, got, sizeof got);
         cl_cost_human(cost->file, want, sizeof want);
-        printf(", %s (estimated %s%s)", got, want, cost->unknown ? " without the crossings" : "");
+        char unknown[256];
+        cl_cost_unknown(cost, unknown, sizeof unknown);
+        printf(", %s (estimated %s%s%s)", got, want, cost->unknown ? " without the rows of " : "", unknown);
     }
     if (sc->trajectory) {
         printf(", /trajectory %ld rows", r->rows);
@@ -349,7 +353,9 @@ static void print_plan(const struct cl_scene *sc, const struct cl_cost *c, const
     printf("  file      %s: %s%s (whole chunks of the datasets, metadata and provenance ~%s)\n", c->target,
            c->unknown ? "at least " : "", f, m);
     if (c->unknown) {
-        printf("            crossings are not known before the integration: their datasets count 0 rows here\n");
+        char unknown[256];
+        cl_cost_unknown(c, unknown, sizeof unknown);
+        printf("            the rows of %s are not known before the integration: counted as 0 here\n", unknown);
     }
     if (c->journal > 0) {
         cl_cost_human(c->journal, j, sizeof j);

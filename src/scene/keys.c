@@ -80,7 +80,8 @@ const struct cl_key cl_scene_keys[] = {
     {"bifurcation", "record", CL_T_STRING, OFF(bifurcation_record_text), "", "", NULL, 0, 0,
      "state names (or t) recorded at each crossing, comma-separated (default: all states)"},
     {"sensitivity", "threshold", CL_T_DOUBLE, OFF(sensitivity_threshold), "0", "state units", NULL, 0, 0,
-     "with a sweep: write /separation |x_i(t) - x_0(t)| against member 0 and report when it passes this (0 = off)"},
+     "with a sweep: write /separation |x_i(t) - x_0(t)| against member 0 (the first that finished if it failed) "
+     "and report when it passes this (0 = off)"},
     {"lyapunov", "exponents", CL_T_LONG, OFF(lyapunov_exponents), "0", "1", NULL, 0, 0,
      "number of Lyapunov exponents (1 = the maximal one, up to the state dimension; 0 = no analysis); writes /lyapunov"},
     {"lyapunov", "method", CL_T_CHOICE, OFF(lyapunov_method), "tangent", "", "tangent|two_trajectory", 0, 0,
