@@ -125,7 +125,8 @@ target_compile_definitions(chaoslab PRIVATE CL_DATA_REL="${CL_DATA_REL}" CL_BUIL
 
 # ---- Installing: `cmake --install build --prefix P` (README "Install") ----
 # P/bin/chaoslab, P/share/chaoslab/{scripts,scenes}, the man page generated from the key table
-# (`chaoslab man`), the bash completion. Uninstall: xargs rm < build/install_manifest.txt.
+# (`chaoslab man`), the bash completion, and P/share/chaoslab/uninstall with the manifest it reads,
+# P/share/chaoslab/install_manifest.txt (written last, below). Uninstall: P/share/chaoslab/uninstall.
 install(TARGETS chaoslab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 file(GLOB CL_GP_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/gnuplot/*.gp)
 install(FILES ${CL_GP_SCRIPTS} DESTINATION ${CL_DATA_DESTINATION}/scripts)
@@ -138,6 +139,32 @@ add_custom_target(manpage ALL DEPENDS ${CMAKE_BINARY_DIR}/chaoslab.1)
 install(FILES ${CMAKE_BINARY_DIR}/chaoslab.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(FILES ${CMAKE_SOURCE_DIR}/data/completion/chaoslab.bash
   DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME chaoslab)
+install(PROGRAMS ${CMAKE_SOURCE_DIR}/scripts/uninstall DESTINATION ${CL_DATA_DESTINATION})
+# The manifest in the prefix: every file this install wrote, relative to the prefix (so it moves with
+# it), itself last; scripts/uninstall removes exactly those. The last install rule of the project.
+install(CODE "set(CL_MANIFEST_REL \"${CL_DATA_DESTINATION}/install_manifest.txt\")")
+install(CODE [[
+  set(_cl_root "$ENV{DESTDIR}${CMAKE_INSTALL_PREFIX}")
+  set(_cl_text "# chaoslab install manifest: the files `cmake --install` wrote under its prefix, relative to it\n")
+  foreach(_cl_f IN LISTS CMAKE_INSTALL_MANIFEST_FILES)
+    foreach(_cl_p IN ITEMS "${_cl_root}/" "${CMAKE_INSTALL_PREFIX}/")
+      string(LENGTH "${_cl_p}" _cl_n)
+      string(SUBSTRING "${_cl_f}" 0 ${_cl_n} _cl_head)
+      if(_cl_head STREQUAL _cl_p)
+        string(SUBSTRING "${_cl_f}" ${_cl_n} -1 _cl_f)
+        break()
+      endif()
+    endforeach()
+    if(IS_ABSOLUTE "${_cl_f}")
+      message(FATAL_ERROR "chaoslab: ${_cl_f} is installed outside the prefix ${_cl_root}")
+    endif()
+    string(APPEND _cl_text "${_cl_f}\n")
+  endforeach()
+  string(APPEND _cl_text "${CL_MANIFEST_REL}\n")
+  message(STATUS "Installing: ${_cl_root}/${CL_MANIFEST_REL}")
+  file(WRITE "${_cl_root}/${CL_MANIFEST_REL}" "${_cl_text}")
+  list(APPEND CMAKE_INSTALL_MANIFEST_FILES "${_cl_root}/${CL_MANIFEST_REL}")
+]])
 
 # ---- The Debian package: scripts/package (cpack -G DEB) ----
 # Installed under /usr; runtime dependencies from dpkg-shlibdeps on the binary (SUNDIALS is linked

@@ -117,12 +117,18 @@ add_test(NAME test_completion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_comp
 set_tests_properties(test_man test_completion PROPERTIES TIMEOUT 120)
 
 # Installed, chaoslab works without its build and source trees (hidden in a private mount namespace):
-# cmake --install into a moved prefix, run, plot, precision, a scene-defined system, man -l; the Debian
-# package's fields and contents, installed into and removed from a scratch root (tests/test_install.sh).
+# from a scratch build directory (this one's install_manifest.txt untouched, nothing rebuilt here),
+# cmake --install into a moved prefix, run, plot, precision, a scene-defined system, man -l, the
+# installed uninstall; the Debian package's fields and contents, installed into and removed from a
+# scratch root (tests/test_install.sh). It builds the binary once more: a longer timeout.
 if(NOT CL_SANITIZE)
   add_test(NAME test_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
-  set_tests_properties(test_install PROPERTIES TIMEOUT 600 LABELS install)
+  set_tests_properties(test_install PROPERTIES TIMEOUT 1500 LABELS install)
 endif()
+# scripts/uninstall on a scratch prefix with a planted link, a linked directory, paths outside the
+# prefix, a FIFO and a directory in its manifest: only the listed regular files under it go.
+add_test(NAME test_uninstall COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_uninstall.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_uninstall PROPERTIES TIMEOUT 60)
 
 # What `run` writes beside its target and refuses (tests/test_outputs.sh): targets that are not
 # regular files, links at the temporary and journal names, killed runs' leftovers, edited journals.

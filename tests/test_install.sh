@@ -1,28 +1,52 @@
 #!/bin/sh
-# test_install.sh BUILD_DIR SOURCE_DIR - chaoslab installed works without its build and source trees:
-# `cmake --install` into a temporary prefix, the prefix moved elsewhere (the binary finds its data
-# relative to itself), then, with the source and build trees hidden (empty tmpfs mounted over them
-# in a private mount namespace: unshare -m, as root), `--version`, `list`, `run`, `plot`,
-# `precision`, a system written in a scene (compiled with gcc) and `man -l` from another directory.
-# Then the Debian package (cpack -G DEB): its control fields and contents (dpkg-deb), installed into
-# and removed from a scratch root (dpkg --root), and run from there.
+# test_install.sh BUILD_DIR SOURCE_DIR - chaoslab installed works without its build and source trees.
+# Everything happens in a scratch build directory configured from SOURCE_DIR (BUILD_DIR, the user's,
+# is only hidden and checked untouched: its install_manifest.txt, which `cmake --install` and cpack
+# rewrite, stays what the user's own install wrote, and cpack does not rebuild it): `cmake --install`
+# into a temporary prefix, the manifest it keeps there, the prefix moved elsewhere (the binary finds
+# its data relative to itself), then, with the source and build trees hidden (empty tmpfs mounted
+# over them in a private mount namespace: unshare -m, as root), `--version`, `list`, `run`, `plot`,
+# `precision`, a system written in a scene (compiled with gcc) and `man -l` from another directory;
+# then the installed PREFIX/share/chaoslab/uninstall removes every file the manifest lists and
+# nothing else. Then the Debian package (cpack -G DEB): its control fields and contents (dpkg-deb),
+# installed into and removed from a scratch root (dpkg --root), and run from there.
 set -u
 B=$(cd "$1" && pwd)
 SRC=$(cd "$2" && pwd)
 T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
+SB=$(mktemp -d) # the scratch build directory (outside T: it is hidden with the trees)
+trap 'rm -rf "$T" "$SB"' EXIT
 fails=0
 pass() { echo "PASS: $*"; }
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+manifest_state() { if [ -e "$B/install_manifest.txt" ]; then cksum < "$B/install_manifest.txt"; else echo absent; fi; }
+before=$(manifest_state)
+
+# ---- the scratch build: only the binary and its man page; cpack's preinstall builds nothing more ----
+if cmake -S "$SRC" -B "$SB" -DCMAKE_BUILD_TYPE=Release -DCMAKE_SKIP_INSTALL_ALL_DEPENDENCY=ON > "$T/build.log" 2>&1 &&
+   cmake --build "$SB" -j2 --target chaoslab manpage >> "$T/build.log" 2>&1; then
+    pass "a scratch build directory, $SB"
+else
+    fail "the scratch build: $(tail -5 "$T/build.log")"
+fi
 
 # ---- cmake --install, then moved ----
-if cmake --install "$B" --prefix "$T/p" > "$T/install.log" 2>&1; then
-    pass "cmake --install $B --prefix $T/p ($(grep -c Installing "$T/install.log") files)"
+if cmake --install "$SB" --prefix "$T/p" > "$T/install.log" 2>&1; then
+    pass "cmake --install $SB --prefix $T/p ($(grep -c Installing "$T/install.log") files)"
 else
     fail "cmake --install: $(tail -3 "$T/install.log")"
 fi
-if grep -q "$SRC\|$B" "$T/p/share/man/man1/chaoslab.1" 2>/dev/null; then
-    fail "the installed man page names the build or source tree: $(grep -m1 "$SRC\|$B" "$T/p/share/man/man1/chaoslab.1")"
+# The manifest in the prefix: every installed file, relative to the prefix, nothing else.
+M=$T/p/share/chaoslab/install_manifest.txt
+(cd "$T/p" && find . -type f | sed 's|^\./||' | sort) > "$T/files"
+grep -v '^#' "$M" 2>/dev/null | sort > "$T/listed"
+if [ -s "$T/listed" ] && cmp -s "$T/files" "$T/listed" && grep -qx bin/chaoslab "$T/listed" && ! grep -q '^/' "$T/listed"; then
+    pass "the manifest share/chaoslab/install_manifest.txt lists the $(wc -l < "$T/listed") installed files, relative to the prefix"
+else
+    fail "the manifest in the prefix: $(diff "$T/files" "$T/listed" | head -5)"
+fi
+if grep -q "$SRC\|$B\|$SB" "$T/p/share/man/man1/chaoslab.1" 2>/dev/null; then
+    fail "the installed man page names the build or source tree: $(grep -m1 "$SRC\|$B\|$SB" "$T/p/share/man/man1/chaoslab.1")"
 else
     pass "the installed man page names no path of the build or source tree (PREFIX/share/chaoslab/...)"
 fi
@@ -92,7 +116,7 @@ fi
 EOF
 # Hide the trees: a private mount namespace (unshare -m, root) with empty tmpfs over them.
 if unshare -m true 2>/dev/null; then
-    unshare -m sh -c "mount -t tmpfs none '$SRC' && { [ -d '$B/CMakeFiles' ] && mount -t tmpfs none '$B' || true; } && sh '$T/checks.sh'" > "$T/checks.out" 2>&1
+    unshare -m sh -c "mount -t tmpfs none '$SRC' && mount -t tmpfs none '$SB' && { [ -d '$B/CMakeFiles' ] && mount -t tmpfs none '$B' || true; } && sh '$T/checks.sh'" > "$T/checks.out" 2>&1
 else
     echo "NOTE: unshare -m is not permitted here: the trees stay visible (the checks still run from elsewhere)"
     sh "$T/checks.sh" > "$T/checks.out" 2>&1
@@ -102,8 +126,18 @@ grep -q "NOTE: the source tree is hidden" "$T/checks.out" || echo "NOTE: the sou
 fails=$((fails + $(grep -c '^FAIL' "$T/checks.out")))
 [ "$(grep -c '^PASS' "$T/checks.out")" -ge 9 ] || fail "fewer checks passed than run"
 
+# ---- uninstalling: the installed script, its own prefix (moved), the manifest's files and no other ----
+mkdir -p "$P/share/man/man1" && echo "another program's" > "$P/share/man/man1/other.1"
+if sh "$P/share/chaoslab/uninstall" > "$T/un.out" 2> "$T/un.err" &&
+   [ "$(grep -c "^removed $P/" "$T/un.out")" -eq "$(wc -l < "$T/listed")" ] &&
+   [ "$(find "$P" -type f)" = "$P/share/man/man1/other.1" ] && [ ! -e "$P/share/chaoslab" ] && [ ! -s "$T/un.err" ]; then
+    pass "PREFIX/share/chaoslab/uninstall: removed and named the $(wc -l < "$T/listed") listed files, kept another program's"
+else
+    fail "uninstall: $(cat "$T/un.err"); left: $(find "$P" -type f | head -5)"
+fi
+
 # ---- the Debian package ----
-if cpack -G DEB -B "$T/pkg" --config "$B/CPackConfig.cmake" > "$T/cpack.log" 2>&1; then
+if cpack -G DEB -B "$T/pkg" --config "$SB/CPackConfig.cmake" > "$T/cpack.log" 2>&1; then
     deb=$(ls "$T"/pkg/*.deb 2>/dev/null | head -1)
     pass "cpack -G DEB: $(basename "$deb")"
 else
@@ -139,5 +173,7 @@ if [ -n "$deb" ]; then
         fail "dpkg -r: $(tail -3 "$T/dpkg_r.log"); left: $(find "$R/usr" -name '*chaoslab*' | head -3)"
     fi
 fi
+[ "$(manifest_state)" = "$before" ] && pass "$B/install_manifest.txt untouched ($before)" ||
+    fail "the build tree's install_manifest.txt changed: $before -> $(manifest_state)"
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]
