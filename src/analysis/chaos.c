@@ -542,6 +542,8 @@ static void report(const struct cl_collect *C, int a, struct cl_report *rep)
     }
     if (r[R_SET]) {
         cl_report_line(rep, "", "%s%s", text, sc->sweep_n ? "; see /chaos" : "");
+    } else { /* no member finished: the header says so */
+        cl_report_line(rep, "", "no indicators (sweep.on_failure = record: /failures says why each member failed)");
     }
 }
 
