@@ -142,7 +142,7 @@ set_tests_properties(test_on_failure PROPERTIES TIMEOUT 120)
 if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
   add_test(NAME test_mpi COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.sh $<TARGET_FILE:chaoslab>
            ${MPIEXEC_EXECUTABLE} ${CMAKE_SOURCE_DIR}/data/scenes)
-  set_tests_properties(test_mpi PROPERTIES TIMEOUT 300)
+  set_tests_properties(test_mpi PROPERTIES TIMEOUT 900)
 endif()
 
 # `chaoslab animate` (tests/test_animate.sh): the GIF itself, its frame count, the colours of its frames (the traces

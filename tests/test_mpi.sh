@@ -118,7 +118,8 @@ wait_size "$W/kill.resume" 4000 || fail "mpirun -np 2: no member journaled withi
 kill -TERM $kpid
 wait $kpid
 krc=$?
-timeout 60 "$MPIRUN" -q -np 2 "$CL" run "$W/kill.ini" -o "$W/kill.h5" --threads 1 --resume </dev/null >"$W/out2" 2>"$W/err2"
+# the guard against a hang, not a time limit: the 31 members left take ~70 s under the sanitizers
+timeout 240 "$MPIRUN" -q -np 2 "$CL" run "$W/kill.ini" -o "$W/kill.h5" --threads 1 --resume </dev/null >"$W/out2" 2>"$W/err2"
 rc=$?
 if [ $krc -ne 0 ] && [ $rc -eq 0 ] && grep -q '^  resumed   ' "$W/out2" && same_dsets "$W/kill_ref.h5" "$W/kill.h5" /lyapunov; then
     pass "mpirun killed, then --resume under mpirun: $(sed -n 's/^  resumed   //p' "$W/out2"); /lyapunov equals the serial run's"
