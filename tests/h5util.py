@@ -35,6 +35,22 @@ def _reexec_with_h5py():
 
 _reexec_with_h5py()
 
+# A system written in the scene, swept over c: y' = sqrt(x + c) is not finite from t = c on, so member 1
+# fails (the tests of failed members: test_columns, test_root_attrs).
+FAILING_SWEEP = """system = ode
+[equations]
+x = -1
+y = sqrt(x + c)
+[parameters]
+c = [2, 0.5]
+[initial]
+x = 0
+y = 0
+[time]
+end = 1
+samples = 11
+"""
+
 fails = 0
 
 

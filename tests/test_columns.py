@@ -23,7 +23,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import h5util  # noqa: F401,E402  (re-runs with an interpreter that has h5py)
+import h5util  # noqa: E402  (re-runs with an interpreter that has h5py)
 import h5py  # noqa: E402
 from h5util import check, done  # noqa: E402
 
@@ -84,21 +84,7 @@ def unit_ok(row, col, unit, states):
 E0_ZERO = ["--set", "effects.gravity=on", "--set", "effects.g=1.5", "--set", "effects.gravity_angle=pi",
            "--set", "initial.gamma_dot=3", "--set", "initial.theta=pi", "--set", "initial.gamma=0", "--set",
            "time.end=5"]
-FAILING = """system = ode
-[equations]
-x = -1
-y = sqrt(x + c)
-[parameters]
-c = [2, 0.5]
-[initial]
-x = 0
-y = 0
-[time]
-end = 1
-samples = 11
-[sweep]
-on_failure = record
-"""
+FAILING = h5util.FAILING_SWEEP + "[sweep]\non_failure = record\n"
 with open(os.path.join(W, "failing.ini"), "w") as f:
     f.write(FAILING)
 fig26 = os.path.join(SC, "fig2_6_dop853_precise.ini")

@@ -25,19 +25,7 @@ import h5py  # noqa: E402
 
 # A system written in the scene, swept over c: y' = sqrt(x + c) is not finite from t = c on, so member 1 fails
 # (tests/test_on_failure.sh): with sweep.on_failure = record the file has failed_members and warnings.
-FAILING = """system = ode
-[equations]
-x = -1
-y = sqrt(x + c)
-[parameters]
-c = [2, 0.5]
-[initial]
-x = 0
-y = 0
-[time]
-end = 1
-samples = 11
-"""
+FAILING = h5util.FAILING_SWEEP
 INDEX = ("attribute_names", "attribute_units", "attribute_descriptions")
 
 
